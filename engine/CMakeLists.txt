@@ -1,0 +1,32 @@
+# The C++ island: OpenImageIO and tinygltf behind extern "C" (engine/io/io.h).
+add_library(nacre_io STATIC io/image_io.cpp io/gltf_io.cpp)
+target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO tinygltf::tinygltf)
+target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
+set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(nacre
+  src/error.c
+  src/material.c
+  src/mesh.c
+  src/image.c
+  src/context.c
+  src/memory.c
+  src/texture.c
+  src/pipeline.c
+  src/renderer.c
+  src/passes.c
+  src/stats.c
+  src/camera.c)
+add_dependencies(nacre nacre_shaders)
+target_include_directories(nacre
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${NACRE_SPV_DIR}
+          ${PROJECT_SOURCE_DIR}/shaders ${JSMN_INCLUDE_DIR})
+target_link_libraries(nacre PRIVATE nacre_io Vulkan::Vulkan Threads::Threads m)
+target_compile_options(nacre PRIVATE ${NACRE_WARNINGS})
+set_target_properties(nacre PROPERTIES VERSION ${PROJECT_VERSION} LINKER_LANGUAGE CXX)
+
+install(TARGETS nacre nacre_io EXPORT nacre ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+configure_file(nacre.pc.in ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

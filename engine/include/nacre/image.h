@@ -1,0 +1,41 @@
+/* nacre/image.h - float RGBA images in linear light, read and written through OpenImageIO.
+ *
+ * Writing goes to a temporary file beside the target, then renames it over the target, so a
+ * failed write never leaves a half-written or clobbered file. PNG/JPEG/TIFF are written as 8-bit
+ * sRGB, EXR as half-float linear. Reading converts sRGB-encoded 8/16-bit files to linear.
+ */
+#ifndef NACRE_IMAGE_H
+#define NACRE_IMAGE_H
+
+#include <stddef.h>
+
+#include "nacre/result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct nacre_image {
+    int width, height;
+    float *rgba; /* width*height*4 floats, linear, row 0 at the top */
+} nacre_image;
+
+typedef struct nacre_image_diff {
+    double rmse;         /* over RGB, linear */
+    double max_abs;      /* largest per-channel difference, linear */
+    double psnr_db;      /* 20 log10(1 / rmse); INFINITY when identical */
+    double mean_a[3], mean_b[3];
+    size_t nonfinite_a, nonfinite_b; /* NaN/Inf channel counts */
+} nacre_image_diff;
+
+nacre_result nacre_image_write(const char *path, const nacre_image *img, nacre_error *err);
+nacre_result nacre_image_read(const char *path, nacre_image *out, nacre_error *err);
+void nacre_image_free(nacre_image *img);
+/* Both images must have the same size; else NACRE_ERROR_INVALID_ARGUMENT. */
+nacre_result nacre_image_compare(const nacre_image *a, const nacre_image *b, nacre_image_diff *out,
+                                 nacre_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

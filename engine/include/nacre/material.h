@@ -1,0 +1,109 @@
+/* nacre/material.h - material files: parse, validate, describe.
+ *
+ * A material is a stack of 1..NACRE_MAX_LAYERS parallel layers; layer 0 is the outer surface.
+ * The file format is documented in docs/materials.md. Loading a material parses the JSON (with
+ * comments), checks every key, type and range, resolves texture paths relative to the material
+ * file and checks each texture can be opened. Every failure is reported as
+ * "file:line:col: message" in the nacre_error the caller passes.
+ *
+ * Lengths (depths, view falloff depth) are stored here in metres, converted from the file's unit.
+ * Meshes are in metres too (glTF's unit; the built-in meshes are about 0.1 m across).
+ */
+#ifndef NACRE_MATERIAL_H
+#define NACRE_MATERIAL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "nacre/result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Build constant; the GPU code is written for any count up to this. */
+#define NACRE_MAX_LAYERS 64
+#define NACRE_MAX_TAPS 64
+
+typedef enum nacre_lighting {
+    NACRE_LIGHTING_LIGHTMAP = 0,       /* texture-space light maps propagated down the layers */
+    NACRE_LIGHTING_NORMAL_TAPS = 1,    /* inner lighting from Poisson taps of the outer normal map */
+    NACRE_LIGHTING_BLURRED_NORMAL = 2, /* inner lighting from a coarse mip of the outer normal map */
+    NACRE_LIGHTING_COUNT
+} nacre_lighting;
+
+typedef enum nacre_source {
+    NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
+    NACRE_SOURCE_MAP = 1,      /* a texture file */
+    NACRE_SOURCE_BASE_ALPHA = 2 /* opacity only: the alpha channel of the layer's base map */
+} nacre_source;
+
+/* Where a value came from in the material file, for error messages about it later. */
+typedef struct nacre_srcloc {
+    int line, col; /* 1-based; 0 when not from a file */
+} nacre_srcloc;
+
+typedef struct nacre_layer {
+    char *name;                 /* may be NULL */
+
+    nacre_source base_source;   /* CONSTANT or MAP */
+    float base_color[3];        /* linear RGB, used when CONSTANT (the file gives sRGB, like a map) */
+    char *base_path;            /* resolved path when MAP, else NULL */
+    nacre_srcloc base_loc;
+
+    nacre_source opacity_source; /* CONSTANT, MAP or BASE_ALPHA */
+    float opacity;               /* [0,1], used when CONSTANT; multiplies the map otherwise */
+    char *opacity_path;
+    nacre_srcloc opacity_loc;
+
+    char *normal_path;           /* NULL: no normal map (flat) */
+    float normal_strength;       /* scales the map's xy; default 1 */
+    nacre_srcloc normal_loc;
+
+    float depth_m;               /* depth below the layer above, metres; 0 for layer 0 */
+    float tint[3];               /* linear RGB multiplier of light passing through (file: sRGB); 1 */
+    float blur;                  /* blur scale, >= 0; default 1 */
+} nacre_layer;
+
+typedef struct nacre_material {
+    char *path;                  /* the file it was read from, or NULL */
+    char *name;                  /* "name" key, else the file's base name */
+    int version;                 /* format version, 1 */
+    nacre_lighting lighting;
+    int lightmap_size;           /* texels per side, power of two 16..4096; default 512 */
+    int taps;                    /* Poisson taps: 1, 4, 8, 12, 16, 32 or 64; default 12 */
+    char *units;                 /* "m", "cm", "mm" or "um"; default "mm" */
+    float unit_m;                /* metres per unit */
+    float specular_strength;     /* >= 0; 0 leaves the specular term out */
+    float specular_power;        /* Blinn-Phong exponent, >= 1; default 64 */
+    float ambient[3];            /* constant ambient light, linear RGB; default 0.03 */
+    float view_falloff_m;        /* depth over which view attenuation reaches N.V; 0 = total depth */
+    bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */
+    float blur_per_depth;        /* light-map blur radius per metre of depth (dimensionless); 1 */
+    int layer_count;
+    nacre_layer layers[NACRE_MAX_LAYERS];
+} nacre_material;
+
+/* Parse and validate a material file. On failure *out is NULL and err holds file:line:col. */
+nacre_result nacre_material_load(const char *path, nacre_material **out, nacre_error *err);
+/* Same, from memory; `name` is used in messages and base_dir resolves texture paths. */
+nacre_result nacre_material_parse(const char *text, size_t len, const char *name,
+                                  const char *base_dir, nacre_material **out, nacre_error *err);
+/* A material with `layers` constant layers, filled with defaults; for tests and generators. */
+nacre_material *nacre_material_create_default(int layers);
+void nacre_material_destroy(nacre_material *m);
+
+/* Total depth of the stack (sum of layer depths), metres. */
+double nacre_material_total_depth(const nacre_material *m);
+const char *nacre_lighting_name(nacre_lighting l);
+/* Returns false if `s` is not a lighting mode name. */
+bool nacre_lighting_from_name(const char *s, nacre_lighting *out);
+
+/* Human-readable summary for `nacre check`: layers, depths, textures, mode. Returns chars
+ * written (like snprintf). */
+int nacre_material_summary(const nacre_material *m, char *buf, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

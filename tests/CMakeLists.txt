@@ -1,0 +1,40 @@
+# ctest suite. Vulkan tests run on lavapipe with the Khronos validation layer and
+# synchronization validation on (NACRE_VALIDATE=1); any validation error fails the test.
+set(NACRE_LVP_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+set(NACRE_TEST_ENV
+  "VK_DRIVER_FILES=${NACRE_LVP_ICD}"
+  "NACRE_VALIDATE=1"
+  "NACRE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "NACRE_BINARY_DIR=${PROJECT_BINARY_DIR}"
+  "NACRE_SHARED_ASSETS=${PROJECT_SOURCE_DIR}/../shared/assets")
+if(NACRE_SANITIZE)
+  # lavapipe itself leaks a little; CPU-only tests keep leak checking (see nacre_add_cpu_test).
+  list(APPEND NACRE_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+add_library(nacre_testlib STATIC testlib.c)
+target_link_libraries(nacre_testlib PUBLIC nacre m)
+target_include_directories(nacre_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(nacre_testlib PRIVATE ${NACRE_WARNINGS})
+
+# nacre_add_test(NAME name SOURCES a.c ... [CPU] [ARGS ...])
+function(nacre_add_test)
+  cmake_parse_arguments(T "CPU" "NAME" "SOURCES;ARGS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE nacre_testlib)
+  target_compile_options(${T_NAME} PRIVATE ${NACRE_WARNINGS})
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/engine/io)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(env ${NACRE_TEST_ENV})
+  if(T_CPU AND NACRE_SANITIZE)
+    list(REMOVE_ITEM env "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}" SKIP_RETURN_CODE 77)
+endfunction()
+
+# One fragment per area, each owned by the code it tests.
+foreach(frag material mesh image cli render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
+  endif()
+endforeach()
