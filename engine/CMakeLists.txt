@@ -1,14 +1,21 @@
 # The C++ island: OpenImageIO and tinygltf behind extern "C" (engine/io/io.h).
 add_library(nacre_io STATIC io/image_io.cpp io/gltf_io.cpp)
 target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO tinygltf::tinygltf)
+target_include_directories(nacre_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(nacre
-  src/error.c
-  src/material.c
-  src/mesh.c
-  src/image.c
+# CPU-side core: material files, meshes, images. No Vulkan, so CPU tests and tools use it alone.
+add_library(nacre_core STATIC src/error.c src/material.c src/mesh.c src/image.c)
+target_include_directories(nacre_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${JSMN_INCLUDE_DIR})
+target_link_libraries(nacre_core PUBLIC nacre_io m)
+target_compile_options(nacre_core PRIVATE ${NACRE_WARNINGS})
+set_target_properties(nacre_core PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
+
+# The Vulkan renderer.
+add_library(nacre STATIC
   src/context.c
   src/memory.c
   src/texture.c
@@ -22,11 +29,11 @@ target_include_directories(nacre
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${NACRE_SPV_DIR}
           ${PROJECT_SOURCE_DIR}/shaders ${JSMN_INCLUDE_DIR})
-target_link_libraries(nacre PRIVATE nacre_io Vulkan::Vulkan Threads::Threads m)
+target_link_libraries(nacre PUBLIC nacre_core PRIVATE Vulkan::Vulkan Threads::Threads m)
 target_compile_options(nacre PRIVATE ${NACRE_WARNINGS})
-set_target_properties(nacre PROPERTIES VERSION ${PROJECT_VERSION} LINKER_LANGUAGE CXX)
+set_target_properties(nacre PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
 
-install(TARGETS nacre nacre_io EXPORT nacre ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS nacre nacre_core nacre_io ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_file(nacre.pc.in ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
