@@ -15,6 +15,8 @@ option(NACRE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(NACRE_BUILD_TESTS "Build the tests" ON)
 
 include(GNUInstallDirs)
+# POSIX (clock_gettime, getpid, rename semantics) on top of strict C11.
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Vulkan REQUIRED)

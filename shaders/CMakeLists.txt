@@ -3,6 +3,7 @@
 set(NACRE_SHADERS
   lightmap.vert lightmap.frag dilate.comp propagate.comp
   mesh.vert composite.frag gbuffer.frag composite.comp)
+set(NACRE_SHADER_INCLUDES shared.h poisson.h common.glsl poisson.glsl layers.glsl surface.glsl)
 set(NACRE_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${NACRE_SPV_DIR})
 set(NACRE_SPV_HEADERS)

@@ -1,1 +1,44 @@
-int main(void){return 0;}
+/* nacre: command-line entry point. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "nacre %s - deep N-layer materials on Vulkan\n"
+            "\n"
+            "usage: nacre <command> [options]\n"
+            "\n"
+            "commands:\n"
+            "  render MATERIAL   render a material to an image (nacre render --help)\n"
+            "  check MATERIAL    validate a material file and print a summary\n"
+            "\n"
+            "  --help            this text\n"
+            "  --version         print the version\n"
+            "\n"
+            "docs: docs/technique.md (the model), docs/materials.md (the file format)\n",
+            NACRE_VERSION);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (!strcmp(cmd, "--version")) {
+        printf("nacre %s\n", NACRE_VERSION);
+        return CLI_OK;
+    }
+    if (!strcmp(cmd, "render")) return cli_render(argc - 1, argv + 1);
+    if (!strcmp(cmd, "check")) return cli_check(argc - 1, argv + 1);
+    cli_error("unknown command \"%s\" (try nacre --help)", cmd);
+    return CLI_USAGE;
+}

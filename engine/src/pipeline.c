@@ -1,1 +1,195 @@
-/* in progress */
+/* Pipelines: one descriptor layout for all programs, variants by specialization constants,
+ * built on first use and cached in the context by key. */
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+#include "composite_comp.h"
+#include "composite_frag.h"
+#include "dilate_comp.h"
+#include "gbuffer_frag.h"
+#include "lightmap_frag.h"
+#include "lightmap_vert.h"
+#include "mesh_vert.h"
+#include "propagate_comp.h"
+
+enum { MOD_LIGHTMAP_VERT, MOD_LIGHTMAP_FRAG, MOD_DILATE, MOD_PROPAGATE, MOD_MESH_VERT, MOD_COMPOSITE_FRAG,
+       MOD_GBUFFER_FRAG, MOD_COMPOSITE_COMP, MOD_COUNT };
+
+static const struct { const uint32_t *code; size_t size; } SPIRV[MOD_COUNT] = {
+    [MOD_LIGHTMAP_VERT] = {nacre_spv_lightmap_vert, sizeof nacre_spv_lightmap_vert},
+    [MOD_LIGHTMAP_FRAG] = {nacre_spv_lightmap_frag, sizeof nacre_spv_lightmap_frag},
+    [MOD_DILATE] = {nacre_spv_dilate_comp, sizeof nacre_spv_dilate_comp},
+    [MOD_PROPAGATE] = {nacre_spv_propagate_comp, sizeof nacre_spv_propagate_comp},
+    [MOD_MESH_VERT] = {nacre_spv_mesh_vert, sizeof nacre_spv_mesh_vert},
+    [MOD_COMPOSITE_FRAG] = {nacre_spv_composite_frag, sizeof nacre_spv_composite_frag},
+    [MOD_GBUFFER_FRAG] = {nacre_spv_gbuffer_frag, sizeof nacre_spv_gbuffer_frag},
+    [MOD_COMPOSITE_COMP] = {nacre_spv_composite_comp, sizeof nacre_spv_composite_comp},
+};
+
+const char *nacre_program_name(nacre_program p)
+{
+    static const char *names[NACRE_PROG_COUNT] = {"lightmap", "dilate", "propagate", "composite-fragment",
+                                                  "gbuffer", "composite-compute"};
+    return p < NACRE_PROG_COUNT ? names[p] : "?";
+}
+
+nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
+{
+    VkDescriptorSetLayoutBinding b[NACRE_B_COUNT];
+    for (uint32_t i = 0; i < NACRE_B_COUNT; ++i) {
+        VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        if (i == NACRE_B_FRAME) t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        else if (i == NACRE_B_LAYERS) t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        else if (i == NACRE_B_LM_OUT || i == NACRE_B_STRETCH_OUT || i == NACRE_B_OUTPUT) t = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        b[i] = (VkDescriptorSetLayoutBinding){.binding = i, .descriptorType = t, .descriptorCount = 1,
+                                              .stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
+                                                            VK_SHADER_STAGE_COMPUTE_BIT};
+    }
+    VkDescriptorSetLayoutCreateInfo li = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+                                          .bindingCount = NACRE_B_COUNT, .pBindings = b};
+    VK_TRY(err, vkCreateDescriptorSetLayout(ctx->device, &li, NULL, &ctx->set_layout));
+    VkPushConstantRange pcr = {.stageFlags = VK_SHADER_STAGE_COMPUTE_BIT, .size = sizeof(struct PassPush)};
+    VkPipelineLayoutCreateInfo pli = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO, .setLayoutCount = 1,
+                                      .pSetLayouts = &ctx->set_layout, .pushConstantRangeCount = 1,
+                                      .pPushConstantRanges = &pcr};
+    VK_TRY(err, vkCreatePipelineLayout(ctx->device, &pli, NULL, &ctx->pipeline_layout));
+    VkPipelineCacheCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+    VK_TRY(err, vkCreatePipelineCache(ctx->device, &pci, NULL, &ctx->vk_cache));
+    for (int i = 0; i < MOD_COUNT; ++i) {
+        VkShaderModuleCreateInfo mi = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
+                                       .codeSize = SPIRV[i].size, .pCode = SPIRV[i].code};
+        VK_TRY(err, vkCreateShaderModule(ctx->device, &mi, NULL, &ctx->modules[i]));
+    }
+    return NACRE_OK;
+}
+
+void nacre_pipeline_finish(nacre_context *ctx)
+{
+    for (uint32_t i = 0; i < ctx->pipeline_count; ++i) vkDestroyPipeline(ctx->device, ctx->pipelines[i].pipeline, NULL);
+    free(ctx->pipelines);
+    ctx->pipelines = NULL;
+    ctx->pipeline_count = ctx->pipeline_cap = 0;
+    for (int i = 0; i < MOD_COUNT; ++i)
+        if (ctx->modules[i]) vkDestroyShaderModule(ctx->device, ctx->modules[i], NULL);
+    if (ctx->vk_cache) vkDestroyPipelineCache(ctx->device, ctx->vk_cache, NULL);
+    if (ctx->pipeline_layout) vkDestroyPipelineLayout(ctx->device, ctx->pipeline_layout, NULL);
+    if (ctx->set_layout) vkDestroyDescriptorSetLayout(ctx->device, ctx->set_layout, NULL);
+}
+
+static nacre_result build_compute(nacre_context *ctx, VkShaderModule mod, const VkSpecializationInfo *spec,
+                                  VkPipeline *out, nacre_error *err)
+{
+    VkComputePipelineCreateInfo ci = {
+        .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+        .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_COMPUTE_BIT,
+                  .module = mod, .pName = "main", .pSpecializationInfo = spec},
+        .layout = ctx->pipeline_layout};
+    VK_TRY(err, vkCreateComputePipelines(ctx->device, ctx->vk_cache, 1, &ci, NULL, out));
+    return NACRE_OK;
+}
+
+static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *key, VkShaderModule vs,
+                                   VkShaderModule fs, const VkSpecializationInfo *spec, bool depth,
+                                   VkPipeline *out, nacre_error *err)
+{
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
+         .module = vs, .pName = "main", .pSpecializationInfo = spec},
+        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+         .module = fs, .pName = "main", .pSpecializationInfo = spec}};
+    VkVertexInputBindingDescription vb = {0, sizeof(nacre_vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    VkVertexInputAttributeDescription va[5] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(nacre_vertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(nacre_vertex, normal)},
+        {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, uv)},
+        {3, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(nacre_vertex, tangent)},
+        {4, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, uv_density)}};
+    VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+                                               .vertexBindingDescriptionCount = 1, .pVertexBindingDescriptions = &vb,
+                                               .vertexAttributeDescriptionCount = 5, .pVertexAttributeDescriptions = va};
+    VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+                                                 .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+    VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                            .viewportCount = 1, .scissorCount = 1};
+    /* The light map rasterizes both windings (UV layouts may be mirrored); the camera pass
+     * culls back faces, as every sample mesh is closed or one-sided. */
+    VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+                                                 .polygonMode = VK_POLYGON_MODE_FILL,
+                                                 .cullMode = depth ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
+                                                 .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1.0f};
+    VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+                                               .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+    VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+                                                .depthTestEnable = depth, .depthWriteEnable = depth,
+                                                .depthCompareOp = VK_COMPARE_OP_LESS};
+    VkPipelineColorBlendAttachmentState cba[3];
+    for (int i = 0; i < 3; ++i)
+        cba[i] = (VkPipelineColorBlendAttachmentState){.colorWriteMask = 0xf};
+    VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                              .attachmentCount = key->color_count, .pAttachments = cba};
+    VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                           .dynamicStateCount = 2, .pDynamicStates = dyn};
+    VkFormat formats[3];
+    for (uint32_t i = 0; i < key->color_count; ++i) formats[i] = (VkFormat)key->color_formats[i];
+    VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+                                        .colorAttachmentCount = key->color_count, .pColorAttachmentFormats = formats,
+                                        .depthAttachmentFormat = depth ? VK_FORMAT_D32_SFLOAT : VK_FORMAT_UNDEFINED};
+    VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .pNext = &ri,
+                                       .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
+                                       .pInputAssemblyState = &ia, .pViewportState = &vp, .pRasterizationState = &rs,
+                                       .pMultisampleState = &ms, .pDepthStencilState = &ds, .pColorBlendState = &cb,
+                                       .pDynamicState = &dy, .layout = ctx->pipeline_layout};
+    VK_TRY(err, vkCreateGraphicsPipelines(ctx->device, ctx->vk_cache, 1, &ci, NULL, out));
+    return NACRE_OK;
+}
+
+nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out, bool *built,
+                                nacre_error *err)
+{
+    *built = false;
+    for (uint32_t i = 0; i < ctx->pipeline_count; ++i)
+        if (memcmp(&ctx->pipelines[i].key, key, sizeof *key) == 0) {
+            *out = ctx->pipelines[i].pipeline;
+            return NACRE_OK;
+        }
+    VkSpecializationMapEntry entries[NACRE_SPEC_COUNT];
+    for (uint32_t i = 0; i < NACRE_SPEC_COUNT; ++i)
+        entries[i] = (VkSpecializationMapEntry){i, i * 4, 4};
+    VkSpecializationInfo spec = {NACRE_SPEC_COUNT, entries, sizeof key->spec, key->spec};
+    VkPipeline p = VK_NULL_HANDLE;
+    nacre_result r;
+    switch (key->program) {
+    case NACRE_PROG_LIGHTMAP:
+        r = build_graphics(ctx, key, ctx->modules[MOD_LIGHTMAP_VERT], ctx->modules[MOD_LIGHTMAP_FRAG], &spec, false, &p, err);
+        break;
+    case NACRE_PROG_COMPOSITE_FRAG:
+        r = build_graphics(ctx, key, ctx->modules[MOD_MESH_VERT], ctx->modules[MOD_COMPOSITE_FRAG], &spec, true, &p, err);
+        break;
+    case NACRE_PROG_GBUFFER:
+        r = build_graphics(ctx, key, ctx->modules[MOD_MESH_VERT], ctx->modules[MOD_GBUFFER_FRAG], &spec, true, &p, err);
+        break;
+    case NACRE_PROG_DILATE: r = build_compute(ctx, ctx->modules[MOD_DILATE], &spec, &p, err); break;
+    case NACRE_PROG_PROPAGATE: r = build_compute(ctx, ctx->modules[MOD_PROPAGATE], &spec, &p, err); break;
+    case NACRE_PROG_COMPOSITE_COMP: r = build_compute(ctx, ctx->modules[MOD_COMPOSITE_COMP], &spec, &p, err); break;
+    default: return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "unknown program %d", (int)key->program);
+    }
+    if (r != NACRE_OK) return r;
+    if (ctx->pipeline_count == ctx->pipeline_cap) {
+        uint32_t cap = ctx->pipeline_cap ? ctx->pipeline_cap * 2 : 16;
+        nacre_pipeline_entry *n = realloc(ctx->pipelines, cap * sizeof *n);
+        if (!n) {
+            vkDestroyPipeline(ctx->device, p, NULL);
+            return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+        }
+        ctx->pipelines = n;
+        ctx->pipeline_cap = cap;
+    }
+    ctx->pipelines[ctx->pipeline_count++] = (nacre_pipeline_entry){*key, p};
+    *out = p;
+    *built = true;
+    return NACRE_OK;
+}

@@ -1,1 +1,128 @@
-/* in progress */
+/* Statistics: passes with GPU times, targets with bytes, variants, textures; JSON output. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "renderer.h"
+
+void nacre_stats_add_target(nacre_stats *s, const char *name, const nacre_gpu_image *img, const char *format)
+{
+    if (s->target_count >= NACRE_STATS_MAX_TARGETS) return;
+    nacre_target_stats *t = &s->targets[s->target_count++];
+    snprintf(t->name, sizeof t->name, "%s", name);
+    snprintf(t->format, sizeof t->format, "%s", format);
+    t->width = img->width, t->height = img->height, t->layers = img->layers, t->mips = img->mips;
+    t->bytes = img->bytes;
+}
+
+int nacre_stats_pass_index(nacre_stats *s, const char *name)
+{
+    for (uint32_t i = 0; i < s->pass_count; ++i)
+        if (strcmp(s->passes[i].name, name) == 0) return (int)i;
+    if (s->pass_count >= NACRE_STATS_MAX_PASSES) return -1;
+    nacre_pass_stats *p = &s->passes[s->pass_count];
+    memset(p, 0, sizeof *p);
+    snprintf(p->name, sizeof p->name, "%s", name);
+    return (int)s->pass_count++;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median_of(const double *v, uint32_t n)
+{
+    if (n == 0) return 0;
+    double *tmp = malloc(n * sizeof *tmp);
+    if (!tmp) return v[0];
+    memcpy(tmp, v, n * sizeof *tmp);
+    qsort(tmp, n, sizeof *tmp, cmp_double);
+    double m = n % 2 ? tmp[n / 2] : 0.5 * (tmp[n / 2 - 1] + tmp[n / 2]);
+    free(tmp);
+    return m;
+}
+
+double nacre_stats_median_frame_ms(const nacre_stats *s)
+{
+    uint32_t n = s->frames < NACRE_STATS_MAX_FRAMES ? s->frames : NACRE_STATS_MAX_FRAMES;
+    return median_of(s->frame_ms, n);
+}
+
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; ++s) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+        else if (c < 0x20) fprintf(f, "\\u%04x", c);
+        else fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+nacre_result nacre_stats_write_json(const nacre_stats *s, const char *path, nacre_error *err)
+{
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f) return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot write: %s", path, strerror(errno));
+    uint32_t n = s->frames < NACRE_STATS_MAX_FRAMES ? s->frames : NACRE_STATS_MAX_FRAMES;
+    fprintf(f, "{\n  \"device\": ");
+    json_str(f, s->device);
+    fprintf(f, ",\n  \"device_type\": ");
+    json_str(f, s->device_type);
+    fprintf(f, ",\n  \"path\": ");
+    json_str(f, s->path);
+    fprintf(f, ",\n  \"lighting\": ");
+    json_str(f, s->lighting);
+    fprintf(f, ",\n  \"layers\": %d,\n  \"taps\": %d,\n  \"width\": %d,\n  \"height\": %d,\n", s->layer_count, s->taps,
+            s->width, s->height);
+    fprintf(f, "  \"frames\": %u,\n  \"lightmap_updates\": %u,\n", s->frames, s->lightmap_updates);
+    fprintf(f, "  \"median_frame_gpu_ms\": %.6f,\n  \"median_frame_cpu_ms\": %.6f,\n", nacre_stats_median_frame_ms(s),
+            median_of(s->cpu_frame_ms, n));
+    fprintf(f, "  \"validation_errors\": %u,\n  \"passes\": [", s->validation_errors);
+    for (uint32_t i = 0; i < s->pass_count; ++i) {
+        const nacre_pass_stats *p = &s->passes[i];
+        fprintf(f, "%s\n    {\"name\": ", i ? "," : "");
+        json_str(f, p->name);
+        fprintf(f, ", \"runs\": %u, \"last_gpu_ms\": %.6f, \"mean_gpu_ms\": %.6f}", p->runs, p->last_ms,
+                p->runs ? p->total_ms / p->runs : 0.0);
+    }
+    fprintf(f, "\n  ],\n  \"render_targets\": [");
+    for (uint32_t i = 0; i < s->target_count; ++i) {
+        const nacre_target_stats *t = &s->targets[i];
+        fprintf(f, "%s\n    {\"name\": ", i ? "," : "");
+        json_str(f, t->name);
+        fprintf(f, ", \"format\": ");
+        json_str(f, t->format);
+        fprintf(f, ", \"width\": %u, \"height\": %u, \"layers\": %u, \"bytes\": %llu}", t->width, t->height, t->layers,
+                (unsigned long long)t->bytes);
+    }
+    fprintf(f, "\n  ],\n  \"render_target_bytes\": %llu,\n  \"texture_bytes\": %llu,\n",
+            (unsigned long long)s->target_bytes, (unsigned long long)s->texture_bytes);
+    fprintf(f, "  \"pipelines\": [");
+    for (uint32_t i = 0; i < s->pipeline_count; ++i) {
+        fprintf(f, "%s\n    ", i ? "," : "");
+        json_str(f, s->pipelines[i]);
+    }
+    fprintf(f, "\n  ],\n  \"textures\": [");
+    for (uint32_t i = 0; i < s->texture_count; ++i) {
+        fprintf(f, "%s\n    ", i ? "," : "");
+        json_str(f, s->textures[i]);
+    }
+    fprintf(f, "\n  ],\n  \"frame_gpu_ms\": [");
+    for (uint32_t i = 0; i < n; ++i) fprintf(f, "%s%.6f", i ? ", " : "", s->frame_ms[i]);
+    fprintf(f, "]\n}\n");
+    bool ok = !ferror(f);
+    if (fclose(f) != 0) ok = false;
+    if (!ok || rename(tmp, path) != 0) {
+        int e = errno;
+        remove(tmp);
+        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot write: %s", path, strerror(e));
+    }
+    return NACRE_OK;
+}

@@ -1,0 +1,191 @@
+/* nacre.h - the nacre material engine: N-layer deep materials on Vulkan.
+ *
+ * nacre renders surfaces that look deep (tissue, skin, jelly) as a stack of parallel layers
+ * sampled with parallax, lit by light maps blurred down the layers. The model is written out in
+ * docs/technique.md; the material file format in docs/materials.md.
+ *
+ * Objects and their lifetimes:
+ *   nacre_context   - Vulkan instance + device + pipeline cache. One per process is typical.
+ *   nacre_material  - a parsed, validated material (nacre/material.h). CPU only.
+ *   nacre_mesh      - a triangle mesh with tangents and UV density (nacre/mesh.h). CPU only.
+ *   nacre_renderer  - GPU resources for one material on one mesh at one size: textures, light
+ *                     maps, targets, pipelines. Render frames with it, read the image back.
+ *
+ * Descriptions are zero-is-default: `nacre_renderer_desc d = {.material = m, .mesh = mesh};`
+ * gives 512x512 with the device's preferred shading path. Every call that can fail returns a
+ * nacre_result and fills the nacre_error passed (may be NULL). The engine never prints; Vulkan
+ * validation messages go to the log callback of the context desc.
+ *
+ * Typical use:
+ *   nacre_context *ctx; nacre_context_create(&(nacre_context_desc){0}, &ctx, &err);
+ *   nacre_renderer *r;  nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m,
+ *                                             .mesh = mesh}, &r, &err);
+ *   nacre_renderer_render(r, &(nacre_frame_desc){0}, &err);
+ *   nacre_image img;    nacre_renderer_read_image(r, &img, &err);
+ */
+#ifndef NACRE_H
+#define NACRE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "nacre/image.h"
+#include "nacre/material.h"
+#include "nacre/mesh.h"
+#include "nacre/result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define NACRE_VERSION_STRING "0.1.0"
+#define NACRE_MAX_LIGHTS 4
+
+typedef struct nacre_context nacre_context;
+typedef struct nacre_renderer nacre_renderer;
+
+typedef enum nacre_log_level {
+    NACRE_LOG_INFO = 0,
+    NACRE_LOG_WARNING = 1,
+    NACRE_LOG_VALIDATION_ERROR = 2 /* counted in nacre_context_validation_errors */
+} nacre_log_level;
+
+typedef void (*nacre_log_fn)(void *user, nacre_log_level level, const char *message);
+
+typedef struct nacre_context_desc {
+    /* Case-insensitive substring of the device name. NULL: $NACRE_DEVICE, else the first
+     * discrete GPU, else integrated, else virtual, else CPU. */
+    const char *device;
+    /* Khronos validation + synchronization validation. Also on when $NACRE_VALIDATE=1. */
+    bool validate;
+    nacre_log_fn log; /* NULL: messages are dropped (validation errors still counted) */
+    void *log_user;
+} nacre_context_desc;
+
+nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context **out,
+                                  nacre_error *err);
+void nacre_context_destroy(nacre_context *ctx);
+const char *nacre_context_device_name(const nacre_context *ctx);
+/* VkPhysicalDeviceType as a word: "discrete", "integrated", "virtual", "cpu", "other". */
+const char *nacre_context_device_type(const nacre_context *ctx);
+bool nacre_context_validation_enabled(const nacre_context *ctx);
+/* Validation errors seen so far (best-practice warnings and loader messages excluded). */
+uint32_t nacre_context_validation_errors(const nacre_context *ctx);
+/* Writes "name (type), Vulkan x.y.z, driver ..." for each device; returns chars written. */
+int nacre_context_list_devices(nacre_context *ctx, char *buf, size_t len);
+
+typedef enum nacre_shading_path {
+    NACRE_PATH_AUTO = 0,     /* fragment on CPU devices (faster there), compute on GPUs */
+    NACRE_PATH_FRAGMENT = 1, /* composite in the fragment shader of the mesh pass */
+    NACRE_PATH_COMPUTE = 2   /* mesh pass writes a G-buffer, a compute pass composites */
+} nacre_shading_path;
+
+typedef struct nacre_renderer_desc {
+    const nacre_material *material; /* required; copied, so the caller may free it after */
+    const nacre_mesh *mesh;         /* required; copied to the GPU */
+    int width, height;              /* default 512 x 512 */
+    nacre_shading_path path;
+} nacre_renderer_desc;
+
+typedef enum nacre_light_type { NACRE_LIGHT_DIRECTIONAL = 0, NACRE_LIGHT_POINT = 1 } nacre_light_type;
+
+typedef struct nacre_light {
+    nacre_light_type type;
+    float direction[3]; /* directional: towards the light, world space (normalized by nacre) */
+    float position[3];  /* point: world position, metres; falloff 1/d^2 with d in metres */
+    float color[3];     /* linear RGB; all zero means white */
+    float intensity;    /* 0 means 1 */
+} nacre_light;
+
+typedef struct nacre_camera {
+    /* Orbit around the mesh's bounds centre. Yaw about +Y from +Z, pitch up, degrees. */
+    float yaw_deg, pitch_deg;
+    float distance;     /* metres; 0: fit the mesh (2.6 x its bounding radius) */
+    float fov_deg;      /* vertical; 0 means 35 */
+} nacre_camera;
+
+typedef struct nacre_frame_desc {
+    nacre_camera camera;
+    /* light_count 0: one white directional light from yaw 35, pitch 40 (camera convention). */
+    int light_count;
+    nacre_light lights[NACRE_MAX_LIGHTS];
+} nacre_frame_desc;
+
+/* The camera's column-major view-projection (Vulkan clip space, y down, depth 0..1) and eye
+ * position for a mesh's bounds: what the renderer uses, for tools that need the same view. */
+void nacre_camera_eval(const nacre_camera *cam, const float bounds_min[3], const float bounds_max[3],
+                       int width, int height, float view_proj[16], float eye[3]);
+/* Light direction from yaw/pitch in degrees (the camera's convention). */
+void nacre_light_direction(float yaw_deg, float pitch_deg, float out[3]);
+
+nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc *desc,
+                                   nacre_renderer **out, nacre_error *err);
+void nacre_renderer_destroy(nacre_renderer *r);
+
+/* Renders one frame and waits for it. Light maps are recomputed only when the lights changed
+ * since the last frame (or on the first frame); camera changes alone never recompute them. */
+nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *frame,
+                                   nacre_error *err);
+/* The last frame, linear RGBA float; alpha is coverage. Free with nacre_image_free. */
+nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacre_error *err);
+/* Light map of `layer` (lightmap mode only; else NACRE_ERROR_INVALID_ARGUMENT). */
+nacre_result nacre_renderer_read_lightmap(nacre_renderer *r, int layer, nacre_image *out,
+                                          nacre_error *err);
+
+/* ---- statistics ---------------------------------------------------------------------- */
+#define NACRE_STATS_MAX_PASSES 80
+#define NACRE_STATS_MAX_TARGETS 24
+#define NACRE_STATS_MAX_PIPELINES 16
+#define NACRE_STATS_MAX_TEXTURES (3 * NACRE_MAX_LAYERS)
+#define NACRE_STATS_MAX_FRAMES 1024
+
+typedef struct nacre_pass_stats {
+    char name[48];
+    uint32_t runs;     /* how many times it ran over the renderer's life */
+    double last_ms;    /* GPU time of its last run (timestamp queries) */
+    double total_ms;
+} nacre_pass_stats;
+
+typedef struct nacre_target_stats {
+    char name[48];
+    char format[32];
+    uint32_t width, height, layers, mips;
+    uint64_t bytes;    /* the allocation's size */
+} nacre_target_stats;
+
+typedef struct nacre_stats {
+    char device[256];
+    char device_type[16];
+    char path[16];                 /* "fragment" or "compute": which one ran */
+    char lighting[24];
+    int layer_count;
+    int taps;
+    int width, height;
+    uint32_t frames;
+    uint32_t lightmap_updates;     /* frames on which the light maps were recomputed */
+    uint32_t pass_count;
+    nacre_pass_stats passes[NACRE_STATS_MAX_PASSES];
+    uint32_t target_count;
+    nacre_target_stats targets[NACRE_STATS_MAX_TARGETS];
+    uint64_t target_bytes;         /* render targets + light maps + G-buffer */
+    uint64_t texture_bytes;        /* material textures */
+    uint32_t pipeline_count;       /* variants built for this renderer (cache misses) */
+    char pipelines[NACRE_STATS_MAX_PIPELINES][96];
+    uint32_t texture_count;
+    char textures[NACRE_STATS_MAX_TEXTURES][256];
+    double frame_ms[NACRE_STATS_MAX_FRAMES]; /* GPU ms of each frame (first N) */
+    double cpu_frame_ms[NACRE_STATS_MAX_FRAMES];
+    uint32_t validation_errors;
+} nacre_stats;
+
+const nacre_stats *nacre_renderer_stats(const nacre_renderer *r);
+/* Median of the recorded frames' GPU times. */
+double nacre_stats_median_frame_ms(const nacre_stats *s);
+/* Writes the stats as JSON (atomically: temp file + rename). */
+nacre_result nacre_stats_write_json(const nacre_stats *s, const char *path, nacre_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,133 @@
+/* Internal: the Vulkan side of nacre, shared between context, memory, pipeline, texture,
+ * passes and renderer. Not installed. */
+#ifndef NACRE_INTERNAL_H
+#define NACRE_INTERNAL_H
+
+#include <vulkan/vulkan.h>
+
+#include "error.h"
+#include "nacre/nacre.h"
+#include "shared.h"
+
+#define NACRE_ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
+
+/* Returns a nacre_result from a failed VkResult, naming the call. */
+#define VK_TRY(err, call)                                                                   \
+    do {                                                                                    \
+        VkResult vr_ = (call);                                                              \
+        if (vr_ != VK_SUCCESS)                                                              \
+            return NACRE_ERR(err, vr_ == VK_ERROR_OUT_OF_DEVICE_MEMORY ||                   \
+                                      vr_ == VK_ERROR_OUT_OF_HOST_MEMORY                    \
+                                  ? NACRE_ERROR_OUT_OF_MEMORY                               \
+                                  : NACRE_ERROR_VULKAN,                                     \
+                             "%s failed: %s", #call, nacre_vk_result_name(vr_));            \
+    } while (0)
+
+const char *nacre_vk_result_name(VkResult r);
+
+/* ---- pipeline cache (context-owned, keyed by shader pair + specialization + formats) ---- */
+typedef enum nacre_program {
+    NACRE_PROG_LIGHTMAP = 0,   /* lightmap.vert + lightmap.frag */
+    NACRE_PROG_DILATE,         /* dilate.comp */
+    NACRE_PROG_PROPAGATE,      /* propagate.comp */
+    NACRE_PROG_COMPOSITE_FRAG, /* mesh.vert + composite.frag */
+    NACRE_PROG_GBUFFER,        /* mesh.vert + gbuffer.frag */
+    NACRE_PROG_COMPOSITE_COMP, /* composite.comp */
+    NACRE_PROG_COUNT
+} nacre_program;
+
+#define NACRE_SPEC_COUNT 13
+typedef struct nacre_variant_key {
+    nacre_program program;
+    uint32_t spec[NACRE_SPEC_COUNT];
+    uint32_t color_formats[3]; /* VkFormat of each colour attachment (graphics only) */
+    uint32_t color_count;
+} nacre_variant_key;
+
+typedef struct nacre_pipeline_entry {
+    nacre_variant_key key;
+    VkPipeline pipeline;
+} nacre_pipeline_entry;
+
+struct nacre_context {
+    VkInstance instance;
+    VkDebugUtilsMessengerEXT messenger;
+    VkPhysicalDevice physical;
+    VkPhysicalDeviceProperties props;
+    VkPhysicalDeviceMemoryProperties mem_props;
+    VkDevice device;
+    VkQueue queue;
+    uint32_t queue_family;
+    VkCommandPool cmd_pool;
+    VkDescriptorSetLayout set_layout;
+    VkPipelineLayout pipeline_layout;
+    VkPipelineCache vk_cache;
+    VkShaderModule modules[8];
+    nacre_pipeline_entry *pipelines;
+    uint32_t pipeline_count, pipeline_cap;
+    bool validate;
+    uint32_t validation_errors;
+    nacre_log_fn log;
+    void *log_user;
+    double timestamp_period_ns;
+    uint32_t timestamp_valid_bits;
+};
+
+/* Looks up or builds a pipeline; *built is set when this call compiled it. */
+nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out,
+                                bool *built, nacre_error *err);
+nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err);
+void nacre_pipeline_finish(nacre_context *ctx);
+const char *nacre_program_name(nacre_program p);
+
+/* ---- memory: buffers and images with their own allocation (few, large objects) -------- */
+typedef struct nacre_buffer {
+    VkBuffer buffer;
+    VkDeviceMemory memory;
+    VkDeviceSize size;
+    void *mapped; /* host-visible buffers stay mapped */
+} nacre_buffer;
+
+typedef struct nacre_gpu_image {
+    VkImage image;
+    VkDeviceMemory memory;
+    VkImageView view;        /* all layers, all mips (2D or 2D array as created) */
+    VkFormat format;
+    uint32_t width, height, layers, mips;
+    VkDeviceSize bytes;
+} nacre_gpu_image;
+
+nacre_result nacre_buffer_create(nacre_context *ctx, VkDeviceSize size, VkBufferUsageFlags usage,
+                                 bool host_visible, nacre_buffer *out, nacre_error *err);
+void nacre_buffer_destroy(nacre_context *ctx, nacre_buffer *b);
+/* array: view type 2D_ARRAY even with one layer. */
+nacre_result nacre_image_create(nacre_context *ctx, uint32_t w, uint32_t h, uint32_t layers,
+                                uint32_t mips, VkFormat format, VkImageUsageFlags usage,
+                                bool array, nacre_gpu_image *out, nacre_error *err);
+nacre_result nacre_image_view_create(nacre_context *ctx, const nacre_gpu_image *img,
+                                     VkImageViewType type, uint32_t base_layer,
+                                     uint32_t layer_count, VkImageView *out, nacre_error *err);
+void nacre_gpu_image_destroy(nacre_context *ctx, nacre_gpu_image *img);
+
+/* One-shot command buffers for uploads and read-backs. */
+nacre_result nacre_cmd_begin(nacre_context *ctx, VkCommandBuffer *out, nacre_error *err);
+nacre_result nacre_cmd_submit_wait(nacre_context *ctx, VkCommandBuffer cmd, nacre_error *err);
+
+void nacre_barrier_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                         VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 src_stage,
+                         VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                         VkAccessFlags2 dst_access, uint32_t base_mip, uint32_t mip_count);
+void nacre_barrier_memory(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage,
+                          VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                          VkAccessFlags2 dst_access);
+
+/* Uploads RGBA8/R8 layers into a 2D array and builds its mip chain by blits; leaves it in
+ * SHADER_READ_ONLY_OPTIMAL. `texels` holds layer after layer, tightly packed. */
+nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,
+                                       const uint8_t *texels, size_t texel_bytes,
+                                       nacre_error *err);
+/* Reads mip 0 of one layer of an rgba16f/rgba32f image in `layout` into float RGBA. */
+nacre_result nacre_image_readback(nacre_context *ctx, const nacre_gpu_image *img, uint32_t layer,
+                                  VkImageLayout layout, nacre_image *out, nacre_error *err);
+
+#endif

@@ -1,0 +1,67 @@
+/* Internal: the renderer's GPU state, shared by renderer.c (lifetime), texture.c (material
+ * maps) and passes.c (command recording). */
+#ifndef NACRE_RENDERER_INTERNAL_H
+#define NACRE_RENDERER_INTERNAL_H
+
+#include "internal.h"
+
+typedef struct nacre_texture_set {
+    nacre_gpu_image base, opacity, normal; /* 2D arrays; image == 0 when no layer uses the kind */
+    int base_index[NACRE_MAX_LAYERS];       /* array layer per material layer, -1 if none */
+    int opacity_index[NACRE_MAX_LAYERS];
+    int normal_index[NACRE_MAX_LAYERS];
+} nacre_texture_set;
+
+struct nacre_renderer {
+    nacre_context *ctx;
+    int width, height;
+    nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
+    int layer_count, taps, lm_size;
+    nacre_lighting lighting;
+    bool use_lightmaps, use_stretch;
+    float bounds_min[3], bounds_max[3];
+    float density_mean[2];
+    float ambient[3], spec_strength, spec_power, blur_per_depth;
+    struct GpuLayer layers[NACRE_MAX_LAYERS];
+    uint32_t spec[NACRE_SPEC_COUNT];
+
+    nacre_buffer vertices, indices, frame_ubo, layer_ssbo;
+    uint32_t index_count;
+    nacre_texture_set tex;
+    nacre_gpu_image dummy_array, dummy_2d;
+    nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
+    VkImageView lm_layer_views[NACRE_MAX_LAYERS];
+    nacre_gpu_image color, depth, gbuf[3];
+    VkImageLayout color_layout;
+    VkSampler sampler_repeat, sampler_clamp;
+    VkDescriptorPool pool;
+    VkDescriptorSet set_main;
+    VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
+    VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
+    VkQueryPool queries;
+    VkCommandBuffer cmd;
+    VkFence fence;
+
+    bool lightmaps_valid;
+    struct FrameBlock last_lit;   /* light fields of the frame that last computed light maps */
+    bool has_frame;
+
+    /* Passes recorded in the current frame, for the timestamp read-back. */
+    uint32_t frame_pass_count;
+    int frame_pass_stat[NACRE_STATS_MAX_PASSES];
+
+    nacre_stats stats;
+};
+
+/* texture.c: loads the material's maps into per-kind 2D arrays (each file once). */
+nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, nacre_error *err);
+void nacre_textures_destroy(nacre_renderer *r);
+
+/* passes.c: records one frame into r->cmd. */
+void nacre_record_frame(nacre_renderer *r, bool update_lightmaps);
+
+/* stats.c */
+void nacre_stats_add_target(nacre_stats *s, const char *name, const nacre_gpu_image *img, const char *format);
+int nacre_stats_pass_index(nacre_stats *s, const char *name);
+
+#endif

@@ -1,0 +1,91 @@
+/* Declarations every nacre shader shares: specialization constants, bindings, small helpers. */
+#ifndef NACRE_COMMON_GLSL
+#define NACRE_COMMON_GLSL
+#extension GL_EXT_control_flow_attributes : require
+#include "shared.h"
+
+layout(constant_id = NACRE_SC_LAYERS) const int LAYERS = 1;
+layout(constant_id = NACRE_SC_TAPS) const int TAPS = 12;
+layout(constant_id = NACRE_SC_LIGHTING) const int LIGHTING = 0;
+layout(constant_id = NACRE_SC_BASE_LO) const uint BASE_LO = 0u;
+layout(constant_id = NACRE_SC_BASE_HI) const uint BASE_HI = 0u;
+layout(constant_id = NACRE_SC_OPMAP_LO) const uint OPMAP_LO = 0u;
+layout(constant_id = NACRE_SC_OPMAP_HI) const uint OPMAP_HI = 0u;
+layout(constant_id = NACRE_SC_NORMAL_LO) const uint NORMAL_LO = 0u;
+layout(constant_id = NACRE_SC_NORMAL_HI) const uint NORMAL_HI = 0u;
+layout(constant_id = NACRE_SC_SPECULAR) const uint SPECULAR = 0u;
+layout(constant_id = NACRE_SC_STRETCH) const uint STRETCH = 0u;
+layout(constant_id = NACRE_SC_SHADOWING) const uint SHADOWING = 1u;
+layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
+
+const int LIGHTING_LIGHTMAP = 0;
+const int LIGHTING_NORMAL_TAPS = 1;
+const int LIGHTING_BLURRED_NORMAL = 2;
+
+layout(set = 0, binding = NACRE_B_FRAME, std140) uniform FrameUBO { FrameBlock frame; };
+layout(set = 0, binding = NACRE_B_LAYERS, std430) readonly buffer LayerSSBO { GpuLayer layers[]; };
+layout(set = 0, binding = NACRE_B_BASE) uniform sampler2DArray base_maps;
+layout(set = 0, binding = NACRE_B_OPACITY) uniform sampler2DArray opacity_maps;
+layout(set = 0, binding = NACRE_B_NORMAL) uniform sampler2DArray normal_maps;
+layout(set = 0, binding = NACRE_B_LIGHTMAPS) uniform sampler2DArray light_maps;
+layout(set = 0, binding = NACRE_B_STRETCH) uniform sampler2D stretch_map;
+
+#include "poisson.glsl"
+
+bool bit_of(uint lo, uint hi, int k)
+{
+    return k < 32 ? ((lo >> uint(k)) & 1u) != 0u : ((hi >> uint(k - 32)) & 1u) != 0u;
+}
+bool has_base_map(int k) { return bit_of(BASE_LO, BASE_HI, k); }
+bool has_opacity_map(int k) { return bit_of(OPMAP_LO, OPMAP_HI, k); }
+bool has_normal_map(int k) { return bit_of(NORMAL_LO, NORMAL_HI, k); }
+
+/* Saturate that maps NaN to 0 (comparisons with NaN are false). */
+float sat(float x) { return x > 0.0 ? min(x, 1.0) : 0.0; }
+
+vec3 safe_normalize(vec3 v, vec3 fallback)
+{
+    float l2 = dot(v, v);
+    return (l2 > 1e-20 && l2 < 1e30) ? v * inversesqrt(l2) : fallback;
+}
+
+/* Metres per UV -> never zero or NaN, so depth / density stays finite. */
+vec2 safe_density(vec2 d) { return vec2(d.x > 1e-9 ? d.x : 1e-9, d.y > 1e-9 ? d.y : 1e-9); }
+
+/* Sum over lights of radiance x max(N.L, 0), world space. */
+vec3 direct_light(vec3 Nw, vec3 P)
+{
+    vec3 sum = vec3(0.0);
+    int count = int(frame.density.w);
+    for (int i = 0; i < NACRE_MAX_GPU_LIGHTS; ++i) {
+        if (i >= count) break;
+        vec4 lp = frame.light_pos[i];
+        vec3 L = lp.xyz;
+        float falloff = 1.0;
+        if (lp.w > 0.5) {
+            vec3 d = lp.xyz - P;
+            float d2 = max(dot(d, d), 1e-8);
+            L = d * inversesqrt(d2);
+            falloff = 1.0 / d2;
+        }
+        sum += frame.light_color[i].rgb * (falloff * max(dot(Nw, L), 0.0));
+    }
+    return sum;
+}
+
+/* Octahedral encoding of unit vectors for the G-buffer. */
+vec2 oct_encode(vec3 n)
+{
+    n /= (abs(n.x) + abs(n.y) + abs(n.z));
+    vec2 p = n.xy;
+    if (n.z < 0.0) p = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return p;
+}
+vec3 oct_decode(vec2 p)
+{
+    vec3 n = vec3(p, 1.0 - abs(p.x) - abs(p.y));
+    if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return safe_normalize(n, vec3(0.0, 0.0, 1.0));
+}
+
+#endif

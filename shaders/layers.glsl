@@ -1,0 +1,151 @@
+/* The N-layer composite, written once for the fragment and the compute entry points.
+ * docs/technique.md gives the same model as equations; keep the two in step. */
+#ifndef NACRE_LAYERS_GLSL
+#define NACRE_LAYERS_GLSL
+#include "common.glsl"
+
+struct Surface {
+    vec2 uv;
+    vec3 P;          /* world position, metres */
+    vec3 N, T, B;    /* world tangent frame, orthonormal */
+    vec2 density;    /* metres per UV unit along u and v */
+    float footprint; /* pixel footprint in UV units (for mip selection) */
+};
+
+/* Mip level for a footprint of `uv_extent` UV units on a texture `size` texels wide. */
+float lod_for(float uv_extent, float size) { return log2(max(uv_extent * size, 1e-8)); }
+
+/* Tangent-space normal of layer k's map at uv (flat when the layer has none). */
+vec3 layer_normal(int k, vec2 uv, float lod)
+{
+    if (!has_normal_map(k)) return vec3(0.0, 0.0, 1.0);
+    vec3 t = textureLod(normal_maps, vec3(uv, layers[k].opacity.w), lod).xyz * 2.0 - 1.0;
+    t.xy *= layers[k].depth.w;
+    return safe_normalize(t, vec3(0.0, 0.0, 1.0));
+}
+
+vec3 to_world(Surface s, vec3 n) { return safe_normalize(s.T * n.x + s.B * n.y + s.N * n.z, s.N); }
+
+/* Base colour of layer k: the centre and TAPS Poisson taps over a disc of radius r_uv, the
+ * growable disc of the talk. A radius of zero takes the centre only. */
+vec4 layer_base(int k, vec2 uv, vec2 r_uv, float footprint)
+{
+    if (!has_base_map(k)) return vec4(layers[k].base.rgb, 1.0);
+    float size = float(textureSize(base_maps, 0).x);
+    float idx = layers[k].base.w;
+    bool blur = BLUR_BASE != 0u && max(r_uv.x, r_uv.y) > 0.0;
+    /* Taps are spread over the disc; sample a mip whose texels match their spacing. */
+    float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(TAPS + 1)) : 0.0;
+    float lod = lod_for(max(footprint, spacing), size);
+    vec4 acc = textureLod(base_maps, vec3(uv, idx), lod);
+    if (blur) {
+        [[unroll]] for (int i = 0; i < TAPS; ++i)
+            acc += textureLod(base_maps, vec3(uv + poisson_tap(i) * r_uv, idx), lod);
+        acc *= 1.0 / float(TAPS + 1);
+    }
+    return acc;
+}
+
+float layer_opacity(int k, vec2 uv, float footprint, vec4 base)
+{
+    if (!has_opacity_map(k)) return sat(layers[k].opacity.x);
+    float a = base.a;
+    if (layers[k].opacity.z < 0.5)
+        a = textureLod(opacity_maps, vec3(uv, layers[k].opacity.y), lod_for(footprint, float(textureSize(opacity_maps, 0).x))).r;
+    return sat(a * layers[k].opacity.x);
+}
+
+/* Irradiance reaching layer k >= 1 in the two optimized modes, before shadowing. */
+vec3 inner_light(Surface s, int k, vec2 uv)
+{
+    vec2 r_uv = vec2(layers[k].light.y) / s.density;
+    if (LIGHTING == LIGHTING_BLURRED_NORMAL || !has_normal_map(0)) {
+        /* Low-frequency normal: the outer normal map at the mip whose texels span the blur. */
+        float lod = has_normal_map(0) ? lod_for(max(max(r_uv.x, r_uv.y), s.footprint), float(textureSize(normal_maps, 0).x)) : 0.0;
+        return frame.ambient.rgb + direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
+    }
+    /* normal-taps: N.L averaged over Poisson taps of the outer normal map (the talk's first
+     * optimization), centred where the light reaching this layer entered. */
+    float lod = lod_for(s.footprint, float(textureSize(normal_maps, 0).x));
+    vec3 acc = direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
+    if (max(r_uv.x, r_uv.y) > 0.0) {
+        [[unroll]] for (int i = 0; i < TAPS; ++i)
+            acc += direct_light(to_world(s, layer_normal(0, uv + poisson_tap(i) * r_uv, lod)), s.P);
+        acc *= 1.0 / float(TAPS + 1);
+    }
+    return frame.ambient.rgb + acc;
+}
+
+/* Reflect the view about the normal, then about the surface plane: the talk's transmission
+ * vector. Returned as (T.xy, cz) with cz = max(R.z, NACRE_TRANSMIT_Z_MIN): the continuous clamp
+ * that keeps the vector below the surface at grazing views and for normals that would turn it
+ * upward, so depth / cz never divides by ~0. */
+vec3 transmission(vec3 V, vec3 n)
+{
+    vec3 R = reflect(-V, n);
+    return vec3(R.xy, max(R.z, float(NACRE_TRANSMIT_Z_MIN)));
+}
+
+vec4 shade(Surface s)
+{
+    s.density = safe_density(s.density);
+    vec3 Vw = safe_normalize(frame.eye.xyz - s.P, s.N);
+    vec3 V = vec3(dot(Vw, s.T), dot(Vw, s.B), dot(Vw, s.N));
+    vec3 n0 = layer_normal(0, s.uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x)));
+    vec3 N0w = to_world(s, n0);
+    /* View-dependent attenuation, the talk's N.V generalized by per-interface exponents. */
+    float mu = clamp(dot(n0, V), float(NACRE_MU_MIN), 1.0);
+    if (!(mu >= float(NACRE_MU_MIN))) mu = float(NACRE_MU_MIN);
+    vec3 Tv = transmission(V, n0);
+
+    vec2 uv = s.uv;
+    float travelled = 0.0;       /* metres along the transmission vector */
+    float view_t = 1.0;          /* remaining view transmittance */
+    vec3 light_t = vec3(1.0);    /* light shadowing along the view path (optimized modes) */
+    vec3 colour = vec3(0.0);
+    [[unroll]] for (int k = 0; k < LAYERS; ++k) {
+        if (k > 0) {
+            float step_m = layers[k].depth.x / Tv.z;
+            travelled += step_m;
+            uv += step_m * Tv.xy / s.density;
+        }
+        vec2 r_uv = vec2(layers[k].tint.w * travelled) / s.density;
+        vec4 base = layer_base(k, uv, r_uv, s.footprint);
+        float alpha = layer_opacity(k, uv, s.footprint, base);
+        vec3 E;
+        if (k == 0) {
+            E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(s.uv, 0.0), 0.0).rgb
+                                              : frame.ambient.rgb + direct_light(N0w, s.P);
+        } else if (LIGHTING == LIGHTING_LIGHTMAP) {
+            E = textureLod(light_maps, vec3(uv, float(k)), 0.0).rgb;
+        } else {
+            E = light_t * inner_light(s, k, uv);
+        }
+        float t_k = 1.0 - alpha;
+        if (k < LAYERS - 1) t_k *= pow(mu, layers[k].depth.z);
+        colour += view_t * (1.0 - t_k) * base.rgb * E;
+        view_t *= t_k;
+        light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint.rgb;
+        /* An inner normal map bends the transmission vector for the layers below it. */
+        if (k > 0 && has_normal_map(k)) Tv = transmission(V, layer_normal(k, uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x))));
+        if (view_t < float(NACRE_TRANSMITTANCE_EPS)) break;
+    }
+    if (SPECULAR != 0u) {
+        /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
+        int count = int(frame.density.w);
+        for (int i = 0; i < NACRE_MAX_GPU_LIGHTS; ++i) {
+            if (i >= count) break;
+            vec4 lp = frame.light_pos[i];
+            vec3 L = lp.w > 0.5 ? safe_normalize(lp.xyz - s.P, s.N) : lp.xyz;
+            float falloff = 1.0;
+            if (lp.w > 0.5) { vec3 d = lp.xyz - s.P; falloff = 1.0 / max(dot(d, d), 1e-8); }
+            vec3 H = safe_normalize(L + Vw, s.N);
+            float nl = dot(N0w, L);
+            if (nl > 0.0)
+                colour += frame.light_color[i].rgb * (falloff * frame.spec.x * pow(max(dot(N0w, H), 0.0), frame.spec.y));
+        }
+    }
+    return vec4(colour, 1.0);
+}
+
+#endif
