@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# One set-up path for both README commands: installs the Debian 12 packages nacre needs when
+# they are missing (as root), or prints the exact apt-get line to run (without root).
+set -euo pipefail
+
+PACKAGES=(
+  cmake make gcc g++ pkg-config        # build
+  libvulkan-dev glslang-tools          # Vulkan headers/loader, offline GLSL -> SPIR-V
+  mesa-vulkan-drivers                  # lavapipe: Vulkan on the CPU, no GPU needed
+  vulkan-validationlayers              # --validate and the test suite
+  libopenimageio-dev                   # textures and output images
+  libtinygltf-dev nlohmann-json3-dev libstb-dev   # glTF meshes (tiny_gltf.h needs both)
+  libjsmn-dev                          # material files, with byte offsets for file:line:col
+  zlib1g-dev                           # the sample-texture generator's PNG writer
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup: not root; run this, then try again:" >&2
+  echo "  sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
