@@ -11,15 +11,12 @@ BUILD=${NACRE_BUILD_DIR:-build}
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=${NACRE_BUILD_TYPE:-RelWithDebInfo} ${NACRE_CMAKE_ARGS:-} >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"
 
-# Lavapipe unless the caller chose a driver; the engine still picks a GPU if one is visible
-# through another ICD the caller named.
-export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}
-
 case "$what" in
   render)
     "$BUILD"/nacre render materials/heart.json -o heart.png --size 768x768
     ;;
   test)
+    # Tests run on lavapipe (tests/CMakeLists.txt sets VK_DRIVER_FILES for each test).
     ctest --test-dir "$BUILD" --output-on-failure -j"$(nproc)" --timeout 900
     ;;
   *)

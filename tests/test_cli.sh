@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# CLI tests: every check counts; ends with the "N passed, N failed" line.
+set -u
+NACRE=$1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0 fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+# expect CODE DESCRIPTION -- command...: runs it, keeps stdout/stderr in $T/out, $T/err
+expect() {
+  local want=$1 what=$2; shift 3
+  "$@" >"$T/out" 2>"$T/err"; local got=$?
+  if [ "$got" -eq "$want" ]; then ok; else bad "$what: exit $got, wanted $want"; sed 's/^/  | /' "$T/err" >&2; fi
+}
+has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
+
+expect 0 "version" -- "$NACRE" --version;            has "$T/out" "^nacre [0-9]" "version"
+expect 0 "help" -- "$NACRE" --help;                  has "$T/out" "render MATERIAL" "help"
+expect 0 "render help" -- "$NACRE" render --help;    has "$T/out" "--frames N" "render help"
+expect 0 "check help" -- "$NACRE" check --help;      has "$T/out" "file:line:col" "check help"
+expect 2 "no command" -- "$NACRE"
+expect 2 "unknown command" -- "$NACRE" frobnicate;   has "$T/err" "unknown command" "unknown command"
+expect 2 "bad size" -- "$NACRE" render materials/heart.json --size 0x5;       has "$T/err" "--size" "bad size"
+expect 2 "bad taps" -- "$NACRE" render materials/heart.json --taps 3;         has "$T/err" "--taps" "bad taps"
+expect 2 "bad mode" -- "$NACRE" render materials/heart.json --mode shiny;     has "$T/err" "--mode" "bad mode"
+expect 2 "bad view" -- "$NACRE" render materials/heart.json --view 1,x;       has "$T/err" "--view" "bad view"
+expect 2 "bad light" -- "$NACRE" render materials/heart.json --light 1;       has "$T/err" "--light" "bad light"
+expect 2 "bad lm size" -- "$NACRE" render materials/heart.json --lightmap-size 100
+expect 2 "bad output ext" -- "$NACRE" render materials/heart.json -o "$T/x.bmp"
+expect 2 "missing value" -- "$NACRE" render materials/heart.json --size
+expect 2 "unknown option" -- "$NACRE" render materials/heart.json --shiny
+
+# A real render, with stats; the validation layer is on (NACRE_VALIDATE=1 from ctest).
+expect 0 "render" -- "$NACRE" render materials/heart.json -o "$T/h.png" --size 96x96 --stats "$T/s.json"
+[ -s "$T/h.png" ] && ok || bad "render wrote no image"
+has "$T/s.json" '"passes"' "stats"; has "$T/s.json" '"render_targets"' "stats"; has "$T/s.json" '"lightmaps"' "stats"
+has "$T/s.json" '"validation_errors": 0' "stats"
+expect 0 "render exr" -- "$NACRE" render materials/heart.json -o "$T/h.exr" --size 64x64 --mode blurred-normal
+[ -s "$T/h.exr" ] && ok || bad "render wrote no exr"
+expect 0 "orbit" -- "$NACRE" render materials/heart.json -o "$T/o.png" --size 48x48 --frames 4 --stats "$T/o.json"
+has "$T/out" "median GPU frame" "orbit"; has "$T/o.json" '"lightmap_updates": 1' "orbit light maps once"
+expect 0 "compute path" -- "$NACRE" render materials/heart.json -o "$T/c.png" --size 48x48 --path compute --stats "$T/c.json"
+has "$T/c.json" '"path": "compute"' "compute path"
+expect 0 "list devices" -- "$NACRE" render --list-devices; has "$T/out" "selected" "list devices"
+expect 1 "no such device" -- "$NACRE" render materials/heart.json -o "$T/n.png" --device no-such-gpu-xyz
+has "$T/err" "no-such-gpu-xyz" "no such device"
+
+# A failed run leaves an existing output untouched.
+printf 'precious' > "$T/keep.png"
+printf '{ "nacre": 1,\n  "layers": [ { "depth": -1 } ] }\n' > "$T/bad.json"
+expect 1 "bad material" -- "$NACRE" render "$T/bad.json" -o "$T/keep.png"
+has "$T/err" "bad.json:2:" "bad material location"
+[ "$(cat "$T/keep.png")" = precious ] && ok || bad "output clobbered by a failed material"
+expect 1 "bad mesh" -- "$NACRE" render materials/heart.json -o "$T/keep.png" --mesh "$T/none.gltf"
+[ "$(cat "$T/keep.png")" = precious ] && ok || bad "output clobbered by a failed mesh"
+expect 1 "unwritable output" -- "$NACRE" render materials/heart.json -o "$T/no/such/dir/x.png" --size 16x16
+
+# check: every sample material, and a broken one.
+for m in materials/*.json; do
+  expect 0 "check $m" -- "$NACRE" check "$m"; has "$T/out" "ok" "check $m"
+done
+expect 1 "check bad" -- "$NACRE" check "$T/bad.json"; has "$T/err" "bad.json:2:" "check bad location"
+expect 1 "check missing" -- "$NACRE" check "$T/missing.json"
+expect 1 "check directory" -- "$NACRE" check "$T"
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
