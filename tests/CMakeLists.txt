@@ -36,6 +36,9 @@ function(nacre_add_test)
   set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}" SKIP_RETURN_CODE 77)
 endfunction()
 
+# The public headers as C++ (they are included by C++ tools and wrappers too).
+nacre_add_test(NAME test_cxx_header SOURCES test_cxx_header.cpp test_cxx_header_c.c CPU)
+
 # One fragment per area, each owned by the code it tests.
 foreach(frag material mesh image cli render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
