@@ -18,6 +18,9 @@ layout(constant_id = NACRE_SC_STRETCH) const uint STRETCH = 0u;
 layout(constant_id = NACRE_SC_SHADOWING) const uint SHADOWING = 1u;
 layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
 
+/* Disc samples besides the centre; taps = 1 means the centre alone (no blur). */
+const int DISC = TAPS == 1 ? 0 : TAPS;
+
 const int LIGHTING_LIGHTMAP = 0;
 const int LIGHTING_NORMAL_TAPS = 1;
 const int LIGHTING_BLURRED_NORMAL = 2;
@@ -52,7 +55,10 @@ vec3 safe_normalize(vec3 v, vec3 fallback)
 /* Metres per UV -> never zero or NaN, so depth / density stays finite. */
 vec2 safe_density(vec2 d) { return vec2(d.x > 1e-9 ? d.x : 1e-9, d.y > 1e-9 ? d.y : 1e-9); }
 
-/* Sum over lights of radiance x max(N.L, 0), world space. */
+/* 1/d^2 with d floored at 1 cm, so a point light on the surface stays finite in half floats. */
+float point_falloff(vec3 d) { return 1.0 / max(dot(d, d), float(NACRE_POINT_MIN_D2)); }
+
+/* Sum over lights of radiance x max(N.L, 0), world space, clamped below the half-float range. */
 vec3 direct_light(vec3 Nw, vec3 P)
 {
     vec3 sum = vec3(0.0);
@@ -64,13 +70,12 @@ vec3 direct_light(vec3 Nw, vec3 P)
         float falloff = 1.0;
         if (lp.w > 0.5) {
             vec3 d = lp.xyz - P;
-            float d2 = max(dot(d, d), 1e-8);
-            L = d * inversesqrt(d2);
-            falloff = 1.0 / d2;
+            L = safe_normalize(d, Nw);
+            falloff = point_falloff(d);
         }
         sum += frame.light_color[i].rgb * (falloff * max(dot(Nw, L), 0.0));
     }
-    return sum;
+    return min(sum, vec3(float(NACRE_LIGHT_MAX)));
 }
 
 /* Octahedral encoding of unit vectors for the G-buffer. */

@@ -35,24 +35,37 @@ vec4 layer_base(int k, vec2 uv, vec2 r_uv, float footprint)
     float idx = layers[k].base.w;
     bool blur = BLUR_BASE != 0u && max(r_uv.x, r_uv.y) > 0.0;
     /* Taps are spread over the disc; sample a mip whose texels match their spacing. */
-    float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(TAPS + 1)) : 0.0;
+    float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(DISC + 1)) : 0.0;
     float lod = lod_for(max(footprint, spacing), size);
     vec4 acc = textureLod(base_maps, vec3(uv, idx), lod);
     if (blur) {
-        [[unroll]] for (int i = 0; i < TAPS; ++i)
+        [[unroll]] for (int i = 0; i < DISC; ++i)
             acc += textureLod(base_maps, vec3(uv + poisson_tap(i) * r_uv, idx), lod);
-        acc *= 1.0 / float(TAPS + 1);
+        acc *= 1.0 / float(DISC + 1);
     }
     return acc;
 }
 
-float layer_opacity(int k, vec2 uv, float footprint, vec4 base)
+/* Opacity of layer k. Base alpha comes with the blurred base sample; a separate opacity map is
+ * read once at the mip that matches the same blur radius (a prefiltered stand-in for the taps). */
+float layer_opacity(int k, vec2 uv, vec2 r_uv, float footprint, vec4 base)
 {
     if (!has_opacity_map(k)) return sat(layers[k].opacity.x);
     float a = base.a;
     if (layers[k].opacity.z < 0.5)
-        a = textureLod(opacity_maps, vec3(uv, layers[k].opacity.y), lod_for(footprint, float(textureSize(opacity_maps, 0).x))).r;
+        a = textureLod(opacity_maps, vec3(uv, layers[k].opacity.y),
+                       lod_for(max(footprint, 2.0 * max(r_uv.x, r_uv.y)), float(textureSize(opacity_maps, 0).x))).r;
     return sat(a * layers[k].opacity.x);
+}
+
+/* Light map k at uv. Parallax can carry uv past the gutter into uncovered texels (coverage 0);
+ * the value is normalized by coverage, and where there is none the light at the entry point is
+ * used instead, so inner layers never turn black at UV-island edges. */
+vec3 layer_lightmap(int k, vec2 uv, vec2 entry_uv)
+{
+    vec4 L = textureLod(light_maps, vec3(uv, float(k)), 0.0);
+    if (L.a > 1e-3) return L.rgb / L.a;
+    return textureLod(light_maps, vec3(entry_uv, float(k)), 0.0).rgb;
 }
 
 /* Irradiance reaching layer k >= 1 in the two optimized modes, before shadowing. */
@@ -69,9 +82,9 @@ vec3 inner_light(Surface s, int k, vec2 uv)
     float lod = lod_for(s.footprint, float(textureSize(normal_maps, 0).x));
     vec3 acc = direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
     if (max(r_uv.x, r_uv.y) > 0.0) {
-        [[unroll]] for (int i = 0; i < TAPS; ++i)
+        [[unroll]] for (int i = 0; i < DISC; ++i)
             acc += direct_light(to_world(s, layer_normal(0, uv + poisson_tap(i) * r_uv, lod)), s.P);
-        acc *= 1.0 / float(TAPS + 1);
+        acc *= 1.0 / float(DISC + 1);
     }
     return frame.ambient.rgb + acc;
 }
@@ -107,17 +120,18 @@ vec4 shade(Surface s)
         if (k > 0) {
             float step_m = layers[k].depth.x / Tv.z;
             travelled += step_m;
-            uv += step_m * Tv.xy / s.density;
+            /* Tangent-space +y is the bitangent, which points along -v (nacre/mesh.h). */
+            uv += step_m * vec2(Tv.x, -Tv.y) / s.density;
         }
         vec2 r_uv = vec2(layers[k].tint.w * travelled) / s.density;
         vec4 base = layer_base(k, uv, r_uv, s.footprint);
-        float alpha = layer_opacity(k, uv, s.footprint, base);
+        float alpha = layer_opacity(k, uv, r_uv, s.footprint, base);
         vec3 E;
         if (k == 0) {
             E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(s.uv, 0.0), 0.0).rgb
                                               : frame.ambient.rgb + direct_light(N0w, s.P);
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
-            E = textureLod(light_maps, vec3(uv, float(k)), 0.0).rgb;
+            E = layer_lightmap(k, uv, s.uv);
         } else {
             E = light_t * inner_light(s, k, uv);
         }
@@ -137,12 +151,11 @@ vec4 shade(Surface s)
             if (i >= count) break;
             vec4 lp = frame.light_pos[i];
             vec3 L = lp.w > 0.5 ? safe_normalize(lp.xyz - s.P, s.N) : lp.xyz;
-            float falloff = 1.0;
-            if (lp.w > 0.5) { vec3 d = lp.xyz - s.P; falloff = 1.0 / max(dot(d, d), 1e-8); }
+            float falloff = lp.w > 0.5 ? point_falloff(lp.xyz - s.P) : 1.0;
             vec3 H = safe_normalize(L + Vw, s.N);
-            float nl = dot(N0w, L);
-            if (nl > 0.0)
-                colour += frame.light_color[i].rgb * (falloff * frame.spec.x * pow(max(dot(N0w, H), 0.0), frame.spec.y));
+            /* Weighted by N.L so the highlight fades out continuously at the terminator. */
+            float nl = max(dot(N0w, L), 0.0);
+            colour += frame.light_color[i].rgb * (falloff * frame.spec.x * nl * pow(max(dot(N0w, H), 0.0), frame.spec.y));
         }
     }
     return vec4(colour, 1.0);

@@ -1,5 +1,6 @@
 /* Poisson-disc tap sets on the unit disc, used besides the centre sample; shared by C and GLSL
- * through NACRE_P (vec2 in GLSL, an initializer in C). The 12-tap set is the talk's; the others
+ * through NACRE_P (vec2 in GLSL, an initializer in C). taps = 1 means the centre sample alone
+ * (the 1-entry set is never read). The 12-tap set is the talk's; the others
  * were made once by best-candidate sampling with a fixed seed. */
 #ifndef NACRE_POISSON_H
 #define NACRE_POISSON_H

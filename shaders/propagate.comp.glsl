@@ -37,7 +37,7 @@ void main()
     float keep = SHADOWING != 0u ? 1.0 - opacity_at(j, uv, lod_base, lod_op) : 1.0;
     vec4 acc = vec4(centre.rgb * keep, centre.a); /* rgb is premultiplied by coverage */
     if (pc.flags == 0) {
-        [[unroll]] for (int i = 0; i < TAPS; ++i) {
+        [[unroll]] for (int i = 0; i < DISC; ++i) {
             vec2 t = uv + poisson_tap(i) * r_uv;
             vec4 L = texture(lm_prev, t);
             float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;

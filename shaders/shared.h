@@ -56,6 +56,10 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 #define NACRE_TRANSMITTANCE_EPS (1.0 / 1024.0)
 /* Transmission vectors are kept at least this far below the surface plane (cosine), ~87.1 deg. */
 #define NACRE_TRANSMIT_Z_MIN 0.05
+/* Point lights: distances below 1 cm count as 1 cm; irradiance is clamped below the half-float
+ * maximum (65504) so light maps never hold Inf. */
+#define NACRE_POINT_MIN_D2 1e-4
+#define NACRE_LIGHT_MAX 60000.0
 /* Smallest view cosine used in pow(N.V, e): keeps pow(0, 0) defined. */
 #define NACRE_MU_MIN 1e-6
 

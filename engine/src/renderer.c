@@ -97,6 +97,7 @@ static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
     default:
         memcpy(k.spec, s, sizeof k.spec);
         k.spec[NACRE_SC_STRETCH] = 0; /* the composite reads density per pixel */
+        if (s[NACRE_SC_LIGHTING] == NACRE_LIGHTING_LIGHTMAP) k.spec[NACRE_SC_SHADOWING] = 0; /* in the light maps */
         break;
     }
     return k;
