@@ -22,8 +22,9 @@ const char *nt_src(const char *rel)
 const char *nt_write_temp(const char *name, const char *text)
 {
     static char buf[4096];
+    if (strlen(name) > 512) return NULL;
     const char *bin = getenv("NACRE_BINARY_DIR");
-    char dir[4096];
+    char dir[3072];
     snprintf(dir, sizeof dir, "%s/test-scratch", bin ? bin : "/tmp");
     mkdir(dir, 0755);
     snprintf(buf, sizeof buf, "%s/%s", dir, name);
