@@ -1,0 +1,494 @@
+// OpenImageIO behind the plain C calls of io.h. Nothing here throws past the boundary, prints,
+// or keeps state between calls.
+#include "io.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cctype>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+namespace {
+
+// Checked against the header before any pixel memory is allocated, so a hostile or broken
+// header cannot make us allocate gigabytes.
+constexpr int kMaxSide = 16384;
+constexpr long long kMaxPixels = 1LL << 28;
+
+__attribute__((format(printf, 3, 4))) void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (!err || errlen == 0) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+// OIIO messages can span lines; one line reads better inside our "path: why" messages.
+std::string one_line(std::string s)
+{
+    for (char &c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s.empty() ? std::string("unknown error") : s;
+}
+
+bool check_size(const char *path, long long w, long long h, char *err, size_t errlen)
+{
+    if (w <= 0 || h <= 0) {
+        set_err(err, errlen, "%s: image has zero size (%lldx%lld)", path, w, h);
+        return false;
+    }
+    if (w > kMaxSide || h > kMaxSide) {
+        set_err(err, errlen, "%s: image is %lldx%lld; nacre accepts at most %d pixels on a side",
+                path, w, h, kMaxSide);
+        return false;
+    }
+    if (w * h > kMaxPixels) {
+        set_err(err, errlen, "%s: image is %lldx%lld = %lld pixels; nacre accepts at most %lld",
+                path, w, h, w * h, kMaxPixels);
+        return false;
+    }
+    return true;
+}
+
+// ---- PNG structure check ----
+// OIIO 2.4's PNG reader lets libpng print "libpng error: ..." to stderr on a corrupt or
+// truncated file before it reports the failure. The engine must not print, so PNG files get
+// their chunk structure and CRCs checked here first, which also yields clearer messages. A
+// stream that passes (valid CRCs) but holds bad deflate data can still reach libpng.
+
+struct Crc32Table {
+    uint32_t v[256];
+    constexpr Crc32Table() : v()
+    {
+        for (uint32_t n = 0; n < 256; n++) {
+            uint32_t c = n;
+            for (int k = 0; k < 8; k++) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+            v[n] = c;
+        }
+    }
+};
+constexpr Crc32Table kCrc;
+
+uint32_t crc_update(uint32_t c, const unsigned char *d, size_t n)
+{
+    for (size_t i = 0; i < n; i++) c = kCrc.v[(c ^ d[i]) & 0xff] ^ (c >> 8);
+    return c;
+}
+
+uint32_t be32(const unsigned char *p)
+{
+    return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | uint32_t(p[3]);
+}
+
+// Walks the chunks of a PNG file: up to the first IDAT when !whole (all a header read
+// touches), else to IEND. Files that are not PNG pass untouched, for OIIO to judge.
+bool png_precheck(const char *path, bool whole, char *err, size_t errlen)
+{
+    std::unique_ptr<FILE, int (*)(FILE *)> f(std::fopen(path, "rb"), std::fclose);
+    if (!f) return true; // OIIO reports why it cannot open
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char h[8];
+    if (std::fread(h, 1, 8, f.get()) != 8 || std::memcmp(h, sig, 8) != 0) return true;
+    std::vector<unsigned char> buf(1 << 16);
+    long long at = 8;
+    for (bool first = true;; first = false) {
+        size_t got = std::fread(h, 1, 8, f.get());
+        if (got == 0) {
+            set_err(err, errlen, "%s: truncated PNG: the file ends after %lld bytes without an "
+                    "IEND chunk", path, at);
+            return false;
+        }
+        if (got < 8) {
+            set_err(err, errlen, "%s: truncated PNG: chunk header at byte %lld is cut off", path, at);
+            return false;
+        }
+        const uint32_t len = be32(h);
+        char type[5] = {char(h[4]), char(h[5]), char(h[6]), char(h[7]), 0};
+        for (int k = 0; k < 4; k++)
+            if (!std::isalpha(static_cast<unsigned char>(type[k]))) {
+                set_err(err, errlen, "%s: corrupt PNG: invalid chunk type at byte %lld", path, at);
+                return false;
+            }
+        if (len > 0x7fffffffu) {
+            set_err(err, errlen, "%s: corrupt PNG: chunk '%s' at byte %lld claims %u bytes", path,
+                    type, at, len);
+            return false;
+        }
+        if (first && std::strcmp(type, "IHDR") != 0) {
+            set_err(err, errlen, "%s: corrupt PNG: the first chunk is '%s', not IHDR", path, type);
+            return false;
+        }
+        if (!whole && std::strcmp(type, "IDAT") == 0) return true;
+        uint32_t crc = crc_update(0xffffffffu, h + 4, 4);
+        for (uint32_t left = len; left > 0;) {
+            size_t want = std::min<size_t>(left, buf.size());
+            size_t n = std::fread(buf.data(), 1, want, f.get());
+            crc = crc_update(crc, buf.data(), n);
+            if (n < want) {
+                set_err(err, errlen, "%s: truncated PNG: chunk '%s' at byte %lld needs %u bytes, "
+                        "the file ends first", path, type, at, len);
+                return false;
+            }
+            left -= uint32_t(n);
+        }
+        unsigned char c[4];
+        if (std::fread(c, 1, 4, f.get()) != 4) {
+            set_err(err, errlen, "%s: truncated PNG: chunk '%s' at byte %lld has no CRC", path,
+                    type, at);
+            return false;
+        }
+        if (be32(c) != (crc ^ 0xffffffffu)) {
+            set_err(err, errlen, "%s: corrupt PNG: CRC mismatch in chunk '%s' at byte %lld", path,
+                    type, at);
+            return false;
+        }
+        if (std::strcmp(type, "IEND") == 0) return true;
+        at += 12 + (long long)len;
+    }
+}
+
+// Opens the header and validates it. Alpha is kept unassociated: OIIO would otherwise
+// premultiply PNG/TIFF colour by alpha on read, and we promise values as stored.
+std::unique_ptr<OIIO::ImageInput> open_checked(const char *path, bool whole, char *err,
+                                               size_t errlen)
+{
+    if (!path || !*path) {
+        set_err(err, errlen, "no image path given");
+        return nullptr;
+    }
+    if (!png_precheck(path, whole, err, errlen)) return nullptr;
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
+    if (!in) {
+        set_err(err, errlen, "%s: cannot read image: %s", path, one_line(OIIO::geterror()).c_str());
+        return nullptr;
+    }
+    const OIIO::ImageSpec &s = in->spec();
+    if (s.depth > 1) {
+        set_err(err, errlen, "%s: volume images (depth %d) are not supported", path, s.depth);
+        return nullptr;
+    }
+    if (s.nchannels <= 0) {
+        set_err(err, errlen, "%s: image has no channels", path);
+        return nullptr;
+    }
+    if (!check_size(path, s.width, s.height, err, errlen)) return nullptr;
+    return in;
+}
+
+// Reads the first min(channels, 4) channels of subimage 0 as float.
+bool read_float(const char *path, std::vector<float> &px, int *w, int *h, int *nch, int *nfile,
+                bool *is_float, char *err, size_t errlen)
+{
+    auto in = open_checked(path, true, err, errlen);
+    if (!in) return false;
+    const OIIO::ImageSpec spec = in->spec();
+    *w = spec.width;
+    *h = spec.height;
+    *nfile = spec.nchannels;
+    *nch = std::min(spec.nchannels, 4);
+    if (is_float) *is_float = spec.format.is_floating_point();
+    px.resize(size_t(*w) * size_t(*h) * size_t(*nch));
+    if (!in->read_image(0, 0, 0, *nch, OIIO::TypeDesc::FLOAT, px.data())) {
+        set_err(err, errlen, "%s: cannot read pixels: %s", path, one_line(in->geterror()).c_str());
+        in->close();
+        return false;
+    }
+    in->close();
+    return true;
+}
+
+// Grey -> rgb, grey+alpha -> rgb+alpha, missing alpha -> 1.
+void expand_rgba(const float *src, int nch, size_t npix, float *dst)
+{
+    for (size_t i = 0; i < npix; i++) {
+        const float *s = src + i * size_t(nch);
+        float *d = dst + i * 4;
+        switch (nch) {
+        case 1: d[0] = d[1] = d[2] = s[0]; d[3] = 1.0f; break;
+        case 2: d[0] = d[1] = d[2] = s[0]; d[3] = s[1]; break;
+        case 3: d[0] = s[0]; d[1] = s[1]; d[2] = s[2]; d[3] = 1.0f; break;
+        default: d[0] = s[0]; d[1] = s[1]; d[2] = s[2]; d[3] = s[3]; break;
+        }
+    }
+}
+
+uint8_t to_u8(float v)
+{
+    if (!(v > 0.0f)) return 0; // also NaN
+    if (v >= 1.0f) return 255;
+    return uint8_t(std::lround(double(v) * 255.0));
+}
+
+// The exact piecewise sRGB OETF (IEC 61966-2-1), linear -> encoded.
+float srgb_encode(float v)
+{
+    if (!(v > 0.0f)) return 0.0f; // also NaN
+    if (v >= 1.0f) return 1.0f;
+    double x = v;
+    return float(x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055);
+}
+
+std::string lower_ext(const std::string &path)
+{
+    size_t slash = path.find_last_of('/');
+    size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string e = path.substr(dot + 1);
+    for (char &c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+// Reserves a fresh temporary name beside the target, ending in the real extension so OIIO
+// picks the same format: "dir/.out.png.tmp<pid>-<n>.png". O_EXCL keeps concurrent writers
+// apart; mode 0666 lets the umask decide the final file's permissions as for a plain create.
+bool reserve_temp(const std::string &path, const std::string &ext, std::string *tmp, char *err,
+                  size_t errlen)
+{
+    size_t slash = path.find_last_of('/');
+    std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+    std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+    int last_errno = 0;
+    for (int n = 0; n < 100; n++) {
+        std::string t = dir + "." + base + ".tmp" + std::to_string(long(getpid())) + "-" +
+                        std::to_string(n) + "." + ext;
+        int fd = ::open(t.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd >= 0) {
+            ::close(fd);
+            *tmp = t;
+            return true;
+        }
+        last_errno = errno;
+        if (last_errno != EEXIST) break;
+    }
+    set_err(err, errlen, "%s: cannot create a temporary file in '%s': %s", path.c_str(),
+            dir.empty() ? "." : dir.c_str(), std::strerror(last_errno));
+    return false;
+}
+
+int write_impl(const char *path, int w, int h, const float *rgba, char *err, size_t errlen)
+{
+    if (!path || !*path) {
+        set_err(err, errlen, "no output path given");
+        return -1;
+    }
+    if (!rgba) {
+        set_err(err, errlen, "%s: no pixels to write", path);
+        return -1;
+    }
+    if (!check_size(path, w, h, err, errlen)) return -1;
+    const std::string spath(path);
+    const std::string ext = lower_ext(spath);
+    bool is_exr = ext == "exr";
+    bool is_jpeg = ext == "jpg" || ext == "jpeg";
+    bool is_8bit = ext == "png" || is_jpeg || ext == "tif" || ext == "tiff";
+    if (!is_exr && !is_8bit) {
+        set_err(err, errlen, "%s: unsupported output format '%s' (use .png, .jpg, .tif or .exr)",
+                path, ext.c_str());
+        return -1;
+    }
+
+    // Pixels are converted before anything touches the disk.
+    const size_t npix = size_t(w) * size_t(h);
+    const int nch = is_jpeg ? 3 : 4; // JPEG has no alpha
+    std::vector<uint8_t> px8;
+    if (is_8bit) {
+        px8.resize(npix * size_t(nch));
+        for (size_t i = 0; i < npix; i++) {
+            const float *s = rgba + i * 4;
+            uint8_t *d = px8.data() + i * size_t(nch);
+            for (int c = 0; c < 3; c++) d[c] = to_u8(srgb_encode(s[c]));
+            if (nch == 4) d[3] = to_u8(s[3]); // alpha is linear coverage, never encoded
+        }
+    }
+
+    std::string tmp;
+    if (!reserve_temp(spath, ext, &tmp, err, errlen)) return -1;
+    bool ok = false;
+    {
+        auto out = OIIO::ImageOutput::create(tmp);
+        if (!out) {
+            set_err(err, errlen, "%s: no writer for '.%s': %s", path, ext.c_str(),
+                    one_line(OIIO::geterror()).c_str());
+        } else {
+            OIIO::ImageSpec spec(w, h, nch, is_exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
+            // Our colour is not premultiplied; without this OIIO divides it by alpha on write.
+            spec.attribute("oiio:UnassociatedAlpha", 1);
+            if (is_8bit) spec.attribute("oiio:ColorSpace", "sRGB");
+            if (is_jpeg) spec.attribute("CompressionQuality", 95);
+            if (!out->open(tmp, spec)) {
+                set_err(err, errlen, "%s: cannot open for writing: %s", path,
+                        one_line(out->geterror()).c_str());
+            } else {
+                bool wrote = is_8bit ? out->write_image(OIIO::TypeDesc::UINT8, px8.data())
+                                     : out->write_image(OIIO::TypeDesc::FLOAT, rgba);
+                bool closed = out->close();
+                if (!wrote || !closed)
+                    set_err(err, errlen, "%s: write failed: %s", path,
+                            one_line(out->geterror()).c_str());
+                else
+                    ok = true;
+            }
+        }
+    }
+    if (ok && std::rename(tmp.c_str(), path) != 0) {
+        set_err(err, errlen, "%s: cannot replace the file: %s", path, std::strerror(errno));
+        ok = false;
+    }
+    if (!ok) std::remove(tmp.c_str());
+    return ok ? 0 : -1;
+}
+
+int load_rgbaf_impl(const char *path, float **out, int *out_w, int *out_h, int *channels,
+                    int *is_float, char *err, size_t errlen)
+{
+    std::vector<float> px;
+    int w = 0, h = 0, nch = 0, nfile = 0;
+    bool flt = false;
+    if (!read_float(path, px, &w, &h, &nch, &nfile, &flt, err, errlen)) return -1;
+    const size_t npix = size_t(w) * size_t(h);
+    float *rgba = static_cast<float *>(std::malloc(npix * 4 * sizeof(float)));
+    if (!rgba) {
+        set_err(err, errlen, "%s: out of memory for %dx%d pixels", path, w, h);
+        return -1;
+    }
+    expand_rgba(px.data(), nch, npix, rgba);
+    *out = rgba;
+    *out_w = w;
+    *out_h = h;
+    if (channels) *channels = nfile;
+    if (is_float) *is_float = flt ? 1 : 0;
+    return 0;
+}
+
+int load_rgba8_impl(const char *path, int want_w, int want_h, uint8_t **out, int *out_w,
+                    int *out_h, char *err, size_t errlen)
+{
+    std::vector<float> px;
+    int w = 0, h = 0, nch = 0, nfile = 0;
+    if (!read_float(path, px, &w, &h, &nch, &nfile, nullptr, err, errlen)) return -1;
+    if (want_w > 0 && want_h > 0 && (want_w != w || want_h != h)) {
+        if (!check_size(path, want_w, want_h, err, errlen)) return -1;
+        OIIO::ImageBuf src(OIIO::ImageSpec(w, h, nch, OIIO::TypeDesc::FLOAT), px.data());
+        OIIO::ROI roi(0, want_w, 0, want_h, 0, 1, 0, nch);
+        OIIO::ImageBuf dst = OIIO::ImageBufAlgo::resize(src, "", 0.0f, roi);
+        if (dst.has_error()) {
+            set_err(err, errlen, "%s: resize to %dx%d failed: %s", path, want_w, want_h,
+                    one_line(dst.geterror()).c_str());
+            return -1;
+        }
+        std::vector<float> rs(size_t(want_w) * size_t(want_h) * size_t(nch));
+        if (!dst.get_pixels(roi, OIIO::TypeDesc::FLOAT, rs.data())) {
+            set_err(err, errlen, "%s: resize to %dx%d failed: %s", path, want_w, want_h,
+                    one_line(dst.geterror()).c_str());
+            return -1;
+        }
+        px.swap(rs);
+        w = want_w;
+        h = want_h;
+    }
+    const size_t npix = size_t(w) * size_t(h);
+    std::vector<float> rgba(npix * 4);
+    expand_rgba(px.data(), nch, npix, rgba.data());
+    uint8_t *o = static_cast<uint8_t *>(std::malloc(npix * 4));
+    if (!o) {
+        set_err(err, errlen, "%s: out of memory for %dx%d pixels", path, w, h);
+        return -1;
+    }
+    for (size_t i = 0; i < npix * 4; i++) o[i] = to_u8(rgba[i]);
+    *out = o;
+    *out_w = w;
+    *out_h = h;
+    return 0;
+}
+
+// Every entry point funnels through here so no C++ exception reaches C.
+template <typename F> int guarded(const char *path, char *err, size_t errlen, F &&f)
+{
+    try {
+        return f();
+    } catch (const std::bad_alloc &) {
+        set_err(err, errlen, "%s: out of memory", path ? path : "(null)");
+    } catch (const std::exception &e) {
+        set_err(err, errlen, "%s: %s", path ? path : "(null)", e.what());
+    } catch (...) {
+        set_err(err, errlen, "%s: unexpected error in the image library", path ? path : "(null)");
+    }
+    return -1;
+}
+
+} // namespace
+
+extern "C" {
+
+int nacre_io_image_info(const char *path, int *width, int *height, int *channels, char *err,
+                        size_t errlen)
+{
+    return guarded(path, err, errlen, [&]() {
+        auto in = open_checked(path, false, err, errlen);
+        if (!in) return -1;
+        const OIIO::ImageSpec &s = in->spec();
+        if (width) *width = s.width;
+        if (height) *height = s.height;
+        if (channels) *channels = s.nchannels;
+        in->close();
+        return 0;
+    });
+}
+
+int nacre_io_image_load_rgba8(const char *path, int want_w, int want_h, uint8_t **out, int *out_w,
+                              int *out_h, char *err, size_t errlen)
+{
+    if (!out || !out_w || !out_h) {
+        set_err(err, errlen, "nacre_io_image_load_rgba8: null output pointer");
+        return -1;
+    }
+    *out = nullptr;
+    return guarded(path, err, errlen, [&]() {
+        return load_rgba8_impl(path, want_w, want_h, out, out_w, out_h, err, errlen);
+    });
+}
+
+int nacre_io_image_load_rgbaf_ex(const char *path, float **out, int *out_w, int *out_h,
+                                 int *channels, int *is_float, char *err, size_t errlen)
+{
+    if (!out || !out_w || !out_h) {
+        set_err(err, errlen, "nacre_io_image_load_rgbaf: null output pointer");
+        return -1;
+    }
+    *out = nullptr;
+    return guarded(path, err, errlen, [&]() {
+        return load_rgbaf_impl(path, out, out_w, out_h, channels, is_float, err, errlen);
+    });
+}
+
+int nacre_io_image_load_rgbaf(const char *path, float **out, int *out_w, int *out_h, int *channels,
+                              char *err, size_t errlen)
+{
+    return nacre_io_image_load_rgbaf_ex(path, out, out_w, out_h, channels, nullptr, err, errlen);
+}
+
+int nacre_io_image_write_rgbaf(const char *path, int w, int h, const float *rgba, char *err,
+                               size_t errlen)
+{
+    return guarded(path, err, errlen, [&]() { return write_impl(path, w, h, rgba, err, errlen); });
+}
+
+} // extern "C"

@@ -23,6 +23,12 @@ int nacre_io_image_load_rgba8(const char *path, int want_w, int want_h, uint8_t 
 int nacre_io_image_load_rgbaf(const char *path, float **out, int *out_w, int *out_h, int *channels,
                               char *err, size_t errlen);
 
+/* As above, and *is_float (may be NULL) says whether the file stores floating-point samples
+ * (EXR, float TIFF) rather than 8/16-bit integers, which nacre treats as sRGB-encoded. Output is
+ * always 4 floats per pixel; *channels is the file's own channel count. */
+int nacre_io_image_load_rgbaf_ex(const char *path, float **out, int *out_w, int *out_h,
+                                 int *channels, int *is_float, char *err, size_t errlen);
+
 /* Writes float RGBA (linear) atomically: temp file + rename. 8-bit formats get sRGB encoding. */
 int nacre_io_image_write_rgbaf(const char *path, int w, int h, const float *rgba, char *err,
                                size_t errlen);
