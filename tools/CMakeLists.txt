@@ -6,6 +6,8 @@ target_compile_options(nacre_cli PRIVATE ${NACRE_WARNINGS})
 target_compile_definitions(nacre_cli PRIVATE NACRE_VERSION="${PROJECT_VERSION}")
 install(TARGETS nacre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/gen_fixture.cmake OPTIONAL)
+
 # Procedural, reproducible texture generator for the sample materials (materials/textures/).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gen_textures.c)
   include(${CMAKE_CURRENT_SOURCE_DIR}/gen_textures.cmake OPTIONAL)
