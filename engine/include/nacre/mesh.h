@@ -22,7 +22,9 @@ typedef struct nacre_vertex {
     float position[3];
     float normal[3];
     float uv[2];
-    float tangent[4];    /* xyz unit tangent along +u, w = +-1: bitangent = w * cross(n, t) */
+    float tangent[4];    /* xyz unit tangent along +u, w = +-1: bitangent = w * cross(n, t) points
+                            along -v ("up" in the image, v = 0 is its top row; glTF/MikkTSpace),
+                            so tangent-space offset (x, y) moves UV by (x / du, -y / dv) */
     float uv_density[2]; /* metres per UV unit along u and v */
 } nacre_vertex;
 
