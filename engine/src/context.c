@@ -93,7 +93,7 @@ static const char *type_word(VkPhysicalDeviceType t)
     }
 }
 
-static bool queue_family_of(VkPhysicalDevice pd, uint32_t *out)
+static bool queue_family_of(VkPhysicalDevice pd, VkSurfaceKHR surface, uint32_t *out)
 {
     uint32_t n = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, NULL);
@@ -102,7 +102,9 @@ static bool queue_family_of(VkPhysicalDevice pd, uint32_t *out)
     vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, q);
     for (uint32_t i = 0; i < n; ++i) {
         VkQueueFlags need = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
-        if ((q[i].queueFlags & need) == need && q[i].timestampValidBits > 0) {
+        VkBool32 present = VK_TRUE;
+        if (surface) vkGetPhysicalDeviceSurfaceSupportKHR(pd, i, surface, &present);
+        if ((q[i].queueFlags & need) == need && q[i].timestampValidBits > 0 && present) {
             *out = i;
             return true;
         }
@@ -126,7 +128,7 @@ static nacre_result pick_device(nacre_context *ctx, const char *want, nacre_erro
         size_t used = strlen(names);
         snprintf(names + used, sizeof names - used, "%s\"%s\"", i ? ", " : "", p.deviceName);
         uint32_t qf;
-        if (p.apiVersion < VK_API_VERSION_1_3 || !queue_family_of(devs[i], &qf)) continue;
+        if (p.apiVersion < VK_API_VERSION_1_3 || !queue_family_of(devs[i], ctx->surface, &qf)) continue;
         if (want && *want && !contains_ci(p.deviceName, want)) continue;
         int rank = type_rank(p.deviceType);
         if (rank < best_rank) best = (int)i, best_rank = rank;
@@ -139,7 +141,7 @@ static nacre_result pick_device(nacre_context *ctx, const char *want, nacre_erro
     ctx->physical = devs[best];
     vkGetPhysicalDeviceProperties(ctx->physical, &ctx->props);
     vkGetPhysicalDeviceMemoryProperties(ctx->physical, &ctx->mem_props);
-    queue_family_of(ctx->physical, &ctx->queue_family);
+    queue_family_of(ctx->physical, ctx->surface, &ctx->queue_family);
     return NACRE_OK;
 }
 
@@ -148,7 +150,10 @@ static nacre_result create_instance(nacre_context *ctx, nacre_error *err)
     VkApplicationInfo app = {.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO, .pApplicationName = "nacre",
                              .pEngineName = "nacre", .apiVersion = VK_API_VERSION_1_3};
     const char *layers[1] = {"VK_LAYER_KHRONOS_validation"};
-    const char *exts[2] = {VK_EXT_DEBUG_UTILS_EXTENSION_NAME};
+    const char *exts[16] = {VK_EXT_DEBUG_UTILS_EXTENSION_NAME};
+    uint32_t ext_count = ctx->validate ? 1 : 0;
+    for (uint32_t i = 0; i < ctx->interop.instance_extension_count && ext_count < 16; ++i)
+        exts[ext_count++] = ctx->interop.instance_extensions[i];
     VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
     VkValidationFeaturesEXT features = {.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT,
                                         .enabledValidationFeatureCount = 1,
@@ -169,10 +174,10 @@ static nacre_result create_instance(nacre_context *ctx, nacre_error *err)
                              "(apt-get install vulkan-validationlayers)");
         ci.enabledLayerCount = 1;
         ci.ppEnabledLayerNames = layers;
-        ci.enabledExtensionCount = 1;
-        ci.ppEnabledExtensionNames = exts;
         ci.pNext = &dbg;
     }
+    ci.enabledExtensionCount = ext_count;
+    ci.ppEnabledExtensionNames = exts;
     VkResult r = vkCreateInstance(&ci, NULL, &ctx->instance);
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
         return NACRE_ERR(err, NACRE_ERROR_NO_DEVICE, "no Vulkan driver could be loaded (%s); install mesa-vulkan-drivers for lavapipe", nacre_vk_result_name(r));
@@ -182,6 +187,11 @@ static nacre_result create_instance(nacre_context *ctx, nacre_error *err)
             (PFN_vkCreateDebugUtilsMessengerEXT)vkGetInstanceProcAddr(ctx->instance, "vkCreateDebugUtilsMessengerEXT");
         dbg.pNext = NULL;
         if (create) VK_TRY(err, create(ctx->instance, &dbg, NULL, &ctx->messenger));
+    }
+    if (ctx->interop.create_surface) {
+        VkResult sr = ctx->interop.create_surface(ctx->interop.user, ctx->instance, &ctx->surface);
+        if (sr != VK_SUCCESS)
+            return NACRE_ERR(err, NACRE_ERROR_VULKAN, "creating the window surface failed: %s", nacre_vk_result_name(sr));
     }
     return NACRE_OK;
 }
@@ -201,7 +211,9 @@ static nacre_result create_device(nacre_context *ctx, nacre_error *err)
                                                .dynamicRendering = VK_TRUE, .synchronization2 = VK_TRUE};
     VkPhysicalDeviceFeatures2 want = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &want13};
     VkDeviceCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, .pNext = &want,
-                             .queueCreateInfoCount = 1, .pQueueCreateInfos = &q};
+                             .queueCreateInfoCount = 1, .pQueueCreateInfos = &q,
+                             .enabledExtensionCount = ctx->interop.device_extension_count,
+                             .ppEnabledExtensionNames = ctx->interop.device_extensions};
     VK_TRY(err, vkCreateDevice(ctx->physical, &ci, NULL, &ctx->device));
     vkGetDeviceQueue(ctx->device, ctx->queue_family, 0, &ctx->queue);
     VkCommandPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
@@ -222,6 +234,7 @@ nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context 
     ctx->validate = d.validate || (env_validate && strcmp(env_validate, "0") != 0 && *env_validate);
     ctx->log = d.log;
     ctx->log_user = d.log_user;
+    if (d.vulkan) ctx->interop = *d.vulkan;
     const char *want = d.device ? d.device : getenv("NACRE_DEVICE");
     nacre_result r;
     if ((r = create_instance(ctx, err)) != NACRE_OK) goto fail;
@@ -244,6 +257,7 @@ void nacre_context_destroy(nacre_context *ctx)
         if (ctx->cmd_pool) vkDestroyCommandPool(ctx->device, ctx->cmd_pool, NULL);
         vkDestroyDevice(ctx->device, NULL);
     }
+    if (ctx->surface) vkDestroySurfaceKHR(ctx->instance, ctx->surface, NULL);
     if (ctx->messenger) {
         PFN_vkDestroyDebugUtilsMessengerEXT destroy =
             (PFN_vkDestroyDebugUtilsMessengerEXT)vkGetInstanceProcAddr(ctx->instance, "vkDestroyDebugUtilsMessengerEXT");
@@ -277,3 +291,10 @@ int nacre_context_list_devices(nacre_context *ctx, char *buf, size_t len)
     }
     return total;
 }
+
+VkInstance nacre_vk_instance(const nacre_context *ctx) { return ctx->instance; }
+VkPhysicalDevice nacre_vk_physical_device(const nacre_context *ctx) { return ctx->physical; }
+VkDevice nacre_vk_device(const nacre_context *ctx) { return ctx->device; }
+VkQueue nacre_vk_queue(const nacre_context *ctx) { return ctx->queue; }
+uint32_t nacre_vk_queue_family(const nacre_context *ctx) { return ctx->queue_family; }
+VkSurfaceKHR nacre_vk_surface(const nacre_context *ctx) { return ctx->surface; }

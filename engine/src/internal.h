@@ -7,6 +7,7 @@
 
 #include "error.h"
 #include "nacre/nacre.h"
+#include "nacre/vulkan.h"
 #include "shared.h"
 
 #define NACRE_ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
@@ -52,6 +53,8 @@ typedef struct nacre_pipeline_entry {
 struct nacre_context {
     VkInstance instance;
     VkDebugUtilsMessengerEXT messenger;
+    VkSurfaceKHR surface;   /* only with interop */
+    nacre_vulkan_interop interop;
     VkPhysicalDevice physical;
     VkPhysicalDeviceProperties props;
     VkPhysicalDeviceMemoryProperties mem_props;

@@ -499,3 +499,15 @@ nacre_result nacre_renderer_read_lightmap(nacre_renderer *r, int layer, nacre_im
     if (!r->lightmaps_valid) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no frame has been rendered yet");
     return nacre_image_readback(r->ctx, &r->lm, (uint32_t)layer, VK_IMAGE_LAYOUT_GENERAL, out, err);
 }
+
+nacre_vk_image_info nacre_renderer_vk_color(const nacre_renderer *r)
+{
+    return (nacre_vk_image_info){r->color.image, r->color.view, r->color.format, r->color_layout,
+                                 r->color.width, r->color.height};
+}
+
+nacre_vk_image_info nacre_renderer_vk_lightmaps(const nacre_renderer *r)
+{
+    return (nacre_vk_image_info){r->lm.image, r->lm.view, r->lm.format, VK_IMAGE_LAYOUT_GENERAL, r->lm.width,
+                                 r->lm.height};
+}

@@ -61,6 +61,8 @@ typedef struct nacre_context_desc {
     bool validate;
     nacre_log_fn log; /* NULL: messages are dropped (validation errors still counted) */
     void *log_user;
+    /* Windowed applications only: extensions and a surface (nacre/vulkan.h). */
+    const struct nacre_vulkan_interop *vulkan;
 } nacre_context_desc;
 
 nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context **out,
