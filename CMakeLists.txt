@@ -41,4 +41,7 @@ add_subdirectory(tools)
 if(NACRE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+    add_subdirectory(fuzz)   # fuzz targets (clang) and corpus replay as ctest cases
+  endif()
 endif()

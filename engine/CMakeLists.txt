@@ -37,3 +37,8 @@ install(TARGETS nacre nacre_core nacre_io ARCHIVE DESTINATION ${CMAKE_INSTALL_LI
 install(DIRECTORY include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_file(nacre.pc.in ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The converged CPU reference renderer (nacre/ref.h), when present.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ref/CMakeLists.txt)
+  add_subdirectory(ref)
+endif()

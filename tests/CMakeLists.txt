@@ -40,7 +40,7 @@ endfunction()
 nacre_add_test(NAME test_cxx_header SOURCES test_cxx_header.cpp test_cxx_header_c.c CPU)
 
 # One fragment per area, each owned by the code it tests.
-foreach(frag material mesh image cli render)
+foreach(frag material mesh image cli render stability ref bench view)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
   endif()

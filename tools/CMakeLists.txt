@@ -6,6 +6,11 @@ target_compile_options(nacre_cli PRIVATE ${NACRE_WARNINGS})
 target_compile_definitions(nacre_cli PRIVATE NACRE_VERSION="${PROJECT_VERSION}")
 install(TARGETS nacre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Further commands, each in its own fragment that adds its sources to nacre_cli and defines
+# NACRE_HAVE_<COMMAND> for the dispatcher in nacre.c.
+include(${CMAKE_CURRENT_SOURCE_DIR}/ref_bench.cmake OPTIONAL)  # nacre ref, nacre bench
+include(${CMAKE_CURRENT_SOURCE_DIR}/view.cmake OPTIONAL)       # nacre view
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/gen_fixture.cmake OPTIONAL)
 
 # Procedural, reproducible texture generator for the sample materials (materials/textures/).

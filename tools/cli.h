@@ -12,6 +12,9 @@ enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 
 int cli_render(int argc, char **argv);
 int cli_check(int argc, char **argv);
+int cli_ref(int argc, char **argv);   /* NACRE_HAVE_REF */
+int cli_bench(int argc, char **argv); /* NACRE_HAVE_REF */
+int cli_view(int argc, char **argv);  /* NACRE_HAVE_VIEW */
 
 /* Prints "nacre: <msg>" to stderr. */
 void cli_error(const char *fmt, ...);

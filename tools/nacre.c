@@ -14,6 +14,13 @@ static void usage(FILE *f)
             "commands:\n"
             "  render MATERIAL   render a material to an image (nacre render --help)\n"
             "  check MATERIAL    validate a material file and print a summary\n"
+#ifdef NACRE_HAVE_REF
+            "  ref MATERIAL      converged CPU reference render (nacre ref --help)\n"
+            "  bench             error against run time over the quality settings (nacre bench --help)\n"
+#endif
+#ifdef NACRE_HAVE_VIEW
+            "  view MATERIAL     interactive viewer with live reload (nacre view --help)\n"
+#endif
             "\n"
             "  --help            this text\n"
             "  --version         print the version\n"
@@ -39,6 +46,13 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "render")) return cli_render(argc - 1, argv + 1);
     if (!strcmp(cmd, "check")) return cli_check(argc - 1, argv + 1);
+#ifdef NACRE_HAVE_REF
+    if (!strcmp(cmd, "ref")) return cli_ref(argc - 1, argv + 1);
+    if (!strcmp(cmd, "bench")) return cli_bench(argc - 1, argv + 1);
+#endif
+#ifdef NACRE_HAVE_VIEW
+    if (!strcmp(cmd, "view")) return cli_view(argc - 1, argv + 1);
+#endif
     cli_error("unknown command \"%s\" (try nacre --help)", cmd);
     return CLI_USAGE;
 }

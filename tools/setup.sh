@@ -12,6 +12,10 @@ PACKAGES=(
   libtinygltf-dev nlohmann-json3-dev libstb-dev   # glTF meshes (tiny_gltf.h needs both)
   libjsmn-dev                          # material files, with byte offsets for file:line:col
   zlib1g-dev                           # the sample-texture generator's PNG writer
+  libglfw3-dev libimgui-dev            # nacre view: window, swapchain, panel
+  xvfb xauth                           # viewer tests under xvfb-run
+  clang libclang-rt-14-dev             # libFuzzer targets and their sanitizer runtimes
+  gnuplot-nox                          # nacre bench plots
 )
 
 missing=()
