@@ -22,5 +22,27 @@ foreach(src ${NACRE_SHADERS})
     VERBATIM)
   list(APPEND NACRE_SPV_HEADERS ${out})
 endforeach()
+# Variants that differ in more than specialization constants can express: the storage format
+# of the light maps (a format qualifier is part of the SPIR-V type). NAME SOURCE DEFINE.
+set(NACRE_SHADER_VARIANTS
+  "dilate_f32_comp dilate.comp NACRE_LM_F32"
+  "propagate_f32_comp propagate.comp NACRE_LM_F32")
+foreach(v ${NACRE_SHADER_VARIANTS})
+  separate_arguments(parts UNIX_COMMAND "${v}")
+  list(GET parts 0 var)
+  list(GET parts 1 src)
+  list(GET parts 2 def)
+  string(REGEX REPLACE "^.*\\." "" stage ${src})
+  set(out ${NACRE_SPV_DIR}/${var}.h)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR} -D${def}
+            --vn nacre_spv_${var} --depfile ${out}.d -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}.glsl -S ${stage}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}.glsl
+    DEPFILE ${out}.d
+    COMMENT "glslang ${src} (${def})"
+    VERBATIM)
+  list(APPEND NACRE_SPV_HEADERS ${out})
+endforeach()
 add_custom_target(nacre_shaders DEPENDS ${NACRE_SPV_HEADERS})
 set(NACRE_SPV_DIR ${NACRE_SPV_DIR} PARENT_SCOPE)

@@ -18,6 +18,13 @@ layout(constant_id = NACRE_SC_STRETCH) const uint STRETCH = 0u;
 layout(constant_id = NACRE_SC_SHADOWING) const uint SHADOWING = 1u;
 layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
 
+/* Light-map storage format: half floats unless built as the f32 variant. */
+#ifdef NACRE_LM_F32
+#define LM_FORMAT rgba32f
+#else
+#define LM_FORMAT rgba16f
+#endif
+
 /* Disc samples besides the centre; taps = 1 means the centre alone (no blur). */
 const int DISC = TAPS == 1 ? 0 : TAPS;
 

@@ -7,8 +7,8 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = NACRE_B_RAW_LIGHT) uniform sampler2D raw_light;
 layout(set = 0, binding = NACRE_B_RAW_STRETCH) uniform sampler2D raw_stretch;
-layout(set = 0, binding = NACRE_B_LM_OUT, rgba16f) uniform writeonly image2DArray lm_out;
-layout(set = 0, binding = NACRE_B_STRETCH_OUT, rgba16f) uniform writeonly image2D stretch_out;
+layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
+layout(set = 0, binding = NACRE_B_STRETCH_OUT, LM_FORMAT) uniform writeonly image2D stretch_out;
 layout(push_constant) uniform Push { PassPush pc; };
 const int GUTTER = 8;
 void main()

@@ -7,7 +7,7 @@
 #include "common.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
-layout(set = 0, binding = NACRE_B_LM_OUT, rgba16f) uniform writeonly image2DArray lm_out;
+layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 layout(push_constant) uniform Push { PassPush pc; };
 
 float opacity_at(int j, vec2 uv, float lod_base, float lod_op)

@@ -34,6 +34,8 @@ typedef enum nacre_program {
     NACRE_PROG_COMPOSITE_FRAG, /* mesh.vert + composite.frag */
     NACRE_PROG_GBUFFER,        /* mesh.vert + gbuffer.frag */
     NACRE_PROG_COMPOSITE_COMP, /* composite.comp */
+    NACRE_PROG_DILATE_F32,     /* dilate.comp, rgba32f light maps */
+    NACRE_PROG_PROPAGATE_F32,  /* propagate.comp, rgba32f light maps */
     NACRE_PROG_COUNT
 } nacre_program;
 
@@ -65,7 +67,7 @@ struct nacre_context {
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout pipeline_layout;
     VkPipelineCache vk_cache;
-    VkShaderModule modules[8];
+    VkShaderModule modules[10];
     nacre_pipeline_entry *pipelines;
     uint32_t pipeline_count, pipeline_cap;
     bool validate;

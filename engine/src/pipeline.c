@@ -14,9 +14,11 @@
 #include "lightmap_vert.h"
 #include "mesh_vert.h"
 #include "propagate_comp.h"
+#include "dilate_f32_comp.h"
+#include "propagate_f32_comp.h"
 
 enum { MOD_LIGHTMAP_VERT, MOD_LIGHTMAP_FRAG, MOD_DILATE, MOD_PROPAGATE, MOD_MESH_VERT, MOD_COMPOSITE_FRAG,
-       MOD_GBUFFER_FRAG, MOD_COMPOSITE_COMP, MOD_COUNT };
+       MOD_GBUFFER_FRAG, MOD_COMPOSITE_COMP, MOD_DILATE_F32, MOD_PROPAGATE_F32, MOD_COUNT };
 
 static const struct { const uint32_t *code; size_t size; } SPIRV[MOD_COUNT] = {
     [MOD_LIGHTMAP_VERT] = {nacre_spv_lightmap_vert, sizeof nacre_spv_lightmap_vert},
@@ -27,12 +29,14 @@ static const struct { const uint32_t *code; size_t size; } SPIRV[MOD_COUNT] = {
     [MOD_COMPOSITE_FRAG] = {nacre_spv_composite_frag, sizeof nacre_spv_composite_frag},
     [MOD_GBUFFER_FRAG] = {nacre_spv_gbuffer_frag, sizeof nacre_spv_gbuffer_frag},
     [MOD_COMPOSITE_COMP] = {nacre_spv_composite_comp, sizeof nacre_spv_composite_comp},
+    [MOD_DILATE_F32] = {nacre_spv_dilate_f32_comp, sizeof nacre_spv_dilate_f32_comp},
+    [MOD_PROPAGATE_F32] = {nacre_spv_propagate_f32_comp, sizeof nacre_spv_propagate_f32_comp},
 };
 
 const char *nacre_program_name(nacre_program p)
 {
     static const char *names[NACRE_PROG_COUNT] = {"lightmap", "dilate", "propagate", "composite-fragment",
-                                                  "gbuffer", "composite-compute"};
+                                                  "gbuffer", "composite-compute", "dilate-f32", "propagate-f32"};
     return p < NACRE_PROG_COUNT ? names[p] : "?";
 }
 
@@ -175,6 +179,8 @@ nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key
     case NACRE_PROG_DILATE: r = build_compute(ctx, ctx->modules[MOD_DILATE], &spec, &p, err); break;
     case NACRE_PROG_PROPAGATE: r = build_compute(ctx, ctx->modules[MOD_PROPAGATE], &spec, &p, err); break;
     case NACRE_PROG_COMPOSITE_COMP: r = build_compute(ctx, ctx->modules[MOD_COMPOSITE_COMP], &spec, &p, err); break;
+    case NACRE_PROG_DILATE_F32: r = build_compute(ctx, ctx->modules[MOD_DILATE_F32], &spec, &p, err); break;
+    case NACRE_PROG_PROPAGATE_F32: r = build_compute(ctx, ctx->modules[MOD_PROPAGATE_F32], &spec, &p, err); break;
     default: return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "unknown program %d", (int)key->program);
     }
     if (r != NACRE_OK) return r;

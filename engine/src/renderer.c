@@ -72,12 +72,14 @@ static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
         k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u;
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.color_count = r->use_stretch ? 2 : 1;
-        k.color_formats[0] = k.color_formats[1] = COLOR_FORMAT;
+        k.color_formats[0] = k.color_formats[1] = r->lm_format;
         break;
     case NACRE_PROG_DILATE:
+    case NACRE_PROG_DILATE_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         break;
     case NACRE_PROG_PROPAGATE:
+    case NACRE_PROG_PROPAGATE_F32:
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
         k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
@@ -105,6 +107,9 @@ static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
 
 static nacre_result get_pipeline(nacre_renderer *r, nacre_program prog, VkPipeline *out, nacre_error *err)
 {
+    bool f32 = r->lm_format == VK_FORMAT_R32G32B32A32_SFLOAT;
+    if (f32 && prog == NACRE_PROG_DILATE) prog = NACRE_PROG_DILATE_F32;
+    if (f32 && prog == NACRE_PROG_PROPAGATE) prog = NACRE_PROG_PROPAGATE_F32;
     nacre_variant_key key = make_key(r, prog);
     bool built;
     nacre_result res = nacre_pipeline_get(r->ctx, &key, out, &built, err);
@@ -181,7 +186,8 @@ static void write_set(nacre_renderer *r, VkDescriptorSet set, VkImageView lm_pre
     IMG(NACRE_B_LM_OUT, clamp, r->use_lightmaps ? r->lm.view : da, GEN, true);
     IMG(NACRE_B_RAW_LIGHT, clamp, r->use_lightmaps ? r->lm_raw.view : d2, r->use_lightmaps ? RO : GEN, false);
     IMG(NACRE_B_RAW_STRETCH, clamp, r->use_stretch ? r->stretch_raw.view : d2, r->use_stretch ? RO : GEN, false);
-    IMG(NACRE_B_STRETCH_OUT, clamp, r->use_stretch ? r->stretch.view : d2, GEN, true);
+    VkImageView d2_lm = r->dummy_2d_f32.view ? r->dummy_2d_f32.view : d2;
+    IMG(NACRE_B_STRETCH_OUT, clamp, r->use_stretch ? r->stretch.view : d2_lm, GEN, true);
     bool comp = r->path == NACRE_PATH_COMPUTE;
     for (int i = 0; i < 3; ++i)
         IMG(NACRE_B_GBUF0 + i, clamp, comp ? r->gbuf[i].view : d2, comp ? RO : GEN, false);
@@ -211,16 +217,20 @@ static nacre_result create_targets(nacre_renderer *r, nacre_error *err)
     /* 1x1 stand-ins for bindings a variant never reads; not counted as render targets. */
     if ((res = nacre_image_create(r->ctx, 1, 1, 1, 1, COLOR_FORMAT, SAMPLED | STORAGE, true, &r->dummy_array, err))) return res;
     if ((res = nacre_image_create(r->ctx, 1, 1, 1, 1, COLOR_FORMAT, SAMPLED | STORAGE, false, &r->dummy_2d, err))) return res;
+    if (r->lm_format != COLOR_FORMAT &&
+        (res = nacre_image_create(r->ctx, 1, 1, 1, 1, r->lm_format, SAMPLED | STORAGE, false, &r->dummy_2d_f32, err))) return res;
     if (r->use_lightmaps) {
-        if ((res = make_target(r, "lightmap-raster", lm, lm, 1, COLOR_FORMAT, ATTACH | SAMPLED, false, &r->lm_raw, "rgba16f", err))) return res;
-        if ((res = make_target(r, "lightmaps", lm, lm, (uint32_t)r->layer_count, COLOR_FORMAT, SAMPLED | STORAGE | SRC,
-                               true, &r->lm, "rgba16f", err))) return res;
+        VkFormat lf = r->lm_format;
+        const char *lfn = lf == COLOR_FORMAT ? "rgba16f" : "rgba32f";
+        if ((res = make_target(r, "lightmap-raster", lm, lm, 1, lf, ATTACH | SAMPLED, false, &r->lm_raw, lfn, err))) return res;
+        if ((res = make_target(r, "lightmaps", lm, lm, (uint32_t)r->layer_count, lf, SAMPLED | STORAGE | SRC,
+                               true, &r->lm, lfn, err))) return res;
         for (int k = 0; k < r->layer_count; ++k)
             if ((res = nacre_image_view_create(r->ctx, &r->lm, VK_IMAGE_VIEW_TYPE_2D, (uint32_t)k, 1, &r->lm_layer_views[k], err)))
                 return res;
         if (r->use_stretch) {
-            if ((res = make_target(r, "stretch-raster", lm, lm, 1, COLOR_FORMAT, ATTACH | SAMPLED, false, &r->stretch_raw, "rgba16f", err))) return res;
-            if ((res = make_target(r, "stretch", lm, lm, 1, COLOR_FORMAT, SAMPLED | STORAGE, false, &r->stretch, "rgba16f", err))) return res;
+            if ((res = make_target(r, "stretch-raster", lm, lm, 1, lf, ATTACH | SAMPLED, false, &r->stretch_raw, lfn, err))) return res;
+            if ((res = make_target(r, "stretch", lm, lm, 1, lf, SAMPLED | STORAGE, false, &r->stretch, lfn, err))) return res;
         }
     }
     if (r->path == NACRE_PATH_COMPUTE) {
@@ -240,7 +250,7 @@ static nacre_result create_targets(nacre_renderer *r, nacre_error *err)
     /* Images that live in GENERAL get there once. */
     VkCommandBuffer cmd;
     if ((res = nacre_cmd_begin(r->ctx, &cmd, err))) return res;
-    nacre_gpu_image *general[] = {&r->dummy_array, &r->dummy_2d, &r->lm, &r->stretch};
+    nacre_gpu_image *general[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->lm, &r->stretch};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(general); ++i)
         if (general[i]->image)
             nacre_barrier_image(cmd, general[i]->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
@@ -304,6 +314,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->lighting = m->lighting;
     r->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
     r->use_stretch = r->use_lightmaps && !mesh->uv_density_uniform;
+    r->lm_format = desc->lightmap_precision == NACRE_LIGHTMAP_FLOAT ? VK_FORMAT_R32G32B32A32_SFLOAT : COLOR_FORMAT;
     memcpy(r->bounds_min, mesh->bounds_min, sizeof r->bounds_min);
     memcpy(r->bounds_max, mesh->bounds_max, sizeof r->bounds_max);
     memcpy(r->density_mean, mesh->uv_density_mean, sizeof r->density_mean);
@@ -373,7 +384,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
     if (r->sampler_clamp) vkDestroySampler(dev, r->sampler_clamp, NULL);
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k)
         if (r->lm_layer_views[k]) vkDestroyImageView(dev, r->lm_layer_views[k], NULL);
-    nacre_gpu_image *imgs[] = {&r->dummy_array, &r->dummy_2d, &r->lm, &r->lm_raw, &r->stretch_raw, &r->stretch,
+    nacre_gpu_image *imgs[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->lm, &r->lm_raw, &r->stretch_raw, &r->stretch,
                                &r->color, &r->depth, &r->gbuf[0], &r->gbuf[1], &r->gbuf[2]};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r);

@@ -19,6 +19,7 @@ struct nacre_renderer {
     int layer_count, taps, lm_size;
     nacre_lighting lighting;
     bool use_lightmaps, use_stretch;
+    VkFormat lm_format;           /* rgba16f or rgba32f (light maps and stretch map) */
     float bounds_min[3], bounds_max[3];
     float density_mean[2];
     float ambient[3], spec_strength, spec_power, blur_per_depth;
@@ -28,7 +29,7 @@ struct nacre_renderer {
     nacre_buffer vertices, indices, frame_ubo, layer_ssbo;
     uint32_t index_count;
     nacre_texture_set tex;
-    nacre_gpu_image dummy_array, dummy_2d;
+    nacre_gpu_image dummy_array, dummy_2d, dummy_2d_f32; /* f32: storage stand-in for rgba32f light maps */
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
     VkImageView lm_layer_views[NACRE_MAX_LAYERS];
     nacre_gpu_image color, depth, gbuf[3];

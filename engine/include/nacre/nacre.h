@@ -83,11 +83,17 @@ typedef enum nacre_shading_path {
     NACRE_PATH_COMPUTE = 2   /* mesh pass writes a G-buffer, a compute pass composites */
 } nacre_shading_path;
 
+typedef enum nacre_lightmap_precision {
+    NACRE_LIGHTMAP_HALF = 0,  /* rgba16f light maps (default; see docs/stability.md for the error) */
+    NACRE_LIGHTMAP_FLOAT = 1  /* rgba32f: twice the memory, for references and stiff stacks */
+} nacre_lightmap_precision;
+
 typedef struct nacre_renderer_desc {
     const nacre_material *material; /* required; copied, so the caller may free it after */
     const nacre_mesh *mesh;         /* required; copied to the GPU */
     int width, height;              /* default 512 x 512 */
     nacre_shading_path path;
+    nacre_lightmap_precision lightmap_precision;
 } nacre_renderer_desc;
 
 typedef enum nacre_light_type { NACRE_LIGHT_DIRECTIONAL = 0, NACRE_LIGHT_POINT = 1 } nacre_light_type;
