@@ -1,0 +1,139 @@
+#include "render_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "testlib.h"
+
+/* Validation messages are printed as they arrive so a failing test shows what went wrong. */
+static void on_log(void *user, nacre_log_level level, const char *message)
+{
+    (void)user;
+    if (level == NACRE_LOG_VALIDATION_ERROR) fprintf(stderr, "VALIDATION: %s\n", message);
+}
+
+nacre_context *rt_context_create(void)
+{
+    nacre_context *ctx = NULL;
+    nacre_error err = {0};
+    nacre_result r = nacre_context_create(&(nacre_context_desc){.log = on_log}, &ctx, &err);
+    if (r == NACRE_ERROR_NO_DEVICE) {
+        printf("SKIP: no Vulkan device: %s\n", err.message);
+        exit(77);
+    }
+    if (r != NACRE_OK) {
+        fprintf(stderr, "nacre_context_create: %s: %s\n", nacre_result_name(r), err.message);
+        exit(1);
+    }
+    printf("device: %s (%s), validation %s\n", nacre_context_device_name(ctx), nacre_context_device_type(ctx),
+           nacre_context_validation_enabled(ctx) ? "on" : "off");
+    return ctx;
+}
+
+void rt_context_finish(nacre_context *ctx)
+{
+    uint32_t n = nacre_context_validation_errors(ctx);
+    CHECK_MSG(n == 0, "%u validation errors", n);
+    nacre_context_destroy(ctx);
+}
+
+const char *rt_scratch(char *buf, size_t len, const char *name)
+{
+    const char *bin = getenv("NACRE_BINARY_DIR");
+    char dir[2048];
+    snprintf(dir, sizeof dir, "%s/test-scratch", bin ? bin : "/tmp");
+    mkdir(dir, 0755);
+    snprintf(buf, len, "%s/%s", dir, name);
+    return buf;
+}
+
+char *rt_strdup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+nacre_light rt_dir_light(float yaw_deg, float pitch_deg, float intensity, float r, float g, float b)
+{
+    nacre_light l = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {r, g, b}, .intensity = intensity};
+    nacre_light_direction(yaw_deg, pitch_deg, l.direction);
+    return l;
+}
+
+bool rt_render(nacre_context *ctx, const nacre_material *m, const nacre_mesh *mesh, int w, int h,
+               nacre_shading_path path, const nacre_frame_desc *frame, nacre_image *out,
+               nacre_renderer **keep)
+{
+    nacre_error err = {0};
+    nacre_renderer *r = NULL;
+    memset(out, 0, sizeof *out);
+    if (keep) *keep = NULL;
+    nacre_result res = nacre_renderer_create(
+        ctx, &(nacre_renderer_desc){.material = m, .mesh = mesh, .width = w, .height = h, .path = path}, &r, &err);
+    if (res == NACRE_OK) res = nacre_renderer_render(r, frame, &err);
+    if (res == NACRE_OK) res = nacre_renderer_read_image(r, out, &err);
+    if (res != NACRE_OK) {
+        fprintf(stderr, "render of %s on %s failed: %s: %s\n", m->name ? m->name : "?", mesh->name ? mesh->name : "?",
+                nacre_result_name(res), err.message);
+        nacre_renderer_destroy(r);
+        return false;
+    }
+    if (keep) *keep = r;
+    else nacre_renderer_destroy(r);
+    return true;
+}
+
+size_t rt_count_nonfinite(const nacre_image *img)
+{
+    size_t n = 0, total = (size_t)img->width * (size_t)img->height * 4;
+    for (size_t i = 0; i < total; ++i)
+        if (!isfinite(img->rgba[i])) n++;
+    return n;
+}
+
+rt_image_info rt_inspect(const nacre_image *img)
+{
+    rt_image_info info = {.min_rgb = INFINITY, .max_rgb = -INFINITY};
+    info.pixels = (size_t)img->width * (size_t)img->height;
+    info.nonfinite = rt_count_nonfinite(img);
+    for (size_t i = 0; i < info.pixels; ++i) {
+        const float *p = img->rgba + 4 * i;
+        if (!(p[3] > 0.5f)) continue;
+        info.covered++;
+        for (int c = 0; c < 3; ++c) {
+            if (!isfinite(p[c])) continue;
+            if (p[c] < info.min_rgb) info.min_rgb = p[c];
+            if (p[c] > info.max_rgb) info.max_rgb = p[c];
+        }
+    }
+    return info;
+}
+
+double rt_srgb_decode(double x) { return x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4); }
+double rt_srgb_encode(double x) { return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055; }
+
+bool rt_write_texture(const char *path, int w, int h, bool encoded, rt_texel_fn fn, const void *user)
+{
+    nacre_image img = {w, h, malloc(sizeof(float) * 4 * (size_t)w * (size_t)h)};
+    if (!img.rgba) return false;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float *p = img.rgba + 4 * ((size_t)y * w + x);
+            fn((x + 0.5) / w, (y + 0.5) / h, user, p);
+            /* The writer sRGB-encodes colour; hand it the decoded value of the wanted bytes. */
+            if (encoded)
+                for (int c = 0; c < 3; ++c) p[c] = (float)rt_srgb_decode(p[c]);
+        }
+    nacre_error err = {0};
+    nacre_result r = nacre_image_write(path, &img, &err);
+    free(img.rgba);
+    if (r != NACRE_OK) fprintf(stderr, "cannot write %s: %s\n", path, err.message);
+    return r == NACRE_OK;
+}
+
+const char *rt_mode_name(nacre_lighting l) { return nacre_lighting_name(l); }

@@ -1,0 +1,53 @@
+/* Shared helpers for the GPU render tests (tests/test_render_*.c): one context per process,
+ * rendering one frame into an image, inspecting images, and writing small generated textures
+ * into the test scratch directory. */
+#ifndef NACRE_RENDER_UTIL_H
+#define NACRE_RENDER_UTIL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "nacre/nacre.h"
+
+/* Creates the test's single context (validation follows $NACRE_VALIDATE) and prints the device.
+ * Exits 77 (skip) when there is no Vulkan device at all, 1 on any other failure. */
+nacre_context *rt_context_create(void);
+/* Checks the context saw no validation errors, then destroys it. */
+void rt_context_finish(nacre_context *ctx);
+
+/* "$NACRE_BINARY_DIR/test-scratch/<name>" (directory created); written into buf. */
+const char *rt_scratch(char *buf, size_t len, const char *name);
+char *rt_strdup(const char *s);
+
+nacre_light rt_dir_light(float yaw_deg, float pitch_deg, float intensity, float r, float g, float b);
+
+/* Renders one frame of material on mesh and reads the image back. If keep is not NULL the
+ * renderer is handed back there (caller destroys it), else it is destroyed. Returns false and
+ * prints the engine's message on failure. */
+bool rt_render(nacre_context *ctx, const nacre_material *m, const nacre_mesh *mesh, int w, int h,
+               nacre_shading_path path, const nacre_frame_desc *frame, nacre_image *out,
+               nacre_renderer **keep);
+
+typedef struct rt_image_info {
+    size_t pixels, covered;   /* covered: alpha > 0.5 */
+    size_t nonfinite;         /* NaN/Inf channels over all pixels and all four channels */
+    double min_rgb, max_rgb;  /* over covered pixels' finite RGB channels */
+} rt_image_info;
+rt_image_info rt_inspect(const nacre_image *img);
+/* Counts non-finite channels of an image (all four channels). */
+size_t rt_count_nonfinite(const nacre_image *img);
+
+/* The exact sRGB transfer functions (IEC 61966-2-1). */
+double rt_srgb_decode(double encoded);
+double rt_srgb_encode(double linear);
+
+/* Writes a w x h texture; fn fills the RGBA (linear colour, linear alpha) at texel centre (u, v)
+ * in [0,1). With `encoded` set, fn's RGB is taken as the wanted *stored* (encoded) values, as
+ * for normal maps, which must reach the file unchanged. */
+typedef void (*rt_texel_fn)(double u, double v, const void *user, float rgba[4]);
+bool rt_write_texture(const char *path, int w, int h, bool encoded, rt_texel_fn fn, const void *user);
+
+/* Short mode names for messages. */
+const char *rt_mode_name(nacre_lighting l);
+
+#endif
