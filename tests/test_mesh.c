@@ -207,19 +207,29 @@ static void test_cube(void)
     if (!m) return;
     CHECK(m->vertex_count == 6 * 81);
     CHECK(m->index_count == 6 * 8 * 8 * 6);
+    /* Faces in a 3 x 2 atlas of square cells, each inset by 1/32 of a cell. */
+    const double cell = 1.0 / 3.0, inset = cell / 32.0, span = cell - 2.0 * inset, dens = 0.16 / span;
     CHECK(m->uv_density_uniform);
-    CHECK_NEAR(m->uv_density_mean[0], 0.16, 1e-6);
-    CHECK_NEAR(m->uv_density_mean[1], 0.16, 1e-6);
+    CHECK_NEAR(m->uv_density_mean[0], dens, 1e-5);
+    CHECK_NEAR(m->uv_density_mean[1], dens, 1e-5);
     int off = 0, corners = 0;
+    bool used[3][2] = {{false}};
     for (uint32_t i = 0; i < m->vertex_count; i++) {
         const nacre_vertex *v = &m->vertices[i];
-        if (fabsf(v->uv_density[0] - 0.16f) > 1e-6f || fabsf(v->uv_density[1] - 0.16f) > 1e-6f) off++;
+        if (fabs(v->uv_density[0] - dens) > 1e-4 || fabs(v->uv_density[1] - dens) > 1e-4) off++;
         /* flat faces: the normal is an axis and the face lies at 0.08 m along it */
         if (fabs(fabs(v->normal[0]) + fabs(v->normal[1]) + fabs(v->normal[2]) - 1.0) > 1e-6) off++;
         if (fabs(dot3(v->position, v->normal) - 0.08) > 1e-6) off++;
         if (v->tangent[3] != 1.0f) off++; /* every face reads unmirrored from outside */
-        if ((v->uv[0] == 0.0f || v->uv[0] == 1.0f) && (v->uv[1] == 0.0f || v->uv[1] == 1.0f)) corners++;
+        int cu = (int)(v->uv[0] / cell), cv = (int)(v->uv[1] / cell);
+        if (cu < 0 || cu > 2 || cv < 0 || cv > 1) { off++; continue; }
+        used[cu][cv] = true;
+        double fu = (v->uv[0] - cu * cell - inset) / span, fv = (v->uv[1] - cv * cell - inset) / span;
+        if (fu < -1e-5 || fu > 1 + 1e-5 || fv < -1e-5 || fv > 1 + 1e-5) off++; /* inside its cell */
+        if ((fabs(fu) < 1e-5 || fabs(fu - 1) < 1e-5) && (fabs(fv) < 1e-5 || fabs(fv - 1) < 1e-5)) corners++;
     }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 2; b++) CHECK_MSG(used[a][b], "cube: atlas cell %d,%d unused", a, b);
     CHECK_MSG(off == 0, "cube: %d vertices off the expected layout", off);
     CHECK(corners == 24); /* 4 UV corners per face: the faces do not share vertices (UV seams) */
     for (int k = 0; k < 3; k++) {

@@ -394,6 +394,8 @@ static uint32_t grid_indices(int cols, int rows, bool poles)
 
 enum { PLANE_QUADS = 32, CUBE_QUADS = 8 };
 static const double PLANE_SIZE = 0.2, CUBE_SIZE = 0.16;
+/* Gutter around each cube face's atlas cell, as a fraction of the cell. */
+static const double CUBE_GUTTER = 1.0 / 32.0;
 
 static nacre_mesh *build_builtin(const char *name)
 {
@@ -429,7 +431,16 @@ static nacre_mesh *build_builtin(const char *name)
             memcpy(f.up, faces[fi][1], sizeof f.up);
             cross3(f.right, f.up, f.center);
             for (int k = 0; k < 3; k++) f.center[k] *= 0.5 * CUBE_SIZE;
+            uint32_t first = vi;
             emit_grid(m, &vi, &ii, CUBE_QUADS, CUBE_QUADS, false, flat_surface, &f);
+            /* Light maps need UVs that do not overlap: each face gets its own square cell of a
+             * 3 x 2 atlas, inset by a gutter so blurs and dilation stay inside it. */
+            const double cell = 1.0 / 3.0, inset = CUBE_GUTTER * cell, span = cell - 2.0 * inset;
+            const double u0 = (fi % 3) * cell + inset, v0 = (fi / 3) * cell + inset;
+            for (uint32_t k = first; k < vi; k++) {
+                m->vertices[k].uv[0] = (float)(u0 + span * m->vertices[k].uv[0]);
+                m->vertices[k].uv[1] = (float)(v0 + span * m->vertices[k].uv[1]);
+            }
         }
     }
     return m;
