@@ -39,6 +39,9 @@ endfunction()
 # The public headers as C++ (they are included by C++ tools and wrappers too).
 nacre_add_test(NAME test_cxx_header SOURCES test_cxx_header.cpp test_cxx_header_c.c CPU)
 
+# The installed library and nacre.pc are enough to build against.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER})
+
 # One fragment per area, each owned by the code it tests.
 foreach(frag material mesh image cli render stability ref bench view)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
