@@ -40,7 +40,15 @@ endfunction()
 nacre_add_test(NAME test_cxx_header SOURCES test_cxx_header.cpp test_cxx_header_c.c CPU)
 
 # The installed library and nacre.pc are enough to build against.
-add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER})
+set(NACRE_CONSUMER_FLAGS "")
+if(NACRE_SANITIZE)
+  set(NACRE_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
+                              ${CMAKE_C_COMPILER} "${NACRE_CONSUMER_FLAGS}")
+if(NACRE_SANITIZE)
+  set_tests_properties(install PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
 
 # One fragment per area, each owned by the code it tests.
 foreach(frag material mesh image cli render stability ref bench view)

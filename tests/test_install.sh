@@ -2,7 +2,7 @@
 # `cmake --install` into a scratch prefix, then a consumer builds against it with pkg-config
 # alone and runs.
 set -u
-BIN=$1 CC=${2:-cc}
+BIN=$1 CC=${2:-cc} EXTRA=${3:-}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 pass=0 fail=0
@@ -27,7 +27,7 @@ int main(void)
 }
 C
 export PKG_CONFIG_PATH=$(dirname "$pc")
-check sh -c "$CC -std=c11 '$T/use.c' -o '$T/use' \$(pkg-config --cflags --libs --static nacre)"
+check sh -c "$CC -std=c11 $EXTRA '$T/use.c' -o '$T/use' \$(pkg-config --cflags --libs --static nacre)"
 check "$T/use"
 echo "install: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
