@@ -1,6 +1,8 @@
 # The C++ island: OpenImageIO and tinygltf behind extern "C" (engine/io/io.h).
 add_library(nacre_io STATIC io/image_io.cpp io/gltf_io.cpp)
-target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF)
+# zlib: the PNG check in image_io.cpp inflates image data before libpng sees it.
+find_package(ZLIB REQUIRED)
+target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
 target_include_directories(nacre_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

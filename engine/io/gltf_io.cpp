@@ -30,7 +30,7 @@ struct Fail : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-__attribute__((format(printf, 1, 2))) [[noreturn]] void fail(const char *fmt, ...)
+[[noreturn]] __attribute__((format(printf, 1, 2))) void fail(const char *fmt, ...)
 {
     char buf[1024];
     va_list ap;
