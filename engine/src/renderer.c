@@ -286,6 +286,55 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_error *err)
     return NACRE_OK;
 }
 
+/* A material must hold what the file format allows (docs/materials.md) before any of it reaches
+ * the shaders: materials built or edited in memory get the checks parsed ones had, since a NaN,
+ * an infinity or a negative depth turns whole images into NaN and a light-map size of 0 crashes
+ * the driver. The light-map size alone is wider than in files: 1 to the device's image limit. */
+static bool in_range(double v, double lo, double hi) { return v >= lo && v <= hi; } /* false for NaN */
+
+static nacre_result bad_field(nacre_error *err, int layer, const char *field, double v, double lo, double hi)
+{
+    char where[24] = "";
+    if (layer >= 0) snprintf(where, sizeof where, "layer %d ", layer);
+    return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: %s%s is %g, outside [%g, %g]", where, field, v, lo,
+                     hi);
+}
+
+#define NACRE_FIELD(v, lo, hi, layer, name) \
+    do { if (!in_range((v), (lo), (hi))) return bad_field(err, (layer), (name), (v), (lo), (hi)); } while (0)
+
+static nacre_result check_material(const nacre_context *ctx, const nacre_material *m, nacre_error *err)
+{
+    if ((unsigned)m->lighting >= NACRE_LIGHTING_COUNT)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: lighting mode %d is not one of 0..%d",
+                         (int)m->lighting, NACRE_LIGHTING_COUNT - 1);
+    static const int taps[] = {1, 4, 8, 12, 16, 32, 64};
+    bool taps_ok = false;
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(taps); ++i) taps_ok = taps_ok || m->taps == taps[i];
+    if (!taps_ok)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: taps is %d; it must be 1, 4, 8, 12, 16, 32 or 64",
+                         m->taps);
+    NACRE_FIELD(m->lightmap_size, 1, ctx->props.limits.maxImageDimension2D, -1, "lightmap_size");
+    NACRE_FIELD(m->specular_strength, 0, 1000, -1, "specular strength");
+    NACRE_FIELD(m->specular_power, 1, 10000, -1, "specular power");
+    NACRE_FIELD(m->view_falloff_m, 0, 1e6, -1, "view_falloff_m");
+    NACRE_FIELD(m->blur_per_depth, 0, 1000, -1, "blur_per_depth");
+    for (int c = 0; c < 3; ++c) NACRE_FIELD(m->ambient[c], 0, 1000, -1, "ambient");
+    for (int k = 0; k < m->layer_count; ++k) {
+        const nacre_layer *l = &m->layers[k];
+        for (int c = 0; c < 3; ++c) {
+            NACRE_FIELD(l->base_color[c], 0, 1, k, "base_color");
+            NACRE_FIELD(l->tint[c], 0, 1, k, "tint");
+        }
+        NACRE_FIELD(l->opacity, 0, 1, k, "opacity");
+        NACRE_FIELD(l->normal_strength, 0, 10, k, "normal_strength");
+        NACRE_FIELD(l->depth_m, 0, 1e6, k, "depth_m");
+        NACRE_FIELD(l->blur, 0, 1000, k, "blur");
+    }
+    return NACRE_OK;
+}
+#undef NACRE_FIELD
+
 nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc *desc, nacre_renderer **out,
                                    nacre_error *err)
 {
@@ -296,6 +345,8 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     const nacre_mesh *mesh = desc->mesh;
     if (m->layer_count < 1 || m->layer_count > NACRE_MAX_LAYERS)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material has %d layers (1..%d)", m->layer_count, NACRE_MAX_LAYERS);
+    nacre_result checked = check_material(ctx, m, err);
+    if (checked != NACRE_OK) return checked;
     if (mesh->index_count < 3 || mesh->vertex_count < 3)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\" has no triangles", mesh->name ? mesh->name : "?");
     int w = desc->width > 0 ? desc->width : 512, h = desc->height > 0 ? desc->height : 512;
