@@ -31,7 +31,7 @@ void nacre_camera_eval(const nacre_camera *cam, const float bmin[3], const float
 {
     float centre[3], radius = 0;
     for (int i = 0; i < 3; ++i) {
-        centre[i] = 0.5f * (bmin[i] + bmax[i]);
+        centre[i] = 0.5f * (bmin[i] + bmax[i]) + cam->target[i];
         float h = 0.5f * (bmax[i] - bmin[i]);
         radius += h * h;
     }

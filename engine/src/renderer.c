@@ -542,6 +542,18 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     return NACRE_OK;
 }
 
+nacre_result nacre_renderer_update_vertices(nacre_renderer *r, const nacre_vertex *vertices, uint32_t count,
+                                            nacre_error *err)
+{
+    size_t bytes = (size_t)count * sizeof *vertices;
+    if (!r || !vertices || bytes != (size_t)r->vertices.size)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "update_vertices: %u vertices given, the mesh has %zu",
+                         count, r ? (size_t)r->vertices.size / sizeof *vertices : 0);
+    /* Host-visible and coherent; render waited for the last frame, so the GPU is not reading it. */
+    memcpy(r->vertices.mapped, vertices, bytes);
+    return NACRE_OK;
+}
+
 const nacre_stats *nacre_renderer_stats(const nacre_renderer *r) { return &r->stats; }
 
 nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacre_error *err)

@@ -111,6 +111,7 @@ typedef struct nacre_camera {
     float yaw_deg, pitch_deg;
     float distance;     /* metres; 0: fit the mesh (2.6 x its bounding radius) */
     float fov_deg;      /* vertical; 0 means 35 */
+    float target[3];    /* pan: offset of the orbit centre from the bounds centre, metres */
 } nacre_camera;
 
 typedef struct nacre_frame_desc {
@@ -135,6 +136,12 @@ void nacre_renderer_destroy(nacre_renderer *r);
  * since the last frame (or on the first frame); camera changes alone never recompute them. */
 nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *frame,
                                    nacre_error *err);
+/* Replaces the mesh's vertices in place, between frames, for animation (the viewer's beating
+ * heart). `count` must be the mesh's vertex count; indices, bounds (so the camera fit) and the
+ * light maps stay as they are: light maps follow the new shape when the lights next change, which
+ * is fine for small deformations such as a pulse. */
+nacre_result nacre_renderer_update_vertices(nacre_renderer *r, const nacre_vertex *vertices,
+                                            uint32_t count, nacre_error *err);
 /* The last frame, linear RGBA float; alpha is coverage. Free with nacre_image_free. */
 nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacre_error *err);
 /* Light map of `layer` (lightmap mode only; else NACRE_ERROR_INVALID_ARGUMENT). */

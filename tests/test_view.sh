@@ -1,0 +1,204 @@
+#!/usr/bin/env bash
+# nacre view end to end, in a private Xvfb on lavapipe with validation on (ctest's environment).
+#   test_view.sh shot|reload|cli NACRE COMPARE
+# shot:   --screenshot matches nacre render of the same view; the window copy matches it too.
+# reload: a material edited on disk while the viewer runs is picked up (the screenshot changes,
+#         and equals nacre render of the new file), a texture too; an invalid edit keeps it
+#         running, reports FILE:LINE:COL and keeps the last good material on screen.
+# cli:    usage errors, a broken material in scripted mode, --save-as reproducing the material.
+# Exit 77 (skipped) when no display can be had. Every check counts; ends "N passed, N failed".
+set -u
+MODE=$1 NACRE=$2 CMP=$3
+
+# Always a private X server when xvfb-run exists (never a developer's desktop). Inside it the
+# script exits 0, 3 (failed) or 77; anything else is xvfb-run itself failing: no display.
+if [ -z "${NACRE_VIEW_IN_XVFB:-}" ]; then
+  if command -v xvfb-run >/dev/null 2>&1; then
+    NACRE_VIEW_IN_XVFB=1 xvfb-run -a -s "-screen 0 1280x1024x24 -nolisten tcp" bash "$0" "$@"
+    rc=$?
+    case $rc in
+      0) exit 0 ;;
+      3) exit 1 ;;
+      77) exit 77 ;;
+      *) echo "skip: xvfb-run could not start an X server (exit $rc)"; exit 77 ;;
+    esac
+  elif [ -z "${DISPLAY:-}" ]; then
+    echo "skip: no xvfb-run and no DISPLAY"
+    exit 77
+  fi
+fi
+
+T=$(mktemp -d)
+VPID=
+cleanup() { [ -n "$VPID" ] && kill "$VPID" 2>/dev/null; rm -rf "$T"; }
+trap cleanup EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+finish() { echo "view $MODE: $pass passed, $fail failed"; [ "$fail" -eq 0 ] && exit 0 || exit 3; }
+skip_if_no_window() {
+  if grep -q "cannot open a window" "$1"; then echo "skip: $(grep 'cannot open a window' "$1")"; exit 77; fi
+}
+# expect CODE WHAT -- command...: stdout/stderr in $T/out, $T/err
+expect() {
+  local want=$1 what=$2; shift 3
+  "$@" >"$T/out" 2>"$T/err"; local got=$?
+  skip_if_no_window "$T/err"
+  if [ "$got" -eq "$want" ]; then ok; else bad "$what: exit $got, wanted $want"; sed 's/^/  | /' "$T/err" "$T/out" >&2; fi
+}
+has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
+hasnt() { if grep -q -- "$2" "$1"; then bad "$3: '$2' in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; else ok; fi; }
+check() { local what=$1; shift; if "$@" >"$T/cmp" 2>&1; then ok; else bad "$what"; sed 's/^/  | /' "$T/cmp" >&2; fi; }
+render() { "$NACRE" render "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
+
+# The same engine, device and passes: the images should be identical; allowed: RMSE 0.002 and
+# 0.02 per channel (linear). The window copy goes through a blit's sRGB encode instead of the PNG
+# writer's: within 2 codes of 8 bits, RMSE 0.01.
+SAME_RMSE=0.002 SAME_MAX=0.02 WIN_RMSE=0.01 WIN_MAX=0.05
+
+case "$MODE" in
+shot)
+  S=128x128
+  expect 0 "heart" -- "$NACRE" view materials/heart.json --size $S --frames 3 --beat off --no-panel \
+    --screenshot "$T/v.png" --window-screenshot "$T/w.png"
+  has "$T/out" "ready:" "heart ready"; hasnt "$T/err" "validation error" "heart validation"
+  render materials/heart.json --size $S -o "$T/r.png"
+  check "heart: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
+  check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
+  check "heart: not blank" "$CMP" varied "$T/v.png" 0.2
+
+  expect 0 "skin, sphere, other view" -- "$NACRE" view materials/skin.json --mesh sphere --size 96x80 --frames 2 \
+    --view 40,-10 --light 120,30 --screenshot "$T/v2.png"
+  render materials/skin.json --mesh sphere --size 96x80 --view 40,-10 --light 120,30 -o "$T/r2.png"
+  check "skin: viewer screenshot = nacre render" "$CMP" same "$T/v2.png" "$T/r2.png" $SAME_RMSE $SAME_MAX
+
+  # With the panel: the window screenshot has the window's size and the panel is in it.
+  expect 0 "panel" -- "$NACRE" view materials/jelly.json --mesh cube --size 420x300 --frames 3 \
+    --window-screenshot "$T/wp.png" --screenshot "$T/vp.png"
+  check "panel: window size" "$CMP" size "$T/wp.png" 420 300
+  check "panel: differs from the bare image" "$CMP" differ "$T/wp.png" "$T/vp.png" 0.01
+  ;;
+
+reload)
+  cp materials/textures/heart_muscle.png "$T/tex.png"
+  write_material() { # COLOUR [EXTRA] -> m.json, written like an editor: temp file + rename
+    cat >"$T/m.json.new" <<EOF
+{
+    "nacre": 1,
+    "lightmap_size": 64,
+    "layers": [
+        { "base": $1, "opacity": ${2:-0.5} },
+        { "base": "tex.png", "depth": 2 }
+    ]
+}
+EOF
+    mv "$T/m.json.new" "$T/m.json"
+  }
+  count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
+  wait_count() { # PATTERN FILE N SECONDS: true once FILE has N lines matching
+    local i=0 lim=$(($4 * 10))
+    while [ "$(count "$1" "$2")" -lt "$3" ]; do
+      kill -0 "$VPID" 2>/dev/null || return 1
+      i=$((i + 1)); [ $i -ge $lim ] && return 1
+      sleep 0.1
+    done
+  }
+  shots=0
+  shoot() { # NAME: SIGUSR1, wait for the screenshot line, keep a copy
+    shots=$((shots + 1))
+    kill -USR1 "$VPID"
+    if wait_count "screenshot " "$T/log" $shots 20; then cp "$T/s.png" "$T/$1.png"; ok; else bad "screenshot $1"; fi
+  }
+  ref() { render "$T/m.json" --mesh sphere --size 96x96 -o "$T/$1.png"; }
+
+  write_material "[0.9, 0.8, 0.7]"
+  "$NACRE" view "$T/m.json" --mesh sphere --size 96x96 --render-scale 1 --screenshot "$T/s.png" >"$T/log" 2>"$T/elog" &
+  VPID=$!
+  if ! wait_count "ready:" "$T/log" 1 30; then
+    skip_if_no_window "$T/elog"
+    bad "viewer did not start"; sed 's/^/  | /' "$T/elog" >&2; finish
+  fi
+  ok
+  shoot s0; ref r0
+  check "start: = nacre render" "$CMP" same "$T/s0.png" "$T/r0.png" $SAME_RMSE $SAME_MAX
+
+  # 1. The material changes: picked up, the screenshot changes to the new material.
+  sleep 0.05
+  t0=$(date +%s.%N)
+  write_material "[0.2, 0.5, 0.9]"
+  if wait_count "reloaded" "$T/log" 1 10; then ok; else bad "material edit not picked up"; fi
+  echo "material edit picked up after $(echo "$(date +%s.%N) - $t0" | bc 2>/dev/null || echo '?') s"
+  shoot s1; ref r1
+  check "edit: screenshot changed" "$CMP" differ "$T/s1.png" "$T/s0.png" 0.005
+  check "edit: = nacre render of the new file" "$CMP" same "$T/s1.png" "$T/r1.png" $SAME_RMSE $SAME_MAX
+
+  # 2. A texture it uses changes in place: picked up too (light maps rebuilt with it).
+  cp materials/textures/skin_dermis.png "$T/tex.png"
+  if wait_count "reloaded" "$T/log" 2 10; then ok; else bad "texture edit not picked up"; fi
+  shoot s2; ref r2
+  check "texture: screenshot changed" "$CMP" differ "$T/s2.png" "$T/s1.png" 0.002
+  check "texture: = nacre render" "$CMP" same "$T/s2.png" "$T/r2.png" $SAME_RMSE $SAME_MAX
+
+  # 3. An invalid value: reported with file:line:col, still running, last good material kept.
+  write_material "[0.9, 0.1, 0.1]" 1.5
+  if wait_count 'm.json:5:[0-9]*: "opacity" must be in \[0, 1\], got 1.5' "$T/elog" 1 10; then ok; else
+    bad "invalid edit not reported"; sed 's/^/  | /' "$T/elog" >&2; fi
+  kill -0 "$VPID" 2>/dev/null && ok || bad "viewer died on an invalid edit"
+  shoot s3
+  check "invalid: last good material still shown" "$CMP" same "$T/s3.png" "$T/s2.png" 0 0
+
+  # 4. A syntax error (a half-written file) as well.
+  printf '{ "nacre": 1, "layers": [ { "base": [0.1, ' >"$T/m.json"
+  if wait_count 'm.json:1:[0-9]*: unexpected end of file' "$T/elog" 1 10; then ok; else
+    bad "syntax error not reported"; sed 's/^/  | /' "$T/elog" >&2; fi
+  shoot s4
+  check "syntax error: last good material still shown" "$CMP" same "$T/s4.png" "$T/s2.png" 0 0
+
+  # 5. Fixed again: back to normal.
+  write_material "[0.9, 0.8, 0.7]"
+  if wait_count "reloaded" "$T/log" 3 10; then ok; else bad "fixed file not picked up"; fi
+  shoot s5; ref r5
+  check "fixed: = nacre render" "$CMP" same "$T/s5.png" "$T/r5.png" $SAME_RMSE $SAME_MAX
+
+  kill -TERM "$VPID"
+  wait "$VPID"; rc=$?; VPID=
+  [ "$rc" -eq 0 ] && ok || { bad "viewer exit status $rc after SIGTERM"; sed 's/^/  | /' "$T/elog" >&2; }
+  hasnt "$T/elog" "validation error" "reload validation"
+  ;;
+
+cli)
+  expect 0 "help" -- "$NACRE" view --help;            has "$T/out" "--frames N" "help"; has "$T/out" "controls:" "help controls"
+  expect 2 "no material" -- "$NACRE" view
+  expect 2 "unknown option" -- "$NACRE" view materials/heart.json --shiny
+  expect 2 "bad beat" -- "$NACRE" view materials/heart.json --beat maybe;   has "$T/err" "--beat" "bad beat"
+  expect 2 "bad size" -- "$NACRE" view materials/heart.json --size 0x9
+  expect 2 "bad frames" -- "$NACRE" view materials/heart.json --frames 0
+  expect 2 "bad render scale" -- "$NACRE" view materials/heart.json --render-scale 3
+  expect 2 "bad screenshot" -- "$NACRE" view materials/heart.json --screenshot "$T/x.bmp"
+  expect 2 "missing value" -- "$NACRE" view materials/heart.json --mesh
+  "$NACRE" --help | grep -q "view MATERIAL" && ok || bad "nacre --help lists view"
+
+  printf '{ "nacre": 1,\n  "layers": [ { "depth": -1 } ] }\n' >"$T/bad.json"
+  expect 1 "broken material, scripted" -- "$NACRE" view "$T/bad.json" --frames 1 --size 32x32
+  has "$T/err" "bad.json:2:" "broken material location"
+  expect 1 "missing mesh" -- "$NACRE" view materials/heart.json --frames 1 --size 32x32 --mesh "$T/none.gltf"
+
+  # save as: into another directory (texture paths rewritten relative to it); nacre check
+  # accepts it and it renders exactly as the original.
+  mkdir -p "$T/out dir"
+  expect 0 "save as" -- "$NACRE" view materials/heart.json --frames 2 --size 48x48 --no-panel --beat off \
+    --save-as "$T/out dir/heart2.json"
+  has "$T/out" "saved" "save as message"
+  expect 0 "check saved" -- "$NACRE" check "$T/out dir/heart2.json"; has "$T/out" "ok" "check saved"
+  has "$T/out dir/heart2.json" 'materials/textures/heart_membrane.png"' "saved texture path"
+  ls "$T/out dir" | grep -q tmp && bad "temporary file left behind" || ok
+  render materials/heart.json --size 32x32 -o "$T/a.png"
+  render "$T/out dir/heart2.json" --size 32x32 -o "$T/b.png"
+  check "saved material renders the same" "$CMP" same "$T/a.png" "$T/b.png" 0 0
+  ;;
+*)
+  echo "usage: test_view.sh shot|reload|cli NACRE COMPARE" >&2
+  exit 2
+  ;;
+esac
+finish

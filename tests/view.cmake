@@ -1,0 +1,21 @@
+# nacre view (tools/view.cmake builds it when GLFW and ImGui are found).
+if(TARGET nacre_view_core)
+  # Save as: files the parser accepts and that reproduce the material, edits included.
+  nacre_add_test(NAME test_view_save SOURCES test_view_save.c CPU)
+  target_link_libraries(test_view_save PRIVATE nacre_view_core)
+
+  # End to end in a private Xvfb on lavapipe (skipped, exit 77, when no display can be had):
+  # screenshots against nacre render, live reload and bad edits, the command line.
+  add_executable(test_view_compare test_view_compare.c)
+  target_link_libraries(test_view_compare PRIVATE nacre_core)
+  target_compile_options(test_view_compare PRIVATE ${NACRE_WARNINGS})
+  foreach(mode shot reload cli)
+    add_test(NAME test_view_${mode}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_view.sh ${mode} $<TARGET_FILE:nacre_cli>
+                     $<TARGET_FILE:test_view_compare>
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    # One X server at a time: parallel `xvfb-run -a` can race for a display number.
+    set_tests_properties(test_view_${mode} PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77
+                         TIMEOUT 120 RESOURCE_LOCK nacre_xvfb)
+  endforeach()
+endif()

@@ -1,0 +1,34 @@
+# nacre view: the interactive viewer, added to the nacre CLI when GLFW and Dear ImGui are found
+# (Debian: libglfw3-dev, libimgui-dev; imgui 1.86 ships its GLFW and Vulkan backends in libimgui.a).
+pkg_check_modules(GLFW3 IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+if(NOT GLFW3_FOUND OR NOT IMGUI_FOUND)
+  message(STATUS "nacre view: not built (needs pkg-config glfw3 and imgui: apt-get install libglfw3-dev libimgui-dev)")
+  return()
+endif()
+
+# The C parts are one static library so tests can link the material writer alone.
+add_library(nacre_view_core STATIC view/material_write.c)
+target_link_libraries(nacre_view_core PUBLIC nacre_core m)
+target_include_directories(nacre_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view
+                           PRIVATE ${Vulkan_INCLUDE_DIRS})
+target_compile_options(nacre_view_core PRIVATE ${NACRE_WARNINGS})
+
+# The ImGui island: the only C++ of the viewer.
+add_library(nacre_imgui_wrap STATIC view/imgui_wrap.cpp)
+target_link_libraries(nacre_imgui_wrap PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
+target_compile_options(nacre_imgui_wrap PRIVATE ${NACRE_WARNINGS})
+
+target_sources(nacre_cli PRIVATE
+  cli_view.c
+  view/viewer.c
+  view/window.c
+  view/swapchain.c
+  view/camera.c
+  view/reload.c
+  view/pulse.c
+  view/screenshot.c
+  view/panel.c)
+target_link_libraries(nacre_cli PRIVATE nacre_view_core nacre_imgui_wrap PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
+target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_VIEW)
+set_target_properties(nacre_cli PROPERTIES LINKER_LANGUAGE CXX)
