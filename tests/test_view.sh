@@ -67,16 +67,15 @@ shot)
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
   check "heart: not blank" "$CMP" varied "$T/v.png" 0.2
 
-  expect 0 "skin, sphere, other view" -- "$NACRE" view materials/skin.json --mesh sphere --size 96x80 --frames 2 \
-    --view 40,-10 --light 120,30 --screenshot "$T/v2.png"
-  render materials/skin.json --mesh sphere --size 96x80 --view 40,-10 --light 120,30 -o "$T/r2.png"
+  # Another material, mesh, view and light, with the panel: the engine image still matches, and
+  # the window screenshot has the window's size with the panel in it.
+  expect 0 "skin, sphere, other view, panel" -- "$NACRE" view materials/skin.json --mesh sphere --size 420x300 --frames 3 \
+    --view 40,-10 --light 120,30 --screenshot "$T/v2.png" --window-screenshot "$T/wp.png"
+  hasnt "$T/err" "validation error" "skin validation"
+  render materials/skin.json --mesh sphere --size 420x300 --view 40,-10 --light 120,30 -o "$T/r2.png"
   check "skin: viewer screenshot = nacre render" "$CMP" same "$T/v2.png" "$T/r2.png" $SAME_RMSE $SAME_MAX
-
-  # With the panel: the window screenshot has the window's size and the panel is in it.
-  expect 0 "panel" -- "$NACRE" view materials/jelly.json --mesh cube --size 420x300 --frames 3 \
-    --window-screenshot "$T/wp.png" --screenshot "$T/vp.png"
   check "panel: window size" "$CMP" size "$T/wp.png" 420 300
-  check "panel: differs from the bare image" "$CMP" differ "$T/wp.png" "$T/vp.png" 0.01
+  check "panel: drawn over the image" "$CMP" differ "$T/wp.png" "$T/v2.png" 0.01
   ;;
 
 reload)

@@ -3,6 +3,7 @@
  * the sample materials unchanged, and a material after panel-like edits (values, modes, a layer
  * added, a map removed), saved into another directory so texture paths are rewritten. Also the
  * relative-path helper and the atomic write. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -168,10 +169,12 @@ static void test_edits(void)
     FILE *f = fopen(dst, "rb");
     char text[16384] = "";
     if (f) text[fread(text, 1, sizeof text - 1, f)] = '\0', fclose(f);
-    CHECK_STR_CONTAINS(text, "\"../../");
     CHECK_STR_CONTAINS(text, "materials/textures/heart_membrane.png\"");
     CHECK_STR_CONTAINS(text, "\"opacity\": \"base.a\"");
     CHECK_STR_CONTAINS(text, "\"lighting\": \"normal-taps\"");
+    CHECK_STR_CONTAINS(text, "\"power\": 17.3}"); /* the shortest decimal, not 17.2999992 */
+    CHECK_STR_CONTAINS(text, "\"depth\": 2.5,");  /* in the file's unit */
+    CHECK(!strstr(text, "e+") && !strstr(text, "e-"));
     CHECK(!tmp_left(dir));
 
     /* Other units, extreme colours, and a copy through the parser. */
@@ -225,14 +228,23 @@ static void test_relative(void)
     snprintf(file, sizeof file, "%s/x.png", b);
     FILE *f = fopen(file, "wb");
     if (f) fclose(f);
-    struct { const char *dir, *want; } cases[] = {{c, "../a/b/x.png"}, {a, "b/x.png"}, {b, "x.png"}};
-    for (int i = 0; i < 3; ++i) {
+    struct { const char *dir, *want; } cases[] = {{c, "../a/b/x.png"}, {a, "b/x.png"}, {b, "x.png"}, {"/", NULL}};
+    char abs_file[4300];
+    char *rfile = realpath(file, NULL);
+    snprintf(abs_file, sizeof abs_file, "%s", rfile ? rfile : file);
+    free(rfile);
+    cases[3].want = abs_file + 1; /* from the root: relative, without the leading slash */
+    for (int i = 0; i < 4; ++i) {
         char *r = view_relative_path(file, cases[i].dir);
         CHECK_MSG(r && !strcmp(r, cases[i].want), "relative(%s, %s) = %s, wanted %s", file, cases[i].dir, r ? r : "NULL",
                   cases[i].want);
         free(r);
     }
-    char *r = view_relative_path("/", "/");
+    /* Only the root in common: absolute. */
+    char *r = view_relative_path(file, "/proc");
+    CHECK_MSG(r && !strcmp(r, abs_file), "relative(%s, /proc) = %s", file, r ? r : "NULL");
+    free(r);
+    r = view_relative_path("/", "/");
     CHECK(r && !strcmp(r, ""));
     free(r);
     char *d = view_dirname("a/b.json");

@@ -13,6 +13,12 @@ static const float DEG = 3.14159265358979f / 180.0f;
 static const float ORBIT_DEG_PER_PIXEL = 0.35f;
 
 static float clampf(float v, float lo, float hi) { return v < lo ? lo : v > hi ? hi : v; }
+/* Angles in (-180, 180], as the panel's sliders show them. */
+static float wrap_deg(float a)
+{
+    a = fmodf(a, 360.0f);
+    return a > 180.0f ? a - 360.0f : a <= -180.0f ? a + 360.0f : a;
+}
 
 void view_camera_init(view_camera *c, const float view[3], int view_n, const float light[2])
 {
@@ -63,12 +69,12 @@ bool view_camera_input(view_camera *c, view_input *in, int fb_height)
     float pan_dx = (float)(in->drag_dx[1] + in->drag_dx[2]), pan_dy = (float)(in->drag_dy[1] + in->drag_dy[2]);
     if (dx != 0 || dy != 0) {
         if (mods & GLFW_MOD_SHIFT) {
-            c->light_yaw = fmodf(c->light_yaw - dx * ORBIT_DEG_PER_PIXEL, 360.0f);
+            c->light_yaw = wrap_deg(c->light_yaw - dx * ORBIT_DEG_PER_PIXEL);
             c->light_pitch = clampf(c->light_pitch + dy * ORBIT_DEG_PER_PIXEL, -89.0f, 89.0f);
         } else if (mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT)) {
             pan_dx += dx, pan_dy += dy;
         } else {
-            c->yaw = fmodf(c->yaw - dx * ORBIT_DEG_PER_PIXEL, 360.0f);
+            c->yaw = wrap_deg(c->yaw - dx * ORBIT_DEG_PER_PIXEL);
             c->pitch = clampf(c->pitch + dy * ORBIT_DEG_PER_PIXEL, -89.0f, 89.0f);
         }
         changed = true;

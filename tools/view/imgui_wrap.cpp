@@ -94,6 +94,15 @@ bool vg_begin(const char *title, float x, float y, float w, float h, float alpha
 
 void vg_end(void) { ImGui::End(); }
 
+bool vg_begin_overlay(const char *id, float x, float y, float alpha)
+{
+    ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+    ImGui::SetNextWindowBgAlpha(alpha);
+    return ImGui::Begin(id, nullptr,
+                        ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                            ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoSavedSettings);
+}
+
 void vg_text(const char *fmt, ...)
 {
     va_list ap;

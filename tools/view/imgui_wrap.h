@@ -51,6 +51,8 @@ void vg_glfw_cursor_enter(GLFWwindow *w, int entered);
 /* Widgets. Those returning bool say the value changed (or the button was pressed). */
 bool vg_begin(const char *title, float x, float y, float w, float h, float alpha);
 void vg_end(void);
+/* A borderless, input-less box (a status line); close it with vg_end. */
+bool vg_begin_overlay(const char *id, float x, float y, float alpha);
 void vg_text(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void vg_text_wrapped(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void vg_text_colored(float r, float g, float b, const char *fmt, ...) __attribute__((format(printf, 4, 5)));

@@ -61,6 +61,23 @@ static float dec_srgb(double c, double k)
 }
 static double enc_srgb(double l) { return l <= 0.0031308 ? l * 12.92 : 1.055 * pow(l, 1.0 / 2.4) - 0.055; }
 
+/* Plain decimals where they are short (60, not 6e+01); exponents only for the very small or
+ * large. */
+static void plain_decimal(char *buf, size_t n)
+{
+    if (!strchr(buf, 'e')) return;
+    double v = strtod(buf, NULL);
+    if (!(fabs(v) >= 1e-6 && fabs(v) < 1e15)) return;
+    char alt[64];
+    for (int d = 0; d <= 24; ++d) {
+        snprintf(alt, sizeof alt, "%.*f", d, v);
+        if (strtod(alt, NULL) == v) {
+            snprintf(buf, n, "%s", alt);
+            return;
+        }
+    }
+}
+
 static void sb_number(sbuf *b, double approx, float want, double lo, double hi, decode_fn dec, double k)
 {
     char buf[64];
@@ -70,6 +87,7 @@ static void sb_number(sbuf *b, double approx, float want, double lo, double hi, 
         snprintf(buf, sizeof buf, "%.*g", prec, approx);
         double v = strtod(buf, NULL);
         if (v >= lo && v <= hi && dec(v, k) == want) {
+            plain_decimal(buf, sizeof buf);
             sb_printf(b, "%s", buf);
             return;
         }
@@ -143,6 +161,10 @@ char *view_relative_path(const char *path, const char *dir)
         if (a != c || a == '\0') break;
     }
     if (strcmp(d, "/") == 0) common = 0;
+    else if (common == 0) { /* only the root in common: an absolute path reads better than ../../.. */
+        free(d);
+        return p;
+    }
     int ups = 0;
     for (const char *q = d + common; *q; ++q)
         if (*q == '/' && q[1]) ups++;

@@ -96,7 +96,22 @@ static void status_section(view_state *v)
         vg_text_disabled("(showing the last good material)");
     }
     if (v->panel_error[0]) vg_text_colored(ERR_R, ERR_G, ERR_B, "panel: %s", v->panel_error);
-    if (v->message[0]) vg_text_wrapped("%s", v->message);
+}
+
+/* Passing messages (screenshot written, saved, mesh errors) in a status line at the bottom, so
+ * they never move the panel's widgets under the cursor. */
+void view_status_line(view_state *v, double now)
+{
+    if (!v->message[0]) return;
+    if (v->message_at == 0) v->message_at = now;
+    if (now - v->message_at > 6.0) {
+        v->message[0] = '\0';
+        v->message_at = 0;
+        return;
+    }
+    float h = v->swap.extent.height ? (float)v->swap.extent.height : 720.0f;
+    if (vg_begin_overlay("##status", 8, h - 8, 0.75f)) vg_text("%s", v->message);
+    vg_end();
 }
 
 static void view_section(view_state *v)

@@ -169,7 +169,8 @@ nacre_result view_material_copy(const nacre_material *m, const char *dir, const 
                                 nacre_material **out, nacre_error *err);
 /* The directory of `path` ("." when it has none); malloc'd. */
 char *view_dirname(const char *path);
-/* `path` relative to directory `dir` if both resolve, else `path` made absolute, else `path`. */
+/* `path` relative to directory `dir` if both resolve and share more than the root, else `path`
+ * made absolute, else `path` as given. */
 char *view_relative_path(const char *path, const char *dir);
 
 /* ---- the beating heart (pulse.c) ---------------------------------------------------- */
@@ -239,6 +240,7 @@ typedef struct view_state {
 
     char save_path[VIEW_PATH_MAX];
     char message[VIEW_PATH_MAX + 128];
+    double message_at;             /* when it was first shown (0: not yet) */
     char path_bufs[NACRE_MAX_LAYERS][3][512];
     bool shot, window_shot;
     unsigned frames;
@@ -246,6 +248,7 @@ typedef struct view_state {
 
 /* Builds the panel (between vg_new_frame and vg_render). */
 void view_panel(view_state *v);
+void view_status_line(view_state *v, double now);
 /* Material edits the panel makes go through these. */
 void view_material_changed(view_state *v);        /* rebuild the renderer from v->edit */
 bool view_layer_insert(view_state *v, int at);    /* a default layer at index `at` */

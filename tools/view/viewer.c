@@ -19,6 +19,7 @@
 static const double POLL_S = 0.25;      /* material and texture mtimes, four times a second */
 static const double FRAME_S = 1.0 / 60; /* the cap while animating or dragging */
 static const double RESIZE_SETTLE_S = 0.15;
+#define PANEL_NAME "panel edit"  /* what errors in the panel's edits are reported against */
 
 /* Signals: Ctrl-C / SIGTERM quit cleanly, SIGUSR1 takes a screenshot (scripted tests). */
 static volatile sig_atomic_t g_quit, g_shot;
@@ -44,6 +45,16 @@ void view_log(const char *fmt, ...)
 }
 
 static void copy_str(char *dst, size_t n, const char *src) { snprintf(dst, n, "%s", src ? src : ""); }
+
+static void set_message(view_state *v, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void set_message(view_state *v, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(v->message, sizeof v->message, fmt, ap);
+    va_end(ap);
+    v->message_at = 0; /* the status line stamps it when first drawn */
+}
 
 static const char *base_name(const char *p)
 {
@@ -79,6 +90,7 @@ static bool load_material(view_state *v)
         if (!v->edit) view_watch_set(&v->watch, v->material_path, NULL);
         return false;
     }
+    if (v->edit_dirty) set_message(v, "%s changed on disk: it replaces the panel's unsaved edits", base_name(v->material_path));
     nacre_material_destroy(v->edit);
     v->edit = m;
     v->edit_dirty = false;
@@ -118,7 +130,8 @@ void view_material_changed(view_state *v)
 /* What is drawn: the edit with the display-only solo/hide applied (never saved). */
 static nacre_result shown_material(view_state *v, nacre_material **out, nacre_error *err)
 {
-    nacre_result r = view_material_copy(v->edit, v->material_dir, v->want_origin == VIEW_FROM_PANEL ? "panel edit" : v->material_path, out, err);
+    nacre_result r = view_material_copy(v->edit, v->material_dir, v->want_origin == VIEW_FROM_PANEL ? PANEL_NAME : v->material_path,
+                                        out, err);
     if (r != NACRE_OK) return r;
     nacre_material *m = *out;
     for (int k = 0; k < m->layer_count; ++k) {
@@ -178,15 +191,15 @@ bool view_save_as(view_state *v, const char *path)
 {
     nacre_error err = {0};
     if (!path || !*path) {
-        snprintf(v->message, sizeof v->message, "save as: no file name");
+        set_message(v, "save as: no file name");
         return false;
     }
     if (view_material_save(v->edit, path, &err) != NACRE_OK) {
-        snprintf(v->message, sizeof v->message, "save as failed: %s", err.message);
+        set_message(v, "save as failed: %s", err.message);
         fprintf(stderr, "nacre: view: %s\n", v->message);
         return false;
     }
-    snprintf(v->message, sizeof v->message, "saved %s", path);
+    set_message(v, "saved %s", path);
     view_log("saved %s", path);
     /* Like an editor's save as: from now on the viewer follows the new file. */
     char *dir = view_dirname(path);
@@ -211,14 +224,14 @@ bool view_set_mesh(view_state *v, const char *name)
     nacre_result r = nacre_mesh_is_builtin(name) ? nacre_mesh_create_builtin(name, &mesh, &err)
                                                  : nacre_mesh_load(name, &mesh, &err);
     if (r != NACRE_OK) {
-        snprintf(v->message, sizeof v->message, "mesh: %s", err.message);
+        set_message(v, "mesh: %s", err.message);
         fprintf(stderr, "nacre: view: %s\n", v->message);
         return false;
     }
     nacre_vertex *pulse = malloc(sizeof *pulse * mesh->vertex_count);
     if (!pulse) {
         nacre_mesh_destroy(mesh);
-        snprintf(v->message, sizeof v->message, "mesh: out of memory");
+        set_message(v, "mesh: out of memory");
         return false;
     }
     nacre_mesh_destroy(v->mesh);
@@ -265,8 +278,20 @@ static void rebuild_renderer(view_state *v)
     }
     nacre_material_destroy(m);
     if (r != NACRE_OK) {
-        if (v->want_origin == VIEW_FROM_FILE) set_file_error(v, err.message);
-        else copy_str(v->panel_error, sizeof v->panel_error, err.message);
+        if (v->want_origin == VIEW_FROM_FILE) {
+            set_file_error(v, err.message);
+        } else {
+            /* The panel's edit was checked as generated JSON, whose line:col mean nothing to the
+             * user: keep the reason only. */
+            const char *msg = err.message, *pre = PANEL_NAME ":";
+            if (!strncmp(msg, pre, strlen(pre))) {
+                const char *p = msg + strlen(pre);
+                while ((*p >= '0' && *p <= '9') || *p == ':') ++p;
+                msg = *p == ' ' ? p + 1 : msg;
+            }
+            copy_str(v->panel_error, sizeof v->panel_error, msg);
+            fprintf(stderr, "nacre: view: panel edit: %s\n", msg);
+        }
         return;
     }
     if (v->want_origin == VIEW_FROM_PANEL) v->panel_error[0] = '\0';
@@ -419,11 +444,11 @@ static void engine_shot(view_state *v)
         path = name;
     }
     nacre_error err = {0};
-    if (!v->renderer || !v->have_frame) snprintf(v->message, sizeof v->message, "screenshot: nothing rendered yet");
+    if (!v->renderer || !v->have_frame) set_message(v, "screenshot: nothing rendered yet");
     else if (view_screenshot_engine(v->renderer, path, &err) != NACRE_OK)
-        snprintf(v->message, sizeof v->message, "screenshot failed: %s", err.message);
+        set_message(v, "screenshot failed: %s", err.message);
     else {
-        snprintf(v->message, sizeof v->message, "screenshot %s", path);
+        set_message(v, "screenshot %s", path);
         view_log("screenshot %s", path);
         return;
     }
@@ -440,10 +465,10 @@ static void write_window_shot(view_state *v, nacre_image *img)
     }
     nacre_error err = {0};
     if (nacre_image_write(path, img, &err) != NACRE_OK) {
-        snprintf(v->message, sizeof v->message, "window screenshot failed: %s", err.message);
+        set_message(v, "window screenshot failed: %s", err.message);
         fprintf(stderr, "nacre: view: %s\n", v->message);
     } else {
-        snprintf(v->message, sizeof v->message, "window screenshot %s", path);
+        set_message(v, "window screenshot %s", path);
         view_log("window screenshot %s", path);
     }
 }
@@ -480,7 +505,7 @@ static int frame_loop(view_state *v)
     bool announced = false;
     for (;;) {
         bool busy = v->beat || v->need_render || v->want_renderer || v->ui_frames > 0 || v->shot ||
-                    v->window_shot || v->size_changed_at > 0;
+                    v->window_shot || v->size_changed_at > 0 || (v->message[0] && now_s() - v->message_at > 6.5);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
         double now = now_s();
@@ -520,7 +545,7 @@ static int frame_loop(view_state *v)
             if (!o->frames) glfwWaitEventsTimeout(POLL_S);
             continue;
         }
-        if (fw != last_w || fh != last_h || v->swap.stale || !swap_ok) {
+        if (fw != last_w || fh != last_h || v->swap.stale || !swap_ok) { /* also the first frame */
             nacre_error err = {0};
             if (view_swap_resize(&v->swap, (uint32_t)fw, (uint32_t)fh, &swap_ok, &err) != NACRE_OK) {
                 cli_error("view: %s", err.message);
@@ -543,6 +568,7 @@ static int frame_loop(view_state *v)
         if (v->ui) {
             vg_new_frame();
             if (v->panel_visible) view_panel(v);
+            view_status_line(v, now);
             vg_render();
         }
         if (v->want_renderer) rebuild_renderer(v);
@@ -677,13 +703,6 @@ int view_run(const view_opts *o)
         goto done;
     }
     if (view_swap_create(&v->swap, v->ctx, o->frames > 0, &err) != NACRE_OK) {
-        cli_error("view: %s", err.message);
-        goto done;
-    }
-    int fw, fh;
-    bool ok = false;
-    fb_size(v, &fw, &fh);
-    if (view_swap_resize(&v->swap, (uint32_t)fw, (uint32_t)fh, &ok, &err) != NACRE_OK) {
         cli_error("view: %s", err.message);
         goto done;
     }
