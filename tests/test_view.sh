@@ -121,12 +121,22 @@ EOF
   shoot s0; ref r0
   check "start: = nacre render" "$CMP" same "$T/s0.png" "$T/r0.png" $SAME_RMSE $SAME_MAX
 
+  # Idle, the viewer sleeps: under a quarter of a core over two seconds (it wakes 4 times a
+  # second to stat the files). A spinning loop would use all of one.
+  cpu_ticks() { awk '{print $14 + $15}' "/proc/$VPID/stat"; }
+  if [ -r "/proc/$VPID/stat" ]; then
+    sleep 0.5; c0=$(cpu_ticks); sleep 2; c1=$(cpu_ticks)
+    tps=$(getconf CLK_TCK)
+    echo "idle: $((c1 - c0)) CPU ticks in 2 s ($tps per second)"
+    [ $((c1 - c0)) -lt $((tps / 2)) ] && ok || bad "idle viewer used $((c1 - c0)) ticks of CPU in 2 s"
+  fi
+
   # 1. The material changes: picked up, the screenshot changes to the new material.
-  sleep 0.05
-  t0=$(date +%s.%N)
+  t0=${EPOCHREALTIME:-0}
   write_material "[0.2, 0.5, 0.9]"
   if wait_count "reloaded" "$T/log" 1 10; then ok; else bad "material edit not picked up"; fi
-  echo "material edit picked up after $(echo "$(date +%s.%N) - $t0" | bc 2>/dev/null || echo '?') s"
+  t1=${EPOCHREALTIME:-0}
+  echo "material edit picked up after $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s"
   shoot s1; ref r1
   check "edit: screenshot changed" "$CMP" differ "$T/s1.png" "$T/s0.png" 0.005
   check "edit: = nacre render of the new file" "$CMP" same "$T/s1.png" "$T/r1.png" $SAME_RMSE $SAME_MAX

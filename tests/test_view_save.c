@@ -199,6 +199,18 @@ static void test_edits(void)
     snprintf(bad, sizeof bad, "%s/no/such/dir/x.json", scratch);
     CHECK(view_material_save(m, bad, &err) == NACRE_ERROR_IO);
     CHECK_STR_CONTAINS(err.message, "no/such/dir/x.json");
+    /* An invalid material (a missing texture, as a panel edit can make) is not written. */
+    char gone[4200];
+    snprintf(gone, sizeof gone, "%s/invalid.json", scratch);
+    remove(gone);
+    free(m->layers[0].base_path);
+    m->layers[0].base_path = strdup("/no/such/texture.png");
+    CHECK(view_material_save(m, gone, &err) == NACRE_ERROR_PARSE);
+    CHECK_STR_CONTAINS(err.message, "not saved");
+    CHECK_STR_CONTAINS(err.message, "cannot read texture");
+    struct stat st;
+    CHECK(stat(gone, &st) != 0);
+    CHECK(!tmp_left(scratch));
     nacre_material_destroy(m);
 }
 

@@ -10,8 +10,7 @@ endif()
 # The C parts are one static library so tests can link the material writer alone.
 add_library(nacre_view_core STATIC view/material_write.c)
 target_link_libraries(nacre_view_core PUBLIC nacre_core m)
-target_include_directories(nacre_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view
-                           PRIVATE ${Vulkan_INCLUDE_DIRS})
+target_include_directories(nacre_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view ${Vulkan_INCLUDE_DIRS})
 target_compile_options(nacre_view_core PRIVATE ${NACRE_WARNINGS})
 
 # The ImGui island: the only C++ of the viewer.

@@ -265,8 +265,20 @@ nacre_result view_material_save(const nacre_material *m, const char *path, nacre
     snprintf(comment, sizeof comment, "%s - written by nacre view%s%s", path, m->path ? " from " : "",
              m->path ? m->path : "");
     char *json = dir ? view_material_to_json(m, dir, comment) : NULL;
+    if (!json) {
+        free(dir);
+        return fail(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
+    }
+    /* Only what the parser accepts is written (a panel edit may name a missing texture). */
+    nacre_material *check = NULL;
+    nacre_error perr = {0};
+    nacre_result pr = nacre_material_parse(json, strlen(json), path, dir, &check, &perr);
+    nacre_material_destroy(check);
     free(dir);
-    if (!json) return fail(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
+    if (pr != NACRE_OK) {
+        free(json);
+        return fail(err, pr, "%s: not saved, the material is not valid: %s", path, perr.message);
+    }
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid());
     FILE *f = fopen(tmp, "wb");

@@ -161,7 +161,8 @@ void view_watch_free(view_watch *w);
 /* The material as a file in the format of docs/materials.md. Texture paths are written relative
  * to `dir` when they can be (else absolute). Returns a malloc'd string, NULL on out of memory. */
 char *view_material_to_json(const nacre_material *m, const char *dir, const char *comment);
-/* Writes it to `path` atomically (temp file in the same directory, then rename). */
+/* Writes it to `path` atomically (temp file in the same directory, then rename), after checking
+ * that the parser accepts the text (else nothing is written and err says why). */
 nacre_result view_material_save(const nacre_material *m, const char *path, nacre_error *err);
 /* A deep copy, through the same JSON and the engine's own parser, so it is validated exactly as a
  * file would be; `dir` resolves its texture paths. Errors name `name`. */
@@ -226,6 +227,7 @@ typedef struct view_state {
     nacre_renderer *renderer;
     bool want_renderer;            /* material, mesh, size or display changed */
     view_origin want_origin;
+    double next_rebuild;           /* throttles rebuilds from panel edits */
     double size_changed_at;
     bool need_render;              /* the engine must draw a frame */
     bool have_frame;

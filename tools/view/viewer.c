@@ -571,7 +571,13 @@ static int frame_loop(view_state *v)
             view_status_line(v, now);
             vg_render();
         }
-        if (v->want_renderer) rebuild_renderer(v);
+        /* Panel drags rebuild at most half the time, so the panel stays responsive on slow
+         * devices; reloads and scripted runs rebuild at once. */
+        if (v->want_renderer && (v->want_origin == VIEW_FROM_FILE || o->frames || now >= v->next_rebuild)) {
+            double t0 = now_s();
+            rebuild_renderer(v);
+            v->next_rebuild = now_s() + (now_s() - t0);
+        }
         if (v->beat && v->renderer) {
             view_pulse_apply(v->mesh, view_pulse_scale(now - v->beat_t0), v->pulse);
             nacre_renderer_update_vertices(v->renderer, v->pulse, v->mesh->vertex_count, NULL);
