@@ -260,7 +260,9 @@ static void perf_section(view_state *v)
     for (int i = 0; i < VIEW_FRAME_HISTORY; ++i)
         if (v->frame_ms[i] > 0) avg += v->frame_ms[i], n++, hi = v->frame_ms[i] > hi ? v->frame_ms[i] : hi;
     avg = n ? avg / (float)n : 0;
-    vg_text("frame %.1f ms avg (%.0f fps when busy)", avg, avg > 0 ? 1000.0 / avg : 0.0);
+    int last = (v->frame_i + VIEW_FRAME_HISTORY - 1) % VIEW_FRAME_HISTORY;
+    vg_text("frame %.1f ms, %.1f ms average of %d", v->frame_ms[last], avg, n);
+    vg_tooltip("the work per frame (events, panel, rebuilds, engine, copy, present), not idle time");
     vg_plot("##frames", v->frame_ms, VIEW_FRAME_HISTORY, v->frame_i, 0, hi * 1.1f, 40);
     vg_text("engine frame: GPU %.2f ms, CPU %.2f ms", v->last_gpu_ms, v->last_render_ms);
     vg_text("renderer built in %.0f ms; %u light-map update%s", v->create_ms, s->lightmap_updates,

@@ -590,7 +590,8 @@ static int frame_loop(view_state *v)
         if (v->renderer && v->have_frame) {
             nacre_vk_image_info info = nacre_renderer_vk_color(v->renderer);
             uint32_t layer = 0;
-            if (v->show_lightmap >= 0) {
+            /* The renderer may be older than the edit (a rebuild pending or failed). */
+            if (v->show_lightmap >= 0 && v->show_lightmap < nacre_renderer_stats(v->renderer)->layer_count) {
                 nacre_vk_image_info lm = nacre_renderer_vk_lightmaps(v->renderer);
                 if (lm.image) info = lm, layer = (uint32_t)v->show_lightmap;
             }
@@ -610,11 +611,11 @@ static int frame_loop(view_state *v)
             nacre_image_free(&shot);
             v->window_shot = false;
         }
+        /* Frame time: the work of this frame (events, panel, rebuild, engine, copy, present),
+         * not the idle wait before it. */
         double t = now_s();
-        if (v->last_present > 0) {
-            v->frame_ms[v->frame_i] = (float)((t - v->last_present) * 1e3);
-            v->frame_i = (v->frame_i + 1) % VIEW_FRAME_HISTORY;
-        }
+        v->frame_ms[v->frame_i] = (float)((t - now) * 1e3);
+        v->frame_i = (v->frame_i + 1) % VIEW_FRAME_HISTORY;
         v->last_present = t;
         if (v->ui_frames > 0) v->ui_frames--;
         v->frames++;
