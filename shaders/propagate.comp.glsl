@@ -21,6 +21,36 @@ float opacity_at(int j, vec2 uv, float lod_base, float lod_op)
     return sat(a * layers[j].opacity.x);
 }
 
+#ifndef NACRE_LM_F32
+/* Rounds to a half-float in fp32 so the store into the rgba16f light map is exact whatever
+ * rounding the device's conversion uses (Vulkan lets it round toward zero, as lavapipe does,
+ * which biased every step by -ulp/2: -2.2 % after 64 layers, docs/stability.md). The rounding is
+ * stochastic: the 13 dropped mantissa bits are compared with a per-texel, per-layer hash, so a
+ * value rounds up with probability equal to its fraction and the result is unbiased. Plain
+ * round-to-nearest would lose every blur increment below half an ulp, stalling slowly changing
+ * texels while the float reference moves on. Values outside the half normal range (below
+ * 6.1e-5: error below 3e-8) keep the device's conversion. */
+uint hash(uvec3 v)
+{
+    uint h = v.x * 0x8da6b343u ^ v.y * 0xd8163841u ^ v.z * 0xcb1ab31fu;
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    return h;
+}
+vec3 round_to_half(vec3 v, ivec2 p, int layer)
+{
+    uvec3 u = floatBitsToUint(v);
+    uint h = hash(uvec3(p, layer));
+    uvec3 dither = uvec3(h, h >> 13, h >> 19 ^ h << 7) & 0x1fffu;
+    uvec3 r = (u + dither) & ~0x1fffu;
+    bvec3 normal = bvec3(uvec3(greaterThanEqual(abs(v), vec3(6.103515625e-5))) & uvec3(lessThan(abs(v), vec3(65504.0))));
+    return mix(v, uintBitsToFloat(r), normal);
+}
+#else
+vec3 round_to_half(vec3 v, ivec2 p, int layer) { return v; }
+#endif
+
 void main()
 {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -46,5 +76,5 @@ void main()
     }
     vec3 E = acc.a > 0.0 ? acc.rgb / acc.a : vec3(0.0);
     bool covered = centre.a > 0.0;
-    imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(E * layers[j].tint.rgb, 1.0) : vec4(0.0));
+    imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint.rgb, p, pc.layer), 1.0) : vec4(0.0));
 }
