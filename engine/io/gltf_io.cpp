@@ -459,6 +459,25 @@ void check_glb_header(const std::string &path, long long file_size)
              file_size);
 }
 
+// External buffers are read through these: only regular files, so a URI naming a FIFO or a
+// device cannot hang the loader (tinygltf's own FileExists opens the file to test it).
+bool file_exists(const std::string &path, void *)
+{
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0;
+}
+
+bool read_regular_file(std::vector<unsigned char> *out, std::string *err, const std::string &path,
+                       void *user)
+{
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (err) *err += "buffer '" + path + "' is not a regular file\n";
+        return false;
+    }
+    return tinygltf::ReadWholeFile(out, err, path, user);
+}
+
 // Images are not needed for geometry; skipping them keeps a missing texture from failing a load.
 bool skip_image(tinygltf::Image *, const int, std::string *, std::string *, int, int,
                 const unsigned char *, int, void *)
@@ -480,6 +499,8 @@ void load(const char *cpath, Builder &b)
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
+    loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists, tinygltf::ExpandFilePath, read_regular_file,
+                                                tinygltf::WriteWholeFile, nullptr});
     std::string terr, twarn;
     bool ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
                   : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);

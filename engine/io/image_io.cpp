@@ -7,6 +7,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -507,6 +508,13 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const char *path, bool whole, cha
 {
     if (!path || !*path) {
         set_err(err, errlen, "no image path given");
+        return nullptr;
+    }
+    // Only regular files: OIIO would read /dev/zero forever and wait on a FIFO for a writer.
+    struct stat st;
+    if (::stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        set_err(err, errlen, "%s: cannot read image: %s", path,
+                S_ISDIR(st.st_mode) ? "it is a directory" : "not a regular file");
         return nullptr;
     }
     if (!png_precheck(path, whole, err, errlen) || !exr_precheck(path, err, errlen)) return nullptr;

@@ -10,11 +10,13 @@
  */
 #include "nacre/mesh.h"
 
+#include <fcntl.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "error.h"
 #include "io.h"
@@ -478,9 +480,10 @@ nacre_result nacre_mesh_load(const char *path, nacre_mesh **out, nacre_error *er
     if (!out) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_mesh_load: out is NULL");
     *out = NULL;
     if (!path || !*path) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no mesh path given");
-    FILE *f = fopen(path, "rb");
-    if (!f) return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot open the mesh file", path);
-    fclose(f);
+    /* O_NONBLOCK: a FIFO opens at once (the loader then refuses it) instead of waiting. */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot open the mesh file", path);
+    close(fd);
 
     char msg[NACRE_ERROR_MESSAGE_MAX];
     nacre_io_mesh io;
