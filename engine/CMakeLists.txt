@@ -25,7 +25,8 @@ add_library(nacre STATIC
   src/renderer.c
   src/passes.c
   src/stats.c
-  src/camera.c)
+  src/camera.c
+  src/peak.c)   # the fetch-rate probe (nacre/bench.h)
 add_dependencies(nacre nacre_shaders)
 target_include_directories(nacre
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -2,8 +2,9 @@
 # it; each result is a C array header the engine embeds, so the binary runs from anywhere.
 set(NACRE_SHADERS
   lightmap.vert lightmap.frag dilate.comp propagate.comp
-  mesh.vert composite.frag gbuffer.frag composite.comp)
-set(NACRE_SHADER_INCLUDES shared.h poisson.h common.glsl poisson.glsl layers.glsl surface.glsl)
+  mesh.vert composite.frag gbuffer.frag composite.comp
+  peak.vert peak.frag peak.comp)   # the fetch-rate probe of nacre bench --peak (engine/src/peak.c)
+set(NACRE_SHADER_INCLUDES shared.h poisson.h common.glsl poisson.glsl layers.glsl surface.glsl peak.glsl)
 set(NACRE_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${NACRE_SPV_DIR})
 set(NACRE_SPV_HEADERS)
@@ -26,7 +27,9 @@ endforeach()
 # of the light maps (a format qualifier is part of the SPIR-V type). NAME SOURCE DEFINE.
 set(NACRE_SHADER_VARIANTS
   "dilate_f32_comp dilate.comp NACRE_LM_F32"
-  "propagate_f32_comp propagate.comp NACRE_LM_F32")
+  "propagate_f32_comp propagate.comp NACRE_LM_F32"
+  "peak_hi_comp peak.comp NACRE_PEAK_HI"
+  "peak_hi_frag peak.frag NACRE_PEAK_HI")
 foreach(v ${NACRE_SHADER_VARIANTS})
   separate_arguments(parts UNIX_COMMAND "${v}")
   list(GET parts 0 var)

@@ -1,0 +1,33 @@
+/* The bilinear fetch-rate probe (engine/src/peak.c, `nacre bench --peak`): nothing but fetches,
+ * unrolled, summed so that none is dead code. Two variants differ only in the fetch count, so
+ * the difference of their times is the cost of the extra fetches alone. */
+#ifndef NACRE_PEAK_GLSL
+#define NACRE_PEAK_GLSL
+#extension GL_EXT_control_flow_attributes : require
+
+layout(set = 0, binding = 0) uniform sampler2DArray peak_tex;
+/* xy: 1 / texture size (one texel per pixel), z: array layers in use. */
+layout(push_constant) uniform PeakPush { vec4 scale; } peak_pc;
+
+#ifdef NACRE_PEAK_HI
+const int PEAK_FETCHES = 64;
+#else
+const int PEAK_FETCHES = 16;
+#endif
+
+vec4 peak_fetch(vec2 pixel)
+{
+    vec2 uv = pixel * peak_pc.scale.xy;
+    vec4 acc = vec4(0.0);
+    /* A golden-angle spiral within 4 texels, at fractional positions so that every fetch
+     * filters four texels: the footprint of a small Poisson disc. Layers cycle, as the
+     * composite reads a different array layer per material layer. */
+    [[unroll]] for (int i = 0; i < PEAK_FETCHES; ++i) {
+        float a = float(i) * 2.39996323;
+        float r = 0.37 + 3.6 * sqrt((float(i) + 0.5) / float(PEAK_FETCHES));
+        vec2 o = r * vec2(cos(a), sin(a)) * peak_pc.scale.xy;
+        acc += textureLod(peak_tex, vec3(uv + o, float(i & 3)), 0.0);
+    }
+    return acc * (1.0 / float(PEAK_FETCHES));
+}
+#endif

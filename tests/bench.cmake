@@ -1,0 +1,14 @@
+# nacre bench: its CPU parts (metrics, fetch model, layer family), and the quick sweep end to
+# end with its CSV checked (the CI smoke test; it needs `nacre bench`, built with nacre_ref).
+set(NACRE_BENCH_DIR ${PROJECT_SOURCE_DIR}/tools/bench)
+nacre_add_test(NAME test_bench_metrics CPU SOURCES test_bench_metrics.c
+  ${NACRE_BENCH_DIR}/metrics.c ${NACRE_BENCH_DIR}/fetches.c ${NACRE_BENCH_DIR}/family.c)
+target_include_directories(test_bench_metrics PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+if(TARGET nacre_ref)
+  add_executable(test_bench_csv test_bench_csv.c)
+  target_link_libraries(test_bench_csv PRIVATE nacre_testlib)
+  target_compile_options(test_bench_csv PRIVATE ${NACRE_WARNINGS})
+  add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh $<TARGET_FILE:nacre_cli>
+           $<TARGET_FILE:test_bench_csv> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_quick PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 600)
+endif()

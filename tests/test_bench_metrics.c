@@ -1,0 +1,210 @@
+/* nacre bench's CPU parts: the error metrics (RMSE, PSNR, SSIM over covered pixels), the fetch
+ * model against hand counts of the shader loops, and the generated layer family. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench/bench.h"
+#include "testlib.h"
+
+static nacre_image make(int w, int h, float r, float g, float b)
+{
+    nacre_image img = {w, h, calloc((size_t)w * h * 4, sizeof(float))};
+    for (int i = 0; i < w * h; ++i) {
+        float *p = img.rgba + 4 * i;
+        p[0] = r, p[1] = g, p[2] = b, p[3] = 1;
+    }
+    return img;
+}
+
+/* A textured image: smooth stripes, so SSIM has structure to compare. */
+static nacre_image stripes(int w, int h, double phase)
+{
+    nacre_image img = make(w, h, 0, 0, 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float v = (float)(0.3 + 0.25 * sin(0.5 * x + phase) * cos(0.3 * y));
+            float *p = img.rgba + 4 * ((size_t)y * w + x);
+            p[0] = v, p[1] = v * 0.8f, p[2] = v * 0.6f;
+        }
+    return img;
+}
+
+static void test_identical_and_offset(void)
+{
+    nacre_image a = stripes(40, 32, 0), b = stripes(40, 32, 0);
+    bench_error e;
+    CHECK(bench_compare(&a, &b, &e));
+    CHECK_NEAR(e.rmse, 0, 1e-12);
+    CHECK_NEAR(e.psnr_db, 200, 1e-9); /* identical: the cap, finite */
+    CHECK_NEAR(e.ssim, 1, 1e-9);
+    CHECK(e.covered == 40 * 32);
+    /* A constant offset of 0.01 on every channel: RMSE 0.01, PSNR 40 dB exactly. */
+    for (int i = 0; i < 40 * 32; ++i)
+        for (int c = 0; c < 3; ++c) b.rgba[4 * i + c] += 0.01f;
+    CHECK(bench_compare(&b, &a, &e));
+    CHECK_NEAR(e.rmse, 0.01, 1e-6);
+    CHECK_NEAR(e.psnr_db, 40, 1e-3);
+    CHECK_NEAR(e.max_abs, 0.01, 1e-6);
+    CHECK(e.ssim < 1 && e.ssim > 0.95); /* same structure, slightly brighter */
+    nacre_image_free(&a), nacre_image_free(&b);
+}
+
+static void test_coverage(void)
+{
+    /* Pixels neither image covers do not count, however different they are. */
+    nacre_image a = make(32, 32, 0.5f, 0.5f, 0.5f), b = make(32, 32, 0.5f, 0.5f, 0.5f);
+    for (int i = 0; i < 32 * 16; ++i) {
+        a.rgba[4 * i + 3] = b.rgba[4 * i + 3] = 0;
+        a.rgba[4 * i] = 7;
+    }
+    bench_error e;
+    CHECK(bench_compare(&a, &b, &e));
+    CHECK(e.covered == 32 * 16);
+    CHECK_NEAR(e.rmse, 0, 1e-12);
+    /* A pixel covered in one image only counts. */
+    a.rgba[3] = 1;
+    CHECK(bench_compare(&a, &b, &e));
+    CHECK(e.covered == 32 * 16 + 1);
+    CHECK(e.rmse > 0.1);
+    /* Nothing covered: no numbers (not a perfect score). */
+    for (int i = 0; i < 32 * 32; ++i) a.rgba[4 * i + 3] = b.rgba[4 * i + 3] = 0;
+    CHECK(!bench_compare(&a, &b, &e));
+    CHECK(isnan(e.rmse));
+    nacre_image_free(&a), nacre_image_free(&b);
+}
+
+static void test_nonfinite_and_size(void)
+{
+    nacre_image a = make(16, 16, 0.2f, 0.2f, 0.2f), b = make(16, 16, 0.2f, 0.2f, 0.2f), c = make(8, 8, 0, 0, 0);
+    a.rgba[0] = NAN;
+    bench_error e;
+    CHECK(bench_compare(&a, &b, &e));
+    CHECK(isfinite(e.rmse) && e.rmse > 1); /* a NaN is a large error, never a hidden one */
+    CHECK(!bench_compare(&a, &c, &e));
+    nacre_image_free(&a), nacre_image_free(&b), nacre_image_free(&c);
+}
+
+static void test_ssim_orders_damage(void)
+{
+    nacre_image ref = stripes(48, 48, 0), shifted = stripes(48, 48, 0.6), flat = make(48, 48, 0.3f, 0.24f, 0.18f);
+    bench_error e1, e2;
+    CHECK(bench_compare(&shifted, &ref, &e1));
+    CHECK(bench_compare(&flat, &ref, &e2));
+    CHECK(e1.ssim < 0.99);
+    CHECK_MSG(e2.ssim < e1.ssim, "flat %.4f should be worse than shifted %.4f", e2.ssim, e1.ssim);
+    /* Under 11 pixels there is no full window: no SSIM rather than a made-up one. */
+    float tiny[100] = {0};
+    CHECK(isnan(bench_ssim_luma(tiny, tiny, NULL, 10, 10)));
+    nacre_image_free(&ref), nacre_image_free(&shifted), nacre_image_free(&flat);
+}
+
+/* A two-layer material like heart.json, by hand. */
+static nacre_material *two_layers(void)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    m->layers[0].base_source = NACRE_SOURCE_MAP;
+    m->layers[0].base_path = strdup("b0.png");
+    m->layers[0].opacity_source = NACRE_SOURCE_BASE_ALPHA;
+    m->layers[0].normal_path = strdup("n0.png");
+    m->layers[1].base_source = NACRE_SOURCE_MAP;
+    m->layers[1].base_path = strdup("b1.png");
+    m->layers[1].depth_m = 0.003f;
+    m->layers[1].blur = 0.35f;
+    m->taps = 12;
+    m->lightmap_size = 512;
+    return m;
+}
+
+static void test_fetch_model(void)
+{
+    nacre_material *m = two_layers();
+    /* Light-map mode: layer 0 = base (no blur at depth 0) + normal, layer 1 = base centre + 12
+     * taps; one light-map read per layer. */
+    bench_fetches f = bench_composite_fetches(m);
+    CHECK_NEAR(f.rgba8, 1 + 1 + 13, 1e-12);
+    CHECK_NEAR(f.rgba16f, 2, 1e-12);
+    /* normal-taps: the inner light is 13 taps of the outer normal map instead. */
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    f = bench_composite_fetches(m);
+    CHECK_NEAR(f.rgba8, 15 + 13, 1e-12);
+    CHECK_NEAR(f.rgba16f, 0, 1e-12);
+    /* blurred-normal: one coarse sample. */
+    m->lighting = NACRE_LIGHTING_BLURRED_NORMAL;
+    f = bench_composite_fetches(m);
+    CHECK_NEAR(f.rgba8, 16, 1e-12);
+    /* taps = 1 is the centre alone; an opacity map adds one sample; an inner normal map one. */
+    m->lighting = NACRE_LIGHTING_LIGHTMAP;
+    m->taps = 1;
+    m->layers[1].opacity_source = NACRE_SOURCE_MAP;
+    m->layers[1].opacity_path = strdup("o1.png");
+    m->layers[1].normal_path = strdup("n1.png");
+    f = bench_composite_fetches(m);
+    CHECK_NEAR(f.rgba8, 2 + 1 + 1 + 1, 1e-12);
+    /* Propagation: one pass for layer 1 over 512^2 texels, centre + 1 (taps = 1 gives 0 disc
+     * taps), light map and layer 0's base alpha at each; plus the stretch map when used. */
+    bench_fetches p = bench_propagate_fetches(m, false);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0, 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0, 1e-6);
+    m->taps = 8;
+    p = bench_propagate_fetches(m, true);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 10, 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 9, 1e-6);
+    m->interlayer_shadowing = false;
+    CHECK_NEAR(bench_propagate_fetches(m, false).rgba8, 0, 1e-12);
+    m->lighting = NACRE_LIGHTING_BLURRED_NORMAL;
+    CHECK_NEAR(bench_propagate_fetches(m, false).rgba16f, 0, 1e-12);
+    /* Time at the peak: 1e9 fetches per second each. */
+    CHECK_NEAR(bench_fetch_ms((bench_fetches){2, 3}, 1e6, 1e9, 1e9), 5.0, 1e-9);
+    CHECK(isnan(bench_fetch_ms((bench_fetches){2, 3}, 1e6, 0, 1e9)));
+    nacre_material_destroy(m);
+}
+
+static void test_family(void)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", nt_src("materials/textures"));
+    static const int L[] = {1, 2, 4, 8, 16, 32, 64};
+    double per_layer = -1;
+    for (size_t i = 0; i < sizeof L / sizeof L[0]; ++i) {
+        nacre_material *m = bench_family_create(L[i], dir);
+        CHECK(m != NULL);
+        if (!m) continue;
+        CHECK(m->layer_count == L[i]);
+        CHECK_STR_CONTAINS(m->name, "family-");
+        double keep = 1;
+        for (int k = 0; k < m->layer_count; ++k) {
+            const nacre_layer *l = &m->layers[k];
+            FILE *f = fopen(l->base_path, "rb");
+            CHECK_MSG(f != NULL, "family texture %s", l->base_path);
+            if (f) fclose(f);
+            if (k < m->layer_count - 1) keep *= 1 - l->opacity;
+        }
+        /* The stack never falls under the early exit's 1/1024 before its floor. */
+        CHECK_MSG(keep > 1.0 / 1024, "%d layers keep %.5f", L[i], keep);
+        CHECK_NEAR(m->layers[m->layer_count - 1].opacity, 1, 0);
+        /* Every added layer adds the same fetches (the point of the family). */
+        if (L[i] >= 2) {
+            nacre_material *prev = bench_family_create(L[i] / 2 > 1 ? L[i] / 2 : 1, dir);
+            double d = bench_composite_fetches(m).rgba8 - bench_composite_fetches(prev).rgba8;
+            double per = d / (L[i] - prev->layer_count);
+            if (L[i] > 2) CHECK_NEAR(per, per_layer, 1e-9);
+            per_layer = per;
+            nacre_material_destroy(prev);
+        }
+        nacre_material_destroy(m);
+    }
+    CHECK_NEAR(per_layer, 13, 1e-9); /* 12 taps + centre of the base map */
+}
+
+int main(void)
+{
+    test_identical_and_offset();
+    test_coverage();
+    test_nonfinite_and_size();
+    test_ssim_orders_damage();
+    test_fetch_model();
+    test_family();
+    return nt_finish("bench_metrics");
+}

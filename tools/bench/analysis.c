@@ -1,0 +1,362 @@
+/* What the sweep means: Pareto fronts of error against time, the recommended default, the
+ * layer-count sweep against its fetch-bound minimum, and the targets of docs/performance.md,
+ * each reported as measured (met, or missed by how much). Written as Markdown. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench.h"
+
+static bool usable(const bench_point *p) { return p->ok && isfinite(p->frame_ms) && isfinite(p->rmse); }
+
+void bench_mark_pareto(bench_point *pts, int n)
+{
+    /* Per material and size, over the grid: no other point is at most as slow and at most as
+     * wrong while strictly better in one. */
+    for (int i = 0; i < n; ++i) {
+        bench_point *p = &pts[i];
+        p->pareto = false;
+        if (p->set.group != BENCH_GRID || !usable(p)) continue;
+        bool dominated = false;
+        for (int j = 0; j < n && !dominated; ++j) {
+            const bench_point *q = &pts[j];
+            if (j == i || q->set.group != BENCH_GRID || !usable(q) || q->set.material != p->set.material ||
+                q->set.size != p->set.size)
+                continue;
+            if (q->frame_ms <= p->frame_ms && q->rmse <= p->rmse && (q->frame_ms < p->frame_ms || q->rmse < p->rmse))
+                dominated = true;
+        }
+        p->pareto = !dominated;
+    }
+}
+
+static void setting_text(const bench_setting *s, char *buf, size_t len)
+{
+    char lm[32] = "";
+    if (s->lighting == NACRE_LIGHTING_LIGHTMAP)
+        snprintf(lm, sizeof lm, ", lm %d%s", s->lm_size, s->precision == NACRE_LIGHTMAP_FLOAT ? " f32" : "");
+    snprintf(buf, len, "%s, %d taps%s", nacre_lighting_name(s->lighting), s->taps, lm);
+}
+
+static const bench_point *find(const bench_point *pts, int n, int material, int size, bool (*pred)(const bench_point *))
+{
+    for (int i = 0; i < n; ++i)
+        if (pts[i].set.material == material && pts[i].set.size == size && pts[i].set.group == BENCH_GRID &&
+            usable(&pts[i]) && pred(&pts[i]))
+            return &pts[i];
+    return NULL;
+}
+static bool is_highest(const bench_point *p) { return p->set.is_highest; }
+static bool is_own(const bench_point *p) { return p->set.is_own; }
+
+static const char *met(bool ok) { return ok ? "**met**" : "**missed**"; }
+
+/* A grid setting (mode, taps, light-map size) measured on every material at `size`. */
+typedef struct candidate {
+    bench_setting s;
+    double worst_loss_db, mean_ratio;
+    int found;
+} candidate;
+
+static bool same_knobs(const bench_setting *a, const bench_setting *b)
+{
+    return a->lighting == b->lighting && a->taps == b->taps && a->lm_size == b->lm_size && a->precision == b->precision &&
+           a->path == b->path;
+}
+
+static void materials_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
+                              int size, candidate *best)
+{
+    fprintf(f, "\n## Sample materials at %dx%d\n\n", size, size);
+    fprintf(f, "Frame = steady frame with a fixed light (the composite; light maps are not recomputed). "
+               "Errors against the reference of the same view.\n\n");
+    fprintf(f, "| material | setting | frame ms | PSNR dB | SSIM | RMSE | light moving ms |\n|---|---|---:|---:|---:|---:|---:|\n");
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
+        const bench_point *rows[2] = {hi, own};
+        const char *what[2] = {"highest", "own file"};
+        for (int r = 0; r < 2; ++r) {
+            if (!rows[r]) continue;
+            char st[96];
+            setting_text(&rows[r]->set, st, sizeof st);
+            fprintf(f, "| %s | %s: %s | %.2f | %.2f | %.4f | %.5f | %.2f |\n", names[mi], what[r], st, rows[r]->frame_ms,
+                    rows[r]->psnr_db, rows[r]->ssim, rows[r]->rmse, rows[r]->moving_frame_ms);
+        }
+    }
+    fprintf(f, "\n### Pareto fronts (frame ms against RMSE)\n\n");
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        fprintf(f, "- **%s**:", names[mi]);
+        /* Fronts listed fastest first. */
+        double last = -1;
+        for (;;) {
+            const bench_point *next = NULL;
+            for (int i = 0; i < n; ++i)
+                if (pts[i].pareto && pts[i].set.material == mi && pts[i].set.size == size && pts[i].frame_ms > last &&
+                    (!next || pts[i].frame_ms < next->frame_ms))
+                    next = &pts[i];
+            if (!next) break;
+            char st[96];
+            setting_text(&next->set, st, sizeof st);
+            fprintf(f, " %s (%.1f ms, %.1f dB);", st, next->frame_ms, next->psnr_db);
+            last = next->frame_ms;
+        }
+        fprintf(f, "\n");
+    }
+
+    /* The recommended default: the setting within 1 dB of the highest on every material at
+     * the lowest mean cost relative to the highest; if none is, the one losing least. */
+    candidate c[256];
+    int nc = 0;
+    for (int i = 0; i < n && nc < 256; ++i) {
+        const bench_point *p = &pts[i];
+        if (p->set.group != BENCH_GRID || p->set.size != size || !usable(p)) continue;
+        int k;
+        for (k = 0; k < nc; ++k)
+            if (same_knobs(&c[k].s, &p->set)) break;
+        if (k == nc) c[nc++] = (candidate){.s = p->set};
+    }
+    int pick = -1;
+    for (int k = 0; k < nc; ++k) {
+        double worst = -1e9, ratio = 0;
+        int found = 0;
+        for (int mi = 0; mi < cfg->material_count; ++mi) {
+            const bench_point *hi = find(pts, n, mi, size, is_highest);
+            for (int i = 0; i < n && hi; ++i) {
+                const bench_point *p = &pts[i];
+                if (p->set.group != BENCH_GRID || p->set.material != mi || p->set.size != size || !usable(p) ||
+                    !same_knobs(&p->set, &c[k].s))
+                    continue;
+                double loss = hi->psnr_db - p->psnr_db;
+                if (loss > worst) worst = loss;
+                ratio += p->frame_ms / hi->frame_ms;
+                found++;
+                break;
+            }
+        }
+        c[k].worst_loss_db = worst, c[k].mean_ratio = found ? ratio / found : INFINITY, c[k].found = found;
+        if (found < cfg->material_count) continue;
+        bool ok_k = worst <= 1.0, ok_p = pick >= 0 && c[pick].worst_loss_db <= 1.0;
+        if (pick < 0 || (ok_k && !ok_p) || (ok_k && ok_p && c[k].mean_ratio < c[pick].mean_ratio) ||
+            (!ok_k && !ok_p && worst < c[pick].worst_loss_db))
+            pick = k;
+    }
+    if (pick >= 0) *best = c[pick];
+    else best->found = 0;
+}
+
+static void targets_quality(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
+                            int size, const candidate *rec)
+{
+    char st[96];
+    if (rec->found) {
+        setting_text(&rec->s, st, sizeof st);
+        fprintf(f, "\n### Recommended default at %dx%d: %s\n\n", size, size, st);
+        fprintf(f, "Within %.2f dB of the highest setting on every material (worst case), at %.0f%% of its frame time on "
+                   "average.\n\n",
+                rec->worst_loss_db, 100 * rec->mean_ratio);
+        fprintf(f, "| material | frame ms | PSNR dB | loss vs highest dB | SSIM | memory MiB |\n|---|---:|---:|---:|---:|---:|\n");
+        for (int mi = 0; mi < cfg->material_count; ++mi) {
+            const bench_point *hi = find(pts, n, mi, size, is_highest);
+            for (int i = 0; i < n && hi; ++i) {
+                const bench_point *p = &pts[i];
+                if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
+                    same_knobs(&p->set, &rec->s)) {
+                    fprintf(f, "| %s | %.2f | %.2f | %.2f | %.4f | %.1f |\n", names[mi], p->frame_ms, p->psnr_db,
+                            hi->psnr_db - p->psnr_db, p->ssim, (double)(p->target_bytes + p->texture_bytes) / 1048576.0);
+                    break;
+                }
+            }
+        }
+    }
+    fprintf(f, "\n### Quality targets at %dx%d\n\n", size, size);
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
+        if (!hi) continue;
+        if (own)
+            fprintf(f, "- %s: its own settings are %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
+                    hi->psnr_db - own->psnr_db, met(hi->psnr_db - own->psnr_db <= 1.0));
+        if (rec->found) {
+            for (int i = 0; i < n; ++i) {
+                const bench_point *p = &pts[i];
+                if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
+                    same_knobs(&p->set, &rec->s)) {
+                    fprintf(f, "- %s: the recommended default is %.2f dB from the highest (target <= 1 dB): %s.\n",
+                            names[mi], hi->psnr_db - p->psnr_db, met(hi->psnr_db - p->psnr_db <= 1.0));
+                    break;
+                }
+            }
+        }
+        /* Cheapest setting with under 3 dB loss, and whether it is 10x cheaper. */
+        const bench_point *cheap = NULL;
+        for (int i = 0; i < n; ++i) {
+            const bench_point *p = &pts[i];
+            if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
+                hi->psnr_db - p->psnr_db < 3.0 && (!cheap || p->frame_ms < cheap->frame_ms))
+                cheap = p;
+        }
+        if (cheap) {
+            setting_text(&cheap->set, st, sizeof st);
+            double x = hi->frame_ms / cheap->frame_ms;
+            fprintf(f, "- %s: cheapest setting under 3 dB loss is %s, %.2f dB loss, %.1fx cheaper than the highest "
+                       "(%.2f vs %.2f ms; target >= 10x): %s.\n",
+                    names[mi], st, hi->psnr_db - cheap->psnr_db, x, cheap->frame_ms, hi->frame_ms, met(x >= 10));
+        }
+    }
+}
+
+static double share_of(const bench_point *p) { return p->composite_share; }
+
+static void limit_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names)
+{
+    fprintf(f, "\n## The fetch limit\n\n");
+    fprintf(f, "Share of peak = (covered pixels x fetches per pixel / peak rate) / measured ms: the fetch-bound minimum "
+               "over the time taken.\n\n");
+    fprintf(f, "| material | size | setting | path | composite ms | fetch-bound ms | share of peak | propagate share |\n"
+               "|---|---:|---|---|---:|---:|---:|---:|\n");
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < n; ++i) {
+        const bench_point *p = &pts[i];
+        if (!usable(p) || p->set.group == BENCH_FAMILY) continue;
+        double s = share_of(p);
+        if (isfinite(s)) lo = fmin(lo, s), hi = fmax(hi, s);
+        if (!p->set.is_own && p->set.group != BENCH_KNOB) continue;
+        char st[96];
+        setting_text(&p->set, st, sizeof st);
+        char prop[16] = "-";
+        if (isfinite(p->propagate_share) && p->propagate_share > 0) snprintf(prop, sizeof prop, "%.0f%%", 100 * p->propagate_share);
+        fprintf(f, "| %s | %d | %s | %s | %.2f | %.2f | %.0f%% | %s |\n", names[p->set.material], p->set.size, st,
+                p->set.path == NACRE_PATH_COMPUTE ? "compute" : "fragment", p->composite_ms, p->composite_fetch_min_ms,
+                100 * s, prop);
+    }
+    fprintf(f, "\nOver every sample-material point the composite ran at %.0f%% to %.0f%% of the peak fetch rate "
+               "(target >= 70%%): %s.\n",
+            100 * lo, 100 * hi, met(lo >= 0.7));
+    double plo = INFINITY, phi = -INFINITY;
+    for (int i = 0; i < n; ++i)
+        if (usable(&pts[i]) && pts[i].propagate_share > 0 && isfinite(pts[i].propagate_share))
+            plo = fmin(plo, pts[i].propagate_share), phi = fmax(phi, pts[i].propagate_share);
+    if (isfinite(plo))
+        fprintf(f, "The propagation passes (light moving) ran at %.0f%% to %.0f%% of the peak.\n", 100 * plo, 100 * phi);
+    (void)cfg;
+}
+
+static const bench_point *family_point(const bench_point *pts, int n, int layers, int size, nacre_shading_path path)
+{
+    for (int i = 0; i < n; ++i)
+        if (pts[i].set.group == BENCH_FAMILY && pts[i].set.family_layers == layers && pts[i].set.size == size &&
+            pts[i].set.path == path && pts[i].ok)
+            return &pts[i];
+    return NULL;
+}
+
+static void family_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n)
+{
+    static const int L[] = {1, 2, 4, 8, 16, 32, 64};
+    fprintf(f, "\n## Layer count (generated family, light-map mode, 12 taps, 256 light maps)\n\n");
+    fprintf(f, "Per added layer = (composite ms at L - at the previous L) / (layers added); its fetch-bound minimum "
+               "likewise from the fetch model; ratio = measured / minimum (target <= 1.3, flat from 2 to 64).\n\n");
+    for (int path = NACRE_PATH_FRAGMENT; path <= NACRE_PATH_COMPUTE; ++path)
+        for (int si = 0; si < cfg->size_count; ++si) {
+            int size = cfg->sizes[si];
+            if (!family_point(pts, n, 1, size, (nacre_shading_path)path)) continue;
+            fprintf(f, "\n### %s path, %dx%d\n\n", path == NACRE_PATH_COMPUTE ? "compute" : "fragment", size, size);
+            fprintf(f, "| layers | frame ms | composite ms | light moving ms | PSNR dB | per added layer ms | "
+                       "fetch-bound ms | ratio |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+            double rmin = INFINITY, rmax = -INFINITY;
+            const bench_point *prev = NULL;
+            for (int li = 0; li < 7; ++li) {
+                const bench_point *p = family_point(pts, n, L[li], size, (nacre_shading_path)path);
+                if (!p) continue;
+                fprintf(f, "| %d | %.2f | %.2f | %.2f | %.2f |", L[li], p->frame_ms, p->composite_ms, p->moving_frame_ms,
+                        p->psnr_db);
+                if (prev) {
+                    double dl = p->layers - prev->layers;
+                    double per = (p->composite_ms - prev->composite_ms) / dl;
+                    double minimum = (p->composite_fetch_min_ms - prev->composite_fetch_min_ms) / dl;
+                    double ratio = per / minimum;
+                    fprintf(f, " %.3f | %.3f | %.2f |\n", per, minimum, ratio);
+                    if (isfinite(ratio)) rmin = fmin(rmin, ratio), rmax = fmax(rmax, ratio);
+                } else {
+                    fprintf(f, " | | |\n");
+                }
+                prev = p;
+            }
+            if (isfinite(rmin))
+                fprintf(f, "\nEach added layer costs %.2fx to %.2fx its fetch-bound minimum (target <= 1.3x, flat): %s.\n",
+                        rmin, rmax, met(rmax <= 1.3 && rmax - rmin <= 0.3));
+        }
+}
+
+static void guide_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n)
+{
+    static const int L[] = {1, 2, 4, 8, 16, 32, 64};
+    fprintf(f, "\n## Guide: milliseconds per frame by layer count and resolution (%s path)\n\n",
+            cfg->auto_path == NACRE_PATH_COMPUTE ? "compute" : "fragment");
+    fprintf(f, "Fixed light (light maps reused) / light moving every frame.\n\n| layers |");
+    for (int si = 0; si < cfg->size_count; ++si) fprintf(f, " %dx%d |", cfg->sizes[si], cfg->sizes[si]);
+    fprintf(f, "\n|---:|");
+    for (int si = 0; si < cfg->size_count; ++si) fprintf(f, "---:|");
+    fprintf(f, "\n");
+    for (int li = 0; li < 7; ++li) {
+        fprintf(f, "| %d |", L[li]);
+        for (int si = 0; si < cfg->size_count; ++si) {
+            const bench_point *p = family_point(pts, n, L[li], cfg->sizes[si], cfg->auto_path);
+            if (p) fprintf(f, " %.1f / %.1f |", p->frame_ms, p->moving_frame_ms);
+            else fprintf(f, " - |");
+        }
+        fprintf(f, "\n");
+    }
+}
+
+void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_result *peak, const bench_point *pts, int n,
+                         const bench_run_info *run)
+{
+    fprintf(f, "# nacre bench summary\n\nDevice: %s. Reference: %s. %s sweep, %d points, %d timed frames each "
+               "(median), %d warm-up, %d with the light moving. Run took %.1f min; load average before: %s, after: %s.\n",
+            run->device, bench_reference_kind(), cfg->quick ? "Quick" : "Full", n, cfg->frames, cfg->warmup,
+            cfg->moving_frames, run->wall_s / 60, run->load_before, run->load_after);
+    fprintf(f, "\n## Peak bilinear fetch rate\n\n%s\n\n| stage | format | G fetches/s |%s\n|---|---|---:|%s\n",
+            run->have_after ? "Measured before and after the sweep; the shares use the higher of the two."
+                            : "Measured before the sweep.",
+            run->have_after ? " before | after |" : "", run->have_after ? "---:|---:|" : "");
+    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+        for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
+            fprintf(f, "| %s | %s | %.3f |", nacre_peak_stage_name((nacre_peak_stage)s),
+                    nacre_peak_format_name((nacre_peak_format)t), peak->rate[s][t].fetches_per_s * 1e-9);
+            if (run->have_after)
+                fprintf(f, " %.3f | %.3f |", run->peak_before.rate[s][t].fetches_per_s * 1e-9,
+                        run->peak_after.rate[s][t].fetches_per_s * 1e-9);
+            fprintf(f, "\n");
+        }
+    const char *names[BENCH_MAX_MATERIALS] = {0};
+    for (int i = 0; i < n; ++i)
+        if (pts[i].set.material >= 0 && pts[i].set.material < BENCH_MAX_MATERIALS) names[pts[i].set.material] = pts[i].material;
+    for (int mi = 0; mi < cfg->material_count; ++mi)
+        if (!names[mi]) names[mi] = "?";
+    if (cfg->grid)
+        for (int si = 0; si < cfg->size_count; ++si) {
+            candidate rec = {0};
+            materials_section(f, cfg, pts, n, names, cfg->sizes[si], &rec);
+            targets_quality(f, cfg, pts, n, names, cfg->sizes[si], &rec);
+        }
+    if (cfg->grid) limit_section(f, cfg, pts, n, names);
+    if (cfg->family) {
+        family_section(f, cfg, pts, n);
+        guide_section(f, cfg, pts, n);
+    }
+    fprintf(f, "\n## References\n\n| material | size | light map | seconds | |\n|---|---:|---:|---:|---|\n");
+    for (int i = 0; i < run->ref_count; ++i) {
+        const bench_ref_record *r = &run->refs[i];
+        fprintf(f, "| %s | %d | %d | %.1f | %s |\n", r->name, r->size, r->info.lightmap_size, r->info.seconds,
+                r->info.cached ? "cached" : r->info.skipped ? "skipped: projected over the budget" : "rendered");
+    }
+    int updates = 0, lm_points = 0;
+    for (int i = 0; i < n; ++i)
+        if (pts[i].ok && pts[i].set.lighting == NACRE_LIGHTING_LIGHTMAP) updates += pts[i].steady_lm_updates, lm_points++;
+    fprintf(f, "\n## Fixed light, moving camera\n\nOver the timed frames of %d light-map points (camera moving every "
+               "frame, light fixed) the light maps were recomputed %d times (target 0): %s.\n",
+            lm_points, updates, met(updates == 0));
+    int failed = 0;
+    for (int i = 0; i < n; ++i) failed += !pts[i].ok;
+    if (failed) fprintf(f, "\n%d point(s) failed; see the note column of bench.csv.\n", failed);
+}

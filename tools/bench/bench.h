@@ -1,0 +1,185 @@
+/* nacre bench internals: the sweep's settings, one measured point, the reference cache, the
+ * error metrics, the fetch model, the analysis (Pareto fronts, targets) and the outputs.
+ * Each .c file in tools/bench/ has one of these jobs; cli_bench.c drives them. */
+#ifndef NACRE_BENCH_INTERNAL_H
+#define NACRE_BENCH_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "nacre/bench.h"
+#include "nacre/nacre.h"
+
+/* ---- one point of the sweep ------------------------------------------------------------ */
+typedef enum bench_group {
+    BENCH_GRID = 0,   /* mode x taps x light-map size on a sample material */
+    BENCH_KNOB,       /* one other knob (path, precision) changed from the material's own settings */
+    BENCH_FAMILY,     /* the generated 1..64-layer family */
+    BENCH_GROUP_COUNT
+} bench_group;
+
+typedef struct bench_setting {
+    bench_group group;
+    int material;                 /* index into the sweep's materials; -1 for the family */
+    int family_layers;            /* > 0 for the family */
+    nacre_lighting lighting;
+    int taps, lm_size;            /* lm_size 0 in the optimized modes (no light maps) */
+    int size;                     /* square image, pixels per side */
+    nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
+    nacre_lightmap_precision precision;
+    bool is_own;                  /* the material file's own settings (half, auto path) */
+    bool is_highest;              /* lightmap, 64 taps, largest light map, rgba32f */
+} bench_setting;
+
+typedef struct bench_point {
+    bench_setting set;
+    char material[64];
+    int layers;
+    /* GPU ms, medians over the timed frames (fixed light, camera moving by +-0.5 degrees). */
+    int frames;
+    double frame_ms, composite_ms, gbuffer_ms;
+    /* Light maps: the passes of the first frame (cold: includes lavapipe's shader JIT), and
+     * the medians over frames with the light moving every frame (warm). */
+    double lm_first_ms, lm_ms, lm_raster_ms, dilate_ms, propagate_ms;
+    double moving_frame_ms;       /* whole frame with the light moving (= frame_ms without light maps) */
+    int moving_frames;
+    int steady_lm_updates;        /* light-map recomputations during the timed frames (should be 0) */
+    /* Error against the reference of the same view. */
+    double rmse, psnr_db, ssim, max_abs;
+    /* Memory and the fetch model. */
+    uint64_t target_bytes, texture_bytes;
+    double covered_pixels;
+    double fetch8_pp, fetch16_pp;        /* composite bilinear fetches per covered pixel, by format */
+    double composite_fetch_min_ms;       /* covered pixels x fetches / peak */
+    double composite_share;              /* composite_fetch_min_ms / composite_ms */
+    double propagate_fetches8, propagate_fetches16; /* per light-map update */
+    double propagate_fetch_min_ms, propagate_share;
+    bool pareto;
+    double wall_s;                       /* host seconds for the whole point (creation included) */
+    bool ok;                             /* measured (false: failed, with the message in note) */
+    char note[160];
+} bench_point;
+
+/* ---- the sweep's inputs ---------------------------------------------------------------- */
+#define BENCH_MAX_MATERIALS 16
+#define BENCH_MAX_SIZES 8
+
+typedef struct bench_view {
+    float yaw, pitch;             /* camera, degrees */
+    float light_yaw, light_pitch; /* directional light, degrees */
+} bench_view;
+
+typedef struct bench_config {
+    bool quick;
+    const char *out_dir;
+    const char *mesh;
+    int material_count;
+    const char *materials[BENCH_MAX_MATERIALS];
+    int size_count;
+    int sizes[BENCH_MAX_SIZES];
+    int main_size;                /* the size of the full grid (the others get a reduced one) */
+    int frames, warmup, moving_frames;
+    bool family, grid, plots, peak_only;
+    int peak_size, peak_repeats;
+    double ref_tolerance;
+    int ref_lightmap_size;        /* 0: nacre ref's default; -1: 512, or 8192 / layers if less (>= 256) */
+    double ref_budget_s;          /* a reference projected to take longer is not rendered */
+    bench_view view;
+    nacre_shading_path auto_path; /* what NACRE_PATH_AUTO picks on this device */
+} bench_config;
+
+/* plan.c: the points of the sweep, in the order they run. Returns the count; *out is malloc'd. */
+int bench_plan(const bench_config *cfg, nacre_material *const *materials, bench_setting **out);
+/* Short description of a setting for progress and messages. */
+void bench_setting_label(const bench_setting *s, const char *material, char *buf, size_t len);
+
+/* family.c: the generated N-layer material (materials/textures/ maps, 0.15 mm apart). */
+nacre_material *bench_family_create(int layers, const char *textures_dir);
+
+/* fetches.c: bilinear fetches the shaders issue (docs/performance.md gives the formula). */
+typedef struct bench_fetches { double rgba8, rgba16f; } bench_fetches;
+/* Per covered pixel of the composite, with every layer evaluated (no early exit). */
+bench_fetches bench_composite_fetches(const nacre_material *m);
+/* Per light-map update, the propagation passes (texels x taps x (light map + opacity)). */
+bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch);
+/* ms the fetches take at the peak rates (fetches per second for rgba8 and rgba16f). */
+double bench_fetch_ms(bench_fetches f, double pixels, double peak8, double peak16);
+
+/* metrics.c: errors against a reference over the pixels either image covers (alpha > 0). */
+typedef struct bench_error { double rmse, psnr_db, ssim, max_abs; long covered; } bench_error;
+/* SSIM on sRGB-encoded luminance with an 11x11 Gaussian window (sigma 1.5), averaged over
+ * the windows centred on covered pixels; PSNR = 20 log10(1 / RMSE), at most 200 dB. */
+bool bench_compare(const nacre_image *test, const nacre_image *ref, bench_error *out);
+double bench_ssim_luma(const float *a, const float *b, const unsigned char *mask, int w, int h);
+
+/* reference.c: the converged CPU reference of a material (its lighting forced to the full
+ * light-map model), cached as EXR under <out>/ref/ by a key of every input. */
+typedef bool (*bench_ref_progress)(void *user, double fraction);
+typedef struct bench_ref_info {
+    bool cached, skipped;   /* skipped: projected over cfg->ref_budget_s (out is empty) */
+    double seconds;         /* render time (0 when cached) */
+    int lightmap_size;      /* the reference's light maps */
+} bench_ref_info;
+/* estimate_s: the expected render time if known (else 0); over the budget, it is not tried. */
+nacre_result bench_reference(const bench_config *cfg, const nacre_material *m, const char *name,
+                             const nacre_mesh *mesh, int size, double estimate_s, bench_ref_progress progress,
+                             void *user, nacre_image *out, bench_ref_info *info, nacre_error *err);
+const char *bench_reference_kind(void); /* "nacre-ref" */
+
+/* measure.c: one point on the GPU. `image` receives the frame at the reference view. */
+nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_mesh *mesh,
+                           const bench_setting *s, const bench_config *cfg, bench_point *out,
+                           nacre_image *image, nacre_error *err);
+
+/* analysis.c: fronts, the recommended default, the layer sweep and the targets. */
+void bench_mark_pareto(bench_point *pts, int n);
+#define BENCH_MAX_REFS 64
+typedef struct bench_ref_record {
+    char name[64];
+    int size;
+    bench_ref_info info;
+} bench_ref_record;
+
+typedef struct bench_run_info {
+    const char *device;
+    int ref_count;
+    bench_ref_record refs[BENCH_MAX_REFS];
+    char load_before[64], load_after[64]; /* /proc/loadavg: other work on the machine skews times */
+    nacre_peak_result peak_before, peak_after;  /* the two measurements (when have_after) */
+    bool have_after;
+    double wall_s;
+} bench_run_info;
+void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_result *peak,
+                         const bench_point *pts, int n, const bench_run_info *run);
+
+/* output.c: CSV (columns documented in docs/performance.md) and the peak table. */
+extern const char *const BENCH_CSV_COLUMNS[];
+int bench_csv_column_count(void);
+bool bench_write_csv(const char *path, const bench_point *pts, int n);
+bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak);
+void bench_print_peak(FILE *f, const nacre_peak_result *peak);
+
+/* plot.c: gnuplot scripts and PNGs; returns false (and says why in msg) when skipped. */
+bool bench_plots(const char *out_dir, const bench_config *cfg, const bench_point *pts, int n, char *msg,
+                 size_t msg_len);
+
+/* progress.c: a one-line bar on stderr, only when stderr is a terminal. */
+typedef struct bench_progress {
+    bool tty;
+    int total, done;
+    double start_s, weight_total, weight_done;
+    char label[128];
+} bench_progress;
+void bench_progress_init(bench_progress *p, int total, double weight_total);
+void bench_progress_show(bench_progress *p, const char *label, double sub_fraction, double next_weight);
+void bench_progress_step(bench_progress *p, double weight);
+void bench_progress_end(bench_progress *p);
+double bench_now_s(void);
+
+/* util.c: shared helpers. */
+double bench_median(double *v, int n); /* sorts v */
+nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f);
+
+#endif

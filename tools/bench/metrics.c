@@ -1,0 +1,99 @@
+/* Error metrics against the reference: RMSE and largest error in linear light, PSNR, and SSIM
+ * on luminance (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench.h"
+
+enum { WIN = 11, HALF = WIN / 2 };
+
+static double srgb_encode(double x)
+{
+    if (!(x > 0)) return 0;
+    if (x >= 1) return 1;
+    return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1 / 2.4) - 0.055;
+}
+
+/* Gaussian-weighted means of the five SSIM moments by separable filtering of the valid
+ * region (windows entirely inside the image). */
+double bench_ssim_luma(const float *a, const float *b, const unsigned char *mask, int w, int h)
+{
+    if (w < WIN || h < WIN) return NAN;
+    double g[WIN], gs = 0;
+    for (int i = 0; i < WIN; ++i) gs += g[i] = exp(-(double)((i - HALF) * (i - HALF)) / (2 * 1.5 * 1.5));
+    for (int i = 0; i < WIN; ++i) g[i] /= gs;
+    int vw = w - WIN + 1, vh = h - WIN + 1;
+    size_t n = (size_t)vw * h;
+    double *rows = malloc(sizeof(double) * 5 * n);
+    if (!rows) return NAN;
+    /* Horizontal pass: 5 moments (a, b, a^2, b^2, ab) for every row, valid columns only. */
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < vw; ++x) {
+            double m[5] = {0};
+            for (int i = 0; i < WIN; ++i) {
+                double pa = a[(size_t)y * w + x + i], pb = b[(size_t)y * w + x + i];
+                m[0] += g[i] * pa, m[1] += g[i] * pb, m[2] += g[i] * pa * pa, m[3] += g[i] * pb * pb,
+                    m[4] += g[i] * pa * pb;
+            }
+            for (int k = 0; k < 5; ++k) rows[(size_t)k * n + (size_t)y * vw + x] = m[k];
+        }
+    const double C1 = 0.01 * 0.01, C2 = 0.03 * 0.03;
+    double sum = 0;
+    long count = 0;
+    for (int y = 0; y < vh; ++y)
+        for (int x = 0; x < vw; ++x) {
+            if (mask && !mask[(size_t)(y + HALF) * w + x + HALF]) continue;
+            double m[5] = {0};
+            for (int i = 0; i < WIN; ++i)
+                for (int k = 0; k < 5; ++k) m[k] += g[i] * rows[(size_t)k * n + (size_t)(y + i) * vw + x];
+            double va = m[2] - m[0] * m[0], vb = m[3] - m[1] * m[1], cov = m[4] - m[0] * m[1];
+            sum += ((2 * m[0] * m[1] + C1) * (2 * cov + C2)) / ((m[0] * m[0] + m[1] * m[1] + C1) * (va + vb + C2));
+            count++;
+        }
+    free(rows);
+    return count ? sum / (double)count : NAN;
+}
+
+bool bench_compare(const nacre_image *test, const nacre_image *ref, bench_error *out)
+{
+    memset(out, 0, sizeof *out);
+    out->rmse = out->psnr_db = out->ssim = out->max_abs = NAN;
+    if (!test->rgba || !ref->rgba || test->width != ref->width || test->height != ref->height) return false;
+    int w = ref->width, h = ref->height;
+    size_t n = (size_t)w * h;
+    float *la = malloc(sizeof(float) * n), *lb = malloc(sizeof(float) * n);
+    unsigned char *mask = malloc(n);
+    if (!la || !lb || !mask) {
+        free(la), free(lb), free(mask);
+        return false;
+    }
+    double se = 0, max_abs = 0;
+    long covered = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const float *p = test->rgba + 4 * i, *q = ref->rgba + 4 * i;
+        /* Non-finite values count as the largest possible error rather than vanishing. */
+        mask[i] = p[3] > 0 || q[3] > 0;
+        double ya = 0, yb = 0;
+        static const double Y[3] = {0.2126, 0.7152, 0.0722};
+        for (int c = 0; c < 3; ++c) {
+            double d = isfinite(p[c]) && isfinite(q[c]) ? (double)p[c] - q[c] : 1e3;
+            if (mask[i]) {
+                se += d * d;
+                if (fabs(d) > max_abs) max_abs = fabs(d);
+            }
+            ya += Y[c] * (isfinite(p[c]) ? p[c] : 0), yb += Y[c] * (isfinite(q[c]) ? q[c] : 0);
+        }
+        covered += mask[i];
+        la[i] = (float)srgb_encode(ya), lb[i] = (float)srgb_encode(yb);
+    }
+    if (covered > 0) {
+        out->rmse = sqrt(se / (3.0 * (double)covered));
+        out->max_abs = max_abs;
+        out->psnr_db = out->rmse > 1e-10 ? 20 * log10(1 / out->rmse) : 200;
+        out->ssim = bench_ssim_luma(la, lb, mask, w, h);
+    }
+    out->covered = covered;
+    free(la), free(lb), free(mask);
+    return covered > 0;
+}

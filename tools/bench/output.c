@@ -1,0 +1,119 @@
+/* The bench's tables: bench.csv (one row per point; columns in docs/performance.md) and
+ * peak.csv, both written to a temporary file and renamed. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "bench.h"
+
+const char *const BENCH_CSV_COLUMNS[] = {
+    "group", "material", "layers", "lighting", "taps", "lightmap_size", "precision", "path", "width", "height",
+    "own", "highest", "pareto", "frames", "frame_ms", "composite_ms", "gbuffer_ms", "lightmap_first_ms",
+    "lightmap_ms", "lightmap_raster_ms", "dilate_ms", "propagate_ms", "moving_frames", "moving_frame_ms",
+    "steady_lightmap_updates", "rmse", "psnr_db", "ssim", "max_abs", "reference", "memory_bytes", "target_bytes",
+    "texture_bytes", "covered_pixels", "fetches_rgba8_per_pixel", "fetches_rgba16f_per_pixel",
+    "composite_fetch_min_ms", "composite_peak_share", "propagate_fetches", "propagate_fetch_min_ms",
+    "propagate_peak_share", "wall_s", "ok", "note", NULL};
+
+int bench_csv_column_count(void)
+{
+    int n = 0;
+    while (BENCH_CSV_COLUMNS[n]) ++n;
+    return n;
+}
+
+static const char *GROUPS[BENCH_GROUP_COUNT] = {"grid", "knob", "family"};
+
+static FILE *open_tmp(const char *path, char *tmp, size_t len)
+{
+    snprintf(tmp, len, "%s.tmp-%ld", path, (long)getpid());
+    return fopen(tmp, "w");
+}
+
+static bool close_rename(FILE *f, const char *tmp, const char *path)
+{
+    bool ok = !ferror(f);
+    if (fclose(f) != 0) ok = false;
+    if (ok && rename(tmp, path) == 0) return true;
+    remove(tmp);
+    return false;
+}
+
+static void num(FILE *f, double v)
+{
+    if (isfinite(v)) fprintf(f, ",%.6g", v);
+    else fputs(",nan", f);
+}
+
+bool bench_write_csv(const char *path, const bench_point *pts, int n)
+{
+    char tmp[1200];
+    FILE *f = open_tmp(path, tmp, sizeof tmp);
+    if (!f) return false;
+    for (int c = 0; BENCH_CSV_COLUMNS[c]; ++c) fprintf(f, "%s%s", c ? "," : "", BENCH_CSV_COLUMNS[c]);
+    fputc('\n', f);
+    for (int i = 0; i < n; ++i) {
+        const bench_point *p = &pts[i];
+        const bench_setting *s = &p->set;
+        fprintf(f, "%s,%s,%d,%s,%d,%d,%s,%s,%d,%d,%d,%d,%d,%d", GROUPS[s->group], p->material, p->layers,
+                nacre_lighting_name(s->lighting), s->taps, s->lm_size,
+                s->precision == NACRE_LIGHTMAP_FLOAT ? "rgba32f" : "rgba16f",
+                s->path == NACRE_PATH_COMPUTE ? "compute" : "fragment", s->size, s->size, s->is_own, s->is_highest,
+                p->pareto, p->frames);
+        num(f, p->frame_ms), num(f, p->composite_ms), num(f, p->gbuffer_ms), num(f, p->lm_first_ms);
+        num(f, p->lm_ms), num(f, p->lm_raster_ms), num(f, p->dilate_ms), num(f, p->propagate_ms);
+        fprintf(f, ",%d", p->moving_frames);
+        num(f, p->moving_frame_ms);
+        fprintf(f, ",%d", p->steady_lm_updates);
+        num(f, p->rmse), num(f, p->psnr_db), num(f, p->ssim), num(f, p->max_abs);
+        fprintf(f, ",%s,%llu,%llu,%llu", bench_reference_kind(),
+                (unsigned long long)(p->target_bytes + p->texture_bytes), (unsigned long long)p->target_bytes,
+                (unsigned long long)p->texture_bytes);
+        num(f, p->covered_pixels), num(f, p->fetch8_pp), num(f, p->fetch16_pp), num(f, p->composite_fetch_min_ms);
+        num(f, p->composite_share), num(f, p->propagate_fetches8 + p->propagate_fetches16);
+        num(f, p->propagate_fetch_min_ms), num(f, p->propagate_share), num(f, p->wall_s);
+        fprintf(f, ",%d,\"", p->ok);
+        for (const char *c = p->note; *c; ++c) {
+            if (*c == '"') fputc('"', f); /* CSV quoting doubles quotes */
+            fputc(*c, f);
+        }
+        fprintf(f, "\"\n");
+    }
+    return close_rename(f, tmp, path);
+}
+
+bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak)
+{
+    char tmp[1200];
+    FILE *f = open_tmp(path, tmp, sizeof tmp);
+    if (!f) return false;
+    fprintf(f, "stage,format,size,repeats,fetches_per_s,ms_16,ms_64\n");
+    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+        for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
+            const nacre_peak_rate *r = &peak->rate[s][t];
+            fprintf(f, "%s,%s,%d,%d,%.6g,%.6g,%.6g\n", nacre_peak_stage_name((nacre_peak_stage)s),
+                    nacre_peak_format_name((nacre_peak_format)t), peak->size, peak->repeats, r->fetches_per_s,
+                    r->ms_lo, r->ms_hi);
+        }
+    return close_rename(f, tmp, path);
+}
+
+void bench_print_peak(FILE *f, const nacre_peak_result *peak)
+{
+    fprintf(f, "peak bilinear fetch rate on %s (%dx%d probe, median of %d rounds):\n", peak->device, peak->size, peak->size,
+            peak->repeats);
+    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+        for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
+            const nacre_peak_rate *r = &peak->rate[s][t];
+            fprintf(f, "  %-8s %-10s %8.3f G fetches/s   (16 fetches: %.2f ms, 64 fetches: %.2f ms)\n",
+                    nacre_peak_stage_name((nacre_peak_stage)s), nacre_peak_format_name((nacre_peak_format)t),
+                    r->fetches_per_s * 1e-9, r->ms_lo, r->ms_hi);
+        }
+}
+
+double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f)
+{
+    nacre_peak_stage s = path == NACRE_PATH_COMPUTE ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
+    return peak->rate[s][f].fetches_per_s;
+}

@@ -1,0 +1,38 @@
+/* Small helpers the bench files share: medians, a clock, filling a nacre_error. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <time.h>
+
+#include "bench.h"
+
+double bench_median(double *v, int n)
+{
+    if (n <= 0) return NAN;
+    for (int i = 1; i < n; ++i) /* insertion sort: n is small */
+        for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
+            double t = v[j];
+            v[j] = v[j - 1], v[j - 1] = t;
+        }
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double bench_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        err->code = code;
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        err->src_file = NULL, err->src_line = 0;
+        va_end(ap);
+    }
+    return code;
+}
