@@ -1,0 +1,427 @@
+/* Stiff and extreme materials: depths 0, 1e-9 m and 1e4 m (parallax offsets far beyond the
+ * texture) and neighbouring layers whose depths differ by 1e6; 64 layers of opacity 0.99
+ * (transmittance underflow) and of opacity 0; opacities exactly 0 and 1; blur radii from 0 to
+ * far larger than the texture; light maps from 1x1 to the largest size; 1x1 textures.
+ * For every case, in all three lighting modes: no NaN or Inf in the image or in any light map
+ * (read back); continuity in the parameter (neighbours differ by less than a stated bound, and
+ * bisecting the worst step shrinks the difference, which a jump would not); and the energy
+ * bound: a white, fully lit, specular-free material never returns more than ambient + light. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "render_util.h"
+#include "test_stability_util.h"
+#include "testlib.h"
+
+/* Neighbour bounds (max |difference| of any channel), measured on lavapipe, see
+ * docs/stability.md, with margin. */
+#define BOUND_DEPTH_STEP 0.28    /* depth 0..4 mm in 0.5 mm steps */
+#define BOUND_DEPTH_TINY 2e-3    /* depth 0 against 1e-9 m, and 1e-9 against 2e-9 */
+#define BOUND_DEPTH_HUGE 0.05    /* 1e4 m against 1.01e4 m */
+#define BOUND_OPACITY_STEP 0.12  /* outer opacity 0..1 in steps of 0.1 */
+#define BOUND_BLUR_STEP 0.2      /* blur scale 0..4 in steps of 0.5 */
+#define BOUND_BLUR_TINY 2e-3     /* blur 0 against 1e-6 */
+#define REFINE_LEVELS 5
+#define REFINE_SHRINK 0.5
+#define REFINE_FLOOR 0.01
+#define ENERGY_TOL 2e-3
+
+static const double TAU = 6.283185307179586;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+static const float LIMIT[3] = {1.03f, 1.03f, 1.03f}; /* ambient 0.03 + one light of 1 */
+
+static void base_texel(double u, double v, const void *user, float p[4])
+{
+    (void)user;
+    p[0] = (float)(0.5 + 0.5 * sin(TAU * 3 * u));
+    p[1] = (float)(0.5 + 0.5 * cos(TAU * 2 * v));
+    p[2] = (float)(0.5 + 0.5 * sin(TAU * (u + v) * 2));
+    double a = 0.5 + 0.6 * sin(TAU * u) * sin(TAU * v);
+    p[3] = (float)(a < 0 ? 0 : a > 1 ? 1 : a);
+}
+
+static void bump_texel(double u, double v, const void *user, float p[4])
+{
+    (void)user;
+    double x = 0.8 * sin(TAU * 2 * u), y = 0.8 * cos(TAU * 2 * v), z = 1.0, l = sqrt(x * x + y * y + z * z);
+    p[0] = (float)(0.5 + 0.5 * x / l), p[1] = (float)(0.5 + 0.5 * y / l), p[2] = (float)(0.5 + 0.5 * z / l);
+    p[3] = 1;
+}
+
+static void checker_texel(double u, double v, const void *user, float p[4])
+{
+    (void)user;
+    double a = ((int)(u * 8) + (int)(v * 8)) % 2 ? 1.0 : 0.0;
+    p[0] = p[1] = p[2] = (float)a, p[3] = 1;
+}
+
+static char base_png[2048], bump_png[2048], check_png[2048];
+
+/* Textured: outer base map (alpha as opacity) and normal map, a textured half-clear middle
+ * layer, an opaque backing; `depth` is the middle layer's. */
+static nacre_material *textured(double depth, double backing_depth)
+{
+    nacre_material *m = nacre_material_create_default(3);
+    m->lightmap_size = 64;
+    m->specular_strength = 0.5f;
+    nacre_layer *l = m->layers;
+    l[0].base_source = NACRE_SOURCE_MAP, l[0].base_path = rt_strdup(base_png);
+    l[0].opacity_source = NACRE_SOURCE_BASE_ALPHA, l[0].opacity = 0.6f;
+    l[0].normal_path = rt_strdup(bump_png);
+    l[1].base_source = NACRE_SOURCE_MAP, l[1].base_path = rt_strdup(base_png);
+    l[1].opacity = 0.5f, l[1].depth_m = (float)depth;
+    l[1].tint[0] = 1, l[1].tint[1] = 0.6f, l[1].tint[2] = 0.4f;
+    l[2].depth_m = (float)backing_depth;
+    l[2].base_color[0] = 0.6f, l[2].base_color[1] = 0.1f, l[2].base_color[2] = 0.1f;
+    return m;
+}
+
+/* The same stack in white with no specular: the energy-bound material. */
+static void make_white(nacre_material *m)
+{
+    m->specular_strength = 0;
+    for (int k = 0; k < m->layer_count; ++k) {
+        nacre_layer *l = &m->layers[k];
+        for (int c = 0; c < 3; ++c) l->base_color[c] = 1.0f, l->tint[c] = 1.0f;
+        if (l->base_source == NACRE_SOURCE_MAP) {
+            l->base_source = NACRE_SOURCE_CONSTANT;
+            free(l->base_path), l->base_path = NULL;
+            if (l->opacity_source == NACRE_SOURCE_BASE_ALPHA) l->opacity_source = NACRE_SOURCE_CONSTANT;
+        }
+    }
+    for (int c = 0; c < 3; ++c) m->ambient[c] = 0.03f;
+}
+
+/* 45 degrees off the normal, light along the normal (fully lit). */
+static nacre_frame_desc view45(void)
+{
+    nacre_frame_desc f = {.camera = {.pitch_deg = 45}, .light_count = 1};
+    f.lights[0] = st_light_along((const float[3]){0, 0, 1}, 1.0f);
+    return f;
+}
+
+static nacre_context *ctx;
+static nacre_mesh *plane;
+
+/* Renders m, and its white twin for the energy bound, in every lighting mode. Returns the
+ * light-map-mode image of m in *keep when keep is not NULL. */
+static void check_case(nacre_material *m, const char *label, nacre_image *keep)
+{
+    nacre_frame_desc f = view45();
+    nacre_material *w = st_material_copy(m);
+    make_white(w);
+    for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+        m->lighting = w->lighting = (nacre_lighting)mode;
+        char l[200];
+        snprintf(l, sizeof l, "%s, %s", label, nacre_lighting_name(m->lighting));
+        st_frame fr;
+        if (st_render(ctx, m, plane, &(st_opts){.frame = &f}, l, &fr)) {
+            if (mode == 0 && keep) *keep = fr.img, fr.img.rgba = NULL;
+            st_frame_free(&fr);
+        }
+        snprintf(l, sizeof l, "%s, white, %s", label, nacre_lighting_name(m->lighting));
+        if (st_render(ctx, w, plane, &(st_opts){.frame = &f}, l, &fr)) {
+            double ex = st_energy_excess(&fr.img, LIMIT);
+            CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", l, ex);
+            st_frame_free(&fr);
+        }
+    }
+    m->lighting = NACRE_LIGHTING_LIGHTMAP;
+    nacre_material_destroy(w);
+}
+
+/* ---- continuity sweeps: a parameter -> material function, rendered in light-map mode ---- */
+
+typedef nacre_material *(*make_fn)(double p);
+typedef struct sweep_job {
+    make_fn make;
+    nacre_lighting mode;
+} sweep_job;
+
+static bool render_param(double p, void *user, st_frame *out)
+{
+    const sweep_job *j = user;
+    nacre_material *m = j->make(p);
+    m->lighting = j->mode;
+    nacre_frame_desc f = view45();
+    char l[96];
+    snprintf(l, sizeof l, "parameter %g, %s", p, nacre_lighting_name(j->mode));
+    bool ok = st_render(ctx, m, plane, &(st_opts){.frame = &f}, l, out);
+    nacre_material_destroy(m);
+    return ok;
+}
+
+static double pair_diff(make_fn make, nacre_lighting mode, double a, double b)
+{
+    sweep_job j = {make, mode};
+    st_frame fa, fb;
+    if (!render_param(a, &j, &fa)) return INFINITY;
+    if (!render_param(b, &j, &fb)) {
+        st_frame_free(&fa);
+        return INFINITY;
+    }
+    double d = st_image_diff(&fa.img, &fb.img).max_abs;
+    st_frame_free(&fa);
+    st_frame_free(&fb);
+    return d;
+}
+
+/* Sweeps values[] in every mode: the largest neighbour difference must be under `bound`, and
+ * bisecting the worst step must shrink it. Returns the largest over the modes. */
+static double sweep(const char *name, make_fn make, const double *values, int n, double bound)
+{
+    double worst = 0;
+    for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+        sweep_job j = {make, (nacre_lighting)mode};
+        double max_step = 0, lo = 0, hi = 0;
+        st_frame prev = {0};
+        bool have = false;
+        for (int i = 0; i < n; ++i) {
+            st_frame f;
+            if (!render_param(values[i], &j, &f)) continue;
+            if (have) {
+                double d = st_image_diff(&prev.img, &f.img).max_abs;
+                if (d > max_step) max_step = d, lo = values[i - 1], hi = values[i];
+                st_frame_free(&prev);
+            }
+            prev = f, have = true;
+        }
+        if (have) st_frame_free(&prev);
+        double dd[REFINE_LEVELS + 1] = {0};
+        bool refined = max_step > 0 && st_bisect(render_param, &j, lo, hi, REFINE_LEVELS, dd);
+        printf("  %-22s %-14s largest step %.4f (%g..%g)", name, nacre_lighting_name(j.mode), max_step, lo, hi);
+        if (refined) {
+            printf(", bisected:");
+            for (int l = 1; l <= REFINE_LEVELS; ++l) printf(" %.4f", dd[l]);
+        }
+        printf("\n");
+        CHECK_MSG(max_step < bound, "%s %s: neighbours differ by %.4f (bound %.3g)", name, nacre_lighting_name(j.mode),
+                  max_step, bound);
+        if (refined)
+            CHECK_MSG(dd[REFINE_LEVELS] <= REFINE_SHRINK * dd[0] + REFINE_FLOOR,
+                      "%s %s: the step %g..%g does not shrink under bisection (%.4f -> %.4f)", name,
+                      nacre_lighting_name(j.mode), lo, hi, dd[0], dd[REFINE_LEVELS]);
+        if (max_step > worst) worst = max_step;
+    }
+    return worst;
+}
+
+/* ---- depths ---- */
+
+static nacre_material *mid_depth(double d) { return textured(d, 0.002); }
+
+static void test_depths(void)
+{
+    printf("depths\n");
+    static const double cases[] = {0, 1e-9, 1e-6, 1e-3, 1, 1e4};
+    char l[128];
+    for (int i = 0; i < 6; ++i) {
+        nacre_material *m = textured(cases[i], 0.002);
+        snprintf(l, sizeof l, "middle layer depth %g m", cases[i]);
+        check_case(m, l, NULL);
+        nacre_material_destroy(m);
+        m = textured(0.001, cases[i]); /* the backing */
+        snprintf(l, sizeof l, "backing depth %g m", cases[i]);
+        check_case(m, l, NULL);
+        nacre_material_destroy(m);
+    }
+    /* Neighbours 1e6 apart, both ways round, tiny and large. */
+    static const double pairs[][2] = {{1e-3, 1e-9}, {1e-9, 1e-3}, {1, 1e-6}, {1e-6, 1}, {1e4, 1e-2}};
+    for (int i = 0; i < 5; ++i) {
+        nacre_material *m = textured(pairs[i][0], pairs[i][1]);
+        snprintf(l, sizeof l, "depths %g then %g m", pairs[i][0], pairs[i][1]);
+        check_case(m, l, NULL);
+        nacre_material_destroy(m);
+    }
+    static const double linear[] = {0, 0.0005, 0.001, 0.0015, 0.002, 0.0025, 0.003, 0.0035, 0.004};
+    double w = sweep("depth 0..4 mm", mid_depth, linear, 9, BOUND_DEPTH_STEP);
+    double d0 = 0, dtiny = 0, dhuge = 0;
+    for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+        d0 = fmax(d0, pair_diff(mid_depth, (nacre_lighting)mode, 0, 1e-9));
+        dtiny = fmax(dtiny, pair_diff(mid_depth, (nacre_lighting)mode, 1e-9, 2e-9));
+        dhuge = fmax(dhuge, pair_diff(mid_depth, (nacre_lighting)mode, 1e4, 1.01e4));
+    }
+    printf("  depth 0 vs 1e-9 m: %.2e; 1e-9 vs 2e-9 m: %.2e; 1e4 vs 1.01e4 m: %.2e; 0..4 mm steps: %.4f\n", d0, dtiny,
+           dhuge, w);
+    CHECK_MSG(d0 < BOUND_DEPTH_TINY, "depth 0 -> 1e-9 m changes the image by %.3g", d0);
+    CHECK_MSG(dtiny < BOUND_DEPTH_TINY, "depth 1e-9 -> 2e-9 m changes the image by %.3g", dtiny);
+    CHECK_MSG(dhuge < BOUND_DEPTH_HUGE, "depth 1e4 -> 1.01e4 m changes the image by %.3g", dhuge);
+}
+
+/* ---- opacities ---- */
+
+static nacre_material *outer_opacity(double a)
+{
+    nacre_material *m = textured(0.001, 0.002);
+    m->layers[0].opacity_source = NACRE_SOURCE_CONSTANT;
+    m->layers[0].opacity = (float)a;
+    return m;
+}
+
+static void test_opacities(void)
+{
+    printf("opacities\n");
+    char l[128];
+    /* 64 layers of 0.99: transmittance 0.01^k underflows (the light maps reach 0 after a few
+     * layers in half floats); 64 of 0 (all clear, black backing). 0.5 mm apart. */
+    static const float stacks[] = {0.99f, 0.0f};
+    for (int s = 0; s < 2; ++s) {
+        nacre_material *m = nacre_material_create_default(NACRE_MAX_LAYERS);
+        m->lightmap_size = 64;
+        m->taps = 4;
+        for (int k = 0; k < m->layer_count; ++k) {
+            m->layers[k].opacity = stacks[s];
+            m->layers[k].depth_m = k ? 0.0005f : 0.0f;
+            m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
+        }
+        snprintf(l, sizeof l, "64 layers of opacity %g", stacks[s]);
+        check_case(m, l, NULL);
+        /* Every light map below the underflow is exactly 0 or finite: checked in st_render. */
+        nacre_material_destroy(m);
+    }
+    /* Exactly 0 and exactly 1 on each layer in turn. */
+    for (int k = 0; k < 3; ++k)
+        for (int a = 0; a <= 1; ++a) {
+            nacre_material *m = textured(0.001, 0.002);
+            m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
+            m->layers[k].opacity = (float)a;
+            snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
+            check_case(m, l, NULL);
+            nacre_material_destroy(m);
+        }
+    static const double steps[] = {0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1};
+    sweep("outer opacity 0..1", outer_opacity, steps, 11, BOUND_OPACITY_STEP);
+}
+
+/* ---- blur radii ---- */
+
+static nacre_material *mid_blur(double b)
+{
+    nacre_material *m = textured(0.002, 0.002);
+    m->layers[1].blur = (float)b;
+    m->layers[2].blur = (float)b;
+    return m;
+}
+
+static void test_blurs(void)
+{
+    printf("blur radii\n");
+    char l[128];
+    /* radius = blur_per_depth x blur x depth: with 2 mm depths up to 1000 x 1000 x 2 mm = 2 km,
+     * ten thousand times the 0.2 m plane. */
+    static const double scales[] = {0, 1e-6, 1e-3, 1, 100, 1000};
+    for (int i = 0; i < 6; ++i)
+        for (int b = 0; b < 2; ++b) {
+            nacre_material *m = mid_blur(scales[i]);
+            m->blur_per_depth = b ? 1000.0f : 1.0f;
+            snprintf(l, sizeof l, "blur %g, blur_per_depth %g (radius %g m)", scales[i], m->blur_per_depth,
+                     scales[i] * m->blur_per_depth * 0.002);
+            check_case(m, l, NULL);
+            nacre_material_destroy(m);
+        }
+    static const double steps[] = {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4};
+    double w = sweep("blur scale 0..4", mid_blur, steps, 9, BOUND_BLUR_STEP);
+    double d0 = 0;
+    for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode)
+        d0 = fmax(d0, pair_diff(mid_blur, (nacre_lighting)mode, 0, 1e-6));
+    printf("  blur 0 vs 1e-6: %.2e; 0..4 steps: %.4f\n", d0, w);
+    CHECK_MSG(d0 < BOUND_BLUR_TINY, "blur 0 -> 1e-6 changes the image by %.3g", d0);
+}
+
+/* ---- sizes ---- */
+
+static void test_sizes(void)
+{
+    printf("light-map and texture sizes\n");
+    char l[128];
+    /* 1x1 up to 256 here; 1..8 only through the API (the file format starts at 16). Each is
+     * compared with the 256 result: a coarse light map is a blurrier one, not a broken one. */
+    static const int sizes[] = {1, 2, 4, 8, 16, 32, 64, 128, 256};
+    nacre_image ref = {0};
+    nacre_image imgs[9] = {{0}};
+    for (int i = 8; i >= 0; --i) {
+        nacre_material *m = textured(0.001, 0.002);
+        m->lightmap_size = sizes[i];
+        snprintf(l, sizeof l, "light map %dx%d", sizes[i], sizes[i]);
+        check_case(m, l, &imgs[i]);
+        nacre_material_destroy(m);
+    }
+    ref = imgs[8];
+    printf("  light-map size against 256x256 (RMSE):");
+    for (int i = 0; i < 8; ++i) {
+        if (imgs[i].rgba && ref.rgba) printf(" %d:%.4f", sizes[i], st_image_diff(&imgs[i], &ref).rmse);
+        nacre_image_free(&imgs[i]);
+    }
+    printf("\n");
+    nacre_image_free(&ref);
+    /* The largest size the file format allows, 4096: one layer (64 MiB of half-float light
+     * map, 256 MiB read back as float), which keeps it to seconds on lavapipe. */
+    nacre_material *m = textured(0.001, 0.002);
+    m->layer_count = 1;
+    m->lightmap_size = 4096;
+    nacre_frame_desc f = view45();
+    st_frame fr;
+    double t0 = now_s();
+    if (st_render(ctx, m, plane, &(st_opts){.frame = &f, .width = 32, .height = 32}, "light map 4096x4096", &fr)) {
+        printf("  (4096: %.1f s)\n", now_s() - t0);
+        printf("  light map 4096x4096: finite (light maps up to %.3f)\n", fr.lm_max);
+        st_frame_free(&fr);
+    }
+    nacre_material_destroy(m);
+
+    /* 1x1 textures of every kind: base (with alpha), opacity and normal maps. */
+    char one_base[2048], one_op[2048], one_n[2048];
+    rt_scratch(one_base, sizeof one_base, "stab_1x1_base.png");
+    rt_scratch(one_op, sizeof one_op, "stab_1x1_opacity.png");
+    rt_scratch(one_n, sizeof one_n, "stab_1x1_normal.png");
+    CHECK(rt_write_texture(one_base, 1, 1, false, base_texel, NULL));
+    CHECK(rt_write_texture(one_op, 1, 1, false, checker_texel, NULL));
+    CHECK(rt_write_texture(one_n, 1, 1, true, bump_texel, NULL));
+    m = textured(0.001, 0.002);
+    free(m->layers[0].base_path), free(m->layers[0].normal_path), free(m->layers[1].base_path);
+    m->layers[0].base_path = rt_strdup(one_base), m->layers[0].normal_path = rt_strdup(one_n);
+    m->layers[1].base_path = rt_strdup(one_base);
+    m->layers[1].opacity_source = NACRE_SOURCE_MAP, m->layers[1].opacity_path = rt_strdup(one_op);
+    m->layers[1].normal_path = rt_strdup(one_n);
+    check_case(m, "1x1 textures", NULL);
+    /* Mixed: a 1x1 map beside a 64x64 one of the same kind (resized into one array). */
+    free(m->layers[1].base_path), m->layers[1].base_path = rt_strdup(base_png);
+    check_case(m, "1x1 and 64x64 base maps together", NULL);
+    nacre_material_destroy(m);
+}
+
+int main(void)
+{
+    ctx = rt_context_create();
+    CHECK(nacre_mesh_create_builtin("plane", &plane, NULL) == NACRE_OK);
+    rt_scratch(base_png, sizeof base_png, "stab_ext_base.png");
+    rt_scratch(bump_png, sizeof bump_png, "stab_ext_bump.png");
+    rt_scratch(check_png, sizeof check_png, "stab_ext_checker.png");
+    CHECK(rt_write_texture(base_png, 64, 64, false, base_texel, NULL));
+    CHECK(rt_write_texture(bump_png, 64, 64, true, bump_texel, NULL));
+    CHECK(rt_write_texture(check_png, 64, 64, false, checker_texel, NULL));
+    if (plane) {
+        double t0 = now_s();
+        test_depths();
+        double t1 = now_s();
+        test_opacities();
+        double t2 = now_s();
+        test_blurs();
+        double t3 = now_s();
+        test_sizes();
+        printf("times: depths %.1f s, opacities %.1f s, blurs %.1f s, sizes %.1f s\n", t1 - t0, t2 - t1, t3 - t2,
+               now_s() - t3);
+    }
+    nacre_mesh_destroy(plane);
+    rt_context_finish(ctx);
+    return nt_finish("test_stability_extreme");
+}
