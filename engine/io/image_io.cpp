@@ -337,9 +337,9 @@ bool png_precheck(const char *path, bool whole, char *err, size_t errlen)
         }
         if (is_ihdr && !png_ihdr(path, small.data(), len, &hd, err, errlen)) return false;
         if (is_plte && hd.ctype == 3 && !have_plte) {
-            if (len == 0 || len % 3 != 0 || len / 3 > (1u << hd.depth)) {
-                set_err(err, errlen, "%s: corrupt PNG: invalid PLTE (%u bytes for a %d-bit palette)",
-                        path, len, hd.depth);
+            // libpng clips a palette longer than the bit depth allows; only these are fatal.
+            if (len == 0 || len % 3 != 0 || len > 3 * 256) {
+                set_err(err, errlen, "%s: corrupt PNG: invalid PLTE (%u bytes)", path, len);
                 return false;
             }
         }
