@@ -7,8 +7,9 @@ target_include_directories(nacre_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# CPU-side core: material files, meshes, images. No Vulkan, so CPU tests and tools use it alone.
-add_library(nacre_core STATIC src/error.c src/material.c src/mesh.c src/image.c)
+# CPU-side core: material files, meshes, images, the orbit camera. No Vulkan, so CPU tests and
+# tools (the reference renderer, engine/ref) use it alone.
+add_library(nacre_core STATIC src/error.c src/material.c src/mesh.c src/image.c src/camera.c)
 target_include_directories(nacre_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${JSMN_INCLUDE_DIR})
@@ -25,7 +26,6 @@ add_library(nacre STATIC
   src/renderer.c
   src/passes.c
   src/stats.c
-  src/camera.c
   src/peak.c)   # the fetch-rate probe (nacre/bench.h)
 add_dependencies(nacre nacre_shaders)
 target_include_directories(nacre

@@ -17,8 +17,19 @@
 extern "C" {
 #endif
 
-/* Called from the calling thread with the fraction done (0..1); return false to cancel. */
+/* Called from the calling thread with the fraction done (0..1); return false to cancel (the
+ * render then fails with NACRE_ERROR_INVALID_ARGUMENT, "cancelled by the progress callback"). */
 typedef bool (*nacre_ref_progress_fn)(void *user, double fraction_done);
+
+/* What a render did, for reports (optional output). */
+typedef struct nacre_ref_stats {
+    int lightmap_size;         /* the reference's light-map resolution; 0 when none was needed */
+    int threads;
+    uint64_t disc_integrals;   /* disc means computed */
+    uint64_t disc_samples;     /* integrand evaluations in them */
+    uint64_t unconverged;      /* disc means that reached the sample cap before the tolerance */
+    double seconds;            /* wall time */
+} nacre_ref_stats;
 
 typedef struct nacre_ref_desc {
     const nacre_material *material; /* required */
@@ -28,9 +39,12 @@ typedef struct nacre_ref_desc {
     int threads;                    /* 0: the number of online CPUs */
     double tolerance;               /* disc-integral convergence, linear units; 0: 1e-4 */
     int lightmap_size;              /* 0: a documented high resolution that keeps 64 layers within a
-                                       few GiB (the implementation says which) */
+                                       few GiB (the implementation says which: 2048, or the
+                                       material's size if larger; about 270 MiB at 2048
+                                       whatever the layer count, engine/ref/ref.c) */
     nacre_ref_progress_fn progress;
     void *progress_user;
+    nacre_ref_stats *stats;         /* optional: filled on success (added field) */
 } nacre_ref_desc;
 
 nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacre_error *err);

@@ -1,0 +1,353 @@
+/* nacre_ref_render: the converged CPU reference (nacre/ref.h). The stages:
+ *   1. the scene: per-layer parameters as fill_layers() makes them, lights as fill_frame()
+ *      makes them, the material maps as texture.c loads them, a BVH over the mesh;
+ *   2. light-map mode: the outer light map at the reference resolution, then the texels the
+ *      inner layers need;
+ *   3. every pixel's ray and surface, then layer after layer: propagate light map k (light-map
+ *      mode), composite layer k into every pixel; then the specular term.
+ * Items (pixel rows, light-map rows) run on `threads` workers and write disjoint outputs, so the
+ * image is the same for any thread count.
+ *
+ * Cost and accuracy. The time goes into the disc means (each refined until it moves by less
+ * than the tolerance, at about 4x the samples per halving of the error) and, in light-map mode,
+ * into the inner light maps: at 2048 texels a side (the default), a 2-layer material at
+ * 128x128 propagates only the ~4 texels per pixel it reads (seconds on 2 cores), while every
+ * further layer needs whole regions of the map under the discs of the layers below. Light maps
+ * are kept two at a time (the layer above and the current one) with one coverage and one
+ * stretch map: about 2048^2 x 65 bytes = 270 MiB, whatever the layer count. Halving the
+ * resolution quarters time and memory; the bilinear error of a blurred light map falls with
+ * the square of its texel size, which at 2048 is far below the GPU's own sampling error. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "error.h"
+#include "ref_internal.h"
+
+#define DEFAULT_SIZE 512
+#define DEFAULT_TOLERANCE 1e-4
+#define DEFAULT_LIGHTMAP 2048
+#define MAX_LIGHTMAP 16384
+#define MAX_THREADS 256
+
+/* Units of progress per pixel and layer (a disc mean's worth of samples, roughly). */
+#define PIXEL_LAYER_UNITS 200
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* Inverse of a column-major 4x4 by Gauss-Jordan elimination with partial pivoting. */
+static bool invert4(const float *mf, double inv[16])
+{
+    double a[4][8];
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) a[r][c] = mf[c * 4 + r], a[r][c + 4] = r == c;
+    for (int c = 0; c < 4; ++c) {
+        int p = c;
+        for (int r = c + 1; r < 4; ++r)
+            if (fabs(a[r][c]) > fabs(a[p][c])) p = r;
+        if (a[p][c] == 0) return false;
+        for (int k = 0; k < 8; ++k) {
+            double t = a[c][k];
+            a[c][k] = a[p][k], a[p][k] = t;
+        }
+        double d = a[c][c];
+        for (int k = 0; k < 8; ++k) a[c][k] /= d;
+        for (int r = 0; r < 4; ++r) {
+            if (r == c) continue;
+            double f = a[r][c];
+            for (int k = 0; k < 8; ++k) a[r][k] -= f * a[c][k];
+        }
+    }
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) inv[c * 4 + r] = a[r][c + 4];
+    return true;
+}
+
+/* renderer.c's fill_layers, in double. */
+static void setup_layers(ref_scene *sc, const int base_idx[], const int op_idx[], const int nrm_idx[])
+{
+    const nacre_material *m = sc->m;
+    double total = nacre_material_total_depth(m);
+    double dref = m->view_falloff_m > 0 ? m->view_falloff_m : total;
+    if (dref < 1e-6) dref = 1e-6;
+    double cum_light2 = 0;
+    for (int k = 0; k < m->layer_count; ++k) {
+        const nacre_layer *l = &m->layers[k];
+        ref_layer *r = &sc->layers[k];
+        double d = k > 0 ? l->depth_m : 0.0;
+        double rl = k > 0 ? (double)m->blur_per_depth * l->blur * d : 0.0;
+        cum_light2 += rl * rl;
+        double next = k + 1 < m->layer_count ? m->layers[k + 1].depth_m : 0.0;
+        r->base_map = base_idx[k], r->opacity_map = op_idx[k], r->normal_map = nrm_idx[k];
+        r->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
+        r->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
+        for (int c = 0; c < 3; ++c) r->base[c] = l->base_color[c], r->tint[c] = l->tint[c];
+        r->opacity = l->opacity;
+        r->blur = l->blur;
+        r->depth = d;
+        r->exponent = next / dref;
+        r->normal_strength = l->normal_strength;
+        r->light_r = rl;
+        r->light_R = sqrt(cum_light2);
+    }
+}
+
+/* renderer.c's fill_frame: camera, at most 4 lights with its defaults. */
+static bool setup_frame(ref_scene *sc, const nacre_frame_desc *f)
+{
+    float vp[16], eye[3];
+    nacre_camera_eval(&f->camera, sc->mesh->bounds_min, sc->mesh->bounds_max, sc->width, sc->height, vp, eye);
+    if (!invert4(vp, sc->inv_view_proj)) return false;
+    for (int i = 0; i < 3; ++i) sc->eye[i] = eye[i];
+    int n = f->light_count > NACRE_MAX_LIGHTS ? NACRE_MAX_LIGHTS : f->light_count;
+    nacre_light def = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1};
+    if (n <= 0) {
+        nacre_light_direction(35, 40, def.direction);
+        n = 1;
+    }
+    for (int i = 0; i < n; ++i) {
+        const nacre_light *l = f->light_count > 0 ? &f->lights[i] : &def;
+        ref_light *r = &sc->lights[i];
+        double c[3] = {l->color[0], l->color[1], l->color[2]};
+        if (c[0] == 0 && c[1] == 0 && c[2] == 0) c[0] = c[1] = c[2] = 1;
+        double in = l->intensity != 0 ? l->intensity : 1;
+        if (!isfinite(in)) in = 0;
+        r->point = l->type == NACRE_LIGHT_POINT;
+        if (r->point) {
+            for (int a = 0; a < 3; ++a) r->v[a] = l->position[a];
+        } else {
+            double d[3] = {l->direction[0], l->direction[1], l->direction[2]};
+            double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            if (!(len > 1e-12) || !isfinite(len)) d[0] = d[2] = 0, d[1] = 1, len = 1;
+            for (int a = 0; a < 3; ++a) r->v[a] = d[a] / len;
+        }
+        for (int a = 0; a < 3; ++a) r->color[a] = c[a] * in;
+    }
+    sc->light_count = n;
+    return true;
+}
+
+static void scene_free(ref_scene *sc)
+{
+    ref_tex_free(&sc->base);
+    ref_tex_free(&sc->opacity);
+    ref_tex_free(&sc->normal);
+    ref_bvh_free(&sc->bvh);
+    ref_disc_table_free(&sc->disc);
+}
+
+/* ---- stages ------------------------------------------------------------------------------- */
+
+typedef struct stage_ctx {
+    const ref_scene *sc;
+    ref_pixel *px;   /* per-pixel state (light-map mode), else NULL */
+    float *out;
+    const ref_lightmaps *lm;
+    int k;
+    ref_counters *cnts;
+} stage_ctx;
+
+/* Optimized modes (and single layers): every layer of a pixel in one go. */
+static void shade_row(void *vctx, int y, int thread)
+{
+    const stage_ctx *c = vctx;
+    const ref_scene *sc = c->sc;
+    for (int x = 0; x < sc->width; ++x) {
+        ref_pixel px;
+        ref_pixel_init(sc, x, y, &px);
+        if (px.hit)
+            for (int k = 0; k < sc->L; ++k) {
+                if (k > 0) ref_pixel_enter(sc, &px, k);
+                ref_pixel_layer(sc, &px, k, NULL, &c->cnts[thread]);
+                ref_pixel_bend(sc, &px, k);
+            }
+        ref_pixel_finish(sc, &px, c->out + 4 * ((size_t)y * sc->width + x));
+    }
+}
+
+/* Light-map mode: rays and layer 0 (whose light is direct), state kept for the layers below. */
+static void init_row(void *vctx, int y, int thread)
+{
+    const stage_ctx *c = vctx;
+    const ref_scene *sc = c->sc;
+    for (int x = 0; x < sc->width; ++x) {
+        ref_pixel *px = &c->px[(size_t)y * sc->width + x];
+        ref_pixel_init(sc, x, y, px);
+        if (!px->hit) continue;
+        ref_pixel_layer(sc, px, 0, NULL, &c->cnts[thread]);
+        ref_pixel_bend(sc, px, 0);
+    }
+}
+
+static void layer_row(void *vctx, int y, int thread)
+{
+    const stage_ctx *c = vctx;
+    const ref_scene *sc = c->sc;
+    for (int x = 0; x < sc->width; ++x) {
+        ref_pixel *px = &c->px[(size_t)y * sc->width + x];
+        if (!px->hit) continue;
+        ref_pixel_enter(sc, px, c->k);
+        ref_pixel_layer(sc, px, c->k, c->lm, &c->cnts[thread]);
+        ref_pixel_bend(sc, px, c->k);
+    }
+}
+
+static void finish_row(void *vctx, int y, int thread)
+{
+    (void)thread;
+    const stage_ctx *c = vctx;
+    const ref_scene *sc = c->sc;
+    for (int x = 0; x < sc->width; ++x) {
+        size_t i = (size_t)y * sc->width + x;
+        ref_pixel_finish(sc, &c->px[i], c->out + 4 * i);
+    }
+}
+
+static int online_cpus(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}
+
+nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacre_error *err)
+{
+    if (!out) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_ref_render: out is NULL");
+    memset(out, 0, sizeof *out);
+    if (!desc || !desc->material || !desc->mesh)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_ref_render needs a material and a mesh");
+    const nacre_material *m = desc->material;
+    const nacre_mesh *mesh = desc->mesh;
+    if (m->layer_count < 1 || m->layer_count > NACRE_MAX_LAYERS)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material has %d layers (1..%d)", m->layer_count, NACRE_MAX_LAYERS);
+    if (mesh->index_count < 3 || mesh->vertex_count < 3 || !mesh->vertices || !mesh->indices)
+        return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\" has no triangles", mesh->name ? mesh->name : "?");
+    int w = desc->width > 0 ? desc->width : DEFAULT_SIZE, h = desc->height > 0 ? desc->height : DEFAULT_SIZE;
+    if (w > 16384 || h > 16384 || desc->width < 0 || desc->height < 0)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "image size %dx%d is outside 1..16384 on a side", w, h);
+    double tol = desc->tolerance != 0 ? desc->tolerance : DEFAULT_TOLERANCE;
+    if (!(tol > 0) || !isfinite(tol))
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "tolerance %g must be positive", desc->tolerance);
+    /* Default: 2048, or the material's own size when that is larger (never coarser than the GPU). */
+    int lm_size = desc->lightmap_size != 0 ? desc->lightmap_size
+                                           : (m->lightmap_size > DEFAULT_LIGHTMAP ? m->lightmap_size : DEFAULT_LIGHTMAP);
+    if (lm_size < 16 || lm_size > MAX_LIGHTMAP)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "reference light-map size %d is outside 16..%d",
+                         desc->lightmap_size, MAX_LIGHTMAP);
+    if (desc->threads < 0) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "threads %d < 0", desc->threads);
+    int threads = desc->threads > 0 ? desc->threads : online_cpus();
+    if (threads > MAX_THREADS) threads = MAX_THREADS;
+    for (uint32_t i = 0; i < mesh->index_count; ++i)
+        if (mesh->indices[i] >= mesh->vertex_count)
+            return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\": index %u out of range", mesh->name ? mesh->name : "?", i);
+
+    const double t0 = now_s();
+    ref_scene *sc = calloc(1, sizeof *sc);
+    ref_counters *cnts = calloc((size_t)threads, sizeof *cnts);
+    ref_pixel *px = NULL;
+    ref_lightmaps lm;
+    memset(&lm, 0, sizeof lm);
+    nacre_result res = NACRE_OK;
+    float *img = calloc((size_t)w * h * 4, sizeof *img);
+    if (!sc || !cnts || !img) {
+        res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d reference", w, h);
+        goto done;
+    }
+    sc->m = m, sc->mesh = mesh, sc->width = w, sc->height = h, sc->L = m->layer_count;
+    sc->lighting = m->lighting;
+    sc->shadowing = m->interlayer_shadowing;
+    sc->specular = m->specular_strength > 0;
+    sc->spec_strength = m->specular_strength, sc->spec_power = m->specular_power;
+    for (int c = 0; c < 3; ++c) sc->ambient[c] = m->ambient[c];
+    sc->density_mean[0] = mesh->uv_density_mean[0], sc->density_mean[1] = mesh->uv_density_mean[1];
+    sc->tol = tol;
+    int bi[NACRE_MAX_LAYERS], oi[NACRE_MAX_LAYERS], ni[NACRE_MAX_LAYERS];
+    if ((res = ref_tex_load(&sc->base, REF_KIND_BASE, m, bi, err))) goto done;
+    if ((res = ref_tex_load(&sc->opacity, REF_KIND_OPACITY, m, oi, err))) goto done;
+    if ((res = ref_tex_load(&sc->normal, REF_KIND_NORMAL, m, ni, err))) goto done;
+    setup_layers(sc, bi, oi, ni);
+    if (!setup_frame(sc, &desc->frame)) {
+        res = NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "the camera's view-projection is singular");
+        goto done;
+    }
+    if ((res = ref_bvh_build(&sc->bvh, mesh, err))) goto done;
+    if ((res = ref_disc_table_init(&sc->disc, err))) goto done;
+
+    ref_pool pool = {.threads = threads, .progress = desc->progress, .progress_user = desc->progress_user};
+    atomic_init(&pool.done_units, 0);
+    atomic_init(&pool.cancel, false);
+    const uint64_t row_units = (uint64_t)w * PIXEL_LAYER_UNITS;
+    stage_ctx st = {.sc = sc, .out = img, .cnts = cnts};
+    bool lightmaps = sc->lighting == NACRE_LIGHTING_LIGHTMAP && sc->L > 1;
+    bool ok = true;
+    if (!lightmaps) {
+        pool.total_units = row_units * (uint64_t)h * (uint64_t)sc->L;
+        ok = ref_pool_run(&pool, h, shade_row, &st, NULL, row_units * (uint64_t)sc->L);
+    } else {
+        px = malloc(sizeof *px * (size_t)w * h);
+        if (!px) {
+            res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for %dx%d pixel states", w, h);
+            goto done;
+        }
+        st.px = px;
+        /* The outer map and the marking are cheap next to the propagation; count them at a
+         * guess so the bar moves, then re-base once the propagation's cost is known. */
+        pool.total_units = (uint64_t)lm_size * lm_size * 2 + (uint64_t)h * w * 8 + row_units * (uint64_t)h * sc->L * 4;
+        if ((res = ref_lightmap_outer(sc, &lm, lm_size, &pool, err))) goto done;
+        if (!ref_lightmap_mark(sc, &lm, &pool, cnts)) {
+            if (atomic_load(&pool.cancel)) goto cancelled;
+            res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory marking a %dx%d light map", lm_size, lm_size);
+            goto done;
+        }
+        uint64_t rest = row_units * (uint64_t)h * (uint64_t)sc->L + (uint64_t)h;
+        for (int k = 1; k < sc->L; ++k) rest += ref_lightmap_cost(sc, &lm, k);
+        pool.total_units = atomic_load(&pool.done_units) + rest;
+        st.lm = &lm;
+        ok = ref_pool_run(&pool, h, init_row, &st, NULL, row_units);
+        for (int k = 1; ok && k < sc->L; ++k) {
+            ok = ref_lightmap_propagate(sc, &lm, k, &pool, cnts);
+            if (!ok && !atomic_load(&pool.cancel)) {
+                res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d light map", lm_size, lm_size);
+                goto done;
+            }
+            st.k = k;
+            ok = ok && ref_pool_run(&pool, h, layer_row, &st, NULL, row_units);
+            double *t = lm.prev;
+            lm.prev = lm.cur, lm.cur = t; /* layer k becomes the one above */
+        }
+        ok = ok && ref_pool_run(&pool, h, finish_row, &st, NULL, 1);
+    }
+    if (!ok) goto cancelled;
+    if (desc->progress) desc->progress(desc->progress_user, 1.0);
+    out->width = w, out->height = h, out->rgba = img;
+    img = NULL;
+    if (desc->stats) {
+        nacre_ref_stats *s = desc->stats;
+        memset(s, 0, sizeof *s);
+        s->lightmap_size = lightmaps ? lm_size : 0;
+        s->threads = threads;
+        for (int t = 0; t < threads; ++t) {
+            s->disc_integrals += cnts[t].integrals;
+            s->disc_samples += cnts[t].samples;
+            s->unconverged += cnts[t].unconverged;
+        }
+        s->seconds = now_s() - t0;
+    }
+    goto done;
+cancelled:
+    res = NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "cancelled by the progress callback");
+done:
+    free(img);
+    free(px);
+    free(cnts);
+    ref_lightmap_free(&lm);
+    if (sc) scene_free(sc);
+    free(sc);
+    return res;
+}

@@ -1,0 +1,273 @@
+/* Material maps for the reference: loaded exactly as engine/src/texture.c loads them (per kind,
+ * every file resized to the largest of the kind), decoded to linear doubles, and read either
+ * bilinearly or as the exact mean of the bilinear reconstruction over a square footprint. The
+ * mean replaces the GPU's mip lookups: a mip at lod lambda stands for the texture averaged over
+ * 2^lambda texels, and the summed-area table gives that average exactly, at any size. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "io.h"
+#include "ref_internal.h"
+
+#define MAX_TEXTURE_SIDE 4096 /* texture.c's cap */
+/* Footprints narrower than this many texels are summed texel by texel (at most 6x6 reads);
+ * wider ones use the summed-area table (9 reads per corner). */
+#define BOX_DIRECT_MAX 2.5
+
+static double srgb_decode(double x) { return x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4); }
+
+static const char *kind_path(const nacre_layer *l, ref_kind kind)
+{
+    switch (kind) {
+    case REF_KIND_BASE: return l->base_source == NACRE_SOURCE_MAP ? l->base_path : NULL;
+    case REF_KIND_OPACITY: return l->opacity_source == NACRE_SOURCE_MAP ? l->opacity_path : NULL;
+    default: return l->normal_path;
+    }
+}
+
+static void build_sat(ref_tex *t)
+{
+    const int w = t->w, h = t->h, c = t->channels;
+    const size_t row = (size_t)(w + 1) * c, plane = row * (size_t)(h + 1);
+    for (int l = 0; l < t->layers; ++l) {
+        double *s = t->sat + plane * l;
+        const double *tx = t->texels + (size_t)w * h * c * l;
+        memset(s, 0, row * sizeof *s);
+        for (int y = 0; y < h; ++y) {
+            double *dst = s + row * (y + 1), *above = s + row * y;
+            double acc[4] = {0, 0, 0, 0};
+            for (int i = 0; i < c; ++i) dst[i] = 0;
+            for (int x = 0; x < w; ++x)
+                for (int i = 0; i < c; ++i) {
+                    acc[i] += tx[((size_t)y * w + x) * c + i];
+                    dst[(size_t)(x + 1) * c + i] = above[(size_t)(x + 1) * c + i] + acc[i];
+                }
+        }
+    }
+}
+
+nacre_result ref_tex_load(ref_tex *t, ref_kind kind, const nacre_material *m, int index[NACRE_MAX_LAYERS],
+                          nacre_error *err)
+{
+    memset(t, 0, sizeof *t);
+    const char *paths[NACRE_MAX_LAYERS];
+    int count = 0;
+    for (int k = 0; k < m->layer_count; ++k) {
+        const char *p = kind_path(&m->layers[k], kind);
+        index[k] = -1;
+        if (!p) continue;
+        for (int i = 0; i < count && index[k] < 0; ++i)
+            if (strcmp(paths[i], p) == 0) index[k] = i;
+        if (index[k] < 0) paths[count] = p, index[k] = count++;
+    }
+    if (count == 0) return NACRE_OK;
+    int w = 1, h = 1;
+    for (int i = 0; i < count; ++i) {
+        int iw, ih, ic;
+        char msg[512];
+        if (nacre_io_image_info(paths[i], &iw, &ih, &ic, msg, sizeof msg) != 0)
+            return NACRE_ERR(err, NACRE_ERROR_IO, "cannot read texture \"%s\": %s", paths[i], msg);
+        if (iw > w) w = iw;
+        if (ih > h) h = ih;
+    }
+    if (w > MAX_TEXTURE_SIDE) w = MAX_TEXTURE_SIDE;
+    if (h > MAX_TEXTURE_SIDE) h = MAX_TEXTURE_SIDE;
+    t->w = w, t->h = h, t->layers = count;
+    t->channels = kind == REF_KIND_BASE ? 4 : kind == REF_KIND_OPACITY ? 1 : 3;
+    const size_t n = (size_t)w * h, c = (size_t)t->channels;
+    t->texels = malloc(sizeof(double) * n * c * count);
+    t->sat = malloc(sizeof(double) * (size_t)(w + 1) * (h + 1) * c * count);
+    if (!t->texels || !t->sat) {
+        ref_tex_free(t);
+        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for %d textures of %dx%d", count, w, h);
+    }
+    double lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = kind == REF_KIND_BASE ? srgb_decode(i / 255.0) : i / 255.0;
+    for (int i = 0; i < count; ++i) {
+        uint8_t *px = NULL;
+        int ow, oh;
+        char msg[512];
+        if (nacre_io_image_load_rgba8(paths[i], w, h, &px, &ow, &oh, msg, sizeof msg) != 0 || ow != w || oh != h) {
+            free(px);
+            ref_tex_free(t);
+            return NACRE_ERR(err, NACRE_ERROR_IO, "cannot read texture \"%s\": %s", paths[i], msg);
+        }
+        double *dst = t->texels + n * c * i;
+        for (size_t p = 0; p < n; ++p) {
+            const uint8_t *s = px + 4 * p;
+            if (kind == REF_KIND_BASE) {
+                /* An sRGB view decodes colour; alpha stays linear. */
+                for (int ch = 0; ch < 3; ++ch) dst[4 * p + ch] = lut[s[ch]];
+                dst[4 * p + 3] = s[3] / 255.0;
+            } else if (kind == REF_KIND_OPACITY) {
+                dst[p] = s[0] / 255.0; /* R8: the red channel, as texture.c keeps it */
+            } else {
+                for (int ch = 0; ch < 3; ++ch) dst[3 * p + ch] = s[ch] / 255.0;
+            }
+        }
+        free(px);
+    }
+    build_sat(t);
+    return NACRE_OK;
+}
+
+void ref_tex_free(ref_tex *t)
+{
+    free(t->texels);
+    free(t->sat);
+    memset(t, 0, sizeof *t);
+}
+
+static int wrap(int i, int n)
+{
+    if (i >= 0 && i < n) return i; /* the common case, without a division */
+    int r = i % n;
+    return r < 0 ? r + n : r;
+}
+
+static const double *texel(const ref_tex *t, int layer, int x, int y)
+{
+    return t->texels + (((size_t)layer * t->h + (size_t)wrap(y, t->h)) * t->w + (size_t)wrap(x, t->w)) * t->channels;
+}
+
+/* floor() for coordinates already known to be finite and moderate. */
+static int ifloor(double x)
+{
+    int i = (int)x;
+    return x < i ? i - 1 : i;
+}
+
+void ref_tex_bilinear(const ref_tex *t, int layer, double u, double v, double *out)
+{
+    const int c = t->channels, w = t->w, h = t->h;
+    double x = u * w - 0.5, y = v * h - 0.5;
+    if (!(fabs(x) < 1e9 && fabs(y) < 1e9)) {
+        /* REPEAT far away (long parallax): reduce to one period first; NaN reads as 0. */
+        x -= floor(x / w) * w;
+        y -= floor(y / h) * h;
+        if (!isfinite(x) || !isfinite(y)) {
+            for (int i = 0; i < c; ++i) out[i] = 0;
+            return;
+        }
+    }
+    int fx = ifloor(x), fy = ifloor(y);
+    double ax = x - fx, ay = y - fy;
+    int x0 = wrap(fx, w), y0 = wrap(fy, h);
+    int x1 = x0 + 1 == w ? 0 : x0 + 1, y1 = y0 + 1 == h ? 0 : y0 + 1;
+    const double *base = t->texels + (size_t)layer * w * h * c;
+    const double *p00 = base + ((size_t)y0 * w + x0) * c, *p10 = base + ((size_t)y0 * w + x1) * c;
+    const double *p01 = base + ((size_t)y1 * w + x0) * c, *p11 = base + ((size_t)y1 * w + x1) * c;
+    for (int i = 0; i < c; ++i)
+        out[i] = (1 - ay) * ((1 - ax) * p00[i] + ax * p10[i]) + ay * ((1 - ax) * p01[i] + ax * p11[i]);
+}
+
+/* Integral of the unit tent (support [-1, 1]) from -inf to s. */
+static double tent_cdf(double s)
+{
+    if (s <= -1) return 0;
+    if (s < 0) return 0.5 * (s + 1) * (s + 1);
+    if (s < 1) return 1 - 0.5 * (1 - s) * (1 - s);
+    return 1;
+}
+
+static double floor_div(double a, double n) { return floor(a / n); }
+
+/* Periodic signed prefix sum over texels [0, i) x [0, j) of one layer (negative i or j count
+ * backwards with a minus sign, so differences give range sums on the periodic plane). */
+static void prefix(const ref_tex *t, int layer, double i, double j, double *out)
+{
+    const int c = t->channels, w = t->w, h = t->h;
+    const double qx = floor_div(i, w), qy = floor_div(j, h);
+    const int rx = (int)(i - qx * w), ry = (int)(j - qy * h);
+    const size_t row = (size_t)(w + 1) * c;
+    const double *s = t->sat + row * (size_t)(h + 1) * layer;
+    const double *tot = s + row * h + (size_t)w * c, *wr = s + row * ry + (size_t)w * c;
+    const double *hc = s + row * h + (size_t)rx * c, *rr = s + row * ry + (size_t)rx * c;
+    for (int k = 0; k < c; ++k) out[k] = qx * qy * tot[k] + qx * wr[k] + qy * hc[k] + rr[k];
+}
+
+/* F(x, y): integral of the bilinear reconstruction over [0, x] x [0, y] (texel units, signed,
+ * periodic). Texels left of kx (below ky) count fully; kx and kx+1 partially. */
+static void corner(const ref_tex *t, int layer, double x, double y, double *out)
+{
+    const int c = t->channels, w = t->w, h = t->h;
+    const double kx = floor(x - 0.5), ky = floor(y - 0.5);
+    const double gx[2] = {tent_cdf(x - (kx + 0.5)), tent_cdf(x - (kx + 1.5))};
+    const double gy[2] = {tent_cdf(y - (ky + 0.5)), tent_cdf(y - (ky + 1.5))};
+    double p00[4], px1[4], px2[4], py1[4], py2[4];
+    if (kx >= 0 && ky >= 0 && kx + 2 <= w && ky + 2 <= h) {
+        /* Inside one period: plain table reads. */
+        const size_t row = (size_t)(w + 1) * c;
+        const double *s = t->sat + row * (size_t)(h + 1) * layer + row * (size_t)ky + (size_t)kx * c;
+        for (int k = 0; k < c; ++k)
+            p00[k] = s[k], px1[k] = s[c + k], px2[k] = s[2 * c + k], py1[k] = s[row + k], py2[k] = s[2 * row + k];
+    } else {
+        prefix(t, layer, kx, ky, p00);
+        prefix(t, layer, kx + 1, ky, px1);
+        prefix(t, layer, kx + 2, ky, px2);
+        prefix(t, layer, kx, ky + 1, py1);
+        prefix(t, layer, kx, ky + 2, py2);
+    }
+    for (int k = 0; k < c; ++k)
+        out[k] = p00[k] + gx[0] * (px1[k] - p00[k]) + gx[1] * (px2[k] - px1[k]) + gy[0] * (py1[k] - p00[k]) +
+                 gy[1] * (py2[k] - py1[k]);
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            const double *p = texel(t, layer, (int)kx + a, (int)ky + b);
+            const double g = gx[a] * gy[b];
+            for (int k = 0; k < c; ++k) out[k] += g * p[k];
+        }
+}
+
+/* Weights of texels i0.. for the mean over [a, b] of the 1-D tent reconstruction; returns the
+ * count (at most BOX_DIRECT_MAX + 4). */
+static int axis_weights(double a, double b, int *i0, double *w)
+{
+    const int lo = (int)floor(a - 1.5) + 1, hi = (int)ceil(b + 0.5) - 1;
+    const double inv = 1.0 / (b - a);
+    int n = 0;
+    for (int i = lo; i <= hi; ++i) w[n++] = (tent_cdf(b - (i + 0.5)) - tent_cdf(a - (i + 0.5))) * inv;
+    *i0 = lo;
+    return n;
+}
+
+void ref_tex_box(const ref_tex *t, int layer, double u, double v, double side, double *out)
+{
+    const int c = t->channels;
+    if (!(side > 1e-4)) {
+        /* Below 1e-4 texels the box mean equals the point value to ~1e-8 of the texel contrast. */
+        ref_tex_bilinear(t, layer, u, v, out);
+        return;
+    }
+    if (side > 1e6) side = 1e6; /* beyond this every texel weighs the same: the whole-map mean */
+    double x = u * t->w, y = v * t->h;
+    /* Keep the centre within one period so the prefix sums stay small and exact. */
+    x -= floor(x / t->w) * t->w;
+    y -= floor(y / t->h) * t->h;
+    if (!isfinite(x) || !isfinite(y)) {
+        for (int k = 0; k < c; ++k) out[k] = 0;
+        return;
+    }
+    const double hs = 0.5 * side;
+    if (side <= BOX_DIRECT_MAX) {
+        double wx[16], wy[16];
+        int x0, y0;
+        int nx = axis_weights(x - hs, x + hs, &x0, wx), ny = axis_weights(y - hs, y + hs, &y0, wy);
+        for (int k = 0; k < c; ++k) out[k] = 0;
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const double *p = texel(t, layer, x0 + i, y0 + j), g = wx[i] * wy[j];
+                for (int k = 0; k < c; ++k) out[k] += g * p[k];
+            }
+        return;
+    }
+    double f11[4], f01[4], f10[4], f00[4];
+    corner(t, layer, x + hs, y + hs, f11);
+    corner(t, layer, x - hs, y + hs, f01);
+    corner(t, layer, x + hs, y - hs, f10);
+    corner(t, layer, x - hs, y - hs, f00);
+    const double inv = 1.0 / (side * side);
+    for (int k = 0; k < c; ++k) out[k] = (f11[k] - f01[k] - f10[k] + f00[k]) * inv;
+}

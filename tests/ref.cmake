@@ -1,0 +1,12 @@
+# The converged CPU reference (engine/ref): known answers on the CPU alone, and the GPU at its
+# highest quality against it on every sample material and mode (lavapipe).
+if(TARGET nacre_ref)
+  nacre_add_test(NAME test_ref_known SOURCES test_ref_known.c CPU)
+  target_link_libraries(test_ref_known PRIVATE nacre_ref)
+  target_include_directories(test_ref_known PRIVATE ${PROJECT_SOURCE_DIR}/engine/ref ${PROJECT_SOURCE_DIR}/shaders)
+
+  nacre_add_test(NAME test_ref_gpu SOURCES test_ref_gpu.c render_util.c)
+  target_link_libraries(test_ref_gpu PRIVATE nacre_ref)
+  # Warnings are errors here even in a build that turns NACRE_WERROR off.
+  target_compile_options(test_ref_gpu PRIVATE -Wall -Wextra -Werror)
+endif()
