@@ -6,8 +6,8 @@
  *  (c) the pieces: the footprint box mean against brute-force integration of the bilinear
  *      texture (inside, across the wrap, wider than the summed-area threshold), the disc mean
  *      on polynomials with known means;
- *  (d) the image is bit-identical on 1 and 2 threads; progress reaches 1 and can cancel; bad
- *      arguments are refused. */
+ *  (d) the image is bit-identical on 1, 2 and 3 threads (light maps with gutters and with a
+ *      stretch map included); progress reaches 1 and can cancel; bad arguments are refused. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -311,6 +311,34 @@ static void test_threads_and_api(const nacre_mesh *plane, const char *tex_path)
                (unsigned long long)s1.disc_integrals, (unsigned long long)s1.disc_samples);
         nacre_image_free(&one);
         nacre_image_free(&two);
+    }
+
+    /* Light maps on meshes with UV gutters (cube: dilation) and varying density (heart: the
+     * stretch map): finite, covered, and the same on 1 and 3 threads. */
+    const char *meshes[2] = {"cube", "heart"};
+    m->lighting = NACRE_LIGHTING_LIGHTMAP;
+    for (int i = 0; i < 2; ++i) {
+        nacre_mesh *mesh = NULL;
+        nacre_error merr = {0};
+        CHECK(nacre_mesh_create_builtin(meshes[i], &mesh, &merr) == NACRE_OK);
+        if (!mesh) continue;
+        nacre_image one, three;
+        bool ok = render(m, mesh, 20, &f, 1, &one, NULL) && render(m, mesh, 20, &f, 3, &three, NULL);
+        CHECK(ok);
+        if (ok) {
+            size_t covered = 0, bad = 0;
+            for (size_t p = 0; p < 20 * 20; ++p) {
+                covered += one.rgba[4 * p + 3] > 0;
+                for (int c = 0; c < 4; ++c) bad += !isfinite(one.rgba[4 * p + c]);
+            }
+            CHECK_MSG(memcmp(one.rgba, three.rgba, sizeof(float) * 4 * 20 * 20) == 0, "%s: 1 and 3 threads differ",
+                      meshes[i]);
+            CHECK_MSG(covered > 40 && bad == 0, "%s: %zu covered, %zu non-finite", meshes[i], covered, bad);
+            printf("(d) lightmap on the %s: %zu px covered, 1 vs 3 threads identical\n", meshes[i], covered);
+            nacre_image_free(&one);
+            nacre_image_free(&three);
+        }
+        nacre_mesh_destroy(mesh);
     }
 
     nacre_error err = {0};

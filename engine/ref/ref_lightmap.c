@@ -33,15 +33,22 @@ static double safe_density(double d) { return d > 1e-9 ? d : 1e-9; }
 
 /* ---- outer light map ---------------------------------------------------------------------- */
 
+/* A gutter texel the dilation fills: held aside until every row is done, since the rings must
+ * see only rasterized texels (dilate.comp reads the raw raster). */
+typedef struct filled {
+    size_t idx;
+    double rgb[3], stretch[2];
+} filled;
+
 typedef struct outer_ctx {
     const ref_scene *sc;
-    ref_lightmaps *lm;
-    const int32_t *ids;  /* triangle covering each texel centre, -1 none */
-    uint8_t *raw_cov;
-    double *raw;         /* rgb before dilation */
-    double *raw_stretch; /* density before dilation (NULL when uniform) */
+    ref_lightmaps *lm;     /* prev, cov and stretch receive the raster, then the dilation */
+    const int32_t *ids;    /* triangle covering each texel centre, -1 none */
     const uint8_t *blocks; /* per 16x16 block: any texel covered */
     int block_w;
+    filled **rows;         /* per row: the gutter texels it fills */
+    int *row_count;
+    atomic_bool oom;
 } outer_ctx;
 
 #define BLOCK 16
@@ -86,7 +93,9 @@ static void outer_row(void *vctx, int j, int thread)
         size_t idx = (size_t)j * S + i;
         int32_t t = o->ids[idx];
         if (t < 0) {
-            o->raw_cov[idx] = 0;
+            o->lm->cov[idx] = 0;
+            o->lm->prev[3 * idx] = o->lm->prev[3 * idx + 1] = o->lm->prev[3 * idx + 2] = 0;
+            if (o->lm->stretch) o->lm->stretch[2 * idx] = o->lm->stretch[2 * idx + 1] = 0;
             continue;
         }
         const nacre_vertex *v[3];
@@ -125,9 +134,9 @@ static void outer_row(void *vctx, int j, int thread)
         ref_layer_normal(sc, 0, px / S, py / S, 0.0, n);
         ref_to_world(&s, n, Nw);
         ref_direct_light(sc, Nw, P, E);
-        for (int c = 0; c < 3; ++c) o->raw[3 * idx + (size_t)c] = sc->ambient[c] + E[c];
-        o->raw_cov[idx] = 1;
-        if (o->raw_stretch) o->raw_stretch[2 * idx] = dens[0], o->raw_stretch[2 * idx + 1] = dens[1];
+        for (int c = 0; c < 3; ++c) o->lm->prev[3 * idx + (size_t)c] = sc->ambient[c] + E[c];
+        o->lm->cov[idx] = 1;
+        if (o->lm->stretch) o->lm->stretch[2 * idx] = dens[0], o->lm->stretch[2 * idx + 1] = dens[1];
     }
 }
 
@@ -151,20 +160,11 @@ static void dilate_row(void *vctx, int j, int thread)
     outer_ctx *o = vctx;
     ref_lightmaps *lm = o->lm;
     const int S = lm->S, G = lm->gutter;
+    filled *out = NULL;
+    int n_out = 0, cap = 0;
     for (int i = 0; i < S; ++i) {
         size_t idx = (size_t)j * S + i;
-        double *dst = lm->prev + 3 * idx;
-        double *st = lm->stretch ? lm->stretch + 2 * idx : NULL;
-        if (o->raw_cov[idx]) {
-            memcpy(dst, o->raw + 3 * idx, 3 * sizeof *dst);
-            if (st) st[0] = o->raw_stretch[2 * idx], st[1] = o->raw_stretch[2 * idx + 1];
-            lm->cov[idx] = 1;
-            continue;
-        }
-        dst[0] = dst[1] = dst[2] = 0;
-        if (st) st[0] = st[1] = 0;
-        lm->cov[idx] = 0;
-        if (!near_coverage(o, i, j, G)) continue;
+        if (lm->cov[idx] || !near_coverage(o, i, j, G)) continue;
         for (int r = 1; r <= G; ++r) {
             double acc[3] = {0, 0, 0}, sacc[2] = {0, 0};
             int n = 0;
@@ -176,20 +176,31 @@ static void dilate_row(void *vctx, int j, int thread)
                     int x = i + dx;
                     if (x < 0 || x >= S) continue;
                     size_t q = (size_t)y * S + x;
-                    if (!o->raw_cov[q]) continue;
-                    for (int c = 0; c < 3; ++c) acc[c] += o->raw[3 * q + (size_t)c];
-                    if (st) sacc[0] += o->raw_stretch[2 * q], sacc[1] += o->raw_stretch[2 * q + 1];
+                    if (!lm->cov[q]) continue;
+                    for (int c = 0; c < 3; ++c) acc[c] += lm->prev[3 * q + (size_t)c];
+                    if (lm->stretch) sacc[0] += lm->stretch[2 * q], sacc[1] += lm->stretch[2 * q + 1];
                     n++;
                 }
             }
-            if (n > 0) {
-                for (int c = 0; c < 3; ++c) dst[c] = acc[c] / n;
-                if (st) st[0] = sacc[0] / n, st[1] = sacc[1] / n;
-                lm->cov[idx] = 1;
-                break;
+            if (n == 0) continue;
+            if (n_out == cap) {
+                cap = cap ? 2 * cap : 64;
+                filled *grown = realloc(out, sizeof *out * (size_t)cap);
+                if (!grown) {
+                    atomic_store(&o->oom, true);
+                    break;
+                }
+                out = grown;
             }
+            filled *f = &out[n_out++];
+            f->idx = idx;
+            for (int c = 0; c < 3; ++c) f->rgb[c] = acc[c] / n;
+            f->stretch[0] = sacc[0] / n, f->stretch[1] = sacc[1] / n;
+            break;
         }
     }
+    o->rows[j] = out;
+    o->row_count[j] = n_out;
 }
 
 nacre_result ref_lightmap_outer(const ref_scene *sc, ref_lightmaps *lm, int size, ref_pool *pool, nacre_error *err)
@@ -203,18 +214,17 @@ nacre_result ref_lightmap_outer(const ref_scene *sc, ref_lightmaps *lm, int size
     if (lm->gutter < 1) lm->gutter = 1;
     const bool stretch = !sc->mesh->uv_density_uniform;
     outer_ctx o = {.sc = sc, .lm = lm};
+    atomic_init(&o.oom, false);
     o.block_w = (S + BLOCK - 1) / BLOCK;
     int32_t *ids = malloc(sizeof *ids * n);
     uint8_t *blocks = calloc((size_t)o.block_w * o.block_w, 1);
-    o.raw_cov = malloc(n);
-    o.raw = malloc(sizeof(double) * 3 * n);
-    o.raw_stretch = stretch ? malloc(sizeof(double) * 2 * n) : NULL;
+    o.rows = calloc((size_t)S, sizeof *o.rows);
+    o.row_count = calloc((size_t)S, sizeof *o.row_count);
     lm->cov = malloc(n);
     lm->prev = malloc(sizeof(double) * 3 * n);
     lm->stretch = stretch ? malloc(sizeof(double) * 2 * n) : NULL;
     nacre_result res = NACRE_OK;
-    if (!ids || !blocks || !o.raw_cov || !o.raw || (stretch && (!o.raw_stretch || !lm->stretch)) || !lm->cov ||
-        !lm->prev) {
+    if (!ids || !blocks || !o.rows || !o.row_count || !lm->cov || !lm->prev || (stretch && !lm->stretch)) {
         res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d reference light map", S, S);
         goto done;
     }
@@ -223,18 +233,30 @@ nacre_result ref_lightmap_outer(const ref_scene *sc, ref_lightmaps *lm, int size
     if (!ref_pool_run(pool, S, outer_row, &o, NULL, (uint64_t)S)) goto cancelled;
     for (int j = 0; j < S; ++j)
         for (int i = 0; i < S; ++i)
-            if (o.raw_cov[(size_t)j * S + i]) blocks[(j / BLOCK) * o.block_w + i / BLOCK] = 1;
+            if (lm->cov[(size_t)j * S + i]) blocks[(j / BLOCK) * o.block_w + i / BLOCK] = 1;
     o.blocks = blocks;
     if (!ref_pool_run(pool, S, dilate_row, &o, NULL, (uint64_t)S)) goto cancelled;
+    if (atomic_load(&o.oom)) {
+        res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory dilating a %dx%d light map", S, S);
+        goto done;
+    }
+    for (int j = 0; j < S; ++j)
+        for (int k = 0; k < o.row_count[j]; ++k) {
+            const filled *f = &o.rows[j][k];
+            memcpy(lm->prev + 3 * f->idx, f->rgb, sizeof f->rgb);
+            if (lm->stretch) memcpy(lm->stretch + 2 * f->idx, f->stretch, sizeof f->stretch);
+            lm->cov[f->idx] = 1;
+        }
     goto done;
 cancelled:
     res = NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "cancelled by the progress callback");
 done:
+    if (o.rows)
+        for (int j = 0; j < S; ++j) free(o.rows[j]);
+    free(o.rows);
+    free(o.row_count);
     free(ids);
     free(blocks);
-    free(o.raw_cov);
-    free(o.raw);
-    free(o.raw_stretch);
     return res;
 }
 
@@ -422,12 +444,26 @@ static void prop_fn(const void *ctx, double px, double py, double *out)
     out[0] = rgb[0] * keep, out[1] = rgb[1] * keep, out[2] = rgb[2] * keep, out[3] = cov;
 }
 
-/* Disc radius in units of the integrand's finest detail: light-map texels, or the opacity
- * map's when those are smaller. */
-static double prop_extent(const prop_ctx *p, double ru, double rv)
+/* Disc radius in units of the integrand's finest detail, which sets the first quadrature level
+ * (refinement does the rest): the opacity map's texels; for the outer light map the outer
+ * normal map's texels (its light varies no faster), for a blurred one half its own blur
+ * radius; never finer than a light-map texel. */
+static double prop_extent(const prop_ctx *p, size_t idx, double ru, double rv)
 {
-    double su = p->lm->S, sv = p->lm->S;
-    if (p->alpha_tex) su = fmax(su, p->alpha_tex->w), sv = fmax(sv, p->alpha_tex->h);
+    const ref_scene *sc = p->sc;
+    const int j = p->k - 1, S = p->lm->S;
+    double su = 0, sv = 0;
+    if (p->alpha_tex) su = p->alpha_tex->w, sv = p->alpha_tex->h;
+    if (j == 0) {
+        if (sc->layers[0].normal_map >= 0) su = fmax(su, sc->normal.w), sv = fmax(sv, sc->normal.h);
+    } else if (sc->layers[j].light_r > 0) {
+        double bu, bv;
+        disc_radius(sc, p->lm, j, idx, &bu, &bv);
+        su = fmax(su, 2.0 / bu), sv = fmax(sv, 2.0 / bv);
+    } else {
+        su = sv = S; /* an unblurred copy keeps the detail of the map above: assume the finest */
+    }
+    su = su > 0 ? fmin(su, S) : S / 8.0, sv = sv > 0 ? fmin(sv, S) : S / 8.0;
     return fmax(ru * su, rv * sv);
 }
 
@@ -453,7 +489,7 @@ static void prop_row(void *vctx, int j, int thread)
             prop_point q = {p, u, v, 0, 0};
             disc_radius(sc, lm, p->k, idx, &q.ru, &q.rv);
             double m[4];
-            ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, q.ru, q.rv), sc->tol, m, &p->cnts[thread]);
+            ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru, q.rv), sc->tol, m, &p->cnts[thread]);
             for (int c = 0; c < 3; ++c) E[c] = m[3] > 0 ? m[c] / m[3] : 0.0;
         }
         for (int c = 0; c < 3; ++c) dst[c] = E[c] * above->tint[c];
@@ -475,7 +511,7 @@ static uint64_t texel_cost(const prop_ctx *p, size_t idx)
     if (!(p->sc->layers[p->k].light_r > 0)) return 1;
     double ru, rv;
     disc_radius(p->sc, p->lm, p->k, idx, &ru, &rv);
-    double e = fmin(prop_extent(p, ru, rv), 64.0);
+    double e = fmin(prop_extent(p, idx, ru, rv), 64.0);
     return 30 + (uint64_t)(8.0 * e * e);
 }
 
