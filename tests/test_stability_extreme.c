@@ -111,6 +111,8 @@ static nacre_frame_desc view45(void)
 
 static nacre_context *ctx;
 static nacre_mesh *plane;
+static double worst_excess = -INFINITY; /* over every white render, for the record */
+static int white_renders;
 
 /* Renders m, and its white twin for the energy bound, in every lighting mode. Returns the
  * light-map-mode image of m in *keep when keep is not NULL. */
@@ -132,6 +134,8 @@ static void check_case(nacre_material *m, const char *label, nacre_image *keep)
         if (st_render(ctx, w, plane, &(st_opts){.frame = &f}, l, &fr)) {
             double ex = st_energy_excess(&fr.img, LIMIT);
             CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", l, ex);
+            worst_excess = fmax(worst_excess, ex);
+            white_renders++;
             st_frame_free(&fr);
         }
     }
@@ -399,6 +403,77 @@ static void test_sizes(void)
     nacre_material_destroy(m);
 }
 
+/* ---- values the file format cannot hold, set through the API ---- */
+
+typedef struct bad_field {
+    const char *name; /* in the engine's message */
+    void (*set)(nacre_material *m, float v);
+} bad_field;
+
+static void set_depth(nacre_material *m, float v) { m->layers[1].depth_m = v; }
+static void set_opacity(nacre_material *m, float v) { m->layers[0].opacity = v; }
+static void set_blur(nacre_material *m, float v) { m->layers[1].blur = v; }
+static void set_tint(nacre_material *m, float v) { m->layers[0].tint[1] = v; }
+static void set_base(nacre_material *m, float v) { m->layers[1].base_color[2] = v; }
+static void set_normal_strength(nacre_material *m, float v) { m->layers[0].normal_strength = v; }
+static void set_ambient(nacre_material *m, float v) { m->ambient[0] = v; }
+static void set_spec(nacre_material *m, float v) { m->specular_strength = v; }
+static void set_power(nacre_material *m, float v) { m->specular_power = v; }
+static void set_falloff(nacre_material *m, float v) { m->view_falloff_m = v; }
+static void set_bpd(nacre_material *m, float v) { m->blur_per_depth = v; }
+
+static bool refuses(nacre_material *m, const char *name, const char *what)
+{
+    nacre_renderer *r = NULL;
+    nacre_error err = {0};
+    nacre_result res =
+        nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m, .mesh = plane, .width = 16, .height = 16}, &r, &err);
+    CHECK_MSG(res == NACRE_ERROR_INVALID_ARGUMENT && r == NULL, "%s: accepted (%d)", what, res);
+    CHECK_MSG(strstr(err.message, name) != NULL, "%s: message \"%s\" does not name %s", what, err.message, name);
+    nacre_renderer_destroy(r);
+    nacre_material_destroy(m);
+    return res == NACRE_ERROR_INVALID_ARGUMENT;
+}
+
+static void test_api_limits(void)
+{
+    printf("material fields out of range through the API\n");
+    static const bad_field fields[] = {{"depth_m", set_depth},        {"opacity", set_opacity},
+                                       {"blur", set_blur},            {"tint", set_tint},
+                                       {"base_color", set_base},      {"normal_strength", set_normal_strength},
+                                       {"ambient", set_ambient},      {"specular strength", set_spec},
+                                       {"specular power", set_power}, {"view_falloff_m", set_falloff},
+                                       {"blur_per_depth", set_bpd}};
+    const float bad[] = {NAN, INFINITY, -INFINITY, -1.0f, 1e30f};
+    int refused = 0, total = 0;
+    char what[96];
+    for (size_t f = 0; f < sizeof fields / sizeof *fields; ++f)
+        for (size_t b = 0; b < sizeof bad / sizeof *bad; ++b) {
+            nacre_material *m = textured(0.001, 0.002);
+            fields[f].set(m, bad[b]);
+            snprintf(what, sizeof what, "%s = %g", fields[f].name, bad[b]);
+            refused += refuses(m, fields[f].name, what);
+            total++;
+        }
+    /* Integers: light-map sizes below 1 and above the device's limit, taps outside the table,
+     * a lighting mode that does not exist. */
+    static const struct {
+        const char *name;
+        int lm, taps, lighting;
+    } ints[] = {{"lightmap_size", 0, 12, 0}, {"lightmap_size", -4, 12, 0}, {"lightmap_size", 1 << 20, 12, 0},
+                {"taps", 64, 0, 0},          {"taps", 64, 3, 0},          {"taps", 64, 1000, 0},
+                {"lighting", 64, 12, 7}};
+    for (size_t i = 0; i < sizeof ints / sizeof *ints; ++i) {
+        nacre_material *m = textured(0.001, 0.002);
+        m->lightmap_size = ints[i].lm, m->taps = ints[i].taps, m->lighting = (nacre_lighting)ints[i].lighting;
+        snprintf(what, sizeof what, "%s (size %d, taps %d, lighting %d)", ints[i].name, ints[i].lm, ints[i].taps,
+                 ints[i].lighting);
+        refused += refuses(m, ints[i].name, what);
+        total++;
+    }
+    printf("  %d of %d refused with NACRE_ERROR_INVALID_ARGUMENT, naming the field\n", refused, total);
+}
+
 int main(void)
 {
     ctx = rt_context_create();
@@ -418,6 +493,9 @@ int main(void)
         test_blurs();
         double t3 = now_s();
         test_sizes();
+        test_api_limits();
+        printf("energy: %d white renders, the brightest pixel is %.2e from ambient + light\n", white_renders,
+               worst_excess);
         printf("times: depths %.1f s, opacities %.1f s, blurs %.1f s, sizes %.1f s\n", t1 - t0, t2 - t1, t3 - t2,
                now_s() - t3);
     }

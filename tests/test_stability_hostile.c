@@ -224,16 +224,18 @@ static void expect_refusal(const char *label, const char *const *args, const cha
     free(r.out);
 }
 
-/* Both commands on a material: check (no GPU) and render (fails before the device too when the
- * material does not load, so leaks stay checked). */
-static void material_case(const char *label, const char *file, const char *needle, bool leaks_render)
+/* `check` on a material (no GPU), and `render` too when `render` is set: it loads the material
+ * the same way and fails before the device, so it runs for a representative few, to keep the
+ * test short under the sanitizers (each run of the binary costs a second or more there). */
+static void material_case(const char *label, const char *file, const char *needle, bool render)
 {
     char l[128];
     snprintf(l, sizeof l, "check: %s", label);
     expect_refusal(l, (const char *[]){"check", file, NULL}, needle, base(file), true);
+    if (!render) return;
     snprintf(l, sizeof l, "render: %s", label);
     expect_refusal(l, (const char *[]){"render", file, "-o", path_of("keep.png"), "--size", "16x16", NULL}, needle,
-                   base(file), leaks_render);
+                   base(file), true);
 }
 
 /* ---- material files ---- */
@@ -243,7 +245,7 @@ static void test_materials(void)
     printf("material files\n");
     material_case("empty", write_text("empty.json", ""), "empty file", true);
     material_case("truncated", write_text("truncated.json", "{\"nacre\": 1, \"layers\": [{\"depth\": 0}, {\"dep"),
-                  "unexpected end of file", true);
+                  "unexpected end of file", false);
     /* 16 MiB + 1 byte, sparse. */
     const char *huge = path_of("huge.json");
     FILE *f = fopen(huge, "wb");
@@ -257,22 +259,21 @@ static void test_materials(void)
     memset(t + n, '[', deep), n += deep;
     memset(t + n, ']', deep), n += deep;
     n += (size_t)sprintf(t + n, "}]}");
-    material_case("deeply nested", write_bytes("deep.json", t, n), "nesting too deep", true);
+    material_case("deeply nested", write_bytes("deep.json", t, n), "nesting too deep", false);
     free(t);
     material_case("non-UTF-8 in a string", write_text("latin1.json", "{\"nacre\": 1, \"name\": \"caf\xe9\", \"layers\": [{}]}"),
-                  "invalid UTF-8", true);
-    material_case("non-UTF-8 outside strings", write_text("binary.json", "{\"nacre\": 1, \xff\xfe: 2}"), "byte 0xff",
-                  true);
+                  "invalid UTF-8", false);
+    material_case("non-UTF-8 outside strings", write_text("binary.json", "{\"nacre\": 1, \xff\xfe: 2}"), "byte 0xff", false);
     const char *d = path_of("a_directory.json");
     mkdir(d, 0755);
     material_case("a directory", d, "directory", true);
     material_case("wrong type", write_text("types.json", "{\"nacre\": 1, \"layers\": [{}, {\"depth\": \"2\"}]}"),
-                  "expected a number, got a string", true);
+                  "expected a number, got a string", false);
     material_case("NaN", write_text("nan.json", "{\"nacre\": 1, \"layers\": [{\"opacity\": NaN}]}"), "no NaN", true);
     material_case("Infinity", write_text("inf.json", "{\"nacre\": 1, \"ambient\": -Infinity, \"layers\": [{}]}"),
-                  "no NaN or Infinity", true);
+                  "no NaN or Infinity", false);
     material_case("1e400", write_text("big_number.json", "{\"nacre\": 1, \"layers\": [{}, {\"depth\": 1e400}]}"),
-                  "number out of range", true);
+                  "number out of range", false);
     /* A million layers: 3 MB of "{}," */
     size_t count = 1000000;
     t = malloc(3 * count + 64);
@@ -288,20 +289,20 @@ static void test_materials(void)
     material_case("texture outside via ..",
                   write_text("dotdot_missing.json",
                              "{\"nacre\": 1, \"layers\": [{\"normal\": \"../../no/such/dir/n.png\"}]}"),
-                  "cannot read texture \"../../no/such/dir/n.png\"", true);
+                  "cannot read texture \"../../no/such/dir/n.png\"", false);
     material_case("texture is a directory",
                   write_text("tex_dir.json", "{\"nacre\": 1, \"layers\": [{\"base\": \"a_directory.json\"}]}"),
-                  "a_directory.json", true);
+                  "a_directory.json", false);
     material_case("texture is a device",
                   write_text("tex_dev.json", "{\"nacre\": 1, \"layers\": [{\"base\": \"/dev/zero\"}]}"),
-                  "not a regular file", true);
+                  "not a regular file", false);
     const char *fifo = path_of("fifo.json");
     remove(fifo);
     if (mkfifo(fifo, 0644) == 0) material_case("a FIFO", fifo, "not a regular file", true);
     if (geteuid() != 0) { /* root reads anything */
         const char *locked = write_text("locked.json", "{\"nacre\": 1, \"layers\": [{}]}");
         chmod(locked, 0);
-        material_case("unreadable", locked, "Permission denied", true);
+        material_case("unreadable", locked, "Permission denied", false);
         chmod(locked, 0644);
     }
 }
@@ -377,9 +378,11 @@ static void texture_cases(void)
             expect_refusal(l, (const char *[]){"check", mat, NULL}, cases[i].needle, base(cases[i].file), true);
         }
         snprintf(l, sizeof l, "render: %s", cases[i].label);
-        /* A texture that passes the material check fails inside the renderer, after the device. */
-        expect_refusal(l, (const char *[]){"render", mat, "-o", path_of("keep.png"), "--size", "16x16", NULL},
-                       cases[i].needle, base(cases[i].file), !cases[i].header_ok);
+        /* A texture that passes the material check fails inside the renderer, after the device;
+         * of the others (refused with the material, as for `check`), two representatives. */
+        if (cases[i].header_ok || strstr(cases[i].label, "65536") || strstr(cases[i].label, "EXR"))
+            expect_refusal(l, (const char *[]){"render", mat, "-o", path_of("keep.png"), "--size", "16x16", NULL},
+                           cases[i].needle, base(cases[i].file), !cases[i].header_ok);
         /* The same file straight through the API: header and pixels. */
         char msg[1024] = "";
         int w, h, c;
