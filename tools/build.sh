@@ -17,7 +17,9 @@ case "$what" in
     ;;
   test)
     # Tests run on lavapipe (tests/CMakeLists.txt sets VK_DRIVER_FILES for each test).
-    ctest --test-dir "$BUILD" --output-on-failure -j"$(nproc)" --timeout 900
+    # NACRE_CTEST_ARGS: extra ctest arguments (the sanitizer stage of .ci/run uses it).
+    # shellcheck disable=SC2086
+    ctest --test-dir "$BUILD" --output-on-failure -j"$(nproc)" --timeout 900 ${NACRE_CTEST_ARGS:-}
     ;;
   *)
     echo "usage: tools/build.sh render|test" >&2
