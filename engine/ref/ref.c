@@ -8,15 +8,23 @@
  * Items (pixel rows, light-map rows) run on `threads` workers and write disjoint outputs, so the
  * image is the same for any thread count.
  *
- * Cost and accuracy. The time goes into the disc means (each refined until it moves by less
- * than the tolerance, at about 4x the samples per halving of the error) and, in light-map mode,
- * into the inner light maps: at 2048 texels a side (the default), a 2-layer material at
- * 128x128 propagates only the ~4 texels per pixel it reads (seconds on 2 cores), while every
- * further layer needs whole regions of the map under the discs of the layers below. Light maps
- * are kept two at a time (the layer above and the current one) with one coverage and one
- * stretch map: about 2048^2 x 65 bytes = 270 MiB, whatever the layer count. Halving the
- * resolution quarters time and memory; the bilinear error of a blurred light map falls with
- * the square of its texel size, which at 2048 is far below the GPU's own sampling error. */
+ * Cost and accuracy (2 cores, 128x128, default tolerance 1e-4 unless said):
+ *   - Each disc mean is refined until it moves by less than the tolerance (about 4x the samples
+ *     per halving of its error). Image errors come out far below the per-disc bound: skin (light
+ *     maps at 1024) at tolerance 1e-3 differs from 1e-4 by 2.6e-5 RMS at 5.5x less CPU (2.8 s
+ *     against 15 s), and 1e-5 changes nothing visible in half floats at 9x the CPU.
+ *   - Light maps default to 2048 texels a side (or the material's size when larger). The
+ *     bilinear error of a blurred map falls with the square of the texel: skin (4 layers)
+ *     against 2048 is 3.5e-4 RMS at 512 and 8.5e-5 at 1024, so 2048 is converged to ~2e-5.
+ *   - Only the texels a pixel reads, directly or under the discs of the layers below, are
+ *     propagated, so a 2-layer material is cheap (heart: about 4 s of CPU, 2 s on 2 cores) and
+ *     each further layer costs a region of the map: skin takes 52 s of CPU at 2048, 15 s at
+ *     1024 and 7 s at 512.
+ *   - Memory: two light maps at a time (the layer above and the current one), one coverage and
+ *     one stretch map, about 2048^2 x 65 bytes = 270 MiB whatever the layer count, plus the
+ *     material maps as doubles with summed-area tables (16 bytes per channel and texel: 120 MiB
+ *     for the heart's 1024x512 maps) and ~330 bytes per pixel in light-map mode.
+ */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
