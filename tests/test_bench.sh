@@ -20,4 +20,10 @@ run 0 "$NACRE" bench --quick -o "$T/q"
 echo "quick sweep: $(( $(date +%s) - start )) s"
 cat "$T/out"
 "$CHECKER" "$T/q" docs/performance.md || fail=1
+# The analysis again from the CSV alone: the same summary sections, no measuring.
+rm -f "$T/q/summary.md"
+run 0 "$NACRE" bench --from "$T/q" --no-plots
+grep -q "Re-analysed from bench.csv" "$T/q/summary.md" && grep -q "Pareto" "$T/q/summary.md" ||
+  { echo "FAIL: --from wrote no summary" >&2; fail=1; }
+run 1 "$NACRE" bench --from "$T/nowhere"
 exit $fail

@@ -22,6 +22,31 @@ void cli_error(const char *fmt, ...);
 int cli_parse_floats(const char *s, float *out, int max);
 bool cli_parse_int(const char *s, int lo, int hi, int *out);
 bool cli_parse_size(const char *s, int *w, int *h);
+/* The options nacre render, ref and view share: the scene (mesh, image size, camera, light)
+ * and, where the command takes them, the material overrides (mode, taps, light-map size). */
+typedef struct cli_scene {
+    const char *mesh, *mode; /* mode: NULL keeps the material's */
+    int width, height;
+    int taps, lm_size;       /* 0 keeps the material's */
+    float view[3];           /* yaw, pitch degrees; distance metres when view_n == 3 */
+    int view_n;
+    float light[2];
+} cli_scene;
+/* nacre render's defaults: heart mesh, camera 0,15 at the fitted distance, light 35,40. */
+cli_scene cli_scene_defaults(int width, int height);
+/* Takes argv[*i] when it is a shared option (overrides: also --mode, --taps, --lightmap-size),
+ * its value from argv[*i + 1], and moves *i past the value. Returns 1 when taken, 0 when the
+ * option is not a shared one, CLI_USAGE (message printed as "CMD: ...") on a bad value. */
+int cli_scene_option(const char *cmd, int argc, char **argv, int *i, bool overrides, cli_scene *s);
+/* The overrides applied to a loaded material. */
+void cli_scene_apply(const cli_scene *s, nacre_material *m);
+/* The scene's mesh: a built-in name or a .gltf/.glb file. */
+nacre_result cli_scene_mesh(const cli_scene *s, nacre_mesh **out, nacre_error *err);
+/* The frame: the camera and one white directional light. */
+nacre_frame_desc cli_scene_frame(const cli_scene *s);
+/* True when path ends in .png or .exr (any case): the formats the image writers know. */
+bool cli_png_or_exr(const char *path);
+
 /* Log callback: validation errors always go to stderr; warnings when user != NULL (verbose). */
 void cli_log(void *user, nacre_log_level level, const char *msg);
 

@@ -30,6 +30,7 @@ static void usage(FILE *f)
             "  --quick               tiny sizes and a few settings: the CI smoke test (under 2 minutes)\n"
             "  --peak                only measure the peak fetch rate, print it and write DIR/peak.csv\n"
             "  --list                print the points the sweep would measure, and exit\n"
+            "  --from DIR            measure nothing: redo the summary and plots from DIR/bench.csv\n"
             "  -o, --out DIR         output directory (default bench-out)\n"
             "  --materials A,B,...   material files (default materials/{heart,skin,alien,jelly,deep32}.json)\n"
             "  --sizes N,N,...       square image sizes (default 256,512,1024; --quick: 48)\n"
@@ -61,7 +62,7 @@ static const char *const DEFAULT_MATERIALS[] = {"materials/heart.json", "materia
 
 typedef struct bench_opts {
     bench_config cfg;
-    const char *device, *textures;
+    const char *device, *textures, *from;
     bool validate, sizes_given, frames_given, list;
     char materials_buf[4096];
 } bench_opts;
@@ -163,6 +164,7 @@ static int parse(int argc, char **argv, bench_opts *o)
                 return CLI_USAGE;
             }
         } else if (!strcmp(a, "--textures")) o->textures = v;
+        else if (!strcmp(a, "--from")) o->from = v;
         else if (!strcmp(a, "--mesh")) c->mesh = v;
         else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
             if (cli_parse_floats(v, f2, 2) != 2) {
@@ -333,12 +335,75 @@ static bool make_dir(const char *d)
     return false;
 }
 
+/* --from DIR: the analysis and plots of an earlier run, from its CSV files alone. */
+static int from_csv(bench_config *cfg, const char *dir)
+{
+    char path[1200], names[BENCH_MAX_MATERIALS][64];
+    int count = 0;
+    bench_point *pts = NULL;
+    snprintf(path, sizeof path, "%s/bench.csv", dir);
+    int n = bench_read_csv(path, &pts, names, &count);
+    if (n < 0) {
+        cli_error("bench: %s is missing or not a bench.csv of this version", path);
+        return CLI_FAIL;
+    }
+    bench_run_info run = {.device = "(see bench.csv)", .from_csv = true};
+    nacre_peak_result peak = {0};
+    snprintf(path, sizeof path, "%s/peak.csv", dir);
+    bool have_peak = bench_read_peak_csv(path, &peak);
+    snprintf(path, sizeof path, "%s/peak-before.csv", dir);
+    bool before = bench_read_peak_csv(path, &run.peak_before);
+    snprintf(path, sizeof path, "%s/peak-after.csv", dir);
+    run.have_after = before && bench_read_peak_csv(path, &run.peak_after);
+    if (!have_peak) cli_error("bench: no %s/peak.csv: the peak table will be empty", dir);
+    /* The sweep's shape from its rows: sizes, the main size (most grid points), groups. */
+    cfg->out_dir = dir;
+    cfg->material_count = count;
+    cfg->size_count = 0;
+    cfg->grid = cfg->family = false;
+    int grid_at[BENCH_MAX_SIZES] = {0};
+    for (int i = 0; i < n; ++i) {
+        const bench_setting *st = &pts[i].set;
+        cfg->grid |= st->group != BENCH_FAMILY, cfg->family |= st->group == BENCH_FAMILY;
+        if (st->path == NACRE_PATH_COMPUTE && st->group == BENCH_GRID) cfg->auto_path = NACRE_PATH_COMPUTE;
+        int k;
+        for (k = 0; k < cfg->size_count; ++k)
+            if (cfg->sizes[k] == st->size) break;
+        if (k == cfg->size_count && k < BENCH_MAX_SIZES) cfg->sizes[cfg->size_count++] = st->size;
+        if (k < BENCH_MAX_SIZES && st->group == BENCH_GRID) grid_at[k]++;
+    }
+    int best = 0;
+    for (int k = 1; k < cfg->size_count; ++k)
+        if (grid_at[k] > grid_at[best]) best = k;
+    cfg->main_size = cfg->sizes[best];
+    for (int i = 0; i < n; ++i) cfg->frames = pts[i].frames > cfg->frames ? pts[i].frames : cfg->frames;
+    bench_mark_pareto(pts, n);
+    snprintf(path, sizeof path, "%s/summary.md", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        free(pts);
+        cli_error("bench: cannot write %s", path);
+        return CLI_FAIL;
+    }
+    bench_write_summary(f, cfg, &peak, pts, n, &run);
+    fclose(f);
+    printf("%s: from %d points of %s/bench.csv\n", path, n, dir);
+    if (cfg->plots) {
+        char msg[256];
+        bench_plots(dir, cfg, pts, n, msg, sizeof msg);
+        printf("%s/: %s\n", dir, msg);
+    }
+    free(pts);
+    return CLI_OK;
+}
+
 int cli_bench(int argc, char **argv)
 {
     bench_opts o;
     int rc = parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     bench_config *cfg = &o.cfg;
+    if (o.from) return from_csv(cfg, o.from);
     if (!make_dir(cfg->out_dir)) return CLI_FAIL;
 
     nacre_error err = {0};
@@ -469,13 +534,16 @@ int cli_bench(int argc, char **argv)
                 goto done;
             }
             if (!info.cached && !info.skipped) ref_seconds[slot] = info.seconds, ref_seconds_size[slot] = s->size;
-            if (info.skipped) ref_seconds[slot] = fmax(ref_seconds[slot], 1e9); /* larger sizes: skip too */
+            if (info.skipped) ref_seconds[slot] = INFINITY; /* larger sizes: skip too */
             if (run.ref_count < BENCH_MAX_REFS) {
                 bench_ref_record *rec = &run.refs[run.ref_count++];
                 snprintf(rec->name, sizeof rec->name, "%s", m->name);
                 rec->size = s->size, rec->info = info;
             }
-            if (!bar.tty)
+            if (!bar.tty && info.skipped && !isfinite(info.seconds))
+                fprintf(stderr, "nacre: bench: reference %s %dx%d: skipped, a smaller size was over the budget\n",
+                        m->name, s->size, s->size);
+            else if (!bar.tty)
                 fprintf(stderr, "nacre: bench: reference %s %dx%d: %s %.1f s\n", m->name, s->size, s->size,
                         info.cached ? "cached" : info.skipped ? "skipped, projected over the budget:" : "took",
                         info.seconds);

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 
@@ -60,4 +61,95 @@ void cli_log(void *user, nacre_log_level level, const char *msg)
 {
     if (level == NACRE_LOG_VALIDATION_ERROR) fprintf(stderr, "nacre: validation error: %s\n", msg);
     else if (user) fprintf(stderr, "nacre: %s: %s\n", level == NACRE_LOG_WARNING ? "warning" : "info", msg);
+}
+
+cli_scene cli_scene_defaults(int width, int height)
+{
+    return (cli_scene){.mesh = "heart", .width = width, .height = height, .view = {0, 15, 0}, .view_n = 2,
+                       .light = {35, 40}};
+}
+
+static bool is_power_of_two(int v) { return v > 0 && (v & (v - 1)) == 0; }
+
+int cli_scene_option(const char *cmd, int argc, char **argv, int *i, bool overrides, cli_scene *s)
+{
+    static const char *const shared[] = {"--size", "--mesh", "--view", "--light"};
+    static const char *const over[] = {"--mode", "--taps", "--lightmap-size"};
+    const char *a = argv[*i];
+    bool known = false;
+    for (int k = 0; k < 4; ++k) known |= !strcmp(a, shared[k]);
+    for (int k = 0; k < 3 && overrides; ++k) known |= !strcmp(a, over[k]);
+    if (!known) return 0;
+    if (*i + 1 >= argc) {
+        cli_error("%s: %s needs a value", cmd, a);
+        return CLI_USAGE;
+    }
+    const char *v = argv[++*i];
+    if (!strcmp(a, "--mesh")) s->mesh = v;
+    else if (!strcmp(a, "--size")) {
+        if (!cli_parse_size(v, &s->width, &s->height)) {
+            cli_error("%s: --size wants WxH with each side 1..16384, got \"%s\"", cmd, v);
+            return CLI_USAGE;
+        }
+    } else if (!strcmp(a, "--view")) {
+        s->view_n = cli_parse_floats(v, s->view, 3);
+        if (s->view_n < 2 || (s->view_n == 3 && !(s->view[2] > 0))) {
+            cli_error("%s: --view wants YAW,PITCH[,DISTANCE] in degrees and metres (distance > 0), got \"%s\"", cmd, v);
+            return CLI_USAGE;
+        }
+    } else if (!strcmp(a, "--light")) {
+        if (cli_parse_floats(v, s->light, 2) != 2) {
+            cli_error("%s: --light wants YAW,PITCH in degrees, got \"%s\"", cmd, v);
+            return CLI_USAGE;
+        }
+    } else if (!strcmp(a, "--mode")) {
+        nacre_lighting l;
+        if (!nacre_lighting_from_name(v, &l)) {
+            cli_error("%s: --mode wants lightmap, normal-taps or blurred-normal, got \"%s\"", cmd, v);
+            return CLI_USAGE;
+        }
+        s->mode = v;
+    } else if (!strcmp(a, "--taps")) {
+        int t = 0;
+        if (!cli_parse_int(v, 1, 64, &t) || (t != 1 && t != 4 && t != 8 && t != 12 && t != 16 && t != 32 && t != 64)) {
+            cli_error("%s: --taps wants 1, 4, 8, 12, 16, 32 or 64, got \"%s\"", cmd, v);
+            return CLI_USAGE;
+        }
+        s->taps = t;
+    } else {
+        if (!cli_parse_int(v, 16, 4096, &s->lm_size) || !is_power_of_two(s->lm_size)) {
+            cli_error("%s: --lightmap-size wants a power of two from 16 to 4096, got \"%s\"", cmd, v);
+            return CLI_USAGE;
+        }
+    }
+    return 1;
+}
+
+void cli_scene_apply(const cli_scene *s, nacre_material *m)
+{
+    if (s->mode) nacre_lighting_from_name(s->mode, &m->lighting);
+    if (s->taps) m->taps = s->taps;
+    if (s->lm_size) m->lightmap_size = s->lm_size;
+}
+
+nacre_result cli_scene_mesh(const cli_scene *s, nacre_mesh **out, nacre_error *err)
+{
+    return nacre_mesh_is_builtin(s->mesh) ? nacre_mesh_create_builtin(s->mesh, out, err) : nacre_mesh_load(s->mesh, out, err);
+}
+
+nacre_frame_desc cli_scene_frame(const cli_scene *s)
+{
+    nacre_frame_desc fd = {.camera = {.yaw_deg = s->view[0], .pitch_deg = s->view[1],
+                                      .distance = s->view_n == 3 ? s->view[2] : 0},
+                           .light_count = 1,
+                           .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
+    nacre_light_direction(s->light[0], s->light[1], fd.lights[0].direction);
+    return fd;
+}
+
+bool cli_png_or_exr(const char *path)
+{
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash)) return false;
+    return !strcasecmp(dot, ".png") || !strcasecmp(dot, ".exr");
 }

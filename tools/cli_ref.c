@@ -3,7 +3,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -41,72 +40,31 @@ static void usage(FILE *f)
 }
 
 typedef struct ref_opts {
-    const char *material, *output, *mesh, *mode;
-    int width, height, taps, lm_size, ref_lm_size, threads;
+    const char *material, *output;
+    cli_scene scene;
+    int ref_lm_size, threads;
     double tolerance;
-    float view[3];
-    int view_n;
-    float light[2];
 } ref_opts;
-
-static bool is_power_of_two(int v) { return v > 0 && (v & (v - 1)) == 0; }
 
 static int parse(int argc, char **argv, ref_opts *o)
 {
-    *o = (ref_opts){.mesh = "heart", .width = 512, .height = 512, .view = {0, 15, 0}, .view_n = 2, .light = {35, 40}};
+    *o = (ref_opts){.scene = cli_scene_defaults(512, 512)};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
             return -1;
         }
+        int taken = cli_scene_option("ref", argc, argv, &i, true, &o->scene);
+        if (taken == CLI_USAGE) return CLI_USAGE;
+        if (taken) continue;
         if (a[0] == '-' && a[1] && i + 1 >= argc) {
             cli_error("ref: %s needs a value", a);
             return CLI_USAGE;
         }
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
-        else if (!strcmp(a, "--size")) {
-            if (!cli_parse_size(v, &o->width, &o->height)) {
-                cli_error("ref: --size wants WxH with each side 1..16384, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--mesh")) o->mesh = v, ++i;
-        else if (!strcmp(a, "--view")) {
-            o->view_n = cli_parse_floats(v, o->view, 3);
-            if (o->view_n < 2 || (o->view_n == 3 && !(o->view[2] > 0))) {
-                cli_error("ref: --view wants YAW,PITCH[,DISTANCE] in degrees and metres (distance > 0), got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--light")) {
-            if (cli_parse_floats(v, o->light, 2) != 2) {
-                cli_error("ref: --light wants YAW,PITCH in degrees, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--mode")) {
-            nacre_lighting l;
-            if (!nacre_lighting_from_name(v, &l)) {
-                cli_error("ref: --mode wants lightmap, normal-taps or blurred-normal, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            o->mode = v, ++i;
-        } else if (!strcmp(a, "--taps")) {
-            if (!cli_parse_int(v, 1, 64, &o->taps) ||
-                (o->taps != 1 && o->taps != 4 && o->taps != 8 && o->taps != 12 && o->taps != 16 && o->taps != 32 && o->taps != 64)) {
-                cli_error("ref: --taps wants 1, 4, 8, 12, 16, 32 or 64, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--lightmap-size")) {
-            if (!cli_parse_int(v, 16, 4096, &o->lm_size) || !is_power_of_two(o->lm_size)) {
-                cli_error("ref: --lightmap-size wants a power of two from 16 to 4096, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--ref-lightmap-size")) {
+        else if (!strcmp(a, "--ref-lightmap-size")) {
             if (!cli_parse_int(v, 16, 16384, &o->ref_lm_size)) {
                 cli_error("ref: --ref-lightmap-size wants a size from 16 to 16384, got \"%s\"", v);
                 return CLI_USAGE;
@@ -138,12 +96,6 @@ static int parse(int argc, char **argv, ref_opts *o)
         return CLI_USAGE;
     }
     return CLI_OK;
-}
-
-static const char *extension(const char *path)
-{
-    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
-    return dot && (!slash || dot > slash) ? dot : "";
 }
 
 static double now_s(void)
@@ -182,12 +134,9 @@ int cli_ref(int argc, char **argv)
     ref_opts o;
     int rc = parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
-    if (o.output) {
-        const char *ext = extension(o.output);
-        if (strcasecmp(ext, ".png") && strcasecmp(ext, ".exr")) {
-            cli_error("ref: output \"%s\" must end in .png or .exr", o.output);
-            return CLI_USAGE;
-        }
+    if (o.output && !cli_png_or_exr(o.output)) {
+        cli_error("ref: output \"%s\" must end in .png or .exr", o.output);
+        return CLI_USAGE;
     }
     nacre_error err = {0};
     nacre_material *m = NULL;
@@ -199,27 +148,20 @@ int cli_ref(int argc, char **argv)
         fprintf(stderr, "%s\n", err.message);
         goto done;
     }
-    if (o.mode) nacre_lighting_from_name(o.mode, &m->lighting);
-    if (o.taps) m->taps = o.taps;
-    if (o.lm_size) m->lightmap_size = o.lm_size;
+    cli_scene_apply(&o.scene, m);
     if (!o.output) {
         snprintf(default_out, sizeof default_out, "%s-ref.png", m->name && *m->name ? m->name : "nacre");
         o.output = default_out;
     }
-    nacre_result mr = nacre_mesh_is_builtin(o.mesh) ? nacre_mesh_create_builtin(o.mesh, &mesh, &err)
-                                                    : nacre_mesh_load(o.mesh, &mesh, &err);
-    if (mr != NACRE_OK) {
+    if (cli_scene_mesh(&o.scene, &mesh, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
     }
     bar b = {now_s(), false};
     nacre_ref_stats stats;
-    nacre_ref_desc d = {.material = m, .mesh = mesh, .width = o.width, .height = o.height, .threads = o.threads,
-                        .tolerance = o.tolerance, .lightmap_size = o.ref_lm_size, .stats = &stats};
-    d.frame = (nacre_frame_desc){.camera = {.yaw_deg = o.view[0], .pitch_deg = o.view[1], .distance = o.view_n == 3 ? o.view[2] : 0},
-                                 .light_count = 1,
-                                 .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
-    nacre_light_direction(o.light[0], o.light[1], d.frame.lights[0].direction);
+    nacre_ref_desc d = {.material = m, .mesh = mesh, .width = o.scene.width, .height = o.scene.height,
+                        .threads = o.threads, .tolerance = o.tolerance, .lightmap_size = o.ref_lm_size,
+                        .stats = &stats, .frame = cli_scene_frame(&o.scene)};
     if (isatty(STDERR_FILENO)) d.progress = on_progress, d.progress_user = &b;
     nacre_result r = nacre_ref_render(&d, &img, &err);
     if (b.drawn) fputc('\n', stderr);
@@ -227,7 +169,7 @@ int cli_ref(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
-    printf("%s: %dx%d, %d layers, %s, reference", o.output, o.width, o.height, m->layer_count, nacre_lighting_name(m->lighting));
+    printf("%s: %dx%d, %d layers, %s, reference", o.output, o.scene.width, o.scene.height, m->layer_count, nacre_lighting_name(m->lighting));
     if (stats.lightmap_size) printf(" (light maps %d)", stats.lightmap_size);
     printf(" on %d threads in %.2f s; %llu disc means, %llu samples, %llu unconverged\n", stats.threads, stats.seconds,
            (unsigned long long)stats.disc_integrals, (unsigned long long)stats.disc_samples,

@@ -49,41 +49,24 @@ static void usage(FILE *f)
 
 static int parse(int argc, char **argv, view_opts *o)
 {
-    *o = (view_opts){.mesh = "heart", .width = 1280, .height = 800, .beat = -1, .view = {0, 15, 0}, .view_n = 2,
-                     .light = {35, 40}};
+    *o = (view_opts){.beat = -1};
+    cli_scene sc = cli_scene_defaults(1280, 800);
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
             return -1;
         }
+        int taken = cli_scene_option("view", argc, argv, &i, false, &sc);
+        if (taken == CLI_USAGE) return CLI_USAGE;
+        if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel");
         if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) {
             cli_error("view: %s needs a value", a);
             return CLI_USAGE;
         }
         const char *v = flag ? NULL : argv[i + 1];
-        if (!strcmp(a, "--mesh")) o->mesh = v, ++i;
-        else if (!strcmp(a, "--size")) {
-            if (!cli_parse_size(v, &o->width, &o->height)) {
-                cli_error("view: --size wants WxH with each side 1..16384, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--view")) {
-            o->view_n = cli_parse_floats(v, o->view, 3);
-            if (o->view_n < 2 || (o->view_n == 3 && !(o->view[2] > 0))) {
-                cli_error("view: --view wants YAW,PITCH[,DISTANCE] in degrees and metres (distance > 0), got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--light")) {
-            if (cli_parse_floats(v, o->light, 2) != 2) {
-                cli_error("view: --light wants YAW,PITCH in degrees, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            ++i;
-        } else if (!strcmp(a, "--beat")) {
+        if (!strcmp(a, "--beat")) {
             if (!strcmp(v, "on")) o->beat = 1;
             else if (!strcmp(v, "off")) o->beat = 0;
             else {
@@ -122,14 +105,10 @@ static int parse(int argc, char **argv, view_opts *o)
         usage(stderr);
         return CLI_USAGE;
     }
+    o->mesh = sc.mesh, o->width = sc.width, o->height = sc.height, o->view_n = sc.view_n;
+    memcpy(o->view, sc.view, sizeof o->view);
+    memcpy(o->light, sc.light, sizeof o->light);
     return CLI_OK;
-}
-
-static bool png_or_exr(const char *path)
-{
-    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
-    if (!dot || (slash && dot < slash)) return false;
-    return !strcmp(dot, ".png") || !strcmp(dot, ".PNG") || !strcmp(dot, ".exr") || !strcmp(dot, ".EXR");
 }
 
 int cli_view(int argc, char **argv)
@@ -139,7 +118,7 @@ int cli_view(int argc, char **argv)
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     const char *shots[2] = {o.screenshot, o.window_shot};
     for (int i = 0; i < 2; ++i)
-        if (shots[i] && !png_or_exr(shots[i])) {
+        if (shots[i] && !cli_png_or_exr(shots[i])) {
             cli_error("view: screenshot \"%s\" must end in .png or .exr", shots[i]);
             return CLI_USAGE;
         }

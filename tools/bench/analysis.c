@@ -54,7 +54,7 @@ static const char *met(bool ok) { return ok ? "**met**" : "**missed**"; }
 /* A grid setting (mode, taps, light-map size) measured on every material at `size`. */
 typedef struct candidate {
     bench_setting s;
-    double worst_loss_db, mean_ratio;
+    double worst_loss_db, mean_ratio, limit_db;
     int found;
 } candidate;
 
@@ -64,47 +64,8 @@ static bool same_knobs(const bench_setting *a, const bench_setting *b)
            a->path == b->path;
 }
 
-static void materials_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
-                              int size, candidate *best)
+static void recommend(const bench_config *cfg, const bench_point *pts, int n, int size, double limit_db, candidate *best)
 {
-    fprintf(f, "\n## Sample materials at %dx%d\n\n", size, size);
-    fprintf(f, "Frame = steady frame with a fixed light (the composite; light maps are not recomputed). "
-               "Errors against the reference of the same view.\n\n");
-    fprintf(f, "| material | setting | frame ms | PSNR dB | SSIM | RMSE | light moving ms |\n|---|---|---:|---:|---:|---:|---:|\n");
-    for (int mi = 0; mi < cfg->material_count; ++mi) {
-        const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
-        const bench_point *rows[2] = {hi, own};
-        const char *what[2] = {"highest", "own file"};
-        for (int r = 0; r < 2; ++r) {
-            if (!rows[r]) continue;
-            char st[96];
-            setting_text(&rows[r]->set, st, sizeof st);
-            fprintf(f, "| %s | %s: %s | %.2f | %.2f | %.4f | %.5f | %.2f |\n", names[mi], what[r], st, rows[r]->frame_ms,
-                    rows[r]->psnr_db, rows[r]->ssim, rows[r]->rmse, rows[r]->moving_frame_ms);
-        }
-    }
-    fprintf(f, "\n### Pareto fronts (frame ms against RMSE)\n\n");
-    for (int mi = 0; mi < cfg->material_count; ++mi) {
-        fprintf(f, "- **%s**:", names[mi]);
-        /* Fronts listed fastest first. */
-        double last = -1;
-        for (;;) {
-            const bench_point *next = NULL;
-            for (int i = 0; i < n; ++i)
-                if (pts[i].pareto && pts[i].set.material == mi && pts[i].set.size == size && pts[i].frame_ms > last &&
-                    (!next || pts[i].frame_ms < next->frame_ms))
-                    next = &pts[i];
-            if (!next) break;
-            char st[96];
-            setting_text(&next->set, st, sizeof st);
-            fprintf(f, " %s (%.1f ms, %.1f dB);", st, next->frame_ms, next->psnr_db);
-            last = next->frame_ms;
-        }
-        fprintf(f, "\n");
-    }
-
-    /* The recommended default: the setting within 1 dB of the highest on every material at
-     * the lowest mean cost relative to the highest; if none is, the one losing least. */
     candidate c[256];
     int nc = 0;
     for (int i = 0; i < n && nc < 256; ++i) {
@@ -134,52 +95,116 @@ static void materials_section(FILE *f, const bench_config *cfg, const bench_poin
             }
         }
         c[k].worst_loss_db = worst, c[k].mean_ratio = found ? ratio / found : INFINITY, c[k].found = found;
-        if (found < cfg->material_count) continue;
-        bool ok_k = worst <= 1.0, ok_p = pick >= 0 && c[pick].worst_loss_db <= 1.0;
+        if (found < cfg->material_count || found == 0) continue;
+        bool ok_k = worst <= limit_db, ok_p = pick >= 0 && c[pick].worst_loss_db <= limit_db;
         if (pick < 0 || (ok_k && !ok_p) || (ok_k && ok_p && c[k].mean_ratio < c[pick].mean_ratio) ||
             (!ok_k && !ok_p && worst < c[pick].worst_loss_db))
             pick = k;
     }
     if (pick >= 0) *best = c[pick];
     else best->found = 0;
+    best->limit_db = limit_db;
 }
 
-static void targets_quality(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
-                            int size, const candidate *rec)
+static void materials_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
+                              int size, candidate best[2])
+{
+    fprintf(f, "\n## Sample materials at %dx%d\n\n", size, size);
+    fprintf(f, "Frame = steady frame with a fixed light (the composite; light maps are not recomputed). "
+               "Errors against the reference of the same view.\n\n");
+    fprintf(f, "| material | setting | frame ms | PSNR dB | loss vs highest dB | SSIM | RMSE | light moving ms |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|\n");
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
+        const bench_point *rows[2] = {hi, own};
+        const char *what[2] = {"highest", "own file"};
+        for (int r = 0; r < 2; ++r) {
+            if (!rows[r]) continue;
+            char st[96];
+            setting_text(&rows[r]->set, st, sizeof st);
+            fprintf(f, "| %s | %s: %s | %.2f | %.2f | %.2f | %.4f | %.5f | %.2f |\n", names[mi], what[r], st,
+                    rows[r]->frame_ms, rows[r]->psnr_db, hi ? hi->psnr_db - rows[r]->psnr_db : NAN, rows[r]->ssim,
+                    rows[r]->rmse, rows[r]->moving_frame_ms);
+        }
+    }
+    fprintf(f, "\n### Pareto fronts (frame ms against RMSE)\n\n");
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        fprintf(f, "- **%s**:", names[mi]);
+        /* Fronts listed fastest first. */
+        double last = -1;
+        for (;;) {
+            const bench_point *next = NULL;
+            for (int i = 0; i < n; ++i)
+                if (pts[i].pareto && pts[i].set.material == mi && pts[i].set.size == size && pts[i].frame_ms > last &&
+                    (!next || pts[i].frame_ms < next->frame_ms))
+                    next = &pts[i];
+            if (!next) break;
+            char st[96];
+            setting_text(&next->set, st, sizeof st);
+            fprintf(f, " %s (%.1f ms, %.1f dB);", st, next->frame_ms, next->psnr_db);
+            last = next->frame_ms;
+        }
+        fprintf(f, "\n");
+    }
+
+    /* Two recommendations: the setting within 1 dB of the highest on every material at the
+     * lowest mean cost relative to the highest (if none is, the one losing least), and the same
+     * within 3 dB. */
+    recommend(cfg, pts, n, size, 1.0, &best[0]);
+    recommend(cfg, pts, n, size, 3.0, &best[1]);
+}
+
+static void recommendation_table(FILE *f, const bench_config *cfg, const bench_point *pts, int n,
+                                 const char *const *names, int size, const candidate *rec)
 {
     char st[96];
-    if (rec->found) {
-        setting_text(&rec->s, st, sizeof st);
-        fprintf(f, "\n### Recommended default at %dx%d: %s\n\n", size, size, st);
-        fprintf(f, "Within %.2f dB of the highest setting on every material (worst case), at %.0f%% of its frame time on "
-                   "average.\n\n",
-                rec->worst_loss_db, 100 * rec->mean_ratio);
-        fprintf(f, "| material | frame ms | PSNR dB | loss vs highest dB | SSIM | memory MiB |\n|---|---:|---:|---:|---:|---:|\n");
-        for (int mi = 0; mi < cfg->material_count; ++mi) {
-            const bench_point *hi = find(pts, n, mi, size, is_highest);
-            for (int i = 0; i < n && hi; ++i) {
-                const bench_point *p = &pts[i];
-                if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
-                    same_knobs(&p->set, &rec->s)) {
-                    fprintf(f, "| %s | %.2f | %.2f | %.2f | %.4f | %.1f |\n", names[mi], p->frame_ms, p->psnr_db,
-                            hi->psnr_db - p->psnr_db, p->ssim, (double)(p->target_bytes + p->texture_bytes) / 1048576.0);
-                    break;
-                }
+    setting_text(&rec->s, st, sizeof st);
+    if (rec->limit_db <= 1.0)
+        fprintf(f, "\n### Recommended default at %dx%d (within %.0f dB): %s\n\n", size, size, rec->limit_db, st);
+    else
+        fprintf(f, "\n### Cheapest within %.0f dB at %dx%d: %s\n\n", rec->limit_db, size, size, st);
+    fprintf(f, "At most %.2f dB from the highest setting on every material (worst case), at %.0f%% of its frame time on "
+               "average%s.\n\n",
+            rec->worst_loss_db, 100 * rec->mean_ratio,
+            rec->worst_loss_db <= rec->limit_db ? "" : " (no setting of the grid is within the limit everywhere)");
+    fprintf(f, "| material | frame ms | light moving ms | PSNR dB | loss vs highest dB | SSIM | memory MiB |\n"
+               "|---|---:|---:|---:|---:|---:|---:|\n");
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        const bench_point *hi = find(pts, n, mi, size, is_highest);
+        for (int i = 0; i < n && hi; ++i) {
+            const bench_point *p = &pts[i];
+            if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
+                same_knobs(&p->set, &rec->s)) {
+                fprintf(f, "| %s | %.2f | %.2f | %.2f | %.2f | %.4f | %.1f |\n", names[mi], p->frame_ms, p->moving_frame_ms,
+                        p->psnr_db, hi->psnr_db - p->psnr_db, p->ssim,
+                        (double)(p->target_bytes + p->texture_bytes) / 1048576.0);
+                break;
             }
         }
     }
-    fprintf(f, "\n### Quality targets at %dx%d\n\n", size, size);
+}
+
+static void targets_quality(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
+                            int size, const candidate rec[2])
+{
+    char st[96];
+    bool main = size == cfg->main_size;
+    for (int r = 0; r < 2 && main; ++r)
+        if (rec[r].found) recommendation_table(f, cfg, pts, n, names, size, &rec[r]);
+    fprintf(f, "\n### Quality targets at %dx%d%s\n\n", size, size,
+            main ? "" : " (reduced grid: own settings against the highest only)");
     for (int mi = 0; mi < cfg->material_count; ++mi) {
         const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
         if (!hi) continue;
         if (own)
             fprintf(f, "- %s: its own settings are %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
                     hi->psnr_db - own->psnr_db, met(hi->psnr_db - own->psnr_db <= 1.0));
-        if (rec->found) {
+        if (!main) continue;
+        if (rec[0].found) {
             for (int i = 0; i < n; ++i) {
                 const bench_point *p = &pts[i];
                 if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
-                    same_knobs(&p->set, &rec->s)) {
+                    same_knobs(&p->set, &rec[0].s)) {
                     fprintf(f, "- %s: the recommended default is %.2f dB from the highest (target <= 1 dB): %s.\n",
                             names[mi], hi->psnr_db - p->psnr_db, met(hi->psnr_db - p->psnr_db <= 1.0));
                     break;
@@ -290,31 +315,38 @@ static void family_section(FILE *f, const bench_config *cfg, const bench_point *
 static void guide_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n)
 {
     static const int L[] = {1, 2, 4, 8, 16, 32, 64};
-    fprintf(f, "\n## Guide: milliseconds per frame by layer count and resolution (%s path)\n\n",
-            cfg->auto_path == NACRE_PATH_COMPUTE ? "compute" : "fragment");
-    fprintf(f, "Fixed light (light maps reused) / light moving every frame.\n\n| layers |");
-    for (int si = 0; si < cfg->size_count; ++si) fprintf(f, " %dx%d |", cfg->sizes[si], cfg->sizes[si]);
-    fprintf(f, "\n|---:|");
-    for (int si = 0; si < cfg->size_count; ++si) fprintf(f, "---:|");
-    fprintf(f, "\n");
-    for (int li = 0; li < 7; ++li) {
-        fprintf(f, "| %d |", L[li]);
-        for (int si = 0; si < cfg->size_count; ++si) {
-            const bench_point *p = family_point(pts, n, L[li], cfg->sizes[si], cfg->auto_path);
-            if (p) fprintf(f, " %.1f / %.1f |", p->frame_ms, p->moving_frame_ms);
-            else fprintf(f, " - |");
-        }
+    fprintf(f, "\n## Guide: milliseconds per frame by layer count and resolution\n\n"
+               "Generated family; fixed light (light maps reused) / light moving every frame.\n");
+    for (int path = NACRE_PATH_FRAGMENT; path <= NACRE_PATH_COMPUTE; ++path) {
+        fprintf(f, "\n%s path%s:\n\n| layers |", path == NACRE_PATH_COMPUTE ? "Compute" : "Fragment",
+                (nacre_shading_path)path == cfg->auto_path ? " (the device's automatic choice)" : "");
+        for (int si = 0; si < cfg->size_count; ++si) fprintf(f, " %dx%d |", cfg->sizes[si], cfg->sizes[si]);
+        fprintf(f, "\n|---:|");
+        for (int si = 0; si < cfg->size_count; ++si) fprintf(f, "---:|");
         fprintf(f, "\n");
+        for (int li = 0; li < 7; ++li) {
+            fprintf(f, "| %d |", L[li]);
+            for (int si = 0; si < cfg->size_count; ++si) {
+                const bench_point *p = family_point(pts, n, L[li], cfg->sizes[si], (nacre_shading_path)path);
+                if (p) fprintf(f, " %.1f / %.1f |", p->frame_ms, p->moving_frame_ms);
+                else fprintf(f, " - |");
+            }
+            fprintf(f, "\n");
+        }
     }
 }
 
 void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_result *peak, const bench_point *pts, int n,
                          const bench_run_info *run)
 {
-    fprintf(f, "# nacre bench summary\n\nDevice: %s. Reference: %s. %s sweep, %d points, %d timed frames each "
-               "(median), %d warm-up, %d with the light moving. Run took %.1f min; load average before: %s, after: %s.\n",
-            run->device, bench_reference_kind(), cfg->quick ? "Quick" : "Full", n, cfg->frames, cfg->warmup,
-            cfg->moving_frames, run->wall_s / 60, run->load_before, run->load_after);
+    if (run->from_csv)
+        fprintf(f, "# nacre bench summary\n\nRe-analysed from bench.csv (nothing measured again): %d points.\n", n);
+    else
+        fprintf(f, "# nacre bench summary\n\nDevice: %s. Reference: %s. %s sweep, %d points, %d timed frames each "
+                   "(median), %d warm-up, %d with the light moving. Run took %.1f min; load average before: %s, "
+                   "after: %s.\n",
+                run->device, bench_reference_kind(), cfg->quick ? "Quick" : "Full", n, cfg->frames, cfg->warmup,
+                cfg->moving_frames, run->wall_s / 60, run->load_before, run->load_after);
     fprintf(f, "\n## Peak bilinear fetch rate\n\n%s\n\n| stage | format | G fetches/s |%s\n|---|---|---:|%s\n",
             run->have_after ? "Measured before and after the sweep; the shares use the higher of the two."
                             : "Measured before the sweep.",
@@ -335,20 +367,26 @@ void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_resu
         if (!names[mi]) names[mi] = "?";
     if (cfg->grid)
         for (int si = 0; si < cfg->size_count; ++si) {
-            candidate rec = {0};
-            materials_section(f, cfg, pts, n, names, cfg->sizes[si], &rec);
-            targets_quality(f, cfg, pts, n, names, cfg->sizes[si], &rec);
+            candidate rec[2];
+            memset(rec, 0, sizeof rec);
+            materials_section(f, cfg, pts, n, names, cfg->sizes[si], rec);
+            targets_quality(f, cfg, pts, n, names, cfg->sizes[si], rec);
         }
     if (cfg->grid) limit_section(f, cfg, pts, n, names);
     if (cfg->family) {
         family_section(f, cfg, pts, n);
         guide_section(f, cfg, pts, n);
     }
-    fprintf(f, "\n## References\n\n| material | size | light map | seconds | |\n|---|---:|---:|---:|---|\n");
+    if (run->ref_count)
+        fprintf(f, "\n## References\n\n| material | size | light map | seconds | |\n|---|---:|---:|---:|---|\n");
     for (int i = 0; i < run->ref_count; ++i) {
         const bench_ref_record *r = &run->refs[i];
-        fprintf(f, "| %s | %d | %d | %.1f | %s |\n", r->name, r->size, r->info.lightmap_size, r->info.seconds,
-                r->info.cached ? "cached" : r->info.skipped ? "skipped: projected over the budget" : "rendered");
+        if (r->info.skipped && !isfinite(r->info.seconds))
+            fprintf(f, "| %s | %d | %d | - | skipped: a smaller size was over the budget |\n", r->name, r->size,
+                    r->info.lightmap_size);
+        else
+            fprintf(f, "| %s | %d | %d | %.1f | %s |\n", r->name, r->size, r->info.lightmap_size, r->info.seconds,
+                    r->info.cached ? "cached" : r->info.skipped ? "skipped: projected over the budget" : "rendered");
     }
     int updates = 0, lm_points = 0;
     for (int i = 0; i < n; ++i)

@@ -148,6 +148,7 @@ typedef struct bench_run_info {
     char load_before[64], load_after[64]; /* /proc/loadavg: other work on the machine skews times */
     nacre_peak_result peak_before, peak_after;  /* the two measurements (when have_after) */
     bool have_after;
+    bool from_csv;                        /* re-analysed from an earlier run's CSV */
     double wall_s;
 } bench_run_info;
 void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_result *peak,
@@ -158,6 +159,10 @@ extern const char *const BENCH_CSV_COLUMNS[];
 int bench_csv_column_count(void);
 bool bench_write_csv(const char *path, const bench_point *pts, int n);
 bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak);
+/* Reads bench.csv back; material names (in order of appearance) go to names. Returns the
+ * count, or -1 when the file is missing or its columns are not BENCH_CSV_COLUMNS. */
+int bench_read_csv(const char *path, bench_point **out, char names[][64], int *name_count);
+bool bench_read_peak_csv(const char *path, nacre_peak_result *peak);
 void bench_print_peak(FILE *f, const nacre_peak_result *peak);
 
 /* plot.c: gnuplot scripts and PNGs; returns false (and says why in msg) when skipped. */

@@ -2,6 +2,7 @@
  * peak.csv, both written to a temporary file and renamed. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -116,4 +117,136 @@ double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, n
 {
     nacre_peak_stage s = path == NACRE_PATH_COMPUTE ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
     return peak->rate[s][f].fetches_per_s;
+}
+
+/* ---- reading bench.csv back (nacre bench --from DIR: the analysis again, no measuring) ---- */
+
+/* Splits one CSV line in place (quoted fields with doubled quotes); returns the field count. */
+static int split_csv(char *line, char **fields, int max)
+{
+    int n = 0;
+    char *p = line;
+    while (n < max) {
+        if (*p == '"') {
+            fields[n++] = ++p;
+            char *w = p;
+            while (*p && !(*p == '"' && p[1] != '"')) {
+                if (*p == '"') ++p;
+                *w++ = *p++;
+            }
+            if (*p) ++p;
+            *w = '\0';
+        } else {
+            fields[n++] = p;
+            p += strcspn(p, ",\n");
+        }
+        if (*p != ',') {
+            *p = '\0';
+            break;
+        }
+        *p++ = '\0';
+    }
+    return n;
+}
+
+static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }
+
+int bench_read_csv(const char *path, bench_point **out, char names[][64], int *name_count)
+{
+    *out = NULL;
+    *name_count = 0;
+    FILE *f = fopen(path, "r");
+    if (!f) return -1;
+    char line[4096], *fld[64];
+    int cols = bench_csv_column_count(), n = 0, cap = 0;
+    bench_point *pts = NULL;
+    bool header = true, ok = true;
+    while (ok && fgets(line, sizeof line, f)) {
+        if (split_csv(line, fld, 64) != cols) {
+            ok = false;
+            break;
+        }
+        if (header) {
+            for (int c = 0; c < cols; ++c) ok = ok && !strcmp(fld[c], BENCH_CSV_COLUMNS[c]);
+            header = false;
+            continue;
+        }
+        if (n == cap) {
+            cap = cap ? 2 * cap : 256;
+            bench_point *np = realloc(pts, sizeof *np * (size_t)cap);
+            if (!np) { ok = false; break; }
+            pts = np;
+        }
+        bench_point *p = &pts[n++];
+        memset(p, 0, sizeof *p);
+        int c = 0;
+        const char *g = fld[c++];
+        p->set.group = !strcmp(g, "family") ? BENCH_FAMILY : !strcmp(g, "knob") ? BENCH_KNOB : BENCH_GRID;
+        snprintf(p->material, sizeof p->material, "%s", fld[c++]);
+        p->layers = atoi(fld[c++]);
+        nacre_lighting l = NACRE_LIGHTING_LIGHTMAP;
+        nacre_lighting_from_name(fld[c++], &l);
+        p->set.lighting = l;
+        p->set.taps = atoi(fld[c++]);
+        p->set.lm_size = atoi(fld[c++]);
+        p->set.precision = !strcmp(fld[c++], "rgba32f") ? NACRE_LIGHTMAP_FLOAT : NACRE_LIGHTMAP_HALF;
+        p->set.path = !strcmp(fld[c++], "compute") ? NACRE_PATH_COMPUTE : NACRE_PATH_FRAGMENT;
+        p->set.size = atoi(fld[c++]);
+        c++; /* height: square */
+        p->set.is_own = atoi(fld[c++]), p->set.is_highest = atoi(fld[c++]), p->pareto = atoi(fld[c++]);
+        p->frames = atoi(fld[c++]);
+        p->frame_ms = dbl(fld[c++]), p->composite_ms = dbl(fld[c++]), p->gbuffer_ms = dbl(fld[c++]);
+        p->lm_first_ms = dbl(fld[c++]), p->lm_ms = dbl(fld[c++]), p->lm_raster_ms = dbl(fld[c++]);
+        p->dilate_ms = dbl(fld[c++]), p->propagate_ms = dbl(fld[c++]);
+        p->moving_frames = atoi(fld[c++]);
+        p->moving_frame_ms = dbl(fld[c++]);
+        p->steady_lm_updates = atoi(fld[c++]);
+        p->rmse = dbl(fld[c++]), p->psnr_db = dbl(fld[c++]), p->ssim = dbl(fld[c++]), p->max_abs = dbl(fld[c++]);
+        c++; /* reference */
+        c++; /* memory_bytes = target + texture */
+        p->target_bytes = strtoull(fld[c++], NULL, 10), p->texture_bytes = strtoull(fld[c++], NULL, 10);
+        p->covered_pixels = dbl(fld[c++]), p->fetch8_pp = dbl(fld[c++]), p->fetch16_pp = dbl(fld[c++]);
+        p->composite_fetch_min_ms = dbl(fld[c++]), p->composite_share = dbl(fld[c++]);
+        /* The model's split by format is not in the CSV: the total stands in as rgba16f. */
+        p->propagate_fetches16 = dbl(fld[c++]);
+        p->propagate_fetch_min_ms = dbl(fld[c++]), p->propagate_share = dbl(fld[c++]);
+        p->wall_s = dbl(fld[c++]);
+        p->ok = atoi(fld[c++]);
+        snprintf(p->note, sizeof p->note, "%s", fld[c++]);
+        if (p->set.group == BENCH_FAMILY) {
+            p->set.material = -1, p->set.family_layers = p->layers;
+        } else {
+            int k;
+            for (k = 0; k < *name_count; ++k)
+                if (!strcmp(names[k], p->material)) break;
+            if (k == *name_count && k < BENCH_MAX_MATERIALS) snprintf(names[(*name_count)++], 64, "%s", p->material);
+            p->set.material = k < BENCH_MAX_MATERIALS ? k : 0;
+        }
+    }
+    fclose(f);
+    if (!ok || header) {
+        free(pts);
+        return -1;
+    }
+    *out = pts;
+    return n;
+}
+
+bool bench_read_peak_csv(const char *path, nacre_peak_result *peak)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return false;
+    char line[512], *fld[8];
+    int rows = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (split_csv(line, fld, 8) != 7 || !strcmp(fld[0], "stage")) continue;
+        int s = !strcmp(fld[0], "compute") ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
+        int t = !strcmp(fld[1], "rgba16f") ? NACRE_PEAK_RGBA16F : NACRE_PEAK_RGBA8_SRGB;
+        peak->size = atoi(fld[2]), peak->repeats = atoi(fld[3]);
+        peak->rate[s][t].fetches_per_s = dbl(fld[4]), peak->rate[s][t].ms_lo = dbl(fld[5]);
+        peak->rate[s][t].ms_hi = dbl(fld[6]);
+        rows++;
+    }
+    fclose(f);
+    return rows == NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT;
 }
