@@ -2,22 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 /* The camera pass over the mesh; shared by the fragment composite and the G-buffer. */
 #include "common.glsl"
-layout(location = 0) in vec3 in_pos;
-layout(location = 1) in vec3 in_normal;
-layout(location = 2) in vec2 in_uv;
-layout(location = 3) in vec4 in_tangent;
-layout(location = 4) in vec2 in_density;
-layout(location = 0) out vec3 v_pos;
-layout(location = 1) out vec3 v_normal;
-layout(location = 2) out vec2 v_uv;
-layout(location = 3) out vec4 v_tangent;
-layout(location = 4) out vec2 v_density;
+#include "vertex.glsl"
 void main()
 {
-    v_pos = in_pos;
-    v_normal = in_normal;
-    v_uv = in_uv;
-    v_tangent = in_tangent;
-    v_density = in_density;
+    pass_attributes();
     gl_Position = frame.view_proj * vec4(in_pos, 1.0);
 }

@@ -20,10 +20,30 @@ run 0 "$NACRE" bench --quick -o "$T/q"
 echo "quick sweep: $(( $(date +%s) - start )) s"
 cat "$T/out"
 "$CHECKER" "$T/q" docs/performance.md || fail=1
+# Every plot names a data block that exists and has points (gnuplot merges the blank lines
+# around an empty block, which would shift every later index onto the wrong series).
+for gp in "$T/q"/perf_*.gp; do
+  dat="${gp%.gp}.dat"
+  blocks=$(awk '/^#/ {next} NF {if (!open) n++; open = 1; blank = 0; next} {if (++blank >= 2) open = 0} END {print n + 0}' "$dat")
+  for i in $(grep -o "index [0-9]*" "$gp" | awk '{print $2}' | sort -u); do
+    [ "$i" -lt "$blocks" ] || { echo "FAIL: $(basename "$gp") plots index $i of $blocks blocks" >&2; fail=1; }
+  done
+done
 # The analysis again from the CSV alone: the same summary sections, no measuring.
 rm -f "$T/q/summary.md"
 run 0 "$NACRE" bench --from "$T/q" --no-plots
 grep -q "Re-analysed from bench.csv" "$T/q/summary.md" && grep -q "Pareto" "$T/q/summary.md" ||
   { echo "FAIL: --from wrote no summary" >&2; fail=1; }
 run 1 "$NACRE" bench --from "$T/nowhere"
+# The committed full run (docs/bench, quoted by docs/performance.md) re-analysed by this build:
+# its recommendation must still be the one the page quotes.
+if [ -f docs/bench/bench.csv ]; then
+  mkdir -p "$T/docs" && cp docs/bench/*.csv "$T/docs/"
+  run 0 "$NACRE" bench --from "$T/docs" --no-plots
+  want=$(grep "^### Recommended default" docs/bench/summary.md)
+  got=$(grep "^### Recommended default" "$T/docs/summary.md")
+  [ -n "$want" ] && [ "$want" = "$got" ] || { echo "FAIL: docs/bench re-analysed: \"$got\", docs say \"$want\"" >&2; fail=1; }
+  grep -q "light-map mode, 64 taps, 512 light maps" docs/performance.md && [ "${want#*: }" = "lightmap, 64 taps, lm 512" ] ||
+    { echo "FAIL: docs/performance.md does not quote the recommendation of docs/bench/summary.md ($want)" >&2; fail=1; }
+fi
 exit $fail

@@ -76,6 +76,10 @@ static void recommend(const bench_config *cfg, const bench_point *pts, int n, in
             if (same_knobs(&c[k].s, &p->set)) break;
         if (k == nc) c[nc++] = (candidate){.s = p->set};
     }
+    /* Judged over the materials whose highest setting has an error (a skipped reference leaves
+     * a material out; the summary names it). */
+    int with_ref = 0;
+    for (int mi = 0; mi < cfg->material_count; ++mi) with_ref += find(pts, n, mi, size, is_highest) != NULL;
     int pick = -1;
     for (int k = 0; k < nc; ++k) {
         double worst = -1e9, ratio = 0;
@@ -95,7 +99,7 @@ static void recommend(const bench_config *cfg, const bench_point *pts, int n, in
             }
         }
         c[k].worst_loss_db = worst, c[k].mean_ratio = found ? ratio / found : INFINITY, c[k].found = found;
-        if (found < cfg->material_count || found == 0) continue;
+        if (found < with_ref || found == 0) continue;
         bool ok_k = worst <= limit_db, ok_p = pick >= 0 && c[pick].worst_loss_db <= limit_db;
         if (pick < 0 || (ok_k && !ok_p) || (ok_k && ok_p && c[k].mean_ratio < c[pick].mean_ratio) ||
             (!ok_k && !ok_p && worst < c[pick].worst_loss_db))
@@ -167,6 +171,9 @@ static void recommendation_table(FILE *f, const bench_config *cfg, const bench_p
                "average%s.\n\n",
             rec->worst_loss_db, 100 * rec->mean_ratio,
             rec->worst_loss_db <= rec->limit_db ? "" : " (no setting of the grid is within the limit everywhere)");
+    for (int mi = 0; mi < cfg->material_count; ++mi)
+        if (!find(pts, n, mi, size, is_highest))
+            fprintf(f, "%s is left out: it has no error values at this size (its reference was skipped).\n\n", names[mi]);
     fprintf(f, "| material | frame ms | light moving ms | PSNR dB | loss vs highest dB | SSIM | memory MiB |\n"
                "|---|---:|---:|---:|---:|---:|---:|\n");
     for (int mi = 0; mi < cfg->material_count; ++mi) {
@@ -195,7 +202,10 @@ static void targets_quality(FILE *f, const bench_config *cfg, const bench_point 
             main ? "" : " (reduced grid: own settings against the highest only)");
     for (int mi = 0; mi < cfg->material_count; ++mi) {
         const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
-        if (!hi) continue;
+        if (!hi) {
+            fprintf(f, "- %s: not judged: no error values at this size (its reference was skipped).\n", names[mi]);
+            continue;
+        }
         if (own)
             fprintf(f, "- %s: its own settings are %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
                     hi->psnr_db - own->psnr_db, met(hi->psnr_db - own->psnr_db <= 1.0));

@@ -35,7 +35,9 @@ static bool error_plot(const char *dir, const bench_point *pts, int n, int mater
     snprintf(gp, sizeof gp, "perf_error_%s.gp", name);
     FILE *f = open_in(dir, dat, path, sizeof path);
     if (!f) return false;
-    int count[NACRE_LIGHTING_COUNT + 1] = {0};
+    /* gnuplot merges the blank lines around an empty block, so only non-empty blocks get an
+     * index: index[block] is the one the plot names. */
+    int count[NACRE_LIGHTING_COUNT + 1] = {0}, index[NACRE_LIGHTING_COUNT + 1] = {0}, written = 0;
     for (int block = 0; block <= NACRE_LIGHTING_COUNT; ++block) {
         fprintf(f, "# %s\n", block < NACRE_LIGHTING_COUNT ? nacre_lighting_name((nacre_lighting)block) : "pareto");
         /* The front sorted by time, so its line is drawn left to right. */
@@ -58,7 +60,7 @@ static bool error_plot(const char *dir, const bench_point *pts, int n, int mater
             count[block]++;
             last = next->frame_ms;
         }
-        fprintf(f, "\n\n");
+        if (count[block]) fprintf(f, "\n\n"), index[block] = written++;
     }
     fclose(f);
     f = open_in(dir, gp, path, sizeof path);
@@ -75,12 +77,13 @@ static bool error_plot(const char *dir, const bench_point *pts, int n, int mater
         if (!count[b]) continue;
         fprintf(f, "%s'%s' index %d using 1:2 with points pt 7 ps 1.2 lc rgb '%s' title '%s', \\\n"
                    "     '' index %d using 1:2:5 with labels offset 0.8,0.5 font ',7' tc rgb '%s' notitle",
-                first ? "" : ", \\\n     ", dat, b, MODE_COLOUR[b], nacre_lighting_name((nacre_lighting)b), b, MODE_COLOUR[b]);
+                first ? "" : ", \\\n     ", dat, index[b], MODE_COLOUR[b], nacre_lighting_name((nacre_lighting)b), index[b],
+                MODE_COLOUR[b]);
         first = false;
     }
     if (count[NACRE_LIGHTING_COUNT])
         fprintf(f, "%s'%s' index %d using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb 'black' title 'Pareto front'",
-                first ? "" : ", \\\n     ", dat, NACRE_LIGHTING_COUNT);
+                first ? "" : ", \\\n     ", dat, index[NACRE_LIGHTING_COUNT]);
     fprintf(f, "\n");
     fclose(f);
     return first ? true : run_gnuplot(dir, gp);
@@ -93,7 +96,7 @@ static bool layers_plot(const char *dir, const bench_config *cfg, const bench_po
     char path[1200];
     FILE *f = open_in(dir, "perf_layers.dat", path, sizeof path);
     if (!f) return false;
-    int blocks = 0;
+    int blocks = 0, index[2 * BENCH_MAX_SIZES] = {0}, written = 0; /* index: as in error_plot */
     char titles[2 * BENCH_MAX_SIZES][64];
     for (int pth = NACRE_PATH_FRAGMENT; pth <= NACRE_PATH_COMPUTE; ++pth)
         for (int si = 0; si < cfg->size_count; ++si) {
@@ -111,7 +114,7 @@ static bool layers_plot(const char *dir, const bench_config *cfg, const bench_po
                         break;
                     }
                 }
-            fprintf(f, "\n\n");
+            if (rows) fprintf(f, "\n\n"), index[blocks] = written++;
             snprintf(titles[blocks], sizeof titles[0], "%s %dx%d", pth == NACRE_PATH_COMPUTE ? "compute" : "fragment",
                      cfg->sizes[si], cfg->sizes[si]);
             if (!rows) titles[blocks][0] = '\0';
@@ -131,7 +134,7 @@ static bool layers_plot(const char *dir, const bench_config *cfg, const bench_po
         if (!titles[b][0]) continue;
         fprintf(f, "%s'perf_layers.dat' index %d using 1:2 with linespoints lw 2 pt 7 lc %d title '%s', \\\n"
                    "     '' index %d using 1:3 with lines dt 2 lc %d notitle",
-                first ? "" : ", \\\n     ", b, b + 1, titles[b], b, b + 1);
+                first ? "" : ", \\\n     ", index[b], b + 1, titles[b], index[b], b + 1);
         first = false;
     }
     fprintf(f, "\n");

@@ -1,0 +1,22 @@
+/* The mesh vertex layout (engine/src/pipeline.c's vertex input over nacre_vertex) and its
+ * pass-through to the fragment stage: the light-map raster and the camera pass differ only in
+ * gl_Position. */
+layout(location = 0) in vec3 in_pos;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in vec4 in_tangent;
+layout(location = 4) in vec2 in_density;
+layout(location = 0) out vec3 v_pos;
+layout(location = 1) out vec3 v_normal;
+layout(location = 2) out vec2 v_uv;
+layout(location = 3) out vec4 v_tangent;
+layout(location = 4) out vec2 v_density;
+
+void pass_attributes()
+{
+    v_pos = in_pos;
+    v_normal = in_normal;
+    v_uv = in_uv;
+    v_tangent = in_tangent;
+    v_density = in_density;
+}
