@@ -4,7 +4,6 @@ set(NACRE_SHADERS
   lightmap.vert lightmap.frag dilate.comp propagate.comp
   mesh.vert composite.frag gbuffer.frag composite.comp
   peak.vert peak.frag peak.comp)   # the fetch-rate probe of nacre bench --peak (engine/src/peak.c)
-set(NACRE_SHADER_INCLUDES shared.h poisson.h common.glsl poisson.glsl layers.glsl surface.glsl peak.glsl vertex.glsl)
 set(NACRE_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${NACRE_SPV_DIR})
 set(NACRE_SPV_HEADERS)
