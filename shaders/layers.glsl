@@ -13,7 +13,7 @@ struct Surface {
 };
 
 /* Mip level for a footprint of `uv_extent` UV units on a texture `size` texels wide. */
-float lod_for(float uv_extent, float size) { return log2(max(uv_extent * size, 1e-8)); }
+float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * size, 1e-8))); }
 
 /* Tangent-space normal of layer k's map at uv (flat when the layer has none). */
 vec3 layer_normal(int k, vec2 uv, float lod)
@@ -109,6 +109,8 @@ vec4 shade(Surface s)
     /* View-dependent attenuation, the talk's N.V generalized by per-interface exponents. */
     float mu = clamp(dot(n0, V), float(NACRE_MU_MIN), 1.0);
     if (!(mu >= float(NACRE_MU_MIN))) mu = float(NACRE_MU_MIN);
+    /* mu^e_k as exp2(e_k log2 mu): one log per pixel, one exp2 per layer (pow is both). */
+    float log2_mu = log2(mu);
     vec3 Tv = transmission(V, n0);
 
     vec2 uv = s.uv;
@@ -136,13 +138,15 @@ vec4 shade(Surface s)
             E = light_t * inner_light(s, k, uv);
         }
         float t_k = 1.0 - alpha;
-        if (k < LAYERS - 1) t_k *= pow(mu, layers[k].depth.z);
+        if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].depth.z);
         colour += view_t * (1.0 - t_k) * base.rgb * E;
         view_t *= t_k;
         light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint.rgb;
         /* An inner normal map bends the transmission vector for the layers below it. */
         if (k > 0 && has_normal_map(k)) Tv = transmission(V, layer_normal(k, uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x))));
-        if (view_t < float(NACRE_TRANSMITTANCE_EPS)) break;
+        /* Checked every fourth layer: on SIMD CPUs each exit test costs mask upkeep in every
+         * later layer; what the skipped tests leave is still under the same bound. */
+        if ((k & 3) == 3 && view_t < float(NACRE_TRANSMITTANCE_EPS)) break;
     }
     if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
