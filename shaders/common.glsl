@@ -17,6 +17,9 @@ layout(constant_id = NACRE_SC_SPECULAR) const uint SPECULAR = 0u;
 layout(constant_id = NACRE_SC_STRETCH) const uint STRETCH = 0u;
 layout(constant_id = NACRE_SC_SHADOWING) const uint SHADOWING = 1u;
 layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
+/* A constant, not the frame's count: a loop to a runtime count with a break costs lavapipe
+ * mask upkeep in every tap (2x on normal-taps); a change of count switches pipelines. */
+layout(constant_id = NACRE_SC_LIGHTS) const int LIGHTS = 1;
 
 /* Light-map storage format: half floats unless built as the f32 variant. */
 #ifdef NACRE_LM_F32
@@ -69,9 +72,7 @@ float point_falloff(vec3 d) { return 1.0 / max(dot(d, d), float(NACRE_POINT_MIN_
 vec3 direct_light(vec3 Nw, vec3 P)
 {
     vec3 sum = vec3(0.0);
-    int count = int(frame.density.w);
-    for (int i = 0; i < NACRE_MAX_GPU_LIGHTS; ++i) {
-        if (i >= count) break;
+    [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
         vec4 lp = frame.light_pos[i];
         vec3 L = lp.xyz;
         float falloff = 1.0;

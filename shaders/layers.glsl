@@ -150,9 +150,7 @@ vec4 shade(Surface s)
     }
     if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
-        int count = int(frame.density.w);
-        for (int i = 0; i < NACRE_MAX_GPU_LIGHTS; ++i) {
-            if (i >= count) break;
+        [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
             vec4 lp = frame.light_pos[i];
             vec3 L = lp.w > 0.5 ? safe_normalize(lp.xyz - s.P, s.N) : lp.xyz;
             float falloff = lp.w > 0.5 ? point_falloff(lp.xyz - s.P) : 1.0;

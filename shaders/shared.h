@@ -50,6 +50,7 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 #define NACRE_SC_STRETCH 10      /* 1: non-uniform UV density, use the stretch map */
 #define NACRE_SC_SHADOWING 11    /* 1: inter-layer shadowing in light propagation */
 #define NACRE_SC_BLUR_BASE 12    /* 1: some layer blurs its base map (blur > 0 and depth > 0) */
+#define NACRE_SC_LIGHTS 13       /* lights in the frame, 1..NACRE_MAX_GPU_LIGHTS: light loops unroll to it */
 
 #define NACRE_MAX_GPU_LIGHTS 4
 /* Deeper layers are skipped once the remaining view transmittance falls below this. */

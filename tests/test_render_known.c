@@ -555,6 +555,64 @@ static void test_two_layer_formula(nacre_context *ctx, const nacre_mesh *plane)
     nacre_material_destroy(m);
 }
 
+/* (x) The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so one
+ * renderer must follow a count that changes between frames: each frame equals a fresh
+ * renderer's image of the same frame, and the extra lights show. */
+static double max_diff(const nacre_image *a, const nacre_image *b)
+{
+    double worst = 0;
+    for (size_t i = 0; i < (size_t)a->width * a->height * 4; ++i) {
+        double d = fabs((double)a->rgba[i] - b->rgba[i]);
+        if (!(d <= worst)) worst = d;
+    }
+    return worst;
+}
+
+static void test_light_count_changes(nacre_context *ctx, const nacre_mesh *sphere)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    m->layers[1].depth_m = 1e-3f;
+    m->layers[0].opacity = 0.4f;
+    m->specular_strength = 0.5f;
+    m->lightmap_size = 64;
+    const int counts[] = {1, 3, 1, 4, 2};
+    for (int mi = 0; mi < 3; ++mi) {
+        m->lighting = MODES[mi];
+        nacre_renderer *r = NULL;
+        nacre_error err = {0};
+        CHECK(nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m, .mesh = sphere, .width = 48, .height = 48},
+                                    &r, &err) == NACRE_OK);
+        if (!r) continue;
+        nacre_image first = {0};
+        for (size_t c = 0; c < sizeof counts / sizeof *counts; ++c) {
+            nacre_frame_desc f = {.camera = {.yaw_deg = 10, .pitch_deg = 10}, .light_count = counts[c]};
+            for (int i = 0; i < counts[c]; ++i) f.lights[i] = rt_dir_light(40.0f + 70.0f * i, 30, 1, 1, 0.9f - 0.2f * i, 0.7f);
+            nacre_image got = {0}, want = {0};
+            CHECK(nacre_renderer_render(r, &f, &err) == NACRE_OK);
+            CHECK(nacre_renderer_read_image(r, &got, &err) == NACRE_OK);
+            if (rt_render(ctx, m, sphere, 48, 48, NACRE_PATH_AUTO, &f, &want, NULL) && got.rgba) {
+                double d = max_diff(&got, &want);
+                CHECK_MSG(d == 0, "%s: frame %zu with %d lights differs from a fresh renderer by %.3g",
+                          rt_mode_name(MODES[mi]), c, counts[c], d);
+                if (c == 0) first = got, got.rgba = NULL;
+                else if (counts[c] != 1 && first.rgba)
+                    CHECK_MSG(max_diff(&got, &first) > 1e-3, "%s: %d lights look like 1", rt_mode_name(MODES[mi]), counts[c]);
+            }
+            nacre_image_free(&got);
+            nacre_image_free(&want);
+        }
+        bool saw = false;
+        const nacre_stats *s = nacre_renderer_stats(r);
+        for (uint32_t i = 0; i < s->pipeline_count; ++i) saw |= strstr(s->pipelines[i], "lights=4") != NULL;
+        CHECK_MSG(saw, "%s: no pipeline built for 4 lights", rt_mode_name(MODES[mi]));
+        printf("(x) %-14s light counts 1,3,1,4,2 on one renderer: every frame equals a fresh renderer's\n",
+               rt_mode_name(MODES[mi]));
+        nacre_image_free(&first);
+        nacre_renderer_destroy(r);
+    }
+    nacre_material_destroy(m);
+}
+
 int main(void)
 {
     nacre_context *ctx = rt_context_create();
@@ -567,6 +625,7 @@ int main(void)
         test_transparent_layers(ctx, plane);
         test_transparent_layers(ctx, sphere);
         test_two_layer_formula(ctx, plane);
+        test_light_count_changes(ctx, sphere);
     }
     nacre_mesh_destroy(plane);
     nacre_mesh_destroy(sphere);

@@ -57,6 +57,7 @@ static void fill_layers(nacre_renderer *r, const nacre_material *m)
     s[NACRE_SC_STRETCH] = r->use_stretch;
     s[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
     s[NACRE_SC_BLUR_BASE] = blur_base;
+    s[NACRE_SC_LIGHTS] = 1; /* the default frame's one light; render() follows the frame */
 }
 
 /* A variant key holds only the constants its program reads, so materials that differ in
@@ -70,6 +71,7 @@ static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
     switch (prog) {
     case NACRE_PROG_LIGHTMAP:
         k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u;
+        k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.color_count = r->use_stretch ? 2 : 1;
         k.color_formats[0] = k.color_formats[1] = r->lm_format;
@@ -118,10 +120,10 @@ static nacre_result get_pipeline(nacre_renderer *r, nacre_program prog, VkPipeli
     if (s->pipeline_count < NACRE_STATS_MAX_PIPELINES) {
         const uint32_t *k = key.spec;
         snprintf(s->pipelines[s->pipeline_count++], sizeof s->pipelines[0],
-                 "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u%s", nacre_program_name(prog),
-                 k[NACRE_SC_LAYERS], k[NACRE_SC_TAPS], k[NACRE_SC_LIGHTING], k[NACRE_SC_BASE_LO],
-                 k[NACRE_SC_OPMAP_LO], k[NACRE_SC_NORMAL_LO], k[NACRE_SC_SPECULAR], k[NACRE_SC_STRETCH],
-                 built ? "" : " (cached)");
+                 "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u lights=%u%s",
+                 nacre_program_name(prog), k[NACRE_SC_LAYERS], k[NACRE_SC_TAPS], k[NACRE_SC_LIGHTING],
+                 k[NACRE_SC_BASE_LO], k[NACRE_SC_OPMAP_LO], k[NACRE_SC_NORMAL_LO], k[NACRE_SC_SPECULAR],
+                 k[NACRE_SC_STRETCH], k[NACRE_SC_LIGHTS], built ? "" : " (cached)");
     }
     return NACRE_OK;
 }
@@ -486,6 +488,21 @@ static bool lights_equal(const struct FrameBlock *a, const struct FrameBlock *b)
            memcmp(&a->density, &b->density, sizeof a->density) == 0;
 }
 
+/* The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so a frame with
+ * another count switches to the pipelines built for it (from the context cache after the first
+ * time: only a new count compiles). */
+static nacre_result follow_light_count(nacre_renderer *r, uint32_t lights, nacre_error *err)
+{
+    if (lights == r->spec[NACRE_SC_LIGHTS]) return NACRE_OK;
+    r->spec[NACRE_SC_LIGHTS] = lights;
+    nacre_result res = NACRE_OK;
+    if (r->use_lightmaps) res = get_pipeline(r, NACRE_PROG_LIGHTMAP, &r->p_lightmap, err);
+    if (res == NACRE_OK)
+        res = get_pipeline(r, r->path == NACRE_PATH_COMPUTE ? NACRE_PROG_COMPOSITE_COMP : NACRE_PROG_COMPOSITE_FRAG,
+                           &r->p_composite, err);
+    return res;
+}
+
 static double now_ms(void)
 {
     struct timespec ts;
@@ -498,6 +515,8 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     nacre_frame_desc def = {0};
     struct FrameBlock fb;
     fill_frame(r, frame ? frame : &def, &fb);
+    nacre_result res = follow_light_count(r, (uint32_t)fb.density.w, err);
+    if (res != NACRE_OK) return res;
     bool update = r->use_lightmaps && (!r->lightmaps_valid || !lights_equal(&fb, &r->last_lit));
     memcpy(r->frame_ubo.mapped, &fb, sizeof fb);
     double t0 = now_ms();

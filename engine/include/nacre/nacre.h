@@ -186,7 +186,7 @@ typedef struct nacre_stats {
     uint64_t target_bytes;         /* render targets + light maps + G-buffer */
     uint64_t texture_bytes;        /* material textures */
     uint32_t pipeline_count;       /* variants built for this renderer (cache misses) */
-    char pipelines[NACRE_STATS_MAX_PIPELINES][96];
+    char pipelines[NACRE_STATS_MAX_PIPELINES][128];
     uint32_t texture_count;
     char textures[NACRE_STATS_MAX_TEXTURES][256];
     double frame_ms[NACRE_STATS_MAX_FRAMES]; /* GPU ms of each frame (first N) */
