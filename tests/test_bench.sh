@@ -43,7 +43,10 @@ if [ -f docs/bench/bench.csv ]; then
   want=$(grep "^### Recommended default" docs/bench/summary.md)
   got=$(grep "^### Recommended default" "$T/docs/summary.md")
   [ -n "$want" ] && [ "$want" = "$got" ] || { echo "FAIL: docs/bench re-analysed: \"$got\", docs say \"$want\"" >&2; fail=1; }
-  grep -q "light-map mode, 64 taps, 512 light maps" docs/performance.md && [ "${want#*: }" = "lightmap, 64 taps, lm 512" ] ||
+  # "lightmap, 12 taps, lm 512" in the summary is "light-map mode, 12 taps, 512 light maps" on the page.
+  phrase=$(echo "${want#*: }" | sed -n 's/^lightmap, \([0-9]*\) taps, lm \([0-9]*\).*/light-map mode, \1 taps, \2 light maps/p')
+  [ -n "$phrase" ] || phrase=${want#*: } # the other modes are quoted as the summary names them
+  grep -qF "$phrase" docs/performance.md ||
     { echo "FAIL: docs/performance.md does not quote the recommendation of docs/bench/summary.md ($want)" >&2; fail=1; }
 fi
 exit $fail
