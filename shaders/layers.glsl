@@ -12,7 +12,9 @@ struct Surface {
     float footprint; /* pixel footprint in UV units (for mip selection) */
 };
 
-/* Mip level for a footprint of `uv_extent` UV units on a texture `size` texels wide. */
+/* Mip level for a footprint of `uv_extent` UV units on a texture `size` texels wide: the finest
+ * whole level whose texels span at least half of it. Whole levels make each sample one bilinear
+ * fetch, where a fractional level reads and blends two (docs/technique.md, section 2). */
 float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * size, 1e-8))); }
 
 /* Tangent-space normal of layer k's map at uv (flat when the layer has none). */

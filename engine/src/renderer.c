@@ -493,13 +493,18 @@ static bool lights_equal(const struct FrameBlock *a, const struct FrameBlock *b)
  * time: only a new count compiles). */
 static nacre_result follow_light_count(nacre_renderer *r, uint32_t lights, nacre_error *err)
 {
-    if (lights == r->spec[NACRE_SC_LIGHTS]) return NACRE_OK;
+    uint32_t before = r->spec[NACRE_SC_LIGHTS];
+    if (lights == before) return NACRE_OK;
     r->spec[NACRE_SC_LIGHTS] = lights;
+    VkPipeline lm = r->p_lightmap, comp = r->p_composite;
     nacre_result res = NACRE_OK;
-    if (r->use_lightmaps) res = get_pipeline(r, NACRE_PROG_LIGHTMAP, &r->p_lightmap, err);
+    if (r->use_lightmaps) res = get_pipeline(r, NACRE_PROG_LIGHTMAP, &lm, err);
     if (res == NACRE_OK)
         res = get_pipeline(r, r->path == NACRE_PATH_COMPUTE ? NACRE_PROG_COMPOSITE_COMP : NACRE_PROG_COMPOSITE_FRAG,
-                           &r->p_composite, err);
+                           &comp, err);
+    /* Both or neither: a failed build leaves the renderer as it was, to try again next frame. */
+    if (res != NACRE_OK) r->spec[NACRE_SC_LIGHTS] = before;
+    else r->p_lightmap = lm, r->p_composite = comp;
     return res;
 }
 
