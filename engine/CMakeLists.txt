@@ -17,8 +17,19 @@ target_link_libraries(nacre_core PUBLIC nacre_io m)
 target_compile_options(nacre_core PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_core PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
 
+# Pipeline variants (src/variant.c): programs and pipeline keys as plain data, no Vulkan calls
+# (only its headers for VkFormat values), so CPU tests link it without a device. An object
+# library: its objects go into libnacre.a, so nothing new is installed.
+add_library(nacre_variant OBJECT src/variant.c)
+target_include_directories(nacre_variant
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(nacre_variant PUBLIC nacre_core Vulkan::Headers)
+target_compile_options(nacre_variant PRIVATE ${NACRE_WARNINGS})
+set_target_properties(nacre_variant PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The Vulkan renderer.
 add_library(nacre STATIC
+  $<TARGET_OBJECTS:nacre_variant>
   src/context.c
   src/memory.c
   src/texture.c

@@ -27,15 +27,22 @@
 const char *nacre_vk_result_name(VkResult r);
 
 /* ---- pipeline cache (context-owned, keyed by shader pair + specialization + formats) ---- */
+/* The SPIR-V modules programs are built from (shaders/programs.def), created per context. */
+typedef enum nacre_module {
+#define NACRE_MODULE(var, source, define, use) NACRE_MODULE_##use(var)
+#define NACRE_MODULE_program(var) NACRE_MOD_##var,
+#define NACRE_MODULE_peak(var) /* peak.c creates its own */
+#include "programs.def"
+#undef NACRE_MODULE_program
+#undef NACRE_MODULE_peak
+    NACRE_MOD_COUNT,
+    NACRE_MOD_none = -1 /* the second module of a compute program */
+} nacre_module;
+
+/* Programs (shaders/programs.def): a module pair or one compute module. */
 typedef enum nacre_program {
-    NACRE_PROG_LIGHTMAP = 0,   /* lightmap.vert + lightmap.frag */
-    NACRE_PROG_DILATE,         /* dilate.comp */
-    NACRE_PROG_PROPAGATE,      /* propagate.comp */
-    NACRE_PROG_COMPOSITE_FRAG, /* mesh.vert + composite.frag */
-    NACRE_PROG_GBUFFER,        /* mesh.vert + gbuffer.frag */
-    NACRE_PROG_COMPOSITE_COMP, /* composite.comp */
-    NACRE_PROG_DILATE_F32,     /* dilate.comp, rgba32f light maps */
-    NACRE_PROG_PROPAGATE_F32,  /* propagate.comp, rgba32f light maps */
+#define NACRE_PROGRAM(id, name, first, second, depth, f32) NACRE_PROG_##id,
+#include "programs.def"
     NACRE_PROG_COUNT
 } nacre_program;
 
@@ -67,7 +74,7 @@ struct nacre_context {
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout pipeline_layout;
     VkPipelineCache vk_cache;
-    VkShaderModule modules[10];
+    VkShaderModule modules[NACRE_MOD_COUNT];
     nacre_pipeline_entry *pipelines;
     uint32_t pipeline_count, pipeline_cap;
     bool validate;

@@ -7,11 +7,7 @@
 #include "internal.h"
 #include "nacre/bench.h"
 
-#include "peak_comp.h"
-#include "peak_frag.h"
-#include "peak_hi_comp.h"
-#include "peak_hi_frag.h"
-#include "peak_vert.h"
+#include "spv_peak.h" /* the peak modules of shaders/programs.def */
 
 enum { PEAK_LAYERS = 4, FETCH_LO = 16, FETCH_HI = 64, VARIANTS = 2 };
 

@@ -6,39 +6,17 @@
 
 #include "internal.h"
 
-#include "composite_comp.h"
-#include "composite_frag.h"
-#include "dilate_comp.h"
-#include "gbuffer_frag.h"
-#include "lightmap_frag.h"
-#include "lightmap_vert.h"
-#include "mesh_vert.h"
-#include "propagate_comp.h"
-#include "dilate_f32_comp.h"
-#include "propagate_f32_comp.h"
+#include "spv_program.h"
+#include "variant.h"
 
-enum { MOD_LIGHTMAP_VERT, MOD_LIGHTMAP_FRAG, MOD_DILATE, MOD_PROPAGATE, MOD_MESH_VERT, MOD_COMPOSITE_FRAG,
-       MOD_GBUFFER_FRAG, MOD_COMPOSITE_COMP, MOD_DILATE_F32, MOD_PROPAGATE_F32, MOD_COUNT };
-
-static const struct { const uint32_t *code; size_t size; } SPIRV[MOD_COUNT] = {
-    [MOD_LIGHTMAP_VERT] = {nacre_spv_lightmap_vert, sizeof nacre_spv_lightmap_vert},
-    [MOD_LIGHTMAP_FRAG] = {nacre_spv_lightmap_frag, sizeof nacre_spv_lightmap_frag},
-    [MOD_DILATE] = {nacre_spv_dilate_comp, sizeof nacre_spv_dilate_comp},
-    [MOD_PROPAGATE] = {nacre_spv_propagate_comp, sizeof nacre_spv_propagate_comp},
-    [MOD_MESH_VERT] = {nacre_spv_mesh_vert, sizeof nacre_spv_mesh_vert},
-    [MOD_COMPOSITE_FRAG] = {nacre_spv_composite_frag, sizeof nacre_spv_composite_frag},
-    [MOD_GBUFFER_FRAG] = {nacre_spv_gbuffer_frag, sizeof nacre_spv_gbuffer_frag},
-    [MOD_COMPOSITE_COMP] = {nacre_spv_composite_comp, sizeof nacre_spv_composite_comp},
-    [MOD_DILATE_F32] = {nacre_spv_dilate_f32_comp, sizeof nacre_spv_dilate_f32_comp},
-    [MOD_PROPAGATE_F32] = {nacre_spv_propagate_f32_comp, sizeof nacre_spv_propagate_f32_comp},
+static const struct { const uint32_t *code; size_t size; } SPIRV[NACRE_MOD_COUNT] = {
+#define NACRE_MODULE(var, source, define, use) NACRE_MODULE_##use(var)
+#define NACRE_MODULE_program(var) [NACRE_MOD_##var] = {nacre_spv_##var, sizeof nacre_spv_##var},
+#define NACRE_MODULE_peak(var)
+#include "programs.def"
+#undef NACRE_MODULE_program
+#undef NACRE_MODULE_peak
 };
-
-const char *nacre_program_name(nacre_program p)
-{
-    static const char *names[NACRE_PROG_COUNT] = {"lightmap", "dilate", "propagate", "composite-fragment",
-                                                  "gbuffer", "composite-compute", "dilate-f32", "propagate-f32"};
-    return p < NACRE_PROG_COUNT ? names[p] : "?";
-}
 
 nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
 {
@@ -62,7 +40,7 @@ nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
     VK_TRY(err, vkCreatePipelineLayout(ctx->device, &pli, NULL, &ctx->pipeline_layout));
     VkPipelineCacheCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
     VK_TRY(err, vkCreatePipelineCache(ctx->device, &pci, NULL, &ctx->vk_cache));
-    for (int i = 0; i < MOD_COUNT; ++i) {
+    for (int i = 0; i < NACRE_MOD_COUNT; ++i) {
         VkShaderModuleCreateInfo mi = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
                                        .codeSize = SPIRV[i].size, .pCode = SPIRV[i].code};
         VK_TRY(err, vkCreateShaderModule(ctx->device, &mi, NULL, &ctx->modules[i]));
@@ -76,7 +54,7 @@ void nacre_pipeline_finish(nacre_context *ctx)
     free(ctx->pipelines);
     ctx->pipelines = NULL;
     ctx->pipeline_count = ctx->pipeline_cap = 0;
-    for (int i = 0; i < MOD_COUNT; ++i)
+    for (int i = 0; i < NACRE_MOD_COUNT; ++i)
         if (ctx->modules[i]) vkDestroyShaderModule(ctx->device, ctx->modules[i], NULL);
     if (ctx->vk_cache) vkDestroyPipelineCache(ctx->device, ctx->vk_cache, NULL);
     if (ctx->pipeline_layout) vkDestroyPipelineLayout(ctx->device, ctx->pipeline_layout, NULL);
@@ -165,24 +143,12 @@ nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key
         entries[i] = (VkSpecializationMapEntry){i, i * 4, 4};
     VkSpecializationInfo spec = {NACRE_SPEC_COUNT, entries, sizeof key->spec, key->spec};
     VkPipeline p = VK_NULL_HANDLE;
-    nacre_result r;
-    switch (key->program) {
-    case NACRE_PROG_LIGHTMAP:
-        r = build_graphics(ctx, key, ctx->modules[MOD_LIGHTMAP_VERT], ctx->modules[MOD_LIGHTMAP_FRAG], &spec, false, &p, err);
-        break;
-    case NACRE_PROG_COMPOSITE_FRAG:
-        r = build_graphics(ctx, key, ctx->modules[MOD_MESH_VERT], ctx->modules[MOD_COMPOSITE_FRAG], &spec, true, &p, err);
-        break;
-    case NACRE_PROG_GBUFFER:
-        r = build_graphics(ctx, key, ctx->modules[MOD_MESH_VERT], ctx->modules[MOD_GBUFFER_FRAG], &spec, true, &p, err);
-        break;
-    case NACRE_PROG_DILATE: r = build_compute(ctx, ctx->modules[MOD_DILATE], &spec, &p, err); break;
-    case NACRE_PROG_PROPAGATE: r = build_compute(ctx, ctx->modules[MOD_PROPAGATE], &spec, &p, err); break;
-    case NACRE_PROG_COMPOSITE_COMP: r = build_compute(ctx, ctx->modules[MOD_COMPOSITE_COMP], &spec, &p, err); break;
-    case NACRE_PROG_DILATE_F32: r = build_compute(ctx, ctx->modules[MOD_DILATE_F32], &spec, &p, err); break;
-    case NACRE_PROG_PROPAGATE_F32: r = build_compute(ctx, ctx->modules[MOD_PROPAGATE_F32], &spec, &p, err); break;
-    default: return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "unknown program %d", (int)key->program);
-    }
+    const nacre_program_info *prog = nacre_program_get(key->program);
+    if (!prog) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "unknown program %d", (int)key->program);
+    nacre_result r = prog->second == NACRE_MOD_none
+                         ? build_compute(ctx, ctx->modules[prog->first], &spec, &p, err)
+                         : build_graphics(ctx, key, ctx->modules[prog->first], ctx->modules[prog->second], &spec,
+                                          prog->depth, &p, err);
     if (r != NACRE_OK) return r;
     if (ctx->pipeline_count == ctx->pipeline_cap) {
         uint32_t cap = ctx->pipeline_cap ? ctx->pipeline_cap * 2 : 16;

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "renderer.h"
+#include "variant.h"
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -60,59 +61,11 @@ static void fill_layers(nacre_renderer *r, const nacre_material *m)
     s[NACRE_SC_LIGHTS] = 1; /* the default frame's one light; render() follows the frame */
 }
 
-/* A variant key holds only the constants its program reads, so materials that differ in
- * other ways share pipelines through the context cache. */
-static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
-{
-    nacre_variant_key k;
-    memset(&k, 0, sizeof k);
-    k.program = prog;
-    const uint32_t *s = r->spec;
-    switch (prog) {
-    case NACRE_PROG_LIGHTMAP:
-        k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u;
-        k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
-        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
-        k.color_count = r->use_stretch ? 2 : 1;
-        k.color_formats[0] = k.color_formats[1] = r->lm_format;
-        break;
-    case NACRE_PROG_DILATE:
-    case NACRE_PROG_DILATE_F32:
-        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
-        break;
-    case NACRE_PROG_PROPAGATE:
-    case NACRE_PROG_PROPAGATE_F32:
-        k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
-        k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
-        k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
-        k.spec[NACRE_SC_OPMAP_LO] = s[NACRE_SC_OPMAP_LO];
-        k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
-        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
-        k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
-        break;
-    case NACRE_PROG_GBUFFER:
-        k.color_count = 3;
-        k.color_formats[0] = k.color_formats[1] = k.color_formats[2] = GBUF_FORMAT;
-        break;
-    case NACRE_PROG_COMPOSITE_FRAG:
-        k.color_count = 1;
-        k.color_formats[0] = COLOR_FORMAT;
-        /* fall through */
-    default:
-        memcpy(k.spec, s, sizeof k.spec);
-        k.spec[NACRE_SC_STRETCH] = 0; /* the composite reads density per pixel */
-        if (s[NACRE_SC_LIGHTING] == NACRE_LIGHTING_LIGHTMAP) k.spec[NACRE_SC_SHADOWING] = 0; /* in the light maps */
-        break;
-    }
-    return k;
-}
-
 static nacre_result get_pipeline(nacre_renderer *r, nacre_program prog, VkPipeline *out, nacre_error *err)
 {
-    bool f32 = r->lm_format == VK_FORMAT_R32G32B32A32_SFLOAT;
-    if (f32 && prog == NACRE_PROG_DILATE) prog = NACRE_PROG_DILATE_F32;
-    if (f32 && prog == NACRE_PROG_PROPAGATE) prog = NACRE_PROG_PROPAGATE_F32;
-    nacre_variant_key key = make_key(r, prog);
+    nacre_variant_targets t = {r->lm_format, COLOR_FORMAT, GBUF_FORMAT, r->use_stretch};
+    nacre_variant_key key = nacre_variant_key_make(r->spec, prog, &t);
+    prog = key.program; /* the light-map format's variant */
     bool built;
     nacre_result res = nacre_pipeline_get(r->ctx, &key, out, &built, err);
     if (res != NACRE_OK) return res;

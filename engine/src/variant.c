@@ -1,0 +1,73 @@
+/* Pipeline variants: the program table and the pipeline key, pure functions of their inputs. */
+#include <string.h>
+
+#include "variant.h"
+
+static const nacre_program_info PROGRAMS[NACRE_PROG_COUNT] = {
+#define NACRE_PROGRAM(id, name, first, second, depth, f32) \
+    [NACRE_PROG_##id] = {name, NACRE_MOD_##first, NACRE_MOD_##second, depth, NACRE_PROG_##f32},
+#include "programs.def"
+};
+
+const nacre_program_info *nacre_program_get(nacre_program p)
+{
+    return (unsigned)p < NACRE_PROG_COUNT ? &PROGRAMS[p] : NULL;
+}
+
+const char *nacre_program_name(nacre_program p)
+{
+    const nacre_program_info *i = nacre_program_get(p);
+    return i ? i->name : "?";
+}
+
+nacre_program nacre_variant_program(nacre_program prog, uint32_t lm_format)
+{
+    const nacre_program_info *i = nacre_program_get(prog);
+    return i && lm_format == VK_FORMAT_R32G32B32A32_SFLOAT ? i->f32 : prog;
+}
+
+nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nacre_program prog,
+                                         const nacre_variant_targets *t)
+{
+    nacre_variant_key k;
+    memset(&k, 0, sizeof k);
+    prog = nacre_variant_program(prog, t->lm_format);
+    k.program = prog;
+    switch (prog) {
+    case NACRE_PROG_LIGHTMAP:
+        k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u; /* the outer layer's normal map only */
+        k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
+        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.color_count = t->stretch ? 2 : 1;
+        k.color_formats[0] = k.color_formats[1] = t->lm_format;
+        break;
+    case NACRE_PROG_DILATE:
+    case NACRE_PROG_DILATE_F32:
+        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        break;
+    case NACRE_PROG_PROPAGATE:
+    case NACRE_PROG_PROPAGATE_F32:
+        k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
+        k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
+        k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
+        k.spec[NACRE_SC_OPMAP_LO] = s[NACRE_SC_OPMAP_LO];
+        k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
+        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
+        break;
+    case NACRE_PROG_GBUFFER:
+        k.color_count = 3;
+        k.color_formats[0] = k.color_formats[1] = k.color_formats[2] = t->gbuf_format;
+        break;
+    case NACRE_PROG_COMPOSITE_FRAG:
+        k.color_count = 1;
+        k.color_formats[0] = t->color_format;
+        /* fall through */
+    default:
+        memcpy(k.spec, s, sizeof k.spec);
+        k.spec[NACRE_SC_STRETCH] = 0; /* the composite reads density per pixel */
+        if (s[NACRE_SC_LIGHTING] == NACRE_LIGHTING_LIGHTMAP) k.spec[NACRE_SC_SHADOWING] = 0; /* in the light maps */
+        break;
+    }
+    return k;
+}
