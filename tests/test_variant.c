@@ -122,23 +122,17 @@ static void test_modules(void)
         CHECK_MSG((used_by[p] != 0) == (p != NACRE_PROG_GBUFFER), "%s", nacre_program_name((nacre_program)p));
 }
 
-/* A material's constants: every field nonzero and distinct enough that a dropped bit shows. */
+/* A material's constants with set bits in each (LIGHTING and STRETCH from the caller), so a
+ * dropped one shows. */
 static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool stretch)
 {
-    s[NACRE_SC_LAYERS] = 3;
-    s[NACRE_SC_TAPS] = 12;
+    static const uint32_t MATERIAL[NACRE_SPEC_COUNT] = {
+        [NACRE_SC_LAYERS] = 3,     [NACRE_SC_TAPS] = 12,       [NACRE_SC_BASE_LO] = 0x5,   [NACRE_SC_BASE_HI] = 0x1,
+        [NACRE_SC_OPMAP_LO] = 0x2, [NACRE_SC_OPMAP_HI] = 0x4,  [NACRE_SC_NORMAL_LO] = 0x3, [NACRE_SC_NORMAL_HI] = 0x2,
+        [NACRE_SC_SPECULAR] = 1,   [NACRE_SC_SHADOWING] = 1,   [NACRE_SC_BLUR_BASE] = 1,   [NACRE_SC_LIGHTS] = 2};
+    memcpy(s, MATERIAL, sizeof MATERIAL);
     s[NACRE_SC_LIGHTING] = lighting;
-    s[NACRE_SC_BASE_LO] = 0x5;
-    s[NACRE_SC_BASE_HI] = 0x1;
-    s[NACRE_SC_OPMAP_LO] = 0x2;
-    s[NACRE_SC_OPMAP_HI] = 0x4;
-    s[NACRE_SC_NORMAL_LO] = 0x3;
-    s[NACRE_SC_NORMAL_HI] = 0x2;
-    s[NACRE_SC_SPECULAR] = 1;
     s[NACRE_SC_STRETCH] = stretch;
-    s[NACRE_SC_SHADOWING] = 1;
-    s[NACRE_SC_BLUR_BASE] = 1;
-    s[NACRE_SC_LIGHTS] = 2;
 }
 
 /* The bits of constant `sc` the key depends on: each bit flipped alone, from `base`. */
