@@ -14,6 +14,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/view.cmake OPTIONAL)       # nacre view
 include(${CMAKE_CURRENT_SOURCE_DIR}/gen_fixture.cmake OPTIONAL)
 
 # Procedural, reproducible texture generator for the sample materials (materials/textures/).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gen_textures.c)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/gen_textures.cmake OPTIONAL)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/gentex/gentex.cmake OPTIONAL)

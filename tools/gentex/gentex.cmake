@@ -1,6 +1,8 @@
 # nacre_gentex: the procedural, reproducible generator of materials/textures/*.png.
 find_package(ZLIB REQUIRED)
-add_executable(nacre_gentex ${CMAKE_CURRENT_LIST_DIR}/gen_textures.c)
+set(gentex_dir ${CMAKE_CURRENT_LIST_DIR})
+add_executable(nacre_gentex ${gentex_dir}/main.c ${gentex_dir}/png.c ${gentex_dir}/noise.c ${gentex_dir}/image.c
+  ${gentex_dir}/heart.c ${gentex_dir}/skin.c ${gentex_dir}/alien.c ${gentex_dir}/jelly.c ${gentex_dir}/deep.c)
 target_link_libraries(nacre_gentex PRIVATE ZLIB::ZLIB m)
 # No FMA contraction: the PNGs must come out byte-identical wherever this is built. -O2 even
 # in Debug builds keeps the reproducibility test quick; optimisation does not change the bytes
