@@ -1,8 +1,11 @@
 # The C++ island: OpenImageIO and tinygltf behind extern "C" (engine/io/io.h).
-add_library(nacre_io STATIC io/image_io.cpp io/gltf_io.cpp)
-# zlib: the PNG check in image_io.cpp inflates image data before libpng sees it.
+add_library(nacre_io STATIC io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
+  io/image_read.cpp io/image_write.cpp io/gltf_io.cpp)
+# zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
+# nacre_core for nacre/util.h (the sRGB curve, the atomic rename); the two static libraries
+# need each other, which CMake resolves by repeating them on the link line.
 find_package(ZLIB REQUIRED)
-target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
+target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB nacre_core)
 target_include_directories(nacre_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,6 +3,7 @@
 // validated here (accessor types, buffer bounds, index range, finiteness) before it is read,
 // because a broken file must give an error, never a crash.
 #include "io.h"
+#include "io_err.h"
 
 #include <tiny_gltf.h>
 
@@ -535,15 +536,6 @@ template <typename T> T *copy_out(const std::vector<T> &v)
     if (!p) throw std::bad_alloc();
     std::memcpy(p, v.data(), v.size() * sizeof(T));
     return p;
-}
-
-__attribute__((format(printf, 3, 4))) void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || errlen == 0) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
 }
 
 } // namespace

@@ -1,0 +1,53 @@
+// Internal to engine/io: what the image files share. image_io.cpp has the size limits and the
+// small helpers; image_png_check.cpp and image_exr_check.cpp check headers before OpenImageIO
+// sees them; image_read.cpp and image_write.cpp are the C entry points of io.h.
+#ifndef NACRE_IMAGE_IO_H
+#define NACRE_IMAGE_IO_H
+
+#include "io_err.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <new>
+#include <string>
+
+namespace nacre_io {
+
+// Fails with a message when a w x h image is empty or over nacre's limits. Checked against
+// the header before any pixel memory is allocated, so a hostile or broken header cannot make
+// us allocate gigabytes.
+bool check_size(const char *path, long long w, long long h, char *err, size_t errlen);
+
+// OIIO messages can span lines; one line reads better inside our "path: why" messages.
+std::string one_line(std::string s);
+
+// [0, 1] -> 0..255, rounded; NaN and below 0 -> 0.
+uint8_t to_u8(float v);
+
+// Checks a PNG file for everything libpng treats as fatal, up to the first IDAT when !whole,
+// else to IEND (image_png_check.cpp). Files that are not PNG pass.
+bool png_precheck(const char *path, bool whole, char *err, size_t errlen);
+
+// Checks that an EXR file's headers fit in the file (image_exr_check.cpp). Files that are not
+// EXR pass.
+bool exr_precheck(const char *path, char *err, size_t errlen);
+
+// Every entry point funnels through here so no C++ exception reaches C.
+template <typename F> int guarded(const char *path, char *err, size_t errlen, F &&f)
+{
+    try {
+        return f();
+    } catch (const std::bad_alloc &) {
+        set_err(err, errlen, "%s: out of memory", path ? path : "(null)");
+    } catch (const std::exception &e) {
+        set_err(err, errlen, "%s: %s", path ? path : "(null)", e.what());
+    } catch (...) {
+        set_err(err, errlen, "%s: unexpected error in the image library", path ? path : "(null)");
+    }
+    return -1;
+}
+
+} // namespace nacre_io
+
+#endif
