@@ -1,7 +1,7 @@
 /* nacre bench: error against run time over the quality settings, the layer-count sweep and
- * the device's fetch limit. The work is in tools/bench/; this file parses the command line and
- * runs the sweep in order: peak, then each point (reference, GPU frames, metrics), then the
- * analysis and the outputs. */
+ * the device's fetch limit. The work is in tools/bench/; this file runs the sweep in order:
+ * peak, then each point (reference, GPU frames, metrics), then the peak's shares. The command
+ * line is in cli_bench_opts.c, the outputs in cli_bench_report.c. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -9,218 +9,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "bench/bench.h"
 #include "cli.h"
-
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: nacre bench [options]\n"
-            "\n"
-            "Sweeps the quality settings (lighting mode x taps x light-map size, shading path, light-map\n"
-            "precision, resolution) of each sample material, and the layer count of a generated family\n"
-            "of 1..64-layer materials. Each point: median GPU ms per pass and per frame over the timed\n"
-            "frames (after warm-up), the light-map passes on the first frame and with the light moving\n"
-            "every frame, the error against the converged CPU reference of the same view (RMSE, PSNR,\n"
-            "SSIM), memory, and the share of the peak bilinear fetch rate. Writes DIR/bench.csv,\n"
-            "DIR/peak.csv, DIR/summary.md (targets met or missed) and gnuplot plots DIR/perf_*.png.\n"
-            "References are cached in DIR/ref/; delete it to render them again. docs/performance.md\n"
-            "documents the columns and the fetch model.\n"
-            "\n"
-            "  --quick               tiny sizes and a few settings: the CI smoke test (under 2 minutes)\n"
-            "  --peak                only measure the peak fetch rate, print it and write DIR/peak.csv\n"
-            "  --list                print the points the sweep would measure, and exit\n"
-            "  --from DIR            measure nothing: redo the summary and plots from DIR/bench.csv\n"
-            "  -o, --out DIR         output directory (default bench-out)\n"
-            "  --materials A,B,...   material files (default materials/{heart,skin,alien,jelly,deep32}.json)\n"
-            "  --sizes N,N,...       square image sizes (default 256,512,1024; --quick: 48)\n"
-            "  --main-size N         the size that gets the full grid and the extra knobs (default 256;\n"
-            "                        the other sizes get the own, highest and cheapest settings)\n"
-            "  --frames N            timed frames per point, at least 10 (default 10)\n"
-            "  --warmup N            warm-up frames before them, the first included (default 2)\n"
-            "  --moving-frames N     frames with the light moving, light-map mode (default 3)\n"
-            "  --no-family           leave out the layer-count sweep\n"
-            "  --no-grid             leave out the sample materials\n"
-            "  --no-plots            leave out the plots\n"
-            "  --textures DIR        maps for the generated family (default: the first material's\n"
-            "                        directory + /textures)\n"
-            "  --mesh NAME|FILE      sphere, plane, cube, heart (default) or a .gltf/.glb file\n"
-            "  --view YAW,PITCH      camera of the measured view, degrees (default 0,15)\n"
-            "  --light YAW,PITCH     directional light, degrees (default 35,40)\n"
-            "  --ref-tolerance T     reference disc-integral tolerance (default 1e-3)\n"
-            "  --ref-lightmap-size N reference light-map size; 0: nacre ref's own default (default: 512,\n"
-            "                        or 8192 / layers if smaller, at least 256; --quick 128)\n"
-            "  --ref-budget S        skip a reference projected to take over S seconds; its points get\n"
-            "                        no error values (default 600; 0: no limit)\n"
-            "  --peak-size N         fetch probe size in pixels per side (default 512; --quick 128)\n"
-            "  --device SUBSTRING    pick the Vulkan device by name (also NACRE_DEVICE)\n"
-            "  --validate            Khronos validation; any error fails the run (also NACRE_VALIDATE=1)\n");
-}
-
-static const char *const DEFAULT_MATERIALS[] = {"materials/heart.json", "materials/skin.json", "materials/alien.json",
-                                                "materials/jelly.json", "materials/deep32.json"};
-
-typedef struct bench_opts {
-    bench_config cfg;
-    const char *device, *textures, *from;
-    bool validate, sizes_given, frames_given, list;
-    char materials_buf[4096];
-} bench_opts;
-
-static int parse_list(const char *s, int *out, int max, int lo, int hi)
-{
-    int n = 0;
-    char buf[256];
-    if (strlen(s) >= sizeof buf) return 0;
-    strcpy(buf, s);
-    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-        if (n == max || !cli_parse_int(tok, lo, hi, &out[n])) return 0;
-        n++;
-    }
-    return n;
-}
-
-static int parse(int argc, char **argv, bench_opts *o)
-{
-    memset(o, 0, sizeof *o);
-    bench_config *c = &o->cfg;
-    c->out_dir = "bench-out";
-    c->mesh = "heart";
-    c->frames = 10, c->warmup = 2, c->moving_frames = -1;
-    c->family = c->grid = c->plots = true;
-    c->main_size = 256;
-    c->view = (bench_view){0, 15, 35, 40};
-    c->ref_tolerance = -1, c->ref_lightmap_size = -2, c->ref_budget_s = 600;
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return -1;
-        }
-        static const char *const flags[] = {"--quick", "--peak", "--no-family", "--no-grid", "--no-plots", "--validate",
-                                            "--list"};
-        bool flag = false;
-        for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k) flag |= !strcmp(a, flags[k]);
-        if (flag) {
-            if (!strcmp(a, "--quick")) c->quick = true;
-            else if (!strcmp(a, "--peak")) c->peak_only = true;
-            else if (!strcmp(a, "--no-family")) c->family = false;
-            else if (!strcmp(a, "--no-grid")) c->grid = false;
-            else if (!strcmp(a, "--no-plots")) c->plots = false;
-            else if (!strcmp(a, "--list")) o->list = true;
-            else o->validate = true;
-            continue;
-        }
-        if (a[0] != '-') {
-            cli_error("bench: unexpected argument \"%s\" (materials go in --materials A,B)", a);
-            return CLI_USAGE;
-        }
-        if (i + 1 >= argc) {
-            cli_error("bench: %s needs a value", a);
-            return CLI_USAGE;
-        }
-        const char *v = argv[++i];
-        float f2[2];
-        if (!strcmp(a, "-o") || !strcmp(a, "--out")) c->out_dir = v;
-        else if (!strcmp(a, "--materials")) {
-            if (strlen(v) >= sizeof o->materials_buf) {
-                cli_error("bench: --materials list too long");
-                return CLI_USAGE;
-            }
-            strcpy(o->materials_buf, v);
-            c->material_count = 0;
-            for (char *tok = strtok(o->materials_buf, ","); tok; tok = strtok(NULL, ",")) {
-                if (c->material_count == BENCH_MAX_MATERIALS) {
-                    cli_error("bench: at most %d materials", BENCH_MAX_MATERIALS);
-                    return CLI_USAGE;
-                }
-                c->materials[c->material_count++] = tok;
-            }
-        } else if (!strcmp(a, "--sizes")) {
-            if (!(c->size_count = parse_list(v, c->sizes, BENCH_MAX_SIZES, 16, 4096))) {
-                cli_error("bench: --sizes wants up to %d sizes from 16 to 4096, like 256,512, got \"%s\"", BENCH_MAX_SIZES, v);
-                return CLI_USAGE;
-            }
-            o->sizes_given = true;
-        } else if (!strcmp(a, "--main-size")) {
-            if (!cli_parse_int(v, 16, 4096, &c->main_size)) {
-                cli_error("bench: --main-size wants 16..4096, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-        } else if (!strcmp(a, "--frames")) {
-            if (!cli_parse_int(v, 10, 500, &c->frames)) {
-                cli_error("bench: --frames wants 10..500 (medians need at least 10), got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            o->frames_given = true;
-        } else if (!strcmp(a, "--warmup")) {
-            if (!cli_parse_int(v, 1, 100, &c->warmup)) {
-                cli_error("bench: --warmup wants 1..100, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-        } else if (!strcmp(a, "--moving-frames")) {
-            if (!cli_parse_int(v, 1, 500, &c->moving_frames)) {
-                cli_error("bench: --moving-frames wants 1..500, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-        } else if (!strcmp(a, "--textures")) o->textures = v;
-        else if (!strcmp(a, "--from")) o->from = v;
-        else if (!strcmp(a, "--mesh")) c->mesh = v;
-        else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
-            if (cli_parse_floats(v, f2, 2) != 2) {
-                cli_error("bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
-                return CLI_USAGE;
-            }
-            if (!strcmp(a, "--view")) c->view.yaw = f2[0], c->view.pitch = f2[1];
-            else c->view.light_yaw = f2[0], c->view.light_pitch = f2[1];
-        } else if (!strcmp(a, "--ref-tolerance")) {
-            char *end;
-            errno = 0;
-            c->ref_tolerance = strtod(v, &end);
-            if (*end || errno || !(c->ref_tolerance > 0) || c->ref_tolerance > 0.1) {
-                cli_error("bench: --ref-tolerance wants a number in (0, 0.1], got \"%s\"", v);
-                return CLI_USAGE;
-            }
-        } else if (!strcmp(a, "--ref-lightmap-size")) {
-            if (!cli_parse_int(v, 0, 16384, &c->ref_lightmap_size)) {
-                cli_error("bench: --ref-lightmap-size wants 0..16384, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-        } else if (!strcmp(a, "--ref-budget")) {
-            int b;
-            if (!cli_parse_int(v, 0, 1000000, &b)) {
-                cli_error("bench: --ref-budget wants seconds (0: no limit), got \"%s\"", v);
-                return CLI_USAGE;
-            }
-            c->ref_budget_s = b;
-        } else if (!strcmp(a, "--peak-size")) {
-            if (!cli_parse_int(v, 16, 8192, &c->peak_size)) {
-                cli_error("bench: --peak-size wants 16..8192, got \"%s\"", v);
-                return CLI_USAGE;
-            }
-        } else if (!strcmp(a, "--device")) o->device = v;
-        else {
-            cli_error("bench: unknown option \"%s\" (try nacre bench --help)", a);
-            return CLI_USAGE;
-        }
-    }
-    if (!c->material_count) {
-        c->material_count = (int)(sizeof DEFAULT_MATERIALS / sizeof DEFAULT_MATERIALS[0]);
-        for (int i = 0; i < c->material_count; ++i) c->materials[i] = DEFAULT_MATERIALS[i];
-    }
-    if (!o->sizes_given) {
-        static const int full[] = {256, 512, 1024};
-        if (c->quick) c->sizes[0] = 48, c->size_count = 1;
-        else memcpy(c->sizes, full, sizeof full), c->size_count = 3;
-    }
-    if (c->quick && c->main_size == 256) c->main_size = c->sizes[0];
-    if (c->moving_frames < 0) c->moving_frames = 3;
-    if (c->ref_tolerance < 0) c->ref_tolerance = 1e-3;
-    if (c->ref_lightmap_size == -2) c->ref_lightmap_size = c->quick ? 128 : -1;
-    if (!c->peak_size) c->peak_size = c->quick ? 128 : 512;
-    c->peak_repeats = c->quick ? 3 : 9;
-    return CLI_OK;
-}
+#include "cli_bench.h"
 
 /* Progress of a reference render, shown on the sweep's bar. */
 typedef struct ref_progress_ctx {
@@ -313,97 +103,19 @@ static bool measure_peak(nacre_context *ctx, const bench_config *cfg, nacre_peak
     return true;
 }
 
-static void load_average(char *buf, size_t len)
-{
-    snprintf(buf, len, "unknown");
-    FILE *f = fopen("/proc/loadavg", "r");
-    if (!f) return;
-    if (fgets(buf, (int)len, f)) {
-        /* "1.23 0.98 0.75 2/345 6789": keep the three averages. */
-        char *p = buf;
-        for (int spaces = 0; *p; ++p)
-            if (*p == ' ' && ++spaces == 3) break;
-        *p = '\0';
-    }
-    fclose(f);
-}
-
 static bool make_dir(const char *d)
 {
     if (mkdir(d, 0777) == 0 || errno == EEXIST) return true;
     cli_error("bench: cannot create %s: %s", d, strerror(errno));
     return false;
 }
-
-/* --from DIR: the analysis and plots of an earlier run, from its CSV files alone. */
-static int from_csv(bench_config *cfg, const char *dir)
-{
-    char path[1200], names[BENCH_MAX_MATERIALS][64];
-    int count = 0;
-    bench_point *pts = NULL;
-    snprintf(path, sizeof path, "%s/bench.csv", dir);
-    int n = bench_read_csv(path, &pts, names, &count);
-    if (n < 0) {
-        cli_error("bench: %s is missing or not a bench.csv of this version", path);
-        return CLI_FAIL;
-    }
-    bench_run_info run = {.device = "(see bench.csv)", .from_csv = true};
-    nacre_peak_result peak = {0};
-    snprintf(path, sizeof path, "%s/peak.csv", dir);
-    bool have_peak = bench_read_peak_csv(path, &peak);
-    snprintf(path, sizeof path, "%s/peak-before.csv", dir);
-    bool before = bench_read_peak_csv(path, &run.peak_before);
-    snprintf(path, sizeof path, "%s/peak-after.csv", dir);
-    run.have_after = before && bench_read_peak_csv(path, &run.peak_after);
-    if (!have_peak) cli_error("bench: no %s/peak.csv: the peak table will be empty", dir);
-    /* The sweep's shape from its rows: sizes, the main size (most grid points), groups. */
-    cfg->out_dir = dir;
-    cfg->material_count = count;
-    cfg->size_count = 0;
-    cfg->grid = cfg->family = false;
-    int grid_at[BENCH_MAX_SIZES] = {0};
-    for (int i = 0; i < n; ++i) {
-        const bench_setting *st = &pts[i].set;
-        cfg->grid |= st->group != BENCH_FAMILY, cfg->family |= st->group == BENCH_FAMILY;
-        if (st->path == NACRE_PATH_COMPUTE && st->group == BENCH_GRID) cfg->auto_path = NACRE_PATH_COMPUTE;
-        int k;
-        for (k = 0; k < cfg->size_count; ++k)
-            if (cfg->sizes[k] == st->size) break;
-        if (k == cfg->size_count && k < BENCH_MAX_SIZES) cfg->sizes[cfg->size_count++] = st->size;
-        if (k < BENCH_MAX_SIZES && st->group == BENCH_GRID) grid_at[k]++;
-    }
-    int best = 0;
-    for (int k = 1; k < cfg->size_count; ++k)
-        if (grid_at[k] > grid_at[best]) best = k;
-    cfg->main_size = cfg->sizes[best];
-    for (int i = 0; i < n; ++i) cfg->frames = pts[i].frames > cfg->frames ? pts[i].frames : cfg->frames;
-    bench_mark_pareto(pts, n);
-    snprintf(path, sizeof path, "%s/summary.md", dir);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        free(pts);
-        cli_error("bench: cannot write %s", path);
-        return CLI_FAIL;
-    }
-    bench_write_summary(f, cfg, &peak, pts, n, &run);
-    fclose(f);
-    printf("%s: from %d points of %s/bench.csv\n", path, n, dir);
-    if (cfg->plots) {
-        char msg[256];
-        bench_plots(dir, cfg, pts, n, msg, sizeof msg);
-        printf("%s/: %s\n", dir, msg);
-    }
-    free(pts);
-    return CLI_OK;
-}
-
 int cli_bench(int argc, char **argv)
 {
     bench_opts o;
-    int rc = parse(argc, argv, &o);
+    int rc = cli_bench_parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     bench_config *cfg = &o.cfg;
-    if (o.from) return from_csv(cfg, o.from);
+    if (o.from) return cli_bench_from_csv(cfg, o.from);
     if (!make_dir(cfg->out_dir)) return CLI_FAIL;
 
     nacre_error err = {0};
@@ -425,14 +137,14 @@ int cli_bench(int argc, char **argv)
     cfg->auto_path = !strcmp(nacre_context_device_type(ctx), "cpu") ? NACRE_PATH_FRAGMENT : NACRE_PATH_COMPUTE;
     const char *device = nacre_context_device_name(ctx);
     bench_run_info run = {.device = device};
-    load_average(run.load_before, sizeof run.load_before);
+    cli_bench_load_average(run.load_before, sizeof run.load_before);
     double run_start = bench_now_s();
 
     if (cfg->peak_only) cfg->grid = cfg->family = false, o.list = false;
     for (int i = 0; i < cfg->material_count && cfg->grid; ++i)
         if (nacre_material_load(cfg->materials[i], &mats[i], &err) != NACRE_OK) {
             fprintf(stderr, "%s\n", err.message);
-            if (cfg->materials[i] == DEFAULT_MATERIALS[0])
+            if (o.materials_default && i == 0)
                 cli_error("bench: run it from the source root, or name the materials with --materials");
             goto done;
         }
@@ -487,7 +199,6 @@ int cli_bench(int argc, char **argv)
     nacre_peak_result peak;
     if (!measure_peak(ctx, cfg, &peak, "peak-before.csv")) goto done;
     bench_print_peak(stderr, &peak);
-    char path[1200];
 
     double total_w = 0;
     for (int i = 0; i < n; ++i) {
@@ -588,33 +299,7 @@ int cli_bench(int argc, char **argv)
         best_peak(&peak, &peak_after);
     }
     apply_peak(pts, n, &peak);
-    snprintf(path, sizeof path, "%s/peak.csv", cfg->out_dir);
-    if (!bench_write_peak_csv(path, &peak)) cli_error("bench: cannot write %s", path);
-    bench_mark_pareto(pts, n);
-
-    snprintf(path, sizeof path, "%s/bench.csv", cfg->out_dir);
-    if (!bench_write_csv(path, pts, n)) {
-        cli_error("bench: cannot write %s", path);
-        goto done;
-    }
-    printf("%s: %d points (%d failed)\n", path, n, failed);
-    snprintf(path, sizeof path, "%s/summary.md", cfg->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        cli_error("bench: cannot write %s", path);
-        goto done;
-    }
-    run.wall_s = bench_now_s() - run_start;
-    load_average(run.load_after, sizeof run.load_after);
-    bench_write_summary(f, cfg, &peak, pts, n, &run);
-    fclose(f);
-    printf("%s: peaks, fronts, recommended default, layer sweep, targets\n", path);
-    if (cfg->plots) {
-        char msg[256];
-        bench_plots(cfg->out_dir, cfg, pts, n, msg, sizeof msg);
-        printf("%s/: %s\n", cfg->out_dir, msg);
-    }
-    rc = failed ? CLI_FAIL : CLI_OK;
+    rc = cli_bench_report(cfg, &peak, pts, n, &run, failed, run_start);
 done:
     if (ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
         cli_error("%u validation error(s)", nacre_context_validation_errors(ctx));

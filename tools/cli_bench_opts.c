@@ -1,0 +1,212 @@
+/* nacre bench: the command line (options, defaults, usage). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cli_bench.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: nacre bench [options]\n"
+            "\n"
+            "Sweeps the quality settings (lighting mode x taps x light-map size, shading path, light-map\n"
+            "precision, resolution) of each sample material, and the layer count of a generated family\n"
+            "of 1..64-layer materials. Each point: median GPU ms per pass and per frame over the timed\n"
+            "frames (after warm-up), the light-map passes on the first frame and with the light moving\n"
+            "every frame, the error against the converged CPU reference of the same view (RMSE, PSNR,\n"
+            "SSIM), memory, and the share of the peak bilinear fetch rate. Writes DIR/bench.csv,\n"
+            "DIR/peak.csv, DIR/summary.md (targets met or missed) and gnuplot plots DIR/perf_*.png.\n"
+            "References are cached in DIR/ref/; delete it to render them again. docs/performance.md\n"
+            "documents the columns and the fetch model.\n"
+            "\n"
+            "  --quick               tiny sizes and a few settings: the CI smoke test (under 2 minutes)\n"
+            "  --peak                only measure the peak fetch rate, print it and write DIR/peak.csv\n"
+            "  --list                print the points the sweep would measure, and exit\n"
+            "  --from DIR            measure nothing: redo the summary and plots from DIR/bench.csv\n"
+            "  -o, --out DIR         output directory (default bench-out)\n"
+            "  --materials A,B,...   material files (default materials/{heart,skin,alien,jelly,deep32}.json)\n"
+            "  --sizes N,N,...       square image sizes (default 256,512,1024; --quick: 48)\n"
+            "  --main-size N         the size that gets the full grid and the extra knobs (default 256;\n"
+            "                        the other sizes get the own, highest and cheapest settings)\n"
+            "  --frames N            timed frames per point, at least 10 (default 10)\n"
+            "  --warmup N            warm-up frames before them, the first included (default 2)\n"
+            "  --moving-frames N     frames with the light moving, light-map mode (default 3)\n"
+            "  --no-family           leave out the layer-count sweep\n"
+            "  --no-grid             leave out the sample materials\n"
+            "  --no-plots            leave out the plots\n"
+            "  --textures DIR        maps for the generated family (default: the first material's\n"
+            "                        directory + /textures)\n"
+            "  --mesh NAME|FILE      sphere, plane, cube, heart (default) or a .gltf/.glb file\n"
+            "  --view YAW,PITCH      camera of the measured view, degrees (default 0,15)\n"
+            "  --light YAW,PITCH     directional light, degrees (default 35,40)\n"
+            "  --ref-tolerance T     reference disc-integral tolerance (default 1e-3)\n"
+            "  --ref-lightmap-size N reference light-map size; 0: nacre ref's own default (default: 512,\n"
+            "                        or 8192 / layers if smaller, at least 256; --quick 128)\n"
+            "  --ref-budget S        skip a reference projected to take over S seconds; its points get\n"
+            "                        no error values (default 600; 0: no limit)\n"
+            "  --peak-size N         fetch probe size in pixels per side (default 512; --quick 128)\n"
+            "  --device SUBSTRING    pick the Vulkan device by name (also NACRE_DEVICE)\n"
+            "  --validate            Khronos validation; any error fails the run (also NACRE_VALIDATE=1)\n");
+}
+
+static const char *const DEFAULT_MATERIALS[] = {"materials/heart.json", "materials/skin.json", "materials/alien.json",
+                                                "materials/jelly.json", "materials/deep32.json"};
+
+static int parse_list(const char *s, int *out, int max, int lo, int hi)
+{
+    int n = 0;
+    char buf[256];
+    if (strlen(s) >= sizeof buf) return 0;
+    strcpy(buf, s);
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+        if (n == max || !cli_parse_int(tok, lo, hi, &out[n])) return 0;
+        n++;
+    }
+    return n;
+}
+
+int cli_bench_parse(int argc, char **argv, bench_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    bench_config *c = &o->cfg;
+    c->out_dir = "bench-out";
+    c->mesh = "heart";
+    c->frames = 10, c->warmup = 2, c->moving_frames = -1;
+    c->family = c->grid = c->plots = true;
+    c->main_size = 256;
+    c->view = (bench_view){0, 15, 35, 40};
+    c->ref_tolerance = -1, c->ref_lightmap_size = -2, c->ref_budget_s = 600;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return -1;
+        }
+        static const char *const flags[] = {"--quick", "--peak", "--no-family", "--no-grid", "--no-plots", "--validate",
+                                            "--list"};
+        bool flag = false;
+        for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k) flag |= !strcmp(a, flags[k]);
+        if (flag) {
+            if (!strcmp(a, "--quick")) c->quick = true;
+            else if (!strcmp(a, "--peak")) c->peak_only = true;
+            else if (!strcmp(a, "--no-family")) c->family = false;
+            else if (!strcmp(a, "--no-grid")) c->grid = false;
+            else if (!strcmp(a, "--no-plots")) c->plots = false;
+            else if (!strcmp(a, "--list")) o->list = true;
+            else o->validate = true;
+            continue;
+        }
+        if (a[0] != '-') {
+            cli_error("bench: unexpected argument \"%s\" (materials go in --materials A,B)", a);
+            return CLI_USAGE;
+        }
+        if (i + 1 >= argc) {
+            cli_error("bench: %s needs a value", a);
+            return CLI_USAGE;
+        }
+        const char *v = argv[++i];
+        float f2[2];
+        if (!strcmp(a, "-o") || !strcmp(a, "--out")) c->out_dir = v;
+        else if (!strcmp(a, "--materials")) {
+            if (strlen(v) >= sizeof o->materials_buf) {
+                cli_error("bench: --materials list too long");
+                return CLI_USAGE;
+            }
+            strcpy(o->materials_buf, v);
+            c->material_count = 0;
+            for (char *tok = strtok(o->materials_buf, ","); tok; tok = strtok(NULL, ",")) {
+                if (c->material_count == BENCH_MAX_MATERIALS) {
+                    cli_error("bench: at most %d materials", BENCH_MAX_MATERIALS);
+                    return CLI_USAGE;
+                }
+                c->materials[c->material_count++] = tok;
+            }
+        } else if (!strcmp(a, "--sizes")) {
+            if (!(c->size_count = parse_list(v, c->sizes, BENCH_MAX_SIZES, 16, 4096))) {
+                cli_error("bench: --sizes wants up to %d sizes from 16 to 4096, like 256,512, got \"%s\"", BENCH_MAX_SIZES, v);
+                return CLI_USAGE;
+            }
+            o->sizes_given = true;
+        } else if (!strcmp(a, "--main-size")) {
+            if (!cli_parse_int(v, 16, 4096, &c->main_size)) {
+                cli_error("bench: --main-size wants 16..4096, got \"%s\"", v);
+                return CLI_USAGE;
+            }
+        } else if (!strcmp(a, "--frames")) {
+            if (!cli_parse_int(v, 10, 500, &c->frames)) {
+                cli_error("bench: --frames wants 10..500 (medians need at least 10), got \"%s\"", v);
+                return CLI_USAGE;
+            }
+            o->frames_given = true;
+        } else if (!strcmp(a, "--warmup")) {
+            if (!cli_parse_int(v, 1, 100, &c->warmup)) {
+                cli_error("bench: --warmup wants 1..100, got \"%s\"", v);
+                return CLI_USAGE;
+            }
+        } else if (!strcmp(a, "--moving-frames")) {
+            if (!cli_parse_int(v, 1, 500, &c->moving_frames)) {
+                cli_error("bench: --moving-frames wants 1..500, got \"%s\"", v);
+                return CLI_USAGE;
+            }
+        } else if (!strcmp(a, "--textures")) o->textures = v;
+        else if (!strcmp(a, "--from")) o->from = v;
+        else if (!strcmp(a, "--mesh")) c->mesh = v;
+        else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
+            if (cli_parse_floats(v, f2, 2) != 2) {
+                cli_error("bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
+                return CLI_USAGE;
+            }
+            if (!strcmp(a, "--view")) c->view.yaw = f2[0], c->view.pitch = f2[1];
+            else c->view.light_yaw = f2[0], c->view.light_pitch = f2[1];
+        } else if (!strcmp(a, "--ref-tolerance")) {
+            char *end;
+            errno = 0;
+            c->ref_tolerance = strtod(v, &end);
+            if (*end || errno || !(c->ref_tolerance > 0) || c->ref_tolerance > 0.1) {
+                cli_error("bench: --ref-tolerance wants a number in (0, 0.1], got \"%s\"", v);
+                return CLI_USAGE;
+            }
+        } else if (!strcmp(a, "--ref-lightmap-size")) {
+            if (!cli_parse_int(v, 0, 16384, &c->ref_lightmap_size)) {
+                cli_error("bench: --ref-lightmap-size wants 0..16384, got \"%s\"", v);
+                return CLI_USAGE;
+            }
+        } else if (!strcmp(a, "--ref-budget")) {
+            int b;
+            if (!cli_parse_int(v, 0, 1000000, &b)) {
+                cli_error("bench: --ref-budget wants seconds (0: no limit), got \"%s\"", v);
+                return CLI_USAGE;
+            }
+            c->ref_budget_s = b;
+        } else if (!strcmp(a, "--peak-size")) {
+            if (!cli_parse_int(v, 16, 8192, &c->peak_size)) {
+                cli_error("bench: --peak-size wants 16..8192, got \"%s\"", v);
+                return CLI_USAGE;
+            }
+        } else if (!strcmp(a, "--device")) o->device = v;
+        else {
+            cli_error("bench: unknown option \"%s\" (try nacre bench --help)", a);
+            return CLI_USAGE;
+        }
+    }
+    if (!c->material_count) {
+        c->material_count = (int)(sizeof DEFAULT_MATERIALS / sizeof DEFAULT_MATERIALS[0]);
+        for (int i = 0; i < c->material_count; ++i) c->materials[i] = DEFAULT_MATERIALS[i];
+        o->materials_default = true;
+    }
+    if (!o->sizes_given) {
+        static const int full[] = {256, 512, 1024};
+        if (c->quick) c->sizes[0] = 48, c->size_count = 1;
+        else memcpy(c->sizes, full, sizeof full), c->size_count = 3;
+    }
+    if (c->quick && c->main_size == 256) c->main_size = c->sizes[0];
+    if (c->moving_frames < 0) c->moving_frames = 3;
+    if (c->ref_tolerance < 0) c->ref_tolerance = 1e-3;
+    if (c->ref_lightmap_size == -2) c->ref_lightmap_size = c->quick ? 128 : -1;
+    if (!c->peak_size) c->peak_size = c->quick ? 128 : 512;
+    c->peak_repeats = c->quick ? 3 : 9;
+    return CLI_OK;
+}

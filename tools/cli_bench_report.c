@@ -1,0 +1,116 @@
+/* nacre bench: the outputs of a sweep (CSV files, summary, plots), and --from DIR, which
+ * redoes the summary and plots from an earlier run's CSV files. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "cli.h"
+#include "cli_bench.h"
+
+void cli_bench_load_average(char *buf, size_t len)
+{
+    snprintf(buf, len, "unknown");
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (!f) return;
+    if (fgets(buf, (int)len, f)) {
+        /* "1.23 0.98 0.75 2/345 6789": keep the three averages. */
+        char *p = buf;
+        for (int spaces = 0; *p; ++p)
+            if (*p == ' ' && ++spaces == 3) break;
+        *p = '\0';
+    }
+    fclose(f);
+}
+
+int cli_bench_report(const bench_config *cfg, const nacre_peak_result *peak, bench_point *pts, int n,
+                     bench_run_info *run, int failed, double run_start)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/peak.csv", cfg->out_dir);
+    if (!bench_write_peak_csv(path, peak)) cli_error("bench: cannot write %s", path);
+    bench_mark_pareto(pts, n);
+
+    snprintf(path, sizeof path, "%s/bench.csv", cfg->out_dir);
+    if (!bench_write_csv(path, pts, n)) {
+        cli_error("bench: cannot write %s", path);
+        return CLI_FAIL;
+    }
+    printf("%s: %d points (%d failed)\n", path, n, failed);
+    snprintf(path, sizeof path, "%s/summary.md", cfg->out_dir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        cli_error("bench: cannot write %s", path);
+        return CLI_FAIL;
+    }
+    run->wall_s = bench_now_s() - run_start;
+    cli_bench_load_average(run->load_after, sizeof run->load_after);
+    bench_write_summary(f, cfg, peak, pts, n, run);
+    fclose(f);
+    printf("%s: peaks, fronts, recommended default, layer sweep, targets\n", path);
+    if (cfg->plots) {
+        char msg[256];
+        bench_plots(cfg->out_dir, cfg, pts, n, msg, sizeof msg);
+        printf("%s/: %s\n", cfg->out_dir, msg);
+    }
+    return failed ? CLI_FAIL : CLI_OK;
+}
+
+int cli_bench_from_csv(bench_config *cfg, const char *dir)
+{
+    char path[1200], names[BENCH_MAX_MATERIALS][64];
+    int count = 0;
+    bench_point *pts = NULL;
+    snprintf(path, sizeof path, "%s/bench.csv", dir);
+    int n = bench_read_csv(path, &pts, names, &count);
+    if (n < 0) {
+        cli_error("bench: %s is missing or not a bench.csv of this version", path);
+        return CLI_FAIL;
+    }
+    bench_run_info run = {.device = "(see bench.csv)", .from_csv = true};
+    nacre_peak_result peak = {0};
+    snprintf(path, sizeof path, "%s/peak.csv", dir);
+    bool have_peak = bench_read_peak_csv(path, &peak);
+    snprintf(path, sizeof path, "%s/peak-before.csv", dir);
+    bool before = bench_read_peak_csv(path, &run.peak_before);
+    snprintf(path, sizeof path, "%s/peak-after.csv", dir);
+    run.have_after = before && bench_read_peak_csv(path, &run.peak_after);
+    if (!have_peak) cli_error("bench: no %s/peak.csv: the peak table will be empty", dir);
+    /* The sweep's shape from its rows: sizes, the main size (most grid points), groups. */
+    cfg->out_dir = dir;
+    cfg->material_count = count;
+    cfg->size_count = 0;
+    cfg->grid = cfg->family = false;
+    int grid_at[BENCH_MAX_SIZES] = {0};
+    for (int i = 0; i < n; ++i) {
+        const bench_setting *st = &pts[i].set;
+        cfg->grid |= st->group != BENCH_FAMILY, cfg->family |= st->group == BENCH_FAMILY;
+        if (st->path == NACRE_PATH_COMPUTE && st->group == BENCH_GRID) cfg->auto_path = NACRE_PATH_COMPUTE;
+        int k;
+        for (k = 0; k < cfg->size_count; ++k)
+            if (cfg->sizes[k] == st->size) break;
+        if (k == cfg->size_count && k < BENCH_MAX_SIZES) cfg->sizes[cfg->size_count++] = st->size;
+        if (k < BENCH_MAX_SIZES && st->group == BENCH_GRID) grid_at[k]++;
+    }
+    int best = 0;
+    for (int k = 1; k < cfg->size_count; ++k)
+        if (grid_at[k] > grid_at[best]) best = k;
+    cfg->main_size = cfg->sizes[best];
+    for (int i = 0; i < n; ++i) cfg->frames = pts[i].frames > cfg->frames ? pts[i].frames : cfg->frames;
+    bench_mark_pareto(pts, n);
+    snprintf(path, sizeof path, "%s/summary.md", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        free(pts);
+        cli_error("bench: cannot write %s", path);
+        return CLI_FAIL;
+    }
+    bench_write_summary(f, cfg, &peak, pts, n, &run);
+    fclose(f);
+    printf("%s: from %d points of %s/bench.csv\n", path, n, dir);
+    if (cfg->plots) {
+        char msg[256];
+        bench_plots(dir, cfg, pts, n, msg, sizeof msg);
+        printf("%s/: %s\n", dir, msg);
+    }
+    free(pts);
+    return CLI_OK;
+}
