@@ -8,22 +8,21 @@
  * Items (pixel rows, light-map rows) run on `threads` workers and write disjoint outputs, so the
  * image is the same for any thread count.
  *
- * Cost and accuracy (2 cores, 128x128, default tolerance 1e-4 unless said):
+ * Cost and accuracy (measured figures: docs/performance.md, "Figures behind the code's comments"):
  *   - Each disc mean is refined until it moves by less than the tolerance (about 4x the samples
- *     per halving of its error). Image errors come out far below the per-disc bound: skin (light
- *     maps at 1024) at tolerance 1e-3 differs from 1e-4 by 2.6e-5 RMS at 5.5x less CPU (2.8 s
- *     against 15 s), and 1e-5 changes nothing visible in half floats at 9x the CPU.
+ *     per halving of its error). Image errors come out far below the per-disc bound: 1e-3 is
+ *     several times cheaper than the default 1e-4 and still close to it, while 1e-5 costs
+ *     several times the CPU and changes nothing visible in half floats.
  *   - Light maps default to 2048 texels a side (or the material's size when larger). The
- *     bilinear error of a blurred map falls with the square of the texel: skin (4 layers)
- *     against 2048 is 3.5e-4 RMS at 512 and 8.5e-5 at 1024, so 2048 is converged to ~2e-5.
+ *     bilinear error of a blurred map falls with the square of the texel, so at 2048 it is
+ *     below what the image can show.
  *   - Only the texels a pixel reads, directly or under the discs of the layers below, are
- *     propagated, so a 2-layer material is cheap (heart: about 4 s of CPU, 2 s on 2 cores) and
- *     each further layer costs a region of the map: skin takes 52 s of CPU at 2048, 15 s at
- *     1024 and 7 s at 512.
+ *     propagated, so a 2-layer material is cheap and each further layer costs a region of the
+ *     map, which grows with the light-map size.
  *   - Memory: two light maps at a time (the layer above and the current one), one coverage and
- *     one stretch map, about 2048^2 x 65 bytes = 270 MiB whatever the layer count, plus the
- *     material maps as doubles with summed-area tables (16 bytes per channel and texel: 120 MiB
- *     for the heart's 1024x512 maps) and ~330 bytes per pixel in light-map mode.
+ *     one stretch map, 65 bytes per texel whatever the layer count, plus the material maps as
+ *     doubles with summed-area tables (16 bytes per channel and texel) and the per-pixel state
+ *     of light-map mode.
  */
 #include <math.h>
 #include <stdlib.h>
