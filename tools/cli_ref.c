@@ -3,11 +3,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "nacre/ref.h"
+#include "nacre/util.h"
 
 static void usage(FILE *f)
 {
@@ -98,15 +98,8 @@ static int parse(int argc, char **argv, ref_opts *o)
     return CLI_OK;
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 typedef struct bar {
-    double start;
+    double start_ms;
     bool drawn;
 } bar;
 
@@ -119,7 +112,7 @@ static bool on_progress(void *user, double f)
     char cells[64];
     for (int i = 0; i < width; ++i) cells[i] = i < filled ? '#' : '.';
     cells[width] = '\0';
-    double el = now_s() - b->start;
+    double el = (nacre_now_ms() - b->start_ms) * 1e-3;
     char rest[32] = "?";
     if (f >= 1) snprintf(rest, sizeof rest, "0 s");
     else if (f > 0.01) snprintf(rest, sizeof rest, "%.0f s", el * (1 - f) / f);
@@ -157,7 +150,7 @@ int cli_ref(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
-    bar b = {now_s(), false};
+    bar b = {nacre_now_ms(), false};
     nacre_ref_stats stats;
     nacre_ref_desc d = {.material = m, .mesh = mesh, .width = o.scene.width, .height = o.scene.height,
                         .threads = o.threads, .tolerance = o.tolerance, .lightmap_size = o.ref_lm_size,

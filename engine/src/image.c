@@ -9,13 +9,7 @@
 
 #include "error.h"
 #include "io.h"
-
-/* The exact piecewise sRGB EOTF (IEC 61966-2-1), encoded -> linear. */
-static float srgb_decode(float v)
-{
-    double x = v;
-    return (float)(x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4));
-}
+#include "nacre/util.h"
 
 static bool valid_image(const nacre_image *img)
 {
@@ -48,7 +42,7 @@ nacre_result nacre_image_read(const char *path, nacre_image *out, nacre_error *e
         /* 8/16-bit files hold sRGB-encoded colour; alpha is linear coverage. */
         size_t n = (size_t)w * (size_t)h;
         for (size_t i = 0; i < n; i++)
-            for (int c = 0; c < 3; c++) px[i * 4 + (size_t)c] = srgb_decode(px[i * 4 + (size_t)c]);
+            for (int c = 0; c < 3; c++) px[i * 4 + (size_t)c] = (float)nacre_srgb_decode(px[i * 4 + (size_t)c]);
     }
     out->width = w;
     out->height = h;

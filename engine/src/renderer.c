@@ -6,8 +6,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "nacre/util.h"
 #include "renderer.h"
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -508,13 +508,6 @@ static nacre_result follow_light_count(nacre_renderer *r, uint32_t lights, nacre
     return res;
 }
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
 nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *frame, nacre_error *err)
 {
     nacre_frame_desc def = {0};
@@ -524,7 +517,7 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     if (res != NACRE_OK) return res;
     bool update = r->use_lightmaps && (!r->lightmaps_valid || !lights_equal(&fb, &r->last_lit));
     memcpy(r->frame_ubo.mapped, &fb, sizeof fb);
-    double t0 = now_ms();
+    double t0 = nacre_now_ms();
     VK_TRY(err, vkResetCommandBuffer(r->cmd, 0));
     VkCommandBufferBeginInfo bi = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
                                    .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
@@ -535,7 +528,7 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     VK_TRY(err, vkResetFences(r->ctx->device, 1, &r->fence));
     VK_TRY(err, vkQueueSubmit(r->ctx->queue, 1, &si, r->fence));
     VK_TRY(err, vkWaitForFences(r->ctx->device, 1, &r->fence, VK_TRUE, UINT64_MAX));
-    double cpu_ms = now_ms() - t0;
+    double cpu_ms = nacre_now_ms() - t0;
 
     uint64_t ts[2 * NACRE_STATS_MAX_PASSES];
     uint32_t q = 2 * r->frame_pass_count;

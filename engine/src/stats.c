@@ -1,10 +1,9 @@
 /* Statistics: passes with GPU times, targets with bytes, variants, textures; JSON output. */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "nacre/util.h"
 #include "renderer.h"
 
 void nacre_stats_add_target(nacre_stats *s, const char *name, const nacre_gpu_image *img, const char *format)
@@ -66,10 +65,11 @@ static void json_str(FILE *f, const char *s)
 
 nacre_result nacre_stats_write_json(const nacre_stats *s, const char *path, nacre_error *err)
 {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f) return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot write: %s", path, strerror(errno));
+    /* Written beside the target and renamed over it, so a failure never leaves a torn file. */
+    nacre_atomic_file af;
+    char msg[NACRE_ERROR_MESSAGE_MAX];
+    if (!nacre_atomic_open(&af, path, msg, sizeof msg)) return NACRE_ERR(err, NACRE_ERROR_IO, "%s", msg);
+    FILE *f = af.f;
     uint32_t n = s->frames < NACRE_STATS_MAX_FRAMES ? s->frames : NACRE_STATS_MAX_FRAMES;
     fprintf(f, "{\n  \"device\": ");
     json_str(f, s->device);
@@ -117,12 +117,6 @@ nacre_result nacre_stats_write_json(const nacre_stats *s, const char *path, nacr
     fprintf(f, "\n  ],\n  \"frame_gpu_ms\": [");
     for (uint32_t i = 0; i < n; ++i) fprintf(f, "%s%.6f", i ? ", " : "", s->frame_ms[i]);
     fprintf(f, "]\n}\n");
-    bool ok = !ferror(f);
-    if (fclose(f) != 0) ok = false;
-    if (!ok || rename(tmp, path) != 0) {
-        int e = errno;
-        remove(tmp);
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot write: %s", path, strerror(e));
-    }
+    if (!nacre_atomic_commit(&af, msg, sizeof msg)) return NACRE_ERR(err, NACRE_ERROR_IO, "%s", msg);
     return NACRE_OK;
 }

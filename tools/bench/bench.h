@@ -180,10 +180,10 @@ void bench_progress_init(bench_progress *p, int total, double weight_total);
 void bench_progress_show(bench_progress *p, const char *label, double sub_fraction, double next_weight);
 void bench_progress_step(bench_progress *p, double weight);
 void bench_progress_end(bench_progress *p);
-double bench_now_s(void);
 
 /* util.c: shared helpers. */
 double bench_median(double *v, int n); /* sorts v */
+double bench_now_s(void);              /* nacre_now_ms in seconds */
 nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f);
 

@@ -5,14 +5,16 @@
 #include <string.h>
 
 #include "bench.h"
+#include "nacre/util.h"
 
 enum { WIN = 11, HALF = WIN / 2 };
 
+/* Clamped to [0,1] (NaN -> 0) before the curve: SSIM is taken on displayable values. */
 static double srgb_encode(double x)
 {
     if (!(x > 0)) return 0;
     if (x >= 1) return 1;
-    return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1 / 2.4) - 0.055;
+    return nacre_srgb_encode(x);
 }
 
 /* Gaussian-weighted means of the five SSIM moments by separable filtering of the valid

@@ -4,9 +4,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "bench.h"
+#include "csv.h"
+#include "nacre/util.h"
 
 const char *const BENCH_CSV_COLUMNS[] = {
     "group", "material", "layers", "lighting", "taps", "lightmap_size", "precision", "path", "width", "height",
@@ -26,21 +27,6 @@ int bench_csv_column_count(void)
 
 static const char *GROUPS[BENCH_GROUP_COUNT] = {"grid", "knob", "family"};
 
-static FILE *open_tmp(const char *path, char *tmp, size_t len)
-{
-    snprintf(tmp, len, "%s.tmp-%ld", path, (long)getpid());
-    return fopen(tmp, "w");
-}
-
-static bool close_rename(FILE *f, const char *tmp, const char *path)
-{
-    bool ok = !ferror(f);
-    if (fclose(f) != 0) ok = false;
-    if (ok && rename(tmp, path) == 0) return true;
-    remove(tmp);
-    return false;
-}
-
 static void num(FILE *f, double v)
 {
     if (isfinite(v)) fprintf(f, ",%.6g", v);
@@ -49,9 +35,9 @@ static void num(FILE *f, double v)
 
 bool bench_write_csv(const char *path, const bench_point *pts, int n)
 {
-    char tmp[1200];
-    FILE *f = open_tmp(path, tmp, sizeof tmp);
-    if (!f) return false;
+    nacre_atomic_file af;
+    if (!nacre_atomic_open(&af, path, NULL, 0)) return false;
+    FILE *f = af.f;
     for (int c = 0; BENCH_CSV_COLUMNS[c]; ++c) fprintf(f, "%s%s", c ? "," : "", BENCH_CSV_COLUMNS[c]);
     fputc('\n', f);
     for (int i = 0; i < n; ++i) {
@@ -81,14 +67,14 @@ bool bench_write_csv(const char *path, const bench_point *pts, int n)
         }
         fprintf(f, "\"\n");
     }
-    return close_rename(f, tmp, path);
+    return nacre_atomic_commit(&af, NULL, 0);
 }
 
 bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak)
 {
-    char tmp[1200];
-    FILE *f = open_tmp(path, tmp, sizeof tmp);
-    if (!f) return false;
+    nacre_atomic_file af;
+    if (!nacre_atomic_open(&af, path, NULL, 0)) return false;
+    FILE *f = af.f;
     fprintf(f, "stage,format,size,repeats,fetches_per_s,ms_16,ms_64\n");
     for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
         for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
@@ -97,7 +83,7 @@ bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak)
                     nacre_peak_format_name((nacre_peak_format)t), peak->size, peak->repeats, r->fetches_per_s,
                     r->ms_lo, r->ms_hi);
         }
-    return close_rename(f, tmp, path);
+    return nacre_atomic_commit(&af, NULL, 0);
 }
 
 void bench_print_peak(FILE *f, const nacre_peak_result *peak)
@@ -121,34 +107,6 @@ double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, n
 
 /* ---- reading bench.csv back (nacre bench --from DIR: the analysis again, no measuring) ---- */
 
-/* Splits one CSV line in place (quoted fields with doubled quotes); returns the field count. */
-static int split_csv(char *line, char **fields, int max)
-{
-    int n = 0;
-    char *p = line;
-    while (n < max) {
-        if (*p == '"') {
-            fields[n++] = ++p;
-            char *w = p;
-            while (*p && !(*p == '"' && p[1] != '"')) {
-                if (*p == '"') ++p;
-                *w++ = *p++;
-            }
-            if (*p) ++p;
-            *w = '\0';
-        } else {
-            fields[n++] = p;
-            p += strcspn(p, ",\n");
-        }
-        if (*p != ',') {
-            *p = '\0';
-            break;
-        }
-        *p++ = '\0';
-    }
-    return n;
-}
-
 static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }
 
 int bench_read_csv(const char *path, bench_point **out, char names[][64], int *name_count)
@@ -162,7 +120,7 @@ int bench_read_csv(const char *path, bench_point **out, char names[][64], int *n
     bench_point *pts = NULL;
     bool header = true, ok = true;
     while (ok && fgets(line, sizeof line, f)) {
-        if (split_csv(line, fld, 64) != cols) {
+        if (bench_csv_split(line, fld, 64) != cols) {
             ok = false;
             break;
         }
@@ -239,7 +197,7 @@ bool bench_read_peak_csv(const char *path, nacre_peak_result *peak)
     char line[512], *fld[8];
     int rows = 0;
     while (fgets(line, sizeof line, f)) {
-        if (split_csv(line, fld, 8) != 7 || !strcmp(fld[0], "stage")) continue;
+        if (bench_csv_split(line, fld, 8) != 7 || !strcmp(fld[0], "stage")) continue;
         int s = !strcmp(fld[0], "compute") ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
         int t = !strcmp(fld[1], "rgba16f") ? NACRE_PEAK_RGBA16F : NACRE_PEAK_RGBA8_SRGB;
         peak->size = atoi(fld[2]), peak->repeats = atoi(fld[3]);

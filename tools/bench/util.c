@@ -2,9 +2,9 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
-#include <time.h>
 
 #include "bench.h"
+#include "nacre/util.h"
 
 double bench_median(double *v, int n)
 {
@@ -17,12 +17,7 @@ double bench_median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double bench_now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
+double bench_now_s(void) { return nacre_now_ms() * 1e-3; }
 
 nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...)
 {
