@@ -12,10 +12,19 @@ if(NACRE_SANITIZE)
   list(APPEND NACRE_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
-add_library(nacre_testlib STATIC testlib.c)
+# The tests' shared helpers (tests/support): CHECKs, the tally and named cases for every test;
+# one context, rendering and generated textures for the GPU tests; the stability tests' frames.
+add_library(nacre_testlib STATIC support/testlib.c)
 target_link_libraries(nacre_testlib PUBLIC nacre_core m)
-target_include_directories(nacre_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(nacre_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_options(nacre_testlib PRIVATE ${NACRE_WARNINGS})
+# Warnings are errors in the GPU tests' helpers even in a build that turns NACRE_WERROR off.
+add_library(nacre_test_render STATIC support/render_util.c)
+target_link_libraries(nacre_test_render PUBLIC nacre_testlib nacre)
+target_compile_options(nacre_test_render PRIVATE -Wall -Wextra -Werror)
+add_library(nacre_test_stability STATIC support/test_stability_util.c)
+target_link_libraries(nacre_test_stability PUBLIC nacre_test_render)
+target_compile_options(nacre_test_stability PRIVATE -Wall -Wextra -Werror)
 
 # nacre_add_test(NAME name SOURCES a.c ... [CPU] [ARGS ...])
 # CPU tests link only nacre_core (no Vulkan) and keep leak checking under the sanitizers.
@@ -56,3 +65,10 @@ foreach(frag material mesh image cli render stability ref bench view)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
   endif()
 endforeach()
+
+# Named cases (-l, -t NAME) on one CPU test binary.
+if(TARGET test_bench_metrics)
+  add_test(NAME test_cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cases.sh $<TARGET_FILE:test_bench_metrics>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_cases PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}")
+endif()

@@ -5,8 +5,10 @@ nacre_add_test(NAME test_bench_metrics CPU SOURCES test_bench_metrics.c
   ${NACRE_BENCH_DIR}/metrics.c ${NACRE_BENCH_DIR}/fetches.c ${NACRE_BENCH_DIR}/family.c)
 target_include_directories(test_bench_metrics PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 if(TARGET nacre_ref)
-  add_executable(test_bench_csv test_bench_csv.c)
+  # The checker splits the CSV with the bench's own reader (tools/bench/csv.c).
+  add_executable(test_bench_csv test_bench_csv.c ${NACRE_BENCH_DIR}/csv.c)
   target_link_libraries(test_bench_csv PRIVATE nacre_testlib)
+  target_include_directories(test_bench_csv PRIVATE ${NACRE_BENCH_DIR})
   target_compile_options(test_bench_csv PRIVATE ${NACRE_WARNINGS})
   add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh $<TARGET_FILE:nacre_cli>
            $<TARGET_FILE:test_bench_csv> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

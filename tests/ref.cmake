@@ -5,8 +5,8 @@ if(TARGET nacre_ref)
   target_link_libraries(test_ref_known PRIVATE nacre_ref)
   target_include_directories(test_ref_known PRIVATE ${PROJECT_SOURCE_DIR}/engine/ref ${PROJECT_SOURCE_DIR}/shaders)
 
-  nacre_add_test(NAME test_ref_gpu SOURCES test_ref_gpu.c render_util.c)
-  target_link_libraries(test_ref_gpu PRIVATE nacre_ref)
+  nacre_add_test(NAME test_ref_gpu SOURCES test_ref_gpu.c)
+  target_link_libraries(test_ref_gpu PRIVATE nacre_test_render nacre_ref)
   # Warnings are errors here even in a build that turns NACRE_WERROR off.
   target_compile_options(test_ref_gpu PRIVATE -Wall -Wextra -Werror)
 endif()

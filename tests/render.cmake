@@ -2,7 +2,8 @@
 # grazing views, fragment vs compute, every sample material, golden images.
 set(NACRE_RENDER_TESTS known leftout grazing samples paths golden)
 foreach(t ${NACRE_RENDER_TESTS})
-  nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c render_util.c)
+  nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c)
+  target_link_libraries(test_render_${t} PRIVATE nacre_test_render)
   # poisson.h: the tap tables the shaders use, shared with the CPU references.
   target_include_directories(test_render_${t} PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
   # Warnings are errors here even in a build that turns NACRE_WERROR off.

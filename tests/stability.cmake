@@ -3,7 +3,8 @@
 # and texture sizes, the half-float error growth, and the consistency of splitting layers.
 set(NACRE_STABILITY_TESTS view extreme halffloat consistency)
 foreach(t ${NACRE_STABILITY_TESTS})
-  nacre_add_test(NAME test_stability_${t} SOURCES test_stability_${t}.c test_stability_util.c render_util.c)
+  nacre_add_test(NAME test_stability_${t} SOURCES test_stability_${t}.c)
+  target_link_libraries(test_stability_${t} PRIVATE nacre_test_stability)
   target_compile_options(test_stability_${t} PRIVATE -Wall -Wextra -Werror)
 endforeach()
 

@@ -2,12 +2,15 @@
  * (each also named in docs/performance.md), every point was measured with at least 10 frames,
  * every error value is finite, the light maps were never recomputed while only the camera
  * moved, the peaks are positive, and the summary and plots exist.
- * usage: test_bench_csv OUT_DIR DOCS_PERFORMANCE_MD */
+ * The lines are split by the bench's own reader (tools/bench/csv.c), the one `nacre bench --from`
+ * reads them back with.
+ * usage: test_bench_csv OUT_DIR DOCS_PERFORMANCE_MD [-l | -t CASE] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "csv.h"
 #include "testlib.h"
 
 /* The documented columns, in order (docs/performance.md, "CSV columns"). */
@@ -35,31 +38,6 @@ static char *read_all(const char *path)
     return s;
 }
 
-/* Splits one CSV line in place (quoted last field allowed); returns the field count. */
-static int split(char *line, char **fields, int max)
-{
-    int n = 0;
-    char *p = line;
-    while (n < max) {
-        if (*p == '"') {
-            fields[n++] = ++p;
-            char *w = p;
-            while (*p && !(*p == '"' && p[1] != '"')) {
-                if (*p == '"') ++p;
-                *w++ = *p++;
-            }
-            if (*p) ++p;
-            *w = '\0';
-        } else {
-            fields[n++] = p;
-            p += strcspn(p, ",");
-        }
-        if (*p != ',') break;
-        *p++ = '\0';
-    }
-    return n;
-}
-
 static int column(const char *name)
 {
     for (int i = 0; i < NCOL; ++i)
@@ -67,34 +45,31 @@ static int column(const char *name)
     return -1;
 }
 
-int main(int argc, char **argv)
+/* The run's directory, the documentation, and bench.csv's header line and the rows after it. */
+static const char *out_dir, *docs_path;
+static char *docs, *header, *body;
+
+static void test_columns(void)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: test_bench_csv OUT_DIR DOCS_PERFORMANCE_MD\n");
-        return 2;
-    }
-    char path[4096];
-    snprintf(path, sizeof path, "%s/bench.csv", argv[1]);
-    char *csv = read_all(path);
-    CHECK_MSG(csv != NULL, "cannot read %s", path);
-    char *docs = read_all(argv[2]);
-    CHECK_MSG(docs != NULL, "cannot read %s", argv[2]);
-    if (!csv) return nt_finish("bench_csv");
     for (int i = 0; docs && i < NCOL; ++i) {
         char quoted[64];
         snprintf(quoted, sizeof quoted, "`%s`", COLUMNS[i]);
-        CHECK_MSG(strstr(docs, quoted) != NULL, "column %s is not documented in %s", COLUMNS[i], argv[2]);
+        CHECK_MSG(strstr(docs, quoted) != NULL, "column %s is not documented in %s", COLUMNS[i], docs_path);
     }
-    char *save = NULL, *line = strtok_r(csv, "\n", &save);
     char *f[NCOL + 4];
-    int n = line ? split(line, f, NCOL + 4) : 0;
+    int n = bench_csv_split(header, f, NCOL + 4);
     CHECK_MSG(n == NCOL, "header has %d columns, documented %d", n, NCOL);
     for (int i = 0; i < n && i < NCOL; ++i) CHECK_MSG(!strcmp(f[i], COLUMNS[i]), "column %d is %s, want %s", i, f[i], COLUMNS[i]);
-    int rows = 0, family = 0, grid = 0, lightmap = 0, pareto = 0;
+}
+
+static void test_rows(void)
+{
+    char *f[NCOL + 4], *save = NULL, *line;
+    int n, rows = 0, family = 0, grid = 0, lightmap = 0, pareto = 0;
     const char *errors[] = {"rmse", "psnr_db", "ssim", "max_abs"};
-    while ((line = strtok_r(NULL, "\n", &save))) {
+    for (line = strtok_r(body, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
         rows++;
-        n = split(line, f, NCOL + 4);
+        n = bench_csv_split(line, f, NCOL + 4);
         CHECK_MSG(n == NCOL, "row %d has %d fields", rows, n);
         if (n != NCOL) continue;
         CHECK_MSG(!strcmp(f[column("ok")], "1"), "row %d (%s %s) failed: %s", rows, f[1], f[3], f[column("note")]);
@@ -123,22 +98,29 @@ int main(int argc, char **argv)
     CHECK_MSG(rows >= 20, "only %d rows", rows);
     CHECK_MSG(family >= 7, "%d family rows (1..64 layers)", family);
     CHECK(grid > 0 && lightmap > 0 && pareto > 0);
-    free(csv);
+}
 
-    snprintf(path, sizeof path, "%s/peak.csv", argv[1]);
+static void test_peak(void)
+{
+    char path[4096], *f[8], *save = NULL;
+    snprintf(path, sizeof path, "%s/peak.csv", out_dir);
     char *peak = read_all(path);
     CHECK_MSG(peak != NULL, "no %s", path);
     int peaks = 0;
     for (char *l = peak ? strtok_r(peak, "\n", &save) : NULL; l; l = strtok_r(NULL, "\n", &save)) {
         if (!strncmp(l, "stage,", 6)) continue;
-        n = split(l, f, 8);
+        int n = bench_csv_split(l, f, 8);
         CHECK_MSG(n == 7 && strtod(f[4], NULL) > 0, "peak row \"%s\"", l);
         peaks++;
     }
     CHECK_MSG(peaks == 4, "%d peak rows (compute and fragment x rgba8-srgb and rgba16f)", peaks);
     free(peak);
+}
 
-    snprintf(path, sizeof path, "%s/summary.md", argv[1]);
+static void test_summary(void)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/summary.md", out_dir);
     char *summary = read_all(path);
     CHECK_MSG(summary && strstr(summary, "Pareto") && strstr(summary, "Recommended default"), "summary %s", path);
     free(summary);
@@ -146,13 +128,39 @@ int main(int argc, char **argv)
     if (system("command -v gnuplot >/dev/null 2>&1") == 0) {
         const char *plots[] = {"perf_error_heart.png", "perf_layers.png"};
         for (int i = 0; i < 2; ++i) {
-            snprintf(path, sizeof path, "%s/%s", argv[1], plots[i]);
+            snprintf(path, sizeof path, "%s/%s", out_dir, plots[i]);
             FILE *p = fopen(path, "rb");
             long size = 0;
             if (p) fseek(p, 0, SEEK_END), size = ftell(p), fclose(p);
             CHECK_MSG(size > 1000, "%s: %ld bytes", path, size);
         }
     }
+}
+
+int main(int argc, char **argv)
+{
+    argc = nt_init(argc, argv, "bench_csv");
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_bench_csv OUT_DIR DOCS_PERFORMANCE_MD [-l | -t CASE]\n");
+        return 2;
+    }
+    out_dir = argv[1], docs_path = argv[2];
+    char path[4096];
+    snprintf(path, sizeof path, "%s/bench.csv", out_dir);
+    char *csv = read_all(path);
+    CHECK_MSG(csv != NULL, "cannot read %s", path);
+    docs = read_all(docs_path);
+    CHECK_MSG(docs != NULL, "cannot read %s", docs_path);
+    if (!csv) return nt_finish("bench_csv");
+    /* The header is the first line; the rows follow. */
+    header = csv + strspn(csv, "\n");
+    body = header + strcspn(header, "\n");
+    if (*body) *body++ = '\0';
+    NT_RUN(test_columns);
+    NT_RUN(test_rows);
+    NT_RUN(test_peak);
+    NT_RUN(test_summary);
+    free(csv);
     free(docs);
     return nt_finish("bench_csv");
 }

@@ -198,13 +198,14 @@ static void test_family(void)
     CHECK_NEAR(per_layer, 13, 1e-9); /* 12 taps + centre of the base map */
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    test_identical_and_offset();
-    test_coverage();
-    test_nonfinite_and_size();
-    test_ssim_orders_damage();
-    test_fetch_model();
-    test_family();
+    nt_init(argc, argv, "bench_metrics");
+    NT_RUN(test_identical_and_offset);
+    NT_RUN(test_coverage);
+    NT_RUN(test_nonfinite_and_size);
+    NT_RUN(test_ssim_orders_damage);
+    NT_RUN(test_fetch_model);
+    NT_RUN(test_family);
     return nt_finish("bench_metrics");
 }

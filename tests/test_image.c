@@ -556,16 +556,17 @@ static void test_bad_files(void)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    test_srgb_encode();
-    test_srgb_decode();
-    test_round_trips();
-    test_atomic();
-    test_compare();
-    test_load_variants();
+    nt_init(argc, argv, "test_image");
+    NT_RUN(test_srgb_encode);
+    NT_RUN(test_srgb_decode);
+    NT_RUN(test_round_trips);
+    NT_RUN(test_atomic);
+    NT_RUN(test_compare);
+    NT_RUN(test_load_variants);
     capture_stderr();
-    test_bad_files();
+    NT_RUN(test_bad_files);
     char *printed = release_stderr();
     CHECK_MSG(printed[0] == 0, "something printed to stderr while reading bad files:\n%s", printed);
     free(printed);

@@ -18,6 +18,7 @@
 
 #include "io.h"
 #include "nacre/material.h"
+#include "nacre/util.h"
 #include "testlib.h"
 
 #define NAME "t.json"
@@ -83,11 +84,8 @@ static void expect_prefix_(nacre_result r, const nacre_error *err, nacre_result 
 #define EXPECT_PREFIX(r, err, want_r, prefix, part) \
     expect_prefix_((r), &(err), (want_r), (prefix), (part), __LINE__)
 
-/* Independent sRGB EOTF for the expected values. */
-static double eotf(double c)
-{
-    return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
-}
+/* The sRGB EOTF for the expected values (test_srgb pins the curve itself to known numbers). */
+static double eotf(double c) { return nacre_srgb_decode(c); }
 
 /* ------------------------------------------------------------------ scratch files */
 
@@ -888,22 +886,23 @@ static void test_doc_example(void)
     nacre_material_destroy(m);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_material");
     make_scratch();
-    test_defaults();
-    test_units();
-    test_srgb();
-    test_strings();
-    test_comments_file();
-    test_full();
-    test_create_default();
-    test_lighting_names();
-    test_syntax_errors();
-    test_deep_nesting();
-    test_million_layers();
-    test_schema_errors();
-    test_file_errors();
-    test_doc_example();
+    NT_RUN(test_defaults);
+    NT_RUN(test_units);
+    NT_RUN(test_srgb);
+    NT_RUN(test_strings);
+    NT_RUN(test_comments_file);
+    NT_RUN(test_full);
+    NT_RUN(test_create_default);
+    NT_RUN(test_lighting_names);
+    NT_RUN(test_syntax_errors);
+    NT_RUN(test_deep_nesting);
+    NT_RUN(test_million_layers);
+    NT_RUN(test_schema_errors);
+    NT_RUN(test_file_errors);
+    NT_RUN(test_doc_example);
     return nt_finish("test_material");
 }

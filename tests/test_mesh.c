@@ -704,19 +704,22 @@ static int test_assets(void)
 
 int main(int argc, char **argv)
 {
+    argc = nt_init(argc, argv, "test_mesh");
     if (argc > 1 && strcmp(argv[1], "--assets") == 0) {
-        if (test_assets() == 77) return 77;
+        int rc = 0;
+        NT_CASE("test_assets", rc = test_assets());
+        if (rc == 77) return 77;
         return nt_finish("test_mesh_assets");
     }
-    test_builtin_api();
-    test_plane();
-    test_cube();
-    test_sphere();
-    test_heart();
-    test_fixture();
+    NT_RUN(test_builtin_api);
+    NT_RUN(test_plane);
+    NT_RUN(test_cube);
+    NT_RUN(test_sphere);
+    NT_RUN(test_heart);
+    NT_RUN(test_fixture);
     capture_stderr();
-    test_gltf_variants();
-    test_gltf_broken();
+    NT_RUN(test_gltf_variants);
+    NT_RUN(test_gltf_broken);
     char *printed = release_stderr();
     CHECK_MSG(printed[0] == 0, "something printed to stderr while loading glTF files:\n%s", printed);
     free(printed);

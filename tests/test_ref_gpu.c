@@ -14,12 +14,10 @@
  * of the light reaching inner layers, the opacity scale ignored (each fails several cases).
  *
  * Usage: test_ref_gpu [--write DIR] [material.json [mode]]   (default: all materials, all modes) */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "nacre/ref.h"
 #include "render_util.h"
@@ -70,36 +68,6 @@ static int tap_count(const nacre_material *m)
 {
     if (m->lighting != NACRE_LIGHTING_NORMAL_TAPS) return 64;
     return m->layer_count <= 2 ? 64 : m->layer_count <= 4 ? 32 : m->layer_count <= 8 ? 16 : 4;
-}
-
-static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
-
-static int list_materials(char **out, int max)
-{
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", nt_src("materials"));
-    DIR *d = opendir(dir);
-    if (!d) return 0;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) && n < max) {
-        size_t len = strlen(e->d_name);
-        if (len > 5 && strcmp(e->d_name + len - 5, ".json") == 0) {
-            char path[4096 + 256];
-            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-            out[n++] = rt_strdup(path);
-        }
-    }
-    closedir(d);
-    qsort(out, (size_t)n, sizeof *out, cmp_str);
-    return n;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 static bool covered(const nacre_image *img, int x, int y)
@@ -173,7 +141,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
     m->lighting = mode;
     m->taps = tap_count(m);
     m->lightmap_size = GPU_LIGHTMAP;
-    double t0 = now_s();
+    double t0 = nt_now_s();
     nacre_renderer *r = NULL;
     nacre_renderer_desc rd = {.material = m, .mesh = mesh, .width = SIZE, .height = SIZE,
                               .lightmap_precision = NACRE_LIGHTMAP_FLOAT};
@@ -187,13 +155,13 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
         res = nacre_renderer_render(r, &f, &err);
         if (res == NACRE_OK) res = nacre_renderer_read_image(r, &gpu, &err);
         CHECK_MSG(res == NACRE_OK, "GPU render of %s: %s", m->name, err.message);
-        double t1 = now_s();
+        double t1 = nt_now_s();
         nacre_ref_stats st;
         nacre_ref_desc d = {.material = m, .mesh = mesh, .width = SIZE, .height = SIZE, .frame = f,
                             .tolerance = REF_TOLERANCE, .lightmap_size = m->lightmap_size, .stats = &st};
         nacre_result rr = nacre_ref_render(&d, &ref, &err);
         CHECK_MSG(rr == NACRE_OK, "reference of %s: %s", m->name, err.message);
-        double t2 = now_s();
+        double t2 = nt_now_s();
         if (res == NACRE_OK && rr == NACRE_OK) {
             diff df = compare(&gpu, &ref);
             const tolerance *t = &TOL[v][mode];
@@ -214,7 +182,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
         }
         nacre_image_free(&gpu);
         nacre_image_free(&ref);
-        t0 = now_s();
+        t0 = nt_now_s();
     }
     nacre_renderer_destroy(r);
     nacre_material_destroy(m);
@@ -222,6 +190,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
 
 int main(int argc, char **argv)
 {
+    argc = nt_init(argc, argv, "test_ref_gpu");
     const char *write_dir = NULL;
     int a = 1;
     if (a + 1 < argc && !strcmp(argv[a], "--write")) write_dir = argv[a + 1], a += 2;
@@ -233,7 +202,7 @@ int main(int argc, char **argv)
         nacre_lighting l;
         if (a < argc && nacre_lighting_from_name(argv[a], &l)) only_mode = (int)l;
     } else {
-        n = list_materials(mats, MAX_MATERIALS);
+        n = rt_list_materials(mats, MAX_MATERIALS);
     }
     CHECK_MSG(n > 0, "no materials found");
     nacre_context *ctx = rt_context_create();
@@ -242,7 +211,12 @@ int main(int argc, char **argv)
     CHECK(nacre_mesh_create_builtin("heart", &mesh, &err) == NACRE_OK);
     for (int i = 0; i < n && mesh; ++i)
         for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode)
-            if (only_mode < 0 || mode == only_mode) run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir);
+            if (only_mode < 0 || mode == only_mode) {
+                char stem[256], name[320];
+                snprintf(name, sizeof name, "%s/%s", rt_stem(stem, sizeof stem, mats[i]),
+                         nacre_lighting_name((nacre_lighting)mode));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir));
+            }
     nacre_mesh_destroy(mesh);
     for (int i = 0; i < n; ++i) free(mats[i]);
     rt_context_finish(ctx);

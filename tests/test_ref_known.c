@@ -367,8 +367,9 @@ static void test_threads_and_api(const nacre_mesh *plane, const char *tex_path)
     nacre_material_destroy(m);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_ref_known");
     nacre_error err = {0};
     nacre_mesh *plane = NULL;
     if (nacre_mesh_create_builtin("plane", &plane, &err) != NACRE_OK) {
@@ -381,11 +382,11 @@ int main(void)
     CHECK(tex.rgba && nacre_image_write(tex_path, &tex, &err) == NACRE_OK);
     free(tex.rgba);
 
-    test_constant_layer(plane);
-    test_clear_layers(plane, tex_path);
-    test_box(tex_path);
-    test_disc();
-    test_threads_and_api(plane, tex_path);
+    NT_RUN_WITH(test_constant_layer, plane);
+    NT_RUN_WITH(test_clear_layers, plane, tex_path);
+    NT_RUN_WITH(test_box, tex_path);
+    NT_RUN(test_disc);
+    NT_RUN_WITH(test_threads_and_api, plane, tex_path);
     nacre_mesh_destroy(plane);
     return nt_finish("test_ref_known");
 }

@@ -56,6 +56,7 @@ static void write_failure(const char *name, const nacre_image *got, const nacre_
 
 int main(int argc, char **argv)
 {
+    argc = nt_init(argc, argv, "test_render_golden");
     bool update = argc > 1 && strcmp(argv[1], "--update") == 0;
     static const char *names[] = {"heart", "skin"};
     nacre_context *ctx = rt_context_create();
@@ -64,6 +65,7 @@ int main(int argc, char **argv)
     int compared = 0;
     nacre_image kept[2] = {{0}}, goldens[2] = {{0}};
     for (size_t i = 0; mesh && i < sizeof names / sizeof *names; ++i) {
+        if (!nt_case(names[i])) continue; /* a case per golden; both: also told apart below */
         char rel[256], mat_path[4096], golden[4096];
         snprintf(rel, sizeof rel, "materials/%s.json", names[i]);
         snprintf(mat_path, sizeof mat_path, "%s", nt_src(rel));
@@ -130,6 +132,6 @@ int main(int argc, char **argv)
     }
     nacre_mesh_destroy(mesh);
     rt_context_finish(ctx);
-    if (!update) CHECK(compared == (int)(sizeof names / sizeof *names));
+    if (!update) CHECK(compared == nt_cases_run());
     return nt_finish("test_render_golden");
 }

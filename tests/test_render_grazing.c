@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "render_util.h"
 #include "testlib.h"
@@ -100,13 +99,6 @@ static nacre_material *deep64(const paths *t)
     return m;
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 static size_t check_lightmaps(nacre_renderer *r, int layers, const char *label)
 {
     size_t bad = 0;
@@ -134,14 +126,14 @@ static void sweep(nacre_context *ctx, nacre_material *m, const char *mat_name, c
 {
     for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
         m->lighting = (nacre_lighting)mode;
-        double t0 = now_s();
+        double t0 = nt_now_s();
         nacre_renderer *r = NULL;
         nacre_error err = {0};
         nacre_result res = nacre_renderer_create(
             ctx, &(nacre_renderer_desc){.material = m, .mesh = mesh, .width = SIZE, .height = SIZE}, &r, &err);
         CHECK_MSG(res == NACRE_OK, "%s on %s: %s", mat_name, mesh->name, err.message);
         if (res != NACRE_OK) continue;
-        double t1 = now_s();
+        double t1 = nt_now_s();
         size_t nonfinite = 0, lm_bad = 0;
         char covers[512] = "";
         for (int pi = 0; pi < view_count; ++pi) {
@@ -177,13 +169,14 @@ static void sweep(nacre_context *ctx, nacre_material *m, const char *mat_name, c
         }
         printf("%-9s %-6s %-14s non-finite %zu (light maps %s%zu), coverage pitch:px%s (create %.1f s, frames %.1f s)\n",
                mat_name, mesh->name, nacre_lighting_name(m->lighting), nonfinite,
-               m->lighting == NACRE_LIGHTING_LIGHTMAP ? "" : "n/a ", lm_bad, covers, t1 - t0, now_s() - t1);
+               m->lighting == NACRE_LIGHTING_LIGHTMAP ? "" : "n/a ", lm_bad, covers, t1 - t0, nt_now_s() - t1);
         nacre_renderer_destroy(r);
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_render_grazing");
     nacre_context *ctx = rt_context_create();
     paths t;
     rt_scratch(t.base, sizeof t.base, "grazing_base.png");
@@ -206,11 +199,12 @@ int main(void)
                                 {89, 0}, {89.5f, 0}, {89.9f, 0}, {89, 0.05f}, {89.9f, 0.05f}};
     const view sphere_views[] = {{0, 0}, {45, 0}, {89.9f, 0}};
     if (plane && sphere && mats[0] && mats[1])
-        for (int i = 0; i < 2; ++i) {
-            printf("%s: total depth %.1f mm\n", names[i], nacre_material_total_depth(mats[i]) * 1e3);
-            sweep(ctx, mats[i], names[i], plane, plane_views, (int)(sizeof plane_views / sizeof *plane_views));
-            sweep(ctx, mats[i], names[i], sphere, sphere_views, (int)(sizeof sphere_views / sizeof *sphere_views));
-        }
+        for (int i = 0; i < 2; ++i)
+            NT_CASE(names[i], {
+                printf("%s: total depth %.1f mm\n", names[i], nacre_material_total_depth(mats[i]) * 1e3);
+                sweep(ctx, mats[i], names[i], plane, plane_views, (int)(sizeof plane_views / sizeof *plane_views));
+                sweep(ctx, mats[i], names[i], sphere, sphere_views, (int)(sizeof sphere_views / sizeof *sphere_views));
+            });
     for (int i = 0; i < 2; ++i) nacre_material_destroy(mats[i]);
     nacre_mesh_destroy(plane);
     nacre_mesh_destroy(sphere);

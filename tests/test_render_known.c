@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "io.h"
+#include "nacre/util.h"
 #include "poisson.h"
 #include "render_util.h"
 #include "testlib.h"
@@ -179,7 +180,7 @@ static bool load_tex(const char *path, tex *t)
     size_t n = (size_t)t->w * t->h;
     t->rgba = malloc(n * 4 * sizeof(float));
     for (size_t i = 0; i < n; ++i) {
-        for (int c = 0; c < 3; ++c) t->rgba[4 * i + c] = (float)rt_srgb_decode(px[4 * i + c] / 255.0);
+        for (int c = 0; c < 3; ++c) t->rgba[4 * i + c] = (float)nacre_srgb_decode(px[4 * i + c] / 255.0);
         t->rgba[4 * i + 3] = px[4 * i + 3] / 255.0f;
     }
     free(px);
@@ -613,19 +614,20 @@ static void test_light_count_changes(nacre_context *ctx, const nacre_mesh *spher
     nacre_material_destroy(m);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_render_known");
     nacre_context *ctx = rt_context_create();
     nacre_mesh *plane = NULL, *sphere = NULL;
     nacre_error err = {0};
     CHECK(nacre_mesh_create_builtin("plane", &plane, &err) == NACRE_OK);
     CHECK(nacre_mesh_create_builtin("sphere", &sphere, &err) == NACRE_OK);
     if (plane && sphere) {
-        test_constant_layer(ctx, plane);
-        test_transparent_layers(ctx, plane);
-        test_transparent_layers(ctx, sphere);
-        test_two_layer_formula(ctx, plane);
-        test_light_count_changes(ctx, sphere);
+        NT_RUN_WITH(test_constant_layer, ctx, plane);
+        NT_CASE("test_transparent_layers/plane", test_transparent_layers(ctx, plane));
+        NT_CASE("test_transparent_layers/sphere", test_transparent_layers(ctx, sphere));
+        NT_RUN_WITH(test_two_layer_formula, ctx, plane);
+        NT_RUN_WITH(test_light_count_changes, ctx, sphere);
     }
     nacre_mesh_destroy(plane);
     nacre_mesh_destroy(sphere);

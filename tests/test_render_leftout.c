@@ -236,8 +236,9 @@ static void test_lightmap_updates(nacre_context *ctx, const nacre_mesh *mesh)
     nacre_material_destroy(m);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_render_leftout");
     nacre_context *ctx = rt_context_create();
     const char *names[3] = {"plane", "cube", "sphere"};
     nacre_mesh *meshes[3] = {0};
@@ -250,9 +251,9 @@ int main(void)
     if (ok) {
         /* The premise of the stretch checks. */
         CHECK(meshes[0]->uv_density_uniform && meshes[1]->uv_density_uniform && !meshes[2]->uv_density_uniform);
-        test_targets(ctx, meshes, 3);
-        test_textures(ctx, meshes[0]);
-        test_lightmap_updates(ctx, meshes[2]);
+        NT_RUN_WITH(test_targets, ctx, meshes, 3);
+        NT_RUN_WITH(test_textures, ctx, meshes[0]);
+        NT_RUN_WITH(test_lightmap_updates, ctx, meshes[2]);
     }
     for (int i = 0; i < 3; ++i) nacre_mesh_destroy(meshes[i]);
     rt_context_finish(ctx);

@@ -16,8 +16,9 @@
 #define RMSE_TOL 5e-4
 #define MAX_TOL 1e-2
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_render_paths");
     static const char *materials[] = {"materials/heart.json", "materials/alien.json", "materials/skin.json"};
     static const char *mesh_names[] = {"sphere", "heart"};
     nacre_context *ctx = rt_context_create();
@@ -25,6 +26,8 @@ int main(void)
     for (int i = 0; i < 2; ++i) CHECK(nacre_mesh_create_builtin(mesh_names[i], &meshes[i], NULL) == NACRE_OK);
     int tested = 0;
     for (size_t fi = 0; fi < sizeof materials / sizeof *materials; ++fi) {
+        char stem[256];
+        if (!nt_case(rt_stem(stem, sizeof stem, materials[fi]))) continue; /* a case per material */
         nacre_material *m = NULL;
         nacre_error err = {0};
         const char *path = nt_src(materials[fi]);
@@ -87,7 +90,7 @@ int main(void)
     }
     for (int i = 0; i < 2; ++i) nacre_mesh_destroy(meshes[i]);
     rt_context_finish(ctx);
-    if (tested == 0) {
+    if (tested == 0 && nt_cases_run() > 0) {
         printf("SKIP: no sample materials\n");
         return 77;
     }

@@ -3,40 +3,15 @@
  * stays clean.
  *
  * Usage: test_render_samples [material.json ...]   (default: every .json in materials/) */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "render_util.h"
 #include "testlib.h"
 
 #define MAX_MATERIALS 64
-
-static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
-
-static int list_materials(char **out, int max)
-{
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", nt_src("materials"));
-    DIR *d = opendir(dir);
-    if (!d) return 0;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) && n < max) {
-        size_t len = strlen(e->d_name);
-        if (len > 5 && strcmp(e->d_name + len - 5, ".json") == 0) {
-            char path[4096 + 256];
-            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-            out[n++] = rt_strdup(path);
-        }
-    }
-    closedir(d);
-    qsort(out, (size_t)n, sizeof *out, cmp_str);
-    return n;
-}
 
 /* Largest difference between any two covered pixels in any channel. */
 static double spread(const nacre_image *img)
@@ -73,21 +48,15 @@ static double mean_rgb(const nacre_image *img)
  * overlapping UV unwrap, a stale or mis-addressed map) breaks it. */
 #define MODE_MEAN_RATIO 2.0
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 int main(int argc, char **argv)
 {
+    argc = nt_init(argc, argv, "test_render_samples");
     char *files[MAX_MATERIALS];
     int nfiles = 0;
     if (argc > 1) {
         for (int i = 1; i < argc && nfiles < MAX_MATERIALS; ++i) files[nfiles++] = rt_strdup(argv[i]);
     } else {
-        nfiles = list_materials(files, MAX_MATERIALS);
+        nfiles = rt_list_materials(files, MAX_MATERIALS);
     }
     if (nfiles == 0) {
         printf("SKIP: no materials/*.json\n");
@@ -114,6 +83,8 @@ int main(int argc, char **argv)
     }
 
     for (int fi = 0; fi < nfiles; ++fi) {
+        char stem[256];
+        if (!nt_case(rt_stem(stem, sizeof stem, files[fi]))) continue; /* a case per material */
         nacre_material *m = NULL;
         nacre_error err = {0};
         nacre_result res = nacre_material_load(files[fi], &m, &err);
@@ -127,7 +98,7 @@ int main(int argc, char **argv)
             m->lighting = (nacre_lighting)mode;
             for (int mi = 0; mi < 3; ++mi) {
                 if (!meshes[mi]) continue;
-                double t0 = now_s();
+                double t0 = nt_now_s();
                 nacre_image img;
                 nacre_frame_desc f = {.camera = {.yaw_deg = 20, .pitch_deg = 15}};
                 bool ok = rt_render(ctx, m, meshes[mi], size, size, NACRE_PATH_AUTO, &f, &img, NULL);
@@ -139,7 +110,7 @@ int main(int argc, char **argv)
                 printf("%-8s %-14s%s %-12s %dx%d: covered %5zu, non-finite %zu, rgb %.4f..%.4f, spread %.4f, "
                        "validation errors %u (%.1f s)\n",
                        m->name, nacre_lighting_name(m->lighting), m->lighting == own ? "*" : " ", meshes[mi]->name, size,
-                       size, info.covered, info.nonfinite, info.min_rgb, info.max_rgb, sp, verr, now_s() - t0);
+                       size, info.covered, info.nonfinite, info.min_rgb, info.max_rgb, sp, verr, nt_now_s() - t0);
                 CHECK_MSG(info.nonfinite == 0, "%s %s on %s: %zu non-finite channels", m->name,
                           nacre_lighting_name(m->lighting), meshes[mi]->name, info.nonfinite);
                 CHECK_MSG(info.covered > (size_t)(size * size) / 20, "%s on %s covers only %zu px", m->name,

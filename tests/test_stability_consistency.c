@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "render_util.h"
 #include "test_stability_util.h"
@@ -22,12 +21,6 @@
 
 static const double TAU = 6.283185307179586;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 static char bump_png[2048];
 
 static void bump_texel(double u, double v, const void *user, float p[4])
@@ -79,7 +72,7 @@ static void test_split(nacre_context *ctx, const nacre_mesh *plane)
     static const float pitches[] = {0, 45, 70};
     for (size_t c = 0; c < sizeof cases / sizeof *cases; ++c)
         for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
-            double t0 = now_s();
+            double t0 = nt_now_s();
             double worst = 0;
             char line[512] = "";
             for (int di = 0; di < 2; ++di)
@@ -104,7 +97,7 @@ static void test_split(nacre_context *ctx, const nacre_mesh *plane)
                     nacre_material_destroy(a);
                     nacre_material_destroy(b);
                 }
-            printf("  %-36s %-14s%s (%.1f s)\n", cases[c].name, nacre_lighting_name(mode), line, now_s() - t0);
+            printf("  %-36s %-14s%s (%.1f s)\n", cases[c].name, nacre_lighting_name(mode), line, nt_now_s() - t0);
             CHECK_MSG(worst < cases[c].bound, "split, %s, %s: RMSE %.4f (bound %.3f)", cases[c].name,
                       nacre_lighting_name(mode), worst, cases[c].bound);
         }
@@ -152,7 +145,7 @@ static void test_convergence(nacre_context *ctx, const nacre_mesh *plane)
     static const nacre_lighting modes[] = {NACRE_LIGHTING_LIGHTMAP, NACRE_LIGHTING_BLURRED_NORMAL};
     for (int mi = 0; mi < 2; ++mi) {
         const nacre_lighting mode = modes[mi];
-        double t0 = now_s();
+        double t0 = nt_now_s();
         nacre_frame_desc f = {.camera = {.pitch_deg = 45}, .light_count = 1};
         f.lights[0] = rt_dir_light(30, 50, 1.0f, 1, 1, 1);
         st_frame fr[7];
@@ -183,20 +176,21 @@ static void test_convergence(nacre_context *ctx, const nacre_mesh *plane)
                   nacre_lighting_name(mode), rmse[5], rmse[1]);
         for (int i = 0; i < nc; ++i)
             if (ok[i]) st_frame_free(&fr[i]);
-        printf("    (%.1f s)\n", now_s() - t0);
+        printf("    (%.1f s)\n", nt_now_s() - t0);
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_stability_consistency");
     nacre_context *ctx = rt_context_create();
     nacre_mesh *plane = NULL;
     CHECK(nacre_mesh_create_builtin("plane", &plane, NULL) == NACRE_OK);
     rt_scratch(bump_png, sizeof bump_png, "stab_consistency_bump.png");
     CHECK(rt_write_texture(bump_png, 64, 64, true, bump_texel, NULL));
     if (plane) {
-        test_split(ctx, plane);
-        test_convergence(ctx, plane);
+        NT_RUN_WITH(test_split, ctx, plane);
+        NT_RUN_WITH(test_convergence, ctx, plane);
     }
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);

@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "render_util.h"
 #include "test_stability_util.h"
@@ -31,12 +30,6 @@
 
 static const double TAU = 6.283185307179586;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 static const float LIMIT[3] = {1.03f, 1.03f, 1.03f}; /* ambient 0.03 + one light of 1 */
 
 static void base_texel(double u, double v, const void *user, float p[4])
@@ -374,9 +367,9 @@ static void test_sizes(void)
     m->lightmap_size = 4096;
     nacre_frame_desc f = view45();
     st_frame fr;
-    double t0 = now_s();
+    double t0 = nt_now_s();
     if (st_render(ctx, m, plane, &(st_opts){.frame = &f, .width = 32, .height = 32}, "light map 4096x4096", &fr)) {
-        printf("  (4096: %.1f s)\n", now_s() - t0);
+        printf("  (4096: %.1f s)\n", nt_now_s() - t0);
         printf("  light map 4096x4096: finite (light maps up to %.3f)\n", fr.lm_max);
         st_frame_free(&fr);
     }
@@ -474,8 +467,9 @@ static void test_api_limits(void)
     printf("  %d of %d refused with NACRE_ERROR_INVALID_ARGUMENT, naming the field\n", refused, total);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_stability_extreme");
     ctx = rt_context_create();
     CHECK(nacre_mesh_create_builtin("plane", &plane, NULL) == NACRE_OK);
     rt_scratch(base_png, sizeof base_png, "stab_ext_base.png");
@@ -485,19 +479,19 @@ int main(void)
     CHECK(rt_write_texture(bump_png, 64, 64, true, bump_texel, NULL));
     CHECK(rt_write_texture(check_png, 64, 64, false, checker_texel, NULL));
     if (plane) {
-        double t0 = now_s();
-        test_depths();
-        double t1 = now_s();
-        test_opacities();
-        double t2 = now_s();
-        test_blurs();
-        double t3 = now_s();
-        test_sizes();
-        test_api_limits();
+        double t0 = nt_now_s();
+        NT_RUN(test_depths);
+        double t1 = nt_now_s();
+        NT_RUN(test_opacities);
+        double t2 = nt_now_s();
+        NT_RUN(test_blurs);
+        double t3 = nt_now_s();
+        NT_RUN(test_sizes);
+        NT_RUN(test_api_limits);
         printf("energy: %d white renders, the brightest pixel is %.2e from ambient + light\n", white_renders,
                worst_excess);
         printf("times: depths %.1f s, opacities %.1f s, blurs %.1f s, sizes %.1f s\n", t1 - t0, t2 - t1, t3 - t2,
-               now_s() - t3);
+               nt_now_s() - t3);
     }
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);

@@ -150,8 +150,18 @@ static void image_curve(nacre_context *ctx, const nacre_mesh *mesh, const char *
     }
 }
 
-int main(void)
+/* study() on a 64-layer stack (see stack()). */
+static void study_stack(nacre_context *ctx, const nacre_mesh *mesh, const char *normal, float opacity, float tint,
+                        const char *name, const bounds *b)
 {
+    nacre_material *m = stack(normal, opacity, tint);
+    study(ctx, mesh, m, name, b);
+    nacre_material_destroy(m);
+}
+
+int main(int argc, char **argv)
+{
+    nt_init(argc, argv, "test_stability_halffloat");
     nacre_context *ctx = rt_context_create();
     nacre_mesh *plane = NULL;
     CHECK(nacre_mesh_create_builtin("plane", &plane, NULL) == NACRE_OK);
@@ -160,19 +170,13 @@ int main(void)
     CHECK(rt_write_texture(normal, 64, 64, true, bump_texel, NULL));
     if (plane) {
         /* Gentle: 2 % opacity and a 0.97 tint per layer; the deepest map still holds ~0.1 of L0. */
-        nacre_material *m = stack(normal, 0.02f, 0.97f);
-        study(ctx, plane, m, "gentle stack (opacity 0.02, tint 0.97)", &GENTLE);
-        nacre_material_destroy(m);
+        NT_CASE("gentle", study_stack(ctx, plane, normal, 0.02f, 0.97f, "gentle stack (opacity 0.02, tint 0.97)", &GENTLE));
         /* Clear: 63 clear layers over an opaque one; the deepest light map carries most of the
          * image at this view, so its error shows. */
-        m = stack(normal, 0.0f, 1.0f);
-        study(ctx, plane, m, "clear stack (opacity 0)", &CLEAR);
-        nacre_material_destroy(m);
+        NT_CASE("clear", study_stack(ctx, plane, normal, 0.0f, 1.0f, "clear stack (opacity 0)", &CLEAR));
         /* Stiff: half the light stops at every layer. */
-        m = stack(normal, 0.5f, 1.0f);
-        study(ctx, plane, m, "stiff stack (opacity 0.5)", &STIFF);
-        nacre_material_destroy(m);
-        image_curve(ctx, plane, normal);
+        NT_CASE("stiff", study_stack(ctx, plane, normal, 0.5f, 1.0f, "stiff stack (opacity 0.5)", &STIFF));
+        NT_RUN_WITH(image_curve, ctx, plane, normal);
     }
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);

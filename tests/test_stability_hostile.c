@@ -542,6 +542,7 @@ static void test_api(void)
 
 int main(int argc, char **argv)
 {
+    argc = nt_init(argc, argv, "test_stability_hostile");
     if (argc >= 3 && !strcmp(argv[1], "--dump")) {
         dump = argv[2];
         mkdir(dump, 0755);
@@ -549,7 +550,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 2) {
-        fprintf(stderr, "usage: test_stability_hostile NACRE_BINARY | --dump DIR\n");
+        fprintf(stderr, "usage: test_stability_hostile NACRE_BINARY [-l | -t CASE] | --dump DIR\n");
         return 2;
     }
     nacre_bin = argv[1];
@@ -558,10 +559,10 @@ int main(int argc, char **argv)
     mkdir(dir, 0755);
     snprintf(dir + strlen(dir), sizeof dir - strlen(dir), "/hostile");
     mkdir(dir, 0755);
-    test_materials();
-    texture_cases();
-    test_meshes();
-    test_api();
+    NT_RUN(test_materials);
+    NT_RUN(texture_cases);
+    NT_RUN(test_meshes);
+    NT_RUN(test_api);
     printf("%d hostile runs of %s\n", cases_run, nacre_bin);
     return nt_finish("test_stability_hostile");
 }

@@ -380,17 +380,18 @@ static void test_normal_maps(nacre_context *ctx)
     nacre_mesh_destroy(plane);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_stability_view");
     nacre_context *ctx = rt_context_create();
     tex t;
     rt_scratch(t.base, sizeof t.base, "stab_view_base.png");
     rt_scratch(t.bump, sizeof t.bump, "stab_view_bump.png");
     CHECK(rt_write_texture(t.base, 64, 64, false, base_texel, NULL));
     CHECK(rt_write_texture(t.bump, 64, 64, true, bump_texel, NULL));
-    test_tilt(ctx, &t);
-    test_camera(ctx, &t);
-    test_normal_maps(ctx);
+    NT_RUN_WITH(test_tilt, ctx, &t);
+    NT_RUN_WITH(test_camera, ctx, &t);
+    NT_RUN_WITH(test_normal_maps, ctx);
     rt_context_finish(ctx);
     return nt_finish("test_stability_view");
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "nacre/util.h"
 #include "testlib.h"
 #include "view.h"
 
@@ -115,7 +116,7 @@ static void test_samples(void)
     }
 }
 
-static float lin(float srgb) { return srgb <= 0.04045f ? srgb / 12.92f : powf((srgb + 0.055f) / 1.055f, 2.4f); }
+static float lin(float srgb) { return (float)nacre_srgb_decode(srgb); }
 
 static void test_edits(void)
 {
@@ -267,16 +268,17 @@ static void test_relative(void)
     free(d);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "view_save");
     const char *bin = getenv("NACRE_BINARY_DIR");
     snprintf(scratch, sizeof scratch, "%s/test-scratch", bin ? bin : "/tmp");
     mkdir(scratch, 0755);
     snprintf(scratch + strlen(scratch), sizeof scratch - strlen(scratch), "/view-save");
     mkdir(scratch, 0755);
-    test_samples();
-    test_edits();
-    test_default();
-    test_relative();
+    NT_RUN(test_samples);
+    NT_RUN(test_edits);
+    NT_RUN(test_default);
+    NT_RUN(test_relative);
     return nt_finish("view_save");
 }

@@ -1,11 +1,13 @@
 #include "render_util.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
+#include "nacre/util.h"
 #include "testlib.h"
 
 /* Validation messages are printed as they arrive so a failing test shows what went wrong. */
@@ -56,6 +58,39 @@ char *rt_strdup(const char *s)
     char *d = malloc(n);
     if (d) memcpy(d, s, n);
     return d;
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+int rt_list_materials(char **out, int max)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", nt_src("materials"));
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) && n < max) {
+        size_t len = strlen(e->d_name);
+        if (len > 5 && strcmp(e->d_name + len - 5, ".json") == 0) {
+            char path[4096 + 256];
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+            out[n++] = rt_strdup(path);
+        }
+    }
+    closedir(d);
+    qsort(out, (size_t)n, sizeof *out, cmp_str);
+    return n;
+}
+
+const char *rt_stem(char *buf, size_t len, const char *path)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    const char *dot = strrchr(base, '.');
+    int n = dot ? (int)(dot - base) : (int)strlen(base);
+    snprintf(buf, len, "%.*s", n, base);
+    return buf;
 }
 
 nacre_light rt_dir_light(float yaw_deg, float pitch_deg, float intensity, float r, float g, float b)
@@ -114,9 +149,6 @@ rt_image_info rt_inspect(const nacre_image *img)
     return info;
 }
 
-double rt_srgb_decode(double x) { return x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4); }
-double rt_srgb_encode(double x) { return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055; }
-
 bool rt_write_texture(const char *path, int w, int h, bool encoded, rt_texel_fn fn, const void *user)
 {
     nacre_image img = {w, h, malloc(sizeof(float) * 4 * (size_t)w * (size_t)h)};
@@ -127,7 +159,7 @@ bool rt_write_texture(const char *path, int w, int h, bool encoded, rt_texel_fn 
             fn((x + 0.5) / w, (y + 0.5) / h, user, p);
             /* The writer sRGB-encodes colour; hand it the decoded value of the wanted bytes. */
             if (encoded)
-                for (int c = 0; c < 3; ++c) p[c] = (float)rt_srgb_decode(p[c]);
+                for (int c = 0; c < 3; ++c) p[c] = (float)nacre_srgb_decode(p[c]);
         }
     nacre_error err = {0};
     nacre_result r = nacre_image_write(path, &img, &err);

@@ -18,6 +18,12 @@ void rt_context_finish(nacre_context *ctx);
 /* "$NACRE_BINARY_DIR/test-scratch/<name>" (directory created); written into buf. */
 const char *rt_scratch(char *buf, size_t len, const char *name);
 char *rt_strdup(const char *s);
+/* The sample materials (every .json in materials/ under the source tree), sorted, each path
+ * malloc'ed (caller frees). Returns the count (at most max). */
+int rt_list_materials(char **out, int max);
+/* A file's name without its directory and extension ("materials/heart.json" -> "heart"),
+ * written into buf: the case names of tests that run once per material. */
+const char *rt_stem(char *buf, size_t len, const char *path);
 
 nacre_light rt_dir_light(float yaw_deg, float pitch_deg, float intensity, float r, float g, float b);
 
@@ -36,10 +42,6 @@ typedef struct rt_image_info {
 rt_image_info rt_inspect(const nacre_image *img);
 /* Counts non-finite channels of an image (all four channels). */
 size_t rt_count_nonfinite(const nacre_image *img);
-
-/* The exact sRGB transfer functions (IEC 61966-2-1). */
-double rt_srgb_decode(double encoded);
-double rt_srgb_encode(double linear);
 
 /* Writes a w x h texture; fn fills the RGBA (linear colour, linear alpha) at texel centre (u, v)
  * in [0,1). With `encoded` set, fn's RGB is taken as the wanted *stored* (encoded) values, as
