@@ -5,11 +5,7 @@
 # usage: test_cases.sh TEST_BINARY
 set -u
 BIN=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0 fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/support/check.sh"
 counts() { sed -n 's/^.*: \([0-9]*\) passed, \([0-9]*\) failed$/\1 \2/p' "$1" | tail -1; }
 
 "$BIN" >"$T/all" 2>"$T/all.err"; rc=$?
@@ -40,5 +36,4 @@ grep -q 'no-such-case' "$T/unk.err" && ok || bad "-t no-such-case: the message d
 "$BIN" -t >/dev/null 2>&1; rc=$?
 [ "$rc" -eq 2 ] && ok || bad "-t without a name: exit $rc, wanted 2"
 
-echo "cases: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish cases

@@ -2,11 +2,7 @@
 # CLI tests: every check counts; ends with the "N passed, N failed" line.
 set -u
 NACRE=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0 fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/support/check.sh"
 # expect CODE DESCRIPTION -- command...: runs it, keeps stdout/stderr in $T/out, $T/err
 expect() {
   local want=$1 what=$2; shift 3
@@ -64,5 +60,4 @@ expect 1 "check bad" -- "$NACRE" check "$T/bad.json"; has "$T/err" "bad.json:2:"
 expect 1 "check missing" -- "$NACRE" check "$T/missing.json"
 expect 1 "check directory" -- "$NACRE" check "$T"
 
-echo "cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish cli

@@ -16,8 +16,17 @@ int cli_ref(int argc, char **argv);   /* NACRE_HAVE_REF */
 int cli_bench(int argc, char **argv); /* NACRE_HAVE_REF */
 int cli_view(int argc, char **argv);  /* NACRE_HAVE_VIEW */
 
-/* Prints "nacre: <msg>" to stderr. */
-void cli_error(const char *fmt, ...);
+/* Every error the CLI prints goes through these, one form for each kind:
+ * "nacre: <msg>" on stderr: usage errors as "nacre: CMD: ...", engine errors, warnings. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* cli_error, then returns `code`: `return cli_fail(CLI_USAGE, "render: ...", ...);`. */
+int cli_fail(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* A material file's error (nacre_material_load) alone, "file:line:col: message": the form
+ * docs/materials.md promises and editors jump to. */
+void cli_material_error(const nacre_error *err);
+/* An argument no option of CMD took: the material, the first time; else a usage error (an
+ * unknown option, a second material). Returns CLI_OK or CLI_USAGE. */
+int cli_material_arg(const char *cmd, const char *arg, const char **material);
 /* Parses "A,B[,C]" floats; returns how many were read (0 on a malformed string). */
 int cli_parse_floats(const char *s, float *out, int max);
 bool cli_parse_int(const char *s, int lo, int hi, int *out);

@@ -112,64 +112,51 @@ static int parse(int argc, char **argv, bench_opts *o)
             continue;
         }
         if (a[0] != '-') {
-            cli_error("bench: unexpected argument \"%s\" (materials go in --materials A,B)", a);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "bench: unexpected argument \"%s\" (materials go in --materials A,B)", a);
         }
-        if (i + 1 >= argc) {
-            cli_error("bench: %s needs a value", a);
-            return CLI_USAGE;
-        }
+        if (i + 1 >= argc) return cli_fail(CLI_USAGE, "bench: %s needs a value", a);
         const char *v = argv[++i];
         float f2[2];
         if (!strcmp(a, "-o") || !strcmp(a, "--out")) c->out_dir = v;
         else if (!strcmp(a, "--materials")) {
-            if (strlen(v) >= sizeof o->materials_buf) {
-                cli_error("bench: --materials list too long");
-                return CLI_USAGE;
-            }
+            if (strlen(v) >= sizeof o->materials_buf) return cli_fail(CLI_USAGE, "bench: --materials list too long");
             strcpy(o->materials_buf, v);
             c->material_count = 0;
             for (char *tok = strtok(o->materials_buf, ","); tok; tok = strtok(NULL, ",")) {
                 if (c->material_count == BENCH_MAX_MATERIALS) {
-                    cli_error("bench: at most %d materials", BENCH_MAX_MATERIALS);
-                    return CLI_USAGE;
+                    return cli_fail(CLI_USAGE, "bench: at most %d materials", BENCH_MAX_MATERIALS);
                 }
                 c->materials[c->material_count++] = tok;
             }
         } else if (!strcmp(a, "--sizes")) {
             if (!(c->size_count = parse_list(v, c->sizes, BENCH_MAX_SIZES, 16, 4096))) {
-                cli_error("bench: --sizes wants up to %d sizes from 16 to 4096, like 256,512, got \"%s\"", BENCH_MAX_SIZES, v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --sizes wants up to %d sizes from 16 to 4096, like 256,512, got \"%s\"",
+                                BENCH_MAX_SIZES, v);
             }
             o->sizes_given = true;
         } else if (!strcmp(a, "--main-size")) {
             if (!cli_parse_int(v, 16, 4096, &c->main_size)) {
-                cli_error("bench: --main-size wants 16..4096, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --main-size wants 16..4096, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--frames")) {
             if (!cli_parse_int(v, 10, 500, &c->frames)) {
-                cli_error("bench: --frames wants 10..500 (medians need at least 10), got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --frames wants 10..500 (medians need at least 10), got \"%s\"", v);
             }
             o->frames_given = true;
         } else if (!strcmp(a, "--warmup")) {
             if (!cli_parse_int(v, 1, 100, &c->warmup)) {
-                cli_error("bench: --warmup wants 1..100, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --warmup wants 1..100, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--moving-frames")) {
             if (!cli_parse_int(v, 1, 500, &c->moving_frames)) {
-                cli_error("bench: --moving-frames wants 1..500, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --moving-frames wants 1..500, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--textures")) o->textures = v;
         else if (!strcmp(a, "--from")) o->from = v;
         else if (!strcmp(a, "--mesh")) c->mesh = v;
         else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
             if (cli_parse_floats(v, f2, 2) != 2) {
-                cli_error("bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
             }
             if (!strcmp(a, "--view")) c->view.yaw = f2[0], c->view.pitch = f2[1];
             else c->view.light_yaw = f2[0], c->view.light_pitch = f2[1];
@@ -178,30 +165,25 @@ static int parse(int argc, char **argv, bench_opts *o)
             errno = 0;
             c->ref_tolerance = strtod(v, &end);
             if (*end || errno || !(c->ref_tolerance > 0) || c->ref_tolerance > 0.1) {
-                cli_error("bench: --ref-tolerance wants a number in (0, 0.1], got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --ref-tolerance wants a number in (0, 0.1], got \"%s\"", v);
             }
         } else if (!strcmp(a, "--ref-lightmap-size")) {
             if (!cli_parse_int(v, 0, 16384, &c->ref_lightmap_size)) {
-                cli_error("bench: --ref-lightmap-size wants 0..16384, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --ref-lightmap-size wants 0..16384, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--ref-budget")) {
             int b;
             if (!cli_parse_int(v, 0, 1000000, &b)) {
-                cli_error("bench: --ref-budget wants seconds (0: no limit), got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --ref-budget wants seconds (0: no limit), got \"%s\"", v);
             }
             c->ref_budget_s = b;
         } else if (!strcmp(a, "--peak-size")) {
             if (!cli_parse_int(v, 16, 8192, &c->peak_size)) {
-                cli_error("bench: --peak-size wants 16..8192, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "bench: --peak-size wants 16..8192, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--device")) o->device = v;
         else {
-            cli_error("bench: unknown option \"%s\" (try nacre bench --help)", a);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "bench: unknown option \"%s\" (try nacre bench --help)", a);
         }
     }
     if (!c->material_count) {
@@ -343,10 +325,7 @@ static int from_csv(bench_config *cfg, const char *dir)
     bench_point *pts = NULL;
     snprintf(path, sizeof path, "%s/bench.csv", dir);
     int n = bench_read_csv(path, &pts, names, &count);
-    if (n < 0) {
-        cli_error("bench: %s is missing or not a bench.csv of this version", path);
-        return CLI_FAIL;
-    }
+    if (n < 0) return cli_fail(CLI_FAIL, "bench: %s is missing or not a bench.csv of this version", path);
     bench_run_info run = {.device = "(see bench.csv)", .from_csv = true};
     nacre_peak_result peak = {0};
     snprintf(path, sizeof path, "%s/peak.csv", dir);
@@ -382,8 +361,7 @@ static int from_csv(bench_config *cfg, const char *dir)
     FILE *f = fopen(path, "w");
     if (!f) {
         free(pts);
-        cli_error("bench: cannot write %s", path);
-        return CLI_FAIL;
+        return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
     }
     bench_write_summary(f, cfg, &peak, pts, n, &run);
     fclose(f);
@@ -431,7 +409,7 @@ int cli_bench(int argc, char **argv)
     if (cfg->peak_only) cfg->grid = cfg->family = false, o.list = false;
     for (int i = 0; i < cfg->material_count && cfg->grid; ++i)
         if (nacre_material_load(cfg->materials[i], &mats[i], &err) != NACRE_OK) {
-            fprintf(stderr, "%s\n", err.message);
+            cli_material_error(&err);
             if (cfg->materials[i] == DEFAULT_MATERIALS[0])
                 cli_error("bench: run it from the source root, or name the materials with --materials");
             goto done;

@@ -22,14 +22,8 @@ int cli_check(int argc, char **argv)
             usage(stdout);
             return CLI_OK;
         }
-        if (argv[i][0] == '-' && argv[i][1]) {
-            cli_error("check: unknown option \"%s\"", argv[i]);
-            return CLI_USAGE;
-        }
-        if (path) {
-            cli_error("check: one material at a time (got \"%s\" and \"%s\")", path, argv[i]);
-            return CLI_USAGE;
-        }
+        if (argv[i][0] == '-' && argv[i][1]) return cli_fail(CLI_USAGE, "check: unknown option \"%s\"", argv[i]);
+        if (path) return cli_fail(CLI_USAGE, "check: one material at a time (got \"%s\" and \"%s\")", path, argv[i]);
         path = argv[i];
     }
     if (!path) {
@@ -39,7 +33,7 @@ int cli_check(int argc, char **argv)
     nacre_error err = {0};
     nacre_material *m = NULL;
     if (nacre_material_load(path, &m, &err) != NACRE_OK) {
-        fprintf(stderr, "%s\n", err.message);
+        cli_material_error(&err);
         return CLI_FAIL;
     }
     int n = nacre_material_summary(m, NULL, 0);

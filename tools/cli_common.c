@@ -8,14 +8,40 @@
 
 #include "cli.h"
 
+static void say(const char *fmt, va_list ap)
+{
+    fputs("nacre: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("nacre: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    say(fmt, ap);
     va_end(ap);
+}
+
+int cli_fail(int code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    say(fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+void cli_material_error(const nacre_error *err) { fprintf(stderr, "%s\n", err->message); }
+
+int cli_material_arg(const char *cmd, const char *arg, const char **material)
+{
+    if (arg[0] == '-' && arg[1])
+        return cli_fail(CLI_USAGE, "%s: unknown option \"%s\" (try nacre %s --help)", cmd, arg, cmd);
+    if (*material)
+        return cli_fail(CLI_USAGE, "%s: one material at a time (got \"%s\" and \"%s\")", cmd, *material, arg);
+    *material = arg;
+    return CLI_OK;
 }
 
 int cli_parse_floats(const char *s, float *out, int max)
@@ -80,46 +106,39 @@ int cli_scene_option(const char *cmd, int argc, char **argv, int *i, bool overri
     for (int k = 0; k < 4; ++k) known |= !strcmp(a, shared[k]);
     for (int k = 0; k < 3 && overrides; ++k) known |= !strcmp(a, over[k]);
     if (!known) return 0;
-    if (*i + 1 >= argc) {
-        cli_error("%s: %s needs a value", cmd, a);
-        return CLI_USAGE;
-    }
+    if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: %s needs a value", cmd, a);
     const char *v = argv[++*i];
     if (!strcmp(a, "--mesh")) s->mesh = v;
     else if (!strcmp(a, "--size")) {
         if (!cli_parse_size(v, &s->width, &s->height)) {
-            cli_error("%s: --size wants WxH with each side 1..16384, got \"%s\"", cmd, v);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "%s: --size wants WxH with each side 1..16384, got \"%s\"", cmd, v);
         }
     } else if (!strcmp(a, "--view")) {
         s->view_n = cli_parse_floats(v, s->view, 3);
         if (s->view_n < 2 || (s->view_n == 3 && !(s->view[2] > 0))) {
-            cli_error("%s: --view wants YAW,PITCH[,DISTANCE] in degrees and metres (distance > 0), got \"%s\"", cmd, v);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE,
+                            "%s: --view wants YAW,PITCH[,DISTANCE] in degrees and metres (distance > 0), got \"%s\"",
+                            cmd, v);
         }
     } else if (!strcmp(a, "--light")) {
         if (cli_parse_floats(v, s->light, 2) != 2) {
-            cli_error("%s: --light wants YAW,PITCH in degrees, got \"%s\"", cmd, v);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "%s: --light wants YAW,PITCH in degrees, got \"%s\"", cmd, v);
         }
     } else if (!strcmp(a, "--mode")) {
         nacre_lighting l;
         if (!nacre_lighting_from_name(v, &l)) {
-            cli_error("%s: --mode wants lightmap, normal-taps or blurred-normal, got \"%s\"", cmd, v);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "%s: --mode wants lightmap, normal-taps or blurred-normal, got \"%s\"", cmd, v);
         }
         s->mode = v;
     } else if (!strcmp(a, "--taps")) {
         int t = 0;
         if (!cli_parse_int(v, 1, 64, &t) || (t != 1 && t != 4 && t != 8 && t != 12 && t != 16 && t != 32 && t != 64)) {
-            cli_error("%s: --taps wants 1, 4, 8, 12, 16, 32 or 64, got \"%s\"", cmd, v);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "%s: --taps wants 1, 4, 8, 12, 16, 32 or 64, got \"%s\"", cmd, v);
         }
         s->taps = t;
     } else {
         if (!cli_parse_int(v, 16, 4096, &s->lm_size) || !is_power_of_two(s->lm_size)) {
-            cli_error("%s: --lightmap-size wants a power of two from 16 to 4096, got \"%s\"", cmd, v);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "%s: --lightmap-size wants a power of two from 16 to 4096, got \"%s\"", cmd, v);
         }
     }
     return 1;

@@ -58,38 +58,28 @@ static int parse(int argc, char **argv, ref_opts *o)
         int taken = cli_scene_option("ref", argc, argv, &i, true, &o->scene);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
-        if (a[0] == '-' && a[1] && i + 1 >= argc) {
-            cli_error("ref: %s needs a value", a);
-            return CLI_USAGE;
-        }
+        if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "ref: %s needs a value", a);
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
         else if (!strcmp(a, "--ref-lightmap-size")) {
             if (!cli_parse_int(v, 16, 16384, &o->ref_lm_size)) {
-                cli_error("ref: --ref-lightmap-size wants a size from 16 to 16384, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "ref: --ref-lightmap-size wants a size from 16 to 16384, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--threads")) {
             if (!cli_parse_int(v, 1, 256, &o->threads)) {
-                cli_error("ref: --threads wants a count from 1 to 256, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "ref: --threads wants a count from 1 to 256, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--tolerance")) {
             float t;
             if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
-                cli_error("ref: --tolerance wants a number in (0, 1], got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "ref: --tolerance wants a number in (0, 1], got \"%s\"", v);
             }
             o->tolerance = t, ++i;
-        } else if (a[0] == '-' && a[1]) {
-            cli_error("ref: unknown option \"%s\" (try nacre ref --help)", a);
+        } else if (cli_material_arg("ref", a, &o->material) != CLI_OK) {
             return CLI_USAGE;
-        } else if (o->material) {
-            cli_error("ref: one material at a time (got \"%s\" and \"%s\")", o->material, a);
-            return CLI_USAGE;
-        } else o->material = a;
+        }
     }
     if (!o->material) {
         usage(stderr);
@@ -128,8 +118,7 @@ int cli_ref(int argc, char **argv)
     int rc = parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     if (o.output && !cli_png_or_exr(o.output)) {
-        cli_error("ref: output \"%s\" must end in .png or .exr", o.output);
-        return CLI_USAGE;
+        return cli_fail(CLI_USAGE, "ref: output \"%s\" must end in .png or .exr", o.output);
     }
     nacre_error err = {0};
     nacre_material *m = NULL;
@@ -138,7 +127,7 @@ int cli_ref(int argc, char **argv)
     char default_out[512];
     rc = CLI_FAIL;
     if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
-        fprintf(stderr, "%s\n", err.message);
+        cli_material_error(&err);
         goto done;
     }
     cli_scene_apply(&o.scene, m);

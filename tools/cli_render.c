@@ -56,10 +56,7 @@ static int parse(int argc, char **argv, render_opts *o)
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices");
-        if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) {
-            cli_error("render: %s needs a value", a);
-            return CLI_USAGE;
-        }
+        if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) return cli_fail(CLI_USAGE, "render: %s needs a value", a);
         const char *v = flag ? NULL : argv[i + 1];
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
         else if (!strcmp(a, "--path")) {
@@ -67,14 +64,12 @@ static int parse(int argc, char **argv, render_opts *o)
             else if (!strcmp(v, "fragment")) o->path = NACRE_PATH_FRAGMENT;
             else if (!strcmp(v, "compute")) o->path = NACRE_PATH_COMPUTE;
             else {
-                cli_error("render: --path wants auto, fragment or compute, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "render: --path wants auto, fragment or compute, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--frames")) {
             if (!cli_parse_int(v, 1, 100000, &o->frames)) {
-                cli_error("render: --frames wants a count from 1 to 100000, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "render: --frames wants a count from 1 to 100000, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--stats")) o->stats = v, ++i;
@@ -82,13 +77,7 @@ static int parse(int argc, char **argv, render_opts *o)
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
         else if (!strcmp(a, "--list-devices")) o->list_devices = true;
-        else if (a[0] == '-' && a[1]) {
-            cli_error("render: unknown option \"%s\" (try nacre render --help)", a);
-            return CLI_USAGE;
-        } else if (o->material) {
-            cli_error("render: one material at a time (got \"%s\" and \"%s\")", o->material, a);
-            return CLI_USAGE;
-        } else o->material = a;
+        else if (cli_material_arg("render", a, &o->material) != CLI_OK) return CLI_USAGE;
     }
     if (!o->material && !o->list_devices) {
         usage(stderr);
@@ -113,12 +102,11 @@ int cli_render(int argc, char **argv)
     rc = CLI_FAIL;
 
     if (o.output && !cli_png_or_exr(o.output)) {
-        cli_error("render: output \"%s\" must end in .png or .exr", o.output);
-        return CLI_USAGE;
+        return cli_fail(CLI_USAGE, "render: output \"%s\" must end in .png or .exr", o.output);
     }
     if (!o.list_devices) {
         if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
-            fprintf(stderr, "%s\n", err.message);
+            cli_material_error(&err);
             goto done;
         }
         cli_scene_apply(&o.scene, m);

@@ -61,29 +61,23 @@ static int parse(int argc, char **argv, view_opts *o)
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel");
-        if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) {
-            cli_error("view: %s needs a value", a);
-            return CLI_USAGE;
-        }
+        if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) return cli_fail(CLI_USAGE, "view: %s needs a value", a);
         const char *v = flag ? NULL : argv[i + 1];
         if (!strcmp(a, "--beat")) {
             if (!strcmp(v, "on")) o->beat = 1;
             else if (!strcmp(v, "off")) o->beat = 0;
             else {
-                cli_error("view: --beat wants on or off, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "view: --beat wants on or off, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--render-scale")) {
             if (!cli_parse_int(v, 1, 4, &o->render_scale) || o->render_scale == 3) {
-                cli_error("view: --render-scale wants 1, 2 or 4, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "view: --render-scale wants 1, 2 or 4, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--frames")) {
             if (!cli_parse_int(v, 1, 100000000, &o->frames)) {
-                cli_error("view: --frames wants a count from 1 to 100000000, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "view: --frames wants a count from 1 to 100000000, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--screenshot")) o->screenshot = v, ++i;
@@ -93,13 +87,7 @@ static int parse(int argc, char **argv, view_opts *o)
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
         else if (!strcmp(a, "--no-panel")) o->no_panel = true;
-        else if (a[0] == '-' && a[1]) {
-            cli_error("view: unknown option \"%s\" (try nacre view --help)", a);
-            return CLI_USAGE;
-        } else if (o->material) {
-            cli_error("view: one material at a time (got \"%s\" and \"%s\")", o->material, a);
-            return CLI_USAGE;
-        } else o->material = a;
+        else if (cli_material_arg("view", a, &o->material) != CLI_OK) return CLI_USAGE;
     }
     if (!o->material) {
         usage(stderr);
@@ -119,8 +107,7 @@ int cli_view(int argc, char **argv)
     const char *shots[2] = {o.screenshot, o.window_shot};
     for (int i = 0; i < 2; ++i)
         if (shots[i] && !cli_png_or_exr(shots[i])) {
-            cli_error("view: screenshot \"%s\" must end in .png or .exr", shots[i]);
-            return CLI_USAGE;
+            return cli_fail(CLI_USAGE, "view: screenshot \"%s\" must end in .png or .exr", shots[i]);
         }
     return view_run(&o);
 }

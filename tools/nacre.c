@@ -53,6 +53,5 @@ int main(int argc, char **argv)
 #ifdef NACRE_HAVE_VIEW
     if (!strcmp(cmd, "view")) return cli_view(argc - 1, argv + 1);
 #endif
-    cli_error("unknown command \"%s\" (try nacre --help)", cmd);
-    return CLI_USAGE;
+    return cli_fail(CLI_USAGE, "unknown command \"%s\" (try nacre --help)", cmd);
 }
