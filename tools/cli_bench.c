@@ -143,7 +143,7 @@ int cli_bench(int argc, char **argv)
     if (cfg->peak_only) cfg->grid = cfg->family = false, o.list = false;
     for (int i = 0; i < cfg->material_count && cfg->grid; ++i)
         if (nacre_material_load(cfg->materials[i], &mats[i], &err) != NACRE_OK) {
-            fprintf(stderr, "%s\n", err.message);
+            cli_material_error(&err);
             if (o.materials_default && i == 0)
                 cli_error("bench: run it from the source root, or name the materials with --materials");
             goto done;

@@ -31,15 +31,13 @@ int cli_bench_report(const bench_config *cfg, const nacre_peak_result *peak, ben
 
     snprintf(path, sizeof path, "%s/bench.csv", cfg->out_dir);
     if (!bench_write_csv(path, pts, n)) {
-        cli_error("bench: cannot write %s", path);
-        return CLI_FAIL;
+        return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
     }
     printf("%s: %d points (%d failed)\n", path, n, failed);
     snprintf(path, sizeof path, "%s/summary.md", cfg->out_dir);
     FILE *f = fopen(path, "w");
     if (!f) {
-        cli_error("bench: cannot write %s", path);
-        return CLI_FAIL;
+        return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
     }
     run->wall_s = bench_now_s() - run_start;
     cli_bench_load_average(run->load_after, sizeof run->load_after);
@@ -62,8 +60,7 @@ int cli_bench_from_csv(bench_config *cfg, const char *dir)
     snprintf(path, sizeof path, "%s/bench.csv", dir);
     int n = bench_read_csv(path, &pts, names, &count);
     if (n < 0) {
-        cli_error("bench: %s is missing or not a bench.csv of this version", path);
-        return CLI_FAIL;
+        return cli_fail(CLI_FAIL, "bench: %s is missing or not a bench.csv of this version", path);
     }
     bench_run_info run = {.device = "(see bench.csv)", .from_csv = true};
     nacre_peak_result peak = {0};
@@ -100,8 +97,7 @@ int cli_bench_from_csv(bench_config *cfg, const char *dir)
     FILE *f = fopen(path, "w");
     if (!f) {
         free(pts);
-        cli_error("bench: cannot write %s", path);
-        return CLI_FAIL;
+        return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
     }
     bench_write_summary(f, cfg, &peak, pts, n, &run);
     fclose(f);

@@ -3,11 +3,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "nacre/ref.h"
+#include "nacre/util.h"
 
 static void usage(FILE *f)
 {
@@ -58,38 +58,28 @@ static int parse(int argc, char **argv, ref_opts *o)
         int taken = cli_scene_option("ref", argc, argv, &i, true, &o->scene);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
-        if (a[0] == '-' && a[1] && i + 1 >= argc) {
-            cli_error("ref: %s needs a value", a);
-            return CLI_USAGE;
-        }
+        if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "ref: %s needs a value", a);
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
         else if (!strcmp(a, "--ref-lightmap-size")) {
             if (!cli_parse_int(v, 16, 16384, &o->ref_lm_size)) {
-                cli_error("ref: --ref-lightmap-size wants a size from 16 to 16384, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "ref: --ref-lightmap-size wants a size from 16 to 16384, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--threads")) {
             if (!cli_parse_int(v, 1, 256, &o->threads)) {
-                cli_error("ref: --threads wants a count from 1 to 256, got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "ref: --threads wants a count from 1 to 256, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--tolerance")) {
             float t;
             if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
-                cli_error("ref: --tolerance wants a number in (0, 1], got \"%s\"", v);
-                return CLI_USAGE;
+                return cli_fail(CLI_USAGE, "ref: --tolerance wants a number in (0, 1], got \"%s\"", v);
             }
             o->tolerance = t, ++i;
-        } else if (a[0] == '-' && a[1]) {
-            cli_error("ref: unknown option \"%s\" (try nacre ref --help)", a);
+        } else if (cli_material_arg("ref", a, &o->material) != CLI_OK) {
             return CLI_USAGE;
-        } else if (o->material) {
-            cli_error("ref: one material at a time (got \"%s\" and \"%s\")", o->material, a);
-            return CLI_USAGE;
-        } else o->material = a;
+        }
     }
     if (!o->material) {
         usage(stderr);
@@ -98,15 +88,8 @@ static int parse(int argc, char **argv, ref_opts *o)
     return CLI_OK;
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 typedef struct bar {
-    double start;
+    double start_ms;
     bool drawn;
 } bar;
 
@@ -119,7 +102,7 @@ static bool on_progress(void *user, double f)
     char cells[64];
     for (int i = 0; i < width; ++i) cells[i] = i < filled ? '#' : '.';
     cells[width] = '\0';
-    double el = now_s() - b->start;
+    double el = (nacre_now_ms() - b->start_ms) * 1e-3;
     char rest[32] = "?";
     if (f >= 1) snprintf(rest, sizeof rest, "0 s");
     else if (f > 0.01) snprintf(rest, sizeof rest, "%.0f s", el * (1 - f) / f);
@@ -135,8 +118,7 @@ int cli_ref(int argc, char **argv)
     int rc = parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     if (o.output && !cli_png_or_exr(o.output)) {
-        cli_error("ref: output \"%s\" must end in .png or .exr", o.output);
-        return CLI_USAGE;
+        return cli_fail(CLI_USAGE, "ref: output \"%s\" must end in .png or .exr", o.output);
     }
     nacre_error err = {0};
     nacre_material *m = NULL;
@@ -145,7 +127,7 @@ int cli_ref(int argc, char **argv)
     char default_out[512];
     rc = CLI_FAIL;
     if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
-        fprintf(stderr, "%s\n", err.message);
+        cli_material_error(&err);
         goto done;
     }
     cli_scene_apply(&o.scene, m);
@@ -157,7 +139,7 @@ int cli_ref(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
-    bar b = {now_s(), false};
+    bar b = {nacre_now_ms(), false};
     nacre_ref_stats stats;
     nacre_ref_desc d = {.material = m, .mesh = mesh, .width = o.scene.width, .height = o.scene.height,
                         .threads = o.threads, .tolerance = o.tolerance, .lightmap_size = o.ref_lm_size,
