@@ -7,12 +7,13 @@ target_include_directories(nacre_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# CPU-side core: material files, meshes, images, the orbit camera. No Vulkan, so CPU tests and
-# tools (the reference renderer, engine/ref) use it alone.
-add_library(nacre_core STATIC src/error.c src/util.c src/material.c src/mesh.c src/image.c src/camera.c)
+# CPU-side core: material files, meshes, images, the orbit camera, the shaders' parameters. No
+# Vulkan, so CPU tests and tools (the reference renderer, engine/ref) use it alone.
+add_library(nacre_core STATIC src/error.c src/util.c src/material.c src/mesh.c src/image.c src/camera.c src/params.c)
 target_include_directories(nacre_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${JSMN_INCLUDE_DIR})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${PROJECT_SOURCE_DIR}/shaders
+          ${JSMN_INCLUDE_DIR})
 target_link_libraries(nacre_core PUBLIC nacre_io m)
 target_compile_options(nacre_core PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_core PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)

@@ -73,15 +73,15 @@ vec3 direct_light(vec3 Nw, vec3 P)
 {
     vec3 sum = vec3(0.0);
     [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
-        vec4 lp = frame.light_pos[i];
-        vec3 L = lp.xyz;
+        GpuLight l = frame.lights[i];
+        vec3 L = l.pos_dir;
         float falloff = 1.0;
-        if (lp.w > 0.5) {
-            vec3 d = lp.xyz - P;
+        if (l.is_point != 0u) {
+            vec3 d = l.pos_dir - P;
             L = safe_normalize(d, Nw);
             falloff = point_falloff(d);
         }
-        sum += frame.light_color[i].rgb * (falloff * max(dot(Nw, L), 0.0));
+        sum += l.color * (falloff * max(dot(Nw, L), 0.0));
     }
     return min(sum, vec3(float(NACRE_LIGHT_MAX)));
 }

@@ -21,8 +21,8 @@ float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * s
 vec3 layer_normal(int k, vec2 uv, float lod)
 {
     if (!has_normal_map(k)) return vec3(0.0, 0.0, 1.0);
-    vec3 t = textureLod(normal_maps, vec3(uv, layers[k].opacity.w), lod).xyz * 2.0 - 1.0;
-    t.xy *= layers[k].depth.w;
+    vec3 t = textureLod(normal_maps, vec3(uv, float(layers[k].normal_map)), lod).xyz * 2.0 - 1.0;
+    t.xy *= layers[k].normal_strength;
     return safe_normalize(t, vec3(0.0, 0.0, 1.0));
 }
 
@@ -32,9 +32,9 @@ vec3 to_world(Surface s, vec3 n) { return safe_normalize(s.T * n.x + s.B * n.y +
  * growable disc of the talk. A radius of zero takes the centre only. */
 vec4 layer_base(int k, vec2 uv, vec2 r_uv, float footprint)
 {
-    if (!has_base_map(k)) return vec4(layers[k].base.rgb, 1.0);
+    if (!has_base_map(k)) return vec4(layers[k].base_color, 1.0);
     float size = float(textureSize(base_maps, 0).x);
-    float idx = layers[k].base.w;
+    float idx = float(layers[k].base_map);
     bool blur = BLUR_BASE != 0u && max(r_uv.x, r_uv.y) > 0.0;
     /* Taps are spread over the disc; sample a mip whose texels match their spacing. */
     float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(DISC + 1)) : 0.0;
@@ -52,12 +52,12 @@ vec4 layer_base(int k, vec2 uv, vec2 r_uv, float footprint)
  * read once at the mip that matches the same blur radius (a prefiltered stand-in for the taps). */
 float layer_opacity(int k, vec2 uv, vec2 r_uv, float footprint, vec4 base)
 {
-    if (!has_opacity_map(k)) return sat(layers[k].opacity.x);
+    if (!has_opacity_map(k)) return sat(layers[k].opacity);
     float a = base.a;
-    if (layers[k].opacity.z < 0.5)
-        a = textureLod(opacity_maps, vec3(uv, layers[k].opacity.y),
+    if (layers[k].opacity_from_base == 0u)
+        a = textureLod(opacity_maps, vec3(uv, float(layers[k].opacity_map)),
                        lod_for(max(footprint, 2.0 * max(r_uv.x, r_uv.y)), float(textureSize(opacity_maps, 0).x))).r;
-    return sat(a * layers[k].opacity.x);
+    return sat(a * layers[k].opacity);
 }
 
 /* Light map k at uv. Parallax can carry uv past the gutter into uncovered texels (coverage 0);
@@ -73,11 +73,11 @@ vec3 layer_lightmap(int k, vec2 uv, vec2 entry_uv)
 /* Irradiance reaching layer k >= 1 in the two optimized modes, before shadowing. */
 vec3 inner_light(Surface s, int k, vec2 uv)
 {
-    vec2 r_uv = vec2(layers[k].light.y) / s.density;
+    vec2 r_uv = vec2(layers[k].light_radius) / s.density;
     if (LIGHTING == LIGHTING_BLURRED_NORMAL || !has_normal_map(0)) {
         /* Low-frequency normal: the outer normal map at the mip whose texels span the blur. */
         float lod = has_normal_map(0) ? lod_for(max(max(r_uv.x, r_uv.y), s.footprint), float(textureSize(normal_maps, 0).x)) : 0.0;
-        return frame.ambient.rgb + direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
+        return frame.ambient + direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
     }
     /* normal-taps: N.L averaged over Poisson taps of the outer normal map (the talk's first
      * optimization), centred where the light reaching this layer entered. */
@@ -88,7 +88,7 @@ vec3 inner_light(Surface s, int k, vec2 uv)
             acc += direct_light(to_world(s, layer_normal(0, uv + poisson_tap(i) * r_uv, lod)), s.P);
         acc *= 1.0 / float(DISC + 1);
     }
-    return frame.ambient.rgb + acc;
+    return frame.ambient + acc;
 }
 
 /* Reflect the view about the normal, then about the surface plane: the talk's transmission
@@ -104,7 +104,7 @@ vec3 transmission(vec3 V, vec3 n)
 vec4 shade(Surface s)
 {
     s.density = safe_density(s.density);
-    vec3 Vw = safe_normalize(frame.eye.xyz - s.P, s.N);
+    vec3 Vw = safe_normalize(frame.eye - s.P, s.N);
     vec3 V = vec3(dot(Vw, s.T), dot(Vw, s.B), dot(Vw, s.N));
     vec3 n0 = layer_normal(0, s.uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x)));
     vec3 N0w = to_world(s, n0);
@@ -122,28 +122,28 @@ vec4 shade(Surface s)
     vec3 colour = vec3(0.0);
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
         if (k > 0) {
-            float step_m = layers[k].depth.x / Tv.z;
+            float step_m = layers[k].depth / Tv.z;
             travelled += step_m;
             /* Tangent-space +y is the bitangent, which points along -v (nacre/mesh.h). */
             uv += step_m * vec2(Tv.x, -Tv.y) / s.density;
         }
-        vec2 r_uv = vec2(layers[k].tint.w * travelled) / s.density;
+        vec2 r_uv = vec2(layers[k].blur * travelled) / s.density;
         vec4 base = layer_base(k, uv, r_uv, s.footprint);
         float alpha = layer_opacity(k, uv, r_uv, s.footprint, base);
         vec3 E;
         if (k == 0) {
             E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(s.uv, 0.0), 0.0).rgb
-                                              : frame.ambient.rgb + direct_light(N0w, s.P);
+                                              : frame.ambient + direct_light(N0w, s.P);
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
             E = layer_lightmap(k, uv, s.uv);
         } else {
             E = light_t * inner_light(s, k, uv);
         }
         float t_k = 1.0 - alpha;
-        if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].depth.z);
+        if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].exponent);
         colour += view_t * (1.0 - t_k) * base.rgb * E;
         view_t *= t_k;
-        light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint.rgb;
+        light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint;
         /* An inner normal map bends the transmission vector for the layers below it. */
         if (k > 0 && has_normal_map(k)) Tv = transmission(V, layer_normal(k, uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x))));
         /* Checked every fourth layer: on SIMD CPUs each exit test costs mask upkeep in every
@@ -153,13 +153,13 @@ vec4 shade(Surface s)
     if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
-            vec4 lp = frame.light_pos[i];
-            vec3 L = lp.w > 0.5 ? safe_normalize(lp.xyz - s.P, s.N) : lp.xyz;
-            float falloff = lp.w > 0.5 ? point_falloff(lp.xyz - s.P) : 1.0;
+            GpuLight l = frame.lights[i];
+            vec3 L = l.is_point != 0u ? safe_normalize(l.pos_dir - s.P, s.N) : l.pos_dir;
+            float falloff = l.is_point != 0u ? point_falloff(l.pos_dir - s.P) : 1.0;
             vec3 H = safe_normalize(L + Vw, s.N);
             /* Weighted by N.L so the highlight fades out continuously at the terminator. */
             float nl = max(dot(N0w, L), 0.0);
-            colour += frame.light_color[i].rgb * (falloff * frame.spec.x * nl * pow(max(dot(N0w, H), 0.0), frame.spec.y));
+            colour += l.color * (falloff * frame.spec_strength * nl * pow(max(dot(N0w, H), 0.0), frame.spec_power));
         }
     }
     return vec4(colour, 1.0);

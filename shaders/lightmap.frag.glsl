@@ -17,11 +17,11 @@ void main()
     vec3 B = cross(N, T) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
     vec3 n = vec3(0.0, 0.0, 1.0);
     if (has_normal_map(0)) {
-        vec3 t = texture(normal_maps, vec3(v_uv, layers[0].opacity.w)).xyz * 2.0 - 1.0;
-        t.xy *= layers[0].depth.w;
+        vec3 t = texture(normal_maps, vec3(v_uv, float(layers[0].normal_map))).xyz * 2.0 - 1.0;
+        t.xy *= layers[0].normal_strength;
         n = safe_normalize(t, vec3(0.0, 0.0, 1.0));
     }
     vec3 Nw = safe_normalize(T * n.x + B * n.y + N * n.z, N);
-    out_light = vec4(frame.ambient.rgb + direct_light(Nw, v_pos), 1.0);
+    out_light = vec4(frame.ambient + direct_light(Nw, v_pos), 1.0);
     if (STRETCH != 0u) out_stretch = vec4(v_density, 0.0, 1.0);
 }

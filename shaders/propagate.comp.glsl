@@ -12,13 +12,13 @@ layout(push_constant) uniform Push { PassPush pc; };
 
 float opacity_at(int j, vec2 uv, float lod_base, float lod_op)
 {
-    if (!has_opacity_map(j)) return sat(layers[j].opacity.x);
+    if (!has_opacity_map(j)) return sat(layers[j].opacity);
     float a;
-    if (layers[j].opacity.z > 0.5)
-        a = textureLod(base_maps, vec3(uv, layers[j].base.w), lod_base).a;
+    if (layers[j].opacity_from_base != 0u)
+        a = textureLod(base_maps, vec3(uv, float(layers[j].base_map)), lod_base).a;
     else
-        a = textureLod(opacity_maps, vec3(uv, layers[j].opacity.y), lod_op).r;
-    return sat(a * layers[j].opacity.x);
+        a = textureLod(opacity_maps, vec3(uv, float(layers[j].opacity_map)), lod_op).r;
+    return sat(a * layers[j].opacity);
 }
 
 #ifndef NACRE_LM_F32
@@ -60,7 +60,7 @@ void main()
     /* Texture fetches at light-map resolution: pick the mip that matches a light-map texel. */
     float lod_base = has_base_map(j) ? max(0.0, log2(float(textureSize(base_maps, 0).x) / float(pc.size))) : 0.0;
     float lod_op = max(0.0, log2(float(textureSize(opacity_maps, 0).x) / float(pc.size)));
-    vec2 density = safe_density(STRETCH != 0u ? texture(stretch_map, uv).xy : frame.density.xy);
+    vec2 density = safe_density(STRETCH != 0u ? texture(stretch_map, uv).xy : frame.density_mean);
     vec2 r_uv = vec2(pc.radius_m) / density;
 
     vec4 centre = texture(lm_prev, uv);
@@ -76,5 +76,5 @@ void main()
     }
     vec3 E = acc.a > 0.0 ? acc.rgb / acc.a : vec3(0.0);
     bool covered = centre.a > 0.0;
-    imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint.rgb, p, pc.layer), 1.0) : vec4(0.0));
+    imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0) : vec4(0.0));
 }

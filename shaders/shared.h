@@ -1,20 +1,30 @@
 /* One header for C and GLSL: descriptor bindings, specialization constant ids, the frame
- * uniform block, the per-layer storage block and push constants. Never duplicate these. */
+ * uniform block, the per-layer storage block and push constants. Never duplicate these. On the C
+ * side engine/src/params.c fills them; the asserts at the end pin every offset to the std140
+ * (FrameBlock) and std430 (GpuLayer, PassPush) layouts the shaders read. */
 #ifndef NACRE_SHARED_H
 #define NACRE_SHARED_H
 
 #ifdef VULKAN
-#define NACRE_VEC4 vec4
+#define NACRE_VEC2 vec2
+#define NACRE_VEC3 vec3
 #define NACRE_MAT4 mat4
-#define NACRE_UVEC4 uvec4
+#define NACRE_INT int
+#define NACRE_UINT uint
 #else
+#include <stddef.h>
 #include <stdint.h>
-typedef struct { float x, y, z, w; } nacre_gpu_vec4;
-typedef struct { uint32_t x, y, z, w; } nacre_gpu_uvec4;
-typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
-#define NACRE_VEC4 nacre_gpu_vec4
+
+#include "nacre/nacre.h"
+typedef struct { float x, y; } nacre_gpu_vec2;
+typedef struct { float x, y, z; } nacre_gpu_vec3; /* 12 bytes: a scalar may follow in its 16 */
+typedef struct { float m[16]; } nacre_gpu_mat4;   /* column-major */
+#define NACRE_VEC2 nacre_gpu_vec2
+#define NACRE_VEC3 nacre_gpu_vec3
 #define NACRE_MAT4 nacre_gpu_mat4
-#define NACRE_UVEC4 nacre_gpu_uvec4
+#define NACRE_INT int32_t
+#define NACRE_UINT uint32_t
+typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keyword */
 #endif
 
 /* Descriptor set 0 bindings (one layout for every pipeline; unused kinds get a 1x1 dummy). */
@@ -50,9 +60,17 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 #define NACRE_SC_STRETCH 10      /* 1: non-uniform UV density, use the stretch map */
 #define NACRE_SC_SHADOWING 11    /* 1: inter-layer shadowing in light propagation */
 #define NACRE_SC_BLUR_BASE 12    /* 1: some layer blurs its base map (blur > 0 and depth > 0) */
-#define NACRE_SC_LIGHTS 13       /* lights in the frame, 1..NACRE_MAX_GPU_LIGHTS: light loops unroll to it */
+#define NACRE_SC_LIGHTS 13       /* lights in the frame, 1..NACRE_MAX_LIGHTS: light loops unroll to it */
+#define NACRE_SC_COUNT (NACRE_SC_LIGHTS + 1) /* the last id + 1 */
 
-#define NACRE_MAX_GPU_LIGHTS 4
+/* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
+ * here and the C side checks that the two agree. */
+#ifdef VULKAN
+#define NACRE_MAX_LIGHTS 4
+#else
+_Static_assert(NACRE_MAX_LIGHTS == 4, "shared.h's GLSL NACRE_MAX_LIGHTS must equal nacre/nacre.h's");
+#endif
+
 /* Deeper layers are skipped once the remaining view transmittance falls below this. */
 #define NACRE_TRANSMITTANCE_EPS (1.0 / 1024.0)
 /* Transmission vectors are kept at least this far below the surface plane (cosine), ~87.1 deg. */
@@ -64,35 +82,88 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 /* Smallest view cosine used in pow(N.V, e): keeps pow(0, 0) defined. */
 #define NACRE_MU_MIN 1e-6
 
-struct FrameBlock {
-    NACRE_MAT4 view_proj;
-    NACRE_VEC4 eye;              /* xyz world eye position */
-    NACRE_VEC4 light_pos[NACRE_MAX_GPU_LIGHTS];   /* xyz dir-to-light or position; w 0 dir, 1 point */
-    NACRE_VEC4 light_color[NACRE_MAX_GPU_LIGHTS]; /* rgb = colour x intensity */
-    NACRE_VEC4 ambient;          /* rgb */
-    NACRE_VEC4 density;          /* xy mean metres per UV; z lightmap size; w light count */
-    NACRE_VEC4 spec;             /* x strength, y power */
-    NACRE_VEC4 misc;             /* x blur_per_depth, y viewport w, z viewport h */
+/* One light, 32 bytes in std140. */
+struct GpuLight {
+    NACRE_VEC3 pos_dir;      /* point: world position (m); directional: unit direction to the light */
+    NACRE_UINT is_point;     /* 1 point light, 0 directional */
+    NACRE_VEC3 color;        /* linear rgb, colour x intensity */
+    float pad0;              /* std140 rounds the struct up to 16 bytes */
 };
 
-/* Per layer, std430. Map indices are array layers, -1 when the layer has none. */
+/* Per frame, std140. Lights past the frame's count are zero and never read. */
+struct FrameBlock {
+    NACRE_MAT4 view_proj;
+    GpuLight lights[NACRE_MAX_LIGHTS];
+    NACRE_VEC3 eye;          /* world eye position */
+    float spec_strength;     /* k_s */
+    NACRE_VEC3 ambient;      /* A, linear rgb */
+    float spec_power;        /* p */
+    NACRE_VEC2 density_mean; /* the mesh's mean metres per UV (u, v) */
+};
+
+/* Per layer, std430 (docs/technique.md, section 2). Map indices are array layers, -1 when the
+ * layer has none. */
 struct GpuLayer {
-    NACRE_VEC4 base;      /* rgb constant base (linear), w base map index */
-    NACRE_VEC4 opacity;   /* x constant or scale, y opacity map index (-1: base alpha or const),
-                             z 1 if from base alpha, w normal map index */
-    NACRE_VEC4 tint;      /* rgb tint (linear), w blur scale */
-    NACRE_VEC4 depth;     /* x depth below the layer above (m), y cumulative depth (m),
-                             z view-attenuation exponent e_k, w normal strength */
-    NACRE_VEC4 light;     /* x light-map blur radius (m) from layer k-1 to k,
-                             y cumulative light blur radius (m) (root of summed squares) */
+    NACRE_VEC3 base_color;   /* constant base (linear) */
+    NACRE_INT base_map;
+    float opacity;           /* constant, or the scale of the map or base alpha */
+    NACRE_INT opacity_map;
+    NACRE_UINT opacity_from_base; /* 1: opacity is the base map's alpha */
+    NACRE_INT normal_map;
+    NACRE_VEC3 tint;         /* tau_k, linear */
+    float blur;              /* beta_k */
+    float depth;             /* d_k, metres below the layer above */
+    float exponent;          /* e_k, view attenuation */
+    float normal_strength;   /* sigma_k */
+    float light_radius;      /* R_k, cumulative light blur radius (m) */
 };
 
 /* Push constants, 16 bytes, shared by the compute passes. */
 struct PassPush {
-    int layer;            /* destination layer (propagate) */
-    int size;             /* light map size in texels */
-    float radius_m;       /* blur radius in metres */
-    int flags;            /* propagate: 1 = zero radius (copy with shadowing only) */
+    NACRE_INT layer;         /* destination layer (propagate) */
+    NACRE_INT size;          /* light map size in texels */
+    float radius_m;          /* propagate: r_k, blur radius in metres */
+    NACRE_INT flags;         /* propagate: 1 = zero radius (copy with shadowing only) */
 };
+
+#ifndef VULKAN
+/* The offsets glslc gives these blocks; a change here must change the shaders' view too. */
+#define NACRE_GPU_AT(type, field, offset) \
+    _Static_assert(offsetof(struct type, field) == (offset), #type "." #field " must be at " #offset)
+NACRE_GPU_AT(GpuLight, pos_dir, 0);
+NACRE_GPU_AT(GpuLight, is_point, 12);
+NACRE_GPU_AT(GpuLight, color, 16);
+NACRE_GPU_AT(GpuLight, pad0, 28);
+_Static_assert(sizeof(struct GpuLight) == 32, "GpuLight is 32 bytes in std140");
+NACRE_GPU_AT(FrameBlock, view_proj, 0);
+NACRE_GPU_AT(FrameBlock, lights, 64);
+NACRE_GPU_AT(FrameBlock, eye, 64 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, spec_strength, 76 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, ambient, 80 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, spec_power, 92 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, density_mean, 96 + 32 * NACRE_MAX_LIGHTS);
+_Static_assert(sizeof(struct FrameBlock) == 104 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
+NACRE_GPU_AT(GpuLayer, base_color, 0);
+NACRE_GPU_AT(GpuLayer, base_map, 12);
+NACRE_GPU_AT(GpuLayer, opacity, 16);
+NACRE_GPU_AT(GpuLayer, opacity_map, 20);
+NACRE_GPU_AT(GpuLayer, opacity_from_base, 24);
+NACRE_GPU_AT(GpuLayer, normal_map, 28);
+NACRE_GPU_AT(GpuLayer, tint, 32);
+NACRE_GPU_AT(GpuLayer, blur, 44);
+NACRE_GPU_AT(GpuLayer, depth, 48);
+NACRE_GPU_AT(GpuLayer, exponent, 52);
+NACRE_GPU_AT(GpuLayer, normal_strength, 56);
+NACRE_GPU_AT(GpuLayer, light_radius, 60);
+_Static_assert(sizeof(struct GpuLayer) == 64, "GpuLayer is 64 bytes, the std430 array stride");
+NACRE_GPU_AT(PassPush, layer, 0);
+NACRE_GPU_AT(PassPush, size, 4);
+NACRE_GPU_AT(PassPush, radius_m, 8);
+NACRE_GPU_AT(PassPush, flags, 12);
+_Static_assert(sizeof(struct PassPush) == 16, "PassPush is 16 bytes");
+/* A new id needs its place in NACRE_SC_COUNT's definition, make_key and docs/technique.md. */
+_Static_assert(NACRE_SC_COUNT == 14, "specialization constant ids 0..13");
+#undef NACRE_GPU_AT
+#endif
 
 #endif

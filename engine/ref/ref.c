@@ -1,6 +1,6 @@
 /* nacre_ref_render: the converged CPU reference (nacre/ref.h). The stages:
- *   1. the scene: per-layer parameters as fill_layers() makes them, lights as fill_frame()
- *      makes them, the material maps as texture.c loads them, a BVH over the mesh;
+ *   1. the scene: per-layer parameters and lights from engine/src/params.c, as the renderer
+ *      gets them, the material maps as texture.c loads them, a BVH over the mesh;
  *   2. light-map mode: the outer light map at the reference resolution, then the texels the
  *      inner layers need;
  *   3. every pixel's ray and surface, then layer after layer: propagate light map k (light-map
@@ -78,56 +78,21 @@ static bool invert4(const float *mf, double inv[16])
     return true;
 }
 
-/* renderer.c's fill_layers, in double. */
-static void setup_layers(ref_scene *sc, const int base_idx[], const int op_idx[], const int nrm_idx[])
-{
-    const nacre_material *m = sc->m;
-    double total = nacre_material_total_depth(m);
-    double dref = m->view_falloff_m > 0 ? m->view_falloff_m : total;
-    if (dref < 1e-6) dref = 1e-6;
-    double cum_light2 = 0;
-    for (int k = 0; k < m->layer_count; ++k) {
-        const nacre_layer *l = &m->layers[k];
-        ref_layer *r = &sc->layers[k];
-        double d = k > 0 ? l->depth_m : 0.0;
-        double rl = k > 0 ? (double)m->blur_per_depth * l->blur * d : 0.0;
-        cum_light2 += rl * rl;
-        double next = k + 1 < m->layer_count ? m->layers[k + 1].depth_m : 0.0;
-        r->base_map = base_idx[k], r->opacity_map = op_idx[k], r->normal_map = nrm_idx[k];
-        r->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
-        r->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
-        for (int c = 0; c < 3; ++c) r->base[c] = l->base_color[c], r->tint[c] = l->tint[c];
-        r->opacity = l->opacity;
-        r->blur = l->blur;
-        r->depth = d;
-        r->exponent = next / dref;
-        r->normal_strength = l->normal_strength;
-        r->light_r = rl;
-        r->light_R = sqrt(cum_light2);
-    }
-}
-
-/* renderer.c's fill_frame: camera, at most 4 lights with its defaults. */
+/* The camera as the renderer sets it up; the lights as engine/src/params.c resolves them for
+ * both renderers, normalized in double. */
 static bool setup_frame(ref_scene *sc, const nacre_frame_desc *f)
 {
     float vp[16], eye[3];
     nacre_camera_eval(&f->camera, sc->mesh->bounds_min, sc->mesh->bounds_max, sc->width, sc->height, vp, eye);
     if (!invert4(vp, sc->inv_view_proj)) return false;
     for (int i = 0; i < 3; ++i) sc->eye[i] = eye[i];
-    int n = f->light_count > NACRE_MAX_LIGHTS ? NACRE_MAX_LIGHTS : f->light_count;
-    nacre_light def = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1};
-    if (n <= 0) {
-        nacre_light_direction(35, 40, def.direction);
-        n = 1;
-    }
-    for (int i = 0; i < n; ++i) {
-        const nacre_light *l = f->light_count > 0 ? &f->lights[i] : &def;
+    nacre_light lights[NACRE_MAX_LIGHTS];
+    sc->light_count = nacre_params_lights(f, lights);
+    for (int i = 0; i < sc->light_count; ++i) {
+        const nacre_light *l = &lights[i];
         ref_light *r = &sc->lights[i];
-        double c[3] = {l->color[0], l->color[1], l->color[2]};
-        if (c[0] == 0 && c[1] == 0 && c[2] == 0) c[0] = c[1] = c[2] = 1;
-        double in = l->intensity != 0 ? l->intensity : 1;
-        if (!isfinite(in)) in = 0;
         r->point = l->type == NACRE_LIGHT_POINT;
+        for (int a = 0; a < 3; ++a) r->color[a] = (double)l->color[a] * l->intensity;
         if (r->point) {
             for (int a = 0; a < 3; ++a) r->v[a] = l->position[a];
         } else {
@@ -136,9 +101,7 @@ static bool setup_frame(ref_scene *sc, const nacre_frame_desc *f)
             if (!(len > 1e-12) || !isfinite(len)) d[0] = d[2] = 0, d[1] = 1, len = 1;
             for (int a = 0; a < 3; ++a) r->v[a] = d[a] / len;
         }
-        for (int a = 0; a < 3; ++a) r->color[a] = c[a] * in;
     }
-    sc->light_count = n;
     return true;
 }
 
@@ -279,7 +242,7 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
     if ((res = ref_tex_load(&sc->base, REF_KIND_BASE, m, bi, err))) goto done;
     if ((res = ref_tex_load(&sc->opacity, REF_KIND_OPACITY, m, oi, err))) goto done;
     if ((res = ref_tex_load(&sc->normal, REF_KIND_NORMAL, m, ni, err))) goto done;
-    setup_layers(sc, bi, oi, ni);
+    nacre_params_layers(m, bi, oi, ni, sc->layers);
     if (!setup_frame(sc, &desc->frame)) {
         res = NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "the camera's view-projection is singular");
         goto done;

@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "nacre/ref.h"
+#include "params.h"
 #include "shared.h"
 
 /* ---- material maps (ref_tex.c) ------------------------------------------------------------ */
@@ -104,15 +105,8 @@ void ref_pool_report(ref_pool *p);
 
 /* ---- the scene: material, mesh, frame, maps (ref.c) --------------------------------------- */
 
-typedef struct ref_layer {
-    int base_map, opacity_map, normal_map; /* array layers, -1 when the layer has none */
-    bool op_map;        /* opacity from a map or the base alpha (OPMAP bit) */
-    bool op_base_alpha; /* ... from the base alpha */
-    double base[3];     /* constant base colour, linear */
-    double opacity;     /* constant, or the map's scale */
-    double tint[3], blur, depth, exponent, normal_strength;
-    double light_r, light_R; /* light blur radius from layer k-1, cumulative radius (metres) */
-} ref_layer;
+/* A layer's parameters, computed by engine/src/params.c for the renderer as well. */
+typedef nacre_layer_params ref_layer;
 
 typedef struct ref_light {
     bool point;
@@ -131,7 +125,7 @@ typedef struct ref_scene {
     ref_tex base, opacity, normal;
     double inv_view_proj[16], eye[3];
     int light_count;
-    ref_light lights[NACRE_MAX_GPU_LIGHTS];
+    ref_light lights[NACRE_MAX_LIGHTS];
     ref_bvh bvh;
     ref_disc_table disc;
     double tol;

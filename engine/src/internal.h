@@ -39,7 +39,7 @@ typedef enum nacre_program {
     NACRE_PROG_COUNT
 } nacre_program;
 
-#define NACRE_SPEC_COUNT 14
+#define NACRE_SPEC_COUNT NACRE_SC_COUNT /* shared.h: the last id + 1 */
 typedef struct nacre_variant_key {
     nacre_program program;
     uint32_t spec[NACRE_SPEC_COUNT];

@@ -111,10 +111,9 @@ static void record_lightmaps(nacre_renderer *r)
         char name[48];
         snprintf(name, sizeof name, "propagate-%d", k);
         pass_begin(r, name);
-        float radius = r->layers[k].light.x;
-        struct PassPush pk = {.layer = k, .size = r->lm_size, .radius_m = radius, .flags = radius > 0 ? 0 : 1};
+        const struct PassPush *pk = &r->params.propagate[k];
         bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, r->p_propagate, r->set_prop[k]);
-        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pk, &pk);
+        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
         vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
         pass_end(r);
     }

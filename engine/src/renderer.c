@@ -2,7 +2,6 @@
  * reads results back. What a material does not use (light maps in the optimized modes, the
  * stretch map on uniformly mapped meshes, map arrays no layer references, the G-buffer on the
  * fragment path) is never created. */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,53 +11,6 @@
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
-
-static void set_bit(uint32_t *lo, uint32_t *hi, int k)
-{
-    if (k < 32) *lo |= 1u << k;
-    else *hi |= 1u << (k - 32);
-}
-
-/* Per-layer GPU parameters, following docs/technique.md. */
-static void fill_layers(nacre_renderer *r, const nacre_material *m)
-{
-    double total = nacre_material_total_depth(m);
-    double ref = m->view_falloff_m > 0 ? m->view_falloff_m : total;
-    if (ref < 1e-6) ref = 1e-6; /* 1 micrometre: keeps e_k continuous as depths go to zero */
-    double cum = 0, cum_light2 = 0;
-    uint32_t *s = r->spec;
-    bool blur_base = false;
-    for (int k = 0; k < m->layer_count; ++k) {
-        const nacre_layer *l = &m->layers[k];
-        struct GpuLayer *g = &r->layers[k];
-        double d = k > 0 ? l->depth_m : 0.0;
-        cum += d;
-        double rl = k > 0 ? m->blur_per_depth * l->blur * d : 0.0;
-        cum_light2 += rl * rl;
-        double next = k + 1 < m->layer_count ? m->layers[k + 1].depth_m : 0.0;
-        bool base_map = r->tex.base_index[k] >= 0;
-        bool op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
-        g->base = (nacre_gpu_vec4){l->base_color[0], l->base_color[1], l->base_color[2], (float)r->tex.base_index[k]};
-        g->opacity = (nacre_gpu_vec4){l->opacity, (float)r->tex.opacity_index[k],
-                                      l->opacity_source == NACRE_SOURCE_BASE_ALPHA ? 1.0f : 0.0f,
-                                      (float)r->tex.normal_index[k]};
-        g->tint = (nacre_gpu_vec4){l->tint[0], l->tint[1], l->tint[2], l->blur};
-        g->depth = (nacre_gpu_vec4){(float)d, (float)cum, (float)(next / ref), l->normal_strength};
-        g->light = (nacre_gpu_vec4){(float)rl, (float)sqrt(cum_light2), 0, 0};
-        if (base_map) set_bit(&s[NACRE_SC_BASE_LO], &s[NACRE_SC_BASE_HI], k);
-        if (op_map) set_bit(&s[NACRE_SC_OPMAP_LO], &s[NACRE_SC_OPMAP_HI], k);
-        if (r->tex.normal_index[k] >= 0) set_bit(&s[NACRE_SC_NORMAL_LO], &s[NACRE_SC_NORMAL_HI], k);
-        if (base_map && l->blur > 0 && cum > 0) blur_base = true;
-    }
-    s[NACRE_SC_LAYERS] = (uint32_t)m->layer_count;
-    s[NACRE_SC_TAPS] = (uint32_t)m->taps;
-    s[NACRE_SC_LIGHTING] = (uint32_t)m->lighting;
-    s[NACRE_SC_SPECULAR] = m->specular_strength > 0;
-    s[NACRE_SC_STRETCH] = r->use_stretch;
-    s[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
-    s[NACRE_SC_BLUR_BASE] = blur_base;
-    s[NACRE_SC_LIGHTS] = 1; /* the default frame's one light; render() follows the frame */
-}
 
 /* A variant key holds only the constants its program reads, so materials that differ in
  * other ways share pipelines through the context cache. */
@@ -366,15 +318,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->lm_size = m->lightmap_size;
     r->lighting = m->lighting;
     r->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
-    r->use_stretch = r->use_lightmaps && !mesh->uv_density_uniform;
     r->lm_format = desc->lightmap_precision == NACRE_LIGHTMAP_FLOAT ? VK_FORMAT_R32G32B32A32_SFLOAT : COLOR_FORMAT;
-    memcpy(r->bounds_min, mesh->bounds_min, sizeof r->bounds_min);
-    memcpy(r->bounds_max, mesh->bounds_max, sizeof r->bounds_max);
-    memcpy(r->density_mean, mesh->uv_density_mean, sizeof r->density_mean);
-    memcpy(r->ambient, m->ambient, sizeof r->ambient);
-    r->spec_strength = m->specular_strength;
-    r->spec_power = m->specular_power;
-    r->blur_per_depth = m->blur_per_depth;
 
     nacre_stats *s = &r->stats;
     snprintf(s->device, sizeof s->device, "%s", ctx->props.deviceName);
@@ -388,12 +332,14 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     nacre_result res;
     VkDevice dev = ctx->device;
     if ((res = nacre_textures_load(r, m, err))) goto fail;
-    fill_layers(r, m);
+    nacre_params_init(&r->params, m, mesh, r->tex.base_index, r->tex.opacity_index, r->tex.normal_index, r->lm_size);
+    r->use_stretch = r->params.stretch;
+    nacre_params_spec(&r->params, m, 1, r->spec); /* the default frame's one light; render() follows the frame */
     if ((res = upload_mesh(r, mesh, err))) goto fail;
     if ((res = nacre_buffer_create(ctx, sizeof(struct FrameBlock), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &r->frame_ubo, err))) goto fail;
     if ((res = nacre_buffer_create(ctx, sizeof(struct GpuLayer) * (size_t)m->layer_count, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                    true, &r->layer_ssbo, err))) goto fail;
-    memcpy(r->layer_ssbo.mapped, r->layers, sizeof(struct GpuLayer) * (size_t)m->layer_count);
+    memcpy(r->layer_ssbo.mapped, r->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
     if ((res = create_samplers(r, err))) goto fail;
     if ((res = create_targets(r, err))) goto fail;
     if ((res = create_descriptors(r, err))) goto fail;
@@ -446,46 +392,12 @@ void nacre_renderer_destroy(nacre_renderer *r)
     free(r);
 }
 
-static void fill_frame(const nacre_renderer *r, const nacre_frame_desc *f, struct FrameBlock *fb)
+/* Light maps depend on the lights and the mean density, never on the camera. */
+static bool lights_equal(const nacre_frame_params *a, const nacre_frame_params *b)
 {
-    memset(fb, 0, sizeof *fb);
-    float eye[3];
-    nacre_camera_eval(&f->camera, r->bounds_min, r->bounds_max, r->width, r->height, fb->view_proj.m, eye);
-    fb->eye = (nacre_gpu_vec4){eye[0], eye[1], eye[2], 1};
-    int n = f->light_count;
-    if (n > NACRE_MAX_LIGHTS) n = NACRE_MAX_LIGHTS;
-    nacre_light def = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1};
-    if (n <= 0) {
-        nacre_light_direction(35, 40, def.direction);
-        n = 1;
-    }
-    for (int i = 0; i < n; ++i) {
-        const nacre_light *l = f->light_count > 0 ? &f->lights[i] : &def;
-        float c[3] = {l->color[0], l->color[1], l->color[2]};
-        if (c[0] == 0 && c[1] == 0 && c[2] == 0) c[0] = c[1] = c[2] = 1;
-        float in = l->intensity != 0 ? l->intensity : 1;
-        if (!isfinite(in)) in = 0;
-        if (l->type == NACRE_LIGHT_POINT) {
-            fb->light_pos[i] = (nacre_gpu_vec4){l->position[0], l->position[1], l->position[2], 1};
-        } else {
-            float d[3] = {l->direction[0], l->direction[1], l->direction[2]};
-            float len = sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            if (!(len > 1e-12f) || !isfinite(len)) d[0] = d[2] = 0, d[1] = 1, len = 1;
-            fb->light_pos[i] = (nacre_gpu_vec4){d[0] / len, d[1] / len, d[2] / len, 0};
-        }
-        fb->light_color[i] = (nacre_gpu_vec4){c[0] * in, c[1] * in, c[2] * in, 0};
-    }
-    fb->ambient = (nacre_gpu_vec4){r->ambient[0], r->ambient[1], r->ambient[2], 0};
-    fb->density = (nacre_gpu_vec4){r->density_mean[0], r->density_mean[1], (float)r->lm_size, (float)n};
-    fb->spec = (nacre_gpu_vec4){r->spec_strength, r->spec_power, 0, 0};
-    fb->misc = (nacre_gpu_vec4){r->blur_per_depth, (float)r->width, (float)r->height, 0};
-}
-
-static bool lights_equal(const struct FrameBlock *a, const struct FrameBlock *b)
-{
-    return memcmp(a->light_pos, b->light_pos, sizeof a->light_pos) == 0 &&
-           memcmp(a->light_color, b->light_color, sizeof a->light_color) == 0 &&
-           memcmp(&a->density, &b->density, sizeof a->density) == 0;
+    return a->light_count == b->light_count &&
+           memcmp(a->block.lights, b->block.lights, sizeof a->block.lights) == 0 &&
+           memcmp(&a->block.density_mean, &b->block.density_mean, sizeof a->block.density_mean) == 0;
 }
 
 /* The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so a frame with
@@ -518,12 +430,12 @@ static double now_ms(void)
 nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *frame, nacre_error *err)
 {
     nacre_frame_desc def = {0};
-    struct FrameBlock fb;
-    fill_frame(r, frame ? frame : &def, &fb);
-    nacre_result res = follow_light_count(r, (uint32_t)fb.density.w, err);
+    nacre_frame_params fp;
+    nacre_params_frame(&r->params, frame ? frame : &def, r->width, r->height, &fp);
+    nacre_result res = follow_light_count(r, fp.light_count, err);
     if (res != NACRE_OK) return res;
-    bool update = r->use_lightmaps && (!r->lightmaps_valid || !lights_equal(&fb, &r->last_lit));
-    memcpy(r->frame_ubo.mapped, &fb, sizeof fb);
+    bool update = r->use_lightmaps && (!r->lightmaps_valid || !lights_equal(&fp, &r->last_lit));
+    memcpy(r->frame_ubo.mapped, &fp.block, sizeof fp.block);
     double t0 = now_ms();
     VK_TRY(err, vkResetCommandBuffer(r->cmd, 0));
     VkCommandBufferBeginInfo bi = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
@@ -558,7 +470,7 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     s->frames++;
     if (update) {
         s->lightmap_updates++;
-        r->last_lit = fb;
+        r->last_lit = fp;
         r->lightmaps_valid = true;
     }
     r->has_frame = true;

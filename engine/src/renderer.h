@@ -4,6 +4,7 @@
 #define NACRE_RENDERER_INTERNAL_H
 
 #include "internal.h"
+#include "params.h"
 
 typedef struct nacre_texture_set {
     nacre_gpu_image base, opacity, normal; /* 2D arrays; image == 0 when no layer uses the kind */
@@ -20,10 +21,7 @@ struct nacre_renderer {
     nacre_lighting lighting;
     bool use_lightmaps, use_stretch;
     VkFormat lm_format;           /* rgba16f or rgba32f (light maps and stretch map) */
-    float bounds_min[3], bounds_max[3];
-    float density_mean[2];
-    float ambient[3], spec_strength, spec_power, blur_per_depth;
-    struct GpuLayer layers[NACRE_MAX_LAYERS];
+    nacre_params params;          /* layers, GPU layers, pushes and frame constants (params.h) */
     uint32_t spec[NACRE_SPEC_COUNT];
 
     nacre_buffer vertices, indices, frame_ubo, layer_ssbo;
@@ -44,7 +42,7 @@ struct nacre_renderer {
     VkFence fence;
 
     bool lightmaps_valid;
-    struct FrameBlock last_lit;   /* light fields of the frame that last computed light maps */
+    nacre_frame_params last_lit;  /* the frame that last computed light maps (its lights count) */
     bool has_frame;
 
     /* Passes recorded in the current frame, for the timestamp read-back. */

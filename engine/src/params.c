@@ -1,0 +1,159 @@
+/* The shaders' parameters (params.h), following docs/technique.md. Layer parameters are
+ * computed once in double; the GPU blocks are those values in float, so the renderer and the CPU
+ * reference start from the same numbers. */
+#include "params.h"
+
+#include <math.h>
+#include <string.h>
+
+_Static_assert(NACRE_MAX_LAYERS <= 64, "layer bit sets are two 32-bit specialization constants");
+
+void nacre_params_layers(const nacre_material *m, const int *base_map, const int *opacity_map,
+                         const int *normal_map, nacre_layer_params out[NACRE_MAX_LAYERS])
+{
+    double total = nacre_material_total_depth(m);
+    double ref = m->view_falloff_m > 0 ? m->view_falloff_m : total;
+    if (ref < 1e-6) ref = 1e-6; /* 1 micrometre: keeps e_k continuous as depths go to zero */
+    double cum = 0, cum_light2 = 0;
+    for (int k = 0; k < m->layer_count; ++k) {
+        const nacre_layer *l = &m->layers[k];
+        nacre_layer_params *p = &out[k];
+        double d = k > 0 ? l->depth_m : 0.0;
+        cum += d;
+        /* The two scales multiply in float, as the GPU radii always have. */
+        double rl = k > 0 ? (double)(m->blur_per_depth * l->blur) * d : 0.0;
+        cum_light2 += rl * rl;
+        double next = k + 1 < m->layer_count ? m->layers[k + 1].depth_m : 0.0;
+        p->base_map = base_map[k], p->opacity_map = opacity_map[k], p->normal_map = normal_map[k];
+        p->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
+        p->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
+        for (int c = 0; c < 3; ++c) p->base[c] = l->base_color[c], p->tint[c] = l->tint[c];
+        p->opacity = l->opacity;
+        p->blur = l->blur;
+        p->depth = d;
+        p->cum_depth = cum;
+        p->exponent = next / ref;
+        p->normal_strength = l->normal_strength;
+        p->light_r = rl;
+        p->light_R = sqrt(cum_light2);
+    }
+}
+
+static nacre_gpu_vec3 vec3_of(const double v[3]) { return (nacre_gpu_vec3){(float)v[0], (float)v[1], (float)v[2]}; }
+
+static struct GpuLayer gpu_layer(const nacre_layer_params *p)
+{
+    return (struct GpuLayer){
+        .base_color = vec3_of(p->base),
+        .base_map = p->base_map,
+        .opacity = (float)p->opacity,
+        .opacity_map = p->opacity_map,
+        .opacity_from_base = p->op_base_alpha,
+        .normal_map = p->normal_map,
+        .tint = vec3_of(p->tint),
+        .blur = (float)p->blur,
+        .depth = (float)p->depth,
+        .exponent = (float)p->exponent,
+        .normal_strength = (float)p->normal_strength,
+        .light_radius = (float)p->light_R,
+    };
+}
+
+void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mesh *mesh,
+                       const int *base_map, const int *opacity_map, const int *normal_map, int lightmap_size)
+{
+    memset(p, 0, sizeof *p);
+    p->layer_count = m->layer_count;
+    nacre_params_layers(m, base_map, opacity_map, normal_map, p->layers);
+    for (int k = 0; k < m->layer_count; ++k) {
+        p->gpu[k] = gpu_layer(&p->layers[k]);
+        /* The zero-radius flag follows the radius the shader would get, in float. */
+        float radius = (float)p->layers[k].light_r;
+        p->propagate[k] = (struct PassPush){.layer = k, .size = lightmap_size, .radius_m = radius,
+                                            .flags = radius > 0 ? 0 : 1};
+    }
+    p->stretch = m->lighting == NACRE_LIGHTING_LIGHTMAP && !mesh->uv_density_uniform;
+    memcpy(p->bounds_min, mesh->bounds_min, sizeof p->bounds_min);
+    memcpy(p->bounds_max, mesh->bounds_max, sizeof p->bounds_max);
+    memcpy(p->density_mean, mesh->uv_density_mean, sizeof p->density_mean);
+    memcpy(p->ambient, m->ambient, sizeof p->ambient);
+    p->spec_strength = m->specular_strength;
+    p->spec_power = m->specular_power;
+}
+
+static void set_bit(uint32_t *lo, uint32_t *hi, int k)
+{
+    if (k < 32) *lo |= 1u << k;
+    else *hi |= 1u << (k - 32);
+}
+
+void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t lights,
+                       uint32_t spec[NACRE_SC_COUNT])
+{
+    memset(spec, 0, sizeof(uint32_t) * NACRE_SC_COUNT);
+    bool blur_base = false;
+    for (int k = 0; k < p->layer_count; ++k) {
+        const nacre_layer_params *l = &p->layers[k];
+        bool base_map = l->base_map >= 0;
+        if (base_map) set_bit(&spec[NACRE_SC_BASE_LO], &spec[NACRE_SC_BASE_HI], k);
+        if (l->op_map) set_bit(&spec[NACRE_SC_OPMAP_LO], &spec[NACRE_SC_OPMAP_HI], k);
+        if (l->normal_map >= 0) set_bit(&spec[NACRE_SC_NORMAL_LO], &spec[NACRE_SC_NORMAL_HI], k);
+        if (base_map && l->blur > 0 && l->cum_depth > 0) blur_base = true;
+    }
+    spec[NACRE_SC_LAYERS] = (uint32_t)p->layer_count;
+    spec[NACRE_SC_TAPS] = (uint32_t)m->taps;
+    spec[NACRE_SC_LIGHTING] = (uint32_t)m->lighting;
+    spec[NACRE_SC_SPECULAR] = m->specular_strength > 0;
+    spec[NACRE_SC_STRETCH] = p->stretch;
+    spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
+    spec[NACRE_SC_BLUR_BASE] = blur_base;
+    spec[NACRE_SC_LIGHTS] = lights;
+}
+
+int nacre_params_lights(const nacre_frame_desc *f, nacre_light out[NACRE_MAX_LIGHTS])
+{
+    nacre_light def = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1};
+    nacre_light_direction(35, 40, def.direction);
+    const nacre_light *in = f->light_count > 0 ? f->lights : &def;
+    int n = f->light_count <= 0 ? 1 : f->light_count < NACRE_MAX_LIGHTS ? f->light_count : NACRE_MAX_LIGHTS;
+    for (int i = 0; i < n; ++i) {
+        nacre_light l = in[i];
+        if (l.color[0] == 0 && l.color[1] == 0 && l.color[2] == 0) l.color[0] = l.color[1] = l.color[2] = 1;
+        if (l.intensity == 0) l.intensity = 1;
+        if (!isfinite(l.intensity)) l.intensity = 0;
+        if (l.type != NACRE_LIGHT_POINT) l.type = NACRE_LIGHT_DIRECTIONAL;
+        out[i] = l;
+    }
+    return n;
+}
+
+void nacre_params_frame(const nacre_params *p, const nacre_frame_desc *f, int width, int height,
+                        nacre_frame_params *out)
+{
+    memset(out, 0, sizeof *out);
+    struct FrameBlock *fb = &out->block;
+    float eye[3];
+    nacre_camera_eval(&f->camera, p->bounds_min, p->bounds_max, width, height, fb->view_proj.m, eye);
+    fb->eye = (nacre_gpu_vec3){eye[0], eye[1], eye[2]};
+    nacre_light lights[NACRE_MAX_LIGHTS];
+    int n = nacre_params_lights(f, lights);
+    for (int i = 0; i < n; ++i) {
+        const nacre_light *l = &lights[i];
+        bool point = l->type == NACRE_LIGHT_POINT;
+        float v[3] = {l->position[0], l->position[1], l->position[2]};
+        if (!point) {
+            const float *d = l->direction;
+            float len = sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            if (!(len > 1e-12f) || !isfinite(len)) v[0] = v[2] = 0, v[1] = 1;
+            else v[0] = d[0] / len, v[1] = d[1] / len, v[2] = d[2] / len;
+        }
+        fb->lights[i] = (struct GpuLight){.pos_dir = {v[0], v[1], v[2]}, .is_point = point,
+                                          .color = {l->color[0] * l->intensity, l->color[1] * l->intensity,
+                                                    l->color[2] * l->intensity}};
+    }
+    fb->ambient = (nacre_gpu_vec3){p->ambient[0], p->ambient[1], p->ambient[2]};
+    fb->spec_strength = p->spec_strength;
+    fb->spec_power = p->spec_power;
+    fb->density_mean = (nacre_gpu_vec2){p->density_mean[0], p->density_mean[1]};
+    out->light_count = (uint32_t)n;
+}

@@ -1,0 +1,72 @@
+/* Internal: what the shaders get, computed once from a validated material, the mesh and the
+ * frame (docs/technique.md, section 2). Pure functions, no Vulkan: the renderer packs the GPU
+ * blocks with them and the CPU reference (engine/ref) reads the same layer parameters in double.
+ * Nothing the renderer needs on the CPU is read back out of a GPU block. */
+#ifndef NACRE_PARAMS_H
+#define NACRE_PARAMS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "nacre/nacre.h"
+#include "shared.h"
+
+/* One layer's parameters, in double (the reference's ref_layer). */
+typedef struct nacre_layer_params {
+    int base_map, opacity_map, normal_map; /* texture-array layers, -1 when the layer has none */
+    bool op_map;        /* opacity from a map or the base alpha (the OPMAP bit) */
+    bool op_base_alpha; /* ... from the base alpha */
+    double base[3];     /* constant base colour, linear */
+    double opacity;     /* constant, or the map's scale */
+    double tint[3];     /* tau_k */
+    double blur;        /* beta_k */
+    double depth;       /* d_k, metres below layer k-1 (0 for k = 0) */
+    double cum_depth;   /* sum of d_j for j <= k */
+    double exponent;    /* e_k = d_{k+1} / D_ref */
+    double normal_strength;
+    double light_r;     /* r_k, light blur radius from layer k-1 (m) */
+    double light_R;     /* R_k, root of the summed squares of r_j, j <= k (m) */
+} nacre_layer_params;
+
+/* A material on a mesh, fixed for a renderer's life. */
+typedef struct nacre_params {
+    int layer_count;
+    nacre_layer_params layers[NACRE_MAX_LAYERS];
+    struct GpuLayer gpu[NACRE_MAX_LAYERS];    /* the storage buffer, `layers` in float */
+    struct PassPush propagate[NACRE_MAX_LAYERS]; /* push constants of propagation step k >= 1 */
+    bool stretch;                             /* light-map mode on a mesh of varying density */
+    float bounds_min[3], bounds_max[3], density_mean[2];
+    float ambient[3], spec_strength, spec_power;
+} nacre_params;
+
+/* One frame: its uniform block and the light count it holds. */
+typedef struct nacre_frame_params {
+    struct FrameBlock block;
+    uint32_t light_count; /* 1..NACRE_MAX_LIGHTS, the NACRE_SC_LIGHTS of the frame */
+} nacre_frame_params;
+
+/* The layer parameters of a validated material; base_map[k], opacity_map[k] and normal_map[k]
+ * are layer k's texture-array layers (-1: none). */
+void nacre_params_layers(const nacre_material *m, const int *base_map, const int *opacity_map,
+                         const int *normal_map, nacre_layer_params out[NACRE_MAX_LAYERS]);
+
+/* Everything fixed for a renderer: layers, GPU layers, propagation pushes, and the frame
+ * constants (the mesh's bounds and mean density, the material's ambient and specular). */
+void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mesh *mesh,
+                       const int *base_map, const int *opacity_map, const int *normal_map, int lightmap_size);
+
+/* The specialization constants of a material for frames with `lights` lights. */
+void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t lights,
+                       uint32_t spec[NACRE_SC_COUNT]);
+
+/* The frame's lights as both renderers use them: at most NACRE_MAX_LIGHTS, one white
+ * directional light from yaw 35, pitch 40 when none are given, colour 0 meaning white, intensity
+ * 0 meaning 1 and a non-finite one 0. Returns the count. Directions are left as given: each
+ * renderer normalizes them in its own precision, a zero or non-finite one becoming +Y. */
+int nacre_params_lights(const nacre_frame_desc *f, nacre_light out[NACRE_MAX_LIGHTS]);
+
+/* The frame's uniform block for a width x height image. */
+void nacre_params_frame(const nacre_params *p, const nacre_frame_desc *f, int width, int height,
+                        nacre_frame_params *out);
+
+#endif
