@@ -17,6 +17,8 @@
 #include <unistd.h>
 
 #include "io.h"
+#include "json.h"
+#include "material_schema.h"
 #include "nacre/material.h"
 #include "testlib.h"
 
@@ -848,6 +850,197 @@ static void test_file_errors(void)
     CHECK(nacre_material_parse("[", 1, NAME, NULL, &m, NULL) == NACRE_ERROR_PARSE && m == NULL);
 }
 
+/* ------------------------------------------------------------------ the key table and validation */
+
+/* The table is well formed, and create_default holds its defaults. */
+static void test_table(void)
+{
+    int count;
+    const schema_key *all = schema_keys(&count);
+    CHECK(count > 0);
+    nacre_material *m = nacre_material_create_default(2);
+    if (!m) return;
+    for (int g = 0; g < SCHEMA_GROUP_COUNT; g++) {
+        int n;
+        const schema_key *k = schema_group_keys((schema_group)g, &n);
+        CHECK_MSG(n > 0 && n <= JSON_MAX_KEYS, "group %d has %d keys", g, n);
+        for (int i = 0; i < n; i++, k++) {
+            CHECK_MSG(schema_find((schema_group)g, k->key) == k, "\"%s\" twice in group %d", k->key, g);
+            CHECK(k->field && k->doc && k >= all && k < all + count);
+            void *base = g == SCHEMA_LAYER ? (void *)&m->layers[1] : (void *)m;
+            const void *f = schema_field_c(k, base);
+            double lo = k->lo, hi = k->hi, metres = schema_unit_metres(schema_unit_index(m->units));
+            switch (k->type) {
+            case SCHEMA_INT:
+                CHECK_MSG(*(const int *)f == (int)k->def[0], "%s default", k->key);
+                break;
+            case SCHEMA_NUMBER:
+            case SCHEMA_OPACITY:
+                CHECK_MSG(k->def[0] >= lo && k->def[0] <= hi, "%s default outside its range", k->key);
+                CHECK_MSG(*(const float *)f == schema_to_stored(k, k->def[0], metres), "%s default", k->key);
+                break;
+            case SCHEMA_GREY_RGB:
+            case SCHEMA_RGB:
+            case SCHEMA_COLOUR_MAP:
+                for (int c = 0; c < 3; c++) {
+                    CHECK_MSG(k->def[c] >= lo && k->def[c] <= hi, "%s default outside its range", k->key);
+                    CHECK_MSG(((const float *)f)[c] == schema_to_stored(k, k->def[c], metres), "%s default", k->key);
+                }
+                break;
+            case SCHEMA_BOOL: CHECK_MSG(*(const bool *)f == (k->def[0] != 0), "%s default", k->key); break;
+            case SCHEMA_LIGHTING: CHECK((int)m->lighting == (int)k->def[0]); break;
+            case SCHEMA_UNITS:
+                CHECK(!strcmp(m->units, k->names[(int)k->def[0]]) && m->unit_m == (float)k->metres[(int)k->def[0]]);
+                break;
+            default: break;
+            }
+        }
+    }
+    nacre_material_destroy(m);
+}
+
+static void expect_invalid_(nacre_material *m, const char *part, int line)
+{
+    nacre_error err = {0};
+    nacre_result r = nacre_material_validate(m, &err);
+    CHECK_MSG(r == NACRE_ERROR_INVALID_ARGUMENT, "line %d: validated (%d)", line, (int)r);
+    CHECK_MSG(!strncmp(err.message, "material: ", 10) && strstr(err.message, part), "line %d: \"%s\" lacks \"%s\"",
+              line, err.message, part);
+}
+#define EXPECT_INVALID(m, part) expect_invalid_((m), (part), __LINE__)
+
+static bool valid(const nacre_material *m) { return nacre_material_validate(m, NULL) == NACRE_OK; }
+
+/* Every float the table ranges, at its edges and one float past them, through the API. */
+static void test_validate_ranges(void)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    if (!m) return;
+    CHECK(valid(m));
+    for (int g = 0; g < SCHEMA_GROUP_COUNT; g++) {
+        int n;
+        const schema_key *k = schema_group_keys((schema_group)g, &n);
+        for (int i = 0; i < n; i++, k++) {
+            int comps = k->type == SCHEMA_GREY_RGB || k->type == SCHEMA_RGB || k->type == SCHEMA_COLOUR_MAP ? 3
+                        : k->type == SCHEMA_NUMBER || k->type == SCHEMA_OPACITY                               ? 1
+                                                                                                               : 0;
+            for (int c = 0; c < comps; c++) {
+                /* Layer 1: layer 0's depth must be 0. */
+                float *f = (float *)schema_field(k, g == SCHEMA_LAYER ? (void *)&m->layers[1] : (void *)m) + c;
+                double metres = schema_unit_metres(schema_unit_index(m->units));
+                float keep = *f, lo = schema_to_stored(k, k->lo, metres), hi = schema_to_stored(k, k->hi, metres);
+                char part[128];
+                snprintf(part, sizeof part, "%s%s%s", g == SCHEMA_SPECULAR ? "specular " : "", k->key,
+                         strcmp(k->key, k->field) || comps == 3 ? " (" : " is");
+                *f = lo;
+                CHECK_MSG(valid(m), "%s at its lowest, %g", k->key, lo);
+                *f = hi;
+                CHECK_MSG(valid(m), "%s at its highest, %g", k->key, hi);
+                *f = nextafterf(hi, INFINITY);
+                EXPECT_INVALID(m, part);
+                EXPECT_INVALID(m, k->field);
+                *f = nextafterf(lo, -INFINITY);
+                EXPECT_INVALID(m, part);
+                *f = NAN;
+                EXPECT_INVALID(m, part);
+                *f = keep;
+            }
+        }
+    }
+    CHECK(valid(m));
+    nacre_material_destroy(m);
+}
+
+/* Choices, counts, units and sources; the light-map size's API range. */
+static void test_validate_rules(void)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    if (!m) return;
+    static const int taps[] = {1, 4, 8, 12, 16, 32, 64};
+    for (int i = 0; i < 7; i++) {
+        m->taps = taps[i];
+        CHECK(valid(m));
+    }
+    m->taps = 3;
+    EXPECT_INVALID(m, "taps is 3; it must be one of 1, 4, 8, 12, 16, 32, 64");
+    m->taps = 12;
+    /* Any light-map size from 1 through the API (the device's limit is the renderer's). */
+    for (int s = 1; s <= 5000; s += 111) {
+        m->lightmap_size = s;
+        CHECK_MSG(valid(m), "lightmap_size %d", s);
+    }
+    m->lightmap_size = 0;
+    EXPECT_INVALID(m, "lightmap_size is 0; it must be at least 1 (in files a power of two in [16, 4096])");
+    m->lightmap_size = 512;
+    m->lighting = NACRE_LIGHTING_COUNT;
+    EXPECT_INVALID(m, "lighting mode 3 is not one of 0..2 (lightmap, normal-taps, blurred-normal)");
+    m->lighting = NACRE_LIGHTING_LIGHTMAP;
+    m->version = 2;
+    EXPECT_INVALID(m, "version is 2; this build reads version 1");
+    m->version = 1;
+
+    /* Units: a known name whose metres unit_m holds; lengths limited in that unit. */
+    free(m->units);
+    m->units = strdup("km");
+    EXPECT_INVALID(m, "units is \"km\"; it must be one of \"m\", \"cm\", \"mm\", \"um\"");
+    free(m->units);
+    m->units = NULL;
+    EXPECT_INVALID(m, "units is NULL");
+    m->units = strdup("um");
+    EXPECT_INVALID(m, "unit_m is 0.001, but units \"um\" is 1e-06 m");
+    m->unit_m = 1e-6f;
+    CHECK(valid(m));
+    m->layers[1].depth_m = 1.0f; /* 1e6 um */
+    CHECK(valid(m));
+    m->layers[1].depth_m = 1.001f;
+    EXPECT_INVALID(m, "layer 1 depth (depth_m) is 1.001 m, outside [0, 1] m ([0, 1000000] um)");
+    m->layers[1].depth_m = 0.001f;
+    m->layers[0].depth_m = 0.001f;
+    EXPECT_INVALID(m, "layer 0 is the outer surface; its depth_m must be 0, got 0.001");
+    m->layers[0].depth_m = 0;
+
+    /* Sources and their paths. */
+    m->layers[1].base_source = NACRE_SOURCE_MAP;
+    EXPECT_INVALID(m, "layer 1 base is a map without a base_path");
+    m->layers[1].base_source = NACRE_SOURCE_BASE_ALPHA;
+    EXPECT_INVALID(m, "layer 1 base_source 2 is not a constant or a map");
+    m->layers[1].base_source = NACRE_SOURCE_CONSTANT;
+    m->layers[1].opacity_source = NACRE_SOURCE_BASE_ALPHA;
+    EXPECT_INVALID(m, "layer 1 opacity is the base's alpha, but base is not a map");
+    m->layers[1].opacity_source = NACRE_SOURCE_MAP;
+    EXPECT_INVALID(m, "layer 1 opacity is a map without an opacity_path");
+    m->layers[1].opacity_source = (nacre_source)7;
+    EXPECT_INVALID(m, "layer 1 opacity_source 7 is not one of 0..2");
+    m->layers[1].opacity_source = NACRE_SOURCE_CONSTANT;
+    CHECK(valid(m));
+
+    m->layer_count = 0;
+    EXPECT_INVALID(m, "layer_count is 0; it must be in [1, 64]");
+    m->layer_count = NACRE_MAX_LAYERS + 1;
+    EXPECT_INVALID(m, "layer_count is 65; it must be in [1, 64]");
+    m->layer_count = 2;
+    CHECK(valid(m));
+    nacre_error err = {0};
+    CHECK(nacre_material_validate(NULL, &err) == NACRE_ERROR_INVALID_ARGUMENT);
+    nacre_material_destroy(m);
+}
+
+/* The longest lengths in every unit parse, and the parsed material validates at that edge. */
+static void test_length_limits(void)
+{
+    static const char *units[] = {"m", "cm", "mm", "um"};
+    for (int i = 0; i < 4; i++) {
+        char text[256];
+        snprintf(text, sizeof text,
+                 "{\"nacre\": 1, \"units\": \"%s\", \"view_falloff\": 1000000,"
+                 " \"layers\": [{}, {\"depth\": 1000000}, {\"depth\": 999999.99999}]}",
+                 units[i]);
+        nacre_material *m = PARSE_OK(text);
+        if (m) CHECK(valid(m));
+        nacre_material_destroy(m);
+    }
+}
+
 /* The complete example in docs/materials.md parses, and its summary is the one printed there. */
 static void test_doc_example(void)
 {
@@ -905,5 +1098,9 @@ int main(void)
     test_schema_errors();
     test_file_errors();
     test_doc_example();
+    test_table();
+    test_validate_ranges();
+    test_validate_rules();
+    test_length_limits();
     return nt_finish("test_material");
 }

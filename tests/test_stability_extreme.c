@@ -71,6 +71,8 @@ static char base_png[2048], bump_png[2048], check_png[2048];
 static nacre_material *textured(double depth, double backing_depth)
 {
     nacre_material *m = nacre_material_create_default(3);
+    /* In metres: a length may be 1e6 of the material's unit, and these reach 1e4 m. */
+    free(m->units), m->units = rt_strdup("m"), m->unit_m = 1.0f;
     m->lightmap_size = 64;
     m->specular_strength = 0.5f;
     nacre_layer *l = m->layers;

@@ -288,54 +288,21 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_error *err)
     return NACRE_OK;
 }
 
-/* A material must hold what the file format allows (docs/materials.md) before any of it reaches
- * the shaders: materials built or edited in memory get the checks parsed ones had, since a NaN,
- * an infinity or a negative depth turns whole images into NaN and a light-map size of 0 crashes
- * the driver. The light-map size alone is wider than in files: 1 to the device's image limit. */
-static bool in_range(double v, double lo, double hi) { return v >= lo && v <= hi; } /* false for NaN */
-
-static nacre_result bad_field(nacre_error *err, int layer, const char *field, double v, double lo, double hi)
-{
-    char where[24] = "";
-    if (layer >= 0) snprintf(where, sizeof where, "layer %d ", layer);
-    return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: %s%s is %g, outside [%g, %g]", where, field, v, lo,
-                     hi);
-}
-
-#define NACRE_FIELD(v, lo, hi, layer, name) \
-    do { if (!in_range((v), (lo), (hi))) return bad_field(err, (layer), (name), (v), (lo), (hi)); } while (0)
-
+/* A material must hold what the file format allows (nacre_material_validate) before any of it
+ * reaches the shaders: materials built or edited in memory get the checks parsed ones had, since a
+ * NaN, an infinity or a negative depth turns whole images into NaN and a light-map size of 0
+ * crashes the driver. The light-map size alone may go past the file's limit, up to what this
+ * device can make: a device capability, not a material range. */
 static nacre_result check_material(const nacre_context *ctx, const nacre_material *m, nacre_error *err)
 {
-    if ((unsigned)m->lighting >= NACRE_LIGHTING_COUNT)
-        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: lighting mode %d is not one of 0..%d",
-                         (int)m->lighting, NACRE_LIGHTING_COUNT - 1);
-    static const int taps[] = {1, 4, 8, 12, 16, 32, 64};
-    bool taps_ok = false;
-    for (size_t i = 0; i < NACRE_ARRAY_LEN(taps); ++i) taps_ok = taps_ok || m->taps == taps[i];
-    if (!taps_ok)
-        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: taps is %d; it must be 1, 4, 8, 12, 16, 32 or 64",
-                         m->taps);
-    NACRE_FIELD(m->lightmap_size, 1, ctx->props.limits.maxImageDimension2D, -1, "lightmap_size");
-    NACRE_FIELD(m->specular_strength, 0, 1000, -1, "specular strength");
-    NACRE_FIELD(m->specular_power, 1, 10000, -1, "specular power");
-    NACRE_FIELD(m->view_falloff_m, 0, 1e6, -1, "view_falloff_m");
-    NACRE_FIELD(m->blur_per_depth, 0, 1000, -1, "blur_per_depth");
-    for (int c = 0; c < 3; ++c) NACRE_FIELD(m->ambient[c], 0, 1000, -1, "ambient");
-    for (int k = 0; k < m->layer_count; ++k) {
-        const nacre_layer *l = &m->layers[k];
-        for (int c = 0; c < 3; ++c) {
-            NACRE_FIELD(l->base_color[c], 0, 1, k, "base_color");
-            NACRE_FIELD(l->tint[c], 0, 1, k, "tint");
-        }
-        NACRE_FIELD(l->opacity, 0, 1, k, "opacity");
-        NACRE_FIELD(l->normal_strength, 0, 10, k, "normal_strength");
-        NACRE_FIELD(l->depth_m, 0, 1e6, k, "depth_m");
-        NACRE_FIELD(l->blur, 0, 1000, k, "blur");
-    }
+    nacre_result r = nacre_material_validate(m, err);
+    if (r != NACRE_OK) return r;
+    uint32_t limit = ctx->props.limits.maxImageDimension2D;
+    if ((uint32_t)m->lightmap_size > limit)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: lightmap_size is %d, more than this device's limit of %u",
+                         m->lightmap_size, limit);
     return NACRE_OK;
 }
-#undef NACRE_FIELD
 
 nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc *desc, nacre_renderer **out,
                                    nacre_error *err)

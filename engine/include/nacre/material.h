@@ -6,8 +6,9 @@
  * file and checks each texture can be opened. Every failure is reported as
  * "file:line:col: message" in the nacre_error the caller passes.
  *
- * Lengths (depths, view falloff depth) are stored here in metres, converted from the file's unit.
- * Meshes are in metres too (glTF's unit; the built-in meshes are about 0.1 m across).
+ * Lengths (depths, view falloff depth) are stored here in metres, converted from the file's unit;
+ * their limit (1e6) is in that unit. Meshes are in metres too (glTF's unit; the built-in meshes
+ * are about 0.1 m across).
  */
 #ifndef NACRE_MATERIAL_H
 #define NACRE_MATERIAL_H
@@ -70,7 +71,8 @@ typedef struct nacre_material {
     char *name;                  /* "name" key, else the file's base name */
     int version;                 /* format version, 1 */
     nacre_lighting lighting;
-    int lightmap_size;           /* texels per side, power of two 16..4096; default 512 */
+    int lightmap_size;           /* texels per side; files: a power of two 16..4096, the API: 1 to
+                                  * the device's limit; default 512 */
     int taps;                    /* Poisson taps: 1, 4, 8, 12, 16, 32 or 64; default 12 */
     char *units;                 /* "m", "cm", "mm" or "um"; default "mm" */
     float unit_m;                /* metres per unit */
@@ -84,7 +86,8 @@ typedef struct nacre_material {
     nacre_layer layers[NACRE_MAX_LAYERS];
 } nacre_material;
 
-/* Parse and validate a material file. On failure *out is NULL and err holds file:line:col. */
+/* Parse and validate a material file. On failure *out is NULL and err holds file:line:col. The
+ * result passes nacre_material_validate. */
 nacre_result nacre_material_load(const char *path, nacre_material **out, nacre_error *err);
 /* Same, from memory; `name` is used in messages and base_dir resolves texture paths. */
 nacre_result nacre_material_parse(const char *text, size_t len, const char *name,
@@ -92,6 +95,17 @@ nacre_result nacre_material_parse(const char *text, size_t len, const char *name
 /* A material with `layers` constant layers, filled with defaults; for tests and generators. */
 nacre_material *nacre_material_create_default(int layers);
 void nacre_material_destroy(nacre_material *m);
+
+/* Checks a material in memory against the key table of docs/materials.md, so materials built or
+ * edited through the API hold what a file may: every range of the file format in the stored
+ * space (colours linear; a length at most the file's limit in the material's own units, so
+ * 1e6 mm or 1e6 m), layer 0's depth 0, the choices (lighting, taps, units with a matching
+ * unit_m), layer_count 1..NACRE_MAX_LAYERS, and map sources with their paths ("base.a" needs a
+ * base map). One range is wider than in files: lightmap_size may be any size from 1 (files: a
+ * power of two in [16, 4096]); nacre_renderer_create also holds it to the device's limit.
+ * Textures are not opened. NACRE_ERROR_INVALID_ARGUMENT with "material: ..." naming the key and
+ * the member (e.g. "layer 1 depth (depth_m)") when a value is outside. */
+nacre_result nacre_material_validate(const nacre_material *m, nacre_error *err);
 
 /* Total depth of the stack (sum of layer depths), metres. */
 double nacre_material_total_depth(const nacre_material *m);
