@@ -1,8 +1,9 @@
-/* The viewer's "save as": a nacre_material written as a material file (tools/view/material_write.c)
- * must be accepted by the parser (what `nacre check` runs) and reproduce every field exactly:
- * the sample materials unchanged, and a material after panel-like edits (values, modes, a layer
- * added, a map removed), saved into another directory so texture paths are rewritten. Also the
- * relative-path helper and the atomic write. */
+/* The viewer's "save as", nacre_material_write (engine/src/material_write.c): a nacre_material
+ * written as a material file must be accepted by the parser (what `nacre check` runs) and
+ * reproduce every field exactly: the sample materials unchanged, and a material after panel-like
+ * edits (values, modes, a layer added, a map removed), saved into another directory so texture
+ * paths are rewritten. Materials that do not validate, or that a file cannot hold, are not
+ * written. Also the relative-path helper and the atomic write. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <dirent.h>
 #include <math.h>
@@ -12,7 +13,7 @@
 #include <sys/stat.h>
 
 #include "testlib.h"
-#include "view.h"
+#include "nacre/material.h"
 
 static char scratch[2048];
 
@@ -73,7 +74,7 @@ static bool materials_equal(const nacre_material *a, const nacre_material *b, ch
 static void round_trip(const nacre_material *m, const char *path, const char *what)
 {
     nacre_error err = {0};
-    nacre_result r = view_material_save(m, path, &err);
+    nacre_result r = nacre_material_write(m, path, &err);
     CHECK_MSG(r == NACRE_OK, "%s: save: %s", what, err.message);
     if (r != NACRE_OK) return;
     nacre_material *back = NULL;
@@ -187,7 +188,7 @@ static void test_edits(void)
     m->layers[2].base_color[0] = 1.0f;
     round_trip(m, dst, "micrometres");
     nacre_material *copy = NULL;
-    CHECK(view_material_copy(m, ".", "copy", &copy, &err) == NACRE_OK);
+    CHECK(nacre_material_copy(m, ".", "copy", &copy, &err) == NACRE_OK);
     char why[256] = "";
     if (copy) {
         CHECK_MSG(materials_equal(m, copy, why, sizeof why), "copy: %s", why);
@@ -197,7 +198,7 @@ static void test_edits(void)
     /* Failed writes report the path and leave nothing behind. */
     char bad[4200];
     snprintf(bad, sizeof bad, "%s/no/such/dir/x.json", scratch);
-    CHECK(view_material_save(m, bad, &err) == NACRE_ERROR_IO);
+    CHECK(nacre_material_write(m, bad, &err) == NACRE_ERROR_IO);
     CHECK_STR_CONTAINS(err.message, "no/such/dir/x.json");
     /* An invalid material (a missing texture, as a panel edit can make) is not written. */
     char gone[4200];
@@ -205,7 +206,7 @@ static void test_edits(void)
     remove(gone);
     free(m->layers[0].base_path);
     m->layers[0].base_path = strdup("/no/such/texture.png");
-    CHECK(view_material_save(m, gone, &err) == NACRE_ERROR_PARSE);
+    CHECK(nacre_material_write(m, gone, &err) == NACRE_ERROR_PARSE);
     CHECK_STR_CONTAINS(err.message, "not saved");
     CHECK_STR_CONTAINS(err.message, "cannot read texture");
     struct stat st;
@@ -228,6 +229,53 @@ static void test_default(void)
     nacre_material_destroy(m);
 }
 
+/* Materials the file format cannot hold are refused, naming the field, and nothing is written. */
+static void refused(nacre_material *m, nacre_result want, const char *part, const char *what)
+{
+    char dst[4200];
+    snprintf(dst, sizeof dst, "%s/refused.json", scratch);
+    remove(dst);
+    nacre_error err = {0};
+    nacre_result r = nacre_material_write(m, dst, &err);
+    CHECK_MSG(r == want, "%s: result %d, want %d (%s)", what, (int)r, (int)want, err.message);
+    CHECK_MSG(strstr(err.message, "not saved") && strstr(err.message, part), "%s: \"%s\" lacks \"%s\"", what,
+              err.message, part);
+    struct stat st;
+    CHECK_MSG(stat(dst, &st) != 0, "%s: written anyway", what);
+    nacre_material *copy = NULL;
+    CHECK_MSG(nacre_material_copy(m, scratch, "copy", &copy, &err) == want && !copy, "%s: copied", what);
+    CHECK(!tmp_left(scratch));
+    nacre_material_destroy(m);
+}
+
+static void test_refused(void)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    m->layers[0].opacity = 1.5f;
+    refused(m, NACRE_ERROR_INVALID_ARGUMENT, "layer 0 opacity", "opacity 1.5");
+    m = nacre_material_create_default(2);
+    m->ambient[1] = NAN;
+    refused(m, NACRE_ERROR_INVALID_ARGUMENT, "ambient (ambient[1])", "ambient NaN");
+    /* 1e6 file units is the longest length: 1000 m in millimetres. */
+    m = nacre_material_create_default(2);
+    m->layers[1].depth_m = 1001.0f;
+    refused(m, NACRE_ERROR_INVALID_ARGUMENT, "layer 1 depth (depth_m)", "depth 1001 m in mm");
+    m = nacre_material_create_default(2);
+    m->layers[0].depth_m = 0.001f;
+    refused(m, NACRE_ERROR_INVALID_ARGUMENT, "layer 0 is the outer surface", "layer 0 depth");
+    /* Valid through the API, but a file needs a power of two from 16. */
+    m = nacre_material_create_default(1);
+    m->lightmap_size = 100;
+    refused(m, NACRE_ERROR_PARSE, "\"lightmap_size\" must be a power of two in [16, 4096], got 100", "lightmap 100");
+
+    nacre_error err = {0};
+    CHECK(nacre_material_write(NULL, "x.json", &err) == NACRE_ERROR_INVALID_ARGUMENT);
+    m = nacre_material_create_default(1);
+    CHECK(nacre_material_write(m, "", &err) == NACRE_ERROR_INVALID_ARGUMENT);
+    CHECK(nacre_material_copy(m, ".", "copy", NULL, &err) == NACRE_ERROR_INVALID_ARGUMENT);
+    nacre_material_destroy(m);
+}
+
 static void test_relative(void)
 {
     char a[4096], b[4200], c[4096], file[4300];
@@ -247,22 +295,22 @@ static void test_relative(void)
     free(rfile);
     cases[3].want = abs_file + 1; /* from the root: relative, without the leading slash */
     for (int i = 0; i < 4; ++i) {
-        char *r = view_relative_path(file, cases[i].dir);
+        char *r = nacre_material_relative_path(file, cases[i].dir);
         CHECK_MSG(r && !strcmp(r, cases[i].want), "relative(%s, %s) = %s, wanted %s", file, cases[i].dir, r ? r : "NULL",
                   cases[i].want);
         free(r);
     }
     /* Only the root in common: absolute. */
-    char *r = view_relative_path(file, "/proc");
+    char *r = nacre_material_relative_path(file, "/proc");
     CHECK_MSG(r && !strcmp(r, abs_file), "relative(%s, /proc) = %s", file, r ? r : "NULL");
     free(r);
-    r = view_relative_path("/", "/");
+    r = nacre_material_relative_path("/", "/");
     CHECK(r && !strcmp(r, ""));
     free(r);
-    char *d = view_dirname("a/b.json");
+    char *d = nacre_material_dir("a/b.json");
     CHECK(d && !strcmp(d, "a"));
     free(d);
-    d = view_dirname("b.json");
+    d = nacre_material_dir("b.json");
     CHECK(d && !strcmp(d, "."));
     free(d);
 }
@@ -277,6 +325,7 @@ int main(void)
     test_samples();
     test_edits();
     test_default();
+    test_refused();
     test_relative();
     return nt_finish("view_save");
 }

@@ -7,11 +7,11 @@ if(NOT GLFW3_FOUND OR NOT IMGUI_FOUND)
   return()
 endif()
 
-# The C parts are one static library so tests can link the material writer alone.
-add_library(nacre_view_core STATIC view/material_write.c)
-target_link_libraries(nacre_view_core PUBLIC nacre_core m)
-target_include_directories(nacre_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view ${Vulkan_INCLUDE_DIRS})
-target_compile_options(nacre_view_core PRIVATE ${NACRE_WARNINGS})
+# What the viewer's C parts share with their tests: the headers and nacre_core (whose
+# nacre_material_write is the viewer's "save as").
+add_library(nacre_view_core INTERFACE)
+target_link_libraries(nacre_view_core INTERFACE nacre_core m)
+target_include_directories(nacre_view_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/view ${Vulkan_INCLUDE_DIRS})
 
 # The ImGui island: the only C++ of the viewer.
 add_library(nacre_imgui_wrap STATIC view/imgui_wrap.cpp)

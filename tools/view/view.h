@@ -157,22 +157,14 @@ void view_watch_set(view_watch *w, const char *material_path, const nacre_materi
 bool view_watch_poll(view_watch *w);
 void view_watch_free(view_watch *w);
 
-/* ---- material files (material_write.c) ---------------------------------------------- */
-/* The material as a file in the format of docs/materials.md. Texture paths are written relative
- * to `dir` when they can be (else absolute). Returns a malloc'd string, NULL on out of memory. */
-char *view_material_to_json(const nacre_material *m, const char *dir, const char *comment);
-/* Writes it to `path` atomically (temp file in the same directory, then rename), after checking
- * that the parser accepts the text (else nothing is written and err says why). */
-nacre_result view_material_save(const nacre_material *m, const char *path, nacre_error *err);
-/* A deep copy, through the same JSON and the engine's own parser, so it is validated exactly as a
- * file would be; `dir` resolves its texture paths. Errors name `name`. */
-nacre_result view_material_copy(const nacre_material *m, const char *dir, const char *name,
-                                nacre_material **out, nacre_error *err);
-/* The directory of `path` ("." when it has none); malloc'd. */
-char *view_dirname(const char *path);
-/* `path` relative to directory `dir` if both resolve and share more than the root, else `path`
- * made absolute, else `path` as given. */
-char *view_relative_path(const char *path, const char *dir);
+/* ---- material files ------------------------------------------------------------------ */
+/* Written, copied and their paths by the engine (nacre/material.h): save as is
+ * nacre_material_write, the drawn copy nacre_material_copy. */
+static inline char *view_dirname(const char *path) { return nacre_material_dir(path); }
+static inline char *view_relative_path(const char *path, const char *dir)
+{
+    return nacre_material_relative_path(path, dir);
+}
 
 /* ---- the beating heart (pulse.c) ---------------------------------------------------- */
 /* Scale factor of a gentle lub-dub at about 66 beats a minute, t in seconds. */

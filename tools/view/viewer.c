@@ -130,8 +130,8 @@ void view_material_changed(view_state *v)
 /* What is drawn: the edit with the display-only solo/hide applied (never saved). */
 static nacre_result shown_material(view_state *v, nacre_material **out, nacre_error *err)
 {
-    nacre_result r = view_material_copy(v->edit, v->material_dir, v->want_origin == VIEW_FROM_PANEL ? PANEL_NAME : v->material_path,
-                                        out, err);
+    nacre_result r = nacre_material_copy(v->edit, v->material_dir, v->want_origin == VIEW_FROM_PANEL ? PANEL_NAME : v->material_path,
+                                         out, err);
     if (r != NACRE_OK) return r;
     nacre_material *m = *out;
     for (int k = 0; k < m->layer_count; ++k) {
@@ -194,7 +194,7 @@ bool view_save_as(view_state *v, const char *path)
         set_message(v, "save as: no file name");
         return false;
     }
-    if (view_material_save(v->edit, path, &err) != NACRE_OK) {
+    if (nacre_material_write(v->edit, path, &err) != NACRE_OK) {
         set_message(v, "save as failed: %s", err.message);
         fprintf(stderr, "nacre: view: %s\n", v->message);
         return false;

@@ -107,6 +107,23 @@ void nacre_material_destroy(nacre_material *m);
  * the member (e.g. "layer 1 depth (depth_m)") when a value is outside. */
 nacre_result nacre_material_validate(const nacre_material *m, nacre_error *err);
 
+/* Writes m as a material file at `path`, replacing it atomically (a temporary file beside it,
+ * renamed over it). Texture paths are written relative to the file's directory where they can
+ * be. Only a material that validates is written, and only when the parser reads the text back
+ * (textures opened) equal to m; else nothing is written and err says "PATH: not saved, ...".
+ * NACRE_ERROR_IO when the file cannot be written. */
+nacre_result nacre_material_write(const nacre_material *m, const char *path, nacre_error *err);
+/* A deep copy through the file format: m as nacre_material_write would write it into directory
+ * `dir`, parsed back (errors naming `name`, textures resolved against `dir`), so it is checked as
+ * a file would be; the copy keeps m->path. */
+nacre_result nacre_material_copy(const nacre_material *m, const char *dir, const char *name,
+                                 nacre_material **out, nacre_error *err);
+/* Paths as material files hold them: the directory of `path` ("." when it has none), and `path`
+ * relative to directory `dir` when both resolve and share more than the root, else made
+ * absolute, else as given. Both malloc'd; NULL when out of memory. */
+char *nacre_material_dir(const char *path);
+char *nacre_material_relative_path(const char *path, const char *dir);
+
 /* Total depth of the stack (sum of layer depths), metres. */
 double nacre_material_total_depth(const nacre_material *m);
 const char *nacre_lighting_name(nacre_lighting l);
