@@ -1,2 +1,4 @@
 # Material-file parser: valid files, every error class at its exact file:line:col.
 nacre_add_test(NAME test_material SOURCES test_material.c CPU)
+# docs/materials.md lists exactly the key table's keys, types, defaults, ranges and units.
+nacre_add_test(NAME test_material_docs SOURCES test_material_docs.c CPU)
