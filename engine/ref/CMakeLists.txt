@@ -3,7 +3,7 @@
 add_library(nacre_ref STATIC ref.c ref_tex.c ref_bvh.c ref_disc.c ref_pool.c ref_shade.c ref_lightmap.c)
 target_include_directories(nacre_ref
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/engine/io
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/engine/io
           ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(nacre_ref PUBLIC nacre_core Threads::Threads m)
 target_compile_options(nacre_ref PRIVATE ${NACRE_WARNINGS})

@@ -12,7 +12,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "../cli.h"
+#include "cli/cli.h"
 #include "imgui_wrap.h"
 #include "view.h"
 

@@ -1,7 +1,7 @@
 # nacre ref and nacre bench (issue 3); built when the reference library (engine/ref) is.
 if(TARGET nacre_ref)
-  target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli_ref.c ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.c
-    ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_opts.c ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_report.c
+  target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_ref.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench.c
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_opts.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_report.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/analysis.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/csv.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/family.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/fetches.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/measure.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/metrics.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/output.c

@@ -19,7 +19,7 @@ target_link_libraries(nacre_imgui_wrap PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3
 target_compile_options(nacre_imgui_wrap PRIVATE ${NACRE_WARNINGS})
 
 target_sources(nacre_cli PRIVATE
-  cli_view.c
+  cli/cli_view.c
   view/viewer.c
   view/window.c
   view/swapchain.c
