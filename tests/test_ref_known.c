@@ -14,7 +14,8 @@
 #include <string.h>
 
 #include "nacre/ref.h"
-#include "ref_internal.h"
+#include "ref_disc.h"
+#include "ref_tex.h"
 #include "testlib.h"
 
 #define KNOWN_TOL 1e-6

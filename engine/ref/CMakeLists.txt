@@ -1,6 +1,7 @@
 # The converged CPU reference renderer (nacre/ref.h): C11 and pthreads on top of nacre_core, no
 # Vulkan, so CPU-only tests and tools can link it alone.
-add_library(nacre_ref STATIC ref.c ref_tex.c ref_bvh.c ref_disc.c ref_pool.c ref_shade.c ref_lightmap.c)
+add_library(nacre_ref STATIC ref.c ref_tex.c ref_bvh.c ref_disc.c ref_pool.c ref_light.c ref_pixel.c ref_lightmap_data.c
+            ref_lightmap.c ref_shade.c)
 target_include_directories(nacre_ref
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/engine/io

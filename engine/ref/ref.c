@@ -28,11 +28,15 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "error.h"
-#include "ref_internal.h"
+#include "nacre/util.h"
+#include "ref_lightmap.h"
+#include "ref_pixel.h"
+#include "ref_pool.h"
+#include "ref_scene.h"
+#include "ref_shade.h"
 
 #define DEFAULT_SIZE 512
 #define DEFAULT_TOLERANCE 1e-4
@@ -42,13 +46,6 @@
 
 /* Units of progress per pixel and layer (a disc mean's worth of samples, roughly). */
 #define PIXEL_LAYER_UNITS 200
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 /* Inverse of a column-major 4x4 by Gauss-Jordan elimination with partial pivoting. */
 static bool invert4(const float *mf, double inv[16])
@@ -173,10 +170,10 @@ static void shade_row(void *vctx, int y, int thread)
         if (px.hit)
             for (int k = 0; k < sc->L; ++k) {
                 if (k > 0) ref_pixel_enter(sc, &px, k);
-                ref_pixel_layer(sc, &px, k, NULL, &c->cnts[thread]);
+                ref_shade_layer(sc, &px, k, NULL, &c->cnts[thread]);
                 ref_pixel_bend(sc, &px, k);
             }
-        ref_pixel_finish(sc, &px, c->out + 4 * ((size_t)y * sc->width + x));
+        ref_shade_finish(sc, &px, c->out + 4 * ((size_t)y * sc->width + x));
     }
 }
 
@@ -189,7 +186,7 @@ static void init_row(void *vctx, int y, int thread)
         ref_pixel *px = &c->px[(size_t)y * sc->width + x];
         ref_pixel_init(sc, x, y, px);
         if (!px->hit) continue;
-        ref_pixel_layer(sc, px, 0, NULL, &c->cnts[thread]);
+        ref_shade_layer(sc, px, 0, NULL, &c->cnts[thread]);
         ref_pixel_bend(sc, px, 0);
     }
 }
@@ -202,7 +199,7 @@ static void layer_row(void *vctx, int y, int thread)
         ref_pixel *px = &c->px[(size_t)y * sc->width + x];
         if (!px->hit) continue;
         ref_pixel_enter(sc, px, c->k);
-        ref_pixel_layer(sc, px, c->k, c->lm, &c->cnts[thread]);
+        ref_shade_layer(sc, px, c->k, c->lm, &c->cnts[thread]);
         ref_pixel_bend(sc, px, c->k);
     }
 }
@@ -214,7 +211,7 @@ static void finish_row(void *vctx, int y, int thread)
     const ref_scene *sc = c->sc;
     for (int x = 0; x < sc->width; ++x) {
         size_t i = (size_t)y * sc->width + x;
-        ref_pixel_finish(sc, &c->px[i], c->out + 4 * i);
+        ref_shade_finish(sc, &c->px[i], c->out + 4 * i);
     }
 }
 
@@ -255,7 +252,7 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
         if (mesh->indices[i] >= mesh->vertex_count)
             return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\": index %u out of range", mesh->name ? mesh->name : "?", i);
 
-    const double t0 = now_s();
+    const double t0 = nacre_now_ms();
     ref_scene *sc = calloc(1, sizeof *sc);
     ref_counters *cnts = calloc((size_t)threads, sizeof *cnts);
     ref_pixel *px = NULL;
@@ -345,7 +342,7 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
             s->disc_samples += cnts[t].samples;
             s->unconverged += cnts[t].unconverged;
         }
-        s->seconds = now_s() - t0;
+        s->seconds = (nacre_now_ms() - t0) / 1e3;
     }
     goto done;
 cancelled:

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "error.h"
-#include "ref_internal.h"
+#include "ref_bvh.h"
 
 #define LEAF_MAX 4
 #define STACK_MAX 128

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 
 #include "error.h"
-#include "ref_internal.h"
+#include "ref_disc.h"
 
 static const double PI = 3.14159265358979323846;
 

@@ -15,21 +15,11 @@
 #include <string.h>
 
 #include "error.h"
-#include "ref_internal.h"
+#include "ref_lightmap.h"
+#include "ref_math.h"
+#include "ref_pixel.h"
 
 static const double Z[3] = {0, 0, 1};
-
-void ref_lightmap_free(ref_lightmaps *lm)
-{
-    free(lm->cov);
-    free(lm->stretch);
-    free(lm->prev);
-    free(lm->cur);
-    free((void *)lm->need);
-    memset(lm, 0, sizeof *lm);
-}
-
-static double safe_density(double d) { return d > 1e-9 ? d : 1e-9; }
 
 /* ---- outer light map ---------------------------------------------------------------------- */
 
@@ -260,39 +250,9 @@ done:
     return res;
 }
 
-/* ---- sampling ----------------------------------------------------------------------------- */
+/* ---- which texels are needed ------------------------------------------------------------- */
 
 static int clampi(int v, int lo, int hi) { return v < lo ? lo : v > hi ? hi : v; }
-
-/* Bilinear clamp-to-edge read of a light map (rgb) and the coverage. */
-static void sample(const ref_lightmaps *lm, const double *map, double u, double v, double rgb[3], double *cov)
-{
-    const int S = lm->S;
-    double x = u * S - 0.5, y = v * S - 0.5;
-    /* Clamp to edge: beyond [-1, S] every read is the edge texel anyway (NaN reads a corner). */
-    x = x >= -1 ? (x <= S ? x : S) : -1;
-    y = y >= -1 ? (y <= S ? y : S) : -1;
-    int fx = (int)(x + 1) - 1, fy = (int)(y + 1) - 1; /* floor, as x + 1 >= 0 */
-    double ax = x - fx, ay = y - fy;
-    int x0 = fx < 0 ? 0 : fx, x1 = fx + 1 > S - 1 ? S - 1 : fx + 1;
-    int y0 = fy < 0 ? 0 : fy, y1 = fy + 1 > S - 1 ? S - 1 : fy + 1;
-    if (x0 > S - 1) x0 = S - 1;
-    if (y0 > S - 1) y0 = S - 1;
-    size_t i00 = (size_t)y0 * S + x0, i10 = (size_t)y0 * S + x1, i01 = (size_t)y1 * S + x0, i11 = (size_t)y1 * S + x1;
-    double w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay, w11 = ax * ay;
-    const double *a = map + 3 * i00, *b = map + 3 * i10, *c = map + 3 * i01, *d = map + 3 * i11;
-    rgb[0] = w00 * a[0] + w10 * b[0] + w01 * c[0] + w11 * d[0];
-    rgb[1] = w00 * a[1] + w10 * b[1] + w01 * c[1] + w11 * d[1];
-    rgb[2] = w00 * a[2] + w10 * b[2] + w01 * c[2] + w11 * d[2];
-    *cov = w00 * lm->cov[i00] + w10 * lm->cov[i10] + w01 * lm->cov[i01] + w11 * lm->cov[i11];
-}
-
-void ref_lightmap_sample(const ref_lightmaps *lm, double u, double v, double rgb[3], double *coverage)
-{
-    sample(lm, lm->cur, u, v, rgb, coverage);
-}
-
-/* ---- which texels are needed ------------------------------------------------------------- */
 
 static atomic_uint_least32_t *need_of(const ref_lightmaps *lm, int k) { return lm->need + lm->words * (size_t)k; }
 
@@ -321,7 +281,7 @@ typedef struct mark_ctx {
     const ref_lightmaps *lm;
 } mark_ctx;
 
-/* The composite's reads, with the same parallax as ref_pixel_layer's loop. */
+/* The composite's reads, with the same parallax as ref_shade_layer's loop. */
 static void mark_row(void *vctx, int y, int thread)
 {
     (void)thread;
@@ -334,7 +294,7 @@ static void mark_row(void *vctx, int y, int thread)
             ref_pixel_enter(c->sc, &px, k);
             mark_read(c->lm, k, px.uv[0], px.uv[1]);
             double rgb[3], cov;
-            sample(c->lm, c->lm->prev, px.uv[0], px.uv[1], rgb, &cov); /* coverage is every layer's */
+            ref_lightmap_read(c->lm, c->lm->prev, px.uv[0], px.uv[1], rgb, &cov); /* coverage is every layer's */
             if (!(cov > 1e-3)) mark_read(c->lm, k, px.s.uv[0], px.s.uv[1]);
             ref_pixel_bend(c->sc, &px, k);
         }
@@ -346,8 +306,8 @@ static void disc_radius(const ref_scene *sc, const ref_lightmaps *lm, int k, siz
 {
     double du = lm->stretch ? lm->stretch[2 * idx] : sc->density_mean[0];
     double dv = lm->stretch ? lm->stretch[2 * idx + 1] : sc->density_mean[1];
-    *ru = sc->layers[k].light_r / safe_density(du);
-    *rv = sc->layers[k].light_r / safe_density(dv);
+    *ru = sc->layers[k].light_r / ref_safe_density(du);
+    *rv = sc->layers[k].light_r / ref_safe_density(dv);
 }
 
 bool ref_lightmap_mark(const ref_scene *sc, ref_lightmaps *lm, ref_pool *pool, ref_counters *cnt)
@@ -439,7 +399,7 @@ static void prop_fn(const void *ctx, double px, double py, double *out)
 {
     const prop_point *q = ctx;
     double u = q->u + px * q->ru, v = q->v + py * q->rv, rgb[3], cov;
-    sample(q->p->lm, q->p->lm->prev, u, v, rgb, &cov);
+    ref_lightmap_read(q->p->lm, q->p->lm->prev, u, v, rgb, &cov);
     double keep = keep_at(q->p, u, v);
     out[0] = rgb[0] * keep, out[1] = rgb[1] * keep, out[2] = rgb[2] * keep, out[3] = cov;
 }

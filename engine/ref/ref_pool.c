@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "ref_internal.h"
+#include "ref_pool.h"
 
 #define REPORT_INTERVAL_NS 100000000L /* 0.1 s */
 

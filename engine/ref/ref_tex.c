@@ -9,14 +9,13 @@
 
 #include "error.h"
 #include "io.h"
-#include "ref_internal.h"
+#include "nacre/util.h"
+#include "ref_tex.h"
 
 #define MAX_TEXTURE_SIDE 4096 /* texture.c's cap */
 /* Footprints narrower than this many texels are summed texel by texel (at most 6x6 reads);
  * wider ones use the summed-area table (9 reads per corner). */
 #define BOX_DIRECT_MAX 2.5
-
-static double srgb_decode(double x) { return x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4); }
 
 static const char *kind_path(const nacre_layer *l, ref_kind kind)
 {
@@ -84,7 +83,7 @@ nacre_result ref_tex_load(ref_tex *t, ref_kind kind, const nacre_material *m, in
         return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for %d textures of %dx%d", count, w, h);
     }
     double lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = kind == REF_KIND_BASE ? srgb_decode(i / 255.0) : i / 255.0;
+    for (int i = 0; i < 256; ++i) lut[i] = kind == REF_KIND_BASE ? nacre_srgb_decode(i / 255.0) : i / 255.0;
     for (int i = 0; i < count; ++i) {
         uint8_t *px = NULL;
         int ow, oh;

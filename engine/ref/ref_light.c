@@ -1,0 +1,50 @@
+/* Light at a surface point for the reference: the direct light of the frame's lights and the
+ * layers' normal maps, as shaders/layers.glsl evaluates them, in double precision. Both the
+ * light maps (ref_lightmap.c) and the per-pixel shading (ref_shade.c) build on these. */
+#include <math.h>
+#include <string.h>
+
+#include "ref_light.h"
+#include "ref_math.h"
+
+static const double Z[3] = {0, 0, 1};
+
+void ref_direct_light(const ref_scene *sc, const double Nw[3], const double P[3], double out[3])
+{
+    double sum[3] = {0, 0, 0};
+    for (int i = 0; i < sc->light_count; ++i) {
+        const ref_light *l = &sc->lights[i];
+        double L[3], falloff = 1.0;
+        if (l->point) {
+            double d[3] = {l->v[0] - P[0], l->v[1] - P[1], l->v[2] - P[2]};
+            ref_safe_normalize(d, Nw, L);
+            falloff = 1.0 / fmax(ref_dot(d, d), NACRE_POINT_MIN_D2);
+        } else {
+            memcpy(L, l->v, sizeof L);
+        }
+        double nl = fmax(ref_dot(Nw, L), 0.0);
+        for (int c = 0; c < 3; ++c) sum[c] += l->color[c] * (falloff * nl);
+    }
+    for (int c = 0; c < 3; ++c) out[c] = fmin(sum[c], NACRE_LIGHT_MAX);
+}
+
+void ref_layer_normal(const ref_scene *sc, int k, double u, double v, double side, double n[3])
+{
+    const ref_layer *l = &sc->layers[k];
+    if (l->normal_map < 0) {
+        memcpy(n, Z, sizeof Z);
+        return;
+    }
+    double t[3];
+    ref_tex_box(&sc->normal, l->normal_map, u, v, side, t);
+    for (int c = 0; c < 3; ++c) t[c] = t[c] * 2.0 - 1.0;
+    t[0] *= l->normal_strength, t[1] *= l->normal_strength;
+    ref_safe_normalize(t, Z, n);
+}
+
+void ref_to_world(const ref_surface *s, const double n[3], double out[3])
+{
+    double w[3];
+    for (int c = 0; c < 3; ++c) w[c] = s->T[c] * n[0] + s->B[c] * n[1] + s->N[c] * n[2];
+    ref_safe_normalize(w, s->N, out);
+}

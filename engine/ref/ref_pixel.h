@@ -1,0 +1,28 @@
+/* Internal to the reference (engine/ref): a pixel's camera ray, its surface and its path down
+ * through the layers (ref_pixel.c). The light-map marking walks the same path as the shading,
+ * so both start from here. */
+#ifndef NACRE_REF_PIXEL_H
+#define NACRE_REF_PIXEL_H
+
+#include <stdbool.h>
+
+#include "ref_light.h"
+#include "ref_scene.h"
+
+/* State of one pixel while the layers are composited one after another. */
+typedef struct ref_pixel {
+    bool hit;
+    ref_surface s;
+    double Vw[3], V[3], N0w[3], mu;
+    double Tv[3];          /* transmission vector (x, y, clamped z) */
+    double uv[2], travelled;
+    double view_t, light_t[3], colour[3];
+} ref_pixel;
+
+/* Casts the pixel's ray and sets up the state before layer 0. */
+void ref_pixel_init(const ref_scene *sc, int x, int y, ref_pixel *px);
+/* The parallax step into layer k (k >= 1), and the bend an inner normal map makes after it. */
+void ref_pixel_enter(const ref_scene *sc, ref_pixel *px, int k);
+void ref_pixel_bend(const ref_scene *sc, ref_pixel *px, int k);
+
+#endif

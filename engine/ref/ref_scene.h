@@ -1,0 +1,48 @@
+/* Internal to the reference (engine/ref): the scene every pass reads, as nacre_ref_render (ref.c)
+ * sets it up: per-layer parameters, lights, camera, the material maps, the BVH and the disc
+ * table. Data only; nothing here calls a pass. */
+#ifndef NACRE_REF_SCENE_H
+#define NACRE_REF_SCENE_H
+
+#include <stdbool.h>
+
+#include "nacre/nacre.h"
+#include "ref_bvh.h"
+#include "ref_disc.h"
+#include "ref_tex.h"
+#include "shared.h"
+
+typedef struct ref_layer {
+    int base_map, opacity_map, normal_map; /* array layers, -1 when the layer has none */
+    bool op_map;        /* opacity from a map or the base alpha (OPMAP bit) */
+    bool op_base_alpha; /* ... from the base alpha */
+    double base[3];     /* constant base colour, linear */
+    double opacity;     /* constant, or the map's scale */
+    double tint[3], blur, depth, exponent, normal_strength;
+    double light_r, light_R; /* light blur radius from layer k-1, cumulative radius (metres) */
+} ref_layer;
+
+typedef struct ref_light {
+    bool point;
+    double v[3];     /* unit direction to the light, or the position */
+    double color[3]; /* colour x intensity */
+} ref_light;
+
+typedef struct ref_scene {
+    const nacre_material *m;
+    const nacre_mesh *mesh;
+    int width, height, L;
+    nacre_lighting lighting;
+    bool shadowing, specular;
+    double spec_strength, spec_power, ambient[3], density_mean[2];
+    ref_layer layers[NACRE_MAX_LAYERS];
+    ref_tex base, opacity, normal;
+    double inv_view_proj[16], eye[3];
+    int light_count;
+    ref_light lights[NACRE_MAX_GPU_LIGHTS];
+    ref_bvh bvh;
+    ref_disc_table disc;
+    double tol;
+} ref_scene;
+
+#endif
