@@ -3,7 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "view/view.h"
+#include "view/viewer.h"
 
 static void usage(FILE *f)
 {

@@ -15,12 +15,16 @@ target_compile_options(nacre_view_core PRIVATE ${NACRE_WARNINGS})
 
 # The ImGui island: the only C++ of the viewer.
 add_library(nacre_imgui_wrap STATIC view/imgui_wrap.cpp)
-target_link_libraries(nacre_imgui_wrap PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
+# nacre_core for nacre/util.h (the sRGB curve that linearises the style).
+target_link_libraries(nacre_imgui_wrap PRIVATE nacre_core PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
 target_compile_options(nacre_imgui_wrap PRIVATE ${NACRE_WARNINGS})
 
 target_sources(nacre_cli PRIVATE
   cli_view.c
   view/viewer.c
+  view/document.c
+  view/console.c
+  view/ui_setup.c
   view/window.c
   view/swapchain.c
   view/camera.c

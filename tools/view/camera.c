@@ -7,7 +7,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "view.h"
+#include "camera.h"
 
 static const float DEG = 3.14159265358979f / 180.0f;
 static const float ORBIT_DEG_PER_PIXEL = 0.35f;

@@ -1,21 +1,13 @@
 // The viewer's only C++: Dear ImGui and its GLFW and Vulkan backends behind extern "C".
 #include "imgui_wrap.h"
 
-#include <cmath>
 #include <cstdarg>
 
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
 
-namespace {
-
-float srgb_to_linear(float c)
-{
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-}  // namespace
+#include "nacre/util.h"
 
 extern "C" {
 
@@ -31,7 +23,9 @@ bool vg_init(GLFWwindow *window, const vg_vulkan *vk)
     style.FrameRounding = 2.0f;
     if (vk->linear_target) {
         // The style is authored for UNORM targets; an _SRGB target would encode it again.
-        for (ImVec4 &c : style.Colors) c = ImVec4(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z), c.w);
+        for (ImVec4 &c : style.Colors)
+            c = ImVec4(static_cast<float>(nacre_srgb_decode(c.x)), static_cast<float>(nacre_srgb_decode(c.y)),
+                       static_cast<float>(nacre_srgb_decode(c.z)), c.w);
     }
     if (!ImGui_ImplGlfw_InitForVulkan(window, false)) return false;
     ImGui_ImplVulkan_InitInfo info = {};

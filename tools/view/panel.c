@@ -1,25 +1,22 @@
 /* The panel: view settings, the material's global and per-layer values, save as, and the
- * per-pass GPU times. Edits change v->edit (a nacre_material) and ask for a new renderer; colours
- * are edited as the file writes them (sRGB), lengths in the file's units. */
-#include <math.h>
+ * per-pass GPU times. Material edits go to the document (its edit, a nacre_material, then
+ * view_doc_material_changed); view settings are handed back to the frame loop in view_panel_io.
+ * Colours are edited as the file writes them (sRGB), lengths in the file's units. */
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "imgui_wrap.h"
-#include "view.h"
+#include "nacre/util.h"
+#include "panel.h"
 
 static const float ERR_R = 1.0f, ERR_G = 0.45f, ERR_B = 0.4f;
-
-static float srgb_encode(float l) { return l <= 0.0031308f ? l * 12.92f : 1.055f * powf(l, 1.0f / 2.4f) - 0.055f; }
-static float srgb_decode(float c) { return c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f); }
 
 /* An sRGB colour picker over a linear value; true when edited. */
 static bool color_srgb(const char *label, float lin[3])
 {
-    float c[3] = {srgb_encode(lin[0]), srgb_encode(lin[1]), srgb_encode(lin[2])};
+    float c[3] = {(float)nacre_srgb_encode(lin[0]), (float)nacre_srgb_encode(lin[1]), (float)nacre_srgb_encode(lin[2])};
     if (!vg_color3(label, c)) return false;
-    for (int i = 0; i < 3; ++i) lin[i] = srgb_decode(c[i] < 0 ? 0 : c[i] > 1 ? 1 : c[i]);
+    for (int i = 0; i < 3; ++i) lin[i] = (float)nacre_srgb_decode(c[i] < 0 ? 0 : c[i] > 1 ? 1 : c[i]);
     return true;
 }
 
@@ -38,119 +35,68 @@ static bool length_slider(const char *label, float *metres, const nacre_material
     return true;
 }
 
-static void path_fields_from(view_state *v)
+static void path_fields_from(view_panel *p, const view_doc *d)
 {
-    const nacre_material *m = v->edit;
-    for (int k = 0; k < m->layer_count; ++k) {
-        const nacre_layer *l = &m->layers[k];
-        const char *src[3] = {l->base_source == NACRE_SOURCE_MAP ? l->base_path : NULL,
-                              l->opacity_source == NACRE_SOURCE_MAP ? l->opacity_path
-                              : l->opacity_source == NACRE_SOURCE_BASE_ALPHA ? "base.a" : NULL,
-                              l->normal_path};
-        for (int i = 0; i < 3; ++i) {
-            char *rel = src[i] && strcmp(src[i], "base.a") ? view_relative_path(src[i], v->material_dir) : NULL;
-            snprintf(v->path_bufs[k][i], sizeof v->path_bufs[k][i], "%s", rel ? rel : src[i] ? src[i] : "");
-            free(rel);
-        }
-    }
-    v->panel_sync = false;
+    for (int k = 0; k < d->edit->layer_count; ++k)
+        for (int i = 0; i < 3; ++i) view_doc_path_text(d, k, i, p->path_bufs[k][i], sizeof p->path_bufs[k][i]);
+    p->synced = d->revision;
 }
 
-static char *resolve(const view_state *v, const char *typed)
+static void status_section(const view_doc *d)
 {
-    if (typed[0] == '/') return strdup(typed);
-    size_t n = strlen(v->material_dir) + strlen(typed) + 2;
-    char *p = malloc(n);
-    if (p) snprintf(p, n, "%s/%s", v->material_dir, typed);
-    return p;
-}
-
-/* A texture path typed into the panel (Enter applies; empty means none). */
-static void apply_path(view_state *v, int k, int kind)
-{
-    nacre_layer *l = &v->edit->layers[k];
-    const char *t = v->path_bufs[k][kind];
-    char *p = *t && !(kind == 1 && !strcmp(t, "base.a")) ? resolve(v, t) : NULL;
-    if (kind == 0) {
-        free(l->base_path);
-        l->base_path = p;
-        l->base_source = p ? NACRE_SOURCE_MAP : NACRE_SOURCE_CONSTANT;
-    } else if (kind == 1) {
-        free(l->opacity_path);
-        l->opacity_path = p;
-        bool base_a = !strcmp(t, "base.a");
-        l->opacity_source = base_a ? NACRE_SOURCE_BASE_ALPHA : p ? NACRE_SOURCE_MAP : NACRE_SOURCE_CONSTANT;
-    } else {
-        free(l->normal_path);
-        l->normal_path = p;
-    }
-    view_material_changed(v);
-}
-
-static void status_section(view_state *v)
-{
-    vg_text_wrapped("%s", v->material_path);
-    vg_text_disabled("live: reloaded %u time%s", v->reloads, v->reloads == 1 ? "" : "s");
-    if (v->file_error[0]) {
-        vg_text_colored(ERR_R, ERR_G, ERR_B, "%s", v->file_error);
+    vg_text_wrapped("%s", d->path);
+    vg_text_disabled("live: reloaded %u time%s", d->reloads, d->reloads == 1 ? "" : "s");
+    if (d->file_error[0]) {
+        vg_text_colored(ERR_R, ERR_G, ERR_B, "%s", d->file_error);
         vg_text_disabled("(showing the last good material)");
     }
-    if (v->panel_error[0]) vg_text_colored(ERR_R, ERR_G, ERR_B, "panel: %s", v->panel_error);
+    if (d->panel_error[0]) vg_text_colored(ERR_R, ERR_G, ERR_B, "panel: %s", d->panel_error);
 }
 
-/* Passing messages (screenshot written, saved, mesh errors) in a status line at the bottom, so
- * they never move the panel's widgets under the cursor. */
-void view_status_line(view_state *v, double now)
+void view_status_line(view_doc *d, float height, double now_ms)
 {
-    if (!v->message[0]) return;
-    if (v->message_at == 0) v->message_at = now;
-    if (now - v->message_at > 6.0) {
-        v->message[0] = '\0';
-        v->message_at = 0;
-        return;
-    }
-    float h = v->swap.extent.height ? (float)v->swap.extent.height : 720.0f;
-    if (vg_begin_overlay("##status", 8, h - 8, 0.75f)) vg_text("%s", v->message);
+    const char *msg = view_doc_status(d, now_ms);
+    if (!msg) return;
+    float h = height > 0 ? height : 720.0f;
+    if (vg_begin_overlay("##status", 8, h - 8, 0.75f)) vg_text("%s", msg);
     vg_end();
 }
 
-static void view_section(view_state *v)
+static void view_section(view_doc *d, view_panel_io *io)
 {
     if (!vg_header("View", true)) return;
     static const char *const meshes[] = {"sphere", "plane", "cube", "heart", "(file)"};
     int cur = 4;
     for (int i = 0; i < 4; ++i)
-        if (!strcmp(v->mesh_name, meshes[i])) cur = i;
-    if (vg_combo("mesh", &cur, meshes, cur == 4 ? 5 : 4) && cur < 4) view_set_mesh(v, meshes[cur]);
+        if (!strcmp(d->mesh_name, meshes[i])) cur = i;
+    if (vg_combo("mesh", &cur, meshes, cur == 4 ? 5 : 4) && cur < 4) io->mesh = meshes[cur];
     vg_tooltip("M cycles the built-in meshes; drop a .gltf/.glb (or a material .json) on the window");
-    if (vg_checkbox("heart beat (B)", &v->beat)) {
-        if (!v->beat && v->renderer) nacre_renderer_update_vertices(v->renderer, v->mesh->vertices, v->mesh->vertex_count, NULL);
-        v->need_render = true;
-    }
+    if (vg_checkbox("heart beat (B)", &io->beat)) io->beat_changed = true;
     char items[NACRE_MAX_LAYERS + 1][64];
     const char *ptrs[NACRE_MAX_LAYERS + 1];
     int n = 1;
     snprintf(items[0], sizeof items[0], "colour");
-    if (v->edit->lighting == NACRE_LIGHTING_LIGHTMAP)
-        for (int k = 0; k < v->edit->layer_count; ++k, ++n)
-            snprintf(items[n], sizeof items[n], "light map %d %s", k, v->edit->layers[k].name ? v->edit->layers[k].name : "");
+    const nacre_material *m = d->edit;
+    if (m->lighting == NACRE_LIGHTING_LIGHTMAP)
+        for (int k = 0; k < m->layer_count; ++k, ++n)
+            snprintf(items[n], sizeof items[n], "light map %d %s", k, m->layers[k].name ? m->layers[k].name : "");
     for (int i = 0; i < n; ++i) ptrs[i] = items[i];
-    int show = v->show_lightmap + 1 < n ? v->show_lightmap + 1 : 0;
-    if (vg_combo("show (L)", &show, ptrs, n)) v->show_lightmap = show - 1;
+    int show = d->show_lightmap + 1 < n ? d->show_lightmap + 1 : 0;
+    if (vg_combo("show (L)", &show, ptrs, n)) d->show_lightmap = show - 1;
     static const char *const scales[] = {"full", "1/2", "1/4"};
-    int sc = v->render_scale == 4 ? 2 : v->render_scale == 2 ? 1 : 0;
+    int sc = io->render_scale == 4 ? 2 : io->render_scale == 2 ? 1 : 0;
     if (vg_combo("resolution", &sc, scales, 3)) {
-        v->render_scale = 1 << sc;
-        v->want_renderer = true;
+        io->render_scale = 1 << sc;
+        io->scale_changed = true;
     }
     vg_tooltip("render at a fraction of the window size (CPU devices)");
-    if (vg_slider_float("light yaw", &v->cam.light_yaw, -180, 180, "%.0f deg", false)) v->need_render = true;
-    if (vg_slider_float("light pitch", &v->cam.light_pitch, -89, 89, "%.0f deg", false)) v->need_render = true;
-    if (vg_button("reset view (R)")) view_camera_reset(&v->cam), v->need_render = true;
+    if (vg_slider_float("light yaw", &io->light_yaw, -180, 180, "%.0f deg", false)) io->light_changed = true;
+    if (vg_slider_float("light pitch", &io->light_pitch, -89, 89, "%.0f deg", false)) io->light_changed = true;
+    if (vg_button("reset view (R)")) io->reset_view = true;
     vg_same_line();
-    if (vg_button("screenshot (P)")) v->shot = true;
+    if (vg_button("screenshot (P)")) io->shot = true;
     vg_same_line();
-    if (vg_button("window shot")) v->window_shot = true;
+    if (vg_button("window shot")) io->window_shot = true;
     vg_tooltip("the whole window, panel included (Shift+P)");
 }
 
@@ -161,10 +107,10 @@ static int index_of(const int *values, int n, int v)
     return 0;
 }
 
-static void material_section(view_state *v)
+static void material_section(view_doc *d)
 {
     if (!vg_header("Material", true)) return;
-    nacre_material *m = v->edit;
+    nacre_material *m = d->edit;
     bool changed = false;
     static const char *const modes[] = {"lightmap", "normal-taps", "blurred-normal"};
     int mode = (int)m->lighting;
@@ -184,14 +130,14 @@ static void material_section(view_state *v)
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);
-    if (changed) view_material_changed(v);
+    if (changed) view_doc_material_changed(d);
 }
 
-static void layer_section(view_state *v)
+static void layer_section(view_panel *p, view_doc *d)
 {
     if (!vg_header("Layers", true)) return;
-    if (v->panel_sync) path_fields_from(v);
-    nacre_material *m = v->edit;
+    if (p->synced != d->revision) path_fields_from(p, d);
+    nacre_material *m = d->edit;
     static const char *const kinds[3] = {"base map", "opacity map", "normal map"};
     for (int k = 0; k < m->layer_count; ++k) {
         nacre_layer *l = &m->layers[k];
@@ -200,13 +146,13 @@ static void layer_section(view_state *v)
         vg_push_id(k);
         if (vg_tree_push(label, m->layer_count <= 4)) {
             bool changed = false, display = false;
-            display |= vg_checkbox("hide", &v->hidden[k]);
+            display |= vg_checkbox("hide", &d->hidden[k]);
             vg_same_line();
-            bool solo = v->solo == k;
-            if (vg_checkbox("solo", &solo)) v->solo = solo ? k : -1, display = true;
+            bool solo = d->solo == k;
+            if (vg_checkbox("solo", &solo)) d->solo = solo ? k : -1, display = true;
             vg_same_line();
-            bool lm = v->show_lightmap == k;
-            if (m->lighting == NACRE_LIGHTING_LIGHTMAP && vg_checkbox("light map", &lm)) v->show_lightmap = lm ? k : -1;
+            bool lm = d->show_lightmap == k;
+            if (m->lighting == NACRE_LIGHTING_LIGHTMAP && vg_checkbox("light map", &lm)) d->show_lightmap = lm ? k : -1;
             if (k > 0) changed |= length_slider("depth", &l->depth_m, m, 10);
             else vg_text_disabled("depth 0: the outer surface");
             if (l->opacity_source == NACRE_SOURCE_CONSTANT) changed |= vg_slider_float("opacity", &l->opacity, 0, 1, "%.3f", false);
@@ -216,75 +162,78 @@ static void layer_section(view_state *v)
             if (l->base_source == NACRE_SOURCE_CONSTANT) changed |= color_srgb("base", l->base_color);
             if (l->normal_path) changed |= vg_slider_float("normal strength", &l->normal_strength, 0, 10, "%.3f", false);
             for (int i = 0; i < 3; ++i) {
-                if (vg_input_text(kinds[i], v->path_bufs[k][i], sizeof v->path_bufs[k][i])) apply_path(v, k, i);
+                if (vg_input_text(kinds[i], p->path_bufs[k][i], sizeof p->path_bufs[k][i]))
+                    view_doc_set_path(d, k, i, p->path_bufs[k][i]);
                 vg_tooltip(i == 1 ? "a texture, \"base.a\" or empty for the constant; Enter applies"
                                   : "relative to the material file; empty for none; Enter applies");
             }
-            if (vg_small_button("add layer below")) view_layer_insert(v, k + 1);
+            if (vg_small_button("add layer below")) view_doc_layer_insert(d, k + 1);
             if (m->layer_count > 1) {
                 vg_same_line();
-                if (vg_small_button("remove layer")) view_layer_remove(v, k);
+                if (vg_small_button("remove layer")) view_doc_layer_remove(d, k);
             }
-            if (changed) view_material_changed(v);
-            else if (display) v->want_renderer = true, v->want_origin = VIEW_FROM_PANEL;
+            if (changed) view_doc_material_changed(d);
+            else if (display) view_doc_display_changed(d);
             vg_tree_pop();
         }
         vg_pop_id();
-        if (m != v->edit || k >= m->layer_count) break; /* a layer was removed */
+        if (m != d->edit || k >= m->layer_count) break; /* a layer was removed */
     }
 }
 
-static void save_section(view_state *v)
+static void save_section(view_doc *d)
 {
     if (!vg_header("Save", true)) return;
-    vg_input_text("file", v->save_path, sizeof v->save_path);
-    if (vg_button("save as")) view_save_as(v, v->save_path);
+    vg_input_text("file", d->save_path, sizeof d->save_path);
+    if (vg_button("save as")) view_doc_save_as(d, d->save_path);
     vg_same_line();
-    if (v->edit_dirty) vg_text_colored(1.0f, 0.8f, 0.4f, "unsaved panel edits");
+    if (d->dirty) vg_text_colored(1.0f, 0.8f, 0.4f, "unsaved panel edits");
     else vg_text_disabled("no unsaved edits");
     vg_text_disabled("the file is written atomically; the viewer then follows it");
 }
 
-static void perf_section(view_state *v)
+static void perf_section(const view_panel_io *io)
 {
     if (!vg_header("Performance", true)) return;
-    if (!v->renderer) {
+    const nacre_stats *s = io->stats;
+    if (!s) {
         vg_text_disabled("no renderer");
         return;
     }
-    const nacre_stats *s = nacre_renderer_stats(v->renderer);
     vg_text("%s (%s), %s path", s->device, s->device_type, s->path);
     vg_text("%dx%d, %d layers, %s, %d taps", s->width, s->height, s->layer_count, s->lighting, s->taps);
+    const float *ms = io->frame_ms;
+    const int count = io->frame_count;
     float avg = 0, hi = 1;
     int n = 0;
-    for (int i = 0; i < VIEW_FRAME_HISTORY; ++i)
-        if (v->frame_ms[i] > 0) avg += v->frame_ms[i], n++, hi = v->frame_ms[i] > hi ? v->frame_ms[i] : hi;
+    for (int i = 0; i < count; ++i)
+        if (ms[i] > 0) avg += ms[i], n++, hi = ms[i] > hi ? ms[i] : hi;
     avg = n ? avg / (float)n : 0;
-    int last = (v->frame_i + VIEW_FRAME_HISTORY - 1) % VIEW_FRAME_HISTORY;
-    vg_text("frame %.1f ms, %.1f ms average of %d", v->frame_ms[last], avg, n);
+    int last = (io->frame_i + count - 1) % count;
+    vg_text("frame %.1f ms, %.1f ms average of %d", ms[last], avg, n);
     vg_tooltip("the work per frame (events, panel, rebuilds, engine, copy, present), not idle time");
-    vg_plot("##frames", v->frame_ms, VIEW_FRAME_HISTORY, v->frame_i, 0, hi * 1.1f, 40);
-    vg_text("engine frame: GPU %.2f ms, CPU %.2f ms", v->last_gpu_ms, v->last_render_ms);
-    vg_text("renderer built in %.0f ms; %u light-map update%s", v->create_ms, s->lightmap_updates,
+    vg_plot("##frames", ms, count, io->frame_i, 0, hi * 1.1f, 40);
+    vg_text("engine frame: GPU %.2f ms, CPU %.2f ms", io->gpu_ms, io->cpu_ms);
+    vg_text("renderer built in %.0f ms; %u light-map update%s", io->create_ms, s->lightmap_updates,
             s->lightmap_updates == 1 ? "" : "s");
     for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i) {
-        if (v->pass_ran[i]) vg_text("  %-22s %8.3f ms", s->passes[i].name, s->passes[i].last_ms);
+        if (io->pass_ran[i]) vg_text("  %-22s %8.3f ms", s->passes[i].name, s->passes[i].last_ms);
         else vg_text_disabled("  %-22s %8.3f ms (last ran earlier)", s->passes[i].name, s->passes[i].last_ms);
     }
 }
 
-void view_panel(view_state *v)
+void view_panel_build(view_panel *p, view_doc *d, view_panel_io *io)
 {
-    if (!v->edit) return;
-    int fh = v->swap.extent.height ? (int)v->swap.extent.height : 720;
+    if (!d->edit) return;
+    int fh = io->height > 0 ? (int)io->height : 720;
     if (vg_begin("nacre view", 8, 8, 410, (float)(fh - 16 > 200 ? fh - 16 : 200), 0.88f)) {
         vg_push_item_width(-128);
-        status_section(v);
-        view_section(v);
-        material_section(v);
-        layer_section(v);
-        save_section(v);
-        perf_section(v);
+        status_section(d);
+        view_section(d, io);
+        material_section(d);
+        layer_section(p, d);
+        save_section(d);
+        perf_section(io);
         vg_pop_item_width();
     }
     vg_end();

@@ -2,7 +2,7 @@
  * scale about the mesh's centre. */
 #include <math.h>
 
-#include "view.h"
+#include "pulse.h"
 
 float view_pulse_scale(double t)
 {

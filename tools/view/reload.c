@@ -5,7 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "view.h"
+#include "reload.h"
 
 static view_stamp stamp_of(const char *path)
 {

@@ -2,7 +2,7 @@
 #include <stdio.h>
 #include <sys/stat.h>
 
-#include "view.h"
+#include "screenshot.h"
 
 nacre_result view_screenshot_engine(nacre_renderer *r, const char *path, nacre_error *err)
 {

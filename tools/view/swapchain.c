@@ -11,7 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "view.h"
+#include "nacre/util.h"
+#include "swapchain.h"
 
 #define FAIL(err, rc, ...) (snprintf((err)->message, sizeof (err)->message, __VA_ARGS__), (err)->code = (rc))
 #define VKF(err, call)                                                                  \
@@ -329,8 +330,6 @@ static nacre_result ensure_readback(view_swap *s, nacre_error *err)
     return NACRE_OK;
 }
 
-static float srgb_decode(float c) { return c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f); }
-
 static nacre_result read_shot(view_swap *s, nacre_image *shot, nacre_error *err)
 {
     void *p;
@@ -344,7 +343,7 @@ static nacre_result read_shot(view_swap *s, nacre_image *shot, nacre_error *err)
     }
     bool bgr = s->format == VK_FORMAT_B8G8R8A8_UNORM || s->format == VK_FORMAT_B8G8R8A8_SRGB;
     float lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = srgb_decode((float)i / 255.0f);
+    for (int i = 0; i < 256; ++i) lut[i] = (float)nacre_srgb_decode(i / 255.0);
     const uint8_t *px = p;
     for (size_t i = 0; i < (size_t)w * h; ++i) {
         const uint8_t *q = px + 4 * i;

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "imgui_wrap.h"
-#include "view.h"
+#include "window.h"
 
 static view_input *input_of(GLFWwindow *w) { return glfwGetWindowUserPointer(w); }
 

@@ -1,0 +1,27 @@
+/* `nacre view`: what the command line (tools/cli_view.c) hands the viewer (viewer.c). */
+#ifndef NACRE_VIEW_VIEWER_H
+#define NACRE_VIEW_VIEWER_H
+
+#include <stdbool.h>
+
+typedef struct view_opts {
+    const char *material;      /* the file to view and watch */
+    const char *mesh;          /* built-in name or .gltf/.glb */
+    const char *device;
+    const char *screenshot;    /* engine colour image: the screenshot key, and on exit with --frames */
+    const char *window_shot;   /* the whole window, panel included */
+    const char *save_as;       /* write the (edited) material here on exit */
+    int width, height;         /* window size; the render follows the window */
+    int frames;                /* 0: interactive; N: exit after N presented frames */
+    int beat;                  /* -1: on for the heart sample, 0 off, 1 on */
+    int render_scale;          /* render at 1/N of the window; 0: 2 for CPU devices interactively */
+    float view[3];
+    int view_n;
+    float light[2];
+    bool validate, verbose, no_panel;
+} view_opts;
+
+/* Runs the viewer until it is closed (or has shown o->frames frames); a CLI exit code. */
+int view_run(const view_opts *o);
+
+#endif
