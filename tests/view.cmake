@@ -1,8 +1,9 @@
-# nacre view (tools/view.cmake builds it when GLFW and ImGui are found).
-if(TARGET nacre_view_core)
-  # Save as: files the parser accepts and that reproduce the material, edits included.
-  nacre_add_test(NAME test_view_save SOURCES test_view_save.c CPU)
-  target_link_libraries(test_view_save PRIVATE nacre_view_core)
+# The viewer's "save as" is the engine's material writer (nacre_material_write): files the parser
+# accepts and that reproduce the material, edits included.
+nacre_add_test(NAME test_view_save SOURCES test_view_save.c CPU)
+
+# nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
+if(TARGET nacre_imgui_wrap)
 
   # End to end in a private Xvfb on lavapipe (skipped, exit 77, when no display can be had):
   # screenshots against nacre render, live reload and bad edits, the command line.

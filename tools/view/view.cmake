@@ -7,20 +7,18 @@ if(NOT GLFW3_FOUND OR NOT IMGUI_FOUND)
   return()
 endif()
 
-# What the viewer's C parts share with their tests: the headers and nacre_core (whose
-# nacre_material_write is the viewer's "save as").
-add_library(nacre_view_core INTERFACE)
-target_link_libraries(nacre_view_core INTERFACE nacre_core m)
-target_include_directories(nacre_view_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/view ${Vulkan_INCLUDE_DIRS})
-
 # The ImGui island: the only C++ of the viewer.
 add_library(nacre_imgui_wrap STATIC view/imgui_wrap.cpp)
-target_link_libraries(nacre_imgui_wrap PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
+# nacre_core for nacre/util.h (the sRGB curve that linearises the style).
+target_link_libraries(nacre_imgui_wrap PRIVATE nacre_core PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
 target_compile_options(nacre_imgui_wrap PRIVATE ${NACRE_WARNINGS})
 
 target_sources(nacre_cli PRIVATE
   cli/cli_view.c
   view/viewer.c
+  view/document.c
+  view/console.c
+  view/ui_setup.c
   view/window.c
   view/swapchain.c
   view/camera.c
@@ -28,6 +26,6 @@ target_sources(nacre_cli PRIVATE
   view/pulse.c
   view/screenshot.c
   view/panel.c)
-target_link_libraries(nacre_cli PRIVATE nacre_view_core nacre_imgui_wrap PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
+target_link_libraries(nacre_cli PRIVATE nacre_imgui_wrap PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
 target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_VIEW)
 set_target_properties(nacre_cli PROPERTIES LINKER_LANGUAGE CXX)
