@@ -25,7 +25,7 @@ set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(nacre_core STATIC
   core/error.c
-  core/json.c core/json_syntax.c                     # strict JSON with located tokens
+  core/json_loc.c core/json_syntax.c core/json.c    # strict JSON with located tokens
   core/material_schema.c core/material_read.c        # the key table, the parser it drives
   core/material_validate.c core/material_write.c     # one validation, the writer
   core/material.c                                    # the material API, the summary

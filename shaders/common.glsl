@@ -18,7 +18,7 @@ layout(constant_id = NACRE_SC_STRETCH) const uint STRETCH = 0u;
 layout(constant_id = NACRE_SC_SHADOWING) const uint SHADOWING = 1u;
 layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
 /* A constant, not the frame's count: a loop to a runtime count with a break costs lavapipe
- * mask upkeep in every tap (2x on normal-taps); a change of count switches pipelines. */
+ * mask upkeep in every tap (docs/performance.md); a change of count switches pipelines. */
 layout(constant_id = NACRE_SC_LIGHTS) const int LIGHTS = 1;
 
 /* Light-map storage format: half floats unless built as the f32 variant. */

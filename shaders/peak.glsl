@@ -1,4 +1,4 @@
-/* The bilinear fetch-rate probe (engine/src/peak.c, `nacre bench --peak`): nothing but fetches,
+/* The bilinear fetch-rate probe (engine/gpu/peak.c, `nacre bench --peak`): nothing but fetches,
  * unrolled, summed so that none is dead code. Two variants differ only in the fetch count, so
  * the difference of their times is the cost of the extra fetches alone. */
 #ifndef NACRE_PEAK_GLSL

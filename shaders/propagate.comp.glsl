@@ -24,7 +24,8 @@ float opacity_at(int j, vec2 uv, float lod_base, float lod_op)
 #ifndef NACRE_LM_F32
 /* Rounds to a half-float in fp32 so the store into the rgba16f light map is exact whatever
  * rounding the device's conversion uses (Vulkan lets it round toward zero, as lavapipe does,
- * which biased every step by -ulp/2: -2.2 % after 64 layers, docs/stability.md). The rounding is
+ * which biased every step by -ulp/2, a bias that grows with the layer count: docs/stability.md
+ * 1.1 has the figures). The rounding is
  * stochastic: the 13 dropped mantissa bits are compared with a per-texel, per-layer hash, so a
  * value rounds up with probability equal to its fraction and the result is unbiased. Plain
  * round-to-nearest would lose every blur increment below half an ulp, stalling slowly changing

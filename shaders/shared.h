@@ -1,6 +1,6 @@
 /* One header for C and GLSL: descriptor bindings, specialization constant ids, the frame
  * uniform block, the per-layer storage block and push constants. Never duplicate these. On the C
- * side engine/src/params.c fills them; the asserts at the end pin every offset to the std140
+ * side engine/core/params.c fills them; the asserts at the end pin every offset to the std140
  * (FrameBlock) and std430 (GpuLayer, PassPush) layouts the shaders read. */
 #ifndef NACRE_SHARED_H
 #define NACRE_SHARED_H
@@ -161,7 +161,7 @@ NACRE_GPU_AT(PassPush, size, 4);
 NACRE_GPU_AT(PassPush, radius_m, 8);
 NACRE_GPU_AT(PassPush, flags, 12);
 _Static_assert(sizeof(struct PassPush) == 16, "PassPush is 16 bytes");
-/* A new id needs its place in NACRE_SC_COUNT's definition, make_key and docs/technique.md. */
+/* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
 _Static_assert(NACRE_SC_COUNT == 14, "specialization constant ids 0..13");
 #undef NACRE_GPU_AT
 #endif

@@ -1,4 +1,4 @@
-/* The mesh vertex layout (engine/src/pipeline.c's vertex input over nacre_vertex) and its
+/* The mesh vertex layout (engine/gpu/pipeline.c's vertex input over nacre_vertex) and its
  * pass-through to the fragment stage: the light-map raster and the camera pass differ only in
  * gl_Position. */
 layout(location = 0) in vec3 in_pos;

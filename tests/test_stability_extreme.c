@@ -28,27 +28,7 @@
 #define REFINE_FLOOR 0.01
 #define ENERGY_TOL 2e-3
 
-static const double TAU = 6.283185307179586;
-
 static const float LIMIT[3] = {1.03f, 1.03f, 1.03f}; /* ambient 0.03 + one light of 1 */
-
-static void base_texel(double u, double v, const void *user, float p[4])
-{
-    (void)user;
-    p[0] = (float)(0.5 + 0.5 * sin(TAU * 3 * u));
-    p[1] = (float)(0.5 + 0.5 * cos(TAU * 2 * v));
-    p[2] = (float)(0.5 + 0.5 * sin(TAU * (u + v) * 2));
-    double a = 0.5 + 0.6 * sin(TAU * u) * sin(TAU * v);
-    p[3] = (float)(a < 0 ? 0 : a > 1 ? 1 : a);
-}
-
-static void bump_texel(double u, double v, const void *user, float p[4])
-{
-    (void)user;
-    double x = 0.8 * sin(TAU * 2 * u), y = 0.8 * cos(TAU * 2 * v), z = 1.0, l = sqrt(x * x + y * y + z * z);
-    p[0] = (float)(0.5 + 0.5 * x / l), p[1] = (float)(0.5 + 0.5 * y / l), p[2] = (float)(0.5 + 0.5 * z / l);
-    p[3] = 1;
-}
 
 static void checker_texel(double u, double v, const void *user, float p[4])
 {
@@ -382,9 +362,9 @@ static void test_sizes(void)
     rt_scratch(one_base, sizeof one_base, "stab_1x1_base.png");
     rt_scratch(one_op, sizeof one_op, "stab_1x1_opacity.png");
     rt_scratch(one_n, sizeof one_n, "stab_1x1_normal.png");
-    CHECK(rt_write_texture(one_base, 1, 1, false, base_texel, NULL));
+    CHECK(rt_write_texture(one_base, 1, 1, false, st_base_texel, NULL));
     CHECK(rt_write_texture(one_op, 1, 1, false, checker_texel, NULL));
-    CHECK(rt_write_texture(one_n, 1, 1, true, bump_texel, NULL));
+    CHECK(rt_write_texture(one_n, 1, 1, true, st_bump_texel, NULL));
     m = textured(0.001, 0.002);
     free(m->layers[0].base_path), free(m->layers[0].normal_path), free(m->layers[1].base_path);
     m->layers[0].base_path = rt_strdup(one_base), m->layers[0].normal_path = rt_strdup(one_n);
@@ -477,8 +457,8 @@ int main(int argc, char **argv)
     rt_scratch(base_png, sizeof base_png, "stab_ext_base.png");
     rt_scratch(bump_png, sizeof bump_png, "stab_ext_bump.png");
     rt_scratch(check_png, sizeof check_png, "stab_ext_checker.png");
-    CHECK(rt_write_texture(base_png, 64, 64, false, base_texel, NULL));
-    CHECK(rt_write_texture(bump_png, 64, 64, true, bump_texel, NULL));
+    CHECK(rt_write_texture(base_png, 64, 64, false, st_base_texel, NULL));
+    CHECK(rt_write_texture(bump_png, 64, 64, true, st_bump_texel, NULL));
     CHECK(rt_write_texture(check_png, 64, 64, false, checker_texel, NULL));
     if (plane) {
         double t0 = nt_now_s();

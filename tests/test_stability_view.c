@@ -34,24 +34,6 @@ static const double TAU = 6.283185307179586;
 #define TILT_CAMERA {.distance = 2.8f, .fov_deg = 4.0f}
 static const float AMBIENT = 0.03f, INTENSITY = 1.0f;
 
-static void base_texel(double u, double v, const void *user, float p[4])
-{
-    (void)user;
-    p[0] = (float)(0.5 + 0.5 * sin(TAU * 3 * u));
-    p[1] = (float)(0.5 + 0.5 * cos(TAU * 2 * v));
-    p[2] = (float)(0.5 + 0.5 * sin(TAU * (u + v) * 2));
-    double a = 0.5 + 0.6 * sin(TAU * u) * sin(TAU * v);
-    p[3] = (float)(a < 0 ? 0 : a > 1 ? 1 : a);
-}
-
-static void bump_texel(double u, double v, const void *user, float p[4])
-{
-    (void)user;
-    double x = 0.8 * sin(TAU * 2 * u), y = 0.8 * cos(TAU * 2 * v), z = 1.0, l = sqrt(x * x + y * y + z * z);
-    p[0] = (float)(0.5 + 0.5 * x / l), p[1] = (float)(0.5 + 0.5 * y / l), p[2] = (float)(0.5 + 0.5 * z / l);
-    p[3] = 1;
-}
-
 /* A constant stored normal; user points at the three encoded values. */
 static void const_texel(double u, double v, const void *user, float p[4])
 {
@@ -387,8 +369,8 @@ int main(int argc, char **argv)
     tex t;
     rt_scratch(t.base, sizeof t.base, "stab_view_base.png");
     rt_scratch(t.bump, sizeof t.bump, "stab_view_bump.png");
-    CHECK(rt_write_texture(t.base, 64, 64, false, base_texel, NULL));
-    CHECK(rt_write_texture(t.bump, 64, 64, true, bump_texel, NULL));
+    CHECK(rt_write_texture(t.base, 64, 64, false, st_base_texel, NULL));
+    CHECK(rt_write_texture(t.bump, 64, 64, true, st_bump_texel, NULL));
     NT_RUN_WITH(test_tilt, ctx, &t);
     NT_RUN_WITH(test_camera, ctx, &t);
     NT_RUN_WITH(test_normal_maps, ctx);

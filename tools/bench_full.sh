@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The full sweep that docs/performance.md records, as one command: tools/bench_full.sh [OUT].
-# On a 2-core lavapipe machine the sample-material references of deep stacks take minutes each,
-# so the main run caps every reference at 150 s (--ref-budget). deep32's reference at the main
+# On a 2-core lavapipe machine the sample-material references of deep stacks are slow
+# (docs/performance.md), so the main run caps every reference at 150 s (--ref-budget). deep32's reference at the main
 # size is the one its full grid needs: when the cap skipped it (its rows have no PSNR), deep32
 # gets a second run without a cap, and its 256x256 rows replace the main run's. Either way the
 # result is analysed once more from the CSV alone (--from) in OUT/merged.

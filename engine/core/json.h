@@ -42,7 +42,7 @@ typedef struct json_doc {
 nacre_result json_open(json_doc *d, const char *text, size_t len, const char *file, nacre_error *err);
 void json_close(json_doc *d);
 
-/* ---- locations and messages (json.c) */
+/* ---- locations and messages (json_loc.c) */
 nacre_srcloc json_loc(json_doc *d, size_t off);
 nacre_result json_error(json_doc *d, size_t off, const char *fmt, ...) NACRE_PRINTF(3, 4);
 nacre_result json_oom(const json_doc *d);

@@ -1,4 +1,4 @@
-/* Material maps for the reference: loaded exactly as engine/src/texture.c loads them (per kind,
+/* Material maps for the reference: loaded exactly as engine/gpu/texture.c loads them (per kind,
  * every file resized to the largest of the kind), decoded to linear doubles, and read either
  * bilinearly or as the exact mean of the bilinear reconstruction over a square footprint. The
  * mean replaces the GPU's mip lookups: a mip at lod lambda stands for the texture averaged over

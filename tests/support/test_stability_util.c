@@ -173,3 +173,23 @@ nacre_material *st_material_copy(const nacre_material *m)
     }
     return c;
 }
+
+static const double ST_TAU = 6.283185307179586;
+
+void st_base_texel(double u, double v, const void *user, float p[4])
+{
+    (void)user;
+    p[0] = (float)(0.5 + 0.5 * sin(ST_TAU * 3 * u));
+    p[1] = (float)(0.5 + 0.5 * cos(ST_TAU * 2 * v));
+    p[2] = (float)(0.5 + 0.5 * sin(ST_TAU * (u + v) * 2));
+    double a = 0.5 + 0.6 * sin(ST_TAU * u) * sin(ST_TAU * v);
+    p[3] = (float)(a < 0 ? 0 : a > 1 ? 1 : a);
+}
+
+void st_bump_texel(double u, double v, const void *user, float p[4])
+{
+    (void)user;
+    double x = 0.8 * sin(ST_TAU * 2 * u), y = 0.8 * cos(ST_TAU * 2 * v), z = 1.0, l = sqrt(x * x + y * y + z * z);
+    p[0] = (float)(0.5 + 0.5 * x / l), p[1] = (float)(0.5 + 0.5 * y / l), p[2] = (float)(0.5 + 0.5 * z / l);
+    p[3] = 1;
+}

@@ -58,6 +58,11 @@ double st_energy_excess(const nacre_image *img, const float limit[3]);
  * view `tilt_deg` from the normal over the whole image. 90 and beyond: the normal points away
  * from the viewer (below the horizon). */
 nacre_mesh *st_tilted_plane(double tilt_deg);
+
+/* Texel generators for synthetic maps (the image_fn of the tests' texture writer): a smooth
+ * colour with an alpha that reaches 0 and 1, and a bump normal map. */
+void st_base_texel(double u, double v, const void *user, float p[4]);
+void st_bump_texel(double u, double v, const void *user, float p[4]);
 /* The direction such a plane's normal has, for a light along it (fully lit). */
 void st_tilted_normal(double tilt_deg, float out[3]);
 

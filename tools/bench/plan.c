@@ -10,12 +10,13 @@
  *   knob   at the main size: the material's own settings with the other shading path, and
  *          with rgba32f light maps.
  *   family the generated 1..64-layer materials at every size on the compute path, and up to
- *          512x512 on the fragment path (at 1024x1024 its 64 layers take tens of seconds a frame
- *          on lavapipe, where small triangles waste most of each 4x4 shading block).
+ *          512x512 on the fragment path (at 1024x1024 its 64 layers are too slow a frame on
+ *          lavapipe, where small triangles waste most of each 4x4 shading block;
+ *          docs/performance.md has the figures).
  *
  * Left out: normal-taps points whose inner-light loops unroll to more than NT_MAX_UNROLLED
- * normal taps ((layers - 1) x (taps + 1)): lavapipe's shader compiler needs minutes and
- * gigabytes for them (deep32 at 64 taps: over 10 GB and 10 minutes without finishing).
+ * normal taps ((layers - 1) x (taps + 1)): lavapipe's shader compiler does not finish them
+ * in reasonable time and memory (docs/performance.md has the figures).
  */
 #include <stdio.h>
 #include <stdlib.h>

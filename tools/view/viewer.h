@@ -1,4 +1,4 @@
-/* `nacre view`: what the command line (tools/cli_view.c) hands the viewer (viewer.c). */
+/* `nacre view`: what the command line (tools/cli/cli_view.c) hands the viewer (viewer.c). */
 #ifndef NACRE_VIEW_VIEWER_H
 #define NACRE_VIEW_VIEWER_H
 

@@ -40,8 +40,8 @@ typedef struct nacre_ref_desc {
     double tolerance;               /* disc-integral convergence, linear units; 0: 1e-4 */
     int lightmap_size;              /* 0: a documented high resolution that keeps 64 layers within a
                                        few GiB (the implementation says which: 2048, or the
-                                       material's size if larger; about 270 MiB at 2048
-                                       whatever the layer count, engine/ref/ref.c) */
+                                       material's size if larger; its memory does not grow
+                                       with the layer count: docs/performance.md) */
     nacre_ref_progress_fn progress;
     void *progress_user;
     nacre_ref_stats *stats;         /* optional: filled on success (added field) */

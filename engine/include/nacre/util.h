@@ -1,8 +1,8 @@
 /* nacre/util.h - the few helpers every part of nacre and its tools share.
  *
  * One home for each, so none is written twice:
- * - the sRGB transfer function (IEC 61966-2-1), in double precision; the GLSL twin is in
- *   shaders/common.glsl;
+ * - the sRGB transfer function (IEC 61966-2-1), in double precision (the shaders never write
+ *   it: base maps are sampled through sRGB formats, and images are encoded on the CPU);
  * - atomic file writes: a temporary file beside the target, renamed over it only when every
  *   byte is written, so a failed write never leaves a half-written or clobbered file;
  * - a monotonic clock in milliseconds.
