@@ -9,7 +9,7 @@ set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # CPU-side core: material files, meshes, images, the orbit camera. No Vulkan, so CPU tests and
 # tools (the reference renderer, engine/ref) use it alone.
-add_library(nacre_core STATIC src/error.c src/util.c src/material.c src/mesh.c src/image.c src/camera.c)
+add_library(nacre_core STATIC src/error.c src/util.c src/material.c src/mesh.c src/mesh_uv.c src/uv_atlas.c src/image.c src/camera.c)
 target_include_directories(nacre_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/io ${JSMN_INCLUDE_DIR})

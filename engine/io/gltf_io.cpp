@@ -290,9 +290,9 @@ std::vector<double> read_attr(const tinygltf::Model &m, int ai, const char *what
 
 // The merged result, grown primitive by primitive.
 struct Builder {
-    std::vector<float> pos, nrm, uv, tan;
+    std::vector<float> pos, nrm, uv, uv1, tan;
     std::vector<uint32_t> idx;
-    bool all_normals = true, all_tangents = true;
+    bool all_normals = true, all_tangents = true, all_uv1 = true;
 };
 
 void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
@@ -310,7 +310,7 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     auto label = [&](const char *name) { return std::string(where) + " " + name; };
 
     int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0");
-    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT");
+    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
     if (a_pos < 0) fail("%s has no POSITION", where);
     if (a_uv < 0)
         fail("%s has no UV0 (TEXCOORD_0): nacre needs UVs to place the layers", where);
@@ -320,7 +320,9 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     const size_t nv = P.size() / 3;
     std::vector<double> UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2,
                                        Kind::FloatOrNormalized, nv);
-    std::vector<double> N, T;
+    std::vector<double> N, T, UV1;
+    if (a_uv1 >= 0)
+        UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, Kind::FloatOrNormalized, nv);
     if (a_nrm >= 0)
         N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, Kind::Float, nv);
     if (a_tan >= 0)
@@ -372,6 +374,7 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     const uint32_t base = uint32_t(b.pos.size() / 3);
     if (N.empty()) b.all_normals = false;
     if (T.empty()) b.all_tangents = false;
+    if (UV1.empty()) b.all_uv1 = false;
     for (size_t i = 0; i < nv; i++) {
         const double *q = &P[i * 3];
         double out[3];
@@ -385,6 +388,8 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
         }
         b.uv.push_back(float(UV[i * 2]));
         b.uv.push_back(float(UV[i * 2 + 1]));
+        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2]));
+        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2 + 1]));
         double n[3] = {0, 0, 0}, t[4] = {0, 0, 0, 1};
         if (!N.empty()) {
             const double *s = &N[i * 3];
@@ -573,6 +578,7 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
             m.indices = copy_out(b.idx);
             if (b.all_normals) m.normals = copy_out(b.nrm);
             if (b.all_tangents) m.tangents = copy_out(b.tan);
+            if (b.all_uv1) m.uvs1 = copy_out(b.uv1);
         } catch (...) {
             nacre_io_mesh_free(&m);
             throw;
@@ -597,6 +603,7 @@ void nacre_io_mesh_free(nacre_io_mesh *m)
     std::free(m->positions);
     std::free(m->normals);
     std::free(m->uvs);
+    std::free(m->uvs1);
     std::free(m->tangents);
     std::free(m->indices);
     std::memset(m, 0, sizeof *m);

@@ -37,6 +37,7 @@ typedef struct nacre_io_mesh {
     float *positions; /* 3 per vertex */
     float *normals;   /* 3 per vertex, or NULL */
     float *uvs;       /* 2 per vertex (UV0) */
+    float *uvs1;      /* 2 per vertex (TEXCOORD_1, for light maps), or NULL unless every primitive has it */
     float *tangents;  /* 4 per vertex, or NULL */
     uint32_t vertex_count;
     uint32_t *indices;

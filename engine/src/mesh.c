@@ -20,6 +20,7 @@
 
 #include "error.h"
 #include "io.h"
+#include "mesh_uv.h"
 
 #define PI 3.14159265358979323846
 
@@ -146,14 +147,8 @@ static void accumulate_triangles(const nacre_mesh *m, accum *acc, tri_stats *st)
         st->any_area += area2;
         double du1 = (double)v1->uv[0] - v0->uv[0], dv1 = (double)v1->uv[1] - v0->uv[1];
         double du2 = (double)v2->uv[0] - v0->uv[0], dv2 = (double)v2->uv[1] - v0->uv[1];
-        double det = du1 * dv2 - du2 * dv1;
-        if (!(fabs(det) > 1e-12 * (fabs(du1) + fabs(du2)) * (fabs(dv1) + fabs(dv2)))) continue;
-        /* Solve e = T du + B dv for T = dP/du and B = dP/dv. */
-        double T[3], B[3];
-        for (int k = 0; k < 3; k++) {
-            T[k] = (e1[k] * dv2 - e2[k] * dv1) / det;
-            B[k] = (e2[k] * du1 - e1[k] * du2) / det;
-        }
+        double T[3], B[3]; /* dP/du, dP/dv */
+        if (!nacre_uv_solve(e1, e2, du1, dv1, du2, dv2, T, B)) continue;
         double lu = sqrt(dot3(T, T)), lv = sqrt(dot3(B, B));
         if (!(lu > 0.0) || !(lv > 0.0) || !isfinite(lu) || !isfinite(lv)) continue;
         double A = 0.5 * area2;
@@ -213,10 +208,11 @@ static void resolve_vertex(nacre_vertex *v, const accum *a, bool have_normals, b
 }
 
 /* Fills normals (unless have_normals), tangents (unless have_tangents; w always), UV density,
- * the uniform flag and bounds. Given normals/tangents are re-normalised and orthogonalised;
+ * the uniform flag, bounds and the light-map UV (from uv1, 2 floats per vertex, where that is
+ * unique; may add vertices). Given normals/tangents are re-normalised and orthogonalised;
  * unusable ones are replaced by computed ones. */
 static nacre_result finish_mesh(nacre_mesh *m, const char *label, bool have_normals,
-                                bool have_tangents, nacre_error *err)
+                                bool have_tangents, const float *uv1, nacre_error *err)
 {
     const uint32_t nv = m->vertex_count;
     if (nv == 0 || m->index_count == 0 || m->index_count % 3 != 0)
@@ -262,7 +258,7 @@ static nacre_result finish_mesh(nacre_mesh *m, const char *label, bool have_norm
             m->bounds_min[k] = fminf(m->bounds_min[k], m->vertices[i].position[k]);
             m->bounds_max[k] = fmaxf(m->bounds_max[k], m->vertices[i].position[k]);
         }
-    return NACRE_OK;
+    return nacre_mesh_lightmap_setup(m, uv1, err);
 }
 
 /* ---- built-in shapes ---- */
@@ -458,7 +454,7 @@ nacre_result nacre_mesh_create_builtin(const char *name, nacre_mesh **out, nacre
                          name ? name : "(null)");
     nacre_mesh *m = build_builtin(name);
     if (!m) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory building mesh '%s'", name);
-    nacre_result r = finish_mesh(m, name, true, true, err);
+    nacre_result r = finish_mesh(m, name, true, true, NULL, err);
     if (r != NACRE_OK) {
         nacre_mesh_destroy(m);
         return r;
@@ -504,7 +500,7 @@ nacre_result nacre_mesh_load(const char *path, nacre_mesh **out, nacre_error *er
         if (io.tangents) memcpy(v->tangent, io.tangents + (size_t)i * 4, sizeof v->tangent);
     }
     memcpy(m->indices, io.indices, (size_t)io.index_count * sizeof *m->indices);
-    r = finish_mesh(m, path, io.normals != NULL, io.tangents != NULL, err);
+    r = finish_mesh(m, path, io.normals != NULL, io.tangents != NULL, io.uvs1, err);
     if (r != NACRE_OK) goto fail;
     nacre_io_mesh_free(&io);
     *out = m;

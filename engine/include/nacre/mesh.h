@@ -5,11 +5,24 @@
  * as metres per UV unit along u and along v (|dP/du|, |dP/dv|), which converts depths in metres
  * to UV offsets. `uv_density_uniform` says whether that density is the same everywhere (within
  * 1%), in which case the light-map blur needs no stretch map.
+ *
+ * Light maps need a UV set in which no two parts of the mesh share texels. Every mesh gets one,
+ * chosen when it is made (`lightmap_uv`): the file's TEXCOORD_1 where it is unique, else UV0 where
+ * that is unique, else an atlas: UV0 cut into islands (triangles joined across edges whose ends
+ * agree in position and UV, with the same UV orientation, so mirrored halves part, and not across
+ * creases of more than 65 degrees, where the light changes abruptly), each island scaled by the square root of its world area over its UV area and placed without overlap in the
+ * unit square, padded for the gutter and the blur, orientation kept. Each vertex carries that
+ * light-map UV beside UV0 (which the layer textures keep), its density, and the 2x2 that turns UV0
+ * offsets (parallax) into light-map offsets. Vertices shared by two islands are duplicated, so an
+ * atlas may add vertices. Where no unique set can be made (a UV0 island that overlaps itself),
+ * `lightmap_uv` is NACRE_LIGHTMAP_UV_NONE, `lightmap_problem` says why, and the renderer refuses
+ * the mesh in light-map mode; the other lighting modes do not need light maps.
  */
 #ifndef NACRE_MESH_H
 #define NACRE_MESH_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "nacre/result.h"
@@ -26,7 +39,27 @@ typedef struct nacre_vertex {
                             along -v ("up" in the image, v = 0 is its top row; glTF/MikkTSpace),
                             so tangent-space offset (x, y) moves UV by (x / du, -y / dv) */
     float uv_density[2]; /* metres per UV unit along u and v */
+    float lm_uv[2];      /* light-map UV; equal to uv where the light maps use UV0 */
+    float lm_density[2]; /* metres per light-map UV unit along its u and v */
+    float lm_from_uv[4]; /* column-major 2x2: light-map UV offset per UV0 offset (identity for UV0,
+                            scale x identity in an atlas island, 0 where UV0 has no area) */
 } nacre_vertex;
+
+typedef enum nacre_lightmap_uv {
+    NACRE_LIGHTMAP_UV_UV0 = 0, /* UV0 is unique: lm_uv == uv */
+    NACRE_LIGHTMAP_UV_UV1,     /* the file's TEXCOORD_1 */
+    NACRE_LIGHTMAP_UV_ATLAS,   /* UV0's islands repacked */
+    NACRE_LIGHTMAP_UV_NONE     /* no unique light-map UV: see lightmap_problem */
+} nacre_lightmap_uv;
+
+/* What a UV set holds, measured on a 256 x 256 grid of texels over [0,1]^2. */
+typedef struct nacre_uv_report {
+    bool present;
+    float overlap;               /* of the texels the set covers, the fraction covered twice or more */
+    uint32_t islands;            /* connected parts (joined as in the atlas) */
+    uint32_t degenerate_islands; /* islands without UV area (all their UVs on a line or a point) */
+    uint32_t outside_islands;    /* islands reaching outside [0,1]^2 (tiled UVs) */
+} nacre_uv_report;
 
 typedef struct nacre_mesh {
     char *name;
@@ -37,6 +70,10 @@ typedef struct nacre_mesh {
     float bounds_min[3], bounds_max[3];
     bool uv_density_uniform;
     float uv_density_mean[2]; /* area-weighted mean metres per UV unit */
+    nacre_lightmap_uv lightmap_uv;  /* which UV set the light maps use */
+    nacre_uv_report uv0_report, uv1_report; /* uv1_report.present: the file has TEXCOORD_1 */
+    float lightmap_overlap;         /* the light-map UV's own overlap, measured as above */
+    char lightmap_problem[200];     /* why lightmap_uv is NONE; else "" */
 } nacre_mesh;
 
 /* "sphere", "plane", "cube" (with UV seams) or "heart"; else NACRE_ERROR_INVALID_ARGUMENT. */
@@ -46,6 +83,11 @@ nacre_result nacre_mesh_load(const char *path, nacre_mesh **out, nacre_error *er
 void nacre_mesh_destroy(nacre_mesh *m);
 /* True for the names nacre_mesh_create_builtin accepts. */
 bool nacre_mesh_is_builtin(const char *name);
+/* "uv0", "uv1", "atlas" or "none". */
+const char *nacre_lightmap_uv_name(nacre_lightmap_uv uv);
+/* A few lines for `nacre check --mesh`: counts, bounds, what each UV set holds and which one the
+ * light maps use (and why). Returns chars written (like snprintf). */
+int nacre_mesh_summary(const nacre_mesh *m, char *buf, size_t len);
 
 #ifdef __cplusplus
 }
