@@ -20,6 +20,7 @@ layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
 /* A constant, not the frame's count: a loop to a runtime count with a break costs lavapipe
  * mask upkeep in every tap (2x on normal-taps); a change of count switches pipelines. */
 layout(constant_id = NACRE_SC_LIGHTS) const int LIGHTS = 1;
+layout(constant_id = NACRE_SC_LM_UV) const uint LM_UV = 0u;
 
 /* Light-map storage format: half floats unless built as the f32 variant. */
 #ifdef NACRE_LM_F32

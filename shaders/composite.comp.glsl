@@ -7,6 +7,8 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = NACRE_B_GBUF0) uniform sampler2D gbuf0;
 layout(set = 0, binding = NACRE_B_GBUF1) uniform sampler2D gbuf1;
 layout(set = 0, binding = NACRE_B_GBUF2) uniform sampler2D gbuf2;
+layout(set = 0, binding = NACRE_B_GBUF3) uniform sampler2D gbuf3;
+layout(set = 0, binding = NACRE_B_GBUF4) uniform sampler2D gbuf4;
 layout(set = 0, binding = NACRE_B_OUTPUT, rgba16f) uniform writeonly image2D out_image;
 void main()
 {
@@ -25,5 +27,12 @@ void main()
     s.N = oct_decode(c.xy);
     s.T = oct_decode(c.zw);
     s.B = cross(s.N, s.T) * (a.z < 0.0 ? -1.0 : 1.0);
+    s.lm_uv = s.uv;
+    s.lm_from_uv = mat2(1.0);
+    if (LM_UV != 0u) {
+        vec4 f = texelFetch(gbuf4, p, 0);
+        s.lm_uv = texelFetch(gbuf3, p, 0).xy;
+        s.lm_from_uv = mat2(f.xy, f.zw);
+    }
     imageStore(out_image, p, shade(s));
 }

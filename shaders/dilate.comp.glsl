@@ -18,6 +18,7 @@ void main()
     vec4 c = texelFetch(raw_light, p, 0);
     vec4 s = vec4(0.0);
     if (STRETCH != 0u) s = texelFetch(raw_stretch, p, 0);
+    vec2 uv0 = s.zw, uacc = vec2(0.0); /* LM_UV: the texel's UV0, extrapolated into the gutter */
     if (c.a <= 0.0) {
         vec4 acc = vec4(0.0), sacc = vec4(0.0);
         for (int r = 1; r <= GUTTER && acc.a <= 0.0; ++r) {
@@ -29,14 +30,19 @@ void main()
                     vec4 t = texelFetch(raw_light, q, 0);
                     if (t.a > 0.0) {
                         acc += vec4(t.rgb, 1.0);
-                        if (STRETCH != 0u) sacc += vec4(texelFetch(raw_stretch, q, 0).xy, 0.0, 1.0);
+                        if (STRETCH != 0u) {
+                            vec4 t4 = texelFetch(raw_stretch, q, 0);
+                            sacc += vec4(t4.xy, 0.0, 1.0);
+                            uacc += t4.zw;
+                        }
                     }
                 }
             }
         }
         c = acc.a > 0.0 ? vec4(acc.rgb / acc.a, 1.0) : vec4(0.0);
         if (STRETCH != 0u) s = sacc.a > 0.0 ? vec4(sacc.xy / sacc.a, 0.0, 1.0) : vec4(0.0);
+        uv0 = sacc.a > 0.0 ? uacc / sacc.a : vec2(0.0);
     }
     imageStore(lm_out, ivec3(p, 0), vec4(c.rgb, c.a > 0.0 ? 1.0 : 0.0));
-    if (STRETCH != 0u) imageStore(stretch_out, p, vec4(s.xy, 0.0, 0.0));
+    if (STRETCH != 0u) imageStore(stretch_out, p, vec4(s.xy, LM_UV != 0u ? uv0 : vec2(0.0)));
 }

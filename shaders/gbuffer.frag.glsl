@@ -5,6 +5,8 @@
 layout(location = 0) out vec4 g0;
 layout(location = 1) out vec4 g1;
 layout(location = 2) out vec4 g2;
+layout(location = 3) out vec4 g3; /* LM_UV: light-map uv */
+layout(location = 4) out vec4 g4; /* LM_UV: UV0-to-light-map 2x2 */
 void main()
 {
     Surface s = surface_from_varyings();
@@ -13,4 +15,8 @@ void main()
     g0 = vec4(s.uv, d.x * sign_w, d.y); /* density > 0 marks coverage; x carries the sign */
     g1 = vec4(s.P, s.footprint);
     g2 = vec4(oct_encode(s.N), oct_encode(s.T));
+    if (LM_UV != 0u) {
+        g3 = vec4(s.lm_uv, 0.0, 0.0);
+        g4 = vec4(s.lm_from_uv[0], s.lm_from_uv[1]);
+    }
 }

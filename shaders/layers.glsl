@@ -10,7 +10,13 @@ struct Surface {
     vec3 N, T, B;    /* world tangent frame, orthonormal */
     vec2 density;    /* metres per UV unit along u and v */
     float footprint; /* pixel footprint in UV units (for mip selection) */
+    vec2 lm_uv;      /* light-map UV at uv (LM_UV) */
+    mat2 lm_from_uv; /* light-map offset per UV0 offset (LM_UV) */
 };
+
+/* Light-map point of the layer point uv, whose parallax offset from s.uv is carried through the
+ * surface's UV0-to-light-map map; the light maps share UV0 unless LM_UV. */
+vec2 lightmap_uv(Surface s, vec2 uv) { return LM_UV != 0u ? s.lm_uv + s.lm_from_uv * (uv - s.uv) : uv; }
 
 /* Mip level for a footprint of `uv_extent` UV units on a texture `size` texels wide: the finest
  * whole level whose texels span at least half of it. Whole levels make each sample one bilinear
@@ -132,10 +138,10 @@ vec4 shade(Surface s)
         float alpha = layer_opacity(k, uv, r_uv, s.footprint, base);
         vec3 E;
         if (k == 0) {
-            E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(s.uv, 0.0), 0.0).rgb
+            E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(lightmap_uv(s, s.uv), 0.0), 0.0).rgb
                                               : frame.ambient.rgb + direct_light(N0w, s.P);
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
-            E = layer_lightmap(k, uv, s.uv);
+            E = layer_lightmap(k, lightmap_uv(s, uv), lightmap_uv(s, s.uv));
         } else {
             E = light_t * inner_light(s, k, uv);
         }

@@ -1,13 +1,16 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 /* Outer layer's irradiance: ambient + lights with the outer normal map, per light-map texel.
- * Alpha 1 marks coverage so dilation and blurs know which texels hold surface. */
+ * Alpha 1 marks coverage so dilation and blurs know which texels hold surface. The stretch map
+ * holds metres per light-map UV, and (LM_UV) the texel's UV0, where propagation reads the layer
+ * maps. */
 #include "common.glsl"
 layout(location = 0) in vec3 v_pos;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
 layout(location = 3) in vec4 v_tangent;
 layout(location = 4) in vec2 v_density;
+layout(location = 6) in vec2 v_lm_density;
 layout(location = 0) out vec4 out_light;
 layout(location = 1) out vec4 out_stretch;
 void main()
@@ -23,5 +26,5 @@ void main()
     }
     vec3 Nw = safe_normalize(T * n.x + B * n.y + N * n.z, N);
     out_light = vec4(frame.ambient.rgb + direct_light(Nw, v_pos), 1.0);
-    if (STRETCH != 0u) out_stretch = vec4(v_density, 0.0, 1.0);
+    if (STRETCH != 0u) out_stretch = vec4(v_lm_density, LM_UV != 0u ? v_uv : vec2(0.0, 1.0));
 }

@@ -10,8 +10,13 @@ layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
 layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 layout(push_constant) uniform Push { PassPush pc; };
 
-float opacity_at(int j, vec2 uv, float lod_base, float lod_op)
+/* Where the layer maps are read for light-map point lm: UV0 there (the stretch map's ba) when
+ * the light maps have a UV set of their own. */
+vec2 layer_uv(vec2 lm) { return LM_UV != 0u ? texture(stretch_map, lm).zw : lm; }
+
+float opacity_at(int j, vec2 lm, float lod_base, float lod_op)
 {
+    vec2 uv = layer_uv(lm);
     if (!has_opacity_map(j)) return sat(layers[j].opacity.x);
     float a;
     if (layers[j].opacity.z > 0.5)

@@ -24,7 +24,7 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 #define NACRE_B_OPACITY 3      /* sampler2DArray, linear opacity maps (R) */
 #define NACRE_B_NORMAL 4       /* sampler2DArray, linear tangent-space normal maps */
 #define NACRE_B_LIGHTMAPS 5    /* sampler2DArray, light map of every layer */
-#define NACRE_B_STRETCH 6      /* sampler2D, metres per UV (rg) in light-map space */
+#define NACRE_B_STRETCH 6      /* sampler2D, metres per UV (rg) in light-map space; ba UV0 (LM_UV) */
 #define NACRE_B_LM_PREV 7      /* sampler2D, the light map being propagated (one layer) */
 #define NACRE_B_LM_OUT 8       /* image2DArray rgba16f, storage view of the light maps */
 #define NACRE_B_RAW_LIGHT 9    /* sampler2D, rasterized outer light map before dilation */
@@ -34,7 +34,9 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 #define NACRE_B_GBUF1 13       /* sampler2D: world position.xyz, tangent sign */
 #define NACRE_B_GBUF2 14       /* sampler2D: octahedral normal.xy, octahedral tangent.xy */
 #define NACRE_B_OUTPUT 15      /* image2D rgba16f, compute-path output */
-#define NACRE_B_COUNT 16
+#define NACRE_B_GBUF3 16       /* sampler2D: light-map uv.xy (LM_UV only) */
+#define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
+#define NACRE_B_COUNT 18
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -51,6 +53,7 @@ typedef struct { float m[16]; } nacre_gpu_mat4; /* column-major */
 #define NACRE_SC_SHADOWING 11    /* 1: inter-layer shadowing in light propagation */
 #define NACRE_SC_BLUR_BASE 12    /* 1: some layer blurs its base map (blur > 0 and depth > 0) */
 #define NACRE_SC_LIGHTS 13       /* lights in the frame, 1..NACRE_MAX_GPU_LIGHTS: light loops unroll to it */
+#define NACRE_SC_LM_UV 14        /* 1: light maps in a UV set of their own (nacre_vertex.lm_uv), not UV0 */
 
 #define NACRE_MAX_GPU_LIGHTS 4
 /* Deeper layers are skipped once the remaining view transmittance falls below this. */

@@ -7,6 +7,8 @@ layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
 layout(location = 3) in vec4 v_tangent;
 layout(location = 4) in vec2 v_density;
+layout(location = 5) in vec2 v_lm_uv;
+layout(location = 7) flat in vec4 v_lm_from_uv;
 
 Surface surface_from_varyings()
 {
@@ -18,6 +20,8 @@ Surface surface_from_varyings()
     s.T = safe_normalize(v_tangent.xyz - s.N * dot(s.N, v_tangent.xyz), safe_normalize(fallback, vec3(1, 0, 0)));
     s.B = cross(s.N, s.T) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
     s.density = v_density;
+    s.lm_uv = v_lm_uv;
+    s.lm_from_uv = mat2(v_lm_from_uv.xy, v_lm_from_uv.zw);
     /* Derivatives are taken here, in uniform control flow, and passed down as a footprint. */
     s.footprint = max(length(dFdx(v_uv)), length(dFdy(v_uv)));
     return s;

@@ -39,11 +39,13 @@ typedef enum nacre_program {
     NACRE_PROG_COUNT
 } nacre_program;
 
-#define NACRE_SPEC_COUNT 14
+#define NACRE_SPEC_COUNT 15
+/* The G-buffer with a light-map UV of its own (gbuffer.frag) has the most. */
+#define NACRE_MAX_COLOR_ATTACHMENTS 5
 typedef struct nacre_variant_key {
     nacre_program program;
     uint32_t spec[NACRE_SPEC_COUNT];
-    uint32_t color_formats[3]; /* VkFormat of each colour attachment (graphics only) */
+    uint32_t color_formats[NACRE_MAX_COLOR_ATTACHMENTS]; /* VkFormat of each colour attachment (graphics only) */
     uint32_t color_count;
 } nacre_variant_key;
 

@@ -127,7 +127,7 @@ static void record_camera_pass(nacre_renderer *r, VkPipeline p, nacre_gpu_image 
 {
     VkCommandBuffer cmd = r->cmd;
     uint32_t w = (uint32_t)r->width, h = (uint32_t)r->height;
-    VkRenderingAttachmentInfo att[3];
+    VkRenderingAttachmentInfo att[NACRE_MAX_COLOR_ATTACHMENTS];
     for (uint32_t i = 0; i < count; ++i) {
         to_attachment(cmd, colors[i]);
         att[i] = color_attachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
@@ -165,9 +165,10 @@ void nacre_record_frame(nacre_renderer *r, bool update_lightmaps)
         pass_end(r);
     } else {
         pass_begin(r, "gbuffer");
-        nacre_gpu_image *g[3] = {&r->gbuf[0], &r->gbuf[1], &r->gbuf[2]};
-        record_camera_pass(r, r->p_gbuffer, g, 3);
-        for (int i = 0; i < 3; ++i) to_sampled(cmd, &r->gbuf[i]);
+        nacre_gpu_image *g[NACRE_MAX_COLOR_ATTACHMENTS] = {&r->gbuf[0], &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
+        uint32_t n = r->lm_own_uv ? 5 : 3; /* the light-map UV and its 2x2 besides */
+        record_camera_pass(r, r->p_gbuffer, g, n);
+        for (uint32_t i = 0; i < n; ++i) to_sampled(cmd, &r->gbuf[i]);
         pass_end(r);
         pass_begin(r, "composite");
         nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,

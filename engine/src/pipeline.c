@@ -105,15 +105,19 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
         {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
          .module = fs, .pName = "main", .pSpecializationInfo = spec}};
     VkVertexInputBindingDescription vb = {0, sizeof(nacre_vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription va[5] = {
+    VkVertexInputAttributeDescription va[] = {
         {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(nacre_vertex, position)},
         {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(nacre_vertex, normal)},
         {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, uv)},
         {3, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(nacre_vertex, tangent)},
-        {4, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, uv_density)}};
+        {4, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, uv_density)},
+        {5, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, lm_uv)},
+        {6, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, lm_density)},
+        {7, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(nacre_vertex, lm_from_uv)}};
     VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
                                                .vertexBindingDescriptionCount = 1, .pVertexBindingDescriptions = &vb,
-                                               .vertexAttributeDescriptionCount = 5, .pVertexAttributeDescriptions = va};
+                                               .vertexAttributeDescriptionCount = (uint32_t)NACRE_ARRAY_LEN(va),
+                                               .pVertexAttributeDescriptions = va};
     VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
                                                  .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
     VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
@@ -129,15 +133,15 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
     VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
                                                 .depthTestEnable = depth, .depthWriteEnable = depth,
                                                 .depthCompareOp = VK_COMPARE_OP_LESS};
-    VkPipelineColorBlendAttachmentState cba[3];
-    for (int i = 0; i < 3; ++i)
+    VkPipelineColorBlendAttachmentState cba[NACRE_MAX_COLOR_ATTACHMENTS];
+    for (int i = 0; i < NACRE_MAX_COLOR_ATTACHMENTS; ++i)
         cba[i] = (VkPipelineColorBlendAttachmentState){.colorWriteMask = 0xf};
     VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
                                               .attachmentCount = key->color_count, .pAttachments = cba};
     VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
                                            .dynamicStateCount = 2, .pDynamicStates = dyn};
-    VkFormat formats[3];
+    VkFormat formats[NACRE_MAX_COLOR_ATTACHMENTS];
     for (uint32_t i = 0; i < key->color_count; ++i) formats[i] = (VkFormat)key->color_formats[i];
     VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
                                         .colorAttachmentCount = key->color_count, .pColorAttachmentFormats = formats,

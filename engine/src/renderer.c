@@ -12,6 +12,8 @@
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
+/* Light-map UV (float: texel positions) and its 2x2 (half: offsets), when the mesh has its own. */
+static const VkFormat GBUF_LM_UV_FORMAT = VK_FORMAT_R32G32_SFLOAT, GBUF_LM_FRAME_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 static void set_bit(uint32_t *lo, uint32_t *hi, int k)
 {
@@ -58,6 +60,7 @@ static void fill_layers(nacre_renderer *r, const nacre_material *m)
     s[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
     s[NACRE_SC_BLUR_BASE] = blur_base;
     s[NACRE_SC_LIGHTS] = 1; /* the default frame's one light; render() follows the frame */
+    s[NACRE_SC_LM_UV] = r->lm_own_uv;
 }
 
 /* A variant key holds only the constants its program reads, so materials that differ in
@@ -73,12 +76,14 @@ static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
         k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u;
         k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         k.color_count = r->use_stretch ? 2 : 1;
         k.color_formats[0] = k.color_formats[1] = r->lm_format;
         break;
     case NACRE_PROG_DILATE:
     case NACRE_PROG_DILATE_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         break;
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
@@ -89,10 +94,16 @@ static nacre_variant_key make_key(const nacre_renderer *r, nacre_program prog)
         k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         break;
     case NACRE_PROG_GBUFFER:
         k.color_count = 3;
         k.color_formats[0] = k.color_formats[1] = k.color_formats[2] = GBUF_FORMAT;
+        if (s[NACRE_SC_LM_UV]) {
+            k.spec[NACRE_SC_LM_UV] = 1;
+            k.color_count = 5;
+            k.color_formats[3] = GBUF_LM_UV_FORMAT, k.color_formats[4] = GBUF_LM_FRAME_FORMAT;
+        }
         break;
     case NACRE_PROG_COMPOSITE_FRAG:
         k.color_count = 1;
@@ -120,10 +131,11 @@ static nacre_result get_pipeline(nacre_renderer *r, nacre_program prog, VkPipeli
     if (s->pipeline_count < NACRE_STATS_MAX_PIPELINES) {
         const uint32_t *k = key.spec;
         snprintf(s->pipelines[s->pipeline_count++], sizeof s->pipelines[0],
-                 "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u lights=%u%s",
+                 "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u lights=%u%s%s",
                  nacre_program_name(prog), k[NACRE_SC_LAYERS], k[NACRE_SC_TAPS], k[NACRE_SC_LIGHTING],
                  k[NACRE_SC_BASE_LO], k[NACRE_SC_OPMAP_LO], k[NACRE_SC_NORMAL_LO], k[NACRE_SC_SPECULAR],
-                 k[NACRE_SC_STRETCH], k[NACRE_SC_LIGHTS], built ? "" : " (cached)");
+                 k[NACRE_SC_STRETCH], k[NACRE_SC_LIGHTS], k[NACRE_SC_LM_UV] ? " lm_uv=own" : "",
+                 built ? "" : " (cached)");
     }
     return NACRE_OK;
 }
@@ -194,6 +206,9 @@ static void write_set(nacre_renderer *r, VkDescriptorSet set, VkImageView lm_pre
     for (int i = 0; i < 3; ++i)
         IMG(NACRE_B_GBUF0 + i, clamp, comp ? r->gbuf[i].view : d2, comp ? RO : GEN, false);
     IMG(NACRE_B_OUTPUT, clamp, comp ? r->color.view : d2, GEN, true);
+    bool lm = comp && r->lm_own_uv;
+    IMG(NACRE_B_GBUF3, clamp, lm ? r->gbuf[3].view : d2, lm ? RO : GEN, false);
+    IMG(NACRE_B_GBUF4, clamp, lm ? r->gbuf[4].view : d2, lm ? RO : GEN, false);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
 }
@@ -240,6 +255,12 @@ static nacre_result create_targets(nacre_renderer *r, nacre_error *err)
         static const char *names[3] = {"gbuffer-uv-density", "gbuffer-position", "gbuffer-frame"};
         for (int i = 0; i < 3; ++i)
             if ((res = make_target(r, names[i], w, h, 1, GBUF_FORMAT, ATTACH | SAMPLED, false, &r->gbuf[i], "rgba32f", err))) return res;
+        if (r->lm_own_uv &&
+            ((res = make_target(r, "gbuffer-lightmap-uv", w, h, 1, GBUF_LM_UV_FORMAT, ATTACH | SAMPLED, false, &r->gbuf[3],
+                                "rg32f", err)) ||
+             (res = make_target(r, "gbuffer-lightmap-frame", w, h, 1, GBUF_LM_FRAME_FORMAT, ATTACH | SAMPLED, false,
+                                &r->gbuf[4], "rgba16f", err))))
+            return res;
         r->color_layout = VK_IMAGE_LAYOUT_GENERAL;
     } else {
         if ((res = make_target(r, "color", w, h, 1, COLOR_FORMAT, ATTACH | SRC, false, &r->color, "rgba16f", err))) return res;
@@ -267,7 +288,7 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_error *err)
     uint32_t sets = (uint32_t)r->layer_count + 1;
     VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sets},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 12},
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 14},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets * 3}};
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
                                      .poolSizeCount = 4, .pPoolSizes = sizes};
@@ -351,6 +372,11 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     if (checked != NACRE_OK) return checked;
     if (mesh->index_count < 3 || mesh->vertex_count < 3)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\" has no triangles", mesh->name ? mesh->name : "?");
+    if (m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
+        return NACRE_ERR(err, NACRE_ERROR_MESH,
+                         "mesh \"%s\" cannot have unique light maps, which lighting \"lightmap\" needs: %s (give it a "
+                         "unique TEXCOORD_1, or use lighting \"normal-taps\" or \"blurred-normal\")",
+                         mesh->name ? mesh->name : "?", mesh->lightmap_problem);
     int w = desc->width > 0 ? desc->width : 512, h = desc->height > 0 ? desc->height : 512;
     if (w > 16384 || h > 16384)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "image size %dx%d is larger than 16384 on a side", w, h);
@@ -366,7 +392,17 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->lm_size = m->lightmap_size;
     r->lighting = m->lighting;
     r->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
-    r->use_stretch = r->use_lightmaps && !mesh->uv_density_uniform;
+    /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
+     * light-map density changes from island to island. */
+    r->lm_own_uv = r->use_lightmaps && mesh->lightmap_uv != NACRE_LIGHTMAP_UV_UV0;
+    r->use_stretch = r->use_lightmaps && (!mesh->uv_density_uniform || r->lm_own_uv);
+    if (r->lm_own_uv && r->path == NACRE_PATH_COMPUTE && ctx->props.limits.maxColorAttachments < 5) {
+        free(r);
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "the compute path needs 5 colour attachments for mesh \"%s\"'s own light-map UV; the "
+                         "device has %u: use the fragment path",
+                         mesh->name ? mesh->name : "?", ctx->props.limits.maxColorAttachments);
+    }
     r->lm_format = desc->lightmap_precision == NACRE_LIGHTMAP_FLOAT ? VK_FORMAT_R32G32B32A32_SFLOAT : COLOR_FORMAT;
     memcpy(r->bounds_min, mesh->bounds_min, sizeof r->bounds_min);
     memcpy(r->bounds_max, mesh->bounds_max, sizeof r->bounds_max);
@@ -438,7 +474,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k)
         if (r->lm_layer_views[k]) vkDestroyImageView(dev, r->lm_layer_views[k], NULL);
     nacre_gpu_image *imgs[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->lm, &r->lm_raw, &r->stretch_raw, &r->stretch,
-                               &r->color, &r->depth, &r->gbuf[0], &r->gbuf[1], &r->gbuf[2]};
+                               &r->color, &r->depth, &r->gbuf[0], &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r);
     nacre_buffer *bufs[] = {&r->vertices, &r->indices, &r->frame_ubo, &r->layer_ssbo};

@@ -19,6 +19,7 @@ struct nacre_renderer {
     int layer_count, taps, lm_size;
     nacre_lighting lighting;
     bool use_lightmaps, use_stretch;
+    bool lm_own_uv;               /* light maps in the mesh's lm_uv, not UV0 (NACRE_SC_LM_UV) */
     VkFormat lm_format;           /* rgba16f or rgba32f (light maps and stretch map) */
     float bounds_min[3], bounds_max[3];
     float density_mean[2];
@@ -32,7 +33,7 @@ struct nacre_renderer {
     nacre_gpu_image dummy_array, dummy_2d, dummy_2d_f32; /* f32: storage stand-in for rgba32f light maps */
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
     VkImageView lm_layer_views[NACRE_MAX_LAYERS];
-    nacre_gpu_image color, depth, gbuf[3];
+    nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: lm_own_uv only */
     VkImageLayout color_layout;
     VkSampler sampler_repeat, sampler_clamp;
     VkDescriptorPool pool;
