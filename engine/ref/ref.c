@@ -236,6 +236,12 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material has %d layers (1..%d)", m->layer_count, NACRE_MAX_LAYERS);
     if (mesh->index_count < 3 || mesh->vertex_count < 3 || !mesh->vertices || !mesh->indices)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\" has no triangles", mesh->name ? mesh->name : "?");
+    /* The reference's light maps live in UV0 (ref_lightmap.c); refuse rather than differ from the GPU. */
+    if (m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv != NACRE_LIGHTMAP_UV_UV0)
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "mesh \"%s\": the reference renders light-map mode only where the light maps use UV0, and "
+                         "this mesh's light maps use %s (nacre check --mesh says why); normal-taps and blurred-normal work",
+                         mesh->name ? mesh->name : "?", nacre_lightmap_uv_name(mesh->lightmap_uv));
     int w = desc->width > 0 ? desc->width : DEFAULT_SIZE, h = desc->height > 0 ? desc->height : DEFAULT_SIZE;
     if (w > 16384 || h > 16384 || desc->width < 0 || desc->height < 0)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "image size %dx%d is outside 1..16384 on a side", w, h);
