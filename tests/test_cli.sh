@@ -63,6 +63,14 @@ done
 expect 1 "check bad" -- "$NACRE" check "$T/bad.json"; has "$T/err" "bad.json:2:" "check bad location"
 expect 1 "check missing" -- "$NACRE" check "$T/missing.json"
 expect 1 "check directory" -- "$NACRE" check "$T"
+# check --mesh: which UV set the light maps use; a mesh without unique light maps is refused in
+# light-map mode (heart.json's), by check and by render.
+expect 0 "check mesh" -- "$NACRE" check materials/heart.json --mesh tests/data/lm_mirrored.gltf
+has "$T/out" "lightmap_uv: atlas" "check mesh"
+expect 1 "check refused mesh" -- "$NACRE" check materials/heart.json --mesh tests/data/lm_folded.gltf
+has "$T/err" "overlaps itself" "check refused mesh"
+expect 1 "render refused mesh" -- "$NACRE" render materials/heart.json --mesh tests/data/lm_folded.gltf -o "$T/f.png" --size 16x16
+has "$T/err" "cannot have unique light maps" "render refused mesh"
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

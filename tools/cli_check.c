@@ -1,4 +1,5 @@
-/* nacre check MATERIAL: parse, validate, summarize. */
+/* nacre check MATERIAL [--mesh MESH]: parse, validate, summarize; with a mesh, also what its UV
+ * sets hold and which one the light maps use. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,20 +8,65 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: nacre check MATERIAL\n"
+    fprintf(f, "usage: nacre check MATERIAL [--mesh MESH]\n"
+               "       nacre check --mesh MESH\n"
                "\n"
                "Validates a material file (syntax, keys, types, ranges, textures) and prints a\n"
                "summary: layers, depths, textures, lighting mode. Errors are printed as\n"
-               "file:line:col: message, with exit status 1.\n");
+               "file:line:col: message, with exit status 1.\n"
+               "\n"
+               "  --mesh MESH   a built-in mesh (sphere, plane, cube, heart) or a .gltf/.glb file:\n"
+               "                also report its UV sets (islands, texels shared) and which one the\n"
+               "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
+               "                have unique light maps fails the check with a material in\n"
+               "                light-map mode\n");
+}
+
+/* The mesh report; a mesh without unique light maps fails beside a light-map material. */
+static int check_mesh(const char *name, const nacre_material *m)
+{
+    nacre_error err = {0};
+    nacre_mesh *mesh = NULL;
+    nacre_result r = nacre_mesh_is_builtin(name) ? nacre_mesh_create_builtin(name, &mesh, &err)
+                                                 : nacre_mesh_load(name, &mesh, &err);
+    if (r != NACRE_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return CLI_FAIL;
+    }
+    int n = nacre_mesh_summary(mesh, NULL, 0);
+    char *buf = malloc((size_t)n + 1);
+    if (buf) {
+        nacre_mesh_summary(mesh, buf, (size_t)n + 1);
+        fputs(buf, stdout);
+        free(buf);
+    }
+    int rc = CLI_OK;
+    if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
+        cli_error("check: %s cannot have unique light maps, which %s (lighting \"lightmap\") needs: %s", name,
+                  m->path ? m->path : "the material", mesh->lightmap_problem);
+        rc = CLI_FAIL;
+    } else {
+        printf("%s: ok\n", name);
+    }
+    nacre_mesh_destroy(mesh);
+    return rc;
 }
 
 int cli_check(int argc, char **argv)
 {
-    const char *path = NULL;
+    const char *path = NULL, *mesh_name = NULL;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
             return CLI_OK;
+        }
+        if (!strcmp(argv[i], "--mesh")) {
+            if (i + 1 >= argc) {
+                cli_error("check: --mesh needs a mesh");
+                return CLI_USAGE;
+            }
+            mesh_name = argv[++i];
+            continue;
         }
         if (argv[i][0] == '-' && argv[i][1]) {
             cli_error("check: unknown option \"%s\"", argv[i]);
@@ -32,25 +78,28 @@ int cli_check(int argc, char **argv)
         }
         path = argv[i];
     }
-    if (!path) {
+    if (!path && !mesh_name) {
         usage(stderr);
         return CLI_USAGE;
     }
     nacre_error err = {0};
     nacre_material *m = NULL;
-    if (nacre_material_load(path, &m, &err) != NACRE_OK) {
+    if (path && nacre_material_load(path, &m, &err) != NACRE_OK) {
         fprintf(stderr, "%s\n", err.message);
         return CLI_FAIL;
     }
-    int n = nacre_material_summary(m, NULL, 0);
-    char *buf = malloc((size_t)n + 1);
-    if (buf) {
-        nacre_material_summary(m, buf, (size_t)n + 1);
-        fputs(buf, stdout);
-        if (n > 0 && buf[n - 1] != '\n') fputc('\n', stdout);
-        free(buf);
+    if (m) {
+        int n = nacre_material_summary(m, NULL, 0);
+        char *buf = malloc((size_t)n + 1);
+        if (buf) {
+            nacre_material_summary(m, buf, (size_t)n + 1);
+            fputs(buf, stdout);
+            if (n > 0 && buf[n - 1] != '\n') fputc('\n', stdout);
+            free(buf);
+        }
     }
-    printf("%s: ok\n", path);
+    int rc = mesh_name ? check_mesh(mesh_name, m) : CLI_OK;
+    if (path && rc == CLI_OK) printf("%s: ok\n", path);
     nacre_material_destroy(m);
-    return CLI_OK;
+    return rc;
 }
