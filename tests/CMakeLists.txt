@@ -51,7 +51,7 @@ if(NACRE_SANITIZE)
 endif()
 
 # One fragment per area, each owned by the code it tests.
-foreach(frag material mesh image cli render stability ref bench view)
+foreach(frag material mesh image cli render stability ref bench view lightmap_uv)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
   endif()

@@ -1,0 +1,239 @@
+/* Light maps on meshes whose UV0 cannot hold them as it is (mirrored halves, stacked islands,
+ * tiled UVs, a separate TEXCOORD_1; tests/data/lm_*.gltf from tools/gen_fixture.c) and on every
+ * glTF under $NACRE_SHARED_ASSETS/gltf (with --assets; skipped where that folder is absent): on a two-layer material of constant colours, light-map
+ * mode and normal-taps compute the same light up to the light-map blur, so the two images must
+ * agree within PSNR_MIN over several views (the built-in sphere, whose UV0 is unique, gives about
+ * 80 dB; a light map shared by two parts of a mesh gives 15-30 dB). Both shading paths are run in
+ * light-map mode. A mesh with no unique light-map UV is refused in light-map mode with its reason.
+ *
+ * Side-by-side pictures (light-map | normal-taps | x10 difference, one row per view) go to
+ * $NACRE_BINARY_DIR/test-scratch/lightmap_uv_<mesh>.png. */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "render_util.h"
+#include "testlib.h"
+
+#define PSNR_MIN 40.0
+#define SIZE 128
+
+static const float VIEWS[][2] = {{30, 20}, {150, 15}, {-110, -25}, {-20, 60}};
+enum { VIEW_COUNT = sizeof VIEWS / sizeof VIEWS[0] };
+
+/* Two constant layers: a half-opaque skin over an opaque red one 0.5 mm below. */
+static nacre_material *constant_material(nacre_lighting lighting)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    if (!m) return NULL;
+    m->lighting = lighting;
+    m->lightmap_size = 512;
+    const float base0[3] = {0.8f, 0.6f, 0.5f}, base1[3] = {0.7f, 0.15f, 0.1f};
+    memcpy(m->layers[0].base_color, base0, sizeof base0);
+    memcpy(m->layers[1].base_color, base1, sizeof base1);
+    m->layers[0].opacity = 0.6f;
+    m->layers[1].opacity = 1.0f;
+    m->layers[1].depth_m = 0.0005f;
+    return m;
+}
+
+/* PSNR of `got` against `want` over the pixels both cover, peak = the brightest channel of want. */
+static double psnr(const nacre_image *got, const nacre_image *want, size_t *covered)
+{
+    double se = 0, peak = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < (size_t)want->width * want->height; ++i) {
+        const float *a = got->rgba + 4 * i, *b = want->rgba + 4 * i;
+        if (!(a[3] > 0.5f) || !(b[3] > 0.5f)) continue;
+        for (int c = 0; c < 3; ++c) {
+            double d = (double)a[c] - b[c];
+            se += isfinite(d) ? d * d : 1e6;
+            if (b[c] > peak) peak = b[c];
+        }
+        n++;
+    }
+    *covered = n;
+    if (n == 0 || !(peak > 0)) return 0;
+    double mse = se / (3.0 * (double)n);
+    return mse > 0 ? 10.0 * log10(peak * peak / mse) : 200.0;
+}
+
+/* Copies img into row `row`, column `col` of the sheet (SIZE x SIZE cells). */
+static void blit(nacre_image *sheet, const nacre_image *img, int col, int row, float scale, const nacre_image *minus)
+{
+    for (int y = 0; y < SIZE; ++y)
+        for (int x = 0; x < SIZE; ++x) {
+            const float *s = img->rgba + 4 * ((size_t)y * SIZE + x);
+            float *d = sheet->rgba + 4 * ((size_t)(row * SIZE + y) * sheet->width + (size_t)(col * SIZE + x));
+            for (int c = 0; c < 3; ++c) {
+                float v = s[c];
+                if (minus) v = fabsf(v - minus->rgba[4 * ((size_t)y * SIZE + x) + c]);
+                d[c] = v * scale;
+            }
+            d[3] = 1;
+        }
+}
+
+static void basename_no_ext(const char *path, char *out, size_t n)
+{
+    const char *b = strrchr(path, '/');
+    snprintf(out, n, "%s", b ? b + 1 : path);
+    char *dot = strrchr(out, '.');
+    if (dot) *dot = 0;
+}
+
+/* Light-map mode (fragment and compute paths) against normal-taps over VIEWS; returns the
+ * worst PSNR. */
+static double compare_modes(nacre_context *ctx, const nacre_mesh *mesh, const char *label)
+{
+    nacre_material *lm = constant_material(NACRE_LIGHTING_LIGHTMAP);
+    nacre_material *nt = constant_material(NACRE_LIGHTING_NORMAL_TAPS);
+    nacre_image sheet = {3 * SIZE, VIEW_COUNT * SIZE, calloc((size_t)3 * SIZE * VIEW_COUNT * SIZE * 4, sizeof(float))};
+    double worst = INFINITY;
+    for (int v = 0; v < VIEW_COUNT && lm && nt; ++v) {
+        nacre_frame_desc f = {.camera = {.yaw_deg = VIEWS[v][0], .pitch_deg = VIEWS[v][1]}};
+        nacre_image want, got[2];
+        if (!rt_render(ctx, nt, mesh, SIZE, SIZE, NACRE_PATH_FRAGMENT, &f, &want, NULL)) {
+            CHECK_MSG(false, "%s: normal-taps render failed", label);
+            break;
+        }
+        static const nacre_shading_path paths[2] = {NACRE_PATH_FRAGMENT, NACRE_PATH_COMPUTE};
+        for (int p = 0; p < 2; ++p) {
+            if (!rt_render(ctx, lm, mesh, SIZE, SIZE, paths[p], &f, &got[p], NULL)) {
+                CHECK_MSG(false, "%s: light-map render failed", label);
+                got[p] = (nacre_image){0};
+                continue;
+            }
+            size_t covered;
+            double db = psnr(&got[p], &want, &covered);
+            printf("  %-12s view yaw %4.0f pitch %3.0f, %s path: %6.1f dB over %zu pixels\n", label, VIEWS[v][0],
+                   VIEWS[v][1], p ? "compute" : "fragment", db, covered);
+            CHECK_MSG(covered > 500, "%s: only %zu pixels covered", label, covered);
+            if (db < worst) worst = db;
+        }
+        if (sheet.rgba && got[0].rgba) {
+            blit(&sheet, &got[0], 0, v, 1, NULL);
+            blit(&sheet, &want, 1, v, 1, NULL);
+            blit(&sheet, &got[0], 2, v, 10, &want);
+        }
+        nacre_image_free(&want);
+        nacre_image_free(&got[0]);
+        nacre_image_free(&got[1]);
+    }
+    if (sheet.rgba) {
+        char name[256], file[320], path[2048];
+        basename_no_ext(label, name, sizeof name);
+        snprintf(file, sizeof file, "lightmap_uv_%s.png", name);
+        nacre_image_write(rt_scratch(path, sizeof path, file), &sheet, NULL);
+    }
+    free(sheet.rgba);
+    nacre_material_destroy(lm);
+    nacre_material_destroy(nt);
+    return worst;
+}
+
+static void check_mesh(nacre_context *ctx, const char *path_or_builtin)
+{
+    nacre_mesh *mesh = NULL;
+    nacre_error err = {0};
+    nacre_result r = nacre_mesh_is_builtin(path_or_builtin) ? nacre_mesh_create_builtin(path_or_builtin, &mesh, &err)
+                                                            : nacre_mesh_load(path_or_builtin, &mesh, &err);
+    CHECK_MSG(r == NACRE_OK, "%s: %s", path_or_builtin, err.message);
+    if (r != NACRE_OK) return;
+    char label[256];
+    basename_no_ext(path_or_builtin, label, sizeof label);
+    double worst = compare_modes(ctx, mesh, label);
+    printf("%s: worst %.1f dB (need >= %.0f)\n", label, worst, PSNR_MIN);
+    CHECK_MSG(worst >= PSNR_MIN, "%s: light-map mode differs from normal-taps: %.1f dB < %.0f dB", label, worst,
+              PSNR_MIN);
+    nacre_mesh_destroy(mesh);
+}
+
+/* A mesh no light-map UV can be made for: light-map mode is refused with the reason, the other
+ * modes render it. */
+static void check_refusal(nacre_context *ctx)
+{
+    nacre_mesh *mesh = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_mesh_load(nt_src("tests/data/lm_folded.gltf"), &mesh, &err) == NACRE_OK, "%s", err.message);
+    if (!mesh) return;
+    nacre_material *lm = constant_material(NACRE_LIGHTING_LIGHTMAP), *nt = constant_material(NACRE_LIGHTING_NORMAL_TAPS);
+    nacre_renderer *r = NULL;
+    nacre_result res = nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = lm, .mesh = mesh, .width = 32, .height = 32},
+                                             &r, &err);
+    CHECK_MSG(res == NACRE_ERROR_MESH && r == NULL, "light-map mode on lm_folded: %s", nacre_result_name(res));
+    CHECK_STR_CONTAINS(err.message, "cannot have unique light maps");
+    CHECK_STR_CONTAINS(err.message, "overlaps itself");
+    printf("refused: %s\n", err.message);
+    nacre_renderer_destroy(r);
+    nacre_image img;
+    CHECK(rt_render(ctx, nt, mesh, 32, 32, NACRE_PATH_FRAGMENT, NULL, &img, NULL));
+    nacre_image_free(&img);
+    nacre_material_destroy(lm);
+    nacre_material_destroy(nt);
+    nacre_mesh_destroy(mesh);
+}
+
+static bool has_suffix(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && strcmp(s + n - k, suffix) == 0;
+}
+
+/* Every .gltf/.glb under dir, depth first, in name order. */
+static int check_assets(nacre_context *ctx, const char *dir, int depth)
+{
+    struct dirent **list = NULL;
+    int n = scandir(dir, &list, NULL, alphasort), found = 0;
+    for (int i = 0; i < n; ++i) {
+        const char *e = list[i]->d_name;
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", dir, e);
+        struct stat st;
+        if (e[0] != '.' && stat(path, &st) == 0) {
+            if (S_ISDIR(st.st_mode) && depth < 4) found += check_assets(ctx, path, depth + 1);
+            else if (S_ISREG(st.st_mode) && (has_suffix(e, ".gltf") || has_suffix(e, ".glb"))) {
+                check_mesh(ctx, path);
+                found++;
+            }
+        }
+        free(list[i]);
+    }
+    free(list);
+    return found;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "--assets") == 0) {
+        const char *root = getenv("NACRE_SHARED_ASSETS");
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%s/gltf", root ? root : "../shared/assets");
+        struct stat st;
+        if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            printf("shared assets not found (%s): skipping\n", dir);
+            return 77;
+        }
+        nacre_context *ctx = rt_context_create();
+        int n = check_assets(ctx, dir, 0);
+        printf("%d shared glTF assets checked\n", n);
+        CHECK(n > 0);
+        rt_context_finish(ctx);
+        return nt_finish("test_lightmap_uv_assets");
+    }
+    nacre_context *ctx = rt_context_create();
+    check_mesh(ctx, "sphere");
+    static const char *const fixtures[] = {"mirrored", "stacked", "tiled", "uv1"};
+    for (size_t i = 0; i < sizeof fixtures / sizeof fixtures[0]; ++i) {
+        char rel[64];
+        snprintf(rel, sizeof rel, "tests/data/lm_%s.gltf", fixtures[i]);
+        check_mesh(ctx, nt_src(rel));
+    }
+    check_refusal(ctx);
+    rt_context_finish(ctx);
+    return nt_finish("test_lightmap_uv");
+}
