@@ -5,6 +5,8 @@
  * agree within PSNR_MIN over several views (the built-in sphere, whose UV0 is unique, gives about
  * 80 dB; a light map shared by two parts of a mesh gives 15-30 dB). Both shading paths are run in
  * light-map mode. A mesh with no unique light-map UV is refused in light-map mode with its reason.
+ * Parallax offsets reach the light maps through each island's 2x2: a textured, deep material on a
+ * sphere renders the same through an atlas as through UV0.
  *
  * Side-by-side pictures (light-map | normal-taps | x10 difference, one row per view) go to
  * $NACRE_BINARY_DIR/test-scratch/lightmap_uv_<mesh>.png. */
@@ -16,10 +18,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "mesh_uv.h"
 #include "render_util.h"
 #include "testlib.h"
 
 #define PSNR_MIN 40.0
+#define PARALLAX_PSNR_MIN 55.0
 #define SIZE 128
 
 static const float VIEWS[][2] = {{30, 20}, {150, 15}, {-110, -25}, {-20, 60}};
@@ -178,6 +182,57 @@ static void check_refusal(nacre_context *ctx)
     nacre_mesh_destroy(mesh);
 }
 
+/* Parallax through the atlas: heart.json (normal maps, 3 mm deep) on a sphere whose UV0 covers a
+ * quarter of the unit square, against the same sphere with UV0 moved by one tile, where the
+ * layer maps read the same texels but the light maps go through an atlas at about four times the
+ * scale. The parallax offsets must be carried through the 2x2 to match. */
+static nacre_mesh *quarter_sphere(float shift)
+{
+    nacre_mesh *m = NULL;
+    if (nacre_mesh_create_builtin("sphere", &m, NULL) != NACRE_OK) return NULL;
+    for (uint32_t i = 0; i < m->vertex_count; ++i) {
+        nacre_vertex *v = &m->vertices[i];
+        for (int k = 0; k < 2; ++k) v->uv[k] = 0.25f * v->uv[k] + (k == 0 ? shift : 0.0f), v->uv_density[k] *= 4.0f;
+    }
+    m->uv_density_mean[0] *= 4.0f, m->uv_density_mean[1] *= 4.0f;
+    if (nacre_mesh_lightmap_setup(m, NULL, NULL) != NACRE_OK) nacre_mesh_destroy(m), m = NULL;
+    return m;
+}
+
+static void check_parallax(nacre_context *ctx)
+{
+    nacre_material *mat = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_material_load(nt_src("materials/heart.json"), &mat, &err) == NACRE_OK, "%s", err.message);
+    nacre_mesh *plain = quarter_sphere(0), *atlas = quarter_sphere(1);
+    if (!mat || !plain || !atlas) return;
+    CHECK(plain->lightmap_uv == NACRE_LIGHTMAP_UV_UV0 && atlas->lightmap_uv == NACRE_LIGHTMAP_UV_ATLAS);
+    mat->lightmap_size = 2048;
+    mat->layers[1].depth_m = 0.01f; /* deep, for a long parallax offset */
+    nacre_frame_desc f = {.camera = {.yaw_deg = 20, .pitch_deg = 10}};
+    nacre_image want, got;
+    if (rt_render(ctx, mat, plain, 192, 192, NACRE_PATH_FRAGMENT, &f, &want, NULL)) {
+        for (int p = 0; p < 2; ++p) {
+            if (!rt_render(ctx, mat, atlas, 192, 192, p ? NACRE_PATH_COMPUTE : NACRE_PATH_FRAGMENT, &f, &got, NULL)) {
+                CHECK(false);
+                continue;
+            }
+            size_t covered;
+            double db = psnr(&got, &want, &covered);
+            printf("parallax through the atlas (scale %.2f), %s path: %.1f dB\n",
+                   atlas->vertices[atlas->indices[0]].lm_from_uv[0], p ? "compute" : "fragment", db);
+            /* 61 dB measured on lavapipe; the light-map lookups without the 2x2 give 47 dB */
+            CHECK_MSG(db >= PARALLAX_PSNR_MIN, "heart.json on the atlas differs from UV0: %.1f dB < %.0f dB", db,
+                      PARALLAX_PSNR_MIN);
+            nacre_image_free(&got);
+        }
+        nacre_image_free(&want);
+    }
+    nacre_material_destroy(mat);
+    nacre_mesh_destroy(plain);
+    nacre_mesh_destroy(atlas);
+}
+
 static bool has_suffix(const char *s, const char *suffix)
 {
     size_t n = strlen(s), k = strlen(suffix);
@@ -234,6 +289,7 @@ int main(int argc, char **argv)
         check_mesh(ctx, nt_src(rel));
     }
     check_refusal(ctx);
+    check_parallax(ctx);
     rt_context_finish(ctx);
     return nt_finish("test_lightmap_uv");
 }
