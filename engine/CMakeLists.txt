@@ -1,5 +1,5 @@
 # The C++ island: OpenImageIO and tinygltf behind extern "C" (engine/io/io.h).
-add_library(nacre_io STATIC io/image_io.cpp io/gltf_io.cpp)
+add_library(nacre_io STATIC io/image_io.cpp io/gltf_io.cpp io/gltf_accessor.cpp)
 # zlib: the PNG check in image_io.cpp inflates image data before libpng sees it.
 find_package(ZLIB REQUIRED)
 target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
