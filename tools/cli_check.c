@@ -27,9 +27,9 @@ static int check_mesh(const char *name, const nacre_material *m)
 {
     nacre_error err = {0};
     nacre_mesh *mesh = NULL;
-    nacre_result r = nacre_mesh_is_builtin(name) ? nacre_mesh_create_builtin(name, &mesh, &err)
-                                                 : nacre_mesh_load(name, &mesh, &err);
-    if (r != NACRE_OK) {
+    cli_scene scene = cli_scene_defaults(0, 0);
+    scene.mesh = name;
+    if (cli_scene_mesh(&scene, &mesh, &err) != NACRE_OK) {
         fprintf(stderr, "%s\n", err.message);
         return CLI_FAIL;
     }

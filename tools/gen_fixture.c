@@ -88,6 +88,19 @@ static void fx_tri(fx_mesh *m, int a, int b, int c)
     m->idx[m->ni++] = (uint32_t)a, m->idx[m->ni++] = (uint32_t)b, m->idx[m->ni++] = (uint32_t)c;
 }
 
+/* The triangles of a (cols+1) x (rows+1) vertex grid from `base`: (a, b, c), (b, d, c) per quad,
+ * or the other winding with `flip`; with `poles`, the rows that collapse to a point at either end
+ * keep only their triangle with area. */
+static void fx_grid(fx_mesh *m, int base, int cols, int rows, bool flip, bool poles)
+{
+    for (int j = 0; j < rows; j++)
+        for (int i = 0; i < cols; i++) {
+            int a = base + j * (cols + 1) + i, b = a + 1, c = a + cols + 1, d = c + 1;
+            if (!(poles && j == 0)) flip ? fx_tri(m, a, c, b) : fx_tri(m, a, b, c);
+            if (!(poles && j == rows - 1)) flip ? fx_tri(m, b, c, d) : fx_tri(m, b, d, c);
+        }
+}
+
 enum { SPH_U = 48, SPH_V = 24 };
 
 /* A lat-long sphere as nacre's built-in one lays it out (u = 0.5 faces +Z, v = 0 at +Y, the seam
@@ -109,12 +122,7 @@ static bool fx_sphere(fx_mesh *m, const double centre[3], double radius, double 
             int k = fx_vertex(m, p, d, u0, v);
             if (uv1) m->uv1[k * 2] = (float)u, m->uv1[k * 2 + 1] = (float)v;
         }
-    for (int j = 0; j < rows; j++)
-        for (int i = 0; i < cols; i++) {
-            int a = base + j * (cols + 1) + i, b = a + 1, c = a + cols + 1, d = c + 1;
-            if (j > 0) fx_tri(m, a, c, b);
-            if (j < rows - 1) fx_tri(m, b, c, d);
-        }
+    fx_grid(m, base, cols, rows, true, true);
     return true;
 }
 
@@ -133,13 +141,7 @@ static bool fx_torus(fx_mesh *m, double R, double r, double u_span, double v0, d
             double p[3] = {rho * cos(ph), r * sin(ps), -rho * sin(ph)};
             fx_vertex(m, p, n, u_span * i / cols, v0 + v_span * j / rows);
         }
-    /* dP/dphi x dP/dpsi points outwards, so (a, b, c) winds CCW seen from outside. */
-    for (int j = 0; j < rows; j++)
-        for (int i = 0; i < cols; i++) {
-            int a = base + j * (cols + 1) + i, b = a + 1, c = a + cols + 1, d = c + 1;
-            fx_tri(m, a, b, c);
-            fx_tri(m, b, d, c);
-        }
+    fx_grid(m, base, cols, rows, false, false); /* dP/dphi x dP/dpsi points outwards: (a, b, c) is CCW */
     return true;
 }
 
@@ -159,12 +161,7 @@ static bool fx_helix(fx_mesh *m)
             double s = 0.45 * rho / r1;
             fx_vertex(m, p, n, 0.5 + s * cos(th), 0.5 - s * sin(th));
         }
-    for (int j = 0; j < rows; j++)
-        for (int i = 0; i < cols; i++) {
-            int a = base + j * (cols + 1) + i, b = a + 1, c = a + cols + 1, d = c + 1;
-            fx_tri(m, a, c, b);
-            fx_tri(m, b, c, d);
-        }
+    fx_grid(m, base, cols, rows, true, false);
     return true;
 }
 
