@@ -41,8 +41,10 @@ typedef struct nacre_vertex {
     float uv_density[2]; /* metres per UV unit along u and v */
     float lm_uv[2];      /* light-map UV; equal to uv where the light maps use UV0 */
     float lm_density[2]; /* metres per light-map UV unit along its u and v */
-    float lm_from_uv[4]; /* column-major 2x2: light-map UV offset per UV0 offset (identity for UV0,
-                            scale x identity in an atlas island, 0 where UV0 has no area) */
+    float lm_from_uv[4]; /* column-major 2x2: light-map UV offset per UV0 offset (parallax):
+                            identity for UV0, scale x identity in an atlas island, d(uv1)/d(uv0)
+                            averaged over the vertex's triangles for TEXCOORD_1, 0 where UV0 has
+                            no area */
 } nacre_vertex;
 
 typedef enum nacre_lightmap_uv {
