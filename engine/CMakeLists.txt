@@ -16,7 +16,7 @@ target_compile_options(nacre_util PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_util PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(nacre_io STATIC io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
-  io/image_read.cpp io/image_write.cpp io/gltf_io.cpp)
+  io/image_read.cpp io/image_write.cpp io/gltf_io.cpp io/gltf_accessor.cpp)
 # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
 find_package(ZLIB REQUIRED)
 target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB PUBLIC nacre_util)
@@ -29,7 +29,8 @@ add_library(nacre_core STATIC
   core/material_schema.c core/material_read.c        # the key table, the parser it drives
   core/material_validate.c core/material_write.c     # one validation, the writer
   core/material.c                                    # the material API, the summary
-  core/mesh.c core/image.c core/camera.c
+  core/mesh.c core/mesh_uv.c core/uv_atlas.c          # meshes, their light-map UVs
+  core/image.c core/camera.c
   core/params.c)                                     # material + mesh + frame -> GPU blocks
 target_include_directories(nacre_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

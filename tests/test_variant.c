@@ -22,7 +22,7 @@ static const struct { const uint32_t *code; size_t words; } MODULES[NACRE_MOD_CO
 #define SC(n) [NACRE_SC_##n] = #n
 static const char *const SC_NAMES[NACRE_SPEC_COUNT] = {
     SC(LAYERS), SC(TAPS), SC(LIGHTING), SC(BASE_LO), SC(BASE_HI), SC(OPMAP_LO), SC(OPMAP_HI),
-    SC(NORMAL_LO), SC(NORMAL_HI), SC(SPECULAR), SC(STRETCH), SC(SHADOWING), SC(BLUR_BASE), SC(LIGHTS)};
+    SC(NORMAL_LO), SC(NORMAL_HI), SC(SPECULAR), SC(STRETCH), SC(SHADOWING), SC(BLUR_BASE), SC(LIGHTS), SC(LM_UV)};
 
 enum { ANY = -1 };
 /* Where the key keeps other bits than the SPIR-V reads: the bits it keeps, and why. */
@@ -117,14 +117,16 @@ static void test_modules(void)
             if (used_by[p] >> i & 1) printf(" %s", SC_NAMES[i]);
         printf("\n");
     }
-    /* Every program reads something but the G-buffer, which writes geometry only. */
+    /* Every program reads something; the G-buffer, which writes geometry only, reads only whether
+     * the light maps have a UV set of their own (two more targets then). */
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
-        CHECK_MSG((used_by[p] != 0) == (p != NACRE_PROG_GBUFFER), "%s", nacre_program_name((nacre_program)p));
+        CHECK_MSG(p == NACRE_PROG_GBUFFER ? used_by[p] == 1ull << NACRE_SC_LM_UV : used_by[p] != 0, "%s",
+                  nacre_program_name((nacre_program)p));
 }
 
 /* A material's constants with set bits in each (LIGHTING and STRETCH from the caller), so a
  * dropped one shows. */
-static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool stretch)
+static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool stretch, uint32_t lm_uv)
 {
     static const uint32_t MATERIAL[NACRE_SPEC_COUNT] = {
         [NACRE_SC_LAYERS] = 3,     [NACRE_SC_TAPS] = 12,       [NACRE_SC_BASE_LO] = 0x5,   [NACRE_SC_BASE_HI] = 0x1,
@@ -133,6 +135,7 @@ static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool 
     memcpy(s, MATERIAL, sizeof MATERIAL);
     s[NACRE_SC_LIGHTING] = lighting;
     s[NACRE_SC_STRETCH] = stretch;
+    s[NACRE_SC_LM_UV] = lm_uv;
 }
 
 /* The bits of constant `sc` the key depends on: each bit flipped alone, from `base`. */
@@ -158,26 +161,31 @@ static void test_keys(void)
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         for (size_t f = 0; f < NACRE_ARRAY_LEN(LM_FORMATS); ++f)
             for (uint32_t lighting = 0; lighting <= NACRE_LIGHTING_BLURRED_NORMAL; ++lighting)
-                for (int stretch = 0; stretch <= 1; ++stretch) {
+                for (int stretch = 0; stretch <= 1; ++stretch)
+                for (uint32_t lm_uv = 0; lm_uv <= 1; ++lm_uv) {
                     nacre_program prog = (nacre_program)p;
                     nacre_variant_targets t = {LM_FORMATS[f], VK_FORMAT_R16G16B16A16_SFLOAT,
-                                               VK_FORMAT_R32G32B32A32_SFLOAT, stretch};
+                                               VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
+                                               VK_FORMAT_R16G16B16A16_SFLOAT, stretch};
                     nacre_program run = nacre_variant_program(prog, t.lm_format);
                     uint32_t s[NACRE_SPEC_COUNT];
-                    material_spec(s, lighting, stretch);
+                    material_spec(s, lighting, stretch, lm_uv);
                     nacre_variant_key k = nacre_variant_key_make(s, prog, &t);
                     CHECK_MSG(k.program == run, "%s", nacre_program_name(prog));
                     const nacre_program_info *info = nacre_program_get(run);
                     /* Graphics keys carry their attachment formats, compute keys none. */
                     uint32_t colors = info->second == NACRE_MOD_none ? 0
-                                      : run == NACRE_PROG_GBUFFER    ? 3
+                                      : run == NACRE_PROG_GBUFFER    ? (lm_uv ? 5 : 3)
                                       : run == NACRE_PROG_LIGHTMAP   ? 1u + (uint32_t)stretch
                                                                      : 1;
                     CHECK_MSG(k.color_count == colors, "%s: %u colour attachments", info->name, k.color_count);
                     for (uint32_t c = 0; c < k.color_count; ++c)
                         CHECK_MSG(k.color_formats[c] == (run == NACRE_PROG_LIGHTMAP ? t.lm_format
-                                                         : run == NACRE_PROG_GBUFFER ? t.gbuf_format
-                                                                                     : t.color_format),
+                                                         : run == NACRE_PROG_GBUFFER
+                                                             ? (c == 3 ? t.gbuf_lm_uv_format
+                                                                : c == 4 ? t.gbuf_lm_frame_format
+                                                                         : t.gbuf_format)
+                                                             : t.color_format),
                                   "%s: attachment %u", info->name, c);
                     for (int sc = 0; sc < NACRE_SPEC_COUNT; ++sc) {
                         uint32_t want = used_by[run] >> sc & 1 ? ~0u : 0u;
@@ -191,8 +199,8 @@ static void test_keys(void)
                                 exception_seen[e] = true;
                             }
                         uint32_t kept = kept_bits(s, sc, prog, &t);
-                        CHECK_MSG(kept == want, "%s (lm format %u, lighting %u, stretch %d): key keeps bits %08x of %s, "
-                                  "want %08x: %s", info->name, t.lm_format, lighting, stretch, kept, SC_NAMES[sc],
+                        CHECK_MSG(kept == want, "%s (lm format %u, lighting %u, stretch %d, lm_uv %u): key keeps bits %08x of %s, "
+                                  "want %08x: %s", info->name, t.lm_format, lighting, stretch, lm_uv, kept, SC_NAMES[sc],
                                   want, why);
                         /* What the key keeps it keeps as the material's value, in its own slot. */
                         CHECK_MSG(k.spec[sc] == (s[sc] & want), "%s: %s", info->name, SC_NAMES[sc]);
@@ -235,12 +243,13 @@ static void test_names(void)
                   nacre_program_name((nacre_program)p));
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    test_reflection();
-    test_modules();
-    test_keys();
-    test_f32_swap();
-    test_names();
+    nt_init(argc, argv, "variant");
+    NT_RUN(test_reflection);
+    NT_RUN(test_modules);
+    NT_RUN(test_keys);
+    NT_RUN(test_f32_swap);
+    NT_RUN(test_names);
     return nt_finish("variant");
 }

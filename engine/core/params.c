@@ -59,6 +59,11 @@ static struct GpuLayer gpu_layer(const nacre_layer_params *p)
     };
 }
 
+bool nacre_params_own_lightmap_uv(const nacre_material *m, const nacre_mesh *mesh)
+{
+    return m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv != NACRE_LIGHTMAP_UV_UV0;
+}
+
 void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mesh *mesh,
                        const int *base_map, const int *opacity_map, const int *normal_map, int lightmap_size)
 {
@@ -72,7 +77,10 @@ void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mes
         p->propagate[k] = (struct PassPush){.layer = k, .size = lightmap_size, .radius_m = radius,
                                             .flags = radius > 0 ? 0 : 1};
     }
-    p->stretch = m->lighting == NACRE_LIGHTING_LIGHTMAP && !mesh->uv_density_uniform;
+    p->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
+    /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
+     * light-map density changes from island to island. */
+    p->stretch = m->lighting == NACRE_LIGHTING_LIGHTMAP && (!mesh->uv_density_uniform || p->lm_own_uv);
     memcpy(p->bounds_min, mesh->bounds_min, sizeof p->bounds_min);
     memcpy(p->bounds_max, mesh->bounds_max, sizeof p->bounds_max);
     memcpy(p->density_mean, mesh->uv_density_mean, sizeof p->density_mean);
@@ -105,6 +113,7 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_LIGHTING] = (uint32_t)m->lighting;
     spec[NACRE_SC_SPECULAR] = m->specular_strength > 0;
     spec[NACRE_SC_STRETCH] = p->stretch;
+    spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
     spec[NACRE_SC_BLUR_BASE] = blur_base;
     spec[NACRE_SC_LIGHTS] = lights;

@@ -34,7 +34,8 @@ typedef struct nacre_params {
     nacre_layer_params layers[NACRE_MAX_LAYERS];
     struct GpuLayer gpu[NACRE_MAX_LAYERS];    /* the storage buffer, `layers` in float */
     struct PassPush propagate[NACRE_MAX_LAYERS]; /* push constants of propagation step k >= 1 */
-    bool stretch;                             /* light-map mode on a mesh of varying density */
+    bool stretch;                             /* light-map mode on a mesh of varying density, or with lm_own_uv */
+    bool lm_own_uv;                           /* light-map mode through the mesh's own light-map UV (not UV0) */
     float bounds_min[3], bounds_max[3], density_mean[2];
     float ambient[3], spec_strength, spec_power;
 } nacre_params;
@@ -50,6 +51,9 @@ typedef struct nacre_frame_params {
 void nacre_params_layers(const nacre_material *m, const int *base_map, const int *opacity_map,
                          const int *normal_map, nacre_layer_params out[NACRE_MAX_LAYERS]);
 
+/* Whether light-map mode reads the light maps through the mesh's own light-map UV (an atlas or
+ * TEXCOORD_1) rather than UV0. */
+bool nacre_params_own_lightmap_uv(const nacre_material *m, const nacre_mesh *mesh);
 /* Everything fixed for a renderer: layers, GPU layers, propagation pushes, and the frame
  * constants (the mesh's bounds and mean density, the material's ambient and specular). */
 void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mesh *mesh,

@@ -47,10 +47,12 @@ typedef enum nacre_program {
 } nacre_program;
 
 #define NACRE_SPEC_COUNT NACRE_SC_COUNT /* shared.h: the last id + 1 */
+/* The G-buffer with a light-map UV of its own (gbuffer.frag) has the most. */
+#define NACRE_MAX_COLOR_ATTACHMENTS 5
 typedef struct nacre_variant_key {
     nacre_program program;
     uint32_t spec[NACRE_SPEC_COUNT];
-    uint32_t color_formats[3]; /* VkFormat of each colour attachment (graphics only) */
+    uint32_t color_formats[NACRE_MAX_COLOR_ATTACHMENTS]; /* VkFormat of each colour attachment (graphics only) */
     uint32_t color_count;
 } nacre_variant_key;
 

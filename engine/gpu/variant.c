@@ -38,12 +38,14 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u; /* the outer layer's normal map only */
         k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         k.color_count = t->stretch ? 2 : 1;
         k.color_formats[0] = k.color_formats[1] = t->lm_format;
         break;
     case NACRE_PROG_DILATE:
     case NACRE_PROG_DILATE_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         break;
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
@@ -54,10 +56,16 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         break;
     case NACRE_PROG_GBUFFER:
         k.color_count = 3;
         k.color_formats[0] = k.color_formats[1] = k.color_formats[2] = t->gbuf_format;
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        if (s[NACRE_SC_LM_UV]) { /* the light-map UV and its 2x2 as two more targets */
+            k.color_count = 5;
+            k.color_formats[3] = t->gbuf_lm_uv_format, k.color_formats[4] = t->gbuf_lm_frame_format;
+        }
         break;
     case NACRE_PROG_COMPOSITE_FRAG:
         k.color_count = 1;

@@ -23,6 +23,7 @@ typedef struct nacre_variant_targets {
     uint32_t lm_format;    /* light maps and stretch map: rgba16f or rgba32f */
     uint32_t color_format; /* the fragment composite's colour attachment */
     uint32_t gbuf_format;  /* each of the three G-buffer attachments */
+    uint32_t gbuf_lm_uv_format, gbuf_lm_frame_format; /* the two more with an own light-map UV */
     bool stretch;          /* the light-map pass also writes the stretch map */
 } nacre_variant_targets;
 

@@ -1,7 +1,8 @@
 // tinygltf behind nacre_io_gltf_load: every triangle primitive reachable from the scene, node
 // transforms applied, merged into one indexed list. tinygltf parses; everything it hands us is
-// validated here (accessor types, buffer bounds, index range, finiteness) before it is read,
-// because a broken file must give an error, never a crash.
+// validated before it is read (accessors in gltf_accessor.cpp; index range, node graph and
+// transforms here), because a broken file must give an error, never a crash.
+#include "gltf_accessor.h"
 #include "io.h"
 #include "io_err.h"
 
@@ -26,20 +27,13 @@
 
 namespace {
 
-// Thrown by the checks below; caught once at the boundary.
-struct Fail : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-[[noreturn]] __attribute__((format(printf, 1, 2))) void fail(const char *fmt, ...)
-{
-    char buf[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    throw Fail(buf);
-}
+using nacre_gltf::Fail;
+using nacre_gltf::fail;
+using nacre_gltf::Kind;
+using nacre_gltf::View;
+using nacre_gltf::checked_view;
+using nacre_gltf::read_attr;
+using nacre_gltf::read_component;
 
 // tinygltf quotes a failed data URI whole; keep the message to the point.
 std::string shorten_data_uris(std::string s)
@@ -127,173 +121,12 @@ Mat4 node_matrix(const tinygltf::Node &n, int idx)
     return mul(t, mul(r, s));
 }
 
-const char *type_name(int type)
-{
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    case TINYGLTF_TYPE_MAT2: return "MAT2";
-    case TINYGLTF_TYPE_MAT3: return "MAT3";
-    case TINYGLTF_TYPE_MAT4: return "MAT4";
-    }
-    return "unknown";
-}
-
-int type_components(int type)
-{
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    }
-    return 0;
-}
-
-int component_size(int ct)
-{
-    switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    }
-    return 0;
-}
-
-// What a caller accepts from an accessor.
-enum class Kind { Float, FloatOrNormalized, Index };
-
-// Where an accessor's elements lie, after every bound has been checked.
-struct View {
-    const unsigned char *base;
-    size_t stride;
-    size_t count;
-    int comps;
-    int ctype;
-    bool normalized;
-};
-
-View checked_view(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind)
-{
-    if (ai < 0 || size_t(ai) >= m.accessors.size())
-        fail("%s: accessor %d does not exist", what, ai);
-    const tinygltf::Accessor &a = m.accessors[size_t(ai)];
-    if (a.sparse.isSparse) fail("%s: accessor %d is sparse, which nacre does not support", what, ai);
-    if (a.type != want_type)
-        fail("%s: accessor %d has type %s, expected %s", what, ai, type_name(a.type),
-             type_name(want_type));
-    const int ct = a.componentType;
-    bool ok_ct = false;
-    switch (kind) {
-    case Kind::Float: ok_ct = ct == TINYGLTF_COMPONENT_TYPE_FLOAT; break;
-    case Kind::FloatOrNormalized:
-        ok_ct = ct == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                (a.normalized && (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_BYTE ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_SHORT));
-        break;
-    case Kind::Index:
-        ok_ct = !a.normalized && (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
-        break;
-    }
-    if (!ok_ct)
-        fail("%s: accessor %d has component type %d%s, which is not allowed here", what, ai, ct,
-             a.normalized ? " (normalized)" : "");
-    if (a.count == 0) fail("%s: accessor %d has no elements", what, ai);
-    if (a.bufferView < 0 || size_t(a.bufferView) >= m.bufferViews.size())
-        fail("%s: accessor %d has no valid bufferView (%d)", what, ai, a.bufferView);
-    const tinygltf::BufferView &bv = m.bufferViews[size_t(a.bufferView)];
-    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
-        fail("%s: bufferView %d refers to buffer %d, which does not exist", what, a.bufferView,
-             bv.buffer);
-    const std::vector<unsigned char> &data = m.buffers[size_t(bv.buffer)].data;
-    if (data.empty()) fail("%s: buffer %d is empty or could not be read", what, bv.buffer);
-    if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
-        fail("%s: bufferView %d (offset %zu, length %zu) runs past the end of buffer %d (%zu "
-             "bytes): the buffer is short",
-             what, a.bufferView, bv.byteOffset, bv.byteLength, bv.buffer, data.size());
-    const int comps = type_components(a.type);
-    const size_t elem = size_t(component_size(ct)) * size_t(comps);
-    const size_t stride = bv.byteStride ? bv.byteStride : elem;
-    if (stride < elem)
-        fail("%s: bufferView %d has byteStride %zu, smaller than one element (%zu bytes)", what,
-             a.bufferView, stride, elem);
-    // count <= byteLength bounds the product below, so it cannot overflow.
-    if (a.byteOffset > bv.byteLength || a.count > bv.byteLength ||
-        (a.count - 1) * stride + elem > bv.byteLength - a.byteOffset)
-        fail("%s: accessor %d (offset %zu, %zu elements of %zu bytes, stride %zu) runs past the "
-             "end of bufferView %d (%zu bytes)",
-             what, ai, a.byteOffset, a.count, elem, stride, a.bufferView, bv.byteLength);
-    return View{data.data() + bv.byteOffset + a.byteOffset, stride, a.count, comps, ct,
-                a.normalized};
-}
-
-double read_component(const unsigned char *p, int ct, bool normalized)
-{
-    switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-        float f;
-        std::memcpy(&f, p, 4);
-        return f;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
-    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-        int8_t v;
-        std::memcpy(&v, p, 1);
-        return normalized ? std::max(v / 127.0, -1.0) : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        uint16_t v;
-        std::memcpy(&v, p, 2);
-        return normalized ? v / 65535.0 : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        int16_t v;
-        std::memcpy(&v, p, 2);
-        return normalized ? std::max(v / 32767.0, -1.0) : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-        uint32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-    }
-    }
-    return 0.0;
-}
-
-// All elements as doubles, comps per element; any non-finite value is an error.
-std::vector<double> read_attr(const tinygltf::Model &m, int ai, const char *what, int want_type,
-                              Kind kind, size_t want_count)
-{
-    View v = checked_view(m, ai, what, want_type, kind);
-    if (want_count && v.count != want_count)
-        fail("%s: accessor %d has %zu elements but POSITION has %zu", what, ai, v.count,
-             want_count);
-    const size_t csize = size_t(component_size(v.ctype));
-    std::vector<double> out(v.count * size_t(v.comps));
-    for (size_t i = 0; i < v.count; i++)
-        for (int c = 0; c < v.comps; c++) {
-            double x = read_component(v.base + i * v.stride + size_t(c) * csize, v.ctype,
-                                      v.normalized);
-            if (!std::isfinite(x)) fail("%s: element %zu is not a finite number", what, i);
-            out[i * size_t(v.comps) + size_t(c)] = x;
-        }
-    return out;
-}
 
 // The merged result, grown primitive by primitive.
 struct Builder {
-    std::vector<float> pos, nrm, uv, tan;
+    std::vector<float> pos, nrm, uv, uv1, tan;
     std::vector<uint32_t> idx;
-    bool all_normals = true, all_tangents = true;
+    bool all_normals = true, all_tangents = true, all_uv1 = true;
 };
 
 void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
@@ -311,7 +144,7 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     auto label = [&](const char *name) { return std::string(where) + " " + name; };
 
     int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0");
-    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT");
+    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
     if (a_pos < 0) fail("%s has no POSITION", where);
     if (a_uv < 0)
         fail("%s has no UV0 (TEXCOORD_0): nacre needs UVs to place the layers", where);
@@ -321,7 +154,9 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     const size_t nv = P.size() / 3;
     std::vector<double> UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2,
                                        Kind::FloatOrNormalized, nv);
-    std::vector<double> N, T;
+    std::vector<double> N, T, UV1;
+    if (a_uv1 >= 0)
+        UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, Kind::FloatOrNormalized, nv);
     if (a_nrm >= 0)
         N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, Kind::Float, nv);
     if (a_tan >= 0)
@@ -373,6 +208,7 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     const uint32_t base = uint32_t(b.pos.size() / 3);
     if (N.empty()) b.all_normals = false;
     if (T.empty()) b.all_tangents = false;
+    if (UV1.empty()) b.all_uv1 = false;
     for (size_t i = 0; i < nv; i++) {
         const double *q = &P[i * 3];
         double out[3];
@@ -386,6 +222,8 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
         }
         b.uv.push_back(float(UV[i * 2]));
         b.uv.push_back(float(UV[i * 2 + 1]));
+        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2]));
+        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2 + 1]));
         double n[3] = {0, 0, 0}, t[4] = {0, 0, 0, 1};
         if (!N.empty()) {
             const double *s = &N[i * 3];
@@ -565,6 +403,7 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
             m.indices = copy_out(b.idx);
             if (b.all_normals) m.normals = copy_out(b.nrm);
             if (b.all_tangents) m.tangents = copy_out(b.tan);
+            if (b.all_uv1) m.uvs1 = copy_out(b.uv1);
         } catch (...) {
             nacre_io_mesh_free(&m);
             throw;
@@ -589,6 +428,7 @@ void nacre_io_mesh_free(nacre_io_mesh *m)
     std::free(m->positions);
     std::free(m->normals);
     std::free(m->uvs);
+    std::free(m->uvs1);
     std::free(m->tangents);
     std::free(m->indices);
     std::memset(m, 0, sizeof *m);
