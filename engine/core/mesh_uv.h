@@ -1,10 +1,11 @@
 /* Internal: UV analysis and the light-map UV of every mesh (mesh_uv.c: coverage, islands and the
- * choice of UV set; uv_atlas.c: the atlas). Used by mesh.c once normals, tangents and UV density
+ * choice of UV set), above the atlas it may build (uv_atlas.h). Used by mesh.c once normals, tangents and UV density
  * are known, and by the tests of the analysis. */
 #ifndef NACRE_MESH_UV_H
 #define NACRE_MESH_UV_H
 
 #include "nacre/mesh.h"
+#include "uv_atlas.h"
 
 /* Texels per side of the grid every overlap is measured on. */
 #define NACRE_UV_GRID 256
@@ -14,9 +15,6 @@
 /* Islands are also cut where the faces on either side of an edge turn by more than this: the
  * light changes abruptly there, and a light map that runs on across the edge blurs it. */
 #define NACRE_UV_CREASE_DEG 65.0
-/* Atlas padding around each island, per side, in light-map UV units: 4 texels of the default
- * 512-texel light map, so neighbours are 8 texels apart, the reach of the gutter dilation. */
-#define NACRE_ATLAS_PAD (4.0 / 512.0)
 
 /* A UV set: vertex i's (u, v) at base + i * stride floats. */
 typedef struct nacre_uv_set {
@@ -37,9 +35,6 @@ bool nacre_uv_overlap(nacre_uv_set uv, const uint32_t *indices, uint32_t index_c
 bool nacre_uv_solve(const double e1[3], const double e2[3], double du1, double dv1, double du2, double dv2,
                     double T[3], double B[3]);
 
-/* Twice the world area of triangle t; 0 for a sliver (mesh.c's test), which no pixel shows. */
-double nacre_uv_world_area2(const nacre_mesh *m, uint32_t t);
-
 /* Islands of a UV set over m's triangles: island[t] per triangle, UINT32_MAX for triangles with
  * no world area (no pixel shows them). Triangles join across edges whose two ends agree in
  * position and UV (values, not indices: files repeat vertices), whose UV orientations agree
@@ -55,12 +50,5 @@ bool nacre_uv_islands(const nacre_mesh *m, nacre_uv_set uv, uint32_t *island, ui
  * vertices. Fails only when out of memory: a mesh without unique light maps gets
  * NACRE_LIGHTMAP_UV_NONE and its reason. */
 nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_error *err);
-
-/* uv_atlas.c: repacks the islands of UV0 (island per triangle as above) into the unit square and
- * fills every vertex's lm_uv, lm_density and lm_from_uv; splits vertices that two islands share.
- * false with a reason in `why` when the islands cannot be placed. */
-nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_t island_count,
-                                  const bool *degenerate, bool *placed, char *why, size_t why_len,
-                                  nacre_error *err);
 
 #endif

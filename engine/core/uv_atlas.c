@@ -12,7 +12,19 @@
 #include <string.h>
 
 #include "error.h"
-#include "mesh_uv.h"
+#include "uv_atlas.h"
+
+double nacre_uv_world_area2(const nacre_mesh *m, uint32_t t)
+{
+    const float *p0 = m->vertices[m->indices[3 * t]].position, *p1 = m->vertices[m->indices[3 * t + 1]].position,
+                *p2 = m->vertices[m->indices[3 * t + 2]].position;
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) e1[k] = (double)p1[k] - p0[k], e2[k] = (double)p2[k] - p0[k];
+    double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    double a2 = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    double ref = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2] + e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+    return a2 > 1e-12 * ref ? a2 : 0.0;
+}
 
 typedef struct island_box {
     double lo[2], hi[2];  /* bounds of the island's parameter: UV0, or metres in its plane */
