@@ -264,6 +264,7 @@ static int check_assets(nacre_context *ctx, const char *dir, int depth)
 
 int main(int argc, char **argv)
 {
+    argc = nt_init(argc, argv, "test_lightmap_uv");
     if (argc > 1 && strcmp(argv[1], "--assets") == 0) {
         const char *root = getenv("NACRE_SHARED_ASSETS");
         char dir[4096];
@@ -274,22 +275,24 @@ int main(int argc, char **argv)
             return 77;
         }
         nacre_context *ctx = rt_context_create();
-        int n = check_assets(ctx, dir, 0);
-        printf("%d shared glTF assets checked\n", n);
-        CHECK(n > 0);
+        NT_CASE("assets", {
+            int n = check_assets(ctx, dir, 0);
+            printf("%d shared glTF assets checked\n", n);
+            CHECK(n > 0);
+        });
         rt_context_finish(ctx);
         return nt_finish("test_lightmap_uv_assets");
     }
     nacre_context *ctx = rt_context_create();
-    check_mesh(ctx, "sphere");
+    NT_CASE("sphere", check_mesh(ctx, "sphere"));
     static const char *const fixtures[] = {"mirrored", "stacked", "tiled", "uv1"};
     for (size_t i = 0; i < sizeof fixtures / sizeof fixtures[0]; ++i) {
         char rel[64];
         snprintf(rel, sizeof rel, "tests/data/lm_%s.gltf", fixtures[i]);
-        check_mesh(ctx, nt_src(rel));
+        NT_CASE(fixtures[i], check_mesh(ctx, nt_src(rel)));
     }
-    check_refusal(ctx);
-    check_parallax(ctx);
+    NT_RUN_WITH(check_refusal, ctx);
+    NT_RUN_WITH(check_parallax, ctx);
     rt_context_finish(ctx);
     return nt_finish("test_lightmap_uv");
 }

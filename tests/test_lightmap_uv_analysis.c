@@ -382,16 +382,17 @@ static void test_ref_refusal(void)
 }
 #endif
 
-int main(void)
+int main(int argc, char **argv)
 {
-    test_overlap();
-    test_islands();
-    test_hand_atlas();
-    test_builtins();
-    test_fixtures();
-    test_assets();
+    nt_init(argc, argv, "test_lightmap_uv_analysis");
+    NT_RUN(test_overlap);
+    NT_RUN(test_islands);
+    NT_RUN(test_hand_atlas);
+    NT_RUN(test_builtins);
+    NT_RUN(test_fixtures);
+    NT_RUN(test_assets);
 #ifdef NACRE_TEST_REF
-    test_ref_refusal();
+    NT_RUN(test_ref_refusal);
 #endif
     return nt_finish("test_lightmap_uv_analysis");
 }

@@ -264,8 +264,9 @@ static void compare_api_example(void)
     nacre_material_destroy(m);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    nt_init(argc, argv, "test_material_docs");
     FILE *f = fopen(nt_src("docs/materials.md"), "rb");
     CHECK(f != NULL);
     if (!f) return nt_finish("test_material_docs");
@@ -273,10 +274,10 @@ int main(void)
     fclose(f);
     doc[n] = '\0';
     CHECK(n < sizeof doc - 1);
-    compare("top-level keys", "\n## Top-level keys\n", 0, SCHEMA_TOP);
-    compare("specular keys", "\n## Top-level keys\n", 1, SCHEMA_SPECULAR);
-    compare("layer keys", "\n## Layer keys\n", 0, SCHEMA_LAYER);
-    compare_units();
-    compare_api_example();
+    NT_CASE("top_keys", compare("top-level keys", "\n## Top-level keys\n", 0, SCHEMA_TOP));
+    NT_CASE("specular_keys", compare("specular keys", "\n## Top-level keys\n", 1, SCHEMA_SPECULAR));
+    NT_CASE("layer_keys", compare("layer keys", "\n## Layer keys\n", 0, SCHEMA_LAYER));
+    NT_RUN(compare_units);
+    NT_RUN(compare_api_example);
     return nt_finish("test_material_docs");
 }
