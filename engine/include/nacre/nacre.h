@@ -63,6 +63,10 @@ typedef struct nacre_context_desc {
     void *log_user;
     /* Windowed applications only: extensions and a surface (nacre/vulkan.h). */
     const struct nacre_vulkan_interop *vulkan;
+    /* Embedding: run on the application's own instance, device and queue (nacre/vulkan.h)
+     * instead of creating them; `device` and `validate` are then unused (the application's
+     * instance has its layers). The context never destroys what it did not create. */
+    const struct nacre_vulkan_external *external;
 } nacre_context_desc;
 
 nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context **out,
@@ -88,12 +92,22 @@ typedef enum nacre_lightmap_precision {
     NACRE_LIGHTMAP_FLOAT = 1  /* rgba32f: twice the memory, for references and stiff stacks */
 } nacre_lightmap_precision;
 
+struct nacre_scene;
+
 typedef struct nacre_renderer_desc {
-    const nacre_material *material; /* required; copied, so the caller may free it after */
-    const nacre_mesh *mesh;         /* required; copied to the GPU */
+    /* One object: a material on a mesh (both copied, so the caller may free them after) ... */
+    const nacre_material *material;
+    const nacre_mesh *mesh;
+    /* ... or a scene of several (nacre/scene.h; copied likewise): then material and mesh are NULL.
+     * Objects share one colour and depth target and, where their variants are equal, pipelines;
+     * each has its own light maps. */
+    const struct nacre_scene *scene;
     int width, height;              /* default 512 x 512 */
     nacre_shading_path path;
     nacre_lightmap_precision lightmap_precision;
+    /* Embedding (nacre_renderer_record): frames the application may have in flight at once;
+     * nacre keeps that many copies of what it writes from the host each frame. 0 means 1. */
+    uint32_t frames_in_flight;
 } nacre_renderer_desc;
 
 typedef enum nacre_light_type { NACRE_LIGHT_DIRECTIONAL = 0, NACRE_LIGHT_POINT = 1 } nacre_light_type;
@@ -112,6 +126,11 @@ typedef struct nacre_camera {
     float distance;     /* metres; 0: fit the mesh (2.6 x its bounding radius) */
     float fov_deg;      /* vertical; 0 means 35 */
     float target[3];    /* pan: offset of the orbit centre from the bounds centre, metres */
+    /* A placed camera instead of the orbit (a glTF camera, a scene file's "eye"/"at"): from `eye`
+     * looking at `at`, +Y up (+Z near the poles), world metres; yaw, pitch, distance and target
+     * are then unused. Near and far planes still follow the bounds. */
+    bool placed;
+    float eye[3], at[3];
 } nacre_camera;
 
 typedef struct nacre_frame_desc {
@@ -142,11 +161,23 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
  * is fine for small deformations such as a pulse. */
 nacre_result nacre_renderer_update_vertices(nacre_renderer *r, const nacre_vertex *vertices,
                                             uint32_t count, nacre_error *err);
+/* Objects of the renderer: 1 for a material on a mesh, the scene's count otherwise. */
+uint32_t nacre_renderer_object_count(const nacre_renderer *r);
+/* Object `object`'s material, replaced between frames (the viewer's edits, a reloaded file):
+ * rebuilds only that object's resources; on failure the object keeps its old material. */
+nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m,
+                                         nacre_error *err);
+/* As nacre_renderer_update_vertices, for one object of a scene; its light maps recompute on the
+ * next frame (a moved or deformed object), the other objects' do not. */
+nacre_result nacre_renderer_update_object_vertices(nacre_renderer *r, uint32_t object, const nacre_vertex *vertices,
+                                                   uint32_t count, nacre_error *err);
 /* The last frame, linear RGBA float; alpha is coverage. Free with nacre_image_free. */
 nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacre_error *err);
-/* Light map of `layer` (lightmap mode only; else NACRE_ERROR_INVALID_ARGUMENT). */
+/* Light map of `layer` (lightmap mode only; else NACRE_ERROR_INVALID_ARGUMENT), of object 0. */
 nacre_result nacre_renderer_read_lightmap(nacre_renderer *r, int layer, nacre_image *out,
                                           nacre_error *err);
+nacre_result nacre_renderer_read_object_lightmap(nacre_renderer *r, uint32_t object, int layer, nacre_image *out,
+                                                 nacre_error *err);
 
 /* ---- statistics ---------------------------------------------------------------------- */
 #define NACRE_STATS_MAX_PASSES 80
@@ -168,6 +199,26 @@ typedef struct nacre_target_stats {
     uint32_t width, height, layers, mips;
     uint64_t bytes;    /* the allocation's size */
 } nacre_target_stats;
+
+#define NACRE_STATS_MAX_OBJECT_TARGETS 8
+
+/* One object of a scene: its own passes (light maps), targets (light maps, stretch map),
+ * textures and pipelines. The scene totals in nacre_stats hold the shared passes and targets. */
+typedef struct nacre_object_stats {
+    char name[128];
+    char material[128];
+    int layer_count;
+    char lighting[24];
+    int lightmap_size;             /* 0 without light maps */
+    char lightmap_uv[8];           /* "uv0", "uv1", "atlas", or "" without light maps */
+    uint32_t lightmap_updates;
+    uint32_t pass_count;
+    nacre_pass_stats passes[NACRE_STATS_MAX_PASSES];
+    uint32_t target_count;
+    nacre_target_stats targets[NACRE_STATS_MAX_OBJECT_TARGETS];
+    uint32_t pipeline_count;       /* pipelines this object uses (built or shared) */
+    char pipelines[NACRE_STATS_MAX_PIPELINES][128];
+} nacre_object_stats;
 
 typedef struct nacre_stats {
     char device[256];
@@ -192,6 +243,8 @@ typedef struct nacre_stats {
     double frame_ms[NACRE_STATS_MAX_FRAMES]; /* GPU ms of each frame (first N) */
     double cpu_frame_ms[NACRE_STATS_MAX_FRAMES];
     uint32_t validation_errors;
+    uint32_t object_count;
+    const nacre_object_stats *objects; /* object_count entries, owned by the renderer */
 } nacre_stats;
 
 const nacre_stats *nacre_renderer_stats(const nacre_renderer *r);

@@ -28,6 +28,46 @@ typedef struct nacre_vulkan_interop {
     void *user;
 } nacre_vulkan_interop;
 
+/* Embedding: the application's own Vulkan objects (nacre_context_desc.external). The device must
+ * be Vulkan 1.3 with the dynamicRendering and synchronization2 features enabled (and
+ * samplerAnisotropy is not needed); nacre makes its own command pool on `queue_family`, and
+ * submits on `queue` only in nacre_renderer_create (uploads) and nacre_renderer_render, never
+ * from nacre_renderer_record. Queue access is externally synchronized, as Vulkan requires. */
+typedef struct nacre_vulkan_external {
+    VkInstance instance;
+    VkPhysicalDevice physical_device;
+    VkDevice device;
+    VkQueue queue;
+    uint32_t queue_family;
+} nacre_vulkan_external;
+
+/* Where nacre_renderer_record draws: the application's colour and depth images. At record time
+ * the colour image must be in COLOR_ATTACHMENT_OPTIMAL and the depth image in
+ * DEPTH_ATTACHMENT_OPTIMAL (or DEPTH_STENCIL_ATTACHMENT_OPTIMAL, named in depth_layout), with
+ * every earlier write to them made available to the colour-attachment and fragment-test stages
+ * (the usual barrier before a render pass); nacre leaves them in those layouts. Colour is written
+ * as linear light (an _SRGB format encodes it); nacre's objects are depth-tested against what the
+ * application drew. */
+typedef struct nacre_vk_target {
+    VkImageView color_view;
+    VkFormat color_format;
+    VkImageView depth_view;
+    VkFormat depth_format;
+    VkImageLayout depth_layout; /* 0: DEPTH_ATTACHMENT_OPTIMAL */
+    uint32_t width, height;
+} nacre_vk_target;
+
+/* Records a frame into the application's command buffer `cmd` (recording, outside a render
+ * pass): light-map updates where the lights or an object changed, then each object drawn into
+ * `target` (fragment path). No submit, no CPU wait: the application submits `cmd` and fences it.
+ * Host-written data rotates through desc.frames_in_flight slots, so call it for a new frame only
+ * once the frame recorded frames_in_flight calls earlier has finished on the GPU (its fence).
+ * Every submission of nacre's commands must go to the context's queue. Pipelines for the target's
+ * formats are built on the first call with them. GPU times in the stats arrive one ring turn
+ * late (read without waiting, when the slot is reused). */
+nacre_result nacre_renderer_record(nacre_renderer *r, VkCommandBuffer cmd, const nacre_frame_desc *frame,
+                                   const nacre_vk_target *target, nacre_error *err);
+
 VkInstance nacre_vk_instance(const nacre_context *ctx);
 VkPhysicalDevice nacre_vk_physical_device(const nacre_context *ctx);
 VkDevice nacre_vk_device(const nacre_context *ctx);

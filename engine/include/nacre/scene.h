@@ -1,0 +1,89 @@
+/* nacre/scene.h - scenes: several objects, each a mesh with its layered material.
+ *
+ * A scene file (docs/scenes.md; JSON with comments, errors as "file:line:col: message" like
+ * material files) lists objects. An object names a mesh (a built-in name or a .gltf/.glb file
+ * relative to the scene file) and either one material for all of it ("material") or one per glTF
+ * material name ("materials"). Loading resolves everything into plain data the renderer takes:
+ * one nacre_scene_object per (mesh file, glTF material) pair, with the glTF node transforms and
+ * the object's own translate/rotate/scale applied to its vertices (world space, metres), its own
+ * light-map UV (nacre/mesh.h) and a validated material. A glTF material that no file binds (by
+ * name in "materials", or through the NACRE_materials_layered extension on the glTF material) is
+ * drawn as a one-layer nacre material made from its own PBR base colour and normal map, so nothing
+ * in the asset is dropped.
+ *
+ * Textures: a material layer may name a map of the glTF material it replaces, e.g.
+ * "base": "gltf:baseColorTexture" (docs/scenes.md lists the names). The loader resolves such
+ * names per object into `textures`: the image file the glTF refers to, or the encoded bytes of an
+ * embedded image (.glb buffer view, data URI). The renderer looks a layer's path up there before
+ * opening it as a file.
+ */
+#ifndef NACRE_SCENE_H
+#define NACRE_SCENE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "nacre/nacre.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* An image a material path resolves to on one object. */
+typedef struct nacre_texture_source {
+    char *name;          /* as the material writes it, e.g. "gltf:baseColorTexture" */
+    char *path;          /* an image file, or NULL when the image is embedded */
+    unsigned char *data; /* the encoded image (PNG, JPEG) when embedded; else NULL */
+    size_t size;
+} nacre_texture_source;
+
+typedef struct nacre_scene_object {
+    char *name;           /* "<mesh file base name>/<glTF material name>", or the mesh name */
+    char *gltf_material;  /* the glTF material the object replaces; NULL for built-in meshes */
+    nacre_mesh *mesh;     /* world space: node and object transforms applied */
+    nacre_material *material;
+    bool material_from_gltf; /* made from the glTF material's PBR values (no nacre file bound) */
+    /* Light-map texels per metre (square root of world area); 0: the material's lightmap_size. */
+    float texel_density;
+    nacre_texture_source *textures;
+    uint32_t texture_count;
+    nacre_srcloc loc;     /* the object's entry in the scene file */
+} nacre_scene_object;
+
+typedef struct nacre_scene {
+    char *path;
+    nacre_scene_object *objects;
+    uint32_t object_count;
+    /* The scene's lights and camera: from the file, else the first glTF's KHR_lights_punctual
+     * lights and first camera, else none (has_* false: the frame's own or nacre's defaults). */
+    bool has_lights, has_camera;
+    nacre_frame_desc frame;
+    float bounds_min[3], bounds_max[3]; /* of all objects */
+} nacre_scene;
+
+/* Parse a scene file and load every mesh, material and texture it names. On failure *out is
+ * NULL and err holds "file:line:col: message" (the scene file's, or the material's). */
+nacre_result nacre_scene_load(const char *path, nacre_scene **out, nacre_error *err);
+/* Same, from memory; `name` is used in messages and base_dir resolves paths. */
+nacre_result nacre_scene_parse(const char *text, size_t len, const char *name, const char *base_dir,
+                               nacre_scene **out, nacre_error *err);
+/* A scene of one object: `material` on `mesh` (both copied). */
+nacre_result nacre_scene_from_object(const nacre_material *material, const nacre_mesh *mesh, nacre_scene **out,
+                                     nacre_error *err);
+void nacre_scene_destroy(nacre_scene *s);
+/* True when `path` names a scene file: its top-level object has the key "nacre_scene". Reads
+ * the file's start only. */
+bool nacre_scene_file_is_scene(const char *path);
+/* The object under pixel (x, y) (pixel units, row 0 at the top) of a width x height frame seen by
+ * `cam` (as nacre_camera_eval places it for the scene's bounds): the nearest triangle hit by the
+ * pixel's ray, on the CPU. -1 when the ray hits nothing. */
+int nacre_scene_pick(const nacre_scene *s, const nacre_camera *cam, int width, int height, float x, float y);
+/* A few lines for `nacre check SCENE`: objects, meshes, materials, light-map UV sources, lights
+ * and camera. Returns chars written (like snprintf). */
+int nacre_scene_summary(const nacre_scene *s, char *buf, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
