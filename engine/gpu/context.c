@@ -1,4 +1,5 @@
-/* Context: Vulkan instance, device choice, queue, validation messages. */
+/* Context: Vulkan instance, device choice, queue, validation messages; or the application's
+ * instance, device and queue when embedded. */
 #include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -196,6 +197,17 @@ static nacre_result create_instance(nacre_context *ctx, nacre_error *err)
     return NACRE_OK;
 }
 
+/* What every context makes on its device, owned or the application's: the command pool. */
+static nacre_result device_objects(nacre_context *ctx, nacre_error *err)
+{
+    VkCommandPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+                                   .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+                                   .queueFamilyIndex = ctx->queue_family};
+    VK_TRY(err, vkCreateCommandPool(ctx->device, &pci, NULL, &ctx->cmd_pool));
+    ctx->timestamp_period_ns = ctx->props.limits.timestampPeriod;
+    return NACRE_OK;
+}
+
 static nacre_result create_device(nacre_context *ctx, nacre_error *err)
 {
     float prio = 1.0f;
@@ -216,12 +228,59 @@ static nacre_result create_device(nacre_context *ctx, nacre_error *err)
                              .ppEnabledExtensionNames = ctx->interop.device_extensions};
     VK_TRY(err, vkCreateDevice(ctx->physical, &ci, NULL, &ctx->device));
     vkGetDeviceQueue(ctx->device, ctx->queue_family, 0, &ctx->queue);
-    VkCommandPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
-                                   .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
-                                   .queueFamilyIndex = ctx->queue_family};
-    VK_TRY(err, vkCreateCommandPool(ctx->device, &pci, NULL, &ctx->cmd_pool));
-    ctx->timestamp_period_ns = ctx->props.limits.timestampPeriod;
-    return NACRE_OK;
+    return device_objects(ctx, err);
+}
+
+/* Embedding: takes the application's handles after checking what can be checked. The features
+ * enabled on a device cannot be queried, so dynamicRendering and synchronization2 are checked
+ * as supported only; nacre.h and docs/embedding.md say they must be enabled. */
+static nacre_result adopt_external(nacre_context *ctx, const nacre_vulkan_external *ext, nacre_error *err)
+{
+    if (!ext->instance || !ext->physical_device || !ext->device || !ext->queue)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "external Vulkan objects: instance, physical device, device and queue are all needed");
+    ctx->external = true; /* first: a failure below must not destroy the application's instance */
+    ctx->instance = ext->instance;
+    uint32_t n = 0;
+    VkPhysicalDevice devs[16];
+    VK_TRY(err, vkEnumeratePhysicalDevices(ctx->instance, &n, NULL));
+    if (n > 16) n = 16;
+    VkResult er = vkEnumeratePhysicalDevices(ctx->instance, &n, devs);
+    if (er != VK_SUCCESS && er != VK_INCOMPLETE) VK_TRY(err, er);
+    bool listed = false;
+    for (uint32_t i = 0; i < n; ++i) listed |= devs[i] == ext->physical_device;
+    if (!listed)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "external Vulkan objects: the physical device is not one of the instance's");
+    ctx->physical = ext->physical_device;
+    vkGetPhysicalDeviceProperties(ctx->physical, &ctx->props);
+    vkGetPhysicalDeviceMemoryProperties(ctx->physical, &ctx->mem_props);
+    uint32_t v = ctx->props.apiVersion;
+    if (v < VK_API_VERSION_1_3)
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED, "device \"%s\" is Vulkan %u.%u; nacre needs 1.3",
+                         ctx->props.deviceName, VK_API_VERSION_MAJOR(v), VK_API_VERSION_MINOR(v));
+    VkPhysicalDeviceVulkan13Features f13 = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    VkPhysicalDeviceFeatures2 f2 = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &f13};
+    vkGetPhysicalDeviceFeatures2(ctx->physical, &f2);
+    if (!f13.dynamicRendering || !f13.synchronization2)
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED, "device \"%s\" lacks dynamic rendering or synchronization2", ctx->props.deviceName);
+    uint32_t qn = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx->physical, &qn, NULL);
+    VkQueueFamilyProperties q[32];
+    if (qn > 32) qn = 32;
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx->physical, &qn, q);
+    VkQueueFlags need = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+    if (ext->queue_family >= qn)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "external Vulkan objects: queue family %u of %u",
+                         ext->queue_family, qn);
+    /* Timestamps: the stats' GPU times are written on every frame. */
+    if ((q[ext->queue_family].queueFlags & need) != need || q[ext->queue_family].timestampValidBits == 0)
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "external Vulkan objects: queue family %u of \"%s\" lacks graphics, compute or timestamps",
+                         ext->queue_family, ctx->props.deviceName);
+    ctx->queue_family = ext->queue_family;
+    ctx->device = ext->device;
+    ctx->queue = ext->queue;
+    return device_objects(ctx, err);
 }
 
 nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context **out, nacre_error *err)
@@ -230,16 +289,26 @@ nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context 
     *out = NULL;
     nacre_context *ctx = calloc(1, sizeof *ctx);
     if (!ctx) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
-    const char *env_validate = getenv("NACRE_VALIDATE");
-    ctx->validate = d.validate || (env_validate && strcmp(env_validate, "0") != 0 && *env_validate);
     ctx->log = d.log;
     ctx->log_user = d.log_user;
-    if (d.vulkan) ctx->interop = *d.vulkan;
-    const char *want = d.device ? d.device : getenv("NACRE_DEVICE");
     nacre_result r;
-    if ((r = create_instance(ctx, err)) != NACRE_OK) goto fail;
-    if ((r = pick_device(ctx, want, err)) != NACRE_OK) goto fail;
-    if ((r = create_device(ctx, err)) != NACRE_OK) goto fail;
+    if (d.external) {
+        /* The application's instance has the layers and its own messenger: nacre has none. */
+        if (d.vulkan) {
+            r = NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                          "external Vulkan objects and a surface interop exclude each other: the application owns its surface");
+            goto fail;
+        }
+        if ((r = adopt_external(ctx, d.external, err)) != NACRE_OK) goto fail;
+    } else {
+        const char *env_validate = getenv("NACRE_VALIDATE");
+        ctx->validate = d.validate || (env_validate && strcmp(env_validate, "0") != 0 && *env_validate);
+        if (d.vulkan) ctx->interop = *d.vulkan;
+        const char *want = d.device ? d.device : getenv("NACRE_DEVICE");
+        if ((r = create_instance(ctx, err)) != NACRE_OK) goto fail;
+        if ((r = pick_device(ctx, want, err)) != NACRE_OK) goto fail;
+        if ((r = create_device(ctx, err)) != NACRE_OK) goto fail;
+    }
     if ((r = nacre_pipeline_init(ctx, err)) != NACRE_OK) goto fail;
     *out = ctx;
     return NACRE_OK;
@@ -251,6 +320,17 @@ fail:
 void nacre_context_destroy(nacre_context *ctx)
 {
     if (!ctx) return;
+    if (ctx->external) {
+        /* nacre's work all went to this queue; waiting on it alone leaves the application's
+         * other queues (and their external synchronization) alone. */
+        if (ctx->device) {
+            vkQueueWaitIdle(ctx->queue);
+            nacre_pipeline_finish(ctx);
+            if (ctx->cmd_pool) vkDestroyCommandPool(ctx->device, ctx->cmd_pool, NULL);
+        }
+        free(ctx);
+        return;
+    }
     if (ctx->device) {
         vkDeviceWaitIdle(ctx->device);
         nacre_pipeline_finish(ctx);

@@ -66,6 +66,9 @@ struct nacre_context {
     VkDebugUtilsMessengerEXT messenger;
     VkSurfaceKHR surface;   /* only with interop */
     nacre_vulkan_interop interop;
+    /* Embedding (nacre_context_desc.external): instance, device and queue are the application's,
+     * never destroyed here; there is no messenger of nacre's own. */
+    bool external;
     VkPhysicalDevice physical;
     VkPhysicalDeviceProperties props;
     VkPhysicalDeviceMemoryProperties mem_props;

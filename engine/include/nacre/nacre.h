@@ -65,7 +65,9 @@ typedef struct nacre_context_desc {
     const struct nacre_vulkan_interop *vulkan;
     /* Embedding: run on the application's own instance, device and queue (nacre/vulkan.h)
      * instead of creating them; `device` and `validate` are then unused (the application's
-     * instance has its layers). The context never destroys what it did not create. */
+     * instance has its layers, and its messenger sees the validation messages: such a context
+     * reports validation as off and counts 0 errors). The context never destroys what it did not
+     * create. docs/embedding.md has the whole contract. */
     const struct nacre_vulkan_external *external;
 } nacre_context_desc;
 
