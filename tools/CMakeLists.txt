@@ -1,6 +1,7 @@
 # The tools, one folder each: cli/ (the nacre command: argument parsing and output only;
 # everything else goes through the public API), bench/ (nacre ref and nacre bench), view/ (nacre
-# view), gentex/ (the sample textures' generator), fixture/ (the glTF test fixture's generator).
+# view), example/ (nacre-embed, an application embedding nacre), gentex/ (the sample textures'
+# generator), fixture/ (the glTF test fixture's generator).
 add_executable(nacre_cli cli/nacre.c cli/cli_common.c cli/cli_render.c cli/cli_check.c)
 set_target_properties(nacre_cli PROPERTIES OUTPUT_NAME nacre RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cli)
@@ -13,6 +14,7 @@ install(TARGETS nacre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # NACRE_HAVE_<COMMAND> for the dispatcher in cli/nacre.c.
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake OPTIONAL)  # nacre ref, nacre bench
 include(${CMAKE_CURRENT_SOURCE_DIR}/view/view.cmake OPTIONAL)    # nacre view
+include(${CMAKE_CURRENT_SOURCE_DIR}/example/example.cmake OPTIONAL)  # nacre-embed: nacre in an application's frame
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/fixture/fixture.cmake OPTIONAL)
 
