@@ -16,7 +16,7 @@ target_compile_options(nacre_util PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_util PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(nacre_io STATIC io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
-  io/image_read.cpp io/image_write.cpp io/gltf_io.cpp io/gltf_accessor.cpp)
+  io/image_read.cpp io/image_mem.cpp io/image_write.cpp io/gltf_io.cpp io/gltf_accessor.cpp)
 # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
 find_package(ZLIB REQUIRED)
 target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB PUBLIC nacre_util)
@@ -56,7 +56,8 @@ add_library(nacre STATIC
   gpu/memory.c     # buffers, images, uploads, read-backs
   gpu/texture.c    # the material's maps as 2D arrays
   gpu/pipeline.c   # the pipeline cache
-  gpu/renderer.c   # resources a material needs, the frame
+  gpu/renderer.c   # the objects' shared targets, frames, read-backs
+  gpu/object.c     # one object's resources: what its material needs on its mesh
   gpu/passes.c     # command recording per frame
   gpu/stats.c      # the stats JSON
   gpu/peak.c)      # the fetch-rate probe (nacre/bench.h)

@@ -16,7 +16,7 @@ void main()
     ivec2 size = imageSize(out_image);
     if (p.x >= size.x || p.y >= size.y) return;
     vec4 a = texelFetch(gbuf0, p, 0);
-    if (a.w <= 0.0) { imageStore(out_image, p, vec4(0.0)); return; }
+    if (a.w <= 0.0) return; /* not this object's pixel: another object's, or the cleared background */
     vec4 b = texelFetch(gbuf1, p, 0);
     vec4 c = texelFetch(gbuf2, p, 0);
     Surface s;

@@ -166,7 +166,7 @@ static void test_keys(void)
                     nacre_program prog = (nacre_program)p;
                     nacre_variant_targets t = {LM_FORMATS[f], VK_FORMAT_R16G16B16A16_SFLOAT,
                                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
-                                               VK_FORMAT_R16G16B16A16_SFLOAT, stretch};
+                                               VK_FORMAT_R16G16B16A16_SFLOAT, stretch, VK_FORMAT_D24_UNORM_S8_UINT};
                     nacre_program run = nacre_variant_program(prog, t.lm_format);
                     uint32_t s[NACRE_SPEC_COUNT];
                     material_spec(s, lighting, stretch, lm_uv);
@@ -187,6 +187,9 @@ static void test_keys(void)
                                                                          : t.gbuf_format)
                                                              : t.color_format),
                                   "%s: attachment %u", info->name, c);
+                    /* The camera passes carry the depth format (an application's in nacre_renderer_record). */
+                    CHECK_MSG(k.depth_format == (info->depth ? t.depth_format : 0u), "%s: depth format %u", info->name,
+                              k.depth_format);
                     for (int sc = 0; sc < NACRE_SPEC_COUNT; ++sc) {
                         uint32_t want = used_by[run] >> sc & 1 ? ~0u : 0u;
                         const char *why = "the SPIR-V reads it";

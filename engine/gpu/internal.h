@@ -54,6 +54,7 @@ typedef struct nacre_variant_key {
     uint32_t spec[NACRE_SPEC_COUNT];
     uint32_t color_formats[NACRE_MAX_COLOR_ATTACHMENTS]; /* VkFormat of each colour attachment (graphics only) */
     uint32_t color_count;
+    uint32_t depth_format; /* VkFormat of the depth attachment (camera passes), else 0 */
 } nacre_variant_key;
 
 typedef struct nacre_pipeline_entry {

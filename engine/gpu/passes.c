@@ -1,6 +1,8 @@
-/* Passes: records one frame. Light maps (raster, dilate, one propagation per deeper layer)
- * only when asked; then the composite, in the fragment shader or as G-buffer + compute.
- * Every pass is bracketed by timestamps. */
+/* Passes: records one frame. Light maps (raster, dilate, one propagation per deeper layer) of
+ * each object whose lights or shape changed; then the objects into one colour and depth target:
+ * the fragment composite in one render pass, or per object a G-buffer pass (depth kept from the
+ * objects before) and a compute composite that writes the pixels the object covers, or the
+ * fragment composite into the application's own images. Every pass is bracketed by timestamps. */
 #include <stdio.h>
 #include <string.h>
 
@@ -8,26 +10,36 @@
 
 static const VkPipelineStageFlags2 ALL = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
 static const VkAccessFlags2 RW = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+static const VkPipelineStageFlags2 FRAG_TESTS =
+    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+static const VkAccessFlags2 DEPTH_RW =
+    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 
-static void pass_begin(nacre_renderer *r, const char *name)
+/* Times a pass in the totals (`total`: by name) and in object `o` (NULL: none). */
+static void pass_begin(nacre_renderer *r, nacre_object *o, bool total, const char *name)
 {
-    if (r->frame_pass_count >= NACRE_STATS_MAX_PASSES) return;
-    int idx = nacre_stats_pass_index(&r->stats, name);
-    r->frame_pass_stat[r->frame_pass_count] = idx < 0 ? 0 : idx;
-    vkCmdWriteTimestamp2(r->cmd, ALL, r->queries, 2 * r->frame_pass_count);
+    uint32_t slot = r->slot, i = r->slot_pass_count[slot];
+    if (i >= NACRE_STATS_MAX_PASSES) return;
+    nacre_pass_slot *p = &r->slot_pass[slot][i];
+    p->total = total ? nacre_stats_pass_index(&r->stats, name) : -1;
+    p->object = o ? (int)(o - r->objects) : -1;
+    p->object_pass = o ? nacre_object_stats_pass_index(o->stats, name) : -1;
+    vkCmdWriteTimestamp2(r->rec, ALL, r->queries, slot * 2 * NACRE_STATS_MAX_PASSES + 2 * i);
 }
 
 static void pass_end(nacre_renderer *r)
 {
-    if (r->frame_pass_count >= NACRE_STATS_MAX_PASSES) return;
-    vkCmdWriteTimestamp2(r->cmd, ALL, r->queries, 2 * r->frame_pass_count + 1);
-    r->frame_pass_count++;
+    uint32_t slot = r->slot, i = r->slot_pass_count[slot];
+    if (i >= NACRE_STATS_MAX_PASSES) return;
+    vkCmdWriteTimestamp2(r->rec, ALL, r->queries, slot * 2 * NACRE_STATS_MAX_PASSES + 2 * i + 1);
+    r->slot_pass_count[slot]++;
 }
 
 static void bind(nacre_renderer *r, VkPipelineBindPoint point, VkPipeline p, VkDescriptorSet set)
 {
-    vkCmdBindPipeline(r->cmd, point, p);
-    vkCmdBindDescriptorSets(r->cmd, point, r->ctx->pipeline_layout, 0, 1, &set, 0, NULL);
+    uint32_t offset = (uint32_t)(r->slot * r->ubo_stride);
+    vkCmdBindPipeline(r->rec, point, p);
+    vkCmdBindDescriptorSets(r->rec, point, r->ctx->pipeline_layout, 0, 1, &set, 1, &offset);
 }
 
 static void viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h)
@@ -45,12 +57,12 @@ static VkRenderingAttachmentInfo color_attachment(VkImageView view, VkImageLayou
                                        .storeOp = VK_ATTACHMENT_STORE_OP_STORE};
 }
 
-static void draw_mesh(nacre_renderer *r)
+static void draw_mesh(nacre_renderer *r, nacre_object *o)
 {
     VkDeviceSize off = 0;
-    vkCmdBindVertexBuffers(r->cmd, 0, 1, &r->vertices.buffer, &off);
-    vkCmdBindIndexBuffer(r->cmd, r->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(r->cmd, r->index_count, 1, 0, 0, 0);
+    vkCmdBindVertexBuffers(r->rec, 0, 1, &o->vertices.buffer, &off);
+    vkCmdBindIndexBuffer(r->rec, o->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(r->rec, o->index_count, 1, 0, 0, 0);
 }
 
 static void to_attachment(VkCommandBuffer cmd, nacre_gpu_image *img)
@@ -78,41 +90,41 @@ static void compute_to_compute(VkCommandBuffer cmd)
 
 static uint32_t groups(uint32_t n) { return (n + 7) / 8; }
 
-static void record_lightmaps(nacre_renderer *r)
+static void record_lightmaps(nacre_renderer *r, nacre_object *o)
 {
-    VkCommandBuffer cmd = r->cmd;
-    uint32_t lm = (uint32_t)r->lm_size;
-    struct PassPush pc = {.layer = 0, .size = r->lm_size};
+    VkCommandBuffer cmd = r->rec;
+    uint32_t lm = (uint32_t)o->lm_size;
+    struct PassPush pc = {.layer = 0, .size = o->lm_size};
 
-    pass_begin(r, "lightmap");
-    to_attachment(cmd, &r->lm_raw);
-    if (r->use_stretch) to_attachment(cmd, &r->stretch_raw);
-    VkRenderingAttachmentInfo att[2] = {color_attachment(r->lm_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
-                                        color_attachment(r->stretch_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL)};
+    pass_begin(r, o, true, "lightmap");
+    to_attachment(cmd, &o->lm_raw);
+    if (o->use_stretch) to_attachment(cmd, &o->stretch_raw);
+    VkRenderingAttachmentInfo att[2] = {color_attachment(o->lm_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
+                                        color_attachment(o->stretch_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL)};
     VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = {{0, 0}, {lm, lm}}, .layerCount = 1,
-                          .colorAttachmentCount = r->use_stretch ? 2 : 1, .pColorAttachments = att};
+                          .colorAttachmentCount = o->use_stretch ? 2 : 1, .pColorAttachments = att};
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, lm, lm);
-    bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, r->p_lightmap, r->set_main);
-    draw_mesh(r);
+    bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap, o->set_main);
+    draw_mesh(r, o);
     vkCmdEndRendering(cmd);
-    to_sampled(cmd, &r->lm_raw);
-    if (r->use_stretch) to_sampled(cmd, &r->stretch_raw);
+    to_sampled(cmd, &o->lm_raw);
+    if (o->use_stretch) to_sampled(cmd, &o->stretch_raw);
     pass_end(r);
 
-    pass_begin(r, "dilate");
-    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, r->p_dilate, r->set_main);
+    pass_begin(r, o, true, "dilate");
+    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_dilate, o->set_main);
     vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
     vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
     pass_end(r);
 
-    for (int k = 1; k < r->layer_count; ++k) {
+    for (int k = 1; k < o->layer_count; ++k) {
         compute_to_compute(cmd);
         char name[48];
         snprintf(name, sizeof name, "propagate-%d", k);
-        pass_begin(r, name);
-        const struct PassPush *pk = &r->params.propagate[k];
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, r->p_propagate, r->set_prop[k]);
+        pass_begin(r, o, true, name);
+        const struct PassPush *pk = &o->params.propagate[k];
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);
         vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
         vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
         pass_end(r);
@@ -122,60 +134,129 @@ static void record_lightmaps(nacre_renderer *r)
                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 }
 
-static void record_camera_pass(nacre_renderer *r, VkPipeline p, nacre_gpu_image **colors, uint32_t count)
+/* Begins rendering into `colors` and the renderer's depth: cleared for the first camera pass of
+ * a frame, kept (and stored) for the objects after it. */
+static void begin_camera_pass(nacre_renderer *r, nacre_gpu_image **colors, uint32_t count, bool first, bool keep)
 {
-    VkCommandBuffer cmd = r->cmd;
+    VkCommandBuffer cmd = r->rec;
     uint32_t w = (uint32_t)r->width, h = (uint32_t)r->height;
     VkRenderingAttachmentInfo att[NACRE_MAX_COLOR_ATTACHMENTS];
     for (uint32_t i = 0; i < count; ++i) {
         to_attachment(cmd, colors[i]);
         att[i] = color_attachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     }
-    nacre_barrier_image(cmd, r->depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                        VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, ALL, RW,
-                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, 0, 1);
+    const VkImageLayout DL = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    if (first)
+        nacre_barrier_image(cmd, r->depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, DL, ALL, RW,
+                            FRAG_TESTS, DEPTH_RW, 0, 1);
+    else
+        nacre_barrier_image(cmd, r->depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, DL, DL, FRAG_TESTS,
+                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, FRAG_TESTS, DEPTH_RW, 0, 1);
     VkRenderingAttachmentInfo depth = {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO, .imageView = r->depth.view,
-                                       .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR, .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                       .imageLayout = DL,
+                                       .loadOp = first ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD,
+                                       .storeOp = keep ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE,
                                        .clearValue = {.depthStencil = {1.0f, 0}}};
     VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = {{0, 0}, {w, h}}, .layerCount = 1,
                           .colorAttachmentCount = count, .pColorAttachments = att, .pDepthAttachment = &depth};
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, w, h);
-    bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, p, r->set_main);
-    draw_mesh(r);
-    vkCmdEndRendering(cmd);
 }
 
-void nacre_record_frame(nacre_renderer *r, bool update_lightmaps)
+static void record_fragment(nacre_renderer *r)
 {
-    VkCommandBuffer cmd = r->cmd;
-    r->frame_pass_count = 0;
-    vkCmdResetQueryPool(cmd, r->queries, 0, 2 * NACRE_STATS_MAX_PASSES);
-    /* The previous frame finished on the host's fence wait; this orders its accesses before ours. */
-    nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
-    if (update_lightmaps) record_lightmaps(r);
+    bool one = r->object_count == 1;
+    pass_begin(r, one ? &r->objects[0] : NULL, true, "composite");
+    nacre_gpu_image *c = &r->color;
+    begin_camera_pass(r, &c, 1, true, false);
+    for (uint32_t i = 0; i < r->object_count; ++i) {
+        nacre_object *o = &r->objects[i];
+        if (!one) pass_begin(r, o, false, "composite"); /* each object's draw, inside the pass */
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_composite, o->set_main);
+        draw_mesh(r, o);
+        if (!one) pass_end(r);
+    }
+    vkCmdEndRendering(r->rec);
+    pass_end(r);
+}
 
-    if (r->path == NACRE_PATH_FRAGMENT) {
-        pass_begin(r, "composite");
-        nacre_gpu_image *c = &r->color;
-        record_camera_pass(r, r->p_composite, &c, 1);
-        pass_end(r);
-    } else {
-        pass_begin(r, "gbuffer");
+static void record_compute(nacre_renderer *r)
+{
+    VkCommandBuffer cmd = r->rec;
+    /* Each object's composite writes only the pixels it covers; the rest stay clear. */
+    nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, ALL, RW, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT, 0, 1);
+    VkClearColorValue clear = {{0, 0, 0, 0}};
+    VkImageSubresourceRange range = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(cmd, r->color.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &clear, 1, &range);
+    nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, 0, 1);
+    for (uint32_t i = 0; i < r->object_count; ++i) {
+        nacre_object *o = &r->objects[i];
+        pass_begin(r, o, true, "gbuffer");
         nacre_gpu_image *g[NACRE_MAX_COLOR_ATTACHMENTS] = {&r->gbuf[0], &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
-        uint32_t n = r->lm_own_uv ? 5 : 3; /* the light-map UV and its 2x2 besides */
-        record_camera_pass(r, r->p_gbuffer, g, n);
-        for (uint32_t i = 0; i < n; ++i) to_sampled(cmd, &r->gbuf[i]);
+        uint32_t n = o->lm_own_uv ? 5 : 3; /* the light-map UV and its 2x2 besides */
+        begin_camera_pass(r, g, n, i == 0, i + 1 < r->object_count);
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_gbuffer, o->set_main);
+        draw_mesh(r, o);
+        vkCmdEndRendering(cmd);
+        for (uint32_t k = 0; k < n; ++k) to_sampled(cmd, &r->gbuf[k]);
         pass_end(r);
-        pass_begin(r, "composite");
-        nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                            VK_IMAGE_LAYOUT_GENERAL, ALL, RW, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, 0, 1);
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, r->p_composite, r->set_main);
+        pass_begin(r, o, true, "composite");
+        if (i > 0) compute_to_compute(cmd); /* the objects before wrote their pixels */
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_composite, o->set_main);
         vkCmdDispatch(cmd, groups((uint32_t)r->width), groups((uint32_t)r->height), 1);
         pass_end(r);
     }
-    nacre_barrier_memory(cmd, ALL, RW, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT, RW);
+}
+
+/* Into the application's images, after what it drew there in the same command buffer. */
+static void record_target(nacre_renderer *r, const nacre_vk_target *t)
+{
+    VkCommandBuffer cmd = r->rec;
+    VkImageLayout dl = t->depth_layout ? t->depth_layout : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    nacre_barrier_memory(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | FRAG_TESTS,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | FRAG_TESTS,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | DEPTH_RW);
+    VkRenderingAttachmentInfo color = {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO, .imageView = t->color_view,
+                                       .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                       .loadOp = VK_ATTACHMENT_LOAD_OP_LOAD, .storeOp = VK_ATTACHMENT_STORE_OP_STORE};
+    VkRenderingAttachmentInfo depth = {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO, .imageView = t->depth_view,
+                                       .imageLayout = dl, .loadOp = VK_ATTACHMENT_LOAD_OP_LOAD,
+                                       .storeOp = VK_ATTACHMENT_STORE_OP_STORE};
+    VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = {{0, 0}, {t->width, t->height}},
+                          .layerCount = 1, .colorAttachmentCount = 1, .pColorAttachments = &color,
+                          .pDepthAttachment = &depth};
+    pass_begin(r, r->object_count == 1 ? &r->objects[0] : NULL, true, "composite");
+    vkCmdBeginRendering(cmd, &ri);
+    viewport(cmd, t->width, t->height);
+    for (uint32_t i = 0; i < r->object_count; ++i) {
+        nacre_object *o = &r->objects[i];
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_target, o->set_main);
+        draw_mesh(r, o);
+    }
+    vkCmdEndRendering(cmd);
+    pass_end(r);
+}
+
+void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
+{
+    VkCommandBuffer cmd = r->rec;
+    uint32_t slot = r->slot;
+    r->slot_pass_count[slot] = 0;
+    vkCmdResetQueryPool(cmd, r->queries, slot * 2 * NACRE_STATS_MAX_PASSES, 2 * NACRE_STATS_MAX_PASSES);
+    /* Orders every earlier submission's use of the light maps (an earlier frame, still in flight
+     * on this queue, reading them) before this frame rewrites them. */
+    nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
+    for (uint32_t i = 0; i < r->object_count; ++i)
+        if (r->objects[i].update) record_lightmaps(r, &r->objects[i]);
+    if (target) record_target(r, target);
+    else if (r->path == NACRE_PATH_FRAGMENT) record_fragment(r);
+    else record_compute(r);
+    if (!target) nacre_barrier_memory(cmd, ALL, RW, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT, RW);
+    r->slot_pending[slot] = true;
 }

@@ -23,7 +23,7 @@ nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
     VkDescriptorSetLayoutBinding b[NACRE_B_COUNT];
     for (uint32_t i = 0; i < NACRE_B_COUNT; ++i) {
         VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        if (i == NACRE_B_FRAME) t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        if (i == NACRE_B_FRAME) t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC; /* a block per frame slot */
         else if (i == NACRE_B_LAYERS) t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         else if (i == NACRE_B_LM_OUT || i == NACRE_B_STRETCH_OUT || i == NACRE_B_OUTPUT) t = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
         b[i] = (VkDescriptorSetLayoutBinding){.binding = i, .descriptorType = t, .descriptorCount = 1,
@@ -123,7 +123,7 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
     for (uint32_t i = 0; i < key->color_count; ++i) formats[i] = (VkFormat)key->color_formats[i];
     VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
                                         .colorAttachmentCount = key->color_count, .pColorAttachmentFormats = formats,
-                                        .depthAttachmentFormat = depth ? VK_FORMAT_D32_SFLOAT : VK_FORMAT_UNDEFINED};
+                                        .depthAttachmentFormat = depth ? (VkFormat)key->depth_format : VK_FORMAT_UNDEFINED};
     VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .pNext = &ri,
                                        .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
                                        .pInputAssemblyState = &ia, .pViewportState = &vp, .pRasterizationState = &rs,

@@ -1,10 +1,16 @@
-/* Internal: the renderer's GPU state, shared by renderer.c (lifetime), texture.c (material
- * maps) and passes.c (command recording). */
+/* Internal: the renderer's GPU state. A renderer draws one or more objects (a material on a
+ * mesh each) into one colour and depth target; each object owns what its material needs
+ * (textures, light maps, descriptor sets, its pipelines), the renderer what they share (targets,
+ * samplers, stand-in images, timestamps). renderer.c: lifetime and frames; object.c: one
+ * object's resources; texture.c: its maps; passes.c: command recording; stats.c: timings. */
 #ifndef NACRE_RENDERER_INTERNAL_H
 #define NACRE_RENDERER_INTERNAL_H
 
 #include "internal.h"
 #include "params.h"
+
+struct nacre_scene;
+struct nacre_texture_source;
 
 typedef struct nacre_texture_set {
     nacre_gpu_image base, opacity, normal; /* 2D arrays; image == 0 when no layer uses the kind */
@@ -13,55 +19,110 @@ typedef struct nacre_texture_set {
     int normal_index[NACRE_MAX_LAYERS];
 } nacre_texture_set;
 
-struct nacre_renderer {
-    nacre_context *ctx;
-    int width, height;
-    nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
+/* The most host-written copies (frames in flight) a renderer keeps. */
+#define NACRE_MAX_FRAMES_IN_FLIGHT 8
+
+typedef struct nacre_object {
+    nacre_renderer *r;
     int layer_count, taps, lm_size;
     nacre_lighting lighting;
     bool use_lightmaps, use_stretch;
     bool lm_own_uv;               /* light maps in the mesh's lm_uv, not UV0 (NACRE_SC_LM_UV) */
-    VkFormat lm_format;           /* rgba16f or rgba32f (light maps and stretch map) */
     nacre_params params;          /* layers, GPU layers, pushes and frame constants (params.h) */
     uint32_t spec[NACRE_SPEC_COUNT];
 
-    nacre_buffer vertices, indices, frame_ubo, layer_ssbo;
+    nacre_buffer vertices, indices, frame_ubo, layer_ssbo; /* frame_ubo: one block per slot */
     uint32_t index_count;
+    nacre_mesh mesh_info;         /* the mesh's counts, bounds and UV report (no arrays, no name) */
     nacre_texture_set tex;
-    nacre_gpu_image dummy_array, dummy_2d, dummy_2d_f32; /* f32: storage stand-in for rgba32f light maps */
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
     VkImageView lm_layer_views[NACRE_MAX_LAYERS];
-    nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: lm_own_uv only */
-    VkImageLayout color_layout;
-    VkSampler sampler_repeat, sampler_clamp;
     VkDescriptorPool pool;
     VkDescriptorSet set_main;
     VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
     VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
-    VkQueryPool queries;
-    VkCommandBuffer cmd;
-    VkFence fence;
+    /* The fragment composite for the application's target (nacre_renderer_record), by formats. */
+    VkPipeline p_target;
+    uint32_t p_target_formats[2];
 
     bool lightmaps_valid;
+    bool moved;                   /* vertices replaced since the light maps were computed */
     nacre_frame_params last_lit;  /* the frame that last computed light maps (its lights count) */
+    nacre_frame_params frame;     /* the frame being recorded */
+    bool update;                  /* this frame recomputes the light maps */
+    nacre_object_stats *stats;    /* r->object_stats[i] */
+    uint64_t texture_bytes, target_bytes;
+} nacre_object;
+
+/* One timestamp pair of a frame: the pass it times in the totals and in its object (-1: none). */
+typedef struct nacre_pass_slot {
+    int total, object, object_pass;
+} nacre_pass_slot;
+
+struct nacre_renderer {
+    nacre_context *ctx;
+    int width, height;
+    nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
+    bool embedded;                /* draws into the application's frame only (frames_in_flight > 0) */
+    VkFormat lm_format;           /* rgba16f or rgba32f (light maps and stretch map) */
+    float bounds_min[3], bounds_max[3]; /* of every object: the camera frames them all */
+
+    uint32_t object_count;
+    nacre_object *objects;
+    nacre_object_stats *object_stats;
+
+    nacre_gpu_image dummy_array, dummy_2d, dummy_2d_f32; /* f32: storage stand-in for rgba32f light maps */
+    nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: an object with lm_own_uv */
+    VkImageLayout color_layout;
+    VkSampler sampler_repeat, sampler_clamp;
+    VkQueryPool queries;          /* 2 * NACRE_STATS_MAX_PASSES per slot */
+    VkCommandBuffer cmd;          /* nacre_renderer_render's own */
+    VkFence fence;
+    VkDeviceSize ubo_stride;      /* one FrameBlock, aligned for dynamic offsets */
+
+    uint32_t slots, slot;         /* host-written copies, and the one being recorded */
+    VkCommandBuffer rec;          /* the command buffer being recorded into */
     bool has_frame;
 
-    /* Passes recorded in the current frame, for the timestamp read-back. */
-    uint32_t frame_pass_count;
-    int frame_pass_stat[NACRE_STATS_MAX_PASSES];
+    /* Timestamp pairs recorded in each slot, read back when the slot's frame has finished. */
+    uint32_t slot_pass_count[NACRE_MAX_FRAMES_IN_FLIGHT];
+    nacre_pass_slot slot_pass[NACRE_MAX_FRAMES_IN_FLIGHT][NACRE_STATS_MAX_PASSES];
+    bool slot_pending[NACRE_MAX_FRAMES_IN_FLIGHT];
+    double slot_cpu_ms[NACRE_MAX_FRAMES_IN_FLIGHT];
 
     nacre_stats stats;
 };
 
-/* texture.c: loads the material's maps into per-kind 2D arrays (each file once). */
-nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, nacre_error *err);
-void nacre_textures_destroy(nacre_renderer *r);
+/* object.c: one object's resources, and its pipelines for the frame's light count. */
+nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                                 const struct nacre_texture_source *textures, uint32_t texture_count, const char *name,
+                                 nacre_error *err);
+void nacre_object_destroy(nacre_renderer *r, nacre_object *o);
+nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err);
+/* The fragment composite for an application's colour and depth formats. */
+nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,
+                                          nacre_error *err);
+/* Creates the two G-buffer targets of own light-map UVs on the compute path, if not there yet. */
+nacre_result nacre_renderer_gbuffer_lm(nacre_renderer *r, nacre_error *err);
 
-/* passes.c: records one frame into r->cmd. */
-void nacre_record_frame(nacre_renderer *r, bool update_lightmaps);
+/* texture.c: loads the material's maps into per-kind 2D arrays (each file once); a path found
+ * among `sources` (a scene object's glTF images) is read from there. */
+nacre_result nacre_textures_load(nacre_renderer *r, nacre_object *o, const nacre_material *m,
+                                 const struct nacre_texture_source *sources, uint32_t source_count, nacre_error *err);
+void nacre_textures_destroy(nacre_renderer *r, nacre_object *o);
+
+/* passes.c: records one frame into r->rec: light maps of the objects whose `update` is set, then
+ * the objects into the renderer's targets, or into the application's `target`. */
+void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target);
 
 /* stats.c */
 void nacre_stats_add_target(nacre_stats *s, const char *name, const nacre_gpu_image *img, const char *format);
+void nacre_object_stats_add_target(nacre_object_stats *s, const char *name, const nacre_gpu_image *img,
+                                   const char *format);
 int nacre_stats_pass_index(nacre_stats *s, const char *name);
+int nacre_object_stats_pass_index(nacre_object_stats *s, const char *name);
+/* Adds the GPU times of `slot`'s passes to the stats; `wait` blocks until they are there, else
+ * a slot whose results are not ready yet is skipped. */
+nacre_result nacre_stats_collect(nacre_renderer *r, uint32_t slot, bool wait, nacre_error *err);
 
 #endif

@@ -6,20 +6,47 @@
 #include <string.h>
 
 #include "io.h"
+#include "nacre/scene.h"
 #include "renderer.h"
 
 #define MAX_TEXTURE_SIDE 4096
 
 typedef struct kind_list {
-    const char *paths[NACRE_MAX_LAYERS];
+    const char *paths[NACRE_MAX_LAYERS];         /* as the material names them */
+    const nacre_texture_source *src[NACRE_MAX_LAYERS]; /* where a scene object resolves them, or NULL */
     int count;
 } kind_list;
 
-static int add_path(kind_list *k, const char *path)
+static const nacre_texture_source *find_source(const nacre_texture_source *s, uint32_t n, const char *path)
+{
+    for (uint32_t i = 0; i < n; ++i)
+        if (s[i].name && strcmp(s[i].name, path) == 0) return &s[i];
+    return NULL;
+}
+
+/* A gltf: name is a map of the glTF material the object replaces: only a scene can resolve it. */
+static bool is_gltf_name(const char *path) { return strncmp(path, "gltf:", 5) == 0; }
+
+static int image_info(const kind_list *k, int i, int *w, int *h, int *c, char *msg, size_t len)
+{
+    const nacre_texture_source *s = k->src[i];
+    if (s && s->data) return nacre_io_image_info_mem(s->data, s->size, w, h, c, msg, len);
+    return nacre_io_image_info(s && s->path ? s->path : k->paths[i], w, h, c, msg, len);
+}
+
+static int image_load(const kind_list *k, int i, int w, int h, uint8_t **px, int *ow, int *oh, char *msg, size_t len)
+{
+    const nacre_texture_source *s = k->src[i];
+    if (s && s->data) return nacre_io_image_load_rgba8_mem(s->data, s->size, w, h, px, ow, oh, msg, len);
+    return nacre_io_image_load_rgba8(s && s->path ? s->path : k->paths[i], w, h, px, ow, oh, msg, len);
+}
+
+static int add_path(kind_list *k, const char *path, const nacre_texture_source *src, uint32_t nsrc)
 {
     for (int i = 0; i < k->count; ++i)
         if (strcmp(k->paths[i], path) == 0) return i;
     k->paths[k->count] = path;
+    k->src[k->count] = find_source(src, nsrc, path);
     return k->count++;
 }
 
@@ -32,13 +59,16 @@ static uint32_t mip_count(uint32_t w, uint32_t h)
 
 static void record_texture(nacre_renderer *r, const char *path)
 {
+    /* The same file on several objects is listed once. */
+    for (uint32_t i = 0; i < r->stats.texture_count; ++i)
+        if (strcmp(r->stats.textures[i], path) == 0) return;
     nacre_stats *s = &r->stats;
     if (s->texture_count < NACRE_STATS_MAX_TEXTURES)
         snprintf(s->textures[s->texture_count++], sizeof s->textures[0], "%s", path);
 }
 
 /* Loads one kind: all files resized to the largest among them (so they share one array). */
-static nacre_result load_kind(nacre_renderer *r, const kind_list *k, VkFormat format, bool single_channel,
+static nacre_result load_kind(nacre_renderer *r, nacre_object *o, const kind_list *k, VkFormat format, bool single_channel,
                               nacre_gpu_image *out, nacre_error *err)
 {
     if (k->count == 0) return NACRE_OK;
@@ -46,7 +76,12 @@ static nacre_result load_kind(nacre_renderer *r, const kind_list *k, VkFormat fo
     for (int i = 0; i < k->count; ++i) {
         int iw, ih, ic;
         char msg[512];
-        if (nacre_io_image_info(k->paths[i], &iw, &ih, &ic, msg, sizeof msg) != 0)
+        if (is_gltf_name(k->paths[i]) && !k->src[i])
+            return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                             "texture \"%s\" is a map of the glTF material this material replaces: use the material "
+                             "on a glTF object in a scene (docs/scenes.md)",
+                             k->paths[i]);
+        if (image_info(k, i, &iw, &ih, &ic, msg, sizeof msg) != 0)
             return NACRE_ERR(err, NACRE_ERROR_IO, "cannot read texture \"%s\": %s", k->paths[i], msg);
         if (iw > w) w = iw;
         if (ih > h) h = ih;
@@ -60,7 +95,7 @@ static nacre_result load_kind(nacre_renderer *r, const kind_list *k, VkFormat fo
         uint8_t *px = NULL;
         int ow, oh;
         char msg[512];
-        if (nacre_io_image_load_rgba8(k->paths[i], w, h, &px, &ow, &oh, msg, sizeof msg) != 0 || ow != w || oh != h) {
+        if (image_load(k, i, w, h, &px, &ow, &oh, msg, sizeof msg) != 0 || ow != w || oh != h) {
             free(px);
             free(all);
             return NACRE_ERR(err, NACRE_ERROR_IO, "cannot read texture \"%s\": %s", k->paths[i], msg);
@@ -80,32 +115,33 @@ static nacre_result load_kind(nacre_renderer *r, const kind_list *k, VkFormat fo
                                           true, out, err);
     if (res == NACRE_OK) res = nacre_image_upload_layers(r->ctx, out, all, texel, err);
     free(all);
-    if (res == NACRE_OK) r->stats.texture_bytes += out->bytes;
+    if (res == NACRE_OK) r->stats.texture_bytes += out->bytes, o->texture_bytes += out->bytes;
     return res;
 }
 
-nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, nacre_error *err)
+nacre_result nacre_textures_load(nacre_renderer *r, nacre_object *o, const nacre_material *m,
+                                 const nacre_texture_source *src, uint32_t nsrc, nacre_error *err)
 {
     kind_list base = {0}, opacity = {0}, normal = {0};
-    nacre_texture_set *t = &r->tex;
+    nacre_texture_set *t = &o->tex;
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
-        t->base_index[k] = l->base_source == NACRE_SOURCE_MAP && l->base_path ? add_path(&base, l->base_path) : -1;
-        t->opacity_index[k] = l->opacity_source == NACRE_SOURCE_MAP && l->opacity_path ? add_path(&opacity, l->opacity_path) : -1;
+        t->base_index[k] = l->base_source == NACRE_SOURCE_MAP && l->base_path ? add_path(&base, l->base_path, src, nsrc) : -1;
+        t->opacity_index[k] = l->opacity_source == NACRE_SOURCE_MAP && l->opacity_path ? add_path(&opacity, l->opacity_path, src, nsrc) : -1;
         /* Inner normal maps only bend the transmission vector, and the outer one lights;
          * in every mode all are sampled, so all are loaded. */
-        t->normal_index[k] = l->normal_path ? add_path(&normal, l->normal_path) : -1;
+        t->normal_index[k] = l->normal_path ? add_path(&normal, l->normal_path, src, nsrc) : -1;
     }
     nacre_result res;
-    if ((res = load_kind(r, &base, VK_FORMAT_R8G8B8A8_SRGB, false, &t->base, err)) != NACRE_OK) return res;
-    if ((res = load_kind(r, &opacity, VK_FORMAT_R8_UNORM, true, &t->opacity, err)) != NACRE_OK) return res;
-    if ((res = load_kind(r, &normal, VK_FORMAT_R8G8B8A8_UNORM, false, &t->normal, err)) != NACRE_OK) return res;
+    if ((res = load_kind(r, o, &base, VK_FORMAT_R8G8B8A8_SRGB, false, &t->base, err)) != NACRE_OK) return res;
+    if ((res = load_kind(r, o, &opacity, VK_FORMAT_R8_UNORM, true, &t->opacity, err)) != NACRE_OK) return res;
+    if ((res = load_kind(r, o, &normal, VK_FORMAT_R8G8B8A8_UNORM, false, &t->normal, err)) != NACRE_OK) return res;
     return NACRE_OK;
 }
 
-void nacre_textures_destroy(nacre_renderer *r)
+void nacre_textures_destroy(nacre_renderer *r, nacre_object *o)
 {
-    nacre_gpu_image_destroy(r->ctx, &r->tex.base);
-    nacre_gpu_image_destroy(r->ctx, &r->tex.opacity);
-    nacre_gpu_image_destroy(r->ctx, &r->tex.normal);
+    nacre_gpu_image_destroy(r->ctx, &o->tex.base);
+    nacre_gpu_image_destroy(r->ctx, &o->tex.opacity);
+    nacre_gpu_image_destroy(r->ctx, &o->tex.normal);
 }

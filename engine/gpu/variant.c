@@ -59,6 +59,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         break;
     case NACRE_PROG_GBUFFER:
+        k.depth_format = t->depth_format ? t->depth_format : VK_FORMAT_D32_SFLOAT;
         k.color_count = 3;
         k.color_formats[0] = k.color_formats[1] = k.color_formats[2] = t->gbuf_format;
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
@@ -68,6 +69,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         }
         break;
     case NACRE_PROG_COMPOSITE_FRAG:
+        k.depth_format = t->depth_format ? t->depth_format : VK_FORMAT_D32_SFLOAT;
         k.color_count = 1;
         k.color_formats[0] = t->color_format;
         /* fall through */

@@ -19,6 +19,13 @@ int nacre_io_image_info(const char *path, int *width, int *height, int *channels
 int nacre_io_image_load_rgba8(const char *path, int want_w, int want_h, uint8_t **out, int *out_w,
                               int *out_h, char *err, size_t errlen);
 
+/* The same two for an encoded image in memory (an embedded glTF image); messages name it
+ * "embedded image". */
+int nacre_io_image_info_mem(const void *data, size_t size, int *width, int *height, int *channels, char *err,
+                            size_t errlen);
+int nacre_io_image_load_rgba8_mem(const void *data, size_t size, int want_w, int want_h, uint8_t **out, int *out_w,
+                                  int *out_h, char *err, size_t errlen);
+
 /* Reads as float RGBA with no colour conversion (values as stored). */
 int nacre_io_image_load_rgbaf(const char *path, float **out, int *out_w, int *out_h, int *channels,
                               char *err, size_t errlen);

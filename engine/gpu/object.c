@@ -1,0 +1,361 @@
+/* One object of a renderer: exactly the GPU resources its material needs on its mesh. What a
+ * material does not use (light maps in the optimized modes, the stretch map on uniformly mapped
+ * meshes, map arrays no layer references) is never created. Objects whose variants are equal
+ * share pipelines through the context's cache. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "nacre/scene.h"
+#include "renderer.h"
+#include "variant.h"
+
+static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
+static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
+/* Light-map UV (float: texel positions) and its 2x2 (half: offsets), when the mesh has its own. */
+static const VkFormat GBUF_LM_UV_FORMAT = VK_FORMAT_R32G32_SFLOAT, GBUF_LM_FRAME_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+static void note_pipeline(nacre_renderer *r, nacre_object *o, const nacre_variant_key *key, bool built)
+{
+    char line[128];
+    const uint32_t *k = key->spec;
+    snprintf(line, sizeof line, "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u lights=%u%s%s",
+             nacre_program_name(key->program), k[NACRE_SC_LAYERS], k[NACRE_SC_TAPS], k[NACRE_SC_LIGHTING],
+             k[NACRE_SC_BASE_LO], k[NACRE_SC_OPMAP_LO], k[NACRE_SC_NORMAL_LO], k[NACRE_SC_SPECULAR],
+             k[NACRE_SC_STRETCH], k[NACRE_SC_LIGHTS], k[NACRE_SC_LM_UV] ? " lm_uv=own" : "", built ? "" : " (cached)");
+    nacre_stats *s = &r->stats;
+    if (s->pipeline_count < NACRE_STATS_MAX_PIPELINES) snprintf(s->pipelines[s->pipeline_count++], sizeof line, "%s", line);
+    nacre_object_stats *os = o->stats;
+    if (os && os->pipeline_count < NACRE_STATS_MAX_PIPELINES)
+        snprintf(os->pipelines[os->pipeline_count++], sizeof line, "%s", line);
+}
+
+static nacre_result get_pipeline_for(nacre_renderer *r, nacre_object *o, nacre_program prog, VkFormat color,
+                                     VkFormat depth, VkPipeline *out, nacre_error *err)
+{
+    nacre_variant_targets t = {r->lm_format, color, GBUF_FORMAT, GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT, o->use_stretch,
+                               depth};
+    nacre_variant_key key = nacre_variant_key_make(o->spec, prog, &t);
+    bool built;
+    nacre_result res = nacre_pipeline_get(r->ctx, &key, out, &built, err);
+    if (res == NACRE_OK) note_pipeline(r, o, &key, built);
+    return res;
+}
+
+static nacre_result get_pipeline(nacre_renderer *r, nacre_object *o, nacre_program prog, VkPipeline *out,
+                                 nacre_error *err)
+{
+    return get_pipeline_for(r, o, prog, COLOR_FORMAT, VK_FORMAT_D32_SFLOAT, out, err);
+}
+
+static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *name, uint32_t w, uint32_t h,
+                                uint32_t layers, VkFormat fmt, VkImageUsageFlags usage, bool array, nacre_gpu_image *img,
+                                const char *fmt_name, nacre_error *err)
+{
+    nacre_result res = nacre_image_create(r->ctx, w, h, layers, 1, fmt, usage, array, img, err);
+    if (res != NACRE_OK) return res;
+    /* The totals name each object's targets after it once a scene has several. */
+    char full[48];
+    if (r->object_count > 1) snprintf(full, sizeof full, "%.20s/%s", o->stats->name, name);
+    else snprintf(full, sizeof full, "%s", name);
+    nacre_stats_add_target(&r->stats, full, img, fmt_name);
+    nacre_object_stats_add_target(o->stats, name, img, fmt_name);
+    o->target_bytes += img->bytes;
+    return NACRE_OK;
+}
+
+static nacre_result upload_mesh(nacre_renderer *r, nacre_object *o, const nacre_mesh *mesh, nacre_error *err)
+{
+    size_t vb = (size_t)mesh->vertex_count * sizeof(nacre_vertex), ib = (size_t)mesh->index_count * 4;
+    nacre_result res;
+    /* Host-visible vertex data: the meshes are small, and lavapipe has one memory anyway. */
+    if ((res = nacre_buffer_create(r->ctx, vb, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true, &o->vertices, err))) return res;
+    if ((res = nacre_buffer_create(r->ctx, ib, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true, &o->indices, err))) return res;
+    memcpy(o->vertices.mapped, mesh->vertices, vb);
+    memcpy(o->indices.mapped, mesh->indices, ib);
+    o->index_count = mesh->index_count;
+    o->mesh_info = *mesh;
+    o->mesh_info.name = NULL, o->mesh_info.vertices = NULL, o->mesh_info.indices = NULL;
+    return NACRE_OK;
+}
+
+static void write_image(VkWriteDescriptorSet *w, VkDescriptorImageInfo *info, VkDescriptorSet set, uint32_t binding,
+                        VkSampler sampler, VkImageView view, VkImageLayout layout, bool storage)
+{
+    *info = (VkDescriptorImageInfo){storage ? VK_NULL_HANDLE : sampler, view, layout};
+    *w = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = set, .dstBinding = binding,
+                                .descriptorCount = 1,
+                                .descriptorType = storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
+                                                          : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                .pImageInfo = info};
+}
+
+static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, VkImageView lm_prev)
+{
+    VkWriteDescriptorSet w[NACRE_B_COUNT];
+    VkDescriptorImageInfo img[NACRE_B_COUNT];
+    /* Dynamic: each frame slot's block at its own offset. */
+    VkDescriptorBufferInfo ubo = {o->frame_ubo.buffer, 0, sizeof(struct FrameBlock)};
+    VkDescriptorBufferInfo ssbo = {o->layer_ssbo.buffer, 0, VK_WHOLE_SIZE};
+    w[0] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = set,
+                                  .dstBinding = NACRE_B_FRAME, .descriptorCount = 1,
+                                  .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, .pBufferInfo = &ubo};
+    w[1] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = set,
+                                  .dstBinding = NACRE_B_LAYERS, .descriptorCount = 1,
+                                  .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, .pBufferInfo = &ssbo};
+    const VkImageLayout RO = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, GEN = VK_IMAGE_LAYOUT_GENERAL;
+    VkImageView da = r->dummy_array.view, d2 = r->dummy_2d.view;
+    VkSampler rep = r->sampler_repeat, clamp = r->sampler_clamp;
+    uint32_t n = 2;
+#define IMG(binding, sampler, view, layout, storage) \
+    write_image(&w[n], &img[n], set, binding, sampler, view, layout, storage), n++
+    IMG(NACRE_B_BASE, rep, o->tex.base.view ? o->tex.base.view : da, o->tex.base.view ? RO : GEN, false);
+    IMG(NACRE_B_OPACITY, rep, o->tex.opacity.view ? o->tex.opacity.view : da, o->tex.opacity.view ? RO : GEN, false);
+    IMG(NACRE_B_NORMAL, rep, o->tex.normal.view ? o->tex.normal.view : da, o->tex.normal.view ? RO : GEN, false);
+    IMG(NACRE_B_LIGHTMAPS, clamp, o->use_lightmaps ? o->lm.view : da, GEN, false);
+    IMG(NACRE_B_STRETCH, clamp, o->use_stretch ? o->stretch.view : d2, GEN, false);
+    IMG(NACRE_B_LM_PREV, clamp, lm_prev ? lm_prev : d2, GEN, false);
+    IMG(NACRE_B_LM_OUT, clamp, o->use_lightmaps ? o->lm.view : da, GEN, true);
+    IMG(NACRE_B_RAW_LIGHT, clamp, o->use_lightmaps ? o->lm_raw.view : d2, o->use_lightmaps ? RO : GEN, false);
+    IMG(NACRE_B_RAW_STRETCH, clamp, o->use_stretch ? o->stretch_raw.view : d2, o->use_stretch ? RO : GEN, false);
+    VkImageView d2_lm = r->dummy_2d_f32.view ? r->dummy_2d_f32.view : d2;
+    IMG(NACRE_B_STRETCH_OUT, clamp, o->use_stretch ? o->stretch.view : d2_lm, GEN, true);
+    bool comp = r->path == NACRE_PATH_COMPUTE && !r->embedded;
+    for (int i = 0; i < 3; ++i)
+        IMG(NACRE_B_GBUF0 + i, clamp, comp ? r->gbuf[i].view : d2, comp ? RO : GEN, false);
+    IMG(NACRE_B_OUTPUT, clamp, comp ? r->color.view : d2, GEN, true);
+    bool lm = comp && o->lm_own_uv;
+    IMG(NACRE_B_GBUF3, clamp, lm ? r->gbuf[3].view : d2, lm ? RO : GEN, false);
+    IMG(NACRE_B_GBUF4, clamp, lm ? r->gbuf[4].view : d2, lm ? RO : GEN, false);
+#undef IMG
+    vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
+}
+
+static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, nacre_error *err)
+{
+    nacre_result res;
+    const VkImageUsageFlags SAMPLED = VK_IMAGE_USAGE_SAMPLED_BIT, STORAGE = VK_IMAGE_USAGE_STORAGE_BIT,
+                            ATTACH = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, SRC = VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    uint32_t lm = (uint32_t)o->lm_size;
+    VkFormat lf = r->lm_format;
+    const char *lfn = lf == COLOR_FORMAT ? "rgba16f" : "rgba32f";
+    if ((res = make_target(r, o, "lightmap-raster", lm, lm, 1, lf, ATTACH | SAMPLED, false, &o->lm_raw, lfn, err))) return res;
+    if ((res = make_target(r, o, "lightmaps", lm, lm, (uint32_t)o->layer_count, lf, SAMPLED | STORAGE | SRC, true, &o->lm,
+                           lfn, err)))
+        return res;
+    for (int k = 0; k < o->layer_count; ++k)
+        if ((res = nacre_image_view_create(r->ctx, &o->lm, VK_IMAGE_VIEW_TYPE_2D, (uint32_t)k, 1, &o->lm_layer_views[k], err)))
+            return res;
+    if (o->use_stretch) {
+        if ((res = make_target(r, o, "stretch-raster", lm, lm, 1, lf, ATTACH | SAMPLED, false, &o->stretch_raw, lfn, err)))
+            return res;
+        if ((res = make_target(r, o, "stretch", lm, lm, 1, lf, SAMPLED | STORAGE, false, &o->stretch, lfn, err))) return res;
+    }
+    /* Images that live in GENERAL get there once. */
+    VkCommandBuffer cmd;
+    if ((res = nacre_cmd_begin(r->ctx, &cmd, err))) return res;
+    nacre_gpu_image *general[] = {&o->lm, &o->stretch};
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(general); ++i)
+        if (general[i]->image)
+            nacre_barrier_image(cmd, general[i]->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, 0, 1);
+    return nacre_cmd_submit_wait(r->ctx, cmd, err);
+}
+
+static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre_error *err)
+{
+    uint32_t sets = (uint32_t)o->layer_count + 1;
+    VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, sets},
+                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 14},
+                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets * 3}};
+    VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
+                                     .poolSizeCount = 4, .pPoolSizes = sizes};
+    VK_TRY(err, vkCreateDescriptorPool(r->ctx->device, &pi, NULL, &o->pool));
+    VkDescriptorSetLayout layouts[NACRE_MAX_LAYERS + 1];
+    VkDescriptorSet all[NACRE_MAX_LAYERS + 1];
+    for (uint32_t i = 0; i < sets; ++i) layouts[i] = r->ctx->set_layout;
+    VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO, .descriptorPool = o->pool,
+                                      .descriptorSetCount = sets, .pSetLayouts = layouts};
+    VK_TRY(err, vkAllocateDescriptorSets(r->ctx->device, &ai, all));
+    o->set_main = all[0];
+    write_set(r, o, o->set_main, VK_NULL_HANDLE);
+    /* One set per propagation step, whose LM_PREV is the layer above's light map alone. */
+    for (int k = 1; k < o->layer_count; ++k) {
+        o->set_prop[k] = all[k];
+        write_set(r, o, all[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE);
+    }
+    return NACRE_OK;
+}
+
+/* A material must hold what the file format allows (nacre_material_validate) before any of it
+ * reaches the shaders: materials built or edited in memory get the checks parsed ones had, since a
+ * NaN, an infinity or a negative depth turns whole images into NaN and a light-map size of 0
+ * crashes the driver. The light-map size alone may go past the file's limit, up to what this
+ * device can make: a device capability, not a material range. */
+static nacre_result check_material(const nacre_context *ctx, const nacre_material *m, nacre_error *err)
+{
+    nacre_result r = nacre_material_validate(m, err);
+    if (r != NACRE_OK) return r;
+    uint32_t limit = ctx->props.limits.maxImageDimension2D;
+    if ((uint32_t)m->lightmap_size > limit)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: lightmap_size is %d, more than this device's limit of %u",
+                         m->lightmap_size, limit);
+    return NACRE_OK;
+}
+
+static nacre_result check_object(nacre_renderer *r, const nacre_material *m, const nacre_mesh *mesh, nacre_error *err)
+{
+    nacre_context *ctx = r->ctx;
+    const char *mn = mesh->name ? mesh->name : "?";
+    if (m->layer_count < 1 || m->layer_count > NACRE_MAX_LAYERS)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material has %d layers (1..%d)", m->layer_count, NACRE_MAX_LAYERS);
+    nacre_result checked = check_material(ctx, m, err);
+    if (checked != NACRE_OK) return checked;
+    if (mesh->index_count < 3 || mesh->vertex_count < 3)
+        return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\" has no triangles", mn);
+    if (m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
+        return NACRE_ERR(err, NACRE_ERROR_MESH,
+                         "mesh \"%s\" cannot have unique light maps, which lighting \"lightmap\" needs: %s (give it a "
+                         "unique TEXCOORD_1, or use lighting \"normal-taps\" or \"blurred-normal\")",
+                         mn, mesh->lightmap_problem);
+    if (nacre_params_own_lightmap_uv(m, mesh) && r->path == NACRE_PATH_COMPUTE && !r->embedded &&
+        ctx->props.limits.maxColorAttachments < 5)
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "the compute path needs 5 colour attachments for mesh \"%s\"'s own light-map UV; the "
+                         "device has %u: use the fragment path",
+                         mn, ctx->props.limits.maxColorAttachments);
+    return NACRE_OK;
+}
+
+static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mesh *mesh, const char *name)
+{
+    nacre_object_stats *s = o->stats;
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "%s", name ? name : mesh->name ? mesh->name : "object");
+    snprintf(s->material, sizeof s->material, "%s", m->name ? m->name : "material");
+    s->layer_count = m->layer_count;
+    snprintf(s->lighting, sizeof s->lighting, "%s", nacre_lighting_name(m->lighting));
+    if (o->use_lightmaps) {
+        s->lightmap_size = m->lightmap_size;
+        snprintf(s->lightmap_uv, sizeof s->lightmap_uv, "%s", nacre_lightmap_uv_name(mesh->lightmap_uv));
+    }
+}
+
+static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                          const nacre_texture_source *textures, uint32_t texture_count, nacre_error *err)
+{
+    nacre_context *ctx = r->ctx;
+    nacre_result res;
+    if ((res = nacre_textures_load(r, o, m, textures, texture_count, err))) return res;
+    nacre_params_init(&o->params, m, mesh, o->tex.base_index, o->tex.opacity_index, o->tex.normal_index, o->lm_size);
+    memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
+    memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
+    o->use_stretch = o->params.stretch;
+    nacre_params_spec(&o->params, m, 1, o->spec); /* the default frame's one light; frames follow their own */
+    if ((res = upload_mesh(r, o, mesh, err))) return res;
+    if ((res = nacre_buffer_create(ctx, r->ubo_stride * r->slots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
+                                   err)))
+        return res;
+    if ((res = nacre_buffer_create(ctx, sizeof(struct GpuLayer) * (size_t)m->layer_count,
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, &o->layer_ssbo, err)))
+        return res;
+    memcpy(o->layer_ssbo.mapped, o->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
+    if (o->use_lightmaps && (res = create_lightmap_targets(r, o, err))) return res;
+    if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = nacre_renderer_gbuffer_lm(r, err)))
+        return res;
+    if ((res = create_descriptors(r, o, err))) return res;
+    if (o->use_lightmaps) {
+        if ((res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &o->p_lightmap, err))) return res;
+        if ((res = get_pipeline(r, o, NACRE_PROG_DILATE, &o->p_dilate, err))) return res;
+        if (o->layer_count > 1 && (res = get_pipeline(r, o, NACRE_PROG_PROPAGATE, &o->p_propagate, err))) return res;
+    }
+    if (r->embedded) return NACRE_OK; /* its composite is built for the application's formats */
+    if (r->path == NACRE_PATH_COMPUTE) {
+        if ((res = get_pipeline(r, o, NACRE_PROG_GBUFFER, &o->p_gbuffer, err))) return res;
+        if ((res = get_pipeline(r, o, NACRE_PROG_COMPOSITE_COMP, &o->p_composite, err))) return res;
+    } else {
+        if ((res = get_pipeline(r, o, NACRE_PROG_COMPOSITE_FRAG, &o->p_composite, err))) return res;
+    }
+    return NACRE_OK;
+}
+
+nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                                 const nacre_texture_source *textures, uint32_t texture_count, const char *name,
+                                 nacre_error *err)
+{
+    nacre_object_stats *stats = o->stats;
+    memset(o, 0, sizeof *o);
+    o->r = r;
+    o->stats = stats;
+    if (!m || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "an object needs a material and a mesh");
+    nacre_result res = check_object(r, m, mesh, err);
+    if (res != NACRE_OK) return res;
+    o->layer_count = m->layer_count;
+    o->taps = m->taps;
+    o->lm_size = m->lightmap_size;
+    o->lighting = m->lighting;
+    o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
+    /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
+     * light-map density changes from island to island. */
+    o->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
+    init_stats(o, m, mesh, name);
+    res = build(r, o, m, mesh, textures, texture_count, err);
+    if (res != NACRE_OK) nacre_object_destroy(r, o);
+    return res;
+}
+
+void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
+{
+    nacre_context *ctx = r->ctx;
+    VkDevice dev = ctx->device;
+    if (o->pool) vkDestroyDescriptorPool(dev, o->pool, NULL);
+    for (int k = 0; k < NACRE_MAX_LAYERS; ++k)
+        if (o->lm_layer_views[k]) vkDestroyImageView(dev, o->lm_layer_views[k], NULL);
+    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch};
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
+    nacre_textures_destroy(r, o);
+    nacre_buffer *bufs[] = {&o->vertices, &o->indices, &o->frame_ubo, &o->layer_ssbo};
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(bufs); ++i) nacre_buffer_destroy(ctx, bufs[i]);
+    nacre_object_stats *stats = o->stats;
+    memset(o, 0, sizeof *o);
+    o->stats = stats;
+}
+
+/* The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so a frame with
+ * another count switches to the pipelines built for it (from the context cache after the first
+ * time: only a new count compiles). */
+nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
+{
+    uint32_t before = o->spec[NACRE_SC_LIGHTS];
+    if (lights == before) return NACRE_OK;
+    o->spec[NACRE_SC_LIGHTS] = lights;
+    VkPipeline lm = o->p_lightmap, comp = o->p_composite;
+    nacre_result res = NACRE_OK;
+    if (o->use_lightmaps) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &lm, err);
+    if (res == NACRE_OK && !r->embedded)
+        res = get_pipeline(r, o, r->path == NACRE_PATH_COMPUTE ? NACRE_PROG_COMPOSITE_COMP : NACRE_PROG_COMPOSITE_FRAG,
+                           &comp, err);
+    /* Both or neither: a failed build leaves the object as it was, to try again next frame. */
+    if (res != NACRE_OK) {
+        o->spec[NACRE_SC_LIGHTS] = before;
+        return res;
+    }
+    o->p_lightmap = lm, o->p_composite = comp;
+    o->p_target = VK_NULL_HANDLE; /* rebuilt for the new count on the next record */
+    return NACRE_OK;
+}
+
+nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,
+                                          nacre_error *err)
+{
+    if (o->p_target && o->p_target_formats[0] == (uint32_t)color && o->p_target_formats[1] == (uint32_t)depth)
+        return NACRE_OK;
+    VkPipeline p;
+    nacre_result res = get_pipeline_for(r, o, NACRE_PROG_COMPOSITE_FRAG, color, depth, &p, err);
+    if (res != NACRE_OK) return res;
+    o->p_target = p;
+    o->p_target_formats[0] = (uint32_t)color, o->p_target_formats[1] = (uint32_t)depth;
+    return NACRE_OK;
+}
