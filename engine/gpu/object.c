@@ -290,17 +290,17 @@ nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre
     o->r = r;
     o->stats = stats;
     if (!m || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "an object needs a material and a mesh");
+    o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
+    init_stats(o, m, mesh, name);
     nacre_result res = check_object(r, m, mesh, err);
     if (res != NACRE_OK) return res;
     o->layer_count = m->layer_count;
     o->taps = m->taps;
     o->lm_size = m->lightmap_size;
     o->lighting = m->lighting;
-    o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
     /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
      * light-map density changes from island to island. */
     o->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
-    init_stats(o, m, mesh, name);
     res = build(r, o, m, mesh, textures, texture_count, err);
     if (res != NACRE_OK) nacre_object_destroy(r, o);
     return res;

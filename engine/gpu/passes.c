@@ -15,24 +15,25 @@ static const VkPipelineStageFlags2 FRAG_TESTS =
 static const VkAccessFlags2 DEPTH_RW =
     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 
-/* Times a pass in the totals (`total`: by name) and in object `o` (NULL: none). */
-static void pass_begin(nacre_renderer *r, nacre_object *o, bool total, const char *name)
+/* Times a pass in the totals (`total`: by name) and in object `o` (NULL: none). Passes may
+ * nest (an object's draw inside the frame's composite): begin returns the pair to end. */
+static int pass_begin(nacre_renderer *r, nacre_object *o, bool total, const char *name)
 {
     uint32_t slot = r->slot, i = r->slot_pass_count[slot];
-    if (i >= NACRE_STATS_MAX_PASSES) return;
+    if (i >= NACRE_STATS_MAX_PASSES) return -1;
     nacre_pass_slot *p = &r->slot_pass[slot][i];
     p->total = total ? nacre_stats_pass_index(&r->stats, name) : -1;
     p->object = o ? (int)(o - r->objects) : -1;
     p->object_pass = o ? nacre_object_stats_pass_index(o->stats, name) : -1;
     vkCmdWriteTimestamp2(r->rec, ALL, r->queries, slot * 2 * NACRE_STATS_MAX_PASSES + 2 * i);
+    r->slot_pass_count[slot]++;
+    return (int)i;
 }
 
-static void pass_end(nacre_renderer *r)
+static void pass_end(nacre_renderer *r, int i)
 {
-    uint32_t slot = r->slot, i = r->slot_pass_count[slot];
-    if (i >= NACRE_STATS_MAX_PASSES) return;
-    vkCmdWriteTimestamp2(r->rec, ALL, r->queries, slot * 2 * NACRE_STATS_MAX_PASSES + 2 * i + 1);
-    r->slot_pass_count[slot]++;
+    if (i < 0) return;
+    vkCmdWriteTimestamp2(r->rec, ALL, r->queries, r->slot * 2 * NACRE_STATS_MAX_PASSES + 2 * (uint32_t)i + 1);
 }
 
 static void bind(nacre_renderer *r, VkPipelineBindPoint point, VkPipeline p, VkDescriptorSet set)
@@ -96,7 +97,7 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
     uint32_t lm = (uint32_t)o->lm_size;
     struct PassPush pc = {.layer = 0, .size = o->lm_size};
 
-    pass_begin(r, o, true, "lightmap");
+    int pass = pass_begin(r, o, true, "lightmap");
     to_attachment(cmd, &o->lm_raw);
     if (o->use_stretch) to_attachment(cmd, &o->stretch_raw);
     VkRenderingAttachmentInfo att[2] = {color_attachment(o->lm_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
@@ -110,24 +111,24 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
     vkCmdEndRendering(cmd);
     to_sampled(cmd, &o->lm_raw);
     if (o->use_stretch) to_sampled(cmd, &o->stretch_raw);
-    pass_end(r);
+    pass_end(r, pass);
 
-    pass_begin(r, o, true, "dilate");
+    pass = pass_begin(r, o, true, "dilate");
     bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_dilate, o->set_main);
     vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
     vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-    pass_end(r);
+    pass_end(r, pass);
 
     for (int k = 1; k < o->layer_count; ++k) {
         compute_to_compute(cmd);
         char name[48];
         snprintf(name, sizeof name, "propagate-%d", k);
-        pass_begin(r, o, true, name);
+        int pass = pass_begin(r, o, true, name);
         const struct PassPush *pk = &o->params.propagate[k];
         bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);
         vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
         vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-        pass_end(r);
+        pass_end(r, pass);
     }
     nacre_barrier_memory(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                          VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -166,18 +167,18 @@ static void begin_camera_pass(nacre_renderer *r, nacre_gpu_image **colors, uint3
 static void record_fragment(nacre_renderer *r)
 {
     bool one = r->object_count == 1;
-    pass_begin(r, one ? &r->objects[0] : NULL, true, "composite");
+    int pass = pass_begin(r, one ? &r->objects[0] : NULL, true, "composite");
     nacre_gpu_image *c = &r->color;
     begin_camera_pass(r, &c, 1, true, false);
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
-        if (!one) pass_begin(r, o, false, "composite"); /* each object's draw, inside the pass */
+        int draw = one ? -1 : pass_begin(r, o, false, "composite"); /* each object's draw, inside the pass */
         bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_composite, o->set_main);
         draw_mesh(r, o);
-        if (!one) pass_end(r);
+        pass_end(r, draw);
     }
     vkCmdEndRendering(r->rec);
-    pass_end(r);
+    pass_end(r, pass);
 }
 
 static void record_compute(nacre_renderer *r)
@@ -196,7 +197,7 @@ static void record_compute(nacre_renderer *r)
                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, 0, 1);
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
-        pass_begin(r, o, true, "gbuffer");
+        int pass = pass_begin(r, o, true, "gbuffer");
         nacre_gpu_image *g[NACRE_MAX_COLOR_ATTACHMENTS] = {&r->gbuf[0], &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
         uint32_t n = o->lm_own_uv ? 5 : 3; /* the light-map UV and its 2x2 besides */
         begin_camera_pass(r, g, n, i == 0, i + 1 < r->object_count);
@@ -204,12 +205,12 @@ static void record_compute(nacre_renderer *r)
         draw_mesh(r, o);
         vkCmdEndRendering(cmd);
         for (uint32_t k = 0; k < n; ++k) to_sampled(cmd, &r->gbuf[k]);
-        pass_end(r);
-        pass_begin(r, o, true, "composite");
+        pass_end(r, pass);
+        pass = pass_begin(r, o, true, "composite");
         if (i > 0) compute_to_compute(cmd); /* the objects before wrote their pixels */
         bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_composite, o->set_main);
         vkCmdDispatch(cmd, groups((uint32_t)r->width), groups((uint32_t)r->height), 1);
-        pass_end(r);
+        pass_end(r, pass);
     }
 }
 
@@ -231,7 +232,7 @@ static void record_target(nacre_renderer *r, const nacre_vk_target *t)
     VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = {{0, 0}, {t->width, t->height}},
                           .layerCount = 1, .colorAttachmentCount = 1, .pColorAttachments = &color,
                           .pDepthAttachment = &depth};
-    pass_begin(r, r->object_count == 1 ? &r->objects[0] : NULL, true, "composite");
+    int pass = pass_begin(r, r->object_count == 1 ? &r->objects[0] : NULL, true, "composite");
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, t->width, t->height);
     for (uint32_t i = 0; i < r->object_count; ++i) {
@@ -240,7 +241,7 @@ static void record_target(nacre_renderer *r, const nacre_vk_target *t)
         draw_mesh(r, o);
     }
     vkCmdEndRendering(cmd);
-    pass_end(r);
+    pass_end(r, pass);
 }
 
 void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
