@@ -229,6 +229,40 @@ static nacre_result check_object(nacre_renderer *r, const nacre_material *m, con
     return NACRE_OK;
 }
 
+static void free_sources(nacre_texture_source *s, uint32_t n)
+{
+    for (uint32_t i = 0; s && i < n; ++i) free(s[i].name), free(s[i].path), free(s[i].data);
+    free(s);
+}
+
+static char *dup(const char *s)
+{
+    if (!s) return NULL;
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+static nacre_result copy_sources(nacre_object *o, const nacre_texture_source *src, uint32_t n, nacre_error *err)
+{
+    if (n == 0) return NACRE_OK;
+    o->sources = calloc(n, sizeof *o->sources);
+    if (!o->sources) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+    o->source_count = n;
+    for (uint32_t i = 0; i < n; ++i) {
+        nacre_texture_source *d = &o->sources[i];
+        d->name = dup(src[i].name), d->path = dup(src[i].path);
+        if (src[i].data && src[i].size) {
+            d->data = malloc(src[i].size);
+            if (d->data) memcpy(d->data, src[i].data, src[i].size), d->size = src[i].size;
+        }
+        if ((src[i].name && !d->name) || (src[i].path && !d->path) || (src[i].data && src[i].size && !d->data))
+            return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+    }
+    return NACRE_OK;
+}
+
 static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mesh *mesh, const char *name)
 {
     nacre_object_stats *s = o->stats;
@@ -248,7 +282,8 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
 {
     nacre_context *ctx = r->ctx;
     nacre_result res;
-    if ((res = nacre_textures_load(r, o, m, textures, texture_count, err))) return res;
+    if ((res = copy_sources(o, textures, texture_count, err))) return res;
+    if ((res = nacre_textures_load(r, o, m, o->sources, o->source_count, err))) return res;
     nacre_params_init(&o->params, m, mesh, o->tex.base_index, o->tex.opacity_index, o->tex.normal_index, o->lm_size);
     memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
     memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
@@ -316,6 +351,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
     nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, o);
+    free_sources(o->sources, o->source_count);
     nacre_buffer *bufs[] = {&o->vertices, &o->indices, &o->frame_ubo, &o->layer_ssbo};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(bufs); ++i) nacre_buffer_destroy(ctx, bufs[i]);
     nacre_object_stats *stats = o->stats;

@@ -412,7 +412,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     nacre_object fresh = {.stats = &st};
     vkDeviceWaitIdle(r->ctx->device); /* the old object's resources may be in use */
     uint32_t before_targets = r->stats.target_count, before_pipes = r->stats.pipeline_count;
-    nacre_result res = nacre_object_create(r, &fresh, m, &mesh, NULL, 0, st.name, err);
+    nacre_result res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name, err);
     r->stats.target_count = before_targets; /* the totals are rebuilt below */
     if (res != NACRE_OK) {
         r->stats.pipeline_count = before_pipes;
@@ -465,8 +465,14 @@ nacre_vk_image_info nacre_renderer_vk_color(const nacre_renderer *r)
                                  r->color.width, r->color.height};
 }
 
+nacre_vk_image_info nacre_renderer_vk_object_lightmaps(const nacre_renderer *r, uint32_t object)
+{
+    if (object >= r->object_count) return (nacre_vk_image_info){0};
+    const nacre_gpu_image *lm = &r->objects[object].lm;
+    return (nacre_vk_image_info){lm->image, lm->view, lm->format, VK_IMAGE_LAYOUT_GENERAL, lm->width, lm->height};
+}
+
 nacre_vk_image_info nacre_renderer_vk_lightmaps(const nacre_renderer *r)
 {
-    const nacre_gpu_image *lm = &r->objects[0].lm;
-    return (nacre_vk_image_info){lm->image, lm->view, lm->format, VK_IMAGE_LAYOUT_GENERAL, lm->width, lm->height};
+    return nacre_renderer_vk_object_lightmaps(r, 0);
 }

@@ -34,6 +34,9 @@ typedef struct nacre_object {
     nacre_buffer vertices, indices, frame_ubo, layer_ssbo; /* frame_ubo: one block per slot */
     uint32_t index_count;
     nacre_mesh mesh_info;         /* the mesh's counts, bounds and UV report (no arrays, no name) */
+    /* The object's glTF images (a copy), for set_material's new material to name them too. */
+    struct nacre_texture_source *sources;
+    uint32_t source_count;
     nacre_texture_set tex;
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
     VkImageView lm_layer_views[NACRE_MAX_LAYERS];

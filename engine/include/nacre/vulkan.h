@@ -90,6 +90,8 @@ nacre_vk_image_info nacre_renderer_vk_color(const nacre_renderer *r);
 /* The light maps (a 2D array, one layer per material layer, GENERAL layout), or image
  * VK_NULL_HANDLE in the two lighting modes that have none. */
 nacre_vk_image_info nacre_renderer_vk_lightmaps(const nacre_renderer *r);
+/* The same for object `object` of a scene (image VK_NULL_HANDLE out of range too). */
+nacre_vk_image_info nacre_renderer_vk_object_lightmaps(const nacre_renderer *r, uint32_t object);
 
 #ifdef __cplusplus
 }
