@@ -234,7 +234,9 @@ void nacre_renderer_destroy(nacre_renderer *r)
     if (!r) return;
     nacre_context *ctx = r->ctx;
     VkDevice dev = ctx->device;
-    vkDeviceWaitIdle(dev);
+    /* All of nacre's work goes to the context's queue: waiting for it (not the device) leaves an
+     * embedding application's other queues alone. */
+    vkQueueWaitIdle(ctx->queue);
     for (uint32_t i = 0; i < r->object_count; ++i) nacre_object_destroy(r, &r->objects[i]);
     if (r->fence) vkDestroyFence(dev, r->fence, NULL);
     if (r->cmd) vkFreeCommandBuffers(dev, ctx->cmd_pool, 1, &r->cmd);
@@ -410,7 +412,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     mesh.indices = old->indices.mapped;
     nacre_object_stats st = *old->stats;
     nacre_object fresh = {.stats = &st};
-    vkDeviceWaitIdle(r->ctx->device); /* the old object's resources may be in use */
+    vkQueueWaitIdle(r->ctx->queue); /* the old object's resources may be in use */
     uint32_t before_targets = r->stats.target_count, before_pipes = r->stats.pipeline_count;
     nacre_result res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name, err);
     r->stats.target_count = before_targets; /* the totals are rebuilt below */
@@ -448,7 +450,7 @@ nacre_result nacre_renderer_read_object_lightmap(nacre_renderer *r, uint32_t obj
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "layer %d out of range 0..%d", layer, o->layer_count - 1);
     if (!o->lightmaps_valid) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no frame has been rendered yet");
     /* An embedding application may still have frames in flight that write them. */
-    if (r->embedded) vkDeviceWaitIdle(r->ctx->device);
+    if (r->embedded) vkQueueWaitIdle(r->ctx->queue);
     return nacre_image_readback(r->ctx, &o->lm, (uint32_t)layer, VK_IMAGE_LAYOUT_GENERAL, out, err);
 }
 

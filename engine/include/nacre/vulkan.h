@@ -31,8 +31,9 @@ typedef struct nacre_vulkan_interop {
 /* Embedding: the application's own Vulkan objects (nacre_context_desc.external). The device must
  * be Vulkan 1.3 with the dynamicRendering and synchronization2 features enabled (and
  * samplerAnisotropy is not needed); nacre makes its own command pool on `queue_family`, and
- * submits on `queue` only in nacre_renderer_create (uploads) and nacre_renderer_render, never
- * from nacre_renderer_record. Queue access is externally synchronized, as Vulkan requires. */
+ * submits on `queue` (and waits for it to be idle) only in nacre_renderer_create (uploads),
+ * nacre_renderer_set_material, the read-backs, nacre_renderer_render and nacre_renderer_destroy,
+ * never from nacre_renderer_record. Queue access is externally synchronized, as Vulkan requires. */
 typedef struct nacre_vulkan_external {
     VkInstance instance;
     VkPhysicalDevice physical_device;
