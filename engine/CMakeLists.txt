@@ -16,7 +16,8 @@ target_compile_options(nacre_util PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_util PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(nacre_io STATIC io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
-  io/image_read.cpp io/image_write.cpp io/gltf_io.cpp io/gltf_accessor.cpp)
+  io/image_read.cpp io/image_write.cpp io/gltf_model.cpp io/gltf_io.cpp io/gltf_accessor.cpp
+  io/gltf_scene.cpp)
 # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
 find_package(ZLIB REQUIRED)
 target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB PUBLIC nacre_util)

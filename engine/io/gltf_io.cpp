@@ -1,379 +1,26 @@
 // tinygltf behind nacre_io_gltf_load: every triangle primitive reachable from the scene, node
-// transforms applied, merged into one indexed list. tinygltf parses; everything it hands us is
-// validated before it is read (accessors in gltf_accessor.cpp; index range, node graph and
-// transforms here), because a broken file must give an error, never a crash.
+// transforms applied, merged into one indexed list. Opening, the node walk and the primitives
+// are shared with the scene loader (gltf_model.cpp); accessors are read with every bound checked
+// (gltf_accessor.cpp), because a broken file must give an error, never a crash.
+#include "gltf_model.h"
 #include "gltf_accessor.h"
 #include "io.h"
 #include "io_err.h"
 
-#include <tiny_gltf.h>
-
-#include <sys/stat.h>
-
-#include <algorithm>
-#include <array>
-#include <cctype>
-#include <cerrno>
-#include <cmath>
-#include <cstdarg>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
 #include <new>
 #include <stdexcept>
-#include <string>
-#include <vector>
 
 namespace {
 
-using nacre_gltf::Fail;
 using nacre_gltf::fail;
-using nacre_gltf::Kind;
-using nacre_gltf::View;
-using nacre_gltf::checked_view;
-using nacre_gltf::read_attr;
-using nacre_gltf::read_component;
 
-// tinygltf quotes a failed data URI whole; keep the message to the point.
-std::string shorten_data_uris(std::string s)
-{
-    for (size_t at = s.find("base64,"); at != std::string::npos; at = s.find("base64,", at + 1)) {
-        size_t start = at + 7, end = start;
-        while (end < s.size() && s[end] != ' ' && s[end] != '\n' && s[end] != '\'') end++;
-        if (end - start > 16) s.replace(start, end - start, "...");
-    }
-    return s;
-}
-
-std::string one_line(std::string s)
-{
-    for (char &c : s)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!s.empty() && (s.back() == ' ')) s.pop_back();
-    return s;
-}
-
-// Column-major 4x4, as glTF stores it.
-using Mat4 = std::array<double, 16>;
-
-Mat4 identity()
-{
-    Mat4 m{};
-    m[0] = m[5] = m[10] = m[15] = 1.0;
-    return m;
-}
-
-Mat4 mul(const Mat4 &a, const Mat4 &b)
-{
-    Mat4 r{};
-    for (int c = 0; c < 4; c++)
-        for (int row = 0; row < 4; row++) {
-            double s = 0.0;
-            for (int k = 0; k < 4; k++) s += a[k * 4 + row] * b[c * 4 + k];
-            r[c * 4 + row] = s;
-        }
-    return r;
-}
-
-bool all_finite(const std::vector<double> &v)
-{
-    for (double x : v)
-        if (!std::isfinite(x)) return false;
-    return true;
-}
-
-Mat4 node_matrix(const tinygltf::Node &n, int idx)
-{
-    if (!n.matrix.empty()) {
-        if (n.matrix.size() != 16 || !all_finite(n.matrix))
-            fail("node %d: matrix must be 16 finite numbers", idx);
-        Mat4 m;
-        std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
-        return m;
-    }
-    Mat4 t = identity(), r = identity(), s = identity();
-    if (!n.translation.empty()) {
-        if (n.translation.size() != 3 || !all_finite(n.translation))
-            fail("node %d: translation must be 3 finite numbers", idx);
-        t[12] = n.translation[0];
-        t[13] = n.translation[1];
-        t[14] = n.translation[2];
-    }
-    if (!n.rotation.empty()) {
-        if (n.rotation.size() != 4 || !all_finite(n.rotation))
-            fail("node %d: rotation must be 4 finite numbers", idx);
-        double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
-        double len = std::sqrt(x * x + y * y + z * z + w * w);
-        if (!(len > 0.0)) fail("node %d: rotation quaternion has zero length", idx);
-        x /= len, y /= len, z /= len, w /= len;
-        r[0] = 1 - 2 * (y * y + z * z), r[1] = 2 * (x * y + z * w), r[2] = 2 * (x * z - y * w);
-        r[4] = 2 * (x * y - z * w), r[5] = 1 - 2 * (x * x + z * z), r[6] = 2 * (y * z + x * w);
-        r[8] = 2 * (x * z + y * w), r[9] = 2 * (y * z - x * w), r[10] = 1 - 2 * (x * x + y * y);
-    }
-    if (!n.scale.empty()) {
-        if (n.scale.size() != 3 || !all_finite(n.scale))
-            fail("node %d: scale must be 3 finite numbers", idx);
-        s[0] = n.scale[0];
-        s[5] = n.scale[1];
-        s[10] = n.scale[2];
-    }
-    return mul(t, mul(r, s));
-}
-
-
-// The merged result, grown primitive by primitive.
-struct Builder {
-    std::vector<float> pos, nrm, uv, uv1, tan;
-    std::vector<uint32_t> idx;
-    bool all_normals = true, all_tangents = true, all_uv1 = true;
-};
-
-void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
-{
-    const tinygltf::Primitive &p = m.meshes[size_t(mi)].primitives[size_t(pi)];
-    if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES) return; // points, lines, strips: not ours
-    const std::string &mname = m.meshes[size_t(mi)].name;
-    char where[256];
-    snprintf(where, sizeof where, "mesh %d%s%s%s primitive %d", mi, mname.empty() ? "" : " ('",
-             mname.c_str(), mname.empty() ? "" : "')", pi);
-    auto attr = [&](const char *name) {
-        auto it = p.attributes.find(name);
-        return it == p.attributes.end() ? -1 : it->second;
-    };
-    auto label = [&](const char *name) { return std::string(where) + " " + name; };
-
-    int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0");
-    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
-    if (a_pos < 0) fail("%s has no POSITION", where);
-    if (a_uv < 0)
-        fail("%s has no UV0 (TEXCOORD_0): nacre needs UVs to place the layers", where);
-
-    std::vector<double> P = read_attr(m, a_pos, label("POSITION").c_str(), TINYGLTF_TYPE_VEC3,
-                                      Kind::Float, 0);
-    const size_t nv = P.size() / 3;
-    std::vector<double> UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2,
-                                       Kind::FloatOrNormalized, nv);
-    std::vector<double> N, T, UV1;
-    if (a_uv1 >= 0)
-        UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, Kind::FloatOrNormalized, nv);
-    if (a_nrm >= 0)
-        N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, Kind::Float, nv);
-    if (a_tan >= 0)
-        T = read_attr(m, a_tan, label("TANGENT").c_str(), TINYGLTF_TYPE_VEC4, Kind::Float, nv);
-
-    std::vector<uint32_t> I;
-    if (p.indices >= 0) {
-        std::string what = label("indices");
-        View v = checked_view(m, p.indices, what.c_str(), TINYGLTF_TYPE_SCALAR, Kind::Index);
-        I.resize(v.count);
-        for (size_t i = 0; i < v.count; i++) {
-            double x = read_component(v.base + i * v.stride, v.ctype, false);
-            if (x >= double(nv))
-                fail("%s: index %zu is %.0f, out of range for %zu vertices", what.c_str(), i, x, nv);
-            I[i] = uint32_t(x);
-        }
-    } else {
-        if (nv > 0xffffffffu) fail("%s has too many vertices", where);
-        I.resize(nv);
-        for (size_t i = 0; i < nv; i++) I[i] = uint32_t(i);
-    }
-    if (I.size() % 3 != 0)
-        fail("%s: %zu indices is not a whole number of triangles", where, I.size());
-
-    // Upper 3x3, its determinant and inverse-transpose (for normals).
-    double a[9];
-    for (int c = 0; c < 3; c++)
-        for (int r = 0; r < 3; r++) a[c * 3 + r] = M[size_t(c * 4 + r)];
-    const double det = a[0] * (a[4] * a[8] - a[7] * a[5]) - a[3] * (a[1] * a[8] - a[7] * a[2]) +
-                       a[6] * (a[1] * a[5] - a[4] * a[2]);
-    if (!std::isfinite(det)) fail("%s: node transform is not finite", where);
-    if (det == 0.0) return; // a zero scale hides the mesh: it has no area to cover
-    // The cofactor matrix is det * inverse-transpose; its columns are the cross products of
-    // the columns of a. The det factor cancels when normals are normalised (up to its sign).
-    const double *c0 = a, *c1 = a + 3, *c2 = a + 6;
-    double cof[9];
-    auto cross = [](const double *x, const double *y, double *o) {
-        o[0] = x[1] * y[2] - x[2] * y[1];
-        o[1] = x[2] * y[0] - x[0] * y[2];
-        o[2] = x[0] * y[1] - x[1] * y[0];
-    };
-    cross(c1, c2, cof);
-    cross(c2, c0, cof + 3);
-    cross(c0, c1, cof + 6);
-    const double sgn = det < 0.0 ? -1.0 : 1.0;
-
-    if (b.pos.size() / 3 + nv > 0xffffffffu || b.idx.size() + I.size() > 0xffffffffu)
-        fail("%s: the merged mesh would exceed 2^32 vertices or indices", where);
-    const uint32_t base = uint32_t(b.pos.size() / 3);
-    if (N.empty()) b.all_normals = false;
-    if (T.empty()) b.all_tangents = false;
-    if (UV1.empty()) b.all_uv1 = false;
-    for (size_t i = 0; i < nv; i++) {
-        const double *q = &P[i * 3];
-        double out[3];
-        for (int r = 0; r < 3; r++)
-            out[r] = M[size_t(r)] * q[0] + M[size_t(4 + r)] * q[1] + M[size_t(8 + r)] * q[2] +
-                     M[size_t(12 + r)];
-        for (int r = 0; r < 3; r++) {
-            if (!std::isfinite(out[r]) || std::fabs(out[r]) > double(std::numeric_limits<float>::max()))
-                fail("%s: POSITION %zu is not finite after the node transform", where, i);
-            b.pos.push_back(float(out[r]));
-        }
-        b.uv.push_back(float(UV[i * 2]));
-        b.uv.push_back(float(UV[i * 2 + 1]));
-        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2]));
-        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2 + 1]));
-        double n[3] = {0, 0, 0}, t[4] = {0, 0, 0, 1};
-        if (!N.empty()) {
-            const double *s = &N[i * 3];
-            for (int r = 0; r < 3; r++)
-                n[r] = sgn * (cof[r] * s[0] + cof[3 + r] * s[1] + cof[6 + r] * s[2]);
-            double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            for (int r = 0; r < 3; r++) n[r] = len > 0.0 && std::isfinite(len) ? n[r] / len : 0.0;
-        }
-        if (!T.empty()) {
-            const double *s = &T[i * 4];
-            for (int r = 0; r < 3; r++) t[r] = a[r] * s[0] + a[3 + r] * s[1] + a[6 + r] * s[2];
-            double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-            for (int r = 0; r < 3; r++) t[r] = len > 0.0 && std::isfinite(len) ? t[r] / len : 0.0;
-            t[3] = (s[3] < 0.0 ? -1.0 : 1.0) * sgn; // a mirroring transform flips handedness
-        }
-        for (int r = 0; r < 3; r++) b.nrm.push_back(float(n[r]));
-        for (int r = 0; r < 4; r++) b.tan.push_back(float(t[r]));
-    }
-    for (size_t i = 0; i < I.size(); i += 3) {
-        // A mirroring transform turns the winding inside out; swap to keep front faces CCW.
-        b.idx.push_back(base + I[i]);
-        b.idx.push_back(base + I[det < 0.0 ? i + 2 : i + 1]);
-        b.idx.push_back(base + I[det < 0.0 ? i + 1 : i + 2]);
-    }
-}
-
-void add_mesh(const tinygltf::Model &m, int mi, const Mat4 &M, Builder &b)
+void add_mesh(const tinygltf::Model &m, int mi, const nacre_gltf::Mat4 &M, nacre_gltf::Builder &b)
 {
     if (mi < 0 || size_t(mi) >= m.meshes.size()) fail("mesh %d does not exist", mi);
     for (size_t pi = 0; pi < m.meshes[size_t(mi)].primitives.size(); pi++)
-        add_primitive(m, mi, int(pi), M, b);
-}
-
-void visit(const tinygltf::Model &m, int ni, const Mat4 &parent, std::vector<char> &seen,
-           Builder &b)
-{
-    if (ni < 0 || size_t(ni) >= m.nodes.size()) fail("node %d does not exist", ni);
-    // glTF nodes form a tree; a second visit means a cycle or a shared child.
-    if (seen[size_t(ni)]) fail("node %d is reached twice: the node graph is not a tree", ni);
-    seen[size_t(ni)] = 1;
-    const tinygltf::Node &n = m.nodes[size_t(ni)];
-    Mat4 M = mul(parent, node_matrix(n, ni));
-    if (n.mesh >= 0) add_mesh(m, n.mesh, M, b);
-    for (int c : n.children) visit(m, c, M, seen, b);
-}
-
-bool ends_with_ci(const std::string &s, const char *suffix)
-{
-    size_t n = std::strlen(suffix);
-    if (s.size() < n) return false;
-    for (size_t i = 0; i < n; i++)
-        if (std::tolower(static_cast<unsigned char>(s[s.size() - n + i])) != suffix[i]) return false;
-    return true;
-}
-
-// tinygltf's own GLB check tolerates a length field that disagrees with the file; a mismatch
-// means truncation or corruption, so say so plainly.
-void check_glb_header(const std::string &path, long long file_size)
-{
-    FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f) fail("cannot open the file");
-    unsigned char h[12];
-    size_t got = std::fread(h, 1, sizeof h, f);
-    std::fclose(f);
-    if (got < sizeof h) fail("too short for a .glb header (%lld bytes)", file_size);
-    if (std::memcmp(h, "glTF", 4) != 0) fail("not a binary glTF (no 'glTF' magic)");
-    uint32_t version = uint32_t(h[4]) | uint32_t(h[5]) << 8 | uint32_t(h[6]) << 16 | uint32_t(h[7]) << 24;
-    uint32_t length = uint32_t(h[8]) | uint32_t(h[9]) << 8 | uint32_t(h[10]) << 16 | uint32_t(h[11]) << 24;
-    if (version != 2) fail("binary glTF version %u; nacre reads version 2", version);
-    if (length != uint64_t(file_size))
-        fail("the .glb header says %u bytes but the file has %lld: truncated or corrupt", length,
-             file_size);
-}
-
-// External buffers are read through these: only regular files, so a URI naming a FIFO or a
-// device cannot hang the loader (tinygltf's own FileExists opens the file to test it).
-bool file_exists(const std::string &path, void *)
-{
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0;
-}
-
-bool read_regular_file(std::vector<unsigned char> *out, std::string *err, const std::string &path,
-                       void *user)
-{
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-        if (err) *err += "buffer '" + path + "' is not a regular file\n";
-        return false;
-    }
-    return tinygltf::ReadWholeFile(out, err, path, user);
-}
-
-// Images are not needed for geometry; skipping them keeps a missing texture from failing a load.
-bool skip_image(tinygltf::Image *, const int, std::string *, std::string *, int, int,
-                const unsigned char *, int, void *)
-{
-    return true;
-}
-
-void load(const char *cpath, Builder &b)
-{
-    const std::string path(cpath);
-    struct stat st;
-    if (::stat(cpath, &st) != 0) fail("cannot open: %s", std::strerror(errno));
-    if (!S_ISREG(st.st_mode)) fail("not a regular file");
-    if (st.st_size == 0) fail("the file is empty");
-    const bool glb = ends_with_ci(path, ".glb");
-    if (!glb && !ends_with_ci(path, ".gltf")) fail("not a .gltf or .glb file");
-    if (glb) check_glb_header(path, (long long)st.st_size);
-
-    tinygltf::Model model;
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(skip_image, nullptr);
-    loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists, tinygltf::ExpandFilePath, read_regular_file,
-                                                tinygltf::WriteWholeFile, nullptr});
-    std::string terr, twarn;
-    bool ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
-                  : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);
-    if (!ok) {
-        std::string why = one_line(shorten_data_uris(terr));
-        fail("not a valid glTF file: %s", why.empty() ? "tinygltf gave no reason" : why.c_str());
-    }
-
-    Mat4 I = identity();
-    std::vector<char> seen(model.nodes.size(), 0);
-    if (!model.scenes.empty()) {
-        int s = model.defaultScene;
-        if (s < 0) s = 0;
-        if (size_t(s) >= model.scenes.size()) fail("default scene %d does not exist", s);
-        for (int ni : model.scenes[size_t(s)].nodes) visit(model, ni, I, seen, b);
-    } else if (!model.nodes.empty()) {
-        std::vector<char> child(model.nodes.size(), 0);
-        for (const tinygltf::Node &n : model.nodes)
-            for (int c : n.children)
-                if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = 1;
-        for (size_t ni = 0; ni < model.nodes.size(); ni++)
-            if (!child[ni]) visit(model, int(ni), I, seen, b);
-    } else {
-        for (size_t mi = 0; mi < model.meshes.size(); mi++) add_mesh(model, int(mi), I, b);
-    }
-    if (b.idx.empty()) fail("no triangles: nacre needs at least one triangle primitive");
-}
-
-template <typename T> T *copy_out(const std::vector<T> &v)
-{
-    T *p = static_cast<T *>(std::malloc(v.size() * sizeof(T)));
-    if (!p) throw std::bad_alloc();
-    std::memcpy(p, v.data(), v.size() * sizeof(T));
-    return p;
+        nacre_gltf::add_primitive(m, mi, int(pi), M, b);
 }
 
 } // namespace
@@ -392,25 +39,16 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
         return -1;
     }
     try {
-        Builder b;
-        load(path, b);
-        nacre_io_mesh m{};
-        m.vertex_count = uint32_t(b.pos.size() / 3);
-        m.index_count = uint32_t(b.idx.size());
-        try {
-            m.positions = copy_out(b.pos);
-            m.uvs = copy_out(b.uv);
-            m.indices = copy_out(b.idx);
-            if (b.all_normals) m.normals = copy_out(b.nrm);
-            if (b.all_tangents) m.tangents = copy_out(b.tan);
-            if (b.all_uv1) m.uvs1 = copy_out(b.uv1);
-        } catch (...) {
-            nacre_io_mesh_free(&m);
-            throw;
-        }
-        *out = m;
+        nacre_gltf::Builder b;
+        tinygltf::Model model;
+        nacre_gltf::load_model(path, model, nullptr, nullptr);
+        nacre_gltf::walk(model, [&](int, int mesh, const nacre_gltf::Mat4 &M) {
+            if (mesh >= 0) add_mesh(model, mesh, M, b);
+        });
+        if (b.idx.empty()) fail("no triangles: nacre needs at least one triangle primitive");
+        nacre_gltf::to_io_mesh(b, out);
         return 0;
-    } catch (const Fail &e) {
+    } catch (const nacre_gltf::Fail &e) {
         set_err(err, errlen, "%s: %s", path, e.what());
     } catch (const std::bad_alloc &) {
         set_err(err, errlen, "%s: out of memory", path);

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <new>
 #include <string>
@@ -28,6 +29,8 @@ uint8_t to_u8(float v);
 // Checks a PNG file for everything libpng treats as fatal, up to the first IDAT when !whole,
 // else to IEND (image_png_check.cpp). Files that are not PNG pass.
 bool png_precheck(const char *path, bool whole, char *err, size_t errlen);
+// The same on an open stream (a file, or memory through fmemopen); `path` names it in messages.
+bool png_precheck_stream(FILE *f, const char *path, bool whole, char *err, size_t errlen);
 
 // Checks that an EXR file's headers fit in the file (image_exr_check.cpp). Files that are not
 // EXR pass.

@@ -177,6 +177,12 @@ bool png_precheck(const char *path, bool whole, char *err, size_t errlen)
 {
     std::unique_ptr<FILE, int (*)(FILE *)> f(std::fopen(path, "rb"), std::fclose);
     if (!f) return true; // OIIO reports why it cannot open
+    return png_precheck_stream(f.get(), path, whole, err, errlen);
+}
+
+bool png_precheck_stream(FILE *fp, const char *path, bool whole, char *err, size_t errlen)
+{
+    std::unique_ptr<FILE, int (*)(FILE *)> f(fp, [](FILE *) { return 0; }); // the caller closes it
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     unsigned char h[8];
     if (std::fread(h, 1, 8, f.get()) != 8 || std::memcmp(h, sig, 4) != 0) return true;

@@ -4,11 +4,14 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <memory>
 #include <vector>
@@ -17,10 +20,53 @@ using namespace nacre_io;
 
 namespace {
 
-// Opens the header and validates it. Alpha is kept unassociated: OIIO would otherwise
-// premultiply PNG/TIFF colour by alpha on read, and we promise values as stored.
-std::unique_ptr<OIIO::ImageInput> open_checked(const char *path, bool whole, char *err,
-                                               size_t errlen)
+// Where an image comes from: a file, or encoded bytes in memory (an embedded glTF image) read
+// through an OIIO memory proxy, which must outlive the ImageInput.
+struct Source {
+    const char *path; // the file, or the name messages use for memory
+    const void *data;
+    size_t size;
+    std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
+    explicit Source(const char *p, const void *d = nullptr, size_t n = 0) : path(p), data(d), size(n) {}
+};
+
+// The format of encoded bytes, from their signature, as the file name OIIO picks a reader by:
+// glTF embeds PNG and JPEG only.
+const char *memory_name(const Source &src)
+{
+    const unsigned char *d = static_cast<const unsigned char *>(src.data);
+    if (src.size >= 8 && std::memcmp(d, "\x89PNG", 4) == 0) return "embedded.png";
+    if (src.size >= 3 && d[0] == 0xFF && d[1] == 0xD8 && d[2] == 0xFF) return "embedded.jpg";
+    return nullptr;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_memory(Source &src, bool whole, const OIIO::ImageSpec &config, char *err,
+                                              size_t errlen)
+{
+    const char *path = src.path;
+    if (!src.data || src.size == 0) {
+        set_err(err, errlen, "%s: cannot read image: no bytes", path);
+        return nullptr;
+    }
+    const char *name = memory_name(src);
+    if (!name) {
+        set_err(err, errlen, "%s: cannot read image: not a PNG or JPEG", path);
+        return nullptr;
+    }
+    std::unique_ptr<FILE, int (*)(FILE *)> f(fmemopen(const_cast<void *>(src.data), src.size, "rb"), std::fclose);
+    if (!f) {
+        set_err(err, errlen, "%s: out of memory", path);
+        return nullptr;
+    }
+    if (!png_precheck_stream(f.get(), path, whole, err, errlen)) return nullptr;
+    src.proxy.reset(new OIIO::Filesystem::IOMemReader(src.data, src.size));
+    auto in = OIIO::ImageInput::open(name, &config, src.proxy.get());
+    if (!in) set_err(err, errlen, "%s: cannot read image: %s", path, one_line(OIIO::geterror()).c_str());
+    return in;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_file(const char *path, bool whole, const OIIO::ImageSpec &config, char *err,
+                                            size_t errlen)
 {
     if (!path || !*path) {
         set_err(err, errlen, "no image path given");
@@ -34,13 +80,21 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const char *path, bool whole, cha
         return nullptr;
     }
     if (!png_precheck(path, whole, err, errlen) || !exr_precheck(path, err, errlen)) return nullptr;
+    auto in = OIIO::ImageInput::open(path, &config);
+    if (!in) set_err(err, errlen, "%s: cannot read image: %s", path, one_line(OIIO::geterror()).c_str());
+    return in;
+}
+
+// Opens the header and validates it. Alpha is kept unassociated: OIIO would otherwise
+// premultiply PNG/TIFF colour by alpha on read, and we promise values as stored.
+std::unique_ptr<OIIO::ImageInput> open_checked(Source &src, bool whole, char *err, size_t errlen)
+{
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) {
-        set_err(err, errlen, "%s: cannot read image: %s", path, one_line(OIIO::geterror()).c_str());
-        return nullptr;
-    }
+    auto in = src.data || src.size ? open_memory(src, whole, config, err, errlen)
+                                   : open_file(src.path, whole, config, err, errlen);
+    if (!in) return nullptr;
+    const char *path = src.path;
     const OIIO::ImageSpec &s = in->spec();
     if (s.depth > 1) {
         set_err(err, errlen, "%s: volume images (depth %d) are not supported", path, s.depth);
@@ -55,10 +109,11 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const char *path, bool whole, cha
 }
 
 // Reads the first min(channels, 4) channels of subimage 0 as float.
-bool read_float(const char *path, std::vector<float> &px, int *w, int *h, int *nch, int *nfile,
+bool read_float(Source &src, std::vector<float> &px, int *w, int *h, int *nch, int *nfile,
                 bool *is_float, char *err, size_t errlen)
 {
-    auto in = open_checked(path, true, err, errlen);
+    const char *path = src.path;
+    auto in = open_checked(src, true, err, errlen);
     if (!in) return false;
     const OIIO::ImageSpec spec = in->spec();
     *w = spec.width;
@@ -91,13 +146,14 @@ void expand_rgba(const float *src, int nch, size_t npix, float *dst)
     }
 }
 
-int load_rgbaf_impl(const char *path, float **out, int *out_w, int *out_h, int *channels,
+int load_rgbaf_impl(Source &src, float **out, int *out_w, int *out_h, int *channels,
                     int *is_float, char *err, size_t errlen)
 {
     std::vector<float> px;
     int w = 0, h = 0, nch = 0, nfile = 0;
     bool flt = false;
-    if (!read_float(path, px, &w, &h, &nch, &nfile, &flt, err, errlen)) return -1;
+    const char *path = src.path;
+    if (!read_float(src, px, &w, &h, &nch, &nfile, &flt, err, errlen)) return -1;
     const size_t npix = size_t(w) * size_t(h);
     float *rgba = static_cast<float *>(std::malloc(npix * 4 * sizeof(float)));
     if (!rgba) {
@@ -113,12 +169,13 @@ int load_rgbaf_impl(const char *path, float **out, int *out_w, int *out_h, int *
     return 0;
 }
 
-int load_rgba8_impl(const char *path, int want_w, int want_h, uint8_t **out, int *out_w,
+int load_rgba8_impl(Source &src, int want_w, int want_h, uint8_t **out, int *out_w,
                     int *out_h, char *err, size_t errlen)
 {
     std::vector<float> px;
     int w = 0, h = 0, nch = 0, nfile = 0;
-    if (!read_float(path, px, &w, &h, &nch, &nfile, nullptr, err, errlen)) return -1;
+    const char *path = src.path;
+    if (!read_float(src, px, &w, &h, &nch, &nfile, nullptr, err, errlen)) return -1;
     if (want_w > 0 && want_h > 0 && (want_w != w || want_h != h)) {
         if (!check_size(path, want_w, want_h, err, errlen)) return -1;
         OIIO::ImageBuf src(OIIO::ImageSpec(w, h, nch, OIIO::TypeDesc::FLOAT), px.data());
@@ -154,6 +211,18 @@ int load_rgba8_impl(const char *path, int want_w, int want_h, uint8_t **out, int
     return 0;
 }
 
+int info_impl(Source &src, int *width, int *height, int *channels, char *err, size_t errlen)
+{
+    auto in = open_checked(src, false, err, errlen);
+    if (!in) return -1;
+    const OIIO::ImageSpec &s = in->spec();
+    if (width) *width = s.width;
+    if (height) *height = s.height;
+    if (channels) *channels = s.nchannels;
+    in->close();
+    return 0;
+}
+
 } // namespace
 
 extern "C" {
@@ -162,14 +231,18 @@ int nacre_io_image_info(const char *path, int *width, int *height, int *channels
                         size_t errlen)
 {
     return guarded(path, err, errlen, [&]() {
-        auto in = open_checked(path, false, err, errlen);
-        if (!in) return -1;
-        const OIIO::ImageSpec &s = in->spec();
-        if (width) *width = s.width;
-        if (height) *height = s.height;
-        if (channels) *channels = s.nchannels;
-        in->close();
-        return 0;
+        Source src{path};
+        return info_impl(src, width, height, channels, err, errlen);
+    });
+}
+
+int nacre_io_image_info_mem(const void *data, size_t size, const char *name, int *width, int *height, int *channels,
+                            char *err, size_t errlen)
+{
+    if (!name) name = "embedded image";
+    return guarded(name, err, errlen, [&]() {
+        Source src{name, data, size};
+        return info_impl(src, width, height, channels, err, errlen);
     });
 }
 
@@ -182,7 +255,23 @@ int nacre_io_image_load_rgba8(const char *path, int want_w, int want_h, uint8_t 
     }
     *out = nullptr;
     return guarded(path, err, errlen, [&]() {
-        return load_rgba8_impl(path, want_w, want_h, out, out_w, out_h, err, errlen);
+        Source src{path};
+        return load_rgba8_impl(src, want_w, want_h, out, out_w, out_h, err, errlen);
+    });
+}
+
+int nacre_io_image_load_rgba8_mem(const void *data, size_t size, const char *name, int want_w, int want_h,
+                                  uint8_t **out, int *out_w, int *out_h, char *err, size_t errlen)
+{
+    if (!name) name = "embedded image";
+    if (!out || !out_w || !out_h) {
+        set_err(err, errlen, "nacre_io_image_load_rgba8_mem: null output pointer");
+        return -1;
+    }
+    *out = nullptr;
+    return guarded(name, err, errlen, [&]() {
+        Source src{name, data, size};
+        return load_rgba8_impl(src, want_w, want_h, out, out_w, out_h, err, errlen);
     });
 }
 
@@ -195,7 +284,8 @@ int nacre_io_image_load_rgbaf_ex(const char *path, float **out, int *out_w, int 
     }
     *out = nullptr;
     return guarded(path, err, errlen, [&]() {
-        return load_rgbaf_impl(path, out, out_w, out_h, channels, is_float, err, errlen);
+        Source src{path};
+        return load_rgbaf_impl(src, out, out_w, out_h, channels, is_float, err, errlen);
     });
 }
 

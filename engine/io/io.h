@@ -19,6 +19,14 @@ int nacre_io_image_info(const char *path, int *width, int *height, int *channels
 int nacre_io_image_load_rgba8(const char *path, int want_w, int want_h, uint8_t **out, int *out_w,
                               int *out_h, char *err, size_t errlen);
 
+/* The same two from encoded bytes in memory (a PNG or JPEG embedded in a glTF file: a .glb buffer
+ * view or a data URI); `name` stands for the file in messages (NULL: "embedded image"). The
+ * bytes are not kept. */
+int nacre_io_image_info_mem(const void *data, size_t size, const char *name, int *width, int *height,
+                            int *channels, char *err, size_t errlen);
+int nacre_io_image_load_rgba8_mem(const void *data, size_t size, const char *name, int want_w, int want_h,
+                                  uint8_t **out, int *out_w, int *out_h, char *err, size_t errlen);
+
 /* Reads as float RGBA with no colour conversion (values as stored). */
 int nacre_io_image_load_rgbaf(const char *path, float **out, int *out_w, int *out_h, int *channels,
                               char *err, size_t errlen);
@@ -47,6 +55,59 @@ typedef struct nacre_io_mesh {
 /* All triangle primitives, node transforms applied, merged into one list. */
 int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t errlen);
 void nacre_io_mesh_free(nacre_io_mesh *m);
+
+/* ---- a glTF file as a scene (gltf_scene.cpp): triangles grouped by material, the materials'
+ * PBR values and textures, KHR_lights_punctual lights and the first camera. */
+
+/* One textureInfo of a material. */
+typedef struct nacre_io_gltf_texture {
+    int present;          /* the material has this texture */
+    int texture, image;   /* indices in the file, for messages */
+    char *path;           /* an external image, resolved against the glTF file's directory; or NULL */
+    unsigned char *data;  /* the encoded bytes (PNG, JPEG) of an embedded image (data URI, buffer view) */
+    size_t size;
+    int texcoord;         /* the TEXCOORD set it reads (KHR_texture_transform's own texCoord wins) */
+    int has_transform;    /* KHR_texture_transform */
+    float offset[2], rotation, scale[2];
+} nacre_io_gltf_texture;
+
+typedef struct nacre_io_gltf_material {
+    char *name;           /* "" when the file gives none */
+    float base_color[4];  /* baseColorFactor (linear) */
+    nacre_io_gltf_texture base_color_texture, normal_texture;
+    float normal_scale;
+    char *layered;        /* NACRE_materials_layered "material", resolved against the glTF's directory */
+} nacre_io_gltf_material;
+
+typedef struct nacre_io_gltf_group {
+    int material;         /* index into materials; -1 for primitives without a material */
+    nacre_io_mesh mesh;   /* node transforms applied */
+} nacre_io_gltf_group;
+
+enum { NACRE_IO_LIGHT_DIRECTIONAL = 0, NACRE_IO_LIGHT_POINT = 1, NACRE_IO_LIGHT_SPOT = 2 };
+
+typedef struct nacre_io_gltf_light {
+    int type;
+    float position[3];    /* world, from the node */
+    float direction[3];   /* towards the light: the node's +Z (the light shines down -Z) */
+    float color[3];       /* linear */
+    float intensity;      /* lux (directional) or candela (point, spot), as the file gives it */
+} nacre_io_gltf_light;
+
+typedef struct nacre_io_gltf_scene {
+    nacre_io_gltf_group *groups;
+    uint32_t group_count;
+    nacre_io_gltf_material *materials;
+    uint32_t material_count;
+    nacre_io_gltf_light *lights; /* of the scene's nodes, in node order */
+    uint32_t light_count;
+    int has_camera;              /* the first perspective camera of the scene's nodes */
+    float camera_eye[3], camera_at[3], camera_yfov_deg;
+    int orthographic_cameras;    /* orthographic cameras passed over */
+} nacre_io_gltf_scene;
+
+int nacre_io_gltf_scene_load(const char *path, nacre_io_gltf_scene *out, char *err, size_t errlen);
+void nacre_io_gltf_scene_free(nacre_io_gltf_scene *s);
 
 #ifdef __cplusplus
 }

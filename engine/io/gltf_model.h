@@ -1,0 +1,53 @@
+// Internal to engine/io: the glTF pieces both loaders share (gltf_model.cpp), nacre_io_gltf_load
+// (gltf_io.cpp, everything merged) and nacre_io_gltf_scene_load (gltf_scene.cpp, grouped by
+// material). A failed check throws nacre_gltf::Fail, as in gltf_accessor.h.
+#ifndef NACRE_GLTF_MODEL_H
+#define NACRE_GLTF_MODEL_H
+
+#include "io.h"
+
+#include <tiny_gltf.h>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace nacre_gltf {
+
+// Column-major 4x4, as glTF stores it.
+using Mat4 = std::array<double, 16>;
+
+Mat4 identity();
+Mat4 mul(const Mat4 &a, const Mat4 &b);
+// A node's local transform (matrix, or translation * rotation * scale), every number checked.
+Mat4 node_matrix(const tinygltf::Node &n, int idx);
+
+// Triangles grown primitive by primitive, node transforms applied.
+struct Builder {
+    std::vector<float> pos, nrm, uv, uv1, tan;
+    std::vector<uint32_t> idx;
+    bool all_normals = true, all_tangents = true, all_uv1 = true;
+};
+
+// Primitive pi of mesh mi under world transform M, appended to b (points, lines and strips are
+// skipped; a zero-scale transform adds nothing).
+void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b);
+// b as an io mesh (malloc'd arrays; normals, tangents and UV1 only where every primitive had them).
+void to_io_mesh(const Builder &b, nacre_io_mesh *out);
+
+// Opens a .gltf or .glb file (regular files only, the .glb header checked, buffers read as
+// regular files only). `images` is tinygltf's image callback with its user data; nullptr skips
+// images (geometry does not need them, so a missing texture cannot fail a load).
+void load_model(const char *path, tinygltf::Model &model, tinygltf::LoadImageDataFunction images, void *user);
+
+// Every node of the default scene (else every root node, else every mesh without a node, as
+// node -1) with its world transform, parents before children. A node reached twice (a cycle, a
+// shared child) fails.
+using NodeVisit = std::function<void(int node, int mesh, const Mat4 &world)>;
+void walk(const tinygltf::Model &m, const NodeVisit &visit);
+
+} // namespace nacre_gltf
+
+#endif
