@@ -1,4 +1,5 @@
-/* Orbit camera: look at the bounds centre from yaw/pitch/distance. */
+/* The camera: an orbit about the bounds centre from yaw/pitch/distance, or placed at an eye
+ * looking at a point (nacre_camera.placed). */
 #include <math.h>
 #include <string.h>
 
@@ -37,14 +38,30 @@ void nacre_camera_eval(const nacre_camera *cam, const float bmin[3], const float
     }
     radius = sqrtf(radius);
     if (!(radius > 1e-6f)) radius = 1e-6f;
-    float dist = cam->distance > 0 ? cam->distance : 2.6f * radius;
     float fov = (cam->fov_deg > 0 ? cam->fov_deg : 35.0f) * DEG;
-    float dir[3];
-    nacre_light_direction(cam->yaw_deg, cam->pitch_deg, dir);
-    for (int i = 0; i < 3; ++i) eye[i] = centre[i] + dist * dir[i];
+    float f[3], dist;
+    if (cam->placed) {
+        /* From eye towards at; near and far keep the bounds in view from wherever the eye is. */
+        float d[3], dl = 0, cl = 0;
+        for (int i = 0; i < 3; ++i) {
+            eye[i] = cam->eye[i];
+            d[i] = cam->at[i] - cam->eye[i];
+            dl += d[i] * d[i];
+            cl += (centre[i] - cam->target[i] - eye[i]) * (centre[i] - cam->target[i] - eye[i]);
+        }
+        dl = sqrtf(dl);
+        if (!(dl > 0)) d[0] = 0, d[1] = 0, d[2] = -1, dl = 1; /* eye == at: look down -Z */
+        for (int i = 0; i < 3; ++i) f[i] = d[i] / dl;
+        dist = sqrtf(cl);
+    } else {
+        dist = cam->distance > 0 ? cam->distance : 2.6f * radius;
+        float dir[3];
+        nacre_light_direction(cam->yaw_deg, cam->pitch_deg, dir);
+        for (int i = 0; i < 3; ++i) eye[i] = centre[i] + dist * dir[i];
+        for (int i = 0; i < 3; ++i) f[i] = -dir[i];
+    }
 
     /* Right-handed look-at with +Y up; near the poles fall back to +Z up. */
-    float f[3] = {-dir[0], -dir[1], -dir[2]};
     float up[3] = {0, 1, 0};
     if (fabsf(f[1]) > 0.999f) { up[1] = 0; up[2] = f[1] > 0 ? 1.0f : -1.0f; }
     float s[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
@@ -57,6 +74,8 @@ void nacre_camera_eval(const nacre_camera *cam, const float bmin[3], const float
                       f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2], 1};
     float aspect = height > 0 ? (float)width / (float)height : 1.0f;
     float zn = fmaxf(dist - 2.0f * radius, dist * 0.01f), zf = dist + 2.0f * radius;
+    /* A placed eye may sit inside the bounds, where dist is small: keep near a sliver of far. */
+    if (cam->placed) zn = fmaxf(dist - 2.0f * radius, zf * 1e-3f);
     float t = 1.0f / tanf(fov * 0.5f);
     /* Vulkan clip space: y points down, depth 0..1. */
     float proj[16] = {t / aspect, 0, 0, 0, 0, -t, 0, 0, 0, 0, zf / (zn - zf), -1, 0, 0, zn * zf / (zn - zf), 0};

@@ -20,6 +20,7 @@
 #include "error.h"
 #include "json.h"
 #include "material_schema.h"
+#include "text_file.h"
 
 /* The table's defaults; the units are the one heap default. */
 static nacre_material *material_new(void)
@@ -94,69 +95,14 @@ nacre_result nacre_material_load(const char *path, nacre_material **out, nacre_e
     *out = NULL;
     if (!path) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_material_load: path is NULL");
 
-    char why[256];
-    /* O_NONBLOCK: a FIFO opens at once (and is refused below) instead of waiting for a writer. */
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0) {
-        int e = errno;
-        if (fd >= 0) close(fd);
-        if (strerror_r(e, why, sizeof why)) snprintf(why, sizeof why, "error %d", e);
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot read: %s", path, why);
-    }
-    if (!S_ISREG(st.st_mode)) {
-        close(fd);
-        if (!S_ISDIR(st.st_mode)) snprintf(why, sizeof why, "not a regular file");
-        else if (strerror_r(EISDIR, why, sizeof why)) snprintf(why, sizeof why, "is a directory");
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot read: %s", path, why);
-    }
-    if ((uintmax_t)st.st_size > JSON_MAX_BYTES) {
-        close(fd);
-        return NACRE_ERR(err, NACRE_ERROR_PARSE,
-                         "%s:1:1: file too large: %jd bytes (the limit is 16 MiB)", path,
-                         (intmax_t)st.st_size);
-    }
+    char *buf = NULL;
+    size_t len = 0;
+    nacre_result rr = nacre_read_text(path, &buf, &len, err);
+    if (rr) return rr;
 
-    /* Read to the end rather than trusting st_size; one byte past the limit tells "too big". */
-    size_t cap = (size_t)st.st_size + 1, len = 0;
-    char *buf = malloc(cap);
-    int read_errno = 0;
-    while (buf) {
-        if (len == cap) {
-            size_t ncap = cap * 2 > JSON_MAX_BYTES + 1 ? JSON_MAX_BYTES + 1 : cap * 2;
-            if (ncap == cap) break;
-            char *nb = realloc(buf, ncap);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        ssize_t got = read(fd, buf + len, cap - len);
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0) read_errno = errno;
-        if (got <= 0) break;
-        len += (size_t)got;
-    }
-    close(fd);
-    if (!buf) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-    if (read_errno) {
-        free(buf);
-        if (strerror_r(read_errno, why, sizeof why)) snprintf(why, sizeof why, "error %d", read_errno);
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot read: %s", path, why);
-    }
-    if (len > JSON_MAX_BYTES) {
-        free(buf);
-        return NACRE_ERR(err, NACRE_ERROR_PARSE,
-                         "%s:1:1: file too large: more than %zu bytes (the limit is 16 MiB)", path,
-                         JSON_MAX_BYTES);
-    }
-
-    const char *slash = strrchr(path, '/');
-    char *dir = NULL;
-    if (slash && !(dir = strndup(path, slash == path ? 1 : (size_t)(slash - path)))) {
+    bool oom;
+    char *dir = nacre_dir_part(path, &oom);
+    if (oom) {
         free(buf);
         return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
     }
@@ -198,6 +144,23 @@ void nacre_material_destroy(nacre_material *m)
     free(m->name);
     free(m->units);
     free(m);
+}
+
+bool nacre_material_path_is_gltf(const char *path)
+{
+    return path && (!strcmp(path, NACRE_GLTF_BASE_COLOR) || !strcmp(path, NACRE_GLTF_NORMAL));
+}
+
+bool nacre_material_uses_gltf(const nacre_material *m)
+{
+    for (int i = 0; m && i < m->layer_count; i++) {
+        const nacre_layer *L = &m->layers[i];
+        if ((L->base_source == NACRE_SOURCE_MAP && nacre_material_path_is_gltf(L->base_path)) ||
+            (L->opacity_source == NACRE_SOURCE_MAP && nacre_material_path_is_gltf(L->opacity_path)) ||
+            nacre_material_path_is_gltf(L->normal_path))
+            return true;
+    }
+    return false;
 }
 
 double nacre_material_total_depth(const nacre_material *m)

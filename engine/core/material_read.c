@@ -10,6 +10,7 @@
 #include "io.h"
 #include "json.h"
 #include "material_schema.h"
+#include "text_file.h"
 
 typedef struct reader {
     json_doc *d;
@@ -33,19 +34,6 @@ static int slot_of(const schema_key *k)
     return (int)(k - schema_group_keys(k->group, &n));
 }
 
-static char *resolve_path(const char *base_dir, const char *rel)
-{
-    if (rel[0] == '/' || !base_dir || !*base_dir) return strdup(rel);
-    size_t a = strlen(base_dir), b = strlen(rel);
-    bool slash = base_dir[a - 1] != '/';
-    char *p = malloc(a + slash + b + 1);
-    if (!p) return NULL;
-    memcpy(p, base_dir, a);
-    if (slash) p[a] = '/';
-    memcpy(p + a + slash, rel, b + 1);
-    return p;
-}
-
 /* A texture path (the caller has checked it is a string): resolved, opened, located. */
 static nacre_result read_texture(reader *r, int i, char **path, nacre_srcloc *loc, int *channels)
 {
@@ -57,7 +45,23 @@ static nacre_result read_texture(reader *r, int i, char **path, nacre_srcloc *lo
         free(rel);
         return json_error(d, off, "empty texture path");
     }
-    char *full = resolve_path(r->base_dir, rel);
+    if (!strncmp(rel, "gltf:", 5)) {
+        /* A map of the glTF material this one replaces: kept as written, resolved per scene object. */
+        nacre_result res = NACRE_OK;
+        if (!nacre_material_path_is_gltf(rel)) {
+            char shown[256];
+            res = json_error(d, off, "unknown glTF texture \"%s\" (use \"%s\" or \"%s\")",
+                             json_show(rel, strlen(rel), shown, sizeof shown), NACRE_GLTF_BASE_COLOR, NACRE_GLTF_NORMAL);
+            free(rel);
+            return res;
+        }
+        free(*path);
+        *path = rel;
+        *loc = json_loc(d, off);
+        if (channels) *channels = 4; /* whether it has alpha is checked where the glTF is known */
+        return NACRE_OK;
+    }
+    char *full = nacre_resolve_path(r->base_dir, rel);
     if (!full) {
         free(rel);
         return json_oom(d);

@@ -181,7 +181,8 @@ char *nacre_material_relative_path(const char *path, const char *dir)
 
 static void sb_path(sbuf *b, const char *path, const char *dir)
 {
-    char *rel = dir ? nacre_material_relative_path(path, dir) : strdup(path);
+    /* A glTF map's name is not a file: written as it is. */
+    char *rel = dir && !nacre_material_path_is_gltf(path) ? nacre_material_relative_path(path, dir) : strdup(path);
     if (!rel) {
         b->oom = true;
         return;

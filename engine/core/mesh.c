@@ -20,6 +20,7 @@
 
 #include "error.h"
 #include "io.h"
+#include "mesh_build.h"
 #include "mesh_uv.h"
 
 #define PI 3.14159265358979323846
@@ -444,7 +445,7 @@ static nacre_mesh *build_builtin(const char *name)
     return m;
 }
 
-nacre_result nacre_mesh_create_builtin(const char *name, nacre_mesh **out, nacre_error *err)
+nacre_result nacre_mesh_builtin_xform(const char *name, const double *xform, nacre_mesh **out, nacre_error *err)
 {
     if (!out) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_mesh_create_builtin: out is NULL");
     *out = NULL;
@@ -454,6 +455,7 @@ nacre_result nacre_mesh_create_builtin(const char *name, nacre_mesh **out, nacre
                          name ? name : "(null)");
     nacre_mesh *m = build_builtin(name);
     if (!m) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory building mesh '%s'", name);
+    if (xform) nacre_mesh_apply_xform(m, xform);
     nacre_result r = finish_mesh(m, name, true, true, NULL, err);
     if (r != NACRE_OK) {
         nacre_mesh_destroy(m);
@@ -461,6 +463,25 @@ nacre_result nacre_mesh_create_builtin(const char *name, nacre_mesh **out, nacre
     }
     *out = m;
     return NACRE_OK;
+}
+
+nacre_result nacre_mesh_create_builtin(const char *name, nacre_mesh **out, nacre_error *err)
+{
+    return nacre_mesh_builtin_xform(name, NULL, out, err);
+}
+
+double nacre_mesh_area(const nacre_mesh *m)
+{
+    double area = 0.0;
+    for (uint32_t f = 0; m && f < m->index_count / 3; f++) {
+        const float *a = m->vertices[m->indices[f * 3]].position, *b = m->vertices[m->indices[f * 3 + 1]].position,
+                    *c = m->vertices[m->indices[f * 3 + 2]].position;
+        double e1[3], e2[3], x[3];
+        for (int k = 0; k < 3; k++) e1[k] = (double)b[k] - a[k], e2[k] = (double)c[k] - a[k];
+        cross3(e1, e2, x);
+        area += 0.5 * sqrt(dot3(x, x));
+    }
+    return area;
 }
 
 /* ---- glTF files ---- */
@@ -486,28 +507,31 @@ nacre_result nacre_mesh_load(const char *path, nacre_mesh **out, nacre_error *er
     if (nacre_io_gltf_load(path, &io, msg, sizeof msg) != 0)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "%s", msg);
 
-    nacre_result r = NACRE_OK;
-    nacre_mesh *m = mesh_alloc(base_name(path), io.vertex_count, io.index_count);
-    if (!m) {
-        r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-        goto fail;
-    }
-    for (uint32_t i = 0; i < io.vertex_count; i++) {
-        nacre_vertex *v = &m->vertices[i];
-        memcpy(v->position, io.positions + (size_t)i * 3, sizeof v->position);
-        memcpy(v->uv, io.uvs + (size_t)i * 2, sizeof v->uv);
-        if (io.normals) memcpy(v->normal, io.normals + (size_t)i * 3, sizeof v->normal);
-        if (io.tangents) memcpy(v->tangent, io.tangents + (size_t)i * 4, sizeof v->tangent);
-    }
-    memcpy(m->indices, io.indices, (size_t)io.index_count * sizeof *m->indices);
-    r = finish_mesh(m, path, io.normals != NULL, io.tangents != NULL, io.uvs1, err);
-    if (r != NACRE_OK) goto fail;
-    nacre_io_mesh_free(&io);
-    *out = m;
-    return NACRE_OK;
-
-fail:
-    nacre_mesh_destroy(m);
+    nacre_result r = nacre_mesh_from_io(base_name(path), path, &io, NULL, out, err);
     nacre_io_mesh_free(&io);
     return r;
+}
+
+nacre_result nacre_mesh_from_io(const char *name, const char *label, const nacre_io_mesh *io, const double *xform,
+                                nacre_mesh **out, nacre_error *err)
+{
+    *out = NULL;
+    nacre_mesh *m = mesh_alloc(name, io->vertex_count, io->index_count);
+    if (!m) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", label);
+    for (uint32_t i = 0; i < io->vertex_count; i++) {
+        nacre_vertex *v = &m->vertices[i];
+        memcpy(v->position, io->positions + (size_t)i * 3, sizeof v->position);
+        memcpy(v->uv, io->uvs + (size_t)i * 2, sizeof v->uv);
+        if (io->normals) memcpy(v->normal, io->normals + (size_t)i * 3, sizeof v->normal);
+        if (io->tangents) memcpy(v->tangent, io->tangents + (size_t)i * 4, sizeof v->tangent);
+    }
+    memcpy(m->indices, io->indices, (size_t)io->index_count * sizeof *m->indices);
+    if (xform) nacre_mesh_apply_xform(m, xform);
+    nacre_result r = finish_mesh(m, label, io->normals != NULL, io->tangents != NULL, io->uvs1, err);
+    if (r != NACRE_OK) {
+        nacre_mesh_destroy(m);
+        return r;
+    }
+    *out = m;
+    return NACRE_OK;
 }

@@ -124,6 +124,16 @@ nacre_result nacre_material_copy(const nacre_material *m, const char *dir, const
 char *nacre_material_dir(const char *path);
 char *nacre_material_relative_path(const char *path, const char *dir);
 
+/* Texture paths that name a map of the glTF material a scene object replaces (docs/scenes.md),
+ * usable wherever a texture path is (base, opacity, normal). They are kept as written, never
+ * opened: a scene resolves them per object (nacre/scene.h, nacre_scene_object.textures). */
+#define NACRE_GLTF_BASE_COLOR "gltf:baseColorTexture"
+#define NACRE_GLTF_NORMAL "gltf:normalTexture"
+/* True when `path` is one of the names above. */
+bool nacre_material_path_is_gltf(const char *path);
+/* True when a layer of m takes a map from a glTF material (it then needs a glTF scene object). */
+bool nacre_material_uses_gltf(const nacre_material *m);
+
 /* Total depth of the stack (sum of layer depths), metres. */
 double nacre_material_total_depth(const nacre_material *m);
 const char *nacre_lighting_name(nacre_lighting l);

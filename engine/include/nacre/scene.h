@@ -9,7 +9,8 @@
  * light-map UV (nacre/mesh.h) and a validated material. A glTF material that no file binds (by
  * name in "materials", or through the NACRE_materials_layered extension on the glTF material) is
  * drawn as a one-layer nacre material made from its own PBR base colour and normal map, so nothing
- * in the asset is dropped.
+ * in the asset is dropped. Each object owns its material (a copy), with lightmap_size set from the
+ * object's world area and texel density (below).
  *
  * Textures: a material layer may name a map of the glTF material it replaces, e.g.
  * "base": "gltf:baseColorTexture" (docs/scenes.md lists the names). The loader resolves such
@@ -30,6 +31,17 @@
 extern "C" {
 #endif
 
+/* Limits of a scene file (errors past them name the limit). */
+#define NACRE_SCENE_MAX_OBJECTS 256             /* entries of "objects" */
+#define NACRE_SCENE_MAX_PARTS 1024              /* scene objects, after glTF files split by material */
+#define NACRE_SCENE_MAX_TRIANGLES (1u << 24)    /* over all objects */
+/* Light-map texels per metre when neither the scene nor the object says: the built-in sphere
+ * (0.1 m radius) gets a 512 x 512 light map. An object's size is the power of two nearest to
+ * sqrt(world area) x density, clamped to [NACRE_SCENE_LIGHTMAP_MIN, NACRE_SCENE_LIGHTMAP_MAX]. */
+#define NACRE_SCENE_TEXEL_DENSITY 1400.0f
+#define NACRE_SCENE_LIGHTMAP_MIN 64
+#define NACRE_SCENE_LIGHTMAP_MAX 2048
+
 /* An image a material path resolves to on one object. */
 typedef struct nacre_texture_source {
     char *name;          /* as the material writes it, e.g. "gltf:baseColorTexture" */
@@ -49,6 +61,7 @@ typedef struct nacre_scene_object {
     nacre_texture_source *textures;
     uint32_t texture_count;
     nacre_srcloc loc;     /* the object's entry in the scene file */
+    uint32_t entry;       /* index of that entry in "objects" (a glTF file gives several objects) */
 } nacre_scene_object;
 
 typedef struct nacre_scene {
@@ -60,6 +73,9 @@ typedef struct nacre_scene {
     bool has_lights, has_camera;
     nacre_frame_desc frame;
     float bounds_min[3], bounds_max[3]; /* of all objects */
+    /* What was approximated or left out on the way (a spot light drawn as a point light, lights
+     * past NACRE_MAX_LIGHTS, an orthographic camera), one per line; "" when nothing was. */
+    char notes[512];
 } nacre_scene;
 
 /* Parse a scene file and load every mesh, material and texture it names. On failure *out is

@@ -1,0 +1,37 @@
+/* mesh_xform.c - a mesh's vertices under a 4x4 transform (mesh_build.h), before the mesh is
+ * finished: the object placement of a scene. Scene transforms have a positive determinant (scale
+ * > 0), so the winding stays as it is. */
+#include <math.h>
+
+#include "mesh_build.h"
+
+static void normalize_or_keep(double v[3], float out[3])
+{
+    double len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(len > 0.0) || !isfinite(len)) return; /* finish_mesh replaces unusable vectors */
+    for (int k = 0; k < 3; k++) out[k] = (float)(v[k] / len);
+}
+
+void nacre_mesh_apply_xform(nacre_mesh *m, const double M[16])
+{
+    /* The cofactor matrix (det x inverse-transpose) turns normals; its columns are cross products
+     * of the columns of the upper 3x3. */
+    const double *c0 = M, *c1 = M + 4, *c2 = M + 8;
+    double cof[9] = {
+        c1[1] * c2[2] - c1[2] * c2[1], c1[2] * c2[0] - c1[0] * c2[2], c1[0] * c2[1] - c1[1] * c2[0],
+        c2[1] * c0[2] - c2[2] * c0[1], c2[2] * c0[0] - c2[0] * c0[2], c2[0] * c0[1] - c2[1] * c0[0],
+        c0[1] * c1[2] - c0[2] * c1[1], c0[2] * c1[0] - c0[0] * c1[2], c0[0] * c1[1] - c0[1] * c1[0],
+    };
+    for (uint32_t i = 0; i < m->vertex_count; i++) {
+        nacre_vertex *v = &m->vertices[i];
+        double p[3], n[3], t[3];
+        for (int r = 0; r < 3; r++) {
+            p[r] = M[r] * v->position[0] + M[4 + r] * v->position[1] + M[8 + r] * v->position[2] + M[12 + r];
+            n[r] = cof[r] * v->normal[0] + cof[3 + r] * v->normal[1] + cof[6 + r] * v->normal[2];
+            t[r] = M[r] * v->tangent[0] + M[4 + r] * v->tangent[1] + M[8 + r] * v->tangent[2];
+        }
+        for (int r = 0; r < 3; r++) v->position[r] = (float)p[r];
+        normalize_or_keep(n, v->normal);
+        normalize_or_keep(t, v->tangent);
+    }
+}

@@ -1,0 +1,147 @@
+/* scene_gltf.c - what a scene object takes from its glTF material (scene_internal.h): the
+ * one-layer material made from the PBR values when no nacre material is bound, and the images
+ * behind a material's "gltf:" texture names, with KHR_texture_transform applied to UV0 or
+ * refused. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scene_internal.h"
+
+nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char *name)
+{
+    nacre_material *m = nacre_material_create_default(1);
+    if (!m) return NULL;
+    free(m->name);
+    m->name = strdup(name);
+    /* One layer has nothing below it to light: normal taps need no light maps. */
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    nacre_layer *L = &m->layers[0];
+    bool ok = m->name != NULL;
+    if (gm) {
+        /* A base map replaces the constant in nacre, so the factor only counts without a texture. */
+        for (int c = 0; c < 3; c++) L->base_color[c] = gm->base_color[c];
+        if (gm->base_color_texture.present) {
+            L->base_source = NACRE_SOURCE_MAP;
+            ok = ok && (L->base_path = strdup(NACRE_GLTF_BASE_COLOR));
+        }
+        if (gm->normal_texture.present) {
+            ok = ok && (L->normal_path = strdup(NACRE_GLTF_NORMAL));
+            L->normal_strength = fminf(fmaxf(gm->normal_scale, 0.0f), 10.0f);
+        }
+    }
+    if (!ok) {
+        nacre_material_destroy(m);
+        return NULL;
+    }
+    return m;
+}
+
+/* The glTF texture a gltf: name stands for in gm, or NULL when gm has none. */
+static const nacre_io_gltf_texture *texture_of(const nacre_io_gltf_material *gm, const char *name)
+{
+    if (!gm) return NULL;
+    const nacre_io_gltf_texture *t =
+        !strcmp(name, NACRE_GLTF_BASE_COLOR) ? &gm->base_color_texture : &gm->normal_texture;
+    return t->present ? t : NULL;
+}
+
+static bool same_transform(const nacre_io_gltf_texture *a, const nacre_io_gltf_texture *b)
+{
+    if (!a->has_transform || !b->has_transform) return a->has_transform == b->has_transform;
+    return a->offset[0] == b->offset[0] && a->offset[1] == b->offset[1] && a->rotation == b->rotation &&
+           a->scale[0] == b->scale[0] && a->scale[1] == b->scale[1];
+}
+
+/* KHR_texture_transform on every UV0: uv' = T * R * S * uv, as the extension defines it. */
+static void apply_transform(const nacre_io_gltf_texture *t, nacre_io_mesh *mesh)
+{
+    const double c = cos(t->rotation), s = sin(t->rotation);
+    for (uint32_t i = 0; i < mesh->vertex_count; i++) {
+        float *uv = mesh->uvs + (size_t)i * 2;
+        double u = t->scale[0] * (double)uv[0], v = t->scale[1] * (double)uv[1];
+        uv[0] = (float)(c * u + s * v + t->offset[0]);
+        uv[1] = (float)(-s * u + c * v + t->offset[1]);
+    }
+}
+
+static nacre_result add_source(json_doc *d, nacre_scene_object *o, const char *name, const nacre_io_gltf_texture *t)
+{
+    nacre_texture_source *n = realloc(o->textures, (o->texture_count + 1) * sizeof *n);
+    if (!n) return json_oom(d);
+    o->textures = n;
+    nacre_texture_source *src = &n[o->texture_count++];
+    *src = (nacre_texture_source){.name = strdup(name)};
+    if (t->path) src->path = strdup(t->path);
+    else if ((src->data = malloc(t->size))) memcpy(src->data, t->data, src->size = t->size);
+    if (!src->name || (t->path ? !src->path : !src->data)) return json_oom(d);
+    return NACRE_OK;
+}
+
+/* The image's channel count; an unreadable image is an error at the entry. */
+static nacre_result image_channels(json_doc *d, size_t off, const char *what, const char *name,
+                                   const nacre_io_gltf_texture *t, int *channels)
+{
+    char why[600] = "", label[128];
+    int w, h;
+    snprintf(label, sizeof label, "image %d", t->image);
+    int rc = t->path ? nacre_io_image_info(t->path, &w, &h, channels, why, sizeof why)
+                     : nacre_io_image_info_mem(t->data, t->size, label, &w, &h, channels, why, sizeof why);
+    if (rc != 0) return json_error(d, off, "%s: \"%s\": %s", what, name, why);
+    return NACRE_OK;
+}
+
+nacre_result scene_gltf_textures(json_doc *d, size_t off, const char *what, const nacre_io_gltf_material *gm,
+                                 nacre_scene_object *o, nacre_io_mesh *mesh)
+{
+    const nacre_material *m = o->material;
+    const char *file = m->path ? m->path : m->name;
+    const nacre_io_gltf_texture *used[2] = {NULL, NULL};
+    const char *used_name[2] = {NULL, NULL};
+    int nused = 0;
+    for (int i = 0; i < m->layer_count; i++) {
+        const nacre_layer *L = &m->layers[i];
+        const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,
+                                L->opacity_source == NACRE_SOURCE_MAP ? L->opacity_path : NULL, L->normal_path};
+        for (int k = 0; k < 3; k++) {
+            if (!nacre_material_path_is_gltf(paths[k])) continue;
+            const nacre_io_gltf_texture *t = texture_of(gm, paths[k]);
+            if (!t)
+                return json_error(d, off, "material \"%s\" layer %d takes \"%s\", but %s has no %s", file, i, paths[k],
+                                  what, paths[k] + 5);
+            bool seen = false;
+            for (int j = 0; j < nused; j++) seen = seen || used[j] == t;
+            if (!seen) used_name[nused] = paths[k], used[nused++] = t;
+            if (k == 0 && L->opacity_source == NACRE_SOURCE_BASE_ALPHA) {
+                int ch = 0;
+                nacre_result r = image_channels(d, off, what, paths[k], t, &ch);
+                if (r) return r;
+                if (ch != 2 && ch < 4)
+                    return json_error(d, off, "material \"%s\" layer %d: \"opacity\": \"base.a\", but the %s of %s has "
+                                              "no alpha channel (%d channels)",
+                                      file, i, paths[k] + 5, what, ch);
+            }
+        }
+    }
+    for (int j = 0; j < nused; j++) {
+        int ch;
+        nacre_result r = image_channels(d, off, what, used_name[j], used[j], &ch);
+        if (r) return r;
+        if (used[j]->texcoord != 0)
+            return json_error(d, off, "%s: %s reads TEXCOORD_%d; nacre's layers read UV0 (TEXCOORD_0) only", what,
+                              used_name[j] + 5, used[j]->texcoord);
+        if (j > 0 && !same_transform(used[0], used[j]))
+            return json_error(d, off, "%s: %s and %s have different KHR_texture_transform; nacre's layers share one "
+                                      "UV set, so the transform must be the same on every texture used",
+                              what, used_name[0] + 5, used_name[j] + 5);
+    }
+    if (nused && used[0]->has_transform) apply_transform(used[0], mesh);
+    for (int j = 0; j < nused; j++) {
+        nacre_result r = add_source(d, o, used_name[j], used[j]);
+        if (r) return r;
+    }
+    return NACRE_OK;
+}
