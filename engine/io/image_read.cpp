@@ -60,7 +60,11 @@ std::unique_ptr<OIIO::ImageInput> open_memory(Source &src, bool whole, const OII
     }
     if (!png_precheck_stream(f.get(), path, whole, err, errlen)) return nullptr;
     src.proxy.reset(new OIIO::Filesystem::IOMemReader(src.data, src.size));
-    auto in = OIIO::ImageInput::open(name, &config, src.proxy.get());
+    // The proxy goes in the config too: a reader opened with a config takes its proxy from there.
+    OIIO::ImageSpec with_proxy = config;
+    void *proxy = src.proxy.get();
+    with_proxy.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    auto in = OIIO::ImageInput::open(name, &with_proxy, src.proxy.get());
     if (!in) set_err(err, errlen, "%s: cannot read image: %s", path, one_line(OIIO::geterror()).c_str());
     return in;
 }

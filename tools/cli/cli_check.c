@@ -1,15 +1,18 @@
 /* nacre check MATERIAL [--mesh MESH]: parse, validate, summarize; with a mesh, also what its UV
- * sets hold and which one the light maps use. */
+ * sets hold and which one the light maps use. nacre check SCENE: the scene file, every mesh and
+ * material it names, and the scene's summary. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "nacre/scene.h"
 
 static void usage(FILE *f)
 {
     fprintf(f, "usage: nacre check MATERIAL [--mesh MESH]\n"
                "       nacre check --mesh MESH\n"
+               "       nacre check SCENE\n"
                "\n"
                "Validates a material file (syntax, keys, types, ranges, textures) and prints a\n"
                "summary: layers, depths, textures, lighting mode. Errors are printed as\n"
@@ -19,7 +22,11 @@ static void usage(FILE *f)
                "                also report its UV sets (islands, texels shared) and which one the\n"
                "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
                "                have unique light maps fails the check with a material in\n"
-               "                light-map mode\n");
+               "                light-map mode\n"
+               "\n"
+               "A scene file (docs/scenes.md; its top-level object has \"nacre_scene\") is checked\n"
+               "with every mesh, glTF file and material it names; the summary lists its objects,\n"
+               "their materials, light maps and glTF textures, the lights and the camera.\n");
 }
 
 /* The mesh report; a mesh without unique light maps fails beside a light-map material. */
@@ -52,6 +59,36 @@ static int check_mesh(const char *name, const nacre_material *m)
     return rc;
 }
 
+/* Every light-map object must have unique light-map UVs, as check_mesh asks of one mesh. */
+static int check_scene(const char *path)
+{
+    nacre_error err = {0};
+    nacre_scene *s = NULL;
+    if (nacre_scene_load(path, &s, &err) != NACRE_OK) {
+        cli_material_error(&err);
+        return CLI_FAIL;
+    }
+    int n = nacre_scene_summary(s, NULL, 0);
+    char *buf = malloc((size_t)n + 1);
+    if (buf) {
+        nacre_scene_summary(s, buf, (size_t)n + 1);
+        fputs(buf, stdout);
+        free(buf);
+    }
+    int rc = CLI_OK;
+    for (uint32_t i = 0; i < s->object_count && rc == CLI_OK; i++) {
+        const nacre_scene_object *o = &s->objects[i];
+        if (o->material->lighting == NACRE_LIGHTING_LIGHTMAP && o->mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
+            cli_error("check: object %u (%s) cannot have unique light maps, which its material (lighting "
+                      "\"lightmap\") needs: %s", i, o->name, o->mesh->lightmap_problem);
+            rc = CLI_FAIL;
+        }
+    }
+    if (rc == CLI_OK) printf("%s: ok\n", path);
+    nacre_scene_destroy(s);
+    return rc;
+}
+
 int cli_check(int argc, char **argv)
 {
     const char *path = NULL, *mesh_name = NULL;
@@ -73,6 +110,10 @@ int cli_check(int argc, char **argv)
         usage(stderr);
         return CLI_USAGE;
     }
+    if (path && nacre_scene_file_is_scene(path)) {
+        if (mesh_name) return cli_fail(CLI_USAGE, "check: --mesh is for a material; %s is a scene", path);
+        return check_scene(path);
+    }
     nacre_error err = {0};
     nacre_material *m = NULL;
     if (path && nacre_material_load(path, &m, &err) != NACRE_OK) {
@@ -89,6 +130,9 @@ int cli_check(int argc, char **argv)
             free(buf);
         }
     }
+    if (m && nacre_material_uses_gltf(m))
+        printf("note: %s takes maps from a glTF material (\"gltf:...\"): it works on a glTF object of a scene\n",
+               path);
     int rc = mesh_name ? check_mesh(mesh_name, m) : CLI_OK;
     if (path && rc == CLI_OK) printf("%s: ok\n", path);
     nacre_material_destroy(m);

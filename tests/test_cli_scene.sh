@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# `nacre check SCENE`: the summary of a good scene, errors with file:line:col and exit 1 for bad
+# ones, and a gltf: material checked on its own. Ends with the "N passed, N failed" line.
+set -u
+NACRE=$1
+. "$(dirname "$0")/support/check.sh"
+expect() {
+  local want=$1 what=$2; shift 3
+  "$@" >"$T/out" 2>"$T/err"; local got=$?
+  if [ "$got" -eq "$want" ]; then ok; else bad "$what: exit $got, wanted $want"; sed 's/^/  | /' "$T/err" >&2; fi
+}
+has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
+
+D=tests/data/scenes
+expect 0 "check scene" -- "$NACRE" check $D/three.json
+has "$T/out" "6 objects" "scene summary"
+has "$T/out" "parts.gltf/Skin" "scene objects"
+has "$T/out" "gltf:baseColorTexture = embedded" "scene textures"
+has "$T/out" "three.json: ok" "scene ok"
+expect 0 "check glb scene" -- "$NACRE" check $D/parts_glb.json
+has "$T/out" "spot light 1 drawn as a point light" "glb notes"
+has "$T/out" "camera: placed" "glb camera"
+expect 0 "check help" -- "$NACRE" check --help;  has "$T/out" "nacre check SCENE" "check help"
+
+printf '{ "nacre_scene": 1,\n  "objects": [ { "mesh": "heart", "material": "nope.json" } ] }\n' > "$T/bad.json"
+expect 1 "check bad scene" -- "$NACRE" check "$T/bad.json"; has "$T/err" "bad.json:2:47: material \"nope.json\"" "bad scene"
+cp $D/parts.gltf "$T/"
+printf '{ "nacre_scene": 1, "objects": [ { "mesh": "parts.gltf", "materials": { "Teeth": "x.json" } } ] }\n' > "$T/teeth.json"
+expect 1 "check unbound" -- "$NACRE" check "$T/teeth.json"; has "$T/err" "teeth.json:1:73: glTF material \"Teeth\" is not in parts.gltf" "unbound"
+expect 2 "check scene with --mesh" -- "$NACRE" check $D/three.json --mesh sphere
+
+# A material with gltf: names checks on its own, with a note that it needs a glTF object.
+expect 0 "check gltf material" -- "$NACRE" check $D/gltf_skin.json
+has "$T/out" "it works on a glTF object of a scene" "gltf material note"
+finish cli_scene
