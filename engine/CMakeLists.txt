@@ -30,7 +30,7 @@ add_library(nacre_core STATIC
   core/material_schema.c core/material_read.c        # the key table, the parser it drives
   core/material_validate.c core/material_write.c     # one validation, the writer
   core/material.c                                    # the material API, the summary
-  core/text_file.c                                   # JSON files read whole, relative paths
+  core/text_file.c core/summary_buf.c                # JSON files read whole, relative paths; summaries
   core/mesh.c core/mesh_xform.c core/mesh_uv.c core/uv_atlas.c  # meshes, placed, their light-map UVs
   core/scene_read.c core/scene_build.c core/scene_gltf.c  # scene files: the walk, the loading, glTF materials
   core/scene.c core/scene_pick.c core/scene_summary.c     # the scene API, picking, the summary

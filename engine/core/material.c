@@ -20,6 +20,7 @@
 #include "error.h"
 #include "json.h"
 #include "material_schema.h"
+#include "summary_buf.h"
 #include "text_file.h"
 
 /* The table's defaults; the units are the one heap default. */
@@ -191,22 +192,6 @@ bool nacre_lighting_from_name(const char *s, nacre_lighting *out)
 
 /* ---------------------------------------------------------------- summary */
 
-typedef struct sbuf {
-    char *buf;
-    size_t cap, pos; /* pos counts what would have been written, like snprintf */
-} sbuf;
-
-static void sb_printf(sbuf *b, const char *fmt, ...) NACRE_PRINTF(2, 3);
-static void sb_printf(sbuf *b, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    bool room = b->buf && b->pos < b->cap;
-    int n = vsnprintf(room ? b->buf + b->pos : NULL, room ? b->cap - b->pos : 0, fmt, ap);
-    va_end(ap);
-    if (n > 0) b->pos += (size_t)n;
-}
-
 /* Values are shown as the file gives them (colours sRGB-encoded, lengths in its unit), through
  * the key table's conversion. */
 static double file_value(schema_group g, const char *key, double stored, double unit)
@@ -214,35 +199,35 @@ static double file_value(schema_group g, const char *key, double stored, double 
     return schema_to_file(schema_find(g, key), stored, unit);
 }
 
-static void sb_colour(sbuf *b, const char *key, const float c[3])
+static void sb_colour(nacre_sbuf *b, const char *key, const float c[3])
 {
-    sb_printf(b, "[%.3g %.3g %.3g]", file_value(SCHEMA_LAYER, key, c[0], 1), file_value(SCHEMA_LAYER, key, c[1], 1),
+    nacre_sb_printf(b, "[%.3g %.3g %.3g]", file_value(SCHEMA_LAYER, key, c[0], 1), file_value(SCHEMA_LAYER, key, c[1], 1),
               file_value(SCHEMA_LAYER, key, c[2], 1));
 }
 
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
 {
-    sbuf b = {buf, len, 0};
+    nacre_sbuf b = {buf, len, 0};
     if (buf && len) buf[0] = '\0';
     if (!m) return 0;
     const char *u = m->units ? m->units : "m";
     double unit = m->unit_m > 0 ? m->unit_m : 1.0;
 
-    sb_printf(&b, "material \"%s\" (format %d), %d layer%s, lighting %s, taps %d, light map %dx%d, "
+    nacre_sb_printf(&b, "material \"%s\" (format %d), %d layer%s, lighting %s, taps %d, light map %dx%d, "
                   "units %s\n",
               m->name ? m->name : "", m->version, m->layer_count, m->layer_count == 1 ? "" : "s",
               nacre_lighting_name(m->lighting), m->taps, m->lightmap_size, m->lightmap_size, u);
     if (m->specular_strength > 0)
-        sb_printf(&b, "  specular %g (power %g)", m->specular_strength, m->specular_power);
+        nacre_sb_printf(&b, "  specular %g (power %g)", m->specular_strength, m->specular_power);
     else
-        sb_printf(&b, "  specular off");
-    sb_printf(&b, ", ambient %g %g %g, shadowing %s, view falloff ", m->ambient[0], m->ambient[1],
+        nacre_sb_printf(&b, "  specular off");
+    nacre_sb_printf(&b, ", ambient %g %g %g, shadowing %s, view falloff ", m->ambient[0], m->ambient[1],
               m->ambient[2], m->interlayer_shadowing ? "on" : "off");
     if (m->view_falloff_m > 0)
-        sb_printf(&b, "%g %s", file_value(SCHEMA_TOP, "view_falloff", m->view_falloff_m, unit), u);
+        nacre_sb_printf(&b, "%g %s", file_value(SCHEMA_TOP, "view_falloff", m->view_falloff_m, unit), u);
     else
-        sb_printf(&b, "total depth");
-    sb_printf(&b, ", blur per depth %g\n", m->blur_per_depth);
+        nacre_sb_printf(&b, "total depth");
+    nacre_sb_printf(&b, ", blur per depth %g\n", m->blur_per_depth);
 
     int name_w = 0, index_w = m->layer_count > 10 ? 2 : 1;
     for (int i = 0; i < m->layer_count; i++) {
@@ -260,25 +245,25 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         else
             snprintf(qname, sizeof qname, "-");
         total += L->depth_m;
-        sb_printf(&b, "    %*d %-*s  depth %g %s (total %g %s)  base ", index_w, i, name_w, qname,
+        nacre_sb_printf(&b, "    %*d %-*s  depth %g %s (total %g %s)  base ", index_w, i, name_w, qname,
                   file_value(SCHEMA_LAYER, "depth", L->depth_m, unit), u,
                   file_value(SCHEMA_LAYER, "depth", total, unit), u);
         if (L->base_source == NACRE_SOURCE_MAP)
-            sb_printf(&b, "%s", L->base_path);
+            nacre_sb_printf(&b, "%s", L->base_path);
         else
             sb_colour(&b, "base", L->base_color);
         if (L->opacity_source == NACRE_SOURCE_MAP)
-            sb_printf(&b, "  opacity %s x%g", L->opacity_path, L->opacity);
+            nacre_sb_printf(&b, "  opacity %s x%g", L->opacity_path, L->opacity);
         else if (L->opacity_source == NACRE_SOURCE_BASE_ALPHA)
-            sb_printf(&b, "  opacity base.a x%g", L->opacity);
+            nacre_sb_printf(&b, "  opacity base.a x%g", L->opacity);
         else
-            sb_printf(&b, "  opacity %g", L->opacity);
-        if (L->normal_path) sb_printf(&b, "  normal %s x%g", L->normal_path, L->normal_strength);
+            nacre_sb_printf(&b, "  opacity %g", L->opacity);
+        if (L->normal_path) nacre_sb_printf(&b, "  normal %s x%g", L->normal_path, L->normal_strength);
         if (L->tint[0] != 1 || L->tint[1] != 1 || L->tint[2] != 1) {
-            sb_printf(&b, "  tint ");
+            nacre_sb_printf(&b, "  tint ");
             sb_colour(&b, "tint", L->tint);
         }
-        sb_printf(&b, "  blur %g\n", L->blur);
+        nacre_sb_printf(&b, "  blur %g\n", L->blur);
 
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,
                                 L->opacity_source == NACRE_SOURCE_MAP ? L->opacity_path : NULL,
@@ -290,7 +275,7 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
             if (!seen) tex[ntex++] = paths[k];
         }
     }
-    sb_printf(&b, "  textures: %d\n", ntex);
-    return b.pos > INT_MAX ? INT_MAX : (int)b.pos;
+    nacre_sb_printf(&b, "  textures: %d\n", ntex);
+    return nacre_sb_length(&b);
 }
 

@@ -9,8 +9,6 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <new>
-#include <stdexcept>
 
 namespace {
 
@@ -38,7 +36,7 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
         set_err(err, errlen, "no glTF path given");
         return -1;
     }
-    try {
+    return nacre_gltf::guarded(path, err, errlen, [&]() {
         nacre_gltf::Builder b;
         tinygltf::Model model;
         nacre_gltf::load_model(path, model, nullptr, nullptr);
@@ -48,16 +46,7 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
         if (b.idx.empty()) fail("no triangles: nacre needs at least one triangle primitive");
         nacre_gltf::to_io_mesh(b, out);
         return 0;
-    } catch (const nacre_gltf::Fail &e) {
-        set_err(err, errlen, "%s: %s", path, e.what());
-    } catch (const std::bad_alloc &) {
-        set_err(err, errlen, "%s: out of memory", path);
-    } catch (const std::exception &e) {
-        set_err(err, errlen, "%s: %s", path, e.what());
-    } catch (...) {
-        set_err(err, errlen, "%s: unexpected error in the glTF reader", path);
-    }
-    return -1;
+    });
 }
 
 void nacre_io_mesh_free(nacre_io_mesh *m)

@@ -4,13 +4,17 @@
 #ifndef NACRE_GLTF_MODEL_H
 #define NACRE_GLTF_MODEL_H
 
+#include "gltf_accessor.h"
 #include "io.h"
+#include "io_err.h"
 
 #include <tiny_gltf.h>
 
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +51,24 @@ void load_model(const char *path, tinygltf::Model &model, tinygltf::LoadImageDat
 // shared child) fails.
 using NodeVisit = std::function<void(int node, int mesh, const Mat4 &world)>;
 void walk(const tinygltf::Model &m, const NodeVisit &visit);
+
+// Runs f (a loader's body: 0 on success), turning whatever it throws into "path: why" in err and
+// -1, so no C++ exception reaches C.
+template <typename F> int guarded(const char *path, char *err, size_t errlen, F &&f)
+{
+    try {
+        return f();
+    } catch (const Fail &e) {
+        set_err(err, errlen, "%s: %s", path, e.what());
+    } catch (const std::bad_alloc &) {
+        set_err(err, errlen, "%s: out of memory", path);
+    } catch (const std::exception &e) {
+        set_err(err, errlen, "%s: %s", path, e.what());
+    } catch (...) {
+        set_err(err, errlen, "%s: unexpected error in the glTF reader", path);
+    }
+    return -1;
+}
 
 } // namespace nacre_gltf
 

@@ -286,20 +286,12 @@ int nacre_io_gltf_scene_load(const char *path, nacre_io_gltf_scene *out, char *e
         set_err(err, errlen, "no glTF path given");
         return -1;
     }
-    try {
+    int rc = nacre_gltf::guarded(path, err, errlen, [&]() {
         load(path, out);
         return 0;
-    } catch (const nacre_gltf::Fail &e) {
-        set_err(err, errlen, "%s: %s", path, e.what());
-    } catch (const std::bad_alloc &) {
-        set_err(err, errlen, "%s: out of memory", path);
-    } catch (const std::exception &e) {
-        set_err(err, errlen, "%s: %s", path, e.what());
-    } catch (...) {
-        set_err(err, errlen, "%s: unexpected error in the glTF reader", path);
-    }
-    nacre_io_gltf_scene_free(out);
-    return -1;
+    });
+    if (rc != 0) nacre_io_gltf_scene_free(out);
+    return rc;
 }
 
 void nacre_io_gltf_scene_free(nacre_io_gltf_scene *s)
