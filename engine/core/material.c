@@ -20,6 +20,8 @@
 #include "error.h"
 #include "json.h"
 #include "material_schema.h"
+#include "summary_buf.h"
+#include "text_file.h"
 
 /* The table's defaults; the units are the one heap default. */
 static nacre_material *material_new(void)
@@ -94,69 +96,14 @@ nacre_result nacre_material_load(const char *path, nacre_material **out, nacre_e
     *out = NULL;
     if (!path) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_material_load: path is NULL");
 
-    char why[256];
-    /* O_NONBLOCK: a FIFO opens at once (and is refused below) instead of waiting for a writer. */
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0) {
-        int e = errno;
-        if (fd >= 0) close(fd);
-        if (strerror_r(e, why, sizeof why)) snprintf(why, sizeof why, "error %d", e);
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot read: %s", path, why);
-    }
-    if (!S_ISREG(st.st_mode)) {
-        close(fd);
-        if (!S_ISDIR(st.st_mode)) snprintf(why, sizeof why, "not a regular file");
-        else if (strerror_r(EISDIR, why, sizeof why)) snprintf(why, sizeof why, "is a directory");
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot read: %s", path, why);
-    }
-    if ((uintmax_t)st.st_size > JSON_MAX_BYTES) {
-        close(fd);
-        return NACRE_ERR(err, NACRE_ERROR_PARSE,
-                         "%s:1:1: file too large: %jd bytes (the limit is 16 MiB)", path,
-                         (intmax_t)st.st_size);
-    }
+    char *buf = NULL;
+    size_t len = 0;
+    nacre_result rr = nacre_read_text(path, &buf, &len, err);
+    if (rr) return rr;
 
-    /* Read to the end rather than trusting st_size; one byte past the limit tells "too big". */
-    size_t cap = (size_t)st.st_size + 1, len = 0;
-    char *buf = malloc(cap);
-    int read_errno = 0;
-    while (buf) {
-        if (len == cap) {
-            size_t ncap = cap * 2 > JSON_MAX_BYTES + 1 ? JSON_MAX_BYTES + 1 : cap * 2;
-            if (ncap == cap) break;
-            char *nb = realloc(buf, ncap);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        ssize_t got = read(fd, buf + len, cap - len);
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0) read_errno = errno;
-        if (got <= 0) break;
-        len += (size_t)got;
-    }
-    close(fd);
-    if (!buf) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-    if (read_errno) {
-        free(buf);
-        if (strerror_r(read_errno, why, sizeof why)) snprintf(why, sizeof why, "error %d", read_errno);
-        return NACRE_ERR(err, NACRE_ERROR_IO, "%s: cannot read: %s", path, why);
-    }
-    if (len > JSON_MAX_BYTES) {
-        free(buf);
-        return NACRE_ERR(err, NACRE_ERROR_PARSE,
-                         "%s:1:1: file too large: more than %zu bytes (the limit is 16 MiB)", path,
-                         JSON_MAX_BYTES);
-    }
-
-    const char *slash = strrchr(path, '/');
-    char *dir = NULL;
-    if (slash && !(dir = strndup(path, slash == path ? 1 : (size_t)(slash - path)))) {
+    bool oom;
+    char *dir = nacre_dir_part(path, &oom);
+    if (oom) {
         free(buf);
         return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
     }
@@ -200,6 +147,23 @@ void nacre_material_destroy(nacre_material *m)
     free(m);
 }
 
+bool nacre_material_path_is_gltf(const char *path)
+{
+    return path && (!strcmp(path, NACRE_GLTF_BASE_COLOR) || !strcmp(path, NACRE_GLTF_NORMAL));
+}
+
+bool nacre_material_uses_gltf(const nacre_material *m)
+{
+    for (int i = 0; m && i < m->layer_count; i++) {
+        const nacre_layer *L = &m->layers[i];
+        if ((L->base_source == NACRE_SOURCE_MAP && nacre_material_path_is_gltf(L->base_path)) ||
+            (L->opacity_source == NACRE_SOURCE_MAP && nacre_material_path_is_gltf(L->opacity_path)) ||
+            nacre_material_path_is_gltf(L->normal_path))
+            return true;
+    }
+    return false;
+}
+
 double nacre_material_total_depth(const nacre_material *m)
 {
     double sum = 0;
@@ -228,22 +192,6 @@ bool nacre_lighting_from_name(const char *s, nacre_lighting *out)
 
 /* ---------------------------------------------------------------- summary */
 
-typedef struct sbuf {
-    char *buf;
-    size_t cap, pos; /* pos counts what would have been written, like snprintf */
-} sbuf;
-
-static void sb_printf(sbuf *b, const char *fmt, ...) NACRE_PRINTF(2, 3);
-static void sb_printf(sbuf *b, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    bool room = b->buf && b->pos < b->cap;
-    int n = vsnprintf(room ? b->buf + b->pos : NULL, room ? b->cap - b->pos : 0, fmt, ap);
-    va_end(ap);
-    if (n > 0) b->pos += (size_t)n;
-}
-
 /* Values are shown as the file gives them (colours sRGB-encoded, lengths in its unit), through
  * the key table's conversion. */
 static double file_value(schema_group g, const char *key, double stored, double unit)
@@ -251,35 +199,35 @@ static double file_value(schema_group g, const char *key, double stored, double 
     return schema_to_file(schema_find(g, key), stored, unit);
 }
 
-static void sb_colour(sbuf *b, const char *key, const float c[3])
+static void sb_colour(nacre_sbuf *b, const char *key, const float c[3])
 {
-    sb_printf(b, "[%.3g %.3g %.3g]", file_value(SCHEMA_LAYER, key, c[0], 1), file_value(SCHEMA_LAYER, key, c[1], 1),
+    nacre_sb_printf(b, "[%.3g %.3g %.3g]", file_value(SCHEMA_LAYER, key, c[0], 1), file_value(SCHEMA_LAYER, key, c[1], 1),
               file_value(SCHEMA_LAYER, key, c[2], 1));
 }
 
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
 {
-    sbuf b = {buf, len, 0};
+    nacre_sbuf b = {buf, len, 0};
     if (buf && len) buf[0] = '\0';
     if (!m) return 0;
     const char *u = m->units ? m->units : "m";
     double unit = m->unit_m > 0 ? m->unit_m : 1.0;
 
-    sb_printf(&b, "material \"%s\" (format %d), %d layer%s, lighting %s, taps %d, light map %dx%d, "
+    nacre_sb_printf(&b, "material \"%s\" (format %d), %d layer%s, lighting %s, taps %d, light map %dx%d, "
                   "units %s\n",
               m->name ? m->name : "", m->version, m->layer_count, m->layer_count == 1 ? "" : "s",
               nacre_lighting_name(m->lighting), m->taps, m->lightmap_size, m->lightmap_size, u);
     if (m->specular_strength > 0)
-        sb_printf(&b, "  specular %g (power %g)", m->specular_strength, m->specular_power);
+        nacre_sb_printf(&b, "  specular %g (power %g)", m->specular_strength, m->specular_power);
     else
-        sb_printf(&b, "  specular off");
-    sb_printf(&b, ", ambient %g %g %g, shadowing %s, view falloff ", m->ambient[0], m->ambient[1],
+        nacre_sb_printf(&b, "  specular off");
+    nacre_sb_printf(&b, ", ambient %g %g %g, shadowing %s, view falloff ", m->ambient[0], m->ambient[1],
               m->ambient[2], m->interlayer_shadowing ? "on" : "off");
     if (m->view_falloff_m > 0)
-        sb_printf(&b, "%g %s", file_value(SCHEMA_TOP, "view_falloff", m->view_falloff_m, unit), u);
+        nacre_sb_printf(&b, "%g %s", file_value(SCHEMA_TOP, "view_falloff", m->view_falloff_m, unit), u);
     else
-        sb_printf(&b, "total depth");
-    sb_printf(&b, ", blur per depth %g\n", m->blur_per_depth);
+        nacre_sb_printf(&b, "total depth");
+    nacre_sb_printf(&b, ", blur per depth %g\n", m->blur_per_depth);
 
     int name_w = 0, index_w = m->layer_count > 10 ? 2 : 1;
     for (int i = 0; i < m->layer_count; i++) {
@@ -297,25 +245,25 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         else
             snprintf(qname, sizeof qname, "-");
         total += L->depth_m;
-        sb_printf(&b, "    %*d %-*s  depth %g %s (total %g %s)  base ", index_w, i, name_w, qname,
+        nacre_sb_printf(&b, "    %*d %-*s  depth %g %s (total %g %s)  base ", index_w, i, name_w, qname,
                   file_value(SCHEMA_LAYER, "depth", L->depth_m, unit), u,
                   file_value(SCHEMA_LAYER, "depth", total, unit), u);
         if (L->base_source == NACRE_SOURCE_MAP)
-            sb_printf(&b, "%s", L->base_path);
+            nacre_sb_printf(&b, "%s", L->base_path);
         else
             sb_colour(&b, "base", L->base_color);
         if (L->opacity_source == NACRE_SOURCE_MAP)
-            sb_printf(&b, "  opacity %s x%g", L->opacity_path, L->opacity);
+            nacre_sb_printf(&b, "  opacity %s x%g", L->opacity_path, L->opacity);
         else if (L->opacity_source == NACRE_SOURCE_BASE_ALPHA)
-            sb_printf(&b, "  opacity base.a x%g", L->opacity);
+            nacre_sb_printf(&b, "  opacity base.a x%g", L->opacity);
         else
-            sb_printf(&b, "  opacity %g", L->opacity);
-        if (L->normal_path) sb_printf(&b, "  normal %s x%g", L->normal_path, L->normal_strength);
+            nacre_sb_printf(&b, "  opacity %g", L->opacity);
+        if (L->normal_path) nacre_sb_printf(&b, "  normal %s x%g", L->normal_path, L->normal_strength);
         if (L->tint[0] != 1 || L->tint[1] != 1 || L->tint[2] != 1) {
-            sb_printf(&b, "  tint ");
+            nacre_sb_printf(&b, "  tint ");
             sb_colour(&b, "tint", L->tint);
         }
-        sb_printf(&b, "  blur %g\n", L->blur);
+        nacre_sb_printf(&b, "  blur %g\n", L->blur);
 
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,
                                 L->opacity_source == NACRE_SOURCE_MAP ? L->opacity_path : NULL,
@@ -327,7 +275,7 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
             if (!seen) tex[ntex++] = paths[k];
         }
     }
-    sb_printf(&b, "  textures: %d\n", ntex);
-    return b.pos > INT_MAX ? INT_MAX : (int)b.pos;
+    nacre_sb_printf(&b, "  textures: %d\n", ntex);
+    return nacre_sb_length(&b);
 }
 

@@ -24,20 +24,17 @@ static const nacre_texture_source *find_source(const nacre_texture_source *s, ui
     return NULL;
 }
 
-/* A gltf: name is a map of the glTF material the object replaces: only a scene can resolve it. */
-static bool is_gltf_name(const char *path) { return strncmp(path, "gltf:", 5) == 0; }
-
 static int image_info(const kind_list *k, int i, int *w, int *h, int *c, char *msg, size_t len)
 {
     const nacre_texture_source *s = k->src[i];
-    if (s && s->data) return nacre_io_image_info_mem(s->data, s->size, w, h, c, msg, len);
+    if (s && s->data) return nacre_io_image_info_mem(s->data, s->size, k->paths[i], w, h, c, msg, len);
     return nacre_io_image_info(s && s->path ? s->path : k->paths[i], w, h, c, msg, len);
 }
 
 static int image_load(const kind_list *k, int i, int w, int h, uint8_t **px, int *ow, int *oh, char *msg, size_t len)
 {
     const nacre_texture_source *s = k->src[i];
-    if (s && s->data) return nacre_io_image_load_rgba8_mem(s->data, s->size, w, h, px, ow, oh, msg, len);
+    if (s && s->data) return nacre_io_image_load_rgba8_mem(s->data, s->size, k->paths[i], w, h, px, ow, oh, msg, len);
     return nacre_io_image_load_rgba8(s && s->path ? s->path : k->paths[i], w, h, px, ow, oh, msg, len);
 }
 
@@ -76,7 +73,8 @@ static nacre_result load_kind(nacre_renderer *r, nacre_object *o, const kind_lis
     for (int i = 0; i < k->count; ++i) {
         int iw, ih, ic;
         char msg[512];
-        if (is_gltf_name(k->paths[i]) && !k->src[i])
+        /* a map of the glTF material the object replaces: only a scene resolves it */
+        if (nacre_material_path_is_gltf(k->paths[i]) && !k->src[i])
             return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
                              "texture \"%s\" is a map of the glTF material this material replaces: use the material "
                              "on a glTF object in a scene (docs/scenes.md)",
