@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # nacre view end to end, in a private Xvfb on lavapipe with validation on (ctest's environment).
-#   test_view.sh shot|reload|cli NACRE COMPARE
+#   test_view.sh shot|reload|cli|scene NACRE COMPARE
 # shot:   --screenshot matches nacre render of the same view; the window copy matches it too.
 # reload: a material edited on disk while the viewer runs is picked up (the screenshot changes,
 #         and equals nacre render of the new file), a texture too; an invalid edit keeps it
 #         running, reports FILE:LINE:COL and keeps the last good material on screen.
 # cli:    usage errors, a broken material in scripted mode, --save-as reproducing the material.
+# scene:  a scene file: a click picks an object, the screenshot matches nacre render of the scene,
+#         and edits to the scene file, a material and a texture reload live; a broken scene
+#         keeps the last good one on screen and reports FILE:LINE:COL.
 # Exit 77 (skipped) when no display can be had. Every check counts; ends "N passed, N failed".
 set -u
 MODE=$1 NACRE=$2 CMP=$3
@@ -205,8 +208,87 @@ cli)
   render "$T/out dir/heart2.json" --size 32x32 -o "$T/b.png"
   check "saved material renders the same" "$CMP" same "$T/a.png" "$T/b.png" 0 0
   ;;
+scene)
+  # A scene of three objects and two materials in a scratch directory, edited while it runs.
+  write_scene() { # X of the sphere -> scene.json (temp file + rename, like an editor)
+    cat >"$T/scene.json.new" <<EOF2
+{ "nacre_scene": 1,
+  "objects": [
+    { "mesh": "heart", "material": "red.json", "translate": [-0.12, 0, 0] },
+    { "mesh": "sphere", "material": "blue.json", "translate": [$1, 0, 0] },
+    { "mesh": "cube", "material": "red.json", "translate": [0, 0, -0.15], "scale": 0.6 }
+  ] }
+EOF2
+    mv "$T/scene.json.new" "$T/scene.json"
+  }
+  write_color() { # FILE COLOUR
+    printf '{ "nacre": 1, "lightmap_size": 64,\n  "layers": [ { "base": %s, "opacity": 0.5 }, { "base": "tex.png", "depth": 2 } ] }\n' \
+      "$2" >"$T/$1.new"
+    mv "$T/$1.new" "$T/$1"
+  }
+  cp materials/textures/heart_muscle.png "$T/tex.png"
+  write_color red.json "[0.8, 0.2, 0.2]"; write_color blue.json "[0.2, 0.3, 0.9]"; write_scene 0.12
+  S=240x160
+  count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
+  wait_count() {
+    local i=0 lim=$(($4 * 10))
+    while [ "$(count "$1" "$2")" -lt "$3" ]; do
+      kill -0 "$VPID" 2>/dev/null || return 1
+      i=$((i + 1)); [ $i -ge $lim ] && return 1
+      sleep 0.1
+    done
+  }
+
+  # Scripted: a click on the sphere picks it; without the panel the image is nacre render's.
+  expect 0 "scene, scripted" -- "$NACRE" view "$T/scene.json" --size $S --frames 3 --no-panel --pick 200,80 \
+    --screenshot "$T/v.png"
+  has "$T/out" "picked sphere" "pick by click"; hasnt "$T/err" "validation error" "scene validation"
+  render "$T/scene.json" --size $S -o "$T/r.png"
+  check "scene: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
+  check "scene: not blank" "$CMP" varied "$T/v.png" 0.2
+  expect 0 "scene, panel" -- "$NACRE" view "$T/scene.json" --size 640x360 --frames 3 --window-screenshot "$T/w.png"
+  has "$T/out" "opened $T/red.json" "first object with a material file picked"
+  expect 2 "scene: --mesh refused" -- "$NACRE" view "$T/scene.json" --mesh sphere; has "$T/err" "names its meshes" "mesh msg"
+
+  # Live: the scene file, a material it names and a texture, each picked up; a broken scene
+  # keeps the last good one on screen and says file:line:col.
+  shots=0
+  shoot() {
+    shots=$((shots + 1))
+    kill -USR1 "$VPID"
+    if wait_count "screenshot " "$T/log" $shots 20; then cp "$T/s.png" "$T/$1.png"; ok; else bad "screenshot $1"; fi
+  }
+  "$NACRE" view "$T/scene.json" --size $S --render-scale 1 --no-panel --screenshot "$T/s.png" >"$T/log" 2>"$T/elog" &
+  VPID=$!
+  if ! wait_count "ready:" "$T/log" 1 30; then
+    skip_if_no_window "$T/elog"
+    bad "viewer did not start on a scene"; sed 's/^/  | /' "$T/elog" >&2; finish
+  fi
+  shoot s0
+  write_scene 0.16
+  if wait_count "reloaded $T/scene.json" "$T/log" 1 10; then ok; else bad "scene edit not picked up"; fi
+  shoot s1; render "$T/scene.json" --size $S -o "$T/r1.png"
+  check "scene edit: changed" "$CMP" differ "$T/s1.png" "$T/s0.png" 0.002
+  check "scene edit: = nacre render" "$CMP" same "$T/s1.png" "$T/r1.png" $SAME_RMSE $SAME_MAX
+  write_color blue.json "[0.2, 0.9, 0.3]"
+  if wait_count "reloaded $T/scene.json" "$T/log" 2 10; then ok; else bad "material edit not picked up"; fi
+  shoot s2; render "$T/scene.json" --size $S -o "$T/r2.png"
+  check "material edit: = nacre render" "$CMP" same "$T/s2.png" "$T/r2.png" $SAME_RMSE $SAME_MAX
+  cp materials/textures/skin_dermis.png "$T/tex.png"
+  if wait_count "reloaded $T/scene.json" "$T/log" 3 10; then ok; else bad "texture edit not picked up"; fi
+  shoot s3; render "$T/scene.json" --size $S -o "$T/r3.png"
+  check "texture edit: = nacre render" "$CMP" same "$T/s3.png" "$T/r3.png" $SAME_RMSE $SAME_MAX
+  printf '{ "nacre_scene": 1,\n  "objects": [ { "mesh": "heart", "material": "red.json", "spin": 1 } ] }\n' >"$T/scene.json"
+  if wait_count 'scene.json:2:[0-9]*: ' "$T/elog" 1 10; then ok; else bad "broken scene not reported"; sed 's/^/  | /' "$T/elog" >&2; fi
+  shoot s4
+  check "broken scene: last good kept" "$CMP" same "$T/s4.png" "$T/s3.png" 0 0
+  kill -TERM "$VPID"
+  wait "$VPID"; rc=$?; VPID=
+  [ "$rc" -eq 0 ] && ok || { bad "viewer exit status $rc"; sed 's/^/  | /' "$T/elog" >&2; }
+  hasnt "$T/elog" "validation error" "scene reload validation"
+  ;;
 *)
-  echo "usage: test_view.sh shot|reload|cli NACRE COMPARE" >&2
+  echo "usage: test_view.sh shot|reload|cli|scene NACRE COMPARE" >&2
   exit 2
   ;;
 esac

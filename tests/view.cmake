@@ -10,7 +10,7 @@ if(TARGET nacre_imgui_wrap)
   add_executable(test_view_compare test_view_compare.c)
   target_link_libraries(test_view_compare PRIVATE nacre_core)
   target_compile_options(test_view_compare PRIVATE ${NACRE_WARNINGS})
-  foreach(mode shot reload cli)
+  foreach(mode shot reload cli scene)
     add_test(NAME test_view_${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_view.sh ${mode} $<TARGET_FILE:nacre_cli>
                      $<TARGET_FILE:test_view_compare>

@@ -40,6 +40,9 @@ typedef struct cli_scene {
     float view[3];           /* yaw, pitch degrees; distance metres when view_n == 3 */
     int view_n;
     float light[2];
+    /* Given on the command line (a scene file's own camera and lights give way to them; the
+     * mesh and the overrides do not apply to a scene). */
+    bool mesh_set, view_set, light_set, overrides_set;
 } cli_scene;
 /* nacre render's defaults: heart mesh, camera 0,15 at the fitted distance, light 35,40. */
 cli_scene cli_scene_defaults(int width, int height);
@@ -53,6 +56,12 @@ void cli_scene_apply(const cli_scene *s, nacre_material *m);
 nacre_result cli_scene_mesh(const cli_scene *s, nacre_mesh **out, nacre_error *err);
 /* The frame: the camera and one white directional light. */
 nacre_frame_desc cli_scene_frame(const cli_scene *s);
+/* A scene file's frame: its camera and lights (else nacre's defaults), with --view and --light
+ * taking their place where given. Prints and returns CLI_USAGE when `s` has an option a scene
+ * does not take (--mesh, --mode, --taps, --lightmap-size: the scene names its meshes and
+ * materials). With scene or out NULL, checks the options only. */
+struct nacre_scene;
+int cli_scene_file_frame(const char *cmd, const cli_scene *s, const struct nacre_scene *scene, nacre_frame_desc *out);
 /* True when path ends in .png or .exr (any case): the formats the image writers know. */
 bool cli_png_or_exr(const char *path);
 

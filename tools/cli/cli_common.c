@@ -7,6 +7,7 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "nacre/scene.h"
 
 static void say(const char *fmt, va_list ap)
 {
@@ -108,6 +109,10 @@ int cli_scene_option(const char *cmd, int argc, char **argv, int *i, bool overri
     if (!known) return 0;
     if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: %s needs a value", cmd, a);
     const char *v = argv[++*i];
+    s->mesh_set |= !strcmp(a, "--mesh");
+    s->view_set |= !strcmp(a, "--view");
+    s->light_set |= !strcmp(a, "--light");
+    s->overrides_set |= !strcmp(a, "--mode") || !strcmp(a, "--taps") || !strcmp(a, "--lightmap-size");
     if (!strcmp(a, "--mesh")) s->mesh = v;
     else if (!strcmp(a, "--size")) {
         if (!cli_parse_size(v, &s->width, &s->height)) {
@@ -164,6 +169,26 @@ nacre_frame_desc cli_scene_frame(const cli_scene *s)
                            .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
     nacre_light_direction(s->light[0], s->light[1], fd.lights[0].direction);
     return fd;
+}
+
+int cli_scene_file_frame(const char *cmd, const cli_scene *s, const nacre_scene *scene, nacre_frame_desc *out)
+{
+    if (s->mesh_set)
+        return cli_fail(CLI_USAGE, "%s: --mesh does not apply to a scene file: the scene names its meshes", cmd);
+    if (s->overrides_set)
+        return cli_fail(CLI_USAGE,
+                        "%s: --mode, --taps and --lightmap-size do not apply to a scene file: edit the materials it "
+                        "names (light-map sizes follow each object's texel_density, docs/scenes.md)",
+                        cmd);
+    if (!scene || !out) return CLI_OK; /* the options alone */
+    nacre_frame_desc cli = cli_scene_frame(s);
+    *out = scene->frame;
+    if (!scene->has_camera || s->view_set) out->camera = cli.camera;
+    if (!scene->has_lights || s->light_set) {
+        out->light_count = cli.light_count;
+        memcpy(out->lights, cli.lights, sizeof out->lights);
+    }
+    return CLI_OK;
 }
 
 bool cli_png_or_exr(const char *path)

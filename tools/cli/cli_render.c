@@ -1,17 +1,24 @@
-/* nacre render MATERIAL: headless render to PNG/EXR, with per-pass GPU stats. */
+/* nacre render MATERIAL|SCENE: headless render to PNG/EXR, with per-pass GPU stats. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "nacre/scene.h"
 
 static void usage(FILE *f)
 {
     fprintf(f,
             "usage: nacre render MATERIAL [options]\n"
+            "       nacre render SCENE.json [options]\n"
+            "\n"
+            "A scene file (docs/scenes.md) names its meshes, materials, and optionally its camera\n"
+            "and lights; --view and --light replace those, and --mesh, --mode, --taps and\n"
+            "--lightmap-size do not apply to it.\n"
             "\n"
             "  -o, --output FILE       image to write: .png (8-bit sRGB) or .exr (half float, linear);\n"
-            "                          default: the material's name + .png in the current directory\n"
+            "                          default: the material's (or scene file's) name + .png in the\n"
+            "                          current directory\n"
             "  --size WxH              image size in pixels (default 512x512)\n"
             "  --mesh NAME|FILE        sphere, plane, cube, heart (default) or a .gltf/.glb file\n"
             "  --view YAW,PITCH[,DIST] orbit camera in degrees (default 0,15), distance in metres\n"
@@ -96,6 +103,8 @@ int cli_render(int argc, char **argv)
     nacre_error err = {0};
     nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
+    nacre_scene *scene = NULL;
+    nacre_frame_desc fd = {0};
     nacre_context *ctx = NULL;
     nacre_renderer *r = NULL;
     nacre_image img = {0};
@@ -104,7 +113,23 @@ int cli_render(int argc, char **argv)
     if (o.output && !cli_png_or_exr(o.output)) {
         return cli_fail(CLI_USAGE, "render: output \"%s\" must end in .png or .exr", o.output);
     }
-    if (!o.list_devices) {
+    if (!o.list_devices && nacre_scene_file_is_scene(o.material)) {
+        if ((rc = cli_scene_file_frame("render", &o.scene, NULL, NULL)) != CLI_OK) return rc;
+        if (nacre_scene_load(o.material, &scene, &err) != NACRE_OK) {
+            cli_material_error(&err);
+            rc = CLI_FAIL;
+            goto done;
+        }
+        cli_scene_file_frame("render", &o.scene, scene, &fd);
+        if (!o.output) {
+            const char *base = strrchr(o.material, '/');
+            snprintf(default_out, sizeof default_out, "%s", base ? base + 1 : o.material);
+            char *dot = strrchr(default_out, '.');
+            if (dot) *dot = 0;
+            strncat(default_out, ".png", sizeof default_out - strlen(default_out) - 1);
+            o.output = default_out;
+        }
+    } else if (!o.list_devices) {
         if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
             cli_material_error(&err);
             goto done;
@@ -118,6 +143,7 @@ int cli_render(int argc, char **argv)
             cli_error("%s", err.message);
             goto done;
         }
+        fd = cli_scene_frame(&o.scene);
     }
     nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log,
                              .log_user = o.verbose ? (void *)&o : NULL};
@@ -132,14 +158,16 @@ int cli_render(int argc, char **argv)
         rc = CLI_OK;
         goto done;
     }
-    nacre_renderer_desc rd = {.material = m, .mesh = mesh, .width = o.scene.width, .height = o.scene.height, .path = o.path};
+    nacre_renderer_desc rd = {.material = m, .mesh = mesh, .scene = scene, .width = o.scene.width,
+                              .height = o.scene.height, .path = o.path};
     if (nacre_renderer_create(ctx, &rd, &r, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
     }
-    nacre_frame_desc fd = cli_scene_frame(&o.scene);
+    float yaw0 = fd.camera.yaw_deg;
     for (int f = 0; f < o.frames; ++f) {
-        if (o.frames > 1) fd.camera.yaw_deg = o.scene.view[0] + 360.0f * (float)f / (float)o.frames;
+        /* The orbit; a placed camera (a scene's) stays where it is. */
+        if (o.frames > 1 && !fd.camera.placed) fd.camera.yaw_deg = yaw0 + 360.0f * (float)f / (float)o.frames;
         if (nacre_renderer_render(r, &fd, &err) != NACRE_OK) {
             cli_error("%s", err.message);
             goto done;
@@ -159,6 +187,12 @@ int cli_render(int argc, char **argv)
     if (o.frames > 1) printf(", median GPU frame %.3f ms over %d frames", nacre_stats_median_frame_ms(s), o.frames);
     else printf(", GPU frame %.3f ms", s->frame_ms[0]);
     printf("\n");
+    for (uint32_t i = 0; scene && i < s->object_count; ++i) {
+        const nacre_object_stats *os = &s->objects[i];
+        printf("  %s: %s, %d layers, %s", os->name, os->material, os->layer_count, os->lighting);
+        if (os->lightmap_size) printf(", light maps %d^2 through %s", os->lightmap_size, os->lightmap_uv);
+        printf("\n");
+    }
     rc = CLI_OK;
 done:
     if (ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
@@ -170,5 +204,6 @@ done:
     nacre_context_destroy(ctx);
     nacre_mesh_destroy(mesh);
     nacre_material_destroy(m);
+    nacre_scene_destroy(scene);
     return rc;
 }

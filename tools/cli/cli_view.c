@@ -1,18 +1,23 @@
-/* nacre view MATERIAL: the interactive viewer (tools/view/). This file is its command line. */
+/* nacre view MATERIAL|SCENE: the interactive viewer (tools/view/). This file is its command line. */
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
+#include "nacre/scene.h"
 #include "view/viewer.h"
 
 static void usage(FILE *f)
 {
     fprintf(f,
             "usage: nacre view MATERIAL [options]\n"
+            "       nacre view SCENE.json [options]\n"
             "\n"
             "A window on MATERIAL drawn with the passes of nacre render, a panel to tune it, and live\n"
             "reload: saving the file or any texture it uses updates the view within a second. A file\n"
             "with errors keeps the last good material on screen and shows FILE:LINE:COL.\n"
+            "On a scene file (docs/scenes.md) the panel lists its objects: pick one there or click\n"
+            "it in the view to edit its material; any file of the scene (the scene, its meshes,\n"
+            "materials and textures) reloads live. --mesh and --beat do not apply to a scene.\n"
             "\n"
             "  --mesh NAME|FILE        sphere, plane, cube, heart (default) or a .gltf/.glb file\n"
             "                          (also by dropping a file on the window)\n"
@@ -28,6 +33,8 @@ static void usage(FILE *f)
             "  --window-screenshot FILE  the whole window, panel included; with --frames, on exit\n"
             "  --save-as FILE          on exit, write the material as edited (atomically)\n"
             "  --no-panel              start with the panel hidden\n"
+            "  --pick X,Y              scripted: click at window pixel X,Y once the first frame is\n"
+            "                          up (a scene: picks the object there)\n"
             "  --device SUBSTRING      pick the Vulkan device by name (also NACRE_DEVICE)\n"
             "  --validate              Khronos validation; any error makes the exit status 1\n"
             "  --verbose               print validation warnings too\n"
@@ -83,6 +90,11 @@ static int parse(int argc, char **argv, view_opts *o)
         } else if (!strcmp(a, "--screenshot")) o->screenshot = v, ++i;
         else if (!strcmp(a, "--window-screenshot")) o->window_shot = v, ++i;
         else if (!strcmp(a, "--save-as")) o->save_as = v, ++i;
+        else if (!strcmp(a, "--pick")) {
+            if (cli_parse_floats(v, o->pick, 2) != 2 || o->pick[0] < 0 || o->pick[1] < 0)
+                return cli_fail(CLI_USAGE, "view: --pick wants X,Y window pixels, got \"%s\"", v);
+            o->pick_set = true, ++i;
+        }
         else if (!strcmp(a, "--device")) o->device = v, ++i;
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
@@ -93,6 +105,11 @@ static int parse(int argc, char **argv, view_opts *o)
         usage(stderr);
         return CLI_USAGE;
     }
+    o->scene = nacre_scene_file_is_scene(o->material);
+    if (o->scene && sc.mesh_set)
+        return cli_fail(CLI_USAGE, "view: --mesh does not apply to a scene file: the scene names its meshes");
+    if (o->scene && o->beat == 1) return cli_fail(CLI_USAGE, "view: --beat does not apply to a scene file");
+    o->view_set = sc.view_set, o->light_set = sc.light_set;
     o->mesh = sc.mesh, o->width = sc.width, o->height = sc.height, o->view_n = sc.view_n;
     memcpy(o->view, sc.view, sizeof o->view);
     memcpy(o->light, sc.light, sizeof o->light);

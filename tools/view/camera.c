@@ -30,9 +30,14 @@ void view_camera_init(view_camera *c, const float view[3], int view_n, const flo
 
 void view_camera_fit(view_camera *c, const nacre_mesh *mesh)
 {
+    view_camera_fit_bounds(c, mesh->bounds_min, mesh->bounds_max);
+}
+
+void view_camera_fit_bounds(view_camera *c, const float bmin[3], const float bmax[3])
+{
     float r2 = 0;
     for (int i = 0; i < 3; ++i) {
-        float h = 0.5f * (mesh->bounds_max[i] - mesh->bounds_min[i]);
+        float h = 0.5f * (bmax[i] - bmin[i]);
         r2 += h * h;
     }
     c->radius = sqrtf(r2) > 1e-6f ? sqrtf(r2) : 1e-6f;
@@ -79,7 +84,7 @@ bool view_camera_input(view_camera *c, view_input *in, int fb_height)
         }
         changed = true;
     }
-    float dist = c->distance > 0 ? c->distance : c->fit_distance;
+    float dist = c->distance > 0 ? c->distance : c->fit_distance * (c->fit_scale > 1.0f ? c->fit_scale : 1.0f);
     if (pan_dx != 0 || pan_dy != 0) {
         /* One pixel moves the orbit centre by one pixel's worth at its depth (35 degree fov). */
         float per_px = 2.0f * dist * tanf(17.5f * DEG) / (float)(fb_height > 0 ? fb_height : 1);
@@ -104,7 +109,8 @@ void view_camera_frame(const view_camera *c, nacre_frame_desc *out)
     memset(out, 0, sizeof *out);
     out->camera.yaw_deg = c->yaw;
     out->camera.pitch_deg = c->pitch;
-    out->camera.distance = c->distance;
+    out->camera.distance = c->distance > 0 || c->fit_scale <= 1.0f ? c->distance : c->fit_distance * c->fit_scale;
+    out->camera.shift[0] = c->shift_x;
     memcpy(out->camera.target, c->target, sizeof c->target);
     /* As nacre render: one white directional light. */
     out->light_count = 1;

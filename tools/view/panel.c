@@ -69,9 +69,11 @@ static void view_section(view_doc *d, view_panel_io *io)
     int cur = 4;
     for (int i = 0; i < 4; ++i)
         if (!strcmp(d->mesh_name, meshes[i])) cur = i;
-    if (vg_combo("mesh", &cur, meshes, cur == 4 ? 5 : 4) && cur < 4) io->mesh = meshes[cur];
-    vg_tooltip("M cycles the built-in meshes; drop a .gltf/.glb (or a material .json) on the window");
-    if (vg_checkbox("heart beat (B)", &io->beat)) io->beat_changed = true;
+    if (!io->scene) { /* a scene names its meshes */
+        if (vg_combo("mesh", &cur, meshes, cur == 4 ? 5 : 4) && cur < 4) io->mesh = meshes[cur];
+        vg_tooltip("M cycles the built-in meshes; drop a .gltf/.glb (or a material .json) on the window");
+        if (vg_checkbox("heart beat (B)", &io->beat)) io->beat_changed = true;
+    }
     char items[NACRE_MAX_LAYERS + 1][64];
     const char *ptrs[NACRE_MAX_LAYERS + 1];
     int n = 1;
@@ -224,15 +226,18 @@ static void perf_section(const view_panel_io *io)
 
 void view_panel_build(view_panel *p, view_doc *d, view_panel_io *io)
 {
-    if (!d->edit) return;
+    if (!d->edit && !io->scene) return;
     int fh = io->height > 0 ? (int)io->height : 720;
-    if (vg_begin("nacre view", 8, 8, 410, (float)(fh - 16 > 200 ? fh - 16 : 200), 0.88f)) {
+    if (vg_begin("nacre view", 8, 8, VIEW_PANEL_RIGHT - 8, (float)(fh - 16 > 200 ? fh - 16 : 200), 0.88f)) {
         vg_push_item_width(-128);
-        status_section(d);
-        view_section(d, io);
-        material_section(d);
-        layer_section(p, d);
-        save_section(d);
+        view_panel_scene(io->scene, io);
+        if (d->edit) {
+            status_section(d);
+            view_section(d, io);
+            material_section(d);
+            layer_section(p, d);
+            save_section(d);
+        }
         perf_section(io);
         vg_pop_item_width();
     }

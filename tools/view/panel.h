@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "document.h"
+#include "scene_doc.h"
 #include "nacre/nacre.h"
 
 /* The panel's own state: the texture path fields being typed into. */
@@ -30,12 +31,18 @@ typedef struct view_panel_io {
     bool beat;
     int render_scale;            /* 1, 2 or 4 */
     float light_yaw, light_pitch;
+    const view_scene *scene;     /* a scene is viewed: its objects, the picked one (or NULL) */
     /* asked for */
     bool beat_changed, scale_changed, light_changed, reset_view, shot, window_shot;
     const char *mesh;            /* a built-in mesh chosen, or NULL */
+    int pick;                    /* an object picked in the scene list; -1 none */
 } view_panel_io;
 
 void view_panel_build(view_panel *p, view_doc *d, view_panel_io *io);
+/* The scene section (panel_scene.c). */
+void view_panel_scene(const view_scene *s, view_panel_io *io);
+/* The panel's width in pixels from the window's left edge: the camera frames what is right of it. */
+#define VIEW_PANEL_RIGHT 418.0f
 /* Passing messages (screenshot written, saved, mesh errors) in a status line at the bottom, so
  * they never move the panel's widgets under the cursor. */
 void view_status_line(view_doc *d, float height, double now_ms);

@@ -25,11 +25,22 @@ static bool same(const view_stamp *a, const view_stamp *b)
            a->size == b->size && a->ino == b->ino;
 }
 
-static void add(view_watch *w, const char *path)
+void view_watch_add(view_watch *w, const char *path)
 {
-    if (!path || w->count >= (int)(sizeof w->paths / sizeof w->paths[0])) return;
+    /* gltf: names are images inside a glTF, watched through the glTF file itself. */
+    if (!path || !strncmp(path, "gltf:", 5)) return;
     for (int i = 0; i < w->count; ++i)
         if (!strcmp(w->paths[i], path)) return;
+    if (w->count == w->cap) {
+        int cap = w->cap ? 2 * w->cap : 16;
+        char **p = realloc(w->paths, (size_t)cap * sizeof *p);
+        if (!p) return;
+        w->paths = p;
+        view_stamp *st = realloc(w->stamps, (size_t)cap * sizeof *st);
+        if (!st) return;
+        w->stamps = st;
+        w->cap = cap;
+    }
     char *copy = strdup(path);
     if (!copy) return;
     w->paths[w->count] = copy;
@@ -37,17 +48,23 @@ static void add(view_watch *w, const char *path)
     w->count++;
 }
 
+void view_watch_add_material(view_watch *w, const nacre_material *m)
+{
+    if (!m) return;
+    view_watch_add(w, m->path);
+    for (int k = 0; k < m->layer_count; ++k) {
+        const nacre_layer *l = &m->layers[k];
+        if (l->base_source == NACRE_SOURCE_MAP) view_watch_add(w, l->base_path);
+        if (l->opacity_source == NACRE_SOURCE_MAP) view_watch_add(w, l->opacity_path);
+        view_watch_add(w, l->normal_path);
+    }
+}
+
 void view_watch_set(view_watch *w, const char *material_path, const nacre_material *m)
 {
     view_watch_free(w);
-    add(w, material_path);
-    if (!m) return;
-    for (int k = 0; k < m->layer_count; ++k) {
-        const nacre_layer *l = &m->layers[k];
-        if (l->base_source == NACRE_SOURCE_MAP) add(w, l->base_path);
-        if (l->opacity_source == NACRE_SOURCE_MAP) add(w, l->opacity_path);
-        add(w, l->normal_path);
-    }
+    view_watch_add(w, material_path);
+    view_watch_add_material(w, m);
 }
 
 bool view_watch_poll(view_watch *w)
@@ -64,5 +81,7 @@ bool view_watch_poll(view_watch *w)
 void view_watch_free(view_watch *w)
 {
     for (int i = 0; i < w->count; ++i) free(w->paths[i]);
+    free(w->paths);
+    free(w->stamps);
     memset(w, 0, sizeof *w);
 }

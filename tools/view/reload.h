@@ -16,13 +16,16 @@ typedef struct view_stamp {
 } view_stamp;
 
 typedef struct view_watch {
-    char *paths[1 + 3 * NACRE_MAX_LAYERS]; /* the material file, then each texture once */
-    view_stamp stamps[1 + 3 * NACRE_MAX_LAYERS];
-    int count;
+    char **paths;        /* the material (or scene) file, then each file it uses once */
+    view_stamp *stamps;
+    int count, cap;
 } view_watch;
 
 /* Watches `material_path` and, when `m` is given, every texture it references. */
 void view_watch_set(view_watch *w, const char *material_path, const nacre_material *m);
+/* Adds one file (once), or a material's file and textures, to what is watched. */
+void view_watch_add(view_watch *w, const char *path);
+void view_watch_add_material(view_watch *w, const nacre_material *m);
 /* stat()s every file; true when any changed (appeared, vanished, new mtime, size or inode). */
 bool view_watch_poll(view_watch *w);
 void view_watch_free(view_watch *w);

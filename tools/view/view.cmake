@@ -25,7 +25,10 @@ target_sources(nacre_cli PRIVATE
   view/reload.c
   view/pulse.c
   view/screenshot.c
-  view/panel.c)
+  view/panel.c
+  view/panel_scene.c
+  view/scene_doc.c
+  view/viewer_scene.c)
 target_link_libraries(nacre_cli PRIVATE nacre_imgui_wrap PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
 target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_VIEW)
 set_target_properties(nacre_cli PROPERTIES LINKER_LANGUAGE CXX)

@@ -22,61 +22,33 @@
 #include "swapchain.h"
 #include "ui_setup.h"
 #include "viewer.h"
+#include "viewer_scene.h"
+#include "view_state.h"
 #include "window.h"
 
 /* Times in milliseconds (nacre_now_ms). */
 static const double POLL_MS = 250;       /* material and texture mtimes, four times a second */
 static const double FRAME_MS = 1000.0 / 60; /* the cap while animating or dragging */
 static const double RESIZE_SETTLE_MS = 150;
-#define FRAME_HISTORY 120
 
 /* Signals: Ctrl-C / SIGTERM quit cleanly, SIGUSR1 takes a screenshot (scripted tests). */
 static volatile sig_atomic_t g_quit, g_shot;
 static void on_quit(int sig) { (void)sig, g_quit = 1; }
 static void on_usr1(int sig) { (void)sig, g_shot = 1; }
 
-/* The loop's own state; the document and the panel keep theirs. */
-typedef struct view_state {
-    const view_opts *opts;
-    GLFWwindow *window;
-    char title[VIEW_PATH_MAX + 64]; /* as last set */
-    view_input input;
-    nacre_context *ctx;
-    view_swap swap;
-    view_ui ui;
-    bool panel_visible;
-    int ui_frames;                 /* frames still to draw for the UI to settle after input */
-
-    view_doc doc;
-    view_panel panel;
-    double next_poll;
-    int render_scale;              /* 1, 2 or 4: render at 1/scale of the window */
-    bool beat;
-    double beat_t0;
-
-    nacre_renderer *renderer;
-    double next_rebuild;           /* throttles rebuilds from panel edits */
-    double size_changed_at;
-    bool need_render;              /* the engine must draw a frame */
-    bool have_frame;
-
-    view_camera cam;
-
-    float frame_ms[FRAME_HISTORY];
-    int frame_i;
-    double last_present, last_render_ms, last_gpu_ms, create_ms;
-    uint32_t pass_runs[NACRE_STATS_MAX_PASSES];
-    bool pass_ran[NACRE_STATS_MAX_PASSES];
-
-    bool shot, window_shot;
-    unsigned frames;
-} view_state;
 
 /* The window's title follows the file and its unsaved edits. */
 static void update_title(view_state *v)
 {
     char t[sizeof v->title];
-    snprintf(t, sizeof t, "nacre view - %s%s", view_doc_file_name(&v->doc), v->doc.dirty ? " (edited)" : "");
+    if (v->scene_mode) {
+        const char *f = strrchr(v->scene.path, '/');
+        int i = v->scene.selected;
+        snprintf(t, sizeof t, "nacre view - %s%s%s%s", f ? f + 1 : v->scene.path, i >= 0 ? " - " : "",
+                 i >= 0 ? view_doc_file_name(&v->doc) : "", v->doc.dirty ? " (edited)" : "");
+    } else {
+        snprintf(t, sizeof t, "nacre view - %s%s", view_doc_file_name(&v->doc), v->doc.dirty ? " (edited)" : "");
+    }
     if (!strcmp(t, v->title)) return;
     memcpy(v->title, t, sizeof t);
     glfwSetWindowTitle(v->window, t);
@@ -117,6 +89,12 @@ static void pose(view_state *v, nacre_renderer *r, double now_ms)
 static void rebuild_renderer(view_state *v)
 {
     view_doc *d = &v->doc;
+    if (v->scene_mode) {
+        int w, h;
+        render_size(v, &w, &h);
+        viewer_scene_rebuild(v, w, h);
+        return;
+    }
     d->want_renderer = false;
     if (!d->edit || !d->mesh) return;
     nacre_error err = {0};
@@ -136,7 +114,7 @@ static void rebuild_renderer(view_state *v)
         return;
     }
     view_doc_build_ok(d);
-    nacre_renderer_destroy(v->renderer); /* waits for the device, so no copy still reads it */
+    nacre_renderer_destroy(v->renderer); /* waits for the queue the copies use too, so none still reads it */
     v->renderer = nr;
     v->create_ms = nacre_now_ms() - t0;
     memset(v->pass_runs, 0, sizeof v->pass_runs);
@@ -149,7 +127,8 @@ static bool engine_frame(view_state *v)
 {
     if (!v->renderer) return false;
     nacre_frame_desc fd;
-    view_camera_frame(&v->cam, &fd);
+    if (v->scene_mode) viewer_scene_frame(v, &fd);
+    else view_camera_frame(&v->cam, &fd);
     nacre_error err = {0};
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {
@@ -196,13 +175,15 @@ static void panel_frame(view_state *v)
                         .gpu_ms = v->last_gpu_ms, .cpu_ms = v->last_render_ms, .create_ms = v->create_ms,
                         .pass_ran = v->pass_ran,
                         .beat = v->beat, .render_scale = v->render_scale,
-                        .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch};
+                        .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch,
+                        .scene = v->scene_mode ? &v->scene : NULL, .pick = -1};
     view_panel_build(&v->panel, &v->doc, &io);
+    if (io.pick >= 0) viewer_scene_select(v, io.pick);
     if (io.mesh) set_mesh(v, io.mesh);
     if (io.beat_changed) v->beat = io.beat, beat_toggled(v);
     if (io.scale_changed) v->render_scale = io.render_scale, v->doc.want_renderer = true;
     v->cam.light_yaw = io.light_yaw, v->cam.light_pitch = io.light_pitch;
-    if (io.light_changed) v->need_render = true;
+    if (io.light_changed) v->need_render = true, v->scene_lights = false;
     if (io.reset_view) view_camera_reset(&v->cam), v->need_render = true;
     if (io.shot) v->shot = true;
     if (io.window_shot) v->window_shot = true;
@@ -222,6 +203,7 @@ static void handle_keys(view_state *v)
         case GLFW_KEY_Q: glfwSetWindowShouldClose(v->window, GLFW_TRUE); break;
         case GLFW_KEY_R: view_camera_reset(&v->cam), v->need_render = true; break;
         case GLFW_KEY_B:
+            if (v->scene_mode) break; /* the beat poses one mesh: not a scene's */
             v->beat = !v->beat;
             v->beat_t0 = nacre_now_ms();
             beat_toggled(v);
@@ -236,8 +218,12 @@ static void handle_keys(view_state *v)
             if (mods & GLFW_MOD_SHIFT) v->window_shot = true;
             else v->shot = true;
             break;
-        case GLFW_KEY_F5: view_doc_load(d, v->renderer != NULL); break;
+        case GLFW_KEY_F5:
+            if (v->scene_mode) view_scene_load(&v->scene);
+            view_doc_load(d, v->renderer != NULL);
+            break;
         case GLFW_KEY_M: {
+            if (v->scene_mode) break; /* a scene names its meshes */
             int next = 0;
             for (int k = 0; k < 4; ++k)
                 if (!strcmp(d->mesh_name, BUILTIN_MESHES[k])) next = (k + 1) % 4;
@@ -329,7 +315,7 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->need_render || v->doc.want_renderer || v->ui_frames > 0 || v->shot || v->window_shot ||
+        bool busy = v->beat || v->need_render || v->doc.want_renderer || v->scene.want_renderer || v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
@@ -339,6 +325,7 @@ static int frame_loop(view_state *v)
         /* Live reload. */
         if (now >= v->next_poll) {
             v->next_poll = now + POLL_MS;
+            if (v->scene_mode && viewer_scene_poll(v)) v->ui_frames = 2;
             if (view_doc_poll(&v->doc, v->renderer != NULL)) v->ui_frames = 2;
         }
 
@@ -346,12 +333,21 @@ static int frame_loop(view_state *v)
         if (v->input.events) v->ui_frames = 3;
         int fw, fh;
         fb_size(v, &fw, &fh);
+        if (v->scene_mode && viewer_scene_frame_panel(v)) v->need_render = true;
+        float light_before[2] = {v->cam.light_yaw, v->cam.light_pitch};
         if (view_camera_input(&v->cam, &v->input, fh)) v->need_render = true;
+        if (light_before[0] != v->cam.light_yaw || light_before[1] != v->cam.light_pitch) v->scene_lights = false;
+        if (v->input.clicked && v->scene_mode) viewer_scene_click(v, v->input.click_x, v->input.click_y);
+        if (o->pick_set && v->scene_mode && v->have_frame && !v->picked) {
+            v->picked = true; /* scripted: one click, once the first frame is up */
+            viewer_scene_click(v, o->pick[0], o->pick[1]);
+        }
         handle_keys(v);
         if (v->input.dropped) {
             const char *d = v->input.dropped;
             size_t n = strlen(d);
-            if (n > 5 && !strcmp(d + n - 5, ".json")) view_doc_open(&v->doc, d, v->renderer != NULL);
+            if (v->scene_mode) view_doc_message(&v->doc, "a scene names its meshes and materials: edit %s", v->scene.path);
+            else if (n > 5 && !strcmp(d + n - 5, ".json")) view_doc_open(&v->doc, d, v->renderer != NULL);
             else set_mesh(v, d);
             free(v->input.dropped);
             v->input.dropped = NULL;
@@ -394,7 +390,8 @@ static int frame_loop(view_state *v)
         update_title(v);
         /* Panel drags rebuild at most half the time, so the panel stays responsive on slow
          * devices; reloads and scripted runs rebuild at once. */
-        if (v->doc.want_renderer && (v->doc.want_origin == VIEW_FROM_FILE || o->frames || now >= v->next_rebuild)) {
+        if ((v->doc.want_renderer || v->scene.want_renderer) &&
+            (v->doc.want_origin == VIEW_FROM_FILE || v->scene.want_renderer || o->frames || now >= v->next_rebuild)) {
             double t0 = nacre_now_ms();
             rebuild_renderer(v);
             v->next_rebuild = nacre_now_ms() + (nacre_now_ms() - t0);
@@ -412,8 +409,11 @@ static int frame_loop(view_state *v)
             uint32_t layer = 0;
             /* The renderer may be older than the edit (a rebuild pending or failed). */
             int show = v->doc.show_lightmap;
-            if (show >= 0 && show < nacre_renderer_stats(v->renderer)->layer_count) {
-                nacre_vk_image_info lm = nacre_renderer_vk_lightmaps(v->renderer);
+            uint32_t obj = v->scene_mode && v->scene.selected >= 0 ? (uint32_t)v->scene.selected : 0;
+            const nacre_stats *st = nacre_renderer_stats(v->renderer);
+            int layers = obj < st->object_count ? st->objects[obj].layer_count : st->layer_count;
+            if (show >= 0 && show < layers) {
+                nacre_vk_image_info lm = nacre_renderer_vk_object_lightmaps(v->renderer, obj);
                 if (lm.image) info = lm, layer = (uint32_t)show;
             }
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
@@ -442,7 +442,8 @@ static int frame_loop(view_state *v)
         v->frames++;
         if (!announced && v->have_frame) {
             announced = true;
-            view_log("ready: %s on %s, %dx%d", v->doc.path, nacre_context_device_name(v->ctx), fw, fh);
+            view_log("ready: %s on %s, %dx%d", v->scene_mode ? v->scene.path : v->doc.path,
+                     nacre_context_device_name(v->ctx), fw, fh);
         }
         if (v->shot) v->shot = false, engine_shot(v);
         if (o->frames && v->frames >= (unsigned)o->frames) break;
@@ -459,6 +460,7 @@ static void teardown(view_state *v)
     nacre_context_destroy(v->ctx); /* destroys the surface too */
     view_window_destroy(v->window);
     view_doc_free(&v->doc);
+    view_scene_free(&v->scene);
 }
 
 int view_run(const view_opts *o)
@@ -483,17 +485,22 @@ int view_run(const view_opts *o)
     sigaction(SIGUSR1, &sa, NULL);
 
     /* The material first: with --frames a broken file is an error; interactively the viewer
-     * starts on a placeholder and waits for the file to be fixed. */
-    if (!view_doc_load(&v->doc, false)) {
-        if (o->frames || !view_doc_placeholder(&v->doc)) goto done;
+     * starts on a placeholder and waits for the file to be fixed. A scene must load. */
+    v->scene_mode = o->scene;
+    if (v->scene_mode) {
+        if (!viewer_scene_start(v)) goto done;
+    } else {
+        if (!view_doc_load(&v->doc, false)) {
+            if (o->frames || !view_doc_placeholder(&v->doc)) goto done;
+        }
+        if (!set_mesh(v, o->mesh)) goto done;
+        v->beat = o->beat == 1 || (o->beat < 0 && is_heart_sample(v));
     }
-    if (!set_mesh(v, o->mesh)) goto done;
-    v->beat = o->beat == 1 || (o->beat < 0 && is_heart_sample(v));
     v->beat_t0 = nacre_now_ms();
-    view_doc_default_save_path(&v->doc);
+    if (v->doc.edit) view_doc_default_save_path(&v->doc);
 
     nacre_error err = {0};
-    snprintf(v->title, sizeof v->title, "nacre view - %s", view_doc_file_name(&v->doc));
+    snprintf(v->title, sizeof v->title, "nacre view - %s", v->scene_mode ? v->scene.path : view_doc_file_name(&v->doc));
     v->window = view_window_create(o->width, o->height, v->title, &v->input, &err);
     if (!v->window) {
         cli_error("view: %s", err.message);

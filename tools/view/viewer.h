@@ -19,6 +19,10 @@ typedef struct view_opts {
     int view_n;
     float light[2];
     bool validate, verbose, no_panel;
+    bool scene;                /* `material` is a scene file (docs/scenes.md) */
+    bool view_set, light_set;  /* given: they replace a scene's own camera and lights */
+    bool pick_set;             /* scripted: click at `pick` (window pixels) once a frame is up */
+    float pick[2];
 } view_opts;
 
 /* Runs the viewer until it is closed (or has shown o->frames frames); a CLI exit code. */

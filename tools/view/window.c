@@ -3,6 +3,7 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,7 +35,11 @@ static void on_mouse_button(GLFWwindow *w, int button, int action, int mods)
         if (in->ui_ready && vg_want_mouse()) return;
         in->down[b] = true;
         in->press_mods[b] = mods;
+        if (b == 0) in->press_x = in->last_x, in->press_y = in->last_y, in->moved = 0;
     } else if (action == GLFW_RELEASE) {
+        /* A click picks (a scene's object); a drag orbits. */
+        if (b == 0 && in->down[0] && in->moved < 4.0)
+            in->clicked = true, in->click_x = in->press_x, in->click_y = in->press_y;
         in->down[b] = false;
     }
 }
@@ -46,6 +51,7 @@ static void on_cursor(GLFWwindow *w, double x, double y)
     if (in->have_last)
         for (int b = 0; b < 3; ++b)
             if (in->down[b]) in->drag_dx[b] += x - in->last_x, in->drag_dy[b] += y - in->last_y;
+    if (in->have_last && in->down[0]) in->moved += fabs(x - in->last_x) + fabs(y - in->last_y);
     in->last_x = x, in->last_y = y;
     in->have_last = true;
 }
@@ -181,5 +187,6 @@ void view_input_take(view_input *in)
     memset(in->drag_dy, 0, sizeof in->drag_dy);
     in->scroll = 0;
     in->key_count = 0;
+    in->clicked = false;
     in->events = false;
 }

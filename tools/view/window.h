@@ -19,6 +19,9 @@ typedef struct view_key {
 typedef struct view_input {
     double drag_dx[3], drag_dy[3]; /* cursor motion per held button, since last taken */
     bool down[3];                  /* button held, pressed outside the panel */
+    double press_x, press_y, moved; /* left button: where it went down, how far it went since */
+    bool clicked;                  /* left press and release outside the panel without a drag */
+    double click_x, click_y;       /* window coordinates of the click */
     int press_mods[3];             /* modifiers when it was pressed */
     double last_x, last_y;
     bool have_last;

@@ -1,0 +1,57 @@
+/* `nacre view`: the frame loop's state (viewer.c), shared with its scene half (viewer_scene.c). */
+#ifndef NACRE_VIEW_STATE_H
+#define NACRE_VIEW_STATE_H
+
+#include "camera.h"
+#include "document.h"
+#include "panel.h"
+#include "scene_doc.h"
+#include "swapchain.h"
+#include "ui_setup.h"
+#include "viewer.h"
+#include "window.h"
+
+#define FRAME_HISTORY 120
+
+/* The loop's own state; the document and the panel keep theirs. */
+typedef struct view_state {
+    const view_opts *opts;
+    GLFWwindow *window;
+    char title[VIEW_PATH_MAX + 64]; /* as last set */
+    view_input input;
+    nacre_context *ctx;
+    view_swap swap;
+    view_ui ui;
+    bool panel_visible;
+    int ui_frames;                 /* frames still to draw for the UI to settle after input */
+
+    view_doc doc;
+    view_panel panel;
+    bool scene_mode;               /* a scene file: doc edits the picked object's material */
+    view_scene scene;
+    bool scene_lights;             /* frames use the scene's lights until the light is moved */
+    double next_poll;
+    int render_scale;              /* 1, 2 or 4: render at 1/scale of the window */
+    bool beat;
+    double beat_t0;
+
+    nacre_renderer *renderer;
+    double next_rebuild;           /* throttles rebuilds from panel edits */
+    double size_changed_at;
+    bool need_render;              /* the engine must draw a frame */
+    bool have_frame;
+
+    view_camera cam;
+
+    float frame_ms[FRAME_HISTORY];
+    int frame_i;
+    double last_present, last_render_ms, last_gpu_ms, create_ms;
+    uint32_t pass_runs[NACRE_STATS_MAX_PASSES];
+    bool pass_ran[NACRE_STATS_MAX_PASSES];
+
+    bool shot, window_shot;
+    bool picked;                   /* the scripted --pick was done */
+    unsigned frames;
+} view_state;
+
+#endif

@@ -1,0 +1,175 @@
+/* The viewer on a scene file. One renderer draws every object; the document edits the picked
+ * object's material file, and its edits reach the renderer through nacre_renderer_set_material,
+ * which rebuilds that object alone. A change to any file of the scene (the scene file, a mesh, a
+ * material, a texture) reloads the scene and builds a new renderer; a broken file keeps the last
+ * good scene on screen with file:line:col in the panel. */
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "console.h"
+#include "nacre/util.h"
+#include "viewer_scene.h"
+
+static const float RAD = 180.0f / 3.14159265358979f;
+
+/* A placed scene camera as the orbit's start: the same eye, looking at the same point. */
+static void orbit_from_scene(view_camera *c, const nacre_scene *s)
+{
+    const nacre_camera *sc = &s->frame.camera;
+    if (!sc->placed) {
+        c->home[0] = c->yaw = sc->yaw_deg, c->home[1] = c->pitch = sc->pitch_deg;
+        c->home[2] = c->distance = sc->distance;
+        memcpy(c->target, sc->target, sizeof c->target);
+        return;
+    }
+    float d[3], len = 0;
+    for (int i = 0; i < 3; ++i) d[i] = sc->eye[i] - sc->at[i], len += d[i] * d[i];
+    len = sqrtf(len);
+    if (!(len > 0)) return;
+    c->home[0] = c->yaw = atan2f(d[0], d[2]) * RAD;
+    c->home[1] = c->pitch = asinf(d[1] / len) * RAD;
+    c->home[2] = c->distance = len;
+    for (int i = 0; i < 3; ++i) c->target[i] = sc->at[i] - 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
+}
+
+static void select_first(view_state *v)
+{
+    const nacre_scene *s = v->scene.scene;
+    for (uint32_t i = 0; i < s->object_count; ++i)
+        if (view_scene_editable(&v->scene, (int)i)) {
+            viewer_scene_select(v, (int)i);
+            return;
+        }
+    v->scene.selected = -1;
+}
+
+bool viewer_scene_start(view_state *v)
+{
+    view_scene_init(&v->scene, v->opts->material);
+    if (!view_scene_load(&v->scene)) return false; /* printed */
+    const nacre_scene *s = v->scene.scene;
+    view_camera_fit_bounds(&v->cam, s->bounds_min, s->bounds_max);
+    if (s->has_camera && !v->opts->view_set) orbit_from_scene(&v->cam, s);
+    v->scene_lights = s->has_lights && !v->opts->light_set;
+    select_first(v);
+    if (s->notes[0]) view_log("%s", s->notes);
+    return true;
+}
+
+/* The document's material on the picked object. */
+static void swap_in_edit(view_state *v)
+{
+    view_doc *d = &v->doc;
+    int i = v->scene.selected;
+    if (!v->renderer || i < 0 || !d->edit) return;
+    nacre_error err = {0};
+    nacre_material *m = NULL;
+    nacre_result r = view_doc_shown_material(d, &m, &err);
+    if (r == NACRE_OK) {
+        /* The scene sets each object's light-map size from its area; the edit keeps it. */
+        m->lightmap_size = v->scene.scene->objects[i].material->lightmap_size;
+        r = nacre_renderer_set_material(v->renderer, (uint32_t)i, m, &err);
+    }
+    nacre_material_destroy(m);
+    if (r != NACRE_OK) view_doc_build_failed(d, err.message, true);
+    else view_doc_build_ok(d);
+}
+
+void viewer_scene_rebuild(view_state *v, int width, int height)
+{
+    double t0 = nacre_now_ms();
+    v->doc.want_renderer = false;
+    const nacre_stats *st = v->renderer ? nacre_renderer_stats(v->renderer) : NULL;
+    bool full = v->scene.want_renderer || !st || st->width != width || st->height != height;
+    v->scene.want_renderer = false;
+    if (full && v->scene.scene) {
+        nacre_error err = {0};
+        nacre_renderer *nr = NULL;
+        nacre_renderer_desc desc = {.scene = v->scene.scene, .width = width, .height = height};
+        if (nacre_renderer_create(v->ctx, &desc, &nr, &err) != NACRE_OK) {
+            snprintf(v->scene.error, sizeof v->scene.error, "%s", err.message);
+            view_warn("%s", err.message);
+            return;
+        }
+        nacre_renderer_destroy(v->renderer); /* waits for the queue the copies use too, so none still reads it */
+        v->renderer = nr;
+        memset(v->pass_runs, 0, sizeof v->pass_runs);
+        v->have_frame = false;
+    }
+    swap_in_edit(v);
+    v->create_ms = nacre_now_ms() - t0;
+    v->need_render = true;
+}
+
+bool viewer_scene_poll(view_state *v)
+{
+    if (!view_scene_poll(&v->scene)) return false;
+    /* The picked object may be gone or changed its material file. */
+    int i = v->scene.selected;
+    if (i < 0 || !view_scene_editable(&v->scene, i)) select_first(v);
+    else viewer_scene_select(v, i);
+    return true;
+}
+
+void viewer_scene_select(view_state *v, int i)
+{
+    if (!v->scene.scene || i < 0 || i >= (int)v->scene.scene->object_count) return;
+    const nacre_scene_object *o = &v->scene.scene->objects[i];
+    if (!view_scene_select(&v->scene, i, &v->doc, v->renderer != NULL)) {
+        view_doc_message(&v->doc, "%s: made from its glTF material; bind a nacre material to it in %s to edit it",
+                         o->name, view_doc_file_name(&v->doc));
+        return;
+    }
+    view_doc_message(&v->doc, "picked %s (%s)", o->name, o->material->name ? o->material->name : "material");
+    view_log("picked %s", o->name);
+    v->doc.show_lightmap = -1;
+    v->doc.want_renderer = true;
+}
+
+void viewer_scene_click(view_state *v, double x, double y)
+{
+    if (!v->scene.scene) return;
+    int ww, wh, fw, fh;
+    glfwGetWindowSize(v->window, &ww, &wh);
+    glfwGetFramebufferSize(v->window, &fw, &fh);
+    if (ww <= 0 || wh <= 0 || fw <= 0 || fh <= 0) return;
+    nacre_frame_desc fd;
+    viewer_scene_frame(v, &fd);
+    /* Picking works in the framebuffer's pixels, the size the camera is set up for. */
+    int i = nacre_scene_pick(v->scene.scene, &fd.camera, fw, fh, (float)(x * fw / ww), (float)(y * fh / wh));
+    if (i >= 0) viewer_scene_select(v, i);
+}
+
+bool viewer_scene_frame_panel(view_state *v)
+{
+    int ww = 0, wh = 0;
+    glfwGetWindowSize(v->window, &ww, &wh);
+    if (ww <= 0 || wh <= 0) return false;
+    float panel = v->panel_visible ? VIEW_PANEL_RIGHT : 0.0f;
+    if (panel > 0.5f * (float)ww) panel = 0.5f * (float)ww; /* a narrow window: the panel covers it anyway */
+    /* The free part's centre, in normalized device units; and a distance that fits the scene's
+     * bounding sphere in its width where that is narrower than its height. */
+    /* A scene's bounding sphere, unlike one mesh's, is mostly full: it must fit whole, within the
+     * narrower of the two half-angles of the 35 degree lens (the engine's fit is 2.6 radii). */
+    float shift = panel / (float)ww, aspect = ((float)ww - panel) / (float)wh;
+    float half_v = 17.5f / RAD, half_h = atanf(aspect * tanf(half_v));
+    float scale = 1.0f / sinf(half_h < half_v ? half_h : half_v) / 2.6f;
+    /* Without the panel, the view nacre render gives (its screenshots match). */
+    if (!v->panel_visible) shift = 0, scale = 1;
+    if (shift == v->cam.shift_x && scale == v->cam.fit_scale) return false;
+    v->cam.shift_x = shift, v->cam.fit_scale = scale;
+    return true;
+}
+
+void viewer_scene_frame(const view_state *v, nacre_frame_desc *fd)
+{
+    view_camera_frame(&v->cam, fd);
+    if (v->scene_lights && v->scene.scene) {
+        fd->light_count = v->scene.scene->frame.light_count;
+        memcpy(fd->lights, v->scene.scene->frame.lights, sizeof fd->lights);
+    }
+}
