@@ -501,6 +501,75 @@ static void test_record_into_own_images(nacre_context *ctx)
     free_scene(&t);
 }
 
+/* tests/data/scenes/three.json (six objects from three entries, four materials: two sample
+ * materials on built-in meshes, a glTF with embedded textures bound by name and through
+ * NACRE_materials_layered, and two objects from their glTF PBR values) against its golden
+ * image, and its stats: each object has only what its material needs. `--update` rewrites the
+ * golden (view it before committing). */
+static bool g_update;
+
+static void test_scene_golden(nacre_context *ctx)
+{
+    nacre_scene *scene = NULL;
+    nacre_error err = {0};
+    char path[4096], golden[4096];
+    snprintf(path, sizeof path, "%s", nt_src("tests/data/scenes/three.json"));
+    snprintf(golden, sizeof golden, "%s", nt_src("tests/golden/scene_three.png"));
+    if (nacre_scene_load(path, &scene, &err) != NACRE_OK) {
+        CHECK_MSG(0, "%s", err.message);
+        return;
+    }
+    CHECK(scene->object_count >= 3);
+    nacre_renderer *r = NULL;
+    nacre_image got = {0};
+    nacre_result res = nacre_renderer_create(ctx, &(nacre_renderer_desc){.scene = scene, .width = 256, .height = 160},
+                                             &r, &err);
+    if (res == NACRE_OK) res = nacre_renderer_render(r, &scene->frame, &err);
+    if (res == NACRE_OK) res = nacre_renderer_read_image(r, &got, &err);
+    CHECK_MSG(res == NACRE_OK, "%s", err.message);
+    if (res == NACRE_OK) {
+        const nacre_stats *s = nacre_renderer_stats(r);
+        CHECK(s->object_count == scene->object_count);
+        int materials = 0;
+        for (uint32_t i = 0; i < s->object_count; ++i) {
+            const nacre_object_stats *o = &s->objects[i];
+            bool lm = strcmp(o->lighting, "lightmap") == 0;
+            bool lm_pass = object_pass(o, "lightmap") != NULL, lm_pipe = false;
+            for (uint32_t k = 0; k < o->pipeline_count; ++k) lm_pipe |= strncmp(o->pipelines[k], "lightmap", 8) == 0;
+            printf("  %s: %s, %s, %u targets, %u pipelines\n", o->name, o->material, o->lighting, o->target_count,
+                   o->pipeline_count);
+            CHECK_MSG(lm == lm_pass && lm == lm_pipe && lm == (o->target_count > 0),
+                      "%s (%s): light-map passes, pipelines and targets only in lightmap mode", o->name, o->lighting);
+            bool seen = false;
+            for (uint32_t j = 0; j < i; ++j) seen |= strcmp(s->objects[j].material, o->material) == 0;
+            materials += !seen;
+        }
+        CHECK_MSG(materials >= 2, "%d materials", materials);
+        for (uint32_t k = 0; k < s->target_count; ++k) CHECK(strncmp(s->targets[k].name, "gbuffer", 7) != 0);
+        CHECK(rt_count_nonfinite(&got) == 0);
+        for (size_t i = 0; i < (size_t)got.width * got.height * 4; ++i)
+            if ((i & 3) != 3) got.rgba[i] = got.rgba[i] > 0 ? (got.rgba[i] < 1 ? got.rgba[i] : 1) : 0;
+        if (g_update) {
+            CHECK_MSG(nacre_image_write(golden, &got, &err) == NACRE_OK, "%s", err.message);
+            printf("wrote %s\n", golden);
+        } else {
+            nacre_image want = {0};
+            nacre_image_diff d;
+            if (nacre_image_read(golden, &want, &err) != NACRE_OK) CHECK_MSG(0, "%s (regenerate with --update)", err.message);
+            else if (nacre_image_compare(&got, &want, &d, &err) != NACRE_OK) CHECK_MSG(0, "%s", err.message);
+            else {
+                printf("scene vs golden: rmse %.5f, max %.4f, %.1f dB\n", d.rmse, d.max_abs, d.psnr_db);
+                CHECK_MSG(d.rmse < 0.01 && d.max_abs < 0.08, "scene differs from its golden: rmse %.4f, max %.4f", d.rmse,
+                          d.max_abs);
+            }
+            nacre_image_free(&want);
+        }
+    }
+    nacre_image_free(&got);
+    nacre_renderer_destroy(r);
+    nacre_scene_destroy(scene);
+}
+
 /* Bad descriptions get messages, not crashes. */
 static void test_bad_desc(nacre_context *ctx)
 {
@@ -531,7 +600,8 @@ static void test_bad_desc(nacre_context *ctx)
 
 int main(int argc, char **argv)
 {
-    nt_init(argc, argv, "render_scene");
+    argc = nt_init(argc, argv, "render_scene");
+    g_update = argc > 1 && strcmp(argv[1], "--update") == 0;
     nacre_context *ctx = rt_context_create();
     NT_RUN_WITH(test_depth_between_objects, ctx);
     NT_RUN_WITH(test_one_object_scene, ctx);
@@ -539,6 +609,7 @@ int main(int argc, char **argv)
     NT_RUN_WITH(test_recompute_per_object, ctx);
     NT_RUN_WITH(test_set_material, ctx);
     NT_RUN_WITH(test_record_into_own_images, ctx);
+    NT_RUN_WITH(test_scene_golden, ctx);
     NT_RUN_WITH(test_bad_desc, ctx);
     rt_context_finish(ctx);
     return nt_finish("render_scene");

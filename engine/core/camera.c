@@ -79,5 +79,8 @@ void nacre_camera_eval(const nacre_camera *cam, const float bmin[3], const float
     float t = 1.0f / tanf(fov * 0.5f);
     /* Vulkan clip space: y points down, depth 0..1. */
     float proj[16] = {t / aspect, 0, 0, 0, 0, -t, 0, 0, 0, 0, zf / (zn - zf), -1, 0, 0, zn * zf / (zn - zf), 0};
+    /* Lens shift: x_ndc += shift (w = -z_view), a window part covered by a panel left out. */
+    float sx = isfinite(cam->shift[0]) ? cam->shift[0] : 0.0f, sy = isfinite(cam->shift[1]) ? cam->shift[1] : 0.0f;
+    proj[8] = -sx, proj[9] = -sy;
     mat_mul(proj, view, view_proj);
 }

@@ -84,6 +84,7 @@ void nacre_scene_destroy(nacre_scene *s)
         nacre_scene_object *o = &s->objects[i];
         free(o->name);
         free(o->gltf_material);
+        free(o->mesh_path);
         nacre_mesh_destroy(o->mesh);
         nacre_material_destroy(o->material);
         for (uint32_t t = 0; o->textures && t < o->texture_count; t++) {

@@ -252,7 +252,8 @@ static nacre_result add_gltf(builder *b, const scene_entry *e, uint32_t index)
         describe(&g, grp->material, e->mesh, what, sizeof what);
         nacre_scene_object *o = NULL;
         if ((r = new_object(b, index, e->off, &o))) break;
-        if (!(o->name = strdup(name)) || (gm && !(o->gltf_material = strdup(gm->name)))) r = json_oom(d);
+        if (!(o->name = strdup(name)) || (gm && !(o->gltf_material = strdup(gm->name))) || !(o->mesh_path = strdup(path)))
+            r = json_oom(d);
         if (!r) r = group_material(b, e, &g, grp->material, e->mesh, name, o);
         if (!r) r = scene_gltf_textures(d, e->off, what, gm, o, &grp->mesh);
         nacre_error err = {0};

@@ -278,7 +278,8 @@ static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mes
 }
 
 static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
-                          const nacre_texture_source *textures, uint32_t texture_count, nacre_error *err)
+                          const nacre_texture_source *textures, uint32_t texture_count, uint32_t lights,
+                          nacre_error *err)
 {
     nacre_context *ctx = r->ctx;
     nacre_result res;
@@ -288,7 +289,7 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
     memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
     o->use_stretch = o->params.stretch;
-    nacre_params_spec(&o->params, m, 1, o->spec); /* the default frame's one light; frames follow their own */
+    nacre_params_spec(&o->params, m, lights, o->spec); /* the expected light count; frames follow their own */
     if ((res = upload_mesh(r, o, mesh, err))) return res;
     if ((res = nacre_buffer_create(ctx, r->ubo_stride * r->slots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
                                    err)))
@@ -318,7 +319,7 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
 
 nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  const nacre_texture_source *textures, uint32_t texture_count, const char *name,
-                                 nacre_error *err)
+                                 uint32_t lights, nacre_error *err)
 {
     nacre_object_stats *stats = o->stats;
     memset(o, 0, sizeof *o);
@@ -336,7 +337,7 @@ nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre
     /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
      * light-map density changes from island to island. */
     o->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
-    res = build(r, o, m, mesh, textures, texture_count, err);
+    res = build(r, o, m, mesh, textures, texture_count, lights, err);
     if (res != NACRE_OK) nacre_object_destroy(r, o);
     return res;
 }

@@ -206,12 +206,18 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->ubo_stride = (sizeof(struct FrameBlock) + align - 1) / align * align;
     scene_bounds(r, desc);
     init_stats(r, desc);
+    /* A scene's frames come with its lights; anything else with the default frame's one. */
+    const nacre_scene *sc = desc->scene;
+    r->lights = sc && sc->has_lights && sc->frame.light_count > 1
+                    ? (uint32_t)(sc->frame.light_count < NACRE_MAX_LIGHTS ? sc->frame.light_count : NACRE_MAX_LIGHTS)
+                    : 1;
 
     if ((res = create_samplers(r, err))) goto fail;
     if ((res = create_shared(r, err))) goto fail;
     for (uint32_t i = 0; i < count; ++i) {
         object_src s = source_of(desc, i);
-        if ((res = nacre_object_create(r, &r->objects[i], s.material, s.mesh, s.textures, s.texture_count, s.name, err))) {
+        if ((res = nacre_object_create(r, &r->objects[i], s.material, s.mesh, s.textures, s.texture_count, s.name,
+                                       r->lights, err))) {
             if (count > 1 && err) { /* which object of the scene */
                 char msg[NACRE_ERROR_MESSAGE_MAX];
                 snprintf(msg, sizeof msg, "object %u (%.60s): %.900s", i, r->object_stats[i].name, err->message);
@@ -414,7 +420,8 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     nacre_object fresh = {.stats = &st};
     vkQueueWaitIdle(r->ctx->queue); /* the old object's resources may be in use */
     uint32_t before_targets = r->stats.target_count, before_pipes = r->stats.pipeline_count;
-    nacre_result res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name, err);
+    nacre_result res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name,
+                                           old->spec[NACRE_SC_LIGHTS], err);
     r->stats.target_count = before_targets; /* the totals are rebuilt below */
     if (res != NACRE_OK) {
         r->stats.pipeline_count = before_pipes;

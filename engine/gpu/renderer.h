@@ -84,6 +84,7 @@ struct nacre_renderer {
     VkDeviceSize ubo_stride;      /* one FrameBlock, aligned for dynamic offsets */
 
     uint32_t slots, slot;         /* host-written copies, and the one being recorded */
+    uint32_t lights;              /* the light count pipelines were first built for */
     VkCommandBuffer rec;          /* the command buffer being recorded into */
     bool has_frame;
 
@@ -96,10 +97,11 @@ struct nacre_renderer {
     nacre_stats stats;
 };
 
-/* object.c: one object's resources, and its pipelines for the frame's light count. */
+/* object.c: one object's resources, its pipelines built for frames of `lights` lights (the
+ * count frames are expected to have: others build theirs on first use). */
 nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  const struct nacre_texture_source *textures, uint32_t texture_count, const char *name,
-                                 nacre_error *err);
+                                 uint32_t lights, nacre_error *err);
 void nacre_object_destroy(nacre_renderer *r, nacre_object *o);
 nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err);
 /* The fragment composite for an application's colour and depth formats. */

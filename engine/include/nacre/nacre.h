@@ -133,6 +133,9 @@ typedef struct nacre_camera {
      * are then unused. Near and far planes still follow the bounds. */
     bool placed;
     float eye[3], at[3];
+    /* Lens shift: the image centre moves by this much in normalized device units (x right, y
+     * down; 1 is half the image), e.g. to frame the part of a window a panel does not cover. */
+    float shift[2];
 } nacre_camera;
 
 typedef struct nacre_frame_desc {

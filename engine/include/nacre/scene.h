@@ -53,6 +53,7 @@ typedef struct nacre_texture_source {
 typedef struct nacre_scene_object {
     char *name;           /* "<mesh file base name>/<glTF material name>", or the mesh name */
     char *gltf_material;  /* the glTF material the object replaces; NULL for built-in meshes */
+    char *mesh_path;      /* the .gltf/.glb file, resolved; NULL for built-in meshes */
     nacre_mesh *mesh;     /* world space: node and object transforms applied */
     nacre_material *material;
     bool material_from_gltf; /* made from the glTF material's PBR values (no nacre file bound) */
