@@ -32,4 +32,19 @@ expect 2 "check scene with --mesh" -- "$NACRE" check $D/three.json --mesh sphere
 # A material with gltf: names checks on its own, with a note that it needs a glTF object.
 expect 0 "check gltf material" -- "$NACRE" check $D/gltf_skin.json
 has "$T/out" "it works on a glTF object of a scene" "gltf material note"
+# nacre render SCENE: the image, one line per object, the stats with their objects; options a
+# scene does not take are refused; a broken scene leaves an existing image alone.
+expect 0 "render scene" -- "$NACRE" render $D/three.json --size 64x48 -o "$T/s.png" --stats "$T/s.json"
+[ -s "$T/s.png" ] && ok || bad "render scene: no image"
+has "$T/out" "parts.gltf/Eyes: jelly, 8 layers" "render scene object lines"
+has "$T/s.json" '"objects": \[' "stats objects"
+has "$T/s.json" '"lightmap_uv": "uv0"' "stats object light maps"
+expect 0 "render scene, --view and --light" -- "$NACRE" render $D/three.json --size 32x32 -o "$T/v.png" --view 40,10 --light 0,60
+expect 2 "render scene with --mesh" -- "$NACRE" render $D/three.json --mesh sphere -o "$T/x.png"
+has "$T/err" "names its meshes" "render --mesh message"
+expect 2 "render scene with --taps" -- "$NACRE" render $D/three.json --taps 4 -o "$T/x.png"
+cp "$T/s.png" "$T/keep.png"
+expect 1 "render bad scene" -- "$NACRE" render "$T/bad.json" -o "$T/s.png"
+has "$T/err" "bad.json:2:47:" "render bad scene location"
+cmp -s "$T/s.png" "$T/keep.png" && ok || bad "a failed scene render changed the existing image"
 finish cli_scene
