@@ -139,6 +139,10 @@ void nacre_barrier_memory(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage,
                           VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
                           VkAccessFlags2 dst_access);
 
+/* Moves the images given (those with an image; NULL entries and empty ones are skipped) from
+ * UNDEFINED to GENERAL, where storage images and light maps live, and waits. */
+nacre_result nacre_images_to_general(nacre_context *ctx, nacre_gpu_image *const *imgs, size_t count, nacre_error *err);
+
 /* Uploads RGBA8/R8 layers into a 2D array and builds its mip chain by blits; leaves it in
  * SHADER_READ_ONLY_OPTIMAL. `texels` holds layer after layer, tightly packed. */
 nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,

@@ -256,3 +256,16 @@ nacre_result nacre_image_readback(nacre_context *ctx, const nacre_gpu_image *img
     nacre_buffer_destroy(ctx, &buf);
     return NACRE_OK;
 }
+
+nacre_result nacre_images_to_general(nacre_context *ctx, nacre_gpu_image *const *imgs, size_t count, nacre_error *err)
+{
+    VkCommandBuffer cmd;
+    nacre_result res = nacre_cmd_begin(ctx, &cmd, err);
+    if (res != NACRE_OK) return res;
+    for (size_t i = 0; i < count; ++i)
+        if (imgs[i] && imgs[i]->image)
+            nacre_barrier_image(cmd, imgs[i]->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, 0, 1);
+    return nacre_cmd_submit_wait(ctx, cmd, err);
+}

@@ -152,15 +152,8 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
         if ((res = make_target(r, o, "stretch", lm, lm, 1, lf, SAMPLED | STORAGE, false, &o->stretch, lfn, err))) return res;
     }
     /* Images that live in GENERAL get there once. */
-    VkCommandBuffer cmd;
-    if ((res = nacre_cmd_begin(r->ctx, &cmd, err))) return res;
     nacre_gpu_image *general[] = {&o->lm, &o->stretch};
-    for (size_t i = 0; i < NACRE_ARRAY_LEN(general); ++i)
-        if (general[i]->image)
-            nacre_barrier_image(cmd, general[i]->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, 0, 1);
-    return nacre_cmd_submit_wait(r->ctx, cmd, err);
+    return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
 }
 
 static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre_error *err)

@@ -60,15 +60,8 @@ static nacre_result create_shared(nacre_renderer *r, nacre_error *err)
     if (!r->embedded && (res = make_target(r, "depth", w, h, VK_FORMAT_D32_SFLOAT,
                                            VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, &r->depth, "d32f", err)))
         return res;
-    VkCommandBuffer cmd;
-    if ((res = nacre_cmd_begin(r->ctx, &cmd, err))) return res;
     nacre_gpu_image *general[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32};
-    for (size_t i = 0; i < NACRE_ARRAY_LEN(general); ++i)
-        if (general[i]->image)
-            nacre_barrier_image(cmd, general[i]->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, 0, 1);
-    return nacre_cmd_submit_wait(r->ctx, cmd, err);
+    return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
 }
 
 nacre_result nacre_renderer_gbuffer_lm(nacre_renderer *r, nacre_error *err)
