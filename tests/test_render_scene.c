@@ -460,7 +460,7 @@ static void test_record_into_own_images(nacre_context *ctx)
         const nacre_stats *s = nacre_renderer_stats(r);
         /* Two light changes' worth (the first frame, and frame 6) for each light-mapped object. */
         CHECK_MSG(s->objects[1].lightmap_updates == 2, "%u light-map updates", s->objects[1].lightmap_updates);
-        CHECK_MSG(s->frames >= FRAMES - 2, "%u frames timed of %d", s->frames, FRAMES);
+        CHECK_MSG(s->frames + 2 >= (uint32_t)FRAMES, "%u frames timed of %d", s->frames, FRAMES);
         CHECK(nacre_renderer_render(r, &f, NULL) == NACRE_ERROR_INVALID_ARGUMENT);
         nacre_image mine = {0}, ref = {0};
         nacre_renderer *own = make(ctx, &t.scene, NACRE_PATH_FRAGMENT);
