@@ -16,6 +16,7 @@ PACKAGES=(
   xvfb xauth                           # viewer tests under xvfb-run
   clang libclang-rt-14-dev             # libFuzzer targets and their sanitizer runtimes
   gnuplot-nox                          # nacre bench plots
+  blender                              # nacre phys: the physical reference (Cycles on the CPU)
 )
 
 missing=()
