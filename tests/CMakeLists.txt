@@ -60,7 +60,7 @@ if(NACRE_SANITIZE)
 endif()
 
 # One fragment per area, each owned by the code it tests.
-foreach(frag material mesh image cli render variant stability ref bench view lightmap_uv embed scene)
+foreach(frag material mesh image cli render variant stability ref bench view lightmap_uv embed scene phys)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
   endif()

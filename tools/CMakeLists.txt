@@ -14,6 +14,7 @@ install(TARGETS nacre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # NACRE_HAVE_<COMMAND> for the dispatcher in cli/nacre.c.
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake OPTIONAL)  # nacre ref, nacre bench
 include(${CMAKE_CURRENT_SOURCE_DIR}/view/view.cmake OPTIONAL)    # nacre view
+include(${CMAKE_CURRENT_SOURCE_DIR}/phys/phys.cmake OPTIONAL)    # nacre phys: the physical reference (Blender Cycles)
 include(${CMAKE_CURRENT_SOURCE_DIR}/example/example.cmake OPTIONAL)  # nacre-embed: nacre in an application's frame
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/fixture/fixture.cmake OPTIONAL)

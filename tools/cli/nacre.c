@@ -21,11 +21,15 @@ static void usage(FILE *f)
 #ifdef NACRE_HAVE_VIEW
             "  view MATERIAL     interactive viewer with live reload (nacre view --help)\n"
 #endif
+#ifdef NACRE_HAVE_PHYS
+            "  phys MATERIAL     physical reference path traced by Blender Cycles (nacre phys --help)\n"
+#endif
             "\n"
             "  --help            this text\n"
             "  --version         print the version\n"
             "\n"
-            "docs: docs/technique.md (the model), docs/materials.md (the file format)\n",
+            "docs: docs/technique.md (the model), docs/materials.md (the file format),\n"
+            "      docs/physics.md (the physical scene a material stands for)\n",
             NACRE_VERSION);
 }
 
@@ -52,6 +56,9 @@ int main(int argc, char **argv)
 #endif
 #ifdef NACRE_HAVE_VIEW
     if (!strcmp(cmd, "view")) return cli_view(argc - 1, argv + 1);
+#endif
+#ifdef NACRE_HAVE_PHYS
+    if (!strcmp(cmd, "phys")) return cli_phys(argc - 1, argv + 1);
 #endif
     return cli_fail(CLI_USAGE, "unknown command \"%s\" (try nacre --help)", cmd);
 }

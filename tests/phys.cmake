@@ -1,0 +1,6 @@
+# nacre phys: the physical reference through Blender's Cycles (tests/test_phys.c). The cases that
+# need Blender skip (77) where it is not installed; the README's commands install it.
+if(TARGET nacre_cli)
+  nacre_add_test(NAME test_phys SOURCES test_phys.c)
+  add_dependencies(test_phys nacre_cli)
+endif()

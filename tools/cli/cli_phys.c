@@ -1,0 +1,201 @@
+/* nacre phys MATERIAL: the physical reference of the view `nacre render` draws, path traced by
+ * Blender's Cycles on the physical scene the material stands for (docs/physics.md), converged by
+ * doubling the samples, cached by a hash of every input. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "nacre/util.h"
+#include "phys/phys.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: nacre phys MATERIAL [options]\n"
+            "\n"
+            "Renders the physical scene the material stands for (docs/physics.md: a sheet per layer at\n"
+            "its depth, coverage and colour from opacity and base) with Blender's Cycles path tracer,\n"
+            "headless on the CPU, with the camera and light of nacre render. The samples double until\n"
+            "the image changes by less than the tolerance. Results are cached by a hash of every input.\n"
+            "Flat meshes only so far (the built-in plane).\n"
+            "\n"
+            "  -o, --output FILE       image to write: .png (8-bit sRGB) or .exr (half float, linear);\n"
+            "                          default: the material's name + -phys.png in the current directory\n"
+            "  --size WxH              image size in pixels (default 512x512)\n"
+            "  --mesh NAME|FILE        a flat mesh: plane (default) or a flat .gltf/.glb\n"
+            "  --view YAW,PITCH[,DIST] orbit camera in degrees (default 0,15), distance in metres\n"
+            "  --light YAW,PITCH       directional light, degrees (default 35,40)\n"
+            "  --tolerance T           stop when a doubling changes the image by less than T, RMS over\n"
+            "                          RGB in linear units (default 0.002)\n"
+            "  --samples N             samples of the first round (default 16)\n"
+            "  --max-samples N         stop doubling here, converged or not (default 4096)\n"
+            "  --medium S,A[,G]        fill the gaps between the sheets with a homogeneous medium:\n"
+            "                          scattering and absorption per mm, anisotropy G (default none)\n"
+            "  --cache DIR             cache directory (default $XDG_CACHE_HOME/nacre/phys, else\n"
+            "                          ~/.cache/nacre/phys)\n"
+            "  --blender FILE          the Blender executable (default $NACRE_BLENDER, else blender on PATH)\n"
+            "\n"
+            "Prints the sample count, the last change and the time; a cached result says so. The\n"
+            "output is written to a temporary file and renamed, so a failed run never leaves a\n"
+            "half-written or clobbered image.\n");
+}
+
+typedef struct phys_opts {
+    const char *material, *output, *cache, *blender;
+    cli_scene scene;
+    phys_settings set;
+} phys_opts;
+
+static int parse(int argc, char **argv, phys_opts *o)
+{
+    *o = (phys_opts){.scene = cli_scene_defaults(512, 512),
+                     .set = {.start_samples = 16, .max_samples = 4096, .tolerance = 2e-3}};
+    o->scene.mesh = "plane";
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return -1;
+        }
+        int taken = cli_scene_option("phys", argc, argv, &i, false, &o->scene);
+        if (taken == CLI_USAGE) return CLI_USAGE;
+        if (taken) continue;
+        if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "phys: %s needs a value", a);
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
+        else if (!strcmp(a, "--cache")) o->cache = v, ++i;
+        else if (!strcmp(a, "--blender")) o->blender = v, ++i;
+        else if (!strcmp(a, "--tolerance")) {
+            float t;
+            if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
+                return cli_fail(CLI_USAGE, "phys: --tolerance wants a number in (0, 1], got \"%s\"", v);
+            }
+            o->set.tolerance = t, ++i;
+        } else if (!strcmp(a, "--samples") || !strcmp(a, "--max-samples")) {
+            int *dst = a[2] == 's' ? &o->set.start_samples : &o->set.max_samples;
+            if (!cli_parse_int(v, 1, 1 << 20, dst)) {
+                return cli_fail(CLI_USAGE, "phys: %s wants a count from 1 to %d, got \"%s\"", a, 1 << 20, v);
+            }
+            ++i;
+        } else if (!strcmp(a, "--medium")) {
+            float m[3] = {0, 0, 0};
+            int n = cli_parse_floats(v, m, 3);
+            if (n < 2 || m[0] < 0 || m[1] < 0 || m[2] <= -1 || m[2] >= 1) {
+                return cli_fail(CLI_USAGE,
+                                "phys: --medium wants SCATTER,ABSORB[,G]: per mm, >= 0, and -1 < G < 1, got \"%s\"", v);
+            }
+            memcpy(o->set.medium, m, sizeof m), ++i;
+        } else if (cli_material_arg("phys", a, &o->material) != CLI_OK) {
+            return CLI_USAGE;
+        }
+    }
+    if (!o->material) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    if (o->set.max_samples < o->set.start_samples) {
+        return cli_fail(CLI_USAGE, "phys: --max-samples (%d) is below --samples (%d)", o->set.max_samples,
+                        o->set.start_samples);
+    }
+    if (o->output && !cli_png_or_exr(o->output)) {
+        return cli_fail(CLI_USAGE, "phys: output \"%s\" must end in .png or .exr", o->output);
+    }
+    return CLI_OK;
+}
+
+/* One line on stderr per round: redrawn in place on a terminal, one after another in a log. */
+static void on_round(void *user, int samples, double change, double seconds)
+{
+    const phys_opts *o = user;
+    bool tty = isatty(STDERR_FILENO);
+    fprintf(stderr, "%sphys: %d samples, change %.3g (tolerance %.3g), %.1f s%s", tty ? "\r" : "", samples, change,
+            o->set.tolerance, seconds, tty ? "   " : "\n");
+    fflush(stderr);
+}
+
+/* The script: $NACRE_PHYS_SCRIPT, else the source tree's, else the installed one. */
+static const char *script_path(void)
+{
+    const char *env = getenv("NACRE_PHYS_SCRIPT");
+    if (env && *env) return env;
+    if (access(NACRE_PHYS_SCRIPT_SOURCE, R_OK) == 0) return NACRE_PHYS_SCRIPT_SOURCE;
+    return NACRE_PHYS_SCRIPT_INSTALLED;
+}
+
+/* Renders into the cache: the scene beside the entry, the script's image to a temporary. */
+static bool render(const phys_opts *o, const char *blender, const char *script, const char *dir, const char *key,
+                   const char *json, phys_result *r, nacre_error *err)
+{
+    char scene[4200], raw[4200], msg[512];
+    snprintf(scene, sizeof scene, "%s/%s.json", dir, key);
+    nacre_atomic_file a;
+    if (!nacre_atomic_open(&a, scene, msg, sizeof msg)) return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
+    fputs(json, a.f);
+    if (!nacre_atomic_commit(&a, msg, sizeof msg)) return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
+    if (!nacre_temp_reserve(scene, ".f32", raw, sizeof raw, msg, sizeof msg)) {
+        return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
+    }
+    int samples = 0;
+    double change = 0, cycles_s = 0, start_ms = nacre_now_ms();
+    bool ok = phys_blender_run(blender, script, scene, raw, on_round, (void *)o, &samples, &change, &cycles_s, err);
+    /* The whole run, Blender's start and the scene's set-up included: what a caller waits. */
+    double seconds = (nacre_now_ms() - start_ms) * 1e-3;
+    ok = ok &&
+              phys_cache_store(dir, key, raw, o->scene.width, o->scene.height, samples, change, seconds, r, err);
+    remove(raw); /* left only when something failed */
+    return ok;
+}
+
+int cli_phys(int argc, char **argv)
+{
+    phys_opts o;
+    int rc = parse(argc, argv, &o);
+    if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
+    nacre_error err = {0};
+    nacre_material *m = NULL;
+    nacre_mesh *mesh = NULL;
+    char *json = NULL;
+    phys_result r = {0};
+    char default_out[512], blender[4096], dir[4096], key[17];
+    const char *script = script_path();
+    rc = CLI_FAIL;
+    if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
+        cli_material_error(&err);
+        goto done;
+    }
+    if (!o.output) {
+        snprintf(default_out, sizeof default_out, "%s-phys.png", m->name && *m->name ? m->name : "nacre");
+        o.output = default_out;
+    }
+    o.set.width = o.scene.width, o.set.height = o.scene.height;
+    nacre_frame_desc fd = cli_scene_frame(&o.scene);
+    if (cli_scene_mesh(&o.scene, &mesh, &err) != NACRE_OK || !(json = phys_scene_json(m, mesh, &fd, &o.set, &err)) ||
+        !phys_cache_key(m, json, script, key, &err) || !phys_cache_dir(o.cache, dir, sizeof dir, &err)) {
+        cli_error("phys: %s", err.message);
+        goto done;
+    }
+    bool cached = phys_cache_load(dir, key, o.scene.width, o.scene.height, &r);
+    if (!cached && (!phys_blender_find(o.blender, blender, sizeof blender, &err) ||
+                    !render(&o, blender, script, dir, key, json, &r, &err))) {
+        cli_error("phys: %s", err.message);
+        goto done;
+    }
+    if (nacre_image_write(o.output, &r.image, &err) != NACRE_OK) {
+        cli_error("phys: %s", err.message);
+        goto done;
+    }
+    printf("%s: %dx%d, %d layers, Cycles %d samples, change %.3g (tolerance %.3g)%s, %s %.2f s%s (cache %s)\n",
+           o.output, o.scene.width, o.scene.height, m->layer_count, r.samples, r.change, o.set.tolerance,
+           r.change < o.set.tolerance ? "" : ", NOT converged", cached ? "rendered earlier in" : "in", r.seconds,
+           cached ? ", from the cache" : "", key);
+    if (r.change >= o.set.tolerance) cli_error("phys: warning: stopped at --max-samples %d before the tolerance", o.set.max_samples);
+    rc = CLI_OK;
+done:
+    nacre_image_free(&r.image);
+    free(json);
+    nacre_mesh_destroy(mesh);
+    nacre_material_destroy(m);
+    return rc;
+}

@@ -1,0 +1,336 @@
+# nacre phys: builds the physical scene a nacre material stands for (docs/physics.md) in Blender
+# and renders it with Cycles until it converges. Run by `nacre phys` (tools/cli/cli_phys.c):
+#   blender -b --factory-startup --python tools/phys/nacre_phys.py -- SCENE.json OUT.f32
+# SCENE.json (written by tools/phys/scene.c) holds everything in nacre's world (metres, +Y up);
+# this script turns it into Blender's (+Z up) and writes the converged linear RGBA image as raw
+# float32, row 0 at the top, to OUT.f32. Lines starting "nacre-phys:" on stdout
+# are for nacre: "progress SAMPLES CHANGE SECONDS" after every round, "done SAMPLES CHANGE SECONDS".
+# Pure Python on purpose: Debian's Blender has no numpy.
+import array
+import json
+import math
+import os
+import sys
+import time
+
+import bpy
+
+
+def say(*words):
+    print("nacre-phys:", *words, flush=True)
+
+
+def to_blender(v):
+    """nacre/glTF world (+Y up) to Blender's (+Z up): (x, y, z) -> (x, -z, y)."""
+    return (v[0], -v[2], v[1])
+
+
+def reset_scene(d):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    sc = bpy.context.scene
+    sc.render.engine = 'CYCLES'
+    cy = sc.cycles
+    cy.device = 'CPU'
+    cy.use_denoising = False  # Debian's Blender has no OpenImageDenoise
+    cy.use_adaptive_sampling = False
+    cy.sample_clamp_direct = 0.0
+    cy.sample_clamp_indirect = 0.0
+    cy.blur_glossy = 0.0
+    cy.caustics_reflective = True
+    cy.caustics_refractive = True
+    b = d["bounces"]
+    cy.max_bounces = b["max"]
+    cy.diffuse_bounces = b["max"]
+    cy.glossy_bounces = b["max"]
+    cy.transmission_bounces = b["max"]
+    cy.volume_bounces = b["volume"]
+    cy.transparent_max_bounces = b["transparent"]
+    # A narrow pixel filter: each sample lies near the pixel centre, where the rasterizer samples.
+    # (Cycles' box filter is always a whole pixel wide, whatever its width says.)
+    cy.pixel_filter_type = 'GAUSSIAN'
+    cy.filter_width = 0.01
+    sc.render.resolution_x = d["width"]
+    sc.render.resolution_y = d["height"]
+    sc.render.resolution_percentage = 100
+    sc.render.pixel_aspect_x = sc.render.pixel_aspect_y = 1
+    sc.render.film_transparent = True  # alpha is coverage, as in nacre's image
+    sc.render.use_persistent_data = True  # the scene is built once for all rounds
+    vs = sc.view_settings
+    vs.view_transform = 'Standard'
+    vs.look = 'None'
+    vs.exposure = 0.0
+    vs.gamma = 1.0
+    sc.sequencer_colorspace_settings.name = 'Linear'
+    im = sc.render.image_settings
+    im.file_format = 'OPEN_EXR'
+    im.color_mode = 'RGBA'
+    im.color_depth = '32'
+    im.exr_codec = 'ZIP'
+    return sc
+
+
+def add_camera(sc, cam):
+    data = bpy.data.cameras.new("nacre-camera")
+    data.sensor_fit = 'VERTICAL'
+    data.angle_y = math.radians(cam["fov_deg"])
+    data.clip_start = cam["near"]
+    data.clip_end = cam["far"]
+    ob = bpy.data.objects.new("nacre-camera", data)
+    f, u = to_blender(cam["forward"]), to_blender(cam["up"])
+    s = (f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2], f[0] * u[1] - f[1] * u[0])
+    e = to_blender(cam["eye"])
+    # Blender's camera looks down its -Z with +Y up: columns right, up, -forward, eye.
+    import mathutils
+    ob.matrix_world = mathutils.Matrix(((s[0], u[0], -f[0], e[0]), (s[1], u[1], -f[1], e[1]),
+                                        (s[2], u[2], -f[2], e[2]), (0, 0, 0, 1)))
+    sc.collection.objects.link(ob)
+    sc.camera = ob
+
+
+def add_lights(sc, d):
+    import mathutils
+    for i, l in enumerate(d["lights"]):
+        data = bpy.data.lights.new("nacre-sun-%d" % i, 'SUN')
+        data.angle = 0.0
+        c = l["color"]
+        peak = max(c)
+        # nacre's direct light has no 1/pi (docs/physics.md, units): a white Lambertian plane
+        # facing a light of intensity 1 shows 1, which is a sun of irradiance pi.
+        data.energy = math.pi * peak
+        data.color = tuple(x / peak for x in c) if peak > 0 else (1, 1, 1)
+        ob = bpy.data.objects.new(data.name, data)
+        to_light = mathutils.Vector(to_blender(l["direction"])).normalized()
+        # A sun shines down its local -Z.
+        ob.rotation_euler = (-to_light).to_track_quat('-Z', 'Y').to_euler()
+        sc.collection.objects.link(ob)
+    world = bpy.data.worlds.new("nacre-world")
+    world.use_nodes = True
+    bg = world.node_tree.nodes["Background"]
+    a = d["ambient"]
+    # A uniform sky of radiance A gives a Lambertian plane of albedo B the radiance B A: nacre's
+    # ambient term B A, no factor.
+    bg.inputs["Color"].default_value = (a[0], a[1], a[2], 1)
+    bg.inputs["Strength"].default_value = 1.0
+    sc.world = world
+
+
+def image_node(nodes, path, non_color):
+    n = nodes.new('ShaderNodeTexImage')
+    n.image = bpy.data.images.load(path, check_existing=True)
+    n.image.colorspace_settings.name = 'Non-Color' if non_color else 'sRGB'
+    n.interpolation = 'Linear'
+    n.extension = 'REPEAT'
+    return n
+
+
+def sheet_material(d, k):
+    """Layer k's sheet: Mix(alpha; Transparent(sqrt(tint)), Diffuse(base)) (docs/physics.md)."""
+    lay = d["layers"][k]
+    m = bpy.data.materials.new("nacre-layer-%d" % k)
+    m.use_nodes = True
+    nt = m.node_tree
+    nodes, links = nt.nodes, nt.links
+    for n in list(nodes):
+        nodes.remove(n)
+    out = nodes.new('ShaderNodeOutputMaterial')
+    diffuse = nodes.new('ShaderNodeBsdfDiffuse')
+    diffuse.inputs["Roughness"].default_value = 0.0
+    clear = nodes.new('ShaderNodeBsdfTransparent')
+    t = lay["tint"]
+    clear.inputs["Color"].default_value = (math.sqrt(t[0]), math.sqrt(t[1]), math.sqrt(t[2]), 1)
+    mix = nodes.new('ShaderNodeMixShader')
+    base = None
+    if lay.get("base_map"):
+        base = image_node(nodes, lay["base_map"], False)
+        links.new(base.outputs["Color"], diffuse.inputs["Color"])
+    else:
+        c = lay["base"]
+        diffuse.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
+    # Opacity: a constant, or a map's R (or the base map's alpha) times the scale, clamped to [0, 1].
+    src = lay["opacity_source"]
+    if src == "constant":
+        mix.inputs["Fac"].default_value = min(max(lay["opacity"], 0.0), 1.0)
+    else:
+        if src == "map":
+            om = image_node(nodes, lay["opacity_map"], True)
+            sep = nodes.new('ShaderNodeSeparateColor')
+            links.new(om.outputs["Color"], sep.inputs["Color"])
+            value = sep.outputs[0]
+        else:
+            value = base.outputs["Alpha"]
+        scale = nodes.new('ShaderNodeMath')
+        scale.operation = 'MULTIPLY'
+        scale.use_clamp = True
+        scale.inputs[1].default_value = lay["opacity"]
+        links.new(value, scale.inputs[0])
+        links.new(scale.outputs[0], mix.inputs["Fac"])
+    if lay.get("normal_map"):
+        nm = image_node(nodes, lay["normal_map"], True)
+        nmap = nodes.new('ShaderNodeNormalMap')
+        nmap.space = 'TANGENT'
+        nmap.uv_map = "UVMap"
+        nmap.inputs["Strength"].default_value = lay["normal_strength"]
+        links.new(nm.outputs["Color"], nmap.inputs["Color"])
+        links.new(nmap.outputs["Normal"], diffuse.inputs["Normal"])
+    links.new(clear.outputs[0], mix.inputs[1])
+    links.new(diffuse.outputs[0], mix.inputs[2])
+    shader = mix.outputs[0]
+    spec = d["specular"]
+    if k == 0 and spec["strength"] > 0:
+        # Blinn-Phong k_s (N.H)^p on nacre's scale is a normalized Blinn-Phong lobe of weight
+        # k_s 8 / (p + 8); Beckmann with alpha^2 = 2 / (p + 2) has the same shape, and Cycles'
+        # roughness is sqrt(alpha). No Fresnel, as in nacre.
+        p = spec["power"]
+        gl = nodes.new('ShaderNodeBsdfGlossy')
+        gl.distribution = 'BECKMANN'
+        gl.inputs["Roughness"].default_value = (2.0 / (p + 2.0)) ** 0.25
+        w = spec["strength"] * 8.0 / (p + 8.0)
+        gl.inputs["Color"].default_value = (w, w, w, 1)
+        if lay.get("normal_map"):
+            links.new(nmap.outputs["Normal"], gl.inputs["Normal"])
+        add = nodes.new('ShaderNodeAddShader')
+        links.new(shader, add.inputs[0])
+        links.new(gl.outputs[0], add.inputs[1])
+        shader = add.outputs[0]
+    links.new(shader, out.inputs["Surface"])
+    return m
+
+
+def add_sheets(sc, d):
+    mesh = d["mesh"]
+    pos, uv, idx = mesh["positions"], mesh["uvs"], mesh["indices"]
+    n = mesh["normal"]
+    nv = len(pos) // 3
+    sheets = []
+    for k, lay in enumerate(d["layers"]):
+        z = lay["z_m"]
+        verts = [to_blender((pos[3 * i] - z * n[0], pos[3 * i + 1] - z * n[1], pos[3 * i + 2] - z * n[2]))
+                 for i in range(nv)]
+        faces = [tuple(idx[t:t + 3]) for t in range(0, len(idx), 3)]
+        me = bpy.data.meshes.new("nacre-sheet-%d" % k)
+        me.from_pydata(verts, [], faces)
+        layer = me.uv_layers.new(name="UVMap")
+        for loop in me.loops:
+            u, v = uv[2 * loop.vertex_index], uv[2 * loop.vertex_index + 1]
+            layer.data[loop.index].uv = (u, 1.0 - v)  # nacre's v = 0 is the image's top row
+        me.materials.append(sheet_material(d, k))
+        ob = bpy.data.objects.new(me.name, me)
+        sc.collection.objects.link(ob)
+        sheets.append(me)
+    return sheets
+
+
+def add_medium(sc, d, sheet0):
+    """The medium between the first and the last sheet: sheet 0 extruded down to the last sheet
+    into a closed solid of homogeneous scattering and absorption with clear walls, a hair inside
+    the sheets so that no wall lies on one (docs/physics.md)."""
+    med = d["medium"]
+    if med["scatter_per_m"] <= 0 and med["absorb_per_m"] <= 0:
+        return
+    import bmesh
+    import mathutils
+    depth = d["layers"][-1]["z_m"]
+    eps = 1e-4 * depth
+    down = -mathutils.Vector(to_blender(d["mesh"]["normal"]))
+    bm = bmesh.new()
+    bm.from_mesh(sheet0)
+    bmesh.ops.translate(bm, verts=bm.verts, vec=down * eps)
+    grown = bmesh.ops.extrude_face_region(bm, geom=bm.faces[:])
+    moved = [g for g in grown["geom"] if isinstance(g, bmesh.types.BMVert)]
+    bmesh.ops.translate(bm, verts=moved, vec=down * (depth - 2 * eps))
+    bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
+    me = bpy.data.meshes.new("nacre-medium")
+    bm.to_mesh(me)
+    bm.free()
+    m = bpy.data.materials.new("nacre-medium")
+    m.use_nodes = True
+    nodes, links = m.node_tree.nodes, m.node_tree.links
+    for n in list(nodes):
+        nodes.remove(n)
+    out = nodes.new('ShaderNodeOutputMaterial')
+    wall = nodes.new('ShaderNodeBsdfTransparent')
+    sca = nodes.new('ShaderNodeVolumeScatter')
+    sca.inputs["Density"].default_value = med["scatter_per_m"]
+    sca.inputs["Anisotropy"].default_value = med["g"]
+    ab = nodes.new('ShaderNodeVolumeAbsorption')
+    ab.inputs["Density"].default_value = med["absorb_per_m"]
+    add = nodes.new('ShaderNodeAddShader')
+    links.new(sca.outputs[0], add.inputs[0])
+    links.new(ab.outputs[0], add.inputs[1])
+    links.new(wall.outputs[0], out.inputs["Surface"])
+    links.new(add.outputs[0], out.inputs["Volume"])
+    me.materials.append(m)
+    ob = bpy.data.objects.new(me.name, me)
+    sc.collection.objects.link(ob)
+
+
+def render_round(sc, samples, seed, path):
+    sc.cycles.samples = samples
+    sc.cycles.seed = seed
+    bpy.ops.render.render(write_still=False)
+    bpy.data.images["Render Result"].save_render(path)
+    img = bpy.data.images.load(path)
+    px = array.array('f', bytes(4 * len(img.pixels)))
+    img.pixels.foreach_get(px)
+    bpy.data.images.remove(img)
+    os.unlink(path)
+    return px
+
+
+def rms_change(a, b, w, h):
+    """RMS over the RGB of every pixel of the difference a - b."""
+    s = 0.0
+    for i in range(0, 4 * w * h, 4):
+        dr, dg, db = a[i] - b[i], a[i + 1] - b[i + 1], a[i + 2] - b[i + 2]
+        s += dr * dr + dg * dg + db * db
+    return math.sqrt(s / (3 * w * h))
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:]
+    with open(argv[0]) as f:
+        d = json.load(f)
+    output = argv[1]
+    sc = reset_scene(d)
+    add_camera(sc, d["camera"])
+    add_lights(sc, d)
+    sheets = add_sheets(sc, d)
+    add_medium(sc, d, sheets[0])
+    w, h = d["width"], d["height"]
+    conv = d["convergence"]
+    tmp = output + ".round.exr"
+    start = time.monotonic()
+    # Rounds of independent seeds: round r adds as many samples as all before it, so the mean
+    # doubles its sample count each round and the change between successive means is half the
+    # difference of two equal-sized estimates (about the remaining noise, docs/physics.md).
+    n = conv["start_samples"]
+    mean = render_round(sc, n, 1, tmp)
+    total, change, seed = n, float("inf"), 2
+    while True:
+        say("progress", total, "inf" if change == float("inf") else "%.6g" % change,
+            "%.3f" % (time.monotonic() - start))
+        if change < conv["tolerance"] or 2 * total > conv["max_samples"]:
+            break
+        more = render_round(sc, total, seed, tmp)
+        seed += 1
+        change = rms_change(more, mean, w, h) / 2
+        for i in range(len(mean)):
+            mean[i] = 0.5 * (mean[i] + more[i])
+        total *= 2
+    # Blender's pixels run bottom-up; nacre's images top-down.
+    rows = array.array('f')
+    for y in range(h - 1, -1, -1):
+        rows.extend(mean[4 * w * y:4 * w * (y + 1)])
+    with open(output, "wb") as f:
+        rows.tofile(f)
+    say("done", total, "%.6g" % change, "%.3f" % (time.monotonic() - start))
+
+
+try:
+    main()
+except Exception as e:  # a clear last line for nacre to quote, and a failing exit status
+    import traceback
+    traceback.print_exc()
+    say("error", "%s: %s" % (type(e).__name__, e))
+    sys.stdout.flush()
+    os._exit(1)

@@ -1,0 +1,73 @@
+/* nacre phys: the physical reference through Blender Cycles (docs/physics.md). The CLI command
+ * (tools/cli/cli_phys.c) puts these together: the scene description the Blender script reads
+ * (scene.c), the cache key over every input (hash.c), the cache itself (cache.c) and the
+ * Blender process (blender.c). */
+#ifndef NACRE_PHYS_H
+#define NACRE_PHYS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "nacre/nacre.h"
+
+/* Fills *err (when non-NULL) with code and the message; returns false, for `return phys_fail(...)`. */
+bool phys_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* What the physical scene needs besides the material, mesh and frame. */
+typedef struct phys_settings {
+    int width, height;
+    int start_samples, max_samples; /* the first round's samples; the cap on the doubling */
+    double tolerance;               /* stop when the RMS change of a doubling falls under it */
+    float medium[3];                /* scattering, absorption per mm, anisotropy g; 0,0: none */
+} phys_settings;
+
+/* The scene as JSON for tools/phys/nacre_phys.py: camera (from nacre_camera_eval, so it is
+ * nacre's), lights, ambient, the mesh and one sheet per layer, specular, medium, bounces and
+ * convergence. Refuses (NACRE_ERROR_UNSUPPORTED, a message saying why) what it cannot stand for
+ * yet: a mesh that is not flat, glTF texture names. Returns a malloc'd string or NULL. */
+char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
+                      const phys_settings *s, nacre_error *err);
+
+/* 64-bit FNV-1a, chained: start from PHYS_HASH_SEED. */
+#define PHYS_HASH_SEED 0xcbf29ce484222325ull
+uint64_t phys_hash_bytes(uint64_t h, const void *data, size_t len);
+/* The file's length and bytes; false when it cannot be read. */
+bool phys_hash_file(uint64_t *h, const char *path);
+/* The cache key: the material file, each texture it names, the scene JSON (mesh, view, light,
+ * size, convergence), and the Blender script. false (err set) when a file cannot be read. */
+bool phys_cache_key(const nacre_material *m, const char *scene_json, const char *script, char key[17],
+                    nacre_error *err);
+
+/* A converged result: the image and how it was reached. */
+typedef struct phys_result {
+    nacre_image image;
+    int samples;
+    double change, seconds;
+} phys_result;
+
+/* The cache directory: `dir` when given, else $XDG_CACHE_HOME/nacre/phys, else
+ * $HOME/.cache/nacre/phys; created when missing. false (err set) when it cannot be. */
+bool phys_cache_dir(const char *dir, char *out, size_t len, nacre_error *err);
+/* KEY.f32 (raw float RGBA, row 0 on top) and KEY.txt ("nacre-phys 1 W H SAMPLES CHANGE
+ * SECONDS") under dir: true with *r filled when both are there and agree in size. */
+bool phys_cache_load(const char *dir, const char *key, int width, int height, phys_result *r);
+/* Moves the script's raw image `raw` into the cache as KEY.f32 and writes KEY.txt after it
+ * (atomically, so a reader sees a whole entry or none), then loads it into *r. */
+bool phys_cache_store(const char *dir, const char *key, const char *raw, int width, int height, int samples,
+                      double change, double seconds, phys_result *r, nacre_error *err);
+
+/* The Blender executable: `given` (a path) when set, else $NACRE_BLENDER, else "blender" on
+ * $PATH. false (err says how to install it) when there is none. */
+bool phys_blender_find(const char *given, char *out, size_t len, nacre_error *err);
+/* Called for each round the script reports. */
+typedef void (*phys_progress_fn)(void *user, int samples, double change, double seconds);
+/* Runs `blender -b --factory-startup --python SCRIPT -- SCENE OUT` and waits. Its output is read
+ * line by line: the script's "nacre-phys: progress ..." lines go to `progress`, "done" fills
+ * samples, change and seconds; anything else is kept so that a failure (an exit status other
+ * than 0, or no "done") quotes its last lines in err. */
+bool phys_blender_run(const char *blender, const char *script, const char *scene_path, const char *out_path,
+                      phys_progress_fn progress, void *user, int *samples, double *change, double *seconds,
+                      nacre_error *err);
+
+#endif

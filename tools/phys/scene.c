@@ -1,0 +1,188 @@
+/* The physical scene a material stands for, as JSON for tools/phys/nacre_phys.py
+ * (docs/physics.md): nacre's world (metres, +Y up); the script turns it into Blender's. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "phys.h"
+
+/* Flat within these: normals' cosine to the first, positions' distance from its plane (m). */
+static const double FLAT_COS = 0.99999, FLAT_DIST_M = 1e-7;
+
+static void vec(FILE *f, const char *key, const double *v, int n)
+{
+    fprintf(f, "\"%s\": [", key);
+    for (int i = 0; i < n; ++i) fprintf(f, "%s%.9g", i ? ", " : "", v[i]);
+    fputs("]", f);
+}
+
+static void vecf(FILE *f, const char *key, const float *v, int n)
+{
+    double d[4];
+    for (int i = 0; i < n; ++i) d[i] = v[i];
+    vec(f, key, d, n);
+}
+
+/* A JSON string; paths and names only, so escaping quotes, backslashes and controls is enough. */
+static void str(FILE *f, const char *key, const char *s)
+{
+    fprintf(f, "\"%s\": \"", key);
+    for (; *s; ++s) {
+        if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
+        else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
+        else fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+/* The mesh's one normal when it is flat (a slab's sheets are then exact offsets of it). */
+static bool flat_normal(const nacre_mesh *mesh, double n[3], nacre_error *err)
+{
+    const nacre_vertex *v = mesh->vertices;
+    for (int i = 0; i < 3; ++i) n[i] = v[0].normal[i];
+    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (uint32_t k = 0; len > 0 && k < mesh->vertex_count; ++k) {
+        double c = 0, d = 0;
+        for (int i = 0; i < 3; ++i) {
+            c += v[k].normal[i] * n[i] / len;
+            d += (v[k].position[i] - v[0].position[i]) * n[i] / len;
+        }
+        if (c < FLAT_COS || fabs(d) > FLAT_DIST_M) len = 0;
+    }
+    if (!(len > 0)) {
+        return phys_fail(err, NACRE_ERROR_UNSUPPORTED,
+                         "mesh \"%s\" is not flat: the physical scene stands for flat slabs only so far (a curved "
+                         "mesh's offset sheets change its UV density and fold, docs/physics.md); use --mesh plane",
+                         mesh->name ? mesh->name : "?");
+    }
+    for (int i = 0; i < 3; ++i) n[i] /= len;
+    return true;
+}
+
+/* The camera nacre draws with, taken apart from its matrix: the image's rows are the view
+ * matrix's right and up scaled by the projection, and its w row is the forward direction. */
+static void camera(FILE *f, const nacre_mesh *mesh, const nacre_frame_desc *fd, const phys_settings *s)
+{
+    float vp[16], eye[3];
+    nacre_camera_eval(&fd->camera, mesh->bounds_min, mesh->bounds_max, s->width, s->height, vp, eye);
+    double fw[3], up[3], fl = 0, ul = 0, dist = 0;
+    for (int i = 0; i < 3; ++i) {
+        fw[i] = vp[i * 4 + 3];
+        up[i] = -vp[i * 4 + 1];
+        fl += fw[i] * fw[i];
+        ul += up[i] * up[i];
+        double c = 0.5 * (mesh->bounds_min[i] + mesh->bounds_max[i]) - eye[i];
+        dist += c * c;
+    }
+    fl = sqrt(fl), ul = sqrt(ul), dist = sqrt(dist);
+    for (int i = 0; i < 3; ++i) fw[i] /= fl, up[i] /= ul;
+    double e[3] = {eye[0], eye[1], eye[2]};
+    fputs("  \"camera\": {", f);
+    vec(f, "eye", e, 3), fputs(", ", f);
+    vec(f, "forward", fw, 3), fputs(", ", f);
+    vec(f, "up", up, 3);
+    /* |row 1| is 1 / tan(fov / 2). The clip planes only need to hold the mesh. */
+    fprintf(f, ", \"fov_deg\": %.9g, \"near\": %.9g, \"far\": %.9g},\n", 2.0 * atan(1.0 / ul) * 180.0 / 3.14159265358979323846,
+            fmax(1e-2 * dist, 1e-6), 1e2 * dist + 1.0);
+}
+
+static void lights(FILE *f, const nacre_frame_desc *fd)
+{
+    fputs("  \"lights\": [", f);
+    for (int i = 0; i < fd->light_count; ++i) {
+        const nacre_light *l = &fd->lights[i];
+        /* nacre's defaults: colour 0 is white, intensity 0 is 1 (nacre.h). */
+        bool black = l->color[0] == 0 && l->color[1] == 0 && l->color[2] == 0;
+        double in = l->intensity != 0 ? l->intensity : 1, c[3], d[3], dl = 0;
+        for (int k = 0; k < 3; ++k) c[k] = (black ? 1.0 : l->color[k]) * in, dl += l->direction[k] * l->direction[k];
+        dl = sqrt(dl);
+        for (int k = 0; k < 3; ++k) d[k] = dl > 0 ? l->direction[k] / dl : (k == 1);
+        fprintf(f, "%s{\"type\": \"sun\", ", i ? ", " : "");
+        vec(f, "direction", d, 3), fputs(", ", f);
+        vec(f, "color", c, 3), fputs("}", f);
+    }
+    fputs("],\n", f);
+}
+
+static void mesh_data(FILE *f, const nacre_mesh *mesh, const double n[3])
+{
+    fputs("  \"mesh\": {", f);
+    vec(f, "normal", n, 3);
+    fputs(",\n    \"positions\": [", f);
+    for (uint32_t k = 0; k < mesh->vertex_count; ++k) {
+        const float *p = mesh->vertices[k].position;
+        fprintf(f, "%s%.9g, %.9g, %.9g", k ? ", " : "", p[0], p[1], p[2]);
+    }
+    fputs("],\n    \"uvs\": [", f);
+    for (uint32_t k = 0; k < mesh->vertex_count; ++k) {
+        const float *t = mesh->vertices[k].uv;
+        fprintf(f, "%s%.9g, %.9g", k ? ", " : "", t[0], t[1]);
+    }
+    fputs("],\n    \"indices\": [", f);
+    for (uint32_t k = 0; k < mesh->index_count; ++k) fprintf(f, "%s%u", k ? ", " : "", mesh->indices[k]);
+    fputs("]},\n", f);
+}
+
+static void layer(FILE *f, const nacre_layer *l, double z, bool last)
+{
+    fprintf(f, "    {\"z_m\": %.9g, ", z);
+    if (l->base_source == NACRE_SOURCE_MAP) str(f, "base_map", l->base_path);
+    else vecf(f, "base", l->base_color, 3);
+    static const char *const src[] = {"constant", "map", "base_alpha"};
+    fprintf(f, ", \"opacity_source\": \"%s\", \"opacity\": %.9g, ", src[l->opacity_source], l->opacity);
+    if (l->opacity_source == NACRE_SOURCE_MAP) str(f, "opacity_map", l->opacity_path), fputs(", ", f);
+    if (l->normal_path) str(f, "normal_map", l->normal_path), fputs(", ", f);
+    fprintf(f, "\"normal_strength\": %.9g, ", l->normal_strength);
+    vecf(f, "tint", l->tint, 3);
+    fprintf(f, "}%s\n", last ? "" : ",");
+}
+
+char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
+                      const phys_settings *s, nacre_error *err)
+{
+    if (nacre_material_uses_gltf(m)) {
+        phys_fail(err, NACRE_ERROR_UNSUPPORTED, "material \"%s\" takes maps from a glTF material (gltf:...): not in "
+                  "a physical scene yet", m->name ? m->name : "?");
+        return NULL;
+    }
+    double n[3];
+    if (!flat_normal(mesh, n, err)) return NULL;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f) {
+        phys_fail(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+        return NULL;
+    }
+    fprintf(f, "{\n  \"format\": 1, \"width\": %d, \"height\": %d,\n", s->width, s->height);
+    camera(f, mesh, fd, s);
+    lights(f, fd);
+    fputs("  ", f);
+    vecf(f, "ambient", m->ambient, 3);
+    fprintf(f, ",\n  \"specular\": {\"strength\": %.9g, \"power\": %.9g},\n", m->specular_strength, m->specular_power);
+    mesh_data(f, mesh, n);
+    fputs("  \"layers\": [\n", f);
+    double z = 0;
+    for (int k = 0; k < m->layer_count; ++k) {
+        z += m->layers[k].depth_m;
+        layer(f, &m->layers[k], z, k == m->layer_count - 1);
+    }
+    fputs("  ],\n", f);
+    bool medium = m->layer_count > 1 && z > 0 && (s->medium[0] > 0 || s->medium[1] > 0);
+    /* Per mm on the command line, per metre in Cycles. */
+    fprintf(f, "  \"medium\": {\"scatter_per_m\": %.9g, \"absorb_per_m\": %.9g, \"g\": %.9g},\n",
+            medium ? 1e3 * s->medium[0] : 0.0, medium ? 1e3 * s->medium[1] : 0.0, s->medium[2]);
+    /* Cycles' defaults cut light paths short (docs/physics.md, pitfalls): each sheet is crossed
+     * twice per round trip and interreflections cross more; a medium scatters hundreds of times. */
+    fprintf(f, "  \"bounces\": {\"max\": 64, \"volume\": %d, \"transparent\": %d},\n", medium ? 512 : 0,
+            4 * m->layer_count + 8);
+    fprintf(f, "  \"convergence\": {\"start_samples\": %d, \"max_samples\": %d, \"tolerance\": %.9g}\n}\n",
+            s->start_samples, s->max_samples, s->tolerance);
+    if (fclose(f) != 0) {
+        free(text);
+        phys_fail(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+        return NULL;
+    }
+    return text;
+}
