@@ -246,7 +246,7 @@ EOF2
   render "$T/scene.json" --size $S -o "$T/r.png"
   check "scene: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "scene: not blank" "$CMP" varied "$T/v.png" 0.2
-  expect 0 "scene, panel" -- "$NACRE" view "$T/scene.json" --size 640x360 --frames 3 --window-screenshot "$T/w.png"
+  expect 0 "scene, panel" -- "$NACRE" view "$T/scene.json" --size 480x270 --frames 2 --window-screenshot "$T/w.png"
   has "$T/out" "opened $T/red.json" "first object with a material file picked"
   expect 2 "scene: --mesh refused" -- "$NACRE" view "$T/scene.json" --mesh sphere; has "$T/err" "names its meshes" "mesh msg"
 

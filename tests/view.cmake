@@ -16,7 +16,14 @@ if(TARGET nacre_imgui_wrap)
                      $<TARGET_FILE:test_view_compare>
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     # One X server at a time: parallel `xvfb-run -a` can race for a display number.
+    # The scene case renders a scene eleven times: about 20 s here, several times that under the
+    # sanitizers.
+    if(mode STREQUAL "scene")
+      set(view_timeout 480)
+    else()
+      set(view_timeout 120)
+    endif()
     set_tests_properties(test_view_${mode} PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77
-                         TIMEOUT 120 RESOURCE_LOCK nacre_xvfb)
+                         TIMEOUT ${view_timeout} RESOURCE_LOCK nacre_xvfb)
   endforeach()
 endif()
