@@ -1,7 +1,22 @@
 /* Poisson-disc tap sets on the unit disc, used besides the centre sample; shared by C and GLSL
  * through NACRE_P (vec2 in GLSL, an initializer in C). taps = 1 means the centre sample alone
- * (the 1-entry set is never read). The 12-tap set is the talk's; the others
- * were made once by best-candidate sampling with a fixed seed. */
+ * (the 1-entry set is never read). The 12-tap set is the talk's; the others were made once by
+ * best-candidate sampling with a fixed seed.
+ *
+ * Every set is centred: its taps sum to zero, so with the centre sample the mean offset is 0
+ * (to the 6 printed decimals, under 3e-7 of the radius). The sets as sampled were not: with the
+ * centre their means lay 0.072 (4 taps), 0.097 (8), 0.101 (12), 0.014 (16), 0.054 (32) and
+ * 0.018 (64) of the radius off it, always the same way, so every light-map propagation step
+ * moved the light by that much (3.1 radii over 31 steps at 12 taps), and the base blur and the
+ * normal taps shifted what they read likewise. Each set was shifted by minus its taps' mean and
+ * scaled so its outermost tap lies on the unit circle again (by 1/1.0713, 1/1.0747, 1/1.0086,
+ * 1/1.0063, 1/1.0540, 1/1.0138). Centring fixes every use at no cost; rotating the sets from
+ * layer to layer would only have bounded the propagation's drift (to about one step's offset)
+ * and left the base blur and the normal taps, each applied once, off centre. It also brought
+ * the sets' second moment with the centre, E|p|^2, nearer the exact disc's 1/2 (the reference's
+ * blur): 0.793, 0.722, 0.646, 0.642, 0.595, 0.545 before, 0.686, 0.616, 0.625, 0.634, 0.533,
+ * 0.529 after. NACRE_POISSON_12_TALK_LIST keeps the talk's vTaps as published;
+ * tests/test_render_drift.c checks that the 12-tap set is derived from them this way. */
 #ifndef NACRE_POISSON_H
 #define NACRE_POISSON_H
 
@@ -9,22 +24,37 @@
     NACRE_P(0.500000, 0.000000)
 
 #define NACRE_POISSON_4_LIST \
-    NACRE_P(-0.817276, 0.565019), \
-    NACRE_P(-0.522590, -0.844382), \
-    NACRE_P(0.721263, -0.689873), \
-    NACRE_P(0.765136, 0.641304)
+    NACRE_P(-0.797047, 0.603918), \
+    NACRE_P(-0.521984, -0.711630), \
+    NACRE_P(0.639040, -0.567410), \
+    NACRE_P(0.679991, 0.675123)
 
 #define NACRE_POISSON_8_LIST \
-    NACRE_P(0.144504, 0.981927), \
-    NACRE_P(-0.886184, -0.442629), \
-    NACRE_P(0.773122, -0.631016), \
-    NACRE_P(0.944524, 0.273039), \
-    NACRE_P(-0.785351, 0.585627), \
-    NACRE_P(-0.065283, -0.942449), \
-    NACRE_P(0.412956, 0.438264), \
-    NACRE_P(-0.215182, 0.552404)
+    NACRE_P(0.096876, 0.818840), \
+    NACRE_P(-0.862145, -0.506662), \
+    NACRE_P(0.681784, -0.681950), \
+    NACRE_P(0.841268, 0.159243), \
+    NACRE_P(-0.768323, 0.450096), \
+    NACRE_P(-0.098324, -0.971728), \
+    NACRE_P(0.346662, 0.312979), \
+    NACRE_P(-0.237800, 0.419183)
 
 #define NACRE_POISSON_12_LIST \
+    NACRE_P(-0.353614, -0.298561), \
+    NACRE_P(-0.863151, 0.030828), \
+    NACRE_P(-0.720155, 0.557007), \
+    NACRE_P(-0.231798, 0.719187), \
+    NACRE_P(0.923918, -0.089537), \
+    NACRE_P(0.439193, -0.372142), \
+    NACRE_P(0.484822, 0.864242), \
+    NACRE_P(0.153683, -0.781707), \
+    NACRE_P(0.472900, 0.167653), \
+    NACRE_P(0.858562, 0.512710), \
+    NACRE_P(-0.349379, -0.820860), \
+    NACRE_P(-0.814982, -0.488819)
+
+/* The talk's 12 taps as published, before centring (not sampled by any shader). */
+#define NACRE_POISSON_12_TALK_LIST \
     NACRE_P(-0.326212, -0.405810), \
     NACRE_P(-0.840144, -0.073580), \
     NACRE_P(-0.695914, 0.457137), \
@@ -39,121 +69,121 @@
     NACRE_P(-0.791559, -0.597710)
 
 #define NACRE_POISSON_16_LIST \
-    NACRE_P(0.434840, -0.895707), \
-    NACRE_P(0.220958, 0.969001), \
-    NACRE_P(-0.593380, -0.794208), \
-    NACRE_P(0.982706, 0.126384), \
-    NACRE_P(-0.974708, 0.197306), \
-    NACRE_P(-0.340288, 0.576476), \
-    NACRE_P(0.829864, -0.466450), \
-    NACRE_P(0.460071, 0.348449), \
-    NACRE_P(-0.584797, -0.195853), \
-    NACRE_P(-0.095305, -0.553308), \
-    NACRE_P(0.391023, -0.259055), \
-    NACRE_P(0.596178, 0.784797), \
-    NACRE_P(-0.102342, -0.964606), \
-    NACRE_P(-0.372048, 0.158163), \
-    NACRE_P(0.063131, 0.584699), \
-    NACRE_P(-0.785885, 0.583736)
+    NACRE_P(0.424057, -0.902541), \
+    NACRE_P(0.211507, 0.950557), \
+    NACRE_P(-0.597761, -0.801674), \
+    NACRE_P(0.968512, 0.113186), \
+    NACRE_P(-0.976715, 0.183666), \
+    NACRE_P(-0.346245, 0.560476), \
+    NACRE_P(0.816622, -0.475957), \
+    NACRE_P(0.449131, 0.333868), \
+    NACRE_P(-0.589231, -0.207045), \
+    NACRE_P(-0.102787, -0.562274), \
+    NACRE_P(0.380513, -0.269853), \
+    NACRE_P(0.584391, 0.767499), \
+    NACRE_P(-0.109780, -0.971011), \
+    NACRE_P(-0.377807, 0.144767), \
+    NACRE_P(0.054662, 0.568647), \
+    NACRE_P(-0.789067, 0.567690)
 
 #define NACRE_POISSON_32_LIST \
-    NACRE_P(-0.906233, 0.422720), \
-    NACRE_P(0.216317, 0.973722), \
-    NACRE_P(0.986683, 0.130519), \
-    NACRE_P(-0.226075, -0.972667), \
-    NACRE_P(0.614625, -0.664402), \
-    NACRE_P(-0.796724, -0.391132), \
-    NACRE_P(-0.422362, 0.840712), \
-    NACRE_P(0.465483, 0.383507), \
-    NACRE_P(-0.015545, -0.520894), \
-    NACRE_P(-0.379521, 0.318849), \
-    NACRE_P(0.523418, -0.099386), \
-    NACRE_P(0.248681, -0.952387), \
-    NACRE_P(0.042556, 0.541957), \
-    NACRE_P(-0.388851, -0.230425), \
-    NACRE_P(0.859608, -0.355528), \
-    NACRE_P(-0.584375, -0.758592), \
-    NACRE_P(-0.947530, -0.011988), \
-    NACRE_P(0.282406, -0.358311), \
-    NACRE_P(0.707499, 0.699998), \
-    NACRE_P(-0.095068, 0.954234), \
-    NACRE_P(0.189363, 0.274562), \
-    NACRE_P(-0.688648, 0.149820), \
-    NACRE_P(-0.345302, -0.557200), \
-    NACRE_P(-0.593341, 0.561816), \
-    NACRE_P(0.766817, 0.411434), \
-    NACRE_P(0.277352, -0.660846), \
-    NACRE_P(0.406773, 0.715184), \
-    NACRE_P(-0.281487, 0.603779), \
-    NACRE_P(-0.099510, 0.280347), \
-    NACRE_P(0.800532, -0.074791), \
-    NACRE_P(0.645071, 0.168684), \
-    NACRE_P(-0.665794, -0.141019)
+    NACRE_P(-0.877464, 0.351171), \
+    NACRE_P(0.187532, 0.873923), \
+    NACRE_P(0.918401, 0.073951), \
+    NACRE_P(-0.232178, -0.972673), \
+    NACRE_P(0.565418, -0.680213), \
+    NACRE_P(-0.773570, -0.420954), \
+    NACRE_P(-0.418401, 0.747732), \
+    NACRE_P(0.423923, 0.313968), \
+    NACRE_P(-0.032442, -0.544063), \
+    NACRE_P(-0.377757, 0.252626), \
+    NACRE_P(0.478888, -0.144166), \
+    NACRE_P(0.218237, -0.953433), \
+    NACRE_P(0.022680, 0.464295), \
+    NACRE_P(-0.386609, -0.268487), \
+    NACRE_P(0.797841, -0.387176), \
+    NACRE_P(-0.572108, -0.769574), \
+    NACRE_P(-0.916644, -0.061249), \
+    NACRE_P(0.250232, -0.389816), \
+    NACRE_P(0.653531, 0.614233), \
+    NACRE_P(-0.107888, 0.855434), \
+    NACRE_P(0.161960, 0.210609), \
+    NACRE_P(-0.671035, 0.092263), \
+    NACRE_P(-0.345292, -0.578508), \
+    NACRE_P(-0.580614, 0.483135), \
+    NACRE_P(0.709807, 0.340464), \
+    NACRE_P(0.245438, -0.676840), \
+    NACRE_P(0.368223, 0.628640), \
+    NACRE_P(-0.284749, 0.522947), \
+    NACRE_P(-0.112102, 0.216098), \
+    NACRE_P(0.741794, -0.120832), \
+    NACRE_P(0.594303, 0.110160), \
+    NACRE_P(-0.649352, -0.183665)
 
 #define NACRE_POISSON_64_LIST \
-    NACRE_P(-0.415427, 0.905475), \
-    NACRE_P(0.989215, -0.133647), \
-    NACRE_P(-0.510421, -0.851094), \
-    NACRE_P(0.627662, 0.760000), \
-    NACRE_P(0.438490, -0.897434), \
-    NACRE_P(-0.984905, -0.026904), \
-    NACRE_P(-0.495396, 0.249611), \
-    NACRE_P(0.108511, 0.565108), \
-    NACRE_P(0.420072, -0.357283), \
-    NACRE_P(-0.537203, -0.309959), \
-    NACRE_P(0.627879, 0.245428), \
-    NACRE_P(-0.016895, -0.900634), \
-    NACRE_P(-0.860798, 0.492115), \
-    NACRE_P(-0.111270, -0.465115), \
-    NACRE_P(0.090328, 0.979646), \
-    NACRE_P(0.753900, -0.594175), \
-    NACRE_P(-0.801554, -0.545471), \
-    NACRE_P(-0.240343, 0.491601), \
-    NACRE_P(0.273083, 0.242516), \
-    NACRE_P(0.236346, -0.640383), \
-    NACRE_P(0.513289, -0.054256), \
-    NACRE_P(-0.309180, -0.038059), \
-    NACRE_P(0.850373, 0.519934), \
-    NACRE_P(-0.582106, 0.638056), \
-    NACRE_P(0.927570, 0.172444), \
-    NACRE_P(0.344303, 0.817307), \
-    NACRE_P(-0.079148, 0.267304), \
-    NACRE_P(-0.142512, 0.813825), \
-    NACRE_P(0.422875, 0.514137), \
-    NACRE_P(-0.288560, -0.674566), \
-    NACRE_P(-0.670924, -0.031433), \
-    NACRE_P(-0.967729, 0.239020), \
-    NACRE_P(0.728031, -0.276086), \
-    NACRE_P(0.132613, -0.255896), \
-    NACRE_P(-0.782842, -0.278440), \
-    NACRE_P(-0.300387, -0.939827), \
-    NACRE_P(0.492449, -0.643540), \
-    NACRE_P(-0.559708, -0.585471), \
-    NACRE_P(0.773806, -0.047319), \
-    NACRE_P(-0.306589, -0.305857), \
-    NACRE_P(0.308752, 0.010488), \
-    NACRE_P(-0.316764, 0.699842), \
-    NACRE_P(-0.736940, 0.302850), \
-    NACRE_P(0.234841, -0.862850), \
-    NACRE_P(-0.053641, -0.661925), \
-    NACRE_P(0.636449, 0.549178), \
-    NACRE_P(0.891193, -0.447955), \
-    NACRE_P(-0.101599, -0.255035), \
-    NACRE_P(0.598937, -0.458388), \
-    NACRE_P(0.041680, 0.744711), \
-    NACRE_P(-0.472997, 0.062045), \
-    NACRE_P(-0.261977, 0.172962), \
-    NACRE_P(0.802807, 0.329968), \
-    NACRE_P(0.159542, -0.456013), \
-    NACRE_P(-0.041906, 0.449352), \
-    NACRE_P(-0.781125, 0.121322), \
-    NACRE_P(0.301197, -0.173768), \
-    NACRE_P(-0.345951, -0.484713), \
-    NACRE_P(-0.442591, 0.475427), \
-    NACRE_P(0.116092, 0.138682), \
-    NACRE_P(0.116883, 0.350478), \
-    NACRE_P(-0.660006, -0.727879), \
-    NACRE_P(0.434448, 0.326291), \
-    NACRE_P(0.758941, 0.133475)
+    NACRE_P(-0.424755, 0.902375), \
+    NACRE_P(0.960715, -0.122564), \
+    NACRE_P(-0.518453, -0.830219), \
+    NACRE_P(0.604097, 0.758886), \
+    NACRE_P(0.417507, -0.875926), \
+    NACRE_P(-0.986460, -0.017278), \
+    NACRE_P(-0.503633, 0.255463), \
+    NACRE_P(0.092032, 0.566654), \
+    NACRE_P(0.399340, -0.343148), \
+    NACRE_P(-0.544869, -0.296469), \
+    NACRE_P(0.604311, 0.251337), \
+    NACRE_P(-0.031663, -0.879082), \
+    NACRE_P(-0.864047, 0.494657), \
+    NACRE_P(-0.124749, -0.449508), \
+    NACRE_P(0.074097, 0.975534), \
+    NACRE_P(0.728612, -0.576806), \
+    NACRE_P(-0.805612, -0.528767), \
+    NACRE_P(-0.252061, 0.494150), \
+    NACRE_P(0.254358, 0.248465), \
+    NACRE_P(0.218122, -0.622384), \
+    NACRE_P(0.491285, -0.044256), \
+    NACRE_P(-0.319958, -0.028281), \
+    NACRE_P(0.823768, 0.522097), \
+    NACRE_P(-0.589159, 0.638606), \
+    NACRE_P(0.899912, 0.179349), \
+    NACRE_P(0.324606, 0.815411), \
+    NACRE_P(-0.093066, 0.272915), \
+    NACRE_P(-0.155565, 0.811976), \
+    NACRE_P(0.402105, 0.516379), \
+    NACRE_P(-0.299620, -0.656100), \
+    NACRE_P(-0.676765, -0.021745), \
+    NACRE_P(-0.969519, 0.245017), \
+    NACRE_P(0.703096, -0.263059), \
+    NACRE_P(0.115805, -0.243144), \
+    NACRE_P(-0.787155, -0.265381), \
+    NACRE_P(-0.311285, -0.917741), \
+    NACRE_P(0.470730, -0.625497), \
+    NACRE_P(-0.567067, -0.568221), \
+    NACRE_P(0.748246, -0.037414), \
+    NACRE_P(-0.317403, -0.292423), \
+    NACRE_P(0.289540, 0.019604), \
+    NACRE_P(-0.327439, 0.699549), \
+    NACRE_P(-0.741880, 0.307975), \
+    NACRE_P(0.216638, -0.841814), \
+    NACRE_P(-0.067907, -0.643632), \
+    NACRE_P(0.612764, 0.550941), \
+    NACRE_P(0.864031, -0.432582), \
+    NACRE_P(-0.115210, -0.242295), \
+    NACRE_P(0.575764, -0.442873), \
+    NACRE_P(0.026113, 0.743806), \
+    NACRE_P(-0.481539, 0.070457), \
+    NACRE_P(-0.273399, 0.179860), \
+    NACRE_P(0.776852, 0.334723), \
+    NACRE_P(0.142366, -0.440530), \
+    NACRE_P(-0.056332, 0.452478), \
+    NACRE_P(-0.785462, 0.128925), \
+    NACRE_P(0.282088, -0.162137), \
+    NACRE_P(-0.356227, -0.468838), \
+    NACRE_P(-0.451548, 0.478197), \
+    NACRE_P(0.099509, 0.146048), \
+    NACRE_P(0.100290, 0.354953), \
+    NACRE_P(-0.665996, -0.708685), \
+    NACRE_P(0.413520, 0.331097), \
+    NACRE_P(0.733584, 0.140912)
 
 #endif

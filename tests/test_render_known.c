@@ -5,10 +5,11 @@
  *  (c) a textured two-layer material on the plane at an oblique view equals the talk's final
  *      formula ("Putting it all together") evaluated on the CPU with nacre's mapping
  *      (docs/technique.md): parallax uv + s * (R.x / rho_u, -R.y / rho_v), s = d / max(R.z, 0.05),
- *      the inner base Poisson-blurred (centre + 12 taps) over radius s / rho, and
- *      colour = (1 - t) outer E + t inner E with t = (1 - alpha_outer) N.V. The parallax is also
- *      checked against the view ray continued into the material, and the comparison is shown to
- *      be sensitive to every term (each left out in turn must miss). */
+ *      the inner base Poisson-blurred (centre + the talk's 12 taps, centred as in
+ *      shaders/poisson.h) over radius s / rho, and colour = (1 - t) outer E + t inner E with
+ *      t = (1 - alpha_outer) N.V. The parallax is also checked against the view ray continued
+ *      into the material, and the comparison is shown to be sensitive to every term (each left
+ *      out in turn must miss). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -209,7 +210,8 @@ static void bilinear(const tex *t, double u, double v, double out[4])
 static const double TAPS12[12][2] = {NACRE_POISSON_12_LIST};
 #undef NACRE_P
 
-/* The talk's PoissonFilter: centre + 12 taps at radius r (UV units), equal weights. */
+/* The talk's PoissonFilter with its taps centred (poisson.h): centre + 12 taps at radius r (UV
+ * units), equal weights. */
 static void poisson(const tex *t, double u, double v, double ru, double rv, bool blur, double out[4])
 {
     bilinear(t, u, v, out);
