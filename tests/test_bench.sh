@@ -15,6 +15,9 @@ run 2 "$NACRE" bench --sizes 0
 run 2 "$NACRE" bench --shiny
 run 0 "$NACRE" bench --peak --peak-size 64 -o "$T/peak"
 grep -q "G fetches/s" "$T/out" || { echo "FAIL: --peak prints no rates" >&2; fail=1; }
+# The plain 2D row comes first, the engine's array spiral second.
+[ "$(grep -o "plain-2d\|array-spiral" "$T/out" | uniq | tr '\n' ' ')" = "plain-2d array-spiral " ] ||
+  { echo "FAIL: --peak rows are not plain-2d then array-spiral" >&2; fail=1; }
 start=$(date +%s)
 run 0 "$NACRE" bench --quick -o "$T/q"
 echo "quick sweep: $(( $(date +%s) - start )) s"
@@ -40,6 +43,9 @@ run 1 "$NACRE" bench --from "$T/nowhere"
 if [ -f docs/bench/bench.csv ]; then
   mkdir -p "$T/docs" && cp docs/bench/*.csv "$T/docs/"
   run 0 "$NACRE" bench --from "$T/docs" --no-plots
+  # Its peak.csv predates the plain pattern: read as the spiral's rows alone.
+  grep -q "| array-spiral | compute |" "$T/docs/summary.md" && ! grep -q "| plain-2d |" "$T/docs/summary.md" ||
+    { echo "FAIL: docs/bench/peak.csv (no pattern column) is not read as the array spiral's" >&2; fail=1; }
   want=$(grep "^### Recommended default" docs/bench/summary.md)
   got=$(grep "^### Recommended default" "$T/docs/summary.md")
   [ -n "$want" ] && [ "$want" = "$got" ] || { echo "FAIL: docs/bench re-analysed: \"$got\", docs say \"$want\"" >&2; fail=1; }

@@ -102,18 +102,20 @@ static void test_rows(void)
 
 static void test_peak(void)
 {
-    char path[4096], *f[8], *save = NULL;
+    char path[4096], *f[9], *save = NULL;
     snprintf(path, sizeof path, "%s/peak.csv", out_dir);
     char *peak = read_all(path);
     CHECK_MSG(peak != NULL, "no %s", path);
     int peaks = 0;
     for (char *l = peak ? strtok_r(peak, "\n", &save) : NULL; l; l = strtok_r(NULL, "\n", &save)) {
-        if (!strncmp(l, "stage,", 6)) continue;
-        int n = bench_csv_split(l, f, 8);
-        CHECK_MSG(n == 7 && strtod(f[4], NULL) > 0, "peak row \"%s\"", l);
+        if (!strncmp(l, "pattern,", 8)) continue;
+        int n = bench_csv_split(l, f, 9);
+        /* The plain 2D row first (the device's limit), then the engine's array spiral. */
+        const char *want = peaks < 4 ? "plain-2d" : "array-spiral";
+        CHECK_MSG(n == 8 && !strcmp(f[0], want) && strtod(f[5], NULL) > 0, "peak row %d \"%s\" (%s)", peaks, l, want);
         peaks++;
     }
-    CHECK_MSG(peaks == 4, "%d peak rows (compute and fragment x rgba8-srgb and rgba16f)", peaks);
+    CHECK_MSG(peaks == 8, "%d peak rows (plain and spiral x compute and fragment x rgba8-srgb and rgba16f)", peaks);
     free(peak);
 }
 
@@ -123,6 +125,9 @@ static void test_summary(void)
     snprintf(path, sizeof path, "%s/summary.md", out_dir);
     char *summary = read_all(path);
     CHECK_MSG(summary && strstr(summary, "Pareto") && strstr(summary, "Recommended default"), "summary %s", path);
+    CHECK_MSG(summary && strstr(summary, "| plain-2d | compute |") && strstr(summary, "| array-spiral | fragment |") &&
+                  strstr(summary, "against the best pattern"),
+              "summary %s: the peak table lacks a pattern's rows", path);
     free(summary);
     /* Plots when gnuplot is there; the run says so either way. */
     if (system("command -v gnuplot >/dev/null 2>&1") == 0) {

@@ -161,6 +161,29 @@ static void test_fetch_model(void)
     nacre_material_destroy(m);
 }
 
+/* Shares are quoted against the best pattern of the probe; an unmeasured one (NaN, as read
+ * from a peak.csv written before the plain pattern) never counts. */
+static void test_peak_best(void)
+{
+    nacre_peak_result p;
+    memset(&p, 0, sizeof p);
+    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) {
+            p.rate[NACRE_PEAK_PLAIN][s][f].fetches_per_s = 2e9 + s * 1e8 + f * 1e7;
+            p.rate[NACRE_PEAK_SPIRAL][s][f].fetches_per_s = 1e9;
+        }
+    p.rate[NACRE_PEAK_SPIRAL][NACRE_PEAK_COMPUTE][NACRE_PEAK_RGBA16F].fetches_per_s = 3e9;
+    CHECK_NEAR(bench_peak_best(&p, NACRE_PEAK_FRAGMENT, NACRE_PEAK_RGBA16F), 2.11e9, 1);
+    CHECK_NEAR(bench_peak_best(&p, NACRE_PEAK_COMPUTE, NACRE_PEAK_RGBA16F), 3e9, 1);
+    CHECK_NEAR(bench_peak_rate(&p, NACRE_PATH_COMPUTE, NACRE_PEAK_RGBA8_SRGB), 2e9, 1);
+    CHECK_NEAR(bench_peak_rate(&p, NACRE_PATH_FRAGMENT, NACRE_PEAK_RGBA8_SRGB), 2.1e9, 1);
+    CHECK_NEAR(bench_peak_rate(&p, NACRE_PATH_AUTO, NACRE_PEAK_RGBA8_SRGB), 2.1e9, 1);
+    p.rate[NACRE_PEAK_PLAIN][NACRE_PEAK_FRAGMENT][NACRE_PEAK_RGBA8_SRGB].fetches_per_s = NAN;
+    CHECK_NEAR(bench_peak_best(&p, NACRE_PEAK_FRAGMENT, NACRE_PEAK_RGBA8_SRGB), 1e9, 1);
+    p.rate[NACRE_PEAK_SPIRAL][NACRE_PEAK_FRAGMENT][NACRE_PEAK_RGBA8_SRGB].fetches_per_s = NAN;
+    CHECK(isnan(bench_peak_best(&p, NACRE_PEAK_FRAGMENT, NACRE_PEAK_RGBA8_SRGB)));
+}
+
 static void test_family(void)
 {
     char dir[4096];
@@ -206,6 +229,7 @@ int main(int argc, char **argv)
     NT_RUN(test_nonfinite_and_size);
     NT_RUN(test_ssim_orders_damage);
     NT_RUN(test_fetch_model);
+    NT_RUN(test_peak_best);
     NT_RUN(test_family);
     return nt_finish("bench_metrics");
 }

@@ -9,19 +9,34 @@
 
 #include "spv_peak.h" /* the peak modules of shaders/programs.def */
 
-enum { PEAK_LAYERS = 4, FETCH_LO = 16, FETCH_HI = 64, VARIANTS = 2 };
+enum { PEAK_LAYERS = 4, FETCH_LO = 16, FETCH_HI = 64, VARIANTS = 2, PATTERNS = NACRE_PEAK_PATTERN_COUNT };
 
 typedef struct peak_state {
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout layout;
-    VkShaderModule vert, frag[VARIANTS], comp[VARIANTS];
-    VkPipeline gfx[VARIANTS], cs[VARIANTS];
+    VkShaderModule vert, frag[PATTERNS][VARIANTS], comp[PATTERNS][VARIANTS];
+    VkPipeline gfx[PATTERNS][VARIANTS], cs[PATTERNS][VARIANTS];
     nacre_gpu_image tex[NACRE_PEAK_FORMAT_COUNT], out;
+    VkImageView plain_view[NACRE_PEAK_FORMAT_COUNT]; /* layer 0 of tex as a 2D texture */
     VkSampler sampler;
     VkDescriptorPool pool;
-    VkDescriptorSet set[NACRE_PEAK_FORMAT_COUNT];
+    VkDescriptorSet set[PATTERNS][NACRE_PEAK_FORMAT_COUNT];
     VkQueryPool queries;
 } peak_state;
+
+/* The probe's modules by pattern and fetch count (16, 64). */
+typedef struct spv {
+    const uint32_t *code;
+    size_t size;
+} spv;
+#define SPV(name) {name, sizeof name}
+static const spv FRAG_SPV[PATTERNS][VARIANTS] = {
+    {SPV(nacre_spv_peak_plain_frag), SPV(nacre_spv_peak_plain_hi_frag)},
+    {SPV(nacre_spv_peak_frag), SPV(nacre_spv_peak_hi_frag)}};
+static const spv COMP_SPV[PATTERNS][VARIANTS] = {
+    {SPV(nacre_spv_peak_plain_comp), SPV(nacre_spv_peak_plain_hi_comp)},
+    {SPV(nacre_spv_peak_comp), SPV(nacre_spv_peak_hi_comp)}};
+#undef SPV
 
 const char *nacre_peak_stage_name(nacre_peak_stage s)
 {
@@ -31,6 +46,11 @@ const char *nacre_peak_stage_name(nacre_peak_stage s)
 const char *nacre_peak_format_name(nacre_peak_format f)
 {
     return f == NACRE_PEAK_RGBA8_SRGB ? "rgba8-srgb" : f == NACRE_PEAK_RGBA16F ? "rgba16f" : "?";
+}
+
+const char *nacre_peak_pattern_name(nacre_peak_pattern p)
+{
+    return p == NACRE_PEAK_PLAIN ? "plain-2d" : p == NACRE_PEAK_SPIRAL ? "array-spiral" : "?";
 }
 
 static nacre_result module(nacre_context *ctx, const uint32_t *code, size_t size, VkShaderModule *out, nacre_error *err)
@@ -56,55 +76,59 @@ static nacre_result make_layouts(nacre_context *ctx, peak_state *p, nacre_error 
     return NACRE_OK;
 }
 
+static nacre_result make_gfx(nacre_context *ctx, peak_state *p, VkShaderModule frag, VkPipeline *out, nacre_error *err)
+{
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
+         .module = p->vert, .pName = "main"},
+        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+         .module = frag, .pName = "main"}};
+    VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+                                                 .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+    VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                            .viewportCount = 1, .scissorCount = 1};
+    VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+                                                 .polygonMode = VK_POLYGON_MODE_FILL, .cullMode = VK_CULL_MODE_NONE,
+                                                 .lineWidth = 1.0f};
+    VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+                                               .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+    VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
+    VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                              .attachmentCount = 1, .pAttachments = &cba};
+    VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                           .dynamicStateCount = 2, .pDynamicStates = dyn};
+    VkFormat fmt = VK_FORMAT_R16G16B16A16_SFLOAT;
+    VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+                                        .colorAttachmentCount = 1, .pColorAttachmentFormats = &fmt};
+    VkGraphicsPipelineCreateInfo gi = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .pNext = &ri,
+                                       .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
+                                       .pInputAssemblyState = &ia, .pViewportState = &vp,
+                                       .pRasterizationState = &rs, .pMultisampleState = &ms,
+                                       .pDepthStencilState = &ds, .pColorBlendState = &cb,
+                                       .pDynamicState = &dy, .layout = p->layout};
+    VK_TRY(err, vkCreateGraphicsPipelines(ctx->device, VK_NULL_HANDLE, 1, &gi, NULL, out));
+    return NACRE_OK;
+}
+
 static nacre_result make_pipelines(nacre_context *ctx, peak_state *p, nacre_error *err)
 {
     nacre_result r;
     if ((r = module(ctx, nacre_spv_peak_vert, sizeof nacre_spv_peak_vert, &p->vert, err))) return r;
-    if ((r = module(ctx, nacre_spv_peak_frag, sizeof nacre_spv_peak_frag, &p->frag[0], err))) return r;
-    if ((r = module(ctx, nacre_spv_peak_hi_frag, sizeof nacre_spv_peak_hi_frag, &p->frag[1], err))) return r;
-    if ((r = module(ctx, nacre_spv_peak_comp, sizeof nacre_spv_peak_comp, &p->comp[0], err))) return r;
-    if ((r = module(ctx, nacre_spv_peak_hi_comp, sizeof nacre_spv_peak_hi_comp, &p->comp[1], err))) return r;
-    for (int v = 0; v < VARIANTS; ++v) {
-        VkComputePipelineCreateInfo ci = {
-            .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
-            .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_COMPUTE_BIT,
-                      .module = p->comp[v], .pName = "main"},
-            .layout = p->layout};
-        VK_TRY(err, vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &ci, NULL, &p->cs[v]));
-
-        VkPipelineShaderStageCreateInfo stages[2] = {
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
-             .module = p->vert, .pName = "main"},
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-             .module = p->frag[v], .pName = "main"}};
-        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-        VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
-                                                     .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
-        VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
-                                                .viewportCount = 1, .scissorCount = 1};
-        VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
-                                                     .polygonMode = VK_POLYGON_MODE_FILL, .cullMode = VK_CULL_MODE_NONE,
-                                                     .lineWidth = 1.0f};
-        VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
-                                                   .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
-        VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-        VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
-        VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-                                                  .attachmentCount = 1, .pAttachments = &cba};
-        VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-        VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                               .dynamicStateCount = 2, .pDynamicStates = dyn};
-        VkFormat fmt = VK_FORMAT_R16G16B16A16_SFLOAT;
-        VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
-                                            .colorAttachmentCount = 1, .pColorAttachmentFormats = &fmt};
-        VkGraphicsPipelineCreateInfo gi = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .pNext = &ri,
-                                           .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
-                                           .pInputAssemblyState = &ia, .pViewportState = &vp,
-                                           .pRasterizationState = &rs, .pMultisampleState = &ms,
-                                           .pDepthStencilState = &ds, .pColorBlendState = &cb,
-                                           .pDynamicState = &dy, .layout = p->layout};
-        VK_TRY(err, vkCreateGraphicsPipelines(ctx->device, VK_NULL_HANDLE, 1, &gi, NULL, &p->gfx[v]));
-    }
+    for (int pt = 0; pt < PATTERNS; ++pt)
+        for (int v = 0; v < VARIANTS; ++v) {
+            if ((r = module(ctx, FRAG_SPV[pt][v].code, FRAG_SPV[pt][v].size, &p->frag[pt][v], err))) return r;
+            if ((r = module(ctx, COMP_SPV[pt][v].code, COMP_SPV[pt][v].size, &p->comp[pt][v], err))) return r;
+            VkComputePipelineCreateInfo ci = {
+                .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+                .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                          .stage = VK_SHADER_STAGE_COMPUTE_BIT, .module = p->comp[pt][v], .pName = "main"},
+                .layout = p->layout};
+            VK_TRY(err, vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &ci, NULL, &p->cs[pt][v]));
+            if ((r = make_gfx(ctx, p, p->frag[pt][v], &p->gfx[pt][v], err))) return r;
+        }
     return NACRE_OK;
 }
 
@@ -143,6 +167,7 @@ static nacre_result make_textures(nacre_context *ctx, peak_state *p, uint32_t si
         r = nacre_image_create(ctx, size, size, PEAK_LAYERS, 1, formats[f],
                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, true, &p->tex[f], err);
         if (r == NACRE_OK) r = nacre_image_upload_layers(ctx, &p->tex[f], data, texel[f], err);
+        if (r == NACRE_OK) r = nacre_image_view_create(ctx, &p->tex[f], VK_IMAGE_VIEW_TYPE_2D, 0, 1, &p->plain_view[f], err);
     }
     free(data);
     return r;
@@ -155,29 +180,34 @@ static nacre_result make_descriptors(nacre_context *ctx, peak_state *p, nacre_er
                               .addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT, .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
                               .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT, .maxLod = VK_LOD_CLAMP_NONE};
     VK_TRY(err, vkCreateSampler(ctx->device, &si, NULL, &p->sampler));
-    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, NACRE_PEAK_FORMAT_COUNT},
-                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, NACRE_PEAK_FORMAT_COUNT}};
+    enum { SETS = PATTERNS * NACRE_PEAK_FORMAT_COUNT };
+    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, SETS},
+                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, SETS}};
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
-                                     .maxSets = NACRE_PEAK_FORMAT_COUNT, .poolSizeCount = 2, .pPoolSizes = sizes};
+                                     .maxSets = SETS, .poolSizeCount = 2, .pPoolSizes = sizes};
     VK_TRY(err, vkCreateDescriptorPool(ctx->device, &pi, NULL, &p->pool));
-    VkDescriptorSetLayout layouts[NACRE_PEAK_FORMAT_COUNT] = {p->set_layout, p->set_layout};
+    VkDescriptorSetLayout layouts[SETS];
+    for (int i = 0; i < SETS; ++i) layouts[i] = p->set_layout;
     VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO, .descriptorPool = p->pool,
-                                      .descriptorSetCount = NACRE_PEAK_FORMAT_COUNT, .pSetLayouts = layouts};
-    VK_TRY(err, vkAllocateDescriptorSets(ctx->device, &ai, p->set));
-    for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) {
-        VkDescriptorImageInfo tex = {p->sampler, p->tex[f].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-        VkDescriptorImageInfo out = {VK_NULL_HANDLE, p->out.view, VK_IMAGE_LAYOUT_GENERAL};
-        VkWriteDescriptorSet w[2] = {
-            {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = p->set[f], .dstBinding = 0, .descriptorCount = 1,
-             .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = &tex},
-            {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = p->set[f], .dstBinding = 1, .descriptorCount = 1,
-             .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, .pImageInfo = &out}};
-        vkUpdateDescriptorSets(ctx->device, 2, w, 0, NULL);
-    }
+                                      .descriptorSetCount = SETS, .pSetLayouts = layouts};
+    VK_TRY(err, vkAllocateDescriptorSets(ctx->device, &ai, &p->set[0][0]));
+    for (int pt = 0; pt < PATTERNS; ++pt)
+        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) {
+            /* The plain pattern reads layer 0 of the same noise as a 2D texture. */
+            VkImageView view = pt == NACRE_PEAK_PLAIN ? p->plain_view[f] : p->tex[f].view;
+            VkDescriptorImageInfo tex = {p->sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+            VkDescriptorImageInfo out = {VK_NULL_HANDLE, p->out.view, VK_IMAGE_LAYOUT_GENERAL};
+            VkWriteDescriptorSet w[2] = {
+                {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = p->set[pt][f], .dstBinding = 0,
+                 .descriptorCount = 1, .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = &tex},
+                {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = p->set[pt][f], .dstBinding = 1,
+                 .descriptorCount = 1, .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, .pImageInfo = &out}};
+            vkUpdateDescriptorSets(ctx->device, 2, w, 0, NULL);
+        }
     return NACRE_OK;
 }
 
-static void record_pass(peak_state *p, VkCommandBuffer cmd, nacre_peak_stage stage, int f, int v, uint32_t size)
+static void record_pass(peak_state *p, VkCommandBuffer cmd, int pt, nacre_peak_stage stage, int f, int v, uint32_t size)
 {
     const VkPipelineStageFlags2 ALL = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     const VkAccessFlags2 RW = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
@@ -185,8 +215,8 @@ static void record_pass(peak_state *p, VkCommandBuffer cmd, nacre_peak_stage sta
     /* Each pass writes the same output: order it after the previous one (and its timestamp). */
     nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
     if (stage == NACRE_PEAK_COMPUTE) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->cs[v]);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->layout, 0, 1, &p->set[f], 0, NULL);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->cs[pt][v]);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->layout, 0, 1, &p->set[pt][f], 0, NULL);
         vkCmdPushConstants(cmd, p->layout, VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
         vkCmdDispatch(cmd, (size + 7) / 8, (size + 7) / 8, 1);
     } else {
@@ -201,8 +231,8 @@ static void record_pass(peak_state *p, VkCommandBuffer cmd, nacre_peak_stage sta
         VkRect2D sc = {{0, 0}, {size, size}};
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &sc);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->gfx[v]);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->layout, 0, 1, &p->set[f], 0, NULL);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->gfx[pt][v]);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->layout, 0, 1, &p->set[pt][f], 0, NULL);
         vkCmdPushConstants(cmd, p->layout, VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdEndRendering(cmd);
@@ -222,8 +252,13 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* Passes per round: stage x format x variant; round 0 is the unmeasured warm-up. */
-enum { PASSES = NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT * VARIANTS, MAX_REPEATS = 64 };
+/* Passes per round: pattern x stage x format x variant; round 0 is the unmeasured warm-up. */
+enum { PASSES = PATTERNS * NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT * VARIANTS, MAX_REPEATS = 64 };
+
+static uint32_t pass_index(uint32_t round, int pt, int s, int f, int v)
+{
+    return round * PASSES + (uint32_t)(((pt * NACRE_PEAK_STAGE_COUNT + s) * NACRE_PEAK_FORMAT_COUNT + f) * VARIANTS + v);
+}
 
 static nacre_result run(nacre_context *ctx, peak_state *p, uint32_t size, int repeats, nacre_peak_result *out,
                         nacre_error *err)
@@ -241,13 +276,14 @@ static nacre_result run(nacre_context *ctx, peak_state *p, uint32_t size, int re
                         VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, 0, 1);
     uint32_t q = 0;
     for (uint32_t round = 0; round < rounds; ++round)
-        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-            for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
-                for (int v = 0; v < VARIANTS; ++v) {
-                    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, p->queries, q++);
-                    record_pass(p, cmd, (nacre_peak_stage)s, f, v, size);
-                    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, p->queries, q++);
-                }
+        for (int pt = 0; pt < PATTERNS; ++pt)
+            for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+                for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
+                    for (int v = 0; v < VARIANTS; ++v) {
+                        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, p->queries, q++);
+                        record_pass(p, cmd, pt, (nacre_peak_stage)s, f, v, size);
+                        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, p->queries, q++);
+                    }
     if ((r = nacre_cmd_submit_wait(ctx, cmd, err)) != NACRE_OK) return r;
     uint64_t *ts = malloc(sizeof *ts * queries);
     if (!ts) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
@@ -259,29 +295,31 @@ static nacre_result run(nacre_context *ctx, peak_state *p, uint32_t size, int re
     }
     double pixels = (double)size * size, period_ms = ctx->timestamp_period_ns * 1e-6;
     double ms[VARIANTS][MAX_REPEATS];
-    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) {
-            for (int v = 0; v < VARIANTS; ++v)
-                for (int rep = 0; rep < repeats; ++rep) {
-                    uint32_t pass = (uint32_t)(rep + 1) * PASSES + (uint32_t)((s * NACRE_PEAK_FORMAT_COUNT + f) * VARIANTS + v);
-                    ms[v][rep] = (double)(ts[2 * pass + 1] - ts[2 * pass]) * period_ms;
-                }
-            nacre_peak_rate *pr = &out->rate[s][f];
-            pr->fetches_lo = pixels * FETCH_LO;
-            pr->fetches_hi = pixels * FETCH_HI;
-            /* The slope of each round's pair (run back to back, so they see the same load on
-             * the machine), then the median over rounds; a pair whose difference noise has
-             * swamped falls back to the plain rate of its long pass (a lower bound). */
-            double slope[MAX_REPEATS];
+    enum { RATES = PATTERNS * NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT };
+    for (int i = 0; i < RATES; ++i) {
+        const int pt = i / (NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT);
+        const int s = i / NACRE_PEAK_FORMAT_COUNT % NACRE_PEAK_STAGE_COUNT, f = i % NACRE_PEAK_FORMAT_COUNT;
+        for (int v = 0; v < VARIANTS; ++v)
             for (int rep = 0; rep < repeats; ++rep) {
-                double dt = ms[1][rep] - ms[0][rep];
-                slope[rep] = dt > 0.05 * ms[1][rep] ? (pr->fetches_hi - pr->fetches_lo) / (dt * 1e-3)
-                                                    : pr->fetches_hi / (ms[1][rep] * 1e-3);
+                uint32_t pass = pass_index((uint32_t)rep + 1, pt, s, f, v);
+                ms[v][rep] = (double)(ts[2 * pass + 1] - ts[2 * pass]) * period_ms;
             }
-            pr->fetches_per_s = median(slope, repeats);
-            pr->ms_lo = median(ms[0], repeats);
-            pr->ms_hi = median(ms[1], repeats);
+        nacre_peak_rate *pr = &out->rate[pt][s][f];
+        pr->fetches_lo = pixels * FETCH_LO;
+        pr->fetches_hi = pixels * FETCH_HI;
+        /* The slope of each round's pair (run back to back, so they see the same load on
+         * the machine), then the median over rounds; a pair whose difference noise has
+         * swamped falls back to the plain rate of its long pass (a lower bound). */
+        double slope[MAX_REPEATS];
+        for (int rep = 0; rep < repeats; ++rep) {
+            double dt = ms[1][rep] - ms[0][rep];
+            slope[rep] = dt > 0.05 * ms[1][rep] ? (pr->fetches_hi - pr->fetches_lo) / (dt * 1e-3)
+                                                : pr->fetches_hi / (ms[1][rep] * 1e-3);
         }
+        pr->fetches_per_s = median(slope, repeats);
+        pr->ms_lo = median(ms[0], repeats);
+        pr->ms_hi = median(ms[1], repeats);
+    }
     free(ts);
     return NACRE_OK;
 }
@@ -293,14 +331,18 @@ static void destroy(nacre_context *ctx, peak_state *p)
     if (p->queries) vkDestroyQueryPool(d, p->queries, NULL);
     if (p->pool) vkDestroyDescriptorPool(d, p->pool, NULL);
     if (p->sampler) vkDestroySampler(d, p->sampler, NULL);
-    for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) nacre_gpu_image_destroy(ctx, &p->tex[f]);
-    nacre_gpu_image_destroy(ctx, &p->out);
-    for (int v = 0; v < VARIANTS; ++v) {
-        if (p->gfx[v]) vkDestroyPipeline(d, p->gfx[v], NULL);
-        if (p->cs[v]) vkDestroyPipeline(d, p->cs[v], NULL);
-        if (p->frag[v]) vkDestroyShaderModule(d, p->frag[v], NULL);
-        if (p->comp[v]) vkDestroyShaderModule(d, p->comp[v], NULL);
+    for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) {
+        if (p->plain_view[f]) vkDestroyImageView(d, p->plain_view[f], NULL);
+        nacre_gpu_image_destroy(ctx, &p->tex[f]);
     }
+    nacre_gpu_image_destroy(ctx, &p->out);
+    for (int pt = 0; pt < PATTERNS; ++pt)
+        for (int v = 0; v < VARIANTS; ++v) {
+            if (p->gfx[pt][v]) vkDestroyPipeline(d, p->gfx[pt][v], NULL);
+            if (p->cs[pt][v]) vkDestroyPipeline(d, p->cs[pt][v], NULL);
+            if (p->frag[pt][v]) vkDestroyShaderModule(d, p->frag[pt][v], NULL);
+            if (p->comp[pt][v]) vkDestroyShaderModule(d, p->comp[pt][v], NULL);
+        }
     if (p->vert) vkDestroyShaderModule(d, p->vert, NULL);
     if (p->layout) vkDestroyPipelineLayout(d, p->layout, NULL);
     if (p->set_layout) vkDestroyDescriptorSetLayout(d, p->set_layout, NULL);

@@ -357,19 +357,24 @@ void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_resu
                    "after: %s.\n",
                 run->device, bench_reference_kind(), cfg->quick ? "Quick" : "Full", n, cfg->frames, cfg->warmup,
                 cfg->moving_frames, run->wall_s / 60, run->load_before, run->load_after);
-    fprintf(f, "\n## Peak bilinear fetch rate\n\n%s\n\n| stage | format | G fetches/s |%s\n|---|---|---:|%s\n",
+    fprintf(f, "\n## Peak bilinear fetch rate\n\n%s Shares are quoted against the best pattern of each stage and "
+               "format.\n\n| pattern | stage | format | G fetches/s |%s\n|---|---|---|---:|%s\n",
             run->have_after ? "Measured before and after the sweep; the shares use the higher of the two."
                             : "Measured before the sweep.",
             run->have_after ? " before | after |" : "", run->have_after ? "---:|---:|" : "");
-    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-        for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
-            fprintf(f, "| %s | %s | %.3f |", nacre_peak_stage_name((nacre_peak_stage)s),
-                    nacre_peak_format_name((nacre_peak_format)t), peak->rate[s][t].fetches_per_s * 1e-9);
-            if (run->have_after)
-                fprintf(f, " %.3f | %.3f |", run->peak_before.rate[s][t].fetches_per_s * 1e-9,
-                        run->peak_after.rate[s][t].fetches_per_s * 1e-9);
-            fprintf(f, "\n");
-        }
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt)
+        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+            for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
+                const double rate = peak->rate[pt][s][t].fetches_per_s;
+                if (!(rate > 0)) continue; /* a file written before the plain pattern has no such rows */
+                fprintf(f, "| %s | %s | %s | %.3f |", nacre_peak_pattern_name((nacre_peak_pattern)pt),
+                        nacre_peak_stage_name((nacre_peak_stage)s), nacre_peak_format_name((nacre_peak_format)t),
+                        rate * 1e-9);
+                if (run->have_after)
+                    fprintf(f, " %.3f | %.3f |", run->peak_before.rate[pt][s][t].fetches_per_s * 1e-9,
+                            run->peak_after.rate[pt][s][t].fetches_per_s * 1e-9);
+                fprintf(f, "\n");
+            }
     const char *names[BENCH_MAX_MATERIALS] = {0};
     for (int i = 0; i < n; ++i)
         if (pts[i].set.material >= 0 && pts[i].set.material < BENCH_MAX_MATERIALS) names[pts[i].set.material] = pts[i].material;

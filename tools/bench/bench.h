@@ -105,6 +105,10 @@ bench_fetches bench_composite_fetches(const nacre_material *m);
 bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch);
 /* ms the fetches take at the peak rates (fetches per second for rgba8 and rgba16f). */
 double bench_fetch_ms(bench_fetches f, double pixels, double peak8, double peak16);
+/* The peak that shares are quoted against: the best pattern's rate for a stage and format (NaN
+ * when none was measured), and that of the stage a shading path composites in. */
+double bench_peak_best(const nacre_peak_result *peak, nacre_peak_stage s, nacre_peak_format f);
+double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f);
 
 /* metrics.c: errors against a reference over the pixels either image covers (alpha > 0). */
 typedef struct bench_error { double rmse, psnr_db, ssim, max_abs; long covered; } bench_error;
@@ -185,6 +189,5 @@ void bench_progress_end(bench_progress *p);
 double bench_median(double *v, int n); /* sorts v */
 double bench_now_s(void);              /* nacre_now_ms in seconds */
 nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f);
 
 #endif

@@ -56,6 +56,21 @@ bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch)
     return f;
 }
 
+double bench_peak_best(const nacre_peak_result *peak, nacre_peak_stage s, nacre_peak_format f)
+{
+    double best = NAN;
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt) {
+        double r = peak->rate[pt][s][f].fetches_per_s;
+        if (r > 0 && !(r <= best)) best = r; /* NaN (not measured) never wins */
+    }
+    return best;
+}
+
+double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f)
+{
+    return bench_peak_best(peak, path == NACRE_PATH_COMPUTE ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT, f);
+}
+
 double bench_fetch_ms(bench_fetches f, double pixels, double peak8, double peak16)
 {
     if (!(peak8 > 0) || !(peak16 > 0)) return NAN;

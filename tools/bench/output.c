@@ -75,14 +75,15 @@ bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak)
     nacre_atomic_file af;
     if (!nacre_atomic_open(&af, path, NULL, 0)) return false;
     FILE *f = af.f;
-    fprintf(f, "stage,format,size,repeats,fetches_per_s,ms_16,ms_64\n");
-    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-        for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
-            const nacre_peak_rate *r = &peak->rate[s][t];
-            fprintf(f, "%s,%s,%d,%d,%.6g,%.6g,%.6g\n", nacre_peak_stage_name((nacre_peak_stage)s),
-                    nacre_peak_format_name((nacre_peak_format)t), peak->size, peak->repeats, r->fetches_per_s,
-                    r->ms_lo, r->ms_hi);
-        }
+    fprintf(f, "pattern,stage,format,size,repeats,fetches_per_s,ms_16,ms_64\n");
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt)
+        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+            for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
+                const nacre_peak_rate *r = &peak->rate[pt][s][t];
+                fprintf(f, "%s,%s,%s,%d,%d,%.6g,%.6g,%.6g\n", nacre_peak_pattern_name((nacre_peak_pattern)pt),
+                        nacre_peak_stage_name((nacre_peak_stage)s), nacre_peak_format_name((nacre_peak_format)t),
+                        peak->size, peak->repeats, r->fetches_per_s, r->ms_lo, r->ms_hi);
+            }
     return nacre_atomic_commit(&af, NULL, 0);
 }
 
@@ -90,20 +91,17 @@ void bench_print_peak(FILE *f, const nacre_peak_result *peak)
 {
     fprintf(f, "peak bilinear fetch rate on %s (%dx%d probe, median of %d rounds):\n", peak->device, peak->size, peak->size,
             peak->repeats);
-    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-        for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
-            const nacre_peak_rate *r = &peak->rate[s][t];
-            fprintf(f, "  %-8s %-10s %8.3f G fetches/s   (16 fetches: %.2f ms, 64 fetches: %.2f ms)\n",
-                    nacre_peak_stage_name((nacre_peak_stage)s), nacre_peak_format_name((nacre_peak_format)t),
-                    r->fetches_per_s * 1e-9, r->ms_lo, r->ms_hi);
-        }
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt)
+        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+            for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t) {
+                const nacre_peak_rate *r = &peak->rate[pt][s][t];
+                fprintf(f, "  %-12s %-8s %-10s %8.3f G fetches/s   (16 fetches: %.2f ms, 64 fetches: %.2f ms)\n",
+                        nacre_peak_pattern_name((nacre_peak_pattern)pt), nacre_peak_stage_name((nacre_peak_stage)s),
+                        nacre_peak_format_name((nacre_peak_format)t), r->fetches_per_s * 1e-9, r->ms_lo, r->ms_hi);
+            }
+    fprintf(f, "shares of the peak are quoted against the best pattern of each stage and format\n");
 }
 
-double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f)
-{
-    nacre_peak_stage s = path == NACRE_PATH_COMPUTE ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
-    return peak->rate[s][f].fetches_per_s;
-}
 
 /* ---- reading bench.csv back (nacre bench --from DIR: the analysis again, no measuring) ---- */
 
@@ -194,17 +192,29 @@ bool bench_read_peak_csv(const char *path, nacre_peak_result *peak)
 {
     FILE *f = fopen(path, "r");
     if (!f) return false;
-    char line[512], *fld[8];
-    int rows = 0;
+    char line[512], *fld[9];
+    int rows = 0, spiral = 0;
+    /* Rows not in the file stay unmeasured (NaN), so they never count as the best. */
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt)
+        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+            for (int t = 0; t < NACRE_PEAK_FORMAT_COUNT; ++t)
+                peak->rate[pt][s][t].fetches_per_s = peak->rate[pt][s][t].ms_lo = peak->rate[pt][s][t].ms_hi = NAN;
     while (fgets(line, sizeof line, f)) {
-        if (bench_csv_split(line, fld, 8) != 7 || !strcmp(fld[0], "stage")) continue;
-        int s = !strcmp(fld[0], "compute") ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
-        int t = !strcmp(fld[1], "rgba16f") ? NACRE_PEAK_RGBA16F : NACRE_PEAK_RGBA8_SRGB;
-        peak->size = atoi(fld[2]), peak->repeats = atoi(fld[3]);
-        peak->rate[s][t].fetches_per_s = dbl(fld[4]), peak->rate[s][t].ms_lo = dbl(fld[5]);
-        peak->rate[s][t].ms_hi = dbl(fld[6]);
+        /* 8 fields; 7 in files written before the plain pattern, whose rows are the spiral's. */
+        int n = bench_csv_split(line, fld, 9);
+        if ((n != 7 && n != 8) || !strcmp(fld[0], "stage") || !strcmp(fld[0], "pattern")) continue;
+        char **g = n == 8 ? fld + 1 : fld;
+        int pt = n == 8 && !strcmp(fld[0], nacre_peak_pattern_name(NACRE_PEAK_PLAIN)) ? NACRE_PEAK_PLAIN : NACRE_PEAK_SPIRAL;
+        int s = !strcmp(g[0], "compute") ? NACRE_PEAK_COMPUTE : NACRE_PEAK_FRAGMENT;
+        int t = !strcmp(g[1], "rgba16f") ? NACRE_PEAK_RGBA16F : NACRE_PEAK_RGBA8_SRGB;
+        peak->size = atoi(g[2]), peak->repeats = atoi(g[3]);
+        nacre_peak_rate *r = &peak->rate[pt][s][t];
+        r->fetches_per_s = dbl(g[4]), r->ms_lo = dbl(g[5]), r->ms_hi = dbl(g[6]);
         rows++;
+        spiral += pt == NACRE_PEAK_SPIRAL;
     }
     fclose(f);
-    return rows == NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT;
+    /* Every stage and format of the spiral at least (an old file has no more). */
+    return spiral == NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT &&
+           (rows == spiral || rows == NACRE_PEAK_PATTERN_COUNT * NACRE_PEAK_STAGE_COUNT * NACRE_PEAK_FORMAT_COUNT);
 }

@@ -74,17 +74,19 @@ static void apply_peak(bench_point *pts, int n, const nacre_peak_result *peak)
         pt->composite_fetch_min_ms = bench_fetch_ms(cf, pt->covered_pixels, p8, p16);
         pt->composite_share = pt->composite_ms > 0 ? pt->composite_fetch_min_ms / pt->composite_ms : NAN;
         /* Propagation is a compute pass whatever the shading path. */
-        pt->propagate_fetch_min_ms = bench_fetch_ms(pf, 1, peak->rate[NACRE_PEAK_COMPUTE][NACRE_PEAK_RGBA8_SRGB].fetches_per_s,
-                                                    peak->rate[NACRE_PEAK_COMPUTE][NACRE_PEAK_RGBA16F].fetches_per_s);
+        pt->propagate_fetch_min_ms = bench_fetch_ms(pf, 1, bench_peak_best(peak, NACRE_PEAK_COMPUTE, NACRE_PEAK_RGBA8_SRGB),
+                                                    bench_peak_best(peak, NACRE_PEAK_COMPUTE, NACRE_PEAK_RGBA16F));
         pt->propagate_share = pt->propagate_ms > 0 ? pt->propagate_fetch_min_ms / pt->propagate_ms : NAN;
     }
 }
 
 static void best_peak(nacre_peak_result *into, const nacre_peak_result *other)
 {
-    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
-            if (other->rate[s][f].fetches_per_s > into->rate[s][f].fetches_per_s) into->rate[s][f] = other->rate[s][f];
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt)
+        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+            for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
+                if (other->rate[pt][s][f].fetches_per_s > into->rate[pt][s][f].fetches_per_s)
+                    into->rate[pt][s][f] = other->rate[pt][s][f];
 }
 
 /* Measures the fetch limit and writes DIR/<csv>. */

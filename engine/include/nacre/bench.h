@@ -9,6 +9,11 @@
  * fetch. Each variant runs once unmeasured first (shader compilation), then `repeats` rounds of
  * the 16- and the 64-fetch pass back to back; the rate is the median over rounds of each
  * round's slope, so a machine whose load changes between rounds still gives a usable figure.
+ *
+ * Two fetch patterns, each a row of the table: a plain one, a 2D texture read on a small
+ * coherent grid (the device's limit as plainly as a shader can reach it), and the engine's own
+ * shape, a 2D array read along a spiral while cycling its layers (one layer per material layer,
+ * as the composite does). A share of the peak is quoted against the best of them.
  */
 #ifndef NACRE_BENCH_H
 #define NACRE_BENCH_H
@@ -31,6 +36,12 @@ typedef enum nacre_peak_format {
     NACRE_PEAK_FORMAT_COUNT
 } nacre_peak_format;
 
+typedef enum nacre_peak_pattern {
+    NACRE_PEAK_PLAIN = 0,  /* a 2D texture, an 8-wide grid of offsets half a texel apart */
+    NACRE_PEAK_SPIRAL = 1, /* a 2D array: a golden-angle spiral within 4 texels, 4 layers cycled */
+    NACRE_PEAK_PATTERN_COUNT
+} nacre_peak_pattern;
+
 typedef struct nacre_peak_desc {
     int size;    /* pixels (and texels) per side of the probe; 0: 512 */
     int repeats; /* measured rounds; 0: 9 */
@@ -45,13 +56,14 @@ typedef struct nacre_peak_rate {
 typedef struct nacre_peak_result {
     char device[256];
     int size, repeats;
-    nacre_peak_rate rate[NACRE_PEAK_STAGE_COUNT][NACRE_PEAK_FORMAT_COUNT];
+    nacre_peak_rate rate[NACRE_PEAK_PATTERN_COUNT][NACRE_PEAK_STAGE_COUNT][NACRE_PEAK_FORMAT_COUNT];
 } nacre_peak_result;
 
 nacre_result nacre_peak_measure(nacre_context *ctx, const nacre_peak_desc *desc, nacre_peak_result *out,
                                 nacre_error *err);
 const char *nacre_peak_stage_name(nacre_peak_stage s);   /* "compute", "fragment" */
 const char *nacre_peak_format_name(nacre_peak_format f); /* "rgba8-srgb", "rgba16f" */
+const char *nacre_peak_pattern_name(nacre_peak_pattern p); /* "plain-2d", "array-spiral" */
 
 #ifdef __cplusplus
 }
