@@ -21,6 +21,12 @@ layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
  * mask upkeep in every tap (docs/performance.md); a change of count switches pipelines. */
 layout(constant_id = NACRE_SC_LIGHTS) const int LIGHTS = 1;
 layout(constant_id = NACRE_SC_LM_UV) const uint LM_UV = 0u;
+/* Blurs with a radius per channel take one disc per channel, unrolled; a material whose radii
+ * are one for all three compiles the single disc it always had. */
+layout(constant_id = NACRE_SC_LIGHT_CHANNELS) const uint LIGHT_CHANNELS = 0u;
+layout(constant_id = NACRE_SC_BASE_CHANNELS) const uint BASE_CHANNELS = 0u;
+const int LIGHT_DISCS = LIGHT_CHANNELS != 0u ? 3 : 1;
+const int BASE_DISCS = BASE_CHANNELS != 0u ? 3 : 1;
 
 /* Light-map storage format: half floats unless built as the f32 variant. */
 #ifdef NACRE_LM_F32

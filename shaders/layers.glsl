@@ -36,7 +36,7 @@ vec3 to_world(Surface s, vec3 n) { return safe_normalize(s.T * n.x + s.B * n.y +
 
 /* Base colour of layer k: the centre and TAPS Poisson taps over a disc of radius r_uv, the
  * growable disc of the talk. A radius of zero takes the centre only. */
-vec4 layer_base(int k, vec2 uv, vec2 r_uv, float footprint)
+vec4 layer_base_disc(int k, vec2 uv, vec2 r_uv, float footprint)
 {
     if (!has_base_map(k)) return vec4(layers[k].base_color, 1.0);
     float size = float(textureSize(base_maps, 0).x);
@@ -52,6 +52,27 @@ vec4 layer_base(int k, vec2 uv, vec2 r_uv, float footprint)
         acc *= 1.0 / float(DISC + 1);
     }
     return acc;
+}
+
+/* The channel with the widest radius (the first of equal ones): opacity is one value per layer,
+ * read at that radius. */
+int widest(vec3 r) { return r.x >= r.y && r.x >= r.z ? 0 : r.y >= r.z ? 1 : 2; }
+
+/* Base colour of layer k blurred over a radius per channel (metres; UV is r / density): one
+ * disc, or with BASE_CHANNELS one per channel, each giving its channel and the widest the
+ * alpha. */
+vec4 layer_base(int k, vec2 uv, vec3 r_m, vec2 density, float footprint)
+{
+    /* The outer layer is never blurred (it has travelled 0): one disc. */
+    if (BASE_DISCS == 1 || k == 0) return layer_base_disc(k, uv, vec2(r_m.x) / density, footprint);
+    int w = widest(r_m);
+    vec4 b = vec4(0.0);
+    [[unroll]] for (int c = 0; c < 3; ++c) {
+        vec4 d = layer_base_disc(k, uv, vec2(r_m[c]) / density, footprint);
+        b[c] = d[c];
+        if (c == w) b.a = d.a;
+    }
+    return b;
 }
 
 /* Opacity of layer k. Base alpha comes with the blurred base sample; a separate opacity map is
@@ -76,10 +97,11 @@ vec3 layer_lightmap(int k, vec2 uv, vec2 entry_uv)
     return textureLod(light_maps, vec3(entry_uv, float(k)), 0.0).rgb;
 }
 
-/* Irradiance reaching layer k >= 1 in the two optimized modes, before shadowing. */
-vec3 inner_light(Surface s, int k, vec2 uv)
+/* Irradiance reaching layer k >= 1 in the two optimized modes, before shadowing, over a light
+ * radius of r_m metres. */
+vec3 inner_light_disc(Surface s, vec2 uv, float r_m)
 {
-    vec2 r_uv = vec2(layers[k].light_radius) / s.density;
+    vec2 r_uv = vec2(r_m) / s.density;
     if (LIGHTING == LIGHTING_BLURRED_NORMAL || !has_normal_map(0)) {
         /* Low-frequency normal: the outer normal map at the mip whose texels span the blur. */
         float lod = has_normal_map(0) ? lod_for(max(max(r_uv.x, r_uv.y), s.footprint), float(textureSize(normal_maps, 0).x)) : 0.0;
@@ -95,6 +117,17 @@ vec3 inner_light(Surface s, int k, vec2 uv)
         acc *= 1.0 / float(DISC + 1);
     }
     return frame.ambient + acc;
+}
+
+/* The same per channel: one evaluation, or with LIGHT_CHANNELS one per channel, each giving
+ * its channel. */
+vec3 inner_light(Surface s, int k, vec2 uv)
+{
+    vec3 R = layers[k].light_radius;
+    if (LIGHT_DISCS == 1) return inner_light_disc(s, uv, R.x);
+    vec3 E;
+    [[unroll]] for (int c = 0; c < 3; ++c) E[c] = inner_light_disc(s, uv, R[c])[c];
+    return E;
 }
 
 /* Reflect the view about the normal, then about the surface plane: the talk's transmission
@@ -133,9 +166,9 @@ vec4 shade(Surface s)
             /* Tangent-space +y is the bitangent, which points along -v (nacre/mesh.h). */
             uv += step_m * vec2(Tv.x, -Tv.y) / s.density;
         }
-        vec2 r_uv = vec2(layers[k].blur * travelled) / s.density;
-        vec4 base = layer_base(k, uv, r_uv, s.footprint);
-        float alpha = layer_opacity(k, uv, r_uv, s.footprint, base);
+        vec3 r_m = layers[k].blur * travelled;
+        vec4 base = layer_base(k, uv, r_m, s.density, s.footprint);
+        float alpha = layer_opacity(k, uv, vec2(max(r_m.x, max(r_m.y, r_m.z))) / s.density, s.footprint, base);
         vec3 E;
         if (k == 0) {
             E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(lightmap_uv(s, s.uv), 0.0), 0.0).rgb

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 /* Light map k = Poisson blur of (light map k-1 x (1 - opacity k-1)) x tint k-1, the opacity
  * applied at every tap (the talk's inter-layer shadowing). The radius is the depth between the
- * two layers (times blur scales) converted to UV by the local UV density. Uncovered texels
+ * two layers (times blur scales, per channel) converted to UV by the local UV density. Uncovered texels
  * (coverage 0) carry no weight, so seams and gutters do not darken the blur. */
 #include "common.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -67,20 +67,27 @@ void main()
     float lod_base = has_base_map(j) ? max(0.0, log2(float(textureSize(base_maps, 0).x) / float(pc.size))) : 0.0;
     float lod_op = max(0.0, log2(float(textureSize(opacity_maps, 0).x) / float(pc.size)));
     vec2 density = safe_density(STRETCH != 0u ? texture(stretch_map, uv).xy : frame.density_mean);
-    vec2 r_uv = vec2(pc.radius_m) / density;
 
     vec4 centre = texture(lm_prev, uv);
     float keep = SHADOWING != 0u ? 1.0 - opacity_at(j, uv, lod_base, lod_op) : 1.0;
-    vec4 acc = vec4(centre.rgb * keep, centre.a); /* rgb is premultiplied by coverage */
+    vec3 E = centre.a > 0.0 ? centre.rgb * keep / centre.a : vec3(0.0);
     if (pc.flags == 0) {
-        [[unroll]] for (int i = 0; i < DISC; ++i) {
-            vec2 t = uv + poisson_tap(i) * r_uv;
-            vec4 L = texture(lm_prev, t);
-            float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
-            acc += vec4(L.rgb * k, L.a);
+        /* One disc for all three channels, or one per channel (LIGHT_CHANNELS), each giving
+         * its own channel. */
+        [[unroll]] for (int c = 0; c < LIGHT_DISCS; ++c) {
+            vec2 r_uv = vec2(pc.radius_m[c]) / density;
+            vec4 acc = vec4(centre.rgb * keep, centre.a); /* rgb is premultiplied by coverage */
+            [[unroll]] for (int i = 0; i < DISC; ++i) {
+                vec2 t = uv + poisson_tap(i) * r_uv;
+                vec4 L = texture(lm_prev, t);
+                float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
+                acc += vec4(L.rgb * k, L.a);
+            }
+            vec3 e = acc.a > 0.0 ? acc.rgb / acc.a : vec3(0.0);
+            if (LIGHT_DISCS == 1) E = e;
+            else E[c] = e[c];
         }
     }
-    vec3 E = acc.a > 0.0 ? acc.rgb / acc.a : vec3(0.0);
     bool covered = centre.a > 0.0;
     imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0) : vec4(0.0));
 }

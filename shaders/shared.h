@@ -64,7 +64,9 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_BLUR_BASE 12    /* 1: some layer blurs its base map (blur > 0 and depth > 0) */
 #define NACRE_SC_LIGHTS 13       /* lights in the frame, 1..NACRE_MAX_LIGHTS: light loops unroll to it */
 #define NACRE_SC_LM_UV 14        /* 1: light maps in a UV set of their own (nacre_vertex.lm_uv), not UV0 */
-#define NACRE_SC_COUNT (NACRE_SC_LM_UV + 1) /* the last id + 1 */
+#define NACRE_SC_LIGHT_CHANNELS 15 /* 1: some light radius differs by channel: one disc per channel */
+#define NACRE_SC_BASE_CHANNELS 16  /* 1: some blurred base's scale differs by channel: one disc each */
+#define NACRE_SC_COUNT (NACRE_SC_BASE_CHANNELS + 1) /* the last id + 1 */
 
 /* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
  * here and the C side checks that the two agree. */
@@ -114,19 +116,21 @@ struct GpuLayer {
     NACRE_UINT opacity_from_base; /* 1: opacity is the base map's alpha */
     NACRE_INT normal_map;
     NACRE_VEC3 tint;         /* tau_k, linear */
-    float blur;              /* beta_k */
     float depth;             /* d_k, metres below the layer above */
+    NACRE_VEC3 blur;         /* beta_k per channel */
     float exponent;          /* e_k, view attenuation */
+    NACRE_VEC3 light_radius; /* R_k per channel, cumulative light blur radius (m) */
     float normal_strength;   /* sigma_k */
-    float light_radius;      /* R_k, cumulative light blur radius (m) */
 };
 
-/* Push constants, 16 bytes, shared by the compute passes. */
+/* Push constants, 32 bytes, shared by the compute passes. */
 struct PassPush {
     NACRE_INT layer;         /* destination layer (propagate) */
     NACRE_INT size;          /* light map size in texels */
-    float radius_m;          /* propagate: r_k, blur radius in metres */
-    NACRE_INT flags;         /* propagate: 1 = zero radius (copy with shadowing only) */
+    NACRE_INT flags;         /* propagate: 1 = every radius 0 (copy with shadowing only) */
+    float pad0;
+    NACRE_VEC3 radius_m;     /* propagate: r_k per channel, blur radius in metres */
+    float pad1;
 };
 
 #ifndef VULKAN
@@ -153,19 +157,19 @@ NACRE_GPU_AT(GpuLayer, opacity_map, 20);
 NACRE_GPU_AT(GpuLayer, opacity_from_base, 24);
 NACRE_GPU_AT(GpuLayer, normal_map, 28);
 NACRE_GPU_AT(GpuLayer, tint, 32);
-NACRE_GPU_AT(GpuLayer, blur, 44);
-NACRE_GPU_AT(GpuLayer, depth, 48);
-NACRE_GPU_AT(GpuLayer, exponent, 52);
-NACRE_GPU_AT(GpuLayer, normal_strength, 56);
-NACRE_GPU_AT(GpuLayer, light_radius, 60);
-_Static_assert(sizeof(struct GpuLayer) == 64, "GpuLayer is 64 bytes, the std430 array stride");
+NACRE_GPU_AT(GpuLayer, depth, 44);
+NACRE_GPU_AT(GpuLayer, blur, 48);
+NACRE_GPU_AT(GpuLayer, exponent, 60);
+NACRE_GPU_AT(GpuLayer, light_radius, 64);
+NACRE_GPU_AT(GpuLayer, normal_strength, 76);
+_Static_assert(sizeof(struct GpuLayer) == 80, "GpuLayer is 80 bytes, the std430 array stride");
 NACRE_GPU_AT(PassPush, layer, 0);
 NACRE_GPU_AT(PassPush, size, 4);
-NACRE_GPU_AT(PassPush, radius_m, 8);
-NACRE_GPU_AT(PassPush, flags, 12);
-_Static_assert(sizeof(struct PassPush) == 16, "PassPush is 16 bytes");
+NACRE_GPU_AT(PassPush, flags, 8);
+NACRE_GPU_AT(PassPush, radius_m, 16);
+_Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 15, "specialization constant ids 0..14");
+_Static_assert(NACRE_SC_COUNT == 17, "specialization constant ids 0..16");
 #undef NACRE_GPU_AT
 #endif
 

@@ -111,7 +111,7 @@ static nacre_material *two_layers(void)
     m->layers[1].base_source = NACRE_SOURCE_MAP;
     m->layers[1].base_path = strdup("b1.png");
     m->layers[1].depth_m = 0.003f;
-    m->layers[1].blur = 0.35f;
+    m->layers[1].blur[0] = m->layers[1].blur[1] = m->layers[1].blur[2] = 0.35f;
     m->taps = 12;
     m->lightmap_size = 512;
     return m;
@@ -151,6 +151,16 @@ static void test_fetch_model(void)
     p = bench_propagate_fetches(m, true);
     CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 10, 1e-6);
     CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 9, 1e-6);
+    /* A radius per channel: the centre once, a disc of 8 taps per channel, in the propagation
+     * and in the composite's base blur (which blurs with the layer's own scales) alike. */
+    m->layers[1].blur[0] = 0.7f;
+    p = bench_propagate_fetches(m, false);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 25, 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 25, 1e-6);
+    CHECK_NEAR(bench_composite_fetches(m).rgba8, 3 * 9 + 1 + 1 + 1 + 1, 1e-12);
+    m->blur_per_depth[0] = 0.5f; /* r = 0.5 x 0.7 against 1 x 0.35: one radius again */
+    CHECK_NEAR(bench_propagate_fetches(m, false).rgba16f, 512.0 * 512.0 * 9, 1e-6);
+    m->layers[1].blur[0] = 0.35f, m->blur_per_depth[0] = 1.0f;
     m->interlayer_shadowing = false;
     CHECK_NEAR(bench_propagate_fetches(m, false).rgba8, 0, 1e-12);
     m->lighting = NACRE_LIGHTING_BLURRED_NORMAL;

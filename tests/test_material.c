@@ -159,7 +159,7 @@ static void test_defaults(void)
     for (int i = 0; i < 3; i++) CHECK_NEAR(m->ambient[i], 0.03, 1e-7);
     CHECK(m->view_falloff_m == 0.0f);
     CHECK(m->interlayer_shadowing);
-    CHECK(m->blur_per_depth == 1.0f);
+    for (int i = 0; i < 3; i++) CHECK(m->blur_per_depth[i] == 1.0f);
     CHECK(m->layer_count == 2);
     for (int l = 0; l < 2; l++) {
         const nacre_layer *L = &m->layers[l];
@@ -170,7 +170,7 @@ static void test_defaults(void)
         CHECK(L->opacity_path == NULL && L->normal_path == NULL);
         CHECK(L->normal_strength == 1.0f);
         for (int i = 0; i < 3; i++) CHECK(L->tint[i] == 1.0f);
-        CHECK(L->blur == 1.0f);
+        for (int i = 0; i < 3; i++) CHECK(L->blur[i] == 1.0f);
     }
     CHECK(m->layers[0].depth_m == 0.0f);
     CHECK_NEAR(m->layers[1].depth_m, 0.002, 1e-9);
@@ -297,7 +297,7 @@ static void test_full(void)
         "     \"opacity_scale\": 0.5, \"normal\": \"tex/normal.png\", \"normal_strength\": 2,\n"
         "     \"depth\": 0, \"tint\": [1, 0.5, 1], \"blur\": 0},\n"
         "    {\"name\": \"muscle\", \"base\": [0.62, 0.1, 0.08], \"opacity\": 0.75, \"depth\": 0.2},\n"
-        "    {\"opacity\": \"tex/opacity.png\", \"depth\": 0.3, \"blur\": 3}\n"
+        "    {\"opacity\": \"tex/opacity.png\", \"depth\": 0.3, \"blur\": [3, 2, 0.5]}\n"
         "  ]\n"
         "}\n";
     const char *path = scratch_path("full.json");
@@ -319,7 +319,7 @@ static void test_full(void)
     CHECK_NEAR(m->specular_power, 32, 1e-7);
     CHECK_NEAR(m->view_falloff_m, 0.005, 1e-9);
     CHECK(!m->interlayer_shadowing);
-    CHECK_NEAR(m->blur_per_depth, 2.5, 1e-7);
+    for (int i = 0; i < 3; i++) CHECK_NEAR(m->blur_per_depth[i], 2.5, 1e-7); /* a number: all three */
     CHECK(m->layer_count == 3);
 
     const nacre_layer *L = &m->layers[0];
@@ -336,7 +336,7 @@ static void test_full(void)
     CHECK_NEAR(L->normal_strength, 2, 1e-7);
     CHECK(L->depth_m == 0.0f);
     CHECK_NEAR(L->tint[1], eotf(0.5), 1e-6);
-    CHECK(L->blur == 0.0f);
+    CHECK(L->blur[0] == 0.0f && L->blur[1] == 0.0f && L->blur[2] == 0.0f);
 
     L = &m->layers[1];
     CHECK(!strcmp(L->name, "muscle"));
@@ -354,7 +354,7 @@ static void test_full(void)
     CHECK(L->opacity_path && !strcmp(L->opacity_path, scratch_path("tex/opacity.png")));
     CHECK(L->opacity == 1.0f);
     CHECK_NEAR(L->depth_m, 0.003, 1e-9);
-    CHECK(L->blur == 3.0f);
+    CHECK(L->blur[0] == 3.0f && L->blur[1] == 2.0f && L->blur[2] == 0.5f); /* [r, g, b]: per channel */
     CHECK_NEAR(nacre_material_total_depth(m), 0.005, 1e-8);
 
     char sum[4096];
@@ -438,7 +438,7 @@ static void test_create_default(void)
     for (int l = 0; l < 5; l++) {
         CHECK(m->layers[l].depth_m == 0.0f && m->layers[l].opacity == 1.0f);
         CHECK_NEAR(m->layers[l].base_color[0], eotf(0.8), 1e-6);
-        CHECK(m->layers[l].blur == 1.0f && m->layers[l].normal_strength == 1.0f);
+        CHECK(m->layers[l].blur[1] == 1.0f && m->layers[l].normal_strength == 1.0f);
     }
     m->layers[1].depth_m = 0.001f;
     m->layers[4].depth_m = 0.002f;
@@ -576,7 +576,7 @@ static void test_syntax_errors(void)
 
     /* CRLF line ends: the column restarts after the LF. */
     EXPECT_ERR("{\r\n  \"nacre\": 1,\r\n  \"layers\": [{\"blur\": @true}]\r\n}",
-               "expected a number, got a boolean");
+               "expected a number or an [r, g, b] array, got a boolean");
 }
 
 static void test_deep_nesting(void)
@@ -679,7 +679,10 @@ static void test_schema_errors(void)
     EXPECT_ERR("{\"nacre\": 1, \"layers\": [{\"blur\": 1, @\"bl\\u0075r\": 2}]}", "duplicate key \"blur\" (first at 1:26)");
 
     /* Types. */
-    EXPECT_ERR("{\"nacre\": 1, \"layers\": [{\"blur\": @\"1\"}]}", "expected a number, got a string");
+    EXPECT_ERR("{\"nacre\": 1, \"layers\": [{\"blur\": @\"1\"}]}", "expected a number or an [r, g, b] array, got a string");
+    EXPECT_ERR("{\"nacre\": 1, \"layers\": [{\"blur\": [1, 2, @1001]}]}", "\"blur\" components must be in [0, 1000], got 1001");
+    EXPECT_ERR("{\"nacre\": 1, \"blur_per_depth\": [1, @-2, 1], \"layers\": [{}]}",
+               "\"blur_per_depth\" components must be in [0, 1000], got -2");
     EXPECT_ERR("{\"nacre\": 1, \"name\": @3, \"layers\": [{}]}", "expected a string, got a number");
     EXPECT_ERR("{\"nacre\": 1, \"name\": @null, \"layers\": [{}]}", "expected a string, got null");
     EXPECT_ERR("{\"nacre\": 1, \"interlayer_shadowing\": @1, \"layers\": [{}]}", "expected true or false, got a number");

@@ -128,7 +128,7 @@ static nacre_material *stack(int layers, int taps, nacre_lighting mode)
     m->lightmap_size = TEX;
     m->specular_strength = 0;
     m->ambient[0] = m->ambient[1] = m->ambient[2] = 0;
-    m->blur_per_depth = BLUR_PER_DEPTH;
+    for (int c = 0; c < 3; ++c) m->blur_per_depth[c] = BLUR_PER_DEPTH;
     /* Far beyond the stack's depth: mu^e = 1, so the view attenuation weighs no pixel more. */
     m->view_falloff_m = 1e3f;
     for (int k = 0; k < layers; ++k) {
@@ -244,9 +244,8 @@ static void test_base_spot(nacre_context *ctx, const nacre_mesh *plane, const ch
         inner->base_source = NACRE_SOURCE_MAP;
         inner->base_path = rt_strdup(spot);
         /* The base blur's radius is blur * distance travelled (head-on: the depth). */
-        inner->blur = 1000.0f;
-        inner->depth_m = (float)(deep_radius_m() / inner->blur);
-        m->blur_per_depth = 1.0f;
+        for (int c = 0; c < 3; ++c) inner->blur[c] = 1000.0f, m->blur_per_depth[c] = 1.0f;
+        inner->depth_m = (float)(deep_radius_m() / inner->blur[0]);
         nacre_image img;
         if (rt_render(ctx, m, plane, IMG, IMG, NACRE_PATH_AUTO, &f, &img, NULL)) {
             check_image("d base blur", TAPS[t], &img, 10);

@@ -86,7 +86,7 @@ static nacre_material *deep64(const paths *t)
         l->depth_m = k == 0 ? 0.0f : 0.0005f * (float)r;
         l->opacity = 0.05f + 0.25f * (float)((seed >> 8) % 5) / 4.0f;
         l->tint[0] = 1.0f, l->tint[1] = 0.9f, l->tint[2] = 0.8f;
-        l->blur = (k % 7 == 3) ? 0.0f : 1.0f + 0.5f * (float)(k % 3);
+        for (int c = 0; c < 3; ++c) l->blur[c] = (k % 7 == 3) ? 0.0f : 1.0f + 0.5f * (float)(k % 3);
         l->base_color[0] = 0.2f + 0.01f * (float)k;
         l->base_color[1] = 0.8f - 0.01f * (float)k;
         l->base_color[2] = 0.5f;

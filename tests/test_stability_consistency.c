@@ -2,7 +2,11 @@
  * of depth d/2 changes the image by less than a stated RMSE. (2) A continuous medium of fixed
  * total depth, sliced into more and more layers, converges: the image's distance to the
  * finest slicing falls as the layer count grows (the curve is printed and is in
- * docs/stability.md). On lavapipe; the split in all three lighting modes, the slicing in two. */
+ * docs/stability.md). (3) Blur scales per channel are three materials in one: channel c of a
+ * stack whose blur and blur_per_depth are [r, g, b] triples equals channel c of the same stack
+ * with every triple replaced by its c-th value, in the light maps, the base blur and the
+ * optimized modes' light. On lavapipe; the split and the channels in all three lighting modes,
+ * the slicing in two. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +22,10 @@
 #define BOUND_SPLIT_SQRT2 0.04     /* RMSE: contrast, with the halves' blur scaled by sqrt 2 */
 /* Convergence: the error at 31 slices must be this fraction of the error at 2, or less. */
 #define CONVERGE_RATIO 0.2
+/* Per channel against one radius: the same arithmetic, so equal up to the rgba16f output's
+ * rounding (a half ulp is 2.4e-4 at 0.5); the triples must change each channel far more. */
+#define BOUND_CHANNEL 1e-3
+#define CHANNEL_EFFECT 0.01
 
 static const double TAU = 6.283185307179586;
 
@@ -47,7 +55,7 @@ static nacre_material *clear_stack(double d, bool split, const float clear_rgb[3
     for (int i = 1; i <= n; ++i) {
         l[i].opacity = 0.0f;
         l[i].depth_m = (float)(d / n);
-        l[i].blur = split ? blur_scale : 1.0f;
+        for (int c = 0; c < 3; ++c) l[i].blur[c] = split ? blur_scale : 1.0f;
         memcpy(l[i].base_color, clear_rgb, sizeof l[i].base_color);
     }
     nacre_layer *b = &l[n + 1];
@@ -122,7 +130,7 @@ static nacre_material *medium(int n)
         nacre_layer *s = &l[k];
         s->depth_m = (float)(D / n);
         s->opacity = (float)a;
-        s->blur = (float)sqrt((double)n);
+        for (int c = 0; c < 3; ++c) s->blur[c] = (float)sqrt((double)n);
         set_rgb(s->tint, 1.0f, (float)pow(0.5, 1.0 / n), (float)pow(0.3, 1.0 / n));
         set_rgb(s->base_color, (float)(0.9 - 0.6 * z), (float)(0.3 + 0.3 * z), (float)(0.2 + 0.6 * z));
     }
@@ -180,6 +188,93 @@ static void test_convergence(nacre_context *ctx, const nacre_mesh *plane)
     }
 }
 
+static char stripes_png[2048];
+
+static void stripes_texel(double u, double v, const void *user, float p[4])
+{
+    (void)user;
+    double s = 0.5 + 0.5 * sin(TAU * (6 * u + 2 * v));
+    p[0] = (float)(0.2 + 0.7 * s), p[1] = (float)(0.9 - 0.6 * s), p[2] = (float)(0.3 + 0.4 * s * s), p[3] = 1;
+}
+
+/* A bumpy, partly clear outer layer over a striped inner layer and an opaque backing, with a
+ * blur scale per channel in blur_per_depth and both inner layers (pick < 0), or the pick-th
+ * value of each triple for all three channels. */
+static nacre_material *channel_stack(int pick)
+{
+    static const float bpd[3] = {2.5f, 1.0f, 0.4f}, b1[3] = {1.5f, 1.0f, 0.5f}, b2[3] = {2.0f, 1.2f, 0.0f};
+    nacre_material *m = nacre_material_create_default(3);
+    m->lightmap_size = 128;
+    m->specular_strength = 0;
+    nacre_layer *l = m->layers;
+    l[0].normal_path = rt_strdup(bump_png);
+    l[0].opacity = 0.35f;
+    set_rgb(l[0].base_color, 0.8f, 0.5f, 0.4f);
+    l[1].base_source = NACRE_SOURCE_MAP;
+    l[1].base_path = rt_strdup(stripes_png);
+    l[1].opacity = 0.5f;
+    l[1].depth_m = 0.003f;
+    set_rgb(l[1].tint, 1.0f, 0.7f, 0.6f);
+    l[2].depth_m = 0.004f;
+    set_rgb(l[2].base_color, 0.6f, 0.3f, 0.2f);
+    for (int c = 0; c < 3; ++c) {
+        int i = pick < 0 ? c : pick;
+        m->blur_per_depth[c] = bpd[i], l[1].blur[c] = b1[i], l[2].blur[c] = b2[i];
+    }
+    return m;
+}
+
+/* Largest difference of channel c over the pixels both images cover. */
+static double channel_diff(const nacre_image *a, const nacre_image *b, int c)
+{
+    double worst = 0;
+    for (size_t i = 0; i < (size_t)a->width * a->height; ++i) {
+        const float *p = a->rgba + 4 * i, *q = b->rgba + 4 * i;
+        if (p[3] > 0.5f && q[3] > 0.5f) worst = fmax(worst, fabs((double)p[c] - q[c]));
+    }
+    return worst;
+}
+
+static void test_channels(nacre_context *ctx, const nacre_mesh *plane)
+{
+    printf("blur per channel against one radius per channel (max |diff| of each channel):\n");
+    nacre_frame_desc f = {.camera = {.pitch_deg = 35}, .light_count = 1};
+    f.lights[0] = rt_dir_light(30, 50, 1.0f, 1, 1, 1);
+    for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+        st_frame per, one[3];
+        memset(&per, 0, sizeof per);
+        memset(one, 0, sizeof one);
+        bool ok = true;
+        nacre_material *m = channel_stack(-1);
+        m->lighting = mode;
+        ok = st_render(ctx, m, plane, &(st_opts){.frame = &f}, "per channel", &per) && ok;
+        nacre_material_destroy(m);
+        for (int c = 0; c < 3; ++c) {
+            m = channel_stack(c);
+            m->lighting = mode;
+            ok = st_render(ctx, m, plane, &(st_opts){.frame = &f}, "one radius", &one[c]) && ok;
+            nacre_material_destroy(m);
+        }
+        if (ok) {
+            double d[3], effect = 0;
+            for (int c = 0; c < 3; ++c) {
+                d[c] = channel_diff(&per.img, &one[c].img, c);
+                /* The red channel of the per-channel stack against the green-radius stack's. */
+                if (c != 1) effect = fmax(effect, channel_diff(&per.img, &one[1].img, c));
+            }
+            printf("  %-14s r %.2e  g %.2e  b %.2e   (against the green radius in r, b: %.3f)\n",
+                   nacre_lighting_name(mode), d[0], d[1], d[2], effect);
+            for (int c = 0; c < 3; ++c)
+                CHECK_MSG(d[c] <= BOUND_CHANNEL, "%s, channel %d: per channel differs from one radius by %.3g (bound %g)",
+                          nacre_lighting_name(mode), c, d[c], BOUND_CHANNEL);
+            CHECK_MSG(effect > CHANNEL_EFFECT, "%s: the per-channel radii change red and blue by only %.3g",
+                      nacre_lighting_name(mode), effect);
+        }
+        st_frame_free(&per);
+        for (int c = 0; c < 3; ++c) st_frame_free(&one[c]);
+    }
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_stability_consistency");
@@ -188,9 +283,12 @@ int main(int argc, char **argv)
     CHECK(nacre_mesh_create_builtin("plane", &plane, NULL) == NACRE_OK);
     rt_scratch(bump_png, sizeof bump_png, "stab_consistency_bump.png");
     CHECK(rt_write_texture(bump_png, 64, 64, true, bump_texel, NULL));
+    rt_scratch(stripes_png, sizeof stripes_png, "stab_consistency_stripes.png");
+    CHECK(rt_write_texture(stripes_png, 128, 128, false, stripes_texel, NULL));
     if (plane) {
         NT_RUN_WITH(test_split, ctx, plane);
         NT_RUN_WITH(test_convergence, ctx, plane);
+        NT_RUN_WITH(test_channels, ctx, plane);
     }
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);

@@ -286,8 +286,7 @@ static void test_opacities(void)
 static nacre_material *mid_blur(double b)
 {
     nacre_material *m = textured(0.002, 0.002);
-    m->layers[1].blur = (float)b;
-    m->layers[2].blur = (float)b;
+    for (int c = 0; c < 3; ++c) m->layers[1].blur[c] = m->layers[2].blur[c] = (float)b;
     return m;
 }
 
@@ -301,9 +300,9 @@ static void test_blurs(void)
     for (int i = 0; i < 6; ++i)
         for (int b = 0; b < 2; ++b) {
             nacre_material *m = mid_blur(scales[i]);
-            m->blur_per_depth = b ? 1000.0f : 1.0f;
-            snprintf(l, sizeof l, "blur %g, blur_per_depth %g (radius %g m)", scales[i], m->blur_per_depth,
-                     scales[i] * m->blur_per_depth * 0.002);
+            for (int c = 0; c < 3; ++c) m->blur_per_depth[c] = b ? 1000.0f : 1.0f;
+            snprintf(l, sizeof l, "blur %g, blur_per_depth %g (radius %g m)", scales[i], m->blur_per_depth[0],
+                     scales[i] * m->blur_per_depth[0] * 0.002);
             check_case(m, l, NULL);
             nacre_material_destroy(m);
         }
@@ -387,7 +386,7 @@ typedef struct bad_field {
 
 static void set_depth(nacre_material *m, float v) { m->layers[1].depth_m = v; }
 static void set_opacity(nacre_material *m, float v) { m->layers[0].opacity = v; }
-static void set_blur(nacre_material *m, float v) { m->layers[1].blur = v; }
+static void set_blur(nacre_material *m, float v) { m->layers[1].blur[2] = v; }
 static void set_tint(nacre_material *m, float v) { m->layers[0].tint[1] = v; }
 static void set_base(nacre_material *m, float v) { m->layers[1].base_color[2] = v; }
 static void set_normal_strength(nacre_material *m, float v) { m->layers[0].normal_strength = v; }
@@ -395,7 +394,7 @@ static void set_ambient(nacre_material *m, float v) { m->ambient[0] = v; }
 static void set_spec(nacre_material *m, float v) { m->specular_strength = v; }
 static void set_power(nacre_material *m, float v) { m->specular_power = v; }
 static void set_falloff(nacre_material *m, float v) { m->view_falloff_m = v; }
-static void set_bpd(nacre_material *m, float v) { m->blur_per_depth = v; }
+static void set_bpd(nacre_material *m, float v) { m->blur_per_depth[0] = v; }
 
 static bool refuses(nacre_material *m, const char *name, const char *what)
 {

@@ -49,7 +49,7 @@ static bool materials_equal(const nacre_material *a, const nacre_material *b, ch
     for (int i = 0; i < 3; ++i) EQ(a->ambient[i] == b->ambient[i]);
     EQ(a->view_falloff_m == b->view_falloff_m);
     EQ(a->interlayer_shadowing == b->interlayer_shadowing);
-    EQ(a->blur_per_depth == b->blur_per_depth);
+    for (int i = 0; i < 3; ++i) EQ(a->blur_per_depth[i] == b->blur_per_depth[i]);
     EQ(a->layer_count == b->layer_count);
     for (k = 0; k < a->layer_count; ++k) {
         const nacre_layer *x = &a->layers[k], *y = &b->layers[k];
@@ -66,7 +66,7 @@ static bool materials_equal(const nacre_material *a, const nacre_material *b, ch
         if (x->normal_path) EQ(x->normal_strength == y->normal_strength);
         EQ(x->depth_m == y->depth_m);
         for (int i = 0; i < 3; ++i) EQ(x->tint[i] == y->tint[i]);
-        EQ(x->blur == y->blur);
+        for (int i = 0; i < 3; ++i) EQ(x->blur[i] == y->blur[i]);
     }
     return true;
 }
@@ -140,12 +140,12 @@ static void test_edits(void)
     m->ambient[0] = 0.1f, m->ambient[1] = 0.2f, m->ambient[2] = 0.3f;
     m->view_falloff_m = 0.0042f;
     m->interlayer_shadowing = false;
-    m->blur_per_depth = 0.7f;
+    m->blur_per_depth[0] = m->blur_per_depth[1] = m->blur_per_depth[2] = 0.7f;
     m->layers[0].opacity = 0.7f; /* opacity scale of base.a */
     nacre_layer *l = &m->layers[1];
     l->depth_m = 0.0025f;
     l->tint[0] = lin(0.3f), l->tint[1] = 0.123456f, l->tint[2] = lin(1.0f);
-    l->blur = 2.75f;
+    l->blur[0] = 2.75f, l->blur[1] = 1.1f, l->blur[2] = 0.3f; /* per channel: written as [r, g, b] */
     free(l->normal_path);
     l->normal_path = NULL;
     /* A third, constant layer (as "add layer below" makes it). */
@@ -159,7 +159,7 @@ static void test_edits(void)
     n->normal_strength = 1;
     n->depth_m = 0.0011f;
     n->tint[0] = n->tint[1] = n->tint[2] = 1;
-    n->blur = 0;
+    n->blur[0] = n->blur[1] = n->blur[2] = 0;
     m->layer_count = 3;
 
     char dir[4096], dst[4200];
@@ -224,7 +224,7 @@ static void test_default(void)
     snprintf(dst, sizeof dst, "%s/default.json", scratch);
     round_trip(m, dst, "default");
     /* Saving over an existing file replaces it. */
-    m->layers[1].blur = 3;
+    m->layers[1].blur[0] = m->layers[1].blur[1] = m->layers[1].blur[2] = 3;
     round_trip(m, dst, "default, replaced");
     CHECK(!tmp_left(scratch));
     nacre_material_destroy(m);

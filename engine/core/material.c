@@ -205,6 +205,13 @@ static void sb_colour(nacre_sbuf *b, const char *key, const float c[3])
               file_value(SCHEMA_LAYER, key, c[2], 1));
 }
 
+/* A per-channel scale: one number when the three are one (as the file holds it). */
+static void sb_triple(nacre_sbuf *b, const float v[3])
+{
+    if (v[0] == v[1] && v[1] == v[2]) nacre_sb_printf(b, "%g", v[0]);
+    else nacre_sb_printf(b, "[%g %g %g]", v[0], v[1], v[2]);
+}
+
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
 {
     nacre_sbuf b = {buf, len, 0};
@@ -227,7 +234,9 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         nacre_sb_printf(&b, "%g %s", file_value(SCHEMA_TOP, "view_falloff", m->view_falloff_m, unit), u);
     else
         nacre_sb_printf(&b, "total depth");
-    nacre_sb_printf(&b, ", blur per depth %g\n", m->blur_per_depth);
+    nacre_sb_printf(&b, ", blur per depth ");
+    sb_triple(&b, m->blur_per_depth);
+    nacre_sb_printf(&b, "\n");
 
     int name_w = 0, index_w = m->layer_count > 10 ? 2 : 1;
     for (int i = 0; i < m->layer_count; i++) {
@@ -263,7 +272,9 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
             nacre_sb_printf(&b, "  tint ");
             sb_colour(&b, "tint", L->tint);
         }
-        nacre_sb_printf(&b, "  blur %g\n", L->blur);
+        nacre_sb_printf(&b, "  blur ");
+        sb_triple(&b, L->blur);
+        nacre_sb_printf(&b, "\n");
 
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,
                                 L->opacity_source == NACRE_SOURCE_MAP ? L->opacity_path : NULL,

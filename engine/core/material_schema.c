@@ -54,10 +54,11 @@ static const schema_key table[] = {
     {.key = "interlayer_shadowing", .group = SCHEMA_TOP, .type = SCHEMA_BOOL, .field = "interlayer_shadowing",
      .offset = TOP(interlayer_shadowing), .def = {1},
      .doc = "light reaching a layer is multiplied by (1 - opacity) of the layers above it, per tap"},
-    {.key = "blur_per_depth", .group = SCHEMA_TOP, .type = SCHEMA_NUMBER, .field = "blur_per_depth",
-     .offset = TOP(blur_per_depth), .lo = 0, .hi = 1000, .def = {1},
+    {.key = "blur_per_depth", .group = SCHEMA_TOP, .type = SCHEMA_GREY_RGB, .field = "blur_per_depth",
+     .offset = TOP(blur_per_depth), .lo = 0, .hi = 1000, .def = {1, 1, 1},
      .doc = "light-map blur radius per unit of depth (a ratio, so unit-free); layer k's radius is "
-            "`blur_per_depth * blur_k * depth_k`"},
+            "`blur_per_depth * blur_k * depth_k`; `[r, g, b]` gives each channel its own, a number "
+            "all three"},
     {.key = "layers", .group = SCHEMA_TOP, .type = SCHEMA_LAYERS, .field = "layer_count",
      .offset = TOP(layer_count), .lo = 1, .hi = NACRE_MAX_LAYERS, .flags = SCHEMA_REQUIRED,
      .doc = "the stack, outer surface first"},
@@ -89,8 +90,9 @@ static const schema_key table[] = {
      .lo = 0, .hi = 1e6, .flags = SCHEMA_ZERO_ON_LAYER0, .def = {0}, .doc = "distance below the layer above"},
     {.key = "tint", .group = SCHEMA_LAYER, .type = SCHEMA_RGB, .unit = SCHEMA_SRGB, .field = "tint", .offset = LAYER(tint), .lo = 0,
      .hi = 1, .def = {1, 1, 1}, .doc = "multiplies light passing through the layer"},
-    {.key = "blur", .group = SCHEMA_LAYER, .type = SCHEMA_NUMBER, .field = "blur", .offset = LAYER(blur),
-     .lo = 0, .hi = 1000, .def = {1}, .doc = "the layer's blur scale"},
+    {.key = "blur", .group = SCHEMA_LAYER, .type = SCHEMA_GREY_RGB, .field = "blur", .offset = LAYER(blur),
+     .lo = 0, .hi = 1000, .def = {1, 1, 1},
+     .doc = "the layer's blur scale, of its light and its base; `[r, g, b]` per channel, a number all three"},
 };
 
 #define TABLE_COUNT COUNT(table)

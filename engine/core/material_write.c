@@ -227,7 +227,12 @@ static void put_value(writer *w, const schema_key *k, const void *base)
     case SCHEMA_BOOL: sb_printf(b, "%s", *(const bool *)f ? "true" : "false"); break;
     case SCHEMA_NUMBER:
     case SCHEMA_SCALE: sb_number(b, k, *(const float *)f, w->metres); break;
-    case SCHEMA_GREY_RGB:
+    case SCHEMA_GREY_RGB: {
+        const float *c = f; /* a number when the three are one: how the file format says "all three" */
+        if (c[0] == c[1] && c[1] == c[2]) sb_number(b, k, c[0], 1);
+        else sb_rgb(b, k, c);
+        break;
+    }
     case SCHEMA_RGB: sb_rgb(b, k, f); break;
     case SCHEMA_COLOUR_MAP:
         if (L->base_source == NACRE_SOURCE_MAP) sb_path(b, L->base_path, w->dir);

@@ -14,28 +14,30 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
     double total = nacre_material_total_depth(m);
     double ref = m->view_falloff_m > 0 ? m->view_falloff_m : total;
     if (ref < 1e-6) ref = 1e-6; /* 1 micrometre: keeps e_k continuous as depths go to zero */
-    double cum = 0, cum_light2 = 0;
+    double cum = 0, cum_light2[3] = {0, 0, 0};
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
         nacre_layer_params *p = &out[k];
         double d = k > 0 ? l->depth_m : 0.0;
         cum += d;
-        /* The two scales multiply in float, as the GPU radii always have. */
-        double rl = k > 0 ? (double)(m->blur_per_depth * l->blur) * d : 0.0;
-        cum_light2 += rl * rl;
         double next = k + 1 < m->layer_count ? m->layers[k + 1].depth_m : 0.0;
         p->base_map = base_map[k], p->opacity_map = opacity_map[k], p->normal_map = normal_map[k];
         p->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
         p->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
         for (int c = 0; c < 3; ++c) p->base[c] = l->base_color[c], p->tint[c] = l->tint[c];
         p->opacity = l->opacity;
-        p->blur = l->blur;
+        for (int c = 0; c < 3; ++c) {
+            /* The two scales multiply in float, as the GPU radii always have. */
+            double rl = k > 0 ? (double)(m->blur_per_depth[c] * l->blur[c]) * d : 0.0;
+            cum_light2[c] += rl * rl;
+            p->blur[c] = l->blur[c];
+            p->light_r[c] = rl;
+            p->light_R[c] = sqrt(cum_light2[c]);
+        }
         p->depth = d;
         p->cum_depth = cum;
         p->exponent = next / ref;
         p->normal_strength = l->normal_strength;
-        p->light_r = rl;
-        p->light_R = sqrt(cum_light2);
     }
 }
 
@@ -51,11 +53,11 @@ static struct GpuLayer gpu_layer(const nacre_layer_params *p)
         .opacity_from_base = p->op_base_alpha,
         .normal_map = p->normal_map,
         .tint = vec3_of(p->tint),
-        .blur = (float)p->blur,
+        .blur = vec3_of(p->blur),
         .depth = (float)p->depth,
         .exponent = (float)p->exponent,
         .normal_strength = (float)p->normal_strength,
-        .light_radius = (float)p->light_R,
+        .light_radius = vec3_of(p->light_R),
     };
 }
 
@@ -72,10 +74,10 @@ void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mes
     nacre_params_layers(m, base_map, opacity_map, normal_map, p->layers);
     for (int k = 0; k < m->layer_count; ++k) {
         p->gpu[k] = gpu_layer(&p->layers[k]);
-        /* The zero-radius flag follows the radius the shader would get, in float. */
-        float radius = (float)p->layers[k].light_r;
-        p->propagate[k] = (struct PassPush){.layer = k, .size = lightmap_size, .radius_m = radius,
-                                            .flags = radius > 0 ? 0 : 1};
+        /* The zero-radius flag follows the radii the shader would get, in float. */
+        nacre_gpu_vec3 r = vec3_of(p->layers[k].light_r);
+        p->propagate[k] = (struct PassPush){.layer = k, .size = lightmap_size, .flags = r.x > 0 || r.y > 0 || r.z > 0 ? 0 : 1,
+                                            .radius_m = r};
     }
     p->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
     /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
@@ -99,14 +101,18 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
                        uint32_t spec[NACRE_SC_COUNT])
 {
     memset(spec, 0, sizeof(uint32_t) * NACRE_SC_COUNT);
-    bool blur_base = false;
+    bool blur_base = false, light_channels = false, base_channels = false;
     for (int k = 0; k < p->layer_count; ++k) {
         const nacre_layer_params *l = &p->layers[k];
         bool base_map = l->base_map >= 0;
+        /* In float, as the shaders compare them. */
+        nacre_gpu_vec3 r = vec3_of(l->light_r), R = vec3_of(l->light_R), b = vec3_of(l->blur);
+        if (r.x != r.y || r.y != r.z || R.x != R.y || R.y != R.z) light_channels = true;
+        if (base_map && l->cum_depth > 0 && (b.x != b.y || b.y != b.z)) base_channels = true;
         if (base_map) set_bit(&spec[NACRE_SC_BASE_LO], &spec[NACRE_SC_BASE_HI], k);
         if (l->op_map) set_bit(&spec[NACRE_SC_OPMAP_LO], &spec[NACRE_SC_OPMAP_HI], k);
         if (l->normal_map >= 0) set_bit(&spec[NACRE_SC_NORMAL_LO], &spec[NACRE_SC_NORMAL_HI], k);
-        if (base_map && l->blur > 0 && l->cum_depth > 0) blur_base = true;
+        if (base_map && (l->blur[0] > 0 || l->blur[1] > 0 || l->blur[2] > 0) && l->cum_depth > 0) blur_base = true;
     }
     spec[NACRE_SC_LAYERS] = (uint32_t)p->layer_count;
     spec[NACRE_SC_TAPS] = (uint32_t)m->taps;
@@ -117,6 +123,8 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
     spec[NACRE_SC_BLUR_BASE] = blur_base;
     spec[NACRE_SC_LIGHTS] = lights;
+    spec[NACRE_SC_LIGHT_CHANNELS] = light_channels;
+    spec[NACRE_SC_BASE_CHANNELS] = base_channels && blur_base;
 }
 
 int nacre_params_lights(const nacre_frame_desc *f, nacre_light out[NACRE_MAX_LIGHTS])

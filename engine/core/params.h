@@ -19,13 +19,13 @@ typedef struct nacre_layer_params {
     double base[3];     /* constant base colour, linear */
     double opacity;     /* constant, or the map's scale */
     double tint[3];     /* tau_k */
-    double blur;        /* beta_k */
+    double blur[3];     /* beta_k per channel */
     double depth;       /* d_k, metres below layer k-1 (0 for k = 0) */
     double cum_depth;   /* sum of d_j for j <= k */
     double exponent;    /* e_k = d_{k+1} / D_ref */
     double normal_strength;
-    double light_r;     /* r_k, light blur radius from layer k-1 (m) */
-    double light_R;     /* R_k, root of the summed squares of r_j, j <= k (m) */
+    double light_r[3];  /* r_k per channel, light blur radius from layer k-1 (m) */
+    double light_R[3];  /* R_k per channel, root of the summed squares of r_j, j <= k (m) */
 } nacre_layer_params;
 
 /* A material on a mesh, fixed for a renderer's life. */

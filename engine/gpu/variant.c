@@ -57,6 +57,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
         break;
     case NACRE_PROG_GBUFFER:
         k.depth_format = t->depth_format ? t->depth_format : VK_FORMAT_D32_SFLOAT;

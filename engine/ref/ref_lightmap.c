@@ -301,13 +301,27 @@ static void mark_row(void *vctx, int y, int thread)
     }
 }
 
-/* Disc radius (UV) of layer k's propagation at texel idx. */
-static void disc_radius(const ref_scene *sc, const ref_lightmaps *lm, int k, size_t idx, double *ru, double *rv)
+/* Disc radius (UV) of a propagation radius r (m) at texel idx. */
+static void disc_radius(const ref_scene *sc, const ref_lightmaps *lm, double r, size_t idx, double *ru, double *rv)
 {
     double du = lm->stretch ? lm->stretch[2 * idx] : sc->density_mean[0];
     double dv = lm->stretch ? lm->stretch[2 * idx + 1] : sc->density_mean[1];
-    *ru = sc->layers[k].light_r / ref_safe_density(du);
-    *rv = sc->layers[k].light_r / ref_safe_density(dv);
+    *ru = r / ref_safe_density(du);
+    *rv = r / ref_safe_density(dv);
+}
+
+/* Layer k's widest and narrowest nonzero propagation radius over the channels (0 if none). */
+static double widest_r(const ref_scene *sc, int k)
+{
+    const double *r = sc->layers[k].light_r;
+    return fmax(r[0], fmax(r[1], r[2]));
+}
+static double narrowest_r(const ref_scene *sc, int k)
+{
+    double n = 0;
+    for (int c = 0; c < 3; ++c)
+        if (sc->layers[k].light_r[c] > 0 && !(n > 0 && n <= sc->layers[k].light_r[c])) n = sc->layers[k].light_r[c];
+    return n;
 }
 
 bool ref_lightmap_mark(const ref_scene *sc, ref_lightmaps *lm, ref_pool *pool, ref_counters *cnt)
@@ -335,9 +349,9 @@ bool ref_lightmap_mark(const ref_scene *sc, ref_lightmaps *lm, ref_pool *pool, r
                 size_t idx = (size_t)j * S + i;
                 if (!needed(lm, k, idx) || !lm->cov[idx]) continue;
                 int hx = 0, hy = 0;
-                if (sc->layers[k].light_r > 0) {
+                if (widest_r(sc, k) > 0) {
                     double ru, rv;
-                    disc_radius(sc, lm, k, idx, &ru, &rv);
+                    disc_radius(sc, lm, widest_r(sc, k), idx, &ru, &rv);
                     hx = (int)fmin(ceil(ru * S) + 1, S), hy = (int)fmin(ceil(rv * S) + 1, S);
                 }
                 int x0 = clampi(i - hx, 0, S - 1), x1 = clampi(i + hx, 0, S - 1);
@@ -416,9 +430,9 @@ static double prop_extent(const prop_ctx *p, size_t idx, double ru, double rv)
     if (p->alpha_tex) su = p->alpha_tex->w, sv = p->alpha_tex->h;
     if (j == 0) {
         if (sc->layers[0].normal_map >= 0) su = fmax(su, sc->normal.w), sv = fmax(sv, sc->normal.h);
-    } else if (sc->layers[j].light_r > 0) {
+    } else if (narrowest_r(sc, j) > 0) {
         double bu, bv;
-        disc_radius(sc, p->lm, j, idx, &bu, &bv);
+        disc_radius(sc, p->lm, narrowest_r(sc, j), idx, &bu, &bv);
         su = fmax(su, 2.0 / bu), sv = fmax(sv, 2.0 / bv);
     } else {
         su = sv = S; /* an unblurred copy keeps the detail of the map above: assume the finest */
@@ -440,19 +454,27 @@ static void prop_row(void *vctx, int j, int thread)
         dst[0] = dst[1] = dst[2] = 0;
         if (!needed(lm, p->k, idx) || !lm->cov[idx]) continue;
         const double u = (i + 0.5) / S, v = (j + 0.5) / S;
-        double E[3];
-        if (!(sc->layers[p->k].light_r > 0)) {
-            /* Zero radius: the centre texel alone (propagate.comp's push flag). */
-            double keep = keep_at(p, u, v);
-            for (int c = 0; c < 3; ++c) E[c] = lm->prev[3 * idx + (size_t)c] * keep;
-        } else {
-            prop_point q = {p, u, v, 0, 0};
-            disc_radius(sc, lm, p->k, idx, &q.ru, &q.rv);
-            double m[4];
-            ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru, q.rv), sc->tol, m, &p->cnts[thread]);
-            for (int c = 0; c < 3; ++c) E[c] = m[3] > 0 ? m[c] / m[3] : 0.0;
+        /* One disc per distinct radius; channel c takes its own channel of its radius' mean. */
+        const double *r = sc->layers[p->k].light_r;
+        double m[3][4];
+        for (int c = 0; c < 3; ++c) {
+            int e = 0;
+            while (e < c && r[e] != r[c]) ++e;
+            if (e < c) {
+                memcpy(m[c], m[e], sizeof m[c]);
+            } else if (!(r[c] > 0)) {
+                /* Zero radius: the centre texel alone (propagate.comp's push flag). */
+                double keep = keep_at(p, u, v);
+                for (int i = 0; i < 3; ++i) m[c][i] = lm->prev[3 * idx + (size_t)i] * keep;
+                m[c][3] = 1;
+            } else {
+                prop_point q = {p, u, v, 0, 0};
+                disc_radius(sc, lm, r[c], idx, &q.ru, &q.rv);
+                ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru, q.rv), sc->tol, m[c],
+                              &p->cnts[thread]);
+            }
         }
-        for (int c = 0; c < 3; ++c) dst[c] = E[c] * above->tint[c];
+        for (int c = 0; c < 3; ++c) dst[c] = (m[c][3] > 0 ? m[c][c] / m[c][3] : 0.0) * above->tint[c];
     }
 }
 
@@ -468,11 +490,17 @@ static void alpha_source(const ref_scene *sc, int j, const ref_tex **tex, int *l
 /* Estimated integrand evaluations of texel idx (the first two refinement levels). */
 static uint64_t texel_cost(const prop_ctx *p, size_t idx)
 {
-    if (!(p->sc->layers[p->k].light_r > 0)) return 1;
-    double ru, rv;
-    disc_radius(p->sc, p->lm, p->k, idx, &ru, &rv);
-    double e = fmin(prop_extent(p, idx, ru, rv), 64.0);
-    return 30 + (uint64_t)(8.0 * e * e);
+    const double *r = p->sc->layers[p->k].light_r;
+    uint64_t u = 1;
+    for (int c = 0; c < 3; ++c) {
+        bool seen = (c > 0 && r[c] == r[0]) || (c > 1 && r[c] == r[1]);
+        if (seen || !(r[c] > 0)) continue;
+        double ru, rv;
+        disc_radius(p->sc, p->lm, r[c], idx, &ru, &rv);
+        double e = fmin(prop_extent(p, idx, ru, rv), 64.0);
+        u += 30 + (uint64_t)(8.0 * e * e);
+    }
+    return u;
 }
 
 static uint64_t row_cost(const prop_ctx *p, int j)

@@ -66,11 +66,12 @@ static void light_disc_fn(const void *ctx, double px, double py, double *out)
     ref_direct_light(l->sc, Nw, l->s->P, out);
 }
 
-/* Irradiance reaching layer k >= 1 in the optimized modes, before shadowing (inner_light). */
-static void inner_light(const ref_scene *sc, const ref_pixel *px, int k, ref_counters *cnt, double E[3])
+/* Irradiance reaching layer k >= 1 in the optimized modes over a light radius R (m), before
+ * shadowing (inner_light_disc). */
+static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R, ref_counters *cnt, double E[3])
 {
     const ref_surface *s = &px->s;
-    const double ru = sc->layers[k].light_R / s->density[0], rv = sc->layers[k].light_R / s->density[1];
+    const double ru = R / s->density[0], rv = R / s->density[1];
     const int nm = sc->layers[0].normal_map;
     double direct[3];
     if (sc->lighting == NACRE_LIGHTING_BLURRED_NORMAL || nm < 0) {
@@ -97,14 +98,42 @@ static void inner_light(const ref_scene *sc, const ref_pixel *px, int k, ref_cou
     for (int c = 0; c < 3; ++c) E[c] = sc->ambient[c] + direct[c];
 }
 
+/* The same per channel (inner_light): channel c at its own radius R_k. */
+static void inner_light(const ref_scene *sc, const ref_pixel *px, int k, ref_counters *cnt, double E[3])
+{
+    const double *R = sc->layers[k].light_R;
+    double e[3];
+    for (int c = 0; c < 3; ++c) {
+        if (c == 0 || R[c] != R[c - 1]) inner_light_disc(sc, px, R[c], cnt, e);
+        E[c] = e[c];
+    }
+}
+
 void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightmaps *lm, ref_counters *cnt)
 {
     const ref_layer *l = &sc->layers[k];
     const ref_surface *s = &px->s;
-    const double ru = l->blur * px->travelled / s->density[0], rv = l->blur * px->travelled / s->density[1];
+    /* The base blur per channel; opacity is read at the widest channel's radius (layer_base). */
+    double r[3];
+    int w = 0;
+    for (int c = 0; c < 3; ++c) {
+        r[c] = l->blur[c] * px->travelled;
+        if (r[c] > r[w]) w = c;
+    }
+    const double ru = r[w] / s->density[0], rv = r[w] / s->density[1];
 
     double base[4] = {l->base[0], l->base[1], l->base[2], 1.0};
-    if (l->base_map >= 0) blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], ru, rv, s->footprint, cnt, base);
+    if (l->base_map >= 0) {
+        double t[4] = {0, 0, 0, 0};
+        blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], ru, rv, s->footprint, cnt, base);
+        for (int c = 0; c < 3; ++c) {
+            if (r[c] == r[w]) continue;
+            if (c == 0 || r[c] != r[c - 1] || r[c - 1] == r[w])
+                blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], r[c] / s->density[0],
+                             r[c] / s->density[1], s->footprint, cnt, t);
+            base[c] = t[c];
+        }
+    }
 
     double alpha = ref_sat(l->opacity);
     if (l->op_map) {

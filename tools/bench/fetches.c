@@ -9,6 +9,39 @@ static bool has_base(const nacre_layer *l) { return l->base_source == NACRE_SOUR
 static bool has_opacity_map(const nacre_layer *l) { return l->opacity_source != NACRE_SOURCE_CONSTANT; }
 static bool has_normal(const nacre_layer *l) { return l->normal_path != NULL; }
 static int disc(const nacre_material *m) { return m->taps == 1 ? 0 : m->taps; }
+static bool any3(const double v[3]) { return v[0] > 0 || v[1] > 0 || v[2] > 0; }
+static bool differ(const double v[3]) { return v[0] != v[1] || v[1] != v[2]; }
+/* Layer k's light radius per channel, r = blur_per_depth x blur x depth (the scales in float,
+ * as params.c multiplies them). */
+static void light_r(const nacre_material *m, int k, double r[3])
+{
+    for (int c = 0; c < 3; ++c) r[c] = k > 0 ? (double)(m->blur_per_depth[c] * m->layers[k].blur[c]) * m->layers[k].depth_m : 0;
+}
+/* LIGHT_CHANNELS: some layer's light radius differs by channel, so every light blur takes a disc
+ * per channel (params.c, nacre_params_spec). */
+static bool light_channels(const nacre_material *m)
+{
+    double R2[3] = {0, 0, 0};
+    for (int k = 1; k < m->layer_count; ++k) {
+        double r[3];
+        light_r(m, k, r);
+        for (int c = 0; c < 3; ++c) R2[c] += r[c] * r[c];
+        if (differ(r) || differ(R2)) return true;
+    }
+    return false;
+}
+/* BASE_CHANNELS: some blurred base map's blur scale differs by channel. */
+static bool base_channels(const nacre_material *m)
+{
+    double cum = 0;
+    for (int k = 0; k < m->layer_count; ++k) {
+        const float *b = m->layers[k].blur;
+        cum += k > 0 ? m->layers[k].depth_m : 0;
+        if (has_base(&m->layers[k]) && cum > 0 && (b[0] != b[1] || b[1] != b[2]) && (b[0] > 0 || b[1] > 0 || b[2] > 0))
+            return true;
+    }
+    return false;
+}
 
 bench_fetches bench_composite_fetches(const nacre_material *m)
 {
@@ -19,23 +52,27 @@ bench_fetches bench_composite_fetches(const nacre_material *m)
     double cum = 0;
     for (int k = 0; k < m->layer_count; ++k) {
         cum += k > 0 ? m->layers[k].depth_m : 0;
-        if (has_base(&m->layers[k]) && m->layers[k].blur > 0 && cum > 0) blur_base = true;
+        const float *b = m->layers[k].blur;
+        if (has_base(&m->layers[k]) && (b[0] > 0 || b[1] > 0 || b[2] > 0) && cum > 0) blur_base = true;
     }
     bool n0 = has_normal(&m->layers[0]);
-    double cum_depth = 0, light2 = 0;
+    const int light_discs = light_channels(m) ? 3 : 1, base_discs = base_channels(m) ? 3 : 1;
+    double cum_depth = 0, light2[3] = {0, 0, 0};
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
-        double d = k > 0 ? l->depth_m : 0;
+        double d = k > 0 ? l->depth_m : 0, rl[3], beta[3], R[3];
         cum_depth += d;
-        double rl = k > 0 ? m->blur_per_depth * l->blur * d : 0;
-        light2 += rl * rl;
-        if (has_base(l)) /* centre + M taps when this layer's disc has a radius */
-            f.rgba8 += 1 + (blur_base && l->blur > 0 && cum_depth > 0 ? M : 0);
+        light_r(m, k, rl);
+        for (int c = 0; c < 3; ++c) light2[c] += rl[c] * rl[c], beta[c] = l->blur[c], R[c] = sqrt(light2[c]);
+        if (has_base(l)) /* per disc, centre + M taps when its radius is not 0 */
+            for (int c = 0, n = k > 0 ? base_discs : 1; c < n; ++c) /* the outer layer: never blurred, one disc */
+                f.rgba8 += 1 + (blur_base && beta[n == 1 ? 0 : c] > 0 && cum_depth > 0 ? M : 0);
         if (l->opacity_source == NACRE_SOURCE_MAP) f.rgba8 += 1; /* one prefiltered sample */
         if (has_normal(l)) f.rgba8 += 1;                          /* n0, or the bend below layer k */
         if (m->lighting == NACRE_LIGHTING_LIGHTMAP) f.rgba16f += 1;
         else if (k > 0 && n0)
-            f.rgba8 += m->lighting == NACRE_LIGHTING_NORMAL_TAPS && light2 > 0 ? 1 + M : 1;
+            for (int c = 0; c < light_discs; ++c)
+                f.rgba8 += m->lighting == NACRE_LIGHTING_NORMAL_TAPS && R[light_discs == 1 ? 0 : c] > 0 ? 1 + M : 1;
     }
     return f;
 }
@@ -45,11 +82,13 @@ bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch)
     bench_fetches f = {0, 0};
     if (m->lighting != NACRE_LIGHTING_LIGHTMAP) return f;
     double texels = (double)m->lightmap_size * m->lightmap_size;
-    int M = disc(m);
+    int M = disc(m), discs = light_channels(m) ? 3 : 1;
     for (int k = 1; k < m->layer_count; ++k) {
         const nacre_layer *above = &m->layers[k - 1];
-        double r = m->blur_per_depth * m->layers[k].blur * m->layers[k].depth_m;
-        double taps = 1 + (r > 0 ? M : 0);
+        double r[3];
+        light_r(m, k, r);
+        /* The centre once, M taps per disc (a disc per channel with LIGHT_CHANNELS). */
+        double taps = 1 + (any3(r) ? discs * M : 0);
         f.rgba16f += texels * (taps + (stretch ? 1 : 0));
         if (m->interlayer_shadowing && has_opacity_map(above)) f.rgba8 += texels * taps;
     }

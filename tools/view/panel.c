@@ -22,6 +22,23 @@ static bool color_srgb(const char *label, float lin[3])
 
 static double unit_of(const nacre_material *m) { return m->unit_m > 0 ? m->unit_m : 0.001; }
 
+/* A scale per channel (r, g, b) as one slider: it shows the largest and scales all three, so
+ * their ratios stay as the file set them (the tooltip lists them when they differ). */
+static bool channel_slider(const char *label, float v[3], float hi)
+{
+    float was = v[0] > v[1] ? v[0] : v[1];
+    was = was > v[2] ? was : v[2];
+    float top = was;
+    bool changed = vg_slider_float(label, &top, 0, hi, "%.3f", false);
+    if (v[0] != v[1] || v[1] != v[2]) {
+        char tip[96];
+        snprintf(tip, sizeof tip, "per channel: %.3g, %.3g, %.3g (r, g, b)", v[0], v[1], v[2]);
+        vg_tooltip(tip);
+    }
+    for (int c = 0; changed && c < 3; ++c) v[c] = was > 0 ? v[c] * (top / was) : top;
+    return changed;
+}
+
 /* A length in metres edited in the file's units. */
 static bool length_slider(const char *label, float *metres, const nacre_material *m, float hi_units)
 {
@@ -128,7 +145,7 @@ static void material_section(view_doc *d)
     changed |= vg_slider_float("specular", &m->specular_strength, 0, 4, "%.3f", false);
     changed |= vg_slider_float("spec. power", &m->specular_power, 1, 10000, "%.1f", true);
     changed |= vg_color3("ambient", m->ambient);
-    changed |= vg_slider_float("blur per depth", &m->blur_per_depth, 0, 10, "%.3f", false);
+    changed |= channel_slider("blur per depth", m->blur_per_depth, 10);
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);
@@ -159,7 +176,7 @@ static void layer_section(view_panel *p, view_doc *d)
             else vg_text_disabled("depth 0: the outer surface");
             if (l->opacity_source == NACRE_SOURCE_CONSTANT) changed |= vg_slider_float("opacity", &l->opacity, 0, 1, "%.3f", false);
             else changed |= vg_slider_float("opacity scale", &l->opacity, 0, 1, "%.3f", false);
-            changed |= vg_slider_float("blur", &l->blur, 0, 10, "%.3f", false);
+            changed |= channel_slider("blur", l->blur, 10);
             changed |= color_srgb("tint", l->tint);
             if (l->base_source == NACRE_SOURCE_CONSTANT) changed |= color_srgb("base", l->base_color);
             if (l->normal_path) changed |= vg_slider_float("normal strength", &l->normal_strength, 0, 10, "%.3f", false);

@@ -63,7 +63,7 @@ typedef struct nacre_layer {
 
     float depth_m;               /* depth below the layer above, metres; 0 for layer 0 */
     float tint[3];               /* linear RGB multiplier of light passing through (file: sRGB); 1 */
-    float blur;                  /* blur scale, >= 0; default 1 */
+    float blur[3];               /* blur scale per channel (r, g, b), >= 0; default 1 */
 } nacre_layer;
 
 typedef struct nacre_material {
@@ -81,7 +81,8 @@ typedef struct nacre_material {
     float ambient[3];            /* constant ambient light, linear RGB; default 0.03 */
     float view_falloff_m;        /* depth over which view attenuation reaches N.V; 0 = total depth */
     bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */
-    float blur_per_depth;        /* light-map blur radius per metre of depth (dimensionless); 1 */
+    float blur_per_depth[3];     /* light-map blur radius per metre of depth (dimensionless), per
+                                  * channel (r, g, b); default 1 */
     int layer_count;
     nacre_layer layers[NACRE_MAX_LAYERS];
 } nacre_material;
