@@ -111,7 +111,7 @@ static nacre_material *two_layers(void)
     m->layers[1].base_source = NACRE_SOURCE_MAP;
     m->layers[1].base_path = strdup("b1.png");
     m->layers[1].depth_m = 0.003f;
-    m->layers[1].blur = 0.35f;
+    m->layers[1].blur[0] = m->layers[1].blur[1] = m->layers[1].blur[2] = 0.35f;
     m->taps = 12;
     m->lightmap_size = 512;
     return m;
@@ -151,6 +151,16 @@ static void test_fetch_model(void)
     p = bench_propagate_fetches(m, true);
     CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 10, 1e-6);
     CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 9, 1e-6);
+    /* A radius per channel: the centre once, a disc of 8 taps per channel, in the propagation
+     * and in the composite's base blur (which blurs with the layer's own scales) alike. */
+    m->layers[1].blur[0] = 0.7f;
+    p = bench_propagate_fetches(m, false);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 25, 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 25, 1e-6);
+    CHECK_NEAR(bench_composite_fetches(m).rgba8, 3 * 9 + 1 + 1 + 1 + 1, 1e-12);
+    m->blur_per_depth[0] = 0.5f; /* r = 0.5 x 0.7 against 1 x 0.35: one radius again */
+    CHECK_NEAR(bench_propagate_fetches(m, false).rgba16f, 512.0 * 512.0 * 9, 1e-6);
+    m->layers[1].blur[0] = 0.35f, m->blur_per_depth[0] = 1.0f;
     m->interlayer_shadowing = false;
     CHECK_NEAR(bench_propagate_fetches(m, false).rgba8, 0, 1e-12);
     m->lighting = NACRE_LIGHTING_BLURRED_NORMAL;
@@ -159,6 +169,29 @@ static void test_fetch_model(void)
     CHECK_NEAR(bench_fetch_ms((bench_fetches){2, 3}, 1e6, 1e9, 1e9), 5.0, 1e-9);
     CHECK(isnan(bench_fetch_ms((bench_fetches){2, 3}, 1e6, 0, 1e9)));
     nacre_material_destroy(m);
+}
+
+/* Shares are quoted against the best pattern of the probe; an unmeasured one (NaN, as read
+ * from a peak.csv written before the plain pattern) never counts. */
+static void test_peak_best(void)
+{
+    nacre_peak_result p;
+    memset(&p, 0, sizeof p);
+    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f) {
+            p.rate[NACRE_PEAK_PLAIN][s][f].fetches_per_s = 2e9 + s * 1e8 + f * 1e7;
+            p.rate[NACRE_PEAK_SPIRAL][s][f].fetches_per_s = 1e9;
+        }
+    p.rate[NACRE_PEAK_SPIRAL][NACRE_PEAK_COMPUTE][NACRE_PEAK_RGBA16F].fetches_per_s = 3e9;
+    CHECK_NEAR(bench_peak_best(&p, NACRE_PEAK_FRAGMENT, NACRE_PEAK_RGBA16F), 2.11e9, 1);
+    CHECK_NEAR(bench_peak_best(&p, NACRE_PEAK_COMPUTE, NACRE_PEAK_RGBA16F), 3e9, 1);
+    CHECK_NEAR(bench_peak_rate(&p, NACRE_PATH_COMPUTE, NACRE_PEAK_RGBA8_SRGB), 2e9, 1);
+    CHECK_NEAR(bench_peak_rate(&p, NACRE_PATH_FRAGMENT, NACRE_PEAK_RGBA8_SRGB), 2.1e9, 1);
+    CHECK_NEAR(bench_peak_rate(&p, NACRE_PATH_AUTO, NACRE_PEAK_RGBA8_SRGB), 2.1e9, 1);
+    p.rate[NACRE_PEAK_PLAIN][NACRE_PEAK_FRAGMENT][NACRE_PEAK_RGBA8_SRGB].fetches_per_s = NAN;
+    CHECK_NEAR(bench_peak_best(&p, NACRE_PEAK_FRAGMENT, NACRE_PEAK_RGBA8_SRGB), 1e9, 1);
+    p.rate[NACRE_PEAK_SPIRAL][NACRE_PEAK_FRAGMENT][NACRE_PEAK_RGBA8_SRGB].fetches_per_s = NAN;
+    CHECK(isnan(bench_peak_best(&p, NACRE_PEAK_FRAGMENT, NACRE_PEAK_RGBA8_SRGB)));
 }
 
 static void test_family(void)
@@ -206,6 +239,7 @@ int main(int argc, char **argv)
     NT_RUN(test_nonfinite_and_size);
     NT_RUN(test_ssim_orders_damage);
     NT_RUN(test_fetch_model);
+    NT_RUN(test_peak_best);
     NT_RUN(test_family);
     return nt_finish("bench_metrics");
 }
