@@ -3,13 +3,6 @@
 set -u
 NACRE=$1
 . "$(dirname "$0")/support/check.sh"
-# expect CODE DESCRIPTION -- command...: runs it, keeps stdout/stderr in $T/out, $T/err
-expect() {
-  local want=$1 what=$2; shift 3
-  "$@" >"$T/out" 2>"$T/err"; local got=$?
-  if [ "$got" -eq "$want" ]; then ok; else bad "$what: exit $got, wanted $want"; sed 's/^/  | /' "$T/err" >&2; fi
-}
-has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
 
 expect 0 "version" -- "$NACRE" --version;            has "$T/out" "^nacre [0-9]" "version"
 expect 0 "help" -- "$NACRE" --help;                  has "$T/out" "render MATERIAL" "help"

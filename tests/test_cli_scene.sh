@@ -4,12 +4,6 @@
 set -u
 NACRE=$1
 . "$(dirname "$0")/support/check.sh"
-expect() {
-  local want=$1 what=$2; shift 3
-  "$@" >"$T/out" 2>"$T/err"; local got=$?
-  if [ "$got" -eq "$want" ]; then ok; else bad "$what: exit $got, wanted $want"; sed 's/^/  | /' "$T/err" >&2; fi
-}
-has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
 
 D=tests/data/scenes
 expect 0 "check scene" -- "$NACRE" check $D/three.json
