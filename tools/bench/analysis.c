@@ -349,7 +349,10 @@ static void guide_section(FILE *f, const bench_config *cfg, const bench_point *p
 void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_result *peak, const bench_point *pts, int n,
                          const bench_run_info *run)
 {
-    if (run->from_csv)
+    if (run->merged_shards)
+        fprintf(f, "# nacre bench summary\n\nRe-analysed from bench.csv (nothing measured again): %d points, merged "
+                   "from %d shards run on %s.\n", n, run->merged_shards, run->device);
+    else if (run->from_csv)
         fprintf(f, "# nacre bench summary\n\nRe-analysed from bench.csv (nothing measured again): %d points.\n", n);
     else
         fprintf(f, "# nacre bench summary\n\nDevice: %s. Reference: %s. %s sweep, %d points, %d timed frames each "

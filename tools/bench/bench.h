@@ -87,12 +87,37 @@ typedef struct bench_config {
     double ref_budget_s;          /* a reference projected to take longer is not rendered */
     bench_view view;
     nacre_shading_path auto_path; /* what NACRE_PATH_AUTO picks on this device */
+    int shard, shard_count;       /* --shard K/N (K from 1); shard_count 0: the whole plan */
 } bench_config;
 
 /* plan.c: the points of the sweep, in the order they run. Returns the count; *out is malloc'd. */
 int bench_plan(const bench_config *cfg, nacre_material *const *materials, bench_setting **out);
 /* Short description of a setting for progress and messages. */
 void bench_setting_label(const bench_setting *s, const char *material, char *buf, size_t len);
+
+/* shard.c: --shard K/N and the manifest DIR/shard.txt that merging checks. The split is
+ * round-robin over the plan order: shard K (from 1) of N measures points K-1, K-1+N, ... */
+#define BENCH_SHARD_MANIFEST "shard.txt"
+#define BENCH_OPTIONS_LEN 2048
+typedef struct bench_shard_info {
+    int shard, count;               /* K of N */
+    int total;                      /* points in the whole plan */
+    uint64_t plan;                  /* bench_plan_id */
+    char device[128];
+    char options[BENCH_OPTIONS_LEN]; /* bench_options_string */
+} bench_shard_info;
+/* Keeps shard k's points of plan (in place, in plan order); returns their count. */
+int bench_shard_select(bench_setting *plan, int n, int k, int count);
+/* Points in shard k of count over a plan of total points. */
+int bench_shard_size(int k, int count, int total);
+/* The options that change what a point measures, as "name=value ..." (out_dir, device and
+ * plots left out: the first two differ between shards, the last changes no value). */
+void bench_options_string(const bench_config *cfg, char *buf, size_t len);
+/* Identity of the whole plan: the options, the mesh and material files' bytes and every point. */
+uint64_t bench_plan_id(const bench_config *cfg, const bench_setting *plan, int n, nacre_material *const *materials);
+bool bench_write_shard(const char *dir, const bench_shard_info *s);
+/* False, with the reason in msg, when DIR/shard.txt is missing or malformed. */
+bool bench_read_shard(const char *dir, bench_shard_info *s, char *msg, size_t len);
 
 /* family.c: the generated N-layer material (materials/textures/ maps, 0.15 mm apart). */
 nacre_material *bench_family_create(int layers, const char *textures_dir);
@@ -149,6 +174,7 @@ typedef struct bench_run_info {
     nacre_peak_result peak_before, peak_after;  /* the two measurements (when have_after) */
     bool have_after;
     bool from_csv;                        /* re-analysed from an earlier run's CSV */
+    int merged_shards;                    /* > 0: bench.csv was merged from this many shards */
     double wall_s;
 } bench_run_info;
 void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_result *peak,
@@ -164,6 +190,8 @@ bool bench_write_peak_csv(const char *path, const nacre_peak_result *peak);
 int bench_read_csv(const char *path, bench_point **out, char names[][64], int *name_count);
 bool bench_read_peak_csv(const char *path, nacre_peak_result *peak);
 void bench_print_peak(FILE *f, const nacre_peak_result *peak);
+/* into takes other's rate wherever other's is higher: the device's limit as best observed. */
+void bench_best_peak(nacre_peak_result *into, const nacre_peak_result *other);
 
 /* plot.c: gnuplot scripts and PNGs; returns false (and says why in msg) when skipped. */
 bool bench_plots(const char *out_dir, const bench_config *cfg, const bench_point *pts, int n, char *msg,
@@ -186,5 +214,9 @@ double bench_median(double *v, int n); /* sorts v */
 double bench_now_s(void);              /* nacre_now_ms in seconds */
 nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f);
+/* FNV-1a, 64 bits: cache keys and the plan's identity. A missing file hashes as "nofile". */
+#define BENCH_FNV_SEED 1469598103934665603ull
+uint64_t bench_fnv(uint64_t h, const void *data, size_t n);
+uint64_t bench_hash_file(uint64_t h, const char *path);
 
 #endif

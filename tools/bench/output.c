@@ -105,6 +105,13 @@ double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, n
     return peak->rate[s][f].fetches_per_s;
 }
 
+void bench_best_peak(nacre_peak_result *into, const nacre_peak_result *other)
+{
+    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
+            if (other->rate[s][f].fetches_per_s > into->rate[s][f].fetches_per_s) into->rate[s][f] = other->rate[s][f];
+}
+
 /* ---- reading bench.csv back (nacre bench --from DIR: the analysis again, no measuring) ---- */
 
 static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }

@@ -16,35 +16,17 @@
 
 const char *bench_reference_kind(void) { return "nacre-ref"; }
 
-static uint64_t fnv(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-    return h;
-}
-
-static uint64_t hash_file(uint64_t h, const char *path)
-{
-    FILE *f = path ? fopen(path, "rb") : NULL;
-    if (!f) return fnv(h, "nofile", 6);
-    unsigned char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = fnv(h, buf, n);
-    fclose(f);
-    return h;
-}
-
 static uint64_t key_of(const bench_config *cfg, const nacre_material *m, const char *name, int size, int lm)
 {
     char k[512];
     snprintf(k, sizeof k, "v1|%s|%s|%s|%d|%.3f,%.3f|%.3f,%.3f|%g|%d|%d", bench_reference_kind(), NACRE_VERSION_STRING,
              name, size, cfg->view.yaw, cfg->view.pitch, cfg->view.light_yaw, cfg->view.light_pitch,
              cfg->ref_tolerance, lm, m->layer_count);
-    uint64_t h = fnv(1469598103934665603ull, k, strlen(k));
-    h = fnv(h, cfg->mesh, strlen(cfg->mesh));
-    if (!nacre_mesh_is_builtin(cfg->mesh)) h = hash_file(h, cfg->mesh);
+    uint64_t h = bench_fnv(BENCH_FNV_SEED, k, strlen(k));
+    h = bench_fnv(h, cfg->mesh, strlen(cfg->mesh));
+    if (!nacre_mesh_is_builtin(cfg->mesh)) h = bench_hash_file(h, cfg->mesh);
     /* Loaded materials: the file's bytes; generated ones are fixed by their name. */
-    return m->path ? hash_file(h, m->path) : h;
+    return m->path ? bench_hash_file(h, m->path) : h;
 }
 
 /* The budget watch: cancels once the projected total passes the budget. */

@@ -1,4 +1,4 @@
-/* Small helpers the bench files share: medians, a clock, filling a nacre_error. */
+/* Small helpers the bench files share: medians, a clock, filling a nacre_error, hashing. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -30,4 +30,22 @@ nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ..
         va_end(ap);
     }
     return code;
+}
+
+uint64_t bench_fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+uint64_t bench_hash_file(uint64_t h, const char *path)
+{
+    FILE *f = path ? fopen(path, "rb") : NULL;
+    if (!f) return bench_fnv(h, "nofile", 6);
+    unsigned char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = bench_fnv(h, buf, n);
+    fclose(f);
+    return h;
 }

@@ -80,13 +80,6 @@ static void apply_peak(bench_point *pts, int n, const nacre_peak_result *peak)
     }
 }
 
-static void best_peak(nacre_peak_result *into, const nacre_peak_result *other)
-{
-    for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
-        for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
-            if (other->rate[s][f].fetches_per_s > into->rate[s][f].fetches_per_s) into->rate[s][f] = other->rate[s][f];
-}
-
 /* Measures the fetch limit and writes DIR/<csv>. */
 static bool measure_peak(nacre_context *ctx, const bench_config *cfg, nacre_peak_result *peak, const char *csv)
 {
@@ -103,7 +96,7 @@ static bool measure_peak(nacre_context *ctx, const bench_config *cfg, nacre_peak
     return true;
 }
 
-static bool make_dir(const char *d)
+bool cli_bench_make_dir(const char *d)
 {
     if (mkdir(d, 0777) == 0 || errno == EEXIST) return true;
     cli_error("bench: cannot create %s: %s", d, strerror(errno));
@@ -115,8 +108,8 @@ int cli_bench(int argc, char **argv)
     int rc = cli_bench_parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     bench_config *cfg = &o.cfg;
-    if (o.from) return cli_bench_from_csv(cfg, o.from);
-    if (!make_dir(cfg->out_dir)) return CLI_FAIL;
+    if (o.from_count) return cli_bench_merge(cfg, o.from, o.from_count);
+    if (!cli_bench_make_dir(cfg->out_dir)) return CLI_FAIL;
 
     nacre_error err = {0};
     nacre_context *ctx = NULL;
@@ -179,6 +172,18 @@ int cli_bench(int argc, char **argv)
         }
         goto done;
     }
+    bench_shard_info shard = {.shard = cfg->shard, .count = cfg->shard_count, .total = n};
+    if (cfg->shard_count && n > 0) {
+        if (n < cfg->shard_count) {
+            cli_error("bench: --shard %d/%d: the plan has only %d points, so at most %d shards", cfg->shard,
+                      cfg->shard_count, n, n);
+            goto done;
+        }
+        shard.plan = bench_plan_id(cfg, plan, n, mats);
+        snprintf(shard.device, sizeof shard.device, "%s", device);
+        bench_options_string(cfg, shard.options, sizeof shard.options);
+        n = bench_shard_select(plan, n, cfg->shard, cfg->shard_count);
+    }
     if (n <= 0 || !(pts = calloc((size_t)n, sizeof *pts))) {
         cli_error("bench: nothing to measure (or out of memory)");
         goto done;
@@ -188,7 +193,9 @@ int cli_bench(int argc, char **argv)
             const bench_setting *s = &plan[i];
             char label[128];
             bench_setting_label(s, s->material >= 0 ? mats[s->material]->name : "family", label, sizeof label);
-            printf("%4d %-6s %s%s%s", i + 1, s->group == BENCH_GRID ? "grid" : s->group == BENCH_KNOB ? "knob" : "family",
+            /* Numbered as in the whole plan, also for a shard. */
+            int number = cfg->shard_count ? cfg->shard + i * cfg->shard_count : i + 1;
+            printf("%4d %-6s %s%s%s", number, s->group == BENCH_GRID ? "grid" : s->group == BENCH_KNOB ? "knob" : "family",
                    label, s->is_own ? " (own)" : "", s->is_highest ? " (highest)" : "");
             if (s->family_layers) printf(" layers=%d", s->family_layers);
             printf("\n");
@@ -205,6 +212,9 @@ int cli_bench(int argc, char **argv)
         const bench_setting *s = &plan[i];
         total_w += weight_of(s, s->material >= 0 ? mats[s->material] : NULL);
     }
+    if (cfg->shard_count)
+        fprintf(stderr, "nacre: bench: shard %d/%d: %d of the plan's %d points\n", cfg->shard, cfg->shard_count, n,
+                shard.total);
     fprintf(stderr, "nacre: bench: %d points on %s, reference %s; output in %s/\n", n, device, bench_reference_kind(),
             cfg->out_dir);
     bench_progress bar;
@@ -296,10 +306,11 @@ int cli_bench(int argc, char **argv)
     if (!cfg->quick && measure_peak(ctx, cfg, &peak_after, "peak-after.csv")) {
         bench_print_peak(stderr, &peak_after);
         run.peak_before = peak, run.peak_after = peak_after, run.have_after = true;
-        best_peak(&peak, &peak_after);
+        bench_best_peak(&peak, &peak_after);
     }
     apply_peak(pts, n, &peak);
-    rc = cli_bench_report(cfg, &peak, pts, n, &run, failed, run_start);
+    if (cfg->shard_count) rc = cli_bench_report_shard(cfg, &peak, pts, n, &shard, failed);
+    else rc = cli_bench_report(cfg, &peak, pts, n, &run, failed, run_start);
 done:
     if (ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
         cli_error("%u validation error(s)", nacre_context_validation_errors(ctx));

@@ -9,9 +9,14 @@
 
 #include "bench/bench.h"
 
+#define CLI_BENCH_MAX_FROM 256
+
 typedef struct bench_opts {
     bench_config cfg;
-    const char *device, *textures, *from;
+    const char *device, *textures;
+    const char *from[CLI_BENCH_MAX_FROM]; /* --from DIR...: one earlier run, or the shards to merge */
+    int from_count;
+    bool out_given;
     bool validate, sizes_given, frames_given, list;
     bool materials_default; /* no --materials: the sample materials, run from the source root */
     char materials_buf[4096];
@@ -20,6 +25,9 @@ typedef struct bench_opts {
 /* Fills o from argv (argv[0] is "bench"): CLI_OK, CLI_USAGE after a message, or -1 when
  * --help printed the usage. */
 int cli_bench_parse(int argc, char **argv, bench_opts *o);
+
+/* mkdir DIR unless it exists; false after a message. */
+bool cli_bench_make_dir(const char *dir);
 
 /* The 1, 5 and 15 minute load averages ("unknown" where /proc/loadavg is not readable). */
 void cli_bench_load_average(char *buf, size_t len);
@@ -30,7 +38,21 @@ void cli_bench_load_average(char *buf, size_t len);
 int cli_bench_report(const bench_config *cfg, const nacre_peak_result *peak, bench_point *pts, int n,
                      bench_run_info *run, int failed, double run_start);
 
+/* After a shard's sweep (--shard K/N): DIR/peak.csv, DIR/bench.csv, DIR/shard.txt and a summary
+ * that says what is left to do (the fronts and targets need every point). */
+int cli_bench_report_shard(const bench_config *cfg, const nacre_peak_result *peak, bench_point *pts, int n,
+                           const bench_shard_info *shard, int failed);
+
 /* --from DIR: the analysis and plots of an earlier run, from its CSV files alone. */
 int cli_bench_from_csv(bench_config *cfg, const char *dir);
+
+/* The analysis of pts (read back or merged) into DIR: Pareto marks, DIR/summary.md, the plots. */
+int cli_bench_analyse(bench_config *cfg, const char *dir, bench_point *pts, int n, int material_count,
+                      const nacre_peak_result *peak, bench_run_info *run);
+
+/* --from DIR1 DIR2 ... (cli_bench_merge.c): the shards of one plan merged into cfg->out_dir
+ * (bench.csv in plan order, peak.csv the best rate of each), then analysed as --from does.
+ * One directory without DIR/shard.txt is an ordinary run: cli_bench_from_csv. */
+int cli_bench_merge(bench_config *cfg, const char *const *dirs, int count);
 
 #endif

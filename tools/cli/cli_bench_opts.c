@@ -26,6 +26,11 @@ static void usage(FILE *f)
             "  --peak                only measure the peak fetch rate, print it and write DIR/peak.csv\n"
             "  --list                print the points the sweep would measure, and exit\n"
             "  --from DIR            measure nothing: redo the summary and plots from DIR/bench.csv\n"
+            "  --shard K/N           measure only shard K (1..N) of the points: every N-th from the K-th;\n"
+            "                        writes DIR/shard.txt beside bench.csv (no fronts or targets yet)\n"
+            "  --from DIR1 DIR2 ...  merge the output directories of all N shards of one sweep into\n"
+            "                        -o DIR (checked: same plan and options, every shard once), then\n"
+            "                        the summary and plots as --from DIR\n"
             "  -o, --out DIR         output directory (default bench-out)\n"
             "  --materials A,B,...   material files (default materials/{heart,skin,alien,jelly,deep32}.json)\n"
             "  --sizes N,N,...       square image sizes (default 256,512,1024; --quick: 48)\n"
@@ -107,7 +112,7 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
         }
         const char *v = argv[++i];
         float f2[2];
-        if (!strcmp(a, "-o") || !strcmp(a, "--out")) c->out_dir = v;
+        if (!strcmp(a, "-o") || !strcmp(a, "--out")) c->out_dir = v, o->out_given = true;
         else if (!strcmp(a, "--materials")) {
             if (strlen(v) >= sizeof o->materials_buf) {
                 return cli_fail(CLI_USAGE, "bench: --materials list too long");
@@ -143,7 +148,22 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
                 return cli_fail(CLI_USAGE, "bench: --moving-frames wants 1..500, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--textures")) o->textures = v;
-        else if (!strcmp(a, "--from")) o->from = v;
+        else if (!strcmp(a, "--from")) {
+            /* The directories up to the next option. */
+            for (--i; i + 1 < argc && argv[i + 1][0] != '-'; ++i) {
+                if (o->from_count == CLI_BENCH_MAX_FROM) {
+                    return cli_fail(CLI_USAGE, "bench: --from takes at most %d directories", CLI_BENCH_MAX_FROM);
+                }
+                o->from[o->from_count++] = argv[i + 1];
+            }
+            if (!o->from_count) return cli_fail(CLI_USAGE, "bench: --from needs a directory");
+        } else if (!strcmp(a, "--shard")) {
+            char extra;
+            if (sscanf(v, "%d/%d%c", &c->shard, &c->shard_count, &extra) != 2 || c->shard_count < 1 ||
+                c->shard_count > 100000 || c->shard < 1 || c->shard > c->shard_count) {
+                return cli_fail(CLI_USAGE, "bench: --shard wants K/N with 1 <= K <= N (like 2/4), got \"%s\"", v);
+            }
+        }
         else if (!strcmp(a, "--mesh")) c->mesh = v;
         else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
             if (cli_parse_floats(v, f2, 2) != 2) {
@@ -176,6 +196,10 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
         else {
             return cli_fail(CLI_USAGE, "bench: unknown option \"%s\" (try nacre bench --help)", a);
         }
+    }
+    if (c->shard_count && (o->from_count || c->peak_only)) {
+        return cli_fail(CLI_USAGE, "bench: --shard measures a share of the sweep: not with %s",
+                        o->from_count ? "--from" : "--peak");
     }
     if (!c->material_count) {
         c->material_count = (int)(sizeof DEFAULT_MATERIALS / sizeof DEFAULT_MATERIALS[0]);

@@ -1,5 +1,5 @@
-/* nacre bench: the outputs of a sweep (CSV files, summary, plots), and --from DIR, which
- * redoes the summary and plots from an earlier run's CSV files. */
+/* nacre bench: the outputs of a sweep (CSV files, summary, plots) or of one shard of it, and
+ * --from DIR, which redoes the summary and plots from an earlier run's CSV files. */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -71,9 +71,18 @@ int cli_bench_from_csv(bench_config *cfg, const char *dir)
     snprintf(path, sizeof path, "%s/peak-after.csv", dir);
     run.have_after = before && bench_read_peak_csv(path, &run.peak_after);
     if (!have_peak) cli_error("bench: no %s/peak.csv: the peak table will be empty", dir);
+    int rc = cli_bench_analyse(cfg, dir, pts, n, count, &peak, &run);
+    free(pts);
+    return rc;
+}
+
+int cli_bench_analyse(bench_config *cfg, const char *dir, bench_point *pts, int n, int material_count,
+                      const nacre_peak_result *peak, bench_run_info *run)
+{
+    char path[1200];
     /* The sweep's shape from its rows: sizes, the main size (most grid points), groups. */
     cfg->out_dir = dir;
-    cfg->material_count = count;
+    cfg->material_count = material_count;
     cfg->size_count = 0;
     cfg->grid = cfg->family = false;
     int grid_at[BENCH_MAX_SIZES] = {0};
@@ -95,18 +104,41 @@ int cli_bench_from_csv(bench_config *cfg, const char *dir)
     bench_mark_pareto(pts, n);
     snprintf(path, sizeof path, "%s/summary.md", dir);
     FILE *f = fopen(path, "w");
-    if (!f) {
-        free(pts);
-        return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
-    }
-    bench_write_summary(f, cfg, &peak, pts, n, &run);
+    if (!f) return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
+    bench_write_summary(f, cfg, peak, pts, n, run);
     fclose(f);
-    printf("%s: from %d points of %s/bench.csv\n", path, n, dir);
+    if (run->merged_shards) printf("%s: from %d points merged from %d shards\n", path, n, run->merged_shards);
+    else printf("%s: from %d points of %s/bench.csv\n", path, n, dir);
     if (cfg->plots) {
         char msg[256];
         bench_plots(dir, cfg, pts, n, msg, sizeof msg);
         printf("%s/: %s\n", dir, msg);
     }
-    free(pts);
     return CLI_OK;
+}
+
+int cli_bench_report_shard(const bench_config *cfg, const nacre_peak_result *peak, bench_point *pts, int n,
+                           const bench_shard_info *shard, int failed)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/peak.csv", cfg->out_dir);
+    if (!bench_write_peak_csv(path, peak)) cli_error("bench: cannot write %s", path);
+    /* The marks need every point: the merge sets them; a shard's column says 0. */
+    for (int i = 0; i < n; ++i) pts[i].pareto = false;
+    snprintf(path, sizeof path, "%s/bench.csv", cfg->out_dir);
+    if (!bench_write_csv(path, pts, n)) return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
+    printf("%s: %d points (%d failed), shard %d/%d\n", path, n, failed, shard->shard, shard->count);
+    if (!bench_write_shard(cfg->out_dir, shard))
+        return cli_fail(CLI_FAIL, "bench: cannot write %s/" BENCH_SHARD_MANIFEST, cfg->out_dir);
+    snprintf(path, sizeof path, "%s/summary.md", cfg->out_dir);
+    FILE *f = fopen(path, "w");
+    if (!f) return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
+    fprintf(f, "# nacre bench summary: shard %d/%d\n\nDevice: %s. This shard measured %d of the plan's %d points "
+               "(%d failed). The fronts, the recommended default, the layer sweep and the targets need every point: "
+               "merge the output directories of all %d shards with `nacre bench --from DIR1 DIR2 ... -o OUT`.\n",
+            shard->shard, shard->count, shard->device, n, shard->total, failed, shard->count);
+    fclose(f);
+    printf("%s: shard %d/%d; merge all %d shards with nacre bench --from DIR1 DIR2 ... -o OUT\n", path, shard->shard,
+           shard->count, shard->count);
+    return failed ? CLI_FAIL : CLI_OK;
 }
