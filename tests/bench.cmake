@@ -14,3 +14,16 @@ if(TARGET nacre_ref)
            $<TARGET_FILE:test_bench_csv> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(bench_quick PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 600)
 endif()
+if(TARGET nacre_ref)
+  # The sharded sweep equals the one-process run: shards as processes, and as a Slurm array job
+  # on a single-node Slurm started by the test (skipped where it cannot start; needs root).
+  add_executable(bench_csv_same bench_csv_same.c ${NACRE_BENCH_DIR}/csv.c)
+  target_include_directories(bench_csv_same PRIVATE ${NACRE_BENCH_DIR})
+  target_compile_options(bench_csv_same PRIVATE ${NACRE_WARNINGS})
+  add_test(NAME bench_shard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_shard.sh $<TARGET_FILE:nacre_cli>
+           $<TARGET_FILE:bench_csv_same> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME bench_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_slurm.sh $<TARGET_FILE:nacre_cli>
+           $<TARGET_FILE:bench_csv_same> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_shard bench_slurm PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 600)
+  set_tests_properties(bench_slurm PROPERTIES SKIP_RETURN_CODE 77)
+endif()

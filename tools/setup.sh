@@ -17,6 +17,7 @@ PACKAGES=(
   clang libclang-rt-14-dev             # libFuzzer targets and their sanitizer runtimes
   gnuplot-nox                          # nacre bench plots
   blender                              # nacre phys: the physical reference (Cycles on the CPU)
+  slurm-wlm munge                      # tools/bench_slurm.sh and its test: the sweep as a Slurm array job
 )
 
 missing=()
