@@ -43,6 +43,9 @@ int cli_bench_report(const bench_config *cfg, const nacre_peak_result *peak, ben
 int cli_bench_report_shard(const bench_config *cfg, const nacre_peak_result *peak, bench_point *pts, int n,
                            const bench_shard_info *shard, int failed);
 
+/* DIR/bench.csv read back (bench_read_csv); -1 after a message when missing or malformed. */
+int cli_bench_read_dir(const char *dir, bench_point **pts, char names[][64], int *name_count);
+
 /* --from DIR: the analysis and plots of an earlier run, from its CSV files alone. */
 int cli_bench_from_csv(bench_config *cfg, const char *dir);
 

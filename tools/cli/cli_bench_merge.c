@@ -56,15 +56,11 @@ static bool take_shard(const char *dir, int k, const bench_shard_info *a, bench_
     char path[1200], names[BENCH_MAX_MATERIALS][64];
     int name_count = 0;
     bench_point *pts = NULL;
-    snprintf(path, sizeof path, "%s/bench.csv", dir);
-    int rows = bench_read_csv(path, &pts, names, &name_count);
-    if (rows < 0) {
-        cli_error("bench: %s is missing or not a bench.csv of this version", path);
-        return false;
-    }
+    int rows = cli_bench_read_dir(dir, &pts, names, &name_count);
+    if (rows < 0) return false;
     int want = bench_shard_size(k, a->count, a->total);
     if (rows != want) {
-        cli_error("bench: %s has %d points; shard %d/%d of a %d-point plan has %d", path, rows, k, a->count, a->total,
+        cli_error("bench: %s/bench.csv has %d points; shard %d/%d of a %d-point plan has %d", dir, rows, k, a->count, a->total,
                   want);
         free(pts);
         return false;

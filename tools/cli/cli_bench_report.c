@@ -52,16 +52,22 @@ int cli_bench_report(const bench_config *cfg, const nacre_peak_result *peak, ben
     return failed ? CLI_FAIL : CLI_OK;
 }
 
+int cli_bench_read_dir(const char *dir, bench_point **pts, char names[][64], int *name_count)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/bench.csv", dir);
+    int n = bench_read_csv(path, pts, names, name_count);
+    if (n < 0) cli_error("bench: %s is missing or not a bench.csv of this version", path);
+    return n;
+}
+
 int cli_bench_from_csv(bench_config *cfg, const char *dir)
 {
     char path[1200], names[BENCH_MAX_MATERIALS][64];
     int count = 0;
     bench_point *pts = NULL;
-    snprintf(path, sizeof path, "%s/bench.csv", dir);
-    int n = bench_read_csv(path, &pts, names, &count);
-    if (n < 0) {
-        return cli_fail(CLI_FAIL, "bench: %s is missing or not a bench.csv of this version", path);
-    }
+    int n = cli_bench_read_dir(dir, &pts, names, &count);
+    if (n < 0) return CLI_FAIL;
     bench_run_info run = {.device = "(see bench.csv)", .from_csv = true};
     nacre_peak_result peak = {0};
     snprintf(path, sizeof path, "%s/peak.csv", dir);
