@@ -103,6 +103,15 @@ void bench_print_peak(FILE *f, const nacre_peak_result *peak)
 }
 
 
+void bench_best_peak(nacre_peak_result *into, const nacre_peak_result *other)
+{
+    for (int pt = 0; pt < NACRE_PEAK_PATTERN_COUNT; ++pt)
+        for (int s = 0; s < NACRE_PEAK_STAGE_COUNT; ++s)
+            for (int f = 0; f < NACRE_PEAK_FORMAT_COUNT; ++f)
+                if (other->rate[pt][s][f].fetches_per_s > into->rate[pt][s][f].fetches_per_s)
+                    into->rate[pt][s][f] = other->rate[pt][s][f];
+}
+
 /* ---- reading bench.csv back (nacre bench --from DIR: the analysis again, no measuring) ---- */
 
 static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }
