@@ -109,7 +109,10 @@ void view_camera_frame(const view_camera *c, nacre_frame_desc *out)
     memset(out, 0, sizeof *out);
     out->camera.yaw_deg = c->yaw;
     out->camera.pitch_deg = c->pitch;
-    out->camera.distance = c->distance > 0 || c->fit_scale <= 1.0f ? c->distance : c->fit_distance * c->fit_scale;
+    float scale = c->fit_scale > 1.0f ? c->fit_scale : 1.0f;
+    out->camera.distance = c->distance > 0                          ? c->distance
+                           : c->fit_given || c->fit_scale > 1.0f ? c->fit_distance * scale
+                                                                 : 0; /* the engine's fit */
     out->camera.shift[0] = c->shift_x;
     memcpy(out->camera.target, c->target, sizeof c->target);
     /* As nacre render: one white directional light. */

@@ -15,6 +15,7 @@ typedef struct view_camera {
     float home[5];               /* yaw, pitch, distance, light yaw, light pitch */
     float shift_x;               /* lens shift (nacre_camera.shift): the panel's side left out */
     float fit_scale;             /* the fit distance times this (0 or 1: the engine's fit) */
+    bool fit_given;              /* fit_distance is a scene's own camera distance, not the engine's fit */
 } view_camera;
 
 void view_camera_init(view_camera *c, const float view[3], int view_n, const float light[2]);

@@ -20,9 +20,10 @@ static const float RAD = 180.0f / 3.14159265358979f;
 static void orbit_from_scene(view_camera *c, const nacre_scene *s)
 {
     const nacre_camera *sc = &s->frame.camera;
+    /* A distance the scene gives is the view's "fit": the panel widens it as it does a fit. */
     if (!sc->placed) {
         c->home[0] = c->yaw = sc->yaw_deg, c->home[1] = c->pitch = sc->pitch_deg;
-        c->home[2] = c->distance = sc->distance;
+        if (sc->distance > 0) c->fit_distance = sc->distance, c->fit_given = true;
         memcpy(c->target, sc->target, sizeof c->target);
         return;
     }
@@ -32,7 +33,7 @@ static void orbit_from_scene(view_camera *c, const nacre_scene *s)
     if (!(len > 0)) return;
     c->home[0] = c->yaw = atan2f(d[0], d[2]) * RAD;
     c->home[1] = c->pitch = asinf(d[1] / len) * RAD;
-    c->home[2] = c->distance = len;
+    c->fit_distance = len, c->fit_given = true;
     for (int i = 0; i < 3; ++i) c->target[i] = sc->at[i] - 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
 }
 
@@ -158,6 +159,8 @@ bool viewer_scene_frame_panel(view_state *v)
     float shift = panel / (float)ww, aspect = ((float)ww - panel) / (float)wh;
     float half_v = 17.5f / RAD, half_h = atanf(aspect * tanf(half_v));
     float scale = 1.0f / sinf(half_h < half_v ? half_h : half_v) / 2.6f;
+    /* A distance the scene chose frames the whole window: keep that framing in the free part. */
+    if (v->cam.fit_given) scale = (float)ww / ((float)ww - panel);
     /* Without the panel, the view nacre render gives (its screenshots match). */
     if (!v->panel_visible) shift = 0, scale = 1;
     if (shift == v->cam.shift_x && scale == v->cam.fit_scale) return false;
