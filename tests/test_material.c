@@ -889,7 +889,7 @@ static void test_table(void)
                 }
                 break;
             case SCHEMA_BOOL: CHECK_MSG(*(const bool *)f == (k->def[0] != 0), "%s default", k->key); break;
-            case SCHEMA_LIGHTING: CHECK((int)m->lighting == (int)k->def[0]); break;
+            case SCHEMA_ENUM: CHECK_MSG(*(const int *)f == (int)k->def[0], "%s default", k->key); break;
             case SCHEMA_UNITS:
                 CHECK(!strcmp(m->units, k->names[(int)k->def[0]]) && m->unit_m == (float)k->metres[(int)k->def[0]]);
                 break;

@@ -79,7 +79,7 @@ static const char *type_text(const schema_key *k)
     case SCHEMA_NUMBER: return k->unit == SCHEMA_LENGTH ? "number (length)" : "number";
     case SCHEMA_SCALE: return "number";
     case SCHEMA_STRING:
-    case SCHEMA_LIGHTING:
+    case SCHEMA_ENUM:
     case SCHEMA_UNITS: return "string";
     case SCHEMA_BOOL: return "`true` / `false`";
     case SCHEMA_GREY_RGB: return "number or `[r, g, b]`";
@@ -108,7 +108,7 @@ static void default_text(const schema_key *k, char *buf, size_t n)
         snprintf(buf, n, "**required**");
     } else if (k->default_doc) {
         snprintf(buf, n, "%s", k->default_doc);
-    } else if (k->type == SCHEMA_LIGHTING || k->type == SCHEMA_UNITS) {
+    } else if (k->type == SCHEMA_ENUM || k->type == SCHEMA_UNITS) {
         snprintf(buf, n, "`\"%s\"`", k->names[(int)d[0]]);
     } else if (k->type == SCHEMA_BOOL) {
         snprintf(buf, n, "`%s`", d[0] ? "true" : "false");
@@ -145,7 +145,7 @@ static void allowed_text(const schema_key *k, char *buf, size_t n)
     switch (k->type) {
     case SCHEMA_VERSION: snprintf(buf, n, "`%.10g`", k->lo); break;
     case SCHEMA_STRING: snprintf(buf, n, "any"); break;
-    case SCHEMA_LIGHTING:
+    case SCHEMA_ENUM:
     case SCHEMA_UNITS: names_text(k, buf, n); break;
     case SCHEMA_INT:
         if (k->ints) {

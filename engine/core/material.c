@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -164,6 +165,27 @@ bool nacre_material_uses_gltf(const nacre_material *m)
     return false;
 }
 
+void nacre_material_light_radii(const nacre_material *m, int k, double r[3], double R[3])
+{
+    double R2[3] = {0, 0, 0}, z = 0, last[3] = {0, 0, 0};
+    for (int j = 1; j <= k && j < m->layer_count; ++j) {
+        double d = m->layers[j].depth_m;
+        /* The gap's own extent: d, or under the depth law the part of z_j^2 the gaps above do
+         * not cover, so the squares sum to (b z)^2 whatever the slicing. */
+        double g = m->blur_law == NACRE_BLUR_LAW_DEPTH ? sqrt(d * (2.0 * z + d)) : d;
+        z += d;
+        for (int c = 0; c < 3; ++c) {
+            /* The two scales multiply in float, as the GPU radii always have. */
+            last[c] = (double)(m->blur_per_depth[c] * m->layers[j].blur[c]) * g;
+            R2[c] += last[c] * last[c];
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        if (r) r[c] = last[c];
+        if (R) R[c] = sqrt(R2[c]);
+    }
+}
+
 double nacre_material_total_depth(const nacre_material *m)
 {
     double sum = 0;
@@ -236,6 +258,7 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         nacre_sb_printf(&b, "total depth");
     nacre_sb_printf(&b, ", blur per depth ");
     sb_triple(&b, m->blur_per_depth);
+    if (m->blur_law == NACRE_BLUR_LAW_DEPTH) nacre_sb_printf(&b, " (of the depth, however sliced)");
     nacre_sb_printf(&b, "\n");
 
     int name_w = 0, index_w = m->layer_count > 10 ? 2 : 1;

@@ -176,8 +176,8 @@ static nacre_result read_value(reader *r, const schema_key *k, int ki, int vi, v
     switch (k->type) {
     case SCHEMA_VERSION: return NACRE_OK; /* checked first */
     case SCHEMA_STRING: return json_string(d, vi, (char **)f);
-    case SCHEMA_LIGHTING:
-        if (!(res = read_name(d, k, vi, &n))) *(nacre_lighting *)f = (nacre_lighting)n;
+    case SCHEMA_ENUM:
+        if (!(res = read_name(d, k, vi, &n))) *(int *)f = n;
         return res;
     case SCHEMA_UNITS: return read_name(d, k, vi, &r->unit);
     case SCHEMA_INT: return read_int(d, k, vi, (int *)f);

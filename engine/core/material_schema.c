@@ -13,11 +13,15 @@
 
 static const char *const lighting_names[] = {"lightmap", "normal-taps", "blurred-normal"};
 static const int taps_allowed[] = {1, 4, 8, 12, 16, 32, 64};
+static const char *const blur_law_names[] = {"gap", "depth"};
 static const char *const unit_names[] = {"m", "cm", "mm", "um"};
 static const double unit_metres[] = {1.0, 0.01, 0.001, 1e-6};
 
 _Static_assert(COUNT(lighting_names) == NACRE_LIGHTING_COUNT, "a name for every lighting mode");
 _Static_assert(COUNT(unit_names) == COUNT(unit_metres), "metres for every unit");
+_Static_assert(COUNT(blur_law_names) == NACRE_BLUR_LAW_COUNT, "a name for every blur law");
+/* SCHEMA_ENUM members are read and written as int. */
+_Static_assert(sizeof(nacre_lighting) == sizeof(int) && sizeof(nacre_blur_law) == sizeof(int), "enums as int");
 
 /* The docs' order within each group. */
 static const schema_key table[] = {
@@ -27,7 +31,7 @@ static const schema_key table[] = {
     {.key = "name", .group = SCHEMA_TOP, .type = SCHEMA_STRING, .field = "name", .offset = TOP(name),
      .default_doc = "file name without directory and last extension (`heart.json` -> `heart`)",
      .doc = "shown in messages and summaries"},
-    {.key = "lighting", .group = SCHEMA_TOP, .type = SCHEMA_LIGHTING, .field = "lighting",
+    {.key = "lighting", .group = SCHEMA_TOP, .type = SCHEMA_ENUM, .field = "lighting",
      .offset = TOP(lighting), .names = lighting_names, .name_count = NACRE_LIGHTING_COUNT,
      .def = {NACRE_LIGHTING_LIGHTMAP},
      .doc = "how inner layers are lit: texture-space light maps propagated down the layers; Poisson taps "
@@ -59,6 +63,11 @@ static const schema_key table[] = {
      .doc = "light-map blur radius per unit of depth (a ratio, so unit-free); layer k's radius is "
             "`blur_per_depth * blur_k * depth_k`; `[r, g, b]` gives each channel its own, a number "
             "all three"},
+    {.key = "blur_law", .group = SCHEMA_TOP, .type = SCHEMA_ENUM, .field = "blur_law", .offset = TOP(blur_law),
+     .names = blur_law_names, .name_count = NACRE_BLUR_LAW_COUNT, .def = {NACRE_BLUR_LAW_GAP},
+     .doc = "how the light blur adds up over several gaps: `\"gap\"`, the talk's, blurs each gap by its own "
+            "radius, so slicing a gap into n shrinks its blur to 1/sqrt(n); `\"depth\"` makes the light at depth "
+            "z spread `blur_per_depth * z` (times the layers' `blur`) however the stack is sliced"},
     {.key = "layers", .group = SCHEMA_TOP, .type = SCHEMA_LAYERS, .field = "layer_count",
      .offset = TOP(layer_count), .lo = 1, .hi = NACRE_MAX_LAYERS, .flags = SCHEMA_REQUIRED,
      .doc = "the stack, outer surface first"},
@@ -170,7 +179,7 @@ void schema_defaults(schema_group g, void *base)
         switch (k->type) {
         case SCHEMA_VERSION:
         case SCHEMA_INT: *(int *)f = (int)k->def[0]; break;
-        case SCHEMA_LIGHTING: *(nacre_lighting *)f = (nacre_lighting)k->def[0]; break;
+        case SCHEMA_ENUM: *(int *)f = (int)k->def[0]; break;
         case SCHEMA_BOOL: *(bool *)f = k->def[0] != 0; break;
         case SCHEMA_NUMBER:
         case SCHEMA_OPACITY: *(float *)f = schema_to_stored(k, k->def[0], metres); break;

@@ -35,7 +35,7 @@ typedef enum schema_type {
     SCHEMA_INT,        /* integer: one of `ints`, or in [lo, hi] (a power of two with POW2); int */
     SCHEMA_NUMBER,     /* number in [lo, hi]; float */
     SCHEMA_STRING,     /* any string; char * (NULL when absent) */
-    SCHEMA_LIGHTING,   /* one of `names`; nacre_lighting */
+    SCHEMA_ENUM,       /* one of `names`; an enum (stored as its index) */
     SCHEMA_UNITS,      /* one of `names`; char * and unit_m (`metres` per unit) */
     SCHEMA_BOOL,       /* true or false; bool */
     SCHEMA_GREY_RGB,   /* a number (grey) or [r, g, b], each in [lo, hi]; float[3] */
@@ -76,7 +76,7 @@ typedef struct schema_key {
     double api_lo;     /* with SCHEMA_API_WIDER: the API's lowest value */
     const int *ints;   /* SCHEMA_INT: the allowed values, if a list */
     int int_count;
-    const char *const *names; /* SCHEMA_LIGHTING, SCHEMA_UNITS: the allowed strings */
+    const char *const *names; /* SCHEMA_ENUM, SCHEMA_UNITS: the allowed strings */
     const double *metres;     /* SCHEMA_UNITS: metres per unit, by name */
     int name_count;
     double def[3];     /* the default, file space; for names, the index */

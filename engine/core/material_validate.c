@@ -78,8 +78,8 @@ static nacre_result check_key(const nacre_material *m, const schema_key *k, cons
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: %s is %d; this build reads version %.10g",
                          k->field, *(const int *)f, k->lo);
     case SCHEMA_INT: return check_int(k, *(const int *)f, err);
-    case SCHEMA_LIGHTING: {
-        int v = (int)*(const nacre_lighting *)f;
+    case SCHEMA_ENUM: {
+        int v = *(const int *)f;
         if (v >= 0 && v < k->name_count) return NACRE_OK;
         char names[160];
         schema_choices(k, "", names, sizeof names);

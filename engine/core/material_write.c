@@ -223,7 +223,7 @@ static void put_value(writer *w, const schema_key *k, const void *base)
     case SCHEMA_INT: sb_printf(b, "%d", *(const int *)f); break;
     case SCHEMA_STRING:
     case SCHEMA_UNITS: sb_string(b, *(char *const *)f); break;
-    case SCHEMA_LIGHTING: sb_string(b, k->names[*(const nacre_lighting *)f]); break;
+    case SCHEMA_ENUM: sb_string(b, k->names[*(const int *)f]); break;
     case SCHEMA_BOOL: sb_printf(b, "%s", *(const bool *)f ? "true" : "false"); break;
     case SCHEMA_NUMBER:
     case SCHEMA_SCALE: sb_number(b, k, *(const float *)f, w->metres); break;
@@ -318,7 +318,7 @@ static const schema_key *differs(const nacre_material *ma, const nacre_material 
         switch (k->type) {
         case SCHEMA_VERSION:
         case SCHEMA_INT: same = *(const int *)fa == *(const int *)fb; break;
-        case SCHEMA_LIGHTING: same = *(const nacre_lighting *)fa == *(const nacre_lighting *)fb; break;
+        case SCHEMA_ENUM: same = *(const int *)fa == *(const int *)fb; break;
         case SCHEMA_BOOL: same = *(const bool *)fa == *(const bool *)fb; break;
         case SCHEMA_STRING: {
             const char *sa = *(char *const *)fa, *sb = *(char *const *)fb;

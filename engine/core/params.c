@@ -14,7 +14,7 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
     double total = nacre_material_total_depth(m);
     double ref = m->view_falloff_m > 0 ? m->view_falloff_m : total;
     if (ref < 1e-6) ref = 1e-6; /* 1 micrometre: keeps e_k continuous as depths go to zero */
-    double cum = 0, cum_light2[3] = {0, 0, 0};
+    double cum = 0;
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
         nacre_layer_params *p = &out[k];
@@ -26,14 +26,8 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
         p->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
         for (int c = 0; c < 3; ++c) p->base[c] = l->base_color[c], p->tint[c] = l->tint[c];
         p->opacity = l->opacity;
-        for (int c = 0; c < 3; ++c) {
-            /* The two scales multiply in float, as the GPU radii always have. */
-            double rl = k > 0 ? (double)(m->blur_per_depth[c] * l->blur[c]) * d : 0.0;
-            cum_light2[c] += rl * rl;
-            p->blur[c] = l->blur[c];
-            p->light_r[c] = rl;
-            p->light_R[c] = sqrt(cum_light2[c]);
-        }
+        nacre_material_light_radii(m, k, p->light_r, p->light_R);
+        for (int c = 0; c < 3; ++c) p->blur[c] = l->blur[c];
         p->depth = d;
         p->cum_depth = cum;
         p->exponent = next / ref;

@@ -11,22 +11,16 @@ static bool has_normal(const nacre_layer *l) { return l->normal_path != NULL; }
 static int disc(const nacre_material *m) { return m->taps == 1 ? 0 : m->taps; }
 static bool any3(const double v[3]) { return v[0] > 0 || v[1] > 0 || v[2] > 0; }
 static bool differ(const double v[3]) { return v[0] != v[1] || v[1] != v[2]; }
-/* Layer k's light radius per channel, r = blur_per_depth x blur x depth (the scales in float,
- * as params.c multiplies them). */
-static void light_r(const nacre_material *m, int k, double r[3])
-{
-    for (int c = 0; c < 3; ++c) r[c] = k > 0 ? (double)(m->blur_per_depth[c] * m->layers[k].blur[c]) * m->layers[k].depth_m : 0;
-}
+/* Layer k's light radius per channel, as the renderer's parameters have it. */
+static void light_r(const nacre_material *m, int k, double r[3]) { nacre_material_light_radii(m, k, r, NULL); }
 /* LIGHT_CHANNELS: some layer's light radius differs by channel, so every light blur takes a disc
  * per channel (params.c, nacre_params_spec). */
 static bool light_channels(const nacre_material *m)
 {
-    double R2[3] = {0, 0, 0};
     for (int k = 1; k < m->layer_count; ++k) {
-        double r[3];
-        light_r(m, k, r);
-        for (int c = 0; c < 3; ++c) R2[c] += r[c] * r[c];
-        if (differ(r) || differ(R2)) return true;
+        double r[3], R[3];
+        nacre_material_light_radii(m, k, r, R);
+        if (differ(r) || differ(R)) return true;
     }
     return false;
 }
@@ -57,13 +51,13 @@ bench_fetches bench_composite_fetches(const nacre_material *m)
     }
     bool n0 = has_normal(&m->layers[0]);
     const int light_discs = light_channels(m) ? 3 : 1, base_discs = base_channels(m) ? 3 : 1;
-    double cum_depth = 0, light2[3] = {0, 0, 0};
+    double cum_depth = 0;
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
-        double d = k > 0 ? l->depth_m : 0, rl[3], beta[3], R[3];
+        double d = k > 0 ? l->depth_m : 0, beta[3], R[3];
         cum_depth += d;
-        light_r(m, k, rl);
-        for (int c = 0; c < 3; ++c) light2[c] += rl[c] * rl[c], beta[c] = l->blur[c], R[c] = sqrt(light2[c]);
+        nacre_material_light_radii(m, k, NULL, R);
+        for (int c = 0; c < 3; ++c) beta[c] = l->blur[c];
         if (has_base(l)) /* per disc, centre + M taps when its radius is not 0 */
             for (int c = 0, n = k > 0 ? base_discs : 1; c < n; ++c) /* the outer layer: never blurred, one disc */
                 f.rgba8 += 1 + (blur_base && beta[n == 1 ? 0 : c] > 0 && cum_depth > 0 ? M : 0);

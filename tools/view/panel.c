@@ -146,6 +146,11 @@ static void material_section(view_doc *d)
     changed |= vg_slider_float("spec. power", &m->specular_power, 1, 10000, "%.1f", true);
     changed |= vg_color3("ambient", m->ambient);
     changed |= channel_slider("blur per depth", m->blur_per_depth, 10);
+    static const char *const laws[] = {"gap", "depth"};
+    int law = (int)m->blur_law;
+    if (vg_combo("blur law", &law, laws, 2)) m->blur_law = (nacre_blur_law)law, changed = true;
+    vg_tooltip("gap: each gap blurs by its own radius (the talk's); depth: the light at depth z spreads "
+               "blur per depth x z however the stack is sliced");
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);

@@ -33,6 +33,15 @@ typedef enum nacre_lighting {
     NACRE_LIGHTING_COUNT
 } nacre_lighting;
 
+/* How the light blur grows with depth (docs/technique.md, section 3). */
+typedef enum nacre_blur_law {
+    NACRE_BLUR_LAW_GAP = 0,   /* the talk's: gap k blurs the light by b beta_k d_k, discs composed,
+                               * so n slices of one gap blur it by 1/sqrt(n) of the whole */
+    NACRE_BLUR_LAW_DEPTH = 1, /* the light at depth z has spread b z, however the stack is sliced:
+                               * gap k blurs by b beta_k sqrt(z_k^2 - z_(k-1)^2) */
+    NACRE_BLUR_LAW_COUNT
+} nacre_blur_law;
+
 typedef enum nacre_source {
     NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
     NACRE_SOURCE_MAP = 1,      /* a texture file */
@@ -83,6 +92,7 @@ typedef struct nacre_material {
     bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */
     float blur_per_depth[3];     /* light-map blur radius per metre of depth (dimensionless), per
                                   * channel (r, g, b); default 1 */
+    nacre_blur_law blur_law;     /* how that radius grows over several gaps; default GAP */
     int layer_count;
     nacre_layer layers[NACRE_MAX_LAYERS];
 } nacre_material;
@@ -137,6 +147,10 @@ bool nacre_material_uses_gltf(const nacre_material *m);
 
 /* Total depth of the stack (sum of layer depths), metres. */
 double nacre_material_total_depth(const nacre_material *m);
+/* The light blur radius per channel (r, g, b), in metres: r[c] of the gap above layer k (0 for
+ * layer 0) and R[c] accumulated down to layer k (root of the summed squares of the gaps' r), as
+ * the material's blur_law makes them. Either may be NULL. */
+void nacre_material_light_radii(const nacre_material *m, int k, double r[3], double R[3]);
 const char *nacre_lighting_name(nacre_lighting l);
 /* Returns false if `s` is not a lighting mode name. */
 bool nacre_lighting_from_name(const char *s, nacre_lighting *out);
