@@ -14,7 +14,7 @@ endif()
 
 # The tests' shared helpers (tests/support): CHECKs, the tally and named cases for every test;
 # one context, rendering and generated textures for the GPU tests; the stability tests' frames.
-add_library(nacre_testlib STATIC support/testlib.c)
+add_library(nacre_testlib STATIC support/testlib.c support/cli_run.c)
 target_link_libraries(nacre_testlib PUBLIC nacre_core m)
 target_include_directories(nacre_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_options(nacre_testlib PRIVATE ${NACRE_WARNINGS})

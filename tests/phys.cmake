@@ -4,3 +4,8 @@ if(TARGET nacre_cli)
   nacre_add_test(NAME test_phys SOURCES test_phys.c)
   add_dependencies(test_phys nacre_cli)
 endif()
+# nacre fit against the physical reference (tests/test_fit.c); skips (77) without Blender too.
+if(TARGET nacre_cli)
+  nacre_add_test(NAME test_fit SOURCES test_fit.c)
+  add_dependencies(test_fit nacre_cli)
+endif()

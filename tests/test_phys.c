@@ -12,68 +12,8 @@
 
 #include "nacre/nacre.h"
 #include "nacre/util.h"
+#include "cli_run.h"
 #include "testlib.h"
-
-static char dir[1024], nacre[1024];
-
-static bool have_blender(void)
-{
-    const char *path = getenv("PATH");
-    char buf[4096];
-    for (const char *p = path ? path : ""; *p;) {
-        const char *c = strchr(p, ':');
-        size_t n = c ? (size_t)(c - p) : strlen(p);
-        snprintf(buf, sizeof buf, "%.*s/blender", (int)n, p);
-        if (n && access(buf, X_OK) == 0) return true;
-        p += n + (c ? 1 : 0);
-    }
-    return false;
-}
-
-/* Runs `nacre ARGS` (with `env` before it, may be "") with stdout and stderr in dir/out, dir/err;
- * returns the exit status. */
-static int run(const char *env, const char *args)
-{
-    char cmd[16384];
-    snprintf(cmd, sizeof cmd, "%s '%s' %s >'%s/out' 2>'%s/err'", env, nacre, args, dir, dir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static char *slurp(const char *name)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    static char buf[65536];
-    size_t n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
-    if (f) fclose(f);
-    buf[n] = '\0';
-    return buf;
-}
-
-static const char *in_dir(const char *name)
-{
-    static char p[4][4096]; /* four at a time: a command line names several */
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(p[k], sizeof p[k], "%s/%s", dir, name);
-    return p[k];
-}
-
-static void write_file(const char *name, const char *text)
-{
-    FILE *f = fopen(in_dir(name), "w");
-    if (f) fputs(text, f), fclose(f);
-}
-
-static bool read_image(const char *name, nacre_image *img)
-{
-    nacre_error err = {0};
-    bool ok = nacre_image_read(in_dir(name), img, &err) == NACRE_OK;
-    CHECK_MSG(ok, "%s", err.message);
-    return ok;
-}
 
 static bool covered(const nacre_image *m, int x, int y) { return m->rgba[4 * ((size_t)y * m->width + x) + 3] > 0.5f; }
 
@@ -105,27 +45,27 @@ static void write_quadrants(void)
         }
     nacre_image img = {S, S, px};
     nacre_error err = {0};
-    CHECK_MSG(nacre_image_write(in_dir("quadrants.png"), &img, &err) == NACRE_OK, "%s", err.message);
+    CHECK_MSG(nacre_image_write(cr_in_dir("quadrants.png"), &img, &err) == NACRE_OK, "%s", err.message);
 }
 
 /* (a) The same silhouette pixel for pixel, except a thin edge; the same colours inside it. */
 static void test_camera_match(void)
 {
     write_quadrants();
-    write_file("quad.json", "{ \"nacre\": 1, \"name\": \"quad\", \"ambient\": 0,\n"
+    cr_write_file("quad.json", "{ \"nacre\": 1, \"name\": \"quad\", \"ambient\": 0,\n"
                             "  \"layers\": [ { \"base\": \"quadrants.png\" } ] }\n");
     /* From the front only: nacre culls back faces, the physical sheets have two sides. */
     static const char *const views[] = {"0,0", "30,20", "-50,35,0.5", "10,-60"};
     for (int v = 0; v < 4; ++v) {
         char args[4096];
         snprintf(args, sizeof args, "render '%s' --mesh plane --size 64x48 --view %s --light 0,0 -o '%s'",
-                 in_dir("quad.json"), views[v], in_dir("n.exr"));
-        CHECK(run("", args) == 0);
+                 cr_in_dir("quad.json"), views[v], cr_in_dir("n.exr"));
+        CHECK(cr_run("", args) == 0);
         snprintf(args, sizeof args, "phys '%s' --size 64x48 --view %s --light 0,0 --samples 4 --max-samples 4 -o '%s' --cache '%s'",
-                 in_dir("quad.json"), views[v], in_dir("p.exr"), in_dir("cache"));
-        CHECK_MSG(run("", args) == 0, "%s", slurp("err"));
+                 cr_in_dir("quad.json"), views[v], cr_in_dir("p.exr"), cr_in_dir("cache"));
+        CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
-        if (!read_image("n.exr", &n) || !read_image("p.exr", &p)) continue;
+        if (!cr_read_image("n.exr", &n) || !cr_read_image("p.exr", &p)) continue;
         int inside = 0, differ = 0, off_edge = 0, colour_bad = 0, colour_n = 0;
         for (int y = 0; y < n.height; ++y)
             for (int x = 0; x < n.width; ++x) {
@@ -178,9 +118,9 @@ static void test_known_answer(void)
     static const double srgb[3] = {0.8, 0.6, 0.3};
     double albedo[3];
     for (int c = 0; c < 3; ++c) albedo[c] = nacre_srgb_decode(srgb[c]);
-    write_file("lambert.json", "{ \"nacre\": 1, \"name\": \"lambert\", \"ambient\": 0, \"specular\": 0,\n"
+    cr_write_file("lambert.json", "{ \"nacre\": 1, \"name\": \"lambert\", \"ambient\": 0, \"specular\": 0,\n"
                                "  \"layers\": [ { \"base\": [0.8, 0.6, 0.3] } ] }\n");
-    write_file("white.json", "{ \"nacre\": 1, \"name\": \"white\", \"ambient\": 0,\n"
+    cr_write_file("white.json", "{ \"nacre\": 1, \"name\": \"white\", \"ambient\": 0,\n"
                              "  \"layers\": [ { \"base\": [1, 1, 1] } ] }\n");
     /* Light yaw, pitch: N.L = cos(pitch) cos(yaw) for the plane's normal +Z. */
     static const struct { const char *mat, *light; double yaw, pitch; } cases[] = {
@@ -191,13 +131,13 @@ static void test_known_answer(void)
         double nl = cos(cases[k].pitch * DEG) * cos(cases[k].yaw * DEG);
         char args[4096];
         snprintf(args, sizeof args, "render '%s' --mesh plane --size 48x48 --view 20,15 --light %s -o '%s'",
-                 in_dir(cases[k].mat), cases[k].light, in_dir("n.exr"));
-        CHECK(run("", args) == 0);
+                 cr_in_dir(cases[k].mat), cases[k].light, cr_in_dir("n.exr"));
+        CHECK(cr_run("", args) == 0);
         snprintf(args, sizeof args, "phys '%s' --size 48x48 --view 20,15 --light %s --samples 4 --max-samples 16 -o '%s' --cache '%s'",
-                 in_dir(cases[k].mat), cases[k].light, in_dir("p.exr"), in_dir("cache"));
-        CHECK_MSG(run("", args) == 0, "%s", slurp("err"));
+                 cr_in_dir(cases[k].mat), cases[k].light, cr_in_dir("p.exr"), cr_in_dir("cache"));
+        CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
-        if (!read_image("n.exr", &n) || !read_image("p.exr", &p)) continue;
+        if (!cr_read_image("n.exr", &n) || !cr_read_image("p.exr", &p)) continue;
         for (int c = 0; c < 3; ++c) {
             double want = (white ? 1.0 : albedo[c]) * nl, mean, lo, hi;
             int count;
@@ -223,7 +163,7 @@ static void test_known_answer(void)
 /* "phys: N samples, change C" lines of dir/err, in order. */
 static int rounds(int *samples, double *change, int max)
 {
-    char *e = slurp("err"), *line = e;
+    char *e = cr_slurp("err"), *line = e;
     int n = 0;
     while (line && *line && n < max) {
         if (sscanf(line, "phys: %d samples, change %lf", &samples[n], &change[n]) == 2 ||
@@ -238,7 +178,7 @@ static int rounds(int *samples, double *change, int max)
 
 static bool same_bytes(const char *a, const char *b)
 {
-    FILE *fa = fopen(in_dir(a), "rb"), *fb = fopen(in_dir(b), "rb");
+    FILE *fa = fopen(cr_in_dir(a), "rb"), *fb = fopen(cr_in_dir(b), "rb");
     bool same = fa && fb;
     for (int ca = 0, cb = 0; same && ca != EOF;) {
         ca = fgetc(fa), cb = fgetc(fb);
@@ -254,18 +194,18 @@ static bool same_bytes(const char *a, const char *b)
  * run is a cache hit, fast and byte for byte the same image; another light renders anew. */
 static void test_convergence(void)
 {
-    write_file("two.json", "{ \"nacre\": 1, \"name\": \"two\", \"ambient\": 0.5,\n"
+    cr_write_file("two.json", "{ \"nacre\": 1, \"name\": \"two\", \"ambient\": 0.5,\n"
                            "  \"layers\": [ { \"base\": [0.9, 0.9, 0.9], \"opacity\": 0.5 },\n"
                            "              { \"base\": [0.8, 0.2, 0.1], \"depth\": 2 } ] }\n");
     char args[4096];
     const double tol = 4e-3;
     snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,30 --samples 2 --tolerance %g -o '%s' --cache '%s'",
-             in_dir("two.json"), tol, in_dir("c1.png"), in_dir("cache"));
-    CHECK_MSG(run("", args) == 0, "%s", slurp("err"));
+             cr_in_dir("two.json"), tol, cr_in_dir("c1.png"), cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     int s[32];
     double ch[32];
     int n = rounds(s, ch, 32);
-    fprintf(stderr, "%s", slurp("err"));
+    fprintf(stderr, "%s", cr_slurp("err"));
     CHECK_MSG(n >= 3, "%d rounds", n);
     for (int i = 0; i < n; ++i) {
         CHECK_MSG(s[i] == 2 << i, "round %d: %d samples", i, s[i]);
@@ -274,67 +214,61 @@ static void test_convergence(void)
     }
     char want[64];
     snprintf(want, sizeof want, "Cycles %d samples", n ? s[n - 1] : -1);
-    CHECK_STR_CONTAINS(slurp("out"), want);
-    CHECK(strstr(slurp("out"), "from the cache") == NULL);
+    CHECK_STR_CONTAINS(cr_slurp("out"), want);
+    CHECK(strstr(cr_slurp("out"), "from the cache") == NULL);
 
     double t0 = nt_now_s();
     snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,30 --samples 2 --tolerance %g -o '%s' --cache '%s'",
-             in_dir("two.json"), tol, in_dir("c2.png"), in_dir("cache"));
+             cr_in_dir("two.json"), tol, cr_in_dir("c2.png"), cr_in_dir("cache"));
     /* The cache answers without Blender: PATH has none now. */
-    CHECK_MSG(run("PATH=/nonexistent", args) == 0, "%s", slurp("err"));
+    CHECK_MSG(cr_run("PATH=/nonexistent", args) == 0, "%s", cr_slurp("err"));
     double hit_s = nt_now_s() - t0;
-    CHECK_STR_CONTAINS(slurp("out"), "from the cache");
-    CHECK_STR_CONTAINS(slurp("out"), want);
+    CHECK_STR_CONTAINS(cr_slurp("out"), "from the cache");
+    CHECK_STR_CONTAINS(cr_slurp("out"), want);
     CHECK_MSG(hit_s < 1.0, "a cache hit took %.2f s", hit_s);
     /* PNG: the EXR writer stamps the time of writing into its header. */
     CHECK(same_bytes("c1.png", "c2.png"));
 
     snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,30 --light 10,60 --samples 2 --tolerance %g -o '%s' --cache '%s'",
-             in_dir("two.json"), tol, in_dir("c3.png"), in_dir("cache"));
-    CHECK_MSG(run("PATH=/nonexistent", args) == 1, "another light came from the cache");
+             cr_in_dir("two.json"), tol, cr_in_dir("c3.png"), cr_in_dir("cache"));
+    CHECK_MSG(cr_run("PATH=/nonexistent", args) == 1, "another light came from the cache");
 }
 
 /* (d) No Blender: a clear error, exit 1, no image; a failing one: its last lines quoted. These
  * need no Blender. */
 static void test_blender_missing(void)
 {
-    write_file("m.json", "{ \"nacre\": 1, \"name\": \"m\", \"layers\": [ { \"base\": [1, 1, 1] } ] }\n");
+    cr_write_file("m.json", "{ \"nacre\": 1, \"name\": \"m\", \"layers\": [ { \"base\": [1, 1, 1] } ] }\n");
     char args[4096];
-    snprintf(args, sizeof args, "phys '%s' --size 16x16 -o '%s' --cache '%s'", in_dir("m.json"), in_dir("m.png"),
-             in_dir("cache-missing"));
-    CHECK(run("NACRE_BLENDER= PATH=/nonexistent", args) == 1);
-    CHECK_STR_CONTAINS(slurp("err"), "nacre: phys: Blender not found: no \"blender\" on PATH");
-    CHECK_STR_CONTAINS(slurp("err"), "apt-get install blender");
-    CHECK(access(in_dir("m.png"), F_OK) != 0);
+    snprintf(args, sizeof args, "phys '%s' --size 16x16 -o '%s' --cache '%s'", cr_in_dir("m.json"), cr_in_dir("m.png"),
+             cr_in_dir("cache-missing"));
+    CHECK(cr_run("NACRE_BLENDER= PATH=/nonexistent", args) == 1);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "nacre: phys: Blender not found: no \"blender\" on PATH");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "apt-get install blender");
+    CHECK(access(cr_in_dir("m.png"), F_OK) != 0);
 
-    write_file("fake-blender", "#!/bin/sh\necho 'Blender 0.0 (fake)'\necho 'Error: out of cheese' >&2\nexit 3\n");
-    chmod(in_dir("fake-blender"), 0755);
-    snprintf(args, sizeof args, "phys '%s' --size 16x16 -o '%s' --cache '%s' --blender '%s'", in_dir("m.json"),
-             in_dir("m.png"), in_dir("cache-missing"), in_dir("fake-blender"));
-    CHECK(run("", args) == 1);
-    CHECK_STR_CONTAINS(slurp("err"), "Blender failed (");
-    CHECK_STR_CONTAINS(slurp("err"), "exit status 3); its last lines:");
-    CHECK_STR_CONTAINS(slurp("err"), "  | Error: out of cheese");
-    CHECK(access(in_dir("m.png"), F_OK) != 0);
+    cr_write_file("fake-blender", "#!/bin/sh\necho 'Blender 0.0 (fake)'\necho 'Error: out of cheese' >&2\nexit 3\n");
+    chmod(cr_in_dir("fake-blender"), 0755);
+    snprintf(args, sizeof args, "phys '%s' --size 16x16 -o '%s' --cache '%s' --blender '%s'", cr_in_dir("m.json"),
+             cr_in_dir("m.png"), cr_in_dir("cache-missing"), cr_in_dir("fake-blender"));
+    CHECK(cr_run("", args) == 1);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "Blender failed (");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "exit status 3); its last lines:");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "  | Error: out of cheese");
+    CHECK(access(cr_in_dir("m.png"), F_OK) != 0);
     /* A curved mesh is refused before any rendering. */
-    snprintf(args, sizeof args, "phys '%s' --mesh sphere -o '%s' --cache '%s' --blender '%s'", in_dir("m.json"),
-             in_dir("m.png"), in_dir("cache-missing"), in_dir("fake-blender"));
-    CHECK(run("", args) == 1);
-    CHECK_STR_CONTAINS(slurp("err"), "mesh \"sphere\" is not flat");
+    snprintf(args, sizeof args, "phys '%s' --mesh sphere -o '%s' --cache '%s' --blender '%s'", cr_in_dir("m.json"),
+             cr_in_dir("m.png"), cr_in_dir("cache-missing"), cr_in_dir("fake-blender"));
+    CHECK(cr_run("", args) == 1);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "mesh \"sphere\" is not flat");
 }
 
 int main(int argc, char **argv)
 {
     argc = nt_init(argc, argv, "test_phys");
-    const char *bin = getenv("NACRE_BINARY_DIR");
-    snprintf(nacre, sizeof nacre, "%s/nacre", bin ? bin : "build");
-    snprintf(dir, sizeof dir, "%s/test-scratch/phys-%d", bin ? bin : "/tmp", (int)getpid());
-    char parent[2100];
-    snprintf(parent, sizeof parent, "%s/test-scratch", bin ? bin : "/tmp");
-    mkdir(parent, 0755);
-    mkdir(dir, 0755);
+    cr_init("phys");
     NT_RUN(test_blender_missing);
-    bool blender = have_blender();
+    bool blender = cr_on_path("blender");
     if (blender) {
         NT_RUN(test_camera_match);
         NT_RUN(test_known_answer);
@@ -342,11 +276,6 @@ int main(int argc, char **argv)
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }
-    int rc = nt_finish("test_phys");
-    if (rc == 0) { /* kept when something failed, to look at */
-        char cmd[2100];
-        snprintf(cmd, sizeof cmd, "PATH=/usr/bin:/bin rm -rf '%s'", dir);
-        if (system(cmd) != 0) fprintf(stderr, "test_phys: could not remove %s\n", dir);
-    }
+    int rc = cr_finish("test_phys", nt_finish("test_phys"));
     return rc == 0 && !blender ? 77 : rc;
 }

@@ -115,39 +115,6 @@ static void on_round(void *user, int samples, double change, double seconds)
     fflush(stderr);
 }
 
-/* The script: $NACRE_PHYS_SCRIPT, else the source tree's, else the installed one. */
-static const char *script_path(void)
-{
-    const char *env = getenv("NACRE_PHYS_SCRIPT");
-    if (env && *env) return env;
-    if (access(NACRE_PHYS_SCRIPT_SOURCE, R_OK) == 0) return NACRE_PHYS_SCRIPT_SOURCE;
-    return NACRE_PHYS_SCRIPT_INSTALLED;
-}
-
-/* Renders into the cache: the scene beside the entry, the script's image to a temporary. */
-static bool render(const phys_opts *o, const char *blender, const char *script, const char *dir, const char *key,
-                   const char *json, phys_result *r, nacre_error *err)
-{
-    char scene[4200], raw[4200], msg[512];
-    snprintf(scene, sizeof scene, "%s/%s.json", dir, key);
-    nacre_atomic_file a;
-    if (!nacre_atomic_open(&a, scene, msg, sizeof msg)) return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
-    fputs(json, a.f);
-    if (!nacre_atomic_commit(&a, msg, sizeof msg)) return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
-    if (!nacre_temp_reserve(scene, ".f32", raw, sizeof raw, msg, sizeof msg)) {
-        return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
-    }
-    int samples = 0;
-    double change = 0, cycles_s = 0, start_ms = nacre_now_ms();
-    bool ok = phys_blender_run(blender, script, scene, raw, on_round, (void *)o, &samples, &change, &cycles_s, err);
-    /* The whole run, Blender's start and the scene's set-up included: what a caller waits. */
-    double seconds = (nacre_now_ms() - start_ms) * 1e-3;
-    ok = ok &&
-              phys_cache_store(dir, key, raw, o->scene.width, o->scene.height, samples, change, seconds, r, err);
-    remove(raw); /* left only when something failed */
-    return ok;
-}
-
 int cli_phys(int argc, char **argv)
 {
     phys_opts o;
@@ -156,10 +123,9 @@ int cli_phys(int argc, char **argv)
     nacre_error err = {0};
     nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
-    char *json = NULL;
     phys_result r = {0};
-    char default_out[512], blender[4096], dir[4096], key[17];
-    const char *script = script_path();
+    char default_out[512], key[17] = "";
+    bool cached = false;
     rc = CLI_FAIL;
     if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
         cli_material_error(&err);
@@ -171,14 +137,9 @@ int cli_phys(int argc, char **argv)
     }
     o.set.width = o.scene.width, o.set.height = o.scene.height;
     nacre_frame_desc fd = cli_scene_frame(&o.scene);
-    if (cli_scene_mesh(&o.scene, &mesh, &err) != NACRE_OK || !(json = phys_scene_json(m, mesh, &fd, &o.set, &err)) ||
-        !phys_cache_key(m, json, script, key, &err) || !phys_cache_dir(o.cache, dir, sizeof dir, &err)) {
-        cli_error("phys: %s", err.message);
-        goto done;
-    }
-    bool cached = phys_cache_load(dir, key, o.scene.width, o.scene.height, &r);
-    if (!cached && (!phys_blender_find(o.blender, blender, sizeof blender, &err) ||
-                    !render(&o, blender, script, dir, key, json, &r, &err))) {
+    phys_run run = {.cache = o.cache, .blender = o.blender, .progress = on_round, .user = &o};
+    if (cli_scene_mesh(&o.scene, &mesh, &err) != NACRE_OK ||
+        !phys_reference(m, mesh, &fd, &o.set, &run, &r, &cached, key, &err)) {
         cli_error("phys: %s", err.message);
         goto done;
     }
@@ -194,7 +155,6 @@ int cli_phys(int argc, char **argv)
     rc = CLI_OK;
 done:
     nacre_image_free(&r.image);
-    free(json);
     nacre_mesh_destroy(mesh);
     nacre_material_destroy(m);
     return rc;

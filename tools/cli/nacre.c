@@ -23,6 +23,7 @@ static void usage(FILE *f)
 #endif
 #ifdef NACRE_HAVE_PHYS
             "  phys MATERIAL     physical reference path traced by Blender Cycles (nacre phys --help)\n"
+            "  fit MATERIAL      fit a material's free parameters to its physical reference (nacre fit --help)\n"
 #endif
             "\n"
             "  --help            this text\n"
@@ -59,6 +60,7 @@ int main(int argc, char **argv)
 #endif
 #ifdef NACRE_HAVE_PHYS
     if (!strcmp(cmd, "phys")) return cli_phys(argc - 1, argv + 1);
+    if (!strcmp(cmd, "fit")) return cli_fit(argc - 1, argv + 1);
 #endif
     return cli_fail(CLI_USAGE, "unknown command \"%s\" (try nacre --help)", cmd);
 }

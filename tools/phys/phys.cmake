@@ -1,8 +1,11 @@
-# nacre phys (issue 13): the physical reference through Blender's Cycles. Blender is needed only
+# nacre phys (issue 13): the physical reference through Blender's Cycles, and nacre fit, which
+# fits a material to it. Blender is needed only
 # at run time (tools/setup.sh installs it); the command says so clearly where it is missing.
 target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/scene.c
   ${CMAKE_CURRENT_SOURCE_DIR}/phys/hash.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/cache.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/phys/blender.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/fail.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/phys/blender.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/fail.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/phys/reference.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c ${CMAKE_CURRENT_SOURCE_DIR}/fit/free.c ${CMAKE_CURRENT_SOURCE_DIR}/fit/simplex.c)
 target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_PHYS
   NACRE_PHYS_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py"
   NACRE_PHYS_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/nacre/phys/nacre_phys.py")

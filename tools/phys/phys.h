@@ -70,4 +70,22 @@ bool phys_blender_run(const char *blender, const char *script, const char *scene
                       phys_progress_fn progress, void *user, int *samples, double *change, double *seconds,
                       nacre_error *err);
 
+/* Where and how a reference is made: the cache directory (NULL: phys_cache_dir's default), the
+ * Blender executable (NULL: found as phys_blender_find does) and a progress callback (may be
+ * NULL). */
+typedef struct phys_run {
+    const char *cache, *blender;
+    phys_progress_fn progress;
+    void *user;
+} phys_run;
+/* The script: $NACRE_PHYS_SCRIPT, else the source tree's, else the installed one. */
+const char *phys_script_path(void);
+/* The converged reference of material m on mesh in frame fd: from the cache when it is there
+ * (no Blender needed; *cached true), else rendered by Blender into the cache. key (17 chars) gets
+ * the cache key when non-NULL. false with err set on any failure (the scene refused, no
+ * Blender, Blender failing, the cache not writable). */
+bool phys_reference(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
+                    const phys_settings *s, const phys_run *run, phys_result *r, bool *cached, char *key,
+                    nacre_error *err);
+
 #endif

@@ -1,0 +1,393 @@
+/* nacre fit MATERIAL: the parameters of a material that have no physical counterpart
+ * (blur_per_depth, view_falloff, the blur scales, an absorption in the tints) searched so that
+ * nacre's image matches the physical reference (nacre phys) over a set of views and lights,
+ * then checked on views and lights held out of the fit (docs/physics.md, "Fitting"). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "fit/fit.h"
+#include "nacre/util.h"
+#include "phys/phys.h"
+
+#define MAX_ANGLES 8
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: nacre fit MATERIAL [options]\n"
+            "\n"
+            "Searches the material's free parameters (those with no physical counterpart,\n"
+            "docs/physics.md) so that nacre's images match the physical reference (nacre phys: the\n"
+            "sheets, and a medium when --medium is given) over every pair of --views and --lights,\n"
+            "then measures the error on the pairs of --check-views and --check-lights, which the fit\n"
+            "never saw. Writes the fitted material through the engine's material writer.\n"
+            "\n"
+            "  -o, --output FILE       the fitted material (default: the material's name + -fit.json)\n"
+            "  --free LIST             what to fit, comma-separated (default blur_per_depth,view_falloff):\n"
+            "                          blur_per_depth (one factor, the channels' ratio kept),\n"
+            "                          blur_per_depth.rgb (a factor per channel), view_falloff,\n"
+            "                          blur (every layer's blur scale, one factor), tint (an absorption\n"
+            "                          per channel spread over the depth)\n"
+            "  --views LIST            fitted cameras, YAW,PITCH[,DIST] separated by ';'\n"
+            "                          (default \"0,0;40,0;0,60\")\n"
+            "  --lights LIST           fitted lights, YAW,PITCH separated by ';' (default \"20,20;-45,10\")\n"
+            "  --check-views LIST      held-out cameras (default \"-25,30;65,10\")\n"
+            "  --check-lights LIST     held-out lights (default \"10,-40\")\n"
+            "  --size WxH              image size of every render and reference (default 64x64)\n"
+            "  --mesh NAME|FILE        a flat mesh: plane (default) or a flat .gltf/.glb\n"
+            "  --evals N               at most N evaluations of the error (default 60); each renders\n"
+            "                          every fitted pair\n"
+            "  --medium S,A[,G]        the reference's medium between the sheets (as nacre phys)\n"
+            "  --tolerance T, --samples N, --max-samples N, --cache DIR, --blender FILE\n"
+            "                          the references' convergence and cache, as nacre phys\n"
+            "  --device SUBSTRING      the Vulkan device (also NACRE_DEVICE)\n"
+            "  --validate              Khronos validation; any error fails the run\n"
+            "\n"
+            "The error is the RMS difference over RGB of the pixels either image covers, linear,\n"
+            "averaged over the pairs. The output is written atomically; nothing is written when\n"
+            "anything fails.\n");
+}
+
+typedef struct angles {
+    float v[MAX_ANGLES][3];
+    int n[MAX_ANGLES], count;
+} angles;
+
+typedef struct fit_opts {
+    const char *material, *output, *free, *cache, *blender, *device;
+    bool validate;
+    cli_scene scene;
+    phys_settings set;
+    int evals;
+    angles views, lights, check_views, check_lights;
+} fit_opts;
+
+/* "Y,P[,D];Y,P[,D];..." with `max` numbers each (2 or 3). */
+static bool parse_angles(const char *s, int max, angles *out)
+{
+    out->count = 0;
+    while (s && *s) {
+        const char *end = strchr(s, ';');
+        size_t n = end ? (size_t)(end - s) : strlen(s);
+        char one[64];
+        if (n == 0 || n >= sizeof one || out->count == MAX_ANGLES) return false;
+        memcpy(one, s, n), one[n] = '\0';
+        int k = cli_parse_floats(one, out->v[out->count], max);
+        if (k < 2) return false;
+        out->n[out->count++] = k;
+        s = end ? end + 1 : NULL;
+    }
+    return out->count > 0;
+}
+
+static int parse(int argc, char **argv, fit_opts *o)
+{
+    *o = (fit_opts){.scene = cli_scene_defaults(64, 64), .free = "blur_per_depth,view_falloff", .evals = 60,
+                    .set = {.start_samples = 16, .max_samples = 2048, .tolerance = 2e-3}};
+    o->scene.mesh = "plane";
+    parse_angles("0,0;40,0;0,60", 3, &o->views);
+    parse_angles("20,20;-45,10", 2, &o->lights);
+    parse_angles("-25,30;65,10", 3, &o->check_views);
+    parse_angles("10,-40", 2, &o->check_lights);
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return -1;
+        }
+        if (!strcmp(a, "--validate")) {
+            o->validate = true;
+            continue;
+        }
+        if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
+            return cli_fail(CLI_USAGE, "fit: %s: a fit takes several, give --%ss \"YAW,PITCH;...\"", a, a + 2);
+        }
+        int taken = cli_scene_option("fit", argc, argv, &i, false, &o->scene);
+        if (taken == CLI_USAGE) return CLI_USAGE;
+        if (taken) continue;
+        if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "fit: %s needs a value", a);
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        angles *list = !strcmp(a, "--views") ? &o->views : !strcmp(a, "--lights") ? &o->lights
+                     : !strcmp(a, "--check-views") ? &o->check_views : !strcmp(a, "--check-lights") ? &o->check_lights
+                     : NULL;
+        if (list) {
+            bool light = list == &o->lights || list == &o->check_lights;
+            if (!parse_angles(v, light ? 2 : 3, list)) {
+                return cli_fail(CLI_USAGE, "fit: %s wants 1 to %d of %s separated by ';', got \"%s\"", a, MAX_ANGLES,
+                                light ? "YAW,PITCH" : "YAW,PITCH[,DIST]", v);
+            }
+            ++i;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
+        else if (!strcmp(a, "--free")) o->free = v, ++i;
+        else if (!strcmp(a, "--cache")) o->cache = v, ++i;
+        else if (!strcmp(a, "--blender")) o->blender = v, ++i;
+        else if (!strcmp(a, "--device")) o->device = v, ++i;
+        else if (!strcmp(a, "--evals")) {
+            if (!cli_parse_int(v, 1, 100000, &o->evals)) return cli_fail(CLI_USAGE, "fit: --evals wants 1 to 100000, got \"%s\"", v);
+            ++i;
+        } else if (!strcmp(a, "--tolerance")) {
+            float t;
+            if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
+                return cli_fail(CLI_USAGE, "fit: --tolerance wants a number in (0, 1], got \"%s\"", v);
+            }
+            o->set.tolerance = t, ++i;
+        } else if (!strcmp(a, "--samples") || !strcmp(a, "--max-samples")) {
+            int *dst = a[2] == 's' ? &o->set.start_samples : &o->set.max_samples;
+            if (!cli_parse_int(v, 1, 1 << 20, dst)) {
+                return cli_fail(CLI_USAGE, "fit: %s wants a count from 1 to %d, got \"%s\"", a, 1 << 20, v);
+            }
+            ++i;
+        } else if (!strcmp(a, "--medium")) {
+            float m[3] = {0, 0, 0};
+            int n = cli_parse_floats(v, m, 3);
+            if (n < 2 || m[0] < 0 || m[1] < 0 || m[2] <= -1 || m[2] >= 1) {
+                return cli_fail(CLI_USAGE,
+                                "fit: --medium wants SCATTER,ABSORB[,G]: per mm, >= 0, and -1 < G < 1, got \"%s\"", v);
+            }
+            memcpy(o->set.medium, m, sizeof m), ++i;
+        } else if (cli_material_arg("fit", a, &o->material) != CLI_OK) {
+            return CLI_USAGE;
+        }
+    }
+    if (!o->material) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    if (o->scene.view_set || o->scene.light_set) {
+        return cli_fail(CLI_USAGE, "fit: --view and --light take one; a fit takes --views and --lights");
+    }
+    if (o->set.max_samples < o->set.start_samples) {
+        return cli_fail(CLI_USAGE, "fit: --max-samples (%d) is below --samples (%d)", o->set.max_samples,
+                        o->set.start_samples);
+    }
+    return CLI_OK;
+}
+
+/* One view and light, its reference and its frame. */
+typedef struct pair {
+    nacre_frame_desc frame;
+    char name[96];
+    phys_result ref;
+    double before, after; /* RMS error at the start and at the fit */
+} pair;
+
+typedef struct fit_state {
+    const fit_opts *o;
+    nacre_renderer *r;
+    nacre_material *m; /* the material under evaluation: the start's copy, parameters applied */
+    fit_space space;
+    pair *pairs;
+    int fitted, total; /* pairs [0, fitted) are fitted, the rest held out */
+    double best;
+    nacre_error err;
+} fit_state;
+
+/* Mean square difference over RGB of the pixels either image covers. */
+static double mse(const nacre_image *a, const nacre_image *b)
+{
+    if (a->width != b->width || a->height != b->height) return NAN;
+    double se = 0;
+    long n = 0;
+    for (size_t i = 0; i < (size_t)a->width * a->height; ++i) {
+        const float *p = a->rgba + 4 * i, *q = b->rgba + 4 * i;
+        if (!(p[3] > 0 || q[3] > 0)) continue;
+        for (int c = 0; c < 3; ++c) {
+            double d = isfinite(p[c]) && isfinite(q[c]) ? (double)p[c] - q[c] : 1e3;
+            se += d * d;
+        }
+        n += 3;
+    }
+    return n ? se / (double)n : NAN;
+}
+
+/* The error of pair i with the material as it is; NAN (err set) on a failed render. */
+static double pair_error(fit_state *st, int i)
+{
+    nacre_image img;
+    if (nacre_renderer_render(st->r, &st->pairs[i].frame, &st->err) != NACRE_OK ||
+        nacre_renderer_read_image(st->r, &img, &st->err) != NACRE_OK) {
+        return NAN;
+    }
+    double e = mse(&img, &st->pairs[i].ref.image);
+    nacre_image_free(&img);
+    return e;
+}
+
+static bool set_params(fit_state *st, const double *x)
+{
+    fit_space_apply(&st->space, x, st->m);
+    return nacre_renderer_set_material(st->r, 0, st->m, &st->err) == NACRE_OK;
+}
+
+static double objective(void *user, const double *x)
+{
+    fit_state *st = user;
+    if (!set_params(st, x)) return NAN;
+    double sum = 0;
+    for (int i = 0; i < st->fitted; ++i) sum += pair_error(st, i);
+    double e = sqrt(sum / st->fitted);
+    if (e < st->best) {
+        char desc[256];
+        fit_space_describe(&st->space, st->m, desc, sizeof desc);
+        fprintf(stderr, "fit: RMS error %.5f: %s\n", e, desc);
+        st->best = e;
+    }
+    return e;
+}
+
+/* The RMS error of pairs [from, to) for parameters x, each kept in before or after. */
+static double measure(fit_state *st, const double *x, int from, int to, bool after)
+{
+    if (!set_params(st, x)) return NAN;
+    double sum = 0;
+    for (int i = from; i < to; ++i) {
+        double e = sqrt(pair_error(st, i));
+        *(after ? &st->pairs[i].after : &st->pairs[i].before) = e;
+        sum += e * e;
+    }
+    return sqrt(sum / (to - from));
+}
+
+static void add_pairs(fit_state *st, const angles *views, const angles *lights, cli_scene base)
+{
+    /* Lights outermost: the light maps recompute only when the light changes. */
+    for (int l = 0; l < lights->count; ++l)
+        for (int v = 0; v < views->count; ++v) {
+            cli_scene s = base;
+            memcpy(s.view, views->v[v], sizeof s.view);
+            s.view_n = views->n[v];
+            memcpy(s.light, lights->v[l], sizeof s.light);
+            pair *p = &st->pairs[st->total++];
+            p->frame = cli_scene_frame(&s);
+            char dist[24] = "";
+            if (s.view_n == 3) snprintf(dist, sizeof dist, ",%g", s.view[2]);
+            snprintf(p->name, sizeof p->name, "view %g,%g%s light %g,%g", s.view[0], s.view[1], dist, s.light[0],
+                     s.light[1]);
+        }
+}
+
+static bool references(fit_state *st, const nacre_material *m0, const nacre_mesh *mesh)
+{
+    phys_run run = {.cache = st->o->cache, .blender = st->o->blender};
+    double t0 = nacre_now_ms();
+    for (int i = 0; i < st->total; ++i) {
+        bool cached = false;
+        pair *p = &st->pairs[i];
+        fprintf(stderr, "fit: reference %d of %d (%s, %s)...\n", i + 1, st->total, p->name,
+                i < st->fitted ? "fitted" : "held out");
+        if (!phys_reference(m0, mesh, &p->frame, &st->o->set, &run, &p->ref, &cached, NULL, &st->err)) return false;
+        if (p->ref.change >= st->o->set.tolerance) {
+            cli_error("fit: warning: the reference of %s stopped at %d samples before the tolerance", p->name,
+                      p->ref.samples);
+        }
+    }
+    fprintf(stderr, "fit: %d references in %.1f s\n", st->total, (nacre_now_ms() - t0) * 1e-3);
+    return true;
+}
+
+static void report(const fit_state *st, const nacre_material *m0, double fit0, double fit1, double held0,
+                   double held1, int evals, double seconds)
+{
+    char before[256], after[256];
+    fit_space_describe(&st->space, m0, before, sizeof before);
+    fit_space_describe(&st->space, st->m, after, sizeof after);
+    const fit_opts *o = st->o;
+    printf("fit %s on %s, %dx%d, %d fitted pairs, %d held out%s\n", o->material, o->scene.mesh, o->scene.width,
+           o->scene.height, st->fitted, st->total - st->fitted,
+           o->set.medium[0] > 0 || o->set.medium[1] > 0 ? ", with a medium" : "");
+    printf("  before: %s\n  after:  %s\n  (%d evaluations, %.1f s)\n", before, after, evals, seconds);
+    printf("  fitted pairs:    RMS error %.5f -> %.5f (%.2f -> %.2f dB)\n", fit0, fit1, -20 * log10(fit0),
+           -20 * log10(fit1));
+    printf("  held-out pairs:  RMS error %.5f -> %.5f (%.2f -> %.2f dB)\n", held0, held1, -20 * log10(held0),
+           -20 * log10(held1));
+    for (int i = 0; i < st->total; ++i)
+        printf("    %-8s %-40s %.5f -> %.5f\n", i < st->fitted ? "fitted" : "held out", st->pairs[i].name,
+               st->pairs[i].before, st->pairs[i].after);
+}
+
+int cli_fit(int argc, char **argv)
+{
+    fit_opts o;
+    int rc = parse(argc, argv, &o);
+    if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
+    rc = CLI_FAIL;
+    fit_state st = {.o = &o, .best = INFINITY};
+    nacre_material *m0 = NULL;
+    nacre_mesh *mesh = NULL;
+    nacre_context *ctx = NULL;
+    char out_default[512], msg[256], *dir = NULL;
+    double x0[FIT_MAX_PARAMS] = {0}, x[FIT_MAX_PARAMS] = {0};
+    if (nacre_material_load(o.material, &m0, &st.err) != NACRE_OK) {
+        cli_material_error(&st.err);
+        goto done;
+    }
+    if (!fit_space_init(&st.space, m0, o.free, msg, sizeof msg)) {
+        cli_error("fit: %s", msg);
+        rc = CLI_USAGE;
+        goto done;
+    }
+    if (!o.output) {
+        snprintf(out_default, sizeof out_default, "%s-fit.json", m0->name && *m0->name ? m0->name : "nacre");
+        o.output = out_default;
+    }
+    o.set.width = o.scene.width, o.set.height = o.scene.height;
+    int count = o.views.count * o.lights.count + o.check_views.count * o.check_lights.count;
+    if (!(st.pairs = calloc((size_t)count, sizeof *st.pairs))) {
+        cli_error("fit: out of memory");
+        goto done;
+    }
+    add_pairs(&st, &o.views, &o.lights, o.scene);
+    st.fitted = st.total;
+    add_pairs(&st, &o.check_views, &o.check_lights, o.scene);
+    nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log};
+    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK || !references(&st, m0, mesh) ||
+        nacre_context_create(&cd, &ctx, &st.err) != NACRE_OK ||
+        !(dir = nacre_material_dir(o.material)) ||
+        nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK ||
+        nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m0, .mesh = mesh, .width = o.scene.width,
+                                                          .height = o.scene.height},
+                              &st.r, &st.err) != NACRE_OK) {
+        cli_error("fit: %s", st.err.message);
+        goto done;
+    }
+    double t0 = nacre_now_ms();
+    double fit0 = measure(&st, x0, 0, st.fitted, false), held0 = measure(&st, x0, st.fitted, st.total, false);
+    int evals = 0;
+    double best = isfinite(fit0) && isfinite(held0) ? fit_simplex(objective, &st, st.space.n, x, 0.5, o.evals, 1e-3, &evals)
+                                                    : NAN;
+    double fit1 = isfinite(best) ? measure(&st, x, 0, st.fitted, true) : NAN;
+    double held1 = isfinite(fit1) ? measure(&st, x, st.fitted, st.total, true) : NAN;
+    if (!isfinite(held1)) {
+        cli_error("fit: %s", st.err.message[0] ? st.err.message : "an error was not finite");
+        goto done;
+    }
+    report(&st, m0, fit0, fit1, held0, held1, evals, (nacre_now_ms() - t0) * 1e-3);
+    if (held1 > held0) {
+        cli_error("fit: warning: the held-out error rose (%.5f -> %.5f): the fit does not carry over to views and "
+                  "lights it did not see",
+                  held0, held1);
+    }
+    if (nacre_material_write(st.m, o.output, &st.err) != NACRE_OK) {
+        cli_error("fit: %s", st.err.message);
+        goto done;
+    }
+    printf("wrote %s\n", o.output);
+    rc = CLI_OK;
+    if (nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
+        cli_error("fit: %u validation errors", nacre_context_validation_errors(ctx));
+        rc = CLI_FAIL;
+    }
+done:
+    for (int i = 0; st.pairs && i < st.total; ++i) nacre_image_free(&st.pairs[i].ref.image);
+    free(st.pairs);
+    free(dir);
+    nacre_renderer_destroy(st.r);
+    nacre_material_destroy(st.m);
+    nacre_context_destroy(ctx);
+    nacre_mesh_destroy(mesh);
+    nacre_material_destroy(m0);
+    return rc;
+}

@@ -1,0 +1,47 @@
+/* nacre fit (docs/physics.md, "Fitting"): the material parameters with no physical counterpart,
+ * searched to match the physical reference. free.c maps a parameter vector to a material;
+ * simplex.c minimizes over it; tools/cli/cli_fit.c is the command. */
+#ifndef NACRE_FIT_H
+#define NACRE_FIT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "nacre/nacre.h"
+
+#define FIT_MAX_PARAMS 8
+
+/* What may be fitted. Each is a multiplier on the starting material's value, searched in log
+ * space (so it stays positive and a step is a ratio), except the tint's absorption. */
+enum {
+    FIT_BLUR_PER_DEPTH = 1u << 0,     /* blur_per_depth, one factor for r, g and b (their ratio kept) */
+    FIT_BLUR_PER_DEPTH_RGB = 1u << 1, /* blur_per_depth, a factor per channel */
+    FIT_VIEW_FALLOFF = 1u << 2,       /* view_falloff (0 in the file: from the total depth) */
+    FIT_BLUR = 1u << 3,               /* every layer's blur, one factor (their ratios kept) */
+    FIT_TINT = 1u << 4                /* an absorption per channel: tint_k *= exp(-a^2 d_(k+1) / D) */
+};
+
+typedef struct fit_space {
+    unsigned kinds;
+    int n;                       /* parameters */
+    const nacre_material *start; /* not owned */
+    double bpd[3], falloff_m, depth_m;
+} fit_space;
+
+/* Parses a comma-separated list of the names above ("blur_per_depth", "blur_per_depth.rgb",
+ * "view_falloff", "blur", "tint"). false with a message naming the bad entry. */
+bool fit_space_init(fit_space *s, const nacre_material *start, const char *list, char *msg, size_t len);
+/* The material at parameter vector x (0 is the start): `out` must be a copy of the start. */
+void fit_space_apply(const fit_space *s, const double *x, nacre_material *out);
+/* "blur_per_depth 1.2, view_falloff 3 mm" for the fitted values of m. */
+void fit_space_describe(const fit_space *s, const nacre_material *m, char *buf, size_t len);
+
+/* Nelder-Mead over n <= FIT_MAX_PARAMS parameters from x (the result is written back), the
+ * first simplex `step` away along each axis, at most max_evals evaluations of f; stops early when
+ * the simplex's values agree within rel_tol (relative). f returns NAN for a failed evaluation,
+ * which stops the search. Returns the best value; *evals gets the count. */
+typedef double (*fit_objective)(void *user, const double *x);
+double fit_simplex(fit_objective f, void *user, int n, double *x, double step, int max_evals, double rel_tol,
+                   int *evals);
+
+#endif
