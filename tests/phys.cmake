@@ -9,3 +9,7 @@ if(TARGET nacre_cli)
   nacre_add_test(NAME test_fit SOURCES test_fit.c)
   add_dependencies(test_fit nacre_cli)
 endif()
+# nacre fit's search and parameters, on the CPU (tests/test_fit_search.c).
+nacre_add_test(NAME test_fit_search SOURCES test_fit_search.c ${PROJECT_SOURCE_DIR}/tools/fit/simplex.c
+               ${PROJECT_SOURCE_DIR}/tools/fit/free.c CPU)
+target_include_directories(test_fit_search PRIVATE ${PROJECT_SOURCE_DIR}/tools)

@@ -26,6 +26,12 @@ static void usage(FILE *f)
             "never saw. Writes the fitted material through the engine's material writer.\n"
             "\n"
             "  -o, --output FILE       the fitted material (default: the material's name + -fit.json)\n"
+            "  --reference FILE        the material whose physical scene is the reference (default the\n"
+            "                          material itself): a medium sliced into more layers is measured\n"
+            "                          against the scene of its coarsest slicing, which is the same\n"
+            "  --evals N               at most N evaluations of the error (default 60); each renders\n"
+            "                          every fitted pair; 0 measures the material as it is and writes\n"
+            "                          nothing\n"
             "  --free LIST             what to fit, comma-separated (default blur_per_depth,view_falloff):\n"
             "                          blur_per_depth (one factor, the channels' ratio kept),\n"
             "                          blur_per_depth.rgb (a factor per channel), view_falloff,\n"
@@ -38,8 +44,6 @@ static void usage(FILE *f)
             "  --check-lights LIST     held-out lights (default \"10,-40\")\n"
             "  --size WxH              image size of every render and reference (default 64x64)\n"
             "  --mesh NAME|FILE        a flat mesh: plane (default) or a flat .gltf/.glb\n"
-            "  --evals N               at most N evaluations of the error (default 60); each renders\n"
-            "                          every fitted pair\n"
             "  --medium S,A[,G]        the reference's medium between the sheets (as nacre phys)\n"
             "  --tolerance T, --samples N, --max-samples N, --cache DIR, --blender FILE\n"
             "                          the references' convergence and cache, as nacre phys\n"
@@ -57,7 +61,7 @@ typedef struct angles {
 } angles;
 
 typedef struct fit_opts {
-    const char *material, *output, *free, *cache, *blender, *device;
+    const char *material, *output, *free, *cache, *blender, *device, *reference;
     bool validate;
     cli_scene scene;
     phys_settings set;
@@ -122,11 +126,12 @@ static int parse(int argc, char **argv, fit_opts *o)
             ++i;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
         else if (!strcmp(a, "--free")) o->free = v, ++i;
+        else if (!strcmp(a, "--reference")) o->reference = v, ++i;
         else if (!strcmp(a, "--cache")) o->cache = v, ++i;
         else if (!strcmp(a, "--blender")) o->blender = v, ++i;
         else if (!strcmp(a, "--device")) o->device = v, ++i;
         else if (!strcmp(a, "--evals")) {
-            if (!cli_parse_int(v, 1, 100000, &o->evals)) return cli_fail(CLI_USAGE, "fit: --evals wants 1 to 100000, got \"%s\"", v);
+            if (!cli_parse_int(v, 0, 100000, &o->evals)) return cli_fail(CLI_USAGE, "fit: --evals wants 0 to 100000, got \"%s\"", v);
             ++i;
         } else if (!strcmp(a, "--tolerance")) {
             float t;
@@ -315,12 +320,13 @@ int cli_fit(int argc, char **argv)
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     rc = CLI_FAIL;
     fit_state st = {.o = &o, .best = INFINITY};
-    nacre_material *m0 = NULL;
+    nacre_material *m0 = NULL, *mref = NULL;
     nacre_mesh *mesh = NULL;
     nacre_context *ctx = NULL;
     char out_default[512], msg[256], *dir = NULL;
     double x0[FIT_MAX_PARAMS] = {0}, x[FIT_MAX_PARAMS] = {0};
-    if (nacre_material_load(o.material, &m0, &st.err) != NACRE_OK) {
+    if (nacre_material_load(o.material, &m0, &st.err) != NACRE_OK ||
+        (o.reference && nacre_material_load(o.reference, &mref, &st.err) != NACRE_OK)) {
         cli_material_error(&st.err);
         goto done;
     }
@@ -343,7 +349,7 @@ int cli_fit(int argc, char **argv)
     st.fitted = st.total;
     add_pairs(&st, &o.check_views, &o.check_lights, o.scene);
     nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log};
-    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK || !references(&st, m0, mesh) ||
+    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK || !references(&st, mref ? mref : m0, mesh) ||
         nacre_context_create(&cd, &ctx, &st.err) != NACRE_OK ||
         !(dir = nacre_material_dir(o.material)) ||
         nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK ||
@@ -355,6 +361,20 @@ int cli_fit(int argc, char **argv)
     }
     double t0 = nacre_now_ms();
     double fit0 = measure(&st, x0, 0, st.fitted, false), held0 = measure(&st, x0, st.fitted, st.total, false);
+    if (o.evals == 0) {
+        if (!isfinite(fit0) || !isfinite(held0)) {
+            cli_error("fit: %s", st.err.message[0] ? st.err.message : "an error was not finite");
+            goto done;
+        }
+        printf("measured %s on %s, %dx%d against the physical scene of %s\n", o.material, o.scene.mesh, o.scene.width,
+               o.scene.height, o.reference ? o.reference : "itself");
+        printf("  fitted pairs:    RMS error %.5f (%.2f dB)\n  held-out pairs:  RMS error %.5f (%.2f dB)\n", fit0,
+               -20 * log10(fit0), held0, -20 * log10(held0));
+        for (int i = 0; i < st.total; ++i)
+            printf("    %-8s %-40s %.5f\n", i < st.fitted ? "fitted" : "held out", st.pairs[i].name, st.pairs[i].before);
+        rc = CLI_OK;
+        goto done;
+    }
     int evals = 0;
     double best = isfinite(fit0) && isfinite(held0) ? fit_simplex(objective, &st, st.space.n, x, 0.5, o.evals, 1e-3, &evals)
                                                     : NAN;
@@ -376,11 +396,11 @@ int cli_fit(int argc, char **argv)
     }
     printf("wrote %s\n", o.output);
     rc = CLI_OK;
-    if (nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
+done:
+    if (rc == CLI_OK && ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
         cli_error("fit: %u validation errors", nacre_context_validation_errors(ctx));
         rc = CLI_FAIL;
     }
-done:
     for (int i = 0; st.pairs && i < st.total; ++i) nacre_image_free(&st.pairs[i].ref.image);
     free(st.pairs);
     free(dir);
@@ -389,5 +409,6 @@ done:
     nacre_context_destroy(ctx);
     nacre_mesh_destroy(mesh);
     nacre_material_destroy(m0);
+    nacre_material_destroy(mref);
     return rc;
 }

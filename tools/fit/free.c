@@ -19,10 +19,14 @@ bool fit_space_init(fit_space *s, const nacre_material *start, const char *list,
 {
     memset(s, 0, sizeof *s);
     s->start = start;
-    const char *p = list;
-    while (p && *p) {
+    const char *p = list && *list ? list : NULL;
+    while (p) {
         const char *end = strchr(p, ',');
         size_t n = end ? (size_t)(end - p) : strlen(p);
+        if (n == 0) {
+            snprintf(msg, len, "--free: an empty entry in \"%s\"", list);
+            return false;
+        }
         int i = 0;
         while (i < NAME_COUNT && !(strlen(NAMES[i].name) == n && !strncmp(NAMES[i].name, p, n))) ++i;
         if (i == NAME_COUNT) {

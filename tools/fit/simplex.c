@@ -56,16 +56,21 @@ double fit_simplex(fit_objective f, void *user, int n, double *x, double step, i
             for (int k = 0; k < n; ++k) c[k] += v[i].x[k] / n;
         vertex r, t;
         along(n, c, v[n].x, 1.0, r.x);
-        if (eval(&s, &r) < v[0].f) {
+        eval(&s, &r);
+        if (s.failed) break;
+        if (r.f < v[0].f) {
             along(n, c, v[n].x, 2.0, t.x);
-            v[n] = eval(&s, &t) < r.f ? t : r;
+            eval(&s, &t);
+            if (!s.failed) v[n] = t.f < r.f ? t : r;
         } else if (r.f < v[n - 1].f) {
             v[n] = r;
         } else {
             /* Contract towards the better of the worst and its reflection. */
             bool outside = r.f < v[n].f;
             along(n, c, v[n].x, outside ? 0.5 : -0.5, t.x);
-            if (eval(&s, &t) < (outside ? r.f : v[n].f)) {
+            eval(&s, &t);
+            if (s.failed) break;
+            if (t.f < (outside ? r.f : v[n].f)) {
                 v[n] = t;
             } else {
                 for (int i = 1; i <= n && !s.failed; ++i) {
