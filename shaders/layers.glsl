@@ -140,6 +140,31 @@ vec3 transmission(vec3 V, vec3 n)
     return vec3(R.xy, max(R.z, float(NACRE_TRANSMIT_Z_MIN)));
 }
 
+/* Interreflection (docs/technique.md, section 5.1): the adding equations taken top down. The
+ * state is that of the stack above layer k: its reflectance from below Rb, the diffuse light
+ * it sends down D, and the view weight W (view transmittance times the geometric-series factors
+ * of the interfaces so far). */
+struct Bounce { vec3 W, Rb, D; };
+
+/* Layer k's term with light bouncing between it and the stack above: reflectance alpha B on
+ * both sides, transmittance (1 - alpha), tinted on the way down as nacre's light is. t_view is
+ * the composite's t_k (with mu^e_k). Updates the state to that of the stack through layer k. */
+vec3 bounce_layer(inout Bounce b, float alpha, vec3 B, vec3 E, float t_view, vec3 tint)
+{
+    vec3 r = alpha * B;
+    vec3 den = 1.0 / max(1.0 - r * b.Rb, vec3(float(NACRE_INTERREFL_DEN_MIN)));
+    vec3 Ein = E + b.D;
+    b.W *= den;
+    vec3 c = b.W * (1.0 - t_view) * B * Ein;
+    vec3 u = r * Ein * den; /* light going up between this layer and the stack above */
+    float t = 1.0 - alpha;
+    vec3 t_down = t * tint;
+    b.D = t_down * (b.D + b.Rb * u);
+    b.Rb = r + t * t_down * b.Rb * den;
+    b.W *= t_view;
+    return c;
+}
+
 vec4 shade(Surface s)
 {
     s.density = safe_density(s.density);
@@ -159,6 +184,7 @@ vec4 shade(Surface s)
     float view_t = 1.0;          /* remaining view transmittance */
     vec3 light_t = vec3(1.0);    /* light shadowing along the view path (optimized modes) */
     vec3 colour = vec3(0.0);
+    Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
         if (k > 0) {
             float step_m = layers[k].depth / Tv.z;
@@ -180,14 +206,18 @@ vec4 shade(Surface s)
         }
         float t_k = 1.0 - alpha;
         if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].exponent);
-        colour += view_t * (1.0 - t_k) * base.rgb * E;
+        if (INTERREFLECTION != 0u) colour += bounce_layer(bounce, alpha, base.rgb, E, t_k, layers[k].tint);
+        else colour += view_t * (1.0 - t_k) * base.rgb * E;
         view_t *= t_k;
         light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint;
         /* An inner normal map bends the transmission vector for the layers below it. */
         if (k > 0 && has_normal_map(k)) Tv = transmission(V, layer_normal(k, uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x))));
         /* Checked every fourth layer: on SIMD CPUs each exit test costs mask upkeep in every
-         * later layer; what the skipped tests leave is still under the same bound. */
-        if ((k & 3) == 3 && view_t < float(NACRE_TRANSMITTANCE_EPS)) break;
+         * later layer; what the skipped tests leave is still under the same bound. With
+         * interreflection, light bounced back up from below keeps deep layers in view longer
+         * than view_t says: the bounce weight decides. */
+        float remaining = INTERREFLECTION != 0u ? max(bounce.W.x, max(bounce.W.y, bounce.W.z)) : view_t;
+        if ((k & 3) == 3 && remaining < float(NACRE_TRANSMITTANCE_EPS)) break;
     }
     if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */

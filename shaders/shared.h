@@ -66,7 +66,8 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_LM_UV 14        /* 1: light maps in a UV set of their own (nacre_vertex.lm_uv), not UV0 */
 #define NACRE_SC_LIGHT_CHANNELS 15 /* 1: some light radius differs by channel: one disc per channel */
 #define NACRE_SC_BASE_CHANNELS 16  /* 1: some blurred base's scale differs by channel: one disc each */
-#define NACRE_SC_COUNT (NACRE_SC_BASE_CHANNELS + 1) /* the last id + 1 */
+#define NACRE_SC_INTERREFLECTION 17 /* 1: light bouncing between layers in the composite */
+#define NACRE_SC_COUNT (NACRE_SC_INTERREFLECTION + 1) /* the last id + 1 */
 
 /* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
  * here and the C side checks that the two agree. */
@@ -86,6 +87,9 @@ _Static_assert(NACRE_MAX_LIGHTS == 4, "shared.h's GLSL NACRE_MAX_LIGHTS must equ
 #define NACRE_LIGHT_MAX 60000.0
 /* Smallest view cosine used in pow(N.V, e): keeps pow(0, 0) defined. */
 #define NACRE_MU_MIN 1e-6
+/* Interreflection: the geometric series' denominator 1 - R_k R_above is kept at least this, so
+ * two white opaque layers (R = 1 on both sides) give a finite factor times a zero weight. */
+#define NACRE_INTERREFL_DEN_MIN 1e-6
 
 /* One light, 32 bytes in std140. */
 struct GpuLight {
@@ -169,7 +173,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 17, "specialization constant ids 0..16");
+_Static_assert(NACRE_SC_COUNT == 18, "specialization constant ids 0..17");
 #undef NACRE_GPU_AT
 #endif
 

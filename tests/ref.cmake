@@ -9,4 +9,8 @@ if(TARGET nacre_ref)
   target_link_libraries(test_ref_gpu PRIVATE nacre_test_render nacre_ref)
   # Warnings are errors here even in a build that turns NACRE_WERROR off.
   target_compile_options(test_ref_gpu PRIVATE -Wall -Wextra -Werror)
+
+  # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
+  nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)
+  target_link_libraries(test_interrefl PRIVATE nacre_test_render nacre_ref)
 endif()

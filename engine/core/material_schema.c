@@ -54,6 +54,10 @@ static const schema_key table[] = {
     {.key = "interlayer_shadowing", .group = SCHEMA_TOP, .type = SCHEMA_BOOL, .field = "interlayer_shadowing",
      .offset = TOP(interlayer_shadowing), .def = {1},
      .doc = "light reaching a layer is multiplied by (1 - opacity) of the layers above it, per tap"},
+    {.key = "interreflection", .group = SCHEMA_TOP, .type = SCHEMA_BOOL, .field = "interreflection",
+     .offset = TOP(interreflection), .def = {0},
+     .doc = "light bouncing between layers (reflected up by a layer, down again by those above) adds to "
+            "the composite; off, each layer scatters once, as in the talk"},
     {.key = "blur_per_depth", .group = SCHEMA_TOP, .type = SCHEMA_GREY_RGB, .field = "blur_per_depth",
      .offset = TOP(blur_per_depth), .lo = 0, .hi = 1000, .def = {1, 1, 1},
      .doc = "light-map blur radius per unit of depth (a ratio, so unit-free); layer k's radius is "

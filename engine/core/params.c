@@ -125,6 +125,7 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_LIGHTS] = lights;
     spec[NACRE_SC_LIGHT_CHANNELS] = light_channels;
     spec[NACRE_SC_BASE_CHANNELS] = base_channels && blur_base;
+    spec[NACRE_SC_INTERREFLECTION] = m->interreflection;
 }
 
 int nacre_params_lights(const nacre_frame_desc *f, nacre_light out[NACRE_MAX_LIGHTS])

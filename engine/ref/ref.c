@@ -235,6 +235,7 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
     sc->m = m, sc->mesh = mesh, sc->width = w, sc->height = h, sc->L = m->layer_count;
     sc->lighting = m->lighting;
     sc->shadowing = m->interlayer_shadowing;
+    sc->interreflection = m->interreflection;
     sc->specular = m->specular_strength > 0;
     sc->spec_strength = m->specular_strength, sc->spec_power = m->specular_power;
     for (int c = 0; c < 3; ++c) sc->ambient[c] = m->ambient[c];

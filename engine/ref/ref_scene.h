@@ -27,7 +27,7 @@ typedef struct ref_scene {
     const nacre_mesh *mesh;
     int width, height, L;
     nacre_lighting lighting;
-    bool shadowing, specular;
+    bool shadowing, specular, interreflection;
     double spec_strength, spec_power, ambient[3], density_mean[2];
     ref_layer layers[NACRE_MAX_LAYERS];
     ref_tex base, opacity, normal;

@@ -81,6 +81,8 @@ typedef struct nacre_material {
     float ambient[3];            /* constant ambient light, linear RGB; default 0.03 */
     float view_falloff_m;        /* depth over which view attenuation reaches N.V; 0 = total depth */
     bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */
+    bool interreflection;        /* light bouncing between layers (the adding equations); default
+                                  * false, the single-scattering composite */
     float blur_per_depth[3];     /* light-map blur radius per metre of depth (dimensionless), per
                                   * channel (r, g, b); default 1 */
     int layer_count;
