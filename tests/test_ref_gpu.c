@@ -220,8 +220,8 @@ int main(int argc, char **argv)
                 NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir));
             }
     /* Interreflection on (docs/technique.md 5.1) in every mode, on two sample materials it
-     * changes (skin's red by 20%, jelly's by 3%): the same tolerances hold (measured: rmse
-     * within 0.0005 of the same cases off). */
+     * changes (skin's red by 20%, jelly's by 3%): the same tolerances hold (measured, skin in
+     * light-map mode, whole view: rmse 0.0022 on, 0.0020 off). */
     static const char *const BOUNCE[] = {"materials/skin.json", "materials/jelly.json"};
     for (size_t i = 0; i < sizeof BOUNCE / sizeof *BOUNCE && mesh && a >= argc; ++i)
         for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
