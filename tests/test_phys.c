@@ -1,7 +1,8 @@
 /* nacre phys (docs/physics.md) end to end through the CLI: the camera matches nacre render's
  * pixel for pixel, a Lambertian plane gives its closed form in both renderers, the samples
  * double until the change is under the tolerance and a second run comes from the cache, and a
- * missing or failing Blender is a clear error. The cases that need Blender skip (77) without it;
+ * missing or failing Blender is a clear error, and interreflection on matches Cycles' two white
+ * sheets where off is low. The cases that need Blender skip (77) without it;
  * those about its absence run everywhere. */
 #include <math.h>
 #include <stdio.h>
@@ -220,6 +221,52 @@ static void test_known_answer(void)
     }
 }
 
+/* (d) Interreflection (docs/physics.md, "Model changes measured"): two white sheets of opacity
+ * 0.5 with the view falloff out of the way, as Cycles sees them at 2/3 (the adding equations);
+ * nacre with `interreflection` on matches, off is 1/24 low (single scattering), at two views. */
+static void test_interreflection(void)
+{
+    static const char *const views[] = {"0,0", "45,0"};
+    for (int v = 0; v < 2; ++v) {
+        char args[4096];
+        snprintf(args, sizeof args, "phys tests/data/model/interrefl_white2_on_vacuum.json --mesh plane --size 32x32 --view %s "
+                 "--light 0,0 --samples 16 --max-samples 512 --tolerance 0.004 -o '%s' --cache '%s'",
+                 views[v], in_dir("p.exr"), in_dir("cache"));
+        CHECK_MSG(run("", args) == 0, "%s", slurp("err"));
+        nacre_image p = {0};
+        if (!read_image("p.exr", &p)) continue;
+        for (int on = 0; on <= 1; ++on) {
+            snprintf(args, sizeof args, "render tests/data/model/interrefl_white2_%s_vacuum.json --mesh plane --size 32x32 "
+                     "--view %s --light 0,0 -o '%s'", on ? "on" : "off", views[v], in_dir("n.exr"));
+            CHECK(run("", args) == 0);
+            nacre_image n = {0};
+            if (!read_image("n.exr", &n)) continue;
+            double sum = 0, mn = 0, mp = 0;
+            int count = 0;
+            for (int y = 1; y < n.height - 1; ++y)
+                for (int x = 1; x < n.width - 1; ++x) {
+                    if (!covered(&n, x, y) || !covered(&p, x, y) || on_edge(&n, x, y) || on_edge(&p, x, y)) continue;
+                    for (int c = 0; c < 3; ++c) {
+                        double a = n.rgba[4 * ((size_t)y * n.width + x) + c], b = p.rgba[4 * ((size_t)y * p.width + x) + c];
+                        sum += (a - b) * (a - b), mn += a, mp += b;
+                    }
+                    ++count;
+                }
+            double rms = count ? sqrt(sum / (3.0 * count)) : INFINITY;
+            mn /= 3.0 * count, mp /= 3.0 * count;
+            fprintf(stderr, "interreflection %s, view %s: nacre %.4f, Cycles %.4f, RMS %.4f over %d px\n", on ? "on" : "off",
+                    views[v], mn, mp, rms, count);
+            CHECK(count > 100);
+            CHECK_MSG(fabs(mp - 2.0 / 3.0) < 0.01, "Cycles %.4f, the adding equations 2/3", mp);
+            /* Measured: on 0.0052 and 0.0053 (Cycles' noise at this tolerance), off 0.0418. */
+            if (on) CHECK_MSG(rms < 0.012, "interreflection on: RMS %.4f against Cycles", rms);
+            else CHECK_MSG(rms > 0.03 && mn < mp - 0.03, "interreflection off: RMS %.4f, nacre %.4f, Cycles %.4f", rms, mn, mp);
+            nacre_image_free(&n);
+        }
+        nacre_image_free(&p);
+    }
+}
+
 /* "phys: N samples, change C" lines of dir/err, in order. */
 static int rounds(int *samples, double *change, int max)
 {
@@ -339,6 +386,7 @@ int main(int argc, char **argv)
         NT_RUN(test_camera_match);
         NT_RUN(test_known_answer);
         NT_RUN(test_convergence);
+        NT_RUN(test_interreflection);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }
