@@ -141,10 +141,10 @@ vec3 transmission(vec3 V, vec3 n)
 }
 
 /* Interreflection (docs/technique.md, section 5.1): the adding equations taken top down. The
- * state is that of the stack above layer k: its reflectance from below Rb, the diffuse light
+ * state is that of the stack above layer k: its reflectance from below P, the diffuse light
  * it sends down D, and the view weight W (view transmittance times the geometric-series factors
  * of the interfaces so far). */
-struct Bounce { vec3 W, Rb, D; };
+struct Bounce { vec3 W, P, D; };
 
 /* Layer k's term with light bouncing between it and the stack above: reflectance alpha B on
  * both sides, transmittance (1 - alpha), tinted on the way down as nacre's light is. t_view is
@@ -152,15 +152,15 @@ struct Bounce { vec3 W, Rb, D; };
 vec3 bounce_layer(inout Bounce b, float alpha, vec3 B, vec3 E, float t_view, vec3 tint)
 {
     vec3 r = alpha * B;
-    vec3 den = 1.0 / max(1.0 - r * b.Rb, vec3(float(NACRE_INTERREFL_DEN_MIN)));
+    vec3 g = 1.0 / max(1.0 - r * b.P, vec3(float(NACRE_INTERREFL_DEN_MIN))); /* the bounces' series */
     vec3 Ein = E + b.D;
-    b.W *= den;
+    b.W *= g;
     vec3 c = b.W * (1.0 - t_view) * B * Ein;
-    vec3 u = r * Ein * den; /* light going up between this layer and the stack above */
+    vec3 u = r * Ein * g; /* light going up between this layer and the stack above */
     float t = 1.0 - alpha;
     vec3 t_down = t * tint;
-    b.D = t_down * (b.D + b.Rb * u);
-    b.Rb = r + t * t_down * b.Rb * den;
+    b.D = t_down * (b.D + b.P * u);
+    b.P = r + t * t_down * b.P * g;
     b.W *= t_view;
     return c;
 }

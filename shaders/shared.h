@@ -87,7 +87,7 @@ _Static_assert(NACRE_MAX_LIGHTS == 4, "shared.h's GLSL NACRE_MAX_LIGHTS must equ
 #define NACRE_LIGHT_MAX 60000.0
 /* Smallest view cosine used in pow(N.V, e): keeps pow(0, 0) defined. */
 #define NACRE_MU_MIN 1e-6
-/* Interreflection: the geometric series' denominator 1 - R_k R_above is kept at least this, so
+/* Interreflection: the geometric series' denominator 1 - r_k P_k is kept at least this, so
  * two white opaque layers (R = 1 on both sides) give a finite factor times a zero weight. */
 #define NACRE_INTERREFL_DEN_MIN 1e-6
 

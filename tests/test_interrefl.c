@@ -7,7 +7,7 @@
  *          R_L = 0,  R_k = r_k + (1 - alpha_k)^2 tau_k R_{k+1} / (1 - r_k R_{k+1}),  r_k = alpha_k B_k
  *      two and eight layers, alphas 0 to 1, coloured bases and tints, all three lighting modes;
  *      with the key off, the same scene equals the single-scattering sum (the talk's form);
- *  (b) stability: 64 white layers (B = 1) at alpha 0.5 and 1, where 1 - r R -> 0 for alpha 1:
+ *  (b) stability: 64 white layers (B = 1) at alpha 0.5 and 1, where 1 - r P -> 0 for alpha 1:
  *      finite everywhere, face on equal to the closed form (R_64 = 64 r / (1 + 63 r) for
  *      r = 1 - alpha = 0.5, and 1), and at grazing views (80 and 86 degrees, the default view
  *      falloff) finite and in [0, 1]. */

@@ -18,8 +18,8 @@ typedef struct ref_pixel {
     double uv[2], travelled;
     double view_t, light_t[3], colour[3];
     /* Interreflection (layers.glsl's Bounce): the stack above's view weight, reflectance from
-     * below and diffuse light sent down; ref_shade_layer sets them at layer 0. */
-    double bounce_W[3], bounce_Rb[3], bounce_D[3];
+     * below and diffuse light sent down (W, P, D of docs/technique.md 5.1); ref_shade_layer sets them at layer 0. */
+    double bounce_W[3], bounce_P[3], bounce_D[3];
 } ref_pixel;
 
 /* Casts the pixel's ray and sets up the state before layer 0. */

@@ -117,14 +117,14 @@ static void bounce_layer(ref_pixel *px, double alpha, const double B[3], const d
     const double t = 1.0 - alpha;
     for (int c = 0; c < 3; ++c) {
         const double r = alpha * B[c];
-        const double den = 1.0 / fmax(1.0 - r * px->bounce_Rb[c], NACRE_INTERREFL_DEN_MIN);
+        const double g = 1.0 / fmax(1.0 - r * px->bounce_P[c], NACRE_INTERREFL_DEN_MIN);
         const double Ein = E[c] + px->bounce_D[c];
-        px->bounce_W[c] *= den;
+        px->bounce_W[c] *= g;
         px->colour[c] += px->bounce_W[c] * (1.0 - t_view) * B[c] * Ein;
-        const double u = r * Ein * den; /* light going up between layer k and the stack above */
+        const double u = r * Ein * g; /* light going up between layer k and the stack above */
         const double t_down = t * tint[c];
-        px->bounce_D[c] = t_down * (px->bounce_D[c] + px->bounce_Rb[c] * u);
-        px->bounce_Rb[c] = r + t * t_down * px->bounce_Rb[c] * den;
+        px->bounce_D[c] = t_down * (px->bounce_D[c] + px->bounce_P[c] * u);
+        px->bounce_P[c] = r + t * t_down * px->bounce_P[c] * g;
         px->bounce_W[c] *= t_view;
     }
 }
@@ -193,7 +193,7 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     if (k < sc->L - 1) t_k *= pow(px->mu, l->exponent);
     if (sc->interreflection) {
         if (k == 0)
-            for (int c = 0; c < 3; ++c) px->bounce_W[c] = 1.0, px->bounce_Rb[c] = 0.0, px->bounce_D[c] = 0.0;
+            for (int c = 0; c < 3; ++c) px->bounce_W[c] = 1.0, px->bounce_P[c] = 0.0, px->bounce_D[c] = 0.0;
         bounce_layer(px, alpha, base, E, t_k, l->tint);
     } else {
         for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * (1.0 - t_k) * base[c] * E[c];
