@@ -154,6 +154,8 @@ static void material_section(view_doc *d)
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);
+    changed |= vg_checkbox("interreflection", &m->interreflection);
+    vg_tooltip("light bouncing between layers (the adding equations): light, half-opaque stacks keep their energy");
     if (changed) view_doc_material_changed(d);
 }
 
