@@ -877,7 +877,8 @@ static void test_table(void)
                 break;
             case SCHEMA_NUMBER:
             case SCHEMA_OPACITY:
-                CHECK_MSG(k->def[0] >= lo && k->def[0] <= hi, "%s default outside its range", k->key);
+                CHECK_MSG((k->def[0] >= lo && k->def[0] <= hi) || ((k->flags & SCHEMA_OR_ZERO) && k->def[0] == 0),
+                          "%s default outside its range", k->key);
                 CHECK_MSG(*(const float *)f == schema_to_stored(k, k->def[0], metres), "%s default", k->key);
                 break;
             case SCHEMA_GREY_RGB:
@@ -1082,6 +1083,35 @@ static void test_doc_example(void)
     nacre_material_destroy(m);
 }
 
+/* ior: 0 (off) or [1, 3]; fresnel needs it, in files (at the key) and through the API. */
+static void test_optics_keys(void)
+{
+    nacre_material *m = PARSE_OK("{\"nacre\": 1, \"layers\": [{}]}");
+    if (m) CHECK(m->ior == 0 && !m->fresnel);
+    nacre_material_destroy(m);
+    m = PARSE_OK("{\"nacre\": 1, \"fresnel\": true, \"ior\": 1.5, \"layers\": [{}]}");
+    if (m) CHECK(m->ior == 1.5f && m->fresnel);
+    nacre_material_destroy(m);
+    m = PARSE_OK("{\"nacre\": 1, \"ior\": 0, \"fresnel\": false, \"layers\": [{}]}");
+    if (m) CHECK(m->ior == 0 && !m->fresnel);
+    nacre_material_destroy(m);
+    EXPECT_ERR("{\"nacre\": 1, \"ior\": @0.5, \"layers\": [{}]}", "\"ior\" must be 0 (off) or in [1, 3], got 0.5");
+    EXPECT_ERR("{\"nacre\": 1, \"ior\": @3.01, \"layers\": [{}]}", "\"ior\" must be 0 (off) or in [1, 3], got 3.01");
+    EXPECT_ERR("{\"nacre\": 1, \"ior\": @\"1.5\", \"layers\": [{}]}", "expected a number, got a string");
+    EXPECT_ERR("{\"nacre\": 1,\n @\"fresnel\": true, \"layers\": [{}]}", "\"fresnel\": true needs \"ior\" (a number in [1, 3])");
+    EXPECT_ERR("{\"nacre\": 1, \"ior\": 0, @\"fresnel\": true, \"layers\": [{}]}",
+               "\"fresnel\": true needs \"ior\" (a number in [1, 3])");
+    m = nacre_material_create_default(1);
+    if (!m) return;
+    m->fresnel = true;
+    EXPECT_INVALID(m, "fresnel is true, which needs ior");
+    m->ior = 1.33f;
+    CHECK(valid(m));
+    m->ior = 0.5f;
+    EXPECT_INVALID(m, "ior is 0.5");
+    nacre_material_destroy(m);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_material");
@@ -1104,5 +1134,6 @@ int main(int argc, char **argv)
     NT_RUN(test_validate_ranges);
     NT_RUN(test_validate_rules);
     NT_RUN(test_length_limits);
+    NT_RUN(test_optics_keys);
     return nt_finish("test_material");
 }

@@ -161,7 +161,8 @@ static void allowed_text(const schema_key *k, char *buf, size_t n)
         break;
     case SCHEMA_NUMBER:
     case SCHEMA_SCALE:
-        snprintf(buf, n, "[%.10g, %.10g]%s%s", k->lo, k->hi, unit_text(k->unit, " "),
+        snprintf(buf, n, "%s[%.10g, %.10g]%s%s", k->flags & SCHEMA_OR_ZERO ? "0 (off), or " : "", k->lo, k->hi,
+                 unit_text(k->unit, " "),
                  k->flags & SCHEMA_ZERO_ON_LAYER0 ? "; must be 0 on layer 0" : "");
         break;
     case SCHEMA_GREY_RGB: snprintf(buf, n, "each in [%.10g, %.10g]%s", k->lo, k->hi, unit_text(k->unit, ", ")); break;
@@ -171,6 +172,9 @@ static void allowed_text(const schema_key *k, char *buf, size_t n)
         break;
     case SCHEMA_OPACITY: snprintf(buf, n, "number in [%.10g, %.10g]", k->lo, k->hi); break;
     case SCHEMA_BOOL:
+        if (k->needs) snprintf(buf, n, "`true` needs `%s`", k->needs);
+        else snprintf(buf, n, "%s", "");
+        break;
     case SCHEMA_TEXTURE: snprintf(buf, n, "%s", ""); break;
     case SCHEMA_OBJECT: snprintf(buf, n, "see below"); break;
     case SCHEMA_LAYERS: snprintf(buf, n, "%.10g to %.10g elements", k->lo, k->hi); break;

@@ -236,6 +236,8 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         nacre_sb_printf(&b, "total depth");
     nacre_sb_printf(&b, ", blur per depth ");
     sb_triple(&b, m->blur_per_depth);
+    /* Only when set, so the talk's materials summarize as they always have. */
+    if (m->ior > 0) nacre_sb_printf(&b, ", ior %g, fresnel %s", m->ior, m->fresnel ? "on" : "off");
     nacre_sb_printf(&b, "\n");
 
     int name_w = 0, index_w = m->layer_count > 10 ? 2 : 1;

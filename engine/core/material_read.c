@@ -182,7 +182,16 @@ static nacre_result read_value(reader *r, const schema_key *k, int ki, int vi, v
     case SCHEMA_UNITS: return read_name(d, k, vi, &r->unit);
     case SCHEMA_INT: return read_int(d, k, vi, (int *)f);
     case SCHEMA_NUMBER:
-        if ((res = json_number_in(d, vi, k->key, k->lo, k->hi, &v))) return res;
+        if ((res = json_number(d, vi, &v))) return res;
+        if (!((k->flags & SCHEMA_OR_ZERO) && v == 0)) {
+            if (k->flags & SCHEMA_OR_ZERO) {
+                if (v < k->lo || v > k->hi)
+                    return json_error(d, off, "\"%s\" must be 0 (off) or in [%.10g, %.10g], got %s", k->key, k->lo,
+                                      k->hi, json_raw(d, vi, raw, sizeof raw));
+            } else if ((res = json_number_in(d, vi, k->key, k->lo, k->hi, &v))) {
+                return res;
+            }
+        }
         if ((k->flags & SCHEMA_ZERO_ON_LAYER0) && layer == 0 && v != 0)
             return json_error(d, off, "layer 0 is the outer surface; its \"%s\" must be 0, got %s", k->key,
                               json_raw(d, vi, raw, sizeof raw));
@@ -283,6 +292,21 @@ static nacre_result layer_rules(json_doc *d, nacre_layer *L, const layer_extra *
     return NACRE_OK;
 }
 
+/* A true setting whose key names another (`needs`) that is 0: an error at the setting's key. */
+static nacre_result needs_rules(json_doc *d, const schema_key *keys, int count, const void *base,
+                                const json_members *mem)
+{
+    for (int i = 0; i < count; i++) {
+        const schema_key *k = &keys[i];
+        if (!k->needs || !*(const bool *)schema_field_c(k, base)) continue;
+        const schema_key *n = schema_find(k->group, k->needs);
+        if (*(const float *)schema_field_c(n, base) == 0)
+            return json_error(d, mem->seen_off[i], "\"%s\": true needs \"%s\" (a number in [%.10g, %.10g])", k->key,
+                              n->key, n->lo, n->hi);
+    }
+    return NACRE_OK;
+}
+
 /* Every member of the object through group g's keys. Unknown and repeated keys are errors at
  * the key; a missing required key at the object's '{'. */
 static nacre_result read_object(reader *r, schema_group g, int obj, void *base, int layer, layer_extra *x)
@@ -313,7 +337,7 @@ static nacre_result read_object(reader *r, schema_group g, int obj, void *base, 
     for (int i = 0; i < count; i++)
         if ((keys[i].flags & SCHEMA_REQUIRED) && !(mem.seen & (1u << i)))
             return json_error(d, json_off(d, obj), "missing required key \"%s\"", keys[i].key);
-    return g == SCHEMA_LAYER ? layer_rules(d, base, x) : NACRE_OK;
+    return g == SCHEMA_LAYER ? layer_rules(d, base, x) : needs_rules(d, keys, count, base, &mem);
 }
 
 /* The version comes first: a newer file's other keys may mean nothing to this reader. */

@@ -59,6 +59,15 @@ static const schema_key table[] = {
      .doc = "light-map blur radius per unit of depth (a ratio, so unit-free); layer k's radius is "
             "`blur_per_depth * blur_k * depth_k`; `[r, g, b]` gives each channel its own, a number "
             "all three"},
+    {.key = "ior", .group = SCHEMA_TOP, .type = SCHEMA_NUMBER, .field = "ior", .offset = TOP(ior), .lo = 1, .hi = 3,
+     .flags = SCHEMA_OR_ZERO, .def = {0},
+     .doc = "index of refraction of a smooth interface just above layer 0: the view refracts through the "
+            "outer normal into the stack (docs/technique.md, section 3); 0 keeps the talk's mirrored "
+            "transmission vector"},
+    {.key = "fresnel", .group = SCHEMA_TOP, .type = SCHEMA_BOOL, .field = "fresnel", .offset = TOP(fresnel),
+     .def = {0}, .needs = "ior",
+     .doc = "dielectric Fresnel at that interface: the specular times F(V·H), the layers' light times "
+            "(1 - F(N·L)) (1 - F(N·V))"},
     {.key = "layers", .group = SCHEMA_TOP, .type = SCHEMA_LAYERS, .field = "layer_count",
      .offset = TOP(layer_count), .lo = 1, .hi = NACRE_MAX_LAYERS, .flags = SCHEMA_REQUIRED,
      .doc = "the stack, outer surface first"},

@@ -61,7 +61,8 @@ enum {
     SCHEMA_REQUIRED = 1u << 0,       /* the object must have it */
     SCHEMA_POW2 = 1u << 1,           /* an integer that must be a power of two */
     SCHEMA_ZERO_ON_LAYER0 = 1u << 2, /* a layer length that must be 0 on layer 0 */
-    SCHEMA_API_WIDER = 1u << 3       /* the API accepts api_lo up to the device's limit */
+    SCHEMA_API_WIDER = 1u << 3,      /* the API accepts api_lo up to the device's limit */
+    SCHEMA_OR_ZERO = 1u << 4         /* a number that may also be 0 (the setting off) */
 };
 
 typedef struct schema_key {
@@ -82,6 +83,7 @@ typedef struct schema_key {
     double def[3];     /* the default, file space; for names, the index */
     const char *default_doc; /* the docs' default when it is not a value (strings, textures) */
     const char *doc;   /* what it means: the docs' last column */
+    const char *needs; /* SCHEMA_BOOL: true needs this key of the same group to be nonzero */
 } schema_key;
 
 /* The whole table, groups in order (top, specular, layer), each in the docs' order. */

@@ -100,6 +100,7 @@ static nacre_result check_key(const nacre_material *m, const schema_key *k, cons
     }
     case SCHEMA_OPACITY: r = check_float(k, *(const float *)f, layer, -1, m->units, metres, err); break;
     case SCHEMA_NUMBER:
+        if ((k->flags & SCHEMA_OR_ZERO) && *(const float *)f == 0) return NACRE_OK; /* the setting off */
         if ((r = check_float(k, *(const float *)f, layer, -1, m->units, metres, err))) return r;
         if ((k->flags & SCHEMA_ZERO_ON_LAYER0) && layer == 0 && *(const float *)f != 0)
             return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
@@ -119,7 +120,12 @@ static nacre_result check_key(const nacre_material *m, const schema_key *k, cons
                              k->field, m->layer_count, k->lo, k->hi);
         for (int i = 0; i < m->layer_count && !r; i++) r = check_group(m, SCHEMA_LAYER, &m->layers[i], i, err);
         return r;
-    default: return NACRE_OK; /* strings, booleans, the normal map, the shared opacity field */
+    case SCHEMA_BOOL:
+        if (k->needs && *(const bool *)f && *(const float *)schema_field_c(schema_find(k->group, k->needs), base) == 0)
+            return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: %s is true, which needs %s in [%.10g, %.10g]",
+                             k->field, k->needs, schema_find(k->group, k->needs)->lo, schema_find(k->group, k->needs)->hi);
+        return NACRE_OK;
+    default: return NACRE_OK; /* strings, the normal map, the shared opacity field */
     }
     if (r) return r;
     /* Where the colour and the opacity come from. */

@@ -83,6 +83,9 @@ typedef struct nacre_material {
     bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */
     float blur_per_depth[3];     /* light-map blur radius per metre of depth (dimensionless), per
                                   * channel (r, g, b); default 1 */
+    float ior;                   /* index of refraction of the outer interface, [1, 3]; 0 = none,
+                                  * the talk's reflect-then-mirror transmission vector (default) */
+    bool fresnel;                /* dielectric Fresnel at that interface; needs ior; default false */
     int layer_count;
     nacre_layer layers[NACRE_MAX_LAYERS];
 } nacre_material;
