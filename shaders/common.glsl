@@ -25,6 +25,9 @@ layout(constant_id = NACRE_SC_LM_UV) const uint LM_UV = 0u;
  * are one for all three compiles the single disc it always had. */
 layout(constant_id = NACRE_SC_LIGHT_CHANNELS) const uint LIGHT_CHANNELS = 0u;
 layout(constant_id = NACRE_SC_BASE_CHANNELS) const uint BASE_CHANNELS = 0u;
+/* A refractive outer interface (material "ior", "fresnel"); OPTICS 0 compiles the talk's model. */
+layout(constant_id = NACRE_SC_OPTICS) const uint OPTICS = 0u;
+layout(constant_id = NACRE_SC_IOR) const float IOR = 1.0;
 const int LIGHT_DISCS = LIGHT_CHANNELS != 0u ? 3 : 1;
 const int BASE_DISCS = BASE_CHANNELS != 0u ? 3 : 1;
 

@@ -131,13 +131,51 @@ vec3 inner_light(Surface s, int k, vec2 uv)
 }
 
 /* Reflect the view about the normal, then about the surface plane: the talk's transmission
- * vector. Returned as (T.xy, cz) with cz = max(R.z, NACRE_TRANSMIT_Z_MIN): the continuous clamp
- * that keeps the vector below the surface at grazing views and for normals that would turn it
- * upward, so depth / cz never divides by ~0. */
+ * vector. With an ior (OPTICS != 0), the view refracted through n into the medium (Snell,
+ * eta = 1 / IOR) instead. Returned as (T.xy, cz) with cz = max(|T.z|, NACRE_TRANSMIT_Z_MIN): the
+ * continuous clamp that keeps the vector below the surface at grazing views and for normals
+ * that would turn it upward, so depth / cz never divides by ~0. */
 vec3 transmission(vec3 V, vec3 n)
 {
+    if (OPTICS != 0u) {
+        float eta = 1.0 / IOR, c = dot(n, V);
+        /* >= 1 - eta^2 >= 0 for IOR >= 1: never total internal reflection going in. */
+        float s = sqrt(max(1.0 - eta * eta * (1.0 - c * c), 0.0));
+        vec3 T = (eta * c - s) * n - eta * V;
+        return vec3(T.xy, max(-T.z, float(NACRE_TRANSMIT_Z_MIN)));
+    }
     vec3 R = reflect(-V, n);
     return vec3(R.xy, max(R.z, float(NACRE_TRANSMIT_Z_MIN)));
+}
+
+/* Unpolarized Fresnel reflectance of a smooth dielectric of index n, light arriving from air at
+ * cosine c (the exact formula: docs/technique.md, section 5, says why not Schlick's). 1 at
+ * grazing (n > 1), 0 for n = 1; the guard keeps n = 1, c = 0 finite. */
+float fresnel_dielectric(float c, float n)
+{
+    c = clamp(c, 0.0, 1.0);
+    float g = sqrt(max(n * n - 1.0 + c * c, 0.0));
+    float a = (g - c) / max(g + c, 1e-7);
+    float b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+    return 0.5 * a * a * (1.0 + b * b);
+}
+
+/* The share of the pixel's light that crosses the interface going in: each light's direct
+ * term times 1 - F(N.l), over the light as the pixel receives it (the ambient passes whole), per
+ * channel. One factor for every layer: exact for layer 0 and for light that entered where the
+ * outer normal is the pixel's (docs/technique.md, section 5). */
+vec3 fresnel_in(Surface s, vec3 N0w)
+{
+    vec3 all = frame.ambient, kept = frame.ambient;
+    [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
+        GpuLight l = frame.lights[i];
+        vec3 L = l.is_point != 0u ? safe_normalize(l.pos_dir - s.P, N0w) : l.pos_dir;
+        float nl = max(dot(N0w, L), 0.0);
+        vec3 e = l.color * ((l.is_point != 0u ? point_falloff(l.pos_dir - s.P) : 1.0) * nl);
+        all += e;
+        kept += e * (1.0 - fresnel_dielectric(nl, IOR));
+    }
+    return kept / max(all, vec3(1e-30));
 }
 
 vec4 shade(Surface s)
@@ -189,6 +227,8 @@ vec4 shade(Surface s)
          * later layer; what the skipped tests leave is still under the same bound. */
         if ((k & 3) == 3 && view_t < float(NACRE_TRANSMITTANCE_EPS)) break;
     }
+    /* Layer 0 lies below the interface: all of the layers' light crossed it twice. */
+    if (OPTICS == 2u) colour *= fresnel_in(s, N0w) * (1.0 - fresnel_dielectric(dot(N0w, Vw), IOR));
     if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
@@ -198,7 +238,8 @@ vec4 shade(Surface s)
             vec3 H = safe_normalize(L + Vw, s.N);
             /* Weighted by N.L so the highlight fades out continuously at the terminator. */
             float nl = max(dot(N0w, L), 0.0);
-            colour += l.color * (falloff * frame.spec_strength * nl * pow(max(dot(N0w, H), 0.0), frame.spec_power));
+            float f = OPTICS == 2u ? fresnel_dielectric(dot(Vw, H), IOR) : 1.0; /* the interface's reflectance */
+            colour += l.color * (f * falloff * frame.spec_strength * nl * pow(max(dot(N0w, H), 0.0), frame.spec_power));
         }
     }
     return vec4(colour, 1.0);

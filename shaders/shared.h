@@ -66,7 +66,9 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_LM_UV 14        /* 1: light maps in a UV set of their own (nacre_vertex.lm_uv), not UV0 */
 #define NACRE_SC_LIGHT_CHANNELS 15 /* 1: some light radius differs by channel: one disc per channel */
 #define NACRE_SC_BASE_CHANNELS 16  /* 1: some blurred base's scale differs by channel: one disc each */
-#define NACRE_SC_COUNT (NACRE_SC_BASE_CHANNELS + 1) /* the last id + 1 */
+#define NACRE_SC_OPTICS 17        /* outer interface: 0 none (the talk's vector), 1 refraction, 2 + Fresnel */
+#define NACRE_SC_IOR 18           /* float bits: its index of refraction (0 with OPTICS 0) */
+#define NACRE_SC_COUNT (NACRE_SC_IOR + 1) /* the last id + 1 */
 
 /* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
  * here and the C side checks that the two agree. */
@@ -169,7 +171,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 17, "specialization constant ids 0..16");
+_Static_assert(NACRE_SC_COUNT == 19, "specialization constant ids 0..18");
 #undef NACRE_GPU_AT
 #endif
 

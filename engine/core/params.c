@@ -125,6 +125,10 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_LIGHTS] = lights;
     spec[NACRE_SC_LIGHT_CHANNELS] = light_channels;
     spec[NACRE_SC_BASE_CHANNELS] = base_channels && blur_base;
+    if (m->ior > 0) { /* else both stay 0: the talk's shader */
+        spec[NACRE_SC_OPTICS] = m->fresnel ? 2u : 1u;
+        memcpy(&spec[NACRE_SC_IOR], &m->ior, sizeof(float));
+    }
 }
 
 int nacre_params_lights(const nacre_frame_desc *f, nacre_light out[NACRE_MAX_LIGHTS])

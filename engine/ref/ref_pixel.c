@@ -104,8 +104,18 @@ static void surface_at(const ref_scene *sc, int64_t tri, double b1, double b2, r
 
 /* ---- down through the layers ------------------------------------------------------------- */
 
-static void transmission(const double V[3], const double n[3], double out[3])
+/* layers.glsl's transmission(): the talk's reflect-then-mirror, or with an ior Snell refraction
+ * of the view through n. */
+static void transmission(const ref_scene *sc, const double V[3], const double n[3], double out[3])
 {
+    if (sc->m->ior > 0) {
+        const double eta = 1.0 / sc->m->ior, c = ref_dot(n, V);
+        const double s = sqrt(fmax(1.0 - eta * eta * (1.0 - c * c), 0.0));
+        double T[3];
+        for (int i = 0; i < 3; ++i) T[i] = (eta * c - s) * n[i] - eta * V[i];
+        out[0] = T[0], out[1] = T[1], out[2] = fmax(-T[2], NACRE_TRANSMIT_Z_MIN);
+        return;
+    }
     double nv = ref_dot(n, V), R[3];
     for (int c = 0; c < 3; ++c) R[c] = -V[c] + 2.0 * nv * n[c];
     out[0] = R[0], out[1] = R[1], out[2] = fmax(R[2], NACRE_TRANSMIT_Z_MIN);
@@ -133,7 +143,7 @@ void ref_pixel_init(const ref_scene *sc, int x, int y, ref_pixel *px)
     ref_to_world(s, n0, px->N0w);
     double mu = fmin(fmax(ref_dot(n0, px->V), NACRE_MU_MIN), 1.0);
     px->mu = mu >= NACRE_MU_MIN ? mu : NACRE_MU_MIN; /* NaN -> the floor */
-    transmission(px->V, n0, px->Tv);
+    transmission(sc, px->V, n0, px->Tv);
     px->uv[0] = s->uv[0], px->uv[1] = s->uv[1];
     px->view_t = 1.0;
     px->light_t[0] = px->light_t[1] = px->light_t[2] = 1.0;
@@ -153,5 +163,5 @@ void ref_pixel_bend(const ref_scene *sc, ref_pixel *px, int k)
     if (k == 0 || sc->layers[k].normal_map < 0) return;
     double n[3];
     ref_layer_normal(sc, k, px->uv[0], px->uv[1], px->s.footprint * sc->normal.w, n);
-    transmission(px->V, n, px->Tv);
+    transmission(sc, px->V, n, px->Tv);
 }

@@ -176,6 +176,45 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     for (int c = 0; c < 3; ++c) px->light_t[c] *= (sc->shadowing ? 1.0 - alpha : 1.0) * l->tint[c];
 }
 
+/* layers.glsl's fresnel_dielectric(): unpolarized reflectance of index n at cosine c. */
+static double fresnel(double c, double n)
+{
+    c = fmin(fmax(c, 0.0), 1.0);
+    const double g = sqrt(fmax(n * n - 1.0 + c * c, 0.0));
+    const double a = (g - c) / fmax(g + c, 1e-7), b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+    return 0.5 * a * a * (1.0 + b * b);
+}
+
+/* Direction to light l from P (n the fallback) and its falloff, as the specular takes them. */
+static double light_dir(const ref_light *l, const double P[3], const double n[3], double L[3])
+{
+    if (!l->point) {
+        memcpy(L, l->v, 3 * sizeof *L);
+        return 1.0;
+    }
+    double d[3] = {l->v[0] - P[0], l->v[1] - P[1], l->v[2] - P[2]};
+    ref_safe_normalize(d, n, L);
+    return 1.0 / fmax(ref_dot(d, d), NACRE_POINT_MIN_D2);
+}
+
+/* layers.glsl's fresnel_in() times the way out, 1 - F(N.V): what crosses the interface. */
+static void fresnel_diffuse(const ref_scene *sc, const ref_pixel *px, double f[3])
+{
+    const double n = sc->m->ior;
+    double all[3], kept[3];
+    for (int c = 0; c < 3; ++c) all[c] = kept[c] = sc->ambient[c];
+    for (int i = 0; i < sc->light_count; ++i) {
+        double L[3], falloff = light_dir(&sc->lights[i], px->s.P, px->N0w, L);
+        double nl = fmax(ref_dot(px->N0w, L), 0.0), t = 1.0 - fresnel(nl, n);
+        for (int c = 0; c < 3; ++c) {
+            double e = sc->lights[i].color[c] * falloff * nl;
+            all[c] += e, kept[c] += e * t;
+        }
+    }
+    const double out = 1.0 - fresnel(ref_dot(px->N0w, px->Vw), n);
+    for (int c = 0; c < 3; ++c) f[c] = kept[c] / fmax(all[c], 1e-30) * out;
+}
+
 void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
 {
     if (!px->hit) {
@@ -183,22 +222,22 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
         return;
     }
     double col[3] = {px->colour[0], px->colour[1], px->colour[2]};
+    const bool fres = sc->m->ior > 0 && sc->m->fresnel;
+    if (fres) {
+        double f[3];
+        fresnel_diffuse(sc, px, f);
+        for (int c = 0; c < 3; ++c) col[c] *= f[c];
+    }
     if (sc->specular) {
         const ref_surface *s = &px->s;
         for (int i = 0; i < sc->light_count; ++i) {
             const ref_light *l = &sc->lights[i];
-            double L[3], falloff = 1.0, H[3], h[3];
-            if (l->point) {
-                double d[3] = {l->v[0] - s->P[0], l->v[1] - s->P[1], l->v[2] - s->P[2]};
-                ref_safe_normalize(d, s->N, L);
-                falloff = 1.0 / fmax(ref_dot(d, d), NACRE_POINT_MIN_D2);
-            } else {
-                memcpy(L, l->v, sizeof L);
-            }
+            double L[3], H[3], h[3], falloff = light_dir(l, s->P, s->N, L);
             for (int c = 0; c < 3; ++c) h[c] = L[c] + px->Vw[c];
             ref_safe_normalize(h, s->N, H);
             double nl = fmax(ref_dot(px->N0w, L), 0.0);
-            double term = falloff * sc->spec_strength * nl * pow(fmax(ref_dot(px->N0w, H), 0.0), sc->spec_power);
+            double f = fres ? fresnel(ref_dot(px->Vw, H), sc->m->ior) : 1.0;
+            double term = f * falloff * sc->spec_strength * nl * pow(fmax(ref_dot(px->N0w, H), 0.0), sc->spec_power);
             for (int c = 0; c < 3; ++c) col[c] += l->color[c] * term;
         }
     }

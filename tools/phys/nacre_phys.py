@@ -176,7 +176,8 @@ def sheet_material(d, k):
     links.new(diffuse.outputs[0], mix.inputs[2])
     shader = mix.outputs[0]
     spec = d["specular"]
-    if k == 0 and spec["strength"] > 0:
+    # Under an interface the highlight is the interface's own mirror reflection (add_interface).
+    if k == 0 and spec["strength"] > 0 and not d.get("interface"):
         # Blinn-Phong k_s (N.H)^p on nacre's scale is a normalized Blinn-Phong lobe of weight
         # k_s 8 / (p + 8); Beckmann with alpha^2 = 2 / (p + 2) has the same shape, and Cycles'
         # roughness is sqrt(alpha). No Fresnel, as in nacre.
@@ -218,6 +219,68 @@ def add_sheets(sc, d):
         sc.collection.objects.link(ob)
         sheets.append(me)
     return sheets
+
+
+def add_interface(sc, d, sheet0):
+    """With an ior: a smooth dielectric boundary a hair above sheet 0, the same mesh and UVs,
+    bent by layer 0's normal map (docs/physics.md). Camera and bounce rays meet Cycles' Glass:
+    Fresnel reflection, refraction, total internal reflection on the way out. A sun of angle 0
+    seen through a smooth refractor is a caustic no path can sample, so shadow rays cross the
+    boundary as a clear surface of transmittance 1 - F at their own angle (Cycles' Fresnel node):
+    for a flat boundary and parallel light the irradiance below is exactly that (the refracted
+    beam keeps its power per unit area of the plane)."""
+    itf = d.get("interface")
+    if not itf:
+        return
+    import bmesh
+    import mathutils
+    up = mathutils.Vector(to_blender(d["mesh"]["normal"]))
+    bm = bmesh.new()
+    bm.from_mesh(sheet0)
+    bmesh.ops.translate(bm, verts=bm.verts, vec=up * -itf["z_m"])
+    me = bpy.data.meshes.new("nacre-interface")
+    bm.to_mesh(me)
+    bm.free()
+    m = bpy.data.materials.new("nacre-interface")
+    m.use_nodes = True
+    nodes, links = m.node_tree.nodes, m.node_tree.links
+    for n in list(nodes):
+        nodes.remove(n)
+    out = nodes.new('ShaderNodeOutputMaterial')
+    glass = nodes.new('ShaderNodeBsdfGlass')
+    glass.distribution = 'SHARP'
+    glass.inputs["Roughness"].default_value = 0.0
+    glass.inputs["IOR"].default_value = itf["ior"]
+    glass.inputs["Color"].default_value = (1, 1, 1, 1)
+    fres = nodes.new('ShaderNodeFresnel')
+    fres.inputs["IOR"].default_value = itf["ior"]
+    if itf.get("normal_map"):
+        nm = image_node(nodes, itf["normal_map"], True)
+        nmap = nodes.new('ShaderNodeNormalMap')
+        nmap.space = 'TANGENT'
+        nmap.uv_map = "UVMap"
+        nmap.inputs["Strength"].default_value = itf["normal_strength"]
+        links.new(nm.outputs["Color"], nmap.inputs["Color"])
+        links.new(nmap.outputs["Normal"], glass.inputs["Normal"])
+        links.new(nmap.outputs["Normal"], fres.inputs["Normal"])
+    clear = nodes.new('ShaderNodeBsdfTransparent')
+    inv = nodes.new('ShaderNodeMath')
+    inv.operation = 'SUBTRACT'
+    inv.inputs[0].default_value = 1.0
+    links.new(fres.outputs[0], inv.inputs[1])
+    grey = nodes.new('ShaderNodeCombineColor')
+    for i in range(3):
+        links.new(inv.outputs[0], grey.inputs[i])
+    links.new(grey.outputs[0], clear.inputs["Color"])
+    path = nodes.new('ShaderNodeLightPath')
+    mix = nodes.new('ShaderNodeMixShader')
+    links.new(path.outputs["Is Shadow Ray"], mix.inputs["Fac"])
+    links.new(glass.outputs[0], mix.inputs[1])
+    links.new(clear.outputs[0], mix.inputs[2])
+    links.new(mix.outputs[0], out.inputs["Surface"])
+    me.materials.append(m)
+    ob = bpy.data.objects.new(me.name, me)
+    sc.collection.objects.link(ob)
 
 
 def add_medium(sc, d, sheet0):
@@ -296,6 +359,7 @@ def main():
     add_lights(sc, d)
     sheets = add_sheets(sc, d)
     add_medium(sc, d, sheets[0])
+    add_interface(sc, d, sheets[0])
     w, h = d["width"], d["height"]
     conv = d["convergence"]
     tmp = output + ".round.exr"

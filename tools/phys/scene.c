@@ -138,6 +138,23 @@ static void layer(FILE *f, const nacre_layer *l, double z, bool last)
     fprintf(f, "}%s\n", last ? "" : ",");
 }
 
+/* With an ior: the smooth refractive boundary just above sheet 0 (docs/physics.md), bent by
+ * layer 0's normal map as nacre refracts the view through it; null without. */
+static void interface(FILE *f, const nacre_material *m, double depth)
+{
+    if (!(m->ior > 0)) {
+        fputs("  \"interface\": null,\n", f);
+        return;
+    }
+    /* Far enough above sheet 0 to be a separate surface to Cycles, near enough that its parallax
+     * (height x tan) stays far below a texel of any material here. */
+    double h = depth > 0 ? fmin(1e-3 * depth, 1e-5) : 1e-5;
+    const nacre_layer *l = &m->layers[0];
+    fprintf(f, "  \"interface\": {\"ior\": %.9g, \"z_m\": %.9g, ", m->ior, -h);
+    if (l->normal_path) str(f, "normal_map", l->normal_path), fputs(", ", f);
+    fprintf(f, "\"normal_strength\": %.9g},\n", l->normal_strength);
+}
+
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err)
 {
@@ -169,6 +186,7 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
         layer(f, &m->layers[k], z, k == m->layer_count - 1);
     }
     fputs("  ],\n", f);
+    interface(f, m, z);
     bool medium = m->layer_count > 1 && z > 0 && (s->medium[0] > 0 || s->medium[1] > 0);
     /* Per mm on the command line, per metre in Cycles. */
     fprintf(f, "  \"medium\": {\"scatter_per_m\": %.9g, \"absorb_per_m\": %.9g, \"g\": %.9g},\n",
