@@ -13,7 +13,8 @@
  * and are tight enough that a wrong shader fails: a flipped parallax v offset, the tint left out
  * of the light reaching inner layers, the opacity scale ignored (each fails several cases).
  *
- * Usage: test_ref_gpu [--write DIR] [material.json [mode]]   (default: all materials, all modes) */
+ * Usage: test_ref_gpu [--write DIR] [material.json [mode]]   (default: all materials, all modes,
+ * and heart with an ior, with and without Fresnel) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -130,7 +131,14 @@ static void write_pair(const char *dir, const char *name, const char *mode, cons
     nacre_image_write(path, ref, NULL);
 }
 
-static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, const nacre_mesh *mesh, const char *write_dir)
+/* The refractive interface's settings a case adds to its material (ior 0: the file's own). */
+typedef struct optics {
+    float ior;
+    bool fresnel;
+} optics;
+
+static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, const nacre_mesh *mesh, const char *write_dir,
+                     optics o)
 {
     nacre_error err = {0};
     nacre_material *m = NULL;
@@ -139,6 +147,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
         return;
     }
     m->lighting = mode;
+    if (o.ior > 0) m->ior = o.ior, m->fresnel = o.fresnel;
     m->taps = tap_count(m);
     m->lightmap_size = GPU_LIGHTMAP;
     double t0 = nt_now_s();
@@ -197,12 +206,14 @@ int main(int argc, char **argv)
     char *mats[MAX_MATERIALS];
     int n = 0;
     int only_mode = -1;
+    bool every = false; /* no material named: the optics cases too */
     if (a < argc) {
         mats[n++] = rt_strdup(argv[a++]);
         nacre_lighting l;
         if (a < argc && nacre_lighting_from_name(argv[a], &l)) only_mode = (int)l;
     } else {
         n = rt_list_materials(mats, MAX_MATERIALS);
+        every = true;
     }
     CHECK_MSG(n > 0, "no materials found");
     nacre_context *ctx = rt_context_create();
@@ -215,8 +226,22 @@ int main(int argc, char **argv)
                 char stem[256], name[320];
                 snprintf(name, sizeof name, "%s/%s", rt_stem(stem, sizeof stem, mats[i]),
                          nacre_lighting_name((nacre_lighting)mode));
-                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir, (optics){0, false}));
             }
+    /* The refracted transmission vector and Fresnel (material "ior", "fresnel") on heart, whose
+     * outer normal map tilts the interface and whose specular takes F(V.H), in every mode, at
+     * the same tolerances. */
+    static const optics OPTICS[] = {{1.4f, false}, {1.4f, true}, {3.0f, true}};
+    for (int i = 0; i < n && mesh && every; ++i) {
+        char stem[256], name[320];
+        if (strcmp(rt_stem(stem, sizeof stem, mats[i]), "heart")) continue;
+        for (size_t o = 0; o < sizeof OPTICS / sizeof *OPTICS; ++o)
+            for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+                snprintf(name, sizeof name, "%s/%s/ior %g%s", stem, nacre_lighting_name((nacre_lighting)mode),
+                         OPTICS[o].ior, OPTICS[o].fresnel ? " fresnel" : "");
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir, OPTICS[o]));
+            }
+    }
     nacre_mesh_destroy(mesh);
     for (int i = 0; i < n; ++i) free(mats[i]);
     rt_context_finish(ctx);

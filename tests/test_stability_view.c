@@ -26,6 +26,12 @@
 #define BOUND_ANGLE_WHITE 0.08
 /* Normal-map tilt, 10 degree steps of the stored normal (8-bit texels). */
 #define BOUND_NORMAL_TILT 0.2
+/* With Fresnel (test_optics): 1 - F(N.V) falls from 0.97 to 0 over the last 20 degrees at ior
+ * 1.4, steeper than mu^e; measured 0.4985 (textured, 50..60 with the bump map's slopes), 0.1357
+ * (white, 75..80), 0.256 (normal tilt 60..80 at ior 1), plus about 40 %. */
+#define BOUND_OPTICS_TEXTURED 0.7
+#define BOUND_OPTICS_WHITE 0.19
+#define BOUND_OPTICS_TILT 0.36
 /* Energy: the half-float light maps and colour target round to 2^-11 relative. */
 #define ENERGY_TOL 2e-3
 
@@ -169,12 +175,14 @@ static void refine(st_render_fn fn, void *user, const sweep_stats *s, const char
               d[0], d[REFINE_LEVELS]);
 }
 
+/* Finer towards grazing, where mu^e_k (e_k < 1) is steepest. */
+static const double VIEW_ANGLES[] = {0,  10, 20, 30, 40, 50, 60, 70, 75,    80,    82,    84,  86,  87,  88,
+                                     89, 89.5, 89.75, 89.9, 89.99, 90.01, 91, 100, 135, 180};
+
 static void test_tilt(nacre_context *ctx, const tex *t)
 {
-    /* Finer towards grazing, where mu^e_k (e_k < 1) is steepest. */
-    static const double angles[] = {0,  10, 20, 30, 40, 50, 60, 70, 75,    80,    82,    84,  86,  87,  88,
-                                    89, 89.5, 89.75, 89.9, 89.99, 90.01, 91, 100, 135, 180};
-    const int n = (int)(sizeof angles / sizeof *angles);
+    const double *angles = VIEW_ANGLES;
+    const int n = (int)(sizeof VIEW_ANGLES / sizeof *VIEW_ANGLES);
     nacre_material *mats[2] = {textured(t), white()};
     const char *names[2] = {"textured", "white"};
     const double bounds[2] = {BOUND_ANGLE_TEXTURED, BOUND_ANGLE_WHITE};
@@ -362,6 +370,63 @@ static void test_normal_maps(nacre_context *ctx)
     nacre_mesh_destroy(plane);
 }
 
+/* The refractive interface (material "ior", "fresnel"): ior 1, 1.4 and 3, with and without
+ * Fresnel, over the view sweep to 89.99 degrees and beyond, with an inner normal map bending the
+ * refracted vector again (layer 1 takes the bump map too); and the outer normal map tilted over
+ * the horizon at ior 1 and 3 with Fresnel. Finite, continuous, energy bounded, as above. */
+static void test_optics(nacre_context *ctx, const tex *t)
+{
+    const double *angles = VIEW_ANGLES;
+    const int n = (int)(sizeof VIEW_ANGLES / sizeof *VIEW_ANGLES);
+    static const struct { float ior; bool fresnel; } cases[] = {{1, false}, {1, true}, {1.4f, true}, {3, false}, {3, true}};
+    nacre_material *mats[2] = {textured(t), white()};
+    const char *names[2] = {"textured", "white"};
+    const double bounds[2] = {BOUND_OPTICS_TEXTURED, BOUND_OPTICS_WHITE};
+    mats[0]->layers[1].normal_path = rt_strdup(t->bump);
+    for (int mi = 0; mi < 2; ++mi)
+        for (size_t c = 0; c < sizeof cases / sizeof *cases; ++c) {
+            mats[mi]->ior = cases[c].ior, mats[mi]->fresnel = cases[c].fresnel;
+            /* Normal taps on the hardest case only: it is the lighting mode with most work per pixel. */
+            int modes = cases[c].ior == 3 && cases[c].fresnel ? 2 : 1;
+            for (int mode = 0; mode < modes; ++mode) {
+                mats[mi]->lighting = (nacre_lighting)mode;
+                tilt_job job = {ctx, mats[mi], NACRE_PATH_AUTO};
+                char label[96];
+                snprintf(label, sizeof label, "%s ior %g%s %s", names[mi], cases[c].ior, cases[c].fresnel ? " fresnel" : "",
+                         nacre_lighting_name((nacre_lighting)mode));
+                sweep_stats s = sweep(render_tilt, &job, angles, n, 90.0, mi == 1, label);
+                printf("  %-40s largest neighbour difference %.4f (%g..%g deg)\n", label, s.max_step, s.lo, s.hi);
+                CHECK_MSG(s.max_step < bounds[mi], "%s: neighbouring angles differ by %.4f (bound %.3f)", label,
+                          s.max_step, bounds[mi]);
+                if (modes == 2 || cases[c].ior == 1.4f) refine(render_tilt, &job, &s, label);
+            }
+        }
+    for (int mi = 0; mi < 2; ++mi) nacre_material_destroy(mats[mi]);
+
+    nacre_mesh *plane = NULL;
+    CHECK(nacre_mesh_create_builtin("plane", &plane, NULL) == NACRE_OK);
+    if (!plane) return;
+    char path[2048];
+    nacre_material *m = white();
+    m->layers[0].normal_path = rt_strdup(rt_scratch(path, sizeof path, "stab_optics_normal.png"));
+    m->fresnel = true;
+    nacre_frame_desc fr = {.camera = {.pitch_deg = 30}, .light_count = 1};
+    fr.lights[0] = st_light_along((const float[3]){0, 0, 1}, INTENSITY);
+    static const double tilts[] = {0, 20, 40, 60, 80, 90, 100, 120, 140, 160, 180};
+    for (int i = 0; i < 2; ++i) {
+        m->ior = i ? 3.0f : 1.0f;
+        normal_job job = {ctx, m, plane, &fr};
+        char label[64];
+        snprintf(label, sizeof label, "normal map ior %g fresnel", m->ior);
+        sweep_stats s = sweep(render_normal_tilt, &job, tilts, 11, 180, true, label);
+        printf("  %-40s largest 20-degree step %.4f (%g..%g deg)\n", label, s.max_step, s.lo, s.hi);
+        CHECK_MSG(s.max_step < BOUND_OPTICS_TILT, "%s: neighbours differ by %.4f", label, s.max_step);
+        refine(render_normal_tilt, &job, &s, label);
+    }
+    nacre_material_destroy(m);
+    nacre_mesh_destroy(plane);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_stability_view");
@@ -374,6 +439,7 @@ int main(int argc, char **argv)
     NT_RUN_WITH(test_tilt, ctx, &t);
     NT_RUN_WITH(test_camera, ctx, &t);
     NT_RUN_WITH(test_normal_maps, ctx);
+    NT_RUN_WITH(test_optics, ctx, &t);
     rt_context_finish(ctx);
     return nt_finish("test_stability_view");
 }

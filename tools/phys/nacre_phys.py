@@ -253,7 +253,17 @@ def add_interface(sc, d, sheet0):
     glass.inputs["IOR"].default_value = itf["ior"]
     glass.inputs["Color"].default_value = (1, 1, 1, 1)
     fres = nodes.new('ShaderNodeFresnel')
-    fres.inputs["IOR"].default_value = itf["ior"]
+    # A shadow ray leaves a sheet straight for the sun, so it meets the boundary from below at the
+    # sun's outside angle: the reflectance it needs is the one from outside at that angle, which
+    # Cycles' node gives a back face for an IOR of 1 / n (it inverts the IOR there).
+    n_ior = itf["ior"]
+    geo = nodes.new('ShaderNodeNewGeometry')
+    flip = nodes.new('ShaderNodeMath')
+    flip.operation = 'MULTIPLY_ADD'
+    flip.inputs[1].default_value = 1.0 / n_ior - n_ior
+    flip.inputs[2].default_value = n_ior
+    links.new(geo.outputs["Backfacing"], flip.inputs[0])
+    links.new(flip.outputs[0], fres.inputs["IOR"])
     if itf.get("normal_map"):
         nm = image_node(nodes, itf["normal_map"], True)
         nmap = nodes.new('ShaderNodeNormalMap')

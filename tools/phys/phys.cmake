@@ -7,3 +7,8 @@ target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_PHYS
   NACRE_PHYS_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py"
   NACRE_PHYS_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/nacre/phys/nacre_phys.py")
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py DESTINATION ${CMAKE_INSTALL_DATADIR}/nacre/phys)
+# The model-change measurements' image comparison (docs/physics.md, "Model changes measured").
+add_executable(phys_diff ${CMAKE_CURRENT_SOURCE_DIR}/phys/phys_diff.c)
+target_link_libraries(phys_diff PRIVATE nacre_io m)
+target_include_directories(phys_diff PRIVATE ${PROJECT_SOURCE_DIR}/engine/io)
+target_compile_options(phys_diff PRIVATE ${NACRE_WARNINGS})
