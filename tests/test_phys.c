@@ -220,6 +220,56 @@ static void test_known_answer(void)
     }
 }
 
+/* Unpolarized reflectance of a smooth dielectric of index n at cosine c, from outside. */
+static double fresnel(double c, double n)
+{
+    double g = sqrt(n * n - 1 + c * c), a = (g - c) / (g + c), b = (c * (g + c) - 1) / (c * (g - c) + 1);
+    return 0.5 * a * a * (1 + b * b);
+}
+
+/* (b') The interface ("ior"): an opaque Lambertian of albedo rho just under a smooth boundary of
+ * index n, light and view along the normal. Light path theory gives (1 - F_0)^2 rho / (n^2 (1 -
+ * rho r_i)): the boundary lets 1 - F_0 in and out, the radiance leaving is 1 / n^2 of that inside,
+ * and r_i = 1 - (1 - r_e) / n^2 of the diffuse light is sent back down (r_e: F over the cosine-
+ * weighted hemisphere). nacre with "fresnel" has (1 - F(N.L)) (1 - F(N.V)) rho, no more: the
+ * difference is what docs/technique.md (section 5) says it leaves out. */
+static void test_interface_known(void)
+{
+    const double n = 1.5, rho = nacre_srgb_decode(0.735);
+    write_file("glass.json", "{ \"nacre\": 1, \"name\": \"glass\", \"ambient\": 0, \"ior\": 1.5, \"fresnel\": true,\n"
+                             "  \"layers\": [ { \"base\": [0.735, 0.735, 0.735] } ] }\n");
+    double re = 0;
+    const int steps = 20000;
+    for (int i = 0; i < steps; ++i) {
+        double t = (i + 0.5) / steps * 1.5707963267948966;
+        re += fresnel(cos(t), n) * 2 * cos(t) * sin(t) * (1.5707963267948966 / steps);
+    }
+    const double ri = 1 - (1 - re) / (n * n), f0 = fresnel(1, n);
+    const double want_phys = (1 - f0) * (1 - f0) * rho / (n * n * (1 - rho * ri)), want_nacre = (1 - f0) * (1 - f0) * rho;
+    char args[4096];
+    snprintf(args, sizeof args, "render '%s' --mesh plane --size 32x32 --view 0,0 --light 0,0 -o '%s'", in_dir("glass.json"),
+             in_dir("gn.exr"));
+    CHECK(run("", args) == 0);
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s'",
+             in_dir("glass.json"), in_dir("gp.exr"), in_dir("cache"));
+    CHECK_MSG(run("", args) == 0, "%s", slurp("err"));
+    nacre_image a = {0}, b = {0};
+    if (!read_image("gn.exr", &a) || !read_image("gp.exr", &b)) return;
+    double mean, lo, hi;
+    int count;
+    interior(&a, &b, &a, 1, &mean, &lo, &hi, &count);
+    fprintf(stderr, "interface n %.2g rho %.4f: nacre %.5f (want %.5f)", n, rho, mean, want_nacre);
+    CHECK(count > 200);
+    /* The corners see the boundary 20 degrees off the normal, where F is 4e-4 higher. */
+    CHECK_MSG(fabs(mean - want_nacre) <= 2e-3, "nacre with fresnel: %.5f, want %.5f", mean, want_nacre);
+    interior(&a, &b, &b, 1, &mean, &lo, &hi, &count);
+    fprintf(stderr, ", Cycles %.5f (want %.5f)\n", mean, want_phys);
+    /* Path traced, 64 samples: the mean of some 700 pixels is good to well under 1 %. */
+    CHECK_MSG(fabs(mean - want_phys) <= 0.02 * want_phys, "Cycles under the interface: %.5f, want %.5f", mean, want_phys);
+    nacre_image_free(&a);
+    nacre_image_free(&b);
+}
+
 /* "phys: N samples, change C" lines of dir/err, in order. */
 static int rounds(int *samples, double *change, int max)
 {
@@ -338,6 +388,7 @@ int main(int argc, char **argv)
     if (blender) {
         NT_RUN(test_camera_match);
         NT_RUN(test_known_answer);
+        NT_RUN(test_interface_known);
         NT_RUN(test_convergence);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");

@@ -223,12 +223,16 @@ def add_sheets(sc, d):
 
 def add_interface(sc, d, sheet0):
     """With an ior: a smooth dielectric boundary a hair above sheet 0, the same mesh and UVs,
-    bent by layer 0's normal map (docs/physics.md). Camera and bounce rays meet Cycles' Glass:
-    Fresnel reflection, refraction, total internal reflection on the way out. A sun of angle 0
-    seen through a smooth refractor is a caustic no path can sample, so shadow rays cross the
-    boundary as a clear surface of transmittance 1 - F at their own angle (Cycles' Fresnel node):
-    for a flat boundary and parallel light the irradiance below is exactly that (the refracted
-    beam keeps its power per unit area of the plane)."""
+    bent by layer 0's normal map (docs/physics.md). Camera and bounce rays are reflected or
+    refracted by the exact Fresnel weight (total internal reflection on the way out included).
+    Cycles' Glass leaves out that radiance is compressed by 1 / n^2 leaving a medium of index n
+    (and raised by n^2 entering it), which makes a diffuse layer under glass return more light
+    than falls on it; so the boundary is built as Mix(Fresnel; Refraction, sharp Glossy) with the
+    refraction weighted by 1 / n^2 where a ray from the camera side enters (front face) and n^2
+    where it leaves (back face). A sun of angle 0 seen through a smooth refractor is a caustic no
+    path can sample, so shadow rays cross the boundary as a clear surface of transmittance 1 - F
+    at their own angle: for a flat boundary and parallel light the irradiance below is exactly
+    that (the refracted beam keeps its power per unit area of the plane)."""
     itf = d.get("interface")
     if not itf:
         return
@@ -247,23 +251,25 @@ def add_interface(sc, d, sheet0):
     for n in list(nodes):
         nodes.remove(n)
     out = nodes.new('ShaderNodeOutputMaterial')
-    glass = nodes.new('ShaderNodeBsdfGlass')
-    glass.distribution = 'SHARP'
-    glass.inputs["Roughness"].default_value = 0.0
-    glass.inputs["IOR"].default_value = itf["ior"]
-    glass.inputs["Color"].default_value = (1, 1, 1, 1)
-    fres = nodes.new('ShaderNodeFresnel')
-    # A shadow ray leaves a sheet straight for the sun, so it meets the boundary from below at the
-    # sun's outside angle: the reflectance it needs is the one from outside at that angle, which
-    # Cycles' node gives a back face for an IOR of 1 / n (it inverts the IOR there).
     n_ior = itf["ior"]
     geo = nodes.new('ShaderNodeNewGeometry')
-    flip = nodes.new('ShaderNodeMath')
-    flip.operation = 'MULTIPLY_ADD'
-    flip.inputs[1].default_value = 1.0 / n_ior - n_ior
-    flip.inputs[2].default_value = n_ior
-    links.new(geo.outputs["Backfacing"], flip.inputs[0])
-    links.new(flip.outputs[0], fres.inputs["IOR"])
+
+    def by_face(front, back):
+        """front on a front face, back on a back face."""
+        m_ = nodes.new('ShaderNodeMath')
+        m_.operation = 'MULTIPLY_ADD'
+        m_.inputs[1].default_value = back - front
+        m_.inputs[2].default_value = front
+        links.new(geo.outputs["Backfacing"], m_.inputs[0])
+        return m_.outputs[0]
+
+    def grey(value):
+        c = nodes.new('ShaderNodeCombineColor')
+        for i in range(3):
+            links.new(value, c.inputs[i])
+        return c.outputs[0]
+
+    normal = None
     if itf.get("normal_map"):
         nm = image_node(nodes, itf["normal_map"], True)
         nmap = nodes.new('ShaderNodeNormalMap')
@@ -271,17 +277,36 @@ def add_interface(sc, d, sheet0):
         nmap.uv_map = "UVMap"
         nmap.inputs["Strength"].default_value = itf["normal_strength"]
         links.new(nm.outputs["Color"], nmap.inputs["Color"])
-        links.new(nmap.outputs["Normal"], glass.inputs["Normal"])
-        links.new(nmap.outputs["Normal"], fres.inputs["Normal"])
-    clear = nodes.new('ShaderNodeBsdfTransparent')
+        normal = nmap.outputs["Normal"]
+    # Camera and bounce rays: the node inverts the IOR on back faces, as the boundary does.
+    fres = nodes.new('ShaderNodeFresnel')
+    fres.inputs["IOR"].default_value = n_ior
+    refr = nodes.new('ShaderNodeBsdfRefraction')
+    refr.distribution = 'SHARP'
+    refr.inputs["Roughness"].default_value = 0.0
+    refr.inputs["IOR"].default_value = n_ior
+    links.new(grey(by_face(1.0 / (n_ior * n_ior), n_ior * n_ior)), refr.inputs["Color"])
+    refl = nodes.new('ShaderNodeBsdfGlossy')
+    refl.distribution = 'SHARP'
+    refl.inputs["Roughness"].default_value = 0.0
+    refl.inputs["Color"].default_value = (1, 1, 1, 1)
+    glass = nodes.new('ShaderNodeMixShader')
+    links.new(fres.outputs[0], glass.inputs["Fac"])
+    links.new(refr.outputs[0], glass.inputs[1])
+    links.new(refl.outputs[0], glass.inputs[2])
+    # Shadow rays meet the boundary from below at the sun's outside angle: the reflectance they
+    # need is the one from outside at that angle, which the node gives a back face for 1 / n.
+    sfres = nodes.new('ShaderNodeFresnel')
+    links.new(by_face(n_ior, 1.0 / n_ior), sfres.inputs["IOR"])
+    if normal is not None:
+        for node in (fres, refr, refl, sfres):
+            links.new(normal, node.inputs["Normal"])
     inv = nodes.new('ShaderNodeMath')
     inv.operation = 'SUBTRACT'
     inv.inputs[0].default_value = 1.0
-    links.new(fres.outputs[0], inv.inputs[1])
-    grey = nodes.new('ShaderNodeCombineColor')
-    for i in range(3):
-        links.new(inv.outputs[0], grey.inputs[i])
-    links.new(grey.outputs[0], clear.inputs["Color"])
+    links.new(sfres.outputs[0], inv.inputs[1])
+    clear = nodes.new('ShaderNodeBsdfTransparent')
+    links.new(grey(inv.outputs[0]), clear.inputs["Color"])
     path = nodes.new('ShaderNodeLightPath')
     mix = nodes.new('ShaderNodeMixShader')
     links.new(path.outputs["Is Shadow Ray"], mix.inputs["Fac"])
