@@ -135,7 +135,22 @@ static void write_pair(const char *dir, const char *name, const char *mode, cons
 typedef struct optics {
     float ior;
     bool fresnel;
+    bool inner; /* heart's muscle made half clear over a third, constant layer: its normal map
+                 * then refracts the view again for the layer below */
 } optics;
+
+/* The third layer of an `inner` case. */
+static void add_backing(nacre_material *m)
+{
+    nacre_layer *l = &m->layers[m->layer_count - 1], *b = &m->layers[m->layer_count];
+    memset(b, 0, sizeof *b);
+    b->base_source = NACRE_SOURCE_CONSTANT, b->opacity_source = NACRE_SOURCE_CONSTANT, b->opacity = 1;
+    b->base_color[0] = 0.7f, b->base_color[1] = 0.6f, b->base_color[2] = 0.2f;
+    b->tint[0] = b->tint[1] = b->tint[2] = 1, b->blur[0] = b->blur[1] = b->blur[2] = 1;
+    b->normal_strength = 1, b->depth_m = 0.002f;
+    l->opacity = 0.5f;
+    m->layer_count++;
+}
 
 static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, const nacre_mesh *mesh, const char *write_dir,
                      optics o)
@@ -148,6 +163,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
     }
     m->lighting = mode;
     if (o.ior > 0) m->ior = o.ior, m->fresnel = o.fresnel;
+    if (o.inner) add_backing(m);
     m->taps = tap_count(m);
     m->lightmap_size = GPU_LIGHTMAP;
     double t0 = nt_now_s();
@@ -226,19 +242,23 @@ int main(int argc, char **argv)
                 char stem[256], name[320];
                 snprintf(name, sizeof name, "%s/%s", rt_stem(stem, sizeof stem, mats[i]),
                          nacre_lighting_name((nacre_lighting)mode));
-                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir, (optics){0, false}));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir, (optics){0, false, false}));
             }
     /* The refracted transmission vector and Fresnel (material "ior", "fresnel") on heart, whose
      * outer normal map tilts the interface and whose specular takes F(V.H), in every mode, at
      * the same tolerances. */
-    static const optics OPTICS[] = {{1.4f, false}, {1.4f, true}, {3.0f, true}};
+    static const optics OPTICS[] = {{1.4f, false, false}, {1.4f, true, false}, {3.0f, true, false}, {1.4f, false, true}};
+    /* And the optics test slab (tests/data/model): sharp checker edges 5 mm down, where the
+     * refracted parallax is a third of the talk's at the patch view. */
+    if (every && n < MAX_MATERIALS) mats[n++] = rt_strdup(nt_src("tests/data/model/optics_checker.json"));
     for (int i = 0; i < n && mesh && every; ++i) {
         char stem[256], name[320];
-        if (strcmp(rt_stem(stem, sizeof stem, mats[i]), "heart")) continue;
+        rt_stem(stem, sizeof stem, mats[i]);
+        if (strcmp(stem, "heart") && strcmp(stem, "optics_checker")) continue;
         for (size_t o = 0; o < sizeof OPTICS / sizeof *OPTICS; ++o)
             for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
-                snprintf(name, sizeof name, "%s/%s/ior %g%s", stem, nacre_lighting_name((nacre_lighting)mode),
-                         OPTICS[o].ior, OPTICS[o].fresnel ? " fresnel" : "");
+                snprintf(name, sizeof name, "%s/%s/ior %g%s%s", stem, nacre_lighting_name((nacre_lighting)mode),
+                         OPTICS[o].ior, OPTICS[o].fresnel ? " fresnel" : "", OPTICS[o].inner ? " inner" : "");
                 NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, mesh, write_dir, OPTICS[o]));
             }
     }
