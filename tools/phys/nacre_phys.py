@@ -123,16 +123,41 @@ def image_node(nodes, path, non_color):
     return n
 
 
+def normal_map_node(nodes, links, path, strength):
+    """A tangent-space normal map on the UVs: its Normal output."""
+    nm = image_node(nodes, path, True)
+    nmap = nodes.new('ShaderNodeNormalMap')
+    nmap.space = 'TANGENT'
+    nmap.uv_map = "UVMap"
+    nmap.inputs["Strength"].default_value = strength
+    links.new(nm.outputs["Color"], nmap.inputs["Color"])
+    return nmap.outputs["Normal"]
+
+
+def empty_material(name):
+    """A node material with nothing but its output: (material, nodes, links, output)."""
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    nodes, links = m.node_tree.nodes, m.node_tree.links
+    for n in list(nodes):
+        nodes.remove(n)
+    return m, nodes, links, nodes.new('ShaderNodeOutputMaterial')
+
+
+def add_object(sc, bm, name, material):
+    """bm (freed here) as a mesh object with one material."""
+    me = bpy.data.meshes.new(name)
+    bm.to_mesh(me)
+    bm.free()
+    me.materials.append(material)
+    ob = bpy.data.objects.new(me.name, me)
+    sc.collection.objects.link(ob)
+
+
 def sheet_material(d, k):
     """Layer k's sheet: Mix(alpha; Transparent(sqrt(tint)), Diffuse(base)) (docs/physics.md)."""
     lay = d["layers"][k]
-    m = bpy.data.materials.new("nacre-layer-%d" % k)
-    m.use_nodes = True
-    nt = m.node_tree
-    nodes, links = nt.nodes, nt.links
-    for n in list(nodes):
-        nodes.remove(n)
-    out = nodes.new('ShaderNodeOutputMaterial')
+    m, nodes, links, out = empty_material("nacre-layer-%d" % k)
     diffuse = nodes.new('ShaderNodeBsdfDiffuse')
     diffuse.inputs["Roughness"].default_value = 0.0
     clear = nodes.new('ShaderNodeBsdfTransparent')
@@ -165,13 +190,8 @@ def sheet_material(d, k):
         links.new(value, scale.inputs[0])
         links.new(scale.outputs[0], mix.inputs["Fac"])
     if lay.get("normal_map"):
-        nm = image_node(nodes, lay["normal_map"], True)
-        nmap = nodes.new('ShaderNodeNormalMap')
-        nmap.space = 'TANGENT'
-        nmap.uv_map = "UVMap"
-        nmap.inputs["Strength"].default_value = lay["normal_strength"]
-        links.new(nm.outputs["Color"], nmap.inputs["Color"])
-        links.new(nmap.outputs["Normal"], diffuse.inputs["Normal"])
+        normal = normal_map_node(nodes, links, lay["normal_map"], lay["normal_strength"])
+        links.new(normal, diffuse.inputs["Normal"])
     links.new(clear.outputs[0], mix.inputs[1])
     links.new(diffuse.outputs[0], mix.inputs[2])
     shader = mix.outputs[0]
@@ -188,7 +208,7 @@ def sheet_material(d, k):
         w = spec["strength"] * 8.0 / (p + 8.0)
         gl.inputs["Color"].default_value = (w, w, w, 1)
         if lay.get("normal_map"):
-            links.new(nmap.outputs["Normal"], gl.inputs["Normal"])
+            links.new(normal, gl.inputs["Normal"])
         add = nodes.new('ShaderNodeAddShader')
         links.new(shader, add.inputs[0])
         links.new(gl.outputs[0], add.inputs[1])
@@ -242,15 +262,7 @@ def add_interface(sc, d, sheet0):
     bm = bmesh.new()
     bm.from_mesh(sheet0)
     bmesh.ops.translate(bm, verts=bm.verts, vec=up * -itf["z_m"])
-    me = bpy.data.meshes.new("nacre-interface")
-    bm.to_mesh(me)
-    bm.free()
-    m = bpy.data.materials.new("nacre-interface")
-    m.use_nodes = True
-    nodes, links = m.node_tree.nodes, m.node_tree.links
-    for n in list(nodes):
-        nodes.remove(n)
-    out = nodes.new('ShaderNodeOutputMaterial')
+    m, nodes, links, out = empty_material("nacre-interface")
     n_ior = itf["ior"]
     geo = nodes.new('ShaderNodeNewGeometry')
 
@@ -271,13 +283,7 @@ def add_interface(sc, d, sheet0):
 
     normal = None
     if itf.get("normal_map"):
-        nm = image_node(nodes, itf["normal_map"], True)
-        nmap = nodes.new('ShaderNodeNormalMap')
-        nmap.space = 'TANGENT'
-        nmap.uv_map = "UVMap"
-        nmap.inputs["Strength"].default_value = itf["normal_strength"]
-        links.new(nm.outputs["Color"], nmap.inputs["Color"])
-        normal = nmap.outputs["Normal"]
+        normal = normal_map_node(nodes, links, itf["normal_map"], itf["normal_strength"])
     # Camera and bounce rays: the node inverts the IOR on back faces, as the boundary does.
     fres = nodes.new('ShaderNodeFresnel')
     fres.inputs["IOR"].default_value = n_ior
@@ -313,9 +319,7 @@ def add_interface(sc, d, sheet0):
     links.new(glass.outputs[0], mix.inputs[1])
     links.new(clear.outputs[0], mix.inputs[2])
     links.new(mix.outputs[0], out.inputs["Surface"])
-    me.materials.append(m)
-    ob = bpy.data.objects.new(me.name, me)
-    sc.collection.objects.link(ob)
+    add_object(sc, bm, "nacre-interface", m)
 
 
 def add_medium(sc, d, sheet0):
@@ -337,15 +341,7 @@ def add_medium(sc, d, sheet0):
     moved = [g for g in grown["geom"] if isinstance(g, bmesh.types.BMVert)]
     bmesh.ops.translate(bm, verts=moved, vec=down * (depth - 2 * eps))
     bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
-    me = bpy.data.meshes.new("nacre-medium")
-    bm.to_mesh(me)
-    bm.free()
-    m = bpy.data.materials.new("nacre-medium")
-    m.use_nodes = True
-    nodes, links = m.node_tree.nodes, m.node_tree.links
-    for n in list(nodes):
-        nodes.remove(n)
-    out = nodes.new('ShaderNodeOutputMaterial')
+    m, nodes, links, out = empty_material("nacre-medium")
     wall = nodes.new('ShaderNodeBsdfTransparent')
     sca = nodes.new('ShaderNodeVolumeScatter')
     sca.inputs["Density"].default_value = med["scatter_per_m"]
@@ -357,9 +353,7 @@ def add_medium(sc, d, sheet0):
     links.new(ab.outputs[0], add.inputs[1])
     links.new(wall.outputs[0], out.inputs["Surface"])
     links.new(add.outputs[0], out.inputs["Volume"])
-    me.materials.append(m)
-    ob = bpy.data.objects.new(me.name, me)
-    sc.collection.objects.link(ob)
+    add_object(sc, bm, "nacre-medium", m)
 
 
 def render_round(sc, samples, seed, path):
