@@ -401,6 +401,27 @@ static void test_optics(nacre_context *ctx, const tex *t)
                 if (modes == 2 || cases[c].ior == 1.4f) refine(render_tilt, &job, &s, label);
             }
         }
+    /* Flat normals and ior 1: refraction is the talk's vector (T = -V), so the image is the
+     * talk's up to rounding, at every view. */
+    nacre_material *flat = mats[0];
+    flat->lighting = NACRE_LIGHTING_LIGHTMAP, flat->fresnel = false;
+    for (int k = 0; k < 2; ++k) free(flat->layers[k].normal_path), flat->layers[k].normal_path = NULL;
+    static const double flat_views[] = {0, 45, 80, 89};
+    for (int i = 0; i < 4; ++i) {
+        tilt_job job = {ctx, flat, NACRE_PATH_AUTO};
+        st_frame a, b;
+        flat->ior = 0;
+        bool ok = render_tilt(flat_views[i], &job, &a);
+        flat->ior = 1;
+        if (ok && render_tilt(flat_views[i], &job, &b)) {
+            st_diff d = st_image_diff(&a.img, &b.img);
+            printf("  flat, ior 1 against the talk's at %g deg: max %.2e\n", flat_views[i], d.max_abs);
+            CHECK_MSG(d.max_abs <= 2e-3, "ior 1 on flat normals at %g deg differs from the talk's by %.4g", flat_views[i],
+                      d.max_abs);
+            st_frame_free(&b);
+        }
+        if (ok) st_frame_free(&a);
+    }
     for (int mi = 0; mi < 2; ++mi) nacre_material_destroy(mats[mi]);
 
     nacre_mesh *plane = NULL;
