@@ -1101,6 +1101,28 @@ static void test_optics_keys(void)
     EXPECT_ERR("{\"nacre\": 1,\n @\"fresnel\": true, \"layers\": [{}]}", "\"fresnel\": true needs \"ior\" (a number in [1, 3])");
     EXPECT_ERR("{\"nacre\": 1, \"ior\": 0, @\"fresnel\": true, \"layers\": [{}]}",
                "\"fresnel\": true needs \"ior\" (a number in [1, 3])");
+    /* Written only when on (a material without them saves as before), and read back equal. */
+    m = nacre_material_create_default(1);
+    if (!m) return;
+    const char *path = nt_write_temp("optics.json", "");
+    nacre_error err = {0};
+    for (int on = 0; on < 2; ++on) {
+        m->ior = on ? 1.33f : 0.0f, m->fresnel = on;
+        CHECK_MSG(nacre_material_write(m, path, &err) == NACRE_OK, "%s", err.message);
+        FILE *f = fopen(path, "rb");
+        char text[4096] = {0};
+        if (f) {
+            size_t got = fread(text, 1, sizeof text - 1, f);
+            text[got] = '\0';
+            fclose(f);
+        }
+        CHECK_MSG(!strstr(text, "\"ior\"") == !on && !strstr(text, "\"fresnel\"") == !on, "on %d:\n%s", on, text);
+        nacre_material *back = NULL;
+        CHECK(nacre_material_load(path, &back, &err) == NACRE_OK);
+        if (back) CHECK(back->ior == m->ior && back->fresnel == m->fresnel);
+        nacre_material_destroy(back);
+    }
+    nacre_material_destroy(m);
     m = nacre_material_create_default(1);
     if (!m) return;
     m->fresnel = true;

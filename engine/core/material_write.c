@@ -204,12 +204,16 @@ typedef struct writer {
 static void put_group(writer *w, schema_group g, const void *base, const char *sep);
 
 /* Whether key k is written for this base: absent strings and maps are left out, and so is an
- * opacity scale without an opacity map (the parser refuses one there). */
+ * opacity scale without an opacity map (the parser refuses one there). A setting that is off
+ * (0 for SCHEMA_OR_ZERO, false for a bool that needs another key) is left out too, so a
+ * material without it saves as it did before the setting existed. */
 static bool present(const schema_key *k, const void *base)
 {
     const nacre_layer *L = base;
     if (k->type == SCHEMA_STRING || k->type == SCHEMA_TEXTURE) return *(char *const *)schema_field_c(k, base) != NULL;
     if (k->type == SCHEMA_SCALE) return L->opacity_source != NACRE_SOURCE_CONSTANT;
+    if (k->flags & SCHEMA_OR_ZERO) return *(const float *)schema_field_c(k, base) != 0;
+    if (k->needs) return *(const bool *)schema_field_c(k, base);
     return true;
 }
 
