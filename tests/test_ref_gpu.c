@@ -13,7 +13,8 @@
  * and are tight enough that a wrong shader fails: a flipped parallax v offset, the tint left out
  * of the light reaching inner layers, the opacity scale ignored (each fails several cases).
  *
- * Usage: test_ref_gpu [--write DIR] [material.json [mode]]   (default: all materials, all modes) */
+ * Usage: test_ref_gpu [--write DIR] [material.json [mode]]   (default: all materials, all modes,
+ * and heart with an ior, with and without Fresnel) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -130,8 +131,29 @@ static void write_pair(const char *dir, const char *name, const char *mode, cons
     nacre_image_write(path, ref, NULL);
 }
 
+/* The refractive interface's settings a case adds to its material (ior 0: the file's own). */
+typedef struct optics {
+    float ior;
+    bool fresnel;
+    bool inner; /* heart's muscle made half clear over a third, constant layer: its normal map
+                 * then refracts the view again for the layer below */
+} optics;
+
+/* The third layer of an `inner` case. */
+static void add_backing(nacre_material *m)
+{
+    nacre_layer *l = &m->layers[m->layer_count - 1], *b = &m->layers[m->layer_count];
+    memset(b, 0, sizeof *b);
+    b->base_source = NACRE_SOURCE_CONSTANT, b->opacity_source = NACRE_SOURCE_CONSTANT, b->opacity = 1;
+    b->base_color[0] = 0.7f, b->base_color[1] = 0.6f, b->base_color[2] = 0.2f;
+    b->tint[0] = b->tint[1] = b->tint[2] = 1, b->blur[0] = b->blur[1] = b->blur[2] = 1;
+    b->normal_strength = 1, b->depth_m = 0.002f;
+    l->opacity = 0.5f;
+    m->layer_count++;
+}
+
 static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, bool interreflection,
-                     const nacre_mesh *mesh, const char *write_dir)
+                     const nacre_mesh *mesh, const char *write_dir, optics o)
 {
     nacre_error err = {0};
     nacre_material *m = NULL;
@@ -141,6 +163,8 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
     }
     m->lighting = mode;
     m->interreflection = m->interreflection || interreflection;
+    if (o.ior > 0) m->ior = o.ior, m->fresnel = o.fresnel;
+    if (o.inner) add_backing(m);
     m->taps = tap_count(m);
     m->lightmap_size = GPU_LIGHTMAP;
     double t0 = nt_now_s();
@@ -199,12 +223,14 @@ int main(int argc, char **argv)
     char *mats[MAX_MATERIALS];
     int n = 0;
     int only_mode = -1;
+    bool every = false; /* no material named: the optics cases too */
     if (a < argc) {
         mats[n++] = rt_strdup(argv[a++]);
         nacre_lighting l;
         if (a < argc && nacre_lighting_from_name(argv[a], &l)) only_mode = (int)l;
     } else {
         n = rt_list_materials(mats, MAX_MATERIALS);
+        every = true;
     }
     CHECK_MSG(n > 0, "no materials found");
     nacre_context *ctx = rt_context_create();
@@ -217,7 +243,7 @@ int main(int argc, char **argv)
                 char stem[256], name[320];
                 snprintf(name, sizeof name, "%s/%s", rt_stem(stem, sizeof stem, mats[i]),
                          nacre_lighting_name((nacre_lighting)mode));
-                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, (optics){0, false, false}));
             }
     /* Interreflection on (docs/technique.md 5.1) in every mode, on two sample materials it
      * changes (skin's red by 20%, jelly's by 3%): the same tolerances hold (measured, skin in
@@ -228,8 +254,26 @@ int main(int argc, char **argv)
             char stem[256], name[320];
             snprintf(name, sizeof name, "%s+interreflection/%s", rt_stem(stem, sizeof stem, BOUNCE[i]),
                      nacre_lighting_name((nacre_lighting)mode));
-            NT_CASE(name, run_case(ctx, BOUNCE[i], (nacre_lighting)mode, true, mesh, write_dir));
+            NT_CASE(name, run_case(ctx, BOUNCE[i], (nacre_lighting)mode, true, mesh, write_dir, (optics){0, false, false}));
         }
+    /* The refracted transmission vector and Fresnel (material "ior", "fresnel") on heart, whose
+     * outer normal map tilts the interface and whose specular takes F(V.H), in every mode, at
+     * the same tolerances. */
+    static const optics OPTICS[] = {{1.4f, false, false}, {1.4f, true, false}, {3.0f, true, false}, {1.4f, false, true}};
+    /* And the optics test slab (tests/data/model): sharp checker edges 5 mm down, where the
+     * refracted parallax is a third of the talk's at the patch view. */
+    if (every && n < MAX_MATERIALS) mats[n++] = rt_strdup(nt_src("tests/data/model/optics_checker.json"));
+    for (int i = 0; i < n && mesh && every; ++i) {
+        char stem[256], name[320];
+        rt_stem(stem, sizeof stem, mats[i]);
+        if (strcmp(stem, "heart") && strcmp(stem, "optics_checker")) continue;
+        for (size_t o = 0; o < sizeof OPTICS / sizeof *OPTICS; ++o)
+            for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+                snprintf(name, sizeof name, "%s/%s/ior %g%s%s", stem, nacre_lighting_name((nacre_lighting)mode),
+                         OPTICS[o].ior, OPTICS[o].fresnel ? " fresnel" : "", OPTICS[o].inner ? " inner" : "");
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, OPTICS[o]));
+            }
+    }
     nacre_mesh_destroy(mesh);
     for (int i = 0; i < n; ++i) free(mats[i]);
     rt_context_finish(ctx);

@@ -123,16 +123,41 @@ def image_node(nodes, path, non_color):
     return n
 
 
+def normal_map_node(nodes, links, path, strength):
+    """A tangent-space normal map on the UVs: its Normal output."""
+    nm = image_node(nodes, path, True)
+    nmap = nodes.new('ShaderNodeNormalMap')
+    nmap.space = 'TANGENT'
+    nmap.uv_map = "UVMap"
+    nmap.inputs["Strength"].default_value = strength
+    links.new(nm.outputs["Color"], nmap.inputs["Color"])
+    return nmap.outputs["Normal"]
+
+
+def empty_material(name):
+    """A node material with nothing but its output: (material, nodes, links, output)."""
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    nodes, links = m.node_tree.nodes, m.node_tree.links
+    for n in list(nodes):
+        nodes.remove(n)
+    return m, nodes, links, nodes.new('ShaderNodeOutputMaterial')
+
+
+def add_object(sc, bm, name, material):
+    """bm (freed here) as a mesh object with one material."""
+    me = bpy.data.meshes.new(name)
+    bm.to_mesh(me)
+    bm.free()
+    me.materials.append(material)
+    ob = bpy.data.objects.new(me.name, me)
+    sc.collection.objects.link(ob)
+
+
 def sheet_material(d, k):
     """Layer k's sheet: Mix(alpha; Transparent(sqrt(tint)), Diffuse(base)) (docs/physics.md)."""
     lay = d["layers"][k]
-    m = bpy.data.materials.new("nacre-layer-%d" % k)
-    m.use_nodes = True
-    nt = m.node_tree
-    nodes, links = nt.nodes, nt.links
-    for n in list(nodes):
-        nodes.remove(n)
-    out = nodes.new('ShaderNodeOutputMaterial')
+    m, nodes, links, out = empty_material("nacre-layer-%d" % k)
     diffuse = nodes.new('ShaderNodeBsdfDiffuse')
     diffuse.inputs["Roughness"].default_value = 0.0
     clear = nodes.new('ShaderNodeBsdfTransparent')
@@ -165,18 +190,14 @@ def sheet_material(d, k):
         links.new(value, scale.inputs[0])
         links.new(scale.outputs[0], mix.inputs["Fac"])
     if lay.get("normal_map"):
-        nm = image_node(nodes, lay["normal_map"], True)
-        nmap = nodes.new('ShaderNodeNormalMap')
-        nmap.space = 'TANGENT'
-        nmap.uv_map = "UVMap"
-        nmap.inputs["Strength"].default_value = lay["normal_strength"]
-        links.new(nm.outputs["Color"], nmap.inputs["Color"])
-        links.new(nmap.outputs["Normal"], diffuse.inputs["Normal"])
+        normal = normal_map_node(nodes, links, lay["normal_map"], lay["normal_strength"])
+        links.new(normal, diffuse.inputs["Normal"])
     links.new(clear.outputs[0], mix.inputs[1])
     links.new(diffuse.outputs[0], mix.inputs[2])
     shader = mix.outputs[0]
     spec = d["specular"]
-    if k == 0 and spec["strength"] > 0:
+    # Under an interface the highlight is the interface's own mirror reflection (add_interface).
+    if k == 0 and spec["strength"] > 0 and not d.get("interface"):
         # Blinn-Phong k_s (N.H)^p on nacre's scale is a normalized Blinn-Phong lobe of weight
         # k_s 8 / (p + 8); Beckmann with alpha^2 = 2 / (p + 2) has the same shape, and Cycles'
         # roughness is sqrt(alpha). No Fresnel, as in nacre.
@@ -187,7 +208,7 @@ def sheet_material(d, k):
         w = spec["strength"] * 8.0 / (p + 8.0)
         gl.inputs["Color"].default_value = (w, w, w, 1)
         if lay.get("normal_map"):
-            links.new(nmap.outputs["Normal"], gl.inputs["Normal"])
+            links.new(normal, gl.inputs["Normal"])
         add = nodes.new('ShaderNodeAddShader')
         links.new(shader, add.inputs[0])
         links.new(gl.outputs[0], add.inputs[1])
@@ -220,6 +241,87 @@ def add_sheets(sc, d):
     return sheets
 
 
+def add_interface(sc, d, sheet0):
+    """With an ior: a smooth dielectric boundary a hair above sheet 0, the same mesh and UVs,
+    bent by layer 0's normal map (docs/physics.md). Camera and bounce rays are reflected or
+    refracted by the exact Fresnel weight (total internal reflection on the way out included).
+    Cycles' Glass leaves out that radiance is compressed by 1 / n^2 leaving a medium of index n
+    (and raised by n^2 entering it), which makes a diffuse layer under glass return more light
+    than falls on it; so the boundary is built as Mix(Fresnel; Refraction, sharp Glossy) with the
+    refraction weighted by 1 / n^2 where a ray from the camera side enters (front face) and n^2
+    where it leaves (back face). A sun of angle 0 seen through a smooth refractor is a caustic no
+    path can sample, so shadow rays cross the boundary as a clear surface of transmittance 1 - F
+    at their own angle: for a flat boundary and parallel light the irradiance below is exactly
+    that (the refracted beam keeps its power per unit area of the plane)."""
+    itf = d.get("interface")
+    if not itf:
+        return
+    import bmesh
+    import mathutils
+    up = mathutils.Vector(to_blender(d["mesh"]["normal"]))
+    bm = bmesh.new()
+    bm.from_mesh(sheet0)
+    bmesh.ops.translate(bm, verts=bm.verts, vec=up * -itf["z_m"])
+    m, nodes, links, out = empty_material("nacre-interface")
+    n_ior = itf["ior"]
+    geo = nodes.new('ShaderNodeNewGeometry')
+
+    def by_face(front, back):
+        """front on a front face, back on a back face."""
+        m_ = nodes.new('ShaderNodeMath')
+        m_.operation = 'MULTIPLY_ADD'
+        m_.inputs[1].default_value = back - front
+        m_.inputs[2].default_value = front
+        links.new(geo.outputs["Backfacing"], m_.inputs[0])
+        return m_.outputs[0]
+
+    def grey(value):
+        c = nodes.new('ShaderNodeCombineColor')
+        for i in range(3):
+            links.new(value, c.inputs[i])
+        return c.outputs[0]
+
+    normal = None
+    if itf.get("normal_map"):
+        normal = normal_map_node(nodes, links, itf["normal_map"], itf["normal_strength"])
+    # Camera and bounce rays: the node inverts the IOR on back faces, as the boundary does.
+    fres = nodes.new('ShaderNodeFresnel')
+    fres.inputs["IOR"].default_value = n_ior
+    refr = nodes.new('ShaderNodeBsdfRefraction')
+    refr.distribution = 'SHARP'
+    refr.inputs["Roughness"].default_value = 0.0
+    refr.inputs["IOR"].default_value = n_ior
+    links.new(grey(by_face(1.0 / (n_ior * n_ior), n_ior * n_ior)), refr.inputs["Color"])
+    refl = nodes.new('ShaderNodeBsdfGlossy')
+    refl.distribution = 'SHARP'
+    refl.inputs["Roughness"].default_value = 0.0
+    refl.inputs["Color"].default_value = (1, 1, 1, 1)
+    glass = nodes.new('ShaderNodeMixShader')
+    links.new(fres.outputs[0], glass.inputs["Fac"])
+    links.new(refr.outputs[0], glass.inputs[1])
+    links.new(refl.outputs[0], glass.inputs[2])
+    # Shadow rays meet the boundary from below at the sun's outside angle: the reflectance they
+    # need is the one from outside at that angle, which the node gives a back face for 1 / n.
+    sfres = nodes.new('ShaderNodeFresnel')
+    links.new(by_face(n_ior, 1.0 / n_ior), sfres.inputs["IOR"])
+    if normal is not None:
+        for node in (fres, refr, refl, sfres):
+            links.new(normal, node.inputs["Normal"])
+    inv = nodes.new('ShaderNodeMath')
+    inv.operation = 'SUBTRACT'
+    inv.inputs[0].default_value = 1.0
+    links.new(sfres.outputs[0], inv.inputs[1])
+    clear = nodes.new('ShaderNodeBsdfTransparent')
+    links.new(grey(inv.outputs[0]), clear.inputs["Color"])
+    path = nodes.new('ShaderNodeLightPath')
+    mix = nodes.new('ShaderNodeMixShader')
+    links.new(path.outputs["Is Shadow Ray"], mix.inputs["Fac"])
+    links.new(glass.outputs[0], mix.inputs[1])
+    links.new(clear.outputs[0], mix.inputs[2])
+    links.new(mix.outputs[0], out.inputs["Surface"])
+    add_object(sc, bm, "nacre-interface", m)
+
+
 def add_medium(sc, d, sheet0):
     """The medium between the first and the last sheet: sheet 0 extruded down to the last sheet
     into a closed solid of homogeneous scattering and absorption with clear walls, a hair inside
@@ -239,15 +341,7 @@ def add_medium(sc, d, sheet0):
     moved = [g for g in grown["geom"] if isinstance(g, bmesh.types.BMVert)]
     bmesh.ops.translate(bm, verts=moved, vec=down * (depth - 2 * eps))
     bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
-    me = bpy.data.meshes.new("nacre-medium")
-    bm.to_mesh(me)
-    bm.free()
-    m = bpy.data.materials.new("nacre-medium")
-    m.use_nodes = True
-    nodes, links = m.node_tree.nodes, m.node_tree.links
-    for n in list(nodes):
-        nodes.remove(n)
-    out = nodes.new('ShaderNodeOutputMaterial')
+    m, nodes, links, out = empty_material("nacre-medium")
     wall = nodes.new('ShaderNodeBsdfTransparent')
     sca = nodes.new('ShaderNodeVolumeScatter')
     sca.inputs["Density"].default_value = med["scatter_per_m"]
@@ -259,9 +353,7 @@ def add_medium(sc, d, sheet0):
     links.new(ab.outputs[0], add.inputs[1])
     links.new(wall.outputs[0], out.inputs["Surface"])
     links.new(add.outputs[0], out.inputs["Volume"])
-    me.materials.append(m)
-    ob = bpy.data.objects.new(me.name, me)
-    sc.collection.objects.link(ob)
+    add_object(sc, bm, "nacre-medium", m)
 
 
 def render_round(sc, samples, seed, path):
@@ -296,6 +388,7 @@ def main():
     add_lights(sc, d)
     sheets = add_sheets(sc, d)
     add_medium(sc, d, sheets[0])
+    add_interface(sc, d, sheets[0])
     w, h = d["width"], d["height"]
     conv = d["convergence"]
     tmp = output + ".round.exr"

@@ -95,6 +95,9 @@ typedef struct nacre_material {
     float blur_per_depth[3];     /* light-map blur radius per metre of depth (dimensionless), per
                                   * channel (r, g, b); default 1 */
     nacre_blur_law blur_law;     /* how that radius grows over several gaps; default GAP */
+    float ior;                   /* index of refraction of the outer interface, [1, 3]; 0 = none,
+                                  * the talk's reflect-then-mirror transmission vector (default) */
+    bool fresnel;                /* dielectric Fresnel at that interface; needs ior; default false */
     int layer_count;
     nacre_layer layers[NACRE_MAX_LAYERS];
 } nacre_material;
