@@ -27,3 +27,10 @@ if(TARGET nacre_ref)
   set_tests_properties(bench_shard bench_slurm PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 600)
   set_tests_properties(bench_slurm PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+if(TARGET nacre_ref)
+  # --phys: the error against the physical reference too (tools/phys); the sweeps skip (77)
+  # without Blender, the refusals before measuring run everywhere.
+  add_test(NAME bench_phys COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_phys.sh $<TARGET_FILE:nacre_cli>
+           $<TARGET_FILE:bench_csv_same> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_phys PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()

@@ -1,7 +1,7 @@
 /* Checks the output of `nacre bench --quick`: bench.csv has exactly the documented columns
  * (each also named in docs/performance.md), every point was measured with at least 10 frames,
- * every error value is finite, the light maps were never recomputed while only the camera
- * moved, the peaks are positive, and the summary and plots exist.
+ * every error value is finite (the physical ones are nan: no --phys), the light maps were never
+ * recomputed while only the camera moved, the peaks are positive, and the summary and plots exist.
  * The lines are split by the bench's own reader (tools/bench/csv.c), the one `nacre bench --from`
  * reads them back with.
  * usage: test_bench_csv OUT_DIR DOCS_PERFORMANCE_MD [-l | -t CASE] */
@@ -18,7 +18,8 @@ static const char *const COLUMNS[] = {
     "group", "material", "layers", "lighting", "taps", "lightmap_size", "precision", "path", "width", "height",
     "own", "highest", "pareto", "frames", "frame_ms", "composite_ms", "gbuffer_ms", "lightmap_first_ms",
     "lightmap_ms", "lightmap_raster_ms", "dilate_ms", "propagate_ms", "moving_frames", "moving_frame_ms",
-    "steady_lightmap_updates", "rmse", "psnr_db", "ssim", "max_abs", "reference", "memory_bytes", "target_bytes",
+    "steady_lightmap_updates", "rmse", "psnr_db", "ssim", "max_abs", "reference", "phys_rmse", "phys_psnr_db",
+    "model_rmse", "model_psnr_db", "memory_bytes", "target_bytes",
     "texture_bytes", "covered_pixels", "fetches_rgba8_per_pixel", "fetches_rgba16f_per_pixel",
     "composite_fetch_min_ms", "composite_peak_share", "propagate_fetches", "propagate_fetch_min_ms",
     "propagate_peak_share", "wall_s", "ok", "note"};
@@ -77,6 +78,11 @@ static void test_rows(void)
             double v = strtod(f[column(errors[e])], NULL);
             CHECK_MSG(isfinite(v), "row %d (%s %s taps %s): %s = %s", rows, f[1], f[3], f[4], errors[e], f[column(errors[e])]);
         }
+        /* Without --phys the physical columns are not measured. */
+        const char *phys[] = {"phys_rmse", "phys_psnr_db", "model_rmse", "model_psnr_db"};
+        for (size_t e = 0; e < sizeof phys / sizeof phys[0]; ++e)
+            CHECK_MSG(!strcmp(f[column(phys[e])], "nan"), "row %d: %s = %s without --phys", rows, phys[e],
+                      f[column(phys[e])]);
         double ssim = strtod(f[column("ssim")], NULL), rmse = strtod(f[column("rmse")], NULL);
         CHECK_MSG(ssim <= 1 + 1e-9 && ssim > -1 && rmse >= 0, "row %d: ssim %g rmse %g", rows, ssim, rmse);
         CHECK_MSG(atoi(f[column("frames")]) >= 10, "row %d: %s frames", rows, f[column("frames")]);

@@ -239,6 +239,34 @@ static void targets_quality(FILE *f, const bench_config *cfg, const bench_point 
     }
 }
 
+/* --phys: the error split in two per material, the model's (nacre ref against the physical
+ * reference) and the discretization's (a setting against nacre ref), beside the setting's error
+ * against the physical reference, which holds both. */
+static void physics_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
+                            int size)
+{
+    bool any = false;
+    for (int i = 0; i < n && !any; ++i) any = pts[i].set.size == size && isfinite(pts[i].phys_rmse);
+    if (!any) return;
+    fprintf(f, "\n### Model error and discretization error at %dx%d\n\n"
+               "Against the physical reference (Cycles on the scene the material stands for, docs/physics.md) of the "
+               "same view, light and size. Model error: nacre ref (the model, converged) against it. A setting's "
+               "error against ref is its discretization error; against physics, both together.\n\n",
+            size, size);
+    for (int mi = 0; mi < cfg->material_count; ++mi) {
+        const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
+        const bench_point *any_pt = hi ? hi : own;
+        if (!any_pt || !isfinite(any_pt->phys_rmse)) {
+            fprintf(f, "- %s: no physical reference at this size.\n", names[mi]);
+            continue;
+        }
+        fprintf(f, "- %s: model error %.4f RMSE (%.1f dB)", names[mi], any_pt->model_rmse, any_pt->model_psnr_db);
+        if (own) fprintf(f, "; own setting %.4f against ref, %.4f against physics", own->rmse, own->phys_rmse);
+        if (hi) fprintf(f, "; highest %.4f against ref, %.4f against physics", hi->rmse, hi->phys_rmse);
+        fprintf(f, ".\n");
+    }
+}
+
 static double share_of(const bench_point *p) { return p->composite_share; }
 
 static void limit_section(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names)
@@ -389,6 +417,7 @@ void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_resu
             memset(rec, 0, sizeof rec);
             materials_section(f, cfg, pts, n, names, cfg->sizes[si], rec);
             targets_quality(f, cfg, pts, n, names, cfg->sizes[si], rec);
+            physics_section(f, cfg, pts, n, names, cfg->sizes[si]);
         }
     if (cfg->grid) limit_section(f, cfg, pts, n, names);
     if (cfg->family) {
@@ -405,6 +434,18 @@ void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_resu
         else
             fprintf(f, "| %s | %d | %d | %.1f | %s |\n", r->name, r->size, r->info.lightmap_size, r->info.seconds,
                     r->info.cached ? "cached" : r->info.skipped ? "skipped: projected over the budget" : "rendered");
+    }
+    if (run->phys_count)
+        fprintf(f, "\n## Physical references (Cycles)\n\nConverged when a doubling of the samples changes the image by "
+                   "less than %g RMS; at most %d samples%s.\n\n| material | size | samples | last change | seconds | |\n"
+                   "|---|---:|---:|---:|---:|---|\n",
+                cfg->phys_tolerance, cfg->phys_max_samples,
+                cfg->phys_medium[0] > 0 || cfg->phys_medium[1] > 0 ? "; a medium between the sheets" : "; vacuum between the sheets");
+    for (int i = 0; i < run->phys_count; ++i) {
+        const bench_phys_record *r = &run->phys[i];
+        fprintf(f, "| %s | %d | %d | %.3g | %.1f | %s%s |\n", r->name, r->size, r->info.samples, r->info.change,
+                r->info.seconds, r->info.cached ? "cached" : "rendered",
+                r->info.change < cfg->phys_tolerance ? "" : ", not converged");
     }
     int updates = 0, lm_points = 0;
     for (int i = 0; i < n; ++i)

@@ -6,6 +6,7 @@ if(TARGET nacre_ref)
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/analysis.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/csv.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/family.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/fetches.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/measure.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/metrics.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/output.c
+    ${CMAKE_CURRENT_SOURCE_DIR}/bench/physical.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/plan.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/plot.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/progress.c ${CMAKE_CURRENT_SOURCE_DIR}/bench/reference.c
     ${CMAKE_CURRENT_SOURCE_DIR}/bench/util.c)

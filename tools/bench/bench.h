@@ -47,6 +47,9 @@ typedef struct bench_point {
     int steady_lm_updates;        /* light-map recomputations during the timed frames (should be 0) */
     /* Error against the reference of the same view. */
     double rmse, psnr_db, ssim, max_abs;
+    /* --phys (NaN without): this image, and nacre ref's (the model error), against the physical
+     * reference of the same view (tools/phys: Cycles on the scene the material stands for). */
+    double phys_rmse, phys_psnr_db, model_rmse, model_psnr_db;
     /* Memory and the fetch model. */
     uint64_t target_bytes, texture_bytes;
     double covered_pixels;
@@ -88,6 +91,12 @@ typedef struct bench_config {
     bench_view view;
     nacre_shading_path auto_path; /* what NACRE_PATH_AUTO picks on this device */
     int shard, shard_count;       /* --shard K/N (K from 1); shard_count 0: the whole plan */
+    /* --phys: a physical reference per grid material and size, cached under <out>/phys. */
+    bool phys;
+    float phys_medium[3];         /* scattering, absorption per mm, g; 0,0: vacuum between the sheets */
+    double phys_tolerance;
+    int phys_max_samples;
+    const char *blender;          /* NULL: $NACRE_BLENDER, else blender on PATH */
 } bench_config;
 
 /* plan.c: the points of the sweep, in the order they run. Returns the count; *out is malloc'd. */
@@ -155,6 +164,24 @@ nacre_result bench_reference(const bench_config *cfg, const nacre_material *m, c
                              const nacre_mesh *mesh, int size, double estimate_s, bench_ref_progress progress,
                              void *user, nacre_image *out, bench_ref_info *info, nacre_error *err);
 const char *bench_reference_kind(void); /* "nacre-ref" */
+/* The frame every reference and the measured frame are drawn at: cfg's view and light. */
+nacre_frame_desc bench_view_frame(const bench_view *v);
+
+/* physical.c (--phys): the physical reference of a view, through tools/phys. */
+typedef struct bench_phys_info {
+    bool cached;
+    int samples;
+    double change, seconds; /* the last doubling's RMS change; Blender's time (when rendered) */
+} bench_phys_info;
+typedef void (*bench_phys_progress)(void *user, int samples, double change, double seconds);
+/* Before anything is measured: every grid material's physical scene can be made on this mesh
+ * (flat, no glTF maps) and Blender is there. false with the reason in err. */
+bool bench_phys_check(const bench_config *cfg, nacre_material *const *materials, const nacre_mesh *mesh,
+                      nacre_error *err);
+/* The converged physical reference of m at size x size, from <out>/phys when cached. */
+nacre_result bench_phys_reference(const bench_config *cfg, const nacre_material *m, const nacre_mesh *mesh, int size,
+                                  bench_phys_progress progress, void *user, nacre_image *out, bench_phys_info *info,
+                                  nacre_error *err);
 
 /* measure.c: one point on the GPU. `image` receives the frame at the reference view. */
 nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_mesh *mesh,
@@ -170,10 +197,18 @@ typedef struct bench_ref_record {
     bench_ref_info info;
 } bench_ref_record;
 
+typedef struct bench_phys_record {
+    char name[64];
+    int size;
+    bench_phys_info info;
+} bench_phys_record;
+
 typedef struct bench_run_info {
     const char *device;
     int ref_count;
     bench_ref_record refs[BENCH_MAX_REFS];
+    int phys_count;
+    bench_phys_record phys[BENCH_MAX_REFS]; /* --phys: the physical references */
     char load_before[64], load_after[64]; /* /proc/loadavg: other work on the machine skews times */
     nacre_peak_result peak_before, peak_after;  /* the two measurements (when have_after) */
     bool have_after;

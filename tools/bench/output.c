@@ -13,7 +13,8 @@ const char *const BENCH_CSV_COLUMNS[] = {
     "group", "material", "layers", "lighting", "taps", "lightmap_size", "precision", "path", "width", "height",
     "own", "highest", "pareto", "frames", "frame_ms", "composite_ms", "gbuffer_ms", "lightmap_first_ms",
     "lightmap_ms", "lightmap_raster_ms", "dilate_ms", "propagate_ms", "moving_frames", "moving_frame_ms",
-    "steady_lightmap_updates", "rmse", "psnr_db", "ssim", "max_abs", "reference", "memory_bytes", "target_bytes",
+    "steady_lightmap_updates", "rmse", "psnr_db", "ssim", "max_abs", "reference", "phys_rmse", "phys_psnr_db",
+    "model_rmse", "model_psnr_db", "memory_bytes", "target_bytes",
     "texture_bytes", "covered_pixels", "fetches_rgba8_per_pixel", "fetches_rgba16f_per_pixel",
     "composite_fetch_min_ms", "composite_peak_share", "propagate_fetches", "propagate_fetch_min_ms",
     "propagate_peak_share", "wall_s", "ok", "note", NULL};
@@ -54,8 +55,9 @@ bool bench_write_csv(const char *path, const bench_point *pts, int n)
         num(f, p->moving_frame_ms);
         fprintf(f, ",%d", p->steady_lm_updates);
         num(f, p->rmse), num(f, p->psnr_db), num(f, p->ssim), num(f, p->max_abs);
-        fprintf(f, ",%s,%llu,%llu,%llu", bench_reference_kind(),
-                (unsigned long long)(p->target_bytes + p->texture_bytes), (unsigned long long)p->target_bytes,
+        fprintf(f, ",%s", bench_reference_kind());
+        num(f, p->phys_rmse), num(f, p->phys_psnr_db), num(f, p->model_rmse), num(f, p->model_psnr_db);
+        fprintf(f, ",%llu,%llu,%llu", (unsigned long long)(p->target_bytes + p->texture_bytes), (unsigned long long)p->target_bytes,
                 (unsigned long long)p->texture_bytes);
         num(f, p->covered_pixels), num(f, p->fetch8_pp), num(f, p->fetch16_pp), num(f, p->composite_fetch_min_ms);
         num(f, p->composite_share), num(f, p->propagate_fetches8 + p->propagate_fetches16);
@@ -116,26 +118,45 @@ void bench_best_peak(nacre_peak_result *into, const nacre_peak_result *other)
 
 static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }
 
+/* Columns added after docs/bench/bench.csv was written (--phys): a file without them reads NaN. */
+static bool optional_column(const char *name) { return !strncmp(name, "phys_", 5) || !strncmp(name, "model_", 6); }
+
+/* Where each of BENCH_CSV_COLUMNS is in the header (-1: an optional one left out); the header's
+ * field count, or -1 when it is not ours. */
+static int header_map(char **fld, int nf, int *pos)
+{
+    int j = 0;
+    for (int c = 0; BENCH_CSV_COLUMNS[c]; ++c) {
+        if (j < nf && !strcmp(fld[j], BENCH_CSV_COLUMNS[c])) pos[c] = j++;
+        else if (optional_column(BENCH_CSV_COLUMNS[c])) pos[c] = -1;
+        else return -1;
+    }
+    return j == nf ? nf : -1;
+}
+
 int bench_read_csv(const char *path, bench_point **out, char names[][64], int *name_count)
 {
     *out = NULL;
     *name_count = 0;
     FILE *f = fopen(path, "r");
     if (!f) return -1;
-    char line[4096], *fld[64];
-    int cols = bench_csv_column_count(), n = 0, cap = 0;
+    char line[4096], *row[64], *fld[64], nan_text[] = "nan";
+    int cols = bench_csv_column_count(), fields = -1, pos[64], n = 0, cap = 0;
     bench_point *pts = NULL;
     bool header = true, ok = true;
     while (ok && fgets(line, sizeof line, f)) {
-        if (bench_csv_split(line, fld, 64) != cols) {
-            ok = false;
-            break;
-        }
+        int nf = bench_csv_split(line, row, 64);
         if (header) {
-            for (int c = 0; c < cols; ++c) ok = ok && !strcmp(fld[c], BENCH_CSV_COLUMNS[c]);
+            ok = cols <= 64 && (fields = header_map(row, nf, pos)) > 0;
             header = false;
             continue;
         }
+        if (nf != fields) {
+            ok = false;
+            break;
+        }
+        /* fld: the fields in BENCH_CSV_COLUMNS' order, the missing ones "nan". */
+        for (int c = 0; c < cols; ++c) fld[c] = pos[c] >= 0 ? row[pos[c]] : nan_text;
         if (n == cap) {
             cap = cap ? 2 * cap : 256;
             bench_point *np = realloc(pts, sizeof *np * (size_t)cap);
@@ -168,6 +189,8 @@ int bench_read_csv(const char *path, bench_point **out, char names[][64], int *n
         p->steady_lm_updates = atoi(fld[c++]);
         p->rmse = dbl(fld[c++]), p->psnr_db = dbl(fld[c++]), p->ssim = dbl(fld[c++]), p->max_abs = dbl(fld[c++]);
         c++; /* reference */
+        p->phys_rmse = dbl(fld[c++]), p->phys_psnr_db = dbl(fld[c++]);
+        p->model_rmse = dbl(fld[c++]), p->model_psnr_db = dbl(fld[c++]);
         c++; /* memory_bytes = target + texture */
         p->target_bytes = strtoull(fld[c++], NULL, 10), p->texture_bytes = strtoull(fld[c++], NULL, 10);
         p->covered_pixels = dbl(fld[c++]), p->fetch8_pp = dbl(fld[c++]), p->fetch16_pp = dbl(fld[c++]);

@@ -90,10 +90,7 @@ nacre_result bench_reference(const bench_config *cfg, const nacre_material *m, c
     nacre_ref_desc rd = {.material = copy, .mesh = mesh, .width = size, .height = size,
                          .tolerance = cfg->ref_tolerance, .lightmap_size = lm,
                          .progress = on_progress, .progress_user = &w};
-    rd.frame = (nacre_frame_desc){.camera = {.yaw_deg = cfg->view.yaw, .pitch_deg = cfg->view.pitch},
-                                  .light_count = 1,
-                                  .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
-    nacre_light_direction(cfg->view.light_yaw, cfg->view.light_pitch, rd.frame.lights[0].direction);
+    rd.frame = bench_view_frame(&cfg->view);
     nacre_result r = nacre_ref_render(&rd, out, err);
     free(copy);
     info->seconds = bench_now_s() - w.start;

@@ -49,3 +49,12 @@ uint64_t bench_hash_file(uint64_t h, const char *path)
     fclose(f);
     return h;
 }
+
+nacre_frame_desc bench_view_frame(const bench_view *v)
+{
+    nacre_frame_desc fd = {.camera = {.yaw_deg = v->yaw, .pitch_deg = v->pitch},
+                           .light_count = 1,
+                           .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
+    nacre_light_direction(v->light_yaw, v->light_pitch, fd.lights[0].direction);
+    return fd;
+}

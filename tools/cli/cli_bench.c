@@ -25,6 +25,54 @@ static bool on_ref_progress(void *user, double fraction)
     return true;
 }
 
+/* --phys: a line per round of Cycles' doubling (a reference takes a while). */
+typedef struct phys_progress_ctx {
+    bench_progress *bar;
+    const char *name;
+    int size;
+    double tolerance;
+} phys_progress_ctx;
+
+static void on_phys_progress(void *user, int samples, double change, double seconds)
+{
+    phys_progress_ctx *p = user;
+    if (p->bar->tty) fprintf(stderr, "\r\033[K");
+    fprintf(stderr, "nacre: bench: physical reference %s %dx%d: %d samples, change %.3g (tolerance %.3g), %.1f s\n",
+            p->name, p->size, p->size, samples, change, p->tolerance, seconds);
+}
+
+/* The physical reference of m at size (--phys) and nacre ref's error against it (the model
+ * error); false after a message. */
+static bool phys_reference_of(const bench_config *cfg, nacre_material *m, const nacre_mesh *mesh, int size,
+                              const nacre_image *ref, bench_progress *bar, nacre_image *phys, bench_error *model,
+                              bench_run_info *run)
+{
+    nacre_error err = {0};
+    phys_progress_ctx pp = {bar, m->name, size, cfg->phys_tolerance};
+    bench_phys_info info;
+    if (bar->tty) fprintf(stderr, "\r\033[K");
+    fprintf(stderr, "nacre: bench: physical reference %s %dx%d (Cycles, up to %d samples)\n", m->name, size, size,
+            cfg->phys_max_samples);
+    if (bench_phys_reference(cfg, m, mesh, size, on_phys_progress, &pp, phys, &info, &err) != NACRE_OK) {
+        bench_progress_end(bar);
+        cli_error("bench: physical reference of %s at %dx%d: %s", m->name, size, size, err.message);
+        return false;
+    }
+    *model = (bench_error){NAN, NAN, NAN, NAN, 0};
+    if (ref->rgba) bench_compare(ref, phys, model);
+    fprintf(stderr, "nacre: bench: physical reference %s %dx%d: %s, %d samples, change %.3g%s, %.1f s; nacre ref "
+                    "against it: RMSE %.4f (%.1f dB)\n",
+            m->name, size, size, info.cached ? "cached" : "rendered", info.samples, info.change,
+            info.change < cfg->phys_tolerance ? "" : " (NOT converged: --phys-max-samples)", info.seconds, model->rmse,
+            model->psnr_db);
+    if (run->phys_count < BENCH_MAX_REFS) {
+        bench_phys_record *rec = &run->phys[run->phys_count++];
+        snprintf(rec->name, sizeof rec->name, "%s", m->name);
+        rec->size = size, rec->info = info;
+    }
+    return true;
+}
+
 /* Rough relative cost of a point, for the time-left estimate only. */
 static double weight_of(const bench_setting *s, const nacre_material *m)
 {
@@ -117,7 +165,8 @@ int cli_bench(int argc, char **argv)
     nacre_material *mats[BENCH_MAX_MATERIALS] = {0}, *family[7] = {0};
     bench_setting *plan = NULL;
     bench_point *pts = NULL;
-    nacre_image ref = {0}, img = {0};
+    nacre_image ref = {0}, img = {0}, phys = {0};
+    bench_error model = {NAN, NAN, NAN, NAN, 0};
     char *textures = NULL;
     int n = 0, failed = 0;
     rc = CLI_FAIL;
@@ -203,6 +252,11 @@ int cli_bench(int argc, char **argv)
         rc = CLI_OK;
         goto done;
     }
+    /* Before anything is measured: a physical scene for every material, and Blender. */
+    if (cfg->phys && !bench_phys_check(cfg, mats, mesh, &err)) {
+        cli_error("bench: --phys: %s", err.message);
+        goto done;
+    }
     nacre_peak_result peak;
     if (!measure_peak(ctx, cfg, &peak, "peak-before.csv")) goto done;
     bench_print_peak(stderr, &peak);
@@ -232,6 +286,7 @@ int cli_bench(int argc, char **argv)
             while (fi < 6 && family[fi]->layer_count != s->family_layers) ++fi;
             m = family[fi];
         }
+        pt->phys_rmse = pt->phys_psnr_db = pt->model_rmse = pt->model_psnr_db = NAN;
         snprintf(pt->material, sizeof pt->material, "%s", m->name);
         pt->layers = m->layer_count;
         char label[128];
@@ -269,6 +324,11 @@ int cli_bench(int argc, char **argv)
                         info.cached ? "cached" : info.skipped ? "skipped, projected over the budget:" : "took",
                         info.seconds);
             ref_material = s->material, ref_layers = s->family_layers, ref_size = s->size;
+            /* The family is generated (no file for the physical scene's key): the grid only. */
+            nacre_image_free(&phys);
+            if (cfg->phys && s->material >= 0 &&
+                !phys_reference_of(cfg, m, mesh, s->size, &ref, &bar, &phys, &model, &run))
+                goto done;
         }
         bench_setting_label(s, m->name, label, sizeof label);
         bench_progress_show(&bar, label, 0, w);
@@ -288,6 +348,12 @@ int cli_bench(int argc, char **argv)
             if (s->lm_size > 0) m->lightmap_size = s->lm_size;
             derive(pt, m, &img, &ref, mesh);
             m->lighting = l, m->taps = taps, m->lightmap_size = lm;
+            if (phys.rgba) {
+                bench_error e;
+                bench_compare(&img, &phys, &e);
+                pt->phys_rmse = e.rmse, pt->phys_psnr_db = e.psnr_db;
+                pt->model_rmse = model.rmse, pt->model_psnr_db = model.psnr_db;
+            }
             pt->ok = true;
             if (!ref.rgba) {
                 snprintf(pt->note, sizeof pt->note, "no reference: projected over the %.0f s budget", cfg->ref_budget_s);
@@ -318,6 +384,7 @@ done:
     }
     nacre_image_free(&img);
     nacre_image_free(&ref);
+    nacre_image_free(&phys);
     free(pts);
     free(plan);
     free(textures);

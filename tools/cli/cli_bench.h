@@ -18,6 +18,7 @@ typedef struct bench_opts {
     int from_count;
     bool out_given;
     bool validate, sizes_given, frames_given, list;
+    bool phys_given; /* a --phys-* option or --blender: they need --phys */
     bool materials_default; /* no --materials: the sample materials, run from the source root */
     char materials_buf[4096];
 } bench_opts;

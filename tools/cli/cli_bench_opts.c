@@ -53,6 +53,16 @@ static void usage(FILE *f)
             "  --ref-budget S        skip a reference projected to take over S seconds; its points get\n"
             "                        no error values (default 600; 0: no limit)\n"
             "  --peak-size N         fetch probe size in pixels per side (default 512; --quick 128)\n"
+            "  --phys                also the error against the physical reference (nacre phys: Blender's\n"
+            "                        Cycles on the scene the material stands for, docs/physics.md), one\n"
+            "                        per sample material and size, cached in DIR/phys/; the summary splits\n"
+            "                        the error into the model's and the discretization's. Flat meshes\n"
+            "                        only (--mesh plane); needs Blender\n"
+            "  --phys-medium S,A[,G] a medium between the sheets: scattering, absorption per mm, anisotropy\n"
+            "                        (default none: vacuum)\n"
+            "  --phys-tolerance T    stop doubling Cycles' samples at an RMS change under T (default 0.004)\n"
+            "  --phys-max-samples N  Cycles' samples at most (default 1024)\n"
+            "  --blender FILE        the Blender executable (default $NACRE_BLENDER, else blender on PATH)\n"
             "  --device SUBSTRING    pick the Vulkan device by name (also NACRE_DEVICE)\n"
             "  --validate            Khronos validation; any error fails the run (also NACRE_VALIDATE=1)\n");
 }
@@ -91,7 +101,7 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
             return -1;
         }
         static const char *const flags[] = {"--quick", "--peak", "--no-family", "--no-grid", "--no-plots", "--validate",
-                                            "--list"};
+                                            "--list", "--phys"};
         bool flag = false;
         for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k) flag |= !strcmp(a, flags[k]);
         if (flag) {
@@ -101,6 +111,7 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
             else if (!strcmp(a, "--no-grid")) c->grid = false;
             else if (!strcmp(a, "--no-plots")) c->plots = false;
             else if (!strcmp(a, "--list")) o->list = true;
+            else if (!strcmp(a, "--phys")) c->phys = true;
             else o->validate = true;
             continue;
         }
@@ -192,7 +203,27 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
             if (!cli_parse_int(v, 16, 8192, &c->peak_size)) {
                 return cli_fail(CLI_USAGE, "bench: --peak-size wants 16..8192, got \"%s\"", v);
             }
-        } else if (!strcmp(a, "--device")) o->device = v;
+        } else if (!strcmp(a, "--phys-medium")) {
+            float m[3] = {0, 0, 0};
+            int k = cli_parse_floats(v, m, 3);
+            if (k < 2 || m[0] < 0 || m[1] < 0 || m[2] <= -1 || m[2] >= 1) {
+                return cli_fail(CLI_USAGE,
+                                "bench: --phys-medium wants SCATTER,ABSORB[,G]: per mm, >= 0, and -1 < G < 1, got \"%s\"", v);
+            }
+            memcpy(c->phys_medium, m, sizeof m), o->phys_given = true;
+        } else if (!strcmp(a, "--phys-tolerance")) {
+            float t;
+            if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
+                return cli_fail(CLI_USAGE, "bench: --phys-tolerance wants a number in (0, 1], got \"%s\"", v);
+            }
+            c->phys_tolerance = t, o->phys_given = true;
+        } else if (!strcmp(a, "--phys-max-samples")) {
+            if (!cli_parse_int(v, 1, 1 << 20, &c->phys_max_samples)) {
+                return cli_fail(CLI_USAGE, "bench: --phys-max-samples wants 1..%d, got \"%s\"", 1 << 20, v);
+            }
+            o->phys_given = true;
+        } else if (!strcmp(a, "--blender")) c->blender = v, o->phys_given = true;
+        else if (!strcmp(a, "--device")) o->device = v;
         else {
             return cli_fail(CLI_USAGE, "bench: unknown option \"%s\" (try nacre bench --help)", a);
         }
@@ -200,6 +231,13 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
     if (c->shard_count && (o->from_count || c->peak_only)) {
         return cli_fail(CLI_USAGE, "bench: --shard measures a share of the sweep: not with %s",
                         o->from_count ? "--from" : "--peak");
+    }
+    if (o->phys_given && !c->phys) {
+        return cli_fail(CLI_USAGE, "bench: --phys-medium, --phys-tolerance, --phys-max-samples and --blender go with --phys");
+    }
+    if (c->phys && (o->from_count || c->peak_only || !c->grid)) {
+        return cli_fail(CLI_USAGE, "bench: --phys measures the sample materials: not with %s",
+                        o->from_count ? "--from (the CSV keeps the phys columns)" : c->peak_only ? "--peak" : "--no-grid");
     }
     if (!c->material_count) {
         c->material_count = (int)(sizeof DEFAULT_MATERIALS / sizeof DEFAULT_MATERIALS[0]);
@@ -217,5 +255,7 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
     if (c->ref_lightmap_size == -2) c->ref_lightmap_size = c->quick ? 128 : -1;
     if (!c->peak_size) c->peak_size = c->quick ? 128 : 512;
     c->peak_repeats = c->quick ? 3 : 9;
+    if (!c->phys_tolerance) c->phys_tolerance = 0.004;
+    if (!c->phys_max_samples) c->phys_max_samples = 1024;
     return CLI_OK;
 }
