@@ -41,6 +41,16 @@ run 1 env -u NACRE_BLENDER PATH=/nonexistent "$NACRE" bench "${TINY[@]}" --phys 
 says "Blender not found"
 measured_nothing "$T/nopath"
 
+# The committed --phys run (docs/bench/phys-quick) re-analysed by this build: its model and
+# discretization errors are the table docs/performance.md quotes.
+mkdir -p "$T/docs" && cp docs/bench/phys-quick/*.csv "$T/docs/"
+run 0 "$NACRE" bench --from "$T/docs" --no-plots
+rows=$(sed -n 's/^- \([a-z0-9]*\): model error \([0-9.]*\) RMSE (\([0-9.]*\) dB); own setting \([0-9.]*\) against ref, \([0-9.]*\) against physics; highest \([0-9.]*\) against ref, \([0-9.]*\) against physics\.$/| \1 | \2 (\3 dB) | \4 | \5 | \6 | \7 |/p' "$T/docs/summary.md")
+[ "$(echo "$rows" | grep -c .)" -eq 5 ] || { echo "FAIL: docs/bench/phys-quick re-analysed: $(echo "$rows" | grep -c .) model-error lines, not 5" >&2; fail=1; }
+while read -r row; do
+  [ -z "$row" ] || grep -qF -- "$row" docs/performance.md || { echo "FAIL: docs/performance.md lacks \"$row\"" >&2; fail=1; }
+done <<<"$rows"
+
 if [ -z "${NACRE_BLENDER:-}" ] && ! command -v blender >/dev/null 2>&1; then
   echo "no Blender: the sweeps with --phys are skipped"
   [ "$fail" -eq 0 ] && exit 77

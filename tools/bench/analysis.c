@@ -255,9 +255,17 @@ static void physics_section(FILE *f, const bench_config *cfg, const bench_point 
             size, size);
     for (int mi = 0; mi < cfg->material_count; ++mi) {
         const bench_point *hi = find(pts, n, mi, size, is_highest), *own = find(pts, n, mi, size, is_own);
-        const bench_point *any_pt = hi ? hi : own;
-        if (!any_pt || !isfinite(any_pt->phys_rmse)) {
+        const bench_point *any_pt = NULL;
+        for (int i = 0; i < n && !any_pt; ++i)
+            if (pts[i].set.group == BENCH_GRID && pts[i].set.material == mi && pts[i].set.size == size &&
+                isfinite(pts[i].phys_rmse))
+                any_pt = &pts[i];
+        if (!any_pt) {
             fprintf(f, "- %s: no physical reference at this size.\n", names[mi]);
+            continue;
+        }
+        if (!isfinite(any_pt->model_rmse)) {
+            fprintf(f, "- %s: no model error: its nacre ref at this size was skipped.\n", names[mi]);
             continue;
         }
         fprintf(f, "- %s: model error %.4f RMSE (%.1f dB)", names[mi], any_pt->model_rmse, any_pt->model_psnr_db);
