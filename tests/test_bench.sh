@@ -6,8 +6,7 @@ NACRE=$1 CHECKER=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail=0
-run() { local want=$1; shift; "$@" >"$T/out" 2>"$T/err"; local got=$?
-  if [ "$got" -ne "$want" ]; then echo "FAIL: $*: exit $got, wanted $want" >&2; sed 's/^/  | /' "$T/err" >&2; fail=1; fi; }
+. "$(dirname "$0")/bench_run.sh"
 run 0 "$NACRE" bench --help
 grep -q -- "--quick" "$T/out" || { echo "FAIL: help lacks --quick" >&2; fail=1; }
 run 2 "$NACRE" bench --frames 5

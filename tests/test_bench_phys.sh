@@ -10,9 +10,7 @@ NACRE=$1 SAME=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail=0
-run() { local want=$1; shift; "$@" >"$T/out" 2>"$T/err"; local got=$?
-  if [ "$got" -ne "$want" ]; then echo "FAIL: $*: exit $got, wanted $want" >&2; sed 's/^/  | /' "$T/err" >&2; fail=1; fi; }
-says() { grep -q -- "$1" "$T/err" || { echo "FAIL: the error does not say \"$1\":" >&2; sed 's/^/  | /' "$T/err" >&2; fail=1; }; }
+. "$(dirname "$0")/bench_run.sh"
 measured_nothing() { ! grep -q "measuring the peak" "$T/err" && [ ! -e "$1/bench.csv" ] ||
   { echo "FAIL: $1: measured before refusing" >&2; fail=1; }; }
 cat >"$T/lambert.json" <<'JSON'

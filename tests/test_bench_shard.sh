@@ -8,9 +8,7 @@ NACRE=$1 SAME=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail=0
-run() { local want=$1; shift; "$@" >"$T/out" 2>"$T/err"; local got=$?
-  if [ "$got" -ne "$want" ]; then echo "FAIL: $*: exit $got, wanted $want" >&2; sed 's/^/  | /' "$T/err" >&2; fail=1; fi; }
-says() { grep -q -- "$1" "$T/err" || { echo "FAIL: the error does not say \"$1\":" >&2; sed 's/^/  | /' "$T/err" >&2; fail=1; }; }
+. "$(dirname "$0")/bench_run.sh"
 for bad in 0/3 4/3 1/0 two 1/2x -1/2; do run 2 "$NACRE" bench --shard "$bad"; done
 says "1 <= K <= N"
 run 2 "$NACRE" bench --shard 1/2 --peak
