@@ -289,6 +289,39 @@ static bool same_bytes(const char *a, const char *b)
 /* (c) A small noisy scene (a half-clear sheet over a coloured one, under a sky): the samples
  * double from --samples until a doubling changes the image by less than the tolerance; a second
  * run is a cache hit, fast and byte for byte the same image; another light renders anew. */
+/* (f) A medium per channel (--medium S,A with A as R/G/B): a clear surface over a white floor
+ * 1 mm down, the gap absorbing 0.2, 0.5 and 1.2 per mm and scattering nothing; light and view
+ * along the normal, so the floor shows exp(-2 mm x A) per channel (near the image centre, where
+ * the view is within 5 degrees of the normal: paths longer by under 0.4%). */
+static void test_medium_channels(void)
+{
+    cr_write_file("absorb.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
+                                 "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0 },\n"
+                                 "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
+    char args[4096];
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium 0,0.2/0.5/1.2 --samples 8 "
+             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"), cr_in_dir("a.exr"),
+             cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    nacre_image p = {0};
+    if (!cr_read_image("a.exr", &p)) return;
+    static const double A[3] = {0.2, 0.5, 1.2};
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        int n = 0;
+        for (int y = 12; y < 20; ++y)
+            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
+        double mean = sum / n, want = exp(-2 * A[c]);
+        fprintf(stderr, "medium channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", c, mean, A[c], want);
+        CHECK_MSG(fabs(mean / want - 1) < 0.02, "channel %d: %.4f, want %.4f", c, mean, want);
+    }
+    nacre_image_free(&p);
+    /* The syntax, refused with the form it wants. */
+    snprintf(args, sizeof args, "phys '%s' --medium 1/2,0", cr_in_dir("absorb.json"));
+    CHECK(cr_run("", args) == 2);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "--medium wants SCATTER,ABSORB[,G]: per mm, each a number or R/G/B");
+}
+
 static void test_convergence(void)
 {
     cr_write_file("two.json", "{ \"nacre\": 1, \"name\": \"two\", \"ambient\": 0.5,\n"
@@ -372,6 +405,7 @@ int main(int argc, char **argv)
         NT_RUN(test_interface_known);
         NT_RUN(test_convergence);
         NT_RUN(test_interreflection);
+        NT_RUN(test_medium_channels);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }

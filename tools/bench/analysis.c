@@ -448,7 +448,7 @@ void bench_write_summary(FILE *f, const bench_config *cfg, const nacre_peak_resu
                    "less than %g RMS; at most %d samples%s.\n\n| material | size | samples | last change | seconds | |\n"
                    "|---|---:|---:|---:|---:|---|\n",
                 cfg->phys_tolerance, cfg->phys_max_samples,
-                cfg->phys_medium[0] > 0 || cfg->phys_medium[1] > 0 ? "; a medium between the sheets" : "; vacuum between the sheets");
+                phys_medium_on(&cfg->phys_medium) ? "; a medium between the sheets" : "; vacuum between the sheets");
     for (int i = 0; i < run->phys_count; ++i) {
         const bench_phys_record *r = &run->phys[i];
         fprintf(f, "| %s | %d | %d | %.3g | %.1f | %s%s |\n", r->name, r->size, r->info.samples, r->info.change,

@@ -10,6 +10,7 @@
 
 #include "nacre/bench.h"
 #include "nacre/nacre.h"
+#include "phys/phys.h"
 
 /* ---- one point of the sweep ------------------------------------------------------------ */
 typedef enum bench_group {
@@ -93,7 +94,7 @@ typedef struct bench_config {
     int shard, shard_count;       /* --shard K/N (K from 1); shard_count 0: the whole plan */
     /* --phys: a physical reference per grid material and size, cached under <out>/phys. */
     bool phys;
-    float phys_medium[3];         /* scattering, absorption per mm, g; 0,0: vacuum between the sheets */
+    phys_medium phys_medium;      /* none: vacuum between the sheets */
     double phys_tolerance;
     int phys_max_samples;
     const char *blender;          /* NULL: $NACRE_BLENDER, else blender on PATH */

@@ -17,7 +17,7 @@ static phys_settings settings_of(const bench_config *cfg, int size)
                        .tolerance = cfg->phys_tolerance};
     /* nacre phys's first round; fewer when the cap is lower. */
     s.start_samples = cfg->phys_max_samples < 16 ? cfg->phys_max_samples : 16;
-    memcpy(s.medium, cfg->phys_medium, sizeof s.medium);
+    s.medium = cfg->phys_medium;
     return s;
 }
 

@@ -33,9 +33,12 @@ void bench_options_string(const bench_config *cfg, char *buf, size_t len)
         cfg->view.light_yaw, cfg->view.light_pitch, cfg->ref_tolerance, cfg->ref_lightmap_size, cfg->ref_budget_s,
         cfg->peak_size, cfg->peak_repeats);
     /* Only with --phys, so that the options of a run without it read as before. */
-    if (cfg->phys)
-        PUT(" phys=1 phys-medium=%g,%g,%g phys-tolerance=%g phys-max-samples=%d", cfg->phys_medium[0],
-            cfg->phys_medium[1], cfg->phys_medium[2], cfg->phys_tolerance, cfg->phys_max_samples);
+    if (cfg->phys) {
+        char medium[160];
+        phys_medium_text(&cfg->phys_medium, medium, sizeof medium);
+        PUT(" phys=1 phys-medium=%s phys-tolerance=%g phys-max-samples=%d", medium, cfg->phys_tolerance,
+            cfg->phys_max_samples);
+    }
 #undef PUT
     if (at >= len && len > 0) buf[len - 1] = '\0';
 }

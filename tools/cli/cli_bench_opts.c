@@ -58,7 +58,8 @@ static void usage(FILE *f)
             "                        per sample material and size, cached in DIR/phys/; the summary splits\n"
             "                        the error into the model's and the discretization's. Flat meshes\n"
             "                        only (--mesh plane); needs Blender\n"
-            "  --phys-medium S,A[,G] a medium between the sheets: scattering, absorption per mm, anisotropy\n"
+            "  --phys-medium S,A[,G] a medium between the sheets: scattering, absorption per mm (each a number\n"
+            "                        or R/G/B), anisotropy\n"
             "                        (default none: vacuum)\n"
             "  --phys-tolerance T    stop doubling Cycles' samples at an RMS change under T (default 0.004)\n"
             "  --phys-max-samples N  Cycles' samples at most (default 1024)\n"
@@ -204,13 +205,10 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
                 return cli_fail(CLI_USAGE, "bench: --peak-size wants 16..8192, got \"%s\"", v);
             }
         } else if (!strcmp(a, "--phys-medium")) {
-            float m[3] = {0, 0, 0};
-            int k = cli_parse_floats(v, m, 3);
-            if (k < 2 || m[0] < 0 || m[1] < 0 || m[2] <= -1 || m[2] >= 1) {
-                return cli_fail(CLI_USAGE,
-                                "bench: --phys-medium wants SCATTER,ABSORB[,G]: per mm, >= 0, and -1 < G < 1, got \"%s\"", v);
+            if (!phys_medium_parse(v, &c->phys_medium)) {
+                return cli_fail(CLI_USAGE, "bench: --phys-medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", v);
             }
-            memcpy(c->phys_medium, m, sizeof m), o->phys_given = true;
+            o->phys_given = true;
         } else if (!strcmp(a, "--phys-tolerance")) {
             float t;
             if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {

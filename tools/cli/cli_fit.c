@@ -146,13 +146,10 @@ static int parse(int argc, char **argv, fit_opts *o)
             }
             ++i;
         } else if (!strcmp(a, "--medium")) {
-            float m[3] = {0, 0, 0};
-            int n = cli_parse_floats(v, m, 3);
-            if (n < 2 || m[0] < 0 || m[1] < 0 || m[2] <= -1 || m[2] >= 1) {
-                return cli_fail(CLI_USAGE,
-                                "fit: --medium wants SCATTER,ABSORB[,G]: per mm, >= 0, and -1 < G < 1, got \"%s\"", v);
+            if (!phys_medium_parse(v, &o->set.medium)) {
+                return cli_fail(CLI_USAGE, "fit: --medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", v);
             }
-            memcpy(o->set.medium, m, sizeof m), ++i;
+            ++i;
         } else if (cli_material_arg("fit", a, &o->material) != CLI_OK) {
             return CLI_USAGE;
         }
@@ -302,7 +299,7 @@ static void report(const fit_state *st, const nacre_material *m0, double fit0, d
     const fit_opts *o = st->o;
     printf("fit %s on %s, %dx%d, %d fitted pairs, %d held out%s\n", o->material, o->scene.mesh, o->scene.width,
            o->scene.height, st->fitted, st->total - st->fitted,
-           o->set.medium[0] > 0 || o->set.medium[1] > 0 ? ", with a medium" : "");
+           phys_medium_on(&o->set.medium) ? ", with a medium" : "");
     printf("  before: %s\n  after:  %s\n  (%d evaluations, %.1f s)\n", before, after, evals, seconds);
     printf("  fitted pairs:    RMS error %.5f -> %.5f (%.2f -> %.2f dB)\n", fit0, fit1, -20 * log10(fit0),
            -20 * log10(fit1));

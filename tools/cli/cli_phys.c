@@ -32,7 +32,8 @@ static void usage(FILE *f)
             "  --samples N             samples of the first round (default 16)\n"
             "  --max-samples N         stop doubling here, converged or not (default 4096)\n"
             "  --medium S,A[,G]        fill the gaps between the sheets with a homogeneous medium:\n"
-            "                          scattering and absorption per mm, anisotropy G (default none)\n"
+            "                          scattering and absorption per mm, each a number or R/G/B\n"
+            "                          (\"0.74/0.88/1.01,0.032/0.17/0.48\"), anisotropy G (default none)\n"
             "  --cache DIR             cache directory (default $XDG_CACHE_HOME/nacre/phys, else\n"
             "                          ~/.cache/nacre/phys)\n"
             "  --blender FILE          the Blender executable (default $NACRE_BLENDER, else blender on PATH)\n"
@@ -80,13 +81,10 @@ static int parse(int argc, char **argv, phys_opts *o)
             }
             ++i;
         } else if (!strcmp(a, "--medium")) {
-            float m[3] = {0, 0, 0};
-            int n = cli_parse_floats(v, m, 3);
-            if (n < 2 || m[0] < 0 || m[1] < 0 || m[2] <= -1 || m[2] >= 1) {
-                return cli_fail(CLI_USAGE,
-                                "phys: --medium wants SCATTER,ABSORB[,G]: per mm, >= 0, and -1 < G < 1, got \"%s\"", v);
+            if (!phys_medium_parse(v, &o->set.medium)) {
+                return cli_fail(CLI_USAGE, "phys: --medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", v);
             }
-            memcpy(o->set.medium, m, sizeof m), ++i;
+            ++i;
         } else if (cli_material_arg("phys", a, &o->material) != CLI_OK) {
             return CLI_USAGE;
         }

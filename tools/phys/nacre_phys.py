@@ -322,12 +322,18 @@ def add_interface(sc, d, sheet0):
     add_object(sc, bm, "nacre-interface", m)
 
 
+def rgb(v):
+    """A per-channel coefficient as [r, g, b] (the scene writes three; one number means grey)."""
+    return list(v) if isinstance(v, list) else [v, v, v]
+
+
 def add_medium(sc, d, sheet0):
     """The medium between the first and the last sheet: sheet 0 extruded down to the last sheet
     into a closed solid of homogeneous scattering and absorption with clear walls, a hair inside
     the sheets so that no wall lies on one (docs/physics.md)."""
     med = d["medium"]
-    if med["scatter_per_m"] <= 0 and med["absorb_per_m"] <= 0:
+    scatter, absorb = rgb(med["scatter_per_m"]), rgb(med["absorb_per_m"])
+    if max(scatter) <= 0 and max(absorb) <= 0:
         return
     import bmesh
     import mathutils
@@ -343,11 +349,16 @@ def add_medium(sc, d, sheet0):
     bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
     m, nodes, links, out = empty_material("nacre-medium")
     wall = nodes.new('ShaderNodeBsdfTransparent')
+    # Per channel: Cycles' scattering is Color x Density, its absorption (1 - Color) x Density.
     sca = nodes.new('ShaderNodeVolumeScatter')
-    sca.inputs["Density"].default_value = med["scatter_per_m"]
+    s_max = max(scatter)
+    sca.inputs["Density"].default_value = s_max
+    sca.inputs["Color"].default_value = [c / s_max if s_max > 0 else 0.0 for c in scatter] + [1.0]
     sca.inputs["Anisotropy"].default_value = med["g"]
     ab = nodes.new('ShaderNodeVolumeAbsorption')
-    ab.inputs["Density"].default_value = med["absorb_per_m"]
+    a_max = max(absorb)
+    ab.inputs["Density"].default_value = a_max
+    ab.inputs["Color"].default_value = [1.0 - c / a_max if a_max > 0 else 1.0 for c in absorb] + [1.0]
     add = nodes.new('ShaderNodeAddShader')
     links.new(sca.outputs[0], add.inputs[0])
     links.new(ab.outputs[0], add.inputs[1])

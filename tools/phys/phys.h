@@ -14,12 +14,25 @@
 /* Fills *err (when non-NULL) with code and the message; returns false, for `return phys_fail(...)`. */
 bool phys_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
+/* A homogeneous medium between the first and the last sheet: scattering and absorption per mm
+ * for r, g and b (Cycles takes them per metre), Henyey-Greenstein anisotropy g. All zero: none. */
+typedef struct phys_medium {
+    float scatter[3], absorb[3];
+    float g;
+} phys_medium;
+/* The command-line form "S,A[,G]", S and A each a number or R/G/B, >= 0, -1 < G < 1. */
+#define PHYS_MEDIUM_SYNTAX "SCATTER,ABSORB[,G]: per mm, each a number or R/G/B, >= 0, and -1 < G < 1"
+bool phys_medium_parse(const char *s, phys_medium *out);
+bool phys_medium_on(const phys_medium *m);
+/* The same form back ("0.74/0.88/1.01,0.032/0.17/0.48,0"), for options strings and reports. */
+void phys_medium_text(const phys_medium *m, char *buf, size_t len);
+
 /* What the physical scene needs besides the material, mesh and frame. */
 typedef struct phys_settings {
     int width, height;
     int start_samples, max_samples; /* the first round's samples; the cap on the doubling */
     double tolerance;               /* stop when the RMS change of a doubling falls under it */
-    float medium[3];                /* scattering, absorption per mm, anisotropy g; 0,0: none */
+    phys_medium medium;
 } phys_settings;
 
 /* The scene as JSON for tools/phys/nacre_phys.py: camera (from nacre_camera_eval, so it is

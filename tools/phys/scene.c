@@ -187,10 +187,15 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     }
     fputs("  ],\n", f);
     interface(f, m, z);
-    bool medium = m->layer_count > 1 && z > 0 && (s->medium[0] > 0 || s->medium[1] > 0);
+    bool medium = m->layer_count > 1 && z > 0 && phys_medium_on(&s->medium);
+    double sca[3], ab[3];
+    for (int c = 0; c < 3; ++c) sca[c] = medium ? 1e3 * s->medium.scatter[c] : 0, ab[c] = medium ? 1e3 * s->medium.absorb[c] : 0;
     /* Per mm on the command line, per metre in Cycles. */
-    fprintf(f, "  \"medium\": {\"scatter_per_m\": %.9g, \"absorb_per_m\": %.9g, \"g\": %.9g},\n",
-            medium ? 1e3 * s->medium[0] : 0.0, medium ? 1e3 * s->medium[1] : 0.0, s->medium[2]);
+    fputs("  \"medium\": {", f);
+    vec(f, "scatter_per_m", sca, 3);
+    fputs(", ", f);
+    vec(f, "absorb_per_m", ab, 3);
+    fprintf(f, ", \"g\": %.9g},\n", (double)s->medium.g);
     /* Cycles' defaults cut light paths short (docs/physics.md, pitfalls): each sheet is crossed
      * twice per round trip and interreflections cross more; a medium scatters hundreds of times. */
     fprintf(f, "  \"bounces\": {\"max\": 64, \"volume\": %d, \"transparent\": %d},\n", medium ? 512 : 0,
