@@ -156,6 +156,20 @@ static void material_section(view_doc *d)
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);
     changed |= vg_checkbox("interreflection", &m->interreflection);
     vg_tooltip("light bouncing between layers (the adding equations): light, half-opaque stacks keep their energy");
+    /* ior 0 is "no interface" (the talk's transmission vector); on, it starts at a tissue's 1.4. */
+    bool interface = m->ior > 0;
+    if (vg_checkbox("refractive surface", &interface)) {
+        m->ior = interface ? 1.4f : 0.0f;
+        if (!interface) m->fresnel = false;
+        changed = true;
+    }
+    vg_tooltip("the view refracts into the stack through the outer normal (Snell) instead of the talk's "
+               "mirrored vector");
+    if (interface) {
+        changed |= vg_slider_float("ior", &m->ior, 1, 3, "%.3f", false);
+        changed |= vg_checkbox("fresnel", &m->fresnel);
+        vg_tooltip("the interface's reflectance on the highlight and on the light going in and out");
+    }
     if (changed) view_doc_material_changed(d);
 }
 
