@@ -122,6 +122,29 @@ static void test_space(void)
         bool ok = fit_space_init(&s, m, bad[i].list, msg, sizeof msg);
         CHECK_MSG(!ok && strstr(msg, bad[i].want), "\"%s\": %s", bad[i].list, ok ? "accepted" : msg);
     }
+    /* The inner layers, alike: opacity and constant colour in (0, 1), the outer and the deepest
+     * untouched; the start as it was at 0. */
+    nacre_material *four = nacre_material_create_default(4), *w4 = nacre_material_create_default(4);
+    for (int k = 1; k < 4; ++k) four->layers[k].depth_m = 1e-3f;
+    four->layers[1].opacity = four->layers[2].opacity = 0;
+    CHECK(fit_space_init(&s, four, "inner_opacity,inner_base", msg, sizeof msg) && s.n == 4);
+    double z[FIT_MAX_PARAMS] = {0};
+    fit_space_apply(&s, z, w4);
+    CHECK(w4->layers[1].opacity == 0 && w4->layers[2].base_color[0] == four->layers[2].base_color[0]);
+    double big[FIT_MAX_PARAMS] = {40, -40, 0, 3};
+    fit_space_apply(&s, big, w4);
+    CHECK_MSG(w4->layers[1].opacity > 0.999f && w4->layers[2].opacity == w4->layers[1].opacity && w4->layers[1].opacity <= 1,
+              "opacity %g", w4->layers[1].opacity);
+    CHECK(w4->layers[0].opacity == four->layers[0].opacity && w4->layers[3].opacity == four->layers[3].opacity);
+    CHECK(w4->layers[1].base_color[0] >= 0 && w4->layers[1].base_color[0] < 1e-3f && w4->layers[2].base_color[2] > 0.8f);
+    CHECK(w4->layers[3].base_color[0] == four->layers[3].base_color[0]);
+    four->layers[2].base_source = NACRE_SOURCE_MAP;
+    CHECK(!fit_space_init(&s, four, "inner_base", msg, sizeof msg) && strstr(msg, "layer 2's base is a map"));
+    nacre_material_destroy(four);
+    nacre_material_destroy(w4);
+    nacre_material *two = nacre_material_create_default(2);
+    CHECK(!fit_space_init(&s, two, "inner_opacity", msg, sizeof msg) && strstr(msg, "has none"));
+    nacre_material_destroy(two);
     nacre_material *one = nacre_material_create_default(1);
     CHECK(!fit_space_init(&s, one, "view_falloff", msg, sizeof msg) && strstr(msg, "one-layer"));
     nacre_material_destroy(one);

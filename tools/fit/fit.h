@@ -9,7 +9,7 @@
 
 #include "nacre/nacre.h"
 
-#define FIT_MAX_PARAMS 8
+#define FIT_MAX_PARAMS 12
 
 /* What may be fitted. Each is a multiplier on the starting material's value, searched in log
  * space (so it stays positive and a step is a ratio), except the tint's absorption. */
@@ -18,7 +18,11 @@ enum {
     FIT_BLUR_PER_DEPTH_RGB = 1u << 1, /* blur_per_depth, a factor per channel */
     FIT_VIEW_FALLOFF = 1u << 2,       /* view_falloff (0 in the file: from the total depth) */
     FIT_BLUR = 1u << 3,               /* every layer's blur, one factor (their ratios kept) */
-    FIT_TINT = 1u << 4                /* an absorption per channel: tint_k *= exp(-a^2 d_(k+1) / D) */
+    FIT_TINT = 1u << 4,               /* an absorption per channel: tint_k *= exp(-a^2 d_(k+1) / D) */
+    /* The layers between the outer and the deepest, all alike (a medium's slices): their opacity
+     * and their constant colour per channel, each searched as a logit so it stays in (0, 1). */
+    FIT_INNER_OPACITY = 1u << 5,
+    FIT_INNER_BASE = 1u << 6
 };
 
 typedef struct fit_space {
@@ -29,7 +33,8 @@ typedef struct fit_space {
 } fit_space;
 
 /* Parses a comma-separated list of the names above ("blur_per_depth", "blur_per_depth.rgb",
- * "view_falloff", "blur", "tint"). false with a message naming the bad entry. */
+ * "view_falloff", "blur", "tint", "inner_opacity", "inner_base"). false with a message naming
+ * the bad entry, or why the material cannot have it fitted. */
 bool fit_space_init(fit_space *s, const nacre_material *start, const char *list, char *msg, size_t len);
 /* The material at parameter vector x (0 is the start): `out` must be a copy of the start. */
 void fit_space_apply(const fit_space *s, const double *x, nacre_material *out);

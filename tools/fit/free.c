@@ -9,11 +9,22 @@ static const struct { const char *name; unsigned kind; int n; } NAMES[] = {
     {"blur_per_depth", FIT_BLUR_PER_DEPTH, 1}, {"blur_per_depth.rgb", FIT_BLUR_PER_DEPTH_RGB, 3},
     {"view_falloff", FIT_VIEW_FALLOFF, 1},     {"blur", FIT_BLUR, 1},
     {"tint", FIT_TINT, 3},
+    {"inner_opacity", FIT_INNER_OPACITY, 1},
+    {"inner_base", FIT_INNER_BASE, 3},
 };
 #define NAME_COUNT ((int)(sizeof NAMES / sizeof NAMES[0]))
 
 /* The file format's bounds (docs/materials.md): blur_per_depth and blur up to 1000. */
 static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
+
+/* A value in [0, 1] moved by x in logit space from its start (kept off 0 and 1 so it can move);
+ * x = 0 is the start as it was, so the fit's "before" is the file. */
+static float logit_move(double start, double x)
+{
+    if (x == 0) return (float)start;
+    double p = clampd(start, 1e-3, 1 - 1e-3);
+    return (float)(1.0 / (1.0 + exp(-(log(p / (1 - p)) + x))));
+}
 
 bool fit_space_init(fit_space *s, const nacre_material *start, const char *list, char *msg, size_t len)
 {
@@ -31,7 +42,7 @@ bool fit_space_init(fit_space *s, const nacre_material *start, const char *list,
         while (i < NAME_COUNT && !(strlen(NAMES[i].name) == n && !strncmp(NAMES[i].name, p, n))) ++i;
         if (i == NAME_COUNT) {
             snprintf(msg, len, "--free: \"%.*s\" is not a fitted parameter (blur_per_depth, blur_per_depth.rgb, "
-                     "view_falloff, blur, tint)", (int)n, p);
+                     "view_falloff, blur, tint, inner_opacity, inner_base)", (int)n, p);
             return false;
         }
         if (s->kinds & NAMES[i].kind) {
@@ -52,6 +63,17 @@ bool fit_space_init(fit_space *s, const nacre_material *start, const char *list,
     if (start->layer_count < 2) {
         snprintf(msg, len, "a one-layer material has no depth: nothing of it can be fitted");
         return false;
+    }
+    if ((s->kinds & (FIT_INNER_OPACITY | FIT_INNER_BASE)) && start->layer_count < 3) {
+        snprintf(msg, len, "--free: inner_opacity and inner_base fit the layers between the outer and the deepest; "
+                 "this material has none");
+        return false;
+    }
+    for (int k = 1; (s->kinds & FIT_INNER_BASE) && k + 1 < start->layer_count; ++k) {
+        if (start->layers[k].base_source != NACRE_SOURCE_CONSTANT) {
+            snprintf(msg, len, "--free: inner_base fits constant colours; layer %d's base is a map", k);
+            return false;
+        }
     }
     s->depth_m = nacre_material_total_depth(start);
     /* A zero start has no ratio to keep: start the search from the format's default of 1. */
@@ -88,6 +110,15 @@ void fit_space_apply(const fit_space *s, const double *x, nacre_material *m)
                 m->layers[k].tint[c] =
                     (float)(s->start->layers[k].tint[c] * exp(-x[i] * x[i] * m->layers[k + 1].depth_m / s->depth_m));
     }
+    if (s->kinds & FIT_INNER_OPACITY) {
+        for (int k = 1; k + 1 < m->layer_count; ++k) m->layers[k].opacity = logit_move(s->start->layers[1].opacity, x[i]);
+        ++i;
+    }
+    if (s->kinds & FIT_INNER_BASE) {
+        for (int c = 0; c < 3; ++c, ++i)
+            for (int k = 1; k + 1 < m->layer_count; ++k)
+                m->layers[k].base_color[c] = logit_move(s->start->layers[1].base_color[c], x[i]);
+    }
 }
 
 void fit_space_describe(const fit_space *s, const nacre_material *m, char *buf, size_t len)
@@ -115,6 +146,11 @@ void fit_space_describe(const fit_space *s, const nacre_material *m, char *buf, 
         for (int k = 0; k + 1 < m->layer_count; ++k)
             for (int c = 0; c < 3; ++c) t[c] *= m->layers[k].tint[c];
         ADD("%stints' product (linear) [%.4g, %.4g, %.4g]", o ? ", " : "", t[0], t[1], t[2]);
+    }
+    if (s->kinds & FIT_INNER_OPACITY) ADD("%sinner opacity %.4g", o ? ", " : "", m->layers[1].opacity);
+    if (s->kinds & FIT_INNER_BASE) {
+        const float *b = m->layers[1].base_color;
+        ADD("%sinner base (linear) [%.4g, %.4g, %.4g]", o ? ", " : "", b[0], b[1], b[2]);
     }
 #undef ADD
 }
