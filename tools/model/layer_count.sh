@@ -11,7 +11,7 @@ set -euo pipefail
 . "$(dirname "$0")/knife.sh" "${1:-build}" "${2:-build/model/layer_count}"
 
 write 1 depth 1 0 1 1 1 "$out/knife1.json"
-after() { grep "$1" "$out/fit.txt" | sed 's/.*-> //; s/ (.*//'; }
+after() { grep "$1" "$out/fit.txt" | sed 's/.*RMS error [0-9.]* -> //; s/ (.*//'; } # the fitted error
 printf '\n%-6s %-10s %-10s %-10s %-10s %s\n' gaps fitted "held out" "frame ms" "light ms" "fitted values" |
     tee "$out/table.txt"
 for n in 1 2 4 8 16 32 63; do # 63 gaps: 64 layers, the most a material has
@@ -25,3 +25,23 @@ for n in 1 2 4 8 16 32 63; do # 63 gaps: 64 layers, the most a material has
     printf '%-6s %-10s %-10s %-10s %-10s %s\n' "$n" "$(after 'fitted pairs:')" "$(after 'held-out pairs:')" "$frame" \
         "$light" "$(grep '  after:' "$out/fit.txt" | sed 's/  after: *//')" | tee -a "$out/table.txt"
 done
+
+# The table as a plot (docs/images/layer_count.png): error against the gap count, and the cost.
+if command -v gnuplot >/dev/null; then
+    gnuplot <<GP
+set terminal pngcairo size 760,420 font ",10"
+set output "$out/layer_count.png"
+set logscale x 2
+set xlabel "gaps (layers - 1)"
+set ylabel "RMS error against Cycles"
+set y2label "GPU frame ms (256x256, lavapipe)"
+set y2tics
+set ytics nomirror
+set key top center
+set grid
+plot "$out/table.txt" every ::1 using 1:2 with linespoints title "fitted views", \
+     "" every ::1 using 1:3 with linespoints title "held-out view", \
+     "" every ::1 using 1:4 axes x1y2 with linespoints dashtype 2 title "frame ms"
+GP
+    echo "plot: $out/layer_count.png"
+fi
