@@ -109,6 +109,17 @@ static void test_space(void)
     double y[FIT_MAX_PARAMS] = {0, log(2.0), 0};
     fit_space_apply(&s, y, w);
     CHECK(w->blur_per_depth[0] == 2 && fabsf(w->blur_per_depth[1] - 2) < 1e-6f && w->blur_per_depth[2] == 0.5f);
+    /* The outer tint: layer 0's alone, on top of the spread absorption, never above it. */
+    CHECK(fit_space_init(&s, m, "tint,tint.outer", msg, sizeof msg) && s.n == 6);
+    double t[FIT_MAX_PARAMS] = {0, 0, 0, 0.5, -1, 0};
+    fit_space_apply(&s, t, w);
+    CHECK_MSG(fabsf(w->layers[0].tint[0] - 0.5f * expf(-0.25f)) < 1e-6f && fabsf(w->layers[0].tint[1] - expf(-1.0f)) < 1e-6f &&
+              w->layers[0].tint[2] == 1, "tint %g %g %g", w->layers[0].tint[0],
+              w->layers[0].tint[1], w->layers[0].tint[2]);
+    CHECK(w->layers[1].tint[1] == 1 && w->layers[1].tint[2] == 1);
+    fit_space_describe(&s, w, d, sizeof d);
+    printf("(t) %s\n", d);
+    CHECK_STR_CONTAINS(d, "outer tint (linear) [0.3894, 0.3679, 1]");
     /* Refused lists. */
     static const struct { const char *list, *want; } bad[] = {
         {"blur_per_depth,colour", "\"colour\" is not a fitted parameter"},

@@ -316,10 +316,33 @@ static void test_medium_channels(void)
         CHECK_MSG(fabs(mean / want - 1) < 0.02, "channel %d: %.4f, want %.4f", c, mean, want);
     }
     nacre_image_free(&p);
+    /* Two media top down (epidermis over dermis, in form): 0.4 mm absorbing A1 over 0.6 mm
+     * absorbing A2, so the floor shows exp(-2 (0.4 A1 + 0.6 A2)) per channel. */
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium '0,1/0.2/0@0.4;0,0/0.5/1' "
+             "--samples 8 --max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"),
+             cr_in_dir("a2.exr"), cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    if (!cr_read_image("a2.exr", &p)) return;
+    static const double A1[3] = {1, 0.2, 0}, A2[3] = {0, 0.5, 1};
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        int n = 0;
+        for (int y = 12; y < 20; ++y)
+            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
+        double mean = sum / n, want = exp(-2 * (0.4 * A1[c] + 0.6 * A2[c]));
+        fprintf(stderr, "two media, channel %d: Cycles %.4f, want %.4f\n", c, mean, want);
+        CHECK_MSG(fabs(mean / want - 1) < 0.02, "two media, channel %d: %.4f, want %.4f", c, mean, want);
+    }
+    nacre_image_free(&p);
+    /* Media above the last that fill the depth leave it no room: refused, saying so. */
+    snprintf(args, sizeof args, "phys '%s' --medium '0,1@1;0,1' --cache '%s' -o '%s'", cr_in_dir("absorb.json"),
+             cr_in_dir("cache"), cr_in_dir("a3.exr"));
+    CHECK(cr_run("", args) != 0);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "the last medium would have no room");
     /* The syntax, refused with the form it wants. */
     snprintf(args, sizeof args, "phys '%s' --medium 1/2,0", cr_in_dir("absorb.json"));
     CHECK(cr_run("", args) == 2);
-    CHECK_STR_CONTAINS(cr_slurp("err"), "--medium wants SCATTER,ABSORB[,G]: per mm, each a number or R/G/B");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "--medium wants SCATTER,ABSORB[,G][@THICKNESS];...: per mm, each a number or R/G/B");
 }
 
 static void test_convergence(void)

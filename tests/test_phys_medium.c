@@ -1,6 +1,6 @@
 /* The physical reference's medium on the command line (tools/phys/medium.c): the forms it takes
- * (a number or R/G/B for scattering and absorption, an optional anisotropy), those it refuses,
- * and its text, which the bench's options string carries, read back to the same medium. */
+ * (a number or R/G/B for scattering and absorption, an optional anisotropy; media top down
+ * joined by ";", each but the last with "@thickness"), those it refuses, and its text, which the bench's options string carries, read back to the same medium. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -11,20 +11,36 @@
 static void test_medium(void)
 {
     phys_medium m;
-    CHECK(phys_medium_parse("1,0.05", &m) && m.scatter[2] == 1 && fabsf(m.absorb[1] - 0.05f) < 1e-9f && m.g == 0);
+    CHECK(phys_medium_parse("1,0.05", &m) && m.count == 1 && m.slab[0].scatter[2] == 1 &&
+          fabsf(m.slab[0].absorb[1] - 0.05f) < 1e-9f && m.slab[0].g == 0 && m.slab[0].thickness_mm == 0);
     CHECK(phys_medium_on(&m));
     CHECK(phys_medium_parse("0.74/0.88/1.01,0.032/0.17/0.48,0.8", &m));
-    CHECK(fabsf(m.scatter[0] - 0.74f) < 1e-7f && fabsf(m.scatter[2] - 1.01f) < 1e-7f && fabsf(m.absorb[2] - 0.48f) < 1e-7f &&
-          fabsf(m.g - 0.8f) < 1e-7f);
-    char text[160];
+    const phys_slab *l = &m.slab[0];
+    CHECK(fabsf(l->scatter[0] - 0.74f) < 1e-7f && fabsf(l->scatter[2] - 1.01f) < 1e-7f &&
+          fabsf(l->absorb[2] - 0.48f) < 1e-7f && fabsf(l->g - 0.8f) < 1e-7f);
+    char text[PHYS_MEDIA_MAX * 120 + 8];
     phys_medium_text(&m, text, sizeof text);
     printf("text: %s\n", text);
     CHECK_STR_CONTAINS(text, "0.74/0.88/1.01,0.032/0.17/0.48,0.8");
     phys_medium back;
     CHECK(phys_medium_parse(text, &back) && !memcmp(&back, &m, sizeof m));
     CHECK(phys_medium_parse("0,0", &m) && !phys_medium_on(&m));
+    /* Epidermis over dermis: the first 0.1 mm thick, the second to the deepest sheet. */
+    CHECK(phys_medium_parse("0.74/0.88/1.01,0.85/1.5/3.1@0.1;0.74/0.88/1.01,0.032/0.17/0.48", &m));
+    CHECK(m.count == 2 && fabsf(m.slab[0].thickness_mm - 0.1f) < 1e-7f && fabsf(m.slab[0].absorb[2] - 3.1f) < 1e-6f &&
+          m.slab[1].thickness_mm == 0 && fabsf(m.slab[1].absorb[0] - 0.032f) < 1e-7f && phys_medium_on(&m));
+    phys_medium_text(&m, text, sizeof text);
+    printf("text: %s\n", text);
+    CHECK_STR_CONTAINS(text, "0.74/0.88/1.01,0.85/1.5/3.1,0@0.1;0.74/0.88/1.01,0.032/0.17/0.48,0");
+    CHECK(phys_medium_parse(text, &back) && !memcmp(&back, &m, sizeof m));
+    /* A clear medium over an absorbing one is on. */
+    CHECK(phys_medium_parse("0,0@1;0,1", &m) && phys_medium_on(&m));
+    CHECK(phys_medium_parse("1,1@1;1,1@1;1,1@1;1,1", &m) && m.count == PHYS_MEDIA_MAX);
     static const char *const bad[] = {"", "1", "1,", ",1", "1/2,0", "1/2/3/4,0", "-1,0", "1,0,1", "1,0,-1",
-                                      "1,0,0.5,2", "a,b", "1,nan", "1,0,", "1//2,0"};
+                                      "1,0,0.5,2", "a,b", "1,nan", "1,0,", "1//2,0",
+                                      /* thicknesses: the last has none, the others must */
+                                      "1,0@1", "1,0;1,0", "1,0@0;1,0", "1,0@-1;1,0", "1,0@x;1,0", "1,0@;1,0",
+                                      "1,0@1;", ";1,0", "1,0@1;1,0@1;1,0@1;1,0@1;1,0", "1,0@nan;1,0"};
     for (size_t i = 0; i < sizeof bad / sizeof *bad; ++i) {
         memset(&m, 0x55, sizeof m);
         phys_medium keep = m;

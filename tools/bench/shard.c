@@ -34,7 +34,7 @@ void bench_options_string(const bench_config *cfg, char *buf, size_t len)
         cfg->peak_size, cfg->peak_repeats);
     /* Only with --phys, so that the options of a run without it read as before. */
     if (cfg->phys) {
-        char medium[160];
+        char medium[PHYS_MEDIA_MAX * 120 + 8];
         phys_medium_text(&cfg->phys_medium, medium, sizeof medium);
         PUT(" phys=1 phys-medium=%s phys-tolerance=%g phys-max-samples=%d", medium, cfg->phys_tolerance,
             cfg->phys_max_samples);

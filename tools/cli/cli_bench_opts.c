@@ -59,7 +59,7 @@ static void usage(FILE *f)
             "                        the error into the model's and the discretization's. Flat meshes\n"
             "                        only (--mesh plane); needs Blender\n"
             "  --phys-medium S,A[,G] a medium between the sheets: scattering, absorption per mm (each a number\n"
-            "                        or R/G/B), anisotropy\n"
+            "                        or R/G/B), anisotropy; media top down as M1@T1;M2 (as nacre phys)\n"
             "                        (default none: vacuum)\n"
             "  --phys-tolerance T    stop doubling Cycles' samples at an RMS change under T (default 0.004)\n"
             "  --phys-max-samples N  Cycles' samples at most (default 1024)\n"

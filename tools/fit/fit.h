@@ -9,7 +9,7 @@
 
 #include "nacre/nacre.h"
 
-#define FIT_MAX_PARAMS 12
+#define FIT_MAX_PARAMS 16
 
 /* What may be fitted. Each is a multiplier on the starting material's value, searched in log
  * space (so it stays positive and a step is a ratio), except the tint's absorption. */
@@ -22,7 +22,10 @@ enum {
     /* The layers between the outer and the deepest, all alike (a medium's slices): their opacity
      * and their constant colour per channel, each searched as a logit so it stays in (0, 1). */
     FIT_INNER_OPACITY = 1u << 5,
-    FIT_INNER_BASE = 1u << 6
+    FIT_INNER_BASE = 1u << 6,
+    /* Layer 0's tint alone, tint_0 *= exp(-a^2) per channel: the first gap's own absorption, when
+     * it stands for a medium of its own (epidermis over dermis). */
+    FIT_OUTER_TINT = 1u << 7
 };
 
 typedef struct fit_space {
@@ -33,7 +36,7 @@ typedef struct fit_space {
 } fit_space;
 
 /* Parses a comma-separated list of the names above ("blur_per_depth", "blur_per_depth.rgb",
- * "view_falloff", "blur", "tint", "inner_opacity", "inner_base"). false with a message naming
+ * "view_falloff", "blur", "tint", "inner_opacity", "inner_base", "tint.outer"). false with a message naming
  * the bad entry, or why the material cannot have it fitted. */
 bool fit_space_init(fit_space *s, const nacre_material *start, const char *list, char *msg, size_t len);
 /* The material at parameter vector x (0 is the start): `out` must be a copy of the start. */

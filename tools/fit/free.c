@@ -11,6 +11,7 @@ static const struct { const char *name; unsigned kind; int n; } NAMES[] = {
     {"tint", FIT_TINT, 3},
     {"inner_opacity", FIT_INNER_OPACITY, 1},
     {"inner_base", FIT_INNER_BASE, 3},
+    {"tint.outer", FIT_OUTER_TINT, 3},
 };
 #define NAME_COUNT ((int)(sizeof NAMES / sizeof NAMES[0]))
 
@@ -42,7 +43,7 @@ bool fit_space_init(fit_space *s, const nacre_material *start, const char *list,
         while (i < NAME_COUNT && !(strlen(NAMES[i].name) == n && !strncmp(NAMES[i].name, p, n))) ++i;
         if (i == NAME_COUNT) {
             snprintf(msg, len, "--free: \"%.*s\" is not a fitted parameter (blur_per_depth, blur_per_depth.rgb, "
-                     "view_falloff, blur, tint, inner_opacity, inner_base)", (int)n, p);
+                     "view_falloff, blur, tint, inner_opacity, inner_base, tint.outer)", (int)n, p);
             return false;
         }
         if (s->kinds & NAMES[i].kind) {
@@ -119,6 +120,10 @@ void fit_space_apply(const fit_space *s, const double *x, nacre_material *m)
             for (int k = 1; k + 1 < m->layer_count; ++k)
                 m->layers[k].base_color[c] = logit_move(s->start->layers[1].base_color[c], x[i]);
     }
+    if (s->kinds & FIT_OUTER_TINT) {
+        /* On top of what FIT_TINT gave layer 0 (never above it, as there). */
+        for (int c = 0; c < 3; ++c, ++i) m->layers[0].tint[c] *= (float)exp(-x[i] * x[i]);
+    }
 }
 
 void fit_space_describe(const fit_space *s, const nacre_material *m, char *buf, size_t len)
@@ -151,6 +156,10 @@ void fit_space_describe(const fit_space *s, const nacre_material *m, char *buf, 
     if (s->kinds & FIT_INNER_BASE) {
         const float *b = m->layers[1].base_color;
         ADD("%sinner base (linear) [%.4g, %.4g, %.4g]", o ? ", " : "", b[0], b[1], b[2]);
+    }
+    if (s->kinds & FIT_OUTER_TINT) {
+        const float *t = m->layers[0].tint;
+        ADD("%souter tint (linear) [%.4g, %.4g, %.4g]", o ? ", " : "", t[0], t[1], t[2]);
     }
 #undef ADD
 }

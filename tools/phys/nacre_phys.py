@@ -327,27 +327,30 @@ def rgb(v):
     return list(v) if isinstance(v, list) else [v, v, v]
 
 
-def add_medium(sc, d, sheet0):
-    """The medium between the first and the last sheet: sheet 0 extruded down to the last sheet
-    into a closed solid of homogeneous scattering and absorption with clear walls, a hair inside
-    the sheets so that no wall lies on one (docs/physics.md)."""
-    med = d["medium"]
+def add_media(sc, d, sheet0):
+    """The media top down (docs/physics.md), each a solid of its own between its two depths."""
+    for i, med in enumerate(d["media"]):
+        add_medium(sc, d, sheet0, med, "nacre-medium-%d" % i)
+
+
+def add_medium(sc, d, sheet0, med, name):
+    """One medium between the depths z_top and z_bottom: sheet 0 moved down to z_top and extruded
+    to z_bottom into a closed solid of homogeneous scattering and absorption with clear walls, a
+    hair inside its depths so that no wall lies on a sheet or on the next medium's wall."""
     scatter, absorb = rgb(med["scatter_per_m"]), rgb(med["absorb_per_m"])
-    if max(scatter) <= 0 and max(absorb) <= 0:
-        return
     import bmesh
     import mathutils
-    depth = d["layers"][-1]["z_m"]
-    eps = 1e-4 * depth
+    eps = 1e-4 * d["layers"][-1]["z_m"]
+    top, bottom = med["z_top_m"] + eps, med["z_bottom_m"] - eps
     down = -mathutils.Vector(to_blender(d["mesh"]["normal"]))
     bm = bmesh.new()
     bm.from_mesh(sheet0)
-    bmesh.ops.translate(bm, verts=bm.verts, vec=down * eps)
+    bmesh.ops.translate(bm, verts=bm.verts, vec=down * top)
     grown = bmesh.ops.extrude_face_region(bm, geom=bm.faces[:])
     moved = [g for g in grown["geom"] if isinstance(g, bmesh.types.BMVert)]
-    bmesh.ops.translate(bm, verts=moved, vec=down * (depth - 2 * eps))
+    bmesh.ops.translate(bm, verts=moved, vec=down * (bottom - top))
     bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
-    m, nodes, links, out = empty_material("nacre-medium")
+    m, nodes, links, out = empty_material(name)
     wall = nodes.new('ShaderNodeBsdfTransparent')
     # Per channel: Cycles' scattering is Color x Density, its absorption (1 - Color) x Density.
     sca = nodes.new('ShaderNodeVolumeScatter')
@@ -364,7 +367,7 @@ def add_medium(sc, d, sheet0):
     links.new(ab.outputs[0], add.inputs[1])
     links.new(wall.outputs[0], out.inputs["Surface"])
     links.new(add.outputs[0], out.inputs["Volume"])
-    add_object(sc, bm, "nacre-medium", m)
+    add_object(sc, bm, name, m)
 
 
 def render_round(sc, samples, seed, path):
@@ -398,7 +401,7 @@ def main():
     add_camera(sc, d["camera"])
     add_lights(sc, d)
     sheets = add_sheets(sc, d)
-    add_medium(sc, d, sheets[0])
+    add_media(sc, d, sheets[0])
     add_interface(sc, d, sheets[0])
     w, h = d["width"], d["height"]
     conv = d["convergence"]

@@ -14,15 +14,27 @@
 /* Fills *err (when non-NULL) with code and the message; returns false, for `return phys_fail(...)`. */
 bool phys_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
-/* A homogeneous medium between the first and the last sheet: scattering and absorption per mm
- * for r, g and b (Cycles takes them per metre), Henyey-Greenstein anisotropy g. All zero: none. */
-typedef struct phys_medium {
+/* The media between the first and the last sheet, top down: each homogeneous, with scattering and
+ * absorption per mm for r, g and b (Cycles takes them per metre), Henyey-Greenstein anisotropy g,
+ * and a thickness (mm) from where the one above ends; the last one reaches the deepest sheet
+ * (thickness 0). Two stand for epidermis over dermis. count 0: vacuum. */
+#define PHYS_MEDIA_MAX 4
+typedef struct phys_slab {
     float scatter[3], absorb[3];
     float g;
+    float thickness_mm;
+} phys_slab;
+typedef struct phys_medium {
+    int count;
+    phys_slab slab[PHYS_MEDIA_MAX];
 } phys_medium;
-/* The command-line form "S,A[,G]", S and A each a number or R/G/B, >= 0, -1 < G < 1. */
-#define PHYS_MEDIUM_SYNTAX "SCATTER,ABSORB[,G]: per mm, each a number or R/G/B, >= 0, and -1 < G < 1"
+/* The command-line form: "S,A[,G]" for one medium; media top down joined by ";", each but the
+ * last ending "@T" (its thickness in mm). S and A are each a number or R/G/B, >= 0, -1 < G < 1. */
+#define PHYS_MEDIUM_SYNTAX                                                                          \
+    "SCATTER,ABSORB[,G][@THICKNESS];...: per mm, each a number or R/G/B, >= 0, -1 < G < 1; media " \
+    "top down, each but the last with its thickness in mm"
 bool phys_medium_parse(const char *s, phys_medium *out);
+/* Whether any medium scatters or absorbs. */
 bool phys_medium_on(const phys_medium *m);
 /* The same form back ("0.74/0.88/1.01,0.032/0.17/0.48,0"), for options strings and reports. */
 void phys_medium_text(const phys_medium *m, char *buf, size_t len);

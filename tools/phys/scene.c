@@ -155,6 +155,42 @@ static void interface(FILE *f, const nacre_material *m, double depth)
     fprintf(f, "\"normal_strength\": %.9g},\n", l->normal_strength);
 }
 
+/* The media top down, each between two depths (m): the last reaches the deepest sheet at z. A
+ * medium that absorbs and scatters nothing is left out. Per mm on the command line, per metre in
+ * Cycles. false (err set) when the thicknesses reach the deepest sheet. */
+static bool media(FILE *f, const phys_medium *pm, double z, nacre_error *err)
+{
+    double top = 0, given = 0;
+    for (int i = 0; i + 1 < pm->count; ++i) given += 1e-3 * pm->slab[i].thickness_mm;
+    /* Depths are floats in the material: equal to a part in a million is equal. */
+    if (pm->count > 1 && !(given < z * (1 - 1e-6))) {
+        return phys_fail(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "--medium: the media above the last are %.6g mm thick, but the deepest sheet is %.6g mm "
+                         "down: the last medium would have no room",
+                         1e3 * given, 1e3 * z);
+    }
+    fputs("  \"media\": [", f);
+    bool first = true;
+    for (int i = 0; i < pm->count; ++i) {
+        const phys_slab *l = &pm->slab[i];
+        double bottom = i + 1 < pm->count ? top + 1e-3 * l->thickness_mm : z;
+        double sca[3], ab[3];
+        bool on = false;
+        for (int c = 0; c < 3; ++c) sca[c] = 1e3 * l->scatter[c], ab[c] = 1e3 * l->absorb[c], on |= sca[c] > 0 || ab[c] > 0;
+        if (on) {
+            fprintf(f, "%s\n    {\"z_top_m\": %.9g, \"z_bottom_m\": %.9g, ", first ? "" : ",", top, bottom);
+            vec(f, "scatter_per_m", sca, 3);
+            fputs(", ", f);
+            vec(f, "absorb_per_m", ab, 3);
+            fprintf(f, ", \"g\": %.9g}", (double)l->g);
+            first = false;
+        }
+        top = bottom;
+    }
+    fputs("],\n", f);
+    return true;
+}
+
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err)
 {
@@ -188,14 +224,12 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     fputs("  ],\n", f);
     interface(f, m, z);
     bool medium = m->layer_count > 1 && z > 0 && phys_medium_on(&s->medium);
-    double sca[3], ab[3];
-    for (int c = 0; c < 3; ++c) sca[c] = medium ? 1e3 * s->medium.scatter[c] : 0, ab[c] = medium ? 1e3 * s->medium.absorb[c] : 0;
-    /* Per mm on the command line, per metre in Cycles. */
-    fputs("  \"medium\": {", f);
-    vec(f, "scatter_per_m", sca, 3);
-    fputs(", ", f);
-    vec(f, "absorb_per_m", ab, 3);
-    fprintf(f, ", \"g\": %.9g},\n", (double)s->medium.g);
+    if (medium && !media(f, &s->medium, z, err)) {
+        fclose(f);
+        free(text);
+        return NULL;
+    }
+    if (!medium) fputs("  \"media\": [],\n", f);
     /* Cycles' defaults cut light paths short (docs/physics.md, pitfalls): each sheet is crossed
      * twice per round trip and interreflections cross more; a medium scatters hundreds of times. */
     fprintf(f, "  \"bounces\": {\"max\": 64, \"volume\": %d, \"transparent\": %d},\n", medium ? 512 : 0,
