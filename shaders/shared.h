@@ -46,7 +46,9 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_B_OUTPUT 15      /* image2D rgba16f, compute-path output */
 #define NACRE_B_GBUF3 16       /* sampler2D: light-map uv.xy (LM_UV only) */
 #define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
-#define NACRE_B_COUNT 18
+#define NACRE_B_PROP_TMP 18     /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
+#define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
+#define NACRE_B_COUNT 20
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -133,7 +135,8 @@ struct GpuLayer {
 struct PassPush {
     NACRE_INT layer;         /* destination layer (propagate) */
     NACRE_INT size;          /* light map size in texels */
-    NACRE_INT flags;         /* propagate: 1 = every radius 0 (copy with shadowing only) */
+    NACRE_INT flags;         /* propagate: 1 = every radius 0 (copy with shadowing only);
+                              * propagate-gauss: 2 = the v pass (else the u pass) */
     float pad0;
     NACRE_VEC3 radius_m;     /* propagate: r_k per channel, blur radius in metres */
     float pad1;

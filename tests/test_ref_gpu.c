@@ -153,7 +153,7 @@ static void add_backing(nacre_material *m)
 }
 
 static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, bool interreflection,
-                     const nacre_mesh *mesh, const char *write_dir, optics o)
+                     const nacre_mesh *mesh, const char *write_dir, optics o, nacre_propagation prop)
 {
     nacre_error err = {0};
     nacre_material *m = NULL;
@@ -165,6 +165,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
     m->interreflection = m->interreflection || interreflection;
     if (o.ior > 0) m->ior = o.ior, m->fresnel = o.fresnel;
     if (o.inner) add_backing(m);
+    m->propagation = prop;
     m->taps = tap_count(m);
     m->lightmap_size = GPU_LIGHTMAP;
     double t0 = nt_now_s();
@@ -243,7 +244,7 @@ int main(int argc, char **argv)
                 char stem[256], name[320];
                 snprintf(name, sizeof name, "%s/%s", rt_stem(stem, sizeof stem, mats[i]),
                          nacre_lighting_name((nacre_lighting)mode));
-                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, (optics){0, false, false}));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, (optics){0, false, false}, NACRE_PROPAGATION_DISC));
             }
     /* Interreflection on (docs/technique.md 5.1) in every mode, on two sample materials it
      * changes (skin's red by 20%, jelly's by 3%): the same tolerances hold (measured, skin in
@@ -254,7 +255,7 @@ int main(int argc, char **argv)
             char stem[256], name[320];
             snprintf(name, sizeof name, "%s+interreflection/%s", rt_stem(stem, sizeof stem, BOUNCE[i]),
                      nacre_lighting_name((nacre_lighting)mode));
-            NT_CASE(name, run_case(ctx, BOUNCE[i], (nacre_lighting)mode, true, mesh, write_dir, (optics){0, false, false}));
+            NT_CASE(name, run_case(ctx, BOUNCE[i], (nacre_lighting)mode, true, mesh, write_dir, (optics){0, false, false}, NACRE_PROPAGATION_DISC));
         }
     /* The refracted transmission vector and Fresnel (material "ior", "fresnel") on heart, whose
      * outer normal map tilts the interface and whose specular takes F(V.H), in every mode, at
@@ -271,8 +272,19 @@ int main(int argc, char **argv)
             for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
                 snprintf(name, sizeof name, "%s/%s/ior %g%s%s", stem, nacre_lighting_name((nacre_lighting)mode),
                          OPTICS[o].ior, OPTICS[o].fresnel ? " fresnel" : "", OPTICS[o].inner ? " inner" : "");
-                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, OPTICS[o]));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, OPTICS[o],
+                                       NACRE_PROPAGATION_DISC));
             }
+    }
+    /* The separable Gaussian propagation (material "propagation": "gaussian") against the
+     * reference's exact Gaussian of the same sigma, at the light-map tolerances: every sample
+     * material (skin's radii differ by channel), 64 taps (32 reads a side: the window unspread
+     * up to sigma ~ 20 texels). */
+    for (int i = 0; i < n && mesh && a >= argc; ++i) {
+        char stem[256], name[320];
+        snprintf(name, sizeof name, "%s/lightmap/gaussian", rt_stem(stem, sizeof stem, mats[i]));
+        NT_CASE(name, run_case(ctx, mats[i], NACRE_LIGHTING_LIGHTMAP, false, mesh, write_dir, (optics){0, false, false},
+                               NACRE_PROPAGATION_GAUSSIAN));
     }
     nacre_mesh_destroy(mesh);
     for (int i = 0; i < n; ++i) free(mats[i]);

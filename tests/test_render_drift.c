@@ -11,6 +11,9 @@
  *      modes blur once per layer, at the layer's cumulative radius, so a two-layer stack with
  *      that radius reads exactly what the 33rd layer of the deep stack would.
  *  (d) the base blur: a spot in the inner layer's base map blurred over the same radius.
+ *  (e) (b) with propagation "gaussian": the centroid as in (b), and the spread: each step adds
+ *      exactly sigma^2 = (r/2)^2 = 1 texel^2 to the light map's variance per axis (the kernel's
+ *      centre weight makes it so), so layer k's variance is layer 0's + k, within VAR_TOL.
  * The centroid may move by at most DRIFT_TOL texels (of the light map, normal map or base map),
  * a twentieth of a texel. Measured on lavapipe: at most 0.001 in (b), 0.012 with normal taps,
  * 0.002 in (d); blurred-normal reads no taps, and its 0.036 (the same at every tap count) comes
@@ -28,6 +31,7 @@
 static const double PI = 3.14159265358979323846;
 
 #define DRIFT_TOL 0.05     /* texels */
+#define VAR_TOL 0.01       /* of the predicted variance, (e) */
 #define TEX 256            /* light maps, normal map and base map: texels per side */
 #define STEP_TEXELS 2.0    /* light radius per propagation step */
 #define STEPS 32
@@ -105,19 +109,30 @@ static void spot_texel(double u, double v, const void *user, float rgba[4])
 
 /* ---- centroids ---------------------------------------------------------------------------- */
 
-/* Centroid of the red channel in pixels from the image's centre (texel centres at i + 0.5). */
-static double centroid_offset(const nacre_image *img, double *dx, double *dy)
+/* Centroid of the red channel in pixels from the image's centre (texel centres at i + 0.5);
+ * var (may be NULL): its variance per axis about that centroid, pixels^2. */
+static double centroid_spread(const nacre_image *img, double *dx, double *dy, double var[2])
 {
-    double w = 0, sx = 0, sy = 0;
+    double w = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
     for (int y = 0; y < img->height; ++y)
         for (int x = 0; x < img->width; ++x) {
             double r = img->rgba[4 * ((size_t)y * img->width + x)];
             if (!(r > 0)) continue;
-            w += r, sx += r * (x + 0.5), sy += r * (y + 0.5);
+            double px = x + 0.5, py = y + 0.5;
+            w += r, sx += r * px, sy += r * py, sxx += r * px * px, syy += r * py * py;
         }
     *dx = w > 0 ? sx / w - 0.5 * img->width : NAN;
     *dy = w > 0 ? sy / w - 0.5 * img->height : NAN;
+    if (var) {
+        var[0] = w > 0 ? sxx / w - (sx / w) * (sx / w) : NAN;
+        var[1] = w > 0 ? syy / w - (sy / w) * (sy / w) : NAN;
+    }
     return w;
+}
+
+static double centroid_offset(const nacre_image *img, double *dx, double *dy)
+{
+    return centroid_spread(img, dx, dy, NULL);
 }
 
 static nacre_material *stack(int layers, int taps, nacre_lighting mode)
@@ -157,12 +172,15 @@ static double texels_per_pixel(void)
 
 /* ---- (b) light-map propagation ------------------------------------------------------------ */
 
-static void test_lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
+static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome, nacre_propagation prop)
 {
     const int layers = STEPS + 1;
     const nacre_frame_desc f = head_on();
+    const bool gauss = prop == NACRE_PROPAGATION_GAUSSIAN;
+    const char *label = gauss ? "e" : "b";
     for (int t = 0; t < TAP_SETS; ++t) {
         nacre_material *m = stack(layers, TAPS[t], NACRE_LIGHTING_LIGHTMAP);
+        m->propagation = prop;
         m->layers[0].normal_path = rt_strdup(dome);
         const float d = (float)(STEP_TEXELS / TEX * PLANE_M / BLUR_PER_DEPTH);
         for (int k = 1; k < layers; ++k) m->layers[k].depth_m = d;
@@ -174,7 +192,7 @@ static void test_lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, cons
             continue;
         }
         nacre_image_free(&img);
-        double worst = 0, last = 0, first_w = 0, last_w = 0;
+        double worst = 0, last = 0, first_w = 0, last_w = 0, var0[2] = {0, 0}, var_err = 0;
         int worst_k = 0;
         for (int k = 0; k < layers; ++k) {
             nacre_image lm;
@@ -183,23 +201,41 @@ static void test_lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, cons
                 CHECK_MSG(0, "light map %d: %s", k, err.message);
                 break;
             }
-            double dx, dy, w = centroid_offset(&lm, &dx, &dy), off = hypot(dx, dy);
-            if (k == 0) first_w = w;
+            double dx, dy, var[2], w = centroid_spread(&lm, &dx, &dy, var), off = hypot(dx, dy);
+            if (k == 0) first_w = w, var0[0] = var[0], var0[1] = var[1];
+            /* sigma = r/2 = 1 texel a step; taps 1 is the centre alone */
+            double want = TAPS[t] == 1 ? 0 : k * (0.5 * STEP_TEXELS) * (0.5 * STEP_TEXELS);
+            for (int a = 0; a < 2; ++a) var_err = fmax(var_err, fabs((var[a] - var0[a]) - want) / (var0[a] + want));
             last_w = w;
             if (!(off <= worst)) worst = off, worst_k = k;
             last = off;
             nacre_image_free(&lm);
         }
-        printf("(b) lightmap %2d taps: centroid off by %.4f texels after %d steps, at most %.4f (layer %d)\n", TAPS[t],
-               last, STEPS, worst, worst_k);
+        printf("(%s) lightmap %2d taps: centroid off by %.4f texels after %d steps, at most %.4f (layer %d)", label,
+               TAPS[t], last, STEPS, worst, worst_k);
+        if (gauss) printf(", variance off by %.4f of the predicted", var_err);
+        printf("\n");
         /* The spot is there and its light is kept (clear layers, tint 1: the blur preserves it). */
         CHECK_MSG(first_w > 10 && fabs(last_w / first_w - 1) < 0.02, "%d taps: light %.3g in layer 0, %.3g in layer %d",
                   TAPS[t], first_w, last_w, layers - 1);
         CHECK_MSG(worst <= DRIFT_TOL, "%d taps: the light map's centroid moved %.4f texels (layer %d), tol %g",
                   TAPS[t], worst, worst_k, DRIFT_TOL);
+        if (gauss)
+            CHECK_MSG(var_err <= VAR_TOL, "%d taps: the variance is off by %.4f of the predicted, tol %g", TAPS[t],
+                      var_err, VAR_TOL);
         nacre_renderer_destroy(r);
         nacre_material_destroy(m);
     }
+}
+
+static void test_lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
+{
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_DISC);
+}
+
+static void test_gaussian_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
+{
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_GAUSSIAN);
 }
 
 /* ---- (c) the optimized modes, (d) the base blur ------------------------------------------- */
@@ -272,6 +308,7 @@ int main(int argc, char **argv)
     CHECK(rt_write_texture(spot, TEX, TEX, false, spot_texel, NULL));
     if (plane) {
         NT_RUN_WITH(test_lightmap_spot, ctx, plane, dome);
+        NT_RUN_WITH(test_gaussian_spot, ctx, plane, dome);
         NT_RUN_WITH(test_inner_light_spot, ctx, plane, dome);
         NT_RUN_WITH(test_base_spot, ctx, plane, spot);
     }

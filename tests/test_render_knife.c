@@ -14,6 +14,10 @@
  *  (c) the same consistency check fails for the talk's "gap" law: 16 slices make its edge under
  *      a third as wide (a quarter, but for the bilinear reads). A test that could not tell the
  *      laws apart would pass it.
+ *  (d) propagation "gaussian": each step is a Gaussian of sigma = r/2 whose kernel has exactly
+ *      that variance (bilinear reads included), so the width is sqrt(sum (r_k/2)^2): b D / 2
+ *      under "depth" for every slicing, b D / (2 sqrt(n)) under "gap", within PREDICT_TOL, at 64
+ *      taps (the reads one per two texels) and 12 (capped at 6 a side: spread out 4.3 texels).
  * Measured on lavapipe: one gap 9.416 texels (predicted 9.417); "depth" 1.0007, 1.0027, 1.0063,
  * 1.0134 of that for 2 to 16 slices (the bilinear reads' share grows with the steps); "gap"
  * 0.709, 0.507, 0.373, 0.304, each within 0.3% of its prediction. */
@@ -45,9 +49,14 @@ static void half_plane(double u, double v, const void *user, float rgba[4])
 }
 
 /* gaps clear gaps of D / gaps under the outer half-plane, then an opaque white layer. */
+static nacre_propagation g_prop = NACRE_PROPAGATION_DISC; /* (d) sets it */
+static int g_taps = 12;
+
 static nacre_material *sliced(int gaps, nacre_blur_law law, const char *opacity_map)
 {
     nacre_material *m = nacre_material_create_default(gaps + 1);
+    m->propagation = g_prop;
+    m->taps = g_taps;
     m->lighting = NACRE_LIGHTING_LIGHTMAP;
     m->lightmap_size = TEX;
     m->specular_strength = 0;
@@ -188,6 +197,32 @@ static void test_edge(nacre_context *ctx, const nacre_mesh *plane, const char *m
     CHECK_MSG(g > KNIFE_TOL, "gap law: the knife edge cannot see it (widths within %.4f)", g);
 }
 
+static void test_gaussian_edge(nacre_context *ctx, const nacre_mesh *plane, const char *map)
+{
+    static const int taps[] = {64, 12};
+    g_prop = NACRE_PROPAGATION_GAUSSIAN;
+    for (int t = 0; t < 2; ++t) {
+        g_taps = taps[t];
+        double wd[SLICE_COUNT], wg[SLICE_COUNT];
+        if (!widths(ctx, plane, map, NACRE_BLUR_LAW_DEPTH, wd) || !widths(ctx, plane, map, NACRE_BLUR_LAW_GAP, wg)) {
+            CHECK(0);
+            break;
+        }
+        for (int s = 0; s < SLICE_COUNT; ++s) {
+            int n = SLICES[s];
+            double pd = 0.5 * EDGE_TEXELS, pg = pd / sqrt((double)n);
+            printf("(d) gaussian, %2d taps, %2d slices: edge width under \"depth\" %.4f texels (predicted %.4f), "
+                   "under \"gap\" %.4f (predicted %.4f)\n",
+                   g_taps, n, wd[s], pd, wg[s], pg);
+            CHECK_MSG(fabs(wd[s] / pd - 1) < PREDICT_TOL, "gaussian, %d taps, depth law, %d slices: width %.4f, predicted %.4f",
+                      g_taps, n, wd[s], pd);
+            CHECK_MSG(fabs(wg[s] / pg - 1) < PREDICT_TOL, "gaussian, %d taps, gap law, %d slices: width %.4f, predicted %.4f",
+                      g_taps, n, wg[s], pg);
+        }
+    }
+    g_prop = NACRE_PROPAGATION_DISC, g_taps = 12;
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_render_knife");
@@ -200,6 +235,7 @@ int main(int argc, char **argv)
     CHECK(nacre_mesh_create_builtin("plane", &plane, &err) == NACRE_OK);
     CHECK(rt_write_texture(map, TEX, TEX, false, half_plane, NULL));
     if (plane) NT_RUN_WITH(test_edge, ctx, plane, map);
+    if (plane) NT_RUN_WITH(test_gaussian_edge, ctx, plane, map);
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);
     return nt_finish("test_render_knife");

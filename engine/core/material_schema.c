@@ -14,14 +14,18 @@
 static const char *const lighting_names[] = {"lightmap", "normal-taps", "blurred-normal"};
 static const int taps_allowed[] = {1, 4, 8, 12, 16, 32, 64};
 static const char *const blur_law_names[] = {"gap", "depth"};
+static const char *const propagation_names[] = {"disc", "gaussian"};
 static const char *const unit_names[] = {"m", "cm", "mm", "um"};
 static const double unit_metres[] = {1.0, 0.01, 0.001, 1e-6};
 
 _Static_assert(COUNT(lighting_names) == NACRE_LIGHTING_COUNT, "a name for every lighting mode");
 _Static_assert(COUNT(unit_names) == COUNT(unit_metres), "metres for every unit");
 _Static_assert(COUNT(blur_law_names) == NACRE_BLUR_LAW_COUNT, "a name for every blur law");
+_Static_assert(COUNT(propagation_names) == NACRE_PROPAGATION_COUNT, "a name for every propagation");
 /* SCHEMA_ENUM members are read and written as int. */
-_Static_assert(sizeof(nacre_lighting) == sizeof(int) && sizeof(nacre_blur_law) == sizeof(int), "enums as int");
+_Static_assert(sizeof(nacre_lighting) == sizeof(int) && sizeof(nacre_blur_law) == sizeof(int) &&
+                   sizeof(nacre_propagation) == sizeof(int),
+               "enums as int");
 
 /* The docs' order within each group. */
 static const schema_key table[] = {
@@ -72,6 +76,12 @@ static const schema_key table[] = {
      .doc = "how the light blur adds up over several gaps: `\"gap\"`, the talk's, blurs each gap by its own "
             "radius, so slicing a gap into n shrinks its blur to 1/sqrt(n); `\"depth\"` makes the light at depth "
             "z spread `blur_per_depth * z` (times the layers' `blur`) however the stack is sliced"},
+    {.key = "propagation", .group = SCHEMA_TOP, .type = SCHEMA_ENUM, .field = "propagation",
+     .offset = TOP(propagation), .names = propagation_names, .name_count = NACRE_PROPAGATION_COUNT,
+     .def = {NACRE_PROPAGATION_DISC},
+     .doc = "the light maps' blur per step (light-map lighting): `\"disc\"`, the talk's Poisson disc of the radius; "
+            "`\"gaussian\"`, a separable Gaussian of the same variance (sigma = radius / 2 per axis) in two 1D "
+            "passes, at most `taps` + 1 reads each"},
     {.key = "ior", .group = SCHEMA_TOP, .type = SCHEMA_NUMBER, .field = "ior", .offset = TOP(ior), .lo = 1, .hi = 3,
      .flags = SCHEMA_OR_ZERO, .def = {0},
      .doc = "index of refraction of a smooth interface just above layer 0: the view refracts through the "

@@ -127,6 +127,9 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     bool lm = comp && o->lm_own_uv;
     IMG(NACRE_B_GBUF3, clamp, lm ? r->gbuf[3].view : d2, lm ? RO : GEN, false);
     IMG(NACRE_B_GBUF4, clamp, lm ? r->gbuf[4].view : d2, lm ? RO : GEN, false);
+    VkImageView tmp = o->prop_tmp.view;
+    IMG(NACRE_B_PROP_TMP, clamp, tmp ? tmp : da, GEN, false);
+    IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp ? tmp : da, GEN, true);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
 }
@@ -151,8 +154,14 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
             return res;
         if ((res = make_target(r, o, "stretch", lm, lm, 1, lf, SAMPLED | STORAGE, false, &o->stretch, lfn, err))) return res;
     }
+    /* float: the row means of premultiplied light and coverage keep their precision until the
+     * v pass divides them; the rounding to the light maps' format happens once, there. */
+    if (o->gaussian && (res = make_target(r, o, "propagation-temp", lm, lm, o->spec[NACRE_SC_LIGHT_CHANNELS] ? 2 : 1,
+                                          VK_FORMAT_R32G32B32A32_SFLOAT, SAMPLED | STORAGE, true, &o->prop_tmp,
+                                          "rgba32f", err)))
+        return res;
     /* Images that live in GENERAL get there once. */
-    nacre_gpu_image *general[] = {&o->lm, &o->stretch};
+    nacre_gpu_image *general[] = {&o->lm, &o->stretch, &o->prop_tmp};
     return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
 }
 
@@ -161,8 +170,8 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
     uint32_t sets = (uint32_t)o->layer_count + 1;
     VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, sets},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 14},
-                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets * 3}};
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 15},
+                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets * 4}};
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
                                      .poolSizeCount = 4, .pPoolSizes = sizes};
     VK_TRY(err, vkCreateDescriptorPool(r->ctx->device, &pi, NULL, &o->pool));
@@ -298,7 +307,9 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     if (o->use_lightmaps) {
         if ((res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &o->p_lightmap, err))) return res;
         if ((res = get_pipeline(r, o, NACRE_PROG_DILATE, &o->p_dilate, err))) return res;
-        if (o->layer_count > 1 && (res = get_pipeline(r, o, NACRE_PROG_PROPAGATE, &o->p_propagate, err))) return res;
+        nacre_program prop = o->gaussian ? NACRE_PROG_GAUSS : NACRE_PROG_PROPAGATE;
+        if (o->layer_count > 1 && (res = get_pipeline(r, o, prop, o->gaussian ? &o->p_gauss : &o->p_propagate, err)))
+            return res;
     }
     if (r->embedded) return NACRE_OK; /* its composite is built for the application's formats */
     if (r->path == NACRE_PATH_COMPUTE) {
@@ -320,6 +331,7 @@ nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre
     o->stats = stats;
     if (!m || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "an object needs a material and a mesh");
     o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
+    o->gaussian = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_GAUSSIAN && m->layer_count > 1;
     init_stats(o, m, mesh, name);
     nacre_result res = check_object(r, m, mesh, err);
     if (res != NACRE_OK) return res;
@@ -342,7 +354,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
     if (o->pool) vkDestroyDescriptorPool(dev, o->pool, NULL);
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k)
         if (o->lm_layer_views[k]) vkDestroyImageView(dev, o->lm_layer_views[k], NULL);
-    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch};
+    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, o);
     free_sources(o->sources, o->source_count);

@@ -39,11 +39,16 @@ typedef struct nacre_object {
     uint32_t source_count;
     nacre_texture_set tex;
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
+    /* The Gaussian propagation's u-pass result (rgba32f; 2 layers with LIGHT_CHANNELS: one
+     * coverage per channel); only with light maps, propagation "gaussian" and 2+ layers. */
+    bool gaussian;
+    nacre_gpu_image prop_tmp;
     VkImageView lm_layer_views[NACRE_MAX_LAYERS];
     VkDescriptorPool pool;
     VkDescriptorSet set_main;
     VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
     VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
+    VkPipeline p_gauss;           /* both passes of the Gaussian propagation (push flags pick) */
     /* The fragment composite for the application's target (nacre_renderer_record), by formats. */
     VkPipeline p_target;
     uint32_t p_target_formats[2];

@@ -49,6 +49,8 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         break;
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
+    case NACRE_PROG_GAUSS:
+    case NACRE_PROG_GAUSS_F32:
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
         k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];

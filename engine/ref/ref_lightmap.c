@@ -6,7 +6,10 @@
  *           gutter spans the same UV width as 8 texels of the material's own light map.
  *   propagate  propagate.comp with the Poisson taps replaced by the exact disc mean of the
  *           bilinear (clamp-to-edge) layer above times (1 - opacity) at every integration
- *           sample, over the disc mean of the coverage.
+ *           sample, over the disc mean of the coverage. With propagation "gaussian" the disc
+ *           becomes an exact Gaussian of sigma = r/2 per axis (the disc's variance), the same
+ *           density-corrected radii: the disc quadrature's equal-area cells mapped onto
+ *           equal-mass cells of the Gaussian (gauss_warp).
  * Only the texels some pixel reads, directly or through the discs of the layers below, are
  * propagated: the composite's parallax is known before any light, so those sets are marked
  * first, deepest layer first. */
@@ -310,6 +313,14 @@ static void disc_radius(const ref_scene *sc, const ref_lightmaps *lm, double r, 
     *rv = r / ref_safe_density(dv);
 }
 
+/* How far, in disc radii r, a propagation step reads: 1 for the disc; for the Gaussian the
+ * outermost ring of the finest quadrature level, 2 ln(2 x its ring count) = 2 REF_DISC_LEVELS ln 2
+ * squared sigmas out, sigma = r/2. */
+static double reach(const ref_scene *sc)
+{
+    return sc->m->propagation == NACRE_PROPAGATION_GAUSSIAN ? 0.5 * sqrt(2.0 * REF_DISC_LEVELS * log(2.0)) : 1.0;
+}
+
 /* Layer k's widest and narrowest nonzero propagation radius over the channels (0 if none). */
 static double widest_r(const ref_scene *sc, int k)
 {
@@ -351,7 +362,7 @@ bool ref_lightmap_mark(const ref_scene *sc, ref_lightmaps *lm, ref_pool *pool, r
                 int hx = 0, hy = 0;
                 if (widest_r(sc, k) > 0) {
                     double ru, rv;
-                    disc_radius(sc, lm, widest_r(sc, k), idx, &ru, &rv);
+                    disc_radius(sc, lm, widest_r(sc, k) * reach(sc), idx, &ru, &rv);
                     hx = (int)fmin(ceil(ru * S) + 1, S), hy = (int)fmin(ceil(rv * S) + 1, S);
                 }
                 int x0 = clampi(i - hx, 0, S - 1), x1 = clampi(i + hx, 0, S - 1);
@@ -395,6 +406,7 @@ typedef struct prop_ctx {
 typedef struct prop_point {
     const prop_ctx *p;
     double u, v, ru, rv;
+    bool gauss; /* (px, py) is warped onto the Gaussian of sigma (ru, rv) / 2 */
 } prop_point;
 
 /* (1 - alpha_j) at uv, the opacity read once, unblurred (propagate.comp's opacity_at). */
@@ -409,10 +421,22 @@ static double keep_at(const prop_ctx *p, double u, double v)
     return 1.0 - ref_sat(t[p->alpha_channel] * l->opacity);
 }
 
+/* The unit disc onto the standard 2D Gaussian, area to mass: the point at radius t (t^2 uniform
+ * over the disc) goes to radius sqrt(-2 ln(1 - t^2)) in sigmas, the same direction. The
+ * quadrature's equal-area cells become equal-mass cells, so its midpoint rule integrates the
+ * Gaussian-weighted mean without truncation, refined as the disc's is. Returns the scale. */
+static double gauss_warp(double px, double py)
+{
+    double t2 = px * px + py * py;
+    if (!(t2 > 1e-12)) return sqrt(2.0); /* the limit at the centre */
+    return sqrt(-2.0 * log1p(-fmin(t2, 1.0 - 1e-15)) / t2);
+}
+
 static void prop_fn(const void *ctx, double px, double py, double *out)
 {
     const prop_point *q = ctx;
-    double u = q->u + px * q->ru, v = q->v + py * q->rv, rgb[3], cov;
+    double g = q->gauss ? 0.5 * gauss_warp(px, py) : 1.0; /* sigma = r/2 */
+    double u = q->u + px * g * q->ru, v = q->v + py * g * q->rv, rgb[3], cov;
     ref_lightmap_read(q->p->lm, q->p->lm->prev, u, v, rgb, &cov);
     double keep = keep_at(q->p, u, v);
     out[0] = rgb[0] * keep, out[1] = rgb[1] * keep, out[2] = rgb[2] * keep, out[3] = cov;
@@ -468,9 +492,10 @@ static void prop_row(void *vctx, int j, int thread)
                 for (int i = 0; i < 3; ++i) m[c][i] = lm->prev[3 * idx + (size_t)i] * keep;
                 m[c][3] = 1;
             } else {
-                prop_point q = {p, u, v, 0, 0};
+                prop_point q = {p, u, v, 0, 0, sc->m->propagation == NACRE_PROPAGATION_GAUSSIAN};
                 disc_radius(sc, lm, r[c], idx, &q.ru, &q.rv);
-                ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru, q.rv), sc->tol, m[c],
+                double e = reach(sc);
+                ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru * e, q.rv * e), sc->tol, m[c],
                               &p->cnts[thread]);
             }
         }
@@ -496,7 +521,7 @@ static uint64_t texel_cost(const prop_ctx *p, size_t idx)
         bool seen = (c > 0 && r[c] == r[0]) || (c > 1 && r[c] == r[1]);
         if (seen || !(r[c] > 0)) continue;
         double ru, rv;
-        disc_radius(p->sc, p->lm, r[c], idx, &ru, &rv);
+        disc_radius(p->sc, p->lm, r[c] * reach(p->sc), idx, &ru, &rv);
         double e = fmin(prop_extent(p, idx, ru, rv), 64.0);
         u += 30 + (uint64_t)(8.0 * e * e);
     }

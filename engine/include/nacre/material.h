@@ -42,6 +42,14 @@ typedef enum nacre_blur_law {
     NACRE_BLUR_LAW_COUNT
 } nacre_blur_law;
 
+/* How a light map is propagated to the layer below (docs/technique.md, section 3.2). */
+typedef enum nacre_propagation {
+    NACRE_PROPAGATION_DISC = 0,     /* the talk's: one Poisson disc of the radius per step */
+    NACRE_PROPAGATION_GAUSSIAN = 1, /* a separable Gaussian of the disc's variance (sigma = r/2
+                                     * per axis): two 1D passes through a temporary map */
+    NACRE_PROPAGATION_COUNT
+} nacre_propagation;
+
 typedef enum nacre_source {
     NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
     NACRE_SOURCE_MAP = 1,      /* a texture file */
@@ -95,6 +103,7 @@ typedef struct nacre_material {
     float blur_per_depth[3];     /* light-map blur radius per metre of depth (dimensionless), per
                                   * channel (r, g, b); default 1 */
     nacre_blur_law blur_law;     /* how that radius grows over several gaps; default GAP */
+    nacre_propagation propagation; /* the light maps' blur per step; default DISC */
     float ior;                   /* index of refraction of the outer interface, [1, 3]; 0 = none,
                                   * the talk's reflect-then-mirror transmission vector (default) */
     bool fresnel;                /* dielectric Fresnel at that interface; needs ior; default false */
