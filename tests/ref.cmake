@@ -10,6 +10,13 @@ if(TARGET nacre_ref)
   # Warnings are errors here even in a build that turns NACRE_WERROR off.
   target_compile_options(test_ref_gpu PRIVATE -Wall -Wextra -Werror)
 
+  # The Gaussian propagation's cap against the reference; --measure: docs/performance.md's
+  # "Separable propagation" table (the bench's error metric, fetch model and median).
+  nacre_add_test(NAME test_prop_cost SOURCES test_prop_cost.c ${PROJECT_SOURCE_DIR}/tools/bench/metrics.c
+    ${PROJECT_SOURCE_DIR}/tools/bench/fetches.c ${PROJECT_SOURCE_DIR}/tools/bench/util.c)
+  target_link_libraries(test_prop_cost PRIVATE nacre_test_render nacre_ref)
+  target_include_directories(test_prop_cost PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)
   target_link_libraries(test_interrefl PRIVATE nacre_test_render nacre_ref)

@@ -144,27 +144,41 @@ static void test_fetch_model(void)
     CHECK_NEAR(f.rgba8, 2 + 1 + 1 + 1, 1e-12);
     /* Propagation: one pass for layer 1 over 512^2 texels, centre + 1 (taps = 1 gives 0 disc
      * taps), light map and layer 0's base alpha at each; plus the stretch map when used. */
-    bench_fetches p = bench_propagate_fetches(m, false);
+    bench_fetches p = bench_propagate_fetches(m, false, NULL);
     CHECK_NEAR(p.rgba16f, 512.0 * 512.0, 1e-6);
     CHECK_NEAR(p.rgba8, 512.0 * 512.0, 1e-6);
     m->taps = 8;
-    p = bench_propagate_fetches(m, true);
+    p = bench_propagate_fetches(m, true, NULL);
     CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 10, 1e-6);
     CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 9, 1e-6);
     /* A radius per channel: the centre once, a disc of 8 taps per channel, in the propagation
      * and in the composite's base blur (which blurs with the layer's own scales) alike. */
     m->layers[1].blur[0] = 0.7f;
-    p = bench_propagate_fetches(m, false);
+    p = bench_propagate_fetches(m, false, NULL);
     CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * 25, 1e-6);
     CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 25, 1e-6);
     CHECK_NEAR(bench_composite_fetches(m).rgba8, 3 * 9 + 1 + 1 + 1 + 1, 1e-12);
     m->blur_per_depth[0] = 0.5f; /* r = 0.5 x 0.7 against 1 x 0.35: one radius again */
-    CHECK_NEAR(bench_propagate_fetches(m, false).rgba16f, 512.0 * 512.0 * 9, 1e-6);
+    CHECK_NEAR(bench_propagate_fetches(m, false, NULL).rgba16f, 512.0 * 512.0 * 9, 1e-6);
     m->layers[1].blur[0] = 0.35f, m->blur_per_depth[0] = 1.0f;
+    /* The Gaussian propagation: per pass the centre and 2 reads a side per two texels of a
+     * 3-sigma window (sigma 1.05 r/2), at most taps/2 a side; pass v reads the temporary and the
+     * centre's coverage. At sigma = 1 texel: 5 reads a pass; without a density, the cap of 9. */
+    m->propagation = NACRE_PROPAGATION_GAUSSIAN;
+    double r[3];
+    nacre_material_light_radii(m, 1, r, NULL);
+    const float dens[2] = {(float)(1.05 * 0.5 * r[0] * 512), (float)(1.05 * 0.5 * r[0] * 512)};
+    p = bench_propagate_fetches(m, false, dens);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * (5 + 5 + 1), 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 5, 1e-6);
+    p = bench_propagate_fetches(m, true, NULL);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * (9 + 9 + 1 + 2), 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 9, 1e-6);
+    m->propagation = NACRE_PROPAGATION_DISC;
     m->interlayer_shadowing = false;
-    CHECK_NEAR(bench_propagate_fetches(m, false).rgba8, 0, 1e-12);
+    CHECK_NEAR(bench_propagate_fetches(m, false, NULL).rgba8, 0, 1e-12);
     m->lighting = NACRE_LIGHTING_BLURRED_NORMAL;
-    CHECK_NEAR(bench_propagate_fetches(m, false).rgba16f, 0, 1e-12);
+    CHECK_NEAR(bench_propagate_fetches(m, false, NULL).rgba16f, 0, 1e-12);
     /* Time at the peak: 1e9 fetches per second each. */
     CHECK_NEAR(bench_fetch_ms((bench_fetches){2, 3}, 1e6, 1e9, 1e9), 5.0, 1e-9);
     CHECK(isnan(bench_fetch_ms((bench_fetches){2, 3}, 1e6, 0, 1e9)));

@@ -28,7 +28,8 @@ static const nacre_pass_stats *find_pass(const nacre_stats *s, const char *name)
 
 static bool is_lightmap_target(const char *name)
 {
-    return strcmp(name, "lightmaps") == 0 || strcmp(name, "lightmap-raster") == 0 || strncmp(name, "stretch", 7) == 0;
+    return strcmp(name, "lightmaps") == 0 || strcmp(name, "lightmap-raster") == 0 || strncmp(name, "stretch", 7) == 0 ||
+           strcmp(name, "propagation-temp") == 0;
 }
 
 static bool is_lightmap_pass(const char *name)
@@ -65,8 +66,18 @@ static bool render(nacre_renderer *r, const nacre_frame_desc *f)
     return res == NACRE_OK;
 }
 
+/* Pipelines of program `prog` (the stats' pipeline lines start with its name and a space). */
+static int pipelines_of(const nacre_stats *s, const char *prog)
+{
+    int n = 0;
+    size_t len = strlen(prog);
+    for (uint32_t i = 0; i < s->pipeline_count; ++i) n += !strncmp(s->pipelines[i], prog, len) && s->pipelines[i][len] == ' ';
+    return n;
+}
+
 /* Light-map resources exist in lightmap mode only; the stretch map only where the UV density
- * varies (sphere), never on the plane or the cube. */
+ * varies (sphere), never on the plane or the cube; the Gaussian propagation's temporary and its
+ * pipeline only with propagation "gaussian" (and light maps), the disc's pipeline only without. */
 static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh_count)
 {
     nacre_material *m = nacre_material_create_default(3);
@@ -77,8 +88,10 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
     m->lightmap_size = 64;
     for (int mi = 0; mi < mesh_count; ++mi) {
         const nacre_mesh *mesh = meshes[mi];
-        for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
-            m->lighting = (nacre_lighting)mode;
+        for (int mode = 0; mode < NACRE_LIGHTING_COUNT * NACRE_PROPAGATION_COUNT; ++mode) {
+            m->lighting = (nacre_lighting)(mode % NACRE_LIGHTING_COUNT);
+            m->propagation = (nacre_propagation)(mode / NACRE_LIGHTING_COUNT);
+            const bool gauss = m->propagation == NACRE_PROPAGATION_GAUSSIAN;
             for (int p = NACRE_PATH_FRAGMENT; p <= NACRE_PATH_COMPUTE; ++p) {
                 nacre_renderer *r = make(ctx, m, mesh, (nacre_shading_path)p);
                 if (!r || !render(r, NULL)) {
@@ -87,7 +100,8 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                 }
                 const nacre_stats *s = nacre_renderer_stats(r);
                 char label[96];
-                snprintf(label, sizeof label, "%-6s %-14s", mesh->name, nacre_lighting_name(m->lighting));
+                snprintf(label, sizeof label, "%-6s %-14s %-8s", mesh->name, nacre_lighting_name(m->lighting),
+                         gauss ? "gaussian" : "disc");
                 print_stats(label, s);
                 CHECK_STR_CONTAINS(s->path, p == NACRE_PATH_COMPUTE ? "compute" : "fragment");
                 bool lm = m->lighting == NACRE_LIGHTING_LIGHTMAP;
@@ -95,6 +109,7 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                 for (uint32_t i = 0; i < s->target_count; ++i) lm_targets += is_lightmap_target(s->targets[i].name);
                 for (uint32_t i = 0; i < s->pass_count; ++i) lm_passes += is_lightmap_pass(s->passes[i].name);
                 if (!lm) {
+                    CHECK(pipelines_of(s, "propagate-gauss") == 0 && pipelines_of(s, "propagate") == 0);
                     CHECK_MSG(lm_targets == 0, "%s: %d light-map targets in %s mode", mesh->name, lm_targets,
                               nacre_lighting_name(m->lighting));
                     CHECK_MSG(lm_passes == 0, "%s: %d light-map passes in %s mode", mesh->name, lm_passes,
@@ -115,6 +130,15 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                     CHECK(find_pass(s, "propagate-1") != NULL && find_pass(s, "propagate-2") != NULL);
                     CHECK(find_pass(s, "propagate-3") == NULL);
                     CHECK(s->lightmap_updates == 1);
+                    const nacre_target_stats *tmp = find_target(s, "propagation-temp");
+                    CHECK_MSG((tmp != NULL) == gauss, "%s: propagation %s %s a temporary", mesh->name,
+                              gauss ? "gaussian" : "disc", tmp ? "has" : "lacks");
+                    if (tmp) CHECK(tmp->width == (uint32_t)m->lightmap_size && tmp->layers == 1);
+                    CHECK_MSG(pipelines_of(s, "propagate-gauss") == (gauss ? 1 : 0) &&
+                                  pipelines_of(s, "propagate") == (gauss ? 0 : 1),
+                              "%s: propagation %s: %d Gaussian and %d disc pipelines", mesh->name,
+                              gauss ? "gaussian" : "disc", pipelines_of(s, "propagate-gauss"),
+                              pipelines_of(s, "propagate"));
                     bool want_stretch = !mesh->uv_density_uniform;
                     bool has_stretch = find_target(s, "stretch") != NULL || find_target(s, "stretch-raster") != NULL;
                     CHECK_MSG(has_stretch == want_stretch, "%s: stretch map %s, UV density %s", mesh->name,

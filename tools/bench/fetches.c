@@ -1,5 +1,5 @@
 /* The fetch model: how many bilinear fetches the shaders issue, counted from their loops
- * (shaders/layers.glsl shade(), shaders/propagate.comp.glsl). docs/performance.md writes the
+ * (shaders/layers.glsl shade(), shaders/propagate.comp.glsl, shaders/propagate_gauss.comp.glsl). docs/performance.md writes the
  * same formula out; change both together. */
 #include <math.h>
 
@@ -71,7 +71,19 @@ bench_fetches bench_composite_fetches(const nacre_material *m)
     return f;
 }
 
-bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch)
+/* Reads of one pass of the Gaussian propagation along axis a at the density given (metres per
+ * UV): the centre and 2 a side per two texels of the widest channel's 3-sigma window, sigma
+ * 1.05 r/2, at most taps/2 a side (propagate_gauss.comp.glsl). */
+static double gauss_reads(const nacre_material *m, const double r[3], double density)
+{
+    double rmax = fmax(r[0], fmax(r[1], r[2]));
+    if (!(rmax > 0) || !(density > 1e-9)) return 1;
+    double s = fmin(1.05 * 0.5 * rmax / density * m->lightmap_size, 4.0 * m->lightmap_size);
+    double H = ceil(3.0 * s), pairs = floor((H + 1) / 2), side = disc(m) / 2;
+    return 1 + 2 * fmin(pairs, side);
+}
+
+bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch, const float density[2])
 {
     bench_fetches f = {0, 0};
     if (m->lighting != NACRE_LIGHTING_LIGHTMAP) return f;
@@ -81,10 +93,22 @@ bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch)
         const nacre_layer *above = &m->layers[k - 1];
         double r[3];
         light_r(m, k, r);
+        bool shadow_map = m->interlayer_shadowing && has_opacity_map(above);
+        if (m->propagation == NACRE_PROPAGATION_GAUSSIAN) {
+            /* u: the light map (and the opacity map) per read; v: the rgba32f temporary per read
+             * (two layers with LIGHT_CHANNELS; counted with the rgba16f fetches) and the centre's
+             * coverage; each pass its stretch texel. */
+            double u = gauss_reads(m, r, density ? density[0] : INFINITY);
+            double v = gauss_reads(m, r, density ? density[1] : INFINITY);
+            if (!density && any3(r)) u = v = 1 + 2 * (M / 2); /* no density: the cap */
+            f.rgba16f += texels * (u + v * (discs == 3 ? 2 : 1) + 1 + (stretch ? 2 : 0));
+            if (shadow_map) f.rgba8 += texels * u;
+            continue;
+        }
         /* The centre once, M taps per disc (a disc per channel with LIGHT_CHANNELS). */
         double taps = 1 + (any3(r) ? discs * M : 0);
         f.rgba16f += texels * (taps + (stretch ? 1 : 0));
-        if (m->interlayer_shadowing && has_opacity_map(above)) f.rgba8 += texels * taps;
+        if (shadow_map) f.rgba8 += texels * taps;
     }
     return f;
 }

@@ -106,7 +106,7 @@ static void derive(bench_point *pt, const nacre_material *m_used, const nacre_im
     pt->covered_pixels = (double)covered;
     bench_fetches cf = bench_composite_fetches(m_used);
     pt->fetch8_pp = cf.rgba8, pt->fetch16_pp = cf.rgba16f;
-    bench_fetches pf = bench_propagate_fetches(m_used, !mesh->uv_density_uniform);
+    bench_fetches pf = bench_propagate_fetches(m_used, !mesh->uv_density_uniform, mesh->uv_density_mean);
     pt->propagate_fetches8 = pf.rgba8, pt->propagate_fetches16 = pf.rgba16f;
 }
 
