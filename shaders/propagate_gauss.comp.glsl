@@ -1,7 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 /* One 1D pass of the separable Gaussian light propagation (material "propagation": "gaussian",
- * docs/technique.md 3.2). Pass u (push flags bit 1 clear) reads light map k-1, applies the
+ * docs/technique.md 4), built as two programs: NACRE_GAUSS_U and NACRE_GAUSS_V (NACRE_GAUSS_V_F32
+ * for rgba32f light maps; pass u never touches them). Two modules rather than a push flag:
+ * lavapipe runs both sides of a branch on a push constant. Pass u reads light map k-1, applies the
  * shadowing (1 - opacity k-1) at every read, and writes the row means of premultiplied light and
  * coverage into the rgba32f temporary; pass v reads the temporary along v, divides light by
  * coverage, applies the tint and writes light map k. Each axis' sigma is r/2 (the variance of a
@@ -10,13 +12,23 @@
  * side; past that the reads spread out evenly over the window. The centre weight is then set so
  * the kernel's variance, bilinear spread included, is exactly sigma^2 per channel: the steps'
  * variances add as the model says, whatever the cap or the window's truncation. */
+#ifdef NACRE_GAUSS_V_F32
+#define NACRE_GAUSS_V
+#define NACRE_LM_F32
+#endif
+#if !defined(NACRE_GAUSS_U) && !defined(NACRE_GAUSS_V)
+#error "build propagate_gauss.comp with NACRE_GAUSS_U, NACRE_GAUSS_V or NACRE_GAUSS_V_F32"
+#endif
 #include "common.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
-layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 /* Layer 0: premultiplied rgb and red's coverage; layer 1 (LIGHT_CHANNELS): green's and blue's. */
+#ifdef NACRE_GAUSS_V
+layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray tmp_in;
+#else
 layout(set = 0, binding = NACRE_B_PROP_TMP_OUT, rgba32f) uniform writeonly image2DArray tmp_out;
+#endif
 layout(push_constant) uniform Push { PassPush pc; };
 #include "propagate.glsl"
 
@@ -28,33 +40,36 @@ const float WIDEN = 1.05;
 
 float gauss(float x, float s) { return s > 1e-3 ? exp(-0.5 * x * x / (s * s)) : 0.0; }
 
-bool v_pass() { return (pc.flags & 2) != 0; }
-
 /* Premultiplied light and coverage per channel at offset o texels along the pass' axis. */
 void fetch(vec2 uv, vec2 axis, float o, int j, float lod_base, float lod_op, out vec3 rgb, out vec3 cov)
 {
     vec2 t = uv + axis * o;
-    if (v_pass()) {
-        vec4 a = texture(tmp_in, vec3(t, 0.0));
-        rgb = a.rgb;
-        cov = vec3(a.a);
-        if (LIGHT_CHANNELS != 0u) cov.gb = texture(tmp_in, vec3(t, 1.0)).rg;
-    } else {
-        vec4 L = texture(lm_prev, t);
-        float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
-        rgb = L.rgb * k;
-        cov = vec3(L.a);
-    }
+#ifdef NACRE_GAUSS_V
+    vec4 a = texture(tmp_in, vec3(t, 0.0));
+    rgb = a.rgb;
+    cov = vec3(a.a);
+    if (LIGHT_CHANNELS != 0u) cov.gb = texture(tmp_in, vec3(t, 1.0)).rg;
+#else
+    vec4 L = texture(lm_prev, t);
+    float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
+    rgb = L.rgb * k;
+    cov = vec3(L.a);
+#endif
 }
 
 void main()
 {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (p.x >= pc.size || p.y >= pc.size) return;
-    int j = pc.layer - 1, ax = v_pass() ? 1 : 0;
+    int j = pc.layer - 1;
     vec2 uv = (vec2(p) + 0.5) / float(pc.size);
-    float lod_base, lod_op;
+    float lod_base = 0.0, lod_op = 0.0;
+#ifdef NACRE_GAUSS_V
+    const int ax = 1;
+#else
+    const int ax = 0;
     opacity_lods(j, pc.size, lod_base, lod_op);
+#endif
     /* Uncovered texels past the gutter have no density; pass u still writes them (pass v reads
      * them), at the mesh's mean. */
     vec2 d = STRETCH != 0u ? texture(stretch_map, uv).xy : frame.density_mean;
@@ -70,19 +85,22 @@ void main()
     vec2 axis = (ax == 0 ? vec2(1.0, 0.0) : vec2(0.0, 1.0)) / float(pc.size);
 
     vec3 acc = vec3(0.0), acc_cov = vec3(0.0), S = vec3(0.0), M2 = vec3(0.0);
-    [[unroll]] for (int i = 1; i <= SIDE; ++i) {
-        if (i > n) break;
+    /* A loop, not unrolled: its bound is the texel's read count, not the cap (lavapipe runs
+     * every unrolled iteration, masked, at the cap's cost). */
+    for (int i = 1; i <= n; ++i) {
         float o;
         vec3 w;
         if (spread) {
             o = float(i) * step;
-            w = vec3(gauss(o, s.r), gauss(o, s.g), gauss(o, s.b)) * step;
+            w = LIGHT_CHANNELS != 0u ? vec3(gauss(o, s.r), gauss(o, s.g), gauss(o, s.b)) : vec3(gauss(o, smax));
+            w *= step;
         } else {
             /* Texels a and a + 1 in one read, placed by the widest channel's weights. */
             float a = float(2 * i - 1), ga = gauss(a, smax), gb = gauss(a + 1.0, smax);
             o = a + (ga + gb > 0.0 ? gb / (ga + gb) : 0.0);
-            w = vec3(gauss(a, s.r) + gauss(a + 1.0, s.r), gauss(a, s.g) + gauss(a + 1.0, s.g),
-                     gauss(a, s.b) + gauss(a + 1.0, s.b));
+            w = LIGHT_CHANNELS != 0u ? vec3(gauss(a, s.r) + gauss(a + 1.0, s.r), gauss(a, s.g) + gauss(a + 1.0, s.g),
+                                            gauss(a, s.b) + gauss(a + 1.0, s.b))
+                                     : vec3(ga + gb);
         }
         float f = fract(o);
         vec3 rp, cp, rm, cm;
@@ -93,24 +111,23 @@ void main()
         S += 2.0 * w;
         M2 += 2.0 * w * (o * o + f * (1.0 - f)); /* a bilinear read at o spreads over two texels */
     }
-    /* The centre weight that makes the variance sigma^2 (0 sigma: the centre alone). */
-    vec3 w0;
-    for (int c = 0; c < 3; ++c) {
-        w0[c] = sig[c] > 1e-3 ? max(M2[c] / (sig[c] * sig[c]) - S[c], 0.0) : 1.0;
-        if (!(w0[c] + S[c] > 0.0)) w0[c] = 1.0, S[c] = 0.0, acc[c] = 0.0, acc_cov[c] = 0.0;
-    }
+    /* The centre weight that makes the variance sigma^2; the centre alone where no other weight
+     * is left (sigma 0, or weights below the float range). Vector ops: lavapipe spills a vector
+     * indexed by a loop variable to memory. */
+    vec3 w0 = max(M2 / max(sig * sig, vec3(1e-30)) - S, vec3(0.0));
+    w0 = mix(w0, vec3(1.0), bvec3(uvec3(lessThanEqual(s, vec3(1e-3))) | uvec3(lessThanEqual(w0 + S, vec3(0.0)))));
     vec3 r0, c0;
     fetch(uv, axis, 0.0, j, lod_base, lod_op, r0, c0);
     acc += w0 * r0;
     acc_cov += w0 * c0;
-    if (!v_pass()) {
-        vec3 W = w0 + S;
-        imageStore(tmp_out, ivec3(p, 0), vec4(acc / W, acc_cov.r / W.r));
-        if (LIGHT_CHANNELS != 0u) imageStore(tmp_out, ivec3(p, 1), vec4(acc_cov.gb / W.gb, 0.0, 0.0));
-        return;
-    }
+#ifndef NACRE_GAUSS_V
+    vec3 W = w0 + S;
+    imageStore(tmp_out, ivec3(p, 0), vec4(acc / W, acc_cov.r / W.r));
+    if (LIGHT_CHANNELS != 0u) imageStore(tmp_out, ivec3(p, 1), vec4(acc_cov.gb / W.gb, 0.0, 0.0));
+#else
     vec3 E = vec3(acc_cov.r > 0.0 ? acc.r / acc_cov.r : 0.0, acc_cov.g > 0.0 ? acc.g / acc_cov.g : 0.0,
                   acc_cov.b > 0.0 ? acc.b / acc_cov.b : 0.0);
     bool covered = texelFetch(lm_prev, p, 0).a > 0.0;
     imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0) : vec4(0.0));
+#endif
 }

@@ -135,8 +135,7 @@ struct GpuLayer {
 struct PassPush {
     NACRE_INT layer;         /* destination layer (propagate) */
     NACRE_INT size;          /* light map size in texels */
-    NACRE_INT flags;         /* propagate: 1 = every radius 0 (copy with shadowing only);
-                              * propagate-gauss: 2 = the v pass (else the u pass) */
+    NACRE_INT flags;         /* propagate: 1 = every radius 0 (copy with shadowing only) */
     float pad0;
     NACRE_VEC3 radius_m;     /* propagate: r_k per channel, blur radius in metres */
     float pad1;

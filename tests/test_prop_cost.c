@@ -16,7 +16,7 @@
  * propagation (RMSE, linear, 64x64, the light-map reference at 512 texels, tolerance 1e-3).
  * References are cached in DIR (default prop-cost-out) as EXR.
  *
- * Usage: test_prop_cost [--measure [DIR]] */
+ * Usage: test_prop_cost [--measure [DIR [MATERIAL]]] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -170,7 +170,7 @@ static void test_cap(nacre_context *ctx, const nacre_mesh *mesh)
 
 /* ---- --measure ---------------------------------------------------------------------------- */
 
-static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *dir)
+static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *dir, const char *only)
 {
     mkdir(dir, 0777);
     nacre_peak_result pk;
@@ -189,6 +189,7 @@ static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *
     static const int lms[] = {256, 512};
     for (int mi = 0; mi < 3; ++mi)
         for (int li = 0; li < 2; ++li) {
+            if (only && strcmp(only, mats[mi])) continue;
             nacre_material *m = load(mats[mi]);
             if (!m) continue;
             m->lighting = NACRE_LIGHTING_LIGHTMAP;
@@ -224,7 +225,7 @@ int main(int argc, char **argv)
     nacre_mesh *mesh = NULL;
     nacre_error err = {0};
     CHECK(nacre_mesh_create_builtin("heart", &mesh, &err) == NACRE_OK);
-    if (mesh && argc > 1 && !strcmp(argv[1], "--measure")) run_measure(ctx, mesh, argc > 2 ? argv[2] : "prop-cost-out");
+    if (mesh && argc > 1 && !strcmp(argv[1], "--measure")) run_measure(ctx, mesh, argc > 2 ? argv[2] : "prop-cost-out", argc > 3 ? argv[3] : NULL);
     else if (mesh) NT_RUN_WITH(test_cap, ctx, mesh);
     nacre_mesh_destroy(mesh);
     rt_context_finish(ctx);

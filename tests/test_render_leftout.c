@@ -109,7 +109,8 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                 for (uint32_t i = 0; i < s->target_count; ++i) lm_targets += is_lightmap_target(s->targets[i].name);
                 for (uint32_t i = 0; i < s->pass_count; ++i) lm_passes += is_lightmap_pass(s->passes[i].name);
                 if (!lm) {
-                    CHECK(pipelines_of(s, "propagate-gauss") == 0 && pipelines_of(s, "propagate") == 0);
+                    CHECK(pipelines_of(s, "propagate-gauss-u") + pipelines_of(s, "propagate-gauss-v") == 0 &&
+                          pipelines_of(s, "propagate") == 0);
                     CHECK_MSG(lm_targets == 0, "%s: %d light-map targets in %s mode", mesh->name, lm_targets,
                               nacre_lighting_name(m->lighting));
                     CHECK_MSG(lm_passes == 0, "%s: %d light-map passes in %s mode", mesh->name, lm_passes,
@@ -134,11 +135,10 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                     CHECK_MSG((tmp != NULL) == gauss, "%s: propagation %s %s a temporary", mesh->name,
                               gauss ? "gaussian" : "disc", tmp ? "has" : "lacks");
                     if (tmp) CHECK(tmp->width == (uint32_t)m->lightmap_size && tmp->layers == 1);
-                    CHECK_MSG(pipelines_of(s, "propagate-gauss") == (gauss ? 1 : 0) &&
-                                  pipelines_of(s, "propagate") == (gauss ? 0 : 1),
-                              "%s: propagation %s: %d Gaussian and %d disc pipelines", mesh->name,
-                              gauss ? "gaussian" : "disc", pipelines_of(s, "propagate-gauss"),
-                              pipelines_of(s, "propagate"));
+                    int gu = pipelines_of(s, "propagate-gauss-u"), gv = pipelines_of(s, "propagate-gauss-v");
+                    CHECK_MSG(gu == (gauss ? 1 : 0) && gv == gu && pipelines_of(s, "propagate") == (gauss ? 0 : 1),
+                              "%s: propagation %s: %d+%d Gaussian and %d disc pipelines", mesh->name,
+                              gauss ? "gaussian" : "disc", gu, gv, pipelines_of(s, "propagate"));
                     bool want_stretch = !mesh->uv_density_uniform;
                     bool has_stretch = find_target(s, "stretch") != NULL || find_target(s, "stretch-raster") != NULL;
                     CHECK_MSG(has_stretch == want_stretch, "%s: stretch map %s, UV density %s", mesh->name,

@@ -225,12 +225,13 @@ static void test_f32_swap(void)
 {
     CHECK(nacre_variant_program(NACRE_PROG_DILATE, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_DILATE_F32);
     CHECK(nacre_variant_program(NACRE_PROG_PROPAGATE, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_PROPAGATE_F32);
+    CHECK(nacre_variant_program(NACRE_PROG_GAUSS_V, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_GAUSS_V_F32);
     for (int p = 0; p < NACRE_PROG_COUNT; ++p) {
         nacre_program prog = (nacre_program)p;
         CHECK(nacre_variant_program(prog, VK_FORMAT_R16G16B16A16_SFLOAT) == prog);
         nacre_program f = nacre_variant_program(prog, VK_FORMAT_R32G32B32A32_SFLOAT);
         CHECK(nacre_variant_program(f, VK_FORMAT_R32G32B32A32_SFLOAT) == f);
-        if (f != prog) CHECK(p == NACRE_PROG_DILATE || p == NACRE_PROG_PROPAGATE);
+        if (f != prog) CHECK(p == NACRE_PROG_DILATE || p == NACRE_PROG_PROPAGATE || p == NACRE_PROG_GAUSS_V);
     }
     CHECK(nacre_program_get(NACRE_PROG_COUNT) == NULL);
     CHECK(strcmp(nacre_program_name(NACRE_PROG_COUNT), "?") == 0);
@@ -243,7 +244,8 @@ static void test_names(void)
         [NACRE_PROG_LIGHTMAP] = "lightmap", [NACRE_PROG_DILATE] = "dilate", [NACRE_PROG_PROPAGATE] = "propagate",
         [NACRE_PROG_COMPOSITE_FRAG] = "composite-fragment", [NACRE_PROG_GBUFFER] = "gbuffer",
         [NACRE_PROG_COMPOSITE_COMP] = "composite-compute", [NACRE_PROG_DILATE_F32] = "dilate-f32",
-        [NACRE_PROG_PROPAGATE_F32] = "propagate-f32"};
+        [NACRE_PROG_PROPAGATE_F32] = "propagate-f32", [NACRE_PROG_GAUSS_U] = "propagate-gauss-u",
+        [NACRE_PROG_GAUSS_V] = "propagate-gauss-v", [NACRE_PROG_GAUSS_V_F32] = "propagate-gauss-v-f32"};
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         CHECK_MSG(NAMES[p] && strcmp(nacre_program_name((nacre_program)p), NAMES[p]) == 0, "%d: %s", p,
                   nacre_program_name((nacre_program)p));

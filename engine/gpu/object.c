@@ -307,9 +307,12 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     if (o->use_lightmaps) {
         if ((res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &o->p_lightmap, err))) return res;
         if ((res = get_pipeline(r, o, NACRE_PROG_DILATE, &o->p_dilate, err))) return res;
-        nacre_program prop = o->gaussian ? NACRE_PROG_GAUSS : NACRE_PROG_PROPAGATE;
-        if (o->layer_count > 1 && (res = get_pipeline(r, o, prop, o->gaussian ? &o->p_gauss : &o->p_propagate, err)))
+        if (o->gaussian) {
+            if ((res = get_pipeline(r, o, NACRE_PROG_GAUSS_U, &o->p_gauss_u, err))) return res;
+            if ((res = get_pipeline(r, o, NACRE_PROG_GAUSS_V, &o->p_gauss_v, err))) return res;
+        } else if (o->layer_count > 1 && (res = get_pipeline(r, o, NACRE_PROG_PROPAGATE, &o->p_propagate, err))) {
             return res;
+        }
     }
     if (r->embedded) return NACRE_OK; /* its composite is built for the application's formats */
     if (r->path == NACRE_PATH_COMPUTE) {

@@ -125,15 +125,13 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
         snprintf(name, sizeof name, "propagate-%d", k);
         int pass = pass_begin(r, o, true, name);
         const struct PassPush *pk = &o->params.propagate[k];
-        if (o->gaussian) {
-            /* u into the temporary, then v into light map k (push flags 2). */
-            struct PassPush pv = *pk;
-            pv.flags = 2;
-            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss, o->set_prop[k]);
+        if (o->gaussian) { /* u into the temporary, then v into light map k */
+            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_u, o->set_prop[k]);
             vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
             vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
             compute_to_compute(cmd);
-            vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pv, &pv);
+            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_v, o->set_prop[k]);
+            vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
             vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
         } else {
             bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);

@@ -48,7 +48,7 @@ typedef struct nacre_object {
     VkDescriptorSet set_main;
     VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
     VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
-    VkPipeline p_gauss;           /* both passes of the Gaussian propagation (push flags pick) */
+    VkPipeline p_gauss_u, p_gauss_v; /* the Gaussian propagation's two passes */
     /* The fragment composite for the application's target (nacre_renderer_record), by formats. */
     VkPipeline p_target;
     uint32_t p_target_formats[2];

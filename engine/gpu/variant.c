@@ -49,8 +49,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         break;
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
-    case NACRE_PROG_GAUSS:
-    case NACRE_PROG_GAUSS_F32:
+    case NACRE_PROG_GAUSS_U:
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
         k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
@@ -59,6 +58,12 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        break;
+    case NACRE_PROG_GAUSS_V: /* reads the temporary alone: no layer maps, no shadowing */
+    case NACRE_PROG_GAUSS_V_F32:
+        k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
+        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
         break;
     case NACRE_PROG_GBUFFER:
