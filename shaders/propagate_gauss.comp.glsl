@@ -2,8 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 /* One 1D pass of the separable Gaussian light propagation (material "propagation": "gaussian",
  * docs/technique.md 4), built as two programs: NACRE_GAUSS_U and NACRE_GAUSS_V (NACRE_GAUSS_V_F32
- * for rgba32f light maps; pass u never touches them). Two modules rather than a push flag:
- * lavapipe runs both sides of a branch on a push constant. Pass u reads light map k-1, applies the
+ * for rgba32f light maps; pass u never touches them). Two modules rather than one branching on
+ * a push flag, which cost 3x on lavapipe (both sides ran, fetches included). Pass u reads light map k-1, applies the
  * shadowing (1 - opacity k-1) at every read, and writes the row means of premultiplied light and
  * coverage into the rgba32f temporary; pass v reads the temporary along v, divides light by
  * coverage, applies the tint and writes light map k. Each axis' sigma is r/2 (the variance of a

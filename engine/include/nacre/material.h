@@ -42,7 +42,7 @@ typedef enum nacre_blur_law {
     NACRE_BLUR_LAW_COUNT
 } nacre_blur_law;
 
-/* How a light map is propagated to the layer below (docs/technique.md, section 3.2). */
+/* How a light map is propagated to the layer below (docs/technique.md, section 4). */
 typedef enum nacre_propagation {
     NACRE_PROPAGATION_DISC = 0,     /* the talk's: one Poisson disc of the radius per step */
     NACRE_PROPAGATION_GAUSSIAN = 1, /* a separable Gaussian of the disc's variance (sigma = r/2
