@@ -46,7 +46,7 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_B_OUTPUT 15      /* image2D rgba16f, compute-path output */
 #define NACRE_B_GBUF3 16       /* sampler2D: light-map uv.xy (LM_UV only) */
 #define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
-#define NACRE_B_PROP_TMP 18     /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
+#define NACRE_B_PROP_TMP 18    /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
 #define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
 #define NACRE_B_COUNT 20
 

@@ -55,8 +55,13 @@ static bool reference(const nacre_material *m, const nacre_mesh *mesh, const cha
     nacre_error err = {0};
     if (dir && nacre_image_read(path, out, &err) == NACRE_OK) return true;
     double t0 = nt_now_s();
-    nacre_ref_desc d = {.material = m, .mesh = mesh, .width = SIZE, .height = SIZE, .frame = frame_at(0),
-                        .tolerance = REF_TOLERANCE, .lightmap_size = REF_LIGHTMAP};
+    nacre_ref_desc d = {.material = m,
+                        .mesh = mesh,
+                        .width = SIZE,
+                        .height = SIZE,
+                        .frame = frame_at(0),
+                        .tolerance = REF_TOLERANCE,
+                        .lightmap_size = REF_LIGHTMAP};
     nacre_result res = nacre_ref_render(&d, out, &err);
     CHECK_MSG(res == NACRE_OK, "reference of %s: %s", m->name, err.message);
     if (res != NACRE_OK) return false;
@@ -156,8 +161,8 @@ static void test_cap(nacre_context *ctx, const nacre_mesh *mesh)
         if (!measure(ctx, m, mesh, &ref, NULL, &p)) continue;
         if (t == 0) uncapped = p.rmse;
         CHECK_MSG(p.rmse <= uncapped + CAP_COST, "%d taps: the cap costs %.5f RMSE", taps[t], p.rmse - uncapped);
-        printf("%s gaussian lm 256, %2d taps: rmse %.5f against the reference, %.1f reads a texel and layer\n",
-               name, taps[t], p.rmse, p.reads);
+        printf("%s gaussian lm 256, %2d taps: rmse %.5f against the reference, %.1f reads a texel and layer\n", name,
+               taps[t], p.rmse, p.reads);
         CHECK_MSG(p.rmse <= CAP_TOL, "%d taps: rmse %.5f > %.3f", taps[t], p.rmse, CAP_TOL);
         /* Each pass 1 + 2 min(pairs, taps/2) reads (pass v twice, skin's radii differing by
          * channel), pass v the centre's coverage besides, and a stretch texel a pass on a mesh of
@@ -181,8 +186,9 @@ static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *
         peak[1] = bench_peak_best(&pk, NACRE_PEAK_COMPUTE, NACRE_PEAK_RGBA16F);
     }
     printf("peak (compute, best pattern): rgba8 %.3f, rgba16f %.3f G fetches/s\n", peak[0] * 1e-9, peak[1] * 1e-9);
-    printf("| material | light map | taps | disc ms/layer | disc floor | disc x floor | disc RMSE | gaussian ms/layer | "
-           "gaussian floor | gaussian x floor | gaussian RMSE | gaussian reads | gaussian / disc time |\n");
+    printf(
+        "| material | light map | taps | disc ms/layer | disc floor | disc x floor | disc RMSE | gaussian ms/layer | "
+        "gaussian floor | gaussian x floor | gaussian RMSE | gaussian reads | gaussian / disc time |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     fflush(stdout);
     static const char *const mats[] = {"heart", "deep32", "skin"};
@@ -207,8 +213,8 @@ static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *
                     m->propagation = (nacre_propagation)g;
                     measure(ctx, m, mesh, &ref[g], peak, &p[g]);
                 }
-                printf("| %s | %d | %d | %.2f | %.2f | %.1f | %.5f | %.2f | %.2f | %.1f | %.5f | %.1f | %.2f |\n", mats[mi],
-                       lms[li], TAPS[t], p[0].prop_ms, p[0].floor_ms, p[0].prop_ms / p[0].floor_ms, p[0].rmse,
+                printf("| %s | %d | %d | %.2f | %.2f | %.1f | %.5f | %.2f | %.2f | %.1f | %.5f | %.1f | %.2f |\n",
+                       mats[mi], lms[li], TAPS[t], p[0].prop_ms, p[0].floor_ms, p[0].prop_ms / p[0].floor_ms, p[0].rmse,
                        p[1].prop_ms, p[1].floor_ms, p[1].prop_ms / p[1].floor_ms, p[1].rmse, p[1].reads,
                        p[1].prop_ms / p[0].prop_ms);
                 fflush(stdout);
@@ -225,7 +231,8 @@ int main(int argc, char **argv)
     nacre_mesh *mesh = NULL;
     nacre_error err = {0};
     CHECK(nacre_mesh_create_builtin("heart", &mesh, &err) == NACRE_OK);
-    if (mesh && argc > 1 && !strcmp(argv[1], "--measure")) run_measure(ctx, mesh, argc > 2 ? argv[2] : "prop-cost-out", argc > 3 ? argv[3] : NULL);
+    if (mesh && argc > 1 && !strcmp(argv[1], "--measure"))
+        run_measure(ctx, mesh, argc > 2 ? argv[2] : "prop-cost-out", argc > 3 ? argv[3] : NULL);
     else if (mesh) NT_RUN_WITH(test_cap, ctx, mesh);
     nacre_mesh_destroy(mesh);
     rt_context_finish(ctx);

@@ -244,7 +244,8 @@ int main(int argc, char **argv)
                 char stem[256], name[320];
                 snprintf(name, sizeof name, "%s/%s", rt_stem(stem, sizeof stem, mats[i]),
                          nacre_lighting_name((nacre_lighting)mode));
-                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir, (optics){0, false, false}, NACRE_PROPAGATION_DISC));
+                NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir,
+                                       (optics){0, false, false}, NACRE_PROPAGATION_DISC));
             }
     /* Interreflection on (docs/technique.md 5.1) in every mode, on two sample materials it
      * changes (skin's red by 20%, jelly's by 3%): the same tolerances hold (measured, skin in
@@ -255,7 +256,8 @@ int main(int argc, char **argv)
             char stem[256], name[320];
             snprintf(name, sizeof name, "%s+interreflection/%s", rt_stem(stem, sizeof stem, BOUNCE[i]),
                      nacre_lighting_name((nacre_lighting)mode));
-            NT_CASE(name, run_case(ctx, BOUNCE[i], (nacre_lighting)mode, true, mesh, write_dir, (optics){0, false, false}, NACRE_PROPAGATION_DISC));
+            NT_CASE(name, run_case(ctx, BOUNCE[i], (nacre_lighting)mode, true, mesh, write_dir,
+                                   (optics){0, false, false}, NACRE_PROPAGATION_DISC));
         }
     /* The refracted transmission vector and Fresnel (material "ior", "fresnel") on heart, whose
      * outer normal map tilts the interface and whose specular takes F(V.H), in every mode, at

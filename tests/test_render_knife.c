@@ -214,10 +214,10 @@ static void test_gaussian_edge(nacre_context *ctx, const nacre_mesh *plane, cons
             printf("(d) gaussian, %2d taps, %2d slices: edge width under \"depth\" %.4f texels (predicted %.4f), "
                    "under \"gap\" %.4f (predicted %.4f)\n",
                    g_taps, n, wd[s], pd, wg[s], pg);
-            CHECK_MSG(fabs(wd[s] / pd - 1) < PREDICT_TOL, "gaussian, %d taps, depth law, %d slices: width %.4f, predicted %.4f",
-                      g_taps, n, wd[s], pd);
-            CHECK_MSG(fabs(wg[s] / pg - 1) < PREDICT_TOL, "gaussian, %d taps, gap law, %d slices: width %.4f, predicted %.4f",
-                      g_taps, n, wg[s], pg);
+            CHECK_MSG(fabs(wd[s] / pd - 1) < PREDICT_TOL,
+                      "gaussian, %d taps, depth law, %d slices: width %.4f, predicted %.4f", g_taps, n, wd[s], pd);
+            CHECK_MSG(fabs(wg[s] / pg - 1) < PREDICT_TOL,
+                      "gaussian, %d taps, gap law, %d slices: width %.4f, predicted %.4f", g_taps, n, wg[s], pg);
         }
     }
     g_prop = NACRE_PROPAGATION_DISC, g_taps = 12;

@@ -71,7 +71,8 @@ static int pipelines_of(const nacre_stats *s, const char *prog)
 {
     int n = 0;
     size_t len = strlen(prog);
-    for (uint32_t i = 0; i < s->pipeline_count; ++i) n += !strncmp(s->pipelines[i], prog, len) && s->pipelines[i][len] == ' ';
+    for (uint32_t i = 0; i < s->pipeline_count; ++i)
+        n += !strncmp(s->pipelines[i], prog, len) && s->pipelines[i][len] == ' ';
     return n;
 }
 

@@ -92,6 +92,19 @@ static nacre_mesh *plane;
 static double worst_excess = -INFINITY; /* over every white render, for the record */
 static int white_renders;
 
+/* The energy bound on a white material w: no pixel above ambient + light. */
+static void check_white(nacre_material *w, const nacre_frame_desc *f, const char *label)
+{
+    st_frame fr;
+    if (st_render(ctx, w, plane, &(st_opts){.frame = f}, label, &fr)) {
+        double ex = st_energy_excess(&fr.img, LIMIT);
+        CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", label, ex);
+        worst_excess = fmax(worst_excess, ex);
+        white_renders++;
+        st_frame_free(&fr);
+    }
+}
+
 /* Renders m, and its white twin for the energy bound, in every lighting mode. Returns the
  * light-map-mode image of m in *keep when keep is not NULL. */
 static void check_case(nacre_material *m, const char *label, nacre_image *keep)
@@ -109,13 +122,7 @@ static void check_case(nacre_material *m, const char *label, nacre_image *keep)
             st_frame_free(&fr);
         }
         snprintf(l, sizeof l, "%s, white, %s", label, nacre_lighting_name(m->lighting));
-        if (st_render(ctx, w, plane, &(st_opts){.frame = &f}, l, &fr)) {
-            double ex = st_energy_excess(&fr.img, LIMIT);
-            CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", l, ex);
-            worst_excess = fmax(worst_excess, ex);
-            white_renders++;
-            st_frame_free(&fr);
-        }
+        check_white(w, &f, l);
     }
     m->lighting = NACRE_LIGHTING_LIGHTMAP;
     nacre_material_destroy(w);
@@ -249,23 +256,39 @@ static nacre_material *outer_opacity(double a)
     return m;
 }
 
+/* 64 layers of one opacity, 0.5 mm apart, at 4 taps. */
+static const float STACKS[] = {0.99f, 0.0f};
+static nacre_material *uniform_stack(float opacity)
+{
+    nacre_material *m = nacre_material_create_default(NACRE_MAX_LAYERS);
+    m->lightmap_size = 64;
+    m->taps = 4;
+    for (int k = 0; k < m->layer_count; ++k) {
+        m->layers[k].opacity = opacity;
+        m->layers[k].depth_m = k ? 0.0005f : 0.0f;
+        m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
+    }
+    return m;
+}
+
+/* The textured stack with layer k's opacity exactly a (0 or 1). */
+static nacre_material *exact_opacity(int k, int a)
+{
+    nacre_material *m = textured(0.001, 0.002);
+    m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
+    m->layers[k].opacity = (float)a;
+    return m;
+}
+
 static void test_opacities(void)
 {
     printf("opacities\n");
     char l[128];
     /* 64 layers of 0.99: transmittance 0.01^k underflows (the light maps reach 0 after a few
      * layers in half floats); 64 of 0 (all clear, black backing). 0.5 mm apart. */
-    static const float stacks[] = {0.99f, 0.0f};
     for (int s = 0; s < 2; ++s) {
-        nacre_material *m = nacre_material_create_default(NACRE_MAX_LAYERS);
-        m->lightmap_size = 64;
-        m->taps = 4;
-        for (int k = 0; k < m->layer_count; ++k) {
-            m->layers[k].opacity = stacks[s];
-            m->layers[k].depth_m = k ? 0.0005f : 0.0f;
-            m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
-        }
-        snprintf(l, sizeof l, "64 layers of opacity %g", stacks[s]);
+        nacre_material *m = uniform_stack(STACKS[s]);
+        snprintf(l, sizeof l, "64 layers of opacity %g", STACKS[s]);
         check_case(m, l, NULL);
         /* Every light map below the underflow is exactly 0 or finite: checked in st_render. */
         nacre_material_destroy(m);
@@ -273,9 +296,7 @@ static void test_opacities(void)
     /* Exactly 0 and exactly 1 on each layer in turn. */
     for (int k = 0; k < 3; ++k)
         for (int a = 0; a <= 1; ++a) {
-            nacre_material *m = textured(0.001, 0.002);
-            m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
-            m->layers[k].opacity = (float)a;
+            nacre_material *m = exact_opacity(k, a);
             snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
             check_case(m, l, NULL);
             nacre_material_destroy(m);
@@ -333,13 +354,7 @@ static void check_gaussian(nacre_material *m, const char *label)
     snprintf(l, sizeof l, "gaussian, %d taps, %s", m->taps, label);
     if (st_render(ctx, m, plane, &(st_opts){.frame = &f}, l, &fr)) st_frame_free(&fr);
     snprintf(l, sizeof l, "gaussian, %d taps, %s, white", m->taps, label);
-    if (st_render(ctx, w, plane, &(st_opts){.frame = &f}, l, &fr)) {
-        double ex = st_energy_excess(&fr.img, LIMIT);
-        CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", l, ex);
-        worst_excess = fmax(worst_excess, ex);
-        white_renders++;
-        st_frame_free(&fr);
-    }
+    check_white(w, &f, l);
     nacre_material_destroy(w);
 }
 
@@ -370,26 +385,17 @@ static void test_gaussian(void)
         m->layers[1].blur[0] = 0, m->layers[1].blur[2] = 50; /* one channel 0, one 50x */
         check_gaussian(m, "radii per channel, red 0");
         nacre_material_destroy(m);
-        static const float stacks[] = {0.99f, 0.0f};
         for (int s = 0; s < 2; ++s) {
-            m = nacre_material_create_default(NACRE_MAX_LAYERS);
-            m->lightmap_size = 64;
+            m = uniform_stack(STACKS[s]);
             m->taps = taps[t];
-            for (int k = 0; k < m->layer_count; ++k) {
-                m->layers[k].opacity = stacks[s];
-                m->layers[k].depth_m = k ? 0.0005f : 0.0f;
-                m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
-            }
-            snprintf(l, sizeof l, "64 layers of opacity %g", stacks[s]);
+            snprintf(l, sizeof l, "64 layers of opacity %g", STACKS[s]);
             check_gaussian(m, l);
             nacre_material_destroy(m);
         }
         for (int k = 0; k < 3; ++k)
             for (int a = 0; a <= 1; ++a) {
-                m = textured(0.001, 0.002);
+                m = exact_opacity(k, a);
                 m->taps = taps[t];
-                m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
-                m->layers[k].opacity = (float)a;
                 snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
                 check_gaussian(m, l);
                 nacre_material_destroy(m);

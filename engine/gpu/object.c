@@ -156,9 +156,9 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
     }
     /* float: the row means of premultiplied light and coverage keep their precision until the
      * v pass divides them; the rounding to the light maps' format happens once, there. */
-    if (o->gaussian && (res = make_target(r, o, "propagation-temp", lm, lm, o->spec[NACRE_SC_LIGHT_CHANNELS] ? 2 : 1,
-                                          VK_FORMAT_R32G32B32A32_SFLOAT, SAMPLED | STORAGE, true, &o->prop_tmp,
-                                          "rgba32f", err)))
+    if (o->gaussian &&
+        (res = make_target(r, o, "propagation-temp", lm, lm, o->spec[NACRE_SC_LIGHT_CHANNELS] ? 2 : 1,
+                           VK_FORMAT_R32G32B32A32_SFLOAT, SAMPLED | STORAGE, true, &o->prop_tmp, "rgba32f", err)))
         return res;
     /* Images that live in GENERAL get there once. */
     nacre_gpu_image *general[] = {&o->lm, &o->stretch, &o->prop_tmp};

@@ -25,8 +25,8 @@ nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
         VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
         if (i == NACRE_B_FRAME) t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC; /* a block per frame slot */
         else if (i == NACRE_B_LAYERS) t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        else if (i == NACRE_B_LM_OUT || i == NACRE_B_STRETCH_OUT || i == NACRE_B_OUTPUT ||
-                 i == NACRE_B_PROP_TMP_OUT) t = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        else if (i == NACRE_B_LM_OUT || i == NACRE_B_STRETCH_OUT || i == NACRE_B_OUTPUT || i == NACRE_B_PROP_TMP_OUT)
+            t = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
         b[i] = (VkDescriptorSetLayoutBinding){.binding = i, .descriptorType = t, .descriptorCount = 1,
                                               .stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
                                                             VK_SHADER_STAGE_COMPUTE_BIT};
