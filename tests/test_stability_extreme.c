@@ -5,7 +5,10 @@
  * For every case, in all three lighting modes: no NaN or Inf in the image or in any light map
  * (read back); continuity in the parameter (neighbours differ by less than a stated bound, and
  * bisecting the worst step shrinks the difference, which a jump would not); and the energy
- * bound: a white, fully lit, specular-free material never returns more than ambient + light. */
+ * bound: a white, fully lit, specular-free material never returns more than ambient + light.
+ * The Gaussian propagation (propagation "gaussian", light-map mode) gets the cases where it
+ * differs: radii 0, tiny and huge, one per channel with one 0, 64 layers of opacity 0.99 and 0,
+ * opacities exactly 0 and 1, at the smallest cap (4 taps) and the largest (64). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -89,6 +92,19 @@ static nacre_mesh *plane;
 static double worst_excess = -INFINITY; /* over every white render, for the record */
 static int white_renders;
 
+/* The energy bound on a white material w: no pixel above ambient + light. */
+static void check_white(nacre_material *w, const nacre_frame_desc *f, const char *label)
+{
+    st_frame fr;
+    if (st_render(ctx, w, plane, &(st_opts){.frame = f}, label, &fr)) {
+        double ex = st_energy_excess(&fr.img, LIMIT);
+        CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", label, ex);
+        worst_excess = fmax(worst_excess, ex);
+        white_renders++;
+        st_frame_free(&fr);
+    }
+}
+
 /* Renders m, and its white twin for the energy bound, in every lighting mode. Returns the
  * light-map-mode image of m in *keep when keep is not NULL. */
 static void check_case(nacre_material *m, const char *label, nacre_image *keep)
@@ -106,13 +122,7 @@ static void check_case(nacre_material *m, const char *label, nacre_image *keep)
             st_frame_free(&fr);
         }
         snprintf(l, sizeof l, "%s, white, %s", label, nacre_lighting_name(m->lighting));
-        if (st_render(ctx, w, plane, &(st_opts){.frame = &f}, l, &fr)) {
-            double ex = st_energy_excess(&fr.img, LIMIT);
-            CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", l, ex);
-            worst_excess = fmax(worst_excess, ex);
-            white_renders++;
-            st_frame_free(&fr);
-        }
+        check_white(w, &f, l);
     }
     m->lighting = NACRE_LIGHTING_LIGHTMAP;
     nacre_material_destroy(w);
@@ -246,23 +256,39 @@ static nacre_material *outer_opacity(double a)
     return m;
 }
 
+/* 64 layers of one opacity, 0.5 mm apart, at 4 taps. */
+static const float STACKS[] = {0.99f, 0.0f};
+static nacre_material *uniform_stack(float opacity)
+{
+    nacre_material *m = nacre_material_create_default(NACRE_MAX_LAYERS);
+    m->lightmap_size = 64;
+    m->taps = 4;
+    for (int k = 0; k < m->layer_count; ++k) {
+        m->layers[k].opacity = opacity;
+        m->layers[k].depth_m = k ? 0.0005f : 0.0f;
+        m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
+    }
+    return m;
+}
+
+/* The textured stack with layer k's opacity exactly a (0 or 1). */
+static nacre_material *exact_opacity(int k, int a)
+{
+    nacre_material *m = textured(0.001, 0.002);
+    m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
+    m->layers[k].opacity = (float)a;
+    return m;
+}
+
 static void test_opacities(void)
 {
     printf("opacities\n");
     char l[128];
     /* 64 layers of 0.99: transmittance 0.01^k underflows (the light maps reach 0 after a few
      * layers in half floats); 64 of 0 (all clear, black backing). 0.5 mm apart. */
-    static const float stacks[] = {0.99f, 0.0f};
     for (int s = 0; s < 2; ++s) {
-        nacre_material *m = nacre_material_create_default(NACRE_MAX_LAYERS);
-        m->lightmap_size = 64;
-        m->taps = 4;
-        for (int k = 0; k < m->layer_count; ++k) {
-            m->layers[k].opacity = stacks[s];
-            m->layers[k].depth_m = k ? 0.0005f : 0.0f;
-            m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
-        }
-        snprintf(l, sizeof l, "64 layers of opacity %g", stacks[s]);
+        nacre_material *m = uniform_stack(STACKS[s]);
+        snprintf(l, sizeof l, "64 layers of opacity %g", STACKS[s]);
         check_case(m, l, NULL);
         /* Every light map below the underflow is exactly 0 or finite: checked in st_render. */
         nacre_material_destroy(m);
@@ -270,9 +296,7 @@ static void test_opacities(void)
     /* Exactly 0 and exactly 1 on each layer in turn. */
     for (int k = 0; k < 3; ++k)
         for (int a = 0; a <= 1; ++a) {
-            nacre_material *m = textured(0.001, 0.002);
-            m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
-            m->layers[k].opacity = (float)a;
+            nacre_material *m = exact_opacity(k, a);
             snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
             check_case(m, l, NULL);
             nacre_material_destroy(m);
@@ -313,6 +337,74 @@ static void test_blurs(void)
         d0 = fmax(d0, pair_diff(mid_blur, (nacre_lighting)mode, 0, 1e-6));
     printf("  blur 0 vs 1e-6: %.2e; 0..4 steps: %.4f\n", d0, w);
     CHECK_MSG(d0 < BOUND_BLUR_TINY, "blur 0 -> 1e-6 changes the image by %.3g", d0);
+}
+
+/* ---- the Gaussian propagation ---- */
+
+/* Light-map mode only, and the white twin's energy bound. */
+static void check_gaussian(nacre_material *m, const char *label)
+{
+    nacre_frame_desc f = view45();
+    m->lighting = NACRE_LIGHTING_LIGHTMAP;
+    m->propagation = NACRE_PROPAGATION_GAUSSIAN;
+    nacre_material *w = st_material_copy(m);
+    make_white(w);
+    char l[200];
+    st_frame fr;
+    snprintf(l, sizeof l, "gaussian, %d taps, %s", m->taps, label);
+    if (st_render(ctx, m, plane, &(st_opts){.frame = &f}, l, &fr)) st_frame_free(&fr);
+    snprintf(l, sizeof l, "gaussian, %d taps, %s, white", m->taps, label);
+    check_white(w, &f, l);
+    nacre_material_destroy(w);
+}
+
+static nacre_material *mid_blur_gauss(double b)
+{
+    nacre_material *m = mid_blur(b);
+    m->propagation = NACRE_PROPAGATION_GAUSSIAN;
+    return m;
+}
+
+static void test_gaussian(void)
+{
+    printf("the Gaussian propagation\n");
+    char l[128];
+    static const int taps[] = {4, 64};
+    for (int t = 0; t < 2; ++t) {
+        static const double scales[] = {0, 1e-6, 1, 1000};
+        for (int i = 0; i < 4; ++i) {
+            nacre_material *m = mid_blur(scales[i]);
+            m->taps = taps[t];
+            for (int c = 0; c < 3; ++c) m->blur_per_depth[c] = 1000.0f;
+            snprintf(l, sizeof l, "blur %g (radius %g m)", scales[i], scales[i] * 1000.0 * 0.002);
+            check_gaussian(m, l);
+            nacre_material_destroy(m);
+        }
+        nacre_material *m = mid_blur(1);
+        m->taps = taps[t];
+        m->layers[1].blur[0] = 0, m->layers[1].blur[2] = 50; /* one channel 0, one 50x */
+        check_gaussian(m, "radii per channel, red 0");
+        nacre_material_destroy(m);
+        for (int s = 0; s < 2; ++s) {
+            m = uniform_stack(STACKS[s]);
+            m->taps = taps[t];
+            snprintf(l, sizeof l, "64 layers of opacity %g", STACKS[s]);
+            check_gaussian(m, l);
+            nacre_material_destroy(m);
+        }
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a <= 1; ++a) {
+                m = exact_opacity(k, a);
+                m->taps = taps[t];
+                snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
+                check_gaussian(m, l);
+                nacre_material_destroy(m);
+            }
+    }
+    /* Continuity at radius 0: the centre alone is the limit of the kernel. */
+    double d0 = pair_diff(mid_blur_gauss, NACRE_LIGHTING_LIGHTMAP, 0, 1e-6);
+    printf("  gaussian blur 0 vs 1e-6: %.2e\n", d0);
+    CHECK_MSG(d0 < BOUND_BLUR_TINY, "gaussian: blur 0 -> 1e-6 changes the image by %.3g", d0);
 }
 
 /* ---- sizes ---- */
@@ -466,6 +558,7 @@ int main(int argc, char **argv)
         NT_RUN(test_opacities);
         double t2 = nt_now_s();
         NT_RUN(test_blurs);
+        NT_RUN(test_gaussian);
         double t3 = nt_now_s();
         NT_RUN(test_sizes);
         NT_RUN(test_api_limits);
