@@ -119,6 +119,9 @@ nacre_result nacre_buffer_create(nacre_context *ctx, VkDeviceSize size, VkBuffer
                                  bool host_visible, nacre_buffer *out, nacre_error *err);
 void nacre_buffer_destroy(nacre_context *ctx, nacre_buffer *b);
 /* array: view type 2D_ARRAY even with one layer. */
+/* Whether the device filters fmt linearly in sampled optimal-tiling images (an optional format
+ * feature for 32-bit floats, which the float light maps and the Gaussian's temporary need). */
+bool nacre_format_filters_linear(const nacre_context *ctx, VkFormat fmt);
 nacre_result nacre_image_create(nacre_context *ctx, uint32_t w, uint32_t h, uint32_t layers,
                                 uint32_t mips, VkFormat format, VkImageUsageFlags usage,
                                 bool array, nacre_gpu_image *out, nacre_error *err);

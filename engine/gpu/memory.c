@@ -68,6 +68,13 @@ nacre_result nacre_image_view_create(nacre_context *ctx, const nacre_gpu_image *
     return NACRE_OK;
 }
 
+bool nacre_format_filters_linear(const nacre_context *ctx, VkFormat fmt)
+{
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(ctx->physical, fmt, &fp);
+    return (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
+}
+
 nacre_result nacre_image_create(nacre_context *ctx, uint32_t w, uint32_t h, uint32_t layers, uint32_t mips,
                                 VkFormat format, VkImageUsageFlags usage, bool array, nacre_gpu_image *out,
                                 nacre_error *err)

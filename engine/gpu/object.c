@@ -156,6 +156,11 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
     }
     /* float: the row means of premultiplied light and coverage keep their precision until the
      * v pass divides them; the rounding to the light maps' format happens once, there. */
+    if (o->gaussian && !nacre_format_filters_linear(r->ctx, VK_FORMAT_R32G32B32A32_SFLOAT))
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "propagation \"gaussian\" reads its rgba32f temporary with bilinear taps, and device \"%s\" "
+                         "cannot filter rgba32f: use \"propagation\": \"disc\"",
+                         r->ctx->props.deviceName);
     if (o->gaussian &&
         (res = make_target(r, o, "propagation-temp", lm, lm, o->spec[NACRE_SC_LIGHT_CHANNELS] ? 2 : 1,
                            VK_FORMAT_R32G32B32A32_SFLOAT, SAMPLED | STORAGE, true, &o->prop_tmp, "rgba32f", err)))

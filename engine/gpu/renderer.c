@@ -205,6 +205,12 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
                     ? (uint32_t)(sc->frame.light_count < NACRE_MAX_LIGHTS ? sc->frame.light_count : NACRE_MAX_LIGHTS)
                     : 1;
 
+    if (r->lm_format != COLOR_FORMAT && !nacre_format_filters_linear(ctx, r->lm_format)) {
+        res = NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                        "float light maps are read with bilinear taps, and device \"%s\" cannot filter rgba32f: "
+                        "use half-float light maps", ctx->props.deviceName);
+        goto fail;
+    }
     if ((res = create_samplers(r, err))) goto fail;
     if ((res = create_shared(r, err))) goto fail;
     for (uint32_t i = 0; i < count; ++i) {
