@@ -2,7 +2,8 @@
  * pixel for pixel, a Lambertian plane gives its closed form in both renderers, the samples
  * double until the change is under the tolerance and a second run comes from the cache, and a
  * missing or failing Blender is a clear error, and interreflection on matches Cycles' two white
- * sheets where off is low. The cases that need Blender skip (77) without it;
+ * sheets where off is low; on the sphere the camera and the Lambertian match too, a medium is a
+ * shell and a depth past the fold limit is refused. The cases that need Blender skip (77) without it;
  * those about its absence run everywhere. */
 #include <math.h>
 #include <stdio.h>
@@ -386,11 +387,117 @@ static void test_blender_missing(void)
     CHECK_STR_CONTAINS(cr_slurp("err"), "exit status 3); its last lines:");
     CHECK_STR_CONTAINS(cr_slurp("err"), "  | Error: out of cheese");
     CHECK(access(cr_in_dir("m.png"), F_OK) != 0);
-    /* A curved mesh is refused before any rendering. */
-    snprintf(args, sizeof args, "phys '%s' --mesh sphere -o '%s' --cache '%s' --blender '%s'", cr_in_dir("m.json"),
+    /* A depth the sphere's curvature cannot hold (its radius is 100 mm, the sheets would fold)
+     * is refused before any rendering. */
+    cr_write_file("deep.json", "{ \"nacre\": 1, \"name\": \"deep\", \"units\": \"mm\", \"layers\": [ { \"base\": [1, 1, 1], "
+                               "\"opacity\": 0.5 }, { \"base\": [1, 1, 1], \"depth\": 60 } ] }\n");
+    snprintf(args, sizeof args, "phys '%s' --mesh sphere -o '%s' --cache '%s' --blender '%s'", cr_in_dir("deep.json"),
              cr_in_dir("m.png"), cr_in_dir("cache-missing"), cr_in_dir("fake-blender"));
     CHECK(cr_run("", args) == 1);
-    CHECK_STR_CONTAINS(cr_slurp("err"), "mesh \"sphere\" is not flat");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "mesh \"sphere\": the deepest layer, 60 mm down, is more than 0.5 of the mesh's "
+                                        "smallest radius of curvature, 100 mm");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "the physical scene stops at 50 mm here");
+    CHECK(access(cr_in_dir("m.png"), F_OK) != 0);
+}
+
+/* (g) The sphere (docs/physics.md, section 1: curved meshes): the quadrant texture on one opaque
+ * layer gives nacre's silhouette pixel for pixel and its colours; an opaque Lambertian under a
+ * light of intensity 1 gives nacre's albedo x N.L pixel by pixel (the sheets are shaded by the
+ * mesh's own normals, not its facets), where N.L spans most of [0, 1] over the sphere. */
+static void test_sphere(void)
+{
+    write_quadrants();
+    cr_write_file("quad.json", "{ \"nacre\": 1, \"name\": \"quad\", \"ambient\": 0,\n"
+                            "  \"layers\": [ { \"base\": \"quadrants.png\" } ] }\n");
+    cr_write_file("lambert.json", "{ \"nacre\": 1, \"name\": \"lambert\", \"ambient\": 0, \"specular\": 0,\n"
+                               "  \"layers\": [ { \"base\": [0.8, 0.6, 0.3] } ] }\n");
+    static const char *const views[] = {"0,0", "30,20", "-50,-35"};
+    for (int v = 0; v < 3; ++v) {
+        for (int lambert = 0; lambert <= 1; ++lambert) {
+            const char *mat = lambert ? "lambert.json" : "quad.json", *light = lambert ? "35,40" : "0,0";
+            char args[4096];
+            snprintf(args, sizeof args, "render '%s' --mesh sphere --size 40x40 --view %s --light %s -o '%s'", cr_in_dir(mat),
+                     views[v], light, cr_in_dir("n.exr"));
+            CHECK(cr_run("", args) == 0);
+            snprintf(args, sizeof args, "phys '%s' --mesh sphere --size 40x40 --view %s --light %s --samples 4 --max-samples 4 "
+                     "-o '%s' --cache '%s'", cr_in_dir(mat), views[v], light, cr_in_dir("p.exr"), cr_in_dir("cache"));
+            CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+            nacre_image n = {0}, p = {0};
+            if (!cr_read_image("n.exr", &n) || !cr_read_image("p.exr", &p)) continue;
+            int inside = 0, differ = 0, off_edge = 0, bad = 0, count = 0;
+            double sum = 0, lo = INFINITY, hi = -INFINITY;
+            for (int y = 0; y < n.height; ++y)
+                for (int x = 0; x < n.width; ++x) {
+                    inside += covered(&n, x, y);
+                    if (covered(&n, x, y) != covered(&p, x, y)) {
+                        ++differ;
+                        off_edge += !on_edge(&n, x, y);
+                        continue;
+                    }
+                    if (!covered(&n, x, y) || on_edge(&n, x, y)) continue;
+                    const float *a = n.rgba + 4 * ((size_t)y * n.width + x), *b = p.rgba + 4 * ((size_t)y * p.width + x);
+                    float d = fmaxf(fabsf(a[0] - b[0]), fmaxf(fabsf(a[1] - b[1]), fabsf(a[2] - b[2])));
+                    bad += d > (lambert ? 0.01f : 0.05f);
+                    for (int c = 0; c < 3; ++c) sum += (a[c] - b[c]) * (a[c] - b[c]);
+                    lo = fmin(lo, b[0]), hi = fmax(hi, b[0]);
+                    ++count;
+                }
+            double rms = count ? sqrt(sum / (3.0 * count)) : INFINITY;
+            fprintf(stderr, "sphere %s view %s: %d covered, %d differ in coverage (%d off the edge); inside %d px, RMS %.5f, "
+                    "%d differ, Cycles red in [%.3f, %.3f]\n", mat, views[v], inside, differ, off_edge, count, rms, bad, lo, hi);
+            CHECK(inside > 400);
+            /* Silhouette pixels only, and few: 0 to 2 were seen of some 100 on the edge. */
+            CHECK_MSG(off_edge == 0 && differ <= 4, "view %s: %d differ, %d off the edge", views[v], differ, off_edge);
+            if (lambert) {
+                /* Measured: RMS 0.0003 (half-float light maps and images); the shading spans the sphere. */
+                CHECK_MSG(rms < 2e-3 && bad == 0, "Lambertian sphere, view %s: RMS %.5f, %d pixels off by over 0.01",
+                          views[v], rms, bad);
+                CHECK_MSG(hi - lo > 0.3, "the sphere's shading spans [%.3f, %.3f] only", lo, hi);
+            } else {
+                /* The quadrant seams cross the sphere's face (up to 9% of its pixels were seen to
+                 * differ, all on them); a flipped or shifted UV would swap half the colours. */
+                CHECK_MSG(count > 0 && bad <= count / 5, "view %s: %d of %d inner colours differ", views[v], bad, count);
+            }
+            nacre_image_free(&n);
+            nacre_image_free(&p);
+        }
+    }
+}
+
+/* (h) The medium on a closed mesh is a shell between the sheets (docs/physics.md, section 1): a
+ * clear outer sheet over a white one 1 mm in, the gap absorbing 0.2, 0.5 and 1.2 per mm, seen and
+ * lit along the normal at the sphere's centre, shows exp(-2 mm x A) per channel against the same
+ * scene without the medium (the four pixels within 4 degrees of the centre's normal: the paths
+ * are longer by under 0.3%). A shell turned inside out, left open or missing would absorb all
+ * or nothing. */
+static void test_sphere_medium(void)
+{
+    cr_write_file("absorb.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
+                                 "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0 },\n"
+                                 "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
+    nacre_image p[2] = {{0}, {0}};
+    for (int k = 0; k < 2; ++k) {
+        char args[4096];
+        snprintf(args, sizeof args, "phys '%s' --mesh sphere --size 32x32 --view 0,0 --light 0,0 %s --samples 8 "
+                 "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"),
+                 k ? "--medium 0,0.2/0.5/1.2" : "", cr_in_dir("s.exr"), cr_in_dir("cache"));
+        CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+        if (!cr_read_image("s.exr", &p[k])) return;
+    }
+    static const double A[3] = {0.2, 0.5, 1.2};
+    for (int c = 0; c < 3; ++c) {
+        double sum[2] = {0, 0};
+        for (int k = 0; k < 2; ++k)
+            for (int y = 15; y < 17; ++y)
+                for (int x = 15; x < 17; ++x) sum[k] += p[k].rgba[4 * ((size_t)y * p[k].width + x) + c];
+        double ratio = sum[1] / sum[0], want = exp(-2 * A[c]);
+        fprintf(stderr, "sphere medium channel %d: Cycles %.4f of the clear scene's %.4f, exp(-2 mm x %.1f) = %.4f\n", c,
+                ratio, sum[0] / 4, A[c], want);
+        CHECK(sum[0] / 4 > 0.9);
+        CHECK_MSG(fabs(ratio / want - 1) < 0.01, "channel %d: %.4f, want %.4f", c, ratio, want);
+    }
+    nacre_image_free(&p[0]);
+    nacre_image_free(&p[1]);
 }
 
 int main(int argc, char **argv)
@@ -406,6 +513,8 @@ int main(int argc, char **argv)
         NT_RUN(test_convergence);
         NT_RUN(test_interreflection);
         NT_RUN(test_medium_channels);
+        NT_RUN(test_sphere);
+        NT_RUN(test_sphere_medium);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }

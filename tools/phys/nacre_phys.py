@@ -217,23 +217,58 @@ def sheet_material(d, k):
     return m
 
 
-def add_sheets(sc, d):
+def curved(d):
+    """A curved mesh's scene carries each vertex's offset direction (docs/physics.md, section 1)."""
+    return d["mesh"].get("offsets") is not None
+
+
+def offset_verts(d, z):
+    """The mesh's vertices moved in by depth z (Blender's coordinates): along the one normal of a
+    flat mesh, along each position's offset direction on a curved one."""
     mesh = d["mesh"]
-    pos, uv, idx = mesh["positions"], mesh["uvs"], mesh["indices"]
-    n = mesh["normal"]
-    nv = len(pos) // 3
+    pos = mesh["positions"]
+    off = mesh["offsets"] if curved(d) else mesh["normal"] * (len(pos) // 3)
+    return [to_blender((pos[i] - z * off[i], pos[i + 1] - z * off[i + 1], pos[i + 2] - z * off[i + 2]))
+            for i in range(0, len(pos), 3)]
+
+
+def faces(d):
+    idx = d["mesh"]["indices"]
+    return [tuple(idx[t:t + 3]) for t in range(0, len(idx), 3)]
+
+
+def curved_mesh(d, name, verts, tris):
+    """A Blender mesh of a curved sheet: the same UVs, and shading by the mesh's own normals (an
+    offset surface has the normals of the one it is offset from) rather than the facets'."""
+    me = bpy.data.meshes.new(name)
+    me.from_pydata(verts, [], tris)
+    add_uvs(d, me)
+    nrm = d["mesh"]["normals"]
+    me.polygons.foreach_set("use_smooth", [True] * len(me.polygons))
+    me.use_auto_smooth = True  # Blender 3.4 uses custom normals only with it
+    me.normals_split_custom_set_from_vertices([to_blender(nrm[i:i + 3]) for i in range(0, len(nrm), 3)])
+    return me
+
+
+def add_uvs(d, me):
+    uv = d["mesh"]["uvs"]
+    layer = me.uv_layers.new(name="UVMap")
+    for loop in me.loops:
+        u, v = uv[2 * loop.vertex_index], uv[2 * loop.vertex_index + 1]
+        layer.data[loop.index].uv = (u, 1.0 - v)  # nacre's v = 0 is the image's top row
+
+
+def add_sheets(sc, d):
     sheets = []
     for k, lay in enumerate(d["layers"]):
-        z = lay["z_m"]
-        verts = [to_blender((pos[3 * i] - z * n[0], pos[3 * i + 1] - z * n[1], pos[3 * i + 2] - z * n[2]))
-                 for i in range(nv)]
-        faces = [tuple(idx[t:t + 3]) for t in range(0, len(idx), 3)]
-        me = bpy.data.meshes.new("nacre-sheet-%d" % k)
-        me.from_pydata(verts, [], faces)
-        layer = me.uv_layers.new(name="UVMap")
-        for loop in me.loops:
-            u, v = uv[2 * loop.vertex_index], uv[2 * loop.vertex_index + 1]
-            layer.data[loop.index].uv = (u, 1.0 - v)  # nacre's v = 0 is the image's top row
+        name = "nacre-sheet-%d" % k
+        verts = offset_verts(d, lay["z_m"])
+        if curved(d):
+            me = curved_mesh(d, name, verts, faces(d))
+        else:
+            me = bpy.data.meshes.new(name)
+            me.from_pydata(verts, [], faces(d))
+            add_uvs(d, me)
         me.materials.append(sheet_material(d, k))
         ob = bpy.data.objects.new(me.name, me)
         sc.collection.objects.link(ob)
@@ -258,10 +293,6 @@ def add_interface(sc, d, sheet0):
         return
     import bmesh
     import mathutils
-    up = mathutils.Vector(to_blender(d["mesh"]["normal"]))
-    bm = bmesh.new()
-    bm.from_mesh(sheet0)
-    bmesh.ops.translate(bm, verts=bm.verts, vec=up * -itf["z_m"])
     m, nodes, links, out = empty_material("nacre-interface")
     n_ior = itf["ior"]
     geo = nodes.new('ShaderNodeNewGeometry')
@@ -319,6 +350,16 @@ def add_interface(sc, d, sheet0):
     links.new(glass.outputs[0], mix.inputs[1])
     links.new(clear.outputs[0], mix.inputs[2])
     links.new(mix.outputs[0], out.inputs["Surface"])
+    if curved(d):
+        # Outward by its height along the sheets' own offset directions, shaded by their normals.
+        me = curved_mesh(d, "nacre-interface", offset_verts(d, d["layers"][0]["z_m"] + itf["z_m"]), faces(d))
+        me.materials.append(m)
+        sc.collection.objects.link(bpy.data.objects.new(me.name, me))
+        return
+    up = mathutils.Vector(to_blender(d["mesh"]["normal"]))
+    bm = bmesh.new()
+    bm.from_mesh(sheet0)
+    bmesh.ops.translate(bm, verts=bm.verts, vec=up * -itf["z_m"])
     add_object(sc, bm, "nacre-interface", m)
 
 
@@ -327,26 +368,49 @@ def rgb(v):
     return list(v) if isinstance(v, list) else [v, v, v]
 
 
+def solid_between(sc, d, z_top, z_bottom, material, name):
+    """The closed solid between the sheets at depths z_top < z_bottom, its surfaces a hair
+    (1e-4 of the depth between) inside both so that none lies on a sheet (docs/physics.md,
+    section 1). A flat mesh: the top extruded down. A curved one: the top moved in along the
+    offset directions over the bottom moved out, the bottom's faces turned inside out, joined by
+    walls along the mesh's boundary edges; a closed mesh has none, and the solid is a shell."""
+    import bmesh
+    import mathutils
+    eps = 1e-4 * (z_bottom - z_top)
+    if curved(d):
+        top, bottom = offset_verts(d, z_top + eps), offset_verts(d, z_bottom - eps)
+        nv = len(top)
+        tris = faces(d)
+        polys = tris + [(c + nv, b + nv, a + nv) for a, b, c in tris]
+        # A boundary edge a -> b (its triangle's order, the inside on its left seen from
+        # outside): the wall a, a', b', b faces away from the triangle.
+        bd = d["mesh"]["boundary"]
+        polys += [(bd[i], bd[i] + nv, bd[i + 1] + nv, bd[i + 1]) for i in range(0, len(bd), 2)]
+        me = bpy.data.meshes.new(name)
+        me.from_pydata(top + bottom, [], polys)
+        me.materials.append(material)
+        sc.collection.objects.link(bpy.data.objects.new(me.name, me))
+        return
+    down = -mathutils.Vector(to_blender(d["mesh"]["normal"]))
+    me = bpy.data.meshes.new(name + "-top")
+    me.from_pydata(offset_verts(d, z_top), [], faces(d))
+    bm = bmesh.new()
+    bm.from_mesh(me)
+    bmesh.ops.translate(bm, verts=bm.verts, vec=down * eps)
+    grown = bmesh.ops.extrude_face_region(bm, geom=bm.faces[:])
+    moved = [g for g in grown["geom"] if isinstance(g, bmesh.types.BMVert)]
+    bmesh.ops.translate(bm, verts=moved, vec=down * (z_bottom - z_top - 2 * eps))
+    bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
+    add_object(sc, bm, name, material)
+
+
 def add_medium(sc, d, sheet0):
-    """The medium between the first and the last sheet: sheet 0 extruded down to the last sheet
-    into a closed solid of homogeneous scattering and absorption with clear walls, a hair inside
-    the sheets so that no wall lies on one (docs/physics.md)."""
+    """The medium between the first and the last sheet: a closed solid (solid_between) of
+    homogeneous scattering and absorption with clear walls (docs/physics.md)."""
     med = d["medium"]
     scatter, absorb = rgb(med["scatter_per_m"]), rgb(med["absorb_per_m"])
     if max(scatter) <= 0 and max(absorb) <= 0:
         return
-    import bmesh
-    import mathutils
-    depth = d["layers"][-1]["z_m"]
-    eps = 1e-4 * depth
-    down = -mathutils.Vector(to_blender(d["mesh"]["normal"]))
-    bm = bmesh.new()
-    bm.from_mesh(sheet0)
-    bmesh.ops.translate(bm, verts=bm.verts, vec=down * eps)
-    grown = bmesh.ops.extrude_face_region(bm, geom=bm.faces[:])
-    moved = [g for g in grown["geom"] if isinstance(g, bmesh.types.BMVert)]
-    bmesh.ops.translate(bm, verts=moved, vec=down * (depth - 2 * eps))
-    bmesh.ops.recalc_face_normals(bm, faces=bm.faces[:])
     m, nodes, links, out = empty_material("nacre-medium")
     wall = nodes.new('ShaderNodeBsdfTransparent')
     # Per channel: Cycles' scattering is Color x Density, its absorption (1 - Color) x Density.
@@ -364,7 +428,7 @@ def add_medium(sc, d, sheet0):
     links.new(ab.outputs[0], add.inputs[1])
     links.new(wall.outputs[0], out.inputs["Surface"])
     links.new(add.outputs[0], out.inputs["Volume"])
-    add_object(sc, bm, "nacre-medium", m)
+    solid_between(sc, d, d["layers"][0]["z_m"], d["layers"][-1]["z_m"], m, "nacre-medium")
 
 
 def render_round(sc, samples, seed, path):

@@ -5,6 +5,7 @@ target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CM
   ${CMAKE_CURRENT_SOURCE_DIR}/phys/hash.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/cache.c
   ${CMAKE_CURRENT_SOURCE_DIR}/phys/blender.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/fail.c
   ${CMAKE_CURRENT_SOURCE_DIR}/phys/reference.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/medium.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/phys/offset.c
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c ${CMAKE_CURRENT_SOURCE_DIR}/fit/free.c ${CMAKE_CURRENT_SOURCE_DIR}/fit/simplex.c)
 target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_PHYS
   NACRE_PHYS_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py"

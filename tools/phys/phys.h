@@ -35,10 +35,29 @@ typedef struct phys_settings {
     phys_medium medium;
 } phys_settings;
 
+/* A curved mesh's offsets (docs/physics.md, section 1): sheet k is each vertex moved by
+ * -z_k dir[vertex], dir being its position's direction (the same for every vertex welded there:
+ * d.n_i = 1 for each normal n_i met there), so faces meeting at a crease stay joined. */
+typedef struct phys_offsets {
+    double (*dir)[3];        /* per vertex */
+    bool closed;             /* every edge between welded positions has exactly two triangles */
+    uint32_t *boundary;      /* the other edges' vertex pairs, in their triangle's order */
+    uint32_t boundary_count; /* pairs */
+    double max_len;          /* the largest |d| (1 where smooth, sqrt 2 on a cube's edge) */
+    double max_curvature;    /* the largest rate an edge shrinks per unit depth (1/m; 1/R on a sphere) */
+    uint32_t max_len_vertex, max_curvature_vertex; /* where (for messages) */
+} phys_offsets;
+bool phys_offsets_build(const nacre_mesh *mesh, phys_offsets *out, nacre_error *err);
+void phys_offsets_free(phys_offsets *o);
+/* The fold limits: the deepest sheet at most this fraction of the smallest radius of curvature
+ * (1 / max_curvature), and |d| at most this (normals up to 120 degrees apart at a crease). */
+#define PHYS_FOLD_FRACTION 0.5
+#define PHYS_MITRE_MAX 2.0
+
 /* The scene as JSON for tools/phys/nacre_phys.py: camera (from nacre_camera_eval, so it is
  * nacre's), lights, ambient, the mesh and one sheet per layer, specular, medium, bounces and
  * convergence. Refuses (NACRE_ERROR_UNSUPPORTED, a message saying why) what it cannot stand for
- * yet: a mesh that is not flat, glTF texture names. Returns a malloc'd string or NULL. */
+ * yet: a curved mesh deeper than its fold limits, glTF texture names. Returns a malloc'd string or NULL. */
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err);
 

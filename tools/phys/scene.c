@@ -37,7 +37,7 @@ static void str(FILE *f, const char *key, const char *s)
 }
 
 /* The mesh's one normal when it is flat (a slab's sheets are then exact offsets of it). */
-static bool flat_normal(const nacre_mesh *mesh, double n[3], nacre_error *err)
+static bool flat_normal(const nacre_mesh *mesh, double n[3])
 {
     const nacre_vertex *v = mesh->vertices;
     for (int i = 0; i < 3; ++i) n[i] = v[0].normal[i];
@@ -50,13 +50,37 @@ static bool flat_normal(const nacre_mesh *mesh, double n[3], nacre_error *err)
         }
         if (c < FLAT_COS || fabs(d) > FLAT_DIST_M) len = 0;
     }
-    if (!(len > 0)) {
-        return phys_fail(err, NACRE_ERROR_UNSUPPORTED,
-                         "mesh \"%s\" is not flat: the physical scene stands for flat slabs only so far (a curved "
-                         "mesh's offset sheets change its UV density and fold, docs/physics.md); use --mesh plane",
-                         mesh->name ? mesh->name : "?");
-    }
+    if (!(len > 0)) return false;
     for (int i = 0; i < 3; ++i) n[i] /= len;
+    return true;
+}
+
+/* A curved mesh's offsets, refused where the sheets down to `depth` would fold (docs/physics.md,
+ * section 1): deeper than a fraction of the smallest radius of curvature, or a crease so sharp
+ * that its mitre moves the sheet far past the depth. */
+static bool curved_offsets(const nacre_mesh *mesh, double depth, phys_offsets *o, nacre_error *err)
+{
+    if (!phys_offsets_build(mesh, o, err)) return false;
+    const char *name = mesh->name ? mesh->name : "?";
+    if (depth > 0 && o->max_len > PHYS_MITRE_MAX) {
+        const float *p = mesh->vertices[o->max_len_vertex].position;
+        phys_fail(err, NACRE_ERROR_UNSUPPORTED, "mesh \"%s\": a crease at (%.4g, %.4g, %.4g) m is too sharp for offset "
+                  "sheets: its mitre moves them %.3g times the depth (the limit is %.3g, normals up to 120 degrees "
+                  "apart), so they would fold there (docs/physics.md, section 1)", name, p[0], p[1], p[2], o->max_len,
+                  PHYS_MITRE_MAX);
+        phys_offsets_free(o);
+        return false;
+    }
+    if (depth * o->max_curvature > PHYS_FOLD_FRACTION) {
+        const float *p = mesh->vertices[o->max_curvature_vertex].position;
+        phys_fail(err, NACRE_ERROR_UNSUPPORTED, "mesh \"%s\": the deepest layer, %.4g mm down, is more than %.2g of the "
+                  "mesh's smallest radius of curvature, %.4g mm (near (%.4g, %.4g, %.4g) m): offset sheets shrink by "
+                  "1 - depth / radius and fold where it reaches 0, so the physical scene stops at %.4g mm here "
+                  "(docs/physics.md, section 1)", name, 1e3 * depth, PHYS_FOLD_FRACTION, 1e3 / o->max_curvature,
+                  p[0], p[1], p[2], 1e3 * PHYS_FOLD_FRACTION / o->max_curvature);
+        phys_offsets_free(o);
+        return false;
+    }
     return true;
 }
 
@@ -105,10 +129,26 @@ static void lights(FILE *f, const nacre_frame_desc *fd)
     fputs("],\n", f);
 }
 
-static void mesh_data(FILE *f, const nacre_mesh *mesh, const double n[3])
+/* n: a flat mesh's normal; else o, a curved mesh's offsets (and its own normals, which the
+ * offset sheets keep: parallel surfaces share them). */
+static void mesh_data(FILE *f, const nacre_mesh *mesh, const double n[3], const phys_offsets *o)
 {
     fputs("  \"mesh\": {", f);
-    vec(f, "normal", n, 3);
+    if (o) {
+        fprintf(f, "\"normal\": null, \"closed\": %s,\n    \"offsets\": [", o->closed ? "true" : "false");
+        for (uint32_t k = 0; k < mesh->vertex_count; ++k)
+            fprintf(f, "%s%.9g, %.9g, %.9g", k ? ", " : "", o->dir[k][0], o->dir[k][1], o->dir[k][2]);
+        fputs("],\n    \"normals\": [", f);
+        for (uint32_t k = 0; k < mesh->vertex_count; ++k) {
+            const float *v = mesh->vertices[k].normal;
+            fprintf(f, "%s%.9g, %.9g, %.9g", k ? ", " : "", v[0], v[1], v[2]);
+        }
+        fputs("],\n    \"boundary\": [", f);
+        for (uint32_t k = 0; k < 2 * o->boundary_count; ++k) fprintf(f, "%s%u", k ? ", " : "", o->boundary[k]);
+        fputs("]", f);
+    } else {
+        vec(f, "normal", n, 3);
+    }
     fputs(",\n    \"positions\": [", f);
     for (uint32_t k = 0; k < mesh->vertex_count; ++k) {
         const float *p = mesh->vertices[k].position;
@@ -163,12 +203,18 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
                   "a physical scene yet", m->name ? m->name : "?");
         return NULL;
     }
-    double n[3];
-    if (!flat_normal(mesh, n, err)) return NULL;
+    double n[3], depth = 0;
+    for (int k = 0; k < m->layer_count; ++k) depth += m->layers[k].depth_m;
+    phys_offsets off, *curved = NULL;
+    if (!flat_normal(mesh, n)) {
+        if (!curved_offsets(mesh, depth, &off, err)) return NULL;
+        curved = &off;
+    }
     char *text = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&text, &len);
     if (!f) {
+        if (curved) phys_offsets_free(curved);
         phys_fail(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
         return NULL;
     }
@@ -178,7 +224,8 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     fputs("  ", f);
     vecf(f, "ambient", m->ambient, 3);
     fprintf(f, ",\n  \"specular\": {\"strength\": %.9g, \"power\": %.9g},\n", m->specular_strength, m->specular_power);
-    mesh_data(f, mesh, n);
+    mesh_data(f, mesh, n, curved);
+    if (curved) phys_offsets_free(curved);
     fputs("  \"layers\": [\n", f);
     double z = 0;
     for (int k = 0; k < m->layer_count; ++k) {
