@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # nacre bench --phys: the error against the physical reference (tools/phys, Blender's Cycles)
-# beside the error against nacre ref. What runs without Blender: the refusal of a curved mesh
-# and a missing Blender, both before anything is measured, and the options. Then, with Blender
+# beside the error against nacre ref. What runs without Blender: the refusal of a material too
+# deep for a curved mesh's curvature and a missing Blender, both before anything is measured, and the options. Then, with Blender
 # (else exit 77): a tiny sweep on the plane of an opaque Lambertian layer, where nacre's model
 # and the physics agree (tests/test_phys.c's known answer), so the model error is small; the new
 # columns are finite; shards with --phys merge into what one process measures.
@@ -26,10 +26,16 @@ run 2 "$NACRE" bench "${TINY[@]}" --phys --no-grid
 run 2 "$NACRE" bench "${TINY[@]}" --phys --phys-medium 1
 run 2 "$NACRE" bench "${TINY[@]}" --phys --phys-max-samples 0
 "$NACRE" bench --help | grep -q -- "--phys-medium" || { echo "FAIL: --help lacks --phys-medium" >&2; fail=1; }
-# A curved mesh, before anything runs (and before Blender is looked for).
-run 1 "$NACRE" bench "${TINY[@]}" --phys --mesh sphere --blender /nonexistent -o "$T/curved"
-says "flat slabs only"
-says "use --mesh plane"
+# A material deeper than half the sphere's radius (its sheets would fold), before anything runs
+# (and before Blender is looked for).
+cat >"$T/deep.json" <<'JSON'
+{ "nacre": 1, "name": "deep", "units": "mm", "layers": [ { "base": [1, 1, 1], "opacity": 0.5 },
+  { "base": [1, 1, 1], "depth": 60 } ] }
+JSON
+run 1 "$NACRE" bench --quick --no-family --materials "$T/deep.json" --sizes 24 --peak-size 16 --no-plots --phys \
+  --mesh sphere --blender /nonexistent -o "$T/curved"
+says "smallest radius of curvature, 100 mm"
+says "the physical scene stops at 50 mm here"
 measured_nothing "$T/curved"
 # No Blender: a clear error, before measuring.
 run 1 "$NACRE" bench "${TINY[@]}" --phys --mesh plane --blender "$T/nonexistent" -o "$T/noblender"

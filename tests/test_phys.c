@@ -403,7 +403,8 @@ static void test_blender_missing(void)
 /* (g) The sphere (docs/physics.md, section 1: curved meshes): the quadrant texture on one opaque
  * layer gives nacre's silhouette pixel for pixel and its colours; an opaque Lambertian under a
  * light of intensity 1 gives nacre's albedo x N.L pixel by pixel (the sheets are shaded by the
- * mesh's own normals, not its facets), where N.L spans most of [0, 1] over the sphere. */
+ * mesh's own normals, not its facets), where N.L spans most of [0, 1] over the sphere; and so
+ * do the cube and the heart. */
 static void test_sphere(void)
 {
     write_quadrants();
@@ -411,16 +412,19 @@ static void test_sphere(void)
                             "  \"layers\": [ { \"base\": \"quadrants.png\" } ] }\n");
     cr_write_file("lambert.json", "{ \"nacre\": 1, \"name\": \"lambert\", \"ambient\": 0, \"specular\": 0,\n"
                                "  \"layers\": [ { \"base\": [0.8, 0.6, 0.3] } ] }\n");
-    static const char *const views[] = {"0,0", "30,20", "-50,-35"};
-    for (int v = 0; v < 3; ++v) {
-        for (int lambert = 0; lambert <= 1; ++lambert) {
-            const char *mat = lambert ? "lambert.json" : "quad.json", *light = lambert ? "35,40" : "0,0";
+    /* The cube and the heart once each, Lambertian: per-face normals across the UV seams, and a
+     * surface of changing curvature. */
+    static const char *const views[] = {"0,0", "30,20", "-50,-35", "30,20", "0,0"};
+    static const char *const meshes[] = {"sphere", "sphere", "sphere", "cube", "heart"};
+    for (int v = 0; v < 5; ++v) {
+        for (int lambert = v < 3 ? 0 : 1; lambert <= 1; ++lambert) {
+            const char *mat = lambert ? "lambert.json" : "quad.json", *light = lambert ? (v == 4 ? "10,20" : "35,40") : "0,0";
             char args[4096];
-            snprintf(args, sizeof args, "render '%s' --mesh sphere --size 40x40 --view %s --light %s -o '%s'", cr_in_dir(mat),
-                     views[v], light, cr_in_dir("n.exr"));
+            snprintf(args, sizeof args, "render '%s' --mesh %s --size 40x40 --view %s --light %s -o '%s'", cr_in_dir(mat),
+                     meshes[v], views[v], light, cr_in_dir("n.exr"));
             CHECK(cr_run("", args) == 0);
-            snprintf(args, sizeof args, "phys '%s' --mesh sphere --size 40x40 --view %s --light %s --samples 4 --max-samples 4 "
-                     "-o '%s' --cache '%s'", cr_in_dir(mat), views[v], light, cr_in_dir("p.exr"), cr_in_dir("cache"));
+            snprintf(args, sizeof args, "phys '%s' --mesh %s --size 40x40 --view %s --light %s --samples 4 --max-samples 4 "
+                     "-o '%s' --cache '%s'", cr_in_dir(mat), meshes[v], views[v], light, cr_in_dir("p.exr"), cr_in_dir("cache"));
             CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
             nacre_image n = {0}, p = {0};
             if (!cr_read_image("n.exr", &n) || !cr_read_image("p.exr", &p)) continue;
@@ -443,16 +447,21 @@ static void test_sphere(void)
                     ++count;
                 }
             double rms = count ? sqrt(sum / (3.0 * count)) : INFINITY;
-            fprintf(stderr, "sphere %s view %s: %d covered, %d differ in coverage (%d off the edge); inside %d px, RMS %.5f, "
-                    "%d differ, Cycles red in [%.3f, %.3f]\n", mat, views[v], inside, differ, off_edge, count, rms, bad, lo, hi);
+            fprintf(stderr, "%s %s view %s: %d covered, %d differ in coverage (%d off the edge); inside %d px, RMS %.5f, "
+                    "%d differ, Cycles red in [%.3f, %.3f]\n", meshes[v], mat, views[v], inside, differ, off_edge, count, rms, bad, lo, hi);
             CHECK(inside > 400);
             /* Silhouette pixels only, and few: 0 to 2 were seen of some 100 on the edge. */
             CHECK_MSG(off_edge == 0 && differ <= 4, "view %s: %d differ, %d off the edge", views[v], differ, off_edge);
             if (lambert) {
-                /* Measured: RMS 0.0003 (half-float light maps and images); the shading spans the sphere. */
-                CHECK_MSG(rms < 2e-3 && bad == 0, "Lambertian sphere, view %s: RMS %.5f, %d pixels off by over 0.01",
-                          views[v], rms, bad);
-                CHECK_MSG(hi - lo > 0.3, "the sphere's shading spans [%.3f, %.3f] only", lo, hi);
+                /* Measured: RMS 0.0001 to 0.0006 (half-float light maps and images); on the cube one
+                 * pixel whose centre lies on a crease, where each renderer may pick the other face;
+                 * on the heart 0.0029 with 3 pixels over 0.01, all just inside the silhouette where
+                 * it is seen grazing (0.0003 without the 2-pixel band that phys_diff leaves out). */
+                bool heart = v == 4;
+                CHECK_MSG(rms < (heart ? 5e-3 : 2e-3) && bad <= (heart ? count / 100 : v == 3),
+                          "Lambertian %s, view %s: RMS %.5f, %d pixels off by over 0.01", meshes[v], views[v], rms, bad);
+                /* The cube's three faces are three shades; the curved meshes' shading spans them. */
+                CHECK_MSG(v == 3 || hi - lo > 0.3, "the %s's shading spans [%.3f, %.3f] only", meshes[v], lo, hi);
             } else {
                 /* The quadrant seams cross the sphere's face (up to 9% of its pixels were seen to
                  * differ, all on them); a flipped or shifted UV would swap half the colours. */

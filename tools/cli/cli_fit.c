@@ -45,7 +45,7 @@ static void usage(FILE *f)
             "  --check-views LIST      held-out cameras (default \"-25,30;65,10\")\n"
             "  --check-lights LIST     held-out lights (default \"10,-40\")\n"
             "  --size WxH              image size of every render and reference (default 64x64)\n"
-            "  --mesh NAME|FILE        a flat mesh: plane (default) or a flat .gltf/.glb\n"
+            "  --mesh NAME|FILE        plane (default), sphere, cube, heart or a .gltf/.glb\n"
             "  --medium S,A[,G]        the reference's medium between the sheets (as nacre phys)\n"
             "  --tolerance T, --samples N, --max-samples N, --cache DIR, --blender FILE\n"
             "                          the references' convergence and cache, as nacre phys\n"
