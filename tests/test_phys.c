@@ -50,6 +50,38 @@ static void write_quadrants(void)
     CHECK_MSG(nacre_image_write(cr_in_dir("quadrants.png"), &img, &err) == NACRE_OK, "%s", err.message);
 }
 
+/* nacre's image n against Cycles' p: pixels covered by n, those whose coverage differs (and of
+ * them those off n's silhouette); over the pixels both cover off the silhouette, those whose
+ * colour differs by more than tol in a channel, the RMS over RGB and the range of p's red. */
+typedef struct match {
+    int inside, differ, off_edge, bad, count;
+    double rms, lo, hi;
+} match;
+
+static match compare(const nacre_image *n, const nacre_image *p, float tol)
+{
+    match m = {0, 0, 0, 0, 0, INFINITY, INFINITY, -INFINITY};
+    double sum = 0;
+    for (int y = 0; y < n->height; ++y)
+        for (int x = 0; x < n->width; ++x) {
+            m.inside += covered(n, x, y);
+            if (covered(n, x, y) != covered(p, x, y)) {
+                ++m.differ;
+                m.off_edge += !on_edge(n, x, y);
+                continue;
+            }
+            if (!covered(n, x, y) || on_edge(n, x, y)) continue;
+            const float *a = n->rgba + 4 * ((size_t)y * n->width + x), *b = p->rgba + 4 * ((size_t)y * p->width + x);
+            float d = fmaxf(fabsf(a[0] - b[0]), fmaxf(fabsf(a[1] - b[1]), fabsf(a[2] - b[2])));
+            m.bad += d > tol;
+            for (int c = 0; c < 3; ++c) sum += (a[c] - b[c]) * (a[c] - b[c]);
+            m.lo = fmin(m.lo, b[0]), m.hi = fmax(m.hi, b[0]);
+            ++m.count;
+        }
+    if (m.count) m.rms = sqrt(sum / (3.0 * m.count));
+    return m;
+}
+
 /* (a) The same silhouette pixel for pixel, except a thin edge; the same colours inside it. */
 static void test_camera_match(void)
 {
@@ -68,21 +100,9 @@ static void test_camera_match(void)
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
         if (!cr_read_image("n.exr", &n) || !cr_read_image("p.exr", &p)) continue;
-        int inside = 0, differ = 0, off_edge = 0, colour_bad = 0, colour_n = 0;
-        for (int y = 0; y < n.height; ++y)
-            for (int x = 0; x < n.width; ++x) {
-                inside += covered(&n, x, y);
-                if (covered(&n, x, y) != covered(&p, x, y)) {
-                    ++differ;
-                    off_edge += !on_edge(&n, x, y);
-                } else if (covered(&n, x, y) && !on_edge(&n, x, y)) {
-                    /* Inside: the texture's colour; seams between quadrants may differ by a texel. */
-                    const float *a = n.rgba + 4 * ((size_t)y * n.width + x), *b = p.rgba + 4 * ((size_t)y * p.width + x);
-                    float d = fmaxf(fabsf(a[0] - b[0]), fmaxf(fabsf(a[1] - b[1]), fabsf(a[2] - b[2])));
-                    colour_bad += d > 0.05f;
-                    ++colour_n;
-                }
-            }
+        /* Inside: the texture's colour; seams between quadrants may differ by a texel. */
+        match mt = compare(&n, &p, 0.05f);
+        int inside = mt.inside, differ = mt.differ, off_edge = mt.off_edge, colour_bad = mt.bad, colour_n = mt.count;
         fprintf(stderr, "view %s: %d covered, %d differ in coverage (%d off the edge), %d of %d inner colours differ\n",
                 views[v], inside, differ, off_edge, colour_bad, colour_n);
         CHECK(inside > 100);
@@ -428,25 +448,9 @@ static void test_sphere(void)
             CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
             nacre_image n = {0}, p = {0};
             if (!cr_read_image("n.exr", &n) || !cr_read_image("p.exr", &p)) continue;
-            int inside = 0, differ = 0, off_edge = 0, bad = 0, count = 0;
-            double sum = 0, lo = INFINITY, hi = -INFINITY;
-            for (int y = 0; y < n.height; ++y)
-                for (int x = 0; x < n.width; ++x) {
-                    inside += covered(&n, x, y);
-                    if (covered(&n, x, y) != covered(&p, x, y)) {
-                        ++differ;
-                        off_edge += !on_edge(&n, x, y);
-                        continue;
-                    }
-                    if (!covered(&n, x, y) || on_edge(&n, x, y)) continue;
-                    const float *a = n.rgba + 4 * ((size_t)y * n.width + x), *b = p.rgba + 4 * ((size_t)y * p.width + x);
-                    float d = fmaxf(fabsf(a[0] - b[0]), fmaxf(fabsf(a[1] - b[1]), fabsf(a[2] - b[2])));
-                    bad += d > (lambert ? 0.01f : 0.05f);
-                    for (int c = 0; c < 3; ++c) sum += (a[c] - b[c]) * (a[c] - b[c]);
-                    lo = fmin(lo, b[0]), hi = fmax(hi, b[0]);
-                    ++count;
-                }
-            double rms = count ? sqrt(sum / (3.0 * count)) : INFINITY;
+            match mt = compare(&n, &p, lambert ? 0.01f : 0.05f);
+            int inside = mt.inside, differ = mt.differ, off_edge = mt.off_edge, bad = mt.bad, count = mt.count;
+            double rms = mt.rms, lo = mt.lo, hi = mt.hi;
             fprintf(stderr, "%s %s view %s: %d covered, %d differ in coverage (%d off the edge); inside %d px, RMS %.5f, "
                     "%d differ, Cycles red in [%.3f, %.3f]\n", meshes[v], mat, views[v], inside, differ, off_edge, count, rms, bad, lo, hi);
             CHECK(inside > 400);
