@@ -3,8 +3,8 @@
  * double until the change is under the tolerance and a second run comes from the cache, and a
  * missing or failing Blender is a clear error, and interreflection on matches Cycles' two white
  * sheets where off is low; on the sphere the camera and the Lambertian match too, a medium is a
- * shell and a depth past the fold limit is refused. The cases that need Blender skip (77) without it;
- * those about its absence run everywhere. */
+ * shell, the cube's sheets are smaller closed cubes and a depth past the fold limit is refused.
+ * The cases that need Blender skip (77) without it; those about its absence run everywhere. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -477,6 +477,47 @@ static void test_sphere(void)
     }
 }
 
+/* (i) The cube's sheets stay closed at its creases (docs/physics.md, section 1): a clear outer
+ * sheet over an opaque one 8 mm in is a smaller cube, 144 mm on a side where the mesh is 160.
+ * Face on, 360 mm from the centre, its front face is then 0.9 x 280 / 288 of the mesh's across,
+ * 0.766 of its area; from (30, 20) every row of it is without a gap. Faces moved along their
+ * own normals would cross at the edges and keep the mesh's silhouette there. */
+static void test_cube_sheets(void)
+{
+    cr_write_file("outer.json", "{ \"nacre\": 1, \"name\": \"outer\", \"layers\": [ { \"base\": [0.5, 0.5, 0.5] } ] }\n");
+    cr_write_file("inner.json", "{ \"nacre\": 1, \"name\": \"inner\", \"units\": \"mm\", \"layers\": [ { \"base\": [0, 0, 0], "
+                                "\"opacity\": 0 }, { \"base\": [0.5, 0.5, 0.5], \"depth\": 8 } ] }\n");
+    static const char *const views[] = {"0,0", "30,20"};
+    for (int v = 0; v < 2; ++v) {
+        int cover[2] = {0, 0}, gaps = 0;
+        for (int k = 0; k < 2; ++k) {
+            char args[4096];
+            snprintf(args, sizeof args, "phys '%s' --mesh cube --size 40x40 --view %s --samples 4 --max-samples 4 -o '%s' "
+                     "--cache '%s'", cr_in_dir(k ? "inner.json" : "outer.json"), views[v], cr_in_dir("c.exr"), cr_in_dir("cache"));
+            CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+            nacre_image p = {0};
+            if (!cr_read_image("c.exr", &p)) return;
+            for (int y = 0; y < p.height; ++y) {
+                int first = -1, last = -1, row = 0;
+                for (int x = 0; x < p.width; ++x)
+                    if (covered(&p, x, y)) row++, last = x, first = first < 0 ? x : first;
+                cover[k] += row;
+                gaps += row > 0 && last - first + 1 != row;
+            }
+            nacre_image_free(&p);
+        }
+        double ratio = cover[0] ? (double)cover[1] / cover[0] : 0;
+        fprintf(stderr, "cube, view %s: the sheet 8 mm in covers %d px, the mesh %d: %.3f; %d rows with a gap\n", views[v],
+                cover[1], cover[0], ratio, gaps);
+        CHECK(cover[0] > 800);
+        CHECK_MSG(gaps == 0, "view %s: %d rows of the cubes' silhouettes have gaps", views[v], gaps);
+        /* Measured face on 0.790 (32 pixels across against 36; 31.5 expected), from (30, 20)
+         * 0.848. Faces that kept their size would cover 0.945 face on. */
+        if (v == 0) CHECK_MSG(ratio > 0.70 && ratio < 0.83, "face on, the inner cube covers %.3f of the outer's", ratio);
+        else CHECK_MSG(ratio < 0.9, "view %s: the inner cube covers %.3f of the outer's", views[v], ratio);
+    }
+}
+
 /* (h) The medium on a closed mesh is a shell between the sheets (docs/physics.md, section 1): a
  * clear outer sheet over a white one 1 mm in, the gap absorbing 0.2, 0.5 and 1.2 per mm, seen and
  * lit along the normal at the sphere's centre, shows exp(-2 mm x A) per channel against the same
@@ -528,6 +569,7 @@ int main(int argc, char **argv)
         NT_RUN(test_medium_channels);
         NT_RUN(test_sphere);
         NT_RUN(test_sphere_medium);
+        NT_RUN(test_cube_sheets);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }
