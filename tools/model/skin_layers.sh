@@ -71,7 +71,10 @@ for n in 1 2 4 8 16 32 63; do # 63 gaps: 64 layers, the most a material has
         -o "$out/skin$n-fit1.json" >"$out/fit1.txt"
     "$nacre" fit "$out/skin$n-fit1.json" --reference "$out/skin1.json" --free "$free" --evals 120 "${common[@]}" \
         -o "$out/skin$n-fit.json" >"$out/fit.txt"
-    read -r frame light <<<"$(cost "$out/skin$n-fit.json")"
+    # The median of three costs of each kind: a fit shares the cores with whatever else runs.
+    runs=$(for r in 1 2 3; do cost "$out/skin$n-fit.json"; echo; done)
+    frame=$(sort -n -k1,1 <<<"$runs" | awk 'NR == 2 { print $1 }')
+    light=$(sort -n -k2,2 <<<"$runs" | awk 'NR == 2 { print $2 }')
     printf '%-6s %-10s %-10s %-10s %-10s %-10s %s\n' "$n" "$(before 'fitted pairs:')" "$(after 'fitted pairs:')" \
         "$(after 'held-out pairs:')" "$frame" \
         "$light" "$(grep '  after:' "$out/fit.txt" | sed 's/  after: *//')" | tee -a "$out/table.txt"
@@ -84,7 +87,7 @@ set output "$out/skin_layers.png"
 set logscale x 2
 set xlabel "gaps (layers - 1)"
 set ylabel "RMS error against Cycles"
-set y2label "GPU frame ms (256x256, lavapipe)"
+set y2label "GPU frame ms (256x256, lavapipe, median of 3)"
 set y2tics
 set ytics nomirror
 set key top center
