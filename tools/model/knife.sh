@@ -45,3 +45,27 @@ cost() {
              l += substr($0, RSTART + 15, RLENGTH - 15) }
          END { printf "%.2f %.1f", f, l }' "$out/stats.json"
 }
+
+# The error-against-count table as a plot: error on the fitted and held-out views against the gap
+# count, and the frame cost. Columns of TABLE: gaps, then fitted error at column C, held out at
+# C + 1, frame ms at C + 2 (its first line a header).
+plot_count() { # table png column frame-label
+    command -v gnuplot >/dev/null || return 0
+    local c=$3
+    gnuplot <<GP
+set terminal pngcairo size 760,420 font ",10"
+set output "$2"
+set logscale x 2
+set xlabel "gaps (layers - 1)"
+set ylabel "RMS error against Cycles"
+set y2label "$4"
+set y2tics
+set ytics nomirror
+set key top center
+set grid
+plot "$1" every ::1 using 1:$c with linespoints title "fitted views", \
+     "" every ::1 using 1:$((c + 1)) with linespoints title "held-out view", \
+     "" every ::1 using 1:$((c + 2)) axes x1y2 with linespoints dashtype 2 title "frame ms"
+GP
+    echo "plot: $2"
+}

@@ -80,21 +80,4 @@ for n in 1 2 4 8 16 32 63; do # 63 gaps: 64 layers, the most a material has
         "$light" "$(grep '  after:' "$out/fit.txt" | sed 's/  after: *//')" | tee -a "$out/table.txt"
 done
 
-if command -v gnuplot >/dev/null; then
-    gnuplot <<GP
-set terminal pngcairo size 760,420 font ",10"
-set output "$out/skin_layers.png"
-set logscale x 2
-set xlabel "gaps (layers - 1)"
-set ylabel "RMS error against Cycles"
-set y2label "GPU frame ms (256x256, lavapipe, median of 3)"
-set y2tics
-set ytics nomirror
-set key top center
-set grid
-plot "$out/table.txt" every ::1 using 1:3 with linespoints title "fitted views", \
-     "" every ::1 using 1:4 with linespoints title "held-out view", \
-     "" every ::1 using 1:5 axes x1y2 with linespoints dashtype 2 title "frame ms"
-GP
-    echo "plot: $out/skin_layers.png"
-fi
+plot_count "$out/table.txt" "$out/skin_layers.png" 3 "GPU frame ms (256x256, lavapipe, median of 3)"
