@@ -29,6 +29,8 @@ layout(constant_id = NACRE_SC_INTERREFLECTION) const uint INTERREFLECTION = 0u;
 /* A refractive outer interface (material "ior", "fresnel"); OPTICS 0 compiles the talk's model. */
 layout(constant_id = NACRE_SC_OPTICS) const uint OPTICS = 0u;
 layout(constant_id = NACRE_SC_IOR) const float IOR = 1.0;
+/* Blurred base and opacity maps from their Gaussian pyramids (material "base_blur"). */
+layout(constant_id = NACRE_SC_BASE_PYRAMID) const uint BASE_PYRAMID = 0u;
 const int LIGHT_DISCS = LIGHT_CHANNELS != 0u ? 3 : 1;
 const int BASE_DISCS = BASE_CHANNELS != 0u ? 3 : 1;
 

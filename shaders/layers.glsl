@@ -3,6 +3,7 @@
 #ifndef NACRE_LAYERS_GLSL
 #define NACRE_LAYERS_GLSL
 #include "common.glsl"
+#include "pyramid.glsl"
 
 struct Surface {
     vec2 uv;
@@ -35,13 +36,15 @@ vec3 layer_normal(int k, vec2 uv, float lod)
 vec3 to_world(Surface s, vec3 n) { return safe_normalize(s.T * n.x + s.B * n.y + s.N * n.z, s.N); }
 
 /* Base colour of layer k: the centre and TAPS Poisson taps over a disc of radius r_uv, the
- * growable disc of the talk. A radius of zero takes the centre only. */
+ * growable disc of the talk, or with BASE_PYRAMID the Gaussian of the disc's variance from the
+ * map's pyramid. A radius of zero takes the centre only. */
 vec4 layer_base_disc(int k, vec2 uv, vec2 r_uv, float footprint)
 {
     if (!has_base_map(k)) return vec4(layers[k].base_color, 1.0);
     float size = float(textureSize(base_maps, 0).x);
     float idx = float(layers[k].base_map);
     bool blur = BLUR_BASE != 0u && max(r_uv.x, r_uv.y) > 0.0;
+    if (BASE_PYRAMID != 0u && blur) return pyramid_read(base_maps, idx, uv, r_uv, footprint);
     /* Taps are spread over the disc; sample a mip whose texels match their spacing. */
     float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(DISC + 1)) : 0.0;
     float lod = lod_for(max(footprint, spacing), size);
@@ -76,12 +79,15 @@ vec4 layer_base(int k, vec2 uv, vec3 r_m, vec2 density, float footprint)
 }
 
 /* Opacity of layer k. Base alpha comes with the blurred base sample; a separate opacity map is
- * read once at the mip that matches the same blur radius (a prefiltered stand-in for the taps). */
+ * read once at the mip that matches the same blur radius (a prefiltered stand-in for the taps),
+ * or with BASE_PYRAMID from its pyramid as the base map is. */
 float layer_opacity(int k, vec2 uv, vec2 r_uv, float footprint, vec4 base)
 {
     if (!has_opacity_map(k)) return sat(layers[k].opacity);
     float a = base.a;
-    if (layers[k].opacity_from_base == 0u)
+    if (layers[k].opacity_from_base == 0u && BASE_PYRAMID != 0u && max(r_uv.x, r_uv.y) > 0.0)
+        a = pyramid_read(opacity_maps, float(layers[k].opacity_map), uv, r_uv, footprint).r;
+    else if (layers[k].opacity_from_base == 0u)
         a = textureLod(opacity_maps, vec3(uv, float(layers[k].opacity_map)),
                        lod_for(max(footprint, 2.0 * max(r_uv.x, r_uv.y)), float(textureSize(opacity_maps, 0).x))).r;
     return sat(a * layers[k].opacity);

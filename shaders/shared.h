@@ -71,7 +71,8 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_INTERREFLECTION 17 /* 1: light bouncing between layers in the composite */
 #define NACRE_SC_OPTICS 18        /* outer interface: 0 none (the talk's vector), 1 refraction, 2 + Fresnel */
 #define NACRE_SC_IOR 19           /* float bits: its index of refraction (0 with OPTICS 0) */
-#define NACRE_SC_COUNT (NACRE_SC_IOR + 1) /* the last id + 1 */
+#define NACRE_SC_BASE_PYRAMID 20  /* 1: blurred base and opacity maps read from their Gaussian pyramids */
+#define NACRE_SC_COUNT (NACRE_SC_BASE_PYRAMID + 1) /* the last id + 1 */
 
 /* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
  * here and the C side checks that the two agree. */
@@ -94,6 +95,16 @@ _Static_assert(NACRE_MAX_LIGHTS == 4, "shared.h's GLSL NACRE_MAX_LIGHTS must equ
 /* Interreflection: the geometric series' denominator 1 - r_k P_k is kept at least this, so
  * two white opaque layers (R = 1 on both sides) give a finite factor times a zero weight. */
 #define NACRE_INTERREFL_DEN_MIN 1e-6
+
+/* Gaussian pyramids of blurred maps (base_blur "pyramid", docs/technique.md 5.2). Level L >= 1
+ * holds the map filtered by a Gaussian of variance NACRE_PYR_PREFILTER 4^L (level-0 texels^2);
+ * a bilinear read adds on average a tent's 4^L / 6, so a read of level L has variance
+ * NACRE_PYR_Q 4^L, and one of level 0 (unfiltered) 1/6. A blurred read takes at most
+ * NACRE_PYR_READS trilinear reads (shaders/pyramid.glsl). The prefilter of 1 measured better
+ * than 0.5 (docs/technique.md 5.2): smoother levels interpolate with less error. */
+#define NACRE_PYR_PREFILTER 1.0
+#define NACRE_PYR_Q (NACRE_PYR_PREFILTER + 1.0 / 6.0)
+#define NACRE_PYR_READS 4
 
 /* One light, 32 bytes in std140. */
 struct GpuLight {
@@ -177,7 +188,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 20, "specialization constant ids 0..19");
+_Static_assert(NACRE_SC_COUNT == 21, "specialization constant ids 0..20");
 #undef NACRE_GPU_AT
 #endif
 

@@ -22,7 +22,7 @@ static const char *const COLUMNS[] = {
     "model_rmse", "model_psnr_db", "memory_bytes", "target_bytes",
     "texture_bytes", "covered_pixels", "fetches_rgba8_per_pixel", "fetches_rgba16f_per_pixel",
     "composite_fetch_min_ms", "composite_peak_share", "propagate_fetches", "propagate_fetch_min_ms",
-    "propagate_peak_share", "wall_s", "ok", "note"};
+    "propagate_peak_share", "wall_s", "ok", "note", "base_blur"};
 enum { NCOL = sizeof COLUMNS / sizeof COLUMNS[0] };
 
 static char *read_all(const char *path)

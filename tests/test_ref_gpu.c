@@ -152,6 +152,10 @@ static void add_backing(nacre_material *m)
     m->layer_count++;
 }
 
+/* The base maps' blur of the cases that follow (main sets it): "taps", or "pyramid" against
+ * the reference's exact Gaussian. */
+static nacre_base_blur g_base_blur = NACRE_BASE_BLUR_TAPS;
+
 static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, bool interreflection,
                      const nacre_mesh *mesh, const char *write_dir, optics o, nacre_propagation prop)
 {
@@ -166,6 +170,7 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
     if (o.ior > 0) m->ior = o.ior, m->fresnel = o.fresnel;
     if (o.inner) add_backing(m);
     m->propagation = prop;
+    if (g_base_blur != NACRE_BASE_BLUR_TAPS) m->base_blur = g_base_blur;
     m->taps = tap_count(m);
     m->lightmap_size = GPU_LIGHTMAP;
     double t0 = nt_now_s();
@@ -288,6 +293,21 @@ int main(int argc, char **argv)
         NT_CASE(name, run_case(ctx, mats[i], NACRE_LIGHTING_LIGHTMAP, false, mesh, write_dir, (optics){0, false, false},
                                NACRE_PROPAGATION_GAUSSIAN));
     }
+    /* base_blur "pyramid" (docs/technique.md 5.2) against the reference's exact Gaussian of the
+     * disc's variance, at the same tolerances: every sample material in light-map mode, heart
+     * in every mode (measured worst cases: whole 0.0129, jelly; patch 0.0075, heart). */
+    g_base_blur = NACRE_BASE_BLUR_PYRAMID;
+    for (int i = 0; i < n && mesh && a >= argc; ++i) {
+        char stem[256], name[320];
+        rt_stem(stem, sizeof stem, mats[i]);
+        for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+            if (mode != NACRE_LIGHTING_LIGHTMAP && strcmp(stem, "heart")) continue;
+            snprintf(name, sizeof name, "%s/%s/pyramid", stem, nacre_lighting_name((nacre_lighting)mode));
+            NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir,
+                                   (optics){0, false, false}, NACRE_PROPAGATION_DISC));
+        }
+    }
+    g_base_blur = NACRE_BASE_BLUR_TAPS;
     nacre_mesh_destroy(mesh);
     for (int i = 0; i < n; ++i) free(mats[i]);
     rt_context_finish(ctx);

@@ -21,7 +21,7 @@
 
 #define JSON_MAX_BYTES ((size_t)16 << 20)
 #define JSON_MAX_NESTING 128
-#define JSON_MAX_KEYS 32 /* per object, for duplicate detection (the top level has 16 keys) */
+#define JSON_MAX_KEYS 32 /* per object, for duplicate detection (the top level has 18 keys) */
 
 typedef enum json_kind { JSON_OBJECT, JSON_ARRAY, JSON_STRING, JSON_NUMBER, JSON_BOOL, JSON_NULL } json_kind;
 

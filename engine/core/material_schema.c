@@ -15,6 +15,7 @@ static const char *const lighting_names[] = {"lightmap", "normal-taps", "blurred
 static const int taps_allowed[] = {1, 4, 8, 12, 16, 32, 64};
 static const char *const blur_law_names[] = {"gap", "depth"};
 static const char *const propagation_names[] = {"disc", "gaussian"};
+static const char *const base_blur_names[] = {"taps", "pyramid"};
 static const char *const unit_names[] = {"m", "cm", "mm", "um"};
 static const double unit_metres[] = {1.0, 0.01, 0.001, 1e-6};
 
@@ -22,9 +23,10 @@ _Static_assert(COUNT(lighting_names) == NACRE_LIGHTING_COUNT, "a name for every 
 _Static_assert(COUNT(unit_names) == COUNT(unit_metres), "metres for every unit");
 _Static_assert(COUNT(blur_law_names) == NACRE_BLUR_LAW_COUNT, "a name for every blur law");
 _Static_assert(COUNT(propagation_names) == NACRE_PROPAGATION_COUNT, "a name for every propagation");
+_Static_assert(COUNT(base_blur_names) == NACRE_BASE_BLUR_COUNT, "a name for every base blur");
 /* SCHEMA_ENUM members are read and written as int. */
 _Static_assert(sizeof(nacre_lighting) == sizeof(int) && sizeof(nacre_blur_law) == sizeof(int) &&
-                   sizeof(nacre_propagation) == sizeof(int),
+                   sizeof(nacre_propagation) == sizeof(int) && sizeof(nacre_base_blur) == sizeof(int),
                "enums as int");
 
 /* The docs' order within each group. */
@@ -82,6 +84,13 @@ static const schema_key table[] = {
      .doc = "the light maps' blur per step (light-map lighting): `\"disc\"`, the talk's Poisson disc of the radius; "
             "`\"gaussian\"`, a separable Gaussian of the same variance (sigma = radius / 2 per axis) in two 1D "
             "passes, at most `taps` + 1 reads each"},
+    {.key = "base_blur", .group = SCHEMA_TOP, .type = SCHEMA_ENUM, .field = "base_blur",
+     .offset = TOP(base_blur), .names = base_blur_names, .name_count = NACRE_BASE_BLUR_COUNT,
+     .def = {NACRE_BASE_BLUR_TAPS},
+     .doc = "how the inner layers' base and opacity maps are blurred: `\"taps\"`, the talk's Poisson disc of "
+            "`taps` reads; `\"pyramid\"`, a Gaussian of the same variance (sigma = radius / 2 per axis) read "
+            "at the matching level of a Gaussian pyramid built when the material loads: one trilinear read "
+            "per channel, up to 4 along a stretched axis, whatever the radius"},
     {.key = "ior", .group = SCHEMA_TOP, .type = SCHEMA_NUMBER, .field = "ior", .offset = TOP(ior), .lo = 1, .hi = 3,
      .flags = SCHEMA_OR_ZERO, .def = {0},
      .doc = "index of refraction of a smooth interface just above layer 0: the view refracts through the "

@@ -95,7 +95,7 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
                        uint32_t spec[NACRE_SC_COUNT])
 {
     memset(spec, 0, sizeof(uint32_t) * NACRE_SC_COUNT);
-    bool blur_base = false, light_channels = false, base_channels = false;
+    bool blur_base = false, light_channels = false, base_channels = false, blur_map = false;
     for (int k = 0; k < p->layer_count; ++k) {
         const nacre_layer_params *l = &p->layers[k];
         bool base_map = l->base_map >= 0;
@@ -107,6 +107,8 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
         if (l->op_map) set_bit(&spec[NACRE_SC_OPMAP_LO], &spec[NACRE_SC_OPMAP_HI], k);
         if (l->normal_map >= 0) set_bit(&spec[NACRE_SC_NORMAL_LO], &spec[NACRE_SC_NORMAL_HI], k);
         if (base_map && (l->blur[0] > 0 || l->blur[1] > 0 || l->blur[2] > 0) && l->cum_depth > 0) blur_base = true;
+        if ((base_map || l->op_map) && (l->blur[0] > 0 || l->blur[1] > 0 || l->blur[2] > 0) && l->cum_depth > 0)
+            blur_map = true;
     }
     spec[NACRE_SC_LAYERS] = (uint32_t)p->layer_count;
     spec[NACRE_SC_TAPS] = (uint32_t)m->taps;
@@ -120,6 +122,8 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_LIGHT_CHANNELS] = light_channels;
     spec[NACRE_SC_BASE_CHANNELS] = base_channels && blur_base;
     spec[NACRE_SC_INTERREFLECTION] = m->interreflection;
+    /* Only where some map is blurred: the pyramid is built for no other (engine/gpu/texture.c). */
+    spec[NACRE_SC_BASE_PYRAMID] = m->base_blur == NACRE_BASE_BLUR_PYRAMID && blur_map;
     if (m->ior > 0) { /* else both stay 0: the talk's shader */
         spec[NACRE_SC_OPTICS] = m->fresnel ? 2u : 1u;
         memcpy(&spec[NACRE_SC_IOR], &m->ior, sizeof(float));

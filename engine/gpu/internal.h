@@ -147,10 +147,12 @@ void nacre_barrier_memory(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage,
 nacre_result nacre_images_to_general(nacre_context *ctx, nacre_gpu_image *const *imgs, size_t count, nacre_error *err);
 
 /* Uploads RGBA8/R8 layers into a 2D array and builds its mip chain by blits; leaves it in
- * SHADER_READ_ONLY_OPTIMAL. `texels` holds layer after layer, tightly packed. */
+ * SHADER_READ_ONLY_OPTIMAL. `texels` holds layer after layer, tightly packed. With `mips`
+ * (may be NULL), a layer whose entry is not NULL takes its levels 1.. from there instead
+ * (packed level after level, as nacre_pyramid_build writes them). */
 nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,
                                        const uint8_t *texels, size_t texel_bytes,
-                                       nacre_error *err);
+                                       const uint8_t *const *mips, nacre_error *err);
 /* Reads mip 0 of one layer of an rgba16f/rgba32f image in `layout` into float RGBA. */
 nacre_result nacre_image_readback(nacre_context *ctx, const nacre_gpu_image *img, uint32_t layer,
                                   VkImageLayout layout, nacre_image *out, nacre_error *err);

@@ -163,12 +163,19 @@ void nacre_barrier_memory(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, 
     vkCmdPipelineBarrier2(cmd, &di);
 }
 
+static uint32_t mip_side(uint32_t s, uint32_t m) { return s >> m ? s >> m : 1; }
+
 nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img, const uint8_t *texels,
-                                       size_t texel_bytes, nacre_error *err)
+                                       size_t texel_bytes, const uint8_t *const *mips, nacre_error *err)
 {
-    size_t bytes = (size_t)img->width * img->height * img->layers * texel_bytes;
+    size_t bytes = (size_t)img->width * img->height * img->layers * texel_bytes, mip_bytes = 0;
+    for (uint32_t m = 1; m < img->mips; ++m)
+        mip_bytes += (size_t)mip_side(img->width, m) * mip_side(img->height, m) * texel_bytes;
+    uint32_t prebuilt = 0;
+    for (uint32_t i = 0; mips && i < img->layers; ++i) prebuilt += mips[i] != NULL;
     nacre_buffer staging;
-    nacre_result r = nacre_buffer_create(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, &staging, err);
+    nacre_result r = nacre_buffer_create(ctx, bytes + prebuilt * mip_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true,
+                                         &staging, err);
     if (r != NACRE_OK) return r;
     memcpy(staging.mapped, texels, bytes);
     VkCommandBuffer cmd;
@@ -204,6 +211,31 @@ nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,
                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
                         VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, img->mips - 1, 1);
+    if (prebuilt && img->mips > 1) {
+        /* The blits made every layer's chain; the prebuilt layers' levels are written over it. */
+        nacre_barrier_image(cmd, img->image, color, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT,
+                            VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, 1, img->mips - 1);
+        uint8_t *dst = (uint8_t *)staging.mapped + bytes;
+        VkDeviceSize at = bytes;
+        for (uint32_t i = 0; i < img->layers; ++i) {
+            if (!mips[i]) continue;
+            memcpy(dst, mips[i], mip_bytes);
+            dst += mip_bytes;
+            for (uint32_t m = 1; m < img->mips; ++m) {
+                uint32_t w = mip_side(img->width, m), h = mip_side(img->height, m);
+                VkBufferImageCopy c = {.bufferOffset = at, .imageSubresource = {color, m, i, 1},
+                                       .imageExtent = {w, h, 1}};
+                vkCmdCopyBufferToImage(cmd, staging.buffer, img->image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+                at += (VkDeviceSize)w * h * texel_bytes;
+            }
+        }
+        nacre_barrier_image(cmd, img->image, color, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, 1, img->mips - 1);
+    }
     r = nacre_cmd_submit_wait(ctx, cmd, err);
     nacre_buffer_destroy(ctx, &staging);
     return r;

@@ -166,7 +166,7 @@ static nacre_result make_textures(nacre_context *ctx, peak_state *p, uint32_t si
         }
         r = nacre_image_create(ctx, size, size, PEAK_LAYERS, 1, formats[f],
                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, true, &p->tex[f], err);
-        if (r == NACRE_OK) r = nacre_image_upload_layers(ctx, &p->tex[f], data, texel[f], err);
+        if (r == NACRE_OK) r = nacre_image_upload_layers(ctx, &p->tex[f], data, texel[f], NULL, err);
         if (r == NACRE_OK) r = nacre_image_view_create(ctx, &p->tex[f], VK_IMAGE_VIEW_TYPE_2D, 0, 1, &p->plain_view[f], err);
     }
     free(data);

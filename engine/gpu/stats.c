@@ -203,6 +203,11 @@ nacre_result nacre_stats_write_json(const nacre_stats *s, const char *path, nacr
         fprintf(f, "%s\n    ", i ? "," : "");
         json_str(f, s->textures[i]);
     }
+    fprintf(f, "\n  ],\n  \"pyramids\": [");
+    for (uint32_t i = 0; i < s->pyramid_count; ++i) {
+        fprintf(f, "%s\n    ", i ? "," : "");
+        json_str(f, s->pyramids[i]);
+    }
     fprintf(f, "\n  ],\n  \"frame_gpu_ms\": [");
     for (uint32_t i = 0; i < n; ++i) fprintf(f, "%s%.6f", i ? ", " : "", s->frame_ms[i]);
     fprintf(f, "],\n  \"objects\": [");

@@ -7,6 +7,7 @@
 
 #include "io.h"
 #include "nacre/scene.h"
+#include "pyramid.h"
 #include "renderer.h"
 
 #define MAX_TEXTURE_SIDE 4096
@@ -14,6 +15,7 @@
 typedef struct kind_list {
     const char *paths[NACRE_MAX_LAYERS];         /* as the material names them */
     const nacre_texture_source *src[NACRE_MAX_LAYERS]; /* where a scene object resolves them, or NULL */
+    bool pyramid[NACRE_MAX_LAYERS]; /* some layer blurs it and the material reads pyramids */
     int count;
 } kind_list;
 
@@ -54,6 +56,34 @@ static uint32_t mip_count(uint32_t w, uint32_t h)
     return m;
 }
 
+static void record_pyramid(nacre_renderer *r, const char *kind, const char *path)
+{
+    nacre_stats *s = &r->stats;
+    char name[sizeof s->pyramids[0]];
+    snprintf(name, sizeof name, "%s:%s", kind, path);
+    for (uint32_t i = 0; i < s->pyramid_count; ++i)
+        if (strcmp(s->pyramids[i], name) == 0) return;
+    if (s->pyramid_count < NACRE_STATS_MAX_TEXTURES) snprintf(s->pyramids[s->pyramid_count++], sizeof name, "%s", name);
+}
+
+/* Levels 1.. of each map the material blurs from a pyramid (the others keep the blits' box
+ * chain); NULL entries for the rest. False when out of memory. */
+static bool build_pyramids(nacre_renderer *r, const kind_list *k, const char *kind, const uint8_t *all, int w, int h,
+                           int channels, bool srgb, uint8_t *mips[NACRE_MAX_LAYERS])
+{
+    int levels = (int)mip_count((uint32_t)w, (uint32_t)h);
+    size_t bytes = nacre_pyramid_bytes(w, h, channels, levels), layer = (size_t)w * h * channels;
+    for (int i = 0; i < k->count; ++i) {
+        mips[i] = NULL;
+        if (!k->pyramid[i] || levels < 2) continue;
+        if (!(mips[i] = malloc(bytes)) ||
+            !nacre_pyramid_build(all + layer * (size_t)i, w, h, channels, srgb, levels, mips[i]))
+            return false;
+        record_pyramid(r, kind, k->paths[i]);
+    }
+    return true;
+}
+
 static void record_texture(nacre_renderer *r, const char *path)
 {
     /* The same file on several objects is listed once. */
@@ -65,8 +95,8 @@ static void record_texture(nacre_renderer *r, const char *path)
 }
 
 /* Loads one kind: all files resized to the largest among them (so they share one array). */
-static nacre_result load_kind(nacre_renderer *r, nacre_object *o, const kind_list *k, VkFormat format, bool single_channel,
-                              nacre_gpu_image *out, nacre_error *err)
+static nacre_result load_kind(nacre_renderer *r, nacre_object *o, const kind_list *k, const char *kind, VkFormat format,
+                              bool single_channel, nacre_gpu_image *out, nacre_error *err)
 {
     if (k->count == 0) return NACRE_OK;
     int w = 1, h = 1;
@@ -111,7 +141,11 @@ static nacre_result load_kind(nacre_renderer *r, nacre_object *o, const kind_lis
                                           VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
                                               VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                           true, out, err);
-    if (res == NACRE_OK) res = nacre_image_upload_layers(r->ctx, out, all, texel, err);
+    uint8_t *mips[NACRE_MAX_LAYERS] = {0};
+    if (res == NACRE_OK && !build_pyramids(r, k, kind, all, w, h, (int)texel, format == VK_FORMAT_R8G8B8A8_SRGB, mips))
+        res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for the %s maps' pyramids", kind);
+    if (res == NACRE_OK) res = nacre_image_upload_layers(r->ctx, out, all, texel, (const uint8_t *const *)mips, err);
+    for (int i = 0; i < k->count; ++i) free(mips[i]);
     free(all);
     if (res == NACRE_OK) r->stats.texture_bytes += out->bytes, o->texture_bytes += out->bytes;
     return res;
@@ -130,10 +164,21 @@ nacre_result nacre_textures_load(nacre_renderer *r, nacre_object *o, const nacre
          * in every mode all are sampled, so all are loaded. */
         t->normal_index[k] = l->normal_path ? add_path(&normal, l->normal_path, src, nsrc) : -1;
     }
+    /* base_blur "pyramid": a Gaussian pyramid for each base or opacity map some layer blurs
+     * (a radius that can be nonzero: blur > 0 below a nonzero depth), no other. */
+    double depth = 0;
+    for (int k = 0; k < m->layer_count && m->base_blur == NACRE_BASE_BLUR_PYRAMID; ++k) {
+        const nacre_layer *l = &m->layers[k];
+        depth += l->depth_m;
+        if (!(depth > 0) || !(l->blur[0] > 0 || l->blur[1] > 0 || l->blur[2] > 0)) continue;
+        if (t->base_index[k] >= 0) base.pyramid[t->base_index[k]] = true;
+        if (t->opacity_index[k] >= 0) opacity.pyramid[t->opacity_index[k]] = true;
+    }
     nacre_result res;
-    if ((res = load_kind(r, o, &base, VK_FORMAT_R8G8B8A8_SRGB, false, &t->base, err)) != NACRE_OK) return res;
-    if ((res = load_kind(r, o, &opacity, VK_FORMAT_R8_UNORM, true, &t->opacity, err)) != NACRE_OK) return res;
-    if ((res = load_kind(r, o, &normal, VK_FORMAT_R8G8B8A8_UNORM, false, &t->normal, err)) != NACRE_OK) return res;
+    if ((res = load_kind(r, o, &base, "base", VK_FORMAT_R8G8B8A8_SRGB, false, &t->base, err)) != NACRE_OK) return res;
+    if ((res = load_kind(r, o, &opacity, "opacity", VK_FORMAT_R8_UNORM, true, &t->opacity, err)) != NACRE_OK) return res;
+    if ((res = load_kind(r, o, &normal, "normal", VK_FORMAT_R8G8B8A8_UNORM, false, &t->normal, err)) != NACRE_OK)
+        return res;
     return NACRE_OK;
 }
 

@@ -94,3 +94,12 @@ void ref_disc_mean(const ref_disc_table *t, ref_disc_fn fn, const void *ctx, int
     }
     for (int c = 0; c < channels; ++c) out[c] = prev[c];
 }
+
+/* The point at radius t (t^2 uniform over the disc) goes to radius sqrt(-2 ln(1 - t^2)), the
+ * same direction: equal-area cells become equal-mass cells of the Gaussian. */
+double ref_gauss_warp(double px, double py)
+{
+    double t2 = px * px + py * py;
+    if (!(t2 > 1e-12)) return sqrt(2.0); /* the limit at the centre */
+    return sqrt(-2.0 * log1p(-fmin(t2, 1.0 - 1e-15)) / t2);
+}

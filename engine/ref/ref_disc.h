@@ -34,4 +34,11 @@ void ref_disc_table_free(ref_disc_table *t);
 void ref_disc_mean(const ref_disc_table *t, ref_disc_fn fn, const void *ctx, int channels, int ratio, double extent,
                    double tol, double *out, ref_counters *cnt);
 
+/* The unit disc onto the standard 2D Gaussian, area to mass: the point (px, py) goes to itself
+ * times the scale returned, in sigmas. ref_disc_mean of an integrand read at the scaled points
+ * is then the Gaussian-weighted mean, without truncation. */
+double ref_gauss_warp(double px, double py);
+/* How far out, in sigmas, the finest level's outermost ring reaches under that warp. */
+#define REF_GAUSS_REACH_SIGMAS 3.33
+
 #endif

@@ -25,28 +25,31 @@ typedef struct box_disc {
     const ref_tex *tex;
     int layer;
     double u, v, ru, rv, side;
+    bool gauss; /* (px, py) is warped onto the Gaussian of sigma (ru, rv) / 2 */
 } box_disc;
 
 /* The footprint-filtered map at a point of the disc. */
 static void box_disc_fn(const void *ctx, double px, double py, double *out)
 {
     const box_disc *b = ctx;
-    ref_tex_box(b->tex, b->layer, b->u + px * b->ru, b->v + py * b->rv, b->side, out);
+    double g = b->gauss ? 0.5 * ref_gauss_warp(px, py) : 1.0; /* sigma = r/2 */
+    ref_tex_box(b->tex, b->layer, b->u + px * g * b->ru, b->v + py * g * b->rv, b->side, out);
 }
 
 /* Mean of `tex` over the ellipse (ru, rv) around (u, v), each point filtered over the pixel's
- * footprint square; the footprint alone when the radius is 0. */
+ * footprint square; the footprint alone when the radius is 0. With gauss (base_blur "pyramid")
+ * the mean is the Gaussian of the disc's variance (sigma = r/2 per axis) the pyramid stands for. */
 static void blurred_read(const ref_scene *sc, const ref_tex *tex, int layer, double u, double v, double ru, double rv,
-                         double footprint, ref_counters *cnt, double *out)
+                         double footprint, bool gauss, ref_counters *cnt, double *out)
 {
     const double side = footprint * tex->w;
     if (!(fmax(ru, rv) > 0)) {
         ref_tex_box(tex, layer, u, v, side, out);
         return;
     }
-    box_disc b = {tex, layer, u, v, ru, rv, side};
-    /* Detail: a texel, or the footprint when that is wider. */
-    double extent = fmax(ru * tex->w, rv * tex->h) / fmax(side, 1.0);
+    box_disc b = {tex, layer, u, v, ru, rv, side, gauss};
+    /* Detail: a texel, or the footprint when that is wider; the Gaussian reaches further. */
+    double extent = fmax(ru * tex->w, rv * tex->h) / fmax(side, 1.0) * (gauss ? 0.5 * REF_GAUSS_REACH_SIGMAS : 1.0);
     ref_disc_mean(&sc->disc, box_disc_fn, &b, tex->channels, -1, extent, sc->tol, out, cnt);
 }
 
@@ -79,7 +82,7 @@ static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R,
         if (nm >= 0) {
             /* The disc mean of the normal map (texel values, as a mip holds them), renormalized. */
             double t[3];
-            blurred_read(sc, &sc->normal, nm, px->uv[0], px->uv[1], ru, rv, s->footprint, cnt, t);
+            blurred_read(sc, &sc->normal, nm, px->uv[0], px->uv[1], ru, rv, s->footprint, false, cnt, t);
             for (int c = 0; c < 3; ++c) t[c] = t[c] * 2.0 - 1.0;
             t[0] *= sc->layers[0].normal_strength, t[1] *= sc->layers[0].normal_strength;
             ref_safe_normalize(t, Z, n);
@@ -143,14 +146,15 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     const double ru = r[w] / s->density[0], rv = r[w] / s->density[1];
 
     double base[4] = {l->base[0], l->base[1], l->base[2], 1.0};
+    const bool pyr = sc->m->base_blur == NACRE_BASE_BLUR_PYRAMID;
     if (l->base_map >= 0) {
         double t[4] = {0, 0, 0, 0};
-        blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], ru, rv, s->footprint, cnt, base);
+        blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], ru, rv, s->footprint, pyr, cnt, base);
         for (int c = 0; c < 3; ++c) {
             if (r[c] == r[w]) continue;
             if (c == 0 || r[c] != r[c - 1] || r[c - 1] == r[w])
                 blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], r[c] / s->density[0],
-                             r[c] / s->density[1], s->footprint, cnt, t);
+                             r[c] / s->density[1], s->footprint, pyr, cnt, t);
             base[c] = t[c];
         }
     }
@@ -159,7 +163,7 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     if (l->op_map) {
         double a = base[3];
         if (!l->op_base_alpha)
-            blurred_read(sc, &sc->opacity, l->opacity_map, px->uv[0], px->uv[1], ru, rv, s->footprint, cnt, &a);
+            blurred_read(sc, &sc->opacity, l->opacity_map, px->uv[0], px->uv[1], ru, rv, s->footprint, pyr, cnt, &a);
         alpha = ref_sat(a * l->opacity);
     }
 

@@ -35,7 +35,8 @@ static void setting_text(const bench_setting *s, char *buf, size_t len)
     char lm[32] = "";
     if (s->lighting == NACRE_LIGHTING_LIGHTMAP)
         snprintf(lm, sizeof lm, ", lm %d%s", s->lm_size, s->precision == NACRE_LIGHTMAP_FLOAT ? " f32" : "");
-    snprintf(buf, len, "%s, %d taps%s", nacre_lighting_name(s->lighting), s->taps, lm);
+    snprintf(buf, len, "%s, %d taps%s%s", nacre_lighting_name(s->lighting), s->taps, lm,
+             s->base_blur == NACRE_BASE_BLUR_PYRAMID ? ", pyramid" : "");
 }
 
 static const bench_point *find(const bench_point *pts, int n, int material, int size, bool (*pred)(const bench_point *))
@@ -61,7 +62,7 @@ typedef struct candidate {
 static bool same_knobs(const bench_setting *a, const bench_setting *b)
 {
     return a->lighting == b->lighting && a->taps == b->taps && a->lm_size == b->lm_size && a->precision == b->precision &&
-           a->path == b->path;
+           a->path == b->path && a->base_blur == b->base_blur;
 }
 
 static void recommend(const bench_config *cfg, const bench_point *pts, int n, int size, double limit_db, candidate *best)

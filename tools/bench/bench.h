@@ -29,6 +29,7 @@ typedef struct bench_setting {
     int size;                     /* square image, pixels per side */
     nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
     nacre_lightmap_precision precision;
+    nacre_base_blur base_blur;    /* the inner base maps' blur: the file's, or "pyramid" */
     bool is_own;                  /* the material file's own settings (half, auto path) */
     bool is_highest;              /* lightmap, 64 taps, largest light map, rgba32f */
 } bench_setting;

@@ -49,6 +49,8 @@ nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_me
 {
     nacre_lighting saved_lighting = m->lighting;
     int saved_taps = m->taps, saved_lm = m->lightmap_size;
+    nacre_base_blur saved_blur = m->base_blur;
+    m->base_blur = s->base_blur;
     m->lighting = s->lighting;
     m->taps = s->taps;
     if (s->lm_size > 0) m->lightmap_size = s->lm_size;
@@ -121,6 +123,6 @@ nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_me
 done:
     free(buf);
     nacre_renderer_destroy(r);
-    m->lighting = saved_lighting, m->taps = saved_taps, m->lightmap_size = saved_lm;
+    m->lighting = saved_lighting, m->taps = saved_taps, m->lightmap_size = saved_lm, m->base_blur = saved_blur;
     return res;
 }

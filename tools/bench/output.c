@@ -17,7 +17,7 @@ const char *const BENCH_CSV_COLUMNS[] = {
     "model_rmse", "model_psnr_db", "memory_bytes", "target_bytes",
     "texture_bytes", "covered_pixels", "fetches_rgba8_per_pixel", "fetches_rgba16f_per_pixel",
     "composite_fetch_min_ms", "composite_peak_share", "propagate_fetches", "propagate_fetch_min_ms",
-    "propagate_peak_share", "wall_s", "ok", "note", NULL};
+    "propagate_peak_share", "wall_s", "ok", "note", "base_blur", NULL};
 
 int bench_csv_column_count(void)
 {
@@ -67,7 +67,7 @@ bool bench_write_csv(const char *path, const bench_point *pts, int n)
             if (*c == '"') fputc('"', f); /* CSV quoting doubles quotes */
             fputc(*c, f);
         }
-        fprintf(f, "\"\n");
+        fprintf(f, "\",%s\n", s->base_blur == NACRE_BASE_BLUR_PYRAMID ? "pyramid" : "taps");
     }
     return nacre_atomic_commit(&af, NULL, 0);
 }
@@ -119,7 +119,11 @@ void bench_best_peak(nacre_peak_result *into, const nacre_peak_result *other)
 static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }
 
 /* Columns added after docs/bench/bench.csv was written (--phys): a file without them reads NaN. */
-static bool optional_column(const char *name) { return !strncmp(name, "phys_", 5) || !strncmp(name, "model_", 6); }
+/* Columns older CSVs lack (read as nan; base_blur's as "taps"). */
+static bool optional_column(const char *name)
+{
+    return !strncmp(name, "phys_", 5) || !strncmp(name, "model_", 6) || !strcmp(name, "base_blur");
+}
 
 /* Where each of BENCH_CSV_COLUMNS is in the header (-1: an optional one left out); the header's
  * field count, or -1 when it is not ours. */
@@ -201,6 +205,7 @@ int bench_read_csv(const char *path, bench_point **out, char names[][64], int *n
         p->wall_s = dbl(fld[c++]);
         p->ok = atoi(fld[c++]);
         snprintf(p->note, sizeof p->note, "%s", fld[c++]);
+        p->set.base_blur = !strcmp(fld[c++], "pyramid") ? NACRE_BASE_BLUR_PYRAMID : NACRE_BASE_BLUR_TAPS;
         if (p->set.group == BENCH_FAMILY) {
             p->set.material = -1, p->set.family_layers = p->layers;
         } else {

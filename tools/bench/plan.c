@@ -6,7 +6,10 @@
  *          tap count; at the other sizes the material's own settings, the highest and the two
  *          cheapest (1 tap, in light-map mode with 128 light maps and in blurred-normal mode).
  *          Each material's own file's settings and its highest setting (light-map mode, 64
- *          taps, the largest light map, rgba32f) are marked as such.
+ *          taps, the largest light map, rgba32f) are marked as such. Beside the taps, the
+ *          base maps from Gaussian pyramids (base_blur "pyramid"): the own settings so, at every
+ *          size; at 1, 4 and 12 taps of every mode and light-map size of the grid; and the
+ *          reduced grid's cheapest two.
  *   knob   at the main size: the material's own settings with the other shading path, and
  *          with rgba32f light maps.
  *   family the generated 1..64-layer materials at every size on the compute path, and up to
@@ -38,7 +41,7 @@ static bool same(const bench_setting *a, const bench_setting *b)
 {
     return a->material == b->material && a->family_layers == b->family_layers && a->lighting == b->lighting &&
            a->taps == b->taps && a->lm_size == b->lm_size && a->size == b->size && a->path == b->path &&
-           a->precision == b->precision;
+           a->precision == b->precision && a->base_blur == b->base_blur;
 }
 
 /* Adds s unless an identical setting of the same material and size exists; then only its
@@ -77,11 +80,16 @@ int bench_plan(const bench_config *cfg, nacre_material *const *materials, bench_
         for (int mi = 0; mi < cfg->material_count; ++mi) {
             const nacre_material *m = materials[mi];
             bench_setting base = {.group = BENCH_GRID, .material = mi, .size = size, .path = cfg->auto_path,
-                                  .precision = NACRE_LIGHTMAP_HALF};
+                                  .precision = NACRE_LIGHTMAP_HALF, .base_blur = m->base_blur};
             /* The material's own settings first. */
             bench_setting own = base;
             own.lighting = m->lighting, own.taps = m->taps, own.lm_size = m->lightmap_size, own.is_own = true;
             ok = ok && add(&p, own);
+            if (m->base_blur != NACRE_BASE_BLUR_PYRAMID) { /* and with its base maps from pyramids */
+                bench_setting twin = own;
+                twin.is_own = false, twin.base_blur = NACRE_BASE_BLUR_PYRAMID;
+                ok = ok && add(&p, twin);
+            }
             if (full) {
                 for (int l = 0; l < NACRE_LIGHTING_COUNT; ++l)
                     for (int t = 0; t < LEN(TAPS_FULL); ++t)
@@ -96,6 +104,12 @@ int bench_plan(const bench_config *cfg, nacre_material *const *materials, bench_
                             bench_setting s = base;
                             s.lighting = (nacre_lighting)l, s.taps = taps, s.lm_size = lms[k];
                             ok = ok && add(&p, s);
+                            /* The base maps from pyramids beside the taps, where taps still
+                             * count (propagation, normal-taps): 1, 4 and 12 of them. */
+                            if (taps == 1 || taps == 4 || taps == 12) {
+                                s.base_blur = NACRE_BASE_BLUR_PYRAMID;
+                                ok = ok && add(&p, s);
+                            }
                         }
             } else {
                 /* Reduced: the cheapest settings (and, in the quick sweep, one of each mode). */
@@ -104,6 +118,11 @@ int bench_plan(const bench_config *cfg, nacre_material *const *materials, bench_
                 ok = ok && add(&p, s);
                 s.lighting = NACRE_LIGHTING_BLURRED_NORMAL;
                 ok = ok && add(&p, s);
+                s.base_blur = NACRE_BASE_BLUR_PYRAMID; /* and the same from pyramids */
+                ok = ok && add(&p, s);
+                s.lighting = NACRE_LIGHTING_LIGHTMAP;
+                ok = ok && add(&p, s);
+                s.base_blur = base.base_blur;
                 if (cfg->quick) {
                     s.lighting = NACRE_LIGHTING_LIGHTMAP, s.taps = 12, s.lm_size = lms[nl - 1];
                     ok = ok && add(&p, s);
@@ -152,7 +171,7 @@ void bench_setting_label(const bench_setting *s, const char *material, char *buf
 {
     char lm[24] = "";
     if (s->lighting == NACRE_LIGHTING_LIGHTMAP) snprintf(lm, sizeof lm, " lm=%d", s->lm_size);
-    snprintf(buf, len, "%s %s taps=%d%s %s%s %dx%d", material, nacre_lighting_name(s->lighting), s->taps, lm,
-             s->path == NACRE_PATH_COMPUTE ? "compute" : "fragment",
+    snprintf(buf, len, "%s %s taps=%d%s%s %s%s %dx%d", material, nacre_lighting_name(s->lighting), s->taps, lm,
+             s->base_blur == NACRE_BASE_BLUR_PYRAMID ? " pyramid" : "", s->path == NACRE_PATH_COMPUTE ? "compute" : "fragment",
              s->precision == NACRE_LIGHTMAP_FLOAT ? " f32" : "", s->size, s->size);
 }

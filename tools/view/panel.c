@@ -156,6 +156,11 @@ static void material_section(view_doc *d)
     if (vg_combo("propagation", &prop, props, 2)) m->propagation = (nacre_propagation)prop, changed = true;
     vg_tooltip("the light maps' blur per step: disc, the talk's Poisson disc; gaussian, a separable Gaussian of "
                "the same variance in two passes of at most taps + 1 reads");
+    static const char *const blurs[] = {"taps", "pyramid"};
+    int bb = (int)m->base_blur;
+    if (vg_combo("base blur", &bb, blurs, 2)) m->base_blur = (nacre_base_blur)bb, changed = true;
+    vg_tooltip("the inner base maps' blur: taps, the talk's Poisson disc; pyramid, a Gaussian of the same variance "
+               "read from a pyramid built at load, one to four reads whatever the radius");
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);

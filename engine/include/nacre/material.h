@@ -50,6 +50,16 @@ typedef enum nacre_propagation {
     NACRE_PROPAGATION_COUNT
 } nacre_propagation;
 
+/* How an inner layer's base (and opacity) map is blurred in the composite (docs/technique.md,
+ * section 5.2). */
+typedef enum nacre_base_blur {
+    NACRE_BASE_BLUR_TAPS = 0,    /* the talk's: the centre and `taps` Poisson taps over the disc */
+    NACRE_BASE_BLUR_PYRAMID = 1, /* a Gaussian of the disc's variance (sigma = r/2 per axis) read
+                                  * from a pyramid built when the material loads: one trilinear
+                                  * read, a few along a stretched axis, whatever the radius */
+    NACRE_BASE_BLUR_COUNT
+} nacre_base_blur;
+
 typedef enum nacre_source {
     NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
     NACRE_SOURCE_MAP = 1,      /* a texture file */
@@ -104,6 +114,7 @@ typedef struct nacre_material {
                                   * channel (r, g, b); default 1 */
     nacre_blur_law blur_law;     /* how that radius grows over several gaps; default GAP */
     nacre_propagation propagation; /* the light maps' blur per step; default DISC */
+    nacre_base_blur base_blur;   /* the inner layers' base-map blur; default TAPS */
     float ior;                   /* index of refraction of the outer interface, [1, 3]; 0 = none,
                                   * the talk's reflect-then-mirror transmission vector (default) */
     bool fresnel;                /* dielectric Fresnel at that interface; needs ior; default false */

@@ -245,6 +245,10 @@ typedef struct nacre_stats {
     char pipelines[NACRE_STATS_MAX_PIPELINES][128];
     uint32_t texture_count;
     char textures[NACRE_STATS_MAX_TEXTURES][256];
+    /* Maps given a Gaussian pyramid (base_blur "pyramid"; only those some layer blurs), as
+     * "base:PATH" or "opacity:PATH". */
+    uint32_t pyramid_count;
+    char pyramids[NACRE_STATS_MAX_TEXTURES][264];
     double frame_ms[NACRE_STATS_MAX_FRAMES]; /* GPU ms of each frame (first N) */
     double cpu_frame_ms[NACRE_STATS_MAX_FRAMES];
     uint32_t validation_errors;

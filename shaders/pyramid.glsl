@@ -1,0 +1,59 @@
+/* Reads of a map's Gaussian pyramid (material "base_blur": "pyramid", docs/technique.md 5.2):
+ * a Gaussian blur of any radius as one trilinear read, a few along a stretched axis. The
+ * levels are built by engine/core/pyramid.c with the variances shared.h gives. Needs
+ * common.glsl first. */
+#ifndef NACRE_PYRAMID_GLSL
+#define NACRE_PYRAMID_GLSL
+
+/* The fractional level whose read has variance V (level-0 texels^2). Between levels L and L+1
+ * the blend weight t is the one that makes the mixture's variance, (1 - t) E_L + t E_(L+1), V. */
+float pyramid_lod(float V)
+{
+    const float Q = float(NACRE_PYR_Q), E0 = 1.0 / 6.0, E1 = 4.0 * Q;
+    if (!(V > E0)) return 0.0; /* nothing is sharper than level 0 (and NaN reads it) */
+    if (V <= E1) return (V - E0) / (E1 - E0);
+    float L = max(floor(0.5 * log2(V / Q)), 1.0);
+    return L + clamp((V / (Q * exp2(2.0 * L)) - 1.0) / 3.0, 0.0, 1.0);
+}
+
+/* Array layer idx of tex blurred by a Gaussian of sigma r_uv / 2 per axis (UV units), over a
+ * pixel footprint of `footprint` UV units; V below is their variance per axis in level-0
+ * texels^2.
+ *   - The first octave (V up to level 1's): levels 0 and 1 differ too much for their blend to
+ *     be Gaussian, so four reads at (+-a_u, +-a_v) of a level of half the narrower variance
+ *     add the rest (a^2 per axis), spaced within 2 sigma of that level.
+ *   - Above, isotropic (the axes within 25%): one trilinear read at the wider's level.
+ *   - Above, stretched: two reads at +-a along the wider axis, which add a^2 there, at the
+ *     level of the narrower axis or of half the wider's, whichever is more (a <= the level's
+ *     sigma). Past a variance ratio of 2 the narrower axis is over-blurred.
+ * Four reads at most (NACRE_PYR_READS), whatever the radius. No loops: on lavapipe a loop to a
+ * per-pixel count cost more than the reads it saved (docs/technique.md 5.2). */
+vec4 pyramid_read(sampler2DArray tex, float idx, vec2 uv, vec2 r_uv, float footprint)
+{
+    const float E1 = 4.0 * float(NACRE_PYR_Q);
+    vec2 size = vec2(textureSize(tex, 0).xy);
+    /* The footprint as sigma f / 2: the reference's box of side f has f^2 / 12, but the larger
+     * share measured closer to it (docs/technique.md 5.2): it stands in for the bilinear
+     * reconstruction's own spread, which the levels' variances count only on average. */
+    vec2 s = 0.5 * r_uv * size, f = 0.5 * footprint * size;
+    vec2 V = min(s * s + f * f, vec2(1e20)); /* past any level; keeps Inf out of the level maths */
+    float vmax = max(V.x, V.y), vmin = min(V.x, V.y);
+    if (vmax <= E1) {
+        float vb = max(1.0 / 6.0, 0.5 * vmin);
+        vec2 a = sqrt(max(V - vb, vec2(0.0))) / size;
+        float lod = pyramid_lod(vb);
+        return 0.25 * (textureLod(tex, vec3(uv + vec2(-a.x, -a.y), idx), lod) +
+                       textureLod(tex, vec3(uv + vec2(a.x, -a.y), idx), lod) +
+                       textureLod(tex, vec3(uv + vec2(-a.x, a.y), idx), lod) +
+                       textureLod(tex, vec3(uv + vec2(a.x, a.y), idx), lod));
+    }
+    bool iso = vmax <= 1.25 * vmin;
+    float vb = iso ? vmax : max(vmin, 0.5 * vmax);
+    float lod = pyramid_lod(vb);
+    if (iso) return textureLod(tex, vec3(uv, idx), lod);
+    float a = sqrt(vmax - vb);
+    vec2 d = V.x >= V.y ? vec2(a / size.x, 0.0) : vec2(0.0, a / size.y);
+    return 0.5 * (textureLod(tex, vec3(uv - d, idx), lod) + textureLod(tex, vec3(uv + d, idx), lod));
+}
+
+#endif
