@@ -3,7 +3,7 @@
 #ifndef NACRE_LAYERS_GLSL
 #define NACRE_LAYERS_GLSL
 #include "common.glsl"
-#include "pyramid.glsl"
+#include "map_pyramid.glsl"
 
 struct Surface {
     vec2 uv;

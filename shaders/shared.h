@@ -100,7 +100,7 @@ _Static_assert(NACRE_MAX_LIGHTS == 4, "shared.h's GLSL NACRE_MAX_LIGHTS must equ
  * holds the map filtered by a Gaussian of variance NACRE_PYR_PREFILTER 4^L (level-0 texels^2);
  * a bilinear read adds on average a tent's 4^L / 6, so a read of level L has variance
  * NACRE_PYR_Q 4^L, and one of level 0 (unfiltered) 1/6. A blurred read takes at most
- * NACRE_PYR_READS trilinear reads (shaders/pyramid.glsl). The prefilter of 1 measured better
+ * NACRE_PYR_READS trilinear reads (shaders/map_pyramid.glsl). The prefilter of 1 measured better
  * than 0.5 (docs/technique.md 5.2): smoother levels interpolate with less error. */
 #define NACRE_PYR_PREFILTER 1.0
 #define NACRE_PYR_Q (NACRE_PYR_PREFILTER + 1.0 / 6.0)

@@ -19,9 +19,9 @@ if(TARGET nacre_ref)
 
   # base_blur "pyramid": the levels, the GPU's reads against the exact Gaussian on a stretched
   # plane, leave-out, extremes; --measure: docs/technique.md 5.2's table.
-  nacre_add_test(NAME test_pyramid SOURCES test_pyramid.c)
-  target_link_libraries(test_pyramid PRIVATE nacre_test_render nacre_ref)
-  target_include_directories(test_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
+  nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c)
+  target_link_libraries(test_map_pyramid PRIVATE nacre_test_render nacre_ref)
+  target_include_directories(test_map_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
 
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)

@@ -149,7 +149,7 @@ nacre_result nacre_images_to_general(nacre_context *ctx, nacre_gpu_image *const 
 /* Uploads RGBA8/R8 layers into a 2D array and builds its mip chain by blits; leaves it in
  * SHADER_READ_ONLY_OPTIMAL. `texels` holds layer after layer, tightly packed. With `mips`
  * (may be NULL), a layer whose entry is not NULL takes its levels 1.. from there instead
- * (packed level after level, as nacre_pyramid_build writes them). */
+ * (packed level after level, as nacre_map_pyramid_build writes them). */
 nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,
                                        const uint8_t *texels, size_t texel_bytes,
                                        const uint8_t *const *mips, nacre_error *err);

@@ -7,7 +7,7 @@
 
 #include "io.h"
 #include "nacre/scene.h"
-#include "pyramid.h"
+#include "map_pyramid.h"
 #include "renderer.h"
 
 #define MAX_TEXTURE_SIDE 4096
@@ -72,12 +72,12 @@ static bool build_pyramids(nacre_renderer *r, const kind_list *k, const char *ki
                            int channels, bool srgb, uint8_t *mips[NACRE_MAX_LAYERS])
 {
     int levels = (int)mip_count((uint32_t)w, (uint32_t)h);
-    size_t bytes = nacre_pyramid_bytes(w, h, channels, levels), layer = (size_t)w * h * channels;
+    size_t bytes = nacre_map_pyramid_bytes(w, h, channels, levels), layer = (size_t)w * h * channels;
     for (int i = 0; i < k->count; ++i) {
         mips[i] = NULL;
         if (!k->pyramid[i] || levels < 2) continue;
         if (!(mips[i] = malloc(bytes)) ||
-            !nacre_pyramid_build(all + layer * (size_t)i, w, h, channels, srgb, levels, mips[i]))
+            !nacre_map_pyramid_build(all + layer * (size_t)i, w, h, channels, srgb, levels, mips[i]))
             return false;
         record_pyramid(r, kind, k->paths[i]);
     }

@@ -59,7 +59,7 @@ bench_fetches bench_composite_fetches(const nacre_material *m)
         nacre_material_light_radii(m, k, NULL, R);
         for (int c = 0; c < 3; ++c) beta[c] = l->blur[c];
         /* base_blur "pyramid": a blurred read is one trilinear read (2 fetches) at the least,
-         * isotropic and past the first octave; up to 4 of them (shaders/pyramid.glsl). The
+         * isotropic and past the first octave; up to 4 of them (shaders/map_pyramid.glsl). The
          * model counts that floor. */
         bool blurred = cum_depth > 0 && (beta[0] > 0 || beta[1] > 0 || beta[2] > 0);
         const double pyr = m->base_blur == NACRE_BASE_BLUR_PYRAMID ? 2 : 0;

@@ -1,7 +1,7 @@
-/* Gaussian pyramids on the CPU (pyramid.h). Each level is made from the one above by a
+/* Gaussian pyramids on the CPU (map_pyramid.h). Each level is made from the one above by a
  * separable Gaussian of the variance the two levels differ by, evaluated at the new level's
  * texel centres, so the levels' variances are exact rather than those of a 2x2 box. */
-#include "pyramid.h"
+#include "map_pyramid.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -15,7 +15,7 @@ static int level_side(int s, int level)
     return v > 0 ? v : 1;
 }
 
-size_t nacre_pyramid_bytes(int w, int h, int channels, int levels)
+size_t nacre_map_pyramid_bytes(int w, int h, int channels, int levels)
 {
     size_t n = 0;
     for (int l = 1; l < levels; ++l) n += (size_t)level_side(w, l) * (size_t)level_side(h, l) * (size_t)channels;
@@ -60,7 +60,7 @@ static uint8_t quantize(float v, bool srgb)
     return (uint8_t)lrint(e * 255.0);
 }
 
-bool nacre_pyramid_build(const uint8_t *level0, int w, int h, int channels, bool srgb, int levels, uint8_t *out)
+bool nacre_map_pyramid_build(const uint8_t *level0, int w, int h, int channels, bool srgb, int levels, uint8_t *out)
 {
     float lut[256];
     for (int i = 0; i < 256; ++i) lut[i] = (float)(srgb ? nacre_srgb_decode(i / 255.0) : i / 255.0);

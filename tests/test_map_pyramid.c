@@ -2,7 +2,7 @@
  * of it against the reference's exact Gaussian on a plane whose UVs are stretched along u,
  * what is left out, and the extremes.
  *
- *   levels   engine/core/pyramid.c on a step edge: each level's spread is the Gaussian variance
+ *   levels   engine/core/map_pyramid.c on a step edge: each level's spread is the Gaussian variance
  *            it promises (a box mip chain has a third of it and fails);
  *   stretch  blurred-normal on the plane, the blurred layer magnified, u stretched by s = 1 to 4
  *            (the blur ellipse's variance ratio s^2): the pyramid against the exact Gaussian,
@@ -19,7 +19,7 @@
 
 #include "nacre/ref.h"
 #include "nacre/util.h"
-#include "pyramid.h"
+#include "map_pyramid.h"
 #include "render_util.h"
 #include "shared.h"
 #include "testlib.h"
@@ -57,13 +57,13 @@ static void test_levels(void)
     for (int channels = 1; channels <= 4; channels += 3) {
         bool srgb = channels == 4;
         uint8_t *l0 = malloc((size_t)w * h * channels);
-        uint8_t *out = malloc(nacre_pyramid_bytes(w, h, channels, levels));
+        uint8_t *out = malloc(nacre_map_pyramid_bytes(w, h, channels, levels));
         CHECK(l0 && out);
         if (!l0 || !out) return;
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
                 for (int c = 0; c < channels; ++c) l0[((size_t)y * w + x) * channels + c] = x < w / 2 ? 0 : 255;
-        CHECK(nacre_pyramid_build(l0, w, h, channels, srgb, levels, out));
+        CHECK(nacre_map_pyramid_build(l0, w, h, channels, srgb, levels, out));
         const uint8_t *lv = out;
         for (int l = 1; l < levels; ++l) {
             int lw = w >> l, lh = h >> l > 0 ? h >> l : 1;
@@ -204,7 +204,7 @@ static void test_stretch(nacre_context *ctx, const nacre_mesh *plane, const char
            g_measure ? " pyramid ms | 64 taps ms | 12 taps ms |" : "");
     printf("|---:|---:|---:|---:|---:|---:|%s\n", g_measure ? "---:|---:|---:|" : "");
     /* Measured up to a ratio of 2: 0.0043-0.0055 at 8 texels (64 taps: 0.0062-0.0072), and
-     * 0.010-0.017 at 2 texels, the first octave (12 taps: 0.009-0.013). */
+     * 0.009-0.012 at 2 texels, the first octave (12 taps: 0.009-0.013). */
     stretch_rows(ctx, plane, map, RADIUS_TEXELS, 0.0075);
     stretch_rows(ctx, plane, map, 2.0, 0.022);
 }
@@ -332,7 +332,7 @@ static void test_extreme(nacre_context *ctx, const nacre_mesh *plane, const char
 
 int main(int argc, char **argv)
 {
-    argc = nt_init(argc, argv, "test_pyramid");
+    argc = nt_init(argc, argv, "test_map_pyramid");
     for (int i = 1; i < argc; ++i) g_measure |= strcmp(argv[i], "--measure") == 0;
     NT_RUN(test_levels);
     nacre_context *ctx = rt_context_create();
@@ -351,5 +351,5 @@ int main(int argc, char **argv)
     }
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);
-    return nt_finish("test_pyramid");
+    return nt_finish("test_map_pyramid");
 }

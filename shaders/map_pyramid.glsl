@@ -1,9 +1,9 @@
 /* Reads of a map's Gaussian pyramid (material "base_blur": "pyramid", docs/technique.md 5.2):
  * a Gaussian blur of any radius as one trilinear read, a few along a stretched axis. The
- * levels are built by engine/core/pyramid.c with the variances shared.h gives. Needs
+ * levels are built by engine/core/map_pyramid.c with the variances shared.h gives. Needs
  * common.glsl first. */
-#ifndef NACRE_PYRAMID_GLSL
-#define NACRE_PYRAMID_GLSL
+#ifndef NACRE_MAP_PYRAMID_GLSL
+#define NACRE_MAP_PYRAMID_GLSL
 
 /* The fractional level whose read has variance V (level-0 texels^2). Between levels L and L+1
  * the blend weight t is the one that makes the mixture's variance, (1 - t) E_L + t E_(L+1), V. */
@@ -18,16 +18,16 @@ float pyramid_lod(float V)
 
 /* Array layer idx of tex blurred by a Gaussian of sigma r_uv / 2 per axis (UV units), over a
  * pixel footprint of `footprint` UV units; V below is their variance per axis in level-0
- * texels^2.
- *   - The first octave (V up to level 1's): levels 0 and 1 differ too much for their blend to
- *     be Gaussian, so four reads at (+-a_u, +-a_v) of a level of half the narrower variance
- *     add the rest (a^2 per axis), spaced within 2 sigma of that level.
- *   - Above, isotropic (the axes within 25%): one trilinear read at the wider's level.
- *   - Above, stretched: two reads at +-a along the wider axis, which add a^2 there, at the
- *     level of the narrower axis or of half the wider's, whichever is more (a <= the level's
- *     sigma). Past a variance ratio of 2 the narrower axis is over-blurred.
- * Four reads at most (NACRE_PYR_READS), whatever the radius. No loops: on lavapipe a loop to a
- * per-pixel count cost more than the reads it saved (docs/technique.md 5.2). */
+ * texels^2. A level of variance vb is read at (+-a_u, +-a_v), a^2 = V - vb making up each axis;
+ * vb is chosen so that a stays within the level's sigma (the reads blend into one profile):
+ *   - large and isotropic: vb = V, a = 0, one read;
+ *   - stretched: vb = the narrower axis' V (at least half the wider's), a pair along the wider
+ *     axis; past a variance ratio of 2 the narrower axis is over-blurred to half the wider's;
+ *   - the first octave (V up to level 1's, whose blend with level 0 is far from Gaussian):
+ *     vb = V / 2, four reads; over the next octave vb moves continuously to V.
+ * Every choice is continuous in V: reads whose offset is 0 coincide and are skipped. At most four
+ * reads (NACRE_PYR_READS) whatever the radius. No loops: on lavapipe a loop to a per-pixel count
+ * cost more than the reads it saved (docs/technique.md 5.2). */
 vec4 pyramid_read(sampler2DArray tex, float idx, vec2 uv, vec2 r_uv, float footprint)
 {
     const float E1 = 4.0 * float(NACRE_PYR_Q);
@@ -38,22 +38,23 @@ vec4 pyramid_read(sampler2DArray tex, float idx, vec2 uv, vec2 r_uv, float footp
     vec2 s = 0.5 * r_uv * size, f = 0.5 * footprint * size;
     vec2 V = min(s * s + f * f, vec2(1e20)); /* past any level; keeps Inf out of the level maths */
     float vmax = max(V.x, V.y), vmin = min(V.x, V.y);
-    if (vmax <= E1) {
-        float vb = max(1.0 / 6.0, 0.5 * vmin);
-        vec2 a = sqrt(max(V - vb, vec2(0.0))) / size;
-        float lod = pyramid_lod(vb);
+    float w = clamp(0.5 + 0.5 * (vmin - E1) / E1, 0.5, 1.0);
+    float vb = max(max(0.5 * vmax, min(vmin, w * vmin)), 1.0 / 6.0);
+    float lod = pyramid_lod(vb);
+    vec2 a2 = max(V - vb, vec2(0.0));
+    /* Offsets under 3% of the level's sigma change the result by ~1e-3 of its contrast. */
+    bvec2 off = greaterThan(a2, vec2(1e-3 * vb));
+    vec2 a = sqrt(a2) / size;
+    if (off.x && off.y)
         return 0.25 * (textureLod(tex, vec3(uv + vec2(-a.x, -a.y), idx), lod) +
                        textureLod(tex, vec3(uv + vec2(a.x, -a.y), idx), lod) +
                        textureLod(tex, vec3(uv + vec2(-a.x, a.y), idx), lod) +
                        textureLod(tex, vec3(uv + vec2(a.x, a.y), idx), lod));
+    if (off.x || off.y) {
+        vec2 d = off.x ? vec2(a.x, 0.0) : vec2(0.0, a.y);
+        return 0.5 * (textureLod(tex, vec3(uv - d, idx), lod) + textureLod(tex, vec3(uv + d, idx), lod));
     }
-    bool iso = vmax <= 1.25 * vmin;
-    float vb = iso ? vmax : max(vmin, 0.5 * vmax);
-    float lod = pyramid_lod(vb);
-    if (iso) return textureLod(tex, vec3(uv, idx), lod);
-    float a = sqrt(vmax - vb);
-    vec2 d = V.x >= V.y ? vec2(a / size.x, 0.0) : vec2(0.0, a / size.y);
-    return 0.5 * (textureLod(tex, vec3(uv - d, idx), lod) + textureLod(tex, vec3(uv + d, idx), lod));
+    return textureLod(tex, vec3(uv, idx), lod);
 }
 
 #endif
