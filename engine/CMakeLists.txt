@@ -35,7 +35,8 @@ add_library(nacre_core STATIC
   core/scene_read.c core/scene_build.c core/scene_gltf.c  # scene files: the walk, the loading, glTF materials
   core/scene.c core/scene_pick.c core/scene_summary.c     # the scene API, picking, the summary
   core/image.c core/camera.c
-  core/params.c)                                     # material + mesh + frame -> GPU blocks
+  core/params.c                                      # material + mesh + frame -> GPU blocks
+  core/pyramid.c)                                    # the light-map pyramid's levels
 target_include_directories(nacre_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${NACRE_CORE_DIR} ${NACRE_IO_DIR} ${PROJECT_SOURCE_DIR}/shaders ${JSMN_INCLUDE_DIR})

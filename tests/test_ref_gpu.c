@@ -288,6 +288,14 @@ int main(int argc, char **argv)
         NT_CASE(name, run_case(ctx, mats[i], NACRE_LIGHTING_LIGHTMAP, false, mesh, write_dir, (optics){0, false, false},
                                NACRE_PROPAGATION_GAUSSIAN));
     }
+    /* The pyramid propagation ("pyramid") against the same exact Gaussian, at the same
+     * tolerances: its error is the pyramid's (binomial levels, the level mixture's shape). */
+    for (int i = 0; i < n && mesh && a >= argc; ++i) {
+        char stem[256], name[320];
+        snprintf(name, sizeof name, "%s/lightmap/pyramid", rt_stem(stem, sizeof stem, mats[i]));
+        NT_CASE(name, run_case(ctx, mats[i], NACRE_LIGHTING_LIGHTMAP, false, mesh, write_dir, (optics){0, false, false},
+                               NACRE_PROPAGATION_PYRAMID));
+    }
     nacre_mesh_destroy(mesh);
     for (int i = 0; i < n; ++i) free(mats[i]);
     rt_context_finish(ctx);

@@ -226,12 +226,14 @@ static void test_f32_swap(void)
     CHECK(nacre_variant_program(NACRE_PROG_DILATE, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_DILATE_F32);
     CHECK(nacre_variant_program(NACRE_PROG_PROPAGATE, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_PROPAGATE_F32);
     CHECK(nacre_variant_program(NACRE_PROG_GAUSS_V, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_GAUSS_V_F32);
+    CHECK(nacre_variant_program(NACRE_PROG_PYR_READ, VK_FORMAT_R32G32B32A32_SFLOAT) == NACRE_PROG_PYR_READ_F32);
     for (int p = 0; p < NACRE_PROG_COUNT; ++p) {
         nacre_program prog = (nacre_program)p;
         CHECK(nacre_variant_program(prog, VK_FORMAT_R16G16B16A16_SFLOAT) == prog);
         nacre_program f = nacre_variant_program(prog, VK_FORMAT_R32G32B32A32_SFLOAT);
         CHECK(nacre_variant_program(f, VK_FORMAT_R32G32B32A32_SFLOAT) == f);
-        if (f != prog) CHECK(p == NACRE_PROG_DILATE || p == NACRE_PROG_PROPAGATE || p == NACRE_PROG_GAUSS_V);
+        if (f != prog)
+            CHECK(p == NACRE_PROG_DILATE || p == NACRE_PROG_PROPAGATE || p == NACRE_PROG_GAUSS_V || p == NACRE_PROG_PYR_READ);
     }
     CHECK(nacre_program_get(NACRE_PROG_COUNT) == NULL);
     CHECK(strcmp(nacre_program_name(NACRE_PROG_COUNT), "?") == 0);
@@ -245,7 +247,9 @@ static void test_names(void)
         [NACRE_PROG_COMPOSITE_FRAG] = "composite-fragment", [NACRE_PROG_GBUFFER] = "gbuffer",
         [NACRE_PROG_COMPOSITE_COMP] = "composite-compute", [NACRE_PROG_DILATE_F32] = "dilate-f32",
         [NACRE_PROG_PROPAGATE_F32] = "propagate-f32", [NACRE_PROG_GAUSS_U] = "propagate-gauss-u",
-        [NACRE_PROG_GAUSS_V] = "propagate-gauss-v", [NACRE_PROG_GAUSS_V_F32] = "propagate-gauss-v-f32"};
+        [NACRE_PROG_GAUSS_V] = "propagate-gauss-v", [NACRE_PROG_GAUSS_V_F32] = "propagate-gauss-v-f32",
+        [NACRE_PROG_PYR_SHADOW] = "propagate-pyr-shadow", [NACRE_PROG_PYR_DOWN] = "propagate-pyr-down",
+        [NACRE_PROG_PYR_READ] = "propagate-pyr-read", [NACRE_PROG_PYR_READ_F32] = "propagate-pyr-read-f32"};
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         CHECK_MSG(NAMES[p] && strcmp(nacre_program_name((nacre_program)p), NAMES[p]) == 0, "%d: %s", p,
                   nacre_program_name((nacre_program)p));

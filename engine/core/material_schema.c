@@ -14,7 +14,7 @@
 static const char *const lighting_names[] = {"lightmap", "normal-taps", "blurred-normal"};
 static const int taps_allowed[] = {1, 4, 8, 12, 16, 32, 64};
 static const char *const blur_law_names[] = {"gap", "depth"};
-static const char *const propagation_names[] = {"disc", "gaussian"};
+static const char *const propagation_names[] = {"disc", "gaussian", "pyramid"};
 static const char *const unit_names[] = {"m", "cm", "mm", "um"};
 static const double unit_metres[] = {1.0, 0.01, 0.001, 1e-6};
 
@@ -81,7 +81,8 @@ static const schema_key table[] = {
      .def = {NACRE_PROPAGATION_DISC},
      .doc = "the light maps' blur per step (light-map lighting): `\"disc\"`, the talk's Poisson disc of the radius; "
             "`\"gaussian\"`, a separable Gaussian of the same variance (sigma = radius / 2 per axis) in two 1D "
-            "passes, at most `taps` + 1 reads each"},
+            "passes, at most `taps` + 1 reads each; `\"pyramid\"`, the same Gaussian read from a prefiltered "
+            "pyramid of the shadowed light map at the level of its variance, a few reads whatever the radius"},
     {.key = "ior", .group = SCHEMA_TOP, .type = SCHEMA_NUMBER, .field = "ior", .offset = TOP(ior), .lo = 1, .hi = 3,
      .flags = SCHEMA_OR_ZERO, .def = {0},
      .doc = "index of refraction of a smooth interface just above layer 0: the view refracts through the "

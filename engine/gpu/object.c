@@ -2,10 +2,12 @@
  * material does not use (light maps in the optimized modes, the stretch map on uniformly mapped
  * meshes, map arrays no layer references) is never created. Objects whose variants are equal
  * share pipelines through the context's cache. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "nacre/pyramid.h"
 #include "nacre/scene.h"
 #include "renderer.h"
 #include "variant.h"
@@ -48,11 +50,11 @@ static nacre_result get_pipeline(nacre_renderer *r, nacre_object *o, nacre_progr
     return get_pipeline_for(r, o, prog, COLOR_FORMAT, VK_FORMAT_D32_SFLOAT, out, err);
 }
 
-static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *name, uint32_t w, uint32_t h,
-                                uint32_t layers, VkFormat fmt, VkImageUsageFlags usage, bool array, nacre_gpu_image *img,
-                                const char *fmt_name, nacre_error *err)
+static nacre_result make_target_mips(nacre_renderer *r, nacre_object *o, const char *name, uint32_t w, uint32_t h,
+                                     uint32_t layers, uint32_t mips, VkFormat fmt, VkImageUsageFlags usage, bool array,
+                                     nacre_gpu_image *img, const char *fmt_name, nacre_error *err)
 {
-    nacre_result res = nacre_image_create(r->ctx, w, h, layers, 1, fmt, usage, array, img, err);
+    nacre_result res = nacre_image_create(r->ctx, w, h, layers, mips, fmt, usage, array, img, err);
     if (res != NACRE_OK) return res;
     /* The totals name each object's targets after it once a scene has several. */
     char full[48];
@@ -62,6 +64,13 @@ static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *
     nacre_object_stats_add_target(o->stats, name, img, fmt_name);
     o->target_bytes += img->bytes;
     return NACRE_OK;
+}
+
+static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *name, uint32_t w, uint32_t h,
+                                uint32_t layers, VkFormat fmt, VkImageUsageFlags usage, bool array, nacre_gpu_image *img,
+                                const char *fmt_name, nacre_error *err)
+{
+    return make_target_mips(r, o, name, w, h, layers, 1, fmt, usage, array, img, fmt_name, err);
 }
 
 static nacre_result upload_mesh(nacre_renderer *r, nacre_object *o, const nacre_mesh *mesh, nacre_error *err)
@@ -90,7 +99,10 @@ static void write_image(VkWriteDescriptorSet *w, VkDescriptorImageInfo *info, Vk
                                 .pImageInfo = info};
 }
 
-static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, VkImageView lm_prev)
+/* lm_prev: the light map a step propagates (NULL: none); tmp_in, tmp_out: the propagation
+ * temporary's sampled and storage views (NULL: the whole temporary, or a stand-in). */
+static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, VkImageView lm_prev, VkImageView tmp_in,
+                      VkImageView tmp_out)
 {
     VkWriteDescriptorSet w[NACRE_B_COUNT];
     VkDescriptorImageInfo img[NACRE_B_COUNT];
@@ -127,11 +139,66 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     bool lm = comp && o->lm_own_uv;
     IMG(NACRE_B_GBUF3, clamp, lm ? r->gbuf[3].view : d2, lm ? RO : GEN, false);
     IMG(NACRE_B_GBUF4, clamp, lm ? r->gbuf[4].view : d2, lm ? RO : GEN, false);
-    VkImageView tmp = o->prop_tmp.view;
-    IMG(NACRE_B_PROP_TMP, clamp, tmp ? tmp : da, GEN, false);
-    IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp ? tmp : da, GEN, true);
+    VkImageView tmp = o->prop_tmp.view ? o->prop_tmp.view : da;
+    IMG(NACRE_B_PROP_TMP, clamp, tmp_in ? tmp_in : tmp, GEN, false);
+    IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp_out ? tmp_out : tmp, GEN, true);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
+}
+
+/* The top level each propagation step reads (propagation "pyramid"): its largest radius as a
+ * sigma (r/2) in texels at the smallest metres per UV the stretch map can hold (the vertices'
+ * light-map density: the map interpolates between them), 1% over for its half-float rounding. */
+static void pyramid_tops(nacre_object *o, const nacre_mesh *mesh)
+{
+    double dmin = fmin(o->params.density_mean[0], o->params.density_mean[1]);
+    for (uint32_t i = 0; o->use_stretch && i < mesh->vertex_count; ++i)
+        for (int a = 0; a < 2; ++a)
+            if (mesh->vertices[i].lm_density[a] > 1e-9f) dmin = fmin(dmin, mesh->vertices[i].lm_density[a]);
+    dmin = fmax(dmin, 1e-9);
+    o->pyr_top_max = 0;
+    for (int k = 1; k < o->layer_count; ++k) {
+        const struct PassPush *pk = &o->params.propagate[k];
+        double rmax = fmax(pk->radius_m.x, fmax(pk->radius_m.y, pk->radius_m.z));
+        int top = (pk->flags & 1) ? 0 : nacre_pyramid_top(o->lm_size, 1.01 * 0.5 * rmax * o->lm_size / dmin);
+        o->pyr_top[k] = top < NACRE_PYR_MAX_LEVELS ? top : NACRE_PYR_MAX_LEVELS - 1;
+        if (o->pyr_top[k] > o->pyr_top_max) o->pyr_top_max = o->pyr_top[k];
+    }
+}
+
+static nacre_result mip_view(nacre_renderer *r, const nacre_gpu_image *img, uint32_t base, uint32_t count,
+                             VkImageView *out, nacre_error *err)
+{
+    VkImageViewCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO, .image = img->image,
+                                .viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY, .format = img->format,
+                                .subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, base, count, 0, img->layers}};
+    VK_TRY(err, vkCreateImageView(r->ctx->device, &vi, NULL, out));
+    return NACRE_OK;
+}
+
+/* The pyramid (rgba32f: it is read with bilinear and trilinear taps), views of each level and
+ * of levels 0..t (a step reads no level it did not build), every mip in GENERAL. */
+static nacre_result create_pyramid(nacre_renderer *r, nacre_object *o, nacre_error *err)
+{
+    if (!nacre_format_filters_linear(r->ctx, VK_FORMAT_R32G32B32A32_SFLOAT))
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "propagation \"pyramid\" reads its rgba32f levels with trilinear taps, and device \"%s\" "
+                         "cannot filter rgba32f: use \"propagation\": \"disc\"",
+                         r->ctx->props.deviceName);
+    uint32_t lm = (uint32_t)o->lm_size, mips = (uint32_t)o->pyr_top_max + 1;
+    nacre_result res = make_target_mips(r, o, "propagation-pyramid", lm, lm, 1, mips, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT, true, &o->prop_tmp,
+                                        "rgba32f", err);
+    for (uint32_t l = 0; res == NACRE_OK && l < mips; ++l)
+        if ((res = mip_view(r, &o->prop_tmp, l, 1, &o->pyr_level[l], err)) == NACRE_OK)
+            res = mip_view(r, &o->prop_tmp, 0, l + 1, &o->pyr_upto[l], err);
+    if (res != NACRE_OK) return res;
+    VkCommandBuffer cmd;
+    if ((res = nacre_cmd_begin(r->ctx, &cmd, err))) return res;
+    nacre_barrier_image(cmd, o->prop_tmp.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, 0, mips);
+    return nacre_cmd_submit_wait(r->ctx, cmd, err);
 }
 
 static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, nacre_error *err)
@@ -165,14 +232,16 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
         (res = make_target(r, o, "propagation-temp", lm, lm, o->spec[NACRE_SC_LIGHT_CHANNELS] ? 2 : 1,
                            VK_FORMAT_R32G32B32A32_SFLOAT, SAMPLED | STORAGE, true, &o->prop_tmp, "rgba32f", err)))
         return res;
+    if (o->pyramid && (res = create_pyramid(r, o, err))) return res;
     /* Images that live in GENERAL get there once. */
-    nacre_gpu_image *general[] = {&o->lm, &o->stretch, &o->prop_tmp};
+    nacre_gpu_image *general[] = {&o->lm, &o->stretch, o->gaussian ? &o->prop_tmp : NULL};
     return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
 }
 
 static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre_error *err)
 {
-    uint32_t sets = (uint32_t)o->layer_count + 1;
+    uint32_t levels = o->pyramid ? (uint32_t)o->pyr_top_max : 0; /* a set per built level >= 1 */
+    uint32_t sets = (uint32_t)o->layer_count + 1 + levels;
     VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, sets},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
                                      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 15},
@@ -180,18 +249,25 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
                                      .poolSizeCount = 4, .pPoolSizes = sizes};
     VK_TRY(err, vkCreateDescriptorPool(r->ctx->device, &pi, NULL, &o->pool));
-    VkDescriptorSetLayout layouts[NACRE_MAX_LAYERS + 1];
-    VkDescriptorSet all[NACRE_MAX_LAYERS + 1];
+    VkDescriptorSetLayout layouts[NACRE_MAX_LAYERS + NACRE_PYR_MAX_LEVELS];
+    VkDescriptorSet all[NACRE_MAX_LAYERS + NACRE_PYR_MAX_LEVELS];
     for (uint32_t i = 0; i < sets; ++i) layouts[i] = r->ctx->set_layout;
     VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO, .descriptorPool = o->pool,
                                       .descriptorSetCount = sets, .pSetLayouts = layouts};
     VK_TRY(err, vkAllocateDescriptorSets(r->ctx->device, &ai, all));
     o->set_main = all[0];
-    write_set(r, o, o->set_main, VK_NULL_HANDLE);
-    /* One set per propagation step, whose LM_PREV is the layer above's light map alone. */
+    write_set(r, o, o->set_main, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE);
+    /* One set per propagation step, whose LM_PREV is the layer above's light map alone; with the
+     * pyramid it writes level 0 and reads levels 0..its top. */
     for (int k = 1; k < o->layer_count; ++k) {
         o->set_prop[k] = all[k];
-        write_set(r, o, all[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE);
+        VkImageView in = o->pyramid ? o->pyr_upto[o->pyr_top[k]] : VK_NULL_HANDLE;
+        VkImageView out = o->pyramid ? o->pyr_level[0] : VK_NULL_HANDLE;
+        write_set(r, o, all[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE, in, out);
+    }
+    for (uint32_t l = 1; l <= levels; ++l) {
+        o->set_pyr[l] = all[(uint32_t)o->layer_count + l];
+        write_set(r, o, o->set_pyr[l], VK_NULL_HANDLE, o->pyr_level[l - 1], o->pyr_level[l]);
     }
     return NACRE_OK;
 }
@@ -296,6 +372,7 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
     memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
     o->use_stretch = o->params.stretch;
+    if (o->pyramid) pyramid_tops(o, mesh);
     nacre_params_spec(&o->params, m, lights, o->spec); /* the expected light count; frames follow their own */
     if ((res = upload_mesh(r, o, mesh, err))) return res;
     if ((res = nacre_buffer_create(ctx, r->ubo_stride * r->slots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
@@ -315,6 +392,10 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
         if (o->gaussian) {
             if ((res = get_pipeline(r, o, NACRE_PROG_GAUSS_U, &o->p_gauss_u, err))) return res;
             if ((res = get_pipeline(r, o, NACRE_PROG_GAUSS_V, &o->p_gauss_v, err))) return res;
+        } else if (o->pyramid) { /* no level pipeline when no step needs a level */
+            if ((res = get_pipeline(r, o, NACRE_PROG_PYR_SHADOW, &o->p_pyr_shadow, err))) return res;
+            if (o->pyr_top_max > 0 && (res = get_pipeline(r, o, NACRE_PROG_PYR_DOWN, &o->p_pyr_down, err))) return res;
+            if ((res = get_pipeline(r, o, NACRE_PROG_PYR_READ, &o->p_pyr_read, err))) return res;
         } else if (o->layer_count > 1 && (res = get_pipeline(r, o, NACRE_PROG_PROPAGATE, &o->p_propagate, err))) {
             return res;
         }
@@ -340,6 +421,7 @@ nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre
     if (!m || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "an object needs a material and a mesh");
     o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
     o->gaussian = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_GAUSSIAN && m->layer_count > 1;
+    o->pyramid = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_PYRAMID && m->layer_count > 1;
     init_stats(o, m, mesh, name);
     nacre_result res = check_object(r, m, mesh, err);
     if (res != NACRE_OK) return res;
@@ -362,6 +444,10 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
     if (o->pool) vkDestroyDescriptorPool(dev, o->pool, NULL);
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k)
         if (o->lm_layer_views[k]) vkDestroyImageView(dev, o->lm_layer_views[k], NULL);
+    for (int l = 0; l < NACRE_PYR_MAX_LEVELS; ++l) {
+        if (o->pyr_level[l]) vkDestroyImageView(dev, o->pyr_level[l], NULL);
+        if (o->pyr_upto[l]) vkDestroyImageView(dev, o->pyr_upto[l], NULL);
+    }
     nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, o);

@@ -91,6 +91,36 @@ static void compute_to_compute(VkCommandBuffer cmd)
 
 static uint32_t groups(uint32_t n) { return (n + 7) / 8; }
 
+static void push(nacre_renderer *r, const struct PassPush *pc)
+{
+    vkCmdPushConstants(r->rec, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pc, pc);
+}
+
+/* Propagation "pyramid", step k: level 0 (the shadowed map), levels 1..top each from the one
+ * below (a barrier between: level L reads L-1), then light map k read from them. */
+static void record_pyramid_step(nacre_renderer *r, nacre_object *o, int k)
+{
+    VkCommandBuffer cmd = r->rec;
+    uint32_t lm = (uint32_t)o->lm_size;
+    int top = o->pyr_top[k];
+    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_shadow, o->set_prop[k]);
+    push(r, &o->params.propagate[k]);
+    vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
+    for (int l = 1; l <= top; ++l) {
+        compute_to_compute(cmd);
+        struct PassPush pl = {.layer = l, .size = (int)(lm >> l)};
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_down, o->set_pyr[l]);
+        push(r, &pl);
+        vkCmdDispatch(cmd, groups(lm >> l), groups(lm >> l), 1);
+    }
+    compute_to_compute(cmd);
+    struct PassPush pk = o->params.propagate[k];
+    pk.flags |= top << 8; /* the read stops at the top built */
+    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_read, o->set_prop[k]);
+    push(r, &pk);
+    vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
+}
+
 static void record_lightmaps(nacre_renderer *r, nacre_object *o)
 {
     VkCommandBuffer cmd = r->rec;
@@ -133,6 +163,8 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
             bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_v, o->set_prop[k]);
             vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
             vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
+        } else if (o->pyramid) {
+            record_pyramid_step(r, o, k);
         } else {
             bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);
             vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);

@@ -19,6 +19,9 @@ typedef struct nacre_texture_set {
     int normal_index[NACRE_MAX_LAYERS];
 } nacre_texture_set;
 
+/* The most levels of a light-map pyramid (propagation "pyramid"): 4096 texels halve 12 times. */
+#define NACRE_PYR_MAX_LEVELS 16
+
 /* The most host-written copies (frames in flight) a renderer keeps. */
 #define NACRE_MAX_FRAMES_IN_FLIGHT 8
 
@@ -43,12 +46,21 @@ typedef struct nacre_object {
      * coverage per channel); only with light maps, propagation "gaussian" and 2+ layers. */
     bool gaussian;
     nacre_gpu_image prop_tmp;
+    /* Propagation "pyramid" (only with light maps and 2+ layers): prop_tmp is then the shadowed
+     * map and its Gaussian levels (rgba32f, one layer, mips 0..pyr_top_max), step k building and
+     * reading levels 0..pyr_top[k] alone, the top its largest radius needs. */
+    bool pyramid;
+    int pyr_top[NACRE_MAX_LAYERS], pyr_top_max;
+    VkImageView pyr_level[NACRE_PYR_MAX_LEVELS]; /* one mip each: a build's write and its next's read */
+    VkImageView pyr_upto[NACRE_PYR_MAX_LEVELS];  /* mips 0..t: what a step of top t reads */
+    VkDescriptorSet set_pyr[NACRE_PYR_MAX_LEVELS]; /* level L's build (L >= 1): L-1 in, L out */
     VkImageView lm_layer_views[NACRE_MAX_LAYERS];
     VkDescriptorPool pool;
     VkDescriptorSet set_main;
     VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
     VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
     VkPipeline p_gauss_u, p_gauss_v; /* the Gaussian propagation's two passes */
+    VkPipeline p_pyr_shadow, p_pyr_down, p_pyr_read; /* the pyramid's: level 0, a level, the read */
     /* The fragment composite for the application's target (nacre_renderer_record), by formats. */
     VkPipeline p_target;
     uint32_t p_target_formats[2];

@@ -60,6 +60,22 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
         break;
+    case NACRE_PROG_PYR_SHADOW: /* the shadowing alone: no radius, one level for every channel */
+        k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
+        k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
+        k.spec[NACRE_SC_OPMAP_LO] = s[NACRE_SC_OPMAP_LO];
+        k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
+        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
+        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        break;
+    case NACRE_PROG_PYR_DOWN: /* one level from the one below: no constant at all */
+        break;
+    case NACRE_PROG_PYR_READ: /* the pyramid and the density alone */
+    case NACRE_PROG_PYR_READ_F32:
+        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
+        k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        break;
     case NACRE_PROG_GAUSS_V: /* reads the temporary alone: no layer maps, no shadowing */
     case NACRE_PROG_GAUSS_V_F32:
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];

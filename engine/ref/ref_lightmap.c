@@ -9,7 +9,8 @@
  *           sample, over the disc mean of the coverage. With propagation "gaussian" the disc
  *           becomes an exact Gaussian of sigma = r/2 per axis (the disc's variance), the same
  *           density-corrected radii: the disc quadrature's equal-area cells mapped onto
- *           equal-mass cells of the Gaussian (gauss_warp).
+ *           equal-mass cells of the Gaussian (gauss_warp). Propagation "pyramid" is the same
+ *           Gaussian (its pyramid only approximates it), so the GPU is tested against the model.
  * Only the texels some pixel reads, directly or through the discs of the layers below, are
  * propagated: the composite's parallax is known before any light, so those sets are marked
  * first, deepest layer first. */
@@ -313,12 +314,15 @@ static void disc_radius(const ref_scene *sc, const ref_lightmaps *lm, double r, 
     *rv = r / ref_safe_density(dv);
 }
 
+/* Whether a step is the Gaussian of sigma r/2: "gaussian", and "pyramid" (its approximation). */
+static bool is_gaussian(const ref_scene *sc) { return sc->m->propagation != NACRE_PROPAGATION_DISC; }
+
 /* How far, in disc radii r, a propagation step reads: 1 for the disc; for the Gaussian the
  * outermost ring of the finest quadrature level, 2 ln(2 x its ring count) = 2 REF_DISC_LEVELS ln 2
  * squared sigmas out, sigma = r/2. */
 static double reach(const ref_scene *sc)
 {
-    return sc->m->propagation == NACRE_PROPAGATION_GAUSSIAN ? 0.5 * sqrt(2.0 * REF_DISC_LEVELS * log(2.0)) : 1.0;
+    return is_gaussian(sc) ? 0.5 * sqrt(2.0 * REF_DISC_LEVELS * log(2.0)) : 1.0;
 }
 
 /* Layer k's widest and narrowest nonzero propagation radius over the channels (0 if none). */
@@ -492,7 +496,7 @@ static void prop_row(void *vctx, int j, int thread)
                 for (int i = 0; i < 3; ++i) m[c][i] = lm->prev[3 * idx + (size_t)i] * keep;
                 m[c][3] = 1;
             } else {
-                prop_point q = {p, u, v, 0, 0, sc->m->propagation == NACRE_PROPAGATION_GAUSSIAN};
+                prop_point q = {p, u, v, 0, 0, is_gaussian(sc)};
                 disc_radius(sc, lm, r[c], idx, &q.ru, &q.rv);
                 double e = reach(sc);
                 ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru * e, q.rv * e), sc->tol, m[c],

@@ -47,6 +47,9 @@ typedef enum nacre_propagation {
     NACRE_PROPAGATION_DISC = 0,     /* the talk's: one Poisson disc of the radius per step */
     NACRE_PROPAGATION_GAUSSIAN = 1, /* a separable Gaussian of the disc's variance (sigma = r/2
                                      * per axis): two 1D passes through a temporary map */
+    NACRE_PROPAGATION_PYRAMID = 2,  /* the same Gaussian read from a prefiltered pyramid of the
+                                     * shadowed map at the level of its variance: a cost per
+                                     * step that does not grow with the radius */
     NACRE_PROPAGATION_COUNT
 } nacre_propagation;
 

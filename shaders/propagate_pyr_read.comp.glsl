@@ -1,0 +1,105 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+/* Propagation "pyramid", pass 3 (docs/technique.md 4): light map k at each texel is the pyramid
+ * read at the fractional level whose variance is the step's sigma^2 = (r/2)^2 per axis, in
+ * texels of that axis at the texel (the stretch map's metres per UV), per channel with
+ * LIGHT_CHANNELS. A read at level l + w is the hardware's trilinear mixture (1 - w) level l +
+ * w level l+1, whose variance is the weighted sum of the two levels' (both are centred), so w
+ * is solved for exactly. Each level's variance at a texel is its build's, 5/12 (4^l - 1), plus
+ * the bilinear read's own, 4^l f (1 - f) with f the texel's fraction in level l's grid (0 at
+ * level 0: a radius of 0 copies): both counted, per axis. The axis whose fractional level is
+ * lower sets the level; the other, short of variance D, gets n reads spaced s apart along it
+ * (a uniform comb adds s^2 (n^2 - 1) / 12), n such that s stays within the level's own sigma
+ * there, at most ANISO_MAX; past that the comb's teeth separate (the variance stays right).
+ * The comb's reads are taken to have the centre read's bilinear variance. pc.flags: bit 0 every
+ * radius 0 (a copy of level 0), bits 8 and up the top level built for this step; radii past it
+ * clamp to it. */
+#ifdef NACRE_PYR_READ_F32
+#define NACRE_LM_F32
+#endif
+#include "common.glsl"
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
+layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
+layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray pyr; /* levels 0..top alone */
+layout(push_constant) uniform Push { PassPush pc; };
+#include "propagate.glsl"
+
+/* The comb's most reads per channel, and the shortfall (relative variance) below which the
+ * level's read alone is kept. */
+const int ANISO_MAX = 8;
+const float ANISO_TOL = 0.02;
+
+/* Variance (level-0 texels squared) of level l read bilinearly at level-0 coordinate x. */
+float level_var(int l, float x)
+{
+    float s = exp2(float(l)), f = fract(x / s - 0.5);
+    return 5.0 / 12.0 * (s * s - 1.0) + s * s * f * (1.0 - f);
+}
+
+/* The fractional level whose variance at x is T; the top past it. */
+float frac_level(float T, float x, int top)
+{
+    float lo = 0.0; /* level 0 at a texel centre */
+    for (int l = 0; l < top; ++l) {
+        float hi = level_var(l + 1, x);
+        if (T <= hi) return float(l) + clamp((T - lo) / max(hi - lo, 1e-30), 0.0, 1.0);
+        lo = hi;
+    }
+    return float(top);
+}
+
+/* The variance a read at fractional level lod has at x. */
+float lod_var(float lod, float x)
+{
+    int l = int(floor(lod));
+    float w = lod - float(l);
+    return w > 0.0 ? mix(level_var(l, x), level_var(l + 1, x), w) : level_var(l, x);
+}
+
+void main()
+{
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (p.x >= pc.size || p.y >= pc.size) return;
+    int j = pc.layer - 1;
+    if (!(texelFetch(lm_prev, p, 0).a > 0.0)) {
+        imageStore(lm_out, ivec3(p, pc.layer), vec4(0.0));
+        return;
+    }
+    vec2 uv = (vec2(p) + 0.5) / float(pc.size);
+    int top = pc.flags >> 8;
+    vec3 E;
+    if ((pc.flags & 1) != 0 || top == 0) {
+        vec4 a = textureLod(pyr, vec3(uv, 0.0), 0.0);
+        E = a.a > 0.0 ? a.rgb / a.a : vec3(0.0);
+    } else {
+        vec2 d = STRETCH != 0u ? texture(stretch_map, uv).xy : frame.density_mean;
+        if (!(d.x > 1e-9 && d.y > 1e-9)) d = frame.density_mean;
+        vec2 per_m = 0.5 * float(pc.size) / safe_density(d); /* sigma in texels per metre of radius */
+        vec2 x = vec2(p) + 0.5;
+        E = vec3(0.0);
+        [[unroll]] for (int c = 0; c < LIGHT_DISCS; ++c) {
+            /* Past 4 map widths every read is the edge anyway (and the square stays finite). */
+            vec2 sig = min(vec2(pc.radius_m[c]) * per_m, vec2(4.0 * float(pc.size)));
+            vec2 T = sig * sig;
+            float lu = frac_level(T.x, x.x, top), lv = frac_level(T.y, x.y, top);
+            bool along_v = lu < lv; /* the axis the level leaves short */
+            float lod = min(lu, lv);
+            float Tb = along_v ? T.y : T.x;
+            float Ab = lod_var(lod, along_v ? x.y : x.x), D = Tb - Ab;
+            int n = 1;
+            float s = 0.0;
+            if (D > ANISO_TOL * Tb) {
+                n = clamp(int(ceil(sqrt(12.0 * D / max(Ab, 1e-6) + 1.0))), 2, ANISO_MAX);
+                s = sqrt(12.0 * D / float(n * n - 1));
+            }
+            vec2 axis = (along_v ? vec2(0.0, 1.0) : vec2(1.0, 0.0)) * (s / float(pc.size));
+            vec4 acc = vec4(0.0);
+            for (int i = 0; i < n; ++i) acc += textureLod(pyr, vec3(uv + axis * (float(i) - 0.5 * float(n - 1)), 0.0), lod);
+            vec3 e = acc.a > 0.0 ? acc.rgb / acc.a : vec3(0.0);
+            if (LIGHT_DISCS == 1) E = e;
+            else E[c] = e[c];
+        }
+    }
+    imageStore(lm_out, ivec3(p, pc.layer), vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0));
+}
