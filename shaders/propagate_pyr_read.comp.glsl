@@ -4,16 +4,18 @@
  * read at the fractional level whose variance is the step's sigma^2 = (r/2)^2 per axis, in
  * texels of that axis at the texel (the stretch map's metres per UV), per channel with
  * LIGHT_CHANNELS. A read at level l + w is the hardware's trilinear mixture (1 - w) level l +
- * w level l+1, whose variance is the weighted sum of the two levels' (both are centred), so w
- * is solved for exactly. Each level's variance at a texel is its build's, 5/12 (4^l - 1), plus
- * the bilinear read's own, 4^l f (1 - f) with f the texel's fraction in level l's grid (0 at
- * level 0: a radius of 0 copies): both counted, per axis. The axis whose fractional level is
- * lower sets the level; the other, short of variance D, gets n reads spaced s apart along it
- * (a uniform comb adds s^2 (n^2 - 1) / 12), n such that s stays within the level's own sigma
- * there, at most ANISO_MAX; past that the comb's teeth separate (the variance stays right).
- * The comb's reads are taken to have the centre read's bilinear variance. pc.flags: bit 0 every
- * radius 0 (a copy of level 0), bits 8 and up the top level built for this step; radii past it
- * clamp to it. */
+ * w level l+1, whose variance is the weighted sum of the two levels' (both centred), so w is
+ * solved for exactly. Each level's variance at a texel is its build's, 5/12 (4^l - 1), plus the
+ * bilinear read's own, 4^l f (1 - f), f the texel's fraction in level l's grid (0 at level 0:
+ * a radius of 0 copies); both are counted, per axis. One lod serves both axes, whose fractions
+ * differ: where the axes' targets are within ISO_RATIO the lod matches their mean (exact over
+ * the texels on average; per texel an axis is off by up to 4^l/8, about 12%), else the lower
+ * axis' lod is exact and the other, short by D, gets a comb of n reads spaced s apart along it
+ * (a uniform comb adds s^2 (n^2 - 1) / 12), n keeping s within the level's own sigma there, at
+ * most ANISO_MAX (past that the teeth separate; the variance stays right). The comb's reads
+ * are taken to have the centre's bilinear variance: about 3% of variance too much near the
+ * ratio. pc.flags: bit 0 every radius 0 (a copy of level 0), bits 8 and up the top level built
+ * for this step; radii past it clamp to it. */
 #ifdef NACRE_PYR_READ_F32
 #define NACRE_LM_F32
 #endif
@@ -25,10 +27,10 @@ layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray pyr; /* level
 layout(push_constant) uniform Push { PassPush pc; };
 #include "propagate.glsl"
 
-/* The comb's most reads per channel, and the shortfall (relative variance) below which the
- * level's read alone is kept. */
+/* The comb's most reads per channel, and the largest ratio of the axes' target variances read
+ * as isotropic (no comb). */
 const int ANISO_MAX = 8;
-const float ANISO_TOL = 0.02;
+const float ISO_RATIO = 1.1;
 
 /* Variance (level-0 texels squared) of level l read bilinearly at level-0 coordinate x. */
 float level_var(int l, float x)
@@ -37,12 +39,13 @@ float level_var(int l, float x)
     return 5.0 / 12.0 * (s * s - 1.0) + s * s * f * (1.0 - f);
 }
 
-/* The fractional level whose variance at x is T; the top past it. */
-float frac_level(float T, float x, int top)
+/* The fractional level whose variance, the mean of the two axes' at (x, y), is T; the top past
+ * it. One axis: x = y. */
+float frac_level(float T, float x, float y, int top)
 {
     float lo = 0.0; /* level 0 at a texel centre */
     for (int l = 0; l < top; ++l) {
-        float hi = level_var(l + 1, x);
+        float hi = 0.5 * (level_var(l + 1, x) + level_var(l + 1, y));
         if (T <= hi) return float(l) + clamp((T - lo) / max(hi - lo, 1e-30), 0.0, 1.0);
         lo = hi;
     }
@@ -82,16 +85,21 @@ void main()
             /* Past 4 map widths every read is the edge anyway (and the square stays finite). */
             vec2 sig = min(vec2(pc.radius_m[c]) * per_m, vec2(4.0 * float(pc.size)));
             vec2 T = sig * sig;
-            float lu = frac_level(T.x, x.x, top), lv = frac_level(T.y, x.y, top);
-            bool along_v = lu < lv; /* the axis the level leaves short */
-            float lod = min(lu, lv);
-            float Tb = along_v ? T.y : T.x;
-            float Ab = lod_var(lod, along_v ? x.y : x.x), D = Tb - Ab;
+            bool along_v = false;
+            float lod;
             int n = 1;
             float s = 0.0;
-            if (D > ANISO_TOL * Tb) {
-                n = clamp(int(ceil(sqrt(12.0 * D / max(Ab, 1e-6) + 1.0))), 2, ANISO_MAX);
-                s = sqrt(12.0 * D / float(n * n - 1));
+            if (max(T.x, T.y) <= ISO_RATIO * min(T.x, T.y)) {
+                lod = frac_level(0.5 * (T.x + T.y), x.x, x.y, top);
+            } else {
+                float lu = frac_level(T.x, x.x, x.x, top), lv = frac_level(T.y, x.y, x.y, top);
+                lod = min(lu, lv);
+                along_v = lu < lv; /* the axis the level leaves short */
+                float Tb = along_v ? T.y : T.x, Ab = lod_var(lod, along_v ? x.y : x.x), D = Tb - Ab;
+                if (D > 0.0) {
+                    n = clamp(int(ceil(sqrt(12.0 * D / max(Ab, 1e-6) + 1.0))), 2, ANISO_MAX);
+                    s = sqrt(12.0 * D / float(n * n - 1));
+                }
             }
             vec2 axis = (along_v ? vec2(0.0, 1.0) : vec2(1.0, 0.0)) * (s / float(pc.size));
             vec4 acc = vec4(0.0);

@@ -14,6 +14,10 @@
  *  (e) (b) with propagation "gaussian": the centroid as in (b), and the spread: each step adds
  *      exactly sigma^2 = (r/2)^2 = 1 texel^2 to the light map's variance per axis (the kernel's
  *      centre weight makes it so), so layer k's variance is layer 0's + k, within VAR_TOL.
+ *  (f) (e) with propagation "pyramid" (no taps: one run), at steps of 2 texels (levels 0 and 1
+ *      mixed) and 6 (levels 1 to 3): the level mixture's variance is solved for per texel, exact
+ *      in the mean over the texels, so the spread holds within VAR_TOL (measured 0.0003 and
+ *      0.0010), the centroid within DRIFT_TOL (0.0003, 0.0006).
  * The centroid may move by at most DRIFT_TOL texels (of the light map, normal map or base map),
  * a twentieth of a texel. Measured on lavapipe: at most 0.001 in (b), 0.012 with normal taps,
  * 0.002 in (d); blurred-normal reads no taps, and its 0.036 (the same at every tap count) comes
@@ -172,17 +176,18 @@ static double texels_per_pixel(void)
 
 /* ---- (b) light-map propagation ------------------------------------------------------------ */
 
-static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome, nacre_propagation prop)
+static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome, nacre_propagation prop,
+                          double step)
 {
     const int layers = STEPS + 1;
     const nacre_frame_desc f = head_on();
-    const bool gauss = prop == NACRE_PROPAGATION_GAUSSIAN;
-    const char *label = gauss ? "e" : "b";
-    for (int t = 0; t < TAP_SETS; ++t) {
+    const bool pyr = prop == NACRE_PROPAGATION_PYRAMID, gauss = prop == NACRE_PROPAGATION_GAUSSIAN || pyr;
+    const char *label = pyr ? "f" : gauss ? "e" : "b";
+    for (int t = pyr ? TAP_SETS - 1 : 0; t < TAP_SETS; ++t) { /* the pyramid reads no taps */
         nacre_material *m = stack(layers, TAPS[t], NACRE_LIGHTING_LIGHTMAP);
         m->propagation = prop;
         m->layers[0].normal_path = rt_strdup(dome);
-        const float d = (float)(STEP_TEXELS / TEX * PLANE_M / BLUR_PER_DEPTH);
+        const float d = (float)(step / TEX * PLANE_M / BLUR_PER_DEPTH);
         for (int k = 1; k < layers; ++k) m->layers[k].depth_m = d;
         nacre_image img;
         nacre_renderer *r = NULL;
@@ -203,16 +208,17 @@ static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const cha
             }
             double dx, dy, var[2], w = centroid_spread(&lm, &dx, &dy, var), off = hypot(dx, dy);
             if (k == 0) first_w = w, var0[0] = var[0], var0[1] = var[1];
-            /* sigma = r/2 = 1 texel a step; taps 1 is the centre alone */
-            double want = TAPS[t] == 1 ? 0 : k * (0.5 * STEP_TEXELS) * (0.5 * STEP_TEXELS);
+            /* sigma = r/2 texels a step; taps 1 is the centre alone (but for the pyramid) */
+            double want = TAPS[t] == 1 && !pyr ? 0 : k * (0.5 * step) * (0.5 * step);
             for (int a = 0; a < 2; ++a) var_err = fmax(var_err, fabs((var[a] - var0[a]) - want) / (var0[a] + want));
             last_w = w;
             if (!(off <= worst)) worst = off, worst_k = k;
             last = off;
             nacre_image_free(&lm);
         }
-        printf("(%s) lightmap %2d taps: centroid off by %.4f texels after %d steps, at most %.4f (layer %d)", label,
-               TAPS[t], last, STEPS, worst, worst_k);
+        printf("(%s) lightmap %2d taps, steps of %g texels: centroid off by %.4f texels after %d steps, at most %.4f "
+               "(layer %d)",
+               label, TAPS[t], step, last, STEPS, worst, worst_k);
         if (gauss) printf(", variance off by %.4f of the predicted", var_err);
         printf("\n");
         /* The spot is there and its light is kept (clear layers, tint 1: the blur preserves it). */
@@ -230,12 +236,18 @@ static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const cha
 
 static void test_lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
 {
-    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_DISC);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_DISC, STEP_TEXELS);
 }
 
 static void test_gaussian_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
 {
-    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_GAUSSIAN);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_GAUSSIAN, STEP_TEXELS);
+}
+
+static void test_pyramid_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
+{
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_PYRAMID, STEP_TEXELS);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_PYRAMID, 3 * STEP_TEXELS);
 }
 
 /* ---- (c) the optimized modes, (d) the base blur ------------------------------------------- */
@@ -309,6 +321,7 @@ int main(int argc, char **argv)
     if (plane) {
         NT_RUN_WITH(test_lightmap_spot, ctx, plane, dome);
         NT_RUN_WITH(test_gaussian_spot, ctx, plane, dome);
+        NT_RUN_WITH(test_pyramid_spot, ctx, plane, dome);
         NT_RUN_WITH(test_inner_light_spot, ctx, plane, dome);
         NT_RUN_WITH(test_base_spot, ctx, plane, spot);
     }

@@ -119,10 +119,13 @@ static void test_modules(void)
         printf("\n");
     }
     /* Every program reads something; the G-buffer, which writes geometry only, reads only whether
-     * the light maps have a UV set of their own (two more targets then). */
+     * the light maps have a UV set of their own (two more targets then); a pyramid level, built
+     * from the level below alone, reads nothing. */
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
-        CHECK_MSG(p == NACRE_PROG_GBUFFER ? used_by[p] == 1ull << NACRE_SC_LM_UV : used_by[p] != 0, "%s",
-                  nacre_program_name((nacre_program)p));
+        CHECK_MSG(p == NACRE_PROG_GBUFFER    ? used_by[p] == 1ull << NACRE_SC_LM_UV
+                  : p == NACRE_PROG_PYR_DOWN ? used_by[p] == 0
+                                             : used_by[p] != 0,
+                  "%s", nacre_program_name((nacre_program)p));
 }
 
 /* A material's constants with set bits in each (LIGHTING and STRETCH from the caller), so a

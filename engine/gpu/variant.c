@@ -65,7 +65,6 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
         k.spec[NACRE_SC_OPMAP_LO] = s[NACRE_SC_OPMAP_LO];
         k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
-        k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         break;
