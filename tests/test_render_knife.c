@@ -18,6 +18,10 @@
  *      that variance (bilinear reads included), so the width is sqrt(sum (r_k/2)^2): b D / 2
  *      under "depth" for every slicing, b D / (2 sqrt(n)) under "gap", within PREDICT_TOL, at 64
  *      taps (the reads one per two texels) and 12 (capped at 6 a side: spread out 4.3 texels).
+ *  (e) propagation "pyramid": the same prediction within PREDICT_TOL. The level mixture's
+ *      variance is exact in the mean over the texels (per texel an axis may be off by up to an
+ *      eighth of its level's 4^l, the bilinear fraction), and the edge's profile, averaged along
+ *      it, sees the mean: measured within 0.05% of the prediction for every slicing and law.
  * Measured on lavapipe: one gap 9.416 texels (predicted 9.417); "depth" 1.0007, 1.0027, 1.0063,
  * 1.0134 of that for 2 to 16 slices (the bilinear reads' share grows with the steps); "gap"
  * 0.709, 0.507, 0.373, 0.304, each within 0.3% of its prediction. */
@@ -223,6 +227,28 @@ static void test_gaussian_edge(nacre_context *ctx, const nacre_mesh *plane, cons
     g_prop = NACRE_PROPAGATION_DISC, g_taps = 12;
 }
 
+static void test_pyramid_edge(nacre_context *ctx, const nacre_mesh *plane, const char *map)
+{
+    g_prop = NACRE_PROPAGATION_PYRAMID;
+    double wd[SLICE_COUNT], wg[SLICE_COUNT];
+    if (!widths(ctx, plane, map, NACRE_BLUR_LAW_DEPTH, wd) || !widths(ctx, plane, map, NACRE_BLUR_LAW_GAP, wg)) {
+        CHECK(0);
+    } else {
+        for (int s = 0; s < SLICE_COUNT; ++s) {
+            int n = SLICES[s];
+            double pd = 0.5 * EDGE_TEXELS, pg = pd / sqrt((double)n);
+            printf("(e) pyramid, %2d slices: edge width under \"depth\" %.4f texels (predicted %.4f), under \"gap\" "
+                   "%.4f (predicted %.4f)\n",
+                   n, wd[s], pd, wg[s], pg);
+            CHECK_MSG(fabs(wd[s] / pd - 1) < PREDICT_TOL, "pyramid, depth law, %d slices: width %.4f, predicted %.4f",
+                      n, wd[s], pd);
+            CHECK_MSG(fabs(wg[s] / pg - 1) < PREDICT_TOL, "pyramid, gap law, %d slices: width %.4f, predicted %.4f",
+                      n, wg[s], pg);
+        }
+    }
+    g_prop = NACRE_PROPAGATION_DISC;
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_render_knife");
@@ -236,6 +262,7 @@ int main(int argc, char **argv)
     CHECK(rt_write_texture(map, TEX, TEX, false, half_plane, NULL));
     if (plane) NT_RUN_WITH(test_edge, ctx, plane, map);
     if (plane) NT_RUN_WITH(test_gaussian_edge, ctx, plane, map);
+    if (plane) NT_RUN_WITH(test_pyramid_edge, ctx, plane, map);
     nacre_mesh_destroy(plane);
     rt_context_finish(ctx);
     return nt_finish("test_render_knife");
