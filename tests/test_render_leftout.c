@@ -29,7 +29,7 @@ static const nacre_pass_stats *find_pass(const nacre_stats *s, const char *name)
 static bool is_lightmap_target(const char *name)
 {
     return strcmp(name, "lightmaps") == 0 || strcmp(name, "lightmap-raster") == 0 || strncmp(name, "stretch", 7) == 0 ||
-           strcmp(name, "propagation-temp") == 0;
+           strcmp(name, "propagation-temp") == 0 || strcmp(name, "propagation-pyramid") == 0;
 }
 
 static bool is_lightmap_pass(const char *name)
@@ -78,7 +78,8 @@ static int pipelines_of(const nacre_stats *s, const char *prog)
 
 /* Light-map resources exist in lightmap mode only; the stretch map only where the UV density
  * varies (sphere), never on the plane or the cube; the Gaussian propagation's temporary and its
- * pipeline only with propagation "gaussian" (and light maps), the disc's pipeline only without. */
+ * pipelines only with propagation "gaussian" (and light maps), the pyramid and its pipelines
+ * only with "pyramid", the disc's pipeline only with "disc". */
 static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh_count)
 {
     nacre_material *m = nacre_material_create_default(3);
@@ -93,6 +94,8 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
             m->lighting = (nacre_lighting)(mode % NACRE_LIGHTING_COUNT);
             m->propagation = (nacre_propagation)(mode / NACRE_LIGHTING_COUNT);
             const bool gauss = m->propagation == NACRE_PROPAGATION_GAUSSIAN;
+            const bool pyr = m->propagation == NACRE_PROPAGATION_PYRAMID;
+            const char *prop = gauss ? "gaussian" : pyr ? "pyramid" : "disc";
             for (int p = NACRE_PATH_FRAGMENT; p <= NACRE_PATH_COMPUTE; ++p) {
                 nacre_renderer *r = make(ctx, m, mesh, (nacre_shading_path)p);
                 if (!r || !render(r, NULL)) {
@@ -101,8 +104,7 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                 }
                 const nacre_stats *s = nacre_renderer_stats(r);
                 char label[96];
-                snprintf(label, sizeof label, "%-6s %-14s %-8s", mesh->name, nacre_lighting_name(m->lighting),
-                         gauss ? "gaussian" : "disc");
+                snprintf(label, sizeof label, "%-6s %-14s %-8s", mesh->name, nacre_lighting_name(m->lighting), prop);
                 print_stats(label, s);
                 CHECK_STR_CONTAINS(s->path, p == NACRE_PATH_COMPUTE ? "compute" : "fragment");
                 bool lm = m->lighting == NACRE_LIGHTING_LIGHTMAP;
@@ -112,6 +114,9 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                 if (!lm) {
                     CHECK(pipelines_of(s, "propagate-gauss-u") + pipelines_of(s, "propagate-gauss-v") == 0 &&
                           pipelines_of(s, "propagate") == 0);
+                    CHECK(pipelines_of(s, "propagate-pyr-shadow") + pipelines_of(s, "propagate-pyr-down") +
+                              pipelines_of(s, "propagate-pyr-read") ==
+                          0);
                     CHECK_MSG(lm_targets == 0, "%s: %d light-map targets in %s mode", mesh->name, lm_targets,
                               nacre_lighting_name(m->lighting));
                     CHECK_MSG(lm_passes == 0, "%s: %d light-map passes in %s mode", mesh->name, lm_passes,
@@ -133,13 +138,18 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
                     CHECK(find_pass(s, "propagate-3") == NULL);
                     CHECK(s->lightmap_updates == 1);
                     const nacre_target_stats *tmp = find_target(s, "propagation-temp");
-                    CHECK_MSG((tmp != NULL) == gauss, "%s: propagation %s %s a temporary", mesh->name,
-                              gauss ? "gaussian" : "disc", tmp ? "has" : "lacks");
+                    CHECK_MSG((tmp != NULL) == gauss, "%s: propagation %s %s a temporary", mesh->name, prop,
+                              tmp ? "has" : "lacks");
                     if (tmp) CHECK(tmp->width == (uint32_t)m->lightmap_size && tmp->layers == 1);
+                    const nacre_target_stats *pt = find_target(s, "propagation-pyramid");
+                    CHECK_MSG((pt != NULL) == pyr, "%s: propagation %s %s a pyramid", mesh->name, prop,
+                              pt ? "has" : "lacks");
                     int gu = pipelines_of(s, "propagate-gauss-u"), gv = pipelines_of(s, "propagate-gauss-v");
-                    CHECK_MSG(gu == (gauss ? 1 : 0) && gv == gu && pipelines_of(s, "propagate") == (gauss ? 0 : 1),
-                              "%s: propagation %s: %d+%d Gaussian and %d disc pipelines", mesh->name,
-                              gauss ? "gaussian" : "disc", gu, gv, pipelines_of(s, "propagate"));
+                    int ps = pipelines_of(s, "propagate-pyr-shadow"), pr = pipelines_of(s, "propagate-pyr-read");
+                    CHECK_MSG(gu == (gauss ? 1 : 0) && gv == gu && ps == (pyr ? 1 : 0) && pr == ps &&
+                                  pipelines_of(s, "propagate") == (gauss || pyr ? 0 : 1),
+                              "%s: propagation %s: %d+%d Gaussian, %d+%d pyramid and %d disc pipelines", mesh->name,
+                              prop, gu, gv, ps, pr, pipelines_of(s, "propagate"));
                     bool want_stretch = !mesh->uv_density_uniform;
                     bool has_stretch = find_target(s, "stretch") != NULL || find_target(s, "stretch-raster") != NULL;
                     CHECK_MSG(has_stretch == want_stretch, "%s: stretch map %s, UV density %s", mesh->name,
@@ -167,6 +177,38 @@ static void flat_texel(double u, double v, const void *user, float p[4])
 }
 
 /* Textures: a file several layers share is loaded once; a map nobody references is not loaded. */
+/* The pyramid holds the levels its largest step needs and no more (nacre/pyramid.h): on the
+ * plane (0.2 m per UV) at 64 texels, steps of sigma 1.5 and 0.5 texels need levels 0..2 (level
+ * 1's variance 1.25 is under 1.5^2, level 2's 6.25 over it); every radius 0 needs level 0 alone
+ * and no level pipeline; a radius past the map, every level to 1x1. */
+static void test_pyramid_levels(nacre_context *ctx, const nacre_mesh *plane)
+{
+    static const struct { double sigma[2]; uint32_t mips; } CASES[] = {{{1.5, 0.5}, 3}, {{0, 0}, 1}, {{400, 1}, 7}};
+    const double size = 64, plane_m = 0.2, b = 1000;
+    for (size_t c = 0; c < sizeof CASES / sizeof CASES[0]; ++c) {
+        nacre_material *m = nacre_material_create_default(3);
+        m->lighting = NACRE_LIGHTING_LIGHTMAP;
+        m->propagation = NACRE_PROPAGATION_PYRAMID;
+        m->lightmap_size = (int)size;
+        for (int i = 0; i < 3; ++i) m->blur_per_depth[i] = (float)b;
+        for (int k = 1; k < 3; ++k) /* sigma = r/2 texels, r = b d */
+            m->layers[k].depth_m = (float)(2 * CASES[c].sigma[k - 1] / size * plane_m / b);
+        nacre_renderer *r = make(ctx, m, plane, NACRE_PATH_FRAGMENT);
+        if (r && render(r, NULL)) {
+            const nacre_stats *s = nacre_renderer_stats(r);
+            const nacre_target_stats *pt = find_target(s, "propagation-pyramid");
+            printf("sigma %g, %g texels: pyramid of %u levels (want %u)\n", CASES[c].sigma[0], CASES[c].sigma[1],
+                   pt ? pt->mips : 0, CASES[c].mips);
+            CHECK_MSG(pt && pt->mips == CASES[c].mips && pt->layers == 1 && pt->width == (uint32_t)size,
+                      "sigma %g: %u levels, want %u", CASES[c].sigma[0], pt ? pt->mips : 0, CASES[c].mips);
+            CHECK(pipelines_of(s, "propagate-pyr-down") == (CASES[c].mips > 1 ? 1 : 0));
+            CHECK(pipelines_of(s, "propagate-pyr-shadow") == 1 && pipelines_of(s, "propagate-pyr-read") == 1);
+        }
+        nacre_renderer_destroy(r);
+        nacre_material_destroy(m);
+    }
+}
+
 static void test_textures(nacre_context *ctx, const nacre_mesh *mesh)
 {
     char path[2048];
@@ -278,6 +320,7 @@ int main(int argc, char **argv)
         CHECK(meshes[0]->uv_density_uniform && meshes[1]->uv_density_uniform && !meshes[2]->uv_density_uniform);
         NT_RUN_WITH(test_targets, ctx, meshes, 3);
         NT_RUN_WITH(test_textures, ctx, meshes[0]);
+        NT_RUN_WITH(test_pyramid_levels, ctx, meshes[0]);
         NT_RUN_WITH(test_lightmap_updates, ctx, meshes[2]);
     }
     for (int i = 0; i < 3; ++i) nacre_mesh_destroy(meshes[i]);
