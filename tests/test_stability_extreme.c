@@ -8,7 +8,8 @@
  * bound: a white, fully lit, specular-free material never returns more than ambient + light.
  * The Gaussian propagation (propagation "gaussian", light-map mode) gets the cases where it
  * differs: radii 0, tiny and huge, one per channel with one 0, 64 layers of opacity 0.99 and 0,
- * opacities exactly 0 and 1, at the smallest cap (4 taps) and the largest (64). */
+ * opacities exactly 0 and 1, at the smallest cap (4 taps) and the largest (64); the pyramid
+ * propagation ("pyramid") the same cases once (it reads no taps), the huge radius past its top. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -339,22 +340,29 @@ static void test_blurs(void)
     CHECK_MSG(d0 < BOUND_BLUR_TINY, "blur 0 -> 1e-6 changes the image by %.3g", d0);
 }
 
-/* ---- the Gaussian propagation ---- */
+/* ---- the Gaussian and pyramid propagations ---- */
 
 /* Light-map mode only, and the white twin's energy bound. */
-static void check_gaussian(nacre_material *m, const char *label)
+static void check_prop(nacre_material *m, nacre_propagation prop, const char *label)
 {
     nacre_frame_desc f = view45();
     m->lighting = NACRE_LIGHTING_LIGHTMAP;
-    m->propagation = NACRE_PROPAGATION_GAUSSIAN;
+    m->propagation = prop;
+    const char *name = prop == NACRE_PROPAGATION_PYRAMID ? "pyramid" : "gaussian";
     nacre_material *w = st_material_copy(m);
     make_white(w);
     char l[200];
     st_frame fr;
-    snprintf(l, sizeof l, "gaussian, %d taps, %s", m->taps, label);
+    snprintf(l, sizeof l, "%s, %d taps, %s", name, m->taps, label);
     if (st_render(ctx, m, plane, &(st_opts){.frame = &f}, l, &fr)) st_frame_free(&fr);
-    snprintf(l, sizeof l, "gaussian, %d taps, %s, white", m->taps, label);
-    check_white(w, &f, l);
+    snprintf(l, sizeof l, "%s, %d taps, %s, white", name, m->taps, label);
+    if (st_render(ctx, w, plane, &(st_opts){.frame = &f}, l, &fr)) {
+        double ex = st_energy_excess(&fr.img, LIMIT);
+        CHECK_MSG(ex <= ENERGY_TOL * LIMIT[0], "%s: a pixel exceeds ambient + light by %.4g", l, ex);
+        worst_excess = fmax(worst_excess, ex);
+        white_renders++;
+        st_frame_free(&fr);
+    }
     nacre_material_destroy(w);
 }
 
@@ -365,46 +373,78 @@ static nacre_material *mid_blur_gauss(double b)
     return m;
 }
 
+static nacre_material *mid_blur_pyramid(double b)
+{
+    nacre_material *m = mid_blur(b);
+    m->propagation = NACRE_PROPAGATION_PYRAMID;
+    return m;
+}
+
+/* Radii 0, tiny, 1 and huge (past the pyramid's top), one per channel with one 0, 64 layers of
+ * opacity 0.99 and 0, opacities exactly 0 and 1. */
+static void prop_cases(nacre_propagation prop, int taps)
+{
+    char l[128];
+    static const double scales[] = {0, 1e-6, 1, 1000};
+    for (int i = 0; i < 4; ++i) {
+        nacre_material *m = mid_blur(scales[i]);
+        m->taps = taps;
+        for (int c = 0; c < 3; ++c) m->blur_per_depth[c] = 1000.0f;
+        snprintf(l, sizeof l, "blur %g (radius %g m)", scales[i], scales[i] * 1000.0 * 0.002);
+        check_prop(m, prop, l);
+        nacre_material_destroy(m);
+    }
+    nacre_material *m = mid_blur(1);
+    m->taps = taps;
+    m->layers[1].blur[0] = 0, m->layers[1].blur[2] = 50; /* one channel 0, one 50x */
+    check_prop(m, prop, "radii per channel, red 0");
+    nacre_material_destroy(m);
+    static const float stacks[] = {0.99f, 0.0f};
+    for (int s = 0; s < 2; ++s) {
+        m = nacre_material_create_default(NACRE_MAX_LAYERS);
+        m->lightmap_size = 64;
+        m->taps = taps;
+        for (int k = 0; k < m->layer_count; ++k) {
+            m->layers[k].opacity = stacks[s];
+            m->layers[k].depth_m = k ? 0.0005f : 0.0f;
+            m->layers[k].base_color[0] = 0.2f + 0.01f * (float)k;
+        }
+        snprintf(l, sizeof l, "64 layers of opacity %g", stacks[s]);
+        check_prop(m, prop, l);
+        nacre_material_destroy(m);
+    }
+    for (int k = 0; k < 3; ++k)
+        for (int a = 0; a <= 1; ++a) {
+            m = textured(0.001, 0.002);
+            m->taps = taps;
+            m->layers[k].opacity_source = NACRE_SOURCE_CONSTANT;
+            m->layers[k].opacity = (float)a;
+            snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
+            check_prop(m, prop, l);
+            nacre_material_destroy(m);
+        }
+}
+
 static void test_gaussian(void)
 {
     printf("the Gaussian propagation\n");
-    char l[128];
-    static const int taps[] = {4, 64};
-    for (int t = 0; t < 2; ++t) {
-        static const double scales[] = {0, 1e-6, 1, 1000};
-        for (int i = 0; i < 4; ++i) {
-            nacre_material *m = mid_blur(scales[i]);
-            m->taps = taps[t];
-            for (int c = 0; c < 3; ++c) m->blur_per_depth[c] = 1000.0f;
-            snprintf(l, sizeof l, "blur %g (radius %g m)", scales[i], scales[i] * 1000.0 * 0.002);
-            check_gaussian(m, l);
-            nacre_material_destroy(m);
-        }
-        nacre_material *m = mid_blur(1);
-        m->taps = taps[t];
-        m->layers[1].blur[0] = 0, m->layers[1].blur[2] = 50; /* one channel 0, one 50x */
-        check_gaussian(m, "radii per channel, red 0");
-        nacre_material_destroy(m);
-        for (int s = 0; s < 2; ++s) {
-            m = uniform_stack(STACKS[s]);
-            m->taps = taps[t];
-            snprintf(l, sizeof l, "64 layers of opacity %g", STACKS[s]);
-            check_gaussian(m, l);
-            nacre_material_destroy(m);
-        }
-        for (int k = 0; k < 3; ++k)
-            for (int a = 0; a <= 1; ++a) {
-                m = exact_opacity(k, a);
-                m->taps = taps[t];
-                snprintf(l, sizeof l, "layer %d opacity exactly %d", k, a);
-                check_gaussian(m, l);
-                nacre_material_destroy(m);
-            }
-    }
+    prop_cases(NACRE_PROPAGATION_GAUSSIAN, 4); /* the smallest cap and the largest */
+    prop_cases(NACRE_PROPAGATION_GAUSSIAN, 64);
     /* Continuity at radius 0: the centre alone is the limit of the kernel. */
     double d0 = pair_diff(mid_blur_gauss, NACRE_LIGHTING_LIGHTMAP, 0, 1e-6);
     printf("  gaussian blur 0 vs 1e-6: %.2e\n", d0);
     CHECK_MSG(d0 < BOUND_BLUR_TINY, "gaussian: blur 0 -> 1e-6 changes the image by %.3g", d0);
+}
+
+/* The pyramid reads no taps: one run. A radius past the top level clamps to it. */
+static void test_pyramid(void)
+{
+    printf("the pyramid propagation\n");
+    prop_cases(NACRE_PROPAGATION_PYRAMID, 12);
+    /* Continuity at radius 0: level 0 alone is the limit of the level mixture. */
+    double d0 = pair_diff(mid_blur_pyramid, NACRE_LIGHTING_LIGHTMAP, 0, 1e-6);
+    printf("  pyramid blur 0 vs 1e-6: %.2e\n", d0);
+    CHECK_MSG(d0 < BOUND_BLUR_TINY, "pyramid: blur 0 -> 1e-6 changes the image by %.3g", d0);
 }
 
 /* ---- sizes ---- */
@@ -559,6 +599,7 @@ int main(int argc, char **argv)
         double t2 = nt_now_s();
         NT_RUN(test_blurs);
         NT_RUN(test_gaussian);
+        NT_RUN(test_pyramid);
         double t3 = nt_now_s();
         NT_RUN(test_sizes);
         NT_RUN(test_api_limits);
