@@ -174,6 +174,19 @@ static void test_fetch_model(void)
     p = bench_propagate_fetches(m, true, NULL);
     CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * (9 + 9 + 1 + 2), 1e-6);
     CHECK_NEAR(p.rgba8, 512.0 * 512.0 * 9, 1e-6);
+    /* The pyramid: level 0 (the light map, the opacity once), level L's nine reads a texel of
+     * its quarter-size level, the coverage and one trilinear read (two fetches). At sigma = 1
+     * texel level 1 is the top (variance 1.25); without a density every level, to 1x1, and the
+     * stretch texel; axes 2x apart in density (4x in variance) read a comb of 7. */
+    m->propagation = NACRE_PROPAGATION_PYRAMID;
+    const float d1[2] = {(float)(0.5 * r[0] * 512), (float)(0.5 * r[0] * 512)};
+    p = bench_propagate_fetches(m, false, d1);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * (1 + 9.0 / 4 + 1 + 2), 1e-6);
+    CHECK_NEAR(p.rgba8, 512.0 * 512.0, 1e-6);
+    p = bench_propagate_fetches(m, true, NULL);
+    CHECK_NEAR(p.rgba16f, 512.0 * 512.0 * (1 + 3 * (1 - pow(4, -9)) + 1 + 1 + 2), 1e-3);
+    const float d2[2] = {d1[0], 2 * d1[1]};
+    CHECK_NEAR(bench_propagate_fetches(m, false, d2).rgba16f, 512.0 * 512.0 * (1 + 9.0 / 4 + 1 + 2 * 7), 1e-6);
     m->propagation = NACRE_PROPAGATION_DISC;
     m->interlayer_shadowing = false;
     CHECK_NEAR(bench_propagate_fetches(m, false, NULL).rgba8, 0, 1e-12);

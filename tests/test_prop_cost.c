@@ -35,6 +35,7 @@
 #define MOVING 5
 #define CAP_TOL 0.010  /* RMSE, linear: test_ref_gpu's light-map tolerance for the patch view */
 #define CAP_COST 0.001 /* RMSE the cap may add to the uncapped (64 taps) */
+#define PYR_COST 0.001 /* RMSE the pyramid may add to the exact Gaussian's (64 taps, uncapped here) */
 
 static const int TAPS[] = {4, 8, 12, 16, 32, 64};
 #define TAP_COUNT ((int)(sizeof TAPS / sizeof TAPS[0]))
@@ -51,7 +52,7 @@ static bool reference(const nacre_material *m, const nacre_mesh *mesh, const cha
 {
     char path[4096];
     snprintf(path, sizeof path, "%s/%s-%s-%d.exr", dir ? dir : ".", m->name,
-             m->propagation == NACRE_PROPAGATION_GAUSSIAN ? "gaussian" : "disc", m->lightmap_size);
+             m->propagation == NACRE_PROPAGATION_DISC ? "disc" : "gaussian", m->lightmap_size); /* the pyramid's model */
     nacre_error err = {0};
     if (dir && nacre_image_read(path, out, &err) == NACRE_OK) return true;
     double t0 = nt_now_s();
@@ -169,6 +170,19 @@ static void test_cap(nacre_context *ctx, const nacre_mesh *mesh)
          * varying density: at most 3 (taps + 1) + 1 + 2. */
         CHECK_MSG(p.reads >= 3 && p.reads <= 3.0 * (taps[t] + 1) + 3, "%d taps: %.2f reads", taps[t], p.reads);
     }
+    /* The pyramid against the same model: its levels and their mixture stand for the exact
+     * Gaussian; reads: level 0 and its shadowing, nine a texel of each level's quarter, the
+     * coverage, the stretch texel, and per channel a trilinear read (at most a comb of 8). */
+    m->propagation = NACRE_PROPAGATION_PYRAMID;
+    point p;
+    if (measure(ctx, m, mesh, &ref, NULL, &p)) {
+        printf("%s pyramid lm 256: rmse %.5f against the reference (gaussian uncapped %.5f), %.1f reads a texel and "
+               "layer\n",
+               name, p.rmse, uncapped, p.reads);
+        CHECK_MSG(p.rmse <= CAP_TOL && p.rmse <= uncapped + PYR_COST, "pyramid: rmse %.5f (gaussian %.5f)", p.rmse,
+                  uncapped);
+        CHECK_MSG(p.reads >= 4 && p.reads <= 1 + 3 + 1 + 1 + 3 * 2 * 8, "pyramid: %.2f reads", p.reads);
+    }
     nacre_image_free(&ref);
     nacre_material_destroy(m);
 }
@@ -191,15 +205,30 @@ static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *
         "gaussian floor | gaussian x floor | gaussian RMSE | gaussian reads | gaussian / disc time |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     fflush(stdout);
-    static const char *const mats[] = {"heart", "deep32", "skin"};
+    /* heart x4: its light radii 4x (blur_per_depth), the disc's reads the same, the Gaussian's
+     * up to its cap, the pyramid's a level or two more of a quarter size each. */
+    static const char *const mats[] = {"heart", "heart", "deep32", "skin"};
+    static const float scales[] = {1, 4, 1, 1};
     static const int lms[] = {256, 512};
-    for (int mi = 0; mi < 3; ++mi)
+    char pyr_rows[8][320];
+    int pyr_count = 0;
+    for (int mi = 0; mi < 4; ++mi)
         for (int li = 0; li < 2; ++li) {
             if (only && strcmp(only, mats[mi])) continue;
             nacre_material *m = load(mats[mi]);
             if (!m) continue;
+            char label[64];
+            snprintf(label, sizeof label, scales[mi] != 1 ? "%s x%g" : "%s", mats[mi], scales[mi]);
+            if (scales[mi] != 1) {
+                for (int c = 0; c < 3; ++c) m->blur_per_depth[c] *= scales[mi];
+                char name[64];
+                snprintf(name, sizeof name, "%s-x%g", mats[mi], scales[mi]);
+                free(m->name); /* the reference cache is named after it */
+                m->name = rt_strdup(name);
+            }
             m->lighting = NACRE_LIGHTING_LIGHTMAP;
             m->lightmap_size = lms[li];
+            point disc12 = {NAN, NAN, NAN, NAN}, gauss64 = disc12;
             nacre_image ref[2] = {{0}, {0}};
             bool ok = true;
             for (int g = 0; g < 2; ++g) {
@@ -213,15 +242,29 @@ static void run_measure(nacre_context *ctx, const nacre_mesh *mesh, const char *
                     m->propagation = (nacre_propagation)g;
                     measure(ctx, m, mesh, &ref[g], peak, &p[g]);
                 }
+                if (TAPS[t] == 12) disc12 = p[0];
+                if (TAPS[t] == 64) gauss64 = p[1];
                 printf("| %s | %d | %d | %.2f | %.2f | %.1f | %.5f | %.2f | %.2f | %.1f | %.5f | %.1f | %.2f |\n",
-                       mats[mi], lms[li], TAPS[t], p[0].prop_ms, p[0].floor_ms, p[0].prop_ms / p[0].floor_ms, p[0].rmse,
+                       label, lms[li], TAPS[t], p[0].prop_ms, p[0].floor_ms, p[0].prop_ms / p[0].floor_ms, p[0].rmse,
                        p[1].prop_ms, p[1].floor_ms, p[1].prop_ms / p[1].floor_ms, p[1].rmse, p[1].reads,
                        p[1].prop_ms / p[0].prop_ms);
                 fflush(stdout);
             }
+            /* The pyramid reads no taps: one row, against the Gaussian's reference. */
+            point py;
+            m->propagation = NACRE_PROPAGATION_PYRAMID;
+            if (ok && measure(ctx, m, mesh, &ref[1], peak, &py) && pyr_count < 8)
+                snprintf(pyr_rows[pyr_count++], sizeof pyr_rows[0],
+                         "| %s | %d | %.2f | %.2f | %.1f | %.5f | %.1f | %.5f | %.2f | %.2f |", label, lms[li], py.prop_ms,
+                         py.floor_ms, py.prop_ms / py.floor_ms, py.rmse, py.reads, gauss64.rmse,
+                         py.prop_ms / disc12.prop_ms, py.prop_ms / gauss64.prop_ms);
             for (int g = 0; g < 2; ++g) nacre_image_free(&ref[g]);
             nacre_material_destroy(m);
         }
+    printf("\n| material | light map | pyramid ms/layer | pyramid floor | pyramid x floor | pyramid RMSE | pyramid reads | "
+           "gaussian 64 RMSE | pyramid / disc 12 time | pyramid / gaussian 64 time |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < pyr_count; ++i) printf("%s\n", pyr_rows[i]);
 }
 
 int main(int argc, char **argv)

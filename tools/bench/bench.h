@@ -137,7 +137,7 @@ typedef struct bench_fetches { double rgba8, rgba16f; } bench_fetches;
 /* Per covered pixel of the composite, with every layer evaluated (no early exit). */
 bench_fetches bench_composite_fetches(const nacre_material *m);
 /* Per light-map update, the propagation passes (texels x taps x (light map + opacity)).
- * density: the mesh's mean metres per UV (u, v), which sets the Gaussian propagation's reads;
+ * density: the mesh's mean metres per UV (u, v), which sets the Gaussian and pyramid propagations' reads;
  * NULL: its cap. The disc's count does not depend on it. */
 bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch, const float density[2]);
 /* ms the fetches take at the peak rates (fetches per second for rgba8 and rgba16f). */

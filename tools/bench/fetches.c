@@ -1,9 +1,11 @@
 /* The fetch model: how many bilinear fetches the shaders issue, counted from their loops
- * (shaders/layers.glsl shade(), shaders/propagate.comp.glsl, shaders/propagate_gauss.comp.glsl). docs/performance.md writes the
+ * (shaders/layers.glsl shade(), shaders/propagate.comp.glsl, shaders/propagate_gauss.comp.glsl,
+ * shaders/propagate_pyr_*.comp.glsl). docs/performance.md writes the
  * same formula out; change both together. */
 #include <math.h>
 
 #include "bench.h"
+#include "nacre/pyramid.h"
 
 static bool has_base(const nacre_layer *l) { return l->base_source == NACRE_SOURCE_MAP; }
 static bool has_opacity_map(const nacre_layer *l) { return l->opacity_source != NACRE_SOURCE_CONSTANT; }
@@ -83,6 +85,28 @@ static double gauss_reads(const nacre_material *m, const double r[3], double den
     return 1 + 2 * fmin(pairs, side);
 }
 
+/* Reads per texel of one pyramid step (propagation "pyramid") of radii r at the density given
+ * (metres per UV; NULL: every level, no comb), counted as bilinear fetches in `f`'s rgba16f
+ * (the rgba32f levels with them, as the Gaussian's temporary): level 0 reads the light map,
+ * level L >= 1 nine of level L-1 a texel (a quarter of the texels of the level below); the read
+ * the coverage, then level 0 (every radius 0) or the stretch texel and per channel one trilinear read (two fetches) or, where
+ * the axes' variances differ past 1.1x, a comb of n of them (propagate_pyr_read.comp.glsl). */
+static double pyramid_reads(const nacre_material *m, const double r[3], int channels, bool stretch,
+                            const float density[2])
+{
+    double rmax = fmax(r[0], fmax(r[1], r[2]));
+    int size = m->lightmap_size, top = nacre_pyramid_levels_max(size), n = 1;
+    if (!any3(r)) top = 0;
+    else if (density && density[0] > 1e-9 && density[1] > 1e-9) {
+        double dmin = fmin(density[0], density[1]), ratio = pow(fmax(density[0], density[1]) / dmin, 2);
+        top = nacre_pyramid_top(size, 1.01 * 0.5 * rmax * size / dmin);
+        if (ratio > 1.1) n = (int)fmin(8, fmax(2, ceil(sqrt(12 * (ratio - 1) + 1))));
+    }
+    double build = 0;
+    for (int l = 1; l <= top; ++l) build += 9 * ldexp(1.0, -2 * l);
+    return 1 + build + 1 + (top > 0 ? (stretch ? 1 : 0) + channels * 2 * n : 1);
+}
+
 bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch, const float density[2])
 {
     bench_fetches f = {0, 0};
@@ -94,6 +118,11 @@ bench_fetches bench_propagate_fetches(const nacre_material *m, bool stretch, con
         double r[3];
         light_r(m, k, r);
         bool shadow_map = m->interlayer_shadowing && has_opacity_map(above);
+        if (m->propagation == NACRE_PROPAGATION_PYRAMID) { /* the opacity once, at level 0 */
+            f.rgba16f += texels * pyramid_reads(m, r, discs, stretch, density);
+            if (shadow_map) f.rgba8 += texels;
+            continue;
+        }
         if (m->propagation == NACRE_PROPAGATION_GAUSSIAN) {
             /* u: the light map (and the opacity map) per read; v: the rgba32f temporary per read
              * (two layers with LIGHT_CHANNELS; counted with the rgba16f fetches) and the centre's

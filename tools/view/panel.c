@@ -151,11 +151,12 @@ static void material_section(view_doc *d)
     if (vg_combo("blur law", &law, laws, 2)) m->blur_law = (nacre_blur_law)law, changed = true;
     vg_tooltip("gap: each gap blurs by its own radius (the talk's); depth: the light at depth z spreads "
                "blur per depth x z however the stack is sliced");
-    static const char *const props[] = {"disc", "gaussian"};
+    static const char *const props[] = {"disc", "gaussian", "pyramid"};
     int prop = (int)m->propagation;
-    if (vg_combo("propagation", &prop, props, 2)) m->propagation = (nacre_propagation)prop, changed = true;
+    if (vg_combo("propagation", &prop, props, 3)) m->propagation = (nacre_propagation)prop, changed = true;
     vg_tooltip("the light maps' blur per step: disc, the talk's Poisson disc; gaussian, a separable Gaussian of "
-               "the same variance in two passes of at most taps + 1 reads");
+               "the same variance in two passes of at most taps + 1 reads; pyramid, that Gaussian read from a "
+               "prefiltered pyramid, a few reads whatever the radius");
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);
