@@ -18,6 +18,7 @@
  *      mixed) and 6 (levels 1 to 3): the level mixture's variance is solved for per texel, exact
  *      in the mean over the texels, so the spread holds within VAR_TOL (measured 0.0003 and
  *      0.0010), the centroid within DRIFT_TOL (0.0003, 0.0006).
+ *  (g) (f) at 6 texels on the plane stretched 2x along u: the comb (below), ANISO_VAR_TOL.
  * The centroid may move by at most DRIFT_TOL texels (of the light map, normal map or base map),
  * a twentieth of a texel. Measured on lavapipe: at most 0.001 in (b), 0.012 with normal taps,
  * 0.002 in (d); blurred-normal reads no taps, and its 0.036 (the same at every tap count) comes
@@ -36,6 +37,7 @@ static const double PI = 3.14159265358979323846;
 
 #define DRIFT_TOL 0.05     /* texels */
 #define VAR_TOL 0.01       /* of the predicted variance, (e) */
+#define ANISO_VAR_TOL 0.02 /* (g): the comb's reads carry the centre's bilinear variance */
 #define TEX 256            /* light maps, normal map and base map: texels per side */
 #define STEP_TEXELS 2.0    /* light radius per propagation step */
 #define STEPS 32
@@ -176,8 +178,10 @@ static double texels_per_pixel(void)
 
 /* ---- (b) light-map propagation ------------------------------------------------------------ */
 
+/* stretch: the mesh's metres per UV along u over along v (its sigma in texels along u is the
+ * step's over stretch); var_tol: of the predicted variance. */
 static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome, nacre_propagation prop,
-                          double step)
+                          double step, double stretch, double var_tol)
 {
     const int layers = STEPS + 1;
     const nacre_frame_desc f = head_on();
@@ -209,16 +213,18 @@ static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const cha
             double dx, dy, var[2], w = centroid_spread(&lm, &dx, &dy, var), off = hypot(dx, dy);
             if (k == 0) first_w = w, var0[0] = var[0], var0[1] = var[1];
             /* sigma = r/2 texels a step; taps 1 is the centre alone (but for the pyramid) */
-            double want = TAPS[t] == 1 && !pyr ? 0 : k * (0.5 * step) * (0.5 * step);
-            for (int a = 0; a < 2; ++a) var_err = fmax(var_err, fabs((var[a] - var0[a]) - want) / (var0[a] + want));
+            for (int a = 0; a < 2; ++a) {
+                double s = 0.5 * step / (a == 0 ? stretch : 1.0), want = TAPS[t] == 1 && !pyr ? 0 : k * s * s;
+                var_err = fmax(var_err, fabs((var[a] - var0[a]) - want) / (var0[a] + want));
+            }
             last_w = w;
             if (!(off <= worst)) worst = off, worst_k = k;
             last = off;
             nacre_image_free(&lm);
         }
-        printf("(%s) lightmap %2d taps, steps of %g texels: centroid off by %.4f texels after %d steps, at most %.4f "
-               "(layer %d)",
-               label, TAPS[t], step, last, STEPS, worst, worst_k);
+        printf("(%s) lightmap %2d taps, steps of %g texels, stretch %g: centroid off by %.4f texels after %d steps, at "
+               "most %.4f (layer %d)",
+               label, TAPS[t], step, stretch, last, STEPS, worst, worst_k);
         if (gauss) printf(", variance off by %.4f of the predicted", var_err);
         printf("\n");
         /* The spot is there and its light is kept (clear layers, tint 1: the blur preserves it). */
@@ -227,8 +233,8 @@ static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const cha
         CHECK_MSG(worst <= DRIFT_TOL, "%d taps: the light map's centroid moved %.4f texels (layer %d), tol %g",
                   TAPS[t], worst, worst_k, DRIFT_TOL);
         if (gauss)
-            CHECK_MSG(var_err <= VAR_TOL, "%d taps: the variance is off by %.4f of the predicted, tol %g", TAPS[t],
-                      var_err, VAR_TOL);
+            CHECK_MSG(var_err <= var_tol, "%d taps: the variance is off by %.4f of the predicted, tol %g", TAPS[t],
+                      var_err, var_tol);
         nacre_renderer_destroy(r);
         nacre_material_destroy(m);
     }
@@ -236,18 +242,44 @@ static void lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const cha
 
 static void test_lightmap_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
 {
-    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_DISC, STEP_TEXELS);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_DISC, STEP_TEXELS, 1, VAR_TOL);
 }
 
 static void test_gaussian_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
 {
-    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_GAUSSIAN, STEP_TEXELS);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_GAUSSIAN, STEP_TEXELS, 1, VAR_TOL);
 }
 
 static void test_pyramid_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
 {
-    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_PYRAMID, STEP_TEXELS);
-    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_PYRAMID, 3 * STEP_TEXELS);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_PYRAMID, STEP_TEXELS, 1, VAR_TOL);
+    lightmap_spot(ctx, plane, dome, NACRE_PROPAGATION_PYRAMID, 3 * STEP_TEXELS, 1, VAR_TOL);
+}
+
+/* (g) The plane stretched 2x along u (0.4 m per UV; its UV density uniform, so the mean
+ * density, not the stretch map, carries it): sigma 1.5 texels along u, 3 along v, 4x apart in
+ * variance, so the pyramid's level follows u and a comb of 7 reads along v adds the rest.
+ * Measured: the variance within 0.8% of the predicted per axis (0.5% at 1.5x and 3x, 1.1% at
+ * 4x, where the comb is capped at 8 reads), the centroid within 0.001 texels. */
+static void test_pyramid_stretched_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
+{
+    nacre_mesh wide = *plane;
+    wide.vertices = malloc(sizeof *wide.vertices * plane->vertex_count);
+    if (!wide.vertices) {
+        CHECK(0);
+        return;
+    }
+    const float k = 2;
+    for (uint32_t i = 0; i < plane->vertex_count; ++i) {
+        wide.vertices[i] = plane->vertices[i];
+        wide.vertices[i].position[0] *= k;
+        wide.vertices[i].uv_density[0] *= k;
+        wide.vertices[i].lm_density[0] *= k;
+    }
+    wide.uv_density_mean[0] *= k;
+    wide.bounds_min[0] *= k, wide.bounds_max[0] *= k;
+    lightmap_spot(ctx, &wide, dome, NACRE_PROPAGATION_PYRAMID, 3 * STEP_TEXELS, k, ANISO_VAR_TOL);
+    free(wide.vertices);
 }
 
 /* ---- (c) the optimized modes, (d) the base blur ------------------------------------------- */
@@ -322,6 +354,7 @@ int main(int argc, char **argv)
         NT_RUN_WITH(test_lightmap_spot, ctx, plane, dome);
         NT_RUN_WITH(test_gaussian_spot, ctx, plane, dome);
         NT_RUN_WITH(test_pyramid_spot, ctx, plane, dome);
+        NT_RUN_WITH(test_pyramid_stretched_spot, ctx, plane, dome);
         NT_RUN_WITH(test_inner_light_spot, ctx, plane, dome);
         NT_RUN_WITH(test_base_spot, ctx, plane, spot);
     }
