@@ -26,6 +26,14 @@ nacre_program nacre_variant_program(nacre_program prog, uint32_t lm_format)
     return i && lm_format == VK_FORMAT_R32G32B32A32_SFLOAT ? i->f32 : prog;
 }
 
+/* What the shadowing reads: the layer above's maps, the switch, and where UV0 is (LM_UV). */
+static void keep_shadowing(nacre_variant_key *k, const uint32_t s[NACRE_SPEC_COUNT])
+{
+    static const int IDS[] = {NACRE_SC_BASE_LO, NACRE_SC_BASE_HI, NACRE_SC_OPMAP_LO, NACRE_SC_OPMAP_HI,
+                              NACRE_SC_SHADOWING, NACRE_SC_LM_UV};
+    for (size_t i = 0; i < sizeof IDS / sizeof IDS[0]; ++i) k->spec[IDS[i]] = s[IDS[i]];
+}
+
 nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nacre_program prog,
                                          const nacre_variant_targets *t)
 {
@@ -50,23 +58,13 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
     case NACRE_PROG_GAUSS_U:
+        keep_shadowing(&k, s);
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
-        k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
-        k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
-        k.spec[NACRE_SC_OPMAP_LO] = s[NACRE_SC_OPMAP_LO];
-        k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
-        k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
-        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
         break;
     case NACRE_PROG_PYR_SHADOW: /* the shadowing alone: no radius, one level for every channel */
-        k.spec[NACRE_SC_BASE_LO] = s[NACRE_SC_BASE_LO];
-        k.spec[NACRE_SC_BASE_HI] = s[NACRE_SC_BASE_HI];
-        k.spec[NACRE_SC_OPMAP_LO] = s[NACRE_SC_OPMAP_LO];
-        k.spec[NACRE_SC_OPMAP_HI] = s[NACRE_SC_OPMAP_HI];
-        k.spec[NACRE_SC_SHADOWING] = s[NACRE_SC_SHADOWING];
-        k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        keep_shadowing(&k, s);
         break;
     case NACRE_PROG_PYR_DOWN: /* one level from the one below: no constant at all */
         break;
