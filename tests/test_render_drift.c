@@ -259,8 +259,9 @@ static void test_pyramid_spot(nacre_context *ctx, const nacre_mesh *plane, const
 /* (g) The plane stretched 2x along u (0.4 m per UV; its UV density uniform, so the mean
  * density, not the stretch map, carries it): sigma 1.5 texels along u, 3 along v, 4x apart in
  * variance, so the pyramid's level follows u and a comb of 7 reads along v adds the rest.
- * Measured: the variance within 0.8% of the predicted per axis (0.5% at 1.5x and 3x, 1.1% at
- * 4x, where the comb is capped at 8 reads), the centroid within 0.001 texels. */
+ * Measured: the variance within 0.8% of the predicted per axis (0.5% at 1.5x; 0.5% and 1.1%
+ * at 3x and 4x, past 2.5x where the comb is capped at 8 reads), the centroid within 0.001
+ * texels. */
 static void test_pyramid_stretched_spot(nacre_context *ctx, const nacre_mesh *plane, const char *dome)
 {
     nacre_mesh wide = *plane;
