@@ -36,6 +36,7 @@ add_library(nacre_core STATIC
   core/scene.c core/scene_pick.c core/scene_summary.c     # the scene API, picking, the summary
   core/image.c core/camera.c
   core/params.c                                      # material + mesh + frame -> GPU blocks
+  core/pyramid.c                                     # the light-map pyramid's levels
   core/map_pyramid.c)                                # Gaussian pyramids of blurred maps
 target_include_directories(nacre_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

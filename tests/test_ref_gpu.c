@@ -293,6 +293,14 @@ int main(int argc, char **argv)
         NT_CASE(name, run_case(ctx, mats[i], NACRE_LIGHTING_LIGHTMAP, false, mesh, write_dir, (optics){0, false, false},
                                NACRE_PROPAGATION_GAUSSIAN));
     }
+    /* The pyramid propagation ("pyramid") against the same exact Gaussian, at the same
+     * tolerances: its error is the pyramid's (binomial levels, the level mixture's shape). */
+    for (int i = 0; i < n && mesh && a >= argc; ++i) {
+        char stem[256], name[320];
+        snprintf(name, sizeof name, "%s/lightmap/pyramid", rt_stem(stem, sizeof stem, mats[i]));
+        NT_CASE(name, run_case(ctx, mats[i], NACRE_LIGHTING_LIGHTMAP, false, mesh, write_dir, (optics){0, false, false},
+                               NACRE_PROPAGATION_PYRAMID));
+    }
     /* base_blur "pyramid" (docs/technique.md 5.2) against the reference's exact Gaussian of the
      * disc's variance, at the same tolerances: every sample material in light-map mode, heart
      * in every mode (measured worst cases: whole 0.0129, jelly; patch 0.0075, heart). */
@@ -302,7 +310,7 @@ int main(int argc, char **argv)
         rt_stem(stem, sizeof stem, mats[i]);
         for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
             if (mode != NACRE_LIGHTING_LIGHTMAP && strcmp(stem, "heart")) continue;
-            snprintf(name, sizeof name, "%s/%s/pyramid", stem, nacre_lighting_name((nacre_lighting)mode));
+            snprintf(name, sizeof name, "%s/%s/base-pyramid", stem, nacre_lighting_name((nacre_lighting)mode));
             NT_CASE(name, run_case(ctx, mats[i], (nacre_lighting)mode, false, mesh, write_dir,
                                    (optics){0, false, false}, NACRE_PROPAGATION_DISC));
         }

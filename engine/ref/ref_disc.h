@@ -39,6 +39,6 @@ void ref_disc_mean(const ref_disc_table *t, ref_disc_fn fn, const void *ctx, int
  * is then the Gaussian-weighted mean, without truncation. */
 double ref_gauss_warp(double px, double py);
 /* How far out, in sigmas, the finest level's outermost ring reaches under that warp. */
-#define REF_GAUSS_REACH_SIGMAS 3.33
+#define REF_GAUSS_REACH_SIGMAS 3.330218444630791 /* sqrt(2 REF_DISC_LEVELS ln 2): 2 ln(2 x its ring count) squared sigmas */
 
 #endif
