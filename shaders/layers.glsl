@@ -44,7 +44,10 @@ vec4 layer_base_disc(int k, vec2 uv, vec2 r_uv, float footprint)
     float size = float(textureSize(base_maps, 0).x);
     float idx = float(layers[k].base_map);
     bool blur = BLUR_BASE != 0u && max(r_uv.x, r_uv.y) > 0.0;
-    if (BASE_PYRAMID != 0u && blur) return pyramid_read(base_maps, idx, uv, r_uv, footprint);
+    /* From the pyramid: its four reads, blurred or not (lavapipe runs both sides of a branch, so
+     * a plain read beside them would only add one; at radius 0 they coincide). Layer 0 is never
+     * blurred (k is a constant of the unrolled loop): one plain read. */
+    if (BASE_PYRAMID != 0u && k > 0) return pyramid_read(base_maps, idx, uv, blur ? r_uv : vec2(0.0), footprint);
     /* Taps are spread over the disc; sample a mip whose texels match their spacing. */
     float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(DISC + 1)) : 0.0;
     float lod = lod_for(max(footprint, spacing), size);
@@ -85,7 +88,7 @@ float layer_opacity(int k, vec2 uv, vec2 r_uv, float footprint, vec4 base)
 {
     if (!has_opacity_map(k)) return sat(layers[k].opacity);
     float a = base.a;
-    if (layers[k].opacity_from_base == 0u && BASE_PYRAMID != 0u && max(r_uv.x, r_uv.y) > 0.0)
+    if (layers[k].opacity_from_base == 0u && BASE_PYRAMID != 0u && k > 0)
         a = pyramid_read(opacity_maps, float(layers[k].opacity_map), uv, r_uv, footprint).r;
     else if (layers[k].opacity_from_base == 0u)
         a = textureLod(opacity_maps, vec3(uv, float(layers[k].opacity_map)),

@@ -18,16 +18,17 @@ float pyramid_lod(float V)
 
 /* Array layer idx of tex blurred by a Gaussian of sigma r_uv / 2 per axis (UV units), over a
  * pixel footprint of `footprint` UV units; V below is their variance per axis in level-0
- * texels^2. A level of variance vb is read at (+-a_u, +-a_v), a^2 = V - vb making up each axis;
- * vb is chosen so that a stays within the level's sigma (the reads blend into one profile):
- *   - large and isotropic: vb = V, a = 0, one read;
- *   - stretched: vb = the narrower axis' V (at least half the wider's), a pair along the wider
- *     axis; past a variance ratio of 2 the narrower axis is over-blurred to half the wider's;
+ * texels^2. Four reads of a level of variance vb at (+-a_u, +-a_v), a^2 = V - vb making up each
+ * axis; vb is chosen so that a stays within the level's sigma (the reads blend into one profile):
+ *   - large and isotropic: vb = V, a = 0 (the four reads coincide);
+ *   - stretched: vb = the narrower axis' V (at least half the wider's): the reads spread along
+ *     the wider axis; past a variance ratio of 2 the narrower axis is over-blurred to half the
+ *     wider's;
  *   - the first octave (V up to level 1's, whose blend with level 0 is far from Gaussian):
- *     vb = V / 2, four reads; over the next octave vb moves continuously to V.
- * Every choice is continuous in V: reads whose offset is 0 coincide and are skipped. At most four
- * reads (NACRE_PYR_READS) whatever the radius. No loops: on lavapipe a loop to a per-pixel count
- * cost more than the reads it saved (docs/technique.md 5.2). */
+ *     vb = V / 2; over the next octave vb moves continuously to V;
+ *   - vb is at least the footprint's variance.
+ * Always four (NACRE_PYR_READS), whatever the radius, and no branches: lavapipe runs both sides
+ * of every branch, so skipping coincident reads cost more than it saved (docs/technique.md 5.2). */
 vec4 pyramid_read(sampler2DArray tex, float idx, vec2 uv, vec2 r_uv, float footprint)
 {
     const float E1 = 4.0 * float(NACRE_PYR_Q);
@@ -39,22 +40,16 @@ vec4 pyramid_read(sampler2DArray tex, float idx, vec2 uv, vec2 r_uv, float footp
     vec2 V = min(s * s + f * f, vec2(1e20)); /* past any level; keeps Inf out of the level maths */
     float vmax = max(V.x, V.y), vmin = min(V.x, V.y);
     float w = clamp(0.5 + 0.5 * (vmin - E1) / E1, 0.5, 1.0);
-    float vb = max(max(0.5 * vmax, min(vmin, w * vmin)), 1.0 / 6.0);
+    /* The footprint's share is never spread (vb at least its variance): at radius 0 the four reads
+     * coincide. (A level held at least at the unblurred read's measured worse on stretched UVs:
+     * the footprint is one number for both axes.) */
+    float vb = max(max(0.5 * vmax, min(vmin, w * vmin)), max(max(f.x * f.x, f.y * f.y), 1.0 / 6.0));
     float lod = pyramid_lod(vb);
-    vec2 a2 = max(V - vb, vec2(0.0));
-    /* Offsets under 3% of the level's sigma change the result by ~1e-3 of its contrast. */
-    bvec2 off = greaterThan(a2, vec2(1e-3 * vb));
-    vec2 a = sqrt(a2) / size;
-    if (off.x && off.y)
-        return 0.25 * (textureLod(tex, vec3(uv + vec2(-a.x, -a.y), idx), lod) +
-                       textureLod(tex, vec3(uv + vec2(a.x, -a.y), idx), lod) +
-                       textureLod(tex, vec3(uv + vec2(-a.x, a.y), idx), lod) +
-                       textureLod(tex, vec3(uv + vec2(a.x, a.y), idx), lod));
-    if (off.x || off.y) {
-        vec2 d = off.x ? vec2(a.x, 0.0) : vec2(0.0, a.y);
-        return 0.5 * (textureLod(tex, vec3(uv - d, idx), lod) + textureLod(tex, vec3(uv + d, idx), lod));
-    }
-    return textureLod(tex, vec3(uv, idx), lod);
+    vec2 a = sqrt(max(V - vb, vec2(0.0))) / size;
+    return 0.25 * (textureLod(tex, vec3(uv + vec2(-a.x, -a.y), idx), lod) +
+                   textureLod(tex, vec3(uv + vec2(a.x, -a.y), idx), lod) +
+                   textureLod(tex, vec3(uv + vec2(-a.x, a.y), idx), lod) +
+                   textureLod(tex, vec3(uv + vec2(a.x, a.y), idx), lod));
 }
 
 #endif

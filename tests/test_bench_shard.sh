@@ -16,11 +16,11 @@ run 2 "$NACRE" bench --shard 1/2 --from "$T"
 run 2 "$NACRE" bench --from -o "$T/x"
 # The split: shard 2/3 lists every third point from the second, numbered as in the plan.
 run 0 "$NACRE" bench "${TINY[@]}" --list && mv "$T/out" "$T/all"
-[ "$(wc -l <"$T/all")" -eq 8 ] || { echo "FAIL: the tiny plan has $(wc -l <"$T/all") points, not 8" >&2; fail=1; }
+[ "$(wc -l <"$T/all")" -eq 11 ] || { echo "FAIL: the tiny plan has $(wc -l <"$T/all") points, not 11" >&2; fail=1; }
 run 0 "$NACRE" bench "${TINY[@]}" --shard 2/3 --list
-awk 'NR % 3 == 2' "$T/all" | diff - "$T/out" >&2 || { echo "FAIL: shard 2/3 is not points 2, 5, 8" >&2; fail=1; }
-run 1 "$NACRE" bench "${TINY[@]}" --shard 9/9 -o "$T/nine"
-says "at most 8 shards"
+awk 'NR % 3 == 2' "$T/all" | diff - "$T/out" >&2 || { echo "FAIL: shard 2/3 is not points 2, 5, 8, 11" >&2; fail=1; }
+run 1 "$NACRE" bench "${TINY[@]}" --shard 12/12 -o "$T/twelve"
+says "at most 11 shards"
 
 start=$(date +%s)
 run 0 "$NACRE" bench "${TINY[@]}" -o "$T/single"
@@ -52,5 +52,5 @@ run 1 "$NACRE" bench --from "$T/s1" "$T/s2" "$T/other" -o "$T/m2"; says "differe
 sed -i 's/frames=10/frames=20/' "$T/other/shard.txt"
 run 1 "$NACRE" bench --from "$T/s1" "$T/s2" "$T/other" -o "$T/m2"; says "different sweeps"
 cp "$T/s3/shard.txt" "$T/other/" && sed -i '$d' "$T/other/bench.csv"
-run 1 "$NACRE" bench --from "$T/s1" "$T/s2" "$T/other" -o "$T/m2"; says "has 1 points; shard 3/3 of a 8-point plan has 2"
+run 1 "$NACRE" bench --from "$T/s1" "$T/s2" "$T/other" -o "$T/m2"; says "has 2 points; shard 3/3 of a 11-point plan has 3"
 exit $fail

@@ -303,7 +303,7 @@ int main(int argc, char **argv)
     }
     /* base_blur "pyramid" (docs/technique.md 5.2) against the reference's exact Gaussian of the
      * disc's variance, at the same tolerances: every sample material in light-map mode, heart
-     * in every mode (measured worst cases: whole 0.0129, jelly; patch 0.0075, heart). */
+     * in every mode (measured worst cases: whole 0.0186, alien; patch 0.0074, heart). */
     g_base_blur = NACRE_BASE_BLUR_PYRAMID;
     for (int i = 0; i < n && mesh && a >= argc; ++i) {
         char stem[256], name[320];

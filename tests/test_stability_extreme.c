@@ -27,6 +27,8 @@
 #define BOUND_OPACITY_STEP 0.12  /* outer opacity 0..1 in steps of 0.1 */
 #define BOUND_BLUR_STEP 0.2      /* blur scale 0..4 in steps of 0.5 */
 #define BOUND_BLUR_TINY 2e-3     /* blur 0 against 1e-6 */
+#define BOUND_PYRAMID_ON 0.1     /* base_blur "pyramid": blur 0 against 1e-6, where the maps change from box mips to
+                                  * Gaussian levels (0.0605 at the view's minified pixels) */
 #define REFINE_LEVELS 5
 #define REFINE_SHRINK 0.5
 #define REFINE_FLOOR 0.01
@@ -315,22 +317,27 @@ static nacre_material *mid_blur(double b)
     return m;
 }
 
-static void test_blurs(void)
+/* radius = blur_per_depth x blur x depth: with 2 mm depths up to 1000 x 1000 x 2 mm = 2 km,
+ * ten thousand times the 0.2 m plane. */
+static void blur_cases(make_fn make, const char *label)
 {
-    printf("blur radii\n");
-    char l[128];
-    /* radius = blur_per_depth x blur x depth: with 2 mm depths up to 1000 x 1000 x 2 mm = 2 km,
-     * ten thousand times the 0.2 m plane. */
+    char l[160];
     static const double scales[] = {0, 1e-6, 1e-3, 1, 100, 1000};
     for (int i = 0; i < 6; ++i)
         for (int b = 0; b < 2; ++b) {
-            nacre_material *m = mid_blur(scales[i]);
+            nacre_material *m = make(scales[i]);
             for (int c = 0; c < 3; ++c) m->blur_per_depth[c] = b ? 1000.0f : 1.0f;
-            snprintf(l, sizeof l, "blur %g, blur_per_depth %g (radius %g m)", scales[i], m->blur_per_depth[0],
-                     scales[i] * m->blur_per_depth[0] * 0.002);
+            snprintf(l, sizeof l, "%sblur %g, blur_per_depth %g (radius %g m)", label, scales[i],
+                     m->blur_per_depth[0], scales[i] * m->blur_per_depth[0] * 0.002);
             check_case(m, l, NULL);
             nacre_material_destroy(m);
         }
+}
+
+static void test_blurs(void)
+{
+    printf("blur radii\n");
+    blur_cases(mid_blur, "");
     static const double steps[] = {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4};
     double w = sweep("blur scale 0..4", mid_blur, steps, 9, BOUND_BLUR_STEP);
     double d0 = 0;
@@ -445,6 +452,35 @@ static void test_pyramid(void)
     double d0 = pair_diff(mid_blur_pyramid, NACRE_LIGHTING_LIGHTMAP, 0, 1e-6);
     printf("  pyramid blur 0 vs 1e-6: %.2e\n", d0);
     CHECK_MSG(d0 < BOUND_BLUR_TINY, "pyramid: blur 0 -> 1e-6 changes the image by %.3g", d0);
+}
+
+/* ---- base maps from pyramids (base_blur "pyramid") ---- */
+
+static nacre_material *mid_blur_base_pyramid(double b)
+{
+    nacre_material *m = mid_blur(b);
+    m->base_blur = NACRE_BASE_BLUR_PYRAMID;
+    return m;
+}
+
+/* The blur cases of test_blurs with the inner base maps read from their pyramids: finite and
+ * energy-bounded from radius 0 to 2 km (past the top level: the map's mean), continuous over the
+ * blur sweep. At exactly 0 no map is blurred, so the maps keep their box mips; the smallest
+ * radius gives them Gaussian levels, which differ where the view minifies (docs/stability.md). */
+static void test_base_pyramid(void)
+{
+    printf("base maps from pyramids\n");
+    blur_cases(mid_blur_base_pyramid, "pyramid, ");
+    static const double steps[] = {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4};
+    double w = sweep("pyramid blur scale 0..4", mid_blur_base_pyramid, steps, 9, BOUND_BLUR_STEP);
+    double d0 = 0, d1 = 0;
+    for (int mode = 0; mode < NACRE_LIGHTING_COUNT; ++mode) {
+        d0 = fmax(d0, pair_diff(mid_blur_base_pyramid, (nacre_lighting)mode, 0, 1e-6));
+        d1 = fmax(d1, pair_diff(mid_blur_base_pyramid, (nacre_lighting)mode, 1e-6, 2e-6));
+    }
+    printf("  pyramid blur 0 vs 1e-6: %.2e, 1e-6 vs 2e-6: %.2e; 0..4 steps: %.4f\n", d0, d1, w);
+    CHECK_MSG(d1 < BOUND_BLUR_TINY, "pyramid: blur 1e-6 -> 2e-6 changes the image by %.3g", d1);
+    CHECK_MSG(d0 < BOUND_PYRAMID_ON, "pyramid: blur 0 -> 1e-6 changes the image by %.3g", d0);
 }
 
 /* ---- sizes ---- */
@@ -600,6 +636,7 @@ int main(int argc, char **argv)
         NT_RUN(test_blurs);
         NT_RUN(test_gaussian);
         NT_RUN(test_pyramid);
+        NT_RUN(test_base_pyramid);
         double t3 = nt_now_s();
         NT_RUN(test_sizes);
         NT_RUN(test_api_limits);

@@ -90,8 +90,8 @@ static const schema_key table[] = {
      .def = {NACRE_BASE_BLUR_TAPS},
      .doc = "how the inner layers' base and opacity maps are blurred: `\"taps\"`, the talk's Poisson disc of "
             "`taps` reads; `\"pyramid\"`, a Gaussian of the same variance (sigma = radius / 2 per axis) read "
-            "at the matching level of a Gaussian pyramid built when the material loads: one to four trilinear "
-            "reads per channel (more for small radii and stretched UVs), whatever the radius"},
+            "at the matching level of a Gaussian pyramid built when the material loads: four trilinear reads "
+            "per channel whatever the radius"},
     {.key = "ior", .group = SCHEMA_TOP, .type = SCHEMA_NUMBER, .field = "ior", .offset = TOP(ior), .lo = 1, .hi = 3,
      .flags = SCHEMA_OR_ZERO, .def = {0},
      .doc = "index of refraction of a smooth interface just above layer 0: the view refracts through the "

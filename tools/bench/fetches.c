@@ -51,6 +51,15 @@ bench_fetches bench_composite_fetches(const nacre_material *m)
         const float *b = m->layers[k].blur;
         if (has_base(&m->layers[k]) && (b[0] > 0 || b[1] > 0 || b[2] > 0) && cum > 0) blur_base = true;
     }
+    /* BASE_PYRAMID: "pyramid" and some base or opacity map blurred (params.c). */
+    bool pyramid_on = false;
+    cum = 0;
+    for (int k = 0; k < m->layer_count && m->base_blur == NACRE_BASE_BLUR_PYRAMID; ++k) {
+        cum += k > 0 ? m->layers[k].depth_m : 0;
+        const float *b = m->layers[k].blur;
+        if ((has_base(&m->layers[k]) || has_opacity_map(&m->layers[k])) && (b[0] > 0 || b[1] > 0 || b[2] > 0) && cum > 0)
+            pyramid_on = true;
+    }
     bool n0 = has_normal(&m->layers[0]);
     const int light_discs = light_channels(m) ? 3 : 1, base_discs = base_channels(m) ? 3 : 1;
     double cum_depth = 0;
@@ -60,17 +69,13 @@ bench_fetches bench_composite_fetches(const nacre_material *m)
         cum_depth += d;
         nacre_material_light_radii(m, k, NULL, R);
         for (int c = 0; c < 3; ++c) beta[c] = l->blur[c];
-        /* base_blur "pyramid": a blurred read is one trilinear read (2 fetches) at the least,
-         * isotropic and past the first octave; up to 4 of them (shaders/map_pyramid.glsl). The
-         * model counts that floor. */
-        bool blurred = cum_depth > 0 && (beta[0] > 0 || beta[1] > 0 || beta[2] > 0);
-        const double pyr = m->base_blur == NACRE_BASE_BLUR_PYRAMID ? 2 : 0;
+        /* BASE_PYRAMID: every inner layer's base and opacity map is read from its pyramid, four
+         * trilinear reads (8 fetches) per disc whatever the radius (shaders/map_pyramid.glsl). */
+        const bool pyr = pyramid_on && k > 0;
         if (has_base(l)) /* per disc, centre + M taps when its radius is not 0 */
-            for (int c = 0, n = k > 0 ? base_discs : 1; c < n; ++c) { /* the outer layer: never blurred, one disc */
-                bool b = blur_base && beta[n == 1 ? 0 : c] > 0 && cum_depth > 0;
-                f.rgba8 += b && pyr ? pyr : 1 + (b ? M : 0);
-            }
-        if (l->opacity_source == NACRE_SOURCE_MAP) f.rgba8 += blurred && pyr ? pyr : 1; /* one prefiltered sample */
+            for (int c = 0, n = k > 0 ? base_discs : 1; c < n; ++c) /* the outer layer: never blurred, one disc */
+                f.rgba8 += pyr ? 8 : 1 + (blur_base && beta[n == 1 ? 0 : c] > 0 && cum_depth > 0 ? M : 0);
+        if (l->opacity_source == NACRE_SOURCE_MAP) f.rgba8 += pyr ? 8 : 1; /* one prefiltered sample */
         if (has_normal(l)) f.rgba8 += 1;                          /* n0, or the bend below layer k */
         if (m->lighting == NACRE_LIGHTING_LIGHTMAP) f.rgba16f += 1;
         else if (k > 0 && n0)

@@ -161,7 +161,7 @@ static void material_section(view_doc *d)
     int bb = (int)m->base_blur;
     if (vg_combo("base blur", &bb, blurs, 2)) m->base_blur = (nacre_base_blur)bb, changed = true;
     vg_tooltip("the inner base maps' blur: taps, the talk's Poisson disc; pyramid, a Gaussian of the same variance "
-               "read from a pyramid built at load, one to four reads whatever the radius");
+               "read from a pyramid built at load, four reads whatever the radius");
     changed |= length_slider("view falloff", &m->view_falloff_m, m, 20);
     vg_tooltip("0: the total depth of the stack");
     changed |= vg_checkbox("inter-layer shadowing", &m->interlayer_shadowing);
