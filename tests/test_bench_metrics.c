@@ -125,6 +125,12 @@ static void test_fetch_model(void)
     bench_fetches f = bench_composite_fetches(m);
     CHECK_NEAR(f.rgba8, 1 + 1 + 13, 1e-12);
     CHECK_NEAR(f.rgba16f, 2, 1e-12);
+    /* base_blur "pyramid": layer 1's base is four trilinear reads (8 fetches) whatever the taps;
+     * layer 0's stays one read. */
+    m->base_blur = NACRE_BASE_BLUR_PYRAMID;
+    f = bench_composite_fetches(m);
+    CHECK_NEAR(f.rgba8, 1 + 1 + 8, 1e-12);
+    m->base_blur = NACRE_BASE_BLUR_TAPS;
     /* normal-taps: the inner light is 13 taps of the outer normal map instead. */
     m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
     f = bench_composite_fetches(m);

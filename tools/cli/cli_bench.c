@@ -344,10 +344,11 @@ int cli_bench(int argc, char **argv)
             /* The fetch model reads the material as this point rendered it. */
             nacre_lighting l = m->lighting;
             int taps = m->taps, lm = m->lightmap_size;
-            m->lighting = s->lighting, m->taps = s->taps;
+            nacre_base_blur bb = m->base_blur;
+            m->lighting = s->lighting, m->taps = s->taps, m->base_blur = s->base_blur;
             if (s->lm_size > 0) m->lightmap_size = s->lm_size;
             derive(pt, m, &img, &ref, mesh);
-            m->lighting = l, m->taps = taps, m->lightmap_size = lm;
+            m->lighting = l, m->taps = taps, m->lightmap_size = lm, m->base_blur = bb;
             if (phys.rgba) {
                 bench_error e;
                 bench_compare(&img, &phys, &e);
