@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "nacre/util.h"
 #include "shared.h"
@@ -22,25 +23,78 @@ size_t nacre_map_pyramid_bytes(int w, int h, int channels, int levels)
     return n;
 }
 
-/* One axis: n_out samples from n_in along a line of `stride` floats, a Gaussian of sigma
- * (input texels) at each output texel's centre, wrapped. */
-static void filter_line(const float *in, int n_in, size_t in_stride, float *out, int n_out, size_t out_stride,
-                        int channels, double sigma)
+/* One axis' weights: for each of n_out samples from n_in, a Gaussian of sigma (input texels) at
+ * the output texel's centre, normalized, over the `taps` input texels from first[o] (wrapped).
+ * Computed once per level and axis, so a row costs multiply-adds only. */
+typedef struct axis_weights {
+    int taps, *index; /* n_out x taps input texels, wrapped */
+    float *w;         /* n_out x taps */
+} axis_weights;
+
+static bool axis_weights_make(axis_weights *a, int n_in, int n_out, double sigma)
 {
     const double scale = (double)n_in / n_out;
     const int reach = (int)ceil(4.0 * sigma) + 1;
+    a->taps = 2 * reach + 2;
+    size_t n = (size_t)n_out * (size_t)a->taps;
+    a->index = malloc(sizeof(int) * n);
+    a->w = malloc(sizeof(float) * n);
+    if (!a->index || !a->w) return false;
     for (int o = 0; o < n_out; ++o) {
-        double c = (o + 0.5) * scale - 0.5, acc[4] = {0, 0, 0, 0}, wsum = 0;
-        int j0 = (int)floor(c) - reach, j1 = (int)ceil(c) + reach;
-        for (int j = j0; j <= j1; ++j) {
-            double d = (j - c) / sigma, w = exp(-0.5 * d * d);
-            int jj = ((j % n_in) + n_in) % n_in;
-            const float *p = in + (size_t)jj * in_stride;
-            for (int ch = 0; ch < channels; ++ch) acc[ch] += w * p[ch];
-            wsum += w;
+        double c = (o + 0.5) * scale - 0.5, sum = 0;
+        int j0 = (int)floor(c) - reach;
+        float *w = a->w + (size_t)o * a->taps;
+        int *ix = a->index + (size_t)o * a->taps;
+        for (int t = 0; t < a->taps; ++t) {
+            double d = (j0 + t - c) / sigma;
+            sum += w[t] = (float)exp(-0.5 * d * d);
+            ix[t] = (((j0 + t) % n_in) + n_in) % n_in;
         }
-        float *q = out + (size_t)o * out_stride;
-        for (int ch = 0; ch < channels; ++ch) q[ch] = (float)(acc[ch] / wsum);
+        for (int t = 0; t < a->taps; ++t) w[t] = (float)(w[t] / sum);
+    }
+    return true;
+}
+
+static void axis_weights_free(axis_weights *a)
+{
+    free(a->index);
+    free(a->w);
+}
+
+/* Along rows: each of the `rows` rows of n_in texels to n_out. */
+static void filter_rows(const axis_weights *a, const float *in, int n_in, float *out, int n_out, int rows, int channels)
+{
+    const size_t C = (size_t)channels;
+    for (int y = 0; y < rows; ++y) {
+        const float *r = in + (size_t)y * n_in * C;
+        float *q = out + (size_t)y * n_out * C;
+        for (int o = 0; o < n_out; ++o) {
+            const float *w = a->w + (size_t)o * a->taps;
+            const int *ix = a->index + (size_t)o * a->taps;
+            float acc[4] = {0, 0, 0, 0};
+            for (int t = 0; t < a->taps; ++t)
+                for (size_t ch = 0; ch < C; ++ch) acc[ch] += w[t] * r[(size_t)ix[t] * C + ch];
+            for (size_t ch = 0; ch < C; ++ch) q[o * C + ch] = acc[ch];
+        }
+    }
+}
+
+/* Along columns, a row at a time (rows are contiguous): out row o is the weighted sum of the
+ * input rows its weights name. */
+static void filter_columns(const axis_weights *a, const float *in, int n_in, float *out, int n_out, int width,
+                           int channels)
+{
+    const size_t row = (size_t)width * channels;
+    (void)n_in;
+    for (int o = 0; o < n_out; ++o) {
+        float *q = out + (size_t)o * row;
+        memset(q, 0, sizeof(float) * row);
+        const float *w = a->w + (size_t)o * a->taps;
+        const int *ix = a->index + (size_t)o * a->taps;
+        for (int t = 0; t < a->taps; ++t) {
+            const float *r = in + (size_t)ix[t] * row;
+            for (size_t i = 0; i < row; ++i) q[i] += w[t] * r[i];
+        }
     }
 }
 
@@ -77,12 +131,15 @@ bool nacre_map_pyramid_build(const uint8_t *level0, int w, int h, int channels, 
     for (int l = 1; ok && l < levels; ++l) {
         int nw = level_side(w, l), nh = level_side(h, l);
         /* Spacing of the level above in level-0 texels: 2^(l-1) for a power-of-two side. */
-        double sx = step_sigma(l, (double)w / pw), sy = step_sigma(l, (double)h / ph);
+        axis_weights ax = {0}, ay = {0};
+        ok = axis_weights_make(&ax, pw, nw, step_sigma(l, (double)w / pw)) &&
+             axis_weights_make(&ay, ph, nh, step_sigma(l, (double)h / ph));
         const size_t C = (size_t)channels;
-        for (int y = 0; y < ph; ++y)
-            filter_line(cur + (size_t)y * pw * C, pw, C, tmp + (size_t)y * nw * C, nw, C, channels, sx);
-        for (int x = 0; x < nw; ++x)
-            filter_line(tmp + (size_t)x * C, ph, (size_t)nw * C, next + (size_t)x * C, nh, (size_t)nw * C, channels, sy);
+        if (ok) filter_rows(&ax, cur, pw, tmp, nw, ph, channels);
+        if (ok) filter_columns(&ay, tmp, ph, next, nh, nw, channels);
+        axis_weights_free(&ax);
+        axis_weights_free(&ay);
+        if (!ok) break;
         for (size_t t = 0; t < (size_t)nw * nh; ++t)
             for (int ch = 0; ch < channels; ++ch) *out++ = quantize(next[t * C + ch], srgb && ch < 3);
         float *swap = cur;
