@@ -19,7 +19,13 @@ if(TARGET nacre_ref)
 
   # base_blur "pyramid": the levels, the GPU's reads against the exact Gaussian on a stretched
   # plane, leave-out, extremes; --measure: docs/technique.md 5.2's table.
-  nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c)
+  # Under the sanitizers its references take tens of times longer: --quick, the stretch table's
+  # pyramid column at two stretches (the same bounds).
+  set(MAP_PYRAMID_ARGS "")
+  if(NACRE_SANITIZE)
+    set(MAP_PYRAMID_ARGS --quick)
+  endif()
+  nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c ARGS ${MAP_PYRAMID_ARGS})
   target_link_libraries(test_map_pyramid PRIVATE nacre_test_render nacre_ref)
   target_include_directories(test_map_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
 

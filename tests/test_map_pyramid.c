@@ -31,6 +31,9 @@
 #define RADIUS_TEXELS 8.0 /* the blurred layer's radius along v, texels (test_stretch also 2) */
 
 static bool g_measure;
+/* --quick (the sanitizer build, where each reference takes tens of times longer): the stretch
+ * table's pyramid column at stretches 1 and 2 only, with the same bounds. */
+static bool g_quick;
 
 /* ---- levels ------------------------------------------------------------------------------- */
 
@@ -172,7 +175,9 @@ static double rmse_vs_ref(nacre_context *ctx, const nacre_material *m, const nac
  * pair of reads exact there) and to 0.05 beyond. */
 static void stretch_rows(nacre_context *ctx, const nacre_mesh *plane, const char *map, double radius, double bound)
 {
-    static const double S[] = {1, 1.25, 1.41, 2, 3, 4};
+    static const double ALL[] = {1, 1.25, 1.41, 2, 3, 4}, QUICK[] = {1, 2};
+    const double *S = g_quick ? QUICK : ALL;
+    const size_t ns = g_quick ? 2 : 6;
     nacre_error err = {0};
     nacre_mesh *mesh = NULL;
     CHECK(nacre_mesh_create_builtin("plane", &mesh, &err) == NACRE_OK);
@@ -180,15 +185,15 @@ static void stretch_rows(nacre_context *ctx, const nacre_mesh *plane, const char
     nacre_material *taps = plane_material(map, NACRE_BASE_BLUR_TAPS, 64, radius);
     nacre_material *taps12 = plane_material(map, NACRE_BASE_BLUR_TAPS, 12, radius);
     CHECK(pyr && taps && taps12);
-    for (size_t i = 0; i < sizeof S / sizeof *S && mesh && pyr && taps && taps12; ++i) {
+    for (size_t i = 0; i < ns && mesh && pyr && taps && taps12; ++i) {
         stretch_u(mesh, plane, S[i]);
-        double tp, t64, t12;
-        double ep = rmse_vs_ref(ctx, pyr, mesh, &tp), e64 = rmse_vs_ref(ctx, taps, mesh, &t64),
-               e12 = rmse_vs_ref(ctx, taps12, mesh, &t12);
+        double tp, t64 = NAN, t12 = NAN, e64 = NAN, e12 = NAN;
+        double ep = rmse_vs_ref(ctx, pyr, mesh, &tp);
+        if (!g_quick) e64 = rmse_vs_ref(ctx, taps, mesh, &t64), e12 = rmse_vs_ref(ctx, taps12, mesh, &t12);
         printf("| %.0f | %.2f | %.2f | %.5f | %.5f | %.5f |", radius, S[i], S[i] * S[i], ep, e64, e12);
         if (g_measure) printf(" %.2f | %.2f | %.2f |", tp, t64, t12);
         printf("\n");
-        CHECK(ep >= 0 && e64 >= 0 && e12 >= 0);
+        CHECK(ep >= 0 && (g_quick || (e64 >= 0 && e12 >= 0)));
         if (S[i] * S[i] <= 2.0) CHECK_MSG(ep < bound, "radius %.0f, stretch %.2f: pyramid rmse %.5f", radius, S[i], ep);
         else CHECK_MSG(ep < 0.05, "radius %.0f, stretch %.2f: pyramid rmse %.5f", radius, S[i], ep);
     }
@@ -333,7 +338,10 @@ static void test_extreme(nacre_context *ctx, const nacre_mesh *plane, const char
 int main(int argc, char **argv)
 {
     argc = nt_init(argc, argv, "test_map_pyramid");
-    for (int i = 1; i < argc; ++i) g_measure |= strcmp(argv[i], "--measure") == 0;
+    for (int i = 1; i < argc; ++i) {
+        g_measure |= strcmp(argv[i], "--measure") == 0;
+        g_quick |= strcmp(argv[i], "--quick") == 0;
+    }
     NT_RUN(test_levels);
     nacre_context *ctx = rt_context_create();
     nacre_error err = {0};
