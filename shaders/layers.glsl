@@ -43,7 +43,10 @@ vec4 layer_base_disc(int k, vec2 uv, vec2 r_uv, float footprint)
     if (!has_base_map(k)) return vec4(layers[k].base_color, 1.0);
     float size = float(textureSize(base_maps, 0).x);
     float idx = float(layers[k].base_map);
-    bool blur = BLUR_BASE != 0u && max(r_uv.x, r_uv.y) > 0.0;
+    /* k > 0 as well: layer 0 has travelled 0, but 0 * blur does not fold to 0 for the compiler,
+     * so without it the unrolled tap loop of layer 0 runs (lavapipe runs both sides of a branch)
+     * for a radius that is always 0. */
+    bool blur = BLUR_BASE != 0u && k > 0 && max(r_uv.x, r_uv.y) > 0.0;
     /* From the pyramid: its four reads, blurred or not (lavapipe runs both sides of a branch, so
      * a plain read beside them would only add one; at radius 0 they coincide). Layer 0 is never
      * blurred (k is a constant of the unrolled loop): one plain read. */

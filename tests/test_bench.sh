@@ -37,21 +37,33 @@ run 0 "$NACRE" bench --from "$T/q" --no-plots
 grep -q "Re-analysed from bench.csv" "$T/q/summary.md" && grep -q "Pareto" "$T/q/summary.md" ||
   { echo "FAIL: --from wrote no summary" >&2; fail=1; }
 run 1 "$NACRE" bench --from "$T/nowhere"
+# The run before issue 12 (docs/bench/before-12): its peak.csv predates the plain pattern, and
+# must be read as the spiral's rows alone.
+if [ -f docs/bench/before-12/bench.csv ]; then
+  mkdir -p "$T/before" && cp docs/bench/before-12/*.csv "$T/before/"
+  run 0 "$NACRE" bench --from "$T/before" --no-plots
+  grep -q "| array-spiral | compute |" "$T/before/summary.md" && ! grep -q "| plain-2d |" "$T/before/summary.md" ||
+    { echo "FAIL: docs/bench/before-12/peak.csv (no pattern column) is not read as the array spiral's" >&2; fail=1; }
+fi
 # The committed full run (docs/bench, quoted by docs/performance.md) re-analysed by this build:
-# its recommendation must still be the one the page quotes.
+# its recommendation and its target lines must still be the ones the page quotes.
 if [ -f docs/bench/bench.csv ]; then
   mkdir -p "$T/docs" && cp docs/bench/*.csv "$T/docs/"
   run 0 "$NACRE" bench --from "$T/docs" --no-plots
-  # Its peak.csv predates the plain pattern: read as the spiral's rows alone.
-  grep -q "| array-spiral | compute |" "$T/docs/summary.md" && ! grep -q "| plain-2d |" "$T/docs/summary.md" ||
-    { echo "FAIL: docs/bench/peak.csv (no pattern column) is not read as the array spiral's" >&2; fail=1; }
   want=$(grep "^### Recommended default" docs/bench/summary.md)
   got=$(grep "^### Recommended default" "$T/docs/summary.md")
   [ -n "$want" ] && [ "$want" = "$got" ] || { echo "FAIL: docs/bench re-analysed: \"$got\", docs say \"$want\"" >&2; fail=1; }
-  # "lightmap, 12 taps, lm 512" in the summary is "light-map mode, 12 taps, 512 light maps" on the page.
-  phrase=$(echo "${want#*: }" | sed -n 's/^lightmap, \([0-9]*\) taps, lm \([0-9]*\).*/light-map mode, \1 taps, \2 light maps/p')
+  # "lightmap, 12 taps, lm 512" in the summary is "light-map mode, 12 taps, 512 light maps" on the
+  # page; a trailing ", pyramid" is "base maps from pyramids".
+  phrase=$(echo "${want#*: }" | sed -n 's/^lightmap, \([0-9]*\) taps, lm \([0-9]*\)\(, pyramid\)\{0,1\}$/light-map mode, \1 taps, \2 light maps\3/p' |
+    sed 's/, pyramid$/, base maps from pyramids/')
   [ -n "$phrase" ] || phrase=${want#*: } # the other modes are quoted as the summary names them
   grep -qF "$phrase" docs/performance.md ||
     { echo "FAIL: docs/performance.md does not quote the recommendation of docs/bench/summary.md ($want)" >&2; fail=1; }
+  for target in "built-in default" "target >= 10x" "target >= 50% at 512x512" "target <= 1.5x" "target <= 2x"; do
+    a=$(grep -F "$target" docs/bench/summary.md) b=$(grep -F "$target" "$T/docs/summary.md")
+    [ -n "$a" ] && [ "$a" = "$b" ] ||
+      { echo "FAIL: docs/bench re-analysed gives other \"$target\" lines than docs/bench/summary.md" >&2; fail=1; }
+  done
 fi
 exit $fail

@@ -3,13 +3,17 @@
 # For each case below, the two binaries render the same frames in alternation (A B A B ...), so
 # drift of a shared host hits both alike; each render is `nacre render --frames 12` (median GPU
 # frame over 12 frames, camera orbiting). Prints the median over rounds of each, and old / new.
-# docs/performance.md ("What the profile showed") quotes one run of it.
+# MAT_A and MAT_B name each binary's material directory (default materials/ for both): an old
+# build may not read files written for a newer format.
+# docs/performance.md ("What the profile showed", "Before and after issue 12") quotes runs of it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 2 ] || { echo "usage: $0 OLD_NACRE NEW_NACRE [ROUNDS]" >&2; exit 2; }
 A=$1 B=$2 ROUNDS=${3:-3}
 for bin in "$A" "$B"; do [ -x "$bin" ] || { echo "$0: $bin is not an executable" >&2; exit 2; }; done
 SIZE=${SIZE:-256x256}
+MAT_A=${MAT_A:-materials} MAT_B=${MAT_B:-materials}
+for d in "$MAT_A" "$MAT_B"; do [ -d "$d" ] || { echo "$0: $d is not a directory" >&2; exit 2; }; done
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
@@ -28,7 +32,9 @@ CASES=(
 )
 
 frame_ms() { # binary material mode taps lm path -> median GPU frame ms
-  "$1" render "materials/$2.json" --size "$SIZE" --mode "$3" --taps "$4" --lightmap-size "$5" --path "$6" \
+  local dir=$MAT_A
+  [ "$1" = "$A" ] || dir=$MAT_B
+  "$1" render "$dir/$2.json" --size "$SIZE" --mode "$3" --taps "$4" --lightmap-size "$5" --path "$6" \
     --frames 12 -o "$TMP/img.exr" --stats "$TMP/stats.json" >/dev/null
   sed -n 's/.*"median_frame_gpu_ms": *\([0-9.eE+-]*\).*/\1/p' "$TMP/stats.json"
 }

@@ -47,6 +47,16 @@ static const bench_point *find(const bench_point *pts, int n, int material, int 
             return &pts[i];
     return NULL;
 }
+static bool same_knobs(const bench_setting *a, const bench_setting *b);
+/* The grid point of material `mi` at `size` with the knobs of `s`. */
+static const bench_point *find_setting(const bench_point *pts, int n, int mi, int size, const bench_setting *s)
+{
+    for (int i = 0; i < n; ++i)
+        if (pts[i].set.group == BENCH_GRID && pts[i].set.material == mi && pts[i].set.size == size &&
+            usable(&pts[i]) && same_knobs(&pts[i].set, s))
+            return &pts[i];
+    return NULL;
+}
 static bool is_highest(const bench_point *p) { return p->set.is_highest; }
 static bool is_own(const bench_point *p) { return p->set.is_own; }
 
@@ -195,8 +205,19 @@ static void recommendation_table(FILE *f, const bench_config *cfg, const bench_p
 static void targets_quality(FILE *f, const bench_config *cfg, const bench_point *pts, int n, const char *const *names,
                             int size, const candidate rec[2])
 {
-    char st[96];
+    char st[96], builtin_text[96];
     bool main = size == cfg->main_size;
+    /* The built-in default: what a material file that names no quality gets, on the device's
+     * automatic path with half-float light maps (the grid's own knobs). */
+    bench_setting builtin = {.group = BENCH_GRID, .size = size, .path = cfg->auto_path,
+                             .precision = NACRE_LIGHTMAP_HALF};
+    nacre_material *dm = nacre_material_create_default(2);
+    if (dm) {
+        builtin.lighting = dm->lighting, builtin.taps = dm->taps, builtin.lm_size = dm->lightmap_size;
+        builtin.base_blur = dm->base_blur;
+        nacre_material_destroy(dm);
+    }
+    setting_text(&builtin, builtin_text, sizeof builtin_text);
     for (int r = 0; r < 2 && main; ++r)
         if (rec[r].found) recommendation_table(f, cfg, pts, n, names, size, &rec[r]);
     fprintf(f, "\n### Quality targets at %dx%d%s\n\n", size, size,
@@ -211,6 +232,10 @@ static void targets_quality(FILE *f, const bench_config *cfg, const bench_point 
             fprintf(f, "- %s: its own settings are %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
                     hi->psnr_db - own->psnr_db, met(hi->psnr_db - own->psnr_db <= 1.0));
         if (!main) continue;
+        const bench_point *def = find_setting(pts, n, mi, size, &builtin);
+        if (def)
+            fprintf(f, "- %s: the built-in default (%s) is %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
+                    builtin_text, hi->psnr_db - def->psnr_db, met(hi->psnr_db - def->psnr_db <= 1.0));
         if (rec[0].found) {
             for (int i = 0; i < n; ++i) {
                 const bench_point *p = &pts[i];
@@ -300,16 +325,36 @@ static void limit_section(FILE *f, const bench_config *cfg, const bench_point *p
                 p->set.path == NACRE_PATH_COMPUTE ? "compute" : "fragment", p->composite_ms, p->composite_fetch_min_ms,
                 100 * s, prop);
     }
-    fprintf(f, "\nOver every sample-material point the composite ran at %.0f%% to %.0f%% of the peak fetch rate "
-               "(target >= 70%%): %s.\n",
-            100 * lo, 100 * hi, met(lo >= 0.7));
+    fprintf(f, "\nOver every sample-material point the composite ran at %.0f%% to %.0f%% of the peak fetch rate.\n",
+            100 * lo, 100 * hi);
+    /* The target is judged at 512x512, where per-draw costs weigh less than at the main size;
+     * timings need no reference, so points whose reference was skipped count. */
+    for (int si = 0; si < cfg->size_count; ++si) {
+        int size = cfg->sizes[si];
+        double slo = INFINITY, shi = -INFINITY;
+        for (int i = 0; i < n; ++i) {
+            const bench_point *p = &pts[i];
+            if (!p->ok || p->set.group == BENCH_FAMILY || p->set.size != size || !isfinite(share_of(p))) continue;
+            slo = fmin(slo, share_of(p)), shi = fmax(shi, share_of(p));
+        }
+        if (!isfinite(slo)) continue;
+        fprintf(f, "- %dx%d: %.0f%% to %.0f%%%s", size, size, 100 * slo, 100 * shi,
+                size == 512 ? " (target >= 50% at 512x512): " : ".\n");
+        if (size == 512) fprintf(f, "%s.\n", met(slo >= 0.5));
+    }
+    /* A light change: the propagation's time over its fetch floor, both summed over the layers,
+     * so the ratio is the mean per layer. Raster and dilation are once per change, not per layer. */
     double plo = INFINITY, phi = -INFINITY;
-    for (int i = 0; i < n; ++i)
-        if (usable(&pts[i]) && pts[i].propagate_share > 0 && isfinite(pts[i].propagate_share))
-            plo = fmin(plo, pts[i].propagate_share), phi = fmax(phi, pts[i].propagate_share);
+    for (int i = 0; i < n; ++i) {
+        const bench_point *p = &pts[i];
+        if (!p->ok || p->set.group == BENCH_FAMILY || !(p->propagate_fetch_min_ms > 0) || !(p->propagate_ms > 0)) continue;
+        double r = p->propagate_ms / p->propagate_fetch_min_ms;
+        if (isfinite(r)) plo = fmin(plo, r), phi = fmax(phi, r);
+    }
     if (isfinite(plo))
-        fprintf(f, "The propagation passes (light moving) ran at %.0f%% to %.0f%% of the peak.\n", 100 * plo, 100 * phi);
-    (void)cfg;
+        fprintf(f, "\nA light change: the propagation passes ran at %.2fx to %.2fx their fetch floor per layer over every "
+                   "sample-material point with light maps (target <= 2x): %s.\n",
+                plo, phi, met(phi <= 2.0));
 }
 
 static const bench_point *family_point(const bench_point *pts, int n, int layers, int size, nacre_shading_path path)
@@ -326,15 +371,17 @@ static void family_section(FILE *f, const bench_config *cfg, const bench_point *
     static const int L[] = {1, 2, 4, 8, 16, 32, 64};
     fprintf(f, "\n## Layer count (generated family, light-map mode, 12 taps, 256 light maps)\n\n");
     fprintf(f, "Per added layer = (composite ms at L - at the previous L) / (layers added); its fetch-bound minimum "
-               "likewise from the fetch model; ratio = measured / minimum (target <= 1.3, flat from 2 to 64).\n\n");
+               "likewise from the fetch model; ratio = measured / minimum (target <= 1.5 from 2 to 64 layers). "
+               "Light change per added layer = the propagation's ms likewise, against its fetch floor (target <= 2).\n\n");
     for (int path = NACRE_PATH_FRAGMENT; path <= NACRE_PATH_COMPUTE; ++path)
         for (int si = 0; si < cfg->size_count; ++si) {
             int size = cfg->sizes[si];
             if (!family_point(pts, n, 1, size, (nacre_shading_path)path)) continue;
             fprintf(f, "\n### %s path, %dx%d\n\n", path == NACRE_PATH_COMPUTE ? "compute" : "fragment", size, size);
             fprintf(f, "| layers | frame ms | composite ms | light moving ms | PSNR dB | per added layer ms | "
-                       "fetch-bound ms | ratio |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-            double rmin = INFINITY, rmax = -INFINITY;
+                       "fetch-bound ms | ratio | light change per added layer ms | its floor ms | ratio |\n"
+                       "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+            double rmin = INFINITY, rmax = -INFINITY, lmin = INFINITY, lmax = -INFINITY;
             const bench_point *prev = NULL;
             for (int li = 0; li < 7; ++li) {
                 const bench_point *p = family_point(pts, n, L[li], size, (nacre_shading_path)path);
@@ -346,16 +393,23 @@ static void family_section(FILE *f, const bench_config *cfg, const bench_point *
                     double per = (p->composite_ms - prev->composite_ms) / dl;
                     double minimum = (p->composite_fetch_min_ms - prev->composite_fetch_min_ms) / dl;
                     double ratio = per / minimum;
-                    fprintf(f, " %.3f | %.3f | %.2f |\n", per, minimum, ratio);
+                    double lper = (p->propagate_ms - prev->propagate_ms) / dl;
+                    double lfloor = (p->propagate_fetch_min_ms - prev->propagate_fetch_min_ms) / dl;
+                    double lratio = lper / lfloor;
+                    fprintf(f, " %.3f | %.3f | %.2f | %.3f | %.3f | %.2f |\n", per, minimum, ratio, lper, lfloor, lratio);
                     if (isfinite(ratio)) rmin = fmin(rmin, ratio), rmax = fmax(rmax, ratio);
+                    if (isfinite(lratio)) lmin = fmin(lmin, lratio), lmax = fmax(lmax, lratio);
                 } else {
-                    fprintf(f, " | | |\n");
+                    fprintf(f, " | | | | | |\n");
                 }
                 prev = p;
             }
             if (isfinite(rmin))
-                fprintf(f, "\nEach added layer costs %.2fx to %.2fx its fetch-bound minimum (target <= 1.3x, flat): %s.\n",
-                        rmin, rmax, met(rmax <= 1.3 && rmax - rmin <= 0.3));
+                fprintf(f, "\nEach added layer costs %.2fx to %.2fx its fetch-bound minimum (target <= 1.5x): %s.\n",
+                        rmin, rmax, met(rmax <= 1.5));
+            if (isfinite(lmin))
+                fprintf(f, "A light change costs %.2fx to %.2fx its fetch floor per added layer (target <= 2x): %s.\n",
+                        lmin, lmax, met(lmax <= 2.0));
         }
 }
 

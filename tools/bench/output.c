@@ -118,7 +118,7 @@ void bench_best_peak(nacre_peak_result *into, const nacre_peak_result *other)
 
 static double dbl(const char *s) { return strcmp(s, "nan") ? strtod(s, NULL) : NAN; }
 
-/* Columns added after docs/bench/bench.csv was written (--phys): a file without them reads NaN. */
+/* Columns added after docs/bench/before-12/bench.csv was written (--phys): a file without them reads NaN. */
 /* Columns older CSVs lack (read as nan; base_blur's as "taps"). */
 static bool optional_column(const char *name)
 {

@@ -55,8 +55,9 @@ static bool error_plot(const char *dir, const bench_point *pts, int n, int mater
             if (!next) break;
             char lm[16] = "";
             if (next->set.lm_size > 0) snprintf(lm, sizeof lm, "/%d", next->set.lm_size);
-            fprintf(f, "%.6g %.6g %d %d \"%d%s%s\"\n", next->frame_ms, next->psnr_db, next->set.taps, next->set.lm_size,
-                    next->set.taps, lm, next->set.is_highest ? "*" : next->set.is_own ? "o" : "");
+            fprintf(f, "%.6g %.6g %d %d \"%d%s%s%s\"\n", next->frame_ms, next->psnr_db, next->set.taps, next->set.lm_size,
+                    next->set.taps, lm, next->set.base_blur == NACRE_BASE_BLUR_PYRAMID ? "p" : "",
+                    next->set.is_highest ? "*" : next->set.is_own ? "o" : "");
             count[block]++;
             last = next->frame_ms;
         }
@@ -67,7 +68,7 @@ static bool error_plot(const char *dir, const bench_point *pts, int n, int mater
     if (!f) return false;
     fprintf(f, "# nacre bench: error against time, %s at %dx%d (data: %s)\n", name, size, size, dat);
     fprintf(f, "set terminal pngcairo size 900,600 font 'sans,10'\nset output 'perf_error_%s.png'\n", name);
-    fprintf(f, "set title '%s, %dx%d: PSNR against the reference vs steady frame time (labels: taps/light-map size; * highest, o own)'\n",
+    fprintf(f, "set title '%s, %dx%d: PSNR against the reference vs steady frame time (labels: taps/light-map size; p base pyramid, * highest, o own)'\n",
             name, size, size);
     fprintf(f, "set xlabel 'GPU ms per frame (fixed light)'\nset ylabel 'PSNR (dB, linear RGB)'\nset logscale x\n"
                "set grid\nset key bottom right\n");

@@ -92,6 +92,8 @@ int cli_bench_analyse(bench_config *cfg, const char *dir, bench_point *pts, int 
     cfg->size_count = 0;
     cfg->grid = cfg->family = false;
     int grid_at[BENCH_MAX_SIZES] = {0};
+    /* The automatic path is the grid's: compute if any grid row ran there (a GPU), else fragment. */
+    cfg->auto_path = NACRE_PATH_FRAGMENT;
     for (int i = 0; i < n; ++i) {
         const bench_setting *st = &pts[i].set;
         cfg->grid |= st->group != BENCH_FAMILY, cfg->family |= st->group == BENCH_FAMILY;
