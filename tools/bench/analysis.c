@@ -47,16 +47,6 @@ static const bench_point *find(const bench_point *pts, int n, int material, int 
             return &pts[i];
     return NULL;
 }
-static bool same_knobs(const bench_setting *a, const bench_setting *b);
-/* The grid point of material `mi` at `size` with the knobs of `s`. */
-static const bench_point *find_setting(const bench_point *pts, int n, int mi, int size, const bench_setting *s)
-{
-    for (int i = 0; i < n; ++i)
-        if (pts[i].set.group == BENCH_GRID && pts[i].set.material == mi && pts[i].set.size == size &&
-            usable(&pts[i]) && same_knobs(&pts[i].set, s))
-            return &pts[i];
-    return NULL;
-}
 static bool is_highest(const bench_point *p) { return p->set.is_highest; }
 static bool is_own(const bench_point *p) { return p->set.is_own; }
 
@@ -73,6 +63,16 @@ static bool same_knobs(const bench_setting *a, const bench_setting *b)
 {
     return a->lighting == b->lighting && a->taps == b->taps && a->lm_size == b->lm_size && a->precision == b->precision &&
            a->path == b->path && a->base_blur == b->base_blur;
+}
+
+/* The grid point of material `mi` at `size` with the knobs of `s`. */
+static const bench_point *find_setting(const bench_point *pts, int n, int mi, int size, const bench_setting *s)
+{
+    for (int i = 0; i < n; ++i)
+        if (pts[i].set.group == BENCH_GRID && pts[i].set.material == mi && pts[i].set.size == size &&
+            usable(&pts[i]) && same_knobs(&pts[i].set, s))
+            return &pts[i];
+    return NULL;
 }
 
 static void recommend(const bench_config *cfg, const bench_point *pts, int n, int size, double limit_db, candidate *best)
@@ -189,16 +189,11 @@ static void recommendation_table(FILE *f, const bench_config *cfg, const bench_p
                "|---|---:|---:|---:|---:|---:|---:|\n");
     for (int mi = 0; mi < cfg->material_count; ++mi) {
         const bench_point *hi = find(pts, n, mi, size, is_highest);
-        for (int i = 0; i < n && hi; ++i) {
-            const bench_point *p = &pts[i];
-            if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
-                same_knobs(&p->set, &rec->s)) {
-                fprintf(f, "| %s | %.2f | %.2f | %.2f | %.2f | %.4f | %.1f |\n", names[mi], p->frame_ms, p->moving_frame_ms,
-                        p->psnr_db, hi->psnr_db - p->psnr_db, p->ssim,
-                        (double)(p->target_bytes + p->texture_bytes) / 1048576.0);
-                break;
-            }
-        }
+        const bench_point *p = hi ? find_setting(pts, n, mi, size, &rec->s) : NULL;
+        if (p)
+            fprintf(f, "| %s | %.2f | %.2f | %.2f | %.2f | %.4f | %.1f |\n", names[mi], p->frame_ms, p->moving_frame_ms,
+                    p->psnr_db, hi->psnr_db - p->psnr_db, p->ssim,
+                    (double)(p->target_bytes + p->texture_bytes) / 1048576.0);
     }
 }
 
@@ -236,17 +231,10 @@ static void targets_quality(FILE *f, const bench_config *cfg, const bench_point 
         if (def)
             fprintf(f, "- %s: the built-in default (%s) is %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
                     builtin_text, hi->psnr_db - def->psnr_db, met(hi->psnr_db - def->psnr_db <= 1.0));
-        if (rec[0].found) {
-            for (int i = 0; i < n; ++i) {
-                const bench_point *p = &pts[i];
-                if (p->set.group == BENCH_GRID && p->set.material == mi && p->set.size == size && usable(p) &&
-                    same_knobs(&p->set, &rec[0].s)) {
-                    fprintf(f, "- %s: the recommended default is %.2f dB from the highest (target <= 1 dB): %s.\n",
-                            names[mi], hi->psnr_db - p->psnr_db, met(hi->psnr_db - p->psnr_db <= 1.0));
-                    break;
-                }
-            }
-        }
+        const bench_point *rp = rec[0].found ? find_setting(pts, n, mi, size, &rec[0].s) : NULL;
+        if (rp)
+            fprintf(f, "- %s: the recommended default is %.2f dB from the highest (target <= 1 dB): %s.\n", names[mi],
+                    hi->psnr_db - rp->psnr_db, met(hi->psnr_db - rp->psnr_db <= 1.0));
         /* Cheapest setting with under 3 dB loss, and whether it is 10x cheaper. */
         const bench_point *cheap = NULL;
         for (int i = 0; i < n; ++i) {
