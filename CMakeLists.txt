@@ -10,7 +10,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 
-option(NACRE_WERROR "Treat warnings as errors" ON)
+# Warnings are errors for developers and CI (the dev and asan presets, tools/build.sh with
+# NACRE_WERROR=ON, .ci/run), not for users: a newer compiler's new warning must not stop a build.
+option(NACRE_WERROR "Treat warnings as errors" OFF)
 option(NACRE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NACRE_BUILD_TESTS "Build the tests" ON)
 
@@ -35,6 +37,7 @@ if(NACRE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(tests/labels.cmake)   # nacre_check_labels: every test has a tier kind
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(tools)

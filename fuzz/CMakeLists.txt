@@ -18,7 +18,7 @@ foreach(t ${NACRE_FUZZ_TARGETS})
   add_test(NAME fuzz_corpus_${t} COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # CPU only, so leak checking stays on under the sanitizers.
-  set_tests_properties(fuzz_corpus_${t} PROPERTIES ENVIRONMENT "NACRE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set_tests_properties(fuzz_corpus_${t} PROPERTIES ENVIRONMENT "NACRE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS unit)
 endforeach()
 
 if(NACRE_FUZZ)
@@ -38,3 +38,5 @@ if(NACRE_FUZZ)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${fuzz_san})
   endforeach()
 endif()
+
+nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})   # tests/labels.cmake

@@ -18,13 +18,12 @@ add_library(nacre_testlib STATIC support/testlib.c support/cli_run.c)
 target_link_libraries(nacre_testlib PUBLIC nacre_core m)
 target_include_directories(nacre_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_options(nacre_testlib PRIVATE ${NACRE_WARNINGS})
-# Warnings are errors in the GPU tests' helpers even in a build that turns NACRE_WERROR off.
 add_library(nacre_test_render STATIC support/render_util.c)
 target_link_libraries(nacre_test_render PUBLIC nacre_testlib nacre)
-target_compile_options(nacre_test_render PRIVATE -Wall -Wextra -Werror)
+target_compile_options(nacre_test_render PRIVATE ${NACRE_WARNINGS})
 add_library(nacre_test_stability STATIC support/test_stability_util.c)
 target_link_libraries(nacre_test_stability PUBLIC nacre_test_render)
-target_compile_options(nacre_test_stability PRIVATE -Wall -Wextra -Werror)
+target_compile_options(nacre_test_stability PRIVATE ${NACRE_WARNINGS})
 
 # nacre_add_test(NAME name SOURCES a.c ... [CPU] [ARGS ...])
 # CPU tests link only nacre_core (no Vulkan) and keep leak checking under the sanitizers.
@@ -42,7 +41,13 @@ function(nacre_add_test)
   if(T_CPU AND NACRE_SANITIZE)
     list(REMOVE_ITEM env "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}" SKIP_RETURN_CODE 77)
+  # The kind label (tests/tiers.cmake): CPU tests are unit tests, the rest need a Vulkan device.
+  if(T_CPU)
+    set(kind unit)
+  else()
+    set(kind gpu)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}" SKIP_RETURN_CODE 77 LABELS ${kind})
 endfunction()
 
 # The public headers as C++ (they are included by C++ tools and wrappers too).
@@ -66,9 +71,12 @@ foreach(frag material mesh image cli render variant stability ref bench view lig
   endif()
 endforeach()
 
-# Named cases (-l, -t NAME) on one CPU test binary.
+# Named cases (-l, -t NAME, -p PREFIX) on one CPU test binary.
 if(TARGET test_bench_metrics)
   add_test(NAME test_cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cases.sh $<TARGET_FILE:test_bench_metrics>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(test_cases PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}")
 endif()
+
+# The tiers: every test's kind label and the slow tier (tests/tiers.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/tiers.cmake)

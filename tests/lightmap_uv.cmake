@@ -3,9 +3,7 @@
 nacre_add_test(NAME test_lightmap_uv SOURCES test_lightmap_uv.c)
 nacre_add_test(NAME test_lightmap_uv_assets SOURCES test_lightmap_uv.c ARGS --assets)
 foreach(t test_lightmap_uv test_lightmap_uv_assets)
-  # Warnings are errors here even in a build that turns NACRE_WERROR off.
   target_link_libraries(${t} PRIVATE nacre_test_render)
-  target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
 endforeach()
 # The UV analysis on the CPU (engine/core/mesh_uv.c, uv_atlas.c), and the reference's refusal.
 nacre_add_test(NAME test_lightmap_uv_analysis SOURCES test_lightmap_uv_analysis.c CPU)

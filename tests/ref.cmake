@@ -1,20 +1,60 @@
 # The converged CPU reference (engine/ref): known answers on the CPU alone, and the GPU at its
 # highest quality against it on every sample material and mode (lavapipe).
 if(TARGET nacre_ref)
+  # The converged references as committed data (tests/support/ref_store.h): the key starts with a
+  # hash of the code a reference depends on, remade whenever one of these files changes.
+  file(GLOB_RECURSE NACRE_REF_CODE CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/engine/ref/*.c ${PROJECT_SOURCE_DIR}/engine/ref/*.h
+    ${PROJECT_SOURCE_DIR}/engine/params.c ${PROJECT_SOURCE_DIR}/engine/params.h
+    ${PROJECT_SOURCE_DIR}/engine/camera.c ${PROJECT_SOURCE_DIR}/engine/util.c
+    ${PROJECT_SOURCE_DIR}/engine/image_read.cpp ${PROJECT_SOURCE_DIR}/engine/image_io.cpp
+    ${PROJECT_SOURCE_DIR}/engine/include/nacre/ref.h ${PROJECT_SOURCE_DIR}/shaders/shared.h
+    ${PROJECT_SOURCE_DIR}/shaders/poisson.h)
+  list(SORT NACRE_REF_CODE)
+  set(NACRE_REF_HASH_H ${CMAKE_CURRENT_BINARY_DIR}/ref_code/ref_code_hash.h)
+  add_custom_command(OUTPUT ${NACRE_REF_HASH_H}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${NACRE_REF_HASH_H} "-DFILES=${NACRE_REF_CODE}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/ref_code_hash.cmake
+    DEPENDS ${NACRE_REF_CODE} ${CMAKE_CURRENT_SOURCE_DIR}/ref_code_hash.cmake
+    COMMENT "Hashing the reference's code for tests/data/ref" VERBATIM)
+  add_library(nacre_test_ref STATIC support/ref_store.c ${NACRE_REF_HASH_H})
+  target_include_directories(nacre_test_ref PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/ref_code)
+  target_link_libraries(nacre_test_ref PUBLIC nacre_test_render nacre_ref)
+  target_compile_options(nacre_test_ref PRIVATE ${NACRE_WARNINGS})
+
   nacre_add_test(NAME test_ref_known SOURCES test_ref_known.c CPU)
   target_link_libraries(test_ref_known PRIVATE nacre_ref)
   target_include_directories(test_ref_known PRIVATE ${PROJECT_SOURCE_DIR}/engine/ref ${PROJECT_SOURCE_DIR}/shaders)
 
-  nacre_add_test(NAME test_ref_gpu SOURCES test_ref_gpu.c)
-  target_link_libraries(test_ref_gpu PRIVATE nacre_test_render nacre_ref)
-  # Warnings are errors here even in a build that turns NACRE_WERROR off.
-  target_compile_options(test_ref_gpu PRIVATE -Wall -Wextra -Werror)
+  # One ctest test per sample material and lighting mode (-p picks its cases), so -j spreads
+  # them; the references come from tests/data/ref.
+  add_executable(test_ref_gpu test_ref_gpu.c)
+  target_link_libraries(test_ref_gpu PRIVATE nacre_test_ref nacre_testlib)
+  target_compile_options(test_ref_gpu PRIVATE ${NACRE_WARNINGS})
+  file(GLOB NACRE_SAMPLE_MATERIALS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/materials/*.json)
+  set(stems optics_checker)
+  foreach(m ${NACRE_SAMPLE_MATERIALS})
+    get_filename_component(stem ${m} NAME_WE)
+    list(APPEND stems ${stem})
+  endforeach()
+  foreach(stem ${stems})
+    foreach(mode lightmap normal-taps blurred-normal)
+      set(name test_ref_gpu_${stem}_${mode})
+      add_test(NAME ${name} COMMAND test_ref_gpu -p ${stem}/${mode} -p ${stem}+interreflection/${mode}
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(${name} PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77 LABELS "gpu;ref")
+    endforeach()
+  endforeach()
+  # Every case of the suite lies in exactly one of the tests above.
+  add_test(NAME test_ref_gpu_split COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ref_split.sh
+           $<TARGET_FILE:test_ref_gpu> ${stems} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_ref_gpu_split PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" LABELS "unit")
 
   # The Gaussian propagation's cap against the reference; --measure: docs/performance.md's
   # "Separable propagation" table (the bench's error metric, fetch model and median).
   nacre_add_test(NAME test_prop_cost SOURCES test_prop_cost.c ${PROJECT_SOURCE_DIR}/tools/bench/metrics.c
     ${PROJECT_SOURCE_DIR}/tools/bench/fetches.c ${PROJECT_SOURCE_DIR}/tools/bench/util.c)
-  target_link_libraries(test_prop_cost PRIVATE nacre_test_render nacre_ref)
+  target_link_libraries(test_prop_cost PRIVATE nacre_test_ref)
   target_include_directories(test_prop_cost PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
   # base_blur "pyramid": the levels, the GPU's reads against the exact Gaussian on a stretched
@@ -26,7 +66,7 @@ if(TARGET nacre_ref)
     set(MAP_PYRAMID_ARGS --quick)
   endif()
   nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c ARGS ${MAP_PYRAMID_ARGS})
-  target_link_libraries(test_map_pyramid PRIVATE nacre_test_render nacre_ref)
+  target_link_libraries(test_map_pyramid PRIVATE nacre_test_ref)
   target_include_directories(test_map_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
 
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.

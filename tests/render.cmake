@@ -6,6 +6,4 @@ foreach(t ${NACRE_RENDER_TESTS})
   target_link_libraries(test_render_${t} PRIVATE nacre_test_render)
   # poisson.h: the tap tables the shaders use, shared with the CPU references.
   target_include_directories(test_render_${t} PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
-  # Warnings are errors here even in a build that turns NACRE_WERROR off.
-  target_compile_options(test_render_${t} PRIVATE -Wall -Wextra -Werror)
 endforeach()

@@ -5,10 +5,8 @@ set(NACRE_STABILITY_TESTS view extreme halffloat consistency)
 foreach(t ${NACRE_STABILITY_TESTS})
   nacre_add_test(NAME test_stability_${t} SOURCES test_stability_${t}.c)
   target_link_libraries(test_stability_${t} PRIVATE nacre_test_stability)
-  target_compile_options(test_stability_${t} PRIVATE -Wall -Wextra -Werror)
 endforeach()
 
 # Hostile input through the CLI and the API (CPU only: leak checking stays on under ASan).
 nacre_add_test(NAME test_stability_hostile SOURCES test_stability_hostile.c CPU ARGS $<TARGET_FILE:nacre_cli>)
 add_dependencies(test_stability_hostile nacre_cli)
-target_compile_options(test_stability_hostile PRIVATE -Wall -Wextra -Werror)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Named test cases (tests/support/testlib.c) on one test binary: -l lists unique names and
 # nothing else, -t NAME runs that case alone (every check runs in exactly one case: the cases'
-# counts add up to the whole run's), and an unknown name fails with exit 2 and says so.
+# counts add up to the whole run's), -p PREFIX runs the cases under the prefixes given, and an
+# unknown name or prefix fails with exit 2 and says so.
 # usage: test_cases.sh TEST_BINARY
 set -u
 BIN=$1
@@ -29,6 +30,20 @@ while read -r name; do
   sum=$((sum + ${p:-0}))
 done <"$T/list"
 [ "$sum" -eq "$all_p" ] && ok || bad "the cases ran $sum checks, the whole run $all_p"
+
+# -p: the cases under two prefixes (the first letters of two names) add up to exactly their checks;
+# a prefix no case has fails with exit 2.
+first=$(head -1 "$T/list"); last=$(tail -1 "$T/list")
+"$BIN" -p "$first" -p "$last" >"$T/pre" 2>"$T/pre.err"; rc=$?
+[ "$rc" -eq 0 ] && ok || bad "-p: exit $rc"
+want=0
+for name in "$first" "$last"; do
+  "$BIN" -t "$name" >"$T/one" 2>/dev/null; read -r p f <<<"$(counts "$T/one")"; want=$((want + ${p:-0}))
+done
+read -r p f <<<"$(counts "$T/pre")"
+[ "${p:-0}" -eq "$want" ] && ok || bad "-p $first -p $last: ${p:-no} checks, wanted $want"
+"$BIN" -p no-such-prefix >/dev/null 2>"$T/pre.err"; rc=$?
+[ "$rc" -eq 2 ] && ok || bad "-p no-such-prefix: exit $rc, wanted 2"
 
 "$BIN" -t no-such-case >"$T/unk" 2>"$T/unk.err"; rc=$?
 [ "$rc" -eq 2 ] && ok || bad "-t no-such-case: exit $rc, wanted 2"

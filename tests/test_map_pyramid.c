@@ -20,6 +20,7 @@
 #include "nacre/ref.h"
 #include "nacre/util.h"
 #include "map_pyramid.h"
+#include "ref_store.h"
 #include "render_util.h"
 #include "shared.h"
 #include "testlib.h"
@@ -152,7 +153,7 @@ static double rmse_vs_ref(nacre_context *ctx, const nacre_material *m, const nac
     *ms = nacre_stats_median_frame_ms(nacre_renderer_stats(r));
     nacre_renderer_destroy(r);
     nacre_ref_desc d = {.material = m, .mesh = mesh, .width = SIZE, .height = SIZE, .frame = f, .tolerance = 1e-3};
-    if (nacre_ref_render(&d, &ref, &err) != NACRE_OK) {
+    if (rt_ref_render(&d, &ref, NULL, &err) != NACRE_OK) {
         CHECK_MSG(0, "reference: %s", err.message);
         nacre_image_free(&gpu);
         return -1;

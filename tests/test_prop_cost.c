@@ -26,6 +26,7 @@
 #include "bench/bench.h"
 #include "nacre/bench.h"
 #include "nacre/ref.h"
+#include "ref_store.h"
 #include "render_util.h"
 #include "testlib.h"
 
@@ -63,7 +64,7 @@ static bool reference(const nacre_material *m, const nacre_mesh *mesh, const cha
                         .frame = frame_at(0),
                         .tolerance = REF_TOLERANCE,
                         .lightmap_size = REF_LIGHTMAP};
-    nacre_result res = nacre_ref_render(&d, out, &err);
+    nacre_result res = rt_ref_render(&d, out, NULL, &err);
     CHECK_MSG(res == NACRE_OK, "reference of %s: %s", m->name, err.message);
     if (res != NACRE_OK) return false;
     printf("reference %s: %.1f s\n", path, nt_now_s() - t0);

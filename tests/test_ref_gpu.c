@@ -13,6 +13,11 @@
  * and are tight enough that a wrong shader fails: a flipped parallax v offset, the tint left out
  * of the light reaching inner layers, the opacity scale ignored (each fails several cases).
  *
+ * The references are committed data (tests/support/ref_store.h: tests/data/ref, keyed by a hash
+ * of their inputs and of the reference's code; tools/refdata.sh regenerates and checks them), so
+ * a run costs the GPU's renders; a reference whose inputs changed is computed (and said so).
+ * ctest runs the suite split by material and mode (-p, tests/ref.cmake).
+ *
  * Usage: test_ref_gpu [--write DIR] [material.json [mode]]   (default: all materials, all modes,
  * and heart with an ior, with and without Fresnel) */
 #include <math.h>
@@ -21,6 +26,7 @@
 #include <string.h>
 
 #include "nacre/ref.h"
+#include "ref_store.h"
 #include "render_util.h"
 #include "testlib.h"
 
@@ -191,16 +197,17 @@ static void run_case(nacre_context *ctx, const char *path, nacre_lighting mode, 
         nacre_ref_stats st;
         nacre_ref_desc d = {.material = m, .mesh = mesh, .width = SIZE, .height = SIZE, .frame = f,
                             .tolerance = REF_TOLERANCE, .lightmap_size = m->lightmap_size, .stats = &st};
-        nacre_result rr = nacre_ref_render(&d, &ref, &err);
+        rt_ref_origin origin;
+        nacre_result rr = rt_ref_render(&d, &ref, &origin, &err);
         CHECK_MSG(rr == NACRE_OK, "reference of %s: %s", m->name, err.message);
         double t2 = nt_now_s();
         if (res == NACRE_OK && rr == NACRE_OK) {
             diff df = compare(&gpu, &ref);
             const tolerance *t = &TOL[v][mode];
-            printf("%-7s %-14s %2d taps %s  rmse %.5f  max %.4f at (%2d,%2d)  over %4zu px  (gpu %.1f s, ref %.1f s, %llu discs, %llu unconverged)\n",
+            printf("%-7s %-14s %2d taps %s  rmse %.5f  max %.4f at (%2d,%2d)  over %4zu px  (gpu %.1f s, ref %s %.1f s, %llu discs, %llu unconverged)\n",
                    m->name, nacre_lighting_name(mode), m->taps, VIEWS[v].name, df.rmse, df.max_abs, df.worst_x, df.worst_y,
-                   df.compared, t1 - t0, t2 - t1, (unsigned long long)st.disc_integrals,
-                   (unsigned long long)st.unconverged);
+                   df.compared, t1 - t0, origin == RT_REF_STORED ? "stored" : "computed", t2 - t1,
+                   (unsigned long long)st.disc_integrals, (unsigned long long)st.unconverged);
             fflush(stdout);
             CHECK_MSG(df.compared > (size_t)SIZE * SIZE / 4, "%s %s %s: only %zu pixels compared", m->name,
                       nacre_lighting_name(mode), VIEWS[v].name, df.compared);

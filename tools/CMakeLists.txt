@@ -21,3 +21,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/fixture/fixture.cmake OPTIONAL)
 
 # Procedural, reproducible texture generator for the sample materials (materials/textures/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/gentex/gentex.cmake OPTIONAL)
+
+if(NACRE_BUILD_TESTS)
+  nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})   # tests/labels.cmake
+endif()

@@ -11,6 +11,8 @@ int nt_passed, nt_failed;
 static bool listing;
 static FILE *list_out;     /* the real stdout under -l */
 static const char *only;   /* -t NAME */
+static const char *prefixes[16]; /* -p PREFIX (repeatable): cases whose names start with one */
+static int prefix_count;
 static int matched;
 static char **seen;        /* every case name so far, to refuse a repeat */
 static int seen_count;
@@ -27,6 +29,12 @@ int nt_init(int argc, char **argv, const char *suite)
                 exit(2);
             }
             only = argv[++i];
+        } else if (!strcmp(argv[i], "-p")) {
+            if (i + 1 >= argc || prefix_count == (int)(sizeof prefixes / sizeof *prefixes)) {
+                fprintf(stderr, "%s: -p needs a case-name prefix (at most 16 of them)\n", suite);
+                exit(2);
+            }
+            prefixes[prefix_count++] = argv[++i];
         } else {
             argv[kept++] = argv[i];
         }
@@ -65,6 +73,11 @@ bool nt_case(const char *name)
         return false;
     }
     if (only && strcmp(only, name)) return false;
+    if (prefix_count) {
+        bool any = false;
+        for (int i = 0; i < prefix_count && !any; ++i) any = !strncmp(name, prefixes[i], strlen(prefixes[i]));
+        if (!any) return false;
+    }
     matched++;
     return true;
 }
@@ -80,6 +93,12 @@ int nt_finish(const char *suite)
     }
     if (only && !matched) {
         fprintf(stderr, "%s: no case named \"%s\" (-l lists them)\n", suite, only);
+        return 2;
+    }
+    if (prefix_count && !matched) {
+        /* A split of a suite that runs nothing is a broken split, not a pass. */
+        fprintf(stderr, "%s: no case starts with \"%s\"%s (-l lists them)\n", suite, prefixes[0],
+                prefix_count > 1 ? " or the other prefixes" : "");
         return 2;
     }
     printf("%s: %d passed, %d failed\n", suite, nt_passed, nt_failed);

@@ -44,7 +44,9 @@ extern int nt_passed, nt_failed;
  * argc (the test's own arguments stay, in order):
  *   -l       list the cases' names, one a line on stdout, and run none (what the test prints
  *            besides goes to stderr meanwhile); nt_finish then returns 0;
- *   -t NAME  run only the case NAME; nt_finish says so and returns 2 when no case has it.
+ *   -t NAME  run only the case NAME; nt_finish says so and returns 2 when no case has it;
+ *   -p PREFIX  (repeatable) run only the cases whose names start with one of the prefixes (how
+ *            ctest splits a long suite into tests -j can spread); 2 when none matched.
  * Without them every case runs. main() runs its cases with these, in order: */
 int nt_init(int argc, char **argv, const char *suite);
 /* NT_RUN(test_a): test_a() as the case "test_a". */

@@ -83,6 +83,15 @@ static char *value_of(char *line, const char *key)
     return line + k + 1;
 }
 
+/* A value longer than its field is a damaged manifest, not one to truncate silently. */
+static bool copy_value(char *dst, size_t size, const char *v)
+{
+    size_t n = strlen(v);
+    if (n >= size) return false;
+    memcpy(dst, v, n + 1);
+    return true;
+}
+
 bool bench_read_shard(const char *dir, bench_shard_info *s, char *msg, size_t len)
 {
     memset(s, 0, sizeof *s);
@@ -99,8 +108,8 @@ bool bench_read_shard(const char *dir, bench_shard_info *s, char *msg, size_t le
         if ((v = value_of(line, "shard"))) have[0] = sscanf(v, "%d/%d", &s->shard, &s->count) == 2;
         else if ((v = value_of(line, "plan"))) have[1] = sscanf(v, "%" SCNx64, &s->plan) == 1;
         else if ((v = value_of(line, "points"))) have[2] = sscanf(v, "%d", &s->total) == 1;
-        else if ((v = value_of(line, "device"))) have[3] = true, snprintf(s->device, sizeof s->device, "%s", v);
-        else if ((v = value_of(line, "options"))) have[4] = true, snprintf(s->options, sizeof s->options, "%s", v);
+        else if ((v = value_of(line, "device"))) have[3] = copy_value(s->device, sizeof s->device, v);
+        else if ((v = value_of(line, "options"))) have[4] = copy_value(s->options, sizeof s->options, v);
     }
     fclose(f);
     bool ok = true;

@@ -28,4 +28,5 @@ if(NACRE_BUILD_TESTS)
            COMMAND nacre_gentex --check ${CMAKE_CURRENT_LIST_DIR})
   set_tests_properties(textures_check_detects_missing PROPERTIES
     PASS_REGULAR_EXPRESSION "heart_membrane.png: missing.*nacre_gentex: [0-9]+ problem")
+  set_tests_properties(textures_reproducible textures_check_detects_missing PROPERTIES LABELS unit)
 endif()

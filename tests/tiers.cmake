@@ -1,0 +1,42 @@
+# Test tiers as ctest labels. Every test has exactly one kind, which says what it needs:
+#   unit   the CPU alone (no Vulkan device, no display, no external program)
+#   gpu    a Vulkan device (lavapipe in the suite), validation on
+#   x11    a private Xvfb as well (one at a time: RESOURCE_LOCK nacre_xvfb)
+#   phys   Blender's Cycles (skips with 77 where it is absent)
+#   slurm  a single-node Slurm the test starts (root; skips with 77 otherwise)
+# and "slow" marks what the everyday tier leaves out: the README's test command runs
+# `ctest -LE slow` (within 240 s of ctest on two cores), `tools/build.sh test --full` and CI run
+# everything. `ctest -L gpu`, `ctest -L slow` and so on pick one tier (docs/testing.md).
+# nacre_add_test gives unit or gpu by its CPU flag; the tests made with add_test, and those whose
+# kind differs from that, are labelled here. The configure step fails on a test without a kind.
+
+function(nacre_label kind)
+  foreach(t ${ARGN})
+    if(TEST ${t})
+      set_tests_properties(${t} PROPERTIES LABELS ${kind})
+    endif()
+  endforeach()
+endfunction()
+
+nacre_label(unit install test_cases bench_shard test_ref_gpu_split)
+# The shell tests drive the CLI, which renders (Vulkan) or checks (no device) by command.
+nacre_label(gpu cli cli_scene bench_quick test_embed test_stability_hostile)
+nacre_label(x11 test_view_shot test_view_reload test_view_cli test_view_scene test_embed_window)
+nacre_label(phys test_phys test_fit bench_phys)
+nacre_label(slurm bench_slurm)
+
+# The slow tier: each costs a minute or more of a 2-core machine, or starts a service or Blender,
+# and is covered in part by faster tests of the same code (named beside each).
+set(NACRE_SLOW_TESTS
+  bench_quick      # the quick sweep end to end; bench_shard runs the same sweep code on a tiny plan
+  bench_slurm      # the sweep through Slurm's daemons; bench_shard runs the shard and merge code
+  test_phys        # Cycles renders; test_phys_medium and the refusals in bench_phys stay fast
+  test_fit         # fits against Cycles; test_fit_search tests the search on the CPU
+  bench_phys)      # the bench's error against Cycles
+foreach(t ${NACRE_SLOW_TESTS})
+  if(TEST ${t})
+    set_property(TEST ${t} APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()
+
+nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})
