@@ -64,6 +64,7 @@ add_library(nacre STATIC
   gpu/pipeline.c   # the pipeline cache
   gpu/renderer.c   # the objects' shared targets, frames, read-backs
   gpu/object.c     # one object's resources: what its material needs on its mesh
+  gpu/object_update.c # a new material on an object in place: numbers without reloads
   gpu/passes.c     # command recording per frame
   gpu/stats.c      # the stats JSON
   gpu/peak.c)      # the fetch-rate probe (nacre/bench.h)

@@ -153,6 +153,11 @@ nacre_result nacre_images_to_general(nacre_context *ctx, nacre_gpu_image *const 
 nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,
                                        const uint8_t *texels, size_t texel_bytes,
                                        const uint8_t *const *mips, nacre_error *err);
+/* Copies every mip of layer from[i] of `src` into layer i of `dst` for each i with from[i] >= 0
+ * (same size, format and mip count; both in SHADER_READ_ONLY_OPTIMAL, where they stay), and
+ * waits: maps kept across a material change without reading their files again. */
+nacre_result nacre_image_copy_layers(nacre_context *ctx, nacre_gpu_image *dst, const nacre_gpu_image *src,
+                                     const int *from, nacre_error *err);
 /* Reads mip 0 of one layer of an rgba16f/rgba32f image in `layout` into float RGBA. */
 nacre_result nacre_image_readback(nacre_context *ctx, const nacre_gpu_image *img, uint32_t layer,
                                   VkImageLayout layout, nacre_image *out, nacre_error *err);

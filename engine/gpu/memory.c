@@ -241,6 +241,41 @@ nacre_result nacre_image_upload_layers(nacre_context *ctx, nacre_gpu_image *img,
     return r;
 }
 
+nacre_result nacre_image_copy_layers(nacre_context *ctx, nacre_gpu_image *dst, const nacre_gpu_image *src,
+                                     const int *from, nacre_error *err)
+{
+    VkImageCopy *regions = calloc((size_t)dst->layers * dst->mips, sizeof *regions);
+    if (!regions) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+    uint32_t n = 0;
+    const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT;
+    for (uint32_t i = 0; i < dst->layers; ++i)
+        for (uint32_t m = 0; from[i] >= 0 && m < dst->mips; ++m)
+            regions[n++] = (VkImageCopy){.srcSubresource = {color, m, (uint32_t)from[i], 1},
+                                         .dstSubresource = {color, m, i, 1},
+                                         .extent = {mip_side(dst->width, m), mip_side(dst->height, m), 1}};
+    VkCommandBuffer cmd;
+    nacre_result r = n ? nacre_cmd_begin(ctx, &cmd, err) : NACRE_OK;
+    if (r != NACRE_OK || n == 0) {
+        free(regions);
+        return r;
+    }
+    const VkImageLayout RO = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const VkPipelineStageFlags2 ALL = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, XFER = VK_PIPELINE_STAGE_2_TRANSFER_BIT;
+    const VkAccessFlags2 SAMPLED = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    nacre_barrier_image(cmd, src->image, color, RO, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, ALL, SAMPLED, XFER,
+                        VK_ACCESS_2_TRANSFER_READ_BIT, 0, src->mips);
+    nacre_barrier_image(cmd, dst->image, color, RO, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, ALL, SAMPLED, XFER,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT, 0, dst->mips);
+    vkCmdCopyImage(cmd, src->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst->image,
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, n, regions);
+    nacre_barrier_image(cmd, src->image, color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, RO, XFER,
+                        VK_ACCESS_2_TRANSFER_READ_BIT, ALL, SAMPLED, 0, src->mips);
+    nacre_barrier_image(cmd, dst->image, color, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, RO, XFER,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT, ALL, SAMPLED, 0, dst->mips);
+    free(regions);
+    return nacre_cmd_submit_wait(ctx, cmd, err);
+}
+
 /* IEEE half to float, for read-backs of rgba16f targets. */
 static float half_to_float(uint16_t h)
 {

@@ -256,20 +256,24 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
                                       .descriptorSetCount = sets, .pSetLayouts = layouts};
     VK_TRY(err, vkAllocateDescriptorSets(r->ctx->device, &ai, all));
     o->set_main = all[0];
+    for (int k = 1; k < o->layer_count; ++k) o->set_prop[k] = all[k];
+    for (uint32_t l = 1; l <= levels; ++l) o->set_pyr[l] = all[(uint32_t)o->layer_count + l];
+    nacre_object_write_sets(r, o);
+    return NACRE_OK;
+}
+
+void nacre_object_write_sets(nacre_renderer *r, nacre_object *o)
+{
     write_set(r, o, o->set_main, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE);
     /* One set per propagation step, whose LM_PREV is the layer above's light map alone; with the
      * pyramid it writes level 0 and reads levels 0..its top. */
     for (int k = 1; k < o->layer_count; ++k) {
-        o->set_prop[k] = all[k];
         VkImageView in = o->pyramid ? o->pyr_upto[o->pyr_top[k]] : VK_NULL_HANDLE;
         VkImageView out = o->pyramid ? o->pyr_level[0] : VK_NULL_HANDLE;
-        write_set(r, o, all[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE, in, out);
+        write_set(r, o, o->set_prop[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE, in, out);
     }
-    for (uint32_t l = 1; l <= levels; ++l) {
-        o->set_pyr[l] = all[(uint32_t)o->layer_count + l];
+    for (int l = 1; o->pyramid && l <= o->pyr_top_max; ++l)
         write_set(r, o, o->set_pyr[l], VK_NULL_HANDLE, o->pyr_level[l - 1], o->pyr_level[l]);
-    }
-    return NACRE_OK;
 }
 
 /* A material must hold what the file format allows (nacre_material_validate) before any of it
@@ -288,7 +292,7 @@ static nacre_result check_material(const nacre_context *ctx, const nacre_materia
     return NACRE_OK;
 }
 
-static nacre_result check_object(nacre_renderer *r, const nacre_material *m, const nacre_mesh *mesh, nacre_error *err)
+nacre_result nacre_object_check(nacre_renderer *r, const nacre_material *m, const nacre_mesh *mesh, nacre_error *err)
 {
     nacre_context *ctx = r->ctx;
     const char *mn = mesh->name ? mesh->name : "?";
@@ -360,32 +364,34 @@ static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mes
     }
 }
 
-static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
-                          const nacre_texture_source *textures, uint32_t texture_count, uint32_t lights,
-                          nacre_error *err)
+void nacre_object_describe(nacre_object *o, const nacre_material *m, const nacre_mesh *mesh)
 {
-    nacre_context *ctx = r->ctx;
-    nacre_result res;
-    if ((res = copy_sources(o, textures, texture_count, err))) return res;
-    if ((res = nacre_textures_load(r, o, m, o->sources, o->source_count, err))) return res;
+    o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
+    o->gaussian = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_GAUSSIAN && m->layer_count > 1;
+    o->pyramid = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_PYRAMID && m->layer_count > 1;
+    o->layer_count = m->layer_count;
+    o->taps = m->taps;
+    o->lm_size = m->lightmap_size;
+    o->lighting = m->lighting;
+    /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
+     * light-map density changes from island to island. */
+    o->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
+}
+
+void nacre_object_derive(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                         uint32_t lights)
+{
     nacre_params_init(&o->params, m, mesh, o->tex.base_index, o->tex.opacity_index, o->tex.normal_index, o->lm_size);
     memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
     memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
     o->use_stretch = o->params.stretch;
     if (o->pyramid) pyramid_tops(o, mesh);
     nacre_params_spec(&o->params, m, lights, o->spec); /* the expected light count; frames follow their own */
-    if ((res = upload_mesh(r, o, mesh, err))) return res;
-    if ((res = nacre_buffer_create(ctx, r->ubo_stride * r->slots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
-                                   err)))
-        return res;
-    if ((res = nacre_buffer_create(ctx, sizeof(struct GpuLayer) * (size_t)m->layer_count,
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, &o->layer_ssbo, err)))
-        return res;
-    memcpy(o->layer_ssbo.mapped, o->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
-    if (o->use_lightmaps && (res = create_lightmap_targets(r, o, err))) return res;
-    if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = nacre_renderer_gbuffer_lm(r, err)))
-        return res;
-    if ((res = create_descriptors(r, o, err))) return res;
+}
+
+nacre_result nacre_object_pipelines(nacre_renderer *r, nacre_object *o, nacre_error *err)
+{
+    nacre_result res;
     if (o->use_lightmaps) {
         if ((res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &o->p_lightmap, err))) return res;
         if ((res = get_pipeline(r, o, NACRE_PROG_DILATE, &o->p_dilate, err))) return res;
@@ -410,29 +416,46 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     return NACRE_OK;
 }
 
+static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                          const nacre_texture_source *textures, uint32_t texture_count, uint32_t lights,
+                          const nacre_texture_set *prev, nacre_error *err)
+{
+    nacre_context *ctx = r->ctx;
+    nacre_result res;
+    if ((res = copy_sources(o, textures, texture_count, err))) return res;
+    if ((res = nacre_textures_load(r, m, o->sources, o->source_count, prev, &o->tex, err))) return res;
+    o->texture_bytes = nacre_textures_bytes(&o->tex);
+    r->stats.texture_bytes += o->texture_bytes;
+    nacre_object_derive(r, o, m, mesh, lights);
+    if ((res = upload_mesh(r, o, mesh, err))) return res;
+    if ((res = nacre_buffer_create(ctx, r->ubo_stride * r->slots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
+                                   err)))
+        return res;
+    if ((res = nacre_buffer_create(ctx, sizeof(struct GpuLayer) * (size_t)m->layer_count,
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, &o->layer_ssbo, err)))
+        return res;
+    memcpy(o->layer_ssbo.mapped, o->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
+    if (o->use_lightmaps && (res = create_lightmap_targets(r, o, err))) return res;
+    if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = nacre_renderer_gbuffer_lm(r, err)))
+        return res;
+    if ((res = create_descriptors(r, o, err))) return res;
+    return nacre_object_pipelines(r, o, err);
+}
+
 nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  const nacre_texture_source *textures, uint32_t texture_count, const char *name,
-                                 uint32_t lights, nacre_error *err)
+                                 uint32_t lights, const nacre_texture_set *prev, nacre_error *err)
 {
     nacre_object_stats *stats = o->stats;
     memset(o, 0, sizeof *o);
     o->r = r;
     o->stats = stats;
     if (!m || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "an object needs a material and a mesh");
-    o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
-    o->gaussian = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_GAUSSIAN && m->layer_count > 1;
-    o->pyramid = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_PYRAMID && m->layer_count > 1;
+    nacre_object_describe(o, m, mesh);
     init_stats(o, m, mesh, name);
-    nacre_result res = check_object(r, m, mesh, err);
+    nacre_result res = nacre_object_check(r, m, mesh, err);
     if (res != NACRE_OK) return res;
-    o->layer_count = m->layer_count;
-    o->taps = m->taps;
-    o->lm_size = m->lightmap_size;
-    o->lighting = m->lighting;
-    /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
-     * light-map density changes from island to island. */
-    o->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
-    res = build(r, o, m, mesh, textures, texture_count, lights, err);
+    res = build(r, o, m, mesh, textures, texture_count, lights, prev, err);
     if (res != NACRE_OK) nacre_object_destroy(r, o);
     return res;
 }
@@ -450,7 +473,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
     }
     nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
-    nacre_textures_destroy(r, o);
+    nacre_textures_destroy(r, &o->tex);
     free_sources(o->sources, o->source_count);
     nacre_buffer *bufs[] = {&o->vertices, &o->indices, &o->frame_ubo, &o->layer_ssbo};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(bufs); ++i) nacre_buffer_destroy(ctx, bufs[i]);

@@ -216,7 +216,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     for (uint32_t i = 0; i < count; ++i) {
         object_src s = source_of(desc, i);
         if ((res = nacre_object_create(r, &r->objects[i], s.material, s.mesh, s.textures, s.texture_count, s.name,
-                                       r->lights, err))) {
+                                       r->lights, NULL, err))) {
             if (count > 1 && err) { /* which object of the scene */
                 char msg[NACRE_ERROR_MESSAGE_MAX];
                 snprintf(msg, sizeof msg, "object %u (%.60s): %.900s", i, r->object_stats[i].name, err->message);
@@ -402,35 +402,49 @@ static void rebuild_target_totals(nacre_renderer *r, uint32_t shared)
     sum_target_bytes(r);
 }
 
+static void sum_texture_bytes(nacre_renderer *r)
+{
+    r->stats.texture_bytes = 0;
+    for (uint32_t i = 0; i < r->object_count; ++i) r->stats.texture_bytes += r->objects[i].texture_bytes;
+}
+
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m, nacre_error *err)
 {
     if (!r || object >= r->object_count || !m)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "set_material: object %u out of range, or no material", object);
     nacre_object *old = &r->objects[object];
-    uint32_t shared = r->stats.target_count;
-    for (uint32_t i = 0; i < r->object_count; ++i) shared -= r->object_stats[i].target_count;
-    /* The new object is built beside the old one, from the old one's mesh, so a failure changes
-     * nothing. Its mesh is read back from the GPU copy: vertices and indices are host-visible. */
+    /* The object's mesh, read back from the GPU copy: vertices and indices are host-visible. */
     nacre_mesh mesh = old->mesh_info;
     mesh.name = r->object_stats[object].name;
     mesh.vertices = old->vertices.mapped;
     mesh.indices = old->indices.mapped;
+    bool in_place;
+    nacre_result res = nacre_object_update(r, old, m, &mesh, &in_place, err);
+    if (in_place || res != NACRE_OK) return res;
+
+    /* Other resources: the new object is built beside the old one, taking the old one's maps
+     * whose files did not change, so a failure changes nothing. */
+    uint32_t shared = r->stats.target_count;
+    for (uint32_t i = 0; i < r->object_count; ++i) shared -= r->object_stats[i].target_count;
     nacre_object_stats st = *old->stats;
     nacre_object fresh = {.stats = &st};
     vkQueueWaitIdle(r->ctx->queue); /* the old object's resources may be in use */
     uint32_t before_targets = r->stats.target_count, before_pipes = r->stats.pipeline_count;
-    nacre_result res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name,
-                                           old->spec[NACRE_SC_LIGHTS], err);
+    res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name, old->spec[NACRE_SC_LIGHTS],
+                              &old->tex, err);
     r->stats.target_count = before_targets; /* the totals are rebuilt below */
     if (res != NACRE_OK) {
         r->stats.pipeline_count = before_pipes;
+        sum_texture_bytes(r);
         return res;
     }
+    nacre_textures_adopt(&fresh.tex, &old->tex);
     nacre_object_destroy(r, old);
     *old = fresh;
     old->stats = &r->object_stats[object];
     *old->stats = st;
     rebuild_target_totals(r, shared);
+    sum_texture_bytes(r);
     return NACRE_OK;
 }
 

@@ -12,11 +12,34 @@
 struct nacre_scene;
 struct nacre_texture_source;
 
+/* What a texture file was when it was read (stat before the read): a file whose stamp is the
+ * same is not read again. The viewer's file watch tests the same fields (tools/view/reload.c). */
+typedef struct nacre_file_stamp {
+    bool exists;
+    int64_t mtime_s, mtime_ns, size;
+    uint64_t inode;
+} nacre_file_stamp;
+
+/* The files in one kind's array, layer by layer, as set_material compares them. */
+typedef struct nacre_texture_files {
+    int count;
+    char *path[NACRE_MAX_LAYERS];          /* as the material names it (owned) */
+    bool pyramid[NACRE_MAX_LAYERS];        /* levels 1.. from a Gaussian pyramid, not the blits */
+    nacre_file_stamp stamp[NACRE_MAX_LAYERS]; /* zero for a scene's in-memory image */
+    int width[NACRE_MAX_LAYERS], height[NACRE_MAX_LAYERS]; /* the file's own size */
+} nacre_texture_files;
+
+enum { NACRE_TEX_BASE, NACRE_TEX_OPACITY, NACRE_TEX_NORMAL, NACRE_TEX_KINDS };
+
 typedef struct nacre_texture_set {
     nacre_gpu_image base, opacity, normal; /* 2D arrays; image == 0 when no layer uses the kind */
     int base_index[NACRE_MAX_LAYERS];       /* array layer per material layer, -1 if none */
     int opacity_index[NACRE_MAX_LAYERS];
     int normal_index[NACRE_MAX_LAYERS];
+    nacre_texture_files files[NACRE_TEX_KINDS];
+    /* The kind's image is still the replaced object's (set_material, until it commits with
+     * nacre_textures_adopt): never destroyed from here. */
+    bool borrowed[NACRE_TEX_KINDS];
 } nacre_texture_set;
 
 /* The most levels of a light-map pyramid (propagation "pyramid"): 4096 texels halve 12 times. */
@@ -115,10 +138,29 @@ struct nacre_renderer {
 };
 
 /* object.c: one object's resources, its pipelines built for frames of `lights` lights (the
- * count frames are expected to have: others build theirs on first use). */
+ * count frames are expected to have: others build theirs on first use). With `prev` (the
+ * textures of the object it replaces), maps whose files did not change are taken from there. */
 nacre_result nacre_object_create(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  const struct nacre_texture_source *textures, uint32_t texture_count, const char *name,
-                                 uint32_t lights, nacre_error *err);
+                                 uint32_t lights, const nacre_texture_set *prev, nacre_error *err);
+/* Whether material m can go on mesh on this renderer (validated, within the device's limits). */
+nacre_result nacre_object_check(nacre_renderer *r, const nacre_material *m, const nacre_mesh *mesh, nacre_error *err);
+/* The object's mode, counts and flags for material m on mesh (no GPU work). */
+void nacre_object_describe(nacre_object *o, const nacre_material *m, const nacre_mesh *mesh);
+/* Its parameters, specialization constants and pyramid tops from the material and o->tex's
+ * array layers (no GPU work). */
+void nacre_object_derive(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                         uint32_t lights);
+/* The pipelines of o->spec into o->p_*: from the context cache unless the variant is new. */
+nacre_result nacre_object_pipelines(nacre_renderer *r, nacre_object *o, nacre_error *err);
+/* Writes the object's descriptor sets again (after its texture images changed). */
+void nacre_object_write_sets(nacre_renderer *r, nacre_object *o);
+/* object_update.c: material m on object o in place when it needs the same GPU resources (the
+ * same layers, mode, light-map size and pyramid levels): the layer block rewritten, pipelines
+ * fetched only when the variant changed, only changed maps read. *in_place is false when the
+ * object must be rebuilt instead (nothing changed then); on failure nothing changed either. */
+nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                                 bool *in_place, nacre_error *err);
 void nacre_object_destroy(nacre_renderer *r, nacre_object *o);
 nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err);
 /* The fragment composite for an application's colour and depth formats. */
@@ -127,11 +169,23 @@ nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, Vk
 /* Creates the two G-buffer targets of own light-map UVs on the compute path, if not there yet. */
 nacre_result nacre_renderer_gbuffer_lm(nacre_renderer *r, nacre_error *err);
 
-/* texture.c: loads the material's maps into per-kind 2D arrays (each file once); a path found
- * among `sources` (a scene object's glTF images) is read from there. */
-nacre_result nacre_textures_load(nacre_renderer *r, nacre_object *o, const nacre_material *m,
-                                 const struct nacre_texture_source *sources, uint32_t source_count, nacre_error *err);
-void nacre_textures_destroy(nacre_renderer *r, nacre_object *o);
+/* texture.c: loads the material's maps into per-kind 2D arrays (each file once) into `out`; a
+ * path found among `sources` (a scene object's glTF images) is read from there. With `prev` (may
+ * be NULL: the maps of the object being replaced), a kind whose files, order and stamps are all
+ * the same borrows prev's image; otherwise the files that did not change are copied from it on
+ * the GPU while the array keeps its size, and only the others are read. On failure `out` holds
+ * nothing. */
+nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, const struct nacre_texture_source *sources,
+                                 uint32_t source_count, const nacre_texture_set *prev, nacre_texture_set *out,
+                                 nacre_error *err);
+/* The array layers material m's maps get (nacre_textures_load's indices), reading no file. */
+void nacre_textures_plan(const nacre_material *m, nacre_texture_set *t);
+/* `next` takes the images it borrowed from `prev`, which then no longer holds them. */
+void nacre_textures_adopt(nacre_texture_set *next, nacre_texture_set *prev);
+/* The bytes of the set's images. */
+uint64_t nacre_textures_bytes(const nacre_texture_set *t);
+/* Destroys the images the set owns (not borrowed ones) and its file list. */
+void nacre_textures_destroy(nacre_renderer *r, nacre_texture_set *t);
 
 /* passes.c: records one frame into r->rec: light maps of the objects whose `update` is set, then
  * the objects into the renderer's targets, or into the application's `target`. */

@@ -168,8 +168,12 @@ nacre_result nacre_renderer_update_vertices(nacre_renderer *r, const nacre_verte
                                             uint32_t count, nacre_error *err);
 /* Objects of the renderer: 1 for a material on a mesh, the scene's count otherwise. */
 uint32_t nacre_renderer_object_count(const nacre_renderer *r);
-/* Object `object`'s material, replaced between frames (the viewer's edits, a reloaded file):
- * rebuilds only that object's resources; on failure the object keeps its old material. */
+/* Object `object`'s material, replaced between frames (the viewer's edits, a reloaded file);
+ * on failure the object keeps its old material. A change of numbers alone rewrites the layer
+ * parameters (pipelines only when a specialization changes, light maps recomputed only when
+ * what they depend on changed); layer count, lighting, propagation or light-map size rebuild the
+ * object's resources. Either way only texture files that are new, or changed on disk since they
+ * were read (modification time, size, inode), are read again (nacre_stats.texture_reads). */
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m,
                                          nacre_error *err);
 /* As nacre_renderer_update_vertices, for one object of a scene; its light maps recompute on the
@@ -245,6 +249,9 @@ typedef struct nacre_stats {
     char pipelines[NACRE_STATS_MAX_PIPELINES][128];
     uint32_t texture_count;
     char textures[NACRE_STATS_MAX_TEXTURES][256];
+    /* Texture files read over the renderer's life: each map once at creation, then only those
+     * nacre_renderer_set_material finds new or changed on disk. */
+    uint32_t texture_reads;
     /* Maps given a Gaussian pyramid (base_blur "pyramid"; only those some layer blurs), as
      * "base:PATH" or "opacity:PATH". */
     uint32_t pyramid_count;
