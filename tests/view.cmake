@@ -2,6 +2,14 @@
 # accepts and that reproduce the material, edits included.
 nacre_add_test(NAME test_view_save SOURCES test_view_save.c CPU)
 
+# The viewer's edits onto the renderer (tools/view/apply.c and the document, no window): a
+# slider reads no texture file, a texture saved on disk is read again.
+nacre_add_test(NAME test_view_apply SOURCES test_view_apply.c ${PROJECT_SOURCE_DIR}/tools/view/apply.c
+               ${PROJECT_SOURCE_DIR}/tools/view/document.c ${PROJECT_SOURCE_DIR}/tools/view/reload.c
+               ${PROJECT_SOURCE_DIR}/tools/view/console.c)
+target_link_libraries(test_view_apply PRIVATE nacre_test_render)
+target_include_directories(test_view_apply PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)
 

@@ -282,6 +282,7 @@ bool view_doc_set_mesh(view_doc *d, const char *name)
     d->mesh = mesh;
     d->posed = posed;
     copy_str(d->mesh_name, sizeof d->mesh_name, name);
+    d->mesh_changed = true;
     d->want_renderer = true;
     d->message[0] = '\0';
     return true;

@@ -39,6 +39,7 @@ typedef struct view_doc {
     char mesh_name[VIEW_PATH_MAX];
     nacre_mesh *mesh;
     nacre_vertex *posed;           /* the mesh's size: its vertices as the heart beat moves them */
+    bool mesh_changed;             /* since the renderer was made: the next one is new (apply.c) */
 
     bool want_renderer;            /* what is drawn changed: the loop rebuilds its renderer */
     view_origin want_origin;

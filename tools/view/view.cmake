@@ -17,6 +17,7 @@ target_sources(nacre_cli PRIVATE
   cli/cli_view.c
   view/viewer.c
   view/document.c
+  view/apply.c
   view/console.c
   view/ui_setup.c
   view/window.c

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "apply.h"
 #include "camera.h"
 #include "console.h"
 #include "document.h"
@@ -85,42 +86,27 @@ static void pose(view_state *v, nacre_renderer *r, double now_ms)
     nacre_renderer_update_vertices(r, d->posed, d->mesh->vertex_count, NULL);
 }
 
-/* Builds a renderer for what should be on screen; the old one stays when that fails. */
+/* Puts what should be on screen onto the renderer (a new one for a new mesh or size); the old
+ * one stays when that fails. */
 static void rebuild_renderer(view_state *v)
 {
     view_doc *d = &v->doc;
+    int w, h;
+    render_size(v, &w, &h);
     if (v->scene_mode) {
-        int w, h;
-        render_size(v, &w, &h);
         viewer_scene_rebuild(v, w, h);
         return;
     }
-    d->want_renderer = false;
-    if (!d->edit || !d->mesh) return;
-    nacre_error err = {0};
-    nacre_material *m = NULL;
     double t0 = nacre_now_ms();
-    nacre_result r = view_doc_shown_material(d, &m, &err);
-    nacre_renderer *nr = NULL;
-    if (r == NACRE_OK) {
-        int w, h;
-        render_size(v, &w, &h);
-        nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = w, .height = h};
-        r = nacre_renderer_create(v->ctx, &desc, &nr, &err);
-    }
-    nacre_material_destroy(m);
-    if (r != NACRE_OK) {
-        view_doc_build_failed(d, err.message, v->renderer != NULL);
-        return;
-    }
-    view_doc_build_ok(d);
-    nacre_renderer_destroy(v->renderer); /* waits for the queue the copies use too, so none still reads it */
-    v->renderer = nr;
+    bool replaced;
+    if (!view_apply(v->ctx, &v->renderer, d, w, h, &replaced)) return;
     v->create_ms = nacre_now_ms() - t0;
-    memset(v->pass_runs, 0, sizeof v->pass_runs);
-    if (v->beat) pose(v, nr, nacre_now_ms());
+    if (replaced) {
+        memset(v->pass_runs, 0, sizeof v->pass_runs);
+        if (v->beat) pose(v, v->renderer, nacre_now_ms());
+        v->have_frame = false;
+    }
     v->need_render = true;
-    v->have_frame = false;
 }
 
 static bool engine_frame(view_state *v)

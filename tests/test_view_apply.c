@@ -1,0 +1,153 @@
+/* The viewer's edits reach the renderer without reloads (tools/view/apply.c, no window): a
+ * slider-type edit of the document (a layer's depth, a tint) goes through set_material on the
+ * same renderer and reads no texture file; a texture saved on disk, seen by the document's file
+ * watch, is read again, alone; hiding a layer reads nothing; a new mesh or size makes a new
+ * renderer. heart.json and its textures are copied into the test's scratch directory. Also
+ * prints the time of a slider edit (the material copy the panel's edit is checked through, and
+ * set_material). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "apply.h"
+#include "nacre/util.h"
+#include "render_util.h"
+#include "testlib.h"
+
+#define SIZE 64
+
+static bool copy_file(const char *from, const char *to)
+{
+    FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
+    bool ok = a && b;
+    char buf[65536];
+    size_t n;
+    while (ok && (n = fread(buf, 1, sizeof buf, a)) > 0) ok = fwrite(buf, 1, n, b) == n;
+    if (a) fclose(a);
+    if (b && fclose(b) != 0) ok = false;
+    return ok;
+}
+
+/* heart.json with its four maps in a directory of the test's own; returns the material's path. */
+static const char *private_heart(char *buf, size_t len)
+{
+    char dir[2048], tex[2100], from[2300], to[2300];
+    rt_scratch(dir, sizeof dir, "view_apply");
+    mkdir(dir, 0755);
+    snprintf(tex, sizeof tex, "%s/textures", dir);
+    mkdir(tex, 0755);
+    const char *maps[4] = {"heart_membrane.png", "heart_membrane_n.png", "heart_muscle.png", "heart_muscle_n.png"};
+    for (int i = 0; i < 4; ++i) {
+        snprintf(from, sizeof from, "%s", nt_src("materials/textures"));
+        snprintf(from + strlen(from), sizeof from - strlen(from), "/%s", maps[i]);
+        snprintf(to, sizeof to, "%s/%s", tex, maps[i]);
+        CHECK_MSG(copy_file(from, to), "copy %s", from);
+    }
+    snprintf(buf, len, "%s/heart.json", dir);
+    CHECK(copy_file(nt_src("materials/heart.json"), buf));
+    return buf;
+}
+
+static bool draw(nacre_renderer *r, nacre_image *out)
+{
+    nacre_error err = {0};
+    nacre_image_free(out);
+    bool ok = nacre_renderer_render(r, NULL, &err) == NACRE_OK && nacre_renderer_read_image(r, out, &err) == NACRE_OK;
+    CHECK_MSG(ok, "frame: %s", err.message);
+    return ok;
+}
+
+static double max_diff(const nacre_image *a, const nacre_image *b)
+{
+    if (!a->rgba || !b->rgba || a->width != b->width || a->height != b->height) return INFINITY;
+    double d = 0;
+    for (size_t i = 0; i < (size_t)a->width * a->height * 4; ++i) d = fmax(d, fabs(a->rgba[i] - b->rgba[i]));
+    return d;
+}
+
+static void muscle_red(double u, double v, const void *user, float rgba[4])
+{
+    (void)user;
+    rgba[0] = 0.9f, rgba[1] = (float)(0.2 * u), rgba[2] = (float)(0.1 * v), rgba[3] = 1;
+}
+
+static void test_edits(nacre_context *ctx)
+{
+    char path[2400];
+    private_heart(path, sizeof path);
+    view_doc d;
+    view_doc_init(&d, path);
+    CHECK(view_doc_load(&d, false) && view_doc_set_mesh(&d, "heart"));
+    nacre_renderer *r = NULL;
+    bool replaced = false;
+    nacre_image img = {0}, before = {0};
+    if (!view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) || !draw(r, &img)) {
+        fprintf(stderr, "first renderer: %s\n", d.file_error);
+        CHECK(false);
+        view_doc_free(&d);
+        return;
+    }
+    CHECK(replaced);
+    const nacre_stats *s = nacre_renderer_stats(r);
+    uint32_t reads = s->texture_reads;
+    CHECK_MSG(reads == 4, "heart.json has 4 maps: %u reads", reads);
+
+    /* A slider: depth and tint, as panel.c edits them. */
+    nacre_renderer *same = r;
+    d.edit->layers[1].depth_m *= 1.5f;
+    d.edit->layers[0].tint[2] = 0.4f;
+    view_doc_material_changed(&d);
+    before = img, img = (nacre_image){0};
+    double t0 = nacre_now_ms();
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced));
+    double slider_ms = nacre_now_ms() - t0;
+    CHECK_MSG(!replaced && r == same, "a slider edit made a new renderer");
+    CHECK_MSG(s->texture_reads == reads, "a slider edit read %u texture files", s->texture_reads - reads);
+    if (draw(r, &img)) CHECK_MSG(max_diff(&before, &img) > 0.01, "the slider edit is not on screen");
+    printf("heart %dx%d: a slider edit applied in %.2f ms (no texture read)\n", SIZE, SIZE, slider_ms);
+
+    /* Hiding a layer (display only): its opacity becomes a constant, still no file read. */
+    d.hidden[0] = true;
+    view_doc_display_changed(&d);
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && !replaced);
+    CHECK(s->texture_reads == reads);
+    d.hidden[0] = false;
+    view_doc_display_changed(&d);
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && !replaced);
+    CHECK(s->texture_reads == reads);
+
+    /* The muscle's base map saved on disk: the watch sees it, that file alone is read again. */
+    char muscle[2500];
+    snprintf(muscle, sizeof muscle, "%s", path);
+    snprintf(strrchr(muscle, '/'), sizeof muscle - (size_t)(strrchr(muscle, '/') - muscle), "/textures/heart_muscle.png");
+    CHECK(rt_write_texture(muscle, 512, 512, false, muscle_red, NULL));
+    CHECK_MSG(view_doc_poll(&d, true), "the document's watch missed the saved texture");
+    nacre_image_free(&before);
+    before = img, img = (nacre_image){0};
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && !replaced);
+    CHECK_MSG(s->texture_reads == reads + 1, "a saved texture: %u reads, wanted 1", s->texture_reads - reads);
+    if (draw(r, &img)) CHECK_MSG(max_diff(&before, &img) > 0.01, "the saved texture is not on screen");
+
+    /* A new mesh, a new size: new renderers. */
+    CHECK(view_doc_set_mesh(&d, "sphere"));
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && replaced);
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && !replaced);
+    CHECK(view_apply(ctx, &r, &d, SIZE + 16, SIZE, &replaced) && replaced);
+
+    nacre_image_free(&img);
+    nacre_image_free(&before);
+    nacre_renderer_destroy(r);
+    view_doc_free(&d);
+}
+
+int main(int argc, char **argv)
+{
+    argc = nt_init(argc, argv, "view_apply");
+    (void)argc;
+    nacre_context *ctx = rt_context_create();
+    NT_RUN_WITH(test_edits, ctx);
+    rt_context_finish(ctx);
+    return nt_finish("view_apply");
+}

@@ -1,0 +1,38 @@
+/* The document onto the renderer: a material edit (the panel's sliders, a reloaded file) goes
+ * through nacre_renderer_set_material, which rewrites numbers and reads only new or changed
+ * textures; a new mesh or image size needs a new renderer. */
+#include "apply.h"
+
+#include "nacre/material.h"
+
+bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height, bool *replaced)
+{
+    *replaced = false;
+    d->want_renderer = false;
+    if (!d->edit || !d->mesh) return false;
+    nacre_error err = {0};
+    nacre_material *m = NULL;
+    nacre_result r = view_doc_shown_material(d, &m, &err);
+    const nacre_stats *s = *renderer ? nacre_renderer_stats(*renderer) : NULL;
+    bool in_place = s && !d->mesh_changed && s->width == width && s->height == height;
+    nacre_renderer *nr = NULL;
+    if (r == NACRE_OK && in_place) {
+        r = nacre_renderer_set_material(*renderer, 0, m, &err);
+    } else if (r == NACRE_OK) {
+        nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = width, .height = height};
+        r = nacre_renderer_create(ctx, &desc, &nr, &err);
+    }
+    nacre_material_destroy(m);
+    if (r != NACRE_OK) {
+        view_doc_build_failed(d, err.message, *renderer != NULL);
+        return false;
+    }
+    view_doc_build_ok(d);
+    if (!in_place) {
+        nacre_renderer_destroy(*renderer); /* waits for the queue the copies use too, so none still reads it */
+        *renderer = nr;
+        *replaced = true;
+        d->mesh_changed = false;
+    }
+    return true;
+}
