@@ -34,15 +34,6 @@ static void set_path(char **slot, const char *path)
     *slot = rt_strdup(path);
 }
 
-/* Largest channel difference between two images of one size. */
-static double max_diff(const nacre_image *a, const nacre_image *b)
-{
-    if (!a->rgba || !b->rgba || a->width != b->width || a->height != b->height) return INFINITY;
-    double d = 0;
-    for (size_t i = 0; i < (size_t)a->width * a->height * 4; ++i) d = fmax(d, fabs(a->rgba[i] - b->rgba[i]));
-    return d;
-}
-
 static bool frame(nacre_renderer *r, nacre_image *out)
 {
     nacre_error err = {0};
@@ -59,7 +50,7 @@ static void check_as_fresh(nacre_context *ctx, const nacre_image *img, const nac
 {
     nacre_image fresh = {0};
     CHECK(rt_render(ctx, m, mesh, SIZE, SIZE, NACRE_PATH_AUTO, NULL, &fresh, NULL));
-    double d = max_diff(img, &fresh);
+    double d = rt_max_diff(img, &fresh);
     CHECK_MSG(d == 0, "%s: differs from a new renderer of the material by %.3g", what, d);
     nacre_image_free(&fresh);
 }
@@ -117,7 +108,7 @@ static void test_numbers(nacre_context *ctx, nacre_mesh *mesh)
         CHECK_MSG(reads == 0, "a change of numbers read %u files", reads);
         CHECK_MSG(pipes == 0, "a change of numbers fetched %u pipelines", pipes);
         CHECK(lit == 1 && g.s->target_count == targets);
-        CHECK_MSG(max_diff(&first, &g.img) > 0.02, "depth and tint changed nothing on screen");
+        CHECK_MSG(rt_max_diff(&first, &g.img) > 0.02, "depth and tint changed nothing on screen");
         check_as_fresh(ctx, &g.img, m, mesh, "depth and tint");
     }
     /* Specular reaches the composite alone: the light maps stay. */
@@ -128,7 +119,7 @@ static void test_numbers(nacre_context *ctx, nacre_mesh *mesh)
     if (apply(&g, m, &reads, &pipes, &lit)) {
         CHECK(reads == 0 && pipes == 0);
         CHECK_MSG(lit == 0, "a specular change recomputed the light maps");
-        CHECK(max_diff(&before, &g.img) > 0.001);
+        CHECK(rt_max_diff(&before, &g.img) > 0.001);
         check_as_fresh(ctx, &g.img, m, mesh, "specular");
     }
     /* The ambient light is in the light maps. */
@@ -150,18 +141,6 @@ static void solid(double u, double v, const void *user, float rgba[4])
     rgba[0] = on ? 0.8f : 0.1f, rgba[1] = 0.3f, rgba[2] = on ? 0.1f : 0.7f, rgba[3] = 1;
 }
 
-static bool copy_file(const char *from, const char *to)
-{
-    FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
-    bool ok = a && b;
-    char buf[65536];
-    size_t n;
-    while (ok && (n = fread(buf, 1, sizeof buf, a)) > 0) ok = fwrite(buf, 1, n, b) == n;
-    if (a) fclose(a);
-    if (b && fclose(b) != 0) ok = false;
-    return ok;
-}
-
 static void test_textures(nacre_context *ctx, nacre_mesh *mesh)
 {
     nacre_material *m = heart();
@@ -169,7 +148,7 @@ static void test_textures(nacre_context *ctx, nacre_mesh *mesh)
     if (!rig_start(&g, ctx, mesh, m)) return;
     char copy[2048];
     rt_scratch(copy, sizeof copy, "reload_muscle.png");
-    CHECK(copy_file(m->layers[1].base_path, copy));
+    CHECK(rt_copy_file(m->layers[1].base_path, copy));
     /* The same pixels under another name: that file alone is read, the membrane is copied on
      * the GPU into the new array (the same size: the membrane's 1024x512). */
     set_path(&m->layers[1].base_path, copy);
@@ -185,7 +164,7 @@ static void test_textures(nacre_context *ctx, nacre_mesh *mesh)
     CHECK(rt_write_texture(copy, 256, 256, false, solid, NULL));
     if (apply(&g, m, &reads, &pipes, &lit)) {
         CHECK_MSG(reads == 1, "a changed file read %u files", reads);
-        CHECK_MSG(max_diff(&before, &g.img) > 0.02, "the new texture is not on screen");
+        CHECK_MSG(rt_max_diff(&before, &g.img) > 0.02, "the new texture is not on screen");
         check_as_fresh(ctx, &g.img, m, mesh, "changed file");
     }
     /* Nothing changed: nothing read. */
@@ -197,7 +176,7 @@ static void test_textures(nacre_context *ctx, nacre_mesh *mesh)
     CHECK(nacre_renderer_set_material(g.r, 0, bad, &err) == NACRE_ERROR_IO);
     CHECK_STR_CONTAINS(err.message, "/nonexistent/normal.png");
     nacre_image again = {0};
-    if (frame(g.r, &again)) CHECK_MSG(max_diff(&again, &g.img) == 0, "a refused material changed the image");
+    if (frame(g.r, &again)) CHECK_MSG(rt_max_diff(&again, &g.img) == 0, "a refused material changed the image");
     nacre_image_free(&again);
     nacre_image_free(&before);
     nacre_material_destroy(bad);
@@ -263,7 +242,7 @@ static void test_times(nacre_context *ctx, nacre_mesh *mesh)
                        &m->layers[1].normal_path};
     for (int i = 0; i < 4; ++i) {
         snprintf(path, sizeof path, "%s%s", dir, names[i]);
-        CHECK(copy_file(*slots[i], path));
+        CHECK(rt_copy_file(*slots[i], path));
         set_path(slots[i], path);
     }
     int sizes[3] = {256, 512, 1024};
@@ -287,14 +266,14 @@ static void test_times(nacre_context *ctx, nacre_mesh *mesh)
             for (int i = 0; i < 4; ++i) { /* a new file under each name: every map read again */
                 char tmp[2300];
                 snprintf(tmp, sizeof tmp, "%s.new", *slots[i]);
-                copy_file(*slots[i], tmp);
+                rt_copy_file(*slots[i], tmp);
                 rename(tmp, *slots[i]);
             }
             all = fmin(all, ms_of(r, m, false));
             for (int i = 0; i < 4; ++i) {
                 char tmp[2300];
                 snprintf(tmp, sizeof tmp, "%s.new", *slots[i]);
-                copy_file(*slots[i], tmp);
+                rt_copy_file(*slots[i], tmp);
                 rename(tmp, *slots[i]);
             }
             all_f = fmin(all_f, ms_of(r, m, true));

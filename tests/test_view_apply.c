@@ -18,18 +18,6 @@
 
 #define SIZE 64
 
-static bool copy_file(const char *from, const char *to)
-{
-    FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
-    bool ok = a && b;
-    char buf[65536];
-    size_t n;
-    while (ok && (n = fread(buf, 1, sizeof buf, a)) > 0) ok = fwrite(buf, 1, n, b) == n;
-    if (a) fclose(a);
-    if (b && fclose(b) != 0) ok = false;
-    return ok;
-}
-
 /* heart.json with its four maps in a directory of the test's own; returns the material's path. */
 static const char *private_heart(char *buf, size_t len)
 {
@@ -43,10 +31,10 @@ static const char *private_heart(char *buf, size_t len)
         snprintf(from, sizeof from, "%s", nt_src("materials/textures"));
         snprintf(from + strlen(from), sizeof from - strlen(from), "/%s", maps[i]);
         snprintf(to, sizeof to, "%s/%s", tex, maps[i]);
-        CHECK_MSG(copy_file(from, to), "copy %s", from);
+        CHECK_MSG(rt_copy_file(from, to), "copy %s", from);
     }
     snprintf(buf, len, "%s/heart.json", dir);
-    CHECK(copy_file(nt_src("materials/heart.json"), buf));
+    CHECK(rt_copy_file(nt_src("materials/heart.json"), buf));
     return buf;
 }
 
@@ -57,14 +45,6 @@ static bool draw(nacre_renderer *r, nacre_image *out)
     bool ok = nacre_renderer_render(r, NULL, &err) == NACRE_OK && nacre_renderer_read_image(r, out, &err) == NACRE_OK;
     CHECK_MSG(ok, "frame: %s", err.message);
     return ok;
-}
-
-static double max_diff(const nacre_image *a, const nacre_image *b)
-{
-    if (!a->rgba || !b->rgba || a->width != b->width || a->height != b->height) return INFINITY;
-    double d = 0;
-    for (size_t i = 0; i < (size_t)a->width * a->height * 4; ++i) d = fmax(d, fabs(a->rgba[i] - b->rgba[i]));
-    return d;
 }
 
 static void muscle_red(double u, double v, const void *user, float rgba[4])
@@ -105,7 +85,7 @@ static void test_edits(nacre_context *ctx)
     double slider_ms = nacre_now_ms() - t0;
     CHECK_MSG(!replaced && r == same, "a slider edit made a new renderer");
     CHECK_MSG(s->texture_reads == reads, "a slider edit read %u texture files", s->texture_reads - reads);
-    if (draw(r, &img)) CHECK_MSG(max_diff(&before, &img) > 0.01, "the slider edit is not on screen");
+    if (draw(r, &img)) CHECK_MSG(rt_max_diff(&before, &img) > 0.01, "the slider edit is not on screen");
     printf("heart %dx%d: a slider edit applied in %.2f ms (no texture read)\n", SIZE, SIZE, slider_ms);
 
     /* Hiding a layer (display only): its opacity becomes a constant, still no file read. */
@@ -128,7 +108,7 @@ static void test_edits(nacre_context *ctx)
     before = img, img = (nacre_image){0};
     CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && !replaced);
     CHECK_MSG(s->texture_reads == reads + 1, "a saved texture: %u reads, wanted 1", s->texture_reads - reads);
-    if (draw(r, &img)) CHECK_MSG(max_diff(&before, &img) > 0.01, "the saved texture is not on screen");
+    if (draw(r, &img)) CHECK_MSG(rt_max_diff(&before, &img) > 0.01, "the saved texture is not on screen");
 
     /* A new mesh, a new size: new renderers. */
     CHECK(view_doc_set_mesh(&d, "sphere"));

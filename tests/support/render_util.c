@@ -169,3 +169,23 @@ bool rt_write_texture(const char *path, int w, int h, bool encoded, rt_texel_fn 
 }
 
 const char *rt_mode_name(nacre_lighting l) { return nacre_lighting_name(l); }
+
+bool rt_copy_file(const char *from, const char *to)
+{
+    FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
+    bool ok = a && b;
+    char buf[65536];
+    size_t n;
+    while (ok && (n = fread(buf, 1, sizeof buf, a)) > 0) ok = fwrite(buf, 1, n, b) == n;
+    if (a) fclose(a);
+    if (b && fclose(b) != 0) ok = false;
+    return ok;
+}
+
+double rt_max_diff(const nacre_image *a, const nacre_image *b)
+{
+    if (!a->rgba || !b->rgba || a->width != b->width || a->height != b->height) return INFINITY;
+    double d = 0;
+    for (size_t i = 0; i < (size_t)a->width * a->height * 4; ++i) d = fmax(d, fabs(a->rgba[i] - b->rgba[i]));
+    return d;
+}

@@ -49,6 +49,12 @@ size_t rt_count_nonfinite(const nacre_image *img);
 typedef void (*rt_texel_fn)(double u, double v, const void *user, float rgba[4]);
 bool rt_write_texture(const char *path, int w, int h, bool encoded, rt_texel_fn fn, const void *user);
 
+/* Copies a file byte for byte; false on any failure. */
+bool rt_copy_file(const char *from, const char *to);
+/* The largest channel difference between two images (INFINITY when their sizes differ or one
+ * is missing). */
+double rt_max_diff(const nacre_image *a, const nacre_image *b);
+
 /* Short mode names for messages. */
 const char *rt_mode_name(nacre_lighting l);
 
