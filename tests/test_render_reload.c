@@ -3,7 +3,7 @@
  * of that material draws; a composite-only number (specular) leaves the light maps; a
  * new texture path, or a file changed on disk, reads that file alone; a variant change fetches
  * new pipelines; a light-map size change rebuilds the light maps; a failure changes nothing.
- * Prints (asserts nothing about) the time of each kind of change against a new renderer. */
+ * On the fragment path and the compute path. Prints (asserts nothing about) the time of each kind of change against a new renderer. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +16,9 @@
 #include "testlib.h"
 
 #define SIZE 96
+
+/* The path every renderer here takes: the fragment path, then the compute path's cases. */
+static nacre_shading_path g_path = NACRE_PATH_FRAGMENT;
 
 static nacre_material *heart(void)
 {
@@ -49,7 +52,7 @@ static void check_as_fresh(nacre_context *ctx, const nacre_image *img, const nac
                            const char *what)
 {
     nacre_image fresh = {0};
-    CHECK(rt_render(ctx, m, mesh, SIZE, SIZE, NACRE_PATH_AUTO, NULL, &fresh, NULL));
+    CHECK(rt_render(ctx, m, mesh, SIZE, SIZE, g_path, NULL, &fresh, NULL));
     double d = rt_max_diff(img, &fresh);
     CHECK_MSG(d == 0, "%s: differs from a new renderer of the material by %.3g", what, d);
     nacre_image_free(&fresh);
@@ -67,7 +70,7 @@ static bool rig_start(rig *g, nacre_context *ctx, nacre_mesh *mesh, const nacre_
 {
     memset(g, 0, sizeof *g);
     g->ctx = ctx, g->mesh = mesh;
-    if (!rt_render(ctx, m, mesh, SIZE, SIZE, NACRE_PATH_AUTO, NULL, &g->img, &g->r)) return false;
+    if (!rt_render(ctx, m, mesh, SIZE, SIZE, g_path, NULL, &g->img, &g->r)) return false;
     g->s = nacre_renderer_stats(g->r);
     return true;
 }
@@ -250,7 +253,7 @@ static void test_times(nacre_context *ctx, nacre_mesh *mesh)
         nacre_renderer *r = NULL;
         nacre_error err = {0};
         double t0 = nacre_now_ms();
-        nacre_renderer_desc d = {.material = m, .mesh = mesh, .width = sizes[s], .height = sizes[s]};
+        nacre_renderer_desc d = {.material = m, .mesh = mesh, .width = sizes[s], .height = sizes[s], .path = g_path};
         if (nacre_renderer_create(ctx, &d, &r, &err) != NACRE_OK || nacre_renderer_render(r, NULL, &err) != NACRE_OK) {
             fprintf(stderr, "times: %s\n", err.message);
             nacre_renderer_destroy(r);
@@ -300,6 +303,10 @@ int main(int argc, char **argv)
     NT_RUN_WITH(test_numbers, ctx, mesh);
     NT_RUN_WITH(test_textures, ctx, mesh);
     NT_RUN_WITH(test_variant_and_size, ctx, mesh);
+    g_path = NACRE_PATH_COMPUTE; /* other sets: the G-buffer and the compute composite's */
+    NT_CASE("test_numbers_compute", test_numbers(ctx, mesh));
+    NT_CASE("test_textures_compute", test_textures(ctx, mesh));
+    g_path = NACRE_PATH_AUTO;
     NT_RUN_WITH(test_times, ctx, mesh);
     nacre_mesh_destroy(mesh);
     rt_context_finish(ctx);

@@ -100,8 +100,7 @@ static void test_edits(nacre_context *ctx)
 
     /* The muscle's base map saved on disk: the watch sees it, that file alone is read again. */
     char muscle[2500];
-    snprintf(muscle, sizeof muscle, "%s", path);
-    snprintf(strrchr(muscle, '/'), sizeof muscle - (size_t)(strrchr(muscle, '/') - muscle), "/textures/heart_muscle.png");
+    snprintf(muscle, sizeof muscle, "%s/textures/heart_muscle.png", d.dir);
     CHECK(rt_write_texture(muscle, 512, 512, false, muscle_red, NULL));
     CHECK_MSG(view_doc_poll(&d, true), "the document's watch missed the saved texture");
     nacre_image_free(&before);

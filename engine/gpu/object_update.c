@@ -23,21 +23,6 @@ static bool same_resources(const nacre_object *a, const nacre_object *b)
     return true;
 }
 
-static bool textures_replaced(const nacre_texture_set *t)
-{
-    for (int i = 0; i < NACRE_TEX_KINDS; ++i)
-        if (!t->borrowed[i] && (i == NACRE_TEX_BASE ? t->base.image : i == NACRE_TEX_OPACITY ? t->opacity.image
-                                                                                              : t->normal.image))
-            return true;
-    return false;
-}
-
-static bool had_kind_dropped(const nacre_texture_set *old, const nacre_texture_set *next)
-{
-    return (old->base.image && !next->base.image) || (old->opacity.image && !next->opacity.image) ||
-           (old->normal.image && !next->normal.image);
-}
-
 nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  bool *in_place, nacre_error *err)
 {
@@ -67,7 +52,7 @@ nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre
         }
         next.p_target = VK_NULL_HANDLE; /* rebuilt for the new variant on the next record */
     }
-    bool maps_changed = textures_replaced(&next.tex) || had_kind_dropped(&o->tex, &next.tex);
+    bool maps_changed = nacre_textures_changed(&o->tex, &next.tex);
     /* Light maps read the layer block, the propagation pushes, the maps, the variant and the
      * ambient light; the specular constants reach the composite alone. */
     size_t layer_bytes = sizeof(struct GpuLayer) * (size_t)o->layer_count;

@@ -182,6 +182,8 @@ nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, con
 void nacre_textures_plan(const nacre_material *m, nacre_texture_set *t);
 /* `next` takes the images it borrowed from `prev`, which then no longer holds them. */
 void nacre_textures_adopt(nacre_texture_set *next, nacre_texture_set *prev);
+/* Whether `next` (loaded with `prev`) holds other images than prev: descriptor sets to rewrite. */
+bool nacre_textures_changed(const nacre_texture_set *prev, const nacre_texture_set *next);
 /* The bytes of the set's images. */
 uint64_t nacre_textures_bytes(const nacre_texture_set *t);
 /* Destroys the images the set owns (not borrowed ones) and its file list. */

@@ -273,10 +273,13 @@ void nacre_textures_plan(const nacre_material *m, nacre_texture_set *t)
     plan(m, NULL, 0, t, kinds);
 }
 
-static nacre_gpu_image *kind_image(nacre_texture_set *t, int kind)
+static const nacre_gpu_image *kind_image_of(const nacre_texture_set *t, int kind)
 {
-    return kind == NACRE_TEX_BASE ? &t->base : kind == NACRE_TEX_OPACITY ? &t->opacity : &t->normal;
+    if (kind == NACRE_TEX_BASE) return &t->base;
+    return kind == NACRE_TEX_OPACITY ? &t->opacity : &t->normal;
 }
+
+static nacre_gpu_image *kind_image(nacre_texture_set *t, int kind) { return (nacre_gpu_image *)kind_image_of(t, kind); }
 
 nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, const nacre_texture_source *src,
                                  uint32_t nsrc, const nacre_texture_set *prev, nacre_texture_set *t, nacre_error *err)
@@ -288,7 +291,7 @@ nacre_result nacre_textures_load(nacre_renderer *r, const nacre_material *m, con
     kind_list kinds[NACRE_TEX_KINDS];
     plan(m, src, nsrc, t, kinds);
     for (int i = 0; i < NACRE_TEX_KINDS; ++i) {
-        const nacre_gpu_image *pi = prev ? kind_image((nacre_texture_set *)prev, i) : NULL;
+        const nacre_gpu_image *pi = prev ? kind_image_of(prev, i) : NULL;
         kind_out out = {kind_image(t, i), &t->files[i], &t->borrowed[i]};
         nacre_result res = load_kind(r, &kinds[i], NAMES[i], FORMATS[i], i == NACRE_TEX_OPACITY, pi,
                                      prev ? &prev->files[i] : NULL, out, err);
@@ -307,6 +310,15 @@ void nacre_textures_adopt(nacre_texture_set *next, nacre_texture_set *prev)
         memset(kind_image(prev, i), 0, sizeof(nacre_gpu_image));
         next->borrowed[i] = false;
     }
+}
+
+bool nacre_textures_changed(const nacre_texture_set *prev, const nacre_texture_set *next)
+{
+    for (int i = 0; i < NACRE_TEX_KINDS; ++i) {
+        bool had = kind_image_of(prev, i)->image, has = kind_image_of(next, i)->image;
+        if ((has && !next->borrowed[i]) || (had && !has)) return true;
+    }
+    return false;
 }
 
 uint64_t nacre_textures_bytes(const nacre_texture_set *t)
