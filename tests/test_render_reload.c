@@ -1,7 +1,8 @@
 /* nacre_renderer_set_material tells numbers from resources (heart.json on the heart): a change of
  * numbers reads no texture file, keeps the pipelines and targets, and draws what a new renderer
  * of that material draws; a composite-only number (specular) leaves the light maps; a
- * new texture path, or a file changed on disk, reads that file alone; a variant change fetches
+ * new texture path, or a file changed on disk, reads that file alone (all of its kind when the
+ * kind's array changes size); a variant change fetches
  * new pipelines; a light-map size change rebuilds the light maps; a failure changes nothing.
  * On the fragment path and the compute path. Prints (asserts nothing about) the time of each kind of change against a new renderer. */
 #include <math.h>
@@ -167,8 +168,23 @@ static void test_textures(nacre_context *ctx, nacre_mesh *mesh)
     CHECK(rt_write_texture(copy, 256, 256, false, solid, NULL));
     if (apply(&g, m, &reads, &pipes, &lit)) {
         CHECK_MSG(reads == 1, "a changed file read %u files", reads);
+
         CHECK_MSG(rt_max_diff(&before, &g.img) > 0.02, "the new texture is not on screen");
         check_as_fresh(ctx, &g.img, m, mesh, "changed file");
+    }
+    /* A file wider than the array (1024x512): every base map is read again at the new size. */
+    CHECK(rt_write_texture(copy, 2048, 256, false, solid, NULL));
+    if (apply(&g, m, &reads, &pipes, &lit)) {
+        CHECK_MSG(reads == 2, "a wider file: %u reads, wanted the two base maps", reads);
+        check_as_fresh(ctx, &g.img, m, mesh, "wider file");
+        nacre_renderer *fresh = NULL;
+        nacre_image tmp = {0};
+        if (rt_render(ctx, m, mesh, SIZE, SIZE, g_path, NULL, &tmp, &fresh))
+            CHECK_MSG(nacre_renderer_stats(fresh)->texture_bytes == g.s->texture_bytes, "texture bytes %llu, new: %llu",
+                      (unsigned long long)g.s->texture_bytes,
+                      (unsigned long long)nacre_renderer_stats(fresh)->texture_bytes);
+        nacre_image_free(&tmp);
+        nacre_renderer_destroy(fresh);
     }
     /* Nothing changed: nothing read. */
     if (apply(&g, m, &reads, &pipes, &lit)) CHECK(reads == 0 && pipes == 0 && lit == 0);

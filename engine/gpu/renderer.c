@@ -420,7 +420,10 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     mesh.indices = old->indices.mapped;
     bool in_place;
     nacre_result res = nacre_object_update(r, old, m, &mesh, &in_place, err);
-    if (in_place || res != NACRE_OK) return res;
+    if (in_place || res != NACRE_OK) {
+        sum_texture_bytes(r);
+        return res;
+    }
 
     /* Other resources: the new object is built beside the old one, taking the old one's maps
      * whose files did not change, so a failure changes nothing. */
