@@ -1,7 +1,8 @@
 /* Several objects in one renderer: depth between objects, a scene of one equal to a material on
  * a mesh, per-object stats and leave-out, pipelines shared by equal variants, light maps
  * recomputed only for the objects that changed, set_material with its rollback, and
- * nacre_renderer_record into images the test owns (frames in flight) against
+ * nacre_renderer_record into images the test owns (frames in flight, a material set in place
+ * between them) against
  * nacre_renderer_render. */
 #include <math.h>
 #include <stdio.h>
@@ -405,6 +406,12 @@ static void test_record_into_own_images(nacre_context *ctx)
     const int FRAMES = 12;
     for (int i = 0; ok && i < FRAMES; ++i) {
         int k = i % 2;
+        if (i == 8) { /* a slider between frames: in place, with a new variant for the application's composite */
+            t.mat[1]->specular_strength = t.mat[1]->specular_strength > 0 ? 0.0f : 0.5f; /* NACRE_SC_SPECULAR */
+            t.mat[1]->layers[1].depth_m *= 2;
+            nacre_result sr = nacre_renderer_set_material(r, 1, t.mat[1], &err);
+            CHECK_MSG(sr == NACRE_OK, "set_material between frames: %s", err.message);
+        }
         f.lights[0] = rt_dir_light(i < 6 ? 20.0f : 60.0f, 35, 1, 1, 1, 1); /* one light change on the way */
         f.camera.yaw_deg = (float)(FRAMES - 1 - i) * 3.0f;
         vkWaitForFences(dev, 1, &fences[k], VK_TRUE, UINT64_MAX);
@@ -458,8 +465,8 @@ static void test_record_into_own_images(nacre_context *ctx)
     if (ok) vkWaitForFences(dev, 2, fences, VK_TRUE, UINT64_MAX);
     if (ok) {
         const nacre_stats *s = nacre_renderer_stats(r);
-        /* Two light changes' worth (the first frame, and frame 6) for each light-mapped object. */
-        CHECK_MSG(s->objects[1].lightmap_updates == 2, "%u light-map updates", s->objects[1].lightmap_updates);
+        /* The first frame, the light change at frame 6 and the material at frame 8. */
+        CHECK_MSG(s->objects[1].lightmap_updates == 3, "%u light-map updates", s->objects[1].lightmap_updates);
         CHECK_MSG(s->frames + 2 >= (uint32_t)FRAMES, "%u frames timed of %d", s->frames, FRAMES);
         CHECK(nacre_renderer_render(r, &f, NULL) == NACRE_ERROR_INVALID_ARGUMENT);
         nacre_image mine = {0}, ref = {0};
