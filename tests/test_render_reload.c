@@ -225,6 +225,14 @@ static void test_variant_and_size(nacre_context *ctx, nacre_mesh *mesh)
                   "the object's pipelines should be those of taps 4");
         check_as_fresh(ctx, &g.img, m, mesh, "taps 4");
     }
+    /* Pyramids for blurred maps: the muscle's base (layer 1 blurs it) is read again to build its
+     * pyramid, the membrane's is copied; a new variant too (BASE_PYRAMID). */
+    m->base_blur = NACRE_BASE_BLUR_PYRAMID;
+    if (apply(&g, m, &reads, &pipes, &lit)) {
+        CHECK_MSG(reads == 1, "base_blur pyramid read %u files", reads);
+        CHECK(pipes > 0 && g.s->pyramid_count == 1);
+        check_as_fresh(ctx, &g.img, m, mesh, "base_blur pyramid");
+    }
     /* The light-map size: other targets, still no file read. */
     m->lightmap_size = 256;
     if (apply(&g, m, &reads, &pipes, &lit)) {

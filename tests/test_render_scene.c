@@ -2,8 +2,7 @@
  * a mesh, per-object stats and leave-out, pipelines shared by equal variants, light maps
  * recomputed only for the objects that changed, set_material with its rollback, and
  * nacre_renderer_record into images the test owns (frames in flight, a material set in place
- * between them) against
- * nacre_renderer_render. */
+ * between them) against nacre_renderer_render. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
