@@ -68,6 +68,10 @@ if(TARGET nacre_ref)
   nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c ARGS ${MAP_PYRAMID_ARGS})
   target_link_libraries(test_map_pyramid PRIVATE nacre_test_ref)
   target_include_directories(test_map_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
+  # The everyday tier runs the --quick subset (the same bounds at two stretches); the whole
+  # table is in the slow tier (tests/tiers.cmake).
+  add_test(NAME test_map_pyramid_quick COMMAND test_map_pyramid --quick WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_map_pyramid_quick PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77 LABELS gpu)
 
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)

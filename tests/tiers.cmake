@@ -32,7 +32,13 @@ set(NACRE_SLOW_TESTS
   bench_slurm      # the sweep through Slurm's daemons; bench_shard runs the shard and merge code
   test_phys        # Cycles renders; test_phys_medium and the refusals in bench_phys stay fast
   test_fit         # fits against Cycles; test_fit_search tests the search on the CPU
-  bench_phys)      # the bench's error against Cycles
+  bench_phys       # the bench's error against Cycles
+  test_map_pyramid # the whole stretch table; test_map_pyramid_quick holds the same bounds at two
+  # The GPU's highest quality against the stored references where a frame costs the most (64
+  # taps on 512-texel light maps for 8 to 32 layers); heart, alien and the optics slab run in
+  # every mode, skin and jelly in the other two, every day.
+  test_ref_gpu_deep32_lightmap test_ref_gpu_deep32_normal-taps test_ref_gpu_deep32_blurred-normal
+  test_ref_gpu_skin_lightmap test_ref_gpu_jelly_lightmap)
 foreach(t ${NACRE_SLOW_TESTS})
   if(TEST ${t})
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
