@@ -1,57 +1,93 @@
-# The engine, bottom to top (docs/architecture.md draws it):
-#   nacre_util   core/util.c: the sRGB curve, atomic writes, the clock (nacre/util.h)
-#   nacre_io     io/: the C++ island, OpenImageIO and tinygltf behind extern "C" (io/io.h)
-#   nacre_core   core/: material files, meshes, images, the camera, the shaders' parameters; no Vulkan
-#   nacre        gpu/: the Vulkan renderer (with the pure variant module, gpu/variant.c)
-#   nacre_ref    ref/: the converged CPU reference renderer
-set(NACRE_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/core)
+# The engine, one static library per folder, bottom to top (docs/architecture.md draws it). A
+# library's own folder is its PUBLIC include directory, so it sees the internal headers of the
+# libraries it links (those below it) and of none above it: an include that goes up does not
+# compile, and tests/check_layers.sh checks every #include against the order in engine/layers.txt.
+#   nacre_util      util/: the sRGB curve, atomic writes, the clock, located errors, summaries
+#   nacre_io        io/: the C++ island, OpenImageIO and tinygltf behind extern "C" (io/io.h)
+#   nacre_json      json/: strict JSON with located tokens; JSON files read whole, relative paths
+#   nacre_material  material/: the key table, the parser, the validation, the writer, the API
+#   nacre_mesh      mesh/: meshes, placed, their light-map UVs and atlases
+#   nacre_image     image/: images, the Gaussian pyramids of blurred maps
+#   nacre_params    params/: material + mesh + frame -> GPU blocks; the camera; light-map pyramids
+#   nacre_scene     scene/: scene files: the walk, the loading, glTF materials, picking, summary
+#   nacre           gpu/: the Vulkan renderer (with the pure variant module, gpu/variant.c)
+#   nacre_ref       ref/: the converged CPU reference renderer
+# shaders/shared.h (layouts read by C and GLSL) is the header-only nacre_layouts.
 set(NACRE_GPU_DIR ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
-set(NACRE_IO_DIR ${CMAKE_CURRENT_SOURCE_DIR}/io)
 
-add_library(nacre_util STATIC core/util.c)
+add_library(nacre_layouts INTERFACE)
+target_include_directories(nacre_layouts INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>)
+
+# nacre_engine_library(name folder SOURCES ... [DEPS lower libraries...] [PRIVATE_DEPS ...])
+function(nacre_engine_library name folder)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${L_SOURCES})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${folder}>)
+  target_link_libraries(${name} PUBLIC ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS})
+  target_compile_options(${name} PRIVATE ${NACRE_WARNINGS})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+nacre_engine_library(nacre_util util SOURCES util/util.c util/error.c util/summary_buf.c DEPS m)
 target_include_directories(nacre_util
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nacre_util PUBLIC m)
-target_compile_options(nacre_util PRIVATE ${NACRE_WARNINGS})
-set_target_properties(nacre_util PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(nacre_io STATIC io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
-  io/image_read.cpp io/image_write.cpp io/gltf_model.cpp io/gltf_io.cpp io/gltf_accessor.cpp
-  io/gltf_scene.cpp)
-# zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
 find_package(ZLIB REQUIRED)
-target_link_libraries(nacre_io PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB PUBLIC nacre_util)
-target_compile_options(nacre_io PRIVATE ${NACRE_WARNINGS})
-set_target_properties(nacre_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+nacre_engine_library(nacre_io io
+  SOURCES io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
+          io/image_read.cpp io/image_write.cpp io/gltf_model.cpp io/gltf_io.cpp io/gltf_accessor.cpp
+          io/gltf_scene.cpp
+  DEPS nacre_util
+  # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
+  PRIVATE_DEPS PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
 
-add_library(nacre_core STATIC
-  core/error.c
-  core/json_loc.c core/json_syntax.c core/json.c    # strict JSON with located tokens
-  core/material_schema.c core/material_read.c        # the key table, the parser it drives
-  core/material_validate.c core/material_write.c     # one validation, the writer
-  core/material.c                                    # the material API, the summary
-  core/text_file.c core/summary_buf.c                # JSON files read whole, relative paths; summaries
-  core/mesh.c core/mesh_xform.c core/mesh_uv.c core/uv_atlas.c  # meshes, placed, their light-map UVs
-  core/scene_read.c core/scene_build.c core/scene_gltf.c  # scene files: the walk, the loading, glTF materials
-  core/scene.c core/scene_pick.c core/scene_summary.c     # the scene API, picking, the summary
-  core/image.c core/camera.c
-  core/params.c                                      # material + mesh + frame -> GPU blocks
-  core/pyramid.c                                     # the light-map pyramid's levels
-  core/map_pyramid.c)                                # Gaussian pyramids of blurred maps
-target_include_directories(nacre_core
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${NACRE_CORE_DIR} ${NACRE_IO_DIR} ${PROJECT_SOURCE_DIR}/shaders ${JSMN_INCLUDE_DIR})
-target_link_libraries(nacre_core PUBLIC nacre_io nacre_util m)
-target_compile_options(nacre_core PRIVATE ${NACRE_WARNINGS})
-set_target_properties(nacre_core PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
+nacre_engine_library(nacre_json json
+  SOURCES json/json_loc.c json/json_syntax.c json/json.c  # strict JSON with located tokens
+          json/text_file.c                                # JSON files read whole, relative paths
+  DEPS nacre_util)
+target_include_directories(nacre_json PRIVATE ${JSMN_INCLUDE_DIR})
+
+nacre_engine_library(nacre_material material
+  SOURCES material/material_schema.c material/material_read.c  # the key table, the parser it drives
+          material/material_validate.c material/material_write.c  # one validation, the writer
+          material/material.c                                   # the material API, the summary
+  DEPS nacre_json nacre_io nacre_util)
+
+nacre_engine_library(nacre_mesh mesh
+  SOURCES mesh/mesh.c mesh/mesh_xform.c mesh/mesh_uv.c mesh/uv_atlas.c  # meshes, placed, their light-map UVs
+  DEPS nacre_io nacre_util)
+
+nacre_engine_library(nacre_image image
+  SOURCES image/image.c        # nacre/image.h
+          image/map_pyramid.c  # Gaussian pyramids of blurred maps
+  DEPS nacre_io nacre_util nacre_layouts)
+
+nacre_engine_library(nacre_params params
+  SOURCES params/params.c   # material + mesh + frame -> GPU blocks
+          params/camera.c   # the orbit camera, light directions
+          params/pyramid.c  # the light-map pyramid's levels
+  DEPS nacre_material nacre_mesh nacre_util nacre_layouts)
+
+nacre_engine_library(nacre_scene scene
+  SOURCES scene/scene_read.c scene/scene_build.c scene/scene_gltf.c  # the walk, the loading, glTF materials
+          scene/scene.c scene/scene_pick.c scene/scene_summary.c     # the API, picking, the summary
+  DEPS nacre_params nacre_material nacre_mesh nacre_json nacre_io nacre_util)
+
+# Everything below the GPU, for the tools and tests that need no Vulkan (not installed: the
+# libraries themselves are).
+set(NACRE_CPU_LIBS nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json nacre_io nacre_util
+    PARENT_SCOPE)
+add_library(nacre_core INTERFACE)
+target_link_libraries(nacre_core INTERFACE nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json
+                      nacre_io nacre_util)
 
 # Pipeline variants (gpu/variant.c): programs and pipeline keys as plain data, no Vulkan calls
 # (only its headers for VkFormat values), so CPU tests link it without a device. An object
 # library: its objects go into libnacre.a, so nothing new is installed.
 add_library(nacre_variant OBJECT gpu/variant.c)
 target_include_directories(nacre_variant
-  PUBLIC ${NACRE_GPU_DIR} ${NACRE_CORE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(nacre_variant PUBLIC nacre_core Vulkan::Headers)
+  PUBLIC ${NACRE_GPU_DIR})
+target_link_libraries(nacre_variant PUBLIC nacre_params Vulkan::Headers)
 target_compile_options(nacre_variant PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_variant PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -70,13 +106,14 @@ add_library(nacre STATIC
 add_dependencies(nacre nacre_shaders)
 target_include_directories(nacre
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${NACRE_GPU_DIR} ${NACRE_CORE_DIR} ${NACRE_IO_DIR} ${NACRE_SPV_DIR}
-          ${PROJECT_SOURCE_DIR}/shaders ${JSMN_INCLUDE_DIR})
-target_link_libraries(nacre PUBLIC nacre_core PRIVATE Vulkan::Vulkan Threads::Threads m)
+  PRIVATE ${NACRE_GPU_DIR} ${NACRE_SPV_DIR})
+target_link_libraries(nacre PUBLIC nacre_scene nacre_image nacre_params nacre_mesh nacre_material nacre_io nacre_util
+                      PRIVATE Vulkan::Vulkan Threads::Threads m)
 target_compile_options(nacre PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
 
-install(TARGETS nacre nacre_core nacre_io nacre_util ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS nacre nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json nacre_io
+                nacre_util ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 file(RELATIVE_PATH NACRE_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
 configure_file(nacre.pc.in ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc @ONLY)

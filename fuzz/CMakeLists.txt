@@ -27,7 +27,7 @@ if(NACRE_FUZZ)
   endif()
   set(fuzz_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   # Coverage for the code under test; the sanitizers even when NACRE_SANITIZE is off.
-  foreach(lib nacre_core nacre_io)
+  foreach(lib ${NACRE_CPU_LIBS})
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${fuzz_san})
   endforeach()
   foreach(t ${NACRE_FUZZ_TARGETS})

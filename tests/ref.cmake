@@ -27,7 +27,7 @@ if(TARGET nacre_ref)
   endif()
   nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c ARGS ${MAP_PYRAMID_ARGS})
   target_link_libraries(test_map_pyramid PRIVATE nacre_test_render nacre_ref)
-  target_include_directories(test_map_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
+  target_link_libraries(test_map_pyramid PRIVATE nacre_image)
 
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)
