@@ -15,7 +15,6 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "nacre/nacre.h"
 typedef struct { float x, y; } nacre_gpu_vec2;
 typedef struct { float x, y, z; } nacre_gpu_vec3; /* 12 bytes: a scalar may follow in its 16 */
 typedef struct { float m[16]; } nacre_gpu_mat4;   /* column-major */
@@ -74,13 +73,8 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_BASE_PYRAMID 20  /* 1: blurred base and opacity maps read from their Gaussian pyramids */
 #define NACRE_SC_COUNT (NACRE_SC_BASE_PYRAMID + 1) /* the last id + 1 */
 
-/* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
- * here and the C side checks that the two agree. */
-#ifdef VULKAN
-#define NACRE_MAX_LIGHTS 4
-#else
-_Static_assert(NACRE_MAX_LIGHTS == 4, "shared.h's GLSL NACRE_MAX_LIGHTS must equal nacre/nacre.h's");
-#endif
+/* The light limit, shared with the C API (nacre/limits.h holds only #defines, so GLSL reads it too). */
+#include "nacre/limits.h"
 
 /* Deeper layers are skipped once the remaining view transmittance falls below this. */
 #define NACRE_TRANSMITTANCE_EPS (1.0 / 1024.0)

@@ -66,6 +66,25 @@ static nacre_result make_target_mips(nacre_renderer *r, nacre_object *o, const c
     return NACRE_OK;
 }
 
+/* The two G-buffer targets of own light-map UVs on the compute path, shared by the renderer's
+ * objects: made by the first object that needs them (here, below renderer.c, which never calls
+ * back into object.c's callers). */
+static nacre_result gbuffer_lm(nacre_renderer *r, nacre_error *err)
+{
+    if (r->gbuf[3].image) return NACRE_OK;
+    static const char *names[2] = {"gbuffer-lightmap-uv", "gbuffer-lightmap-frame"}, *formats[2] = {"rg32f", "rgba16f"};
+    const VkFormat fmt[2] = {GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT};
+    for (int i = 0; i < 2; ++i) {
+        nacre_gpu_image *img = &r->gbuf[3 + i];
+        nacre_result res = nacre_image_create(r->ctx, (uint32_t)r->width, (uint32_t)r->height, 1, 1, fmt[i],
+                                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, false, img,
+                                              err);
+        if (res != NACRE_OK) return res;
+        nacre_stats_add_target(&r->stats, names[i], img, formats[i]);
+    }
+    return NACRE_OK;
+}
+
 static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *name, uint32_t w, uint32_t h,
                                 uint32_t layers, VkFormat fmt, VkImageUsageFlags usage, bool array, nacre_gpu_image *img,
                                 const char *fmt_name, nacre_error *err)
@@ -383,7 +402,7 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
         return res;
     memcpy(o->layer_ssbo.mapped, o->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
     if (o->use_lightmaps && (res = create_lightmap_targets(r, o, err))) return res;
-    if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = nacre_renderer_gbuffer_lm(r, err)))
+    if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = gbuffer_lm(r, err)))
         return res;
     if ((res = create_descriptors(r, o, err))) return res;
     if (o->use_lightmaps) {

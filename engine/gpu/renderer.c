@@ -11,7 +11,6 @@
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
-static const VkFormat GBUF_LM_UV_FORMAT = VK_FORMAT_R32G32_SFLOAT, GBUF_LM_FRAME_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 static nacre_result make_target(nacre_renderer *r, const char *name, uint32_t w, uint32_t h, VkFormat fmt,
                                 VkImageUsageFlags usage, nacre_gpu_image *img, const char *fmt_name, nacre_error *err)
@@ -62,17 +61,6 @@ static nacre_result create_shared(nacre_renderer *r, nacre_error *err)
         return res;
     nacre_gpu_image *general[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32};
     return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
-}
-
-nacre_result nacre_renderer_gbuffer_lm(nacre_renderer *r, nacre_error *err)
-{
-    if (r->gbuf[3].image) return NACRE_OK;
-    const VkImageUsageFlags U = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    uint32_t w = (uint32_t)r->width, h = (uint32_t)r->height;
-    nacre_result res = make_target(r, "gbuffer-lightmap-uv", w, h, GBUF_LM_UV_FORMAT, U, &r->gbuf[3], "rg32f", err);
-    if (res == NACRE_OK)
-        res = make_target(r, "gbuffer-lightmap-frame", w, h, GBUF_LM_FRAME_FORMAT, U, &r->gbuf[4], "rgba16f", err);
-    return res;
 }
 
 static void sum_target_bytes(nacre_renderer *r)

@@ -124,8 +124,6 @@ nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o,
 /* The fragment composite for an application's colour and depth formats. */
 nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,
                                           nacre_error *err);
-/* Creates the two G-buffer targets of own light-map UVs on the compute path, if not there yet. */
-nacre_result nacre_renderer_gbuffer_lm(nacre_renderer *r, nacre_error *err);
 
 /* texture.c: loads the material's maps into per-kind 2D arrays (each file once); a path found
  * among `sources` (a scene object's glTF images) is read from there. */

@@ -148,11 +148,6 @@ void nacre_material_destroy(nacre_material *m)
     free(m);
 }
 
-bool nacre_material_path_is_gltf(const char *path)
-{
-    return path && (!strcmp(path, NACRE_GLTF_BASE_COLOR) || !strcmp(path, NACRE_GLTF_NORMAL));
-}
-
 bool nacre_material_uses_gltf(const nacre_material *m)
 {
     for (int i = 0; m && i < m->layer_count; i++) {

@@ -35,6 +35,12 @@ static int slot_of(const schema_key *k)
 }
 
 /* A texture path (the caller has checked it is a string): resolved, opened, located. */
+/* Here, below material.c and material_write.c, which use it too. */
+bool nacre_material_path_is_gltf(const char *path)
+{
+    return path && (!strcmp(path, NACRE_GLTF_BASE_COLOR) || !strcmp(path, NACRE_GLTF_NORMAL));
+}
+
 static nacre_result read_texture(reader *r, int i, char **path, nacre_srcloc *loc, int *channels)
 {
     json_doc *d = r->d;

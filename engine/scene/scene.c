@@ -6,7 +6,6 @@
 #include "nacre/scene.h"
 
 #include <fcntl.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,17 +63,6 @@ static nacre_mesh *mesh_clone(const nacre_mesh *m)
     memcpy(c->vertices, m->vertices, (size_t)m->vertex_count * sizeof *c->vertices);
     memcpy(c->indices, m->indices, (size_t)m->index_count * sizeof *c->indices);
     return c;
-}
-
-void scene_note(nacre_scene *s, const char *fmt, ...)
-{
-    size_t n = strlen(s->notes);
-    if (n + 2 >= sizeof s->notes) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(s->notes + n, sizeof s->notes - n - 1, fmt, ap);
-    va_end(ap);
-    strcat(s->notes, "\n");
 }
 
 void nacre_scene_destroy(nacre_scene *s)

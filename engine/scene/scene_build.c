@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,17 @@
 #include "text_file.h"
 
 #define PI 3.14159265358979323846
+
+void scene_note(nacre_scene *s, const char *fmt, ...)
+{
+    size_t n = strlen(s->notes);
+    if (n + 2 >= sizeof s->notes) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->notes + n, sizeof s->notes - n - 1, fmt, ap);
+    va_end(ap);
+    strcat(s->notes, "\n");
+}
 
 /* What the loader carries from one entry to the next. */
 typedef struct builder {

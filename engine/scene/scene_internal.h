@@ -51,7 +51,7 @@ nacre_result scene_build(json_doc *d, const scene_desc *desc, const char *base_d
 
 /* scene.c: a deep copy of m (NULL when out of memory). */
 nacre_material *scene_material_clone(const nacre_material *m);
-/* scene.c: appends a line to s->notes (silently cut when full). */
+/* scene_build.c: appends a line to s->notes (silently cut when full). */
 void scene_note(nacre_scene *s, const char *fmt, ...) NACRE_PRINTF(2, 3);
 
 /* scene_gltf.c: a one-layer material from glTF material gm (NULL: a glTF primitive without a

@@ -2,12 +2,10 @@
  * the device's fetch limit. The work is in tools/bench/; this file runs the sweep in order:
  * peak, then each point (reference, GPU frames, metrics), then the peak's shares. The command
  * line is in cli_bench_opts.c, the outputs in cli_bench_report.c. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 #include "cli_bench.h"
@@ -144,12 +142,6 @@ static bool measure_peak(nacre_context *ctx, const bench_config *cfg, nacre_peak
     return true;
 }
 
-bool cli_bench_make_dir(const char *d)
-{
-    if (mkdir(d, 0777) == 0 || errno == EEXIST) return true;
-    cli_error("bench: cannot create %s: %s", d, strerror(errno));
-    return false;
-}
 int cli_bench(int argc, char **argv)
 {
     bench_opts o;

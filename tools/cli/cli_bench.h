@@ -27,7 +27,7 @@ typedef struct bench_opts {
  * --help printed the usage. */
 int cli_bench_parse(int argc, char **argv, bench_opts *o);
 
-/* mkdir DIR unless it exists; false after a message. */
+/* mkdir DIR unless it exists; false after a message (cli_bench_report.c). */
 bool cli_bench_make_dir(const char *dir);
 
 /* The 1, 5 and 15 minute load averages ("unknown" where /proc/loadavg is not readable). */

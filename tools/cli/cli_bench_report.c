@@ -1,10 +1,21 @@
 /* nacre bench: the outputs of a sweep (CSV files, summary, plots) or of one shard of it, and
- * --from DIR, which redoes the summary and plots from an earlier run's CSV files. */
+ * --from DIR, which redoes the summary and plots from an earlier run's CSV files; the output
+ * directory made (cli_bench_make_dir, also used by cli_bench_merge.c). */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "cli_bench.h"
+
+bool cli_bench_make_dir(const char *d)
+{
+    if (mkdir(d, 0777) == 0 || errno == EEXIST) return true;
+    cli_error("bench: cannot create %s: %s", d, strerror(errno));
+    return false;
+}
 
 void cli_bench_load_average(char *buf, size_t len)
 {

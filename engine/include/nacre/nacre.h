@@ -31,6 +31,7 @@
 #include <stdint.h>
 
 #include "nacre/image.h"
+#include "nacre/limits.h"
 #include "nacre/material.h"
 #include "nacre/mesh.h"
 #include "nacre/result.h"
@@ -40,7 +41,6 @@ extern "C" {
 #endif
 
 #define NACRE_VERSION_STRING "0.1.0"
-#define NACRE_MAX_LIGHTS 4
 
 typedef struct nacre_context nacre_context;
 typedef struct nacre_renderer nacre_renderer;
