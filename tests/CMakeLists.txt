@@ -59,6 +59,9 @@ if(NACRE_SANITIZE)
   set_tests_properties(install PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
+# No #include goes up the folders' order (engine/layers.txt), even by path.
+add_test(NAME check_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_check_layers.sh ${PROJECT_SOURCE_DIR})
+
 # One fragment per area, each owned by the code it tests.
 foreach(frag material mesh image cli render variant stability ref bench view lightmap_uv embed scene phys)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${frag}.cmake)
