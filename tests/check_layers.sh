@@ -9,11 +9,11 @@ set -u
 ROOT=${1:?usage: check_layers.sh ROOT}
 cd "$ROOT" || exit 2
 mapfile -t layers < <(grep -v '^[[:space:]]*\(#\|$\)' engine/layers.txt)
-rank() { # the layer index of a path (-1: not in a listed folder, -2: the public API)
-    local p=$1 i
-    [[ $p == engine/include/* ]] && { echo -2; return; }
-    for i in "${!layers[@]}"; do [[ $p == "${layers[$i]}"/* ]] && { echo "$i"; return; }; done
-    echo -1
+rank() { # r: the layer index of a path (-1: not in a listed folder, -2: the public API)
+    local p=$1 k
+    r=-1
+    [[ $p == engine/include/* ]] && { r=-2; return; }
+    for k in "${!layers[@]}"; do [[ $p == "${layers[$k]}"/* ]] && { r=$k; return; }; done
 }
 norm() { realpath -m --relative-to=. "$1"; }
 bad=0 checked=0
@@ -23,20 +23,20 @@ for i in "${!layers[@]}"; do
     while IFS= read -r f; do
         while IFS=: read -r line inc; do
             checked=$((checked + 1))
-            fdir=$(dirname "$f")
-            own=$(norm "$fdir/$inc")
-            if [ -f "$own" ]; then cands=("$own")
+            fdir=${f%/*}
+            if [ -f "$fdir/$inc" ]; then
+                [[ $inc == */* ]] || continue # next to the file: its own folder
+                cands=("$(norm "$fdir/$inc")")
             else
                 cands=()
                 for root in "${layers[@]}" engine/include tools .; do
-                    c=$(norm "$root/$inc")
-                    [ -f "$c" ] && cands+=("$c")
+                    [ -f "$root/$inc" ] && cands+=("$(norm "$root/$inc")")
                 done
             fi
             [ ${#cands[@]} -eq 0 ] && continue
             ok=0 up=""
             for c in "${cands[@]}"; do
-                r=$(rank "$c")
+                rank "$c"
                 if [ "$r" -eq -2 ] || { [ "$r" -ge 0 ] && [ "$r" -le "$i" ]; }; then ok=1
                 elif [ "$r" -gt "$i" ]; then up=$c
                 elif [ "$r" -eq -1 ]; then ok=1 # outside the listed folders (a test's helper): not judged
