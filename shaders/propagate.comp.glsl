@@ -5,18 +5,15 @@
  * two layers (times blur scales, per channel) converted to UV by the local UV density. Uncovered texels
  * (coverage 0) carry no weight, so seams and gutters do not darken the blur. */
 #include "common.glsl"
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
 layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
-layout(push_constant) uniform Push { PassPush pc; };
 #include "propagate.glsl"
 
 void main()
 {
-    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-    if (p.x >= pc.size || p.y >= pc.size) return;
-    int j = pc.layer - 1;
-    vec2 uv = (vec2(p) + 0.5) / float(pc.size);
+    ivec2 p;
+    int j;
+    vec2 uv;
+    if (!propagate_texel(p, j, uv)) return;
     float lod_base, lod_op;
     opacity_lods(j, pc.size, lod_base, lod_op);
     vec2 density = safe_density(STRETCH != 0u ? texture(stretch_map, uv).xy : frame.density_mean);
@@ -42,5 +39,5 @@ void main()
         }
     }
     bool covered = centre.a > 0.0;
-    imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0) : vec4(0.0));
+    imageStore(lm_out, ivec3(p, pc.layer), tinted(E, j, p, covered));
 }

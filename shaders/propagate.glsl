@@ -1,7 +1,21 @@
-/* What both light propagations share (propagate.comp.glsl, the Poisson disc, and
- * propagate_gauss.comp.glsl, the separable Gaussian): where a light-map point reads the layer
- * maps, the opacity of the layer above there, and the unbiased rounding of the final store.
- * Needs common.glsl first. */
+/* What the light propagations share (propagate.comp.glsl, the Poisson disc,
+ * propagate_gauss.comp.glsl, the separable Gaussian, and the pyramid's propagate_pyr_shadow and
+ * propagate_pyr_read): the workgroup, light map k-1 and the push constants; the texel written;
+ * where a light-map point reads the layer maps, the opacity of the layer above there; the tint
+ * step and the unbiased rounding of the final store. Needs common.glsl first. */
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
+layout(push_constant) uniform Push { PassPush pc; };
+
+/* The texel p this invocation writes in light map pc.layer = k, its UV, and j = k-1, the layer
+ * above; false past the map's edge. */
+bool propagate_texel(out ivec2 p, out int j, out vec2 uv)
+{
+    p = ivec2(gl_GlobalInvocationID.xy);
+    j = pc.layer - 1;
+    uv = (vec2(p) + 0.5) / float(pc.size);
+    return p.x < pc.size && p.y < pc.size;
+}
 /* Where the layer maps are read for light-map point lm: UV0 there (the stretch map's ba) when
  * the light maps have a UV set of their own. */
 vec2 layer_uv(vec2 lm) { return LM_UV != 0u ? texture(stretch_map, lm).zw : lm; }
@@ -55,3 +69,10 @@ vec3 round_to_half(vec3 v, ivec2 p, int layer)
 #else
 vec3 round_to_half(vec3 v, ivec2 p, int layer) { return v; }
 #endif
+
+/* The tint step: light map k at p is E (light per unit coverage after the blur) times layer
+ * k-1's tint, rounded for the store; nothing where p is not covered. */
+vec4 tinted(vec3 E, int j, ivec2 p, bool covered)
+{
+    return covered ? vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0) : vec4(0.0);
+}

@@ -20,8 +20,6 @@
 #error "build propagate_gauss.comp with NACRE_GAUSS_U, NACRE_GAUSS_V or NACRE_GAUSS_V_F32"
 #endif
 #include "common.glsl"
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
 /* Layer 0: premultiplied rgb and red's coverage; layer 1 (LIGHT_CHANNELS): green's and blue's. */
 #ifdef NACRE_GAUSS_V
 layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
@@ -29,7 +27,6 @@ layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray tmp_in;
 #else
 layout(set = 0, binding = NACRE_B_PROP_TMP_OUT, rgba32f) uniform writeonly image2DArray tmp_out;
 #endif
-layout(push_constant) uniform Push { PassPush pc; };
 #include "propagate.glsl"
 
 /* Reads per side at most (a pass reads at most TAPS + 1 times, as a disc step does). */
@@ -59,10 +56,10 @@ void fetch(vec2 uv, vec2 axis, float o, int j, float lod_base, float lod_op, out
 
 void main()
 {
-    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-    if (p.x >= pc.size || p.y >= pc.size) return;
-    int j = pc.layer - 1;
-    vec2 uv = (vec2(p) + 0.5) / float(pc.size);
+    ivec2 p;
+    int j;
+    vec2 uv;
+    if (!propagate_texel(p, j, uv)) return;
     float lod_base = 0.0, lod_op = 0.0;
 #ifdef NACRE_GAUSS_V
     const int ax = 1;
@@ -128,6 +125,6 @@ void main()
     vec3 E = vec3(acc_cov.r > 0.0 ? acc.r / acc_cov.r : 0.0, acc_cov.g > 0.0 ? acc.g / acc_cov.g : 0.0,
                   acc_cov.b > 0.0 ? acc.b / acc_cov.b : 0.0);
     bool covered = texelFetch(lm_prev, p, 0).a > 0.0;
-    imageStore(lm_out, ivec3(p, pc.layer), covered ? vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0) : vec4(0.0));
+    imageStore(lm_out, ivec3(p, pc.layer), tinted(E, j, p, covered));
 #endif
 }

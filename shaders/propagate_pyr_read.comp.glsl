@@ -20,11 +20,8 @@
 #define NACRE_LM_F32
 #endif
 #include "common.glsl"
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(set = 0, binding = NACRE_B_LM_PREV) uniform sampler2D lm_prev;
 layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray pyr; /* levels 0..top alone */
-layout(push_constant) uniform Push { PassPush pc; };
 #include "propagate.glsl"
 
 /* The comb's most reads per channel, and the largest ratio of the axes' target variances read
@@ -62,14 +59,14 @@ float lod_var(float lod, float x)
 
 void main()
 {
-    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-    if (p.x >= pc.size || p.y >= pc.size) return;
-    int j = pc.layer - 1;
+    ivec2 p;
+    int j;
+    vec2 uv;
+    if (!propagate_texel(p, j, uv)) return;
     if (!(texelFetch(lm_prev, p, 0).a > 0.0)) {
         imageStore(lm_out, ivec3(p, pc.layer), vec4(0.0));
         return;
     }
-    vec2 uv = (vec2(p) + 0.5) / float(pc.size);
     int top = pc.flags >> 8;
     vec3 E;
     if ((pc.flags & 1) != 0 || top == 0) {
@@ -109,5 +106,5 @@ void main()
             else E[c] = e[c];
         }
     }
-    imageStore(lm_out, ivec3(p, pc.layer), vec4(round_to_half(E * layers[j].tint, p, pc.layer), 1.0));
+    imageStore(lm_out, ivec3(p, pc.layer), tinted(E, j, p, true));
 }

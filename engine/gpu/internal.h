@@ -91,6 +91,22 @@ struct nacre_context {
     uint32_t timestamp_valid_bits;
 };
 
+/* A graphics pipeline as every nacre raster pass builds one: triangle lists filled, dynamic
+ * viewport and scissor, one sample, no blending, dynamic rendering into the given formats; the
+ * depth test and write (LESS) when depth_format is not VK_FORMAT_UNDEFINED. */
+typedef struct nacre_graphics_desc {
+    VkShaderModule vs, fs;
+    const VkSpecializationInfo *spec;                         /* NULL: none */
+    const VkPipelineVertexInputStateCreateInfo *vertex_input; /* NULL: no vertex buffers */
+    VkCullModeFlags cull;                                     /* counter-clockwise faces are front */
+    uint32_t color_count;
+    const VkFormat *color_formats;
+    VkFormat depth_format;
+    VkPipelineLayout layout;
+    VkPipelineCache cache; /* VK_NULL_HANDLE: none */
+} nacre_graphics_desc;
+nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out, nacre_error *err);
+
 /* Looks up or builds a pipeline; *built is set when this call compiled it. */
 nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out,
                                 bool *built, nacre_error *err);

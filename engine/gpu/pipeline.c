@@ -74,15 +74,52 @@ static nacre_result build_compute(nacre_context *ctx, VkShaderModule mod, const 
     return NACRE_OK;
 }
 
+nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out, nacre_error *err)
+{
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
+         .module = d->vs, .pName = "main", .pSpecializationInfo = d->spec},
+        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+         .module = d->fs, .pName = "main", .pSpecializationInfo = d->spec}};
+    VkPipelineVertexInputStateCreateInfo no_vertices = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+                                                 .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+    VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                            .viewportCount = 1, .scissorCount = 1};
+    VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+                                                 .polygonMode = VK_POLYGON_MODE_FILL, .cullMode = d->cull,
+                                                 .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1.0f};
+    VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+                                               .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+    bool depth = d->depth_format != VK_FORMAT_UNDEFINED;
+    VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+                                                .depthTestEnable = depth, .depthWriteEnable = depth,
+                                                .depthCompareOp = VK_COMPARE_OP_LESS};
+    VkPipelineColorBlendAttachmentState cba[NACRE_MAX_COLOR_ATTACHMENTS];
+    for (int i = 0; i < NACRE_MAX_COLOR_ATTACHMENTS; ++i)
+        cba[i] = (VkPipelineColorBlendAttachmentState){.colorWriteMask = 0xf};
+    VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                              .attachmentCount = d->color_count, .pAttachments = cba};
+    VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                           .dynamicStateCount = 2, .pDynamicStates = dyn};
+    VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+                                        .colorAttachmentCount = d->color_count, .pColorAttachmentFormats = d->color_formats,
+                                        .depthAttachmentFormat = d->depth_format};
+    VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .pNext = &ri,
+                                       .stageCount = 2, .pStages = stages,
+                                       .pVertexInputState = d->vertex_input ? d->vertex_input : &no_vertices,
+                                       .pInputAssemblyState = &ia, .pViewportState = &vp, .pRasterizationState = &rs,
+                                       .pMultisampleState = &ms, .pDepthStencilState = &ds, .pColorBlendState = &cb,
+                                       .pDynamicState = &dy, .layout = d->layout};
+    VK_TRY(err, vkCreateGraphicsPipelines(ctx->device, d->cache, 1, &ci, NULL, out));
+    return NACRE_OK;
+}
+
 static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *key, VkShaderModule vs,
                                    VkShaderModule fs, const VkSpecializationInfo *spec, bool depth,
                                    VkPipeline *out, nacre_error *err)
 {
-    VkPipelineShaderStageCreateInfo stages[2] = {
-        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
-         .module = vs, .pName = "main", .pSpecializationInfo = spec},
-        {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-         .module = fs, .pName = "main", .pSpecializationInfo = spec}};
     VkVertexInputBindingDescription vb = {0, sizeof(nacre_vertex), VK_VERTEX_INPUT_RATE_VERTEX};
     VkVertexInputAttributeDescription va[] = {
         {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(nacre_vertex, position)},
@@ -97,41 +134,16 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
                                                .vertexBindingDescriptionCount = 1, .pVertexBindingDescriptions = &vb,
                                                .vertexAttributeDescriptionCount = (uint32_t)NACRE_ARRAY_LEN(va),
                                                .pVertexAttributeDescriptions = va};
-    VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
-                                                 .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
-    VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
-                                            .viewportCount = 1, .scissorCount = 1};
-    /* The light map rasterizes both windings (UV layouts may be mirrored); the camera pass
-     * culls back faces, as every sample mesh is closed or one-sided. */
-    VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
-                                                 .polygonMode = VK_POLYGON_MODE_FILL,
-                                                 .cullMode = depth ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
-                                                 .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1.0f};
-    VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
-                                               .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
-    VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
-                                                .depthTestEnable = depth, .depthWriteEnable = depth,
-                                                .depthCompareOp = VK_COMPARE_OP_LESS};
-    VkPipelineColorBlendAttachmentState cba[NACRE_MAX_COLOR_ATTACHMENTS];
-    for (int i = 0; i < NACRE_MAX_COLOR_ATTACHMENTS; ++i)
-        cba[i] = (VkPipelineColorBlendAttachmentState){.colorWriteMask = 0xf};
-    VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-                                              .attachmentCount = key->color_count, .pAttachments = cba};
-    VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                           .dynamicStateCount = 2, .pDynamicStates = dyn};
     VkFormat formats[NACRE_MAX_COLOR_ATTACHMENTS];
     for (uint32_t i = 0; i < key->color_count; ++i) formats[i] = (VkFormat)key->color_formats[i];
-    VkPipelineRenderingCreateInfo ri = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
-                                        .colorAttachmentCount = key->color_count, .pColorAttachmentFormats = formats,
-                                        .depthAttachmentFormat = depth ? (VkFormat)key->depth_format : VK_FORMAT_UNDEFINED};
-    VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .pNext = &ri,
-                                       .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
-                                       .pInputAssemblyState = &ia, .pViewportState = &vp, .pRasterizationState = &rs,
-                                       .pMultisampleState = &ms, .pDepthStencilState = &ds, .pColorBlendState = &cb,
-                                       .pDynamicState = &dy, .layout = ctx->pipeline_layout};
-    VK_TRY(err, vkCreateGraphicsPipelines(ctx->device, ctx->vk_cache, 1, &ci, NULL, out));
-    return NACRE_OK;
+    /* The light map rasterizes both windings (UV layouts may be mirrored); the camera pass
+     * culls back faces, as every sample mesh is closed or one-sided. */
+    nacre_graphics_desc d = {.vs = vs, .fs = fs, .spec = spec, .vertex_input = &vi,
+                             .cull = depth ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
+                             .color_count = key->color_count, .color_formats = formats,
+                             .depth_format = depth ? (VkFormat)key->depth_format : VK_FORMAT_UNDEFINED,
+                             .layout = ctx->pipeline_layout, .cache = ctx->vk_cache};
+    return nacre_graphics_pipeline(ctx, &d, out, err);
 }
 
 nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out, bool *built,

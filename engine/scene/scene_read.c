@@ -170,20 +170,29 @@ static nacre_result read_entry(json_doc *d, int obj, scene_entry *e)
     return NACRE_OK;
 }
 
-static nacre_result read_objects(json_doc *d, int vi, scene_desc *o)
+/* One element of an array of the scene file (element e, the i-th of n) read into o. */
+typedef nacre_result (*read_item)(json_doc *d, int e, int i, int n, scene_desc *o);
+
+/* The array at vi (`kind`, of NOUN): refused when empty (`empty` says why) or longer than max,
+ * else each element read by item, in order, until one fails. */
+static nacre_result read_array(json_doc *d, int vi, const char *kind, const char *noun, const char *empty, int max,
+                               read_item item, scene_desc *o)
 {
-    nacre_result r = expect_kind(d, vi, JSON_ARRAY, "an array of objects");
+    nacre_result r = expect_kind(d, vi, JSON_ARRAY, kind);
     if (r) return r;
     int n = json_size(d, vi);
-    if (n == 0) return json_error(d, json_off(d, vi), "\"objects\" is empty (at least 1 object is required)");
-    if (n > NACRE_SCENE_MAX_OBJECTS)
-        return json_error(d, json_off(d, vi), "too many objects: %d (the maximum is %d)", n, NACRE_SCENE_MAX_OBJECTS);
-    if (!(o->entries = calloc((size_t)n, sizeof *o->entries))) return json_oom(d);
-    for (int i = 0, e = vi + 1; i < n && !r; i++, e = json_skip(d, e)) {
-        o->entry_count = i + 1;
-        r = read_entry(d, e, &o->entries[i]);
-    }
+    if (n == 0) return json_error(d, json_off(d, vi), "%s", empty);
+    if (n > max) return json_error(d, json_off(d, vi), "too many %s: %d (the maximum is %d)", noun, n, max);
+    for (int i = 0, e = vi + 1; i < n && !r; i++, e = json_skip(d, e)) r = item(d, e, i, n, o);
     return r;
+}
+
+/* entry_count counts the entry being read, so scene_desc_free frees what it holds on failure. */
+static nacre_result object_item(json_doc *d, int e, int i, int n, scene_desc *o)
+{
+    if (i == 0 && !(o->entries = calloc((size_t)n, sizeof *o->entries))) return json_oom(d);
+    o->entry_count = i + 1;
+    return read_entry(d, e, &o->entries[i]);
 }
 
 static nacre_result read_light(json_doc *d, int obj, nacre_light *L)
@@ -250,20 +259,12 @@ static nacre_result read_light(json_doc *d, int obj, nacre_light *L)
     return NACRE_OK;
 }
 
-static nacre_result read_lights(json_doc *d, int vi, scene_desc *o)
+static nacre_result light_item(json_doc *d, int e, int i, int n, scene_desc *o)
 {
-    nacre_result r = expect_kind(d, vi, JSON_ARRAY, "an array of lights");
-    if (r) return r;
-    int n = json_size(d, vi);
-    if (n == 0) return json_error(d, json_off(d, vi), "\"lights\" is empty (leave it out for the glTF's or the default light)");
-    if (n > NACRE_MAX_LIGHTS)
-        return json_error(d, json_off(d, vi), "too many lights: %d (the maximum is %d)", n, NACRE_MAX_LIGHTS);
+    (void)n;
     o->has_lights = true;
-    for (int i = 0, e = vi + 1; i < n && !r; i++, e = json_skip(d, e)) {
-        r = read_light(d, e, &o->lights[i]);
-        o->light_count = i + 1;
-    }
-    return r;
+    o->light_count = i + 1;
+    return read_light(d, e, &o->lights[i]);
 }
 
 static nacre_result read_camera(json_doc *d, int obj, nacre_camera *c)
@@ -343,8 +344,15 @@ nacre_result scene_read(json_doc *d, scene_desc *o)
     while (json_members_next(&m, d, &ki, &vi)) {
         if ((r = member_slot(d, &m, ki, top_keys, "scene", &slot))) return r;
         switch (slot) {
-        case 1: r = read_objects(d, vi, o); break;
-        case 2: r = read_lights(d, vi, o); break;
+        case 1:
+            r = read_array(d, vi, "an array of objects", "objects", "\"objects\" is empty (at least 1 object is required)",
+                           NACRE_SCENE_MAX_OBJECTS, object_item, o);
+            break;
+        case 2:
+            r = read_array(d, vi, "an array of lights", "lights",
+                           "\"lights\" is empty (leave it out for the glTF's or the default light)", NACRE_MAX_LIGHTS,
+                           light_item, o);
+            break;
         case 3:
             o->has_camera = true;
             r = read_camera(d, vi, &o->camera);

@@ -67,6 +67,13 @@ int cli_scene_file_frame(const char *cmd, const cli_scene *s, const struct nacre
 /* True when path ends in .png or .exr (any case): the formats the image writers know. */
 bool cli_png_or_exr(const char *path);
 
+/* nacre phys and nacre fit (cli_phys.c): --tolerance, --samples, --max-samples and --medium
+ * VALUE into set: 1 when `a` is one of them, 0 when not, CLI_USAGE after a message when VALUE is
+ * bad. Then the check of the whole: CLI_OK, or CLI_USAGE after a message. */
+struct phys_settings;
+int cli_phys_setting(const char *cmd, const char *a, const char *v, struct phys_settings *set);
+int cli_phys_settings_check(const char *cmd, const struct phys_settings *set);
+
 /* Log callback: validation errors always go to stderr; warnings when user != NULL (verbose). */
 void cli_log(void *user, nacre_log_level level, const char *msg);
 

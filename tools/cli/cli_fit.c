@@ -137,22 +137,8 @@ static int parse(int argc, char **argv, fit_opts *o)
         else if (!strcmp(a, "--evals")) {
             if (!cli_parse_int(v, 0, 100000, &o->evals)) return cli_fail(CLI_USAGE, "fit: --evals wants 0 to 100000, got \"%s\"", v);
             ++i;
-        } else if (!strcmp(a, "--tolerance")) {
-            float t;
-            if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
-                return cli_fail(CLI_USAGE, "fit: --tolerance wants a number in (0, 1], got \"%s\"", v);
-            }
-            o->set.tolerance = t, ++i;
-        } else if (!strcmp(a, "--samples") || !strcmp(a, "--max-samples")) {
-            int *dst = a[2] == 's' ? &o->set.start_samples : &o->set.max_samples;
-            if (!cli_parse_int(v, 1, 1 << 20, dst)) {
-                return cli_fail(CLI_USAGE, "fit: %s wants a count from 1 to %d, got \"%s\"", a, 1 << 20, v);
-            }
-            ++i;
-        } else if (!strcmp(a, "--medium")) {
-            if (!phys_medium_parse(v, &o->set.medium)) {
-                return cli_fail(CLI_USAGE, "fit: --medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", v);
-            }
+        } else if ((taken = cli_phys_setting("fit", a, v, &o->set))) {
+            if (taken == CLI_USAGE) return CLI_USAGE;
             ++i;
         } else if (cli_material_arg("fit", a, &o->material) != CLI_OK) {
             return CLI_USAGE;
@@ -165,10 +151,7 @@ static int parse(int argc, char **argv, fit_opts *o)
     if (o->scene.view_set || o->scene.light_set) {
         return cli_fail(CLI_USAGE, "fit: --view and --light take one; a fit takes --views and --lights");
     }
-    if (o->set.max_samples < o->set.start_samples) {
-        return cli_fail(CLI_USAGE, "fit: --max-samples (%d) is below --samples (%d)", o->set.max_samples,
-                        o->set.start_samples);
-    }
+    if (cli_phys_settings_check("fit", &o->set)) return CLI_USAGE;
     return CLI_OK;
 }
 

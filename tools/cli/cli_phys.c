@@ -53,6 +53,34 @@ typedef struct phys_opts {
     phys_settings set;
 } phys_opts;
 
+int cli_phys_setting(const char *cmd, const char *a, const char *v, phys_settings *set)
+{
+    if (!strcmp(a, "--tolerance")) {
+        float t;
+        if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1)
+            return cli_fail(CLI_USAGE, "%s: --tolerance wants a number in (0, 1], got \"%s\"", cmd, v);
+        set->tolerance = t;
+    } else if (!strcmp(a, "--samples") || !strcmp(a, "--max-samples")) {
+        int *dst = a[2] == 's' ? &set->start_samples : &set->max_samples;
+        if (!cli_parse_int(v, 1, 1 << 20, dst))
+            return cli_fail(CLI_USAGE, "%s: %s wants a count from 1 to %d, got \"%s\"", cmd, a, 1 << 20, v);
+    } else if (!strcmp(a, "--medium")) {
+        if (!phys_medium_parse(v, &set->medium))
+            return cli_fail(CLI_USAGE, "%s: --medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", cmd, v);
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+int cli_phys_settings_check(const char *cmd, const phys_settings *set)
+{
+    if (set->max_samples < set->start_samples)
+        return cli_fail(CLI_USAGE, "%s: --max-samples (%d) is below --samples (%d)", cmd, set->max_samples,
+                        set->start_samples);
+    return CLI_OK;
+}
+
 static int parse(int argc, char **argv, phys_opts *o)
 {
     *o = (phys_opts){.scene = cli_scene_defaults(512, 512),
@@ -72,22 +100,8 @@ static int parse(int argc, char **argv, phys_opts *o)
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
         else if (!strcmp(a, "--cache")) o->cache = v, ++i;
         else if (!strcmp(a, "--blender")) o->blender = v, ++i;
-        else if (!strcmp(a, "--tolerance")) {
-            float t;
-            if (cli_parse_floats(v, &t, 1) != 1 || !(t > 0) || t > 1) {
-                return cli_fail(CLI_USAGE, "phys: --tolerance wants a number in (0, 1], got \"%s\"", v);
-            }
-            o->set.tolerance = t, ++i;
-        } else if (!strcmp(a, "--samples") || !strcmp(a, "--max-samples")) {
-            int *dst = a[2] == 's' ? &o->set.start_samples : &o->set.max_samples;
-            if (!cli_parse_int(v, 1, 1 << 20, dst)) {
-                return cli_fail(CLI_USAGE, "phys: %s wants a count from 1 to %d, got \"%s\"", a, 1 << 20, v);
-            }
-            ++i;
-        } else if (!strcmp(a, "--medium")) {
-            if (!phys_medium_parse(v, &o->set.medium)) {
-                return cli_fail(CLI_USAGE, "phys: --medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", v);
-            }
+        else if ((taken = cli_phys_setting("phys", a, v, &o->set))) {
+            if (taken == CLI_USAGE) return CLI_USAGE;
             ++i;
         } else if (cli_material_arg("phys", a, &o->material) != CLI_OK) {
             return CLI_USAGE;
@@ -97,10 +111,7 @@ static int parse(int argc, char **argv, phys_opts *o)
         usage(stderr);
         return CLI_USAGE;
     }
-    if (o->set.max_samples < o->set.start_samples) {
-        return cli_fail(CLI_USAGE, "phys: --max-samples (%d) is below --samples (%d)", o->set.max_samples,
-                        o->set.start_samples);
-    }
+    if (cli_phys_settings_check("phys", &o->set)) return CLI_USAGE;
     if (o->output && !cli_png_or_exr(o->output)) {
         return cli_fail(CLI_USAGE, "phys: output \"%s\" must end in .png or .exr", o->output);
     }

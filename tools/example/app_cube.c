@@ -35,6 +35,9 @@ bool app_cube_create(VkDevice device, VkFormat color_format, VkFormat depth_form
         snprintf(msg, len, "creating the cube's pipeline layout failed");
         return false;
     }
+    /* The same fixed state as nacre's own raster passes (nacre_graphics_pipeline in
+     * engine/gpu/pipeline.c), written out here on purpose: this is the application's pipeline,
+     * and an application sees only nacre's public API. */
     VkPipelineShaderStageCreateInfo stages[2] = {
         {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
          .module = c->vs, .pName = "main"},
