@@ -10,9 +10,8 @@ if(TARGET nacre_cli)
   add_dependencies(test_fit nacre_cli)
 endif()
 # nacre fit's search and parameters, on the CPU (tests/test_fit_search.c).
-nacre_add_test(NAME test_fit_search SOURCES test_fit_search.c ${PROJECT_SOURCE_DIR}/tools/fit/simplex.c
-               ${PROJECT_SOURCE_DIR}/tools/fit/free.c CPU)
-target_include_directories(test_fit_search PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+nacre_add_test(NAME test_fit_search SOURCES test_fit_search.c CPU)
+target_link_libraries(test_fit_search PRIVATE nacre_fit)
 # The medium's command-line form (tests/test_phys_medium.c), on the CPU.
-nacre_add_test(NAME test_phys_medium SOURCES test_phys_medium.c ${PROJECT_SOURCE_DIR}/tools/phys/medium.c CPU)
-target_include_directories(test_phys_medium PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+nacre_add_test(NAME test_phys_medium SOURCES test_phys_medium.c CPU)
+target_link_libraries(test_phys_medium PRIVATE nacre_phys)

@@ -1,13 +1,21 @@
 # nacre phys (issue 13): the physical reference through Blender's Cycles, and nacre fit, which
 # fits a material to it. Blender is needed only
 # at run time (tools/setup.sh installs it); the command says so clearly where it is missing.
-target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/scene.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/phys/hash.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/cache.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/phys/blender.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/fail.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/phys/reference.c ${CMAKE_CURRENT_SOURCE_DIR}/phys/medium.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/phys/offset.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c ${CMAKE_CURRENT_SOURCE_DIR}/fit/free.c ${CMAKE_CURRENT_SOURCE_DIR}/fit/simplex.c)
-target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_PHYS
+# The physical reference (tools/phys/) and the fit (tools/fit/) are libraries; tools/cli/cli_phys.c
+# and cli_fit.c the commands over them.
+add_library(nacre_phys STATIC phys/scene.c phys/hash.c phys/cache.c phys/blender.c phys/fail.c phys/reference.c
+  phys/medium.c phys/offset.c)
+target_include_directories(nacre_phys PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/phys)
+target_link_libraries(nacre_phys PUBLIC nacre_core m)
+target_compile_options(nacre_phys PRIVATE ${NACRE_WARNINGS})
+add_library(nacre_fit STATIC fit/free.c fit/simplex.c)
+target_include_directories(nacre_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fit)
+target_link_libraries(nacre_fit PUBLIC nacre_phys m)
+target_compile_options(nacre_fit PRIVATE ${NACRE_WARNINGS})
+target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c)
+target_link_libraries(nacre_cli PRIVATE nacre_fit nacre_phys)
+target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_PHYS)
+target_compile_definitions(nacre_phys PRIVATE
   NACRE_PHYS_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py"
   NACRE_PHYS_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/nacre/phys/nacre_phys.py")
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py DESTINATION ${CMAKE_INSTALL_DATADIR}/nacre/phys)
