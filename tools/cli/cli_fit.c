@@ -155,92 +155,7 @@ static int parse(int argc, char **argv, fit_opts *o)
     return CLI_OK;
 }
 
-/* One view and light, its reference and its frame. */
-typedef struct pair {
-    nacre_frame_desc frame;
-    char name[96];
-    phys_result ref;
-    double before, after; /* RMS error at the start and at the fit */
-} pair;
-
-typedef struct fit_state {
-    const fit_opts *o;
-    nacre_renderer *r;
-    nacre_material *m; /* the material under evaluation: the start's copy, parameters applied */
-    fit_space space;
-    pair *pairs;
-    int fitted, total; /* pairs [0, fitted) are fitted, the rest held out */
-    double best;
-    nacre_error err;
-} fit_state;
-
-/* Mean square difference over RGB of the pixels either image covers. */
-static double mse(const nacre_image *a, const nacre_image *b)
-{
-    if (a->width != b->width || a->height != b->height) return NAN;
-    double se = 0;
-    long n = 0;
-    for (size_t i = 0; i < (size_t)a->width * a->height; ++i) {
-        const float *p = a->rgba + 4 * i, *q = b->rgba + 4 * i;
-        if (!(p[3] > 0 || q[3] > 0)) continue;
-        for (int c = 0; c < 3; ++c) {
-            double d = isfinite(p[c]) && isfinite(q[c]) ? (double)p[c] - q[c] : 1e3;
-            se += d * d;
-        }
-        n += 3;
-    }
-    return n ? se / (double)n : NAN;
-}
-
-/* The error of pair i with the material as it is; NAN (err set) on a failed render. */
-static double pair_error(fit_state *st, int i)
-{
-    nacre_image img;
-    if (nacre_renderer_render(st->r, &st->pairs[i].frame, &st->err) != NACRE_OK ||
-        nacre_renderer_read_image(st->r, &img, &st->err) != NACRE_OK) {
-        return NAN;
-    }
-    double e = mse(&img, &st->pairs[i].ref.image);
-    nacre_image_free(&img);
-    return e;
-}
-
-static bool set_params(fit_state *st, const double *x)
-{
-    fit_space_apply(&st->space, x, st->m);
-    return nacre_renderer_set_material(st->r, 0, st->m, &st->err) == NACRE_OK;
-}
-
-static double objective(void *user, const double *x)
-{
-    fit_state *st = user;
-    if (!set_params(st, x)) return NAN;
-    double sum = 0;
-    for (int i = 0; i < st->fitted; ++i) sum += pair_error(st, i);
-    double e = sqrt(sum / st->fitted);
-    if (e < st->best) {
-        char desc[256];
-        fit_space_describe(&st->space, st->m, desc, sizeof desc);
-        fprintf(stderr, "fit: RMS error %.5f: %s\n", e, desc);
-        st->best = e;
-    }
-    return e;
-}
-
-/* The RMS error of pairs [from, to) for parameters x, each kept in before or after. */
-static double measure(fit_state *st, const double *x, int from, int to, bool after)
-{
-    if (!set_params(st, x)) return NAN;
-    double sum = 0;
-    for (int i = from; i < to; ++i) {
-        double e = sqrt(pair_error(st, i));
-        *(after ? &st->pairs[i].after : &st->pairs[i].before) = e;
-        sum += e * e;
-    }
-    return sqrt(sum / (to - from));
-}
-
-static void add_pairs(fit_state *st, const angles *views, const angles *lights, cli_scene base)
+static void add_pairs(fit_problem *st, const angles *views, const angles *lights, cli_scene base)
 {
     /* Lights outermost: the light maps recompute only when the light changes. */
     for (int l = 0; l < lights->count; ++l)
@@ -249,7 +164,7 @@ static void add_pairs(fit_state *st, const angles *views, const angles *lights, 
             memcpy(s.view, views->v[v], sizeof s.view);
             s.view_n = views->n[v];
             memcpy(s.light, lights->v[l], sizeof s.light);
-            pair *p = &st->pairs[st->total++];
+            fit_pair *p = &st->pairs[st->total++];
             p->frame = cli_scene_frame(&s);
             char dist[24] = "";
             if (s.view_n == 3) snprintf(dist, sizeof dist, ",%g", s.view[2]);
@@ -258,32 +173,12 @@ static void add_pairs(fit_state *st, const angles *views, const angles *lights, 
         }
 }
 
-static bool references(fit_state *st, const nacre_material *m0, const nacre_mesh *mesh)
-{
-    phys_run run = {.cache = st->o->cache, .blender = st->o->blender};
-    double t0 = nacre_now_ms();
-    for (int i = 0; i < st->total; ++i) {
-        bool cached = false;
-        pair *p = &st->pairs[i];
-        fprintf(stderr, "fit: reference %d of %d (%s, %s)...\n", i + 1, st->total, p->name,
-                i < st->fitted ? "fitted" : "held out");
-        if (!phys_reference(m0, mesh, &p->frame, &st->o->set, &run, &p->ref, &cached, NULL, &st->err)) return false;
-        if (p->ref.change >= st->o->set.tolerance) {
-            cli_error("fit: warning: the reference of %s stopped at %d samples before the tolerance", p->name,
-                      p->ref.samples);
-        }
-    }
-    fprintf(stderr, "fit: %d references in %.1f s\n", st->total, (nacre_now_ms() - t0) * 1e-3);
-    return true;
-}
-
-static void report(const fit_state *st, const nacre_material *m0, double fit0, double fit1, double held0,
-                   double held1, int evals, double seconds)
+static void report(const fit_opts *o, const fit_problem *st, const nacre_material *m0, double fit0, double fit1,
+                   double held0, double held1, int evals, double seconds)
 {
     char before[256], after[256];
     fit_space_describe(&st->space, m0, before, sizeof before);
     fit_space_describe(&st->space, st->m, after, sizeof after);
-    const fit_opts *o = st->o;
     printf("fit %s on %s, %dx%d, %d fitted pairs, %d held out%s\n", o->material, o->scene.mesh, o->scene.width,
            o->scene.height, st->fitted, st->total - st->fitted,
            phys_medium_on(&o->set.medium) ? ", with a medium" : "");
@@ -303,7 +198,7 @@ int cli_fit(int argc, char **argv)
     int rc = parse(argc, argv, &o);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
     rc = CLI_FAIL;
-    fit_state st = {.o = &o, .best = INFINITY};
+    fit_problem st = {.best = INFINITY};
     nacre_material *m0 = NULL, *mref = NULL;
     nacre_mesh *mesh = NULL;
     nacre_context *ctx = NULL;
@@ -333,7 +228,7 @@ int cli_fit(int argc, char **argv)
     st.fitted = st.total;
     add_pairs(&st, &o.check_views, &o.check_lights, o.scene);
     nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log};
-    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK || !references(&st, mref ? mref : m0, mesh) ||
+    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK || !fit_references(&st, mref ? mref : m0, mesh, &o.set, &(phys_run){.cache = o.cache, .blender = o.blender}) ||
         nacre_context_create(&cd, &ctx, &st.err) != NACRE_OK ||
         !(dir = nacre_material_dir(o.material)) ||
         nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK ||
@@ -344,7 +239,7 @@ int cli_fit(int argc, char **argv)
         goto done;
     }
     double t0 = nacre_now_ms();
-    double fit0 = measure(&st, x0, 0, st.fitted, false), held0 = measure(&st, x0, st.fitted, st.total, false);
+    double fit0 = fit_measure(&st, x0, 0, st.fitted, false), held0 = fit_measure(&st, x0, st.fitted, st.total, false);
     if (o.evals == 0) {
         if (!isfinite(fit0) || !isfinite(held0)) {
             cli_error("fit: %s", st.err.message[0] ? st.err.message : "an error was not finite");
@@ -360,15 +255,15 @@ int cli_fit(int argc, char **argv)
         goto done;
     }
     int evals = 0;
-    double best = isfinite(fit0) && isfinite(held0) ? fit_simplex(objective, &st, st.space.n, x, 0.5, o.evals, 1e-3, &evals)
+    double best = isfinite(fit0) && isfinite(held0) ? fit_simplex(fit_objective_rms, &st, st.space.n, x, 0.5, o.evals, 1e-3, &evals)
                                                     : NAN;
-    double fit1 = isfinite(best) ? measure(&st, x, 0, st.fitted, true) : NAN;
-    double held1 = isfinite(fit1) ? measure(&st, x, st.fitted, st.total, true) : NAN;
+    double fit1 = isfinite(best) ? fit_measure(&st, x, 0, st.fitted, true) : NAN;
+    double held1 = isfinite(fit1) ? fit_measure(&st, x, st.fitted, st.total, true) : NAN;
     if (!isfinite(held1)) {
         cli_error("fit: %s", st.err.message[0] ? st.err.message : "an error was not finite");
         goto done;
     }
-    report(&st, m0, fit0, fit1, held0, held1, evals, (nacre_now_ms() - t0) * 1e-3);
+    report(&o, &st, m0, fit0, fit1, held0, held1, evals, (nacre_now_ms() - t0) * 1e-3);
     if (held1 > held0) {
         cli_error("fit: warning: the held-out error rose (%.5f -> %.5f): the fit does not carry over to views and "
                   "lights it did not see",

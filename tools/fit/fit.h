@@ -1,6 +1,7 @@
 /* nacre fit (docs/physics.md, "Fitting"): the material parameters with no physical counterpart,
  * searched to match the physical reference. free.c maps a parameter vector to a material;
- * simplex.c minimizes over it; tools/cli/cli_fit.c is the command. */
+ * simplex.c minimizes over it; eval.c is the error it minimizes, over pairs of a view and a
+ * light; tools/cli/cli_fit.c is the command (its options, the pairs, the report). */
 #ifndef NACRE_FIT_H
 #define NACRE_FIT_H
 
@@ -8,6 +9,7 @@
 #include <stddef.h>
 
 #include "nacre/nacre.h"
+#include "phys/phys.h"
 
 #define FIT_MAX_PARAMS 16
 
@@ -51,5 +53,37 @@ void fit_space_describe(const fit_space *s, const nacre_material *m, char *buf, 
 typedef double (*fit_objective)(void *user, const double *x);
 double fit_simplex(fit_objective f, void *user, int n, double *x, double step, int max_evals, double rel_tol,
                    int *evals);
+
+/* One view and light, its reference and its frame. */
+typedef struct fit_pair {
+    nacre_frame_desc frame;
+    char name[96];
+    phys_result ref;
+    double before, after; /* RMS error at the start and at the fit */
+} fit_pair;
+
+/* What the search evaluates (eval.c): the renderer drawing m, pairs [0, fitted) fitted and
+ * [fitted, total) held out; err holds why an evaluation failed. */
+typedef struct fit_problem {
+    nacre_renderer *r;
+    nacre_material *m; /* the material under evaluation: the start's copy, parameters applied */
+    fit_space space;
+    fit_pair *pairs;
+    int fitted, total;
+    double best; /* the lowest RMS error so far (start at INFINITY): each new one is printed */
+    nacre_error err;
+} fit_problem;
+
+/* Mean square difference over RGB of the pixels either image covers; NAN for other sizes. */
+double fit_mse(const nacre_image *a, const nacre_image *b);
+/* fit_simplex's objective (user: the fit_problem): the RMS error over the fitted pairs at x; NAN
+ * (err set) when a render fails. */
+double fit_objective_rms(void *user, const double *x);
+/* The RMS error of pairs [from, to) at x, each pair's kept in its before or after. */
+double fit_measure(fit_problem *p, const double *x, int from, int to, bool after);
+/* Every pair's physical reference of m0 on mesh (from the cache or Blender), with progress on
+ * stderr; false (err set) when one fails. */
+bool fit_references(fit_problem *p, const nacre_material *m0, const nacre_mesh *mesh, const phys_settings *set,
+                    const phys_run *run);
 
 #endif
