@@ -256,9 +256,23 @@ void bench_progress_end(bench_progress *p);
 double bench_median(double *v, int n); /* sorts v */
 double bench_now_s(void);              /* nacre_now_ms in seconds */
 nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* "nacre: MESSAGE" on stderr, as the nacre command prints its errors. */
+void bench_say(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* FNV-1a, 64 bits: cache keys and the plan's identity. A missing file hashes as "nofile". */
 #define BENCH_FNV_SEED 1469598103934665603ull
 uint64_t bench_fnv(uint64_t h, const void *data, size_t n);
 uint64_t bench_hash_file(uint64_t h, const char *path);
+
+/* sweep.c: plan's n points in order into pts (materials mats, the layer family's 7 materials,
+ * on mesh), each point's reference once per material and size (the physical one too with
+ * --phys), its GPU frames and metrics, on a progress bar; the references' records in run,
+ * *failed counting the points that failed (the sweep goes on). false after a message when the
+ * sweep cannot go on. plan_total: the whole plan's points (a shard measures some of them). */
+bool bench_sweep(nacre_context *ctx, const bench_config *cfg, const bench_setting *plan, int n,
+                 nacre_material *const *mats, nacre_material *const *family, const nacre_mesh *mesh, const char *device,
+                 int plan_total, bench_point *pts, bench_run_info *run, int *failed);
+/* The shares of the peak fetch rate, once the peak is known (measured before and after the
+ * sweep; the higher rate of each is the device's limit as best observed). */
+void bench_apply_peak(bench_point *pts, int n, const nacre_peak_result *peak);
 
 #endif

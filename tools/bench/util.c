@@ -1,4 +1,4 @@
-/* Small helpers the bench files share: medians, a clock, filling a nacre_error, hashing. */
+/* Small helpers the bench files share: medians, a clock, filling a nacre_error, messages, hashing. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -30,6 +30,16 @@ nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ..
         va_end(ap);
     }
     return code;
+}
+
+void bench_say(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("nacre: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
 }
 
 uint64_t bench_fnv(uint64_t h, const void *data, size_t n)

@@ -1,6 +1,6 @@
 /* Internal to nacre bench: the parts of tools/cli/cli_bench.c's command, one job each.
- * cli_bench_opts.c parses the command line, cli_bench.c runs the sweep, cli_bench_report.c
- * writes what a sweep (or --from DIR) gives. */
+ * cli_bench_opts.c parses the command line, cli_bench.c runs the sweep (tools/bench/sweep.c),
+ * cli_bench_report.c writes what a sweep (or --from DIR) gives. */
 #ifndef NACRE_CLI_BENCH_H
 #define NACRE_CLI_BENCH_H
 
