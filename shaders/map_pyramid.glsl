@@ -1,6 +1,6 @@
 /* Reads of a map's Gaussian pyramid (material "base_blur": "pyramid", docs/technique.md 5.2):
  * a Gaussian blur of any radius as one trilinear read, a few along a stretched axis. The
- * levels are built by engine/core/map_pyramid.c with the variances shared.h gives. Needs
+ * levels are built by engine/image/map_pyramid.c with the variances shared.h gives. Needs
  * common.glsl first. */
 #ifndef NACRE_MAP_PYRAMID_GLSL
 #define NACRE_MAP_PYRAMID_GLSL

@@ -6,7 +6,7 @@
  * Level L's texel centre lies between two of level L-1's, so the six taps are three bilinear
  * reads per axis at 0 and +-5/3 texels (the pairs 1:5 and 10:10), nine per texel; the map's
  * edge repeats (clamp), as every propagation's reads do. pc.layer is L, pc.size its size. The
- * constants' C side: engine/core/pyramid.c. */
+ * constants' C side: engine/params/pyramid.c. */
 #include "common.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray below; /* level L-1 alone */

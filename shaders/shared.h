@@ -1,6 +1,6 @@
 /* One header for C and GLSL: descriptor bindings, specialization constant ids, the frame
  * uniform block, the per-layer storage block and push constants. Never duplicate these. On the C
- * side engine/core/params.c fills them; the asserts at the end pin every offset to the std140
+ * side engine/params/params.c fills them; the asserts at the end pin every offset to the std140
  * (FrameBlock) and std430 (GpuLayer, PassPush) layouts the shaders read. */
 #ifndef NACRE_SHARED_H
 #define NACRE_SHARED_H

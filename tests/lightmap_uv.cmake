@@ -7,7 +7,7 @@ foreach(t test_lightmap_uv test_lightmap_uv_assets)
   target_link_libraries(${t} PRIVATE nacre_test_render)
   target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
 endforeach()
-# The UV analysis on the CPU (engine/core/mesh_uv.c, uv_atlas.c), and the reference's refusal.
+# The UV analysis on the CPU (engine/mesh/mesh_uv.c, uv_atlas.c), and the reference's refusal.
 nacre_add_test(NAME test_lightmap_uv_analysis SOURCES test_lightmap_uv_analysis.c CPU)
 if(TARGET nacre_ref)
   target_link_libraries(test_lightmap_uv_analysis PRIVATE nacre_ref)

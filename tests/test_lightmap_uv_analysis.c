@@ -1,4 +1,4 @@
-/* The UV analysis behind every mesh's light-map UV (engine/core/mesh_uv.c, uv_atlas.c), on the CPU:
+/* The UV analysis behind every mesh's light-map UV (engine/mesh/mesh_uv.c, uv_atlas.c), on the CPU:
  * texel coverage by the fill rule, islands (welded by value, cut at mirror lines and creases),
  * the choice of TEXCOORD_1 / UV0 / atlas on the built-in meshes, the lm_*.gltf fixtures and the
  * shared assets (when present), the atlas's placement and texel density, the refusal of a mesh

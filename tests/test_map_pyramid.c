@@ -2,7 +2,7 @@
  * of it against the reference's exact Gaussian on a plane whose UVs are stretched along u,
  * what is left out, and the extremes.
  *
- *   levels   engine/core/map_pyramid.c on a step edge: each level's spread is the Gaussian variance
+ *   levels   engine/image/map_pyramid.c on a step edge: each level's spread is the Gaussian variance
  *            it promises (a box mip chain has a third of it and fails);
  *   stretch  blurred-normal on the plane, the blurred layer magnified, u stretched by s = 1 to 4
  *            (the blur ellipse's variance ratio s^2): the pyramid against the exact Gaussian,

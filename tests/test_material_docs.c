@@ -1,4 +1,4 @@
-/* docs/materials.md against the key table (engine/core/material_schema.h): its key tables (the
+/* docs/materials.md against the key table (engine/material/material_schema.h): its key tables (the
  * top-level keys, the specular keys, the layer keys) list exactly the table's keys, in its order,
  * each row's type, default, allowed range and meaning as the table gives them; its units table
  * lists exactly the table's units; its example of a validation message is the validator's. Both

@@ -1,4 +1,4 @@
-/* The viewer's "save as", nacre_material_write (engine/core/material_write.c): a nacre_material
+/* The viewer's "save as", nacre_material_write (engine/material/material_write.c): a nacre_material
  * written as a material file must be accepted by the parser (what `nacre check` runs) and
  * reproduce every field exactly: the sample materials unchanged, and a material after panel-like
  * edits (values, modes, a layer added, a map removed), saved into another directory so texture

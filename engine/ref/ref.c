@@ -1,5 +1,5 @@
 /* nacre_ref_render: the converged CPU reference (nacre/ref.h). The stages:
- *   1. the scene: per-layer parameters and lights from engine/core/params.c, as the renderer
+ *   1. the scene: per-layer parameters and lights from engine/params/params.c, as the renderer
  *      gets them, the material maps as texture.c loads them, a BVH over the mesh;
  *   2. light-map mode: the outer light map at the reference resolution, then the texels the
  *      inner layers need;
@@ -74,7 +74,7 @@ static bool invert4(const float *mf, double inv[16])
     return true;
 }
 
-/* The camera as the renderer sets it up; the lights as engine/core/params.c resolves them for
+/* The camera as the renderer sets it up; the lights as engine/params/params.c resolves them for
  * both renderers, normalized in double. */
 static bool setup_frame(ref_scene *sc, const nacre_frame_desc *f)
 {

@@ -13,7 +13,7 @@
 #include "ref_tex.h"
 #include "shared.h"
 
-/* A layer's parameters, computed by engine/core/params.c for the renderer as well. */
+/* A layer's parameters, computed by engine/params/params.c for the renderer as well. */
 typedef nacre_layer_params ref_layer;
 
 typedef struct ref_light {

@@ -15,7 +15,7 @@
  * which is how an artist would paint them), alpha or grey opacity maps are linear, normal maps
  * are tangent space RGB = n*0.5+0.5 with +Z up, red along +u and green towards the top row of
  * the image (-v, as v = 0 is the first row): the OpenGL/glTF convention the engine's tangent
- * frames follow (engine/core/mesh.c).
+ * frames follow (engine/mesh/mesh.c).
  */
 #ifndef NACRE_GENTEX_H
 #define NACRE_GENTEX_H

@@ -13,7 +13,7 @@ build=${1:-build}
 out=${2:-build/model/curvature}
 src=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$out"
-R=100 # mm, the built-in sphere's radius (engine/core/mesh.c)
+R=100 # mm, the built-in sphere's radius (engine/mesh/mesh.c)
 size=${SIZE:-128x128}
 phys=(--size "$size" --light 35,40 --samples 32 --max-samples 1024 --tolerance 0.003 --cache "$out/cache")
 
