@@ -94,6 +94,7 @@ set_target_properties(nacre_variant PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The Vulkan renderer.
 add_library(nacre STATIC
   $<TARGET_OBJECTS:nacre_variant>
+  gpu/vk_result.c  # VkResult names for messages
   gpu/context.c    # instance, device, validation messages
   gpu/memory.c     # buffers, images, uploads, read-backs
   gpu/texture.c    # the material's maps as 2D arrays

@@ -49,16 +49,4 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
     });
 }
 
-void nacre_io_mesh_free(nacre_io_mesh *m)
-{
-    if (!m) return;
-    std::free(m->positions);
-    std::free(m->normals);
-    std::free(m->uvs);
-    std::free(m->uvs1);
-    std::free(m->tangents);
-    std::free(m->indices);
-    std::memset(m, 0, sizeof *m);
-}
-
 } // extern "C"

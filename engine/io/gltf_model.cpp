@@ -372,3 +372,16 @@ void walk(const tinygltf::Model &model, const NodeVisit &fn)
 }
 
 } // namespace nacre_gltf
+
+/* Here, below gltf_io.cpp and gltf_scene.cpp, which free their meshes with it too. */
+extern "C" void nacre_io_mesh_free(nacre_io_mesh *m)
+{
+    if (!m) return;
+    std::free(m->positions);
+    std::free(m->normals);
+    std::free(m->uvs);
+    std::free(m->uvs1);
+    std::free(m->tangents);
+    std::free(m->indices);
+    std::memset(m, 0, sizeof *m);
+}
