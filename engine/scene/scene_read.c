@@ -40,6 +40,31 @@ static nacre_result member_slot(json_doc *d, json_members *m, int ki, const char
     return r;
 }
 
+/* An object's members in order, each key's slot in `keys` (an unknown or repeated key is an
+ * error at the key), with which slots were given and where. */
+typedef struct member_walk {
+    json_members m;
+    int ki, vi, slot;
+    bool has[8];
+    size_t at[8]; /* offset of the key of each slot given */
+} member_walk;
+
+static void walk_begin(member_walk *w, json_doc *d, int obj)
+{
+    *w = (member_walk){0};
+    json_members_begin(&w->m, d, obj);
+}
+
+/* The next member in w->slot and w->vi; false at the end, or with *r set on a bad key. */
+static bool walk_next(member_walk *w, json_doc *d, const char *const *keys, const char *noun, nacre_result *r)
+{
+    if (!json_members_next(&w->m, d, &w->ki, &w->vi)) return false;
+    if ((*r = member_slot(d, &w->m, w->ki, keys, noun, &w->slot))) return false;
+    w->has[w->slot] = true;
+    w->at[w->slot] = json_off(d, w->ki);
+    return true;
+}
+
 static nacre_result expect_kind(json_doc *d, int vi, json_kind want, const char *what)
 {
     json_kind k = json_kind_of(d, vi);
@@ -202,16 +227,11 @@ static nacre_result read_light(json_doc *d, int obj, nacre_light *L)
     *L = (nacre_light){.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1};
     double v[3];
     float yaw = 0, pitch = 0;
-    bool has[8] = {false};
-    size_t at[8] = {0};
-    json_members m;
-    json_members_begin(&m, d, obj);
-    int ki, vi, slot;
-    while (json_members_next(&m, d, &ki, &vi)) {
-        if ((r = member_slot(d, &m, ki, light_keys, "light", &slot))) return r;
-        has[slot] = true;
-        at[slot] = json_off(d, ki);
-        switch (slot) {
+    member_walk w;
+    walk_begin(&w, d, obj);
+    while (walk_next(&w, d, light_keys, "light", &r)) {
+        int vi = w.vi;
+        switch (w.slot) {
         case 0: {
             char *t = NULL;
             if ((r = json_string(d, vi, &t))) return r;
@@ -244,18 +264,19 @@ static nacre_result read_light(json_doc *d, int obj, nacre_light *L)
         }
         if (r) return r;
     }
+    if (r) return r;
     if (L->type == NACRE_LIGHT_POINT) {
         for (int k = 1; k <= 3; k++)
-            if (has[k]) return json_error(d, at[k], "a point light has a \"position\", not \"%s\"", light_keys[k]);
-        if (!has[4]) return json_error(d, json_off(d, obj), "a point light needs a \"position\"");
+            if (w.has[k]) return json_error(d, w.at[k], "a point light has a \"position\", not \"%s\"", light_keys[k]);
+        if (!w.has[4]) return json_error(d, json_off(d, obj), "a point light needs a \"position\"");
         return NACRE_OK;
     }
-    if (has[4]) return json_error(d, at[4], "a directional light has a \"direction\" or \"yaw\"/\"pitch\", not \"position\"");
-    if (has[1] && (has[2] || has[3]))
-        return json_error(d, at[has[2] ? 2 : 3], "give \"direction\" or \"yaw\"/\"pitch\", not both");
-    if (!has[1] && !has[2] && !has[3])
+    if (w.has[4]) return json_error(d, w.at[4], "a directional light has a \"direction\" or \"yaw\"/\"pitch\", not \"position\"");
+    if (w.has[1] && (w.has[2] || w.has[3]))
+        return json_error(d, w.at[w.has[2] ? 2 : 3], "give \"direction\" or \"yaw\"/\"pitch\", not both");
+    if (!w.has[1] && !w.has[2] && !w.has[3])
         return json_error(d, json_off(d, obj), "a directional light needs a \"direction\" or \"yaw\"/\"pitch\"");
-    if (!has[1]) nacre_light_direction(yaw, pitch, L->direction);
+    if (!w.has[1]) nacre_light_direction(yaw, pitch, L->direction);
     return NACRE_OK;
 }
 
@@ -272,16 +293,11 @@ static nacre_result read_camera(json_doc *d, int obj, nacre_camera *c)
     nacre_result r = expect_kind(d, obj, JSON_OBJECT, "a camera object");
     if (r) return r;
     *c = (nacre_camera){0};
-    bool has[8] = {false};
-    size_t at[8] = {0};
-    json_members m;
-    json_members_begin(&m, d, obj);
-    int ki, vi, slot;
-    while (json_members_next(&m, d, &ki, &vi)) {
-        if ((r = member_slot(d, &m, ki, camera_keys, "camera", &slot))) return r;
-        has[slot] = true;
-        at[slot] = json_off(d, ki);
-        switch (slot) {
+    member_walk w;
+    walk_begin(&w, d, obj);
+    while (walk_next(&w, d, camera_keys, "camera", &r)) {
+        int vi = w.vi;
+        switch (w.slot) {
         case 0: r = read_float(d, vi, "yaw", -360, 360, &c->yaw_deg); break;
         case 1: r = read_float(d, vi, "pitch", -90, 90, &c->pitch_deg); break;
         case 2: r = read_float(d, vi, "distance", 0, COORD_MAX, &c->distance); break;
@@ -292,16 +308,17 @@ static nacre_result read_camera(json_doc *d, int obj, nacre_camera *c)
         }
         if (r) return r;
     }
-    if (has[5] || has[6]) {
-        if (!has[5] || !has[6])
-            return json_error(d, at[has[5] ? 5 : 6], "a placed camera needs both \"eye\" and \"at\"");
+    if (r) return r;
+    if (w.has[5] || w.has[6]) {
+        if (!w.has[5] || !w.has[6])
+            return json_error(d, w.at[w.has[5] ? 5 : 6], "a placed camera needs both \"eye\" and \"at\"");
         for (int k = 0; k < 5; k++)
-            if (has[k] && k != 3)
-                return json_error(d, at[k], "\"%s\" is for the orbit camera; a placed camera (\"eye\", \"at\") takes "
+            if (w.has[k] && k != 3)
+                return json_error(d, w.at[k], "\"%s\" is for the orbit camera; a placed camera (\"eye\", \"at\") takes "
                                             "only \"fov\"",
                                   camera_keys[k]);
         if (c->eye[0] == c->at[0] && c->eye[1] == c->at[1] && c->eye[2] == c->at[2])
-            return json_error(d, at[6], "\"at\" must differ from \"eye\"");
+            return json_error(d, w.at[6], "\"at\" must differ from \"eye\"");
         c->placed = true;
     }
     return NACRE_OK;
