@@ -105,7 +105,8 @@ typedef struct nacre_graphics_desc {
     VkPipelineLayout layout;
     VkPipelineCache cache; /* VK_NULL_HANDLE: none */
 } nacre_graphics_desc;
-nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out, nacre_error *err);
+nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out,
+                                     nacre_error *err);
 
 /* Looks up or builds a pipeline; *built is set when this call compiled it. */
 nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out,

@@ -76,9 +76,9 @@ static nacre_result gbuffer_lm(nacre_renderer *r, nacre_error *err)
     const VkFormat fmt[2] = {GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT};
     for (int i = 0; i < 2; ++i) {
         nacre_gpu_image *img = &r->gbuf[3 + i];
-        nacre_result res = nacre_image_create(r->ctx, (uint32_t)r->width, (uint32_t)r->height, 1, 1, fmt[i],
-                                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, false, img,
-                                              err);
+        const VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+        nacre_result res =
+            nacre_image_create(r->ctx, (uint32_t)r->width, (uint32_t)r->height, 1, 1, fmt[i], usage, false, img, err);
         if (res != NACRE_OK) return res;
         nacre_stats_add_target(&r->stats, names[i], img, formats[i]);
     }

@@ -271,7 +271,8 @@ static nacre_result read_light(json_doc *d, int obj, nacre_light *L)
         if (!w.has[4]) return json_error(d, json_off(d, obj), "a point light needs a \"position\"");
         return NACRE_OK;
     }
-    if (w.has[4]) return json_error(d, w.at[4], "a directional light has a \"direction\" or \"yaw\"/\"pitch\", not \"position\"");
+    if (w.has[4])
+        return json_error(d, w.at[4], "a directional light has a \"direction\" or \"yaw\"/\"pitch\", not \"position\"");
     if (w.has[1] && (w.has[2] || w.has[3]))
         return json_error(d, w.at[w.has[2] ? 2 : 3], "give \"direction\" or \"yaw\"/\"pitch\", not both");
     if (!w.has[1] && !w.has[2] && !w.has[3])
@@ -362,8 +363,8 @@ nacre_result scene_read(json_doc *d, scene_desc *o)
         if ((r = member_slot(d, &m, ki, top_keys, "scene", &slot))) return r;
         switch (slot) {
         case 1:
-            r = read_array(d, vi, "an array of objects", "objects", "\"objects\" is empty (at least 1 object is required)",
-                           NACRE_SCENE_MAX_OBJECTS, object_item, o);
+            r = read_array(d, vi, "an array of objects", "objects",
+                           "\"objects\" is empty (at least 1 object is required)", NACRE_SCENE_MAX_OBJECTS, object_item, o);
             break;
         case 2:
             r = read_array(d, vi, "an array of lights", "lights",

@@ -228,7 +228,9 @@ int cli_fit(int argc, char **argv)
     st.fitted = st.total;
     add_pairs(&st, &o.check_views, &o.check_lights, o.scene);
     nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log};
-    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK || !fit_references(&st, mref ? mref : m0, mesh, &o.set, &(phys_run){.cache = o.cache, .blender = o.blender}) ||
+    phys_run run = {.cache = o.cache, .blender = o.blender};
+    if (cli_scene_mesh(&o.scene, &mesh, &st.err) != NACRE_OK ||
+        !fit_references(&st, mref ? mref : m0, mesh, &o.set, &run) ||
         nacre_context_create(&cd, &ctx, &st.err) != NACRE_OK ||
         !(dir = nacre_material_dir(o.material)) ||
         nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK ||
