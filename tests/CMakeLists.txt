@@ -35,7 +35,7 @@ function(nacre_add_test)
     target_link_libraries(${T_NAME} PRIVATE nacre)
   endif()
   target_compile_options(${T_NAME} PRIVATE ${NACRE_WARNINGS})
-  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/engine/gpu ${PROJECT_SOURCE_DIR}/engine/io)
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/engine/gpu)
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set(env ${NACRE_TEST_ENV})
   if(T_CPU AND NACRE_SANITIZE)
@@ -63,6 +63,9 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh $
 if(NACRE_SANITIZE)
   set_tests_properties(install PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# No #include goes up the folders' order (engine/layers.txt), even by path.
+add_test(NAME check_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_check_layers.sh ${PROJECT_SOURCE_DIR})
 
 # One fragment per area, each owned by the code it tests.
 foreach(frag material mesh image cli render variant stability ref bench view lightmap_uv embed scene phys)

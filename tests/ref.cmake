@@ -66,8 +66,7 @@ if(TARGET nacre_ref)
     set(MAP_PYRAMID_ARGS --quick)
   endif()
   nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c ARGS ${MAP_PYRAMID_ARGS})
-  target_link_libraries(test_map_pyramid PRIVATE nacre_test_ref)
-  target_include_directories(test_map_pyramid PRIVATE ${PROJECT_SOURCE_DIR}/engine/core ${PROJECT_SOURCE_DIR}/shaders)
+  target_link_libraries(test_map_pyramid PRIVATE nacre_test_ref nacre_image)
   # The everyday tier runs the --quick subset (the same bounds at two stretches); the whole
   # table is in the slow tier (tests/tiers.cmake).
   add_test(NAME test_map_pyramid_quick COMMAND test_map_pyramid --quick WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,6 @@
 /* Internal to nacre bench: the parts of tools/cli/cli_bench.c's command, one job each.
- * cli_bench_opts.c parses the command line, cli_bench.c runs the sweep, cli_bench_report.c
- * writes what a sweep (or --from DIR) gives. */
+ * cli_bench_opts.c parses the command line, cli_bench.c runs the sweep (tools/bench/sweep.c),
+ * cli_bench_report.c writes what a sweep (or --from DIR) gives. */
 #ifndef NACRE_CLI_BENCH_H
 #define NACRE_CLI_BENCH_H
 
@@ -27,7 +27,7 @@ typedef struct bench_opts {
  * --help printed the usage. */
 int cli_bench_parse(int argc, char **argv, bench_opts *o);
 
-/* mkdir DIR unless it exists; false after a message. */
+/* mkdir DIR unless it exists; false after a message (cli_bench_report.c). */
 bool cli_bench_make_dir(const char *dir);
 
 /* The 1, 5 and 15 minute load averages ("unknown" where /proc/loadavg is not readable). */
