@@ -25,7 +25,8 @@ foreach(row ${rows})
   endif()
   add_custom_command(
     OUTPUT ${out}
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR} ${defflag}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR}
+            -I${PROJECT_SOURCE_DIR}/engine/include ${defflag}
             --vn nacre_spv_${var} --depfile ${out}.d -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}.glsl
             -S ${stage}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}.glsl

@@ -237,7 +237,7 @@ vec4 shade(Surface s)
     Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
         if (k > 0) {
-            float step_m = layers[k].depth / Tv.z;
+            float step_m = layers[k].depth_m / Tv.z;
             travelled += step_m;
             /* Tangent-space +y is the bitangent, which points along -v (nacre/mesh.h). */
             uv += step_m * vec2(Tv.x, -Tv.y) / s.density;

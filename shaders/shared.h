@@ -11,6 +11,7 @@
 #define NACRE_MAT4 mat4
 #define NACRE_INT int
 #define NACRE_UINT uint
+#define NACRE_ALIGN16
 #else
 #include <stddef.h>
 #include <stdint.h>
@@ -24,6 +25,7 @@ typedef struct { float m[16]; } nacre_gpu_mat4;   /* column-major */
 #define NACRE_MAT4 nacre_gpu_mat4
 #define NACRE_INT int32_t
 #define NACRE_UINT uint32_t
+#define NACRE_ALIGN16 _Alignas(16) /* std430 aligns a struct holding a vec3 to 16 */
 typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keyword */
 #endif
 
@@ -125,21 +127,35 @@ struct FrameBlock {
     NACRE_VEC2 density_mean; /* the mesh's mean metres per UV (u, v) */
 };
 
-/* Per layer, std430 (docs/technique.md, section 2). Map indices are array layers, -1 when the
- * layer has none. */
+/* Per layer, std430 (docs/technique.md, section 2). First what params.c derives from several
+ * keys (map indices are array layers, -1 when the layer has none), laid out here; then one slot
+ * per GPU row of nacre/material_keys.def, named by its field: every per-channel number first, as
+ * a vec3 padded to 16 bytes, then every scalar. That order keeps each vec3 on a 16-byte boundary,
+ * so the C layout (vec3 12 bytes, 4-aligned) is std430's; the asserts below hold it there and
+ * tests/test_variant.c compares every offset with the compiled shaders'. */
+#define NACRE_GPU_VEC3_GPU_F3(f) NACRE_VEC3 f; float f##_pad;
+#define NACRE_GPU_VEC3_GPU_F1(f)
+#define NACRE_GPU_SCALAR_GPU_F3(f)
+#define NACRE_GPU_SCALAR_GPU_F1(f) float f;
+#define NACRE_GPU_VEC3_NO_GPU(shape, f)
+#define NACRE_GPU_SCALAR_NO_GPU(shape, f)
+#define NACRE_GPU_VEC3_GPU(shape, f) NACRE_GPU_VEC3_GPU_##shape(f)
+#define NACRE_GPU_SCALAR_GPU(shape, f) NACRE_GPU_SCALAR_GPU_##shape(f)
 struct GpuLayer {
-    NACRE_VEC3 base_color;   /* constant base (linear) */
+    NACRE_ALIGN16 NACRE_VEC3 light_radius; /* R_k per channel, cumulative light blur radius (m) */
+    float exponent;          /* e_k, view attenuation */
     NACRE_INT base_map;
-    float opacity;           /* constant, or the scale of the map or base alpha */
     NACRE_INT opacity_map;
     NACRE_UINT opacity_from_base; /* 1: opacity is the base map's alpha */
     NACRE_INT normal_map;
-    NACRE_VEC3 tint;         /* tau_k, linear */
-    float depth;             /* d_k, metres below the layer above */
-    NACRE_VEC3 blur;         /* beta_k per channel */
-    float exponent;          /* e_k, view attenuation */
-    NACRE_VEC3 light_radius; /* R_k per channel, cumulative light blur radius (m) */
-    float normal_strength;   /* sigma_k */
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    NACRE_GPU_VEC3_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    NACRE_GPU_SCALAR_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
 };
 
 /* Push constants, 32 bytes, shared by the compute passes. */
@@ -169,19 +185,27 @@ NACRE_GPU_AT(FrameBlock, ambient, 80 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, spec_power, 92 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, density_mean, 96 + 32 * NACRE_MAX_LIGHTS);
 _Static_assert(sizeof(struct FrameBlock) == 104 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
-NACRE_GPU_AT(GpuLayer, base_color, 0);
-NACRE_GPU_AT(GpuLayer, base_map, 12);
-NACRE_GPU_AT(GpuLayer, opacity, 16);
+NACRE_GPU_AT(GpuLayer, light_radius, 0);
+NACRE_GPU_AT(GpuLayer, exponent, 12);
+NACRE_GPU_AT(GpuLayer, base_map, 16);
 NACRE_GPU_AT(GpuLayer, opacity_map, 20);
 NACRE_GPU_AT(GpuLayer, opacity_from_base, 24);
 NACRE_GPU_AT(GpuLayer, normal_map, 28);
-NACRE_GPU_AT(GpuLayer, tint, 32);
-NACRE_GPU_AT(GpuLayer, depth, 44);
-NACRE_GPU_AT(GpuLayer, blur, 48);
-NACRE_GPU_AT(GpuLayer, exponent, 60);
-NACRE_GPU_AT(GpuLayer, light_radius, 64);
-NACRE_GPU_AT(GpuLayer, normal_strength, 76);
-_Static_assert(sizeof(struct GpuLayer) == 80, "GpuLayer is 80 bytes, the std430 array stride");
+/* The key slots: a vec3 where std430 puts one, and a stride that is the struct's size. */
+#define NACRE_GPU_ALIGNED_F3(f) \
+    _Static_assert(offsetof(struct GpuLayer, f) % 16 == 0, "GpuLayer." #f " must start a 16-byte slot");
+#define NACRE_GPU_ALIGNED_F1(f)
+#define NACRE_GPU_ALIGNED_GPU(shape, f) NACRE_GPU_ALIGNED_##shape(f)
+#define NACRE_GPU_ALIGNED_NO_GPU(shape, f)
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    NACRE_GPU_ALIGNED_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+#undef NACRE_GPU_ALIGNED_F3
+#undef NACRE_GPU_ALIGNED_F1
+#undef NACRE_GPU_ALIGNED_GPU
+#undef NACRE_GPU_ALIGNED_NO_GPU
+_Static_assert(sizeof(struct GpuLayer) % 16 == 0, "GpuLayer's size is its std430 array stride");
 NACRE_GPU_AT(PassPush, layer, 0);
 NACRE_GPU_AT(PassPush, size, 4);
 NACRE_GPU_AT(PassPush, flags, 8);

@@ -1,8 +1,9 @@
 /* material_schema.h - internal: the one table of material keys.
  *
- * Every key a material file may hold (docs/materials.md) is one row: its group (the top-level
- * object, the "specular" object, a layer), its type, the range of its file value, its default,
- * the struct member that stores it and a one-line doc. The table drives the parser
+ * Every key a material file may hold (docs/materials.md) is one row of nacre/material_keys.def:
+ * its group (the top-level object, the "specular" object, a layer), its type, the range of its
+ * file value, its default, the struct member that stores it, its GPU slot, its viewer widget,
+ * its summary and a one-line doc. The table drives the parser
  * (material_read.c: which keys exist, their types and ranges), the defaults
  * (nacre_material_create_default and the parser), nacre_material_validate
  * (material_validate.c), the summary's values and the writer (material_write.c); the docs'
@@ -65,6 +66,18 @@ enum {
     SCHEMA_OR_ZERO = 1u << 4         /* a number that may also be 0 (the setting off) */
 };
 
+/* A layer key's part of its layer's summary line (nacre_material_summary). */
+typedef enum schema_summary {
+    SCHEMA_S_NONE,   /* not on its own: the layer's label (name), or another key's part */
+    SCHEMA_S_ALWAYS, /* "  key VALUE" */
+    SCHEMA_S_SET,    /* the same, only when it is not the default (a map: when it has one) */
+    SCHEMA_S_TOTAL,  /* "  key VALUE (total SUM)": a length with the sum down to this layer */
+    SCHEMA_S_TIMES   /* " xVALUE" after the key before it, when that one is shown */
+} schema_summary;
+
+/* Whether a layer number reaches the shaders (a GpuLayer slot, shaders/shared.h). */
+typedef enum schema_gpu { SCHEMA_NO_GPU, SCHEMA_GPU } schema_gpu;
+
 typedef struct schema_key {
     const char *key;   /* as in the file */
     schema_group group;
@@ -84,6 +97,8 @@ typedef struct schema_key {
     const char *default_doc; /* the docs' default when it is not a value (strings, textures) */
     const char *doc;   /* what it means: the docs' last column */
     const char *needs; /* SCHEMA_BOOL: true needs this key of the same group to be nonzero */
+    schema_summary summary; /* LAYER keys: their part of the summary line */
+    schema_gpu gpu;    /* LAYER numbers: in GpuLayer under the field's name */
 } schema_key;
 
 /* The whole table, groups in order (top, specular, layer), each in the docs' order. */

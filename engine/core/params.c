@@ -24,14 +24,19 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
         p->base_map = base_map[k], p->opacity_map = opacity_map[k], p->normal_map = normal_map[k];
         p->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
         p->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
-        for (int c = 0; c < 3; ++c) p->base[c] = l->base_color[c], p->tint[c] = l->tint[c];
-        p->opacity = l->opacity;
         nacre_material_light_radii(m, k, p->light_r, p->light_R);
-        for (int c = 0; c < 3; ++c) p->blur[c] = l->blur[c];
-        p->depth = d;
         p->cum_depth = cum;
         p->exponent = next / ref;
-        p->normal_strength = l->normal_strength;
+        /* The keys' numbers as stored (layer 0's depth is 0: validated). */
+#define COPY_GPU_F1(f) p->f = l->f;
+#define COPY_GPU_F3(f) for (int c = 0; c < 3; ++c) p->f[c] = l->f[c];
+#define COPY_GPU(shape, f) COPY_GPU_##shape(f)
+#define COPY_NO_GPU(shape, f)
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    COPY_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+        p->depth_m = d; /* d_k: 0 for layer 0, whatever an edited material holds there */
     }
 }
 
@@ -39,20 +44,23 @@ static nacre_gpu_vec3 vec3_of(const double v[3]) { return (nacre_gpu_vec3){(floa
 
 static struct GpuLayer gpu_layer(const nacre_layer_params *p)
 {
-    return (struct GpuLayer){
-        .base_color = vec3_of(p->base),
+    struct GpuLayer g = {
         .base_map = p->base_map,
-        .opacity = (float)p->opacity,
         .opacity_map = p->opacity_map,
         .opacity_from_base = p->op_base_alpha,
         .normal_map = p->normal_map,
-        .tint = vec3_of(p->tint),
-        .blur = vec3_of(p->blur),
-        .depth = (float)p->depth,
         .exponent = (float)p->exponent,
-        .normal_strength = (float)p->normal_strength,
         .light_radius = vec3_of(p->light_R),
     };
+#define GPU_GPU_F1(f) g.f = (float)p->f;
+#define GPU_GPU_F3(f) g.f = vec3_of(p->f);
+#define GPU_GPU(shape, f) GPU_GPU_##shape(f)
+#define GPU_NO_GPU(shape, f)
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    GPU_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+    return g;
 }
 
 bool nacre_params_own_lightmap_uv(const nacre_material *m, const nacre_mesh *mesh)

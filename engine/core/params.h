@@ -11,21 +11,25 @@
 #include "nacre/nacre.h"
 #include "shared.h"
 
-/* One layer's parameters, in double (the reference's ref_layer). */
+/* One layer's parameters, in double (the reference's ref_layer): what params.c derives, then
+ * each GPU row of nacre/material_keys.def under its field's name (depth_m, base_color, opacity,
+ * normal_strength, tint, blur, ...), the layer's stored value. */
+#define NACRE_PARAMS_GPU_F1(f) double f;
+#define NACRE_PARAMS_GPU_F3(f) double f[3];
+#define NACRE_PARAMS_GPU(shape, f) NACRE_PARAMS_GPU_##shape(f)
+#define NACRE_PARAMS_NO_GPU(shape, f)
 typedef struct nacre_layer_params {
     int base_map, opacity_map, normal_map; /* texture-array layers, -1 when the layer has none */
     bool op_map;        /* opacity from a map or the base alpha (the OPMAP bit) */
     bool op_base_alpha; /* ... from the base alpha */
-    double base[3];     /* constant base colour, linear */
-    double opacity;     /* constant, or the map's scale */
-    double tint[3];     /* tau_k */
-    double blur[3];     /* beta_k per channel */
-    double depth;       /* d_k, metres below layer k-1 (0 for k = 0) */
     double cum_depth;   /* sum of d_j for j <= k */
     double exponent;    /* e_k = d_{k+1} / D_ref */
-    double normal_strength;
     double light_r[3];  /* r_k per channel, light blur radius from layer k-1 (m) */
     double light_R[3];  /* R_k per channel, root of the summed squares of r_j, j <= k (m) */
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    NACRE_PARAMS_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
 } nacre_layer_params;
 
 /* A material on a mesh, fixed for a renderer's life. */

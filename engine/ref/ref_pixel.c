@@ -151,7 +151,7 @@ void ref_pixel_init(const ref_scene *sc, int x, int y, ref_pixel *px)
 
 void ref_pixel_enter(const ref_scene *sc, ref_pixel *px, int k)
 {
-    double step = sc->layers[k].depth / px->Tv[2];
+    double step = sc->layers[k].depth_m / px->Tv[2];
     px->travelled += step;
     /* Tangent-space +y is the bitangent, which points along -v (nacre/mesh.h). */
     px->uv[0] += step * px->Tv[0] / px->s.density[0];

@@ -145,7 +145,7 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     }
     const double ru = r[w] / s->density[0], rv = r[w] / s->density[1];
 
-    double base[4] = {l->base[0], l->base[1], l->base[2], 1.0};
+    double base[4] = {l->base_color[0], l->base_color[1], l->base_color[2], 1.0};
     const bool pyr = sc->m->base_blur == NACRE_BASE_BLUR_PYRAMID;
     if (l->base_map >= 0) {
         double t[4] = {0, 0, 0, 0};

@@ -74,26 +74,38 @@ typedef struct nacre_srcloc {
     int line, col; /* 1-based; 0 when not from a file */
 } nacre_srcloc;
 
+/* The per-layer numbers are declared by their rows of nacre/material_keys.def: each LAYER row
+ * of shape F1 is a float member, F3 a float[3] (r, g, b), named by its field column. Colours are
+ * linear (the file gives sRGB), lengths in metres. They are, in order: depth_m (below the layer
+ * above; 0 for layer 0), base_color (used when base_source is CONSTANT), opacity (used when
+ * CONSTANT; multiplies the map otherwise), normal_strength (scales the map's xy), tint (multiplies
+ * light passing through), blur (the blur scale per channel). */
+#define NACRE_LAYER_MEMBER_F1(field) float field;
+#define NACRE_LAYER_MEMBER_F3(field) float field[3];
+#define NACRE_LAYER_MEMBER_OWN(field)
+#define NACRE_LAYER_MEMBER_NONE(field)
+#define NACRE_MEMBER_TOP(shape, field)
+#define NACRE_MEMBER_SPECULAR(shape, field)
+#define NACRE_MEMBER_LAYER(shape, field) NACRE_LAYER_MEMBER_##shape(field)
+
 typedef struct nacre_layer {
     char *name;                 /* may be NULL */
 
     nacre_source base_source;   /* CONSTANT or MAP */
-    float base_color[3];        /* linear RGB, used when CONSTANT (the file gives sRGB, like a map) */
     char *base_path;            /* resolved path when MAP, else NULL */
     nacre_srcloc base_loc;
 
     nacre_source opacity_source; /* CONSTANT, MAP or BASE_ALPHA */
-    float opacity;               /* [0,1], used when CONSTANT; multiplies the map otherwise */
     char *opacity_path;
     nacre_srcloc opacity_loc;
 
     char *normal_path;           /* NULL: no normal map (flat) */
-    float normal_strength;       /* scales the map's xy; default 1 */
     nacre_srcloc normal_loc;
 
-    float depth_m;               /* depth below the layer above, metres; 0 for layer 0 */
-    float tint[3];               /* linear RGB multiplier of light passing through (file: sRGB); 1 */
-    float blur[3];               /* blur scale per channel (r, g, b), >= 0; default 1 */
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    NACRE_MEMBER_##group(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
 } nacre_layer;
 
 typedef struct nacre_material {
