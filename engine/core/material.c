@@ -221,17 +221,84 @@ static double file_value(schema_group g, const char *key, double stored, double 
     return schema_to_file(schema_find(g, key), stored, unit);
 }
 
-static void sb_colour(nacre_sbuf *b, const char *key, const float c[3])
+/* A per-channel value: one number when the three are one (as the file holds it). */
+static void sb_triple(nacre_sbuf *b, const schema_key *k, const float v[3], double unit)
 {
-    nacre_sb_printf(b, "[%.3g %.3g %.3g]", file_value(SCHEMA_LAYER, key, c[0], 1), file_value(SCHEMA_LAYER, key, c[1], 1),
-              file_value(SCHEMA_LAYER, key, c[2], 1));
+    double f[3];
+    for (int c = 0; c < 3; c++) f[c] = schema_to_file(k, v[c], unit);
+    if (k->type != SCHEMA_RGB && k->type != SCHEMA_COLOUR_MAP && f[0] == f[1] && f[1] == f[2]) nacre_sb_printf(b, "%g", f[0]);
+    else if (k->unit == SCHEMA_SRGB) nacre_sb_printf(b, "[%.3g %.3g %.3g]", f[0], f[1], f[2]);
+    else nacre_sb_printf(b, "[%g %g %g]", f[0], f[1], f[2]);
 }
 
-/* A per-channel scale: one number when the three are one (as the file holds it). */
-static void sb_triple(nacre_sbuf *b, const float v[3])
+/* Whether a layer key holds something other than its default (a map key: a map). */
+static bool layer_key_set(const schema_key *k, const nacre_layer *L, double unit)
 {
-    if (v[0] == v[1] && v[1] == v[2]) nacre_sb_printf(b, "%g", v[0]);
-    else nacre_sb_printf(b, "[%g %g %g]", v[0], v[1], v[2]);
+    const void *f = schema_field_c(k, L);
+    switch (k->type) {
+    case SCHEMA_TEXTURE:
+    case SCHEMA_STRING: return *(char *const *)f != NULL;
+    case SCHEMA_NUMBER: return *(const float *)f != schema_to_stored(k, k->def[0], unit);
+    case SCHEMA_RGB:
+    case SCHEMA_GREY_RGB:
+        for (int c = 0; c < 3; c++)
+            if (((const float *)f)[c] != schema_to_stored(k, k->def[c], unit)) return true;
+        return false;
+    default: return true;
+    }
+}
+
+/* One layer key's value as its row's summary shows it; `total` is the sum of a length down to
+ * this layer. */
+static void sb_layer_value(nacre_sbuf *b, const schema_key *k, const nacre_layer *L, double unit, const char *u,
+                           double total)
+{
+    const void *f = schema_field_c(k, L);
+    switch (k->type) {
+    case SCHEMA_COLOUR_MAP:
+        if (L->base_source == NACRE_SOURCE_MAP) nacre_sb_printf(b, "%s", L->base_path);
+        else sb_triple(b, k, f, unit);
+        break;
+    case SCHEMA_OPACITY:
+        if (L->opacity_source == NACRE_SOURCE_MAP) nacre_sb_printf(b, "%s x%g", L->opacity_path, L->opacity);
+        else if (L->opacity_source == NACRE_SOURCE_BASE_ALPHA) nacre_sb_printf(b, "base.a x%g", L->opacity);
+        else nacre_sb_printf(b, "%g", L->opacity);
+        break;
+    case SCHEMA_TEXTURE:
+    case SCHEMA_STRING: nacre_sb_printf(b, "%s", *(char *const *)f); break;
+    case SCHEMA_RGB:
+    case SCHEMA_GREY_RGB: sb_triple(b, k, f, unit); break;
+    default: nacre_sb_printf(b, "%g", schema_to_file(k, *(const float *)f, unit)); break;
+    }
+    if (k->unit == SCHEMA_LENGTH) nacre_sb_printf(b, " %s", u);
+    if (k->summary == SCHEMA_S_TOTAL) nacre_sb_printf(b, " (total %g %s)", schema_to_file(k, total, unit), u);
+}
+
+/* Layer i's keys after its label, each as its row's summary column says. */
+static void sb_layer_keys(nacre_sbuf *b, const nacre_material *m, int i, double unit, const char *u)
+{
+    const nacre_layer *L = &m->layers[i];
+    int n;
+    const schema_key *k = schema_group_keys(SCHEMA_LAYER, &n);
+    bool shown = false; /* the key before */
+    for (int j = 0; j < n; j++, k++) {
+        double total = 0;
+        if (k->summary == SCHEMA_S_TOTAL)
+            for (int l = 0; l <= i; l++) total += *(const float *)schema_field_c(k, &m->layers[l]);
+        switch (k->summary) {
+        case SCHEMA_S_NONE: break;
+        case SCHEMA_S_TIMES:
+            if (shown) nacre_sb_printf(b, " x%g", schema_to_file(k, *(const float *)schema_field_c(k, L), unit));
+            break;
+        case SCHEMA_S_SET:
+            if (!(shown = layer_key_set(k, L, unit))) break;
+            /* fall through */
+        default:
+            nacre_sb_printf(b, "  %s ", k->key);
+            sb_layer_value(b, k, L, unit, u, total);
+            shown = true;
+        }
+    }
 }
 
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
@@ -257,7 +324,7 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
     else
         nacre_sb_printf(&b, "total depth");
     nacre_sb_printf(&b, ", blur per depth ");
-    sb_triple(&b, m->blur_per_depth);
+    sb_triple(&b, schema_find(SCHEMA_TOP, "blur_per_depth"), m->blur_per_depth, unit);
     if (m->blur_law == NACRE_BLUR_LAW_DEPTH) nacre_sb_printf(&b, " (of the depth, however sliced)");
     if (m->interreflection) nacre_sb_printf(&b, ", interreflection on");
     /* Only when set, so the talk's materials summarize as they always have. */
@@ -271,7 +338,6 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
     }
     const char *tex[3 * NACRE_MAX_LAYERS];
     int ntex = 0;
-    double total = 0;
     for (int i = 0; i < m->layer_count; i++) {
         const nacre_layer *L = &m->layers[i];
         char qname[80];
@@ -279,27 +345,8 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
             snprintf(qname, sizeof qname, "\"%.60s\"", L->name);
         else
             snprintf(qname, sizeof qname, "-");
-        total += L->depth_m;
-        nacre_sb_printf(&b, "    %*d %-*s  depth %g %s (total %g %s)  base ", index_w, i, name_w, qname,
-                  file_value(SCHEMA_LAYER, "depth", L->depth_m, unit), u,
-                  file_value(SCHEMA_LAYER, "depth", total, unit), u);
-        if (L->base_source == NACRE_SOURCE_MAP)
-            nacre_sb_printf(&b, "%s", L->base_path);
-        else
-            sb_colour(&b, "base", L->base_color);
-        if (L->opacity_source == NACRE_SOURCE_MAP)
-            nacre_sb_printf(&b, "  opacity %s x%g", L->opacity_path, L->opacity);
-        else if (L->opacity_source == NACRE_SOURCE_BASE_ALPHA)
-            nacre_sb_printf(&b, "  opacity base.a x%g", L->opacity);
-        else
-            nacre_sb_printf(&b, "  opacity %g", L->opacity);
-        if (L->normal_path) nacre_sb_printf(&b, "  normal %s x%g", L->normal_path, L->normal_strength);
-        if (L->tint[0] != 1 || L->tint[1] != 1 || L->tint[2] != 1) {
-            nacre_sb_printf(&b, "  tint ");
-            sb_colour(&b, "tint", L->tint);
-        }
-        nacre_sb_printf(&b, "  blur ");
-        sb_triple(&b, L->blur);
+        nacre_sb_printf(&b, "    %*d %-*s", index_w, i, name_w, qname);
+        sb_layer_keys(&b, m, i, unit, u);
         nacre_sb_printf(&b, "\n");
 
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,

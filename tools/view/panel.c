@@ -184,6 +184,67 @@ static void material_section(view_doc *d)
     if (changed) view_doc_material_changed(d);
 }
 
+/* A key's label: its name with spaces ("normal_strength" -> "normal strength"). */
+static const char *key_label(const char *key, char *buf, size_t len)
+{
+    snprintf(buf, len, "%s", key);
+    for (char *c = buf; *c; ++c)
+        if (*c == '_') *c = ' ';
+    return buf;
+}
+
+/* Layer k's numbers, one widget per row of nacre/material_keys.def (its widget column); true
+ * when one was edited. */
+static bool layer_keys(const nacre_material *m, int k)
+{
+    nacre_layer *l = (nacre_layer *)&m->layers[k];
+    bool changed = false;
+    char label[64];
+#define NK_ALWAYS true
+#define NK_INNER (k > 0)
+#define NK_CONST(src) (l->src == NACRE_SOURCE_CONSTANT)
+#define NK_MAPPED(src) (l->src != NACRE_SOURCE_CONSTANT)
+#define NK_HAS(path) (l->path != NULL)
+#define W_NONE
+#define W_SLIDER(hi, when) \
+    if (when) changed |= vg_slider_float(name, v, (float)lo, hi, "%.3f", false);
+#define W_LENGTH(hi, when)                          \
+    if (when) changed |= length_slider(name, v, m, hi); \
+    else vg_text_disabled("%s 0: the outer surface", name);
+#define W_CHANNELS(hi, when) \
+    if (when) changed |= channel_slider(name, v, hi);
+#define W_COLOUR(when) \
+    if (when) changed |= color_srgb(name, v);
+#define ROW_TOP(key, field, lo_, widget)
+#define ROW_SPECULAR(key, field, lo_, widget)
+#define ROW_LAYER(key, field, lo_, widget)                   \
+    {                                                        \
+        const char *name = key_label(key, label, sizeof label); \
+        float *v = (float *)&l->field;                       \
+        double lo = lo_;                                     \
+        (void)name, (void)v, (void)lo;                       \
+        widget                                               \
+    }
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    ROW_##group(key, field, lo, widget)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+#undef ROW_TOP
+#undef ROW_SPECULAR
+#undef ROW_LAYER
+#undef W_NONE
+#undef W_SLIDER
+#undef W_LENGTH
+#undef W_CHANNELS
+#undef W_COLOUR
+#undef NK_ALWAYS
+#undef NK_INNER
+#undef NK_CONST
+#undef NK_MAPPED
+#undef NK_HAS
+    return changed;
+}
+
 static void layer_section(view_panel *p, view_doc *d)
 {
     if (!vg_header("Layers", true)) return;
@@ -204,14 +265,7 @@ static void layer_section(view_panel *p, view_doc *d)
             vg_same_line();
             bool lm = d->show_lightmap == k;
             if (m->lighting == NACRE_LIGHTING_LIGHTMAP && vg_checkbox("light map", &lm)) d->show_lightmap = lm ? k : -1;
-            if (k > 0) changed |= length_slider("depth", &l->depth_m, m, 10);
-            else vg_text_disabled("depth 0: the outer surface");
-            if (l->opacity_source == NACRE_SOURCE_CONSTANT) changed |= vg_slider_float("opacity", &l->opacity, 0, 1, "%.3f", false);
-            else changed |= vg_slider_float("opacity scale", &l->opacity, 0, 1, "%.3f", false);
-            changed |= channel_slider("blur", l->blur, 10);
-            changed |= color_srgb("tint", l->tint);
-            if (l->base_source == NACRE_SOURCE_CONSTANT) changed |= color_srgb("base", l->base_color);
-            if (l->normal_path) changed |= vg_slider_float("normal strength", &l->normal_strength, 0, 10, "%.3f", false);
+            changed |= layer_keys(m, k);
             for (int i = 0; i < 3; ++i) {
                 if (vg_input_text(kinds[i], p->path_bufs[k][i], sizeof p->path_bufs[k][i]))
                     view_doc_set_path(d, k, i, p->path_bufs[k][i]);
