@@ -2,3 +2,6 @@
 nacre_add_test(NAME test_material SOURCES test_material.c CPU)
 # docs/materials.md lists exactly the key table's keys, types, defaults, ranges and units.
 nacre_add_test(NAME test_material_docs SOURCES test_material_docs.c CPU)
+# What the key rows make beyond the parser: the GPU copies, the summary parts.
+nacre_add_test(NAME test_material_keys SOURCES test_material_keys.c CPU)
+target_include_directories(test_material_keys PRIVATE ${PROJECT_SOURCE_DIR}/shaders)

@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 enum {
     OP_STRING = 7, OP_EXT_INST_IMPORT = 11, OP_TYPE_VOID = 19, OP_TYPE_FORWARD_POINTER = 39,
@@ -143,4 +144,46 @@ bool spirv_spec_uses(const uint32_t *code, size_t words, uint64_t *declared, uin
     free(w.stack);
     free(spec_id);
     return ok;
+}
+
+/* The id of the struct named `type` (OpName), or 0. */
+static uint32_t struct_named(const uint32_t *code, size_t words, const char *type)
+{
+    for (size_t at = 5; at < words;) {
+        uint32_t op = code[at] & 0xffffu, wc = code[at] >> 16;
+        if (!wc || at + wc > words) return 0;
+        if (op == 5 && wc >= 3 && !strncmp((const char *)&code[at + 2], type, 4 * (wc - 2))) return code[at + 1];
+        at += wc;
+    }
+    return 0;
+}
+
+long spirv_member_offset(const uint32_t *code, size_t words, const char *type, const char *member)
+{
+    uint32_t id = struct_named(code, words, type);
+    long index = -1;
+    for (size_t at = 5; id && at < words; at += code[at] >> 16) {
+        uint32_t op = code[at] & 0xffffu, wc = code[at] >> 16;
+        if (!wc || at + wc > words) return -1;
+        if (op == 6 && wc >= 4 && code[at + 1] == id && !strncmp((const char *)&code[at + 3], member, 4 * (wc - 3)))
+            index = (long)code[at + 2]; /* OpMemberName */
+        if (op == 72 && wc >= 5 && code[at + 1] == id && (long)code[at + 2] == index && code[at + 3] == 35)
+            return (long)code[at + 4]; /* OpMemberDecorate Offset, after its OpMemberName (debug before annotations) */
+    }
+    return -1;
+}
+
+long spirv_array_stride(const uint32_t *code, size_t words, const char *type)
+{
+    uint32_t id = struct_named(code, words, type), array = 0;
+    for (size_t at = 5; id && at < words; at += code[at] >> 16) {
+        uint32_t op = code[at] & 0xffffu, wc = code[at] >> 16;
+        if (!wc || at + wc > words) return -1;
+        if (op == 29 && wc == 3 && code[at + 2] == id) array = code[at + 1]; /* OpTypeRuntimeArray */
+    }
+    for (size_t at = 5; array && at < words; at += code[at] >> 16) {
+        uint32_t op = code[at] & 0xffffu, wc = code[at] >> 16;
+        if (op == 71 && wc == 4 && code[at + 1] == array && code[at + 2] == 6) return (long)code[at + 3];
+    }
+    return -1;
 }

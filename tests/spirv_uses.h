@@ -1,5 +1,5 @@
-/* Which specialization constants a SPIR-V module declares and which it uses: a small walk of
- * the binary (tests only; no SPIRV-Tools at run time). */
+/* Which specialization constants a SPIR-V module declares and which it uses, and the offsets
+ * of a block's members: small walks of the binary (tests only; no SPIRV-Tools at run time). */
 #ifndef NACRE_TEST_SPIRV_USES_H
 #define NACRE_TEST_SPIRV_USES_H
 
@@ -13,5 +13,11 @@
  * known counts as an id, so an unknown opcode can only add uses. False (with a message on
  * stderr) when the module is malformed. */
 bool spirv_spec_uses(const uint32_t *code, size_t words, uint64_t *declared, uint64_t *used);
+
+/* The Offset decoration of member `member` of the struct named `type` (OpName, OpMemberName),
+ * or -1 when the module names no such struct or member. */
+long spirv_member_offset(const uint32_t *code, size_t words, const char *type, const char *member);
+/* The ArrayStride of a runtime array of the struct named `type`, or -1. */
+long spirv_array_stride(const uint32_t *code, size_t words, const char *type);
 
 #endif

@@ -3,7 +3,10 @@
  * SPIR-V uses. A constant the shader reads but the key drops makes two different pipelines
  * share a cache entry; one the key keeps but the shader never reads splits the cache for
  * nothing. Deliberate differences are the EXCEPTIONS below, each with its reason. */
+#include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "spirv_uses.h"
 #include "spv_program.h"
@@ -258,6 +261,47 @@ static void test_names(void)
                   nacre_program_name((nacre_program)p));
 }
 
+/* GpuLayer as C lays it out (shaders/shared.h: the derived members, then the key rows of
+ * nacre/material_keys.def) against the offsets glslang gave every module that reads it, and its
+ * size against the std430 array stride: a row the generated padding left misaligned fails here
+ * as well as in the static asserts. */
+#define MEMBER(f) {#f, offsetof(struct GpuLayer, f)},
+#define ROW_GPU_F1(f) MEMBER(f)
+#define ROW_GPU_F3(f) MEMBER(f) MEMBER(f##_pad)
+#define ROW_GPU(shape, f) ROW_GPU_##shape(f)
+#define ROW_NO_GPU(shape, f)
+static const struct { const char *name; size_t offset; } GPU_LAYER[] = {
+    MEMBER(light_radius) MEMBER(exponent) MEMBER(base_map) MEMBER(opacity_map) MEMBER(opacity_from_base)
+    MEMBER(normal_map)
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    ROW_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+};
+
+static void test_gpu_layer_layout(void)
+{
+    int readers = 0;
+    size_t total = 0;
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(GPU_LAYER); ++i) total += strstr(GPU_LAYER[i].name, "_pad") ? 4 : 0;
+    for (int m = 0; m < NACRE_MOD_COUNT; ++m) {
+        if (!MODULES[m].code) continue;
+        long stride = spirv_array_stride(MODULES[m].code, MODULES[m].words, "GpuLayer");
+        if (stride < 0) continue; /* no layer block in this module */
+        readers++;
+        CHECK_MSG(stride == (long)sizeof(struct GpuLayer), "module %d: GpuLayer stride %ld, C size %zu", m, stride,
+                  sizeof(struct GpuLayer));
+        for (size_t i = 0; i < NACRE_ARRAY_LEN(GPU_LAYER); ++i) {
+            long off = spirv_member_offset(MODULES[m].code, MODULES[m].words, "GpuLayer", GPU_LAYER[i].name);
+            CHECK_MSG(off == (long)GPU_LAYER[i].offset, "module %d: GpuLayer.%s at %ld in SPIR-V, %zu in C", m,
+                      GPU_LAYER[i].name, off, GPU_LAYER[i].offset);
+        }
+    }
+    CHECK_MSG(readers >= 3, "only %d modules read GpuLayer", readers);
+    printf("GpuLayer: %zu bytes, %zu members (%zu bytes of padding), checked in %d modules\n", sizeof(struct GpuLayer),
+           NACRE_ARRAY_LEN(GPU_LAYER), total, readers);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "variant");
@@ -266,5 +310,6 @@ int main(int argc, char **argv)
     NT_RUN(test_keys);
     NT_RUN(test_f32_swap);
     NT_RUN(test_names);
+    NT_RUN(test_gpu_layer_layout);
     return nt_finish("variant");
 }
