@@ -134,7 +134,7 @@ static void default_text(const schema_key *k, char *buf, size_t n)
 static const char *unit_text(schema_unit u, const char *sep)
 {
     static char buf[32];
-    static const char *const names[] = {"", "units", "sRGB", "linear"};
+    static const char *const names[] = {"", "units", "1/units", "sRGB", "linear"};
     snprintf(buf, sizeof buf, "%s%s", u == SCHEMA_PLAIN ? "" : sep, names[u]);
     return buf;
 }

@@ -271,6 +271,7 @@ static void sb_layer_value(nacre_sbuf *b, const schema_key *k, const nacre_layer
     default: nacre_sb_printf(b, "%g", schema_to_file(k, *(const float *)f, unit)); break;
     }
     if (k->unit == SCHEMA_LENGTH) nacre_sb_printf(b, " %s", u);
+    if (k->unit == SCHEMA_PER_LENGTH) nacre_sb_printf(b, " /%s", u);
     if (k->summary == SCHEMA_S_TOTAL) nacre_sb_printf(b, " (total %g %s)", schema_to_file(k, total, unit), u);
 }
 

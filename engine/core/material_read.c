@@ -16,8 +16,9 @@ typedef struct reader {
     json_doc *d;
     const char *base_dir;
     int unit; /* index into the units key's names */
-    /* Lengths in file units: row 0 the top-level keys, row 1 + k layer k; by key within group. */
-    double len[1 + NACRE_MAX_LAYERS][JSON_MAX_KEYS];
+    /* Values in file units (lengths, per-length coefficients): row 0 the top-level keys, row
+     * 1 + k layer k; by key within group; one component, or three for colours. */
+    double len[1 + NACRE_MAX_LAYERS][JSON_MAX_KEYS][3];
 } reader;
 
 /* What the two-key rules of a layer need once the whole layer is read. */
@@ -27,6 +28,9 @@ typedef struct layer_extra {
     bool has_scale;
     double scale;
 } layer_extra;
+
+/* Whether k's stored value waits for the file's units. */
+static bool per_unit(const schema_key *k) { return k->unit == SCHEMA_LENGTH || k->unit == SCHEMA_PER_LENGTH; }
 
 static int slot_of(const schema_key *k)
 {
@@ -195,7 +199,7 @@ static nacre_result read_value(reader *r, const schema_key *k, int ki, int vi, v
         if ((k->flags & SCHEMA_ZERO_ON_LAYER0) && layer == 0 && v != 0)
             return json_error(d, off, "layer 0 is the outer surface; its \"%s\" must be 0, got %s", k->key,
                               json_raw(d, vi, raw, sizeof raw));
-        if (k->unit == SCHEMA_LENGTH) r->len[layer + 1][slot_of(k)] = v;
+        if (per_unit(k)) r->len[layer + 1][slot_of(k)][0] = v;
         else *(float *)f = (float)v;
         return NACRE_OK;
     case SCHEMA_BOOL:
@@ -269,7 +273,10 @@ static nacre_result read_value(reader *r, const schema_key *k, int ki, int vi, v
     }
     /* The colours: each component through the key's conversion. */
     if (!res)
-        for (int c = 0; c < 3; c++) ((float *)f)[c] = schema_to_stored(k, rgb[c], 0);
+        for (int c = 0; c < 3; c++) {
+            if (per_unit(k)) r->len[layer + 1][slot_of(k)][c] = rgb[c];
+            else ((float *)f)[c] = schema_to_stored(k, rgb[c], 0);
+        }
     return res;
 }
 
@@ -383,7 +390,8 @@ nacre_result material_read(json_doc *d, const char *base_dir, nacre_material *m)
     for (int row = 0; row <= NACRE_MAX_LAYERS; row++) {
         int n;
         const schema_key *k = schema_group_keys(groups[row > 0], &n);
-        for (int i = 0; i < n; i++) r->len[row][i] = k[i].def[0];
+        for (int i = 0; i < n; i++)
+            for (int c = 0; c < 3; c++) r->len[row][i][c] = k[i].def[c];
     }
     if (!(res = read_object(r, SCHEMA_TOP, 0, m, -1, NULL))) {
         char *units = strdup(schema_find(SCHEMA_TOP, "units")->names[r->unit]);
@@ -396,9 +404,12 @@ nacre_result material_read(json_doc *d, const char *base_dir, nacre_material *m)
             int n;
             const schema_key *k = schema_group_keys(groups[row > 0], &n);
             void *base = row ? (void *)&m->layers[row - 1] : (void *)m;
-            for (int i = 0; i < n; i++)
-                if (k[i].unit == SCHEMA_LENGTH)
-                    *(float *)schema_field(&k[i], base) = schema_to_stored(&k[i], r->len[row][i], metres);
+            for (int i = 0; i < n; i++) {
+                if (!per_unit(&k[i])) continue;
+                int comps = k[i].type == SCHEMA_NUMBER ? 1 : 3;
+                for (int c = 0; c < comps; c++)
+                    ((float *)schema_field(&k[i], base))[c] = schema_to_stored(&k[i], r->len[row][i][c], metres);
+            }
         }
     }
     free(r);

@@ -110,6 +110,7 @@ float schema_to_stored(const schema_key *k, double v, double metres)
     switch (k->unit) {
     case SCHEMA_SRGB: return (float)nacre_srgb_decode(v);
     case SCHEMA_LENGTH: return (float)(v * metres);
+    case SCHEMA_PER_LENGTH: return (float)(v / metres);
     default: return (float)v;
     }
 }
@@ -119,6 +120,7 @@ double schema_to_file(const schema_key *k, double stored, double metres)
     switch (k->unit) {
     case SCHEMA_SRGB: return nacre_srgb_encode(stored);
     case SCHEMA_LENGTH: return stored / metres;
+    case SCHEMA_PER_LENGTH: return stored * metres;
     default: return stored;
     }
 }

@@ -54,6 +54,7 @@ typedef enum schema_type {
 typedef enum schema_unit {
     SCHEMA_PLAIN,  /* stored as it is */
     SCHEMA_LENGTH, /* in the file's "units"; stored in metres */
+    SCHEMA_PER_LENGTH, /* per file unit (a coefficient such as an absorption); stored per metre */
     SCHEMA_SRGB,   /* an sRGB-encoded colour; stored linear (nacre_srgb_decode) */
     SCHEMA_LINEAR  /* a linear colour or light; stored as it is */
 } schema_unit;

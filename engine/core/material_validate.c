@@ -36,6 +36,10 @@ static nacre_result check_float(const schema_key *k, float v, int layer, int com
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
                          "material: %s is %g m, outside [%g, %g] m ([%.10g, %.10g] %s)", name, v, lo, hi, k->lo,
                          k->hi, units);
+    if (k->unit == SCHEMA_PER_LENGTH)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "material: %s is %g per m, outside [%g, %g] per m ([%.10g, %.10g] per %s)", name, v, lo, hi,
+                         k->lo, k->hi, units);
     return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: %s is %g, outside [%g, %g]", name, v, lo, hi);
 }
 

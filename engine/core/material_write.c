@@ -111,12 +111,12 @@ static void sb_number(sbuf *b, const schema_key *k, float want, double metres)
     sb_printf(b, "%s", buf);
 }
 
-static void sb_rgb(sbuf *b, const schema_key *k, const float c[3])
+static void sb_rgb(sbuf *b, const schema_key *k, const float c[3], double metres)
 {
     sb_printf(b, "[");
     for (int i = 0; i < 3; ++i) {
         if (i) sb_printf(b, ", ");
-        sb_number(b, k, c[i], 1);
+        sb_number(b, k, c[i], metres);
     }
     sb_printf(b, "]");
 }
@@ -233,14 +233,14 @@ static void put_value(writer *w, const schema_key *k, const void *base)
     case SCHEMA_SCALE: sb_number(b, k, *(const float *)f, w->metres); break;
     case SCHEMA_GREY_RGB: {
         const float *c = f; /* a number when the three are one: how the file format says "all three" */
-        if (c[0] == c[1] && c[1] == c[2]) sb_number(b, k, c[0], 1);
-        else sb_rgb(b, k, c);
+        if (c[0] == c[1] && c[1] == c[2]) sb_number(b, k, c[0], w->metres);
+        else sb_rgb(b, k, c, w->metres);
         break;
     }
-    case SCHEMA_RGB: sb_rgb(b, k, f); break;
+    case SCHEMA_RGB: sb_rgb(b, k, f, w->metres); break;
     case SCHEMA_COLOUR_MAP:
         if (L->base_source == NACRE_SOURCE_MAP) sb_path(b, L->base_path, w->dir);
-        else sb_rgb(b, k, f);
+        else sb_rgb(b, k, f, w->metres);
         break;
     case SCHEMA_OPACITY:
         if (L->opacity_source == NACRE_SOURCE_BASE_ALPHA) sb_string(b, "base.a");

@@ -23,19 +23,21 @@ static bool color_srgb(const char *label, float lin[3])
 static double unit_of(const nacre_material *m) { return m->unit_m > 0 ? m->unit_m : 0.001; }
 
 /* A scale per channel (r, g, b) as one slider: it shows the largest and scales all three, so
- * their ratios stay as the file set them (the tooltip lists them when they differ). */
-static bool channel_slider(const char *label, float v[3], float hi)
+ * their ratios stay as the file set them (the tooltip lists them when they differ). `shown` is
+ * the shown value per stored one (the metres per unit of a per-length coefficient, else 1). */
+static bool channel_slider(const char *label, float v[3], float hi, double shown)
 {
     float was = v[0] > v[1] ? v[0] : v[1];
-    was = was > v[2] ? was : v[2];
+    was = (float)((was > v[2] ? was : v[2]) * shown);
     float top = was;
     bool changed = vg_slider_float(label, &top, 0, hi, "%.3f", false);
     if (v[0] != v[1] || v[1] != v[2]) {
         char tip[96];
-        snprintf(tip, sizeof tip, "per channel: %.3g, %.3g, %.3g (r, g, b)", v[0], v[1], v[2]);
+        snprintf(tip, sizeof tip, "per channel: %.3g, %.3g, %.3g (r, g, b)", v[0] * shown, v[1] * shown,
+                 v[2] * shown);
         vg_tooltip(tip);
     }
-    for (int c = 0; changed && c < 3; ++c) v[c] = was > 0 ? v[c] * (top / was) : top;
+    for (int c = 0; changed && c < 3; ++c) v[c] = was > 0 ? v[c] * (top / was) : (float)(top / shown);
     return changed;
 }
 
@@ -145,7 +147,7 @@ static void material_section(view_doc *d)
     changed |= vg_slider_float("specular", &m->specular_strength, 0, 4, "%.3f", false);
     changed |= vg_slider_float("spec. power", &m->specular_power, 1, 10000, "%.1f", true);
     changed |= vg_color3("ambient", m->ambient);
-    changed |= channel_slider("blur per depth", m->blur_per_depth, 10);
+    changed |= channel_slider("blur per depth", m->blur_per_depth, 10, 1);
     static const char *const laws[] = {"gap", "depth"};
     int law = (int)m->blur_law;
     if (vg_combo("blur law", &law, laws, 2)) m->blur_law = (nacre_blur_law)law, changed = true;
@@ -212,23 +214,33 @@ static bool layer_keys(const nacre_material *m, int k)
     if (when) changed |= length_slider(name, v, m, hi); \
     else vg_text_disabled("%s 0: the outer surface", name);
 #define W_CHANNELS(hi, when) \
-    if (when) changed |= channel_slider(name, v, hi);
+    if (when) changed |= channel_slider(name, v, hi, shown);
 #define W_COLOUR(when) \
     if (when) changed |= color_srgb(name, v);
-#define ROW_TOP(key, field, lo_, widget)
-#define ROW_SPECULAR(key, field, lo_, widget)
-#define ROW_LAYER(key, field, lo_, widget)                   \
-    {                                                        \
+#define SHOWN_PLAIN 1.0
+#define SHOWN_LINEAR 1.0
+#define SHOWN_SRGB 1.0
+#define SHOWN_LENGTH 1.0 /* length_slider shows the file's units itself */
+#define SHOWN_PER_LENGTH unit_of(m)
+#define ROW_TOP(key, field, unit, lo_, widget)
+#define ROW_SPECULAR(key, field, unit, lo_, widget)
+#define ROW_LAYER(key, field, unit, lo_, widget)                \
+    {                                                           \
         const char *name = key_label(key, label, sizeof label); \
-        float *v = (float *)&l->field;                       \
-        double lo = lo_;                                     \
-        (void)name, (void)v, (void)lo;                       \
-        widget                                               \
+        float *v = (float *)&l->field;                          \
+        double lo = lo_, shown = SHOWN_##unit;                  \
+        (void)name, (void)v, (void)lo, (void)shown;             \
+        widget                                                  \
     }
 #define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
-    ROW_##group(key, field, lo, widget)
+    ROW_##group(key, field, unit, lo, widget)
 #include "nacre/material_keys.def"
 #undef NACRE_KEY
+#undef SHOWN_PLAIN
+#undef SHOWN_LINEAR
+#undef SHOWN_SRGB
+#undef SHOWN_LENGTH
+#undef SHOWN_PER_LENGTH
 #undef ROW_TOP
 #undef ROW_SPECULAR
 #undef ROW_LAYER
