@@ -233,6 +233,8 @@ vec4 shade(Surface s)
     float travelled = 0.0;       /* metres along the transmission vector */
     float view_t = 1.0;          /* remaining view transmittance */
     vec3 light_t = vec3(1.0);    /* light shadowing along the view path (optimized modes) */
+    vec3 view_a = vec3(1.0);     /* the gaps' absorption (sigma_a) along the view, per channel */
+    vec3 light_a = vec3(1.0);    /* ... and along the light, straight down through them */
     vec3 colour = vec3(0.0);
     Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
@@ -241,6 +243,15 @@ vec4 shade(Surface s)
             travelled += step_m;
             /* Tangent-space +y is the bitangent, which points along -v (nacre/mesh.h). */
             uv += step_m * vec2(Tv.x, -Tv.y) / s.density;
+            /* Beer-Lambert in the gap's medium: the view crosses it along Tv, the light maps'
+             * diffuse light straight down (docs/materials.md, sigma_a). With interreflection the
+             * stack above is seen through the gap: its down light once, its reflectance twice. */
+            vec3 gap_v = exp(-layers[k].sigma_a * step_m), gap_l = exp(-layers[k].sigma_a * layers[k].depth_m);
+            view_a *= gap_v;
+            light_a *= gap_l;
+            bounce.W *= gap_v;
+            bounce.D *= gap_l;
+            bounce.P *= gap_l * gap_l;
         }
         vec3 r_m = layers[k].blur * travelled;
         vec4 base = layer_base(k, uv, r_m, s.density, s.footprint);
@@ -254,10 +265,11 @@ vec4 shade(Surface s)
         } else {
             E = light_t * inner_light(s, k, uv);
         }
+        E *= light_a;
         float t_k = 1.0 - alpha;
         if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].exponent);
         if (INTERREFLECTION != 0u) colour += bounce_layer(bounce, alpha, base.rgb, E, t_k, layers[k].tint);
-        else colour += view_t * (1.0 - t_k) * base.rgb * E;
+        else colour += view_t * view_a * (1.0 - t_k) * base.rgb * E;
         view_t *= t_k;
         light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint;
         /* An inner normal map bends the transmission vector for the layers below it. */

@@ -7,6 +7,12 @@
  *          R_L = 0,  R_k = r_k + (1 - alpha_k)^2 tau_k R_{k+1} / (1 - r_k R_{k+1}),  r_k = alpha_k B_k
  *      two and eight layers, alphas 0 to 1, coloured bases and tints, all three lighting modes;
  *      with the key off, the same scene equals the single-scattering sum (the talk's form);
+ *      stacks with absorbing gaps (`sigma_a`): seen and lit face on, gap k keeps g_k =
+ *      exp(-sigma_a,k d_k) each way, the same as a black layer of opacity 1 - g_k there, so
+ *      R_{k+1} above is seen as g_{k+1}^2 R_{k+1} and the single sum takes g_k on both T_k and E_k;
+ *  (a') the absorbing stacks seen and lit obliquely: the GPU against the reference pixel by
+ *      pixel (the view's slant path through each gap, the light's straight one); and the key in
+ *      a file: per unit there, per metre stored, range-checked, summarized, written back;
  *  (b) stability: 64 white layers (B = 1) at alpha 0.5 and 1, where 1 - r P -> 0 for alpha 1:
  *      finite everywhere, face on equal to the closed form (R_64 = 64 r / (1 + 63 r) for
  *      r = 1 - alpha = 0.5, and 1), and at grazing views (80 and 86 degrees, the default view
@@ -34,21 +40,33 @@ typedef struct stack {
     float alpha[8];
     float base[8][3]; /* linear */
     float tint[8][3]; /* linear; 0 0 0 means 1 1 1 */
+    float sigma[8][3]; /* sigma_a per metre of gap k's medium (k >= 1); the gaps are 0.5 mm */
 } stack;
 
+#define GAP_M 5e-4f
+
 static const stack STACKS[] = {
-    {"two-white-half", 2, {0.5f, 0.5f}, {{1, 1, 1}, {1, 1, 1}}, {{0}}},
-    {"two-white-half-opaque", 2, {0.5f, 1}, {{1, 1, 1}, {1, 1, 1}}, {{0}}},
-    {"two-coloured", 2, {0.25f, 1}, {{0.9f, 0.5f, 0.2f}, {0.3f, 0.8f, 0.6f}}, {{0.8f, 0.9f, 0.5f}}},
-    {"two-clear-top", 2, {0, 0.7f}, {{1, 0, 1}, {0.6f, 0.7f, 0.9f}}, {{0}}},
-    {"two-opaque-top", 2, {1, 0.5f}, {{0.7f, 0.6f, 0.5f}, {1, 1, 1}}, {{0}}},
+    {"two-white-half", 2, {0.5f, 0.5f}, {{1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}},
+    {"two-white-half-opaque", 2, {0.5f, 1}, {{1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}},
+    {"two-coloured", 2, {0.25f, 1}, {{0.9f, 0.5f, 0.2f}, {0.3f, 0.8f, 0.6f}}, {{0.8f, 0.9f, 0.5f}}, {{0}}},
+    {"two-clear-top", 2, {0, 0.7f}, {{1, 0, 1}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}}},
+    {"two-opaque-top", 2, {1, 0.5f}, {{0.7f, 0.6f, 0.5f}, {1, 1, 1}}, {{0}}, {{0}}},
     {"eight-mixed", 8, {0.5f, 0.3f, 0, 0.8f, 0.5f, 1, 0.4f, 0.6f},
      {{0.9f, 0.8f, 0.7f}, {0.5f, 0.9f, 0.4f}, {1, 1, 1}, {0.95f, 0.6f, 0.3f}, {0.8f, 0.8f, 1},
       {0.2f, 0.4f, 0.9f}, {1, 1, 1}, {1, 1, 1}},
-     {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}, {0}, {0.6f, 0.9f, 0.8f}}},
+     {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}, {0}, {0.6f, 0.9f, 0.8f}}, {{0}}},
     {"eight-white", 8, {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 1},
-     {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, {{0}}},
+     {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}},
+    {"two-absorbing", 2, {0.5f, 1}, {{0.9f, 0.8f, 0.7f}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}, {100, 200, 400}}},
+    {"eight-absorbing", 8, {0.3f, 0.5f, 0.2f, 0.6f, 0.4f, 0.7f, 0.5f, 1},
+     {{0.9f, 0.8f, 0.7f}, {0.5f, 0.9f, 0.4f}, {1, 1, 1}, {0.95f, 0.6f, 0.3f}, {0.8f, 0.8f, 1},
+      {0.2f, 0.4f, 0.9f}, {1, 1, 1}, {1, 1, 1}},
+     {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}},
+     {{0}, {100, 150, 250}, {0}, {300, 100, 50}, {120, 120, 120}, {0}, {60, 200, 90}, {150, 80, 220}}},
 };
+
+/* What gap k (k >= 1) keeps of light crossing it once, face on. */
+static double gap_of(const stack *s, int k, int c) { return k < s->n ? exp(-(double)s->sigma[k][c] * GAP_M) : 1.0; }
 
 static double tint_of(const stack *s, int k, int c)
 {
@@ -62,7 +80,8 @@ static double adding(const stack *s, int c)
     double R = 0;
     for (int k = s->n - 1; k >= 0; --k) {
         double a = s->alpha[k], r = a * s->base[k][c], t = 1 - a;
-        R = r + t * t * tint_of(s, k, c) * R / (1 - r * R);
+        double below = gap_of(s, k + 1, c) * gap_of(s, k + 1, c) * R; /* down through the gap and up again */
+        R = r + t * t * tint_of(s, k, c) * below / (1 - r * below);
     }
     return R;
 }
@@ -72,6 +91,7 @@ static double single(const stack *s, int c)
 {
     double sum = 0, T = 1, E = 1;
     for (int k = 0; k < s->n; ++k) {
+        if (k > 0) T *= gap_of(s, k, c), E *= gap_of(s, k, c);
         sum += T * s->alpha[k] * s->base[k][c] * E;
         T *= 1 - s->alpha[k];
         E *= (1 - s->alpha[k]) * tint_of(s, k, c);
@@ -91,7 +111,8 @@ static nacre_material *material_of(const float *alpha, const float (*base)[3], c
         l->opacity = alpha[k];
         memcpy(l->base_color, base[k], sizeof l->base_color);
         for (int c = 0; c < 3; ++c) l->tint[c] = s ? (float)tint_of(s, k, c) : 1.0f;
-        l->depth_m = k ? 5e-4f : 0;
+        for (int c = 0; c < 3 && s; ++c) l->sigma_a[c] = s->sigma[k][c];
+        l->depth_m = k ? GAP_M : 0;
     }
     return m;
 }
@@ -215,6 +236,112 @@ static void test_cases_distinguish(void)
     }
 }
 
+/* Whether a stack has an absorbing gap; those must differ from the same stack without, in both
+ * forms, else (a) could not see a shader that ignores sigma_a. */
+static bool absorbs(const stack *s)
+{
+    for (int k = 1; k < s->n; ++k)
+        if (s->sigma[k][0] > 0 || s->sigma[k][1] > 0 || s->sigma[k][2] > 0) return true;
+    return false;
+}
+
+static void test_absorption_distinguishes(void)
+{
+    int seen = 0;
+    for (size_t i = 0; i < COUNT(STACKS); ++i) {
+        if (!absorbs(&STACKS[i])) continue;
+        seen++;
+        stack clear = STACKS[i];
+        memset(clear.sigma, 0, sizeof clear.sigma);
+        double d_on = 0, d_off = 0;
+        for (int c = 0; c < 3; ++c)
+            d_on = fmax(d_on, fabs(adding(&STACKS[i], c) - adding(&clear, c))),
+            d_off = fmax(d_off, fabs(single(&STACKS[i], c) - single(&clear, c)));
+        printf("  %-22s absorption changes adding by %.4f, single by %.4f\n", STACKS[i].name, d_on, d_off);
+        CHECK_MSG(d_on > 5 * (REL_TOL + ABS_TOL) && d_off > 5 * (REL_TOL + ABS_TOL),
+                  "%s: sigma_a changes the forms by only %g, %g", STACKS[i].name, d_on, d_off);
+    }
+    CHECK_MSG(seen >= 2, "%d absorbing stacks", seen);
+    /* A known value of the gap: 0.5 mm at 400 per m keeps e^-0.2. */
+    CHECK_NEAR(gap_of(&STACKS[COUNT(STACKS) - 2], 1, 2), 0.818730753, 1e-6);
+}
+
+/* ---- (a') oblique, GPU against the reference ---------------------------------------------- */
+
+static void test_absorption_oblique(nacre_context *ctx, const nacre_mesh *plane, const stack *s)
+{
+    nacre_frame_desc f = {.camera = {.yaw_deg = 50, .pitch_deg = 20}, .light_count = 1};
+    f.lights[0] = rt_dir_light(30, 25, 1, 1, 1, 1);
+    for (int mi = 0; mi < 3; ++mi)
+        for (int ir = 0; ir <= 1; ++ir) {
+            nacre_material *m = material_of(s->alpha, s->base, s, s->n, ir);
+            m->lighting = MODES[mi];
+            nacre_image gpu, ref;
+            if (!render_both(ctx, m, plane, &f, &gpu, &ref)) {
+                CHECK_MSG(0, "render of %s failed", s->name);
+                nacre_material_destroy(m);
+                continue;
+            }
+            size_t covered = 0, bad = 0;
+            double worst = 0;
+            for (size_t i = 0; i < (size_t)SIZE * SIZE; ++i) {
+                const float *g = gpu.rgba + 4 * i, *r = ref.rgba + 4 * i;
+                if (!(g[3] > 0.5f && r[3] > 0.5f)) continue;
+                covered++;
+                for (int c = 0; c < 3; ++c) {
+                    double d = fabs((double)g[c] - r[c]);
+                    worst = fmax(worst, d);
+                    if (!(d <= REL_TOL * r[c] + ABS_TOL)) bad++;
+                }
+            }
+            printf("(a') %s, %s, interreflection %s: gpu against ref, max err %.2e over %zu px\n", s->name,
+                   rt_mode_name(MODES[mi]), ir ? "on" : "off", worst, covered);
+            CHECK_MSG(covered > (size_t)SIZE * SIZE / 4 && bad == 0, "%s %s: %zu channels off the reference", s->name,
+                      rt_mode_name(MODES[mi]), bad);
+            nacre_image_free(&gpu);
+            nacre_image_free(&ref);
+            nacre_material_destroy(m);
+        }
+}
+
+/* sigma_a through the file format: "cm" units, so per cm in the file and 100 times that per metre. */
+static void test_absorption_file(void)
+{
+    const char *text = "{\"nacre\": 1, \"units\": \"cm\", \"layers\": [{}, {\"depth\": 0.05, \"sigma_a\": [2, 4, 8]},"
+                       " {\"depth\": 0.1, \"sigma_a\": 1.5}]}";
+    nacre_material *m = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_material_parse(text, strlen(text), "absorb.json", ".", &m, &err) == NACRE_OK, "%s", err.message);
+    if (!m) return;
+    CHECK(m->layers[0].sigma_a[0] == 0 && m->layers[1].sigma_a[0] == 200.0f && m->layers[1].sigma_a[2] == 800.0f &&
+          m->layers[2].sigma_a[1] == 150.0f);
+    char sum[4096];
+    nacre_material_summary(m, sum, sizeof sum);
+    CHECK_STR_CONTAINS(sum, "  sigma_a [2 4 8] /cm\n");
+    CHECK_STR_CONTAINS(sum, "  sigma_a 1.5 /cm\n");
+    const char *row0 = strstr(sum, "\n    0 "), *first = strstr(sum, "sigma_a");
+    CHECK_MSG(row0 && first && first > strchr(row0 + 1, '\n'), "layer 0 shows its default sigma_a");
+    /* Written in the file's units, read back equal (nacre_material_write checks that too). */
+    const char *path = nt_write_temp("absorb_out.json", "");
+    CHECK_MSG(nacre_material_write(m, path, &err) == NACRE_OK, "%s", err.message);
+    FILE *f = fopen(path, "rb");
+    char out[4096] = "";
+    if (f) out[fread(out, 1, sizeof out - 1, f)] = '\0', fclose(f);
+    CHECK_STR_CONTAINS(out, "\"sigma_a\": [2, 4, 8]");
+    CHECK_STR_CONTAINS(out, "\"sigma_a\": 1.5");
+    /* Out of range through the API, in the stored space: -1 per m, and 1e6 per cm and more. */
+    m->layers[1].sigma_a[1] = -1;
+    CHECK(nacre_material_validate(m, &err) == NACRE_ERROR_INVALID_ARGUMENT);
+    CHECK_STR_CONTAINS(err.message, "layer 1 sigma_a (sigma_a[1]) is -1 per m");
+    m->layers[1].sigma_a[1] = 2e8f;
+    CHECK(nacre_material_validate(m, &err) == NACRE_ERROR_INVALID_ARGUMENT);
+    CHECK_STR_CONTAINS(err.message, "per cm)");
+    nacre_material_destroy(m);
+    const char *bad = "{\"nacre\": 1, \"layers\": [{}, {\"sigma_a\": [1, -2, 3]}]}";
+    CHECK(nacre_material_parse(bad, strlen(bad), "bad.json", ".", &m, &err) == NACRE_ERROR_PARSE && !m);
+    CHECK_STR_CONTAINS(err.message, "bad.json:1:");
+}
+
 /* ---- (b) stability ---------------------------------------------------------------------- */
 
 static void test_deep_white(nacre_context *ctx, const nacre_mesh *plane, float alpha)
@@ -260,6 +387,8 @@ int main(int argc, char **argv)
     argc = nt_init(argc, argv, "test_interrefl");
     (void)argc;
     NT_RUN(test_cases_distinguish);
+    NT_RUN(test_absorption_distinguishes);
+    NT_RUN(test_absorption_file);
     nacre_context *ctx = rt_context_create();
     nacre_error err = {0};
     nacre_mesh *plane = NULL;
@@ -268,6 +397,12 @@ int main(int argc, char **argv)
         char name[96];
         snprintf(name, sizeof name, "test_known/%s", STACKS[i].name);
         NT_CASE(name, test_known(ctx, plane, &STACKS[i]));
+    }
+    for (size_t i = 0; i < COUNT(STACKS) && plane; ++i) {
+        if (!absorbs(&STACKS[i])) continue;
+        char name[96];
+        snprintf(name, sizeof name, "test_absorption_oblique/%s", STACKS[i].name);
+        NT_CASE(name, test_absorption_oblique(ctx, plane, &STACKS[i]));
     }
     if (plane) {
         NT_CASE("test_deep_white/0.5", test_deep_white(ctx, plane, 0.5f));

@@ -17,6 +17,7 @@ typedef struct ref_pixel {
     double Tv[3];          /* transmission vector (x, y, clamped z) */
     double uv[2], travelled;
     double view_t, light_t[3], colour[3];
+    double view_a[3];      /* the gaps' absorption along the view (ref_shade_layer sets it at layer 0) */
     /* Interreflection (layers.glsl's Bounce): the stack above's view weight, reflectance from
      * below and diffuse light sent down (W, P, D of docs/technique.md 5.1); ref_shade_layer sets them at layer 0. */
     double bounce_W[3], bounce_P[3], bounce_D[3];

@@ -193,14 +193,31 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
         for (int c = 0; c < 3; ++c) E[c] *= px->light_t[c];
     }
 
+    /* layers.glsl's Beer-Lambert in the gaps (sigma_a): the view through gap k along Tv (the
+     * vector ref_pixel_enter stepped it with), the light straight down through every gap so far;
+     * with interreflection the stack above seen through gap k. */
+    if (k == 0)
+        for (int c = 0; c < 3; ++c) px->view_a[c] = 1.0;
+    double light_a[3] = {1, 1, 1};
+    for (int j = 1; j <= k; ++j)
+        for (int c = 0; c < 3; ++c) light_a[c] *= exp(-sc->layers[j].sigma_a[c] * sc->layers[j].depth_m);
+    for (int c = 0; c < 3; ++c) E[c] *= light_a[c];
+
     double t_k = 1.0 - alpha;
     if (k < sc->L - 1) t_k *= pow(px->mu, l->exponent);
     if (sc->interreflection) {
         if (k == 0)
             for (int c = 0; c < 3; ++c) px->bounce_W[c] = 1.0, px->bounce_P[c] = 0.0, px->bounce_D[c] = 0.0;
+        for (int c = 0; k > 0 && c < 3; ++c) {
+            const double gap_l = exp(-l->sigma_a[c] * l->depth_m);
+            px->bounce_W[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
+            px->bounce_D[c] *= gap_l;
+            px->bounce_P[c] *= gap_l * gap_l;
+        }
         bounce_layer(px, alpha, base, E, t_k, l->tint);
     } else {
-        for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * (1.0 - t_k) * base[c] * E[c];
+        for (int c = 0; k > 0 && c < 3; ++c) px->view_a[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
+        for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * (1.0 - t_k) * base[c] * E[c];
     }
     px->view_t *= t_k;
     for (int c = 0; c < 3; ++c) px->light_t[c] *= (sc->shadowing ? 1.0 - alpha : 1.0) * l->tint[c];
