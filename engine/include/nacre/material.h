@@ -74,12 +74,12 @@ typedef struct nacre_srcloc {
     int line, col; /* 1-based; 0 when not from a file */
 } nacre_srcloc;
 
-/* The per-layer numbers are declared by their rows of nacre/material_keys.def: each LAYER row
- * of shape F1 is a float member, F3 a float[3] (r, g, b), named by its field column. Colours are
- * linear (the file gives sRGB), lengths in metres. They are, in order: depth_m (below the layer
- * above; 0 for layer 0), base_color (used when base_source is CONSTANT), opacity (used when
- * CONSTANT; multiplies the map otherwise), normal_strength (scales the map's xy), tint (multiplies
- * light passing through), blur (the blur scale per channel). */
+/* The per-layer numbers are declared by their rows of nacre/material_keys.def, in its order:
+ * each LAYER row of shape F1 is a float member, F3 a float[3] (r, g, b), named by its field
+ * column (depth_m, base_color, opacity, ...); its doc column says what it holds. Stored as
+ * nacre_material_validate expects them: colours linear (the file gives sRGB), lengths in metres,
+ * coefficients per length per metre. base_color is used when base_source is CONSTANT; opacity
+ * when opacity_source is CONSTANT, and it scales the map or base alpha otherwise. */
 #define NACRE_LAYER_MEMBER_F1(field) float field;
 #define NACRE_LAYER_MEMBER_F3(field) float field[3];
 #define NACRE_LAYER_MEMBER_OWN(field)
