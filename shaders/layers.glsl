@@ -245,13 +245,17 @@ vec4 shade(Surface s)
             uv += step_m * vec2(Tv.x, -Tv.y) / s.density;
             /* Beer-Lambert in the gap's medium: the view crosses it along Tv, the light maps'
              * diffuse light straight down (docs/materials.md, sigma_a). With interreflection the
-             * stack above is seen through the gap: its down light once, its reflectance twice. */
-            vec3 gap_v = exp(-layers[k].sigma_a * step_m), gap_l = exp(-layers[k].sigma_a * layers[k].depth_m);
-            view_a *= gap_v;
-            light_a *= gap_l;
-            bounce.W *= gap_v;
-            bounce.D *= gap_l;
-            bounce.P *= gap_l * gap_l;
+             * stack above is seen through the gap: its down light once, its reflectance twice.
+             * Compiled only for materials with an absorbing gap (ABSORPTION): the exps cost
+             * about a third of a constant 8-layer composite on lavapipe. */
+            if (ABSORPTION != 0u) {
+                vec3 gap_v = exp(-layers[k].sigma_a * step_m), gap_l = exp(-layers[k].sigma_a * layers[k].depth_m);
+                view_a *= gap_v;
+                light_a *= gap_l;
+                bounce.W *= gap_v;
+                bounce.D *= gap_l;
+                bounce.P *= gap_l * gap_l;
+            }
         }
         vec3 r_m = layers[k].blur * travelled;
         vec4 base = layer_base(k, uv, r_m, s.density, s.footprint);

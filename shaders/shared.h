@@ -74,7 +74,8 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_OPTICS 18        /* outer interface: 0 none (the talk's vector), 1 refraction, 2 + Fresnel */
 #define NACRE_SC_IOR 19           /* float bits: its index of refraction (0 with OPTICS 0) */
 #define NACRE_SC_BASE_PYRAMID 20  /* 1: blurred base and opacity maps read from their Gaussian pyramids */
-#define NACRE_SC_COUNT (NACRE_SC_BASE_PYRAMID + 1) /* the last id + 1 */
+#define NACRE_SC_ABSORPTION 21    /* 1: some gap below layer 0 absorbs (sigma_a > 0) */
+#define NACRE_SC_COUNT (NACRE_SC_ABSORPTION + 1) /* the last id + 1 */
 
 /* nacre/nacre.h's light limit. GLSL cannot include that header, so the shaders get the value
  * here and the C side checks that the two agree. */
@@ -212,7 +213,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 21, "specialization constant ids 0..20");
+_Static_assert(NACRE_SC_COUNT == 22, "specialization constant ids 0..21");
 #undef NACRE_GPU_AT
 #endif
 

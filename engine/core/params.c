@@ -132,6 +132,9 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_INTERREFLECTION] = m->interreflection;
     /* Only where some map is blurred: the pyramid is built for no other (engine/gpu/texture.c). */
     spec[NACRE_SC_BASE_PYRAMID] = m->base_blur == NACRE_BASE_BLUR_PYRAMID && blur_map;
+    for (int k = 1; k < m->layer_count; ++k)
+        for (int c = 0; c < 3; ++c)
+            if ((float)p->layers[k].sigma_a[c] > 0) spec[NACRE_SC_ABSORPTION] = 1;
     if (m->ior > 0) { /* else both stay 0: the talk's shader */
         spec[NACRE_SC_OPTICS] = m->fresnel ? 2u : 1u;
         memcpy(&spec[NACRE_SC_IOR], &m->ior, sizeof(float));
