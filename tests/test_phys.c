@@ -547,35 +547,46 @@ static void test_cube_sheets(void)
  * lit along the normal at the sphere's centre, shows exp(-2 mm x A) per channel against the same
  * scene without the medium (the four pixels within 4 degrees of the centre's normal: the paths
  * are longer by under 0.3%). A shell turned inside out, left open or missing would absorb all
- * or nothing. */
+ * or nothing. The material's own gap medium (layer key sigma_a) gives the same, and it with
+ * --medium as well is refused. */
 static void test_sphere_medium(void)
 {
     cr_write_file("absorb.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
                                  "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0 },\n"
                                  "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
-    nacre_image p[2] = {{0}, {0}};
-    for (int k = 0; k < 2; ++k) {
+    /* The same absorption as the material's own gap medium (sigma_a per mm), the third render. */
+    cr_write_file("absorb_gap.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
+                                     "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0 },\n"
+                                     "              { \"base\": [1, 1, 1], \"depth\": 1, \"sigma_a\": [0.2, 0.5, 1.2] } ] }\n");
+    nacre_image p[3] = {{0}, {0}, {0}};
+    for (int k = 0; k < 3; ++k) {
         char args[4096];
         snprintf(args, sizeof args, "phys '%s' --mesh sphere --size 32x32 --view 0,0 --light 0,0 %s --samples 8 "
-                 "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"),
-                 k ? "--medium 0,0.2/0.5/1.2" : "", cr_in_dir("s.exr"), cr_in_dir("cache"));
+                 "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir(k == 2 ? "absorb_gap.json" : "absorb.json"),
+                 k == 1 ? "--medium 0,0.2/0.5/1.2" : "", cr_in_dir("s.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         if (!cr_read_image("s.exr", &p[k])) return;
     }
     static const double A[3] = {0.2, 0.5, 1.2};
     for (int c = 0; c < 3; ++c) {
-        double sum[2] = {0, 0};
-        for (int k = 0; k < 2; ++k)
+        double sum[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k)
             for (int y = 15; y < 17; ++y)
                 for (int x = 15; x < 17; ++x) sum[k] += p[k].rgba[4 * ((size_t)y * p[k].width + x) + c];
-        double ratio = sum[1] / sum[0], want = exp(-2 * A[c]);
-        fprintf(stderr, "sphere medium channel %d: Cycles %.4f of the clear scene's %.4f, exp(-2 mm x %.1f) = %.4f\n", c,
-                ratio, sum[0] / 4, A[c], want);
+        double want = exp(-2 * A[c]);
+        fprintf(stderr, "sphere medium channel %d: Cycles %.4f (--medium), %.4f (sigma_a) of the clear scene's %.4f, "
+                "exp(-2 mm x %.1f) = %.4f\n", c, sum[1] / sum[0], sum[2] / sum[0], sum[0] / 4, A[c], want);
         CHECK(sum[0] / 4 > 0.9);
-        CHECK_MSG(fabs(ratio / want - 1) < 0.01, "channel %d: %.4f, want %.4f", c, ratio, want);
+        CHECK_MSG(fabs(sum[1] / sum[0] / want - 1) < 0.01, "channel %d: %.4f, want %.4f", c, sum[1] / sum[0], want);
+        CHECK_MSG(fabs(sum[2] / sum[0] / want - 1) < 0.01, "sigma_a channel %d: %.4f, want %.4f", c, sum[2] / sum[0], want);
     }
-    nacre_image_free(&p[0]);
-    nacre_image_free(&p[1]);
+    for (int k = 0; k < 3; ++k) nacre_image_free(&p[k]);
+    /* Both media in one gap: refused, nothing rendered. */
+    char args[4096];
+    snprintf(args, sizeof args, "phys '%s' --mesh sphere --size 32x32 --medium 0,1 -o '%s' --cache '%s'",
+             cr_in_dir("absorb_gap.json"), cr_in_dir("both.exr"), cr_in_dir("cache"));
+    CHECK(cr_run("", args) != 0);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "gives its gaps a medium (sigma_a) and --medium fills them too");
 }
 
 int main(int argc, char **argv)

@@ -231,6 +231,32 @@ static bool media(FILE *f, const phys_medium *pm, double z, nacre_error *err)
     return true;
 }
 
+/* The material's own gap media (sigma_a, per metre stored): an absorbing, non-scattering solid
+ * in each gap that has one, between the sheets above and below it. */
+static bool gap_absorbs(const nacre_material *m, int k)
+{
+    const nacre_layer *l = &m->layers[k];
+    return k > 0 && l->depth_m > 0 && (l->sigma_a[0] > 0 || l->sigma_a[1] > 0 || l->sigma_a[2] > 0);
+}
+
+static void gap_media(FILE *f, const nacre_material *m)
+{
+    fputs("  \"media\": [", f);
+    double z = 0;
+    bool first = true;
+    for (int k = 0; k < m->layer_count; ++k) {
+        double top = z;
+        z += m->layers[k].depth_m;
+        if (!gap_absorbs(m, k)) continue;
+        fprintf(f, "%s\n    {\"z_top_m\": %.9g, \"z_bottom_m\": %.9g, \"scatter_per_m\": [0, 0, 0], ", first ? "" : ",",
+                top, z);
+        vecf(f, "absorb_per_m", m->layers[k].sigma_a, 3);
+        fputs(", \"g\": 0}", f);
+        first = false;
+    }
+    fputs("],\n", f);
+}
+
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err)
 {
@@ -240,7 +266,14 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
         return NULL;
     }
     double n[3], depth = 0;
-    for (int k = 0; k < m->layer_count; ++k) depth += m->layers[k].depth_m;
+    bool absorbs = false;
+    for (int k = 0; k < m->layer_count; ++k) depth += m->layers[k].depth_m, absorbs |= gap_absorbs(m, k);
+    /* Two media in one gap would count its absorption twice (issue 23). */
+    if (absorbs && phys_medium_on(&s->medium)) {
+        phys_fail(err, NACRE_ERROR_INVALID_ARGUMENT, "material \"%s\" gives its gaps a medium (sigma_a) and --medium "
+                  "fills them too: use one of the two", m->name ? m->name : "?");
+        return NULL;
+    }
     phys_offsets off, *curved = NULL;
     if (!flat_normal(mesh, n)) {
         if (!curved_offsets(mesh, depth, &off, err)) return NULL;
@@ -276,7 +309,8 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
         free(text);
         return NULL;
     }
-    if (!medium) fputs("  \"media\": [],\n", f);
+    if (!medium) gap_media(f, m);
+    medium |= absorbs;
     /* Cycles' defaults cut light paths short (docs/physics.md, pitfalls): each sheet is crossed
      * twice per round trip and interreflections cross more; a medium scatters hundreds of times. */
     fprintf(f, "  \"bounces\": {\"max\": 64, \"volume\": %d, \"transparent\": %d},\n", medium ? 512 : 0,
