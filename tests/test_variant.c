@@ -3,7 +3,10 @@
  * SPIR-V uses. A constant the shader reads but the key drops makes two different pipelines
  * share a cache entry; one the key keeps but the shader never reads splits the cache for
  * nothing. Deliberate differences are the EXCEPTIONS below, each with its reason. */
+#include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "spirv_uses.h"
 #include "spv_program.h"
@@ -23,7 +26,8 @@ static const struct { const uint32_t *code; size_t words; } MODULES[NACRE_MOD_CO
 static const char *const SC_NAMES[NACRE_SPEC_COUNT] = {
     SC(LAYERS), SC(TAPS), SC(LIGHTING), SC(BASE_LO), SC(BASE_HI), SC(OPMAP_LO), SC(OPMAP_HI),
     SC(NORMAL_LO), SC(NORMAL_HI), SC(SPECULAR), SC(STRETCH), SC(SHADOWING), SC(BLUR_BASE), SC(LIGHTS), SC(LM_UV),
-    SC(LIGHT_CHANNELS), SC(BASE_CHANNELS), SC(INTERREFLECTION), SC(OPTICS), SC(IOR), SC(BASE_PYRAMID)};
+    SC(LIGHT_CHANNELS), SC(BASE_CHANNELS), SC(INTERREFLECTION), SC(OPTICS), SC(IOR), SC(BASE_PYRAMID),
+    SC(ABSORPTION)};
 
 enum { ANY = -1 };
 /* Where the key keeps other bits than the SPIR-V reads: the bits it keeps, and why. */
@@ -137,7 +141,8 @@ static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool 
         [NACRE_SC_OPMAP_LO] = 0x2, [NACRE_SC_OPMAP_HI] = 0x4,  [NACRE_SC_NORMAL_LO] = 0x3, [NACRE_SC_NORMAL_HI] = 0x2,
         [NACRE_SC_SPECULAR] = 1,   [NACRE_SC_SHADOWING] = 1,   [NACRE_SC_BLUR_BASE] = 1,   [NACRE_SC_LIGHTS] = 2,
         [NACRE_SC_LIGHT_CHANNELS] = 1, [NACRE_SC_BASE_CHANNELS] = 1, [NACRE_SC_INTERREFLECTION] = 1,
-        [NACRE_SC_OPTICS] = 2, [NACRE_SC_IOR] = 0x3fc00000u /* 1.5f */, [NACRE_SC_BASE_PYRAMID] = 1};
+        [NACRE_SC_OPTICS] = 2, [NACRE_SC_IOR] = 0x3fc00000u /* 1.5f */, [NACRE_SC_BASE_PYRAMID] = 1,
+        [NACRE_SC_ABSORPTION] = 1};
     memcpy(s, MATERIAL, sizeof MATERIAL);
     s[NACRE_SC_LIGHTING] = lighting;
     s[NACRE_SC_STRETCH] = stretch;
@@ -258,6 +263,47 @@ static void test_names(void)
                   nacre_program_name((nacre_program)p));
 }
 
+/* GpuLayer as C lays it out (shaders/shared.h: the derived members, then the key rows of
+ * nacre/material_keys.def) against the offsets glslang gave every module that reads it, and its
+ * size against the std430 array stride: a row the generated padding left misaligned fails here
+ * as well as in the static asserts. */
+#define MEMBER(f) {#f, offsetof(struct GpuLayer, f)},
+#define ROW_GPU_F1(f) MEMBER(f)
+#define ROW_GPU_F3(f) MEMBER(f) MEMBER(f##_pad)
+#define ROW_GPU(shape, f) ROW_GPU_##shape(f)
+#define ROW_NO_GPU(shape, f)
+static const struct { const char *name; size_t offset; } GPU_LAYER[] = {
+    MEMBER(light_radius) MEMBER(exponent) MEMBER(base_map) MEMBER(opacity_map) MEMBER(opacity_from_base)
+    MEMBER(normal_map)
+#define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
+    ROW_##gpu(shape, field)
+#include "nacre/material_keys.def"
+#undef NACRE_KEY
+};
+
+static void test_gpu_layer_layout(void)
+{
+    int readers = 0;
+    size_t total = 0;
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(GPU_LAYER); ++i) total += strstr(GPU_LAYER[i].name, "_pad") ? 4 : 0;
+    for (int m = 0; m < NACRE_MOD_COUNT; ++m) {
+        if (!MODULES[m].code) continue;
+        long stride = spirv_array_stride(MODULES[m].code, MODULES[m].words, "GpuLayer");
+        if (stride < 0) continue; /* no layer block in this module */
+        readers++;
+        CHECK_MSG(stride == (long)sizeof(struct GpuLayer), "module %d: GpuLayer stride %ld, C size %zu", m, stride,
+                  sizeof(struct GpuLayer));
+        for (size_t i = 0; i < NACRE_ARRAY_LEN(GPU_LAYER); ++i) {
+            long off = spirv_member_offset(MODULES[m].code, MODULES[m].words, "GpuLayer", GPU_LAYER[i].name);
+            CHECK_MSG(off == (long)GPU_LAYER[i].offset, "module %d: GpuLayer.%s at %ld in SPIR-V, %zu in C", m,
+                      GPU_LAYER[i].name, off, GPU_LAYER[i].offset);
+        }
+    }
+    CHECK_MSG(readers >= 3, "only %d modules read GpuLayer", readers);
+    printf("GpuLayer: %zu bytes, %zu members (%zu bytes of padding), checked in %d modules\n", sizeof(struct GpuLayer),
+           NACRE_ARRAY_LEN(GPU_LAYER), total, readers);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "variant");
@@ -266,5 +312,6 @@ int main(int argc, char **argv)
     NT_RUN(test_keys);
     NT_RUN(test_f32_swap);
     NT_RUN(test_names);
+    NT_RUN(test_gpu_layer_layout);
     return nt_finish("variant");
 }
