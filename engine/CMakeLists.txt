@@ -29,8 +29,12 @@ function(nacre_engine_library name folder)
 endfunction()
 
 nacre_engine_library(nacre_util util SOURCES util/util.c util/error.c util/summary_buf.c DEPS m)
+# The public API: engine/include, and the two headers it shares with the shaders, which live at
+# the bottom with the layouts (shaders/include/nacre: limits.h, material_keys.def) so that the
+# shaders include nothing from above them; both install into include/nacre.
 target_include_directories(nacre_util
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 find_package(ZLIB REQUIRED)
 nacre_engine_library(nacre_io io
@@ -116,7 +120,7 @@ set_target_properties(nacre PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGU
 
 install(TARGETS nacre nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json nacre_io
                 nacre_util ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/nacre ${PROJECT_SOURCE_DIR}/shaders/include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 file(RELATIVE_PATH NACRE_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
 configure_file(nacre.pc.in ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nacre.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

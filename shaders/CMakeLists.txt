@@ -26,7 +26,7 @@ foreach(row ${rows})
   add_custom_command(
     OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR}
-            -I${PROJECT_SOURCE_DIR}/engine/include ${defflag}
+            -I${CMAKE_CURRENT_SOURCE_DIR}/include ${defflag}
             --vn nacre_spv_${var} --depfile ${out}.d -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}.glsl
             -S ${stage}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}.glsl
