@@ -1134,6 +1134,38 @@ static void test_optics_keys(void)
     nacre_material_destroy(m);
 }
 
+/* nacre_material_clone: an equal material (the same summary, every string its own copy) that
+ * outlives the original. */
+static void test_clone(void)
+{
+    nacre_error err = {0};
+    nacre_material *m = NULL, *c = NULL;
+    CHECK(nacre_material_load(nt_src("materials/heart.json"), &m, &err) == NACRE_OK);
+    if (!m) return;
+    m->layers[1].depth_m = 0.0031f;
+    m->layers[0].tint[2] = 0.25f;
+    CHECK(nacre_material_clone(m, &c, &err) == NACRE_OK);
+    if (!c) {
+        nacre_material_destroy(m);
+        return;
+    }
+    char a[4096], b[4096];
+    nacre_material_summary(m, a, sizeof a);
+    nacre_material_summary(c, b, sizeof b);
+    CHECK_MSG(!strcmp(a, b), "clone's summary differs:\n%s\n%s", a, b);
+    CHECK(c->name != m->name && !strcmp(c->name, m->name));
+    for (int k = 0; k < m->layer_count; ++k) {
+        CHECK(!m->layers[k].base_path || (c->layers[k].base_path != m->layers[k].base_path &&
+                                          !strcmp(c->layers[k].base_path, m->layers[k].base_path)));
+        CHECK(!m->layers[k].normal_path || c->layers[k].normal_path != m->layers[k].normal_path);
+    }
+    nacre_material_destroy(m);
+    CHECK(nacre_material_validate(c, &err) == NACRE_OK);
+    CHECK_NEAR(c->layers[1].depth_m, 0.0031, 1e-9);
+    nacre_material_destroy(c);
+    CHECK(nacre_material_clone(NULL, &c, &err) == NACRE_ERROR_INVALID_ARGUMENT && c == NULL);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_material");
@@ -1157,5 +1189,6 @@ int main(int argc, char **argv)
     NT_RUN(test_validate_rules);
     NT_RUN(test_length_limits);
     NT_RUN(test_optics_keys);
+    NT_RUN(test_clone);
     return nt_finish("test_material");
 }

@@ -1,6 +1,6 @@
 /* The viewer's edits reach the renderer without reloads (tools/view/apply.c, no window): a
  * slider-type edit of the document (a layer's depth, a tint) goes through set_material on the
- * same renderer and reads no texture file; a texture saved on disk, seen by the document's file
+ * same renderer and opens no texture file (its maps garbled on disk meanwhile); a texture saved on disk, seen by the document's file
  * watch, is read again, alone; hiding a layer reads nothing; a new mesh or size makes a new
  * renderer. heart.json and its textures are copied into the test's scratch directory. Also
  * prints the time of a slider edit (the material copy the panel's edit is checked through, and
@@ -9,7 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "apply.h"
 #include "nacre/util.h"
@@ -36,6 +38,51 @@ static const char *private_heart(char *buf, size_t len)
     snprintf(buf, len, "%s/heart.json", dir);
     CHECK(rt_copy_file(nt_src("materials/heart.json"), buf));
     return buf;
+}
+
+/* A file overwritten in place by zeros of its own size, its mtime put back: what the renderer's
+ * unchanged-file test (path, size, mtime, inode) still takes for the same file, while opening it
+ * as an image fails. `restore` writes the bytes back, with the same mtime. */
+typedef struct garbled {
+    char path[2600];
+    char *bytes;
+    size_t size;
+    struct timespec times[2];
+} garbled;
+
+static bool put_back_times(const garbled *g) { return utimensat(AT_FDCWD, g->path, g->times, 0) == 0; }
+
+static bool garble(garbled *g, const char *dir, const char *name)
+{
+    snprintf(g->path, sizeof g->path, "%s/textures/%s", dir, name);
+    struct stat st;
+    FILE *f = fopen(g->path, "rb");
+    if (!f) return false;
+    if (stat(g->path, &st) != 0) {
+        fclose(f);
+        return false;
+    }
+    g->size = (size_t)st.st_size;
+    g->times[0] = st.st_atim, g->times[1] = st.st_mtim;
+    g->bytes = malloc(g->size);
+    bool ok = g->bytes && fread(g->bytes, 1, g->size, f) == g->size;
+    fclose(f);
+    char *zeros = calloc(1, g->size);
+    f = ok && zeros ? fopen(g->path, "r+b") : NULL; /* in place: the same inode */
+    ok = f && fwrite(zeros, 1, g->size, f) == g->size;
+    if (f) ok = (fclose(f) == 0) && ok;
+    free(zeros);
+    return ok && put_back_times(g);
+}
+
+static bool restore(garbled *g)
+{
+    FILE *f = fopen(g->path, "r+b");
+    bool ok = f && fwrite(g->bytes, 1, g->size, f) == g->size;
+    if (f) ok = (fclose(f) == 0) && ok;
+    free(g->bytes);
+    g->bytes = NULL;
+    return ok && put_back_times(g);
 }
 
 static bool draw(nacre_renderer *r, nacre_image *out)
@@ -74,7 +121,12 @@ static void test_edits(nacre_context *ctx)
     uint32_t reads = s->texture_reads;
     CHECK_MSG(reads == 4, "heart.json has 4 maps: %u reads", reads);
 
-    /* A slider: depth and tint, as panel.c edits them. */
+    /* A slider: depth and tint, as panel.c edits them. Its maps were opened when the edit last
+     * went through the file format; now they are garbled in place with their size and mtime
+     * kept, so an edit that opened any of them again would fail. */
+    garbled g[4];
+    const char *maps[4] = {"heart_membrane.png", "heart_membrane_n.png", "heart_muscle.png", "heart_muscle_n.png"};
+    for (int i = 0; i < 4; ++i) CHECK(garble(&g[i], d.dir, maps[i]));
     nacre_renderer *same = r;
     d.edit->layers[1].depth_m *= 1.5f;
     d.edit->layers[0].tint[2] = 0.4f;
@@ -87,6 +139,7 @@ static void test_edits(nacre_context *ctx)
     CHECK_MSG(s->texture_reads == reads, "a slider edit read %u texture files", s->texture_reads - reads);
     if (draw(r, &img)) CHECK_MSG(rt_max_diff(&before, &img) > 0.01, "the slider edit is not on screen");
     printf("heart %dx%d: a slider edit applied in %.2f ms (no texture read)\n", SIZE, SIZE, slider_ms);
+    for (int i = 0; i < 4; ++i) CHECK(restore(&g[i]));
 
     /* Hiding a layer (display only): its opacity becomes a constant, still no file read. */
     d.hidden[0] = true;

@@ -148,6 +148,41 @@ void nacre_material_destroy(nacre_material *m)
     free(m);
 }
 
+/* strdup of NULL is NULL; false only when memory ran out. */
+static bool dup_str(char **dst, const char *src)
+{
+    *dst = src ? strdup(src) : NULL;
+    return !src || *dst;
+}
+
+nacre_result nacre_material_clone(const nacre_material *m, nacre_material **out, nacre_error *err)
+{
+    if (!out) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_material_clone: out is NULL");
+    *out = NULL;
+    if (!m) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_material_clone: material is NULL");
+    nacre_material *c = malloc(sizeof *c);
+    if (!c) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "nacre_material_clone: out of memory");
+    *c = *m; /* every number; the strings, the only members that own memory, follow */
+    c->path = c->name = c->units = NULL;
+    for (int i = 0; i < NACRE_MAX_LAYERS; i++) {
+        nacre_layer *l = &c->layers[i];
+        l->name = l->base_path = l->opacity_path = l->normal_path = NULL;
+    }
+    bool ok = dup_str(&c->path, m->path) && dup_str(&c->name, m->name) && dup_str(&c->units, m->units);
+    for (int i = 0; i < NACRE_MAX_LAYERS && ok; i++) {
+        const nacre_layer *s = &m->layers[i];
+        nacre_layer *l = &c->layers[i];
+        ok = dup_str(&l->name, s->name) && dup_str(&l->base_path, s->base_path) &&
+             dup_str(&l->opacity_path, s->opacity_path) && dup_str(&l->normal_path, s->normal_path);
+    }
+    if (!ok) {
+        nacre_material_destroy(c);
+        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "nacre_material_clone: out of memory");
+    }
+    *out = c;
+    return NACRE_OK;
+}
+
 bool nacre_material_uses_gltf(const nacre_material *m)
 {
     for (int i = 0; m && i < m->layer_count; i++) {

@@ -30,6 +30,7 @@ void view_doc_free(view_doc *d)
     nacre_mesh_destroy(d->mesh);
     free(d->posed);
     nacre_material_destroy(d->edit);
+    nacre_material_destroy(d->checked);
     view_watch_free(&d->watch);
 }
 
@@ -82,6 +83,8 @@ bool view_doc_load(view_doc *d, bool on_screen)
     if (d->dirty) view_doc_message(d, "%s changed on disk: it replaces the panel's unsaved edits", view_doc_file_name(d));
     nacre_material_destroy(d->edit);
     d->edit = m;
+    nacre_material_destroy(d->checked); /* the file may name the same maps with new contents */
+    d->checked = NULL;
     d->dirty = false;
     d->revision++;
     d->file_error[0] = '\0';
@@ -290,9 +293,41 @@ bool view_doc_set_mesh(view_doc *d, const char *name)
 
 /* ---- what is drawn ------------------------------------------------------------------------- */
 
-nacre_result view_doc_shown_material(const view_doc *d, nacre_material **out, nacre_error *err)
+static bool same_str(const char *a, const char *b) { return a == b || (a && b && !strcmp(a, b)); }
+
+/* True when a and b take the same maps from the same files: an edit from one to the other
+ * changed numbers only. */
+static bool same_maps(const nacre_material *a, const nacre_material *b)
 {
-    nacre_result r = nacre_material_copy(d->edit, d->dir, d->want_origin == VIEW_FROM_PANEL ? PANEL_NAME : d->path, out, err);
+    if (a->layer_count != b->layer_count) return false;
+    for (int k = 0; k < a->layer_count; ++k) {
+        const nacre_layer *x = &a->layers[k], *y = &b->layers[k];
+        if (x->base_source != y->base_source || x->opacity_source != y->opacity_source ||
+            !same_str(x->base_path, y->base_path) || !same_str(x->opacity_path, y->opacity_path) ||
+            !same_str(x->normal_path, y->normal_path))
+            return false;
+    }
+    return true;
+}
+
+nacre_result view_doc_shown_material(view_doc *d, nacre_material **out, nacre_error *err)
+{
+    nacre_result r;
+    if (d->checked && same_maps(d->edit, d->checked)) {
+        /* Its maps went through the file format before: the range check alone, in memory. */
+        r = nacre_material_clone(d->edit, out, err);
+        if (r == NACRE_OK && (r = nacre_material_validate(*out, err)) != NACRE_OK) {
+            nacre_material_destroy(*out);
+            *out = NULL;
+        }
+    } else {
+        r = nacre_material_copy(d->edit, d->dir, d->want_origin == VIEW_FROM_PANEL ? PANEL_NAME : d->path, out, err);
+        nacre_material *c = NULL;
+        if (r == NACRE_OK && nacre_material_clone(d->edit, &c, NULL) == NACRE_OK) {
+            nacre_material_destroy(d->checked);
+            d->checked = c;
+        }
+    }
     if (r != NACRE_OK) return r;
     nacre_material *m = *out;
     for (int k = 0; k < m->layer_count; ++k) {

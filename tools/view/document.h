@@ -23,6 +23,8 @@ typedef struct view_doc {
     char path[VIEW_PATH_MAX];      /* the material file viewed and watched */
     char dir[VIEW_PATH_MAX];       /* its directory: texture paths resolve against it */
     nacre_material *edit;          /* the last good file, plus the panel's edits */
+    nacre_material *checked;       /* the edit as it last went through the file format (its maps
+                                      opened): an edit of numbers only since needs no file */
     bool dirty;                    /* panel edits not saved */
     unsigned revision;             /* bumped when the layers or their paths change other than by
                                       typing, so fields showing them refresh */
@@ -83,8 +85,10 @@ void view_doc_set_path(view_doc *d, int k, int kind, const char *typed);
 /* Loads a built-in mesh or a .gltf/.glb; the old one stays when that fails. */
 bool view_doc_set_mesh(view_doc *d, const char *name_or_path);
 
-/* What is drawn: a copy of the edit with the display-only solo/hide applied. */
-nacre_result view_doc_shown_material(const view_doc *d, nacre_material **out, nacre_error *err);
+/* What is drawn: a copy of the edit with the display-only solo/hide applied. The edit is checked
+ * through the file format (its maps opened) when its maps changed since the last check, else in
+ * memory (nacre_material_validate): a slider edit opens no file. */
+nacre_result view_doc_shown_material(view_doc *d, nacre_material **out, nacre_error *err);
 /* A renderer for it failed (reported against the file or the panel's edit), or was built. */
 void view_doc_build_failed(view_doc *d, const char *message, bool on_screen);
 void view_doc_build_ok(view_doc *d);

@@ -164,6 +164,9 @@ nacre_result nacre_material_validate(const nacre_material *m, nacre_error *err);
  * (textures opened) equal to m; else nothing is written and err says "PATH: not saved, ...".
  * NACRE_ERROR_IO when the file cannot be written. */
 nacre_result nacre_material_write(const nacre_material *m, const char *path, nacre_error *err);
+/* A deep copy in memory: every member, its strings duplicated; no file is opened and nothing is
+ * checked (nacre_material_validate does that without opening files). */
+nacre_result nacre_material_clone(const nacre_material *m, nacre_material **out, nacre_error *err);
 /* A deep copy through the file format: m as nacre_material_write would write it into directory
  * `dir`, parsed back (errors naming `name`, textures resolved against `dir`), so it is checked as
  * a file would be; the copy keeps m->path. */
