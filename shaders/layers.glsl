@@ -272,6 +272,9 @@ vec4 shade(Surface s)
         E *= light_a;
         float t_k = 1.0 - alpha;
         if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].exponent);
+        /* The medium's glow above layer k (material key "glow"): lit as the layer is, seen through
+         * what is above it, not covered by the layer; adds exactly 0 when the key is 0. */
+        colour += (INTERREFLECTION != 0u ? bounce.W : view_t * view_a) * layers[k].glow * E;
         if (INTERREFLECTION != 0u) colour += bounce_layer(bounce, alpha, base.rgb, E, t_k, layers[k].tint);
         else colour += view_t * view_a * (1.0 - t_k) * base.rgb * E;
         view_t *= t_k;

@@ -10,7 +10,10 @@
  *      stacks with absorbing gaps (`sigma_a`): seen and lit face on, gap k keeps g_k =
  *      exp(-sigma_a,k d_k) each way, the same as a black layer of opacity 1 - g_k there, so
  *      R_{k+1} above is seen as g_{k+1}^2 R_{k+1} and the single sum takes g_k on both T_k and E_k;
- *  (a') the absorbing stacks seen and lit obliquely: the GPU against the reference pixel by
+ *      stacks with a glowing medium (`glow`, the medium above layer k returning G_k of the light
+ *      reaching the layer, not covered by it): the single sum takes T_k G_k E_k beside
+ *      T_k alpha_k B_k E_k; with the key on it has no closed form and is checked in (a');
+ *  (a') the absorbing and glowing stacks seen and lit obliquely: the GPU against the reference pixel by
  *      pixel (the view's slant path through each gap, the light's straight one); and the key in
  *      a file: per unit there, per metre stored, range-checked, summarized, written back;
  *  (b) stability: 64 white layers (B = 1) at alpha 0.5 and 1, where 1 - r P -> 0 for alpha 1:
@@ -41,28 +44,36 @@ typedef struct stack {
     float base[8][3]; /* linear */
     float tint[8][3]; /* linear; 0 0 0 means 1 1 1 */
     float sigma[8][3]; /* sigma_a per metre of gap k's medium (k >= 1); the gaps are 0.5 mm */
+    float glow[8][3];  /* the medium's glow above layer k */
 } stack;
 
 #define GAP_M 5e-4f
 
 static const stack STACKS[] = {
-    {"two-white-half", 2, {0.5f, 0.5f}, {{1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}},
-    {"two-white-half-opaque", 2, {0.5f, 1}, {{1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}},
-    {"two-coloured", 2, {0.25f, 1}, {{0.9f, 0.5f, 0.2f}, {0.3f, 0.8f, 0.6f}}, {{0.8f, 0.9f, 0.5f}}, {{0}}},
-    {"two-clear-top", 2, {0, 0.7f}, {{1, 0, 1}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}}},
-    {"two-opaque-top", 2, {1, 0.5f}, {{0.7f, 0.6f, 0.5f}, {1, 1, 1}}, {{0}}, {{0}}},
+    {"two-white-half", 2, {0.5f, 0.5f}, {{1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}, {{0}}},
+    {"two-white-half-opaque", 2, {0.5f, 1}, {{1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}, {{0}}},
+    {"two-coloured", 2, {0.25f, 1}, {{0.9f, 0.5f, 0.2f}, {0.3f, 0.8f, 0.6f}}, {{0.8f, 0.9f, 0.5f}}, {{0}}, {{0}}},
+    {"two-clear-top", 2, {0, 0.7f}, {{1, 0, 1}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}}, {{0}}},
+    {"two-opaque-top", 2, {1, 0.5f}, {{0.7f, 0.6f, 0.5f}, {1, 1, 1}}, {{0}}, {{0}}, {{0}}},
     {"eight-mixed", 8, {0.5f, 0.3f, 0, 0.8f, 0.5f, 1, 0.4f, 0.6f},
      {{0.9f, 0.8f, 0.7f}, {0.5f, 0.9f, 0.4f}, {1, 1, 1}, {0.95f, 0.6f, 0.3f}, {0.8f, 0.8f, 1},
       {0.2f, 0.4f, 0.9f}, {1, 1, 1}, {1, 1, 1}},
-     {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}, {0}, {0.6f, 0.9f, 0.8f}}, {{0}}},
+     {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}, {0}, {0.6f, 0.9f, 0.8f}}, {{0}}, {{0}}},
     {"eight-white", 8, {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 1},
-     {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}},
-    {"two-absorbing", 2, {0.5f, 1}, {{0.9f, 0.8f, 0.7f}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}, {100, 200, 400}}},
+     {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, {{0}}, {{0}}, {{0}}},
+    {"two-absorbing", 2, {0.5f, 1}, {{0.9f, 0.8f, 0.7f}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}, {100, 200, 400}}, {{0}}},
     {"eight-absorbing", 8, {0.3f, 0.5f, 0.2f, 0.6f, 0.4f, 0.7f, 0.5f, 1},
      {{0.9f, 0.8f, 0.7f}, {0.5f, 0.9f, 0.4f}, {1, 1, 1}, {0.95f, 0.6f, 0.3f}, {0.8f, 0.8f, 1},
       {0.2f, 0.4f, 0.9f}, {1, 1, 1}, {1, 1, 1}},
      {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}},
-     {{0}, {100, 150, 250}, {0}, {300, 100, 50}, {120, 120, 120}, {0}, {60, 200, 90}, {150, 80, 220}}},
+     {{0}, {100, 150, 250}, {0}, {300, 100, 50}, {120, 120, 120}, {0}, {60, 200, 90}, {150, 80, 220}}, {{0}}},
+    {"two-glowing", 2, {0.5f, 1}, {{0.9f, 0.8f, 0.7f}, {0.6f, 0.7f, 0.9f}}, {{0}}, {{0}}, {{0.05f, 0.1f, 0.2f}, {0.3f, 0.2f, 0.1f}}},
+    {"eight-glowing-absorbing", 8, {0.3f, 0.5f, 0.2f, 0.6f, 0.4f, 0.7f, 0.5f, 1},
+     {{0.9f, 0.8f, 0.7f}, {0.5f, 0.9f, 0.4f}, {1, 1, 1}, {0.95f, 0.6f, 0.3f}, {0.8f, 0.8f, 1},
+      {0.2f, 0.4f, 0.9f}, {1, 1, 1}, {1, 1, 1}},
+     {{0.9f, 0.95f, 1}, {0}, {0.7f, 0.8f, 0.9f}},
+     {{0}, {100, 150, 250}, {0}, {300, 100, 50}, {120, 120, 120}, {0}, {60, 200, 90}, {150, 80, 220}},
+     {{0}, {0.1f, 0.2f, 0.3f}, {0.2f, 0.1f, 0}, {0}, {0.05f, 0.05f, 0.05f}, {0}, {0.3f, 0.1f, 0.2f}, {0.1f, 0.3f, 0.2f}}},
 };
 
 /* What gap k (k >= 1) keeps of light crossing it once, face on. */
@@ -93,6 +104,7 @@ static double single(const stack *s, int c)
     for (int k = 0; k < s->n; ++k) {
         if (k > 0) T *= gap_of(s, k, c), E *= gap_of(s, k, c);
         sum += T * s->alpha[k] * s->base[k][c] * E;
+        sum += T * s->glow[k][c] * E; /* the glow: lit as the layer is, not covered by it */
         T *= 1 - s->alpha[k];
         E *= (1 - s->alpha[k]) * tint_of(s, k, c);
     }
@@ -111,7 +123,7 @@ static nacre_material *material_of(const float *alpha, const float (*base)[3], c
         l->opacity = alpha[k];
         memcpy(l->base_color, base[k], sizeof l->base_color);
         for (int c = 0; c < 3; ++c) l->tint[c] = s ? (float)tint_of(s, k, c) : 1.0f;
-        for (int c = 0; c < 3 && s; ++c) l->sigma_a[c] = s->sigma[k][c];
+        for (int c = 0; c < 3 && s; ++c) l->sigma_a[c] = s->sigma[k][c], l->glow[c] = s->glow[k][c];
         l->depth_m = k ? GAP_M : 0;
     }
     return m;
@@ -183,6 +195,13 @@ static void expect_image(const char *what, const char *who, const nacre_image *i
 
 /* ---- (a) known answers ------------------------------------------------------------------ */
 
+static bool glows(const stack *s)
+{
+    for (int k = 0; k < s->n; ++k)
+        if (s->glow[k][0] > 0 || s->glow[k][1] > 0 || s->glow[k][2] > 0) return true;
+    return false;
+}
+
 static void test_known(nacre_context *ctx, const nacre_mesh *plane, const stack *s)
 {
     double on[3], off[3];
@@ -193,8 +212,10 @@ static void test_known(nacre_context *ctx, const nacre_mesh *plane, const stack 
     for (int mi = 0; mi < 3; ++mi) {
         printf("(a) %s, %s\n", s->name, rt_mode_name(MODES[mi]));
         for (int ir = 1; ir >= 0; --ir) {
-            /* The key off once per stack is enough to show the talk's form is kept. */
-            if (!ir && mi > 0) continue;
+            /* The key off once per stack is enough to show the talk's form is kept. A glowing stack
+             * has no closed form with the key on (the glow is seen with the bounces' weight): the key
+             * off in every mode, on in (a') against the reference. */
+            if (glows(s) ? ir : (!ir && mi > 0)) continue;
             nacre_material *m = material_of(s->alpha, s->base, s, s->n, ir);
             m->view_falloff_m = 1000; /* mu^e_k = mu^(5e-7) = 1 to float precision */
             m->lighting = MODES[mi];
@@ -262,8 +283,18 @@ static void test_absorption_distinguishes(void)
                   "%s: sigma_a changes the forms by only %g, %g", STACKS[i].name, d_on, d_off);
     }
     CHECK_MSG(seen >= 2, "%d absorbing stacks", seen);
+    /* The glow must show in the single sum, else (a) could not see a shader that ignores it. */
+    for (size_t i = 0; i < COUNT(STACKS); ++i) {
+        if (!glows(&STACKS[i])) continue;
+        stack dark = STACKS[i];
+        memset(dark.glow, 0, sizeof dark.glow);
+        double d = 0;
+        for (int c = 0; c < 3; ++c) d = fmax(d, fabs(single(&STACKS[i], c) - single(&dark, c)));
+        printf("  %-22s the glow changes single by %.4f\n", STACKS[i].name, d);
+        CHECK_MSG(d > 5 * (REL_TOL + ABS_TOL), "%s: the glow changes the single sum by only %g", STACKS[i].name, d);
+    }
     /* A known value of the gap: 0.5 mm at 400 per m keeps e^-0.2. */
-    CHECK_NEAR(gap_of(&STACKS[COUNT(STACKS) - 2], 1, 2), 0.818730753, 1e-6);
+    CHECK_NEAR(gap_of(&STACKS[COUNT(STACKS) - 4], 1, 2), 0.818730753, 1e-6); /* two-absorbing */
 }
 
 /* ---- (a') oblique, GPU against the reference ---------------------------------------------- */
@@ -399,7 +430,7 @@ int main(int argc, char **argv)
         NT_CASE(name, test_known(ctx, plane, &STACKS[i]));
     }
     for (size_t i = 0; i < COUNT(STACKS) && plane; ++i) {
-        if (!absorbs(&STACKS[i])) continue;
+        if (!absorbs(&STACKS[i]) && !glows(&STACKS[i])) continue;
         char name[96];
         snprintf(name, sizeof name, "test_absorption_oblique/%s", STACKS[i].name);
         NT_CASE(name, test_absorption_oblique(ctx, plane, &STACKS[i]));

@@ -205,6 +205,8 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
 
     double t_k = 1.0 - alpha;
     if (k < sc->L - 1) t_k *= pow(px->mu, l->exponent);
+    /* layers.glsl's glow (added in each branch once the view's weight has crossed gap k): the
+     * medium above layer k, lit by E, seen through the stack above it, not covered by layer k. */
     if (sc->interreflection) {
         if (k == 0)
             for (int c = 0; c < 3; ++c) px->bounce_W[c] = 1.0, px->bounce_P[c] = 0.0, px->bounce_D[c] = 0.0;
@@ -214,9 +216,11 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
             px->bounce_D[c] *= gap_l;
             px->bounce_P[c] *= gap_l * gap_l;
         }
+        for (int c = 0; c < 3; ++c) px->colour[c] += px->bounce_W[c] * l->glow[c] * E[c];
         bounce_layer(px, alpha, base, E, t_k, l->tint);
     } else {
         for (int c = 0; k > 0 && c < 3; ++c) px->view_a[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
+        for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * l->glow[c] * E[c];
         for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * (1.0 - t_k) * base[c] * E[c];
     }
     px->view_t *= t_k;
