@@ -13,7 +13,9 @@
 #include "csv.h"
 #include "testlib.h"
 
-/* The documented columns, in order (docs/performance.md, "CSV columns"). */
+/* The documented columns, in order (docs/performance.md, "CSV columns"). Kept as a copy of
+ * BENCH_CSV_COLUMNS on purpose: this list is the docs' side, against which the bench's own is
+ * checked, so the two must not be one. */
 static const char *const COLUMNS[] = {
     "group", "material", "layers", "lighting", "taps", "lightmap_size", "precision", "path", "width", "height",
     "own", "highest", "pareto", "frames", "frame_ms", "composite_ms", "gbuffer_ms", "lightmap_first_ms",

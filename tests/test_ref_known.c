@@ -43,6 +43,9 @@ static bool render(const nacre_material *m, const nacre_mesh *mesh, int size, co
 
 /* ---- (a) ---------------------------------------------------------------------------------- */
 
+/* The closed form of tests/test_render_known.c's constant layer, written out again on purpose:
+ * each known-answer test holds its expectation beside the renderer it checks, so that a change
+ * to one of them cannot move the other's answer with it. */
 static void test_constant_layer(const nacre_mesh *plane)
 {
     nacre_material *m = nacre_material_create_default(1);

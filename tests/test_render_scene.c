@@ -82,6 +82,16 @@ static nacre_renderer *make(nacre_context *ctx, const nacre_scene *s, nacre_shad
     return res == NACRE_OK ? r : NULL;
 }
 
+/* The scene of `count` objects and its renderer on the fragment path; NULL (the scene freed)
+ * when the renderer fails. */
+static nacre_renderer *open_scene(nacre_context *ctx, two_objects *t, uint32_t count)
+{
+    make_scene(t, count);
+    nacre_renderer *r = make(ctx, &t->scene, NACRE_PATH_FRAGMENT);
+    if (!r) free_scene(t);
+    return r;
+}
+
 static bool frame(nacre_renderer *r, const nacre_frame_desc *f, nacre_image *img)
 {
     nacre_error err = {0};
@@ -180,12 +190,8 @@ static const nacre_pass_stats *object_pass(const nacre_object_stats *o, const ch
 static void test_stats_and_sharing(nacre_context *ctx)
 {
     two_objects t;
-    make_scene(&t, 3);
-    nacre_renderer *r = make(ctx, &t.scene, NACRE_PATH_FRAGMENT);
-    if (!r) {
-        free_scene(&t);
-        return;
-    }
+    nacre_renderer *r = open_scene(ctx, &t, 3);
+    if (!r) return;
     frame(r, NULL, NULL);
     const nacre_stats *s = nacre_renderer_stats(r);
     CHECK(nacre_renderer_object_count(r) == 3 && s->object_count == 3 && s->objects);
@@ -226,12 +232,8 @@ static void test_stats_and_sharing(nacre_context *ctx)
 static void test_recompute_per_object(nacre_context *ctx)
 {
     two_objects t;
-    make_scene(&t, 3);
-    nacre_renderer *r = make(ctx, &t.scene, NACRE_PATH_FRAGMENT);
-    if (!r) {
-        free_scene(&t);
-        return;
-    }
+    nacre_renderer *r = open_scene(ctx, &t, 3);
+    if (!r) return;
     const nacre_stats *s = nacre_renderer_stats(r);
     nacre_frame_desc f = {0};
     for (int i = 0; i < 3; ++i) {
@@ -260,12 +262,8 @@ static void test_recompute_per_object(nacre_context *ctx)
 static void test_set_material(nacre_context *ctx)
 {
     two_objects t;
-    make_scene(&t, 2);
-    nacre_renderer *r = make(ctx, &t.scene, NACRE_PATH_FRAGMENT);
-    if (!r) {
-        free_scene(&t);
-        return;
-    }
+    nacre_renderer *r = open_scene(ctx, &t, 2);
+    if (!r) return;
     nacre_image before = {0}, after = {0}, again = {0};
     frame(r, NULL, &before);
     nacre_material *blue = material(3, 0, 0, 1, NACRE_LIGHTING_LIGHTMAP);

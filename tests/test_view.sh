@@ -53,6 +53,22 @@ has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "
 hasnt() { if grep -q -- "$2" "$1"; then bad "$3: '$2' in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; else ok; fi; }
 check() { local what=$1; shift; if "$@" >"$T/cmp" 2>&1; then ok; else bad "$what"; sed 's/^/  | /' "$T/cmp" >&2; fi; }
 render() { "$NACRE" render "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
+# The live viewer ($VPID, its stdout in $T/log): lines matching, waiting for them, screenshots.
+count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
+wait_count() { # PATTERN FILE N SECONDS: true once FILE has N lines matching
+  local i=0 lim=$(($4 * 10))
+  while [ "$(count "$1" "$2")" -lt "$3" ]; do
+    kill -0 "$VPID" 2>/dev/null || return 1
+    i=$((i + 1)); [ $i -ge $lim ] && return 1
+    sleep 0.1
+  done
+}
+shots=0
+shoot() { # NAME: SIGUSR1, wait for the screenshot line in $T/log, keep a copy of $T/s.png
+  shots=$((shots + 1))
+  kill -USR1 "$VPID"
+  if wait_count "screenshot " "$T/log" $shots 20; then cp "$T/s.png" "$T/$1.png"; ok; else bad "screenshot $1"; fi
+}
 
 # The same engine, device and passes: the images should be identical; allowed: RMSE 0.002 and
 # 0.02 per channel (linear). The window copy goes through a blit's sRGB encode instead of the PNG
@@ -96,21 +112,7 @@ reload)
 EOF
     mv "$T/m.json.new" "$T/m.json"
   }
-  count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
-  wait_count() { # PATTERN FILE N SECONDS: true once FILE has N lines matching
-    local i=0 lim=$(($4 * 10))
-    while [ "$(count "$1" "$2")" -lt "$3" ]; do
-      kill -0 "$VPID" 2>/dev/null || return 1
-      i=$((i + 1)); [ $i -ge $lim ] && return 1
-      sleep 0.1
-    done
-  }
   shots=0
-  shoot() { # NAME: SIGUSR1, wait for the screenshot line, keep a copy
-    shots=$((shots + 1))
-    kill -USR1 "$VPID"
-    if wait_count "screenshot " "$T/log" $shots 20; then cp "$T/s.png" "$T/$1.png"; ok; else bad "screenshot $1"; fi
-  }
   ref() { render "$T/m.json" --mesh sphere --size 96x96 -o "$T/$1.png"; }
 
   write_material "[0.9, 0.8, 0.7]"
@@ -229,15 +231,6 @@ EOF2
   cp materials/textures/heart_muscle.png "$T/tex.png"
   write_color red.json "[0.8, 0.2, 0.2]"; write_color blue.json "[0.2, 0.3, 0.9]"; write_scene 0.12
   S=240x160
-  count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
-  wait_count() {
-    local i=0 lim=$(($4 * 10))
-    while [ "$(count "$1" "$2")" -lt "$3" ]; do
-      kill -0 "$VPID" 2>/dev/null || return 1
-      i=$((i + 1)); [ $i -ge $lim ] && return 1
-      sleep 0.1
-    done
-  }
 
   # Scripted: a click on the sphere picks it; without the panel the image is nacre render's.
   expect 0 "scene, scripted" -- "$NACRE" view "$T/scene.json" --size $S --frames 3 --no-panel --pick 200,80 \
@@ -253,11 +246,6 @@ EOF2
   # Live: the scene file, a material it names and a texture, each picked up; a broken scene
   # keeps the last good one on screen and says file:line:col.
   shots=0
-  shoot() {
-    shots=$((shots + 1))
-    kill -USR1 "$VPID"
-    if wait_count "screenshot " "$T/log" $shots 20; then cp "$T/s.png" "$T/$1.png"; ok; else bad "screenshot $1"; fi
-  }
   "$NACRE" view "$T/scene.json" --size $S --render-scale 1 --no-panel --screenshot "$T/s.png" >"$T/log" 2>"$T/elog" &
   VPID=$!
   if ! wait_count "ready:" "$T/log" 1 30; then
