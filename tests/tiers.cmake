@@ -46,3 +46,20 @@ foreach(t ${NACRE_SLOW_TESTS})
 endforeach()
 
 nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})
+
+# COST: the longest tests first, so -j packs the rest around them (seconds on an idle 2-core
+# machine, measured 2026-12-24; ctest refines them from its own runs in CTestCostData.txt).
+foreach(pair
+    test_map_pyramid:95 bench_quick:96 bench_slurm:61 test_phys:53
+    test_ref_gpu_deep32_lightmap:50 test_ref_gpu_skin_lightmap:49 bench_shard:40
+    test_lightmap_uv:32 test_stability_hostile:30 test_ref_gpu_heart_lightmap:25 test_map_pyramid_quick:25
+    test_ref_gpu_jelly_lightmap:21 cli:20 test_view_shot:18 test_prop_cost:17
+    test_ref_gpu_heart_blurred-normal:17 test_ref_gpu_heart_normal-taps:17 test_ref_gpu_alien_lightmap:15
+    test_view_scene:14 test_view_reload:12 test_render_samples:11)
+  string(REPLACE ":" ";" kv ${pair})
+  list(GET kv 0 t)
+  list(GET kv 1 cost)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES COST ${cost})
+  endif()
+endforeach()
