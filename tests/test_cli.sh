@@ -61,5 +61,16 @@ expect 1 "check refused mesh" -- "$NACRE" check materials/heart.json --mesh test
 has "$T/err" "overlaps itself" "check refused mesh"
 expect 1 "render refused mesh" -- "$NACRE" render materials/heart.json --mesh tests/data/lm_folded.gltf -o "$T/f.png" --size 16x16
 has "$T/err" "cannot have unique light maps" "render refused mesh"
+# A material with glTF maps ("gltf:...") on a mesh of its own: check and render agree, both refuse
+# it (only a scene's glTF object gives it those maps); alone it checks with a note.
+printf '{"nacre": 1, "layers": [{"base": "gltf:baseColorTexture"}]}\n' >"$T/g.json"
+expect 0 "check gltf-map material alone" -- "$NACRE" check "$T/g.json"
+has "$T/out" "takes maps from a glTF material" "check gltf-map note"
+for mesh in sphere tests/data/fixture.gltf; do
+  expect 1 "check gltf-map material on $mesh" -- "$NACRE" check "$T/g.json" --mesh "$mesh"
+  has "$T/err" "glTF object in a scene" "check gltf-map on $mesh"
+  expect 1 "render gltf-map material on $mesh" -- "$NACRE" render "$T/g.json" --mesh "$mesh" -o "$T/g.png" --size 16x16
+  has "$T/err" "glTF object in a scene" "render gltf-map on $mesh"
+done
 
 finish cli

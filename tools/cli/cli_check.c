@@ -48,7 +48,13 @@ static int check_mesh(const char *name, const nacre_material *m)
         free(buf);
     }
     int rc = CLI_OK;
-    if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
+    if (m && nacre_material_uses_gltf(m)) {
+        /* As nacre render refuses it: the glTF maps exist only on a glTF object of a scene. */
+        cli_error("check: %s takes maps from a glTF material (\"gltf:...\"), which mesh %s does not give it: use "
+                  "the material on a glTF object in a scene (docs/scenes.md)",
+                  m->path ? m->path : "the material", name);
+        rc = CLI_FAIL;
+    } else if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
         cli_error("check: %s cannot have unique light maps, which %s (lighting \"lightmap\") needs: %s", name,
                   m->path ? m->path : "the material", mesh->lightmap_problem);
         rc = CLI_FAIL;
