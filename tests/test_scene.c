@@ -400,6 +400,63 @@ static void test_gltf_names(void)
     nacre_material_destroy(d);
 }
 
+/* A glTF material without a name: shown as FILE/#N and bound by "#N" (a named one by index too);
+ * an empty name binds nothing; a wrong index is refused listing "#N" among the names. */
+static void test_unnamed_binding(void)
+{
+    char src[4300];
+    snprintf(src, sizeof src, "%s/parts.gltf", scenes_dir());
+    FILE *f = fopen(src, "rb");
+    static char text[1 << 20];
+    size_t n = f ? fread(text, 1, sizeof text - 1, f) : 0;
+    if (f) fclose(f);
+    text[n] = '\0';
+    char *plain = strstr(text, "{\"name\": \"Plain\", ");
+    CHECK_MSG(plain, "parts.gltf has no material named Plain");
+    if (!plain) return;
+    const size_t cut = strlen("\"name\": \"Plain\", ");
+    memmove(plain + 1, plain + 1 + cut, strlen(plain + 1 + cut) + 1); /* material 2 loses its name */
+    /* Written elsewhere, so the Eyes' NACRE_materials_layered file is named from the source tree. */
+    char *rel = strstr(text, "\"../../../materials/jelly.json\"");
+    CHECK_MSG(rel, "parts.gltf's Eyes no longer names ../../../materials/jelly.json");
+    if (!rel) return;
+    static char fixed[1 << 20];
+    snprintf(fixed, sizeof fixed, "%.*s\"%s\"%s", (int)(rel - text), text, nt_src("materials/jelly.json"),
+             rel + strlen("\"../../../materials/jelly.json\""));
+    const char *gltf = nt_write_temp("unnamed.gltf", fixed);
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", gltf);
+    *strrchr(dir, '/') = '\0';
+    char scene[9000];
+    nacre_error err = {0};
+    nacre_scene *s = NULL;
+    snprintf(scene, sizeof scene,
+             "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"unnamed.gltf\", \"materials\": "
+             "{\"#2\": \"%s/../../../materials/heart.json\", \"#0\": \"%s/gltf_skin.json\"}}]}",
+             scenes_dir(), scenes_dir());
+    CHECK_MSG(nacre_scene_parse(scene, strlen(scene), "unnamed.json", dir, &s, &err) == NACRE_OK, "%s", err.message);
+    const nacre_scene_object *plain_obj = s ? find(s, "unnamed.gltf/#2") : NULL, *skin = s ? find(s, "unnamed.gltf/Skin") : NULL;
+    if (plain_obj)
+        CHECK(!plain_obj->material_from_gltf && plain_obj->gltf_material && !strcmp(plain_obj->gltf_material, "#2") &&
+              !strcmp(plain_obj->material->name, "heart"));
+    if (skin) CHECK(!skin->material_from_gltf && !strcmp(skin->gltf_material, "Skin")); /* #0 by index */
+    nacre_scene_destroy(s);
+    s = NULL;
+    snprintf(scene, sizeof scene,
+             "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"unnamed.gltf\", \"materials\": {\"\": \"%s/gltf_skin.json\"}}]}",
+             scenes_dir());
+    CHECK(nacre_scene_parse(scene, strlen(scene), "unnamed.json", dir, &s, &err) != NACRE_OK);
+    CHECK_STR_CONTAINS(err.message, "\"Skin\", \"Eyes\", \"#2\"");
+    nacre_scene_destroy(s);
+    s = NULL;
+    snprintf(scene, sizeof scene,
+             "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"unnamed.gltf\", \"materials\": {\"#7\": \"%s/gltf_skin.json\"}}]}",
+             scenes_dir());
+    CHECK(nacre_scene_parse(scene, strlen(scene), "unnamed.json", dir, &s, &err) != NACRE_OK);
+    CHECK_STR_CONTAINS(err.message, "glTF material \"#7\" is not in unnamed.gltf");
+    nacre_scene_destroy(s);
+}
+
 /* nacre_io_image_*_mem on the .glb's embedded PNG, and on bytes that are not an image. */
 static void test_image_mem(void)
 {
@@ -507,5 +564,6 @@ int main(int argc, char **argv)
     NT_RUN(test_is_scene);
     NT_RUN(test_gltf_names);
     NT_RUN(test_image_mem);
+    NT_RUN(test_unnamed_binding);
     return nt_finish("test_scene");
 }

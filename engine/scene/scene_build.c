@@ -157,13 +157,28 @@ static void describe(const nacre_io_gltf_scene *g, int mi, const char *mesh, cha
 }
 
 /* The material of one glTF group: the entry's, bound by name, the glTF's extension, or its PBR values. */
+/* The name a scene file binds glTF material mi by, and the name shown for it: its own name, or
+ * "#mi" when it has none (a "#N" binding also takes a named one by index). */
+static void binding_name(const nacre_io_gltf_scene *g, int mi, char *buf, size_t len)
+{
+    if (g->materials[mi].name[0]) snprintf(buf, len, "%s", g->materials[mi].name);
+    else snprintf(buf, len, "#%d", mi);
+}
+
+static bool binds(const char *binding, const nacre_io_gltf_scene *g, int mi)
+{
+    char index[16];
+    snprintf(index, sizeof index, "#%d", mi);
+    return !strcmp(binding, index) || (g->materials[mi].name[0] && !strcmp(binding, g->materials[mi].name));
+}
+
 static nacre_result group_material(builder *b, const scene_entry *e, const nacre_io_gltf_scene *g, int mi,
                                    const char *gltf_path, const char *obj_name, nacre_scene_object *o)
 {
     const nacre_io_gltf_material *gm = mi >= 0 ? &g->materials[mi] : NULL;
     if (e->material) return load_material(b, b->base_dir, e->material, e->material_off, &o->material);
     for (int i = 0; gm && i < e->binding_count; i++)
-        if (!strcmp(e->bindings[i].name, gm->name))
+        if (binds(e->bindings[i].name, g, mi))
             return load_material(b, b->base_dir, e->bindings[i].path, e->bindings[i].path_off, &o->material);
     if (gm && gm->layered) {
         nacre_error err = {0};
@@ -185,12 +200,14 @@ static nacre_result check_bindings(builder *b, const scene_entry *e, const nacre
 {
     for (int i = 0; i < e->binding_count; i++) {
         bool found = false;
-        for (uint32_t m = 0; m < g->material_count && !found; m++) found = !strcmp(g->materials[m].name, e->bindings[i].name);
+        for (uint32_t m = 0; m < g->material_count && !found; m++) found = binds(e->bindings[i].name, g, (int)m);
         if (found) continue;
         char names[400] = "";
         size_t o = 0;
         for (uint32_t m = 0; m < g->material_count && o < sizeof names; m++) {
-            int n = snprintf(names + o, sizeof names - o, "%s\"%s\"", m ? ", " : "", g->materials[m].name);
+            char shown[200];
+            binding_name(g, (int)m, shown, sizeof shown);
+            int n = snprintf(names + o, sizeof names - o, "%s\"%s\"", m ? ", " : "", shown);
             if (n > 0) o += (size_t)n;
         }
         return json_error(b->d, e->bindings[i].off, "glTF material \"%s\" is not in %s (it has %s)", e->bindings[i].name,
@@ -258,13 +275,14 @@ static nacre_result add_gltf(builder *b, const scene_entry *e, uint32_t index)
         nacre_io_gltf_group *grp = &g.groups[gi];
         const nacre_io_gltf_material *gm = grp->material >= 0 ? &g.materials[grp->material] : NULL;
         char name[300], what[300];
+        char bound[200] = "";
+        if (gm) binding_name(&g, grp->material, bound, sizeof bound);
         if (!gm) snprintf(name, sizeof name, "%s/(no material)", base_name(e->mesh));
-        else if (gm->name[0]) snprintf(name, sizeof name, "%s/%s", base_name(e->mesh), gm->name);
-        else snprintf(name, sizeof name, "%s/material %d", base_name(e->mesh), grp->material);
+        else snprintf(name, sizeof name, "%s/%s", base_name(e->mesh), bound); /* the name a binding takes */
         describe(&g, grp->material, e->mesh, what, sizeof what);
         nacre_scene_object *o = NULL;
         if ((r = new_object(b, index, e->off, &o))) break;
-        if (!(o->name = strdup(name)) || (gm && !(o->gltf_material = strdup(gm->name))) || !(o->mesh_path = strdup(path)))
+        if (!(o->name = strdup(name)) || (gm && !(o->gltf_material = strdup(bound))) || !(o->mesh_path = strdup(path)))
             r = json_oom(d);
         if (!r) r = group_material(b, e, &g, grp->material, e->mesh, name, o);
         if (!r) r = scene_gltf_textures(d, e->off, what, gm, o, &grp->mesh);

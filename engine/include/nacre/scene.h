@@ -52,7 +52,8 @@ typedef struct nacre_texture_source {
 
 typedef struct nacre_scene_object {
     char *name;           /* "<mesh file base name>/<glTF material name>", or the mesh name */
-    char *gltf_material;  /* the glTF material the object replaces; NULL for built-in meshes */
+    char *gltf_material;  /* the glTF material the object replaces, as a scene file binds it: its
+                             name, or "#N" (its index) when it has none; NULL for built-in meshes */
     char *mesh_path;      /* the .gltf/.glb file, resolved; NULL for built-in meshes */
     nacre_mesh *mesh;     /* world space: node and object transforms applied */
     nacre_material *material;
