@@ -11,7 +11,7 @@ set(NACRE_IO_DIR ${CMAKE_CURRENT_SOURCE_DIR}/io)
 add_library(nacre_util STATIC core/util.c)
 target_include_directories(nacre_util
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nacre_util PUBLIC m)
+target_link_libraries(nacre_util PUBLIC m Threads::Threads)
 target_compile_options(nacre_util PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre_util PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

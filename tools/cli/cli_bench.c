@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "nacre/util.h"
 #include "cli_bench.h"
 
 /* Progress of a reference render, shown on the sweep's bar. */
@@ -150,6 +151,19 @@ bool cli_bench_make_dir(const char *d)
     cli_error("bench: cannot create %s: %s", d, strerror(errno));
     return false;
 }
+/* The interrupt line: references are cached as each finishes, points only at the end. */
+static void set_kept(const bench_config *cfg, const bench_run_info *run, int done, int total)
+{
+    int refs = 0;
+    for (int k = 0; k < run->ref_count; ++k) refs += !run->refs[k].info.skipped;
+    char kept[4400];
+    snprintf(kept, sizeof kept,
+             "%d reference%s in %s/ref/ (reused by a rerun with the same settings); not the %d of %d points "
+             "measured (the tables are written at the end)",
+             refs, refs == 1 ? "" : "s", cfg->out_dir, done, total);
+    nacre_interrupt_set_kept(kept);
+}
+
 int cli_bench(int argc, char **argv)
 {
     bench_opts o;
@@ -273,6 +287,7 @@ int cli_bench(int argc, char **argv)
             cfg->out_dir);
     bench_progress bar;
     bench_progress_init(&bar, n, total_w);
+    set_kept(cfg, &run, 0, n);
     int ref_material = -2, ref_layers = -1, ref_size = -1;
     double ref_seconds[BENCH_MAX_MATERIALS + 7] = {0};
     int ref_seconds_size[BENCH_MAX_MATERIALS + 7] = {0};
@@ -366,6 +381,7 @@ int cli_bench(int argc, char **argv)
         }
         pt->wall_s = bench_now_s() - t_point;
         bench_progress_step(&bar, w);
+        set_kept(cfg, &run, i + 1, n);
     }
     bench_progress_end(&bar);
     /* The peak again, after the sweep: the machine's load may have changed. */

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "nacre/util.h"
 #include "nacre/scene.h"
 
 static void usage(FILE *f)
@@ -173,11 +174,16 @@ int cli_render(int argc, char **argv)
             goto done;
         }
     }
+    char kept[1200];
+    snprintf(kept, sizeof kept, "%s as it was", o.output);
+    nacre_interrupt_set_kept(kept);
     if (nacre_renderer_read_image(r, &img, &err) != NACRE_OK || nacre_image_write(o.output, &img, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
     }
     const nacre_stats *s = nacre_renderer_stats(r);
+    snprintf(kept, sizeof kept, "%s written, %s as it was", o.output, o.stats ? o.stats : "no stats");
+    nacre_interrupt_set_kept(kept);
     if (o.stats && nacre_stats_write_json(s, o.stats, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "nacre/util.h"
 
 static void usage(FILE *f)
 {
@@ -49,6 +50,10 @@ int main(int argc, char **argv)
         printf("nacre %s\n", NACRE_VERSION);
         return CLI_OK;
     }
+    /* Outputs are replaced only when complete, so an interrupt loses only the run's own work;
+     * the commands say more where they keep something (bench, phys). */
+    nacre_interrupt_install("nacre");
+    nacre_interrupt_set_kept("every output file as it was");
     if (!strcmp(cmd, "render")) return cli_render(argc - 1, argv + 1);
     if (!strcmp(cmd, "check")) return cli_check(argc - 1, argv + 1);
 #ifdef NACRE_HAVE_REF

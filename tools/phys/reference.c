@@ -36,7 +36,7 @@ static bool render(const phys_settings *s, const phys_run *run, const char *blen
     /* The whole run, Blender's start and the scene's set-up included: what a caller waits. */
     double seconds = (nacre_now_ms() - start_ms) * 1e-3;
     ok = ok && phys_cache_store(dir, key, raw, s->width, s->height, samples, change, seconds, r, err);
-    remove(raw); /* left only when something failed */
+    nacre_temp_discard(raw); /* left only when something failed */
     return ok;
 }
 
@@ -55,6 +55,10 @@ bool phys_reference(const nacre_material *m, const nacre_mesh *mesh, const nacre
     if (ok && key_out) memcpy(key_out, key, sizeof key);
     if (ok) *cached = phys_cache_load(dir, key, s->width, s->height, r);
     if (ok && !*cached) {
+        char kept[4400];
+        snprintf(kept, sizeof kept, "the references cached in %s/ (reused by later runs); not %s, which is cached only "
+                 "when Blender finishes", dir, key);
+        nacre_interrupt_set_kept(kept);
         ok = phys_blender_find(run->blender, blender, sizeof blender, err) &&
              render(s, run, blender, script, dir, key, json, r, err);
     }
