@@ -5,8 +5,10 @@
 # instrumentation. docs/stability.md has the commands and the record of the runs.
 option(NACRE_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
-set(NACRE_FUZZ_TARGETS material mesh texture)
+set(NACRE_FUZZ_TARGETS material mesh texture scene scene_gltf)
 set(fuzz_extra_material "")
+set(fuzz_extra_scene "")
+set(fuzz_extra_scene_gltf fuzz_tempfile.c)
 set(fuzz_extra_mesh fuzz_tempfile.c)
 set(fuzz_extra_texture fuzz_tempfile.c)
 
