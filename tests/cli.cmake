@@ -5,7 +5,7 @@ set_tests_properties(cli PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}")
 
 # Nothing lost (issue 24): failed writes through the fault seam, a real full tmpfs (skipped, 77,
 # where no mount namespace can be made), interrupts mid-write, dead runs' temporaries.
-foreach(mode fault tmpfs interrupt)
+foreach(mode fault tmpfs interrupt caps)
   add_test(NAME cli_lost_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_lost.sh $<TARGET_FILE:nacre_cli> ${mode}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_lost_${mode} PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77)

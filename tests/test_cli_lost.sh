@@ -2,7 +2,7 @@
 # Nothing lost (issue 24): a write that fails, a full disk, an interrupt mid-write and the
 # temporaries of dead runs. MODE: fault (the NACRE_FAULT_WRITE seam, runs everywhere), tmpfs (a
 # real 200 KiB file system; exit 77, skipped, where no mount namespace can be made) or
-# interrupt. Ends with the "N passed, N failed" line.
+# interrupt, or caps (input caps: sniffed formats, file sizes, decoded pixels). Ends with the "N passed, N failed" line.
 set -u
 NACRE=$1 MODE=$2
 . "$(dirname "$0")/support/check.sh"
@@ -89,6 +89,49 @@ interrupt)
     intact "$T/old.png" "$sig"
     no_temps "$T" "$sig"
   done
+  ;;
+caps)
+  t0=$(date +%s%N); "$NACRE" --version >/dev/null
+  echo "for scale: nacre --version takes $(( ($(date +%s%N) - t0) / 1000000 )) ms here"
+  # 256 MB of zeros (sparse) as a texture: refused by its first bytes, naming the formats read,
+  # not after every reader OIIO has (24 s before).
+  truncate -s 256M "$T/zeros.png"
+  printf '{"nacre": 1, "layers": [{"base": "zeros.png"}]}' > "$T/zeros.json"
+  t0=$(date +%s%N)
+  expect 1 "zeros" -- "$NACRE" check "$T/zeros.json"
+  echo "256 MB of zeros refused in $(( ($(date +%s%N) - t0) / 1000000 )) ms"
+  has "$T/err" "zeros.png: cannot read image: not an image format nacre reads (nacre reads PNG, JPEG" "zeros reason"
+  # A decompression bomb: a 1 MB PNG of 16384x16384 RGBA zeros, refused by the decoded-pixel cap
+  # on its header; raised by the option or the environment, the cap moves.
+  python3 - "$T/bomb.png" <<'PY'
+import struct, sys, zlib
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+w = h = 16384
+co = zlib.compressobj(9); row = b'\0' * (1 + w * 4)
+z = b''.join(co.compress(row) for _ in range(h)) + co.flush()
+open(sys.argv[1], 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, 8, 6, 0, 0, 0))
+                              + chunk(b'IDAT', z) + chunk(b'IEND', b''))
+PY
+  printf '{"nacre": 1, "layers": [{"base": "bomb.png"}]}' > "$T/bomb.json"
+  t0=$(date +%s%N)
+  expect 1 "bomb" -- "$NACRE" check "$T/bomb.json"
+  echo "16384^2 PNG bomb of $(stat -c %s "$T/bomb.png") bytes refused in $(( ($(date +%s%N) - t0) / 1000000 )) ms"
+  has "$T/err" "16384x16384, 4096 MiB decoded as float RGBA, over the cap on decoded pixels of 1024 MiB (raise it with --max-decoded-bytes or NACRE_MAX_DECODED_BYTES)" "bomb reason"
+  expect 1 "bomb, cap lowered" -- env NACRE_MAX_DECODED_BYTES=1K "$NACRE" check materials/heart.json
+  has "$T/err" "over the cap on decoded pixels of 0 MiB" "env cap"
+  expect 1 "bomb, option over env" -- env NACRE_MAX_DECODED_BYTES=8G "$NACRE" check materials/heart.json --max-decoded-bytes 1K
+  has "$T/err" "NACRE_MAX_DECODED_BYTES" "option cap"
+  expect 0 "cap raised" -- env NACRE_MAX_DECODED_BYTES=1K "$NACRE" check materials/heart.json --max-decoded-bytes 1G
+  expect 2 "bad cap" -- "$NACRE" check materials/heart.json --max-decoded-bytes lots
+  has "$T/err" "takes a size in bytes" "bad cap"
+  # The file-size cap, on a texture and a glTF mesh.
+  expect 1 "texture file cap" -- "$NACRE" check materials/heart.json --max-input-bytes 1K
+  has "$T/err" "over the cap on input files of 1024 bytes (0 MiB; raise it with --max-input-bytes or NACRE_MAX_INPUT_BYTES)" "texture file cap"
+  printf '{"nacre": 1, "layers": [{}]}' > "$T/plain.json"
+  expect 1 "glTF file cap" -- env NACRE_MAX_INPUT_BYTES=2K "$NACRE" check "$T/plain.json" --mesh tests/data/scenes/parts.gltf
+  has "$T/err" "parts.gltf: the file is 30304 bytes, over the cap on input files of 2048 bytes" "glTF file cap"
+  # A real texture of each kind still reads: the sniffed reader is the right one.
+  expect 0 "png texture" -- "$NACRE" check materials/heart.json
   ;;
 esac
 finish "cli_lost_$MODE"

@@ -335,9 +335,13 @@ static void texture_cases(void)
     TEX("header claims 65536x65536", write_bytes("huge_65536.png", buf, m), "65536x65536", false);
     m = png(buf, 0x7fffffff, 0x7fffffff, z, zn);
     TEX("header claims 2^31-1 square", write_bytes("huge_2g.png", buf, m), "at most 16384", false);
-    /* 16384 x 16384 is within the limits; the 8 rows of data are not. */
+    /* 8192 x 8192 is within the limits (the decoded-pixel cap's default included); the 8 rows of
+     * data are not. */
+    m = png(buf, 8192, 8192, z, zn);
+    TEX("8192x8192, 8 rows of data", write_bytes("short_8k.png", buf, m), "rows", true);
+    /* 16384 x 16384 is within the side limits, not the decoded-pixel cap: refused on the header. */
     m = png(buf, 16384, 16384, z, zn);
-    TEX("16384x16384, 8 rows of data", write_bytes("short_16k.png", buf, m), "rows", true);
+    TEX("16384x16384, over the decoded cap", write_bytes("short_16k.png", buf, m), "NACRE_MAX_DECODED_BYTES", false);
     /* Valid CRCs, corrupt deflate stream. */
     uint8_t bad[64] = {0x78, 0x9c};
     for (int i = 2; i < 64; i++) bad[i] = (uint8_t)(i * 37);

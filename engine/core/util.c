@@ -367,3 +367,42 @@ void nacre_interrupt_install(const char *prog)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 }
+
+/* ---------------------------------------------------------------- input caps */
+
+static nacre_input_limits limits_set;
+
+bool nacre_parse_bytes(const char *s, unsigned long long *out)
+{
+    if (!s || *s < '0' || *s > '9') return false;
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    int shift = 0;
+    if (*end == 'K' || *end == 'k') shift = 10;
+    else if (*end == 'M' || *end == 'm') shift = 20;
+    else if (*end == 'G' || *end == 'g') shift = 30;
+    if (shift) end++;
+    if (errno || *end || v == 0 || v > (~0ull >> shift)) return false;
+    *out = v << shift;
+    return true;
+}
+
+static unsigned long long limit_of(unsigned long long set, const char *env, unsigned long long def)
+{
+    unsigned long long v;
+    if (set) return set;
+    return nacre_parse_bytes(getenv(env), &v) ? v : def;
+}
+
+void nacre_set_input_limits(const nacre_input_limits *l)
+{
+    limits_set = l ? *l : (nacre_input_limits){0, 0};
+}
+
+nacre_input_limits nacre_input_limits_get(void)
+{
+    return (nacre_input_limits){
+        limit_of(limits_set.file_bytes, "NACRE_MAX_INPUT_BYTES", NACRE_DEFAULT_MAX_INPUT_BYTES),
+        limit_of(limits_set.decoded_bytes, "NACRE_MAX_DECODED_BYTES", NACRE_DEFAULT_MAX_DECODED_BYTES)};
+}

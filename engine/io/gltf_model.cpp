@@ -95,6 +95,11 @@ bool read_regular_file(std::vector<unsigned char> *out, std::string *err, const 
         if (err) *err += "buffer '" + path + "' is not a regular file\n";
         return false;
     }
+    char why[256];
+    if (::stat(path.c_str(), &st) == 0 && !nacre_io::within_file_cap((unsigned long long)st.st_size, why, sizeof why)) {
+        if (err) *err += "buffer '" + path + "': " + why + "\n";
+        return false;
+    }
     return tinygltf::ReadWholeFile(out, err, path, user);
 }
 
@@ -333,6 +338,9 @@ void load_model(const char *cpath, tinygltf::Model &model, tinygltf::LoadImageDa
     if (::stat(cpath, &st) != 0) fail("cannot open: %s", std::strerror(errno));
     if (!S_ISREG(st.st_mode)) fail("not a regular file");
     if (st.st_size == 0) fail("the file is empty");
+    // Before tinygltf reads it whole.
+    char why[256];
+    if (!nacre_io::within_file_cap((unsigned long long)st.st_size, why, sizeof why)) fail("%s", why);
     const bool glb = ends_with_ci(path, ".glb");
     if (!glb && !ends_with_ci(path, ".gltf")) fail("not a .gltf or .glb file");
     if (glb) check_glb_header(path, (long long)st.st_size);

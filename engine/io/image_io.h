@@ -20,6 +20,15 @@ namespace nacre_io {
 // us allocate gigabytes.
 bool check_size(const char *path, long long w, long long h, char *err, size_t errlen);
 
+// Fails with a message naming the cap and its override when a w x h image, decoded as float
+// RGBA, is over the decoded-pixel budget (nacre/util.h).
+bool check_decoded(const char *path, long long w, long long h, char *err, size_t errlen);
+
+// The reader for a file's first bytes, as the extension OIIO picks it by ("png"), or nullptr
+// when they are no format nacre reads; kAcceptedFormats names those for messages.
+const char *sniff_format(const unsigned char *b, size_t n);
+extern const char *const kAcceptedFormats;
+
 // OIIO messages can span lines; one line reads better inside our "path: why" messages.
 std::string one_line(std::string s);
 

@@ -9,6 +9,8 @@
 
 #include <sys/stat.h>
 
+#include <cerrno>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -53,6 +55,11 @@ std::unique_ptr<OIIO::ImageInput> open_memory(Source &src, bool whole, const OII
         set_err(err, errlen, "%s: cannot read image: not a PNG or JPEG", path);
         return nullptr;
     }
+    char why[256];
+    if (!within_file_cap(src.size, why, sizeof why)) {
+        set_err(err, errlen, "%s: cannot read image: %s", path, why);
+        return nullptr;
+    }
     std::unique_ptr<FILE, int (*)(FILE *)> f(fmemopen(const_cast<void *>(src.data), src.size, "rb"), std::fclose);
     if (!f) {
         set_err(err, errlen, "%s: out of memory", path);
@@ -83,9 +90,42 @@ std::unique_ptr<OIIO::ImageInput> open_file(const char *path, bool whole, const 
                 S_ISDIR(st.st_mode) ? "it is a directory" : "not a regular file");
         return nullptr;
     }
+    char why[256];
+    if (::stat(path, &st) == 0 && !within_file_cap((unsigned long long)st.st_size, why, sizeof why)) {
+        set_err(err, errlen, "%s: cannot read image: %s", path, why);
+        return nullptr;
+    }
+    // The reader from the first bytes, and only that one: OIIO alone tries every reader it has on
+    // a file it does not know (the DICOM one reads it whole), which took seconds per 64 MB.
+    unsigned char head[32];
+    size_t got = 0;
+    if (FILE *f = std::fopen(path, "rb")) {
+        got = std::fread(head, 1, sizeof head, f);
+        std::fclose(f);
+    } else {
+        set_err(err, errlen, "%s: cannot read image: %s", path, std::strerror(errno));
+        return nullptr;
+    }
+    const char *format = sniff_format(head, got);
+    if (!format) {
+        set_err(err, errlen, "%s: cannot read image: %s (nacre reads %s)", path,
+                got ? "not an image format nacre reads" : "the file is empty", kAcceptedFormats);
+        return nullptr;
+    }
+    // A PNG's size is in its first chunk: the caps before the check inflates the whole stream.
+    if (got >= 24 && !std::strcmp(format, "png") && !std::memcmp(head + 12, "IHDR", 4)) {
+        auto be32 = [&](int o) { return (long long)head[o] << 24 | head[o + 1] << 16 | head[o + 2] << 8 | head[o + 3]; };
+        if (!check_size(path, be32(16), be32(20), err, errlen) || !check_decoded(path, be32(16), be32(20), err, errlen))
+            return nullptr;
+    }
     if (!png_precheck(path, whole, err, errlen) || !exr_precheck(path, err, errlen)) return nullptr;
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) set_err(err, errlen, "%s: cannot read image: %s", path, one_line(OIIO::geterror()).c_str());
+    auto in = OIIO::ImageInput::create(format);
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(path, spec, config)) {
+        set_err(err, errlen, "%s: cannot read image: %s", path,
+                one_line(in ? in->geterror() : OIIO::geterror()).c_str());
+        return nullptr;
+    }
     return in;
 }
 
@@ -108,7 +148,8 @@ std::unique_ptr<OIIO::ImageInput> open_checked(Source &src, bool whole, char *er
         set_err(err, errlen, "%s: image has no channels", path);
         return nullptr;
     }
-    if (!check_size(path, s.width, s.height, err, errlen)) return nullptr;
+    if (!check_size(path, s.width, s.height, err, errlen) || !check_decoded(path, s.width, s.height, err, errlen))
+        return nullptr;
     return in;
 }
 
@@ -181,7 +222,8 @@ int load_rgba8_impl(Source &src, int want_w, int want_h, uint8_t **out, int *out
     const char *path = src.path;
     if (!read_float(src, px, &w, &h, &nch, &nfile, nullptr, err, errlen)) return -1;
     if (want_w > 0 && want_h > 0 && (want_w != w || want_h != h)) {
-        if (!check_size(path, want_w, want_h, err, errlen)) return -1;
+        if (!check_size(path, want_w, want_h, err, errlen) || !check_decoded(path, want_w, want_h, err, errlen))
+            return -1;
         OIIO::ImageBuf src(OIIO::ImageSpec(w, h, nch, OIIO::TypeDesc::FLOAT), px.data());
         OIIO::ROI roi(0, want_w, 0, want_h, 0, 1, 0, nch);
         OIIO::ImageBuf dst = OIIO::ImageBufAlgo::resize(src, "", 0.0f, roi);

@@ -27,6 +27,12 @@ static void usage(FILE *f)
             "  fit MATERIAL      fit a material's free parameters to its physical reference (nacre fit --help)\n"
 #endif
             "\n"
+            "options every command takes (docs/stability.md):\n"
+            "  --max-input-bytes N    cap on a texture or glTF file's size (default 512M;\n"
+            "                         also NACRE_MAX_INPUT_BYTES); N in bytes or with K, M, G\n"
+            "  --max-decoded-bytes N  cap on an image's decoded pixels as float RGBA (default 1G,\n"
+            "                         an 8192x8192 image; also NACRE_MAX_DECODED_BYTES)\n"
+            "\n"
             "  --help            this text\n"
             "  --version         print the version\n"
             "\n"
@@ -35,8 +41,32 @@ static void usage(FILE *f)
             NACRE_VERSION);
 }
 
+/* Takes the input caps out of argv (every command has them), so no command parses them. */
+static int take_limits(int *argc, char **argv)
+{
+    nacre_input_limits l = {0, 0};
+    int out = 1;
+    for (int i = 1; i < *argc; ++i) {
+        unsigned long long *dst = !strcmp(argv[i], "--max-input-bytes")     ? &l.file_bytes
+                                  : !strcmp(argv[i], "--max-decoded-bytes") ? &l.decoded_bytes
+                                                                            : NULL;
+        if (!dst) {
+            argv[out++] = argv[i];
+            continue;
+        }
+        if (i + 1 >= *argc || !nacre_parse_bytes(argv[i + 1], dst))
+            return cli_fail(CLI_USAGE, "%s takes a size in bytes (e.g. 1073741824, 512M or 2G)", argv[i]);
+        ++i;
+    }
+    argv[out] = NULL;
+    *argc = out;
+    nacre_set_input_limits(&l);
+    return CLI_OK;
+}
+
 int main(int argc, char **argv)
 {
+    if (take_limits(&argc, argv) != CLI_OK) return CLI_USAGE;
     if (argc < 2) {
         usage(stderr);
         return CLI_USAGE;

@@ -9,6 +9,7 @@
  *   an interrupt removes them, and those of dead processes are removed at the next write into
  *   their directory;
  * - interrupts: SIGINT and SIGTERM remove the temporaries and say what was kept;
+ * - the caps on what is read: input file sizes and decoded pixels;
  * - a monotonic clock in milliseconds.
  */
 #ifndef NACRE_UTIL_H
@@ -75,6 +76,23 @@ bool nacre_atomic_open(nacre_atomic_file *a, const char *path, char *err, size_t
 bool nacre_atomic_commit(nacre_atomic_file *a, char *err, size_t err_len);
 /* Drops what was written; the target is untouched. */
 void nacre_atomic_abort(nacre_atomic_file *a);
+
+/* Caps on what nacre reads (docs/stability.md), each refused at once with a message that
+ * names the cap and how to raise it. file_bytes: a texture, glTF or embedded image file's size.
+ * decoded_bytes: an image's pixels as nacre holds them (width x height x 4 floats), checked on
+ * the header before any pixel is decoded, so a small file claiming a huge image (a
+ * decompression bomb) costs nothing. */
+#define NACRE_DEFAULT_MAX_INPUT_BYTES (512ull << 20)  /* 512 MiB */
+#define NACRE_DEFAULT_MAX_DECODED_BYTES (1ull << 30)  /* 1 GiB: an 8192 x 8192 RGBA image */
+typedef struct nacre_input_limits {
+    unsigned long long file_bytes, decoded_bytes;
+} nacre_input_limits;
+/* Sets the caps for the process; a 0 field (or l NULL) takes the environment's,
+ * NACRE_MAX_INPUT_BYTES and NACRE_MAX_DECODED_BYTES, else the default. Set before loading. */
+void nacre_set_input_limits(const nacre_input_limits *l);
+nacre_input_limits nacre_input_limits_get(void);
+/* "1048576", "512K", "64M", "2G" (powers of 1024) -> bytes; false on anything else or 0. */
+bool nacre_parse_bytes(const char *s, unsigned long long *out);
 
 #ifdef __cplusplus
 }
