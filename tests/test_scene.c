@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "io.h"
 #include "nacre/scene.h"
@@ -374,6 +375,81 @@ static void test_is_scene(void)
     CHECK(nacre_scene_file_is_scene(nt_write_temp("commented.json", "// \"nacre\"\n{ /* { */ \"a\": [1, {\"b\": 2}], \"nacre_scene\": 1 }")));
 }
 
+/* Issue 24: a scene is told by its parsed top-level keys whatever comes before them (a 9 KB
+ * comment, a long "objects" array: past the 8 KB the check once read); a mesh that is a symlink
+ * loop is named so, not "no such file"; UTF-16 is named as such. */
+static void test_is_scene_long(void)
+{
+    static char text[64 * 1024];
+    char mat[4200], path[4200];
+    snprintf(mat, sizeof mat, "%s", nt_src("materials/heart.json"));
+    int n = snprintf(text, sizeof text, "/* ");
+    while (n < 9 * 1024) n += snprintf(text + n, sizeof text - (size_t)n, "a long comment, ");
+    snprintf(text + n, sizeof text - (size_t)n,
+             "*/\n{ \"nacre_scene\": 1, \"objects\": [ { \"mesh\": \"sphere\", \"material\": \"%s\" } ] }\n", mat);
+    snprintf(path, sizeof path, "%s", nt_write_temp("long_comment.json", text));
+    CHECK(nacre_scene_file_is_scene(path));
+    nacre_scene *s = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_scene_load(path, &s, &err) == NACRE_OK, "%s", err.message);
+    nacre_scene_destroy(s);
+
+    n = snprintf(text, sizeof text, "{ \"objects\": [");
+    for (int i = 0; i < 120; i++)
+        n += snprintf(text + n, sizeof text - (size_t)n, "%s{ \"mesh\": \"sphere\", \"material\": \"%s\", \"translate\": [%d, 0, 0] }",
+                      i ? ", " : "", mat, i);
+    CHECK(n > 9 * 1024);
+    n += snprintf(text + n, sizeof text - (size_t)n, "], \"nacre_scene\": 1 }");
+    CHECK(nacre_scene_file_is_scene(nt_write_temp("key_last.json", text)));
+    /* Broken JSON (its last brace gone) still counts by its top-level keys: the scene parser then
+     * says what is wrong. */
+    text[n - 1] = ' ';
+    CHECK(nacre_scene_file_is_scene(nt_write_temp("key_last_broken.json", text)));
+    CHECK(!nacre_scene_file_is_scene(nt_write_temp("key_nested_long.json", "{ \"nacre\": 1, \"layers\": [ { \"nacre_scene\": 1 } ] }")));
+
+    /* A mesh that is a symlink loop. */
+    char loop[4200];
+    snprintf(loop, sizeof loop, "%s", nt_write_temp("loop.gltf", ""));
+    remove(loop);
+    CHECK(symlink("loop.gltf", loop) == 0);
+    snprintf(text, sizeof text, "{ \"nacre_scene\": 1, \"objects\": [ { \"mesh\": \"loop.gltf\" } ] }");
+    snprintf(path, sizeof path, "%s", nt_write_temp("loop_scene.json", text));
+    CHECK(nacre_scene_load(path, &s, &err) != NACRE_OK && !s);
+    CHECK_STR_CONTAINS(err.message, "loop_scene.json:1:");
+    CHECK_STR_CONTAINS(err.message, "mesh \"loop.gltf\": Too many levels of symbolic links (a symbolic link loop)");
+    remove(loop);
+}
+
+/* UTF-16 text, with and without a byte-order mark, either order: named, for scenes and materials. */
+static void test_utf16(void)
+{
+    const char *ascii = "{ \"nacre_scene\": 1, \"objects\": [] }";
+    size_t n = strlen(ascii);
+    for (int v = 0; v < 4; v++) {
+        bool bom = v & 1, big = v & 2;
+        char buf[256];
+        size_t k = 0;
+        if (bom) buf[k++] = big ? '\xFE' : '\xFF', buf[k++] = big ? '\xFF' : '\xFE';
+        for (size_t i = 0; i < n; i++) {
+            buf[k++] = big ? 0 : ascii[i];
+            buf[k++] = big ? ascii[i] : 0;
+        }
+        nacre_scene *s = NULL;
+        nacre_material *m = NULL;
+        nacre_error err = {0};
+        CHECK(nacre_scene_parse(buf, k, "u16.json", NULL, &s, &err) == NACRE_ERROR_PARSE && !s);
+        CHECK_STR_CONTAINS(err.message, big ? "u16.json:1:1: the file is UTF-16 (big-endian)" : "u16.json:1:1: the file is UTF-16 (little-endian)");
+        CHECK(nacre_material_parse(buf, k, "u16m.json", NULL, &m, &err) == NACRE_ERROR_PARSE && !m);
+        CHECK_STR_CONTAINS(err.message, "u16m.json:1:1: the file is UTF-16");
+        CHECK_STR_CONTAINS(err.message, "nacre reads UTF-8");
+    }
+    /* Plain ASCII is not mistaken for it. */
+    nacre_material *m = NULL;
+    nacre_error err = {0};
+    CHECK(nacre_material_parse("{}", 2, "short.json", NULL, &m, &err) == NACRE_ERROR_PARSE);
+    CHECK(strstr(err.message, "UTF-16") == NULL);
+}
+
 /* gltf: names in a material file on its own: parsed, kept literally, validated, written back. */
 static void test_gltf_names(void)
 {
@@ -505,6 +581,8 @@ int main(int argc, char **argv)
     NT_RUN(test_placed_camera);
     NT_RUN(test_from_object);
     NT_RUN(test_is_scene);
+    NT_RUN(test_is_scene_long);
+    NT_RUN(test_utf16);
     NT_RUN(test_gltf_names);
     NT_RUN(test_image_mem);
     return nt_finish("test_scene");

@@ -21,9 +21,30 @@
 
 /* ---------------------------------------------------------------- open and close */
 
+/* "little-endian" or "big-endian" when the text is UTF-16: a byte-order mark, or JSON's ASCII
+ * punctuation and keys with a NUL beside every byte of the first few. NULL otherwise. */
+static const char *utf16_order(const unsigned char *t, size_t len)
+{
+    if (len >= 2 && t[0] == 0xFF && t[1] == 0xFE) return "little-endian";
+    if (len >= 2 && t[0] == 0xFE && t[1] == 0xFF) return "big-endian";
+    size_t n = len < 32 ? len & ~(size_t)1 : 32, even = 0, odd = 0;
+    for (size_t i = 0; i < n; i += 2) {
+        even += t[i] == 0 && t[i + 1] != 0;
+        odd += t[i] != 0 && t[i + 1] == 0;
+    }
+    if (n >= 4 && odd == n / 2) return "little-endian";
+    if (n >= 4 && even == n / 2) return "big-endian";
+    return NULL;
+}
+
 nacre_result json_open(json_doc *d, const char *text, size_t len, const char *file, nacre_error *err)
 {
     *d = (json_doc){.len = len, .file = file, .err = err, .loc_line = 1, .loc_col = 1};
+    const char *order = utf16_order((const unsigned char *)text, len);
+    if (order)
+        return NACRE_ERR(err, NACRE_ERROR_PARSE,
+                         "%s:1:1: the file is UTF-16 (%s); nacre reads UTF-8: convert it, e.g. with "
+                         "iconv -f UTF-16 -t UTF-8", file, order);
     char *s = malloc(len + 1);
     if (!s) return json_oom(d);
     memcpy(s, text, len);

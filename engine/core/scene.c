@@ -5,12 +5,10 @@
 
 #include "nacre/scene.h"
 
-#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "error.h"
 #include "scene_internal.h"
@@ -201,16 +199,40 @@ static bool has_scene_key(const char *t, size_t n)
     return false;
 }
 
+/* The parsed document's top-level keys, when it parses. */
+static bool parsed_has_scene_key(const char *text, size_t len, bool *parsed)
+{
+    json_doc d;
+    nacre_error quiet = {0};
+    *parsed = json_open(&d, text, len, "", &quiet) == NACRE_OK;
+    bool found = false;
+    if (*parsed && json_kind_of(&d, 0) == JSON_OBJECT) {
+        json_members k;
+        json_members_begin(&k, &d, 0);
+        for (int key, val; !found && json_members_next(&k, &d, &key, &val);) {
+            char *name = json_decode(&d, key);
+            found = name && !strcmp(name, "nacre_scene");
+            free(name);
+        }
+    }
+    json_close(&d);
+    return found;
+}
+
 bool nacre_scene_file_is_scene(const char *path)
 {
     if (!path) return false;
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd < 0) return false;
-    char buf[8192];
-    ssize_t got = read(fd, buf, sizeof buf - 1);
-    close(fd);
-    if (got <= 0) return false;
-    buf[got] = '\0';
-    json_blank_comments(buf, (size_t)got);
-    return has_scene_key(buf, (size_t)got);
+    /* The whole file: a long comment or a long "objects" array can come first. */
+    char *buf = NULL;
+    size_t len = 0;
+    nacre_error quiet = {0};
+    if (nacre_read_text(path, &buf, &len, &quiet) != NACRE_OK || !len) return false;
+    bool parsed, scene = parsed_has_scene_key(buf, len, &parsed);
+    if (!parsed) {
+        /* A broken scene still goes to the scene parser, for its located message. */
+        json_blank_comments(buf, len);
+        scene = has_scene_key(buf, len);
+    }
+    free(buf);
+    return scene;
 }

@@ -6,6 +6,7 @@
  * or the material file's own located message. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -230,8 +231,12 @@ static nacre_result add_gltf(builder *b, const scene_entry *e, uint32_t index)
     if (!path) return json_oom(d);
     struct stat st;
     if (stat(path, &st) != 0) {
+        /* The reason as stat gives it: a symlink loop or a denied directory is not "no such file". */
+        int why = errno;
         free(path);
-        return json_error(d, e->mesh_off, "mesh \"%s\": no such file", e->mesh);
+        if (why == ENOENT) return json_error(d, e->mesh_off, "mesh \"%s\": no such file", e->mesh);
+        return json_error(d, e->mesh_off, "mesh \"%s\": %s%s", e->mesh, strerror(why),
+                          why == ELOOP ? " (a symbolic link loop)" : "");
     }
     nacre_io_gltf_scene g;
     char msg[NACRE_ERROR_MESSAGE_MAX - 200];

@@ -89,8 +89,9 @@ nacre_result nacre_scene_parse(const char *text, size_t len, const char *name, c
 nacre_result nacre_scene_from_object(const nacre_material *material, const nacre_mesh *mesh, nacre_scene **out,
                                      nacre_error *err);
 void nacre_scene_destroy(nacre_scene *s);
-/* True when `path` names a scene file: its top-level object has the key "nacre_scene". Reads
- * the file's start only. */
+/* True when `path` names a scene file: its top-level object has the key "nacre_scene" (the
+ * whole file is read and parsed, so its length and comments do not matter; a file that does not
+ * parse is scanned for the key among its top-level members). */
 bool nacre_scene_file_is_scene(const char *path);
 /* The object under pixel (x, y) (pixel units, row 0 at the top) of a width x height frame seen by
  * `cam` (as nacre_camera_eval places it for the scene's bounds): the nearest triangle hit by the
