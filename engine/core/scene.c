@@ -124,26 +124,20 @@ nacre_result nacre_scene_parse(const char *text, size_t len, const char *name, c
     return NACRE_OK;
 }
 
+static nacre_result parse_text(const char *text, size_t len, const char *name, const char *base_dir, void *out,
+                               nacre_error *err)
+{
+    return nacre_scene_parse(text, len, name, base_dir, out, err);
+}
+
 nacre_result nacre_scene_load(const char *path, nacre_scene **out, nacre_error *err)
 {
     if (!out) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_scene_load: out is NULL");
     *out = NULL;
     if (!path) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_scene_load: path is NULL");
-    char *buf = NULL;
-    size_t len = 0;
-    nacre_result r = nacre_read_text(path, &buf, &len, err);
-    if (r) return r;
-    bool oom;
-    char *dir = nacre_dir_part(path, &oom);
-    if (!oom) r = nacre_scene_parse(buf, len, path, dir, out, err);
-    else r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-    free(buf);
-    free(dir);
-    if (r == NACRE_OK && !((*out)->path = strdup(path))) {
-        nacre_scene_destroy(*out);
-        *out = NULL;
-        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-    }
+    char *copy;
+    nacre_result r = nacre_load_text(path, parse_text, out, &copy, err);
+    if (r == NACRE_OK) (*out)->path = copy;
     return r;
 }
 

@@ -85,6 +85,26 @@ nacre_result nacre_read_text(const char *path, char **out, size_t *out_len, nacr
     return NACRE_OK;
 }
 
+nacre_result nacre_load_text(const char *path, nacre_text_parse_fn parse, void *out, char **path_copy,
+                             nacre_error *err)
+{
+    *path_copy = NULL;
+    char *buf = NULL;
+    size_t len = 0;
+    nacre_result r = nacre_read_text(path, &buf, &len, err);
+    if (r) return r;
+    bool oom;
+    char *dir = nacre_dir_part(path, &oom);
+    char *copy = oom ? NULL : strdup(path);
+    if (!copy) r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
+    else r = parse(buf, len, path, dir, out, err);
+    free(buf);
+    free(dir);
+    if (r) free(copy);
+    else *path_copy = copy;
+    return r;
+}
+
 char *nacre_resolve_path(const char *base_dir, const char *rel)
 {
     if (rel[0] == '/' || !base_dir || !*base_dir) return strdup(rel);

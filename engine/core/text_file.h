@@ -12,6 +12,14 @@
 
 /* *out (malloc'd, not NUL-terminated) and its length. */
 nacre_result nacre_read_text(const char *path, char **out, size_t *out_len, nacre_error *err);
+/* A parser of a JSON file's text: nacre_material_parse or nacre_scene_parse behind a void *out. */
+typedef nacre_result (*nacre_text_parse_fn)(const char *text, size_t len, const char *name, const char *base_dir,
+                                            void *out, nacre_error *err);
+/* The load-from-path both file kinds share: the file read (nacre_read_text), parsed with its
+ * name in messages and its directory as the base of relative paths. On success *path_copy is a
+ * malloc'd copy of path, for the loaded object's `path`; else NULL. */
+nacre_result nacre_load_text(const char *path, nacre_text_parse_fn parse, void *out, char **path_copy,
+                             nacre_error *err);
 /* `rel` against directory base_dir (as it is when absolute or base_dir is NULL or empty);
  * malloc'd, NULL when out of memory. */
 char *nacre_resolve_path(const char *base_dir, const char *rel);

@@ -27,15 +27,7 @@ extern "C" {
 
 int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t errlen)
 {
-    if (!out) {
-        set_err(err, errlen, "nacre_io_gltf_load: null output");
-        return -1;
-    }
-    std::memset(out, 0, sizeof *out);
-    if (!path || !*path) {
-        set_err(err, errlen, "no glTF path given");
-        return -1;
-    }
+    if (!nacre_gltf::begin_load("nacre_io_gltf_load", path, out, sizeof *out, err, errlen)) return -1;
     return nacre_gltf::guarded(path, err, errlen, [&]() {
         nacre_gltf::Builder b;
         tinygltf::Model model;

@@ -358,6 +358,20 @@ void load_model(const char *cpath, tinygltf::Model &model, tinygltf::LoadImageDa
     }
 }
 
+bool begin_load(const char *fn, const char *path, void *out, size_t out_size, char *err, size_t errlen)
+{
+    if (!out) {
+        set_err(err, errlen, "%s: null output", fn);
+        return false;
+    }
+    std::memset(out, 0, out_size);
+    if (!path || !*path) {
+        set_err(err, errlen, "no glTF path given");
+        return false;
+    }
+    return true;
+}
+
 void walk(const tinygltf::Model &model, const NodeVisit &fn)
 {
     Mat4 I = identity();

@@ -52,6 +52,10 @@ void load_model(const char *path, tinygltf::Model &model, tinygltf::LoadImageDat
 using NodeVisit = std::function<void(int node, int mesh, const Mat4 &world)>;
 void walk(const tinygltf::Model &m, const NodeVisit &visit);
 
+// The entry checks both C entry points share: `out` given (then zeroed) and a path. False with
+// the message in err otherwise ("fn: null output", "no glTF path given").
+bool begin_load(const char *fn, const char *path, void *out, size_t out_size, char *err, size_t errlen);
+
 // Runs f (a loader's body: 0 on success), turning whatever it throws into "path: why" in err and
 // -1, so no C++ exception reaches C.
 template <typename F> int guarded(const char *path, char *err, size_t errlen, F &&f)

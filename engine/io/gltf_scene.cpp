@@ -277,15 +277,7 @@ extern "C" {
 
 int nacre_io_gltf_scene_load(const char *path, nacre_io_gltf_scene *out, char *err, size_t errlen)
 {
-    if (!out) {
-        set_err(err, errlen, "nacre_io_gltf_scene_load: null output");
-        return -1;
-    }
-    std::memset(out, 0, sizeof *out);
-    if (!path || !*path) {
-        set_err(err, errlen, "no glTF path given");
-        return -1;
-    }
+    if (!nacre_gltf::begin_load("nacre_io_gltf_scene_load", path, out, sizeof *out, err, errlen)) return -1;
     int rc = nacre_gltf::guarded(path, err, errlen, [&]() {
         load(path, out);
         return 0;
