@@ -89,6 +89,34 @@ interrupt)
     intact "$T/old.png" "$sig"
     no_temps "$T" "$sig"
   done
+  # bench: interrupted as it writes its tables, it names the references it cached (a rerun
+  # reuses them) and the points it loses.
+  if "$NACRE" --help | grep -q "^  bench"; then
+    . "$(dirname "$0")/bench_tiny.sh"
+    NACRE_FAULT_WRITE=PAUSE@0:bench.csv "$NACRE" bench "${TINY[@]}" -o "$T/b" >"$T/out" 2>"$T/err" & pid=$!
+    for _ in $(seq 1200); do
+      [ -n "$(find "$T/b" -name '.bench.csv.tmp*' 2>/dev/null | head -1)" ] && break
+      sleep 0.1
+    done
+    kill -INT $pid; wait $pid; rc=$?
+    [ $rc = 130 ] && ok || bad "bench: exit $rc, wanted 130"
+    has "$T/err" "nacre: interrupted by SIGINT; removed 1 temporary file; kept: 1 reference in $T/b/ref/ (reused by a rerun with the same settings); not the 11 of 11 points measured" "bench line"
+    [ -n "$(find "$T/b/ref" -name '*.exr' | head -1)" ] && ok || bad "bench: no cached reference"
+    no_temps "$T/b" "bench"
+  fi
+  # phys: interrupted while Blender renders, it names the cache and the reference not cached.
+  if "$NACRE" --help | grep -q "^  phys"; then
+    printf '#!/bin/sh\necho $$ > "%s/blender.pid"\nexec sleep 60\n' "$T" > "$T/blender"
+    chmod +x "$T/blender"
+    "$NACRE" phys materials/heart.json --size 16x16 --cache "$T/cache" --blender "$T/blender" -o "$T/p.png" \
+      >"$T/out" 2>"$T/err" & pid=$!
+    for _ in $(seq 600); do [ -s "$T/blender.pid" ] && break; sleep 0.1; done
+    kill -TERM $pid; wait $pid; rc=$?
+    [ -s "$T/blender.pid" ] && kill "$(cat "$T/blender.pid")" 2>/dev/null
+    [ $rc = 143 ] && ok || bad "phys: exit $rc, wanted 143"
+    has "$T/err" "nacre: interrupted by SIGTERM; removed 1 temporary file; kept: the references cached in $T/cache/ (reused by later runs); not [0-9a-f]*, which is cached only when Blender finishes" "phys line"
+    no_temps "$T/cache" "phys"
+  fi
   ;;
 caps)
   t0=$(date +%s%N); "$NACRE" --version >/dev/null

@@ -191,23 +191,26 @@ bool nacre_temp_commit(const char *tmp, const char *path, char *err, size_t err_
 
 /* The test seam, NACRE_FAULT_WRITE: "ENOSPC" (or "EIO") makes every checked write fail so;
  * "ENOSPC@N" writes the first N bytes of each file and then finds the disk full; "PAUSE@N"
- * writes N bytes and waits a minute (an interrupt test's window, the temporary in place). */
+ * writes N bytes and waits a minute (an interrupt test's window, the temporary in place). A
+ * ":NAME" suffix limits it to the files whose path holds NAME ("PAUSE@0:bench.csv"). */
 enum { FAULT_PAUSE = -1 };
-static int write_fault(size_t *allowed)
+static int write_fault(const char *path, size_t *allowed)
 {
     const char *f = getenv("NACRE_FAULT_WRITE");
     *allowed = 0;
     if (!f || !*f) return 0;
+    const char *only = strchr(f, ':'); /* ":NAME": only files whose path holds NAME */
+    if (only && !strstr(path, only + 1)) return 0;
     const char *at = strchr(f, '@');
     if (at) *allowed = (size_t)strtoull(at + 1, NULL, 10);
     return !strncmp(f, "PAUSE", 5) ? FAULT_PAUSE : !strncmp(f, "EIO", 3) ? EIO : ENOSPC;
 }
 
 /* All of data to fd, or false with errno set (a write that makes no progress is ENOSPC). */
-static bool write_all(int fd, const unsigned char *data, size_t len, size_t *written)
+static bool write_all(int fd, const char *path, const unsigned char *data, size_t len, size_t *written)
 {
     size_t allowed;
-    int fault = write_fault(&allowed);
+    int fault = write_fault(path, &allowed);
     *written = 0;
     while (*written < len) {
         size_t want = len - *written;
@@ -247,7 +250,7 @@ bool nacre_write_file_atomic(const char *path, const char *ext, const void *data
     struct stat st;
     const char *step = "cannot write";
     bool ok = fd >= 0;
-    if (ok && !(ok = write_all(fd, data, len, &written))) step = "write failed";
+    if (ok && !(ok = write_all(fd, path, data, len, &written))) step = "write failed";
     /* fsync: a file system that allocates late (NFS, quotas) reports a full disk only here. */
     if (ok && !(ok = fsync(fd) == 0 || errno == EINVAL)) step = "write failed (sync)";
     if (ok && !(ok = fstat(fd, &st) == 0 && (size_t)st.st_size == len)) {

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "cli.h"
+#include "nacre/util.h"
 #include "cli_bench.h"
 
 void cli_bench_load_average(char *buf, size_t len)
@@ -35,14 +36,13 @@ int cli_bench_report(const bench_config *cfg, const nacre_peak_result *peak, ben
     }
     printf("%s: %d points (%d failed)\n", path, n, failed);
     snprintf(path, sizeof path, "%s/summary.md", cfg->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
-    }
+    nacre_atomic_file a;
+    char msg[1400];
+    if (!nacre_atomic_open(&a, path, msg, sizeof msg)) return cli_fail(CLI_FAIL, "bench: %s", msg);
     run->wall_s = bench_now_s() - run_start;
     cli_bench_load_average(run->load_after, sizeof run->load_after);
-    bench_write_summary(f, cfg, peak, pts, n, run);
-    fclose(f);
+    bench_write_summary(a.f, cfg, peak, pts, n, run);
+    if (!nacre_atomic_commit(&a, msg, sizeof msg)) return cli_fail(CLI_FAIL, "bench: %s", msg);
     printf("%s: peaks, fronts, recommended default, layer sweep, targets\n", path);
     if (cfg->plots) {
         char msg[256];
@@ -111,10 +111,11 @@ int cli_bench_analyse(bench_config *cfg, const char *dir, bench_point *pts, int 
     for (int i = 0; i < n; ++i) cfg->frames = pts[i].frames > cfg->frames ? pts[i].frames : cfg->frames;
     bench_mark_pareto(pts, n);
     snprintf(path, sizeof path, "%s/summary.md", dir);
-    FILE *f = fopen(path, "w");
-    if (!f) return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
-    bench_write_summary(f, cfg, peak, pts, n, run);
-    fclose(f);
+    nacre_atomic_file a;
+    char msg[1400];
+    if (!nacre_atomic_open(&a, path, msg, sizeof msg)) return cli_fail(CLI_FAIL, "bench: %s", msg);
+    bench_write_summary(a.f, cfg, peak, pts, n, run);
+    if (!nacre_atomic_commit(&a, msg, sizeof msg)) return cli_fail(CLI_FAIL, "bench: %s", msg);
     if (run->merged_shards) printf("%s: from %d points merged from %d shards\n", path, n, run->merged_shards);
     else printf("%s: from %d points of %s/bench.csv\n", path, n, dir);
     if (cfg->plots) {
@@ -139,13 +140,14 @@ int cli_bench_report_shard(const bench_config *cfg, const nacre_peak_result *pea
     if (!bench_write_shard(cfg->out_dir, shard))
         return cli_fail(CLI_FAIL, "bench: cannot write %s/" BENCH_SHARD_MANIFEST, cfg->out_dir);
     snprintf(path, sizeof path, "%s/summary.md", cfg->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) return cli_fail(CLI_FAIL, "bench: cannot write %s", path);
-    fprintf(f, "# nacre bench summary: shard %d/%d\n\nDevice: %s. This shard measured %d of the plan's %d points "
+    nacre_atomic_file a;
+    char msg[1400];
+    if (!nacre_atomic_open(&a, path, msg, sizeof msg)) return cli_fail(CLI_FAIL, "bench: %s", msg);
+    fprintf(a.f, "# nacre bench summary: shard %d/%d\n\nDevice: %s. This shard measured %d of the plan's %d points "
                "(%d failed). The fronts, the recommended default, the layer sweep and the targets need every point: "
                "merge the output directories of all %d shards with `nacre bench --from DIR1 DIR2 ... -o OUT`.\n",
             shard->shard, shard->count, shard->device, n, shard->total, failed, shard->count);
-    fclose(f);
+    if (!nacre_atomic_commit(&a, msg, sizeof msg)) return cli_fail(CLI_FAIL, "bench: %s", msg);
     printf("%s: shard %d/%d; merge all %d shards with nacre bench --from DIR1 DIR2 ... -o OUT\n", path, shard->shard,
            shard->count, shard->count);
     return failed ? CLI_FAIL : CLI_OK;

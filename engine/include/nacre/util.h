@@ -48,7 +48,8 @@ int nacre_temp_remove_all(void);
 /* Writes len bytes to `path` atomically: a temporary (with extension ext, may be NULL), every
  * write checked, fsync, close, its size checked, then renamed over `path`. On failure `path`
  * is untouched and err says why ("path: write failed: No space left on device (n of m bytes
- * written; ...)"). The test seam NACRE_FAULT_WRITE=ENOSPC (or EIO; "ENOSPC@N": after N bytes)
+ * written; ...)"). The test seam NACRE_FAULT_WRITE=ENOSPC (or EIO; "ENOSPC@N": after N bytes;
+ * "PAUSE@N" waits a minute there; ":NAME": only paths holding NAME)
  * makes every such write fail. */
 bool nacre_write_file_atomic(const char *path, const char *ext, const void *data, size_t len, char *err,
                              size_t err_len);
