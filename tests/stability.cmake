@@ -12,3 +12,5 @@ endforeach()
 nacre_add_test(NAME test_stability_hostile SOURCES test_stability_hostile.c CPU ARGS $<TARGET_FILE:nacre_cli>)
 add_dependencies(test_stability_hostile nacre_cli)
 target_compile_options(test_stability_hostile PRIVATE -Wall -Wextra -Werror)
+# The checked atomic writer and the input caps through the API (issue 24).
+nacre_add_test(NAME test_atomic_write SOURCES test_atomic_write.c CPU)
