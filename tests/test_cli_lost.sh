@@ -158,6 +158,11 @@ PY
   printf '{"nacre": 1, "layers": [{}]}' > "$T/plain.json"
   expect 1 "glTF file cap" -- env NACRE_MAX_INPUT_BYTES=2K "$NACRE" check "$T/plain.json" --mesh tests/data/scenes/parts.gltf
   has "$T/err" "parts.gltf: the file is 30304 bytes, over the cap on input files of 2048 bytes" "glTF file cap"
+  # fuzz_scene_gltf's finding: an embedded image whose buffer view runs past its buffer
+  # (tinygltf passes it on unchecked; it was read past the end) is refused, named.
+  printf '{"nacre_scene": 1, "objects": [{"mesh": "%s"}]}' "$PWD/fuzz/corpus/scene_gltf/finding_view_past_buffer.glb" > "$T/view.json"
+  expect 1 "image view past its buffer" -- "$NACRE" check "$T/view.json"
+  has "$T/err" "image 1: buffer view 17 (137 bytes at offset 19008) runs past the end of buffer 0 (19144 bytes)" "view past buffer"
   # A real texture of each kind still reads: the sniffed reader is the right one.
   expect 0 "png texture" -- "$NACRE" check materials/heart.json
   ;;

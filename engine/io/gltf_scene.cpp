@@ -25,17 +25,39 @@ using nacre_gltf::fail;
 using nacre_gltf::Mat4;
 
 // Image bytes tinygltf decoded (data URIs, buffer views), by image index; external files are
-// kept as paths, so their bytes are dropped here.
+// kept as paths, so their bytes are dropped here. A buffer view's bytes are copied after the
+// load, bounds checked: tinygltf hands the callback the view's length without checking that
+// it fits its buffer (fuzz_scene_gltf read past a buffer that way).
 struct Images {
     std::map<int, std::vector<unsigned char>> bytes;
+    std::vector<int> in_views;
 };
 
 bool keep_image(tinygltf::Image *image, const int index, std::string *, std::string *, int, int,
                 const unsigned char *bytes, int size, void *user)
 {
-    if (image->uri.empty() && bytes && size > 0)
-        static_cast<Images *>(user)->bytes[index].assign(bytes, bytes + size);
+    Images *images = static_cast<Images *>(user);
+    if (!image->uri.empty() || !bytes || size <= 0) return true;
+    if (image->bufferView >= 0) images->in_views.push_back(index);
+    else images->bytes[index].assign(bytes, bytes + size);
     return true;
+}
+
+void copy_view_images(const tinygltf::Model &m, Images &images)
+{
+    for (int i : images.in_views) {
+        if (i < 0 || size_t(i) >= m.images.size()) continue;
+        const int v = m.images[size_t(i)].bufferView;
+        if (v < 0 || size_t(v) >= m.bufferViews.size()) fail("image %d: buffer view %d does not exist", i, v);
+        const tinygltf::BufferView &bv = m.bufferViews[size_t(v)];
+        if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
+            fail("image %d: buffer view %d names buffer %d, which does not exist", i, v, bv.buffer);
+        const std::vector<unsigned char> &data = m.buffers[size_t(bv.buffer)].data;
+        if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+            fail("image %d: buffer view %d (%zu bytes at offset %zu) runs past the end of buffer %d (%zu bytes)", i,
+                 v, bv.byteLength, bv.byteOffset, bv.buffer, data.size());
+        images.bytes[i].assign(data.begin() + long(bv.byteOffset), data.begin() + long(bv.byteOffset + bv.byteLength));
+    }
 }
 
 char *dup(const std::string &s)
@@ -219,6 +241,7 @@ void load(const char *path, nacre_io_gltf_scene *s)
     tinygltf::Model model;
     Images images;
     nacre_gltf::load_model(path, model, keep_image, &images);
+    copy_view_images(model, images);
     const std::string dir = dir_of(path);
 
     // Groups in the order their material is first met.
