@@ -1,5 +1,5 @@
 # The engine, bottom to top (docs/architecture.md draws it):
-#   nacre_util   core/util.c: the sRGB curve, atomic writes, the clock (nacre/util.h)
+#   nacre_util   core/util.c: the sRGB curve, checked atomic writes, interrupts, input caps, the clock (nacre/util.h)
 #   nacre_io     io/: the C++ island, OpenImageIO and tinygltf behind extern "C" (io/io.h)
 #   nacre_core   core/: material files, meshes, images, the camera, the shaders' parameters; no Vulkan
 #   nacre        gpu/: the Vulkan renderer (with the pure variant module, gpu/variant.c)
