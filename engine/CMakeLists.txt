@@ -2,7 +2,8 @@
 # library's own folder is its PUBLIC include directory, so it sees the internal headers of the
 # libraries it links (those below it) and of none above it: an include that goes up does not
 # compile, and tests/check_layers.sh checks every #include against the order in engine/layers.txt.
-#   nacre_util      util/: the sRGB curve, atomic writes, the clock, located errors, summaries
+#   nacre_util      util/: the sRGB curve, checked atomic writes, interrupts, input caps, the clock,
+#                   located errors, summaries
 #   nacre_io        io/: the C++ island, OpenImageIO and tinygltf behind extern "C" (io/io.h)
 #   nacre_json      json/: strict JSON with located tokens; JSON files read whole, relative paths
 #   nacre_material  material/: the key table, the parser, the validation, the writer, the API
@@ -28,7 +29,7 @@ function(nacre_engine_library name folder)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-nacre_engine_library(nacre_util util SOURCES util/util.c util/error.c util/summary_buf.c DEPS m)
+nacre_engine_library(nacre_util util SOURCES util/util.c util/error.c util/summary_buf.c DEPS m Threads::Threads)
 # The public API: engine/include, and the two headers it shares with the shaders, which live at
 # the bottom with the layouts (shaders/include/nacre: limits.h, material_keys.def) so that the
 # shaders include nothing from above them; both install into include/nacre.

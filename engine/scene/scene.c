@@ -5,11 +5,9 @@
 
 #include "nacre/scene.h"
 
-#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "error.h"
 #include "scene_internal.h"
@@ -114,26 +112,20 @@ nacre_result nacre_scene_parse(const char *text, size_t len, const char *name, c
     return NACRE_OK;
 }
 
+static nacre_result parse_text(const char *text, size_t len, const char *name, const char *base_dir, void *out,
+                               nacre_error *err)
+{
+    return nacre_scene_parse(text, len, name, base_dir, out, err);
+}
+
 nacre_result nacre_scene_load(const char *path, nacre_scene **out, nacre_error *err)
 {
     if (!out) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_scene_load: out is NULL");
     *out = NULL;
     if (!path) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_scene_load: path is NULL");
-    char *buf = NULL;
-    size_t len = 0;
-    nacre_result r = nacre_read_text(path, &buf, &len, err);
-    if (r) return r;
-    bool oom;
-    char *dir = nacre_dir_part(path, &oom);
-    if (!oom) r = nacre_scene_parse(buf, len, path, dir, out, err);
-    else r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-    free(buf);
-    free(dir);
-    if (r == NACRE_OK && !((*out)->path = strdup(path))) {
-        nacre_scene_destroy(*out);
-        *out = NULL;
-        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-    }
+    char *copy;
+    nacre_result r = nacre_load_text(path, parse_text, out, &copy, err);
+    if (r == NACRE_OK) (*out)->path = copy;
     return r;
 }
 
@@ -189,16 +181,40 @@ static bool has_scene_key(const char *t, size_t n)
     return false;
 }
 
+/* The parsed document's top-level keys, when it parses. */
+static bool parsed_has_scene_key(const char *text, size_t len, bool *parsed)
+{
+    json_doc d;
+    nacre_error quiet = {0};
+    *parsed = json_open(&d, text, len, "", &quiet) == NACRE_OK;
+    bool found = false;
+    if (*parsed && json_kind_of(&d, 0) == JSON_OBJECT) {
+        json_members k;
+        json_members_begin(&k, &d, 0);
+        for (int key, val; !found && json_members_next(&k, &d, &key, &val);) {
+            char *name = json_decode(&d, key);
+            found = name && !strcmp(name, "nacre_scene");
+            free(name);
+        }
+    }
+    json_close(&d);
+    return found;
+}
+
 bool nacre_scene_file_is_scene(const char *path)
 {
     if (!path) return false;
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd < 0) return false;
-    char buf[8192];
-    ssize_t got = read(fd, buf, sizeof buf - 1);
-    close(fd);
-    if (got <= 0) return false;
-    buf[got] = '\0';
-    json_blank_comments(buf, (size_t)got);
-    return has_scene_key(buf, (size_t)got);
+    /* The whole file: a long comment or a long "objects" array can come first. */
+    char *buf = NULL;
+    size_t len = 0;
+    nacre_error quiet = {0};
+    if (nacre_read_text(path, &buf, &len, &quiet) != NACRE_OK || !len) return false;
+    bool parsed, scene = parsed_has_scene_key(buf, len, &parsed);
+    if (!parsed) {
+        /* A broken scene still goes to the scene parser, for its located message. */
+        json_blank_comments(buf, len);
+        scene = has_scene_key(buf, len);
+    }
+    free(buf);
+    return scene;
 }

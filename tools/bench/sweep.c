@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bench.h"
+#include "nacre/util.h"
 
 /* Progress of a reference render, shown on the sweep's bar. */
 typedef struct ref_progress_ctx {
@@ -110,6 +111,20 @@ void bench_apply_peak(bench_point *pts, int n, const nacre_peak_result *peak)
     }
 }
 
+/* The interrupt line (nacre_interrupt_set_kept): references are cached as each finishes,
+ * points only at the end. */
+static void set_kept(const bench_config *cfg, const bench_run_info *run, int done, int total)
+{
+    int refs = 0;
+    for (int k = 0; k < run->ref_count; ++k) refs += !run->refs[k].info.skipped;
+    char kept[4400];
+    snprintf(kept, sizeof kept,
+             "%d reference%s in %s/ref/ (reused by a rerun with the same settings); not the %d of %d points "
+             "measured (the tables are written at the end)",
+             refs, refs == 1 ? "" : "s", cfg->out_dir, done, total);
+    nacre_interrupt_set_kept(kept);
+}
+
 bool bench_sweep(nacre_context *ctx, const bench_config *cfg, const bench_setting *plan, int n,
                  nacre_material *const *mats, nacre_material *const *family, const nacre_mesh *mesh, const char *device,
                  int plan_total, bench_point *pts, bench_run_info *run, int *failed)
@@ -130,6 +145,7 @@ bool bench_sweep(nacre_context *ctx, const bench_config *cfg, const bench_settin
             cfg->out_dir);
     bench_progress bar;
     bench_progress_init(&bar, n, total_w);
+    set_kept(cfg, run, 0, n);
     int ref_material = -2, ref_layers = -1, ref_size = -1;
     double ref_seconds[BENCH_MAX_MATERIALS + 7] = {0};
     int ref_seconds_size[BENCH_MAX_MATERIALS + 7] = {0};
@@ -223,6 +239,7 @@ bool bench_sweep(nacre_context *ctx, const bench_config *cfg, const bench_settin
         }
         pt->wall_s = bench_now_s() - t_point;
         bench_progress_step(&bar, w);
+        set_kept(cfg, run, i + 1, n);
     }
     bench_progress_end(&bar);
     ok = true;

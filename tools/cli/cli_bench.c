@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "nacre/util.h"
 #include "cli_bench.h"
 
 static char *dirname_of(const char *path)
