@@ -10,6 +10,11 @@ set(NACRE_TEST_ENV
 if(NACRE_SANITIZE)
   # lavapipe itself leaks a little; CPU-only tests keep leak checking (see nacre_add_cpu_test).
   list(APPEND NACRE_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+else()
+  # The stored references must match the code (tests/support/ref_store.h): a missing one fails.
+  # Under the sanitizers a missing one is computed instead, as the Debug build's floating point
+  # need not give the optimized build's keys.
+  list(APPEND NACRE_TEST_ENV "NACRE_REF_DATA=require")
 endif()
 
 # The tests' shared helpers (tests/support): CHECKs, the tally and named cases for every test;

@@ -59,18 +59,14 @@ if(TARGET nacre_ref)
 
   # base_blur "pyramid": the levels, the GPU's reads against the exact Gaussian on a stretched
   # plane, leave-out, extremes; --measure: docs/technique.md 5.2's table.
-  # Under the sanitizers its references take tens of times longer: --quick, the stretch table's
-  # pyramid column at two stretches (the same bounds).
+  # Under the sanitizers a reference it must compute (ref_store.h) takes tens of times longer:
+  # --quick, the stretch table's pyramid column at two stretches (the same bounds).
   set(MAP_PYRAMID_ARGS "")
   if(NACRE_SANITIZE)
     set(MAP_PYRAMID_ARGS --quick)
   endif()
   nacre_add_test(NAME test_map_pyramid SOURCES test_map_pyramid.c ARGS ${MAP_PYRAMID_ARGS})
   target_link_libraries(test_map_pyramid PRIVATE nacre_test_ref nacre_image)
-  # The everyday tier runs the --quick subset (the same bounds at two stretches); the whole
-  # table is in the slow tier (tests/tiers.cmake).
-  add_test(NAME test_map_pyramid_quick COMMAND test_map_pyramid --quick WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(test_map_pyramid_quick PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77 LABELS gpu)
 
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)

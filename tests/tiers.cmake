@@ -34,12 +34,9 @@ set(NACRE_SLOW_TESTS
   test_phys        # Cycles renders; test_phys_medium and the refusals in bench_phys stay fast
   test_fit         # fits against Cycles; test_fit_search tests the search on the CPU
   bench_phys       # the bench's error against Cycles
-  test_map_pyramid # the whole stretch table; test_map_pyramid_quick holds the same bounds at two
-  # The GPU's highest quality against the stored references where a frame costs the most (64
-  # taps on 512-texel light maps for 8 to 32 layers); heart, alien and the optics slab run in
-  # every mode, skin and jelly in the other two, every day.
-  test_ref_gpu_deep32_lightmap test_ref_gpu_deep32_normal-taps test_ref_gpu_deep32_blurred-normal
-  test_ref_gpu_skin_lightmap test_ref_gpu_jelly_lightmap)
+  # The GPU's highest quality against the stored reference where a frame costs the most (32
+  # layers at 64 taps on 512-texel light maps); deep32's other modes run every day.
+  test_ref_gpu_deep32_lightmap)
 foreach(t ${NACRE_SLOW_TESTS})
   if(TEST ${t})
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
@@ -51,12 +48,10 @@ nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})
 # COST: the longest tests first, so -j packs the rest around them (seconds on an idle 2-core
 # machine, measured 2026-12-24; ctest refines them from its own runs in CTestCostData.txt).
 foreach(pair
-    test_map_pyramid:95 bench_quick:96 bench_slurm:61 test_phys:53
-    test_ref_gpu_deep32_lightmap:50 test_ref_gpu_skin_lightmap:49 bench_shard:40
-    test_lightmap_uv:32 test_stability_hostile:30 test_ref_gpu_heart_lightmap:25 test_map_pyramid_quick:25
-    test_ref_gpu_jelly_lightmap:21 cli:20 test_view_shot:18 test_prop_cost:17
-    test_ref_gpu_heart_blurred-normal:17 test_ref_gpu_heart_normal-taps:17 test_ref_gpu_alien_lightmap:15
-    test_view_scene:14 test_view_reload:12 test_render_samples:11)
+    bench_quick:96 bench_slurm:61 test_phys:53 test_lightmap_uv:37 bench_shard:26
+    test_ref_gpu_deep32_lightmap:24 test_stability_hostile:23 cli:21 test_stability_extreme:20
+    test_render_reload:18 test_render_grazing:17 test_render_samples:16 cli_lost_interrupt:15 test_embed:14
+    test_view_scene:13 test_render_paths:12 test_view_reload:12 test_stability_view:11)
   string(REPLACE ":" ";" kv ${pair})
   list(GET kv 0 t)
   list(GET kv 1 cost)

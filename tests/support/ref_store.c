@@ -129,7 +129,13 @@ static bool hash_material(hasher *s, const nacre_material *m, nacre_error *err)
             free(rel);
         }
     }
-    if (ok) h_str(s, text);
+    /* The writer's comment lines name where it wrote and from what: not part of the material. */
+    const char *body = text;
+    while (body[0] == '/' && body[1] == '/') {
+        const char *nl = strchr(body, '\n');
+        body = nl ? nl + 1 : body + strlen(body);
+    }
+    if (ok) h_str(s, body);
     free(text);
     return ok;
 }
@@ -169,13 +175,14 @@ bool rt_ref_key(const nacre_ref_desc *d, uint64_t *key, nacre_error *err)
     return true;
 }
 
-typedef enum store_mode { STORE_USE, STORE_WRITE, STORE_CHECK } store_mode;
+typedef enum store_mode { STORE_USE, STORE_REQUIRE, STORE_WRITE, STORE_CHECK } store_mode;
 
 static store_mode mode_of(void)
 {
     const char *m = getenv("NACRE_REF_DATA");
     if (m && !strcmp(m, "write")) return STORE_WRITE;
     if (m && !strcmp(m, "check")) return STORE_CHECK;
+    if (m && !strcmp(m, "require")) return STORE_REQUIRE;
     return STORE_USE;
 }
 
@@ -226,7 +233,14 @@ nacre_result rt_ref_render(const nacre_ref_desc *desc, nacre_image *out, rt_ref_
                  stored.width, stored.height);
         return err->code = NACRE_ERROR_INVALID_ARGUMENT;
     }
-    if (have && mode == STORE_USE) {
+    if (!have && mode == STORE_REQUIRE) {
+        snprintf(err->message, sizeof err->message,
+                 "%.700s: no stored reference for these inputs: the reference's code or a case changed since "
+                 "tests/data/ref was written; run tools/refdata.sh write and commit tests/data/ref",
+                 path);
+        return err->code = NACRE_ERROR_INVALID_ARGUMENT;
+    }
+    if (have && (mode == STORE_USE || mode == STORE_REQUIRE)) {
         if (d->stats) memset(d->stats, 0, sizeof *d->stats);
         if (origin) *origin = RT_REF_STORED;
         *out = stored;

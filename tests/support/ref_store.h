@@ -14,6 +14,9 @@
  *
  * NACRE_REF_DATA selects what happens (tools/refdata.sh runs the suites with it):
  *   unset or "use"  read the stored image; compute the missing ones (a line per case says so);
+ *   "require"       read the stored image; a missing one fails the case, naming the command that
+ *                   writes it (the suite's setting: the data must follow the code, and the suite
+ *                   stays as fast as the data makes it);
  *   "write"         compute every reference and store it (atomically), appending each key
  *                   used to $NACRE_REF_DATA_USED when that is set (the script prunes the rest);
  *   "check"         compute every reference and fail the case when it differs from the stored
