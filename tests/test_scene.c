@@ -476,6 +476,58 @@ static void test_gltf_names(void)
     nacre_material_destroy(d);
 }
 
+/* Every triangle's winding (counter-clockwise seen from outside) agrees with its vertices'
+ * normals. */
+static bool faces_out(const nacre_mesh *m)
+{
+    for (uint32_t i = 0; i + 2 < m->index_count; i += 3) {
+        const nacre_vertex *a = &m->vertices[m->indices[i]], *b = &m->vertices[m->indices[i + 1]],
+                           *c = &m->vertices[m->indices[i + 2]];
+        double e1[3], e2[3], f[3], dot = 0;
+        for (int k = 0; k < 3; k++) e1[k] = b->position[k] - a->position[k], e2[k] = c->position[k] - a->position[k];
+        f[0] = e1[1] * e2[2] - e1[2] * e2[1], f[1] = e1[2] * e2[0] - e1[0] * e2[2], f[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        for (int k = 0; k < 3; k++) dot += f[k] * (a->normal[k] + b->normal[k] + c->normal[k]);
+        if (dot < 0) return false;
+    }
+    return true;
+}
+
+/* A negative scale mirrors the object: positions, normals and tangents mirrored, the tangent
+ * frame's handedness flipped, the winding swapped so front faces stay counter-clockwise; 0 is
+ * refused. */
+static void test_mirror(void)
+{
+    const char *plain = "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"sphere\", \"material\": "
+                        "\"../../../materials/skin.json\", \"scale\": [1, 1, 1]}]}";
+    const char *mirror = "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"sphere\", \"material\": "
+                         "\"../../../materials/skin.json\", \"scale\": [-1, 1, 1]}]}";
+    nacre_scene *a = NULL, *b = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_scene_parse(plain, strlen(plain), "plain.json", scenes_dir(), &a, &err) == NACRE_OK, "%s", err.message);
+    CHECK_MSG(nacre_scene_parse(mirror, strlen(mirror), "mirror.json", scenes_dir(), &b, &err) == NACRE_OK, "%s",
+              err.message);
+    if (a && b) {
+        const nacre_mesh *p = a->objects[0].mesh, *q = b->objects[0].mesh;
+        CHECK(p->vertex_count == q->vertex_count && p->index_count == q->index_count);
+        CHECK(faces_out(p) && faces_out(q));
+        size_t off = 0;
+        for (uint32_t i = 0; i < p->vertex_count && i < q->vertex_count; i++) {
+            const nacre_vertex *u = &p->vertices[i], *v = &q->vertices[i];
+            off += fabsf(v->position[0] + u->position[0]) > 1e-6f || fabsf(v->position[1] - u->position[1]) > 1e-6f;
+            off += fabsf(v->normal[0] + u->normal[0]) > 1e-5f || fabsf(v->normal[2] - u->normal[2]) > 1e-5f;
+            off += fabsf(v->tangent[0] + u->tangent[0]) > 1e-5f || v->tangent[3] != -u->tangent[3];
+        }
+        CHECK_MSG(off == 0, "%zu vertex members are not the mirror image", off);
+        CHECK(q->indices[1] == p->indices[2] && q->indices[2] == p->indices[1]);
+    }
+    nacre_scene_destroy(a);
+    nacre_scene_destroy(b);
+    const char *flat = "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"sphere\", \"scale\": [1, 0, 1]}]}";
+    CHECK(nacre_scene_parse(flat, strlen(flat), "flat.json", scenes_dir(), &a, &err) == NACRE_ERROR_PARSE);
+    CHECK_STR_CONTAINS(err.message, "flat.json:1:");
+    CHECK_STR_CONTAINS(err.message, "at least 1e-6 either way, got 0");
+}
+
 /* A glTF material without a name: shown as FILE/#N and bound by "#N" (a named one by index too);
  * an empty name binds nothing; a wrong index is refused listing "#N" among the names. */
 static void test_unnamed_binding(void)
@@ -643,5 +695,6 @@ int main(int argc, char **argv)
     NT_RUN(test_gltf_names);
     NT_RUN(test_image_mem);
     NT_RUN(test_unnamed_binding);
+    NT_RUN(test_mirror);
     return nt_finish("test_scene");
 }

@@ -1,6 +1,8 @@
 /* mesh_xform.c - a mesh's vertices under a 4x4 transform (mesh_build.h), before the mesh is
- * finished: the object placement of a scene. Scene transforms have a positive determinant (scale
- * > 0), so the winding stays as it is. */
+ * finished: the object placement of a scene. A transform with a negative determinant (a negative
+ * scale) mirrors the mesh: the triangles' winding is swapped so front faces stay counter-
+ * clockwise, the normals keep pointing out, and the tangent frames' handedness flips (as
+ * gltf_model.cpp does for a glTF node). */
 #include <math.h>
 
 #include "mesh_build.h"
@@ -22,16 +24,26 @@ void nacre_mesh_apply_xform(nacre_mesh *m, const double M[16])
         c2[1] * c0[2] - c2[2] * c0[1], c2[2] * c0[0] - c2[0] * c0[2], c2[0] * c0[1] - c2[1] * c0[0],
         c0[1] * c1[2] - c0[2] * c1[1], c0[2] * c1[0] - c0[0] * c1[2], c0[0] * c1[1] - c0[1] * c1[0],
     };
+    /* cof is det times the inverse-transpose: its sign is det's, which the normals must not take. */
+    const double det = c0[0] * cof[0] + c0[1] * cof[1] + c0[2] * cof[2];
+    const double sgn = det < 0.0 ? -1.0 : 1.0;
     for (uint32_t i = 0; i < m->vertex_count; i++) {
         nacre_vertex *v = &m->vertices[i];
         double p[3], n[3], t[3];
         for (int r = 0; r < 3; r++) {
             p[r] = M[r] * v->position[0] + M[4 + r] * v->position[1] + M[8 + r] * v->position[2] + M[12 + r];
-            n[r] = cof[r] * v->normal[0] + cof[3 + r] * v->normal[1] + cof[6 + r] * v->normal[2];
+            n[r] = sgn * (cof[r] * v->normal[0] + cof[3 + r] * v->normal[1] + cof[6 + r] * v->normal[2]);
             t[r] = M[r] * v->tangent[0] + M[4 + r] * v->tangent[1] + M[8 + r] * v->tangent[2];
         }
         for (int r = 0; r < 3; r++) v->position[r] = (float)p[r];
         normalize_or_keep(n, v->normal);
         normalize_or_keep(t, v->tangent);
+        v->tangent[3] *= (float)sgn; /* bitangent = w cross(n, t) follows the mirror */
     }
+    if (det < 0.0)
+        for (uint32_t i = 0; i + 2 < m->index_count; i += 3) {
+            uint32_t k = m->indices[i + 1];
+            m->indices[i + 1] = m->indices[i + 2];
+            m->indices[i + 2] = k;
+        }
 }

@@ -155,15 +155,21 @@ static nacre_result read_entry(json_doc *d, int obj, scene_entry *e)
         case 3: r = read_vec3(d, vi, "translate", -COORD_MAX, COORD_MAX, e->translate); break;
         case 4: r = read_vec3(d, vi, "rotate", -360, 360, e->rotate); break;
         case 5:
+            /* A negative component mirrors the object (mesh_xform.c); 0 would flatten it. */
             if (json_kind_of(d, vi) == JSON_NUMBER) {
-                r = json_number_in(d, vi, "scale", 1e-6, 1e6, &e->scale[0]);
+                r = json_number_in(d, vi, "scale", -1e6, 1e6, &e->scale[0]);
                 e->scale[1] = e->scale[2] = e->scale[0];
             } else if (json_kind_of(d, vi) == JSON_ARRAY) {
-                r = read_vec3(d, vi, "scale", 1e-6, 1e6, e->scale);
+                r = read_vec3(d, vi, "scale", -1e6, 1e6, e->scale);
             } else {
                 r = json_error(d, off, "expected a number or an [x, y, z] array, got %s",
                                json_kind_name(json_kind_of(d, vi)));
             }
+            for (int i = 0; !r && i < 3; i++)
+                if (!(fabs(e->scale[i]) >= 1e-6))
+                    r = json_error(d, json_off(d, vi), "\"scale\" must be at least 1e-6 either way, got %g (0 would "
+                                                     "flatten the object; a negative scale mirrors it)",
+                                   e->scale[i]);
             break;
         case 6:
             e->has_density = true;
