@@ -14,7 +14,9 @@ target_link_libraries(nacre_fit PUBLIC nacre_phys nacre m)
 target_compile_options(nacre_fit PRIVATE ${NACRE_WARNINGS})
 target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c)
 target_link_libraries(nacre_cli PRIVATE nacre_fit nacre_phys)
-target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_PHYS)
+# Whatever links the physical reference may use it: the commands, and the bench's --phys
+# (tools/bench/physical.c, in nacre_bench).
+target_compile_definitions(nacre_phys INTERFACE NACRE_HAVE_PHYS)
 target_compile_definitions(nacre_phys PRIVATE
   NACRE_PHYS_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/phys/nacre_phys.py"
   NACRE_PHYS_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/nacre/phys/nacre_phys.py")

@@ -31,12 +31,8 @@ static bool channel_slider(const char *label, float v[3], float hi, double shown
     was = (float)((was > v[2] ? was : v[2]) * shown);
     float top = was;
     bool changed = vg_slider_float(label, &top, 0, hi, "%.3f", false);
-    if (v[0] != v[1] || v[1] != v[2]) {
-        char tip[96];
-        snprintf(tip, sizeof tip, "per channel: %.3g, %.3g, %.3g (r, g, b)", v[0] * shown, v[1] * shown,
-                 v[2] * shown);
-        vg_tooltip(tip);
-    }
+    if (v[0] != v[1] || v[1] != v[2]) /* the slider shows the largest; all three under it */
+        vg_text_disabled("  r %.3g, g %.3g, b %.3g", v[0] * shown, v[1] * shown, v[2] * shown);
     for (int c = 0; changed && c < 3; ++c) v[c] = was > 0 ? v[c] * (top / was) : (float)(top / shown);
     return changed;
 }
@@ -128,7 +124,17 @@ static int index_of(const int *values, int n, int v)
     return 0;
 }
 
-static void material_section(view_doc *d)
+/* The light-map size the renderer uses for the edited object (a scene sizes its objects' light
+ * maps from their area; a device limit can cap one): 0 when unknown or without light maps. */
+static int lightmap_in_use(const view_panel_io *io)
+{
+    if (!io->stats || !io->stats->objects) return 0;
+    int i = io->scene ? io->scene->selected : 0;
+    if (i < 0 || (uint32_t)i >= io->stats->object_count) return 0;
+    return io->stats->objects[i].lightmap_size;
+}
+
+static void material_section(view_doc *d, const view_panel_io *io)
 {
     if (!vg_header("Material", true)) return;
     nacre_material *m = d->edit;
@@ -144,6 +150,9 @@ static void material_section(view_doc *d)
     static const char *const size_names[] = {"16", "32", "64", "128", "256", "512", "1024", "2048", "4096"};
     int s = index_of(sizes, 9, m->lightmap_size);
     if (vg_combo("light-map size", &s, size_names, 9)) m->lightmap_size = sizes[s], changed = true;
+    int used = lightmap_in_use(io);
+    if (used > 0 && used != m->lightmap_size)
+        vg_text_disabled("  in use: %d%s", used, io->scene ? " (sized from the object's area)" : "");
     changed |= vg_slider_float("specular", &m->specular_strength, 0, 4, "%.3f", false);
     changed |= vg_slider_float("spec. power", &m->specular_power, 1, 10000, "%.1f", true);
     changed |= vg_color3("ambient", m->ambient);
@@ -349,7 +358,7 @@ void view_panel_build(view_panel *p, view_doc *d, view_panel_io *io)
         if (d->edit) {
             status_section(d);
             view_section(d, io);
-            material_section(d);
+            material_section(d, io);
             layer_section(p, d);
             save_section(d);
         }
