@@ -208,7 +208,11 @@ bool nacre_scene_file_is_scene(const char *path)
     char *buf = NULL;
     size_t len = 0;
     nacre_error quiet = {0};
-    if (nacre_read_text(path, &buf, &len, &quiet) != NACRE_OK || !len) return false;
+    if (nacre_read_text(path, &buf, &len, &quiet) != NACRE_OK) return false;
+    if (!len) {
+        free(buf); /* an empty file is read as a one-byte buffer */
+        return false;
+    }
     bool parsed, scene = parsed_has_scene_key(buf, len, &parsed);
     if (!parsed) {
         /* A broken scene still goes to the scene parser, for its located message. */
