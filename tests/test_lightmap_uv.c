@@ -4,7 +4,8 @@
  * mode and normal-taps compute the same light up to the light-map blur, so the two images must
  * agree within PSNR_MIN over several views (the built-in sphere, whose UV0 is unique, gives about
  * 80 dB; a light map shared by two parts of a mesh gives 15-30 dB). Both shading paths are run in
- * light-map mode. A mesh with no unique light-map UV is refused in light-map mode with its reason.
+ * light-map mode. A mesh whose UV0 island overlaps itself (lm_folded, the duck's case) gets charts of
+ * its geometry and passes too.
  * Parallax offsets reach the light maps through each island's 2x2: a textured, deep material on a
  * sphere renders the same through an atlas as through UV0.
  *
@@ -98,6 +99,7 @@ static double compare_modes(nacre_context *ctx, const nacre_mesh *mesh, const ch
     nacre_material *nt = constant_material(NACRE_LIGHTING_NORMAL_TAPS);
     nacre_image sheet = {3 * SIZE, VIEW_COUNT * SIZE, calloc((size_t)3 * SIZE * VIEW_COUNT * SIZE * 4, sizeof(float))};
     double worst = INFINITY;
+    size_t total = 0;
     for (int v = 0; v < VIEW_COUNT && lm && nt; ++v) {
         nacre_frame_desc f = {.camera = {.yaw_deg = VIEWS[v][0], .pitch_deg = VIEWS[v][1]}};
         nacre_image want, got[2];
@@ -116,8 +118,9 @@ static double compare_modes(nacre_context *ctx, const nacre_mesh *mesh, const ch
             double db = psnr(&got[p], &want, &covered);
             printf("  %-12s view yaw %4.0f pitch %3.0f, %s path: %6.1f dB over %zu pixels\n", label, VIEWS[v][0],
                    VIEWS[v][1], p ? "compute" : "fragment", db, covered);
-            CHECK_MSG(covered > 500, "%s: only %zu pixels covered", label, covered);
-            if (db < worst) worst = db;
+            /* a one-sided sheet (lm_folded) may show no front face in a view */
+            total += covered;
+            if (covered > 0 && db < worst) worst = db;
         }
         if (sheet.rgba && got[0].rgba) {
             blit(&sheet, &got[0], 0, v, 1, NULL);
@@ -128,6 +131,7 @@ static double compare_modes(nacre_context *ctx, const nacre_mesh *mesh, const ch
         nacre_image_free(&got[0]);
         nacre_image_free(&got[1]);
     }
+    CHECK_MSG(total > 1000 * VIEW_COUNT, "%s: only %zu pixels covered over %d views", label, total, VIEW_COUNT);
     if (sheet.rgba) {
         char name[256], file[320], path[2048];
         basename_no_ext(label, name, sizeof name);
@@ -154,31 +158,6 @@ static void check_mesh(nacre_context *ctx, const char *path_or_builtin)
     printf("%s: worst %.1f dB (need >= %.0f)\n", label, worst, PSNR_MIN);
     CHECK_MSG(worst >= PSNR_MIN, "%s: light-map mode differs from normal-taps: %.1f dB < %.0f dB", label, worst,
               PSNR_MIN);
-    nacre_mesh_destroy(mesh);
-}
-
-/* A mesh no light-map UV can be made for: light-map mode is refused with the reason, the other
- * modes render it. */
-static void check_refusal(nacre_context *ctx)
-{
-    nacre_mesh *mesh = NULL;
-    nacre_error err = {0};
-    CHECK_MSG(nacre_mesh_load(nt_src("tests/data/lm_folded.gltf"), &mesh, &err) == NACRE_OK, "%s", err.message);
-    if (!mesh) return;
-    nacre_material *lm = constant_material(NACRE_LIGHTING_LIGHTMAP), *nt = constant_material(NACRE_LIGHTING_NORMAL_TAPS);
-    nacre_renderer *r = NULL;
-    nacre_result res = nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = lm, .mesh = mesh, .width = 32, .height = 32},
-                                             &r, &err);
-    CHECK_MSG(res == NACRE_ERROR_MESH && r == NULL, "light-map mode on lm_folded: %s", nacre_result_name(res));
-    CHECK_STR_CONTAINS(err.message, "cannot have unique light maps");
-    CHECK_STR_CONTAINS(err.message, "overlaps itself");
-    printf("refused: %s\n", err.message);
-    nacre_renderer_destroy(r);
-    nacre_image img;
-    CHECK(rt_render(ctx, nt, mesh, 32, 32, NACRE_PATH_FRAGMENT, NULL, &img, NULL));
-    nacre_image_free(&img);
-    nacre_material_destroy(lm);
-    nacre_material_destroy(nt);
     nacre_mesh_destroy(mesh);
 }
 
@@ -285,13 +264,12 @@ int main(int argc, char **argv)
     }
     nacre_context *ctx = rt_context_create();
     NT_CASE("sphere", check_mesh(ctx, "sphere"));
-    static const char *const fixtures[] = {"mirrored", "stacked", "tiled", "uv1"};
+    static const char *const fixtures[] = {"mirrored", "stacked", "tiled", "uv1", "folded"};
     for (size_t i = 0; i < sizeof fixtures / sizeof fixtures[0]; ++i) {
         char rel[64];
         snprintf(rel, sizeof rel, "tests/data/lm_%s.gltf", fixtures[i]);
         NT_CASE(fixtures[i], check_mesh(ctx, nt_src(rel)));
     }
-    NT_RUN_WITH(check_refusal, ctx);
     NT_RUN_WITH(check_parallax, ctx);
     rt_context_finish(ctx);
     return nt_finish("test_lightmap_uv");

@@ -183,6 +183,12 @@ static bool lm_inside(const nacre_mesh *m)
     return true;
 }
 
+/* Vertices of the surface, without the light-map skirts' (two per six skirt indices, appended). */
+static uint32_t surface_vertices(const nacre_mesh *m)
+{
+    return m->vertex_count - (m->lm_index_count > m->index_count ? (m->lm_index_count - m->index_count) / 3 : 0);
+}
+
 static void test_hand_atlas(void)
 {
     /* Two stacked quads (same UVs) and a third without UV area: three islands, the third laid
@@ -195,7 +201,7 @@ static void test_hand_atlas(void)
     CHECK(m->uv0_report.islands == 3 && m->uv0_report.degenerate_islands == 1);
     CHECK_NEAR(m->uv0_report.overlap, 1.0, 1e-6);
     CHECK_NEAR(m->lightmap_overlap, 0.0, 0.0);
-    CHECK(m->vertex_count == 12);
+    CHECK(surface_vertices(m) == 12);
     CHECK(lm_inside(m));
     /* The three islands have the same world area, so the same texels: equal light-map areas. */
     double area[3];
@@ -209,7 +215,8 @@ static void test_hand_atlas(void)
      * nothing where UV0 has no area. */
     const nacre_vertex *v = &m->vertices[0], *flat = &m->vertices[8];
     CHECK(v->lm_from_uv[0] > 0 && v->lm_from_uv[0] == v->lm_from_uv[3] && v->lm_from_uv[1] == 0 && v->lm_from_uv[2] == 0);
-    CHECK_NEAR(v->lm_density[0] * v->lm_from_uv[0], v->uv_density[0], 1e-6);
+    /* density x scale is metres per UV0 unit, from the geometry: the quad is 1 m per UV unit */
+    CHECK_NEAR(v->lm_density[0] * v->lm_from_uv[0], 1.0, 1e-5);
     CHECK(flat->lm_from_uv[0] == 0 && flat->lm_from_uv[3] == 0);
     CHECK_NEAR(worst_map_error(m), 0.0, 1e-5);
     nacre_mesh_destroy(m);
@@ -287,8 +294,8 @@ static void test_fixtures(void)
         CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_ATLAS && m->uv0_report.islands == 2);
         CHECK_MSG(m->uv0_report.overlap > 0.9, "mirrored: UV0 overlap %g", m->uv0_report.overlap);
         CHECK(m->lightmap_overlap == 0 && lm_inside(m));
-        CHECK_MSG(m->vertex_count == 1225 + 23, "mirrored: %u vertices (the 23 on the fold line between the poles split)",
-                  m->vertex_count);
+        CHECK_MSG(surface_vertices(m) == 1225 + 23, "mirrored: %u vertices (the 23 on the fold line between the poles split)",
+                  surface_vertices(m));
         CHECK_NEAR(worst_map_error(m), 0.0, 1e-5);
         nacre_mesh_destroy(m);
     }
@@ -315,7 +322,7 @@ static void test_fixtures(void)
     if (m) {
         CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_UV1 && m->uv1_report.present && m->uv1_report.islands == 1);
         CHECK(m->uv0_report.overlap > 0.9 && m->uv1_report.overlap == 0);
-        CHECK(m->vertex_count == 1225); /* no atlas, no split */
+        CHECK(surface_vertices(m) == 1225); /* no atlas, no split */
         /* TEXCOORD_1 is the lat-long; UV0 runs the same way on the half x < 0 and mirrored on
          * x > 0, so the UV0-to-light-map map keeps or flips orientation accordingly. */
         int kept = 0, flipped = 0, wrong = 0;
@@ -331,14 +338,77 @@ static void test_fixtures(void)
     }
     m = load(fixture("folded"));
     if (m) {
-        CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_NONE);
-        CHECK_STR_CONTAINS(m->lightmap_problem, "overlaps itself");
+        /* its UV0 island overlaps itself (the duck's failure): charts of the geometry instead */
+        CHECK_MSG(m->lightmap_uv == NACRE_LIGHTMAP_UV_CHARTS, "folded: %s", nacre_lightmap_uv_name(m->lightmap_uv));
+        CHECK(m->lightmap_overlap == 0 && lm_inside(m));
         char text[1024];
         nacre_mesh_summary(m, text, sizeof text);
-        CHECK_STR_CONTAINS(text, "lightmap_uv: none");
-        CHECK_STR_CONTAINS(text, "refuses");
+        CHECK_STR_CONTAINS(text, "lightmap_uv: charts");
         nacre_mesh_destroy(m);
     }
+}
+
+/* Charts of the geometry: a cube of 6 x 16 quads all with one UV0 square (everything stacked)
+ * gets one chart per face (the 50-degree cone), none overlapping, every triangle inside, the
+ * skirts along every chart border and a texel floor for all. */
+static void test_charts(void)
+{
+    enum { N = 4 };
+    quad q[6 * N * N];
+    int k = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int i = 0; i < N; ++i)
+            for (int j = 0; j < N; ++j) {
+                /* face f: axis a = f / 2 fixed at 0 or N; the quad (i, j) in the other two */
+                int a = f / 2, b = (a + 1) % 3, c = (a + 2) % 3;
+                float at = f % 2 ? (float)N : 0.0f, corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+                for (int v = 0; v < 4; ++v) {
+                    int w = f % 2 ? v : 3 - v; /* counter-clockwise seen from outside */
+                    q[k].p[v][a] = at, q[k].p[v][b] = (float)i + corner[w][0], q[k].p[v][c] = (float)j + corner[w][1];
+                    q[k].uv[v][0] = corner[w][0], q[k].uv[v][1] = corner[w][1];
+                }
+                k++;
+            }
+    nacre_mesh *m = quads_mesh(q, k);
+    nacre_error err = {0};
+    CHECK_MSG(nacre_mesh_lightmap_setup(m, NULL, &err) == NACRE_OK, "%s", err.message);
+    CHECK_MSG(m->lightmap_uv == NACRE_LIGHTMAP_UV_CHARTS, "lightmap_uv %s", nacre_lightmap_uv_name(m->lightmap_uv));
+    CHECK_NEAR(m->lightmap_overlap, 0.0, 0.0);
+    CHECK(lm_inside(m));
+    /* a face's border: 4 N edges, each a skirt of 6 indices */
+    CHECK_MSG(m->lm_index_count == m->index_count + 6 * 6 * 4 * N, "skirt indices %u", m->lm_index_count - m->index_count);
+    /* every skirt vertex extrapolates its face's plane: it stays in the face's plane */
+    for (uint32_t i = surface_vertices(m); i < m->vertex_count; ++i) {
+        const float *p = m->vertices[i].position;
+        int on = 0;
+        for (int a = 0; a < 3; ++a) on += fabsf(p[a]) < 1e-4f || fabsf(p[a] - N) < 1e-4f;
+        CHECK_MSG(on >= 1, "skirt vertex %u at %g %g %g is off every face", i, p[0], p[1], p[2]);
+    }
+    /* equal faces, equal texels: each face's light-map area within 1% of the others' */
+    double area[6] = {0};
+    for (uint32_t t = 0; t < m->index_count / 3; ++t) {
+        const float *a = m->vertices[m->indices[3 * t]].lm_uv, *b = m->vertices[m->indices[3 * t + 1]].lm_uv,
+                    *c = m->vertices[m->indices[3 * t + 2]].lm_uv;
+        area[t / (2 * N * N)] += 0.5 * fabs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
+    }
+    for (int f = 1; f < 6; ++f) CHECK_MSG(fabs(area[f] / area[0] - 1) < 0.01, "face %d: %g against %g", f, area[f], area[0]);
+    nacre_mesh_destroy(m);
+}
+
+/* More separate pieces than one light map holds at the texel floor: refused, with the reason. */
+static void test_too_many_pieces(void)
+{
+    enum { PIECES = 8000 };
+    quad *q = malloc(sizeof *q * PIECES);
+    for (int i = 0; i < PIECES; ++i) q[i] = flat_quad((float)(2 * (i % 100)), (float)(2 * (i / 100)), 0, 0, 0, 1, 1);
+    nacre_mesh *m = quads_mesh(q, PIECES);
+    free(q);
+    nacre_error err = {0};
+    CHECK_MSG(nacre_mesh_lightmap_setup(m, NULL, &err) == NACRE_OK, "%s", err.message);
+    CHECK_MSG(m->lightmap_uv == NACRE_LIGHTMAP_UV_NONE, "lightmap_uv %s", nacre_lightmap_uv_name(m->lightmap_uv));
+    CHECK_STR_CONTAINS(m->lightmap_problem, "8000 separate pieces do not fit");
+    CHECK_STR_CONTAINS(m->lightmap_problem, "TEXCOORD_1");
+    nacre_mesh_destroy(m);
 }
 
 /* The shared assets, where present: box01.glb shares about 59% of its UV0 texels. */
@@ -390,6 +460,8 @@ int main(int argc, char **argv)
     NT_RUN(test_hand_atlas);
     NT_RUN(test_builtins);
     NT_RUN(test_fixtures);
+    NT_RUN(test_charts);
+    NT_RUN(test_too_many_pieces);
     NT_RUN(test_assets);
 #ifdef NACRE_TEST_REF
     NT_RUN(test_ref_refusal);

@@ -94,7 +94,8 @@ static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *
 
 static nacre_result upload_mesh(nacre_renderer *r, nacre_object *o, const nacre_mesh *mesh, nacre_error *err)
 {
-    size_t vb = (size_t)mesh->vertex_count * sizeof(nacre_vertex), ib = (size_t)mesh->index_count * 4;
+    const uint32_t lm_count = mesh->lm_index_count > mesh->index_count ? mesh->lm_index_count : mesh->index_count;
+    size_t vb = (size_t)mesh->vertex_count * sizeof(nacre_vertex), ib = (size_t)lm_count * 4;
     nacre_result res;
     /* Host-visible vertex data: the meshes are small, and lavapipe has one memory anyway. */
     if ((res = nacre_buffer_create(r->ctx, vb, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true, &o->vertices, err))) return res;
@@ -102,6 +103,7 @@ static nacre_result upload_mesh(nacre_renderer *r, nacre_object *o, const nacre_
     memcpy(o->vertices.mapped, mesh->vertices, vb);
     memcpy(o->indices.mapped, mesh->indices, ib);
     o->index_count = mesh->index_count;
+    o->skirt_index_count = lm_count - mesh->index_count;
     o->mesh_info = *mesh;
     o->mesh_info.name = NULL, o->mesh_info.vertices = NULL, o->mesh_info.indices = NULL;
     return NACRE_OK;

@@ -58,13 +58,18 @@ static VkRenderingAttachmentInfo color_attachment(VkImageView view, VkImageLayou
                                        .storeOp = VK_ATTACHMENT_STORE_OP_STORE};
 }
 
-static void draw_mesh(nacre_renderer *r, nacre_object *o)
+/* The triangles; with `skirts`, the light-map skirts before them (nacre/mesh.h), so that the
+ * triangles keep every texel they cover. */
+static void draw_mesh_with(nacre_renderer *r, nacre_object *o, bool skirts)
 {
     VkDeviceSize off = 0;
     vkCmdBindVertexBuffers(r->rec, 0, 1, &o->vertices.buffer, &off);
     vkCmdBindIndexBuffer(r->rec, o->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    if (skirts && o->skirt_index_count) vkCmdDrawIndexed(r->rec, o->skirt_index_count, 1, o->index_count, 0, 0);
     vkCmdDrawIndexed(r->rec, o->index_count, 1, 0, 0, 0);
 }
+
+static void draw_mesh(nacre_renderer *r, nacre_object *o) { draw_mesh_with(r, o, false); }
 
 static void to_attachment(VkCommandBuffer cmd, nacre_gpu_image *img)
 {
@@ -137,7 +142,7 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, lm, lm);
     bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap, o->set_main);
-    draw_mesh(r, o);
+    draw_mesh_with(r, o, true);
     vkCmdEndRendering(cmd);
     to_sampled(cmd, &o->lm_raw);
     if (o->use_stretch) to_sampled(cmd, &o->stretch_raw);

@@ -59,6 +59,7 @@ typedef struct nacre_object {
 
     nacre_buffer vertices, indices, frame_ubo, layer_ssbo; /* frame_ubo: one block per slot */
     uint32_t index_count;
+    uint32_t skirt_index_count; /* light-map skirts after the triangles (nacre/mesh.h) */
     nacre_mesh mesh_info;         /* the mesh's counts, bounds and UV report (no arrays, no name) */
     /* The object's glTF images (a copy), for set_material's new material to name them too. */
     struct nacre_texture_source *sources;

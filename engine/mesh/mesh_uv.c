@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "error.h"
+#include "uv_chart.h"
+#include "uv_skirt.h"
 
 /* ---- coverage ---- */
 
@@ -130,8 +132,7 @@ static bool same_vertex(const nacre_mesh *m, nacre_uv_set uv, uint32_t a, uint32
     return pa[0] == pb[0] && pa[1] == pb[1] && pa[2] == pb[2] && ua[0] == ub[0] && ua[1] == ub[1];
 }
 
-/* canon[i] = the first vertex with i's position and UV. */
-static bool weld(const nacre_mesh *m, nacre_uv_set uv, uint32_t *canon)
+bool nacre_uv_weld(const nacre_mesh *m, nacre_uv_set uv, uint32_t *canon)
 {
     size_t cap = 16;
     while (cap < 2 * (size_t)m->vertex_count) cap *= 2;
@@ -163,13 +164,9 @@ static void unite(uint32_t *parent, uint32_t a, uint32_t b)
     if (a != b) parent[a > b ? a : b] = a < b ? a : b; /* the lower triangle leads: islands keep file order */
 }
 
-typedef struct edge_rec {
-    uint32_t lo, hi, tri;
-} edge_rec;
-
-static int cmp_edge(const void *pa, const void *pb)
+int nacre_uv_edge_cmp(const void *pa, const void *pb)
 {
-    const edge_rec *a = pa, *b = pb;
+    const nacre_uv_edge *a = pa, *b = pb;
     if (a->lo != b->lo) return a->lo < b->lo ? -1 : 1;
     if (a->hi != b->hi) return a->hi < b->hi ? -1 : 1;
     return a->tri < b->tri ? -1 : a->tri > b->tri;
@@ -183,8 +180,8 @@ bool nacre_uv_islands(const nacre_mesh *m, nacre_uv_set uv, uint32_t *island, ui
     uint32_t *parent = malloc(sizeof *parent * (tris ? tris : 1));
     int8_t *orient = malloc(tris ? tris : 1);
     float (*normal)[3] = malloc(sizeof *normal * (tris ? tris : 1));
-    edge_rec *edges = malloc(sizeof *edges * 3 * (size_t)(tris ? tris : 1));
-    bool ok = canon && parent && orient && normal && edges && weld(m, uv, canon);
+    nacre_uv_edge *edges = malloc(sizeof *edges * 3 * (size_t)(tris ? tris : 1));
+    bool ok = canon && parent && orient && normal && edges && nacre_uv_weld(m, uv, canon);
     size_t ne = 0;
     for (uint32_t t = 0; ok && t < tris; ++t) {
         parent[t] = t;
@@ -193,10 +190,10 @@ bool nacre_uv_islands(const nacre_mesh *m, nacre_uv_set uv, uint32_t *island, ui
         face_normal(m, t, normal[t]);
         for (int c = 0; visible && c < 3; ++c) {
             uint32_t a = canon[m->indices[3 * t + c]], b = canon[m->indices[3 * t + (c + 1) % 3]];
-            if (a != b) edges[ne++] = (edge_rec){a < b ? a : b, a < b ? b : a, t};
+            if (a != b) edges[ne++] = (nacre_uv_edge){a < b ? a : b, a < b ? b : a, t};
         }
     }
-    if (ok) qsort(edges, ne, sizeof *edges, cmp_edge);
+    if (ok) qsort(edges, ne, sizeof *edges, nacre_uv_edge_cmp);
     const float crease = (float)cos(NACRE_UV_CREASE_DEG * 3.14159265358979323846 / 180.0);
     for (size_t i = 0; ok && i < ne;) {
         size_t j = i;
@@ -274,10 +271,11 @@ static bool unique(const nacre_uv_report *r, double degenerate_area)
     return r->overlap <= NACRE_UV_UNIQUE_MAX && r->outside_islands == 0 && degenerate_area <= NACRE_UV_UNIQUE_MAX;
 }
 
-/* Light maps in TEXCOORD_1: per vertex the area-weighted metres per UV1 unit and the mean of the
- * triangles' Jacobians d(uv1)/d(uv0). */
-static bool use_uv1(nacre_mesh *m, const float *uv1)
+/* From each vertex's lm_uv: the area-weighted metres per light-map unit and the mean of the
+ * triangles' Jacobians d(lm)/d(uv0), for any light-map UV (TEXCOORD_1, charts). */
+static bool lm_frames(nacre_mesh *m)
 {
+    const nacre_vertex *vs = m->vertices;
     typedef struct { double w, dens[2], wj, J[4]; } acc;
     acc *a = calloc(m->vertex_count, sizeof *a);
     if (!a) return false;
@@ -289,7 +287,7 @@ static bool use_uv1(nacre_mesh *m, const float *uv1)
         if (!(A > 0)) continue;
         double e1[3], e2[3], T[3], B[3];
         for (int k = 0; k < 3; k++) e1[k] = (double)v1->position[k] - v0->position[k], e2[k] = (double)v2->position[k] - v0->position[k];
-        const float *q0 = uv1 + 2 * (size_t)ix[0], *q1 = uv1 + 2 * (size_t)ix[1], *q2 = uv1 + 2 * (size_t)ix[2];
+        const float *q0 = vs[ix[0]].lm_uv, *q1 = vs[ix[1]].lm_uv, *q2 = vs[ix[2]].lm_uv;
         double s1 = (double)q1[0] - q0[0], t1 = (double)q1[1] - q0[1], s2 = (double)q2[0] - q0[0], t2 = (double)q2[1] - q0[1];
         if (!nacre_uv_solve(e1, e2, s1, t1, s2, t2, T, B)) continue;
         double lu = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]), lv = sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]);
@@ -315,7 +313,6 @@ static bool use_uv1(nacre_mesh *m, const float *uv1)
     }
     for (uint32_t i = 0; i < m->vertex_count; ++i) {
         nacre_vertex *v = &m->vertices[i];
-        memcpy(v->lm_uv, uv1 + 2 * (size_t)i, sizeof v->lm_uv);
         for (int k = 0; k < 2; ++k)
             v->lm_density[k] = (float)fmin(a[i].w > 0 ? a[i].dens[k] / a[i].w : total > 0 ? sum[k] / total : 1.0, 3e38);
         for (int k = 0; k < 4; ++k) v->lm_from_uv[k] = a[i].wj > 0 ? (float)(a[i].J[k] / a[i].wj) : 0.0f;
@@ -334,6 +331,74 @@ static void use_uv0(nacre_mesh *m)
     }
 }
 
+/* UV0 as it is, when unique, keeps the layer maps' and the light maps' texels in step (no
+ * atlas, no Jacobian). Past a few dozen islands it is a texture layout (cut for painting, packed
+ * edge to edge, its density following the texture's detail): charts of the geometry light it
+ * better. */
+#define UV0_ISLANDS_MAX 16
+static bool uv0_serves(const nacre_uv_report *r) { return r->islands <= UV0_ISLANDS_MAX; }
+
+/* The atlas: UV0's islands packed apart where there are few and they place uniquely, else
+ * charts grown from the geometry; refused only where neither places (a mesh of more pieces
+ * than one light map holds). */
+static nacre_result build_atlas(nacre_mesh *m, const uint32_t *island, uint32_t n0, const bool *deg0, nacre_error *err)
+{
+    const uint32_t tris = m->index_count / 3;
+    char why[sizeof m->lightmap_problem] = "";
+    bool placed = false;
+    double overlap = 0;
+    nacre_result r = NACRE_OK;
+    if (n0 <= UV0_ISLANDS_MAX) {
+        /* the atlas splits vertices: try it on a copy, keep it only where it holds */
+        nacre_vertex *saved = malloc(sizeof *saved * m->vertex_count);
+        uint32_t *saved_ix = malloc(sizeof *saved_ix * (m->index_count ? m->index_count : 1)), saved_n = m->vertex_count;
+        if (!saved || !saved_ix) {
+            free(saved), free(saved_ix);
+            return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory building the light-map atlas", m->name);
+        }
+        memcpy(saved, m->vertices, sizeof *saved * m->vertex_count);
+        memcpy(saved_ix, m->indices, sizeof *saved_ix * m->index_count);
+        r = nacre_uv_atlas_build(m, island, n0, deg0, &placed, why, sizeof why, err);
+        const nacre_uv_set lm1 = {m->vertices[0].lm_uv, sizeof(nacre_vertex) / sizeof(float)};
+        if (r == NACRE_OK && placed && !nacre_uv_overlap(lm1, m->indices, m->index_count, NACRE_UV_GRID, &overlap))
+            r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory measuring the atlas", m->name);
+        if (r == NACRE_OK && placed && overlap <= NACRE_UV_UNIQUE_MAX) {
+            free(saved), free(saved_ix);
+            m->lightmap_overlap = (float)overlap;
+            m->lightmap_uv = NACRE_LIGHTMAP_UV_ATLAS;
+            return lm_frames(m) ? NACRE_OK : NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", m->name);
+        }
+        nacre_vertex *cur = realloc(m->vertices, sizeof *cur * saved_n);
+        if (cur) m->vertices = cur;
+        memcpy(m->vertices, saved, sizeof *saved * saved_n);
+        memcpy(m->indices, saved_ix, sizeof *saved_ix * m->index_count);
+        m->vertex_count = saved_n;
+        free(saved), free(saved_ix);
+        if (r != NACRE_OK) return r;
+    }
+    uint32_t *chart = malloc(sizeof *chart * (tris ? tris : 1)), nc = 0;
+    bool *flat = NULL;
+    if (!chart || !nacre_uv_charts(m, chart, &nc) || !(flat = malloc(nc ? nc : 1))) {
+        free(chart);
+        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory charting the mesh", m->name);
+    }
+    memset(flat, 1, nc ? nc : 1);
+    placed = false, overlap = 0, why[0] = 0;
+    r = nacre_uv_atlas_build(m, chart, nc, flat, &placed, why, sizeof why, err);
+    free(chart), free(flat);
+    const nacre_uv_set lm2 = {m->vertices[0].lm_uv, sizeof(nacre_vertex) / sizeof(float)};
+    if (r == NACRE_OK && placed && !nacre_uv_overlap(lm2, m->indices, m->index_count, NACRE_UV_GRID, &overlap))
+        r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory measuring the charts", m->name);
+    if (r != NACRE_OK) return r;
+    m->lightmap_overlap = (float)overlap;
+    m->lightmap_uv = placed ? NACRE_LIGHTMAP_UV_CHARTS : NACRE_LIGHTMAP_UV_NONE;
+    if (!placed) {
+        snprintf(m->lightmap_problem, sizeof m->lightmap_problem, "%s", why);
+        return NACRE_OK;
+    }
+    return lm_frames(m) ? NACRE_OK : NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", m->name);
+}
+
 nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_error *err)
 {
     const uint32_t tris = m->index_count / 3;
@@ -343,6 +408,7 @@ nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_er
     double deg_area0 = 0, deg_area1 = 0;
     nacre_result r = NACRE_OK;
     m->lightmap_problem[0] = 0;
+    m->lm_index_count = 0;
     m->uv1_report = (nacre_uv_report){0};
     bool ok = island && measure(m, s0, island, &n0, &deg0, &deg_area0, &m->uv0_report);
     if (ok && uv1) {
@@ -355,30 +421,20 @@ nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_er
     } else if (uv1 && unique(&m->uv1_report, deg_area1)) {
         m->lightmap_uv = NACRE_LIGHTMAP_UV_UV1;
         m->lightmap_overlap = m->uv1_report.overlap;
-        if (!use_uv1(m, uv1)) r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", m->name);
-    } else if (unique(&m->uv0_report, deg_area0)) {
+        for (uint32_t i = 0; i < m->vertex_count; ++i) memcpy(m->vertices[i].lm_uv, uv1 + 2 * (size_t)i, 2 * sizeof(float));
+        if (!lm_frames(m)) r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", m->name);
+    } else if (unique(&m->uv0_report, deg_area0) && uv0_serves(&m->uv0_report)) {
         m->lightmap_uv = NACRE_LIGHTMAP_UV_UV0;
         m->lightmap_overlap = m->uv0_report.overlap;
         use_uv0(m);
     } else {
-        bool placed = false;
-        char why[sizeof m->lightmap_problem] = "";
-        r = nacre_uv_atlas_build(m, island, n0, deg0, &placed, why, sizeof why, err);
-        double overlap = 0;
-        const nacre_uv_set lm = {m->vertices[0].lm_uv, sizeof(nacre_vertex) / sizeof(float)};
-        if (r == NACRE_OK && placed && !nacre_uv_overlap(lm, m->indices, m->index_count, NACRE_UV_GRID, &overlap))
-            r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory measuring the atlas", m->name);
-        m->lightmap_overlap = (float)overlap;
-        m->lightmap_uv = placed && overlap <= NACRE_UV_UNIQUE_MAX ? NACRE_LIGHTMAP_UV_ATLAS : NACRE_LIGHTMAP_UV_NONE;
-        if (r == NACRE_OK && !placed)
-            snprintf(m->lightmap_problem, sizeof m->lightmap_problem, "%s", why);
-        else if (r == NACRE_OK && m->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
-            snprintf(m->lightmap_problem, sizeof m->lightmap_problem,
-                     "a UV0 island overlaps itself: with its %u island%s placed apart, %.1f%% of the light-map "
-                     "texels are still covered twice",
-                     n0, n0 == 1 ? "" : "s", 100.0 * overlap);
+        r = build_atlas(m, island, n0, deg0, err);
     }
     free(island), free(deg0), free(deg1);
+    /* UV0 as it is keeps its borders as they were (the goldens' light maps); every UV set made
+     * for the light maps, or given for them, gets skirts */
+    if (r == NACRE_OK && m->lightmap_uv != NACRE_LIGHTMAP_UV_UV0 && m->lightmap_uv != NACRE_LIGHTMAP_UV_NONE)
+        r = nacre_uv_skirts(m, err);
     return r;
 }
 
@@ -386,7 +442,7 @@ nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_er
 
 const char *nacre_lightmap_uv_name(nacre_lightmap_uv uv)
 {
-    static const char *const names[] = {"uv0", "uv1", "atlas", "none"};
+    static const char *const names[] = {"uv0", "uv1", "atlas", "charts", "none"};
     return (unsigned)uv < sizeof names / sizeof names[0] ? names[uv] : "?";
 }
 
@@ -411,7 +467,8 @@ int nacre_mesh_summary(const nacre_mesh *m, char *buf, size_t len)
                  (double)(m->bounds_max[1] - m->bounds_min[1]), (double)(m->bounds_max[2] - m->bounds_min[2])));
     PUT(report_line(AT, "UV0", &m->uv0_report));
     if (m->uv1_report.present) PUT(report_line(AT, "UV1", &m->uv1_report));
-    static const char *const how[] = {"UV0 as it is", "TEXCOORD_1", "an atlas of UV0's islands"};
+    static const char *const how[] = {"UV0 as it is", "TEXCOORD_1", "an atlas of UV0's islands",
+                                       "charts of the geometry"};
     if (m->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
         PUT(snprintf(AT, "  lightmap_uv: none (light-map mode refuses this mesh: %s)\n", m->lightmap_problem));
     else

@@ -30,6 +30,15 @@ static inline const float *nacre_uv_at(nacre_uv_set s, uint32_t i) { return s.ba
  * thousands of layers of UV). false when out of memory. */
 bool nacre_uv_overlap(nacre_uv_set uv, const uint32_t *indices, uint32_t index_count, int n, double *overlap);
 
+/* canon[i] = the first vertex with i's position and UV (uv with stride 0 welds by position). */
+bool nacre_uv_weld(const nacre_mesh *m, nacre_uv_set uv, uint32_t *canon);
+
+/* An edge between welded vertices lo < hi, of triangle corner `tri` (a triangle or 3t + c). */
+typedef struct nacre_uv_edge {
+    uint32_t lo, hi, tri;
+} nacre_uv_edge;
+int nacre_uv_edge_cmp(const void *a, const void *b); /* qsort order: lo, hi, tri */
+
 /* Solves e1 = T du1 + B dv1, e2 = T du2 + B dv2 for T = dP/du and B = dP/dv; false when the UV
  * triangle is degenerate (nacre_mesh.c's test, relative to the UV extent). */
 bool nacre_uv_solve(const double e1[3], const double e2[3], double du1, double dv1, double du2, double dv2,

@@ -32,6 +32,8 @@ typedef struct island_box {
     double scale;         /* light-map units per parameter unit, before the global factor */
     double axes[2][3];    /* islands without UV area: the plane they are projected onto */
     double at[2];         /* lower corner of its place in the atlas, padding included */
+    double tilt[2][2];    /* projected islands: range of the vertex normals' tilt along each axis */
+    double floor[2];      /* least extent along each axis in light-map units (texel floor) */
 } island_box;
 
 typedef struct corner {
@@ -104,8 +106,7 @@ static void param_of(const nacre_vertex *v, const island_box *b, bool flat, doub
         out[a] = b->axes[a][0] * v->position[0] + b->axes[a][1] * v->position[1] + b->axes[a][2] * v->position[2];
 }
 
-/* Two unit axes spanning the plane perpendicular to n (any plane when n is zero). */
-static void plane_axes(const double n_in[3], double axes[2][3])
+void nacre_uv_plane_axes(const double n_in[3], double axes[2][3])
 {
     double n[3] = {n_in[0], n_in[1], n_in[2]}, len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!(len > 0) || !isfinite(len)) n[0] = 0, n[1] = 0, n[2] = 1, len = 1;
@@ -132,10 +133,34 @@ static void measure_islands(const nacre_mesh *m, const uint32_t *island, const b
         s[0] += e1[1] * e2[2] - e1[2] * e2[1], s[1] += e1[2] * e2[0] - e1[0] * e2[2], s[2] += e1[0] * e2[1] - e1[1] * e2[0];
     }
     for (uint32_t i = 0; i < n; ++i) {
-        b[i] = (island_box){.lo = {INFINITY, INFINITY}, .hi = {-INFINITY, -INFINITY}};
-        if (flat[i]) plane_axes(normal ? normal[i] : (double[3]){0, 0, 1}, b[i].axes);
+        b[i] = (island_box){.lo = {INFINITY, INFINITY}, .hi = {-INFINITY, -INFINITY}, .tilt = {{1, -1}, {1, -1}}};
+        if (flat[i]) nacre_uv_plane_axes(normal ? normal[i] : (double[3]){0, 0, 1}, b[i].axes);
     }
     free(normal);
+    /* A projected island turns in its plane to its principal axes, the long one along u: a
+     * diagonal strip (a rim, a cable) then fills its box, and the shelves stay low. */
+    double (*mom)[6] = calloc(n ? n : 1, sizeof *mom); /* w, x, y, xx, xy, yy */
+    for (uint32_t t = 0; mom && t < tris; ++t) {
+        if (island[t] == UINT32_MAX || !flat[island[t]]) continue;
+        double w = nacre_uv_world_area2(m, t), *q = mom[island[t]];
+        for (int k = 0; k < 3; ++k) {
+            double p[2];
+            param_of(&m->vertices[m->indices[3 * t + k]], &b[island[t]], true, p);
+            q[0] += w, q[1] += w * p[0], q[2] += w * p[1], q[3] += w * p[0] * p[0], q[4] += w * p[0] * p[1],
+                q[5] += w * p[1] * p[1];
+        }
+    }
+    for (uint32_t i = 0; mom && i < n; ++i) {
+        const double *q = mom[i];
+        if (!flat[i] || !(q[0] > 0)) continue;
+        double mx = q[1] / q[0], my = q[2] / q[0];
+        double cxx = q[3] / q[0] - mx * mx, cxy = q[4] / q[0] - mx * my, cyy = q[5] / q[0] - my * my;
+        double phi = 0.5 * atan2(2 * cxy, cxx - cyy), c = cos(phi), sn = sin(phi), ax[2][3];
+        for (int k = 0; k < 3; ++k)
+            ax[0][k] = c * b[i].axes[0][k] + sn * b[i].axes[1][k], ax[1][k] = -sn * b[i].axes[0][k] + c * b[i].axes[1][k];
+        memcpy(b[i].axes, ax, sizeof ax);
+    }
+    free(mom);
     for (uint32_t t = 0; t < tris; ++t) {
         if (island[t] == UINT32_MAX) continue;
         island_box *x = &b[island[t]];
@@ -144,10 +169,31 @@ static void measure_islands(const nacre_mesh *m, const uint32_t *island, const b
             param_of(&m->vertices[m->indices[3 * t + k]], x, flat[island[t]], q[k]);
             for (int a = 0; a < 2; ++a) x->lo[a] = fmin(x->lo[a], q[k][a]), x->hi[a] = fmax(x->hi[a], q[k][a]);
         }
+        for (int k = 0; flat[island[t]] && k < 3; ++k) {
+            const float *nv = m->vertices[m->indices[3 * t + k]].normal;
+            for (int a = 0; a < 2; ++a) {
+                double d = x->axes[a][0] * nv[0] + x->axes[a][1] * nv[1] + x->axes[a][2] * nv[2];
+                x->tilt[a][0] = fmin(x->tilt[a][0], d), x->tilt[a][1] = fmax(x->tilt[a][1], d);
+            }
+        }
         x->param += 0.5 * fabs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[2][0] - q[0][0]) * (q[1][1] - q[0][1]));
         x->world += 0.5 * nacre_uv_world_area2(m, t);
     }
     for (uint32_t i = 0; i < n; ++i) b[i].scale = b[i].param > 0 && b[i].world > 0 ? sqrt(b[i].world / b[i].param) : 0;
+}
+
+/* The texel floor of every island at `k` (1 in full): NACRE_ATLAS_FLOOR, and on a projected island
+ * NACRE_ATLAS_PER_RADIAN texels for each radian its normals turn along the axis. The light is
+ * interpolated between texels, with an error that grows as (texel x curvature)^2: a bevel or a
+ * cable a few texels round needs more of them than its area gives. */
+static void set_floors(island_box *b, uint32_t n, const bool *flat, double k)
+{
+    for (uint32_t i = 0; i < n; ++i)
+        for (int a = 0; a < 2; ++a) {
+            double turn = flat[i] && b[i].tilt[a][1] >= b[i].tilt[a][0]
+                              ? asin(fmin(1.0, b[i].tilt[a][1])) - asin(fmax(-1.0, b[i].tilt[a][0])) : 0.0;
+            b[i].floor[a] = fmax(NACRE_ATLAS_FLOOR, k * turn * NACRE_ATLAS_PER_RADIAN);
+        }
 }
 
 /* Shelf packing at global factor g: true when every island fits in the unit square; with
@@ -158,7 +204,8 @@ static bool shelf(island_box *b, const uint32_t *order, uint32_t n, double g, bo
     double x = 0, y = 0, row = 0;
     for (uint32_t k = 0; k < n; ++k) {
         island_box *i = &b[order[k]];
-        double w = g * i->scale * (i->hi[0] - i->lo[0]) + pad2, h = g * i->scale * (i->hi[1] - i->lo[1]) + pad2;
+        double w = fmax(g * i->scale * (i->hi[0] - i->lo[0]), i->floor[0]) + pad2,
+               h = fmax(g * i->scale * (i->hi[1] - i->lo[1]), i->floor[1]) + pad2;
         if (!(w <= 1 && h <= 1)) return false;
         if (x + w > 1) y += row, x = 0, row = 0;
         if (y + h > 1) return false;
@@ -207,10 +254,16 @@ nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_
         double ext = b[i].scale * fmax(b[i].hi[0] - b[i].lo[0], b[i].hi[1] - b[i].lo[1]);
         if (ext > 0) hi = fmin(hi, (1 - 2 * NACRE_ATLAS_PAD) / ext);
     }
+    /* the curvature floors give way (halving) before the islands fail to fit */
+    double fk = 1;
+    set_floors(b, n, degenerate, fk);
+    while (n > 0 && fk > 1.0 / 64 && !shelf(b, order, n, 0, false)) set_floors(b, n, degenerate, fk *= 0.5);
+    if (n > 0 && !shelf(b, order, n, 0, false)) set_floors(b, n, degenerate, fk = 0);
     if (n == 0 || !shelf(b, order, n, 0, false)) {
-        snprintf(why, why_len, "its %u UV0 islands do not fit one light map with %g texels of padding each at 512 "
-                 "texels: too many islands",
-                 n, NACRE_ATLAS_PAD * 512);
+        snprintf(why, why_len,
+                 "its %u separate pieces do not fit one light map, even at the least size of %g texels and %g of "
+                 "padding each at 512 texels: a mesh of that many disconnected or folded parts needs a TEXCOORD_1",
+                 n, NACRE_ATLAS_FLOOR * 512, NACRE_ATLAS_PAD * 512);
     } else {
         if (!isfinite(hi)) hi = 1;
         if (shelf(b, order, n, hi, false)) lo = hi;
@@ -225,7 +278,7 @@ nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_
     for (uint32_t v = 0; v < m->vertex_count; ++v) {
         nacre_vertex *x = &m->vertices[v];
         uint32_t i = vertex_island[v];
-        double s = i != UINT32_MAX ? lo * b[i].scale : 0;
+        double s = i != UINT32_MAX ? lo * b[i].scale : 0, sa[2] = {s, s};
         memset(x->lm_from_uv, 0, sizeof x->lm_from_uv);
         memcpy(x->lm_density, x->uv_density, sizeof x->lm_density);
         x->lm_uv[0] = x->lm_uv[1] = 0;
@@ -233,11 +286,14 @@ nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_
         double q[2];
         param_of(x, &b[i], degenerate[i], q);
         for (int a = 0; a < 2; ++a) {
-            x->lm_uv[a] = (float)((q[a] - b[i].lo[a]) * s + b[i].at[a] + NACRE_ATLAS_PAD);
+            /* the texel floor stretches an island too small for it along that axis */
+            double ext = b[i].hi[a] - b[i].lo[a];
+            if (ext > 0 && s * ext < b[i].floor[a]) sa[a] = b[i].floor[a] / ext;
+            x->lm_uv[a] = (float)((q[a] - b[i].lo[a]) * sa[a] + b[i].at[a] + NACRE_ATLAS_PAD);
             /* metres per light-map unit: UV0's density over the island's scale, or the plane's */
-            x->lm_density[a] = (float)(degenerate[i] ? 1.0 / s : x->uv_density[a] / s);
+            x->lm_density[a] = (float)(degenerate[i] ? 1.0 / sa[a] : x->uv_density[a] / sa[a]);
         }
-        if (!degenerate[i]) x->lm_from_uv[0] = x->lm_from_uv[3] = (float)s;
+        if (!degenerate[i]) x->lm_from_uv[0] = (float)sa[0], x->lm_from_uv[3] = (float)sa[1];
     }
     free(b), free(order), free(vertex_island);
     return NACRE_OK;

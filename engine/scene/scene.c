@@ -53,13 +53,14 @@ static nacre_mesh *mesh_clone(const nacre_mesh *m)
     bool ok = true;
     c->name = dup_or_null(m->name, &ok);
     c->vertices = malloc((size_t)m->vertex_count * sizeof *c->vertices);
-    c->indices = malloc((size_t)m->index_count * sizeof *c->indices);
+    const size_t ni = m->lm_index_count > m->index_count ? m->lm_index_count : m->index_count; /* skirts too */
+    c->indices = malloc(ni * sizeof *c->indices);
     if (!ok || !c->vertices || !c->indices) {
         nacre_mesh_destroy(c);
         return NULL;
     }
     memcpy(c->vertices, m->vertices, (size_t)m->vertex_count * sizeof *c->vertices);
-    memcpy(c->indices, m->indices, (size_t)m->index_count * sizeof *c->indices);
+    memcpy(c->indices, m->indices, ni * sizeof *c->indices);
     return c;
 }
 

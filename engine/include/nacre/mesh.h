@@ -7,16 +7,22 @@
  * 1%), in which case the light-map blur needs no stretch map.
  *
  * Light maps need a UV set in which no two parts of the mesh share texels. Every mesh gets one,
- * chosen when it is made (`lightmap_uv`): the file's TEXCOORD_1 where it is unique, else UV0 where
- * that is unique, else an atlas: UV0 cut into islands (triangles joined across edges whose ends
- * agree in position and UV, with the same UV orientation, so mirrored halves part, and not across
- * creases of more than 65 degrees, where the light changes abruptly), each island scaled by the square root of its world area over its UV area and placed without overlap in the
- * unit square, padded for the gutter and the blur, orientation kept. Each vertex carries that
+ * chosen when it is made (`lightmap_uv`): the file's TEXCOORD_1 where it is unique; else UV0 where
+ * that is unique and a light-map layout (at most 16 islands: more is a texture layout, cut for
+ * painting and packed edge to edge); else an atlas of UV0's islands where there are that few and
+ * they place uniquely (triangles joined across edges whose ends agree in position and UV, with the
+ * same UV orientation, so mirrored halves part, and not across creases of more than 65 degrees),
+ * each island scaled by the square root of its world area over its UV area, orientation kept;
+ * else charts grown over the surface from its geometry (uv_chart.c: normal cones, projected onto
+ * their mean plane, split until none folds over itself), which any mesh with area can have.
+ * Atlases and charts are packed without overlap in the unit square with a texel floor (no piece
+ * under 3 texels of the default light map, and charts given texels for the turn of their
+ * normals), padded for the gutter, and get skirts (lm_index_count). Each vertex carries that
  * light-map UV beside UV0 (which the layer textures keep), its density, and the 2x2 that turns UV0
- * offsets (parallax) into light-map offsets. Vertices shared by two islands are duplicated, so an
- * atlas may add vertices. Where no unique set can be made (a UV0 island that overlaps itself),
- * `lightmap_uv` is NACRE_LIGHTMAP_UV_NONE, `lightmap_problem` says why, and the renderer refuses
- * the mesh in light-map mode; the other lighting modes do not need light maps.
+ * offsets (parallax) into light-map offsets. Vertices shared by two pieces are duplicated, so
+ * these may add vertices. Only a mesh of more separate pieces than one light map holds gets
+ * `lightmap_uv` NACRE_LIGHTMAP_UV_NONE, `lightmap_problem` saying why, and is refused in
+ * light-map mode; the other lighting modes do not need light maps.
  */
 #ifndef NACRE_MESH_H
 #define NACRE_MESH_H
@@ -51,6 +57,7 @@ typedef enum nacre_lightmap_uv {
     NACRE_LIGHTMAP_UV_UV0 = 0, /* UV0 is unique: lm_uv == uv */
     NACRE_LIGHTMAP_UV_UV1,     /* the file's TEXCOORD_1 */
     NACRE_LIGHTMAP_UV_ATLAS,   /* UV0's islands repacked */
+    NACRE_LIGHTMAP_UV_CHARTS,  /* charts grown from the geometry, packed (UV0 cannot serve) */
     NACRE_LIGHTMAP_UV_NONE     /* no unique light-map UV: see lightmap_problem */
 } nacre_lightmap_uv;
 
@@ -69,6 +76,11 @@ typedef struct nacre_mesh {
     uint32_t vertex_count;
     uint32_t *indices;       /* triangle list */
     uint32_t index_count;
+    /* Indices index_count .. lm_index_count - 1 (when lm_index_count > index_count) are the
+     * light-map skirts: strips past every border of a light-map atlas or TEXCOORD_1, their
+     * attributes extrapolated, drawn only into the light maps so that border texels hold the
+     * surface's own light. Their vertices follow the mesh's; nothing else draws them. 0: none. */
+    uint32_t lm_index_count;
     float bounds_min[3], bounds_max[3];
     bool uv_density_uniform;
     float uv_density_mean[2]; /* area-weighted mean metres per UV unit */
@@ -85,7 +97,7 @@ nacre_result nacre_mesh_load(const char *path, nacre_mesh **out, nacre_error *er
 void nacre_mesh_destroy(nacre_mesh *m);
 /* True for the names nacre_mesh_create_builtin accepts. */
 bool nacre_mesh_is_builtin(const char *name);
-/* "uv0", "uv1", "atlas" or "none". */
+/* "uv0", "uv1", "atlas", "charts" or "none". */
 const char *nacre_lightmap_uv_name(nacre_lightmap_uv uv);
 /* A few lines for `nacre check --mesh`: counts, bounds, what each UV set holds and which one the
  * light maps use (and why). Returns chars written (like snprintf). */

@@ -1,0 +1,16 @@
+/* Internal: charts grown over the surface from its geometry (uv_chart.c), for meshes whose UV0
+ * cannot hold light maps; the atlas (uv_atlas.h) projects and packs them. */
+#ifndef NACRE_UV_CHART_H
+#define NACRE_UV_CHART_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "nacre/mesh.h"
+
+/* chart[t] for every triangle (UINT32_MAX: no world area), numbered 0..*chart_count-1. Each
+ * chart's triangles all face its area-weighted mean normal and project onto that plane without
+ * overlap. false when out of memory. */
+bool nacre_uv_charts(const nacre_mesh *m, uint32_t *chart, uint32_t *chart_count);
+
+#endif
