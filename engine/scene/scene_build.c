@@ -39,6 +39,7 @@ typedef struct builder {
     uint64_t triangles;
     bool gltf_lights_taken, gltf_camera_taken;
     double default_density;
+    bool density_set; /* the scene file's own texel_density */
 } builder;
 
 /* M = T * Rz * Ry * Rx * S, column-major: rotations about X, then Y, then Z (fixed axes). */
@@ -107,19 +108,16 @@ static nacre_result new_object(builder *b, uint32_t entry, size_t off, nacre_sce
     return NACRE_OK;
 }
 
-/* The light-map size from the world area: the power of two nearest to sqrt(area) * density. */
+/* The light-map size from the world area (nacre_lightmap_side); nacre_scene_fit_lightmaps may
+ * lower it later for a picture's size where the density is the default. */
 static nacre_result finish_object(builder *b, const scene_entry *e, nacre_scene_object *o)
 {
     o->texel_density = (float)(e->has_density ? e->density : b->default_density);
     b->triangles += o->mesh->index_count / 3;
     if (b->triangles > NACRE_SCENE_MAX_TRIANGLES)
         return json_error(b->d, e->off, "too many triangles: more than %u over all objects", NACRE_SCENE_MAX_TRIANGLES);
-    if (o->texel_density > 0) {
-        double side = sqrt(nacre_mesh_area(o->mesh)) * o->texel_density;
-        double p = side > 0 ? round(log2(side)) : 0;
-        int size = (int)fmin(fmax(exp2(p), NACRE_SCENE_LIGHTMAP_MIN), NACRE_SCENE_LIGHTMAP_MAX);
-        o->material->lightmap_size = size;
-    }
+    o->texel_budget = !e->has_density && !b->density_set;
+    if (o->texel_density > 0) o->material->lightmap_size = nacre_lightmap_side(nacre_mesh_area(o->mesh), o->texel_density);
     return NACRE_OK;
 }
 
@@ -306,6 +304,7 @@ nacre_result scene_build(json_doc *d, const scene_desc *desc, const char *base_d
 {
     /* The scene file's lights and camera win over the glTF's, which are then not looked at. */
     builder b = {.d = d, .base_dir = base_dir, .s = s, .default_density = desc->density,
+                 .density_set = desc->has_density,
                  .gltf_lights_taken = desc->has_lights, .gltf_camera_taken = desc->has_camera};
     nacre_result r = NACRE_OK;
     for (int i = 0; i < desc->entry_count && !r; i++) {

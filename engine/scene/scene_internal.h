@@ -36,6 +36,7 @@ typedef struct scene_desc {
     scene_entry *entries;
     int entry_count;
     double density;
+    bool has_density; /* the file's texel_density (else the default) */
     bool has_lights, has_camera;
     int light_count;
     nacre_light lights[NACRE_MAX_LIGHTS];

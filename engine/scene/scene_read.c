@@ -381,7 +381,10 @@ nacre_result scene_read(json_doc *d, scene_desc *o)
             o->has_camera = true;
             r = read_camera(d, vi, &o->camera);
             break;
-        case 4: r = json_number_in(d, vi, "texel_density", 0, DENSITY_MAX, &o->density); break;
+        case 4:
+            o->has_density = true;
+            r = json_number_in(d, vi, "texel_density", 0, DENSITY_MAX, &o->density);
+            break;
         default: break; /* the version, checked first */
         }
         if (r) return r;

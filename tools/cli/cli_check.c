@@ -22,12 +22,18 @@ static void usage(FILE *f)
                "                also report its UV sets (islands, texels shared) and which one the\n"
                "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
                "                have unique light maps fails the check with a material in\n"
-               "                light-map mode\n"
+               "                light-map mode; with a .gltf/.glb file, the light-map size\n"
+               "                render gives it by default (texel density on its area, within\n"
+               "                one texel per pixel of a 512x512 picture)\n"
                "\n"
                "A scene file (docs/scenes.md; its top-level object has \"nacre_scene\") is checked\n"
                "with every mesh, glTF file and material it names; the summary lists its objects,\n"
-               "their materials, light maps and glTF textures, the lights and the camera.\n");
+               "their materials, light maps (sized for a 512x512 picture, as render does by\n"
+               "default) and glTF textures, the lights and the camera.\n");
 }
+
+/* Light-map sizes are reported for nacre render's default picture. */
+#define CHECK_SIZE 512
 
 /* The mesh report; a mesh without unique light maps fails beside a light-map material. */
 static int check_mesh(const char *name, const nacre_material *m)
@@ -59,6 +65,11 @@ static int check_mesh(const char *name, const nacre_material *m)
                   m->path ? m->path : "the material", mesh->lightmap_problem);
         rc = CLI_FAIL;
     } else {
+        if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && !nacre_mesh_is_builtin(name)) {
+            int side = nacre_mesh_lightmap_size(mesh, CHECK_SIZE, CHECK_SIZE);
+            printf("light maps %dx%d in a %dx%d picture (from the mesh's area; render --size and --lightmap-size "
+                   "change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
+        }
         printf("%s: ok\n", name);
     }
     nacre_mesh_destroy(mesh);
@@ -74,6 +85,7 @@ static int check_scene(const char *path)
         cli_material_error(&err);
         return CLI_FAIL;
     }
+    nacre_scene_fit_lightmaps(s, CHECK_SIZE, CHECK_SIZE); /* the sizes render gives by default */
     int n = nacre_scene_summary(s, NULL, 0);
     char *buf = malloc((size_t)n + 1);
     if (buf) {

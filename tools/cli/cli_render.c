@@ -27,7 +27,9 @@ static void usage(FILE *f)
             "  --light YAW,PITCH       directional light, degrees, same convention (default 35,40)\n"
             "  --mode MODE             lightmap | normal-taps | blurred-normal (default: the material's)\n"
             "  --taps N                Poisson taps: 1, 4, 8, 12, 16, 32 or 64 (default: the material's)\n"
-            "  --lightmap-size N       light map texels per side, power of two 16..4096\n"
+            "  --lightmap-size N       light map texels per side, power of two 16..4096 (default: the\n"
+            "                          material's; on a .gltf/.glb file, from its area at 1400 texels\n"
+            "                          per metre, within one texel per output pixel: docs/scenes.md)\n"
             "  --path PATH             auto | fragment | compute: where the composite runs (default auto:\n"
             "                          fragment on CPU devices, compute on GPUs)\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
@@ -122,6 +124,7 @@ int cli_render(int argc, char **argv)
             goto done;
         }
         cli_scene_file_frame("render", &o.scene, scene, &fd);
+        nacre_scene_fit_lightmaps(scene, o.scene.width, o.scene.height);
         if (!o.output) {
             const char *base = strrchr(o.material, '/');
             snprintf(default_out, sizeof default_out, "%s", base ? base + 1 : o.material);
@@ -144,6 +147,10 @@ int cli_render(int argc, char **argv)
             cli_error("%s", err.message);
             goto done;
         }
+        /* A mesh file's light maps from its area, as in a scene (the built-in meshes keep the
+         * material's size: the samples are tuned to them). */
+        if (!nacre_mesh_is_builtin(o.scene.mesh) && !o.scene.lm_size)
+            m->lightmap_size = nacre_mesh_lightmap_size(mesh, o.scene.width, o.scene.height);
         fd = cli_scene_frame(&o.scene);
     }
     nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log,

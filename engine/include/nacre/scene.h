@@ -41,6 +41,9 @@ extern "C" {
 #define NACRE_SCENE_TEXEL_DENSITY 1400.0f
 #define NACRE_SCENE_LIGHTMAP_MIN 64
 #define NACRE_SCENE_LIGHTMAP_MAX 2048
+/* The per-picture budget (nacre_scene_fit_lightmaps): the light maps of the objects at the
+ * default density hold together at most this many texels per output pixel. */
+#define NACRE_SCENE_TEXELS_PER_PIXEL 1.0
 
 /* An image a material path resolves to on one object. */
 typedef struct nacre_texture_source {
@@ -60,6 +63,9 @@ typedef struct nacre_scene_object {
     bool material_from_gltf; /* made from the glTF material's PBR values (no nacre file bound) */
     /* Light-map texels per metre (square root of world area); 0: the material's lightmap_size. */
     float texel_density;
+    /* texel_density is the default (neither the entry nor the scene file sets it): a picture's
+     * texel budget may lower it (nacre_scene_fit_lightmaps). */
+    bool texel_budget;
     nacre_texture_source *textures;
     uint32_t texture_count;
     nacre_srcloc loc;     /* the object's entry in the scene file */
@@ -90,6 +96,19 @@ nacre_result nacre_scene_parse(const char *text, size_t len, const char *name, c
 nacre_result nacre_scene_from_object(const nacre_material *material, const nacre_mesh *mesh, nacre_scene **out,
                                      nacre_error *err);
 void nacre_scene_destroy(nacre_scene *s);
+/* The light-map side for a world area (m^2) at `density` texels per metre: the power of two
+ * nearest to sqrt(area) x density, clamped to [NACRE_SCENE_LIGHTMAP_MIN, NACRE_SCENE_LIGHTMAP_MAX]. */
+int nacre_lightmap_side(double area_m2, double density);
+/* Fits the light maps of the objects at the default density (texel_budget, lighting
+ * "lightmap") to a width x height picture: their density is lowered by one factor, in steps of
+ * 2^(1/4), until their texels together are at most NACRE_SCENE_TEXELS_PER_PIXEL x width x
+ * height (or each is at the minimum side); each material's lightmap_size and texel_density
+ * follow. Objects with a density of their own or the scene file's keep it. Returns the density
+ * the fitted objects got (the default when they fit already). */
+float nacre_scene_fit_lightmaps(nacre_scene *s, int width, int height);
+/* The light-map side of a mesh shown alone in a width x height picture (nacre render MATERIAL
+ * --mesh FILE): the default density on its area, fitted to the same budget. */
+int nacre_mesh_lightmap_size(const nacre_mesh *m, int width, int height);
 /* True when `path` names a scene file: its top-level object has the key "nacre_scene" (the
  * whole file is read and parsed, so its length and comments do not matter; a file that does not
  * parse is scanned for the key among its top-level members). */

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# What a first picture costs, end to end (issue 21 point 3): `nacre render MATERIAL --mesh FILE`
+# sizes the light maps from the mesh's area within the picture's texel budget (the material's
+# lightmap_size no longer), --lightmap-size still wins, and `nacre check` reports the same size.
+# Ends with the "N passed, N failed" line.
+set -u
+NACRE=$1
+. "$(dirname "$0")/support/check.sh"
+
+M=tests/data/lm_mirrored.gltf # a 0.2 m sphere, area 0.125 m^2: 512^2 at 1400 texels per metre
+sed 's/"lightmap_size": 512/"lightmap_size": 128/' tests/data/materials/two_layer.json > "$T/m.json"
+lightmaps() { grep -q "\"name\": \"lightmaps\", \"format\": \"[a-z0-9]*\", \"width\": $1," "$T/s.json"; }
+expect 0 "render --mesh FILE" -- "$NACRE" render "$T/m.json" --mesh $M --size 96x96 -o "$T/a.png" --stats "$T/s.json"
+lightmaps 64 && ok || bad "96x96 picture: wanted 64^2 light maps (the budget), $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
+expect 0 "render --mesh FILE 512" -- "$NACRE" render "$T/m.json" --mesh $M -o "$T/a.png" --stats "$T/s.json"
+lightmaps 512 && ok || bad "512x512 picture: wanted 512^2 light maps (the density), $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
+expect 0 "render --mesh FILE --lightmap-size" -- "$NACRE" render "$T/m.json" --mesh $M --size 96x96 \
+  --lightmap-size 256 -o "$T/a.png" --stats "$T/s.json"
+lightmaps 256 && ok || bad "--lightmap-size 256: $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
+expect 0 "render built-in mesh" -- "$NACRE" render "$T/m.json" --mesh sphere --size 96x96 -o "$T/a.png" --stats "$T/s.json"
+lightmaps 128 && ok || bad "built-in mesh: the material's 128^2, $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
+expect 0 "check --mesh FILE" -- "$NACRE" check "$T/m.json" --mesh $M
+has "$T/out" "light maps 512x512 in a 512x512 picture" "check light-map size"
+expect 0 "check 3 m asset" -- "$NACRE" check tests/data/scenes/big_asset.json
+has "$T/out" "light map 512x512 on atlas" "check scene within the budget"
+
+finish cli_cost
