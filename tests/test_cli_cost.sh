@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # What a first picture costs, end to end (issue 21 point 3): `nacre render MATERIAL --mesh FILE`
 # sizes the light maps from the mesh's area within the picture's texel budget (the material's
-# lightmap_size no longer), --lightmap-size still wins, and `nacre check` reports the same size.
+# lightmap_size no longer), --lightmap-size still wins, and `nacre check` reports the same size;
+# progress lines on stderr (render and check --progress).
 # Ends with the "N passed, N failed" line.
 set -u
 NACRE=$1
@@ -23,5 +24,23 @@ expect 0 "check --mesh FILE" -- "$NACRE" check "$T/m.json" --mesh $M
 has "$T/out" "light maps 512x512 in a 512x512 picture" "check light-map size"
 expect 0 "check 3 m asset" -- "$NACRE" check tests/data/scenes/big_asset.json
 has "$T/out" "light map 512x512 on atlas" "check scene within the budget"
+
+# Progress on stderr: with --progress (stderr is not a terminal here) once past the threshold,
+# NACRE_PROGRESS_AFTER_S (2 s unless set; 0 here, so quick work shows its stages too).
+P0="env NACRE_PROGRESS_AFTER_S=0"
+expect 0 "render --progress" -- $P0 "$NACRE" render tests/data/scenes/big_asset.json --size 64x64 -o "$T/p.png" --progress
+has "$T/err" "nacre: render: loading tests/data/scenes/big_asset.json (" "progress: loading"
+has "$T/err" "nacre: render: rendering (light maps up to 64^2) (" "progress: the light maps in hand"
+has "$T/err" "nacre: render: writing $T/p.png (" "progress: writing"
+has "$T/err" "nacre: render: done (" "progress: done"
+expect 0 "render without --progress" -- $P0 "$NACRE" render tests/data/scenes/big_asset.json --size 64x64 -o "$T/p.png"
+grep -q "nacre: render:" "$T/err" && bad "no terminal, no --progress: no progress lines" || ok
+expect 0 "render --progress, quick" -- "$NACRE" render tests/data/scenes/big_asset.json --size 64x64 -o "$T/p.png" --progress
+grep -q "nacre: render:" "$T/err" && bad "work under two seconds: no progress lines" || ok
+expect 0 "check --progress" -- $P0 "$NACRE" check "$T/m.json" --mesh $M --progress
+has "$T/err" "nacre: check: loading mesh $M" "check progress: the mesh"
+has "$T/err" "nacre: check: done (" "check progress: done"
+expect 0 "check scene --progress" -- $P0 "$NACRE" check tests/data/scenes/big_asset.json --progress
+has "$T/err" "nacre: check: loading tests/data/scenes/big_asset.json" "check progress: the scene"
 
 finish cli_cost

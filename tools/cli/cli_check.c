@@ -6,11 +6,12 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_progress.h"
 #include "nacre/scene.h"
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: nacre check MATERIAL [--mesh MESH]\n"
+    fprintf(f, "usage: nacre check MATERIAL [--mesh MESH] [--progress]\n"
                "       nacre check --mesh MESH\n"
                "       nacre check SCENE\n"
                "\n"
@@ -25,6 +26,8 @@ static void usage(FILE *f)
                "                light-map mode; with a .gltf/.glb file, the light-map size\n"
                "                render gives it by default (texel density on its area, within\n"
                "                one texel per pixel of a 512x512 picture)\n"
+               "  --progress    progress lines on stderr for work past two seconds even when stderr\n"
+               "                is not a terminal (on a terminal they are printed anyway)\n"
                "\n"
                "A scene file (docs/scenes.md; its top-level object has \"nacre_scene\") is checked\n"
                "with every mesh, glTF file and material it names; the summary lists its objects,\n"
@@ -42,6 +45,7 @@ static int check_mesh(const char *name, const nacre_material *m)
     nacre_mesh *mesh = NULL;
     cli_scene scene = cli_scene_defaults(0, 0);
     scene.mesh = name;
+    cli_progress_stage("loading mesh %s (its UV sets, the light-map UV)", name);
     if (cli_scene_mesh(&scene, &mesh, &err) != NACRE_OK) {
         cli_material_error(&err);
         return CLI_FAIL;
@@ -81,6 +85,7 @@ static int check_scene(const char *path)
 {
     nacre_error err = {0};
     nacre_scene *s = NULL;
+    cli_progress_stage("loading %s (every mesh, material and texture it names)", path);
     if (nacre_scene_load(path, &s, &err) != NACRE_OK) {
         cli_material_error(&err);
         return CLI_FAIL;
@@ -107,13 +112,20 @@ static int check_scene(const char *path)
     return rc;
 }
 
+static int check_material(const char *path, const char *mesh_name);
+
 int cli_check(int argc, char **argv)
 {
     const char *path = NULL, *mesh_name = NULL;
+    bool progress = false;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
             return CLI_OK;
+        }
+        if (!strcmp(argv[i], "--progress")) {
+            progress = true;
+            continue;
         }
         if (!strcmp(argv[i], "--mesh")) {
             if (i + 1 >= argc) return cli_fail(CLI_USAGE, "check: --mesh needs a mesh");
@@ -130,10 +142,23 @@ int cli_check(int argc, char **argv)
     }
     if (path && nacre_scene_file_is_scene(path)) {
         if (mesh_name) return cli_fail(CLI_USAGE, "check: --mesh is for a material; %s is a scene", path);
-        return check_scene(path);
+        cli_progress_start("check", progress);
+        int rc = check_scene(path);
+        cli_progress_stop();
+        return rc;
     }
+    cli_progress_start("check", progress);
+    int rc = check_material(path, mesh_name);
+    cli_progress_stop();
+    return rc;
+}
+
+/* A material alone, on a mesh, or a mesh alone. */
+static int check_material(const char *path, const char *mesh_name)
+{
     nacre_error err = {0};
     nacre_material *m = NULL;
+    if (path) cli_progress_stage("loading %s", path);
     if (path && nacre_material_load(path, &m, &err) != NACRE_OK) {
         cli_material_error(&err);
         return CLI_FAIL;

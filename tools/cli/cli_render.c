@@ -5,7 +5,22 @@
 
 #include "cli.h"
 #include "nacre/util.h"
+#include "cli_progress.h"
 #include "nacre/scene.h"
+
+/* What the first frame computes: ", light maps 512^2" (the largest), or "". */
+static const char *lm_side(const nacre_material *m, const nacre_scene *scene)
+{
+    static char buf[48];
+    int side = m && m->lighting == NACRE_LIGHTING_LIGHTMAP ? m->lightmap_size : 0;
+    for (uint32_t i = 0; scene && i < scene->object_count; ++i) {
+        const nacre_material *om = scene->objects[i].material;
+        if (om->lighting == NACRE_LIGHTING_LIGHTMAP && om->lightmap_size > side) side = om->lightmap_size;
+    }
+    if (side) snprintf(buf, sizeof buf, " (light maps up to %d^2)", side);
+    else buf[0] = '\0';
+    return buf;
+}
 
 static void usage(FILE *f)
 {
@@ -40,6 +55,8 @@ static void usage(FILE *f)
             "  --device SUBSTRING      pick the Vulkan device by name (also NACRE_DEVICE)\n"
             "  --list-devices          print the Vulkan devices and exit\n"
             "  --verbose               print validation warnings too\n"
+            "  --progress              progress lines on stderr for work past two seconds even when\n"
+            "                          stderr is not a terminal (on a terminal they are printed anyway)\n"
             "\n"
             "The output is written to a temporary file and renamed, so a failed run never leaves a\n"
             "half-written or clobbered image.\n");
@@ -50,7 +67,7 @@ typedef struct render_opts {
     cli_scene scene;
     int frames;
     nacre_shading_path path;
-    bool validate, verbose, list_devices;
+    bool validate, verbose, list_devices, progress;
 } render_opts;
 
 static int parse(int argc, char **argv, render_opts *o)
@@ -65,7 +82,8 @@ static int parse(int argc, char **argv, render_opts *o)
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
-        bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices");
+        bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices") ||
+                    !strcmp(a, "--progress");
         if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) return cli_fail(CLI_USAGE, "render: %s needs a value", a);
         const char *v = flag ? NULL : argv[i + 1];
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
@@ -87,6 +105,7 @@ static int parse(int argc, char **argv, render_opts *o)
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
         else if (!strcmp(a, "--list-devices")) o->list_devices = true;
+        else if (!strcmp(a, "--progress")) o->progress = true;
         else if (cli_material_arg("render", a, &o->material) != CLI_OK) return CLI_USAGE;
     }
     if (!o->material && !o->list_devices) {
@@ -116,8 +135,11 @@ int cli_render(int argc, char **argv)
     if (o.output && !cli_png_or_exr(o.output)) {
         return cli_fail(CLI_USAGE, "render: output \"%s\" must end in .png or .exr", o.output);
     }
+    if (!o.list_devices) cli_progress_start("render", o.progress);
     if (!o.list_devices && nacre_scene_file_is_scene(o.material)) {
-        if ((rc = cli_scene_file_frame("render", &o.scene, NULL, NULL)) != CLI_OK) return rc;
+        if ((rc = cli_scene_file_frame("render", &o.scene, NULL, NULL)) != CLI_OK) goto done;
+        rc = CLI_FAIL;
+        cli_progress_stage("loading %s", o.material);
         if (nacre_scene_load(o.material, &scene, &err) != NACRE_OK) {
             cli_material_error(&err);
             rc = CLI_FAIL;
@@ -134,6 +156,7 @@ int cli_render(int argc, char **argv)
             o.output = default_out;
         }
     } else if (!o.list_devices) {
+        cli_progress_stage("loading %s", o.material);
         if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
             cli_material_error(&err);
             goto done;
@@ -143,6 +166,7 @@ int cli_render(int argc, char **argv)
             snprintf(default_out, sizeof default_out, "%s.png", m->name && *m->name ? m->name : "nacre");
             o.output = default_out;
         }
+        cli_progress_stage("loading mesh %s", o.scene.mesh);
         if (cli_scene_mesh(&o.scene, &mesh, &err) != NACRE_OK) {
             cli_error("%s", err.message);
             goto done;
@@ -166,6 +190,7 @@ int cli_render(int argc, char **argv)
         rc = CLI_OK;
         goto done;
     }
+    cli_progress_stage("making the renderer (pipelines, textures)");
     nacre_renderer_desc rd = {.material = m, .mesh = mesh, .scene = scene, .width = o.scene.width,
                               .height = o.scene.height, .path = o.path};
     if (nacre_renderer_create(ctx, &rd, &r, &err) != NACRE_OK) {
@@ -176,11 +201,14 @@ int cli_render(int argc, char **argv)
     for (int f = 0; f < o.frames; ++f) {
         /* The orbit; a placed camera (a scene's) stays where it is. */
         if (o.frames > 1 && !fd.camera.placed) fd.camera.yaw_deg = yaw0 + 360.0f * (float)f / (float)o.frames;
+        if (f == 0) cli_progress_stage("rendering%s", lm_side(m, scene));
+        else cli_progress_stage("rendering frame %d of %d", f + 1, o.frames);
         if (nacre_renderer_render(r, &fd, &err) != NACRE_OK) {
             cli_error("%s", err.message);
             goto done;
         }
     }
+    cli_progress_stage("writing %s", o.output);
     char kept[1200];
     snprintf(kept, sizeof kept, "%s as it was", o.output);
     nacre_interrupt_set_kept(kept);
@@ -208,6 +236,7 @@ int cli_render(int argc, char **argv)
     }
     rc = CLI_OK;
 done:
+    cli_progress_stop();
     if (ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
         cli_error("%u validation error(s)", nacre_context_validation_errors(ctx));
         rc = CLI_FAIL;

@@ -90,6 +90,7 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
     if (full && v->scene.scene) {
         nacre_error err = {0};
         nacre_renderer *nr = NULL;
+        nacre_scene_fit_lightmaps(v->scene.scene, width, height); /* the window's texel budget */
         nacre_renderer_desc desc = {.scene = v->scene.scene, .width = width, .height = height};
         if (nacre_renderer_create(v->ctx, &desc, &nr, &err) != NACRE_OK) {
             snprintf(v->scene.error, sizeof v->scene.error, "%s", err.message);
