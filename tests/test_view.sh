@@ -81,6 +81,10 @@ shot)
   expect 0 "heart" -- "$NACRE" view materials/heart.json --size $S --frames 3 --beat off --no-panel \
     --screenshot "$T/v.png" --window-screenshot "$T/w.png"
   has "$T/out" "ready:" "heart ready"; hasnt "$T/err" "validation error" "heart validation"
+  # A picture at once: the first frame is a normal-taps preview, the light maps come after it
+  # was presented (the screenshot, taken once they are in, still matches nacre render).
+  has "$T/out" "ready: .*(normal-taps preview, refining)" "heart: the preview first"
+  has "$T/out" "refined: light maps in [0-9]* ms after the preview" "heart: then the light maps"
   render materials/heart.json --size $S -o "$T/r.png"
   check "heart: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
@@ -236,6 +240,7 @@ EOF2
   expect 0 "scene, scripted" -- "$NACRE" view "$T/scene.json" --size $S --frames 3 --no-panel --pick 200,80 \
     --screenshot "$T/v.png"
   has "$T/out" "picked sphere" "pick by click"; hasnt "$T/err" "validation error" "scene validation"
+  has "$T/out" "refined: light maps in [0-9]* ms after the preview" "scene: a preview, then the light maps"
   render "$T/scene.json" --size $S -o "$T/r.png"
   check "scene: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "scene: not blank" "$CMP" varied "$T/v.png" 0.2

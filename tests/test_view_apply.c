@@ -2,7 +2,7 @@
  * slider-type edit of the document (a layer's depth, a tint) goes through set_material on the
  * same renderer and opens no texture file (its maps garbled on disk meanwhile); a texture saved on disk, seen by the document's file
  * watch, is read again, alone; hiding a layer reads nothing; a new mesh or size makes a new
- * renderer. heart.json and its textures are copied into the test's scratch directory. Also
+ * renderer, which may start as a normal-taps preview. heart.json and its textures are copied into the test's scratch directory. Also
  * prints the time of a slider edit (the material copy the panel's edit is checked through, and
  * set_material). */
 #include <math.h>
@@ -167,6 +167,21 @@ static void test_edits(nacre_context *ctx)
     CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && replaced);
     CHECK(view_apply(ctx, &r, &d, SIZE, SIZE, &replaced) && !replaced);
     CHECK(view_apply(ctx, &r, &d, SIZE + 16, SIZE, &replaced) && replaced);
+
+    /* The viewer's first picture: a new renderer starts in normal-taps, no light maps computed;
+     * the next apply takes the light maps in place on the same renderer. */
+    bool previewed = false;
+    CHECK(view_apply_preview(ctx, &r, &d, SIZE, SIZE + 16, &replaced, &previewed) && replaced && previewed);
+    s = nacre_renderer_stats(r);
+    if (draw(r, &img))
+        CHECK_MSG(!strcmp(s->lighting, "normal-taps") && s->lightmap_updates == 0 && rt_inspect(&img).covered > 0,
+                  "preview: %s, %u light-map updates", s->lighting, s->lightmap_updates);
+    same = r;
+    CHECK(view_apply(ctx, &r, &d, SIZE, SIZE + 16, &replaced) && !replaced && r == same);
+    if (draw(r, &img)) CHECK_MSG(!strcmp(s->lighting, "lightmap") && s->lightmap_updates == 1, "refined: %s, %u updates",
+                                 s->lighting, s->lightmap_updates);
+    /* An edit in place is not previewed. */
+    CHECK(view_apply_preview(ctx, &r, &d, SIZE, SIZE + 16, &replaced, &previewed) && !replaced && !previewed);
 
     nacre_image_free(&img);
     nacre_image_free(&before);

@@ -396,6 +396,22 @@ static void sum_texture_bytes(nacre_renderer *r)
     for (uint32_t i = 0; i < r->object_count; ++i) r->stats.texture_bytes += r->objects[i].texture_bytes;
 }
 
+/* The totals' mode, taps and layers after a material changed (as init_stats sets them). */
+static void material_totals(nacre_renderer *r)
+{
+    nacre_stats *s = &r->stats;
+    const nacre_object *o0 = &r->objects[0];
+    snprintf(s->lighting, sizeof s->lighting, "%s", nacre_lighting_name(o0->lighting));
+    s->taps = o0->taps;
+    s->layer_count = 0;
+    for (uint32_t i = 0; i < r->object_count; ++i) {
+        const nacre_object *o = &r->objects[i];
+        if (o->lighting != o0->lighting) snprintf(s->lighting, sizeof s->lighting, "mixed");
+        if (o->taps != o0->taps) s->taps = 0;
+        if (o->layer_count > s->layer_count) s->layer_count = o->layer_count;
+    }
+}
+
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m, nacre_error *err)
 {
     if (!r || object >= r->object_count || !m)
@@ -410,6 +426,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     nacre_result res = nacre_object_update(r, old, m, &mesh, &in_place, err);
     if (in_place || res != NACRE_OK) {
         sum_texture_bytes(r);
+        if (!res) material_totals(r);
         return res;
     }
 
@@ -436,6 +453,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     *old->stats = st;
     rebuild_target_totals(r, shared);
     sum_texture_bytes(r);
+    material_totals(r);
     return NACRE_OK;
 }
 

@@ -1,13 +1,21 @@
 /* The document onto the renderer: a material edit (the panel's sliders, a reloaded file) goes
  * through nacre_renderer_set_material, which rewrites numbers and reads only new or changed
- * textures; a new mesh or image size needs a new renderer. */
+ * textures; a new mesh or image size needs a new renderer, which may start as a normal-taps
+ * preview so a picture is up before the light maps are computed. */
 #include "apply.h"
 
 #include "nacre/material.h"
 
 bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height, bool *replaced)
 {
+    return view_apply_preview(ctx, renderer, d, width, height, replaced, NULL);
+}
+
+bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height,
+                        bool *replaced, bool *previewed)
+{
     *replaced = false;
+    if (previewed) *previewed = false;
     d->want_renderer = false;
     if (!d->edit || !d->mesh) return false;
     nacre_error err = {0};
@@ -19,6 +27,8 @@ bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int 
     if (r == NACRE_OK && in_place) {
         r = nacre_renderer_set_material(*renderer, 0, m, &err);
     } else if (r == NACRE_OK) {
+        /* The preview: no light maps to wait for; the next apply puts them in place. */
+        if (previewed && m->lighting == NACRE_LIGHTING_LIGHTMAP) m->lighting = NACRE_LIGHTING_NORMAL_TAPS, *previewed = true;
         nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = width, .height = height};
         r = nacre_renderer_create(ctx, &desc, &nr, &err);
     }

@@ -13,5 +13,10 @@
  * (the old one destroyed) and *replaced is set. On failure *renderer stays as it was and the
  * document says why (view_doc_build_failed). */
 bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height, bool *replaced);
+/* Same, but a new renderer for a light-map material is made in normal-taps (*previewed set):
+ * a frame at once, without the light maps' cost; the next view_apply puts the material in
+ * place, light maps and all, on the same renderer. previewed NULL: view_apply. */
+bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height,
+                        bool *replaced, bool *previewed);
 
 #endif

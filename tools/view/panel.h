@@ -26,6 +26,7 @@ typedef struct view_panel_io {
     const float *frame_ms;       /* frame_count frame times, a ring ending before frame_i */
     int frame_count, frame_i;
     double gpu_ms, cpu_ms, create_ms;
+    bool refining;               /* a normal-taps preview on screen, the light maps next */
     const bool *pass_ran;        /* per pass of stats: ran in the last engine frame */
     /* edited in place */
     bool beat;

@@ -40,6 +40,11 @@ typedef struct view_state {
     double size_changed_at;
     bool need_render;              /* the engine must draw a frame */
     bool have_frame;
+    /* The renderer on screen is a normal-taps preview (made at frame preview_frame); the light
+     * maps go in once that frame is up (viewer.c refine). refined_at: when they went in. */
+    bool refining;
+    unsigned preview_frame;
+    double refined_at;
 
     view_camera cam;
 

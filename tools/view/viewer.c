@@ -98,12 +98,34 @@ static void rebuild_renderer(view_state *v)
         return;
     }
     double t0 = nacre_now_ms();
-    bool replaced;
-    if (!view_apply(v->ctx, &v->renderer, d, w, h, &replaced)) return;
+    bool replaced, previewed;
+    if (!view_apply_preview(v->ctx, &v->renderer, d, w, h, &replaced, &previewed)) return;
     v->create_ms = nacre_now_ms() - t0;
     if (replaced) {
         memset(v->pass_runs, 0, sizeof v->pass_runs);
         if (v->beat) pose(v, v->renderer, nacre_now_ms());
+        v->have_frame = false;
+        v->preview_frame = v->frames;
+    }
+    v->refining = previewed;
+    v->need_render = true;
+}
+
+/* The preview is on screen: the light maps go in (computed by the next engine frame). */
+static void refine(view_state *v)
+{
+    v->refined_at = nacre_now_ms();
+    if (v->scene_mode) {
+        viewer_scene_refine(v);
+        return;
+    }
+    v->refining = false;
+    int w, h;
+    render_size(v, &w, &h);
+    bool replaced;
+    view_apply(v->ctx, &v->renderer, &v->doc, w, h, &replaced);
+    if (replaced) { /* the size changed meanwhile: a new renderer after all */
+        memset(v->pass_runs, 0, sizeof v->pass_runs);
         v->have_frame = false;
     }
     v->need_render = true;
@@ -159,6 +181,7 @@ static void panel_frame(view_state *v)
                         .stats = v->renderer ? nacre_renderer_stats(v->renderer) : NULL,
                         .frame_ms = v->frame_ms, .frame_count = FRAME_HISTORY, .frame_i = v->frame_i,
                         .gpu_ms = v->last_gpu_ms, .cpu_ms = v->last_render_ms, .create_ms = v->create_ms,
+                        .refining = v->refining,
                         .pass_ran = v->pass_ran,
                         .beat = v->beat, .render_scale = v->render_scale,
                         .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch,
@@ -301,7 +324,7 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->need_render || v->doc.want_renderer || v->scene.want_renderer || v->ui_frames > 0 || v->shot || v->window_shot ||
+        bool busy = v->beat || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer || v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
@@ -386,7 +409,12 @@ static int frame_loop(view_state *v)
             pose(v, v->renderer, now);
             v->need_render = true;
         }
-        if (v->need_render || !v->have_frame) engine_frame(v);
+        /* The preview has been presented: now the light maps (never in the same frame). */
+        if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
+        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0) {
+            view_log("refined: light maps in %.0f ms after the preview", nacre_now_ms() - v->refined_at);
+            v->refined_at = 0;
+        }
 
         /* Copy to the window, panel over it. */
         view_source src = {0};
@@ -428,11 +456,12 @@ static int frame_loop(view_state *v)
         v->frames++;
         if (!announced && v->have_frame) {
             announced = true;
-            view_log("ready: %s on %s, %dx%d", v->scene_mode ? v->scene.path : v->doc.path,
-                     nacre_context_device_name(v->ctx), fw, fh);
+            view_log("ready: %s on %s, %dx%d%s", v->scene_mode ? v->scene.path : v->doc.path,
+                     nacre_context_device_name(v->ctx), fw, fh, v->refining ? " (normal-taps preview, refining)" : "");
         }
-        if (v->shot) v->shot = false, engine_shot(v);
-        if (o->frames && v->frames >= (unsigned)o->frames) break;
+        /* A screenshot waits for the light maps; a scripted run ends refined. */
+        if (v->shot && !v->refining) v->shot = false, engine_shot(v);
+        if (o->frames && v->frames >= (unsigned)o->frames && !v->refining) break;
     }
     return CLI_OK;
 }

@@ -61,8 +61,8 @@ bool viewer_scene_start(view_state *v)
     return true;
 }
 
-/* The document's material on the picked object. */
-static void swap_in_edit(view_state *v)
+/* The document's material on the picked object (in normal-taps for a preview). */
+static void swap_in_edit(view_state *v, bool preview)
 {
     view_doc *d = &v->doc;
     int i = v->scene.selected;
@@ -73,6 +73,7 @@ static void swap_in_edit(view_state *v)
     if (r == NACRE_OK) {
         /* The scene sets each object's light-map size from its area; the edit keeps it. */
         m->lightmap_size = v->scene.scene->objects[i].material->lightmap_size;
+        if (preview && m->lighting == NACRE_LIGHTING_LIGHTMAP) m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
         r = nacre_renderer_set_material(v->renderer, (uint32_t)i, m, &err);
     }
     nacre_material_destroy(m);
@@ -92,7 +93,17 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
         nacre_renderer *nr = NULL;
         nacre_scene_fit_lightmaps(v->scene.scene, width, height); /* the window's texel budget */
         nacre_renderer_desc desc = {.scene = v->scene.scene, .width = width, .height = height};
-        if (nacre_renderer_create(v->ctx, &desc, &nr, &err) != NACRE_OK) {
+        /* The preview: light-map objects in normal-taps while the renderer is made (it copies
+         * the materials), their own lighting back in the scene for viewer_scene_refine. */
+        nacre_scene *sc = v->scene.scene;
+        bool lm[NACRE_SCENE_MAX_PARTS] = {0}, previewed = false;
+        for (uint32_t i = 0; i < sc->object_count && i < NACRE_SCENE_MAX_PARTS; ++i)
+            if ((lm[i] = sc->objects[i].material->lighting == NACRE_LIGHTING_LIGHTMAP))
+                sc->objects[i].material->lighting = NACRE_LIGHTING_NORMAL_TAPS, previewed = true;
+        nacre_result res = nacre_renderer_create(v->ctx, &desc, &nr, &err);
+        for (uint32_t i = 0; i < sc->object_count && i < NACRE_SCENE_MAX_PARTS; ++i)
+            if (lm[i]) sc->objects[i].material->lighting = NACRE_LIGHTING_LIGHTMAP;
+        if (res != NACRE_OK) {
             snprintf(v->scene.error, sizeof v->scene.error, "%s", err.message);
             view_warn("%s", err.message);
             return;
@@ -101,9 +112,26 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
         v->renderer = nr;
         memset(v->pass_runs, 0, sizeof v->pass_runs);
         v->have_frame = false;
+        v->refining = previewed;
+        v->preview_frame = v->frames;
     }
-    swap_in_edit(v);
+    swap_in_edit(v, v->refining);
     v->create_ms = nacre_now_ms() - t0;
+    v->need_render = true;
+}
+
+void viewer_scene_refine(view_state *v)
+{
+    const nacre_scene *sc = v->scene.scene;
+    v->refining = false;
+    if (!v->renderer || !sc) return;
+    for (uint32_t i = 0; i < sc->object_count; ++i) {
+        nacre_error err = {0};
+        if ((int)i != v->scene.selected && sc->objects[i].material->lighting == NACRE_LIGHTING_LIGHTMAP &&
+            nacre_renderer_set_material(v->renderer, i, sc->objects[i].material, &err) != NACRE_OK)
+            view_warn("%s: %s", sc->objects[i].name, err.message);
+    }
+    swap_in_edit(v, false);
     v->need_render = true;
 }
 

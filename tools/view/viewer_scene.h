@@ -12,8 +12,12 @@
  * scene (its own camera, where it has one, as the orbit's start). False after printing why. */
 bool viewer_scene_start(view_state *v);
 /* What is drawn changed: a new renderer when the scene or the render size did, else the picked
- * object's material replaced from the document (fast: that object's resources only). */
+ * object's material replaced from the document (fast: that object's resources only). A new
+ * renderer starts as a preview, every light-map object in normal-taps (v->refining set), so a
+ * picture is up before any light map is computed; viewer_scene_refine then puts the light maps
+ * in place. */
 void viewer_scene_rebuild(view_state *v, int width, int height);
+void viewer_scene_refine(view_state *v);
 /* Live reload of the scene's files; true when any changed. */
 bool viewer_scene_poll(view_state *v);
 /* A click at window coordinates picks the object under it. */
