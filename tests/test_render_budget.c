@@ -144,9 +144,11 @@ static void measure(nacre_context *ctx)
         if (ok) {
             printf("  heart (%d^2 light maps): light maps %.1f ms GPU, first picture %.2f s\n", heart_m->lightmap_size,
                    h_ms, h_s);
-            printf("  3 m asset, density alone (2048^2): light maps %.1f ms GPU (%.1fx the heart's), first picture %.2f s\n",
+            printf("  3 m asset, density alone (2048^2): light maps %.1f ms GPU (%.1fx the heart's), first picture "
+                   "%.2f s\n",
                    b_ms, b_ms / h_ms, b_s);
-            printf("  3 m asset, 512x512 budget (%d^2): light maps %.1f ms GPU (%.1fx the heart's), first picture %.2f s\n",
+            printf("  3 m asset, 512x512 budget (%d^2): light maps %.1f ms GPU (%.1fx the heart's), first picture %.2f "
+                   "s\n",
                    s->objects[0].material->lightmap_size, a_ms, a_ms / h_ms, a_s);
         }
     }

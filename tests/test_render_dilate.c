@@ -74,22 +74,24 @@ static void test_gutter(nacre_context *ctx)
     nacre_mesh *mesh = islands_mesh();
     nacre_material *mat = NULL;
     nacre_error err = {0};
-    const char *path = nt_write_temp("dilate.json", "{\"nacre\": 1, \"lightmap_size\": 64, \"lighting\": \"lightmap\",\n"
-                                                    " \"layers\": [{\"base\": [0.8, 0.8, 0.8], \"opacity\": 1}]}\n");
+    const char *path =
+        nt_write_temp("dilate.json", "{\"nacre\": 1, \"lightmap_size\": 64, \"lighting\": \"lightmap\",\n"
+                                     " \"layers\": [{\"base\": [0.8, 0.8, 0.8], \"opacity\": 1}]}\n");
     CHECK_MSG(path && nacre_material_load(path, &mat, &err) == NACRE_OK, "%s", err.message);
     nacre_renderer *r = NULL;
     nacre_image lm = {0};
     nacre_frame_desc fd = {.light_count = 1, .lights[0] = rt_dir_light(60, 50, 1, 1, 1, 1)};
-    nacre_result res = !mesh || !mat ? NACRE_ERROR_INVALID_ARGUMENT
-                                     : nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = mat, .mesh = mesh,
-                                                                                         .width = 32, .height = 32},
-                                                             &r, &err);
+    nacre_result res =
+        !mesh || !mat
+            ? NACRE_ERROR_INVALID_ARGUMENT
+            : nacre_renderer_create(
+                  ctx, &(nacre_renderer_desc){.material = mat, .mesh = mesh, .width = 32, .height = 32}, &r, &err);
     if (!res) res = nacre_renderer_render(r, &fd, &err);
     if (!res) res = nacre_renderer_read_lightmap(r, 0, &lm, &err);
     CHECK_MSG(res == NACRE_OK && lm.width == S && lm.height == S, "%s (%dx%d)", err.message, lm.width, lm.height);
     if (res == NACRE_OK && lm.width == S && lm.height == S) {
         const float *px = lm.rgba;
-#define AT(i, j) (px + 4 * ((size_t)(j) * S + (size_t)(i)))
+#define AT(i, j) (px + 4 * ((size_t)(j)*S + (size_t)(i)))
         float lit[2] = {AT(5, 8)[0], AT(20, 8)[0]}; /* inside A and B */
         CHECK_MSG(fabsf(lit[0] - lit[1]) > 0.1f && lit[0] > 0 && lit[1] > 0, "premise: islands lit %g and %g", lit[0],
                   lit[1]);
@@ -116,7 +118,8 @@ static void test_gutter(nacre_context *ctx)
                 }
             }
         CHECK_MSG(alpha_bad == 0, "%d texels with the wrong coverage", alpha_bad);
-        CHECK_MSG(value_bad == 0 && checked > 1000, "%d of %d texels not their nearest island's value", value_bad, checked);
+        CHECK_MSG(value_bad == 0 && checked > 1000, "%d of %d texels not their nearest island's value", value_bad,
+                  checked);
         /* The gap between A (lit 0) and B (lit 1): each side takes its own island's light. */
         CHECK(fabsf(AT(10, 8)[0] - lit[0]) < 1e-3f && fabsf(AT(11, 8)[0] - lit[0]) < 1e-3f);
         CHECK(fabsf(AT(15, 8)[0] - lit[1]) < 1e-3f && fabsf(AT(16, 8)[0] - lit[1]) < 1e-3f);

@@ -117,7 +117,8 @@ static nacre_result finish_object(builder *b, const scene_entry *e, nacre_scene_
     if (b->triangles > NACRE_SCENE_MAX_TRIANGLES)
         return json_error(b->d, e->off, "too many triangles: more than %u over all objects", NACRE_SCENE_MAX_TRIANGLES);
     o->texel_budget = !e->has_density && !b->density_set;
-    if (o->texel_density > 0) o->material->lightmap_size = nacre_lightmap_side(nacre_mesh_area(o->mesh), o->texel_density);
+    if (o->texel_density > 0)
+        o->material->lightmap_size = nacre_lightmap_side(nacre_mesh_area(o->mesh), o->texel_density);
     return NACRE_OK;
 }
 

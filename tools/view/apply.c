@@ -28,7 +28,8 @@ bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc 
         r = nacre_renderer_set_material(*renderer, 0, m, &err);
     } else if (r == NACRE_OK) {
         /* The preview: no light maps to wait for; the next apply puts them in place. */
-        if (previewed && m->lighting == NACRE_LIGHTING_LIGHTMAP) m->lighting = NACRE_LIGHTING_NORMAL_TAPS, *previewed = true;
+        if (previewed && m->lighting == NACRE_LIGHTING_LIGHTMAP)
+            m->lighting = NACRE_LIGHTING_NORMAL_TAPS, *previewed = true;
         nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = width, .height = height};
         r = nacre_renderer_create(ctx, &desc, &nr, &err);
     }

@@ -324,7 +324,8 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer || v->ui_frames > 0 || v->shot || v->window_shot ||
+        bool busy = v->beat || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer ||
+                    v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
