@@ -6,11 +6,12 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_progress.h"
 #include "nacre/scene.h"
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: nacre check MATERIAL [--mesh MESH]\n"
+    fprintf(f, "usage: nacre check MATERIAL [--mesh MESH] [--progress]\n"
                "       nacre check --mesh MESH\n"
                "       nacre check SCENE\n"
                "\n"
@@ -22,12 +23,20 @@ static void usage(FILE *f)
                "                also report its UV sets (islands, texels shared) and which one the\n"
                "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
                "                have unique light maps fails the check with a material in\n"
-               "                light-map mode\n"
+               "                light-map mode; with a .gltf/.glb file, the light-map size\n"
+               "                render gives it by default (texel density on its area, within\n"
+               "                one texel per pixel of a 512x512 picture)\n"
+               "  --progress    progress lines on stderr for work past two seconds even when stderr\n"
+               "                is not a terminal (on a terminal they are printed anyway)\n"
                "\n"
                "A scene file (docs/scenes.md; its top-level object has \"nacre_scene\") is checked\n"
                "with every mesh, glTF file and material it names; the summary lists its objects,\n"
-               "their materials, light maps and glTF textures, the lights and the camera.\n");
+               "their materials, light maps (sized for a 512x512 picture, as render does by\n"
+               "default) and glTF textures, the lights and the camera.\n");
 }
+
+/* Light-map sizes are reported for nacre render's default picture. */
+#define CHECK_SIZE 512
 
 /* The mesh report; a mesh without unique light maps fails beside a light-map material. */
 static int check_mesh(const char *name, const nacre_material *m)
@@ -36,6 +45,7 @@ static int check_mesh(const char *name, const nacre_material *m)
     nacre_mesh *mesh = NULL;
     cli_scene scene = cli_scene_defaults(0, 0);
     scene.mesh = name;
+    cli_progress_stage("loading mesh %s (its UV sets, the light-map UV)", name);
     if (cli_scene_mesh(&scene, &mesh, &err) != NACRE_OK) {
         cli_material_error(&err);
         return CLI_FAIL;
@@ -59,6 +69,11 @@ static int check_mesh(const char *name, const nacre_material *m)
                   m->path ? m->path : "the material", mesh->lightmap_problem);
         rc = CLI_FAIL;
     } else {
+        if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && !nacre_mesh_is_builtin(name)) {
+            int side = nacre_mesh_lightmap_size(mesh, CHECK_SIZE, CHECK_SIZE);
+            printf("light maps %dx%d in a %dx%d picture (from the mesh's area; render --size and --lightmap-size "
+                   "change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
+        }
         printf("%s: ok\n", name);
     }
     nacre_mesh_destroy(mesh);
@@ -70,10 +85,12 @@ static int check_scene(const char *path)
 {
     nacre_error err = {0};
     nacre_scene *s = NULL;
+    cli_progress_stage("loading %s (every mesh, material and texture it names)", path);
     if (nacre_scene_load(path, &s, &err) != NACRE_OK) {
         cli_material_error(&err);
         return CLI_FAIL;
     }
+    nacre_scene_fit_lightmaps(s, CHECK_SIZE, CHECK_SIZE); /* the sizes render gives by default */
     int n = nacre_scene_summary(s, NULL, 0);
     char *buf = malloc((size_t)n + 1);
     if (buf) {
@@ -95,13 +112,20 @@ static int check_scene(const char *path)
     return rc;
 }
 
+static int check_material(const char *path, const char *mesh_name);
+
 int cli_check(int argc, char **argv)
 {
     const char *path = NULL, *mesh_name = NULL;
+    bool progress = false;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
             return CLI_OK;
+        }
+        if (!strcmp(argv[i], "--progress")) {
+            progress = true;
+            continue;
         }
         if (!strcmp(argv[i], "--mesh")) {
             if (i + 1 >= argc) return cli_fail(CLI_USAGE, "check: --mesh needs a mesh");
@@ -118,10 +142,23 @@ int cli_check(int argc, char **argv)
     }
     if (path && nacre_scene_file_is_scene(path)) {
         if (mesh_name) return cli_fail(CLI_USAGE, "check: --mesh is for a material; %s is a scene", path);
-        return check_scene(path);
+        cli_progress_start("check", progress);
+        int rc = check_scene(path);
+        cli_progress_stop();
+        return rc;
     }
+    cli_progress_start("check", progress);
+    int rc = check_material(path, mesh_name);
+    cli_progress_stop();
+    return rc;
+}
+
+/* A material alone, on a mesh, or a mesh alone. */
+static int check_material(const char *path, const char *mesh_name)
+{
     nacre_error err = {0};
     nacre_material *m = NULL;
+    if (path) cli_progress_stage("loading %s", path);
     if (path && nacre_material_load(path, &m, &err) != NACRE_OK) {
         cli_material_error(&err);
         return CLI_FAIL;
