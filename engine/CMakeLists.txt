@@ -60,6 +60,7 @@ nacre_engine_library(nacre_material material
 
 nacre_engine_library(nacre_mesh mesh
   SOURCES mesh/mesh.c mesh/mesh_xform.c mesh/mesh_uv.c mesh/uv_atlas.c  # meshes, placed, their light-map UVs
+    mesh/mesh_uvgen.c  # UV0 where a glTF primitive has no TEXCOORD_0
   DEPS nacre_io nacre_util)
 
 nacre_engine_library(nacre_image image

@@ -2,3 +2,6 @@
 # (skipped when ../shared/assets is absent).
 nacre_add_test(NAME test_mesh SOURCES test_mesh.c CPU)
 nacre_add_test(NAME test_mesh_assets SOURCES test_mesh.c CPU ARGS --assets)
+# glTF geometry as the specification defines it: strips, fans, flat normals, no UV0, quantized,
+# sparse, COLOR_0, samplers, required extensions (tests/data/geo from tools/fixture/gen_geo_fixture.c).
+nacre_add_test(NAME test_gltf_geometry SOURCES test_gltf_geometry.c CPU)

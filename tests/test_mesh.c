@@ -614,7 +614,6 @@ static void test_gltf_variants(void)
 
 static void test_gltf_broken(void)
 {
-    expect_fail(&(quad_opts){.name = "no_uv.gltf", .no_uv = 1}, NACRE_ERROR_MESH, "TEXCOORD_0");
     expect_fail(&(quad_opts){.name = "bad_index.gltf", .bad_index = 7}, NACRE_ERROR_MESH, "out of range");
     expect_fail(&(quad_opts){.name = "bad_index_u8.gltf", .bad_index = 200, .idx_u8 = 1}, NACRE_ERROR_MESH,
                 "out of range");

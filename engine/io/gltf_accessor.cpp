@@ -64,62 +64,75 @@ int component_size(int ct)
 
 } // namespace
 
-View checked_view(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind)
+namespace {
+
+bool ct_allowed(Kind kind, int ct, bool normalized)
 {
-    if (ai < 0 || size_t(ai) >= m.accessors.size())
-        fail("%s: accessor %d does not exist", what, ai);
-    const tinygltf::Accessor &a = m.accessors[size_t(ai)];
-    if (a.sparse.isSparse) fail("%s: accessor %d is sparse, which nacre does not support", what, ai);
-    if (a.type != want_type)
-        fail("%s: accessor %d has type %s, expected %s", what, ai, type_name(a.type),
-             type_name(want_type));
-    const int ct = a.componentType;
-    bool ok_ct = false;
+    const bool small_int = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
+                           ct == TINYGLTF_COMPONENT_TYPE_BYTE || ct == TINYGLTF_COMPONENT_TYPE_SHORT;
     switch (kind) {
-    case Kind::Float: ok_ct = ct == TINYGLTF_COMPONENT_TYPE_FLOAT; break;
-    case Kind::FloatOrNormalized:
-        ok_ct = ct == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                (a.normalized && (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_BYTE ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_SHORT));
-        break;
+    case Kind::Float: return ct == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    case Kind::FloatOrNormalized: return ct == TINYGLTF_COMPONENT_TYPE_FLOAT || (normalized && small_int);
+    case Kind::Quantized: return ct == TINYGLTF_COMPONENT_TYPE_FLOAT || small_int;
     case Kind::Index:
-        ok_ct = !a.normalized && (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
-                                  ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
-        break;
+        return !normalized && (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                               ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
+                               ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
     }
-    if (!ok_ct)
-        fail("%s: accessor %d has component type %d%s, which is not allowed here", what, ai, ct,
-             a.normalized ? " (normalized)" : "");
-    if (a.count == 0) fail("%s: accessor %d has no elements", what, ai);
-    if (a.bufferView < 0 || size_t(a.bufferView) >= m.bufferViews.size())
-        fail("%s: accessor %d has no valid bufferView (%d)", what, ai, a.bufferView);
-    const tinygltf::BufferView &bv = m.bufferViews[size_t(a.bufferView)];
+    return false;
+}
+
+// `count` elements of `elem` bytes at `offset` in buffer view `bv_index` (stride: the view's,
+// else tight), every bound checked; `whose` names the accessor (or its sparse part) in messages.
+View checked_span(const tinygltf::Model &m, int bv_index, size_t offset, size_t count, int comps, int ct,
+                  bool normalized, bool use_view_stride, const char *what, const char *whose)
+{
+    if (bv_index < 0 || size_t(bv_index) >= m.bufferViews.size())
+        fail("%s: %s has no valid bufferView (%d)", what, whose, bv_index);
+    const tinygltf::BufferView &bv = m.bufferViews[size_t(bv_index)];
     if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
-        fail("%s: bufferView %d refers to buffer %d, which does not exist", what, a.bufferView,
-             bv.buffer);
+        fail("%s: bufferView %d refers to buffer %d, which does not exist", what, bv_index, bv.buffer);
     const std::vector<unsigned char> &data = m.buffers[size_t(bv.buffer)].data;
     if (data.empty()) fail("%s: buffer %d is empty or could not be read", what, bv.buffer);
     if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
         fail("%s: bufferView %d (offset %zu, length %zu) runs past the end of buffer %d (%zu "
              "bytes): the buffer is short",
-             what, a.bufferView, bv.byteOffset, bv.byteLength, bv.buffer, data.size());
-    const int comps = type_components(a.type);
+             what, bv_index, bv.byteOffset, bv.byteLength, bv.buffer, data.size());
     const size_t elem = size_t(component_size(ct)) * size_t(comps);
-    const size_t stride = bv.byteStride ? bv.byteStride : elem;
+    const size_t stride = use_view_stride && bv.byteStride ? bv.byteStride : elem;
     if (stride < elem)
-        fail("%s: bufferView %d has byteStride %zu, smaller than one element (%zu bytes)", what,
-             a.bufferView, stride, elem);
+        fail("%s: bufferView %d has byteStride %zu, smaller than one element (%zu bytes)", what, bv_index, stride,
+             elem);
     // count <= byteLength bounds the product below, so it cannot overflow.
-    if (a.byteOffset > bv.byteLength || a.count > bv.byteLength ||
-        (a.count - 1) * stride + elem > bv.byteLength - a.byteOffset)
-        fail("%s: accessor %d (offset %zu, %zu elements of %zu bytes, stride %zu) runs past the "
+    if (offset > bv.byteLength || count > bv.byteLength || (count - 1) * stride + elem > bv.byteLength - offset)
+        fail("%s: %s (offset %zu, %zu elements of %zu bytes, stride %zu) runs past the "
              "end of bufferView %d (%zu bytes)",
-             what, ai, a.byteOffset, a.count, elem, stride, a.bufferView, bv.byteLength);
-    return View{data.data() + bv.byteOffset + a.byteOffset, stride, a.count, comps, ct,
-                a.normalized};
+             what, whose, offset, count, elem, stride, bv_index, bv.byteLength);
+    return View{data.data() + bv.byteOffset + offset, stride, count, comps, ct, normalized};
+}
+
+} // namespace
+
+View checked_view(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind)
+{
+    if (ai < 0 || size_t(ai) >= m.accessors.size())
+        fail("%s: accessor %d does not exist", what, ai);
+    const tinygltf::Accessor &a = m.accessors[size_t(ai)];
+    if (a.type != want_type)
+        fail("%s: accessor %d has type %s, expected %s", what, ai, type_name(a.type),
+             type_name(want_type));
+    const int ct = a.componentType;
+    if (!ct_allowed(kind, ct, a.normalized))
+        fail("%s: accessor %d has component type %d%s, which is not allowed here%s", what, ai, ct,
+             a.normalized ? " (normalized)" : "",
+             kind == Kind::Float || kind == Kind::FloatOrNormalized
+                 ? " (integer vertex attributes need KHR_mesh_quantization)"
+                 : "");
+    if (a.count == 0) fail("%s: accessor %d has no elements", what, ai);
+    char whose[64];
+    snprintf(whose, sizeof whose, "accessor %d", ai);
+    return checked_span(m, a.bufferView, a.byteOffset, a.count, type_components(a.type), ct, a.normalized, true,
+                        what, whose);
 }
 
 double read_component(const unsigned char *p, int ct, bool normalized)
@@ -155,22 +168,72 @@ double read_component(const unsigned char *p, int ct, bool normalized)
     return 0.0;
 }
 
+std::vector<double> read_elements(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind)
+{
+    if (ai < 0 || size_t(ai) >= m.accessors.size()) fail("%s: accessor %d does not exist", what, ai);
+    const tinygltf::Accessor &a = m.accessors[size_t(ai)];
+    std::vector<double> out;
+    size_t comps = 0;
+    auto read = [&](const View &v, size_t i, int c) {
+        double x = read_component(v.base + i * v.stride + size_t(c) * size_t(component_size(v.ctype)), v.ctype,
+                                  v.normalized);
+        if (!std::isfinite(x)) fail("%s: element %zu is not a finite number", what, i);
+        return x;
+    };
+    if (a.sparse.isSparse && a.bufferView < 0) {
+        // A sparse accessor without a bufferView starts from zeros (glTF 2.0, 3.6.2.3).
+        if (a.type != want_type)
+            fail("%s: accessor %d has type %s, expected %s", what, ai, type_name(a.type), type_name(want_type));
+        if (!ct_allowed(kind, a.componentType, a.normalized))
+            fail("%s: accessor %d has component type %d, which is not allowed here", what, ai, a.componentType);
+        if (a.count == 0) fail("%s: accessor %d has no elements", what, ai);
+        if (a.count > (size_t(1) << 28)) fail("%s: accessor %d has too many elements (%zu)", what, ai, a.count);
+        comps = size_t(type_components(a.type));
+        out.assign(a.count * comps, 0.0);
+    } else {
+        View v = checked_view(m, ai, what, want_type, kind);
+        comps = size_t(v.comps);
+        out.resize(v.count * comps);
+        for (size_t i = 0; i < v.count; i++)
+            for (int c = 0; c < v.comps; c++) out[i * comps + size_t(c)] = read(v, i, c);
+    }
+    if (!a.sparse.isSparse) return out;
+    // Sparse: `count` indices (strictly increasing, as the spec requires) and their values
+    // replace the base elements; neither part may have a byteStride.
+    const int n = a.sparse.count;
+    if (n <= 0 || size_t(n) > a.count)
+        fail("%s: accessor %d: sparse count %d must be in [1, %zu]", what, ai, n, a.count);
+    const int ict = a.sparse.indices.componentType;
+    if (!ct_allowed(Kind::Index, ict, false))
+        fail("%s: accessor %d: sparse indices have component type %d (need an unsigned integer)", what, ai, ict);
+    if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
+        fail("%s: accessor %d: sparse byteOffset is negative", what, ai);
+    char whose[96];
+    snprintf(whose, sizeof whose, "accessor %d's sparse indices", ai);
+    View iv = checked_span(m, a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset), size_t(n), 1, ict,
+                           false, false, what, whose);
+    snprintf(whose, sizeof whose, "accessor %d's sparse values", ai);
+    View vv = checked_span(m, a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), size_t(n), int(comps),
+                           a.componentType, a.normalized, false, what, whose);
+    double prev = -1.0;
+    for (size_t k = 0; k < size_t(n); k++) {
+        const double at = read_component(iv.base + k * iv.stride, ict, false);
+        if (!(at > prev) || at >= double(a.count))
+            fail("%s: accessor %d: sparse index %zu is %.0f (indices must increase and stay below %zu)", what, ai, k,
+                 at, a.count);
+        prev = at;
+        for (size_t c = 0; c < comps; c++) out[size_t(at) * comps + c] = read(vv, k, int(c));
+    }
+    return out;
+}
+
 std::vector<double> read_attr(const tinygltf::Model &m, int ai, const char *what, int want_type,
                               Kind kind, size_t want_count)
 {
-    View v = checked_view(m, ai, what, want_type, kind);
-    if (want_count && v.count != want_count)
-        fail("%s: accessor %d has %zu elements but POSITION has %zu", what, ai, v.count,
-             want_count);
-    const size_t csize = size_t(component_size(v.ctype));
-    std::vector<double> out(v.count * size_t(v.comps));
-    for (size_t i = 0; i < v.count; i++)
-        for (int c = 0; c < v.comps; c++) {
-            double x = read_component(v.base + i * v.stride + size_t(c) * csize, v.ctype,
-                                      v.normalized);
-            if (!std::isfinite(x)) fail("%s: element %zu is not a finite number", what, i);
-            out[i * size_t(v.comps) + size_t(c)] = x;
-        }
+    std::vector<double> out = read_elements(m, ai, what, want_type, kind);
+    const size_t count = out.size() / size_t(type_components(want_type));
+    if (want_count && count != want_count)
+        fail("%s: accessor %d has %zu elements but POSITION has %zu", what, ai, count, want_count);
     return out;
 }
 

@@ -19,7 +19,8 @@ struct Fail : std::runtime_error {
 [[noreturn]] __attribute__((format(printf, 1, 2))) void fail(const char *fmt, ...);
 
 // What a caller accepts from an accessor.
-enum class Kind { Float, FloatOrNormalized, Index };
+// Quantized: float or any 8/16-bit integer, normalized or not (KHR_mesh_quantization).
+enum class Kind { Float, FloatOrNormalized, Quantized, Index };
 
 // Where an accessor's elements lie, after every bound has been checked.
 struct View {
@@ -35,8 +36,10 @@ struct View {
 View checked_view(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind);
 // One component at p, as a double (normalized integers scaled as glTF says).
 double read_component(const unsigned char *p, int ct, bool normalized);
-// All elements as doubles, comps per element; any non-finite value is an error. want_count > 0:
-// the count POSITION has.
+// All elements as doubles, comps per element, sparse accessors applied over their base (or
+// zeros); any non-finite value is an error.
+std::vector<double> read_elements(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind);
+// read_elements, and want_count > 0: the count POSITION has.
 std::vector<double> read_attr(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind,
                               size_t want_count);
 

@@ -35,7 +35,7 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
         nacre_gltf::walk(model, [&](int, int mesh, const nacre_gltf::Mat4 &M) {
             if (mesh >= 0) add_mesh(model, mesh, M, b);
         });
-        if (b.idx.empty()) fail("no triangles: nacre needs at least one triangle primitive");
+        if (b.idx.empty()) nacre_gltf::fail_no_triangles(b.points_lines);
         nacre_gltf::to_io_mesh(b, out);
         return 0;
     });

@@ -6,6 +6,7 @@
 #include "gltf_model.h"
 #include "gltf_accessor.h"
 
+#include <nlohmann/json.hpp>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -111,6 +112,46 @@ bool skip_image(tinygltf::Image *, const int, std::string *, std::string *, int,
     return true;
 }
 
+// The extensions a file may require (glTF 2.0, 3.12: a loader that lacks one must refuse the
+// file). The others are named in the refusal.
+void check_required(const std::vector<std::string> &required)
+{
+    static const char *const known[] = {"KHR_mesh_quantization", "KHR_texture_transform", "KHR_lights_punctual",
+                                        "NACRE_materials_layered"};
+    for (const std::string &e : required) {
+        bool ok = false;
+        for (const char *k : known) ok = ok || e == k;
+        if (ok) continue;
+        if (e == "KHR_draco_mesh_compression")
+            fail("the file requires KHR_draco_mesh_compression (Draco-compressed geometry), which nacre does not "
+                 "decode: export it without Draco compression");
+        fail("the file requires the glTF extension %s, which nacre does not support", e.c_str());
+    }
+}
+
+// extensionsRequired read straight from the JSON (of a .gltf, or a .glb's first chunk), for a
+// file tinygltf refused: data an extension compresses (Draco) looks broken to tinygltf, and the
+// extension is the real reason. Empty where the JSON cannot be read.
+std::vector<std::string> required_in_json(const std::string &path, bool glb)
+{
+    std::vector<std::string> out;
+    std::vector<unsigned char> bytes;
+    std::string err;
+    if (!read_regular_file(&bytes, &err, path, nullptr)) return out;
+    size_t at = 0, len = bytes.size();
+    if (glb) {
+        if (bytes.size() < 20) return out;
+        uint32_t chunk = uint32_t(bytes[12]) | uint32_t(bytes[13]) << 8 | uint32_t(bytes[14]) << 16 | uint32_t(bytes[15]) << 24;
+        if (chunk > bytes.size() - 20) return out;
+        at = 20, len = chunk;
+    }
+    nlohmann::json j = nlohmann::json::parse(bytes.begin() + long(at), bytes.begin() + long(at + len), nullptr, false);
+    if (!j.is_object() || !j.contains("extensionsRequired") || !j["extensionsRequired"].is_array()) return out;
+    for (const auto &e : j["extensionsRequired"])
+        if (e.is_string()) out.push_back(e.get<std::string>());
+    return out;
+}
+
 template <typename T> T *copy_out(const std::vector<T> &v)
 {
     T *p = static_cast<T *>(std::malloc(v.size() * sizeof(T)));
@@ -191,58 +232,147 @@ Mat4 node_matrix(const tinygltf::Node &n, int idx)
 }
 
 
+namespace {
+
+// The primitive's triangles as index triples: lists as they are, strips and fans by the spec's
+// rules (glTF 2.0, 3.7.2.1: strip triangle i is {v_i, v_{i+1+i%2}, v_{i+2-i%2}}, fan triangle i is
+// {v_{i+1}, v_{i+2}, v_0}), triangles that repeat a vertex (a strip's restarts) dropped.
+std::vector<uint32_t> triangulate(const std::vector<uint32_t> &L, int mode, const char *where)
+{
+    std::vector<uint32_t> T;
+    const size_t n = L.size();
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        if (n % 3 != 0) fail("%s: %zu indices is not a whole number of triangles", where, n);
+        T = L;
+        return T;
+    }
+    if (n < 3) return T;
+    T.reserve(3 * (n - 2));
+    for (size_t i = 0; i + 2 < n; i++) {
+        uint32_t a, b, c;
+        if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+            a = L[i], b = L[i + 1 + i % 2], c = L[i + 2 - i % 2];
+        else
+            a = L[i + 1], b = L[i + 2], c = L[0];
+        if (a == b || b == c || a == c) continue;
+        T.push_back(a), T.push_back(b), T.push_back(c);
+    }
+    return T;
+}
+
+// Every triangle corner made its own vertex, so that flat normals (glTF 2.0, 3.7.2.1: "When
+// normals are not specified, client implementations MUST calculate flat normals") can differ per
+// face; N gets each face's normal in the primitive's own space (the node transform follows).
+void split_flat(std::vector<uint32_t> &I, std::vector<std::vector<double> *> attrs, const std::vector<size_t> &comps,
+                const std::vector<double> &P, std::vector<double> &N, std::vector<double> &Pout)
+{
+    const size_t nc = I.size();
+    Pout.resize(nc * 3);
+    N.resize(nc * 3);
+    for (size_t k = 0; k < attrs.size(); k++) {
+        std::vector<double> &a = *attrs[k];
+        if (a.empty()) continue;
+        std::vector<double> o(nc * comps[k]);
+        for (size_t i = 0; i < nc; i++)
+            for (size_t c = 0; c < comps[k]; c++) o[i * comps[k] + c] = a[size_t(I[i]) * comps[k] + c];
+        a.swap(o);
+    }
+    for (size_t t = 0; t < nc; t += 3) {
+        const double *p0 = &P[size_t(I[t]) * 3], *p1 = &P[size_t(I[t + 1]) * 3], *p2 = &P[size_t(I[t + 2]) * 3];
+        double e1[3], e2[3], n[3];
+        for (int r = 0; r < 3; r++) e1[r] = p1[r] - p0[r], e2[r] = p2[r] - p0[r];
+        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (size_t j = 0; j < 3; j++)
+            for (int r = 0; r < 3; r++) {
+                Pout[(t + j) * 3 + size_t(r)] = P[size_t(I[t + j]) * 3 + size_t(r)];
+                // A face without area gets none; mesh.c then leaves that vertex its fallback.
+                N[(t + j) * 3 + size_t(r)] = len > 0.0 && std::isfinite(len) ? n[r] / len : 0.0;
+            }
+    }
+    for (size_t i = 0; i < nc; i++) I[i] = uint32_t(i);
+}
+
+bool uses_quantization(const tinygltf::Model &m)
+{
+    for (const std::string &e : m.extensionsUsed)
+        if (e == "KHR_mesh_quantization") return true;
+    for (const std::string &e : m.extensionsRequired)
+        if (e == "KHR_mesh_quantization") return true;
+    return false;
+}
+
+} // namespace
+
 void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
 {
     const tinygltf::Primitive &p = m.meshes[size_t(mi)].primitives[size_t(pi)];
-    if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES) return; // points, lines, strips: not ours
+    const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
     const std::string &mname = m.meshes[size_t(mi)].name;
     char where[256];
     snprintf(where, sizeof where, "mesh %d%s%s%s primitive %d", mi, mname.empty() ? "" : " ('",
              mname.c_str(), mname.empty() ? "" : "')", pi);
+    if (mode < 0 || mode > TINYGLTF_MODE_TRIANGLE_FAN) fail("%s: mode %d is not a glTF primitive mode", where, mode);
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        b.points_lines++; // points and lines have no area for the layers
+        return;
+    }
     auto attr = [&](const char *name) {
         auto it = p.attributes.find(name);
         return it == p.attributes.end() ? -1 : it->second;
     };
     auto label = [&](const char *name) { return std::string(where) + " " + name; };
 
-    int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0");
+    int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0"), a_col = attr("COLOR_0");
     int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
     if (a_pos < 0) fail("%s has no POSITION", where);
-    if (a_uv < 0)
-        fail("%s has no UV0 (TEXCOORD_0): nacre needs UVs to place the layers", where);
+    // KHR_mesh_quantization: positions and UVs may be 8/16-bit integers, normals and tangents
+    // normalized ones (the node transform dequantizes).
+    const bool quant = uses_quantization(m);
+    const Kind k_pos = quant ? Kind::Quantized : Kind::Float, k_dir = quant ? Kind::FloatOrNormalized : Kind::Float;
+    const Kind k_uv = quant ? Kind::Quantized : Kind::FloatOrNormalized;
 
-    std::vector<double> P = read_attr(m, a_pos, label("POSITION").c_str(), TINYGLTF_TYPE_VEC3,
-                                      Kind::Float, 0);
+    std::vector<double> P = read_attr(m, a_pos, label("POSITION").c_str(), TINYGLTF_TYPE_VEC3, k_pos, 0);
     const size_t nv = P.size() / 3;
-    std::vector<double> UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2,
-                                       Kind::FloatOrNormalized, nv);
-    std::vector<double> N, T, UV1;
-    if (a_uv1 >= 0)
-        UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, Kind::FloatOrNormalized, nv);
-    if (a_nrm >= 0)
-        N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, Kind::Float, nv);
-    if (a_tan >= 0)
-        T = read_attr(m, a_tan, label("TANGENT").c_str(), TINYGLTF_TYPE_VEC4, Kind::Float, nv);
+    std::vector<double> UV, N, T, UV1, C;
+    if (a_uv >= 0) UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2, k_uv, nv);
+    if (a_uv1 >= 0) UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, k_uv, nv);
+    if (a_nrm >= 0) N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, k_dir, nv);
+    if (a_tan >= 0) T = read_attr(m, a_tan, label("TANGENT").c_str(), TINYGLTF_TYPE_VEC4, k_dir, nv);
+    size_t col_comps = 4;
+    if (a_col >= 0) {
+        const bool vec3 = a_col < int(m.accessors.size()) && m.accessors[size_t(a_col)].type == TINYGLTF_TYPE_VEC3;
+        col_comps = vec3 ? 3 : 4;
+        C = read_attr(m, a_col, label("COLOR_0").c_str(), vec3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4,
+                      Kind::FloatOrNormalized, nv);
+    }
 
-    std::vector<uint32_t> I;
+    std::vector<uint32_t> L;
     if (p.indices >= 0) {
         std::string what = label("indices");
-        View v = checked_view(m, p.indices, what.c_str(), TINYGLTF_TYPE_SCALAR, Kind::Index);
-        I.resize(v.count);
-        for (size_t i = 0; i < v.count; i++) {
-            double x = read_component(v.base + i * v.stride, v.ctype, false);
-            if (x >= double(nv))
-                fail("%s: index %zu is %.0f, out of range for %zu vertices", what.c_str(), i, x, nv);
-            I[i] = uint32_t(x);
+        std::vector<double> X = read_elements(m, p.indices, what.c_str(), TINYGLTF_TYPE_SCALAR, Kind::Index);
+        L.resize(X.size());
+        for (size_t i = 0; i < X.size(); i++) {
+            if (X[i] >= double(nv))
+                fail("%s: index %zu is %.0f, out of range for %zu vertices", what.c_str(), i, X[i], nv);
+            L[i] = uint32_t(X[i]);
         }
     } else {
         if (nv > 0xffffffffu) fail("%s has too many vertices", where);
-        I.resize(nv);
-        for (size_t i = 0; i < nv; i++) I[i] = uint32_t(i);
+        L.resize(nv);
+        for (size_t i = 0; i < nv; i++) L[i] = uint32_t(i);
     }
-    if (I.size() % 3 != 0)
-        fail("%s: %zu indices is not a whole number of triangles", where, I.size());
-
+    std::vector<uint32_t> I = triangulate(L, mode, where);
+    if (I.empty()) return;
+    size_t n_out = nv;
+    if (N.empty()) {
+        std::vector<double> P2;
+        split_flat(I, {&UV, &UV1, &T, &C}, {2, 2, 4, col_comps}, P, N, P2);
+        P.swap(P2);
+        n_out = P.size() / 3;
+    }
     // Upper 3x3, its determinant and inverse-transpose (for normals).
     double a[9];
     for (int c = 0; c < 3; c++)
@@ -265,13 +395,14 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     cross(c0, c1, cof + 6);
     const double sgn = det < 0.0 ? -1.0 : 1.0;
 
-    if (b.pos.size() / 3 + nv > 0xffffffffu || b.idx.size() + I.size() > 0xffffffffu)
+    if (b.pos.size() / 3 + n_out > 0xffffffffu || b.idx.size() + I.size() > 0xffffffffu)
         fail("%s: the merged mesh would exceed 2^32 vertices or indices", where);
     const uint32_t base = uint32_t(b.pos.size() / 3);
-    if (N.empty()) b.all_normals = false;
     if (T.empty()) b.all_tangents = false;
     if (UV1.empty()) b.all_uv1 = false;
-    for (size_t i = 0; i < nv; i++) {
+    if (!C.empty()) b.any_color = true;
+    if (UV.empty()) b.any_uv0_missing = true;
+    for (size_t i = 0; i < n_out; i++) {
         const double *q = &P[i * 3];
         double out[3];
         for (int r = 0; r < 3; r++)
@@ -282,12 +413,16 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
                 fail("%s: POSITION %zu is not finite after the node transform", where, i);
             b.pos.push_back(float(out[r]));
         }
-        b.uv.push_back(float(UV[i * 2]));
-        b.uv.push_back(float(UV[i * 2 + 1]));
+        // TEXCOORD_0 absent: 0 here, marked, and made in engine/mesh (nacre_mesh.uv0_generated).
+        b.uv.push_back(UV.empty() ? 0.0f : float(UV[i * 2]));
+        b.uv.push_back(UV.empty() ? 0.0f : float(UV[i * 2 + 1]));
+        b.uv0_missing.push_back(UV.empty() ? 1 : 0);
+        for (size_t c = 0; c < 4; c++)
+            b.col.push_back(C.empty() || c >= col_comps ? 1.0f : float(C[i * col_comps + c]));
         b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2]));
         b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2 + 1]));
         double n[3] = {0, 0, 0}, t[4] = {0, 0, 0, 1};
-        if (!N.empty()) {
+        {
             const double *s = &N[i * 3];
             for (int r = 0; r < 3; r++)
                 n[r] = sgn * (cof[r] * s[0] + cof[3 + r] * s[1] + cof[6 + r] * s[2]);
@@ -321,7 +456,9 @@ void to_io_mesh(const Builder &b, nacre_io_mesh *out)
         m.positions = copy_out(b.pos);
         m.uvs = copy_out(b.uv);
         m.indices = copy_out(b.idx);
-        if (b.all_normals) m.normals = copy_out(b.nrm);
+        m.normals = copy_out(b.nrm); // given, or flat where the file has none
+        if (b.any_color) m.colors = copy_out(b.col);
+        if (b.any_uv0_missing) m.uv0_missing = copy_out(b.uv0_missing);
         if (b.all_tangents) m.tangents = copy_out(b.tan);
         if (b.all_uv1) m.uvs1 = copy_out(b.uv1);
     } catch (...) {
@@ -353,9 +490,19 @@ void load_model(const char *cpath, tinygltf::Model &model, tinygltf::LoadImageDa
     bool ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
                   : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);
     if (!ok) {
+        check_required(required_in_json(path, glb));
         std::string why = one_line(shorten_data_uris(terr));
         fail("not a valid glTF file: %s", why.empty() ? "tinygltf gave no reason" : why.c_str());
     }
+    check_required(model.extensionsRequired);
+}
+
+void fail_no_triangles(int points_lines)
+{
+    if (points_lines > 0)
+        fail("no triangles: the file has only points or lines (%d primitive%s), and nacre draws surfaces",
+             points_lines, points_lines == 1 ? "" : "s");
+    fail("no triangles: nacre needs at least one triangle primitive");
 }
 
 bool begin_load(const char *fn, const char *path, void *out, size_t out_size, char *err, size_t errlen)
@@ -405,5 +552,7 @@ extern "C" void nacre_io_mesh_free(nacre_io_mesh *m)
     std::free(m->uvs1);
     std::free(m->tangents);
     std::free(m->indices);
+    std::free(m->colors);
+    std::free(m->uv0_missing);
     std::memset(m, 0, sizeof *m);
 }

@@ -30,21 +30,28 @@ Mat4 node_matrix(const tinygltf::Node &n, int idx);
 
 // Triangles grown primitive by primitive, node transforms applied.
 struct Builder {
-    std::vector<float> pos, nrm, uv, uv1, tan;
+    std::vector<float> pos, nrm, uv, uv1, tan, col;
+    std::vector<uint8_t> uv0_missing;
     std::vector<uint32_t> idx;
-    bool all_normals = true, all_tangents = true, all_uv1 = true;
+    bool all_tangents = true, all_uv1 = true, any_color = false, any_uv0_missing = false;
+    int points_lines = 0; // primitives of points or lines passed over
 };
 
-// Primitive pi of mesh mi under world transform M, appended to b (points, lines and strips are
-// skipped; a zero-scale transform adds nothing).
+// Primitive pi of mesh mi under world transform M, appended to b: triangle lists, strips and
+// fans (triangulated); points and lines are counted in b.points_lines and skipped; a zero-scale
+// transform adds nothing. Without NORMAL the faces get flat normals (their vertices split).
 void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b);
-// b as an io mesh (malloc'd arrays; normals, tangents and UV1 only where every primitive had them).
+// b as an io mesh (malloc'd arrays; tangents and UV1 only where every primitive had them,
+// colours and uv0_missing where some primitive had COLOR_0 or lacked TEXCOORD_0).
 void to_io_mesh(const Builder &b, nacre_io_mesh *out);
 
 // Opens a .gltf or .glb file (regular files only, the .glb header checked, buffers read as
 // regular files only). `images` is tinygltf's image callback with its user data; nullptr skips
 // images (geometry does not need them, so a missing texture cannot fail a load).
+// A file that requires an extension nacre lacks is refused, naming it.
 void load_model(const char *path, tinygltf::Model &model, tinygltf::LoadImageDataFunction images, void *user);
+// "no triangles" with what the file had instead (points or lines), for both loaders.
+[[noreturn]] void fail_no_triangles(int points_lines);
 
 // Every node of the default scene (else every root node, else every mesh without a node, as
 // node -1) with its world transform, parents before children. A node reached twice (a cycle, a

@@ -105,6 +105,14 @@ void read_texture(const tinygltf::Model &m, const std::string &dir, const Images
     t->image = source;
     t->texcoord = texcoord;
     t->scale[0] = t->scale[1] = 1.0f;
+    t->wrap_s = t->wrap_t = TINYGLTF_TEXTURE_WRAP_REPEAT;
+    t->mag_filter = t->min_filter = -1;
+    const int sampler = m.textures[size_t(index)].sampler;
+    if (sampler >= 0) {
+        if (size_t(sampler) >= m.samplers.size()) fail("%s: sampler %d does not exist", what.c_str(), sampler);
+        const tinygltf::Sampler &sm = m.samplers[size_t(sampler)];
+        t->wrap_s = sm.wrapS, t->wrap_t = sm.wrapT, t->mag_filter = sm.magFilter, t->min_filter = sm.minFilter;
+    }
     auto it = ext.find("KHR_texture_transform");
     if (it != ext.end()) {
         const tinygltf::Value &x = it->second;
@@ -267,8 +275,9 @@ void load(const char *path, nacre_io_gltf_scene *s)
     });
 
     size_t kept = 0;
-    for (auto &g : groups) kept += g.second.idx.empty() ? 0 : 1;
-    if (!kept) fail("no triangles: nacre needs at least one triangle primitive");
+    int points_lines = 0;
+    for (auto &g : groups) kept += g.second.idx.empty() ? 0 : 1, points_lines += g.second.points_lines;
+    if (!kept) nacre_gltf::fail_no_triangles(points_lines);
     s->groups = static_cast<nacre_io_gltf_group *>(std::calloc(kept, sizeof *s->groups));
     s->materials = static_cast<nacre_io_gltf_material *>(
         std::calloc(model.materials.empty() ? 1 : model.materials.size(), sizeof *s->materials));

@@ -43,10 +43,12 @@ int nacre_io_image_write_rgbaf(const char *path, int w, int h, const float *rgba
 
 typedef struct nacre_io_mesh {
     float *positions; /* 3 per vertex */
-    float *normals;   /* 3 per vertex, or NULL */
-    float *uvs;       /* 2 per vertex (UV0) */
+    float *normals;   /* 3 per vertex: the file's, or flat ones where it has none */
+    float *uvs;       /* 2 per vertex (UV0; 0 where uv0_missing) */
     float *uvs1;      /* 2 per vertex (TEXCOORD_1, for light maps), or NULL unless every primitive has it */
     float *tangents;  /* 4 per vertex, or NULL */
+    float *colors;    /* 4 per vertex (COLOR_0, linear RGBA, 1 where a primitive has none), or NULL */
+    uint8_t *uv0_missing; /* 1 per vertex: 1 where its primitive had no TEXCOORD_0; NULL when all had it */
     uint32_t vertex_count;
     uint32_t *indices;
     uint32_t index_count;
@@ -68,6 +70,10 @@ typedef struct nacre_io_gltf_texture {
     size_t size;
     int texcoord;         /* the TEXCOORD set it reads (KHR_texture_transform's own texCoord wins) */
     int has_transform;    /* KHR_texture_transform */
+    int wrap_s, wrap_t;   /* the sampler's glTF wrap modes: 33071 clamp, 33648 mirrored repeat, 10497 repeat
+                             (the default, also without a sampler) */
+    int mag_filter, min_filter; /* the sampler's glTF filters (9728 nearest, 9729 linear, 9984-9987 the
+                             mipmap ones), -1 where the file leaves them to the renderer */
     float offset[2], rotation, scale[2];
 } nacre_io_gltf_texture;
 

@@ -65,6 +65,8 @@ static nacre_mesh *mesh_alloc(const char *name, uint32_t nv, uint32_t ni)
     }
     m->vertex_count = nv;
     m->index_count = ni;
+    for (uint32_t i = 0; i < nv; i++)
+        for (int k = 0; k < 4; k++) m->vertices[i].color[k] = 1.0f;
     return m;
 }
 
@@ -524,10 +526,21 @@ nacre_result nacre_mesh_from_io(const char *name, const char *label, const nacre
         memcpy(v->uv, io->uvs + (size_t)i * 2, sizeof v->uv);
         if (io->normals) memcpy(v->normal, io->normals + (size_t)i * 3, sizeof v->normal);
         if (io->tangents) memcpy(v->tangent, io->tangents + (size_t)i * 4, sizeof v->tangent);
+        if (io->colors) memcpy(v->color, io->colors + (size_t)i * 4, sizeof v->color);
     }
     memcpy(m->indices, io->indices, (size_t)io->index_count * sizeof *m->indices);
     if (xform) nacre_mesh_apply_xform(m, xform);
-    nacre_result r = finish_mesh(m, label, io->normals != NULL, io->tangents != NULL, io->uvs1, err);
+    nacre_result r = NACRE_OK;
+    float *uv1 = NULL; /* TEXCOORD_1, copied when UV0's projection may split vertices */
+    if (io->uv0_missing) {
+        size_t bytes = (size_t)io->vertex_count * 2 * sizeof *uv1;
+        if (io->uvs1 && (uv1 = malloc(bytes)) != NULL) memcpy(uv1, io->uvs1, bytes);
+        r = io->uvs1 && !uv1 ? NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", label)
+                             : nacre_mesh_project_uv0(m, io->uv0_missing, &uv1, label, err);
+    }
+    if (r == NACRE_OK)
+        r = finish_mesh(m, label, io->normals != NULL, io->tangents != NULL, io->uv0_missing ? uv1 : io->uvs1, err);
+    free(uv1);
     if (r != NACRE_OK) {
         nacre_mesh_destroy(m);
         return r;

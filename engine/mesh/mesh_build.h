@@ -13,6 +13,13 @@
  * column-major 4x4 with a positive determinant, or NULL for none. */
 nacre_result nacre_mesh_from_io(const char *name, const char *label, const nacre_io_mesh *io, const double *xform,
                                 nacre_mesh **out, nacre_error *err);
+/* mesh_uvgen.c: UV0 for the triangles whose vertices are `missing` (1 per vertex; a primitive
+ * without TEXCOORD_0): each projected onto the axis plane its normal faces most, one UV unit per
+ * the largest extent of those triangles, vertices split where two faces meet; sets uv0_generated.
+ * On an unfinished, placed mesh; may add vertices, and then extends *uv1 (TEXCOORD_1, 2 floats a
+ * vertex, malloc'd; *uv1 may be NULL) to match. */
+nacre_result nacre_mesh_project_uv0(nacre_mesh *m, const uint8_t *missing, float **uv1, const char *label,
+                                    nacre_error *err);
 /* A built-in shape (nacre_mesh_create_builtin) under xform. */
 nacre_result nacre_mesh_builtin_xform(const char *name, const double *xform, nacre_mesh **out, nacre_error *err);
 /* Total triangle area, square metres. */

@@ -45,6 +45,8 @@ typedef struct nacre_vertex {
                             identity for UV0, scale x identity in an atlas island, d(uv1)/d(uv0)
                             averaged over the vertex's triangles for TEXCOORD_1, 0 where UV0 has
                             no area */
+    float color[4];      /* COLOR_0 of a glTF file (linear RGBA), 1 where it has none: it multiplies
+                            the base colour of the PBR fallback */
 } nacre_vertex;
 
 typedef enum nacre_lightmap_uv {
@@ -76,6 +78,8 @@ typedef struct nacre_mesh {
     nacre_uv_report uv0_report, uv1_report; /* uv1_report.present: the file has TEXCOORD_1 */
     float lightmap_overlap;         /* the light-map UV's own overlap, measured as above */
     char lightmap_problem[200];     /* why lightmap_uv is NONE; else "" */
+    bool uv0_generated;             /* TEXCOORD_0 was absent: uv is made from the light-map charts
+                                       (mesh_uv.c); today a box projection (mesh_uvgen.c) */
 } nacre_mesh;
 
 /* "sphere", "plane", "cube" (with UV seams) or "heart"; else NACRE_ERROR_INVALID_ARGUMENT. */
