@@ -2,7 +2,10 @@
 # (with --assets, skipped when ../shared/assets is absent) on every shared glTF.
 nacre_add_test(NAME test_lightmap_uv SOURCES test_lightmap_uv.c)
 nacre_add_test(NAME test_lightmap_uv_assets SOURCES test_lightmap_uv.c ARGS --assets)
-foreach(t test_lightmap_uv test_lightmap_uv_assets)
+# The real-asset corpus (tests/data/corpus.txt; tools/corpus.sh fetch; skipped when not fetched)
+# and the shared assets in four views, with the table of docs/corpus.md.
+nacre_add_test(NAME test_lightmap_uv_corpus SOURCES test_lightmap_uv.c ARGS --corpus)
+foreach(t test_lightmap_uv test_lightmap_uv_assets test_lightmap_uv_corpus)
   target_link_libraries(${t} PRIVATE nacre_test_render)
 endforeach()
 # The UV analysis on the CPU (engine/mesh/mesh_uv.c, uv_atlas.c), and the reference's refusal.
