@@ -14,3 +14,5 @@ if(TARGET nacre_ref)
   target_link_libraries(test_lightmap_uv_analysis PRIVATE nacre_ref)
   target_compile_definitions(test_lightmap_uv_analysis PRIVATE NACRE_TEST_REF=1)
 endif()
+# tools/corpus.sh on a local package: fetch, idempotence, checksum mismatch, missing model, table.
+add_test(NAME test_corpus_sh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_corpus_sh.sh)

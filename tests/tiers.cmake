@@ -18,7 +18,7 @@ function(nacre_label kind)
   endforeach()
 endfunction()
 
-nacre_label(unit install test_cases bench_shard test_ref_gpu_split check_layers)
+nacre_label(unit install test_cases bench_shard test_ref_gpu_split check_layers test_corpus_sh)
 # The shell tests drive the CLI, which renders (Vulkan) or checks (no device) by command.
 nacre_label(gpu cli cli_scene bench_quick test_embed test_stability_hostile
   cli_lost_fault cli_lost_tmpfs cli_lost_interrupt cli_lost_caps)
@@ -48,7 +48,7 @@ nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})
 # COST: the longest tests first, so -j packs the rest around them (seconds on an idle 2-core
 # machine, measured 2026-12-24; ctest refines them from its own runs in CTestCostData.txt).
 foreach(pair
-    bench_quick:96 bench_slurm:61 test_phys:53 test_lightmap_uv:37 bench_shard:26
+    bench_quick:96 bench_slurm:61 test_phys:53 test_lightmap_uv:37 test_lightmap_uv_corpus:27 bench_shard:26
     test_ref_gpu_deep32_lightmap:24 test_stability_hostile:23 cli:21 test_stability_extreme:20
     test_render_reload:18 test_render_grazing:17 test_render_samples:16 cli_lost_interrupt:15 test_embed:14
     test_view_scene:13 test_render_paths:12 test_view_reload:12 test_stability_view:11)

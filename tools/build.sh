@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The README's two commands:
 #   tools/build.sh render        set up, build, render materials/heart.json to heart.png
-#   tools/build.sh test          set up, build, run the everyday tier (ctest -LE slow, lavapipe,
-#                                validation on): every test but the slow tier
+#   tools/build.sh test          set up, fetch the real-asset corpus (tools/corpus.sh), build, run the
+#                                everyday tier (ctest -LE slow, lavapipe, validation on): every test
+#                                but the slow tier
 #   tools/build.sh test --full   the same, every tier (what CI runs)
 # Environment: NACRE_BUILD_DIR (build), NACRE_BUILD_TYPE (RelWithDebInfo), NACRE_CMAKE_ARGS
 # (extra cmake arguments, e.g. -DNACRE_WERROR=ON as CI and the dev preset have), NACRE_CTEST_ARGS
@@ -22,6 +23,11 @@ case "$what" in
   *) echo "usage: tools/build.sh render | test [--full]" >&2; exit 2 ;;
 esac
 bash tools/setup.sh
+if [ "$what" = test ]; then
+  # The real-asset corpus (tests/data/corpus.txt) into its cache, best effort: without it (no
+  # registry reachable) its test skips with 77.
+  bash tools/corpus.sh fetch || echo "build.sh: the corpus could not be fetched (above); test_lightmap_uv_corpus will skip"
+fi
 BUILD=${NACRE_BUILD_DIR:-build}
 # shellcheck disable=SC2086
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=${NACRE_BUILD_TYPE:-RelWithDebInfo} ${NACRE_CMAKE_ARGS:-} >/dev/null

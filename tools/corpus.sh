@@ -11,15 +11,17 @@
 #
 # The cache: ${NACRE_CORPUS_DIR:-$HOME/.cache/nacre/corpus}: downloads/ holds the package files,
 # <package>/ each one unpacked. A checksum mismatch is an error naming the file (it is not used).
+# NACRE_CORPUS_MANIFEST replaces tests/data/corpus.txt; besides npm and deb, a package's source
+# may be `file` (NAME is the path of a .tgz or .deb to copy: an offline mirror, or a test).
 # Exit status: 0 done, 1 failure (a registry unreachable, a mismatch), 2 bad command line.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-MANIFEST=tests/data/corpus.txt
+MANIFEST=${NACRE_CORPUS_MANIFEST:-tests/data/corpus.txt}
 CACHE=${NACRE_CORPUS_DIR:-$HOME/.cache/nacre/corpus}
 
 field() { awk -F'|' -v n="$2" '{ gsub(/^[ \t]+|[ \t]+$/, "", $n); print $n }' <<<"$1"; }
-# A package's folder name in the cache: @scope/name -> scope+name.
-dir_of() { local d=${1#@}; echo "${d//\//+}"; }
+# A package's folder name in the cache: @scope/name -> scope+name (a file source: its base name).
+dir_of() { local d=${1#@}; case "$d" in /*) d=$(basename "$d") ;; esac; echo "${d//\//+}"; }
 packages() { grep '^package *|' "$MANIFEST"; }
 models() { grep '^model *|' "$MANIFEST"; }
 
@@ -37,6 +39,9 @@ download() {
     deb)
       (cd "$tmp" && apt-get download -qq "$name=$version" >/dev/null 2>"$tmp/err") ||
         { echo "corpus: apt-get download $name=$version failed (is the Debian mirror reachable? apt-get update first): $(tail -n 3 "$tmp/err" | tr '\n' ' ')" >&2; rm -rf "$tmp"; return 1; } ;;
+    file)
+      cp "$name" "$tmp/" 2>"$tmp/err" ||
+        { echo "corpus: cannot copy $name: $(cat "$tmp/err")" >&2; rm -rf "$tmp"; return 1; } ;;
     *) echo "corpus: $MANIFEST: unknown source '$how' for $name" >&2; rm -rf "$tmp"; return 1 ;;
   esac
   local got
@@ -72,9 +77,9 @@ fetch() {
     fi
     rm -rf "$dest.part" "$dest"
     mkdir -p "$dest.part"
-    case "$how" in
-      npm) tar -xzf "$file" -C "$dest.part" ;;
-      deb) dpkg-deb -x "$file" "$dest.part" ;;
+    case "$file" in
+      *.deb) dpkg-deb -x "$file" "$dest.part" ;;
+      *) tar -xzf "$file" -C "$dest.part" ;;
     esac
     echo "$sha" >"$dest.part/.sha256"
     mv "$dest.part" "$dest"

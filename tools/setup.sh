@@ -18,6 +18,7 @@ PACKAGES=(
   gnuplot-nox                          # nacre bench plots
   blender                              # nacre phys: the physical reference (Cycles on the CPU)
   slurm-wlm munge                      # tools/bench_slurm.sh and its test: the sweep as a Slurm array job
+  npm                                  # tools/corpus.sh: the real-asset corpus's npm package (npm pack)
 )
 
 missing=()
