@@ -25,6 +25,8 @@ find_package(Vulkan REQUIRED)
 # OpenImageIO's CMake config is broken on Debian 12; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(TinyGLTF REQUIRED)
+# Optional: KHR_draco_mesh_compression (engine/io/gltf_draco.cpp), its fixture and its test.
+find_package(draco CONFIG QUIET)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_path(JSMN_INCLUDE_DIR jsmn.h REQUIRED)
 

@@ -45,6 +45,22 @@ nacre_engine_library(nacre_io io
   DEPS nacre_util
   # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
   PRIVATE_DEPS PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
+# KHR_draco_mesh_compression through libdraco where libdraco-dev is installed (tools/setup.sh);
+# without it a file that requires Draco is refused by name. libdraco.a carries its own tinygltf
+# (built for Draco, with another layout) and the stb functions Debian's libtinygltf.so leaves to
+# libstb: the linker pulls that copy in to resolve them (replacing libtinygltf's functions) unless
+# stb comes first as a static library, whose objects it takes instead.
+find_library(NACRE_STB_STATIC NAMES libstb.a)
+set(NACRE_PC_DRACO_LIBS "")
+if(TARGET draco::draco_static AND NACRE_STB_STATIC)
+  target_sources(nacre_io PRIVATE io/gltf_draco.cpp)
+  target_link_libraries(nacre_io PRIVATE ${NACRE_STB_STATIC} draco::draco_static)
+  target_compile_definitions(nacre_io PRIVATE NACRE_HAVE_DRACO=1)
+  set(NACRE_PC_DRACO_LIBS "-ltinygltf -l:libstb.a -l:libdraco.a")
+  message(STATUS "nacre: Draco-compressed glTF through libdraco ${draco_VERSION}")
+else()
+  message(STATUS "nacre: libdraco-dev (or libstb.a) not found: Draco-compressed glTF files are refused by name")
+endif()
 
 nacre_engine_library(nacre_json json
   SOURCES json/json_loc.c json/json_syntax.c json/json.c  # strict JSON with located tokens

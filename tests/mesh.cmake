@@ -5,3 +5,6 @@ nacre_add_test(NAME test_mesh_assets SOURCES test_mesh.c CPU ARGS --assets)
 # glTF geometry as the specification defines it: strips, fans, flat normals, no UV0, quantized,
 # sparse, COLOR_0, samplers, required extensions (tests/data/geo from tools/fixture/gen_geo_fixture.c).
 nacre_add_test(NAME test_gltf_geometry SOURCES test_gltf_geometry.c CPU)
+if(TARGET draco::draco_static AND NACRE_STB_STATIC)
+  target_compile_definitions(test_gltf_geometry PRIVATE NACRE_HAVE_DRACO=1)
+endif()

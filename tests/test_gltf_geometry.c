@@ -2,7 +2,9 @@
  * triangle strips and fans (indexed and not, the strip's winding rule, restarts dropped), flat
  * normals where NORMAL is absent, a generated UV0 where TEXCOORD_0 is absent, KHR_mesh_quantization,
  * sparse accessors (over a base and over zeros), COLOR_0, a texture's sampler, and the refusal of
- * a required extension nacre lacks (named, Draco included). */
+ * a required extension nacre lacks (named), and KHR_draco_mesh_compression: decoded where nacre is
+ * built with libdraco (tests/data/geo/draco_cube.gltf from tools/fixture/gen_draco_fixture.cpp),
+ * else refused by name. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -209,8 +211,44 @@ static void expect_refused(const char *name, const char *needle)
 static void test_required(void)
 {
     expect_refused("required.gltf", "requires the glTF extension EXT_nacre_test_unknown");
+#ifdef NACRE_HAVE_DRACO
+    expect_refused("draco.gltf", "the Draco data cannot be decoded"); /* bytes that are not Draco */
+#else
     expect_refused("draco.gltf", "KHR_draco_mesh_compression");
+    expect_refused("draco_cube.gltf", "KHR_draco_mesh_compression");
+#endif
 }
+
+#ifdef NACRE_HAVE_DRACO
+/* KHR_draco_mesh_compression through libdraco: the cube's 12 triangles, 14-bit positions, flat
+ * normals, a UV0 square per face, by both loaders. */
+static void test_draco(void)
+{
+    nacre_mesh *m = load("draco_cube.gltf");
+    if (!m) return;
+    double area;
+    CHECK_MSG(m->index_count == 36, "draco: %u indices", m->index_count);
+    CHECK_MSG(backwards(m, &area) == 0, "draco: triangles against their normals");
+    CHECK_NEAR(area, 6 * 0.01, 1e-6);
+    for (int k = 0; k < 3; k++) {
+        CHECK_NEAR(m->bounds_min[k], -0.05, 1e-5);
+        CHECK_NEAR(m->bounds_max[k], 0.05, 1e-5);
+    }
+    int off_axis = 0;
+    for (uint32_t i = 0; i < m->vertex_count; i++) {
+        const float *n = m->vertices[i].normal;
+        if (fmaxf(fabsf(n[0]), fmaxf(fabsf(n[1]), fabsf(n[2]))) < 0.999f) off_axis++;
+    }
+    CHECK_MSG(off_axis == 0, "draco: %d normals off the cube's axes", off_axis);
+    CHECK(!m->uv0_generated && m->lightmap_uv != NACRE_LIGHTMAP_UV_NONE);
+    nacre_mesh_destroy(m);
+    nacre_io_gltf_scene s;
+    char err[512] = "";
+    CHECK_MSG(nacre_io_gltf_scene_load(nt_src("tests/data/geo/draco_cube.gltf"), &s, err, sizeof err) == 0, "%s", err);
+    CHECK(s.group_count == 1 && s.groups[0].mesh.index_count == 36);
+    nacre_io_gltf_scene_free(&s);
+}
+#endif
 
 int main(int argc, char **argv)
 {
@@ -223,5 +261,8 @@ int main(int argc, char **argv)
     NT_RUN(test_sparse);
     NT_RUN(test_no_color);
     NT_RUN(test_required);
+#ifdef NACRE_HAVE_DRACO
+    NT_RUN(test_draco);
+#endif
     return nt_finish("test_gltf_geometry");
 }

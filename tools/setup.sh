@@ -10,6 +10,7 @@ PACKAGES=(
   vulkan-validationlayers              # --validate and the test suite
   libopenimageio-dev                   # textures and output images
   libtinygltf-dev nlohmann-json3-dev libstb-dev   # glTF meshes (tiny_gltf.h needs both)
+  libdraco-dev                         # glTF meshes compressed with KHR_draco_mesh_compression
   libjsmn-dev                          # material files, with byte offsets for file:line:col
   zlib1g-dev                           # the sample-texture generator's PNG writer
   libglfw3-dev libimgui-dev            # nacre view: window, swapchain, panel

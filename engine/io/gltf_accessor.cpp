@@ -64,6 +64,23 @@ int component_size(int ct)
 
 } // namespace
 
+const unsigned char *view_bytes(const tinygltf::Model &m, int bv_index, size_t *len, const char *what)
+{
+    if (bv_index < 0 || size_t(bv_index) >= m.bufferViews.size())
+        fail("%s: bufferView %d does not exist", what, bv_index);
+    const tinygltf::BufferView &bv = m.bufferViews[size_t(bv_index)];
+    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
+        fail("%s: bufferView %d refers to buffer %d, which does not exist", what, bv_index, bv.buffer);
+    const std::vector<unsigned char> &data = m.buffers[size_t(bv.buffer)].data;
+    if (data.empty()) fail("%s: buffer %d is empty or could not be read", what, bv.buffer);
+    if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+        fail("%s: bufferView %d (offset %zu, length %zu) runs past the end of buffer %d (%zu "
+             "bytes): the buffer is short",
+             what, bv_index, bv.byteOffset, bv.byteLength, bv.buffer, data.size());
+    *len = bv.byteLength;
+    return data.data() + bv.byteOffset;
+}
+
 namespace {
 
 bool ct_allowed(Kind kind, int ct, bool normalized)
@@ -89,15 +106,9 @@ View checked_span(const tinygltf::Model &m, int bv_index, size_t offset, size_t 
 {
     if (bv_index < 0 || size_t(bv_index) >= m.bufferViews.size())
         fail("%s: %s has no valid bufferView (%d)", what, whose, bv_index);
+    size_t len = 0;
+    const unsigned char *data = view_bytes(m, bv_index, &len, what);
     const tinygltf::BufferView &bv = m.bufferViews[size_t(bv_index)];
-    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
-        fail("%s: bufferView %d refers to buffer %d, which does not exist", what, bv_index, bv.buffer);
-    const std::vector<unsigned char> &data = m.buffers[size_t(bv.buffer)].data;
-    if (data.empty()) fail("%s: buffer %d is empty or could not be read", what, bv.buffer);
-    if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
-        fail("%s: bufferView %d (offset %zu, length %zu) runs past the end of buffer %d (%zu "
-             "bytes): the buffer is short",
-             what, bv_index, bv.byteOffset, bv.byteLength, bv.buffer, data.size());
     const size_t elem = size_t(component_size(ct)) * size_t(comps);
     const size_t stride = use_view_stride && bv.byteStride ? bv.byteStride : elem;
     if (stride < elem)
@@ -108,7 +119,7 @@ View checked_span(const tinygltf::Model &m, int bv_index, size_t offset, size_t 
         fail("%s: %s (offset %zu, %zu elements of %zu bytes, stride %zu) runs past the "
              "end of bufferView %d (%zu bytes)",
              what, whose, offset, count, elem, stride, bv_index, bv.byteLength);
-    return View{data.data() + bv.byteOffset + offset, stride, count, comps, ct, normalized};
+    return View{data + offset, stride, count, comps, ct, normalized};
 }
 
 } // namespace

@@ -32,7 +32,9 @@ struct View {
     bool normalized;
 };
 
-// Accessor ai of the wanted type and kind, inside its buffer; `what` names it in messages.
+// Buffer view bv_index's bytes (*len of them), inside its buffer.
+const unsigned char *view_bytes(const tinygltf::Model &m, int bv_index, size_t *len, const char *what);
+// Accessor ai of the wanted type and kind, inside its buffer (its sparse part left to read_elements); `what` names it in messages.
 View checked_view(const tinygltf::Model &m, int ai, const char *what, int want_type, Kind kind);
 // One component at p, as a double (normalized integers scaled as glTF says).
 double read_component(const unsigned char *p, int ct, bool normalized);

@@ -5,6 +5,7 @@
 // never a crash.
 #include "gltf_model.h"
 #include "gltf_accessor.h"
+#include "gltf_draco.h"
 
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
@@ -122,35 +123,76 @@ void check_required(const std::vector<std::string> &required)
         bool ok = false;
         for (const char *k : known) ok = ok || e == k;
         if (ok) continue;
+#ifdef NACRE_HAVE_DRACO
+        if (e == "KHR_draco_mesh_compression") continue;
+#endif
         if (e == "KHR_draco_mesh_compression")
-            fail("the file requires KHR_draco_mesh_compression (Draco-compressed geometry), which nacre does not "
-                 "decode: export it without Draco compression");
+            fail("the file requires KHR_draco_mesh_compression (Draco-compressed geometry), which this nacre was "
+                 "built without (it needs libdraco-dev): export it without Draco compression, or rebuild");
         fail("the file requires the glTF extension %s, which nacre does not support", e.c_str());
     }
 }
 
-// extensionsRequired read straight from the JSON (of a .gltf, or a .glb's first chunk), for a
-// file tinygltf refused: data an extension compresses (Draco) looks broken to tinygltf, and the
-// extension is the real reason. Empty where the JSON cannot be read.
+// The JSON of a .gltf (all of it) or a .glb (its first chunk): [*at, *at + *len) of bytes; false
+// where a .glb's chunk does not fit.
+bool json_span(const std::vector<unsigned char> &bytes, bool glb, size_t *at, size_t *len)
+{
+    *at = 0, *len = bytes.size();
+    if (!glb) return true;
+    if (bytes.size() < 20) return false;
+    uint32_t chunk = uint32_t(bytes[12]) | uint32_t(bytes[13]) << 8 | uint32_t(bytes[14]) << 16 | uint32_t(bytes[15]) << 24;
+    if (chunk > bytes.size() - 20) return false;
+    *at = 20, *len = chunk;
+    return true;
+}
+
+// extensionsRequired read straight from the JSON, for a file tinygltf refused: data an extension
+// compresses looks broken to tinygltf, and the extension is the real reason. Empty where the JSON
+// cannot be read.
 std::vector<std::string> required_in_json(const std::string &path, bool glb)
 {
     std::vector<std::string> out;
     std::vector<unsigned char> bytes;
     std::string err;
-    if (!read_regular_file(&bytes, &err, path, nullptr)) return out;
-    size_t at = 0, len = bytes.size();
-    if (glb) {
-        if (bytes.size() < 20) return out;
-        uint32_t chunk = uint32_t(bytes[12]) | uint32_t(bytes[13]) << 8 | uint32_t(bytes[14]) << 16 | uint32_t(bytes[15]) << 24;
-        if (chunk > bytes.size() - 20) return out;
-        at = 20, len = chunk;
-    }
+    size_t at, len;
+    if (!read_regular_file(&bytes, &err, path, nullptr) || !json_span(bytes, glb, &at, &len)) return out;
     nlohmann::json j = nlohmann::json::parse(bytes.begin() + long(at), bytes.begin() + long(at + len), nullptr, false);
     if (!j.is_object() || !j.contains("extensionsRequired") || !j["extensionsRequired"].is_array()) return out;
     for (const auto &e : j["extensionsRequired"])
         if (e.is_string()) out.push_back(e.get<std::string>());
     return out;
 }
+
+#ifdef NACRE_HAVE_DRACO
+// A file with Draco primitives, its JSON rewritten for tinygltf (draco_prepare_json) into `out`
+// (a .glb rebuilt around the new JSON chunk); false for any other file, which loads as it is.
+bool draco_rewrite(const std::string &path, bool glb, std::vector<unsigned char> &out)
+{
+    std::vector<unsigned char> bytes;
+    std::string err;
+    size_t at, len;
+    if (!read_regular_file(&bytes, &err, path, nullptr) || !json_span(bytes, glb, &at, &len)) return false;
+    std::string text(bytes.begin() + long(at), bytes.begin() + long(at + len));
+    if (text.find("KHR_draco_mesh_compression") == std::string::npos || !draco_prepare_json(text)) return false;
+    if (!glb) {
+        out.assign(text.begin(), text.end());
+        return true;
+    }
+    while (text.size() % 4) text.push_back(' ');
+    const size_t rest = at + len, total = 20 + text.size() + (bytes.size() - rest);
+    if (total > 0xffffffffu) return false;
+    out.assign(bytes.begin(), bytes.begin() + 12);
+    auto put32 = [&](size_t off, uint32_t v) {
+        for (int k = 0; k < 4; k++) out[off + size_t(k)] = (unsigned char)(v >> (8 * k));
+    };
+    put32(8, uint32_t(total));
+    out.insert(out.end(), {0, 0, 0, 0, 'J', 'S', 'O', 'N'});
+    put32(12, uint32_t(text.size()));
+    out.insert(out.end(), text.begin(), text.end());
+    out.insert(out.end(), bytes.begin() + long(rest), bytes.end());
+    return true;
+}
+#endif
 
 template <typename T> T *copy_out(const std::vector<T> &v)
 {
@@ -304,69 +346,15 @@ bool uses_quantization(const tinygltf::Model &m)
     return false;
 }
 
-} // namespace
-
-void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
+// The triangles of one primitive's attributes (any of UV, N, T, UV1, C may be empty; C has
+// col_comps per vertex) and indices L under world transform M, appended to b.
+void emit_primitive(std::vector<double> &P, std::vector<double> &UV, std::vector<double> &N, std::vector<double> &T,
+                    std::vector<double> &UV1, std::vector<double> &C, size_t col_comps, const std::vector<uint32_t> &L,
+                    int mode, const char *where, const Mat4 &M, Builder &b)
 {
-    const tinygltf::Primitive &p = m.meshes[size_t(mi)].primitives[size_t(pi)];
-    const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-    const std::string &mname = m.meshes[size_t(mi)].name;
-    char where[256];
-    snprintf(where, sizeof where, "mesh %d%s%s%s primitive %d", mi, mname.empty() ? "" : " ('",
-             mname.c_str(), mname.empty() ? "" : "')", pi);
-    if (mode < 0 || mode > TINYGLTF_MODE_TRIANGLE_FAN) fail("%s: mode %d is not a glTF primitive mode", where, mode);
-    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        b.points_lines++; // points and lines have no area for the layers
-        return;
-    }
-    auto attr = [&](const char *name) {
-        auto it = p.attributes.find(name);
-        return it == p.attributes.end() ? -1 : it->second;
-    };
-    auto label = [&](const char *name) { return std::string(where) + " " + name; };
-
-    int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0"), a_col = attr("COLOR_0");
-    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
-    if (a_pos < 0) fail("%s has no POSITION", where);
-    // KHR_mesh_quantization: positions and UVs may be 8/16-bit integers, normals and tangents
-    // normalized ones (the node transform dequantizes).
-    const bool quant = uses_quantization(m);
-    const Kind k_pos = quant ? Kind::Quantized : Kind::Float, k_dir = quant ? Kind::FloatOrNormalized : Kind::Float;
-    const Kind k_uv = quant ? Kind::Quantized : Kind::FloatOrNormalized;
-
-    std::vector<double> P = read_attr(m, a_pos, label("POSITION").c_str(), TINYGLTF_TYPE_VEC3, k_pos, 0);
-    const size_t nv = P.size() / 3;
-    std::vector<double> UV, N, T, UV1, C;
-    if (a_uv >= 0) UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2, k_uv, nv);
-    if (a_uv1 >= 0) UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, k_uv, nv);
-    if (a_nrm >= 0) N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, k_dir, nv);
-    if (a_tan >= 0) T = read_attr(m, a_tan, label("TANGENT").c_str(), TINYGLTF_TYPE_VEC4, k_dir, nv);
-    size_t col_comps = 4;
-    if (a_col >= 0) {
-        const bool vec3 = a_col < int(m.accessors.size()) && m.accessors[size_t(a_col)].type == TINYGLTF_TYPE_VEC3;
-        col_comps = vec3 ? 3 : 4;
-        C = read_attr(m, a_col, label("COLOR_0").c_str(), vec3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4,
-                      Kind::FloatOrNormalized, nv);
-    }
-
-    std::vector<uint32_t> L;
-    if (p.indices >= 0) {
-        std::string what = label("indices");
-        std::vector<double> X = read_elements(m, p.indices, what.c_str(), TINYGLTF_TYPE_SCALAR, Kind::Index);
-        L.resize(X.size());
-        for (size_t i = 0; i < X.size(); i++) {
-            if (X[i] >= double(nv))
-                fail("%s: index %zu is %.0f, out of range for %zu vertices", what.c_str(), i, X[i], nv);
-            L[i] = uint32_t(X[i]);
-        }
-    } else {
-        if (nv > 0xffffffffu) fail("%s has too many vertices", where);
-        L.resize(nv);
-        for (size_t i = 0; i < nv; i++) L[i] = uint32_t(i);
-    }
     std::vector<uint32_t> I = triangulate(L, mode, where);
     if (I.empty()) return;
-    size_t n_out = nv;
+    size_t n_out = P.size() / 3;
     if (N.empty()) {
         std::vector<double> P2;
         split_flat(I, {&UV, &UV1, &T, &C}, {2, 2, 4, col_comps}, P, N, P2);
@@ -447,6 +435,100 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
     }
 }
 
+#ifdef NACRE_HAVE_DRACO
+// A Draco primitive: its decoded attributes and faces through emit_primitive.
+void add_draco(const tinygltf::Model &m, const tinygltf::Value &ext, int mode, const char *where, const Mat4 &M,
+               Builder &b)
+{
+    DracoPrimitive d;
+    draco_decode(m, ext, where, d);
+    auto take = [&](const char *name, int want) {
+        auto it = d.attrs.find(name);
+        if (it == d.attrs.end()) return std::vector<double>();
+        if (d.comps[name] != want && !(want == 4 && d.comps[name] == 3 && std::strcmp(name, "COLOR_0") == 0))
+            fail("%s: Draco attribute %s has %d components, expected %d", where, name, d.comps[name], want);
+        return it->second;
+    };
+    std::vector<double> P = take("POSITION", 3), UV = take("TEXCOORD_0", 2), N = take("NORMAL", 3),
+                        T = take("TANGENT", 4), UV1 = take("TEXCOORD_1", 2), C = take("COLOR_0", 4);
+    if (P.empty()) fail("%s: the Draco data has no POSITION", where);
+    const size_t col_comps = C.empty() ? 4 : size_t(d.comps["COLOR_0"]);
+    // Draco decodes to a triangle list whatever the primitive's mode was when encoded.
+    (void)mode;
+    emit_primitive(P, UV, N, T, UV1, C, col_comps, d.indices, TINYGLTF_MODE_TRIANGLES, where, M, b);
+}
+#endif
+
+} // namespace
+
+void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
+{
+    const tinygltf::Primitive &p = m.meshes[size_t(mi)].primitives[size_t(pi)];
+    const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    const std::string &mname = m.meshes[size_t(mi)].name;
+    char where[256];
+    snprintf(where, sizeof where, "mesh %d%s%s%s primitive %d", mi, mname.empty() ? "" : " ('",
+             mname.c_str(), mname.empty() ? "" : "')", pi);
+    if (mode < 0 || mode > TINYGLTF_MODE_TRIANGLE_FAN) fail("%s: mode %d is not a glTF primitive mode", where, mode);
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        b.points_lines++; // points and lines have no area for the layers
+        return;
+    }
+    auto attr = [&](const char *name) {
+        auto it = p.attributes.find(name);
+        return it == p.attributes.end() ? -1 : it->second;
+    };
+    auto label = [&](const char *name) { return std::string(where) + " " + name; };
+
+    int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0"), a_col = attr("COLOR_0");
+    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
+    if (a_pos < 0) fail("%s has no POSITION", where);
+    // KHR_mesh_quantization: positions and UVs may be 8/16-bit integers, normals and tangents
+    // normalized ones (the node transform dequantizes).
+    const bool quant = uses_quantization(m);
+    const Kind k_pos = quant ? Kind::Quantized : Kind::Float, k_dir = quant ? Kind::FloatOrNormalized : Kind::Float;
+    const Kind k_uv = quant ? Kind::Quantized : Kind::FloatOrNormalized;
+
+#ifdef NACRE_HAVE_DRACO
+    auto draco = p.extensions.find("KHR_draco_mesh_compression");
+    if (draco != p.extensions.end()) {
+        add_draco(m, draco->second, mode, where, M, b);
+        return;
+    }
+#endif
+    std::vector<double> P = read_attr(m, a_pos, label("POSITION").c_str(), TINYGLTF_TYPE_VEC3, k_pos, 0);
+    const size_t nv = P.size() / 3;
+    std::vector<double> UV, N, T, UV1, C;
+    if (a_uv >= 0) UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2, k_uv, nv);
+    if (a_uv1 >= 0) UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, k_uv, nv);
+    if (a_nrm >= 0) N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, k_dir, nv);
+    if (a_tan >= 0) T = read_attr(m, a_tan, label("TANGENT").c_str(), TINYGLTF_TYPE_VEC4, k_dir, nv);
+    size_t col_comps = 4;
+    if (a_col >= 0) {
+        const bool vec3 = a_col < int(m.accessors.size()) && m.accessors[size_t(a_col)].type == TINYGLTF_TYPE_VEC3;
+        col_comps = vec3 ? 3 : 4;
+        C = read_attr(m, a_col, label("COLOR_0").c_str(), vec3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4,
+                      Kind::FloatOrNormalized, nv);
+    }
+
+    std::vector<uint32_t> L;
+    if (p.indices >= 0) {
+        std::string what = label("indices");
+        std::vector<double> X = read_elements(m, p.indices, what.c_str(), TINYGLTF_TYPE_SCALAR, Kind::Index);
+        L.resize(X.size());
+        for (size_t i = 0; i < X.size(); i++) {
+            if (X[i] >= double(nv))
+                fail("%s: index %zu is %.0f, out of range for %zu vertices", what.c_str(), i, X[i], nv);
+            L[i] = uint32_t(X[i]);
+        }
+    } else {
+        if (nv > 0xffffffffu) fail("%s has too many vertices", where);
+        L.resize(nv);
+        for (size_t i = 0; i < nv; i++) L[i] = uint32_t(i);
+    }
+    emit_primitive(P, UV, N, T, UV1, C, col_comps, L, mode, where, M, b);
+}
+
 void to_io_mesh(const Builder &b, nacre_io_mesh *out)
 {
     nacre_io_mesh m{};
@@ -487,8 +569,19 @@ void load_model(const char *cpath, tinygltf::Model &model, tinygltf::LoadImageDa
     loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists, tinygltf::ExpandFilePath, read_regular_file,
                                                 tinygltf::WriteWholeFile, nullptr});
     std::string terr, twarn;
-    bool ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
-                  : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);
+    bool ok;
+#ifdef NACRE_HAVE_DRACO
+    std::vector<unsigned char> rewritten;
+    if (draco_rewrite(path, glb, rewritten)) {
+        const size_t slash = path.rfind('/');
+        const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash);
+        ok = glb ? loader.LoadBinaryFromMemory(&model, &terr, &twarn, rewritten.data(), unsigned(rewritten.size()), dir)
+                 : loader.LoadASCIIFromString(&model, &terr, &twarn, reinterpret_cast<const char *>(rewritten.data()),
+                                              unsigned(rewritten.size()), dir);
+    } else
+#endif
+        ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
+                 : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);
     if (!ok) {
         check_required(required_in_json(path, glb));
         std::string why = one_line(shorten_data_uris(terr));
