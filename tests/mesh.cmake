@@ -8,3 +8,7 @@ nacre_add_test(NAME test_gltf_geometry SOURCES test_gltf_geometry.c CPU)
 if(TARGET draco::draco_static AND NACRE_STB_STATIC)
   target_compile_definitions(test_gltf_geometry PRIVATE NACRE_HAVE_DRACO=1)
 endif()
+# Every glTF 2.0 file of assimp-testmodels against tests/data/assimp_gltf2.txt (rendered or refused;
+# skipped where the package is not in the corpus cache or installed).
+nacre_add_test(NAME test_gltf_suite SOURCES test_gltf_suite.c)
+target_link_libraries(test_gltf_suite PRIVATE nacre_test_render)
