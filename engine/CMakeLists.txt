@@ -41,7 +41,7 @@ find_package(ZLIB REQUIRED)
 nacre_engine_library(nacre_io io
   SOURCES io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
           io/image_read.cpp io/image_write.cpp io/gltf_model.cpp io/gltf_io.cpp io/gltf_accessor.cpp
-          io/gltf_scene.cpp
+          io/gltf_scene.cpp io/gltf_primitive.cpp
   DEPS nacre_util
   # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
   PRIVATE_DEPS PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
