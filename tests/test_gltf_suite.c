@@ -2,7 +2,7 @@
  * Generator, broken files; issue 26 point 5) against tests/data/assimp_gltf2.txt: the files that
  * should render load and render in light-map mode with a constant two-layer material and with
  * materials/heart.json (textured), with no validation error; the others are refused with a message
- * naming the file and the cause. Every file of the folder must be listed, so that a new one is not
+ * naming the file and the cause, by the loader and by `nacre check --mesh` (exit 1). Every file of the folder must be listed, so that a new one is not
  * passed over. The folder: $NACRE_ASSIMP_GLTF2, else the corpus cache's copy (tools/corpus.sh
  * fetch), else the installed package's; skipped with 77 where none is there. */
 #define _POSIX_C_SOURCE 200809L
@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "cli_run.h"
 #include "render_util.h"
 #include "testlib.h"
 
@@ -93,6 +94,14 @@ static void check_file(nacre_context *ctx, const char *root, const char *rel, co
         CHECK_STR_CONTAINS(err.message, text);
         printf("refused  %s: %s\n", rel, err.message + strlen(root) + 1);
         nacre_mesh_destroy(mesh);
+        /* the CLI: exit 1, the same message on stderr */
+        char args[4200];
+        snprintf(args, sizeof args, "check --mesh '%s'", path);
+        int rc = cr_run("", args);
+        CHECK_MSG(rc == 1, "nacre check --mesh %s: exit %d, want 1", rel, rc);
+        const char *printed = cr_slurp("err");
+        CHECK_STR_CONTAINS(printed, rel);
+        CHECK_STR_CONTAINS(printed, text);
         return;
     }
     CHECK_MSG(r == NACRE_OK, "%s: %s", rel, err.message);
@@ -116,6 +125,7 @@ static void check_file(nacre_context *ctx, const char *root, const char *rel, co
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_gltf_suite");
+    cr_init("test_gltf_suite");
     char buf[2048];
     const char *root = suite_dir(buf, sizeof buf);
     if (!root) {
@@ -160,5 +170,5 @@ int main(int argc, char **argv)
     nacre_material_destroy(constant);
     nacre_material_destroy(textured);
     rt_context_finish(ctx);
-    return nt_finish("test_gltf_suite");
+    return cr_finish("test_gltf_suite", nt_finish("test_gltf_suite"));
 }
