@@ -2,7 +2,10 @@
 # (with --assets, skipped when ../shared/assets is absent) on every shared glTF.
 nacre_add_test(NAME test_lightmap_uv SOURCES test_lightmap_uv.c)
 nacre_add_test(NAME test_lightmap_uv_assets SOURCES test_lightmap_uv.c ARGS --assets)
-foreach(t test_lightmap_uv test_lightmap_uv_assets)
+# The real-asset corpus (tests/data/corpus.txt; tools/corpus.sh fetch; skipped when not fetched)
+# and the shared assets in four views, with the table of docs/corpus.md.
+nacre_add_test(NAME test_lightmap_uv_corpus SOURCES test_lightmap_uv.c ARGS --corpus)
+foreach(t test_lightmap_uv test_lightmap_uv_assets test_lightmap_uv_corpus)
   target_link_libraries(${t} PRIVATE nacre_test_render)
 endforeach()
 # The UV analysis on the CPU (engine/mesh/mesh_uv.c, uv_atlas.c), and the reference's refusal.
@@ -11,3 +14,5 @@ if(TARGET nacre_ref)
   target_link_libraries(test_lightmap_uv_analysis PRIVATE nacre_ref)
   target_compile_definitions(test_lightmap_uv_analysis PRIVATE NACRE_TEST_REF=1)
 endif()
+# tools/corpus.sh on a local package: fetch, idempotence, checksum mismatch, missing model, table.
+add_test(NAME test_corpus_sh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_corpus_sh.sh)

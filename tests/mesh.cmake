@@ -2,3 +2,13 @@
 # (skipped when ../shared/assets is absent).
 nacre_add_test(NAME test_mesh SOURCES test_mesh.c CPU)
 nacre_add_test(NAME test_mesh_assets SOURCES test_mesh.c CPU ARGS --assets)
+# glTF geometry as the specification defines it: strips, fans, flat normals, no UV0, quantized,
+# sparse, COLOR_0, samplers, required extensions (tests/data/geo from tools/fixture/gen_geo_fixture.c).
+nacre_add_test(NAME test_gltf_geometry SOURCES test_gltf_geometry.c CPU)
+if(TARGET draco::draco_static AND NACRE_STB_STATIC)
+  target_compile_definitions(test_gltf_geometry PRIVATE NACRE_HAVE_DRACO=1)
+endif()
+# Every glTF 2.0 file of assimp-testmodels against tests/data/assimp_gltf2.txt (rendered or refused;
+# skipped where the package is not in the corpus cache or installed).
+nacre_add_test(NAME test_gltf_suite SOURCES test_gltf_suite.c)
+target_link_libraries(test_gltf_suite PRIVATE nacre_test_render)

@@ -1,11 +1,13 @@
 // The glTF pieces both loaders share (gltf_model.h): opening a file through tinygltf with the
-// checks a hostile file needs, node transforms, the walk over the node tree, and one
-// primitive's triangles appended to a Builder with its node transform applied. Everything
+// checks a hostile file needs (and its required extensions), node transforms, the walk over the
+// node tree, and the merged triangles as an io mesh (one primitive's: gltf_primitive.cpp). Everything
 // tinygltf hands us is validated before it is read, because a broken file must give an error,
 // never a crash.
 #include "gltf_model.h"
 #include "gltf_accessor.h"
+#include "gltf_draco.h" // draco_prepare_json
 
+#include <nlohmann/json.hpp>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -111,6 +113,87 @@ bool skip_image(tinygltf::Image *, const int, std::string *, std::string *, int,
     return true;
 }
 
+// The extensions a file may require (glTF 2.0, 3.12: a loader that lacks one must refuse the
+// file). The others are named in the refusal.
+void check_required(const std::vector<std::string> &required)
+{
+    static const char *const known[] = {"KHR_mesh_quantization", "KHR_texture_transform", "KHR_lights_punctual",
+                                        "NACRE_materials_layered"};
+    for (const std::string &e : required) {
+        bool ok = false;
+        for (const char *k : known) ok = ok || e == k;
+        if (ok) continue;
+#ifdef NACRE_HAVE_DRACO
+        if (e == "KHR_draco_mesh_compression") continue;
+#endif
+        if (e == "KHR_draco_mesh_compression")
+            fail("the file requires KHR_draco_mesh_compression (Draco-compressed geometry), which this nacre was "
+                 "built without (it needs libdraco-dev): export it without Draco compression, or rebuild");
+        fail("the file requires the glTF extension %s, which nacre does not support", e.c_str());
+    }
+}
+
+// The JSON of a .gltf (all of it) or a .glb (its first chunk): [*at, *at + *len) of bytes; false
+// where a .glb's chunk does not fit.
+bool json_span(const std::vector<unsigned char> &bytes, bool glb, size_t *at, size_t *len)
+{
+    *at = 0, *len = bytes.size();
+    if (!glb) return true;
+    if (bytes.size() < 20) return false;
+    uint32_t chunk = uint32_t(bytes[12]) | uint32_t(bytes[13]) << 8 | uint32_t(bytes[14]) << 16 | uint32_t(bytes[15]) << 24;
+    if (chunk > bytes.size() - 20) return false;
+    *at = 20, *len = chunk;
+    return true;
+}
+
+// extensionsRequired read straight from the JSON, for a file tinygltf refused: data an extension
+// compresses looks broken to tinygltf, and the extension is the real reason. Empty where the JSON
+// cannot be read.
+std::vector<std::string> required_in_json(const std::string &path, bool glb)
+{
+    std::vector<std::string> out;
+    std::vector<unsigned char> bytes;
+    std::string err;
+    size_t at, len;
+    if (!read_regular_file(&bytes, &err, path, nullptr) || !json_span(bytes, glb, &at, &len)) return out;
+    nlohmann::json j = nlohmann::json::parse(bytes.begin() + long(at), bytes.begin() + long(at + len), nullptr, false);
+    if (!j.is_object() || !j.contains("extensionsRequired") || !j["extensionsRequired"].is_array()) return out;
+    for (const auto &e : j["extensionsRequired"])
+        if (e.is_string()) out.push_back(e.get<std::string>());
+    return out;
+}
+
+#ifdef NACRE_HAVE_DRACO
+// A file with Draco primitives, its JSON rewritten for tinygltf (draco_prepare_json) into `out`
+// (a .glb rebuilt around the new JSON chunk); false for any other file, which loads as it is.
+bool draco_rewrite(const std::string &path, bool glb, std::vector<unsigned char> &out)
+{
+    std::vector<unsigned char> bytes;
+    std::string err;
+    size_t at, len;
+    if (!read_regular_file(&bytes, &err, path, nullptr) || !json_span(bytes, glb, &at, &len)) return false;
+    std::string text(bytes.begin() + long(at), bytes.begin() + long(at + len));
+    if (text.find("KHR_draco_mesh_compression") == std::string::npos || !draco_prepare_json(text)) return false;
+    if (!glb) {
+        out.assign(text.begin(), text.end());
+        return true;
+    }
+    while (text.size() % 4) text.push_back(' ');
+    const size_t rest = at + len, total = 20 + text.size() + (bytes.size() - rest);
+    if (total > 0xffffffffu) return false;
+    out.assign(bytes.begin(), bytes.begin() + 12);
+    auto put32 = [&](size_t off, uint32_t v) {
+        for (int k = 0; k < 4; k++) out[off + size_t(k)] = (unsigned char)(v >> (8 * k));
+    };
+    put32(8, uint32_t(total));
+    out.insert(out.end(), {0, 0, 0, 0, 'J', 'S', 'O', 'N'});
+    put32(12, uint32_t(text.size()));
+    out.insert(out.end(), text.begin(), text.end());
+    out.insert(out.end(), bytes.begin() + long(rest), bytes.end());
+    return true;
+}
+#endif
+
 template <typename T> T *copy_out(const std::vector<T> &v)
 {
     T *p = static_cast<T *>(std::malloc(v.size() * sizeof(T)));
@@ -191,127 +274,6 @@ Mat4 node_matrix(const tinygltf::Node &n, int idx)
 }
 
 
-void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
-{
-    const tinygltf::Primitive &p = m.meshes[size_t(mi)].primitives[size_t(pi)];
-    if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES) return; // points, lines, strips: not ours
-    const std::string &mname = m.meshes[size_t(mi)].name;
-    char where[256];
-    snprintf(where, sizeof where, "mesh %d%s%s%s primitive %d", mi, mname.empty() ? "" : " ('",
-             mname.c_str(), mname.empty() ? "" : "')", pi);
-    auto attr = [&](const char *name) {
-        auto it = p.attributes.find(name);
-        return it == p.attributes.end() ? -1 : it->second;
-    };
-    auto label = [&](const char *name) { return std::string(where) + " " + name; };
-
-    int a_pos = attr("POSITION"), a_uv = attr("TEXCOORD_0");
-    int a_nrm = attr("NORMAL"), a_tan = attr("TANGENT"), a_uv1 = attr("TEXCOORD_1");
-    if (a_pos < 0) fail("%s has no POSITION", where);
-    if (a_uv < 0)
-        fail("%s has no UV0 (TEXCOORD_0): nacre needs UVs to place the layers", where);
-
-    std::vector<double> P = read_attr(m, a_pos, label("POSITION").c_str(), TINYGLTF_TYPE_VEC3,
-                                      Kind::Float, 0);
-    const size_t nv = P.size() / 3;
-    std::vector<double> UV = read_attr(m, a_uv, label("TEXCOORD_0").c_str(), TINYGLTF_TYPE_VEC2,
-                                       Kind::FloatOrNormalized, nv);
-    std::vector<double> N, T, UV1;
-    if (a_uv1 >= 0)
-        UV1 = read_attr(m, a_uv1, label("TEXCOORD_1").c_str(), TINYGLTF_TYPE_VEC2, Kind::FloatOrNormalized, nv);
-    if (a_nrm >= 0)
-        N = read_attr(m, a_nrm, label("NORMAL").c_str(), TINYGLTF_TYPE_VEC3, Kind::Float, nv);
-    if (a_tan >= 0)
-        T = read_attr(m, a_tan, label("TANGENT").c_str(), TINYGLTF_TYPE_VEC4, Kind::Float, nv);
-
-    std::vector<uint32_t> I;
-    if (p.indices >= 0) {
-        std::string what = label("indices");
-        View v = checked_view(m, p.indices, what.c_str(), TINYGLTF_TYPE_SCALAR, Kind::Index);
-        I.resize(v.count);
-        for (size_t i = 0; i < v.count; i++) {
-            double x = read_component(v.base + i * v.stride, v.ctype, false);
-            if (x >= double(nv))
-                fail("%s: index %zu is %.0f, out of range for %zu vertices", what.c_str(), i, x, nv);
-            I[i] = uint32_t(x);
-        }
-    } else {
-        if (nv > 0xffffffffu) fail("%s has too many vertices", where);
-        I.resize(nv);
-        for (size_t i = 0; i < nv; i++) I[i] = uint32_t(i);
-    }
-    if (I.size() % 3 != 0)
-        fail("%s: %zu indices is not a whole number of triangles", where, I.size());
-
-    // Upper 3x3, its determinant and inverse-transpose (for normals).
-    double a[9];
-    for (int c = 0; c < 3; c++)
-        for (int r = 0; r < 3; r++) a[c * 3 + r] = M[size_t(c * 4 + r)];
-    const double det = a[0] * (a[4] * a[8] - a[7] * a[5]) - a[3] * (a[1] * a[8] - a[7] * a[2]) +
-                       a[6] * (a[1] * a[5] - a[4] * a[2]);
-    if (!std::isfinite(det)) fail("%s: node transform is not finite", where);
-    if (det == 0.0) return; // a zero scale hides the mesh: it has no area to cover
-    // The cofactor matrix is det * inverse-transpose; its columns are the cross products of
-    // the columns of a. The det factor cancels when normals are normalised (up to its sign).
-    const double *c0 = a, *c1 = a + 3, *c2 = a + 6;
-    double cof[9];
-    auto cross = [](const double *x, const double *y, double *o) {
-        o[0] = x[1] * y[2] - x[2] * y[1];
-        o[1] = x[2] * y[0] - x[0] * y[2];
-        o[2] = x[0] * y[1] - x[1] * y[0];
-    };
-    cross(c1, c2, cof);
-    cross(c2, c0, cof + 3);
-    cross(c0, c1, cof + 6);
-    const double sgn = det < 0.0 ? -1.0 : 1.0;
-
-    if (b.pos.size() / 3 + nv > 0xffffffffu || b.idx.size() + I.size() > 0xffffffffu)
-        fail("%s: the merged mesh would exceed 2^32 vertices or indices", where);
-    const uint32_t base = uint32_t(b.pos.size() / 3);
-    if (N.empty()) b.all_normals = false;
-    if (T.empty()) b.all_tangents = false;
-    if (UV1.empty()) b.all_uv1 = false;
-    for (size_t i = 0; i < nv; i++) {
-        const double *q = &P[i * 3];
-        double out[3];
-        for (int r = 0; r < 3; r++)
-            out[r] = M[size_t(r)] * q[0] + M[size_t(4 + r)] * q[1] + M[size_t(8 + r)] * q[2] +
-                     M[size_t(12 + r)];
-        for (int r = 0; r < 3; r++) {
-            if (!std::isfinite(out[r]) || std::fabs(out[r]) > double(std::numeric_limits<float>::max()))
-                fail("%s: POSITION %zu is not finite after the node transform", where, i);
-            b.pos.push_back(float(out[r]));
-        }
-        b.uv.push_back(float(UV[i * 2]));
-        b.uv.push_back(float(UV[i * 2 + 1]));
-        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2]));
-        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2 + 1]));
-        double n[3] = {0, 0, 0}, t[4] = {0, 0, 0, 1};
-        if (!N.empty()) {
-            const double *s = &N[i * 3];
-            for (int r = 0; r < 3; r++)
-                n[r] = sgn * (cof[r] * s[0] + cof[3 + r] * s[1] + cof[6 + r] * s[2]);
-            double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            for (int r = 0; r < 3; r++) n[r] = len > 0.0 && std::isfinite(len) ? n[r] / len : 0.0;
-        }
-        if (!T.empty()) {
-            const double *s = &T[i * 4];
-            for (int r = 0; r < 3; r++) t[r] = a[r] * s[0] + a[3 + r] * s[1] + a[6 + r] * s[2];
-            double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-            for (int r = 0; r < 3; r++) t[r] = len > 0.0 && std::isfinite(len) ? t[r] / len : 0.0;
-            t[3] = (s[3] < 0.0 ? -1.0 : 1.0) * sgn; // a mirroring transform flips handedness
-        }
-        for (int r = 0; r < 3; r++) b.nrm.push_back(float(n[r]));
-        for (int r = 0; r < 4; r++) b.tan.push_back(float(t[r]));
-    }
-    for (size_t i = 0; i < I.size(); i += 3) {
-        // A mirroring transform turns the winding inside out; swap to keep front faces CCW.
-        b.idx.push_back(base + I[i]);
-        b.idx.push_back(base + I[det < 0.0 ? i + 2 : i + 1]);
-        b.idx.push_back(base + I[det < 0.0 ? i + 1 : i + 2]);
-    }
-}
-
 void to_io_mesh(const Builder &b, nacre_io_mesh *out)
 {
     nacre_io_mesh m{};
@@ -321,7 +283,9 @@ void to_io_mesh(const Builder &b, nacre_io_mesh *out)
         m.positions = copy_out(b.pos);
         m.uvs = copy_out(b.uv);
         m.indices = copy_out(b.idx);
-        if (b.all_normals) m.normals = copy_out(b.nrm);
+        m.normals = copy_out(b.nrm); // given, or flat where the file has none
+        if (b.any_color) m.colors = copy_out(b.col);
+        if (b.any_uv0_missing) m.uv0_missing = copy_out(b.uv0_missing);
         if (b.all_tangents) m.tangents = copy_out(b.tan);
         if (b.all_uv1) m.uvs1 = copy_out(b.uv1);
     } catch (...) {
@@ -350,12 +314,33 @@ void load_model(const char *cpath, tinygltf::Model &model, tinygltf::LoadImageDa
     loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists, tinygltf::ExpandFilePath, read_regular_file,
                                                 tinygltf::WriteWholeFile, nullptr});
     std::string terr, twarn;
-    bool ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
-                  : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);
+    bool ok;
+#ifdef NACRE_HAVE_DRACO
+    std::vector<unsigned char> rewritten;
+    if (draco_rewrite(path, glb, rewritten)) {
+        const size_t slash = path.rfind('/');
+        const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash);
+        ok = glb ? loader.LoadBinaryFromMemory(&model, &terr, &twarn, rewritten.data(), unsigned(rewritten.size()), dir)
+                 : loader.LoadASCIIFromString(&model, &terr, &twarn, reinterpret_cast<const char *>(rewritten.data()),
+                                              unsigned(rewritten.size()), dir);
+    } else
+#endif
+        ok = glb ? loader.LoadBinaryFromFile(&model, &terr, &twarn, path)
+                 : loader.LoadASCIIFromFile(&model, &terr, &twarn, path);
     if (!ok) {
+        check_required(required_in_json(path, glb));
         std::string why = one_line(shorten_data_uris(terr));
         fail("not a valid glTF file: %s", why.empty() ? "tinygltf gave no reason" : why.c_str());
     }
+    check_required(model.extensionsRequired);
+}
+
+void fail_no_triangles(int points_lines)
+{
+    if (points_lines > 0)
+        fail("no triangles: the file has only points or lines (%d primitive%s), and nacre draws surfaces",
+             points_lines, points_lines == 1 ? "" : "s");
+    fail("no triangles: nacre needs at least one triangle primitive");
 }
 
 bool begin_load(const char *fn, const char *path, void *out, size_t out_size, char *err, size_t errlen)
@@ -405,5 +390,7 @@ extern "C" void nacre_io_mesh_free(nacre_io_mesh *m)
     std::free(m->uvs1);
     std::free(m->tangents);
     std::free(m->indices);
+    std::free(m->colors);
+    std::free(m->uv0_missing);
     std::memset(m, 0, sizeof *m);
 }
