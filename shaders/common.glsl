@@ -33,6 +33,8 @@ layout(constant_id = NACRE_SC_IOR) const float IOR = 1.0;
 layout(constant_id = NACRE_SC_BASE_PYRAMID) const uint BASE_PYRAMID = 0u;
 /* Absorbing gaps (material "sigma_a"): 0 compiles the composite without their exps. */
 layout(constant_id = NACRE_SC_ABSORPTION) const uint ABSORPTION = 0u;
+/* What the outer surface adds (NACRE_SURFACE_* bits, material "emission"): 0 compiles none. */
+layout(constant_id = NACRE_SC_SURFACE) const uint SURFACE = 0u;
 const int LIGHT_DISCS = LIGHT_CHANNELS != 0u ? 3 : 1;
 const int BASE_DISCS = BASE_CHANNELS != 0u ? 3 : 1;
 

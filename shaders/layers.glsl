@@ -4,6 +4,7 @@
 #define NACRE_LAYERS_GLSL
 #include "common.glsl"
 #include "map_pyramid.glsl"
+#include "pbr.glsl"
 
 struct Surface {
     vec2 uv;
@@ -73,15 +74,19 @@ int widest(vec3 r) { return r.x >= r.y && r.x >= r.z ? 0 : r.y >= r.z ? 1 : 2; }
 vec4 layer_base(int k, vec2 uv, vec3 r_m, vec2 density, float footprint)
 {
     /* The outer layer is never blurred (it has travelled 0): one disc. */
-    if (BASE_DISCS == 1 || k == 0) return layer_base_disc(k, uv, vec2(r_m.x) / density, footprint);
-    int w = widest(r_m);
     vec4 b = vec4(0.0);
-    [[unroll]] for (int c = 0; c < 3; ++c) {
-        vec4 d = layer_base_disc(k, uv, vec2(r_m[c]) / density, footprint);
-        b[c] = d[c];
-        if (c == w) b.a = d.a;
+    if (BASE_DISCS == 1 || k == 0) {
+        b = layer_base_disc(k, uv, vec2(r_m.x) / density, footprint);
+    } else {
+        int w = widest(r_m);
+        [[unroll]] for (int c = 0; c < 3; ++c) {
+            vec4 d = layer_base_disc(k, uv, vec2(r_m[c]) / density, footprint);
+            b[c] = d[c];
+            if (c == w) b.a = d.a;
+        }
     }
-    return b;
+    /* "base_factor": glTF's baseColorFactor times its texture (1 unless set). */
+    return vec4(b.rgb * layers[k].base_factor, b.a);
 }
 
 /* Opacity of layer k. Base alpha comes with the blurred base sample; a separate opacity map is
@@ -237,6 +242,7 @@ vec4 shade(Surface s)
     vec3 light_a = vec3(1.0);    /* ... and along the light, straight down through them */
     vec3 colour = vec3(0.0);
     Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
+    vec3 base0 = vec3(0.0);      /* layer 0's base: the GGX metal's F0 */
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
         if (k > 0) {
             float step_m = layers[k].depth_m / Tv.z;
@@ -259,6 +265,7 @@ vec4 shade(Surface s)
         }
         vec3 r_m = layers[k].blur * travelled;
         vec4 base = layer_base(k, uv, r_m, s.density, s.footprint);
+        if (k == 0) base0 = base.rgb;
         float alpha = layer_opacity(k, uv, vec2(max(r_m.x, max(r_m.y, r_m.z))) / s.density, s.footprint, base);
         vec3 E;
         if (k == 0) {
@@ -290,7 +297,10 @@ vec4 shade(Surface s)
     }
     /* Layer 0 lies below the interface: all of the layers' light crossed it twice. */
     if (OPTICS == 2u) colour *= fresnel_in(s, N0w) * (1.0 - fresnel_dielectric(dot(N0w, Vw), IOR));
-    if (SPECULAR != 0u) {
+    if (SPECULAR == NACRE_HL_GGX) {
+        /* A metal's light is its highlight alone: metallic takes the layers' light away. */
+        colour = colour * (1.0 - frame.spec_metallic) + ggx_highlight(s.P, s.N, N0w, Vw, base0);
+    } else if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
             GpuLight l = frame.lights[i];
@@ -303,6 +313,8 @@ vec4 shade(Surface s)
             colour += l.color * (f * falloff * frame.spec_strength * nl * pow(max(dot(N0w, H), 0.0), frame.spec_power));
         }
     }
+    /* Emission, unlit: seen as it is, whatever lights the surface. */
+    if ((SURFACE & uint(NACRE_SURFACE_EMISSION)) != 0u) colour += frame.emission;
     return vec4(colour, 1.0);
 }
 

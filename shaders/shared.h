@@ -61,7 +61,7 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_OPMAP_HI 6
 #define NACRE_SC_NORMAL_LO 7     /* bit k: layer k has a normal map */
 #define NACRE_SC_NORMAL_HI 8
-#define NACRE_SC_SPECULAR 9      /* 1: outer specular term on */
+#define NACRE_SC_SPECULAR 9      /* the outer highlight: NACRE_HL_OFF, _BLINN_PHONG or _GGX */
 #define NACRE_SC_STRETCH 10      /* 1: non-uniform UV density, use the stretch map */
 #define NACRE_SC_SHADOWING 11    /* 1: inter-layer shadowing in light propagation */
 #define NACRE_SC_BLUR_BASE 12    /* 1: some layer blurs its base map (blur > 0 and depth > 0) */
@@ -74,7 +74,18 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SC_IOR 19           /* float bits: its index of refraction (0 with OPTICS 0) */
 #define NACRE_SC_BASE_PYRAMID 20  /* 1: blurred base and opacity maps read from their Gaussian pyramids */
 #define NACRE_SC_ABSORPTION 21    /* 1: some gap below layer 0 absorbs (sigma_a > 0) */
-#define NACRE_SC_COUNT (NACRE_SC_ABSORPTION + 1) /* the last id + 1 */
+#define NACRE_SC_SURFACE 22       /* NACRE_SURFACE_* bits: what the outer surface adds (emission) */
+#define NACRE_SC_COUNT (NACRE_SC_SURFACE + 1) /* the last id + 1 */
+
+/* NACRE_SC_SPECULAR's values: the highlight's model (material "specular"). */
+#define NACRE_HL_OFF 0
+#define NACRE_HL_BLINN_PHONG 1
+#define NACRE_HL_GGX 2
+/* NACRE_SC_SURFACE's bits; 0 compiles the composite as it was before them. */
+#define NACRE_SURFACE_EMISSION 1 /* frame.emission added unlit */
+/* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
+ * highlight's centre and well below the half-float range there. */
+#define NACRE_GGX_ALPHA_MIN 0.0025
 
 /* The light limit, shared with the C API (nacre/limits.h holds only #defines, so GLSL reads it too). */
 #include "nacre/limits.h"
@@ -120,6 +131,10 @@ struct FrameBlock {
     NACRE_VEC3 ambient;      /* A, linear rgb */
     float spec_power;        /* p */
     NACRE_VEC2 density_mean; /* the mesh's mean metres per UV (u, v) */
+    float spec_roughness;    /* GGX perceptual roughness */
+    float spec_metallic;     /* GGX metallic */
+    NACRE_VEC3 emission;     /* the outer surface's unlit light, linear rgb (NACRE_SURFACE_EMISSION) */
+    float pad1;
 };
 
 /* Per layer, std430 (docs/technique.md, section 2). First what params.c derives from several
@@ -179,7 +194,10 @@ NACRE_GPU_AT(FrameBlock, spec_strength, 76 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, ambient, 80 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, spec_power, 92 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, density_mean, 96 + 32 * NACRE_MAX_LIGHTS);
-_Static_assert(sizeof(struct FrameBlock) == 104 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
+NACRE_GPU_AT(FrameBlock, spec_roughness, 104 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, spec_metallic, 108 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, emission, 112 + 32 * NACRE_MAX_LIGHTS);
+_Static_assert(sizeof(struct FrameBlock) == 128 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
 NACRE_GPU_AT(GpuLayer, light_radius, 0);
 NACRE_GPU_AT(GpuLayer, exponent, 12);
 NACRE_GPU_AT(GpuLayer, base_map, 16);
@@ -207,7 +225,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 22, "specialization constant ids 0..21");
+_Static_assert(NACRE_SC_COUNT == 23, "specialization constant ids 0..22");
 #undef NACRE_GPU_AT
 #endif
 

@@ -71,4 +71,9 @@ if(TARGET nacre_ref)
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)
   target_link_libraries(test_interrefl PRIVATE nacre_test_render nacre_ref)
+
+  # The outer surface's glTF terms (GGX, emission, base_factor): closed forms on the GPU and in
+  # the reference, glossy black plastic's highlight, leave-out.
+  nacre_add_test(NAME test_pbr SOURCES test_pbr.c)
+  target_link_libraries(test_pbr PRIVATE nacre_test_render nacre_ref)
 endif()

@@ -123,8 +123,12 @@ static void default_text(const schema_key *k, char *buf, size_t n)
         const schema_key *s = schema_group_keys(SCHEMA_SPECULAR, &count);
         size_t o = 0;
         buf[0] = '\0';
-        for (int i = 0; i < count && o < n; i++)
-            o += (size_t)snprintf(buf + o, n - o, "%s%s %.10g", i ? ", " : "", s[i].key, s[i].def[0]);
+        for (int i = 0; i < count && o < n; i++) {
+            if (s[i].type == SCHEMA_ENUM)
+                o += (size_t)snprintf(buf + o, n - o, "%s%s `\"%s\"`", i ? ", " : "", s[i].key, s[i].names[(int)s[i].def[0]]);
+            else
+                o += (size_t)snprintf(buf + o, n - o, "%s%s %.10g", i ? ", " : "", s[i].key, s[i].def[0]);
+        }
     } else {
         snprintf(buf, n, "?");
     }

@@ -27,7 +27,7 @@ static const char *const SC_NAMES[NACRE_SPEC_COUNT] = {
     SC(LAYERS), SC(TAPS), SC(LIGHTING), SC(BASE_LO), SC(BASE_HI), SC(OPMAP_LO), SC(OPMAP_HI),
     SC(NORMAL_LO), SC(NORMAL_HI), SC(SPECULAR), SC(STRETCH), SC(SHADOWING), SC(BLUR_BASE), SC(LIGHTS), SC(LM_UV),
     SC(LIGHT_CHANNELS), SC(BASE_CHANNELS), SC(INTERREFLECTION), SC(OPTICS), SC(IOR), SC(BASE_PYRAMID),
-    SC(ABSORPTION)};
+    SC(ABSORPTION), SC(SURFACE)};
 
 enum { ANY = -1 };
 /* Where the key keeps other bits than the SPIR-V reads: the bits it keeps, and why. */
@@ -142,7 +142,7 @@ static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool 
         [NACRE_SC_SPECULAR] = 1,   [NACRE_SC_SHADOWING] = 1,   [NACRE_SC_BLUR_BASE] = 1,   [NACRE_SC_LIGHTS] = 2,
         [NACRE_SC_LIGHT_CHANNELS] = 1, [NACRE_SC_BASE_CHANNELS] = 1, [NACRE_SC_INTERREFLECTION] = 1,
         [NACRE_SC_OPTICS] = 2, [NACRE_SC_IOR] = 0x3fc00000u /* 1.5f */, [NACRE_SC_BASE_PYRAMID] = 1,
-        [NACRE_SC_ABSORPTION] = 1};
+        [NACRE_SC_ABSORPTION] = 1, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION};
     memcpy(s, MATERIAL, sizeof MATERIAL);
     s[NACRE_SC_LIGHTING] = lighting;
     s[NACRE_SC_STRETCH] = stretch;

@@ -1,6 +1,7 @@
 // tinygltf behind nacre_io_gltf_scene_load: the triangles of every node of the scene grouped by
 // glTF material (one group per material index, -1 for none), node transforms applied, and what a
 // scene takes from the file besides: each material's name, base colour factor and texture,
+// metallic and roughness factors, emissive factor (times KHR_materials_emissive_strength),
 // normal texture and scale, the NACRE_materials_layered binding, embedded image bytes,
 // KHR_texture_transform, the KHR_lights_punctual lights of the scene's nodes and the first
 // perspective camera. Opening, the node walk and the primitives are shared with
@@ -149,6 +150,26 @@ void read_material(const tinygltf::Model &m, int mi, const std::string &dir, con
                 fail("%s: baseColorFactor must be 4 numbers in [0, 1]", label.c_str());
             out->base_color[c] = float(f[size_t(c)]);
         }
+    }
+    const double mr[2] = {mat.pbrMetallicRoughness.metallicFactor, mat.pbrMetallicRoughness.roughnessFactor};
+    for (int c = 0; c < 2; c++)
+        if (!std::isfinite(mr[c]) || mr[c] < 0 || mr[c] > 1)
+            fail("%s: %s must be a number in [0, 1]", label.c_str(), c ? "roughnessFactor" : "metallicFactor");
+    out->metallic = float(mr[0]), out->roughness = float(mr[1]);
+    double strength = 1.0;
+    auto es = mat.extensions.find("KHR_materials_emissive_strength");
+    if (es != mat.extensions.end() && es->second.IsObject() && es->second.Has("emissiveStrength")) {
+        const tinygltf::Value &v = es->second.Get("emissiveStrength");
+        strength = v.IsNumber() ? v.GetNumberAsDouble() : -1.0;
+        if (!std::isfinite(strength) || strength < 0)
+            fail("%s: KHR_materials_emissive_strength emissiveStrength must be a number >= 0", label.c_str());
+    }
+    const std::vector<double> &e = mat.emissiveFactor;
+    if (e.size() != 3) fail("%s: emissiveFactor must be 3 numbers", label.c_str());
+    for (int c = 0; c < 3; c++) {
+        if (!std::isfinite(e[size_t(c)]) || e[size_t(c)] < 0 || e[size_t(c)] > 1)
+            fail("%s: emissiveFactor must be 3 numbers in [0, 1]", label.c_str());
+        out->emissive[c] = float(e[size_t(c)] * strength);
     }
     const tinygltf::TextureInfo &bt = mat.pbrMetallicRoughness.baseColorTexture;
     read_texture(m, dir, images, bt.index, bt.texCoord, bt.extensions, label + " baseColorTexture",

@@ -76,6 +76,8 @@ typedef struct nacre_io_gltf_material {
     float base_color[4];  /* baseColorFactor (linear) */
     nacre_io_gltf_texture base_color_texture, normal_texture;
     float normal_scale;
+    float metallic, roughness; /* metallicFactor, roughnessFactor */
+    float emissive[3];    /* emissiveFactor times KHR_materials_emissive_strength (linear) */
     char *layered;        /* NACRE_materials_layered "material", resolved against the glTF's directory */
 } nacre_io_gltf_material;
 

@@ -333,7 +333,9 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
                   "units %s\n",
               m->name ? m->name : "", m->version, m->layer_count, m->layer_count == 1 ? "" : "s",
               nacre_lighting_name(m->lighting), m->taps, m->lightmap_size, m->lightmap_size, u);
-    if (m->specular_strength > 0)
+    if (m->specular_model == NACRE_SPECULAR_GGX)
+        nacre_sb_printf(&b, "  specular ggx (roughness %g, metallic %g)", m->specular_roughness, m->specular_metallic);
+    else if (m->specular_strength > 0)
         nacre_sb_printf(&b, "  specular %g (power %g)", m->specular_strength, m->specular_power);
     else
         nacre_sb_printf(&b, "  specular off");
@@ -347,6 +349,8 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
     sb_triple(&b, schema_find(SCHEMA_TOP, "blur_per_depth"), m->blur_per_depth, unit);
     if (m->blur_law == NACRE_BLUR_LAW_DEPTH) nacre_sb_printf(&b, " (of the depth, however sliced)");
     if (m->interreflection) nacre_sb_printf(&b, ", interreflection on");
+    if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
+        nacre_sb_printf(&b, ", emission %g %g %g", m->emission[0], m->emission[1], m->emission[2]);
     /* Only when set, so the talk's materials summarize as they always have. */
     if (m->ior > 0) nacre_sb_printf(&b, ", ior %g, fresnel %s", m->ior, m->fresnel ? "on" : "off");
     nacre_sb_printf(&b, "\n");

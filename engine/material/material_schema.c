@@ -15,6 +15,7 @@ static const int taps_allowed[] = {1, 4, 8, 12, 16, 32, 64};
 static const char *const blur_law_names[] = {"gap", "depth"};
 static const char *const propagation_names[] = {"disc", "gaussian", "pyramid"};
 static const char *const base_blur_names[] = {"taps", "pyramid"};
+static const char *const specular_model_names[] = {"blinn_phong", "ggx"};
 static const char *const unit_names[] = {"m", "cm", "mm", "um"};
 static const double unit_metres[] = {1.0, 0.01, 0.001, 1e-6};
 
@@ -23,9 +24,11 @@ _Static_assert(COUNT(unit_names) == COUNT(unit_metres), "metres for every unit")
 _Static_assert(COUNT(blur_law_names) == NACRE_BLUR_LAW_COUNT, "a name for every blur law");
 _Static_assert(COUNT(propagation_names) == NACRE_PROPAGATION_COUNT, "a name for every propagation");
 _Static_assert(COUNT(base_blur_names) == NACRE_BASE_BLUR_COUNT, "a name for every base blur");
+_Static_assert(COUNT(specular_model_names) == NACRE_SPECULAR_MODEL_COUNT, "a name for every specular model");
 /* SCHEMA_ENUM members are read and written as int. */
 _Static_assert(sizeof(nacre_lighting) == sizeof(int) && sizeof(nacre_blur_law) == sizeof(int) &&
-                   sizeof(nacre_propagation) == sizeof(int) && sizeof(nacre_base_blur) == sizeof(int),
+                   sizeof(nacre_propagation) == sizeof(int) && sizeof(nacre_base_blur) == sizeof(int) &&
+                   sizeof(nacre_specular_model) == sizeof(int),
                "enums as int");
 
 /* The rows of nacre/material_keys.def. A member's offset in the struct its group lives in. */

@@ -91,6 +91,10 @@ void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mes
     memcpy(p->ambient, m->ambient, sizeof p->ambient);
     p->spec_strength = m->specular_strength;
     p->spec_power = m->specular_power;
+    p->spec_model = m->specular_model;
+    p->spec_roughness = m->specular_roughness;
+    p->spec_metallic = m->specular_metallic;
+    memcpy(p->emission, m->emission, sizeof p->emission);
 }
 
 static void set_bit(uint32_t *lo, uint32_t *hi, int k)
@@ -121,7 +125,10 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     spec[NACRE_SC_LAYERS] = (uint32_t)p->layer_count;
     spec[NACRE_SC_TAPS] = (uint32_t)m->taps;
     spec[NACRE_SC_LIGHTING] = (uint32_t)m->lighting;
-    spec[NACRE_SC_SPECULAR] = m->specular_strength > 0;
+    spec[NACRE_SC_SPECULAR] = m->specular_model == NACRE_SPECULAR_GGX ? NACRE_HL_GGX
+                              : m->specular_strength > 0              ? NACRE_HL_BLINN_PHONG
+                                                                      : NACRE_HL_OFF;
+    if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_EMISSION;
     spec[NACRE_SC_STRETCH] = p->stretch;
     spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
@@ -185,6 +192,9 @@ void nacre_params_frame(const nacre_params *p, const nacre_frame_desc *f, int wi
     fb->ambient = (nacre_gpu_vec3){p->ambient[0], p->ambient[1], p->ambient[2]};
     fb->spec_strength = p->spec_strength;
     fb->spec_power = p->spec_power;
+    fb->spec_roughness = p->spec_roughness;
+    fb->spec_metallic = p->spec_metallic;
+    fb->emission = (nacre_gpu_vec3){p->emission[0], p->emission[1], p->emission[2]};
     fb->density_mean = (nacre_gpu_vec2){p->density_mean[0], p->density_mean[1]};
     out->light_count = (uint32_t)n;
 }

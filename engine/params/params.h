@@ -42,6 +42,8 @@ typedef struct nacre_params {
     bool lm_own_uv;                           /* light-map mode through the mesh's own light-map UV (not UV0) */
     float bounds_min[3], bounds_max[3], density_mean[2];
     float ambient[3], spec_strength, spec_power;
+    nacre_specular_model spec_model;
+    float spec_roughness, spec_metallic, emission[3];
 } nacre_params;
 
 /* One frame: its uniform block and the light count it holds. */

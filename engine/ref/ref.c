@@ -236,8 +236,11 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
     sc->lighting = m->lighting;
     sc->shadowing = m->interlayer_shadowing;
     sc->interreflection = m->interreflection;
-    sc->specular = m->specular_strength > 0;
+    sc->ggx = m->specular_model == NACRE_SPECULAR_GGX;
+    sc->specular = !sc->ggx && m->specular_strength > 0;
     sc->spec_strength = m->specular_strength, sc->spec_power = m->specular_power;
+    sc->spec_roughness = m->specular_roughness, sc->spec_metallic = m->specular_metallic;
+    for (int c = 0; c < 3; ++c) sc->emission[c] = m->emission[c];
     for (int c = 0; c < 3; ++c) sc->ambient[c] = m->ambient[c];
     sc->density_mean[0] = mesh->uv_density_mean[0], sc->density_mean[1] = mesh->uv_density_mean[1];
     sc->tol = tol;

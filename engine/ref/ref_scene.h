@@ -29,6 +29,8 @@ typedef struct ref_scene {
     nacre_lighting lighting;
     bool shadowing, specular, interreflection;
     double spec_strength, spec_power, ambient[3], density_mean[2];
+    bool ggx;                            /* "specular" "model": "ggx" (then `specular` is false) */
+    double spec_roughness, spec_metallic, emission[3];
     ref_layer layers[NACRE_MAX_LAYERS];
     ref_tex base, opacity, normal;
     double inv_view_proj[16], eye[3];

@@ -159,6 +159,9 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
         }
     }
 
+    for (int c = 0; c < 3; ++c) base[c] *= l->base_factor[c]; /* layer_base()'s "base_factor" */
+    if (k == 0) memcpy(px->base0, base, sizeof px->base0);
+
     double alpha = ref_sat(l->opacity);
     if (l->op_map) {
         double a = base[3];
@@ -266,6 +269,38 @@ static void fresnel_diffuse(const ref_scene *sc, const ref_pixel *px, double f[3
     for (int c = 0; c < 3; ++c) f[c] = kept[c] / fmax(all[c], 1e-30) * out;
 }
 
+static const double GGX_PI = 3.14159265358979323846;
+
+void ref_ggx_term(double nl, double nv, double nh, double vh, double alpha, const double F0[3], double out[3])
+{
+    const double a2 = alpha * alpha, d = nh * nh * (a2 - 1.0) + 1.0;
+    const double D = a2 / (GGX_PI * d * d);
+    const double vis = 0.5 / fmax(nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2), 1e-7);
+    const double w = 1.0 - fmin(fmax(vh, 0.0), 1.0), w5 = w * w * w * w * w;
+    for (int c = 0; c < 3; ++c) out[c] = GGX_PI * D * vis * (F0[c] + (1.0 - F0[c]) * w5);
+}
+
+/* pbr.glsl's ggx_highlight(): every light's highlight on the outer normal, added to col. */
+static void ggx_highlight(const ref_scene *sc, const ref_pixel *px, double col[3])
+{
+    const ref_surface *s = &px->s;
+    const double alpha = fmax(sc->spec_roughness * sc->spec_roughness, NACRE_GGX_ALPHA_MIN);
+    double F0[3];
+    for (int c = 0; c < 3; ++c) F0[c] = 0.04 + (px->base0[c] - 0.04) * sc->spec_metallic;
+    const double nv = fmax(ref_dot(px->N0w, px->Vw), 0.0);
+    for (int i = 0; i < sc->light_count; ++i) {
+        const ref_light *l = &sc->lights[i];
+        double L[3], H[3], h[3], falloff = light_dir(l, s->P, s->N, L);
+        for (int c = 0; c < 3; ++c) h[c] = L[c] + px->Vw[c];
+        ref_safe_normalize(h, s->N, H);
+        const double nl = fmax(ref_dot(px->N0w, L), 0.0);
+        if (!(nl > 0 && nv > 0)) continue;
+        double t[3];
+        ref_ggx_term(nl, nv, fmax(ref_dot(px->N0w, H), 0.0), ref_dot(px->Vw, H), alpha, F0, t);
+        for (int c = 0; c < 3; ++c) col[c] += l->color[c] * falloff * nl * t[c];
+    }
+}
+
 void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
 {
     if (!px->hit) {
@@ -292,6 +327,11 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
             for (int c = 0; c < 3; ++c) col[c] += l->color[c] * term;
         }
     }
+    if (sc->ggx) {
+        for (int c = 0; c < 3; ++c) col[c] *= 1.0 - sc->spec_metallic;
+        ggx_highlight(sc, px, col);
+    }
+    for (int c = 0; c < 3; ++c) col[c] += sc->emission[c]; /* unlit */
     for (int c = 0; c < 3; ++c) rgba[c] = (float)col[c];
     rgba[3] = 1.0f;
 }

@@ -21,13 +21,21 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
     m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
     nacre_layer *L = &m->layers[0];
     bool ok = m->name != NULL;
+    /* A primitive without a material keeps nacre's default layer (grey, no highlight). */
     if (gm) {
-        /* A base map replaces the constant in nacre, so the factor only counts without a texture. */
-        for (int c = 0; c < 3; c++) L->base_color[c] = gm->base_color[c];
+        m->specular_model = NACRE_SPECULAR_GGX; /* glTF's metallic-roughness */
+        /* The factor times the texture: the constant without one, base_factor with one. */
+        for (int c = 0; c < 3; c++) {
+            if (gm->base_color_texture.present) L->base_factor[c] = gm->base_color[c];
+            else L->base_color[c] = gm->base_color[c];
+        }
         if (gm->base_color_texture.present) {
             L->base_source = NACRE_SOURCE_MAP;
             ok = ok && (L->base_path = strdup(NACRE_GLTF_BASE_COLOR));
         }
+        m->specular_metallic = fminf(fmaxf(gm->metallic, 0.0f), 1.0f);
+        m->specular_roughness = fminf(fmaxf(gm->roughness, 0.0f), 1.0f);
+        for (int c = 0; c < 3; c++) m->emission[c] = fminf(fmaxf(gm->emissive[c], 0.0f), 10000.0f);
         if (gm->normal_texture.present) {
             ok = ok && (L->normal_path = strdup(NACRE_GLTF_NORMAL));
             L->normal_strength = fminf(fmaxf(gm->normal_scale, 0.0f), 10.0f);

@@ -63,6 +63,13 @@ typedef enum nacre_base_blur {
     NACRE_BASE_BLUR_COUNT
 } nacre_base_blur;
 
+/* The outer surface's highlight (material "specular" "model"). */
+typedef enum nacre_specular_model {
+    NACRE_SPECULAR_BLINN_PHONG = 0, /* strength x (N.H)^power, on when strength > 0 */
+    NACRE_SPECULAR_GGX = 1,         /* glTF's metallic-roughness: GGX, Smith, Schlick; always on */
+    NACRE_SPECULAR_MODEL_COUNT
+} nacre_specular_model;
+
 typedef enum nacre_source {
     NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
     NACRE_SOURCE_MAP = 1,      /* a texture file */
@@ -118,8 +125,12 @@ typedef struct nacre_material {
     int taps;                    /* Poisson taps: 1, 4, 8, 12, 16, 32 or 64; default 12 */
     char *units;                 /* "m", "cm", "mm" or "um"; default "mm" */
     float unit_m;                /* metres per unit */
-    float specular_strength;     /* >= 0; 0 leaves the specular term out */
+    float specular_strength;     /* Blinn-Phong, >= 0; 0 leaves it out */
     float specular_power;        /* Blinn-Phong exponent, >= 1; default 64 */
+    nacre_specular_model specular_model; /* default BLINN_PHONG */
+    float specular_roughness;    /* GGX: perceptual roughness in [0, 1]; default 0.5 */
+    float specular_metallic;     /* GGX: [0, 1]; default 0 */
+    float emission[3];           /* unlit light of the outer surface, linear RGB; default 0 */
     float ambient[3];            /* constant ambient light, linear RGB; default 0.03 */
     float view_falloff_m;        /* depth over which view attenuation reaches N.V; 0 = total depth */
     bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */

@@ -1,0 +1,263 @@
+/* The outer surface's glTF terms (docs/technique.md, section 5.3): "specular" "model": "ggx",
+ * "emission" and "base_factor", on lavapipe and in the CPU reference.
+ *  (a) GGX known answers: the plane seen along its normal, one directional light at 0, 30 and 60
+ *      degrees from it, a dielectric and a metal: the centre pixel (the view along the normal)
+ *      equals (1 - metallic) base I N.L + pi D Vis F I N.L written out in the angle, on the GPU
+ *      and in the reference;
+ *  (b) glossy black plastic (base 0.02, roughness 0.3) on the sphere shows a highlight: the
+ *      share of covered pixels above 0.02 linear, against the highlight left out;
+ *  (c) emission adds unlit: a black plane lit from behind shows its emission, GPU and reference;
+ *  (d) base_factor multiplies a base map, channel by channel;
+ *  (e) leave-out: a material without them keeps the constants it had (SPECULAR 0 or 1, SURFACE 0),
+ *      and each one sets its own. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "nacre/ref.h"
+#include "params.h"
+#include "render_util.h"
+#include "testlib.h"
+
+#define SIDE 33 /* odd: the centre pixel's ray is the camera's axis */
+#define REL_TOL 3e-3 /* rgba16f and float against double */
+#define ABS_TOL 2e-4
+
+static const double PI = 3.14159265358979323846;
+
+static bool near(double got, double want) { return fabs(got - want) <= REL_TOL * fabs(want) + ABS_TOL; }
+
+/* The plane's normal and a unit vector along it. */
+static void plane_frame(const nacre_mesh *plane, double N[3], double T[3])
+{
+    for (int c = 0; c < 3; ++c) N[c] = plane->vertices[0].normal[c];
+    const double a[3] = {fabs(N[0]) < 0.9 ? 1.0 : 0.0, fabs(N[0]) < 0.9 ? 0.0 : 1.0, 0};
+    double d = a[0] * N[0] + a[1] * N[1] + a[2] * N[2], l = 0;
+    for (int c = 0; c < 3; ++c) T[c] = a[c] - d * N[c], l += T[c] * T[c];
+    for (int c = 0; c < 3; ++c) T[c] /= sqrt(l);
+}
+
+static bool ref_render(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *f, int w, int h,
+                       nacre_image *out)
+{
+    nacre_error err = {0};
+    nacre_ref_desc d = {.material = m, .mesh = mesh, .width = w, .height = h, .frame = *f, .threads = 2};
+    nacre_result r = nacre_ref_render(&d, out, &err);
+    CHECK_MSG(r == NACRE_OK, "nacre_ref_render: %s", err.message);
+    return r == NACRE_OK;
+}
+
+static const float *centre(const nacre_image *img) { return img->rgba + 4 * ((size_t)(img->height / 2) * img->width + img->width / 2); }
+
+/* ---- (a) GGX against its closed form --------------------------------------------------- */
+
+/* With the view along the normal (N.V = 1) and the light theta from it, H halves the angle:
+ * N.H = V.H = cos(theta / 2), N.L = cos(theta). */
+static double ggx_closed(double theta, double alpha, double F0, double intensity)
+{
+    const double nl = cos(theta), h = cos(theta / 2), a2 = alpha * alpha;
+    const double D = a2 / (PI * pow((a2 - 1) * h * h + 1, 2));
+    const double vis = 0.5 / (nl + sqrt(nl * nl * (1 - a2) + a2));
+    const double F = F0 + (1 - F0) * pow(1 - h, 5);
+    return PI * D * vis * F * intensity * nl;
+}
+
+static void test_ggx_known(nacre_context *ctx, const nacre_mesh *plane)
+{
+    double N[3], T[3];
+    plane_frame(plane, N, T);
+    const float base[3] = {0.9f, 0.6f, 0.3f};
+    const double roughness = 0.4, alpha = roughness * roughness, I = 1.5;
+    nacre_material *m = nacre_material_create_default(1);
+    memcpy(m->layers[0].base_color, base, sizeof base);
+    m->ambient[0] = m->ambient[1] = m->ambient[2] = 0;
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    m->specular_model = NACRE_SPECULAR_GGX;
+    m->specular_roughness = (float)roughness;
+    const double metals[2] = {0, 1}, angles[3] = {0, 30, 60};
+    for (int mi = 0; mi < 2; ++mi)
+        for (int ai = 0; ai < 3; ++ai) {
+            m->specular_metallic = (float)metals[mi];
+            const double th = angles[ai] * PI / 180;
+            nacre_frame_desc f = {.camera = {.yaw_deg = 0, .pitch_deg = 0}, .light_count = 1};
+            f.lights[0] = (nacre_light){.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = (float)I};
+            for (int c = 0; c < 3; ++c) f.lights[0].direction[c] = (float)(cos(th) * N[c] + sin(th) * T[c]);
+            nacre_image gpu = {0}, ref = {0};
+            bool ok = rt_render(ctx, m, plane, SIDE, SIDE, NACRE_PATH_AUTO, &f, &gpu, NULL);
+            ok = ref_render(m, plane, &f, SIDE, SIDE, &ref) && ok;
+            CHECK(ok);
+            for (int c = 0; ok && c < 3; ++c) {
+                const double F0 = 0.04 + (base[c] - 0.04) * metals[mi];
+                const double want = (1 - metals[mi]) * base[c] * I * cos(th) + ggx_closed(th, alpha, F0, I);
+                const double g = centre(&gpu)[c], r = centre(&ref)[c];
+                if (c == 0) printf("(a) metallic %.0f, light %2.0f deg: red %.5f, GPU %.5f, reference %.5f\n", metals[mi], angles[ai], want, g, r);
+                CHECK_MSG(near(g, want), "GPU metallic %g light %g channel %d: %.6f, want %.6f", metals[mi], angles[ai], c, g, want);
+                CHECK_MSG(near(r, want), "reference metallic %g light %g channel %d: %.6f, want %.6f", metals[mi], angles[ai], c, r, want);
+            }
+            nacre_image_free(&gpu);
+            nacre_image_free(&ref);
+        }
+    nacre_material_destroy(m);
+}
+
+/* ---- (b) glossy black plastic ---------------------------------------------------------- */
+
+static double share_above(const nacre_image *img, double level)
+{
+    size_t covered = 0, above = 0;
+    for (size_t i = 0; i < (size_t)img->width * img->height; ++i) {
+        const float *p = img->rgba + 4 * i;
+        if (!(p[3] > 0.5f)) continue;
+        covered++;
+        if (fmaxf(p[0], fmaxf(p[1], p[2])) > level) above++;
+    }
+    return covered ? (double)above / (double)covered : 0;
+}
+
+static void test_black_plastic(nacre_context *ctx, const nacre_mesh *sphere)
+{
+    nacre_material *m = nacre_material_create_default(1);
+    for (int c = 0; c < 3; ++c) m->layers[0].base_color[c] = 0.02f;
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    m->specular_model = NACRE_SPECULAR_GGX;
+    m->specular_roughness = 0.3f;
+    /* A light that keeps the diffuse below the level (0.02 x (0.03 + 0.9) < 0.02). */
+    nacre_frame_desc f = {.camera = {.yaw_deg = 20, .pitch_deg = 15}, .light_count = 1};
+    f.lights[0] = rt_dir_light(35, 40, 0.9f, 1, 1, 1);
+    nacre_image glossy = {0}, plain = {0};
+    CHECK(rt_render(ctx, m, sphere, 128, 128, NACRE_PATH_AUTO, &f, &glossy, NULL));
+    m->specular_model = NACRE_SPECULAR_BLINN_PHONG; /* strength 0: no highlight, the old fallback */
+    CHECK(rt_render(ctx, m, sphere, 128, 128, NACRE_PATH_AUTO, &f, &plain, NULL));
+    const double g = share_above(&glossy, 0.02), p = share_above(&plain, 0.02);
+    printf("(b) glossy black plastic: %.2f%% of its pixels above 0.02 linear (without the highlight %.2f%%)\n", 100 * g,
+           100 * p);
+    CHECK_MSG(g >= 0.02, "only %.2f%% of the pixels show the highlight", 100 * g);
+    CHECK_MSG(p == 0, "without the highlight %.2f%% are above 0.02: the check cannot tell", 100 * p);
+    nacre_image_free(&glossy);
+    nacre_image_free(&plain);
+    nacre_material_destroy(m);
+}
+
+/* ---- (c) emission ---------------------------------------------------------------------- */
+
+static void test_emission(nacre_context *ctx, const nacre_mesh *plane)
+{
+    double N[3], T[3];
+    plane_frame(plane, N, T);
+    nacre_material *m = nacre_material_create_default(1);
+    memset(m->layers[0].base_color, 0, sizeof m->layers[0].base_color);
+    m->ambient[0] = m->ambient[1] = m->ambient[2] = 0;
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    const float e[3] = {2.0f, 0.5f, 0.25f};
+    memcpy(m->emission, e, sizeof e);
+    nacre_frame_desc f = {.camera = {.yaw_deg = 0, .pitch_deg = 0}, .light_count = 1};
+    f.lights[0] = (nacre_light){.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 3};
+    for (int c = 0; c < 3; ++c) f.lights[0].direction[c] = (float)-N[c]; /* behind: it lights nothing */
+    nacre_image gpu = {0}, ref = {0};
+    bool ok = rt_render(ctx, m, plane, SIDE, SIDE, NACRE_PATH_AUTO, &f, &gpu, NULL);
+    ok = ref_render(m, plane, &f, SIDE, SIDE, &ref) && ok;
+    CHECK(ok);
+    size_t covered = 0, bad = 0;
+    for (size_t i = 0; ok && i < (size_t)SIDE * SIDE; ++i) {
+        if (!(gpu.rgba[4 * i + 3] > 0.5f)) continue;
+        covered++;
+        for (int c = 0; c < 3; ++c)
+            if (!near(gpu.rgba[4 * i + c], e[c]) || !near(ref.rgba[4 * i + c], e[c])) bad++;
+    }
+    printf("(c) emission %g %g %g unlit: %zu covered pixels, %zu channels off (centre GPU %.4f, reference %.4f)\n", e[0],
+           e[1], e[2], covered, bad, ok ? centre(&gpu)[0] : 0.0, ok ? centre(&ref)[0] : 0.0);
+    CHECK(covered > (size_t)SIDE * SIDE / 4);
+    CHECK(bad == 0);
+    nacre_image_free(&gpu);
+    nacre_image_free(&ref);
+    nacre_material_destroy(m);
+}
+
+/* ---- (d) base_factor times a base map -------------------------------------------------- */
+
+static void grey_texel(double u, double v, const void *user, float rgba[4])
+{
+    (void)u, (void)v, (void)user;
+    rgba[0] = 0.7f, rgba[1] = 0.5f, rgba[2] = 0.3f, rgba[3] = 1;
+}
+
+static void test_base_factor(nacre_context *ctx, const nacre_mesh *plane)
+{
+    char path[4096];
+    rt_scratch(path, sizeof path, "pbr_base.png");
+    CHECK(rt_write_texture(path, 8, 8, false, grey_texel, NULL));
+    nacre_material *m = nacre_material_create_default(1);
+    m->layers[0].base_source = NACRE_SOURCE_MAP;
+    m->layers[0].base_path = rt_strdup(path);
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    nacre_frame_desc f = {.camera = {.yaw_deg = 10, .pitch_deg = 10}};
+    nacre_image one = {0}, scaled = {0};
+    bool ok = rt_render(ctx, m, plane, SIDE, SIDE, NACRE_PATH_AUTO, &f, &one, NULL);
+    const float k[3] = {0.5f, 0.25f, 1.0f};
+    memcpy(m->layers[0].base_factor, k, sizeof k);
+    ok = rt_render(ctx, m, plane, SIDE, SIDE, NACRE_PATH_AUTO, &f, &scaled, NULL) && ok;
+    CHECK(ok);
+    const float *a = ok ? centre(&one) : NULL, *b = ok ? centre(&scaled) : NULL;
+    for (int c = 0; ok && c < 3; ++c) {
+        if (c == 0) printf("(d) base_factor %g %g %g: centre red %.5f -> %.5f\n", k[0], k[1], k[2], a[0], b[0]);
+        CHECK_MSG(a[c] > 0.01f && near(b[c], k[c] * a[c]), "channel %d: %.5f, want %g x %.5f", c, b[c], k[c], a[c]);
+    }
+    nacre_image_free(&one);
+    nacre_image_free(&scaled);
+    nacre_material_destroy(m);
+}
+
+/* ---- (e) leave-out --------------------------------------------------------------------- */
+
+static void spec_of(const nacre_material *m, const nacre_mesh *mesh, uint32_t spec[NACRE_SC_COUNT])
+{
+    static nacre_params p; /* large */
+    int none[NACRE_MAX_LAYERS];
+    for (int k = 0; k < NACRE_MAX_LAYERS; ++k) none[k] = -1;
+    nacre_params_init(&p, m, mesh, none, none, none, m->lightmap_size);
+    nacre_params_spec(&p, m, 1, spec);
+}
+
+static void test_leftout(const nacre_mesh *plane)
+{
+    nacre_material *m = nacre_material_create_default(2);
+    uint32_t s[NACRE_SC_COUNT];
+    spec_of(m, plane, s);
+    CHECK(s[NACRE_SC_SPECULAR] == NACRE_HL_OFF && s[NACRE_SC_SURFACE] == 0);
+    m->specular_strength = 0.5f;
+    spec_of(m, plane, s);
+    CHECK(s[NACRE_SC_SPECULAR] == NACRE_HL_BLINN_PHONG && s[NACRE_SC_SURFACE] == 0);
+    /* GGX's numbers alone change nothing: the model switches it on. */
+    m->specular_roughness = 0.2f, m->specular_metallic = 1;
+    spec_of(m, plane, s);
+    CHECK(s[NACRE_SC_SPECULAR] == NACRE_HL_BLINN_PHONG && s[NACRE_SC_SURFACE] == 0);
+    m->specular_model = NACRE_SPECULAR_GGX;
+    spec_of(m, plane, s);
+    CHECK(s[NACRE_SC_SPECULAR] == NACRE_HL_GGX && s[NACRE_SC_SURFACE] == 0);
+    m->emission[1] = 0.1f;
+    spec_of(m, plane, s);
+    CHECK(s[NACRE_SC_SURFACE] == NACRE_SURFACE_EMISSION);
+    nacre_material_destroy(m);
+}
+
+int main(int argc, char **argv)
+{
+    nt_init(argc, argv, "test_pbr");
+    nacre_mesh *plane = NULL, *sphere = NULL;
+    nacre_error err = {0};
+    CHECK(nacre_mesh_create_builtin("plane", &plane, &err) == NACRE_OK);
+    CHECK(nacre_mesh_create_builtin("sphere", &sphere, &err) == NACRE_OK);
+    if (plane) NT_RUN_WITH(test_leftout, plane);
+    nacre_context *ctx = rt_context_create();
+    if (plane && sphere) {
+        NT_RUN_WITH(test_ggx_known, ctx, plane);
+        NT_RUN_WITH(test_black_plastic, ctx, sphere);
+        NT_RUN_WITH(test_emission, ctx, plane);
+        NT_RUN_WITH(test_base_factor, ctx, plane);
+    }
+    nacre_mesh_destroy(plane);
+    nacre_mesh_destroy(sphere);
+    rt_context_finish(ctx);
+    return nt_finish("test_pbr");
+}
