@@ -9,13 +9,18 @@
  *  (c) emission adds unlit: a black plane lit from behind shows its emission, GPU and reference;
  *  (d) base_factor multiplies a base map, channel by channel;
  *  (e) leave-out: a material without them keeps the constants it had (SPECULAR 0 or 1, SURFACE 0),
- *      and each one sets its own. */
+ *      and each one sets its own;
+ *  (f) the glTF fallback (tests/data/scenes/pbr.json, made by tools/fixture/gen_scene_fixture.c):
+ *      each object's material carries its glTF values; in the picture the glossy black plastic
+ *      shows its highlight, the gold is gold where lit, and the emissive sphere is at least as
+ *      bright as its emission everywhere. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "nacre/ref.h"
+#include "nacre/scene.h"
 #include "params.h"
 #include "render_util.h"
 #include "testlib.h"
@@ -241,6 +246,74 @@ static void test_leftout(const nacre_mesh *plane)
     nacre_material_destroy(m);
 }
 
+/* ---- (f) the glTF fallback in a scene ---------------------------------------------------- */
+
+static const nacre_scene_object *object_named(const nacre_scene *s, const char *name, uint32_t *index)
+{
+    for (uint32_t i = 0; i < s->object_count; ++i)
+        if (!strcmp(s->objects[i].name, name)) return *index = i, &s->objects[i];
+    CHECK_MSG(0, "no object \"%s\"", name);
+    return NULL;
+}
+
+static void test_scene_fallback(nacre_context *ctx)
+{
+    nacre_scene *s = NULL;
+    nacre_error err = {0};
+    if (nacre_scene_load(nt_src("tests/data/scenes/pbr.json"), &s, &err) != NACRE_OK) {
+        CHECK_MSG(0, "%s", err.message);
+        return;
+    }
+    uint32_t ib = 0, ig = 0, ie = 0;
+    const nacre_scene_object *black = object_named(s, "pbr.gltf/GlossyBlack", &ib);
+    const nacre_scene_object *gold = object_named(s, "pbr.gltf/Gold", &ig), *glow = object_named(s, "pbr.gltf/Glow", &ie);
+    if (!black || !gold || !glow) {
+        nacre_scene_destroy(s);
+        return;
+    }
+    const nacre_material *mb = black->material, *mg = gold->material, *me = glow->material;
+    CHECK(black->material_from_gltf && mb->specular_model == NACRE_SPECULAR_GGX);
+    CHECK(mb->specular_metallic == 0 && fabsf(mb->specular_roughness - 0.3f) < 1e-6f);
+    CHECK(fabsf(mb->layers[0].base_color[0] - 0.02f) < 1e-6f);
+    CHECK(mg->specular_metallic == 1 && fabsf(mg->layers[0].base_color[1] - 0.766f) < 1e-6f);
+    /* emissiveFactor [1, 0.5, 0.25] times emissiveStrength 2 */
+    CHECK(me->emission[0] == 2 && me->emission[1] == 1 && me->emission[2] == 0.5f);
+    CHECK(mb->emission[0] == 0 && mg->emission[0] == 0);
+
+    enum { W = 240, H = 96 };
+    nacre_renderer *r = NULL;
+    nacre_image img = {0};
+    nacre_result res = nacre_renderer_create(ctx, &(nacre_renderer_desc){.scene = s, .width = W, .height = H}, &r, &err);
+    if (res == NACRE_OK) res = nacre_renderer_render(r, &s->frame, &err);
+    if (res == NACRE_OK) res = nacre_renderer_read_image(r, &img, &err);
+    CHECK_MSG(res == NACRE_OK, "%s", err.message);
+    size_t n[3] = {0}, black_lit = 0, gold_warm = 0, glow_dim = 0;
+    double glow_min = INFINITY;
+    for (int y = 0; res == NACRE_OK && y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const int o = nacre_scene_pick(s, &s->frame.camera, W, H, x + 0.5f, y + 0.5f);
+            const float *p = img.rgba + 4 * ((size_t)y * W + x);
+            if (o == (int)ib) n[0]++, black_lit += fmaxf(p[0], fmaxf(p[1], p[2])) > 0.02f;
+            if (o == (int)ig) n[1]++, gold_warm += p[0] > 0.05f && p[0] > 1.5f * p[2];
+            if (o == (int)ie) {
+                n[2]++;
+                glow_min = fmin(glow_min, p[0]);
+                glow_dim += p[0] < 0.99f * me->emission[0] || p[1] < 0.99f * me->emission[1] || p[2] < 0.99f * me->emission[2];
+            }
+        }
+    printf("(f) scene fallback: glossy black %.1f%% of %zu px above 0.02, gold %.1f%% of %zu px warm and lit, glow's "
+           "darkest red %.3f (emission %g) over %zu px\n",
+           n[0] ? 100.0 * black_lit / n[0] : 0.0, n[0], n[1] ? 100.0 * gold_warm / n[1] : 0.0, n[1], glow_min,
+           me->emission[0], n[2]);
+    CHECK(n[0] > 500 && n[1] > 500 && n[2] > 500);
+    CHECK_MSG(black_lit >= n[0] / 50, "the glossy black plastic shows %zu of %zu px", black_lit, n[0]);
+    CHECK(gold_warm >= n[1] / 20);
+    CHECK_MSG(glow_dim == 0, "%zu px of the emissive sphere below its emission", glow_dim);
+    nacre_image_free(&img);
+    nacre_renderer_destroy(r);
+    nacre_scene_destroy(s);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_pbr");
@@ -256,6 +329,7 @@ int main(int argc, char **argv)
         NT_RUN_WITH(test_emission, ctx, plane);
         NT_RUN_WITH(test_base_factor, ctx, plane);
     }
+    NT_RUN_WITH(test_scene_fallback, ctx);
     nacre_mesh_destroy(plane);
     nacre_mesh_destroy(sphere);
     rt_context_finish(ctx);
