@@ -4,7 +4,6 @@
 #define NACRE_LAYERS_GLSL
 #include "common.glsl"
 #include "map_pyramid.glsl"
-#include "pbr.glsl"
 
 struct Surface {
     vec2 uv;
@@ -24,6 +23,8 @@ vec2 lightmap_uv(Surface s, vec2 uv) { return LM_UV != 0u ? s.lm_uv + s.lm_from_
  * whole level whose texels span at least half of it. Whole levels make each sample one bilinear
  * fetch, where a fractional level reads and blends two (docs/technique.md, section 2). */
 float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * size, 1e-8))); }
+
+#include "pbr.glsl"
 
 /* Tangent-space normal of layer k's map at uv (flat when the layer has none). */
 vec3 layer_normal(int k, vec2 uv, float lod)
@@ -271,6 +272,9 @@ vec4 shade(Surface s)
         if (k == 0) {
             E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(lightmap_uv(s, s.uv), 0.0), 0.0).rgb
                                               : frame.ambient + direct_light(N0w, s.P);
+            /* Ambient occlusion (material "occlusion"): of the ambient part alone, which the
+             * outer light map holds as it is. */
+            if ((SURFACE & uint(NACRE_SURFACE_OCCLUSION_MAP)) != 0u) E -= (1.0 - surface_occlusion(s.uv, s.footprint)) * frame.ambient;
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
             E = layer_lightmap(k, lightmap_uv(s, uv), lightmap_uv(s, s.uv));
         } else {
@@ -298,8 +302,14 @@ vec4 shade(Surface s)
     /* Layer 0 lies below the interface: all of the layers' light crossed it twice. */
     if (OPTICS == 2u) colour *= fresnel_in(s, N0w) * (1.0 - fresnel_dielectric(dot(N0w, Vw), IOR));
     if (SPECULAR == NACRE_HL_GGX) {
+        float roughness = frame.spec_roughness, metallic = frame.spec_metallic;
+        if ((SURFACE & uint(NACRE_SURFACE_MR_MAP)) != 0u) {
+            vec4 mr = surface_map(normal_maps, frame.mr_map, s.uv, s.footprint);
+            roughness *= mr.g;
+            metallic *= mr.b;
+        }
         /* A metal's light is its highlight alone: metallic takes the layers' light away. */
-        colour = colour * (1.0 - frame.spec_metallic) + ggx_highlight(s.P, s.N, N0w, Vw, base0);
+        colour = colour * (1.0 - metallic) + ggx_highlight(s.P, s.N, N0w, Vw, base0, roughness, metallic);
     } else if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
@@ -314,7 +324,10 @@ vec4 shade(Surface s)
         }
     }
     /* Emission, unlit: seen as it is, whatever lights the surface. */
-    if ((SURFACE & uint(NACRE_SURFACE_EMISSION)) != 0u) colour += frame.emission;
+    if ((SURFACE & uint(NACRE_SURFACE_EMISSION)) != 0u)
+        colour += frame.emission * ((SURFACE & uint(NACRE_SURFACE_EMISSION_MAP)) != 0u
+                                        ? surface_map(base_maps, frame.emission_map, s.uv, s.footprint).rgb
+                                        : vec3(1.0));
     return vec4(colour, 1.0);
 }
 

@@ -1,5 +1,6 @@
-/* glTF's metallic-roughness highlight (material "specular" "model": "ggx"; docs/technique.md,
- * section 5.3): engine/ref/ref_shade.c evaluates the same in double. */
+/* glTF's metallic-roughness outer surface (material "specular" "model": "ggx", "occlusion",
+ * "emission"; docs/technique.md, section 5.3): engine/ref/ref_shade.c evaluates the same in
+ * double. */
 #ifndef NACRE_PBR_GLSL
 #define NACRE_PBR_GLSL
 #include "common.glsl"
@@ -22,10 +23,10 @@ vec3 ggx_term(float nl, float nv, float nh, float vh, float alpha, vec3 F0)
 
 /* The highlight of every light on the outer normal N0w, seen along Vw, with layer 0's base
  * colour for the metal's F0. */
-vec3 ggx_highlight(vec3 P, vec3 Nfallback, vec3 N0w, vec3 Vw, vec3 base0)
+vec3 ggx_highlight(vec3 P, vec3 Nfallback, vec3 N0w, vec3 Vw, vec3 base0, float roughness, float metallic)
 {
-    float alpha = max(frame.spec_roughness * frame.spec_roughness, float(NACRE_GGX_ALPHA_MIN));
-    vec3 F0 = mix(vec3(0.04), base0, frame.spec_metallic);
+    float alpha = max(roughness * roughness, float(NACRE_GGX_ALPHA_MIN));
+    vec3 F0 = mix(vec3(0.04), base0, metallic);
     float nv = max(dot(N0w, Vw), 0.0);
     vec3 sum = vec3(0.0);
     [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
@@ -39,5 +40,18 @@ vec3 ggx_highlight(vec3 P, vec3 Nfallback, vec3 N0w, vec3 Vw, vec3 base0)
             sum += l.color * (falloff * nl) * ggx_term(nl, nv, max(dot(N0w, H), 0.0), dot(Vw, H), alpha, F0);
     }
     return sum;
+}
+
+/* A surface map at uv, read as layer maps are at the pixel's footprint. */
+vec4 surface_map(sampler2DArray maps, int index, vec2 uv, float footprint)
+{
+    return textureLod(maps, vec3(uv, float(index)), lod_for(footprint, float(textureSize(maps, 0).x)));
+}
+
+/* The ambient occlusion at uv (1 without the map): 1 + strength (R - 1), as glTF's. */
+float surface_occlusion(vec2 uv, float footprint)
+{
+    if ((SURFACE & uint(NACRE_SURFACE_OCCLUSION_MAP)) == 0u) return 1.0;
+    return 1.0 + frame.occlusion_strength * (surface_map(opacity_maps, frame.occlusion_map, uv, footprint).r - 1.0);
 }
 #endif

@@ -83,6 +83,9 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_HL_GGX 2
 /* NACRE_SC_SURFACE's bits; 0 compiles the composite as it was before them. */
 #define NACRE_SURFACE_EMISSION 1 /* frame.emission added unlit */
+#define NACRE_SURFACE_OCCLUSION_MAP 2 /* frame.occlusion_map (opacity array, R) scales layer 0's ambient */
+#define NACRE_SURFACE_MR_MAP 4    /* frame.mr_map (normal array): G x roughness, B x metallic (GGX) */
+#define NACRE_SURFACE_EMISSION_MAP 8 /* frame.emission_map (base array, sRGB) x emission */
 /* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
  * highlight's centre and well below the half-float range there. */
 #define NACRE_GGX_ALPHA_MIN 0.0025
@@ -134,6 +137,10 @@ struct FrameBlock {
     float spec_roughness;    /* GGX perceptual roughness */
     float spec_metallic;     /* GGX metallic */
     NACRE_VEC3 emission;     /* the outer surface's unlit light, linear rgb (NACRE_SURFACE_EMISSION) */
+    float occlusion_strength; /* NACRE_SURFACE_OCCLUSION_MAP: ambient x (1 + strength (map - 1)) */
+    NACRE_INT emission_map;  /* the surface's maps: array layers, -1 when none (NACRE_SURFACE_*_MAP) */
+    NACRE_INT occlusion_map;
+    NACRE_INT mr_map;
     float pad1;
 };
 
@@ -197,7 +204,11 @@ NACRE_GPU_AT(FrameBlock, density_mean, 96 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, spec_roughness, 104 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, spec_metallic, 108 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, emission, 112 + 32 * NACRE_MAX_LIGHTS);
-_Static_assert(sizeof(struct FrameBlock) == 128 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
+NACRE_GPU_AT(FrameBlock, occlusion_strength, 124 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, emission_map, 128 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, occlusion_map, 132 + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, mr_map, 136 + 32 * NACRE_MAX_LIGHTS);
+_Static_assert(sizeof(struct FrameBlock) == 144 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
 NACRE_GPU_AT(GpuLayer, light_radius, 0);
 NACRE_GPU_AT(GpuLayer, exponent, 12);
 NACRE_GPU_AT(GpuLayer, base_map, 16);

@@ -124,6 +124,7 @@ static void default_text(const schema_key *k, char *buf, size_t n)
         size_t o = 0;
         buf[0] = '\0';
         for (int i = 0; i < count && o < n; i++) {
+            if (s[i].type == SCHEMA_TEXTURE) continue; /* none: a map is only there when given */
             if (s[i].type == SCHEMA_ENUM)
                 o += (size_t)snprintf(buf + o, n - o, "%s%s `\"%s\"`", i ? ", " : "", s[i].key, s[i].names[(int)s[i].def[0]]);
             else

@@ -50,9 +50,9 @@ static void test_gpu_rows(void)
 #include "nacre/material_keys.def"
 #undef NACRE_KEY
     CHECK_MSG(nacre_material_validate(m, &err) == NACRE_OK, "%s", err.message);
-    int maps[2] = {-1, -1};
+    int maps[3] = {-1, -1, -1};
     nacre_params p;
-    nacre_params_init(&p, m, mesh, maps, maps, maps, 64);
+    nacre_params_init(&p, m, mesh, maps, maps, maps, maps, 64);
     const nacre_layer_params *lp = &p.layers[1];
     const struct GpuLayer *g = &p.gpu[1];
 #define SAME_GPU_F1(f)                                                                                 \

@@ -10,6 +10,10 @@
  *  (d) base_factor multiplies a base map, channel by channel;
  *  (e) leave-out: a material without them keeps the constants it had (SPECULAR 0 or 1, SURFACE 0),
  *      and each one sets its own;
+ *  (g) the surface's maps: a metallic-roughness map (G x roughness, B x metallic) against the closed
+ *      form, an occlusion map that darkens the ambient and not the light (both lighting modes), an
+ *      emission map times the emission; GPU and reference; and each map is loaded only where the
+ *      composite reads it;
  *  (f) the glTF fallback (tests/data/scenes/pbr.json, made by tools/fixture/gen_scene_fixture.c):
  *      each object's material carries its glTF values; in the picture the glossy black plastic
  *      shows its highlight, the gold is gold where lit, and the emissive sphere is at least as
@@ -220,7 +224,7 @@ static void spec_of(const nacre_material *m, const nacre_mesh *mesh, uint32_t sp
     static nacre_params p; /* large */
     int none[NACRE_MAX_LAYERS];
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k) none[k] = -1;
-    nacre_params_init(&p, m, mesh, none, none, none, m->lightmap_size);
+    nacre_params_init(&p, m, mesh, none, none, none, none, m->lightmap_size);
     nacre_params_spec(&p, m, 1, spec);
 }
 
@@ -243,6 +247,150 @@ static void test_leftout(const nacre_mesh *plane)
     m->emission[1] = 0.1f;
     spec_of(m, plane, s);
     CHECK(s[NACRE_SC_SURFACE] == NACRE_SURFACE_EMISSION);
+    nacre_material_destroy(m);
+}
+
+/* ---- (g) the surface's maps ------------------------------------------------------------ */
+
+typedef struct texel { float rgba[4]; } texel;
+
+static void const_texel(double u, double v, const void *user, float rgba[4])
+{
+    (void)u, (void)v;
+    memcpy(rgba, ((const texel *)user)->rgba, 4 * sizeof *rgba);
+}
+
+/* A constant texture in the scratch directory: `encoded` keeps the bytes (linear maps). */
+static char *const_texture(const char *name, bool encoded, float r, float g, float b)
+{
+    char path[4096];
+    rt_scratch(path, sizeof path, name);
+    texel t = {{r, g, b, 1}};
+    CHECK(rt_write_texture(path, 4, 4, encoded, const_texel, &t));
+    return rt_strdup(path);
+}
+
+/* The centre pixel on the GPU and in the reference against want[3] (tol: relative). */
+static void check_centre(const nacre_material *m, nacre_context *ctx, const nacre_mesh *mesh, const nacre_frame_desc *f,
+                         const double want[3], double tol, const char *what)
+{
+    nacre_image gpu = {0}, ref = {0};
+    bool ok = rt_render(ctx, m, mesh, SIDE, SIDE, NACRE_PATH_AUTO, f, &gpu, NULL);
+    ok = ref_render(m, mesh, f, SIDE, SIDE, &ref) && ok;
+    CHECK(ok);
+    for (int c = 0; ok && c < 3; ++c) {
+        const double g = centre(&gpu)[c], r = centre(&ref)[c], lim = tol * want[c] + ABS_TOL;
+        if (c == 0) printf("(g) %s: red %.5f, GPU %.5f, reference %.5f\n", what, want[c], g, r);
+        CHECK_MSG(fabs(g - want[c]) <= lim && fabs(r - want[c]) <= lim, "%s channel %d: GPU %.6f, reference %.6f, want %.6f",
+                  what, c, g, r, want[c]);
+    }
+    nacre_image_free(&gpu);
+    nacre_image_free(&ref);
+}
+
+static uint32_t texture_count(nacre_context *ctx, const nacre_material *m, const nacre_mesh *mesh)
+{
+    nacre_renderer *r = NULL;
+    nacre_image img = {0};
+    nacre_frame_desc f = {0};
+    uint32_t n = UINT32_MAX;
+    if (rt_render(ctx, m, mesh, 16, 16, NACRE_PATH_AUTO, &f, &img, &r)) n = nacre_renderer_stats(r)->texture_count;
+    nacre_image_free(&img);
+    nacre_renderer_destroy(r);
+    return n;
+}
+
+static void test_surface_maps(nacre_context *ctx, const nacre_mesh *plane)
+{
+    double N[3], T[3];
+    plane_frame(plane, N, T);
+    const float base[3] = {0.9f, 0.6f, 0.3f};
+    const double I = 1.5, th = 30 * PI / 180, G = 128 / 255.0, B = 1.0;
+    nacre_frame_desc f = {.camera = {.yaw_deg = 0, .pitch_deg = 0}, .light_count = 1};
+    f.lights[0] = (nacre_light){.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = (float)I};
+    for (int c = 0; c < 3; ++c) f.lights[0].direction[c] = (float)(cos(th) * N[c] + sin(th) * T[c]);
+
+    /* Metallic-roughness: roughness 0.8 x G, metallic 0.6 x B. */
+    nacre_material *m = nacre_material_create_default(1);
+    memcpy(m->layers[0].base_color, base, sizeof base);
+    m->ambient[0] = m->ambient[1] = m->ambient[2] = 0;
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    m->specular_model = NACRE_SPECULAR_GGX;
+    m->specular_roughness = 0.8f, m->specular_metallic = 0.6f;
+    m->metallic_roughness_path = const_texture("pbr_mr.png", true, 0, (float)G, (float)B);
+    const double rough = 0.8 * G, metal = 0.6 * B;
+    double want[3];
+    for (int c = 0; c < 3; ++c) {
+        const double F0 = 0.04 + (base[c] - 0.04) * metal;
+        want[c] = (1 - metal) * base[c] * I * cos(th) + ggx_closed(th, rough * rough, F0, I);
+    }
+    check_centre(m, ctx, plane, &f, want, REL_TOL, "metallic-roughness map");
+    CHECK(texture_count(ctx, m, plane) == 1);
+    m->specular_model = NACRE_SPECULAR_BLINN_PHONG; /* the map is GGX's: not loaded */
+    CHECK(texture_count(ctx, m, plane) == 0);
+    free(m->metallic_roughness_path);
+    m->metallic_roughness_path = NULL;
+
+    /* Occlusion: the ambient x (1 + 0.8 (R - 1)), the light as it is, in both lighting modes. */
+    const double R = 64 / 255.0, amb = 0.2, ao = 1 + 0.8 * (R - 1);
+    m->specular_model = NACRE_SPECULAR_BLINN_PHONG;
+    m->ambient[0] = m->ambient[1] = m->ambient[2] = (float)amb;
+    m->occlusion_path = const_texture("pbr_ao.png", true, (float)R, 0, 0);
+    m->occlusion_strength = 0.8f;
+    const nacre_lighting modes[2] = {NACRE_LIGHTING_NORMAL_TAPS, NACRE_LIGHTING_LIGHTMAP};
+    for (int i = 0; i < 2; ++i) {
+        m->lighting = modes[i];
+        for (int c = 0; c < 3; ++c) want[c] = base[c] * (amb * ao + I * cos(th));
+        check_centre(m, ctx, plane, &f, want, REL_TOL, modes[i] == NACRE_LIGHTING_LIGHTMAP ? "occlusion map, lightmap" : "occlusion map, normal-taps");
+    }
+    CHECK(texture_count(ctx, m, plane) == 1);
+    m->occlusion_strength = 0; /* reads no map */
+    CHECK(texture_count(ctx, m, plane) == 0);
+    free(m->occlusion_path);
+    m->occlusion_path = NULL;
+
+    /* Emission map (sRGB, decoded) x emission, on black with the light behind. */
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    memset(m->layers[0].base_color, 0, sizeof m->layers[0].base_color);
+    m->ambient[0] = m->ambient[1] = m->ambient[2] = 0;
+    for (int c = 0; c < 3; ++c) f.lights[0].direction[c] = (float)-N[c];
+    const float tex[3] = {0.5f, 0.25f, 1.0f};
+    m->emission_path = const_texture("pbr_emission.png", false, tex[0], tex[1], tex[2]);
+    CHECK(texture_count(ctx, m, plane) == 0); /* no emission: not loaded */
+    m->emission[0] = m->emission[1] = m->emission[2] = 2;
+    for (int c = 0; c < 3; ++c) want[c] = 2.0 * tex[c];
+    check_centre(m, ctx, plane, &f, want, 0.01, "emission map"); /* 8-bit sRGB */
+    CHECK(texture_count(ctx, m, plane) == 1);
+    nacre_material_destroy(m);
+}
+
+/* The keys through the file format: nacre_material_write writes only what reads back equal. */
+static void test_write_roundtrip(void)
+{
+    nacre_material *m = nacre_material_create_default(1);
+    m->specular_model = NACRE_SPECULAR_GGX;
+    m->specular_roughness = 0.25f, m->specular_metallic = 0.75f;
+    m->emission[0] = 3, m->emission[2] = 0.5f;
+    m->occlusion_strength = 0.5f;
+    m->layers[0].base_factor[1] = 0.5f;
+    m->metallic_roughness_path = const_texture("pbr_rt_mr.png", true, 0, 0.5f, 1);
+    m->occlusion_path = const_texture("pbr_rt_ao.png", true, 0.5f, 0, 0);
+    m->emission_path = const_texture("pbr_rt_e.png", false, 1, 1, 1);
+    char path[4096];
+    rt_scratch(path, sizeof path, "pbr_roundtrip.json");
+    nacre_error err = {0};
+    CHECK_MSG(nacre_material_write(m, path, &err) == NACRE_OK, "%s", err.message);
+    nacre_material *r = NULL;
+    CHECK_MSG(nacre_material_load(path, &r, &err) == NACRE_OK, "%s", err.message);
+    if (r) {
+        CHECK(r->specular_model == NACRE_SPECULAR_GGX && r->specular_roughness == 0.25f && r->specular_metallic == 0.75f);
+        CHECK(r->emission[0] == 3 && r->emission[1] == 0 && r->emission[2] == 0.5f && r->occlusion_strength == 0.5f);
+        CHECK(r->layers[0].base_factor[0] == 1 && r->layers[0].base_factor[1] == 0.5f);
+        CHECK(r->metallic_roughness_path && strstr(r->metallic_roughness_path, "pbr_rt_mr.png"));
+        CHECK(r->occlusion_path && strstr(r->occlusion_path, "pbr_rt_ao.png"));
+        CHECK(r->emission_path && strstr(r->emission_path, "pbr_rt_e.png"));
+    }
+    nacre_material_destroy(r);
     nacre_material_destroy(m);
 }
 
@@ -322,12 +470,14 @@ int main(int argc, char **argv)
     CHECK(nacre_mesh_create_builtin("plane", &plane, &err) == NACRE_OK);
     CHECK(nacre_mesh_create_builtin("sphere", &sphere, &err) == NACRE_OK);
     if (plane) NT_RUN_WITH(test_leftout, plane);
+    NT_RUN(test_write_roundtrip);
     nacre_context *ctx = rt_context_create();
     if (plane && sphere) {
         NT_RUN_WITH(test_ggx_known, ctx, plane);
         NT_RUN_WITH(test_black_plastic, ctx, sphere);
         NT_RUN_WITH(test_emission, ctx, plane);
         NT_RUN_WITH(test_base_factor, ctx, plane);
+        NT_RUN_WITH(test_surface_maps, ctx, plane);
     }
     NT_RUN_WITH(test_scene_fallback, ctx);
     nacre_mesh_destroy(plane);

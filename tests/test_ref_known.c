@@ -194,10 +194,10 @@ static void test_box(const char *tex_path)
     m->layers[0].base_source = NACRE_SOURCE_MAP;
     m->layers[0].base_path = strdup(tex_path);
     ref_tex t;
-    int idx[NACRE_MAX_LAYERS];
+    int idx[NACRE_MAX_LAYERS], surface = 0;
     nacre_error err = {0};
-    CHECK(ref_tex_load(&t, REF_KIND_BASE, m, idx, &err) == NACRE_OK);
-    CHECK(idx[0] == 0 && t.channels == 4);
+    CHECK(ref_tex_load(&t, REF_KIND_BASE, m, idx, &surface, &err) == NACRE_OK);
+    CHECK(idx[0] == 0 && surface == -1 && t.channels == 4);
     /* Inside, across the wrap at u = 0 and v = 1, sub-texel, direct sums, summed-area table,
      * and a box wider than the whole map. */
     const double cases[][3] = {{0.37, 0.61, 0.5}, {0.01, 0.98, 3.3}, {0.5, 0.5, 7.9}, {0.2, 0.7, 8.1},

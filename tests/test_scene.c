@@ -468,9 +468,9 @@ static void test_gltf_names(void)
         nacre_material_destroy(c);
     }
     nacre_material_destroy(m);
-    const char *bad = "{\"nacre\": 1, \"layers\": [{\"base\": \"gltf:emissiveTexture\"}]}";
+    const char *bad = "{\"nacre\": 1, \"layers\": [{\"base\": \"gltf:sheenColorTexture\"}]}";
     CHECK(nacre_material_parse(bad, strlen(bad), "bad.json", NULL, &m, &err) == NACRE_ERROR_PARSE);
-    CHECK_STR_CONTAINS(err.message, "bad.json:1:34: unknown glTF texture \"gltf:emissiveTexture\"");
+    CHECK_STR_CONTAINS(err.message, "bad.json:1:34: unknown glTF texture \"gltf:sheenColorTexture\"");
     nacre_material *d = nacre_material_create_default(1);
     CHECK(!nacre_material_uses_gltf(d));
     nacre_material_destroy(d);

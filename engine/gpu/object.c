@@ -400,7 +400,8 @@ void nacre_object_describe(nacre_object *o, const nacre_material *m, const nacre
 void nacre_object_derive(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                          uint32_t lights)
 {
-    nacre_params_init(&o->params, m, mesh, o->tex.base_index, o->tex.opacity_index, o->tex.normal_index, o->lm_size);
+    nacre_params_init(&o->params, m, mesh, o->tex.base_index, o->tex.opacity_index, o->tex.normal_index,
+                      o->tex.surface_index, o->lm_size);
     memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
     memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
     o->use_stretch = o->params.stretch;

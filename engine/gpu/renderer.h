@@ -20,13 +20,17 @@ typedef struct nacre_file_stamp {
     uint64_t inode;
 } nacre_file_stamp;
 
+/* The most files in one kind's array: one per layer and the outer surface's map of the kind
+ * (nacre_params_surface_map). */
+#define NACRE_TEX_MAX_FILES (NACRE_MAX_LAYERS + 1)
+
 /* The files in one kind's array, layer by layer, as set_material compares them. */
 typedef struct nacre_texture_files {
     int count;
-    char *path[NACRE_MAX_LAYERS];          /* as the material names it (owned) */
-    bool pyramid[NACRE_MAX_LAYERS];        /* levels 1.. from a Gaussian pyramid, not the blits */
-    nacre_file_stamp stamp[NACRE_MAX_LAYERS]; /* zero for a scene's in-memory image */
-    int width[NACRE_MAX_LAYERS], height[NACRE_MAX_LAYERS]; /* the file's own size */
+    char *path[NACRE_TEX_MAX_FILES];          /* as the material names it (owned) */
+    bool pyramid[NACRE_TEX_MAX_FILES];        /* levels 1.. from a Gaussian pyramid, not the blits */
+    nacre_file_stamp stamp[NACRE_TEX_MAX_FILES]; /* zero for a scene's in-memory image */
+    int width[NACRE_TEX_MAX_FILES], height[NACRE_TEX_MAX_FILES]; /* the file's own size */
 } nacre_texture_files;
 
 enum { NACRE_TEX_BASE, NACRE_TEX_OPACITY, NACRE_TEX_NORMAL, NACRE_TEX_KINDS };
@@ -36,6 +40,7 @@ typedef struct nacre_texture_set {
     int base_index[NACRE_MAX_LAYERS];       /* array layer per material layer, -1 if none */
     int opacity_index[NACRE_MAX_LAYERS];
     int normal_index[NACRE_MAX_LAYERS];
+    int surface_index[NACRE_TEX_KINDS];      /* array layer of the surface's map of each kind, -1 if none */
     nacre_texture_files files[NACRE_TEX_KINDS];
     /* The kind's image is still the replaced object's (set_material, until it commits with
      * nacre_textures_adopt): never destroyed from here. */

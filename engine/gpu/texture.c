@@ -15,11 +15,16 @@
 #define MAX_TEXTURE_SIDE 4096
 
 typedef struct kind_list {
-    const char *paths[NACRE_MAX_LAYERS];         /* as the material names them */
-    const nacre_texture_source *src[NACRE_MAX_LAYERS]; /* where a scene object resolves them, or NULL */
-    bool pyramid[NACRE_MAX_LAYERS]; /* some layer blurs it and the material reads pyramids */
+    const char *paths[NACRE_TEX_MAX_FILES];         /* as the material names them */
+    const nacre_texture_source *src[NACRE_TEX_MAX_FILES]; /* where a scene object resolves them, or NULL */
+    bool pyramid[NACRE_TEX_MAX_FILES]; /* some layer blurs it and the material reads pyramids */
     int count;
 } kind_list;
+
+/* nacre_params_surface_map's kinds are these arrays, in this order. */
+_Static_assert(NACRE_TEX_BASE == 0 && NACRE_TEX_OPACITY == 1 && NACRE_TEX_NORMAL == 2 &&
+                   (int)NACRE_TEX_KINDS == (int)NACRE_SURFACE_MAP_KINDS,
+               "the surface maps' kinds are the texture arrays'");
 
 static const nacre_texture_source *find_source(const nacre_texture_source *s, uint32_t n, const char *path)
 {
@@ -88,7 +93,7 @@ static void record_pyramid(nacre_renderer *r, const char *kind, const char *path
  * chain), but those of kept layers (kept[i] >= 0); NULL entries for the rest. False when out of
  * memory. */
 static bool build_pyramids(nacre_renderer *r, const kind_list *k, const int *kept, const char *kind, const uint8_t *all,
-                           int w, int h, int channels, bool srgb, uint8_t *mips[NACRE_MAX_LAYERS])
+                           int w, int h, int channels, bool srgb, uint8_t *mips[NACRE_TEX_MAX_FILES])
 {
     int levels = (int)mip_count((uint32_t)w, (uint32_t)h);
     size_t bytes = nacre_map_pyramid_bytes(w, h, channels, levels), layer = (size_t)w * h * channels;
@@ -151,7 +156,7 @@ static nacre_result load_kind(nacre_renderer *r, const kind_list *k, const char 
 {
     if (k->count == 0) return NACRE_OK;
     nacre_texture_files *f = out.files;
-    int from[NACRE_MAX_LAYERS];
+    int from[NACRE_TEX_MAX_FILES];
     bool all_kept = prev && prev->count == k->count;
     for (int i = 0; i < k->count; ++i) {
         /* Stamped before the read: a file written meanwhile is read again next time. */
@@ -226,7 +231,7 @@ static nacre_result load_kind(nacre_renderer *r, const kind_list *k, const char 
                                           VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
                                               VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                           true, out.img, err);
-    uint8_t *mips[NACRE_MAX_LAYERS] = {0};
+    uint8_t *mips[NACRE_TEX_MAX_FILES] = {0};
     if (res == NACRE_OK &&
         !build_pyramids(r, k, from, kind, all, w, h, (int)texel, format == VK_FORMAT_R8G8B8A8_SRGB, mips))
         res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for the %s maps' pyramids", kind);
@@ -254,6 +259,11 @@ static void plan(const nacre_material *m, const nacre_texture_source *src, uint3
         /* Inner normal maps only bend the transmission vector, and the outer one lights;
          * in every mode all are sampled, so all are loaded. */
         t->normal_index[k] = l->normal_path ? add_path(normal, l->normal_path, src, nsrc) : -1;
+    }
+    /* The outer surface's maps, each in the array of its kind (params.h), only where read. */
+    for (int i = 0; i < NACRE_TEX_KINDS; ++i) {
+        const char *p = nacre_params_surface_map(m, i);
+        t->surface_index[i] = p ? add_path(&kinds[i], p, src, nsrc) : -1;
     }
     /* base_blur "pyramid": a Gaussian pyramid for each base or opacity map some layer blurs
      * (a radius that can be nonzero: blur > 0 below a nonzero depth), no other. */

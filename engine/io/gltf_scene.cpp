@@ -1,7 +1,8 @@
 // tinygltf behind nacre_io_gltf_scene_load: the triangles of every node of the scene grouped by
 // glTF material (one group per material index, -1 for none), node transforms applied, and what a
 // scene takes from the file besides: each material's name, base colour factor and texture,
-// metallic and roughness factors, emissive factor (times KHR_materials_emissive_strength),
+// metallic and roughness factors and texture, occlusion texture and strength, emissive factor
+// (times KHR_materials_emissive_strength) and texture,
 // normal texture and scale, the NACRE_materials_layered binding, embedded image bytes,
 // KHR_texture_transform, the KHR_lights_punctual lights of the scene's nodes and the first
 // perspective camera. Opening, the node walk and the primitives are shared with
@@ -174,6 +175,16 @@ void read_material(const tinygltf::Model &m, int mi, const std::string &dir, con
     const tinygltf::TextureInfo &bt = mat.pbrMetallicRoughness.baseColorTexture;
     read_texture(m, dir, images, bt.index, bt.texCoord, bt.extensions, label + " baseColorTexture",
                  &out->base_color_texture);
+    const tinygltf::TextureInfo &mt = mat.pbrMetallicRoughness.metallicRoughnessTexture;
+    read_texture(m, dir, images, mt.index, mt.texCoord, mt.extensions, label + " metallicRoughnessTexture",
+                 &out->metallic_roughness_texture);
+    const tinygltf::OcclusionTextureInfo &ot = mat.occlusionTexture;
+    read_texture(m, dir, images, ot.index, ot.texCoord, ot.extensions, label + " occlusionTexture", &out->occlusion_texture);
+    if (!std::isfinite(ot.strength) || ot.strength < 0 || ot.strength > 1)
+        fail("%s: occlusionTexture strength must be a number in [0, 1]", label.c_str());
+    out->occlusion_strength = float(ot.strength);
+    const tinygltf::TextureInfo &et = mat.emissiveTexture;
+    read_texture(m, dir, images, et.index, et.texCoord, et.extensions, label + " emissiveTexture", &out->emissive_texture);
     const tinygltf::NormalTextureInfo &nt = mat.normalTexture;
     read_texture(m, dir, images, nt.index, nt.texCoord, nt.extensions, label + " normalTexture", &out->normal_texture);
     if (!std::isfinite(nt.scale)) fail("%s: normalTexture scale is not finite", label.c_str());
@@ -340,6 +351,9 @@ void nacre_io_gltf_scene_free(nacre_io_gltf_scene *s)
         std::free(m->layered);
         free_texture(&m->base_color_texture);
         free_texture(&m->normal_texture);
+        free_texture(&m->metallic_roughness_texture);
+        free_texture(&m->occlusion_texture);
+        free_texture(&m->emissive_texture);
     }
     std::free(s->groups);
     std::free(s->materials);

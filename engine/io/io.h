@@ -77,6 +77,8 @@ typedef struct nacre_io_gltf_material {
     nacre_io_gltf_texture base_color_texture, normal_texture;
     float normal_scale;
     float metallic, roughness; /* metallicFactor, roughnessFactor */
+    nacre_io_gltf_texture metallic_roughness_texture, occlusion_texture, emissive_texture;
+    float occlusion_strength; /* occlusionTexture's strength */
     float emissive[3];    /* emissiveFactor times KHR_materials_emissive_strength (linear) */
     char *layered;        /* NACRE_materials_layered "material", resolved against the glTF's directory */
 } nacre_io_gltf_material;

@@ -131,6 +131,9 @@ void nacre_material_destroy(nacre_material *m)
         free(m->layers[i].opacity_path);
         free(m->layers[i].normal_path);
     }
+#define FREE_SURFACE(f) free(m->f);
+    NACRE_SURFACE_MAPS(FREE_SURFACE)
+#undef FREE_SURFACE
     free(m->path);
     free(m->name);
     free(m->units);
@@ -153,11 +156,17 @@ nacre_result nacre_material_clone(const nacre_material *m, nacre_material **out,
     if (!c) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "nacre_material_clone: out of memory");
     *c = *m; /* every number; the strings, the only members that own memory, follow */
     c->path = c->name = c->units = NULL;
+#define NULL_SURFACE(f) c->f = NULL;
+    NACRE_SURFACE_MAPS(NULL_SURFACE)
+#undef NULL_SURFACE
     for (int i = 0; i < NACRE_MAX_LAYERS; i++) {
         nacre_layer *l = &c->layers[i];
         l->name = l->base_path = l->opacity_path = l->normal_path = NULL;
     }
     bool ok = dup_str(&c->path, m->path) && dup_str(&c->name, m->name) && dup_str(&c->units, m->units);
+#define DUP_SURFACE(f) ok = ok && dup_str(&c->f, m->f);
+    NACRE_SURFACE_MAPS(DUP_SURFACE)
+#undef DUP_SURFACE
     for (int i = 0; i < NACRE_MAX_LAYERS && ok; i++) {
         const nacre_layer *s = &m->layers[i];
         nacre_layer *l = &c->layers[i];
@@ -174,6 +183,9 @@ nacre_result nacre_material_clone(const nacre_material *m, nacre_material **out,
 
 bool nacre_material_uses_gltf(const nacre_material *m)
 {
+#define SURFACE_GLTF(f) if (m && nacre_material_path_is_gltf(m->f)) return true;
+    NACRE_SURFACE_MAPS(SURFACE_GLTF)
+#undef SURFACE_GLTF
     for (int i = 0; m && i < m->layer_count; i++) {
         const nacre_layer *L = &m->layers[i];
         if ((L->base_source == NACRE_SOURCE_MAP && nacre_material_path_is_gltf(L->base_path)) ||
@@ -350,7 +362,10 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
     if (m->blur_law == NACRE_BLUR_LAW_DEPTH) nacre_sb_printf(&b, " (of the depth, however sliced)");
     if (m->interreflection) nacre_sb_printf(&b, ", interreflection on");
     if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
-        nacre_sb_printf(&b, ", emission %g %g %g", m->emission[0], m->emission[1], m->emission[2]);
+        nacre_sb_printf(&b, ", emission %g %g %g%s", m->emission[0], m->emission[1], m->emission[2],
+                        m->emission_path ? " x map" : "");
+    if (m->metallic_roughness_path) nacre_sb_printf(&b, ", metallic-roughness map");
+    if (m->occlusion_path) nacre_sb_printf(&b, ", occlusion map x%g", m->occlusion_strength);
     /* Only when set, so the talk's materials summarize as they always have. */
     if (m->ior > 0) nacre_sb_printf(&b, ", ior %g, fresnel %s", m->ior, m->fresnel ? "on" : "off");
     nacre_sb_printf(&b, "\n");
@@ -360,7 +375,7 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         int w = m->layers[i].name ? (int)strlen(m->layers[i].name) + 2 : 1;
         if (w > name_w) name_w = w;
     }
-    const char *tex[3 * NACRE_MAX_LAYERS];
+    const char *tex[3 * NACRE_MAX_LAYERS + 3];
     int ntex = 0;
     for (int i = 0; i < m->layer_count; i++) {
         const nacre_layer *L = &m->layers[i];
@@ -382,6 +397,17 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
             for (int j = 0; j < ntex && !seen; j++) seen = !strcmp(tex[j], paths[k]);
             if (!seen) tex[ntex++] = paths[k];
         }
+    }
+    const char *surface[] = {
+#define SURFACE_PATH(f) m->f,
+        NACRE_SURFACE_MAPS(SURFACE_PATH)
+#undef SURFACE_PATH
+    };
+    for (size_t k = 0; k < sizeof surface / sizeof surface[0]; k++) {
+        if (!surface[k]) continue;
+        bool seen = false;
+        for (int j = 0; j < ntex && !seen; j++) seen = !strcmp(tex[j], surface[k]);
+        if (!seen) tex[ntex++] = surface[k];
     }
     nacre_sb_printf(&b, "  textures: %d\n", ntex);
     return nacre_sb_length(&b);

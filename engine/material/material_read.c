@@ -42,7 +42,9 @@ static int slot_of(const schema_key *k)
 /* Here, below material.c and material_write.c, which use it too. */
 bool nacre_material_path_is_gltf(const char *path)
 {
-    return path && (!strcmp(path, NACRE_GLTF_BASE_COLOR) || !strcmp(path, NACRE_GLTF_NORMAL));
+    return path && (!strcmp(path, NACRE_GLTF_BASE_COLOR) || !strcmp(path, NACRE_GLTF_NORMAL) ||
+                    !strcmp(path, NACRE_GLTF_METALLIC_ROUGHNESS) || !strcmp(path, NACRE_GLTF_OCCLUSION) ||
+                    !strcmp(path, NACRE_GLTF_EMISSIVE));
 }
 
 static nacre_result read_texture(reader *r, int i, char **path, nacre_srcloc *loc, int *channels)
@@ -60,8 +62,9 @@ static nacre_result read_texture(reader *r, int i, char **path, nacre_srcloc *lo
         nacre_result res = NACRE_OK;
         if (!nacre_material_path_is_gltf(rel)) {
             char shown[256];
-            res = json_error(d, off, "unknown glTF texture \"%s\" (use \"%s\" or \"%s\")",
-                             json_show(rel, strlen(rel), shown, sizeof shown), NACRE_GLTF_BASE_COLOR, NACRE_GLTF_NORMAL);
+            res = json_error(d, off, "unknown glTF texture \"%s\" (use \"%s\", \"%s\", \"%s\", \"%s\" or \"%s\")",
+                             json_show(rel, strlen(rel), shown, sizeof shown), NACRE_GLTF_BASE_COLOR, NACRE_GLTF_NORMAL,
+                             NACRE_GLTF_METALLIC_ROUGHNESS, NACRE_GLTF_OCCLUSION, NACRE_GLTF_EMISSIVE);
             free(rel);
             return res;
         }
@@ -265,7 +268,10 @@ static nacre_result read_value(reader *r, const schema_key *k, int ki, int vi, v
         return res;
     case SCHEMA_TEXTURE:
         if (kd != JSON_STRING) return json_error(d, off, "expected a texture path, got %s", json_kind_name(kd));
-        return read_texture(r, vi, (char **)f, &L->normal_loc, NULL);
+    {
+        nacre_srcloc surface_loc; /* the surface's maps keep no location: only a layer's normal map does */
+        return read_texture(r, vi, (char **)f, k->group == SCHEMA_LAYER ? &L->normal_loc : &surface_loc, NULL);
+    }
     case SCHEMA_OBJECT: {
         if (kd == JSON_OBJECT) return read_object(r, SCHEMA_SPECULAR, vi, base, -1, NULL);
         if (kd != JSON_NUMBER) return json_error(d, off, "expected a number or an object, got %s", json_kind_name(kd));

@@ -64,7 +64,9 @@ enum {
     SCHEMA_POW2 = 1u << 1,           /* an integer that must be a power of two */
     SCHEMA_ZERO_ON_LAYER0 = 1u << 2, /* a layer length that must be 0 on layer 0 */
     SCHEMA_API_WIDER = 1u << 3,      /* the API accepts api_lo up to the device's limit */
-    SCHEMA_OR_ZERO = 1u << 4         /* a number that may also be 0 (the setting off) */
+    SCHEMA_OR_ZERO = 1u << 4,        /* a number that may also be 0 (the setting off) */
+    SCHEMA_OMIT_DEFAULT = 1u << 5    /* written only when not the default, so a material without it
+                                      * saves as it did before the key existed */
 };
 
 /* A layer key's part of its layer's summary line (nacre_material_summary). */

@@ -214,6 +214,14 @@ static bool present(const schema_key *k, const void *base)
     if (k->type == SCHEMA_SCALE) return L->opacity_source != NACRE_SOURCE_CONSTANT;
     if (k->flags & SCHEMA_OR_ZERO) return *(const float *)schema_field_c(k, base) != 0;
     if (k->needs) return *(const bool *)schema_field_c(k, base);
+    if (k->flags & SCHEMA_OMIT_DEFAULT) {
+        const void *f = schema_field_c(k, base);
+        if (k->type == SCHEMA_ENUM) return *(const int *)f != (int)k->def[0];
+        const int n = k->type == SCHEMA_NUMBER ? 1 : 3;
+        for (int c = 0; c < n; ++c)
+            if (((const float *)f)[c] != schema_to_stored(k, k->def[c], 0)) return true;
+        return false;
+    }
     return true;
 }
 

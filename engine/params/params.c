@@ -68,8 +68,20 @@ bool nacre_params_own_lightmap_uv(const nacre_material *m, const nacre_mesh *mes
     return m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv != NACRE_LIGHTMAP_UV_UV0;
 }
 
+const char *nacre_params_surface_map(const nacre_material *m, int kind)
+{
+    bool emits = m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0;
+    switch (kind) {
+    case 0: return emits ? m->emission_path : NULL;
+    case 1: return m->occlusion_strength > 0 ? m->occlusion_path : NULL;
+    case 2: return m->specular_model == NACRE_SPECULAR_GGX ? m->metallic_roughness_path : NULL;
+    default: return NULL;
+    }
+}
+
 void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mesh *mesh,
-                       const int *base_map, const int *opacity_map, const int *normal_map, int lightmap_size)
+                       const int *base_map, const int *opacity_map, const int *normal_map,
+                       const int surface_map[NACRE_SURFACE_MAP_KINDS], int lightmap_size)
 {
     memset(p, 0, sizeof *p);
     p->layer_count = m->layer_count;
@@ -95,6 +107,8 @@ void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mes
     p->spec_roughness = m->specular_roughness;
     p->spec_metallic = m->specular_metallic;
     memcpy(p->emission, m->emission, sizeof p->emission);
+    p->occlusion_strength = m->occlusion_strength;
+    for (int i = 0; i < NACRE_SURFACE_MAP_KINDS; ++i) p->surface_map[i] = surface_map[i];
 }
 
 static void set_bit(uint32_t *lo, uint32_t *hi, int k)
@@ -129,6 +143,10 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
                               : m->specular_strength > 0              ? NACRE_HL_BLINN_PHONG
                                                                       : NACRE_HL_OFF;
     if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_EMISSION;
+    static const uint32_t MAP_BITS[NACRE_SURFACE_MAP_KINDS] = {NACRE_SURFACE_EMISSION_MAP, NACRE_SURFACE_OCCLUSION_MAP,
+                                                               NACRE_SURFACE_MR_MAP};
+    for (int i = 0; i < NACRE_SURFACE_MAP_KINDS; ++i)
+        if (p->surface_map[i] >= 0) spec[NACRE_SC_SURFACE] |= MAP_BITS[i];
     spec[NACRE_SC_STRETCH] = p->stretch;
     spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
@@ -195,6 +213,8 @@ void nacre_params_frame(const nacre_params *p, const nacre_frame_desc *f, int wi
     fb->spec_roughness = p->spec_roughness;
     fb->spec_metallic = p->spec_metallic;
     fb->emission = (nacre_gpu_vec3){p->emission[0], p->emission[1], p->emission[2]};
+    fb->occlusion_strength = p->occlusion_strength;
+    fb->emission_map = p->surface_map[0], fb->occlusion_map = p->surface_map[1], fb->mr_map = p->surface_map[2];
     fb->density_mean = (nacre_gpu_vec2){p->density_mean[0], p->density_mean[1]};
     out->light_count = (uint32_t)n;
 }

@@ -32,6 +32,15 @@ typedef struct nacre_layer_params {
 #undef NACRE_KEY
 } nacre_layer_params;
 
+/* The outer surface's maps, one in each texture array (kinds in the order base, opacity,
+ * normal, as engine/gpu/texture.c and engine/ref/ref_tex.c keep them): the emission map (sRGB),
+ * the occlusion map (red) and the metallic-roughness map (linear). */
+enum { NACRE_SURFACE_MAP_KINDS = 3 };
+/* The surface map of array `kind` that the material's composite reads, or NULL: the
+ * metallic-roughness map only with GGX, the occlusion map only at a strength above 0, the
+ * emission map only with an emission. A map not read is not loaded. */
+const char *nacre_params_surface_map(const nacre_material *m, int kind);
+
 /* A material on a mesh, fixed for a renderer's life. */
 typedef struct nacre_params {
     int layer_count;
@@ -43,7 +52,8 @@ typedef struct nacre_params {
     float bounds_min[3], bounds_max[3], density_mean[2];
     float ambient[3], spec_strength, spec_power;
     nacre_specular_model spec_model;
-    float spec_roughness, spec_metallic, emission[3];
+    float spec_roughness, spec_metallic, emission[3], occlusion_strength;
+    int surface_map[NACRE_SURFACE_MAP_KINDS]; /* the surface's maps' array layers, by kind; -1: none */
 } nacre_params;
 
 /* One frame: its uniform block and the light count it holds. */
@@ -61,9 +71,11 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
  * TEXCOORD_1) rather than UV0. */
 bool nacre_params_own_lightmap_uv(const nacre_material *m, const nacre_mesh *mesh);
 /* Everything fixed for a renderer: layers, GPU layers, propagation pushes, and the frame
- * constants (the mesh's bounds and mean density, the material's ambient and specular). */
+ * constants (the mesh's bounds and mean density, the material's ambient, specular and surface
+ * terms); surface_map[kind] is the array layer of nacre_params_surface_map(m, kind) (-1: none). */
 void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mesh *mesh,
-                       const int *base_map, const int *opacity_map, const int *normal_map, int lightmap_size);
+                       const int *base_map, const int *opacity_map, const int *normal_map,
+                       const int surface_map[NACRE_SURFACE_MAP_KINDS], int lightmap_size);
 
 /* The specialization constants of a material for frames with `lights` lights. */
 void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t lights,

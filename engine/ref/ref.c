@@ -241,13 +241,14 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
     sc->spec_strength = m->specular_strength, sc->spec_power = m->specular_power;
     sc->spec_roughness = m->specular_roughness, sc->spec_metallic = m->specular_metallic;
     for (int c = 0; c < 3; ++c) sc->emission[c] = m->emission[c];
+    sc->occlusion_strength = m->occlusion_strength;
     for (int c = 0; c < 3; ++c) sc->ambient[c] = m->ambient[c];
     sc->density_mean[0] = mesh->uv_density_mean[0], sc->density_mean[1] = mesh->uv_density_mean[1];
     sc->tol = tol;
     int bi[NACRE_MAX_LAYERS], oi[NACRE_MAX_LAYERS], ni[NACRE_MAX_LAYERS];
-    if ((res = ref_tex_load(&sc->base, REF_KIND_BASE, m, bi, err))) goto done;
-    if ((res = ref_tex_load(&sc->opacity, REF_KIND_OPACITY, m, oi, err))) goto done;
-    if ((res = ref_tex_load(&sc->normal, REF_KIND_NORMAL, m, ni, err))) goto done;
+    if ((res = ref_tex_load(&sc->base, REF_KIND_BASE, m, bi, &sc->surface_map[REF_KIND_BASE], err))) goto done;
+    if ((res = ref_tex_load(&sc->opacity, REF_KIND_OPACITY, m, oi, &sc->surface_map[REF_KIND_OPACITY], err))) goto done;
+    if ((res = ref_tex_load(&sc->normal, REF_KIND_NORMAL, m, ni, &sc->surface_map[REF_KIND_NORMAL], err))) goto done;
     nacre_params_layers(m, bi, oi, ni, sc->layers);
     if (!setup_frame(sc, &desc->frame)) {
         res = NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "the camera's view-projection is singular");

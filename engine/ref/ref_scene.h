@@ -30,7 +30,8 @@ typedef struct ref_scene {
     bool shadowing, specular, interreflection;
     double spec_strength, spec_power, ambient[3], density_mean[2];
     bool ggx;                            /* "specular" "model": "ggx" (then `specular` is false) */
-    double spec_roughness, spec_metallic, emission[3];
+    double spec_roughness, spec_metallic, emission[3], occlusion_strength;
+    int surface_map[3];                  /* the surface's maps in base, opacity, normal (-1: none) */
     ref_layer layers[NACRE_MAX_LAYERS];
     ref_tex base, opacity, normal;
     double inv_view_proj[16], eye[3];

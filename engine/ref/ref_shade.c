@@ -181,7 +181,14 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
             memcpy(Nw, px->N0w, sizeof Nw);
         }
         ref_direct_light(sc, Nw, s->P, E);
-        for (int c = 0; c < 3; ++c) E[c] += sc->ambient[c];
+        /* layers.glsl's occlusion: the ambient alone, 1 + strength (R - 1). */
+        double ao = 1.0;
+        if (sc->surface_map[REF_KIND_OPACITY] >= 0) {
+            double r;
+            ref_tex_box(&sc->opacity, sc->surface_map[REF_KIND_OPACITY], s->uv[0], s->uv[1], s->footprint * sc->opacity.w, &r);
+            ao = 1.0 + sc->occlusion_strength * (r - 1.0);
+        }
+        for (int c = 0; c < 3; ++c) E[c] += ao * sc->ambient[c];
     } else if (sc->lighting == NACRE_LIGHTING_LIGHTMAP) {
         /* layer_lightmap(): coverage-normalized, else the light where the view entered. */
         double rgb[3], cov;
@@ -281,12 +288,12 @@ void ref_ggx_term(double nl, double nv, double nh, double vh, double alpha, cons
 }
 
 /* pbr.glsl's ggx_highlight(): every light's highlight on the outer normal, added to col. */
-static void ggx_highlight(const ref_scene *sc, const ref_pixel *px, double col[3])
+static void ggx_highlight(const ref_scene *sc, const ref_pixel *px, double roughness, double metallic, double col[3])
 {
     const ref_surface *s = &px->s;
-    const double alpha = fmax(sc->spec_roughness * sc->spec_roughness, NACRE_GGX_ALPHA_MIN);
+    const double alpha = fmax(roughness * roughness, NACRE_GGX_ALPHA_MIN);
     double F0[3];
-    for (int c = 0; c < 3; ++c) F0[c] = 0.04 + (px->base0[c] - 0.04) * sc->spec_metallic;
+    for (int c = 0; c < 3; ++c) F0[c] = 0.04 + (px->base0[c] - 0.04) * metallic;
     const double nv = fmax(ref_dot(px->N0w, px->Vw), 0.0);
     for (int i = 0; i < sc->light_count; ++i) {
         const ref_light *l = &sc->lights[i];
@@ -327,11 +334,21 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
             for (int c = 0; c < 3; ++c) col[c] += l->color[c] * term;
         }
     }
+    const ref_surface *s = &px->s;
     if (sc->ggx) {
-        for (int c = 0; c < 3; ++c) col[c] *= 1.0 - sc->spec_metallic;
-        ggx_highlight(sc, px, col);
+        double roughness = sc->spec_roughness, metallic = sc->spec_metallic;
+        if (sc->surface_map[REF_KIND_NORMAL] >= 0) { /* G x roughness, B x metallic */
+            double mr[3];
+            ref_tex_box(&sc->normal, sc->surface_map[REF_KIND_NORMAL], s->uv[0], s->uv[1], s->footprint * sc->normal.w, mr);
+            roughness *= mr[1], metallic *= mr[2];
+        }
+        for (int c = 0; c < 3; ++c) col[c] *= 1.0 - metallic;
+        ggx_highlight(sc, px, roughness, metallic, col);
     }
-    for (int c = 0; c < 3; ++c) col[c] += sc->emission[c]; /* unlit */
+    double e[4] = {1, 1, 1, 1};
+    if (sc->surface_map[REF_KIND_BASE] >= 0)
+        ref_tex_box(&sc->base, sc->surface_map[REF_KIND_BASE], s->uv[0], s->uv[1], s->footprint * sc->base.w, e);
+    for (int c = 0; c < 3; ++c) col[c] += sc->emission[c] * e[c]; /* unlit */
     for (int c = 0; c < 3; ++c) rgba[c] = (float)col[c];
     rgba[3] = 1.0f;
 }

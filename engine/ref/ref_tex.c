@@ -10,6 +10,7 @@
 #include "error.h"
 #include "io.h"
 #include "nacre/util.h"
+#include "params.h"
 #include "ref_tex.h"
 
 #define MAX_TEXTURE_SIDE 4096 /* texture.c's cap */
@@ -48,18 +49,21 @@ static void build_sat(ref_tex *t)
 }
 
 nacre_result ref_tex_load(ref_tex *t, ref_kind kind, const nacre_material *m, int index[NACRE_MAX_LAYERS],
-                          nacre_error *err)
+                          int *surface_index, nacre_error *err)
 {
     memset(t, 0, sizeof *t);
-    const char *paths[NACRE_MAX_LAYERS];
+    const char *paths[NACRE_MAX_LAYERS + 1];
     int count = 0;
-    for (int k = 0; k < m->layer_count; ++k) {
-        const char *p = kind_path(&m->layers[k], kind);
-        index[k] = -1;
+    /* Every layer's map of the kind, then the outer surface's (texture.c's plan, in its order). */
+    for (int k = 0; k <= m->layer_count; ++k) {
+        const bool surface = k == m->layer_count;
+        const char *p = surface ? nacre_params_surface_map(m, (int)kind) : kind_path(&m->layers[k], kind);
+        int *at = surface ? surface_index : &index[k];
+        *at = -1;
         if (!p) continue;
-        for (int i = 0; i < count && index[k] < 0; ++i)
-            if (strcmp(paths[i], p) == 0) index[k] = i;
-        if (index[k] < 0) paths[count] = p, index[k] = count++;
+        for (int i = 0; i < count && *at < 0; ++i)
+            if (strcmp(paths[i], p) == 0) *at = i;
+        if (*at < 0) paths[count] = p, *at = count++;
     }
     if (count == 0) return NACRE_OK;
     int w = 1, h = 1;

@@ -15,9 +15,11 @@ typedef struct ref_tex {
 
 typedef enum ref_kind { REF_KIND_BASE, REF_KIND_OPACITY, REF_KIND_NORMAL } ref_kind;
 
-/* Loads the kind's files in layer order (each once), fills index[k] (-1: layer k has none). */
+/* Loads the kind's files in layer order (each once), then the outer surface's map of the kind
+ * (nacre_params_surface_map; the kinds are its, in order); fills index[k] (-1: layer k has
+ * none) and *surface_index (-1: none). */
 nacre_result ref_tex_load(ref_tex *t, ref_kind kind, const nacre_material *m, int index[NACRE_MAX_LAYERS],
-                          nacre_error *err);
+                          int *surface_index, nacre_error *err);
 void ref_tex_free(ref_tex *t);
 /* Bilinear reconstruction at (u, v), REPEAT, like the GPU's mip-0 lookup. */
 void ref_tex_bilinear(const ref_tex *t, int layer, double u, double v, double *out);

@@ -30,6 +30,9 @@ nacre_material *scene_material_clone(const nacre_material *m)
     c->path = dup_or_null(m->path, &ok);
     c->name = dup_or_null(m->name, &ok);
     c->units = dup_or_null(m->units, &ok);
+#define DUP_SURFACE(f) c->f = dup_or_null(m->f, &ok);
+    NACRE_SURFACE_MAPS(DUP_SURFACE)
+#undef DUP_SURFACE
     for (int i = 0; i < NACRE_MAX_LAYERS; i++) {
         nacre_layer *L = &c->layers[i];
         const nacre_layer *S = &m->layers[i];

@@ -36,6 +36,11 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
         m->specular_metallic = fminf(fmaxf(gm->metallic, 0.0f), 1.0f);
         m->specular_roughness = fminf(fmaxf(gm->roughness, 0.0f), 1.0f);
         for (int c = 0; c < 3; c++) m->emission[c] = fminf(fmaxf(gm->emissive[c], 0.0f), 10000.0f);
+        m->occlusion_strength = fminf(fmaxf(gm->occlusion_strength, 0.0f), 1.0f);
+        if (gm->metallic_roughness_texture.present)
+            ok = ok && (m->metallic_roughness_path = strdup(NACRE_GLTF_METALLIC_ROUGHNESS));
+        if (gm->occlusion_texture.present) ok = ok && (m->occlusion_path = strdup(NACRE_GLTF_OCCLUSION));
+        if (gm->emissive_texture.present) ok = ok && (m->emission_path = strdup(NACRE_GLTF_EMISSIVE));
         if (gm->normal_texture.present) {
             ok = ok && (L->normal_path = strdup(NACRE_GLTF_NORMAL));
             L->normal_strength = fminf(fmaxf(gm->normal_scale, 0.0f), 10.0f);
@@ -52,8 +57,11 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
 static const nacre_io_gltf_texture *texture_of(const nacre_io_gltf_material *gm, const char *name)
 {
     if (!gm) return NULL;
-    const nacre_io_gltf_texture *t =
-        !strcmp(name, NACRE_GLTF_BASE_COLOR) ? &gm->base_color_texture : &gm->normal_texture;
+    const nacre_io_gltf_texture *t = !strcmp(name, NACRE_GLTF_BASE_COLOR)          ? &gm->base_color_texture
+                                     : !strcmp(name, NACRE_GLTF_METALLIC_ROUGHNESS) ? &gm->metallic_roughness_texture
+                                     : !strcmp(name, NACRE_GLTF_OCCLUSION)          ? &gm->occlusion_texture
+                                     : !strcmp(name, NACRE_GLTF_EMISSIVE)           ? &gm->emissive_texture
+                                                                                    : &gm->normal_texture;
     return t->present ? t : NULL;
 }
 
@@ -107,9 +115,19 @@ nacre_result scene_gltf_textures(json_doc *d, size_t off, const char *what, cons
 {
     const nacre_material *m = o->material;
     const char *file = m->path ? m->path : m->name;
-    const nacre_io_gltf_texture *used[2] = {NULL, NULL};
-    const char *used_name[2] = {NULL, NULL};
+    const nacre_io_gltf_texture *used[5] = {NULL};
+    const char *used_name[5] = {NULL};
     int nused = 0;
+    /* The outer surface's maps, where the composite reads them (nacre_params_surface_map). */
+    const char *surface[] = {m->metallic_roughness_path, m->occlusion_path, m->emission_path};
+    for (int k = 0; k < 3; k++) {
+        if (!nacre_material_path_is_gltf(surface[k])) continue;
+        const nacre_io_gltf_texture *t = texture_of(gm, surface[k]);
+        if (!t) return json_error(d, off, "material \"%s\" takes \"%s\", but %s has no %s", file, surface[k], what, surface[k] + 5);
+        bool seen = false;
+        for (int j = 0; j < nused; j++) seen = seen || used[j] == t;
+        if (!seen) used_name[nused] = surface[k], used[nused++] = t;
+    }
     for (int i = 0; i < m->layer_count; i++) {
         const nacre_layer *L = &m->layers[i];
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,

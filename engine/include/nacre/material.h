@@ -115,6 +115,10 @@ typedef struct nacre_layer {
 #undef NACRE_KEY
 } nacre_layer;
 
+/* X(member) for each map of the outer surface in nacre_material, for the code that walks them
+ * all (freeing, copying, texture lists). */
+#define NACRE_SURFACE_MAPS(X) X(metallic_roughness_path) X(occlusion_path) X(emission_path)
+
 typedef struct nacre_material {
     char *path;                  /* the file it was read from, or NULL */
     char *name;                  /* "name" key, else the file's base name */
@@ -131,6 +135,11 @@ typedef struct nacre_material {
     float specular_roughness;    /* GGX: perceptual roughness in [0, 1]; default 0.5 */
     float specular_metallic;     /* GGX: [0, 1]; default 0 */
     float emission[3];           /* unlit light of the outer surface, linear RGB; default 0 */
+    float occlusion_strength;    /* [0, 1]; default 1 */
+    /* The outer surface's maps, resolved paths or NULL (NACRE_SURFACE_MAPS lists them). */
+    char *metallic_roughness_path; /* GGX: G x roughness, B x metallic, linear */
+    char *occlusion_path;        /* R: ambient occlusion of layer 0, linear */
+    char *emission_path;         /* sRGB, x emission */
     float ambient[3];            /* constant ambient light, linear RGB; default 0.03 */
     float view_falloff_m;        /* depth over which view attenuation reaches N.V; 0 = total depth */
     bool interlayer_shadowing;   /* light maps multiplied by (1 - opacity) per tap; default true */
@@ -190,10 +199,13 @@ char *nacre_material_dir(const char *path);
 char *nacre_material_relative_path(const char *path, const char *dir);
 
 /* Texture paths that name a map of the glTF material a scene object replaces (docs/scenes.md),
- * usable wherever a texture path is (base, opacity, normal). They are kept as written, never
+ * usable wherever a texture path is (base, opacity, normal, the surface's maps). They are kept as written, never
  * opened: a scene resolves them per object (nacre/scene.h, nacre_scene_object.textures). */
 #define NACRE_GLTF_BASE_COLOR "gltf:baseColorTexture"
 #define NACRE_GLTF_NORMAL "gltf:normalTexture"
+#define NACRE_GLTF_METALLIC_ROUGHNESS "gltf:metallicRoughnessTexture" /* "specular" "metallic_roughness" */
+#define NACRE_GLTF_OCCLUSION "gltf:occlusionTexture"                  /* "occlusion" */
+#define NACRE_GLTF_EMISSIVE "gltf:emissiveTexture"                    /* "emission_map" */
 /* True when `path` is one of the names above. */
 bool nacre_material_path_is_gltf(const char *path);
 /* True when a layer of m takes a map from a glTF material (it then needs a glTF scene object). */
