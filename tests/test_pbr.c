@@ -17,7 +17,8 @@
  *  (f) the glTF fallback (tests/data/scenes/pbr.json, made by tools/fixture/gen_scene_fixture.c):
  *      each object's material carries its glTF values; in the picture the glossy black plastic
  *      shows its highlight, the gold is gold where lit, and the emissive sphere is at least as
- *      bright as its emission everywhere. */
+ *      bright as its emission everywhere; the textured one takes every map by its gltf: name, and
+ *      its emissive texture shows (red 1 and blue 0 over the grey base's light). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -412,10 +413,11 @@ static void test_scene_fallback(nacre_context *ctx)
         CHECK_MSG(0, "%s", err.message);
         return;
     }
-    uint32_t ib = 0, ig = 0, ie = 0;
+    uint32_t ib = 0, ig = 0, ie = 0, it = 0;
     const nacre_scene_object *black = object_named(s, "pbr.gltf/GlossyBlack", &ib);
     const nacre_scene_object *gold = object_named(s, "pbr.gltf/Gold", &ig), *glow = object_named(s, "pbr.gltf/Glow", &ie);
-    if (!black || !gold || !glow) {
+    const nacre_scene_object *tex = object_named(s, "pbr.gltf/Textured", &it);
+    if (!black || !gold || !glow || !tex) {
         nacre_scene_destroy(s);
         return;
     }
@@ -427,15 +429,22 @@ static void test_scene_fallback(nacre_context *ctx)
     /* emissiveFactor [1, 0.5, 0.25] times emissiveStrength 2 */
     CHECK(me->emission[0] == 2 && me->emission[1] == 1 && me->emission[2] == 0.5f);
     CHECK(mb->emission[0] == 0 && mg->emission[0] == 0);
+    const nacre_material *mt = tex->material;
+    const nacre_layer *lt = &mt->layers[0];
+    CHECK(lt->base_source == NACRE_SOURCE_MAP && !strcmp(lt->base_path, NACRE_GLTF_BASE_COLOR) && lt->base_factor[0] == 0.5f);
+    CHECK(mt->metallic_roughness_path && !strcmp(mt->metallic_roughness_path, NACRE_GLTF_METALLIC_ROUGHNESS));
+    CHECK(mt->occlusion_path && !strcmp(mt->occlusion_path, NACRE_GLTF_OCCLUSION) && mt->occlusion_strength == 1);
+    CHECK(mt->emission_path && !strcmp(mt->emission_path, NACRE_GLTF_EMISSIVE) && mt->emission[0] == 1);
+    CHECK_MSG(tex->texture_count == 4, "%u textures resolved", tex->texture_count);
 
-    enum { W = 240, H = 96 };
+    enum { W = 320, H = 112 };
     nacre_renderer *r = NULL;
     nacre_image img = {0};
     nacre_result res = nacre_renderer_create(ctx, &(nacre_renderer_desc){.scene = s, .width = W, .height = H}, &r, &err);
     if (res == NACRE_OK) res = nacre_renderer_render(r, &s->frame, &err);
     if (res == NACRE_OK) res = nacre_renderer_read_image(r, &img, &err);
     CHECK_MSG(res == NACRE_OK, "%s", err.message);
-    size_t n[3] = {0}, black_lit = 0, gold_warm = 0, glow_dim = 0;
+    size_t n[4] = {0}, black_lit = 0, gold_warm = 0, glow_dim = 0, tex_dim = 0;
     double glow_min = INFINITY;
     for (int y = 0; res == NACRE_OK && y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -443,6 +452,8 @@ static void test_scene_fallback(nacre_context *ctx)
             const float *p = img.rgba + 4 * ((size_t)y * W + x);
             if (o == (int)ib) n[0]++, black_lit += fmaxf(p[0], fmaxf(p[1], p[2])) > 0.02f;
             if (o == (int)ig) n[1]++, gold_warm += p[0] > 0.05f && p[0] > 1.5f * p[2];
+            /* The emissive texture: red 1 and blue 0, over a grey base's light. */
+            if (o == (int)it) n[3]++, tex_dim += p[0] < 0.99f || p[0] - p[2] < 0.9f;
             if (o == (int)ie) {
                 n[2]++;
                 glow_min = fmin(glow_min, p[0]);
@@ -457,6 +468,8 @@ static void test_scene_fallback(nacre_context *ctx)
     CHECK_MSG(black_lit >= n[0] / 50, "the glossy black plastic shows %zu of %zu px", black_lit, n[0]);
     CHECK(gold_warm >= n[1] / 20);
     CHECK_MSG(glow_dim == 0, "%zu px of the emissive sphere below its emission", glow_dim);
+    printf("(f) textured: %zu px, %zu without the emissive texture's red over blue\n", n[3], tex_dim);
+    CHECK(n[3] > 500 && tex_dim == 0);
     nacre_image_free(&img);
     nacre_renderer_destroy(r);
     nacre_scene_destroy(s);
