@@ -60,6 +60,26 @@ static bool ref_render(const nacre_material *m, const nacre_mesh *mesh, const na
 
 static const float *centre(const nacre_image *img) { return img->rgba + 4 * ((size_t)(img->height / 2) * img->width + img->width / 2); }
 
+/* The centre pixel on both GPU paths and in the reference against want[3] (tol: relative). */
+static void check_centre(const nacre_material *m, nacre_context *ctx, const nacre_mesh *mesh, const nacre_frame_desc *f,
+                         const double want[3], double tol, const char *what)
+{
+    nacre_image frag = {0}, comp = {0}, ref = {0};
+    bool ok = rt_render(ctx, m, mesh, SIDE, SIDE, NACRE_PATH_FRAGMENT, f, &frag, NULL);
+    ok = rt_render(ctx, m, mesh, SIDE, SIDE, NACRE_PATH_COMPUTE, f, &comp, NULL) && ok;
+    ok = ref_render(m, mesh, f, SIDE, SIDE, &ref) && ok;
+    CHECK(ok);
+    for (int c = 0; ok && c < 3; ++c) {
+        const double g = centre(&frag)[c], k = centre(&comp)[c], r = centre(&ref)[c], lim = tol * want[c] + ABS_TOL;
+        if (c == 0) printf("%s: red %.5f, fragment %.5f, compute %.5f, reference %.5f\n", what, want[c], g, k, r);
+        CHECK_MSG(fabs(g - want[c]) <= lim && fabs(k - want[c]) <= lim && fabs(r - want[c]) <= lim,
+                  "%s channel %d: fragment %.6f, compute %.6f, reference %.6f, want %.6f", what, c, g, k, r, want[c]);
+    }
+    nacre_image_free(&frag);
+    nacre_image_free(&comp);
+    nacre_image_free(&ref);
+}
+
 /* ---- (a) GGX against its closed form --------------------------------------------------- */
 
 /* With the view along the normal (N.V = 1) and the light theta from it, H halves the angle:
@@ -93,20 +113,14 @@ static void test_ggx_known(nacre_context *ctx, const nacre_mesh *plane)
             nacre_frame_desc f = {.camera = {.yaw_deg = 0, .pitch_deg = 0}, .light_count = 1};
             f.lights[0] = (nacre_light){.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = (float)I};
             for (int c = 0; c < 3; ++c) f.lights[0].direction[c] = (float)(cos(th) * N[c] + sin(th) * T[c]);
-            nacre_image gpu = {0}, ref = {0};
-            bool ok = rt_render(ctx, m, plane, SIDE, SIDE, NACRE_PATH_AUTO, &f, &gpu, NULL);
-            ok = ref_render(m, plane, &f, SIDE, SIDE, &ref) && ok;
-            CHECK(ok);
-            for (int c = 0; ok && c < 3; ++c) {
+            double want[3];
+            for (int c = 0; c < 3; ++c) {
                 const double F0 = 0.04 + (base[c] - 0.04) * metals[mi];
-                const double want = (1 - metals[mi]) * base[c] * I * cos(th) + ggx_closed(th, alpha, F0, I);
-                const double g = centre(&gpu)[c], r = centre(&ref)[c];
-                if (c == 0) printf("(a) metallic %.0f, light %2.0f deg: red %.5f, GPU %.5f, reference %.5f\n", metals[mi], angles[ai], want, g, r);
-                CHECK_MSG(near(g, want), "GPU metallic %g light %g channel %d: %.6f, want %.6f", metals[mi], angles[ai], c, g, want);
-                CHECK_MSG(near(r, want), "reference metallic %g light %g channel %d: %.6f, want %.6f", metals[mi], angles[ai], c, r, want);
+                want[c] = (1 - metals[mi]) * base[c] * I * cos(th) + ggx_closed(th, alpha, F0, I);
             }
-            nacre_image_free(&gpu);
-            nacre_image_free(&ref);
+            char what[64];
+            snprintf(what, sizeof what, "(a) metallic %.0f, light %2.0f deg", metals[mi], angles[ai]);
+            check_centre(m, ctx, plane, &f, want, REL_TOL, what);
         }
     nacre_material_destroy(m);
 }
@@ -271,24 +285,6 @@ static char *const_texture(const char *name, bool encoded, float r, float g, flo
     return rt_strdup(path);
 }
 
-/* The centre pixel on the GPU and in the reference against want[3] (tol: relative). */
-static void check_centre(const nacre_material *m, nacre_context *ctx, const nacre_mesh *mesh, const nacre_frame_desc *f,
-                         const double want[3], double tol, const char *what)
-{
-    nacre_image gpu = {0}, ref = {0};
-    bool ok = rt_render(ctx, m, mesh, SIDE, SIDE, NACRE_PATH_AUTO, f, &gpu, NULL);
-    ok = ref_render(m, mesh, f, SIDE, SIDE, &ref) && ok;
-    CHECK(ok);
-    for (int c = 0; ok && c < 3; ++c) {
-        const double g = centre(&gpu)[c], r = centre(&ref)[c], lim = tol * want[c] + ABS_TOL;
-        if (c == 0) printf("(g) %s: red %.5f, GPU %.5f, reference %.5f\n", what, want[c], g, r);
-        CHECK_MSG(fabs(g - want[c]) <= lim && fabs(r - want[c]) <= lim, "%s channel %d: GPU %.6f, reference %.6f, want %.6f",
-                  what, c, g, r, want[c]);
-    }
-    nacre_image_free(&gpu);
-    nacre_image_free(&ref);
-}
-
 static uint32_t texture_count(nacre_context *ctx, const nacre_material *m, const nacre_mesh *mesh)
 {
     nacre_renderer *r = NULL;
@@ -325,7 +321,7 @@ static void test_surface_maps(nacre_context *ctx, const nacre_mesh *plane)
         const double F0 = 0.04 + (base[c] - 0.04) * metal;
         want[c] = (1 - metal) * base[c] * I * cos(th) + ggx_closed(th, rough * rough, F0, I);
     }
-    check_centre(m, ctx, plane, &f, want, REL_TOL, "metallic-roughness map");
+    check_centre(m, ctx, plane, &f, want, REL_TOL, "(g) metallic-roughness map");
     CHECK(texture_count(ctx, m, plane) == 1);
     m->specular_model = NACRE_SPECULAR_BLINN_PHONG; /* the map is GGX's: not loaded */
     CHECK(texture_count(ctx, m, plane) == 0);
@@ -342,7 +338,7 @@ static void test_surface_maps(nacre_context *ctx, const nacre_mesh *plane)
     for (int i = 0; i < 2; ++i) {
         m->lighting = modes[i];
         for (int c = 0; c < 3; ++c) want[c] = base[c] * (amb * ao + I * cos(th));
-        check_centre(m, ctx, plane, &f, want, REL_TOL, modes[i] == NACRE_LIGHTING_LIGHTMAP ? "occlusion map, lightmap" : "occlusion map, normal-taps");
+        check_centre(m, ctx, plane, &f, want, REL_TOL, modes[i] == NACRE_LIGHTING_LIGHTMAP ? "(g) occlusion map, lightmap" : "(g) occlusion map, normal-taps");
     }
     CHECK(texture_count(ctx, m, plane) == 1);
     m->occlusion_strength = 0; /* reads no map */
@@ -360,7 +356,7 @@ static void test_surface_maps(nacre_context *ctx, const nacre_mesh *plane)
     CHECK(texture_count(ctx, m, plane) == 0); /* no emission: not loaded */
     m->emission[0] = m->emission[1] = m->emission[2] = 2;
     for (int c = 0; c < 3; ++c) want[c] = 2.0 * tex[c];
-    check_centre(m, ctx, plane, &f, want, 0.01, "emission map"); /* 8-bit sRGB */
+    check_centre(m, ctx, plane, &f, want, 0.01, "(g) emission map"); /* 8-bit sRGB */
     CHECK(texture_count(ctx, m, plane) == 1);
     nacre_material_destroy(m);
 }

@@ -164,6 +164,9 @@ nacre_material *st_material_copy(const nacre_material *m)
     c->path = dup_or_null(m->path);
     c->name = dup_or_null(m->name);
     c->units = dup_or_null(m->units);
+#define DUP_SURFACE(f) c->f = dup_or_null(m->f);
+    NACRE_SURFACE_MAPS(DUP_SURFACE)
+#undef DUP_SURFACE
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k) {
         nacre_layer *l = &c->layers[k];
         l->name = dup_or_null(l->name);

@@ -52,6 +52,9 @@ void view_watch_add_material(view_watch *w, const nacre_material *m)
 {
     if (!m) return;
     view_watch_add(w, m->path);
+#define WATCH_SURFACE(f) view_watch_add(w, m->f);
+    NACRE_SURFACE_MAPS(WATCH_SURFACE)
+#undef WATCH_SURFACE
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
         if (l->base_source == NACRE_SOURCE_MAP) view_watch_add(w, l->base_path);
