@@ -86,8 +86,9 @@ vec4 layer_base(int k, vec2 uv, vec3 r_m, vec2 density, float footprint)
             if (c == w) b.a = d.a;
         }
     }
-    /* "base_factor": glTF's baseColorFactor times its texture (1 unless set). */
-    return vec4(b.rgb * layers[k].base_factor, b.a);
+    /* "base_factor": glTF's baseColorFactor times its texture; compiled where some layer sets it. */
+    if ((SURFACE & uint(NACRE_SURFACE_BASE_FACTOR)) != 0u) b.rgb *= layers[k].base_factor;
+    return b;
 }
 
 /* Opacity of layer k. Base alpha comes with the blurred base sample; a separate opacity map is

@@ -86,6 +86,7 @@ typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keywor
 #define NACRE_SURFACE_OCCLUSION_MAP 2 /* frame.occlusion_map (opacity array, R) scales layer 0's ambient */
 #define NACRE_SURFACE_MR_MAP 4    /* frame.mr_map (normal array): G x roughness, B x metallic (GGX) */
 #define NACRE_SURFACE_EMISSION_MAP 8 /* frame.emission_map (base array, sRGB) x emission */
+#define NACRE_SURFACE_BASE_FACTOR 16 /* some layer's base_factor is not 1: the bases are multiplied */
 /* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
  * highlight's centre and well below the half-float range there. */
 #define NACRE_GGX_ALPHA_MIN 0.0025

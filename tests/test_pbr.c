@@ -262,6 +262,9 @@ static void test_leftout(const nacre_mesh *plane)
     m->emission[1] = 0.1f;
     spec_of(m, plane, s);
     CHECK(s[NACRE_SC_SURFACE] == NACRE_SURFACE_EMISSION);
+    m->layers[1].base_factor[2] = 0.5f;
+    spec_of(m, plane, s);
+    CHECK(s[NACRE_SC_SURFACE] == (NACRE_SURFACE_EMISSION | NACRE_SURFACE_BASE_FACTOR));
     nacre_material_destroy(m);
 }
 

@@ -147,6 +147,9 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
                                                                NACRE_SURFACE_MR_MAP};
     for (int i = 0; i < NACRE_SURFACE_MAP_KINDS; ++i)
         if (p->surface_map[i] >= 0) spec[NACRE_SC_SURFACE] |= MAP_BITS[i];
+    for (int k = 0; k < p->layer_count; ++k)
+        for (int c = 0; c < 3; ++c)
+            if ((float)p->layers[k].base_factor[c] != 1.0f) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_BASE_FACTOR;
     spec[NACRE_SC_STRETCH] = p->stretch;
     spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;
