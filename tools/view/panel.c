@@ -153,8 +153,16 @@ static void material_section(view_doc *d, const view_panel_io *io)
     int used = lightmap_in_use(io);
     if (used > 0 && used != m->lightmap_size)
         vg_text_disabled("  in use: %d%s", used, io->scene ? " (sized from the object's area)" : "");
-    changed |= vg_slider_float("specular", &m->specular_strength, 0, 4, "%.3f", false);
-    changed |= vg_slider_float("spec. power", &m->specular_power, 1, 10000, "%.1f", true);
+    static const char *const models[] = {"blinn_phong", "ggx"};
+    int model = (int)m->specular_model;
+    if (vg_combo("specular model", &model, models, 2)) m->specular_model = (nacre_specular_model)model, changed = true;
+    if (m->specular_model == NACRE_SPECULAR_GGX) {
+        changed |= vg_slider_float("roughness", &m->specular_roughness, 0, 1, "%.3f", false);
+        changed |= vg_slider_float("metallic", &m->specular_metallic, 0, 1, "%.3f", false);
+    } else {
+        changed |= vg_slider_float("specular", &m->specular_strength, 0, 4, "%.3f", false);
+        changed |= vg_slider_float("spec. power", &m->specular_power, 1, 10000, "%.1f", true);
+    }
     changed |= vg_color3("ambient", m->ambient);
     changed |= channel_slider("blur per depth", m->blur_per_depth, 10, 1);
     static const char *const laws[] = {"gap", "depth"};
