@@ -14,6 +14,8 @@
  *      form, an occlusion map that darkens the ambient and not the light (both lighting modes), an
  *      emission map times the emission; GPU and reference; and each map is loaded only where the
  *      composite reads it;
+ *  (h) extremes: roughness 0 (alpha at its floor) on a metal at the highlight's centre and the
+ *      largest emission are finite, with the floor's closed form;
  *  (f) the glTF fallback (tests/data/scenes/pbr.json, made by tools/fixture/gen_scene_fixture.c):
  *      each object's material carries its glTF values; in the picture the glossy black plastic
  *      shows its highlight, the gold is gold where lit, and the emissive sphere is at least as
@@ -364,6 +366,33 @@ static void test_surface_maps(nacre_context *ctx, const nacre_mesh *plane)
     nacre_material_destroy(m);
 }
 
+static void test_extremes(nacre_context *ctx, const nacre_mesh *plane, const nacre_mesh *sphere)
+{
+    double N[3], T[3];
+    plane_frame(plane, N, T);
+    nacre_material *m = nacre_material_create_default(1);
+    for (int c = 0; c < 3; ++c) m->layers[0].base_color[c] = 1;
+    m->ambient[0] = m->ambient[1] = m->ambient[2] = 0;
+    m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    m->specular_model = NACRE_SPECULAR_GGX;
+    m->specular_roughness = 0, m->specular_metallic = 1;
+    nacre_frame_desc f = {.camera = {.yaw_deg = 0, .pitch_deg = 0}, .light_count = 1};
+    f.lights[0] = (nacre_light){.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1};
+    for (int c = 0; c < 3; ++c) f.lights[0].direction[c] = (float)N[c];
+    const double peak = ggx_closed(0, NACRE_GGX_ALPHA_MIN, 1.0, 1.0), want[3] = {peak, peak, peak};
+    check_centre(m, ctx, plane, &f, want, REL_TOL, "(h) roughness 0, metal, at the highlight's centre");
+    CHECK(peak < 65504);
+    m->emission[0] = m->emission[1] = m->emission[2] = 10000;
+    nacre_frame_desc g = {.camera = {.yaw_deg = 30, .pitch_deg = 20}};
+    nacre_image img = {0};
+    CHECK(rt_render(ctx, m, sphere, 64, 64, NACRE_PATH_AUTO, &g, &img, NULL));
+    rt_image_info info = rt_inspect(&img);
+    printf("(h) roughness 0, emission 10000 on the sphere: %zu non-finite, max %.1f\n", info.nonfinite, info.max_rgb);
+    CHECK(info.nonfinite == 0 && info.covered > 0 && info.min_rgb >= 10000 * (1 - REL_TOL));
+    nacre_image_free(&img);
+    nacre_material_destroy(m);
+}
+
 /* The keys through the file format: nacre_material_write writes only what reads back equal. */
 static void test_write_roundtrip(void)
 {
@@ -490,6 +519,7 @@ int main(int argc, char **argv)
         NT_RUN_WITH(test_emission, ctx, plane);
         NT_RUN_WITH(test_base_factor, ctx, plane);
         NT_RUN_WITH(test_surface_maps, ctx, plane);
+        NT_RUN_WITH(test_extremes, ctx, plane, sphere);
     }
     NT_RUN_WITH(test_scene_fallback, ctx);
     nacre_mesh_destroy(plane);
