@@ -16,6 +16,8 @@
  *      composite reads it;
  *  (h) extremes: roughness 0 (alpha at its floor) on a metal at the highlight's centre and the
  *      largest emission are finite, with the floor's closed form;
+ *  (i) the fallback leaves out a surface map on another UV set or with another transform than the
+ *      base colour texture's, instead of refusing the asset;
  *  (f) the glTF fallback (tests/data/scenes/pbr.json, made by tools/fixture/gen_scene_fixture.c):
  *      each object's material carries its glTF values; in the picture the glossy black plastic
  *      shows its highlight, the gold is gold where lit, and the emissive sphere is at least as
@@ -30,6 +32,7 @@
 #include "nacre/scene.h"
 #include "params.h"
 #include "render_util.h"
+#include "scene_internal.h"
 #include "testlib.h"
 
 #define SIDE 33 /* odd: the centre pixel's ray is the camera's axis */
@@ -393,6 +396,23 @@ static void test_extremes(nacre_context *ctx, const nacre_mesh *plane, const nac
     nacre_material_destroy(m);
 }
 
+static void test_fallback_uv_sets(void)
+{
+    nacre_io_gltf_material gm = {.name = (char *)"m", .base_color = {1, 1, 1, 1}, .metallic = 1, .roughness = 1};
+    gm.base_color_texture = (nacre_io_gltf_texture){.present = 1};
+    gm.occlusion_texture = (nacre_io_gltf_texture){.present = 1, .texcoord = 1};            /* UV1: left out */
+    gm.emissive_texture = (nacre_io_gltf_texture){.present = 1, .has_transform = 1, .scale = {2, 2}}; /* another transform */
+    gm.metallic_roughness_texture = (nacre_io_gltf_texture){.present = 1};                 /* taken */
+    nacre_material *m = scene_pbr_material(&gm, "m");
+    CHECK(m && m->metallic_roughness_path && !m->occlusion_path && !m->emission_path);
+    nacre_material_destroy(m);
+    gm.occlusion_texture.texcoord = 0;
+    gm.emissive_texture.has_transform = 0;
+    m = scene_pbr_material(&gm, "m");
+    CHECK(m && m->metallic_roughness_path && m->occlusion_path && m->emission_path);
+    nacre_material_destroy(m);
+}
+
 /* The keys through the file format: nacre_material_write writes only what reads back equal. */
 static void test_write_roundtrip(void)
 {
@@ -512,6 +532,7 @@ int main(int argc, char **argv)
     CHECK(nacre_mesh_create_builtin("sphere", &sphere, &err) == NACRE_OK);
     if (plane) NT_RUN_WITH(test_leftout, plane);
     NT_RUN(test_write_roundtrip);
+    NT_RUN(test_fallback_uv_sets);
     nacre_context *ctx = rt_context_create();
     if (plane && sphere) {
         NT_RUN_WITH(test_ggx_known, ctx, plane);

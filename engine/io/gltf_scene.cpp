@@ -136,6 +136,16 @@ void read_texture(const tinygltf::Model &m, const std::string &dir, const Images
     t->size = b->second.size();
 }
 
+// A map only the PBR fallback reads: one whose texture has no core image (its image only in an
+// extension such as KHR_texture_basisu) is left absent, so an asset that loaded before these maps
+// were read still loads.
+void read_surface_texture(const tinygltf::Model &m, const std::string &dir, const Images &images, int index, int texcoord,
+                          const tinygltf::ExtensionMap &ext, const std::string &what, nacre_io_gltf_texture *t)
+{
+    if (index >= 0 && size_t(index) < m.textures.size() && m.textures[size_t(index)].source < 0) return;
+    read_texture(m, dir, images, index, texcoord, ext, what, t);
+}
+
 void read_material(const tinygltf::Model &m, int mi, const std::string &dir, const Images &images,
                    nacre_io_gltf_material *out)
 {
@@ -176,15 +186,17 @@ void read_material(const tinygltf::Model &m, int mi, const std::string &dir, con
     read_texture(m, dir, images, bt.index, bt.texCoord, bt.extensions, label + " baseColorTexture",
                  &out->base_color_texture);
     const tinygltf::TextureInfo &mt = mat.pbrMetallicRoughness.metallicRoughnessTexture;
-    read_texture(m, dir, images, mt.index, mt.texCoord, mt.extensions, label + " metallicRoughnessTexture",
-                 &out->metallic_roughness_texture);
+    read_surface_texture(m, dir, images, mt.index, mt.texCoord, mt.extensions, label + " metallicRoughnessTexture",
+                         &out->metallic_roughness_texture);
     const tinygltf::OcclusionTextureInfo &ot = mat.occlusionTexture;
-    read_texture(m, dir, images, ot.index, ot.texCoord, ot.extensions, label + " occlusionTexture", &out->occlusion_texture);
+    read_surface_texture(m, dir, images, ot.index, ot.texCoord, ot.extensions, label + " occlusionTexture",
+                         &out->occlusion_texture);
     if (!std::isfinite(ot.strength) || ot.strength < 0 || ot.strength > 1)
         fail("%s: occlusionTexture strength must be a number in [0, 1]", label.c_str());
     out->occlusion_strength = float(ot.strength);
     const tinygltf::TextureInfo &et = mat.emissiveTexture;
-    read_texture(m, dir, images, et.index, et.texCoord, et.extensions, label + " emissiveTexture", &out->emissive_texture);
+    read_surface_texture(m, dir, images, et.index, et.texCoord, et.extensions, label + " emissiveTexture",
+                         &out->emissive_texture);
     const tinygltf::NormalTextureInfo &nt = mat.normalTexture;
     read_texture(m, dir, images, nt.index, nt.texCoord, nt.extensions, label + " normalTexture", &out->normal_texture);
     if (!std::isfinite(nt.scale)) fail("%s: normalTexture scale is not finite", label.c_str());

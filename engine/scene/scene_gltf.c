@@ -11,6 +11,24 @@
 
 #include "scene_internal.h"
 
+static bool same_transform(const nacre_io_gltf_texture *a, const nacre_io_gltf_texture *b)
+{
+    if (!a->has_transform || !b->has_transform) return a->has_transform == b->has_transform;
+    return a->offset[0] == b->offset[0] && a->offset[1] == b->offset[1] && a->rotation == b->rotation &&
+           a->scale[0] == b->scale[0] && a->scale[1] == b->scale[1];
+}
+
+/* Whether the fallback takes the surface map t: on UV0 with the transform of the base colour
+ * texture (else of the normal texture, else none), as nacre's layers share one UV set. A map that
+ * is not is left out rather than the asset refused (ambient occlusion on TEXCOORD_1 is common). */
+static bool fallback_takes(const nacre_io_gltf_material *gm, const nacre_io_gltf_texture *t)
+{
+    const nacre_io_gltf_texture *ref = gm->base_color_texture.present ? &gm->base_color_texture
+                                       : gm->normal_texture.present   ? &gm->normal_texture
+                                                                      : NULL;
+    return t->present && t->texcoord == 0 && (ref ? same_transform(ref, t) : !t->has_transform);
+}
+
 nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char *name)
 {
     nacre_material *m = nacre_material_create_default(1);
@@ -37,10 +55,10 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
         m->specular_roughness = fminf(fmaxf(gm->roughness, 0.0f), 1.0f);
         for (int c = 0; c < 3; c++) m->emission[c] = fminf(fmaxf(gm->emissive[c], 0.0f), 10000.0f);
         m->occlusion_strength = fminf(fmaxf(gm->occlusion_strength, 0.0f), 1.0f);
-        if (gm->metallic_roughness_texture.present)
+        if (fallback_takes(gm, &gm->metallic_roughness_texture))
             ok = ok && (m->metallic_roughness_path = strdup(NACRE_GLTF_METALLIC_ROUGHNESS));
-        if (gm->occlusion_texture.present) ok = ok && (m->occlusion_path = strdup(NACRE_GLTF_OCCLUSION));
-        if (gm->emissive_texture.present) ok = ok && (m->emission_path = strdup(NACRE_GLTF_EMISSIVE));
+        if (fallback_takes(gm, &gm->occlusion_texture)) ok = ok && (m->occlusion_path = strdup(NACRE_GLTF_OCCLUSION));
+        if (fallback_takes(gm, &gm->emissive_texture)) ok = ok && (m->emission_path = strdup(NACRE_GLTF_EMISSIVE));
         if (gm->normal_texture.present) {
             ok = ok && (L->normal_path = strdup(NACRE_GLTF_NORMAL));
             L->normal_strength = fminf(fmaxf(gm->normal_scale, 0.0f), 10.0f);
@@ -63,13 +81,6 @@ static const nacre_io_gltf_texture *texture_of(const nacre_io_gltf_material *gm,
                                      : !strcmp(name, NACRE_GLTF_EMISSIVE)           ? &gm->emissive_texture
                                                                                     : &gm->normal_texture;
     return t->present ? t : NULL;
-}
-
-static bool same_transform(const nacre_io_gltf_texture *a, const nacre_io_gltf_texture *b)
-{
-    if (!a->has_transform || !b->has_transform) return a->has_transform == b->has_transform;
-    return a->offset[0] == b->offset[0] && a->offset[1] == b->offset[1] && a->rotation == b->rotation &&
-           a->scale[0] == b->scale[0] && a->scale[1] == b->scale[1];
 }
 
 /* KHR_texture_transform on every UV0: uv' = T * R * S * uv, as the extension defines it. */
@@ -118,7 +129,7 @@ nacre_result scene_gltf_textures(json_doc *d, size_t off, const char *what, cons
     const nacre_io_gltf_texture *used[5] = {NULL};
     const char *used_name[5] = {NULL};
     int nused = 0;
-    /* The outer surface's maps, where the composite reads them (nacre_params_surface_map). */
+    /* The outer surface's maps, then the layers'. */
     const char *surface[] = {m->metallic_roughness_path, m->occlusion_path, m->emission_path};
     for (int k = 0; k < 3; k++) {
         if (!nacre_material_path_is_gltf(surface[k])) continue;
