@@ -24,6 +24,8 @@ vec2 lightmap_uv(Surface s, vec2 uv) { return LM_UV != 0u ? s.lm_uv + s.lm_from_
  * fetch, where a fractional level reads and blends two (docs/technique.md, section 2). */
 float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * size, 1e-8))); }
 
+#include "pbr.glsl"
+
 /* Tangent-space normal of layer k's map at uv (flat when the layer has none). */
 vec3 layer_normal(int k, vec2 uv, float lod)
 {
@@ -73,14 +75,19 @@ int widest(vec3 r) { return r.x >= r.y && r.x >= r.z ? 0 : r.y >= r.z ? 1 : 2; }
 vec4 layer_base(int k, vec2 uv, vec3 r_m, vec2 density, float footprint)
 {
     /* The outer layer is never blurred (it has travelled 0): one disc. */
-    if (BASE_DISCS == 1 || k == 0) return layer_base_disc(k, uv, vec2(r_m.x) / density, footprint);
-    int w = widest(r_m);
     vec4 b = vec4(0.0);
-    [[unroll]] for (int c = 0; c < 3; ++c) {
-        vec4 d = layer_base_disc(k, uv, vec2(r_m[c]) / density, footprint);
-        b[c] = d[c];
-        if (c == w) b.a = d.a;
+    if (BASE_DISCS == 1 || k == 0) {
+        b = layer_base_disc(k, uv, vec2(r_m.x) / density, footprint);
+    } else {
+        int w = widest(r_m);
+        [[unroll]] for (int c = 0; c < 3; ++c) {
+            vec4 d = layer_base_disc(k, uv, vec2(r_m[c]) / density, footprint);
+            b[c] = d[c];
+            if (c == w) b.a = d.a;
+        }
     }
+    /* "base_factor": glTF's baseColorFactor times its texture; compiled where some layer sets it. */
+    if ((SURFACE & uint(NACRE_SURFACE_BASE_FACTOR)) != 0u) b.rgb *= layers[k].base_factor;
     return b;
 }
 
@@ -237,6 +244,7 @@ vec4 shade(Surface s)
     vec3 light_a = vec3(1.0);    /* ... and along the light, straight down through them */
     vec3 colour = vec3(0.0);
     Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
+    vec3 base0 = vec3(0.0);      /* layer 0's base: the GGX metal's F0 */
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
         if (k > 0) {
             float step_m = layers[k].depth_m / Tv.z;
@@ -259,11 +267,15 @@ vec4 shade(Surface s)
         }
         vec3 r_m = layers[k].blur * travelled;
         vec4 base = layer_base(k, uv, r_m, s.density, s.footprint);
+        if (k == 0) base0 = base.rgb;
         float alpha = layer_opacity(k, uv, vec2(max(r_m.x, max(r_m.y, r_m.z))) / s.density, s.footprint, base);
         vec3 E;
         if (k == 0) {
             E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(lightmap_uv(s, s.uv), 0.0), 0.0).rgb
                                               : frame.ambient + direct_light(N0w, s.P);
+            /* Ambient occlusion (material "occlusion"): of the ambient part alone, which the
+             * outer light map holds as it is. */
+            if ((SURFACE & uint(NACRE_SURFACE_OCCLUSION_MAP)) != 0u) E -= (1.0 - surface_occlusion(s.uv, s.footprint)) * frame.ambient;
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
             E = layer_lightmap(k, lightmap_uv(s, uv), lightmap_uv(s, s.uv));
         } else {
@@ -290,7 +302,16 @@ vec4 shade(Surface s)
     }
     /* Layer 0 lies below the interface: all of the layers' light crossed it twice. */
     if (OPTICS == 2u) colour *= fresnel_in(s, N0w) * (1.0 - fresnel_dielectric(dot(N0w, Vw), IOR));
-    if (SPECULAR != 0u) {
+    if (SPECULAR == NACRE_HL_GGX) {
+        float roughness = frame.spec_roughness, metallic = frame.spec_metallic;
+        if ((SURFACE & uint(NACRE_SURFACE_MR_MAP)) != 0u) {
+            vec4 mr = surface_map(normal_maps, frame.mr_map, s.uv, s.footprint);
+            roughness *= mr.g;
+            metallic *= mr.b;
+        }
+        /* A metal's light is its highlight alone: metallic takes the layers' light away. */
+        colour = colour * (1.0 - metallic) + ggx_highlight(s.P, s.N, N0w, Vw, base0, roughness, metallic);
+    } else if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
             GpuLight l = frame.lights[i];
@@ -303,6 +324,11 @@ vec4 shade(Surface s)
             colour += l.color * (f * falloff * frame.spec_strength * nl * pow(max(dot(N0w, H), 0.0), frame.spec_power));
         }
     }
+    /* Emission, unlit: seen as it is, whatever lights the surface. */
+    if ((SURFACE & uint(NACRE_SURFACE_EMISSION)) != 0u)
+        colour += frame.emission * ((SURFACE & uint(NACRE_SURFACE_EMISSION_MAP)) != 0u
+                                        ? surface_map(base_maps, frame.emission_map, s.uv, s.footprint).rgb
+                                        : vec3(1.0));
     return vec4(colour, 1.0);
 }
 

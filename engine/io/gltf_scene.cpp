@@ -1,6 +1,8 @@
 // tinygltf behind nacre_io_gltf_scene_load: the triangles of every node of the scene grouped by
 // glTF material (one group per material index, -1 for none), node transforms applied, and what a
 // scene takes from the file besides: each material's name, base colour factor and texture,
+// metallic and roughness factors and texture, occlusion texture and strength, emissive factor
+// (times KHR_materials_emissive_strength) and texture,
 // normal texture and scale, the NACRE_materials_layered binding, embedded image bytes,
 // KHR_texture_transform, the KHR_lights_punctual lights of the scene's nodes and the first
 // perspective camera. Opening, the node walk and the primitives are shared with
@@ -142,6 +144,16 @@ void read_texture(const tinygltf::Model &m, const std::string &dir, const Images
     t->size = b->second.size();
 }
 
+// A map only the PBR fallback reads: one whose texture has no core image (its image only in an
+// extension such as KHR_texture_basisu) is left absent, so an asset that loaded before these maps
+// were read still loads.
+void read_surface_texture(const tinygltf::Model &m, const std::string &dir, const Images &images, int index, int texcoord,
+                          const tinygltf::ExtensionMap &ext, const std::string &what, nacre_io_gltf_texture *t)
+{
+    if (index >= 0 && size_t(index) < m.textures.size() && m.textures[size_t(index)].source < 0) return;
+    read_texture(m, dir, images, index, texcoord, ext, what, t);
+}
+
 void read_material(const tinygltf::Model &m, int mi, const std::string &dir, const Images &images,
                    nacre_io_gltf_material *out)
 {
@@ -158,9 +170,41 @@ void read_material(const tinygltf::Model &m, int mi, const std::string &dir, con
             out->base_color[c] = float(f[size_t(c)]);
         }
     }
+    const double mr[2] = {mat.pbrMetallicRoughness.metallicFactor, mat.pbrMetallicRoughness.roughnessFactor};
+    for (int c = 0; c < 2; c++)
+        if (!std::isfinite(mr[c]) || mr[c] < 0 || mr[c] > 1)
+            fail("%s: %s must be a number in [0, 1]", label.c_str(), c ? "roughnessFactor" : "metallicFactor");
+    out->metallic = float(mr[0]), out->roughness = float(mr[1]);
+    double strength = 1.0;
+    auto es = mat.extensions.find("KHR_materials_emissive_strength");
+    if (es != mat.extensions.end() && es->second.IsObject() && es->second.Has("emissiveStrength")) {
+        const tinygltf::Value &v = es->second.Get("emissiveStrength");
+        strength = v.IsNumber() ? v.GetNumberAsDouble() : -1.0;
+        if (!std::isfinite(strength) || strength < 0)
+            fail("%s: KHR_materials_emissive_strength emissiveStrength must be a number >= 0", label.c_str());
+    }
+    const std::vector<double> &e = mat.emissiveFactor;
+    if (e.size() != 3) fail("%s: emissiveFactor must be 3 numbers", label.c_str());
+    for (int c = 0; c < 3; c++) {
+        if (!std::isfinite(e[size_t(c)]) || e[size_t(c)] < 0 || e[size_t(c)] > 1)
+            fail("%s: emissiveFactor must be 3 numbers in [0, 1]", label.c_str());
+        out->emissive[c] = float(e[size_t(c)] * strength);
+    }
     const tinygltf::TextureInfo &bt = mat.pbrMetallicRoughness.baseColorTexture;
     read_texture(m, dir, images, bt.index, bt.texCoord, bt.extensions, label + " baseColorTexture",
                  &out->base_color_texture);
+    const tinygltf::TextureInfo &mt = mat.pbrMetallicRoughness.metallicRoughnessTexture;
+    read_surface_texture(m, dir, images, mt.index, mt.texCoord, mt.extensions, label + " metallicRoughnessTexture",
+                         &out->metallic_roughness_texture);
+    const tinygltf::OcclusionTextureInfo &ot = mat.occlusionTexture;
+    read_surface_texture(m, dir, images, ot.index, ot.texCoord, ot.extensions, label + " occlusionTexture",
+                         &out->occlusion_texture);
+    if (!std::isfinite(ot.strength) || ot.strength < 0 || ot.strength > 1)
+        fail("%s: occlusionTexture strength must be a number in [0, 1]", label.c_str());
+    out->occlusion_strength = float(ot.strength);
+    const tinygltf::TextureInfo &et = mat.emissiveTexture;
+    read_surface_texture(m, dir, images, et.index, et.texCoord, et.extensions, label + " emissiveTexture",
+                         &out->emissive_texture);
     const tinygltf::NormalTextureInfo &nt = mat.normalTexture;
     read_texture(m, dir, images, nt.index, nt.texCoord, nt.extensions, label + " normalTexture", &out->normal_texture);
     if (!std::isfinite(nt.scale)) fail("%s: normalTexture scale is not finite", label.c_str());
@@ -328,6 +372,9 @@ void nacre_io_gltf_scene_free(nacre_io_gltf_scene *s)
         std::free(m->layered);
         free_texture(&m->base_color_texture);
         free_texture(&m->normal_texture);
+        free_texture(&m->metallic_roughness_texture);
+        free_texture(&m->occlusion_texture);
+        free_texture(&m->emissive_texture);
     }
     std::free(s->groups);
     std::free(s->materials);

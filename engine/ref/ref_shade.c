@@ -159,6 +159,9 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
         }
     }
 
+    for (int c = 0; c < 3; ++c) base[c] *= l->base_factor[c]; /* layer_base()'s "base_factor" */
+    if (k == 0) memcpy(px->base0, base, sizeof px->base0);
+
     double alpha = ref_sat(l->opacity);
     if (l->op_map) {
         double a = base[3];
@@ -178,7 +181,14 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
             memcpy(Nw, px->N0w, sizeof Nw);
         }
         ref_direct_light(sc, Nw, s->P, E);
-        for (int c = 0; c < 3; ++c) E[c] += sc->ambient[c];
+        /* layers.glsl's occlusion: the ambient alone, 1 + strength (R - 1). */
+        double ao = 1.0;
+        if (sc->surface_map[REF_KIND_OPACITY] >= 0) {
+            double r;
+            ref_tex_box(&sc->opacity, sc->surface_map[REF_KIND_OPACITY], s->uv[0], s->uv[1], s->footprint * sc->opacity.w, &r);
+            ao = 1.0 + sc->occlusion_strength * (r - 1.0);
+        }
+        for (int c = 0; c < 3; ++c) E[c] += ao * sc->ambient[c];
     } else if (sc->lighting == NACRE_LIGHTING_LIGHTMAP) {
         /* layer_lightmap(): coverage-normalized, else the light where the view entered. */
         double rgb[3], cov;
@@ -266,6 +276,38 @@ static void fresnel_diffuse(const ref_scene *sc, const ref_pixel *px, double f[3
     for (int c = 0; c < 3; ++c) f[c] = kept[c] / fmax(all[c], 1e-30) * out;
 }
 
+static const double GGX_PI = 3.14159265358979323846;
+
+void ref_ggx_term(double nl, double nv, double nh, double vh, double alpha, const double F0[3], double out[3])
+{
+    const double a2 = alpha * alpha, d = nh * nh * (a2 - 1.0) + 1.0;
+    const double D = a2 / (GGX_PI * d * d);
+    const double vis = 0.5 / fmax(nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2), 1e-7);
+    const double w = 1.0 - fmin(fmax(vh, 0.0), 1.0), w5 = w * w * w * w * w;
+    for (int c = 0; c < 3; ++c) out[c] = GGX_PI * D * vis * (F0[c] + (1.0 - F0[c]) * w5);
+}
+
+/* pbr.glsl's ggx_highlight(): every light's highlight on the outer normal, added to col. */
+static void ggx_highlight(const ref_scene *sc, const ref_pixel *px, double roughness, double metallic, double col[3])
+{
+    const ref_surface *s = &px->s;
+    const double alpha = fmax(roughness * roughness, NACRE_GGX_ALPHA_MIN);
+    double F0[3];
+    for (int c = 0; c < 3; ++c) F0[c] = 0.04 + (px->base0[c] - 0.04) * metallic;
+    const double nv = fmax(ref_dot(px->N0w, px->Vw), 0.0);
+    for (int i = 0; i < sc->light_count; ++i) {
+        const ref_light *l = &sc->lights[i];
+        double L[3], H[3], h[3], falloff = light_dir(l, s->P, s->N, L);
+        for (int c = 0; c < 3; ++c) h[c] = L[c] + px->Vw[c];
+        ref_safe_normalize(h, s->N, H);
+        const double nl = fmax(ref_dot(px->N0w, L), 0.0);
+        if (!(nl > 0 && nv > 0)) continue;
+        double t[3];
+        ref_ggx_term(nl, nv, fmax(ref_dot(px->N0w, H), 0.0), ref_dot(px->Vw, H), alpha, F0, t);
+        for (int c = 0; c < 3; ++c) col[c] += l->color[c] * falloff * nl * t[c];
+    }
+}
+
 void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
 {
     if (!px->hit) {
@@ -292,6 +334,21 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
             for (int c = 0; c < 3; ++c) col[c] += l->color[c] * term;
         }
     }
+    const ref_surface *s = &px->s;
+    if (sc->ggx) {
+        double roughness = sc->spec_roughness, metallic = sc->spec_metallic;
+        if (sc->surface_map[REF_KIND_NORMAL] >= 0) { /* G x roughness, B x metallic */
+            double mr[3];
+            ref_tex_box(&sc->normal, sc->surface_map[REF_KIND_NORMAL], s->uv[0], s->uv[1], s->footprint * sc->normal.w, mr);
+            roughness *= mr[1], metallic *= mr[2];
+        }
+        for (int c = 0; c < 3; ++c) col[c] *= 1.0 - metallic;
+        ggx_highlight(sc, px, roughness, metallic, col);
+    }
+    double e[4] = {1, 1, 1, 1};
+    if (sc->surface_map[REF_KIND_BASE] >= 0)
+        ref_tex_box(&sc->base, sc->surface_map[REF_KIND_BASE], s->uv[0], s->uv[1], s->footprint * sc->base.w, e);
+    for (int c = 0; c < 3; ++c) col[c] += sc->emission[c] * e[c]; /* unlit */
     for (int c = 0; c < 3; ++c) rgba[c] = (float)col[c];
     rgba[3] = 1.0f;
 }
