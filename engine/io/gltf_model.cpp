@@ -118,7 +118,7 @@ bool skip_image(tinygltf::Image *, const int, std::string *, std::string *, int,
 void check_required(const std::vector<std::string> &required)
 {
     static const char *const known[] = {"KHR_mesh_quantization", "KHR_texture_transform", "KHR_lights_punctual",
-                                        "NACRE_materials_layered"};
+                                        "KHR_materials_emissive_strength", "NACRE_materials_layered"};
     for (const std::string &e : required) {
         bool ok = false;
         for (const char *k : known) ok = ok || e == k;
