@@ -130,8 +130,8 @@ static void test_quantized(void)
         CHECK_NEAR(m->bounds_max[k], 0.05, 1e-6);
     }
     double worst = 0, uvmax = 0;
-    for (uint32_t i = 0; i < m->vertex_count; i++) {
-        const nacre_vertex *v = &m->vertices[i];
+    for (uint32_t i = 0; i < m->index_count; i++) { /* the triangles' vertices: not the light-map skirts' */
+        const nacre_vertex *v = &m->vertices[m->indices[i]];
         double len = sqrt(v->position[0] * v->position[0] + v->position[1] * v->position[1] + v->position[2] * v->position[2]);
         for (int k = 0; k < 3; k++) worst = fmax(worst, fabs(v->normal[k] - v->position[k] / len));
         uvmax = fmax(uvmax, fmax(v->uv[0], v->uv[1]));
