@@ -271,10 +271,12 @@ vec4 shade(Surface s)
         float alpha = layer_opacity(k, uv, vec2(max(r_m.x, max(r_m.y, r_m.z))) / s.density, s.footprint, base);
         vec3 E;
         if (k == 0) {
-            E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(lightmap_uv(s, s.uv), 0.0), 0.0).rgb
-                                              : frame.ambient + direct_light(N0w, s.P);
-            /* Ambient occlusion (material "occlusion"): of the ambient part alone, which the
-             * outer light map holds as it is. */
+            /* The outer layer is lit per pixel in every mode, as in the talk: its light is not
+             * blurred, so the light map (the source the inner layers' light is propagated from)
+             * would only hold the same light at the texel rate, and on a real asset's tight
+             * bevels and thin parts that resolution, not the light, is what shows. */
+            E = frame.ambient + direct_light(N0w, s.P);
+            /* Ambient occlusion (material "occlusion"): of the ambient part alone. */
             if ((SURFACE & uint(NACRE_SURFACE_OCCLUSION_MAP)) != 0u) E -= (1.0 - surface_occlusion(s.uv, s.footprint)) * frame.ambient;
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
             E = layer_lightmap(k, lightmap_uv(s, uv), lightmap_uv(s, s.uv));

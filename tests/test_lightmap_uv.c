@@ -255,18 +255,6 @@ static void check_parallax(nacre_context *ctx)
     nacre_mesh_destroy(atlas);
 }
 
-/* The floor of a corpus model below the target (tests/data/corpus_floor.txt), else PSNR_MIN. */
-static double corpus_floor(const char *label)
-{
-    FILE *f = fopen(nt_src("tests/data/corpus_floor.txt"), "r");
-    char line[512], name[256];
-    double db, floor = PSNR_MIN;
-    while (f && fgets(line, sizeof line, f))
-        if (line[0] != '#' && sscanf(line, "%255s %lf", name, &db) == 2 && strcmp(name, label) == 0) floor = db;
-    if (f) fclose(f);
-    return floor;
-}
-
 /* One corpus model: loaded, compared in CORPUS_VIEWS, one row of the table; `label` names its
  * sheet, `maker` its row. */
 static void corpus_model(nacre_context *ctx, const char *path, const char *label, const char *maker, FILE *table)
@@ -291,14 +279,12 @@ static void corpus_model(nacre_context *ctx, const char *path, const char *label
            label, res.worst_db, res.lightmap_size, nacre_lightmap_uv_name(mesh->lightmap_uv), res.lightmap_s, load_s,
            verr, refused ? " (refused in light-map mode)" : "");
     CHECK_MSG(!refused, "%s: refused in light-map mode: %s", label, mesh->lightmap_problem);
-    /* 40 dB, or for a model not there yet its recorded floor: a regression fails either way */
-    const double floor = corpus_floor(label);
-    CHECK_MSG(refused || res.worst_db >= floor, "%s: light-map mode differs from normal-taps: %.1f dB < %.1f dB%s",
-              label, res.worst_db, floor, floor < PSNR_MIN ? " (its floor in tests/data/corpus_floor.txt)" : "");
+    CHECK_MSG(refused || res.worst_db >= PSNR_MIN, "%s: light-map mode differs from normal-taps: %.1f dB < %.0f dB",
+              label, res.worst_db, PSNR_MIN);
     CHECK_MSG(verr == 0, "%s: %u validation errors", label, verr);
     fprintf(table, "| %s | %s | %u | %s | %d | %.1f | %.2f | %u | %s |\n", label, maker, mesh->index_count / 3,
             nacre_lightmap_uv_name(mesh->lightmap_uv), res.lightmap_size, res.worst_db, load_s + res.lightmap_s, verr,
-            pass ? "pass" : refused ? "refused" : "below 40 dB (issue 21 open)");
+            pass ? "pass" : refused ? "refused" : "below 40 dB");
     nacre_mesh_destroy(mesh);
 }
 
@@ -409,11 +395,10 @@ static int run_corpus(void)
             ctx ? nacre_context_device_name(ctx) : "?", SIZE, SIZE);
     fprintf(table.f, "| model | maker | triangles | light-map UV | light-map size | worst dB | time s | validation "
                      "errors | result |\n|---|---|---|---|---|---|---|---|---|\n");
-    NT_CASE("corpus", {
-        for (int i = 0; i < n; ++i) corpus_model(ctx, models[i].path, models[i].label, models[i].maker, table.f);
-        printf("%d corpus models checked\n", n);
-        CHECK(n >= 30);
-    });
+    /* one case a model, so that `-p LABEL` runs one (the table then holds what ran) */
+    NT_CASE("corpus size", CHECK_MSG(n >= 30, "%d corpus models, issue 21 asks at least 30", n));
+    for (int i = 0; i < n; ++i)
+        NT_CASE(models[i].label, corpus_model(ctx, models[i].path, models[i].label, models[i].maker, table.f));
     const char *root = getenv("NACRE_SHARED_ASSETS");
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/gltf", root ? root : "../shared/assets");

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 #include "mesh_uv.h"
+#include "uv_chart.h"
 #include "nacre/nacre.h"
 #ifdef NACRE_TEST_REF
 #include "nacre/ref.h"
@@ -395,6 +396,34 @@ static void test_charts(void)
     nacre_mesh_destroy(m);
 }
 
+/* Two quads meeting at a 30-degree crease: with the normals split along it (a hard edge: the
+ * light jumps there) they get a chart each, so no texel blends the two sides' light; with one
+ * averaged normal along it (smooth), one chart across; and one chart when hard edges are let
+ * through (the fallback for a mesh of all hard edges). */
+static void test_hard_edges(void)
+{
+    for (int smooth = 0; smooth < 2; ++smooth) {
+        const float c = cosf(0.5236f), sn = sinf(0.5236f);
+        quad q[2] = {flat_quad(0, 0, 0, 0, 0, 1, 1), flat_quad(0, 0, 0, 0, 0, 1, 1)};
+        /* the second quad turned 30 degrees about the x = 1 edge, going on from it */
+        for (int v = 0; v < 4; ++v) {
+            float x = q[1].p[v][0];
+            q[1].p[v][0] = 1 + x * c, q[1].p[v][2] = -x * sn;
+        }
+        nacre_mesh *m = quads_mesh(q, 2);
+        const float n0[3] = {0, 0, 1}, n1[3] = {sn, 0, c}, mid[3] = {sn / 2, 0, (1 + c) / 2};
+        for (int v = 0; v < 8; ++v) {
+            const bool edge = (v < 4 && (v == 1 || v == 2)) || (v >= 4 && (v == 4 || v == 7));
+            memcpy(m->vertices[v].normal, smooth && edge ? mid : v < 4 ? n0 : n1, sizeof n0);
+        }
+        uint32_t chart[4], n = 0, n_any = 0;
+        CHECK(nacre_uv_charts(m, true, chart, &n) && nacre_uv_charts(m, false, chart, &n_any));
+        CHECK_MSG(n == (smooth ? 1u : 2u), "%s crease: %u charts", smooth ? "smooth" : "hard", n);
+        CHECK_MSG(n_any == 1, "charts across hard edges (the fallback): %u", n_any);
+        nacre_mesh_destroy(m);
+    }
+}
+
 /* More separate pieces than one light map holds at the texel floor: refused, with the reason. */
 static void test_too_many_pieces(void)
 {
@@ -461,6 +490,7 @@ int main(int argc, char **argv)
     NT_RUN(test_builtins);
     NT_RUN(test_fixtures);
     NT_RUN(test_charts);
+    NT_RUN(test_hard_edges);
     NT_RUN(test_too_many_pieces);
     NT_RUN(test_assets);
 #ifdef NACRE_TEST_REF

@@ -106,7 +106,7 @@ static void test_transparent_layers(nacre_context *ctx, const nacre_mesh *mesh)
     memcpy(stack->layers[3].base_color, inner, sizeof inner);
     nacre_material *ms[2] = {alone, stack};
     for (int i = 0; i < 2; ++i) {
-        ms[i]->lightmap_size = 128;
+        ms[i]->lightmap_size = 512; /* the opaque layer alone is lit per pixel, under the clear ones from the light map */
         ms[i]->specular_strength = 0.5f; /* the outer specular must be the same in both */
         ms[i]->ambient[0] = 0.05f, ms[i]->ambient[1] = 0.06f, ms[i]->ambient[2] = 0.07f;
     }

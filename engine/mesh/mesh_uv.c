@@ -376,16 +376,22 @@ static nacre_result build_atlas(nacre_mesh *m, const uint32_t *island, uint32_t 
         free(saved), free(saved_ix);
         if (r != NACRE_OK) return r;
     }
-    uint32_t *chart = malloc(sizeof *chart * (tris ? tris : 1)), nc = 0;
-    bool *flat = NULL;
-    if (!chart || !nacre_uv_charts(m, chart, &nc) || !(flat = malloc(nc ? nc : 1))) {
-        free(chart);
-        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory charting the mesh", m->name);
+    /* Charts stop at hard edges, where the light jumps; a mesh whose every edge is hard (flat
+     * shading of a dense model) would be one chart a triangle, more than a light map holds: its
+     * charts run across them instead, blending one texel at each. */
+    placed = false;
+    for (int pass = 0; pass < 2 && !placed && r == NACRE_OK; ++pass) {
+        uint32_t *chart = malloc(sizeof *chart * (tris ? tris : 1)), nc = 0;
+        bool *flat = NULL;
+        if (!chart || !nacre_uv_charts(m, pass == 0, chart, &nc) || !(flat = malloc(nc ? nc : 1))) {
+            free(chart);
+            return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory charting the mesh", m->name);
+        }
+        memset(flat, 1, nc ? nc : 1);
+        overlap = 0, why[0] = 0;
+        r = nacre_uv_atlas_build(m, chart, nc, flat, &placed, why, sizeof why, err);
+        free(chart), free(flat);
     }
-    memset(flat, 1, nc ? nc : 1);
-    placed = false, overlap = 0, why[0] = 0;
-    r = nacre_uv_atlas_build(m, chart, nc, flat, &placed, why, sizeof why, err);
-    free(chart), free(flat);
     const nacre_uv_set lm2 = {m->vertices[0].lm_uv, sizeof(nacre_vertex) / sizeof(float)};
     if (r == NACRE_OK && placed && !nacre_uv_overlap(lm2, m->indices, m->index_count, NACRE_UV_GRID, &overlap))
         r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory measuring the charts", m->name);

@@ -25,7 +25,44 @@
 typedef struct tri_info {
     double n[3]; /* unit normal */
     double area;
+    int bend;    /* curvature class (curvature_class): charts hold one class each */
 } tri_info;
+
+/* The texel of the default light map, roughly, before packing: sqrt(area / fill) / 512 with a
+ * quarter of the atlas filled, as charts of real models measure. */
+#define FILL_GUESS 0.25
+/* Curvature x texel below which a triangle is flat for the light map (the light between two
+ * texels bends less than that many radians); above, classes of a factor of two each. */
+#define BEND_FLAT 0.15
+
+/* How fast the vertex normals of triangle t turn, in radians per metre along its edges. */
+static double tri_curvature(const nacre_mesh *m, uint32_t t)
+{
+    double k = 0;
+    for (int e = 0; e < 3; ++e) {
+        const nacre_vertex *a = &m->vertices[m->indices[3 * t + e]], *b = &m->vertices[m->indices[3 * t + (e + 1) % 3]];
+        double d2 = 0, c = 0, la = 0, lb = 0;
+        for (int i = 0; i < 3; ++i) {
+            double d = (double)a->position[i] - b->position[i];
+            d2 += d * d, c += (double)a->normal[i] * b->normal[i];
+            la += (double)a->normal[i] * a->normal[i], lb += (double)b->normal[i] * b->normal[i];
+        }
+        if (!(d2 > 0) || !(la > 0) || !(lb > 0)) continue;
+        double ang = acos(fmax(-1.0, fmin(1.0, c / sqrt(la * lb))));
+        k = fmax(k, ang / sqrt(d2));
+    }
+    return isfinite(k) ? k : 0;
+}
+
+/* 0 for flat, else 1 + log2 of curvature x texel over BEND_FLAT: a tight bevel or a thin cable
+ * gets charts of its own, and the atlas's texel floor per radian of turn (uv_atlas.c) then gives
+ * them the texels across that their light needs; mixed into a broad chart they would get only
+ * its texel size. */
+static int curvature_class(double k, double texel)
+{
+    double x = k * texel / BEND_FLAT;
+    return x < 1 ? 0 : 1 + (int)fmin(30.0, floor(log2(x)));
+}
 
 static void tri_normal(const nacre_mesh *m, uint32_t t, tri_info *o)
 {
@@ -47,9 +84,32 @@ static void unit3(const double v[3], double o[3])
     for (int k = 0; k < 3; k++) o[k] = l > 0 ? v[k] / l : 0.0;
 }
 
-/* Neighbours across position-welded edges: nb[3t + c] is the triangle across edge c of t
+static bool same_normal(const nacre_vertex *a, const nacre_vertex *b)
+{
+    const float *x = a->normal, *y = b->normal;
+    float xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    if (!(xx > 1e-12f) || !(yy > 1e-12f)) return true; /* no normal says nothing of an edge */
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2] > 0.9995f * sqrtf(xx * yy);
+}
+
+/* Whether corners ea and eb (3t + c: the edge from corner c to the next) share their normals at
+ * both ends. Where a file splits the normals along an edge (a hard edge), the light jumps there:
+ * a chart that ran on across it would blend the two sides' light into one texel. */
+static bool smooth_edge(const nacre_mesh *m, const uint32_t *canon, uint32_t ea, uint32_t eb)
+{
+    uint32_t a0 = m->indices[ea], a1 = m->indices[ea - ea % 3 + (ea % 3 + 1) % 3];
+    uint32_t b0 = m->indices[eb], b1 = m->indices[eb - eb % 3 + (eb % 3 + 1) % 3];
+    if (canon[a0] != canon[b0]) {
+        uint32_t t = b0;
+        b0 = b1, b1 = t;
+    }
+    return same_normal(&m->vertices[a0], &m->vertices[b0]) && same_normal(&m->vertices[a1], &m->vertices[b1]);
+}
+
+/* Neighbours across position-welded edges (with hard_edges, only those with the same normals at
+ * both ends): nb[3t + c] is the triangle across edge c of t
  * (UINT32_MAX: none; of three or more triangles on one edge, the next one round). */
-static bool adjacency(const nacre_mesh *m, const tri_info *ti, uint32_t *nb)
+static bool adjacency(const nacre_mesh *m, const tri_info *ti, bool hard_edges, uint32_t *nb)
 {
     const uint32_t tris = m->index_count / 3;
     static const float zero[2] = {0, 0};
@@ -70,7 +130,14 @@ static bool adjacency(const nacre_mesh *m, const tri_info *ti, uint32_t *nb)
     for (size_t i = 0; i < ne;) {
         size_t j = i;
         while (j < ne && e[j].lo == e[i].lo && e[j].hi == e[i].hi) ++j;
-        for (size_t k = i; j - i > 1 && k < j; ++k) nb[e[k].tri] = e[k + 1 < j ? k + 1 : i].tri / 3;
+        for (size_t k = i; j - i > 1 && k < j; ++k) /* the next one round whose normals agree */
+            for (size_t q = 1; q < j - i; ++q) {
+                const nacre_uv_edge *o = &e[i + (k - i + q) % (j - i)];
+                if (!hard_edges || smooth_edge(m, canon, e[k].tri, o->tri)) {
+                    nb[e[k].tri] = o->tri / 3;
+                    break;
+                }
+            }
         i = j;
     }
     free(canon), free(e);
@@ -112,6 +179,7 @@ static void grow(const tri_info *ti, const uint32_t *nb, const by_area *order, u
                 uint32_t u = nb[3 * t + e];
                 if (u == UINT32_MAX || chart[u] != FREE) continue;
                 if (dot3(ti[u].n, mean) < cos_cone || dot3(ti[u].n, ti[seed].n) < cos_seed) continue;
+                if (ti[u].bend != ti[seed].bend) continue;
                 chart[u] = c;
                 for (int k = 0; k < 3; k++) sum[k] += ti[u].n[k] * ti[u].area;
                 queue[tail++] = u;
@@ -194,19 +262,23 @@ done:
     return failed;
 }
 
-bool nacre_uv_charts(const nacre_mesh *m, uint32_t *chart, uint32_t *chart_count)
+bool nacre_uv_charts(const nacre_mesh *m, bool hard_edges, uint32_t *chart, uint32_t *chart_count)
 {
     const uint32_t tris = m->index_count / 3;
     tri_info *ti = malloc(sizeof *ti * (tris ? tris : 1));
     uint32_t *nb = malloc(sizeof *nb * 3 * (size_t)(tris ? tris : 1)), *queue = malloc(sizeof *queue * (tris ? tris : 1));
     by_area *order = malloc(sizeof *order * (tris ? tris : 1));
     bool ok = ti && nb && queue && order;
+    double total = 0;
     for (uint32_t t = 0; ok && t < tris; ++t) {
         tri_normal(m, t, &ti[t]);
         order[t] = (by_area){ti[t].area, t};
         chart[t] = ti[t].area > 0 ? FREE : UINT32_MAX;
+        total += ti[t].area;
     }
-    ok = ok && adjacency(m, ti, nb);
+    const double texel = sqrt(total / FILL_GUESS) / 512.0;
+    for (uint32_t t = 0; ok && t < tris; ++t) ti[t].bend = ti[t].area > 0 ? curvature_class(tri_curvature(m, t), texel) : 0;
+    ok = ok && adjacency(m, ti, hard_edges, nb);
     if (ok) qsort(order, tris, sizeof *order, cmp_area);
     uint32_t count = 0;
     for (double cone = CONE_DEG; ok; cone *= 0.5) {

@@ -10,7 +10,8 @@
 
 /* chart[t] for every triangle (UINT32_MAX: no world area), numbered 0..*chart_count-1. Each
  * chart's triangles all face its area-weighted mean normal and project onto that plane without
- * overlap. false when out of memory. */
-bool nacre_uv_charts(const nacre_mesh *m, uint32_t *chart, uint32_t *chart_count);
+ * overlap; with hard_edges no chart runs across an edge whose vertex normals are split (the
+ * light jumps there). false when out of memory. */
+bool nacre_uv_charts(const nacre_mesh *m, bool hard_edges, uint32_t *chart, uint32_t *chart_count);
 
 #endif

@@ -172,15 +172,8 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
 
     double E[3];
     if (k == 0) {
-        double Nw[3];
-        if (sc->lighting == NACRE_LIGHTING_LIGHTMAP) {
-            double n[3];
-            ref_layer_normal(sc, 0, s->uv[0], s->uv[1], 0.0, n);
-            ref_to_world(s, n, Nw);
-        } else {
-            memcpy(Nw, px->N0w, sizeof Nw);
-        }
-        ref_direct_light(sc, Nw, s->P, E);
+        /* per pixel in every lighting mode, as layers.glsl */
+        ref_direct_light(sc, px->N0w, s->P, E);
         /* layers.glsl's occlusion: the ambient alone, 1 + strength (R - 1). */
         double ao = 1.0;
         if (sc->surface_map[REF_KIND_OPACITY] >= 0) {
