@@ -287,7 +287,7 @@ void to_io_mesh(const Builder &b, nacre_io_mesh *out)
         if (b.any_color) m.colors = copy_out(b.col);
         if (b.any_uv0_missing) m.uv0_missing = copy_out(b.uv0_missing);
         if (b.all_tangents) m.tangents = copy_out(b.tan);
-        if (b.all_uv1) m.uvs1 = copy_out(b.uv1);
+        if (b.any_uv1) m.uvs1 = copy_out(b.uv1);
     } catch (...) {
         nacre_io_mesh_free(&m);
         throw;

@@ -33,7 +33,7 @@ struct Builder {
     std::vector<float> pos, nrm, uv, uv1, tan, col;
     std::vector<uint8_t> uv0_missing;
     std::vector<uint32_t> idx;
-    bool all_tangents = true, all_uv1 = true, any_color = false, any_uv0_missing = false;
+    bool all_tangents = true, all_uv1 = true, any_uv1 = false, any_color = false, any_uv0_missing = false;
     int points_lines = 0; // primitives of points or lines passed over
 };
 

@@ -129,6 +129,7 @@ void emit_primitive(std::vector<double> &P, std::vector<double> &UV, std::vector
     const uint32_t base = uint32_t(b.pos.size() / 3);
     if (T.empty()) b.all_tangents = false;
     if (UV1.empty()) b.all_uv1 = false;
+    else b.any_uv1 = true;
     if (!C.empty()) b.any_color = true;
     if (UV.empty()) b.any_uv0_missing = true;
     for (size_t i = 0; i < n_out; i++) {
@@ -148,8 +149,9 @@ void emit_primitive(std::vector<double> &P, std::vector<double> &UV, std::vector
         b.uv0_missing.push_back(UV.empty() ? 1 : 0);
         for (size_t c = 0; c < 4; c++)
             b.col.push_back(C.empty() || c >= col_comps ? 1.0f : float(C[i * col_comps + c]));
-        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2]));
-        b.uv1.push_back(UV1.empty() ? 0.0f : float(UV1[i * 2 + 1]));
+        // NaN marks the vertices of primitives without TEXCOORD_1 (nacre_io_mesh.uvs1)
+        b.uv1.push_back(UV1.empty() ? std::nanf("") : float(UV1[i * 2]));
+        b.uv1.push_back(UV1.empty() ? std::nanf("") : float(UV1[i * 2 + 1]));
         double n[3] = {0, 0, 0}, t[4] = {0, 0, 0, 1};
         {
             const double *s = &N[i * 3];

@@ -45,7 +45,8 @@ typedef struct nacre_io_mesh {
     float *positions; /* 3 per vertex */
     float *normals;   /* 3 per vertex: the file's, or flat ones where it has none */
     float *uvs;       /* 2 per vertex (UV0; 0 where uv0_missing) */
-    float *uvs1;      /* 2 per vertex (TEXCOORD_1, for light maps), or NULL unless every primitive has it */
+    float *uvs1;      /* 2 per vertex (TEXCOORD_1, for light maps), NaN on the vertices of primitives
+                         without it; NULL when no primitive has it */
     float *tangents;  /* 4 per vertex, or NULL */
     float *colors;    /* 4 per vertex (COLOR_0, linear RGBA, 1 where a primitive has none), or NULL */
     uint8_t *uv0_missing; /* 1 per vertex: 1 where its primitive had no TEXCOORD_0; NULL when all had it */

@@ -338,17 +338,44 @@ static void use_uv0(nacre_mesh *m)
 #define UV0_ISLANDS_MAX 16
 static bool uv0_serves(const nacre_uv_report *r) { return r->islands <= UV0_ISLANDS_MAX; }
 
+/* The triangles with TEXCOORD_1 become piece 0, kept as their file lays them out (lm_uv holds
+ * it for the atlas, NACRE_PARAM_LM), the charts of the others follow, renumbered from 1. */
+static bool keep_uv1(nacre_mesh *m, const float *uv1, uint32_t *chart, uint32_t *count)
+{
+    const uint32_t tris = m->index_count / 3;
+    uint32_t *renum = malloc(sizeof *renum * (*count ? *count : 1)), n = 1;
+    if (!renum) return false;
+    for (uint32_t c = 0; c < *count; ++c) renum[c] = UINT32_MAX;
+    for (uint32_t t = 0; t < tris; ++t) {
+        if (chart[t] == UINT32_MAX) continue;
+        bool with = true;
+        for (int c = 0; c < 3; ++c) with = with && isfinite(uv1[2 * (size_t)m->indices[3 * t + c]]);
+        if (with) {
+            chart[t] = 0;
+            continue;
+        }
+        if (renum[chart[t]] == UINT32_MAX) renum[chart[t]] = n++;
+        chart[t] = renum[chart[t]];
+    }
+    free(renum);
+    for (uint32_t i = 0; i < m->vertex_count; ++i)
+        if (isfinite(uv1[2 * (size_t)i])) memcpy(m->vertices[i].lm_uv, uv1 + 2 * (size_t)i, 2 * sizeof(float));
+    *count = n;
+    return true;
+}
+
 /* The atlas: UV0's islands packed apart where there are few and they place uniquely, else
  * charts grown from the geometry; refused only where neither places (a mesh of more pieces
  * than one light map holds). */
-static nacre_result build_atlas(nacre_mesh *m, const uint32_t *island, uint32_t n0, const bool *deg0, nacre_error *err)
+static nacre_result build_atlas(nacre_mesh *m, const uint32_t *island, uint32_t n0, const bool *deg0,
+                                const float *uv1_part, nacre_error *err)
 {
     const uint32_t tris = m->index_count / 3;
     char why[sizeof m->lightmap_problem] = "";
     bool placed = false;
     double overlap = 0;
     nacre_result r = NACRE_OK;
-    if (n0 <= UV0_ISLANDS_MAX) {
+    if (n0 <= UV0_ISLANDS_MAX && !uv1_part) {
         /* the atlas splits vertices: try it on a copy, keep it only where it holds */
         nacre_vertex *saved = malloc(sizeof *saved * m->vertex_count);
         uint32_t *saved_ix = malloc(sizeof *saved_ix * (m->index_count ? m->index_count : 1)), saved_n = m->vertex_count;
@@ -358,7 +385,11 @@ static nacre_result build_atlas(nacre_mesh *m, const uint32_t *island, uint32_t 
         }
         memcpy(saved, m->vertices, sizeof *saved * m->vertex_count);
         memcpy(saved_ix, m->indices, sizeof *saved_ix * m->index_count);
-        r = nacre_uv_atlas_build(m, island, n0, deg0, &placed, why, sizeof why, err);
+        uint8_t *how0 = malloc(n0 ? n0 : 1);
+        for (uint32_t i = 0; how0 && i < n0; ++i) how0[i] = deg0[i] ? NACRE_PARAM_PLANE : NACRE_PARAM_UV0;
+        r = how0 ? nacre_uv_atlas_build(m, island, n0, how0, &placed, why, sizeof why, err)
+                 : NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", m->name);
+        free(how0);
         const nacre_uv_set lm1 = {m->vertices[0].lm_uv, sizeof(nacre_vertex) / sizeof(float)};
         if (r == NACRE_OK && placed && !nacre_uv_overlap(lm1, m->indices, m->index_count, NACRE_UV_GRID, &overlap))
             r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory measuring the atlas", m->name);
@@ -382,15 +413,17 @@ static nacre_result build_atlas(nacre_mesh *m, const uint32_t *island, uint32_t 
     placed = false;
     for (int pass = 0; pass < 2 && !placed && r == NACRE_OK; ++pass) {
         uint32_t *chart = malloc(sizeof *chart * (tris ? tris : 1)), nc = 0;
-        bool *flat = NULL;
-        if (!chart || !nacre_uv_charts(m, pass == 0, chart, &nc) || !(flat = malloc(nc ? nc : 1))) {
+        uint8_t *how = NULL;
+        if (!chart || !nacre_uv_charts(m, pass == 0, chart, &nc) || (uv1_part && !keep_uv1(m, uv1_part, chart, &nc)) ||
+            !(how = malloc(nc ? nc : 1))) {
             free(chart);
             return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory charting the mesh", m->name);
         }
-        memset(flat, 1, nc ? nc : 1);
+        memset(how, NACRE_PARAM_PLANE, nc ? nc : 1);
+        if (uv1_part) how[0] = NACRE_PARAM_LM;
         overlap = 0, why[0] = 0;
-        r = nacre_uv_atlas_build(m, chart, nc, flat, &placed, why, sizeof why, err);
-        free(chart), free(flat);
+        r = nacre_uv_atlas_build(m, chart, nc, how, &placed, why, sizeof why, err);
+        free(chart), free(how);
     }
     const nacre_uv_set lm2 = {m->vertices[0].lm_uv, sizeof(nacre_vertex) / sizeof(float)};
     if (r == NACRE_OK && placed && !nacre_uv_overlap(lm2, m->indices, m->index_count, NACRE_UV_GRID, &overlap))
@@ -417,14 +450,29 @@ nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_er
     m->lm_index_count = 0;
     m->uv1_report = (nacre_uv_report){0};
     bool ok = island && measure(m, s0, island, &n0, &deg0, &deg_area0, &m->uv0_report);
+    /* TEXCOORD_1 on some primitives only (NaN on the others' vertices): measured on the
+     * triangles that have it; where unique there, the atlas keeps it and charts the rest */
+    uint32_t *with1 = NULL, n_with1 = 0;
     if (ok && uv1) {
-        uint32_t *island1 = malloc(sizeof *island1 * (tris ? tris : 1)), n1;
-        ok = island1 && measure(m, (nacre_uv_set){uv1, 2}, island1, &n1, &deg1, &deg_area1, &m->uv1_report);
+        with1 = malloc(sizeof *with1 * 3 * (size_t)(tris ? tris : 1));
+        ok = with1 != NULL;
+        for (uint32_t t = 0; ok && t < tris; ++t) {
+            bool all = true;
+            for (int c = 0; c < 3; ++c) all = all && isfinite(uv1[2 * (size_t)m->indices[3 * t + c]]);
+            if (all) memcpy(&with1[3 * (size_t)n_with1++], &m->indices[3 * t], 3 * sizeof *with1);
+        }
+        nacre_mesh view = *m;
+        view.indices = with1, view.index_count = 3 * n_with1;
+        uint32_t *island1 = malloc(sizeof *island1 * (n_with1 ? n_with1 : 1)), n1;
+        ok = ok && island1 && measure(&view, (nacre_uv_set){uv1, 2}, island1, &n1, &deg1, &deg_area1, &m->uv1_report);
+        m->uv1_report.triangles = n_with1;
         free(island1);
     }
+    m->uv0_report.triangles = tris;
+    const bool uv1_unique = uv1 && ok && n_with1 > 0 && unique(&m->uv1_report, deg_area1);
     if (!ok) {
         r = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory measuring the UVs", m->name);
-    } else if (uv1 && unique(&m->uv1_report, deg_area1)) {
+    } else if (uv1_unique && n_with1 == tris) {
         m->lightmap_uv = NACRE_LIGHTMAP_UV_UV1;
         m->lightmap_overlap = m->uv1_report.overlap;
         for (uint32_t i = 0; i < m->vertex_count; ++i) memcpy(m->vertices[i].lm_uv, uv1 + 2 * (size_t)i, 2 * sizeof(float));
@@ -434,9 +482,9 @@ nacre_result nacre_mesh_lightmap_setup(nacre_mesh *m, const float *uv1, nacre_er
         m->lightmap_overlap = m->uv0_report.overlap;
         use_uv0(m);
     } else {
-        r = build_atlas(m, island, n0, deg0, err);
+        r = build_atlas(m, island, n0, deg0, uv1_unique ? uv1 : NULL, err);
     }
-    free(island), free(deg0), free(deg1);
+    free(island), free(deg0), free(deg1), free(with1);
     /* UV0 as it is keeps its borders as they were (the goldens' light maps); every UV set made
      * for the light maps, or given for them, gets skirts */
     if (r == NACRE_OK && m->lightmap_uv != NACRE_LIGHTMAP_UV_UV0 && m->lightmap_uv != NACRE_LIGHTMAP_UV_NONE)
@@ -452,10 +500,12 @@ const char *nacre_lightmap_uv_name(nacre_lightmap_uv uv)
     return (unsigned)uv < sizeof names / sizeof names[0] ? names[uv] : "?";
 }
 
-static int report_line(char *buf, size_t len, const char *set, const nacre_uv_report *r)
+static int report_line(char *buf, size_t len, const char *set, const nacre_uv_report *r, uint32_t tris)
 {
-    return snprintf(buf, len, "  %s: %u island%s (%u without UV area, %u reaching outside [0,1]), %.1f%% of its texels shared\n",
-                    set, r->islands, r->islands == 1 ? "" : "s", r->degenerate_islands, r->outside_islands,
+    char on[64] = "";
+    if (r->triangles < tris) snprintf(on, sizeof on, " on %u of the %u triangles", r->triangles, tris);
+    return snprintf(buf, len, "  %s%s: %u island%s (%u without UV area, %u reaching outside [0,1]), %.1f%% of its texels shared\n",
+                    set, on, r->islands, r->islands == 1 ? "" : "s", r->degenerate_islands, r->outside_islands,
                     100.0 * r->overlap);
 }
 
@@ -471,10 +521,10 @@ int nacre_mesh_summary(const nacre_mesh *m, char *buf, size_t len)
     PUT(snprintf(AT, "mesh %s: %u vertices, %u triangles, %.3g x %.3g x %.3g m\n", m->name ? m->name : "?",
                  m->vertex_count, m->index_count / 3, (double)(m->bounds_max[0] - m->bounds_min[0]),
                  (double)(m->bounds_max[1] - m->bounds_min[1]), (double)(m->bounds_max[2] - m->bounds_min[2])));
-    PUT(report_line(AT, "UV0", &m->uv0_report));
-    if (m->uv1_report.present) PUT(report_line(AT, "UV1", &m->uv1_report));
+    PUT(report_line(AT, "UV0", &m->uv0_report, m->index_count / 3));
+    if (m->uv1_report.present) PUT(report_line(AT, "UV1", &m->uv1_report, m->index_count / 3));
     static const char *const how[] = {"UV0 as it is", "TEXCOORD_1", "an atlas of UV0's islands",
-                                       "charts of the geometry"};
+                                       "charts of the geometry (and TEXCOORD_1 where some primitives have it unique)"};
     if (m->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
         PUT(snprintf(AT, "  lightmap_uv: none (light-map mode refuses this mesh: %s)\n", m->lightmap_problem));
     else

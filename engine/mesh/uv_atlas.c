@@ -96,10 +96,11 @@ static bool split_vertices(nacre_mesh *m, const uint32_t *island, uint32_t **ver
     return true;
 }
 
-static void param_of(const nacre_vertex *v, const island_box *b, bool flat, double out[2])
+static void param_of(const nacre_vertex *v, const island_box *b, uint8_t how, double out[2])
 {
-    if (!flat) {
-        out[0] = v->uv[0], out[1] = v->uv[1];
+    if (how != NACRE_PARAM_PLANE) {
+        const float *q = how == NACRE_PARAM_LM ? v->lm_uv : v->uv;
+        out[0] = q[0], out[1] = q[1];
         return;
     }
     for (int a = 0; a < 2; ++a)
@@ -119,13 +120,14 @@ void nacre_uv_plane_axes(const double n_in[3], double axes[2][3])
     b[0] = n[1] * t[2] - n[2] * t[1], b[1] = n[2] * t[0] - n[0] * t[2], b[2] = n[0] * t[1] - n[1] * t[0];
 }
 
-/* Bounds and areas of every island; `flat` marks those projected onto their plane. */
-static void measure_islands(const nacre_mesh *m, const uint32_t *island, const bool *flat, island_box *b, uint32_t n)
+/* Bounds and areas of every island; how[i] says what its parameter is (uv_atlas.h). */
+static void measure_islands(const nacre_mesh *m, const uint32_t *island, const uint8_t *how, island_box *b, uint32_t n)
 {
+#define flat_(i) (how[i] == NACRE_PARAM_PLANE)
     const uint32_t tris = m->index_count / 3;
     double (*normal)[3] = calloc(n ? n : 1, sizeof *normal);
     for (uint32_t t = 0; normal && t < tris; ++t) {
-        if (island[t] == UINT32_MAX || !flat[island[t]]) continue;
+        if (island[t] == UINT32_MAX || !flat_(island[t])) continue;
         const float *p0 = m->vertices[m->indices[3 * t]].position, *p1 = m->vertices[m->indices[3 * t + 1]].position,
                     *p2 = m->vertices[m->indices[3 * t + 2]].position;
         double e1[3], e2[3], *s = normal[island[t]];
@@ -134,14 +136,14 @@ static void measure_islands(const nacre_mesh *m, const uint32_t *island, const b
     }
     for (uint32_t i = 0; i < n; ++i) {
         b[i] = (island_box){.lo = {INFINITY, INFINITY}, .hi = {-INFINITY, -INFINITY}, .tilt = {{1, -1}, {1, -1}}};
-        if (flat[i]) nacre_uv_plane_axes(normal ? normal[i] : (double[3]){0, 0, 1}, b[i].axes);
+        if (flat_(i)) nacre_uv_plane_axes(normal ? normal[i] : (double[3]){0, 0, 1}, b[i].axes);
     }
     free(normal);
     /* A projected island turns in its plane to its principal axes, the long one along u: a
      * diagonal strip (a rim, a cable) then fills its box, and the shelves stay low. */
     double (*mom)[6] = calloc(n ? n : 1, sizeof *mom); /* w, x, y, xx, xy, yy */
     for (uint32_t t = 0; mom && t < tris; ++t) {
-        if (island[t] == UINT32_MAX || !flat[island[t]]) continue;
+        if (island[t] == UINT32_MAX || !flat_(island[t])) continue;
         double w = nacre_uv_world_area2(m, t), *q = mom[island[t]];
         for (int k = 0; k < 3; ++k) {
             double p[2];
@@ -152,7 +154,7 @@ static void measure_islands(const nacre_mesh *m, const uint32_t *island, const b
     }
     for (uint32_t i = 0; mom && i < n; ++i) {
         const double *q = mom[i];
-        if (!flat[i] || !(q[0] > 0)) continue;
+        if (!flat_(i) || !(q[0] > 0)) continue;
         double mx = q[1] / q[0], my = q[2] / q[0];
         double cxx = q[3] / q[0] - mx * mx, cxy = q[4] / q[0] - mx * my, cyy = q[5] / q[0] - my * my;
         double phi = 0.5 * atan2(2 * cxy, cxx - cyy), c = cos(phi), sn = sin(phi), ax[2][3];
@@ -166,10 +168,10 @@ static void measure_islands(const nacre_mesh *m, const uint32_t *island, const b
         island_box *x = &b[island[t]];
         double q[3][2];
         for (int k = 0; k < 3; ++k) {
-            param_of(&m->vertices[m->indices[3 * t + k]], x, flat[island[t]], q[k]);
+            param_of(&m->vertices[m->indices[3 * t + k]], x, how[island[t]], q[k]);
             for (int a = 0; a < 2; ++a) x->lo[a] = fmin(x->lo[a], q[k][a]), x->hi[a] = fmax(x->hi[a], q[k][a]);
         }
-        for (int k = 0; flat[island[t]] && k < 3; ++k) {
+        for (int k = 0; flat_(island[t]) && k < 3; ++k) {
             const float *nv = m->vertices[m->indices[3 * t + k]].normal;
             for (int a = 0; a < 2; ++a) {
                 double d = x->axes[a][0] * nv[0] + x->axes[a][1] * nv[1] + x->axes[a][2] * nv[2];
@@ -180,17 +182,18 @@ static void measure_islands(const nacre_mesh *m, const uint32_t *island, const b
         x->world += 0.5 * nacre_uv_world_area2(m, t);
     }
     for (uint32_t i = 0; i < n; ++i) b[i].scale = b[i].param > 0 && b[i].world > 0 ? sqrt(b[i].world / b[i].param) : 0;
+#undef flat_
 }
 
 /* The texel floor of every island at `k` (1 in full): NACRE_ATLAS_FLOOR, and on a projected island
  * NACRE_ATLAS_PER_RADIAN texels for each radian its normals turn along the axis. The light is
  * interpolated between texels, with an error that grows as (texel x curvature)^2: a bevel or a
  * cable a few texels round needs more of them than its area gives. */
-static void set_floors(island_box *b, uint32_t n, const bool *flat, double k)
+static void set_floors(island_box *b, uint32_t n, const uint8_t *how, double k)
 {
     for (uint32_t i = 0; i < n; ++i)
         for (int a = 0; a < 2; ++a) {
-            double turn = flat[i] && b[i].tilt[a][1] >= b[i].tilt[a][0]
+            double turn = how[i] == NACRE_PARAM_PLANE && b[i].tilt[a][1] >= b[i].tilt[a][0]
                               ? asin(fmin(1.0, b[i].tilt[a][1])) - asin(fmax(-1.0, b[i].tilt[a][0])) : 0.0;
             b[i].floor[a] = fmax(NACRE_ATLAS_FLOOR, k * turn * NACRE_ATLAS_PER_RADIAN);
         }
@@ -228,7 +231,7 @@ static int cmp_height(const void *pa, const void *pb)
     return a->island < b->island ? -1 : a->island > b->island;
 }
 
-nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_t n, const bool *degenerate,
+nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_t n, const uint8_t *how,
                                   bool *placed, char *why, size_t why_len, nacre_error *err)
 {
     *placed = false;
@@ -238,7 +241,7 @@ nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_
         free(b), free(order);
         return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory building the light-map atlas", m->name);
     }
-    measure_islands(m, island, degenerate, b, n);
+    measure_islands(m, island, how, b, n);
     by_height *sorted = malloc(sizeof *sorted * (n ? n : 1));
     if (!sorted) {
         free(b), free(order), free(vertex_island);
@@ -256,9 +259,9 @@ nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_
     }
     /* the curvature floors give way (halving) before the islands fail to fit */
     double fk = 1;
-    set_floors(b, n, degenerate, fk);
-    while (n > 0 && fk > 1.0 / 64 && !shelf(b, order, n, 0, false)) set_floors(b, n, degenerate, fk *= 0.5);
-    if (n > 0 && !shelf(b, order, n, 0, false)) set_floors(b, n, degenerate, fk = 0);
+    set_floors(b, n, how, fk);
+    while (n > 0 && fk > 1.0 / 64 && !shelf(b, order, n, 0, false)) set_floors(b, n, how, fk *= 0.5);
+    if (n > 0 && !shelf(b, order, n, 0, false)) set_floors(b, n, how, fk = 0);
     if (n == 0 || !shelf(b, order, n, 0, false)) {
         snprintf(why, why_len,
                  "its %u separate pieces do not fit one light map, even at the least size of %g texels and %g of "
@@ -279,21 +282,21 @@ nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_
         nacre_vertex *x = &m->vertices[v];
         uint32_t i = vertex_island[v];
         double s = i != UINT32_MAX ? lo * b[i].scale : 0, sa[2] = {s, s};
+        double q[2] = {0, 0};
+        if (i != UINT32_MAX) param_of(x, &b[i], how[i], q); /* before lm_uv is overwritten */
         memset(x->lm_from_uv, 0, sizeof x->lm_from_uv);
         memcpy(x->lm_density, x->uv_density, sizeof x->lm_density);
         x->lm_uv[0] = x->lm_uv[1] = 0;
         if (!*placed || i == UINT32_MAX || !(s > 0)) continue;
-        double q[2];
-        param_of(x, &b[i], degenerate[i], q);
         for (int a = 0; a < 2; ++a) {
             /* the texel floor stretches an island too small for it along that axis */
             double ext = b[i].hi[a] - b[i].lo[a];
             if (ext > 0 && s * ext < b[i].floor[a]) sa[a] = b[i].floor[a] / ext;
             x->lm_uv[a] = (float)((q[a] - b[i].lo[a]) * sa[a] + b[i].at[a] + NACRE_ATLAS_PAD);
             /* metres per light-map unit: UV0's density over the island's scale, or the plane's */
-            x->lm_density[a] = (float)(degenerate[i] ? 1.0 / sa[a] : x->uv_density[a] / sa[a]);
+            x->lm_density[a] = (float)(how[i] != NACRE_PARAM_UV0 ? 1.0 / sa[a] : x->uv_density[a] / sa[a]);
         }
-        if (!degenerate[i]) x->lm_from_uv[0] = (float)sa[0], x->lm_from_uv[3] = (float)sa[1];
+        if (how[i] == NACRE_PARAM_UV0) x->lm_from_uv[0] = (float)sa[0], x->lm_from_uv[3] = (float)sa[1];
     }
     free(b), free(order), free(vertex_island);
     return NACRE_OK;

@@ -26,11 +26,16 @@ double nacre_uv_world_area2(const nacre_mesh *m, uint32_t t);
 /* Two unit axes spanning the plane perpendicular to n (any plane when n is zero). */
 void nacre_uv_plane_axes(const double n[3], double axes[2][3]);
 
-/* uv_atlas.c: repacks the islands of UV0 (island per triangle as above) into the unit square and
- * fills every vertex's lm_uv, lm_density and lm_from_uv; splits vertices that two islands share.
+/* What an island's parameter is: its UV0, its vertices projected onto the island's mean plane
+ * (metres; charts, and UV0 islands without area), or the lm_uv its vertices hold when the atlas
+ * is built (TEXCOORD_1 of the primitives that have it). */
+enum { NACRE_PARAM_UV0 = 0, NACRE_PARAM_PLANE = 1, NACRE_PARAM_LM = 2 };
+
+/* uv_atlas.c: packs the islands (island[t] per triangle, how[i] each one's parameter) into the
+ * unit square and fills every vertex's lm_uv, lm_density and lm_from_uv; splits vertices that two islands share.
  * false with a reason in `why` when the islands cannot be placed. */
 nacre_result nacre_uv_atlas_build(nacre_mesh *m, const uint32_t *island, uint32_t island_count,
-                                  const bool *degenerate, bool *placed, char *why, size_t why_len,
+                                  const uint8_t *how, bool *placed, char *why, size_t why_len,
                                   nacre_error *err);
 
 #endif

@@ -66,6 +66,7 @@ typedef enum nacre_lightmap_uv {
 /* What a UV set holds, measured on a 256 x 256 grid of texels over [0,1]^2. */
 typedef struct nacre_uv_report {
     bool present;
+    uint32_t triangles;          /* triangles that have the set (TEXCOORD_1 may be on some primitives only) */
     float overlap;               /* of the texels the set covers, the fraction covered twice or more */
     uint32_t islands;            /* connected parts (joined as in the atlas) */
     uint32_t degenerate_islands; /* islands without UV area (all their UVs on a line or a point) */
