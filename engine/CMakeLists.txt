@@ -8,6 +8,7 @@
 #   nacre_json      json/: strict JSON with located tokens; JSON files read whole, relative paths
 #   nacre_material  material/: the key table, the parser, the validation, the writer, the API
 #   nacre_mesh      mesh/: meshes, placed, their light-map UVs and atlases
+#   nacre_anim      anim/: glTF animations sampled and posed onto a mesh (nacre/anim.h)
 #   nacre_image     image/: images, the Gaussian pyramids of blurred maps
 #   nacre_params    params/: material + mesh + frame -> GPU blocks; the camera; light-map pyramids
 #   nacre_scene     scene/: scene files: the walk, the loading, glTF materials, picking, summary
@@ -41,7 +42,7 @@ find_package(ZLIB REQUIRED)
 nacre_engine_library(nacre_io io
   SOURCES io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
           io/image_read.cpp io/image_write.cpp io/gltf_model.cpp io/gltf_io.cpp io/gltf_accessor.cpp
-          io/gltf_scene.cpp io/gltf_primitive.cpp
+          io/gltf_scene.cpp io/gltf_primitive.cpp io/gltf_pose.cpp io/gltf_rig.cpp
   DEPS nacre_util
   # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
   PRIVATE_DEPS PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
@@ -79,6 +80,11 @@ nacre_engine_library(nacre_mesh mesh
     mesh/mesh_uvgen.c  # UV0 where a glTF primitive has no TEXCOORD_0
   DEPS nacre_io nacre_util)
 
+nacre_engine_library(nacre_anim anim
+  SOURCES anim/anim_sample.c  # one channel sampled: LINEAR, STEP, CUBICSPLINE
+          anim/anim.c         # nacre/anim.h: a glTF file's clips posed onto its mesh
+  DEPS nacre_mesh nacre_io nacre_util)
+
 nacre_engine_library(nacre_image image
   SOURCES image/image.c        # nacre/image.h
           image/map_pyramid.c  # Gaussian pyramids of blurred maps
@@ -98,10 +104,10 @@ nacre_engine_library(nacre_scene scene
 
 # Everything below the GPU, for the tools and tests that need no Vulkan (not installed: the
 # libraries themselves are).
-set(NACRE_CPU_LIBS nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json nacre_io nacre_util
+set(NACRE_CPU_LIBS nacre_scene nacre_params nacre_image nacre_anim nacre_mesh nacre_material nacre_json nacre_io nacre_util
     PARENT_SCOPE)
 add_library(nacre_core INTERFACE)
-target_link_libraries(nacre_core INTERFACE nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json
+target_link_libraries(nacre_core INTERFACE nacre_scene nacre_params nacre_image nacre_anim nacre_mesh nacre_material nacre_json
                       nacre_io nacre_util)
 
 # Pipeline variants (gpu/variant.c): programs and pipeline keys as plain data, no Vulkan calls
@@ -132,12 +138,12 @@ add_dependencies(nacre nacre_shaders)
 target_include_directories(nacre
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${NACRE_GPU_DIR} ${NACRE_SPV_DIR})
-target_link_libraries(nacre PUBLIC nacre_scene nacre_image nacre_params nacre_mesh nacre_material nacre_io nacre_util
+target_link_libraries(nacre PUBLIC nacre_scene nacre_image nacre_params nacre_anim nacre_mesh nacre_material nacre_io nacre_util
                       PRIVATE Vulkan::Vulkan Threads::Threads m)
 target_compile_options(nacre PRIVATE ${NACRE_WARNINGS})
 set_target_properties(nacre PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
 
-install(TARGETS nacre nacre_scene nacre_params nacre_image nacre_mesh nacre_material nacre_json nacre_io
+install(TARGETS nacre nacre_scene nacre_params nacre_image nacre_anim nacre_mesh nacre_material nacre_json nacre_io
                 nacre_util ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/nacre ${PROJECT_SOURCE_DIR}/shaders/include/nacre DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 file(RELATIVE_PATH NACRE_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)

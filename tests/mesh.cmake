@@ -12,3 +12,6 @@ endif()
 # skipped where the package is not in the corpus cache or installed).
 nacre_add_test(NAME test_gltf_suite SOURCES test_gltf_suite.c)
 target_link_libraries(test_gltf_suite PRIVATE nacre_test_render)
+# Skins, morph targets and animations: the default pose, the channel sampler, clips posed onto the
+# mesh with its light-map skirts (tests/data/anim from tools/fixture/gen_anim_fixture.c).
+nacre_add_test(NAME test_anim SOURCES test_anim.c CPU)

@@ -10,19 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 
-namespace {
-
-using nacre_gltf::fail;
-
-void add_mesh(const tinygltf::Model &m, int mi, const nacre_gltf::Mat4 &M, nacre_gltf::Builder &b)
-{
-    if (mi < 0 || size_t(mi) >= m.meshes.size()) fail("mesh %d does not exist", mi);
-    for (size_t pi = 0; pi < m.meshes[size_t(mi)].primitives.size(); pi++)
-        nacre_gltf::add_primitive(m, mi, int(pi), M, b);
-}
-
-} // namespace
-
 extern "C" {
 
 int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t errlen)
@@ -32,9 +19,7 @@ int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t e
         nacre_gltf::Builder b;
         tinygltf::Model model;
         nacre_gltf::load_model(path, model, nullptr, nullptr);
-        nacre_gltf::walk(model, [&](int, int mesh, const nacre_gltf::Mat4 &M) {
-            if (mesh >= 0) add_mesh(model, mesh, M, b);
-        });
+        nacre_gltf::build_merged(model, nullptr, b); // the default pose
         if (b.idx.empty()) nacre_gltf::fail_no_triangles(b.points_lines);
         nacre_gltf::to_io_mesh(b, out);
         return 0;

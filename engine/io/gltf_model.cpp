@@ -202,16 +202,22 @@ template <typename T> T *copy_out(const std::vector<T> &v)
     return p;
 }
 
-void visit(const tinygltf::Model &m, int ni, const Mat4 &parent, std::vector<char> &seen, const NodeVisit &fn)
+const NodeTRS *over_of(const Pose *pose, int ni)
+{
+    return pose && size_t(ni) < pose->trs.size() && pose->trs[size_t(ni)].set ? &pose->trs[size_t(ni)] : nullptr;
+}
+
+void visit(const tinygltf::Model &m, int ni, const Mat4 &parent, std::vector<char> &seen, const NodeVisit &fn,
+           const Pose *pose)
 {
     if (ni < 0 || size_t(ni) >= m.nodes.size()) fail("node %d does not exist", ni);
     // glTF nodes form a tree; a second visit means a cycle or a shared child.
     if (seen[size_t(ni)]) fail("node %d is reached twice: the node graph is not a tree", ni);
     seen[size_t(ni)] = 1;
     const tinygltf::Node &n = m.nodes[size_t(ni)];
-    Mat4 M = mul(parent, node_matrix(n, ni));
+    Mat4 M = mul(parent, node_matrix(n, ni, over_of(pose, ni)));
     fn(ni, n.mesh, M);
-    for (int c : n.children) visit(m, c, M, seen, fn);
+    for (int c : n.children) visit(m, c, M, seen, fn, pose);
 }
 
 } // namespace
@@ -235,8 +241,15 @@ Mat4 mul(const Mat4 &a, const Mat4 &b)
     return r;
 }
 
-Mat4 node_matrix(const tinygltf::Node &n, int idx)
+Mat4 node_matrix(const tinygltf::Node &n, int idx, const NodeTRS *over)
 {
+    if (over) {
+        tinygltf::Node o;
+        o.translation.assign(over->t, over->t + 3);
+        o.rotation.assign(over->r, over->r + 4);
+        o.scale.assign(over->s, over->s + 3);
+        return node_matrix(o, idx);
+    }
     if (!n.matrix.empty()) {
         if (n.matrix.size() != 16 || !all_finite(n.matrix))
             fail("node %d: matrix must be 16 finite numbers", idx);
@@ -357,7 +370,52 @@ bool begin_load(const char *fn, const char *path, void *out, size_t out_size, ch
     return true;
 }
 
-void walk(const tinygltf::Model &model, const NodeVisit &fn)
+std::vector<Mat4> world_matrices(const tinygltf::Model &m, const Pose *pose)
+{
+    const size_t n = m.nodes.size();
+    std::vector<int> parent(n, -1);
+    for (size_t i = 0; i < n; i++)
+        for (int c : m.nodes[i].children) {
+            if (c < 0 || size_t(c) >= n) fail("node %zu: child %d does not exist", i, c);
+            if (parent[size_t(c)] >= 0) fail("node %d is reached twice: the node graph is not a tree", c);
+            parent[size_t(c)] = int(i);
+        }
+    std::vector<Mat4> W(n);
+    std::vector<char> done(n, 0);
+    std::vector<int> chain;
+    for (size_t i = 0; i < n; i++) {
+        // Up to the first node done (or a root), then down again: no recursion on a deep chain.
+        chain.clear();
+        for (int j = int(i); j >= 0 && !done[size_t(j)]; j = parent[size_t(j)]) {
+            if (chain.size() > n) fail("node %d is in a cycle: the node graph is not a tree", j);
+            chain.push_back(j);
+        }
+        for (size_t k = chain.size(); k-- > 0;) {
+            const int j = chain[k], p = parent[size_t(j)];
+            const Mat4 L = node_matrix(m.nodes[size_t(j)], j, over_of(pose, j));
+            W[size_t(j)] = p < 0 ? L : mul(W[size_t(p)], L);
+            done[size_t(j)] = 1;
+        }
+    }
+    return W;
+}
+
+void build_merged(const tinygltf::Model &model, const Pose *pose, Builder &b)
+{
+    const std::vector<Mat4> worlds = model.skins.empty() ? std::vector<Mat4>() : world_matrices(model, pose);
+    walk(
+        model,
+        [&](int ni, int mi, const Mat4 &M) {
+            if (mi < 0) return;
+            if (size_t(mi) >= model.meshes.size()) fail("mesh %d does not exist", mi);
+            const Deform d = deform_for(model, ni, mi, worlds, pose);
+            for (size_t pi = 0; pi < model.meshes[size_t(mi)].primitives.size(); pi++)
+                add_primitive(model, mi, int(pi), M, b, &d);
+        },
+        pose);
+}
+
+void walk(const tinygltf::Model &model, const NodeVisit &fn, const Pose *pose)
 {
     Mat4 I = identity();
     std::vector<char> seen(model.nodes.size(), 0);
@@ -365,14 +423,14 @@ void walk(const tinygltf::Model &model, const NodeVisit &fn)
         int s = model.defaultScene;
         if (s < 0) s = 0;
         if (size_t(s) >= model.scenes.size()) fail("default scene %d does not exist", s);
-        for (int ni : model.scenes[size_t(s)].nodes) visit(model, ni, I, seen, fn);
+        for (int ni : model.scenes[size_t(s)].nodes) visit(model, ni, I, seen, fn, pose);
     } else if (!model.nodes.empty()) {
         std::vector<char> child(model.nodes.size(), 0);
         for (const tinygltf::Node &n : model.nodes)
             for (int c : n.children)
                 if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = 1;
         for (size_t ni = 0; ni < model.nodes.size(); ni++)
-            if (!child[ni]) visit(model, int(ni), I, seen, fn);
+            if (!child[ni]) visit(model, int(ni), I, seen, fn, pose);
     } else {
         for (size_t mi = 0; mi < model.meshes.size(); mi++) fn(-1, int(mi), I);
     }

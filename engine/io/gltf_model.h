@@ -25,8 +25,37 @@ using Mat4 = std::array<double, 16>;
 
 Mat4 identity();
 Mat4 mul(const Mat4 &a, const Mat4 &b);
-// A node's local transform (matrix, or translation * rotation * scale), every number checked.
-Mat4 node_matrix(const tinygltf::Node &n, int idx);
+// The local transforms and morph weights an animation gives nodes, where they override the
+// file's own (gltf_rig.cpp): per node, or empty for the file's default pose.
+struct NodeTRS {
+    bool set = false;
+    double t[3], r[4], s[3];
+};
+struct Pose {
+    std::vector<NodeTRS> trs;
+    std::vector<std::vector<double>> weights; // an empty entry: the file's default weights
+};
+
+// A node's local transform (matrix, or translation * rotation * scale), every number checked;
+// `over`, where set, replaces its translation, rotation and scale.
+Mat4 node_matrix(const tinygltf::Node &n, int idx, const NodeTRS *over = nullptr);
+// Every node's world matrix under the pose (nullptr: the file's), joints outside the scene's
+// tree too. A node with two parents, or in a cycle, fails.
+std::vector<Mat4> world_matrices(const tinygltf::Model &m, const Pose *pose);
+
+// What deforms one mesh instance (gltf_pose.cpp): its morph weights (the pose's, else the
+// node's, else the mesh's, else 0) and, for a node with a skin, the joint matrices (joint world
+// x inverse bind matrix), which replace the node's own transform (glTF 2.0, 3.7.3.3).
+struct Deform {
+    std::vector<double> weights;
+    std::vector<Mat4> joints;
+    bool skinned = false;
+};
+Deform deform_for(const tinygltf::Model &m, int node, int mesh, const std::vector<Mat4> &worlds, const Pose *pose);
+// The morph targets (weighted) and the skin of d applied to one primitive's attributes in place
+// (P, N, T as read, T 4 per vertex); true where skinned, so the caller applies no node transform.
+bool apply_deform(const tinygltf::Model &m, const tinygltf::Primitive &p, const Deform &d, const char *where,
+                  std::vector<double> &P, std::vector<double> &N, std::vector<double> &T);
 
 // Triangles grown primitive by primitive, node transforms applied.
 struct Builder {
@@ -40,7 +69,8 @@ struct Builder {
 // Primitive pi of mesh mi under world transform M, appended to b: triangle lists, strips and
 // fans (triangulated); points and lines are counted in b.points_lines and skipped; a zero-scale
 // transform adds nothing. Without NORMAL the faces get flat normals (their vertices split).
-void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b);
+// d (may be nullptr: undeformed) gives the morph weights and the skin.
+void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b, const Deform *d = nullptr);
 // b as an io mesh (malloc'd arrays; tangents and UV1 only where every primitive had them,
 // colours and uv0_missing where some primitive had COLOR_0 or lacked TEXCOORD_0).
 void to_io_mesh(const Builder &b, nacre_io_mesh *out);
@@ -57,7 +87,10 @@ void load_model(const char *path, tinygltf::Model &model, tinygltf::LoadImageDat
 // node -1) with its world transform, parents before children. A node reached twice (a cycle, a
 // shared child) fails.
 using NodeVisit = std::function<void(int node, int mesh, const Mat4 &world)>;
-void walk(const tinygltf::Model &m, const NodeVisit &visit);
+void walk(const tinygltf::Model &m, const NodeVisit &visit, const Pose *pose = nullptr);
+// The merged triangles of every mesh the walk reaches, deformed under the pose (nacre_io_gltf_load
+// with pose nullptr; the rig's frames otherwise).
+void build_merged(const tinygltf::Model &m, const Pose *pose, Builder &b);
 
 // The entry checks both C entry points share: `out` given (then zeroed) and a path. False with
 // the message in err otherwise ("fn: null output", "no glTF path given").

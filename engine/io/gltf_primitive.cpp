@@ -202,7 +202,7 @@ void add_draco(const tinygltf::Model &m, const tinygltf::Value &ext, int mode, c
 
 } // namespace
 
-void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b)
+void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Builder &b, const Deform *d)
 {
     const tinygltf::Primitive &p = m.meshes[size_t(mi)].primitives[size_t(pi)];
     const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
@@ -267,7 +267,9 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
         L.resize(nv);
         for (size_t i = 0; i < nv; i++) L[i] = uint32_t(i);
     }
-    emit_primitive(P, UV, N, T, UV1, C, col_comps, L, mode, where, M, b);
+    // Morph targets and skins in the primitive's own space; a skin replaces the node transform.
+    const bool skinned = d && apply_deform(m, p, *d, where, P, N, T);
+    emit_primitive(P, UV, N, T, UV1, C, col_comps, L, mode, where, skinned ? identity() : M, b);
 }
 
 } // namespace nacre_gltf

@@ -299,6 +299,7 @@ void load(const char *path, nacre_io_gltf_scene *s)
     // Groups in the order their material is first met.
     std::vector<std::pair<int, nacre_gltf::Builder>> groups;
     std::vector<nacre_io_gltf_light> lights;
+    const std::vector<Mat4> worlds = model.skins.empty() ? std::vector<Mat4>() : nacre_gltf::world_matrices(model, nullptr);
     nacre_gltf::walk(model, [&](int ni, int mi, const Mat4 &M) {
         if (ni >= 0) {
             read_light(model, model.nodes[size_t(ni)], ni, M, lights);
@@ -307,6 +308,7 @@ void load(const char *path, nacre_io_gltf_scene *s)
         if (mi < 0) return;
         if (size_t(mi) >= model.meshes.size()) fail("mesh %d does not exist", mi);
         const tinygltf::Mesh &mesh = model.meshes[size_t(mi)];
+        const nacre_gltf::Deform d = nacre_gltf::deform_for(model, ni, mi, worlds, nullptr); // the default pose
         for (size_t pi = 0; pi < mesh.primitives.size(); pi++) {
             const int mat = mesh.primitives[pi].material;
             if (mat >= 0 && size_t(mat) >= model.materials.size())
@@ -314,7 +316,7 @@ void load(const char *path, nacre_io_gltf_scene *s)
             size_t g = 0;
             while (g < groups.size() && groups[g].first != mat) g++;
             if (g == groups.size()) groups.emplace_back(mat, nacre_gltf::Builder{});
-            nacre_gltf::add_primitive(model, mi, int(pi), M, groups[g].second);
+            nacre_gltf::add_primitive(model, mi, int(pi), M, groups[g].second, &d);
         }
     });
 

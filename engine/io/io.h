@@ -58,6 +58,52 @@ typedef struct nacre_io_mesh {
 int nacre_io_gltf_load(const char *path, nacre_io_mesh *out, char *err, size_t errlen);
 void nacre_io_mesh_free(nacre_io_mesh *m);
 
+/* ---- a glTF file's animations (gltf_rig.cpp): the file kept open, its clips' channels read and
+ * checked, and the merged mesh of nacre_io_gltf_load rebuilt under any pose of its nodes. */
+
+enum { NACRE_IO_PATH_TRANSLATION = 0, NACRE_IO_PATH_ROTATION, NACRE_IO_PATH_SCALE, NACRE_IO_PATH_WEIGHTS };
+enum { NACRE_IO_INTERP_LINEAR = 0, NACRE_IO_INTERP_STEP, NACRE_IO_INTERP_CUBICSPLINE };
+
+typedef struct nacre_io_gltf_channel {
+    int node, path, interpolation;
+    uint32_t key_count;   /* >= 1, times strictly increasing */
+    uint32_t comps;       /* numbers per value: 3, 4 (x y z w), or the node's morph weight count */
+    float *times;         /* key_count, seconds */
+    float *values;        /* key_count x comps; CUBICSPLINE: key_count x (in-tangent, value, out-tangent) x comps */
+} nacre_io_gltf_channel;
+
+typedef struct nacre_io_gltf_clip {
+    char *name;           /* "" when the file gives none */
+    nacre_io_gltf_channel *channels;
+    uint32_t channel_count;
+    float start, end;     /* the first and last key of its channels, seconds */
+} nacre_io_gltf_clip;
+
+/* A node's local pose: translation, rotation (unit quaternion x y z w), scale and morph weights. */
+typedef struct nacre_io_gltf_node_pose {
+    int has_matrix;       /* the file gives a matrix: not animatable, t r s unused */
+    float t[3], r[4], s[3];
+    float *weights;       /* weight_count: its mesh's morph targets (0 for a node without a mesh) */
+    uint32_t weight_count;
+} nacre_io_gltf_node_pose;
+
+typedef struct nacre_io_gltf_rig {
+    void *model;          /* the file, owned */
+    uint32_t node_count;
+    nacre_io_gltf_node_pose *rest; /* the file's own pose, per node (its weights as deform_for reads them) */
+    nacre_io_gltf_clip *clips;
+    uint32_t clip_count;
+    uint32_t vertex_count, index_count; /* of the merged mesh in the default pose */
+} nacre_io_gltf_rig;
+
+int nacre_io_gltf_rig_load(const char *path, nacre_io_gltf_rig *out, char *err, size_t errlen);
+/* The merged mesh of nacre_io_gltf_load, every node in `pose` (node_count of them): the same
+ * vertices and triangles in the same order, or an error where the pose hides or shows a
+ * primitive (a zero scale) and so changes them. */
+int nacre_io_gltf_rig_pose(const nacre_io_gltf_rig *rig, const nacre_io_gltf_node_pose *pose, nacre_io_mesh *out,
+                           char *err, size_t errlen);
+void nacre_io_gltf_rig_free(nacre_io_gltf_rig *rig);
+
 /* ---- a glTF file as a scene (gltf_scene.cpp): triangles grouped by material, the materials'
  * PBR values and textures, KHR_lights_punctual lights and the first camera. */
 

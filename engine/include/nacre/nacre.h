@@ -30,6 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "nacre/anim.h"
 #include "nacre/image.h"
 #include "nacre/limits.h"
 #include "nacre/material.h"
