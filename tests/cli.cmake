@@ -10,3 +10,7 @@ foreach(mode fault tmpfs interrupt caps)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_lost_${mode} PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77)
 endforeach()
+# nacre render --animate: a mesh file's clip over the frames, light maps every frame, refusals.
+add_test(NAME cli_anim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_anim.sh $<TARGET_FILE:nacre_cli>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_anim PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}")

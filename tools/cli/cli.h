@@ -56,6 +56,11 @@ int cli_scene_option(const char *cmd, int argc, char **argv, int *i, bool overri
 void cli_scene_apply(const cli_scene *s, nacre_material *m);
 /* The scene's mesh: a built-in name or a .gltf/.glb file. */
 nacre_result cli_scene_mesh(const cli_scene *s, nacre_mesh **out, nacre_error *err);
+/* --animate: the animations of mesh file `path` for `mesh` (made from it), and the clip `want`
+ * names (an index or a name; NULL: the first). CLI_OK, or the error printed and CLI_USAGE (a
+ * built-in mesh, an unknown clip) or CLI_FAIL (a file that will not load or has no animation). */
+int cli_open_clip(const char *cmd, const char *path, const char *want, const nacre_mesh *mesh, nacre_anim **out,
+                  uint32_t *clip);
 /* The frame: the camera and one white directional light. */
 nacre_frame_desc cli_scene_frame(const cli_scene *s);
 /* A scene file's frame: its camera and lights (else nacre's defaults), with --view and --light

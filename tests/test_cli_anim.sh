@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# nacre render --animate (issue 26 point 3): a mesh file's clip played over the frames, posed on
+# the CPU with the light maps recomputed every frame (their passes run once a frame, where a
+# still mesh runs them once), the clip picked by index or name, and the refusals: a built-in
+# mesh, a scene file, an unknown clip, --clip without --animate. Ends with "N passed, N failed".
+set -u
+NACRE=$1
+. "$(dirname "$0")/support/check.sh"
+
+runs() { # the runs of pass $2 in stats file $1
+  python3 -c "import json,sys; print([p['runs'] for p in json.load(open(sys.argv[1]))['passes'] if p['name']==sys.argv[2]][0])" "$1" "$2"
+}
+
+expect 0 "animate" -- "$NACRE" render materials/heart.json --mesh tests/data/anim/morph.gltf --animate --frames 3 \
+  --size 32x32 -o "$T/a.png" --stats "$T/a.json" --validate
+has "$T/out" "clip 0 (open, 1 s) posed in" "animate: the clip named"
+[ "$(runs "$T/a.json" lightmap)" = 3 ] && ok || bad "animate: light maps not recomputed every frame"
+expect 0 "still" -- "$NACRE" render materials/heart.json --mesh tests/data/anim/morph.gltf --frames 3 \
+  --size 32x32 -o "$T/s.png" --stats "$T/s.json"
+[ "$(runs "$T/s.json" lightmap)" = 1 ] && ok || bad "still: light maps recomputed without a change"
+# The last frame is 2/3 into the clip: not the still (default) pose.
+cmp -s "$T/a.png" "$T/s.png" && bad "animate: the last frame is the still pose" || ok
+expect 0 "clip by name" -- "$NACRE" render materials/heart.json --mesh tests/data/anim/morph.gltf --animate --clip step \
+  --frames 2 --size 32x32 -o "$T/c.png"
+has "$T/out" "clip 2 (step" "clip by name"
+expect 0 "skin" -- "$NACRE" render materials/heart.json --mesh tests/data/anim/skin.gltf --animate --frames 2 \
+  --size 32x32 -o "$T/k.png" --validate
+expect 2 "built-in" -- "$NACRE" render materials/heart.json --animate --frames 2 -o "$T/x.png"
+has "$T/err" "the built-in heart has none" "built-in: why"
+expect 2 "unknown clip" -- "$NACRE" render materials/heart.json --mesh tests/data/anim/morph.gltf --animate --clip walk \
+  -o "$T/x.png"
+has "$T/err" "none by that name" "unknown clip: why"
+expect 2 "clip alone" -- "$NACRE" render materials/heart.json --clip 0 -o "$T/x.png"
+expect 2 "scene" -- "$NACRE" render materials/scenes/$(ls materials/scenes | grep '\.json$' | head -1) --animate -o "$T/x.png"
+expect 1 "no animation" -- "$NACRE" render materials/heart.json --mesh tests/data/geo/flat.gltf --animate -o "$T/x.png"
+has "$T/err" "has no animations" "no animation: why"
+[ ! -e "$T/x.png" ] && ok || bad "a refused run wrote an image"
+finish test_cli_anim
