@@ -2,7 +2,7 @@
 # nacre render --animate (issue 26 point 3): a mesh file's clip played over the frames, posed on
 # the CPU with the light maps recomputed every frame (their passes run once a frame, where a
 # still mesh runs them once), the clip picked by index or name, and the refusals: a built-in
-# mesh, a scene file, an unknown clip, --clip without --animate. Ends with "N passed, N failed".
+# mesh, a scene file, an unknown clip, --clip without --animate; and nacre bench --animate. Ends with "N passed, N failed".
 set -u
 NACRE=$1
 . "$(dirname "$0")/support/check.sh"
@@ -35,4 +35,16 @@ expect 2 "scene" -- "$NACRE" render materials/scenes/$(ls materials/scenes | gre
 expect 1 "no animation" -- "$NACRE" render materials/heart.json --mesh tests/data/geo/flat.gltf --animate -o "$T/x.png"
 has "$T/err" "has no animations" "no animation: why"
 [ ! -e "$T/x.png" ] && ok || bad "a refused run wrote an image"
+# nacre bench --animate: the heart and the family's 1, 2, 4, 8 layers, a row each with its three
+# medians, and every posed frame's time by clip time.
+expect 0 "bench animate" -- "$NACRE" bench --animate tests/data/anim/morph.gltf --main-size 32 --frames 10 --no-plots -o "$T/b"
+[ "$(wc -l < "$T/b/anim.csv")" = 6 ] && ok || bad "bench animate: not 5 rows in anim.csv"
+[ "$(wc -l < "$T/b/anim_frames.csv")" = 11 ] && ok || bad "bench animate: not 10 frames in anim_frames.csv"
+python3 - "$T/b/anim.csv" <<'PY' && ok || bad "bench animate: a row without times"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["layers"] for r in rows] == ["2", "1", "2", "4", "8"], rows
+assert all(float(r[k]) > 0 for r in rows for k in ("still_ms", "light_ms", "moving_ms")), rows
+PY
+has "$T/b/anim.md" "| heart | 2 |" "bench animate: the table"
 finish test_cli_anim

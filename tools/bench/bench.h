@@ -253,6 +253,25 @@ void bench_progress_step(bench_progress *p, double weight);
 void bench_progress_end(bench_progress *p);
 
 /* util.c: shared helpers. */
+/* ---- the animated case (anim.c) ----------------------------------------------------------- */
+#define BENCH_ANIM_MAX_FRAMES 240
+typedef struct bench_anim_row {
+    char material[64];
+    int layers, size, frames;
+    /* GPU ms, medians: held still (light maps reused), the light moving every frame, the mesh
+     * posed every frame; and the CPU ms of a pose with its upload. */
+    double still_ms, light_ms, moving_ms, pose_ms;
+    uint32_t lightmap_updates;          /* over the renderer's life (warm-up, light and moving frames) */
+    double t[BENCH_ANIM_MAX_FRAMES];    /* the moving frames' clip times, s */
+    double frame_ms[BENCH_ANIM_MAX_FRAMES]; /* and their GPU ms */
+} bench_anim_row;
+/* Material m on `mesh` (the mesh of anim a), `frames` of each kind at size x size. The mesh is
+ * left posed at the last frame. */
+nacre_result bench_animated(nacre_context *ctx, nacre_material *m, nacre_mesh *mesh, nacre_anim *a, uint32_t clip,
+                            int size, int frames, bench_anim_row *out, nacre_error *err);
+/* plot.c: DIR/anim_frames.png from DIR/anim_frames.csv (the rows' frame times over the clip). */
+bool bench_plot_anim(const char *out_dir, const bench_anim_row *rows, int n, char *msg, size_t msg_len);
+
 double bench_median(double *v, int n); /* sorts v */
 double bench_now_s(void);              /* nacre_now_ms in seconds */
 nacre_result bench_fail(nacre_error *err, nacre_result code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));

@@ -168,3 +168,30 @@ bool bench_plots(const char *out_dir, const bench_config *cfg, const bench_point
              made);
     return ok;
 }
+
+bool bench_plot_anim(const char *out_dir, const bench_anim_row *rows, int n, char *msg, size_t msg_len)
+{
+    if (!have_gnuplot()) {
+        snprintf(msg, msg_len, "gnuplot not found: anim_frames.png skipped (anim_frames.csv is complete)");
+        return false;
+    }
+    char path[1200];
+    FILE *f = open_in(out_dir, "anim_frames.gp", path, sizeof path);
+    if (!f) {
+        snprintf(msg, msg_len, "cannot write %s", path);
+        return false;
+    }
+    /* anim_frames.csv: clip time, then one column of GPU ms per row (material) */
+    fprintf(f, "set terminal pngcairo size 900,500\nset output 'anim_frames.png'\nset datafile separator ','\n"
+               "set key outside right\nset xlabel 'clip time (s)'\nset ylabel 'GPU ms per frame'\n"
+               "set title 'Frame time over the clip, the mesh posed every frame (%dx%d)'\nplot ",
+            rows[0].size, rows[0].size);
+    for (int i = 0; i < n; ++i)
+        fprintf(f, "%s'anim_frames.csv' skip 1 using 1:%d with linespoints title '%s, %d layer%s'", i ? ", " : "",
+                i + 2, rows[i].material, rows[i].layers, rows[i].layers == 1 ? "" : "s");
+    fprintf(f, "\n");
+    fclose(f);
+    bool ok = run_gnuplot(out_dir, "anim_frames.gp");
+    snprintf(msg, msg_len, ok ? "anim_frames.png written (script anim_frames.gp)" : "gnuplot failed on anim_frames.gp (see gnuplot.log)");
+    return ok;
+}

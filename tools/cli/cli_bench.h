@@ -14,6 +14,7 @@
 typedef struct bench_opts {
     bench_config cfg;
     const char *device, *textures;
+    const char *animate; /* --animate FILE: the animated case alone (cli_bench_anim.c) */
     const char *from[CLI_BENCH_MAX_FROM]; /* --from DIR...: one earlier run, or the shards to merge */
     int from_count;
     bool out_given;
@@ -26,6 +27,10 @@ typedef struct bench_opts {
 /* Fills o from argv (argv[0] is "bench"): CLI_OK, CLI_USAGE after a message, or -1 when
  * --help printed the usage. */
 int cli_bench_parse(int argc, char **argv, bench_opts *o);
+
+/* --animate FILE (cli_bench_anim.c): the animated case into DIR (anim.csv, anim_frames.csv and
+ * its plot, anim.md). CLI_OK or CLI_FAIL after a message. */
+int cli_bench_animate(bench_opts *o);
 
 /* mkdir DIR unless it exists; false after a message (cli_bench_report.c). */
 bool cli_bench_make_dir(const char *dir);

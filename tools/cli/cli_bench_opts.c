@@ -45,6 +45,10 @@ static void usage(FILE *f)
             "  --textures DIR        maps for the generated family (default: the first material's\n"
             "                        directory + /textures)\n"
             "  --mesh NAME|FILE      sphere, plane, cube, heart (default) or a .gltf/.glb file\n"
+            "  --animate FILE        only the animated case: FILE's first clip played under the materials\n"
+            "                        (default materials/heart.json) and the family's 1, 2, 4 and 8 layers\n"
+            "                        at --main-size, --frames frames each held still, with the light\n"
+            "                        moving and posed: DIR/anim.csv, anim.md, anim_frames.csv and .png\n"
             "  --view YAW,PITCH      camera of the measured view, degrees (default 0,15)\n"
             "  --light YAW,PITCH     directional light, degrees (default 35,40)\n"
             "  --ref-tolerance T     reference disc-integral tolerance (default 1e-3)\n"
@@ -177,6 +181,7 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
             }
         }
         else if (!strcmp(a, "--mesh")) c->mesh = v;
+        else if (!strcmp(a, "--animate")) o->animate = v;
         else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
             if (cli_parse_floats(v, f2, 2) != 2) {
                 return cli_fail(CLI_USAGE, "bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
