@@ -200,6 +200,10 @@ cli)
   expect 1 "broken material, scripted" -- "$NACRE" view "$T/bad.json" --frames 1 --size 32x32
   has "$T/err" "bad.json:2:" "broken material location"
   expect 1 "missing mesh" -- "$NACRE" view materials/heart.json --frames 1 --size 32x32 --mesh "$T/none.gltf"
+  # a mesh file's animation plays on its own (the panel's play, scrub and speed drive it)
+  expect 0 "animation" -- "$NACRE" view materials/heart.json --frames 3 --size 48x48 --validate --mesh tests/data/anim/skin.gltf
+  cat "$T/out" "$T/err" > "$T/both"
+  has "$T/both" "skin.gltf: 1 animation(s); playing clip 0 (bend, 1 s)" "animation plays"
 
   # save as: into another directory (texture paths rewritten relative to it); nacre check
   # accepts it and it renders exactly as the original.

@@ -88,6 +88,18 @@ static void view_section(view_doc *d, view_panel_io *io)
         if (vg_combo("mesh", &cur, meshes, cur == 4 ? 5 : 4) && cur < 4) io->mesh = meshes[cur];
         vg_tooltip("M cycles the built-in meshes; drop a .gltf/.glb (or a material .json) on the window");
         if (vg_checkbox("heart beat (B)", &io->beat)) io->beat_changed = true;
+        view_playback *p = io->play;
+        if (p && p->anim) {
+            const int clips = (int)nacre_anim_clip_count(p->anim);
+            if (clips > 1 && vg_slider_int("clip", &p->clip, 0, clips - 1)) p->pose = true;
+            vg_checkbox("play", &p->playing);
+            vg_tooltip("the file's animation; the light maps follow the mesh every frame it moves");
+            const float t0 = (float)nacre_anim_clip_start(p->anim, (uint32_t)p->clip),
+                        t1 = (float)nacre_anim_clip_end(p->anim, (uint32_t)p->clip);
+            if (vg_slider_float("time s", &p->t, t0, t1 > t0 ? t1 : t0 + 1e-3f, "%.3f", false)) p->pose = true;
+            vg_slider_float("speed", &p->speed, -4, 4, "%.2fx", false);
+            vg_text_disabled("%s", nacre_anim_clip_name(p->anim, (uint32_t)p->clip));
+        }
     }
     char items[NACRE_MAX_LAYERS + 1][64];
     const char *ptrs[NACRE_MAX_LAYERS + 1];

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "document.h"
+#include "playback.h"
 #include "scene_doc.h"
 #include "nacre/nacre.h"
 
@@ -33,6 +34,7 @@ typedef struct view_panel_io {
     int render_scale;            /* 1, 2 or 4 */
     float light_yaw, light_pitch;
     const view_scene *scene;     /* a scene is viewed: its objects, the picked one (or NULL) */
+    view_playback *play;         /* the mesh file's animation: play, pause, scrub, speed */
     /* asked for */
     bool beat_changed, scale_changed, light_changed, reset_view, shot, window_shot;
     const char *mesh;            /* a built-in mesh chosen, or NULL */

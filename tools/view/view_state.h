@@ -5,6 +5,7 @@
 #include "camera.h"
 #include "document.h"
 #include "panel.h"
+#include "playback.h"
 #include "scene_doc.h"
 #include "swapchain.h"
 #include "ui_setup.h"
@@ -34,6 +35,7 @@ typedef struct view_state {
     int render_scale;              /* 1, 2 or 4: render at 1/scale of the window */
     bool beat;
     double beat_t0;
+    view_playback play;            /* a mesh file's animation (playback.c) */
 
     nacre_renderer *renderer;
     double next_rebuild;           /* throttles rebuilds from panel edits */

@@ -185,7 +185,8 @@ static void panel_frame(view_state *v)
                         .pass_ran = v->pass_ran,
                         .beat = v->beat, .render_scale = v->render_scale,
                         .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch,
-                        .scene = v->scene_mode ? &v->scene : NULL, .pick = -1};
+                        .scene = v->scene_mode ? &v->scene : NULL, .pick = -1,
+                        .play = v->scene_mode ? NULL : &v->play};
     view_panel_build(&v->panel, &v->doc, &io);
     if (io.pick >= 0) viewer_scene_select(v, io.pick);
     if (io.mesh) set_mesh(v, io.mesh);
@@ -324,7 +325,7 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer ||
+        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
@@ -410,6 +411,10 @@ static int frame_loop(view_state *v)
             pose(v, v->renderer, now);
             v->need_render = true;
         }
+        if (!v->scene_mode) {
+            view_playback_sync(&v->play, &v->doc, true);
+            if (view_playback_step(&v->play, &v->doc, v->renderer, now)) v->need_render = true;
+        }
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
         if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0) {
@@ -475,6 +480,7 @@ static void teardown(view_state *v)
     view_swap_destroy(&v->swap);
     nacre_context_destroy(v->ctx); /* destroys the surface too */
     view_window_destroy(v->window);
+    view_playback_finish(&v->play); /* before its mesh goes */
     view_doc_free(&v->doc);
     view_scene_free(&v->scene);
 }
@@ -488,6 +494,7 @@ int view_run(const view_opts *o)
     }
     v->opts = o;
     view_doc_init(&v->doc, o->material);
+    v->play.speed = 1;
     v->render_scale = 1;
     v->panel_visible = !o->no_panel;
     view_camera_init(&v->cam, o->view, o->view_n, o->light);
