@@ -77,6 +77,7 @@ Deform deform_for(const tinygltf::Model &m, int node, int mesh, const std::vecto
         d.weights = me.weights;
     check_finite(d.weights, node >= 0 ? "node" : "mesh", node >= 0 ? node : mesh);
     if (n && n->skin >= 0) {
+        if (size_t(n->skin) >= m.skins.size()) fail("node %d: skin %d does not exist", node, n->skin);
         if (worlds.size() != m.nodes.size()) fail("node %d: skin %d without the node transforms", node, n->skin);
         d.joints = joint_matrices(m, n->skin, worlds);
         d.skinned = true;

@@ -47,6 +47,7 @@ static void usage(FILE *f)
             "  L                       next light map   1..9 / 0            solo a layer / none\n"
             "  P, F12                  screenshot       Shift+P, Shift+F12  window screenshot\n"
             "  Tab, F1                 panel            F5                  reload now\n"
+            "  Space                   play / pause a mesh file's animation (the panel scrubs it)\n"
             "  Esc, Q                  quit\n"
             "\n"
             "Signals: SIGUSR1 takes a screenshot (like P), SIGINT/SIGTERM quit cleanly. Progress lines\n"

@@ -92,7 +92,7 @@ static void view_section(view_doc *d, view_panel_io *io)
         if (p && p->anim) {
             const int clips = (int)nacre_anim_clip_count(p->anim);
             if (clips > 1 && vg_slider_int("clip", &p->clip, 0, clips - 1)) p->pose = true;
-            vg_checkbox("play", &p->playing);
+            vg_checkbox("play (Space)", &p->playing);
             vg_tooltip("the file's animation; the light maps follow the mesh every frame it moves");
             const float t0 = (float)nacre_anim_clip_start(p->anim, (uint32_t)p->clip),
                         t1 = (float)nacre_anim_clip_end(p->anim, (uint32_t)p->clip);

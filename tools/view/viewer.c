@@ -218,6 +218,7 @@ static void handle_keys(view_state *v)
             v->beat_t0 = nacre_now_ms();
             beat_toggled(v);
             break;
+        case GLFW_KEY_SPACE: v->play.playing = !v->play.playing; break; /* a mesh file's animation */
         case GLFW_KEY_TAB:
         case GLFW_KEY_F1: v->panel_visible = !v->panel_visible; break;
         case GLFW_KEY_L:
