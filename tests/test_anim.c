@@ -6,6 +6,7 @@
  * mesh, key times that do not increase. With assimp-testmodels in the corpus cache, its
  * AnimatedMorphCube and simple_skin move when posed. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -244,6 +245,58 @@ done:
     nacre_mesh_destroy(m);
 }
 
+/* One text replacement (once) in a file's text; false where `from` is not there. */
+static bool replace_once(char *text, size_t cap, const char *from, const char *to)
+{
+    char *at = strstr(text, from);
+    CHECK_MSG(at != NULL, "morph.gltf has no \"%s\"", from);
+    if (!at || strlen(text) - strlen(from) + strlen(to) >= cap) return false;
+    memmove(at + strlen(to), at + strlen(from), strlen(at + strlen(from)) + 1);
+    memcpy(at, to, strlen(to));
+    return true;
+}
+
+/* morph.gltf with `from` replaced by `to` (and `from2` by `to2` when given), loaded as a mesh,
+ * then refused by nacre_anim_load with `why` in its message. */
+static void refused_edit(const char *from, const char *to, const char *from2, const char *to2, const char *why)
+{
+    enum { CAP = 1 << 16 };
+    FILE *f = fopen(nt_src("tests/data/anim/morph.gltf"), "rb");
+    char *text = calloc(1, CAP);
+    size_t n = f && text ? fread(text, 1, CAP / 2, f) : 0;
+    if (f) fclose(f);
+    if (n && replace_once(text, CAP, from, to) && (!from2 || replace_once(text, CAP, from2, to2))) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s", nt_write_temp("anim_refused.gltf", text));
+        nacre_mesh *m = NULL;
+        nacre_anim *a = NULL;
+        nacre_error err = {0};
+        CHECK_MSG(nacre_mesh_load(path, &m, &err) == NACRE_OK, "%s", err.message);
+        CHECK_MSG(m && nacre_anim_load(path, m, &a, &err) == NACRE_ERROR_MESH && !a, "%s: loaded", why);
+        CHECK_STR_CONTAINS(err.message, why);
+        nacre_anim_destroy(a);
+        nacre_mesh_destroy(m);
+    }
+    free(text);
+}
+
+static void test_refused_channels(void)
+{
+    refused_edit("\"path\": \"weights\"", "\"path\": \"colour\"", NULL, NULL,
+                 "target path 'colour' is not one glTF 2.0 animates");
+    /* the step clip's two values are too few for a cubic spline's tangents */
+    refused_edit("\"STEP\"", "\"CUBICSPLINE\"", NULL, NULL, "animation 2 channel 0: 2 output numbers for 2 keys (expected 6)");
+    refused_edit("\"STEP\"", "\"SMOOTH\"", NULL, NULL, "interpolation 'SMOOTH' is not LINEAR, STEP or CUBICSPLINE");
+    refused_edit("\"target\": {\"node\": 0", "\"target\": {\"node\": 7", NULL, NULL, "target node 7 does not exist");
+    refused_edit("[{\"sampler\": 0", "[{\"sampler\": 3", NULL, NULL, "sampler 3 does not exist");
+    /* a second node: with a matrix it cannot be moved; without a mesh it has no weights */
+    refused_edit("\"nodes\": [{\"mesh\": 0}]", "\"nodes\": [{\"mesh\": 0}, {\"matrix\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]",
+                 "{\"node\": 0, \"path\": \"weights\"}", "{\"node\": 1, \"path\": \"translation\"}",
+                 "node 1 has a matrix, which glTF does not let an animation target");
+    refused_edit("\"nodes\": [{\"mesh\": 0}]", "\"nodes\": [{\"mesh\": 0}, {}]", "{\"node\": 0, \"path\": \"weights\"}",
+                 "{\"node\": 1, \"path\": \"weights\"}", "node 1 has no morph targets to weigh");
+}
+
 static void test_refusals(void)
 {
     nacre_mesh *heart = NULL;
@@ -326,6 +379,7 @@ int main(int argc, char **argv)
     NT_RUN(test_pose_morph);
     NT_RUN(test_pose_skin);
     NT_RUN(test_refusals);
+    NT_RUN(test_refused_channels);
     NT_RUN(test_corpus);
     return nt_finish("test_anim");
 }
