@@ -35,6 +35,12 @@ expect 2 "scene" -- "$NACRE" render materials/scenes/$(ls materials/scenes | gre
 expect 1 "no animation" -- "$NACRE" render materials/heart.json --mesh tests/data/geo/flat.gltf --animate -o "$T/x.png"
 has "$T/err" "has no animations" "no animation: why"
 [ ! -e "$T/x.png" ] && ok || bad "a refused run wrote an image"
+# nacre check lists a file's clips, and fails on one it cannot play
+expect 0 "check" -- "$NACRE" check --mesh tests/data/anim/morph.gltf
+has "$T/out" 'animation 2: "step", 0 to 0.5 s' "check: the clips"
+sed 's/"STEP"/"SMOOTH"/' tests/data/anim/morph.gltf > "$T/smooth.gltf"
+expect 1 "check a bad clip" -- "$NACRE" check --mesh "$T/smooth.gltf"
+has "$T/err" "interpolation 'SMOOTH' is not LINEAR" "check a bad clip: why"
 # nacre bench --animate: the heart and the family's 1, 2, 4, 8 layers, a row each with its three
 # medians, and every posed frame's time by clip time.
 expect 0 "bench animate" -- "$NACRE" bench --animate tests/data/anim/morph.gltf --main-size 32 --frames 10 --no-plots -o "$T/b"

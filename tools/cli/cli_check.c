@@ -58,6 +58,16 @@ static int check_mesh(const char *name, const nacre_material *m)
         free(buf);
     }
     int rc = CLI_OK;
+    /* A file's animations, for render --animate and view; a broken one fails the check. */
+    nacre_anim *anim = NULL;
+    if (!nacre_mesh_is_builtin(name) && nacre_anim_load(name, mesh, &anim, &err) != NACRE_OK) {
+        cli_error("check: %s", err.message);
+        rc = CLI_FAIL;
+    }
+    for (uint32_t c = 0; c < nacre_anim_clip_count(anim); c++)
+        printf("  animation %u: \"%s\", %.3g to %.3g s (render --animate --clip %u)\n", c, nacre_anim_clip_name(anim, c),
+               nacre_anim_clip_start(anim, c), nacre_anim_clip_end(anim, c), c);
+    nacre_anim_destroy(anim);
     if (m && nacre_material_uses_gltf(m)) {
         /* As nacre render refuses it: the glTF maps exist only on a glTF object of a scene. */
         cli_error("check: %s takes maps from a glTF material (\"gltf:...\"), which mesh %s does not give it: use "
@@ -68,7 +78,7 @@ static int check_mesh(const char *name, const nacre_material *m)
         cli_error("check: %s cannot have unique light maps, which %s (lighting \"lightmap\") needs: %s", name,
                   m->path ? m->path : "the material", mesh->lightmap_problem);
         rc = CLI_FAIL;
-    } else {
+    } else if (rc == CLI_OK) {
         if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && !nacre_mesh_is_builtin(name)) {
             int side = nacre_mesh_lightmap_size(mesh, CHECK_SIZE, CHECK_SIZE);
             printf("light maps %dx%d in a %dx%d picture (from the mesh's area; render --size and --lightmap-size "
