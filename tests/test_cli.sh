@@ -57,10 +57,11 @@ expect 1 "check directory" -- "$NACRE" check "$T"
 # light-map mode (heart.json's), by check and by render.
 expect 0 "check mesh" -- "$NACRE" check materials/heart.json --mesh tests/data/lm_mirrored.gltf
 has "$T/out" "lightmap_uv: atlas" "check mesh"
-expect 1 "check refused mesh" -- "$NACRE" check materials/heart.json --mesh tests/data/lm_folded.gltf
-has "$T/err" "overlaps itself" "check refused mesh"
-expect 1 "render refused mesh" -- "$NACRE" render materials/heart.json --mesh tests/data/lm_folded.gltf -o "$T/f.png" --size 16x16
-has "$T/err" "cannot have unique light maps" "render refused mesh"
+# A UV0 island that overlaps itself (the Khronos duck's case) gets charts of its geometry: check
+# and render agree that it can have light maps.
+expect 0 "check folded mesh" -- "$NACRE" check materials/heart.json --mesh tests/data/lm_folded.gltf
+has "$T/out" "lightmap_uv: charts" "check folded mesh"
+expect 0 "render folded mesh" -- "$NACRE" render materials/heart.json --mesh tests/data/lm_folded.gltf -o "$T/f.png" --size 16x16
 # A material with glTF maps ("gltf:...") on a mesh of its own: check and render agree, both refuse
 # it (only a scene's glTF object gives it those maps); alone it checks with a note.
 printf '{"nacre": 1, "layers": [{"base": "gltf:baseColorTexture"}]}\n' >"$T/g.json"

@@ -478,7 +478,14 @@ static void test_meshes(void)
 {
     printf("glTF meshes\n");
     const char *ok = embedded("ok.gltf", false, 2, true);
-    mesh_case("no UV0", embedded("no_uv.gltf", false, 2, false), "TEXCOORD_0");
+    /* no TEXCOORD_0 is not hostile: the loader makes UV0 (issue 26; test_gltf_geometry) */
+    {
+        nacre_mesh *m = NULL;
+        nacre_error err = {0};
+        CHECK_MSG(nacre_mesh_load(embedded("no_uv.gltf", false, 2, false), &m, &err) == NACRE_OK, "no UV0: %s", err.message);
+        CHECK(m && m->uv0_generated);
+        nacre_mesh_destroy(m);
+    }
     mesh_case("index out of range", embedded("bad_index.gltf", false, 7, true), "out of range");
     mesh_case("NaN position", embedded("nan.gltf", true, 2, true), "finite");
     mesh_case("missing buffer", gltf("missing_buffer.gltf", ", \"uri\": \"no_such.bin\"", true, 68), "no_such.bin");
@@ -532,7 +539,7 @@ static void test_api(void)
         CHECK_MSG(r != NACRE_OK && m == NULL, "%s: loaded", files[i]);
         CHECK_STR_CONTAINS(err.message, files[i]);
     }
-    static const char *const meshes[] = {"no_uv.gltf", "bad_index.gltf", "nan.gltf", "missing_buffer.gltf",
+    static const char *const meshes[] = {"bad_index.gltf", "nan.gltf", "missing_buffer.gltf",
                                          "short_buffer.gltf", "dev_buffer.gltf", "fifo_buffer.gltf", "long.glb",
                                          "short.glb", "cut.glb"};
     for (size_t i = 0; i < sizeof meshes / sizeof *meshes; ++i) {

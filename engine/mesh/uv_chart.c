@@ -159,7 +159,7 @@ static int cmp_area(const void *pa, const void *pb)
 /* Grows charts over the triangles with chart[t] == FREE, numbering them from *count on. */
 #define FREE (UINT32_MAX - 1)
 static void grow(const tri_info *ti, const uint32_t *nb, const by_area *order, uint32_t tris, double cone_deg,
-                 uint32_t *chart, uint32_t *count, uint32_t *queue)
+                 bool classes, uint32_t *chart, uint32_t *count, uint32_t *queue)
 {
     /* a negative cone joins nothing: every triangle its own chart */
     const double cos_cone = cone_deg < 0 ? 2.0 : cos(cone_deg * 3.14159265358979323846 / 180.0);
@@ -179,7 +179,7 @@ static void grow(const tri_info *ti, const uint32_t *nb, const by_area *order, u
                 uint32_t u = nb[3 * t + e];
                 if (u == UINT32_MAX || chart[u] != FREE) continue;
                 if (dot3(ti[u].n, mean) < cos_cone || dot3(ti[u].n, ti[seed].n) < cos_seed) continue;
-                if (ti[u].bend != ti[seed].bend) continue;
+                if (classes && ti[u].bend != ti[seed].bend) continue;
                 chart[u] = c;
                 for (int k = 0; k < 3; k++) sum[k] += ti[u].n[k] * ti[u].area;
                 queue[tail++] = u;
@@ -283,7 +283,7 @@ bool nacre_uv_charts(const nacre_mesh *m, bool hard_edges, uint32_t *chart, uint
     uint32_t count = 0;
     for (double cone = CONE_DEG; ok; cone *= 0.5) {
         uint32_t first = count;
-        grow(ti, nb, order, tris, cone < MIN_CONE_DEG ? -1.0 : cone, chart, &count, queue);
+        grow(ti, nb, order, tris, cone < MIN_CONE_DEG ? -1.0 : cone, hard_edges, chart, &count, queue);
         if (cone < MIN_CONE_DEG) break; /* single triangles: nothing left to fold */
         long failed = check(m, ti, tris, chart, first, count);
         if (failed < 0) ok = false;

@@ -11,7 +11,7 @@
 /* chart[t] for every triangle (UINT32_MAX: no world area), numbered 0..*chart_count-1. Each
  * chart's triangles all face its area-weighted mean normal and project onto that plane without
  * overlap; with hard_edges no chart runs across an edge whose vertex normals are split (the
- * light jumps there). false when out of memory. */
+ * light jumps there) nor joins triangles of another curvature class. false when out of memory. */
 bool nacre_uv_charts(const nacre_mesh *m, bool hard_edges, uint32_t *chart, uint32_t *chart_count);
 
 #endif

@@ -91,8 +91,8 @@ typedef struct nacre_mesh {
     nacre_uv_report uv0_report, uv1_report; /* uv1_report.present: the file has TEXCOORD_1 */
     float lightmap_overlap;         /* the light-map UV's own overlap, measured as above */
     char lightmap_problem[200];     /* why lightmap_uv is NONE; else "" */
-    bool uv0_generated;             /* TEXCOORD_0 was absent: uv is made from the light-map charts
-                                       (mesh_uv.c); today a box projection (mesh_uvgen.c) */
+    bool uv0_generated;             /* TEXCOORD_0 was absent: uv is a box projection (mesh_uvgen.c) for
+                                       the layer maps; the light maps get charts (mesh_uv.c) */
 } nacre_mesh;
 
 /* "sphere", "plane", "cube" (with UV seams) or "heart"; else NACRE_ERROR_INVALID_ARGUMENT. */
