@@ -82,7 +82,8 @@ typedef struct nacre_mesh {
     /* Indices index_count .. lm_index_count - 1 (when lm_index_count > index_count) are the
      * light-map skirts: strips past every border of a light-map atlas or TEXCOORD_1, their
      * attributes extrapolated, drawn only into the light maps so that border texels hold the
-     * surface's own light. Their vertices follow the mesh's; nothing else draws them. 0: none. */
+     * surface's own light. Their vertices follow the mesh's (and may lie past the bounds, which
+     * hold the triangles); nothing else draws them. 0: none. */
     uint32_t lm_index_count;
     float bounds_min[3], bounds_max[3];
     bool uv_density_uniform;
