@@ -82,6 +82,7 @@ nacre_engine_library(nacre_mesh mesh
 nacre_engine_library(nacre_image image
   SOURCES image/image.c        # nacre/image.h
           image/map_pyramid.c  # Gaussian pyramids of blurred maps
+          image/image_display.c  # tone mapping, exposure, the supersampled resolve
   DEPS nacre_io nacre_util nacre_layouts)
 
 nacre_engine_library(nacre_params params
@@ -94,7 +95,7 @@ nacre_engine_library(nacre_scene scene
   SOURCES scene/scene_read.c scene/scene_build.c scene/scene_gltf.c  # the walk, the loading, glTF materials
           scene/scene.c scene/scene_pick.c scene/scene_summary.c     # the API, picking, the summary
           scene/scene_texels.c                                       # light-map sizes: density, budget
-  DEPS nacre_params nacre_material nacre_mesh nacre_json nacre_io nacre_util)
+  DEPS nacre_params nacre_image nacre_material nacre_mesh nacre_json nacre_io nacre_util)
 
 # Everything below the GPU, for the tools and tests that need no Vulkan (not installed: the
 # libraries themselves are).

@@ -52,7 +52,8 @@ expect() {
 has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
 hasnt() { if grep -q -- "$2" "$1"; then bad "$3: '$2' in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; else ok; fi; }
 check() { local what=$1; shift; if "$@" >"$T/cmp" 2>&1; then ok; else bad "$what"; sed 's/^/  | /' "$T/cmp" >&2; fi; }
-render() { "$NACRE" render "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
+# The viewer shows linear light clipped (no tone map yet): its screenshots are nacre render --tonemap none.
+render() { "$NACRE" render --tonemap none "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
 # The live viewer ($VPID, its stdout in $T/log): lines matching, waiting for them, screenshots.
 count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
 wait_count() { # PATTERN FILE N SECONDS: true once FILE has N lines matching

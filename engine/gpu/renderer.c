@@ -97,6 +97,12 @@ static void scene_bounds(nacre_renderer *r, const nacre_renderer_desc *d)
     }
 }
 
+/* Supersampling's factor per axis for `samples` per pixel; 0 when not one nacre takes. */
+static int samples_per_axis(int samples)
+{
+    return samples <= 1 ? (samples >= 0) : samples == 4 ? 2 : samples == 9 ? 3 : samples == 16 ? 4 : 0;
+}
+
 static nacre_result check_desc(const nacre_context *ctx, const nacre_renderer_desc *d, nacre_error *err)
 {
     if (!ctx || !d) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_renderer_create needs a context and a desc");
@@ -116,6 +122,18 @@ static nacre_result check_desc(const nacre_context *ctx, const nacre_renderer_de
     int w = d->width > 0 ? d->width : 512, h = d->height > 0 ? d->height : 512;
     if (w > 16384 || h > 16384)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "image size %dx%d is larger than 16384 on a side", w, h);
+    int ss = samples_per_axis(d->samples);
+    if (!ss)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "samples is %d; nacre supersamples 1, 4, 9 or 16 per pixel",
+                         d->samples);
+    if (ss > 1 && d->frames_in_flight > 0)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "samples > 1 supersamples nacre's own targets; drawing into the application's frame "
+                         "(frames_in_flight) it has none: anti-alias there");
+    if (w * ss > 16384 || h * ss > 16384)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "image size %dx%d at %d samples needs %dx%d targets, larger than 16384 on a side", w, h,
+                         d->samples, w * ss, h * ss);
     return NACRE_OK;
 }
 
@@ -136,7 +154,8 @@ static void init_stats(nacre_renderer *r, const nacre_renderer_desc *d)
         if (m->taps != m0->taps) s->taps = 0;
         if (m->layer_count > s->layer_count) s->layer_count = m->layer_count;
     }
-    s->width = r->width, s->height = r->height;
+    s->width = r->width / r->ss, s->height = r->height / r->ss;
+    s->samples = r->ss * r->ss;
     s->object_count = r->object_count;
     s->objects = r->object_stats;
 }
@@ -174,7 +193,8 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->ctx = ctx;
     r->objects = objects, r->object_stats = ostats, r->object_count = count;
     for (uint32_t i = 0; i < count; ++i) objects[i].stats = &ostats[i];
-    r->width = desc->width > 0 ? desc->width : 512, r->height = desc->height > 0 ? desc->height : 512;
+    r->ss = samples_per_axis(desc->samples);
+    r->width = (desc->width > 0 ? desc->width : 512) * r->ss, r->height = (desc->height > 0 ? desc->height : 512) * r->ss;
     r->embedded = desc->frames_in_flight > 0;
     r->slots = r->embedded ? desc->frames_in_flight : 1;
     r->path = desc->path;
@@ -463,7 +483,12 @@ nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacr
     if (r->embedded)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "this renderer draws into the application's images; it has none to read");
     if (!r->has_frame) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no frame has been rendered yet");
-    return nacre_image_readback(r->ctx, &r->color, 0, r->color_layout, out, err);
+    if (r->ss == 1) return nacre_image_readback(r->ctx, &r->color, 0, r->color_layout, out, err);
+    nacre_image big = {0};
+    nacre_result res = nacre_image_readback(r->ctx, &r->color, 0, r->color_layout, &big, err);
+    if (res == NACRE_OK) res = nacre_image_box_resolve(&big, r->ss, out, err);
+    nacre_image_free(&big);
+    return res;
 }
 
 nacre_result nacre_renderer_read_object_lightmap(nacre_renderer *r, uint32_t object, int layer, nacre_image *out,

@@ -110,7 +110,8 @@ typedef struct nacre_pass_slot {
 
 struct nacre_renderer {
     nacre_context *ctx;
-    int width, height;
+    int width, height;            /* of the targets: the image's size times ss */
+    int ss;                       /* supersampling per axis (1: none), sqrt of desc.samples */
     nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
     bool embedded;                /* draws into the application's frame only (frames_in_flight > 0) */
     VkFormat lm_format;           /* rgba16f or rgba32f (light maps and stretch map) */

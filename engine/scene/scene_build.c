@@ -322,6 +322,8 @@ nacre_result scene_build(json_doc *d, const scene_desc *desc, const char *base_d
         s->has_camera = true;
         s->frame.camera = desc->camera;
     }
+    s->has_tonemap = desc->has_tonemap, s->tonemap = desc->tonemap;
+    s->has_exposure = desc->has_exposure, s->exposure = (float)desc->exposure;
     for (int k = 0; k < 3; k++) s->bounds_min[k] = INFINITY, s->bounds_max[k] = -INFINITY;
     for (uint32_t i = 0; i < s->object_count; i++)
         for (int k = 0; k < 3; k++) {

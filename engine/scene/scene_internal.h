@@ -38,6 +38,9 @@ typedef struct scene_desc {
     double density;
     bool has_density; /* the file's texel_density (else the default) */
     bool has_lights, has_camera;
+    bool has_tonemap, has_exposure;
+    nacre_tonemap tonemap;
+    double exposure;
     int light_count;
     nacre_light lights[NACRE_MAX_LIGHTS];
     nacre_camera camera;

@@ -11,7 +11,8 @@
 #include "scene_internal.h"
 
 /* The keys of one object kind, in slot order (json_members_once). */
-static const char *const top_keys[] = {"nacre_scene", "objects", "lights", "camera", "texel_density", NULL};
+static const char *const top_keys[] = {"nacre_scene", "objects", "lights", "camera", "texel_density",
+                                       "tonemap", "exposure", NULL};
 static const char *const entry_keys[] = {"mesh", "material", "materials", "translate", "rotate",
                                          "scale", "texel_density", NULL};
 static const char *const light_keys[] = {"type", "direction", "yaw", "pitch", "position", "color", "intensity", NULL};
@@ -19,6 +20,7 @@ static const char *const camera_keys[] = {"yaw", "pitch", "distance", "fov", "ta
 
 #define COORD_MAX 1e6    /* metres, for positions and offsets */
 #define DENSITY_MAX 65536.0
+#define EXPOSURE_MAX 20.0 /* EV either way: 2^20 is past any HDR's range */
 
 /* The next member's slot in keys (an unknown or repeated key is an error at the key). */
 static nacre_result member_slot(json_doc *d, json_members *m, int ki, const char *const *keys, const char *noun,
@@ -356,6 +358,21 @@ static nacre_result check_version(json_doc *d)
     return json_error(d, json_off(d, 0), "missing required key \"%s\"", top_keys[0]);
 }
 
+/* "tonemap": one of nacre_tonemap's names (the display transform of a PNG, docs/lookdev.md). */
+static nacre_result read_tonemap(json_doc *d, int vi, scene_desc *o)
+{
+    char *name = NULL;
+    nacre_result r = json_string(d, vi, &name);
+    if (r) return r;
+    o->has_tonemap = nacre_tonemap_from_name(name, &o->tonemap);
+    char shown[64];
+    if (!o->has_tonemap)
+        r = json_error(d, json_off(d, vi), "\"tonemap\" is none, neutral, aces or agx, not \"%s\"",
+                       json_show(name, strlen(name), shown, sizeof shown));
+    free(name);
+    return r;
+}
+
 nacre_result scene_read(json_doc *d, scene_desc *o)
 {
     memset(o, 0, sizeof *o);
@@ -384,6 +401,11 @@ nacre_result scene_read(json_doc *d, scene_desc *o)
         case 4:
             o->has_density = true;
             r = json_number_in(d, vi, "texel_density", 0, DENSITY_MAX, &o->density);
+            break;
+        case 5: r = read_tonemap(d, vi, o); break;
+        case 6:
+            o->has_exposure = true;
+            r = json_number_in(d, vi, "exposure", -EXPOSURE_MAX, EXPOSURE_MAX, &o->exposure);
             break;
         default: break; /* the version, checked first */
         }

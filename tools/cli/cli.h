@@ -66,6 +66,8 @@ struct nacre_scene;
 int cli_scene_file_frame(const char *cmd, const cli_scene *s, const struct nacre_scene *scene, nacre_frame_desc *out);
 /* True when path ends in .png or .exr (any case): the formats the image writers know. */
 bool cli_png_or_exr(const char *path);
+/* True when path ends in .exr (any case): linear scene-referred output, no tone map. */
+bool cli_is_exr(const char *path);
 
 /* nacre phys and nacre fit (cli_phys.c): --tolerance, --samples, --max-samples and --medium
  * VALUE into set: 1 when `a` is one of them, 0 when not, CLI_USAGE after a message when VALUE is

@@ -191,9 +191,15 @@ int cli_scene_file_frame(const char *cmd, const cli_scene *s, const nacre_scene 
     return CLI_OK;
 }
 
-bool cli_png_or_exr(const char *path)
+static const char *extension(const char *path)
 {
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
-    if (!dot || (slash && dot < slash)) return false;
-    return !strcasecmp(dot, ".png") || !strcasecmp(dot, ".exr");
+    return !dot || (slash && dot < slash) ? "" : dot;
 }
+
+bool cli_png_or_exr(const char *path)
+{
+    return !strcasecmp(extension(path), ".png") || !strcasecmp(extension(path), ".exr");
+}
+
+bool cli_is_exr(const char *path) { return !strcasecmp(extension(path), ".exr"); }

@@ -47,6 +47,11 @@ static void usage(FILE *f)
             "                          per metre, within one texel per output pixel: docs/scenes.md)\n"
             "  --path PATH             auto | fragment | compute: where the composite runs (default auto:\n"
             "                          fragment on CPU devices, compute on GPUs)\n"
+            "  --tonemap OP            none | neutral | aces | agx: the PNG's display transform (default\n"
+            "                          neutral, Khronos PBR Neutral; docs/lookdev.md); EXR stays linear\n"
+            "  --exposure EV           scales the PNG's light by 2^EV before the tone map (default 0)\n"
+            "  --aa N                  anti-aliasing: N samples per pixel, 1, 4, 9 or 16 (default 1),\n"
+            "                          supersampled and box-filtered; edges get fractional alpha\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
             "                          prints the median GPU frame time; the image is the last frame\n"
             "  --stats FILE.json       write passes (GPU ms), targets (bytes), variants, textures\n"
@@ -66,13 +71,17 @@ typedef struct render_opts {
     const char *material, *output, *stats, *device;
     cli_scene scene;
     int frames;
+    int samples;
+    nacre_tonemap tonemap;
+    double exposure;
+    bool tonemap_set, exposure_set;
     nacre_shading_path path;
     bool validate, verbose, list_devices, progress;
 } render_opts;
 
 static int parse(int argc, char **argv, render_opts *o)
 {
-    *o = (render_opts){.scene = cli_scene_defaults(512, 512), .frames = 1};
+    *o = (render_opts){.scene = cli_scene_defaults(512, 512), .frames = 1, .samples = 1};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -99,6 +108,20 @@ static int parse(int argc, char **argv, render_opts *o)
             if (!cli_parse_int(v, 1, 100000, &o->frames)) {
                 return cli_fail(CLI_USAGE, "render: --frames wants a count from 1 to 100000, got \"%s\"", v);
             }
+            ++i;
+        } else if (!strcmp(a, "--tonemap")) {
+            if (!nacre_tonemap_from_name(v, &o->tonemap))
+                return cli_fail(CLI_USAGE, "render: --tonemap wants none, neutral, aces or agx, got \"%s\"", v);
+            o->tonemap_set = true, ++i;
+        } else if (!strcmp(a, "--exposure")) {
+            float ev;
+            if (cli_parse_floats(v, &ev, 1) != 1 || ev < -20 || ev > 20)
+                return cli_fail(CLI_USAGE, "render: --exposure wants EV from -20 to 20, got \"%s\"", v);
+            o->exposure = ev, o->exposure_set = true, ++i;
+        } else if (!strcmp(a, "--aa")) {
+            if (!cli_parse_int(v, 1, 16, &o->samples) ||
+                (o->samples != 1 && o->samples != 4 && o->samples != 9 && o->samples != 16))
+                return cli_fail(CLI_USAGE, "render: --aa wants 1, 4, 9 or 16 samples per pixel, got \"%s\"", v);
             ++i;
         } else if (!strcmp(a, "--stats")) o->stats = v, ++i;
         else if (!strcmp(a, "--device")) o->device = v, ++i;
@@ -192,7 +215,8 @@ int cli_render(int argc, char **argv)
     }
     cli_progress_stage("making the renderer (pipelines, textures)");
     nacre_renderer_desc rd = {.material = m, .mesh = mesh, .scene = scene, .width = o.scene.width,
-                              .height = o.scene.height, .path = o.path};
+                              .height = o.scene.height, .samples = o.samples,
+                              .path = o.path};
     if (nacre_renderer_create(ctx, &rd, &r, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
@@ -212,7 +236,17 @@ int cli_render(int argc, char **argv)
     char kept[1200];
     snprintf(kept, sizeof kept, "%s as it was", o.output);
     nacre_interrupt_set_kept(kept);
-    if (nacre_renderer_read_image(r, &img, &err) != NACRE_OK || nacre_image_write(o.output, &img, &err) != NACRE_OK) {
+    if (nacre_renderer_read_image(r, &img, &err) != NACRE_OK) {
+        cli_error("%s", err.message);
+        goto done;
+    }
+    /* PNG is display-referred: the scene file's transform unless the command line gives one. */
+    if (!cli_is_exr(o.output)) {
+        nacre_tonemap tm = o.tonemap_set || !scene || !scene->has_tonemap ? o.tonemap : scene->tonemap;
+        double ev = o.exposure_set || !scene || !scene->has_exposure ? o.exposure : scene->exposure;
+        nacre_image_tonemap(&img, tm, ev);
+    }
+    if (nacre_image_write(o.output, &img, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
     }

@@ -27,6 +27,9 @@ static void usage(FILE *f)
             "  --beat on|off           the heart beat (default: on for heart.json on the heart mesh)\n"
             "  --render-scale 1|2|4    render at 1/N of the window size (default 1; 2 on CPU devices\n"
             "                          such as lavapipe, unless --frames is given)\n"
+            "  --aa 1|4|9|16           samples per pixel, supersampled (default 4 on GPUs; 1 on CPU\n"
+            "                          devices, which render at half size, and with --frames, so\n"
+            "                          screenshots match nacre render's default)\n"
             "  --frames N              scripted: render every frame, exit after N frames\n"
             "  --screenshot FILE       where screenshots of the engine's image go (exactly what nacre\n"
             "                          render writes); with --frames, written on exit\n"
@@ -80,6 +83,12 @@ static int parse(int argc, char **argv, view_opts *o)
         } else if (!strcmp(a, "--render-scale")) {
             if (!cli_parse_int(v, 1, 4, &o->render_scale) || o->render_scale == 3) {
                 return cli_fail(CLI_USAGE, "view: --render-scale wants 1, 2 or 4, got \"%s\"", v);
+            }
+            ++i;
+        } else if (!strcmp(a, "--aa")) {
+            if (!cli_parse_int(v, 1, 16, &o->samples) || (o->samples != 1 && o->samples != 4 && o->samples != 9 &&
+                                                          o->samples != 16)) {
+                return cli_fail(CLI_USAGE, "view: --aa wants 1, 4, 9 or 16 samples per pixel, got \"%s\"", v);
             }
             ++i;
         } else if (!strcmp(a, "--frames")) {

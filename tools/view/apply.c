@@ -22,7 +22,8 @@ bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc 
     nacre_material *m = NULL;
     nacre_result r = view_doc_shown_material(d, &m, &err);
     const nacre_stats *s = *renderer ? nacre_renderer_stats(*renderer) : NULL;
-    bool in_place = s && !d->mesh_changed && s->width == width && s->height == height;
+    bool in_place = s && !d->mesh_changed && s->width == width && s->height == height &&
+                    s->samples == (d->samples > 1 ? d->samples : 1);
     nacre_renderer *nr = NULL;
     if (r == NACRE_OK && in_place) {
         r = nacre_renderer_set_material(*renderer, 0, m, &err);
@@ -30,7 +31,8 @@ bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc 
         /* The preview: no light maps to wait for; the next apply puts them in place. */
         if (previewed && m->lighting == NACRE_LIGHTING_LIGHTMAP)
             m->lighting = NACRE_LIGHTING_NORMAL_TAPS, *previewed = true;
-        nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = width, .height = height};
+        nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = width, .height = height,
+                                    .samples = d->samples};
         r = nacre_renderer_create(ctx, &desc, &nr, &err);
     }
     nacre_material_destroy(m);

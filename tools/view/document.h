@@ -44,6 +44,7 @@ typedef struct view_doc {
     bool mesh_changed;             /* since the renderer was made: the next one is new (apply.c) */
 
     bool want_renderer;            /* what is drawn changed: the loop rebuilds its renderer */
+    int samples;                   /* the renderer's supersampling (nacre_renderer_desc.samples) */
     view_origin want_origin;
 
     char save_path[VIEW_PATH_MAX];

@@ -542,6 +542,8 @@ int view_run(const view_opts *o)
      * scripted runs render at full size, so screenshots match nacre render at --size. */
     if (o->render_scale) v->render_scale = o->render_scale;
     else if (!o->frames && !strcmp(nacre_context_device_type(v->ctx), "cpu")) v->render_scale = 2;
+    /* Anti-aliased where a GPU affords 4 samples; CPU devices already render at half size. */
+    v->doc.samples = o->samples ? o->samples : !o->frames && strcmp(nacre_context_device_type(v->ctx), "cpu") ? 4 : 1;
     nacre_result ui = view_ui_start(&v->ui, v->ctx, v->window, &v->swap, &err);
     v->input.ui_ready = v->ui.started;
     if (ui != NACRE_OK) {

@@ -15,6 +15,7 @@ typedef struct view_opts {
     int frames;                /* 0: interactive; N: exit after N presented frames */
     int beat;                  /* -1: on for the heart sample, 0 off, 1 on */
     int render_scale;          /* render at 1/N of the window; 0: 2 for CPU devices interactively */
+    int samples;               /* supersampling per pixel; 0: 4 on GPUs interactively, else 1 */
     float view[3];
     int view_n;
     float light[2];

@@ -7,6 +7,7 @@
 #ifndef NACRE_IMAGE_H
 #define NACRE_IMAGE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "nacre/result.h"
@@ -34,6 +35,25 @@ void nacre_image_free(nacre_image *img);
 /* Both images must have the same size; else NACRE_ERROR_INVALID_ARGUMENT. */
 nacre_result nacre_image_compare(const nacre_image *a, const nacre_image *b, nacre_image_diff *out,
                                  nacre_error *err);
+
+/* Display transforms (docs/lookdev.md): the tone-mapped image is display-referred linear light
+ * in [0, 1], which nacre_image_write then encodes as sRGB for PNG. Zero is the default. */
+typedef enum nacre_tonemap {
+    NACRE_TONEMAP_NEUTRAL = 0, /* Khronos PBR Neutral: authored colours as authored, highlights rolled off */
+    NACRE_TONEMAP_NONE = 1,    /* clipped to [0, 1] */
+    NACRE_TONEMAP_ACES = 2,    /* Stephen Hill's fit of ACES RRT + sRGB ODT */
+    NACRE_TONEMAP_AGX = 3      /* Wrensch's polynomial fit of Blender's default AgX */
+} nacre_tonemap;
+const char *nacre_tonemap_name(nacre_tonemap op); /* "neutral", "none", "aces", "agx" */
+bool nacre_tonemap_from_name(const char *name, nacre_tonemap *out);
+/* One linear RGB colour (exposure already applied) through the curve, into [0, 1]. */
+void nacre_tonemap_rgb(nacre_tonemap op, float rgb[3]);
+/* The whole image in place: colour times 2^exposure_ev, then the curve; alpha unchanged (colour
+ * at partial coverage is taken as premultiplied). */
+void nacre_image_tonemap(nacre_image *img, nacre_tonemap op, double exposure_ev);
+/* The mean of each factor x factor block (a supersampled render's resolve); both sides of `in`
+ * must be multiples of factor. Free `out` with nacre_image_free. */
+nacre_result nacre_image_box_resolve(const nacre_image *in, int factor, nacre_image *out, nacre_error *err);
 
 #ifdef __cplusplus
 }

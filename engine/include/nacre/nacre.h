@@ -105,6 +105,10 @@ typedef struct nacre_renderer_desc {
      * each has its own light maps. */
     const struct nacre_scene *scene;
     int width, height;              /* default 512 x 512 */
+    /* Anti-aliasing by supersampling: samples per pixel, 1 (also 0), 4, 9 or 16. The targets are
+     * sqrt(samples) times the size on each axis, and nacre_renderer_read_image returns their box
+     * mean at width x height (edges with fractional alpha). Not with frames_in_flight. */
+    int samples;
     nacre_shading_path path;
     nacre_lightmap_precision lightmap_precision;
     /* Embedding (nacre_renderer_record): frames the application may have in flight at once;
@@ -236,7 +240,8 @@ typedef struct nacre_stats {
     char lighting[24];
     int layer_count;
     int taps;
-    int width, height;
+    int width, height;             /* the image read back (the targets are larger when samples > 1) */
+    int samples;                   /* per pixel: 1, 4, 9 or 16 */
     uint32_t frames;
     uint32_t lightmap_updates;     /* frames on which the light maps were recomputed */
     uint32_t pass_count;

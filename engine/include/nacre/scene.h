@@ -80,6 +80,11 @@ typedef struct nacre_scene {
      * lights and first camera, else none (has_* false: the frame's own or nacre's defaults). */
     bool has_lights, has_camera;
     nacre_frame_desc frame;
+    /* The file's "tonemap" and "exposure" (EV) for its PNGs (docs/lookdev.md); has_* false: the
+     * tool's own (nacre render: neutral, 0). */
+    bool has_tonemap, has_exposure;
+    nacre_tonemap tonemap;
+    float exposure;
     float bounds_min[3], bounds_max[3]; /* of all objects */
     /* What was approximated or left out on the way (a spot light drawn as a point light, lights
      * past NACRE_MAX_LIGHTS, an orthographic camera), one per line; "" when nothing was. */

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# nacre render's look options (docs/lookdev.md): --tonemap and --exposure change the PNG and
+# never the EXR; a scene file's "tonemap"/"exposure" act as the options and give way to them;
+# --aa N supersamples (the stats' targets) and --aa 1 makes nothing larger. Bad values exit 2 (1
+# in a scene file, at file:line:col). Ends with the "N passed, N failed" line.
+set -u
+NACRE=$1
+PIXELS=$2
+. "$(dirname "$0")/support/check.sh"
+
+R() { "$NACRE" render materials/heart.json --size 48x48 "$@"; }
+same() { cmp -s "$1" "$2" && ok || bad "$3: $1 and $2 differ"; }
+differ() { cmp -s "$1" "$2" && bad "$3: $1 and $2 are the same" || ok; }
+
+expect 0 "help" -- "$NACRE" render --help; has "$T/out" "--tonemap OP" "help tonemap"; has "$T/out" "--aa N" "help aa"
+for t in none neutral aces agx; do
+  expect 0 "tonemap $t" -- R --tonemap $t -o "$T/$t.png"
+done
+expect 0 "default" -- R -o "$T/default.png"
+same "$T/default.png" "$T/neutral.png" "neutral is the default"
+differ "$T/none.png" "$T/neutral.png" "neutral changes the PNG"
+differ "$T/neutral.png" "$T/aces.png" "aces"
+differ "$T/aces.png" "$T/agx.png" "agx"
+expect 0 "exposure" -- R --tonemap none --exposure -1.5 -o "$T/ev.png"
+differ "$T/none.png" "$T/ev.png" "exposure changes the PNG"
+# EXR is scene-referred: the same bytes whatever the display transform.
+expect 0 "exr" -- R -o "$T/plain.exr"
+expect 0 "exr tonemapped" -- R --tonemap agx --exposure 3 -o "$T/agx.exr"
+"$PIXELS" same "$T/plain.exr" "$T/agx.exr" && ok || bad "EXR stays linear: the pixels differ"
+
+# A scene file's keys, and the command line over them.
+printf '{ "nacre_scene": 1, "tonemap": "none", "exposure": -1.5,\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/look.json"
+printf '{ "nacre_scene": 1,\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/plain.json"
+expect 0 "scene keys" -- "$NACRE" render "$T/look.json" --size 48x48 -o "$T/s_keys.png"
+expect 0 "scene plain" -- "$NACRE" render "$T/plain.json" --size 48x48 --tonemap none --exposure -1.5 -o "$T/s_cli.png"
+same "$T/s_keys.png" "$T/s_cli.png" "the scene's tonemap and exposure"
+expect 0 "scene overridden" -- "$NACRE" render "$T/look.json" --size 48x48 --tonemap neutral --exposure 0 -o "$T/s_over.png"
+expect 0 "scene default" -- "$NACRE" render "$T/plain.json" --size 48x48 -o "$T/s_def.png"
+same "$T/s_over.png" "$T/s_def.png" "the command line over the scene's keys"
+differ "$T/s_keys.png" "$T/s_def.png" "the scene's keys change the PNG"
+printf '{ "nacre_scene": 1,\n  "tonemap": "filmic", "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/bad_tm.json"
+expect 1 "scene bad tonemap" -- "$NACRE" check "$T/bad_tm.json"; has "$T/err" 'bad_tm.json:2:14: "tonemap" is none, neutral, aces or agx' "scene bad tonemap"
+printf '{ "nacre_scene": 1, "exposure": 99,\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/bad_ev.json"
+expect 1 "scene bad exposure" -- "$NACRE" check "$T/bad_ev.json"; has "$T/err" 'bad_ev.json:1:33:' "scene bad exposure"
+
+# Supersampling: 2x the targets per axis at --aa 4, the image's size at --aa 1.
+expect 0 "aa 4" -- R --aa 4 -o "$T/aa4.exr" --stats "$T/aa4.json"
+has "$T/aa4.json" '"name": "color", "format": "rgba16f", "width": 96, "height": 96' "aa 4 targets"
+has "$T/aa4.json" '"samples": 4' "aa 4 samples"
+has "$T/aa4.json" '"width": 48,' "aa 4 image size"
+expect 0 "aa 1" -- R -o "$T/aa1.exr" --stats "$T/aa1.json"
+has "$T/aa1.json" '"name": "color", "format": "rgba16f", "width": 48, "height": 48' "aa 1 targets"
+has "$T/aa1.json" '"samples": 1' "aa 1 samples"
+# The silhouette's edge: partial coverage at --aa 4, none at --aa 1.
+p4=$("$PIXELS" partial "$T/aa4.exr"); p1=$("$PIXELS" partial "$T/aa1.exr")
+[ "${p4:-0}" -gt 20 ] && [ "${p1:-1}" -eq 0 ] && ok || bad "partial-coverage pixels: $p4 at --aa 4, $p1 at --aa 1"
+
+expect 2 "bad tonemap" -- R --tonemap filmic -o "$T/x.png"; has "$T/err" "--tonemap wants none, neutral, aces or agx" "bad tonemap"
+expect 2 "bad exposure" -- R --exposure 1e3 -o "$T/x.png"; has "$T/err" "--exposure wants EV" "bad exposure"
+expect 2 "bad exposure text" -- R --exposure bright -o "$T/x.png"
+expect 2 "bad aa" -- R --aa 2 -o "$T/x.png"; has "$T/err" "--aa wants 1, 4, 9 or 16" "bad aa"
+[ ! -e "$T/x.png" ] && ok || bad "a refused command line wrote an image"
+finish cli_look
