@@ -83,6 +83,7 @@ nacre_engine_library(nacre_image image
   SOURCES image/image.c        # nacre/image.h
           image/map_pyramid.c  # Gaussian pyramids of blurred maps
           image/image_display.c  # tone mapping, exposure, the supersampled resolve
+          image/image_env.c      # an environment's irradiance as spherical harmonics
   DEPS nacre_io nacre_util nacre_layouts)
 
 nacre_engine_library(nacre_params params

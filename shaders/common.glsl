@@ -103,6 +103,17 @@ vec3 direct_light(vec3 Nw, vec3 P)
     return min(sum, vec3(float(NACRE_LIGHT_MAX)));
 }
 
+/* The light that does not come from the lights: the material's ambient plus the environment's
+ * irradiance at Nw (9 SH terms, nacre_env_irradiance's polynomial; zero without one). */
+vec3 ambient_at(vec3 Nw)
+{
+    float x = Nw.x, y = Nw.y, z = Nw.z;
+    vec3 e = frame.env_sh[0].c + frame.env_sh[1].c * y + frame.env_sh[2].c * z + frame.env_sh[3].c * x +
+             frame.env_sh[4].c * (x * y) + frame.env_sh[5].c * (y * z) + frame.env_sh[6].c * (3.0 * z * z - 1.0) +
+             frame.env_sh[7].c * (x * z) + frame.env_sh[8].c * (x * x - y * y);
+    return frame.ambient + min(max(e, vec3(0.0)), vec3(float(NACRE_LIGHT_MAX)));
+}
+
 /* Octahedral encoding of unit vectors for the G-buffer. */
 vec2 oct_encode(vec3 n)
 {

@@ -124,18 +124,20 @@ vec3 inner_light_disc(Surface s, vec2 uv, float r_m)
     if (LIGHTING == LIGHTING_BLURRED_NORMAL || !has_normal_map(0)) {
         /* Low-frequency normal: the outer normal map at the mip whose texels span the blur. */
         float lod = has_normal_map(0) ? lod_for(max(max(r_uv.x, r_uv.y), s.footprint), float(textureSize(normal_maps, 0).x)) : 0.0;
-        return frame.ambient + direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
+        vec3 N = to_world(s, layer_normal(0, uv, lod));
+        return ambient_at(N) + direct_light(N, s.P);
     }
     /* normal-taps: N.L averaged over Poisson taps of the outer normal map (the talk's first
      * optimization), centred where the light reaching this layer entered. */
     float lod = lod_for(s.footprint, float(textureSize(normal_maps, 0).x));
-    vec3 acc = direct_light(to_world(s, layer_normal(0, uv, lod)), s.P);
+    vec3 Nc = to_world(s, layer_normal(0, uv, lod));
+    vec3 acc = direct_light(Nc, s.P);
     if (max(r_uv.x, r_uv.y) > 0.0) {
         [[unroll]] for (int i = 0; i < DISC; ++i)
             acc += direct_light(to_world(s, layer_normal(0, uv + poisson_tap(i) * r_uv, lod)), s.P);
         acc *= 1.0 / float(DISC + 1);
     }
-    return frame.ambient + acc;
+    return ambient_at(Nc) + acc; /* the environment at the centre tap: it is smooth already */
 }
 
 /* The same per channel: one evaluation, or with LIGHT_CHANNELS one per channel, each giving
@@ -205,12 +207,12 @@ float fresnel_dielectric(float c, float n)
 }
 
 /* The share of the pixel's light that crosses the interface going in: each light's direct
- * term times 1 - F(N.l), over the light as the pixel receives it (the ambient passes whole), per
+ * term times 1 - F(N.l), over the light as the pixel receives it (the ambient and environment pass whole), per
  * channel. One factor for every layer: exact for layer 0 and for light that entered where the
  * outer normal is the pixel's (docs/technique.md, section 5). */
 vec3 fresnel_in(Surface s, vec3 N0w)
 {
-    vec3 all = frame.ambient, kept = frame.ambient;
+    vec3 all = ambient_at(N0w), kept = all;
     [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
         GpuLight l = frame.lights[i];
         vec3 L = l.is_point != 0u ? safe_normalize(l.pos_dir - s.P, N0w) : l.pos_dir;
@@ -272,10 +274,10 @@ vec4 shade(Surface s)
         vec3 E;
         if (k == 0) {
             E = LIGHTING == LIGHTING_LIGHTMAP ? textureLod(light_maps, vec3(lightmap_uv(s, s.uv), 0.0), 0.0).rgb
-                                              : frame.ambient + direct_light(N0w, s.P);
+                                              : ambient_at(N0w) + direct_light(N0w, s.P);
             /* Ambient occlusion (material "occlusion"): of the ambient part alone, which the
              * outer light map holds as it is. */
-            if ((SURFACE & uint(NACRE_SURFACE_OCCLUSION_MAP)) != 0u) E -= (1.0 - surface_occlusion(s.uv, s.footprint)) * frame.ambient;
+            if ((SURFACE & uint(NACRE_SURFACE_OCCLUSION_MAP)) != 0u) E -= (1.0 - surface_occlusion(s.uv, s.footprint)) * ambient_at(N0w);
         } else if (LIGHTING == LIGHTING_LIGHTMAP) {
             E = layer_lightmap(k, lightmap_uv(s, uv), lightmap_uv(s, s.uv));
         } else {

@@ -1,6 +1,6 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-/* Outer layer's irradiance: ambient + lights with the outer normal map, per light-map texel.
+/* Outer layer's irradiance: ambient (+ environment) + lights with the outer normal map, per light-map texel.
  * Alpha 1 marks coverage so dilation and blurs know which texels hold surface. The stretch map
  * holds metres per light-map UV, and (LM_UV) the texel's UV0, where propagation reads the layer
  * maps. */
@@ -25,6 +25,6 @@ void main()
         n = safe_normalize(t, vec3(0.0, 0.0, 1.0));
     }
     vec3 Nw = safe_normalize(T * n.x + B * n.y + N * n.z, N);
-    out_light = vec4(frame.ambient + direct_light(Nw, v_pos), 1.0);
+    out_light = vec4(ambient_at(Nw) + direct_light(Nw, v_pos), 1.0);
     if (STRETCH != 0u) out_stretch = vec4(v_lm_density, LM_UV != 0u ? v_uv : vec2(0.0, 1.0));
 }

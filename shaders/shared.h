@@ -26,6 +26,7 @@ typedef struct { float m[16]; } nacre_gpu_mat4;   /* column-major */
 #define NACRE_UINT uint32_t
 #define NACRE_ALIGN16 _Alignas(16) /* std430 aligns a struct holding a vec3 to 16 */
 typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keyword */
+typedef struct GpuEnvCoef GpuEnvCoef;
 #endif
 
 /* Descriptor set 0 bindings (one layout for every pipeline; unused kinds get a 1x1 dummy). */
@@ -126,6 +127,12 @@ struct GpuLight {
     float pad0;              /* std140 rounds the struct up to 16 bytes */
 };
 
+/* One spherical-harmonic coefficient, 16 bytes in std140. */
+struct GpuEnvCoef {
+    NACRE_VEC3 c;
+    float pad;
+};
+
 /* Per frame, std140. Lights past the frame's count are zero and never read. */
 struct FrameBlock {
     NACRE_MAT4 view_proj;
@@ -143,6 +150,9 @@ struct FrameBlock {
     NACRE_INT occlusion_map;
     NACRE_INT mr_map;
     float pad1;
+    /* The environment's irradiance, 9 SH coefficients (nacre/image.h's convention), rgb each in
+     * a 16-byte slot; all zero without an environment. */
+    GpuEnvCoef env_sh[NACRE_ENV_SH];
 };
 
 /* Per layer, std430 (docs/technique.md, section 2). First what params.c derives from several
@@ -209,7 +219,9 @@ NACRE_GPU_AT(FrameBlock, occlusion_strength, 124 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, emission_map, 128 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, occlusion_map, 132 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, mr_map, 136 + 32 * NACRE_MAX_LIGHTS);
-_Static_assert(sizeof(struct FrameBlock) == 144 + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
+NACRE_GPU_AT(FrameBlock, env_sh, 144 + 32 * NACRE_MAX_LIGHTS);
+_Static_assert(sizeof(struct GpuEnvCoef) == 16, "GpuEnvCoef is 16 bytes in std140");
+_Static_assert(sizeof(struct FrameBlock) == 144 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
 NACRE_GPU_AT(GpuLayer, light_radius, 0);
 NACRE_GPU_AT(GpuLayer, exponent, 12);
 NACRE_GPU_AT(GpuLayer, base_map, 16);

@@ -1,9 +1,14 @@
 # GPU tests of the renderer on lavapipe (validation on): known answers, resources left out,
 # grazing views, fragment vs compute, every sample material, golden images, supersampling.
-set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa)
+set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env)
 foreach(t ${NACRE_RENDER_TESTS})
   nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c)
   target_link_libraries(test_render_${t} PRIVATE nacre_test_render)
   # poisson.h: the tap tables the shaders use, shared with the CPU references.
   target_include_directories(test_render_${t} PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
 endforeach()
+# The environment against the CPU reference, where it is built.
+if(TARGET nacre_ref)
+  target_link_libraries(test_render_env PRIVATE nacre_ref)
+  target_compile_definitions(test_render_env PRIVATE NACRE_HAVE_REF=1)
+endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# nacre render's look options (docs/lookdev.md): --tonemap and --exposure change the PNG and
+# nacre render's look options (docs/lookdev.md): --env lights the picture; --tonemap and --exposure change the PNG and
 # never the EXR; a scene file's "tonemap"/"exposure" act as the options and give way to them;
 # --aa N supersamples (the stats' targets) and --aa 1 makes nothing larger. Bad values exit 2 (1
 # in a scene file, at file:line:col). Ends with the "N passed, N failed" line.
@@ -54,6 +54,25 @@ has "$T/aa1.json" '"samples": 1' "aa 1 samples"
 # The silhouette's edge: partial coverage at --aa 4, none at --aa 1.
 p4=$("$PIXELS" partial "$T/aa4.exr"); p1=$("$PIXELS" partial "$T/aa1.exr")
 [ "${p4:-0}" -gt 20 ] && [ "${p1:-1}" -eq 0 ] && ok || bad "partial-coverage pixels: $p4 at --aa 4, $p1 at --aa 1"
+
+# The environment: an image of radiance changes the picture; at intensity 0 it is no light at
+# all; a missing or broken file exits 1, a bad number 2.
+HDRI=/usr/share/blender/datafiles/studiolights/world/courtyard.exr
+if [ -r "$HDRI" ]; then
+  expect 0 "env" -- R --env "$HDRI" -o "$T/env.exr"
+  expect 0 "env rotated" -- R --env "$HDRI" --env-rotation 90 --env-intensity 2 -o "$T/env_r.exr"
+  expect 0 "env off" -- R --env "$HDRI" --env-intensity 0 -o "$T/env0.exr"
+  "$PIXELS" same "$T/plain.exr" "$T/env.exr" && bad "--env changed nothing" || ok
+  "$PIXELS" same "$T/env.exr" "$T/env_r.exr" && bad "--env-rotation changed nothing" || ok
+  "$PIXELS" same "$T/plain.exr" "$T/env0.exr" && ok || bad "--env-intensity 0 is not the picture without one"
+else
+  echo "note: $HDRI is not installed (blender-data): the --env renders are not checked"
+fi
+expect 1 "env missing" -- R --env "$T/none.exr" -o "$T/x.png"; has "$T/err" "--env" "env missing"
+printf 'not an image' > "$T/junk.hdr"
+expect 1 "env junk" -- R --env "$T/junk.hdr" -o "$T/x.png"; has "$T/err" "junk.hdr" "env junk"
+expect 2 "bad env intensity" -- R --env x.exr --env-intensity -1 -o "$T/x.png"; has "$T/err" "--env-intensity" "bad env intensity"
+expect 2 "bad env rotation" -- R --env x.exr --env-rotation east -o "$T/x.png"
 
 expect 2 "bad tonemap" -- R --tonemap filmic -o "$T/x.png"; has "$T/err" "--tonemap wants none, neutral, aces or agx" "bad tonemap"
 expect 2 "bad exposure" -- R --exposure 1e3 -o "$T/x.png"; has "$T/err" "--exposure wants EV" "bad exposure"

@@ -264,11 +264,12 @@ void nacre_renderer_destroy(nacre_renderer *r)
     free(r);
 }
 
-/* Light maps depend on the lights and the mean density, never on the camera. */
+/* Light maps depend on the lights, the environment and the mean density, never on the camera. */
 static bool lights_equal(const nacre_frame_params *a, const nacre_frame_params *b)
 {
     return a->light_count == b->light_count &&
            memcmp(a->block.lights, b->block.lights, sizeof a->block.lights) == 0 &&
+           memcmp(a->block.env_sh, b->block.env_sh, sizeof a->block.env_sh) == 0 &&
            memcmp(&a->block.density_mean, &b->block.density_mean, sizeof a->block.density_mean) == 0;
 }
 

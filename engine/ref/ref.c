@@ -243,6 +243,7 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
     for (int c = 0; c < 3; ++c) sc->emission[c] = m->emission[c];
     sc->occlusion_strength = m->occlusion_strength;
     for (int c = 0; c < 3; ++c) sc->ambient[c] = m->ambient[c];
+    memcpy(sc->env_sh, desc->frame.env_sh, sizeof sc->env_sh);
     sc->density_mean[0] = mesh->uv_density_mean[0], sc->density_mean[1] = mesh->uv_density_mean[1];
     sc->tol = tol;
     int bi[NACRE_MAX_LAYERS], oi[NACRE_MAX_LAYERS], ni[NACRE_MAX_LAYERS];

@@ -28,6 +28,13 @@ void ref_direct_light(const ref_scene *sc, const double Nw[3], const double P[3]
     for (int c = 0; c < 3; ++c) out[c] = fmin(sum[c], NACRE_LIGHT_MAX);
 }
 
+void ref_ambient_at(const ref_scene *sc, const double Nw[3], double out[3])
+{
+    double e[3];
+    nacre_env_irradiance(sc->env_sh, Nw, e);
+    for (int c = 0; c < 3; ++c) out[c] = sc->ambient[c] + fmin(e[c], NACRE_LIGHT_MAX);
+}
+
 void ref_layer_normal(const ref_scene *sc, int k, double u, double v, double side, double n[3])
 {
     const ref_layer *l = &sc->layers[k];

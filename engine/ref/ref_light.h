@@ -16,6 +16,8 @@ typedef struct ref_surface {
 
 /* Ambient excluded: sum over lights of colour x falloff x max(N.L, 0), clamped to 60000. */
 void ref_direct_light(const ref_scene *sc, const double Nw[3], const double P[3], double out[3]);
+/* common.glsl's ambient_at(): the material's ambient plus the environment's irradiance at Nw. */
+void ref_ambient_at(const ref_scene *sc, const double Nw[3], double out[3]);
 /* Tangent-space normal of layer k's map at uv, box-filtered over `side` normal-map texels. */
 void ref_layer_normal(const ref_scene *sc, int k, double u, double v, double side, double n[3]);
 /* A tangent-space normal in world space, through the surface's frame. */

@@ -127,8 +127,10 @@ static void outer_row(void *vctx, int j, int thread)
         double n[3], Nw[3], E[3];
         ref_layer_normal(sc, 0, px / S, py / S, 0.0, n);
         ref_to_world(&s, n, Nw);
+        double A[3];
         ref_direct_light(sc, Nw, P, E);
-        for (int c = 0; c < 3; ++c) o->lm->prev[3 * idx + (size_t)c] = sc->ambient[c] + E[c];
+        ref_ambient_at(sc, Nw, A);
+        for (int c = 0; c < 3; ++c) o->lm->prev[3 * idx + (size_t)c] = A[c] + E[c];
         o->lm->cov[idx] = 1;
         if (o->lm->stretch) o->lm->stretch[2 * idx] = dens[0], o->lm->stretch[2 * idx + 1] = dens[1];
     }

@@ -29,6 +29,7 @@ typedef struct ref_scene {
     nacre_lighting lighting;
     bool shadowing, specular, interreflection;
     double spec_strength, spec_power, ambient[3], density_mean[2];
+    float env_sh[NACRE_ENV_SH][3]; /* the frame's environment (zero: none), nacre/image.h's terms */
     bool ggx;                            /* "specular" "model": "ggx" (then `specular` is false) */
     double spec_roughness, spec_metallic, emission[3], occlusion_strength;
     int surface_map[3];                  /* the surface's maps in base, opacity, normal (-1: none) */

@@ -76,7 +76,7 @@ static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R,
     const ref_surface *s = &px->s;
     const double ru = R / s->density[0], rv = R / s->density[1];
     const int nm = sc->layers[0].normal_map;
-    double direct[3];
+    double direct[3], A[3];
     if (sc->lighting == NACRE_LIGHTING_BLURRED_NORMAL || nm < 0) {
         double n[3] = {0, 0, 1}, Nw[3];
         if (nm >= 0) {
@@ -89,7 +89,13 @@ static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R,
         }
         ref_to_world(s, n, Nw);
         ref_direct_light(sc, Nw, s->P, direct);
+        ref_ambient_at(sc, Nw, A);
     } else {
+        /* The environment at the centre tap's normal, as layers.glsl takes it. */
+        double n[3], Nw[3];
+        ref_layer_normal(sc, 0, px->uv[0], px->uv[1], 0.0, n);
+        ref_to_world(s, n, Nw);
+        ref_ambient_at(sc, Nw, A);
         light_disc l = {sc, s, px->uv[0], px->uv[1], ru, rv, s->footprint * sc->normal.w};
         if (fmax(ru, rv) > 0) {
             double extent = fmax(ru * sc->normal.w, rv * sc->normal.h) / fmax(l.side, 1.0);
@@ -98,7 +104,7 @@ static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R,
             light_disc_fn(&l, 0, 0, direct);
         }
     }
-    for (int c = 0; c < 3; ++c) E[c] = sc->ambient[c] + direct[c];
+    for (int c = 0; c < 3; ++c) E[c] = A[c] + direct[c];
 }
 
 /* The same per channel (inner_light): channel c at its own radius R_k. */
@@ -188,7 +194,9 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
             ref_tex_box(&sc->opacity, sc->surface_map[REF_KIND_OPACITY], s->uv[0], s->uv[1], s->footprint * sc->opacity.w, &r);
             ao = 1.0 + sc->occlusion_strength * (r - 1.0);
         }
-        for (int c = 0; c < 3; ++c) E[c] += ao * sc->ambient[c];
+        double A[3];
+        ref_ambient_at(sc, Nw, A);
+        for (int c = 0; c < 3; ++c) E[c] += ao * A[c];
     } else if (sc->lighting == NACRE_LIGHTING_LIGHTMAP) {
         /* layer_lightmap(): coverage-normalized, else the light where the view entered. */
         double rgb[3], cov;
@@ -263,7 +271,8 @@ static void fresnel_diffuse(const ref_scene *sc, const ref_pixel *px, double f[3
 {
     const double n = sc->m->ior;
     double all[3], kept[3];
-    for (int c = 0; c < 3; ++c) all[c] = kept[c] = sc->ambient[c];
+    ref_ambient_at(sc, px->N0w, all);
+    for (int c = 0; c < 3; ++c) kept[c] = all[c];
     for (int i = 0; i < sc->light_count; ++i) {
         double L[3], falloff = light_dir(&sc->lights[i], px->s.P, px->N0w, L);
         double nl = fmax(ref_dot(px->N0w, L), 0.0), t = 1.0 - fresnel(nl, n);

@@ -151,6 +151,7 @@ static void hash_frame(hasher *s, const nacre_frame_desc *f)
         h_i(s, l->type), h_fs(s, l->direction, 3), h_fs(s, l->position, 3), h_fs(s, l->color, 3);
         h_f(s, l->intensity);
     }
+    h_fs(s, &f->env_sh[0][0], NACRE_ENV_SH * 3);
 }
 
 bool rt_ref_key(const nacre_ref_desc *d, uint64_t *key, nacre_error *err)

@@ -1,4 +1,5 @@
 /* nacre render MATERIAL|SCENE: headless render to PNG/EXR, with per-pass GPU stats. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,6 +51,10 @@ static void usage(FILE *f)
             "  --tonemap OP            none | neutral | aces | agx: the PNG's display transform (default\n"
             "                          neutral, Khronos PBR Neutral; docs/lookdev.md); EXR stays linear\n"
             "  --exposure EV           scales the PNG's light by 2^EV before the tone map (default 0)\n"
+            "  --env FILE              environment light: an equirectangular .exr or .hdr of radiance;\n"
+            "                          its diffuse part as 9 SH terms, through the layers (docs/lookdev.md)\n"
+            "  --env-intensity X       the environment's radiance times X (default 1)\n"
+            "  --env-rotation DEG      the environment turned about +Y (default 0)\n"
             "  --aa N                  anti-aliasing: N samples per pixel, 1, 4, 9 or 16 (default 1),\n"
             "                          supersampled and box-filtered; edges get fractional alpha\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
@@ -72,6 +77,8 @@ typedef struct render_opts {
     cli_scene scene;
     int frames;
     int samples;
+    const char *env;
+    float env_intensity, env_rotation;
     nacre_tonemap tonemap;
     double exposure;
     bool tonemap_set, exposure_set;
@@ -81,7 +88,7 @@ typedef struct render_opts {
 
 static int parse(int argc, char **argv, render_opts *o)
 {
-    *o = (render_opts){.scene = cli_scene_defaults(512, 512), .frames = 1, .samples = 1};
+    *o = (render_opts){.scene = cli_scene_defaults(512, 512), .frames = 1, .samples = 1, .env_intensity = 1};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -118,6 +125,15 @@ static int parse(int argc, char **argv, render_opts *o)
             if (cli_parse_floats(v, &ev, 1) != 1 || ev < -20 || ev > 20)
                 return cli_fail(CLI_USAGE, "render: --exposure wants EV from -20 to 20, got \"%s\"", v);
             o->exposure = ev, o->exposure_set = true, ++i;
+        } else if (!strcmp(a, "--env")) o->env = v, ++i;
+        else if (!strcmp(a, "--env-intensity")) {
+            if (cli_parse_floats(v, &o->env_intensity, 1) != 1 || o->env_intensity < 0 || o->env_intensity > 1e6)
+                return cli_fail(CLI_USAGE, "render: --env-intensity wants a number from 0 to 1e6, got \"%s\"", v);
+            ++i;
+        } else if (!strcmp(a, "--env-rotation")) {
+            if (cli_parse_floats(v, &o->env_rotation, 1) != 1 || fabsf(o->env_rotation) > 36000)
+                return cli_fail(CLI_USAGE, "render: --env-rotation wants degrees, got \"%s\"", v);
+            ++i;
         } else if (!strcmp(a, "--aa")) {
             if (!cli_parse_int(v, 1, 16, &o->samples) ||
                 (o->samples != 1 && o->samples != 4 && o->samples != 9 && o->samples != 16))
@@ -199,6 +215,17 @@ int cli_render(int argc, char **argv)
         if (!nacre_mesh_is_builtin(o.scene.mesh) && !o.scene.lm_size)
             m->lightmap_size = nacre_mesh_lightmap_size(mesh, o.scene.width, o.scene.height);
         fd = cli_scene_frame(&o.scene);
+    }
+    if (o.env && !o.list_devices) {
+        cli_progress_stage("loading environment %s", o.env);
+        nacre_image env = {0};
+        nacre_result er = nacre_image_read(o.env, &env, &err);
+        if (er == NACRE_OK) er = nacre_env_irradiance_sh(&env, o.env_intensity, o.env_rotation, fd.env_sh, &err);
+        nacre_image_free(&env);
+        if (er != NACRE_OK) {
+            cli_error("--env %s: %s", o.env, err.message);
+            goto done;
+        }
     }
     nacre_context_desc cd = {.device = o.device, .validate = o.validate, .log = cli_log,
                              .log_user = o.verbose ? (void *)&o : NULL};

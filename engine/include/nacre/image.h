@@ -10,6 +10,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "nacre/limits.h"
 #include "nacre/result.h"
 
 #ifdef __cplusplus
@@ -54,6 +55,17 @@ void nacre_image_tonemap(nacre_image *img, nacre_tonemap op, double exposure_ev)
 /* The mean of each factor x factor block (a supersampled render's resolve); both sides of `in`
  * must be multiples of factor. Free `out` with nacre_image_free. */
 nacre_result nacre_image_box_resolve(const nacre_image *in, int factor, nacre_image *out, nacre_error *err);
+
+/* Environment light (docs/lookdev.md): an equirectangular image of radiance (linear rgb, row 0 up)
+ * as the 9 spherical-harmonic coefficients of its irradiance, with each band's cosine convolution
+ * and basis constant folded in. intensity scales the radiance; rotation turns it about +Y (a
+ * feature at yaw Y appears at Y + rotation). A uniform radiance L gives irradiance pi L. */
+nacre_result nacre_env_irradiance_sh(const nacre_image *env, double intensity, double rotation_deg,
+                                     float sh[NACRE_ENV_SH][3], nacre_error *err);
+/* The irradiance the coefficients give at unit normal n (world space), floored at 0. */
+void nacre_env_irradiance(const float sh[NACRE_ENV_SH][3], const double n[3], double out[3]);
+/* The world direction of equirectangular coordinates (u, v) in [0, 1] (v down from the top). */
+void nacre_env_direction(double u, double v, double rotation_deg, double d[3]);
 
 #ifdef __cplusplus
 }

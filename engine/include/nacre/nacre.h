@@ -147,6 +147,9 @@ typedef struct nacre_frame_desc {
     /* light_count 0: one white directional light from yaw 35, pitch 40 (camera convention). */
     int light_count;
     nacre_light lights[NACRE_MAX_LIGHTS];
+    /* Environment light's diffuse part (docs/lookdev.md): its irradiance as spherical harmonics
+     * (nacre_env_irradiance_sh), added where the material's ambient is; all zero: none. */
+    float env_sh[NACRE_ENV_SH][3];
 } nacre_frame_desc;
 
 /* The camera's column-major view-projection (Vulkan clip space, y down, depth 0..1) and eye

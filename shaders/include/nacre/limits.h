@@ -5,5 +5,7 @@
 
 /* Lights in one frame (nacre_frame_desc.lights); the shaders' light loops run to it. */
 #define NACRE_MAX_LIGHTS 4
+/* Spherical-harmonic coefficients of an environment's irradiance (bands 0..2). */
+#define NACRE_ENV_SH 9
 
 #endif
