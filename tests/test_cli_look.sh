@@ -51,6 +51,7 @@ has "$T/aa4.json" '"width": 48,' "aa 4 image size"
 expect 0 "aa 1" -- R -o "$T/aa1.exr" --stats "$T/aa1.json"
 has "$T/aa1.json" '"name": "color", "format": "rgba16f", "width": 48, "height": 48' "aa 1 targets"
 has "$T/aa1.json" '"samples": 1' "aa 1 samples"
+has "$T/aa1.json" '"environment": "none"' "no env in the stats"
 # The silhouette's edge: partial coverage at --aa 4, none at --aa 1.
 p4=$("$PIXELS" partial "$T/aa4.exr"); p1=$("$PIXELS" partial "$T/aa1.exr")
 [ "${p4:-0}" -gt 20 ] && [ "${p1:-1}" -eq 0 ] && ok || bad "partial-coverage pixels: $p4 at --aa 4, $p1 at --aa 1"
@@ -59,7 +60,8 @@ p4=$("$PIXELS" partial "$T/aa4.exr"); p1=$("$PIXELS" partial "$T/aa1.exr")
 # all; a missing or broken file exits 1, a bad number 2.
 HDRI=/usr/share/blender/datafiles/studiolights/world/courtyard.exr
 if [ -r "$HDRI" ]; then
-  expect 0 "env" -- R --env "$HDRI" -o "$T/env.exr"
+  expect 0 "env" -- R --env "$HDRI" -o "$T/env.exr" --stats "$T/env.json"
+  has "$T/env.json" '"environment": "sh9"' "env in the stats"
   expect 0 "env rotated" -- R --env "$HDRI" --env-rotation 90 --env-intensity 2 -o "$T/env_r.exr"
   expect 0 "env off" -- R --env "$HDRI" --env-intensity 0 -o "$T/env0.exr"
   "$PIXELS" same "$T/plain.exr" "$T/env.exr" && bad "--env changed nothing" || ok
@@ -68,6 +70,20 @@ if [ -r "$HDRI" ]; then
 else
   echo "note: $HDRI is not installed (blender-data): the --env renders are not checked"
 fi
+# A scene file's environment, as --env gives it; the command line's wins.
+if [ -r "$HDRI" ]; then
+  printf '{ "nacre_scene": 1, "environment": { "map": "%s", "intensity": 0.5, "rotation": 30 },\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$HDRI" "$PWD" > "$T/env_scene.json"
+  expect 0 "scene env" -- "$NACRE" render "$T/env_scene.json" --size 48x48 -o "$T/se.exr"
+  expect 0 "scene env as cli" -- "$NACRE" render "$T/plain.json" --size 48x48 --env "$HDRI" --env-intensity 0.5 --env-rotation 30 -o "$T/sc.exr"
+  "$PIXELS" same "$T/se.exr" "$T/sc.exr" && ok || bad "the scene's environment is not --env's"
+  expect 0 "scene env over" -- "$NACRE" render "$T/env_scene.json" --size 48x48 --env "$HDRI" --env-intensity 0 -o "$T/so.exr"
+  expect 0 "scene plain exr" -- "$NACRE" render "$T/plain.json" --size 48x48 -o "$T/sp.exr"
+  "$PIXELS" same "$T/so.exr" "$T/sp.exr" && ok || bad "--env does not win over the scene's environment"
+fi
+printf '{ "nacre_scene": 1, "environment": { "intensity": 2 },\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/env_nomap.json"
+expect 1 "scene env no map" -- "$NACRE" check "$T/env_nomap.json"; has "$T/err" 'env_nomap.json:1:36: an environment needs a "map"' "scene env no map"
+printf '{ "nacre_scene": 1, "environment": { "map": "nowhere.hdr" },\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/env_missing.json"
+expect 1 "scene env missing" -- "$NACRE" check "$T/env_missing.json"; has "$T/err" 'env_missing.json:1:45: environment "nowhere.hdr"' "scene env missing"
 expect 1 "env missing" -- R --env "$T/none.exr" -o "$T/x.png"; has "$T/err" "--env" "env missing"
 printf 'not an image' > "$T/junk.hdr"
 expect 1 "env junk" -- R --env "$T/junk.hdr" -o "$T/x.png"; has "$T/err" "junk.hdr" "env junk"

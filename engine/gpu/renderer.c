@@ -277,6 +277,8 @@ static bool lights_equal(const nacre_frame_params *a, const nacre_frame_params *
 static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *frame, int w, int h, nacre_error *err)
 {
     nacre_frame_desc def = {0};
+    static const float none[NACRE_ENV_SH][3];
+    r->stats.environment = frame && memcmp(frame->env_sh, none, sizeof none) != 0;
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
         nacre_params_frame(&o->params, frame ? frame : &def, w, h, &o->frame);

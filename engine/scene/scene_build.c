@@ -301,6 +301,23 @@ static nacre_result add_gltf(builder *b, const scene_entry *e, uint32_t index)
     return r;
 }
 
+/* The environment's map, read and projected into the frame's SH terms (docs/lookdev.md). */
+static nacre_result load_environment(builder *b, const scene_desc *desc)
+{
+    char *path = nacre_resolve_path(b->base_dir, desc->env_map);
+    if (!path) return json_oom(b->d);
+    nacre_image img = {0};
+    nacre_error err = {0};
+    nacre_result r = nacre_image_read(path, &img, &err);
+    if (r == NACRE_OK)
+        r = nacre_env_irradiance_sh(&img, desc->env_intensity, desc->env_rotation, b->s->frame.env_sh, &err);
+    nacre_image_free(&img);
+    free(path);
+    if (r) return json_error(b->d, desc->env_off, "environment \"%s\": %s", desc->env_map, err.message);
+    b->s->has_environment = true;
+    return NACRE_OK;
+}
+
 nacre_result scene_build(json_doc *d, const scene_desc *desc, const char *base_dir, nacre_scene *s)
 {
     /* The scene file's lights and camera win over the glTF's, which are then not looked at. */
@@ -322,6 +339,7 @@ nacre_result scene_build(json_doc *d, const scene_desc *desc, const char *base_d
         s->has_camera = true;
         s->frame.camera = desc->camera;
     }
+    if (desc->env_map && (r = load_environment(&b, desc))) return r;
     s->has_tonemap = desc->has_tonemap, s->tonemap = desc->tonemap;
     s->has_exposure = desc->has_exposure, s->exposure = (float)desc->exposure;
     for (int k = 0; k < 3; k++) s->bounds_min[k] = INFINITY, s->bounds_max[k] = -INFINITY;

@@ -41,6 +41,9 @@ typedef struct scene_desc {
     bool has_tonemap, has_exposure;
     nacre_tonemap tonemap;
     double exposure;
+    char *env_map;               /* "environment"'s map as written; NULL without one */
+    size_t env_off;
+    double env_intensity, env_rotation;
     int light_count;
     nacre_light lights[NACRE_MAX_LIGHTS];
     nacre_camera camera;

@@ -12,11 +12,12 @@
 
 /* The keys of one object kind, in slot order (json_members_once). */
 static const char *const top_keys[] = {"nacre_scene", "objects", "lights", "camera", "texel_density",
-                                       "tonemap", "exposure", NULL};
+                                       "tonemap", "exposure", "environment", NULL};
 static const char *const entry_keys[] = {"mesh", "material", "materials", "translate", "rotate",
                                          "scale", "texel_density", NULL};
 static const char *const light_keys[] = {"type", "direction", "yaw", "pitch", "position", "color", "intensity", NULL};
 static const char *const camera_keys[] = {"yaw", "pitch", "distance", "fov", "target", "eye", "at", NULL};
+static const char *const env_keys[] = {"map", "intensity", "rotation", NULL};
 
 #define COORD_MAX 1e6    /* metres, for positions and offsets */
 #define DENSITY_MAX 65536.0
@@ -358,6 +359,30 @@ static nacre_result check_version(json_doc *d)
     return json_error(d, json_off(d, 0), "missing required key \"%s\"", top_keys[0]);
 }
 
+/* "environment": {"map": FILE, "intensity": X, "rotation": DEG}; the map is read by scene_build. */
+static nacre_result read_environment(json_doc *d, int obj, scene_desc *o)
+{
+    nacre_result r = expect_kind(d, obj, JSON_OBJECT, "an environment object");
+    if (r) return r;
+    o->env_intensity = 1;
+    member_walk w;
+    walk_begin(&w, d, obj);
+    while (walk_next(&w, d, env_keys, "environment", &r)) {
+        switch (w.slot) {
+        case 0:
+            o->env_off = json_off(d, w.vi);
+            r = json_string(d, w.vi, &o->env_map);
+            break;
+        case 1: r = json_number_in(d, w.vi, "intensity", 0, 1e6, &o->env_intensity); break;
+        case 2: r = json_number_in(d, w.vi, "rotation", -36000, 36000, &o->env_rotation); break;
+        }
+        if (r) return r;
+    }
+    if (r) return r;
+    if (!w.has[0]) return json_error(d, json_off(d, obj), "an environment needs a \"map\" (an .exr or .hdr file)");
+    return NACRE_OK;
+}
+
 /* "tonemap": one of nacre_tonemap's names (the display transform of a PNG, docs/lookdev.md). */
 static nacre_result read_tonemap(json_doc *d, int vi, scene_desc *o)
 {
@@ -407,6 +432,7 @@ nacre_result scene_read(json_doc *d, scene_desc *o)
             o->has_exposure = true;
             r = json_number_in(d, vi, "exposure", -EXPOSURE_MAX, EXPOSURE_MAX, &o->exposure);
             break;
+        case 7: r = read_environment(d, vi, o); break;
         default: break; /* the version, checked first */
         }
         if (r) return r;
@@ -428,5 +454,6 @@ void scene_desc_free(scene_desc *o)
         free(e->bindings);
     }
     free(o->entries);
+    free(o->env_map);
     memset(o, 0, sizeof *o);
 }

@@ -245,6 +245,8 @@ typedef struct nacre_stats {
     int taps;
     int width, height;             /* the image read back (the targets are larger when samples > 1) */
     int samples;                   /* per pixel: 1, 4, 9 or 16 */
+    /* The last frame had an environment light (its 9 SH terms; no GPU resource of its own). */
+    bool environment;
     uint32_t frames;
     uint32_t lightmap_updates;     /* frames on which the light maps were recomputed */
     uint32_t pass_count;
