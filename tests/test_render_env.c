@@ -125,6 +125,56 @@ static void test_gpu_spot(nacre_context *ctx, nacre_material *m, const nacre_mes
     }
 }
 
+/* Down the stack: the environment enters layer 0's light map and propagates as the lights do,
+ * so layer 1's light map under an opaque membrane holds next to none of it, under a clear one
+ * all of it (the sky from above lights the top half of the sphere). */
+static double mean_rgb(const nacre_image *img)
+{
+    double s = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < (size_t)img->width * (size_t)img->height; ++i)
+        if (img->rgba[i * 4 + 3] > 0.5f) s += (img->rgba[i * 4] + img->rgba[i * 4 + 1] + img->rgba[i * 4 + 2]) / 3, ++n;
+    return n ? s / (double)n : 0;
+}
+
+static void test_through_layers(nacre_context *ctx, const nacre_mesh *mesh)
+{
+    float sh[NACRE_ENV_SH][3];
+    nacre_image sky = make_env(128, 64, 0, 5, 0, 90); /* a bright cap straight up */
+    CHECK(nacre_env_irradiance_sh(&sky, 1, 0, sh, NULL) == NACRE_OK);
+    nacre_image_free(&sky);
+    nacre_frame_desc f = {.light_count = 1, .lights[0] = rt_dir_light(0, -90, 1e-6f, 1, 1, 1)};
+    memcpy(f.env_sh, sh, sizeof sh);
+    double under[2] = {0};
+    for (int opaque = 0; opaque < 2; ++opaque) {
+        nacre_material *m = nacre_material_create_default(2);
+        CHECK(m != NULL);
+        if (!m) return;
+        m->lighting = NACRE_LIGHTING_LIGHTMAP;
+        m->lightmap_size = 64;
+        for (int c = 0; c < 3; ++c) m->ambient[c] = 0;
+        m->layers[1].depth_m = 0.002;
+        m->layers[0].opacity = opaque ? 1.0f : 0.0f;
+        nacre_renderer *r = NULL;
+        nacre_image img = {0}, lm0 = {0}, lm1 = {0};
+        nacre_error err = {0};
+        bool ok = rt_render(ctx, m, mesh, 32, 32, NACRE_PATH_AUTO, &f, &img, &r) &&
+                  nacre_renderer_read_lightmap(r, 0, &lm0, &err) == NACRE_OK &&
+                  nacre_renderer_read_lightmap(r, 1, &lm1, &err) == NACRE_OK;
+        CHECK_MSG(ok, "%s", err.message);
+        if (ok) {
+            under[opaque] = mean_rgb(&lm1);
+            printf("membrane opacity %d: layer 0's light map %.4f, layer 1's %.4f\n", opaque, mean_rgb(&lm0), under[opaque]);
+            CHECK(mean_rgb(&lm0) > 0.05);
+        }
+        nacre_image_free(&img), nacre_image_free(&lm0), nacre_image_free(&lm1);
+        nacre_renderer_destroy(r);
+        nacre_material_destroy(m);
+    }
+    CHECK_MSG(under[1] < 0.05 * under[0] && under[0] > 0.05, "layer 1 under a clear membrane %.4f, under an opaque one %.4f",
+              under[0], under[1]);
+}
+
 #ifdef NACRE_HAVE_REF
 /* The CPU reference integrates the same environment: against it, the GPU's error with the
  * environment is a small part of what the environment changes. */
@@ -196,6 +246,7 @@ int main(int argc, char **argv)
         NT_CASE("gpu_spot_fragment", test_gpu_spot(ctx, m, mesh, NACRE_PATH_FRAGMENT));
         NT_CASE("gpu_spot_compute", test_gpu_spot(ctx, m, mesh, NACRE_PATH_COMPUTE));
         NT_RUN_WITH(test_lightmap_updates, ctx, m, mesh);
+        NT_RUN_WITH(test_through_layers, ctx, mesh);
 #ifdef NACRE_HAVE_REF
         NT_RUN_WITH(test_against_reference, ctx, m, mesh);
 #endif
