@@ -91,6 +91,17 @@ shot)
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
   check "heart: not blank" "$CMP" varied "$T/v.png" 0.2
 
+  # An environment (an installed HDRI, where blender-data is): the same light as nacre render's.
+  HDRI=/usr/share/blender/datafiles/studiolights/world/forest.exr
+  if [ -r "$HDRI" ]; then
+    expect 0 "heart, env" -- "$NACRE" view materials/heart.json --size $S --frames 3 --beat off --no-panel \
+      --env "$HDRI" --env-rotation 60 --screenshot "$T/ve.png"
+    render materials/heart.json --size $S --env "$HDRI" --env-rotation 60 -o "$T/re.png"
+    check "heart, env: viewer screenshot = nacre render" "$CMP" same "$T/ve.png" "$T/re.png" $SAME_RMSE $SAME_MAX
+    check "heart, env: not the picture without it" "$CMP" differ "$T/ve.png" "$T/v.png" 0.01
+  fi
+  expect 1 "view, missing env" -- "$NACRE" view materials/heart.json --frames 1 --env "$T/none.exr"
+
   # Another material, mesh, view and light, with the panel: the engine image still matches, and
   # the window screenshot has the window's size with the panel in it.
   expect 0 "skin, sphere, other view, panel" -- "$NACRE" view materials/skin.json --mesh sphere --size 420x300 --frames 3 \

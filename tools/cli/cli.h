@@ -64,6 +64,16 @@ nacre_frame_desc cli_scene_frame(const cli_scene *s);
  * materials). With scene or out NULL, checks the options only. */
 struct nacre_scene;
 int cli_scene_file_frame(const char *cmd, const cli_scene *s, const struct nacre_scene *scene, nacre_frame_desc *out);
+/* --env FILE, --env-intensity X, --env-rotation DEG (nacre render and view): the option at argv[*i]
+ * with its value, *i moved past it; 1 when taken, 0 when not one of them, CLI_USAGE after a
+ * message on a bad value. cli_env_load projects the file into sh (zeros without --env). */
+typedef struct cli_env {
+    const char *path;
+    float intensity, rotation;
+} cli_env;
+int cli_env_option(const char *cmd, int argc, char **argv, int *i, cli_env *e);
+nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err);
+
 /* True when path ends in .png or .exr (any case): the formats the image writers know. */
 bool cli_png_or_exr(const char *path);
 /* True when path ends in .exr (any case): linear scene-referred output, no tone map. */

@@ -191,6 +191,38 @@ int cli_scene_file_frame(const char *cmd, const cli_scene *s, const nacre_scene 
     return CLI_OK;
 }
 
+int cli_env_option(const char *cmd, int argc, char **argv, int *i, cli_env *e)
+{
+    const char *a = argv[*i];
+    if (strcmp(a, "--env") && strcmp(a, "--env-intensity") && strcmp(a, "--env-rotation")) return 0;
+    if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: %s needs a value", cmd, a);
+    const char *v = argv[++*i];
+    if (!strcmp(a, "--env")) e->path = v;
+    else if (!strcmp(a, "--env-intensity")) {
+        if (cli_parse_floats(v, &e->intensity, 1) != 1 || e->intensity < 0 || e->intensity > 1e6)
+            return cli_fail(CLI_USAGE, "%s: --env-intensity wants a number from 0 to 1e6, got \"%s\"", cmd, v);
+    } else if (cli_parse_floats(v, &e->rotation, 1) != 1 || fabsf(e->rotation) > 36000) {
+        return cli_fail(CLI_USAGE, "%s: --env-rotation wants degrees, got \"%s\"", cmd, v);
+    }
+    return 1;
+}
+
+nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err)
+{
+    memset(sh, 0, sizeof(float) * NACRE_ENV_SH * 3);
+    if (!e->path) return NACRE_OK;
+    nacre_image env = {0};
+    nacre_result r = nacre_image_read(e->path, &env, err);
+    if (r == NACRE_OK) r = nacre_env_irradiance_sh(&env, e->intensity, e->rotation, sh, err);
+    nacre_image_free(&env);
+    if (r != NACRE_OK && err) {
+        char msg[NACRE_ERROR_MESSAGE_MAX];
+        snprintf(msg, sizeof msg, "--env %.200s: %.800s", e->path, err->message);
+        snprintf(err->message, sizeof err->message, "%s", msg);
+    }
+    return r;
+}
+
 static const char *extension(const char *path)
 {
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');

@@ -1,5 +1,4 @@
 /* nacre render MATERIAL|SCENE: headless render to PNG/EXR, with per-pass GPU stats. */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,8 +76,7 @@ typedef struct render_opts {
     cli_scene scene;
     int frames;
     int samples;
-    const char *env;
-    float env_intensity, env_rotation;
+    cli_env env;
     nacre_tonemap tonemap;
     double exposure;
     bool tonemap_set, exposure_set;
@@ -88,7 +86,7 @@ typedef struct render_opts {
 
 static int parse(int argc, char **argv, render_opts *o)
 {
-    *o = (render_opts){.scene = cli_scene_defaults(512, 512), .frames = 1, .samples = 1, .env_intensity = 1};
+    *o = (render_opts){.scene = cli_scene_defaults(512, 512), .frames = 1, .samples = 1, .env = {.intensity = 1}};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -96,6 +94,7 @@ static int parse(int argc, char **argv, render_opts *o)
             return -1;
         }
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
+        if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices") ||
@@ -125,15 +124,6 @@ static int parse(int argc, char **argv, render_opts *o)
             if (cli_parse_floats(v, &ev, 1) != 1 || ev < -20 || ev > 20)
                 return cli_fail(CLI_USAGE, "render: --exposure wants EV from -20 to 20, got \"%s\"", v);
             o->exposure = ev, o->exposure_set = true, ++i;
-        } else if (!strcmp(a, "--env")) o->env = v, ++i;
-        else if (!strcmp(a, "--env-intensity")) {
-            if (cli_parse_floats(v, &o->env_intensity, 1) != 1 || o->env_intensity < 0 || o->env_intensity > 1e6)
-                return cli_fail(CLI_USAGE, "render: --env-intensity wants a number from 0 to 1e6, got \"%s\"", v);
-            ++i;
-        } else if (!strcmp(a, "--env-rotation")) {
-            if (cli_parse_floats(v, &o->env_rotation, 1) != 1 || fabsf(o->env_rotation) > 36000)
-                return cli_fail(CLI_USAGE, "render: --env-rotation wants degrees, got \"%s\"", v);
-            ++i;
         } else if (!strcmp(a, "--aa")) {
             if (!cli_parse_int(v, 1, 16, &o->samples) ||
                 (o->samples != 1 && o->samples != 4 && o->samples != 9 && o->samples != 16))
@@ -216,14 +206,10 @@ int cli_render(int argc, char **argv)
             m->lightmap_size = nacre_mesh_lightmap_size(mesh, o.scene.width, o.scene.height);
         fd = cli_scene_frame(&o.scene);
     }
-    if (o.env && !o.list_devices) {
-        cli_progress_stage("loading environment %s", o.env);
-        nacre_image env = {0};
-        nacre_result er = nacre_image_read(o.env, &env, &err);
-        if (er == NACRE_OK) er = nacre_env_irradiance_sh(&env, o.env_intensity, o.env_rotation, fd.env_sh, &err);
-        nacre_image_free(&env);
-        if (er != NACRE_OK) {
-            cli_error("--env %s: %s", o.env, err.message);
+    if (o.env.path && !o.list_devices) {
+        cli_progress_stage("loading environment %s", o.env.path);
+        if (cli_env_load(&o.env, fd.env_sh, &err) != NACRE_OK) {
+            cli_error("%s", err.message);
             goto done;
         }
     }

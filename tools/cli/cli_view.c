@@ -27,6 +27,8 @@ static void usage(FILE *f)
             "  --beat on|off           the heart beat (default: on for heart.json on the heart mesh)\n"
             "  --render-scale 1|2|4    render at 1/N of the window size (default 1; 2 on CPU devices\n"
             "                          such as lavapipe, unless --frames is given)\n"
+            "  --env FILE              environment light, as nacre render's (with --env-intensity X,\n"
+            "                          --env-rotation DEG; a scene's own environment otherwise)\n"
             "  --aa 1|4|9|16           samples per pixel, supersampled (default 4 on GPUs; 1 on CPU\n"
             "                          devices, which render at half size, and with --frames, so\n"
             "                          screenshots match nacre render's default)\n"
@@ -57,7 +59,7 @@ static void usage(FILE *f)
             "to stderr.\n");
 }
 
-static int parse(int argc, char **argv, view_opts *o)
+static int parse(int argc, char **argv, view_opts *o, cli_env *env)
 {
     *o = (view_opts){.beat = -1};
     cli_scene sc = cli_scene_defaults(1280, 800);
@@ -68,6 +70,7 @@ static int parse(int argc, char **argv, view_opts *o)
             return -1;
         }
         int taken = cli_scene_option("view", argc, argv, &i, false, &sc);
+        if (!taken) taken = cli_env_option("view", argc, argv, &i, env);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel");
@@ -128,8 +131,11 @@ static int parse(int argc, char **argv, view_opts *o)
 int cli_view(int argc, char **argv)
 {
     view_opts o;
-    int rc = parse(argc, argv, &o);
+    cli_env env = {.intensity = 1};
+    int rc = parse(argc, argv, &o, &env);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
+    nacre_error err = {0};
+    if (cli_env_load(&env, o.env_sh, &err) != NACRE_OK) return cli_fail(CLI_FAIL, "view: %s", err.message);
     const char *shots[2] = {o.screenshot, o.window_shot};
     for (int i = 0; i < 2; ++i)
         if (shots[i] && !cli_png_or_exr(shots[i])) {

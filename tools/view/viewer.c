@@ -137,6 +137,10 @@ static bool engine_frame(view_state *v)
     nacre_frame_desc fd;
     if (v->scene_mode) viewer_scene_frame(v, &fd);
     else view_camera_frame(&v->cam, &fd);
+    /* --env's environment, else a scene file's own. */
+    static const float no_env[NACRE_ENV_SH][3];
+    if (memcmp(v->opts->env_sh, no_env, sizeof no_env) != 0) memcpy(fd.env_sh, v->opts->env_sh, sizeof fd.env_sh);
+    else if (v->scene_mode && v->scene.scene) memcpy(fd.env_sh, v->scene.scene->frame.env_sh, sizeof fd.env_sh);
     nacre_error err = {0};
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {

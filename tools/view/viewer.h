@@ -4,6 +4,8 @@
 
 #include <stdbool.h>
 
+#include "nacre/limits.h"
+
 typedef struct view_opts {
     const char *material;      /* the file to view and watch */
     const char *mesh;          /* built-in name or .gltf/.glb */
@@ -16,6 +18,7 @@ typedef struct view_opts {
     int beat;                  /* -1: on for the heart sample, 0 off, 1 on */
     int render_scale;          /* render at 1/N of the window; 0: 2 for CPU devices interactively */
     int samples;               /* supersampling per pixel; 0: 4 on GPUs interactively, else 1 */
+    float env_sh[NACRE_ENV_SH][3]; /* --env's irradiance (nacre/image.h); zeros: none */
     float view[3];
     int view_n;
     float light[2];
