@@ -106,13 +106,9 @@ int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_render_aa");
     nacre_context *ctx = rt_context_create();
-    nacre_error err = {0};
     nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
-    bool ok = nacre_material_load(nt_src("materials/heart.json"), &m, &err) == NACRE_OK &&
-              nacre_mesh_create_builtin("sphere", &mesh, &err) == NACRE_OK;
-    CHECK_MSG(ok, "%s", err.message);
-    if (ok) {
+    if (rt_load("materials/heart.json", "sphere", &m, &mesh)) {
         m->lightmap_size = 64; /* the light maps do not depend on the image's size */
         NT_CASE("fragment", test_supersampling(ctx, m, mesh, NACRE_PATH_FRAGMENT));
         NT_CASE("compute", test_supersampling(ctx, m, mesh, NACRE_PATH_COMPUTE));

@@ -235,13 +235,9 @@ int main(int argc, char **argv)
     nt_init(argc, argv, "test_render_env");
     NT_RUN(test_sh_known);
     nacre_context *ctx = rt_context_create();
-    nacre_error err = {0};
     nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
-    bool ok = nacre_material_load(nt_src("materials/heart.json"), &m, &err) == NACRE_OK &&
-              nacre_mesh_create_builtin("sphere", &mesh, &err) == NACRE_OK;
-    CHECK_MSG(ok, "%s", err.message);
-    if (ok) {
+    if (rt_load("materials/heart.json", "sphere", &m, &mesh)) {
         m->lightmap_size = 128;
         NT_CASE("gpu_spot_fragment", test_gpu_spot(ctx, m, mesh, NACRE_PATH_FRAGMENT));
         NT_CASE("gpu_spot_compute", test_gpu_spot(ctx, m, mesh, NACRE_PATH_COMPUTE));

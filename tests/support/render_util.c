@@ -189,3 +189,13 @@ double rt_max_diff(const nacre_image *a, const nacre_image *b)
     for (size_t i = 0; i < (size_t)a->width * a->height * 4; ++i) d = fmax(d, fabs(a->rgba[i] - b->rgba[i]));
     return d;
 }
+
+bool rt_load(const char *material_rel, const char *builtin_mesh, nacre_material **m, nacre_mesh **mesh)
+{
+    nacre_error err = {0};
+    *m = NULL, *mesh = NULL;
+    bool ok = nacre_material_load(nt_src(material_rel), m, &err) == NACRE_OK &&
+              nacre_mesh_create_builtin(builtin_mesh, mesh, &err) == NACRE_OK;
+    CHECK_MSG(ok, "%s", err.message);
+    return ok;
+}

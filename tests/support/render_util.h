@@ -25,6 +25,10 @@ int rt_list_materials(char **out, int max);
  * written into buf: the case names of tests that run once per material. */
 const char *rt_stem(char *buf, size_t len, const char *path);
 
+/* A material file under the source tree and a built-in mesh, loaded; false (after a failed CHECK
+ * with the message) when either fails, both then NULL or to be destroyed by the caller. */
+bool rt_load(const char *material_rel, const char *builtin_mesh, nacre_material **m, nacre_mesh **mesh);
+
 nacre_light rt_dir_light(float yaw_deg, float pitch_deg, float intensity, float r, float g, float b);
 
 /* Renders one frame of material on mesh and reads the image back. If keep is not NULL the
