@@ -67,6 +67,10 @@ if [ -r "$HDRI" ]; then
   "$PIXELS" same "$T/plain.exr" "$T/env.exr" && bad "--env changed nothing" || ok
   "$PIXELS" same "$T/env.exr" "$T/env_r.exr" && bad "--env-rotation changed nothing" || ok
   "$PIXELS" same "$T/plain.exr" "$T/env0.exr" && ok || bad "--env-intensity 0 is not the picture without one"
+  # The CPU reference takes the same environment: without it, it is a different picture.
+  expect 0 "ref env" -- "$NACRE" ref materials/heart.json --size 24x24 --tolerance 1e-2 --env "$HDRI" -o "$T/ref_env.exr"
+  expect 0 "ref plain" -- "$NACRE" ref materials/heart.json --size 24x24 --tolerance 1e-2 -o "$T/ref_plain.exr"
+  "$PIXELS" same "$T/ref_env.exr" "$T/ref_plain.exr" && bad "nacre ref --env changed nothing" || ok
 else
   echo "note: $HDRI is not installed (blender-data): the --env renders are not checked"
 fi

@@ -34,6 +34,8 @@ static void usage(FILE *f)
             "                          the material's size when larger)\n"
             "  --threads N             worker threads (default: every online CPU)\n"
             "  --tolerance T           disc-integral convergence in linear units (default 1e-4)\n"
+            "  --env FILE              environment light, as nacre render's (with --env-intensity X,\n"
+            "                          --env-rotation DEG)\n"
             "\n"
             "The output is written to a temporary file and renamed, so a failed run never leaves a\n"
             "half-written or clobbered image.\n");
@@ -42,13 +44,14 @@ static void usage(FILE *f)
 typedef struct ref_opts {
     const char *material, *output;
     cli_scene scene;
+    cli_env env;
     int ref_lm_size, threads;
     double tolerance;
 } ref_opts;
 
 static int parse(int argc, char **argv, ref_opts *o)
 {
-    *o = (ref_opts){.scene = cli_scene_defaults(512, 512)};
+    *o = (ref_opts){.scene = cli_scene_defaults(512, 512), .env = {.intensity = 1}};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -56,6 +59,7 @@ static int parse(int argc, char **argv, ref_opts *o)
             return -1;
         }
         int taken = cli_scene_option("ref", argc, argv, &i, true, &o->scene);
+        if (!taken) taken = cli_env_option("ref", argc, argv, &i, &o->env);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "ref: %s needs a value", a);
@@ -144,6 +148,10 @@ int cli_ref(int argc, char **argv)
     nacre_ref_desc d = {.material = m, .mesh = mesh, .width = o.scene.width, .height = o.scene.height,
                         .threads = o.threads, .tolerance = o.tolerance, .lightmap_size = o.ref_lm_size,
                         .stats = &stats, .frame = cli_scene_frame(&o.scene)};
+    if (cli_env_load(&o.env, d.frame.env_sh, &err) != NACRE_OK) {
+        cli_error("%s", err.message);
+        goto done;
+    }
     if (isatty(STDERR_FILENO)) d.progress = on_progress, d.progress_user = &b;
     nacre_result r = nacre_ref_render(&d, &img, &err);
     if (b.drawn) fputc('\n', stderr);
