@@ -52,7 +52,8 @@ expect() {
 has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
 hasnt() { if grep -q -- "$2" "$1"; then bad "$3: '$2' in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; else ok; fi; }
 check() { local what=$1; shift; if "$@" >"$T/cmp" 2>&1; then ok; else bad "$what"; sed 's/^/  | /' "$T/cmp" >&2; fi; }
-render() { "$NACRE" render "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
+# The viewer shows linear light clipped (no tone map yet): its screenshots are nacre render --tonemap none.
+render() { "$NACRE" render --tonemap none "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
 # The live viewer ($VPID, its stdout in $T/log): lines matching, waiting for them, screenshots.
 count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
 wait_count() { # PATTERN FILE N SECONDS: true once FILE has N lines matching
@@ -89,6 +90,17 @@ shot)
   check "heart: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
   check "heart: not blank" "$CMP" varied "$T/v.png" 0.2
+
+  # An environment (an installed HDRI, where blender-data is): the same light as nacre render's.
+  HDRI=/usr/share/blender/datafiles/studiolights/world/forest.exr
+  if [ -r "$HDRI" ]; then
+    expect 0 "heart, env" -- "$NACRE" view materials/heart.json --size $S --frames 3 --beat off --no-panel \
+      --env "$HDRI" --env-rotation 60 --screenshot "$T/ve.png"
+    render materials/heart.json --size $S --env "$HDRI" --env-rotation 60 -o "$T/re.png"
+    check "heart, env: viewer screenshot = nacre render" "$CMP" same "$T/ve.png" "$T/re.png" $SAME_RMSE $SAME_MAX
+    check "heart, env: not the picture without it" "$CMP" differ "$T/ve.png" "$T/v.png" 0.01
+  fi
+  expect 1 "view, missing env" -- "$NACRE" view materials/heart.json --frames 1 --env "$T/none.exr"
 
   # Another material, mesh, view and light, with the panel: the engine image still matches, and
   # the window screenshot has the window's size with the panel in it.

@@ -7,8 +7,10 @@
 #ifndef NACRE_IMAGE_H
 #define NACRE_IMAGE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
+#include "nacre/limits.h"
 #include "nacre/result.h"
 
 #ifdef __cplusplus
@@ -34,6 +36,36 @@ void nacre_image_free(nacre_image *img);
 /* Both images must have the same size; else NACRE_ERROR_INVALID_ARGUMENT. */
 nacre_result nacre_image_compare(const nacre_image *a, const nacre_image *b, nacre_image_diff *out,
                                  nacre_error *err);
+
+/* Display transforms (docs/lookdev.md): the tone-mapped image is display-referred linear light
+ * in [0, 1], which nacre_image_write then encodes as sRGB for PNG. Zero is the default. */
+typedef enum nacre_tonemap {
+    NACRE_TONEMAP_NEUTRAL = 0, /* Khronos PBR Neutral: authored colours as authored, highlights rolled off */
+    NACRE_TONEMAP_NONE = 1,    /* clipped to [0, 1] */
+    NACRE_TONEMAP_ACES = 2,    /* Stephen Hill's fit of ACES RRT + sRGB ODT */
+    NACRE_TONEMAP_AGX = 3      /* Wrensch's polynomial fit of Blender's default AgX */
+} nacre_tonemap;
+const char *nacre_tonemap_name(nacre_tonemap op); /* "neutral", "none", "aces", "agx" */
+bool nacre_tonemap_from_name(const char *name, nacre_tonemap *out);
+/* One linear RGB colour (exposure already applied) through the curve, into [0, 1]. */
+void nacre_tonemap_rgb(nacre_tonemap op, float rgb[3]);
+/* The whole image in place: colour times 2^exposure_ev, then the curve; alpha unchanged (colour
+ * at partial coverage is taken as premultiplied). */
+void nacre_image_tonemap(nacre_image *img, nacre_tonemap op, double exposure_ev);
+/* The mean of each factor x factor block (a supersampled render's resolve); both sides of `in`
+ * must be multiples of factor. Free `out` with nacre_image_free. */
+nacre_result nacre_image_box_resolve(const nacre_image *in, int factor, nacre_image *out, nacre_error *err);
+
+/* Environment light (docs/lookdev.md): an equirectangular image of radiance (linear rgb, row 0 up)
+ * as the 9 spherical-harmonic coefficients of its irradiance, with each band's cosine convolution
+ * and basis constant folded in. intensity scales the radiance; rotation turns it about +Y (a
+ * feature at yaw Y appears at Y + rotation). A uniform radiance L gives irradiance pi L. */
+nacre_result nacre_env_irradiance_sh(const nacre_image *env, double intensity, double rotation_deg,
+                                     float sh[NACRE_ENV_SH][3], nacre_error *err);
+/* The irradiance the coefficients give at unit normal n (world space), floored at 0. */
+void nacre_env_irradiance(const float sh[NACRE_ENV_SH][3], const double n[3], double out[3]);
+/* The world direction of equirectangular coordinates (u, v) in [0, 1] (v down from the top). */
+void nacre_env_direction(double u, double v, double rotation_deg, double d[3]);
 
 #ifdef __cplusplus
 }

@@ -106,6 +106,10 @@ typedef struct nacre_renderer_desc {
      * each has its own light maps. */
     const struct nacre_scene *scene;
     int width, height;              /* default 512 x 512 */
+    /* Anti-aliasing by supersampling: samples per pixel, 1 (also 0), 4, 9 or 16. The targets are
+     * sqrt(samples) times the size on each axis, and nacre_renderer_read_image returns their box
+     * mean at width x height (edges with fractional alpha). Not with frames_in_flight. */
+    int samples;
     nacre_shading_path path;
     nacre_lightmap_precision lightmap_precision;
     /* Embedding (nacre_renderer_record): frames the application may have in flight at once;
@@ -144,6 +148,9 @@ typedef struct nacre_frame_desc {
     /* light_count 0: one white directional light from yaw 35, pitch 40 (camera convention). */
     int light_count;
     nacre_light lights[NACRE_MAX_LIGHTS];
+    /* Environment light's diffuse part (docs/lookdev.md): its irradiance as spherical harmonics
+     * (nacre_env_irradiance_sh), added where the material's ambient is; all zero: none. */
+    float env_sh[NACRE_ENV_SH][3];
 } nacre_frame_desc;
 
 /* The camera's column-major view-projection (Vulkan clip space, y down, depth 0..1) and eye
@@ -237,7 +244,10 @@ typedef struct nacre_stats {
     char lighting[24];
     int layer_count;
     int taps;
-    int width, height;
+    int width, height;             /* the image read back (the targets are larger when samples > 1) */
+    int samples;                   /* per pixel: 1, 4, 9 or 16 */
+    /* The last frame had an environment light (its 9 SH terms; no GPU resource of its own). */
+    bool environment;
     uint32_t frames;
     uint32_t lightmap_updates;     /* frames on which the light maps were recomputed */
     uint32_t pass_count;
