@@ -424,6 +424,42 @@ static void test_hard_edges(void)
     }
 }
 
+/* TEXCOORD_1 on some primitives only (NaN on the others' vertices, as the glTF loader passes
+ * it): the quads with it keep its layout as one piece of the atlas (their light-map UVs are
+ * its UVs up to one scale and offset), the rest are charted; nothing overlaps, and `check`
+ * says on how many triangles UV1 is. */
+static void test_uv1_partial(void)
+{
+    quad q[3] = {flat_quad(0, 0, 0, 0, 0, 1, 1), flat_quad(2, 0, 0, 0, 0, 1, 1), flat_quad(4, 0, 0, 0, 0, 1, 1)};
+    nacre_mesh *m = quads_mesh(q, 3);
+    float uv1[12 * 2];
+    const float mine[2][4][2] = {{{0, 0.5f}, {0.5f, 0.5f}, {0.5f, 0}, {0, 0}}, {{0.5f, 1}, {1, 1}, {1, 0.5f}, {0.5f, 0.5f}}};
+    for (int v = 0; v < 12; ++v)
+        for (int k = 0; k < 2; ++k) uv1[2 * v + k] = v < 8 ? mine[v / 4][v % 4][k] : NAN;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_mesh_lightmap_setup(m, uv1, &err) == NACRE_OK, "%s", err.message);
+    CHECK_MSG(m->lightmap_uv == NACRE_LIGHTMAP_UV_CHARTS, "lightmap_uv %s", nacre_lightmap_uv_name(m->lightmap_uv));
+    CHECK(m->uv1_report.present && m->uv1_report.triangles == 4 && m->uv0_report.triangles == 6);
+    CHECK_NEAR(m->lightmap_overlap, 0.0, 0.0);
+    CHECK(lm_inside(m));
+    /* the UV1 quads: lm = s * uv1 + o, one s and o for both (their layout kept) */
+    const nacre_vertex *a = &m->vertices[0], *b = &m->vertices[1];
+    double s = (b->lm_uv[0] - a->lm_uv[0]) / (uv1[2] - uv1[0]);
+    double ox = a->lm_uv[0] - s * uv1[0], oy = a->lm_uv[1] - s * uv1[1], worst = 0;
+    for (uint32_t t = 0; t < 4; ++t)
+        for (int c = 0; c < 3; ++c) {
+            uint32_t v = m->indices[3 * t + c];
+            const float *w = &uv1[2 * (v < 8 ? v : 0)];
+            if (v >= 8) { worst = 1; continue; } /* a UV1 triangle kept its own vertices */
+            worst = fmax(worst, fmax(fabs(m->vertices[v].lm_uv[0] - (s * w[0] + ox)), fabs(m->vertices[v].lm_uv[1] - (s * w[1] + oy))));
+        }
+    CHECK_MSG(worst < 1e-5, "the UV1 layout moved: %g", worst);
+    char text[1024];
+    nacre_mesh_summary(m, text, sizeof text);
+    CHECK_STR_CONTAINS(text, "UV1 on 4 of the 6 triangles");
+    nacre_mesh_destroy(m);
+}
+
 /* More separate pieces than one light map holds at the texel floor: refused, with the reason. */
 static void test_too_many_pieces(void)
 {
@@ -491,6 +527,7 @@ int main(int argc, char **argv)
     NT_RUN(test_fixtures);
     NT_RUN(test_charts);
     NT_RUN(test_hard_edges);
+    NT_RUN(test_uv1_partial);
     NT_RUN(test_too_many_pieces);
     NT_RUN(test_assets);
 #ifdef NACRE_TEST_REF
