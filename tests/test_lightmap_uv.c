@@ -39,13 +39,16 @@ static const float VIEWS[][2] = {{30, 20}, {150, 15}, {-110, -25}, {-20, 60}};
 enum { VIEW_COUNT = sizeof VIEWS / sizeof VIEWS[0] };
 static const float CORPUS_VIEWS[4][2] = {{0, 15}, {90, 15}, {180, 15}, {270, 15}};
 
+/* The light-map size of the constant material: 512, or smaller for the sub-texel fixture. */
+static int g_lightmap_size = 512;
+
 /* Two constant layers: a half-opaque skin over an opaque red one 0.5 mm below. */
 static nacre_material *constant_material(nacre_lighting lighting)
 {
     nacre_material *m = nacre_material_create_default(2);
     if (!m) return NULL;
     m->lighting = lighting;
-    m->lightmap_size = 512;
+    m->lightmap_size = g_lightmap_size;
     const float base0[3] = {0.8f, 0.6f, 0.5f}, base1[3] = {0.7f, 0.15f, 0.1f};
     memcpy(m->layers[0].base_color, base0, sizeof base0);
     memcpy(m->layers[1].base_color, base1, sizeof base1);
@@ -435,12 +438,16 @@ int main(int argc, char **argv)
     }
     nacre_context *ctx = rt_context_create();
     NT_CASE("sphere", check_mesh(ctx, "sphere"));
-    static const char *const fixtures[] = {"mirrored", "stacked", "tiled", "uv1", "folded"};
+    /* one fixture per failure class of real assets (tools/fixture/gen_fixture.c) */
+    static const char *const fixtures[] = {"mirrored", "stacked", "tiled", "uv1", "folded",
+                                           "slivers", "zero_area", "subtexel", "uv1_some"};
     for (size_t i = 0; i < sizeof fixtures / sizeof fixtures[0]; ++i) {
         char rel[64];
         snprintf(rel, sizeof rel, "tests/data/lm_%s.gltf", fixtures[i]);
+        g_lightmap_size = strcmp(fixtures[i], "subtexel") == 0 ? 64 : 512;
         NT_CASE(fixtures[i], check_mesh(ctx, nt_src(rel)));
     }
+    g_lightmap_size = 512;
     NT_RUN_WITH(check_parallax, ctx);
     rt_context_finish(ctx);
     return nt_finish("test_lightmap_uv");

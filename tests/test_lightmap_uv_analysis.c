@@ -337,6 +337,28 @@ static void test_fixtures(void)
         CHECK_MSG(kept > 0 && flipped > 0 && wrong == 0, "uv1: %d kept, %d flipped, %d wrong", kept, flipped, wrong);
         nacre_mesh_destroy(m);
     }
+    /* the failure classes of real assets: each gets a unique light-map UV of the kind it needs */
+    m = load(fixture("slivers"));
+    if (m) {
+        CHECK_MSG(m->uv0_report.islands == m->index_count / 3, "slivers: %u islands", m->uv0_report.islands);
+        CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_CHARTS && m->lightmap_overlap == 0 && lm_inside(m));
+        nacre_mesh_destroy(m);
+    }
+    m = load(fixture("zero_area"));
+    if (m) {
+        CHECK(m->uv0_report.degenerate_islands == 1);
+        CHECK(m->lightmap_uv != NACRE_LIGHTMAP_UV_UV0 && m->lightmap_uv != NACRE_LIGHTMAP_UV_NONE && m->lightmap_overlap == 0);
+        nacre_mesh_destroy(m);
+    }
+    m = load(fixture("uv1_some"));
+    if (m) {
+        CHECK(m->uv1_report.present && m->uv1_report.triangles * 2 == m->index_count / 3);
+        CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_CHARTS && m->lightmap_overlap == 0 && lm_inside(m));
+        char text[1024];
+        nacre_mesh_summary(m, text, sizeof text);
+        CHECK_STR_CONTAINS(text, "TEXCOORD_1 where it is unique");
+        nacre_mesh_destroy(m);
+    }
     m = load(fixture("folded"));
     if (m) {
         /* its UV0 island overlaps itself (the duck's failure): charts of the geometry instead */

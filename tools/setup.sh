@@ -19,7 +19,6 @@ PACKAGES=(
   gnuplot-nox                          # nacre bench plots
   blender                              # nacre phys: the physical reference (Cycles on the CPU)
   slurm-wlm munge                      # tools/bench_slurm.sh and its test: the sweep as a Slurm array job
-  npm                                  # tools/corpus.sh: the real-asset corpus's npm package (npm pack)
 )
 
 missing=()
@@ -28,9 +27,15 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+# tools/corpus.sh fetches the real-asset corpus's npm package with `npm pack`: any npm will do.
+# A Node.js that ships its own npm (NodeSource's, for one) conflicts with Debian's npm package,
+# so the package is asked for only where no npm command exists.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(npm)
+fi
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: all ${#PACKAGES[@]} packages present"
+  echo "setup: all ${#PACKAGES[@]} packages present, and npm"
   exit 0
 fi
 

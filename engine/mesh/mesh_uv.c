@@ -523,8 +523,11 @@ int nacre_mesh_summary(const nacre_mesh *m, char *buf, size_t len)
                  (double)(m->bounds_max[1] - m->bounds_min[1]), (double)(m->bounds_max[2] - m->bounds_min[2])));
     PUT(report_line(AT, "UV0", &m->uv0_report, m->index_count / 3));
     if (m->uv1_report.present) PUT(report_line(AT, "UV1", &m->uv1_report, m->index_count / 3));
-    static const char *const how[] = {"UV0 as it is", "TEXCOORD_1", "an atlas of UV0's islands",
-                                       "charts of the geometry (and TEXCOORD_1 where some primitives have it unique)"};
+    const bool some_uv1 = m->uv1_report.present && m->uv1_report.triangles < m->index_count / 3;
+    const char *const how[] = {"UV0 as it is", "TEXCOORD_1", "an atlas of UV0's islands",
+                               some_uv1 ? "charts of the geometry, and TEXCOORD_1 where it is unique on the primitives "
+                                          "that have it"
+                                        : "charts of the geometry"};
     if (m->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
         PUT(snprintf(AT, "  lightmap_uv: none (light-map mode refuses this mesh: %s)\n", m->lightmap_problem));
     else
