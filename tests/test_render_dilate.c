@@ -76,7 +76,8 @@ static void test_gutter(nacre_context *ctx)
     nacre_error err = {0};
     const char *path =
         nt_write_temp("dilate.json", "{\"nacre\": 1, \"lightmap_size\": 64, \"lighting\": \"lightmap\",\n"
-                                     " \"layers\": [{\"base\": [0.8, 0.8, 0.8], \"opacity\": 1}]}\n");
+                                     " \"layers\": [{\"base\": [0.8, 0.8, 0.8], \"opacity\": 1},\n"
+                                     "             {\"depth\": 0.1, \"base\": [0.5, 0.5, 0.5]}]}\n"); /* two: one has none */
     CHECK_MSG(path && nacre_material_load(path, &mat, &err) == NACRE_OK, "%s", err.message);
     nacre_renderer *r = NULL;
     nacre_image lm = {0};

@@ -170,6 +170,42 @@ static void test_targets(nacre_context *ctx, nacre_mesh *const *meshes, int mesh
     nacre_material_destroy(m);
 }
 
+/* One layer in light-map mode: the outer layer is lit per pixel in every mode, so it reads no
+ * light map and none is made, dilated or propagated; the picture is the normal-taps one. */
+static void test_one_layer(nacre_context *ctx, const nacre_mesh *mesh)
+{
+    nacre_material *m = nacre_material_create_default(1);
+    m->specular_strength = 0.4f;
+    nacre_image img[2] = {{0}, {0}};
+    for (int i = 0; i < 2; ++i) {
+        m->lighting = i ? NACRE_LIGHTING_NORMAL_TAPS : NACRE_LIGHTING_LIGHTMAP;
+        nacre_renderer *r = make(ctx, m, mesh, NACRE_PATH_FRAGMENT);
+        if (!r || !render(r, NULL)) {
+            nacre_renderer_destroy(r);
+            continue;
+        }
+        const nacre_stats *s = nacre_renderer_stats(r);
+        print_stats(i ? "one layer, normal-taps" : "one layer, lightmap", s);
+        int lm_targets = 0, lm_passes = 0;
+        for (uint32_t k = 0; k < s->target_count; ++k) lm_targets += is_lightmap_target(s->targets[k].name);
+        for (uint32_t k = 0; k < s->pass_count; ++k) lm_passes += is_lightmap_pass(s->passes[k].name);
+        CHECK_MSG(lm_targets == 0 && lm_passes == 0 && s->lightmap_updates == 0,
+                  "one layer: %d light-map targets, %d passes, %u updates", lm_targets, lm_passes, s->lightmap_updates);
+        CHECK(nacre_renderer_read_image(r, &img[i], NULL) == NACRE_OK);
+        nacre_renderer_destroy(r);
+    }
+    nacre_image_diff d;
+    if (img[0].rgba && img[1].rgba && nacre_image_compare(&img[0], &img[1], &d, NULL) == NACRE_OK) {
+        printf("one layer: lightmap against normal-taps, max abs %.2e\n", d.max_abs);
+        CHECK_MSG(d.max_abs <= 1e-6, "one layer: the modes differ by %g", d.max_abs);
+    } else {
+        CHECK(false);
+    }
+    nacre_image_free(&img[0]);
+    nacre_image_free(&img[1]);
+    nacre_material_destroy(m);
+}
+
 static void flat_texel(double u, double v, const void *user, float p[4])
 {
     (void)user;
@@ -320,6 +356,7 @@ int main(int argc, char **argv)
         CHECK(meshes[0]->uv_density_uniform && meshes[1]->uv_density_uniform && !meshes[2]->uv_density_uniform);
         NT_RUN_WITH(test_targets, ctx, meshes, 3);
         NT_RUN_WITH(test_textures, ctx, meshes[0]);
+        NT_RUN_WITH(test_one_layer, ctx, meshes[0]);
         NT_RUN_WITH(test_pyramid_levels, ctx, meshes[0]);
         NT_RUN_WITH(test_lightmap_updates, ctx, meshes[2]);
     }

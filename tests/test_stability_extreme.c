@@ -509,10 +509,10 @@ static void test_sizes(void)
     }
     printf("\n");
     nacre_image_free(&ref);
-    /* The largest size the file format allows, 4096: one layer (64 MiB of half-float light
-     * map, 256 MiB read back as float), which keeps it to seconds on lavapipe. */
+    /* The largest size the file format allows, 4096: two layers, the fewest that have light
+     * maps (one layer is lit per pixel and gets none), which keeps it to seconds on lavapipe. */
     nacre_material *m = textured(0.001, 0.002);
-    m->layer_count = 1;
+    m->layer_count = 2;
     m->lightmap_size = 4096;
     nacre_frame_desc f = view45();
     st_frame fr;

@@ -323,7 +323,7 @@ nacre_result nacre_object_check(nacre_renderer *r, const nacre_material *m, cons
     if (checked != NACRE_OK) return checked;
     if (mesh->index_count < 3 || mesh->vertex_count < 3)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "mesh \"%s\" has no triangles", mn);
-    if (m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
+    if (nacre_material_uses_lightmaps(m) && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE)
         return NACRE_ERR(err, NACRE_ERROR_MESH,
                          "mesh \"%s\" cannot have unique light maps, which lighting \"lightmap\" needs: %s (give it a "
                          "unique TEXCOORD_1, or use lighting \"normal-taps\" or \"blurred-normal\")",
@@ -387,7 +387,9 @@ static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mes
 
 void nacre_object_describe(nacre_object *o, const nacre_material *m, const nacre_mesh *mesh)
 {
-    o->use_lightmaps = m->lighting == NACRE_LIGHTING_LIGHTMAP;
+    /* The outer layer is lit per pixel (layers.glsl): one layer reads no light map, so none is
+     * made, dilated or propagated for it (a glTF's PBR fallback is such a material). */
+    o->use_lightmaps = nacre_material_uses_lightmaps(m);
     o->gaussian = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_GAUSSIAN && m->layer_count > 1;
     o->pyramid = o->use_lightmaps && m->propagation == NACRE_PROPAGATION_PYRAMID && m->layer_count > 1;
     o->layer_count = m->layer_count;
@@ -406,7 +408,7 @@ void nacre_object_derive(nacre_renderer *r, nacre_object *o, const nacre_materia
                       o->tex.surface_index, o->lm_size);
     memcpy(o->params.bounds_min, r->bounds_min, sizeof r->bounds_min);
     memcpy(o->params.bounds_max, r->bounds_max, sizeof r->bounds_max);
-    o->use_stretch = o->params.stretch;
+    o->use_stretch = o->params.stretch && o->use_lightmaps; /* the stretch map is the light maps' */
     if (o->pyramid) pyramid_tops(o, mesh);
     nacre_params_spec(&o->params, m, lights, o->spec); /* the expected light count; frames follow their own */
 }

@@ -225,6 +225,11 @@ double nacre_material_total_depth(const nacre_material *m)
     return sum;
 }
 
+bool nacre_material_uses_lightmaps(const nacre_material *m)
+{
+    return m && m->lighting == NACRE_LIGHTING_LIGHTMAP && m->layer_count > 1;
+}
+
 const char *nacre_lighting_name(nacre_lighting l)
 {
     const schema_key *k = schema_find(SCHEMA_TOP, "lighting");

@@ -22,7 +22,7 @@ int nacre_scene_summary(const nacre_scene *s, char *buf, size_t len)
            mesh->vertex_count, mesh->index_count / 3, m->name ? m->name : "",
            o->material_from_gltf ? "from the glTF's PBR values" : m->path ? m->path : "in memory", m->layer_count,
            m->layer_count == 1 ? "" : "s", nacre_lighting_name(m->lighting));
-        if (m->lighting == NACRE_LIGHTING_LIGHTMAP)
+        if (nacre_material_uses_lightmaps(m))
             nacre_sb_printf(&b, "; light map %dx%d on %s%s%s", m->lightmap_size, m->lightmap_size, nacre_lightmap_uv_name(mesh->lightmap_uv),
                mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE ? ": " : "", mesh->lightmap_problem);
         for (uint32_t t = 0; t < o->texture_count; t++)

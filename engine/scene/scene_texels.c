@@ -59,7 +59,7 @@ float nacre_scene_fit_lightmaps(nacre_scene *s, int width, int height)
     int n = 0;
     for (uint32_t i = 0; i < s->object_count; ++i) {
         const nacre_scene_object *o = &s->objects[i];
-        if (!o->texel_budget || o->material->lighting != NACRE_LIGHTING_LIGHTMAP) continue;
+        if (!o->texel_budget || !nacre_material_uses_lightmaps(o->material)) continue;
         which[n] = (int)i;
         area[n++] = nacre_mesh_area(o->mesh);
     }

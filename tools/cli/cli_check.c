@@ -74,12 +74,12 @@ static int check_mesh(const char *name, const nacre_material *m)
                   "the material on a glTF object in a scene (docs/scenes.md)",
                   m->path ? m->path : "the material", name);
         rc = CLI_FAIL;
-    } else if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
+    } else if (nacre_material_uses_lightmaps(m) && mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
         cli_error("check: %s cannot have unique light maps, which %s (lighting \"lightmap\") needs: %s", name,
                   m->path ? m->path : "the material", mesh->lightmap_problem);
         rc = CLI_FAIL;
     } else if (rc == CLI_OK) {
-        if (m && m->lighting == NACRE_LIGHTING_LIGHTMAP && !nacre_mesh_is_builtin(name)) {
+        if (nacre_material_uses_lightmaps(m) && !nacre_mesh_is_builtin(name)) {
             int side = nacre_mesh_lightmap_size(mesh, CHECK_SIZE, CHECK_SIZE);
             printf("light maps %dx%d in a %dx%d picture (from the mesh's area; render --size and --lightmap-size "
                    "change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
@@ -111,7 +111,7 @@ static int check_scene(const char *path)
     int rc = CLI_OK;
     for (uint32_t i = 0; i < s->object_count && rc == CLI_OK; i++) {
         const nacre_scene_object *o = &s->objects[i];
-        if (o->material->lighting == NACRE_LIGHTING_LIGHTMAP && o->mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
+        if (nacre_material_uses_lightmaps(o->material) && o->mesh->lightmap_uv == NACRE_LIGHTMAP_UV_NONE) {
             cli_error("check: object %u (%s) cannot have unique light maps, which its material (lighting "
                       "\"lightmap\") needs: %s", i, o->name, o->mesh->lightmap_problem);
             rc = CLI_FAIL;

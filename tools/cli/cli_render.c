@@ -12,10 +12,10 @@
 static const char *lm_side(const nacre_material *m, const nacre_scene *scene)
 {
     static char buf[48];
-    int side = m && m->lighting == NACRE_LIGHTING_LIGHTMAP ? m->lightmap_size : 0;
+    int side = nacre_material_uses_lightmaps(m) ? m->lightmap_size : 0;
     for (uint32_t i = 0; scene && i < scene->object_count; ++i) {
         const nacre_material *om = scene->objects[i].material;
-        if (om->lighting == NACRE_LIGHTING_LIGHTMAP && om->lightmap_size > side) side = om->lightmap_size;
+        if (nacre_material_uses_lightmaps(om) && om->lightmap_size > side) side = om->lightmap_size;
     }
     if (side) snprintf(buf, sizeof buf, " (light maps up to %d^2)", side);
     else buf[0] = '\0';

@@ -218,6 +218,10 @@ double nacre_material_total_depth(const nacre_material *m);
  * the material's blur_law makes them. Either may be NULL. */
 void nacre_material_light_radii(const nacre_material *m, int k, double r[3], double R[3]);
 const char *nacre_lighting_name(nacre_lighting l);
+/* Whether the renderer makes light maps for m: lighting "lightmap" with an inner layer to light.
+ * The outer layer is lit per pixel in every mode, so a one-layer material needs none (and its
+ * mesh needs no unique light-map UV). */
+bool nacre_material_uses_lightmaps(const nacre_material *m);
 /* Returns false if `s` is not a lighting mode name. */
 bool nacre_lighting_from_name(const char *s, nacre_lighting *out);
 
