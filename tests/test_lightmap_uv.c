@@ -95,10 +95,15 @@ static void blit(nacre_image *sheet, const nacre_image *img, int col, int row, f
         }
 }
 
+/* The file name without its folder and last extension, cut to n - 1 bytes. */
 static void basename_no_ext(const char *path, char *out, size_t n)
 {
     const char *b = strrchr(path, '/');
-    snprintf(out, n, "%s", b ? b + 1 : path);
+    b = b ? b + 1 : path;
+    size_t len = strlen(b);
+    if (len > n - 1) len = n - 1;
+    memcpy(out, b, len);
+    out[len] = 0;
     char *dot = strrchr(out, '.');
     if (dot) *dot = 0;
 }
