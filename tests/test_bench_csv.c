@@ -95,7 +95,8 @@ static void test_rows(void)
         /* Behaviour, not timing: with a fixed light the camera alone never recomputes light maps. */
         CHECK_MSG(!strcmp(f[column("steady_lightmap_updates")], "0"), "row %d: %s light-map updates while only the camera moved",
                   rows, f[column("steady_lightmap_updates")]);
-        if (!strcmp(f[column("lighting")], "lightmap")) {
+        /* one layer has no light maps (its only layer is lit per pixel): nothing to time */
+        if (!strcmp(f[column("lighting")], "lightmap") && atoi(f[column("layers")]) > 1) {
             lightmap++;
             CHECK_MSG(strtod(f[column("lightmap_ms")], NULL) > 0, "row %d: no light-map time with the light moving", rows);
         }
