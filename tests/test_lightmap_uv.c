@@ -27,6 +27,7 @@
 #include <sys/stat.h>
 
 #include "mesh_uv.h"
+#include "nacre/scene.h"
 #include "nacre/util.h"
 #include "render_util.h"
 #include "testlib.h"
@@ -210,6 +211,28 @@ static void check_mesh(nacre_context *ctx, const char *path_or_builtin)
     CHECK_MSG(worst >= PSNR_MIN, "%s: light-map mode differs from normal-taps: %.1f dB < %.0f dB", label, worst,
               PSNR_MIN);
     nacre_mesh_destroy(mesh);
+}
+
+/* The 3 m asset (tests/data/scenes/big_asset.json: lm_mirrored's atlas scaled 15 times) at the
+ * light-map size the per-picture budget gives it for the check's own picture size, so that what
+ * is checked is what a user's first picture gets. */
+static void check_big_asset(nacre_context *ctx)
+{
+    nacre_scene *s = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_scene_load(nt_src("tests/data/scenes/big_asset.json"), &s, &err) == NACRE_OK, "%s", err.message);
+    if (!s) return;
+    nacre_scene_fit_lightmaps(s, SIZE, SIZE);
+    const nacre_scene_object *o = &s->objects[0];
+    CHECK(s->object_count == 1 && o->texel_budget);
+    g_lightmap_size = o->material->lightmap_size;
+    double worst = compare_modes(ctx, o->mesh, "big_asset", VIEWS, VIEW_COUNT, 2).worst_db;
+    printf("big_asset (%d^2 light maps from the budget): worst %.1f dB (need >= %.0f)\n", g_lightmap_size, worst,
+           PSNR_MIN);
+    CHECK_MSG(worst >= PSNR_MIN, "3 m asset: light-map mode differs from normal-taps: %.1f dB < %.0f dB", worst,
+              PSNR_MIN);
+    g_lightmap_size = 512;
+    nacre_scene_destroy(s);
 }
 
 /* Parallax through the atlas: heart.json (normal maps, 3 mm deep) on a sphere whose UV0 covers a
@@ -453,6 +476,7 @@ int main(int argc, char **argv)
         NT_CASE(fixtures[i], check_mesh(ctx, nt_src(rel)));
     }
     g_lightmap_size = 512;
+    NT_CASE("3 m asset", check_big_asset(ctx));
     NT_RUN_WITH(check_parallax, ctx);
     rt_context_finish(ctx);
     return nt_finish("test_lightmap_uv");
