@@ -15,3 +15,10 @@ target_link_libraries(test_fit_search PRIVATE nacre_fit)
 # The medium's command-line form (tests/test_phys_medium.c), on the CPU.
 nacre_add_test(NAME test_phys_medium SOURCES test_phys_medium.c CPU)
 target_link_libraries(test_phys_medium PRIVATE nacre_phys)
+# nacre unwrap: Blender's light-map UV written as TEXCOORD_1 (tests/test_cli_unwrap.sh); skips
+# (77) without Blender.
+if(TARGET nacre_cli AND TARGET test_lightmap_uv)
+  add_test(NAME cli_unwrap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_unwrap.sh $<TARGET_FILE:nacre_cli>
+           $<TARGET_FILE:test_lightmap_uv> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_unwrap PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77)
+endif()

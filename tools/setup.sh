@@ -18,6 +18,7 @@ PACKAGES=(
   clang libclang-rt-14-dev             # libFuzzer targets and their sanitizer runtimes
   gnuplot-nox                          # nacre bench plots
   blender                              # nacre phys: the physical reference (Cycles on the CPU)
+  python3-numpy                        # Blender's glTF importer (nacre unwrap) imports numpy
   slurm-wlm munge                      # tools/bench_slurm.sh and its test: the sweep as a Slurm array job
 )
 

@@ -17,6 +17,7 @@ int cli_bench(int argc, char **argv); /* NACRE_HAVE_REF */
 int cli_view(int argc, char **argv);  /* NACRE_HAVE_VIEW */
 int cli_phys(int argc, char **argv);  /* NACRE_HAVE_PHYS */
 int cli_fit(int argc, char **argv);   /* NACRE_HAVE_PHYS */
+int cli_unwrap(int argc, char **argv); /* NACRE_HAVE_PHYS (Blender) */
 
 /* Every error the CLI prints goes through these, one form for each kind:
  * "nacre: <msg>" on stderr: usage errors as "nacre: CMD: ...", engine errors, warnings. */

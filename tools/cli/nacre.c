@@ -25,6 +25,7 @@ static void usage(FILE *f)
 #ifdef NACRE_HAVE_PHYS
             "  phys MATERIAL     physical reference path traced by Blender Cycles (nacre phys --help)\n"
             "  fit MATERIAL      fit a material's free parameters to its physical reference (nacre fit --help)\n"
+            "  unwrap IN -o OUT  write a glTF with a light-map TEXCOORD_1 made by Blender (nacre unwrap --help)\n"
 #endif
             "\n"
             "options every command takes (docs/stability.md):\n"
@@ -96,6 +97,7 @@ int main(int argc, char **argv)
 #ifdef NACRE_HAVE_PHYS
     if (!strcmp(cmd, "phys")) return cli_phys(argc - 1, argv + 1);
     if (!strcmp(cmd, "fit")) return cli_fit(argc - 1, argv + 1);
+    if (!strcmp(cmd, "unwrap")) return cli_unwrap(argc - 1, argv + 1);
 #endif
     return cli_fail(CLI_USAGE, "unknown command \"%s\" (try nacre --help)", cmd);
 }

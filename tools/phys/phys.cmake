@@ -12,7 +12,13 @@ add_library(nacre_fit STATIC fit/free.c fit/simplex.c fit/eval.c)
 target_include_directories(nacre_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fit)
 target_link_libraries(nacre_fit PUBLIC nacre_phys nacre m)
 target_compile_options(nacre_fit PRIVATE ${NACRE_WARNINGS})
-target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c)
+target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_phys.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_fit.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_unwrap.c)
+# nacre unwrap (issue 21's second path): Blender's Smart UV Project written as TEXCOORD_1.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_unwrap.c APPEND PROPERTY COMPILE_DEFINITIONS
+  NACRE_UNWRAP_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/unwrap/nacre_unwrap.py"
+  NACRE_UNWRAP_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/nacre/unwrap/nacre_unwrap.py")
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/unwrap/nacre_unwrap.py DESTINATION ${CMAKE_INSTALL_DATADIR}/nacre/unwrap)
 target_link_libraries(nacre_cli PRIVATE nacre_fit nacre_phys)
 # Whatever links the physical reference may use it: the commands, and the bench's --phys
 # (tools/bench/physical.c, in nacre_bench).
