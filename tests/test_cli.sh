@@ -29,6 +29,8 @@ expect 0 "render exr" -- "$NACRE" render materials/heart.json -o "$T/h.exr" --si
 [ -s "$T/h.exr" ] && ok || bad "render wrote no exr"
 expect 0 "orbit" -- "$NACRE" render materials/heart.json -o "$T/o.png" --size 48x48 --frames 4 --stats "$T/o.json"
 has "$T/out" "median GPU frame" "orbit"; has "$T/o.json" '"lightmap_updates": 1' "orbit light maps once"
+# heart.json's four maps read once, however many frames (nacre_stats.texture_reads)
+has "$T/o.json" '"texture_reads": 4' "orbit: textures read once"
 expect 0 "compute path" -- "$NACRE" render materials/heart.json -o "$T/c.png" --size 48x48 --path compute --stats "$T/c.json"
 has "$T/c.json" '"path": "compute"' "compute path"
 expect 0 "list devices" -- "$NACRE" render --list-devices; has "$T/out" "selected" "list devices"
