@@ -121,9 +121,10 @@ static void write_image(VkWriteDescriptorSet *w, VkDescriptorImageInfo *info, Vk
 }
 
 /* lm_prev: the light map a step propagates (NULL: none); tmp_in, tmp_out: the propagation
- * temporary's sampled and storage views (NULL: the whole temporary, or a stand-in). */
+ * temporary's sampled and storage views (NULL: the whole temporary, or a stand-in); lm_read:
+ * the light maps the composite reads (NULL: o->lm). */
 static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, VkImageView lm_prev, VkImageView tmp_in,
-                      VkImageView tmp_out)
+                      VkImageView tmp_out, VkImageView lm_read)
 {
     VkWriteDescriptorSet w[NACRE_B_COUNT];
     VkDescriptorImageInfo img[NACRE_B_COUNT];
@@ -145,7 +146,7 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     IMG(NACRE_B_BASE, rep, o->tex.base.view ? o->tex.base.view : da, o->tex.base.view ? RO : GEN, false);
     IMG(NACRE_B_OPACITY, rep, o->tex.opacity.view ? o->tex.opacity.view : da, o->tex.opacity.view ? RO : GEN, false);
     IMG(NACRE_B_NORMAL, rep, o->tex.normal.view ? o->tex.normal.view : da, o->tex.normal.view ? RO : GEN, false);
-    IMG(NACRE_B_LIGHTMAPS, clamp, o->use_lightmaps ? o->lm.view : da, GEN, false);
+    IMG(NACRE_B_LIGHTMAPS, clamp, o->use_lightmaps ? (lm_read ? lm_read : o->lm.view) : da, GEN, false);
     IMG(NACRE_B_STRETCH, clamp, o->use_stretch ? o->stretch.view : d2, GEN, false);
     IMG(NACRE_B_LM_PREV, clamp, lm_prev ? lm_prev : d2, GEN, false);
     IMG(NACRE_B_LM_OUT, clamp, o->use_lightmaps ? o->lm.view : da, GEN, true);
@@ -254,15 +255,21 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
                            VK_FORMAT_R32G32B32A32_SFLOAT, SAMPLED | STORAGE, true, &o->prop_tmp, "rgba32f", err)))
         return res;
     if (o->pyramid && (res = create_pyramid(r, o, err))) return res;
+    /* Staged builds (stage.c): the complete light maps the composite reads meanwhile. */
+    if (r->lightmap_steps &&
+        (res = make_target(r, o, "lightmaps-shown", lm, lm, (uint32_t)o->layer_count, lf,
+                           SAMPLED | SRC | VK_IMAGE_USAGE_TRANSFER_DST_BIT, true, &o->lm_shown, lfn, err)))
+        return res;
     /* Images that live in GENERAL get there once. */
-    nacre_gpu_image *general[] = {&o->lm, &o->stretch, o->gaussian ? &o->prop_tmp : NULL};
+    nacre_gpu_image *general[] = {&o->lm, &o->stretch, o->gaussian ? &o->prop_tmp : NULL, &o->lm_shown};
     return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
 }
 
 static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre_error *err)
 {
     uint32_t levels = o->pyramid ? (uint32_t)o->pyr_top_max : 0; /* a set per built level >= 1 */
-    uint32_t sets = (uint32_t)o->layer_count + 1 + levels;
+    bool draw = o->lm_shown.image != VK_NULL_HANDLE; /* the composite's own set (staged) */
+    uint32_t sets = (uint32_t)o->layer_count + 1 + levels + draw;
     VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, sets},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
                                      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 15},
@@ -270,8 +277,8 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
                                      .poolSizeCount = 4, .pPoolSizes = sizes};
     VK_TRY(err, vkCreateDescriptorPool(r->ctx->device, &pi, NULL, &o->pool));
-    VkDescriptorSetLayout layouts[NACRE_MAX_LAYERS + NACRE_PYR_MAX_LEVELS];
-    VkDescriptorSet all[NACRE_MAX_LAYERS + NACRE_PYR_MAX_LEVELS];
+    VkDescriptorSetLayout layouts[NACRE_MAX_LAYERS + NACRE_PYR_MAX_LEVELS + 1];
+    VkDescriptorSet all[NACRE_MAX_LAYERS + NACRE_PYR_MAX_LEVELS + 1];
     for (uint32_t i = 0; i < sets; ++i) layouts[i] = r->ctx->set_layout;
     VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO, .descriptorPool = o->pool,
                                       .descriptorSetCount = sets, .pSetLayouts = layouts};
@@ -279,22 +286,26 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
     o->set_main = all[0];
     for (int k = 1; k < o->layer_count; ++k) o->set_prop[k] = all[k];
     for (uint32_t l = 1; l <= levels; ++l) o->set_pyr[l] = all[(uint32_t)o->layer_count + l];
+    o->set_draw = draw ? all[sets - 1] : o->set_main;
     nacre_object_write_sets(r, o);
     return NACRE_OK;
 }
 
 void nacre_object_write_sets(nacre_renderer *r, nacre_object *o)
 {
-    write_set(r, o, o->set_main, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE);
+    write_set(r, o, o->set_main, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE);
+    if (o->set_draw != o->set_main)
+        write_set(r, o, o->set_draw, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE, o->lm_shown.view);
     /* One set per propagation step, whose LM_PREV is the layer above's light map alone; with the
      * pyramid it writes level 0 and reads levels 0..its top. */
     for (int k = 1; k < o->layer_count; ++k) {
         VkImageView in = o->pyramid ? o->pyr_upto[o->pyr_top[k]] : VK_NULL_HANDLE;
         VkImageView out = o->pyramid ? o->pyr_level[0] : VK_NULL_HANDLE;
-        write_set(r, o, o->set_prop[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE, in, out);
+        write_set(r, o, o->set_prop[k], o->use_lightmaps ? o->lm_layer_views[k - 1] : VK_NULL_HANDLE, in, out,
+                  VK_NULL_HANDLE);
     }
     for (int l = 1; o->pyramid && l <= o->pyr_top_max; ++l)
-        write_set(r, o, o->set_pyr[l], VK_NULL_HANDLE, o->pyr_level[l - 1], o->pyr_level[l]);
+        write_set(r, o, o->set_pyr[l], VK_NULL_HANDLE, o->pyr_level[l - 1], o->pyr_level[l], VK_NULL_HANDLE);
 }
 
 /* A material must hold what the file format allows (nacre_material_validate) before any of it
@@ -452,7 +463,9 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     r->stats.texture_bytes += o->texture_bytes;
     nacre_object_derive(r, o, m, mesh, lights);
     if ((res = upload_mesh(r, o, mesh, err))) return res;
-    if ((res = nacre_buffer_create(ctx, r->ubo_stride * r->slots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
+    /* Staged: a second block per slot, the build's lights (stage.c). */
+    uint32_t blocks = r->slots * (r->lightmap_steps ? 2 : 1);
+    if ((res = nacre_buffer_create(ctx, r->ubo_stride * blocks, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, &o->frame_ubo,
                                    err)))
         return res;
     if ((res = nacre_buffer_create(ctx, sizeof(struct GpuLayer) * (size_t)m->layer_count,
@@ -495,7 +508,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
         if (o->pyr_level[l]) vkDestroyImageView(dev, o->pyr_level[l], NULL);
         if (o->pyr_upto[l]) vkDestroyImageView(dev, o->pyr_upto[l], NULL);
     }
-    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp};
+    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp, &o->lm_shown};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, &o->tex);
     free_sources(o->sources, o->source_count);

@@ -23,8 +23,10 @@ static int pass_begin(nacre_renderer *r, nacre_object *o, bool total, const char
     if (i >= NACRE_STATS_MAX_PASSES) return -1;
     nacre_pass_slot *p = &r->slot_pass[slot][i];
     p->total = total ? nacre_stats_pass_index(&r->stats, name) : -1;
-    p->object = o ? (int)(o - r->objects) : -1;
-    p->object_pass = o ? nacre_object_stats_pass_index(o->stats, name) : -1;
+    /* A replacement being built (stage.c) is not one of r->objects yet: its times go to the totals. */
+    bool own = o && o >= r->objects && o < r->objects + r->object_count;
+    p->object = own ? (int)(o - r->objects) : -1;
+    p->object_pass = own ? nacre_object_stats_pass_index(o->stats, name) : -1;
     vkCmdWriteTimestamp2(r->rec, ALL, r->queries, slot * 2 * NACRE_STATS_MAX_PASSES + 2 * i);
     r->slot_pass_count[slot]++;
     return (int)i;
@@ -38,7 +40,7 @@ static void pass_end(nacre_renderer *r, int i)
 
 static void bind(nacre_renderer *r, VkPipelineBindPoint point, VkPipeline p, VkDescriptorSet set)
 {
-    uint32_t offset = (uint32_t)(r->slot * r->ubo_stride);
+    uint32_t offset = (uint32_t)((r->slot + r->ubo_shift) * r->ubo_stride); /* ubo_shift: stage.c */
     vkCmdBindPipeline(r->rec, point, p);
     vkCmdBindDescriptorSets(r->rec, point, r->ctx->pipeline_layout, 0, 1, &set, 1, &offset);
 }
@@ -126,12 +128,11 @@ static void record_pyramid_step(nacre_renderer *r, nacre_object *o, int k)
     vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
 }
 
-static void record_lightmaps(nacre_renderer *r, nacre_object *o)
+/* Light-map step 0: the raster of the outer layer's light (and the stretch map). */
+static void record_raster(nacre_renderer *r, nacre_object *o)
 {
     VkCommandBuffer cmd = r->rec;
     uint32_t lm = (uint32_t)o->lm_size;
-    struct PassPush pc = {.layer = 0, .size = o->lm_size};
-
     int pass = pass_begin(r, o, true, "lightmap");
     to_attachment(cmd, &o->lm_raw);
     if (o->use_stretch) to_attachment(cmd, &o->stretch_raw);
@@ -147,39 +148,92 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
     to_sampled(cmd, &o->lm_raw);
     if (o->use_stretch) to_sampled(cmd, &o->stretch_raw);
     pass_end(r, pass);
+}
 
-    pass = pass_begin(r, o, true, "dilate");
+/* Step 1: the dilation into light map 0 (and the stretch map). */
+static void record_dilate(nacre_renderer *r, nacre_object *o)
+{
+    uint32_t lm = (uint32_t)o->lm_size;
+    struct PassPush pc = {.layer = 0, .size = o->lm_size};
+    int pass = pass_begin(r, o, true, "dilate");
     bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_dilate, o->set_main);
-    vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-    vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
+    vkCmdPushConstants(r->rec, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+    vkCmdDispatch(r->rec, groups(lm), groups(lm), 1);
     pass_end(r, pass);
+}
 
-    for (int k = 1; k < o->layer_count; ++k) {
+/* Step 1 + k: light map k from light map k - 1. */
+static void record_propagate(nacre_renderer *r, nacre_object *o, int k)
+{
+    VkCommandBuffer cmd = r->rec;
+    uint32_t lm = (uint32_t)o->lm_size;
+    compute_to_compute(cmd);
+    char name[48];
+    snprintf(name, sizeof name, "propagate-%d", k);
+    int pass = pass_begin(r, o, true, name);
+    const struct PassPush *pk = &o->params.propagate[k];
+    if (o->gaussian) { /* u into the temporary, then v into light map k */
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_u, o->set_prop[k]);
+        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
+        vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
         compute_to_compute(cmd);
-        char name[48];
-        snprintf(name, sizeof name, "propagate-%d", k);
-        int pass = pass_begin(r, o, true, name);
-        const struct PassPush *pk = &o->params.propagate[k];
-        if (o->gaussian) { /* u into the temporary, then v into light map k */
-            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_u, o->set_prop[k]);
-            vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
-            vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-            compute_to_compute(cmd);
-            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_v, o->set_prop[k]);
-            vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
-            vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-        } else if (o->pyramid) {
-            record_pyramid_step(r, o, k);
-        } else {
-            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);
-            vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
-            vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-        }
-        pass_end(r, pass);
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_v, o->set_prop[k]);
+        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
+        vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
+    } else if (o->pyramid) {
+        record_pyramid_step(r, o, k);
+    } else {
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);
+        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
+        vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
     }
+    pass_end(r, pass);
+}
+
+/* Staged builds' last step: the finished light maps into the ones the composite reads, all
+ * layers in one copy, so a frame never shows some layers of one build and some of another. */
+static void record_publish(nacre_renderer *r, nacre_object *o)
+{
+    VkCommandBuffer cmd = r->rec;
+    int pass = pass_begin(r, o, true, "lightmap-publish");
     nacre_barrier_memory(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkImageSubresourceLayers all = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, (uint32_t)o->layer_count};
+    VkImageCopy region = {.srcSubresource = all, .dstSubresource = all,
+                          .extent = {(uint32_t)o->lm_size, (uint32_t)o->lm_size, 1}};
+    vkCmdCopyImage(cmd, o->lm.image, VK_IMAGE_LAYOUT_GENERAL, o->lm_shown.image, VK_IMAGE_LAYOUT_GENERAL, 1, &region);
+    nacre_barrier_memory(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                          VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    pass_end(r, pass);
+}
+
+int nacre_lightmap_step_count(const nacre_renderer *r, const nacre_object *o)
+{
+    return o->use_lightmaps ? o->layer_count + 1 + (r->lightmap_steps ? 1 : 0) : 0;
+}
+
+void nacre_record_lightmap_step(nacre_renderer *r, nacre_object *o, int step)
+{
+    if (step == 0) record_raster(r, o);
+    else if (step == 1) record_dilate(r, o);
+    else if (step <= o->layer_count) record_propagate(r, o, step - 1);
+    else record_publish(r, o);
+}
+
+/* After the light-map steps of a frame: their writes before the composite's reads. */
+void nacre_record_lightmaps_done(nacre_renderer *r)
+{
+    nacre_barrier_memory(r->rec, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
+/* Raster, dilate, one propagation per deeper layer, all in this frame. */
+static void record_lightmaps(nacre_renderer *r, nacre_object *o)
+{
+    for (int s = 0; s <= o->layer_count; ++s) nacre_record_lightmap_step(r, o, s);
+    nacre_record_lightmaps_done(r);
 }
 
 /* Begins rendering into `colors` and the renderer's depth: cleared for the first camera pass of
@@ -220,7 +274,7 @@ static void record_fragment(nacre_renderer *r)
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
         int draw = one ? -1 : pass_begin(r, o, false, "composite"); /* each object's draw, inside the pass */
-        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_composite, o->set_main);
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_composite, o->set_draw);
         draw_mesh(r, o);
         pass_end(r, draw);
     }
@@ -248,14 +302,14 @@ static void record_compute(nacre_renderer *r)
         nacre_gpu_image *g[NACRE_MAX_COLOR_ATTACHMENTS] = {&r->gbuf[0], &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
         uint32_t n = o->lm_own_uv ? 5 : 3; /* the light-map UV and its 2x2 besides */
         begin_camera_pass(r, g, n, i == 0, i + 1 < r->object_count);
-        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_gbuffer, o->set_main);
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_gbuffer, o->set_draw);
         draw_mesh(r, o);
         vkCmdEndRendering(cmd);
         for (uint32_t k = 0; k < n; ++k) to_sampled(cmd, &r->gbuf[k]);
         pass_end(r, pass);
         pass = pass_begin(r, o, true, "composite");
         if (i > 0) compute_to_compute(cmd); /* the objects before wrote their pixels */
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_composite, o->set_main);
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_composite, o->set_draw);
         vkCmdDispatch(cmd, groups((uint32_t)r->width), groups((uint32_t)r->height), 1);
         pass_end(r, pass);
     }
@@ -284,7 +338,7 @@ static void record_target(nacre_renderer *r, const nacre_vk_target *t)
     viewport(cmd, t->width, t->height);
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
-        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_target, o->set_main);
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_target, o->set_draw);
         draw_mesh(r, o);
     }
     vkCmdEndRendering(cmd);
@@ -300,8 +354,10 @@ void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
     /* Orders every earlier submission's use of the light maps (an earlier frame, still in flight
      * on this queue, reading them) before this frame rewrites them. */
     nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
-    for (uint32_t i = 0; i < r->object_count; ++i)
-        if (r->objects[i].update) record_lightmaps(r, &r->objects[i]);
+    if (r->lightmap_steps) nacre_stage_record(r); /* a bounded part of each build (stage.c) */
+    else
+        for (uint32_t i = 0; i < r->object_count; ++i)
+            if (r->objects[i].update) record_lightmaps(r, &r->objects[i]);
     if (target) record_target(r, target);
     else if (r->path == NACRE_PATH_FRAGMENT) record_fragment(r);
     else record_compute(r);

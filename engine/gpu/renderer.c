@@ -186,12 +186,14 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     nacre_renderer *r = calloc(1, sizeof *r);
     nacre_object *objects = calloc(count, sizeof *objects);
     nacre_object_stats *ostats = calloc(count, sizeof *ostats);
-    if (!r || !objects || !ostats) {
-        free(r), free(objects), free(ostats);
+    nacre_pending **pending = calloc(count, sizeof *pending);
+    if (!r || !objects || !ostats || !pending) {
+        free(r), free(objects), free(ostats), free(pending);
         return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
     }
     r->ctx = ctx;
-    r->objects = objects, r->object_stats = ostats, r->object_count = count;
+    r->objects = objects, r->object_stats = ostats, r->object_count = count, r->pending = pending;
+    r->lightmap_steps = desc->lightmap_steps;
     for (uint32_t i = 0; i < count; ++i) objects[i].stats = &ostats[i];
     r->ss = samples_per_axis(desc->samples);
     r->width = (desc->width > 0 ? desc->width : 512) * r->ss, r->height = (desc->height > 0 ? desc->height : 512) * r->ss;
@@ -223,8 +225,17 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     if ((res = create_shared(r, err))) goto fail;
     for (uint32_t i = 0; i < count; ++i) {
         object_src s = source_of(desc, i);
-        if ((res = nacre_object_create(r, &r->objects[i], s.material, s.mesh, s.textures, s.texture_count, s.name,
-                                       r->lights, NULL, err))) {
+        /* Staged, light maps start behind a normal-taps preview of the object (stage.c). */
+        nacre_material *preview = NULL;
+        if (r->lightmap_steps && nacre_material_uses_lightmaps(s.material)) {
+            if ((res = nacre_material_clone(s.material, &preview, err))) goto fail;
+            preview->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+        }
+        res = nacre_object_create(r, &r->objects[i], preview ? preview : s.material, s.mesh, s.textures,
+                                  s.texture_count, s.name, r->lights, NULL, err);
+        nacre_material_destroy(preview);
+        if (res == NACRE_OK && preview) res = nacre_renderer_set_material(r, i, s.material, err);
+        if (res) {
             if (count > 1 && err) { /* which object of the scene */
                 char msg[NACRE_ERROR_MESSAGE_MAX];
                 snprintf(msg, sizeof msg, "object %u (%.60s): %.900s", i, r->object_stats[i].name, err->message);
@@ -250,7 +261,8 @@ void nacre_renderer_destroy(nacre_renderer *r)
     /* All of nacre's work goes to the context's queue: waiting for it (not the device) leaves an
      * embedding application's other queues alone. */
     vkQueueWaitIdle(ctx->queue);
-    for (uint32_t i = 0; i < r->object_count; ++i) nacre_object_destroy(r, &r->objects[i]);
+    for (uint32_t i = 0; i < r->object_count; ++i) nacre_stage_drop(r, i), nacre_object_destroy(r, &r->objects[i]);
+    free(r->pending);
     if (r->fence) vkDestroyFence(dev, r->fence, NULL);
     if (r->cmd) vkFreeCommandBuffers(dev, ctx->cmd_pool, 1, &r->cmd);
     if (r->queries) vkDestroyQueryPool(dev, r->queries, NULL);
@@ -265,7 +277,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
 }
 
 /* Light maps depend on the lights, the environment and the mean density, never on the camera. */
-static bool lights_equal(const nacre_frame_params *a, const nacre_frame_params *b)
+bool nacre_lights_equal(const nacre_frame_params *a, const nacre_frame_params *b)
 {
     return a->light_count == b->light_count &&
            memcmp(a->block.lights, b->block.lights, sizeof a->block.lights) == 0 &&
@@ -279,12 +291,13 @@ static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *fra
     nacre_frame_desc def = {0};
     static const float none[NACRE_ENV_SH][3];
     r->stats.environment = frame && memcmp(frame->env_sh, none, sizeof none) != 0;
+    if (r->lightmap_steps) return nacre_stage_prepare(r, frame, w, h, err);
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
         nacre_params_frame(&o->params, frame ? frame : &def, w, h, &o->frame);
         nacre_result res = nacre_object_follow_light_count(r, o, o->frame.light_count, err);
         if (res != NACRE_OK) return res;
-        o->update = o->use_lightmaps && (!o->lightmaps_valid || o->moved || !lights_equal(&o->frame, &o->last_lit));
+        o->update = o->use_lightmaps && (!o->lightmaps_valid || o->moved || !nacre_lights_equal(&o->frame, &o->last_lit));
         memcpy((char *)o->frame_ubo.mapped + r->slot * r->ubo_stride, &o->frame.block, sizeof o->frame.block);
     }
     return NACRE_OK;
@@ -293,6 +306,10 @@ static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *fra
 /* After recording: light maps are current for the frame's lights. */
 static void note_recorded(nacre_renderer *r)
 {
+    if (r->lightmap_steps) {
+        nacre_stage_recorded(r);
+        return;
+    }
     bool any = false;
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
@@ -392,6 +409,10 @@ nacre_result nacre_renderer_update_object_vertices(nacre_renderer *r, uint32_t o
      * has no frame of this renderer in flight when it changes shapes (nacre/nacre.h). */
     memcpy(o->vertices.mapped, vertices, bytes);
     o->moved = true;
+    if (r->pending && r->pending[object]) { /* its replacement being built has the same mesh */
+        memcpy(r->pending[object]->o.vertices.mapped, vertices, bytes);
+        r->pending[object]->o.moved = true;
+    }
     return NACRE_OK;
 }
 
@@ -435,11 +456,35 @@ static void material_totals(nacre_renderer *r)
     }
 }
 
+/* The render targets the objects share (the totals list them before the objects'). */
+static uint32_t shared_targets(const nacre_renderer *r)
+{
+    uint32_t shared = r->stats.target_count;
+    for (uint32_t i = 0; i < r->object_count; ++i) shared -= r->object_stats[i].target_count;
+    return shared;
+}
+
+/* `fresh` (with its stats `st`) replaces object `object`, taking the maps it borrowed. */
+static void put_in_place(nacre_renderer *r, uint32_t object, nacre_object *fresh, const nacre_object_stats *st)
+{
+    uint32_t shared = shared_targets(r);
+    nacre_object *old = &r->objects[object];
+    nacre_textures_adopt(&fresh->tex, &old->tex);
+    nacre_object_destroy(r, old);
+    *old = *fresh;
+    old->stats = &r->object_stats[object];
+    *old->stats = *st;
+    rebuild_target_totals(r, shared);
+    sum_texture_bytes(r);
+    material_totals(r);
+}
+
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m, nacre_error *err)
 {
     if (!r || object >= r->object_count || !m)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "set_material: object %u out of range, or no material", object);
     nacre_object *old = &r->objects[object];
+    nacre_stage_drop(r, object); /* a replacement still being built gives way to this material */
     /* The object's mesh, read back from the GPU copy: vertices and indices are host-visible. */
     nacre_mesh mesh = old->mesh_info;
     mesh.name = r->object_stats[object].name;
@@ -455,8 +500,6 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
 
     /* Other resources: the new object is built beside the old one, taking the old one's maps
      * whose files did not change, so a failure changes nothing. */
-    uint32_t shared = r->stats.target_count;
-    for (uint32_t i = 0; i < r->object_count; ++i) shared -= r->object_stats[i].target_count;
     nacre_object_stats st = *old->stats;
     nacre_object fresh = {.stats = &st};
     vkQueueWaitIdle(r->ctx->queue); /* the old object's resources may be in use */
@@ -469,15 +512,28 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
         sum_texture_bytes(r);
         return res;
     }
-    nacre_textures_adopt(&fresh.tex, &old->tex);
-    nacre_object_destroy(r, old);
-    *old = fresh;
-    old->stats = &r->object_stats[object];
-    *old->stats = st;
-    rebuild_target_totals(r, shared);
-    sum_texture_bytes(r);
-    material_totals(r);
+    if (r->lightmap_steps && fresh.use_lightmaps) {
+        /* Staged: drawn once its light maps are complete (stage.c); the old one until then. */
+        nacre_pending *p = calloc(1, sizeof *p);
+        if (!p) {
+            nacre_object_destroy(r, &fresh);
+            return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+        }
+        p->o = fresh, p->stats = st, p->o.stats = &p->stats;
+        r->pending[object] = p;
+        return NACRE_OK;
+    }
+    put_in_place(r, object, &fresh, &st);
     return NACRE_OK;
+}
+
+void nacre_renderer_commit_pending(nacre_renderer *r, uint32_t object)
+{
+    nacre_pending *p = r->pending[object];
+    r->pending[object] = NULL;
+    vkQueueWaitIdle(r->ctx->queue); /* an application's frames may still draw the old object */
+    put_in_place(r, object, &p->o, &p->stats);
+    free(p);
 }
 
 nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacre_error *err)
@@ -505,10 +561,13 @@ nacre_result nacre_renderer_read_object_lightmap(nacre_renderer *r, uint32_t obj
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "lighting mode %s has no light maps", nacre_lighting_name(o->lighting));
     if (layer < 0 || layer >= o->layer_count)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "layer %d out of range 0..%d", layer, o->layer_count - 1);
-    if (!o->lightmaps_valid) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no frame has been rendered yet");
+    /* Staged: the complete ones on screen, not a build under way. */
+    const nacre_gpu_image *lm = r->lightmap_steps ? &o->lm_shown : &o->lm;
+    if (r->lightmap_steps ? !o->has_shown : !o->lightmaps_valid)
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no frame has been rendered yet");
     /* An embedding application may still have frames in flight that write them. */
     if (r->embedded) vkQueueWaitIdle(r->ctx->queue);
-    return nacre_image_readback(r->ctx, &o->lm, (uint32_t)layer, VK_IMAGE_LAYOUT_GENERAL, out, err);
+    return nacre_image_readback(r->ctx, lm, (uint32_t)layer, VK_IMAGE_LAYOUT_GENERAL, out, err);
 }
 
 nacre_result nacre_renderer_read_lightmap(nacre_renderer *r, int layer, nacre_image *out, nacre_error *err)
@@ -527,7 +586,7 @@ nacre_vk_image_info nacre_renderer_vk_color(const nacre_renderer *r)
 nacre_vk_image_info nacre_renderer_vk_object_lightmaps(const nacre_renderer *r, uint32_t object)
 {
     if (object >= r->object_count) return (nacre_vk_image_info){0};
-    const nacre_gpu_image *lm = &r->objects[object].lm;
+    const nacre_gpu_image *lm = r->lightmap_steps ? &r->objects[object].lm_shown : &r->objects[object].lm;
     return (nacre_vk_image_info){lm->image, lm->view, lm->format, VK_IMAGE_LAYOUT_GENERAL, lm->width, lm->height};
 }
 

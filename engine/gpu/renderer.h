@@ -99,6 +99,17 @@ typedef struct nacre_object {
     nacre_frame_params last_lit;  /* the frame that last computed light maps (its lights count) */
     nacre_frame_params frame;     /* the frame being recorded */
     bool update;                  /* this frame recomputes the light maps */
+    /* Staged light maps (nacre_renderer_desc.lightmap_steps, stage.c): a build writes lm a step
+     * a frame or a few while the composite reads lm_shown through set_draw, the last complete
+     * maps (has_shown), lit by last_lit; the build's last step copies lm there. Unstaged,
+     * set_draw is set_main and lm_shown is not made. */
+    VkDescriptorSet set_draw;
+    nacre_gpu_image lm_shown;
+    bool has_shown;
+    bool building;                /* a build is under way: its next step is stage_step */
+    bool stage_now;               /* this frame records the whole build (the light count changed) */
+    int stage_step, stage_from, stage_to; /* this frame records steps stage_from..stage_to-1 */
+    nacre_frame_params stage_lit; /* the frame the build lights by, fixed when it starts */
     nacre_object_stats *stats;    /* r->object_stats[i] */
     uint64_t texture_bytes, target_bytes;
 } nacre_object;
@@ -134,6 +145,12 @@ struct nacre_renderer {
     uint32_t lights;              /* the light count pipelines were first built for */
     VkCommandBuffer rec;          /* the command buffer being recorded into */
     bool has_frame;
+    /* Staging (stage.c): at most lightmap_steps light-map steps a frame (0: unstaged); the build
+     * steps bind frame blocks ubo_shift slots on, the build's lights; pending[i], when not NULL,
+     * is object i's replacement, drawn once its light maps are complete. */
+    uint32_t lightmap_steps, ubo_shift;
+    uint32_t stage_cursor;        /* the object the next frame's budget goes to first */
+    struct nacre_pending **pending;
 
     /* Timestamp pairs recorded in each slot, read back when the slot's frame has finished. */
     uint32_t slot_pass_count[NACRE_MAX_FRAMES_IN_FLIGHT];
@@ -197,6 +214,32 @@ void nacre_textures_destroy(nacre_renderer *r, nacre_texture_set *t);
 /* passes.c: records one frame into r->rec: light maps of the objects whose `update` is set, then
  * the objects into the renderer's targets, or into the application's `target`. */
 void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target);
+
+/* renderer.c: whether two frames light the light maps alike (lights, environment, density). */
+bool nacre_lights_equal(const nacre_frame_params *a, const nacre_frame_params *b);
+
+/* passes.c: the light-map steps of object o (0 without light maps): 0 the raster, 1 the
+ * dilation, 1 + k propagation step k, and staged the copy into lm_shown; done: their writes
+ * before the composite's reads, once after the steps of a frame. */
+int nacre_lightmap_step_count(const nacre_renderer *r, const nacre_object *o);
+void nacre_record_lightmap_step(nacre_renderer *r, nacre_object *o, int step);
+void nacre_record_lightmaps_done(nacre_renderer *r);
+
+/* stage.c: light maps built over several frames. A replacement object, built beside object i
+ * (its own stats until it is committed). */
+typedef struct nacre_pending {
+    nacre_object o;
+    nacre_object_stats stats;
+} nacre_pending;
+/* Each object's frame blocks (the composite's with the shown light maps' lights, the build's
+ * with its own), which steps this frame records, and the replacements that complete in it
+ * committed first (commit: renderer.c's, which puts one in place of object i). */
+nacre_result nacre_stage_prepare(nacre_renderer *r, const nacre_frame_desc *frame, int w, int h, nacre_error *err);
+void nacre_stage_record(nacre_renderer *r);
+/* After recording: the steps recorded are done. */
+void nacre_stage_recorded(nacre_renderer *r);
+void nacre_renderer_commit_pending(nacre_renderer *r, uint32_t i);
+void nacre_stage_drop(nacre_renderer *r, uint32_t i);
 
 /* stats.c */
 void nacre_stats_add_target(nacre_stats *s, const char *name, const nacre_gpu_image *img, const char *format);

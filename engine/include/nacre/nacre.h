@@ -115,6 +115,14 @@ typedef struct nacre_renderer_desc {
     /* Embedding (nacre_renderer_record): frames the application may have in flight at once;
      * nacre keeps that many copies of what it writes from the host each frame. 0 means 1. */
     uint32_t frames_in_flight;
+    /* Light maps built over several frames (an interactive viewer): each frame records at most
+     * this many light-map passes (raster, dilation, a propagation step, the final copy) and
+     * draws the last complete state meanwhile: the light maps of the last finished build with
+     * the lights they were built for, or a normal-taps preview of an object whose light maps
+     * were never complete (a new renderer, or set_material needing new resources). A build
+     * finishes with the lights it started with; changes under it start the next one. 0: the
+     * whole build in the frame that needs it (nacre render, the tests' pictures). */
+    uint32_t lightmap_steps;
 } nacre_renderer_desc;
 
 typedef enum nacre_light_type { NACRE_LIGHT_DIRECTIONAL = 0, NACRE_LIGHT_POINT = 1 } nacre_light_type;
@@ -168,6 +176,10 @@ void nacre_renderer_destroy(nacre_renderer *r);
  * since the last frame (or on the first frame); camera changes alone never recompute them. */
 nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *frame,
                                    nacre_error *err);
+/* With lightmap_steps: whether a light-map build is under way after the last frame (the next
+ * frames refine the picture), with its progress in passes over all objects (done of total;
+ * either may be NULL). False without staging or when the picture is complete. */
+bool nacre_renderer_refining(const nacre_renderer *r, uint32_t *done, uint32_t *total);
 /* Replaces the mesh's vertices in place, between frames, for animation (the viewer's beating
  * heart). `count` must be the mesh's vertex count; indices, bounds (so the camera fit) and the
  * light maps stay as they are: light maps follow the new shape when the lights next change, which
