@@ -12,3 +12,6 @@ if(TARGET nacre_ref)
   target_link_libraries(test_render_env PRIVATE nacre_ref)
   target_compile_definitions(test_render_env PRIVATE NACRE_HAVE_REF=1)
 endif()
+# The viewer's loop timed (docs/performance.md): the staged build of the heart's light maps runs
+# to completion under validation; the timings are its printed figures, never asserted.
+nacre_add_test(NAME test_stage_loop SOURCES stage_loop.c ARGS --steps 2 --size 48x32 materials/heart.json)

@@ -363,6 +363,7 @@ static void perf_section(const view_panel_io *io)
     vg_text("renderer built in %.0f ms; %u light-map update%s", io->create_ms, s->lightmap_updates,
             s->lightmap_updates == 1 ? "" : "s");
     if (io->refining) vg_text("refining: a normal-taps preview, the light maps next frame");
+    else if (io->lm_total) vg_text("refining: light maps %u/%u", io->lm_done, io->lm_total);
     for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i) {
         if (io->pass_ran[i]) vg_text("  %-22s %8.3f ms", s->passes[i].name, s->passes[i].last_ms);
         else vg_text_disabled("  %-22s %8.3f ms (last ran earlier)", s->passes[i].name, s->passes[i].last_ms);

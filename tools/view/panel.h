@@ -28,6 +28,7 @@ typedef struct view_panel_io {
     int frame_count, frame_i;
     double gpu_ms, cpu_ms, create_ms;
     bool refining;               /* a normal-taps preview on screen, the light maps next */
+    uint32_t lm_done, lm_total;  /* light-map passes of the build under way (nacre_renderer_refining) */
     const bool *pass_ran;        /* per pass of stats: ran in the last engine frame */
     /* edited in place */
     bool beat;

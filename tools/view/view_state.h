@@ -45,6 +45,10 @@ typedef struct view_state {
     /* The renderer on screen is a normal-taps preview (made at frame preview_frame); the light
      * maps go in once that frame is up (viewer.c refine). refined_at: when they went in. */
     bool refining;
+    /* The engine builds light maps a few passes a frame (VIEW_LIGHTMAP_STEPS) and shows the
+     * last complete state meanwhile: staged while the last frame left a build under way. */
+    bool staged;
+    uint32_t lm_done, lm_total;
     unsigned preview_frame;
     double refined_at;
 

@@ -157,8 +157,10 @@ static bool engine_frame(view_state *v)
         if (v->pass_ran[i]) gpu += s->passes[i].last_ms;
     }
     v->last_gpu_ms = gpu;
-    v->need_render = false;
     v->have_frame = true;
+    /* A build under way: the next frames go on with it. */
+    v->staged = nacre_renderer_refining(v->renderer, &v->lm_done, &v->lm_total);
+    v->need_render = v->staged;
     return true;
 }
 
@@ -185,7 +187,7 @@ static void panel_frame(view_state *v)
                         .stats = v->renderer ? nacre_renderer_stats(v->renderer) : NULL,
                         .frame_ms = v->frame_ms, .frame_count = FRAME_HISTORY, .frame_i = v->frame_i,
                         .gpu_ms = v->last_gpu_ms, .cpu_ms = v->last_render_ms, .create_ms = v->create_ms,
-                        .refining = v->refining,
+                        .refining = v->refining, .lm_done = v->lm_done, .lm_total = v->staged ? v->lm_total : 0,
                         .pass_ran = v->pass_ran,
                         .beat = v->beat, .render_scale = v->render_scale,
                         .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch,
@@ -330,7 +332,7 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer ||
+        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
@@ -422,7 +424,7 @@ static int frame_loop(view_state *v)
         }
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
-        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0) {
+        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && !v->staged) {
             view_log("refined: light maps in %.0f ms after the preview", nacre_now_ms() - v->refined_at);
             v->refined_at = 0;
         }
@@ -471,8 +473,8 @@ static int frame_loop(view_state *v)
                      nacre_context_device_name(v->ctx), fw, fh, v->refining ? " (normal-taps preview, refining)" : "");
         }
         /* A screenshot waits for the light maps; a scripted run ends refined. */
-        if (v->shot && !v->refining) v->shot = false, engine_shot(v);
-        if (o->frames && v->frames >= (unsigned)o->frames && !v->refining) break;
+        if (v->shot && !v->refining && !v->staged) v->shot = false, engine_shot(v);
+        if (o->frames && v->frames >= (unsigned)o->frames && !v->refining && !v->staged) break;
     }
     return CLI_OK;
 }
