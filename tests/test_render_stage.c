@@ -68,6 +68,22 @@ static uint32_t lightmap_runs(const nacre_renderer *r)
     return n;
 }
 
+/* Frames that drew the objects (the composite's runs). */
+static uint32_t composite_runs(const nacre_renderer *r)
+{
+    const nacre_stats *s = nacre_renderer_stats(r);
+    for (uint32_t i = 0; i < s->pass_count; ++i)
+        if (!strcmp(s->passes[i].name, "composite")) return s->passes[i].runs;
+    return 0;
+}
+
+static int bits(unsigned x)
+{
+    int n = 0;
+    for (; x; x &= x - 1) ++n;
+    return n;
+}
+
 static nacre_renderer *make(nacre_context *ctx, const nacre_renderer_desc *base, uint32_t steps)
 {
     nacre_renderer_desc d = *base;
@@ -150,7 +166,11 @@ static void check_build(nacre_context *ctx, const char *label, const nacre_rende
     CHECK_MSG(rt_max_diff(&first, &want[0]) == 0, "%s: the first frame is the normal-taps preview", label);
     CHECK(nacre_renderer_refining(r, &done_steps, &total) && done_steps == steps && total > steps);
     nacre_image_free(&first);
+    uint32_t drawn = composite_runs(r);
     int frames = refine(r, &f, steps, want, n, &seen, &last, 200);
+    /* A still view draws only when the picture changes: once per object finished. */
+    CHECK_MSG(composite_runs(r) - drawn == (uint32_t)bits(seen) - 1, "%s: %u frames drew, %d states", label,
+              composite_runs(r) - drawn, bits(seen));
     printf("%s: %d more frames at %u steps; light-map updates %u; states seen %x\n", label, frames, steps,
            nacre_renderer_stats(r)->lightmap_updates, seen);
     CHECK_MSG(frames + 1 == expect_frames, "%s: %d frames, expected %d", label, frames + 1, expect_frames);
@@ -265,6 +285,35 @@ done:
     nacre_material_destroy(m), nacre_material_destroy(p);
 }
 
+/* A view that moves while a build is under way is drawn each frame (the preview at the new
+ * camera); a still one keeps its picture until the light maps are complete. */
+static void test_moving_view(nacre_context *ctx, const nacre_mesh *mesh)
+{
+    nacre_material *m = material(4, NACRE_LIGHTING_LIGHTMAP, NACRE_PROPAGATION_DISC);
+    nacre_material *p = material(4, NACRE_LIGHTING_NORMAL_TAPS, NACRE_PROPAGATION_DISC);
+    nacre_renderer_desc d = {.material = m, .mesh = mesh}, pd = {.material = p, .mesh = mesh};
+    nacre_frame_desc f[3] = {lit(35), lit(35), lit(35)};
+    f[1].camera.yaw_deg = 70, f[2].camera.yaw_deg = -40;
+    nacre_image pre[3] = {{0}}, done = {0}, img = {0};
+    nacre_renderer *r = NULL;
+    for (int i = 0; i < 3; ++i)
+        if (!picture(ctx, &pd, 0, &f[i], &pre[i])) goto out;
+    if (!picture(ctx, &d, 0, &f[2], &done) || !(r = make(ctx, &d, 1))) goto out;
+    for (int i = 0; i < 3; ++i) {
+        uint32_t drawn = composite_runs(r);
+        CHECK(frame(r, &f[i], &img) && rt_max_diff(&img, &pre[i]) == 0 && composite_runs(r) == drawn + 1);
+        nacre_image_free(&img);
+    }
+    unsigned seen = 0;
+    CHECK(refine(r, &f[2], 1, (nacre_image[]){pre[2], done}, 2, &seen, &img, 20) == 3 && seen == 3);
+    CHECK(rt_max_diff(&img, &done) == 0);
+out:
+    nacre_renderer_destroy(r);
+    for (int i = 0; i < 3; ++i) nacre_image_free(&pre[i]);
+    nacre_image_free(&done), nacre_image_free(&img);
+    nacre_material_destroy(m), nacre_material_destroy(p);
+}
+
 /* set_material with new resources (another layer count): the old object stays on screen until
  * the new one's light maps are complete; the light maps read back are the shown ones. */
 static void test_set_material(nacre_context *ctx, const nacre_mesh *mesh)
@@ -308,6 +357,7 @@ int main(int argc, char **argv)
     NT_RUN_WITH(test_layers, ctx, sphere);
     NT_RUN_WITH(test_scene, ctx);
     NT_RUN_WITH(test_light_change, ctx, sphere);
+    NT_RUN_WITH(test_moving_view, ctx, sphere);
     NT_RUN_WITH(test_set_material, ctx, sphere);
     nacre_mesh_destroy(sphere);
     rt_context_finish(ctx);

@@ -359,7 +359,9 @@ void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
         for (uint32_t i = 0; i < r->object_count; ++i)
             if (r->objects[i].update) record_lightmaps(r, &r->objects[i]);
     if (target) record_target(r, target);
-    else if (r->path == NACRE_PATH_FRAGMENT) record_fragment(r);
+    else if (r->lightmap_steps && r->stage_keep_picture) {
+        /* stage.c: the last picture stands */
+    } else if (r->path == NACRE_PATH_FRAGMENT) record_fragment(r);
     else record_compute(r);
     if (!target) nacre_barrier_memory(cmd, ALL, RW, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT, RW);
     r->slot_pending[slot] = true;

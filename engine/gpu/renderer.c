@@ -409,6 +409,7 @@ nacre_result nacre_renderer_update_object_vertices(nacre_renderer *r, uint32_t o
      * has no frame of this renderer in flight when it changes shapes (nacre/nacre.h). */
     memcpy(o->vertices.mapped, vertices, bytes);
     o->moved = true;
+    r->stage_dirty = true;
     if (r->pending && r->pending[object]) { /* its replacement being built has the same mesh */
         memcpy(r->pending[object]->o.vertices.mapped, vertices, bytes);
         r->pending[object]->o.moved = true;
@@ -484,6 +485,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     if (!r || object >= r->object_count || !m)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "set_material: object %u out of range, or no material", object);
     nacre_object *old = &r->objects[object];
+    r->stage_dirty = true; /* the next frame draws (stage.c) */
     nacre_stage_drop(r, object); /* a replacement still being built gives way to this material */
     /* The object's mesh, read back from the GPU copy: vertices and indices are host-visible. */
     nacre_mesh mesh = old->mesh_info;

@@ -150,6 +150,11 @@ struct nacre_renderer {
      * is object i's replacement, drawn once its light maps are complete. */
     uint32_t lightmap_steps, ubo_shift;
     uint32_t stage_cursor;        /* the object the next frame's budget goes to first */
+    /* A frame whose picture would be the last one (the same frame desc, no object, material,
+     * shape or shown light maps changed: stage_dirty) records its build steps alone: the
+     * colour target keeps that picture, and a build under a still view costs its passes only. */
+    bool stage_dirty, stage_keep_picture;
+    nacre_frame_desc stage_last_frame;
     struct nacre_pending **pending;
 
     /* Timestamp pairs recorded in each slot, read back when the slot's frame has finished. */

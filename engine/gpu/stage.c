@@ -95,10 +95,17 @@ nacre_result nacre_stage_prepare(nacre_renderer *r, const nacre_frame_desc *fram
      * anything is recorded: the frame draws it, after its last step. */
     for (uint32_t i = 0; i < r->object_count; ++i)
         if (r->pending[i] && publishes(r, &r->pending[i]->o)) nacre_renderer_commit_pending(r, i);
+    bool shown_changed = false;
     for (uint32_t i = 0; i < r->object_count; ++i) {
         write_blocks(r, &r->objects[i]);
+        shown_changed |= publishes(r, &r->objects[i]);
         if (r->pending[i]) write_blocks(r, &r->pending[i]->o);
     }
+    /* The picture would be the last one: keep it (never into an application's images). */
+    r->stage_keep_picture = !r->embedded && r->has_frame && !r->stage_dirty && !shown_changed &&
+                            memcmp(frame, &r->stage_last_frame, sizeof *frame) == 0;
+    r->stage_last_frame = *frame;
+    r->stage_dirty = false;
     return NACRE_OK;
 }
 
