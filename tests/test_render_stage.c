@@ -359,6 +359,16 @@ int main(int argc, char **argv)
     NT_RUN_WITH(test_light_change, ctx, sphere);
     NT_RUN_WITH(test_moving_view, ctx, sphere);
     NT_RUN_WITH(test_set_material, ctx, sphere);
+    /* Not into an application's frames: refused with the reason. */
+    nacre_material *m = material(2, NACRE_LIGHTING_LIGHTMAP, NACRE_PROPAGATION_DISC);
+    nacre_renderer *r = NULL;
+    nacre_error err = {0};
+    CHECK(nacre_renderer_create(ctx,
+                                &(nacre_renderer_desc){.material = m, .mesh = sphere, .lightmap_steps = 2,
+                                                       .frames_in_flight = 2},
+                                &r, &err) == NACRE_ERROR_UNSUPPORTED &&
+          !r && strstr(err.message, "frames_in_flight"));
+    nacre_material_destroy(m);
     nacre_mesh_destroy(sphere);
     rt_context_finish(ctx);
     return nt_finish("test_render_stage");

@@ -86,6 +86,8 @@ shot)
   # was presented (the screenshot, taken once they are in, still matches nacre render).
   has "$T/out" "ready: .*(normal-taps preview, refining)" "heart: the preview first"
   has "$T/out" "refined: light maps in [0-9]* ms after the preview" "heart: then the light maps"
+  # built over frames (one light-map pass each: 4 for the heart's 2 layers), never in one
+  has "$T/out" "after the preview (4 frames)" "heart: the light maps staged"
   render materials/heart.json --size $S -o "$T/r.png"
   check "heart: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX

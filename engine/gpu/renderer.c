@@ -119,6 +119,10 @@ static nacre_result check_desc(const nacre_context *ctx, const nacre_renderer_de
     if (d->frames_in_flight > NACRE_MAX_FRAMES_IN_FLIGHT)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "frames_in_flight is %u; nacre keeps at most %d",
                          d->frames_in_flight, NACRE_MAX_FRAMES_IN_FLIGHT);
+    if (d->lightmap_steps > 0 && d->frames_in_flight > 0)
+        return NACRE_ERR(err, NACRE_ERROR_UNSUPPORTED,
+                         "lightmap_steps (light maps over several frames) is for nacre_renderer_render's own frames; "
+                         "drawing into the application's frame (frames_in_flight) builds them in one");
     int w = d->width > 0 ? d->width : 512, h = d->height > 0 ? d->height : 512;
     if (w > 16384 || h > 16384)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "image size %dx%d is larger than 16384 on a side", w, h);

@@ -16,9 +16,9 @@ bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int 
 /* Same, but a new renderer for a light-map material is made in normal-taps (*previewed set):
  * a frame at once, without the light maps' cost; the next view_apply puts the material in
  * place, light maps and all, on the same renderer. previewed NULL: view_apply. */
-/* Light-map passes per engine frame (nacre_renderer_desc.lightmap_steps): a lavapipe frame of
- * a 2048^2 asset's passes stays under half a second (docs/performance.md). */
-#define VIEW_LIGHTMAP_STEPS 2
+/* Light-map passes per engine frame (nacre_renderer_desc.lightmap_steps): one, the smallest
+ * bound; under a still view a staged frame costs that pass alone (docs/performance.md). */
+#define VIEW_LIGHTMAP_STEPS 1
 
 bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height,
                         bool *replaced, bool *previewed);

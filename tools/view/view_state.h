@@ -49,6 +49,7 @@ typedef struct view_state {
      * last complete state meanwhile: staged while the last frame left a build under way. */
     bool staged;
     uint32_t lm_done, lm_total;
+    unsigned refine_frames;        /* engine frames since refine(), until the build is complete */
     unsigned preview_frame;
     double refined_at;
 

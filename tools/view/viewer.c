@@ -115,6 +115,7 @@ static void rebuild_renderer(view_state *v)
 static void refine(view_state *v)
 {
     v->refined_at = nacre_now_ms();
+    v->refine_frames = 0;
     if (v->scene_mode) {
         viewer_scene_refine(v);
         return;
@@ -424,9 +425,11 @@ static int frame_loop(view_state *v)
         }
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
-        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && !v->staged) {
-            view_log("refined: light maps in %.0f ms after the preview", nacre_now_ms() - v->refined_at);
-            v->refined_at = 0;
+        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && ++v->refine_frames &&
+            !v->staged) {
+            view_log("refined: light maps in %.0f ms after the preview (%u frames)", nacre_now_ms() - v->refined_at,
+                     v->refine_frames);
+            v->refined_at = 0, v->refine_frames = 0;
         }
 
         /* Copy to the window, panel over it. */

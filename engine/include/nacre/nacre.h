@@ -121,7 +121,8 @@ typedef struct nacre_renderer_desc {
      * the lights they were built for, or a normal-taps preview of an object whose light maps
      * were never complete (a new renderer, or set_material needing new resources). A build
      * finishes with the lights it started with; changes under it start the next one. 0: the
-     * whole build in the frame that needs it (nacre render, the tests' pictures). */
+     * whole build in the frame that needs it (nacre render, the tests' pictures). Not with
+     * frames_in_flight. */
     uint32_t lightmap_steps;
 } nacre_renderer_desc;
 
