@@ -89,7 +89,12 @@ static bool draw(nacre_renderer *r, nacre_image *out)
 {
     nacre_error err = {0};
     nacre_image_free(out);
-    bool ok = nacre_renderer_render(r, NULL, &err) == NACRE_OK && nacre_renderer_read_image(r, out, &err) == NACRE_OK;
+    /* As the viewer does: frames until the staged light maps are complete (VIEW_LIGHTMAP_STEPS). */
+    bool ok = true;
+    int frames = 0;
+    do ok = nacre_renderer_render(r, NULL, &err) == NACRE_OK;
+    while (ok && nacre_renderer_refining(r, NULL, NULL) && ++frames < 100);
+    ok = ok && !nacre_renderer_refining(r, NULL, NULL) && nacre_renderer_read_image(r, out, &err) == NACRE_OK;
     CHECK_MSG(ok, "frame: %s", err.message);
     return ok;
 }

@@ -449,7 +449,8 @@ static int frame_loop(view_state *v)
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
-        bool want_shot = v->window_shot || (last && o->window_shot);
+        /* A scripted window shot waits for the light maps too, as the engine shot does. */
+        bool want_shot = v->window_shot || (last && o->window_shot && !v->refining && !v->staged);
         nacre_image shot = {0};
         nacre_error err = {0};
         if (view_swap_frame(&v->swap, &src, draw_ui, v, want_shot ? &shot : NULL, &err) != NACRE_OK) {
