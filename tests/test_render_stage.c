@@ -335,6 +335,11 @@ static void test_set_material(nacre_context *ctx, const nacre_mesh *mesh)
     CHECK_MSG(nacre_renderer_set_material(r, 0, m5, &err) == NACRE_OK, "set_material: %s", err.message);
     CHECK(nacre_renderer_read_lightmap(r, 2, &lm, &err) == NACRE_OK); /* the old object's, still shown */
     nacre_image_free(&lm);
+    /* A material refused while the replacement is built leaves that build going. */
+    nacre_material *bad = material(5, NACRE_LIGHTING_LIGHTMAP, NACRE_PROPAGATION_DISC);
+    bad->layers[2].depth_m = -1;
+    CHECK(nacre_renderer_set_material(r, 0, bad, &err) != NACRE_OK && nacre_renderer_refining(r, NULL, NULL));
+    nacre_material_destroy(bad);
     seen = 0;
     int frames = refine(r, &f, 3, want, 2, &seen, &last, 20);
     CHECK_MSG(seen == 3 && frames == 3, "the 3-layer picture, then the 5-layer one (seen %x, %d frames)", seen, frames);

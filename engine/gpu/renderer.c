@@ -489,13 +489,19 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
     if (!r || object >= r->object_count || !m)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "set_material: object %u out of range, or no material", object);
     nacre_object *old = &r->objects[object];
-    r->stage_dirty = true; /* the next frame draws (stage.c) */
-    nacre_stage_drop(r, object); /* a replacement still being built gives way to this material */
     /* The object's mesh, read back from the GPU copy: vertices and indices are host-visible. */
     nacre_mesh mesh = old->mesh_info;
     mesh.name = r->object_stats[object].name;
     mesh.vertices = old->vertices.mapped;
     mesh.indices = old->indices.mapped;
+    if (r->pending[object]) {
+        /* A replacement still being built (stage.c) gives way to this material, once it is one
+         * the object can take: it borrows the object's maps, which an update in place replaces. */
+        nacre_result checked = nacre_object_check(r, m, &mesh, err);
+        if (checked != NACRE_OK) return checked;
+        nacre_stage_drop(r, object);
+    }
+    r->stage_dirty = true; /* the next frame draws (stage.c) */
     bool in_place;
     nacre_result res = nacre_object_update(r, old, m, &mesh, &in_place, err);
     if (in_place || res != NACRE_OK) {

@@ -194,7 +194,10 @@ uint32_t nacre_renderer_object_count(const nacre_renderer *r);
  * parameters (pipelines only when a specialization changes, light maps recomputed only when
  * what they depend on changed); layer count, lighting, propagation or light-map size rebuild the
  * object's resources. Either way only texture files that are new, or changed on disk since they
- * were read (modification time, size, inode), are read again (nacre_stats.texture_reads). */
+ * were read (modification time, size, inode), are read again (nacre_stats.texture_reads).
+ * Staged (lightmap_steps), new resources wait beside the object until their light maps are
+ * complete; a later call replaces them, and one that fails then (other than on a material or
+ * mesh it refuses) leaves the object as drawn. */
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m,
                                          nacre_error *err);
 /* As nacre_renderer_update_vertices, for one object of a scene; its light maps recompute on the
