@@ -115,6 +115,7 @@ static void rebuild_renderer(view_state *v)
 static void refine(view_state *v)
 {
     v->refined_at = nacre_now_ms();
+    v->refine_frames = 0;
     if (v->scene_mode) {
         viewer_scene_refine(v);
         return;
@@ -157,8 +158,10 @@ static bool engine_frame(view_state *v)
         if (v->pass_ran[i]) gpu += s->passes[i].last_ms;
     }
     v->last_gpu_ms = gpu;
-    v->need_render = false;
     v->have_frame = true;
+    /* A build under way: the next frames go on with it. */
+    v->staged = nacre_renderer_refining(v->renderer, &v->lm_done, &v->lm_total);
+    v->need_render = v->staged;
     return true;
 }
 
@@ -185,7 +188,7 @@ static void panel_frame(view_state *v)
                         .stats = v->renderer ? nacre_renderer_stats(v->renderer) : NULL,
                         .frame_ms = v->frame_ms, .frame_count = FRAME_HISTORY, .frame_i = v->frame_i,
                         .gpu_ms = v->last_gpu_ms, .cpu_ms = v->last_render_ms, .create_ms = v->create_ms,
-                        .refining = v->refining,
+                        .refining = v->refining, .lm_done = v->lm_done, .lm_total = v->staged ? v->lm_total : 0,
                         .pass_ran = v->pass_ran,
                         .beat = v->beat, .render_scale = v->render_scale,
                         .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch,
@@ -330,7 +333,7 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->doc.want_renderer || v->scene.want_renderer ||
+        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
@@ -422,9 +425,11 @@ static int frame_loop(view_state *v)
         }
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
-        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0) {
-            view_log("refined: light maps in %.0f ms after the preview", nacre_now_ms() - v->refined_at);
-            v->refined_at = 0;
+        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && ++v->refine_frames &&
+            !v->staged) {
+            view_log("refined: light maps in %.0f ms after the preview (%u frames)", nacre_now_ms() - v->refined_at,
+                     v->refine_frames);
+            v->refined_at = 0, v->refine_frames = 0;
         }
 
         /* Copy to the window, panel over it. */
@@ -444,7 +449,8 @@ static int frame_loop(view_state *v)
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
-        bool want_shot = v->window_shot || (last && o->window_shot);
+        /* A scripted window shot waits for the light maps too, as the engine shot does. */
+        bool want_shot = v->window_shot || (last && o->window_shot && !v->refining && !v->staged);
         nacre_image shot = {0};
         nacre_error err = {0};
         if (view_swap_frame(&v->swap, &src, draw_ui, v, want_shot ? &shot : NULL, &err) != NACRE_OK) {
@@ -471,8 +477,8 @@ static int frame_loop(view_state *v)
                      nacre_context_device_name(v->ctx), fw, fh, v->refining ? " (normal-taps preview, refining)" : "");
         }
         /* A screenshot waits for the light maps; a scripted run ends refined. */
-        if (v->shot && !v->refining) v->shot = false, engine_shot(v);
-        if (o->frames && v->frames >= (unsigned)o->frames && !v->refining) break;
+        if (v->shot && !v->refining && !v->staged) v->shot = false, engine_shot(v);
+        if (o->frames && v->frames >= (unsigned)o->frames && !v->refining && !v->staged) break;
     }
     return CLI_OK;
 }
