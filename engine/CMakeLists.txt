@@ -42,7 +42,7 @@ find_package(ZLIB REQUIRED)
 nacre_engine_library(nacre_io io
   SOURCES io/io_err.cpp io/image_io.cpp io/image_png_check.cpp io/image_exr_check.cpp
           io/image_read.cpp io/image_write.cpp io/gltf_model.cpp io/gltf_io.cpp io/gltf_accessor.cpp
-          io/gltf_scene.cpp io/gltf_primitive.cpp io/gltf_pose.cpp io/gltf_rig.cpp
+          io/gltf_scene.cpp io/gltf_primitive.cpp io/gltf_pose.cpp io/gltf_rig.cpp io/gltf_rig_gpu.cpp
   DEPS nacre_util
   # zlib: the PNG check in image_png_check.cpp inflates image data before libpng sees it.
   PRIVATE_DEPS PkgConfig::OIIO TinyGLTF::TinyGLTF ZLIB::ZLIB)
@@ -83,6 +83,7 @@ nacre_engine_library(nacre_mesh mesh
 nacre_engine_library(nacre_anim anim
   SOURCES anim/anim_sample.c  # one channel sampled: LINEAR, STEP, CUBICSPLINE
           anim/anim.c         # nacre/anim.h: a glTF file's clips posed onto its mesh
+          anim/anim_gpu.c     # what the GPU skin pass needs: the rig before its pose, a frame's palette
   DEPS nacre_mesh nacre_io nacre_util)
 
 nacre_engine_library(nacre_image image
@@ -134,6 +135,7 @@ add_library(nacre STATIC
   gpu/object.c     # one object's resources: what its material needs on its mesh
   gpu/object_update.c # a new material on an object in place: numbers without reloads
   gpu/passes.c     # command recording per frame
+  gpu/skin.c       # the skin pass: skinning and morphing before the light maps
   gpu/stats.c      # the stats JSON
   gpu/peak.c)      # the fetch-rate probe (nacre/bench.h)
 add_dependencies(nacre nacre_shaders)

@@ -196,6 +196,54 @@ struct PassPush {
     float pad1;
 };
 
+/* The skin pass (skin.comp, engine/gpu/skin.c): a set of its own. The file's vertices before their
+ * morphs and skins, their morph deltas and the map to the mesh's vertices stay on the GPU; a frame
+ * uploads the palette (matrices) and the morph weights; the pass writes the posed positions,
+ * normals and tangents into the object's vertex buffer (nacre_vertex, NACRE_SKIN_VTX_* floats). */
+#define NACRE_SKIN_B_SOURCE 0   /* storage GpuSkinVertex[]: per file vertex (io.h's rig vertex) */
+#define NACRE_SKIN_B_DELTAS 1   /* storage GpuSkinDelta[] */
+#define NACRE_SKIN_B_MAP 2      /* storage GpuSkinOut[]: per mesh vertex */
+#define NACRE_SKIN_B_PALETTE 3  /* storage mat4[]: slot 0 the identity, then each instance's */
+#define NACRE_SKIN_B_WEIGHTS 4  /* storage float[]: the morph weights */
+#define NACRE_SKIN_B_VERTICES 5 /* storage float[]: the vertex buffer, written */
+#define NACRE_SKIN_B_COUNT 6
+#define NACRE_SKIN_GROUP 64     /* invocations per workgroup, one mesh vertex each */
+#define NACRE_SKIN_VTX_FLOATS 26 /* sizeof(nacre_vertex) / 4 */
+#define NACRE_SKIN_VTX_POSITION 0
+#define NACRE_SKIN_VTX_NORMAL 3
+#define NACRE_SKIN_VTX_TANGENT 8
+#define NACRE_SKIN_SKINNED 1u   /* io.h's NACRE_IO_RIG_SKINNED */
+#define NACRE_SKIN_FLAT 2u      /* io.h's NACRE_IO_RIG_FLAT */
+#define NACRE_SKIN_DIRECT 0u    /* GpuSkinOut.src[3]: the file vertex src[0] */
+#define NACRE_SKIN_SKIRT 1u     /* the blend of mesh vertices src[0..2] by w[0..2] (uv_skirt.c) */
+#define NACRE_SKIN_KEEP 2u      /* a vertex no triangle uses: left as it is */
+
+struct GpuSkinVertex {
+    float position[4];        /* xyz before morphs and skin, in its primitive's space */
+    float normal[4];          /* xyz (0 where FLAT) */
+    float tangent[4];         /* xyzw */
+    float weight[4];          /* of slot[0..3], summing to 1 */
+    NACRE_UINT slot[4];       /* palette matrices blended */
+    NACRE_UINT delta_first, delta_count, weight_first, flags;
+    NACRE_UINT face[4];       /* FLAT: the face's corners (file vertices, file order) */
+};
+
+struct GpuSkinDelta {
+    float position[3], normal[3], tangent[3];
+};
+
+struct GpuSkinOut {
+    NACRE_UINT src[4];        /* [3]: NACRE_SKIN_DIRECT, _SKIRT or _KEEP */
+    float w[4];               /* SKIRT: the weights of src[0..2] */
+    float rest_tangent[4];    /* the mesh's own (made where the file has none), for Gram-Schmidt */
+};
+
+struct SkinPush {
+    NACRE_UINT vertex_count;  /* of the mesh */
+    NACRE_UINT file_tangents; /* 1: the file's tangents posed; 0: the rest tangent made normal to the normal */
+    NACRE_UINT pad0, pad1;
+};
+
 #ifndef VULKAN
 /* The offsets glslc gives these blocks; a change here must change the shaders' view too. */
 #define NACRE_GPU_AT(type, field, offset) \
@@ -248,6 +296,12 @@ NACRE_GPU_AT(PassPush, size, 4);
 NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
+_Static_assert(sizeof(struct GpuSkinVertex) == 112, "GpuSkinVertex is 112 bytes in std430");
+NACRE_GPU_AT(GpuSkinVertex, slot, 64);
+NACRE_GPU_AT(GpuSkinVertex, face, 96);
+_Static_assert(sizeof(struct GpuSkinDelta) == 36, "GpuSkinDelta is 36 bytes in std430");
+_Static_assert(sizeof(struct GpuSkinOut) == 48, "GpuSkinOut is 48 bytes in std430");
+_Static_assert(sizeof(struct SkinPush) == 16, "SkinPush is 16 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
 _Static_assert(NACRE_SC_COUNT == 23, "specialization constant ids 0..22");
 #undef NACRE_GPU_AT

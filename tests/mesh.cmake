@@ -15,3 +15,9 @@ target_link_libraries(test_gltf_suite PRIVATE nacre_test_render)
 # Skins, morph targets and animations: the default pose, the channel sampler, clips posed onto the
 # mesh with its light-map skirts (tests/data/anim from tools/fixture/gen_anim_fixture.c).
 nacre_add_test(NAME test_anim SOURCES test_anim.c CPU)
+# Skinning and morphing on the GPU (engine/gpu/skin.c) against the CPU's posing; --corpus: with
+# assimp-testmodels' simple_skin and AnimatedMorphCube (77 where absent).
+nacre_add_test(NAME test_skin SOURCES test_skin.c)
+target_link_libraries(test_skin PRIVATE nacre_test_render)
+nacre_add_test(NAME test_skin_corpus SOURCES test_skin.c ARGS --corpus)
+target_link_libraries(test_skin_corpus PRIVATE nacre_test_render)

@@ -17,9 +17,11 @@ static const struct { const uint32_t *code; size_t words; } MODULES[NACRE_MOD_CO
 #define NACRE_MODULE(var, source, define, use) NACRE_MODULE_##use(var)
 #define NACRE_MODULE_program(var) [NACRE_MOD_##var] = {nacre_spv_##var, NACRE_ARRAY_LEN(nacre_spv_##var)},
 #define NACRE_MODULE_peak(var)
+#define NACRE_MODULE_skin(var) /* skin.c creates its own */
 #include "programs.def"
 #undef NACRE_MODULE_program
 #undef NACRE_MODULE_peak
+#undef NACRE_MODULE_skin
 };
 
 #define SC(n) [NACRE_SC_##n] = #n

@@ -12,31 +12,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "anim_internal.h"
 #include "anim_sample.h"
 #include "error.h"
 #include "io.h"
 #include "nacre/anim.h"
 
-/* A skirt vertex: w[0..2] of vertices v[0..2] (mesh vertices below the skirts). */
-typedef struct skirt_src {
-    uint32_t v[3];
-    float w[3];
-} skirt_src;
-
-struct nacre_anim {
-    nacre_io_gltf_rig rig;
-    nacre_io_gltf_node_pose *pose; /* scratch: the rest pose with a clip's values */
-    float *weights;                /* the pose's weight arrays, one block */
-    uint32_t vertex_count, tri_vertices; /* the mesh's; tri_vertices: those below the skirts */
-    uint32_t *src;                 /* per mesh vertex below the skirts: its file vertex, or UINT32_MAX (unused) */
-    skirt_src *skirt;              /* per skirt vertex (vertex_count - tri_vertices of them) */
-    float *rest_tangent;           /* 4 per vertex: re-orthogonalised per frame where the file has none */
-};
-
 void nacre_anim_destroy(nacre_anim *a)
 {
     if (!a) return;
     nacre_io_gltf_rig_free(&a->rig);
+    nacre_io_gltf_rig_gpu_free(&a->gpu);
     free(a->pose), free(a->weights), free(a->src), free(a->skirt), free(a->rest_tangent);
     free(a);
 }
@@ -190,8 +176,8 @@ static void normalize3(float *v)
         for (int k = 0; k < 3; k++) v[k] /= n;
 }
 
-/* The rest pose with clip c's channels at t. */
-static void sample_pose(nacre_anim *a, uint32_t c, double t)
+/* The rest pose with clip c's channels at t (anim_internal.h). */
+void nacre_anim_sample_pose(nacre_anim *a, uint32_t c, double t)
 {
     float *w = a->weights;
     for (uint32_t i = 0; i < a->rig.node_count; i++) {
@@ -218,7 +204,7 @@ nacre_result nacre_anim_pose(nacre_anim *a, uint32_t clip, double t, nacre_mesh 
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
                          "nacre_anim_pose: clip %u of %u, or not the mesh the animation was loaded for", clip,
                          a ? a->rig.clip_count : 0);
-    sample_pose(a, clip, t);
+    nacre_anim_sample_pose(a, clip, t);
     char msg[NACRE_ERROR_MESSAGE_MAX];
     nacre_io_mesh io = {0};
     if (nacre_io_gltf_rig_pose(&a->rig, a->pose, &io, msg, sizeof msg) != 0)

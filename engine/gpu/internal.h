@@ -32,9 +32,11 @@ typedef enum nacre_module {
 #define NACRE_MODULE(var, source, define, use) NACRE_MODULE_##use(var)
 #define NACRE_MODULE_program(var) NACRE_MOD_##var,
 #define NACRE_MODULE_peak(var) /* peak.c creates its own */
+#define NACRE_MODULE_skin(var) /* skin.c creates its own */
 #include "programs.def"
 #undef NACRE_MODULE_program
 #undef NACRE_MODULE_peak
+#undef NACRE_MODULE_skin
     NACRE_MOD_COUNT,
     NACRE_MOD_none = -1 /* the second module of a compute program */
 } nacre_module;

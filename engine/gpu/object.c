@@ -10,6 +10,7 @@
 #include "nacre/pyramid.h"
 #include "nacre/scene.h"
 #include "renderer.h"
+#include "skin.h"
 #include "variant.h"
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -98,7 +99,8 @@ static nacre_result upload_mesh(nacre_renderer *r, nacre_object *o, const nacre_
     size_t vb = (size_t)mesh->vertex_count * sizeof(nacre_vertex), ib = (size_t)lm_count * 4;
     nacre_result res;
     /* Host-visible vertex data: the meshes are small, and lavapipe has one memory anyway. */
-    if ((res = nacre_buffer_create(r->ctx, vb, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true, &o->vertices, err))) return res;
+    if ((res = nacre_buffer_create(r->ctx, vb, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true,
+                                   &o->vertices, err))) return res;
     if ((res = nacre_buffer_create(r->ctx, ib, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true, &o->indices, err))) return res;
     memcpy(o->vertices.mapped, mesh->vertices, vb);
     memcpy(o->indices.mapped, mesh->indices, ib);
@@ -488,6 +490,8 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
 {
     nacre_context *ctx = r->ctx;
     VkDevice dev = ctx->device;
+    nacre_skin_destroy(r, o->skin); /* the skin pass writes the vertices: skin.c */
+    o->skin = NULL;
     if (o->pool) vkDestroyDescriptorPool(dev, o->pool, NULL);
     for (int k = 0; k < NACRE_MAX_LAYERS; ++k)
         if (o->lm_layer_views[k]) vkDestroyImageView(dev, o->lm_layer_views[k], NULL);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "renderer.h"
+#include "skin.h"
 
 static const VkPipelineStageFlags2 ALL = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
 static const VkAccessFlags2 RW = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
@@ -300,6 +301,12 @@ void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
     /* Orders every earlier submission's use of the light maps (an earlier frame, still in flight
      * on this queue, reading them) before this frame rewrites them. */
     nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
+    for (uint32_t i = 0; i < r->object_count; ++i)
+        if (nacre_skin_pending(&r->objects[i])) { /* a new pose: skin.c, before its light maps */
+            int pass = pass_begin(r, &r->objects[i], true, "skin");
+            nacre_skin_dispatch(r, &r->objects[i]);
+            pass_end(r, pass);
+        }
     for (uint32_t i = 0; i < r->object_count; ++i)
         if (r->objects[i].update) record_lightmaps(r, &r->objects[i]);
     if (target) record_target(r, target);

@@ -13,9 +13,11 @@ static const struct { const uint32_t *code; size_t size; } SPIRV[NACRE_MOD_COUNT
 #define NACRE_MODULE(var, source, define, use) NACRE_MODULE_##use(var)
 #define NACRE_MODULE_program(var) [NACRE_MOD_##var] = {nacre_spv_##var, sizeof nacre_spv_##var},
 #define NACRE_MODULE_peak(var)
+#define NACRE_MODULE_skin(var) /* skin.c creates its own */
 #include "programs.def"
 #undef NACRE_MODULE_program
 #undef NACRE_MODULE_peak
+#undef NACRE_MODULE_skin
 };
 
 nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)

@@ -8,6 +8,7 @@
 #include "nacre/scene.h"
 #include "nacre/util.h"
 #include "renderer.h"
+#include "skin.h"
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -470,6 +471,8 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
         return res;
     }
     nacre_textures_adopt(&fresh.tex, &old->tex);
+    fresh.skin = old->skin, old->skin = NULL; /* the skin pass goes on, into the new vertex buffer */
+    nacre_skin_rebind(r, &fresh);
     nacre_object_destroy(r, old);
     *old = fresh;
     old->stats = &r->object_stats[object];

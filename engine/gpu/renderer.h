@@ -99,6 +99,7 @@ typedef struct nacre_object {
     nacre_frame_params last_lit;  /* the frame that last computed light maps (its lights count) */
     nacre_frame_params frame;     /* the frame being recorded */
     bool update;                  /* this frame recomputes the light maps */
+    struct nacre_skin *skin;      /* the skin pass (skin.c), only with an animation attached */
     nacre_object_stats *stats;    /* r->object_stats[i] */
     uint64_t texture_bytes, target_bytes;
 } nacre_object;

@@ -36,6 +36,8 @@ struct Pose {
     std::vector<std::vector<double>> weights; // an empty entry: the file's default weights
 };
 
+// A rig's node poses (io.h) as a Pose (gltf_rig.cpp).
+Pose rig_pose(const nacre_io_gltf_rig *r, const nacre_io_gltf_node_pose *p);
 // A node's local transform (matrix, or translation * rotation * scale), every number checked;
 // `over`, where set, replaces its translation, rotation and scale.
 Mat4 node_matrix(const tinygltf::Node &n, int idx, const NodeTRS *over = nullptr);
@@ -57,6 +59,8 @@ Deform deform_for(const tinygltf::Model &m, int node, int mesh, const std::vecto
 bool apply_deform(const tinygltf::Model &m, const tinygltf::Primitive &p, const Deform &d, const char *where,
                   std::vector<double> &P, std::vector<double> &N, std::vector<double> &T);
 
+struct RigRec; // gltf_rig_gpu.cpp: what the GPU skin pass needs, recorded while building
+
 // Triangles grown primitive by primitive, node transforms applied.
 struct Builder {
     std::vector<float> pos, nrm, uv, uv1, tan, col;
@@ -64,7 +68,21 @@ struct Builder {
     std::vector<uint32_t> idx;
     bool all_tangents = true, all_uv1 = true, any_uv1 = false, any_color = false, any_uv0_missing = false;
     int points_lines = 0; // primitives of points or lines passed over
+    RigRec *rec = nullptr; // set by nacre_io_gltf_rig_gpu_build alone
 };
+
+// The GPU skin pass's record (gltf_rig_gpu.cpp), fed by add_primitive: rig_rec_primitive with a
+// primitive's attributes before its morphs and skin (its targets and joints read there), then
+// rig_rec_emit once emit_primitive has appended its vertices (orig: each one's primitive vertex;
+// flat: split per face corner, three consecutive vertices a face).
+void rig_rec_primitive(RigRec &r, const tinygltf::Model &m, const tinygltf::Primitive &p, const char *where,
+                       const std::vector<double> &P, const std::vector<double> &N, const std::vector<double> &T,
+                       const Deform *d);
+void rig_rec_emit(RigRec &r, const std::vector<uint32_t> &orig, bool flat, uint32_t base);
+// The JOINTS_n / WEIGHTS_n sets of a primitive (nv vertices) in turn: fn(set, J, W), 4 per vertex.
+void skin_sets(const tinygltf::Model &m, const tinygltf::Primitive &p, const char *where, size_t nv,
+               const std::function<void(const std::string &js, const std::vector<double> &J,
+                                        const std::vector<double> &W)> &fn);
 
 // Primitive pi of mesh mi under world transform M, appended to b: triangle lists, strips and
 // fans (triangulated); points and lines are counted in b.points_lines and skipped; a zero-scale

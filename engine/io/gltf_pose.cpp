@@ -64,6 +64,24 @@ void add_target(const tinygltf::Model &m, const std::map<std::string, int> &targ
 
 } // namespace
 
+void skin_sets(const tinygltf::Model &m, const tinygltf::Primitive &p, const char *where, size_t nv,
+               const std::function<void(const std::string &js, const std::vector<double> &J,
+                                        const std::vector<double> &W)> &fn)
+{
+    for (int set = 0;; set++) {
+        const std::string js = "JOINTS_" + std::to_string(set), ws = "WEIGHTS_" + std::to_string(set);
+        auto ji = p.attributes.find(js), wi = p.attributes.find(ws);
+        if (ji == p.attributes.end() && wi == p.attributes.end()) break;
+        if (ji == p.attributes.end() || wi == p.attributes.end())
+            fail("%s: %s without %s", where, ji == p.attributes.end() ? ws.c_str() : js.c_str(),
+                 ji == p.attributes.end() ? js.c_str() : ws.c_str());
+        const std::string jw = std::string(where) + " " + js, ww = std::string(where) + " " + ws;
+        const std::vector<double> J = read_attr(m, ji->second, jw.c_str(), TINYGLTF_TYPE_VEC4, Kind::Index, nv);
+        const std::vector<double> W = read_attr(m, wi->second, ww.c_str(), TINYGLTF_TYPE_VEC4, Kind::FloatOrNormalized, nv);
+        fn(jw, J, W);
+    }
+}
+
 Deform deform_for(const tinygltf::Model &m, int node, int mesh, const std::vector<Mat4> &worlds, const Pose *pose)
 {
     Deform d;
@@ -102,16 +120,7 @@ bool apply_deform(const tinygltf::Model &m, const tinygltf::Primitive &p, const 
     // Skins (3.7.3): each vertex by the weighted sum of its joints' matrices, over every
     // JOINTS_n / WEIGHTS_n set the primitive has.
     std::vector<double> S(nv * 16, 0.0), wsum(nv, 0.0);
-    for (int set = 0;; set++) {
-        const std::string js = "JOINTS_" + std::to_string(set), ws = "WEIGHTS_" + std::to_string(set);
-        auto ji = p.attributes.find(js), wi = p.attributes.find(ws);
-        if (ji == p.attributes.end() && wi == p.attributes.end()) break;
-        if (ji == p.attributes.end() || wi == p.attributes.end())
-            fail("%s: %s without %s", where, ji == p.attributes.end() ? ws.c_str() : js.c_str(),
-                 ji == p.attributes.end() ? js.c_str() : ws.c_str());
-        const std::string jw = std::string(where) + " " + js, ww = std::string(where) + " " + ws;
-        const std::vector<double> J = read_attr(m, ji->second, jw.c_str(), TINYGLTF_TYPE_VEC4, Kind::Index, nv);
-        const std::vector<double> W = read_attr(m, wi->second, ww.c_str(), TINYGLTF_TYPE_VEC4, Kind::FloatOrNormalized, nv);
+    skin_sets(m, p, where, nv, [&](const std::string &jw, const std::vector<double> &J, const std::vector<double> &W) {
         for (size_t i = 0; i < nv; i++)
             for (size_t c = 0; c < 4; c++) {
                 const double w = W[i * 4 + c];
@@ -122,7 +131,7 @@ bool apply_deform(const tinygltf::Model &m, const tinygltf::Primitive &p, const 
                 for (size_t e = 0; e < 16; e++) S[i * 16 + e] += w * Mj[e];
                 wsum[i] += w;
             }
-    }
+    });
     for (size_t i = 0; i < nv; i++) {
         double *s = &S[i * 16];
         // Weights should sum to 1; where they do not, they are scaled to; none at all: the

@@ -96,7 +96,10 @@ void emit_primitive(std::vector<double> &P, std::vector<double> &UV, std::vector
     std::vector<uint32_t> I = triangulate(L, mode, where);
     if (I.empty()) return;
     size_t n_out = P.size() / 3;
-    if (N.empty()) {
+    const bool flat = N.empty();
+    std::vector<uint32_t> orig; // each emitted vertex's primitive vertex, for b.rec
+    if (b.rec) orig = flat ? I : std::vector<uint32_t>();
+    if (flat) {
         std::vector<double> P2;
         split_flat(I, {&UV, &UV1, &T, &C}, {2, 2, 4, col_comps}, P, N, P2);
         P.swap(P2);
@@ -170,6 +173,11 @@ void emit_primitive(std::vector<double> &P, std::vector<double> &UV, std::vector
         for (int r = 0; r < 3; r++) b.nrm.push_back(float(n[r]));
         for (int r = 0; r < 4; r++) b.tan.push_back(float(t[r]));
     }
+    if (b.rec) {
+        if (!flat)
+            for (size_t i = 0; i < n_out; i++) orig.push_back(uint32_t(i));
+        rig_rec_emit(*b.rec, orig, flat, base);
+    }
     for (size_t i = 0; i < I.size(); i += 3) {
         // A mirroring transform turns the winding inside out; swap to keep front faces CCW.
         b.idx.push_back(base + I[i]);
@@ -198,6 +206,7 @@ void add_draco(const tinygltf::Model &m, const tinygltf::Value &ext, int mode, c
     const size_t col_comps = C.empty() ? 4 : size_t(d.comps["COLOR_0"]);
     // Draco decodes to a triangle list whatever the primitive's mode was when encoded.
     (void)mode;
+    if (b.rec) rig_rec_primitive(*b.rec, m, tinygltf::Primitive(), where, P, N, T, nullptr);
     emit_primitive(P, UV, N, T, UV1, C, col_comps, d.indices, TINYGLTF_MODE_TRIANGLES, where, M, b);
 }
 #endif
@@ -270,6 +279,7 @@ void add_primitive(const tinygltf::Model &m, int mi, int pi, const Mat4 &M, Buil
         for (size_t i = 0; i < nv; i++) L[i] = uint32_t(i);
     }
     // Morph targets and skins in the primitive's own space; a skin replaces the node transform.
+    if (b.rec) rig_rec_primitive(*b.rec, m, p, where, P, N, T, d);
     const bool skinned = d && apply_deform(m, p, *d, where, P, N, T);
     emit_primitive(P, UV, N, T, UV1, C, col_comps, L, mode, where, skinned ? identity() : M, b);
 }

@@ -127,7 +127,9 @@ void read_clips(const tinygltf::Model &m, nacre_io_gltf_rig *r)
     }
 }
 
-nacre_gltf::Pose to_pose(const nacre_io_gltf_rig *r, const nacre_io_gltf_node_pose *p)
+} // namespace
+
+nacre_gltf::Pose nacre_gltf::rig_pose(const nacre_io_gltf_rig *r, const nacre_io_gltf_node_pose *p)
 {
     nacre_gltf::Pose pose;
     pose.trs.resize(r->node_count);
@@ -141,8 +143,6 @@ nacre_gltf::Pose to_pose(const nacre_io_gltf_rig *r, const nacre_io_gltf_node_po
     }
     return pose;
 }
-
-} // namespace
 
 extern "C" {
 
@@ -174,7 +174,7 @@ int nacre_io_gltf_rig_pose(const nacre_io_gltf_rig *rig, const nacre_io_gltf_nod
         return -1;
     }
     return nacre_gltf::guarded("glTF pose", err, errlen, [&]() {
-        const nacre_gltf::Pose p = to_pose(rig, pose);
+        const nacre_gltf::Pose p = nacre_gltf::rig_pose(rig, pose);
         nacre_gltf::Builder b;
         nacre_gltf::build_merged(*static_cast<const tinygltf::Model *>(rig->model), &p, b);
         if (b.pos.size() / 3 != rig->vertex_count || b.idx.size() != rig->index_count)

@@ -105,6 +105,50 @@ int nacre_io_gltf_rig_pose(const nacre_io_gltf_rig *rig, const nacre_io_gltf_nod
                            char *err, size_t errlen);
 void nacre_io_gltf_rig_free(nacre_io_gltf_rig *rig);
 
+/* The rig as the GPU skin pass poses it (gltf_rig_gpu.cpp): per vertex of the merged mesh its
+ * attributes before morphs and skin (in its primitive's space), its morph deltas and its matrix
+ * blend, so that a frame needs only a palette of matrices and the morph weights. A vertex's blend
+ * is up to 4 palette slots with weights summing to 1: its joints (weights normalised) where its
+ * node has a skin, else the node's world matrix; slot 0 is the identity (a skinned vertex without
+ * weights). Positions: the blend times (P + sum of weight x delta); normals: the blend's cofactor
+ * (times the sign of its determinant where not skinned) times N, normalised, or the face's normal
+ * where the file has none (FLAT: the normal of corners face[0..2] as posed); tangents: the
+ * blend's 3x3 times T, normalised, w its sign (flipped by a mirroring node). */
+enum { NACRE_IO_RIG_SKINNED = 1, NACRE_IO_RIG_FLAT = 2 };
+
+typedef struct nacre_io_gltf_rig_vertex {
+    float p[3], n[3], t[4];
+    uint32_t slot[4];
+    float weight[4];
+    uint32_t delta_first, delta_count; /* its deltas, target k at delta_first + k */
+    uint32_t weight_first;             /* its instance's first morph weight */
+    uint32_t flags;                    /* NACRE_IO_RIG_* */
+    uint32_t face[3];                  /* FLAT: the face's corners (merged vertices, file order) */
+} nacre_io_gltf_rig_vertex;
+
+typedef struct nacre_io_gltf_rig_delta {
+    float p[3], n[3], t[3];
+} nacre_io_gltf_rig_delta;
+
+typedef struct nacre_io_gltf_rig_gpu {
+    nacre_io_gltf_rig_vertex *vertices; /* vertex_count of the rig */
+    nacre_io_gltf_rig_delta *deltas;
+    uint32_t vertex_count, delta_count;
+    uint32_t slot_count, weight_count;  /* the palette's matrices (slot 0 included) and weights */
+    int tangents;                       /* every primitive has TANGENT (the io mesh's tangents) */
+    uint8_t *hidden;                    /* per mesh instance of the walk: no vertices (a zero scale) */
+    uint32_t instance_count;
+} nacre_io_gltf_rig_gpu;
+
+/* Fails (with the reason) where a vertex has more than 4 joints of non-zero weight. */
+int nacre_io_gltf_rig_gpu_build(const nacre_io_gltf_rig *rig, nacre_io_gltf_rig_gpu *out, char *err, size_t errlen);
+/* The palette of `pose`: slot_count column-major matrices (16 floats each) and weight_count
+ * morph weights; fails where the pose hides or shows a mesh instance (as nacre_io_gltf_rig_pose). */
+int nacre_io_gltf_rig_palette(const nacre_io_gltf_rig *rig, const nacre_io_gltf_rig_gpu *gpu,
+                              const nacre_io_gltf_node_pose *pose, float *matrices, float *weights, char *err,
+                              size_t errlen);
+void nacre_io_gltf_rig_gpu_free(nacre_io_gltf_rig_gpu *g);
+
 /* ---- a glTF file as a scene (gltf_scene.cpp): triangles grouped by material, the materials'
  * PBR values and textures, KHR_lights_punctual lights and the first camera. */
 

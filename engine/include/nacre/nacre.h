@@ -188,6 +188,25 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
  * next frame (a moved or deformed object), the other objects' do not. */
 nacre_result nacre_renderer_update_object_vertices(nacre_renderer *r, uint32_t object, const nacre_vertex *vertices,
                                                    uint32_t count, nacre_error *err);
+/* Skinning and morphing on the GPU (issue 26): object `object`, whose mesh is the one `a` was
+ * loaded for, keeps its file's vertices before their pose, morph deltas and joint weights in
+ * device buffers, and nacre_renderer_pose_object then uploads only a frame's joint and node
+ * matrices and morph weights; a compute pass before the light maps writes the posed positions,
+ * normals and tangents (the light-map skirts with them) into the vertex buffer the passes read,
+ * as nacre_anim_pose would on the CPU. `a` is borrowed until the renderer is destroyed. Fails,
+ * changing nothing, where the pass cannot pose the file (a vertex with more than 4 joints):
+ * pose on the CPU then (nacre_anim_pose + nacre_renderer_update_object_vertices). An object
+ * without it has no skin buffers and no skin pass (nacre_object_stats.skin_bytes). */
+nacre_result nacre_renderer_attach_anim(nacre_renderer *r, uint32_t object, nacre_anim *a, nacre_error *err);
+/* The attached animation's clip `clip` at t seconds onto the object on the next frame: its skin
+ * pass runs and its light maps follow. A frame with no new pose runs neither. As with
+ * update_vertices, no frame of this renderer may be in flight (an embedding application). */
+nacre_result nacre_renderer_pose_object(nacre_renderer *r, uint32_t object, uint32_t clip, double t,
+                                        nacre_error *err);
+/* Object `object`'s vertices as the passes read them (after the last frame's skin pass), into
+ * `out` (count: the mesh's vertex count); waits for the GPU. */
+nacre_result nacre_renderer_read_object_vertices(nacre_renderer *r, uint32_t object, nacre_vertex *out, uint32_t count,
+                                                 nacre_error *err);
 /* The last frame, linear RGBA float; alpha is coverage. Free with nacre_image_free. */
 nacre_result nacre_renderer_read_image(nacre_renderer *r, nacre_image *out, nacre_error *err);
 /* Light map of `layer` (lightmap mode only; else NACRE_ERROR_INVALID_ARGUMENT), of object 0. */
@@ -229,6 +248,7 @@ typedef struct nacre_object_stats {
     int lightmap_size;             /* 0 without light maps */
     char lightmap_uv[8];           /* "uv0", "uv1", "atlas", or "" without light maps */
     uint32_t lightmap_updates;
+    uint64_t skin_bytes;           /* the skin pass's buffers (nacre_renderer_attach_anim), 0 without */
     uint32_t pass_count;
     nacre_pass_stats passes[NACRE_STATS_MAX_PASSES];
     uint32_t target_count;
