@@ -241,7 +241,8 @@ struct GpuSkinOut {
 struct SkinPush {
     NACRE_UINT vertex_count;  /* of the mesh */
     NACRE_UINT file_tangents; /* 1: the file's tangents posed; 0: the rest tangent made normal to the normal */
-    NACRE_UINT pad0, pad1;
+    NACRE_UINT mirrored;      /* 1: a scene placement with a negative determinant (in the palette) */
+    NACRE_UINT pad0;
 };
 
 #ifndef VULKAN

@@ -1,5 +1,6 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 /* Skinning and morphing (engine/gpu/skin.c): one invocation per mesh vertex writes its posed
  * position, normal and tangent into the vertex buffer the light maps and the camera passes read.
  * The same arithmetic as the CPU's nacre_anim_pose (engine/io/gltf_pose.cpp, gltf_primitive.cpp),
@@ -65,13 +66,13 @@ Posed pose_file_vertex(uint f)
     }
     o.p = posed_position(f, A);
     const bool skinned = (src[f].flags & NACRE_SKIN_SKINNED) != 0u;
-    /* A node's mirror flips normals and handedness; a skin's blend is taken as it comes. */
-    float sgn = skinned || dot(a[0], cross(a[1], a[2])) >= 0.0 ? 1.0 : -1.0;
+    /* A node's mirror flips normals and handedness; a skin's blend is taken as it comes, only a
+     * scene's mirroring placement (in the palette too) flipping it. */
+    float sgn = skinned ? (pc.mirrored != 0u ? -1.0 : 1.0) : dot(a[0], cross(a[1], a[2])) >= 0.0 ? 1.0 : -1.0;
     if ((src[f].flags & NACRE_SKIN_FLAT) != 0u) {
-        vec3 p0 = posed_position(src[f].face[0], blend(src[f].face[0]));
-        vec3 p1 = posed_position(src[f].face[1], blend(src[f].face[1]));
-        vec3 p2 = posed_position(src[f].face[2], blend(src[f].face[2]));
-        o.n = sgn * safe_normalize(cross(p1 - p0, p2 - p0));
+        vec3 c[3];
+        [[dont_unroll]] for (int k = 0; k < 3; k++) c[k] = posed_position(src[f].face[k], blend(src[f].face[k]));
+        o.n = sgn * safe_normalize(cross(c[1] - c[0], c[2] - c[0]));
     } else {
         mat3 cof = mat3(cross(a[1], a[2]), cross(a[2], a[0]), cross(a[0], a[1]));
         o.n = safe_normalize(sgn * (cof * n));
@@ -99,20 +100,19 @@ void main()
     if (v >= pc.vertex_count) return;
     uint mode = map[v].src[3], base = v * NACRE_SKIN_VTX_FLOATS;
     if (mode == NACRE_SKIN_KEEP) return;
+    /* A direct vertex is its own one source; a skirt blends three, unnormalised as the CPU
+     * blends them, and keeps its handedness. One loop, so the pose is compiled once (lavapipe
+     * compiles at the first dispatch). */
+    const bool direct = mode == NACRE_SKIN_DIRECT;
     Posed o;
-    if (mode == NACRE_SKIN_DIRECT) {
-        o = pose_mesh_vertex(v);
-        vtx[base + NACRE_SKIN_VTX_TANGENT + 3] = o.w;
-    } else {
-        /* A skirt: unnormalised, as the CPU blends it; its handedness stays. */
-        o.p = vec3(0.0), o.n = vec3(0.0), o.t = vec3(0.0);
-        for (int j = 0; j < 3; j++) {
-            float w = map[v].w[j];
-            if (w == 0.0) continue;
-            Posed q = pose_mesh_vertex(map[v].src[j]);
-            o.p += w * q.p, o.n += w * q.n, o.t += w * q.t;
-        }
+    o.p = vec3(0.0), o.n = vec3(0.0), o.t = vec3(0.0), o.w = 1.0;
+    [[dont_unroll]] for (uint j = 0u; j < (direct ? 1u : 3u); j++) {
+        float w = direct ? 1.0 : map[v].w[j];
+        if (w == 0.0) continue;
+        Posed q = pose_mesh_vertex(direct ? v : map[v].src[j]);
+        o.p += w * q.p, o.n += w * q.n, o.t += w * q.t, o.w = q.w;
     }
+    if (direct) vtx[base + NACRE_SKIN_VTX_TANGENT + 3] = o.w;
     for (uint c = 0u; c < 3u; c++) {
         vtx[base + NACRE_SKIN_VTX_POSITION + c] = o.p[c];
         vtx[base + NACRE_SKIN_VTX_NORMAL + c] = o.n[c];

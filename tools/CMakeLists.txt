@@ -2,7 +2,7 @@
 # everything else goes through the public API), bench/ (nacre ref and nacre bench), view/ (nacre
 # view), example/ (nacre-embed, an application embedding nacre), gentex/ (the sample textures'
 # generator), fixture/ (the glTF test fixture's generator).
-add_executable(nacre_cli cli/nacre.c cli/cli_common.c cli/cli_progress.c cli/cli_render.c cli/cli_check.c)
+add_executable(nacre_cli cli/nacre.c cli/cli_common.c cli/cli_progress.c cli/cli_render.c cli/cli_animate.c cli/cli_check.c)
 set_target_properties(nacre_cli PROPERTIES OUTPUT_NAME nacre RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(nacre_cli PRIVATE nacre m Threads::Threads)

@@ -16,6 +16,7 @@
 #include "anim_sample.h"
 #include "error.h"
 #include "io.h"
+#include "mesh_build.h"
 #include "nacre/anim.h"
 
 void nacre_anim_destroy(nacre_anim *a)
@@ -136,14 +137,31 @@ static nacre_result build_map(nacre_anim *a, const nacre_mesh *m, const nacre_io
     return NACRE_OK;
 }
 
+/* A scene object's pose placed as the scene placed its mesh (mesh_xform.c). */
+static void place_io(const nacre_anim *a, nacre_io_mesh *io)
+{
+    if (!a->placed) return;
+    for (uint32_t v = 0; v < io->vertex_count; v++) {
+        float t[4] = {1, 0, 0, 1}, *tan = io->tangents ? io->tangents + 4 * (size_t)v : t;
+        nacre_xform_vertex(a->placement, io->positions + 3 * (size_t)v, io->normals + 3 * (size_t)v, tan);
+    }
+}
+
 nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_anim **out, nacre_error *err)
+{
+    return nacre_anim_load_part(path, mesh, -2, NULL, out, err);
+}
+
+nacre_result nacre_anim_load_part(const char *path, const nacre_mesh *mesh, int material, const double placement[16],
+                                  nacre_anim **out, nacre_error *err)
 {
     if (!out || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_anim_load: no mesh or output");
     *out = NULL;
     nacre_anim *a = calloc(1, sizeof *a);
     if (!a) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
     char msg[NACRE_ERROR_MESSAGE_MAX];
-    if (nacre_io_gltf_rig_load(path, &a->rig, msg, sizeof msg) != 0) {
+    if (placement) a->placed = true, memcpy(a->placement, placement, sizeof a->placement);
+    if (nacre_io_gltf_rig_load_group(path, material < -1 ? NACRE_IO_ALL_MATERIALS : material, &a->rig, msg, sizeof msg) != 0) {
         free(a);
         return NACRE_ERR(err, NACRE_ERROR_MESH, "%s", msg);
     }
@@ -159,6 +177,7 @@ nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_ani
     nacre_io_mesh io = {0};
     if (r == NACRE_OK && nacre_io_gltf_rig_pose(&a->rig, a->rig.rest, &io, msg, sizeof msg) != 0)
         r = NACRE_ERR(err, NACRE_ERROR_MESH, "%s: %s", path, msg);
+    if (r == NACRE_OK) place_io(a, &io);
     if (r == NACRE_OK) r = build_map(a, mesh, &io, path, err);
     nacre_io_mesh_free(&io);
     if (r != NACRE_OK) {
@@ -209,6 +228,7 @@ nacre_result nacre_anim_pose(nacre_anim *a, uint32_t clip, double t, nacre_mesh 
     nacre_io_mesh io = {0};
     if (nacre_io_gltf_rig_pose(&a->rig, a->pose, &io, msg, sizeof msg) != 0)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "%s", msg);
+    place_io(a, &io);
     for (uint32_t v = 0; v < a->tri_vertices; v++) {
         const uint32_t s = a->src[v];
         if (s == UINT32_MAX) continue;

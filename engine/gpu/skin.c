@@ -24,7 +24,7 @@ struct nacre_skin {
     nacre_buffer source, deltas, map;    /* device-local, written once */
     nacre_buffer palette, weights;       /* host-visible: a pose's matrices and morph weights */
     uint32_t slot_count, weight_count, vertex_count;
-    bool file_tangents;
+    bool file_tangents, mirrored;
     bool pending;                        /* a pose waits for the next frame's pass */
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout layout;
@@ -183,6 +183,7 @@ static nacre_result skin_create(nacre_renderer *r, nacre_anim *a, struct nacre_s
     nacre_result res = nacre_anim_gpu(a, &g, err);
     if (res != NACRE_OK) return res;
     s->anim = a, s->vertex_count = a->vertex_count, s->file_tangents = g->tangents != 0;
+    s->mirrored = nacre_anim_mirrored(a);
     s->slot_count = g->slot_count, s->weight_count = g->weight_count;
     if ((res = upload_rig(r->ctx, g, s, err))) return res;
     if ((res = upload_map(r->ctx, a, s, err))) return res;
@@ -240,7 +241,8 @@ void nacre_skin_dispatch(nacre_renderer *r, nacre_object *o)
     VkCommandBuffer cmd = r->rec;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, s->pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, s->layout, 0, 1, &s->set, 0, NULL);
-    struct SkinPush pc = {.vertex_count = s->vertex_count, .file_tangents = s->file_tangents ? 1u : 0u};
+    struct SkinPush pc = {.vertex_count = s->vertex_count, .file_tangents = s->file_tangents ? 1u : 0u,
+                          .mirrored = s->mirrored ? 1u : 0u};
     vkCmdPushConstants(cmd, s->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
     vkCmdDispatch(cmd, (s->vertex_count + NACRE_SKIN_GROUP - 1) / NACRE_SKIN_GROUP, 1, 1);
     /* The posed vertices before the light-map raster and the camera passes read them. */

@@ -400,7 +400,7 @@ std::vector<Mat4> world_matrices(const tinygltf::Model &m, const Pose *pose)
     return W;
 }
 
-void build_merged(const tinygltf::Model &model, const Pose *pose, Builder &b)
+void build_merged(const tinygltf::Model &model, const Pose *pose, Builder &b, int material, const InstanceVisit &before)
 {
     const std::vector<Mat4> worlds = model.skins.empty() ? std::vector<Mat4>() : world_matrices(model, pose);
     walk(
@@ -409,8 +409,11 @@ void build_merged(const tinygltf::Model &model, const Pose *pose, Builder &b)
             if (mi < 0) return;
             if (size_t(mi) >= model.meshes.size()) fail("mesh %d does not exist", mi);
             const Deform d = deform_for(model, ni, mi, worlds, pose);
-            for (size_t pi = 0; pi < model.meshes[size_t(mi)].primitives.size(); pi++)
-                add_primitive(model, mi, int(pi), M, b, &d);
+            if (before) before(ni, mi, M, d);
+            const std::vector<tinygltf::Primitive> &prims = model.meshes[size_t(mi)].primitives;
+            for (size_t pi = 0; pi < prims.size(); pi++)
+                if (material == NACRE_IO_ALL_MATERIALS || prims[pi].material == material)
+                    add_primitive(model, mi, int(pi), M, b, &d);
         },
         pose);
 }

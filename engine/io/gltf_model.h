@@ -107,8 +107,12 @@ void load_model(const char *path, tinygltf::Model &model, tinygltf::LoadImageDat
 using NodeVisit = std::function<void(int node, int mesh, const Mat4 &world)>;
 void walk(const tinygltf::Model &m, const NodeVisit &visit, const Pose *pose = nullptr);
 // The merged triangles of every mesh the walk reaches, deformed under the pose (nacre_io_gltf_load
-// with pose nullptr; the rig's frames otherwise).
-void build_merged(const tinygltf::Model &m, const Pose *pose, Builder &b);
+// with pose nullptr; the rig's frames otherwise); with `material` (not NACRE_IO_ALL_MATERIALS)
+// only the primitives of that glTF material (-1: none), as the scene loader groups them.
+// `before` (may be nullptr) sees each mesh instance with its deform before its primitives.
+using InstanceVisit = std::function<void(int node, int mesh, const Mat4 &world, const Deform &d)>;
+void build_merged(const tinygltf::Model &m, const Pose *pose, Builder &b, int material = NACRE_IO_ALL_MATERIALS,
+                  const InstanceVisit &before = nullptr);
 
 // The entry checks both C entry points share: `out` given (then zeroed) and a path. False with
 // the message in err otherwise ("fn: null output", "no glTF path given").

@@ -148,7 +148,13 @@ extern "C" {
 
 int nacre_io_gltf_rig_load(const char *path, nacre_io_gltf_rig *out, char *err, size_t errlen)
 {
+    return nacre_io_gltf_rig_load_group(path, NACRE_IO_ALL_MATERIALS, out, err, errlen);
+}
+
+int nacre_io_gltf_rig_load_group(const char *path, int material, nacre_io_gltf_rig *out, char *err, size_t errlen)
+{
     if (!nacre_gltf::begin_load("nacre_io_gltf_rig_load", path, out, sizeof *out, err, errlen)) return -1;
+    out->material = material;
     int rc = nacre_gltf::guarded(path, err, errlen, [&]() {
         tinygltf::Model *model = new tinygltf::Model();
         out->model = model;
@@ -156,7 +162,7 @@ int nacre_io_gltf_rig_load(const char *path, nacre_io_gltf_rig *out, char *err, 
         read_rest(*model, out);
         read_clips(*model, out);
         nacre_gltf::Builder b;
-        nacre_gltf::build_merged(*model, nullptr, b);
+        nacre_gltf::build_merged(*model, nullptr, b, material);
         if (b.idx.empty()) nacre_gltf::fail_no_triangles(b.points_lines);
         out->vertex_count = uint32_t(b.pos.size() / 3), out->index_count = uint32_t(b.idx.size());
         return 0;
@@ -176,7 +182,7 @@ int nacre_io_gltf_rig_pose(const nacre_io_gltf_rig *rig, const nacre_io_gltf_nod
     return nacre_gltf::guarded("glTF pose", err, errlen, [&]() {
         const nacre_gltf::Pose p = nacre_gltf::rig_pose(rig, pose);
         nacre_gltf::Builder b;
-        nacre_gltf::build_merged(*static_cast<const tinygltf::Model *>(rig->model), &p, b);
+        nacre_gltf::build_merged(*static_cast<const tinygltf::Model *>(rig->model), &p, b, rig->material);
         if (b.pos.size() / 3 != rig->vertex_count || b.idx.size() != rig->index_count)
             fail("the pose changes the mesh's triangles (%zu vertices, %u at rest): a zero scale hides a part, which "
                  "nacre does not animate", b.pos.size() / 3, rig->vertex_count);

@@ -1,9 +1,10 @@
-// The rig as the GPU skin pass poses it (io.h, nacre_io_gltf_rig_gpu_*): the merged mesh built
-// once more in the default pose with a RigRec on the Builder, which keeps each emitted vertex's
+// The rig as the GPU skin pass poses it (io.h, nacre_io_gltf_rig_gpu_*): the rig's mesh (merged,
+// or one material's group) built once more in the default pose with a RigRec on the Builder, which keeps each emitted vertex's
 // attributes before its morphs and skin, its deltas and its blend of palette slots; and per
 // frame the palette (every mesh instance's world matrix, then its joint matrices, and its morph
-// weights) from the same walk under the frame's pose. The walk visits instances in the same
-// order both times, so the slots line up.
+// weights) from the same walk under the frame's pose, every instance whatever its materials (no
+// primitive matches INT32_MIN: none is built). The walk visits instances in the same order both
+// times, so the slots line up, and one palette serves every group of a file.
 #include "gltf_accessor.h"
 #include "gltf_model.h"
 #include "io.h"
@@ -156,19 +157,12 @@ int nacre_io_gltf_rig_gpu_build(const nacre_io_gltf_rig *rig, nacre_io_gltf_rig_
         b.rec = &rec;
         std::vector<uint8_t> hidden;
         uint32_t slots = 1, weights = 0;
-        // build_merged's walk, with each instance's slots and weights noted first
-        const std::vector<nacre_gltf::Mat4> worlds =
-            model.skins.empty() ? std::vector<nacre_gltf::Mat4>() : nacre_gltf::world_matrices(model, nullptr);
-        nacre_gltf::walk(model, [&](int ni, int mi, const nacre_gltf::Mat4 &M) {
-            if (mi < 0) return;
-            if (size_t(mi) >= model.meshes.size()) nacre_gltf::fail("mesh %d does not exist", mi);
-            const nacre_gltf::Deform d = nacre_gltf::deform_for(model, ni, mi, worlds, nullptr);
+        // each instance's slots and weights noted before its primitives are recorded
+        build_merged(model, nullptr, b, rig->material, [&](int, int mi, const Mat4 &M, const Deform &d) {
             rec.slot_base = slots, rec.weight_base = weights;
             slots += 1 + uint32_t(d.skinned ? d.joints.size() : 0);
             weights += instance_targets(model.meshes[size_t(mi)]);
             hidden.push_back(det3(M) == 0.0 ? 1 : 0);
-            for (size_t pi = 0; pi < model.meshes[size_t(mi)].primitives.size(); pi++)
-                nacre_gltf::add_primitive(model, mi, int(pi), M, b, &d);
         });
         if (rec.v.size() != rig->vertex_count || b.pos.size() / 3 != rig->vertex_count)
             nacre_gltf::fail("the GPU rig has %zu vertices, the mesh %u", rec.v.size(), rig->vertex_count);
@@ -201,29 +195,24 @@ int nacre_io_gltf_rig_palette(const nacre_io_gltf_rig *rig, const nacre_io_gltf_
     return guarded("glTF pose", err, errlen, [&]() {
         const tinygltf::Model &model = *static_cast<const tinygltf::Model *>(rig->model);
         const nacre_gltf::Pose p = nacre_gltf::rig_pose(rig, pose);
-        const std::vector<nacre_gltf::Mat4> worlds =
-            model.skins.empty() ? std::vector<nacre_gltf::Mat4>() : nacre_gltf::world_matrices(model, &p);
-        put_matrix(matrices, nacre_gltf::identity());
+        put_matrix(matrices, identity());
         uint32_t slot = 1, w = 0, inst = 0;
-        nacre_gltf::walk(
-            model,
-            [&](int ni, int mi, const nacre_gltf::Mat4 &M) {
-                if (mi < 0) return;
-                const nacre_gltf::Deform d = nacre_gltf::deform_for(model, ni, mi, worlds, &p);
-                const uint32_t n = instance_targets(model.meshes[size_t(mi)]);
-                const uint32_t need = 1 + uint32_t(d.skinned ? d.joints.size() : 0);
-                if (inst >= gpu->instance_count || slot + need > gpu->slot_count || w + n > gpu->weight_count)
-                    nacre_gltf::fail("the pose's nodes are not the GPU rig's");
-                if (!d.skinned && (det3(M) == 0.0) != (gpu->hidden[inst] != 0))
-                    nacre_gltf::fail("the pose changes the mesh's triangles (node %d's scale %s zero): a zero scale "
-                                     "hides a part, which nacre does not animate", ni, gpu->hidden[inst] ? "leaves" : "goes to");
-                put_matrix(matrices + 16 * size_t(slot), M);
-                for (size_t j = 0; d.skinned && j < d.joints.size(); j++)
-                    put_matrix(matrices + 16 * (size_t(slot) + 1 + j), d.joints[j]);
-                for (uint32_t k = 0; k < n; k++) weights[w + k] = k < d.weights.size() ? float(d.weights[k]) : 0.0f;
-                slot += need, w += n, inst++;
-            },
-            &p);
+        // the instances in the build's order; their triangles are not built (b stays empty)
+        Builder none;
+        build_merged(model, &p, none, INT32_MIN, [&](int ni, int mi, const Mat4 &M, const Deform &d) {
+            const uint32_t n = instance_targets(model.meshes[size_t(mi)]);
+            const uint32_t need = 1 + uint32_t(d.skinned ? d.joints.size() : 0);
+            if (inst >= gpu->instance_count || slot + need > gpu->slot_count || w + n > gpu->weight_count)
+                fail("the pose's nodes are not the GPU rig's");
+            if (!d.skinned && (det3(M) == 0.0) != (gpu->hidden[inst] != 0))
+                fail("the pose changes the mesh's triangles (node %d's scale %s zero): a zero scale hides a part, which "
+                     "nacre does not animate", ni, gpu->hidden[inst] ? "leaves" : "goes to");
+            put_matrix(matrices + 16 * size_t(slot), M);
+            for (size_t j = 0; d.skinned && j < d.joints.size(); j++)
+                put_matrix(matrices + 16 * (size_t(slot) + 1 + j), d.joints[j]);
+            for (uint32_t k = 0; k < n; k++) weights[w + k] = k < d.weights.size() ? float(d.weights[k]) : 0.0f;
+            slot += need, w += n, inst++;
+        });
         return 0;
     });
 }

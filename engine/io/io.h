@@ -88,8 +88,11 @@ typedef struct nacre_io_gltf_node_pose {
     uint32_t weight_count;
 } nacre_io_gltf_node_pose;
 
+enum { NACRE_IO_ALL_MATERIALS = -2 }; /* a rig of the whole file; else of one material's primitives (-1: none) */
+
 typedef struct nacre_io_gltf_rig {
     void *model;          /* the file, owned */
+    int material;         /* NACRE_IO_ALL_MATERIALS, or the scene loader's group of that glTF material */
     uint32_t node_count;
     nacre_io_gltf_node_pose *rest; /* the file's own pose, per node (its weights as deform_for reads them) */
     nacre_io_gltf_clip *clips;
@@ -98,7 +101,10 @@ typedef struct nacre_io_gltf_rig {
 } nacre_io_gltf_rig;
 
 int nacre_io_gltf_rig_load(const char *path, nacre_io_gltf_rig *out, char *err, size_t errlen);
-/* The merged mesh of nacre_io_gltf_load, every node in `pose` (node_count of them): the same
+/* The same for the triangles of one glTF material (-1: the primitives without one), in the order
+ * nacre_io_gltf_scene_load groups them: a scene's object. */
+int nacre_io_gltf_rig_load_group(const char *path, int material, nacre_io_gltf_rig *out, char *err, size_t errlen);
+/* The merged mesh of nacre_io_gltf_load (or the rig's group), every node in `pose` (node_count of them): the same
  * vertices and triangles in the same order, or an error where the pose hides or shows a
  * primitive (a zero scale) and so changes them. */
 int nacre_io_gltf_rig_pose(const nacre_io_gltf_rig *rig, const nacre_io_gltf_node_pose *pose, nacre_io_mesh *out,

@@ -28,5 +28,8 @@ double nacre_mesh_area(const nacre_mesh *m);
 /* mesh_xform.c: positions by xform, normals by its inverse transpose, tangents' xyz by its upper
  * 3x3 (both renormalised), in place on an unfinished mesh. */
 void nacre_mesh_apply_xform(nacre_mesh *m, const double xform[16]);
+/* One vertex's position, normal and tangent as nacre_mesh_apply_xform places them (the tangent's
+ * w flipped by a mirror); returns the determinant of xform's upper 3x3. */
+double nacre_xform_vertex(const double xform[16], float position[3], float normal[3], float tangent[4]);
 
 #endif

@@ -14,7 +14,8 @@ static void normalize_or_keep(double v[3], float out[3])
     for (int k = 0; k < 3; k++) out[k] = (float)(v[k] / len);
 }
 
-void nacre_mesh_apply_xform(nacre_mesh *m, const double M[16])
+/* Returns the determinant of M's upper 3x3. */
+double nacre_xform_vertex(const double M[16], float position[3], float normal[3], float tangent[4])
 {
     /* The cofactor matrix (det x inverse-transpose) turns normals; its columns are cross products
      * of the columns of the upper 3x3. */
@@ -27,18 +28,25 @@ void nacre_mesh_apply_xform(nacre_mesh *m, const double M[16])
     /* cof is det times the inverse-transpose: its sign is det's, which the normals must not take. */
     const double det = c0[0] * cof[0] + c0[1] * cof[1] + c0[2] * cof[2];
     const double sgn = det < 0.0 ? -1.0 : 1.0;
+    double p[3], n[3], t[3];
+    for (int r = 0; r < 3; r++) {
+        p[r] = M[r] * position[0] + M[4 + r] * position[1] + M[8 + r] * position[2] + M[12 + r];
+        n[r] = sgn * (cof[r] * normal[0] + cof[3 + r] * normal[1] + cof[6 + r] * normal[2]);
+        t[r] = M[r] * tangent[0] + M[4 + r] * tangent[1] + M[8 + r] * tangent[2];
+    }
+    for (int r = 0; r < 3; r++) position[r] = (float)p[r];
+    normalize_or_keep(n, normal);
+    normalize_or_keep(t, tangent);
+    tangent[3] *= (float)sgn; /* bitangent = w cross(n, t) follows the mirror */
+    return det;
+}
+
+void nacre_mesh_apply_xform(nacre_mesh *m, const double M[16])
+{
+    double det = 1;
     for (uint32_t i = 0; i < m->vertex_count; i++) {
         nacre_vertex *v = &m->vertices[i];
-        double p[3], n[3], t[3];
-        for (int r = 0; r < 3; r++) {
-            p[r] = M[r] * v->position[0] + M[4 + r] * v->position[1] + M[8 + r] * v->position[2] + M[12 + r];
-            n[r] = sgn * (cof[r] * v->normal[0] + cof[3 + r] * v->normal[1] + cof[6 + r] * v->normal[2]);
-            t[r] = M[r] * v->tangent[0] + M[4 + r] * v->tangent[1] + M[8 + r] * v->tangent[2];
-        }
-        for (int r = 0; r < 3; r++) v->position[r] = (float)p[r];
-        normalize_or_keep(n, v->normal);
-        normalize_or_keep(t, v->tangent);
-        v->tangent[3] *= (float)sgn; /* bitangent = w cross(n, t) follows the mirror */
+        det = nacre_xform_vertex(M, v->position, v->normal, v->tangent);
     }
     if (det < 0.0)
         for (uint32_t i = 0; i + 2 < m->index_count; i += 3) {

@@ -288,6 +288,8 @@ static nacre_result add_gltf(builder *b, const scene_entry *e, uint32_t index)
         if ((r = new_object(b, index, e->off, &o))) break;
         if (!(o->name = strdup(name)) || (gm && !(o->gltf_material = strdup(bound))) || !(o->mesh_path = strdup(path)))
             r = json_oom(d);
+        o->gltf_group = grp->material;
+        memcpy(o->placement, M, sizeof o->placement);
         if (!r) r = group_material(b, e, &g, grp->material, e->mesh, name, o);
         if (!r) r = scene_gltf_textures(d, e->off, what, gm, o, &grp->mesh);
         nacre_error err = {0};

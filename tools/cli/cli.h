@@ -61,6 +61,8 @@ nacre_result cli_scene_mesh(const cli_scene *s, nacre_mesh **out, nacre_error *e
  * built-in mesh, an unknown clip) or CLI_FAIL (a file that will not load or has no animation). */
 int cli_open_clip(const char *cmd, const char *path, const char *want, const nacre_mesh *mesh, nacre_anim **out,
                   uint32_t *clip);
+/* The clip `want` names in `a` (the animations of `path`), as cli_open_clip picks it. */
+int cli_clip_index(const char *cmd, const char *path, const char *want, const nacre_anim *a, uint32_t *clip);
 /* The frame: the camera and one white directional light. */
 nacre_frame_desc cli_scene_frame(const cli_scene *s);
 /* A scene file's frame: its camera and lights (else nacre's defaults), with --view and --light

@@ -161,6 +161,23 @@ nacre_result cli_scene_mesh(const cli_scene *s, nacre_mesh **out, nacre_error *e
     return nacre_mesh_is_builtin(s->mesh) ? nacre_mesh_create_builtin(s->mesh, out, err) : nacre_mesh_load(s->mesh, out, err);
 }
 
+int cli_clip_index(const char *cmd, const char *path, const char *want, const nacre_anim *a, uint32_t *clip)
+{
+    const uint32_t n = nacre_anim_clip_count(a);
+    int index = -1;
+    if (n == 0) return cli_fail(CLI_FAIL, "%s: %s has no animations to play", cmd, path);
+    if (!want) index = 0;
+    else if (cli_parse_int(want, 0, (int)n - 1, &index)) {
+    } else
+        for (uint32_t c = 0; c < n && index < 0; c++)
+            if (!strcmp(nacre_anim_clip_name(a, c), want)) index = (int)c;
+    if (index < 0)
+        return cli_fail(CLI_USAGE, "%s: --clip %s: %s has %u animations (0..%u) and none by that name", cmd, want, path, n,
+                        n - 1);
+    *clip = (uint32_t)index;
+    return CLI_OK;
+}
+
 int cli_open_clip(const char *cmd, const char *path, const char *want, const nacre_mesh *mesh, nacre_anim **out,
                   uint32_t *clip)
 {
@@ -170,22 +187,12 @@ int cli_open_clip(const char *cmd, const char *path, const char *want, const nac
                                    "(the beating heart: --mesh materials/heart_beat.gltf)", cmd, path);
     nacre_error err = {0};
     if (nacre_anim_load(path, mesh, out, &err) != NACRE_OK) return cli_fail(CLI_FAIL, "%s", err.message);
-    const uint32_t n = nacre_anim_clip_count(*out);
-    int rc = CLI_OK, index = -1;
-    if (n == 0) rc = cli_fail(CLI_FAIL, "%s: %s has no animations to play", cmd, path);
-    else if (!want) index = 0;
-    else if (cli_parse_int(want, 0, (int)n - 1, &index)) {
-    } else
-        for (uint32_t c = 0; c < n && index < 0; c++)
-            if (!strcmp(nacre_anim_clip_name(*out, c), want)) index = (int)c;
-    if (rc == CLI_OK && index < 0) rc = cli_fail(CLI_USAGE, "%s: --clip %s: %s has %u animations (0..%u) and none by that name", cmd, want, path, n, n - 1);
+    int rc = cli_clip_index(cmd, path, want, *out, clip);
     if (rc != CLI_OK) {
         nacre_anim_destroy(*out);
         *out = NULL;
-        return rc;
     }
-    *clip = (uint32_t)index;
-    return CLI_OK;
+    return rc;
 }
 
 nacre_frame_desc cli_scene_frame(const cli_scene *s)

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_animate.h"
 #include "nacre/util.h"
 #include "cli_progress.h"
 #include "nacre/scene.h"
@@ -60,8 +61,12 @@ static void usage(FILE *f)
             "                          prints the median GPU frame time; the image is the last frame\n"
             "  --animate               play the mesh file's animation (its first clip, or --clip) over\n"
             "                          the frames instead of orbiting: frame f of N at f/N of the clip,\n"
-            "                          posed on the CPU, the light maps recomputed every frame\n"
+            "                          posed on the GPU, the light maps recomputed every frame; for a\n"
+            "                          scene, every glTF object with animations on its own clip at\n"
+            "                          f/N of the longest (docs/scenes.md)\n"
             "  --clip N|NAME           which of the file's animations --animate plays (default 0)\n"
+            "  --skin gpu|cpu          --animate's posing: the GPU's skin pass (default) or the CPU's\n"
+            "                          (the reference; its vertices uploaded every frame)\n"
             "  --stats FILE.json       write passes (GPU ms), targets (bytes), variants, textures\n"
             "  --validate              Khronos validation + synchronization validation; any error\n"
             "                          makes the exit status 1 (also NACRE_VALIDATE=1)\n"
@@ -87,6 +92,7 @@ typedef struct render_opts {
     bool tonemap_set, exposure_set;
     nacre_shading_path path;
     bool animate, validate, verbose, list_devices, progress;
+    bool skin_cpu, skin_set; /* --skin cpu; --skin given */
 } render_opts;
 
 static int parse(int argc, char **argv, render_opts *o)
@@ -137,6 +143,10 @@ static int parse(int argc, char **argv, render_opts *o)
         } else if (!strcmp(a, "--stats")) o->stats = v, ++i;
         else if (!strcmp(a, "--device")) o->device = v, ++i;
         else if (!strcmp(a, "--clip")) o->clip = v, ++i;
+        else if (!strcmp(a, "--skin")) {
+            if (strcmp(v, "gpu") && strcmp(v, "cpu")) return cli_fail(CLI_USAGE, "render: --skin wants gpu or cpu, got \"%s\"", v);
+            o->skin_cpu = !strcmp(v, "cpu"), o->skin_set = true, ++i;
+        }
         else if (!strcmp(a, "--animate")) o->animate = true;
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
@@ -149,40 +159,8 @@ static int parse(int argc, char **argv, render_opts *o)
         return CLI_USAGE;
     }
     if (o->clip && !o->animate) return cli_fail(CLI_USAGE, "render: --clip needs --animate");
+    if (o->skin_set && !o->animate) return cli_fail(CLI_USAGE, "render: --skin needs --animate");
     return CLI_OK;
-}
-
-/* The CPU time of each frame's pose (nacre_anim_pose and the upload), for the median printed. */
-static double pose_ms[NACRE_STATS_MAX_FRAMES];
-static int pose_count;
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median_pose_ms(void)
-{
-    if (!pose_count) return 0;
-    qsort(pose_ms, (size_t)pose_count, sizeof *pose_ms, cmp_double);
-    return pose_ms[pose_count / 2];
-}
-
-/* Frame f of n at f/n of the clip (so n frames loop it once), posed and handed to the renderer,
- * whose light maps then follow on this frame. */
-static bool pose_frame(nacre_anim *a, uint32_t clip, int f, int n, nacre_mesh *mesh, nacre_renderer *r)
-{
-    nacre_error err = {0};
-    const double t0 = nacre_anim_clip_start(a, clip), t1 = nacre_anim_clip_end(a, clip);
-    const double start = nacre_now_ms();
-    if (nacre_anim_pose(a, clip, t0 + (t1 - t0) * (double)f / (double)n, mesh, &err) != NACRE_OK ||
-        nacre_renderer_update_object_vertices(r, 0, mesh->vertices, mesh->vertex_count, &err) != NACRE_OK) {
-        cli_error("%s", err.message);
-        return false;
-    }
-    if (pose_count < NACRE_STATS_MAX_FRAMES) pose_ms[pose_count++] = nacre_now_ms() - start;
-    return true;
 }
 
 int cli_render(int argc, char **argv)
@@ -200,18 +178,14 @@ int cli_render(int argc, char **argv)
     nacre_context *ctx = NULL;
     nacre_renderer *r = NULL;
     nacre_image img = {0};
-    nacre_anim *anim = NULL;
-    uint32_t clip = 0;
+    static cli_anim anim; /* large: not on the stack */
+    memset(&anim, 0, sizeof anim);
     rc = CLI_FAIL;
 
     if (o.output && !cli_png_or_exr(o.output)) {
         return cli_fail(CLI_USAGE, "render: output \"%s\" must end in .png or .exr", o.output);
     }
     if (!o.list_devices) cli_progress_start("render", o.progress);
-    if (!o.list_devices && o.animate && nacre_scene_file_is_scene(o.material)) {
-        return cli_fail(CLI_USAGE, "render: --animate plays a mesh file's animation (--mesh FILE.gltf); a scene file has "
-                                   "no --animate yet");
-    }
     if (!o.list_devices && nacre_scene_file_is_scene(o.material)) {
         if ((rc = cli_scene_file_frame("render", &o.scene, NULL, NULL)) != CLI_OK) goto done;
         rc = CLI_FAIL;
@@ -223,6 +197,8 @@ int cli_render(int argc, char **argv)
         }
         cli_scene_file_frame("render", &o.scene, scene, &fd);
         nacre_scene_fit_lightmaps(scene, o.scene.width, o.scene.height);
+        if (o.animate && (rc = cli_anim_open_scene(&anim, "render", scene, o.clip)) != CLI_OK) goto done;
+        rc = CLI_FAIL;
         if (!o.output) {
             const char *base = strrchr(o.material, '/');
             snprintf(default_out, sizeof default_out, "%s", base ? base + 1 : o.material);
@@ -252,7 +228,7 @@ int cli_render(int argc, char **argv)
         if (!nacre_mesh_is_builtin(o.scene.mesh) && !o.scene.lm_size)
             m->lightmap_size = nacre_mesh_lightmap_size(mesh, o.scene.width, o.scene.height);
         fd = cli_scene_frame(&o.scene);
-        if (o.animate && (rc = cli_open_clip("render", o.scene.mesh, o.clip, mesh, &anim, &clip)) != CLI_OK) goto done;
+        if (o.animate && (rc = cli_anim_open_mesh(&anim, "render", o.scene.mesh, o.clip, mesh)) != CLI_OK) goto done;
         rc = CLI_FAIL;
     }
     if (o.env.path && !o.list_devices) {
@@ -283,11 +259,12 @@ int cli_render(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
+    if (anim.count) cli_anim_attach(&anim, r, !o.skin_cpu);
     float yaw0 = fd.camera.yaw_deg;
     for (int f = 0; f < o.frames; ++f) {
         /* The orbit; a placed camera (a scene's) stays where it is; an animation plays instead. */
-        if (anim && !pose_frame(anim, clip, f, o.frames, mesh, r)) goto done;
-        if (o.frames > 1 && !fd.camera.placed && !anim) fd.camera.yaw_deg = yaw0 + 360.0f * (float)f / (float)o.frames;
+        if (anim.count && !cli_anim_frame(&anim, r, f, o.frames)) goto done;
+        if (o.frames > 1 && !fd.camera.placed && !anim.count) fd.camera.yaw_deg = yaw0 + 360.0f * (float)f / (float)o.frames;
         if (f == 0) cli_progress_stage("rendering%s", lm_side(m, scene));
         else cli_progress_stage("rendering frame %d of %d", f + 1, o.frames);
         if (nacre_renderer_render(r, &fd, &err) != NACRE_OK) {
@@ -324,9 +301,14 @@ int cli_render(int argc, char **argv)
            s->device);
     if (o.frames > 1) printf(", median GPU frame %.3f ms over %d frames", nacre_stats_median_frame_ms(s), o.frames);
     else printf(", GPU frame %.3f ms", s->frame_ms[0]);
-    if (anim)
-        printf(", clip %u (%s, %.3g s) posed in %.3f ms a frame (median, CPU)", clip, nacre_anim_clip_name(anim, clip),
-               nacre_anim_clip_end(anim, clip) - nacre_anim_clip_start(anim, clip), median_pose_ms());
+    if (anim.count == 1 && !scene)
+        printf(", clip %u (%s, %.3g s)", anim.item[0].clip, nacre_anim_clip_name(anim.item[0].anim, anim.item[0].clip),
+               anim.span);
+    else if (anim.count)
+        printf(", %u animated objects over %.3g s", anim.count, anim.span);
+    if (anim.count)
+        printf(" posed %s in %.3f ms of CPU a frame (median%s)", cli_anim_gpu_count(&anim) ? "on the GPU" : "on the CPU",
+               cli_anim_median_pose_ms(&anim), cli_anim_gpu_count(&anim) ? ": the palettes" : "");
     printf("\n");
     for (uint32_t i = 0; scene && i < s->object_count; ++i) {
         const nacre_object_stats *os = &s->objects[i];
@@ -342,8 +324,8 @@ done:
         rc = CLI_FAIL;
     }
     nacre_image_free(&img);
-    nacre_anim_destroy(anim);
     nacre_renderer_destroy(r);
+    cli_anim_finish(&anim); /* after the renderer, which borrows the animations */
     nacre_context_destroy(ctx);
     nacre_mesh_destroy(mesh);
     nacre_material_destroy(m);

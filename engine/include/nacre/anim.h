@@ -28,6 +28,12 @@ typedef struct nacre_anim nacre_anim;
  * it (its triangles are matched to the file's; another mesh is refused). A file without
  * animations loads with no clips. */
 nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_anim **out, nacre_error *err);
+/* A scene object's animation (nacre/scene.h): the triangles of the file's glTF material
+ * `material` (-1: the primitives without one; -2: every triangle, as nacre_anim_load), grouped as
+ * the scene loader groups them, each pose placed by `placement` (column-major 4x4, the object's
+ * placement in the scene; NULL: none). */
+nacre_result nacre_anim_load_part(const char *path, const nacre_mesh *mesh, int material, const double placement[16],
+                                  nacre_anim **out, nacre_error *err);
 void nacre_anim_destroy(nacre_anim *a);
 uint32_t nacre_anim_clip_count(const nacre_anim *a);
 /* The clip's name ("" when the file gives none) and its span in seconds (its first and last key). */

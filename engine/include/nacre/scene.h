@@ -58,6 +58,8 @@ typedef struct nacre_scene_object {
     char *gltf_material;  /* the glTF material the object replaces, as a scene file binds it: its
                              name, or "#N" (its index) when it has none; NULL for built-in meshes */
     char *mesh_path;      /* the .gltf/.glb file, resolved; NULL for built-in meshes */
+    int gltf_group;       /* the glTF material index of its primitives (-1: none), for nacre_anim_load_part */
+    double placement[16]; /* the entry's transform (column-major), also for nacre_anim_load_part */
     nacre_mesh *mesh;     /* world space: node and object transforms applied */
     nacre_material *material;
     bool material_from_gltf; /* made from the glTF material's PBR values (no nacre file bound) */
