@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "nacre/nacre.h"
+#include "nacre/scene.h"
 #include "render_util.h"
 #include "testlib.h"
 
@@ -243,6 +244,72 @@ done:
     nacre_mesh_destroy(mesh);
 }
 
+/* Scenes animate: each glTF object with animations (its group of the file, placed by the scene)
+ * posed by the skin pass as the CPU poses it, at times past the shorter clip's end (each loops
+ * its own); the still sphere beside them runs no skin pass and builds its light maps once. */
+static void test_scene(void)
+{
+    nacre_error err = {0};
+    nacre_scene *sc = NULL;
+    nacre_renderer *r = NULL;
+    nacre_anim *anims[8] = {0};
+    uint32_t object[8], n = 0;
+    CHECK_MSG(nacre_scene_load(nt_src("tests/data/scenes/anim.json"), &sc, &err) == NACRE_OK, "%s", err.message);
+    if (!sc) return;
+    CHECK(nacre_renderer_create(ctx, &(nacre_renderer_desc){.scene = sc, .width = 64, .height = 64}, &r, &err) == NACRE_OK);
+    if (!r) goto done;
+    for (uint32_t i = 0; i < sc->object_count && n < 8; i++) {
+        const nacre_scene_object *o = &sc->objects[i];
+        if (!o->mesh_path) continue;
+        CHECK_MSG(nacre_anim_load_part(o->mesh_path, o->mesh, o->gltf_group, o->placement, &anims[n], &err) == NACRE_OK,
+                  "%s: %s", o->name, err.message);
+        if (!anims[n]) continue;
+        CHECK_MSG(nacre_renderer_attach_anim(r, i, anims[n], &err) == NACRE_OK, "%s", err.message);
+        object[n++] = i;
+    }
+    CHECK_MSG(n == 2, "the scene has %u animated objects, not 2", n);
+    nacre_vertex *got = NULL;
+    double worst = 0, moved = 0;
+    for (int f = 0; f < 5; f++) {
+        const double t = 0.3 * f;
+        for (uint32_t k = 0; k < n; k++) {
+            const double t0 = nacre_anim_clip_start(anims[k], 0), t1 = nacre_anim_clip_end(anims[k], 0);
+            const double at = t0 + fmod(t, t1 - t0);
+            CHECK(nacre_renderer_pose_object(r, object[k], 0, at, &err) == NACRE_OK);
+        }
+        CHECK_MSG(nacre_renderer_render(r, frame(), &err) == NACRE_OK, "%s", err.message);
+        for (uint32_t k = 0; k < n; k++) {
+            nacre_mesh *m = sc->objects[object[k]].mesh;
+            const double t0 = nacre_anim_clip_start(anims[k], 0), t1 = nacre_anim_clip_end(anims[k], 0);
+            got = realloc(got, sizeof *got * m->vertex_count);
+            CHECK(nacre_renderer_read_object_vertices(r, object[k], got, m->vertex_count, &err) == NACRE_OK);
+            for (uint32_t v = 0; v < m->vertex_count; v++)
+                moved = fmax(moved, fabs((double)got[v].position[1] - m->vertices[v].position[1]));
+            CHECK(nacre_anim_pose(anims[k], 0, t0 + fmod(t, t1 - t0), m, &err) == NACRE_OK);
+            diff d = compare(m, got);
+            worst = fmax(worst, fmax(d.pos, fmax(d.nrm, d.tan)));
+        }
+    }
+    printf("scene anim.json: %u animated objects, GPU - CPU at most %.2g; moved %.3g\n", n, worst, moved);
+    CHECK_MSG(worst < 1e-4, "scene: the GPU pose is off by %g", worst);
+    CHECK_MSG(moved > 1e-3, "scene: the GPU pose moved nothing");
+    free(got);
+    const nacre_stats *s = nacre_renderer_stats(r);
+    for (uint32_t i = 0; i < s->object_count; i++) {
+        const nacre_object_stats *o = &s->objects[i];
+        const nacre_pass_stats *p = pass(o, "skin");
+        const bool animated = sc->objects[i].mesh_path != NULL;
+        CHECK_MSG(animated ? p && p->runs == 5 && o->skin_bytes > 0 : !p && o->skin_bytes == 0,
+                  "%s: skin pass %u runs, %llu bytes", o->name, p ? p->runs : 0, (unsigned long long)o->skin_bytes);
+        CHECK_MSG(o->lightmap_updates == (animated ? 5u : 1u), "%s: light maps built %u times in 5 frames", o->name,
+                  o->lightmap_updates);
+    }
+done:
+    nacre_renderer_destroy(r);
+    for (uint32_t k = 0; k < n; k++) nacre_anim_destroy(anims[k]);
+    nacre_scene_destroy(sc);
+}
+
 /* assimp-testmodels' skinned and morphing files, from the corpus cache or the package. */
 static bool corpus_file(const char *rel, char *out, size_t n)
 {
@@ -289,6 +356,7 @@ int main(int argc, char **argv)
         NT_RUN(test_fixture_morph);
         NT_RUN(test_pictures_match);
         NT_RUN(test_leave_out_and_still);
+        NT_RUN(test_scene);
     }
     rt_context_finish(ctx);
     int rc = nt_finish("test_skin");
