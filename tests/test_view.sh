@@ -260,6 +260,11 @@ EOF2
   render "$T/scene.json" --size $S -o "$T/r.png"
   check "scene: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "scene: not blank" "$CMP" varied "$T/v.png" 0.2
+  # A scene's animated objects play in the viewer, posed by the skin pass (docs/scenes.md).
+  expect 0 "scene, animated" -- "$NACRE" view tests/data/scenes/anim.json --size 160x120 --frames 4 --no-panel \
+    --screenshot "$T/anim.png"
+  has "$T/out" "2 animated object(s), the scene's clip 1 s" "scene, animated: the objects play"
+  hasnt "$T/out" "posed on the CPU" "scene, animated: on the GPU"; hasnt "$T/err" "validation error" "scene, animated: validation"
   expect 0 "scene, panel" -- "$NACRE" view "$T/scene.json" --size 480x270 --frames 2 --window-screenshot "$T/w.png"
   has "$T/out" "opened $T/red.json" "first object with a material file picked"
   expect 2 "scene: --mesh refused" -- "$NACRE" view "$T/scene.json" --mesh sphere; has "$T/err" "names its meshes" "mesh msg"

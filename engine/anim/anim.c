@@ -19,9 +19,15 @@
 #include "mesh_build.h"
 #include "nacre/anim.h"
 
+nacre_anim *nacre_anim_retain(nacre_anim *a)
+{
+    if (a) a->refs++;
+    return a;
+}
+
 void nacre_anim_destroy(nacre_anim *a)
 {
-    if (!a) return;
+    if (!a || --a->refs > 0) return;
     nacre_io_gltf_rig_free(&a->rig);
     nacre_io_gltf_rig_gpu_free(&a->gpu);
     free(a->pose), free(a->weights), free(a->src), free(a->skirt), free(a->rest_tangent);
@@ -159,6 +165,7 @@ nacre_result nacre_anim_load_part(const char *path, const nacre_mesh *mesh, int 
     *out = NULL;
     nacre_anim *a = calloc(1, sizeof *a);
     if (!a) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+    a->refs = 1;
     char msg[NACRE_ERROR_MESSAGE_MAX];
     if (placement) a->placed = true, memcpy(a->placement, placement, sizeof a->placement);
     if (nacre_io_gltf_rig_load_group(path, material < -1 ? NACRE_IO_ALL_MATERIALS : material, &a->rig, msg, sizeof msg) != 0) {

@@ -15,6 +15,7 @@ typedef struct skirt_src {
 } skirt_src;
 
 struct nacre_anim {
+    uint32_t refs;                 /* holders: the loader's caller, each renderer object it is attached to */
     nacre_io_gltf_rig rig;
     nacre_io_gltf_node_pose *pose; /* scratch: the rest pose with a clip's values */
     float *weights;                /* the pose's weight arrays, one block */
@@ -28,6 +29,8 @@ struct nacre_anim {
     bool gpu_built;
 };
 
+/* Another holder (a renderer's skin pass); nacre_anim_destroy drops one, freeing with the last. */
+nacre_anim *nacre_anim_retain(nacre_anim *a);
 /* a->pose: the rest pose with clip c's channels at t. */
 void nacre_anim_sample_pose(nacre_anim *a, uint32_t c, double t);
 

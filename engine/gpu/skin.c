@@ -20,7 +20,7 @@ _Static_assert(offsetof(nacre_vertex, tangent) == 4 * NACRE_SKIN_VTX_TANGENT, "n
 _Static_assert(NACRE_SKIN_SKINNED == NACRE_IO_RIG_SKINNED && NACRE_SKIN_FLAT == NACRE_IO_RIG_FLAT, "rig flags");
 
 struct nacre_skin {
-    nacre_anim *anim;                    /* borrowed */
+    nacre_anim *anim;                    /* held (nacre_anim_retain), let go on destroy */
     nacre_buffer source, deltas, map;    /* device-local, written once */
     nacre_buffer palette, weights;       /* host-visible: a pose's matrices and morph weights */
     uint32_t slot_count, weight_count, vertex_count;
@@ -45,6 +45,7 @@ void nacre_skin_destroy(nacre_renderer *r, struct nacre_skin *s)
     if (s->pool) vkDestroyDescriptorPool(dev, s->pool, NULL);
     nacre_buffer *bufs[] = {&s->source, &s->deltas, &s->map, &s->palette, &s->weights};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(bufs); ++i) nacre_buffer_destroy(r->ctx, bufs[i]);
+    nacre_anim_destroy(s->anim);
     free(s);
 }
 
@@ -182,7 +183,7 @@ static nacre_result skin_create(nacre_renderer *r, nacre_anim *a, struct nacre_s
     const nacre_io_gltf_rig_gpu *g = NULL;
     nacre_result res = nacre_anim_gpu(a, &g, err);
     if (res != NACRE_OK) return res;
-    s->anim = a, s->vertex_count = a->vertex_count, s->file_tangents = g->tangents != 0;
+    s->anim = nacre_anim_retain(a), s->vertex_count = a->vertex_count, s->file_tangents = g->tangents != 0;
     s->mirrored = nacre_anim_mirrored(a);
     s->slot_count = g->slot_count, s->weight_count = g->weight_count;
     if ((res = upload_rig(r->ctx, g, s, err))) return res;

@@ -259,11 +259,14 @@ typedef struct bench_anim_row {
     char material[64];
     int layers, size, frames;
     /* GPU ms, medians: held still (light maps reused), the light moving every frame, the mesh
-     * posed every frame; and the CPU ms of a pose with its upload. */
+     * posed every frame by the GPU's skin pass (moving_ms; skin_ms the pass alone) and by the
+     * CPU with an upload (moving_cpu_ms); the CPU ms of a frame's pose: the palette (gpu_pose_ms)
+     * or the whole pose with its upload (pose_ms). */
     double still_ms, light_ms, moving_ms, pose_ms;
+    double moving_cpu_ms, skin_ms, gpu_pose_ms;
     uint32_t lightmap_updates;          /* over the renderer's life (warm-up, light and moving frames) */
     double t[BENCH_ANIM_MAX_FRAMES];    /* the moving frames' clip times, s */
-    double frame_ms[BENCH_ANIM_MAX_FRAMES]; /* and their GPU ms */
+    double frame_ms[BENCH_ANIM_MAX_FRAMES]; /* and their GPU ms (posed on the GPU) */
 } bench_anim_row;
 /* Material m on `mesh` (the mesh of anim a), `frames` of each kind at size x size. The mesh is
  * left posed at the last frame. */

@@ -18,10 +18,12 @@ static bool write_outputs(const char *dir, const bench_anim_row *rows, int n, co
     snprintf(path, sizeof path, "%s/anim.csv", dir);
     FILE *f = fopen(path, "w");
     if (!f) return cli_error("bench: cannot write %s", path), false;
-    fprintf(f, "material,layers,size,frames,still_ms,light_ms,moving_ms,pose_cpu_ms,moving_over_light\n");
+    fprintf(f, "material,layers,size,frames,still_ms,light_ms,moving_ms,pose_cpu_ms,moving_over_light,moving_cpu_ms,"
+               "skin_ms,palette_cpu_ms\n");
     for (int i = 0; i < n; ++i)
-        fprintf(f, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f\n", rows[i].material, rows[i].layers, rows[i].size, rows[i].frames,
-                rows[i].still_ms, rows[i].light_ms, rows[i].moving_ms, rows[i].pose_ms, rows[i].moving_ms / rows[i].light_ms);
+        fprintf(f, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", rows[i].material, rows[i].layers, rows[i].size,
+                rows[i].frames, rows[i].still_ms, rows[i].light_ms, rows[i].moving_ms, rows[i].pose_ms,
+                rows[i].moving_ms / rows[i].light_ms, rows[i].moving_cpu_ms, rows[i].skin_ms, rows[i].gpu_pose_ms);
     bool ok = fclose(f) == 0;
     snprintf(path, sizeof path, "%s/anim_frames.csv", dir);
     if (!(f = fopen(path, "w"))) return cli_error("bench: cannot write %s", path), false;
@@ -38,15 +40,17 @@ static bool write_outputs(const char *dir, const bench_anim_row *rows, int n, co
     if (!(f = fopen(path, "w"))) return cli_error("bench: cannot write %s", path), false;
     fprintf(f, "# The animated case: %s on %s\n\nGPU ms per frame (medians over %d frames each) at %dx%d: held still (light "
                "maps reused), the light moving every frame (light maps recomputed), the mesh posed every frame (light maps "
-               "follow); the pose's CPU ms (sampling, rebuilding the triangles, the upload) beside.\n\n"
-               "| material | layers | still | light moving | mesh moving | moving / light moving | pose CPU ms | target |\n"
-               "|---|---:|---:|---:|---:|---:|---:|---|\n",
+               "follow) by the GPU's skin pass (its own GPU ms beside) and by the CPU with an upload; the CPU ms of a "
+               "frame's pose: the GPU path's palette, the CPU path's sampling, rebuilding and upload.\n\n"
+               "| material | layers | still | light moving | mesh moving (GPU pose) | skin pass | moving / light moving "
+               "| mesh moving (CPU pose) | palette CPU ms | CPU pose ms | target |\n"
+               "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
             mesh, device, rows[0].frames, rows[0].size, rows[0].size);
     for (int i = 0; i < n; ++i) {
         const double ratio = rows[i].moving_ms / rows[i].light_ms;
-        fprintf(f, "| %s | %d | %.2f | %.2f | %.2f | %.2fx | %.3f | %s |\n", rows[i].material, rows[i].layers,
-                rows[i].still_ms, rows[i].light_ms, rows[i].moving_ms, ratio, rows[i].pose_ms,
-                ratio <= 3.0 ? "met (within 3x)" : "missed");
+        fprintf(f, "| %s | %d | %.2f | %.2f | %.2f | %.3f | %.2fx | %.2f | %.3f | %.3f | %s |\n", rows[i].material,
+                rows[i].layers, rows[i].still_ms, rows[i].light_ms, rows[i].moving_ms, rows[i].skin_ms, ratio,
+                rows[i].moving_cpu_ms, rows[i].gpu_pose_ms, rows[i].pose_ms, ratio <= 3.0 ? "met (within 3x)" : "missed");
     }
     return (fclose(f) == 0) && ok;
 }
@@ -95,15 +99,16 @@ int cli_bench_animate(bench_opts *o)
     const int frames = o->frames_given ? cfg->frames : 24;
     printf("animated case: %s clip %u (%s), %d frames each at %dx%d on %s\n", o->animate, clip,
            nacre_anim_clip_name(anim, clip), frames, cfg->main_size, cfg->main_size, nacre_context_device_name(ctx));
-    printf("%-10s %6s %9s %12s %11s %8s %9s\n", "material", "layers", "still ms", "light mov ms", "moving ms", "ratio",
-           "pose ms");
+    printf("%-10s %6s %9s %12s %11s %8s %8s %10s %10s %9s\n", "material", "layers", "still ms", "light mov ms",
+           "moving ms", "skin ms", "ratio", "cpu mov ms", "palette ms", "pose ms");
     for (int i = 0; i < n; ++i) {
         if (bench_animated(ctx, mats[i], mesh, anim, clip, cfg->main_size, frames, &rows[i], &err) != NACRE_OK) {
             cli_error("bench: %s: %s", rows[i].material, err.message);
             goto done;
         }
-        printf("%-10s %6d %9.2f %12.2f %11.2f %7.2fx %9.3f\n", rows[i].material, rows[i].layers, rows[i].still_ms,
-               rows[i].light_ms, rows[i].moving_ms, rows[i].moving_ms / rows[i].light_ms, rows[i].pose_ms);
+        printf("%-10s %6d %9.2f %12.2f %11.2f %8.3f %7.2fx %10.2f %10.3f %9.3f\n", rows[i].material, rows[i].layers,
+               rows[i].still_ms, rows[i].light_ms, rows[i].moving_ms, rows[i].skin_ms, rows[i].moving_ms / rows[i].light_ms,
+               rows[i].moving_cpu_ms, rows[i].gpu_pose_ms, rows[i].pose_ms);
     }
     if (!write_outputs(cfg->out_dir, rows, n, o->animate, nacre_context_device_name(ctx))) goto done;
     char msg[256];

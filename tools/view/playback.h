@@ -1,5 +1,7 @@
 /* `nacre view`: a mesh file's animation played (playback.c): play, pause, scrub and speed, the
- * mesh posed on the CPU and handed to the renderer, whose light maps follow on the next frame. */
+ * mesh posed by the renderer's skin pass on the GPU (on the CPU, uploaded, where the pass cannot
+ * pose the file), the light maps following on the next frame; and a scene's animated objects
+ * (docs/scenes.md): each on its file's first clip, the scene's time looping over the longest. */
 #ifndef NACRE_VIEW_PLAYBACK_H
 #define NACRE_VIEW_PLAYBACK_H
 
@@ -7,6 +9,9 @@
 
 #include "document.h"
 #include "nacre/nacre.h"
+#include "nacre/scene.h"
+
+#define VIEW_PLAY_MAX_OBJECTS 64
 
 typedef struct view_playback {
     nacre_anim *anim;          /* the mesh file's clips; NULL for a built-in mesh or a file without */
@@ -18,6 +23,12 @@ typedef struct view_playback {
     float t;                   /* clip time, s: the panel's scrub slider edits it */
     double last_ms;            /* when t last advanced */
     bool pose;                 /* t changed (or a new renderer): pose on the next step */
+    bool cpu;                  /* the skin pass refused the file: posed on the CPU */
+    /* A scene's animated objects (view_playback_scene_*); t is then the scene's time. */
+    const nacre_scene *for_scene;
+    uint32_t scene_count, scene_object[VIEW_PLAY_MAX_OBJECTS];
+    nacre_anim *scene_anim[VIEW_PLAY_MAX_OBJECTS];
+    double span;               /* the longest clip, s */
 } view_playback;
 
 /* Follows the document's mesh: the clips loaded when it is a new file's (playing from the
@@ -28,5 +39,9 @@ void view_playback_sync(view_playback *p, view_doc *d, bool autoplay);
  * then (or after a scrub) the mesh is posed and handed to r. True when it posed. */
 bool view_playback_step(view_playback *p, view_doc *d, nacre_renderer *r, double now_ms);
 void view_playback_finish(view_playback *p);
+/* The same for a scene: its objects' clips loaded when it is a new scene (playing at once), and
+ * a step posing every animated object at the scene's time on its skin pass. */
+void view_playback_scene_sync(view_playback *p, const nacre_scene *scene);
+bool view_playback_scene_step(view_playback *p, nacre_renderer *r, double now_ms);
 
 #endif

@@ -419,6 +419,9 @@ static int frame_loop(view_state *v)
         if (!v->scene_mode) {
             view_playback_sync(&v->play, &v->doc, true);
             if (view_playback_step(&v->play, &v->doc, v->renderer, now)) v->need_render = true;
+        } else { /* a scene's animated objects (playback.c) */
+            view_playback_scene_sync(&v->play, v->scene.scene);
+            if (view_playback_scene_step(&v->play, v->renderer, now)) v->need_render = true;
         }
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);

@@ -34,6 +34,8 @@ nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_ani
  * placement in the scene; NULL: none). */
 nacre_result nacre_anim_load_part(const char *path, const nacre_mesh *mesh, int material, const double placement[16],
                                   nacre_anim **out, nacre_error *err);
+/* Frees it, or (attached to a renderer's object: nacre_renderer_attach_anim keeps a hold) lets
+ * go of the caller's hold, the renderer freeing it when it no longer needs it. */
 void nacre_anim_destroy(nacre_anim *a);
 uint32_t nacre_anim_clip_count(const nacre_anim *a);
 /* The clip's name ("" when the file gives none) and its span in seconds (its first and last key). */

@@ -193,7 +193,8 @@ nacre_result nacre_renderer_update_object_vertices(nacre_renderer *r, uint32_t o
  * device buffers, and nacre_renderer_pose_object then uploads only a frame's joint and node
  * matrices and morph weights; a compute pass before the light maps writes the posed positions,
  * normals and tangents (the light-map skirts with them) into the vertex buffer the passes read,
- * as nacre_anim_pose would on the CPU. `a` is borrowed until the renderer is destroyed. Fails,
+ * as nacre_anim_pose would on the CPU. The object holds `a` (nacre_anim_destroy by the caller
+ * then lets go of the caller's hold only) until it is destroyed or given another. Fails,
  * changing nothing, where the pass cannot pose the file (a vertex with more than 4 joints):
  * pose on the CPU then (nacre_anim_pose + nacre_renderer_update_object_vertices). An object
  * without it has no skin buffers and no skin pass (nacre_object_stats.skin_bytes). */
