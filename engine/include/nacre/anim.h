@@ -9,7 +9,9 @@
  * skirts carried with the triangles they extend. UVs, the light-map UVs and their densities stay
  * those of the rest pose (the light maps' layout is made once), as do the bounds (the camera
  * keeps its fit). Hand the vertices to nacre_renderer_update_object_vertices: the object's light
- * maps then recompute on the next frame. */
+ * maps then recompute on the next frame. Or leave the posing to the GPU: nacre_renderer_attach_anim
+ * and nacre_renderer_pose_object (nacre/nacre.h) give the same vertices from a compute pass, the
+ * CPU computing only the frame's matrices and morph weights; nacre_anim_pose stays the reference. */
 #ifndef NACRE_ANIM_H
 #define NACRE_ANIM_H
 
