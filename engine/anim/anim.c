@@ -12,31 +12,24 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "anim_internal.h"
 #include "anim_sample.h"
 #include "error.h"
 #include "io.h"
+#include "mesh_build.h"
 #include "nacre/anim.h"
 
-/* A skirt vertex: w[0..2] of vertices v[0..2] (mesh vertices below the skirts). */
-typedef struct skirt_src {
-    uint32_t v[3];
-    float w[3];
-} skirt_src;
-
-struct nacre_anim {
-    nacre_io_gltf_rig rig;
-    nacre_io_gltf_node_pose *pose; /* scratch: the rest pose with a clip's values */
-    float *weights;                /* the pose's weight arrays, one block */
-    uint32_t vertex_count, tri_vertices; /* the mesh's; tri_vertices: those below the skirts */
-    uint32_t *src;                 /* per mesh vertex below the skirts: its file vertex, or UINT32_MAX (unused) */
-    skirt_src *skirt;              /* per skirt vertex (vertex_count - tri_vertices of them) */
-    float *rest_tangent;           /* 4 per vertex: re-orthogonalised per frame where the file has none */
-};
+nacre_anim *nacre_anim_retain(nacre_anim *a)
+{
+    if (a) a->refs++;
+    return a;
+}
 
 void nacre_anim_destroy(nacre_anim *a)
 {
-    if (!a) return;
+    if (!a || --a->refs > 0) return;
     nacre_io_gltf_rig_free(&a->rig);
+    nacre_io_gltf_rig_gpu_free(&a->gpu);
     free(a->pose), free(a->weights), free(a->src), free(a->skirt), free(a->rest_tangent);
     free(a);
 }
@@ -150,14 +143,32 @@ static nacre_result build_map(nacre_anim *a, const nacre_mesh *m, const nacre_io
     return NACRE_OK;
 }
 
+/* A scene object's pose placed as the scene placed its mesh (mesh_xform.c). */
+static void place_io(const nacre_anim *a, nacre_io_mesh *io)
+{
+    if (!a->placed) return;
+    for (uint32_t v = 0; v < io->vertex_count; v++) {
+        float t[4] = {1, 0, 0, 1}, *tan = io->tangents ? io->tangents + 4 * (size_t)v : t;
+        nacre_xform_vertex(a->placement, io->positions + 3 * (size_t)v, io->normals + 3 * (size_t)v, tan);
+    }
+}
+
 nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_anim **out, nacre_error *err)
+{
+    return nacre_anim_load_part(path, mesh, -2, NULL, out, err);
+}
+
+nacre_result nacre_anim_load_part(const char *path, const nacre_mesh *mesh, int material, const double placement[16],
+                                  nacre_anim **out, nacre_error *err)
 {
     if (!out || !mesh) return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "nacre_anim_load: no mesh or output");
     *out = NULL;
     nacre_anim *a = calloc(1, sizeof *a);
     if (!a) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
+    a->refs = 1;
     char msg[NACRE_ERROR_MESSAGE_MAX];
-    if (nacre_io_gltf_rig_load(path, &a->rig, msg, sizeof msg) != 0) {
+    if (placement) a->placed = true, memcpy(a->placement, placement, sizeof a->placement);
+    if (nacre_io_gltf_rig_load_group(path, material < -1 ? NACRE_IO_ALL_MATERIALS : material, &a->rig, msg, sizeof msg) != 0) {
         free(a);
         return NACRE_ERR(err, NACRE_ERROR_MESH, "%s", msg);
     }
@@ -173,6 +184,7 @@ nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_ani
     nacre_io_mesh io = {0};
     if (r == NACRE_OK && nacre_io_gltf_rig_pose(&a->rig, a->rig.rest, &io, msg, sizeof msg) != 0)
         r = NACRE_ERR(err, NACRE_ERROR_MESH, "%s: %s", path, msg);
+    if (r == NACRE_OK) place_io(a, &io);
     if (r == NACRE_OK) r = build_map(a, mesh, &io, path, err);
     nacre_io_mesh_free(&io);
     if (r != NACRE_OK) {
@@ -190,8 +202,8 @@ static void normalize3(float *v)
         for (int k = 0; k < 3; k++) v[k] /= n;
 }
 
-/* The rest pose with clip c's channels at t. */
-static void sample_pose(nacre_anim *a, uint32_t c, double t)
+/* The rest pose with clip c's channels at t (anim_internal.h). */
+void nacre_anim_sample_pose(nacre_anim *a, uint32_t c, double t)
 {
     float *w = a->weights;
     for (uint32_t i = 0; i < a->rig.node_count; i++) {
@@ -218,11 +230,12 @@ nacre_result nacre_anim_pose(nacre_anim *a, uint32_t clip, double t, nacre_mesh 
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
                          "nacre_anim_pose: clip %u of %u, or not the mesh the animation was loaded for", clip,
                          a ? a->rig.clip_count : 0);
-    sample_pose(a, clip, t);
+    nacre_anim_sample_pose(a, clip, t);
     char msg[NACRE_ERROR_MESSAGE_MAX];
     nacre_io_mesh io = {0};
     if (nacre_io_gltf_rig_pose(&a->rig, a->pose, &io, msg, sizeof msg) != 0)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "%s", msg);
+    place_io(a, &io);
     for (uint32_t v = 0; v < a->tri_vertices; v++) {
         const uint32_t s = a->src[v];
         if (s == UINT32_MAX) continue;

@@ -8,6 +8,7 @@
 #include "nacre/scene.h"
 #include "nacre/util.h"
 #include "renderer.h"
+#include "skin.h"
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -475,6 +476,8 @@ static void put_in_place(nacre_renderer *r, uint32_t object, nacre_object *fresh
     uint32_t shared = shared_targets(r);
     nacre_object *old = &r->objects[object];
     nacre_textures_adopt(&fresh->tex, &old->tex);
+    fresh->skin = old->skin, old->skin = NULL; /* the skin pass goes on, into the new vertex buffer */
+    nacre_skin_rebind(r, fresh);
     nacre_object_destroy(r, old);
     *old = *fresh;
     old->stats = &r->object_stats[object];

@@ -110,6 +110,7 @@ typedef struct nacre_object {
     bool stage_now;               /* this frame records the whole build (the light count changed) */
     int stage_step, stage_from, stage_to; /* this frame records steps stage_from..stage_to-1 */
     nacre_frame_params stage_lit; /* the frame the build lights by, fixed when it starts */
+    struct nacre_skin *skin;      /* the skin pass (skin.c), only with an animation attached */
     nacre_object_stats *stats;    /* r->object_stats[i] */
     uint64_t texture_bytes, target_bytes;
 } nacre_object;

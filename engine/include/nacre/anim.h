@@ -9,7 +9,9 @@
  * skirts carried with the triangles they extend. UVs, the light-map UVs and their densities stay
  * those of the rest pose (the light maps' layout is made once), as do the bounds (the camera
  * keeps its fit). Hand the vertices to nacre_renderer_update_object_vertices: the object's light
- * maps then recompute on the next frame. */
+ * maps then recompute on the next frame. Or leave the posing to the GPU: nacre_renderer_attach_anim
+ * and nacre_renderer_pose_object (nacre/nacre.h) give the same vertices from a compute pass, the
+ * CPU computing only the frame's matrices and morph weights; nacre_anim_pose stays the reference. */
 #ifndef NACRE_ANIM_H
 #define NACRE_ANIM_H
 
@@ -28,6 +30,14 @@ typedef struct nacre_anim nacre_anim;
  * it (its triangles are matched to the file's; another mesh is refused). A file without
  * animations loads with no clips. */
 nacre_result nacre_anim_load(const char *path, const nacre_mesh *mesh, nacre_anim **out, nacre_error *err);
+/* A scene object's animation (nacre/scene.h): the triangles of the file's glTF material
+ * `material` (-1: the primitives without one; -2: every triangle, as nacre_anim_load), grouped as
+ * the scene loader groups them, each pose placed by `placement` (column-major 4x4, the object's
+ * placement in the scene; NULL: none). */
+nacre_result nacre_anim_load_part(const char *path, const nacre_mesh *mesh, int material, const double placement[16],
+                                  nacre_anim **out, nacre_error *err);
+/* Frees it, or (attached to a renderer's object: nacre_renderer_attach_anim keeps a hold) lets
+ * go of the caller's hold, the renderer freeing it when it no longer needs it. */
 void nacre_anim_destroy(nacre_anim *a);
 uint32_t nacre_anim_clip_count(const nacre_anim *a);
 /* The clip's name ("" when the file gives none) and its span in seconds (its first and last key). */
