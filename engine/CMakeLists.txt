@@ -73,6 +73,7 @@ nacre_engine_library(nacre_material material
   SOURCES material/material_schema.c material/material_read.c  # the key table, the parser it drives
           material/material_validate.c material/material_write.c  # one validation, the writer
           material/material.c                                   # the material API, the summary
+          material/optics.c                                     # layers from optical coefficients
   DEPS nacre_json nacre_io nacre_util)
 
 nacre_engine_library(nacre_mesh mesh

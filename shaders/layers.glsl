@@ -248,6 +248,8 @@ vec4 shade(Surface s)
     Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
     vec3 base0 = vec3(0.0);      /* layer 0's base: the GGX metal's F0 */
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
+        /* The gap above layer k as its top is seen and lit: its glow (below) takes these. */
+        vec3 glow_w = INTERREFLECTION != 0u ? bounce.W : view_t * view_a, glow_a = light_a;
         if (k > 0) {
             float step_m = layers[k].depth_m / Tv.z;
             travelled += step_m;
@@ -285,12 +287,14 @@ vec4 shade(Surface s)
         } else {
             E = light_t * inner_light(s, k, uv);
         }
+        vec3 E_top = E * glow_a; /* the layer's light before its gap's absorption */
         E *= light_a;
         float t_k = 1.0 - alpha;
         if (k < LAYERS - 1) t_k *= exp2(log2_mu * layers[k].exponent);
-        /* The medium's glow above layer k (material key "glow"): lit as the layer is, seen through
-         * what is above it, not covered by the layer; adds exactly 0 when the key is 0. */
-        colour += (INTERREFLECTION != 0u ? bounce.W : view_t * view_a) * layers[k].glow * E;
+        /* The glow of the medium in the gap above layer k (material key "glow", or derived from
+         * sigma_s): of the light entering the gap, seen through what is above the gap, not
+         * covered by the layer; adds exactly 0 when the key is 0. */
+        colour += glow_w * layers[k].glow * E_top;
         if (INTERREFLECTION != 0u) colour += bounce_layer(bounce, alpha, base.rgb, E, t_k, layers[k].tint);
         else colour += view_t * view_a * (1.0 - t_k) * base.rgb * E;
         view_t *= t_k;

@@ -10,12 +10,15 @@
  *      stacks with absorbing gaps (`sigma_a`): seen and lit face on, gap k keeps g_k =
  *      exp(-sigma_a,k d_k) each way, the same as a black layer of opacity 1 - g_k there, so
  *      R_{k+1} above is seen as g_{k+1}^2 R_{k+1} and the single sum takes g_k on both T_k and E_k;
- *      stacks with a glowing medium (`glow`, the medium above layer k returning G_k of the light
- *      reaching the layer, not covered by it): the single sum takes T_k G_k E_k beside
- *      T_k alpha_k B_k E_k; with the key on it has no closed form and is checked in (a');
+ *      stacks with a glowing medium (`glow`, the medium in gap k returning G_k of the light
+ *      entering it, seen above the gap, not covered by layer k): the single sum takes G_k times
+ *      T and E before gap k beside T_k alpha_k B_k E_k; with the key on it has no closed form and
+ *      is checked in (a');
  *  (a') the absorbing and glowing stacks seen and lit obliquely: the GPU against the reference pixel by
- *      pixel (the view's slant path through each gap, the light's straight one); and the key in
+ *      pixel (the view's slant path through each gap, the light's straight one), and the absorbing
+ *      ones again with scattering gaps (`sigma_s`: glow, absorption, radius derived); and the key in
  *      a file: per unit there, per metre stored, range-checked, summarized, written back;
+ *  (b') scattering gaps at the ends of their ranges: finite, bounded (test_scattering_extreme);
  *  (b) stability: 64 white layers (B = 1) at alpha 0.5 and 1, where 1 - r P -> 0 for alpha 1:
  *      finite everywhere, face on equal to the closed form (R_64 = 64 r / (1 + 63 r) for
  *      r = 1 - alpha = 0.5, and 1), and at grazing views (80 and 86 degrees, the default view
@@ -102,9 +105,9 @@ static double single(const stack *s, int c)
 {
     double sum = 0, T = 1, E = 1;
     for (int k = 0; k < s->n; ++k) {
+        sum += T * s->glow[k][c] * E; /* the glow: of the light entering gap k, seen above it, not covered */
         if (k > 0) T *= gap_of(s, k, c), E *= gap_of(s, k, c);
         sum += T * s->alpha[k] * s->base[k][c] * E;
-        sum += T * s->glow[k][c] * E; /* the glow: lit as the layer is, not covered by it */
         T *= 1 - s->alpha[k];
         E *= (1 - s->alpha[k]) * tint_of(s, k, c);
     }
@@ -299,7 +302,11 @@ static void test_absorption_distinguishes(void)
 
 /* ---- (a') oblique, GPU against the reference ---------------------------------------------- */
 
-static void test_absorption_oblique(nacre_context *ctx, const nacre_mesh *plane, const stack *s)
+/* With `scatter`, each absorbing gap of s also scatters (sigma_s 20 times its sigma_a, g 0.5),
+ * so its glow, absorption and light radius are derived (nacre/optics.h): the same comparison
+ * then holds the derivation's wiring, and the image must differ from the absorbing one (by 8
+ * times the GPU's largest error against the reference, 5e-4). */
+static void test_absorption_oblique(nacre_context *ctx, const nacre_mesh *plane, const stack *s, bool scatter)
 {
     nacre_frame_desc f = {.camera = {.yaw_deg = 50, .pitch_deg = 20}, .light_count = 1};
     f.lights[0] = rt_dir_light(30, 25, 1, 1, 1, 1);
@@ -307,6 +314,15 @@ static void test_absorption_oblique(nacre_context *ctx, const nacre_mesh *plane,
         for (int ir = 0; ir <= 1; ++ir) {
             nacre_material *m = material_of(s->alpha, s->base, s, s->n, ir);
             m->lighting = MODES[mi];
+            for (int k = 1; scatter && k < s->n; ++k)
+                for (int c = 0; c < 3; ++c) m->layers[k].sigma_s[c] = 20 * s->sigma[k][c], m->layers[k].scatter_g = 0.5f;
+            nacre_image plain = {0};
+            if (scatter) {
+                nacre_material *a = material_of(s->alpha, s->base, s, s->n, ir);
+                a->lighting = MODES[mi];
+                if (!rt_render(ctx, a, plane, SIZE, SIZE, NACRE_PATH_AUTO, &f, &plain, NULL)) CHECK_MSG(0, "render of %s failed", s->name);
+                nacre_material_destroy(a);
+            }
             nacre_image gpu, ref;
             if (!render_both(ctx, m, plane, &f, &gpu, &ref)) {
                 CHECK_MSG(0, "render of %s failed", s->name);
@@ -325,8 +341,16 @@ static void test_absorption_oblique(nacre_context *ctx, const nacre_mesh *plane,
                     if (!(d <= REL_TOL * r[c] + ABS_TOL)) bad++;
                 }
             }
-            printf("(a') %s, %s, interreflection %s: gpu against ref, max err %.2e over %zu px\n", s->name,
-                   rt_mode_name(MODES[mi]), ir ? "on" : "off", worst, covered);
+            printf("(a') %s%s, %s, interreflection %s: gpu against ref, max err %.2e over %zu px\n", s->name,
+                   scatter ? " scattering" : "", rt_mode_name(MODES[mi]), ir ? "on" : "off", worst, covered);
+            if (scatter) {
+                double moved = 0;
+                for (size_t i = 0; plain.rgba && i < (size_t)SIZE * SIZE * 4; ++i)
+                    if (i % 4 != 3) moved = fmax(moved, fabs((double)gpu.rgba[i] - plain.rgba[i]));
+                printf("     the scattering gaps change the absorbing stack's image by up to %.4f\n", moved);
+                CHECK_MSG(moved > 0.004, "%s: the derived media change the image by only %g", s->name, moved);
+                nacre_image_free(&plain);
+            }
             CHECK_MSG(covered > (size_t)SIZE * SIZE / 4 && bad == 0, "%s %s: %zu channels off the reference", s->name,
                       rt_mode_name(MODES[mi]), bad);
             nacre_image_free(&gpu);
@@ -413,6 +437,44 @@ static void test_deep_white(nacre_context *ctx, const nacre_mesh *plane, float a
     }
 }
 
+/* (b') scattering gaps at the ends of their ranges (nacre/optics.h's limits, on the GPU and the
+ * reference): a kilometre of the densest scatterer, a dense absorber that barely scatters, a
+ * nanometre gap, white layers: finite, and no more light than falls on them. */
+static void test_scattering_extreme(nacre_context *ctx, const nacre_mesh *plane)
+{
+    static const float cases[][3] = {/* sigma_s, sigma_a per metre, depth m */
+                                     {1e9f, 0, 1e3f}, {1e-6f, 1e9f, 1e-3f}, {1e9f, 1e9f, 1e-9f}, {5e3f, 10, 1e-9f}};
+    nacre_frame_desc f = {.camera = {.yaw_deg = 40, .pitch_deg = 15}, .light_count = 1};
+    f.lights[0] = rt_dir_light(20, 30, 1, 1, 1, 1);
+    for (size_t i = 0; i < COUNT(cases); ++i)
+        for (int ir = 0; ir <= 1; ++ir) {
+            const float alpha[3] = {0.5f, 0.5f, 1}, base[3][3] = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
+            nacre_material *m = material_of(alpha, base, NULL, 3, ir);
+            for (int k = 1; k < 3; ++k) {
+                m->layers[k].depth_m = cases[i][2];
+                for (int c = 0; c < 3; ++c) m->layers[k].sigma_s[c] = cases[i][0], m->layers[k].sigma_a[c] = cases[i][1];
+                m->layers[k].scatter_g = 0.9f;
+            }
+            nacre_image gpu, ref;
+            if (!render_both(ctx, m, plane, &f, &gpu, &ref)) {
+                CHECK_MSG(0, "render of case %zu failed", i);
+                nacre_material_destroy(m);
+                continue;
+            }
+            const nacre_image *img[2] = {&gpu, &ref};
+            for (int j = 0; j < 2; ++j) {
+                check c = compare(img[j], NULL);
+                printf("(b') scattering sigma_s %g, sigma_a %g, depth %g m, interreflection %s, %s: %zu px in [%.4f, %.4f]\n",
+                       cases[i][0], cases[i][1], cases[i][2], ir ? "on" : "off", j ? "ref" : "gpu", c.covered, c.lo, c.hi);
+                CHECK_MSG(c.covered > 0 && c.nonfinite == 0 && c.lo >= 0 && c.hi <= 1 + ABS_TOL,
+                          "case %zu %s: %zu non-finite, values in [%g, %g]", i, j ? "ref" : "gpu", c.nonfinite, c.lo, c.hi);
+            }
+            nacre_image_free(&gpu);
+            nacre_image_free(&ref);
+            nacre_material_destroy(m);
+        }
+}
+
 int main(int argc, char **argv)
 {
     argc = nt_init(argc, argv, "test_interrefl");
@@ -433,9 +495,13 @@ int main(int argc, char **argv)
         if (!absorbs(&STACKS[i]) && !glows(&STACKS[i])) continue;
         char name[96];
         snprintf(name, sizeof name, "test_absorption_oblique/%s", STACKS[i].name);
-        NT_CASE(name, test_absorption_oblique(ctx, plane, &STACKS[i]));
+        NT_CASE(name, test_absorption_oblique(ctx, plane, &STACKS[i], false));
+        if (glows(&STACKS[i])) continue; /* a hand-set glow beside sigma_s is refused */
+        snprintf(name, sizeof name, "test_scattering_oblique/%s", STACKS[i].name);
+        NT_CASE(name, test_absorption_oblique(ctx, plane, &STACKS[i], true));
     }
     if (plane) {
+        NT_CASE("test_scattering_extreme", test_scattering_extreme(ctx, plane));
         NT_CASE("test_deep_white/0.5", test_deep_white(ctx, plane, 0.5f));
         NT_CASE("test_deep_white/1", test_deep_white(ctx, plane, 1.0f));
     }

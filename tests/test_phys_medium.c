@@ -1,8 +1,10 @@
 /* The physical reference's medium on the command line (tools/phys/medium.c): the forms it takes
  * (a number or R/G/B for scattering and absorption, an optional anisotropy; media top down
- * joined by ";", each but the last with "@thickness"), those it refuses, and its text, which the bench's options string carries, read back to the same medium. */
+ * joined by ";", each but the last with "@thickness"), those it refuses, and its text, which the bench's options string carries, read back to the same medium;
+ * and a material's own gap media (sigma_a, sigma_s, g) in the scene JSON. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "phys/phys.h"
@@ -49,9 +51,44 @@ static void test_medium(void)
     }
 }
 
+/* A material's own gap media in the scene JSON: an absorbing gap as before (no scattering, g
+ * 0: its scene and cache key unchanged), a scattering gap with its sigma_s and g, and either
+ * refused beside --medium (a gap's medium is never counted twice). */
+static void test_material_media(void)
+{
+    nacre_material *m = nacre_material_create_default(3);
+    nacre_mesh *mesh = NULL;
+    nacre_error err = {0};
+    CHECK(m && nacre_mesh_create_builtin("plane", &mesh, &err) == NACRE_OK);
+    if (!m || !mesh) goto done;
+    m->layers[1].depth_m = m->layers[2].depth_m = 1e-3f;
+    for (int c = 0; c < 3; ++c) m->layers[1].sigma_a[c] = 100, m->layers[2].sigma_a[c] = 30, m->layers[2].sigma_s[c] = 2e4f;
+    m->layers[2].scatter_g = 0.75f;
+    nacre_frame_desc fd = {0};
+    phys_settings ps = {.width = 8, .height = 8, .start_samples = 16, .max_samples = 64, .tolerance = 0.002};
+    char *json = phys_scene_json(m, mesh, &fd, &ps, &err);
+    CHECK_MSG(json != NULL, "%s", err.message);
+    if (json) {
+        CHECK_STR_CONTAINS(json, "\"scatter_per_m\": [0, 0, 0], \"absorb_per_m\": [100, 100, 100], \"g\": 0}");
+        CHECK_STR_CONTAINS(json, "\"scatter_per_m\": [20000, 20000, 20000], \"absorb_per_m\": [30, 30, 30], \"g\": 0.75}");
+    }
+    free(json);
+    /* Scattering alone is a medium too. */
+    for (int c = 0; c < 3; ++c) m->layers[1].sigma_a[c] = m->layers[2].sigma_a[c] = 0;
+    CHECK(phys_medium_parse("1,0.05", &ps.medium));
+    json = phys_scene_json(m, mesh, &fd, &ps, &err);
+    CHECK(json == NULL);
+    CHECK_STR_CONTAINS(err.message, "gives its gaps a medium (sigma_a, sigma_s) and --medium fills them too");
+    free(json);
+done:
+    nacre_mesh_destroy(mesh);
+    nacre_material_destroy(m);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_phys_medium");
     NT_RUN(test_medium);
+    NT_RUN(test_material_media);
     return nt_finish("test_phys_medium");
 }

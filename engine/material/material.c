@@ -22,6 +22,7 @@
 #include "json.h"
 #include "material_schema.h"
 #include "summary_buf.h"
+#include "nacre/optics.h"
 #include "text_file.h"
 
 /* The table's defaults; the units are the one heap default. */
@@ -205,9 +206,13 @@ void nacre_material_light_radii(const nacre_material *m, int k, double r[3], dou
          * not cover, so the squares sum to (b z)^2 whatever the slicing. */
         double g = m->blur_law == NACRE_BLUR_LAW_DEPTH ? sqrt(d * (2.0 * z + d)) : d;
         z += d;
+        nacre_gap_optics o = {0};
+        if (m->layers[j].sigma_s[0] > 0 || m->layers[j].sigma_s[1] > 0 || m->layers[j].sigma_s[2] > 0)
+            nacre_material_gap_optics(m, j, &o);
         for (int c = 0; c < 3; ++c) {
-            /* The two scales multiply in float, as the GPU radii always have. */
-            last[c] = (double)(m->blur_per_depth[c] * m->layers[j].blur[c]) * g;
+            /* The two scales multiply in float, as the GPU radii always have; a scattering
+             * gap's radius is its medium's (nacre/optics.h). */
+            last[c] = o.derived ? o.light_radius_m[c] : (double)(m->blur_per_depth[c] * m->layers[j].blur[c]) * g;
             R2[c] += last[c] * last[c];
         }
     }
@@ -338,6 +343,21 @@ static void sb_layer_keys(nacre_sbuf *b, const nacre_material *m, int i, double 
     }
 }
 
+/* What a scattering gap above layer i derives (nacre/optics.h), on a line of its own under the
+ * layer's; nothing for a gap without sigma_s, so hand-authored materials summarize as before. */
+static void sb_gap_optics(nacre_sbuf *b, const nacre_material *m, int i, double unit, const char *u)
+{
+    nacre_gap_optics o;
+    nacre_material_gap_optics(m, i, &o);
+    if (!o.derived) return;
+    double r[3], T[3], a[3];
+    for (int c = 0; c < 3; c++) r[c] = o.light_radius_m[c] / unit, T[c] = o.slab[c].T, a[c] = o.absorption[c] * unit;
+    nacre_sb_printf(b, "        gap medium (derived): reflectance (glow) [%.4g %.4g %.4g], transmittance [%.4g %.4g %.4g] "
+                       "(absorption [%.4g %.4g %.4g] /%s), light radius [%.4g %.4g %.4g] %s, albedo [%.3g %.3g %.3g]\n",
+                    o.glow[0], o.glow[1], o.glow[2], T[0], T[1], T[2], a[0], a[1], a[2], u, r[0], r[1], r[2], u,
+                    o.albedo[0], o.albedo[1], o.albedo[2]);
+}
+
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
 {
     nacre_sbuf b = {buf, len, 0};
@@ -382,6 +402,7 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
     }
     const char *tex[3 * NACRE_MAX_LAYERS + 3];
     int ntex = 0;
+    bool derived = false;
     for (int i = 0; i < m->layer_count; i++) {
         const nacre_layer *L = &m->layers[i];
         char qname[80];
@@ -392,6 +413,8 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         nacre_sb_printf(&b, "    %*d %-*s", index_w, i, name_w, qname);
         sb_layer_keys(&b, m, i, unit, u);
         nacre_sb_printf(&b, "\n");
+        sb_gap_optics(&b, m, i, unit, u);
+        derived |= m->layers[i].sigma_s[0] > 0 || m->layers[i].sigma_s[1] > 0 || m->layers[i].sigma_s[2] > 0;
 
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,
                                 L->opacity_source == NACRE_SOURCE_MAP ? L->opacity_path : NULL,
@@ -414,6 +437,10 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         for (int j = 0; j < ntex && !seen; j++) seen = !strcmp(tex[j], surface[k]);
         if (!seen) tex[ntex++] = surface[k];
     }
+    double albedo[3];
+    if (derived && nacre_material_stack_albedo(m, albedo))
+        nacre_sb_printf(&b, "  stack albedo (two-flux, adding%s, face on): [%.4g %.4g %.4g]\n",
+                        m->ior > 0 ? ", interface" : "", albedo[0], albedo[1], albedo[2]);
     nacre_sb_printf(&b, "  textures: %d\n", ntex);
     return nacre_sb_length(&b);
 }

@@ -166,6 +166,13 @@ static nacre_result check_group(const nacre_material *m, schema_group g, const v
         nacre_result r = check_key(m, &k[i], base, layer, err);
         if (r) return r;
     }
+    /* A scattering gap derives its glow (nacre/optics.h): a hand-set one would be a second. */
+    const nacre_layer *L = base;
+    if (g == SCHEMA_LAYER && (L->sigma_s[0] > 0 || L->sigma_s[1] > 0 || L->sigma_s[2] > 0) &&
+        (L->glow[0] > 0 || L->glow[1] > 0 || L->glow[2] > 0))
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "material: layer %d gives both sigma_s and glow; a scattering gap's glow is derived from its "
+                         "medium, so give one of the two", layer);
     return NACRE_OK;
 }
 

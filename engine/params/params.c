@@ -6,6 +6,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "nacre/optics.h"
+
 _Static_assert(NACRE_MAX_LAYERS <= 64, "layer bit sets are two 32-bit specialization constants");
 
 void nacre_params_layers(const nacre_material *m, const int *base_map, const int *opacity_map,
@@ -37,6 +39,11 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
 #include "nacre/material_keys.def"
 #undef NACRE_KEY
         p->depth_m = d; /* d_k: 0 for layer 0, whatever an edited material holds there */
+        /* A scattering gap's glow and absorption are its medium's (nacre/optics.h); the light
+         * radii above already are. */
+        nacre_gap_optics o;
+        nacre_material_gap_optics(m, k, &o);
+        for (int c = 0; o.derived && c < 3; ++c) p->glow[c] = o.glow[c], p->sigma_a[c] = o.absorption[c];
     }
 }
 

@@ -209,29 +209,32 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
      * with interreflection the stack above seen through gap k. */
     if (k == 0)
         for (int c = 0; c < 3; ++c) px->view_a[c] = 1.0;
-    double light_a[3] = {1, 1, 1};
-    for (int j = 1; j <= k; ++j)
+    double light_a[3] = {1, 1, 1}, E_top[3];
+    for (int j = 1; j < k; ++j)
         for (int c = 0; c < 3; ++c) light_a[c] *= exp(-sc->layers[j].sigma_a[c] * sc->layers[j].depth_m);
+    /* layers.glsl's E_top: the light entering gap k, which its glow returns. */
+    for (int c = 0; c < 3; ++c) E_top[c] = E[c] * light_a[c];
+    for (int c = 0; k > 0 && c < 3; ++c) light_a[c] *= exp(-l->sigma_a[c] * l->depth_m);
     for (int c = 0; c < 3; ++c) E[c] *= light_a[c];
 
     double t_k = 1.0 - alpha;
     if (k < sc->L - 1) t_k *= pow(px->mu, l->exponent);
-    /* layers.glsl's glow (added in each branch once the view's weight has crossed gap k): the
-     * medium above layer k, lit by E, seen through the stack above it, not covered by layer k. */
+    /* layers.glsl's glow (added in each branch with the view's weight before gap k): the medium
+     * above layer k, lit by E_top, seen through the stack above the gap, not covered by layer k. */
     if (sc->interreflection) {
         if (k == 0)
             for (int c = 0; c < 3; ++c) px->bounce_W[c] = 1.0, px->bounce_P[c] = 0.0, px->bounce_D[c] = 0.0;
+        for (int c = 0; c < 3; ++c) px->colour[c] += px->bounce_W[c] * l->glow[c] * E_top[c];
         for (int c = 0; k > 0 && c < 3; ++c) {
             const double gap_l = exp(-l->sigma_a[c] * l->depth_m);
             px->bounce_W[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
             px->bounce_D[c] *= gap_l;
             px->bounce_P[c] *= gap_l * gap_l;
         }
-        for (int c = 0; c < 3; ++c) px->colour[c] += px->bounce_W[c] * l->glow[c] * E[c];
         bounce_layer(px, alpha, base, E, t_k, l->tint);
     } else {
+        for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * l->glow[c] * E_top[c];
         for (int c = 0; k > 0 && c < 3; ++c) px->view_a[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
-        for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * l->glow[c] * E[c];
         for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * (1.0 - t_k) * base[c] * E[c];
     }
     px->view_t *= t_k;

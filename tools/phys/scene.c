@@ -231,12 +231,14 @@ static bool media(FILE *f, const phys_medium *pm, double z, nacre_error *err)
     return true;
 }
 
-/* The material's own gap media (sigma_a, per metre stored): an absorbing, non-scattering solid
- * in each gap that has one, between the sheets above and below it. */
+/* The material's own gap media (sigma_a, sigma_s and g, per metre stored): a solid of that
+ * medium in each gap that has one, between the sheets above and below it. */
 static bool gap_absorbs(const nacre_material *m, int k)
 {
     const nacre_layer *l = &m->layers[k];
-    return k > 0 && l->depth_m > 0 && (l->sigma_a[0] > 0 || l->sigma_a[1] > 0 || l->sigma_a[2] > 0);
+    return k > 0 && l->depth_m > 0 &&
+           (l->sigma_a[0] > 0 || l->sigma_a[1] > 0 || l->sigma_a[2] > 0 || l->sigma_s[0] > 0 || l->sigma_s[1] > 0 ||
+            l->sigma_s[2] > 0);
 }
 
 static void gap_media(FILE *f, const nacre_material *m)
@@ -248,10 +250,15 @@ static void gap_media(FILE *f, const nacre_material *m)
         double top = z;
         z += m->layers[k].depth_m;
         if (!gap_absorbs(m, k)) continue;
-        fprintf(f, "%s\n    {\"z_top_m\": %.9g, \"z_bottom_m\": %.9g, \"scatter_per_m\": [0, 0, 0], ", first ? "" : ",",
-                top, z);
-        vecf(f, "absorb_per_m", m->layers[k].sigma_a, 3);
-        fputs(", \"g\": 0}", f);
+        fprintf(f, "%s\n    {\"z_top_m\": %.9g, \"z_bottom_m\": %.9g, ", first ? "" : ",", top, z);
+        const nacre_layer *l = &m->layers[k];
+        /* Written as before for an absorbing gap, so its scene (and cache key) stays the same. */
+        if (l->sigma_s[0] > 0 || l->sigma_s[1] > 0 || l->sigma_s[2] > 0) vecf(f, "scatter_per_m", l->sigma_s, 3);
+        else fputs("\"scatter_per_m\": [0, 0, 0]", f);
+        fputs(", ", f);
+        vecf(f, "absorb_per_m", l->sigma_a, 3);
+        if (l->sigma_s[0] > 0 || l->sigma_s[1] > 0 || l->sigma_s[2] > 0) fprintf(f, ", \"g\": %.9g}", (double)l->scatter_g);
+        else fputs(", \"g\": 0}", f);
         first = false;
     }
     fputs("],\n", f);
@@ -270,7 +277,7 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     for (int k = 0; k < m->layer_count; ++k) depth += m->layers[k].depth_m, absorbs |= gap_absorbs(m, k);
     /* Two media in one gap would count its absorption twice (issue 23). */
     if (absorbs && phys_medium_on(&s->medium)) {
-        phys_fail(err, NACRE_ERROR_INVALID_ARGUMENT, "material \"%s\" gives its gaps a medium (sigma_a) and --medium "
+        phys_fail(err, NACRE_ERROR_INVALID_ARGUMENT, "material \"%s\" gives its gaps a medium (sigma_a, sigma_s) and --medium "
                   "fills them too: use one of the two", m->name ? m->name : "?");
         return NULL;
     }
