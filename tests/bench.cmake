@@ -2,7 +2,7 @@
 # end with its CSV checked (the CI smoke test; it needs `nacre bench`, built with nacre_ref).
 set(NACRE_BENCH_DIR ${PROJECT_SOURCE_DIR}/tools/bench)
 nacre_add_test(NAME test_bench_metrics CPU SOURCES test_bench_metrics.c
-  ${NACRE_BENCH_DIR}/metrics.c ${NACRE_BENCH_DIR}/fetches.c ${NACRE_BENCH_DIR}/family.c)
+  ${NACRE_BENCH_DIR}/metrics.c ${NACRE_BENCH_DIR}/ciede2000.c ${NACRE_BENCH_DIR}/fetches.c ${NACRE_BENCH_DIR}/family.c)
 target_include_directories(test_bench_metrics PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 if(TARGET nacre_ref)
   # The checker splits the CSV with the bench's own reader (tools/bench/csv.c).

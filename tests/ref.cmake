@@ -53,7 +53,7 @@ if(TARGET nacre_ref)
 
   # The Gaussian propagation's cap against the reference; --measure: docs/performance.md's
   # "Separable propagation" table (the bench's error metric, fetch model and median).
-  nacre_add_test(NAME test_prop_cost SOURCES test_prop_cost.c ${PROJECT_SOURCE_DIR}/tools/bench/metrics.c
+  nacre_add_test(NAME test_prop_cost SOURCES test_prop_cost.c ${PROJECT_SOURCE_DIR}/tools/bench/metrics.c ${PROJECT_SOURCE_DIR}/tools/bench/ciede2000.c
     ${PROJECT_SOURCE_DIR}/tools/bench/fetches.c ${PROJECT_SOURCE_DIR}/tools/bench/util.c)
   target_link_libraries(test_prop_cost PRIVATE nacre_test_ref)
   target_include_directories(test_prop_cost PRIVATE ${PROJECT_SOURCE_DIR}/tools)

@@ -1,4 +1,5 @@
-/* nacre bench's CPU parts: the error metrics (RMSE, PSNR, SSIM over covered pixels), the fetch
+/* nacre bench's CPU parts: the error metrics (RMSE, PSNR, SSIM over covered pixels; the gains,
+ * the sRGB PSNR and CIEDE2000 against Sharma et al.'s test data), the fetch
  * model against hand counts of the shader loops, and the generated layer family. */
 #include <math.h>
 #include <stdio.h>
@@ -115,6 +116,98 @@ static nacre_material *two_layers(void)
     m->taps = 12;
     m->lightmap_size = 512;
     return m;
+}
+
+/* Sharma, Wu and Dalal, "The CIEDE2000 color-difference formula: implementation notes,
+ * supplementary test data, and mathematical observations", Color Research and Application
+ * 30(1):21-30, 2005, Table 1: the 34 pairs (L*, a*, b* of each) and their Delta E00 to four
+ * decimals, typed from the paper; they exercise the hue wrap-around, the mean hue's branches
+ * and the G term near neutral. */
+static const double SHARMA[34][7] = {
+    {50.0000, 2.6772, -79.7751, 50.0000, 0.0000, -82.7485, 2.0425},
+    {50.0000, 3.1571, -77.2803, 50.0000, 0.0000, -82.7485, 2.8615},
+    {50.0000, 2.8361, -74.0200, 50.0000, 0.0000, -82.7485, 3.4412},
+    {50.0000, -1.3802, -84.2814, 50.0000, 0.0000, -82.7485, 1.0000},
+    {50.0000, -1.1848, -84.8006, 50.0000, 0.0000, -82.7485, 1.0000},
+    {50.0000, -0.9009, -85.5211, 50.0000, 0.0000, -82.7485, 1.0000},
+    {50.0000, 0.0000, 0.0000, 50.0000, -1.0000, 2.0000, 2.3669},
+    {50.0000, -1.0000, 2.0000, 50.0000, 0.0000, 0.0000, 2.3669},
+    {50.0000, 2.4900, -0.0010, 50.0000, -2.4900, 0.0009, 7.1792},
+    {50.0000, 2.4900, -0.0010, 50.0000, -2.4900, 0.0010, 7.1792},
+    {50.0000, 2.4900, -0.0010, 50.0000, -2.4900, 0.0011, 7.2195},
+    {50.0000, 2.4900, -0.0010, 50.0000, -2.4900, 0.0012, 7.2195},
+    {50.0000, -0.0010, 2.4900, 50.0000, 0.0009, -2.4900, 4.8045},
+    {50.0000, -0.0010, 2.4900, 50.0000, 0.0010, -2.4900, 4.8045},
+    {50.0000, -0.0010, 2.4900, 50.0000, 0.0011, -2.4900, 4.7461},
+    {50.0000, 2.5000, 0.0000, 50.0000, 0.0000, -2.5000, 4.3065},
+    {50.0000, 2.5000, 0.0000, 73.0000, 25.0000, -18.0000, 27.1492},
+    {50.0000, 2.5000, 0.0000, 61.0000, -5.0000, 29.0000, 22.8977},
+    {50.0000, 2.5000, 0.0000, 56.0000, -27.0000, -3.0000, 31.9030},
+    {50.0000, 2.5000, 0.0000, 58.0000, 24.0000, 15.0000, 19.4535},
+    {50.0000, 2.5000, 0.0000, 50.0000, 3.1736, 0.5854, 1.0000},
+    {50.0000, 2.5000, 0.0000, 50.0000, 3.2972, 0.0000, 1.0000},
+    {50.0000, 2.5000, 0.0000, 50.0000, 1.8634, 0.5757, 1.0000},
+    {50.0000, 2.5000, 0.0000, 50.0000, 3.2592, 0.3350, 1.0000},
+    {60.2574, -34.0099, 36.2677, 60.4626, -34.1751, 39.4387, 1.2644},
+    {63.0109, -31.0961, -5.8663, 62.8187, -29.7946, -4.0864, 1.2630},
+    {61.2901, 3.7196, -5.3901, 61.4292, 2.2480, -4.9620, 1.8731},
+    {35.0831, -44.1164, 3.7933, 35.0232, -40.0716, 1.5901, 1.8645},
+    {22.7233, 20.0904, -46.6940, 23.0331, 14.9730, -42.5619, 2.0373},
+    {36.4612, 47.8580, 18.3852, 36.2715, 50.5065, 21.2231, 1.4146},
+    {90.8027, -2.0831, 1.4410, 91.1528, -1.6435, 0.0447, 1.4441},
+    {90.9257, -0.5406, -0.9208, 88.6381, -0.8985, -0.7239, 1.5381},
+    {6.7747, -0.2908, -2.4247, 5.8714, -0.0985, -2.2286, 0.6377},
+    {2.0776, 0.0795, -1.1350, 0.9033, -0.0636, -0.5514, 0.9082},
+};
+
+static void test_ciede2000_sharma(void)
+{
+    double worst = 0;
+    for (int i = 0; i < 34; ++i) {
+        const double *p = SHARMA[i];
+        double d = bench_ciede2000(p, p + 3), back = bench_ciede2000(p + 3, p);
+        worst = fmax(worst, fabs(d - p[6]));
+        CHECK_MSG(fabs(d - p[6]) < 5e-5 && fabs(back - d) < 1e-12, "pair %d: %.5f, the paper %.4f (reversed %.5f)", i + 1, d,
+                  p[6], back);
+    }
+    printf("CIEDE2000: 34 pairs of Sharma et al. within %.2e\n", worst);
+    /* sRGB white is L* 100 at a* = b* = 0; black 0. */
+    double lab[3], white[3] = {1, 1, 1}, black[3] = {0, 0, 0};
+    bench_linear_srgb_to_lab(white, lab);
+    CHECK(fabs(lab[0] - 100) < 1e-3 && fabs(lab[1]) < 1e-3 && fabs(lab[2]) < 1e-3);
+    bench_linear_srgb_to_lab(black, lab);
+    CHECK(fabs(lab[0]) < 1e-9);
+}
+
+/* The level metrics: a test image that is the reference with each channel scaled has that
+ * channel's inverse as its gain and nothing left after it; the display metrics see a
+ * difference the linear ones weight little (dark pixels). */
+static void test_gain_and_display(void)
+{
+    nacre_image ref = stripes(40, 32, 0), test = stripes(40, 32, 0);
+    const float scale[3] = {0.5f, 0.8f, 1.25f};
+    for (int i = 0; i < 40 * 32; ++i)
+        for (int c = 0; c < 3; ++c) test.rgba[4 * i + c] *= scale[c];
+    bench_error e;
+    CHECK(bench_compare(&test, &ref, &e));
+    for (int c = 0; c < 3; ++c) CHECK_NEAR(e.gain[c], 1.0 / scale[c], 1e-6);
+    CHECK(e.rmse > 0.02);
+    CHECK_NEAR(e.rmse_gain, 0, 1e-6);
+    CHECK(e.psnr_srgb_db < 40 && e.de2000 > 1);
+    CHECK(bench_compare(&ref, &ref, &e));
+    CHECK(e.psnr_srgb_db == 200 && e.de2000 == 0 && e.rmse_gain == 0);
+    /* An offset of 0.01 in the shadows (0.01 -> 0.02) against one in the lights (0.5 -> 0.51):
+     * one linear RMSE, but the display metrics call the dark one larger. */
+    nacre_image dark = make(16, 16, 0.01f, 0.01f, 0.01f), dark2 = make(16, 16, 0.02f, 0.02f, 0.02f);
+    nacre_image light = make(16, 16, 0.5f, 0.5f, 0.5f), light2 = make(16, 16, 0.51f, 0.51f, 0.51f);
+    bench_error ed, el;
+    CHECK(bench_compare(&dark2, &dark, &ed) && bench_compare(&light2, &light, &el));
+    printf("offset 0.01: shadows %.2f dB sRGB, dE00 %.3f; lights %.2f dB, dE00 %.3f (linear RMSE %.4f, %.4f)\n",
+           ed.psnr_srgb_db, ed.de2000, el.psnr_srgb_db, el.de2000, ed.rmse, el.rmse);
+    CHECK_NEAR(ed.rmse, el.rmse, 1e-6);
+    CHECK(ed.psnr_srgb_db < el.psnr_srgb_db && ed.de2000 > el.de2000);
+    nacre_image_free(&ref), nacre_image_free(&test), nacre_image_free(&dark), nacre_image_free(&dark2);
+    nacre_image_free(&light), nacre_image_free(&light2);
 }
 
 static void test_fetch_model(void)
@@ -271,6 +364,8 @@ int main(int argc, char **argv)
     NT_RUN(test_coverage);
     NT_RUN(test_nonfinite_and_size);
     NT_RUN(test_ssim_orders_damage);
+    NT_RUN(test_ciede2000_sharma);
+    NT_RUN(test_gain_and_display);
     NT_RUN(test_fetch_model);
     NT_RUN(test_peak_best);
     NT_RUN(test_family);

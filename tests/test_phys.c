@@ -3,7 +3,8 @@
  * double until the change is under the tolerance and a second run comes from the cache, and a
  * missing or failing Blender is a clear error, and interreflection on matches Cycles' two white
  * sheets where off is low; on the sphere the camera and the Lambertian match too, a medium is a
- * shell, the cube's sheets are smaller closed cubes and a depth past the fold limit is refused.
+ * shell, the cube's sheets are smaller closed cubes and a depth past the fold limit is refused;
+ * --compare prints the metrics of nacre's image against the reference (gains, sRGB PSNR, CIEDE2000).
  * The cases that need Blender skip (77) without it; those about its absence run everywhere. */
 #include <math.h>
 #include <stdio.h>
@@ -586,7 +587,40 @@ static void test_sphere_medium(void)
     snprintf(args, sizeof args, "phys '%s' --mesh sphere --size 32x32 --medium 0,1 -o '%s' --cache '%s'",
              cr_in_dir("absorb_gap.json"), cr_in_dir("both.exr"), cr_in_dir("cache"));
     CHECK(cr_run("", args) != 0);
-    CHECK_STR_CONTAINS(cr_slurp("err"), "gives its gaps a medium (sigma_a) and --medium fills them too");
+    CHECK_STR_CONTAINS(cr_slurp("err"), "gives its gaps a medium (sigma_a, sigma_s) and --medium fills them too");
+}
+
+/* --compare: nacre's image of one Lambertian against the reference of another of a different
+ * colour. Both are exact on the plane (test_known_answer), so each channel's gain is the ratio of
+ * the albedos and nothing is left after it; the display metrics see the difference. */
+static void test_compare(void)
+{
+    cr_write_file("warm.json", "{ \"nacre\": 1, \"name\": \"warm\", \"ambient\": 0, \"layers\": [ { \"base\": [0.8, 0.6, 0.3] } ] }\n");
+    cr_write_file("grey.json", "{ \"nacre\": 1, \"name\": \"grey\", \"ambient\": 0, \"layers\": [ { \"base\": [0.6, 0.6, 0.6] } ] }\n");
+    char args[4096];
+    snprintf(args, sizeof args, "render '%s' --mesh plane --size 24x24 --view 0,0 --light 0,0 -o '%s'", cr_in_dir("warm.json"),
+             cr_in_dir("warm.exr"));
+    CHECK(cr_run("", args) == 0);
+    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
+             cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("warm.exr"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    const char *out = cr_slurp("out"), *at = strstr(out, "against the reference: RMSE ");
+    double rmse = 0, psnr = 0, g[3] = {0}, left = 1, spsnr = 0, de = 0;
+    CHECK_MSG(at && sscanf(at, "against the reference: RMSE %lf (PSNR %lf dB), gains [%lf %lf %lf], RMSE after them %lf, "
+                               "sRGB PSNR %lf dB, CIEDE2000 %lf", &rmse, &psnr, &g[0], &g[1], &g[2], &left, &spsnr, &de) == 8,
+              "%s", out);
+    const double warm[3] = {0.8, 0.6, 0.3};
+    for (int c = 0; c < 3; ++c) {
+        double want = nacre_srgb_decode(0.6) / nacre_srgb_decode(warm[c]);
+        CHECK_MSG(fabs(g[c] / want - 1) < 0.01, "channel %d: gain %.4f, the albedos' ratio %.4f", c, g[c], want);
+    }
+    printf("--compare: RMSE %.4f, after the gains %.5f, sRGB PSNR %.2f dB, CIEDE2000 %.2f\n", rmse, left, spsnr, de);
+    CHECK(rmse > 0.1 && left < 0.005 && de > 5);
+    /* A missing image is a clear failure. */
+    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
+             cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("none.exr"));
+    CHECK(cr_run("", args) == 1);
+    CHECK_STR_CONTAINS(cr_slurp("err"), "phys: --compare:");
 }
 
 int main(int argc, char **argv)
@@ -598,6 +632,7 @@ int main(int argc, char **argv)
     if (blender) {
         NT_RUN(test_camera_match);
         NT_RUN(test_known_answer);
+        NT_RUN(test_compare);
         NT_RUN(test_interface_known);
         NT_RUN(test_convergence);
         NT_RUN(test_interreflection);

@@ -2,7 +2,7 @@
 # bench's work is the library nacre_bench (tools/bench/); tools/cli/cli_bench*.c is the command.
 if(TARGET nacre_ref)
   add_library(nacre_bench STATIC bench/shard.c bench/analysis.c bench/csv.c bench/family.c bench/fetches.c
-    bench/measure.c bench/metrics.c bench/output.c bench/physical.c bench/plan.c bench/plot.c bench/progress.c
+    bench/measure.c bench/metrics.c bench/ciede2000.c bench/output.c bench/physical.c bench/plan.c bench/plot.c bench/progress.c
     bench/reference.c bench/sweep.c bench/util.c
     bench/anim.c)
   target_include_directories(nacre_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)

@@ -148,12 +148,25 @@ double bench_fetch_ms(bench_fetches f, double pixels, double peak8, double peak1
 double bench_peak_best(const nacre_peak_result *peak, nacre_peak_stage s, nacre_peak_format f);
 double bench_peak_rate(const nacre_peak_result *peak, nacre_shading_path path, nacre_peak_format f);
 
-/* metrics.c: errors against a reference over the pixels either image covers (alpha > 0). */
-typedef struct bench_error { double rmse, psnr_db, ssim, max_abs; long covered; } bench_error;
+/* metrics.c: errors against a reference over the pixels either image covers (alpha > 0).
+ * Beside the linear RMSE, what separates level from structure (issue 23 point 5): each
+ * channel's gain (the factor on the test image that fits the reference best, least squares)
+ * and the RMSE left after it; and two on the display image (both tone-mapped as nacre render
+ * does by default, Khronos PBR Neutral at exposure 0): the PSNR of its sRGB encoding and the
+ * mean CIEDE2000 difference. */
+typedef struct bench_error {
+    double rmse, psnr_db, ssim, max_abs;
+    double gain[3], rmse_gain, psnr_srgb_db, de2000;
+    long covered;
+} bench_error;
 /* SSIM on sRGB-encoded luminance with an 11x11 Gaussian window (sigma 1.5), averaged over
  * the windows centred on covered pixels; PSNR = 20 log10(1 / RMSE), at most 200 dB. */
 bool bench_compare(const nacre_image *test, const nacre_image *ref, bench_error *out);
 double bench_ssim_luma(const float *a, const float *b, const unsigned char *mask, int w, int h);
+/* ciede2000.c: CIEDE2000 between two CIELAB colours (Sharma, Wu and Dalal 2005; kL = kC = kH =
+ * 1), and CIELAB (D65) of a display-referred linear sRGB colour. */
+double bench_ciede2000(const double lab1[3], const double lab2[3]);
+void bench_linear_srgb_to_lab(const double rgb[3], double lab[3]);
 
 /* reference.c: the converged CPU reference of a material (its lighting forced to the full
  * light-map model), cached as EXR under <out>/ref/ by a key of every input. */

@@ -1,10 +1,13 @@
-/* Error metrics against the reference: RMSE and largest error in linear light, PSNR, and SSIM
- * on luminance (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03). */
+/* Error metrics against the reference: RMSE and largest error in linear light, PSNR, SSIM on
+ * luminance (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03), each
+ * channel's least-squares gain and the RMSE after it, and on the tone-mapped display image its
+ * sRGB PSNR and mean CIEDE2000 (bench.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bench.h"
+#include "nacre/image.h"
 #include "nacre/util.h"
 
 enum { WIN = 11, HALF = WIN / 2 };
@@ -57,10 +60,53 @@ double bench_ssim_luma(const float *a, const float *b, const unsigned char *mask
     return count ? sum / (double)count : NAN;
 }
 
+/* The display image's colour of a linear pixel: finite, tone-mapped as nacre render's default. */
+static void display(const float *p, double out[3])
+{
+    float rgb[3];
+    for (int c = 0; c < 3; ++c) rgb[c] = isfinite(p[c]) ? p[c] : 0;
+    nacre_tonemap_rgb(NACRE_TONEMAP_NEUTRAL, rgb);
+    for (int c = 0; c < 3; ++c) out[c] = rgb[c];
+}
+
+/* Gains, the RMSE after them, the display PSNR and CIEDE2000 over the masked pixels. */
+static void level_and_display(const nacre_image *test, const nacre_image *ref, const unsigned char *mask, size_t n,
+                              long covered, bench_error *out)
+{
+    double pq[3] = {0}, pp[3] = {0}, qq[3] = {0}, se = 0, de = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (!mask[i]) continue;
+        const float *p = test->rgba + 4 * i, *q = ref->rgba + 4 * i;
+        double dp[3], dq[3], lp[3], lq[3];
+        for (int c = 0; c < 3; ++c) {
+            double a = isfinite(p[c]) ? p[c] : 0, b = isfinite(q[c]) ? q[c] : 0;
+            pq[c] += a * b, pp[c] += a * a, qq[c] += b * b;
+        }
+        display(p, dp), display(q, dq);
+        for (int c = 0; c < 3; ++c) {
+            double d = srgb_encode(dp[c]) - srgb_encode(dq[c]);
+            se += d * d;
+        }
+        bench_linear_srgb_to_lab(dp, lp), bench_linear_srgb_to_lab(dq, lq);
+        de += bench_ciede2000(lp, lq);
+    }
+    double left = 0;
+    for (int c = 0; c < 3; ++c) {
+        out->gain[c] = pp[c] > 0 ? pq[c] / pp[c] : 1.0;
+        /* sum (g p - q)^2 = g^2 pp - 2 g pq + qq */
+        left += fmax(out->gain[c] * out->gain[c] * pp[c] - 2 * out->gain[c] * pq[c] + qq[c], 0.0);
+    }
+    out->rmse_gain = sqrt(left / (3.0 * (double)covered));
+    double rmse_srgb = sqrt(se / (3.0 * (double)covered));
+    out->psnr_srgb_db = rmse_srgb > 1e-10 ? 20 * log10(1 / rmse_srgb) : 200;
+    out->de2000 = de / (double)covered;
+}
+
 bool bench_compare(const nacre_image *test, const nacre_image *ref, bench_error *out)
 {
     memset(out, 0, sizeof *out);
     out->rmse = out->psnr_db = out->ssim = out->max_abs = NAN;
+    out->gain[0] = out->gain[1] = out->gain[2] = out->rmse_gain = out->psnr_srgb_db = out->de2000 = NAN;
     if (!test->rgba || !ref->rgba || test->width != ref->width || test->height != ref->height) return false;
     int w = ref->width, h = ref->height;
     size_t n = (size_t)w * h;
@@ -94,6 +140,7 @@ bool bench_compare(const nacre_image *test, const nacre_image *ref, bench_error 
         out->max_abs = max_abs;
         out->psnr_db = out->rmse > 1e-10 ? 20 * log10(1 / out->rmse) : 200;
         out->ssim = bench_ssim_luma(la, lb, mask, w, h);
+        level_and_display(test, ref, mask, n, covered, out);
     }
     out->covered = covered;
     free(la), free(lb), free(mask);

@@ -55,7 +55,7 @@ static bool phys_reference_of(const bench_config *cfg, nacre_material *m, const 
         bench_say("bench: physical reference of %s at %dx%d: %s", m->name, size, size, err.message);
         return false;
     }
-    *model = (bench_error){NAN, NAN, NAN, NAN, 0};
+    *model = (bench_error){.rmse = NAN, .psnr_db = NAN, .ssim = NAN, .max_abs = NAN};
     if (ref->rgba) bench_compare(ref, phys, model);
     fprintf(stderr, "nacre: bench: physical reference %s %dx%d: %s, %d samples, change %.3g%s, %.1f s; nacre ref "
                     "against it: RMSE %.4f (%.1f dB)\n",
@@ -131,7 +131,7 @@ bool bench_sweep(nacre_context *ctx, const bench_config *cfg, const bench_settin
 {
     nacre_error err = {0};
     nacre_image ref = {0}, img = {0}, phys = {0};
-    bench_error model = {NAN, NAN, NAN, NAN, 0};
+    bench_error model = {.rmse = NAN, .psnr_db = NAN, .ssim = NAN, .max_abs = NAN};
     bool ok = false;
     double total_w = 0;
     for (int i = 0; i < n; ++i) {

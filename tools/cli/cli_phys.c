@@ -9,6 +9,9 @@
 #include "cli.h"
 #include "nacre/util.h"
 #include "phys/phys.h"
+#ifdef NACRE_HAVE_REF
+#include "bench/bench.h"
+#endif
 
 static void usage(FILE *f)
 {
@@ -41,6 +44,10 @@ static void usage(FILE *f)
             "  --cache DIR             cache directory (default $XDG_CACHE_HOME/nacre/phys, else\n"
             "                          ~/.cache/nacre/phys)\n"
             "  --blender FILE          the Blender executable (default $NACRE_BLENDER, else blender on PATH)\n"
+            "  --compare IMAGE         also print IMAGE's error against the reference (an EXR of nacre render\n"
+            "                          at the same size and view): RMSE and PSNR in linear light, each\n"
+            "                          channel's gain and the RMSE after it, the sRGB PSNR and mean CIEDE2000\n"
+            "                          of both tone-mapped as nacre render's default"
             "\n"
             "Prints the sample count, the last change and the time; a cached result says so. The\n"
             "output is written to a temporary file and renamed, so a failed run never leaves a\n"
@@ -48,7 +55,7 @@ static void usage(FILE *f)
 }
 
 typedef struct phys_opts {
-    const char *material, *output, *cache, *blender;
+    const char *material, *output, *cache, *blender, *compare;
     cli_scene scene;
     phys_settings set;
 } phys_opts;
@@ -100,6 +107,7 @@ static int parse(int argc, char **argv, phys_opts *o)
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;
         else if (!strcmp(a, "--cache")) o->cache = v, ++i;
         else if (!strcmp(a, "--blender")) o->blender = v, ++i;
+        else if (!strcmp(a, "--compare")) o->compare = v, ++i;
         else if ((taken = cli_phys_setting("phys", a, v, &o->set))) {
             if (taken == CLI_USAGE) return CLI_USAGE;
             ++i;
@@ -126,6 +134,30 @@ static void on_round(void *user, int samples, double change, double seconds)
     fprintf(stderr, "%sphys: %d samples, change %.3g (tolerance %.3g), %.1f s%s", tty ? "\r" : "", samples, change,
             o->set.tolerance, seconds, tty ? "   " : "\n");
     fflush(stderr);
+}
+
+/* --compare: the metrics of tools/bench/metrics.c, of IMAGE against the reference. */
+static int compare(const char *path, const nacre_image *ref)
+{
+#ifdef NACRE_HAVE_REF
+    nacre_image img = {0};
+    nacre_error err = {0};
+    if (nacre_image_read(path, &img, &err) != NACRE_OK) return cli_fail(CLI_FAIL, "phys: --compare: %s", err.message);
+    bench_error e;
+    bool ok = img.width == ref->width && img.height == ref->height && bench_compare(&img, ref, &e);
+    if (ok)
+        printf("%s against the reference: RMSE %.5f (PSNR %.2f dB), gains [%.4f %.4f %.4f], RMSE after them %.5f, "
+               "sRGB PSNR %.2f dB, CIEDE2000 %.3f, %ld px\n",
+               path, e.rmse, e.psnr_db, e.gain[0], e.gain[1], e.gain[2], e.rmse_gain, e.psnr_srgb_db, e.de2000, e.covered);
+    int w = img.width, h = img.height;
+    nacre_image_free(&img);
+    if (!ok) return cli_fail(CLI_FAIL, "phys: --compare: %s is %dx%d with no pixel covered in both, or not the reference's %dx%d", path, w, h,
+                             ref->width, ref->height);
+    return CLI_OK;
+#else
+    (void)ref;
+    return cli_fail(CLI_FAIL, "phys: --compare %s: this build has no metrics (tools/bench)", path);
+#endif
 }
 
 int cli_phys(int argc, char **argv)
@@ -165,6 +197,7 @@ int cli_phys(int argc, char **argv)
            r.change < o.set.tolerance ? "" : ", NOT converged", cached ? "rendered earlier in" : "in", r.seconds,
            cached ? ", from the cache" : "", key);
     if (r.change >= o.set.tolerance) cli_error("phys: warning: stopped at --max-samples %d before the tolerance", o.set.max_samples);
+    if (o.compare && compare(o.compare, &r.image) != CLI_OK) goto done;
     rc = CLI_OK;
 done:
     nacre_image_free(&r.image);

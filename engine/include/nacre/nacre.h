@@ -35,6 +35,7 @@
 #include "nacre/limits.h"
 #include "nacre/material.h"
 #include "nacre/mesh.h"
+#include "nacre/optics.h"
 #include "nacre/result.h"
 
 #ifdef __cplusplus
