@@ -349,7 +349,25 @@ static void test_file_and_summary(void)
             want[c] = nacre_optics_interface(R, m->ior, 1, 1);
             CHECK_NEAR(got[c], want[c], 1e-12);
         }
+    }
+    /* Written back as given; a material without them writes neither key (it saves as before). */
+    const char *back = "test_optics_back.json";
+    if (m) {
+        CHECK_MSG(nacre_material_write(m, back, &err) == NACRE_OK, "%s", err.message);
+        nacre_material *r = NULL;
+        CHECK_MSG(nacre_material_load(back, &r, &err) == NACRE_OK, "%s", err.message);
+        CHECK(r && r->layers[1].sigma_s[0] == m->layers[1].sigma_s[0] && r->layers[1].scatter_g == m->layers[1].scatter_g);
+        nacre_material_destroy(r);
         nacre_material_destroy(m);
+        m = nacre_material_create_default(2);
+        if (m) m->layers[1].depth_m = 1e-3f;
+        CHECK(m && nacre_material_write(m, back, &err) == NACRE_OK);
+        FILE *b = fopen(back, "r");
+        char text[8192] = "";
+        if (b) text[fread(text, 1, sizeof text - 1, b)] = '\0', fclose(b);
+        CHECK_MSG(!strstr(text, "sigma_s") && !strstr(text, "\"g\""), "%s", text);
+        nacre_material_destroy(m);
+        if (nt_failed == 0) remove(back);
     }
     f = fopen(path, "w");
     if (f) {

@@ -590,6 +590,33 @@ static void test_sphere_medium(void)
     CHECK_STR_CONTAINS(cr_slurp("err"), "gives its gaps a medium (sigma_a, sigma_s) and --medium fills them too");
 }
 
+/* An RGBA base map under a constant opacity: its colour is the sheet's colour whatever its
+ * alpha (nacre reads base and alpha apart; Cycles premultiplied them until the script said
+ * otherwise: grey 200 at alpha 64 gave 0.032). Face on, light along the normal, ambient 0: the
+ * plane shows the map's colour, decoded. */
+static void test_base_alpha(void)
+{
+    enum { S = 8 };
+    static float px[S * S * 4];
+    const double grey = nacre_srgb_decode(200 / 255.0);
+    for (int i = 0; i < S * S; ++i) px[4 * i] = px[4 * i + 1] = px[4 * i + 2] = (float)grey, px[4 * i + 3] = 64 / 255.0f;
+    nacre_image img = {S, S, px};
+    nacre_error err = {0};
+    CHECK_MSG(nacre_image_write(cr_in_dir("grey_a64.png"), &img, &err) == NACRE_OK, "%s", err.message);
+    cr_write_file("rgba.json", "{ \"nacre\": 1, \"name\": \"rgba\", \"ambient\": 0,\n"
+                               "  \"layers\": [ { \"base\": \"grey_a64.png\", \"opacity\": 1 } ] }\n");
+    char args[4096];
+    snprintf(args, sizeof args, "phys '%s' --size 16x16 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s'",
+             cr_in_dir("rgba.json"), cr_in_dir("rgba.exr"), cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    nacre_image p = {0};
+    if (!cr_read_image("rgba.exr", &p)) return;
+    const float *c = p.rgba + 4 * (8 * 16 + 8);
+    printf("RGBA base map, constant opacity: Cycles %.4f %.4f %.4f, the map's colour %.4f\n", c[0], c[1], c[2], grey);
+    for (int k = 0; k < 3; ++k) CHECK_MSG(fabs(c[k] / grey - 1) < 0.02, "channel %d: %.4f, want %.4f", k, c[k], grey);
+    nacre_image_free(&p);
+}
+
 /* --compare: nacre's image of one Lambertian against the reference of another of a different
  * colour. Both are exact on the plane (test_known_answer), so each channel's gain is the ratio of
  * the albedos and nothing is left after it; the display metrics see the difference. */
@@ -633,6 +660,7 @@ int main(int argc, char **argv)
         NT_RUN(test_camera_match);
         NT_RUN(test_known_answer);
         NT_RUN(test_compare);
+        NT_RUN(test_base_alpha);
         NT_RUN(test_interface_known);
         NT_RUN(test_convergence);
         NT_RUN(test_interreflection);

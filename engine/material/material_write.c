@@ -207,7 +207,7 @@ static void put_group(writer *w, schema_group g, const void *base, const char *s
  * opacity scale without an opacity map (the parser refuses one there). A setting that is off
  * (0 for SCHEMA_OR_ZERO, false for a bool that needs another key) is left out too, so a
  * material without it saves as it did before the setting existed. */
-static bool present(const schema_key *k, const void *base)
+static bool present(const schema_key *k, const void *base, double metres)
 {
     const nacre_layer *L = base;
     if (k->type == SCHEMA_STRING || k->type == SCHEMA_TEXTURE) return *(char *const *)schema_field_c(k, base) != NULL;
@@ -219,7 +219,7 @@ static bool present(const schema_key *k, const void *base)
         if (k->type == SCHEMA_ENUM) return *(const int *)f != (int)k->def[0];
         const int n = k->type == SCHEMA_NUMBER ? 1 : 3;
         for (int c = 0; c < n; ++c)
-            if (((const float *)f)[c] != schema_to_stored(k, k->def[c], 0)) return true;
+            if (((const float *)f)[c] != schema_to_stored(k, k->def[c], metres)) return true;
         return false;
     }
     return true;
@@ -279,7 +279,7 @@ static void put_group(writer *w, schema_group g, const void *base, const char *s
     const schema_key *k = schema_group_keys(g, &n);
     bool first = true;
     for (int i = 0; i < n; ++i) {
-        if (!present(&k[i], base)) continue;
+        if (!present(&k[i], base, w->metres)) continue;
         sb_printf(&w->b, "%s\"%s\": ", first ? "" : sep, k[i].key);
         put_value(w, &k[i], base);
         first = false;

@@ -118,6 +118,10 @@ def image_node(nodes, path, non_color):
     n = nodes.new('ShaderNodeTexImage')
     n.image = bpy.data.images.load(path, check_existing=True)
     n.image.colorspace_settings.name = 'Non-Color' if non_color else 'sRGB'
+    # Colour and alpha apart, as nacre reads them: Blender's default (straight) premultiplies an
+    # RGBA map's colour by its alpha before the Color output, which made a base map's grey 200 at
+    # alpha 64 under a constant opacity 0.032 where nacre shows 0.578 (issue 23).
+    n.image.alpha_mode = 'CHANNEL_PACKED'
     n.interpolation = 'Linear'
     n.extension = 'REPEAT'
     return n
