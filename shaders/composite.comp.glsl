@@ -9,6 +9,7 @@ layout(set = 0, binding = NACRE_B_GBUF1) uniform sampler2D gbuf1;
 layout(set = 0, binding = NACRE_B_GBUF2) uniform sampler2D gbuf2;
 layout(set = 0, binding = NACRE_B_GBUF3) uniform sampler2D gbuf3;
 layout(set = 0, binding = NACRE_B_GBUF4) uniform sampler2D gbuf4;
+layout(set = 0, binding = NACRE_B_GBUF5) uniform sampler2D gbuf5;
 layout(set = 0, binding = NACRE_B_OUTPUT, rgba16f) uniform writeonly image2D out_image;
 void main()
 {
@@ -29,6 +30,8 @@ void main()
     s.B = cross(s.N, s.T) * (a.z < 0.0 ? -1.0 : 1.0);
     s.lm_uv = s.uv;
     s.lm_from_uv = mat2(1.0);
+    s.color = vec3(1.0);
+    if ((SURFACE & uint(NACRE_SURFACE_VERTEX_COLOR)) != 0u) s.color = texelFetch(gbuf5, p, 0).rgb;
     if (LM_UV != 0u) {
         vec4 f = texelFetch(gbuf4, p, 0);
         s.lm_uv = texelFetch(gbuf3, p, 0).xy;

@@ -7,6 +7,8 @@ layout(location = 1) out vec4 g1;
 layout(location = 2) out vec4 g2;
 layout(location = 3) out vec4 g3; /* LM_UV: light-map uv */
 layout(location = 4) out vec4 g4; /* LM_UV: UV0-to-light-map 2x2 */
+/* NACRE_SURFACE_VERTEX_COLOR: the vertex colour, in the target after the others (3, or 5 with LM_UV) */
+layout(location = 5) out vec4 g5;
 void main()
 {
     Surface s = surface_from_varyings();
@@ -18,5 +20,9 @@ void main()
     if (LM_UV != 0u) {
         g3 = vec4(s.lm_uv, 0.0, 0.0);
         g4 = vec4(s.lm_from_uv[0], s.lm_from_uv[1]);
+    }
+    if ((SURFACE & uint(NACRE_SURFACE_VERTEX_COLOR)) != 0u) {
+        if (LM_UV != 0u) g5 = vec4(s.color, 1.0);
+        else g3 = vec4(s.color, 1.0);
     }
 }

@@ -13,6 +13,7 @@ struct Surface {
     float footprint; /* pixel footprint in UV units (for mip selection) */
     vec2 lm_uv;      /* light-map UV at uv (LM_UV) */
     mat2 lm_from_uv; /* light-map offset per UV0 offset (LM_UV) */
+    vec3 color;      /* vertex colour, x layer 0's base (NACRE_SURFACE_VERTEX_COLOR); else 1 */
 };
 
 /* Light-map point of the layer point uv, whose parallax offset from s.uv is carried through the
@@ -269,6 +270,8 @@ vec4 shade(Surface s)
         }
         vec3 r_m = layers[k].blur * travelled;
         vec4 base = layer_base(k, uv, r_m, s.density, s.footprint);
+        /* glTF's COLOR_0 times the base colour (material "vertex_color"), the outer layer's. */
+        if (k == 0 && (SURFACE & uint(NACRE_SURFACE_VERTEX_COLOR)) != 0u) base.rgb *= s.color;
         if (k == 0) base0 = base.rgb;
         float alpha = layer_opacity(k, uv, vec2(max(r_m.x, max(r_m.y, r_m.z))) / s.density, s.footprint, base);
         vec3 E;

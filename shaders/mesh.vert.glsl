@@ -6,5 +6,6 @@
 void main()
 {
     pass_attributes();
+    pass_color();
     gl_Position = frame.view_proj * vec4(in_pos, 1.0);
 }

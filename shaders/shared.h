@@ -50,7 +50,8 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
 #define NACRE_B_PROP_TMP 18    /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
 #define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
-#define NACRE_B_COUNT 20
+#define NACRE_B_GBUF5 20       /* sampler2D: vertex colour rgb (NACRE_SURFACE_VERTEX_COLOR only) */
+#define NACRE_B_COUNT 21
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -88,6 +89,7 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_SURFACE_MR_MAP 4    /* frame.mr_map (normal array): G x roughness, B x metallic (GGX) */
 #define NACRE_SURFACE_EMISSION_MAP 8 /* frame.emission_map (base array, sRGB) x emission */
 #define NACRE_SURFACE_BASE_FACTOR 16 /* some layer's base_factor is not 1: the bases are multiplied */
+#define NACRE_SURFACE_VERTEX_COLOR 32 /* material vertex_color on a mesh with colours: layer 0's base x COLOR_0 */
 /* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
  * highlight's centre and well below the half-float range there. */
 #define NACRE_GGX_ALPHA_MIN 0.0025

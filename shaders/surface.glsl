@@ -9,6 +9,7 @@ layout(location = 3) in vec4 v_tangent;
 layout(location = 4) in vec2 v_density;
 layout(location = 5) in vec2 v_lm_uv;
 layout(location = 7) flat in vec4 v_lm_from_uv;
+layout(location = 8) in vec3 v_color;
 
 Surface surface_from_varyings()
 {
@@ -22,6 +23,7 @@ Surface surface_from_varyings()
     s.density = v_density;
     s.lm_uv = v_lm_uv;
     s.lm_from_uv = mat2(v_lm_from_uv.xy, v_lm_from_uv.zw);
+    s.color = v_color;
     /* Derivatives are taken here, in uniform control flow, and passed down as a footprint. */
     s.footprint = max(length(dFdx(v_uv)), length(dFdy(v_uv)));
     return s;

@@ -77,4 +77,9 @@ if(TARGET nacre_ref)
   # the reference, glossy black plastic's highlight, leave-out.
   nacre_add_test(NAME test_pbr SOURCES test_pbr.c)
   target_link_libraries(test_pbr PRIVATE nacre_test_render nacre_ref)
+
+  # glTF's COLOR_0 times the base (material "vertex_color"): both paths against the reference,
+  # leave-out (white vertices bit-identical, no G-buffer target), tests/data/geo/color.gltf in a scene.
+  nacre_add_test(NAME test_vertex_color SOURCES test_vertex_color.c)
+  target_link_libraries(test_vertex_color PRIVATE nacre_test_render nacre_ref)
 endif()

@@ -45,6 +45,8 @@ static const struct {
      "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread"},
     {NACRE_PROG_COMPOSITE_COMP, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
      "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread"},
+    {NACRE_PROG_GBUFFER, NACRE_SC_SURFACE, ANY, NACRE_SURFACE_VERTEX_COLOR,
+     "the G-buffer (and its vertex shader, shared with the composite) writes the vertex colour alone"},
 };
 
 static uint64_t declared_by[NACRE_PROG_COUNT], used_by[NACRE_PROG_COUNT];
@@ -123,10 +125,11 @@ static void test_modules(void)
         printf("\n");
     }
     /* Every program reads something; the G-buffer, which writes geometry only, reads only whether
-     * the light maps have a UV set of their own (two more targets then); a pyramid level, built
-     * from the level below alone, reads nothing. */
+     * the light maps have a UV set of their own (two more targets then) and whether the composite
+     * takes the vertex colour (one more); a pyramid level, built from the level below alone, reads
+     * nothing. */
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
-        CHECK_MSG(p == NACRE_PROG_GBUFFER    ? used_by[p] == 1ull << NACRE_SC_LM_UV
+        CHECK_MSG(p == NACRE_PROG_GBUFFER    ? used_by[p] == (1ull << NACRE_SC_LM_UV | 1ull << NACRE_SC_SURFACE)
                   : p == NACRE_PROG_PYR_DOWN ? used_by[p] == 0
                                              : used_by[p] != 0,
                   "%s", nacre_program_name((nacre_program)p));
@@ -177,7 +180,8 @@ static void test_keys(void)
                     nacre_program prog = (nacre_program)p;
                     nacre_variant_targets t = {LM_FORMATS[f], VK_FORMAT_R16G16B16A16_SFLOAT,
                                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
-                                               VK_FORMAT_R16G16B16A16_SFLOAT, stretch, VK_FORMAT_D24_UNORM_S8_UINT};
+                                               VK_FORMAT_R16G16B16A16_SFLOAT, stretch, VK_FORMAT_D24_UNORM_S8_UINT,
+                                               VK_FORMAT_R16G16_SFLOAT};
                     nacre_program run = nacre_variant_program(prog, t.lm_format);
                     uint32_t s[NACRE_SPEC_COUNT];
                     material_spec(s, lighting, stretch, lm_uv);
@@ -225,6 +229,24 @@ static void test_keys(void)
         CHECK_MSG(exception_seen[e], "exception %zu never applied", e);
         CHECK_MSG(used_by[EXCEPTIONS[e].prog] >> EXCEPTIONS[e].sc & 1, "%s: %s is no longer read; drop the exception",
                   nacre_program_name(EXCEPTIONS[e].prog), SC_NAMES[EXCEPTIONS[e].sc]);
+    }
+}
+
+/* The vertex colour is one more G-buffer target, after the light-map pair when there is one, in
+ * its own format; without it the key is the one it was. */
+static void test_gbuffer_color(void)
+{
+    nacre_variant_targets t = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+                               VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
+                               VK_FORMAT_R16G16B16A16_SFLOAT, false, 0, VK_FORMAT_R16G16_SFLOAT};
+    for (uint32_t lm_uv = 0; lm_uv <= 1; ++lm_uv) {
+        uint32_t s[NACRE_SPEC_COUNT] = {[NACRE_SC_LM_UV] = lm_uv, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION};
+        nacre_variant_key plain = nacre_variant_key_make(s, NACRE_PROG_GBUFFER, &t);
+        s[NACRE_SC_SURFACE] |= NACRE_SURFACE_VERTEX_COLOR;
+        nacre_variant_key vc = nacre_variant_key_make(s, NACRE_PROG_GBUFFER, &t);
+        CHECK(plain.color_count == (lm_uv ? 5u : 3u) && plain.spec[NACRE_SC_SURFACE] == 0);
+        CHECK(vc.color_count == plain.color_count + 1 && vc.color_formats[plain.color_count] == t.gbuf_color_format);
+        CHECK(vc.spec[NACRE_SC_SURFACE] == NACRE_SURFACE_VERTEX_COLOR);
     }
 }
 
@@ -310,6 +332,7 @@ int main(int argc, char **argv)
     NT_RUN(test_reflection);
     NT_RUN(test_modules);
     NT_RUN(test_keys);
+    NT_RUN(test_gbuffer_color);
     NT_RUN(test_f32_swap);
     NT_RUN(test_names);
     NT_RUN(test_gpu_layer_layout);

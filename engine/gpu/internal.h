@@ -47,8 +47,8 @@ typedef enum nacre_program {
 } nacre_program;
 
 #define NACRE_SPEC_COUNT NACRE_SC_COUNT /* shared.h: the last id + 1 */
-/* The G-buffer with a light-map UV of its own (gbuffer.frag) has the most. */
-#define NACRE_MAX_COLOR_ATTACHMENTS 5
+/* The G-buffer with a light-map UV of its own and vertex colours (gbuffer.frag) has the most. */
+#define NACRE_MAX_COLOR_ATTACHMENTS 6
 typedef struct nacre_variant_key {
     nacre_program program;
     uint32_t spec[NACRE_SPEC_COUNT];

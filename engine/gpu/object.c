@@ -16,6 +16,8 @@ static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 static const VkFormat GBUF_FORMAT = VK_FORMAT_R32G32B32A32_SFLOAT;
 /* Light-map UV (float: texel positions) and its 2x2 (half: offsets), when the mesh has its own. */
 static const VkFormat GBUF_LM_UV_FORMAT = VK_FORMAT_R32G32_SFLOAT, GBUF_LM_FRAME_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
+/* The vertex colour (NACRE_SURFACE_VERTEX_COLOR): half floats hold [0, 1] to 1/2048. */
+static const VkFormat GBUF_COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 static void note_pipeline(nacre_renderer *r, nacre_object *o, const nacre_variant_key *key, bool built)
 {
@@ -36,7 +38,7 @@ static nacre_result get_pipeline_for(nacre_renderer *r, nacre_object *o, nacre_p
                                      VkFormat depth, VkPipeline *out, nacre_error *err)
 {
     nacre_variant_targets t = {r->lm_format, color, GBUF_FORMAT, GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT, o->use_stretch,
-                               depth};
+                               depth, GBUF_COLOR_FORMAT};
     nacre_variant_key key = nacre_variant_key_make(o->spec, prog, &t);
     bool built;
     nacre_result res = nacre_pipeline_get(r->ctx, &key, out, &built, err);
@@ -69,13 +71,12 @@ static nacre_result make_target_mips(nacre_renderer *r, nacre_object *o, const c
 /* The two G-buffer targets of own light-map UVs on the compute path, shared by the renderer's
  * objects: made by the first object that needs them (here, below renderer.c, which never calls
  * back into object.c's callers). */
-static nacre_result gbuffer_lm(nacre_renderer *r, nacre_error *err)
+static nacre_result gbuffer_extra(nacre_renderer *r, int first, int count, const char *const *names,
+                                  const char *const *formats, const VkFormat *fmt, nacre_error *err)
 {
-    if (r->gbuf[3].image) return NACRE_OK;
-    static const char *names[2] = {"gbuffer-lightmap-uv", "gbuffer-lightmap-frame"}, *formats[2] = {"rg32f", "rgba16f"};
-    const VkFormat fmt[2] = {GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT};
-    for (int i = 0; i < 2; ++i) {
-        nacre_gpu_image *img = &r->gbuf[3 + i];
+    if (r->gbuf[first].image) return NACRE_OK;
+    for (int i = 0; i < count; ++i) {
+        nacre_gpu_image *img = &r->gbuf[first + i];
         const VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
         nacre_result res =
             nacre_image_create(r->ctx, (uint32_t)r->width, (uint32_t)r->height, 1, 1, fmt[i], usage, false, img, err);
@@ -83,6 +84,21 @@ static nacre_result gbuffer_lm(nacre_renderer *r, nacre_error *err)
         nacre_stats_add_target(&r->stats, names[i], img, formats[i]);
     }
     return NACRE_OK;
+}
+
+static nacre_result gbuffer_lm(nacre_renderer *r, nacre_error *err)
+{
+    static const char *names[2] = {"gbuffer-lightmap-uv", "gbuffer-lightmap-frame"}, *formats[2] = {"rg32f", "rgba16f"};
+    const VkFormat fmt[2] = {GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT};
+    return gbuffer_extra(r, 3, 2, names, formats, fmt, err);
+}
+
+/* The vertex colour's target (gbuf 5), likewise made by the first object whose composite reads it. */
+static nacre_result gbuffer_color(nacre_renderer *r, nacre_error *err)
+{
+    static const char *names[1] = {"gbuffer-vertex-color"}, *formats[1] = {"rgba16f"};
+    const VkFormat fmt[1] = {GBUF_COLOR_FORMAT};
+    return gbuffer_extra(r, 5, 1, names, formats, fmt, err);
 }
 
 static nacre_result make_target(nacre_renderer *r, nacre_object *o, const char *name, uint32_t w, uint32_t h,
@@ -160,6 +176,8 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     bool lm = comp && o->lm_own_uv;
     IMG(NACRE_B_GBUF3, clamp, lm ? r->gbuf[3].view : d2, lm ? RO : GEN, false);
     IMG(NACRE_B_GBUF4, clamp, lm ? r->gbuf[4].view : d2, lm ? RO : GEN, false);
+    bool vc = comp && o->params.vertex_color;
+    IMG(NACRE_B_GBUF5, clamp, vc ? r->gbuf[5].view : d2, vc ? RO : GEN, false);
     VkImageView tmp = o->prop_tmp.view ? o->prop_tmp.view : da;
     IMG(NACRE_B_PROP_TMP, clamp, tmp_in ? tmp_in : tmp, GEN, false);
     IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp_out ? tmp_out : tmp, GEN, true);
@@ -461,6 +479,8 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
     memcpy(o->layer_ssbo.mapped, o->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
     if (o->use_lightmaps && (res = create_lightmap_targets(r, o, err))) return res;
     if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = gbuffer_lm(r, err)))
+        return res;
+    if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->params.vertex_color && (res = gbuffer_color(r, err)))
         return res;
     if ((res = create_descriptors(r, o, err))) return res;
     return nacre_object_pipelines(r, o, err);

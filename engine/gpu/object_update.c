@@ -13,7 +13,8 @@ static bool same_resources(const nacre_object *a, const nacre_object *b)
 {
     if (a->layer_count != b->layer_count || a->lighting != b->lighting || a->use_lightmaps != b->use_lightmaps ||
         a->gaussian != b->gaussian || a->pyramid != b->pyramid || a->lm_size != b->lm_size ||
-        a->lm_own_uv != b->lm_own_uv || a->use_stretch != b->use_stretch)
+        a->lm_own_uv != b->lm_own_uv || a->use_stretch != b->use_stretch ||
+        a->params.vertex_color != b->params.vertex_color) /* the G-buffer's colour target */
         return false;
     /* The Gaussian's temporary has a layer per light channel. */
     if (a->gaussian && a->spec[NACRE_SC_LIGHT_CHANNELS] != b->spec[NACRE_SC_LIGHT_CHANNELS]) return false;

@@ -247,11 +247,12 @@ static void record_compute(nacre_renderer *r)
         int pass = pass_begin(r, o, true, "gbuffer");
         nacre_gpu_image *g[NACRE_MAX_COLOR_ATTACHMENTS] = {&r->gbuf[0], &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
         uint32_t n = o->lm_own_uv ? 5 : 3; /* the light-map UV and its 2x2 besides */
+        if (o->params.vertex_color) g[n++] = &r->gbuf[5]; /* and the vertex colour after them */
         begin_camera_pass(r, g, n, i == 0, i + 1 < r->object_count);
         bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_gbuffer, o->set_main);
         draw_mesh(r, o);
         vkCmdEndRendering(cmd);
-        for (uint32_t k = 0; k < n; ++k) to_sampled(cmd, &r->gbuf[k]);
+        for (uint32_t k = 0; k < n; ++k) to_sampled(cmd, g[k]);
         pass_end(r, pass);
         pass = pass_begin(r, o, true, "composite");
         if (i > 0) compute_to_compute(cmd); /* the objects before wrote their pixels */

@@ -132,7 +132,8 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
         {4, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, uv_density)},
         {5, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, lm_uv)},
         {6, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(nacre_vertex, lm_density)},
-        {7, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(nacre_vertex, lm_from_uv)}};
+        {7, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(nacre_vertex, lm_from_uv)},
+        {8, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(nacre_vertex, color)}};
     VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
                                                .vertexBindingDescriptionCount = 1, .pVertexBindingDescriptions = &vb,
                                                .vertexAttributeDescriptionCount = (uint32_t)NACRE_ARRAY_LEN(va),

@@ -257,7 +257,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
     if (r->sampler_repeat) vkDestroySampler(dev, r->sampler_repeat, NULL);
     if (r->sampler_clamp) vkDestroySampler(dev, r->sampler_clamp, NULL);
     nacre_gpu_image *imgs[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->color, &r->depth, &r->gbuf[0],
-                               &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
+                               &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4], &r->gbuf[5]};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     free(r->objects);
     free(r->object_stats);

@@ -122,7 +122,8 @@ struct nacre_renderer {
     nacre_object_stats *object_stats;
 
     nacre_gpu_image dummy_array, dummy_2d, dummy_2d_f32; /* f32: storage stand-in for rgba32f light maps */
-    nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: an object with lm_own_uv */
+    nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: an object with lm_own_uv;
+                                                                      5: one with vertex colours */
     VkImageLayout color_layout;
     VkSampler sampler_repeat, sampler_clamp;
     VkQueryPool queries;          /* 2 * NACRE_STATS_MAX_PASSES per slot */

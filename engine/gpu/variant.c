@@ -88,6 +88,9 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
             k.color_count = 5;
             k.color_formats[3] = t->gbuf_lm_uv_format, k.color_formats[4] = t->gbuf_lm_frame_format;
         }
+        k.spec[NACRE_SC_SURFACE] = s[NACRE_SC_SURFACE] & NACRE_SURFACE_VERTEX_COLOR;
+        if (k.spec[NACRE_SC_SURFACE]) /* the vertex colour after them */
+            k.color_formats[k.color_count++] = t->gbuf_color_format;
         break;
     case NACRE_PROG_COMPOSITE_FRAG:
         k.depth_format = t->depth_format ? t->depth_format : VK_FORMAT_D32_SFLOAT;

@@ -26,6 +26,7 @@ typedef struct nacre_variant_targets {
     uint32_t gbuf_lm_uv_format, gbuf_lm_frame_format; /* the two more with an own light-map UV */
     bool stretch;          /* the light-map pass also writes the stretch map */
     uint32_t depth_format; /* the camera passes' depth attachment; 0: D32_SFLOAT (nacre's own) */
+    uint32_t gbuf_color_format; /* the one more with vertex colours (NACRE_SURFACE_VERTEX_COLOR) */
 } nacre_variant_targets;
 
 /* `prog`, or the program that replaces it for the light-map format (programs.def's f32). */

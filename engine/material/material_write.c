@@ -217,6 +217,7 @@ static bool present(const schema_key *k, const void *base)
     if (k->flags & SCHEMA_OMIT_DEFAULT) {
         const void *f = schema_field_c(k, base);
         if (k->type == SCHEMA_ENUM) return *(const int *)f != (int)k->def[0];
+        if (k->type == SCHEMA_BOOL) return *(const bool *)f != (k->def[0] != 0);
         const int n = k->type == SCHEMA_NUMBER ? 1 : 3;
         for (int c = 0; c < n; ++c)
             if (((const float *)f)[c] != schema_to_stored(k, k->def[c], 0)) return true;

@@ -94,6 +94,12 @@ void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mes
                                             .radius_m = r};
     }
     p->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
+    /* Only where a colour is not white: elsewhere the product is the base, and the composite
+     * (and the G-buffer's colour target) stay as they were. */
+    for (uint32_t i = 0; m->vertex_color && !p->vertex_color && i < mesh->vertex_count; ++i) {
+        const float *c = mesh->vertices[i].color;
+        p->vertex_color = c[0] != 1.0f || c[1] != 1.0f || c[2] != 1.0f;
+    }
     /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
      * light-map density changes from island to island. */
     p->stretch = m->lighting == NACRE_LIGHTING_LIGHTMAP && (!mesh->uv_density_uniform || p->lm_own_uv);
@@ -150,6 +156,7 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     for (int k = 0; k < p->layer_count; ++k)
         for (int c = 0; c < 3; ++c)
             if ((float)p->layers[k].base_factor[c] != 1.0f) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_BASE_FACTOR;
+    if (p->vertex_color) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_VERTEX_COLOR;
     spec[NACRE_SC_STRETCH] = p->stretch;
     spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;

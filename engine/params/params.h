@@ -48,6 +48,7 @@ typedef struct nacre_params {
     struct GpuLayer gpu[NACRE_MAX_LAYERS];    /* the storage buffer, `layers` in float */
     struct PassPush propagate[NACRE_MAX_LAYERS]; /* push constants of propagation step k >= 1 */
     bool stretch;                             /* light-map mode on a mesh of varying density, or with lm_own_uv */
+    bool vertex_color;                        /* material vertex_color on a mesh with a colour that is not white */
     bool lm_own_uv;                           /* light-map mode through the mesh's own light-map UV (not UV0) */
     float bounds_min[3], bounds_max[3], density_mean[2];
     float ambient[3], spec_strength, spec_power;

@@ -12,6 +12,7 @@ typedef struct ref_surface {
     double N[3], T[3], B[3];
     double density[2];
     double footprint;
+    double color[3]; /* the vertex colour (nacre_vertex.color) */
 } ref_surface;
 
 /* Ambient excluded: sum over lights of colour x falloff x max(N.L, 0), clamped to 60000. */

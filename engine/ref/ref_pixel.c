@@ -89,6 +89,7 @@ static void surface_at(const ref_scene *sc, int64_t tri, double b1, double b2, r
         for (int a = 0; a < 3; ++a) s->P[a] += w[c] * v->position[a], n[a] += w[c] * v->normal[a];
         for (int a = 0; a < 4; ++a) t[a] += w[c] * v->tangent[a];
         for (int a = 0; a < 2; ++a) s->uv[a] += w[c] * v->uv[a], s->density[a] += w[c] * v->uv_density[a];
+        for (int a = 0; a < 3; ++a) s->color[a] += w[c] * v->color[a];
     }
     ref_safe_normalize(n, Z, s->N);
     double fb[3], fbn[3];

@@ -166,6 +166,8 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     }
 
     for (int c = 0; c < 3; ++c) base[c] *= l->base_factor[c]; /* layer_base()'s "base_factor" */
+    if (k == 0 && sc->m->vertex_color) /* shade()'s COLOR_0 (material "vertex_color") */
+        for (int c = 0; c < 3; ++c) base[c] *= s->color[c];
     if (k == 0) memcpy(px->base0, base, sizeof px->base0);
 
     double alpha = ref_sat(l->opacity);

@@ -37,6 +37,8 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
     m->name = strdup(name);
     /* One layer has nothing below it to light: normal taps need no light maps. */
     m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    /* glTF: COLOR_0 multiplies the base colour (white where a mesh has none). */
+    m->vertex_color = true;
     nacre_layer *L = &m->layers[0];
     bool ok = m->name != NULL;
     /* A primitive without a material keeps nacre's default layer (grey, no highlight). */

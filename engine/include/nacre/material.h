@@ -136,6 +136,8 @@ typedef struct nacre_material {
     float specular_metallic;     /* GGX: [0, 1]; default 0 */
     float emission[3];           /* unlit light of the outer surface, linear RGB; default 0 */
     float occlusion_strength;    /* [0, 1]; default 1 */
+    bool vertex_color;           /* the mesh's COLOR_0 multiplies layer 0's base; default false (the
+                                  * glTF fallback sets it) */
     /* The outer surface's maps, resolved paths or NULL (NACRE_SURFACE_MAPS lists them). */
     char *metallic_roughness_path; /* GGX: G x roughness, B x metallic, linear */
     char *occlusion_path;        /* R: ambient occlusion of layer 0, linear */
