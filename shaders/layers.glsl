@@ -27,10 +27,44 @@ float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * s
 
 #include "pbr.glsl"
 
+/* Layer k's sampler modes (material wrap_u, wrap_v, filter, minify: glTF's samplers). One
+ * repeat/linear sampler serves each map array, whose layers may each want other modes, so the
+ * modes are applied to the UV before the read: clamp keeps it within half a texel of the edges
+ * (of the level read), mirror folds it into [0, 1] first, nearest moves it to its texel's centre
+ * (so the bilinear read is that texel). Compiled only where some layer sets one (SAMPLERS). */
+bool samplers_on(int k) { return (SURFACE & uint(NACRE_SURFACE_SAMPLERS)) != 0u && layers[k].sampling != 0u; }
+
+float wrap_axis(float x, uint mode, float half_texel)
+{
+    if (mode == 0u) return x;
+    if (mode == 2u) x = 1.0 - abs(x - 2.0 * floor(0.5 * x) - 1.0); /* mirror: a triangle wave of period 2 */
+    return clamp(x, half_texel, 1.0 - half_texel);
+}
+
+vec2 sampler_uv(int k, vec2 uv, vec2 size)
+{
+    if (!samplers_on(k)) return uv;
+    uint m = layers[k].sampling;
+    vec2 h = 0.5 / size;
+    uv = vec2(wrap_axis(uv.x, (m >> NACRE_SAMPLER_WRAP_U_SHIFT) & 3u, h.x), wrap_axis(uv.y, (m >> NACRE_SAMPLER_WRAP_V_SHIFT) & 3u, h.y));
+    if ((m & uint(NACRE_SAMPLER_NEAREST)) != 0u) uv = (floor(uv * size) + 0.5) / size;
+    return uv;
+}
+
+/* The footprint a lookup of layer k's maps filters: none when it reads the full-size level alone. */
+float layer_footprint(int k, float footprint)
+{
+    return samplers_on(k) && (layers[k].sampling & uint(NACRE_SAMPLER_BASE_LEVEL)) != 0u ? 0.0 : footprint;
+}
+
+/* The size in texels of `lod` of an array (lod_for's whole levels; below 0 the full size). */
+vec2 level_size(ivec3 size0, float lod) { return max(vec2(size0.xy) / exp2(max(lod, 0.0)), vec2(1.0)); }
+
 /* Tangent-space normal of layer k's map at uv (flat when the layer has none). */
 vec3 layer_normal(int k, vec2 uv, float lod)
 {
     if (!has_normal_map(k)) return vec3(0.0, 0.0, 1.0);
+    uv = sampler_uv(k, uv, level_size(textureSize(normal_maps, 0), lod));
     vec3 t = textureLod(normal_maps, vec3(uv, float(layers[k].normal_map)), lod).xyz * 2.0 - 1.0;
     t.xy *= layers[k].normal_strength;
     return safe_normalize(t, vec3(0.0, 0.0, 1.0));
@@ -56,11 +90,12 @@ vec4 layer_base_disc(int k, vec2 uv, vec2 r_uv, float footprint)
     if (BASE_PYRAMID != 0u && k > 0) return pyramid_read(base_maps, idx, uv, blur ? r_uv : vec2(0.0), footprint);
     /* Taps are spread over the disc; sample a mip whose texels match their spacing. */
     float spacing = blur ? 2.0 * max(r_uv.x, r_uv.y) * inversesqrt(float(DISC + 1)) : 0.0;
-    float lod = lod_for(max(footprint, spacing), size);
-    vec4 acc = textureLod(base_maps, vec3(uv, idx), lod);
+    float lod = lod_for(max(layer_footprint(k, footprint), spacing), size);
+    vec2 lsize = level_size(textureSize(base_maps, 0), lod);
+    vec4 acc = textureLod(base_maps, vec3(sampler_uv(k, uv, lsize), idx), lod);
     if (blur) {
         [[unroll]] for (int i = 0; i < DISC; ++i)
-            acc += textureLod(base_maps, vec3(uv + poisson_tap(i) * r_uv, idx), lod);
+            acc += textureLod(base_maps, vec3(sampler_uv(k, uv + poisson_tap(i) * r_uv, lsize), idx), lod);
         acc *= 1.0 / float(DISC + 1);
     }
     return acc;
@@ -101,9 +136,10 @@ float layer_opacity(int k, vec2 uv, vec2 r_uv, float footprint, vec4 base)
     float a = base.a;
     if (layers[k].opacity_from_base == 0u && BASE_PYRAMID != 0u && k > 0)
         a = pyramid_read(opacity_maps, float(layers[k].opacity_map), uv, r_uv, footprint).r;
-    else if (layers[k].opacity_from_base == 0u)
-        a = textureLod(opacity_maps, vec3(uv, float(layers[k].opacity_map)),
-                       lod_for(max(footprint, 2.0 * max(r_uv.x, r_uv.y)), float(textureSize(opacity_maps, 0).x))).r;
+    else if (layers[k].opacity_from_base == 0u) {
+        float lod = lod_for(max(layer_footprint(k, footprint), 2.0 * max(r_uv.x, r_uv.y)), float(textureSize(opacity_maps, 0).x));
+        a = textureLod(opacity_maps, vec3(sampler_uv(k, uv, level_size(textureSize(opacity_maps, 0), lod)), float(layers[k].opacity_map)), lod).r;
+    }
     return sat(a * layers[k].opacity);
 }
 
@@ -124,13 +160,13 @@ vec3 inner_light_disc(Surface s, vec2 uv, float r_m)
     vec2 r_uv = vec2(r_m) / s.density;
     if (LIGHTING == LIGHTING_BLURRED_NORMAL || !has_normal_map(0)) {
         /* Low-frequency normal: the outer normal map at the mip whose texels span the blur. */
-        float lod = has_normal_map(0) ? lod_for(max(max(r_uv.x, r_uv.y), s.footprint), float(textureSize(normal_maps, 0).x)) : 0.0;
+        float lod = has_normal_map(0) ? lod_for(max(max(r_uv.x, r_uv.y), layer_footprint(0, s.footprint)), float(textureSize(normal_maps, 0).x)) : 0.0;
         vec3 N = to_world(s, layer_normal(0, uv, lod));
         return ambient_at(N) + direct_light(N, s.P);
     }
     /* normal-taps: N.L averaged over Poisson taps of the outer normal map (the talk's first
      * optimization), centred where the light reaching this layer entered. */
-    float lod = lod_for(s.footprint, float(textureSize(normal_maps, 0).x));
+    float lod = lod_for(layer_footprint(0, s.footprint), float(textureSize(normal_maps, 0).x));
     vec3 Nc = to_world(s, layer_normal(0, uv, lod));
     vec3 acc = direct_light(Nc, s.P);
     if (max(r_uv.x, r_uv.y) > 0.0) {
@@ -230,7 +266,7 @@ vec4 shade(Surface s)
     s.density = safe_density(s.density);
     vec3 Vw = safe_normalize(frame.eye - s.P, s.N);
     vec3 V = vec3(dot(Vw, s.T), dot(Vw, s.B), dot(Vw, s.N));
-    vec3 n0 = layer_normal(0, s.uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x)));
+    vec3 n0 = layer_normal(0, s.uv, lod_for(layer_footprint(0, s.footprint), float(textureSize(normal_maps, 0).x)));
     vec3 N0w = to_world(s, n0);
     /* View-dependent attenuation, the talk's N.V generalized by per-interface exponents. */
     float mu = clamp(dot(n0, V), float(NACRE_MU_MIN), 1.0);
@@ -299,7 +335,7 @@ vec4 shade(Surface s)
         view_t *= t_k;
         light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint;
         /* An inner normal map bends the transmission vector for the layers below it. */
-        if (k > 0 && has_normal_map(k)) Tv = transmission(V, layer_normal(k, uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x))));
+        if (k > 0 && has_normal_map(k)) Tv = transmission(V, layer_normal(k, uv, lod_for(layer_footprint(k, s.footprint), float(textureSize(normal_maps, 0).x))));
         /* Checked every fourth layer: on SIMD CPUs each exit test costs mask upkeep in every
          * later layer; what the skipped tests leave is still under the same bound. With
          * interreflection, light bounced back up from below keeps deep layers in view longer

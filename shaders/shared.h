@@ -90,6 +90,13 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_SURFACE_EMISSION_MAP 8 /* frame.emission_map (base array, sRGB) x emission */
 #define NACRE_SURFACE_BASE_FACTOR 16 /* some layer's base_factor is not 1: the bases are multiplied */
 #define NACRE_SURFACE_VERTEX_COLOR 32 /* material vertex_color on a mesh with colours: layer 0's base x COLOR_0 */
+#define NACRE_SURFACE_SAMPLERS 64 /* some layer's GpuLayer.sampling is not 0: its maps' UVs are wrapped first */
+/* GpuLayer.sampling's bits (material wrap_u, wrap_v, filter, minify; 0 is repeat, linear, mipmaps).
+ * Wrap modes are nacre_wrap's values: 1 clamp, 2 mirror. */
+#define NACRE_SAMPLER_WRAP_U_SHIFT 0
+#define NACRE_SAMPLER_WRAP_V_SHIFT 2
+#define NACRE_SAMPLER_NEAREST 16 /* magnified: the nearest texel */
+#define NACRE_SAMPLER_BASE_LEVEL 32 /* minified: the full-size level (the footprint counts as 0) */
 /* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
  * highlight's centre and well below the half-float range there. */
 #define NACRE_GGX_ALPHA_MIN 0.0025
@@ -186,6 +193,7 @@ struct GpuLayer {
     NACRE_GPU_SCALAR_##gpu(shape, field)
 #include "nacre/material_keys.def"
 #undef NACRE_KEY
+    NACRE_UINT sampling; /* NACRE_SAMPLER_* bits of the layer's maps (params.c from four keys) */
 };
 
 /* Push constants, 32 bytes, shared by the compute passes. */

@@ -82,4 +82,10 @@ if(TARGET nacre_ref)
   # leave-out (white vertices bit-identical, no G-buffer target), tests/data/geo/color.gltf in a scene.
   nacre_add_test(NAME test_vertex_color SOURCES test_vertex_color.c)
   target_link_libraries(test_vertex_color PRIVATE nacre_test_render nacre_ref)
+
+  # Per-layer sampler modes (wrap_u, wrap_v, filter, minify; glTF's samplers): the reference's
+  # reads, the GPU against it in each mode on both paths, leave-out, the glTF fallback's modes.
+  nacre_add_test(NAME test_sampler_modes SOURCES test_sampler_modes.c)
+  target_link_libraries(test_sampler_modes PRIVATE nacre_test_render nacre_ref nacre_scene)
+  target_include_directories(test_sampler_modes PRIVATE ${PROJECT_SOURCE_DIR}/engine/ref)
 endif()

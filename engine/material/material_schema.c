@@ -16,6 +16,9 @@ static const char *const blur_law_names[] = {"gap", "depth"};
 static const char *const propagation_names[] = {"disc", "gaussian", "pyramid"};
 static const char *const base_blur_names[] = {"taps", "pyramid"};
 static const char *const specular_model_names[] = {"blinn_phong", "ggx"};
+static const char *const wrap_names[] = {"repeat", "clamp", "mirror"};
+static const char *const filter_names[] = {"linear", "nearest"};
+static const char *const minify_names[] = {"mipmaps", "base"};
 static const char *const unit_names[] = {"m", "cm", "mm", "um"};
 static const double unit_metres[] = {1.0, 0.01, 0.001, 1e-6};
 
@@ -25,6 +28,10 @@ _Static_assert(COUNT(blur_law_names) == NACRE_BLUR_LAW_COUNT, "a name for every 
 _Static_assert(COUNT(propagation_names) == NACRE_PROPAGATION_COUNT, "a name for every propagation");
 _Static_assert(COUNT(base_blur_names) == NACRE_BASE_BLUR_COUNT, "a name for every base blur");
 _Static_assert(COUNT(specular_model_names) == NACRE_SPECULAR_MODEL_COUNT, "a name for every specular model");
+_Static_assert(COUNT(wrap_names) == NACRE_WRAP_COUNT && COUNT(filter_names) == NACRE_FILTER_COUNT &&
+                   COUNT(minify_names) == NACRE_MINIFY_COUNT && sizeof(nacre_wrap) == sizeof(int) &&
+                   sizeof(nacre_filter) == sizeof(int) && sizeof(nacre_minify) == sizeof(int),
+               "a name for every sampler mode, stored as int");
 /* SCHEMA_ENUM members are read and written as int. */
 _Static_assert(sizeof(nacre_lighting) == sizeof(int) && sizeof(nacre_blur_law) == sizeof(int) &&
                    sizeof(nacre_propagation) == sizeof(int) && sizeof(nacre_base_blur) == sizeof(int) &&

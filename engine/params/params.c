@@ -7,6 +7,8 @@
 #include <string.h>
 
 _Static_assert(NACRE_MAX_LAYERS <= 64, "layer bit sets are two 32-bit specialization constants");
+_Static_assert(NACRE_WRAP_REPEAT == 0 && NACRE_WRAP_CLAMP == 1 && NACRE_WRAP_MIRROR == 2,
+               "GpuLayer.sampler holds nacre_wrap's values in two bits per axis");
 
 void nacre_params_layers(const nacre_material *m, const int *base_map, const int *opacity_map,
                          const int *normal_map, nacre_layer_params out[NACRE_MAX_LAYERS])
@@ -24,6 +26,9 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
         p->base_map = base_map[k], p->opacity_map = opacity_map[k], p->normal_map = normal_map[k];
         p->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
         p->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
+        p->sampler = (uint32_t)l->wrap_u << NACRE_SAMPLER_WRAP_U_SHIFT | (uint32_t)l->wrap_v << NACRE_SAMPLER_WRAP_V_SHIFT |
+                     (l->filter == NACRE_FILTER_NEAREST ? NACRE_SAMPLER_NEAREST : 0u) |
+                     (l->minify == NACRE_MINIFY_BASE ? NACRE_SAMPLER_BASE_LEVEL : 0u);
         nacre_material_light_radii(m, k, p->light_r, p->light_R);
         p->cum_depth = cum;
         p->exponent = next / ref;
@@ -49,6 +54,7 @@ static struct GpuLayer gpu_layer(const nacre_layer_params *p)
         .opacity_map = p->opacity_map,
         .opacity_from_base = p->op_base_alpha,
         .normal_map = p->normal_map,
+        .sampling = p->sampler,
         .exponent = (float)p->exponent,
         .light_radius = vec3_of(p->light_R),
     };
@@ -157,6 +163,8 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
         for (int c = 0; c < 3; ++c)
             if ((float)p->layers[k].base_factor[c] != 1.0f) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_BASE_FACTOR;
     if (p->vertex_color) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_VERTEX_COLOR;
+    for (int k = 0; k < p->layer_count; ++k)
+        if (p->layers[k].sampler != 0) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_SAMPLERS;
     spec[NACRE_SC_STRETCH] = p->stretch;
     spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;

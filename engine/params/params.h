@@ -22,6 +22,7 @@ typedef struct nacre_layer_params {
     int base_map, opacity_map, normal_map; /* texture-array layers, -1 when the layer has none */
     bool op_map;        /* opacity from a map or the base alpha (the OPMAP bit) */
     bool op_base_alpha; /* ... from the base alpha */
+    uint32_t sampler;   /* NACRE_SAMPLER_* bits (wrap_u, wrap_v, filter, minify) */
     double cum_depth;   /* sum of d_j for j <= k */
     double exponent;    /* e_k = d_{k+1} / D_ref */
     double light_r[3];  /* r_k per channel, light blur radius from layer k-1 (m) */

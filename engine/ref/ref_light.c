@@ -35,7 +35,7 @@ void ref_ambient_at(const ref_scene *sc, const double Nw[3], double out[3])
     for (int c = 0; c < 3; ++c) out[c] = sc->ambient[c] + fmin(e[c], NACRE_LIGHT_MAX);
 }
 
-void ref_layer_normal(const ref_scene *sc, int k, double u, double v, double side, double n[3])
+void ref_layer_normal(const ref_scene *sc, int k, uint32_t mode, double u, double v, double side, double n[3])
 {
     const ref_layer *l = &sc->layers[k];
     if (l->normal_map < 0) {
@@ -43,7 +43,8 @@ void ref_layer_normal(const ref_scene *sc, int k, double u, double v, double sid
         return;
     }
     double t[3];
-    ref_tex_box(&sc->normal, l->normal_map, u, v, side, t);
+    if (mode & NACRE_SAMPLER_BASE_LEVEL) side = 0; /* layer_footprint(): the full-size level */
+    ref_tex_box_mode(&sc->normal, l->normal_map, mode, u, v, side, t);
     for (int c = 0; c < 3; ++c) t[c] = t[c] * 2.0 - 1.0;
     t[0] *= l->normal_strength, t[1] *= l->normal_strength;
     ref_safe_normalize(t, Z, n);

@@ -19,8 +19,10 @@ typedef struct ref_surface {
 void ref_direct_light(const ref_scene *sc, const double Nw[3], const double P[3], double out[3]);
 /* common.glsl's ambient_at(): the material's ambient plus the environment's irradiance at Nw. */
 void ref_ambient_at(const ref_scene *sc, const double Nw[3], double out[3]);
-/* Tangent-space normal of layer k's map at uv, box-filtered over `side` normal-map texels. */
-void ref_layer_normal(const ref_scene *sc, int k, double u, double v, double side, double n[3]);
+/* Tangent-space normal of layer k's map at uv, box-filtered over `side` normal-map texels (the
+ * pixel's footprint), under the sampler modes `mode` (the layer's, as layers.glsl's
+ * layer_normal; 0 for the light-map raster's read, which has none). */
+void ref_layer_normal(const ref_scene *sc, int k, uint32_t mode, double u, double v, double side, double n[3]);
 /* A tangent-space normal in world space, through the surface's frame. */
 void ref_to_world(const ref_surface *s, const double n[3], double out[3]);
 

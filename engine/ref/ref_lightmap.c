@@ -125,7 +125,7 @@ static void outer_row(void *vctx, int j, int thread)
         if (tan[3] < 0)
             for (int a = 0; a < 3; ++a) s.B[a] = -s.B[a];
         double n[3], Nw[3], E[3];
-        ref_layer_normal(sc, 0, px / S, py / S, 0.0, n);
+        ref_layer_normal(sc, 0, 0, px / S, py / S, 0.0, n);
         ref_to_world(&s, n, Nw);
         double A[3];
         ref_direct_light(sc, Nw, P, E);

@@ -140,7 +140,7 @@ void ref_pixel_init(const ref_scene *sc, int x, int y, ref_pixel *px)
     double e[3] = {sc->eye[0] - s->P[0], sc->eye[1] - s->P[1], sc->eye[2] - s->P[2]}, n0[3];
     ref_safe_normalize(e, s->N, px->Vw);
     px->V[0] = ref_dot(px->Vw, s->T), px->V[1] = ref_dot(px->Vw, s->B), px->V[2] = ref_dot(px->Vw, s->N);
-    ref_layer_normal(sc, 0, s->uv[0], s->uv[1], s->footprint * sc->normal.w, n0);
+    ref_layer_normal(sc, 0, sc->layers[0].sampler, s->uv[0], s->uv[1], s->footprint * sc->normal.w, n0);
     ref_to_world(s, n0, px->N0w);
     double mu = fmin(fmax(ref_dot(n0, px->V), NACRE_MU_MIN), 1.0);
     px->mu = mu >= NACRE_MU_MIN ? mu : NACRE_MU_MIN; /* NaN -> the floor */
@@ -163,6 +163,6 @@ void ref_pixel_bend(const ref_scene *sc, ref_pixel *px, int k)
 {
     if (k == 0 || sc->layers[k].normal_map < 0) return;
     double n[3];
-    ref_layer_normal(sc, k, px->uv[0], px->uv[1], px->s.footprint * sc->normal.w, n);
+    ref_layer_normal(sc, k, sc->layers[k].sampler, px->uv[0], px->uv[1], px->s.footprint * sc->normal.w, n);
     transmission(sc, px->V, n, px->Tv);
 }

@@ -24,6 +24,7 @@ static const double Z[3] = {0, 0, 1};
 typedef struct box_disc {
     const ref_tex *tex;
     int layer;
+    uint32_t mode; /* the layer's sampler modes */
     double u, v, ru, rv, side;
     bool gauss; /* (px, py) is warped onto the Gaussian of sigma (ru, rv) / 2 */
 } box_disc;
@@ -33,21 +34,22 @@ static void box_disc_fn(const void *ctx, double px, double py, double *out)
 {
     const box_disc *b = ctx;
     double g = b->gauss ? 0.5 * ref_gauss_warp(px, py) : 1.0; /* sigma = r/2 */
-    ref_tex_box(b->tex, b->layer, b->u + px * g * b->ru, b->v + py * g * b->rv, b->side, out);
+    ref_tex_box_mode(b->tex, b->layer, b->mode, b->u + px * g * b->ru, b->v + py * g * b->rv, b->side, out);
 }
 
 /* Mean of `tex` over the ellipse (ru, rv) around (u, v), each point filtered over the pixel's
  * footprint square; the footprint alone when the radius is 0. With gauss (base_blur "pyramid")
  * the mean is the Gaussian of the disc's variance (sigma = r/2 per axis) the pyramid stands for. */
-static void blurred_read(const ref_scene *sc, const ref_tex *tex, int layer, double u, double v, double ru, double rv,
-                         double footprint, bool gauss, ref_counters *cnt, double *out)
+static void blurred_read(const ref_scene *sc, const ref_tex *tex, int layer, uint32_t mode, double u, double v,
+                         double ru, double rv, double footprint, bool gauss, ref_counters *cnt, double *out)
 {
-    const double side = footprint * tex->w;
+    /* layer_footprint(): the full-size level reads no footprint. */
+    const double side = mode & NACRE_SAMPLER_BASE_LEVEL ? 0.0 : footprint * tex->w;
     if (!(fmax(ru, rv) > 0)) {
-        ref_tex_box(tex, layer, u, v, side, out);
+        ref_tex_box_mode(tex, layer, mode, u, v, side, out);
         return;
     }
-    box_disc b = {tex, layer, u, v, ru, rv, side, gauss};
+    box_disc b = {tex, layer, mode, u, v, ru, rv, side, gauss};
     /* Detail: a texel, or the footprint when that is wider; the Gaussian reaches further. */
     double extent = fmax(ru * tex->w, rv * tex->h) / fmax(side, 1.0) * (gauss ? 0.5 * REF_GAUSS_REACH_SIGMAS : 1.0);
     ref_disc_mean(&sc->disc, box_disc_fn, &b, tex->channels, -1, extent, sc->tol, out, cnt);
@@ -64,7 +66,7 @@ static void light_disc_fn(const void *ctx, double px, double py, double *out)
 {
     const light_disc *l = ctx;
     double n[3], Nw[3];
-    ref_layer_normal(l->sc, 0, l->u + px * l->ru, l->v + py * l->rv, l->side, n);
+    ref_layer_normal(l->sc, 0, l->sc->layers[0].sampler, l->u + px * l->ru, l->v + py * l->rv, l->side, n);
     ref_to_world(l->s, n, Nw);
     ref_direct_light(l->sc, Nw, l->s->P, out);
 }
@@ -82,7 +84,7 @@ static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R,
         if (nm >= 0) {
             /* The disc mean of the normal map (texel values, as a mip holds them), renormalized. */
             double t[3];
-            blurred_read(sc, &sc->normal, nm, px->uv[0], px->uv[1], ru, rv, s->footprint, false, cnt, t);
+            blurred_read(sc, &sc->normal, nm, sc->layers[0].sampler, px->uv[0], px->uv[1], ru, rv, s->footprint, false, cnt, t);
             for (int c = 0; c < 3; ++c) t[c] = t[c] * 2.0 - 1.0;
             t[0] *= sc->layers[0].normal_strength, t[1] *= sc->layers[0].normal_strength;
             ref_safe_normalize(t, Z, n);
@@ -93,7 +95,7 @@ static void inner_light_disc(const ref_scene *sc, const ref_pixel *px, double R,
     } else {
         /* The environment at the centre tap's normal, as layers.glsl takes it. */
         double n[3], Nw[3];
-        ref_layer_normal(sc, 0, px->uv[0], px->uv[1], 0.0, n);
+        ref_layer_normal(sc, 0, sc->layers[0].sampler, px->uv[0], px->uv[1], 0.0, n);
         ref_to_world(s, n, Nw);
         ref_ambient_at(sc, Nw, A);
         light_disc l = {sc, s, px->uv[0], px->uv[1], ru, rv, s->footprint * sc->normal.w};
@@ -155,11 +157,11 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     const bool pyr = sc->m->base_blur == NACRE_BASE_BLUR_PYRAMID;
     if (l->base_map >= 0) {
         double t[4] = {0, 0, 0, 0};
-        blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], ru, rv, s->footprint, pyr, cnt, base);
+        blurred_read(sc, &sc->base, l->base_map, l->sampler, px->uv[0], px->uv[1], ru, rv, s->footprint, pyr, cnt, base);
         for (int c = 0; c < 3; ++c) {
             if (r[c] == r[w]) continue;
             if (c == 0 || r[c] != r[c - 1] || r[c - 1] == r[w])
-                blurred_read(sc, &sc->base, l->base_map, px->uv[0], px->uv[1], r[c] / s->density[0],
+                blurred_read(sc, &sc->base, l->base_map, l->sampler, px->uv[0], px->uv[1], r[c] / s->density[0],
                              r[c] / s->density[1], s->footprint, pyr, cnt, t);
             base[c] = t[c];
         }
@@ -174,7 +176,7 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     if (l->op_map) {
         double a = base[3];
         if (!l->op_base_alpha)
-            blurred_read(sc, &sc->opacity, l->opacity_map, px->uv[0], px->uv[1], ru, rv, s->footprint, pyr, cnt, &a);
+            blurred_read(sc, &sc->opacity, l->opacity_map, l->sampler, px->uv[0], px->uv[1], ru, rv, s->footprint, pyr, cnt, &a);
         alpha = ref_sat(a * l->opacity);
     }
 

@@ -130,9 +130,34 @@ static int wrap(int i, int n)
     return r < 0 ? r + n : r;
 }
 
-static const double *texel(const ref_tex *t, int layer, int x, int y)
+static unsigned wrap_u(uint32_t mode) { return mode >> NACRE_SAMPLER_WRAP_U_SHIFT & 3u; }
+static unsigned wrap_v(uint32_t mode) { return mode >> NACRE_SAMPLER_WRAP_V_SHIFT & 3u; }
+
+/* Texel i of an axis of n under a wrap mode (nacre_wrap): the texels extended past the edges. */
+static int wrap_index(int i, int n, unsigned m)
 {
-    return t->texels + (((size_t)layer * t->h + (size_t)wrap(y, t->h)) * t->w + (size_t)wrap(x, t->w)) * t->channels;
+    if (m == NACRE_WRAP_CLAMP) return i < 0 ? 0 : i >= n ? n - 1 : i;
+    if (m == NACRE_WRAP_MIRROR) {
+        int r = wrap(i, 2 * n);
+        return r < n ? r : 2 * n - 1 - r;
+    }
+    return wrap(i, n);
+}
+
+static const double *texel(const ref_tex *t, int layer, uint32_t mode, int x, int y)
+{
+    const size_t xi = (size_t)wrap_index(x, t->w, wrap_u(mode)), yi = (size_t)wrap_index(y, t->h, wrap_v(mode));
+    return t->texels + (((size_t)layer * t->h + yi) * t->w + xi) * t->channels;
+}
+
+/* A coordinate in texels moved by whole periods of its axis (two with mirror) into the first,
+ * or with clamp to within `reach` texels past the edges, beyond which the extension is constant
+ * along the axis: the same reads either way. */
+static double reduce(double x, int n, unsigned m, double reach)
+{
+    if (m == NACRE_WRAP_CLAMP) return fmin(fmax(x, -reach), n + reach);
+    const double p = m == NACRE_WRAP_MIRROR ? 2.0 * n : n;
+    return x - floor(x / p) * p;
 }
 
 /* floor() for coordinates already known to be finite and moderate. */
@@ -142,14 +167,15 @@ static int ifloor(double x)
     return x < i ? i - 1 : i;
 }
 
-void ref_tex_bilinear(const ref_tex *t, int layer, double u, double v, double *out)
+static void bilinear_mode(const ref_tex *t, int layer, uint32_t mode, double u, double v, double *out)
 {
     const int c = t->channels, w = t->w, h = t->h;
     double x = u * w - 0.5, y = v * h - 0.5;
-    if (!(fabs(x) < 1e9 && fabs(y) < 1e9)) {
-        /* REPEAT far away (long parallax): reduce to one period first; NaN reads as 0. */
-        x -= floor(x / w) * w;
-        y -= floor(y / h) * h;
+    if (!(fabs(x) < 1e9 && fabs(y) < 1e9) || mode != 0) {
+        /* Far away (long parallax), or past an edge that is not repeated: into one period
+         * first; NaN reads as 0. */
+        x = reduce(x, w, wrap_u(mode), 1.0);
+        y = reduce(y, h, wrap_v(mode), 1.0);
         if (!isfinite(x) || !isfinite(y)) {
             for (int i = 0; i < c; ++i) out[i] = 0;
             return;
@@ -157,13 +183,15 @@ void ref_tex_bilinear(const ref_tex *t, int layer, double u, double v, double *o
     }
     int fx = ifloor(x), fy = ifloor(y);
     double ax = x - fx, ay = y - fy;
-    int x0 = wrap(fx, w), y0 = wrap(fy, h);
-    int x1 = x0 + 1 == w ? 0 : x0 + 1, y1 = y0 + 1 == h ? 0 : y0 + 1;
-    const double *base = t->texels + (size_t)layer * w * h * c;
-    const double *p00 = base + ((size_t)y0 * w + x0) * c, *p10 = base + ((size_t)y0 * w + x1) * c;
-    const double *p01 = base + ((size_t)y1 * w + x0) * c, *p11 = base + ((size_t)y1 * w + x1) * c;
+    const double *p00 = texel(t, layer, mode, fx, fy), *p10 = texel(t, layer, mode, fx + 1, fy);
+    const double *p01 = texel(t, layer, mode, fx, fy + 1), *p11 = texel(t, layer, mode, fx + 1, fy + 1);
     for (int i = 0; i < c; ++i)
         out[i] = (1 - ay) * ((1 - ax) * p00[i] + ax * p10[i]) + ay * ((1 - ax) * p01[i] + ax * p11[i]);
+}
+
+void ref_tex_bilinear(const ref_tex *t, int layer, double u, double v, double *out)
+{
+    bilinear_mode(t, layer, 0, u, v, out);
 }
 
 /* Integral of the unit tent (support [-1, 1]) from -inf to s. */
@@ -175,25 +203,46 @@ static double tent_cdf(double s)
     return 1;
 }
 
-static double floor_div(double a, double n) { return floor(a / n); }
+/* The signed sum of texels [0, i) along an axis of n under wrap mode m (negative i counts
+ * backwards with a minus sign) as terms c * S(idx) of one period's prefix sums S (0 <= idx <=
+ * n): repeat q S(n) + S(r); mirror (period 2n, the second half reversed) 2q S(n) + S(r), or
+ * (2q + 2) S(n) - S(2n - r) past the fold; clamp the edge texels' S(1) - S(0) and S(n) - S(n-1)
+ * once per texel past each edge. Returns the term count. */
+static int axis_terms(double i, int n, unsigned m, double c[2], int idx[2])
+{
+    if (m == NACRE_WRAP_CLAMP) {
+        if (i < 0) return c[0] = i, idx[0] = 1, 1;
+        if (i <= n) return c[0] = 1, idx[0] = (int)i, 1;
+        return c[0] = 1 + (i - n), idx[0] = n, c[1] = -(i - n), idx[1] = n - 1, 2;
+    }
+    const double p = m == NACRE_WRAP_MIRROR ? 2.0 * n : n, q = floor(i / p);
+    const int r = (int)(i - q * p);
+    if (m != NACRE_WRAP_MIRROR) return c[0] = q, idx[0] = n, c[1] = 1, idx[1] = r, 2;
+    if (r <= n) return c[0] = 2 * q, idx[0] = n, c[1] = 1, idx[1] = r, 2;
+    return c[0] = 2 * q + 2, idx[0] = n, c[1] = -1, idx[1] = 2 * n - r, 2;
+}
 
-/* Periodic signed prefix sum over texels [0, i) x [0, j) of one layer (negative i or j count
- * backwards with a minus sign, so differences give range sums on the periodic plane). */
-static void prefix(const ref_tex *t, int layer, double i, double j, double *out)
+/* Signed prefix sum over texels [0, i) x [0, j) of one layer on the extended plane, from the
+ * summed-area table: the product of the two axes' terms. */
+static void prefix(const ref_tex *t, int layer, uint32_t mode, double i, double j, double *out)
 {
     const int c = t->channels, w = t->w, h = t->h;
-    const double qx = floor_div(i, w), qy = floor_div(j, h);
-    const int rx = (int)(i - qx * w), ry = (int)(j - qy * h);
+    double cx[2], cy[2];
+    int ix[2], iy[2];
+    const int nx = axis_terms(i, w, wrap_u(mode), cx, ix), ny = axis_terms(j, h, wrap_v(mode), cy, iy);
     const size_t row = (size_t)(w + 1) * c;
     const double *s = t->sat + row * (size_t)(h + 1) * layer;
-    const double *tot = s + row * h + (size_t)w * c, *wr = s + row * ry + (size_t)w * c;
-    const double *hc = s + row * h + (size_t)rx * c, *rr = s + row * ry + (size_t)rx * c;
-    for (int k = 0; k < c; ++k) out[k] = qx * qy * tot[k] + qx * wr[k] + qy * hc[k] + rr[k];
+    for (int k = 0; k < c; ++k) out[k] = 0;
+    for (int b = 0; b < ny; ++b)
+        for (int a = 0; a < nx; ++a) {
+            const double *p = s + row * (size_t)iy[b] + (size_t)ix[a] * c, g = cx[a] * cy[b];
+            for (int k = 0; k < c; ++k) out[k] += g * p[k];
+        }
 }
 
 /* F(x, y): integral of the bilinear reconstruction over [0, x] x [0, y] (texel units, signed,
- * periodic). Texels left of kx (below ky) count fully; kx and kx+1 partially. */
-static void corner(const ref_tex *t, int layer, double x, double y, double *out)
+ * on the extended plane). Texels left of kx (below ky) count fully; kx and kx+1 partially. */
+static void corner(const ref_tex *t, int layer, uint32_t mode, double x, double y, double *out)
 {
     const int c = t->channels, w = t->w, h = t->h;
     const double kx = floor(x - 0.5), ky = floor(y - 0.5);
@@ -207,18 +256,18 @@ static void corner(const ref_tex *t, int layer, double x, double y, double *out)
         for (int k = 0; k < c; ++k)
             p00[k] = s[k], px1[k] = s[c + k], px2[k] = s[2 * c + k], py1[k] = s[row + k], py2[k] = s[2 * row + k];
     } else {
-        prefix(t, layer, kx, ky, p00);
-        prefix(t, layer, kx + 1, ky, px1);
-        prefix(t, layer, kx + 2, ky, px2);
-        prefix(t, layer, kx, ky + 1, py1);
-        prefix(t, layer, kx, ky + 2, py2);
+        prefix(t, layer, mode, kx, ky, p00);
+        prefix(t, layer, mode, kx + 1, ky, px1);
+        prefix(t, layer, mode, kx + 2, ky, px2);
+        prefix(t, layer, mode, kx, ky + 1, py1);
+        prefix(t, layer, mode, kx, ky + 2, py2);
     }
     for (int k = 0; k < c; ++k)
         out[k] = p00[k] + gx[0] * (px1[k] - p00[k]) + gx[1] * (px2[k] - px1[k]) + gy[0] * (py1[k] - p00[k]) +
                  gy[1] * (py2[k] - py1[k]);
     for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {
-            const double *p = texel(t, layer, (int)kx + a, (int)ky + b);
+            const double *p = texel(t, layer, mode, (int)kx + a, (int)ky + b);
             const double g = gx[a] * gy[b];
             for (int k = 0; k < c; ++k) out[k] += g * p[k];
         }
@@ -238,22 +287,37 @@ static int axis_weights(double a, double b, int *i0, double *w)
 
 void ref_tex_box(const ref_tex *t, int layer, double u, double v, double side, double *out)
 {
+    ref_tex_box_mode(t, layer, 0, u, v, side, out);
+}
+
+void ref_tex_box_mode(const ref_tex *t, int layer, uint32_t mode, double u, double v, double side, double *out)
+{
     const int c = t->channels;
+    if ((mode & NACRE_SAMPLER_NEAREST) && !(side > 1.0)) {
+        /* sampler_uv's texel centre read bilinearly: the texel itself. */
+        const double x = u * t->w, y = v * t->h;
+        if (!(fabs(x) < 1e9 && fabs(y) < 1e9)) {
+            for (int k = 0; k < c; ++k) out[k] = 0;
+            return;
+        }
+        const double *p = texel(t, layer, mode, ifloor(reduce(x, t->w, wrap_u(mode), 1.0)),
+                                ifloor(reduce(y, t->h, wrap_v(mode), 1.0)));
+        for (int k = 0; k < c; ++k) out[k] = p[k];
+        return;
+    }
     if (!(side > 1e-4)) {
         /* Below 1e-4 texels the box mean equals the point value to ~1e-8 of the texel contrast. */
-        ref_tex_bilinear(t, layer, u, v, out);
+        bilinear_mode(t, layer, mode, u, v, out);
         return;
     }
     if (side > 1e6) side = 1e6; /* beyond this every texel weighs the same: the whole-map mean */
-    double x = u * t->w, y = v * t->h;
+    const double hs = 0.5 * side;
     /* Keep the centre within one period so the prefix sums stay small and exact. */
-    x -= floor(x / t->w) * t->w;
-    y -= floor(y / t->h) * t->h;
+    double x = reduce(u * t->w, t->w, wrap_u(mode), hs + 1), y = reduce(v * t->h, t->h, wrap_v(mode), hs + 1);
     if (!isfinite(x) || !isfinite(y)) {
         for (int k = 0; k < c; ++k) out[k] = 0;
         return;
     }
-    const double hs = 0.5 * side;
     if (side <= BOX_DIRECT_MAX) {
         double wx[16], wy[16];
         int x0, y0;
@@ -261,16 +325,16 @@ void ref_tex_box(const ref_tex *t, int layer, double u, double v, double side, d
         for (int k = 0; k < c; ++k) out[k] = 0;
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i) {
-                const double *p = texel(t, layer, x0 + i, y0 + j), g = wx[i] * wy[j];
+                const double *p = texel(t, layer, mode, x0 + i, y0 + j), g = wx[i] * wy[j];
                 for (int k = 0; k < c; ++k) out[k] += g * p[k];
             }
         return;
     }
     double f11[4], f01[4], f10[4], f00[4];
-    corner(t, layer, x + hs, y + hs, f11);
-    corner(t, layer, x - hs, y + hs, f01);
-    corner(t, layer, x + hs, y - hs, f10);
-    corner(t, layer, x - hs, y - hs, f00);
+    corner(t, layer, mode, x + hs, y + hs, f11);
+    corner(t, layer, mode, x - hs, y + hs, f01);
+    corner(t, layer, mode, x + hs, y - hs, f10);
+    corner(t, layer, mode, x - hs, y - hs, f00);
     const double inv = 1.0 / (side * side);
     for (int k = 0; k < c; ++k) out[k] = (f11[k] - f01[k] - f10[k] + f00[k]) * inv;
 }

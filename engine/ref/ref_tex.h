@@ -26,5 +26,10 @@ void ref_tex_bilinear(const ref_tex *t, int layer, double u, double v, double *o
 /* Mean of the bilinear reconstruction over the square of `side` texels centred at (u, v),
  * REPEAT: the converged form of a mip lookup at lod log2(side). side 0 is the bilinear value. */
 void ref_tex_box(const ref_tex *t, int layer, double u, double v, double side, double *out);
+/* The same under a layer's sampler modes (NACRE_SAMPLER_* bits, shaders/layers.glsl's
+ * sampler_uv): each axis repeated, clamped (the edge texels continue) or mirrored, the texels
+ * extended so before the mean; nearest, where the footprint is at most a texel, is the value of
+ * the texel (u, v) falls in, as the GPU's magnified read. */
+void ref_tex_box_mode(const ref_tex *t, int layer, uint32_t mode, double u, double v, double side, double *out);
 
 #endif

@@ -29,6 +29,24 @@ static bool fallback_takes(const nacre_io_gltf_material *gm, const nacre_io_gltf
     return t->present && t->texcoord == 0 && (ref ? same_transform(ref, t) : !t->has_transform);
 }
 
+/* A glTF sampler as a layer's modes (its maps share them: one per layer, see docs/scenes.md). */
+static void take_sampler(nacre_layer *L, const nacre_io_gltf_texture *t)
+{
+    const int wrap[2] = {t->wrap_s, t->wrap_t};
+    nacre_wrap *out[2] = {&L->wrap_u, &L->wrap_v};
+    for (int a = 0; a < 2; a++)
+        *out[a] = wrap[a] == 33071 ? NACRE_WRAP_CLAMP : wrap[a] == 33648 ? NACRE_WRAP_MIRROR : NACRE_WRAP_REPEAT;
+    L->filter = t->mag_filter == 9728 ? NACRE_FILTER_NEAREST : NACRE_FILTER_LINEAR;
+    /* NEAREST and LINEAR minify without a mipmap; the mipmap filters (and none given) with one. */
+    L->minify = t->min_filter == 9728 || t->min_filter == 9729 ? NACRE_MINIFY_BASE : NACRE_MINIFY_MIPMAPS;
+}
+
+static bool default_sampler(const nacre_layer *L)
+{
+    return L->wrap_u == NACRE_WRAP_REPEAT && L->wrap_v == NACRE_WRAP_REPEAT && L->filter == NACRE_FILTER_LINEAR &&
+           L->minify == NACRE_MINIFY_MIPMAPS;
+}
+
 nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char *name)
 {
     nacre_material *m = nacre_material_create_default(1);
@@ -65,6 +83,9 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
             ok = ok && (L->normal_path = strdup(NACRE_GLTF_NORMAL));
             L->normal_strength = fminf(fmaxf(gm->normal_scale, 0.0f), 10.0f);
         }
+        /* The layer's maps read with the base colour texture's sampler (else the normal one's). */
+        if (gm->base_color_texture.present) take_sampler(L, &gm->base_color_texture);
+        else if (gm->normal_texture.present) take_sampler(L, &gm->normal_texture);
     }
     if (!ok) {
         nacre_material_destroy(m);
@@ -142,7 +163,9 @@ nacre_result scene_gltf_textures(json_doc *d, size_t off, const char *what, cons
         if (!seen) used_name[nused] = surface[k], used[nused++] = t;
     }
     for (int i = 0; i < m->layer_count; i++) {
-        const nacre_layer *L = &m->layers[i];
+        nacre_layer *L = &o->material->layers[i];
+        /* A layer left at the default modes reads its gltf: maps with the first one's sampler. */
+        bool take = default_sampler(L);
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,
                                 L->opacity_source == NACRE_SOURCE_MAP ? L->opacity_path : NULL, L->normal_path};
         for (int k = 0; k < 3; k++) {
@@ -151,6 +174,7 @@ nacre_result scene_gltf_textures(json_doc *d, size_t off, const char *what, cons
             if (!t)
                 return json_error(d, off, "material \"%s\" layer %d takes \"%s\", but %s has no %s", file, i, paths[k],
                                   what, paths[k] + 5);
+            if (take) take_sampler(L, t), take = false;
             bool seen = false;
             for (int j = 0; j < nused; j++) seen = seen || used[j] == t;
             if (!seen) used_name[nused] = paths[k], used[nused++] = t;

@@ -70,6 +70,28 @@ typedef enum nacre_specular_model {
     NACRE_SPECULAR_MODEL_COUNT
 } nacre_specular_model;
 
+/* How a layer's maps are read outside [0, 1] (material "wrap_u", "wrap_v"; glTF's wrapS, wrapT). */
+typedef enum nacre_wrap {
+    NACRE_WRAP_REPEAT = 0, /* the map tiles (default) */
+    NACRE_WRAP_CLAMP = 1,  /* the edge texels continue */
+    NACRE_WRAP_MIRROR = 2, /* the map tiles mirrored every other time */
+    NACRE_WRAP_COUNT
+} nacre_wrap;
+
+/* A layer's magnification (material "filter"; glTF's magFilter). */
+typedef enum nacre_filter {
+    NACRE_FILTER_LINEAR = 0,  /* bilinear (default) */
+    NACRE_FILTER_NEAREST = 1, /* the nearest texel: hard texel edges */
+    NACRE_FILTER_COUNT
+} nacre_filter;
+
+/* A layer's minification (material "minify"; glTF's minFilter with or without a mipmap). */
+typedef enum nacre_minify {
+    NACRE_MINIFY_MIPMAPS = 0, /* the mip level the footprint needs (default) */
+    NACRE_MINIFY_BASE = 1,    /* the full-size level always */
+    NACRE_MINIFY_COUNT
+} nacre_minify;
+
 typedef enum nacre_source {
     NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
     NACRE_SOURCE_MAP = 1,      /* a texture file */
@@ -108,6 +130,10 @@ typedef struct nacre_layer {
 
     char *normal_path;           /* NULL: no normal map (flat) */
     nacre_srcloc normal_loc;
+
+    nacre_wrap wrap_u, wrap_v;   /* how the layer's maps read outside [0, 1]; default REPEAT */
+    nacre_filter filter;         /* magnification; default LINEAR */
+    nacre_minify minify;         /* minification; default MIPMAPS */
 
 #define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
     NACRE_MEMBER_##group(shape, field)
