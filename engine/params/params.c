@@ -9,6 +9,8 @@
 #include "nacre/optics.h"
 
 _Static_assert(NACRE_MAX_LAYERS <= 64, "layer bit sets are two 32-bit specialization constants");
+_Static_assert(NACRE_WRAP_REPEAT == 0 && NACRE_WRAP_CLAMP == 1 && NACRE_WRAP_MIRROR == 2,
+               "GpuLayer.sampler holds nacre_wrap's values in two bits per axis");
 
 void nacre_params_layers(const nacre_material *m, const int *base_map, const int *opacity_map,
                          const int *normal_map, nacre_layer_params out[NACRE_MAX_LAYERS])
@@ -26,6 +28,9 @@ void nacre_params_layers(const nacre_material *m, const int *base_map, const int
         p->base_map = base_map[k], p->opacity_map = opacity_map[k], p->normal_map = normal_map[k];
         p->op_map = l->opacity_source != NACRE_SOURCE_CONSTANT;
         p->op_base_alpha = l->opacity_source == NACRE_SOURCE_BASE_ALPHA;
+        p->sampler = (uint32_t)l->wrap_u << NACRE_SAMPLER_WRAP_U_SHIFT | (uint32_t)l->wrap_v << NACRE_SAMPLER_WRAP_V_SHIFT |
+                     (l->filter == NACRE_FILTER_NEAREST ? NACRE_SAMPLER_NEAREST : 0u) |
+                     (l->minify == NACRE_MINIFY_BASE ? NACRE_SAMPLER_BASE_LEVEL : 0u);
         nacre_material_light_radii(m, k, p->light_r, p->light_R);
         p->cum_depth = cum;
         p->exponent = next / ref;
@@ -56,6 +61,7 @@ static struct GpuLayer gpu_layer(const nacre_layer_params *p)
         .opacity_map = p->opacity_map,
         .opacity_from_base = p->op_base_alpha,
         .normal_map = p->normal_map,
+        .sampling = p->sampler,
         .exponent = (float)p->exponent,
         .light_radius = vec3_of(p->light_R),
     };
@@ -101,6 +107,12 @@ void nacre_params_init(nacre_params *p, const nacre_material *m, const nacre_mes
                                             .radius_m = r};
     }
     p->lm_own_uv = nacre_params_own_lightmap_uv(m, mesh);
+    /* Only where a colour is not white: elsewhere the product is the base, and the composite
+     * (and the G-buffer's colour target) stay as they were. */
+    for (uint32_t i = 0; m->vertex_color && !p->vertex_color && i < mesh->vertex_count; ++i) {
+        const float *c = mesh->vertices[i].color;
+        p->vertex_color = c[0] != 1.0f || c[1] != 1.0f || c[2] != 1.0f;
+    }
     /* A light-map UV of its own needs the stretch map: it holds UV0 for the layer maps, and the
      * light-map density changes from island to island. */
     p->stretch = m->lighting == NACRE_LIGHTING_LIGHTMAP && (!mesh->uv_density_uniform || p->lm_own_uv);
@@ -157,6 +169,9 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     for (int k = 0; k < p->layer_count; ++k)
         for (int c = 0; c < 3; ++c)
             if ((float)p->layers[k].base_factor[c] != 1.0f) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_BASE_FACTOR;
+    if (p->vertex_color) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_VERTEX_COLOR;
+    for (int k = 0; k < p->layer_count; ++k)
+        if (p->layers[k].sampler != 0) spec[NACRE_SC_SURFACE] |= NACRE_SURFACE_SAMPLERS;
     spec[NACRE_SC_STRETCH] = p->stretch;
     spec[NACRE_SC_LM_UV] = p->lm_own_uv;
     spec[NACRE_SC_SHADOWING] = m->interlayer_shadowing;

@@ -22,6 +22,7 @@ typedef struct nacre_layer_params {
     int base_map, opacity_map, normal_map; /* texture-array layers, -1 when the layer has none */
     bool op_map;        /* opacity from a map or the base alpha (the OPMAP bit) */
     bool op_base_alpha; /* ... from the base alpha */
+    uint32_t sampler;   /* NACRE_SAMPLER_* bits (wrap_u, wrap_v, filter, minify) */
     double cum_depth;   /* sum of d_j for j <= k */
     double exponent;    /* e_k = d_{k+1} / D_ref */
     double light_r[3];  /* r_k per channel, light blur radius from layer k-1 (m) */
@@ -48,6 +49,7 @@ typedef struct nacre_params {
     struct GpuLayer gpu[NACRE_MAX_LAYERS];    /* the storage buffer, `layers` in float */
     struct PassPush propagate[NACRE_MAX_LAYERS]; /* push constants of propagation step k >= 1 */
     bool stretch;                             /* light-map mode on a mesh of varying density, or with lm_own_uv */
+    bool vertex_color;                        /* material vertex_color on a mesh with a colour that is not white */
     bool lm_own_uv;                           /* light-map mode through the mesh's own light-map UV (not UV0) */
     float bounds_min[3], bounds_max[3], density_mean[2];
     float ambient[3], spec_strength, spec_power;

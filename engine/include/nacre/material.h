@@ -70,6 +70,28 @@ typedef enum nacre_specular_model {
     NACRE_SPECULAR_MODEL_COUNT
 } nacre_specular_model;
 
+/* How a layer's maps are read outside [0, 1] (material "wrap_u", "wrap_v"; glTF's wrapS, wrapT). */
+typedef enum nacre_wrap {
+    NACRE_WRAP_REPEAT = 0, /* the map tiles (default) */
+    NACRE_WRAP_CLAMP = 1,  /* the edge texels continue */
+    NACRE_WRAP_MIRROR = 2, /* the map tiles mirrored every other time */
+    NACRE_WRAP_COUNT
+} nacre_wrap;
+
+/* A layer's magnification (material "filter"; glTF's magFilter). */
+typedef enum nacre_filter {
+    NACRE_FILTER_LINEAR = 0,  /* bilinear (default) */
+    NACRE_FILTER_NEAREST = 1, /* the nearest texel: hard texel edges */
+    NACRE_FILTER_COUNT
+} nacre_filter;
+
+/* A layer's minification (material "minify"; glTF's minFilter with or without a mipmap). */
+typedef enum nacre_minify {
+    NACRE_MINIFY_MIPMAPS = 0, /* the mip level the footprint needs (default) */
+    NACRE_MINIFY_BASE = 1,    /* the full-size level always */
+    NACRE_MINIFY_COUNT
+} nacre_minify;
+
 typedef enum nacre_source {
     NACRE_SOURCE_CONSTANT = 0, /* the constant value is used */
     NACRE_SOURCE_MAP = 1,      /* a texture file */
@@ -109,6 +131,10 @@ typedef struct nacre_layer {
     char *normal_path;           /* NULL: no normal map (flat) */
     nacre_srcloc normal_loc;
 
+    nacre_wrap wrap_u, wrap_v;   /* how the layer's maps read outside [0, 1]; default REPEAT */
+    nacre_filter filter;         /* magnification; default LINEAR */
+    nacre_minify minify;         /* minification; default MIPMAPS */
+
 #define NACRE_KEY(group, key, field, type, unit, lo, hi, flags, def, shape, gpu, widget, summary, extra, doc) \
     NACRE_MEMBER_##group(shape, field)
 #include "nacre/material_keys.def"
@@ -136,6 +162,8 @@ typedef struct nacre_material {
     float specular_metallic;     /* GGX: [0, 1]; default 0 */
     float emission[3];           /* unlit light of the outer surface, linear RGB; default 0 */
     float occlusion_strength;    /* [0, 1]; default 1 */
+    bool vertex_color;           /* the mesh's COLOR_0 multiplies layer 0's base; default false (the
+                                  * glTF fallback sets it) */
     /* The outer surface's maps, resolved paths or NULL (NACRE_SURFACE_MAPS lists them). */
     char *metallic_roughness_path; /* GGX: G x roughness, B x metallic, linear */
     char *occlusion_path;        /* R: ambient occlusion of layer 0, linear */
