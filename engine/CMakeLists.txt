@@ -134,6 +134,7 @@ add_library(nacre STATIC
   gpu/object.c     # one object's resources: what its material needs on its mesh
   gpu/object_update.c # a new material on an object in place: numbers without reloads
   gpu/passes.c     # command recording per frame
+  gpu/pass_shadow.c # shadow maps: resources, light-space fits, the depth pass
   gpu/stats.c      # the stats JSON
   gpu/peak.c)      # the fetch-rate probe (nacre/bench.h)
 add_dependencies(nacre nacre_shaders)

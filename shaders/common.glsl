@@ -85,12 +85,14 @@ vec2 safe_density(vec2 d) { return vec2(d.x > 1e-9 ? d.x : 1e-9, d.y > 1e-9 ? d.
 /* 1/d^2 with d floored at 1 cm, so a point light on the surface stays finite in half floats. */
 float point_falloff(vec3 d) { return 1.0 / max(dot(d, d), float(NACRE_POINT_MIN_D2)); }
 
+#include "shadow.glsl"
+
 /* Sum over lights of radiance x max(N.L, 0), world space, clamped below the half-float range. */
 vec3 direct_light(vec3 Nw, vec3 P)
 {
     vec3 sum = vec3(0.0);
     [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
-        GpuLight l = frame.lights[i];
+        GpuLight l = lit_light(i);
         vec3 L = l.pos_dir;
         float falloff = 1.0;
         if (l.is_point != 0u) {

@@ -214,7 +214,7 @@ vec3 fresnel_in(Surface s, vec3 N0w)
 {
     vec3 all = ambient_at(N0w), kept = all;
     [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
-        GpuLight l = frame.lights[i];
+        GpuLight l = lit_light(i);
         vec3 L = l.is_point != 0u ? safe_normalize(l.pos_dir - s.P, N0w) : l.pos_dir;
         float nl = max(dot(N0w, L), 0.0);
         vec3 e = l.color * ((l.is_point != 0u ? point_falloff(l.pos_dir - s.P) : 1.0) * nl);
@@ -227,6 +227,7 @@ vec3 fresnel_in(Surface s, vec3 N0w)
 vec4 shade(Surface s)
 {
     s.density = safe_density(s.density);
+    shadow_begin(s.P, s.N);
     vec3 Vw = safe_normalize(frame.eye - s.P, s.N);
     vec3 V = vec3(dot(Vw, s.T), dot(Vw, s.B), dot(Vw, s.N));
     vec3 n0 = layer_normal(0, s.uv, lod_for(s.footprint, float(textureSize(normal_maps, 0).x)));
@@ -318,7 +319,7 @@ vec4 shade(Surface s)
     } else if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
-            GpuLight l = frame.lights[i];
+            GpuLight l = lit_light(i);
             vec3 L = l.is_point != 0u ? safe_normalize(l.pos_dir - s.P, s.N) : l.pos_dir;
             float falloff = l.is_point != 0u ? point_falloff(l.pos_dir - s.P) : 1.0;
             vec3 H = safe_normalize(L + Vw, s.N);

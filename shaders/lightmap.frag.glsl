@@ -25,6 +25,7 @@ void main()
         n = safe_normalize(t, vec3(0.0, 0.0, 1.0));
     }
     vec3 Nw = safe_normalize(T * n.x + B * n.y + N * n.z, N);
+    shadow_begin(v_pos, N);
     out_light = vec4(ambient_at(Nw) + direct_light(Nw, v_pos), 1.0);
     if (STRETCH != 0u) out_stretch = vec4(v_lm_density, LM_UV != 0u ? v_uv : vec2(0.0, 1.0));
 }

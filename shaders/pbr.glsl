@@ -30,7 +30,7 @@ vec3 ggx_highlight(vec3 P, vec3 Nfallback, vec3 N0w, vec3 Vw, vec3 base0, float 
     float nv = max(dot(N0w, Vw), 0.0);
     vec3 sum = vec3(0.0);
     [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
-        GpuLight l = frame.lights[i];
+        GpuLight l = lit_light(i);
         vec3 L = l.is_point != 0u ? safe_normalize(l.pos_dir - P, Nfallback) : l.pos_dir;
         float falloff = l.is_point != 0u ? point_falloff(l.pos_dir - P) : 1.0;
         vec3 H = safe_normalize(L + Vw, Nfallback);

@@ -27,6 +27,7 @@ typedef struct { float m[16]; } nacre_gpu_mat4;   /* column-major */
 #define NACRE_ALIGN16 _Alignas(16) /* std430 aligns a struct holding a vec3 to 16 */
 typedef struct GpuLight GpuLight; /* GLSL names a struct type without the keyword */
 typedef struct GpuEnvCoef GpuEnvCoef;
+typedef struct GpuShadow GpuShadow;
 #endif
 
 /* Descriptor set 0 bindings (one layout for every pipeline; unused kinds get a 1x1 dummy). */
@@ -50,7 +51,8 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
 #define NACRE_B_PROP_TMP 18    /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
 #define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
-#define NACRE_B_COUNT 20
+#define NACRE_B_SHADOW 20     /* sampler2DArray, depth: the shadow maps, one layer per directional light, 6 per point light */
+#define NACRE_B_COUNT 21
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -76,7 +78,8 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_SC_BASE_PYRAMID 20  /* 1: blurred base and opacity maps read from their Gaussian pyramids */
 #define NACRE_SC_ABSORPTION 21    /* 1: some gap below layer 0 absorbs (sigma_a > 0) */
 #define NACRE_SC_SURFACE 22       /* NACRE_SURFACE_* bits: what the outer surface adds (emission) */
-#define NACRE_SC_COUNT (NACRE_SC_SURFACE + 1) /* the last id + 1 */
+#define NACRE_SC_SHADOWS 23       /* bit i: light i casts shadows (frame.shadows[i]); 0 compiles no lookup */
+#define NACRE_SC_COUNT (NACRE_SC_SHADOWS + 1) /* the last id + 1 */
 
 /* NACRE_SC_SPECULAR's values: the highlight's model (material "specular"). */
 #define NACRE_HL_OFF 0
@@ -133,6 +136,23 @@ struct GpuEnvCoef {
     float pad;
 };
 
+/* Shadow maps (engine/gpu/pass_shadow.c, shaders/shadow.glsl): their side in texels, and the
+ * normal offset and depth bias in shadow-map texels (world size at the receiver). */
+#define NACRE_SHADOW_SIZE 1024
+#define NACRE_SHADOW_NORMAL_OFFSET 1.5
+#define NACRE_SHADOW_DEPTH_BIAS 1.0
+/* A point light's faces see a little past 90 degrees (tan of the half angle), so the filter's
+ * taps near a face's edge still fall inside it. */
+#define NACRE_SHADOW_CUBE_SPAN 1.05
+
+/* One shadow-casting light's map, 16 bytes in std140: which layers, how large a texel is, and
+ * the depth range its projection maps to 0..1 (linear for a directional light). */
+struct GpuShadow {
+    NACRE_INT layer;         /* first array layer (point lights: +X, -X, +Y, -Y, +Z, -Z after it) */
+    float texel_m;           /* directional: a texel's side in metres; point: at 1 m along the axis */
+    float near_m, far_m;     /* the projection's depth range */
+};
+
 /* Per frame, std140. Lights past the frame's count are zero and never read. */
 struct FrameBlock {
     NACRE_MAT4 view_proj;
@@ -153,6 +173,10 @@ struct FrameBlock {
     /* The environment's irradiance, 9 SH coefficients (nacre/image.h's convention), rgb each in
      * a 16-byte slot; all zero without an environment. */
     GpuEnvCoef env_sh[NACRE_ENV_SH];
+    /* Shadow maps (NACRE_SC_SHADOWS): per light, and the light-space view-projection of every
+     * map layer; zero without shadows. */
+    GpuShadow shadows[NACRE_MAX_LIGHTS];
+    NACRE_MAT4 shadow_vp[6 * NACRE_MAX_LIGHTS];
 };
 
 /* Per layer, std430 (docs/technique.md, section 2). First what params.c derives from several
@@ -221,7 +245,11 @@ NACRE_GPU_AT(FrameBlock, occlusion_map, 132 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, mr_map, 136 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, env_sh, 144 + 32 * NACRE_MAX_LIGHTS);
 _Static_assert(sizeof(struct GpuEnvCoef) == 16, "GpuEnvCoef is 16 bytes in std140");
-_Static_assert(sizeof(struct FrameBlock) == 144 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
+NACRE_GPU_AT(FrameBlock, shadows, 144 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, shadow_vp, 144 + 16 * NACRE_ENV_SH + 48 * NACRE_MAX_LIGHTS);
+_Static_assert(sizeof(struct GpuShadow) == 16, "GpuShadow is 16 bytes in std140");
+_Static_assert(sizeof(struct FrameBlock) == 144 + 16 * NACRE_ENV_SH + 48 * NACRE_MAX_LIGHTS + 6 * 64 * NACRE_MAX_LIGHTS,
+               "FrameBlock size (std140)");
 NACRE_GPU_AT(GpuLayer, light_radius, 0);
 NACRE_GPU_AT(GpuLayer, exponent, 12);
 NACRE_GPU_AT(GpuLayer, base_map, 16);
@@ -249,7 +277,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 23, "specialization constant ids 0..22");
+_Static_assert(NACRE_SC_COUNT == 24, "specialization constant ids 0..23");
 #undef NACRE_GPU_AT
 #endif
 

@@ -104,6 +104,7 @@ typedef struct nacre_graphics_desc {
     VkFormat depth_format;
     VkPipelineLayout layout;
     VkPipelineCache cache; /* VK_NULL_HANDLE: none */
+    float depth_bias_slope; /* 0: no depth bias (the shadow pass sets one) */
 } nacre_graphics_desc;
 nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out,
                                      nacre_error *err);

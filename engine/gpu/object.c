@@ -21,10 +21,13 @@ static void note_pipeline(nacre_renderer *r, nacre_object *o, const nacre_varian
 {
     char line[128];
     const uint32_t *k = key->spec;
-    snprintf(line, sizeof line, "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u lights=%u%s%s",
+    char shadows[24] = "";
+    if (k[NACRE_SC_SHADOWS]) snprintf(shadows, sizeof shadows, " shadows=%x", k[NACRE_SC_SHADOWS]);
+    snprintf(line, sizeof line, "%s layers=%u taps=%u lighting=%u maps=%x/%x/%x spec=%u stretch=%u lights=%u%s%s%s",
              nacre_program_name(key->program), k[NACRE_SC_LAYERS], k[NACRE_SC_TAPS], k[NACRE_SC_LIGHTING],
              k[NACRE_SC_BASE_LO], k[NACRE_SC_OPMAP_LO], k[NACRE_SC_NORMAL_LO], k[NACRE_SC_SPECULAR],
-             k[NACRE_SC_STRETCH], k[NACRE_SC_LIGHTS], k[NACRE_SC_LM_UV] ? " lm_uv=own" : "", built ? "" : " (cached)");
+             k[NACRE_SC_STRETCH], k[NACRE_SC_LIGHTS], k[NACRE_SC_LM_UV] ? " lm_uv=own" : "", shadows,
+             built ? "" : " (cached)");
     nacre_stats *s = &r->stats;
     if (s->pipeline_count < NACRE_STATS_MAX_PIPELINES) snprintf(s->pipelines[s->pipeline_count++], sizeof line, "%s", line);
     nacre_object_stats *os = o->stats;
@@ -163,6 +166,8 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     VkImageView tmp = o->prop_tmp.view ? o->prop_tmp.view : da;
     IMG(NACRE_B_PROP_TMP, clamp, tmp_in ? tmp_in : tmp, GEN, false);
     IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp_out ? tmp_out : tmp, GEN, true);
+    bool sh = r->shadow.map.view != VK_NULL_HANDLE;
+    IMG(NACRE_B_SHADOW, sh ? r->shadow.sampler : clamp, sh ? r->shadow.map.view : da, sh ? RO : GEN, false);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
 }
@@ -265,7 +270,7 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
     uint32_t sets = (uint32_t)o->layer_count + 1 + levels;
     VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, sets},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 15},
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 16},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets * 4}};
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
                                      .poolSizeCount = 4, .pPoolSizes = sizes};
@@ -411,6 +416,7 @@ void nacre_object_derive(nacre_renderer *r, nacre_object *o, const nacre_materia
     o->use_stretch = o->params.stretch && o->use_lightmaps; /* the stretch map is the light maps' */
     if (o->pyramid) pyramid_tops(o, mesh);
     nacre_params_spec(&o->params, m, lights, o->spec); /* the expected light count; frames follow their own */
+    o->spec[NACRE_SC_SHADOWS] = r->shadow.mask;        /* the renderer's, for the frames before (pass_shadow.c) */
 }
 
 nacre_result nacre_object_pipelines(nacre_renderer *r, nacre_object *o, nacre_error *err)
@@ -509,11 +515,11 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
 /* The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so a frame with
  * another count switches to the pipelines built for it (from the context cache after the first
  * time: only a new count compiles). */
-nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
+static nacre_result follow_spec(nacre_renderer *r, nacre_object *o, int id, uint32_t value, nacre_error *err)
 {
-    uint32_t before = o->spec[NACRE_SC_LIGHTS];
-    if (lights == before) return NACRE_OK;
-    o->spec[NACRE_SC_LIGHTS] = lights;
+    uint32_t before = o->spec[id];
+    if (value == before) return NACRE_OK;
+    o->spec[id] = value;
     VkPipeline lm = o->p_lightmap, comp = o->p_composite;
     nacre_result res = NACRE_OK;
     if (o->use_lightmaps) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &lm, err);
@@ -522,12 +528,22 @@ nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o,
                            &comp, err);
     /* Both or neither: a failed build leaves the object as it was, to try again next frame. */
     if (res != NACRE_OK) {
-        o->spec[NACRE_SC_LIGHTS] = before;
+        o->spec[id] = before;
         return res;
     }
     o->p_lightmap = lm, o->p_composite = comp;
     o->p_target = VK_NULL_HANDLE; /* rebuilt for the new count on the next record */
     return NACRE_OK;
+}
+
+nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
+{
+    return follow_spec(r, o, NACRE_SC_LIGHTS, lights, err);
+}
+
+nacre_result nacre_object_follow_shadows(nacre_renderer *r, nacre_object *o, uint32_t mask, nacre_error *err)
+{
+    return follow_spec(r, o, NACRE_SC_SHADOWS, mask, err);
 }
 
 nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,

@@ -300,6 +300,11 @@ void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
     /* Orders every earlier submission's use of the light maps (an earlier frame, still in flight
      * on this queue, reading them) before this frame rewrites them. */
     nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
+    if (r->shadow.update) { /* the maps every light map and pixel below reads */
+        int pass = pass_begin(r, NULL, true, "shadow");
+        nacre_shadow_record(r);
+        pass_end(r, pass);
+    }
     for (uint32_t i = 0; i < r->object_count; ++i)
         if (r->objects[i].update) record_lightmaps(r, &r->objects[i]);
     if (target) record_target(r, target);

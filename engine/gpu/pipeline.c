@@ -90,7 +90,9 @@ nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_de
                                             .viewportCount = 1, .scissorCount = 1};
     VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
                                                  .polygonMode = VK_POLYGON_MODE_FILL, .cullMode = d->cull,
-                                                 .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1.0f};
+                                                 .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1.0f,
+                                                 .depthBiasEnable = d->depth_bias_slope != 0.0f,
+                                                 .depthBiasSlopeFactor = d->depth_bias_slope};
     VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
                                                .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
     bool depth = d->depth_format != VK_FORMAT_UNDEFINED;
@@ -141,8 +143,12 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
     for (uint32_t i = 0; i < key->color_count; ++i) formats[i] = (VkFormat)key->color_formats[i];
     /* The light map rasterizes both windings (UV layouts may be mirrored); the camera pass
      * culls back faces, as every sample mesh is closed or one-sided. */
+    /* The shadow pass draws both windings (a plane casts from either side), its depth pushed
+     * back by the slope as well as shadow.glsl's bias in the shader. */
+    bool shadow = key->program == NACRE_PROG_SHADOW;
     nacre_graphics_desc d = {.vs = vs, .fs = fs, .spec = spec, .vertex_input = &vi,
-                             .cull = depth ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
+                             .cull = depth && !shadow ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
+                             .depth_bias_slope = shadow ? 1.5f : 0.0f,
                              .color_count = key->color_count, .color_formats = formats,
                              .depth_format = depth ? (VkFormat)key->depth_format : VK_FORMAT_UNDEFINED,
                              .layout = ctx->pipeline_layout, .cache = ctx->vk_cache};

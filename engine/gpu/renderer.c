@@ -206,6 +206,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     if (align < 1) align = 1;
     r->ubo_stride = (sizeof(struct FrameBlock) + align - 1) / align * align;
     scene_bounds(r, desc);
+    r->shadow.lands = count > 1 || nacre_shadow_lands(source_of(desc, 0).mesh);
     init_stats(r, desc);
     /* A scene's frames come with its lights; anything else with the default frame's one. */
     const nacre_scene *sc = desc->scene;
@@ -251,6 +252,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
      * embedding application's other queues alone. */
     vkQueueWaitIdle(ctx->queue);
     for (uint32_t i = 0; i < r->object_count; ++i) nacre_object_destroy(r, &r->objects[i]);
+    nacre_shadow_destroy(r);
     if (r->fence) vkDestroyFence(dev, r->fence, NULL);
     if (r->cmd) vkFreeCommandBuffers(dev, ctx->cmd_pool, 1, &r->cmd);
     if (r->queries) vkDestroyQueryPool(dev, r->queries, NULL);
@@ -270,6 +272,7 @@ static bool lights_equal(const nacre_frame_params *a, const nacre_frame_params *
     return a->light_count == b->light_count &&
            memcmp(a->block.lights, b->block.lights, sizeof a->block.lights) == 0 &&
            memcmp(a->block.env_sh, b->block.env_sh, sizeof a->block.env_sh) == 0 &&
+           memcmp(a->block.shadows, b->block.shadows, sizeof a->block.shadows) == 0 &&
            memcmp(&a->block.density_mean, &b->block.density_mean, sizeof a->block.density_mean) == 0;
 }
 
@@ -279,12 +282,19 @@ static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *fra
     nacre_frame_desc def = {0};
     static const float none[NACRE_ENV_SH][3];
     r->stats.environment = frame && memcmp(frame->env_sh, none, sizeof none) != 0;
+    for (uint32_t i = 0; i < r->object_count; ++i)
+        nacre_params_frame(&r->objects[i].params, frame ? frame : &def, w, h, &r->objects[i].frame);
+    nacre_result res = nacre_shadow_prepare(r, frame, &r->objects[0].frame.block, err);
+    if (res != NACRE_OK) return res;
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
-        nacre_params_frame(&o->params, frame ? frame : &def, w, h, &o->frame);
-        nacre_result res = nacre_object_follow_light_count(r, o, o->frame.light_count, err);
+        nacre_shadow_fill(r, &o->frame.block);
+        res = nacre_object_follow_light_count(r, o, o->frame.light_count, err);
+        if (res == NACRE_OK) res = nacre_object_follow_shadows(r, o, r->shadow.mask, err);
         if (res != NACRE_OK) return res;
-        o->update = o->use_lightmaps && (!o->lightmaps_valid || o->moved || !lights_equal(&o->frame, &o->last_lit));
+        /* New shadow maps (another object moved, other lights) relight every object's maps. */
+        o->update = o->use_lightmaps && (!o->lightmaps_valid || o->moved || r->shadow.update ||
+                                         !lights_equal(&o->frame, &o->last_lit));
         memcpy((char *)o->frame_ubo.mapped + r->slot * r->ubo_stride, &o->frame.block, sizeof o->frame.block);
     }
     return NACRE_OK;

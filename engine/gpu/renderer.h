@@ -108,6 +108,24 @@ typedef struct nacre_pass_slot {
     int total, object, object_pass;
 } nacre_pass_slot;
 
+/* Shadow maps (pass_shadow.c): made on the first frame with a shadow-casting light, when a
+ * shadow can land on something (several objects, or one that is not convex). */
+typedef struct nacre_shadow_state {
+    bool lands;                   /* some object can be shadowed by the objects */
+    uint32_t mask;                /* bit i: the frame's light i casts shadows (NACRE_SC_SHADOWS) */
+    bool update;                  /* this frame renders the maps */
+    bool valid;                   /* the maps hold `last`'s lights and the objects' shapes */
+    nacre_gpu_image map;          /* D32 2D array, a layer per directional light, 6 per point light */
+    VkImageView layer_views[6 * NACRE_MAX_LIGHTS];
+    VkSampler sampler;            /* nearest, border white (lit outside a map) */
+    VkPipeline pipeline;
+    struct GpuShadow gpu[NACRE_MAX_LIGHTS];
+    nacre_gpu_mat4 vp[6 * NACRE_MAX_LIGHTS];
+    uint32_t layers;              /* layers the frame's lights use */
+    struct GpuShadow last_gpu[NACRE_MAX_LIGHTS];
+    nacre_gpu_mat4 last_vp[6 * NACRE_MAX_LIGHTS];
+} nacre_shadow_state;
+
 struct nacre_renderer {
     nacre_context *ctx;
     int width, height;            /* of the targets: the image's size times ss */
@@ -141,6 +159,7 @@ struct nacre_renderer {
     bool slot_pending[NACRE_MAX_FRAMES_IN_FLIGHT];
     double slot_cpu_ms[NACRE_MAX_FRAMES_IN_FLIGHT];
 
+    nacre_shadow_state shadow;
     nacre_stats stats;
 };
 
@@ -170,6 +189,8 @@ nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre
                                  bool *in_place, nacre_error *err);
 void nacre_object_destroy(nacre_renderer *r, nacre_object *o);
 nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err);
+/* The same for the shadow-casting lights (NACRE_SC_SHADOWS). */
+nacre_result nacre_object_follow_shadows(nacre_renderer *r, nacre_object *o, uint32_t mask, nacre_error *err);
 /* The fragment composite for an application's colour and depth formats. */
 nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,
                                           nacre_error *err);
@@ -197,6 +218,19 @@ void nacre_textures_destroy(nacre_renderer *r, nacre_texture_set *t);
 /* passes.c: records one frame into r->rec: light maps of the objects whose `update` is set, then
  * the objects into the renderer's targets, or into the application's `target`. */
 void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target);
+
+/* pass_shadow.c: whether a lone mesh can shadow itself (false when it is convex). */
+bool nacre_shadow_lands(const nacre_mesh *mesh);
+/* The frame's shadow-casting lights (`block` holds its lights as the objects see them): the
+ * maps, pipeline and sampler made on first use, each object's descriptors and pipelines
+ * following, and whether this frame renders the maps. */
+nacre_result nacre_shadow_prepare(nacre_renderer *r, const nacre_frame_desc *frame, const struct FrameBlock *block,
+                                  nacre_error *err);
+/* The shadow part of an object's frame block. */
+void nacre_shadow_fill(const nacre_renderer *r, struct FrameBlock *block);
+/* Records the maps' depth pass (when update is set) into r->rec. */
+void nacre_shadow_record(nacre_renderer *r);
+void nacre_shadow_destroy(nacre_renderer *r);
 
 /* stats.c */
 void nacre_stats_add_target(nacre_stats *s, const char *name, const nacre_gpu_image *img, const char *format);

@@ -47,6 +47,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        k.spec[NACRE_SC_SHADOWS] = s[NACRE_SC_SHADOWS];
         k.color_count = t->stretch ? 2 : 1;
         k.color_formats[0] = k.color_formats[1] = t->lm_format;
         break;
@@ -78,6 +79,9 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        break;
+    case NACRE_PROG_SHADOW: /* positions alone into depth: one pipeline for every object */
+        k.depth_format = VK_FORMAT_D32_SFLOAT;
         break;
     case NACRE_PROG_GBUFFER:
         k.depth_format = t->depth_format ? t->depth_format : VK_FORMAT_D32_SFLOAT;

@@ -119,12 +119,20 @@ typedef struct nacre_renderer_desc {
 
 typedef enum nacre_light_type { NACRE_LIGHT_DIRECTIONAL = 0, NACRE_LIGHT_POINT = 1 } nacre_light_type;
 
+/* Whether a light casts shadows (shadow maps, docs/lookdev.md): by default it does. */
+typedef enum nacre_light_shadows {
+    NACRE_SHADOWS_DEFAULT = 0, /* on */
+    NACRE_SHADOWS_ON = 1,
+    NACRE_SHADOWS_OFF = 2
+} nacre_light_shadows;
+
 typedef struct nacre_light {
     nacre_light_type type;
     float direction[3]; /* directional: towards the light, world space (normalized by nacre) */
     float position[3];  /* point: world position, metres; falloff 1/d^2 with d in metres */
     float color[3];     /* linear RGB; all zero means white */
     float intensity;    /* 0 means 1 */
+    nacre_light_shadows shadows;
 } nacre_light;
 
 typedef struct nacre_camera {
