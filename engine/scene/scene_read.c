@@ -15,7 +15,7 @@ static const char *const top_keys[] = {"nacre_scene", "objects", "lights", "came
                                        "tonemap", "exposure", "environment", NULL};
 static const char *const entry_keys[] = {"mesh", "material", "materials", "translate", "rotate",
                                          "scale", "texel_density", NULL};
-static const char *const light_keys[] = {"type", "direction", "yaw", "pitch", "position", "color", "intensity", NULL};
+static const char *const light_keys[] = {"type", "direction", "yaw", "pitch", "position", "color", "intensity", "shadows", NULL};
 static const char *const camera_keys[] = {"yaw", "pitch", "distance", "fov", "target", "eye", "at", NULL};
 static const char *const env_keys[] = {"map", "intensity", "rotation", NULL};
 
@@ -269,6 +269,10 @@ static nacre_result read_light(json_doc *d, int obj, nacre_light *L)
             if ((r = read_float(d, vi, "intensity", 0, 1e6, &L->intensity))) return r;
             if (!(L->intensity > 0))
                 return json_error(d, json_off(d, vi), "\"intensity\" must be above 0 (leave the light out)");
+            break;
+        case 7: /* shadow maps (docs/lookdev.md); absent: on */
+            if ((r = expect_kind(d, vi, JSON_BOOL, "\"shadows\": true or false"))) return r;
+            L->shadows = json_is_true(d, vi) ? NACRE_SHADOWS_ON : NACRE_SHADOWS_OFF;
             break;
         }
         if (r) return r;

@@ -42,6 +42,8 @@ typedef struct cli_scene {
     float view[3];           /* yaw, pitch degrees; distance metres when view_n == 3 */
     int view_n;
     float light[2];
+    /* --shadows on|off (cli_shadows_option): every light's; DEFAULT keeps each light's own. */
+    nacre_light_shadows shadows;
     /* Given on the command line (a scene file's own camera and lights give way to them; the
      * mesh and the overrides do not apply to a scene). */
     bool mesh_set, view_set, light_set, overrides_set;
@@ -52,6 +54,9 @@ cli_scene cli_scene_defaults(int width, int height);
  * its value from argv[*i + 1], and moves *i past the value. Returns 1 when taken, 0 when the
  * option is not a shared one, CLI_USAGE (message printed as "CMD: ...") on a bad value. */
 int cli_scene_option(const char *cmd, int argc, char **argv, int *i, bool overrides, cli_scene *s);
+/* --shadows on|off (render, view, ref: the commands whose lights cast them), as cli_scene_option
+ * takes its options: 1 taken, 0 not this option, CLI_USAGE after a message. */
+int cli_shadows_option(const char *cmd, int argc, char **argv, int *i, cli_scene *s);
 /* The overrides applied to a loaded material. */
 void cli_scene_apply(const cli_scene *s, nacre_material *m);
 /* The scene's mesh: a built-in name or a .gltf/.glb file. */

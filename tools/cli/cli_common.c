@@ -188,6 +188,17 @@ int cli_open_clip(const char *cmd, const char *path, const char *want, const nac
     return CLI_OK;
 }
 
+int cli_shadows_option(const char *cmd, int argc, char **argv, int *i, cli_scene *s)
+{
+    if (strcmp(argv[*i], "--shadows")) return 0;
+    if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: --shadows needs a value", cmd);
+    const char *v = argv[++*i];
+    if (!strcmp(v, "on")) s->shadows = NACRE_SHADOWS_ON;
+    else if (!strcmp(v, "off")) s->shadows = NACRE_SHADOWS_OFF;
+    else return cli_fail(CLI_USAGE, "%s: --shadows wants on or off, got \"%s\"", cmd, v);
+    return 1;
+}
+
 nacre_frame_desc cli_scene_frame(const cli_scene *s)
 {
     nacre_frame_desc fd = {.camera = {.yaw_deg = s->view[0], .pitch_deg = s->view[1],
@@ -195,6 +206,7 @@ nacre_frame_desc cli_scene_frame(const cli_scene *s)
                            .light_count = 1,
                            .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
     nacre_light_direction(s->light[0], s->light[1], fd.lights[0].direction);
+    fd.lights[0].shadows = s->shadows;
     return fd;
 }
 
@@ -215,6 +227,7 @@ int cli_scene_file_frame(const char *cmd, const cli_scene *s, const nacre_scene 
         out->light_count = cli.light_count;
         memcpy(out->lights, cli.lights, sizeof out->lights);
     }
+    for (int i = 0; i < out->light_count && s->shadows != NACRE_SHADOWS_DEFAULT; ++i) out->lights[i].shadows = s->shadows;
     return CLI_OK;
 }
 

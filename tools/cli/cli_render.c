@@ -40,6 +40,8 @@ static void usage(FILE *f)
             "  --view YAW,PITCH[,DIST] orbit camera in degrees (default 0,15), distance in metres\n"
             "                          (default: fit the mesh)\n"
             "  --light YAW,PITCH       directional light, degrees, same convention (default 35,40)\n"
+            "  --shadows on|off        every light's shadow maps (default: each light's own \"shadows\",\n"
+            "                          on; a lone convex mesh casts none, docs/lookdev.md)\n"
             "  --mode MODE             lightmap | normal-taps | blurred-normal (default: the material's)\n"
             "  --taps N                Poisson taps: 1, 4, 8, 12, 16, 32 or 64 (default: the material's)\n"
             "  --lightmap-size N       light map texels per side, power of two 16..4096 (default: the\n"
@@ -99,6 +101,7 @@ static int parse(int argc, char **argv, render_opts *o)
             return -1;
         }
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
+        if (!taken) taken = cli_shadows_option("render", argc, argv, &i, &o->scene);
         if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
