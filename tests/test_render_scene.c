@@ -236,6 +236,10 @@ static void test_recompute_per_object(nacre_context *ctx)
     if (!r) return;
     const nacre_stats *s = nacre_renderer_stats(r);
     nacre_frame_desc f = {0};
+    /* Without shadows: with them a moved object relights the others too (test_render_shadow). */
+    f.light_count = 1;
+    f.lights[0] = rt_dir_light(35, 40, 1, 1, 1, 1);
+    f.lights[0].shadows = NACRE_SHADOWS_OFF;
     for (int i = 0; i < 3; ++i) {
         f.camera.yaw_deg = 10.0f * (float)i; /* the camera alone recomputes nothing */
         frame(r, &f, NULL);

@@ -203,6 +203,13 @@ static void test_updates(nacre_context *ctx)
         CHECK_MSG(dark > 0.03, "off after on: darkened share %.3f", dark);
         CHECK_MSG(rt_max_diff(&a, &c) < 1e-6, "on again differs by %.6f", rt_max_diff(&a, &c));
     }
+    /* The sphere moves: the plane it shadows relights too. */
+    const nacre_mesh *sphere = s->objects[1].mesh;
+    uint32_t before = ok ? nacre_renderer_stats(r)->objects[0].lightmap_updates : 0;
+    ok = ok && nacre_renderer_update_object_vertices(r, 1, sphere->vertices, sphere->vertex_count, &err) == NACRE_OK &&
+         nacre_renderer_render(r, &f, &err) == NACRE_OK;
+    CHECK_MSG(ok, "%s", err.message);
+    if (ok) CHECK(nacre_renderer_stats(r)->objects[0].lightmap_updates == before + 1);
     nacre_image_free(&a), nacre_image_free(&b), nacre_image_free(&c);
     nacre_renderer_destroy(r);
     nacre_scene_destroy(s);

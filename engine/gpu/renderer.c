@@ -206,7 +206,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     if (align < 1) align = 1;
     r->ubo_stride = (sizeof(struct FrameBlock) + align - 1) / align * align;
     scene_bounds(r, desc);
-    r->shadow.lands = count > 1 || nacre_shadow_lands(source_of(desc, 0).mesh);
+    r->shadow.lands = count > 1 || nacre_mesh_can_shadow_itself(source_of(desc, 0).mesh);
     init_stats(r, desc);
     /* A scene's frames come with its lights; anything else with the default frame's one. */
     const nacre_scene *sc = desc->scene;

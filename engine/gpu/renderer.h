@@ -219,8 +219,6 @@ void nacre_textures_destroy(nacre_renderer *r, nacre_texture_set *t);
  * the objects into the renderer's targets, or into the application's `target`. */
 void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target);
 
-/* pass_shadow.c: whether a lone mesh can shadow itself (false when it is convex). */
-bool nacre_shadow_lands(const nacre_mesh *mesh);
 /* The frame's shadow-casting lights (`block` holds its lights as the objects see them): the
  * maps, pipeline and sampler made on first use, each object's descriptors and pipelines
  * following, and whether this frame renders the maps. */

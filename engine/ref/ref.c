@@ -25,6 +25,7 @@
  *     of light-map mode.
  */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -84,6 +85,7 @@ static bool setup_frame(ref_scene *sc, const nacre_frame_desc *f)
     for (int i = 0; i < 3; ++i) sc->eye[i] = eye[i];
     nacre_light lights[NACRE_MAX_LIGHTS];
     sc->light_count = nacre_params_lights(f, lights);
+    bool self_shadows = nacre_mesh_can_shadow_itself(sc->mesh);
     for (int i = 0; i < sc->light_count; ++i) {
         const nacre_light *l = &lights[i];
         ref_light *r = &sc->lights[i];
@@ -97,7 +99,14 @@ static bool setup_frame(ref_scene *sc, const nacre_frame_desc *f)
             if (!(len > 1e-12) || !isfinite(len)) d[0] = d[2] = 0, d[1] = 1, len = 1;
             for (int a = 0; a < 3; ++a) r->v[a] = d[a] / len;
         }
+        if (l->shadows != NACRE_SHADOWS_OFF && self_shadows) sc->shadow_mask |= 1u << i;
     }
+    double diag = 0;
+    for (int a = 0; a < 3; ++a)
+        diag += ((double)sc->mesh->bounds_max[a] - sc->mesh->bounds_min[a]) * (sc->mesh->bounds_max[a] - sc->mesh->bounds_min[a]);
+    sc->shadow_eps = 1e-5 * sqrt(diag), sc->shadow_far = 4 * sqrt(diag) + 1;
+    static atomic_ulong setups;
+    sc->shadow_id = atomic_fetch_add(&setups, 1) + 1;
     return true;
 }
 

@@ -38,6 +38,12 @@ typedef struct ref_scene {
     double inv_view_proj[16], eye[3];
     int light_count;
     ref_light lights[NACRE_MAX_LIGHTS];
+    /* Bit i: light i casts shadows (the renderer's rule: on unless "shadows" is off, on a mesh
+     * that can shadow itself); traced as rays through the BVH from `shadow_eps` off the surface
+     * to `shadow_far` for a directional light. */
+    uint32_t shadow_mask;
+    double shadow_eps, shadow_far;
+    unsigned long shadow_id; /* this setup's number: the rays' per-thread cache is keyed by it */
     ref_bvh bvh;
     ref_disc_table disc;
     double tol;

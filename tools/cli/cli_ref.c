@@ -25,6 +25,7 @@ static void usage(FILE *f)
             "  --mesh NAME|FILE        sphere, plane, cube, heart (default) or a .gltf/.glb file\n"
             "  --view YAW,PITCH[,DIST] orbit camera in degrees (default 0,15), distance in metres\n"
             "  --light YAW,PITCH       directional light, degrees (default 35,40)\n"
+            "  --shadows on|off        shadow rays, as nacre render's --shadows (default on)\n"
             "  --mode MODE             lightmap | normal-taps | blurred-normal (default: the material's)\n"
             "  --taps N                accepted as for nacre render; the reference integrates every disc\n"
             "                          exactly, so the image does not depend on it\n"
@@ -59,6 +60,7 @@ static int parse(int argc, char **argv, ref_opts *o)
             return -1;
         }
         int taken = cli_scene_option("ref", argc, argv, &i, true, &o->scene);
+        if (!taken) taken = cli_shadows_option("ref", argc, argv, &i, &o->scene);
         if (!taken) taken = cli_env_option("ref", argc, argv, &i, &o->env);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
