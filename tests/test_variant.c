@@ -27,7 +27,7 @@ static const char *const SC_NAMES[NACRE_SPEC_COUNT] = {
     SC(LAYERS), SC(TAPS), SC(LIGHTING), SC(BASE_LO), SC(BASE_HI), SC(OPMAP_LO), SC(OPMAP_HI),
     SC(NORMAL_LO), SC(NORMAL_HI), SC(SPECULAR), SC(STRETCH), SC(SHADOWING), SC(BLUR_BASE), SC(LIGHTS), SC(LM_UV),
     SC(LIGHT_CHANNELS), SC(BASE_CHANNELS), SC(INTERREFLECTION), SC(OPTICS), SC(IOR), SC(BASE_PYRAMID),
-    SC(ABSORPTION), SC(SURFACE)};
+    SC(ABSORPTION), SC(SURFACE), SC(SHADOWS)};
 
 enum { ANY = -1 };
 /* Where the key keeps other bits than the SPIR-V reads: the bits it keeps, and why. */
@@ -124,10 +124,10 @@ static void test_modules(void)
     }
     /* Every program reads something; the G-buffer, which writes geometry only, reads only whether
      * the light maps have a UV set of their own (two more targets then); a pyramid level, built
-     * from the level below alone, reads nothing. */
+     * from the level below alone, and the shadow maps' depth pass read nothing. */
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         CHECK_MSG(p == NACRE_PROG_GBUFFER    ? used_by[p] == 1ull << NACRE_SC_LM_UV
-                  : p == NACRE_PROG_PYR_DOWN ? used_by[p] == 0
+                  : p == NACRE_PROG_PYR_DOWN || p == NACRE_PROG_SHADOW ? used_by[p] == 0
                                              : used_by[p] != 0,
                   "%s", nacre_program_name((nacre_program)p));
 }
@@ -142,7 +142,7 @@ static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool 
         [NACRE_SC_SPECULAR] = 1,   [NACRE_SC_SHADOWING] = 1,   [NACRE_SC_BLUR_BASE] = 1,   [NACRE_SC_LIGHTS] = 2,
         [NACRE_SC_LIGHT_CHANNELS] = 1, [NACRE_SC_BASE_CHANNELS] = 1, [NACRE_SC_INTERREFLECTION] = 1,
         [NACRE_SC_OPTICS] = 2, [NACRE_SC_IOR] = 0x3fc00000u /* 1.5f */, [NACRE_SC_BASE_PYRAMID] = 1,
-        [NACRE_SC_ABSORPTION] = 1, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION};
+        [NACRE_SC_ABSORPTION] = 1, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION, [NACRE_SC_SHADOWS] = 0x3};
     memcpy(s, MATERIAL, sizeof MATERIAL);
     s[NACRE_SC_LIGHTING] = lighting;
     s[NACRE_SC_STRETCH] = stretch;
@@ -185,7 +185,7 @@ static void test_keys(void)
                     CHECK_MSG(k.program == run, "%s", nacre_program_name(prog));
                     const nacre_program_info *info = nacre_program_get(run);
                     /* Graphics keys carry their attachment formats, compute keys none. */
-                    uint32_t colors = info->second == NACRE_MOD_none ? 0
+                    uint32_t colors = info->second == NACRE_MOD_none || run == NACRE_PROG_SHADOW ? 0
                                       : run == NACRE_PROG_GBUFFER    ? (lm_uv ? 5 : 3)
                                       : run == NACRE_PROG_LIGHTMAP   ? 1u + (uint32_t)stretch
                                                                      : 1;
@@ -199,8 +199,9 @@ static void test_keys(void)
                                                              : t.color_format),
                                   "%s: attachment %u", info->name, c);
                     /* The camera passes carry the depth format (an application's in nacre_renderer_record). */
-                    CHECK_MSG(k.depth_format == (info->depth ? t.depth_format : 0u), "%s: depth format %u", info->name,
-                              k.depth_format);
+                    /* ... but the shadow maps, nacre's own D32 images. */
+                    uint32_t depth = run == NACRE_PROG_SHADOW ? (uint32_t)VK_FORMAT_D32_SFLOAT : info->depth ? t.depth_format : 0u;
+                    CHECK_MSG(k.depth_format == depth, "%s: depth format %u", info->name, k.depth_format);
                     for (int sc = 0; sc < NACRE_SPEC_COUNT; ++sc) {
                         uint32_t want = used_by[run] >> sc & 1 ? ~0u : 0u;
                         const char *why = "the SPIR-V reads it";
@@ -257,7 +258,8 @@ static void test_names(void)
         [NACRE_PROG_PROPAGATE_F32] = "propagate-f32", [NACRE_PROG_GAUSS_U] = "propagate-gauss-u",
         [NACRE_PROG_GAUSS_V] = "propagate-gauss-v", [NACRE_PROG_GAUSS_V_F32] = "propagate-gauss-v-f32",
         [NACRE_PROG_PYR_SHADOW] = "propagate-pyr-shadow", [NACRE_PROG_PYR_DOWN] = "propagate-pyr-down",
-        [NACRE_PROG_PYR_READ] = "propagate-pyr-read", [NACRE_PROG_PYR_READ_F32] = "propagate-pyr-read-f32"};
+        [NACRE_PROG_PYR_READ] = "propagate-pyr-read", [NACRE_PROG_PYR_READ_F32] = "propagate-pyr-read-f32",
+        [NACRE_PROG_SHADOW] = "shadow"};
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         CHECK_MSG(NAMES[p] && strcmp(nacre_program_name((nacre_program)p), NAMES[p]) == 0, "%d: %s", p,
                   nacre_program_name((nacre_program)p));
