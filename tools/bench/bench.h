@@ -73,6 +73,7 @@ typedef struct bench_point {
 typedef struct bench_view {
     float yaw, pitch;             /* camera, degrees */
     float light_yaw, light_pitch; /* directional light, degrees */
+    nacre_light_shadows shadows;  /* --shadows: its shadow maps (default: on) */
 } bench_view;
 
 typedef struct bench_config {

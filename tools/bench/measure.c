@@ -41,6 +41,7 @@ static nacre_frame_desc frame_at(const bench_view *v, float cam_dyaw, float ligh
                            .light_count = 1,
                            .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
     nacre_light_direction(v->light_yaw + light_dyaw, v->light_pitch, fd.lights[0].direction);
+    fd.lights[0].shadows = v->shadows;
     return fd;
 }
 

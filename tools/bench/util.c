@@ -66,5 +66,6 @@ nacre_frame_desc bench_view_frame(const bench_view *v)
                            .light_count = 1,
                            .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
     nacre_light_direction(v->light_yaw, v->light_pitch, fd.lights[0].direction);
+    fd.lights[0].shadows = v->shadows;
     return fd;
 }

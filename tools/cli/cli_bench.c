@@ -47,6 +47,7 @@ int cli_bench(int argc, char **argv)
     if (o.from_count) return cli_bench_merge(cfg, o.from, o.from_count);
     if (!cli_bench_make_dir(cfg->out_dir)) return CLI_FAIL;
     if (o.animate) return cli_bench_animate(&o);
+    if (o.shadow_cost) return cli_bench_shadows(&o);
 
     nacre_error err = {0};
     nacre_context *ctx = NULL;

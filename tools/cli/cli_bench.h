@@ -15,6 +15,7 @@ typedef struct bench_opts {
     bench_config cfg;
     const char *device, *textures;
     const char *animate; /* --animate FILE: the animated case alone (cli_bench_anim.c) */
+    bool shadow_cost;    /* --shadows compare: shadows' cost alone (cli_bench_shadow.c) */
     const char *from[CLI_BENCH_MAX_FROM]; /* --from DIR...: one earlier run, or the shards to merge */
     int from_count;
     bool out_given;
@@ -31,6 +32,11 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o);
 /* --animate FILE (cli_bench_anim.c): the animated case into DIR (anim.csv, anim_frames.csv and
  * its plot, anim.md). CLI_OK or CLI_FAIL after a message. */
 int cli_bench_animate(bench_opts *o);
+
+/* --shadows compare (cli_bench_shadow.c): each material's own setting at --main-size with the
+ * light's shadows off and on, a steady frame and a light change each; DIR/shadows.csv and
+ * DIR/shadows.md (the ratios against the 1.5x target). CLI_OK or CLI_FAIL after a message. */
+int cli_bench_shadows(bench_opts *o);
 
 /* mkdir DIR unless it exists; false after a message (cli_bench_report.c). */
 bool cli_bench_make_dir(const char *dir);

@@ -51,6 +51,11 @@ static void usage(FILE *f)
             "                        moving and posed: DIR/anim.csv, anim.md, anim_frames.csv and .png\n"
             "  --view YAW,PITCH      camera of the measured view, degrees (default 0,15)\n"
             "  --light YAW,PITCH     directional light, degrees (default 35,40)\n"
+            "  --shadows on|off      the light's shadow maps in every point (default on; the heart\n"
+            "                        shadows itself, a lone convex mesh casts none: docs/lookdev.md)\n"
+            "  --shadows compare     only the shadows' cost: each material's own setting at --main-size\n"
+            "                        with shadows off and on, a steady frame and a light change:\n"
+            "                        DIR/shadows.csv and shadows.md\n"
             "  --ref-tolerance T     reference disc-integral tolerance (default 1e-3)\n"
             "  --ref-lightmap-size N reference light-map size; 0: nacre ref's own default (default: 512,\n"
             "                        or 8192 / layers if smaller, at least 256; --quick 128)\n"
@@ -97,7 +102,7 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
     c->frames = 10, c->warmup = 2, c->moving_frames = -1;
     c->family = c->grid = c->plots = true;
     c->main_size = 256;
-    c->view = (bench_view){0, 15, 35, 40};
+    c->view = (bench_view){0, 15, 35, 40, NACRE_SHADOWS_DEFAULT};
     c->ref_tolerance = -1, c->ref_lightmap_size = -2, c->ref_budget_s = 600;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -182,6 +187,12 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
         }
         else if (!strcmp(a, "--mesh")) c->mesh = v;
         else if (!strcmp(a, "--animate")) o->animate = v;
+        else if (!strcmp(a, "--shadows")) {
+            if (!strcmp(v, "on")) c->view.shadows = NACRE_SHADOWS_ON;
+            else if (!strcmp(v, "off")) c->view.shadows = NACRE_SHADOWS_OFF;
+            else if (!strcmp(v, "compare")) o->shadow_cost = true;
+            else return cli_fail(CLI_USAGE, "bench: --shadows wants on, off or compare, got \"%s\"", v);
+        }
         else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
             if (cli_parse_floats(v, f2, 2) != 2) {
                 return cli_fail(CLI_USAGE, "bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
