@@ -1,6 +1,6 @@
 /* Shadow maps read (engine/gpu/pass_shadow.c renders them): each shadow-casting light's
- * visibility at a surface point, filtered over 3x3 bilinear comparisons (PCF, about 4 texels
- * wide), with a normal offset and a slope-scaled depth bias in the map's texels. The
+ * visibility at a surface point, filtered over 3x3 bilinear comparisons (PCF, a tent about 4
+ * texels wide), with a normal offset and a slope-scaled depth bias in the map's texels. The
  * visibilities are found once per pixel or texel (shadow_begin) and every light loop takes its
  * light through lit_light, so the many direct-light evaluations of a pixel (normal-taps, the
  * highlights) read no map. Included by common.glsl. */
@@ -16,15 +16,17 @@ layout(set = 0, binding = NACRE_B_SHADOW) uniform sampler2DArray shadow_maps;
 #endif
 float light_vis[NACRE_MAX_LIGHTS] = float[](1.0, 1.0, 1.0, 1.0);
 
-/* Metres from the light of a map depth in 0..1: linear for an orthographic map, the inverse of
- * the perspective's 1/d for a cube face (Vulkan depth, 0 at near). */
-float shadow_linear(GpuShadow sh, bool point, float z)
+/* The map depth (0..1) of a point `d` metres from the light: linear for an orthographic map, a
+ * perspective's f (d - n) / ((f - n) d) for a cube face (Vulkan depth, 0 at near). Both grow
+ * with d, so the comparison is made on map depths: one conversion per point, none per texel. */
+float shadow_depth(GpuShadow sh, bool point, float d)
 {
-    return point ? sh.near_m * sh.far_m / max(sh.far_m - z * (sh.far_m - sh.near_m), 1e-20)
-                 : sh.near_m + z * (sh.far_m - sh.near_m);
+    return point ? sh.far_m * (d - sh.near_m) / ((sh.far_m - sh.near_m) * max(d, 1e-20))
+                 : (d - sh.near_m) / (sh.far_m - sh.near_m);
 }
 
-/* Light i's visibility at P (geometric normal Ng), 0..1. */
+/* Light i's visibility at P (geometric normal Ng), 0..1: 3 x 3 bilinear comparisons, read as
+ * four gathers of 2 x 2 depths (the tent's texel weights are (1 - f, 1, 1, f) / 3 per axis). */
 float shadow_visibility(int i, vec3 P, vec3 Ng)
 {
     GpuShadow sh = frame.shadows[i];
@@ -50,22 +52,25 @@ float shadow_visibility(int i, vec3 P, vec3 Ng)
     vec3 ndc = c.xyz / c.w;
     /* The filter's footprint on a tilted receiver spans depths of about 2 texels x tan. */
     float bias = texel * (float(NACRE_SHADOW_DEPTH_BIAS) + min(2.0 * sin_t / max(nl, 1e-3), 8.0));
-    float d = shadow_linear(sh, point, clamp(ndc.z, 0.0, 1.0)) - bias;
-    float size = float(textureSize(shadow_maps, 0).x);
+    float z = clamp(ndc.z, 0.0, 1.0);
+    float d = (point ? sh.near_m * sh.far_m / max(sh.far_m - z * (sh.far_m - sh.near_m), 1e-20)
+                     : sh.near_m + z * (sh.far_m - sh.near_m)) - bias;
+    vec4 zt = vec4(shadow_depth(sh, point, d));
+    float size = float(textureSize(shadow_maps, 0).x), t = 1.0 / size;
     vec2 st = (ndc.xy * 0.5 + 0.5) * size - 0.5;
     vec2 f = fract(st);
-    vec2 base = (floor(st) + 0.5) / size; /* between the four texels a gather at it returns */
-    float vis = 0.0;
-    [[unroll]] for (int y = -1; y <= 1; ++y)
-        [[unroll]] for (int x = -1; x <= 1; ++x) {
-            vec2 uv = base + (vec2(x, y) + 0.5) / size;
-            vec4 z = textureGather(shadow_maps, vec3(uv, float(layer)), 0);
-            /* Gather order: (0,1), (1,1), (1,0), (0,0) of the 2x2 quad. */
-            vec4 lit = vec4(shadow_linear(sh, point, z.x) >= d, shadow_linear(sh, point, z.y) >= d,
-                            shadow_linear(sh, point, z.z) >= d, shadow_linear(sh, point, z.w) >= d);
-            vis += mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
-        }
-    return vis * (1.0 / 9.0);
+    vec2 corner = (floor(st) + 1.0) * t; /* between texels i0 and i0 + 1 on each axis */
+    float layer_f = float(layer);
+    /* Gather order: (0,1), (1,1), (1,0), (0,0) of each 2 x 2 quad; step: 1 where the map's depth
+     * is at or past the receiver's (lit). */
+    vec4 g00 = step(zt, textureGather(shadow_maps, vec3(corner + vec2(-t, -t), layer_f), 0));
+    vec4 g10 = step(zt, textureGather(shadow_maps, vec3(corner + vec2(t, -t), layer_f), 0));
+    vec4 g01 = step(zt, textureGather(shadow_maps, vec3(corner + vec2(-t, t), layer_f), 0));
+    vec4 g11 = step(zt, textureGather(shadow_maps, vec3(corner + vec2(t, t), layer_f), 0));
+    vec4 wx = vec4(1.0 - f.x, 1.0, 1.0, f.x), wy = vec4(1.0 - f.y, 1.0, 1.0, f.y);
+    vec4 rows = vec4(dot(wx, vec4(g00.w, g00.z, g10.w, g10.z)), dot(wx, vec4(g00.x, g00.y, g10.x, g10.y)),
+                     dot(wx, vec4(g01.w, g01.z, g11.w, g11.z)), dot(wx, vec4(g01.x, g01.y, g11.x, g11.y)));
+    return dot(wy, rows) * (1.0 / 9.0);
 }
 
 /* The visibilities of every shadow-casting light at P, for the light loops that follow. */
