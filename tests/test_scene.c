@@ -259,6 +259,7 @@ static void test_hostile(void)
     CASE("{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"duck.obj\"}]}");
     CASE("{\"nacre_scene\": 1, \"objects\": []}");
     CASE("{\"objects\": []}");
+    CASE("{\"nacre_scene\": 1, \"objects\": [{%s}], \"lights\": [{\"yaw\": 1, \"shadows\": 1}]}", sphere);
 #undef CASE
     static const char *const want[] = {
         "hostile.json:1:20: unknown scene key \"bogus\"",
@@ -282,6 +283,7 @@ static void test_hostile(void)
         "hostile.json:1:41: \"mesh\" must be a built-in mesh (sphere, plane, cube, heart) or a .gltf/.glb file",
         "hostile.json:1:31: \"objects\" is empty",
         "hostile.json:1:1: missing required key \"nacre_scene\"",
+        "hostile.json:1:130: expected \"shadows\": true or false, got a number",
     };
     CHECK(n == (int)(sizeof want / sizeof *want));
     for (int i = 0; i < n; i++) {
@@ -293,6 +295,21 @@ static void test_hostile(void)
                                            "parts.gltf has no baseColorTexture");
     /* The cycle is reported at the mesh value. */
     CHECK_STR_CONTAINS(parse_err(text[6]), "hostile.json:1:41: ");
+}
+
+/* A light's "shadows": true, false, or absent (the default, on). */
+static void test_light_shadows(void)
+{
+    const char *text = "{\"nacre_scene\": 1, \"objects\": [{\"mesh\": \"sphere\", \"material\": \"../../../materials/skin.json\"}], "
+                       "\"lights\": [{\"yaw\": 1, \"shadows\": false}, {\"yaw\": 2, \"shadows\": true}, {\"yaw\": 3}]}";
+    nacre_scene *s = NULL;
+    nacre_error err = {0};
+    CHECK_MSG(nacre_scene_parse(text, strlen(text), "lights.json", scenes_dir(), &s, &err) == NACRE_OK, "%s", err.message);
+    if (!s) return;
+    CHECK(s->frame.light_count == 3);
+    CHECK(s->frame.lights[0].shadows == NACRE_SHADOWS_OFF && s->frame.lights[1].shadows == NACRE_SHADOWS_ON &&
+          s->frame.lights[2].shadows == NACRE_SHADOWS_DEFAULT);
+    nacre_scene_destroy(s);
 }
 
 /* Pixels onto objects: the heart on the left, the sphere on the right, nothing in the corner. */
@@ -687,6 +704,7 @@ int main(int argc, char **argv)
     NT_RUN(test_texture_transform);
     NT_RUN(test_hostile);
     NT_RUN(test_pick);
+    NT_RUN(test_light_shadows);
     NT_RUN(test_placed_camera);
     NT_RUN(test_from_object);
     NT_RUN(test_is_scene);

@@ -1,14 +1,24 @@
 /* nacre bench --shadows compare: what the shadow maps cost. Each material's own setting at
  * --main-size on the bench's mesh, measured as the sweep measures a point (tools/bench/measure.c)
- * twice in one run, the light's shadows off and on: the steady frame (fixed light, moving
- * camera: the maps are rendered once) and the frame with the light moving (maps and light maps
- * every frame). DIR/shadows.csv and DIR/shadows.md, with the ratios against the 1.5x target. */
+ * in one run with the light's shadows off and on, alternately, REPEATS times each (the median of
+ * each kept: on a shared CPU a single pair swings by 2x either way): the steady frame (fixed
+ * light, moving camera: the maps are rendered once) and the frame with the light moving (maps
+ * and light maps every frame). DIR/shadows.csv and DIR/shadows.md, with the ratios against the
+ * 1.5x target. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "cli_bench.h"
+
+enum { REPEATS = 3 };
+
+static double median3(const double v[REPEATS])
+{
+    double a = v[0], b = v[1], c = v[2];
+    return a > b ? (b > c ? b : a > c ? c : a) : (a > c ? a : b > c ? c : b);
+}
 
 static bool write_outputs(const bench_config *cfg, const bench_point *off, const bench_point *on, int n,
                           const char *device)
@@ -25,11 +35,12 @@ static bool write_outputs(const bench_config *cfg, const bench_point *off, const
     bool ok = fclose(f) == 0;
     snprintf(path, sizeof path, "%s/shadows.md", cfg->out_dir);
     if (!(f = fopen(path, "w"))) return cli_error("bench: cannot write %s", path), false;
-    fprintf(f, "# Shadows' cost: %s on %s\n\nGPU ms per frame (medians; %d timed frames, %d with the light moving) at "
-               "%dx%d, each material's own setting, the light's shadows off and on in one run. Target: within 1.5x.\n\n"
+    fprintf(f, "# Shadows' cost: %s on %s\n\nGPU ms per frame (medians of %d timed frames and of %d with the light moving; "
+               "the median of %d such measurements, off and on alternately, in one run) at %dx%d, each material's own "
+               "setting. Target: within 1.5x.\n\n"
                "| material | steady off | steady on | ratio | light moving off | light moving on | ratio | target |\n"
                "|---|---:|---:|---:|---:|---:|---:|---|\n",
-            cfg->mesh, device, cfg->frames, cfg->moving_frames, cfg->main_size, cfg->main_size);
+            cfg->mesh, device, cfg->frames, cfg->moving_frames, REPEATS, cfg->main_size, cfg->main_size);
     for (int i = 0; i < n; ++i) {
         double rs = on[i].frame_ms / off[i].frame_ms, rm = on[i].moving_frame_ms / off[i].moving_frame_ms;
         bool moving = off[i].moving_frames > 0;
@@ -76,17 +87,22 @@ int cli_bench_shadows(bench_opts *o)
         bench_setting s = {.group = BENCH_KNOB, .material = i, .lighting = m->lighting, .taps = m->taps,
                            .lm_size = nacre_material_uses_lightmaps(m) ? m->lightmap_size : 0,
                            .size = cfg->main_size, .path = NACRE_PATH_AUTO, .base_blur = m->base_blur, .is_own = true};
-        for (int pass = 0; pass < 2; ++pass) {
-            cfg->view.shadows = pass ? NACRE_SHADOWS_ON : NACRE_SHADOWS_OFF;
-            bench_point *p = pass ? &on[i] : &off[i];
-            snprintf(p->material, sizeof p->material, "%s", m->name ? m->name : cfg->materials[i]);
-            p->set = s;
-            if (bench_measure(ctx, m, mesh, &s, cfg, p, &img, &err) != NACRE_OK) {
-                cli_error("bench: %s: %s", p->material, err.message);
-                goto done;
+        double steady[2][REPEATS], moving[2][REPEATS];
+        for (int rep = 0; rep < REPEATS; ++rep)
+            for (int pass = 0; pass < 2; ++pass) {
+                cfg->view.shadows = pass ? NACRE_SHADOWS_ON : NACRE_SHADOWS_OFF;
+                bench_point *p = pass ? &on[i] : &off[i];
+                snprintf(p->material, sizeof p->material, "%s", m->name ? m->name : cfg->materials[i]);
+                p->set = s;
+                if (bench_measure(ctx, m, mesh, &s, cfg, p, &img, &err) != NACRE_OK) {
+                    cli_error("bench: %s: %s", p->material, err.message);
+                    goto done;
+                }
+                nacre_image_free(&img);
+                steady[pass][rep] = p->frame_ms, moving[pass][rep] = p->moving_frame_ms;
             }
-            nacre_image_free(&img);
-        }
+        off[i].frame_ms = median3(steady[0]), on[i].frame_ms = median3(steady[1]);
+        off[i].moving_frame_ms = median3(moving[0]), on[i].moving_frame_ms = median3(moving[1]);
         printf("%-10s %10.2f %10.2f %6.2fx %11.2f %11.2f %6.2fx\n", off[i].material, off[i].frame_ms, on[i].frame_ms,
                on[i].frame_ms / off[i].frame_ms, off[i].moving_frame_ms, on[i].moving_frame_ms,
                on[i].moving_frame_ms / off[i].moving_frame_ms);
