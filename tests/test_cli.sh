@@ -15,6 +15,8 @@ expect 2 "bad taps" -- "$NACRE" render materials/heart.json --taps 3;         ha
 expect 2 "bad mode" -- "$NACRE" render materials/heart.json --mode shiny;     has "$T/err" "--mode" "bad mode"
 expect 2 "bad view" -- "$NACRE" render materials/heart.json --view 1,x;       has "$T/err" "--view" "bad view"
 expect 2 "bad light" -- "$NACRE" render materials/heart.json --light 1;       has "$T/err" "--light" "bad light"
+expect 2 "bad shadows" -- "$NACRE" render materials/heart.json --shadows maybe;  has "$T/err" "--shadows wants on or off" "bad shadows"
+expect 2 "bench bad shadows" -- "$NACRE" bench --shadows maybe;            has "$T/err" "--shadows wants on, off or compare" "bench bad shadows"
 expect 2 "bad lm size" -- "$NACRE" render materials/heart.json --lightmap-size 100
 expect 2 "bad output ext" -- "$NACRE" render materials/heart.json -o "$T/x.bmp"
 expect 2 "missing value" -- "$NACRE" render materials/heart.json --size
