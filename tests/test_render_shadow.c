@@ -148,7 +148,7 @@ static void test_leftout(nacre_context *ctx)
     for (int k = 0; k < 4; ++k) {
         nacre_material *m = NULL;
         nacre_mesh *mesh = NULL;
-        if (rt_load("materials/skin.json", meshes[k], &m, &mesh)) {
+        if (rt_load("tests/data/materials/two_layer.json", meshes[k], &m, &mesh)) {
             nacre_image img = {0};
             nacre_renderer *r = NULL;
             nacre_frame_desc f = {0};
