@@ -77,7 +77,7 @@ nacre_engine_library(nacre_material material
   DEPS nacre_json nacre_io nacre_util)
 
 nacre_engine_library(nacre_mesh mesh
-  SOURCES mesh/mesh.c mesh/mesh_xform.c mesh/mesh_uv.c mesh/uv_atlas.c mesh/uv_chart.c mesh/uv_skirt.c  # meshes, placed, their light-map UVs
+  SOURCES mesh/mesh.c mesh/mesh_convex.c mesh/mesh_xform.c mesh/mesh_uv.c mesh/uv_atlas.c mesh/uv_chart.c mesh/uv_skirt.c  # meshes, placed, their light-map UVs
     mesh/mesh_uvgen.c  # UV0 where a glTF primitive has no TEXCOORD_0
   DEPS nacre_io nacre_util)
 
@@ -138,6 +138,7 @@ add_library(nacre STATIC
   gpu/passes.c     # command recording per frame
   gpu/stage.c      # light maps built over several frames
   gpu/skin.c       # the skin pass: skinning and morphing before the light maps
+  gpu/pass_shadow.c # shadow maps: resources, light-space fits, the depth pass
   gpu/stats.c      # the stats JSON
   gpu/peak.c)      # the fetch-rate probe (nacre/bench.h)
 add_dependencies(nacre nacre_shaders)

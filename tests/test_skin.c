@@ -17,11 +17,14 @@
 
 static nacre_context *ctx;
 
+static nacre_light_shadows g_shadows; /* the light's shadows (test_scene runs both ways) */
+
 static const nacre_frame_desc *frame(void)
 {
     static nacre_frame_desc fd;
     fd = (nacre_frame_desc){.camera = {.yaw_deg = 20, .pitch_deg = 15}, .light_count = 1};
     fd.lights[0] = rt_dir_light(35, 40, 1, 1, 1, 1);
+    fd.lights[0].shadows = g_shadows;
     return &fd;
 }
 
@@ -246,9 +249,12 @@ done:
 
 /* Scenes animate: each glTF object with animations (its group of the file, placed by the scene)
  * posed by the skin pass as the CPU poses it, at times past the shorter clip's end (each loops
- * its own); the still sphere beside them runs no skin pass and builds its light maps once. */
+ * its own); the still sphere beside them runs no skin pass, and builds its light maps once where
+ * the light casts no shadows. Where it does, a moving neighbour's shadow may fall on the sphere,
+ * so new shadow maps relight it every frame (pass_shadow.c). */
 static void test_scene(void)
 {
+    const bool shadows = g_shadows != NACRE_SHADOWS_OFF;
     nacre_error err = {0};
     nacre_scene *sc = NULL;
     nacre_renderer *r = NULL;
@@ -301,8 +307,9 @@ static void test_scene(void)
         const bool animated = sc->objects[i].mesh_path != NULL;
         CHECK_MSG(animated ? p && p->runs == 5 && o->skin_bytes > 0 : !p && o->skin_bytes == 0,
                   "%s: skin pass %u runs, %llu bytes", o->name, p ? p->runs : 0, (unsigned long long)o->skin_bytes);
-        CHECK_MSG(o->lightmap_updates == (animated ? 5u : 1u), "%s: light maps built %u times in 5 frames", o->name,
-                  o->lightmap_updates);
+        CHECK_MSG(o->lightmap_updates == (animated || shadows ? 5u : 1u),
+                  "%s: light maps built %u times in 5 frames, shadows %s", o->name, o->lightmap_updates,
+                  shadows ? "on" : "off");
     }
 done:
     nacre_renderer_destroy(r);
@@ -356,7 +363,8 @@ int main(int argc, char **argv)
         NT_RUN(test_fixture_morph);
         NT_RUN(test_pictures_match);
         NT_RUN(test_leave_out_and_still);
-        NT_RUN(test_scene);
+        NT_CASE("test_scene shadows off", { g_shadows = NACRE_SHADOWS_OFF; test_scene(); });
+        NT_CASE("test_scene shadows on", { g_shadows = NACRE_SHADOWS_DEFAULT; test_scene(); });
     }
     rt_context_finish(ctx);
     int rc = nt_finish("test_skin");

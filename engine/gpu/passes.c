@@ -357,11 +357,16 @@ void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target)
      * on this queue, reading them) before this frame rewrites them. */
     nacre_barrier_memory(cmd, ALL, RW, ALL, RW);
     for (uint32_t i = 0; i < r->object_count; ++i)
-        if (nacre_skin_pending(&r->objects[i])) { /* a new pose: skin.c, before its light maps */
+        if (nacre_skin_pending(&r->objects[i])) { /* a new pose: skin.c, before its shadows and light maps */
             int pass = pass_begin(r, &r->objects[i], true, "skin");
             nacre_skin_dispatch(r, &r->objects[i]);
             pass_end(r, pass);
         }
+    if (r->shadow.update) { /* the maps every light map and pixel below reads */
+        int pass = pass_begin(r, NULL, true, "shadow");
+        nacre_shadow_record(r);
+        pass_end(r, pass);
+    }
     if (r->lightmap_steps) nacre_stage_record(r); /* a bounded part of each build (stage.c) */
     else
         for (uint32_t i = 0; i < r->object_count; ++i)
