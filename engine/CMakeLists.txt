@@ -90,6 +90,7 @@ nacre_engine_library(nacre_image image
           image/map_pyramid.c  # Gaussian pyramids of blurred maps
           image/image_display.c  # tone mapping, exposure, the supersampled resolve
           image/image_env.c      # an environment's irradiance as spherical harmonics
+          image/image_env_spec.c # its prefiltered radiance and the split-sum table
   DEPS nacre_io nacre_util nacre_layouts)
 
 nacre_engine_library(nacre_params params
@@ -133,6 +134,7 @@ add_library(nacre STATIC
   gpu/renderer.c   # the objects' shared targets, frames, read-backs
   gpu/object.c     # one object's resources: what its material needs on its mesh
   gpu/object_update.c # a new material on an object in place: numbers without reloads
+  gpu/env.c        # the environment's specular images, made only for frames that have one
   gpu/passes.c     # command recording per frame
   gpu/stats.c      # the stats JSON
   gpu/peak.c)      # the fetch-rate probe (nacre/bench.h)

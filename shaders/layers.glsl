@@ -25,6 +25,7 @@ vec2 lightmap_uv(Surface s, vec2 uv) { return LM_UV != 0u ? s.lm_uv + s.lm_from_
 float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * size, 1e-8))); }
 
 #include "pbr.glsl"
+#include "env.glsl"
 
 /* Tangent-space normal of layer k's map at uv (flat when the layer has none). */
 vec3 layer_normal(int k, vec2 uv, float lod)
@@ -315,6 +316,8 @@ vec4 shade(Surface s)
         }
         /* A metal's light is its highlight alone: metallic takes the layers' light away. */
         colour = colour * (1.0 - metallic) + ggx_highlight(s.P, s.N, N0w, Vw, base0, roughness, metallic);
+        if ((SURFACE & uint(NACRE_SURFACE_ENV_SPECULAR)) != 0u)
+            colour += env_ggx(N0w, Vw, mix(vec3(0.04), base0, metallic), roughness);
     } else if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
@@ -327,6 +330,10 @@ vec4 shade(Surface s)
             float f = OPTICS == 2u ? fresnel_dielectric(dot(Vw, H), IOR) : 1.0; /* the interface's reflectance */
             colour += l.color * (f * falloff * frame.spec_strength * nl * pow(max(dot(N0w, H), 0.0), frame.spec_power));
         }
+        /* The interface's reflectance at the view for the whole lobe (docs/lookdev.md). */
+        if ((SURFACE & uint(NACRE_SURFACE_ENV_SPECULAR)) != 0u)
+            colour += (OPTICS == 2u ? fresnel_dielectric(dot(N0w, Vw), IOR) : 1.0) *
+                      env_blinn_phong(N0w, Vw, frame.spec_strength, frame.spec_power);
     }
     /* Emission, unlit: seen as it is, whatever lights the surface. */
     if ((SURFACE & uint(NACRE_SURFACE_EMISSION)) != 0u)

@@ -50,7 +50,9 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
 #define NACRE_B_PROP_TMP 18    /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
 #define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
-#define NACRE_B_COUNT 20
+#define NACRE_B_ENV_RADIANCE 20 /* sampler2D rgba32f: the environment's prefiltered radiance (NACRE_SURFACE_ENV_SPECULAR) */
+#define NACRE_B_ENV_DFG 21      /* sampler2D rgba32f: its split-sum table (nacre_env_dfg_table) */
+#define NACRE_B_COUNT 22
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -88,6 +90,7 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_SURFACE_MR_MAP 4    /* frame.mr_map (normal array): G x roughness, B x metallic (GGX) */
 #define NACRE_SURFACE_EMISSION_MAP 8 /* frame.emission_map (base array, sRGB) x emission */
 #define NACRE_SURFACE_BASE_FACTOR 16 /* some layer's base_factor is not 1: the bases are multiplied */
+#define NACRE_SURFACE_ENV_SPECULAR 32 /* the frame's environment adds its specular (set per frame, not by the material) */
 /* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
  * highlight's centre and well below the half-float range there. */
 #define NACRE_GGX_ALPHA_MIN 0.0025
@@ -153,6 +156,12 @@ struct FrameBlock {
     /* The environment's irradiance, 9 SH coefficients (nacre/image.h's convention), rgb each in
      * a 16-byte slot; all zero without an environment. */
     GpuEnvCoef env_sh[NACRE_ENV_SH];
+    /* Its specular part (NACRE_SURFACE_ENV_SPECULAR): the prefiltered radiance's scale and its
+     * turn about +Y in turns (degrees / 360). */
+    float env_intensity;
+    float env_turns;
+    float pad2;
+    float pad3;
 };
 
 /* Per layer, std430 (docs/technique.md, section 2). First what params.c derives from several
@@ -221,7 +230,8 @@ NACRE_GPU_AT(FrameBlock, occlusion_map, 132 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, mr_map, 136 + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, env_sh, 144 + 32 * NACRE_MAX_LIGHTS);
 _Static_assert(sizeof(struct GpuEnvCoef) == 16, "GpuEnvCoef is 16 bytes in std140");
-_Static_assert(sizeof(struct FrameBlock) == 144 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
+NACRE_GPU_AT(FrameBlock, env_intensity, 144 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS);
+_Static_assert(sizeof(struct FrameBlock) == 160 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS, "FrameBlock size (std140)");
 NACRE_GPU_AT(GpuLayer, light_radius, 0);
 NACRE_GPU_AT(GpuLayer, exponent, 12);
 NACRE_GPU_AT(GpuLayer, base_map, 16);

@@ -8,7 +8,8 @@ if(TARGET nacre_ref)
     ${PROJECT_SOURCE_DIR}/engine/params/params.c ${PROJECT_SOURCE_DIR}/engine/params/params.h
     ${PROJECT_SOURCE_DIR}/engine/params/camera.c ${PROJECT_SOURCE_DIR}/engine/util/util.c
     ${PROJECT_SOURCE_DIR}/engine/io/image_read.cpp ${PROJECT_SOURCE_DIR}/engine/io/image_io.cpp
-    ${PROJECT_SOURCE_DIR}/engine/image/image_env.c ${PROJECT_SOURCE_DIR}/shaders/include/nacre/limits.h
+    ${PROJECT_SOURCE_DIR}/engine/image/image_env.c ${PROJECT_SOURCE_DIR}/engine/image/image_env_spec.c
+    ${PROJECT_SOURCE_DIR}/shaders/include/nacre/limits.h
     ${PROJECT_SOURCE_DIR}/engine/include/nacre/ref.h ${PROJECT_SOURCE_DIR}/shaders/shared.h
     ${PROJECT_SOURCE_DIR}/shaders/poisson.h ${PROJECT_SOURCE_DIR}/shaders/include/nacre/material_keys.def)
   list(SORT NACRE_REF_CODE)

@@ -1,6 +1,6 @@
 # GPU tests of the renderer on lavapipe (validation on): known answers, resources left out,
 # grazing views, fragment vs compute, every sample material, golden images, supersampling.
-set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env)
+set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env envspec)
 foreach(t ${NACRE_RENDER_TESTS})
   nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c)
   target_link_libraries(test_render_${t} PRIVATE nacre_test_render)
@@ -9,6 +9,8 @@ foreach(t ${NACRE_RENDER_TESTS})
 endforeach()
 # The environment against the CPU reference, where it is built.
 if(TARGET nacre_ref)
-  target_link_libraries(test_render_env PRIVATE nacre_ref)
-  target_compile_definitions(test_render_env PRIVATE NACRE_HAVE_REF=1)
+  foreach(t env envspec)
+    target_link_libraries(test_render_${t} PRIVATE nacre_ref)
+    target_compile_definitions(test_render_${t} PRIVATE NACRE_HAVE_REF=1)
+  endforeach()
 endif()

@@ -61,7 +61,10 @@ p4=$("$PIXELS" partial "$T/aa4.exr"); p1=$("$PIXELS" partial "$T/aa1.exr")
 HDRI=/usr/share/blender/datafiles/studiolights/world/courtyard.exr
 if [ -r "$HDRI" ]; then
   expect 0 "env" -- R --env "$HDRI" -o "$T/env.exr" --stats "$T/env.json"
-  has "$T/env.json" '"environment": "sh9"' "env in the stats"
+  has "$T/env.json" '"environment": "sh9+prefiltered"' "env in the stats"
+  has "$T/env.json" '"name": "env-radiance", "format": "rgba32f", "width": 256, "height": 128' "env radiance target"
+  has "$T/env.json" '"name": "env-dfg"' "env table target"
+  grep -q '"env-' "$T/aa1.json" && bad "env targets without --env" || ok
   expect 0 "env rotated" -- R --env "$HDRI" --env-rotation 90 --env-intensity 2 -o "$T/env_r.exr"
   expect 0 "env off" -- R --env "$HDRI" --env-intensity 0 -o "$T/env0.exr"
   "$PIXELS" same "$T/plain.exr" "$T/env.exr" && bad "--env changed nothing" || ok

@@ -163,6 +163,9 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     VkImageView tmp = o->prop_tmp.view ? o->prop_tmp.view : da;
     IMG(NACRE_B_PROP_TMP, clamp, tmp_in ? tmp_in : tmp, GEN, false);
     IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp_out ? tmp_out : tmp, GEN, true);
+    bool env = r->env_radiance.view != VK_NULL_HANDLE;
+    IMG(NACRE_B_ENV_RADIANCE, env ? r->env_sampler : rep, env ? r->env_radiance.view : d2, env ? RO : GEN, false);
+    IMG(NACRE_B_ENV_DFG, clamp, env ? r->env_dfg.view : d2, env ? RO : GEN, false);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
 }
@@ -265,7 +268,7 @@ static nacre_result create_descriptors(nacre_renderer *r, nacre_object *o, nacre
     uint32_t sets = (uint32_t)o->layer_count + 1 + levels;
     VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, sets},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * 15},
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets * NACRE_B_COUNT},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets * 4}};
     VkDescriptorPoolCreateInfo pi = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = sets,
                                      .poolSizeCount = 4, .pPoolSizes = sizes};
@@ -509,11 +512,14 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
 /* The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so a frame with
  * another count switches to the pipelines built for it (from the context cache after the first
  * time: only a new count compiles). */
-nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
+nacre_result nacre_object_follow_frame(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
 {
-    uint32_t before = o->spec[NACRE_SC_LIGHTS];
-    if (lights == before) return NACRE_OK;
-    o->spec[NACRE_SC_LIGHTS] = lights;
+    uint32_t before = o->spec[NACRE_SC_LIGHTS], surface = o->spec[NACRE_SC_SURFACE];
+    /* The environment's specular is read only by a material with a highlight. */
+    uint32_t env = r->env_on && o->spec[NACRE_SC_SPECULAR] != NACRE_HL_OFF ? NACRE_SURFACE_ENV_SPECULAR : 0u;
+    uint32_t want = (surface & ~(uint32_t)NACRE_SURFACE_ENV_SPECULAR) | env;
+    if (lights == before && want == surface) return NACRE_OK;
+    o->spec[NACRE_SC_LIGHTS] = lights, o->spec[NACRE_SC_SURFACE] = want;
     VkPipeline lm = o->p_lightmap, comp = o->p_composite;
     nacre_result res = NACRE_OK;
     if (o->use_lightmaps) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &lm, err);
@@ -522,7 +528,7 @@ nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o,
                            &comp, err);
     /* Both or neither: a failed build leaves the object as it was, to try again next frame. */
     if (res != NACRE_OK) {
-        o->spec[NACRE_SC_LIGHTS] = before;
+        o->spec[NACRE_SC_LIGHTS] = before, o->spec[NACRE_SC_SURFACE] = surface;
         return res;
     }
     o->p_lightmap = lm, o->p_composite = comp;

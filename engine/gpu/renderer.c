@@ -251,6 +251,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
      * embedding application's other queues alone. */
     vkQueueWaitIdle(ctx->queue);
     for (uint32_t i = 0; i < r->object_count; ++i) nacre_object_destroy(r, &r->objects[i]);
+    nacre_env_destroy(r);
     if (r->fence) vkDestroyFence(dev, r->fence, NULL);
     if (r->cmd) vkFreeCommandBuffers(dev, ctx->cmd_pool, 1, &r->cmd);
     if (r->queries) vkDestroyQueryPool(dev, r->queries, NULL);
@@ -279,10 +280,12 @@ static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *fra
     nacre_frame_desc def = {0};
     static const float none[NACRE_ENV_SH][3];
     r->stats.environment = frame && memcmp(frame->env_sh, none, sizeof none) != 0;
+    nacre_result env = nacre_env_prepare(r, frame, err);
+    if (env != NACRE_OK) return env;
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
         nacre_params_frame(&o->params, frame ? frame : &def, w, h, &o->frame);
-        nacre_result res = nacre_object_follow_light_count(r, o, o->frame.light_count, err);
+        nacre_result res = nacre_object_follow_frame(r, o, o->frame.light_count, err);
         if (res != NACRE_OK) return res;
         o->update = o->use_lightmaps && (!o->lightmaps_valid || o->moved || !lights_equal(&o->frame, &o->last_lit));
         memcpy((char *)o->frame_ubo.mapped + r->slot * r->ubo_stride, &o->frame.block, sizeof o->frame.block);

@@ -125,6 +125,12 @@ struct nacre_renderer {
     nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: an object with lm_own_uv */
     VkImageLayout color_layout;
     VkSampler sampler_repeat, sampler_clamp;
+    /* The environment's specular part (env.c): none until a frame has one; env_id is the
+     * uploaded map's (nacre_env_specular.id, 0: none uploaded). */
+    nacre_gpu_image env_radiance, env_dfg;
+    VkSampler env_sampler;
+    unsigned long long env_id;
+    bool env_on;                  /* this frame reads them (NACRE_SURFACE_ENV_SPECULAR) */
     VkQueryPool queries;          /* 2 * NACRE_STATS_MAX_PASSES per slot */
     VkCommandBuffer cmd;          /* nacre_renderer_render's own */
     VkFence fence;
@@ -169,7 +175,9 @@ void nacre_object_write_sets(nacre_renderer *r, nacre_object *o);
 nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  bool *in_place, nacre_error *err);
 void nacre_object_destroy(nacre_renderer *r, nacre_object *o);
-nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err);
+/* The object's pipelines for frames of `lights` lights, with or without the environment's
+ * specular (r->env_on): fetched again only when either changed. */
+nacre_result nacre_object_follow_frame(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err);
 /* The fragment composite for an application's colour and depth formats. */
 nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,
                                           nacre_error *err);
@@ -193,6 +201,11 @@ bool nacre_textures_changed(const nacre_texture_set *prev, const nacre_texture_s
 uint64_t nacre_textures_bytes(const nacre_texture_set *t);
 /* Destroys the images the set owns (not borrowed ones) and its file list. */
 void nacre_textures_destroy(nacre_renderer *r, nacre_texture_set *t);
+
+/* env.c: the frame's environment specular uploaded when it is new (waiting for the GPU once, as
+ * every object's descriptor sets are rewritten), r->env_on set; env_destroy at the end. */
+nacre_result nacre_env_prepare(nacre_renderer *r, const nacre_frame_desc *frame, nacre_error *err);
+void nacre_env_destroy(nacre_renderer *r);
 
 /* passes.c: records one frame into r->rec: light maps of the objects whose `update` is set, then
  * the objects into the renderer's targets, or into the application's `target`. */

@@ -184,7 +184,7 @@ nacre_result nacre_stats_write_json(const nacre_stats *s, const char *path, nacr
     json_str(f, s->lighting);
     fprintf(f, ",\n  \"layers\": %d,\n  \"taps\": %d,\n  \"width\": %d,\n  \"height\": %d,\n", s->layer_count, s->taps,
             s->width, s->height);
-    fprintf(f, "  \"samples\": %d,\n  \"environment\": \"%s\",\n", s->samples, s->environment ? "sh9" : "none");
+    fprintf(f, "  \"samples\": %d,\n  \"environment\": \"%s\",\n", s->samples, s->environment_specular ? "sh9+prefiltered" : s->environment ? "sh9" : "none");
     fprintf(f, "  \"frames\": %u,\n  \"lightmap_updates\": %u,\n", s->frames, s->lightmap_updates);
     fprintf(f, "  \"median_frame_gpu_ms\": %.6f,\n  \"median_frame_cpu_ms\": %.6f,\n", nacre_stats_median_frame_ms(s),
             median_of(s->cpu_frame_ms, n));

@@ -213,6 +213,7 @@ void nacre_params_frame(const nacre_params *p, const nacre_frame_desc *f, int wi
     fb->ambient = (nacre_gpu_vec3){p->ambient[0], p->ambient[1], p->ambient[2]};
     for (int k = 0; k < NACRE_ENV_SH; ++k)
         fb->env_sh[k] = (struct GpuEnvCoef){.c = {f->env_sh[k][0], f->env_sh[k][1], f->env_sh[k][2]}};
+    if (f->env_specular) fb->env_intensity = f->env_intensity, fb->env_turns = f->env_rotation_deg / 360.0f;
     fb->spec_strength = p->spec_strength;
     fb->spec_power = p->spec_power;
     fb->spec_roughness = p->spec_roughness;

@@ -108,6 +108,7 @@ static void scene_free(ref_scene *sc)
     ref_tex_free(&sc->normal);
     ref_bvh_free(&sc->bvh);
     ref_disc_table_free(&sc->disc);
+    free(sc->env_dfg);
 }
 
 /* ---- stages ------------------------------------------------------------------------------- */
@@ -244,6 +245,14 @@ nacre_result nacre_ref_render(const nacre_ref_desc *desc, nacre_image *out, nacr
     sc->occlusion_strength = m->occlusion_strength;
     for (int c = 0; c < 3; ++c) sc->ambient[c] = m->ambient[c];
     memcpy(sc->env_sh, desc->frame.env_sh, sizeof sc->env_sh);
+    if ((sc->env_spec = desc->frame.env_specular)) {
+        sc->env_intensity = desc->frame.env_intensity, sc->env_rotation = desc->frame.env_rotation_deg;
+        if (!(sc->env_dfg = malloc((size_t)NACRE_ENV_DFG * NACRE_ENV_DFG * 4 * sizeof(float)))) {
+            res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for the split-sum table");
+            goto done;
+        }
+        nacre_env_dfg_table(sc->env_dfg);
+    }
     sc->density_mean[0] = mesh->uv_density_mean[0], sc->density_mean[1] = mesh->uv_density_mean[1];
     sc->tol = tol;
     int bi[NACRE_MAX_LAYERS], oi[NACRE_MAX_LAYERS], ni[NACRE_MAX_LAYERS];

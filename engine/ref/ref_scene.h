@@ -30,6 +30,10 @@ typedef struct ref_scene {
     bool shadowing, specular, interreflection;
     double spec_strength, spec_power, ambient[3], density_mean[2];
     float env_sh[NACRE_ENV_SH][3]; /* the frame's environment (zero: none), nacre/image.h's terms */
+    /* Its specular part (NULL: none) as the renderer reads it: the same map and table. */
+    const nacre_env_specular *env_spec;
+    float *env_dfg;
+    double env_intensity, env_rotation;
     bool ggx;                            /* "specular" "model": "ggx" (then `specular` is false) */
     double spec_roughness, spec_metallic, emission[3], occlusion_strength;
     int surface_map[3];                  /* the surface's maps in base, opacity, normal (-1: none) */

@@ -310,6 +310,41 @@ static void ggx_highlight(const ref_scene *sc, const ref_pixel *px, double rough
     }
 }
 
+/* env.glsl's terms: the prefiltered radiance at the reflection of the view about the outer
+ * normal, at a roughness. */
+static void env_at_reflection(const ref_scene *sc, const ref_pixel *px, double roughness, double out[3])
+{
+    const double nv = ref_dot(px->N0w, px->Vw);
+    double R[3];
+    for (int c = 0; c < 3; ++c) R[c] = 2 * nv * px->N0w[c] - px->Vw[c];
+    nacre_env_specular_read(sc->env_spec, R, sc->env_rotation, roughness * (NACRE_ENV_LEVELS - 1), out);
+    for (int c = 0; c < 3; ++c) out[c] *= sc->env_intensity;
+}
+
+/* env_ggx(): pi (F0 A + B) times it. */
+static void env_ggx(const ref_scene *sc, const ref_pixel *px, double roughness, double metallic, double col[3])
+{
+    double L[3], dfg[3];
+    env_at_reflection(sc, px, roughness, L);
+    nacre_env_dfg_read(sc->env_dfg, fmax(ref_dot(px->N0w, px->Vw), 0.0), roughness, dfg);
+    for (int c = 0; c < 3; ++c) {
+        double F0 = 0.04 + (px->base0[c] - 0.04) * metallic;
+        col[c] += GGX_PI * L[c] * (F0 * dfg[0] + dfg[1]);
+    }
+}
+
+/* env_blinn_phong(), with the interface's reflectance at the view when it has one. */
+static void env_blinn_phong(const ref_scene *sc, const ref_pixel *px, bool fres, double col[3])
+{
+    const double p = sc->spec_power, roughness = pow(2.0 / (p + 2.0), 0.25);
+    double L[3], dfg[3];
+    env_at_reflection(sc, px, roughness, L);
+    nacre_env_dfg_read(sc->env_dfg, fmax(ref_dot(px->N0w, px->Vw), 0.0), roughness, dfg);
+    double k = sc->spec_strength * dfg[2] * 8.0 * GGX_PI / (p + 1.0);
+    if (fres) k *= fresnel(ref_dot(px->N0w, px->Vw), sc->m->ior);
+    for (int c = 0; c < 3; ++c) col[c] += k * L[c];
+}
+
 void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
 {
     if (!px->hit) {
@@ -335,6 +370,7 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
             double term = f * falloff * sc->spec_strength * nl * pow(fmax(ref_dot(px->N0w, H), 0.0), sc->spec_power);
             for (int c = 0; c < 3; ++c) col[c] += l->color[c] * term;
         }
+        if (sc->env_spec) env_blinn_phong(sc, px, fres, col);
     }
     const ref_surface *s = &px->s;
     if (sc->ggx) {
@@ -346,6 +382,7 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
         }
         for (int c = 0; c < 3; ++c) col[c] *= 1.0 - metallic;
         ggx_highlight(sc, px, roughness, metallic, col);
+        if (sc->env_spec) env_ggx(sc, px, roughness, metallic, col);
     }
     double e[4] = {1, 1, 1, 1};
     if (sc->surface_map[REF_KIND_BASE] >= 0)

@@ -70,6 +70,7 @@ static nacre_mesh *mesh_clone(const nacre_mesh *m)
 void nacre_scene_destroy(nacre_scene *s)
 {
     if (!s) return;
+    nacre_env_specular_free(&s->env_specular);
     for (uint32_t i = 0; s->objects && i < s->object_count; i++) {
         nacre_scene_object *o = &s->objects[i];
         free(o->name);

@@ -78,6 +78,9 @@ typedef struct cli_env {
 } cli_env;
 int cli_env_option(const char *cmd, int argc, char **argv, int *i, cli_env *e);
 nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err);
+/* The same into a frame: its SH terms and, with `spec` (freed by the caller), the prefiltered
+ * radiance that frame->env_specular then points at, with the option's intensity and rotation. */
+nacre_result cli_env_frame(const cli_env *e, nacre_frame_desc *frame, nacre_env_specular *spec, nacre_error *err);
 
 /* True when path ends in .png or .exr (any case): the formats the image writers know. */
 bool cli_png_or_exr(const char *path);

@@ -234,18 +234,36 @@ int cli_env_option(const char *cmd, int argc, char **argv, int *i, cli_env *e)
     return 1;
 }
 
-nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err)
+/* --env's file read once into the SH terms and, with spec, its prefiltered radiance. */
+static nacre_result cli_env_frame_parts(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_env_specular *spec,
+                                        nacre_error *err)
 {
     memset(sh, 0, sizeof(float) * NACRE_ENV_SH * 3);
     if (!e->path) return NACRE_OK;
     nacre_image env = {0};
     nacre_result r = nacre_image_read(e->path, &env, err);
     if (r == NACRE_OK) r = nacre_env_irradiance_sh(&env, e->intensity, e->rotation, sh, err);
+    if (r == NACRE_OK && spec) r = nacre_env_specular_make(&env, spec, err);
     nacre_image_free(&env);
     if (r != NACRE_OK && err) {
         char msg[NACRE_ERROR_MESSAGE_MAX];
         snprintf(msg, sizeof msg, "--env %.200s: %.800s", e->path, err->message);
         snprintf(err->message, sizeof err->message, "%s", msg);
+    }
+    return r;
+}
+
+nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err)
+{
+    return cli_env_frame_parts(e, sh, NULL, err);
+}
+
+nacre_result cli_env_frame(const cli_env *e, nacre_frame_desc *frame, nacre_env_specular *spec, nacre_error *err)
+{
+    nacre_result r = cli_env_frame_parts(e, frame->env_sh, e->path ? spec : NULL, err);
+    if (r == NACRE_OK && e->path && spec) {
+        frame->env_specular = spec;
+        frame->env_intensity = e->intensity, frame->env_rotation_deg = e->rotation;
     }
     return r;
 }

@@ -128,6 +128,7 @@ int cli_ref(int argc, char **argv)
     nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
     nacre_image img = {0};
+    nacre_env_specular env_spec = {0};
     char default_out[512];
     rc = CLI_FAIL;
     if (nacre_material_load(o.material, &m, &err) != NACRE_OK) {
@@ -148,7 +149,7 @@ int cli_ref(int argc, char **argv)
     nacre_ref_desc d = {.material = m, .mesh = mesh, .width = o.scene.width, .height = o.scene.height,
                         .threads = o.threads, .tolerance = o.tolerance, .lightmap_size = o.ref_lm_size,
                         .stats = &stats, .frame = cli_scene_frame(&o.scene)};
-    if (cli_env_load(&o.env, d.frame.env_sh, &err) != NACRE_OK) {
+    if (cli_env_frame(&o.env, &d.frame, &env_spec, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
     }
@@ -166,6 +167,7 @@ int cli_ref(int argc, char **argv)
            (unsigned long long)stats.unconverged);
     rc = CLI_OK;
 done:
+    nacre_env_specular_free(&env_spec);
     nacre_image_free(&img);
     nacre_mesh_destroy(mesh);
     nacre_material_destroy(m);

@@ -197,6 +197,7 @@ int cli_render(int argc, char **argv)
     nacre_mesh *mesh = NULL;
     nacre_scene *scene = NULL;
     nacre_frame_desc fd = {0};
+    nacre_env_specular env_spec = {0};
     nacre_context *ctx = NULL;
     nacre_renderer *r = NULL;
     nacre_image img = {0};
@@ -257,7 +258,7 @@ int cli_render(int argc, char **argv)
     }
     if (o.env.path && !o.list_devices) {
         cli_progress_stage("loading environment %s", o.env.path);
-        if (cli_env_load(&o.env, fd.env_sh, &err) != NACRE_OK) {
+        if (cli_env_frame(&o.env, &fd, &env_spec, &err) != NACRE_OK) {
             cli_error("%s", err.message);
             goto done;
         }
@@ -336,6 +337,7 @@ int cli_render(int argc, char **argv)
     }
     rc = CLI_OK;
 done:
+    nacre_env_specular_free(&env_spec);
     cli_progress_stop();
     if (ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
         cli_error("%u validation error(s)", nacre_context_validation_errors(ctx));

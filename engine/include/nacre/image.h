@@ -67,6 +67,31 @@ void nacre_env_irradiance(const float sh[NACRE_ENV_SH][3], const double n[3], do
 /* The world direction of equirectangular coordinates (u, v) in [0, 1] (v down from the top). */
 void nacre_env_direction(double u, double v, double rotation_deg, double d[3]);
 
+/* The environment's specular part (docs/lookdev.md, "Environment specular"): its radiance
+ * prefiltered on the CPU by GGX lobes, one level per roughness (level i of NACRE_ENV_LEVELS:
+ * roughness i / (NACRE_ENV_LEVELS - 1), (NACRE_ENV_WIDTH >> i) x (NACRE_ENV_WIDTH / 2 >> i)
+ * texels, rgba, alpha 1), in the image's own orientation and radiance: rotation and intensity are
+ * applied where it is read. `id` is unique per map made, so a renderer uploads each once. */
+typedef struct nacre_env_specular {
+    unsigned long long id;
+    int width, height, levels; /* level 0 */
+    float *rgba[NACRE_ENV_LEVELS];
+} nacre_env_specular;
+nacre_result nacre_env_specular_make(const nacre_image *env, nacre_env_specular *out, nacre_error *err);
+void nacre_env_specular_free(nacre_env_specular *s);
+/* The prefiltered radiance towards world direction d (unit) at mip level `lod` (roughness x
+ * (NACRE_ENV_LEVELS - 1)), read as a GPU sampler reads the map (bilinear, u repeating, v
+ * clamped, linear between levels) with the map turned by rotation_deg about +Y. */
+void nacre_env_specular_read(const nacre_env_specular *s, const double d[3], double rotation_deg, double lod,
+                             double out[3]);
+/* The split-sum table (NACRE_ENV_DFG^2 texels, rgba, row-major, N.V along x, roughness along y,
+ * texel centres at (i + 0.5) / NACRE_ENV_DFG): r, g the GGX albedo's scale and bias of F0 (height-
+ * correlated Smith, Schlick's Fresnel), b Blinn-Phong's lobe integral for power 2 / alpha^2 - 2
+ * times (power + 1) / (8 pi), a 1. The same numbers every call (a fixed point set). */
+void nacre_env_dfg_table(float *rgba);
+/* The table at (nv, roughness), read as a GPU sampler reads it (bilinear, clamped). */
+void nacre_env_dfg_read(const float *table, double nv, double roughness, double out[3]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -151,6 +151,12 @@ typedef struct nacre_frame_desc {
     /* Environment light's diffuse part (docs/lookdev.md): its irradiance as spherical harmonics
      * (nacre_env_irradiance_sh), added where the material's ambient is; all zero: none. */
     float env_sh[NACRE_ENV_SH][3];
+    /* Its specular part: the prefiltered radiance (nacre_env_specular_make; kept alive by the
+     * caller while frames use it; NULL: none), times env_intensity (0: no specular), turned by
+     * env_rotation_deg about +Y, for the outer layer's highlight and the PBR surface. The first
+     * frame with a new one uploads it (and waits for the GPU); frames without it read nothing. */
+    const struct nacre_env_specular *env_specular;
+    float env_intensity, env_rotation_deg;
 } nacre_frame_desc;
 
 /* The camera's column-major view-projection (Vulkan clip space, y down, depth 0..1) and eye
@@ -246,8 +252,10 @@ typedef struct nacre_stats {
     int taps;
     int width, height;             /* the image read back (the targets are larger when samples > 1) */
     int samples;                   /* per pixel: 1, 4, 9 or 16 */
-    /* The last frame had an environment light (its 9 SH terms; no GPU resource of its own). */
+    /* The last frame had an environment light (its 9 SH terms; no GPU resource of its own) ... */
     bool environment;
+    /* ... and its specular part (the targets "env-radiance" and "env-dfg", made on the first such frame). */
+    bool environment_specular;
     uint32_t frames;
     uint32_t lightmap_updates;     /* frames on which the light maps were recomputed */
     uint32_t pass_count;

@@ -83,8 +83,10 @@ typedef struct nacre_scene {
     /* The file's "tonemap" and "exposure" (EV) for its PNGs (docs/lookdev.md); has_* false: the
      * tool's own (nacre render: neutral, 0). */
     bool has_tonemap, has_exposure;
-    /* The file's "environment": its irradiance is in frame.env_sh (docs/lookdev.md). */
+    /* The file's "environment": its irradiance is in frame.env_sh, its prefiltered radiance in
+     * env_specular, which frame.env_specular points at (docs/lookdev.md). */
     bool has_environment;
+    nacre_env_specular env_specular;
     nacre_tonemap tonemap;
     float exposure;
     float bounds_min[3], bounds_max[3]; /* of all objects */
