@@ -10,6 +10,10 @@ nacre_add_test(NAME test_view_apply SOURCES test_view_apply.c ${PROJECT_SOURCE_D
 target_link_libraries(test_view_apply PRIVATE nacre_test_render)
 target_include_directories(test_view_apply PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 
+# The viewer's environment (tools/view/env_state.c, no window): the installed list, loads, rotation.
+nacre_add_test(NAME test_view_env SOURCES test_view_env.c ${PROJECT_SOURCE_DIR}/tools/view/env_state.c CPU)
+target_include_directories(test_view_env PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)
 

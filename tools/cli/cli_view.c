@@ -135,8 +135,7 @@ int cli_view(int argc, char **argv)
     cli_env env = {.intensity = 1};
     int rc = parse(argc, argv, &o, &env);
     if (rc != CLI_OK) return rc < 0 ? CLI_OK : rc;
-    nacre_error err = {0};
-    if (cli_env_load(&env, o.env_sh, &err) != NACRE_OK) return cli_fail(CLI_FAIL, "view: %s", err.message);
+    o.env_path = env.path, o.env_intensity = env.intensity, o.env_rotation = env.rotation;
     const char *shots[2] = {o.screenshot, o.window_shot};
     for (int i = 0; i < 2; ++i)
         if (shots[i] && !cli_png_or_exr(shots[i])) {

@@ -28,6 +28,8 @@ target_sources(nacre_cli PRIVATE
   view/pulse.c
   view/screenshot.c
   view/panel.c
+  view/env_state.c
+  view/env_panel.c
   view/panel_scene.c
   view/scene_doc.c
   view/viewer_scene.c)

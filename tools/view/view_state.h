@@ -4,6 +4,7 @@
 
 #include "camera.h"
 #include "document.h"
+#include "env_state.h"
 #include "panel.h"
 #include "playback.h"
 #include "scene_doc.h"
@@ -49,6 +50,7 @@ typedef struct view_state {
     double refined_at;
 
     view_camera cam;
+    view_env env;                  /* the environment lighting the view (env_state.c) */
 
     float frame_ms[FRAME_HISTORY];
     int frame_i;

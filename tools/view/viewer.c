@@ -15,6 +15,7 @@
 #include "camera.h"
 #include "console.h"
 #include "document.h"
+#include "env_panel.h"
 #include "imgui_wrap.h"
 #include "nacre/util.h"
 #include "panel.h"
@@ -137,10 +138,13 @@ static bool engine_frame(view_state *v)
     nacre_frame_desc fd;
     if (v->scene_mode) viewer_scene_frame(v, &fd);
     else view_camera_frame(&v->cam, &fd);
-    /* --env's environment, else a scene file's own. */
-    static const float no_env[NACRE_ENV_SH][3];
-    if (memcmp(v->opts->env_sh, no_env, sizeof no_env) != 0) memcpy(fd.env_sh, v->opts->env_sh, sizeof fd.env_sh);
-    else if (v->scene_mode && v->scene.scene) memcpy(fd.env_sh, v->scene.scene->frame.env_sh, sizeof fd.env_sh);
+    /* The panel's (or --env's, or a dropped) environment, else a scene file's own. */
+    if (v->env.path[0]) view_env_frame(&v->env, &fd);
+    else if (v->scene_mode && v->scene.scene) {
+        const nacre_frame_desc *sf = &v->scene.scene->frame;
+        memcpy(fd.env_sh, sf->env_sh, sizeof fd.env_sh);
+        fd.env_specular = sf->env_specular, fd.env_intensity = sf->env_intensity, fd.env_rotation_deg = sf->env_rotation_deg;
+    }
     nacre_error err = {0};
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {
@@ -192,6 +196,7 @@ static void panel_frame(view_state *v)
                         .scene = v->scene_mode ? &v->scene : NULL, .pick = -1,
                         .play = v->scene_mode ? NULL : &v->play};
     view_panel_build(&v->panel, &v->doc, &io);
+    if (view_env_panel(&v->env)) v->need_render = true;
     if (io.pick >= 0) viewer_scene_select(v, io.pick);
     if (io.mesh) set_mesh(v, io.mesh);
     if (io.beat_changed) v->beat = io.beat, beat_toggled(v);
@@ -362,7 +367,10 @@ static int frame_loop(view_state *v)
         if (v->input.dropped) {
             const char *d = v->input.dropped;
             size_t n = strlen(d);
-            if (v->scene_mode) view_doc_message(&v->doc, "a scene names its meshes and materials: edit %s", v->scene.path);
+            if (view_env_is_image(d)) {
+                if (view_env_load(&v->env, d)) v->need_render = true;
+                else view_doc_message(&v->doc, "%s", v->env.error);
+            } else if (v->scene_mode) view_doc_message(&v->doc, "a scene names its meshes and materials: edit %s", v->scene.path);
             else if (n > 5 && !strcmp(d + n - 5, ".json")) view_doc_open(&v->doc, d, v->renderer != NULL);
             else set_mesh(v, d);
             free(v->input.dropped);
@@ -488,6 +496,7 @@ static void teardown(view_state *v)
     view_playback_finish(&v->play); /* before its mesh goes */
     view_doc_free(&v->doc);
     view_scene_free(&v->scene);
+    view_env_free(&v->env);
 }
 
 int view_run(const view_opts *o)
@@ -504,6 +513,12 @@ int view_run(const view_opts *o)
     v->panel_visible = !o->no_panel;
     view_camera_init(&v->cam, o->view, o->view_n, o->light);
     int rc = CLI_FAIL;
+    view_env_init(&v->env, NULL);
+    v->env.intensity = o->env_intensity, v->env.rotation = o->env_rotation;
+    if (o->env_path && !view_env_load(&v->env, o->env_path)) {
+        cli_error("view: %s", v->env.error);
+        goto done;
+    }
 
     struct sigaction sa = {0};
     sa.sa_handler = on_quit;

@@ -18,7 +18,8 @@ typedef struct view_opts {
     int beat;                  /* -1: on for the heart sample, 0 off, 1 on */
     int render_scale;          /* render at 1/N of the window; 0: 2 for CPU devices interactively */
     int samples;               /* supersampling per pixel; 0: 4 on GPUs interactively, else 1 */
-    float env_sh[NACRE_ENV_SH][3]; /* --env's irradiance (nacre/image.h); zeros: none */
+    const char *env_path;      /* --env (NULL: none); the panel's list and a dropped file change it */
+    float env_intensity, env_rotation;
     float view[3];
     int view_n;
     float light[2];
