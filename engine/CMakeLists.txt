@@ -91,6 +91,7 @@ nacre_engine_library(nacre_image image
           image/image_display.c  # tone mapping, exposure, the supersampled resolve
           image/image_env.c      # an environment's irradiance as spherical harmonics
           image/image_env_spec.c # its prefiltered radiance and the split-sum table
+          image/image_background.c # what --background puts behind the objects
   DEPS nacre_io nacre_util nacre_layouts)
 
 nacre_engine_library(nacre_params params

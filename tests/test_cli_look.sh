@@ -56,6 +56,17 @@ has "$T/aa1.json" '"environment": "none"' "no env in the stats"
 p4=$("$PIXELS" partial "$T/aa4.exr"); p1=$("$PIXELS" partial "$T/aa1.exr")
 [ "${p4:-0}" -gt 20 ] && [ "${p1:-1}" -eq 0 ] && ok || bad "partial-coverage pixels: $p4 at --aa 4, $p1 at --aa 1"
 
+# --background: a colour leaves no pixel transparent (the --aa 4 edge blends into it) and changes
+# the picture; transparent is the default; a bad value exits 2, env without an environment 1.
+expect 0 "background colour" -- R --aa 4 --background 0.2,0.3,0.4 -o "$T/bg.exr"
+expect 0 "background transparent" -- R --aa 4 --background transparent -o "$T/bg_t.exr"
+pb=$("$PIXELS" partial "$T/bg.exr")
+[ "${pb:-1}" -eq 0 ] && ok || bad "partial-coverage pixels over a colour background: $pb"
+"$PIXELS" same "$T/bg_t.exr" "$T/aa4.exr" && ok || bad "--background transparent is not the default"
+"$PIXELS" same "$T/bg.exr" "$T/aa4.exr" && bad "--background R,G,B changed nothing" || ok
+expect 2 "background bad" -- R --background red -o "$T/bgx.png"
+expect 1 "background env without one" -- R --background env -o "$T/bgx.png"
+
 # The environment: an image of radiance changes the picture; at intensity 0 it is no light at
 # all; a missing or broken file exits 1, a bad number 2.
 HDRI=/usr/share/blender/datafiles/studiolights/world/courtyard.exr
@@ -70,6 +81,10 @@ if [ -r "$HDRI" ]; then
   "$PIXELS" same "$T/plain.exr" "$T/env.exr" && bad "--env changed nothing" || ok
   "$PIXELS" same "$T/env.exr" "$T/env_r.exr" && bad "--env-rotation changed nothing" || ok
   "$PIXELS" same "$T/plain.exr" "$T/env0.exr" && ok || bad "--env-intensity 0 is not the picture without one"
+  expect 0 "env background" -- R --env "$HDRI" --background env -o "$T/env_bg.exr"
+  expect 0 "env background turned" -- R --env "$HDRI" --background env --env-rotation 90 -o "$T/env_bg_r.exr"
+  "$PIXELS" same "$T/env.exr" "$T/env_bg.exr" && bad "--background env changed nothing" || ok
+  "$PIXELS" same "$T/env_bg.exr" "$T/env_bg_r.exr" && bad "the background does not turn with the environment" || ok
   # The CPU reference takes the same environment: without it, it is a different picture.
   expect 0 "ref env" -- "$NACRE" ref materials/heart.json --size 24x24 --tolerance 1e-2 --env "$HDRI" -o "$T/ref_env.exr"
   expect 0 "ref plain" -- "$NACRE" ref materials/heart.json --size 24x24 --tolerance 1e-2 -o "$T/ref_plain.exr"

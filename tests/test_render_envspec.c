@@ -108,6 +108,57 @@ static void test_dfg_known(void)
     free(t), free(t2);
 }
 
+/* --background (nacre_image_background): a colour fills what coverage leaves (an edge pixel
+ * blends), the environment is seen along each pixel's ray in nacre's units (pi x intensity x
+ * radiance): a spot straight ahead of the camera at the centre, turned 10 degrees by the
+ * rotation where the camera's projection puts yaw 10; transparent changes nothing. */
+static void test_background_known(void)
+{
+    const int W = 64, H = 64;
+    nacre_image img = {W, H, calloc((size_t)W * H * 4, sizeof(float))};
+    CHECK(img.rgba != NULL);
+    if (!img.rgba) return;
+    float *edge = img.rgba + (10 * W + 10) * 4;
+    edge[0] = 0.25f, edge[3] = 0.5f; /* half covered by a surface of red 0.5, premultiplied */
+    float vp[16], eye[3];
+    const float bmin[3] = {-1, -1, -1}, bmax[3] = {1, 1, 1};
+    nacre_camera_eval(&(nacre_camera){0}, bmin, bmax, W, H, vp, eye);
+    nacre_image keep = {W, H, malloc((size_t)W * H * 4 * sizeof(float))};
+    memcpy(keep.rgba, img.rgba, (size_t)W * H * 4 * sizeof(float));
+    CHECK(nacre_image_background(&img, &(nacre_background){0}, vp, NULL) == NACRE_OK);
+    CHECK(memcmp(keep.rgba, img.rgba, (size_t)W * H * 4 * sizeof(float)) == 0);
+    nacre_background bg = {.kind = NACRE_BACKGROUND_COLOR, .color = {0.2f, 0.4f, 0.6f}};
+    CHECK(nacre_image_background(&img, &bg, vp, NULL) == NACRE_OK);
+    CHECK_NEAR(img.rgba[0], 0.2, 1e-6);
+    CHECK_NEAR(img.rgba[3], 1, 0);
+    CHECK_NEAR(edge[0], 0.25 + 0.5 * 0.2, 1e-6);
+    CHECK_NEAR(edge[1], 0.5 * 0.4, 1e-6);
+    CHECK_NEAR(edge[3], 1, 0);
+    /* The camera at yaw 0 looks along -Z: yaw 180 is straight ahead. */
+    nacre_image env = make_env(720, 360, 0.01f, 1, 180, 0, 1.5);
+    for (int k = 0; k < 2; ++k) {
+        memcpy(img.rgba, keep.rgba, (size_t)W * H * 4 * sizeof(float));
+        bg = (nacre_background){.kind = NACRE_BACKGROUND_ENV, .env = &env, .env_intensity = 2, .env_rotation_deg = k ? 10 : 0};
+        CHECK(nacre_image_background(&img, &bg, vp, NULL) == NACRE_OK);
+        /* The spot's centroid: the mean pixel of those above half its peak. */
+        double best = -1, bx = 0, by = 0, n = 0;
+        for (int i = 0; i < W * H; ++i) best = fmax(best, img.rgba[i * 4 + 1]);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x)
+                if (img.rgba[(y * W + x) * 4 + 1] > 0.5 * best) bx += x, by += y, n += 1;
+        bx /= n, by /= n;
+        /* Yaw 190 is 10 degrees left of the view axis (+X is right): tan 10 / tan 17.5 of the half width. */
+        double want = k ? W / 2.0 - 0.5 - tan(10 * PI / 180) / tan(17.5 * PI / 180) * W / 2.0 : W / 2.0 - 0.5;
+        printf("background: the spot%s at pixel (%.1f, %.1f), %.3f (2 pi = %.3f); its direction projects to x = %.1f\n",
+               k ? " turned 10 degrees" : "", bx, by, best, 2 * PI, want);
+        CHECK(fabs(bx - want) <= 1.0 && fabs(by - (H / 2.0 - 0.5)) <= 1.0);
+        CHECK_NEAR(best, 2 * PI, 0.05 * 2 * PI);
+    }
+    CHECK(nacre_image_background(&img, &(nacre_background){.kind = NACRE_BACKGROUND_ENV}, vp, NULL) ==
+          NACRE_ERROR_INVALID_ARGUMENT);
+    nacre_image_free(&env), nacre_image_free(&img), nacre_image_free(&keep);
+}
+
 /* The brightest covered pixel's column and row. */
 static void brightest(const nacre_image *img, int *bx, int *by)
 {
@@ -299,6 +350,7 @@ int main(int argc, char **argv)
     nt_init(argc, argv, "test_render_envspec");
     NT_RUN(test_prefilter_known);
     NT_RUN(test_dfg_known);
+    NT_RUN(test_background_known);
     nacre_context *ctx = rt_context_create();
     nacre_mesh *mesh = NULL;
     CHECK(nacre_mesh_create_builtin("sphere", &mesh, NULL) == NACRE_OK);

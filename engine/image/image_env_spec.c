@@ -275,3 +275,10 @@ void nacre_env_dfg_read(const float *table, double nv, double roughness, double 
             for (int c = 0; c < 3; ++c) out[c] += wt * table[((size_t)yy * (size_t)N + (size_t)xx) * 4 + (size_t)c];
         }
 }
+
+void nacre_env_read(const nacre_image *env, const double d[3], double rotation_deg, double out[3])
+{
+    double u, v;
+    uv_of(d, rotation_deg, &u, &v);
+    bilinear(env->rgba, env->width, env->height, u, v, out);
+}

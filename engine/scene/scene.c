@@ -71,6 +71,7 @@ void nacre_scene_destroy(nacre_scene *s)
 {
     if (!s) return;
     nacre_env_specular_free(&s->env_specular);
+    free(s->env_map);
     for (uint32_t i = 0; s->objects && i < s->object_count; i++) {
         nacre_scene_object *o = &s->objects[i];
         free(o->name);

@@ -313,8 +313,11 @@ static nacre_result load_environment(builder *b, const scene_desc *desc)
         r = nacre_env_irradiance_sh(&img, desc->env_intensity, desc->env_rotation, b->s->frame.env_sh, &err);
     if (r == NACRE_OK) r = nacre_env_specular_make(&img, &b->s->env_specular, &err);
     nacre_image_free(&img);
-    free(path);
-    if (r) return json_error(b->d, desc->env_off, "environment \"%s\": %s", desc->env_map, err.message);
+    if (r) {
+        free(path);
+        return json_error(b->d, desc->env_off, "environment \"%s\": %s", desc->env_map, err.message);
+    }
+    b->s->env_map = path;
     b->s->has_environment = true;
     b->s->frame.env_specular = &b->s->env_specular;
     b->s->frame.env_intensity = (float)desc->env_intensity, b->s->frame.env_rotation_deg = (float)desc->env_rotation;

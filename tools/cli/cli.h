@@ -82,6 +82,15 @@ nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_err
  * radiance that frame->env_specular then points at, with the option's intensity and rotation. */
 nacre_result cli_env_frame(const cli_env *e, nacre_frame_desc *frame, nacre_env_specular *spec, nacre_error *err);
 
+/* --background env|transparent|R,G,B (nacre render): 1 when taken (into bg), 0 when not it,
+ * CLI_USAGE after a message on a bad value. cli_background_apply puts it behind img: the
+ * environment's file is read again (env_path: --env's, else a scene's), the camera from frame
+ * and the bounds. */
+int cli_background_option(const char *cmd, int argc, char **argv, int *i, nacre_background *bg);
+nacre_result cli_background_apply(const nacre_background *bg, const char *env_path, float env_intensity,
+                                  float env_rotation, const nacre_frame_desc *frame, const float bounds_min[3],
+                                  const float bounds_max[3], nacre_image *img, nacre_error *err);
+
 /* True when path ends in .png or .exr (any case): the formats the image writers know. */
 bool cli_png_or_exr(const char *path);
 /* True when path ends in .exr (any case): linear scene-referred output, no tone map. */

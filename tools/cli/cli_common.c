@@ -280,3 +280,43 @@ bool cli_png_or_exr(const char *path)
 }
 
 bool cli_is_exr(const char *path) { return !strcasecmp(extension(path), ".exr"); }
+
+int cli_background_option(const char *cmd, int argc, char **argv, int *i, nacre_background *bg)
+{
+    if (strcmp(argv[*i], "--background")) return 0;
+    if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: --background needs a value", cmd);
+    const char *v = argv[++*i];
+    float c[3];
+    if (!strcmp(v, "env")) bg->kind = NACRE_BACKGROUND_ENV;
+    else if (!strcmp(v, "transparent")) bg->kind = NACRE_BACKGROUND_TRANSPARENT;
+    else if (cli_parse_floats(v, c, 3) == 3 && c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] <= 1e6 && c[1] <= 1e6 &&
+             c[2] <= 1e6) {
+        bg->kind = NACRE_BACKGROUND_COLOR;
+        memcpy(bg->color, c, sizeof c);
+    } else {
+        return cli_fail(CLI_USAGE, "%s: --background wants env, transparent or R,G,B (linear, 0 or more), got \"%s\"", cmd, v);
+    }
+    return 1;
+}
+
+nacre_result cli_background_apply(const nacre_background *bg, const char *env_path, float env_intensity,
+                                  float env_rotation, const nacre_frame_desc *frame, const float bounds_min[3],
+                                  const float bounds_max[3], nacre_image *img, nacre_error *err)
+{
+    nacre_background b = *bg;
+    nacre_image env = {0};
+    if (b.kind == NACRE_BACKGROUND_ENV) {
+        if (!env_path) {
+            if (err) snprintf(err->message, sizeof err->message, "--background env needs an environment (--env FILE, or a scene's)");
+            return NACRE_ERROR_INVALID_ARGUMENT;
+        }
+        nacre_result r = nacre_image_read(env_path, &env, err);
+        if (r != NACRE_OK) return r;
+        b.env = &env, b.env_intensity = env_intensity, b.env_rotation_deg = env_rotation;
+    }
+    float vp[16], eye[3];
+    nacre_camera_eval(&frame->camera, bounds_min, bounds_max, img->width, img->height, vp, eye);
+    nacre_result r = nacre_image_background(img, &b, vp, err);
+    nacre_image_free(&env);
+    return r;
+}

@@ -54,6 +54,8 @@ static void usage(FILE *f)
             "                          its diffuse part as 9 SH terms, through the layers (docs/lookdev.md)\n"
             "  --env-intensity X       the environment's radiance times X (default 1)\n"
             "  --env-rotation DEG      the environment turned about +Y (default 0)\n"
+            "  --background BG         env | transparent | R,G,B (linear): behind the objects (default\n"
+            "                          transparent, alpha 0; env needs --env or a scene's environment)\n"
             "  --aa N                  anti-aliasing: N samples per pixel, 1, 4, 9 or 16 (default 1),\n"
             "                          supersampled and box-filtered; edges get fractional alpha\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
@@ -82,6 +84,7 @@ typedef struct render_opts {
     const char *clip; /* --clip: an index or a name */
     int samples;
     cli_env env;
+    nacre_background background;
     nacre_tonemap tonemap;
     double exposure;
     bool tonemap_set, exposure_set;
@@ -100,6 +103,7 @@ static int parse(int argc, char **argv, render_opts *o)
         }
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
         if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
+        if (!taken) taken = cli_background_option("render", argc, argv, &i, &o->background);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices") ||
@@ -301,6 +305,15 @@ int cli_render(int argc, char **argv)
     snprintf(kept, sizeof kept, "%s as it was", o.output);
     nacre_interrupt_set_kept(kept);
     if (nacre_renderer_read_image(r, &img, &err) != NACRE_OK) {
+        cli_error("%s", err.message);
+        goto done;
+    }
+    /* The background, in linear light (the tone map takes it with the objects); --env's
+     * environment, else the scene's. */
+    const char *env_path = o.env.path ? o.env.path : scene && scene->has_environment ? scene->env_map : NULL;
+    if (cli_background_apply(&o.background, env_path, o.env.path ? o.env.intensity : fd.env_intensity,
+                             o.env.path ? o.env.rotation : fd.env_rotation_deg, &fd, scene ? scene->bounds_min : mesh->bounds_min,
+                             scene ? scene->bounds_max : mesh->bounds_max, &img, &err) != NACRE_OK) {
         cli_error("%s", err.message);
         goto done;
     }

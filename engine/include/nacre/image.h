@@ -84,6 +84,29 @@ void nacre_env_specular_free(nacre_env_specular *s);
  * clamped, linear between levels) with the map turned by rotation_deg about +Y. */
 void nacre_env_specular_read(const nacre_env_specular *s, const double d[3], double rotation_deg, double lod,
                              double out[3]);
+/* The image itself (not prefiltered) towards world direction d, turned by rotation_deg: bilinear,
+ * u repeating, v clamped. */
+void nacre_env_read(const nacre_image *env, const double d[3], double rotation_deg, double out[3]);
+
+/* What `nacre render --background` puts behind the objects (docs/lookdev.md). Zero: transparent. */
+typedef enum nacre_background_kind {
+    NACRE_BACKGROUND_TRANSPARENT = 0, /* alpha stays coverage, colour premultiplied by it */
+    NACRE_BACKGROUND_COLOR = 1,       /* linear rgb, tone-mapped with the objects */
+    NACRE_BACKGROUND_ENV = 2          /* the environment seen through each pixel, in nacre's units */
+} nacre_background_kind;
+typedef struct nacre_background {
+    nacre_background_kind kind;
+    float color[3];
+    const nacre_image *env;       /* ENV: the equirectangular image, its intensity and rotation */
+    float env_intensity, env_rotation_deg;
+} nacre_background;
+/* The image (linear, alpha coverage, colour premultiplied) over the background: rgb += (1 - a)
+ * background, a = 1, unless transparent. view_proj: the camera's for the image's size
+ * (nacre_camera_eval). The environment shows pi x intensity x its pixels: nacre's units, in which
+ * a sky of radiance L lights a white surface with pi L (a Cycles world of strength pi). */
+nacre_result nacre_image_background(nacre_image *img, const nacre_background *bg, const float view_proj[16],
+                                    nacre_error *err);
+
 /* The split-sum table (NACRE_ENV_DFG^2 texels, rgba, row-major, N.V along x, roughness along y,
  * texel centres at (i + 0.5) / NACRE_ENV_DFG): r, g the GGX albedo's scale and bias of F0 (height-
  * correlated Smith, Schlick's Fresnel), b Blinn-Phong's lobe integral for power 2 / alpha^2 - 2

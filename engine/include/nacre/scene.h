@@ -87,6 +87,7 @@ typedef struct nacre_scene {
      * env_specular, which frame.env_specular points at (docs/lookdev.md). */
     bool has_environment;
     nacre_env_specular env_specular;
+    char *env_map;                 /* its file, resolved (for a background of it) */
     nacre_tonemap tonemap;
     float exposure;
     float bounds_min[3], bounds_max[3]; /* of all objects */
