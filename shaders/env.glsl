@@ -15,7 +15,7 @@ const float ENV_PI = 3.14159265358979;
 vec3 env_radiance_at(vec3 d, float roughness)
 {
     /* atan(0, 0) is undefined in GLSL (C's atan2 gives 0): straight up or down takes u's 0.5. */
-    float u = (abs(d.x) + abs(d.z) > 0.0 ? atan(d.x, d.z) : 0.0) * (0.5 / ENV_PI) + 0.5 - frame.env_turns;
+    float u = 0.5 - (abs(d.x) + abs(d.z) > 0.0 ? atan(d.x, d.z) : 0.0) * (0.5 / ENV_PI) + frame.env_turns;
     float v = acos(clamp(d.y, -1.0, 1.0)) * (1.0 / ENV_PI);
     return frame.env_intensity * textureLod(env_radiance, vec2(u, v), roughness * float(NACRE_ENV_LEVELS - 1)).rgb;
 }

@@ -4,6 +4,11 @@ if(TARGET nacre_cli)
   nacre_add_test(NAME test_phys SOURCES test_phys.c)
   add_dependencies(test_phys nacre_cli)
 endif()
+# nacre phys --env: one bright spot lands in the same pixel in nacre, the reference and Cycles.
+if(TARGET nacre_cli)
+  nacre_add_test(NAME test_phys_env SOURCES test_phys_env.c)
+  add_dependencies(test_phys_env nacre_cli)
+endif()
 # nacre fit against the physical reference (tests/test_fit.c); skips (77) without Blender too.
 if(TARGET nacre_cli)
   nacre_add_test(NAME test_fit SOURCES test_fit.c)

@@ -22,7 +22,7 @@ static nacre_image make_env(int w, int h, float base, float spot, double yaw, do
 {
     nacre_image img = {w, h, calloc((size_t)w * (size_t)h * 4, sizeof(float))};
     double s[3];
-    nacre_env_direction(0.5 + yaw / 360.0, 0.5 - pitch / 180.0, 0, s);
+    nacre_env_direction(0.5 - yaw / 360.0, 0.5 - pitch / 180.0, 0, s);
     for (int j = 0; j < h && img.rgba; ++j)
         for (int i = 0; i < w; ++i) {
             double d[3];

@@ -1,8 +1,9 @@
 /* An equirectangular environment's diffuse light as 9 spherical-harmonic coefficients of
  * irradiance (Ramamoorthi and Hanrahan 2001), computed once on the CPU when it is loaded.
  * Convention (docs/lookdev.md): the pixel at (u, v), u across from the left, v down from the top,
- * is the direction nacre_light_direction gives for yaw (u - 0.5) x 360 + rotation and pitch
- * (0.5 - v) x 180, so a bright spot at yaw and pitch lights the side `--light YAW,PITCH` would. */
+ * is the direction nacre_light_direction gives for yaw (0.5 - u) x 360 + rotation and pitch
+ * (0.5 - v) x 180, so a bright spot at yaw and pitch lights the side `--light YAW,PITCH` would,
+ * and the image is seen from inside unmirrored (as Blender's world shows it). */
 #include <math.h>
 #include <string.h>
 
@@ -23,7 +24,7 @@ static void basis(const double d[3], double y[9])
 
 void nacre_env_direction(double u, double v, double rotation_deg, double d[3])
 {
-    double yaw = ((u - 0.5) * 360.0 + rotation_deg) * PI / 180.0, pitch = (0.5 - v) * PI;
+    double yaw = ((0.5 - u) * 360.0 + rotation_deg) * PI / 180.0, pitch = (0.5 - v) * PI;
     d[0] = cos(pitch) * sin(yaw), d[1] = sin(pitch), d[2] = cos(pitch) * cos(yaw);
 }
 

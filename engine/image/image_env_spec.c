@@ -55,7 +55,7 @@ static void trilinear(float *const *levels, const int *w, const int *h, int coun
 static void uv_of(const double d[3], double rotation_deg, double *u, double *v)
 {
     double y = d[1] > 1 ? 1 : d[1] < -1 ? -1 : d[1];
-    *u = atan2(d[0], d[2]) / (2 * PI) + 0.5 - rotation_deg / 360.0;
+    *u = 0.5 - atan2(d[0], d[2]) / (2 * PI) + rotation_deg / 360.0;
     *v = acos(y) / PI;
 }
 

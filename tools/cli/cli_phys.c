@@ -1,6 +1,7 @@
 /* nacre phys MATERIAL: the physical reference of the view `nacre render` draws, path traced by
  * Blender's Cycles on the physical scene the material stands for (docs/physics.md), converged by
  * doubling the samples, cached by a hash of every input. */
+#define _DEFAULT_SOURCE /* realpath */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +39,9 @@ static void usage(FILE *f)
             "  --medium M@T;...;M      media top down, each M as above and each but the last T mm thick\n"
             "                          (epidermis over dermis: \"0.74,3.1@0.1;0.74,0.48\"); the last\n"
             "                          reaches the deepest sheet\n"
+            "  --env FILE              an equirectangular .exr/.hdr on the world (an Environment Texture),\n"
+            "                          with --env-intensity X and --env-rotation DEG as nacre render's\n"
+            "  --background env        the camera sees that world (default: transparent, alpha coverage)\n"
             "  --cache DIR             cache directory (default $XDG_CACHE_HOME/nacre/phys, else\n"
             "                          ~/.cache/nacre/phys)\n"
             "  --blender FILE          the Blender executable (default $NACRE_BLENDER, else blender on PATH)\n"
@@ -51,6 +55,8 @@ typedef struct phys_opts {
     const char *material, *output, *cache, *blender;
     cli_scene scene;
     phys_settings set;
+    cli_env env;
+    char env_abs[4096];
 } phys_opts;
 
 int cli_phys_setting(const char *cmd, const char *a, const char *v, phys_settings *set)
@@ -83,7 +89,7 @@ int cli_phys_settings_check(const char *cmd, const phys_settings *set)
 
 static int parse(int argc, char **argv, phys_opts *o)
 {
-    *o = (phys_opts){.scene = cli_scene_defaults(512, 512),
+    *o = (phys_opts){.scene = cli_scene_defaults(512, 512), .env = {.intensity = 1},
                      .set = {.start_samples = 16, .max_samples = 4096, .tolerance = 2e-3}};
     o->scene.mesh = "plane";
     for (int i = 1; i < argc; ++i) {
@@ -93,6 +99,12 @@ static int parse(int argc, char **argv, phys_opts *o)
             return -1;
         }
         int taken = cli_scene_option("phys", argc, argv, &i, false, &o->scene);
+        if (!taken) taken = cli_env_option("phys", argc, argv, &i, &o->env);
+        nacre_background bg = {0};
+        if (!taken && (taken = cli_background_option("phys", argc, argv, &i, &bg)) == 1) {
+            if (bg.kind == NACRE_BACKGROUND_COLOR) return cli_fail(CLI_USAGE, "phys: --background takes env or transparent");
+            o->set.env_background = bg.kind == NACRE_BACKGROUND_ENV;
+        }
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "phys: %s needs a value", a);
@@ -112,6 +124,12 @@ static int parse(int argc, char **argv, phys_opts *o)
         return CLI_USAGE;
     }
     if (cli_phys_settings_check("phys", &o->set)) return CLI_USAGE;
+    if (o->set.env_background && !o->env.path) return cli_fail(CLI_USAGE, "phys: --background env needs --env FILE");
+    if (o->env.path) {
+        /* Blender reads it by this path; the cache key hashes its bytes. */
+        if (!realpath(o->env.path, o->env_abs)) return cli_fail(CLI_FAIL, "phys: --env %s: cannot read it", o->env.path);
+        o->set.env_path = o->env_abs, o->set.env_intensity = o->env.intensity, o->set.env_rotation = o->env.rotation;
+    }
     if (o->output && !cli_png_or_exr(o->output)) {
         return cli_fail(CLI_USAGE, "phys: output \"%s\" must end in .png or .exr", o->output);
     }

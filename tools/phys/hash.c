@@ -36,11 +36,11 @@ static bool file(uint64_t *h, const char *path, nacre_error *err)
     return true;
 }
 
-bool phys_cache_key(const nacre_material *m, const char *scene_json, const char *script, char key[17],
+bool phys_cache_key(const nacre_material *m, const char *scene_json, const char *script, const char *env, char key[17],
                     nacre_error *err)
 {
     uint64_t h = phys_hash_bytes(PHYS_HASH_SEED, KEY_TAG, sizeof KEY_TAG);
-    if (!file(&h, m->path, err) || !file(&h, script, err)) return false;
+    if (!file(&h, m->path, err) || !file(&h, script, err) || !file(&h, env, err)) return false;
     for (int k = 0; k < m->layer_count; ++k) {
         const nacre_layer *l = &m->layers[k];
         if (!file(&h, l->base_path, err) || !file(&h, l->opacity_path, err) || !file(&h, l->normal_path, err)) {

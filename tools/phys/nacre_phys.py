@@ -111,7 +111,38 @@ def add_lights(sc, d):
     # ambient term B A, no factor.
     bg.inputs["Color"].default_value = (a[0], a[1], a[2], 1)
     bg.inputs["Strength"].default_value = 1.0
+    env = d.get("environment")
+    if env:
+        add_environment(world, bg, env)
+        # The camera sees the world only with "background": env (nacre render --background env).
+        sc.render.film_transparent = not env["background"]
     sc.world = world
+
+
+def add_environment(world, ambient, env):
+    """An Environment Texture beside the ambient's uniform sky, at nacre's convention
+    (docs/lookdev.md): nacre's yaw Y is Blender's rotation about +Z by Y, and an image's u maps
+    to Blender's world 90 degrees off nacre's, so the texture's vector is turned by 90 - rotation
+    degrees about +Z; strength is pi x nacre's intensity (the scene JSON's)."""
+    nodes, links = world.node_tree.nodes, world.node_tree.links
+    out = nodes["World Output"]
+    coord = nodes.new('ShaderNodeTexCoord')
+    mapping = nodes.new('ShaderNodeMapping')
+    mapping.vector_type = 'POINT'
+    mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(90.0 - env["rotation"]))
+    tex = nodes.new('ShaderNodeTexEnvironment')
+    tex.image = bpy.data.images.load(env["map"], check_existing=True)
+    tex.image.colorspace_settings.name = 'Linear'
+    tex.interpolation = 'Linear'
+    sky = nodes.new('ShaderNodeBackground')
+    sky.inputs["Strength"].default_value = env["strength"]
+    add = nodes.new('ShaderNodeAddShader')
+    links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
+    links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+    links.new(tex.outputs["Color"], sky.inputs["Color"])
+    links.new(sky.outputs["Background"], add.inputs[0])
+    links.new(ambient.outputs["Background"], add.inputs[1])
+    links.new(add.outputs["Shader"], out.inputs["Surface"])
 
 
 def image_node(nodes, path, non_color):

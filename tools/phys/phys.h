@@ -45,6 +45,11 @@ typedef struct phys_settings {
     int start_samples, max_samples; /* the first round's samples; the cap on the doubling */
     double tolerance;               /* stop when the RMS change of a doubling falls under it */
     phys_medium medium;
+    /* --env: an equirectangular image on Cycles' world (NULL: none), nacre's intensity and
+     * rotation (docs/physics.md, "Environment"); with env_background the camera sees it too. */
+    const char *env_path;
+    double env_intensity, env_rotation;
+    bool env_background;
 } phys_settings;
 
 /* A curved mesh's offsets (docs/physics.md, section 1): sheet k is each vertex moved by
@@ -80,7 +85,7 @@ uint64_t phys_hash_bytes(uint64_t h, const void *data, size_t len);
 bool phys_hash_file(uint64_t *h, const char *path);
 /* The cache key: the material file, each texture it names, the scene JSON (mesh, view, light,
  * size, convergence), and the Blender script. false (err set) when a file cannot be read. */
-bool phys_cache_key(const nacre_material *m, const char *scene_json, const char *script, char key[17],
+bool phys_cache_key(const nacre_material *m, const char *scene_json, const char *script, const char *env, char key[17],
                     nacre_error *err);
 
 /* A converged result: the image and how it was reached. */

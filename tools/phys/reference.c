@@ -51,7 +51,7 @@ bool phys_reference(const nacre_material *m, const nacre_mesh *mesh, const nacre
     memset(r, 0, sizeof *r);
     *cached = false;
     char *json = phys_scene_json(m, mesh, fd, s, err);
-    bool ok = json && phys_cache_key(m, json, script, key, err) && phys_cache_dir(run->cache, dir, sizeof dir, err);
+    bool ok = json && phys_cache_key(m, json, script, s->env_path, key, err) && phys_cache_dir(run->cache, dir, sizeof dir, err);
     if (ok && key_out) memcpy(key_out, key, sizeof key);
     if (ok) *cached = phys_cache_load(dir, key, s->width, s->height, r);
     if (ok && !*cached) {

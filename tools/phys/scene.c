@@ -292,6 +292,14 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     lights(f, fd);
     fputs("  ", f);
     vecf(f, "ambient", m->ambient, 3);
+    if (s->env_path) {
+        /* nacre's environment at intensity X lights as a world of strength pi X (its lights are
+         * suns of pi I: docs/physics.md, units). */
+        fputs(",\n  \"environment\": {", f);
+        str(f, "map", s->env_path);
+        fprintf(f, ", \"strength\": %.9g, \"rotation\": %.9g, \"background\": %s}", 3.14159265358979323846 * s->env_intensity,
+                s->env_rotation, s->env_background ? "true" : "false");
+    }
     fprintf(f, ",\n  \"specular\": {\"strength\": %.9g, \"power\": %.9g},\n", m->specular_strength, m->specular_power);
     mesh_data(f, mesh, n, curved);
     if (curved) phys_offsets_free(curved);

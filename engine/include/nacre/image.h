@@ -64,7 +64,8 @@ nacre_result nacre_env_irradiance_sh(const nacre_image *env, double intensity, d
                                      float sh[NACRE_ENV_SH][3], nacre_error *err);
 /* The irradiance the coefficients give at unit normal n (world space), floored at 0. */
 void nacre_env_irradiance(const float sh[NACRE_ENV_SH][3], const double n[3], double out[3]);
-/* The world direction of equirectangular coordinates (u, v) in [0, 1] (v down from the top). */
+/* The world direction of equirectangular coordinates (u, v) in [0, 1] (v down from the top):
+ * yaw (0.5 - u) x 360 + rotation, pitch (0.5 - v) x 180, degrees (nacre_light_direction's). */
 void nacre_env_direction(double u, double v, double rotation_deg, double d[3]);
 
 /* The environment's specular part (docs/lookdev.md, "Environment specular"): its radiance
