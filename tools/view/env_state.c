@@ -60,7 +60,10 @@ bool view_env_load(view_env *e, const char *path)
 
 void view_env_moved(view_env *e)
 {
-    if (e->img.rgba) nacre_env_irradiance_sh(&e->img, e->intensity, e->rotation, e->sh, NULL);
+    /* From the prefiltered map's level 0 (the image box-filtered to 256 x 128): nine terms see
+     * nothing finer, and it is 16 times fewer pixels than a 1024 x 512 HDRI while a slider moves. */
+    nacre_image l0 = {e->spec.width, e->spec.height, e->spec.rgba[0]};
+    if (e->img.rgba && l0.rgba) nacre_env_irradiance_sh(&l0, e->intensity, e->rotation, e->sh, NULL);
 }
 
 void view_env_frame(const view_env *e, nacre_frame_desc *fd)
