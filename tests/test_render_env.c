@@ -16,21 +16,10 @@
 
 #define PI 3.14159265358979323846
 
-/* A w x h equirectangular image: `base` everywhere, `spot` in a small cap around (yaw, pitch). */
+/* rt_make_env with the 8-degree spot these cases use. */
 static nacre_image make_env(int w, int h, float base, float spot, double yaw, double pitch)
 {
-    nacre_image img = {w, h, calloc((size_t)w * (size_t)h * 4, sizeof(float))};
-    double s[3];
-    nacre_env_direction(0.5 - yaw / 360.0, 0.5 - pitch / 180.0, 0, s);
-    for (int j = 0; j < h && img.rgba; ++j)
-        for (int i = 0; i < w; ++i) {
-            double d[3];
-            nacre_env_direction((i + 0.5) / w, (j + 0.5) / h, 0, d);
-            float v = d[0] * s[0] + d[1] * s[1] + d[2] * s[2] > cos(8 * PI / 180) ? spot : base;
-            for (int c = 0; c < 3; ++c) img.rgba[((size_t)j * (size_t)w + (size_t)i) * 4 + (size_t)c] = v;
-            img.rgba[((size_t)j * (size_t)w + (size_t)i) * 4 + 3] = 1;
-        }
-    return img;
+    return rt_make_env(w, h, base, spot, yaw, pitch, 8);
 }
 
 static void test_sh_known(void)

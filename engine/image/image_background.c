@@ -6,35 +6,10 @@
 
 #include "error.h"
 #include "nacre/image.h"
+#include "nacre/util.h"
 
 #define PI 3.14159265358979323846
 
-/* The inverse of a column-major 4x4 (cofactors); false when singular. */
-static bool invert4(const float m[16], double inv[16])
-{
-    double a[16], r[16];
-    for (int i = 0; i < 16; ++i) a[i] = m[i];
-    r[0] = a[5] * a[10] * a[15] - a[5] * a[11] * a[14] - a[9] * a[6] * a[15] + a[9] * a[7] * a[14] + a[13] * a[6] * a[11] - a[13] * a[7] * a[10];
-    r[4] = -a[4] * a[10] * a[15] + a[4] * a[11] * a[14] + a[8] * a[6] * a[15] - a[8] * a[7] * a[14] - a[12] * a[6] * a[11] + a[12] * a[7] * a[10];
-    r[8] = a[4] * a[9] * a[15] - a[4] * a[11] * a[13] - a[8] * a[5] * a[15] + a[8] * a[7] * a[13] + a[12] * a[5] * a[11] - a[12] * a[7] * a[9];
-    r[12] = -a[4] * a[9] * a[14] + a[4] * a[10] * a[13] + a[8] * a[5] * a[14] - a[8] * a[6] * a[13] - a[12] * a[5] * a[10] + a[12] * a[6] * a[9];
-    r[1] = -a[1] * a[10] * a[15] + a[1] * a[11] * a[14] + a[9] * a[2] * a[15] - a[9] * a[3] * a[14] - a[13] * a[2] * a[11] + a[13] * a[3] * a[10];
-    r[5] = a[0] * a[10] * a[15] - a[0] * a[11] * a[14] - a[8] * a[2] * a[15] + a[8] * a[3] * a[14] + a[12] * a[2] * a[11] - a[12] * a[3] * a[10];
-    r[9] = -a[0] * a[9] * a[15] + a[0] * a[11] * a[13] + a[8] * a[1] * a[15] - a[8] * a[3] * a[13] - a[12] * a[1] * a[11] + a[12] * a[3] * a[9];
-    r[13] = a[0] * a[9] * a[14] - a[0] * a[10] * a[13] - a[8] * a[1] * a[14] + a[8] * a[2] * a[13] + a[12] * a[1] * a[10] - a[12] * a[2] * a[9];
-    r[2] = a[1] * a[6] * a[15] - a[1] * a[7] * a[14] - a[5] * a[2] * a[15] + a[5] * a[3] * a[14] + a[13] * a[2] * a[7] - a[13] * a[3] * a[6];
-    r[6] = -a[0] * a[6] * a[15] + a[0] * a[7] * a[14] + a[4] * a[2] * a[15] - a[4] * a[3] * a[14] - a[12] * a[2] * a[7] + a[12] * a[3] * a[6];
-    r[10] = a[0] * a[5] * a[15] - a[0] * a[7] * a[13] - a[4] * a[1] * a[15] + a[4] * a[3] * a[13] + a[12] * a[1] * a[7] - a[12] * a[3] * a[5];
-    r[14] = -a[0] * a[5] * a[14] + a[0] * a[6] * a[13] + a[4] * a[1] * a[14] - a[4] * a[2] * a[13] - a[12] * a[1] * a[6] + a[12] * a[2] * a[5];
-    r[3] = -a[1] * a[6] * a[11] + a[1] * a[7] * a[10] + a[5] * a[2] * a[11] - a[5] * a[3] * a[10] - a[9] * a[2] * a[7] + a[9] * a[3] * a[6];
-    r[7] = a[0] * a[6] * a[11] - a[0] * a[7] * a[10] - a[4] * a[2] * a[11] + a[4] * a[3] * a[10] + a[8] * a[2] * a[7] - a[8] * a[3] * a[6];
-    r[11] = -a[0] * a[5] * a[11] + a[0] * a[7] * a[9] + a[4] * a[1] * a[11] - a[4] * a[3] * a[9] - a[8] * a[1] * a[7] + a[8] * a[3] * a[5];
-    r[15] = a[0] * a[5] * a[10] - a[0] * a[6] * a[9] - a[4] * a[1] * a[10] + a[4] * a[2] * a[9] + a[8] * a[1] * a[6] - a[8] * a[2] * a[5];
-    double det = a[0] * r[0] + a[1] * r[4] + a[2] * r[8] + a[3] * r[12];
-    if (!(fabs(det) > 1e-30) || !isfinite(det)) return false;
-    for (int i = 0; i < 16; ++i) inv[i] = r[i] / det;
-    return true;
-}
 
 /* The world point of clip-space (x, y, z, 1) through the inverse. */
 static void unproject(const double inv[16], double x, double y, double z, double out[3])
@@ -51,7 +26,9 @@ nacre_result nacre_image_background(nacre_image *img, const nacre_background *bg
     double inv[16];
     if (bg->kind == NACRE_BACKGROUND_ENV && (!bg->env || !bg->env->rgba))
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "--background env needs an environment (--env FILE)");
-    if (bg->kind == NACRE_BACKGROUND_ENV && !invert4(view_proj, inv))
+    double vp[16];
+    for (int i = 0; i < 16; ++i) vp[i] = view_proj[i];
+    if (bg->kind == NACRE_BACKGROUND_ENV && !nacre_mat4_invert(vp, inv))
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "the camera's view-projection is singular");
     for (int y = 0; y < img->height; ++y)
         for (int x = 0; x < img->width; ++x) {

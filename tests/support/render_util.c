@@ -199,3 +199,20 @@ bool rt_load(const char *material_rel, const char *builtin_mesh, nacre_material 
     CHECK_MSG(ok, "%s", err.message);
     return ok;
 }
+
+nacre_image rt_make_env(int w, int h, float base, float spot, double yaw, double pitch, double deg)
+{
+    const double pi = 3.14159265358979323846;
+    nacre_image img = {w, h, calloc((size_t)w * (size_t)h * 4, sizeof(float))};
+    double s[3];
+    nacre_env_direction(0.5 - yaw / 360.0, 0.5 - pitch / 180.0, 0, s);
+    for (int j = 0; j < h && img.rgba; ++j)
+        for (int i = 0; i < w; ++i) {
+            double d[3];
+            nacre_env_direction((i + 0.5) / w, (j + 0.5) / h, 0, d);
+            float v = d[0] * s[0] + d[1] * s[1] + d[2] * s[2] > cos(deg * pi / 180) ? spot : base;
+            float *p = img.rgba + ((size_t)j * (size_t)w + (size_t)i) * 4;
+            p[0] = p[1] = p[2] = v, p[3] = 1;
+        }
+    return img;
+}

@@ -30,6 +30,9 @@ const char *rt_stem(char *buf, size_t len, const char *path);
 bool rt_load(const char *material_rel, const char *builtin_mesh, nacre_material **m, nacre_mesh **mesh);
 
 nacre_light rt_dir_light(float yaw_deg, float pitch_deg, float intensity, float r, float g, float b);
+/* A w x h equirectangular environment (nacre/image.h's convention): `base` everywhere, `spot`
+ * within `deg` degrees of (yaw, pitch). Free with nacre_image_free. */
+nacre_image rt_make_env(int w, int h, float base, float spot, double yaw, double pitch, double deg);
 
 /* Renders one frame of material on mesh and reads the image back. If keep is not NULL the
  * renderer is handed back there (caller destroys it), else it is destroyed. Returns false and

@@ -29,6 +29,8 @@ double nacre_srgb_encode(double l);
 
 /* Milliseconds on a monotonic clock (an arbitrary origin). */
 double nacre_now_ms(void);
+/* The inverse of the column-major 4x4 a into o (cofactors); false when singular. */
+bool nacre_mat4_invert(const double a[16], double o[16]);
 
 /* Reserves a fresh, empty temporary file beside `path`: "dir/.name.tmp<pid>-<n>[.ext]" (the
  * extension kept, so writers that pick a format by name pick the same one; ext may be NULL or
