@@ -53,7 +53,9 @@ typedef struct GpuShadow GpuShadow;
 #define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
 #define NACRE_B_GBUF5 20       /* sampler2D: vertex colour rgb (NACRE_SURFACE_VERTEX_COLOR only) */
 #define NACRE_B_SHADOW 21      /* sampler2DArray, depth: the shadow maps, one layer per directional light, 6 per point light */
-#define NACRE_B_COUNT 22
+#define NACRE_B_ENV_RADIANCE 22 /* sampler2D rgba32f: the environment's prefiltered radiance (NACRE_SURFACE_ENV_SPECULAR) */
+#define NACRE_B_ENV_DFG 23      /* sampler2D rgba32f: its split-sum table (nacre_env_dfg_table) */
+#define NACRE_B_COUNT 24
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -100,6 +102,7 @@ typedef struct GpuShadow GpuShadow;
 #define NACRE_SAMPLER_WRAP_V_SHIFT 2
 #define NACRE_SAMPLER_NEAREST 16 /* magnified: the nearest texel */
 #define NACRE_SAMPLER_BASE_LEVEL 32 /* minified: the full-size level (the footprint counts as 0) */
+#define NACRE_SURFACE_ENV_SPECULAR 128 /* the frame's environment adds its specular (set per frame, not by the material) */
 /* GGX: alpha = roughness^2 is kept at least this (roughness 0.05), so D stays finite at the
  * highlight's centre and well below the half-float range there. */
 #define NACRE_GGX_ALPHA_MIN 0.0025
@@ -186,6 +189,12 @@ struct FrameBlock {
      * map layer; zero without shadows. */
     GpuShadow shadows[NACRE_MAX_LIGHTS];
     NACRE_MAT4 shadow_vp[6 * NACRE_MAX_LIGHTS];
+    /* Its specular part (NACRE_SURFACE_ENV_SPECULAR): the prefiltered radiance's scale and its
+     * turn about +Y in turns (degrees / 360). */
+    float env_intensity;
+    float env_turns;
+    float pad2;
+    float pad3;
 };
 
 /* Per layer, std430 (docs/technique.md, section 2). First what params.c derives from several
@@ -306,8 +315,9 @@ NACRE_GPU_AT(FrameBlock, env_sh, 144 + 32 * NACRE_MAX_LIGHTS);
 _Static_assert(sizeof(struct GpuEnvCoef) == 16, "GpuEnvCoef is 16 bytes in std140");
 NACRE_GPU_AT(FrameBlock, shadows, 144 + 16 * NACRE_ENV_SH + 32 * NACRE_MAX_LIGHTS);
 NACRE_GPU_AT(FrameBlock, shadow_vp, 144 + 16 * NACRE_ENV_SH + 48 * NACRE_MAX_LIGHTS);
+NACRE_GPU_AT(FrameBlock, env_intensity, 144 + 16 * NACRE_ENV_SH + 48 * NACRE_MAX_LIGHTS + 6 * 64 * NACRE_MAX_LIGHTS);
 _Static_assert(sizeof(struct GpuShadow) == 16, "GpuShadow is 16 bytes in std140");
-_Static_assert(sizeof(struct FrameBlock) == 144 + 16 * NACRE_ENV_SH + 48 * NACRE_MAX_LIGHTS + 6 * 64 * NACRE_MAX_LIGHTS,
+_Static_assert(sizeof(struct FrameBlock) == 160 + 16 * NACRE_ENV_SH + 48 * NACRE_MAX_LIGHTS + 6 * 64 * NACRE_MAX_LIGHTS,
                "FrameBlock size (std140)");
 NACRE_GPU_AT(GpuLayer, light_radius, 0);
 NACRE_GPU_AT(GpuLayer, exponent, 12);

@@ -1,6 +1,7 @@
 # GPU tests of the renderer on lavapipe (validation on): known answers, resources left out,
 # grazing views, fragment vs compute, every sample material, golden images, supersampling.
-set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env stage shadow)
+set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env stage shadow
+  envspec envcost)
 foreach(t ${NACRE_RENDER_TESTS})
   nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c)
   target_link_libraries(test_render_${t} PRIVATE nacre_test_render)
@@ -9,8 +10,10 @@ foreach(t ${NACRE_RENDER_TESTS})
 endforeach()
 # The environment against the CPU reference, where it is built.
 if(TARGET nacre_ref)
-  target_link_libraries(test_render_env PRIVATE nacre_ref)
-  target_compile_definitions(test_render_env PRIVATE NACRE_HAVE_REF=1)
+  foreach(t env envspec)
+    target_link_libraries(test_render_${t} PRIVATE nacre_ref)
+    target_compile_definitions(test_render_${t} PRIVATE NACRE_HAVE_REF=1)
+  endforeach()
 endif()
 # The viewer's loop timed (docs/performance.md): the staged build of the heart's light maps runs
 # to completion under validation; the timings are its printed figures, never asserted.

@@ -189,6 +189,9 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp_out ? tmp_out : tmp, GEN, true);
     bool sh = r->shadow.map.view != VK_NULL_HANDLE;
     IMG(NACRE_B_SHADOW, sh ? r->shadow.sampler : clamp, sh ? r->shadow.map.view : da, sh ? RO : GEN, false);
+    bool env = r->env_radiance.view != VK_NULL_HANDLE;
+    IMG(NACRE_B_ENV_RADIANCE, env ? r->env_sampler : rep, env ? r->env_radiance.view : d2, env ? RO : GEN, false);
+    IMG(NACRE_B_ENV_DFG, clamp, env ? r->env_dfg.view : d2, env ? RO : GEN, false);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
 }
@@ -552,11 +555,14 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
 /* The light loops are unrolled to the frame's light count (NACRE_SC_LIGHTS), so a frame with
  * another count switches to the pipelines built for it (from the context cache after the first
  * time: only a new count compiles). */
-static nacre_result follow_spec(nacre_renderer *r, nacre_object *o, int id, uint32_t value, nacre_error *err)
+static nacre_result follow_specs(nacre_renderer *r, nacre_object *o, int n, const int *ids, const uint32_t *values,
+                                 nacre_error *err)
 {
-    uint32_t before = o->spec[id];
-    if (value == before) return NACRE_OK;
-    o->spec[id] = value;
+    uint32_t before[2];
+    bool same = true;
+    for (int i = 0; i < n; ++i) before[i] = o->spec[ids[i]], same = same && values[i] == before[i];
+    if (same) return NACRE_OK;
+    for (int i = 0; i < n; ++i) o->spec[ids[i]] = values[i];
     VkPipeline lm = o->p_lightmap, comp = o->p_composite;
     nacre_result res = NACRE_OK;
     if (o->use_lightmaps) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &lm, err);
@@ -565,7 +571,7 @@ static nacre_result follow_spec(nacre_renderer *r, nacre_object *o, int id, uint
                            &comp, err);
     /* Both or neither: a failed build leaves the object as it was, to try again next frame. */
     if (res != NACRE_OK) {
-        o->spec[id] = before;
+        for (int i = 0; i < n; ++i) o->spec[ids[i]] = before[i];
         return res;
     }
     o->p_lightmap = lm, o->p_composite = comp;
@@ -573,14 +579,20 @@ static nacre_result follow_spec(nacre_renderer *r, nacre_object *o, int id, uint
     return NACRE_OK;
 }
 
-nacre_result nacre_object_follow_light_count(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
+nacre_result nacre_object_follow_frame(nacre_renderer *r, nacre_object *o, uint32_t lights, nacre_error *err)
 {
-    return follow_spec(r, o, NACRE_SC_LIGHTS, lights, err);
+    uint32_t surface = o->spec[NACRE_SC_SURFACE];
+    /* The environment's specular is read only by a material with a highlight. */
+    uint32_t env = r->env_on && o->spec[NACRE_SC_SPECULAR] != NACRE_HL_OFF ? NACRE_SURFACE_ENV_SPECULAR : 0u;
+    const int ids[2] = {NACRE_SC_LIGHTS, NACRE_SC_SURFACE};
+    const uint32_t values[2] = {lights, (surface & ~(uint32_t)NACRE_SURFACE_ENV_SPECULAR) | env};
+    return follow_specs(r, o, 2, ids, values, err);
 }
 
 nacre_result nacre_object_follow_shadows(nacre_renderer *r, nacre_object *o, uint32_t mask, nacre_error *err)
 {
-    return follow_spec(r, o, NACRE_SC_SHADOWS, mask, err);
+    const int id = NACRE_SC_SHADOWS;
+    return follow_specs(r, o, 1, &id, &mask, err);
 }
 
 nacre_result nacre_object_target_pipeline(nacre_renderer *r, nacre_object *o, VkFormat color, VkFormat depth,

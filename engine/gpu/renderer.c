@@ -270,6 +270,7 @@ void nacre_renderer_destroy(nacre_renderer *r)
     for (uint32_t i = 0; i < r->object_count; ++i) nacre_stage_drop(r, i), nacre_object_destroy(r, &r->objects[i]);
     free(r->pending);
     nacre_shadow_destroy(r);
+    nacre_env_destroy(r);
     if (r->fence) vkDestroyFence(dev, r->fence, NULL);
     if (r->cmd) vkFreeCommandBuffers(dev, ctx->cmd_pool, 1, &r->cmd);
     if (r->queries) vkDestroyQueryPool(dev, r->queries, NULL);
@@ -299,15 +300,17 @@ static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *fra
     nacre_frame_desc def = {0};
     static const float none[NACRE_ENV_SH][3];
     r->stats.environment = frame && memcmp(frame->env_sh, none, sizeof none) != 0;
+    nacre_result res = nacre_env_prepare(r, frame, err);
+    if (res != NACRE_OK) return res;
     if (r->lightmap_steps) return nacre_stage_prepare(r, frame, w, h, err);
     for (uint32_t i = 0; i < r->object_count; ++i)
         nacre_params_frame(&r->objects[i].params, frame ? frame : &def, w, h, &r->objects[i].frame);
-    nacre_result res = nacre_shadow_prepare(r, frame, &r->objects[0].frame.block, err);
+    res = nacre_shadow_prepare(r, frame, &r->objects[0].frame.block, err);
     if (res != NACRE_OK) return res;
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
         nacre_shadow_fill(r, &o->frame.block);
-        res = nacre_object_follow_light_count(r, o, o->frame.light_count, err);
+        res = nacre_object_follow_frame(r, o, o->frame.light_count, err);
         if (res == NACRE_OK) res = nacre_object_follow_shadows(r, o, r->shadow.mask, err);
         if (res != NACRE_OK) return res;
         /* New shadow maps (another object moved, other lights) relight every object's maps. */

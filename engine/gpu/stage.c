@@ -72,12 +72,12 @@ nacre_result nacre_stage_prepare(nacre_renderer *r, const nacre_frame_desc *fram
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i], *b = build_of(r, i);
         nacre_shadow_fill(r, &o->frame.block);
-        nacre_result res = nacre_object_follow_light_count(r, o, o->frame.light_count, err);
+        nacre_result res = nacre_object_follow_frame(r, o, o->frame.light_count, err);
         if (res == NACRE_OK) res = nacre_object_follow_shadows(r, o, r->shadow.mask, err);
         if (res == NACRE_OK && b != o) {
             nacre_params_frame(&b->params, frame, w, h, &b->frame);
             nacre_shadow_fill(r, &b->frame.block);
-            res = nacre_object_follow_light_count(r, b, b->frame.light_count, err);
+            res = nacre_object_follow_frame(r, b, b->frame.light_count, err);
             if (res == NACRE_OK) res = nacre_object_follow_shadows(r, b, r->shadow.mask, err);
             o->building = false; /* its replacement's build is the one that counts */
             o->stage_from = o->stage_to = 0;

@@ -254,18 +254,36 @@ int cli_env_option(const char *cmd, int argc, char **argv, int *i, cli_env *e)
     return 1;
 }
 
-nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err)
+/* --env's file read once into the SH terms and, with spec, its prefiltered radiance. */
+static nacre_result cli_env_frame_parts(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_env_specular *spec,
+                                        nacre_error *err)
 {
     memset(sh, 0, sizeof(float) * NACRE_ENV_SH * 3);
     if (!e->path) return NACRE_OK;
     nacre_image env = {0};
     nacre_result r = nacre_image_read(e->path, &env, err);
     if (r == NACRE_OK) r = nacre_env_irradiance_sh(&env, e->intensity, e->rotation, sh, err);
+    if (r == NACRE_OK && spec) r = nacre_env_specular_make(&env, spec, err);
     nacre_image_free(&env);
     if (r != NACRE_OK && err) {
         char msg[NACRE_ERROR_MESSAGE_MAX];
         snprintf(msg, sizeof msg, "--env %.200s: %.800s", e->path, err->message);
         snprintf(err->message, sizeof err->message, "%s", msg);
+    }
+    return r;
+}
+
+nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_error *err)
+{
+    return cli_env_frame_parts(e, sh, NULL, err);
+}
+
+nacre_result cli_env_frame(const cli_env *e, nacre_frame_desc *frame, nacre_env_specular *spec, nacre_error *err)
+{
+    nacre_result r = cli_env_frame_parts(e, frame->env_sh, e->path ? spec : NULL, err);
+    if (r == NACRE_OK && e->path && spec) {
+        frame->env_specular = spec;
+        frame->env_intensity = e->intensity, frame->env_rotation_deg = e->rotation;
     }
     return r;
 }
@@ -282,3 +300,43 @@ bool cli_png_or_exr(const char *path)
 }
 
 bool cli_is_exr(const char *path) { return !strcasecmp(extension(path), ".exr"); }
+
+int cli_background_option(const char *cmd, int argc, char **argv, int *i, nacre_background *bg)
+{
+    if (strcmp(argv[*i], "--background")) return 0;
+    if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: --background needs a value", cmd);
+    const char *v = argv[++*i];
+    float c[3];
+    if (!strcmp(v, "env")) bg->kind = NACRE_BACKGROUND_ENV;
+    else if (!strcmp(v, "transparent")) bg->kind = NACRE_BACKGROUND_TRANSPARENT;
+    else if (cli_parse_floats(v, c, 3) == 3 && c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] <= 1e6 && c[1] <= 1e6 &&
+             c[2] <= 1e6) {
+        bg->kind = NACRE_BACKGROUND_COLOR;
+        memcpy(bg->color, c, sizeof c);
+    } else {
+        return cli_fail(CLI_USAGE, "%s: --background wants env, transparent or R,G,B (linear, 0 or more), got \"%s\"", cmd, v);
+    }
+    return 1;
+}
+
+nacre_result cli_background_apply(const nacre_background *bg, const char *env_path, float env_intensity,
+                                  float env_rotation, const nacre_frame_desc *frame, const float bounds_min[3],
+                                  const float bounds_max[3], nacre_image *img, nacre_error *err)
+{
+    nacre_background b = *bg;
+    nacre_image env = {0};
+    if (b.kind == NACRE_BACKGROUND_ENV) {
+        if (!env_path) {
+            if (err) snprintf(err->message, sizeof err->message, "--background env needs an environment (--env FILE, or a scene's)");
+            return NACRE_ERROR_INVALID_ARGUMENT;
+        }
+        nacre_result r = nacre_image_read(env_path, &env, err);
+        if (r != NACRE_OK) return r;
+        b.env = &env, b.env_intensity = env_intensity, b.env_rotation_deg = env_rotation;
+    }
+    float vp[16], eye[3];
+    nacre_camera_eval(&frame->camera, bounds_min, bounds_max, img->width, img->height, vp, eye);
+    nacre_result r = nacre_image_background(img, &b, vp, err);
+    nacre_image_free(&env);
+    return r;
+}

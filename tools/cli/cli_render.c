@@ -54,9 +54,12 @@ static void usage(FILE *f)
             "                          neutral, Khronos PBR Neutral; docs/lookdev.md); EXR stays linear\n"
             "  --exposure EV           scales the PNG's light by 2^EV before the tone map (default 0)\n"
             "  --env FILE              environment light: an equirectangular .exr or .hdr of radiance;\n"
-            "                          its diffuse part as 9 SH terms, through the layers (docs/lookdev.md)\n"
+            "                          its diffuse part as 9 SH terms through the layers, its specular\n"
+            "                          prefiltered (GGX, split sum) on the outer surface (docs/lookdev.md)\n"
             "  --env-intensity X       the environment's radiance times X (default 1)\n"
             "  --env-rotation DEG      the environment turned about +Y (default 0)\n"
+            "  --background BG         env | transparent | R,G,B (linear): behind the objects (default\n"
+            "                          transparent, alpha 0; env needs --env or a scene's environment)\n"
             "  --aa N                  anti-aliasing: N samples per pixel, 1, 4, 9 or 16 (default 1),\n"
             "                          supersampled and box-filtered; edges get fractional alpha\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
@@ -89,6 +92,7 @@ typedef struct render_opts {
     const char *clip; /* --clip: an index or a name */
     int samples;
     cli_env env;
+    nacre_background background;
     nacre_tonemap tonemap;
     double exposure;
     bool tonemap_set, exposure_set;
@@ -109,6 +113,7 @@ static int parse(int argc, char **argv, render_opts *o)
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
         if (!taken) taken = cli_shadows_option("render", argc, argv, &i, &o->scene);
         if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
+        if (!taken) taken = cli_background_option("render", argc, argv, &i, &o->background);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices") ||
@@ -178,6 +183,7 @@ int cli_render(int argc, char **argv)
     nacre_mesh *mesh = NULL;
     nacre_scene *scene = NULL;
     nacre_frame_desc fd = {0};
+    nacre_env_specular env_spec = {0};
     nacre_context *ctx = NULL;
     nacre_renderer *r = NULL;
     nacre_image img = {0};
@@ -236,7 +242,7 @@ int cli_render(int argc, char **argv)
     }
     if (o.env.path && !o.list_devices) {
         cli_progress_stage("loading environment %s", o.env.path);
-        if (cli_env_load(&o.env, fd.env_sh, &err) != NACRE_OK) {
+        if (cli_env_frame(&o.env, &fd, &env_spec, &err) != NACRE_OK) {
             cli_error("%s", err.message);
             goto done;
         }
@@ -283,6 +289,15 @@ int cli_render(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
+    /* The background, in linear light (the tone map takes it with the objects); --env's
+     * environment, else the scene's. */
+    const char *env_path = o.env.path ? o.env.path : scene && scene->has_environment ? scene->env_map : NULL;
+    if (cli_background_apply(&o.background, env_path, o.env.path ? o.env.intensity : fd.env_intensity,
+                             o.env.path ? o.env.rotation : fd.env_rotation_deg, &fd, scene ? scene->bounds_min : mesh->bounds_min,
+                             scene ? scene->bounds_max : mesh->bounds_max, &img, &err) != NACRE_OK) {
+        cli_error("%s", err.message);
+        goto done;
+    }
     /* PNG is display-referred: the scene file's transform unless the command line gives one. */
     if (!cli_is_exr(o.output)) {
         nacre_tonemap tm = o.tonemap_set || !scene || !scene->has_tonemap ? o.tonemap : scene->tonemap;
@@ -321,6 +336,7 @@ int cli_render(int argc, char **argv)
     }
     rc = CLI_OK;
 done:
+    nacre_env_specular_free(&env_spec);
     cli_progress_stop();
     if (ctx && nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0) {
         cli_error("%u validation error(s)", nacre_context_validation_errors(ctx));
