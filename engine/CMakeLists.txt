@@ -76,7 +76,7 @@ nacre_engine_library(nacre_material material
   DEPS nacre_json nacre_io nacre_util)
 
 nacre_engine_library(nacre_mesh mesh
-  SOURCES mesh/mesh.c mesh/mesh_xform.c mesh/mesh_uv.c mesh/uv_atlas.c mesh/uv_chart.c mesh/uv_skirt.c  # meshes, placed, their light-map UVs
+  SOURCES mesh/mesh.c mesh/mesh_xform.c mesh/mesh_uv.c mesh/uv_atlas.c mesh/uv_chart.c mesh/uv_skirt.c mesh/uv_seams.c  # meshes, placed, their light-map UVs
     mesh/mesh_uvgen.c  # UV0 where a glTF primitive has no TEXCOORD_0
   DEPS nacre_io nacre_util)
 

@@ -8,15 +8,20 @@
  * fetch), finds each texel's ring with 17 rows of bit arithmetic and fetches the covered texels
  * of that ring alone. Searching every ring fetched up to 289 texels for each empty texel, and an
  * atlas is mostly empty texels (docs/performance.md). The ring is summed in the order the full
- * search used (rows, then columns), so the result is the same to the bit. */
+ * search used (rows, then columns), so the result is the same to the bit. The ring's texels of
+ * other charts than the texel's own (seams.glsl: the chart map gives each gutter texel its
+ * nearest chart) are left out, so a gutter between two charts holds each side's own light;
+ * where the map's chart has none in the ring (the CPU's raster and the device's disagree at an
+ * edge) the ring is taken whole, as before. */
 #include "common.glsl"
+#include "seams.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = NACRE_B_RAW_LIGHT) uniform sampler2D raw_light;
 layout(set = 0, binding = NACRE_B_RAW_STRETCH) uniform sampler2D raw_stretch;
 layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 layout(set = 0, binding = NACRE_B_STRETCH_OUT, LM_FORMAT) uniform writeonly image2D stretch_out;
 layout(push_constant) uniform Push { PassPush pc; };
-const int GUTTER = 8;
+const int GUTTER = NACRE_DILATE_GUTTER;
 const int BLOCK = 8;
 const int TILE = BLOCK + 2 * GUTTER; /* 24: the block and its apron; a row's bits fit a uint */
 
@@ -84,13 +89,15 @@ void main()
     for (int dy = -GUTTER; dy <= GUTTER; ++dy) r = min(r, max(abs(dy), row_distance(s_rows[lp.y + dy], lp.x)));
     vec4 acc = vec4(0.0), sacc = vec4(0.0);
     vec2 uacc = vec2(0.0); /* LM_UV: the texel's UV0, extrapolated into the gutter */
-    if (r <= GUTTER) {
+    uint chart = chart_id(chart_texel(p, pc.size));
+    for (int pass = chart != 0u ? 0 : 1; pass < 2 && r <= GUTTER && acc.a == 0.0; ++pass) {
         for (int dy = -r; dy <= r; ++dy) {
             uint row = s_rows[lp.y + dy];
             int step = abs(dy) == r ? 1 : 2 * r; /* the ring: whole rows at its ends */
             for (int dx = -r; dx <= r; dx += step) {
                 if ((row & (1u << uint(lp.x + dx))) == 0u) continue;
                 ivec2 q = p + ivec2(dx, dy);
+                if (pass == 0 && chart_id(chart_texel(q, pc.size)) != chart) continue;
                 acc += vec4(texelFetch(raw_light, q, 0).rgb, 1.0);
                 if (STRETCH != 0u) {
                     vec4 t4 = texelFetch(raw_stretch, q, 0);

@@ -4,6 +4,7 @@
 #define NACRE_LAYERS_GLSL
 #include "common.glsl"
 #include "map_pyramid.glsl"
+#include "seams.glsl"
 
 struct Surface {
     vec2 uv;
@@ -106,13 +107,15 @@ float layer_opacity(int k, vec2 uv, vec2 r_uv, float footprint, vec4 base)
     return sat(a * layers[k].opacity);
 }
 
-/* Light map k at uv. Parallax can carry uv past the gutter into uncovered texels (coverage 0);
- * the value is normalized by coverage, and where there is none the light at the entry point is
- * used instead, so inner layers never turn black at UV-island edges. */
+/* Light map k at uv. Parallax can carry uv past the gutter into uncovered texels (coverage 0),
+ * or into another chart; the value is normalized by coverage, and where there is none, or the
+ * chart is another, the light at the entry point is used instead, so inner layers never turn
+ * black at UV-island edges nor take another part's light. */
 vec3 layer_lightmap(int k, vec2 uv, vec2 entry_uv)
 {
     vec4 L = textureLod(light_maps, vec3(uv, float(k)), 0.0);
-    if (L.a > 1e-3) return L.rgb / L.a;
+    /* parallax carried into another chart reads another part of the surface (seams.glsl) */
+    if (L.a > 1e-3 && !chart_crossed(uv, entry_uv)) return L.rgb / L.a;
     return textureLod(light_maps, vec3(entry_uv, float(k)), 0.0).rgb;
 }
 

@@ -11,7 +11,11 @@
  * bilinear read stands for two texels (the weights' ratio places it), at most TAPS/2 reads per
  * side; past that the reads spread out evenly over the window. The centre weight is then set so
  * the kernel's variance, bilinear spread included, is exactly sigma^2 per channel: the steps'
- * variances add as the model says, whatever the cap or the window's truncation. */
+ * variances add as the model says, whatever the cap or the window's truncation. Near a chart seam
+ * (seams.glsl) pass u reads only the texels of its own texel's chart and pass v only the
+ * temporary's texels of its own, so a texel's light comes from its chart alone: every path
+ * from a source to it runs through a texel of that chart (the kernel loses the paths through
+ * other charts and is renormalized by the coverage kept). */
 #ifdef NACRE_GAUSS_V_F32
 #define NACRE_GAUSS_V
 #define NACRE_LM_F32
@@ -28,6 +32,7 @@ layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray tmp_in;
 layout(set = 0, binding = NACRE_B_PROP_TMP_OUT, rgba32f) uniform writeonly image2DArray tmp_out;
 #endif
 #include "propagate.glsl"
+#include "seams.glsl"
 
 /* Reads per side at most (a pass reads at most TAPS + 1 times, as a disc step does). */
 const int SIDE = DISC / 2;
@@ -38,16 +43,19 @@ const float WIDEN = 1.05;
 float gauss(float x, float s) { return s > 1e-3 ? exp(-0.5 * x * x / (s * s)) : 0.0; }
 
 /* Premultiplied light and coverage per channel at offset o texels along the pass' axis. */
-void fetch(vec2 uv, vec2 axis, float o, int j, float lod_base, float lod_op, out vec3 rgb, out vec3 cov)
+/* chart: the texel's chart, whose texels alone are read where seam is set. */
+void fetch(vec2 uv, vec2 axis, float o, int j, float lod_base, float lod_op, bool seam, uint chart, out vec3 rgb,
+           out vec3 cov)
 {
     vec2 t = uv + axis * o;
 #ifdef NACRE_GAUSS_V
-    vec4 a = texture(tmp_in, vec3(t, 0.0));
+    vec4 a = seam ? chart_read_layer(tmp_in, t, 0, chart, pc.size) : texture(tmp_in, vec3(t, 0.0));
     rgb = a.rgb;
     cov = vec3(a.a);
-    if (LIGHT_CHANNELS != 0u) cov.gb = texture(tmp_in, vec3(t, 1.0)).rg;
+    if (LIGHT_CHANNELS != 0u)
+        cov.gb = (seam ? chart_read_layer(tmp_in, t, 1, chart, pc.size) : texture(tmp_in, vec3(t, 1.0))).rg;
 #else
-    vec4 L = texture(lm_prev, t);
+    vec4 L = seam ? chart_read(lm_prev, t, chart, pc.size) : texture(lm_prev, t);
     float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
     rgb = L.rgb * k;
     cov = vec3(L.a);
@@ -80,6 +88,13 @@ void main()
     bool spread = pairs > SIDE;
     float step = spread ? float(H) / float(max(n, 1)) : 2.0;
     vec2 axis = (ax == 0 ? vec2(1.0, 0.0) : vec2(0.0, 1.0)) / float(pc.size);
+    /* Both passes look as far as the wider axis' window: pass v reads row means that reached
+     * that far along u. */
+    uint chart = chart_texel(p, pc.size);
+    float wide = ceil(3.0 * WIDEN * max(pc.radius_m.x, max(pc.radius_m.y, pc.radius_m.z)) * 0.5 * float(pc.size) /
+                      min(d.x, d.y));
+    bool seam = seam_near(chart, wide);
+    uint c = chart_id(chart);
 
     vec3 acc = vec3(0.0), acc_cov = vec3(0.0), S = vec3(0.0), M2 = vec3(0.0);
     /* A loop, not unrolled: its bound is the texel's read count, not the cap (lavapipe runs
@@ -101,8 +116,8 @@ void main()
         }
         float f = fract(o);
         vec3 rp, cp, rm, cm;
-        fetch(uv, axis, o, j, lod_base, lod_op, rp, cp);
-        fetch(uv, axis, -o, j, lod_base, lod_op, rm, cm);
+        fetch(uv, axis, o, j, lod_base, lod_op, seam, c, rp, cp);
+        fetch(uv, axis, -o, j, lod_base, lod_op, seam, c, rm, cm);
         acc += w * (rp + rm);
         acc_cov += w * (cp + cm);
         S += 2.0 * w;
@@ -114,7 +129,7 @@ void main()
     vec3 w0 = max(M2 / max(sig * sig, vec3(1e-30)) - S, vec3(0.0));
     w0 = mix(w0, vec3(1.0), bvec3(uvec3(lessThanEqual(s, vec3(1e-3))) | uvec3(lessThanEqual(w0 + S, vec3(0.0)))));
     vec3 r0, c0;
-    fetch(uv, axis, 0.0, j, lod_base, lod_op, r0, c0);
+    fetch(uv, axis, 0.0, j, lod_base, lod_op, seam, c, r0, c0);
     acc += w0 * r0;
     acc_cov += w0 * c0;
 #ifndef NACRE_GAUSS_V

@@ -15,7 +15,12 @@
  * most ANISO_MAX (past that the teeth separate; the variance stays right). The comb's reads
  * are taken to have the centre's bilinear variance: about 3% of variance too much near the
  * ratio. pc.flags: bit 0 every radius 0 (a copy of level 0), bits 8 and up the top level built
- * for this step; radii past it clamp to it. */
+ * for this step; radii past it clamp to it.
+ * Chart seams (seams.glsl): a level's texel mixes every chart within its support, so near a seam
+ * the read stops at the finest level whose support stays inside the texel's chart (level l read
+ * bilinearly reaches 3.5 2^l - 2 texels of level 0: the 6-tap builds add 2.5 2^(i-1) each, the
+ * read a texel of level l) and takes no comb: the blur narrows there rather than mix charts,
+ * down to the texel itself beside the seam. */
 #ifdef NACRE_PYR_READ_F32
 #define NACRE_LM_F32
 #endif
@@ -23,6 +28,7 @@
 layout(set = 0, binding = NACRE_B_LM_OUT, LM_FORMAT) uniform writeonly image2DArray lm_out;
 layout(set = 0, binding = NACRE_B_PROP_TMP) uniform sampler2DArray pyr; /* levels 0..top alone */
 #include "propagate.glsl"
+#include "seams.glsl"
 
 /* The comb's most reads per channel, and the largest ratio of the axes' target variances read
  * as isotropic (no comb). */
@@ -77,6 +83,10 @@ void main()
         if (!(d.x > 1e-9 && d.y > 1e-9)) d = frame.density_mean;
         vec2 per_m = 0.5 * float(pc.size) / safe_density(d); /* sigma in texels per metre of radius */
         vec2 x = vec2(p) + 0.5;
+        uint chart = chart_texel(p, pc.size);
+        /* The finest level whose support stays inside the chart: 3.5 2^l - 2 < free distance. */
+        float free_texels = float(chart >> 24u), top_in_chart = floor(log2(max((free_texels + 1.0) / 3.5, 1.0)));
+        bool seam = seam_near(chart, 3.5 * exp2(float(top)) - 2.0);
         E = vec3(0.0);
         [[unroll]] for (int c = 0; c < LIGHT_DISCS; ++c) {
             /* Past 4 map widths every read is the edge anyway (and the square stays finite). */
@@ -97,6 +107,10 @@ void main()
                     n = clamp(int(ceil(sqrt(12.0 * D / max(Ab, 1e-6) + 1.0))), 2, ANISO_MAX);
                     s = sqrt(12.0 * D / float(n * n - 1));
                 }
+            }
+            if (seam && 3.5 * exp2(ceil(lod)) - 2.0 + 0.5 * float(n - 1) * s >= free_texels) {
+                lod = min(lod, (free_texels + 1.0) / 3.5 >= 1.0 ? top_in_chart : 0.0);
+                n = 1;
             }
             vec2 axis = (along_v ? vec2(0.0, 1.0) : vec2(1.0, 0.0)) * (s / float(pc.size));
             vec4 acc = vec4(0.0);

@@ -50,7 +50,11 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_B_GBUF4 17       /* sampler2D: UV0-to-light-map 2x2, column-major (LM_UV only) */
 #define NACRE_B_PROP_TMP 18    /* sampler2DArray rgba32f, the Gaussian propagation's u-pass result */
 #define NACRE_B_PROP_TMP_OUT 19 /* image2DArray rgba32f, storage view of it */
-#define NACRE_B_COUNT 20
+#define NACRE_B_CHART 20       /* usampler2D r32ui, the light map's chart per texel (engine/mesh/uv_seams.h) */
+#define NACRE_B_COUNT 21
+
+/* How far dilate.comp fills the gutter past the surface, in texels (the chart map reaches as far). */
+#define NACRE_DILATE_GUTTER 8
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */

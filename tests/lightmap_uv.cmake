@@ -16,3 +16,7 @@ if(TARGET nacre_ref)
 endif()
 # tools/corpus.sh on a local package: fetch, idempotence, checksum mismatch, missing model, table.
 add_test(NAME test_corpus_sh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_corpus_sh.sh)
+# Light across chart seams: no leak and no darkening beside a seam 2 texels wide under a blur of
+# 14 texels, in every propagation, and the 40 dB check against normal-taps (lm_seam.gltf).
+nacre_add_test(NAME test_lightmap_seam SOURCES test_lightmap_seam.c)
+target_link_libraries(test_lightmap_seam PRIVATE nacre_test_render)

@@ -3,7 +3,7 @@
  * dilation fills must take the value of its nearest island. Checked: the gutter reaches 8 texels
  * (Chebyshev) and no farther; a texel nearer one island takes that island's value, across the
  * 8x8 workgroups' borders and their aprons, at the map's edges and corner, and in a 7-texel gap
- * between two islands lit differently. A coverage rule that grows islands by a texel
+ * between two islands lit differently, whose middle texel takes one island's light whole. A coverage rule that grows islands by a texel
  * (conservative rasterization) keeps every check: texels 9 away, and those about as near two
  * islands, are left out. */
 #include <math.h>
@@ -124,9 +124,11 @@ static void test_gutter(nacre_context *ctx)
         /* The gap between A (lit 0) and B (lit 1): each side takes its own island's light. */
         CHECK(fabsf(AT(10, 8)[0] - lit[0]) < 1e-3f && fabsf(AT(11, 8)[0] - lit[0]) < 1e-3f);
         CHECK(fabsf(AT(15, 8)[0] - lit[1]) < 1e-3f && fabsf(AT(16, 8)[0] - lit[1]) < 1e-3f);
-        /* The middle of the gap, as near to both: between the two. */
+        /* The middle of the gap, as near to both: one island's light, not a mean of the two (the
+         * chart map gives it one chart, uv_seams.c, and the dilation takes that chart's ring). */
         float mid = AT(13, 8)[0];
-        CHECK_MSG(mid > fminf(lit[0], lit[1]) + 1e-3f && mid < fmaxf(lit[0], lit[1]) - 1e-3f, "gap middle %g", mid);
+        CHECK_MSG(fabsf(mid - lit[0]) < 1e-3f * lit[0] || fabsf(mid - lit[1]) < 1e-3f * lit[1],
+                  "gap middle %g, neither island's (%g, %g)", mid, lit[0], lit[1]);
 #undef AT
     }
     nacre_image_free(&lm);

@@ -10,6 +10,7 @@
 #include "nacre/pyramid.h"
 #include "nacre/scene.h"
 #include "renderer.h"
+#include "uv_seams.h"
 #include "variant.h"
 
 static const VkFormat COLOR_FORMAT = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -163,6 +164,8 @@ static void write_set(nacre_renderer *r, nacre_object *o, VkDescriptorSet set, V
     VkImageView tmp = o->prop_tmp.view ? o->prop_tmp.view : da;
     IMG(NACRE_B_PROP_TMP, clamp, tmp_in ? tmp_in : tmp, GEN, false);
     IMG(NACRE_B_PROP_TMP_OUT, clamp, tmp_out ? tmp_out : tmp, GEN, true);
+    IMG(NACRE_B_CHART, r->sampler_nearest, o->charts.view ? o->charts.view : r->dummy_2d_u32.view, o->charts.view ? RO : GEN,
+        false);
 #undef IMG
     vkUpdateDescriptorSets(r->ctx->device, n, w, 0, NULL);
 }
@@ -220,6 +223,23 @@ static nacre_result create_pyramid(nacre_renderer *r, nacre_object *o, nacre_err
                         VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                         VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, 0, mips);
     return nacre_cmd_submit_wait(r->ctx, cmd, err);
+}
+
+/* The chart map of the light-map UV at the object's light-map size, reaching as far as
+ * dilate.comp's gutter. */
+static nacre_result create_chart_map(nacre_renderer *r, nacre_object *o, const nacre_mesh *mesh, nacre_error *err)
+{
+    const size_t n = (size_t)o->lm_size * (size_t)o->lm_size;
+    uint32_t *map = malloc(sizeof *map * n);
+    if (!map) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d chart map", o->lm_size, o->lm_size);
+    nacre_result res = nacre_lm_chart_map(mesh, o->lm_size, NACRE_DILATE_GUTTER, map, err);
+    uint32_t lm = (uint32_t)o->lm_size;
+    if (res == NACRE_OK)
+        res = make_target(r, o, "lightmap-charts", lm, lm, 1, VK_FORMAT_R32_UINT,
+                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false, &o->charts, "r32ui", err);
+    if (res == NACRE_OK) res = nacre_image_upload_layers(r->ctx, &o->charts, (const uint8_t *)map, 4, NULL, err);
+    free(map);
+    return res;
 }
 
 static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, nacre_error *err)
@@ -460,6 +480,7 @@ static nacre_result build(nacre_renderer *r, nacre_object *o, const nacre_materi
         return res;
     memcpy(o->layer_ssbo.mapped, o->params.gpu, sizeof(struct GpuLayer) * (size_t)m->layer_count);
     if (o->use_lightmaps && (res = create_lightmap_targets(r, o, err))) return res;
+    if (o->use_lightmaps && (res = create_chart_map(r, o, mesh, err))) return res;
     if (r->path == NACRE_PATH_COMPUTE && !r->embedded && o->lm_own_uv && (res = gbuffer_lm(r, err)))
         return res;
     if ((res = create_descriptors(r, o, err))) return res;
@@ -495,7 +516,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
         if (o->pyr_level[l]) vkDestroyImageView(dev, o->pyr_level[l], NULL);
         if (o->pyr_upto[l]) vkDestroyImageView(dev, o->pyr_upto[l], NULL);
     }
-    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp};
+    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp, &o->charts};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, &o->tex);
     free_sources(o->sources, o->source_count);

@@ -29,6 +29,8 @@ static nacre_result create_samplers(nacre_renderer *r, nacre_error *err)
     VK_TRY(err, vkCreateSampler(r->ctx->device, &si, NULL, &r->sampler_repeat));
     si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     VK_TRY(err, vkCreateSampler(r->ctx->device, &si, NULL, &r->sampler_clamp));
+    si.magFilter = si.minFilter = VK_FILTER_NEAREST, si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST; /* integer maps */
+    VK_TRY(err, vkCreateSampler(r->ctx->device, &si, NULL, &r->sampler_nearest));
     return NACRE_OK;
 }
 
@@ -45,6 +47,7 @@ static nacre_result create_shared(nacre_renderer *r, nacre_error *err)
     if ((res = nacre_image_create(r->ctx, 1, 1, 1, 1, COLOR_FORMAT, SAMPLED | STORAGE, false, &r->dummy_2d, err))) return res;
     if (r->lm_format != COLOR_FORMAT &&
         (res = nacre_image_create(r->ctx, 1, 1, 1, 1, r->lm_format, SAMPLED | STORAGE, false, &r->dummy_2d_f32, err))) return res;
+    if ((res = nacre_image_create(r->ctx, 1, 1, 1, 1, VK_FORMAT_R32_UINT, SAMPLED, false, &r->dummy_2d_u32, err))) return res;
     if (!r->embedded && r->path == NACRE_PATH_COMPUTE) {
         /* DST: cleared each frame, as each object's composite writes only its own pixels. */
         if ((res = make_target(r, "color", w, h, COLOR_FORMAT, STORAGE | SRC | DST, &r->color, "rgba16f", err))) return res;
@@ -59,7 +62,7 @@ static nacre_result create_shared(nacre_renderer *r, nacre_error *err)
     if (!r->embedded && (res = make_target(r, "depth", w, h, VK_FORMAT_D32_SFLOAT,
                                            VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, &r->depth, "d32f", err)))
         return res;
-    nacre_gpu_image *general[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32};
+    nacre_gpu_image *general[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->dummy_2d_u32};
     return nacre_images_to_general(r->ctx, general, NACRE_ARRAY_LEN(general), err);
 }
 
@@ -256,7 +259,8 @@ void nacre_renderer_destroy(nacre_renderer *r)
     if (r->queries) vkDestroyQueryPool(dev, r->queries, NULL);
     if (r->sampler_repeat) vkDestroySampler(dev, r->sampler_repeat, NULL);
     if (r->sampler_clamp) vkDestroySampler(dev, r->sampler_clamp, NULL);
-    nacre_gpu_image *imgs[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->color, &r->depth, &r->gbuf[0],
+    if (r->sampler_nearest) vkDestroySampler(dev, r->sampler_nearest, NULL);
+    nacre_gpu_image *imgs[] = {&r->dummy_array, &r->dummy_2d, &r->dummy_2d_f32, &r->dummy_2d_u32, &r->color, &r->depth, &r->gbuf[0],
                                &r->gbuf[1], &r->gbuf[2], &r->gbuf[3], &r->gbuf[4]};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     free(r->objects);

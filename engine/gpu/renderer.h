@@ -71,6 +71,7 @@ typedef struct nacre_object {
     uint32_t source_count;
     nacre_texture_set tex;
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
+    nacre_gpu_image charts; /* r32ui: each light-map texel's chart (uv_seams.h), for the seam-aware reads */
     /* The Gaussian propagation's u-pass result (rgba32f; 2 layers with LIGHT_CHANNELS: one
      * coverage per channel); only with light maps, propagation "gaussian" and 2+ layers. */
     bool gaussian;
@@ -122,9 +123,10 @@ struct nacre_renderer {
     nacre_object_stats *object_stats;
 
     nacre_gpu_image dummy_array, dummy_2d, dummy_2d_f32; /* f32: storage stand-in for rgba32f light maps */
+    nacre_gpu_image dummy_2d_u32;                         /* the chart map's stand-in (r32ui) */
     nacre_gpu_image color, depth, gbuf[NACRE_MAX_COLOR_ATTACHMENTS]; /* gbuf 3, 4: an object with lm_own_uv */
     VkImageLayout color_layout;
-    VkSampler sampler_repeat, sampler_clamp;
+    VkSampler sampler_repeat, sampler_clamp, sampler_nearest;
     VkQueryPool queries;          /* 2 * NACRE_STATS_MAX_PASSES per slot */
     VkCommandBuffer cmd;          /* nacre_renderer_render's own */
     VkFence fence;
