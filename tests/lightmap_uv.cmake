@@ -20,3 +20,7 @@ add_test(NAME test_corpus_sh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_corpu
 # 14 texels, in every propagation, and the 40 dB check against normal-taps (lm_seam.gltf).
 nacre_add_test(NAME test_lightmap_seam SOURCES test_lightmap_seam.c)
 target_link_libraries(test_lightmap_seam PRIVATE nacre_test_render)
+if(TARGET nacre_ref)
+  target_link_libraries(test_lightmap_seam PRIVATE nacre_ref)
+  target_compile_definitions(test_lightmap_seam PRIVATE NACRE_TEST_REF=1)
+endif()

@@ -12,9 +12,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "render_util.h"
 #include "testlib.h"
+#include "shared.h"
+#include "uv_seams.h"
+#ifdef NACRE_TEST_REF
+#include "nacre/ref.h"
+#endif
 
 #define SIZE 128
 #define LM 512
@@ -142,6 +148,84 @@ static void check_seam(nacre_context *ctx, const nacre_mesh *mesh, nacre_propaga
     nacre_material_destroy(nt);
 }
 
+/* The chart map of lm_seam (engine/mesh/uv_seams.c): the plates are two charts, the 2-texel gap
+ * split between them, the distances to the other chart exact along the middle row; and what the
+ * map costs at 512 and 2048 (printed). */
+static void check_chart_map(const nacre_mesh *mesh)
+{
+    uint32_t *map = malloc(sizeof *map * 2048 * 2048);
+    CHECK(map != NULL);
+    if (!map) return;
+    nacre_error err = {0};
+    clock_t t0 = clock(); /* CPU time: the machine may be shared */
+    nacre_result r = nacre_lm_chart_map(mesh, LM, NACRE_DILATE_GUTTER, map, &err);
+    double t512 = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    CHECK_MSG(r == NACRE_OK, "%s", err.message);
+    if (r == NACRE_OK) {
+        const uint32_t *row = map + (size_t)(LM / 2) * LM;
+        uint32_t a = NACRE_CHART_ID(row[140]), b = NACRE_CHART_ID(row[370]);
+        CHECK_MSG(a != 0 && b != 0 && a != b, "plates' charts %u and %u", a, b);
+        CHECK(NACRE_CHART_ID(row[254]) == a && NACRE_CHART_ID(row[255]) == a);
+        CHECK(NACRE_CHART_ID(row[256]) == b && NACRE_CHART_ID(row[257]) == b);
+        CHECK_MSG(NACRE_CHART_FREE(row[254]) == 2 && NACRE_CHART_FREE(row[255]) == 1 && NACRE_CHART_FREE(row[257]) == 2 &&
+                      NACRE_CHART_FREE(row[140]) == 116,
+                  "distances %u %u %u %u", NACRE_CHART_FREE(row[254]), NACRE_CHART_FREE(row[255]),
+                  NACRE_CHART_FREE(row[257]), NACRE_CHART_FREE(row[140]));
+        /* the gutter reaches 8 texels and no farther: A's ridge border is at texel 25.6 */
+        CHECK(NACRE_CHART_ID(row[26 - 8]) == a && row[26 - 9] == 0);
+    }
+    t0 = clock();
+    r = nacre_lm_chart_map(mesh, 2048, 4 * NACRE_DILATE_GUTTER, map, &err);
+    printf("  chart map: %.1f ms CPU at 512, %.1f ms at 2048\n", 1e3 * t512,
+           1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC);
+    CHECK(r == NACRE_OK);
+    free(map);
+}
+
+#ifdef NACRE_TEST_REF
+/* The CPU reference's light-map path (engine/ref/ref_lightmap.c) keeps charts apart too: its
+ * light-map image against the GPU's normal-taps, pixel by pixel (the seam's leak is a few rows of
+ * pixels 2-10x too bright or too dark, which a PSNR over the image dilutes). */
+static void check_reference(nacre_context *ctx, const nacre_mesh *mesh)
+{
+    enum { RS = 64 };
+    nacre_material *lm = seam_material(NACRE_LIGHTING_LIGHTMAP, NACRE_PROPAGATION_DISC);
+    nacre_material *nt = seam_material(NACRE_LIGHTING_NORMAL_TAPS, NACRE_PROPAGATION_DISC);
+    nacre_frame_desc f = {.camera = {.yaw_deg = 215, .pitch_deg = 35}};
+    nacre_image ref = {0}, want = {0};
+    nacre_error err = {0};
+    nacre_result r = nacre_ref_render(&(nacre_ref_desc){.material = lm, .mesh = mesh, .width = RS, .height = RS,
+                                                        .frame = f, .tolerance = 1e-3, .lightmap_size = LM},
+                                      &ref, &err);
+    CHECK_MSG(r == NACRE_OK, "reference: %s", err.message);
+    bool ok = r == NACRE_OK && rt_render(ctx, nt, mesh, RS, RS, NACRE_PATH_FRAGMENT, &f, &want, NULL);
+    if (ok) {
+        /* pixels whose 3x3 neighbourhood both images cover: the silhouettes' coverage differs */
+        double worst = 0, peak = 0;
+        for (int y = 1; y < RS - 1; ++y)
+            for (int x = 1; x < RS - 1; ++x) {
+                bool inside = true;
+                for (int d = 0; d < 9; ++d) {
+                    size_t i = 4 * ((size_t)(y + d / 3 - 1) * RS + (size_t)(x + d % 3 - 1)) + 3;
+                    inside = inside && ref.rgba[i] > 0.99f && want.rgba[i] > 0.99f;
+                }
+                const float *a = ref.rgba + 4 * ((size_t)y * RS + x), *b = want.rgba + 4 * ((size_t)y * RS + x);
+                for (int c = 0; inside && c < 3; ++c) {
+                    worst = fmax(worst, fabs((double)a[c] - b[c]));
+                    peak = fmax(peak, b[c]);
+                }
+            }
+        printf("  reference light-map mode against normal-taps: largest difference %.4f of the peak %.3f\n", worst,
+               peak);
+        CHECK_MSG(peak > 0 && worst <= 0.01 * peak, "the reference differs by %.4f (peak %.3f) at the seam", worst, peak);
+    }
+    nacre_image_free(&ref);
+    nacre_image_free(&want);
+    nacre_material_destroy(lm);
+    nacre_material_destroy(nt);
+}
+#endif
+
 int main(int argc, char **argv)
 {
     argc = nt_init(argc, argv, "test_lightmap_seam");
@@ -154,10 +238,14 @@ int main(int argc, char **argv)
     /* UV0 itself: two islands, the layout the seams came from (and the reference's) */
     CHECK_MSG(mesh->lightmap_uv == NACRE_LIGHTMAP_UV_UV0, "lm_seam's light maps use %s",
               nacre_lightmap_uv_name(mesh->lightmap_uv));
+    NT_CASE("chart map", check_chart_map(mesh));
     nacre_context *ctx = rt_context_create();
     NT_CASE("disc", check_seam(ctx, mesh, NACRE_PROPAGATION_DISC));
     NT_CASE("gaussian", check_seam(ctx, mesh, NACRE_PROPAGATION_GAUSSIAN));
     NT_CASE("pyramid", check_seam(ctx, mesh, NACRE_PROPAGATION_PYRAMID));
+#ifdef NACRE_TEST_REF
+    NT_CASE("reference", check_reference(ctx, mesh));
+#endif
     rt_context_finish(ctx);
     nacre_mesh_destroy(mesh);
     return nt_finish("test_lightmap_seam");

@@ -37,7 +37,7 @@ static int by_lm_uv(const void *pa, const void *pb)
 }
 
 /* Chart (1-based) of each vertex: joined by triangles and by equal light-map UVs. */
-static uint32_t *vertex_charts(const nacre_mesh *m, uint32_t index_count)
+static uint32_t *vertex_charts(const nacre_mesh *m, uint32_t index_count, uint32_t *count)
 {
     uint32_t n = m->vertex_count, *parent = malloc(sizeof *parent * n), *order = malloc(sizeof *order * n);
     if (!parent || !order) {
@@ -63,6 +63,7 @@ static uint32_t *vertex_charts(const nacre_mesh *m, uint32_t index_count)
     }
     for (uint32_t v = 0; v < n; ++v) parent[v] = order[parent[v]];
     free(order);
+    *count = next;
     return parent;
 }
 
@@ -116,25 +117,32 @@ static void offer(near2 *p, uint32_t id, unsigned d)
     }
 }
 
-/* Chamfer sweeps (the 8 neighbours at distance 1: the chessboard distance) carrying the two
- * nearest charts; `both`: the second too (else only the nearest, which is exact). */
+/* Chamfer sweeps (the 8 neighbours at distance 1: the chessboard distance, exact in a forward
+ * and a backward pass) carrying the nearest chart, or with `both` the two nearest (twice over,
+ * as a second chart can take a longer way round). Rows outside [j0, j1] hold nothing and are
+ * skipped going in; a texel with nothing near stays FAR. */
 static void sweep(near2 *n, int S, bool both)
 {
-    static const int fwd[4][2] = {{-1, -1}, {0, -1}, {1, -1}, {-1, 0}};
     for (int pass = 0; pass < (both ? 4 : 2); ++pass) {
-        bool back = pass & 1;
-        for (int jj = 0; jj < S; ++jj)
+        const bool back = pass & 1;
+        const int dj = back ? 1 : -1; /* the row already swept */
+        for (int jj = 0; jj < S; ++jj) {
+            const int j = back ? S - 1 - jj : jj;
+            near2 *row = n + (size_t)j * S;
+            const near2 *prev = (j + dj >= 0 && j + dj < S) ? n + (size_t)(j + dj) * S : NULL;
             for (int ii = 0; ii < S; ++ii) {
-                int i = back ? S - 1 - ii : ii, j = back ? S - 1 - jj : jj;
-                near2 *p = &n[(size_t)j * S + i];
+                const int i = back ? S - 1 - ii : ii, di = back ? 1 : -1;
+                near2 *p = &row[i];
+                const bool side = i + di >= 0 && i + di < S;
+                const near2 *q[4] = {side ? &row[i + di] : NULL, prev ? &prev[i] : NULL,
+                                     prev && i > 0 ? &prev[i - 1] : NULL, prev && i + 1 < S ? &prev[i + 1] : NULL};
                 for (int k = 0; k < 4; ++k) {
-                    int x = i + (back ? -fwd[k][0] : fwd[k][0]), y = j + (back ? -fwd[k][1] : fwd[k][1]);
-                    if (x < 0 || y < 0 || x >= S || y >= S) continue;
-                    const near2 *q = &n[(size_t)y * S + x];
-                    offer(p, q->id[0], q->d[0] + 1u);
-                    if (both) offer(p, q->id[1], q->d[1] + 1u);
+                    if (!q[k] || q[k]->d[0] >= FAR - 1) continue;
+                    if (q[k]->d[0] + 1u < p->d[both]) offer(p, q[k]->id[0], q[k]->d[0] + 1u);
+                    if (both && q[k]->d[1] + 1u < p->d[1]) offer(p, q[k]->id[1], q[k]->d[1] + 1u);
                 }
             }
+        }
     }
 }
 
@@ -142,7 +150,7 @@ nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t 
 {
     const size_t N = (size_t)S * S;
     const uint32_t count = m->lm_index_count > m->index_count ? m->lm_index_count : m->index_count;
-    uint32_t *chart = vertex_charts(m, count);
+    uint32_t charts = 0, *chart = vertex_charts(m, count, &charts);
     near2 *n = malloc(sizeof *n * N);
     if (!chart || !n) {
         free(chart), free(n);
@@ -163,7 +171,7 @@ nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t 
         n[i] = none;
         if (map[i]) n[i].id[0] = map[i], n[i].d[0] = 0;
     }
-    sweep(n, S, true); /* the distance to another chart, gutters included */
+    if (charts > 1) sweep(n, S, true); /* the distance to another chart, gutters included */
     for (size_t i = 0; i < N; ++i)
         if (map[i]) map[i] |= (uint32_t)(n[i].d[1] < 255 ? n[i].d[1] : 255) << 24;
     free(n);

@@ -22,6 +22,7 @@
 #include "ref_lightmap.h"
 #include "ref_math.h"
 #include "ref_pixel.h"
+#include "uv_seams.h"
 
 static const double Z[3] = {0, 0, 1};
 
@@ -161,9 +162,12 @@ static void dilate_row(void *vctx, int j, int thread)
     for (int i = 0; i < S; ++i) {
         size_t idx = (size_t)j * S + i;
         if (lm->cov[idx] || !near_coverage(o, i, j, G)) continue;
+        const uint32_t chart = NACRE_CHART_ID(lm->chart[idx]);
         for (int r = 1; r <= G; ++r) {
             double acc[3] = {0, 0, 0}, sacc[2] = {0, 0};
             int n = 0;
+            /* dilate.comp: the ring's texels of this texel's chart, else (none there) all of them */
+            for (int pass = chart ? 0 : 1; pass < 2 && n == 0; ++pass)
             for (int dy = -r; dy <= r; ++dy) {
                 int y = j + dy;
                 if (y < 0 || y >= S) continue;
@@ -172,7 +176,7 @@ static void dilate_row(void *vctx, int j, int thread)
                     int x = i + dx;
                     if (x < 0 || x >= S) continue;
                     size_t q = (size_t)y * S + x;
-                    if (!lm->cov[q]) continue;
+                    if (!lm->cov[q] || (pass == 0 && NACRE_CHART_ID(lm->chart[q]) != chart)) continue;
                     for (int c = 0; c < 3; ++c) acc[c] += lm->prev[3 * q + (size_t)c];
                     if (lm->stretch) sacc[0] += lm->stretch[2 * q], sacc[1] += lm->stretch[2 * q + 1];
                     n++;
@@ -217,13 +221,16 @@ nacre_result ref_lightmap_outer(const ref_scene *sc, ref_lightmaps *lm, int size
     o.rows = calloc((size_t)S, sizeof *o.rows);
     o.row_count = calloc((size_t)S, sizeof *o.row_count);
     lm->cov = malloc(n);
+    lm->chart = malloc(sizeof *lm->chart * n);
     lm->prev = malloc(sizeof(double) * 3 * n);
     lm->stretch = stretch ? malloc(sizeof(double) * 2 * n) : NULL;
     nacre_result res = NACRE_OK;
-    if (!ids || !blocks || !o.rows || !o.row_count || !lm->cov || !lm->prev || (stretch && !lm->stretch)) {
+    if (!ids || !blocks || !o.rows || !o.row_count || !lm->cov || !lm->chart || !lm->prev || (stretch && !lm->stretch)) {
         res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d reference light map", S, S);
         goto done;
     }
+    /* The light maps are in UV0 here (ref.c), which is the mesh's light-map UV. */
+    if ((res = nacre_lm_chart_map(sc->mesh, S, lm->gutter, lm->chart, err)) != NACRE_OK) goto done;
     raster_uv(sc, S, ids);
     o.ids = ids;
     if (!ref_pool_run(pool, S, outer_row, &o, NULL, (uint64_t)S)) goto cancelled;
@@ -300,8 +307,10 @@ static void mark_row(void *vctx, int y, int thread)
             ref_pixel_enter(c->sc, &px, k);
             mark_read(c->lm, k, px.uv[0], px.uv[1]);
             double rgb[3], cov;
-            ref_lightmap_read(c->lm, c->lm->prev, px.uv[0], px.uv[1], rgb, &cov); /* coverage is every layer's */
-            if (!(cov > 1e-3)) mark_read(c->lm, k, px.s.uv[0], px.s.uv[1]);
+            ref_lightmap_read(c->lm, c->lm->prev, px.uv[0], px.uv[1], 0, rgb, &cov); /* coverage is every layer's */
+            if (!(cov > 1e-3) ||
+                ref_lightmap_chart_at(c->lm, px.uv[0], px.uv[1]) != ref_lightmap_chart_at(c->lm, px.s.uv[0], px.s.uv[1]))
+                mark_read(c->lm, k, px.s.uv[0], px.s.uv[1]);
             ref_pixel_bend(c->sc, &px, k);
         }
     }
@@ -412,7 +421,8 @@ typedef struct prop_ctx {
 typedef struct prop_point {
     const prop_ctx *p;
     double u, v, ru, rv;
-    bool gauss; /* (px, py) is warped onto the Gaussian of sigma (ru, rv) / 2 */
+    bool gauss;     /* (px, py) is warped onto the Gaussian of sigma (ru, rv) / 2 */
+    uint32_t chart; /* the centre's chart: the only one read (seams.glsl) */
 } prop_point;
 
 /* (1 - alpha_j) at uv, the opacity read once, unblurred (propagate.comp's opacity_at). */
@@ -432,7 +442,7 @@ static void prop_fn(const void *ctx, double px, double py, double *out)
     const prop_point *q = ctx;
     double g = q->gauss ? 0.5 * ref_gauss_warp(px, py) : 1.0; /* sigma = r/2 */
     double u = q->u + px * g * q->ru, v = q->v + py * g * q->rv, rgb[3], cov;
-    ref_lightmap_read(q->p->lm, q->p->lm->prev, u, v, rgb, &cov);
+    ref_lightmap_read(q->p->lm, q->p->lm->prev, u, v, q->chart, rgb, &cov);
     double keep = keep_at(q->p, u, v);
     out[0] = rgb[0] * keep, out[1] = rgb[1] * keep, out[2] = rgb[2] * keep, out[3] = cov;
 }
@@ -487,7 +497,7 @@ static void prop_row(void *vctx, int j, int thread)
                 for (int i = 0; i < 3; ++i) m[c][i] = lm->prev[3 * idx + (size_t)i] * keep;
                 m[c][3] = 1;
             } else {
-                prop_point q = {p, u, v, 0, 0, is_gaussian(sc)};
+                prop_point q = {p, u, v, 0, 0, is_gaussian(sc), NACRE_CHART_ID(lm->chart[idx])};
                 disc_radius(sc, lm, r[c], idx, &q.ru, &q.rv);
                 double e = reach(sc);
                 ref_disc_mean(&sc->disc, prop_fn, &q, 4, 3, prop_extent(p, idx, q.ru * e, q.rv * e), sc->tol, m[c],

@@ -191,10 +191,11 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
         ref_ambient_at(sc, px->N0w, A);
         for (int c = 0; c < 3; ++c) E[c] += ao * A[c];
     } else if (sc->lighting == NACRE_LIGHTING_LIGHTMAP) {
-        /* layer_lightmap(): coverage-normalized, else the light where the view entered. */
+        /* layer_lightmap(): coverage-normalized, else (nothing there, or another chart's light)
+         * the light where the view entered. */
         double rgb[3], cov;
         ref_lightmap_sample(lm, px->uv[0], px->uv[1], rgb, &cov);
-        if (cov > 1e-3) {
+        if (cov > 1e-3 && ref_lightmap_chart_at(lm, px->uv[0], px->uv[1]) == ref_lightmap_chart_at(lm, s->uv[0], s->uv[1])) {
             for (int c = 0; c < 3; ++c) E[c] = rgb[c] / cov;
         } else {
             ref_lightmap_sample(lm, s->uv[0], s->uv[1], E, &cov);
