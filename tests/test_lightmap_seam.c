@@ -71,24 +71,6 @@ static double plate_deviation(const nacre_image *lm, int x0, int x1, int i0, int
     return worst;
 }
 
-static double psnr(const nacre_image *got, const nacre_image *want)
-{
-    double se = 0, peak = 0;
-    size_t n = 0;
-    for (size_t i = 0; i < (size_t)want->width * want->height; ++i) {
-        const float *a = got->rgba + 4 * i, *b = want->rgba + 4 * i;
-        if (!(a[3] > 0.5f) || !(b[3] > 0.5f)) continue;
-        for (int c = 0; c < 3; ++c) {
-            double d = (double)a[c] - b[c];
-            se += isfinite(d) ? d * d : 1e6;
-            peak = fmax(peak, b[c]);
-        }
-        n++;
-    }
-    CHECK_MSG(n > 2000, "only %zu pixels cover both plates", n);
-    return se > 0 ? 10.0 * log10(peak * peak * 3.0 * (double)n / se) : 200.0;
-}
-
 /* light-map | normal-taps | x10 difference, to $NACRE_BINARY_DIR/test-scratch/lightmap_seam_PROP.png */
 static void write_sheet(const nacre_image *got, const nacre_image *want, const char *prop)
 {
@@ -135,7 +117,9 @@ static void check_seam(nacre_context *ctx, const nacre_mesh *mesh, nacre_propaga
             CHECK_MSG(dark <= SEAM_MAX, "%s: light leaks onto the dark plate: %.3f", PROP_NAME[prop], dark);
         }
         write_sheet(&got, &want, PROP_NAME[prop]);
-        double db = psnr(&got, &want);
+        size_t covered;
+        double db = rt_psnr(&got, &want, &covered);
+        CHECK_MSG(covered > 2000, "only %zu pixels cover both plates", covered);
         printf("  %-8s light-map mode against normal-taps: %.1f dB (need >= %.0f)\n", PROP_NAME[prop], db,
                PSNR_MIN);
         CHECK_MSG(db >= PSNR_MIN, "%s: %.1f dB < %.0f dB", PROP_NAME[prop], db, PSNR_MIN);

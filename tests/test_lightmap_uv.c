@@ -58,27 +58,6 @@ static nacre_material *constant_material(nacre_lighting lighting)
     return m;
 }
 
-/* PSNR of `got` against `want` over the pixels both cover, peak = the brightest channel of want. */
-static double psnr(const nacre_image *got, const nacre_image *want, size_t *covered)
-{
-    double se = 0, peak = 0;
-    size_t n = 0;
-    for (size_t i = 0; i < (size_t)want->width * want->height; ++i) {
-        const float *a = got->rgba + 4 * i, *b = want->rgba + 4 * i;
-        if (!(a[3] > 0.5f) || !(b[3] > 0.5f)) continue;
-        for (int c = 0; c < 3; ++c) {
-            double d = (double)a[c] - b[c];
-            se += isfinite(d) ? d * d : 1e6;
-            if (b[c] > peak) peak = b[c];
-        }
-        n++;
-    }
-    *covered = n;
-    if (n == 0 || !(peak > 0)) return 0;
-    double mse = se / (3.0 * (double)n);
-    return mse > 0 ? 10.0 * log10(peak * peak / mse) : 200.0;
-}
-
 /* Copies img into row `row`, column `col` of the sheet (SIZE x SIZE cells). */
 static void blit(nacre_image *sheet, const nacre_image *img, int col, int row, float scale, const nacre_image *minus)
 {
@@ -157,7 +136,7 @@ static modes_result compare_modes(nacre_context *ctx, const nacre_mesh *mesh, co
                 continue;
             }
             size_t covered;
-            double db = psnr(&got[p], &want, &covered);
+            double db = rt_psnr(&got[p], &want, &covered);
             printf("  %-12s view yaw %4.0f pitch %3.0f, %s path: %6.1f dB over %zu pixels\n", label, views[v][0],
                    views[v][1], p ? "compute" : "fragment", db, covered);
             /* a one-sided sheet (lm_folded) may show no front face in a view */
@@ -248,7 +227,7 @@ static void check_parallax(nacre_context *ctx)
                 continue;
             }
             size_t covered;
-            double db = psnr(&got, &want, &covered);
+            double db = rt_psnr(&got, &want, &covered);
             printf("parallax through the atlas (scale %.2f), %s path: %.1f dB\n",
                    atlas->vertices[atlas->indices[0]].lm_from_uv[0], p ? "compute" : "fragment", db);
             /* 61 dB measured on lavapipe; the light-map lookups without the 2x2 give 47 dB */

@@ -11,6 +11,10 @@
  *           density-corrected radii: the disc quadrature's equal-area cells mapped onto
  *           equal-mass cells of the Gaussian (ref_gauss_warp, ref_disc.c). Propagation "pyramid" is the same
  *           Gaussian (its pyramid only approximates it), so the GPU is tested against the model.
+ * Every read keeps to the chart of the texel it is for (the chart map of engine/mesh/uv_seams.c
+ * at this resolution, as seams.glsl does on the GPU): the dilation's rings, the integrals'
+ * bilinear reads and the composite's parallax reads. The GPU's pyramid narrows its blur near a
+ * seam instead; the reference keeps the Gaussian over the chart's texels, the model.
  * Only the texels some pixel reads, directly or through the discs of the layers below, are
  * propagated: the composite's parallax is known before any light, so those sets are marked
  * first, deepest layer first. */

@@ -199,3 +199,24 @@ bool rt_load(const char *material_rel, const char *builtin_mesh, nacre_material 
     CHECK_MSG(ok, "%s", err.message);
     return ok;
 }
+
+/* PSNR of `got` against `want` over the pixels both cover, peak = the brightest channel of want. */
+double rt_psnr(const nacre_image *got, const nacre_image *want, size_t *covered)
+{
+    double se = 0, peak = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < (size_t)want->width * want->height; ++i) {
+        const float *a = got->rgba + 4 * i, *b = want->rgba + 4 * i;
+        if (!(a[3] > 0.5f) || !(b[3] > 0.5f)) continue;
+        for (int c = 0; c < 3; ++c) {
+            double d = (double)a[c] - b[c];
+            se += isfinite(d) ? d * d : 1e6;
+            if (b[c] > peak) peak = b[c];
+        }
+        n++;
+    }
+    *covered = n;
+    if (n == 0 || !(peak > 0)) return 0;
+    double mse = se / (3.0 * (double)n);
+    return mse > 0 ? 10.0 * log10(peak * peak / mse) : 200.0;
+}

@@ -44,6 +44,9 @@ typedef struct rt_image_info {
     double min_rgb, max_rgb;  /* over covered pixels' finite RGB channels */
 } rt_image_info;
 rt_image_info rt_inspect(const nacre_image *img);
+/* PSNR of `got` against `want` over the pixels both cover (alpha > 0.5; their count in
+ * *covered), the peak the brightest channel of want; 200 when equal, 0 when none is covered. */
+double rt_psnr(const nacre_image *got, const nacre_image *want, size_t *covered);
 /* Counts non-finite channels of an image (all four channels). */
 size_t rt_count_nonfinite(const nacre_image *img);
 
