@@ -21,6 +21,8 @@ layout(constant_id = NACRE_SC_BLUR_BASE) const uint BLUR_BASE = 1u;
  * mask upkeep in every tap (docs/performance.md); a change of count switches pipelines. */
 layout(constant_id = NACRE_SC_LIGHTS) const int LIGHTS = 1;
 layout(constant_id = NACRE_SC_LM_UV) const uint LM_UV = 0u;
+/* A light map of one chart compiles no seam code: lavapipe runs both sides of a branch. */
+layout(constant_id = NACRE_SC_SEAMS) const uint SEAMS = 0u;
 /* Blurs with a radius per channel take one disc per channel, unrolled; a material whose radii
  * are one for all three compiles the single disc it always had. */
 layout(constant_id = NACRE_SC_LIGHT_CHANNELS) const uint LIGHT_CHANNELS = 0u;

@@ -90,7 +90,7 @@ void main()
     vec4 acc = vec4(0.0), sacc = vec4(0.0);
     vec2 uacc = vec2(0.0); /* LM_UV: the texel's UV0, extrapolated into the gutter */
     uint chart = chart_id(chart_texel(p, pc.size));
-    for (int pass = chart != 0u ? 0 : 1; pass < 2 && r <= GUTTER && acc.a == 0.0; ++pass) {
+    for (int pass = SEAMS != 0u && chart != 0u ? 0 : 1; pass < 2 && r <= GUTTER && acc.a == 0.0; ++pass) {
         for (int dy = -r; dy <= r; ++dy) {
             uint row = s_rows[lp.y + dy];
             int step = abs(dy) == r ? 1 : 2 * r; /* the ring: whole rows at its ends */

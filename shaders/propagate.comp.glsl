@@ -34,7 +34,7 @@ void main()
             vec4 acc = vec4(centre.rgb * keep, centre.a); /* rgb is premultiplied by coverage */
             [[unroll]] for (int i = 0; i < DISC; ++i) {
                 vec2 t = uv + poisson_tap(i) * r_uv;
-                vec4 L = seam ? chart_read(lm_prev, t, chart_id(chart), pc.size) : texture(lm_prev, t);
+                vec4 L = seam_read(lm_prev, t, seam, chart_id(chart), pc.size);
                 float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
                 acc += vec4(L.rgb * k, L.a);
             }

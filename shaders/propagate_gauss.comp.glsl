@@ -49,13 +49,13 @@ void fetch(vec2 uv, vec2 axis, float o, int j, float lod_base, float lod_op, boo
 {
     vec2 t = uv + axis * o;
 #ifdef NACRE_GAUSS_V
-    vec4 a = seam ? chart_read_layer(tmp_in, t, 0, chart, pc.size) : texture(tmp_in, vec3(t, 0.0));
+    vec4 a = seam_read_layer(tmp_in, t, 0, seam, chart, pc.size);
     rgb = a.rgb;
     cov = vec3(a.a);
     if (LIGHT_CHANNELS != 0u)
-        cov.gb = (seam ? chart_read_layer(tmp_in, t, 1, chart, pc.size) : texture(tmp_in, vec3(t, 1.0))).rg;
+        cov.gb = seam_read_layer(tmp_in, t, 1, seam, chart, pc.size).rg;
 #else
-    vec4 L = seam ? chart_read(lm_prev, t, chart, pc.size) : texture(lm_prev, t);
+    vec4 L = seam_read(lm_prev, t, seam, chart, pc.size);
     float k = SHADOWING != 0u ? 1.0 - opacity_at(j, t, lod_base, lod_op) : 1.0;
     rgb = L.rgb * k;
     cov = vec3(L.a);

@@ -15,7 +15,7 @@ uint chart_id(uint t) { return t & 0xffffffu; }
 
 /* Whether reads up to `reach` texels from the texel (chart map value t) may meet another chart;
  * never for an uncovered texel (chart 0), which every caller leaves out. */
-bool seam_near(uint t, float reach) { return chart_id(t) != 0u && float(t >> 24u) <= reach + 1.0; }
+bool seam_near(uint t, float reach) { return SEAMS != 0u && chart_id(t) != 0u && float(t >> 24u) <= reach + 1.0; }
 
 /* The four texels of a bilinear read at uv (clamp to edge), their weights zero where the chart
  * is not c. */
@@ -55,10 +55,22 @@ vec4 chart_read_layer(sampler2DArray map, vec2 uv, int layer, uint c, int size)
     return acc;
 }
 
+/* texture(map, uv), or where `seam` is set (never with SEAMS 0) chart_read. */
+vec4 seam_read(sampler2D map, vec2 uv, bool seam, uint c, int size)
+{
+    return seam ? chart_read(map, uv, c, size) : texture(map, uv);
+}
+
+vec4 seam_read_layer(sampler2DArray map, vec2 uv, int layer, bool seam, uint c, int size)
+{
+    return seam ? chart_read_layer(map, uv, layer, c, size) : texture(map, vec3(uv, float(layer)));
+}
+
 /* Whether light-map points a and b (UV) lie in different charts: a parallax read that crossed a
  * seam (layers.glsl), nearest texels compared. */
 bool chart_crossed(vec2 a, vec2 b)
 {
+    if (SEAMS == 0u) return false;
     int size = textureSize(chart_map, 0).x;
     return chart_id(chart_texel(ivec2(floor(a * float(size))), size)) != chart_id(chart_texel(ivec2(floor(b * float(size))), size));
 }

@@ -80,7 +80,8 @@ typedef struct GpuEnvCoef GpuEnvCoef;
 #define NACRE_SC_BASE_PYRAMID 20  /* 1: blurred base and opacity maps read from their Gaussian pyramids */
 #define NACRE_SC_ABSORPTION 21    /* 1: some gap below layer 0 absorbs (sigma_a > 0) */
 #define NACRE_SC_SURFACE 22       /* NACRE_SURFACE_* bits: what the outer surface adds (emission) */
-#define NACRE_SC_COUNT (NACRE_SC_SURFACE + 1) /* the last id + 1 */
+#define NACRE_SC_SEAMS 23         /* 1: the light map has more than one chart: reads keep to theirs (seams.glsl) */
+#define NACRE_SC_COUNT (NACRE_SC_SEAMS + 1) /* the last id + 1 */
 
 /* NACRE_SC_SPECULAR's values: the highlight's model (material "specular"). */
 #define NACRE_HL_OFF 0
@@ -253,7 +254,7 @@ NACRE_GPU_AT(PassPush, flags, 8);
 NACRE_GPU_AT(PassPush, radius_m, 16);
 _Static_assert(sizeof(struct PassPush) == 32, "PassPush is 32 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 23, "specialization constant ids 0..22");
+_Static_assert(NACRE_SC_COUNT == 24, "specialization constant ids 0..23");
 #undef NACRE_GPU_AT
 #endif
 

@@ -141,14 +141,15 @@ static void check_chart_map(const nacre_mesh *mesh)
     CHECK(map != NULL);
     if (!map) return;
     nacre_error err = {0};
+    uint32_t charts = 0;
     clock_t t0 = clock(); /* CPU time: the machine may be shared */
-    nacre_result r = nacre_lm_chart_map(mesh, LM, NACRE_DILATE_GUTTER, map, &err);
+    nacre_result r = nacre_lm_chart_map(mesh, LM, NACRE_DILATE_GUTTER, map, &charts, &err);
     double t512 = (double)(clock() - t0) / CLOCKS_PER_SEC;
     CHECK_MSG(r == NACRE_OK, "%s", err.message);
     if (r == NACRE_OK) {
         const uint32_t *row = map + (size_t)(LM / 2) * LM;
         uint32_t a = NACRE_CHART_ID(row[140]), b = NACRE_CHART_ID(row[370]);
-        CHECK_MSG(a != 0 && b != 0 && a != b, "plates' charts %u and %u", a, b);
+        CHECK_MSG(a != 0 && b != 0 && a != b && charts == 2, "plates' charts %u and %u of %u", a, b, charts);
         CHECK(NACRE_CHART_ID(row[254]) == a && NACRE_CHART_ID(row[255]) == a);
         CHECK(NACRE_CHART_ID(row[256]) == b && NACRE_CHART_ID(row[257]) == b);
         CHECK_MSG(NACRE_CHART_FREE(row[254]) == 2 && NACRE_CHART_FREE(row[255]) == 1 && NACRE_CHART_FREE(row[257]) == 2 &&
@@ -159,7 +160,7 @@ static void check_chart_map(const nacre_mesh *mesh)
         CHECK(NACRE_CHART_ID(row[26 - 8]) == a && row[26 - 9] == 0);
     }
     t0 = clock();
-    r = nacre_lm_chart_map(mesh, 2048, 4 * NACRE_DILATE_GUTTER, map, &err);
+    r = nacre_lm_chart_map(mesh, 2048, 4 * NACRE_DILATE_GUTTER, map, NULL, &err);
     printf("  chart map: %.1f ms CPU at 512, %.1f ms at 2048\n", 1e3 * t512,
            1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC);
     CHECK(r == NACRE_OK);

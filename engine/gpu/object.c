@@ -232,7 +232,9 @@ static nacre_result create_chart_map(nacre_renderer *r, nacre_object *o, const n
     const size_t n = (size_t)o->lm_size * (size_t)o->lm_size;
     uint32_t *map = malloc(sizeof *map * n);
     if (!map) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d chart map", o->lm_size, o->lm_size);
-    nacre_result res = nacre_lm_chart_map(mesh, o->lm_size, NACRE_DILATE_GUTTER, map, err);
+    uint32_t charts = 0;
+    nacre_result res = nacre_lm_chart_map(mesh, o->lm_size, NACRE_DILATE_GUTTER, map, &charts, err);
+    o->spec[NACRE_SC_SEAMS] = charts > 1; /* before the pipelines: one chart compiles no seam code */
     uint32_t lm = (uint32_t)o->lm_size;
     if (res == NACRE_OK)
         res = make_target(r, o, "lightmap-charts", lm, lm, 1, VK_FORMAT_R32_UINT,

@@ -34,6 +34,7 @@ nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre
     nacre_object_describe(&next, m, mesh);
     nacre_textures_plan(m, &next.tex);
     nacre_object_derive(r, &next, m, mesh, o->spec[NACRE_SC_LIGHTS]);
+    next.spec[NACRE_SC_SEAMS] = o->spec[NACRE_SC_SEAMS]; /* the chart map's, kept in place */
     if (!same_resources(o, &next)) return NACRE_OK; /* the caller rebuilds */
     *in_place = true;
     vkQueueWaitIdle(r->ctx->queue); /* the layer block, the sets and the maps copied from may be in use */

@@ -54,6 +54,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     case NACRE_PROG_DILATE_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
@@ -62,6 +63,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_PYR_SHADOW: /* the shadowing alone: no radius, one level for every channel */
         keep_shadowing(&k, s);
@@ -72,12 +74,14 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     case NACRE_PROG_PYR_READ_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_GAUSS_V: /* reads the temporary alone: no layer maps, no shadowing */
     case NACRE_PROG_GAUSS_V_F32:
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_GBUFFER:
         k.depth_format = t->depth_format ? t->depth_format : VK_FORMAT_D32_SFLOAT;

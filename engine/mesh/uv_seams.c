@@ -146,7 +146,8 @@ static void sweep(near2 *n, int S, bool both)
     }
 }
 
-nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t *map, nacre_error *err)
+nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t *map, uint32_t *chart_count,
+                                nacre_error *err)
 {
     const size_t N = (size_t)S * S;
     const uint32_t count = m->lm_index_count > m->index_count ? m->lm_index_count : m->index_count;
@@ -175,5 +176,6 @@ nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t 
     for (size_t i = 0; i < N; ++i)
         if (map[i]) map[i] |= (uint32_t)(n[i].d[1] < 255 ? n[i].d[1] : 255) << 24;
     free(n);
+    if (chart_count) *chart_count = charts;
     return NACRE_OK;
 }

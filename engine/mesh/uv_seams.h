@@ -18,7 +18,9 @@
  * same light-map UV. A texel whose centre a triangle covers takes its chart (later triangles
  * over earlier ones, the skirts drawn first, as the GPU's raster draws them); an uncovered texel
  * within `reach` texels (Chebyshev) of covered ones takes the nearest one's chart, as the gutter
- * dilation fills it; the rest get 0. Fails only when out of memory. */
-nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t *map, nacre_error *err);
+ * dilation fills it; the rest get 0. *charts (when not NULL): how many charts the UV has. Fails
+ * only when out of memory. */
+nacre_result nacre_lm_chart_map(const nacre_mesh *m, int S, int reach, uint32_t *map, uint32_t *charts,
+                                nacre_error *err);
 
 #endif

@@ -234,7 +234,7 @@ nacre_result ref_lightmap_outer(const ref_scene *sc, ref_lightmaps *lm, int size
         goto done;
     }
     /* The light maps are in UV0 here (ref.c), which is the mesh's light-map UV. */
-    if ((res = nacre_lm_chart_map(sc->mesh, S, lm->gutter, lm->chart, err)) != NACRE_OK) goto done;
+    if ((res = nacre_lm_chart_map(sc->mesh, S, lm->gutter, lm->chart, NULL, err)) != NACRE_OK) goto done;
     raster_uv(sc, S, ids);
     o.ids = ids;
     if (!ref_pool_run(pool, S, outer_row, &o, NULL, (uint64_t)S)) goto cancelled;
