@@ -53,14 +53,15 @@ static uint32_t *vertex_charts(const nacre_mesh *m, uint32_t index_count, uint32
     qsort(order, n, sizeof *order, by_lm_uv);
     for (uint32_t i = 1; i < n; ++i)
         if (by_lm_uv(&order[i - 1], &order[i]) == 0) unite(parent, order[i - 1], order[i]);
-    /* Roots are the smallest vertex of their set, so labels follow the first vertex of each. */
+    /* Roots are the smallest vertex of their set, so labels follow the first vertex of each;
+     * only sets with a triangle count (a vertex no triangle uses is no chart). */
     uint32_t next = 0;
     for (uint32_t v = 0; v < n; ++v) order[v] = 0;
-    for (uint32_t v = 0; v < n; ++v) {
-        uint32_t r = find(parent, v);
+    for (uint32_t i = 0; i < index_count; ++i) {
+        uint32_t r = find(parent, m->indices[i]);
         if (!order[r]) order[r] = ++next < 0xffffffu ? next : 0xffffffu;
-        parent[v] = r;
     }
+    for (uint32_t v = 0; v < n; ++v) parent[v] = find(parent, v);
     for (uint32_t v = 0; v < n; ++v) parent[v] = order[parent[v]];
     free(order);
     *count = next;
