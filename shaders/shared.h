@@ -55,7 +55,11 @@ typedef struct GpuShadow GpuShadow;
 #define NACRE_B_SHADOW 21      /* sampler2DArray, depth: the shadow maps, one layer per directional light, 6 per point light */
 #define NACRE_B_ENV_RADIANCE 22 /* sampler2D rgba32f: the environment's prefiltered radiance (NACRE_SURFACE_ENV_SPECULAR) */
 #define NACRE_B_ENV_DFG 23      /* sampler2D rgba32f: its split-sum table (nacre_env_dfg_table) */
-#define NACRE_B_COUNT 24
+#define NACRE_B_CHART 24       /* usampler2D r32ui, the light map's chart per texel (engine/mesh/uv_seams.h) */
+#define NACRE_B_COUNT 25
+
+/* How far dilate.comp fills the gutter past the surface, in texels (the chart map reaches as far). */
+#define NACRE_DILATE_GUTTER 8
 
 /* Specialization constant ids. */
 #define NACRE_SC_LAYERS 0        /* layer count, 1..64 */
@@ -82,7 +86,8 @@ typedef struct GpuShadow GpuShadow;
 #define NACRE_SC_ABSORPTION 21    /* 1: some gap below layer 0 absorbs (sigma_a > 0) */
 #define NACRE_SC_SURFACE 22       /* NACRE_SURFACE_* bits: what the outer surface adds (emission) */
 #define NACRE_SC_SHADOWS 23       /* bit i: light i casts shadows (frame.shadows[i]); 0 compiles no lookup */
-#define NACRE_SC_COUNT (NACRE_SC_SHADOWS + 1) /* the last id + 1 */
+#define NACRE_SC_SEAMS 24         /* 1: the light map has more than one chart: reads keep to theirs (seams.glsl) */
+#define NACRE_SC_COUNT (NACRE_SC_SEAMS + 1) /* the last id + 1 */
 
 /* NACRE_SC_SPECULAR's values: the highlight's model (material "specular"). */
 #define NACRE_HL_OFF 0
@@ -352,7 +357,7 @@ _Static_assert(sizeof(struct GpuSkinDelta) == 36, "GpuSkinDelta is 36 bytes in s
 _Static_assert(sizeof(struct GpuSkinOut) == 48, "GpuSkinOut is 48 bytes in std430");
 _Static_assert(sizeof(struct SkinPush) == 16, "SkinPush is 16 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 24, "specialization constant ids 0..23");
+_Static_assert(NACRE_SC_COUNT == 25, "specialization constant ids 0..24");
 #undef NACRE_GPU_AT
 #endif
 

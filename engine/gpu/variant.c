@@ -55,6 +55,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     case NACRE_PROG_DILATE_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LM_UV] = s[NACRE_SC_LM_UV];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_PROPAGATE:
     case NACRE_PROG_PROPAGATE_F32:
@@ -63,6 +64,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_PYR_SHADOW: /* the shadowing alone: no radius, one level for every channel */
         keep_shadowing(&k, s);
@@ -73,12 +75,14 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     case NACRE_PROG_PYR_READ_F32:
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_GAUSS_V: /* reads the temporary alone: no layer maps, no shadowing */
     case NACRE_PROG_GAUSS_V_F32:
         k.spec[NACRE_SC_TAPS] = s[NACRE_SC_TAPS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
         k.spec[NACRE_SC_LIGHT_CHANNELS] = s[NACRE_SC_LIGHT_CHANNELS];
+        k.spec[NACRE_SC_SEAMS] = s[NACRE_SC_SEAMS];
         break;
     case NACRE_PROG_SHADOW: /* positions alone into depth: one pipeline for every object */
         k.depth_format = VK_FORMAT_D32_SFLOAT;
