@@ -70,9 +70,10 @@ expect 2 "unknown clip" -- "$NACRE" render materials/heart.json --mesh tests/dat
   -o "$T/x.png"
 has "$T/err" "none by that name" "unknown clip: why"
 expect 2 "clip alone" -- "$NACRE" render materials/heart.json --clip 0 -o "$T/x.png"
-# A scene: both glTF objects move on their own clips, the still sphere builds its light maps once.
+# A scene: both glTF objects move on their own clips, the still sphere builds its light maps once
+# (without shadows: with them a moving neighbour's shadow relights it every frame, test_skin).
 expect 0 "scene" -- "$NACRE" render tests/data/scenes/anim.json --animate --frames 3 --size 48x48 -o "$T/sc.png" \
-  --stats "$T/sc.json" --validate
+  --stats "$T/sc.json" --validate --shadows off
 has "$T/out" "2 animated objects over 1 s posed on the GPU" "scene: the objects played"
 python3 - "$T/sc.json" <<'PY' && ok || bad "scene: the skin passes or light maps of the objects"
 import json, sys

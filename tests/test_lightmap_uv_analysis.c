@@ -323,7 +323,9 @@ static void test_fixtures(void)
     if (m) {
         CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_UV1 && m->uv1_report.present && m->uv1_report.islands == 1);
         CHECK(m->uv0_report.overlap > 0.9 && m->uv1_report.overlap == 0);
-        CHECK(surface_vertices(m) == 1225); /* no atlas, no split */
+        /* no atlas, no split: the file's 1225, and 23 copies where UV0's mirrored halves meet (one
+         * per tangent handedness, engine/mesh/mesh.c split_handedness) */
+        CHECK_MSG(surface_vertices(m) == 1248, "%u", surface_vertices(m));
         /* TEXCOORD_1 is the lat-long; UV0 runs the same way on the half x < 0 and mirrored on
          * x > 0, so the UV0-to-light-map map keeps or flips orientation accordingly. */
         int kept = 0, flipped = 0, wrong = 0;

@@ -14,8 +14,9 @@
 /* A value inside key k's range, in the stored space, different for every row and channel. */
 static float inside(const schema_key *k, int row, int c, double metres)
 {
-    double f = 0.2 + 0.05 * row + 0.1 * c;
-    return schema_to_stored(k, k->lo + (k->hi - k->lo) * (f - (int)f), metres);
+    double f = 0.2 + 0.05 * row + 0.1 * c, x = f - (int)f;
+    if (x < 0.01) x = 0.5; /* never the range's low end, which is many keys' default */
+    return schema_to_stored(k, k->lo + (k->hi - k->lo) * x, metres);
 }
 
 static const schema_key *key_of(const char *name) { return schema_find(SCHEMA_LAYER, name); }

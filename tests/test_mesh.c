@@ -708,6 +708,54 @@ static int test_assets(void)
     return 0;
 }
 
+/* MikkTSpace's rule for generated tangents: every triangle corner's handedness (tangent w, the
+ * bitangent along -v) is its triangle's own, so a mirror seam, where triangles of both UV
+ * orientations meet, splits its vertices instead of averaging opposite tangents. Counts the
+ * corners against it; `flipped` gets how many triangles of the minority orientation the mesh has. */
+static uint32_t handedness_mismatches(const nacre_mesh *m, uint32_t *flipped)
+{
+    uint32_t bad = 0, neg = 0, pos = 0;
+    for (uint32_t f = 0; f + 2 < m->index_count; f += 3) {
+        const nacre_vertex *v[3] = {&m->vertices[m->indices[f]], &m->vertices[m->indices[f + 1]],
+                                    &m->vertices[m->indices[f + 2]]};
+        double e1[3], e2[3], n[3];
+        for (int k = 0; k < 3; k++) e1[k] = (double)v[1]->position[k] - v[0]->position[k];
+        for (int k = 0; k < 3; k++) e2[k] = (double)v[2]->position[k] - v[0]->position[k];
+        cross3d(e1, e2, n);
+        double du1 = (double)v[1]->uv[0] - v[0]->uv[0], dv1 = (double)v[1]->uv[1] - v[0]->uv[1];
+        double du2 = (double)v[2]->uv[0] - v[0]->uv[0], dv2 = (double)v[2]->uv[1] - v[0]->uv[1];
+        double det = du1 * dv2 - du2 * dv1;
+        if (!(fabs(det) > 1e-12) || !(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 1e-24)) continue;
+        /* dP/dv from the UV Jacobian; the bitangent w cross(n, t) must point along -v */
+        double B[3], T[3], nt[3];
+        for (int k = 0; k < 3; k++) B[k] = (du1 * e2[k] - du2 * e1[k]) / det, T[k] = (dv2 * e1[k] - dv1 * e2[k]) / det;
+        cross3d(n, T, nt);
+        const float want = nt[0] * B[0] + nt[1] * B[1] + nt[2] * B[2] > 0 ? -1.0f : 1.0f;
+        if (want < 0) neg++;
+        else pos++;
+        for (int j = 0; j < 3; j++) bad += v[j]->tangent[3] != want;
+    }
+    *flipped = neg < pos ? neg : pos;
+    return bad;
+}
+
+static void test_tangent_handedness(void)
+{
+    nacre_mesh *m = NULL;
+    nacre_error err = {0};
+    /* the mirrored sphere: its halves' UV0 mirrored onto one another, meeting at the seam */
+    CHECK_MSG(nacre_mesh_load(nt_src("tests/data/lm_mirrored.gltf"), &m, &err) == NACRE_OK, "%s", err.message);
+    if (!m) return;
+    uint32_t flipped = 0, bad = handedness_mismatches(m, &flipped);
+    printf("lm_mirrored: %u triangles of the other orientation, %u corners off their triangle's handedness\n", flipped,
+           bad);
+    CHECK_MSG(flipped > 100, "the fixture has %u mirrored triangles", flipped);
+    CHECK_MSG(bad == 0, "%u triangle corners take a tangent of the other handedness", bad);
+    /* the triangles' own vertices (the light-map skirts' extrapolate theirs) */
+    for (uint32_t i = 0; i < m->index_count; i++) CHECK_NEAR(len3(m->vertices[m->indices[i]].tangent), 1.0, 1e-4);
+    nacre_mesh_destroy(m);
+}
+
 int main(int argc, char **argv)
 {
     argc = nt_init(argc, argv, "test_mesh");
@@ -723,6 +771,7 @@ int main(int argc, char **argv)
     NT_RUN(test_sphere);
     NT_RUN(test_heart);
     NT_RUN(test_fixture);
+    NT_RUN(test_tangent_handedness);
     capture_stderr();
     NT_RUN(test_gltf_variants);
     NT_RUN(test_gltf_broken);

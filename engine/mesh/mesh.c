@@ -6,7 +6,9 @@
  * b = w * cross(n, t) points along -v ("up" in the texture), which is glTF's and MikkTSpace's
  * convention, so OpenGL-style (+Y up) normal maps work unchanged and an unmirrored mapping has
  * w = +1. w is always derived from the UVs, also for tangents read from a file, so the shaders
- * can rely on it when they turn a tangent-space offset into a UV offset.
+ * can rely on it when they turn a tangent-space offset into a UV offset. Where tangents are made
+ * here, a vertex shared by triangles of both UV orientations (a mirror seam) is split first, as
+ * MikkTSpace does (split_handedness).
  */
 #include "nacre/mesh.h"
 
@@ -210,6 +212,79 @@ static void resolve_vertex(nacre_vertex *v, const accum *a, bool have_normals, b
     v->uv_density[1] = (float)fmin(dv, FLT_MAX);
 }
 
+/* MikkTSpace's rule for generated tangents: a vertex whose triangles disagree on UV0's
+ * orientation (mirrored UVs meeting at one vertex, as along a mirror seam) gets a copy for the
+ * triangles of the orientation with less area, so that neither side averages its tangent with
+ * the other's (they point opposite ways: the sum cancels or takes one side's handedness for
+ * both). The copies follow the vertices, so the triangles keep their order. uv1 (2 floats per
+ * vertex, may be NULL) is copied alike into *uv1_out (the caller frees it) when anything splits. */
+static nacre_result split_handedness(nacre_mesh *m, const char *label, const float *uv1, float **uv1_out,
+                                     nacre_error *err)
+{
+    *uv1_out = NULL;
+    const uint32_t nv = m->vertex_count, nf = m->index_count / 3;
+    signed char *side = malloc(nf ? nf : 1);
+    double *w = calloc(2 * (size_t)nv, sizeof *w);
+    uint32_t *copy = malloc(sizeof *copy * (nv ? nv : 1));
+    if (!side || !w || !copy) {
+        free(side), free(w), free(copy);
+        return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", label);
+    }
+    for (uint32_t f = 0; f < nf; f++) {
+        const uint32_t *ix = &m->indices[3 * f];
+        const nacre_vertex *v0 = &m->vertices[ix[0]], *v1 = &m->vertices[ix[1]], *v2 = &m->vertices[ix[2]];
+        double e1[3], e2[3], c[3];
+        for (int k = 0; k < 3; k++) {
+            e1[k] = (double)v1->position[k] - v0->position[k];
+            e2[k] = (double)v2->position[k] - v0->position[k];
+        }
+        cross3(e1, e2, c);
+        const double area2 = sqrt(dot3(c, c));
+        const double det = ((double)v1->uv[0] - v0->uv[0]) * ((double)v2->uv[1] - v0->uv[1]) -
+                           ((double)v2->uv[0] - v0->uv[0]) * ((double)v1->uv[1] - v0->uv[1]);
+        side[f] = !(area2 > 1e-12 * (dot3(e1, e1) + dot3(e2, e2))) || !isfinite(det) || det == 0.0 ? 0
+                  : det > 0.0                                                                  ? 1
+                                                                                               : -1;
+        if (side[f])
+            for (int j = 0; j < 3; j++) w[2 * (size_t)ix[j] + (side[f] > 0)] += area2;
+    }
+    uint32_t added = 0;
+    for (uint32_t v = 0; v < nv; v++) copy[v] = w[2 * v] > 0.0 && w[2 * v + 1] > 0.0 ? nv + added++ : UINT32_MAX;
+    nacre_result res = NACRE_OK;
+    if (added && (uint64_t)nv + added > UINT32_MAX / 2) {
+        res = NACRE_ERR(err, NACRE_ERROR_MESH, "%s: too many vertices", label);
+    } else if (added) {
+        nacre_vertex *nvtx = realloc(m->vertices, sizeof *nvtx * ((size_t)nv + added));
+        float *u1 = uv1 ? malloc(sizeof *u1 * 2 * ((size_t)nv + added)) : NULL;
+        if (nvtx) m->vertices = nvtx;
+        if (!nvtx || (uv1 && !u1)) {
+            free(u1);
+            res = NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", label);
+        } else {
+            if (u1) memcpy(u1, uv1, sizeof *u1 * 2 * (size_t)nv);
+            for (uint32_t v = 0; v < nv; v++) {
+                if (copy[v] == UINT32_MAX) continue;
+                m->vertices[copy[v]] = m->vertices[v];
+                if (u1) u1[2 * (size_t)copy[v]] = uv1[2 * (size_t)v], u1[2 * (size_t)copy[v] + 1] = uv1[2 * (size_t)v + 1];
+            }
+            for (uint32_t f = 0; f < nf; f++)
+                for (int j = 0; side[f] && j < 3; j++) {
+                    uint32_t *ix = &m->indices[3 * f + (uint32_t)j];
+                    /* the copy serves the side with less area around the vertex */
+                    const bool minority_pos = w[2 * (size_t)*ix + 1] < w[2 * (size_t)*ix];
+                    if (copy[*ix] != UINT32_MAX && (side[f] > 0) == minority_pos) *ix = copy[*ix];
+                }
+            m->vertex_count = nv + added;
+            *uv1_out = u1;
+        }
+    }
+    free(side), free(w), free(copy);
+    return res;
+}
+
+static nacre_result finish_vertices(nacre_mesh *m, const char *label, bool have_normals, bool have_tangents,
+                                    nacre_error *err);
+
 /* Fills normals (unless have_normals), tangents (unless have_tangents; w always), UV density,
  * the uniform flag, bounds and the light-map UV (from uv1, 2 floats per vertex, where that is
  * unique; may add vertices). Given normals/tangents are re-normalised and orthogonalised;
@@ -232,6 +307,23 @@ static nacre_result finish_mesh(nacre_mesh *m, const char *label, bool have_norm
                              label, i);
     }
 
+    float *uv1_split = NULL;
+    if (!have_tangents) {
+        nacre_result r = split_handedness(m, label, uv1, &uv1_split, err);
+        if (r != NACRE_OK) return r;
+        if (uv1_split) uv1 = uv1_split;
+    }
+    nacre_result res = finish_vertices(m, label, have_normals, have_tangents, err);
+    if (res == NACRE_OK) res = nacre_mesh_lightmap_setup(m, uv1, err);
+    free(uv1_split);
+    return res;
+}
+
+/* finish_mesh's per-vertex part: normals, tangents, densities, bounds. */
+static nacre_result finish_vertices(nacre_mesh *m, const char *label, bool have_normals, bool have_tangents,
+                                    nacre_error *err)
+{
+    const uint32_t nv = m->vertex_count;
     accum *acc = calloc(nv, sizeof *acc);
     if (!acc) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "%s: out of memory", label);
     tri_stats st;
@@ -261,7 +353,7 @@ static nacre_result finish_mesh(nacre_mesh *m, const char *label, bool have_norm
             m->bounds_min[k] = fminf(m->bounds_min[k], m->vertices[i].position[k]);
             m->bounds_max[k] = fmaxf(m->bounds_max[k], m->vertices[i].position[k]);
         }
-    return nacre_mesh_lightmap_setup(m, uv1, err);
+    return NACRE_OK;
 }
 
 /* ---- built-in shapes ---- */

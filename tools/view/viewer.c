@@ -460,8 +460,10 @@ static int frame_loop(view_state *v)
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
-        /* A scripted window shot waits for the light maps too, as the engine shot does. */
-        bool want_shot = v->window_shot || (last && o->window_shot && !v->refining && !v->staged);
+        /* Shots (the window's and the engine's) and --frames wait for the light maps to be complete; a playing animation rebuilds
+         * them every frame (each pose), so there the frame as shown is the one. */
+        const bool settled = !v->refining && (!v->staged || v->play.playing);
+        bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
         if (view_swap_frame(&v->swap, &src, draw_ui, v, want_shot ? &shot : NULL, &err) != NACRE_OK) {
@@ -488,8 +490,8 @@ static int frame_loop(view_state *v)
                      nacre_context_device_name(v->ctx), fw, fh, v->refining ? " (normal-taps preview, refining)" : "");
         }
         /* A screenshot waits for the light maps; a scripted run ends refined. */
-        if (v->shot && !v->refining && !v->staged) v->shot = false, engine_shot(v);
-        if (o->frames && v->frames >= (unsigned)o->frames && !v->refining && !v->staged) break;
+        if (v->shot && settled) v->shot = false, engine_shot(v);
+        if (o->frames && v->frames >= (unsigned)o->frames && settled) break;
     }
     return CLI_OK;
 }

@@ -1,7 +1,8 @@
 /* nacre/mesh.h - triangle meshes: built-in shapes and glTF 2.0 files.
  *
  * Every mesh has positions (metres), normals, UV0 and tangents (xyz + handedness w; generated
- * per triangle and averaged when the source has none). Each vertex also carries its UV density
+ * per triangle and averaged when the source has none, a vertex on a mirror seam split so that
+ * each side keeps its own handedness, as MikkTSpace does). Each vertex also carries its UV density
  * as metres per UV unit along u and along v (|dP/du|, |dP/dv|), which converts depths in metres
  * to UV offsets. `uv_density_uniform` says whether that density is the same everywhere (within
  * 1%), in which case the light-map blur needs no stretch map.
