@@ -130,6 +130,18 @@ typedef struct tri_stats {
     uint32_t valid;
 } tri_stats;
 
+/* A triangle's edges from its first corner and their cross product (twice its area, along its
+ * face normal). */
+static void tri_edges(const nacre_vertex *v0, const nacre_vertex *v1, const nacre_vertex *v2, double *e1, double *e2,
+                      double *c)
+{
+    for (int k = 0; k < 3; k++) {
+        e1[k] = (double)v1->position[k] - v0->position[k];
+        e2[k] = (double)v2->position[k] - v0->position[k];
+    }
+    cross3(e1, e2, c);
+}
+
 /* Per triangle: the face normal (into acc[].n), and from the UV Jacobian the directions and
  * lengths of dP/du and dP/dv (into acc[].t, .b, .dens, weighted by area). */
 static void accumulate_triangles(const nacre_mesh *m, accum *acc, tri_stats *st)
@@ -139,11 +151,7 @@ static void accumulate_triangles(const nacre_mesh *m, accum *acc, tri_stats *st)
         const uint32_t *ix = &m->indices[f * 3];
         const nacre_vertex *v0 = &m->vertices[ix[0]], *v1 = &m->vertices[ix[1]], *v2 = &m->vertices[ix[2]];
         double e1[3], e2[3], c[3];
-        for (int k = 0; k < 3; k++) {
-            e1[k] = (double)v1->position[k] - v0->position[k];
-            e2[k] = (double)v2->position[k] - v0->position[k];
-        }
-        cross3(e1, e2, c);
+        tri_edges(v0, v1, v2, e1, e2, c);
         double area2 = sqrt(dot3(c, c));
         for (int j = 0; j < 3; j++)
             for (int k = 0; k < 3; k++) acc[ix[j]].n[k] += c[k]; /* |c| = 2 * area */
@@ -234,11 +242,7 @@ static nacre_result split_handedness(nacre_mesh *m, const char *label, const flo
         const uint32_t *ix = &m->indices[3 * f];
         const nacre_vertex *v0 = &m->vertices[ix[0]], *v1 = &m->vertices[ix[1]], *v2 = &m->vertices[ix[2]];
         double e1[3], e2[3], c[3];
-        for (int k = 0; k < 3; k++) {
-            e1[k] = (double)v1->position[k] - v0->position[k];
-            e2[k] = (double)v2->position[k] - v0->position[k];
-        }
-        cross3(e1, e2, c);
+        tri_edges(v0, v1, v2, e1, e2, c);
         const double area2 = sqrt(dot3(c, c));
         const double det = ((double)v1->uv[0] - v0->uv[0]) * ((double)v2->uv[1] - v0->uv[1]) -
                            ((double)v2->uv[0] - v0->uv[0]) * ((double)v1->uv[1] - v0->uv[1]);
