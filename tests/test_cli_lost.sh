@@ -112,8 +112,13 @@ interrupt)
       >"$T/out" 2>"$T/err" & pid=$!
     for _ in $(seq 600); do [ -s "$T/blender.pid" ] && break; sleep 0.1; done
     kill -TERM $pid; wait $pid; rc=$?
-    [ -s "$T/blender.pid" ] && kill "$(cat "$T/blender.pid")" 2>/dev/null
     [ $rc = 143 ] && ok || bad "phys: exit $rc, wanted 143"
+    # Blender goes with nacre (it would otherwise render on for minutes after an interrupt).
+    bpid=$(cat "$T/blender.pid" 2>/dev/null)
+    for _ in $(seq 50); do [ -n "$bpid" ] && kill -0 "$bpid" 2>/dev/null || break; sleep 0.1; done
+    if [ -n "$bpid" ] && kill -0 "$bpid" 2>/dev/null; then
+      kill "$bpid" 2>/dev/null; bad "phys: Blender ($bpid) still runs after nacre was interrupted"
+    else ok; fi
     has "$T/err" "nacre: interrupted by SIGTERM; removed 1 temporary file; kept: the references cached in $T/cache/ (reused by later runs); not [0-9a-f]*, which is cached only when Blender finishes" "phys line"
     no_temps "$T/cache" "phys"
   fi

@@ -1,11 +1,15 @@
 /* Blender as a child process: found on $PATH (or named), run headless on the phys script, its
  * output read line by line for the script's reports and kept for error messages. */
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #include "phys.h"
 
@@ -72,12 +76,21 @@ bool phys_blender_run(const char *blender, const char *script, const char *scene
 {
     int fd[2];
     if (pipe(fd) != 0) return phys_fail(err, NACRE_ERROR_IO, "pipe: %s", strerror(errno));
+    pid_t parent = getpid();
     pid_t pid = fork();
     if (pid < 0) {
         close(fd[0]), close(fd[1]);
         return phys_fail(err, NACRE_ERROR_IO, "fork: %s", strerror(errno));
     }
     if (pid == 0) {
+#ifdef __linux__
+        /* Blender dies with nacre: a run interrupted (its handler _exits) or killed outright leaves no
+         * render burning the cores. The check after it covers a parent gone before the call. */
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(127);
+#else
+        (void)parent;
+#endif
         dup2(fd[1], STDOUT_FILENO);
         dup2(fd[1], STDERR_FILENO);
         close(fd[0]), close(fd[1]);
