@@ -215,6 +215,44 @@ static void test_updates(nacre_context *ctx)
     nacre_scene_destroy(s);
 }
 
+/* An object without light maps (normal-taps) that moves once redraws the shadow maps once, and
+ * the plane it shadows relights once: not on every later frame. Both build modes. */
+static void test_moved_once(nacre_context *ctx, int steps)
+{
+    nacre_scene *s = load_scene("tests/data/scenes/shadow_plane.json");
+    if (!s) return;
+    s->objects[1].material->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+    nacre_renderer *r = NULL;
+    nacre_error err = {0};
+    nacre_frame_desc f = s->frame;
+    const nacre_mesh *sphere = s->objects[1].mesh;
+    bool ok = nacre_renderer_create(
+                  ctx, &(nacre_renderer_desc){.scene = s, .width = 48, .height = 48, .lightmap_steps = steps}, &r,
+                  &err) == NACRE_OK;
+    /* Settle: the staged mode builds the plane's light maps over several frames. */
+    for (int i = 0; ok && i < 40; ++i) ok = nacre_renderer_render(r, &f, &err) == NACRE_OK;
+    uint32_t runs0 = 0, runs1 = 0, lm0 = 0, lm1 = 0;
+    const nacre_stats *st = ok ? nacre_renderer_stats(r) : NULL;
+    for (uint32_t i = 0; st && i < st->pass_count; ++i)
+        if (!strcmp(st->passes[i].name, "shadow")) runs0 = st->passes[i].runs;
+    if (st) lm0 = st->objects[0].lightmap_updates;
+    ok = ok && nacre_renderer_update_object_vertices(r, 1, sphere->vertices, sphere->vertex_count, &err) == NACRE_OK;
+    for (int i = 0; ok && i < 40; ++i) ok = nacre_renderer_render(r, &f, &err) == NACRE_OK;
+    CHECK_MSG(ok, "%s", err.message);
+    if (!ok) goto done;
+    st = nacre_renderer_stats(r);
+    for (uint32_t i = 0; i < st->pass_count; ++i)
+        if (!strcmp(st->passes[i].name, "shadow")) runs1 = st->passes[i].runs;
+    lm1 = st->objects[0].lightmap_updates;
+    printf("steps %d: one move of the normal-taps sphere, 40 frames: shadow pass %u more runs, plane light maps %u more\n",
+           steps, runs1 - runs0, lm1 - lm0);
+    CHECK(runs0 >= 1 && runs1 - runs0 == 1);
+    CHECK(lm1 - lm0 == 1);
+done:
+    nacre_renderer_destroy(r);
+    nacre_scene_destroy(s);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_render_shadow");
@@ -227,6 +265,8 @@ int main(int argc, char **argv)
     NT_CASE("no_acne_compute", test_no_acne(ctx, NACRE_PATH_COMPUTE));
     NT_RUN_WITH(test_leftout, ctx);
     NT_RUN_WITH(test_updates, ctx);
+    NT_CASE("moved_once", test_moved_once(ctx, 0));
+    NT_CASE("moved_once_staged", test_moved_once(ctx, 1));
     rt_context_finish(ctx);
     return nt_finish("test_render_shadow");
 }

@@ -328,6 +328,10 @@ static nacre_result prepare_frame(nacre_renderer *r, const nacre_frame_desc *fra
 /* After recording: light maps are current for the frame's lights. */
 static void note_recorded(nacre_renderer *r)
 {
+    /* An object without light maps has no build to clear its move: the shadow maps have seen it
+     * now, and a flag left set would redraw them on every later frame. */
+    for (uint32_t i = 0; i < r->object_count; ++i)
+        if (!r->objects[i].use_lightmaps) r->objects[i].moved = false;
     if (r->lightmap_steps) {
         nacre_stage_recorded(r);
         return;

@@ -97,6 +97,7 @@ typedef struct nacre_object {
 
     bool lightmaps_valid;
     bool moved;                   /* vertices replaced since the light maps were computed */
+    bool shadows_stale;           /* staged: the shadow maps were redrawn since its build started */
     nacre_frame_params last_lit;  /* the frame that last computed light maps (its lights count) */
     nacre_frame_params frame;     /* the frame being recorded */
     bool update;                  /* this frame recomputes the light maps */

@@ -29,10 +29,14 @@ static void start(nacre_renderer *r, nacre_object *b, bool replacement)
     b->stage_from = b->stage_to = 0;
     b->stage_now = false;
     if (!b->use_lightmaps) return;
+    /* Redrawn shadow maps (a neighbour moved) relight it: remembered until a build starts, as
+     * one may be under way on the frame they change. */
+    if (r->shadow.update && !replacement) b->shadows_stale = true;
     bool count = (b->has_shown && b->last_lit.light_count != b->frame.light_count) ||
                  (b->building && b->stage_lit.light_count != b->frame.light_count);
     bool stale = replacement ? !b->has_shown
-                             : !b->lightmaps_valid || b->moved || !nacre_lights_equal(&b->frame, &b->last_lit);
+                             : !b->lightmaps_valid || b->moved || b->shadows_stale ||
+                                   !nacre_lights_equal(&b->frame, &b->last_lit);
     if (count || (!b->building && stale)) {
         b->building = true;
         b->stage_step = 0;
@@ -41,8 +45,8 @@ static void start(nacre_renderer *r, nacre_object *b, bool replacement)
         /* Later changes of the material or shape start another build after this one. */
         b->lightmaps_valid = true;
         b->moved = false;
+        b->shadows_stale = false;
     }
-    (void)r;
 }
 
 /* The composite's block: this frame's camera, the lights of the light maps it reads. */
@@ -168,7 +172,7 @@ bool nacre_renderer_refining(const nacre_renderer *r, uint32_t *done, uint32_t *
         const nacre_object *b = r->pending[i] ? &r->pending[i]->o : &r->objects[i];
         /* Under way, or due to start on the next frame: the last frame's lights, material or
          * shape are not those of the shown light maps. */
-        bool due = b->use_lightmaps && (!b->has_shown || !b->lightmaps_valid || b->moved ||
+        bool due = b->use_lightmaps && (!b->has_shown || !b->lightmaps_valid || b->moved || b->shadows_stale ||
                                         !nacre_lights_equal(&b->frame, &b->last_lit));
         if (!b->building && !due) continue;
         d += b->building ? (uint32_t)b->stage_step : 0;
