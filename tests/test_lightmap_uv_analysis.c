@@ -184,12 +184,6 @@ static bool lm_inside(const nacre_mesh *m)
     return true;
 }
 
-/* Vertices of the surface, without the light-map skirts' (two per six skirt indices, appended). */
-static uint32_t surface_vertices(const nacre_mesh *m)
-{
-    return m->vertex_count - (m->lm_index_count > m->index_count ? (m->lm_index_count - m->index_count) / 3 : 0);
-}
-
 static void test_hand_atlas(void)
 {
     /* Two stacked quads (same UVs) and a third without UV area: three islands, the third laid
@@ -202,7 +196,7 @@ static void test_hand_atlas(void)
     CHECK(m->uv0_report.islands == 3 && m->uv0_report.degenerate_islands == 1);
     CHECK_NEAR(m->uv0_report.overlap, 1.0, 1e-6);
     CHECK_NEAR(m->lightmap_overlap, 0.0, 0.0);
-    CHECK(surface_vertices(m) == 12);
+    CHECK((m->vertex_count - nacre_mesh_skirt_vertex_count(m)) == 12);
     CHECK(lm_inside(m));
     /* The three islands have the same world area, so the same texels: equal light-map areas. */
     double area[3];
@@ -295,8 +289,8 @@ static void test_fixtures(void)
         CHECK(m->lightmap_uv == NACRE_LIGHTMAP_UV_ATLAS && m->uv0_report.islands == 2);
         CHECK_MSG(m->uv0_report.overlap > 0.9, "mirrored: UV0 overlap %g", m->uv0_report.overlap);
         CHECK(m->lightmap_overlap == 0 && lm_inside(m));
-        CHECK_MSG(surface_vertices(m) == 1225 + 23, "mirrored: %u vertices (the 23 on the fold line between the poles split)",
-                  surface_vertices(m));
+        CHECK_MSG((m->vertex_count - nacre_mesh_skirt_vertex_count(m)) == 1225 + 23, "mirrored: %u vertices (the 23 on the fold line between the poles split)",
+                  (m->vertex_count - nacre_mesh_skirt_vertex_count(m)));
         CHECK_NEAR(worst_map_error(m), 0.0, 1e-5);
         nacre_mesh_destroy(m);
     }
@@ -325,7 +319,7 @@ static void test_fixtures(void)
         CHECK(m->uv0_report.overlap > 0.9 && m->uv1_report.overlap == 0);
         /* no atlas, no split: the file's 1225, and 23 copies where UV0's mirrored halves meet (one
          * per tangent handedness, engine/mesh/mesh.c split_handedness) */
-        CHECK_MSG(surface_vertices(m) == 1248, "%u", surface_vertices(m));
+        CHECK_MSG((m->vertex_count - nacre_mesh_skirt_vertex_count(m)) == 1248, "%u", (m->vertex_count - nacre_mesh_skirt_vertex_count(m)));
         /* TEXCOORD_1 is the lat-long; UV0 runs the same way on the half x < 0 and mirrored on
          * x > 0, so the UV0-to-light-map map keeps or flips orientation accordingly. */
         int kept = 0, flipped = 0, wrong = 0;
@@ -403,7 +397,7 @@ static void test_charts(void)
     /* a face's border: 4 N edges, each a skirt of 6 indices */
     CHECK_MSG(m->lm_index_count == m->index_count + 6 * 6 * 4 * N, "skirt indices %u", m->lm_index_count - m->index_count);
     /* every skirt vertex extrapolates its face's plane: it stays in the face's plane */
-    for (uint32_t i = surface_vertices(m); i < m->vertex_count; ++i) {
+    for (uint32_t i = (m->vertex_count - nacre_mesh_skirt_vertex_count(m)); i < m->vertex_count; ++i) {
         const float *p = m->vertices[i].position;
         int on = 0;
         for (int a = 0; a < 3; ++a) on += fabsf(p[a]) < 1e-4f || fabsf(p[a] - N) < 1e-4f;

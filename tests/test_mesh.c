@@ -97,16 +97,11 @@ static char *release_stderr(void)
  * tangent convention: t along +u, b = w * cross(n, t) along -v. */
 /* The surface's vertices: the light-map skirts' (two per six skirt indices, appended after them;
  * nacre/mesh.h) extrapolate past the triangles and past the bounds on purpose. */
-static uint32_t surface_vertices(const nacre_mesh *m)
-{
-    return m->vertex_count - (m->lm_index_count > m->index_count ? (m->lm_index_count - m->index_count) / 3 : 0);
-}
-
 static void check_sane(const nacre_mesh *m, const char *label)
 {
     CHECK_MSG(m->vertex_count > 0 && m->index_count > 0 && m->index_count % 3 == 0, "%s", label);
     int bad_finite = 0, bad_unit = 0, bad_orth = 0, bad_w = 0, bad_dens = 0, bad_bounds = 0;
-    for (uint32_t i = 0; i < surface_vertices(m); i++) {
+    for (uint32_t i = 0; i < (m->vertex_count - nacre_mesh_skirt_vertex_count(m)); i++) {
         const nacre_vertex *v = &m->vertices[i];
         const float *fl = v->position;
         for (size_t k = 0; k < sizeof *v / sizeof(float); k++)
@@ -688,7 +683,7 @@ static int test_assets(void)
     CHECK_MSG(nacre_mesh_load(cube, &m, &err) == NACRE_OK, "%s", err.message);
     if (m) {
         check_sane(m, "Cube.gltf");
-        CHECK(surface_vertices(m) == 36 && m->index_count == 36);
+        CHECK((m->vertex_count - nacre_mesh_skirt_vertex_count(m)) == 36 && m->index_count == 36);
         for (int k = 0; k < 3; k++) {
             CHECK_NEAR(m->bounds_min[k], -1.0, 1e-5);
             CHECK_NEAR(m->bounds_max[k], 1.0, 1e-5);
@@ -700,7 +695,7 @@ static int test_assets(void)
     CHECK_MSG(nacre_mesh_load(box, &m, &err) == NACRE_OK, "%s", err.message);
     if (m) {
         check_sane(m, "box01.glb");
-        CHECK(surface_vertices(m) == 32 && m->index_count == 36);
+        CHECK((m->vertex_count - nacre_mesh_skirt_vertex_count(m)) == 32 && m->index_count == 36);
         CHECK_NEAR(m->bounds_max[0], 0.5, 1e-6);
         CHECK_NEAR(m->bounds_min[1], -0.5, 1e-6);
         nacre_mesh_destroy(m);

@@ -103,11 +103,11 @@ static nacre_result build_map(nacre_anim *a, const nacre_mesh *m, const nacre_io
                               nacre_error *err)
 {
     const float extent = dist3(m->bounds_min, m->bounds_max), tol = 1e-4f * (extent > 0 ? extent : 1);
-    /* uv_skirt.c appends two vertices per skirt quad after all the others */
-    const uint32_t quads = m->lm_index_count > m->index_count ? (m->lm_index_count - m->index_count) / 6 : 0;
-    if (2 * (uint64_t)quads > m->vertex_count)
+    /* uv_skirt.c appends the skirts' vertices after all the others */
+    const uint32_t skirts = nacre_mesh_skirt_vertex_count(m);
+    if (skirts > m->vertex_count)
         return NACRE_ERR(err, NACRE_ERROR_MESH, "%s: more light-map skirts than vertices", path);
-    const uint32_t skirts = 2 * quads, tri_vertices = m->vertex_count - skirts;
+    const uint32_t tri_vertices = m->vertex_count - skirts;
     a->vertex_count = m->vertex_count, a->tri_vertices = tri_vertices;
     a->src = malloc(sizeof *a->src * (tri_vertices ? tri_vertices : 1));
     a->skirt = malloc(sizeof *a->skirt * (skirts ? skirts : 1));

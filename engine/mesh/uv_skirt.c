@@ -113,3 +113,8 @@ nacre_result nacre_uv_skirts(nacre_mesh *m, nacre_error *err)
     m->lm_index_count = k;
     return NACRE_OK;
 }
+
+uint32_t nacre_mesh_skirt_vertex_count(const nacre_mesh *m)
+{
+    return m && m->lm_index_count > m->index_count ? (m->lm_index_count - m->index_count) / 3 : 0;
+}

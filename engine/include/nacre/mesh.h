@@ -107,6 +107,8 @@ bool nacre_mesh_is_builtin(const char *name);
 /* False when no part of the mesh can shadow another: every vertex lies behind every face's plane
  * (convex or flat); true otherwise, and for meshes too large to check (60 M vertex-face tests). */
 bool nacre_mesh_can_shadow_itself(const nacre_mesh *mesh);
+/* The light-map skirts' vertices, which follow the surface's (two per skirt quad); 0 without. */
+uint32_t nacre_mesh_skirt_vertex_count(const nacre_mesh *mesh);
 /* "uv0", "uv1", "atlas", "charts" or "none". */
 const char *nacre_lightmap_uv_name(nacre_lightmap_uv uv);
 /* A few lines for `nacre check --mesh`: counts, bounds, what each UV set holds and which one the
