@@ -96,7 +96,7 @@ static void test_camera_match(void)
         snprintf(args, sizeof args, "render '%s' --mesh plane --size 64x48 --view %s --light 0,0 -o '%s'",
                  cr_in_dir("quad.json"), views[v], cr_in_dir("n.exr"));
         CHECK(cr_run("", args) == 0);
-        snprintf(args, sizeof args, "phys '%s' --size 64x48 --view %s --light 0,0 --samples 4 --max-samples 4 -o '%s' --cache '%s'",
+        snprintf(args, sizeof args, "phys '%s' --size 64x48 --view %s --light 0,0 --filter point --samples 4 --max-samples 4 -o '%s' --cache '%s'",
                  cr_in_dir("quad.json"), views[v], cr_in_dir("p.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
@@ -156,7 +156,7 @@ static void test_known_answer(void)
         snprintf(args, sizeof args, "render '%s' --mesh plane --size 48x48 --view 20,15 --light %s -o '%s'",
                  cr_in_dir(cases[k].mat), cases[k].light, cr_in_dir("n.exr"));
         CHECK(cr_run("", args) == 0);
-        snprintf(args, sizeof args, "phys '%s' --size 48x48 --view 20,15 --light %s --samples 4 --max-samples 16 -o '%s' --cache '%s'",
+        snprintf(args, sizeof args, "phys '%s' --size 48x48 --view 20,15 --light %s --filter point --samples 4 --max-samples 16 -o '%s' --cache '%s'",
                  cr_in_dir(cases[k].mat), cases[k].light, cr_in_dir("p.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
@@ -192,7 +192,7 @@ static void test_interreflection(void)
     for (int v = 0; v < 2; ++v) {
         char args[4096];
         snprintf(args, sizeof args, "phys tests/data/model/interrefl_white2_on_vacuum.json --mesh plane --size 32x32 --view %s "
-                 "--light 0,0 --samples 16 --max-samples 512 --tolerance 0.004 -o '%s' --cache '%s'",
+                 "--light 0,0 --filter point --samples 16 --max-samples 512 --tolerance 0.004 -o '%s' --cache '%s'",
                  views[v], cr_in_dir("p.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image p = {0};
@@ -259,7 +259,7 @@ static void test_interface_known(void)
     snprintf(args, sizeof args, "render '%s' --mesh plane --size 32x32 --view 0,0 --light 0,0 -o '%s'", cr_in_dir("glass.json"),
              cr_in_dir("gn.exr"));
     CHECK(cr_run("", args) == 0);
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s'",
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --filter point --samples 16 --max-samples 64 -o '%s' --cache '%s'",
              cr_in_dir("glass.json"), cr_in_dir("gp.exr"), cr_in_dir("cache"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     nacre_image a = {0}, b = {0};
@@ -468,7 +468,7 @@ static void test_sphere(void)
             snprintf(args, sizeof args, "render '%s' --mesh %s --size 40x40 --view %s --light %s -o '%s'", cr_in_dir(mat),
                      meshes[v], views[v], light, cr_in_dir("n.exr"));
             CHECK(cr_run("", args) == 0);
-            snprintf(args, sizeof args, "phys '%s' --mesh %s --size 40x40 --view %s --light %s --samples 4 --max-samples 4 "
+            snprintf(args, sizeof args, "phys '%s' --mesh %s --size 40x40 --view %s --light %s --filter point --samples 4 --max-samples 4 "
                      "-o '%s' --cache '%s'", cr_in_dir(mat), meshes[v], views[v], light, cr_in_dir("p.exr"), cr_in_dir("cache"));
             CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
             nacre_image n = {0}, p = {0};
@@ -517,7 +517,7 @@ static void test_cube_sheets(void)
         int cover[2] = {0, 0}, gaps = 0;
         for (int k = 0; k < 2; ++k) {
             char args[4096];
-            snprintf(args, sizeof args, "phys '%s' --mesh cube --size 40x40 --view %s --samples 4 --max-samples 4 -o '%s' "
+            snprintf(args, sizeof args, "phys '%s' --mesh cube --size 40x40 --view %s --filter point --samples 4 --max-samples 4 -o '%s' "
                      "--cache '%s'", cr_in_dir(k ? "inner.json" : "outer.json"), views[v], cr_in_dir("c.exr"), cr_in_dir("cache"));
             CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
             nacre_image p = {0};
@@ -628,7 +628,7 @@ static void test_compare(void)
     snprintf(args, sizeof args, "render '%s' --mesh plane --size 24x24 --view 0,0 --light 0,0 -o '%s'", cr_in_dir("warm.json"),
              cr_in_dir("warm.exr"));
     CHECK(cr_run("", args) == 0);
-    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
+    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --filter point --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
              cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("warm.exr"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     const char *out = cr_slurp("out"), *at = strstr(out, "against the reference: RMSE ");
@@ -644,10 +644,51 @@ static void test_compare(void)
     printf("--compare: RMSE %.4f, after the gains %.5f, sRGB PSNR %.2f dB, CIEDE2000 %.2f\n", rmse, left, spsnr, de);
     CHECK(rmse > 0.1 && left < 0.005 && de > 5);
     /* A missing image is a clear failure. */
-    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
+    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --filter point --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
              cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("none.exr"));
     CHECK(cr_run("", args) == 1);
     CHECK_STR_CONTAINS(cr_slurp("err"), "phys: --compare:");
+}
+
+/* The RMSE `nacre phys ARGS --compare IMAGE` printed; NAN when it printed none. */
+static double compare_rmse(const char *phys_args, const char *image)
+{
+    char args[16384];
+    snprintf(args, sizeof args, "phys %s --cache '%s' -o '%s' --compare '%s'", phys_args, cr_in_dir("cache"),
+             cr_in_dir("ref.exr"), cr_in_dir(image));
+    if (cr_run("", args) != 0) {
+        fprintf(stderr, "%s", cr_slurp("err"));
+        return NAN;
+    }
+    const char *at = strstr(cr_slurp("out"), "against the reference: RMSE ");
+    double rmse = NAN;
+    if (!at || sscanf(at, "against the reference: RMSE %lf", &rmse) != 1) return NAN;
+    return rmse;
+}
+
+/* (j) The pixel filter (docs/physics.md, section 5). The near-exact material of issue 23
+ * (heart's textures in vacuum, no blur, no view falloff, interreflection on, no specular) on the
+ * plane at 48 x 48: Cycles' box filter against nacre at --aa 16, the same one-pixel footprint,
+ * within RMS 0.015. The point-sampled reference against nacre at one sample per pixel (which
+ * filters its textures through mip maps where Cycles samples them at the pixel centre) has a
+ * floor of its own several times that. */
+static void test_near_exact(void)
+{
+    const char *mat = "tests/data/model/heart_exact.json";
+    char args[4096];
+    for (int box = 0; box <= 1; ++box) {
+        snprintf(args, sizeof args, "render %s --mesh plane --size 48x48 --aa %d -o '%s'", mat, box ? 16 : 1,
+                 cr_in_dir("n.exr"));
+        CHECK(cr_run("", args) == 0);
+        snprintf(args, sizeof args, "%s --size 48x48 --filter %s --samples 32 --max-samples 512 --tolerance 0.003", mat,
+                 box ? "box" : "point");
+        double rmse = compare_rmse(args, "n.exr");
+        printf("near-exact heart, 48x48, %s: RMSE %.5f\n", box ? "box filter, nacre --aa 16" : "point-sampled, nacre --aa 1",
+               rmse);
+        /* Measured: box 0.0117 (64 samples), point 0.0489 (the issue saw 0.051). */
+        if (box) CHECK_MSG(rmse <= 0.015, "box filter: RMSE %.5f, want <= 0.015", rmse);
+        else CHECK_MSG(rmse > 0.03, "point-sampled: RMSE %.5f, the floor the filter removes is gone?", rmse);
+    }
 }
 
 int main(int argc, char **argv)
@@ -668,6 +709,7 @@ int main(int argc, char **argv)
         NT_RUN(test_sphere);
         NT_RUN(test_sphere_medium);
         NT_RUN(test_cube_sheets);
+        NT_RUN(test_near_exact);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }

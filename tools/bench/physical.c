@@ -18,6 +18,8 @@ static phys_settings settings_of(const bench_config *cfg, int size)
     /* nacre phys's first round; fewer when the cap is lower. */
     s.start_samples = cfg->phys_max_samples < 16 ? cfg->phys_max_samples : 16;
     s.medium = cfg->phys_medium;
+    /* The bench's images are one sample per pixel, so its reference samples the pixel centre. */
+    s.filter = PHYS_FILTER_POINT;
     return s;
 }
 

@@ -49,8 +49,9 @@ static void usage(FILE *f)
             "  --size WxH              image size of every render and reference (default 64x64)\n"
             "  --mesh NAME|FILE        plane (default), sphere, cube, heart or a .gltf/.glb\n"
             "  --medium S,A[,G][@T];...  the reference's media between the sheets (as nacre phys)\n"
-            "  --tolerance T, --samples N, --max-samples N, --cache DIR, --blender FILE\n"
-            "                          the references' convergence and cache, as nacre phys\n"
+            "  --tolerance T, --samples N, --max-samples N, --filter box|point, --cache DIR, --blender FILE\n"
+            "                          the references' convergence, pixel filter and cache, as nacre\n"
+            "                          phys; nacre renders at the same filter (--aa 16 for box)\n"
             "  --device SUBSTRING      the Vulkan device (also NACRE_DEVICE)\n"
             "  --validate              Khronos validation; any error fails the run\n"
             "\n"
@@ -234,8 +235,9 @@ int cli_fit(int argc, char **argv)
         nacre_context_create(&cd, &ctx, &st.err) != NACRE_OK ||
         !(dir = nacre_material_dir(o.material)) ||
         nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK ||
+        /* nacre at the references' pixel filter (phys.h): supersampled for the box. */
         nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m0, .mesh = mesh, .width = o.scene.width,
-                                                          .height = o.scene.height},
+                                                          .height = o.scene.height, .samples = phys_filter_aa(o.set.filter)},
                               &st.r, &st.err) != NACRE_OK) {
         cli_error("fit: %s", st.err.message);
         goto done;

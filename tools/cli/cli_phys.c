@@ -36,6 +36,9 @@ static void usage(FILE *f)
             "                          RGB in linear units (default 0.002)\n"
             "  --samples N             samples of the first round (default 16)\n"
             "  --max-samples N         stop doubling here, converged or not (default 4096)\n"
+            "  --filter box|point      the pixel filter: box (default) averages each pixel over its\n"
+            "                          square, as nacre render --aa 16 does; point samples the pixel\n"
+            "                          centre, as nacre render --aa 1 (silhouettes pixel for pixel)\n"
             "  --medium S,A[,G]        fill the gaps between the sheets with a homogeneous medium:\n"
             "                          scattering and absorption per mm, each a number or R/G/B\n"
             "                          (\"0.74/0.88/1.01,0.032/0.17/0.48\"), anisotropy G (default none)\n"
@@ -49,7 +52,8 @@ static void usage(FILE *f)
             "                          ~/.cache/nacre/phys)\n"
             "  --blender FILE          the Blender executable (default $NACRE_BLENDER, else blender on PATH)\n"
             "  --compare IMAGE         also print IMAGE's error against the reference (an EXR of nacre render\n"
-            "                          at the same size and view): RMSE and PSNR in linear light, each\n"
+            "                          at the same size, view and filter: --aa 16 for box, 1 for point):\n"
+            "                          RMSE and PSNR in linear light, each\n"
             "                          channel's gain and the RMSE after it, the sRGB PSNR and mean CIEDE2000\n"
             "                          of both tone-mapped as nacre render's default"
             "\n"
@@ -77,6 +81,9 @@ int cli_phys_setting(const char *cmd, const char *a, const char *v, phys_setting
         int *dst = a[2] == 's' ? &set->start_samples : &set->max_samples;
         if (!cli_parse_int(v, 1, 1 << 20, dst))
             return cli_fail(CLI_USAGE, "%s: %s wants a count from 1 to %d, got \"%s\"", cmd, a, 1 << 20, v);
+    } else if (!strcmp(a, "--filter")) {
+        if (!phys_filter_from_name(v, &set->filter))
+            return cli_fail(CLI_USAGE, "%s: --filter wants box or point, got \"%s\"", cmd, v);
     } else if (!strcmp(a, "--medium")) {
         if (!phys_medium_parse(v, &set->medium))
             return cli_fail(CLI_USAGE, "%s: --medium wants " PHYS_MEDIUM_SYNTAX ", got \"%s\"", cmd, v);

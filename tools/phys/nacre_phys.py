@@ -45,10 +45,16 @@ def reset_scene(d):
     cy.transmission_bounces = b["max"]
     cy.volume_bounces = b["volume"]
     cy.transparent_max_bounces = b["transparent"]
-    # A narrow pixel filter: each sample lies near the pixel centre, where the rasterizer samples.
-    # (Cycles' box filter is always a whole pixel wide, whatever its width says.)
-    cy.pixel_filter_type = 'GAUSSIAN'
-    cy.filter_width = 0.01
+    # The pixel filter (docs/physics.md, section 5). "box": each sample anywhere in its pixel,
+    # weighted alike, the footprint of nacre's 4 x 4 supersampling (Cycles' box filter is always
+    # one pixel wide, whatever its width says). "point": a Gaussian 0.01 px wide, each sample
+    # near the pixel centre, where nacre's rasterizer samples at one sample per pixel.
+    if d.get("pixel_filter", "box") == "point":
+        cy.pixel_filter_type = 'GAUSSIAN'
+        cy.filter_width = 0.01
+    else:
+        cy.pixel_filter_type = 'BOX'
+        cy.filter_width = 1.0
     sc.render.resolution_x = d["width"]
     sc.render.resolution_y = d["height"]
     sc.render.resolution_percentage = 100

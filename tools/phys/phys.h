@@ -39,9 +39,23 @@ bool phys_medium_on(const phys_medium *m);
 /* The same form back ("0.74/0.88/1.01,0.032/0.17/0.48,0"), for options strings and reports. */
 void phys_medium_text(const phys_medium *m, char *buf, size_t len);
 
+/* The reference's pixel filter (docs/physics.md, section 5). BOX (the default) averages each
+ * pixel over its whole square, Cycles' box filter: the footprint of nacre's supersampling at
+ * PHYS_BOX_AA samples per pixel (its 4 x 4 grid, box-resolved), so the two are compared at one
+ * filter. POINT puts every sample within 0.01 px of the pixel centre, where nacre's rasterizer
+ * samples at one sample per pixel: silhouettes pixel for pixel, no partial coverage. */
+typedef enum phys_filter { PHYS_FILTER_BOX = 0, PHYS_FILTER_POINT = 1 } phys_filter;
+#define PHYS_BOX_AA 16
+/* nacre's samples per pixel at the same filter (nacre_renderer_desc.samples, render --aa). */
+int phys_filter_aa(phys_filter f);
+/* "box" or "point" (also the scene JSON's "pixel_filter"); from_name false on anything else. */
+const char *phys_filter_name(phys_filter f);
+bool phys_filter_from_name(const char *s, phys_filter *out);
+
 /* What the physical scene needs besides the material, mesh and frame. */
 typedef struct phys_settings {
     int width, height;
+    phys_filter filter;
     int start_samples, max_samples; /* the first round's samples; the cap on the doubling */
     double tolerance;               /* stop when the RMS change of a doubling falls under it */
     phys_medium medium;

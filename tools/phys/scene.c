@@ -1,5 +1,7 @@
 /* The physical scene a material stands for, as JSON for tools/phys/nacre_phys.py
  * (docs/physics.md): nacre's world (metres, +Y up); the script turns it into Blender's. */
+#define _DEFAULT_SOURCE /* realpath */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,6 +36,15 @@ static void str(FILE *f, const char *key, const char *s)
         else fputc(*s, f);
     }
     fputc('"', f);
+}
+
+/* A texture's path, absolute: Blender's path handling drops a relative path's leading "../"
+ * ("Cannot read 'tests/data/model/../../../materials/...'"). As given when it cannot be resolved
+ * (the script then names it). */
+static void map_path(FILE *f, const char *key, const char *path)
+{
+    char abs[PATH_MAX];
+    str(f, key, realpath(path, abs) ? abs : path);
 }
 
 /* The mesh's one normal when it is flat (a slab's sheets are then exact offsets of it). */
@@ -167,12 +178,12 @@ static void mesh_data(FILE *f, const nacre_mesh *mesh, const double n[3], const 
 static void layer(FILE *f, const nacre_layer *l, double z, bool last)
 {
     fprintf(f, "    {\"z_m\": %.9g, ", z);
-    if (l->base_source == NACRE_SOURCE_MAP) str(f, "base_map", l->base_path);
+    if (l->base_source == NACRE_SOURCE_MAP) map_path(f, "base_map", l->base_path);
     else vecf(f, "base", l->base_color, 3);
     static const char *const src[] = {"constant", "map", "base_alpha"};
     fprintf(f, ", \"opacity_source\": \"%s\", \"opacity\": %.9g, ", src[l->opacity_source], l->opacity);
-    if (l->opacity_source == NACRE_SOURCE_MAP) str(f, "opacity_map", l->opacity_path), fputs(", ", f);
-    if (l->normal_path) str(f, "normal_map", l->normal_path), fputs(", ", f);
+    if (l->opacity_source == NACRE_SOURCE_MAP) map_path(f, "opacity_map", l->opacity_path), fputs(", ", f);
+    if (l->normal_path) map_path(f, "normal_map", l->normal_path), fputs(", ", f);
     fprintf(f, "\"normal_strength\": %.9g, ", l->normal_strength);
     vecf(f, "tint", l->tint, 3);
     fprintf(f, "}%s\n", last ? "" : ",");
@@ -191,7 +202,7 @@ static void interface(FILE *f, const nacre_material *m, double depth)
     double h = depth > 0 ? fmin(1e-3 * depth, 1e-5) : 1e-5;
     const nacre_layer *l = &m->layers[0];
     fprintf(f, "  \"interface\": {\"ior\": %.9g, \"z_m\": %.9g, ", m->ior, -h);
-    if (l->normal_path) str(f, "normal_map", l->normal_path), fputs(", ", f);
+    if (l->normal_path) map_path(f, "normal_map", l->normal_path), fputs(", ", f);
     fprintf(f, "\"normal_strength\": %.9g},\n", l->normal_strength);
 }
 
@@ -294,7 +305,8 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
         phys_fail(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
         return NULL;
     }
-    fprintf(f, "{\n  \"format\": 1, \"width\": %d, \"height\": %d,\n", s->width, s->height);
+    fprintf(f, "{\n  \"format\": 1, \"width\": %d, \"height\": %d, \"pixel_filter\": \"%s\",\n", s->width, s->height,
+            phys_filter_name(s->filter));
     camera(f, mesh, fd, s);
     lights(f, fd);
     fputs("  ", f);
@@ -310,6 +322,7 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     fprintf(f, ",\n  \"specular\": {\"strength\": %.9g, \"power\": %.9g},\n", m->specular_strength, m->specular_power);
     mesh_data(f, mesh, n, curved);
     if (curved) phys_offsets_free(curved);
+    bool medium = m->layer_count > 1 && depth > 0 && phys_medium_on(&s->medium);
     fputs("  \"layers\": [\n", f);
     double z = 0;
     for (int k = 0; k < m->layer_count; ++k) {
@@ -318,7 +331,6 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     }
     fputs("  ],\n", f);
     interface(f, m, z);
-    bool medium = m->layer_count > 1 && z > 0 && phys_medium_on(&s->medium);
     if (medium && !media(f, &s->medium, z, err)) {
         fclose(f);
         free(text);
