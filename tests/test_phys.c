@@ -338,6 +338,27 @@ static void test_medium_channels(void)
         CHECK_MSG(fabs(mean / want - 1) < 0.02, "channel %d: %.4f, want %.4f", c, mean, want);
     }
     nacre_image_free(&p);
+    /* The same with the clear surface tinted as a material standing for that gap's absorption
+     * would be (tint 0.3 sRGB: 0.073 linear both ways): --medium stands for it, so the floor
+     * shows exp(-2 mm x A) alone, where counting both would leave 0.073 of it (issue 23). */
+    cr_write_file("absorb_tinted.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
+                                        "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0, \"tint\": [0.3, 0.3, 0.3] },\n"
+                                        "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium 0,0.2/0.5/1.2 --samples 8 "
+             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb_tinted.json"), cr_in_dir("at.exr"),
+             cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    if (!cr_read_image("at.exr", &p)) return;
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        int n = 0;
+        for (int y = 12; y < 20; ++y)
+            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
+        double mean = sum / n, want = exp(-2 * A[c]);
+        fprintf(stderr, "tinted sheet in the medium, channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", c, mean, A[c], want);
+        CHECK_MSG(fabs(mean / want - 1) < 0.02, "tinted, channel %d: %.4f, want %.4f (absorption counted twice?)", c, mean, want);
+    }
+    nacre_image_free(&p);
     /* Two media top down (epidermis over dermis, in form): 0.4 mm absorbing A1 over 0.6 mm
      * absorbing A2, so the floor shows exp(-2 (0.4 A1 + 0.6 A2)) per channel. */
     snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium '0,1/0.2/0@0.4;0,0/0.5/1' "

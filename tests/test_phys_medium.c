@@ -85,10 +85,48 @@ done:
     nacre_material_destroy(m);
 }
 
+/* --medium stands for what the sheets' tints stood for (issue 23: absorption counted twice): in
+ * its scene every sheet above the deepest is clear in its transparent part, while bases,
+ * opacities and the deepest sheet's tint stay the file's; without --medium the tints stay. */
+static void test_medium_replaces_tints(void)
+{
+    nacre_material *m = nacre_material_create_default(3);
+    nacre_mesh *mesh = NULL;
+    nacre_error err = {0};
+    CHECK(m && nacre_mesh_create_builtin("plane", &mesh, &err) == NACRE_OK);
+    if (!m || !mesh) goto done;
+    m->layers[1].depth_m = m->layers[2].depth_m = 1e-3f;
+    static const float tint[3][3] = {{0.5f, 0.25f, 0.125f}, {0.75f, 0.375f, 0.0625f}, {0.875f, 0.4375f, 0.3125f}};
+    for (int k = 0; k < 3; ++k) memcpy(m->layers[k].tint, tint[k], sizeof tint[k]), m->layers[k].opacity = 0.25f;
+    nacre_frame_desc fd = {0};
+    phys_settings ps = {.width = 8, .height = 8, .start_samples = 16, .max_samples = 64, .tolerance = 0.002};
+    for (int with = 0; with <= 1; ++with) {
+        if (with) CHECK(phys_medium_parse("1,0.5/0.25/0.125", &ps.medium));
+        char *json = phys_scene_json(m, mesh, &fd, &ps, &err);
+        CHECK_MSG(json != NULL, "%s", err.message);
+        if (!json) continue;
+        int clear = 0;
+        for (const char *p = json; (p = strstr(p, "\"tint\": [1, 1, 1]")); ++p) ++clear;
+        printf("%s --medium: %d clear tints\n", with ? "with" : "without", clear);
+        CHECK_MSG(clear == (with ? 2 : 0), "%s --medium: %d sheets clear", with ? "with" : "without", clear);
+        /* The deepest sheet has no gap below it; the others' tints are the file's without --medium. */
+        CHECK_STR_CONTAINS(json, "\"tint\": [0.875, 0.4375, 0.3125]");
+        CHECK(with == (strstr(json, "\"tint\": [0.5, 0.25, 0.125]") == NULL));
+        CHECK(with == (strstr(json, "\"tint\": [0.75, 0.375, 0.0625]") == NULL));
+        CHECK_STR_CONTAINS(json, "\"opacity\": 0.25");
+        if (with) CHECK_STR_CONTAINS(json, "\"absorb_per_m\": [500, 250, 125]");
+        free(json);
+    }
+done:
+    nacre_mesh_destroy(mesh);
+    nacre_material_destroy(m);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_phys_medium");
     NT_RUN(test_medium);
     NT_RUN(test_material_media);
+    NT_RUN(test_medium_replaces_tints);
     return nt_finish("test_phys_medium");
 }

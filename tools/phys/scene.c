@@ -175,7 +175,10 @@ static void mesh_data(FILE *f, const nacre_mesh *mesh, const double n[3], const 
     fputs("]},\n", f);
 }
 
-static void layer(FILE *f, const nacre_layer *l, double z, bool last)
+/* in_medium: the gap below the sheet is --medium's, whose absorption stands in for the tint
+ * (docs/physics.md, section 1): the sheet's transparent part is clear, so the gap's absorption is
+ * counted once. */
+static void layer(FILE *f, const nacre_layer *l, double z, bool last, bool in_medium)
 {
     fprintf(f, "    {\"z_m\": %.9g, ", z);
     if (l->base_source == NACRE_SOURCE_MAP) map_path(f, "base_map", l->base_path);
@@ -185,7 +188,8 @@ static void layer(FILE *f, const nacre_layer *l, double z, bool last)
     if (l->opacity_source == NACRE_SOURCE_MAP) map_path(f, "opacity_map", l->opacity_path), fputs(", ", f);
     if (l->normal_path) map_path(f, "normal_map", l->normal_path), fputs(", ", f);
     fprintf(f, "\"normal_strength\": %.9g, ", l->normal_strength);
-    vecf(f, "tint", l->tint, 3);
+    static const float clear[3] = {1, 1, 1};
+    vecf(f, "tint", in_medium ? clear : l->tint, 3);
     fprintf(f, "}%s\n", last ? "" : ",");
 }
 
@@ -327,7 +331,8 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     double z = 0;
     for (int k = 0; k < m->layer_count; ++k) {
         z += m->layers[k].depth_m;
-        layer(f, &m->layers[k], z, k == m->layer_count - 1);
+        /* The media reach from sheet 0 to the deepest: every gap below a sheet but the last. */
+        layer(f, &m->layers[k], z, k == m->layer_count - 1, medium && k < m->layer_count - 1);
     }
     fputs("  ],\n", f);
     interface(f, m, z);
