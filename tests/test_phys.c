@@ -308,6 +308,27 @@ static bool same_bytes(const char *a, const char *b)
     return same;
 }
 
+/* `nacre phys MAT --medium MEDIUM` face on at 32 x 32 into OUT: each channel's mean over the 8 x 8
+ * pixels at the centre into mean; false when it failed. */
+static bool medium_centre(const char *mat, const char *medium, const char *out, double mean[3])
+{
+    char args[4096];
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium '%s' --samples 8 "
+             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir(mat), medium, cr_in_dir(out),
+             cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    nacre_image p = {0};
+    if (!cr_read_image(out, &p)) return false;
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        for (int y = 12; y < 20; ++y)
+            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c];
+        mean[c] = sum / 64;
+    }
+    nacre_image_free(&p);
+    return true;
+}
+
 /* (c) A small noisy scene (a half-clear sheet over a coloured one, under a sky): the samples
  * double from --samples until a doubling changes the image by less than the tolerance; a second
  * run is a cache hit without Blender, byte for byte the same image; another light renders anew. */
@@ -320,63 +341,35 @@ static void test_medium_channels(void)
     cr_write_file("absorb.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
                                  "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0 },\n"
                                  "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
-    char args[4096];
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium 0,0.2/0.5/1.2 --samples 8 "
-             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"), cr_in_dir("a.exr"),
-             cr_in_dir("cache"));
-    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
-    nacre_image p = {0};
-    if (!cr_read_image("a.exr", &p)) return;
-    static const double A[3] = {0.2, 0.5, 1.2};
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        int n = 0;
-        for (int y = 12; y < 20; ++y)
-            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
-        double mean = sum / n, want = exp(-2 * A[c]);
-        fprintf(stderr, "medium channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", c, mean, A[c], want);
-        CHECK_MSG(fabs(mean / want - 1) < 0.02, "channel %d: %.4f, want %.4f", c, mean, want);
-    }
-    nacre_image_free(&p);
     /* The same with the clear surface tinted as a material standing for that gap's absorption
      * would be (tint 0.3 sRGB: 0.073 linear both ways): --medium stands for it, so the floor
      * shows exp(-2 mm x A) alone, where counting both would leave 0.073 of it (issue 23). */
     cr_write_file("absorb_tinted.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
                                         "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0, \"tint\": [0.3, 0.3, 0.3] },\n"
                                         "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium 0,0.2/0.5/1.2 --samples 8 "
-             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb_tinted.json"), cr_in_dir("at.exr"),
-             cr_in_dir("cache"));
-    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
-    if (!cr_read_image("at.exr", &p)) return;
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        int n = 0;
-        for (int y = 12; y < 20; ++y)
-            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
-        double mean = sum / n, want = exp(-2 * A[c]);
-        fprintf(stderr, "tinted sheet in the medium, channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", c, mean, A[c], want);
-        CHECK_MSG(fabs(mean / want - 1) < 0.02, "tinted, channel %d: %.4f, want %.4f (absorption counted twice?)", c, mean, want);
+    static const double A[3] = {0.2, 0.5, 1.2};
+    for (int tinted = 0; tinted <= 1; ++tinted) {
+        double mean[3];
+        if (!medium_centre(tinted ? "absorb_tinted.json" : "absorb.json", "0,0.2/0.5/1.2", "a.exr", mean)) return;
+        for (int c = 0; c < 3; ++c) {
+            double want = exp(-2 * A[c]);
+            fprintf(stderr, "medium%s channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", tinted ? ", tinted sheet," : "",
+                    c, mean[c], A[c], want);
+            CHECK_MSG(fabs(mean[c] / want - 1) < 0.02, "%s channel %d: %.4f, want %.4f", tinted ? "tinted (counted twice?)" : "",
+                      c, mean[c], want);
+        }
     }
-    nacre_image_free(&p);
     /* Two media top down (epidermis over dermis, in form): 0.4 mm absorbing A1 over 0.6 mm
      * absorbing A2, so the floor shows exp(-2 (0.4 A1 + 0.6 A2)) per channel. */
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium '0,1/0.2/0@0.4;0,0/0.5/1' "
-             "--samples 8 --max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"),
-             cr_in_dir("a2.exr"), cr_in_dir("cache"));
-    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
-    if (!cr_read_image("a2.exr", &p)) return;
+    double mean[3];
+    if (!medium_centre("absorb.json", "0,1/0.2/0@0.4;0,0/0.5/1", "a2.exr", mean)) return;
     static const double A1[3] = {1, 0.2, 0}, A2[3] = {0, 0.5, 1};
     for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        int n = 0;
-        for (int y = 12; y < 20; ++y)
-            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
-        double mean = sum / n, want = exp(-2 * (0.4 * A1[c] + 0.6 * A2[c]));
-        fprintf(stderr, "two media, channel %d: Cycles %.4f, want %.4f\n", c, mean, want);
-        CHECK_MSG(fabs(mean / want - 1) < 0.02, "two media, channel %d: %.4f, want %.4f", c, mean, want);
+        double want = exp(-2 * (0.4 * A1[c] + 0.6 * A2[c]));
+        fprintf(stderr, "two media, channel %d: Cycles %.4f, want %.4f\n", c, mean[c], want);
+        CHECK_MSG(fabs(mean[c] / want - 1) < 0.02, "two media, channel %d: %.4f, want %.4f", c, mean[c], want);
     }
-    nacre_image_free(&p);
+    char args[4096];
     /* Media above the last that fill the depth leave it no room: refused, saying so. */
     snprintf(args, sizeof args, "phys '%s' --medium '0,1@1;0,1' --cache '%s' -o '%s'", cr_in_dir("absorb.json"),
              cr_in_dir("cache"), cr_in_dir("a3.exr"));

@@ -51,17 +51,26 @@ static void test_medium(void)
     }
 }
 
+/* Three sheets 1 mm apart on the plane; false when either cannot be made. */
+static bool three_sheets(nacre_material **m, nacre_mesh **mesh)
+{
+    nacre_error err = {0};
+    *m = nacre_material_create_default(3);
+    CHECK(*m && nacre_mesh_create_builtin("plane", mesh, &err) == NACRE_OK);
+    if (!*m || !*mesh) return false;
+    (*m)->layers[1].depth_m = (*m)->layers[2].depth_m = 1e-3f;
+    return true;
+}
+
 /* A material's own gap media in the scene JSON: an absorbing gap as before (no scattering, g
  * 0: its scene and cache key unchanged), a scattering gap with its sigma_s and g, and either
  * refused beside --medium (a gap's medium is never counted twice). */
 static void test_material_media(void)
 {
-    nacre_material *m = nacre_material_create_default(3);
+    nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
     nacre_error err = {0};
-    CHECK(m && nacre_mesh_create_builtin("plane", &mesh, &err) == NACRE_OK);
-    if (!m || !mesh) goto done;
-    m->layers[1].depth_m = m->layers[2].depth_m = 1e-3f;
+    if (!three_sheets(&m, &mesh)) goto done;
     for (int c = 0; c < 3; ++c) m->layers[1].sigma_a[c] = 100, m->layers[2].sigma_a[c] = 30, m->layers[2].sigma_s[c] = 2e4f;
     m->layers[2].scatter_g = 0.75f;
     nacre_frame_desc fd = {0};
@@ -90,12 +99,10 @@ done:
  * opacities and the deepest sheet's tint stay the file's; without --medium the tints stay. */
 static void test_medium_replaces_tints(void)
 {
-    nacre_material *m = nacre_material_create_default(3);
+    nacre_material *m = NULL;
     nacre_mesh *mesh = NULL;
     nacre_error err = {0};
-    CHECK(m && nacre_mesh_create_builtin("plane", &mesh, &err) == NACRE_OK);
-    if (!m || !mesh) goto done;
-    m->layers[1].depth_m = m->layers[2].depth_m = 1e-3f;
+    if (!three_sheets(&m, &mesh)) goto done;
     static const float tint[3][3] = {{0.5f, 0.25f, 0.125f}, {0.75f, 0.375f, 0.0625f}, {0.875f, 0.4375f, 0.3125f}};
     for (int k = 0; k < 3; ++k) memcpy(m->layers[k].tint, tint[k], sizeof tint[k]), m->layers[k].opacity = 0.25f;
     nacre_frame_desc fd = {0};
