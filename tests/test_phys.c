@@ -685,7 +685,7 @@ static double compare_rmse(const char *phys_args, const char *image)
  * plane at 48 x 48: Cycles' box filter against nacre at --aa 16, the same one-pixel footprint,
  * within RMS 0.015. The point-sampled reference against nacre at one sample per pixel (which
  * filters its textures through mip maps where Cycles samples them at the pixel centre) has a
- * floor of its own several times that. */
+ * floor of its own several times that. nacre fit measures the same at either filter. */
 static void test_near_exact(void)
 {
     const char *mat = "tests/data/model/heart_exact.json";
@@ -702,6 +702,17 @@ static void test_near_exact(void)
         /* Measured: box 0.0117 (64 samples), point 0.0489 (the issue saw 0.051). */
         if (box) CHECK_MSG(rmse <= 0.015, "box filter: RMSE %.5f, want <= 0.015", rmse);
         else CHECK_MSG(rmse > 0.03, "point-sampled: RMSE %.5f, the floor the filter removes is gone?", rmse);
+        /* nacre fit renders nacre at its references' filter itself: the same error, from the same
+         * cached reference (its scene is phys's), measured without fitting. */
+        snprintf(args, sizeof args, "fit %s --size 48x48 --views 0,15 --lights 35,40 --check-views 0,15 --check-lights 35,40 "
+                 "--filter %s --samples 32 --max-samples 512 --tolerance 0.003 --evals 0 --cache '%s'", mat,
+                 box ? "box" : "point", cr_in_dir("cache"));
+        CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+        const char *at = strstr(cr_slurp("out"), "fitted pairs:    RMS error ");
+        double fit = NAN;
+        CHECK_MSG(at && sscanf(at, "fitted pairs:    RMS error %lf", &fit) == 1, "%s", cr_slurp("out"));
+        printf("  nacre fit --evals 0 at the same filter: RMS %.5f\n", fit);
+        CHECK_MSG(fabs(fit - rmse) < 1e-4, "fit measured %.5f, phys --compare %.5f", fit, rmse);
     }
 }
 
