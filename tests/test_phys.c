@@ -96,7 +96,7 @@ static void test_camera_match(void)
         snprintf(args, sizeof args, "render '%s' --mesh plane --size 64x48 --view %s --light 0,0 -o '%s'",
                  cr_in_dir("quad.json"), views[v], cr_in_dir("n.exr"));
         CHECK(cr_run("", args) == 0);
-        snprintf(args, sizeof args, "phys '%s' --size 64x48 --view %s --light 0,0 --samples 4 --max-samples 4 -o '%s' --cache '%s'",
+        snprintf(args, sizeof args, "phys '%s' --size 64x48 --view %s --light 0,0 --filter point --samples 4 --max-samples 4 -o '%s' --cache '%s'",
                  cr_in_dir("quad.json"), views[v], cr_in_dir("p.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
@@ -156,7 +156,7 @@ static void test_known_answer(void)
         snprintf(args, sizeof args, "render '%s' --mesh plane --size 48x48 --view 20,15 --light %s -o '%s'",
                  cr_in_dir(cases[k].mat), cases[k].light, cr_in_dir("n.exr"));
         CHECK(cr_run("", args) == 0);
-        snprintf(args, sizeof args, "phys '%s' --size 48x48 --view 20,15 --light %s --samples 4 --max-samples 16 -o '%s' --cache '%s'",
+        snprintf(args, sizeof args, "phys '%s' --size 48x48 --view 20,15 --light %s --filter point --samples 4 --max-samples 16 -o '%s' --cache '%s'",
                  cr_in_dir(cases[k].mat), cases[k].light, cr_in_dir("p.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image n = {0}, p = {0};
@@ -192,7 +192,7 @@ static void test_interreflection(void)
     for (int v = 0; v < 2; ++v) {
         char args[4096];
         snprintf(args, sizeof args, "phys tests/data/model/interrefl_white2_on_vacuum.json --mesh plane --size 32x32 --view %s "
-                 "--light 0,0 --samples 16 --max-samples 512 --tolerance 0.004 -o '%s' --cache '%s'",
+                 "--light 0,0 --filter point --samples 16 --max-samples 512 --tolerance 0.004 -o '%s' --cache '%s'",
                  views[v], cr_in_dir("p.exr"), cr_in_dir("cache"));
         CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
         nacre_image p = {0};
@@ -259,7 +259,7 @@ static void test_interface_known(void)
     snprintf(args, sizeof args, "render '%s' --mesh plane --size 32x32 --view 0,0 --light 0,0 -o '%s'", cr_in_dir("glass.json"),
              cr_in_dir("gn.exr"));
     CHECK(cr_run("", args) == 0);
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s'",
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --filter point --samples 16 --max-samples 64 -o '%s' --cache '%s'",
              cr_in_dir("glass.json"), cr_in_dir("gp.exr"), cr_in_dir("cache"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     nacre_image a = {0}, b = {0};
@@ -308,6 +308,27 @@ static bool same_bytes(const char *a, const char *b)
     return same;
 }
 
+/* `nacre phys MAT --medium MEDIUM` face on at 32 x 32 into OUT: each channel's mean over the 8 x 8
+ * pixels at the centre into mean; false when it failed. */
+static bool medium_centre(const char *mat, const char *medium, const char *out, double mean[3])
+{
+    char args[4096];
+    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium '%s' --samples 8 "
+             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir(mat), medium, cr_in_dir(out),
+             cr_in_dir("cache"));
+    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+    nacre_image p = {0};
+    if (!cr_read_image(out, &p)) return false;
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        for (int y = 12; y < 20; ++y)
+            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c];
+        mean[c] = sum / 64;
+    }
+    nacre_image_free(&p);
+    return true;
+}
+
 /* (c) A small noisy scene (a half-clear sheet over a coloured one, under a sky): the samples
  * double from --samples until a doubling changes the image by less than the tolerance; a second
  * run is a cache hit without Blender, byte for byte the same image; another light renders anew. */
@@ -320,42 +341,35 @@ static void test_medium_channels(void)
     cr_write_file("absorb.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
                                  "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0 },\n"
                                  "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
-    char args[4096];
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium 0,0.2/0.5/1.2 --samples 8 "
-             "--max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"), cr_in_dir("a.exr"),
-             cr_in_dir("cache"));
-    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
-    nacre_image p = {0};
-    if (!cr_read_image("a.exr", &p)) return;
+    /* The same with the clear surface tinted as a material standing for that gap's absorption
+     * would be (tint 0.3 sRGB: 0.073 linear both ways): --medium stands for it, so the floor
+     * shows exp(-2 mm x A) alone, where counting both would leave 0.073 of it (issue 23). */
+    cr_write_file("absorb_tinted.json", "{ \"nacre\": 1, \"name\": \"absorb\", \"ambient\": 0, \"units\": \"mm\",\n"
+                                        "  \"layers\": [ { \"base\": [0, 0, 0], \"opacity\": 0, \"tint\": [0.3, 0.3, 0.3] },\n"
+                                        "              { \"base\": [1, 1, 1], \"depth\": 1 } ] }\n");
     static const double A[3] = {0.2, 0.5, 1.2};
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        int n = 0;
-        for (int y = 12; y < 20; ++y)
-            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
-        double mean = sum / n, want = exp(-2 * A[c]);
-        fprintf(stderr, "medium channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", c, mean, A[c], want);
-        CHECK_MSG(fabs(mean / want - 1) < 0.02, "channel %d: %.4f, want %.4f", c, mean, want);
+    for (int tinted = 0; tinted <= 1; ++tinted) {
+        double mean[3];
+        if (!medium_centre(tinted ? "absorb_tinted.json" : "absorb.json", "0,0.2/0.5/1.2", "a.exr", mean)) return;
+        for (int c = 0; c < 3; ++c) {
+            double want = exp(-2 * A[c]);
+            fprintf(stderr, "medium%s channel %d: Cycles %.4f, exp(-2 mm x %.1f) = %.4f\n", tinted ? ", tinted sheet," : "",
+                    c, mean[c], A[c], want);
+            CHECK_MSG(fabs(mean[c] / want - 1) < 0.02, "%s channel %d: %.4f, want %.4f", tinted ? "tinted (counted twice?)" : "",
+                      c, mean[c], want);
+        }
     }
-    nacre_image_free(&p);
     /* Two media top down (epidermis over dermis, in form): 0.4 mm absorbing A1 over 0.6 mm
      * absorbing A2, so the floor shows exp(-2 (0.4 A1 + 0.6 A2)) per channel. */
-    snprintf(args, sizeof args, "phys '%s' --size 32x32 --view 0,0 --light 0,0 --medium '0,1/0.2/0@0.4;0,0/0.5/1' "
-             "--samples 8 --max-samples 64 --tolerance 0.004 -o '%s' --cache '%s'", cr_in_dir("absorb.json"),
-             cr_in_dir("a2.exr"), cr_in_dir("cache"));
-    CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
-    if (!cr_read_image("a2.exr", &p)) return;
+    double mean[3];
+    if (!medium_centre("absorb.json", "0,1/0.2/0@0.4;0,0/0.5/1", "a2.exr", mean)) return;
     static const double A1[3] = {1, 0.2, 0}, A2[3] = {0, 0.5, 1};
     for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        int n = 0;
-        for (int y = 12; y < 20; ++y)
-            for (int x = 12; x < 20; ++x) sum += p.rgba[4 * ((size_t)y * p.width + x) + c], ++n;
-        double mean = sum / n, want = exp(-2 * (0.4 * A1[c] + 0.6 * A2[c]));
-        fprintf(stderr, "two media, channel %d: Cycles %.4f, want %.4f\n", c, mean, want);
-        CHECK_MSG(fabs(mean / want - 1) < 0.02, "two media, channel %d: %.4f, want %.4f", c, mean, want);
+        double want = exp(-2 * (0.4 * A1[c] + 0.6 * A2[c]));
+        fprintf(stderr, "two media, channel %d: Cycles %.4f, want %.4f\n", c, mean[c], want);
+        CHECK_MSG(fabs(mean[c] / want - 1) < 0.02, "two media, channel %d: %.4f, want %.4f", c, mean[c], want);
     }
-    nacre_image_free(&p);
+    char args[4096];
     /* Media above the last that fill the depth leave it no room: refused, saying so. */
     snprintf(args, sizeof args, "phys '%s' --medium '0,1@1;0,1' --cache '%s' -o '%s'", cr_in_dir("absorb.json"),
              cr_in_dir("cache"), cr_in_dir("a3.exr"));
@@ -468,7 +482,7 @@ static void test_sphere(void)
             snprintf(args, sizeof args, "render '%s' --mesh %s --size 40x40 --view %s --light %s -o '%s'", cr_in_dir(mat),
                      meshes[v], views[v], light, cr_in_dir("n.exr"));
             CHECK(cr_run("", args) == 0);
-            snprintf(args, sizeof args, "phys '%s' --mesh %s --size 40x40 --view %s --light %s --samples 4 --max-samples 4 "
+            snprintf(args, sizeof args, "phys '%s' --mesh %s --size 40x40 --view %s --light %s --filter point --samples 4 --max-samples 4 "
                      "-o '%s' --cache '%s'", cr_in_dir(mat), meshes[v], views[v], light, cr_in_dir("p.exr"), cr_in_dir("cache"));
             CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
             nacre_image n = {0}, p = {0};
@@ -517,7 +531,7 @@ static void test_cube_sheets(void)
         int cover[2] = {0, 0}, gaps = 0;
         for (int k = 0; k < 2; ++k) {
             char args[4096];
-            snprintf(args, sizeof args, "phys '%s' --mesh cube --size 40x40 --view %s --samples 4 --max-samples 4 -o '%s' "
+            snprintf(args, sizeof args, "phys '%s' --mesh cube --size 40x40 --view %s --filter point --samples 4 --max-samples 4 -o '%s' "
                      "--cache '%s'", cr_in_dir(k ? "inner.json" : "outer.json"), views[v], cr_in_dir("c.exr"), cr_in_dir("cache"));
             CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
             nacre_image p = {0};
@@ -628,7 +642,7 @@ static void test_compare(void)
     snprintf(args, sizeof args, "render '%s' --mesh plane --size 24x24 --view 0,0 --light 0,0 -o '%s'", cr_in_dir("warm.json"),
              cr_in_dir("warm.exr"));
     CHECK(cr_run("", args) == 0);
-    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
+    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --filter point --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
              cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("warm.exr"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     const char *out = cr_slurp("out"), *at = strstr(out, "against the reference: RMSE ");
@@ -644,10 +658,62 @@ static void test_compare(void)
     printf("--compare: RMSE %.4f, after the gains %.5f, sRGB PSNR %.2f dB, CIEDE2000 %.2f\n", rmse, left, spsnr, de);
     CHECK(rmse > 0.1 && left < 0.005 && de > 5);
     /* A missing image is a clear failure. */
-    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
+    snprintf(args, sizeof args, "phys '%s' --size 24x24 --view 0,0 --light 0,0 --filter point --samples 16 --max-samples 64 -o '%s' --cache '%s' --compare '%s'",
              cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("none.exr"));
     CHECK(cr_run("", args) == 1);
     CHECK_STR_CONTAINS(cr_slurp("err"), "phys: --compare:");
+}
+
+/* The RMSE `nacre phys ARGS --compare IMAGE` printed; NAN when it printed none. */
+static double compare_rmse(const char *phys_args, const char *image)
+{
+    char args[16384];
+    snprintf(args, sizeof args, "phys %s --cache '%s' -o '%s' --compare '%s'", phys_args, cr_in_dir("cache"),
+             cr_in_dir("ref.exr"), cr_in_dir(image));
+    if (cr_run("", args) != 0) {
+        fprintf(stderr, "%s", cr_slurp("err"));
+        return NAN;
+    }
+    const char *at = strstr(cr_slurp("out"), "against the reference: RMSE ");
+    double rmse = NAN;
+    if (!at || sscanf(at, "against the reference: RMSE %lf", &rmse) != 1) return NAN;
+    return rmse;
+}
+
+/* (j) The pixel filter (docs/physics.md, section 5). The near-exact material of issue 23
+ * (heart's textures in vacuum, no blur, no view falloff, interreflection on, no specular) on the
+ * plane at 48 x 48: Cycles' box filter against nacre at --aa 16, the same one-pixel footprint,
+ * within RMS 0.015. The point-sampled reference against nacre at one sample per pixel (which
+ * filters its textures through mip maps where Cycles samples them at the pixel centre) has a
+ * floor of its own several times that. nacre fit measures the same at either filter. */
+static void test_near_exact(void)
+{
+    const char *mat = "tests/data/model/heart_exact.json";
+    char args[4096];
+    for (int box = 0; box <= 1; ++box) {
+        snprintf(args, sizeof args, "render %s --mesh plane --size 48x48 --aa %d -o '%s'", mat, box ? 16 : 1,
+                 cr_in_dir("n.exr"));
+        CHECK(cr_run("", args) == 0);
+        snprintf(args, sizeof args, "%s --size 48x48 --filter %s --samples 32 --max-samples 512 --tolerance 0.003", mat,
+                 box ? "box" : "point");
+        double rmse = compare_rmse(args, "n.exr");
+        printf("near-exact heart, 48x48, %s: RMSE %.5f\n", box ? "box filter, nacre --aa 16" : "point-sampled, nacre --aa 1",
+               rmse);
+        /* Measured: box 0.0117 (64 samples), point 0.0489 (the issue saw 0.051). */
+        if (box) CHECK_MSG(rmse <= 0.015, "box filter: RMSE %.5f, want <= 0.015", rmse);
+        else CHECK_MSG(rmse > 0.03, "point-sampled: RMSE %.5f, the floor the filter removes is gone?", rmse);
+        /* nacre fit renders nacre at its references' filter itself: the same error, from the same
+         * cached reference (its scene is phys's), measured without fitting. */
+        snprintf(args, sizeof args, "fit %s --size 48x48 --views 0,15 --lights 35,40 --check-views 0,15 --check-lights 35,40 "
+                 "--filter %s --samples 32 --max-samples 512 --tolerance 0.003 --evals 0 --cache '%s'", mat,
+                 box ? "box" : "point", cr_in_dir("cache"));
+        CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
+        const char *at = strstr(cr_slurp("out"), "fitted pairs:    RMS error ");
+        double fit = NAN;
+        CHECK_MSG(at && sscanf(at, "fitted pairs:    RMS error %lf", &fit) == 1, "%s", cr_slurp("out"));
+        printf("  nacre fit --evals 0 at the same filter: RMS %.5f\n", fit);
+        CHECK_MSG(fabs(fit - rmse) < 1e-4, "fit measured %.5f, phys --compare %.5f", fit, rmse);
+    }
 }
 
 int main(int argc, char **argv)
@@ -668,6 +734,7 @@ int main(int argc, char **argv)
         NT_RUN(test_sphere);
         NT_RUN(test_sphere_medium);
         NT_RUN(test_cube_sheets);
+        NT_RUN(test_near_exact);
     } else {
         fprintf(stderr, "test_phys: no blender on PATH: the cases that render skip (tools/setup.sh installs it)\n");
     }
