@@ -15,6 +15,12 @@ if(TARGET nacre_ref)
   set_tests_properties(bench_quick PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 600)
 endif()
 if(TARGET nacre_ref)
+  # --env compare at a tiny size: both rows, the environment's and shadows' targets in one only.
+  add_test(NAME bench_env COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_env.sh $<TARGET_FILE:nacre_cli>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_env PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" TIMEOUT 300)
+endif()
+if(TARGET nacre_ref)
   # The sharded sweep equals the one-process run: shards as processes, and as a Slurm array job
   # on a single-node Slurm started by the test (skipped where it cannot start; needs root).
   add_executable(bench_csv_same bench_csv_same.c ${NACRE_BENCH_DIR}/csv.c)

@@ -20,7 +20,7 @@ endfunction()
 
 nacre_label(unit install test_cases bench_shard test_ref_gpu_split check_layers test_corpus_sh)
 # The shell tests drive the CLI, which renders (Vulkan) or checks (no device) by command.
-nacre_label(gpu cli cli_look cli_scene cli_cost cli_anim bench_quick test_embed test_stability_hostile
+nacre_label(gpu cli cli_look cli_scene cli_cost cli_anim bench_quick bench_env test_embed test_stability_hostile
   cli_lost_fault cli_lost_tmpfs cli_lost_interrupt cli_lost_caps)
 nacre_label(x11 test_view_shot test_view_reload test_view_cli test_view_scene test_embed_window)
 nacre_label(phys test_phys test_phys_env test_fit bench_phys cli_unwrap)

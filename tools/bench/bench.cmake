@@ -11,7 +11,8 @@ if(TARGET nacre_ref)
   target_sources(nacre_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_ref.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench.c
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_opts.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_report.c
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_merge.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_anim.c
-    ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_shadow.c)
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_shadow.c
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_compare.c ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_bench_env.c)
   target_link_libraries(nacre_cli PRIVATE nacre_bench nacre_ref)
   target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_REF)
 endif()

@@ -52,8 +52,9 @@ typedef struct bench_point {
     /* --phys (NaN without): this image, and nacre ref's (the model error), against the physical
      * reference of the same view (tools/phys: Cycles on the scene the material stands for). */
     double phys_rmse, phys_psnr_db, model_rmse, model_psnr_db;
-    /* Memory and the fetch model. */
-    uint64_t target_bytes, texture_bytes;
+    /* Memory and the fetch model; env_bytes and shadow_bytes: the targets named env-* and
+     * shadow-* among target_bytes (0 where a frame needs none: the leave-out). */
+    uint64_t target_bytes, texture_bytes, env_bytes, shadow_bytes;
     double covered_pixels;
     double fetch8_pp, fetch16_pp;        /* composite bilinear fetches per covered pixel, by format */
     double composite_fetch_min_ms;       /* covered pixels x fetches / peak */
@@ -70,10 +71,20 @@ typedef struct bench_point {
 #define BENCH_MAX_MATERIALS 16
 #define BENCH_MAX_SIZES 8
 
+/* An environment light for the measured frames (--env compare: cli_bench_env.c). Its SH terms
+ * are projected on the CPU from the prefiltered map's level 0 (the viewer's slider path), outside
+ * the GPU times; with `turn` the moving frames turn it by 7 degrees a frame instead of the light. */
+typedef struct bench_env {
+    const nacre_env_specular *specular;
+    float intensity, rotation_deg;
+    bool turn;
+} bench_env;
+
 typedef struct bench_view {
     float yaw, pitch;             /* camera, degrees */
     float light_yaw, light_pitch; /* directional light, degrees */
     nacre_light_shadows shadows;  /* --shadows: its shadow maps (default: on) */
+    const bench_env *env;         /* NULL: none (the sweep's points) */
 } bench_view;
 
 typedef struct bench_config {

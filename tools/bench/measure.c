@@ -35,14 +35,38 @@ static frame_passes take(const nacre_stats *s, uint32_t *prev_runs)
     return f;
 }
 
-static nacre_frame_desc frame_at(const bench_view *v, float cam_dyaw, float light_dyaw)
+/* The frame with the camera turned by cam_dyaw and the light by light_dyaw; sh: the environment's
+ * SH terms for this frame (bench_env), NULL without one. */
+static nacre_frame_desc frame_at(const bench_view *v, float cam_dyaw, float light_dyaw, const float (*sh)[3])
 {
     nacre_frame_desc fd = {.camera = {.yaw_deg = v->yaw + cam_dyaw, .pitch_deg = v->pitch},
                            .light_count = 1,
                            .lights[0] = {.type = NACRE_LIGHT_DIRECTIONAL, .color = {1, 1, 1}, .intensity = 1}};
     nacre_light_direction(v->light_yaw + light_dyaw, v->light_pitch, fd.lights[0].direction);
     fd.lights[0].shadows = v->shadows;
+    if (v->env && sh) {
+        memcpy(fd.env_sh, sh, sizeof fd.env_sh);
+        fd.env_specular = v->env->specular;
+        fd.env_intensity = v->env->intensity;
+        fd.env_rotation_deg = v->env->rotation_deg;
+    }
     return fd;
+}
+
+/* The environment's SH terms at its rotation plus dyaw, from the prefiltered level 0. */
+static nacre_result env_sh_at(const bench_env *e, float dyaw, float sh[NACRE_ENV_SH][3], nacre_error *err)
+{
+    nacre_image l0 = {e->specular->width, e->specular->height, e->specular->rgba[0]};
+    return nacre_env_irradiance_sh(&l0, e->intensity, e->rotation_deg + dyaw, sh, err);
+}
+
+/* The bytes of the targets whose name starts with prefix. */
+static uint64_t target_bytes_named(const nacre_stats *st, const char *prefix)
+{
+    uint64_t b = 0;
+    for (uint32_t i = 0; i < st->target_count; ++i)
+        if (!strncmp(st->targets[i].name, prefix, strlen(prefix))) b += st->targets[i].bytes;
+    return b;
 }
 
 nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_mesh *mesh, const bench_setting *s,
@@ -70,8 +94,13 @@ nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_me
     double *frame = buf, *comp = buf + MAX_FRAMES, *gbuf = buf + 2 * MAX_FRAMES, *lm = buf + 3 * MAX_FRAMES,
            *raster = buf + 4 * MAX_FRAMES, *dil = buf + 5 * MAX_FRAMES, *prop = buf + 6 * MAX_FRAMES;
 
+    const bench_env *env = cfg->view.env;
+    float sh[NACRE_ENV_SH][3];
+    if (env && (res = env_sh_at(env, 0, sh, err)) != NACRE_OK) goto done;
+    const float(*sh0)[3] = env ? (const float(*)[3])sh : NULL;
+
     /* Frame 0: the reference view; light maps computed (cold). */
-    nacre_frame_desc fd = frame_at(&cfg->view, 0, 0);
+    nacre_frame_desc fd = frame_at(&cfg->view, 0, 0, sh0);
     if ((res = nacre_renderer_render(r, &fd, err)) != NACRE_OK) goto done;
     frame_passes f0 = take(st, runs);
     out->lm_first_ms = f0.raster + f0.dilate + f0.propagate;
@@ -83,7 +112,7 @@ nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_me
     out->steady_lm_updates = 0;
     int warm = cfg->warmup > 1 ? cfg->warmup : 1;
     for (int i = 1; i < warm + timed; ++i) {
-        fd = frame_at(&cfg->view, i % 2 ? 0.5f : -0.5f, 0);
+        fd = frame_at(&cfg->view, i % 2 ? 0.5f : -0.5f, 0, sh0);
         if ((res = nacre_renderer_render(r, &fd, err)) != NACRE_OK) goto done;
         frame_passes f = take(st, runs);
         int t = i - warm;
@@ -97,11 +126,16 @@ nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_me
     out->composite_ms = bench_median(comp, n);
     out->gbuffer_ms = bench_median(gbuf, n);
 
-    /* The light moving every frame (light-map mode): the warm light-map cost and its frame. */
+    /* The light moving every frame (light-map mode), or with env->turn the environment turning:
+     * the warm light-map cost and its frame. */
     out->moving_frames = moving;
     if (moving > 0) {
         for (int i = 0; i < moving; ++i) {
-            fd = frame_at(&cfg->view, 0, 7.0f * (float)(i + 1));
+            float step = 7.0f * (float)(i + 1);
+            bool turn = env && env->turn;
+            if (turn && (res = env_sh_at(env, step, sh, err)) != NACRE_OK) goto done;
+            fd = frame_at(&cfg->view, 0, turn ? 0 : step, sh0);
+            if (turn) fd.env_rotation_deg += step;
             if ((res = nacre_renderer_render(r, &fd, err)) != NACRE_OK) goto done;
             frame_passes f = take(st, runs);
             frame[i] = f.total, raster[i] = f.raster, dil[i] = f.dilate, prop[i] = f.propagate;
@@ -118,6 +152,8 @@ nacre_result bench_measure(nacre_context *ctx, nacre_material *m, const nacre_me
     }
     out->target_bytes = st->target_bytes;
     out->texture_bytes = st->texture_bytes;
+    out->env_bytes = target_bytes_named(st, "env");
+    out->shadow_bytes = target_bytes_named(st, "shadow");
     out->layers = st->layer_count;
     if (nacre_context_validation_enabled(ctx) && nacre_context_validation_errors(ctx) > 0)
         res = bench_fail(err, NACRE_ERROR_VULKAN, "%u validation error(s)", nacre_context_validation_errors(ctx));

@@ -48,6 +48,7 @@ int cli_bench(int argc, char **argv)
     if (!cli_bench_make_dir(cfg->out_dir)) return CLI_FAIL;
     if (o.animate) return cli_bench_animate(&o);
     if (o.shadow_cost) return cli_bench_shadows(&o);
+    if (o.env_cost) return cli_bench_env(&o);
 
     nacre_error err = {0};
     nacre_context *ctx = NULL;

@@ -8,6 +8,10 @@
 #include <stddef.h>
 
 #include "bench/bench.h"
+#include "cli.h"
+
+/* --env compare's HDRI without --env-map: Debian's blender-data installs it. */
+#define BENCH_ENV_DEFAULT "/usr/share/blender/datafiles/studiolights/world/courtyard.exr"
 
 #define CLI_BENCH_MAX_FROM 256
 
@@ -16,10 +20,13 @@ typedef struct bench_opts {
     const char *device, *textures;
     const char *animate; /* --animate FILE: the animated case alone (cli_bench_anim.c) */
     bool shadow_cost;    /* --shadows compare: shadows' cost alone (cli_bench_shadow.c) */
+    bool env_cost;       /* --env compare: the environment's and shadows' cost alone (cli_bench_env.c) */
+    cli_env env;         /* --env-map FILE, --env-intensity X, --env-rotation DEG: its environment */
     const char *from[CLI_BENCH_MAX_FROM]; /* --from DIR...: one earlier run, or the shards to merge */
     int from_count;
     bool out_given;
     bool validate, sizes_given, frames_given, list;
+    bool env_given;  /* --env-map, --env-intensity or --env-rotation: they need --env compare */
     bool phys_given; /* a --phys-* option or --blender: they need --phys */
     bool materials_default; /* no --materials: the sample materials, run from the source root */
     char materials_buf[4096];
@@ -37,6 +44,27 @@ int cli_bench_animate(bench_opts *o);
  * light's shadows off and on, a steady frame and a light change each; DIR/shadows.csv and
  * DIR/shadows.md (the ratios against the 1.5x target). CLI_OK or CLI_FAIL after a message. */
 int cli_bench_shadows(bench_opts *o);
+
+/* --env compare (cli_bench_env.c): each material's own setting at --main-size without an
+ * environment or shadows (today's light) and with both, a steady frame, a light change and an
+ * environment change; DIR/env.csv and DIR/env.md (the ratios against the 1.5x targets).
+ * CLI_OK or CLI_FAIL after a message. */
+int cli_bench_env(bench_opts *o);
+
+/* One case of a comparison: the light's shadows and the environment (NULL: none). */
+typedef struct bench_case {
+    nacre_light_shadows shadows;
+    const bench_env *env;
+} bench_case;
+#define BENCH_COMPARE_MAX_CASES 4
+#define BENCH_COMPARE_REPEATS 3
+/* cli_bench_compare.c: each material's own setting at --main-size on the bench's mesh measured
+ * under each of the nc cases in turn, BENCH_COMPARE_REPEATS rounds in one run, the medians of the
+ * steady and moving frames kept in pts[c * BENCH_MAX_MATERIALS + i] (the other fields from the last
+ * round); row(pts, i, nc) prints material i's line once it is done. Fills device with the device's
+ * name; title heads the output. CLI_OK or CLI_FAIL after a message. */
+int cli_bench_compare(bench_opts *o, const char *title, const bench_case *cases, int nc, bench_point *pts,
+                      char *device, size_t device_len, void (*row)(const bench_point *pts, int i, int nc));
 
 /* mkdir DIR unless it exists; false after a message (cli_bench_report.c). */
 bool cli_bench_make_dir(const char *dir);

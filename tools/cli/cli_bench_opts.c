@@ -56,6 +56,12 @@ static void usage(FILE *f)
             "  --shadows compare     only the shadows' cost: each material's own setting at --main-size\n"
             "                        with shadows off and on, a steady frame and a light change:\n"
             "                        DIR/shadows.csv and shadows.md\n"
+            "  --env compare         only the environment's and shadows' cost: each material's own\n"
+            "                        setting at --main-size without both (today's light) and with both,\n"
+            "                        a steady frame, a light change and an environment change (its\n"
+            "                        rotation): DIR/env.csv and env.md\n"
+            "  --env-map FILE        its HDRI (default " BENCH_ENV_DEFAULT "),\n"
+            "                        with --env-intensity X and --env-rotation DEG as nacre render's\n"
             "  --ref-tolerance T     reference disc-integral tolerance (default 1e-3)\n"
             "  --ref-lightmap-size N reference light-map size; 0: nacre ref's own default (default: 512,\n"
             "                        or 8192 / layers if smaller, at least 256; --quick 128)\n"
@@ -102,8 +108,9 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
     c->frames = 10, c->warmup = 2, c->moving_frames = -1;
     c->family = c->grid = c->plots = true;
     c->main_size = 256;
-    c->view = (bench_view){0, 15, 35, 40, NACRE_SHADOWS_DEFAULT};
+    c->view = (bench_view){0, 15, 35, 40, NACRE_SHADOWS_DEFAULT, NULL};
     c->ref_tolerance = -1, c->ref_lightmap_size = -2, c->ref_budget_s = 600;
+    o->env = (cli_env){.path = BENCH_ENV_DEFAULT, .intensity = 1};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -123,6 +130,12 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
             else if (!strcmp(a, "--list")) o->list = true;
             else if (!strcmp(a, "--phys")) c->phys = true;
             else o->validate = true;
+            continue;
+        }
+        if (!strcmp(a, "--env-intensity") || !strcmp(a, "--env-rotation")) {
+            int taken = cli_env_option("bench", argc, argv, &i, &o->env);
+            if (taken != 1) return taken;
+            o->env_given = true;
             continue;
         }
         if (a[0] != '-') {
@@ -193,6 +206,11 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
             else if (!strcmp(v, "compare")) o->shadow_cost = true;
             else return cli_fail(CLI_USAGE, "bench: --shadows wants on, off or compare, got \"%s\"", v);
         }
+        else if (!strcmp(a, "--env")) {
+            if (strcmp(v, "compare"))
+                return cli_fail(CLI_USAGE, "bench: --env wants compare (the HDRI goes in --env-map FILE), got \"%s\"", v);
+            o->env_cost = true;
+        } else if (!strcmp(a, "--env-map")) o->env.path = v, o->env_given = true;
         else if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
             if (cli_parse_floats(v, f2, 2) != 2) {
                 return cli_fail(CLI_USAGE, "bench: %s wants YAW,PITCH in degrees, got \"%s\"", a, v);
@@ -245,6 +263,12 @@ int cli_bench_parse(int argc, char **argv, bench_opts *o)
     if (c->shard_count && (o->from_count || c->peak_only)) {
         return cli_fail(CLI_USAGE, "bench: --shard measures a share of the sweep: not with %s",
                         o->from_count ? "--from" : "--peak");
+    }
+    if (o->env_given && !o->env_cost) {
+        return cli_fail(CLI_USAGE, "bench: --env-map, --env-intensity and --env-rotation go with --env compare");
+    }
+    if (o->env_cost && o->shadow_cost) {
+        return cli_fail(CLI_USAGE, "bench: --env compare measures shadows too: not with --shadows compare");
     }
     if (o->phys_given && !c->phys) {
         return cli_fail(CLI_USAGE, "bench: --phys-medium, --phys-tolerance, --phys-max-samples and --blender go with --phys");
