@@ -16,6 +16,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake OPTIONAL)  # nacre ref, na
 include(${CMAKE_CURRENT_SOURCE_DIR}/view/view.cmake OPTIONAL)    # nacre view
 include(${CMAKE_CURRENT_SOURCE_DIR}/phys/phys.cmake OPTIONAL)    # nacre phys: the physical reference (Blender Cycles)
 include(${CMAKE_CURRENT_SOURCE_DIR}/example/example.cmake OPTIONAL)  # nacre-embed: nacre in an application's frame
+include(${CMAKE_CURRENT_SOURCE_DIR}/lookdev/lookdev.cmake OPTIONAL)  # nacre-tile: the look-dev pictures' montage
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/fixture/fixture.cmake OPTIONAL)
 

@@ -1,0 +1,15 @@
+/* The look-dev pictures' montage (tools/lookdev/pictures.sh): images side by side in a grid. */
+#ifndef NACRE_LOOKDEV_TILE_H
+#define NACRE_LOOKDEV_TILE_H
+
+#include "nacre/image.h"
+
+/* The n images in rows of `columns` (left to right, top down), each centred in a cell of the
+ * largest width and height, cells `gap` pixels apart and from the border, over gap_rgb (linear,
+ * alpha 1); an image's own alpha is kept over the cell (colour premultiplied, as nacre's EXRs).
+ * Free `out` with nacre_image_free. NACRE_ERROR_INVALID_ARGUMENT on no image, columns < 1,
+ * gap < 0 or a montage over 16384 pixels a side. */
+nacre_result lookdev_tile(const nacre_image *in, int n, int columns, int gap, const float gap_rgb[3], nacre_image *out,
+                          nacre_error *err);
+
+#endif
