@@ -6,6 +6,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "bench/bench.h"
 #include "cli.h"
@@ -65,6 +66,9 @@ typedef struct bench_case {
  * name; title heads the output. CLI_OK or CLI_FAIL after a message. */
 int cli_bench_compare(bench_opts *o, const char *title, const bench_case *cases, int nc, bench_point *pts,
                       char *device, size_t device_len, void (*row)(const bench_point *pts, int i, int nc));
+
+/* DIR/name opened for writing (cli_bench_compare.c); NULL after a message. */
+FILE *cli_bench_open(const bench_config *cfg, const char *name);
 
 /* mkdir DIR unless it exists; false after a message (cli_bench_report.c). */
 bool cli_bench_make_dir(const char *dir);

@@ -18,6 +18,15 @@ static double median3(const double v[REPEATS])
     return a > b ? (b > c ? b : a > c ? c : a) : (a > c ? a : b > c ? c : b);
 }
 
+FILE *cli_bench_open(const bench_config *cfg, const char *name)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/%s", cfg->out_dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f) cli_error("bench: cannot write %s", path);
+    return f;
+}
+
 int cli_bench_compare(bench_opts *o, const char *title, const bench_case *cases, int nc, bench_point *pts,
                       char *device, size_t device_len, void (*row)(const bench_point *pts, int i, int nc))
 {

@@ -20,10 +20,8 @@ static bool moves(const bench_point *p) { return p->moving_frames > 0; }
 
 static bool write_outputs(const bench_config *cfg, const bench_point *pts, int n, const char *env, const char *device)
 {
-    char path[1200];
-    snprintf(path, sizeof path, "%s/env.csv", cfg->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) return cli_error("bench: cannot write %s", path), false;
+    FILE *f = cli_bench_open(cfg, "env.csv");
+    if (!f) return false;
     fprintf(f, "material,size,frames,moving_frames,case,env_bytes,shadow_bytes,steady_ms,light_change_ms,env_change_ms,"
                "steady_ratio,light_change_ratio,env_change_ratio\n");
     for (int i = 0; i < n; ++i) {
@@ -46,8 +44,7 @@ static bool write_outputs(const bench_config *cfg, const bench_point *pts, int n
         }
     }
     bool ok = fclose(f) == 0;
-    snprintf(path, sizeof path, "%s/env.md", cfg->out_dir);
-    if (!(f = fopen(path, "w"))) return cli_error("bench: cannot write %s", path), false;
+    if (!(f = cli_bench_open(cfg, "env.md"))) return false;
     fprintf(f, "# The environment's and shadows' cost: %s on %s\n\nGPU ms per frame (medians of %d timed frames and of "
                "%d with the light or the environment moving; the median of %d such measurements, the cases in turn, "
                "in one run) at %dx%d, each material's own setting. Without: no environment, no shadow maps (today's "

@@ -13,18 +13,15 @@
 static bool write_outputs(const bench_config *cfg, const bench_point *off, const bench_point *on, int n,
                           const char *device)
 {
-    char path[1200];
-    snprintf(path, sizeof path, "%s/shadows.csv", cfg->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) return cli_error("bench: cannot write %s", path), false;
+    FILE *f = cli_bench_open(cfg, "shadows.csv");
+    if (!f) return false;
     fprintf(f, "material,size,frames,steady_off_ms,steady_on_ms,steady_ratio,moving_off_ms,moving_on_ms,moving_ratio\n");
     for (int i = 0; i < n; ++i)
         fprintf(f, "%s,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", off[i].material, off[i].set.size, off[i].frames,
                 off[i].frame_ms, on[i].frame_ms, on[i].frame_ms / off[i].frame_ms, off[i].moving_frame_ms,
                 on[i].moving_frame_ms, on[i].moving_frame_ms / off[i].moving_frame_ms);
     bool ok = fclose(f) == 0;
-    snprintf(path, sizeof path, "%s/shadows.md", cfg->out_dir);
-    if (!(f = fopen(path, "w"))) return cli_error("bench: cannot write %s", path), false;
+    if (!(f = cli_bench_open(cfg, "shadows.md"))) return false;
     fprintf(f, "# Shadows' cost: %s on %s\n\nGPU ms per frame (medians of %d timed frames and of %d with the light moving; "
                "the median of %d such measurements, off and on alternately, in one run) at %dx%d, each material's own "
                "setting. Target: within 1.5x.\n\n"
