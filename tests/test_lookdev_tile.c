@@ -1,5 +1,7 @@
 /* The look-dev pictures' montage (tools/lookdev/tile.c): the grid's size, each image centred in
- * its cell, the gap colour between cells, an image's alpha over the cell, and the refusals. */
+ * its cell, the gap colour between cells, an image's alpha over the cell, and the refusals; the
+ * environment behind an image: empty pixels get pi x intensity x the sky, covered ones keep
+ * their colour, half-covered ones blend by their coverage. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -57,10 +59,34 @@ static void test_refusals(void)
     nacre_image_free(&one);
 }
 
+static void test_env_behind(void)
+{
+    nacre_image sky = filled(16, 8, 0.5f, 1), img = filled(6, 4, 0, 0);
+    for (int i = 0; i < 16 * 8; ++i) sky.rgba[4 * i + 1] = 0.25f;
+    img.rgba[0] = 0.8f, img.rgba[3] = 1;                       /* (0, 0) covered */
+    img.rgba[4] = 0.1f, img.rgba[5] = 0.1f, img.rgba[7] = 0.5f; /* (1, 0) half */
+    nacre_mesh *mesh = NULL;
+    CHECK(nacre_mesh_create_builtin("sphere", &mesh, NULL) == NACRE_OK);
+    const float view[3] = {0, 15, 0};
+    if (mesh) CHECK(lookdev_env_behind(&img, &sky, 2, 30, mesh, view, NULL) == NACRE_OK);
+    const double pi = 3.14159265358979;
+    CHECK_NEAR(px(&img, 0, 0)[0], 0.8, 1e-6);
+    CHECK_NEAR(px(&img, 0, 0)[1], 0, 1e-6);
+    CHECK_NEAR(px(&img, 1, 0)[0], 0.1 + 0.5 * 2 * pi * 0.5, 1e-3);
+    CHECK_NEAR(px(&img, 1, 0)[1], 0.1 + 0.5 * 2 * pi * 0.25, 1e-3);
+    CHECK_NEAR(px(&img, 5, 3)[0], 2 * pi * 0.5, 1e-3);
+    CHECK_NEAR(px(&img, 5, 3)[1], 2 * pi * 0.25, 1e-3);
+    CHECK_NEAR(px(&img, 5, 3)[3], 1, 1e-6);
+    nacre_mesh_destroy(mesh);
+    nacre_image_free(&img);
+    nacre_image_free(&sky);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_lookdev_tile");
     NT_RUN(test_grid);
     NT_RUN(test_refusals);
+    NT_RUN(test_env_behind);
     return nt_finish("test_lookdev_tile");
 }

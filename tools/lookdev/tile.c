@@ -1,4 +1,4 @@
-/* lookdev_tile: the montage of tile.h. */
+/* lookdev_tile and lookdev_env_behind: the montage of tile.h and the sky behind its images. */
 #include "tile.h"
 
 #include <stdio.h>
@@ -44,4 +44,15 @@ nacre_result lookdev_tile(const nacre_image *in, int n, int columns, int gap, co
     }
     *out = (nacre_image){(int)w, (int)h, px};
     return NACRE_OK;
+}
+
+nacre_result lookdev_env_behind(nacre_image *img, const nacre_image *env, float intensity, float rotation_deg,
+                                const nacre_mesh *mesh, const float view[3], nacre_error *err)
+{
+    nacre_camera cam = {.yaw_deg = view[0], .pitch_deg = view[1], .distance = view[2]};
+    float vp[16], eye[3];
+    nacre_camera_eval(&cam, mesh->bounds_min, mesh->bounds_max, img->width, img->height, vp, eye);
+    nacre_background bg = {.kind = NACRE_BACKGROUND_ENV, .env = env, .env_intensity = intensity,
+                           .env_rotation_deg = rotation_deg};
+    return nacre_image_background(img, &bg, vp, err);
 }

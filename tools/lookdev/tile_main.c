@@ -32,18 +32,6 @@ static bool number(const char *s, double lo, double hi, double *out)
     return true;
 }
 
-/* --env's background behind img, the camera fitted to the mesh's bounds at `view`. */
-static nacre_result put_env_behind(nacre_image *img, const nacre_image *env, double intensity, double rotation,
-                                   const nacre_mesh *mesh, const float view[3], nacre_error *err)
-{
-    nacre_camera cam = {.yaw_deg = view[0], .pitch_deg = view[1], .distance = view[2]};
-    float vp[16], eye[3];
-    nacre_camera_eval(&cam, mesh->bounds_min, mesh->bounds_max, img->width, img->height, vp, eye);
-    nacre_background bg = {.kind = NACRE_BACKGROUND_ENV, .env = env, .env_intensity = (float)intensity,
-                           .env_rotation_deg = (float)rotation};
-    return nacre_image_background(img, &bg, vp, err);
-}
-
 int main(int argc, char **argv)
 {
     const char *out_path = NULL, *env_path = NULL, *mesh_name = NULL;
@@ -92,12 +80,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "nacre-tile: %s\n", err.message);
         goto done;
     }
-    for (int i = 0; i < n; ++i)
-        if (nacre_image_read(argv[first + i], &in[i], &err) != NACRE_OK ||
-            (mesh && put_env_behind(&in[i], &env, env_intensity, env_rotation, mesh, view, &err) != NACRE_OK)) {
+    for (int i = 0; i < n; ++i) {
+        if (nacre_image_read(argv[first + i], &in[i], &err) != NACRE_OK) {
+            fprintf(stderr, "nacre-tile: %s\n", err.message);
+            goto done;
+        }
+        if (mesh && lookdev_env_behind(&in[i], &env, (float)env_intensity, (float)env_rotation, mesh, view, &err) != NACRE_OK) {
             fprintf(stderr, "nacre-tile: %s: %s\n", argv[first + i], err.message);
             goto done;
         }
+    }
     const float grey[3] = {0.214f, 0.214f, 0.214f}; /* sRGB 0.5 */
     if (lookdev_tile(in, n, columns > 0 ? (int)columns : n, (int)gap, grey, &tiled, &err) != NACRE_OK) {
         fprintf(stderr, "nacre-tile: %s\n", err.message);
