@@ -36,7 +36,7 @@ for h in $HDRIS; do
       -o "$WORK/${m}_$h.exr"
     # Cycles' CPU seconds (Blender's, a child), for the budget in docs/lookdev.md.
     /usr/bin/time -f "%U+%S s CPU, %e s wall" -o "$WORK/${m}_$h.time" "$BUILD/nacre" phys "materials/$m.json" --mesh "$mesh" --size "${SIZE}x$SIZE" --env "$hdri" \
-      --samples "$SAMPLES" --max-samples "$SAMPLES" -o "$WORK/${m}_${h}_cycles.exr" \
+      --filter point --samples "$SAMPLES" --max-samples "$SAMPLES" -o "$WORK/${m}_${h}_cycles.exr" \
       --compare "$WORK/${m}_$h.exr" 2>"$WORK/${m}_$h.err" | tee "$WORK/${m}_$h.txt" ||
       { cat "$WORK/${m}_$h.err" >&2; exit 1; }
     echo "$m $h $mesh ($(cat "$WORK/${m}_$h.time")): $(tail -1 "$WORK/${m}_$h.txt")" >>"$WORK/errors.txt"
