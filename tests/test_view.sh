@@ -52,8 +52,8 @@ expect() {
 has() { if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; fi; }
 hasnt() { if grep -q -- "$2" "$1"; then bad "$3: '$2' in $(basename "$1")"; sed 's/^/  | /' "$1" >&2; else ok; fi; }
 check() { local what=$1; shift; if "$@" >"$T/cmp" 2>&1; then ok; else bad "$what"; sed 's/^/  | /' "$T/cmp" >&2; fi; }
-# The viewer shows linear light clipped (no tone map yet): its screenshots are nacre render --tonemap none.
-render() { "$NACRE" render --tonemap none "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
+# The viewer shows and saves the picture through nacre render's PNG tone map (neutral unless told).
+render() { "$NACRE" render "$@" >/dev/null 2>"$T/rerr" || { bad "nacre render $*"; sed 's/^/  | /' "$T/rerr" >&2; }; }
 # The live viewer ($VPID, its stdout in $T/log): lines matching, waiting for them, screenshots.
 count() { grep -c -- "$1" "$2" 2>/dev/null || true; }
 wait_count() { # PATTERN FILE N SECONDS: true once FILE has N lines matching
@@ -72,8 +72,9 @@ shoot() { # NAME: SIGUSR1, wait for the screenshot line in $T/log, keep a copy o
 }
 
 # The same engine, device and passes: the images should be identical; allowed: RMSE 0.002 and
-# 0.02 per channel (linear). The window copy goes through a blit's sRGB encode instead of the PNG
-# writer's: within 2 codes of 8 bits, RMSE 0.01.
+# 0.02 per channel (linear). The window copy goes through the GPU's tone pass (float, a half-float
+# image) and a blit's sRGB encode instead of the CPU's tone map (double) and the PNG writer's:
+# within 2 codes of 8 bits, RMSE 0.01.
 SAME_RMSE=0.002 SAME_MAX=0.02 WIN_RMSE=0.01 WIN_MAX=0.05
 
 case "$MODE" in
@@ -92,6 +93,39 @@ shot)
   check "heart: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
   check "heart: not blank" "$CMP" varied "$T/v.png" 0.2
+
+  # The look: the window goes through the tone map and exposure of nacre render's PNG (the GPU's
+  # tone pass against the CPU's, from one nacre/tonemap.h); none is another picture.
+  expect 0 "heart, tonemap none" -- "$NACRE" view materials/heart.json --size $S --frames 3 --beat off --no-panel \
+    --tonemap none --screenshot "$T/vn.png" --window-screenshot "$T/wn.png"
+  render materials/heart.json --size $S --tonemap none -o "$T/rn.png"
+  check "tonemap none: viewer screenshot = nacre render" "$CMP" same "$T/vn.png" "$T/rn.png" $SAME_RMSE $SAME_MAX
+  check "tonemap none: window = nacre render" "$CMP" same "$T/wn.png" "$T/rn.png" $WIN_RMSE $WIN_MAX
+  check "tonemap: neutral's window is not none's" "$CMP" differ "$T/w.png" "$T/wn.png" 0.01
+  check "tonemap: neutral's window = nacre render's PNG" "$CMP" same "$T/w.png" "$T/r.png" $WIN_RMSE $WIN_MAX
+  for look in "aces 1.5" "agx -1"; do
+    read -r op ev <<<"$look"
+    expect 0 "heart, tonemap $op exposure $ev" -- "$NACRE" view materials/heart.json --size $S --frames 3 --beat off \
+      --no-panel --tonemap "$op" --exposure "$ev" --window-screenshot "$T/wl.png"
+    render materials/heart.json --size $S --tonemap "$op" --exposure "$ev" -o "$T/rl.png"
+    check "tonemap $op, exposure $ev: window = nacre render" "$CMP" same "$T/wl.png" "$T/rl.png" $WIN_RMSE $WIN_MAX
+    check "tonemap $op, exposure $ev: not neutral's" "$CMP" differ "$T/wl.png" "$T/w.png" 0.01
+  done
+  hasnt "$T/err" "validation error" "tonemap validation"
+
+  # Shadows: --shadows off seeds the checkbox; the sphere's shadow leaves the plane.
+  P=tests/data/scenes/shadow_plane.json
+  expect 0 "shadow plane" -- "$NACRE" view $P --size 96x96 --frames 3 --no-panel --screenshot "$T/vs.png"
+  expect 0 "shadow plane, off" -- "$NACRE" view $P --size 96x96 --frames 3 --no-panel --shadows off \
+    --screenshot "$T/vso.png"
+  hasnt "$T/err" "validation error" "shadows validation"
+  render $P --size 96x96 -o "$T/rs.png"
+  render $P --size 96x96 --shadows off -o "$T/rso.png"
+  check "shadows: viewer = nacre render" "$CMP" same "$T/vs.png" "$T/rs.png" $SAME_RMSE $SAME_MAX
+  check "shadows off: viewer = nacre render --shadows off" "$CMP" same "$T/vso.png" "$T/rso.png" $SAME_RMSE $SAME_MAX
+  check "shadows: off is another picture" "$CMP" differ "$T/vs.png" "$T/vso.png" 0.002
+  expect 2 "view, bad --shadows" -- "$NACRE" view materials/heart.json --frames 1 --shadows maybe
+  expect 2 "view, bad --tonemap" -- "$NACRE" view materials/heart.json --frames 1 --tonemap filmic
 
   # An environment (an installed HDRI, where blender-data is): the same light as nacre render's.
   HDRI=/usr/share/blender/datafiles/studiolights/world/forest.exr

@@ -14,6 +14,11 @@ target_include_directories(test_view_apply PRIVATE ${PROJECT_SOURCE_DIR}/tools/v
 nacre_add_test(NAME test_view_env SOURCES test_view_env.c ${PROJECT_SOURCE_DIR}/tools/view/env_state.c CPU)
 target_include_directories(test_view_env PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 
+# The viewer's look (tools/view/look.c, no window): the shadows checkbox over the lights, a
+# scene's tone map seeding it, its screenshots tone-mapped as nacre render's PNG.
+nacre_add_test(NAME test_view_look SOURCES test_view_look.c ${PROJECT_SOURCE_DIR}/tools/view/look.c CPU)
+target_include_directories(test_view_look PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)
 

@@ -90,6 +90,15 @@ nacre_result cli_env_load(const cli_env *e, float sh[NACRE_ENV_SH][3], nacre_err
  * radiance that frame->env_specular then points at, with the option's intensity and rotation. */
 nacre_result cli_env_frame(const cli_env *e, nacre_frame_desc *frame, nacre_env_specular *spec, nacre_error *err);
 
+/* --tonemap none|neutral|aces|agx and --exposure EV (nacre render's PNG, nacre view's window):
+ * 1 when taken, 0 when not one of them, CLI_USAGE after a message on a bad value. */
+typedef struct cli_look {
+    nacre_tonemap tonemap;
+    double exposure;
+    bool tonemap_set, exposure_set; /* given: a scene file's keys give way */
+} cli_look;
+int cli_look_option(const char *cmd, int argc, char **argv, int *i, cli_look *l);
+
 /* --background env|transparent|R,G,B (nacre render): 1 when taken (into bg), 0 when not it,
  * CLI_USAGE after a message on a bad value. cli_background_apply puts it behind img: the
  * environment's file is read again (env_path: --env's, else a scene's), the camera from frame

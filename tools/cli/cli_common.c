@@ -301,6 +301,25 @@ bool cli_png_or_exr(const char *path)
 
 bool cli_is_exr(const char *path) { return !strcasecmp(extension(path), ".exr"); }
 
+int cli_look_option(const char *cmd, int argc, char **argv, int *i, cli_look *l)
+{
+    bool tm = !strcmp(argv[*i], "--tonemap");
+    if (!tm && strcmp(argv[*i], "--exposure")) return 0;
+    if (*i + 1 >= argc) return cli_fail(CLI_USAGE, "%s: %s needs a value", cmd, argv[*i]);
+    const char *v = argv[++*i];
+    float ev;
+    if (tm) {
+        if (!nacre_tonemap_from_name(v, &l->tonemap))
+            return cli_fail(CLI_USAGE, "%s: --tonemap wants none, neutral, aces or agx, got \"%s\"", cmd, v);
+        l->tonemap_set = true;
+    } else {
+        if (cli_parse_floats(v, &ev, 1) != 1 || ev < -20 || ev > 20)
+            return cli_fail(CLI_USAGE, "%s: --exposure wants EV from -20 to 20, got \"%s\"", cmd, v);
+        l->exposure = ev, l->exposure_set = true;
+    }
+    return 1;
+}
+
 int cli_background_option(const char *cmd, int argc, char **argv, int *i, nacre_background *bg)
 {
     if (strcmp(argv[*i], "--background")) return 0;

@@ -93,9 +93,7 @@ typedef struct render_opts {
     int samples;
     cli_env env;
     nacre_background background;
-    nacre_tonemap tonemap;
-    double exposure;
-    bool tonemap_set, exposure_set;
+    cli_look look; /* --tonemap, --exposure */
     nacre_shading_path path;
     bool animate, validate, verbose, list_devices, progress;
     bool skin_cpu, skin_set; /* --skin cpu; --skin given */
@@ -114,6 +112,7 @@ static int parse(int argc, char **argv, render_opts *o)
         if (!taken) taken = cli_shadows_option("render", argc, argv, &i, &o->scene);
         if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
         if (!taken) taken = cli_background_option("render", argc, argv, &i, &o->background);
+        if (!taken) taken = cli_look_option("render", argc, argv, &i, &o->look);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices") ||
@@ -134,15 +133,6 @@ static int parse(int argc, char **argv, render_opts *o)
                 return cli_fail(CLI_USAGE, "render: --frames wants a count from 1 to 100000, got \"%s\"", v);
             }
             ++i;
-        } else if (!strcmp(a, "--tonemap")) {
-            if (!nacre_tonemap_from_name(v, &o->tonemap))
-                return cli_fail(CLI_USAGE, "render: --tonemap wants none, neutral, aces or agx, got \"%s\"", v);
-            o->tonemap_set = true, ++i;
-        } else if (!strcmp(a, "--exposure")) {
-            float ev;
-            if (cli_parse_floats(v, &ev, 1) != 1 || ev < -20 || ev > 20)
-                return cli_fail(CLI_USAGE, "render: --exposure wants EV from -20 to 20, got \"%s\"", v);
-            o->exposure = ev, o->exposure_set = true, ++i;
         } else if (!strcmp(a, "--aa")) {
             if (!cli_parse_int(v, 1, 16, &o->samples) ||
                 (o->samples != 1 && o->samples != 4 && o->samples != 9 && o->samples != 16))
@@ -300,8 +290,8 @@ int cli_render(int argc, char **argv)
     }
     /* PNG is display-referred: the scene file's transform unless the command line gives one. */
     if (!cli_is_exr(o.output)) {
-        nacre_tonemap tm = o.tonemap_set || !scene || !scene->has_tonemap ? o.tonemap : scene->tonemap;
-        double ev = o.exposure_set || !scene || !scene->has_exposure ? o.exposure : scene->exposure;
+        nacre_tonemap tm = o.look.tonemap_set || !scene || !scene->has_tonemap ? o.look.tonemap : scene->tonemap;
+        double ev = o.look.exposure_set || !scene || !scene->has_exposure ? o.look.exposure : scene->exposure;
         nacre_image_tonemap(&img, tm, ev);
     }
     if (nacre_image_write(o.output, &img, &err) != NACRE_OK) {

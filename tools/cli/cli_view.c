@@ -29,6 +29,12 @@ static void usage(FILE *f)
             "                          such as lavapipe, unless --frames is given)\n"
             "  --env FILE              environment light, as nacre render's (with --env-intensity X,\n"
             "                          --env-rotation DEG; a scene's own environment otherwise)\n"
+            "  --tonemap OP            none | neutral | aces | agx: the window's and the PNG\n"
+            "                          screenshots' display transform, as nacre render's (default: a\n"
+            "                          scene's \"tonemap\", else neutral; the panel's Look section)\n"
+            "  --exposure EV           scales the light by 2^EV before the tone map (default 0)\n"
+            "  --shadows on|off        every light's shadow maps (default: each light's own; the\n"
+            "                          panel's shadows checkbox)\n"
             "  --aa 1|4|9|16           samples per pixel, supersampled (default 4 on GPUs; 1 on CPU\n"
             "                          devices, which render at half size, and with --frames, so\n"
             "                          screenshots match nacre render's default)\n"
@@ -64,6 +70,7 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
 {
     *o = (view_opts){.beat = -1};
     cli_scene sc = cli_scene_defaults(1280, 800);
+    cli_look look = {0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -72,6 +79,8 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         }
         int taken = cli_scene_option("view", argc, argv, &i, false, &sc);
         if (!taken) taken = cli_env_option("view", argc, argv, &i, env);
+        if (!taken) taken = cli_shadows_option("view", argc, argv, &i, &sc);
+        if (!taken) taken = cli_look_option("view", argc, argv, &i, &look);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel");
@@ -123,6 +132,9 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         return cli_fail(CLI_USAGE, "view: --mesh does not apply to a scene file: the scene names its meshes");
     if (o->scene && o->beat == 1) return cli_fail(CLI_USAGE, "view: --beat does not apply to a scene file");
     o->view_set = sc.view_set, o->light_set = sc.light_set;
+    o->shadows = sc.shadows;
+    o->tonemap = look.tonemap, o->tonemap_set = look.tonemap_set;
+    o->exposure = (float)look.exposure, o->exposure_set = look.exposure_set;
     o->mesh = sc.mesh, o->width = sc.width, o->height = sc.height, o->view_n = sc.view_n;
     memcpy(o->view, sc.view, sizeof o->view);
     memcpy(o->light, sc.light, sizeof o->light);

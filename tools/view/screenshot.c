@@ -4,10 +4,11 @@
 
 #include "screenshot.h"
 
-nacre_result view_screenshot_engine(nacre_renderer *r, const char *path, nacre_error *err)
+nacre_result view_screenshot_engine(nacre_renderer *r, const char *path, const view_look *look, nacre_error *err)
 {
     nacre_image img = {0};
     nacre_result res = nacre_renderer_read_image(r, &img, err);
+    if (res == NACRE_OK) view_look_image(look, path, &img);
     if (res == NACRE_OK) res = nacre_image_write(path, &img, err);
     nacre_image_free(&img);
     return res;

@@ -13,6 +13,7 @@
 
 #include "nacre/util.h"
 #include "swapchain.h"
+#include "tone_pass.h"
 
 #define FAIL(err, rc, ...) (snprintf((err)->message, sizeof (err)->message, __VA_ARGS__), (err)->code = (rc))
 #define VKF(err, call)                                                                  \
@@ -377,6 +378,11 @@ nacre_result view_swap_frame(view_swap *s, const view_source *src, view_draw_fn 
     VkCommandBufferBeginInfo bi = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
                                    .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
     VKF(err, vkBeginCommandBuffer(cmd, &bi));
+    view_source toned;
+    if (s->tone && src && src->image && src->width && src->height) {
+        if ((r = view_tone_record(s->tone, cmd, src, &toned, err))) return r;
+        src = &toned;
+    }
     VkImage target = s->images[idx];
     const VkPipelineStageFlags T = VK_PIPELINE_STAGE_TRANSFER_BIT;
     if (s->stage) {
@@ -447,4 +453,16 @@ void view_swap_destroy(view_swap *s)
     if (s->pool) vkDestroyCommandPool(s->device, s->pool, NULL);
     if (s->pass) vkDestroyRenderPass(s->device, s->pass, NULL);
     memset(s, 0, sizeof *s);
+}
+
+bool view_swap_memory_type(const view_swap *s, uint32_t bits, VkMemoryPropertyFlags want, uint32_t *out)
+{
+    return memory_type(s, bits, want, out);
+}
+
+void view_swap_barrier(VkCommandBuffer cmd, VkImage image, uint32_t layer, VkImageLayout from, VkImageLayout to,
+                       VkPipelineStageFlags src_stage, VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
+                       VkAccessFlags dst_access)
+{
+    barrier(cmd, image, layer, from, to, src_stage, src_access, dst_stage, dst_access);
 }

@@ -10,6 +10,8 @@
 
 #define VIEW_MAX_IMAGES 8
 
+struct view_tone;
+
 typedef struct view_swap {
     VkPhysicalDevice physical;
     VkDevice device;
@@ -43,6 +45,7 @@ typedef struct view_swap {
     VkPhysicalDeviceMemoryProperties mem;
     bool stale;                 /* out of date or suboptimal: recreate before the next frame */
     bool presented;             /* the last view_swap_frame reached the screen */
+    struct view_tone *tone;     /* the display transform the source goes through (tone_pass.h), or NULL */
 } view_swap;
 
 /* What to show: an image of the engine's, aspect-fitted and centred. */
@@ -64,5 +67,11 @@ nacre_result view_swap_resize(view_swap *s, uint32_t width, uint32_t height, boo
 nacre_result view_swap_frame(view_swap *s, const view_source *src, view_draw_fn draw, void *user,
                              nacre_image *shot, nacre_error *err);
 void view_swap_destroy(view_swap *s);
+/* For the passes that feed the swapchain (tone_pass.c): a memory type with `want` among `bits`,
+ * and one image barrier on one layer. */
+bool view_swap_memory_type(const view_swap *s, uint32_t bits, VkMemoryPropertyFlags want, uint32_t *out);
+void view_swap_barrier(VkCommandBuffer cmd, VkImage image, uint32_t layer, VkImageLayout from, VkImageLayout to,
+                       VkPipelineStageFlags src_stage, VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
+                       VkAccessFlags dst_access);
 
 #endif

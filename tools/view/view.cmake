@@ -23,6 +23,7 @@ target_sources(nacre_cli PRIVATE
   view/ui_setup.c
   view/window.c
   view/swapchain.c
+  view/tone_pass.c
   view/camera.c
   view/reload.c
   view/pulse.c
@@ -30,9 +31,27 @@ target_sources(nacre_cli PRIVATE
   view/panel.c
   view/env_state.c
   view/env_panel.c
+  view/look.c
+  view/look_panel.c
   view/panel_scene.c
   view/scene_doc.c
   view/viewer_scene.c)
 target_link_libraries(nacre_cli PRIVATE nacre_imgui_wrap PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
 target_compile_definitions(nacre_cli PRIVATE NACRE_HAVE_VIEW)
+# The tone pass's SPIR-V (shaders/tonemap.comp.glsl), compiled as shaders/CMakeLists.txt compiles
+# the engine's modules (a depfile for nacre/tonemap.h) but kept out of programs.def: only the
+# viewer uses it, and the engine's module tables stay the engine's.
+set(view_spv_dir ${CMAKE_CURRENT_BINARY_DIR}/view_spv)
+file(MAKE_DIRECTORY ${view_spv_dir})
+add_custom_command(
+  OUTPUT ${view_spv_dir}/spv_view.h
+  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${PROJECT_SOURCE_DIR}/shaders
+          -I${PROJECT_SOURCE_DIR}/shaders/include --vn nacre_spv_tonemap_comp --depfile ${view_spv_dir}/spv_view.h.d
+          -o ${view_spv_dir}/spv_view.h ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp.glsl -S comp
+  DEPENDS ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp.glsl
+  DEPFILE ${view_spv_dir}/spv_view.h.d
+  COMMENT "glslang tonemap.comp (nacre view)"
+  VERBATIM)
+target_sources(nacre_cli PRIVATE ${view_spv_dir}/spv_view.h)
+target_include_directories(nacre_cli PRIVATE ${view_spv_dir})
 set_target_properties(nacre_cli PROPERTIES LINKER_LANGUAGE CXX)

@@ -5,10 +5,12 @@
 #include "camera.h"
 #include "document.h"
 #include "env_state.h"
+#include "look.h"
 #include "panel.h"
 #include "playback.h"
 #include "scene_doc.h"
 #include "swapchain.h"
+#include "tone_pass.h"
 #include "ui_setup.h"
 #include "viewer.h"
 #include "window.h"
@@ -56,6 +58,8 @@ typedef struct view_state {
 
     view_camera cam;
     view_env env;                  /* the environment lighting the view (env_state.c) */
+    view_look look;                /* tone map, exposure, shadows (look.c) */
+    view_tone tone;                /* the window's display transform (tone_pass.c) */
 
     float frame_ms[FRAME_HISTORY];
     int frame_i;

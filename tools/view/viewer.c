@@ -16,6 +16,7 @@
 #include "console.h"
 #include "document.h"
 #include "env_panel.h"
+#include "look.h"
 #include "imgui_wrap.h"
 #include "nacre/util.h"
 #include "panel.h"
@@ -139,6 +140,7 @@ static bool engine_frame(view_state *v)
     nacre_frame_desc fd;
     if (v->scene_mode) viewer_scene_frame(v, &fd);
     else view_camera_frame(&v->cam, &fd);
+    view_look_frame(&v->look, &fd); /* the shadows checkbox */
     /* The panel's (or --env's, or a dropped) environment, else a scene file's own. */
     if (v->env.path[0]) view_env_frame(&v->env, &fd);
     else if (v->scene_mode && v->scene.scene) {
@@ -200,6 +202,8 @@ static void panel_frame(view_state *v)
                         .play = v->scene_mode ? NULL : &v->play};
     view_panel_build(&v->panel, &v->doc, &io);
     if (view_env_panel(&v->env)) v->need_render = true;
+    bool relight;
+    if (view_look_panel(&v->look, &relight) && relight) v->need_render = true;
     if (io.pick >= 0) viewer_scene_select(v, io.pick);
     if (io.mesh) set_mesh(v, io.mesh);
     if (io.beat_changed) v->beat = io.beat, beat_toggled(v);
@@ -278,7 +282,7 @@ static void engine_shot(view_state *v)
     }
     nacre_error err = {0};
     if (!v->renderer || !v->have_frame) view_doc_message(d, "screenshot: nothing rendered yet");
-    else if (view_screenshot_engine(v->renderer, path, &err) != NACRE_OK)
+    else if (view_screenshot_engine(v->renderer, path, &v->look, &err) != NACRE_OK)
         view_doc_message(d, "screenshot failed: %s", err.message);
     else {
         view_doc_message(d, "screenshot %s", path);
@@ -466,6 +470,7 @@ static int frame_loop(view_state *v)
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
+        v->tone.op = v->look.tonemap, v->tone.exposure = v->look.exposure;
         if (view_swap_frame(&v->swap, &src, draw_ui, v, want_shot ? &shot : NULL, &err) != NACRE_OK) {
             cli_error("view: %s", err.message);
             return CLI_FAIL;
@@ -501,6 +506,7 @@ static void teardown(view_state *v)
     if (v->ctx) vkDeviceWaitIdle(nacre_vk_device(v->ctx));
     view_ui_stop(&v->ui, v->ctx);
     nacre_renderer_destroy(v->renderer);
+    view_tone_destroy(&v->tone);
     view_swap_destroy(&v->swap);
     nacre_context_destroy(v->ctx); /* destroys the surface too */
     view_window_destroy(v->window);
@@ -526,6 +532,9 @@ int view_run(const view_opts *o)
     int rc = CLI_FAIL;
     view_env_init(&v->env, NULL);
     v->env.intensity = o->env_intensity, v->env.rotation = o->env_rotation;
+    view_look_init(&v->look, o->shadows);
+    v->look.tonemap = o->tonemap_set ? o->tonemap : v->look.tonemap, v->look.tonemap_set = o->tonemap_set;
+    v->look.exposure = o->exposure, v->look.exposure_set = o->exposure_set;
     if (o->env_path && !view_env_load(&v->env, o->env_path)) {
         cli_error("view: %s", v->env.error);
         goto done;
@@ -576,6 +585,11 @@ int view_run(const view_opts *o)
         cli_error("view: %s", err.message);
         goto done;
     }
+    if (view_tone_create(&v->tone, &v->swap, &err) != NACRE_OK) {
+        cli_error("view: %s", err.message);
+        goto done;
+    }
+    v->swap.tone = &v->tone;
     /* Interactively, CPU devices (lavapipe) render at half the window size to stay responsive;
      * scripted runs render at full size, so screenshots match nacre render at --size. */
     if (o->render_scale) v->render_scale = o->render_scale;
@@ -594,7 +608,7 @@ int view_run(const view_opts *o)
         if (!v->renderer || !v->have_frame) {
             cli_error("view: no frame was rendered, so no screenshot");
             rc = CLI_FAIL;
-        } else if (view_screenshot_engine(v->renderer, o->screenshot, &err) != NACRE_OK) {
+        } else if (view_screenshot_engine(v->renderer, o->screenshot, &v->look, &err) != NACRE_OK) {
             cli_error("view: %s", err.message);
             rc = CLI_FAIL;
         } else {

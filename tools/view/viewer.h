@@ -4,7 +4,7 @@
 
 #include <stdbool.h>
 
-#include "nacre/limits.h"
+#include "nacre/nacre.h"
 
 typedef struct view_opts {
     const char *material;      /* the file to view and watch */
@@ -20,6 +20,10 @@ typedef struct view_opts {
     int samples;               /* supersampling per pixel; 0: 4 on GPUs interactively, else 1 */
     const char *env_path;      /* --env (NULL: none); the panel's list and a dropped file change it */
     float env_intensity, env_rotation;
+    nacre_tonemap tonemap;     /* --tonemap, with tonemap_set; else a scene's, else neutral */
+    float exposure;            /* --exposure EV, with exposure_set */
+    bool tonemap_set, exposure_set;
+    nacre_light_shadows shadows; /* --shadows on|off; DEFAULT: each light's own */
     float view[3];
     int view_n;
     float light[2];

@@ -57,6 +57,7 @@ bool viewer_scene_start(view_state *v)
     view_camera_fit_bounds(&v->cam, s->bounds_min, s->bounds_max);
     if (s->has_camera && !v->opts->view_set) orbit_from_scene(&v->cam, s);
     v->scene_lights = s->has_lights && !v->opts->light_set;
+    view_look_seed_scene(&v->look, s); /* its "tonemap" and "exposure", unless given */
     select_first(v);
     if (s->notes[0]) view_log("%s", s->notes);
     return true;
