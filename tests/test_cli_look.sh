@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # nacre render's look options (docs/lookdev.md): --env lights the picture; --tonemap and --exposure change the PNG and
-# never the EXR; a scene file's "tonemap"/"exposure" act as the options and give way to them;
+# never the EXR; a scene file's "tonemap"/"exposure"/"background" act as the options and give way to them;
 # --aa N supersamples (the stats' targets) and --aa 1 makes nothing larger. Bad values exit 2 (1
 # in a scene file, at file:line:col). Ends with the "N passed, N failed" line.
 set -u
@@ -66,6 +66,28 @@ pb=$("$PIXELS" partial "$T/bg.exr")
 "$PIXELS" same "$T/bg.exr" "$T/aa4.exr" && bad "--background R,G,B changed nothing" || ok
 expect 2 "background bad" -- R --background red -o "$T/bgx.png"
 expect 1 "background env without one" -- R --background env -o "$T/bgx.png"
+# A scene file's "background": as --background gives it; the command line's wins; bad values
+# at file:line:col.
+printf '{ "nacre_scene": 1, "background": [0.2, 0.3, 0.4],\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/bg_scene.json"
+expect 0 "scene background" -- "$NACRE" render "$T/bg_scene.json" --size 48x48 --aa 4 -o "$T/sbg.exr"
+expect 0 "scene background as cli" -- "$NACRE" render "$T/plain.json" --size 48x48 --aa 4 --background 0.2,0.3,0.4 -o "$T/sbg_cli.exr"
+expect 0 "scene background, none" -- "$NACRE" render "$T/plain.json" --size 48x48 --aa 4 -o "$T/sbg_none.exr"
+expect 0 "scene background over" -- "$NACRE" render "$T/bg_scene.json" --size 48x48 --aa 4 --background transparent -o "$T/sbg_over.exr"
+"$PIXELS" same "$T/sbg.exr" "$T/sbg_cli.exr" && ok || bad "the scene's background is not --background's"
+"$PIXELS" same "$T/sbg.exr" "$T/sbg_none.exr" && bad "the scene's background changed nothing" || ok
+"$PIXELS" same "$T/sbg_over.exr" "$T/sbg_none.exr" && ok || bad "--background does not win over the scene's"
+printf '{ "nacre_scene": 1, "background": "transparent",\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/bg_t.json"
+expect 0 "scene background transparent" -- "$NACRE" render "$T/bg_t.json" --size 48x48 --aa 4 -o "$T/sbg_t.exr"
+"$PIXELS" same "$T/sbg_t.exr" "$T/sbg_none.exr" && ok || bad "a scene's transparent background is not the default"
+bg_bad() { # NAME VALUE LOCATION MESSAGE
+  printf '{ "nacre_scene": 1,\n  "background": %s, "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$2" "$PWD" > "$T/$1.json"
+  expect 1 "scene background $1" -- "$NACRE" check "$T/$1.json"; has "$T/err" "$1.json:$3: $4" "scene background $1"
+}
+bg_bad bg_word '"sky"' 2:17 '"background" is "env", "transparent" or \[r, g, b\], not "sky"'
+bg_bad bg_num 3 2:17 '"background" is "env", "transparent" or \[r, g, b\], not a number'
+bg_bad bg_two '[1, 2]' 2:17 '"background" must be an array of 3 numbers'
+bg_bad bg_neg '[1, -2, 0]' 2:21 ''
+bg_bad bg_env '"env"' 2:17 '"background": "env" needs the scene.s "environment"'
 
 # The environment: an image of radiance changes the picture; at intensity 0 it is no light at
 # all; a missing or broken file exits 1, a bad number 2.
@@ -101,6 +123,12 @@ if [ -r "$HDRI" ]; then
   expect 0 "scene env over" -- "$NACRE" render "$T/env_scene.json" --size 48x48 --env "$HDRI" --env-intensity 0 -o "$T/so.exr"
   expect 0 "scene plain exr" -- "$NACRE" render "$T/plain.json" --size 48x48 -o "$T/sp.exr"
   "$PIXELS" same "$T/so.exr" "$T/sp.exr" && ok || bad "--env does not win over the scene's environment"
+  # "background": "env" is the scene's environment behind it, as --background env.
+  sed 's/"nacre_scene": 1,/"nacre_scene": 1, "background": "env",/' "$T/env_scene.json" > "$T/env_bg_scene.json"
+  expect 0 "scene env background" -- "$NACRE" render "$T/env_bg_scene.json" --size 48x48 -o "$T/seb.exr"
+  expect 0 "scene env background as cli" -- "$NACRE" render "$T/env_scene.json" --size 48x48 --background env -o "$T/seb_cli.exr"
+  "$PIXELS" same "$T/seb.exr" "$T/seb_cli.exr" && ok || bad "the scene's env background is not --background env's"
+  "$PIXELS" same "$T/seb.exr" "$T/se.exr" && bad "the scene's env background changed nothing" || ok
 fi
 printf '{ "nacre_scene": 1, "environment": { "intensity": 2 },\n  "objects": [ { "mesh": "sphere", "material": "%s/materials/heart.json" } ] }\n' "$PWD" > "$T/env_nomap.json"
 expect 1 "scene env no map" -- "$NACRE" check "$T/env_nomap.json"; has "$T/err" 'env_nomap.json:1:36: an environment needs a "map"' "scene env no map"

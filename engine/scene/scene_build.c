@@ -350,6 +350,7 @@ nacre_result scene_build(json_doc *d, const scene_desc *desc, const char *base_d
     if (desc->env_map && (r = load_environment(&b, desc))) return r;
     s->has_tonemap = desc->has_tonemap, s->tonemap = desc->tonemap;
     s->has_exposure = desc->has_exposure, s->exposure = (float)desc->exposure;
+    s->has_background = desc->has_background, s->background = desc->background;
     for (int k = 0; k < 3; k++) s->bounds_min[k] = INFINITY, s->bounds_max[k] = -INFINITY;
     for (uint32_t i = 0; i < s->object_count; i++)
         for (int k = 0; k < 3; k++) {

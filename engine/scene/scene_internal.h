@@ -41,6 +41,9 @@ typedef struct scene_desc {
     bool has_tonemap, has_exposure;
     nacre_tonemap tonemap;
     double exposure;
+    bool has_background;
+    nacre_background background; /* kind and colour; the environment is the scene's */
+    size_t background_off;
     char *env_map;               /* "environment"'s map as written; NULL without one */
     size_t env_off;
     double env_intensity, env_rotation;

@@ -12,7 +12,7 @@
 
 /* The keys of one object kind, in slot order (json_members_once). */
 static const char *const top_keys[] = {"nacre_scene", "objects", "lights", "camera", "texel_density",
-                                       "tonemap", "exposure", "environment", NULL};
+                                       "tonemap", "exposure", "environment", "background", NULL};
 static const char *const entry_keys[] = {"mesh", "material", "materials", "translate", "rotate",
                                          "scale", "texel_density", NULL};
 static const char *const light_keys[] = {"type", "direction", "yaw", "pitch", "position", "color", "intensity", "shadows", NULL};
@@ -402,6 +402,31 @@ static nacre_result read_tonemap(json_doc *d, int vi, scene_desc *o)
     return r;
 }
 
+/* "background": "env", "transparent" or [r, g, b] (linear, 0 or more), as nacre render's
+ * --background; "env" needs the scene's "environment" (checked once every key is read). */
+static nacre_result read_background(json_doc *d, int vi, scene_desc *o)
+{
+    o->has_background = true, o->background_off = json_off(d, vi);
+    json_kind k = json_kind_of(d, vi);
+    if (k == JSON_ARRAY) {
+        o->background.kind = NACRE_BACKGROUND_COLOR;
+        return read_vec3f(d, vi, "background", 0, 1e6, o->background.color);
+    }
+    if (k != JSON_STRING)
+        return json_error(d, o->background_off, "\"background\" is \"env\", \"transparent\" or [r, g, b], not %s",
+                          json_kind_name(k));
+    char *name = NULL, shown[64];
+    nacre_result r = json_string(d, vi, &name);
+    if (r) return r;
+    if (!strcmp(name, "env")) o->background.kind = NACRE_BACKGROUND_ENV;
+    else if (!strcmp(name, "transparent")) o->background.kind = NACRE_BACKGROUND_TRANSPARENT;
+    else
+        r = json_error(d, o->background_off, "\"background\" is \"env\", \"transparent\" or [r, g, b], not \"%s\"",
+                       json_show(name, strlen(name), shown, sizeof shown));
+    free(name);
+    return r;
+}
+
 nacre_result scene_read(json_doc *d, scene_desc *o)
 {
     memset(o, 0, sizeof *o);
@@ -437,11 +462,14 @@ nacre_result scene_read(json_doc *d, scene_desc *o)
             r = json_number_in(d, vi, "exposure", -EXPOSURE_MAX, EXPOSURE_MAX, &o->exposure);
             break;
         case 7: r = read_environment(d, vi, o); break;
+        case 8: r = read_background(d, vi, o); break;
         default: break; /* the version, checked first */
         }
         if (r) return r;
     }
     if (!o->entries) return json_error(d, json_off(d, 0), "missing required key \"objects\"");
+    if (o->has_background && o->background.kind == NACRE_BACKGROUND_ENV && !o->env_map)
+        return json_error(d, o->background_off, "\"background\": \"env\" needs the scene's \"environment\"");
     return NACRE_OK;
 }
 

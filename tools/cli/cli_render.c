@@ -59,7 +59,8 @@ static void usage(FILE *f)
             "  --env-intensity X       the environment's radiance times X (default 1)\n"
             "  --env-rotation DEG      the environment turned about +Y (default 0)\n"
             "  --background BG         env | transparent | R,G,B (linear): behind the objects (default\n"
-            "                          transparent, alpha 0; env needs --env or a scene's environment)\n"
+            "                          a scene's \"background\", else transparent, alpha 0; env needs\n"
+            "                          --env or a scene's environment)\n"
             "  --aa N                  anti-aliasing: N samples per pixel, 1, 4, 9 or 16 (default 1),\n"
             "                          supersampled and box-filtered; edges get fractional alpha\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
@@ -93,6 +94,7 @@ typedef struct render_opts {
     int samples;
     cli_env env;
     nacre_background background;
+    bool background_set; /* given: a scene's "background" gives way */
     cli_look look; /* --tonemap, --exposure */
     nacre_shading_path path;
     bool animate, validate, verbose, list_devices, progress;
@@ -111,7 +113,8 @@ static int parse(int argc, char **argv, render_opts *o)
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
         if (!taken) taken = cli_shadows_option("render", argc, argv, &i, &o->scene);
         if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
-        if (!taken) taken = cli_background_option("render", argc, argv, &i, &o->background);
+        if (!taken && (taken = cli_background_option("render", argc, argv, &i, &o->background)) == 1)
+            o->background_set = true;
         if (!taken) taken = cli_look_option("render", argc, argv, &i, &o->look);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
@@ -279,10 +282,11 @@ int cli_render(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
-    /* The background, in linear light (the tone map takes it with the objects); --env's
-     * environment, else the scene's. */
+    /* The background, in linear light (the tone map takes it with the objects): --background,
+     * else the scene's; of --env's environment, else the scene's. */
     const char *env_path = o.env.path ? o.env.path : scene && scene->has_environment ? scene->env_map : NULL;
-    if (cli_background_apply(&o.background, env_path, o.env.path ? o.env.intensity : fd.env_intensity,
+    const nacre_background *bg = o.background_set || !scene || !scene->has_background ? &o.background : &scene->background;
+    if (cli_background_apply(bg, env_path, o.env.path ? o.env.intensity : fd.env_intensity,
                              o.env.path ? o.env.rotation : fd.env_rotation_deg, &fd, scene ? scene->bounds_min : mesh->bounds_min,
                              scene ? scene->bounds_max : mesh->bounds_max, &img, &err) != NACRE_OK) {
         cli_error("%s", err.message);

@@ -92,6 +92,10 @@ typedef struct nacre_scene {
     char *env_map;                 /* its file, resolved (for a background of it) */
     nacre_tonemap tonemap;
     float exposure;
+    /* The file's "background" (kind and colour; ENV is the scene's environment, env_map) for its
+     * renders, as nacre render --background; has_background false: the tool's own (transparent). */
+    bool has_background;
+    nacre_background background;
     float bounds_min[3], bounds_max[3]; /* of all objects */
     /* What was approximated or left out on the way (a spot light drawn as a point light, lights
      * past NACRE_MAX_LIGHTS, an orthographic camera), one per line; "" when nothing was. */
