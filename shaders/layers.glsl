@@ -364,7 +364,7 @@ vec4 shade(Surface s)
         /* A metal's light is its highlight alone: metallic takes the layers' light away. */
         colour = colour * (1.0 - metallic) + ggx_highlight(s.P, s.N, N0w, Vw, base0, roughness, metallic);
         if ((SURFACE & uint(NACRE_SURFACE_ENV_SPECULAR)) != 0u)
-            colour += env_ggx(N0w, Vw, mix(vec3(0.04), base0, metallic), roughness);
+            colour += env_ggx(N0w, Vw, mix(vec3(0.04), base0, metallic), roughness, surface_occlusion(s.uv, s.footprint));
     } else if (SPECULAR != 0u) {
         /* The wet look: Blinn-Phong on the normal-mapped outer surface. */
         [[unroll]] for (int i = 0; i < LIGHTS; ++i) {
@@ -380,7 +380,7 @@ vec4 shade(Surface s)
         /* The interface's reflectance at the view for the whole lobe (docs/lookdev.md). */
         if ((SURFACE & uint(NACRE_SURFACE_ENV_SPECULAR)) != 0u)
             colour += (OPTICS == 2u ? fresnel_dielectric(dot(N0w, Vw), IOR) : 1.0) *
-                      env_blinn_phong(N0w, Vw, frame.spec_strength, frame.spec_power);
+                      env_blinn_phong(N0w, Vw, frame.spec_strength, frame.spec_power, surface_occlusion(s.uv, s.footprint));
     }
     /* Emission, unlit: seen as it is, whatever lights the surface. */
     if ((SURFACE & uint(NACRE_SURFACE_EMISSION)) != 0u)

@@ -1,7 +1,7 @@
 # GPU tests of the renderer on lavapipe (validation on): known answers, resources left out,
 # grazing views, fragment vs compute, every sample material, golden images, supersampling.
 set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env stage shadow
-  envspec envcost)
+  envspec envcost envao)
 foreach(t ${NACRE_RENDER_TESTS})
   nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c)
   target_link_libraries(test_render_${t} PRIVATE nacre_test_render)
@@ -10,7 +10,7 @@ foreach(t ${NACRE_RENDER_TESTS})
 endforeach()
 # The environment against the CPU reference, where it is built.
 if(TARGET nacre_ref)
-  foreach(t env envspec)
+  foreach(t env envspec envao)
     target_link_libraries(test_render_${t} PRIVATE nacre_ref)
     target_compile_definitions(test_render_${t} PRIVATE NACRE_HAVE_REF=1)
   endforeach()

@@ -140,6 +140,16 @@ static void bounce_layer(ref_pixel *px, double alpha, const double B[3], const d
     }
 }
 
+/* pbr.glsl's surface_occlusion: the ambient occlusion at the surface's uv, 1 + strength (R - 1),
+ * 1 without a map. */
+static double surface_occlusion(const ref_scene *sc, const ref_surface *s)
+{
+    if (sc->surface_map[REF_KIND_OPACITY] < 0) return 1.0;
+    double r;
+    ref_tex_box(&sc->opacity, sc->surface_map[REF_KIND_OPACITY], s->uv[0], s->uv[1], s->footprint * sc->opacity.w, &r);
+    return 1.0 + sc->occlusion_strength * (r - 1.0);
+}
+
 void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightmaps *lm, ref_counters *cnt)
 {
     const ref_layer *l = &sc->layers[k];
@@ -184,13 +194,8 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     if (k == 0) {
         /* per pixel in every lighting mode, as layers.glsl */
         ref_direct_light(sc, px->N0w, s->P, E);
-        /* layers.glsl's occlusion: the ambient alone, 1 + strength (R - 1). */
-        double ao = 1.0;
-        if (sc->surface_map[REF_KIND_OPACITY] >= 0) {
-            double r;
-            ref_tex_box(&sc->opacity, sc->surface_map[REF_KIND_OPACITY], s->uv[0], s->uv[1], s->footprint * sc->opacity.w, &r);
-            ao = 1.0 + sc->occlusion_strength * (r - 1.0);
-        }
+        /* layers.glsl's occlusion: the ambient alone. */
+        const double ao = surface_occlusion(sc, s);
         double A[3];
         ref_ambient_at(sc, px->N0w, A);
         for (int c = 0; c < 3; ++c) E[c] += ao * A[c];
@@ -329,15 +334,24 @@ static void env_at_reflection(const ref_scene *sc, const ref_pixel *px, double r
     for (int c = 0; c < 3; ++c) out[c] *= sc->env_intensity;
 }
 
-/* env_ggx(): pi (F0 A + B) times it. */
+/* env.glsl's env_specular_occlusion (Lagarde and de Rousiers 2014, section 4.10.2, at alpha =
+ * roughness^2): the share of the environment's specular the surface's ambient occlusion leaves. */
+static double env_specular_occlusion(const ref_scene *sc, const ref_pixel *px, double roughness)
+{
+    const double nv = fmax(ref_dot(px->N0w, px->Vw), 0.0), ao = surface_occlusion(sc, &px->s);
+    return fmin(fmax(pow(nv + ao, exp2(-16.0 * roughness * roughness - 1.0)) - 1.0 + ao, 0.0), 1.0);
+}
+
+/* env_ggx(): pi (F0 A + B) times it, occluded. */
 static void env_ggx(const ref_scene *sc, const ref_pixel *px, double roughness, double metallic, double col[3])
 {
     double L[3], dfg[3];
     env_at_reflection(sc, px, roughness, L);
     nacre_env_dfg_read(sc->env_dfg, fmax(ref_dot(px->N0w, px->Vw), 0.0), roughness, dfg);
+    const double so = env_specular_occlusion(sc, px, roughness);
     for (int c = 0; c < 3; ++c) {
         double F0 = 0.04 + (px->base0[c] - 0.04) * metallic;
-        col[c] += GGX_PI * L[c] * (F0 * dfg[0] + dfg[1]);
+        col[c] += GGX_PI * so * L[c] * (F0 * dfg[0] + dfg[1]);
     }
 }
 
@@ -348,7 +362,7 @@ static void env_blinn_phong(const ref_scene *sc, const ref_pixel *px, bool fres,
     double L[3], dfg[3];
     env_at_reflection(sc, px, roughness, L);
     nacre_env_dfg_read(sc->env_dfg, fmax(ref_dot(px->N0w, px->Vw), 0.0), roughness, dfg);
-    double k = sc->spec_strength * dfg[2] * 8.0 * GGX_PI / (p + 1.0);
+    double k = sc->spec_strength * env_specular_occlusion(sc, px, roughness) * dfg[2] * 8.0 * GGX_PI / (p + 1.0);
     if (fres) k *= fresnel(ref_dot(px->N0w, px->Vw), sc->m->ior);
     for (int c = 0; c < 3; ++c) col[c] += k * L[c];
 }
