@@ -14,13 +14,7 @@
 #include "nacre/util.h"
 #include "swapchain.h"
 #include "tone_pass.h"
-
-#define FAIL(err, rc, ...) (snprintf((err)->message, sizeof (err)->message, __VA_ARGS__), (err)->code = (rc))
-#define VKF(err, call)                                                                  \
-    do {                                                                                \
-        VkResult vr_ = (call);                                                          \
-        if (vr_ != VK_SUCCESS) return FAIL(err, NACRE_ERROR_VULKAN, "%s failed (VkResult %d)", #call, (int)vr_); \
-    } while (0)
+#include "vk_fail.h"
 
 static const VkClearColorValue BACKGROUND = {{0.018f, 0.018f, 0.022f, 1.0f}};
 

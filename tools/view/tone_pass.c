@@ -9,13 +9,7 @@
 
 #include "spv_view.h" /* shaders/tonemap.comp.glsl (tools/view/view.cmake) */
 #include "tone_pass.h"
-
-#define FAIL(err, rc, ...) (snprintf((err)->message, sizeof (err)->message, __VA_ARGS__), (err)->code = (rc))
-#define VKF(err, call)                                                                  \
-    do {                                                                                \
-        VkResult vr_ = (call);                                                          \
-        if (vr_ != VK_SUCCESS) return FAIL(err, NACRE_ERROR_VULKAN, "%s failed (VkResult %d)", #call, (int)vr_); \
-    } while (0)
+#include "vk_fail.h"
 
 /* shaders/tonemap.comp.glsl's push constants. */
 typedef struct tone_push {
