@@ -22,6 +22,15 @@ target_include_directories(test_view_look PRIVATE ${PROJECT_SOURCE_DIR}/tools/vi
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)
 
+  # The tone pass on the GPU without a window: against nacre_image_tonemap under every operator,
+  # and its cost at 1280x800 (printed).
+  nacre_add_test(NAME test_view_tone SOURCES test_view_tone.c ${PROJECT_SOURCE_DIR}/tools/view/tone_pass.c
+                 ${PROJECT_SOURCE_DIR}/tools/view/swapchain.c)
+  get_target_property(view_spv_dir nacre_view_spv NACRE_SPV_DIR)
+  add_dependencies(test_view_tone nacre_view_spv)
+  target_link_libraries(test_view_tone PRIVATE nacre_test_render)
+  target_include_directories(test_view_tone PRIVATE ${PROJECT_SOURCE_DIR}/tools/view ${view_spv_dir})
+
   # End to end in a private Xvfb on lavapipe (skipped, exit 77, when no display can be had):
   # screenshots against nacre render, live reload and bad edits, the command line.
   add_executable(test_view_compare test_view_compare.c)

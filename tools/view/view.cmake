@@ -52,6 +52,8 @@ add_custom_command(
   DEPFILE ${view_spv_dir}/spv_view.h.d
   COMMENT "glslang tonemap.comp (nacre view)"
   VERBATIM)
-target_sources(nacre_cli PRIVATE ${view_spv_dir}/spv_view.h)
+add_custom_target(nacre_view_spv DEPENDS ${view_spv_dir}/spv_view.h)
+set_target_properties(nacre_view_spv PROPERTIES NACRE_SPV_DIR ${view_spv_dir}) # for tests/view.cmake
+add_dependencies(nacre_cli nacre_view_spv)
 target_include_directories(nacre_cli PRIVATE ${view_spv_dir})
 set_target_properties(nacre_cli PROPERTIES LINKER_LANGUAGE CXX)
