@@ -14,8 +14,22 @@ target_include_directories(test_view_apply PRIVATE ${PROJECT_SOURCE_DIR}/tools/v
 nacre_add_test(NAME test_view_env SOURCES test_view_env.c ${PROJECT_SOURCE_DIR}/tools/view/env_state.c CPU)
 target_include_directories(test_view_env PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 
+# The viewer's look (tools/view/look.c, no window): the shadows checkbox over the lights, a
+# scene's tone map seeding it, its screenshots tone-mapped as nacre render's PNG.
+nacre_add_test(NAME test_view_look SOURCES test_view_look.c ${PROJECT_SOURCE_DIR}/tools/view/look.c CPU)
+target_include_directories(test_view_look PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)
+
+  # The tone pass on the GPU without a window: against nacre_image_tonemap under every operator,
+  # and its cost at 1280x800 (printed).
+  nacre_add_test(NAME test_view_tone SOURCES test_view_tone.c ${PROJECT_SOURCE_DIR}/tools/view/tone_pass.c
+                 ${PROJECT_SOURCE_DIR}/tools/view/swapchain.c)
+  get_target_property(view_spv_dir nacre_view_spv NACRE_SPV_DIR)
+  add_dependencies(test_view_tone nacre_view_spv)
+  target_link_libraries(test_view_tone PRIVATE nacre_test_render)
+  target_include_directories(test_view_tone PRIVATE ${PROJECT_SOURCE_DIR}/tools/view ${view_spv_dir})
 
   # End to end in a private Xvfb on lavapipe (skipped, exit 77, when no display can be had):
   # screenshots against nacre render, live reload and bad edits, the command line.

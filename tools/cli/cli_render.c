@@ -59,7 +59,8 @@ static void usage(FILE *f)
             "  --env-intensity X       the environment's radiance times X (default 1)\n"
             "  --env-rotation DEG      the environment turned about +Y (default 0)\n"
             "  --background BG         env | transparent | R,G,B (linear): behind the objects (default\n"
-            "                          transparent, alpha 0; env needs --env or a scene's environment)\n"
+            "                          a scene's \"background\", else transparent, alpha 0; env needs\n"
+            "                          --env or a scene's environment)\n"
             "  --aa N                  anti-aliasing: N samples per pixel, 1, 4, 9 or 16 (default 1),\n"
             "                          supersampled and box-filtered; edges get fractional alpha\n"
             "  --frames N              render N frames, the camera orbiting 360 degrees when N > 1;\n"
@@ -93,9 +94,8 @@ typedef struct render_opts {
     int samples;
     cli_env env;
     nacre_background background;
-    nacre_tonemap tonemap;
-    double exposure;
-    bool tonemap_set, exposure_set;
+    bool background_set; /* given: a scene's "background" gives way */
+    cli_look look; /* --tonemap, --exposure */
     nacre_shading_path path;
     bool animate, validate, verbose, list_devices, progress;
     bool skin_cpu, skin_set; /* --skin cpu; --skin given */
@@ -113,7 +113,9 @@ static int parse(int argc, char **argv, render_opts *o)
         int taken = cli_scene_option("render", argc, argv, &i, true, &o->scene);
         if (!taken) taken = cli_shadows_option("render", argc, argv, &i, &o->scene);
         if (!taken) taken = cli_env_option("render", argc, argv, &i, &o->env);
-        if (!taken) taken = cli_background_option("render", argc, argv, &i, &o->background);
+        if (!taken && (taken = cli_background_option("render", argc, argv, &i, &o->background)) == 1)
+            o->background_set = true;
+        if (!taken) taken = cli_look_option("render", argc, argv, &i, &o->look);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
         bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--list-devices") ||
@@ -134,15 +136,6 @@ static int parse(int argc, char **argv, render_opts *o)
                 return cli_fail(CLI_USAGE, "render: --frames wants a count from 1 to 100000, got \"%s\"", v);
             }
             ++i;
-        } else if (!strcmp(a, "--tonemap")) {
-            if (!nacre_tonemap_from_name(v, &o->tonemap))
-                return cli_fail(CLI_USAGE, "render: --tonemap wants none, neutral, aces or agx, got \"%s\"", v);
-            o->tonemap_set = true, ++i;
-        } else if (!strcmp(a, "--exposure")) {
-            float ev;
-            if (cli_parse_floats(v, &ev, 1) != 1 || ev < -20 || ev > 20)
-                return cli_fail(CLI_USAGE, "render: --exposure wants EV from -20 to 20, got \"%s\"", v);
-            o->exposure = ev, o->exposure_set = true, ++i;
         } else if (!strcmp(a, "--aa")) {
             if (!cli_parse_int(v, 1, 16, &o->samples) ||
                 (o->samples != 1 && o->samples != 4 && o->samples != 9 && o->samples != 16))
@@ -289,10 +282,11 @@ int cli_render(int argc, char **argv)
         cli_error("%s", err.message);
         goto done;
     }
-    /* The background, in linear light (the tone map takes it with the objects); --env's
-     * environment, else the scene's. */
+    /* The background, in linear light (the tone map takes it with the objects): --background,
+     * else the scene's; of --env's environment, else the scene's. */
     const char *env_path = o.env.path ? o.env.path : scene && scene->has_environment ? scene->env_map : NULL;
-    if (cli_background_apply(&o.background, env_path, o.env.path ? o.env.intensity : fd.env_intensity,
+    const nacre_background *bg = o.background_set || !scene || !scene->has_background ? &o.background : &scene->background;
+    if (cli_background_apply(bg, env_path, o.env.path ? o.env.intensity : fd.env_intensity,
                              o.env.path ? o.env.rotation : fd.env_rotation_deg, &fd, scene ? scene->bounds_min : mesh->bounds_min,
                              scene ? scene->bounds_max : mesh->bounds_max, &img, &err) != NACRE_OK) {
         cli_error("%s", err.message);
@@ -300,8 +294,8 @@ int cli_render(int argc, char **argv)
     }
     /* PNG is display-referred: the scene file's transform unless the command line gives one. */
     if (!cli_is_exr(o.output)) {
-        nacre_tonemap tm = o.tonemap_set || !scene || !scene->has_tonemap ? o.tonemap : scene->tonemap;
-        double ev = o.exposure_set || !scene || !scene->has_exposure ? o.exposure : scene->exposure;
+        nacre_tonemap tm = o.look.tonemap_set || !scene || !scene->has_tonemap ? o.look.tonemap : scene->tonemap;
+        double ev = o.look.exposure_set || !scene || !scene->has_exposure ? o.look.exposure : scene->exposure;
         nacre_image_tonemap(&img, tm, ev);
     }
     if (nacre_image_write(o.output, &img, &err) != NACRE_OK) {
