@@ -27,3 +27,9 @@ if(TARGET nacre_cli AND TARGET test_lightmap_uv)
            $<TARGET_FILE:test_lightmap_uv> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_unwrap PROPERTIES ENVIRONMENT "${NACRE_TEST_ENV}" SKIP_RETURN_CODE 77)
 endif()
+# nacre phys --truth: the continuous-medium ground truth (tests/test_phys_truth.c); the refusals
+# run everywhere, the renders skip (77) without Blender.
+if(TARGET nacre_cli)
+  nacre_add_test(NAME test_phys_truth SOURCES test_phys_truth.c)
+  add_dependencies(test_phys_truth nacre_cli)
+endif()

@@ -42,6 +42,9 @@ static void usage(FILE *f)
             "  --medium M@T;...;M      media top down, each M as above and each but the last T mm thick\n"
             "                          (epidermis over dermis: \"0.74,3.1@0.1;0.74,0.48\"); the last\n"
             "                          reaches the deepest sheet\n"
+            "  --truth                 the continuous-medium ground truth: each layer but the deepest an\n"
+            "                          absorbing film in the medium (the gaps' sigma_a, sigma_s, g or\n"
+            "                          --medium) under the material's ior (docs/physics.md, section 11)\n"
             "  --env FILE              an equirectangular .exr/.hdr on the world (an Environment Texture),\n"
             "                          with --env-intensity X and --env-rotation DEG as nacre render's\n"
             "  --background env        the camera sees that world (default: transparent, alpha coverage)\n"
@@ -114,6 +117,10 @@ static int parse(int argc, char **argv, phys_opts *o)
         }
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
+        if (!strcmp(a, "--truth")) {
+            o->set.truth = true;
+            continue;
+        }
         if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "phys: %s needs a value", a);
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "-o") || !strcmp(a, "--output")) o->output = v, ++i;

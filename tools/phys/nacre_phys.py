@@ -189,6 +189,28 @@ def add_object(sc, bm, name, material):
     sc.collection.objects.link(ob)
 
 
+def set_opacity(nodes, links, lay, base, fac):
+    """The layer's opacity into the socket fac: a constant, or a map's R (or the base map's alpha)
+    times the scale, clamped to [0, 1]."""
+    src = lay["opacity_source"]
+    if src == "constant":
+        fac.default_value = min(max(lay["opacity"], 0.0), 1.0)
+        return
+    if src == "map":
+        om = image_node(nodes, lay["opacity_map"], True)
+        sep = nodes.new('ShaderNodeSeparateColor')
+        links.new(om.outputs["Color"], sep.inputs["Color"])
+        value = sep.outputs[0]
+    else:
+        value = base.outputs["Alpha"]
+    scale = nodes.new('ShaderNodeMath')
+    scale.operation = 'MULTIPLY'
+    scale.use_clamp = True
+    scale.inputs[1].default_value = lay["opacity"]
+    links.new(value, scale.inputs[0])
+    links.new(scale.outputs[0], fac)
+
+
 def sheet_material(d, k):
     """Layer k's sheet: Mix(alpha; Transparent(sqrt(tint)), Diffuse(base)) (docs/physics.md)."""
     lay = d["layers"][k]
@@ -206,24 +228,7 @@ def sheet_material(d, k):
     else:
         c = lay["base"]
         diffuse.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
-    # Opacity: a constant, or a map's R (or the base map's alpha) times the scale, clamped to [0, 1].
-    src = lay["opacity_source"]
-    if src == "constant":
-        mix.inputs["Fac"].default_value = min(max(lay["opacity"], 0.0), 1.0)
-    else:
-        if src == "map":
-            om = image_node(nodes, lay["opacity_map"], True)
-            sep = nodes.new('ShaderNodeSeparateColor')
-            links.new(om.outputs["Color"], sep.inputs["Color"])
-            value = sep.outputs[0]
-        else:
-            value = base.outputs["Alpha"]
-        scale = nodes.new('ShaderNodeMath')
-        scale.operation = 'MULTIPLY'
-        scale.use_clamp = True
-        scale.inputs[1].default_value = lay["opacity"]
-        links.new(value, scale.inputs[0])
-        links.new(scale.outputs[0], mix.inputs["Fac"])
+    set_opacity(nodes, links, lay, base, mix.inputs["Fac"])
     if lay.get("normal_map"):
         normal = normal_map_node(nodes, links, lay["normal_map"], lay["normal_strength"])
         links.new(normal, diffuse.inputs["Normal"])
@@ -249,6 +254,45 @@ def sheet_material(d, k):
         links.new(gl.outputs[0], add.inputs[1])
         shader = add.outputs[0]
     links.new(shader, out.inputs["Surface"])
+    return m
+
+
+def filter_material(d, k):
+    """Layer k's sheet in the continuous-medium ground truth (nacre phys --truth,
+    docs/physics.md): a thin absorbing film in the medium, no reflector. Light crossing it keeps
+    sqrt(tint ((1 - alpha) + alpha base)) per crossing, so what returns from the medium below is
+    coloured by the layer's base where the layer is opaque and by its tint alone where it is
+    clear: the layer's texture as absorption at its depth, its colour the medium's own glow."""
+    lay = d["layers"][k]
+    m, nodes, links, out = empty_material("nacre-film-%d" % k)
+    cover = nodes.new('ShaderNodeMixRGB')  # (1 - alpha) white + alpha base
+    cover.blend_type = 'MIX'
+    cover.inputs["Color1"].default_value = (1, 1, 1, 1)
+    base = None
+    if lay.get("base_map"):
+        base = image_node(nodes, lay["base_map"], False)
+        links.new(base.outputs["Color"], cover.inputs["Color2"])
+    else:
+        c = lay["base"]
+        cover.inputs["Color2"].default_value = (c[0], c[1], c[2], 1)
+    set_opacity(nodes, links, lay, base, cover.inputs["Fac"])
+    tint = nodes.new('ShaderNodeMixRGB')
+    tint.blend_type = 'MULTIPLY'
+    tint.inputs["Fac"].default_value = 1.0
+    t = lay["tint"]
+    tint.inputs["Color2"].default_value = (t[0], t[1], t[2], 1)
+    links.new(cover.outputs["Color"], tint.inputs["Color1"])
+    sep = nodes.new('ShaderNodeSeparateColor')
+    links.new(tint.outputs["Color"], sep.inputs["Color"])
+    comb = nodes.new('ShaderNodeCombineColor')
+    for i in range(3):
+        root = nodes.new('ShaderNodeMath')
+        root.operation = 'SQRT'
+        links.new(sep.outputs[i], root.inputs[0])
+        links.new(root.outputs[0], comb.inputs[i])
+    clear = nodes.new('ShaderNodeBsdfTransparent')
+    links.new(comb.outputs["Color"], clear.inputs["Color"])
+    links.new(clear.outputs[0], out.inputs["Surface"])
     return m
 
 
@@ -304,7 +348,9 @@ def add_sheets(sc, d):
             me = bpy.data.meshes.new(name)
             me.from_pydata(verts, [], faces(d))
             add_uvs(d, me)
-        me.materials.append(sheet_material(d, k))
+        # The ground truth keeps the deepest sheet as the floor the medium lies on.
+        film = d.get("truth") and k + 1 < len(d["layers"])
+        me.materials.append(filter_material(d, k) if film else sheet_material(d, k))
         ob = bpy.data.objects.new(me.name, me)
         sc.collection.objects.link(ob)
         sheets.append(me)

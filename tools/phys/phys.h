@@ -50,7 +50,14 @@ typedef struct phys_settings {
     const char *env_path;
     double env_intensity, env_rotation;
     bool env_background;
+    /* --truth: the continuous-medium ground truth (docs/physics.md, section 11): every layer but
+     * the deepest an absorbing film in the medium instead of a reflecting sheet, under the
+     * material's ior, with bounces enough for diffusion (PHYS_TRUTH_BOUNCES). */
+    bool truth;
 } phys_settings;
+/* Bounces of every kind in the ground truth: a dermis of reduced albedo 0.99 needs several
+ * hundred scattering events (docs/physics.md, section 11: measured). */
+#define PHYS_TRUTH_BOUNCES 1024
 
 /* A curved mesh's offsets (docs/physics.md, section 1): sheet k is each vertex moved by
  * -z_k dir[vertex], dir being its position's direction (the same for every vertex welded there:

@@ -264,6 +264,20 @@ static void gap_media(FILE *f, const nacre_material *m)
     fputs("],\n", f);
 }
 
+/* The ground truth needs what it is the truth of: a medium (the gaps' own or --medium) and the
+ * dielectric boundary of the material's ior. */
+static bool truth_ok(const nacre_material *m, bool medium, nacre_error *err)
+{
+    const char *name = m->name ? m->name : "?";
+    if (!(m->ior > 0))
+        return phys_fail(err, NACRE_ERROR_INVALID_ARGUMENT, "material \"%s\": --truth puts the layers under a dielectric "
+                         "boundary of the material's \"ior\", and it has none", name);
+    if (!medium)
+        return phys_fail(err, NACRE_ERROR_INVALID_ARGUMENT, "material \"%s\": --truth needs a medium: the gaps' sigma_a, "
+                         "sigma_s and g, or --medium", name);
+    return true;
+}
+
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err)
 {
@@ -281,6 +295,7 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
                   "fills them too: use one of the two", m->name ? m->name : "?");
         return NULL;
     }
+    if (s->truth && !truth_ok(m, absorbs || phys_medium_on(&s->medium), err)) return NULL;
     phys_offsets off, *curved = NULL;
     if (!flat_normal(mesh, n)) {
         if (!curved_offsets(mesh, depth, &off, err)) return NULL;
@@ -328,8 +343,14 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     medium |= absorbs;
     /* Cycles' defaults cut light paths short (docs/physics.md, pitfalls): each sheet is crossed
      * twice per round trip and interreflections cross more; a medium scatters hundreds of times. */
-    fprintf(f, "  \"bounces\": {\"max\": 64, \"volume\": %d, \"transparent\": %d},\n", medium ? 512 : 0,
-            4 * m->layer_count + 8);
+    if (s->truth) {
+        /* Every kind alike: Cycles' total cap (max) would stop volume paths at 64 otherwise. */
+        fprintf(f, "  \"truth\": true,\n  \"bounces\": {\"max\": %d, \"volume\": %d, \"transparent\": %d},\n",
+                PHYS_TRUTH_BOUNCES, PHYS_TRUTH_BOUNCES, PHYS_TRUTH_BOUNCES);
+    } else {
+        fprintf(f, "  \"bounces\": {\"max\": 64, \"volume\": %d, \"transparent\": %d},\n", medium ? 512 : 0,
+                4 * m->layer_count + 8);
+    }
     fprintf(f, "  \"convergence\": {\"start_samples\": %d, \"max_samples\": %d, \"tolerance\": %.9g}\n}\n",
             s->start_samples, s->max_samples, s->tolerance);
     if (fclose(f) != 0) {
