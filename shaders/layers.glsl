@@ -28,6 +28,7 @@ float lod_for(float uv_extent, float size) { return floor(log2(max(uv_extent * s
 
 #include "pbr.glsl"
 #include "env.glsl"
+#include "interface.glsl"
 
 /* Layer k's sampler modes (material wrap_u, wrap_v, filter, minify: glTF's samplers). One
  * repeat/linear sampler serves each map array, whose layers may each want other modes, so the
@@ -214,22 +215,26 @@ vec3 transmission(vec3 V, vec3 n)
  * state is that of the stack above layer k: its reflectance from below P, the diffuse light
  * it sends down D, and the view weight W (view transmittance times the geometric-series factors
  * of the interfaces so far). */
-struct Bounce { vec3 W, P, D; };
+struct Bounce { vec3 W, P, D, Du; };
 
 /* Layer k's term with light bouncing between it and the stack above: reflectance alpha B on
  * both sides, transmittance (1 - alpha), tinted on the way down as nacre's light is. t_view is
- * the composite's t_k (with mu^e_k). Updates the state to that of the stack through layer k. */
-vec3 bounce_layer(inout Bounce b, float alpha, vec3 B, vec3 E, float t_view, vec3 tint)
+ * the composite's t_k (with mu^e_k). Updates the state to that of the stack through layer k.
+ * Eu and Du are the same for light of 1 at layer 0 (Eu: what reaches layer k), whose term goes
+ * to `unit`: the stack's reflectance, which the interface closes (interface.glsl). */
+vec3 bounce_layer(inout Bounce b, float alpha, vec3 B, vec3 E, vec3 Eu, float t_view, vec3 tint, inout vec3 unit)
 {
     vec3 r = alpha * B;
     vec3 g = 1.0 / max(1.0 - r * b.P, vec3(float(NACRE_INTERREFL_DEN_MIN))); /* the bounces' series */
-    vec3 Ein = E + b.D;
+    vec3 Ein = E + b.D, Eu_in = Eu + b.Du;
     b.W *= g;
     vec3 c = b.W * (1.0 - t_view) * B * Ein;
+    unit += b.W * (1.0 - t_view) * B * Eu_in;
     vec3 u = r * Ein * g; /* light going up between this layer and the stack above */
     float t = 1.0 - alpha;
     vec3 t_down = t * tint;
     b.D = t_down * (b.D + b.P * u);
+    b.Du = t_down * (b.Du + b.P * (r * Eu_in * g));
     b.P = r + t * t_down * b.P * g;
     b.W *= t_view;
     return c;
@@ -287,7 +292,8 @@ vec4 shade(Surface s)
     vec3 view_a = vec3(1.0);     /* the gaps' absorption (sigma_a) along the view, per channel */
     vec3 light_a = vec3(1.0);    /* ... and along the light, straight down through them */
     vec3 colour = vec3(0.0);
-    Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0));
+    Bounce bounce = Bounce(vec3(1.0), vec3(0.0), vec3(0.0), vec3(0.0));
+    vec3 unit = vec3(0.0);       /* the same composite for light of 1 at layer 0: the stack's reflectance */
     vec3 base0 = vec3(0.0);      /* layer 0's base: the GGX metal's F0 */
     [[unroll]] for (int k = 0; k < LAYERS; ++k) {
         /* The gap above layer k as its top is seen and lit: its glow (below) takes these. */
@@ -308,6 +314,7 @@ vec4 shade(Surface s)
                 light_a *= gap_l;
                 bounce.W *= gap_v;
                 bounce.D *= gap_l;
+                bounce.Du *= gap_l;
                 bounce.P *= gap_l * gap_l;
             }
         }
@@ -339,8 +346,12 @@ vec4 shade(Surface s)
          * sigma_s): of the light entering the gap, seen through what is above the gap, not
          * covered by the layer; adds exactly 0 when the key is 0. */
         colour += glow_w * layers[k].glow * E_top;
-        if (INTERREFLECTION != 0u) colour += bounce_layer(bounce, alpha, base.rgb, E, t_k, layers[k].tint);
-        else colour += view_t * view_a * (1.0 - t_k) * base.rgb * E;
+        unit += glow_w * layers[k].glow * light_t * glow_a;
+        if (INTERREFLECTION != 0u) colour += bounce_layer(bounce, alpha, base.rgb, E, light_t * light_a, t_k, layers[k].tint, unit);
+        else {
+            colour += view_t * view_a * (1.0 - t_k) * base.rgb * E;
+            unit += view_t * view_a * (1.0 - t_k) * base.rgb * light_t * light_a;
+        }
         view_t *= t_k;
         light_t *= (SHADOWING != 0u ? 1.0 - alpha : 1.0) * layers[k].tint;
         /* An inner normal map bends the transmission vector for the layers below it. */
@@ -352,8 +363,9 @@ vec4 shade(Surface s)
         float remaining = INTERREFLECTION != 0u ? max(bounce.W.x, max(bounce.W.y, bounce.W.z)) : view_t;
         if ((k & 3) == 3 && remaining < float(NACRE_TRANSMITTANCE_EPS)) break;
     }
-    /* Layer 0 lies below the interface: all of the layers' light crossed it twice. */
-    if (OPTICS == 2u) colour *= fresnel_in(s, N0w) * (1.0 - fresnel_dielectric(dot(N0w, Vw), IOR));
+    /* Layer 0 lies below the interface: all of the layers' light crossed it twice, left the
+     * medium (1 / n^2) and bounced between it and the stack (interface.glsl). */
+    if (OPTICS == 2u) colour *= fresnel_in(s, N0w) * (1.0 - fresnel_dielectric(dot(N0w, Vw), IOR)) * interface_closure(unit);
     if (SPECULAR == NACRE_HL_GGX) {
         float roughness = frame.spec_roughness, metallic = frame.spec_metallic;
         if ((SURFACE & uint(NACRE_SURFACE_MR_MAP)) != 0u) {

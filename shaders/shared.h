@@ -87,7 +87,8 @@ typedef struct GpuShadow GpuShadow;
 #define NACRE_SC_SURFACE 22       /* NACRE_SURFACE_* bits: what the outer surface adds (emission) */
 #define NACRE_SC_SHADOWS 23       /* bit i: light i casts shadows (frame.shadows[i]); 0 compiles no lookup */
 #define NACRE_SC_SEAMS 24         /* 1: the light map has more than one chart: reads keep to theirs (seams.glsl) */
-#define NACRE_SC_COUNT (NACRE_SC_SEAMS + 1) /* the last id + 1 */
+#define NACRE_SC_IOR_RI 25        /* float bits: the interface's r_i = 1 - (1 - r_e) / n^2 (0 unless OPTICS 2) */
+#define NACRE_SC_COUNT (NACRE_SC_IOR_RI + 1) /* the last id + 1 */
 
 /* NACRE_SC_SPECULAR's values: the highlight's model (material "specular"). */
 #define NACRE_HL_OFF 0
@@ -357,7 +358,7 @@ _Static_assert(sizeof(struct GpuSkinDelta) == 36, "GpuSkinDelta is 36 bytes in s
 _Static_assert(sizeof(struct GpuSkinOut) == 48, "GpuSkinOut is 48 bytes in std430");
 _Static_assert(sizeof(struct SkinPush) == 16, "SkinPush is 16 bytes");
 /* A new id needs its place in NACRE_SC_COUNT's definition, nacre_variant_key_make (engine/gpu/variant.c) and docs/technique.md. */
-_Static_assert(NACRE_SC_COUNT == 25, "specialization constant ids 0..24");
+_Static_assert(NACRE_SC_COUNT == 26, "specialization constant ids 0..25");
 #undef NACRE_GPU_AT
 #endif
 

@@ -73,6 +73,10 @@ if(TARGET nacre_ref)
   # Interreflection: closed-form adding equations and 64-layer stability, GPU and reference.
   nacre_add_test(NAME test_interrefl SOURCES test_interrefl.c)
   target_link_libraries(test_interrefl PRIVATE nacre_test_render nacre_ref)
+  # The interface's closure 1 / (n^2 (1 - r_i R)) (material "fresnel") against the optics
+  # module, GPU and reference.
+  nacre_add_test(NAME test_interface SOURCES test_interface.c)
+  target_link_libraries(test_interface PRIVATE nacre_test_render nacre_ref)
   # The light blur in the image: 10-90% knife-edge widths per channel, GPU against reference.
   nacre_add_test(NAME test_blur_law SOURCES test_blur_law.c)
   target_link_libraries(test_blur_law PRIVATE nacre_test_render nacre_ref)

@@ -240,8 +240,8 @@ static double fresnel(double c, double n)
  * index n, light and view along the normal. Light path theory gives (1 - F_0)^2 rho / (n^2 (1 -
  * rho r_i)): the boundary lets 1 - F_0 in and out, the radiance leaving is 1 / n^2 of that inside,
  * and r_i = 1 - (1 - r_e) / n^2 of the diffuse light is sent back down (r_e: F over the cosine-
- * weighted hemisphere). nacre with "fresnel" has (1 - F(N.L)) (1 - F(N.V)) rho, no more: the
- * difference is what docs/technique.md (section 5) says it leaves out. */
+ * weighted hemisphere). nacre with "fresnel" closes its stack so (shaders/interface.glsl): both
+ * give the same closed form. */
 static void test_interface_known(void)
 {
     const double n = 1.5, rho = nacre_srgb_decode(0.735);
@@ -254,7 +254,7 @@ static void test_interface_known(void)
         re += fresnel(cos(t), n) * 2 * cos(t) * sin(t) * (1.5707963267948966 / steps);
     }
     const double ri = 1 - (1 - re) / (n * n), f0 = fresnel(1, n);
-    const double want_phys = (1 - f0) * (1 - f0) * rho / (n * n * (1 - rho * ri)), want_nacre = (1 - f0) * (1 - f0) * rho;
+    const double want_phys = (1 - f0) * (1 - f0) * rho / (n * n * (1 - rho * ri)), want_nacre = want_phys;
     char args[4096];
     snprintf(args, sizeof args, "render '%s' --mesh plane --size 32x32 --view 0,0 --light 0,0 -o '%s'", cr_in_dir("glass.json"),
              cr_in_dir("gn.exr"));

@@ -29,7 +29,7 @@ static const char *const SC_NAMES[NACRE_SPEC_COUNT] = {
     SC(LAYERS), SC(TAPS), SC(LIGHTING), SC(BASE_LO), SC(BASE_HI), SC(OPMAP_LO), SC(OPMAP_HI),
     SC(NORMAL_LO), SC(NORMAL_HI), SC(SPECULAR), SC(STRETCH), SC(SHADOWING), SC(BLUR_BASE), SC(LIGHTS), SC(LM_UV),
     SC(LIGHT_CHANNELS), SC(BASE_CHANNELS), SC(INTERREFLECTION), SC(OPTICS), SC(IOR), SC(BASE_PYRAMID),
-    SC(ABSORPTION), SC(SURFACE), SC(SHADOWS)};
+    SC(ABSORPTION), SC(SURFACE), SC(SHADOWS), SC(SEAMS), SC(IOR_RI)};
 
 enum { ANY = -1 };
 /* Where the key keeps other bits than the SPIR-V reads: the bits it keeps, and why. */
@@ -44,9 +44,9 @@ static const struct {
     {NACRE_PROG_LIGHTMAP, NACRE_SC_NORMAL_HI, ANY, 0u,
      "has_normal_map(0) names the high word (layers 32..63) but never reads it"},
     {NACRE_PROG_COMPOSITE_FRAG, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
-     "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread"},
+     "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread (but by OPTICS 2)"},
     {NACRE_PROG_COMPOSITE_COMP, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
-     "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread"},
+     "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread (but by OPTICS 2)"},
     {NACRE_PROG_GBUFFER, NACRE_SC_SURFACE, ANY, NACRE_SURFACE_VERTEX_COLOR,
      "the G-buffer (and its vertex shader, shared with the composite) writes the vertex colour alone"},
 };
@@ -146,7 +146,8 @@ static void material_spec(uint32_t s[NACRE_SPEC_COUNT], uint32_t lighting, bool 
         [NACRE_SC_OPMAP_LO] = 0x2, [NACRE_SC_OPMAP_HI] = 0x4,  [NACRE_SC_NORMAL_LO] = 0x3, [NACRE_SC_NORMAL_HI] = 0x2,
         [NACRE_SC_SPECULAR] = 1,   [NACRE_SC_SHADOWING] = 1,   [NACRE_SC_BLUR_BASE] = 1,   [NACRE_SC_LIGHTS] = 2,
         [NACRE_SC_LIGHT_CHANNELS] = 1, [NACRE_SC_BASE_CHANNELS] = 1, [NACRE_SC_INTERREFLECTION] = 1,
-        [NACRE_SC_OPTICS] = 2, [NACRE_SC_IOR] = 0x3fc00000u /* 1.5f */, [NACRE_SC_BASE_PYRAMID] = 1,
+        /* Refraction alone: OPTICS 2 keeps SHADOWING in the light-map composite (test_closure_keeps_shadowing). */
+        [NACRE_SC_OPTICS] = 1, [NACRE_SC_IOR] = 0x3fc00000u /* 1.5f */, [NACRE_SC_BASE_PYRAMID] = 1,
         [NACRE_SC_ABSORPTION] = 1, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION, [NACRE_SC_SHADOWS] = 0x3};
     memcpy(s, MATERIAL, sizeof MATERIAL);
     s[NACRE_SC_LIGHTING] = lighting;
@@ -232,6 +233,24 @@ static void test_keys(void)
         CHECK_MSG(exception_seen[e], "exception %zu never applied", e);
         CHECK_MSG(used_by[EXCEPTIONS[e].prog] >> EXCEPTIONS[e].sc & 1, "%s: %s is no longer read; drop the exception",
                   nacre_program_name(EXCEPTIONS[e].prog), SC_NAMES[EXCEPTIONS[e].sc]);
+    }
+}
+
+/* With Fresnel the interface's closure takes the stack's reflectance for a uniform light,
+ * shadowed as the light maps are: the light-map composite keeps SHADOWING (shaders/interface.glsl). */
+static void test_closure_keeps_shadowing(void)
+{
+    nacre_variant_targets t = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
+                               VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, 0, VK_FORMAT_D24_UNORM_S8_UINT,
+                               VK_FORMAT_R16G16_SFLOAT};
+    uint32_t s[NACRE_SPEC_COUNT];
+    material_spec(s, NACRE_LIGHTING_LIGHTMAP, false, 0);
+    const nacre_program progs[] = {NACRE_PROG_COMPOSITE_FRAG, NACRE_PROG_COMPOSITE_COMP};
+    for (size_t i = 0; i < NACRE_ARRAY_LEN(progs); ++i) {
+        s[NACRE_SC_OPTICS] = 1;
+        CHECK(nacre_variant_key_make(s, progs[i], &t).spec[NACRE_SC_SHADOWING] == 0);
+        s[NACRE_SC_OPTICS] = 2;
+        CHECK(nacre_variant_key_make(s, progs[i], &t).spec[NACRE_SC_SHADOWING] == 1);
     }
 }
 
@@ -336,6 +355,7 @@ int main(int argc, char **argv)
     NT_RUN(test_reflection);
     NT_RUN(test_modules);
     NT_RUN(test_keys);
+    NT_RUN(test_closure_keeps_shadowing);
     NT_RUN(test_gbuffer_color);
     NT_RUN(test_f32_swap);
     NT_RUN(test_names);

@@ -108,7 +108,9 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     default:
         memcpy(k.spec, s, sizeof k.spec);
         k.spec[NACRE_SC_STRETCH] = 0; /* the composite reads density per pixel */
-        if (s[NACRE_SC_LIGHTING] == NACRE_LIGHTING_LIGHTMAP) k.spec[NACRE_SC_SHADOWING] = 0; /* in the light maps */
+        /* In the light maps; but the interface's closure takes the stack's reflectance for a
+         * uniform light, shadowed as the light maps are (shaders/interface.glsl). */
+        if (s[NACRE_SC_LIGHTING] == NACRE_LIGHTING_LIGHTMAP && s[NACRE_SC_OPTICS] != 2u) k.spec[NACRE_SC_SHADOWING] = 0;
         break;
     }
     return k;

@@ -65,10 +65,15 @@ double nacre_optics_diffuse_fresnel(double n)
     return 2 * sum / steps;
 }
 
+double nacre_optics_internal_reflectance(double n)
+{
+    return n > 1 ? 1 - (1 - nacre_optics_diffuse_fresnel(n)) / (n * n) : 0;
+}
+
 double nacre_optics_interface(double R, double n, double cos_v, double cos_l)
 {
     if (!(n > 1)) return R;
-    const double ri = 1 - (1 - nacre_optics_diffuse_fresnel(n)) / (n * n);
+    const double ri = nacre_optics_internal_reflectance(n);
     return (1 - nacre_optics_fresnel(cos_v, n)) * (1 - nacre_optics_fresnel(cos_l, n)) * R / (n * n * (1 - ri * R));
 }
 

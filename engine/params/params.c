@@ -188,6 +188,10 @@ void nacre_params_spec(const nacre_params *p, const nacre_material *m, uint32_t 
     if (m->ior > 0) { /* else both stay 0: the talk's shader */
         spec[NACRE_SC_OPTICS] = m->fresnel ? 2u : 1u;
         memcpy(&spec[NACRE_SC_IOR], &m->ior, sizeof(float));
+        if (m->fresnel) { /* the closure's r_i, from the optics module (shaders/interface.glsl) */
+            const float ri = (float)nacre_optics_internal_reflectance(m->ior);
+            memcpy(&spec[NACRE_SC_IOR_RI], &ri, sizeof(float));
+        }
     }
 }
 

@@ -21,6 +21,9 @@ typedef struct ref_pixel {
     /* Interreflection (layers.glsl's Bounce): the stack above's view weight, reflectance from
      * below and diffuse light sent down (W, P, D of docs/technique.md 5.1); ref_shade_layer sets them at layer 0. */
     double bounce_W[3], bounce_P[3], bounce_D[3];
+    /* The same composite for light of 1 at layer 0 (layers.glsl's unit, bounce.Du): the stack's
+     * reflectance, which the interface closes. */
+    double unit[3], bounce_Du[3];
     double base0[3];       /* layer 0's base (base_factor applied): the GGX metal's F0 */
 } ref_pixel;
 

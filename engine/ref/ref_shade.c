@@ -14,6 +14,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "nacre/optics.h"
 #include "ref_math.h"
 #include "ref_shade.h"
 
@@ -121,20 +122,23 @@ static void inner_light(const ref_scene *sc, const ref_pixel *px, int k, ref_cou
 }
 
 /* Layer k's term with light bouncing between layers (layers.glsl's bounce_layer), added to the
- * colour; the state moves to the stack through layer k. */
-static void bounce_layer(ref_pixel *px, double alpha, const double B[3], const double E[3], double t_view,
-                         const double tint[3])
+ * colour, and for light of 1 (Eu) to the unit composite; the state moves to the stack through
+ * layer k. */
+static void bounce_layer(ref_pixel *px, double alpha, const double B[3], const double E[3], const double Eu[3],
+                         double t_view, const double tint[3])
 {
     const double t = 1.0 - alpha;
     for (int c = 0; c < 3; ++c) {
         const double r = alpha * B[c];
         const double g = 1.0 / fmax(1.0 - r * px->bounce_P[c], NACRE_INTERREFL_DEN_MIN);
-        const double Ein = E[c] + px->bounce_D[c];
+        const double Ein = E[c] + px->bounce_D[c], Eu_in = Eu[c] + px->bounce_Du[c];
         px->bounce_W[c] *= g;
         px->colour[c] += px->bounce_W[c] * (1.0 - t_view) * B[c] * Ein;
+        px->unit[c] += px->bounce_W[c] * (1.0 - t_view) * B[c] * Eu_in;
         const double u = r * Ein * g; /* light going up between layer k and the stack above */
         const double t_down = t * tint[c];
         px->bounce_D[c] = t_down * (px->bounce_D[c] + px->bounce_P[c] * u);
+        px->bounce_Du[c] = t_down * (px->bounce_Du[c] + px->bounce_P[c] * (r * Eu_in * g));
         px->bounce_P[c] = r + t * t_down * px->bounce_P[c] * g;
         px->bounce_W[c] *= t_view;
     }
@@ -217,9 +221,12 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
     double light_a[3] = {1, 1, 1}, E_top[3];
     for (int j = 1; j < k; ++j)
         for (int c = 0; c < 3; ++c) light_a[c] *= exp(-sc->layers[j].sigma_a[c] * sc->layers[j].depth_m);
-    /* layers.glsl's E_top: the light entering gap k, which its glow returns. */
-    for (int c = 0; c < 3; ++c) E_top[c] = E[c] * light_a[c];
+    /* layers.glsl's E_top: the light entering gap k, which its glow returns; Eu_top and Eu the
+     * same for light of 1 at layer 0 (the unit composite). */
+    double Eu_top[3], Eu[3];
+    for (int c = 0; c < 3; ++c) E_top[c] = E[c] * light_a[c], Eu_top[c] = px->light_t[c] * light_a[c];
     for (int c = 0; k > 0 && c < 3; ++c) light_a[c] *= exp(-l->sigma_a[c] * l->depth_m);
+    for (int c = 0; c < 3; ++c) Eu[c] = px->light_t[c] * light_a[c];
     for (int c = 0; c < 3; ++c) E[c] *= light_a[c];
 
     double t_k = 1.0 - alpha;
@@ -228,19 +235,26 @@ void ref_shade_layer(const ref_scene *sc, ref_pixel *px, int k, const ref_lightm
      * above layer k, lit by E_top, seen through the stack above the gap, not covered by layer k. */
     if (sc->interreflection) {
         if (k == 0)
-            for (int c = 0; c < 3; ++c) px->bounce_W[c] = 1.0, px->bounce_P[c] = 0.0, px->bounce_D[c] = 0.0;
+            for (int c = 0; c < 3; ++c)
+                px->bounce_W[c] = 1.0, px->bounce_P[c] = 0.0, px->bounce_D[c] = 0.0, px->bounce_Du[c] = 0.0;
         for (int c = 0; c < 3; ++c) px->colour[c] += px->bounce_W[c] * l->glow[c] * E_top[c];
+        for (int c = 0; c < 3; ++c) px->unit[c] += px->bounce_W[c] * l->glow[c] * Eu_top[c];
         for (int c = 0; k > 0 && c < 3; ++c) {
             const double gap_l = exp(-l->sigma_a[c] * l->depth_m);
             px->bounce_W[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
             px->bounce_D[c] *= gap_l;
+            px->bounce_Du[c] *= gap_l;
             px->bounce_P[c] *= gap_l * gap_l;
         }
-        bounce_layer(px, alpha, base, E, t_k, l->tint);
+        bounce_layer(px, alpha, base, E, Eu, t_k, l->tint);
     } else {
         for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * l->glow[c] * E_top[c];
+        for (int c = 0; c < 3; ++c) px->unit[c] += px->view_t * px->view_a[c] * l->glow[c] * Eu_top[c];
         for (int c = 0; k > 0 && c < 3; ++c) px->view_a[c] *= exp(-l->sigma_a[c] * l->depth_m / px->Tv[2]);
-        for (int c = 0; c < 3; ++c) px->colour[c] += px->view_t * px->view_a[c] * (1.0 - t_k) * base[c] * E[c];
+        for (int c = 0; c < 3; ++c) {
+            const double w = px->view_t * px->view_a[c] * (1.0 - t_k) * base[c];
+            px->colour[c] += w * E[c], px->unit[c] += w * Eu[c];
+        }
     }
     px->view_t *= t_k;
     for (int c = 0; c < 3; ++c) px->light_t[c] *= (sc->shadowing ? 1.0 - alpha : 1.0) * l->tint[c];
@@ -362,9 +376,11 @@ void ref_shade_finish(const ref_scene *sc, const ref_pixel *px, float rgba[4])
     double col[3] = {px->colour[0], px->colour[1], px->colour[2]};
     const bool fres = sc->m->ior > 0 && sc->m->fresnel;
     if (fres) {
+        /* interface.glsl's closure: 1 / (n^2 (1 - r_i R)), R the unit composite. */
+        const double n = sc->m->ior, ri = nacre_optics_internal_reflectance(n);
         double f[3];
         fresnel_diffuse(sc, px, f);
-        for (int c = 0; c < 3; ++c) col[c] *= f[c];
+        for (int c = 0; c < 3; ++c) col[c] *= f[c] / (n * n * (1.0 - ri * ref_sat(px->unit[c])));
     }
     if (sc->specular) {
         const ref_surface *s = &px->s;

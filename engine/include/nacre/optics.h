@@ -40,6 +40,9 @@ double nacre_optics_add(nacre_slab top, double R_below);
 double nacre_optics_fresnel(double c, double n);
 /* r_e: the external diffuse reflectance, F averaged over the cosine-weighted hemisphere. */
 double nacre_optics_diffuse_fresnel(double n);
+/* r_i = 1 - (1 - r_e) / n^2: the share of diffuse light from inside that the interface sends
+ * back down (0 for n <= 1). The shaders take it as a specialization constant from here. */
+double nacre_optics_internal_reflectance(double n);
 /* A stack of diffuse reflectance R (seen from inside) under a smooth interface of index n,
  * viewed at cosine cos_v and lit at cos_l: (1 - F(cos_v)) (1 - F(cos_l)) R / (n^2 (1 - r_i R)),
  * r_i = 1 - (1 - r_e) / n^2. n <= 1 returns R (no interface). */
