@@ -49,9 +49,9 @@ expect 1 "bad mesh" -- "$NACRE" render materials/heart.json -o "$T/keep.png" --m
 [ "$(cat "$T/keep.png")" = precious ] && ok || bad "output clobbered by a failed mesh"
 expect 1 "unwritable output" -- "$NACRE" render materials/heart.json -o "$T/no/such/dir/x.png" --size 16x16
 
-# check: every sample material (and the ones fitted to a medium, docs/physics.md 6.1), and a
-# broken one.
-for m in materials/*.json materials/fitted/*.json; do
+# check: every sample material (and the ones fitted to a medium, docs/physics.md 6.1, and the
+# tissues from their coefficients, 11.2), and a broken one.
+for m in materials/*.json materials/fitted/*.json materials/optics/*.json; do
   expect 0 "check $m" -- "$NACRE" check "$m"; has "$T/out" "ok" "check $m"
 done
 expect 1 "check bad" -- "$NACRE" check "$T/bad.json"; has "$T/err" "bad.json:2:" "check bad location"

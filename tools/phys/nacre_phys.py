@@ -189,6 +189,18 @@ def add_object(sc, bm, name, material):
     sc.collection.objects.link(ob)
 
 
+def set_base(nodes, links, lay, color):
+    """The layer's base colour into the socket color: its map (an sRGB texture, returned for its
+    alpha) or its constant (None returned)."""
+    if lay.get("base_map"):
+        base = image_node(nodes, lay["base_map"], False)
+        links.new(base.outputs["Color"], color)
+        return base
+    c = lay["base"]
+    color.default_value = (c[0], c[1], c[2], 1)
+    return None
+
+
 def set_opacity(nodes, links, lay, base, fac):
     """The layer's opacity into the socket fac: a constant, or a map's R (or the base map's alpha)
     times the scale, clamped to [0, 1]."""
@@ -221,13 +233,7 @@ def sheet_material(d, k):
     t = lay["tint"]
     clear.inputs["Color"].default_value = (math.sqrt(t[0]), math.sqrt(t[1]), math.sqrt(t[2]), 1)
     mix = nodes.new('ShaderNodeMixShader')
-    base = None
-    if lay.get("base_map"):
-        base = image_node(nodes, lay["base_map"], False)
-        links.new(base.outputs["Color"], diffuse.inputs["Color"])
-    else:
-        c = lay["base"]
-        diffuse.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
+    base = set_base(nodes, links, lay, diffuse.inputs["Color"])
     set_opacity(nodes, links, lay, base, mix.inputs["Fac"])
     if lay.get("normal_map"):
         normal = normal_map_node(nodes, links, lay["normal_map"], lay["normal_strength"])
@@ -268,13 +274,7 @@ def filter_material(d, k):
     cover = nodes.new('ShaderNodeMixRGB')  # (1 - alpha) white + alpha base
     cover.blend_type = 'MIX'
     cover.inputs["Color1"].default_value = (1, 1, 1, 1)
-    base = None
-    if lay.get("base_map"):
-        base = image_node(nodes, lay["base_map"], False)
-        links.new(base.outputs["Color"], cover.inputs["Color2"])
-    else:
-        c = lay["base"]
-        cover.inputs["Color2"].default_value = (c[0], c[1], c[2], 1)
+    base = set_base(nodes, links, lay, cover.inputs["Color2"])
     set_opacity(nodes, links, lay, base, cover.inputs["Fac"])
     tint = nodes.new('ShaderNodeMixRGB')
     tint.blend_type = 'MULTIPLY'
