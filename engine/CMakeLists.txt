@@ -106,6 +106,7 @@ nacre_engine_library(nacre_scene scene
   SOURCES scene/scene_read.c scene/scene_build.c scene/scene_gltf.c  # the walk, the loading, glTF materials
           scene/scene.c scene/scene_pick.c scene/scene_summary.c     # the API, picking, the summary
           scene/scene_texels.c                                       # light-map sizes: density, budget
+          scene/scene_footprint.c                                    # light-map texels per pixel in a view
   DEPS nacre_params nacre_image nacre_material nacre_mesh nacre_json nacre_io nacre_util)
 
 # Everything below the GPU, for the tools and tests that need no Vulkan (not installed: the

@@ -4,6 +4,8 @@
 # (tests/test_cli_cost.sh).
 nacre_add_test(NAME test_scene SOURCES test_scene.c CPU)
 nacre_add_test(NAME test_scene_assets SOURCES test_scene.c CPU ARGS --assets)
+# Light-map texels per pixel in the default view, and the sizes that follow it (issue 21 point 2).
+nacre_add_test(NAME test_texel_density SOURCES test_texel_density.c CPU)
 if(TARGET nacre_cli)
   add_test(NAME cli_scene COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_scene.sh $<TARGET_FILE:nacre_cli>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

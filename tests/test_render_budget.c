@@ -1,11 +1,13 @@
-/* Light-map texels from a per-picture budget (engine/scene/scene_texels.c): the sides the
- * density gives, lowered together until the objects at the default density fit one texel per
- * output pixel; a density the scene file or an entry sets is kept. Then the printed
- * measurement of issue 21: a 3 m asset's first picture (tests/data/scenes/big_asset.json) against
- * the built-in heart's light maps, with and without the budget. Times are printed, never
- * asserted. */
+/* Light-map sizes that follow the picture (engine/scene/scene_texels.c; the sizes themselves are
+ * checked on the CPU by test_texel_density), and the printed measurement of issue 21: the first
+ * picture's light maps of the built-in heart, the 3 m asset (tests/data/scenes/big_asset.json)
+ * and, with --corpus, 2CylinderEngine of the real-asset corpus, at the sizes the old budget gave
+ * them (one texel per output pixel over all light maps, from the area at 1400 texels a metre)
+ * and at the sizes the default view asks now, in one run. Times are printed, never asserted.
+ * --reps N takes the median of N first pictures each. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "nacre/scene.h"
@@ -20,17 +22,6 @@ static nacre_scene *load(const char *rel)
     return s;
 }
 
-static double lightmap_texels(const nacre_scene *s, bool budget_only)
-{
-    double t = 0;
-    for (uint32_t i = 0; i < s->object_count; ++i) {
-        const nacre_scene_object *o = &s->objects[i];
-        if (o->material->lighting != NACRE_LIGHTING_LIGHTMAP || (budget_only && !o->texel_budget)) continue;
-        t += (double)o->material->lightmap_size * o->material->lightmap_size;
-    }
-    return t;
-}
-
 static void test_sides(void)
 {
     CHECK(nacre_lightmap_side(0.125, 1400) == 512); /* the built-in sphere: sqrt(0.125) * 1400 = 495 */
@@ -39,44 +30,13 @@ static void test_sides(void)
     CHECK(nacre_lightmap_side(0, 1400) == NACRE_SCENE_LIGHTMAP_MIN);
 }
 
-/* The 3 m asset: 2048^2 at the default density; a 512x512 picture's budget holds 512^2. */
-static void test_big_asset(void)
+/* A density the scene file sets is used as written, whatever the picture. */
+static void test_file_density_kept(void)
 {
-    nacre_scene *s = load("tests/data/scenes/big_asset.json");
-    if (!s) return;
-    nacre_scene_object *o = &s->objects[0];
-    CHECK(s->object_count == 1 && o->texel_budget && o->material->lightmap_size == 2048);
-    float d = nacre_scene_fit_lightmaps(s, 512, 512);
-    CHECK_MSG(o->material->lightmap_size == 512, "%d", o->material->lightmap_size);
-    CHECK(d < NACRE_SCENE_TEXEL_DENSITY && o->texel_density == d);
-    /* A larger picture takes more, up to the default density (never finer). */
-    nacre_scene_fit_lightmaps(s, 1500, 1500);
-    CHECK_MSG(o->material->lightmap_size == 1024, "%d", o->material->lightmap_size);
-    d = nacre_scene_fit_lightmaps(s, 8192, 8192);
-    CHECK(o->material->lightmap_size == 2048 && d == NACRE_SCENE_TEXEL_DENSITY);
-    nacre_scene_destroy(s);
-}
-
-/* Several objects share the budget by area; the glTF entry's own texel_density 800 is kept. */
-static void test_shared_budget(void)
-{
-    nacre_scene *s = load("tests/data/scenes/three.json");
-    if (!s) return;
-    int before[NACRE_SCENE_MAX_PARTS];
-    for (uint32_t i = 0; i < s->object_count; ++i) before[i] = s->objects[i].material->lightmap_size;
-    CHECK(s->objects[0].texel_budget && s->objects[1].texel_budget && !s->objects[2].texel_budget);
-    CHECK(lightmap_texels(s, true) > 256.0 * 160);
-    nacre_scene_fit_lightmaps(s, 256, 160);
-    CHECK_MSG(lightmap_texels(s, true) <= 256.0 * 160, "%.0f texels", lightmap_texels(s, true));
-    /* One factor for all: the heart and the sphere keep their order. */
-    CHECK((before[0] >= before[1]) == (s->objects[0].material->lightmap_size >= s->objects[1].material->lightmap_size));
-    for (uint32_t i = 0; i < s->object_count; ++i)
-        if (!s->objects[i].texel_budget) CHECK(s->objects[i].material->lightmap_size == before[i]);
-    nacre_scene_destroy(s);
-
     const char *text = "{ \"nacre_scene\": 1, \"texel_density\": 1400, \"objects\": [\n"
                        "  { \"mesh\": \"sphere\", \"material\": \"../../../materials/skin.json\", \"scale\": 4 } ] }";
     nacre_error err = {0};
+    nacre_scene *s = NULL;
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", nt_src("tests/data/scenes"));
     CHECK_MSG(nacre_scene_parse(text, strlen(text), "set.json", dir, &s, &err) == NACRE_OK, "%s", err.message);
@@ -85,19 +45,6 @@ static void test_shared_budget(void)
     nacre_scene_fit_lightmaps(s, 64, 64);
     CHECK(s->objects[0].material->lightmap_size == 2048); /* the file's density, as written */
     nacre_scene_destroy(s);
-}
-
-static void test_mesh_size(void)
-{
-    nacre_mesh *sphere = NULL;
-    nacre_error err = {0};
-    CHECK(nacre_mesh_create_builtin("sphere", &sphere, &err) == NACRE_OK);
-    if (!sphere) return;
-    CHECK(nacre_mesh_lightmap_size(sphere, 512, 512) == 512);
-    CHECK(nacre_mesh_lightmap_size(sphere, 4096, 4096) == 512); /* the default density at most */
-    CHECK(nacre_mesh_lightmap_size(sphere, 128, 128) == 128);
-    CHECK(nacre_mesh_lightmap_size(sphere, 1, 1) == NACRE_SCENE_LIGHTMAP_MIN);
-    nacre_mesh_destroy(sphere);
 }
 
 /* Light-map GPU ms of a renderer's first frame, and the wall seconds from creation to it. */
@@ -122,50 +69,117 @@ static bool first_picture(nacre_context *ctx, const nacre_renderer_desc *rd, con
     return res == NACRE_OK;
 }
 
-static void measure(nacre_context *ctx)
+static int g_reps = 1;
+
+static int by_double(const void *a, const void *b)
 {
-    nacre_material *heart_m = NULL;
-    nacre_mesh *heart = NULL;
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median over g_reps first pictures of the light maps' GPU ms (and wall seconds) at `side`. */
+static bool median_picture(nacre_context *ctx, nacre_renderer_desc rd, nacre_material *m, int side, double *lm_ms,
+                           double *wall_s)
+{
+    double ms[16], s[16];
+    int n = g_reps < 16 ? g_reps : 16;
+    if (m) m->lightmap_size = side;
+    else rd.scene->objects[0].material->lightmap_size = side;
+    nacre_frame_desc fd = {.light_count = 1, .lights[0] = rt_dir_light(35, 40, 1, 1, 1, 1)};
+    for (int i = 0; i < n; i++)
+        if (!first_picture(ctx, &rd, &fd, &ms[i], &s[i])) return false;
+    qsort(ms, (size_t)n, sizeof *ms, by_double);
+    qsort(s, (size_t)n, sizeof *s, by_double);
+    *lm_ms = ms[n / 2], *wall_s = s[n / 2];
+    return true;
+}
+
+typedef struct row {
+    const char *what;
+    int before, after;
+    double before_ms, before_s, after_ms, after_s;
+} row;
+
+static void print_row(const row *r, const row *heart)
+{
+    printf("  %-22s before %4d^2: %7.1f ms GPU (%4.1fx the heart's), %.2f s | now %4d^2: %7.1f ms GPU (%4.1fx the "
+           "heart's), %.2f s\n",
+           r->what, r->before, r->before_ms, r->before_ms / heart->before_ms, r->before_s, r->after, r->after_ms,
+           r->after_ms / heart->after_ms, r->after_s);
+}
+
+static void measure(nacre_context *ctx, bool corpus)
+{
+    nacre_material *m = NULL;
+    nacre_mesh *heart = NULL, *engine = NULL;
     nacre_error err = {0};
     nacre_scene *s = load("tests/data/scenes/big_asset.json");
-    CHECK(nacre_material_load(nt_src("tests/data/materials/two_layer.json"), &heart_m, &err) == NACRE_OK);
+    CHECK(nacre_material_load(nt_src("tests/data/materials/two_layer.json"), &m, &err) == NACRE_OK);
     CHECK(nacre_mesh_create_builtin("heart", &heart, &err) == NACRE_OK);
-    if (s && heart_m && heart) {
-        nacre_frame_desc fd = {.light_count = 1, .lights[0] = rt_dir_light(35, 40, 1, 1, 1, 1)};
-        double h_ms, h_s, a_ms, a_s, b_ms, b_s;
-        nacre_renderer_desc hd = {.material = heart_m, .mesh = heart, .width = 512, .height = 512};
-        nacre_renderer_desc sd = {.scene = s, .width = 512, .height = 512};
-        /* Once to warm the pipelines and the driver, so the first measured picture pays no more
-         * than the others. */
-        bool ok = first_picture(ctx, &hd, &fd, &h_ms, &h_s) && first_picture(ctx, &hd, &fd, &h_ms, &h_s);
-        ok = ok && first_picture(ctx, &sd, &fd, &b_ms, &b_s); /* the density alone: 2048^2 */
-        nacre_scene_fit_lightmaps(s, 512, 512);
-        ok = ok && first_picture(ctx, &sd, &fd, &a_ms, &a_s);
-        if (ok) {
-            printf("  heart (%d^2 light maps): light maps %.1f ms GPU, first picture %.2f s\n", heart_m->lightmap_size,
-                   h_ms, h_s);
-            printf("  3 m asset, density alone (2048^2): light maps %.1f ms GPU (%.1fx the heart's), first picture "
-                   "%.2f s\n",
-                   b_ms, b_ms / h_ms, b_s);
-            printf("  3 m asset, 512x512 budget (%d^2): light maps %.1f ms GPU (%.1fx the heart's), first picture %.2f "
-                   "s\n",
-                   s->objects[0].material->lightmap_size, a_ms, a_ms / h_ms, a_s);
-        }
+    if (corpus) {
+        const char *env = getenv("NACRE_CORPUS_DIR"), *home = getenv("HOME");
+        char path[4096];
+        snprintf(path, sizeof path, "%s/assimp-testmodels/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/"
+                 "2CylinderEngine.glb", env && *env ? env : "");
+        if (!(env && *env))
+            snprintf(path, sizeof path, "%s/.cache/nacre/corpus/assimp-testmodels/usr/share/assimp/models/glTF2/"
+                     "2CylinderEngine-glTF-Binary/2CylinderEngine.glb", home ? home : ".");
+        if (nacre_mesh_load(path, &engine, &err) != NACRE_OK) printf("  2CylinderEngine not loaded: %s\n", err.message);
     }
+    if (!s || !m || !heart) goto done;
+    nacre_renderer_desc hd = {.material = m, .mesh = heart, .width = 512, .height = 512};
+    nacre_renderer_desc sd = {.scene = s, .width = 512, .height = 512};
+    nacre_renderer_desc ed = {.material = m, .mesh = engine, .width = 512, .height = 512};
+    double ms, sec;
+    /* Once to warm the pipelines and the driver, so the first measured picture pays no more than
+     * the others. */
+    if (!median_picture(ctx, hd, m, 512, &ms, &sec)) goto done;
+    /* The old budget gave the heart its material's 512^2, the 3 m asset 512^2 and 2CylinderEngine
+     * 512^2 in a 512x512 picture. */
+    row h = {.what = "heart", .before = 512, .after = nacre_mesh_fit_lightmap(heart, m->layer_count, 512, 512).side};
+    nacre_lightmap_fit af = nacre_scene_fit_lightmaps(s, 512, 512);
+    row a = {.what = "3 m asset (atlas)", .before = 512, .after = af.side};
+    row same = {.what = "heart at the asset's", .before = 512, .after = af.side};
+    row e = {.what = "2CylinderEngine", .before = 512,
+             .after = engine ? nacre_mesh_fit_lightmap(engine, m->layer_count, 512, 512).side : 0};
+    bool ok = median_picture(ctx, hd, m, h.before, &h.before_ms, &h.before_s) &&
+              median_picture(ctx, hd, m, h.after, &h.after_ms, &h.after_s) &&
+              median_picture(ctx, sd, NULL, a.before, &a.before_ms, &a.before_s) &&
+              median_picture(ctx, sd, NULL, a.after, &a.after_ms, &a.after_s) &&
+              median_picture(ctx, hd, m, same.before, &same.before_ms, &same.before_s) &&
+              median_picture(ctx, hd, m, same.after, &same.after_ms, &same.after_s);
+    if (ok && engine)
+        ok = median_picture(ctx, ed, m, e.before, &e.before_ms, &e.before_s) &&
+             median_picture(ctx, ed, m, e.after, &e.after_ms, &e.after_s);
+    if (!ok) goto done;
+    printf("  first picture at 512x512, two_layer.json; light maps (GPU ms, median of %d) and wall seconds:\n", g_reps);
+    print_row(&h, &h);
+    print_row(&a, &h);
+    if (engine) print_row(&e, &h);
+    print_row(&same, &h);
+    printf("  3 m asset against the heart (issue: at most 4x): before %.2fx, now %.2fx; atlas against UV0 at the same "
+           "size (at most 2x): before %.2fx, now %.2fx\n",
+           a.before_ms / h.before_ms, a.after_ms / h.after_ms, a.before_ms / same.before_ms, a.after_ms / same.after_ms);
+done:
     nacre_scene_destroy(s);
-    nacre_material_destroy(heart_m);
+    nacre_material_destroy(m);
     nacre_mesh_destroy(heart);
+    nacre_mesh_destroy(engine);
 }
 
 int main(int argc, char **argv)
 {
-    nt_init(argc, argv, "test_render_budget");
+    argc = nt_init(argc, argv, "test_render_budget");
+    bool corpus = false;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--corpus")) corpus = true;
+        else if (!strcmp(argv[i], "--reps") && i + 1 < argc) g_reps = atoi(argv[++i]);
+    }
+    if (g_reps < 1) g_reps = 1;
     NT_RUN(test_sides);
-    NT_RUN(test_big_asset);
-    NT_RUN(test_shared_budget);
-    NT_RUN(test_mesh_size);
+    NT_RUN(test_file_density_kept);
     nacre_context *ctx = rt_context_create();
-    if (ctx) NT_RUN_WITH(measure, ctx);
+    if (ctx) NT_RUN_WITH(measure, ctx, corpus);
     rt_context_finish(ctx);
     return nt_finish("test_render_budget");
 }

@@ -71,4 +71,7 @@ nacre_material *scene_pbr_material(const nacre_io_gltf_material *gm, const char 
 nacre_result scene_gltf_textures(json_doc *d, size_t off, const char *what, const nacre_io_gltf_material *gm,
                                  nacre_scene_object *o, nacre_io_mesh *mesh);
 
+/* scene_pick.c: clip-space point (x, y, z, 1) back to world space through inv (column-major). */
+bool scene_unproject(const double inv[16], double x, double y, double z, double out[3]);
+
 #endif

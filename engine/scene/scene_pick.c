@@ -7,9 +7,9 @@
 
 #include "nacre/util.h"
 #include "nacre/scene.h"
+#include "scene_internal.h"
 
-/* Clip-space point (x, y, z, 1) back to world space through inv. */
-static bool unproject(const double inv[16], double x, double y, double z, double out[3])
+bool scene_unproject(const double inv[16], double x, double y, double z, double out[3])
 {
     double p[4];
     for (int r = 0; r < 4; r++) p[r] = inv[r] * x + inv[4 + r] * y + inv[8 + r] * z + inv[12 + r];
@@ -45,7 +45,7 @@ int nacre_scene_pick(const nacre_scene *s, const nacre_camera *cam, int width, i
     if (!nacre_mat4_invert(a, inv)) return -1;
     /* Vulkan clip space: x right and y down in [-1, 1], depth 0 (near) to 1 (far). */
     double nx = 2.0 * x / width - 1.0, ny = 2.0 * y / height - 1.0, p0[3], p1[3], dir[3];
-    if (!unproject(inv, nx, ny, 0.0, p0) || !unproject(inv, nx, ny, 1.0, p1)) return -1;
+    if (!scene_unproject(inv, nx, ny, 0.0, p0) || !scene_unproject(inv, nx, ny, 1.0, p1)) return -1;
     for (int k = 0; k < 3; k++) dir[k] = p1[k] - p0[k];
     int best = -1;
     double best_t = INFINITY;

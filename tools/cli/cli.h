@@ -27,6 +27,10 @@ int cli_fail(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)
 /* A material file's error (nacre_material_load) alone, "file:line:col: message": the form
  * docs/materials.md promises and editors jump to. */
 void cli_material_error(const nacre_error *err);
+/* A warning when fitting the light maps to the picture hit a cap (nacre_lightmap_fit.capped):
+ * the lighting is then coarser than the screen, and says how much. */
+struct nacre_lightmap_fit;
+void cli_lightmap_fit_warn(const char *cmd, struct nacre_lightmap_fit fit);
 /* An argument no option of CMD took: the material, the first time; else a usage error (an
  * unknown option, a second material). Returns CLI_OK or CLI_USAGE. */
 int cli_material_arg(const char *cmd, const char *arg, const char **material);

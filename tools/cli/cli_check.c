@@ -23,9 +23,10 @@ static void usage(FILE *f)
                "                also report its UV sets (islands, texels shared) and which one the\n"
                "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
                "                have unique light maps fails the check with a material in\n"
-               "                light-map mode; with a .gltf/.glb file, the light-map size\n"
-               "                render gives it by default (texel density on its area, within\n"
-               "                one texel per pixel of a 512x512 picture)\n"
+               "                light-map mode; with a material in light-map mode, the\n"
+               "                light-map size render gives it by default (the smallest at which\n"
+               "                the median pixel of the default 512x512 view covers a texel) and\n"
+               "                the texels per pixel it gives\n"
                "  --progress    progress lines on stderr for work past two seconds even when stderr\n"
                "                is not a terminal (on a terminal they are printed anyway)\n"
                "\n"
@@ -37,6 +38,15 @@ static void usage(FILE *f)
 
 /* Light-map sizes are reported for nacre render's default picture. */
 #define CHECK_SIZE 512
+
+/* How fine the light maps are against the pixels of render's default picture (issue 21 point 2). */
+static void print_footprint(nacre_result r, const nacre_texel_footprint *f)
+{
+    if (r != NACRE_OK || !f->pixels) return;
+    printf("lighting detail in render's default view (%dx%d, yaw 0, pitch 15): %.2f light-map texels per pixel "
+           "(median of %u pixels; 10%%: %.2f, 90%%: %.2f; along each pixel's coarsest axis %.2f)\n",
+           CHECK_SIZE, CHECK_SIZE, f->median, f->pixels, f->p10, f->p90, f->min_axis_median);
+}
 
 /* The mesh report; a mesh without unique light maps fails beside a light-map material. */
 static int check_mesh(const char *name, const nacre_material *m)
@@ -79,10 +89,15 @@ static int check_mesh(const char *name, const nacre_material *m)
                   m->path ? m->path : "the material", mesh->lightmap_problem);
         rc = CLI_FAIL;
     } else if (rc == CLI_OK) {
-        if (nacre_material_uses_lightmaps(m) && !nacre_mesh_is_builtin(name)) {
-            int side = nacre_mesh_lightmap_size(mesh, CHECK_SIZE, CHECK_SIZE);
-            printf("light maps %dx%d in a %dx%d picture (from the mesh's area; render --size and --lightmap-size "
-                   "change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
+        if (nacre_material_uses_lightmaps(m)) {
+            nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, CHECK_SIZE, CHECK_SIZE);
+            int side = lf.side;
+            printf("light maps %dx%d in a %dx%d picture (as fine as its pixels in the default view; render "
+                   "--size and --lightmap-size change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
+            cli_lightmap_fit_warn("check", lf);
+            nacre_texel_footprint f;
+            nacre_camera cam = nacre_default_view();
+            print_footprint(nacre_mesh_texel_footprint(mesh, side, &cam, CHECK_SIZE, CHECK_SIZE, &f), &f);
         }
         printf("%s: ok\n", name);
     }
@@ -100,7 +115,7 @@ static int check_scene(const char *path)
         cli_material_error(&err);
         return CLI_FAIL;
     }
-    nacre_scene_fit_lightmaps(s, CHECK_SIZE, CHECK_SIZE); /* the sizes render gives by default */
+    cli_lightmap_fit_warn("check", nacre_scene_fit_lightmaps(s, CHECK_SIZE, CHECK_SIZE)); /* render's default sizes */
     int n = nacre_scene_summary(s, NULL, 0);
     char *buf = malloc((size_t)n + 1);
     if (buf) {
@@ -117,7 +132,12 @@ static int check_scene(const char *path)
             rc = CLI_FAIL;
         }
     }
-    if (rc == CLI_OK) printf("%s: ok\n", path);
+    if (rc == CLI_OK) {
+        nacre_texel_footprint f;
+        nacre_camera cam = s->has_camera ? s->frame.camera : nacre_default_view();
+        print_footprint(nacre_scene_texel_footprint(s, &cam, CHECK_SIZE, CHECK_SIZE, &f), &f);
+        printf("%s: ok\n", path);
+    }
     nacre_scene_destroy(s);
     return rc;
 }

@@ -35,6 +35,16 @@ int cli_fail(int code, const char *fmt, ...)
 
 void cli_material_error(const nacre_error *err) { fprintf(stderr, "%s\n", err->message); }
 
+void cli_lightmap_fit_warn(const char *cmd, nacre_lightmap_fit fit)
+{
+    if (!fit.capped) return;
+    cli_error("%s: warning: light maps held to %d^2 (at most %d a side, %d texels x layers in all): %.2f texels per "
+              "pixel in the default view where %.0f^2 would give one; the lighting is coarser than the screen "
+              "(--lightmap-size, or a scene's texel_density, sets it)",
+              cmd, fit.side, NACRE_SCENE_LIGHTMAP_MAX, NACRE_SCENE_LIGHTMAP_LAYER_TEXELS, fit.texels_per_pixel,
+              fit.wanted);
+}
+
 int cli_material_arg(const char *cmd, const char *arg, const char **material)
 {
     if (arg[0] == '-' && arg[1])

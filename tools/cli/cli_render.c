@@ -46,8 +46,8 @@ static void usage(FILE *f)
             "  --mode MODE             lightmap | normal-taps | blurred-normal (default: the material's)\n"
             "  --taps N                Poisson taps: 1, 4, 8, 12, 16, 32 or 64 (default: the material's)\n"
             "  --lightmap-size N       light map texels per side, power of two 16..4096 (default: the\n"
-            "                          material's; on a .gltf/.glb file, from its area at 1400 texels\n"
-            "                          per metre, within one texel per output pixel: docs/scenes.md)\n"
+            "                          smallest at which the default view's median pixel covers a\n"
+            "                          light-map texel, at most 2048: docs/scenes.md)\n"
             "  --path PATH             auto | fragment | compute: where the composite runs (default auto:\n"
             "                          fragment on CPU devices, compute on GPUs)\n"
             "  --tonemap OP            none | neutral | aces | agx: the PNG's display transform (default\n"
@@ -205,7 +205,7 @@ int cli_render(int argc, char **argv)
             goto done;
         }
         cli_scene_file_frame("render", &o.scene, scene, &fd);
-        nacre_scene_fit_lightmaps(scene, o.scene.width, o.scene.height);
+        cli_lightmap_fit_warn("render", nacre_scene_fit_lightmaps(scene, o.scene.width, o.scene.height));
         if (o.animate && (rc = cli_anim_open_scene(&anim, "render", scene, o.clip)) != CLI_OK) goto done;
         rc = CLI_FAIL;
         if (!o.output) {
@@ -232,10 +232,12 @@ int cli_render(int argc, char **argv)
             cli_error("%s", err.message);
             goto done;
         }
-        /* A mesh file's light maps from its area, as in a scene (the built-in meshes keep the
-         * material's size: the samples are tuned to them). */
-        if (!nacre_mesh_is_builtin(o.scene.mesh) && !o.scene.lm_size)
-            m->lightmap_size = nacre_mesh_lightmap_size(mesh, o.scene.width, o.scene.height);
+        /* The light maps as fine as the picture's pixels in the default view, as in a scene. */
+        if (!o.scene.lm_size && nacre_material_uses_lightmaps(m)) {
+            nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, o.scene.width, o.scene.height);
+            m->lightmap_size = lf.side;
+            cli_lightmap_fit_warn("render", lf);
+        }
         fd = cli_scene_frame(&o.scene);
         if (o.animate && (rc = cli_anim_open_mesh(&anim, "render", o.scene.mesh, o.clip, mesh)) != CLI_OK) goto done;
         rc = CLI_FAIL;

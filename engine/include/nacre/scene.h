@@ -35,15 +35,31 @@ extern "C" {
 #define NACRE_SCENE_MAX_OBJECTS 256             /* entries of "objects" */
 #define NACRE_SCENE_MAX_PARTS 1024              /* scene objects, after glTF files split by material */
 #define NACRE_SCENE_MAX_TRIANGLES (1u << 24)    /* over all objects */
-/* Light-map texels per metre when neither the scene nor the object says: the built-in sphere
- * (0.1 m radius) gets a 512 x 512 light map. An object's size is the power of two nearest to
- * sqrt(world area) x density, clamped to [NACRE_SCENE_LIGHTMAP_MIN, NACRE_SCENE_LIGHTMAP_MAX]. */
+/* Light-map texels per metre where a scene file or an entry sets texel_density (and at load,
+ * before a picture fits them): the built-in sphere (0.1 m radius) gets a 512 x 512 light map. An
+ * object's size is then the power of two nearest to sqrt(world area) x density, clamped to
+ * [NACRE_SCENE_LIGHTMAP_MIN, NACRE_SCENE_LIGHTMAP_MAX]. */
 #define NACRE_SCENE_TEXEL_DENSITY 1400.0f
 #define NACRE_SCENE_LIGHTMAP_MIN 64
 #define NACRE_SCENE_LIGHTMAP_MAX 2048
-/* The per-picture budget (nacre_scene_fit_lightmaps): the light maps of the objects at the
- * default density hold together at most this many texels per output pixel. */
-#define NACRE_SCENE_TEXELS_PER_PIXEL 1.0
+/* The picture's light maps (nacre_scene_fit_lightmaps) together hold at most this many texels x
+ * layers (one light map per material layer): 128 MiB of rgba16f light maps (256 MiB where the
+ * viewer stages builds and keeps the shown copy), e.g. 2048^2 of a four-layer material or 512^2
+ * of a 64-layer one. */
+#define NACRE_SCENE_LIGHTMAP_LAYER_TEXELS (1 << 24)
+
+/* What fitting the light maps to a picture chose (nacre_scene_fit_lightmaps,
+ * nacre_mesh_fit_lightmap). */
+typedef struct nacre_lightmap_fit {
+    int side;               /* the mesh's side; for a scene, the largest fitted object's */
+    float texels_per_pixel; /* the median light-map texels per pixel over the fitted objects' pixels
+                               of the default view at the sides chosen (nacre_texel_footprint) */
+    uint32_t pixels;        /* those pixels, at the measured resolution (0: none seen) */
+    float wanted;           /* the largest side the view asked for, before the caps */
+    bool capped;            /* a side was held below what the view asks (NACRE_SCENE_LIGHTMAP_MAX or
+                               NACRE_SCENE_LIGHTMAP_LAYER_TEXELS): the lighting is coarser than the
+                               screen there */
+} nacre_lightmap_fit;
 
 /* An image a material path resolves to on one object. */
 typedef struct nacre_texture_source {
@@ -65,8 +81,8 @@ typedef struct nacre_scene_object {
     bool material_from_gltf; /* made from the glTF material's PBR values (no nacre file bound) */
     /* Light-map texels per metre (square root of world area); 0: the material's lightmap_size. */
     float texel_density;
-    /* texel_density is the default (neither the entry nor the scene file sets it): a picture's
-     * texel budget may lower it (nacre_scene_fit_lightmaps). */
+    /* texel_density is the default (neither the entry nor the scene file sets it): the picture
+     * sets its side instead (nacre_scene_fit_lightmaps). */
     bool texel_budget;
     nacre_texture_source *textures;
     uint32_t texture_count;
@@ -111,16 +127,38 @@ void nacre_scene_destroy(nacre_scene *s);
 /* The light-map side for a world area (m^2) at `density` texels per metre: the power of two
  * nearest to sqrt(area) x density, clamped to [NACRE_SCENE_LIGHTMAP_MIN, NACRE_SCENE_LIGHTMAP_MAX]. */
 int nacre_lightmap_side(double area_m2, double density);
+/* How fine the lighting is against the screen (issue 21 point 2): light-map texels per pixel over
+ * the pixels of a width x height view whose nearest surface has light maps (a CPU raster of the
+ * view, the same triangles and camera as the renderer's). A pixel's value is sqrt(|det J|) x the
+ * light-map side, J the 2x2 change of light-map UV per pixel step: the side of the square of texels
+ * its footprint covers; >= 1 means the light maps hold detail at least as fine as the pixels. */
+typedef struct nacre_texel_footprint {
+    uint32_t pixels;         /* the pixels counted */
+    float p10, median, p90;  /* texels per pixel over them */
+    float min_axis_median;   /* the median of J's smaller singular value x the side: texels per
+                                pixel along each pixel's coarsest direction (atlas stretch, slant) */
+} nacre_texel_footprint;
+/* The default view of nacre render and nacre view: the orbit at yaw 0, pitch 15, fitted. */
+nacre_camera nacre_default_view(void);
+/* Of every object, at its material's lightmap_size (objects without light maps only hide). */
+nacre_result nacre_scene_texel_footprint(const nacre_scene *s, const nacre_camera *cam, int width, int height,
+                                         nacre_texel_footprint *out);
+/* Of one mesh (framed by its bounds) with light maps of lightmap_size texels a side. */
+nacre_result nacre_mesh_texel_footprint(const nacre_mesh *m, int lightmap_size, const nacre_camera *cam, int width,
+                                        int height, nacre_texel_footprint *out);
 /* Fits the light maps of the objects at the default density (texel_budget, lighting
- * "lightmap") to a width x height picture: their density is lowered by one factor, in steps of
- * 2^(1/4), until their texels together are at most NACRE_SCENE_TEXELS_PER_PIXEL x width x
- * height (or each is at the minimum side); each material's lightmap_size and texel_density
- * follow. Objects with a density of their own or the scene file's keep it. Returns the density
- * the fitted objects got (the default when they fit already). */
-float nacre_scene_fit_lightmaps(nacre_scene *s, int width, int height);
-/* The light-map side of a mesh shown alone in a width x height picture (nacre render MATERIAL
- * --mesh FILE): the default density on its area, fitted to the same budget. */
-int nacre_mesh_lightmap_size(const nacre_mesh *m, int width, int height);
+ * "lightmap") to a width x height picture in the default view (the scene's camera, else
+ * nacre_default_view): each object's side is the smallest on a quarter-octave grid (2^n times
+ * 1, 1.25, 1.5 or 1.75), within [NACRE_SCENE_LIGHTMAP_MIN, NACRE_SCENE_LIGHTMAP_MAX], at which
+ * the median of its pixels covers at least one light-map texel (nacre_texel_footprint); an object with fewer than 64 pixels in view
+ * takes the other objects' density (texels per metre, their geometric mean). Then, while their
+ * texels x layers exceed NACRE_SCENE_LIGHTMAP_LAYER_TEXELS, the costliest is lowered a grid
+ * step. Each
+ * material's lightmap_size and texel_density (the side over sqrt(area)) follow. Objects with a
+ * density of their own or the scene file's keep it. */
+nacre_lightmap_fit nacre_scene_fit_lightmaps(nacre_scene *s, int width, int height);
+/* The same for one mesh of `layers` light maps shown alone (nacre render MATERIAL --mesh). */
+nacre_lightmap_fit nacre_mesh_fit_lightmap(const nacre_mesh *m, int layers, int width, int height);
 /* True when `path` names a scene file: its top-level object has the key "nacre_scene" (the
  * whole file is read and parsed, so its length and comments do not matter; a file that does not
  * parse is scanned for the key among its top-level members). */
