@@ -108,8 +108,8 @@ static nacre_result new_object(builder *b, uint32_t entry, size_t off, nacre_sce
     return NACRE_OK;
 }
 
-/* The light-map size from the world area (nacre_lightmap_side); nacre_scene_fit_lightmaps may
- * lower it later for a picture's size where the density is the default. */
+/* The light-map size from the world area (nacre_lightmap_side); where the density is the
+ * default, nacre_scene_fit_lightmaps sets it later from a picture's default view. */
 static nacre_result finish_object(builder *b, const scene_entry *e, nacre_scene_object *o)
 {
     o->texel_density = (float)(e->has_density ? e->density : b->default_density);
