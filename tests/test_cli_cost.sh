@@ -18,14 +18,17 @@ expect 0 "render --mesh FILE --lightmap-size" -- "$NACRE" render "$T/m.json" --m
   --lightmap-size 256 -o "$T/a.png" --stats "$T/s.json"
 lightmaps 256 && ok || bad "--lightmap-size 256: $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
 expect 0 "render built-in mesh" -- "$NACRE" render "$T/m.json" --mesh sphere --size 96x96 -o "$T/a.png" --stats "$T/s.json"
-lightmaps 160 && ok || bad "built-in mesh: the view's 160^2, $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
+lightmaps 128 && ok || bad "built-in mesh: the material's 128^2, $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
 expect 0 "check --mesh FILE" -- "$NACRE" check "$T/m.json" --mesh $M
 has "$T/out" "light maps 1280x1280 in a 512x512 picture" "check light-map size"
 has "$T/out" "1.16 light-map texels per pixel (median" "check texels per pixel"
 expect 0 "check 3 m asset" -- "$NACRE" check tests/data/scenes/big_asset.json
 has "$T/out" "light map 1280x1280 on atlas" "check scene: the view's size"
-expect 0 "check, capped" -- "$NACRE" check materials/deep32.json --mesh heart
-has "$T/err" "nacre: check: warning: light maps held to 640^2" "the memory cap is a warning"
+expect 0 "check, built-in mesh" -- "$NACRE" check "$T/m.json" --mesh heart
+has "$T/out" "0.16 light-map texels per pixel (median" "check: the material's 128^2 on the heart"
+# 32 light maps at the side lm_mirrored's view asks (1100^2) pass 2^24 texels x layers: a warning, on stderr.
+expect 0 "check, capped" -- "$NACRE" check materials/deep32.json --mesh tests/data/lm_mirrored.gltf
+has "$T/err" "nacre: check: warning: light maps held to " "the memory cap is a warning"
 grep -q "warning" "$T/out" && bad "the warning goes to stderr" || ok
 
 # Progress on stderr: with --progress (stderr is not a terminal here) once past the threshold,

@@ -23,10 +23,10 @@ static void usage(FILE *f)
                "                also report its UV sets (islands, texels shared) and which one the\n"
                "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
                "                have unique light maps fails the check with a material in\n"
-               "                light-map mode; with a material in light-map mode, the\n"
-               "                light-map size render gives it by default (the smallest at which\n"
-               "                the median pixel of the default 512x512 view covers a texel) and\n"
-               "                the texels per pixel it gives\n"
+               "                light-map mode; with a material in light-map mode, the texels\n"
+               "                per pixel of render's default 512x512 view, and with a .gltf/.glb\n"
+               "                file the light-map size render gives it (the smallest at which\n"
+               "                the view's median pixel covers a texel)\n"
                "  --progress    progress lines on stderr for work past two seconds even when stderr\n"
                "                is not a terminal (on a terminal they are printed anyway)\n"
                "\n"
@@ -90,11 +90,14 @@ static int check_mesh(const char *name, const nacre_material *m)
         rc = CLI_FAIL;
     } else if (rc == CLI_OK) {
         if (nacre_material_uses_lightmaps(m)) {
-            nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, CHECK_SIZE, CHECK_SIZE);
-            int side = lf.side;
-            printf("light maps %dx%d in a %dx%d picture (as fine as its pixels in the default view; render "
-                   "--size and --lightmap-size change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
-            cli_lightmap_fit_warn("check", lf);
+            int side = m->lightmap_size; /* a built-in mesh keeps the material's, as render does */
+            if (!nacre_mesh_is_builtin(name)) {
+                nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, CHECK_SIZE, CHECK_SIZE);
+                side = lf.side;
+                printf("light maps %dx%d in a %dx%d picture (as fine as its pixels in the default view; render "
+                       "--size and --lightmap-size change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
+                cli_lightmap_fit_warn("check", lf);
+            }
             nacre_texel_footprint f;
             nacre_camera cam = nacre_default_view();
             print_footprint(nacre_mesh_texel_footprint(mesh, side, &cam, CHECK_SIZE, CHECK_SIZE, &f), &f);

@@ -46,8 +46,9 @@ static void usage(FILE *f)
             "  --mode MODE             lightmap | normal-taps | blurred-normal (default: the material's)\n"
             "  --taps N                Poisson taps: 1, 4, 8, 12, 16, 32 or 64 (default: the material's)\n"
             "  --lightmap-size N       light map texels per side, power of two 16..4096 (default: the\n"
-            "                          smallest at which the default view's median pixel covers a\n"
-            "                          light-map texel, at most 2048: docs/scenes.md)\n"
+            "                          material's; on a .gltf/.glb file, the smallest at which the\n"
+            "                          default view's median pixel covers a light-map texel, at most\n"
+            "                          2048: docs/scenes.md)\n"
             "  --path PATH             auto | fragment | compute: where the composite runs (default auto:\n"
             "                          fragment on CPU devices, compute on GPUs)\n"
             "  --tonemap OP            none | neutral | aces | agx: the PNG's display transform (default\n"
@@ -232,8 +233,10 @@ int cli_render(int argc, char **argv)
             cli_error("%s", err.message);
             goto done;
         }
-        /* The light maps as fine as the picture's pixels in the default view, as in a scene. */
-        if (!o.scene.lm_size && nacre_material_uses_lightmaps(m)) {
+        /* A mesh file's light maps as fine as the picture's pixels in the default view, as in a
+         * scene. The built-in meshes keep the material's size: the samples are tuned to them,
+         * and nacre view, whose screenshots equal these pictures, sizes them so too. */
+        if (!o.scene.lm_size && nacre_material_uses_lightmaps(m) && !nacre_mesh_is_builtin(o.scene.mesh)) {
             nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, o.scene.width, o.scene.height);
             m->lightmap_size = lf.side;
             cli_lightmap_fit_warn("render", lf);
