@@ -54,13 +54,17 @@ static void raster_tri(raster *r, const float vp[16], int w, int h, const nacre_
         double c[4];
         for (int row = 0; row < 4; row++)
             c[row] = (double)vp[row] * p[0] + (double)vp[4 + row] * p[1] + (double)vp[8 + row] * p[2] + vp[12 + row];
-        if (!(c[3] > 1e-12)) return; /* behind the eye: the default view has none */
+        if (!(c[3] > 1e-12)) return; /* reaching behind the eye: left out (the default view has none) */
         sx[k] = (c[0] / c[3] + 1.0) * 0.5 * w, sy[k] = (c[1] / c[3] + 1.0) * 0.5 * h, sz[k] = c[2] / c[3];
+        if (!isfinite(sx[k]) || !isfinite(sy[k]) || !isfinite(sz[k])) return;
     }
     double area = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
     if (!(fabs(area) > 1e-20)) return;
-    int x0 = (int)fmax(0, floor(fmin(sx[0], fmin(sx[1], sx[2])))), x1 = (int)fmin(w - 1, ceil(fmax(sx[0], fmax(sx[1], sx[2]))));
-    int y0 = (int)fmax(0, floor(fmin(sy[0], fmin(sy[1], sy[2])))), y1 = (int)fmin(h - 1, ceil(fmax(sy[0], fmax(sy[1], sy[2]))));
+    /* The pixel box, clamped before the casts (an off-screen vertex may lie far outside). */
+    double bx0 = floor(fmin(sx[0], fmin(sx[1], sx[2]))), bx1 = ceil(fmax(sx[0], fmax(sx[1], sx[2])));
+    double by0 = floor(fmin(sy[0], fmin(sy[1], sy[2]))), by1 = ceil(fmax(sy[0], fmax(sy[1], sy[2])));
+    if (bx1 < 0 || by1 < 0 || bx0 > w - 1 || by0 > h - 1) return;
+    int x0 = (int)fmax(0, bx0), x1 = (int)fmin(w - 1, bx1), y0 = (int)fmax(0, by0), y1 = (int)fmin(h - 1, by1);
     for (int y = y0; y <= y1; y++)
         for (int x = x0; x <= x1; x++) {
             double px = x + 0.5, py = y + 0.5, b[3];
@@ -117,6 +121,7 @@ nacre_result scene_footprint_pixels(const scene_footprint_part *parts, uint32_t 
             /* J = [dx - c, dy - c]; its singular values from J^T J. */
             double j00 = dx[0] - c[0], j10 = dx[1] - c[1], j01 = dy[0] - c[0], j11 = dy[1] - c[1];
             double det = fabs(j00 * j11 - j01 * j10);
+            if (!isfinite(det)) continue;
             double t = j00 * j00 + j10 * j10 + j01 * j01 + j11 * j11;
             double smin2 = 0.5 * (t - sqrt(fmax(t * t - 4.0 * det * det, 0.0)));
             px[m++] = (scene_footprint_pixel){.part = (uint32_t)r.part[at], .length = (float)sqrt(det),
