@@ -31,23 +31,6 @@ static void test_sides(void)
     CHECK(nacre_lightmap_side(0, 1400) == NACRE_SCENE_LIGHTMAP_MIN);
 }
 
-/* A density the scene file sets is used as written, whatever the picture. */
-static void test_file_density_kept(void)
-{
-    const char *text = "{ \"nacre_scene\": 1, \"texel_density\": 1400, \"objects\": [\n"
-                       "  { \"mesh\": \"sphere\", \"material\": \"../../../materials/skin.json\", \"scale\": 4 } ] }";
-    nacre_error err = {0};
-    nacre_scene *s = NULL;
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", nt_src("tests/data/scenes"));
-    CHECK_MSG(nacre_scene_parse(text, strlen(text), "set.json", dir, &s, &err) == NACRE_OK, "%s", err.message);
-    if (!s) return;
-    CHECK(!s->objects[0].texel_budget);
-    nacre_scene_fit_lightmaps(s, 64, 64);
-    CHECK(s->objects[0].material->lightmap_size == 2048); /* the file's density, as written */
-    nacre_scene_destroy(s);
-}
-
 /* Light-map GPU ms of a renderer's first frame, and the wall seconds from creation to it. */
 static bool first_picture(nacre_context *ctx, const nacre_renderer_desc *rd, const nacre_frame_desc *fd, double *lm_ms,
                           double *wall_s)
@@ -182,7 +165,6 @@ int main(int argc, char **argv)
     }
     if (g_reps < 1) g_reps = 1;
     NT_RUN(test_sides);
-    NT_RUN(test_file_density_kept);
     nacre_context *ctx = rt_context_create();
     if (ctx) NT_RUN_WITH(measure, ctx, corpus);
     rt_context_finish(ctx);

@@ -145,24 +145,42 @@ static void test_fit_scenes(void)
     }
 }
 
-/* An object the view does not show (a sphere inside a sphere twice its size) takes the shown
- * one's texels per metre: about half its side, on the grid. */
-static void test_fit_hidden(void)
+/* A scene from text, its paths against tests/data/scenes. */
+static nacre_scene *parse(const char *text)
 {
-    const char *text = "{ \"nacre_scene\": 1, \"objects\": [\n"
-                       "  { \"mesh\": \"sphere\", \"material\": \"../materials/two_layer.json\", \"scale\": 2 },\n"
-                       "  { \"mesh\": \"sphere\", \"material\": \"../materials/two_layer.json\" } ] }";
     nacre_error err = {0};
     nacre_scene *s = NULL;
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", nt_src("tests/data/scenes"));
-    CHECK_MSG(nacre_scene_parse(text, strlen(text), "hidden.json", dir, &s, &err) == NACRE_OK, "%s", err.message);
+    CHECK_MSG(nacre_scene_parse(text, strlen(text), "inline.json", dir, &s, &err) == NACRE_OK, "%s", err.message);
+    return s;
+}
+
+/* An object the view does not show (a sphere inside a sphere twice its size) takes the shown
+ * one's texels per metre: about half its side, on the grid. */
+static void test_fit_hidden(void)
+{
+    nacre_scene *s = parse("{ \"nacre_scene\": 1, \"objects\": [\n"
+                           "  { \"mesh\": \"sphere\", \"material\": \"../materials/two_layer.json\", \"scale\": 2 },\n"
+                           "  { \"mesh\": \"sphere\", \"material\": \"../materials/two_layer.json\" } ] }");
     if (!s) return;
     nacre_scene_fit_lightmaps(s, 512, 512);
     int outer = s->objects[0].material->lightmap_size, inner = s->objects[1].material->lightmap_size;
     printf("  outer sphere %d^2, the hidden one inside it %d^2\n", outer, inner);
     CHECK_MSG(inner >= outer * 0.45 && inner <= outer * 0.6, "%d against %d", inner, outer);
     CHECK_NEAR(s->objects[1].texel_density, s->objects[0].texel_density, 0.25 * s->objects[0].texel_density);
+    nacre_scene_destroy(s);
+}
+
+/* A density the scene file sets is used as written, whatever the picture. */
+static void test_file_density_kept(void)
+{
+    nacre_scene *s = parse("{ \"nacre_scene\": 1, \"texel_density\": 1400, \"objects\": [\n"
+                           "  { \"mesh\": \"sphere\", \"material\": \"../../../materials/skin.json\", \"scale\": 4 } ] }");
+    if (!s) return;
+    CHECK(!s->objects[0].texel_budget);
+    nacre_scene_fit_lightmaps(s, 64, 64);
+    CHECK(s->objects[0].material->lightmap_size == 2048); /* the file's density, as written */
     nacre_scene_destroy(s);
 }
 
@@ -174,5 +192,6 @@ int main(int argc, char **argv)
     NT_RUN(test_fit_picture_size);
     NT_RUN(test_fit_scenes);
     NT_RUN(test_fit_hidden);
+    NT_RUN(test_file_density_kept);
     return nt_finish("test_texel_density");
 }
