@@ -26,6 +26,7 @@ expect 0 "check 3 m asset" -- "$NACRE" check tests/data/scenes/big_asset.json
 has "$T/out" "light map 1280x1280 on atlas" "check scene: the view's size"
 expect 0 "check, built-in mesh" -- "$NACRE" check "$T/m.json" --mesh heart
 has "$T/out" "0.16 light-map texels per pixel (median" "check: the material's 128^2 on the heart"
+has "$T/out" "light maps 128x128, the material's (kept on a built-in mesh); as fine as the pixels of a 512x512 picture from 896x896: --lightmap-size 1024" "check: what the heart's view asks"
 # 32 light maps at the side lm_mirrored's view asks (1100^2) pass 2^24 texels x layers: a warning, on stderr.
 expect 0 "check, capped" -- "$NACRE" check materials/deep32.json --mesh tests/data/lm_mirrored.gltf
 has "$T/err" "nacre: check: warning: light maps held to " "the memory cap is a warning"
