@@ -134,6 +134,7 @@ add_library(nacre STATIC
   gpu/memory.c     # buffers, images, uploads, read-backs
   gpu/texture.c    # the material's maps as 2D arrays
   gpu/pipeline.c   # the pipeline cache
+  gpu/pipeline_cache.c # the driver's pipeline cache on disk
   gpu/renderer.c   # the objects' shared targets, frames, read-backs
   gpu/object.c     # one object's resources: what its material needs on its mesh
   gpu/object_update.c # a new material on an object in place: numbers without reloads

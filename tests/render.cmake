@@ -18,3 +18,6 @@ endif()
 # The viewer's loop timed (docs/performance.md): the staged build of the heart's light maps runs
 # to completion under validation; the timings are its printed figures, never asserted.
 nacre_add_test(NAME test_stage_loop SOURCES stage_loop.c ARGS --steps 2 --size 48x32 materials/heart.json)
+# The pipeline cache on disk: a warm cache makes the same picture; damaged files are ignored.
+nacre_add_test(NAME test_pipeline_cache SOURCES test_pipeline_cache.c)
+target_link_libraries(test_pipeline_cache PRIVATE nacre_test_render)

@@ -294,7 +294,7 @@ nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context 
         if ((r = pick_device(ctx, want, err)) != NACRE_OK) goto fail;
         if ((r = create_device(ctx, err)) != NACRE_OK) goto fail;
     }
-    if ((r = nacre_pipeline_init(ctx, err)) != NACRE_OK) goto fail;
+    if ((r = nacre_pipeline_init(ctx, d.pipeline_cache_dir, err)) != NACRE_OK) goto fail;
     *out = ctx;
     return NACRE_OK;
 fail:

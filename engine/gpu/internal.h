@@ -82,6 +82,9 @@ struct nacre_context {
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout pipeline_layout;
     VkPipelineCache vk_cache;
+    char cache_path[4096];  /* pipeline_cache.c: the file (nacre_context_desc.pipeline_cache_dir), or "" */
+    size_t cache_loaded;    /* bytes of it the driver was given */
+    bool cache_built;       /* a pipeline was compiled since: the file is rewritten at destroy */
     VkShaderModule modules[NACRE_MOD_COUNT];
     nacre_pipeline_entry *pipelines;
     uint32_t pipeline_count, pipeline_cap;
@@ -114,7 +117,11 @@ nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_de
 /* Looks up or builds a pipeline; *built is set when this call compiled it. */
 nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out,
                                 bool *built, nacre_error *err);
-nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err);
+nacre_result nacre_pipeline_init(nacre_context *ctx, const char *cache_dir, nacre_error *err);
+/* pipeline_cache.c: ctx->vk_cache, seeded from the file in `dir` (NULL: none); the file
+ * rewritten (at nacre_pipeline_finish) when pipelines were built. */
+nacre_result nacre_pipeline_cache_open(nacre_context *ctx, const char *dir, nacre_error *err);
+void nacre_pipeline_cache_save(nacre_context *ctx);
 void nacre_pipeline_finish(nacre_context *ctx);
 const char *nacre_program_name(nacre_program p);
 

@@ -20,7 +20,7 @@ static const struct { const uint32_t *code; size_t size; } SPIRV[NACRE_MOD_COUNT
 #undef NACRE_MODULE_skin
 };
 
-nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
+nacre_result nacre_pipeline_init(nacre_context *ctx, const char *cache_dir, nacre_error *err)
 {
     VkDescriptorSetLayoutBinding b[NACRE_B_COUNT];
     for (uint32_t i = 0; i < NACRE_B_COUNT; ++i) {
@@ -41,8 +41,8 @@ nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
                                       .pSetLayouts = &ctx->set_layout, .pushConstantRangeCount = 1,
                                       .pPushConstantRanges = &pcr};
     VK_TRY(err, vkCreatePipelineLayout(ctx->device, &pli, NULL, &ctx->pipeline_layout));
-    VkPipelineCacheCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
-    VK_TRY(err, vkCreatePipelineCache(ctx->device, &pci, NULL, &ctx->vk_cache));
+    nacre_result cr = nacre_pipeline_cache_open(ctx, cache_dir, err);
+    if (cr != NACRE_OK) return cr;
     for (int i = 0; i < NACRE_MOD_COUNT; ++i) {
         VkShaderModuleCreateInfo mi = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
                                        .codeSize = SPIRV[i].size, .pCode = SPIRV[i].code};
@@ -53,6 +53,7 @@ nacre_result nacre_pipeline_init(nacre_context *ctx, nacre_error *err)
 
 void nacre_pipeline_finish(nacre_context *ctx)
 {
+    nacre_pipeline_cache_save(ctx);
     for (uint32_t i = 0; i < ctx->pipeline_count; ++i) vkDestroyPipeline(ctx->device, ctx->pipelines[i].pipeline, NULL);
     free(ctx->pipelines);
     ctx->pipelines = NULL;
@@ -191,6 +192,6 @@ nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key
     }
     ctx->pipelines[ctx->pipeline_count++] = (nacre_pipeline_entry){*key, p};
     *out = p;
-    *built = true;
+    *built = ctx->cache_built = true;
     return NACRE_OK;
 }

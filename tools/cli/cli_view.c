@@ -38,6 +38,10 @@ static void usage(FILE *f)
             "  --window-screenshot FILE  the whole window, panel included; with --frames, on exit\n"
             "  --save-as FILE          on exit, write the material as edited (atomically)\n"
             "  --no-panel              start with the panel hidden\n"
+            "  --trace                 on exit, print the frame times: median, longest, and every\n"
+            "                          frame over 0.5 s with what it did\n"
+            "  --pipeline-cache DIR|off  the compiled pipelines kept for the next run (default\n"
+            "                          $XDG_CACHE_HOME/nacre, else ~/.cache/nacre)\n"
             "  --pick X,Y              scripted: click at window pixel X,Y once the first frame is\n"
             "                          up (a scene: picks the object there)\n"
             "  --device SUBSTRING      pick the Vulkan device by name (also NACRE_DEVICE)\n"
@@ -74,7 +78,8 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         if (!taken) taken = cli_env_option("view", argc, argv, &i, env);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
-        bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel");
+        bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel") ||
+                    !strcmp(a, "--trace");
         if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) return cli_fail(CLI_USAGE, "view: %s needs a value", a);
         const char *v = flag ? NULL : argv[i + 1];
         if (!strcmp(a, "--beat")) {
@@ -112,6 +117,8 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
         else if (!strcmp(a, "--no-panel")) o->no_panel = true;
+        else if (!strcmp(a, "--trace")) o->trace = true;
+        else if (!strcmp(a, "--pipeline-cache")) o->pipeline_cache = strcmp(v, "off") ? v : "", ++i;
         else if (cli_material_arg("view", a, &o->material) != CLI_OK) return CLI_USAGE;
     }
     if (!o->material) {

@@ -16,6 +16,8 @@ target_compile_options(nacre_imgui_wrap PRIVATE ${NACRE_WARNINGS})
 target_sources(nacre_cli PRIVATE
   cli/cli_view.c
   view/viewer.c
+  view/trace.c
+  view/responsive.c
   view/playback.c
   view/document.c
   view/apply.c

@@ -9,6 +9,7 @@
 #include "playback.h"
 #include "scene_doc.h"
 #include "swapchain.h"
+#include "trace.h"
 #include "ui_setup.h"
 #include "viewer.h"
 #include "window.h"
@@ -62,6 +63,8 @@ typedef struct view_state {
     double last_present, last_render_ms, last_gpu_ms, create_ms;
     uint32_t pass_runs[NACRE_STATS_MAX_PASSES];
     bool pass_ran[NACRE_STATS_MAX_PASSES];
+
+    view_trace trace;              /* --trace */
 
     bool shot, window_shot;
     bool picked;                   /* the scripted --pick was done */

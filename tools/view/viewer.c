@@ -20,8 +20,10 @@
 #include "nacre/util.h"
 #include "panel.h"
 #include "pulse.h"
+#include "responsive.h"
 #include "screenshot.h"
 #include "swapchain.h"
+#include "trace.h"
 #include "ui_setup.h"
 #include "viewer.h"
 #include "viewer_scene.h"
@@ -156,12 +158,21 @@ static bool engine_frame(view_state *v)
     /* Which passes ran this frame: their run counts moved. */
     const nacre_stats *s = nacre_renderer_stats(v->renderer);
     double gpu = 0;
+    char *ran = v->trace.now.passes;
+    size_t ran_len = 0;
     for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i) {
         v->pass_ran[i] = s->passes[i].runs != v->pass_runs[i];
         v->pass_runs[i] = s->passes[i].runs;
         if (v->pass_ran[i]) gpu += s->passes[i].last_ms;
+        int n = v->pass_ran[i] && ran_len < sizeof v->trace.now.passes
+                    ? snprintf(ran + ran_len, sizeof v->trace.now.passes - ran_len, "%s%s", ran_len ? " " : "",
+                               s->passes[i].name)
+                    : 0;
+        if (n > 0) ran_len += (size_t)n;
     }
     v->last_gpu_ms = gpu;
+    v->trace.now.gpu_ms = (float)gpu;
+    view_trace_add(&v->trace, VIEW_PHASE_RENDER, nacre_now_ms() - t0);
     v->have_frame = true;
     /* A build under way: the next frames go on with it. */
     v->staged = nacre_renderer_refining(v->renderer, &v->lm_done, &v->lm_total);
@@ -421,6 +432,7 @@ static int frame_loop(view_state *v)
             (v->doc.want_origin == VIEW_FROM_FILE || v->scene.want_renderer || o->frames || now >= v->next_rebuild)) {
             double t0 = nacre_now_ms();
             rebuild_renderer(v);
+            view_trace_add(&v->trace, VIEW_PHASE_CREATE, nacre_now_ms() - t0);
             v->next_rebuild = nacre_now_ms() + (nacre_now_ms() - t0);
         }
         if (v->beat && v->renderer) {
@@ -435,7 +447,11 @@ static int frame_loop(view_state *v)
             if (view_playback_scene_step(&v->play, v->renderer, now)) v->need_render = true;
         }
         /* The preview has been presented: now the light maps (never in the same frame). */
-        if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
+        if (v->refining && v->have_frame && v->frames > v->preview_frame) {
+            double t0 = nacre_now_ms();
+            refine(v);
+            view_trace_add(&v->trace, VIEW_PHASE_REFINE, nacre_now_ms() - t0);
+        }
         if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && ++v->refine_frames &&
             !v->staged) {
             view_log("refined: light maps in %.0f ms after the preview (%u frames)", nacre_now_ms() - v->refined_at,
@@ -466,10 +482,12 @@ static int frame_loop(view_state *v)
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
+        double present0 = nacre_now_ms();
         if (view_swap_frame(&v->swap, &src, draw_ui, v, want_shot ? &shot : NULL, &err) != NACRE_OK) {
             cli_error("view: %s", err.message);
             return CLI_FAIL;
         }
+        view_trace_add(&v->trace, VIEW_PHASE_PRESENT, nacre_now_ms() - present0);
         if (!v->swap.presented) continue; /* out of date: recreate and draw again */
         if (shot.rgba) {
             write_window_shot(v, &shot);
@@ -480,6 +498,7 @@ static int frame_loop(view_state *v)
          * not the idle wait before it. */
         double t = nacre_now_ms();
         v->frame_ms[v->frame_i] = (float)(t - now);
+        view_trace_end_frame(&v->trace, t - now);
         v->frame_i = (v->frame_i + 1) % FRAME_HISTORY;
         v->last_present = t;
         if (v->ui_frames > 0) v->ui_frames--;
@@ -508,6 +527,7 @@ static void teardown(view_state *v)
     view_doc_free(&v->doc);
     view_scene_free(&v->scene);
     view_env_free(&v->env);
+    view_trace_free(&v->trace);
 }
 
 int view_run(const view_opts *o)
@@ -518,6 +538,8 @@ int view_run(const view_opts *o)
         return CLI_FAIL;
     }
     v->opts = o;
+    v->trace.on = o->trace;
+    double start_ms = nacre_now_ms();
     view_doc_init(&v->doc, o->material);
     v->play.speed = 1;
     v->render_scale = 1;
@@ -566,8 +588,10 @@ int view_run(const view_opts *o)
     nacre_vulkan_interop interop = {.instance_extensions = exts, .instance_extension_count = ext_count,
                                     .device_extensions = dev_exts, .device_extension_count = 1,
                                     .create_surface = view_window_create_surface, .user = v->window};
+    char cache_dir[VIEW_PATH_MAX];
     nacre_context_desc cd = {.device = o->device, .validate = o->validate, .log = cli_log,
-                             .log_user = o->verbose ? (void *)o : NULL, .vulkan = &interop};
+                             .log_user = o->verbose ? (void *)o : NULL, .vulkan = &interop,
+                             .pipeline_cache_dir = view_cache_dir(o->pipeline_cache, cache_dir, sizeof cache_dir)};
     if (nacre_context_create(&cd, &v->ctx, &err) != NACRE_OK) {
         cli_error("view: %s", err.message);
         goto done;
@@ -589,7 +613,9 @@ int view_run(const view_opts *o)
         goto done;
     }
     v->next_poll = nacre_now_ms() + POLL_MS;
+    v->trace.startup_ms = nacre_now_ms() - start_ms;
     rc = frame_loop(v);
+    view_trace_report(&v->trace, stdout);
     if (rc == CLI_OK && o->frames && o->screenshot) {
         if (!v->renderer || !v->have_frame) {
             cli_error("view: no frame was rendered, so no screenshot");

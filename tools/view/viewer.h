@@ -24,6 +24,8 @@ typedef struct view_opts {
     int view_n;
     float light[2];
     bool validate, verbose, no_panel;
+    bool trace;                /* print the frame times on exit (trace.h) */
+    const char *pipeline_cache; /* folder of the pipeline cache; NULL: ~/.cache/nacre; "": none */
     bool scene;                /* `material` is a scene file (docs/scenes.md) */
     bool view_set, light_set;  /* given: they replace a scene's own camera and lights */
     bool pick_set;             /* scripted: click at `pick` (window pixels) once a frame is up */

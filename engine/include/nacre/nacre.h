@@ -71,6 +71,12 @@ typedef struct nacre_context_desc {
      * reports validation as off and counts 0 errors). The context never destroys what it did not
      * create. docs/embedding.md has the whole contract. */
     const struct nacre_vulkan_external *external;
+    /* A folder for the driver's pipeline cache (VkPipelineCache), so that a later run skips the
+     * compiles (the viewer passes ~/.cache/nacre). The file in it is named after the device's
+     * pipelineCacheUUID, vendor and device ids, read at create (a file that is corrupt or for
+     * another driver is ignored with a warning on the log) and written atomically at destroy
+     * when pipelines were built. NULL: no file. */
+    const char *pipeline_cache_dir;
 } nacre_context_desc;
 
 nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context **out,
@@ -82,6 +88,9 @@ const char *nacre_context_device_type(const nacre_context *ctx);
 bool nacre_context_validation_enabled(const nacre_context *ctx);
 /* Validation errors seen so far (best-practice warnings and loader messages excluded). */
 uint32_t nacre_context_validation_errors(const nacre_context *ctx);
+/* Bytes of pipeline cache read from nacre_context_desc.pipeline_cache_dir at create (0: none, or
+ * a file that was ignored). */
+size_t nacre_context_pipeline_cache_loaded(const nacre_context *ctx);
 /* Writes "name (type), Vulkan x.y.z, driver ..." for each device; returns chars written. */
 int nacre_context_list_devices(nacre_context *ctx, char *buf, size_t len);
 
@@ -125,6 +134,10 @@ typedef struct nacre_renderer_desc {
      * whole build in the frame that needs it (nacre render, the tests' pictures). Not with
      * frames_in_flight. */
     uint32_t lightmap_steps;
+    /* With lightmap_steps: at most this many light-map texels per pass, so that one pass over a
+     * large light map (2048^2) is split into bands of rows, each one step of the build, and
+     * still ends in the same picture bit for bit. 0: whole passes. */
+    uint32_t lightmap_texels;
 } nacre_renderer_desc;
 
 typedef enum nacre_light_type { NACRE_LIGHT_DIRECTIONAL = 0, NACRE_LIGHT_POINT = 1 } nacre_light_type;
@@ -175,6 +188,10 @@ typedef struct nacre_frame_desc {
      * frame with a new one uploads it (and waits for the GPU); frames without it read nothing. */
     const struct nacre_env_specular *env_specular;
     float env_intensity, env_rotation_deg;
+    /* Fewer pixels for the same view (an interactive viewer while the user drags): with a value
+     * in (0, 1) only the top-left ceil(scale * width) x ceil(scale * height) pixels of the
+     * targets are drawn, the rest left clear. 0 or 1: every pixel. */
+    float pixel_scale;
 } nacre_frame_desc;
 
 /* The camera's column-major view-projection (Vulkan clip space, y down, depth 0..1) and eye
