@@ -141,6 +141,7 @@ add_library(nacre STATIC
   gpu/env.c        # the environment's specular images, made only for frames that have one
   gpu/passes.c     # command recording per frame
   gpu/stage.c      # light maps built over several frames
+  gpu/pass_band.c  # ... and their passes in bands of rows
   gpu/skin.c       # the skin pass: skinning and morphing before the light maps
   gpu/pass_shadow.c # shadow maps: resources, light-space fits, the depth pass
   gpu/stats.c      # the stats JSON

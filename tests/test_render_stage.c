@@ -1,4 +1,4 @@
-/* Staged light maps (nacre_renderer_desc.lightmap_steps): a build spread over frames ends in
+/* Staged light maps (nacre_renderer_desc.lightmap_steps, in bands with lightmap_texels): a build spread over frames ends in
  * exactly the picture of a one-frame build (bit for bit: the same passes on the same data, the
  * copy into the shown maps exact); while it is under way each frame is a complete earlier state
  * (the normal-taps preview, or the last finished build with its own lights), never a partial
@@ -204,6 +204,32 @@ static void test_layers(nacre_context *ctx, const nacre_mesh *mesh)
     }
 }
 
+/* Passes in bands (lightmap_texels): a 64^2 light map at 64 x 24 texels a step is three bands
+ * of rows (24, 24, 16: the last one short), every pass split, a propagation's sweeps one after
+ * the other (the Gaussian's u then v, the pyramid's level 0, its levels, its read), and the
+ * picture still the one-frame build's bit for bit (check_build). */
+static void test_bands(nacre_context *ctx, const nacre_mesh *mesh)
+{
+    static const nacre_propagation props[] = {NACRE_PROPAGATION_DISC, NACRE_PROPAGATION_GAUSSIAN,
+                                              NACRE_PROPAGATION_PYRAMID};
+    static const char *names[] = {"disc", "gaussian", "pyramid"};
+    /* raster 3, dilation 3, 3 propagations of 3 (disc), 6 (u, v) or 7 (level 0, levels, read)
+     * steps, the copy 1 */
+    static const int steps[] = {3 + 3 + 3 * 3 + 1, 3 + 3 + 3 * 6 + 1, 3 + 3 + 3 * 7 + 1};
+    for (int i = 0; i < 3; ++i) {
+        nacre_material *m = material(4, NACRE_LIGHTING_LIGHTMAP, props[i]);
+        nacre_material *p = material(4, NACRE_LIGHTING_NORMAL_TAPS, props[i]);
+        char label[64];
+        snprintf(label, sizeof label, "4 layers in bands, %s", names[i]);
+        nacre_renderer_desc states[2] = {{.material = p, .mesh = mesh},
+                                         {.material = m, .mesh = mesh, .lightmap_texels = 64 * 24}};
+        check_build(ctx, label, &states[1], states, 2, 1, steps[i]);
+        /* Three steps a frame: the bands go three at a time, the same picture. */
+        check_build(ctx, label, &states[1], states, 2, 3, (steps[i] + 2) / 3);
+        nacre_material_destroy(m), nacre_material_destroy(p);
+    }
+}
+
 typedef struct three {
     nacre_mesh *mesh[3];
     nacre_material *mat[3], *pre[3];
@@ -360,6 +386,7 @@ int main(int argc, char **argv)
     nacre_context *ctx = rt_context_create();
     nacre_mesh *sphere = sphere_at(0);
     NT_RUN_WITH(test_layers, ctx, sphere);
+    NT_RUN_WITH(test_bands, ctx, sphere);
     NT_RUN_WITH(test_scene, ctx);
     NT_RUN_WITH(test_light_change, ctx, sphere);
     NT_RUN_WITH(test_moving_view, ctx, sphere);

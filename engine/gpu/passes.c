@@ -104,45 +104,68 @@ static void push(nacre_renderer *r, const struct PassPush *pc)
     vkCmdPushConstants(r->rec, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pc, pc);
 }
 
-/* Propagation "pyramid", step k: level 0 (the shadowed map), levels 1..top each from the one
- * below (a barrier between: level L reads L-1), then light map k read from them. */
-static void record_pyramid_step(nacre_renderer *r, nacre_object *o, int k)
+/* A band's rows of a light-map dispatch (pass_band.c): the same workgroups as the whole. */
+static void dispatch_band(nacre_renderer *r, const nacre_object *o, const nacre_band *b)
+{
+    vkCmdDispatchBase(r->rec, 0, b->y0 / 8, 0, groups((uint32_t)o->lm_size), groups(b->rows), 1);
+}
+
+/* Propagation "pyramid", step k: sweep 0 level 0 (the shadowed map), sweep 1 levels 1..top
+ * each from the one below (a barrier between: level L reads L-1), sweep 2 light map k read
+ * from them. */
+static void record_pyramid_sweep(nacre_renderer *r, nacre_object *o, int k, int sweep, const nacre_band *b)
 {
     VkCommandBuffer cmd = r->rec;
     uint32_t lm = (uint32_t)o->lm_size;
     int top = o->pyr_top[k];
-    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_shadow, o->set_prop[k]);
-    push(r, &o->params.propagate[k]);
-    vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-    for (int l = 1; l <= top; ++l) {
-        compute_to_compute(cmd);
-        struct PassPush pl = {.layer = l, .size = (int)(lm >> l)};
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_down, o->set_pyr[l]);
-        push(r, &pl);
-        vkCmdDispatch(cmd, groups(lm >> l), groups(lm >> l), 1);
+    if (sweep == 0) {
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_shadow, o->set_prop[k]);
+        push(r, &o->params.propagate[k]);
+        dispatch_band(r, o, b);
+    } else if (sweep == 1) {
+        for (int l = 1; l <= top; ++l) {
+            if (l > 1) compute_to_compute(cmd);
+            struct PassPush pl = {.layer = l, .size = (int)(lm >> l)};
+            bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_down, o->set_pyr[l]);
+            push(r, &pl);
+            vkCmdDispatch(cmd, groups(lm >> l), groups(lm >> l), 1);
+        }
+    } else {
+        struct PassPush pk = o->params.propagate[k];
+        pk.flags |= top << 8; /* the read stops at the top built */
+        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_read, o->set_prop[k]);
+        push(r, &pk);
+        dispatch_band(r, o, b);
     }
-    compute_to_compute(cmd);
-    struct PassPush pk = o->params.propagate[k];
-    pk.flags |= top << 8; /* the read stops at the top built */
-    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_pyr_read, o->set_prop[k]);
-    push(r, &pk);
-    vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
 }
 
-/* Light-map step 0: the raster of the outer layer's light (and the stretch map). */
-static void record_raster(nacre_renderer *r, nacre_object *o)
+/* A later band of the raster: the bands before it kept (the first starts from UNDEFINED). */
+static void band_to_attachment(VkCommandBuffer cmd, nacre_gpu_image *img, bool first)
+{
+    if (first) to_attachment(cmd, img);
+    else
+        nacre_barrier_image(cmd, img->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, ALL, RW,
+                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 0, 1);
+}
+
+/* Light-map step 0: the raster of the outer layer's light (and the stretch map), in rows
+ * b->y0.. (the clear and the scissor: the draw is the whole one). */
+static void record_raster(nacre_renderer *r, nacre_object *o, const nacre_band *b)
 {
     VkCommandBuffer cmd = r->rec;
     uint32_t lm = (uint32_t)o->lm_size;
     int pass = pass_begin(r, o, true, "lightmap");
-    to_attachment(cmd, &o->lm_raw);
-    if (o->use_stretch) to_attachment(cmd, &o->stretch_raw);
+    band_to_attachment(cmd, &o->lm_raw, b->y0 == 0);
+    if (o->use_stretch) band_to_attachment(cmd, &o->stretch_raw, b->y0 == 0);
     VkRenderingAttachmentInfo att[2] = {color_attachment(o->lm_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
                                         color_attachment(o->stretch_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL)};
-    VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = {{0, 0}, {lm, lm}}, .layerCount = 1,
+    VkRect2D band = {{0, (int32_t)b->y0}, {lm, b->rows}};
+    VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = band, .layerCount = 1,
                           .colorAttachmentCount = o->use_stretch ? 2 : 1, .pColorAttachments = att};
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, lm, lm);
+    vkCmdSetScissor(cmd, 0, 1, &band);
     bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap, o->set_main);
     draw_mesh_with(r, o, true);
     vkCmdEndRendering(cmd);
@@ -152,42 +175,47 @@ static void record_raster(nacre_renderer *r, nacre_object *o)
 }
 
 /* Step 1: the dilation into light map 0 (and the stretch map). */
-static void record_dilate(nacre_renderer *r, nacre_object *o)
+static void record_dilate(nacre_renderer *r, nacre_object *o, const nacre_band *b)
 {
-    uint32_t lm = (uint32_t)o->lm_size;
     struct PassPush pc = {.layer = 0, .size = o->lm_size};
     int pass = pass_begin(r, o, true, "dilate");
     bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_dilate, o->set_main);
     vkCmdPushConstants(r->rec, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-    vkCmdDispatch(r->rec, groups(lm), groups(lm), 1);
+    dispatch_band(r, o, b);
     pass_end(r, pass);
 }
 
-/* Step 1 + k: light map k from light map k - 1. */
-static void record_propagate(nacre_renderer *r, nacre_object *o, int k)
+/* One sweep of propagation step k over the band's rows: the Gaussian's u (into the temporary)
+ * or v (into light map k), the pyramid's, or the disc's one. */
+static void record_sweep(nacre_renderer *r, nacre_object *o, int k, int sweep, const nacre_band *b)
 {
     VkCommandBuffer cmd = r->rec;
-    uint32_t lm = (uint32_t)o->lm_size;
+    const struct PassPush *pk = &o->params.propagate[k];
+    if (o->pyramid) {
+        record_pyramid_sweep(r, o, k, sweep, b);
+        return;
+    }
+    VkPipeline p = !o->gaussian ? o->p_propagate : sweep == 0 ? o->p_gauss_u : o->p_gauss_v;
+    bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, p, o->set_prop[k]);
+    vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
+    dispatch_band(r, o, b);
+}
+
+/* Step 1 + k: light map k from light map k - 1: every sweep (a barrier between: each reads
+ * the one before), or the band's sweep alone. */
+static void record_propagate(nacre_renderer *r, nacre_object *o, int k, const nacre_band *b)
+{
+    VkCommandBuffer cmd = r->rec;
     compute_to_compute(cmd);
     char name[48];
     snprintf(name, sizeof name, "propagate-%d", k);
     int pass = pass_begin(r, o, true, name);
-    const struct PassPush *pk = &o->params.propagate[k];
-    if (o->gaussian) { /* u into the temporary, then v into light map k */
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_u, o->set_prop[k]);
-        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
-        vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-        compute_to_compute(cmd);
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_gauss_v, o->set_prop[k]);
-        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
-        vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-    } else if (o->pyramid) {
-        record_pyramid_step(r, o, k);
-    } else {
-        bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_propagate, o->set_prop[k]);
-        vkCmdPushConstants(cmd, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pk, pk);
-        vkCmdDispatch(cmd, groups(lm), groups(lm), 1);
-    }
+    if (b->sweep >= 0) record_sweep(r, o, k, b->sweep, b);
+    else
+        for (int s = 0; s < nacre_band_sweeps(o); ++s) {
+            if (s > 0) compute_to_compute(cmd);
+            record_sweep(r, o, k, s, b);
+        }
     pass_end(r, pass);
 }
 
@@ -209,16 +237,12 @@ static void record_publish(nacre_renderer *r, nacre_object *o)
     pass_end(r, pass);
 }
 
-int nacre_lightmap_step_count(const nacre_renderer *r, const nacre_object *o)
-{
-    return o->use_lightmaps ? o->layer_count + 1 + (r->lightmap_steps ? 1 : 0) : 0;
-}
-
 void nacre_record_lightmap_step(nacre_renderer *r, nacre_object *o, int step)
 {
-    if (step == 0) record_raster(r, o);
-    else if (step == 1) record_dilate(r, o);
-    else if (step <= o->layer_count) record_propagate(r, o, step - 1);
+    nacre_band b = nacre_band_of_step(r, o, step);
+    if (b.pass == 0) record_raster(r, o, &b);
+    else if (b.pass == 1) record_dilate(r, o, &b);
+    else if (b.pass <= o->layer_count) record_propagate(r, o, b.pass - 1, &b);
     else record_publish(r, o);
 }
 
@@ -233,7 +257,7 @@ void nacre_record_lightmaps_done(nacre_renderer *r)
 /* Raster, dilate, one propagation per deeper layer, all in this frame. */
 static void record_lightmaps(nacre_renderer *r, nacre_object *o)
 {
-    for (int s = 0; s <= o->layer_count; ++s) nacre_record_lightmap_step(r, o, s);
+    for (int s = 0; s < nacre_lightmap_step_count(r, o); ++s) nacre_record_lightmap_step(r, o, s);
     nacre_record_lightmaps_done(r);
 }
 

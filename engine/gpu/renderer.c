@@ -202,6 +202,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->ctx = ctx;
     r->objects = objects, r->object_stats = ostats, r->object_count = count, r->pending = pending;
     r->lightmap_steps = desc->lightmap_steps;
+    r->lightmap_texels = desc->lightmap_texels;
     for (uint32_t i = 0; i < count; ++i) objects[i].stats = &ostats[i];
     r->ss = samples_per_axis(desc->samples);
     r->width = (desc->width > 0 ? desc->width : 512) * r->ss, r->height = (desc->height > 0 ? desc->height : 512) * r->ss;

@@ -177,6 +177,7 @@ struct nacre_renderer {
      * steps bind frame blocks ubo_shift slots on, the build's lights; pending[i], when not NULL,
      * is object i's replacement, drawn once its light maps are complete. */
     uint32_t lightmap_steps, ubo_shift;
+    uint32_t lightmap_texels;     /* with staging: texels per light-map step (pass_band.c); 0: whole passes */
     uint32_t stage_cursor;        /* the object the next frame's budget goes to first */
     /* A frame whose picture would be the last one (the same frame desc, no object, material,
      * shape or shown light maps changed: stage_dirty) records its build steps alone: the
@@ -261,10 +262,20 @@ void nacre_record_frame(nacre_renderer *r, const nacre_vk_target *target);
 /* renderer.c: whether two frames light the light maps alike (lights, environment, density). */
 bool nacre_lights_equal(const nacre_frame_params *a, const nacre_frame_params *b);
 
-/* passes.c: the light-map steps of object o (0 without light maps): 0 the raster, 1 the
- * dilation, 1 + k propagation step k, and staged the copy into lm_shown; done: their writes
- * before the composite's reads, once after the steps of a frame. */
+/* The light-map passes of object o (none without light maps): 0 the raster, 1 the dilation,
+ * 1 + k propagation step k, and staged the copy into lm_shown. pass_band.c: the steps they make,
+ * each pass one step or, with lightmap_texels, a step per band of rows (per sweep). */
+typedef struct nacre_band {
+    int pass;
+    int sweep;            /* a propagation's sweep (pass_band.c); -1: the whole pass, every sweep */
+    uint32_t y0, rows;    /* the light-map rows of this step */
+} nacre_band;
 int nacre_lightmap_step_count(const nacre_renderer *r, const nacre_object *o);
+nacre_band nacre_band_of_step(const nacre_renderer *r, const nacre_object *o, int step);
+/* A propagation's sweeps: the Gaussian's u and v; the pyramid's level 0, its levels above, its read. */
+int nacre_band_sweeps(const nacre_object *o);
+/* passes.c: records step `step`; done: the steps' writes before the composite's reads, once
+ * after the steps of a frame. */
 void nacre_record_lightmap_step(nacre_renderer *r, nacre_object *o, int step);
 void nacre_record_lightmaps_done(nacre_renderer *r);
 

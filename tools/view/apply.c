@@ -32,7 +32,8 @@ bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc 
         if (previewed && m->lighting == NACRE_LIGHTING_LIGHTMAP)
             m->lighting = NACRE_LIGHTING_NORMAL_TAPS, *previewed = true;
         nacre_renderer_desc desc = {.material = m, .mesh = d->mesh, .width = width, .height = height,
-                                    .samples = d->samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS};
+                                    .samples = d->samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
+                                    .lightmap_texels = VIEW_LIGHTMAP_TEXELS};
         r = nacre_renderer_create(ctx, &desc, &nr, &err);
     }
     nacre_material_destroy(m);

@@ -19,6 +19,9 @@ bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int 
 /* Light-map passes per engine frame (nacre_renderer_desc.lightmap_steps): one, the smallest
  * bound; under a still view a staged frame costs that pass alone (docs/performance.md). */
 #define VIEW_LIGHTMAP_STEPS 1
+/* ... and at most this many texels a pass (a 512^2 map's pass whole, a 2048^2 one in 16 bands):
+ * about 50 ms of lavapipe per step for the heavier passes. */
+#define VIEW_LIGHTMAP_TEXELS (512u * 512u)
 
 bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height,
                         bool *replaced, bool *previewed);

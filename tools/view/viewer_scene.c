@@ -94,7 +94,8 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
         nacre_renderer *nr = NULL;
         nacre_scene_fit_lightmaps(v->scene.scene, width, height); /* the window's texel budget */
         nacre_renderer_desc desc = {.scene = v->scene.scene, .width = width, .height = height,
-                                    .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS};
+                                    .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
+                                    .lightmap_texels = VIEW_LIGHTMAP_TEXELS};
         /* The preview: light-map objects in normal-taps while the renderer is made (it copies
          * the materials), their own lighting back in the scene for viewer_scene_refine. */
         nacre_scene *sc = v->scene.scene;
