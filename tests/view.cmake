@@ -14,6 +14,10 @@ target_include_directories(test_view_apply PRIVATE ${PROJECT_SOURCE_DIR}/tools/v
 nacre_add_test(NAME test_view_env SOURCES test_view_env.c ${PROJECT_SOURCE_DIR}/tools/view/env_state.c CPU)
 target_include_directories(test_view_env PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 
+# The viewer's adaptive render scale and pipeline-cache folder (tools/view/responsive.c, no window).
+nacre_add_test(NAME test_view_scale SOURCES test_view_scale.c ${PROJECT_SOURCE_DIR}/tools/view/responsive.c CPU)
+target_include_directories(test_view_scale PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)
 

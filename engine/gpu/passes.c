@@ -266,7 +266,7 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
 static void begin_camera_pass(nacre_renderer *r, nacre_gpu_image **colors, uint32_t count, bool first, bool keep)
 {
     VkCommandBuffer cmd = r->rec;
-    uint32_t w = (uint32_t)r->width, h = (uint32_t)r->height;
+    uint32_t w = r->draw_w, h = r->draw_h; /* nacre_renderer_render: the frame's pixel_scale */
     VkRenderingAttachmentInfo att[NACRE_MAX_COLOR_ATTACHMENTS];
     for (uint32_t i = 0; i < count; ++i) {
         to_attachment(cmd, colors[i]);
@@ -336,7 +336,7 @@ static void record_compute(nacre_renderer *r)
         pass = pass_begin(r, o, true, "composite");
         if (i > 0) compute_to_compute(cmd); /* the objects before wrote their pixels */
         bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_composite, o->set_draw);
-        vkCmdDispatch(cmd, groups((uint32_t)r->width), groups((uint32_t)r->height), 1);
+        vkCmdDispatch(cmd, groups(r->draw_w), groups(r->draw_h), 1);
         pass_end(r, pass);
     }
 }

@@ -2,6 +2,7 @@
  * Built once for what its objects need: no G-buffer on the fragment path, no colour or depth
  * target of its own when it draws into an application's frame (nacre_renderer_record). */
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -354,6 +355,13 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
                          "this renderer draws into the application's frame (frames_in_flight > 0): use "
                          "nacre_renderer_record");
     r->slot = 0;
+    float scale = frame ? frame->pixel_scale : 0;
+    if (!(scale >= 0 && scale <= 1)) /* NaN too */
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "pixel_scale %g is outside 0..1", (double)scale);
+    /* The projection stays the whole target's; the viewport shrinks: the same view, fewer pixels. */
+    r->draw_w = (uint32_t)r->width, r->draw_h = (uint32_t)r->height;
+    if (scale > 0 && scale < 1)
+        r->draw_w = (uint32_t)ceil((double)scale * r->width), r->draw_h = (uint32_t)ceil((double)scale * r->height);
     nacre_result res = prepare_frame(r, frame, r->width, r->height, err);
     if (res != NACRE_OK) return res;
     double t0 = nacre_now_ms();

@@ -142,6 +142,7 @@ typedef struct nacre_shadow_state {
 struct nacre_renderer {
     nacre_context *ctx;
     int width, height;            /* of the targets: the image's size times ss */
+    uint32_t draw_w, draw_h;      /* the pixels this frame draws (frame desc pixel_scale): width x height or fewer */
     int ss;                       /* supersampling per axis (1: none), sqrt of desc.samples */
     nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
     bool embedded;                /* draws into the application's frame only (frames_in_flight > 0) */

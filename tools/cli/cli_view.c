@@ -27,6 +27,8 @@ static void usage(FILE *f)
             "  --beat on|off           the heart beat (default: on for heart.json on the heart mesh)\n"
             "  --render-scale 1|2|4    render at 1/N of the window size (default 1; 2 on CPU devices\n"
             "                          such as lavapipe, unless --frames is given)\n"
+            "  --adaptive on|off       while the view is dragged, draw fewer pixels to keep each frame\n"
+            "                          near 50 ms, the full picture once it stops (default on)\n"
             "  --env FILE              environment light, as nacre render's (with --env-intensity X,\n"
             "                          --env-rotation DEG; a scene's own environment otherwise)\n"
             "  --aa 1|4|9|16           samples per pixel, supersampled (default 4 on GPUs; 1 on CPU\n"
@@ -40,6 +42,9 @@ static void usage(FILE *f)
             "  --no-panel              start with the panel hidden\n"
             "  --trace                 on exit, print the frame times: median, longest, and every\n"
             "                          frame over 0.5 s with what it did\n"
+            "  --orbit N               scripted: once the picture is complete, N frames of a camera\n"
+            "                          drag (2 degrees a frame), as a user's: fewer pixels while it\n"
+            "                          lasts (the adaptive render scale), the full picture after\n"
             "  --pipeline-cache DIR|off  the compiled pipelines kept for the next run (default\n"
             "                          $XDG_CACHE_HOME/nacre, else ~/.cache/nacre)\n"
             "  --pick X,Y              scripted: click at window pixel X,Y once the first frame is\n"
@@ -118,6 +123,15 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         else if (!strcmp(a, "--verbose")) o->verbose = true;
         else if (!strcmp(a, "--no-panel")) o->no_panel = true;
         else if (!strcmp(a, "--trace")) o->trace = true;
+        else if (!strcmp(a, "--adaptive")) {
+            if (strcmp(v, "on") && strcmp(v, "off"))
+                return cli_fail(CLI_USAGE, "view: --adaptive wants on or off, got \"%s\"", v);
+            o->fixed_scale = !strcmp(v, "off"), ++i;
+        } else if (!strcmp(a, "--orbit")) {
+            if (!cli_parse_int(v, 1, 100000, &o->orbit))
+                return cli_fail(CLI_USAGE, "view: --orbit wants a frame count from 1 to 100000, got \"%s\"", v);
+            ++i;
+        }
         else if (!strcmp(a, "--pipeline-cache")) o->pipeline_cache = strcmp(v, "off") ? v : "", ++i;
         else if (cli_material_arg("view", a, &o->material) != CLI_OK) return CLI_USAGE;
     }

@@ -70,6 +70,7 @@ void vg_draw(VkCommandBuffer cmd)
 
 bool vg_want_mouse(void) { return ImGui::GetIO().WantCaptureMouse; }
 bool vg_want_keyboard(void) { return ImGui::GetIO().WantCaptureKeyboard; }
+bool vg_any_active(void) { return ImGui::IsAnyItemActive(); }
 
 void vg_glfw_mouse_button(GLFWwindow *w, int button, int action, int mods) { ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods); }
 void vg_glfw_scroll(GLFWwindow *w, double dx, double dy) { ImGui_ImplGlfw_ScrollCallback(w, dx, dy); }

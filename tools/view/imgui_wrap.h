@@ -40,6 +40,8 @@ void vg_render(void);                 /* ends the frame: builds the draw lists *
 void vg_draw(VkCommandBuffer cmd);    /* inside the render pass */
 bool vg_want_mouse(void);
 bool vg_want_keyboard(void);
+/* A widget is being used (a slider dragged): the viewer's adaptive render scale. */
+bool vg_any_active(void);
 
 void vg_glfw_mouse_button(GLFWwindow *w, int button, int action, int mods);
 void vg_glfw_scroll(GLFWwindow *w, double dx, double dy);

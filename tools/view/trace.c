@@ -52,6 +52,7 @@ static void frame_line(FILE *out, size_t i, const view_trace_frame *f)
     for (int p = 0; p < VIEW_PHASE_COUNT; ++p)
         if (f->phase_ms[p] >= 0.5f) fprintf(out, " %s %.0f", PHASES[p], f->phase_ms[p]), rest -= f->phase_ms[p];
     fprintf(out, ", other %.0f", rest > 0 ? rest : 0);
+    if (f->scale > 0 && f->scale < 1) fprintf(out, ", at scale %.3g", f->scale);
     if (f->passes[0]) fprintf(out, " (GPU %.0f ms: %s)", f->gpu_ms, f->passes);
     fputc('\n', out);
 }
@@ -70,8 +71,22 @@ void view_trace_report(const view_trace *t, FILE *out)
     fprintf(out, "view: trace: startup %.0f ms (window, context, swapchain, UI) before frame 0\n", t->startup_ms);
     fprintf(out, "view: trace: %zu frames, median %.1f ms, longest %.0f ms (frame %zu), %zu over %.0f ms\n", t->count,
             median, max, longest, over, VIEW_TRACE_BUDGET_MS);
+    /* The frames while interacting alone (a drag): what the adaptive render scale is for. */
+    size_t n = 0;
+    float lo = 1, hi = 0;
     for (size_t i = 0; i < t->count; ++i)
-        if (ms[i] > VIEW_TRACE_BUDGET_MS || i == longest) frame_line(out, i, &t->frames[i]);
+        if (t->frames[i].interacting) {
+            ms[n++] = t->frames[i].ms;
+            float sc = t->frames[i].scale > 0 ? t->frames[i].scale : 1;
+            lo = sc < lo ? sc : lo, hi = sc > hi ? sc : hi;
+        }
+    if (n) {
+        view_trace_stats(ms, n, VIEW_TRACE_BUDGET_MS, &median, &max, &over);
+        fprintf(out, "view: trace: while interacting: %zu frames, median %.1f ms, longest %.0f ms, %zu over %.0f ms; scale %.3g to %.3g\n",
+                n, median, max, over, VIEW_TRACE_BUDGET_MS, lo, hi);
+    }
+    for (size_t i = 0; i < t->count; ++i)
+        if (t->frames[i].ms > VIEW_TRACE_BUDGET_MS || i == longest) frame_line(out, i, &t->frames[i]);
     free(ms);
 }
 

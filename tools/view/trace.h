@@ -23,6 +23,8 @@ typedef struct view_trace_frame {
     float phase_ms[VIEW_PHASE_COUNT];
     float gpu_ms;                   /* the engine frame's GPU timestamps */
     char passes[96];                /* the engine passes that ran */
+    float scale;                    /* the engine frame's pixel_scale (0: no engine frame) */
+    bool interacting;               /* the user (or --orbit) was dragging */
 } view_trace_frame;
 
 typedef struct view_trace {

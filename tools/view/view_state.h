@@ -8,6 +8,7 @@
 #include "panel.h"
 #include "playback.h"
 #include "scene_doc.h"
+#include "responsive.h"
 #include "swapchain.h"
 #include "trace.h"
 #include "ui_setup.h"
@@ -65,6 +66,12 @@ typedef struct view_state {
     bool pass_ran[NACRE_STATS_MAX_PASSES];
 
     view_trace trace;              /* --trace */
+    /* The adaptive render scale (responsive.h): the frames' times, the scale of the picture on
+     * screen, and until when the user counts as interacting (drags, wheel, a widget held). */
+    view_scale scale;
+    float drawn_scale;
+    double interact_until;
+    int orbited;                   /* --orbit frames done */
 
     bool shot, window_shot;
     bool picked;                   /* the scripted --pick was done */

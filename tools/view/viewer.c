@@ -5,6 +5,7 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -149,6 +150,9 @@ static bool engine_frame(view_state *v)
         fd.env_specular = sf->env_specular, fd.env_intensity = sf->env_intensity, fd.env_rotation_deg = sf->env_rotation_deg;
     }
     nacre_error err = {0};
+    /* Fewer pixels while the user interacts, so a heavy composite keeps answering. */
+    bool interacting = nacre_now_ms() < v->interact_until && !v->opts->fixed_scale;
+    fd.pixel_scale = view_scale_next(&v->scale, interacting, VIEW_INTERACTIVE_MS);
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {
         view_doc_render_failed(&v->doc, err.message);
@@ -172,6 +176,11 @@ static bool engine_frame(view_state *v)
     }
     v->last_gpu_ms = gpu;
     v->trace.now.gpu_ms = (float)gpu;
+    for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i)
+        if (v->pass_ran[i] && !strcmp(s->passes[i].name, "composite")) /* a picture drawn: timed */
+            view_scale_note(&v->scale, (float)v->last_render_ms, fd.pixel_scale);
+    v->drawn_scale = fd.pixel_scale;
+    v->trace.now.scale = fd.pixel_scale, v->trace.now.interacting = interacting;
     view_trace_add(&v->trace, VIEW_PHASE_RENDER, nacre_now_ms() - t0);
     v->have_frame = true;
     /* A build under way: the next frames go on with it. */
@@ -351,7 +360,7 @@ static int frame_loop(view_state *v)
     for (;;) {
         bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
-                    v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
+                    v->size_changed_at > 0 || (v->drawn_scale > 0 && v->drawn_scale < 1) || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
         double now = nacre_now_ms();
@@ -366,6 +375,9 @@ static int frame_loop(view_state *v)
 
         /* Input. */
         if (v->input.events) v->ui_frames = 3;
+        if (v->input.down[0] || v->input.down[1] || v->input.down[2] || v->input.scroll != 0 ||
+            (v->ui.started && vg_any_active()))
+            v->interact_until = now + 150; /* a wheel's clicks, a drag's pauses: still interacting */
         int fw, fh;
         fb_size(v, &fw, &fh);
         if (v->scene_mode && viewer_scene_frame_panel(v)) v->need_render = true;
@@ -446,6 +458,13 @@ static int frame_loop(view_state *v)
             view_playback_scene_sync(&v->play, v->scene.scene);
             if (view_playback_scene_step(&v->play, v->renderer, now)) v->need_render = true;
         }
+        /* Scripted (--orbit): a left drag of 2 degrees a frame once the picture is complete. */
+        if (v->orbited < o->orbit && v->have_frame && !v->refining && !v->staged) {
+            v->cam.yaw += 2, v->orbited++;
+            v->interact_until = now + 150, v->need_render = true;
+        }
+        /* Interaction over: the full-resolution picture. */
+        if (v->have_frame && v->drawn_scale < 1 && now >= v->interact_until) v->need_render = true;
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) {
             double t0 = nacre_now_ms();
@@ -473,12 +492,17 @@ static int frame_loop(view_state *v)
                 nacre_vk_image_info lm = nacre_renderer_vk_object_lightmaps(v->renderer, obj);
                 if (lm.image) info = lm, layer = (uint32_t)show;
             }
+            /* A picture drawn at a lower scale fills the top-left of the image (nacre.h). */
+            if (!layer && info.image == nacre_renderer_vk_color(v->renderer).image && v->drawn_scale > 0 &&
+                v->drawn_scale < 1)
+                info.width = (uint32_t)ceil((double)v->drawn_scale * info.width),
+                info.height = (uint32_t)ceil((double)v->drawn_scale * info.height);
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
         /* Shots (the window's and the engine's) and --frames wait for the light maps to be complete; a playing animation rebuilds
          * them every frame (each pose), so there the frame as shown is the one. */
-        const bool settled = !v->refining && (!v->staged || v->play.playing);
+        const bool settled = !v->refining && (!v->staged || v->play.playing) && !(v->drawn_scale > 0 && v->drawn_scale < 1);
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
@@ -510,7 +534,7 @@ static int frame_loop(view_state *v)
         }
         /* A screenshot waits for the light maps; a scripted run ends refined. */
         if (v->shot && settled) v->shot = false, engine_shot(v);
-        if (o->frames && v->frames >= (unsigned)o->frames && settled) break;
+        if (o->frames && v->frames >= (unsigned)o->frames && settled && v->orbited >= o->orbit) break;
     }
     return CLI_OK;
 }

@@ -25,6 +25,8 @@ typedef struct view_opts {
     float light[2];
     bool validate, verbose, no_panel;
     bool trace;                /* print the frame times on exit (trace.h) */
+    bool fixed_scale;          /* --adaptive off: every frame at full resolution */
+    int orbit;                 /* scripted: frames of a camera drag once the picture is complete */
     const char *pipeline_cache; /* folder of the pipeline cache; NULL: ~/.cache/nacre; "": none */
     bool scene;                /* `material` is a scene file (docs/scenes.md) */
     bool view_set, light_set;  /* given: they replace a scene's own camera and lights */

@@ -189,8 +189,10 @@ typedef struct nacre_frame_desc {
     const struct nacre_env_specular *env_specular;
     float env_intensity, env_rotation_deg;
     /* Fewer pixels for the same view (an interactive viewer while the user drags): with a value
-     * in (0, 1) only the top-left ceil(scale * width) x ceil(scale * height) pixels of the
-     * targets are drawn, the rest left clear. 0 or 1: every pixel. */
+     * in (0, 1) only the top-left ceil(scale * W) x ceil(scale * H) pixels of the W x H targets
+     * (nacre_renderer_vk_color's size) are drawn, the same picture as a renderer of that size
+     * would make; the rest of the image is unspecified. 0 or 1: every pixel. Outside 0..1: an
+     * error. nacre_renderer_render only (not nacre_renderer_record). */
     float pixel_scale;
 } nacre_frame_desc;
 
