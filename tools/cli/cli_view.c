@@ -28,7 +28,7 @@ static void usage(FILE *f)
             "  --render-scale 1|2|4    render at 1/N of the window size (default 1; 2 on CPU devices\n"
             "                          such as lavapipe, unless --frames is given)\n"
             "  --adaptive on|off       while the view is dragged, draw fewer pixels to keep each frame\n"
-            "                          near 50 ms, the full picture once it stops (default on)\n"
+            "                          near 100 ms, the full picture once it stops (default on)\n"
             "  --env FILE              environment light, as nacre render's (with --env-intensity X,\n"
             "                          --env-rotation DEG; a scene's own environment otherwise)\n"
             "  --aa 1|4|9|16           samples per pixel, supersampled (default 4 on GPUs; 1 on CPU\n"

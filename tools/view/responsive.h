@@ -19,7 +19,7 @@ const char *view_cache_dir(const char *opt, char *buf, size_t len);
 #define VIEW_SCALE_HISTORY 4
 #define VIEW_SCALE_MIN 0.25f    /* a quarter of each axis at the least */
 #define VIEW_SCALE_STEP 0.125f  /* scales are multiples of this: a change is at least one step */
-#define VIEW_INTERACTIVE_MS 50.0f /* the budget of a frame while dragging (20 a second) */
+#define VIEW_INTERACTIVE_MS 100.0f /* the budget of a frame while dragging (10 a second) */
 
 typedef struct view_scale {
     float ms[VIEW_SCALE_HISTORY], scale[VIEW_SCALE_HISTORY]; /* the frames drawn, newest at i - 1 */

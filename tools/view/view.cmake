@@ -18,6 +18,7 @@ target_sources(nacre_cli PRIVATE
   view/viewer.c
   view/trace.c
   view/responsive.c
+  view/viewer_pace.c
   view/playback.c
   view/document.c
   view/apply.c

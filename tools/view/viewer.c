@@ -1,11 +1,12 @@
 /* The viewer's frame loop: events, live reload, renderer (re)creation, the engine's frame, the
  * swapchain copy with the panel over it, and frame pacing (render on change; capped at 60 Hz
  * while something moves; an idle viewer sleeps in glfwWaitEventsTimeout). What is viewed and
- * edited is the document (document.c); the panel (panel.c) edits it and hands back the rest. */
+ * edited is the document (document.c); the panel (panel.c) edits it and hands back the rest.
+ * Over 600 lines because the loop reads best in one place, in the order of a frame; what can
+ * stand alone is in viewer_scene.c (scenes), viewer_pace.c (the adaptive scale) and trace.c. */
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
-#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,10 +22,10 @@
 #include "nacre/util.h"
 #include "panel.h"
 #include "pulse.h"
-#include "responsive.h"
 #include "screenshot.h"
 #include "swapchain.h"
 #include "trace.h"
+#include "viewer_pace.h"
 #include "ui_setup.h"
 #include "viewer.h"
 #include "viewer_scene.h"
@@ -150,9 +151,8 @@ static bool engine_frame(view_state *v)
         fd.env_specular = sf->env_specular, fd.env_intensity = sf->env_intensity, fd.env_rotation_deg = sf->env_rotation_deg;
     }
     nacre_error err = {0};
-    /* Fewer pixels while the user interacts, so a heavy composite keeps answering. */
-    bool interacting = nacre_now_ms() < v->interact_until && !v->opts->fixed_scale;
-    fd.pixel_scale = view_scale_next(&v->scale, interacting, VIEW_INTERACTIVE_MS);
+    bool interacting; /* fewer pixels meanwhile, so a heavy composite keeps answering */
+    fd.pixel_scale = viewer_pace_scale(v, &interacting);
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {
         view_doc_render_failed(&v->doc, err.message);
@@ -162,26 +162,13 @@ static bool engine_frame(view_state *v)
     /* Which passes ran this frame: their run counts moved. */
     const nacre_stats *s = nacre_renderer_stats(v->renderer);
     double gpu = 0;
-    char *ran = v->trace.now.passes;
-    size_t ran_len = 0;
     for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i) {
         v->pass_ran[i] = s->passes[i].runs != v->pass_runs[i];
         v->pass_runs[i] = s->passes[i].runs;
         if (v->pass_ran[i]) gpu += s->passes[i].last_ms;
-        int n = v->pass_ran[i] && ran_len < sizeof v->trace.now.passes
-                    ? snprintf(ran + ran_len, sizeof v->trace.now.passes - ran_len, "%s%s", ran_len ? " " : "",
-                               s->passes[i].name)
-                    : 0;
-        if (n > 0) ran_len += (size_t)n;
     }
     v->last_gpu_ms = gpu;
-    v->trace.now.gpu_ms = (float)gpu;
-    for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i)
-        if (v->pass_ran[i] && !strcmp(s->passes[i].name, "composite")) /* a picture drawn: timed */
-            view_scale_note(&v->scale, (float)v->last_render_ms, fd.pixel_scale);
-    v->drawn_scale = fd.pixel_scale;
-    v->trace.now.scale = fd.pixel_scale, v->trace.now.interacting = interacting;
-    view_trace_add(&v->trace, VIEW_PHASE_RENDER, nacre_now_ms() - t0);
+    viewer_pace_drawn(v, s, fd.pixel_scale, interacting, t0);
     v->have_frame = true;
     /* A build under way: the next frames go on with it. */
     v->staged = nacre_renderer_refining(v->renderer, &v->lm_done, &v->lm_total);
@@ -360,7 +347,7 @@ static int frame_loop(view_state *v)
     for (;;) {
         bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
-                    v->size_changed_at > 0 || (v->drawn_scale > 0 && v->drawn_scale < 1) || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
+                    v->size_changed_at > 0 || viewer_pace_reduced(v) || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
         double now = nacre_now_ms();
@@ -375,9 +362,7 @@ static int frame_loop(view_state *v)
 
         /* Input. */
         if (v->input.events) v->ui_frames = 3;
-        if (v->input.down[0] || v->input.down[1] || v->input.down[2] || v->input.scroll != 0 ||
-            (v->ui.started && vg_any_active()))
-            v->interact_until = now + 150; /* a wheel's clicks, a drag's pauses: still interacting */
+        viewer_pace_input(v, now);
         int fw, fh;
         fb_size(v, &fw, &fh);
         if (v->scene_mode && viewer_scene_frame_panel(v)) v->need_render = true;
@@ -458,13 +443,6 @@ static int frame_loop(view_state *v)
             view_playback_scene_sync(&v->play, v->scene.scene);
             if (view_playback_scene_step(&v->play, v->renderer, now)) v->need_render = true;
         }
-        /* Scripted (--orbit): a left drag of 2 degrees a frame once the picture is complete. */
-        if (v->orbited < o->orbit && v->have_frame && !v->refining && !v->staged) {
-            v->cam.yaw += 2, v->orbited++;
-            v->interact_until = now + 150, v->need_render = true;
-        }
-        /* Interaction over: the full-resolution picture. */
-        if (v->have_frame && v->drawn_scale < 1 && now >= v->interact_until) v->need_render = true;
         /* The preview has been presented: now the light maps (never in the same frame). */
         if (v->refining && v->have_frame && v->frames > v->preview_frame) {
             double t0 = nacre_now_ms();
@@ -492,17 +470,13 @@ static int frame_loop(view_state *v)
                 nacre_vk_image_info lm = nacre_renderer_vk_object_lightmaps(v->renderer, obj);
                 if (lm.image) info = lm, layer = (uint32_t)show;
             }
-            /* A picture drawn at a lower scale fills the top-left of the image (nacre.h). */
-            if (!layer && info.image == nacre_renderer_vk_color(v->renderer).image && v->drawn_scale > 0 &&
-                v->drawn_scale < 1)
-                info.width = (uint32_t)ceil((double)v->drawn_scale * info.width),
-                info.height = (uint32_t)ceil((double)v->drawn_scale * info.height);
+            viewer_pace_source(v, &info);
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
         /* Shots (the window's and the engine's) and --frames wait for the light maps to be complete; a playing animation rebuilds
          * them every frame (each pose), so there the frame as shown is the one. */
-        const bool settled = !v->refining && (!v->staged || v->play.playing) && !(v->drawn_scale > 0 && v->drawn_scale < 1);
+        const bool settled = !v->refining && (!v->staged || v->play.playing) && !viewer_pace_reduced(v);
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
