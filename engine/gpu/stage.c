@@ -1,6 +1,7 @@
 /* Staged light maps (nacre_renderer_desc.lightmap_steps): a light-map build split into its
  * steps (passes.c: raster, dilation, one propagation per deeper layer, the copy into the shown
- * maps), at most lightmap_steps of them recorded per frame, so that no frame waits for a whole
+ * maps; pass_band.c: with lightmap_texels, a large map's passes in bands of rows), at most
+ * lightmap_steps of them recorded per frame, so that no frame waits for a whole
  * build. Until a build is complete every frame draws the last complete state: the object's
  * shown light maps lit by the lights they were built for, or, for an object replaced by
  * set_material (or made by nacre_renderer_create, which starts from a normal-taps preview),

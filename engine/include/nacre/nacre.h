@@ -126,7 +126,8 @@ typedef struct nacre_renderer_desc {
      * nacre keeps that many copies of what it writes from the host each frame. 0 means 1. */
     uint32_t frames_in_flight;
     /* Light maps built over several frames (an interactive viewer): each frame records at most
-     * this many light-map passes (raster, dilation, a propagation step, the final copy) and
+     * this many light-map passes (raster, dilation, a propagation step, the final copy; or bands
+     * of them, lightmap_texels) and
      * draws the last complete state meanwhile: the light maps of the last finished build with
      * the lights they were built for, or a normal-taps preview of an object whose light maps
      * were never complete (a new renderer, or set_material needing new resources). A build
