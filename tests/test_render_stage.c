@@ -366,9 +366,16 @@ static void test_set_material(nacre_context *ctx, const nacre_mesh *mesh)
     bad->layers[2].depth_m = -1;
     CHECK(nacre_renderer_set_material(r, 0, bad, &err) != NACRE_OK && nacre_renderer_refining(r, NULL, NULL));
     nacre_material_destroy(bad);
+    /* The object on screen did not change: a still view keeps its picture, no composite drawn. */
+    uint32_t drawn = composite_runs(r);
+    nacre_image kept = {0};
+    CHECK(frame(r, &f, &kept) && rt_max_diff(&kept, &want[0]) == 0);
+    CHECK_MSG(composite_runs(r) == drawn, "the frame after a staged set_material keeps the picture (%u composites)",
+              composite_runs(r) - drawn);
+    nacre_image_free(&kept);
     seen = 0;
     int frames = refine(r, &f, 3, want, 2, &seen, &last, 20);
-    CHECK_MSG(seen == 3 && frames == 3, "the 3-layer picture, then the 5-layer one (seen %x, %d frames)", seen, frames);
+    CHECK_MSG(seen == 3 && frames == 2, "the 3-layer picture, then the 5-layer one (seen %x, %d frames)", seen, frames);
     CHECK(rt_max_diff(&last, &want[1]) == 0);
     CHECK(nacre_renderer_stats(r)->objects[0].layer_count == 5);
     CHECK(nacre_renderer_read_lightmap(r, 4, &lm, &err) == NACRE_OK &&

@@ -530,6 +530,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
         if (checked != NACRE_OK) return checked;
         nacre_stage_drop(r, object);
     }
+    bool was_dirty = r->stage_dirty;
     r->stage_dirty = true; /* the next frame draws (stage.c) */
     bool in_place;
     nacre_result res = nacre_object_update(r, old, m, &mesh, &in_place, err);
@@ -562,6 +563,9 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
         }
         p->o = fresh, p->stats = st, p->o.stats = &p->stats;
         r->pending[object] = p;
+        /* The object on screen is as it was: a still view keeps its picture (no composite)
+         * until the replacement is complete, as the viewer's refine of a preview wants. */
+        r->stage_dirty = was_dirty;
         return NACRE_OK;
     }
     put_in_place(r, object, &fresh, &st);
