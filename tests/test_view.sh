@@ -208,6 +208,22 @@ cli)
   expect 2 "bad render scale" -- "$NACRE" view materials/heart.json --render-scale 3
   expect 2 "bad screenshot" -- "$NACRE" view materials/heart.json --screenshot "$T/x.bmp"
   expect 2 "missing value" -- "$NACRE" view materials/heart.json --mesh
+  expect 2 "bad adaptive" -- "$NACRE" view materials/heart.json --adaptive maybe; has "$T/err" "--adaptive" "bad adaptive"
+  expect 2 "bad orbit" -- "$NACRE" view materials/heart.json --orbit 0
+  # The pipeline cache: written on exit into --pipeline-cache; a corrupt file is said and ignored
+  # (the run still succeeds) and rewritten. --trace prints the frame times; --orbit drags.
+  expect 0 "pipeline cache" -- "$NACRE" view materials/heart.json --frames 2 --size 48x48 --no-panel --beat off \
+    --pipeline-cache "$T/pc" --trace --orbit 3
+  has "$T/out" "view: trace: .* frames, median .* ms, longest" "trace summary"
+  has "$T/out" "view: trace: while interacting: 3 frames" "trace of the orbit"
+  ls "$T/pc"/pipelines-*.bin >/dev/null 2>&1 && ok || bad "pipeline cache written"
+  for f in "$T/pc"/pipelines-*.bin; do printf 'garbage' >"$f"; done
+  expect 0 "corrupt pipeline cache" -- "$NACRE" view materials/heart.json --frames 2 --size 48x48 --no-panel --beat off \
+    --pipeline-cache "$T/pc"
+  has "$T/err" "pipeline cache .*: ignored (not a nacre pipeline cache)" "corrupt cache said"
+  expect 0 "rewritten pipeline cache" -- "$NACRE" view materials/heart.json --frames 2 --size 48x48 --no-panel --beat off \
+    --pipeline-cache "$T/pc"
+  hasnt "$T/err" "pipeline cache" "rewritten cache loads"
   "$NACRE" --help | grep -q "view MATERIAL" && ok || bad "nacre --help lists view"
 
   printf '{ "nacre": 1,\n  "layers": [ { "depth": -1 } ] }\n' >"$T/bad.json"

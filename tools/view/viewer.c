@@ -316,6 +316,14 @@ static void write_window_shot(view_state *v, nacre_image *img)
 
 /* ---- the loop -------------------------------------------------------------------------------- */
 
+/* The engine's messages as the CLI prints them, except that a pipeline cache ignored or not
+ * written is always said (the rest of the warnings need --verbose). */
+static void view_engine_log(void *user, nacre_log_level level, const char *msg)
+{
+    if (level == NACRE_LOG_WARNING && !strncmp(msg, "pipeline cache", 14)) view_warn("%s", msg);
+    else cli_log(user, level, msg);
+}
+
 static bool is_heart_sample(const view_state *v)
 {
     return !strcmp(v->doc.mesh_name, "heart") && !strcmp(view_doc_file_name(&v->doc), "heart.json");
@@ -587,7 +595,7 @@ int view_run(const view_opts *o)
                                     .device_extensions = dev_exts, .device_extension_count = 1,
                                     .create_surface = view_window_create_surface, .user = v->window};
     char cache_dir[VIEW_PATH_MAX];
-    nacre_context_desc cd = {.device = o->device, .validate = o->validate, .log = cli_log,
+    nacre_context_desc cd = {.device = o->device, .validate = o->validate, .log = view_engine_log,
                              .log_user = o->verbose ? (void *)o : NULL, .vulkan = &interop,
                              .pipeline_cache_dir = view_cache_dir(o->pipeline_cache, cache_dir, sizeof cache_dir)};
     if (nacre_context_create(&cd, &v->ctx, &err) != NACRE_OK) {
