@@ -135,12 +135,14 @@ add_library(nacre STATIC
   gpu/memory.c     # buffers, images, uploads, read-backs
   gpu/texture.c    # the material's maps as 2D arrays
   gpu/pipeline.c   # the pipeline cache
+  gpu/pipeline_cache.c # the driver's pipeline cache on disk
   gpu/renderer.c   # the objects' shared targets, frames, read-backs
   gpu/object.c     # one object's resources: what its material needs on its mesh
   gpu/object_update.c # a new material on an object in place: numbers without reloads
   gpu/env.c        # the environment's specular images, made only for frames that have one
   gpu/passes.c     # command recording per frame
   gpu/stage.c      # light maps built over several frames
+  gpu/pass_band.c  # ... and their passes in bands of rows
   gpu/skin.c       # the skin pass: skinning and morphing before the light maps
   gpu/pass_shadow.c # shadow maps: resources, light-space fits, the depth pass
   gpu/stats.c      # the stats JSON

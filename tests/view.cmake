@@ -18,6 +18,9 @@ target_include_directories(test_view_env PRIVATE ${PROJECT_SOURCE_DIR}/tools/vie
 # scene's tone map seeding it, its screenshots tone-mapped as nacre render's PNG.
 nacre_add_test(NAME test_view_look SOURCES test_view_look.c ${PROJECT_SOURCE_DIR}/tools/view/look.c CPU)
 target_include_directories(test_view_look PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+# The viewer's adaptive render scale and pipeline-cache folder (tools/view/responsive.c, no window).
+nacre_add_test(NAME test_view_scale SOURCES test_view_scale.c ${PROJECT_SOURCE_DIR}/tools/view/responsive.c CPU)
+target_include_directories(test_view_scale PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)

@@ -2,6 +2,7 @@
  * Built once for what its objects need: no G-buffer on the fragment path, no colour or depth
  * target of its own when it draws into an application's frame (nacre_renderer_record). */
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -202,6 +203,7 @@ nacre_result nacre_renderer_create(nacre_context *ctx, const nacre_renderer_desc
     r->ctx = ctx;
     r->objects = objects, r->object_stats = ostats, r->object_count = count, r->pending = pending;
     r->lightmap_steps = desc->lightmap_steps;
+    r->lightmap_texels = desc->lightmap_texels;
     for (uint32_t i = 0; i < count; ++i) objects[i].stats = &ostats[i];
     r->ss = samples_per_axis(desc->samples);
     r->width = (desc->width > 0 ? desc->width : 512) * r->ss, r->height = (desc->height > 0 ? desc->height : 512) * r->ss;
@@ -357,6 +359,13 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
                          "this renderer draws into the application's frame (frames_in_flight > 0): use "
                          "nacre_renderer_record");
     r->slot = 0;
+    float scale = frame ? frame->pixel_scale : 0;
+    if (!(scale >= 0 && scale <= 1)) /* NaN too */
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "pixel_scale %g is outside 0..1", (double)scale);
+    /* The projection stays the whole target's; the viewport shrinks: the same view, fewer pixels. */
+    r->draw_w = (uint32_t)r->width, r->draw_h = (uint32_t)r->height;
+    if (scale > 0 && scale < 1)
+        r->draw_w = (uint32_t)ceil((double)scale * r->width), r->draw_h = (uint32_t)ceil((double)scale * r->height);
     nacre_result res = prepare_frame(r, frame, r->width, r->height, err);
     if (res != NACRE_OK) return res;
     double t0 = nacre_now_ms();
@@ -525,6 +534,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
         if (checked != NACRE_OK) return checked;
         nacre_stage_drop(r, object);
     }
+    bool was_dirty = r->stage_dirty;
     r->stage_dirty = true; /* the next frame draws (stage.c) */
     bool in_place;
     nacre_result res = nacre_object_update(r, old, m, &mesh, &in_place, err);
@@ -557,6 +567,9 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
         }
         p->o = fresh, p->stats = st, p->o.stats = &p->stats;
         r->pending[object] = p;
+        /* The object on screen is as it was: a still view keeps its picture (no composite)
+         * until the replacement is complete, as the viewer's refine of a preview wants. */
+        r->stage_dirty = was_dirty;
         return NACRE_OK;
     }
     put_in_place(r, object, &fresh, &st);

@@ -27,6 +27,8 @@ static void usage(FILE *f)
             "  --beat on|off           the heart beat (default: on for heart.json on the heart mesh)\n"
             "  --render-scale 1|2|4    render at 1/N of the window size (default 1; 2 on CPU devices\n"
             "                          such as lavapipe, unless --frames is given)\n"
+            "  --adaptive on|off       while the view is dragged, draw fewer pixels to keep each frame\n"
+            "                          near 100 ms, the full picture once it stops (default on)\n"
             "  --env FILE              environment light, as nacre render's (with --env-intensity X,\n"
             "                          --env-rotation DEG; a scene's own environment otherwise)\n"
             "  --tonemap OP            none | neutral | aces | agx: the window's and the PNG\n"
@@ -44,6 +46,13 @@ static void usage(FILE *f)
             "  --window-screenshot FILE  the whole window, panel included; with --frames, on exit\n"
             "  --save-as FILE          on exit, write the material as edited (atomically)\n"
             "  --no-panel              start with the panel hidden\n"
+            "  --trace                 on exit, print the frame times: median, longest, and every\n"
+            "                          frame over 0.5 s with what it did\n"
+            "  --orbit N               scripted: once the picture is complete, N frames of a camera\n"
+            "                          drag (2 degrees a frame), as a user's: fewer pixels while it\n"
+            "                          lasts (the adaptive render scale), the full picture after\n"
+            "  --pipeline-cache DIR|off  the compiled pipelines kept for the next run (default\n"
+            "                          $XDG_CACHE_HOME/nacre, else ~/.cache/nacre)\n"
             "  --pick X,Y              scripted: click at window pixel X,Y once the first frame is\n"
             "                          up (a scene: picks the object there)\n"
             "  --device SUBSTRING      pick the Vulkan device by name (also NACRE_DEVICE)\n"
@@ -83,7 +92,8 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         if (!taken) taken = cli_look_option("view", argc, argv, &i, &look);
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
-        bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel");
+        bool flag = !strcmp(a, "--validate") || !strcmp(a, "--verbose") || !strcmp(a, "--no-panel") ||
+                    !strcmp(a, "--trace");
         if (a[0] == '-' && a[1] && !flag && i + 1 >= argc) return cli_fail(CLI_USAGE, "view: %s needs a value", a);
         const char *v = flag ? NULL : argv[i + 1];
         if (!strcmp(a, "--beat")) {
@@ -121,6 +131,17 @@ static int parse(int argc, char **argv, view_opts *o, cli_env *env)
         else if (!strcmp(a, "--validate")) o->validate = true;
         else if (!strcmp(a, "--verbose")) o->verbose = true;
         else if (!strcmp(a, "--no-panel")) o->no_panel = true;
+        else if (!strcmp(a, "--trace")) o->trace = true;
+        else if (!strcmp(a, "--adaptive")) {
+            if (strcmp(v, "on") && strcmp(v, "off"))
+                return cli_fail(CLI_USAGE, "view: --adaptive wants on or off, got \"%s\"", v);
+            o->fixed_scale = !strcmp(v, "off"), ++i;
+        } else if (!strcmp(a, "--orbit")) {
+            if (!cli_parse_int(v, 1, 100000, &o->orbit))
+                return cli_fail(CLI_USAGE, "view: --orbit wants a frame count from 1 to 100000, got \"%s\"", v);
+            ++i;
+        }
+        else if (!strcmp(a, "--pipeline-cache")) o->pipeline_cache = strcmp(v, "off") ? v : "", ++i;
         else if (cli_material_arg("view", a, &o->material) != CLI_OK) return CLI_USAGE;
     }
     if (!o->material) {

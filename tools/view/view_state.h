@@ -9,8 +9,10 @@
 #include "panel.h"
 #include "playback.h"
 #include "scene_doc.h"
+#include "responsive.h"
 #include "swapchain.h"
 #include "tone_pass.h"
+#include "trace.h"
 #include "ui_setup.h"
 #include "viewer.h"
 #include "window.h"
@@ -66,6 +68,14 @@ typedef struct view_state {
     double last_present, last_render_ms, last_gpu_ms, create_ms;
     uint32_t pass_runs[NACRE_STATS_MAX_PASSES];
     bool pass_ran[NACRE_STATS_MAX_PASSES];
+
+    view_trace trace;              /* --trace */
+    /* The adaptive render scale (responsive.h): the frames' times, the scale of the picture on
+     * screen, and until when the user counts as interacting (drags, wheel, a widget held). */
+    view_scale scale;
+    float drawn_scale;
+    double interact_until;
+    int orbited;                   /* --orbit frames done */
 
     bool shot, window_shot;
     bool picked;                   /* the scripted --pick was done */

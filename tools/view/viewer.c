@@ -1,7 +1,9 @@
 /* The viewer's frame loop: events, live reload, renderer (re)creation, the engine's frame, the
  * swapchain copy with the panel over it, and frame pacing (render on change; capped at 60 Hz
  * while something moves; an idle viewer sleeps in glfwWaitEventsTimeout). What is viewed and
- * edited is the document (document.c); the panel (panel.c) edits it and hands back the rest. */
+ * edited is the document (document.c); the panel (panel.c) edits it and hands back the rest.
+ * Over 600 lines because the loop reads best in one place, in the order of a frame; what can
+ * stand alone is in viewer_scene.c (scenes), viewer_pace.c (the adaptive scale) and trace.c. */
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
@@ -23,6 +25,8 @@
 #include "pulse.h"
 #include "screenshot.h"
 #include "swapchain.h"
+#include "trace.h"
+#include "viewer_pace.h"
 #include "ui_setup.h"
 #include "viewer.h"
 #include "viewer_scene.h"
@@ -149,6 +153,8 @@ static bool engine_frame(view_state *v)
         fd.env_specular = sf->env_specular, fd.env_intensity = sf->env_intensity, fd.env_rotation_deg = sf->env_rotation_deg;
     }
     nacre_error err = {0};
+    bool interacting; /* fewer pixels meanwhile, so a heavy composite keeps answering */
+    fd.pixel_scale = viewer_pace_scale(v, &interacting);
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {
         view_doc_render_failed(&v->doc, err.message);
@@ -164,6 +170,7 @@ static bool engine_frame(view_state *v)
         if (v->pass_ran[i]) gpu += s->passes[i].last_ms;
     }
     v->last_gpu_ms = gpu;
+    viewer_pace_drawn(v, s, fd.pixel_scale, interacting, t0);
     v->have_frame = true;
     /* A build under way: the next frames go on with it. */
     v->staged = nacre_renderer_refining(v->renderer, &v->lm_done, &v->lm_total);
@@ -313,6 +320,14 @@ static void write_window_shot(view_state *v, nacre_image *img)
 
 /* ---- the loop -------------------------------------------------------------------------------- */
 
+/* The engine's messages as the CLI prints them, except that a pipeline cache ignored or not
+ * written is always said (the rest of the warnings need --verbose). */
+static void view_engine_log(void *user, nacre_log_level level, const char *msg)
+{
+    if (level == NACRE_LOG_WARNING && !strncmp(msg, "pipeline cache", 14)) view_warn("%s", msg);
+    else cli_log(user, level, msg);
+}
+
 static bool is_heart_sample(const view_state *v)
 {
     return !strcmp(v->doc.mesh_name, "heart") && !strcmp(view_doc_file_name(&v->doc), "heart.json");
@@ -344,7 +359,7 @@ static int frame_loop(view_state *v)
     for (;;) {
         bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
-                    v->size_changed_at > 0 || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
+                    v->size_changed_at > 0 || viewer_pace_reduced(v) || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
         if (g_quit || glfwWindowShouldClose(v->window)) break;
         double now = nacre_now_ms();
@@ -359,6 +374,7 @@ static int frame_loop(view_state *v)
 
         /* Input. */
         if (v->input.events) v->ui_frames = 3;
+        viewer_pace_input(v, now);
         int fw, fh;
         fb_size(v, &fw, &fh);
         if (v->scene_mode && viewer_scene_frame_panel(v)) v->need_render = true;
@@ -425,6 +441,7 @@ static int frame_loop(view_state *v)
             (v->doc.want_origin == VIEW_FROM_FILE || v->scene.want_renderer || o->frames || now >= v->next_rebuild)) {
             double t0 = nacre_now_ms();
             rebuild_renderer(v);
+            view_trace_add(&v->trace, VIEW_PHASE_CREATE, nacre_now_ms() - t0);
             v->next_rebuild = nacre_now_ms() + (nacre_now_ms() - t0);
         }
         if (v->beat && v->renderer) {
@@ -439,7 +456,11 @@ static int frame_loop(view_state *v)
             if (view_playback_scene_step(&v->play, v->renderer, now)) v->need_render = true;
         }
         /* The preview has been presented: now the light maps (never in the same frame). */
-        if (v->refining && v->have_frame && v->frames > v->preview_frame) refine(v);
+        if (v->refining && v->have_frame && v->frames > v->preview_frame) {
+            double t0 = nacre_now_ms();
+            refine(v);
+            view_trace_add(&v->trace, VIEW_PHASE_REFINE, nacre_now_ms() - t0);
+        }
         if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && ++v->refine_frames &&
             !v->staged) {
             view_log("refined: light maps in %.0f ms after the preview (%u frames)", nacre_now_ms() - v->refined_at,
@@ -461,20 +482,23 @@ static int frame_loop(view_state *v)
                 nacre_vk_image_info lm = nacre_renderer_vk_object_lightmaps(v->renderer, obj);
                 if (lm.image) info = lm, layer = (uint32_t)show;
             }
+            viewer_pace_source(v, &info);
             src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
         /* Shots (the window's and the engine's) and --frames wait for the light maps to be complete; a playing animation rebuilds
          * them every frame (each pose), so there the frame as shown is the one. */
-        const bool settled = !v->refining && (!v->staged || v->play.playing);
+        const bool settled = !v->refining && (!v->staged || v->play.playing) && !viewer_pace_reduced(v);
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
         v->tone.op = v->look.tonemap, v->tone.exposure = v->look.exposure;
+        double present0 = nacre_now_ms();
         if (view_swap_frame(&v->swap, &src, draw_ui, v, want_shot ? &shot : NULL, &err) != NACRE_OK) {
             cli_error("view: %s", err.message);
             return CLI_FAIL;
         }
+        view_trace_add(&v->trace, VIEW_PHASE_PRESENT, nacre_now_ms() - present0);
         if (!v->swap.presented) continue; /* out of date: recreate and draw again */
         if (shot.rgba) {
             write_window_shot(v, &shot);
@@ -485,6 +509,7 @@ static int frame_loop(view_state *v)
          * not the idle wait before it. */
         double t = nacre_now_ms();
         v->frame_ms[v->frame_i] = (float)(t - now);
+        view_trace_end_frame(&v->trace, t - now);
         v->frame_i = (v->frame_i + 1) % FRAME_HISTORY;
         v->last_present = t;
         if (v->ui_frames > 0) v->ui_frames--;
@@ -496,7 +521,7 @@ static int frame_loop(view_state *v)
         }
         /* A screenshot waits for the light maps; a scripted run ends refined. */
         if (v->shot && settled) v->shot = false, engine_shot(v);
-        if (o->frames && v->frames >= (unsigned)o->frames && settled) break;
+        if (o->frames && v->frames >= (unsigned)o->frames && settled && v->orbited >= o->orbit) break;
     }
     return CLI_OK;
 }
@@ -514,6 +539,7 @@ static void teardown(view_state *v)
     view_doc_free(&v->doc);
     view_scene_free(&v->scene);
     view_env_free(&v->env);
+    view_trace_free(&v->trace);
 }
 
 int view_run(const view_opts *o)
@@ -524,6 +550,8 @@ int view_run(const view_opts *o)
         return CLI_FAIL;
     }
     v->opts = o;
+    v->trace.on = o->trace;
+    double start_ms = nacre_now_ms();
     view_doc_init(&v->doc, o->material);
     v->play.speed = 1;
     v->render_scale = 1;
@@ -575,8 +603,10 @@ int view_run(const view_opts *o)
     nacre_vulkan_interop interop = {.instance_extensions = exts, .instance_extension_count = ext_count,
                                     .device_extensions = dev_exts, .device_extension_count = 1,
                                     .create_surface = view_window_create_surface, .user = v->window};
-    nacre_context_desc cd = {.device = o->device, .validate = o->validate, .log = cli_log,
-                             .log_user = o->verbose ? (void *)o : NULL, .vulkan = &interop};
+    char cache_dir[VIEW_PATH_MAX];
+    nacre_context_desc cd = {.device = o->device, .validate = o->validate, .log = view_engine_log,
+                             .log_user = o->verbose ? (void *)o : NULL, .vulkan = &interop,
+                             .pipeline_cache_dir = view_cache_dir(o->pipeline_cache, cache_dir, sizeof cache_dir)};
     if (nacre_context_create(&cd, &v->ctx, &err) != NACRE_OK) {
         cli_error("view: %s", err.message);
         goto done;
@@ -603,7 +633,9 @@ int view_run(const view_opts *o)
         goto done;
     }
     v->next_poll = nacre_now_ms() + POLL_MS;
+    v->trace.startup_ms = nacre_now_ms() - start_ms;
     rc = frame_loop(v);
+    view_trace_report(&v->trace, stdout);
     if (rc == CLI_OK && o->frames && o->screenshot) {
         if (!v->renderer || !v->have_frame) {
             cli_error("view: no frame was rendered, so no screenshot");
