@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What a first picture costs, end to end (issue 21 points 2 and 3): `nacre render MATERIAL --mesh
 # MESH` sizes the light maps from the default view, as fine as the picture's pixels (the
-# material's lightmap_size no longer), --lightmap-size still wins, `nacre check` reports the same
+# material's lightmap_size no longer; built-in meshes and files alike), --lightmap-size still wins, `nacre check` reports the same
 # size and the texels per pixel, and a cap that binds is a warning; progress lines on stderr
 # (render and check --progress).
 # Ends with the "N passed, N failed" line.
@@ -18,15 +18,15 @@ expect 0 "render --mesh FILE --lightmap-size" -- "$NACRE" render "$T/m.json" --m
   --lightmap-size 256 -o "$T/a.png" --stats "$T/s.json"
 lightmaps 256 && ok || bad "--lightmap-size 256: $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
 expect 0 "render built-in mesh" -- "$NACRE" render "$T/m.json" --mesh sphere --size 96x96 -o "$T/a.png" --stats "$T/s.json"
-lightmaps 128 && ok || bad "built-in mesh: the material's 128^2, $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
+lightmaps 160 && ok || bad "built-in mesh: wanted 160^2 (the view, as on a file), $(grep -o '"lightmaps"[^}]*' "$T/s.json")"
 expect 0 "check --mesh FILE" -- "$NACRE" check "$T/m.json" --mesh $M
 has "$T/out" "light maps 1280x1280 in a 512x512 picture" "check light-map size"
 has "$T/out" "1.16 light-map texels per pixel (median" "check texels per pixel"
 expect 0 "check 3 m asset" -- "$NACRE" check tests/data/scenes/big_asset.json
 has "$T/out" "light map 1280x1280 on atlas" "check scene: the view's size"
 expect 0 "check, built-in mesh" -- "$NACRE" check "$T/m.json" --mesh heart
-has "$T/out" "0.16 light-map texels per pixel (median" "check: the material's 128^2 on the heart"
-has "$T/out" "light maps 128x128, the material's (kept on a built-in mesh); as fine as the pixels of a 512x512 picture from 896x896: --lightmap-size 1024" "check: what the heart's view asks"
+has "$T/out" "light maps 896x896 in a 512x512 picture" "check: the heart's size from its view, not the material's 128^2"
+has "$T/out" "1.14 light-map texels per pixel (median" "check: the heart as fine as the pixels"
 # 32 light maps at the side lm_mirrored's view asks (1100^2) pass 2^24 texels x layers: a warning, on stderr.
 expect 0 "check, capped" -- "$NACRE" check materials/deep32.json --mesh tests/data/lm_mirrored.gltf
 has "$T/err" "nacre: check: warning: light maps held to " "the memory cap is a warning"

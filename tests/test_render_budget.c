@@ -3,8 +3,8 @@
  * picture's light maps of the built-in heart, the 3 m asset (tests/data/scenes/big_asset.json)
  * and, with --corpus, 2CylinderEngine of the real-asset corpus, at the sizes the old budget gave
  * them (one texel per output pixel over all light maps, from the area at 1400 texels a metre)
- * and at the sizes the default view asks now (for the heart: what it would ask, since nacre
- * render keeps a built-in mesh's material size), in one run. Times are printed, never asserted.
+ * and at the sizes the default view asks now (the built-in heart's too, as nacre render sizes
+ * it), in one run. Times are printed, never asserted.
  * --reps N takes the median of N first pictures each. */
 #include <math.h>
 #include <stdio.h>
@@ -141,13 +141,11 @@ static void measure(nacre_context *ctx, bool corpus)
     print_row(&a, &h);
     if (engine) print_row(&e, &h);
     print_row(&same, &h);
-    /* nacre render keeps a built-in mesh's material size (512^2 here): "now" for the heart is
-     * what the view would ask of it. */
-    printf("  3 m asset against the heart (issue: at most 4x): before %.2fx; now %.2fx against the heart's own "
-           "%d^2, %.2fx against the %d^2 its view asks; atlas against UV0 at the same size (at most 2x): before "
+    printf("  3 m asset against the heart (issue: at most 4x): before %.2fx (512^2 each); now %.2fx (the heart at "
+           "the %d^2 its view asks, as render sizes it); atlas against UV0 at the same size (at most 2x): before "
            "%.2fx, now %.2fx\n",
-           a.before_ms / h.before_ms, a.after_ms / h.before_ms, h.before, a.after_ms / h.after_ms, h.after,
-           a.before_ms / same.before_ms, a.after_ms / same.after_ms);
+           a.before_ms / h.before_ms, a.after_ms / h.after_ms, h.after, a.before_ms / same.before_ms,
+           a.after_ms / same.after_ms);
 done:
     nacre_scene_destroy(s);
     nacre_material_destroy(m);

@@ -90,20 +90,11 @@ static int check_mesh(const char *name, const nacre_material *m)
         rc = CLI_FAIL;
     } else if (rc == CLI_OK) {
         if (nacre_material_uses_lightmaps(m)) {
-            int side = m->lightmap_size; /* a built-in mesh keeps the material's, as render does */
             nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, CHECK_SIZE, CHECK_SIZE);
-            if (!nacre_mesh_is_builtin(name)) {
-                side = lf.side;
-                printf("light maps %dx%d in a %dx%d picture (as fine as its pixels in the default view; render "
-                       "--size and --lightmap-size change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
-                cli_lightmap_fit_warn("check", lf);
-            } else if (lf.side > side) {
-                int pow2 = 16; /* what --lightmap-size takes */
-                while (pow2 < lf.side) pow2 *= 2;
-                printf("light maps %dx%d, the material's (kept on a built-in mesh); as fine as the pixels of a "
-                       "%dx%d picture from %dx%d: --lightmap-size %d\n", side, side, CHECK_SIZE, CHECK_SIZE,
-                       lf.side, lf.side, pow2);
-            }
+            int side = lf.side;
+            printf("light maps %dx%d in a %dx%d picture (as fine as its pixels in the default view; render "
+                   "--size and --lightmap-size change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
+            cli_lightmap_fit_warn("check", lf);
             nacre_texel_footprint f;
             nacre_camera cam = nacre_default_view();
             print_footprint(nacre_mesh_texel_footprint(mesh, side, &cam, CHECK_SIZE, CHECK_SIZE, &f), &f);

@@ -226,10 +226,10 @@ int cli_render(int argc, char **argv)
             cli_error("%s", err.message);
             goto done;
         }
-        /* A mesh file's light maps as fine as the picture's pixels in the default view, as in a
-         * scene. The built-in meshes keep the material's size: the samples are tuned to them,
-         * and nacre view, whose screenshots equal these pictures, sizes them so too. */
-        if (!o.scene.lm_size && nacre_material_uses_lightmaps(m) && !nacre_mesh_is_builtin(o.scene.mesh)) {
+        /* The light maps as fine as the picture's pixels in the default view, as in a scene, on
+         * a built-in mesh too (nacre view sizes them so, and its screenshots equal these
+         * pictures); --lightmap-size keeps a size. */
+        if (!o.scene.lm_size && nacre_material_uses_lightmaps(m)) {
             nacre_lightmap_fit lf = nacre_mesh_fit_lightmap(mesh, m->layer_count, o.scene.width, o.scene.height);
             m->lightmap_size = lf.side;
             cli_lightmap_fit_warn("render", lf);

@@ -5,6 +5,7 @@
 #include "apply.h"
 
 #include "nacre/material.h"
+#include "nacre/scene.h"
 
 bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height, bool *replaced)
 {
@@ -21,6 +22,10 @@ bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc 
     nacre_error err = {0};
     nacre_material *m = NULL;
     nacre_result r = view_doc_shown_material(d, &m, &err);
+    /* Light maps as fine as the window's pixels in the default view, as nacre render sizes them
+     * (its pictures equal the viewer's screenshots), unless the panel chose a size. */
+    if (r == NACRE_OK && !d->lightmap_size_chosen && nacre_material_uses_lightmaps(m))
+        m->lightmap_size = nacre_mesh_fit_lightmap(d->mesh, m->layer_count, width, height).side;
     const nacre_stats *s = *renderer ? nacre_renderer_stats(*renderer) : NULL;
     bool in_place = s && !d->mesh_changed && s->width == width && s->height == height &&
                     s->samples == (d->samples > 1 ? d->samples : 1);

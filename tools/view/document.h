@@ -42,6 +42,8 @@ typedef struct view_doc {
     nacre_mesh *mesh;
     nacre_vertex *posed;           /* the mesh's size: its vertices as the heart beat moves them */
     bool mesh_changed;             /* since the renderer was made: the next one is new (apply.c) */
+    bool lightmap_size_chosen;     /* the panel picked the light-map size: kept, not fitted to the
+                                      window's pixels as nacre render fits it (apply.c) */
 
     bool want_renderer;            /* what is drawn changed: the loop rebuilds its renderer */
     int samples;                   /* the renderer's supersampling (nacre_renderer_desc.samples) */

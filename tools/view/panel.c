@@ -161,10 +161,12 @@ static void material_section(view_doc *d, const view_panel_io *io)
     static const int sizes[] = {16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
     static const char *const size_names[] = {"16", "32", "64", "128", "256", "512", "1024", "2048", "4096"};
     int s = index_of(sizes, 9, m->lightmap_size);
-    if (vg_combo("light-map size", &s, size_names, 9)) m->lightmap_size = sizes[s], changed = true;
+    if (vg_combo("light-map size", &s, size_names, 9))
+        m->lightmap_size = sizes[s], d->lightmap_size_chosen = changed = true;
     int used = lightmap_in_use(io);
     if (used > 0 && used != m->lightmap_size)
-        vg_text_disabled("  in use: %d%s", used, io->scene ? " (sized from the object's area)" : "");
+        vg_text_disabled("  in use: %d%s", used,
+                         io->scene ? " (sized from the object's area)" : " (as fine as the window's pixels)");
     static const char *const models[] = {"blinn_phong", "ggx"};
     int model = (int)m->specular_model;
     if (vg_combo("specular model", &model, models, 2)) m->specular_model = (nacre_specular_model)model, changed = true;
