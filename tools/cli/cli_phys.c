@@ -48,6 +48,13 @@ static void usage(FILE *f)
             "  --truth                 the continuous-medium ground truth: each layer but the deepest an\n"
             "                          absorbing film in the medium (the gaps' sigma_a, sigma_s, g or\n"
             "                          --medium) under the material's ior (docs/physics.md, section 11)\n"
+            "  --ground                a plain diffuse floor under the object: a level square of side 6\n"
+            "                          bounding radii, 0.01 radii below the mesh's bounds, albedo 0.5,\n"
+            "                          lit by the same sun and world (its cast shadow)\n"
+            "  --scene-out FILE.json   also write nacre's side of the same scene: a nacre scene file with\n"
+            "                          the material on the mesh, the camera placed as phys's, the lights,\n"
+            "                          the environment and, with --ground, the ground under a one-layer\n"
+            "                          material of its albedo (FILE-ground.json), for nacre render\n"
             "  --env FILE              an equirectangular .exr/.hdr on the world (an Environment Texture),\n"
             "                          with --env-intensity X and --env-rotation DEG as nacre render's\n"
             "  --background env        the camera sees that world (default: transparent, alpha coverage)\n"
@@ -66,7 +73,7 @@ static void usage(FILE *f)
 }
 
 typedef struct phys_opts {
-    const char *material, *output, *cache, *blender, *compare;
+    const char *material, *output, *cache, *blender, *compare, *scene_out;
     cli_scene scene;
     phys_settings set;
     cli_env env;
@@ -124,8 +131,8 @@ static int parse(int argc, char **argv, phys_opts *o)
         }
         if (taken == CLI_USAGE) return CLI_USAGE;
         if (taken) continue;
-        if (!strcmp(a, "--truth")) {
-            o->set.truth = true;
+        if (!strcmp(a, "--truth") || !strcmp(a, "--ground")) {
+            *(a[2] == 't' ? &o->set.truth : &o->set.ground) = true;
             continue;
         }
         if (a[0] == '-' && a[1] && i + 1 >= argc) return cli_fail(CLI_USAGE, "phys: %s needs a value", a);
@@ -134,6 +141,7 @@ static int parse(int argc, char **argv, phys_opts *o)
         else if (!strcmp(a, "--cache")) o->cache = v, ++i;
         else if (!strcmp(a, "--blender")) o->blender = v, ++i;
         else if (!strcmp(a, "--compare")) o->compare = v, ++i;
+        else if (!strcmp(a, "--scene-out")) o->scene_out = v, ++i;
         else if ((taken = cli_phys_setting("phys", a, v, &o->set))) {
             if (taken == CLI_USAGE) return CLI_USAGE;
             ++i;
@@ -152,6 +160,9 @@ static int parse(int argc, char **argv, phys_opts *o)
         if (!realpath(o->env.path, o->env_abs)) return cli_fail(CLI_FAIL, "phys: --env %s: cannot read it", o->env.path);
         o->set.env_path = o->env_abs, o->set.env_intensity = o->env.intensity, o->set.env_rotation = o->env.rotation;
     }
+    size_t sl = o->scene_out ? strlen(o->scene_out) : 0;
+    if (o->scene_out && (sl < 5 || strcmp(o->scene_out + sl - 5, ".json")))
+        return cli_fail(CLI_USAGE, "phys: --scene-out \"%s\" must end in .json", o->scene_out);
     if (o->output && !cli_png_or_exr(o->output)) {
         return cli_fail(CLI_USAGE, "phys: output \"%s\" must end in .png or .exr", o->output);
     }
@@ -216,6 +227,7 @@ int cli_phys(int argc, char **argv)
     nacre_frame_desc fd = cli_scene_frame(&o.scene);
     phys_run run = {.cache = o.cache, .blender = o.blender, .progress = on_round, .user = &o};
     if (cli_scene_mesh(&o.scene, &mesh, &err) != NACRE_OK ||
+        (o.scene_out && !phys_nacre_scene_write(o.scene_out, o.material, o.scene.mesh, m, mesh, &fd, &o.set, &err)) ||
         !phys_reference(m, mesh, &fd, &o.set, &run, &r, &cached, key, &err)) {
         cli_error("phys: %s", err.message);
         goto done;

@@ -521,6 +521,27 @@ def add_medium(sc, d, med, name):
     solid_between(sc, d, med["z_top_m"], med["z_bottom_m"], m, name)
 
 
+def add_ground(sc, d):
+    """nacre phys --ground: a level square (nacre's +Y up) of plain diffuse albedo under the
+    object, lit by the same sun and world; the object's sheets cast their shadow on it."""
+    g = d.get("ground")
+    if not g:
+        return
+    m, nodes, links, out = empty_material("nacre-ground")
+    diffuse = nodes.new('ShaderNodeBsdfDiffuse')
+    diffuse.inputs["Roughness"].default_value = 0.0
+    a = g["albedo"]
+    diffuse.inputs["Color"].default_value = (a, a, a, 1)
+    links.new(diffuse.outputs[0], out.inputs["Surface"])
+    c, h = g["centre"], 0.5 * g["side_m"]
+    # Counter-clockwise seen from above (+Y), so its normal points up.
+    verts = [to_blender((c[0] + x, c[1], c[2] + z)) for x, z in ((-h, h), (h, h), (h, -h), (-h, -h))]
+    me = bpy.data.meshes.new("nacre-ground")
+    me.from_pydata(verts, [], [(0, 1, 2, 3)])
+    me.materials.append(m)
+    sc.collection.objects.link(bpy.data.objects.new(me.name, me))
+
+
 def render_round(sc, samples, seed, path):
     sc.cycles.samples = samples
     sc.cycles.seed = seed
@@ -554,6 +575,7 @@ def main():
     sheets = add_sheets(sc, d)
     add_media(sc, d)
     add_interface(sc, d, sheets[0])
+    add_ground(sc, d)
     w, h = d["width"], d["height"]
     conv = d["convergence"]
     tmp = output + ".round.exr"

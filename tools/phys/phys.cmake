@@ -4,7 +4,7 @@
 # The physical reference (tools/phys/) and the fit (tools/fit/) are libraries; tools/cli/cli_phys.c
 # and cli_fit.c the commands over them.
 add_library(nacre_phys STATIC phys/scene.c phys/hash.c phys/cache.c phys/blender.c phys/fail.c phys/reference.c
-  phys/medium.c phys/offset.c phys/filter.c)
+  phys/medium.c phys/offset.c phys/filter.c phys/ground.c)
 target_include_directories(nacre_phys PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/phys)
 target_link_libraries(nacre_phys PUBLIC nacre_core m)
 target_compile_options(nacre_phys PRIVATE ${NACRE_WARNINGS})

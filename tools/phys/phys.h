@@ -7,6 +7,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "nacre/nacre.h"
@@ -68,6 +69,8 @@ typedef struct phys_settings {
      * the deepest an absorbing film in the medium instead of a reflecting sheet, under the
      * material's ior, with bounces enough for diffusion (PHYS_TRUTH_BOUNCES). */
     bool truth;
+    /* --ground: a plain diffuse floor under the object (phys_ground_of). */
+    bool ground;
 } phys_settings;
 /* Bounces of every kind in the ground truth: a dermis of reduced albedo 0.99 needs several
  * hundred scattering events (docs/physics.md, section 11: measured). */
@@ -98,6 +101,30 @@ void phys_offsets_free(phys_offsets *o);
  * yet: a curved mesh deeper than its fold limits, glTF texture names. Returns a malloc'd string or NULL. */
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err);
+
+/* --ground (docs/physics.md, "Ground"): a square of side PHYS_GROUND_SIDE times the mesh's
+ * bounding radius (half its bounds' diagonal), level (+Y up), centred under the bounds' centre,
+ * PHYS_GROUND_GAP radii below their bottom, a Lambertian of albedo PHYS_GROUND_ALBEDO lit by the
+ * same sun and world as the object. */
+#define PHYS_GROUND_SIDE 6.0
+#define PHYS_GROUND_GAP 0.01
+#define PHYS_GROUND_ALBEDO 0.5
+typedef struct phys_ground {
+    double centre[3]; /* metres, on its top face */
+    double side;      /* metres */
+    double albedo;
+} phys_ground;
+void phys_ground_of(const nacre_mesh *mesh, phys_ground *g);
+/* The scene JSON's "ground" entry (one line, with its trailing comma). */
+void phys_ground_json(FILE *f, const nacre_mesh *mesh);
+/* nacre's side of the same physical scene (--scene-out): a nacre scene file (docs/scenes.md) at
+ * path holding the mesh with the material, with s->ground the built-in plane as the ground under
+ * a one-layer material of its albedo (written beside it, PATH-ground.json, with the material's
+ * ambient), a camera placed where phys's is, the same lights and environment. Both atomically;
+ * false (err set) when a path cannot be resolved or written. */
+bool phys_nacre_scene_write(const char *path, const char *material_path, const char *mesh_name,
+                            const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
+                            const phys_settings *s, nacre_error *err);
 
 /* 64-bit FNV-1a, chained: start from PHYS_HASH_SEED. */
 #define PHYS_HASH_SEED 0xcbf29ce484222325ull

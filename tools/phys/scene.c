@@ -340,6 +340,7 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     }
     fprintf(f, ",\n  \"specular\": {\"strength\": %.9g, \"power\": %.9g},\n", m->specular_strength, m->specular_power);
     mesh_data(f, mesh, n, curved);
+    if (s->ground) phys_ground_json(f, mesh);
     if (curved) phys_offsets_free(curved);
     bool medium = m->layer_count > 1 && depth > 0 && phys_medium_on(&s->medium);
     fputs("  \"layers\": [\n", f);
