@@ -89,25 +89,28 @@ static void write_grey(void)
                                "  \"layers\": [ { \"base\": [0.8, 0.8, 0.8] } ] }\n");
 }
 
-/* nacre's side: the scene files written (also when Blender is missing), rendered by nacre. */
+/* nacre's side: the scene files written (also when Blender is missing), rendered by nacre.
+ * Written into a subdirectory with paths relative to the scratch directory and rendered from
+ * elsewhere: the files they name are found from the scene file. */
 static void test_nacre_scene(void)
 {
     write_grey();
-    char args[4096];
-    const char *scenes[2][2] = {{"--ground", "g.json"}, {"", "o.json"}};
+    char args[4096], cd[4200];
+    snprintf(cd, sizeof cd, "cd '%s' && mkdir -p sub &&", cr_in_dir("."));
+    const char *scenes[2][2] = {{"--ground", "sub/g.json"}, {"", "sub/o.json"}};
     for (int k = 0; k < 2; ++k) {
-        snprintf(args, sizeof args, "phys '%s' " VIEW " %s --scene-out '%s' --blender /nonexistent -o '%s' --cache '%s'",
-                 cr_in_dir("grey.json"), scenes[k][0], cr_in_dir(scenes[k][1]), cr_in_dir("x.exr"), cr_in_dir("cache"));
-        CHECK(cr_run("", args) == 1);
+        snprintf(args, sizeof args, "phys grey.json " VIEW " %s --scene-out %s --blender /nonexistent -o x.exr --cache cache",
+                 scenes[k][0], scenes[k][1]);
+        CHECK(cr_run(cd, args) == 1);
         CHECK_STR_CONTAINS(cr_slurp("err"), "Blender");
     }
     /* 0.5 linear, sRGB-encoded as a material file holds its base. */
-    CHECK_STR_CONTAINS(cr_slurp("g-ground.json"), "\"base\": [0.735356");
-    CHECK_STR_CONTAINS(cr_slurp("g.json"), "\"mesh\": \"plane\"");
-    CHECK(!strstr(cr_slurp("o.json"), "plane"));
-    snprintf(args, sizeof args, "render '%s' --size 48x48 -o '%s'", cr_in_dir("g.json"), cr_in_dir("ng.exr"));
+    CHECK_STR_CONTAINS(cr_slurp("sub/g-ground.json"), "\"base\": [0.735356");
+    CHECK_STR_CONTAINS(cr_slurp("sub/g.json"), "\"mesh\": \"plane\"");
+    CHECK(!strstr(cr_slurp("sub/o.json"), "plane"));
+    snprintf(args, sizeof args, "render '%s' --size 48x48 -o '%s'", cr_in_dir("sub/g.json"), cr_in_dir("ng.exr"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
-    snprintf(args, sizeof args, "render '%s' --size 48x48 -o '%s'", cr_in_dir("o.json"), cr_in_dir("no.exr"));
+    snprintf(args, sizeof args, "render '%s' --size 48x48 -o '%s'", cr_in_dir("sub/o.json"), cr_in_dir("no.exr"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     /* The object alone is framed as nacre render frames the mesh: the same camera as phys's. */
     snprintf(args, sizeof args, "render '%s' " VIEW " -o '%s'", cr_in_dir("grey.json"), cr_in_dir("m.exr"));

@@ -102,8 +102,10 @@ bool phys_nacre_scene_write(const char *path, const char *material_path, const c
     fputs(" }", f);
     if (s->ground) {
         /* The built-in plane turned to face +Y and scaled to the ground's side. */
+        /* Beside the scene: its name alone, as the scene's paths are relative to it. */
+        const char *slash = strrchr(ground_path, '/');
         fputs(",\n    { \"mesh\": \"plane\", \"material\": ", f);
-        path_str(f, ground_path);
+        path_str(f, slash ? slash + 1 : ground_path);
         fprintf(f, ", \"rotate\": [-90, 0, 0], \"translate\": [%.9g, %.9g, %.9g], \"scale\": %.9g }", g.centre[0],
                 g.centre[1], g.centre[2], g.side / BUILTIN_PLANE_M);
     }
