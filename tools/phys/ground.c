@@ -36,18 +36,6 @@ void phys_ground_json(FILE *f, const nacre_mesh *mesh)
             g.centre[1], g.centre[2], g.side, g.albedo);
 }
 
-/* A JSON string of a path: quotes, backslashes and controls escaped. */
-static void path_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; ++s) {
-        if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
-        else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
-        else fputc(*s, f);
-    }
-    fputc('"', f);
-}
-
 static bool commit(nacre_atomic_file *a, nacre_error *err)
 {
     char msg[512];
@@ -96,16 +84,16 @@ bool phys_nacre_scene_write(const char *path, const char *material_path, const c
     if (!nacre_atomic_open(&a, path, msg, sizeof msg)) return phys_fail(err, NACRE_ERROR_IO, "%s", msg);
     FILE *f = a.f;
     fputs("{\n  \"nacre_scene\": 1,\n  \"objects\": [\n    { \"mesh\": ", f);
-    path_str(f, mesh_ref);
+    phys_json_string(f, mesh_ref);
     fputs(", \"material\": ", f);
-    path_str(f, mat_abs);
+    phys_json_string(f, mat_abs);
     fputs(" }", f);
     if (s->ground) {
         /* The built-in plane turned to face +Y and scaled to the ground's side. */
         /* Beside the scene: its name alone, as the scene's paths are relative to it. */
         const char *slash = strrchr(ground_path, '/');
         fputs(",\n    { \"mesh\": \"plane\", \"material\": ", f);
-        path_str(f, slash ? slash + 1 : ground_path);
+        phys_json_string(f, slash ? slash + 1 : ground_path);
         fprintf(f, ", \"rotate\": [-90, 0, 0], \"translate\": [%.9g, %.9g, %.9g], \"scale\": %.9g }", g.centre[0],
                 g.centre[1], g.centre[2], g.side / BUILTIN_PLANE_M);
     }
@@ -130,7 +118,7 @@ bool phys_nacre_scene_write(const char *path, const char *material_path, const c
             eye[1], eye[2], at[0], at[1], at[2], fd->camera.fov_deg > 0 ? fd->camera.fov_deg : 35.0);
     if (s->env_path) {
         fputs(",\n  \"environment\": { \"map\": ", f);
-        path_str(f, s->env_path);
+        phys_json_string(f, s->env_path);
         fprintf(f, ", \"intensity\": %.9g, \"rotation\": %.9g }", s->env_intensity, s->env_rotation);
     }
     fputs("\n}\n", f);

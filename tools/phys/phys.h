@@ -102,6 +102,9 @@ void phys_offsets_free(phys_offsets *o);
 char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nacre_frame_desc *fd,
                       const phys_settings *s, nacre_error *err);
 
+/* s as a JSON string, quoted and escaped. */
+void phys_json_string(FILE *f, const char *s);
+
 /* --ground (docs/physics.md, "Ground"): a square of side PHYS_GROUND_SIDE times the mesh's
  * bounding radius (half its bounds' diagonal), level (+Y up), centred under the bounds' centre,
  * PHYS_GROUND_GAP radii below their bottom, a Lambertian of albedo PHYS_GROUND_ALBEDO lit by the

@@ -26,16 +26,22 @@ static void vecf(FILE *f, const char *key, const float *v, int n)
     vec(f, key, d, n);
 }
 
-/* A JSON string; paths and names only, so escaping quotes, backslashes and controls is enough. */
-static void str(FILE *f, const char *key, const char *s)
+/* Paths and names only, so escaping quotes, backslashes and controls is enough. */
+void phys_json_string(FILE *f, const char *s)
 {
-    fprintf(f, "\"%s\": \"", key);
+    fputc('"', f);
     for (; *s; ++s) {
         if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
         else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
         else fputc(*s, f);
     }
     fputc('"', f);
+}
+
+static void str(FILE *f, const char *key, const char *s)
+{
+    fprintf(f, "\"%s\": ", key);
+    phys_json_string(f, s);
 }
 
 /* A texture's path, absolute: Blender's path handling drops a relative path's leading "../"
