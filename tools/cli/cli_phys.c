@@ -47,7 +47,7 @@ static void usage(FILE *f)
             "                          reaches the deepest sheet\n"
             "  --truth                 the continuous-medium ground truth: each layer but the deepest an\n"
             "                          absorbing film in the medium (the gaps' sigma_a, sigma_s, g or\n"
-            "                          --medium) under the material's ior (docs/physics.md, section 11)\n"
+            "                          --medium) under the material's ior (docs/physics.md, section 12)\n"
             "  --ground                a plain diffuse floor under the object: a level square of side 6\n"
             "                          bounding radii, 0.01 radii below the mesh's bounds, albedo 0.5,\n"
             "                          lit by the same sun and world (its cast shadow)\n"
