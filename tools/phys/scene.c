@@ -26,16 +26,22 @@ static void vecf(FILE *f, const char *key, const float *v, int n)
     vec(f, key, d, n);
 }
 
-/* A JSON string; paths and names only, so escaping quotes, backslashes and controls is enough. */
-static void str(FILE *f, const char *key, const char *s)
+/* Paths and names only, so escaping quotes, backslashes and controls is enough. */
+void phys_json_string(FILE *f, const char *s)
 {
-    fprintf(f, "\"%s\": \"", key);
+    fputc('"', f);
     for (; *s; ++s) {
         if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
         else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
         else fputc(*s, f);
     }
     fputc('"', f);
+}
+
+static void str(FILE *f, const char *key, const char *s)
+{
+    fprintf(f, "\"%s\": ", key);
+    phys_json_string(f, s);
 }
 
 /* A texture's path, absolute: Blender's path handling drops a relative path's leading "../"
@@ -340,6 +346,7 @@ char *phys_scene_json(const nacre_material *m, const nacre_mesh *mesh, const nac
     }
     fprintf(f, ",\n  \"specular\": {\"strength\": %.9g, \"power\": %.9g},\n", m->specular_strength, m->specular_power);
     mesh_data(f, mesh, n, curved);
+    if (s->ground) phys_ground_json(f, mesh);
     if (curved) phys_offsets_free(curved);
     bool medium = m->layer_count > 1 && depth > 0 && phys_medium_on(&s->medium);
     fputs("  \"layers\": [\n", f);
