@@ -3,7 +3,11 @@
  *      Rosenbrock's valley in 2, within its evaluation budget; a NAN stops it and is reported;
  *  (b) the parameter vector: 0 is the start exactly; each name moves only its own values; the
  *      tint absorption never raises a tint; the format's ranges clamp; bad lists are refused
- *      with a message naming the entry. */
+ *      with a message naming the entry;
+ *  (c) the error less the reference's noise: a reference made as nacre phys makes it (the mean
+ *      of two independent noisy halves, its change half their difference) over part of the
+ *      frame, against an image of known error: the plain RMSE holds the noise, the cleaned one
+ *      gives the known error back. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -163,10 +167,74 @@ static void test_space(void)
     nacre_material_destroy(w);
 }
 
+/* A standard normal deviate from a fixed linear congruential stream (Box-Muller). */
+static double gauss(unsigned *state)
+{
+    double u[2];
+    for (int i = 0; i < 2; ++i) {
+        *state = *state * 1664525u + 1013904223u;
+        u[i] = ((*state >> 8) + 0.5) / 16777216.0;
+    }
+    return sqrt(-2 * log(u[0])) * cos(6.283185307179586 * u[1]);
+}
+
+static void test_noise(void)
+{
+    enum { W = 96, H = 64 };
+    static float ref_px[4 * W * H], img_px[4 * W * H];
+    const double sigma = 0.05, err = 0.02; /* each half's noise; the image's own error */
+    unsigned state = 7;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            float *r = ref_px + 4 * (y * W + x), *m = img_px + 4 * (y * W + x);
+            bool in_ref = x < 2 * W / 3; /* the reference covers two thirds, the image all */
+            for (int c = 0; c < 3; ++c) {
+                double truth = 0.3 + 0.2 * sin(0.1 * x + c) * cos(0.07 * y);
+                double a = truth + sigma * gauss(&state), b = truth + sigma * gauss(&state);
+                r[c] = in_ref ? (float)(0.5 * (a + b)) : 0;
+                m[c] = in_ref ? (float)(truth + ((x + y + c) % 2 ? err : -err)) : 0.01f;
+            }
+            r[3] = in_ref, m[3] = 1;
+        }
+    /* nacre_phys.py: change = RMS over every pixel's RGB of (more - mean) / 2, mean the first half */
+    state = 7;
+    double se = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            for (int c = 0; c < 3; ++c) {
+                double truth = 0.3 + 0.2 * sin(0.1 * x + c) * cos(0.07 * y);
+                double a = truth + sigma * gauss(&state), b = truth + sigma * gauss(&state);
+                if (x < 2 * W / 3) se += 0.25 * (b - a) * (b - a);
+            }
+    double change = sqrt(se / (3.0 * W * H));
+    phys_result ref = {.image = {W, H, ref_px}, .samples = 2, .change = change};
+    nacre_image img = {W, H, img_px};
+    double share = 0, mse = fit_mse(&img, &ref.image, &share);
+    /* outside the reference the image (0.01 there) is compared with 0 */
+    double known = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            for (int c = 0; c < 3; ++c) {
+                double truth = 0.3 + 0.2 * sin(0.1 * x + c) * cos(0.07 * y), d = img_px[4 * (y * W + x) + c] -
+                                                                                    (x < 2 * W / 3 ? truth : 0);
+                known += d * d;
+            }
+    known /= 3.0 * W * H;
+    double clean = mse - share * phys_noise_ms(&ref);
+    printf("(c) noise %.5f (halves %.3f): MSE %.6f, less the noise %.6f, known %.6f, share %.3f\n",
+           sqrt(phys_noise_ms(&ref)), sigma, mse, clean, known, share);
+    CHECK_MSG(fabs(share - 2.0 / 3) < 0.02, "share %.4f, not 2/3", share);
+    CHECK_MSG(fabs(sqrt(phys_noise_ms(&ref)) - sigma / sqrt(2)) < 0.002, "noise %.5f against %.5f",
+              sqrt(phys_noise_ms(&ref)), sigma / sqrt(2));
+    CHECK_MSG(fabs(clean - known) < 0.03 * known, "cleaned MSE %.6g against the known %.6g", clean, known);
+    CHECK_MSG(mse - known > 0.1 * known, "the plain MSE %.6g should hold the noise over %.6g", mse, known);
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_fit_search");
     NT_RUN(test_search);
     NT_RUN(test_space);
+    NT_RUN(test_noise);
     return nt_finish("test_fit_search");
 }

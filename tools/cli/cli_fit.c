@@ -50,6 +50,8 @@ static void usage(FILE *f)
             "  --size WxH              image size of every render and reference (default 64x64)\n"
             "  --mesh NAME|FILE        plane (default), sphere, cube, heart or a .gltf/.glb\n"
             "  --medium S,A[,G][@T];...  the reference's media between the sheets (as nacre phys)\n"
+            "  --truth                 against the continuous-medium ground truth (as nacre phys --truth,\n"
+            "                          docs/physics.md section 12) of the --reference material\n"
             "  --tolerance T, --samples N, --max-samples N, --filter box|point, --cache DIR,\n"
             "  --blender FILE          the references' convergence, pixel filter and cache, as nacre\n"
             "                          phys; nacre renders at the same filter (--aa 16 for box)\n"
@@ -57,7 +59,9 @@ static void usage(FILE *f)
             "  --validate              Khronos validation; any error fails the run\n"
             "\n"
             "The error is the RMS difference over RGB of the pixels either image covers, linear,\n"
-            "averaged over the pairs. The output is written atomically; nothing is written when\n"
+            "averaged over the pairs; \"less the references' noise\" takes each reference's own noise\n"
+            "(its last change) out in quadrature: the error against a converged reference. The\n"
+            "fit minimizes the first (the noise is a constant there). The output is written atomically; nothing is written when\n"
             "anything fails.\n");
 }
 
@@ -108,8 +112,8 @@ static int parse(int argc, char **argv, fit_opts *o)
             usage(stdout);
             return -1;
         }
-        if (!strcmp(a, "--validate")) {
-            o->validate = true;
+        if (!strcmp(a, "--validate") || !strcmp(a, "--truth")) {
+            *(a[2] == 'v' ? &o->validate : &o->set.truth) = true;
             continue;
         }
         if (!strcmp(a, "--view") || !strcmp(a, "--light")) {
@@ -175,23 +179,32 @@ static void add_pairs(fit_problem *st, const angles *views, const angles *lights
         }
 }
 
-static void report(const fit_opts *o, const fit_problem *st, const nacre_material *m0, double fit0, double fit1,
-                   double held0, double held1, int evals, double seconds)
+/* The error of pair i before or after, and less its reference's noise. */
+static void pair_line(const fit_problem *st, int i, bool after)
+{
+    const fit_pair *p = &st->pairs[i];
+    printf("    %-8s %-40s %.5f", i < st->fitted ? "fitted" : "held out", p->name, p->before);
+    if (after) printf(" -> %.5f", p->after);
+    printf("   (less noise %.5f", p->before_clean);
+    if (after) printf(" -> %.5f", p->after_clean);
+    printf(", noise %.5f)\n", sqrt(phys_noise_ms(&p->ref)));
+}
+
+static void report(const fit_opts *o, const fit_problem *st, const nacre_material *m0, const double fit[4],
+                   const double held[4], int evals, double seconds)
 {
     char before[256], after[256];
     fit_space_describe(&st->space, m0, before, sizeof before);
     fit_space_describe(&st->space, st->m, after, sizeof after);
     printf("fit %s on %s, %dx%d, %d fitted pairs, %d held out%s\n", o->material, o->scene.mesh, o->scene.width,
            o->scene.height, st->fitted, st->total - st->fitted,
-           phys_medium_on(&o->set.medium) ? ", with a medium" : "");
+           o->set.truth ? ", against the ground truth" : phys_medium_on(&o->set.medium) ? ", with a medium" : "");
     printf("  before: %s\n  after:  %s\n  (%d evaluations, %.1f s)\n", before, after, evals, seconds);
-    printf("  fitted pairs:    RMS error %.5f -> %.5f (%.2f -> %.2f dB)\n", fit0, fit1, -20 * log10(fit0),
-           -20 * log10(fit1));
-    printf("  held-out pairs:  RMS error %.5f -> %.5f (%.2f -> %.2f dB)\n", held0, held1, -20 * log10(held0),
-           -20 * log10(held1));
-    for (int i = 0; i < st->total; ++i)
-        printf("    %-8s %-40s %.5f -> %.5f\n", i < st->fitted ? "fitted" : "held out", st->pairs[i].name,
-               st->pairs[i].before, st->pairs[i].after);
+    printf("  fitted pairs:    RMS error %.5f -> %.5f (%.2f -> %.2f dB); less the references' noise %.5f -> %.5f\n",
+           fit[0], fit[1], -20 * log10(fit[0]), -20 * log10(fit[1]), fit[2], fit[3]);
+    printf("  held-out pairs:  RMS error %.5f -> %.5f (%.2f -> %.2f dB); less the references' noise %.5f -> %.5f\n",
+           held[0], held[1], -20 * log10(held[0]), -20 * log10(held[1]), held[2], held[3]);
+    for (int i = 0; i < st->total; ++i) pair_line(st, i, true);
 }
 
 /* Sizes the light maps of m0 and its working copy m as nacre render would; *file_size keeps the
@@ -259,31 +272,35 @@ int cli_fit(int argc, char **argv)
         goto done;
     }
     double t0 = nacre_now_ms();
-    double fit0 = fit_measure(&st, x0, 0, st.fitted, false), held0 = fit_measure(&st, x0, st.fitted, st.total, false);
+    /* fit and held: the RMS error before and after, then the same less the references' noise */
+    double fit[4] = {NAN, NAN, NAN, NAN}, held[4] = {NAN, NAN, NAN, NAN};
+    fit[0] = fit_measure(&st, x0, 0, st.fitted, false, &fit[2]);
+    held[0] = fit_measure(&st, x0, st.fitted, st.total, false, &held[2]);
+    double fit0 = fit[0], held0 = held[0];
     if (o.evals == 0) {
         if (!isfinite(fit0) || !isfinite(held0)) {
             cli_error("fit: %s", st.err.message[0] ? st.err.message : "an error was not finite");
             goto done;
         }
-        printf("measured %s on %s, %dx%d against the physical scene of %s\n", o.material, o.scene.mesh, o.scene.width,
-               o.scene.height, o.reference ? o.reference : "itself");
-        printf("  fitted pairs:    RMS error %.5f (%.2f dB)\n  held-out pairs:  RMS error %.5f (%.2f dB)\n", fit0,
-               -20 * log10(fit0), held0, -20 * log10(held0));
-        for (int i = 0; i < st.total; ++i)
-            printf("    %-8s %-40s %.5f\n", i < st.fitted ? "fitted" : "held out", st.pairs[i].name, st.pairs[i].before);
+        printf("measured %s on %s, %dx%d against the %s of %s\n", o.material, o.scene.mesh, o.scene.width,
+               o.scene.height, o.set.truth ? "ground truth" : "physical scene", o.reference ? o.reference : "itself");
+        printf("  fitted pairs:    RMS error %.5f (%.2f dB), less the references' noise %.5f\n"
+               "  held-out pairs:  RMS error %.5f (%.2f dB), less the references' noise %.5f\n",
+               fit0, -20 * log10(fit0), fit[2], held0, -20 * log10(held0), held[2]);
+        for (int i = 0; i < st.total; ++i) pair_line(&st, i, false);
         rc = CLI_OK;
         goto done;
     }
     int evals = 0;
     double best = isfinite(fit0) && isfinite(held0) ? fit_simplex(fit_objective_rms, &st, st.space.n, x, 0.5, o.evals, 1e-3, &evals)
                                                     : NAN;
-    double fit1 = isfinite(best) ? fit_measure(&st, x, 0, st.fitted, true) : NAN;
-    double held1 = isfinite(fit1) ? fit_measure(&st, x, st.fitted, st.total, true) : NAN;
+    double fit1 = fit[1] = isfinite(best) ? fit_measure(&st, x, 0, st.fitted, true, &fit[3]) : NAN;
+    double held1 = held[1] = isfinite(fit1) ? fit_measure(&st, x, st.fitted, st.total, true, &held[3]) : NAN;
     if (!isfinite(held1)) {
         cli_error("fit: %s", st.err.message[0] ? st.err.message : "an error was not finite");
         goto done;
     }
-    report(&o, &st, m0, fit0, fit1, held0, held1, evals, (nacre_now_ms() - t0) * 1e-3);
+    report(&o, &st, m0, fit, held, evals, (nacre_now_ms() - t0) * 1e-3);
     if (held1 > held0) {
         cli_error("fit: warning: the held-out error rose (%.5f -> %.5f): the fit does not carry over to views and "
                   "lights it did not see",

@@ -2,6 +2,7 @@
  * Blender's Cycles on the physical scene the material stands for (docs/physics.md), converged by
  * doubling the samples, cached by a hash of every input. */
 #define _DEFAULT_SOURCE /* realpath */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,7 +66,8 @@ static void usage(FILE *f)
             "                          at the same size, view and filter: --aa 16 for box, 1 for point):\n"
             "                          RMSE and PSNR in linear light, each channel's gain and the RMSE\n"
             "                          after it, the sRGB PSNR and mean CIEDE2000\n"
-            "                          of both tone-mapped as nacre render's default"
+            "                          of both tone-mapped as nacre render's default, and the RMSE less\n"
+            "                          the reference's own noise (its last change, in quadrature)\n"
             "\n"
             "Prints the sample count, the last change and the time; a cached result says so. The\n"
             "output is written to a temporary file and renamed, so a failed run never leaves a\n"
@@ -180,18 +182,22 @@ static void on_round(void *user, int samples, double change, double seconds)
 }
 
 /* --compare: the metrics of tools/bench/metrics.c, of IMAGE against the reference. */
-static int compare(const char *path, const nacre_image *ref)
+static int compare(const char *path, const phys_result *r)
 {
 #ifdef NACRE_HAVE_REF
     nacre_image img = {0};
     nacre_error err = {0};
     if (nacre_image_read(path, &img, &err) != NACRE_OK) return cli_fail(CLI_FAIL, "phys: --compare: %s", err.message);
     bench_error e;
+    const nacre_image *ref = &r->image;
     bool ok = img.width == ref->width && img.height == ref->height && bench_compare(&img, ref, &e);
+    /* The reference's noise is spread over the pixels it covers; those compared are among them. */
+    double noise = phys_noise_ms(r), clean = sqrt(fmax(e.rmse * e.rmse - noise, 0.0));
     if (ok)
-        printf("%s against the reference: RMSE %.5f (PSNR %.2f dB), gains [%.4f %.4f %.4f], RMSE after them %.5f, "
-               "sRGB PSNR %.2f dB, CIEDE2000 %.3f, %ld px\n",
-               path, e.rmse, e.psnr_db, e.gain[0], e.gain[1], e.gain[2], e.rmse_gain, e.psnr_srgb_db, e.de2000, e.covered);
+        printf("%s against the reference: RMSE %.5f (PSNR %.2f dB), less the reference's noise %.5f (noise %.5f), "
+               "gains [%.4f %.4f %.4f], RMSE after them %.5f, sRGB PSNR %.2f dB, CIEDE2000 %.3f, %ld px\n",
+               path, e.rmse, e.psnr_db, clean, sqrt(noise), e.gain[0], e.gain[1], e.gain[2], e.rmse_gain,
+               e.psnr_srgb_db, e.de2000, e.covered);
     int w = img.width, h = img.height;
     nacre_image_free(&img);
     if (!ok) return cli_fail(CLI_FAIL, "phys: --compare: %s is %dx%d with no pixel covered in both, or not the reference's %dx%d", path, w, h,
@@ -241,7 +247,7 @@ int cli_phys(int argc, char **argv)
            r.change < o.set.tolerance ? "" : ", NOT converged", cached ? "rendered earlier in" : "in", r.seconds,
            cached ? ", from the cache" : "", key);
     if (r.change >= o.set.tolerance) cli_error("phys: warning: stopped at --max-samples %d before the tolerance", o.set.max_samples);
-    if (o.compare && compare(o.compare, &r.image) != CLI_OK) goto done;
+    if (o.compare && compare(o.compare, &r) != CLI_OK) goto done;
     rc = CLI_OK;
 done:
     nacre_image_free(&r.image);

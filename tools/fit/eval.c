@@ -7,11 +7,11 @@
 #include "fit.h"
 #include "nacre/util.h"
 
-double fit_mse(const nacre_image *a, const nacre_image *b)
+double fit_mse(const nacre_image *a, const nacre_image *b, double *ref_share)
 {
     if (a->width != b->width || a->height != b->height) return NAN;
     double se = 0;
-    long n = 0;
+    long n = 0, in_ref = 0;
     for (size_t i = 0; i < (size_t)a->width * a->height; ++i) {
         const float *p = a->rgba + 4 * i, *q = b->rgba + 4 * i;
         if (!(p[3] > 0 || q[3] > 0)) continue;
@@ -20,20 +20,24 @@ double fit_mse(const nacre_image *a, const nacre_image *b)
             se += d * d;
         }
         n += 3;
+        in_ref += q[3] > 0 ? 3 : 0;
     }
+    if (ref_share) *ref_share = n ? (double)in_ref / (double)n : 0;
     return n ? se / (double)n : NAN;
 }
 
-/* The error of pair i with the material as it is; NAN (err set) on a failed render. */
-static double pair_error(fit_problem *st, int i)
+/* The mean square error of pair i with the material as it is; NAN (err set) on a failed render.
+ * *clean: the same less the reference's noise (at least 0). */
+static double pair_error(fit_problem *st, int i, double *clean)
 {
     nacre_image img;
     if (nacre_renderer_render(st->r, &st->pairs[i].frame, &st->err) != NACRE_OK ||
         nacre_renderer_read_image(st->r, &img, &st->err) != NACRE_OK) {
         return NAN;
     }
-    double e = fit_mse(&img, &st->pairs[i].ref.image);
+    double share = 0, e = fit_mse(&img, &st->pairs[i].ref.image, &share);
     nacre_image_free(&img);
+    if (clean) *clean = fmax(e - share * phys_noise_ms(&st->pairs[i].ref), 0.0);
     return e;
 }
 
@@ -48,7 +52,7 @@ double fit_objective_rms(void *user, const double *x)
     fit_problem *st = user;
     if (!set_params(st, x)) return NAN;
     double sum = 0;
-    for (int i = 0; i < st->fitted; ++i) sum += pair_error(st, i);
+    for (int i = 0; i < st->fitted; ++i) sum += pair_error(st, i, NULL);
     double e = sqrt(sum / st->fitted);
     if (e < st->best) {
         char desc[256];
@@ -59,15 +63,18 @@ double fit_objective_rms(void *user, const double *x)
     return e;
 }
 
-double fit_measure(fit_problem *st, const double *x, int from, int to, bool after)
+double fit_measure(fit_problem *st, const double *x, int from, int to, bool after, double *clean)
 {
     if (!set_params(st, x)) return NAN;
-    double sum = 0;
+    double sum = 0, sum_clean = 0;
     for (int i = from; i < to; ++i) {
-        double e = sqrt(pair_error(st, i));
-        *(after ? &st->pairs[i].after : &st->pairs[i].before) = e;
-        sum += e * e;
+        double c = 0, e = sqrt(pair_error(st, i, &c));
+        fit_pair *p = &st->pairs[i];
+        *(after ? &p->after : &p->before) = e;
+        *(after ? &p->after_clean : &p->before_clean) = sqrt(c);
+        sum += e * e, sum_clean += c;
     }
+    if (clean) *clean = sqrt(sum_clean / (to - from));
     return sqrt(sum / (to - from));
 }
 

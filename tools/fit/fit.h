@@ -60,6 +60,9 @@ typedef struct fit_pair {
     char name[96];
     phys_result ref;
     double before, after; /* RMS error at the start and at the fit */
+    /* The same less the reference's own noise (phys_noise_ms, in quadrature): what the error
+     * against the converged reference would be. */
+    double before_clean, after_clean;
 } fit_pair;
 
 /* What the search evaluates (eval.c): the renderer drawing m, pairs [0, fitted) fitted and
@@ -74,13 +77,16 @@ typedef struct fit_problem {
     nacre_error err;
 } fit_problem;
 
-/* Mean square difference over RGB of the pixels either image covers; NAN for other sizes. */
-double fit_mse(const nacre_image *a, const nacre_image *b);
+/* Mean square difference over RGB of the pixels either image covers; NAN for other sizes. With
+ * ref_share, also the fraction of those pixels that b (the reference) covers, over which its
+ * noise is spread. */
+double fit_mse(const nacre_image *a, const nacre_image *b, double *ref_share);
 /* fit_simplex's objective (user: the fit_problem): the RMS error over the fitted pairs at x; NAN
  * (err set) when a render fails. */
 double fit_objective_rms(void *user, const double *x);
-/* The RMS error of pairs [from, to) at x, each pair's kept in its before or after. */
-double fit_measure(fit_problem *p, const double *x, int from, int to, bool after);
+/* The RMS error of pairs [from, to) at x, each pair's kept in its before or after (and, less the
+ * references' noise, before_clean or after_clean; *clean, when given, their RMS). */
+double fit_measure(fit_problem *p, const double *x, int from, int to, bool after, double *clean);
 /* Every pair's physical reference of m0 on mesh (from the cache or Blender), with progress on
  * stderr; false (err set) when one fails. */
 bool fit_references(fit_problem *p, const nacre_material *m0, const nacre_mesh *mesh, const phys_settings *set,

@@ -145,6 +145,12 @@ typedef struct phys_result {
     int samples;
     double change, seconds;
 } phys_result;
+/* The reference's own noise as a mean square per covered pixel and channel: its last change
+ * (the RMS over every pixel of half the difference of two equal, independent halves, which is
+ * the noise left in their mean) over the pixels it covers (alpha > 0: the transparent rest is
+ * exactly 0). An RMSE against it holds this in quadrature; sqrt(RMSE^2 - noise) estimates the
+ * error against the converged reference (docs/physics.md, section 13). 0 without coverage. */
+double phys_noise_ms(const phys_result *r);
 
 /* The cache directory: `dir` when given, else $XDG_CACHE_HOME/nacre/phys, else
  * $HOME/.cache/nacre/phys; created when missing. false (err set) when it cannot be. */

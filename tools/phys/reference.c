@@ -65,3 +65,10 @@ bool phys_reference(const nacre_material *m, const nacre_mesh *mesh, const nacre
     free(json);
     return ok;
 }
+
+double phys_noise_ms(const phys_result *r)
+{
+    size_t px = (size_t)r->image.width * r->image.height, covered = 0;
+    for (size_t i = 0; i < px; ++i) covered += r->image.rgba[4 * i + 3] > 0;
+    return covered ? r->change * r->change * (double)px / (double)covered : 0;
+}
