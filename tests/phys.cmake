@@ -1,19 +1,17 @@
+# The tests that drive the nacre command line (built only with it): each a C test that runs it.
+function(nacre_cli_test name)
+  if(TARGET nacre_cli)
+    nacre_add_test(NAME ${name} SOURCES ${name}.c)
+    add_dependencies(${name} nacre_cli)
+  endif()
+endfunction()
 # nacre phys: the physical reference through Blender's Cycles (tests/test_phys.c). The cases that
 # need Blender skip (77) where it is not installed; the README's commands install it.
-if(TARGET nacre_cli)
-  nacre_add_test(NAME test_phys SOURCES test_phys.c)
-  add_dependencies(test_phys nacre_cli)
-endif()
+nacre_cli_test(test_phys)
 # nacre phys --env: one bright spot lands in the same pixel in nacre, the reference and Cycles.
-if(TARGET nacre_cli)
-  nacre_add_test(NAME test_phys_env SOURCES test_phys_env.c)
-  add_dependencies(test_phys_env nacre_cli)
-endif()
+nacre_cli_test(test_phys_env)
 # nacre fit against the physical reference (tests/test_fit.c); skips (77) without Blender too.
-if(TARGET nacre_cli)
-  nacre_add_test(NAME test_fit SOURCES test_fit.c)
-  add_dependencies(test_fit nacre_cli)
-endif()
+nacre_cli_test(test_fit)
 # nacre fit's search and parameters, on the CPU (tests/test_fit_search.c).
 nacre_add_test(NAME test_fit_search SOURCES test_fit_search.c CPU)
 target_link_libraries(test_fit_search PRIVATE nacre_fit)
@@ -29,13 +27,7 @@ if(TARGET nacre_cli AND TARGET test_lightmap_uv)
 endif()
 # nacre phys --truth: the continuous-medium ground truth (tests/test_phys_truth.c); the refusals
 # run everywhere, the renders skip (77) without Blender.
-if(TARGET nacre_cli)
-  nacre_add_test(NAME test_phys_truth SOURCES test_phys_truth.c)
-  add_dependencies(test_phys_truth nacre_cli)
-endif()
+nacre_cli_test(test_phys_truth)
 # nacre phys --ground and --scene-out (tests/test_phys_ground.c): the floor and the sphere's
 # shadow on it in nacre's scene (runs everywhere) and in Cycles (skips (77) without Blender).
-if(TARGET nacre_cli)
-  nacre_add_test(NAME test_phys_ground SOURCES test_phys_ground.c)
-  add_dependencies(test_phys_ground nacre_cli)
-endif()
+nacre_cli_test(test_phys_ground)

@@ -209,13 +209,12 @@ static void report(const fit_opts *o, const fit_problem *st, const nacre_materia
 
 /* Sizes the light maps of m0 and its working copy m as nacre render would; *file_size keeps the
  * file's own, put back before the fitted file is written. */
-static bool fit_lightmaps_as_render(nacre_material *m0, nacre_material *m, const nacre_mesh *mesh, const cli_scene *sc,
+static void fit_lightmaps_as_render(nacre_material *m0, nacre_material *m, const nacre_mesh *mesh, const cli_scene *sc,
                                     int *file_size)
 {
     *file_size = m->lightmap_size;
-    if (sc->lm_size || !nacre_material_uses_lightmaps(m0)) return true;
+    if (sc->lm_size || !nacre_material_uses_lightmaps(m0)) return;
     m0->lightmap_size = m->lightmap_size = nacre_mesh_fit_lightmap(mesh, m0->layer_count, sc->width, sc->height).side;
-    return true;
 }
 
 int cli_fit(int argc, char **argv)
@@ -260,12 +259,15 @@ int cli_fit(int argc, char **argv)
         !fit_references(&st, mref ? mref : m0, mesh, &o.set, &run) ||
         nacre_context_create(&cd, &ctx, &st.err) != NACRE_OK ||
         !(dir = nacre_material_dir(o.material)) ||
-        nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK ||
-        /* The light maps as nacre render sizes them (as fine as the picture's pixels), so that
-         * fit measures what render shows; the file written keeps its own size. */
-        !fit_lightmaps_as_render(m0, st.m, mesh, &o.scene, &file_lightmap_size) ||
-        /* nacre at the references' pixel filter (phys.h): supersampled for the box. */
-        nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m0, .mesh = mesh, .width = o.scene.width,
+        nacre_material_copy(m0, dir, o.material, &st.m, &st.err) != NACRE_OK) {
+        cli_error("fit: %s", st.err.message);
+        goto done;
+    }
+    /* The light maps as nacre render sizes them (as fine as the picture's pixels), so that fit
+     * measures what render shows; the file written keeps its own size. */
+    fit_lightmaps_as_render(m0, st.m, mesh, &o.scene, &file_lightmap_size);
+    /* nacre at the references' pixel filter (phys.h): supersampled for the box. */
+    if (nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m0, .mesh = mesh, .width = o.scene.width,
                                                           .height = o.scene.height, .samples = phys_filter_aa(o.set.filter)},
                               &st.r, &st.err) != NACRE_OK) {
         cli_error("fit: %s", st.err.message);

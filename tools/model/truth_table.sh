@@ -8,6 +8,8 @@
 # Prints one markdown row per file and view: RMSE, RMSE less the reference's noise, per-channel
 # gains, RMSE after them, sRGB PSNR, CIEDE2000, and nacre's render time. Blender needed for the
 # references (cached: the second run of a truth costs milliseconds).
+# --tolerance is given, as the fit commands give it, so that both share the cache: a tolerance
+# on the command line is read as a float and keyed so (0.00200000009), the built-in default not.
 # Env: TRUTH_SIZE (32x32), TRUTH_SAMPLES (1024 at most), TRUTH_CACHE (nacre phys's default).
 set -euo pipefail
 [ $# -ge 3 ] || { sed -n 2,11p "$0" >&2; exit 2; }
@@ -32,7 +34,7 @@ for p in "${pairs[@]}"; do
     IFS='|' read -r kind view light <<<"$p"
     ref="$tmp/ref-${view//,/_}.exr"
     "$build/nacre" phys "$truth" --truth --mesh plane --size "$size" --view "$view" --light "$light" \
-        --filter box --samples 64 --max-samples "$max" "${cache[@]}" -o "$ref" >"$tmp/phys.txt" 2>"$tmp/phys.err" ||
+        --filter box --samples 64 --tolerance 0.002 --max-samples "$max" "${cache[@]}" -o "$ref" >"$tmp/phys.txt" 2>"$tmp/phys.err" ||
         { cat "$tmp/phys.err" >&2; exit 1; }
     refs+=("$ref")
 done
@@ -56,7 +58,7 @@ for arg in "$@"; do
             -o "$img" >/dev/null
         t1=$(date +%s.%N)
         line=$("$build/nacre" phys "$truth" --truth --mesh plane --size "$size" --view "$view" --light "$light" \
-            --filter box --samples 64 --max-samples "$max" "${cache[@]}" -o "$tmp/again.exr" --compare "$img" |
+            --filter box --samples 64 --tolerance 0.002 --max-samples "$max" "${cache[@]}" -o "$tmp/again.exr" --compare "$img" |
             grep 'against the reference')
         # "RMSE a (PSNR ..), less the reference's noise b (noise n), gains [r g b], RMSE after them c,
         #  sRGB PSNR d dB, CIEDE2000 e, N px"
