@@ -335,6 +335,17 @@ static void test_file_and_summary(void)
         CHECK_STR_CONTAINS(buf, "sigma_s 20 /mm");
         CHECK_STR_CONTAINS(buf, "gap medium (derived): reflectance (glow)");
         CHECK_STR_CONTAINS(buf, "stack albedo (two-flux, adding, interface, face on)");
+        /* The viewer's line beside the coefficients: the derived gap's alone, the same as check's;
+         * nothing for the outer layer, which has no gap. */
+        char line[512], glow[64];
+        nacre_gap_optics g1;
+        nacre_material_gap_optics(m, 1, &g1);
+        CHECK(nacre_material_gap_summary(m, 1, line, sizeof line) > 0);
+        CHECK_STR_CONTAINS(buf, line);
+        snprintf(glow, sizeof glow, "(glow) [%.4g %.4g %.4g]", g1.glow[0], g1.glow[1], g1.glow[2]);
+        CHECK_STR_CONTAINS(line, glow);
+        CHECK(nacre_material_gap_summary(m, 0, line, sizeof line) == 0 && line[0] == '\0');
+        CHECK(nacre_material_gap_summary(m, 2, line, sizeof line) == 0);
         /* The stack albedo is the adding of the sheets and the slab, under the interface. */
         double want[3], got[3];
         CHECK(nacre_material_stack_albedo(m, got));

@@ -352,10 +352,19 @@ static void sb_gap_optics(nacre_sbuf *b, const nacre_material *m, int i, double 
     if (!o.derived) return;
     double r[3], T[3], a[3];
     for (int c = 0; c < 3; c++) r[c] = o.light_radius_m[c] / unit, T[c] = o.slab[c].T, a[c] = o.absorption[c] * unit;
-    nacre_sb_printf(b, "        gap medium (derived): reflectance (glow) [%.4g %.4g %.4g], transmittance [%.4g %.4g %.4g] "
-                       "(absorption [%.4g %.4g %.4g] /%s), light radius [%.4g %.4g %.4g] %s, albedo [%.3g %.3g %.3g]\n",
+    nacre_sb_printf(b, "gap medium (derived): reflectance (glow) [%.4g %.4g %.4g], transmittance [%.4g %.4g %.4g] "
+                       "(absorption [%.4g %.4g %.4g] /%s), light radius [%.4g %.4g %.4g] %s, albedo [%.3g %.3g %.3g]",
                     o.glow[0], o.glow[1], o.glow[2], T[0], T[1], T[2], a[0], a[1], a[2], u, r[0], r[1], r[2], u,
                     o.albedo[0], o.albedo[1], o.albedo[2]);
+}
+
+int nacre_material_gap_summary(const nacre_material *m, int k, char *buf, size_t len)
+{
+    nacre_sbuf b = {buf, len, 0};
+    if (buf && len) buf[0] = '\0';
+    if (!m || k < 0 || k >= m->layer_count) return 0;
+    sb_gap_optics(&b, m, k, m->unit_m > 0 ? m->unit_m : 1.0, m->units ? m->units : "m");
+    return nacre_sb_length(&b);
 }
 
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
@@ -413,7 +422,13 @@ int nacre_material_summary(const nacre_material *m, char *buf, size_t len)
         nacre_sb_printf(&b, "    %*d %-*s", index_w, i, name_w, qname);
         sb_layer_keys(&b, m, i, unit, u);
         nacre_sb_printf(&b, "\n");
-        sb_gap_optics(&b, m, i, unit, u);
+        nacre_gap_optics gap;
+        nacre_material_gap_optics(m, i, &gap);
+        if (gap.derived) {
+            nacre_sb_printf(&b, "        ");
+            sb_gap_optics(&b, m, i, unit, u);
+            nacre_sb_printf(&b, "\n");
+        }
         derived |= m->layers[i].sigma_s[0] > 0 || m->layers[i].sigma_s[1] > 0 || m->layers[i].sigma_s[2] > 0;
 
         const char *paths[3] = {L->base_source == NACRE_SOURCE_MAP ? L->base_path : NULL,

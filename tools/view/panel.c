@@ -309,6 +309,9 @@ static void layer_section(view_panel *p, view_doc *d)
             bool lm = d->show_lightmap == k;
             if (m->lighting == NACRE_LIGHTING_LIGHTMAP && vg_checkbox("light map", &lm)) d->show_lightmap = lm ? k : -1;
             changed |= layer_keys(m, k);
+            /* beside the coefficients, what the gap derives from them (nacre check's line) */
+            char derived[512];
+            if (nacre_material_gap_summary(m, k, derived, sizeof derived) > 0) vg_text_wrapped("%s", derived);
             for (int i = 0; i < 3; ++i) {
                 if (vg_input_text(kinds[i], p->path_bufs[k][i], sizeof p->path_bufs[k][i]))
                     view_doc_set_path(d, k, i, p->path_bufs[k][i]);

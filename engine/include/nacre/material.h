@@ -256,6 +256,11 @@ bool nacre_lighting_from_name(const char *s, nacre_lighting *out);
 /* Human-readable summary for `nacre check`: layers, depths, textures, mode. Returns chars
  * written (like snprintf). */
 int nacre_material_summary(const nacre_material *m, char *buf, size_t len);
+/* What the scattering gap above layer k derives from its coefficients (nacre/optics.h: glow,
+ * transmittance, absorption, light radius, albedo), on one line in the file's units, as
+ * `nacre check` and the viewer show it beside the coefficients; 0 (buf "") for a gap without
+ * sigma_s. Returns chars written (like snprintf). */
+int nacre_material_gap_summary(const nacre_material *m, int k, char *buf, size_t len);
 
 #ifdef __cplusplus
 }
