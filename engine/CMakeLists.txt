@@ -132,6 +132,7 @@ add_library(nacre STATIC
   $<TARGET_OBJECTS:nacre_variant>
   gpu/vk_result.c  # VkResult names for messages
   gpu/context.c    # instance, device, validation messages
+  gpu/queue.c      # the queue and one-shot pool shared by threads
   gpu/memory.c     # buffers, images, uploads, read-backs
   gpu/texture.c    # the material's maps as 2D arrays
   gpu/pipeline.c   # the pipeline cache

@@ -22,7 +22,7 @@ static VKAPI_ATTR VkBool32 VKAPI_CALL on_debug(VkDebugUtilsMessageSeverityFlagBi
      * are passed on as warnings or info only. */
     bool is_error = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) &&
                     (type & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT);
-    if (is_error) ctx->validation_errors++;
+    if (is_error) atomic_fetch_add(&ctx->validation_errors, 1);
     nacre_log_level level = is_error ? NACRE_LOG_VALIDATION_ERROR
                             : (severity & (VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
                                            VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT))
@@ -276,6 +276,7 @@ nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context 
     if (!ctx) return NACRE_ERR(err, NACRE_ERROR_OUT_OF_MEMORY, "out of memory");
     ctx->log = d.log;
     ctx->log_user = d.log_user;
+    nacre_queue_locks_init(ctx);
     nacre_result r;
     if (d.external) {
         /* The application's instance has the layers and its own messenger: nacre has none. */
@@ -309,10 +310,11 @@ void nacre_context_destroy(nacre_context *ctx)
         /* nacre's work all went to this queue; waiting on it alone leaves the application's
          * other queues (and their external synchronization) alone. */
         if (ctx->device) {
-            vkQueueWaitIdle(ctx->queue);
+            nacre_queue_wait_idle(ctx);
             nacre_pipeline_finish(ctx);
             if (ctx->cmd_pool) vkDestroyCommandPool(ctx->device, ctx->cmd_pool, NULL);
         }
+        nacre_queue_finish(ctx);
         free(ctx);
         return;
     }
@@ -320,6 +322,7 @@ void nacre_context_destroy(nacre_context *ctx)
         vkDeviceWaitIdle(ctx->device);
         nacre_pipeline_finish(ctx);
         if (ctx->cmd_pool) vkDestroyCommandPool(ctx->device, ctx->cmd_pool, NULL);
+        nacre_queue_finish(ctx);
         vkDestroyDevice(ctx->device, NULL);
     }
     if (ctx->surface) vkDestroySurfaceKHR(ctx->instance, ctx->surface, NULL);
@@ -328,6 +331,7 @@ void nacre_context_destroy(nacre_context *ctx)
             (PFN_vkDestroyDebugUtilsMessengerEXT)vkGetInstanceProcAddr(ctx->instance, "vkDestroyDebugUtilsMessengerEXT");
         if (destroy) destroy(ctx->instance, ctx->messenger, NULL);
     }
+    if (!ctx->device) nacre_queue_finish(ctx);
     if (ctx->instance) vkDestroyInstance(ctx->instance, NULL);
     free(ctx);
 }
@@ -335,7 +339,7 @@ void nacre_context_destroy(nacre_context *ctx)
 const char *nacre_context_device_name(const nacre_context *ctx) { return ctx->props.deviceName; }
 const char *nacre_context_device_type(const nacre_context *ctx) { return type_word(ctx->props.deviceType); }
 bool nacre_context_validation_enabled(const nacre_context *ctx) { return ctx->validate; }
-uint32_t nacre_context_validation_errors(const nacre_context *ctx) { return ctx->validation_errors; }
+uint32_t nacre_context_validation_errors(const nacre_context *ctx) { return atomic_load(&((nacre_context *)ctx)->validation_errors); }
 
 int nacre_context_list_devices(nacre_context *ctx, char *buf, size_t len)
 {

@@ -73,7 +73,7 @@ nacre_result nacre_env_prepare(nacre_renderer *r, const nacre_frame_desc *frame,
         return res;
     }
     /* Descriptor sets may not change while a frame that reads them is in flight. */
-    vkQueueWaitIdle(r->ctx->queue);
+    nacre_queue_wait_idle(r->ctx);
     bool first = !r->env_radiance.image;
     nacre_gpu_image_destroy(r->ctx, &r->env_radiance);
     r->env_radiance = img;

@@ -3,6 +3,8 @@
 #ifndef NACRE_INTERNAL_H
 #define NACRE_INTERNAL_H
 
+#include <pthread.h>
+#include <stdatomic.h>
 #include <vulkan/vulkan.h>
 
 #include "error.h"
@@ -78,7 +80,12 @@ struct nacre_context {
     VkDevice device;
     VkQueue queue;
     uint32_t queue_family;
-    VkCommandPool cmd_pool;
+    VkCommandPool cmd_pool; /* one-shot commands only (queue.c), under oneshot_lock */
+    /* Threads (queue.c): the queue is shared with an embedder's presents and other threads'
+     * renderers; the one-shot pool and fence from nacre_cmd_begin to nacre_cmd_submit_wait; the
+     * pipeline list. Taken in that order where nested: oneshot_lock, then queue_lock. */
+    pthread_mutex_t queue_lock, oneshot_lock, pipeline_lock;
+    VkFence oneshot_fence;
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout pipeline_layout;
     VkPipelineCache vk_cache;
@@ -89,7 +96,7 @@ struct nacre_context {
     nacre_pipeline_entry *pipelines;
     uint32_t pipeline_count, pipeline_cap;
     bool validate;
-    uint32_t validation_errors;
+    atomic_uint validation_errors; /* the messenger may be called from any thread */
     nacre_log_fn log;
     void *log_user;
     double timestamp_period_ns;
@@ -157,7 +164,16 @@ nacre_result nacre_image_view_create(nacre_context *ctx, const nacre_gpu_image *
                                      uint32_t layer_count, VkImageView *out, nacre_error *err);
 void nacre_gpu_image_destroy(nacre_context *ctx, nacre_gpu_image *img);
 
-/* One-shot command buffers for uploads and read-backs. */
+/* ---- queue.c: the context's queue shared by threads --------------------------------------- */
+void nacre_queue_locks_init(nacre_context *ctx);
+void nacre_queue_finish(nacre_context *ctx); /* after the device is idle */
+/* vkQueueSubmit and vkQueueWaitIdle under the queue lock: every use of ctx->queue goes here. */
+VkResult nacre_queue_submit(nacre_context *ctx, uint32_t count, const VkSubmitInfo *si, VkFence fence);
+VkResult nacre_queue_wait_idle(nacre_context *ctx);
+
+/* One-shot command buffers for uploads and read-backs, from the context's pool: a successful
+ * nacre_cmd_begin holds it (any thread's next one waits) until nacre_cmd_submit_wait, which
+ * must follow, returns. The wait is on a fence, so other threads' frames go on meanwhile. */
 nacre_result nacre_cmd_begin(nacre_context *ctx, VkCommandBuffer *out, nacre_error *err);
 nacre_result nacre_cmd_submit_wait(nacre_context *ctx, VkCommandBuffer cmd, nacre_error *err);
 

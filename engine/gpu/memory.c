@@ -111,31 +111,7 @@ void nacre_gpu_image_destroy(nacre_context *ctx, nacre_gpu_image *img)
     memset(img, 0, sizeof *img);
 }
 
-nacre_result nacre_cmd_begin(nacre_context *ctx, VkCommandBuffer *out, nacre_error *err)
-{
-    VkCommandBufferAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
-                                      .commandPool = ctx->cmd_pool, .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
-                                      .commandBufferCount = 1};
-    VK_TRY(err, vkAllocateCommandBuffers(ctx->device, &ai, out));
-    VkCommandBufferBeginInfo bi = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
-                                   .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
-    VK_TRY(err, vkBeginCommandBuffer(*out, &bi));
-    return NACRE_OK;
-}
-
-nacre_result nacre_cmd_submit_wait(nacre_context *ctx, VkCommandBuffer cmd, nacre_error *err)
-{
-    nacre_result r = NACRE_OK;
-    VkResult vr = vkEndCommandBuffer(cmd);
-    if (vr == VK_SUCCESS) {
-        VkSubmitInfo si = {.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO, .commandBufferCount = 1, .pCommandBuffers = &cmd};
-        vr = vkQueueSubmit(ctx->queue, 1, &si, VK_NULL_HANDLE);
-        if (vr == VK_SUCCESS) vr = vkQueueWaitIdle(ctx->queue);
-    }
-    if (vr != VK_SUCCESS) r = NACRE_ERR(err, NACRE_ERROR_VULKAN, "submit failed: %s", nacre_vk_result_name(vr));
-    vkFreeCommandBuffers(ctx->device, ctx->cmd_pool, 1, &cmd);
-    return r;
-}
+/* nacre_cmd_begin and nacre_cmd_submit_wait: queue.c (the one-shot pool is shared by threads). */
 
 void nacre_barrier_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
                          VkImageLayout to, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,

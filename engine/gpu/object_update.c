@@ -24,21 +24,35 @@ static bool same_resources(const nacre_object *a, const nacre_object *b)
     return true;
 }
 
+/* The new state in a copy that shares the object's handles; decided before any file is read.
+ * True when it has the object's resources. */
+static bool plan_update(nacre_renderer *r, const nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
+                        nacre_object *next)
+{
+    *next = *o;
+    nacre_object_describe(next, m, mesh);
+    nacre_textures_plan(m, &next->tex);
+    nacre_object_derive(r, next, m, mesh, o->spec[NACRE_SC_LIGHTS]);
+    next->spec[NACRE_SC_SEAMS] = o->spec[NACRE_SC_SEAMS]; /* the chart map's, kept in place */
+    return same_resources(o, next);
+}
+
+bool nacre_object_fits(nacre_renderer *r, const nacre_object *o, const nacre_material *m, const nacre_mesh *mesh)
+{
+    nacre_object next;
+    return nacre_object_check(r, m, mesh, NULL) == NACRE_OK && plan_update(r, o, m, mesh, &next);
+}
+
 nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  bool *in_place, nacre_error *err)
 {
     *in_place = false;
     nacre_result res = nacre_object_check(r, m, mesh, err);
     if (res != NACRE_OK) return res;
-    /* The new state in a copy that shares the object's handles; decided before any file is read. */
-    nacre_object next = *o;
-    nacre_object_describe(&next, m, mesh);
-    nacre_textures_plan(m, &next.tex);
-    nacre_object_derive(r, &next, m, mesh, o->spec[NACRE_SC_LIGHTS]);
-    next.spec[NACRE_SC_SEAMS] = o->spec[NACRE_SC_SEAMS]; /* the chart map's, kept in place */
-    if (!same_resources(o, &next)) return NACRE_OK; /* the caller rebuilds */
+    nacre_object next;
+    if (!plan_update(r, o, m, mesh, &next)) return NACRE_OK; /* the caller rebuilds */
     *in_place = true;
-    vkQueueWaitIdle(r->ctx->queue); /* the layer block, the sets and the maps copied from may be in use */
+    nacre_queue_wait_idle(r->ctx); /* the layer block, the sets and the maps copied from may be in use */
     if ((res = nacre_textures_load(r, m, o->sources, o->source_count, &o->tex, &next.tex, err))) return res;
     bool spec_changed = memcmp(next.spec, o->spec, sizeof o->spec) != 0;
     nacre_object_stats *os = o->stats;

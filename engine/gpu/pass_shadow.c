@@ -172,7 +172,7 @@ static nacre_result make_resources(nacre_renderer *r, nacre_error *err)
     }
     if (s->map.image && s->map.layers == s->layers) return NACRE_OK;
     /* A frame in flight may still read the old maps or the descriptor sets rewritten below. */
-    if (r->has_frame) vkQueueWaitIdle(ctx->queue);
+    if (r->has_frame) nacre_queue_wait_idle(ctx);
     destroy_map(r);
     if ((res = nacre_image_create(ctx, NACRE_SHADOW_SIZE, NACRE_SHADOW_SIZE, s->layers, 1, VK_FORMAT_D32_SFLOAT,
                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, true,

@@ -160,8 +160,8 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
     return nacre_graphics_pipeline(ctx, &d, out, err);
 }
 
-nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out, bool *built,
-                                nacre_error *err)
+static nacre_result pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out, bool *built,
+                                 nacre_error *err)
 {
     *built = false;
     for (uint32_t i = 0; i < ctx->pipeline_count; ++i)
@@ -195,4 +195,14 @@ nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key
     *out = p;
     *built = ctx->cache_built = true;
     return NACRE_OK;
+}
+
+/* Under the context's pipeline lock: a renderer built on another thread shares the list. */
+nacre_result nacre_pipeline_get(nacre_context *ctx, const nacre_variant_key *key, VkPipeline *out, bool *built,
+                                nacre_error *err)
+{
+    pthread_mutex_lock(&ctx->pipeline_lock);
+    nacre_result r = pipeline_get(ctx, key, out, built, err);
+    pthread_mutex_unlock(&ctx->pipeline_lock);
+    return r;
 }

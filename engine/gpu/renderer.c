@@ -177,7 +177,11 @@ static nacre_result create_frame_objects(nacre_renderer *r, nacre_error *err)
                                 .queryCount = 2 * NACRE_STATS_MAX_PASSES * r->slots};
     VK_TRY(err, vkCreateQueryPool(dev, &qi, NULL, &r->queries));
     if (r->embedded) return NACRE_OK; /* the application records, submits and fences */
-    VkCommandBufferAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO, .commandPool = ctx->cmd_pool,
+    VkCommandPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+                                   .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+                                   .queueFamilyIndex = ctx->queue_family};
+    VK_TRY(err, vkCreateCommandPool(dev, &pci, NULL, &r->cmd_pool));
+    VkCommandBufferAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO, .commandPool = r->cmd_pool,
                                       .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY, .commandBufferCount = 1};
     VK_TRY(err, vkAllocateCommandBuffers(dev, &ai, &r->cmd));
     VkFenceCreateInfo fi = {.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
@@ -271,13 +275,13 @@ void nacre_renderer_destroy(nacre_renderer *r)
     VkDevice dev = ctx->device;
     /* All of nacre's work goes to the context's queue: waiting for it (not the device) leaves an
      * embedding application's other queues alone. */
-    vkQueueWaitIdle(ctx->queue);
+    nacre_queue_wait_idle(ctx);
     for (uint32_t i = 0; i < r->object_count; ++i) nacre_stage_drop(r, i), nacre_object_destroy(r, &r->objects[i]);
     free(r->pending);
     nacre_shadow_destroy(r);
     nacre_env_destroy(r);
     if (r->fence) vkDestroyFence(dev, r->fence, NULL);
-    if (r->cmd) vkFreeCommandBuffers(dev, ctx->cmd_pool, 1, &r->cmd);
+    if (r->cmd_pool) vkDestroyCommandPool(dev, r->cmd_pool, NULL); /* and its command buffer */
     if (r->queries) vkDestroyQueryPool(dev, r->queries, NULL);
     if (r->sampler_repeat) vkDestroySampler(dev, r->sampler_repeat, NULL);
     if (r->sampler_clamp) vkDestroySampler(dev, r->sampler_clamp, NULL);
@@ -379,7 +383,7 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     note_recorded(r);
     VkSubmitInfo si = {.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO, .commandBufferCount = 1, .pCommandBuffers = &r->cmd};
     VK_TRY(err, vkResetFences(r->ctx->device, 1, &r->fence));
-    VK_TRY(err, vkQueueSubmit(r->ctx->queue, 1, &si, r->fence));
+    VK_TRY(err, nacre_queue_submit(r->ctx, 1, &si, r->fence));
     VK_TRY(err, vkWaitForFences(r->ctx->device, 1, &r->fence, VK_TRUE, UINT64_MAX));
     r->slot_cpu_ms[0] = nacre_now_ms() - t0;
     r->has_frame = true;
@@ -517,16 +521,30 @@ static void put_in_place(nacre_renderer *r, uint32_t object, nacre_object *fresh
     material_totals(r);
 }
 
+/* The object's mesh, read back from the GPU copy: vertices and indices are host-visible. */
+static nacre_mesh object_mesh(const nacre_renderer *r, uint32_t object)
+{
+    const nacre_object *o = &r->objects[object];
+    nacre_mesh mesh = o->mesh_info;
+    mesh.name = r->object_stats[object].name;
+    mesh.vertices = o->vertices.mapped;
+    mesh.indices = o->indices.mapped;
+    return mesh;
+}
+
+bool nacre_renderer_takes_in_place(nacre_renderer *r, uint32_t object, const nacre_material *m)
+{
+    if (!r || object >= r->object_count || !m) return false;
+    nacre_mesh mesh = object_mesh(r, object);
+    return nacre_object_fits(r, &r->objects[object], m, &mesh);
+}
+
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m, nacre_error *err)
 {
     if (!r || object >= r->object_count || !m)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "set_material: object %u out of range, or no material", object);
     nacre_object *old = &r->objects[object];
-    /* The object's mesh, read back from the GPU copy: vertices and indices are host-visible. */
-    nacre_mesh mesh = old->mesh_info;
-    mesh.name = r->object_stats[object].name;
-    mesh.vertices = old->vertices.mapped;
-    mesh.indices = old->indices.mapped;
+    nacre_mesh mesh = object_mesh(r, object);
     if (r->pending[object]) {
         /* A replacement still being built (stage.c) gives way to this material, once it is one
          * the object can take: it borrows the object's maps, which an update in place replaces. */
@@ -548,7 +566,7 @@ nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, con
      * whose files did not change, so a failure changes nothing. */
     nacre_object_stats st = *old->stats;
     nacre_object fresh = {.stats = &st};
-    vkQueueWaitIdle(r->ctx->queue); /* the old object's resources may be in use */
+    nacre_queue_wait_idle(r->ctx); /* the old object's resources may be in use */
     uint32_t before_targets = r->stats.target_count, before_pipes = r->stats.pipeline_count;
     res = nacre_object_create(r, &fresh, m, &mesh, old->sources, old->source_count, st.name, old->spec[NACRE_SC_LIGHTS],
                               &old->tex, err);
@@ -580,7 +598,7 @@ void nacre_renderer_commit_pending(nacre_renderer *r, uint32_t object)
 {
     nacre_pending *p = r->pending[object];
     r->pending[object] = NULL;
-    vkQueueWaitIdle(r->ctx->queue); /* an application's frames may still draw the old object */
+    nacre_queue_wait_idle(r->ctx); /* an application's frames may still draw the old object */
     put_in_place(r, object, &p->o, &p->stats);
     free(p);
 }
@@ -615,7 +633,7 @@ nacre_result nacre_renderer_read_object_lightmap(nacre_renderer *r, uint32_t obj
     if (r->lightmap_steps ? !o->has_shown : !o->lightmaps_valid)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "no frame has been rendered yet");
     /* An embedding application may still have frames in flight that write them. */
-    if (r->embedded) vkQueueWaitIdle(r->ctx->queue);
+    if (r->embedded) nacre_queue_wait_idle(r->ctx);
     return nacre_image_readback(r->ctx, lm, (uint32_t)layer, VK_IMAGE_LAYOUT_GENERAL, out, err);
 }
 

@@ -167,6 +167,7 @@ struct nacre_renderer {
     unsigned long long env_id;
     bool env_on;                  /* this frame reads them (NACRE_SURFACE_ENV_SPECULAR) */
     VkQueryPool queries;          /* 2 * NACRE_STATS_MAX_PASSES per slot */
+    VkCommandPool cmd_pool;       /* the renderer's own: renderers on other threads record meanwhile */
     VkCommandBuffer cmd;          /* nacre_renderer_render's own */
     VkFence fence;
     VkDeviceSize ubo_stride;      /* one FrameBlock, aligned for dynamic offsets */
@@ -220,6 +221,8 @@ void nacre_object_write_sets(nacre_renderer *r, nacre_object *o);
  * same layers, mode, light-map size and pyramid levels): the layer block rewritten, pipelines
  * fetched only when the variant changed, only changed maps read. *in_place is false when the
  * object must be rebuilt instead (nothing changed then); on failure nothing changed either. */
+/* Whether nacre_object_update would take m in place (nothing changed, no file read). */
+bool nacre_object_fits(nacre_renderer *r, const nacre_object *o, const nacre_material *m, const nacre_mesh *mesh);
 nacre_result nacre_object_update(nacre_renderer *r, nacre_object *o, const nacre_material *m, const nacre_mesh *mesh,
                                  bool *in_place, nacre_error *err);
 void nacre_object_destroy(nacre_renderer *r, nacre_object *o);

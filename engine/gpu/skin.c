@@ -213,7 +213,7 @@ nacre_result nacre_renderer_attach_anim(nacre_renderer *r, uint32_t object, nacr
         nacre_skin_destroy(r, s);
         return res;
     }
-    vkQueueWaitIdle(r->ctx->queue); /* a frame may still read the skin being replaced */
+    nacre_queue_wait_idle(r->ctx); /* a frame may still read the skin being replaced */
     nacre_skin_destroy(r, o->skin);
     o->skin = s;
     nacre_skin_rebind(r, o);
@@ -259,7 +259,7 @@ nacre_result nacre_renderer_read_object_vertices(nacre_renderer *r, uint32_t obj
     if (!r || object >= r->object_count || !out || (size_t)count * sizeof *out != (size_t)r->objects[object].vertices.size)
         return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "read_object_vertices: object %u out of range, or %u vertices",
                          object, count);
-    VK_TRY(err, vkQueueWaitIdle(r->ctx->queue));
+    VK_TRY(err, nacre_queue_wait_idle(r->ctx));
     /* Host-visible and coherent: the frame's last barrier made the pass's writes visible to the host. */
     memcpy(out, r->objects[object].vertices.mapped, (size_t)count * sizeof *out);
     return NACRE_OK;

@@ -160,7 +160,7 @@ void nacre_stage_drop(nacre_renderer *r, uint32_t i)
 {
     nacre_pending *p = r->pending ? r->pending[i] : NULL;
     if (!p) return;
-    vkQueueWaitIdle(r->ctx->queue); /* its last steps may still run */
+    nacre_queue_wait_idle(r->ctx); /* its last steps may still run */
     nacre_object_destroy(r, &p->o);
     free(p);
     r->pending[i] = NULL;

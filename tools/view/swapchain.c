@@ -125,6 +125,7 @@ nacre_result view_swap_create(view_swap *s, nacre_context *ctx, bool prefer_imme
     memset(s, 0, sizeof *s);
     s->physical = nacre_vk_physical_device(ctx);
     s->device = nacre_vk_device(ctx);
+    s->ctx = ctx;
     s->queue = nacre_vk_queue(ctx);
     s->queue_family = nacre_vk_queue_family(ctx);
     s->surface = nacre_vk_surface(ctx);
@@ -420,12 +421,15 @@ nacre_result view_swap_frame(view_swap *s, const view_source *src, view_draw_fn 
                        .pWaitSemaphores = &s->acquired, .pWaitDstStageMask = &wait_stage,
                        .commandBufferCount = 1, .pCommandBuffers = &cmd, .signalSemaphoreCount = 1,
                        .pSignalSemaphores = &s->rendered[idx]};
-    VKF(err, vkQueueSubmit(s->queue, 1, &si, s->fence));
-    s->fence_pending = true;
     VkPresentInfoKHR pi = {.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR, .waitSemaphoreCount = 1,
                            .pWaitSemaphores = &s->rendered[idx], .swapchainCount = 1, .pSwapchains = &s->chain,
                            .pImageIndices = &idx};
-    VkResult pr = vkQueuePresentKHR(s->queue, &pi);
+    nacre_context_queue_lock(s->ctx); /* the engine's queue, shared with a build on the worker */
+    VkResult sr = vkQueueSubmit(s->queue, 1, &si, s->fence);
+    VkResult pr = sr == VK_SUCCESS ? vkQueuePresentKHR(s->queue, &pi) : VK_SUCCESS;
+    nacre_context_queue_unlock(s->ctx);
+    if (sr != VK_SUCCESS) return FAIL(err, NACRE_ERROR_VULKAN, "vkQueueSubmit failed (VkResult %d)", (int)sr);
+    s->fence_pending = true;
     s->presented = pr == VK_SUCCESS || pr == VK_SUBOPTIMAL_KHR;
     if (pr == VK_ERROR_OUT_OF_DATE_KHR || pr == VK_SUBOPTIMAL_KHR || ar == VK_SUBOPTIMAL_KHR) s->stale = true;
     else if (pr != VK_SUCCESS) return FAIL(err, NACRE_ERROR_VULKAN, "vkQueuePresentKHR failed (VkResult %d)", (int)pr);

@@ -15,6 +15,7 @@ struct view_tone;
 typedef struct view_swap {
     VkPhysicalDevice physical;
     VkDevice device;
+    nacre_context *ctx;         /* its queue lock: a renderer may be built on another thread */
     VkQueue queue;
     uint32_t queue_family;
     VkSurfaceKHR surface;

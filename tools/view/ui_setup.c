@@ -38,7 +38,10 @@ nacre_result view_ui_start(view_ui *ui, nacre_context *ctx, GLFWwindow *window, 
     vg_upload_fonts(cmd);
     vkEndCommandBuffer(cmd);
     VkSubmitInfo si = {.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO, .commandBufferCount = 1, .pCommandBuffers = &cmd};
-    if (vkQueueSubmit(swap->queue, 1, &si, swap->fence) != VK_SUCCESS ||
+    nacre_context_queue_lock(ctx);
+    VkResult sr = vkQueueSubmit(swap->queue, 1, &si, swap->fence);
+    nacre_context_queue_unlock(ctx);
+    if (sr != VK_SUCCESS ||
         vkWaitForFences(dev, 1, &swap->fence, VK_TRUE, UINT64_MAX) != VK_SUCCESS) {
         snprintf(err->message, sizeof err->message, "uploading the panel's font failed");
         return err->code = NACRE_ERROR_VULKAN;

@@ -16,6 +16,12 @@
  * nacre_result and fills the nacre_error passed (may be NULL). The engine never prints; Vulkan
  * validation messages go to the log callback of the context desc.
  *
+ * Threads: renderers of one context may be created, rendered and destroyed on different
+ * threads at the same time (the viewer builds the next renderer on a worker while its main
+ * thread draws the current one); one renderer is used by one thread at a time. The context
+ * serializes its queue, its one-shot command pool and its pipeline list itself; an application
+ * that submits or presents on the context's queue takes nacre_context_queue_lock (nacre/vulkan.h).
+ *
  * Typical use:
  *   nacre_context *ctx; nacre_context_create(&(nacre_context_desc){0}, &ctx, &err);
  *   nacre_renderer *r;  nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m,
@@ -235,6 +241,11 @@ uint32_t nacre_renderer_object_count(const nacre_renderer *r);
  * mesh it refuses) leaves the object as drawn. */
 nacre_result nacre_renderer_set_material(nacre_renderer *r, uint32_t object, const nacre_material *m,
                                          nacre_error *err);
+/* Whether nacre_renderer_set_material would take m in place (numbers, pipelines, changed maps:
+ * no new resources), decided without reading a file or touching the GPU. False also for a
+ * material the object refuses. An application building a replacement renderer elsewhere (the
+ * viewer on a worker thread) asks this first. */
+bool nacre_renderer_takes_in_place(nacre_renderer *r, uint32_t object, const nacre_material *m);
 /* As nacre_renderer_update_vertices, for one object of a scene; its light maps recompute on the
  * next frame (a moved or deformed object), the other objects' do not. */
 nacre_result nacre_renderer_update_object_vertices(nacre_renderer *r, uint32_t object, const nacre_vertex *vertices,

@@ -6,6 +6,13 @@
  * device chosen can present to it. It then reads the handles below and copies the renderer's
  * colour image into its swapchain after nacre_renderer_render() returns (the frame is finished
  * by then: render waits for it).
+ *
+ * Threads: nacre submits on the context's queue from whichever thread calls it (a renderer built
+ * on a worker uploads its textures while the main thread renders). Every vkQueueSubmit,
+ * vkQueueWaitIdle and vkQueuePresentKHR of the application on that queue goes between
+ * nacre_context_queue_lock and nacre_context_queue_unlock, as Vulkan's external synchronization
+ * of queues requires; nacre holds the lock only for the call itself, never while a frame runs.
+ * (vkDeviceWaitIdle needs every thread's work stopped: join the threads first.)
  */
 #ifndef NACRE_VULKAN_H
 #define NACRE_VULKAN_H
@@ -75,6 +82,11 @@ VkDevice nacre_vk_device(const nacre_context *ctx);
 VkQueue nacre_vk_queue(const nacre_context *ctx);
 uint32_t nacre_vk_queue_family(const nacre_context *ctx);
 VkSurfaceKHR nacre_vk_surface(const nacre_context *ctx); /* VK_NULL_HANDLE without interop */
+
+/* The lock nacre takes around each use of the context's queue (see "Threads" above). Not
+ * recursive; do not call nacre between lock and unlock. */
+void nacre_context_queue_lock(nacre_context *ctx);
+void nacre_context_queue_unlock(nacre_context *ctx);
 
 typedef struct nacre_vk_image_info {
     VkImage image;
