@@ -87,8 +87,8 @@ shot)
   # was presented (the screenshot, taken once they are in, still matches nacre render).
   has "$T/out" "ready: .*(normal-taps preview, refining)" "heart: the preview first"
   has "$T/out" "refined: light maps in [0-9]* ms after the preview" "heart: then the light maps"
-  # built over frames (one light-map pass each: 4 for the heart's 2 layers), never in one
-  has "$T/out" "after the preview (4 frames)" "heart: the light maps staged"
+  # built over frames on the worker (one light-map pass each: 4 for the heart's 2 layers), never in one
+  has "$T/out" "after the preview (4 frames, built on the worker)" "heart: the light maps staged"
   render materials/heart.json --size $S -o "$T/r.png"
   check "heart: viewer screenshot = nacre render" "$CMP" same "$T/v.png" "$T/r.png" $SAME_RMSE $SAME_MAX
   check "heart: window copy = engine image" "$CMP" same "$T/w.png" "$T/v.png" $WIN_RMSE $WIN_MAX
@@ -258,6 +258,14 @@ cli)
   expect 0 "rewritten pipeline cache" -- "$NACRE" view materials/heart.json --frames 2 --size 48x48 --no-panel --beat off \
     --pipeline-cache "$T/pc"
   hasnt "$T/err" "pipeline cache" "rewritten cache loads"
+  # Renderers are built on a worker thread (tools/view/builder.c): with each build slowed by
+  # 1.5 s (the test hook), the loop goes on presenting frames meanwhile (it presented none while
+  # it built them itself), and the run still ends refined, validation clean.
+  expect 0 "slow build" -- env NACRE_VIEW_BUILD_DELAY_MS=1500 "$NACRE" view materials/heart.json --frames 2 \
+    --size 48x48 --no-panel --beat off --pipeline-cache "" --trace
+  n=$(sed -n 's/^view: trace: \([0-9]*\) frames presented while renderers were built.*/\1/p' "$T/out")
+  [ "${n:-0}" -ge 3 ] && ok || bad "frames presented during two 1.5 s builds: '${n:-none}', wanted 3 or more"
+  has "$T/out" "refined: light maps in [0-9]* ms after the preview" "slow build: refined"
   "$NACRE" --help | grep -q "view MATERIAL" && ok || bad "nacre --help lists view"
 
   printf '{ "nacre": 1,\n  "layers": [ { "depth": -1 } ] }\n' >"$T/bad.json"

@@ -49,6 +49,9 @@ if(TARGET nacre_imgui_wrap)
     # sanitizers.
     if(mode STREQUAL "scene")
       set(view_timeout 480)
+    elseif(mode STREQUAL "shot")
+      # About 90 s here: each run builds a preview and then its light-map renderer on the worker.
+      set(view_timeout 240)
     else()
       set(view_timeout 120)
     endif()
@@ -56,3 +59,9 @@ if(TARGET nacre_imgui_wrap)
                          TIMEOUT ${view_timeout} RESOURCE_LOCK nacre_xvfb)
   endforeach()
 endif()
+
+# The viewer's worker thread (tools/view/builder.c, no window): the newest request wins, failures
+# are handed over, cancel and stop leave nothing behind.
+nacre_add_test(NAME test_view_builder SOURCES test_view_builder.c ${PROJECT_SOURCE_DIR}/tools/view/builder.c)
+target_link_libraries(test_view_builder PRIVATE nacre_test_render Threads::Threads)
+target_include_directories(test_view_builder PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)

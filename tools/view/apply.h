@@ -26,4 +26,17 @@ bool view_apply(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int 
 bool view_apply_preview(nacre_context *ctx, nacre_renderer **renderer, view_doc *d, int width, int height,
                         bool *replaced, bool *previewed);
 
+/* The same split for a worker thread (builder.h): an edit the renderer takes in place
+ * (nacre_renderer_takes_in_place) is put there now (VIEW_APPLY_DONE); anything needing new
+ * resources comes back as the description of a new renderer (VIEW_APPLY_BUILD: *desc, its
+ * material in *owned, the caller's to free; *previewed as view_apply_preview sets it when
+ * `preview`). Not in place unless allow_in_place: while a build is under way an edit goes to a
+ * newer build, or the one under way would swap in without it. VIEW_APPLY_FAILED: the document says why. The caller reports the build's end with
+ * view_apply_built. */
+typedef enum view_apply_step { VIEW_APPLY_FAILED, VIEW_APPLY_DONE, VIEW_APPLY_BUILD } view_apply_step;
+view_apply_step view_apply_plan(nacre_renderer *renderer, view_doc *d, int width, int height, bool preview,
+                                bool allow_in_place, nacre_renderer_desc *desc, nacre_material **owned, bool *previewed);
+/* A build view_apply_plan asked for ended: ok (the renderer is on screen), or failed with message. */
+void view_apply_built(view_doc *d, bool ok, const char *message, bool on_screen);
+
 #endif

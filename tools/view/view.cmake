@@ -22,6 +22,7 @@ target_sources(nacre_cli PRIVATE
   view/playback.c
   view/document.c
   view/apply.c
+  view/builder.c
   view/console.c
   view/ui_setup.c
   view/window.c

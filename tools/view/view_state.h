@@ -2,6 +2,7 @@
 #ifndef NACRE_VIEW_STATE_H
 #define NACRE_VIEW_STATE_H
 
+#include "builder.h"
 #include "camera.h"
 #include "document.h"
 #include "env_state.h"
@@ -18,6 +19,9 @@
 #include "window.h"
 
 #define FRAME_HISTORY 120
+
+/* What a renderer from the worker is for, when it is taken (viewer.c take_built). */
+enum { BUILD_PREVIEW = 1, BUILD_FINAL, BUILD_REFINE };
 
 /* The loop's own state; the document and the panel keep theirs. */
 typedef struct view_state {
@@ -43,6 +47,11 @@ typedef struct view_state {
     view_playback play;            /* a mesh file's animation (playback.c) */
 
     nacre_renderer *renderer;
+    /* New renderers are built on the worker (builder.h) while this one stays on screen. */
+    view_builder builder;
+    unsigned build_frames;         /* frames presented while a build was under way (--trace) */
+    unsigned builds;               /* renderers swapped in from the worker */
+    double build_ms_max;           /* the longest of them on the worker */
     double next_rebuild;           /* throttles rebuilds from panel edits */
     double size_changed_at;
     bool need_render;              /* the engine must draw a frame */
@@ -54,7 +63,6 @@ typedef struct view_state {
      * last complete state meanwhile: staged while the last frame left a build under way. */
     bool staged;
     uint32_t lm_done, lm_total;
-    unsigned refine_frames;        /* engine frames since refine(), until the build is complete */
     unsigned preview_frame;
     double refined_at;
 

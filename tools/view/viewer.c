@@ -61,9 +61,11 @@ static void update_title(view_state *v)
     glfwSetWindowTitle(v->window, t);
 }
 
-/* A new mesh in the document, and the camera fitted to it. */
+/* A new mesh in the document, and the camera fitted to it. A build under way reads the old
+ * mesh: it ends first (dropped; the new mesh's is requested next). */
 static bool set_mesh(view_state *v, const char *name)
 {
+    view_builder_cancel_wait(&v->builder);
     if (!view_doc_set_mesh(&v->doc, name)) return false;
     view_camera_fit(&v->cam, v->doc.mesh);
     return true;
@@ -92,66 +94,106 @@ static void pose(view_state *v, nacre_renderer *r, double now_ms)
     nacre_renderer_update_vertices(r, d->posed, d->mesh->vertex_count, NULL);
 }
 
-/* Puts what should be on screen onto the renderer (a new one for a new mesh or size); the old
- * one stays when that fails. */
-static void rebuild_renderer(view_state *v)
+
+/* The document onto the renderer: in place now when the renderer takes it, else a new renderer
+ * requested from the worker (a normal-taps preview for a new mesh or size, light maps complete
+ * otherwise); the picture on screen stays until it is taken (take_built). */
+static void apply_doc(view_state *v, bool preview, int tag)
 {
     view_doc *d = &v->doc;
     int w, h;
     render_size(v, &w, &h);
-    if (v->scene_mode) {
-        viewer_scene_rebuild(v, w, h);
-        return;
-    }
-    double t0 = nacre_now_ms();
-    bool replaced, previewed;
-    if (!view_apply_preview(v->ctx, &v->renderer, d, w, h, &replaced, &previewed)) return;
-    v->create_ms = nacre_now_ms() - t0;
-    if (replaced) {
-        memset(v->pass_runs, 0, sizeof v->pass_runs);
-        if (v->beat) pose(v, v->renderer, nacre_now_ms());
-        v->have_frame = false;
-        v->preview_frame = v->frames;
-    }
-    v->refining = previewed;
-    v->need_render = true;
+    view_build_request req = {0};
+    bool previewed;
+    bool idle = !view_builder_busy(&v->builder);
+    view_apply_step st = view_apply_plan(v->renderer, d, w, h, preview, idle, &req.desc, &req.material, &previewed);
+    if (st == VIEW_APPLY_DONE) v->need_render = true;
+    if (st != VIEW_APPLY_BUILD) return;
+    req.complete = !previewed;
+    req.tag = previewed ? BUILD_PREVIEW : tag;
+    viewer_frame_of(v, &req.frame);
+    view_builder_request(&v->builder, &req);
+    if (!v->renderer) view_doc_message(d, "loading %s...", view_doc_file_name(d));
 }
 
-/* The preview is on screen: the light maps go in (computed by the next engine frame). */
+/* Puts what should be on screen onto the renderer (a new one for a new mesh or size); the old
+ * one stays when that fails. */
+static void rebuild_renderer(view_state *v)
+{
+    if (v->scene_mode) {
+        int w, h;
+        render_size(v, &w, &h);
+        double t0 = nacre_now_ms();
+        viewer_scene_rebuild(v, w, h);
+        v->create_ms = nacre_now_ms() - t0;
+        return;
+    }
+    apply_doc(v, true, BUILD_FINAL);
+}
+
+/* The preview is on screen: its light-map renderer is built, light maps and all, on the worker. */
 static void refine(view_state *v)
 {
     v->refined_at = nacre_now_ms();
-    v->refine_frames = 0;
+    v->refining = false;
     if (v->scene_mode) {
         viewer_scene_refine(v);
         return;
     }
-    v->refining = false;
-    int w, h;
-    render_size(v, &w, &h);
-    bool replaced;
-    view_apply(v->ctx, &v->renderer, &v->doc, w, h, &replaced);
-    if (replaced) { /* the size changed meanwhile: a new renderer after all */
-        memset(v->pass_runs, 0, sizeof v->pass_runs);
-        v->have_frame = false;
-    }
+    apply_doc(v, false, BUILD_REFINE);
+}
+
+/* A renderer from the worker goes on screen (the old one destroyed), or its failure is said. */
+static void take_built(view_state *v)
+{
+    nacre_renderer *nr = NULL;
+    nacre_error err = {0};
+    int tag;
+    double ms;
+    unsigned frames;
+    if (!view_builder_take(&v->builder, &nr, &err, &tag, &ms, &frames)) return;
+    view_doc *d = &v->doc;
+    if (!strncmp(d->message, "loading ", 8)) d->message[0] = '\0';
+    view_apply_built(d, nr != NULL, err.message, v->renderer != NULL);
+    if (!nr) return;
+    nacre_renderer_destroy(v->renderer);
+    v->renderer = nr;
+    v->create_ms = ms;
+    v->builds++;
+    if (ms > v->build_ms_max) v->build_ms_max = ms;
+    memset(v->pass_runs, 0, sizeof v->pass_runs);
+    if (v->beat) pose(v, v->renderer, nacre_now_ms());
+    v->have_frame = false;
     v->need_render = true;
+    v->refining = tag == BUILD_PREVIEW;
+    v->preview_frame = v->frames;
+    if (tag == BUILD_REFINE && v->scene_mode) viewer_scene_refined(v);
+    if (tag == BUILD_REFINE && v->refined_at > 0) {
+        view_log("refined: light maps in %.0f ms after the preview (%u frames, built on the worker)",
+                 nacre_now_ms() - v->refined_at, frames);
+        v->refined_at = 0;
+    }
+}
+
+void viewer_frame_of(view_state *v, nacre_frame_desc *fd)
+{
+    if (v->scene_mode) viewer_scene_frame(v, fd);
+    else view_camera_frame(&v->cam, fd);
+    view_look_frame(&v->look, fd); /* the shadows checkbox */
+    /* The panel's (or --env's, or a dropped) environment, else a scene file's own. */
+    if (v->env.path[0]) view_env_frame(&v->env, fd);
+    else if (v->scene_mode && v->scene.scene) {
+        const nacre_frame_desc *sf = &v->scene.scene->frame;
+        memcpy(fd->env_sh, sf->env_sh, sizeof fd->env_sh);
+        fd->env_specular = sf->env_specular, fd->env_intensity = sf->env_intensity, fd->env_rotation_deg = sf->env_rotation_deg;
+    }
 }
 
 static bool engine_frame(view_state *v)
 {
     if (!v->renderer) return false;
     nacre_frame_desc fd;
-    if (v->scene_mode) viewer_scene_frame(v, &fd);
-    else view_camera_frame(&v->cam, &fd);
-    view_look_frame(&v->look, &fd); /* the shadows checkbox */
-    /* The panel's (or --env's, or a dropped) environment, else a scene file's own. */
-    if (v->env.path[0]) view_env_frame(&v->env, &fd);
-    else if (v->scene_mode && v->scene.scene) {
-        const nacre_frame_desc *sf = &v->scene.scene->frame;
-        memcpy(fd.env_sh, sf->env_sh, sizeof fd.env_sh);
-        fd.env_specular = sf->env_specular, fd.env_intensity = sf->env_intensity, fd.env_rotation_deg = sf->env_rotation_deg;
-    }
+    viewer_frame_of(v, &fd);
     nacre_error err = {0};
     bool interacting; /* fewer pixels meanwhile, so a heavy composite keeps answering */
     fd.pixel_scale = viewer_pace_scale(v, &interacting);
@@ -201,7 +243,7 @@ static void panel_frame(view_state *v)
                         .stats = v->renderer ? nacre_renderer_stats(v->renderer) : NULL,
                         .frame_ms = v->frame_ms, .frame_count = FRAME_HISTORY, .frame_i = v->frame_i,
                         .gpu_ms = v->last_gpu_ms, .cpu_ms = v->last_render_ms, .create_ms = v->create_ms,
-                        .refining = v->refining, .lm_done = v->lm_done, .lm_total = v->staged ? v->lm_total : 0,
+                        .refining = v->refining || view_builder_busy(&v->builder), .lm_done = v->lm_done, .lm_total = v->staged ? v->lm_total : 0,
                         .pass_ran = v->pass_ran,
                         .beat = v->beat, .render_scale = v->render_scale,
                         .light_yaw = v->cam.light_yaw, .light_pitch = v->cam.light_pitch,
@@ -253,7 +295,7 @@ static void handle_keys(view_state *v)
             else v->shot = true;
             break;
         case GLFW_KEY_F5:
-            if (v->scene_mode) view_scene_load(&v->scene);
+            if (v->scene_mode) view_builder_cancel_wait(&v->builder), view_scene_load(&v->scene); /* a build reads it */
             view_doc_load(d, v->renderer != NULL);
             break;
         case GLFW_KEY_M: {
@@ -357,7 +399,8 @@ static int frame_loop(view_state *v)
     int last_w = -1, last_h = -1;
     bool announced = false;
     for (;;) {
-        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || v->doc.want_renderer || v->scene.want_renderer ||
+        bool building = view_builder_busy(&v->builder);
+        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || building || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || viewer_pace_reduced(v) || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
@@ -435,6 +478,7 @@ static int frame_loop(view_state *v)
             vg_render();
         }
         update_title(v);
+        take_built(v); /* a renderer the worker finished goes on screen */
         /* Panel drags rebuild at most half the time, so the panel stays responsive on slow
          * devices; reloads and scripted runs rebuild at once. */
         if ((v->doc.want_renderer || v->scene.want_renderer) &&
@@ -461,12 +505,7 @@ static int frame_loop(view_state *v)
             refine(v);
             view_trace_add(&v->trace, VIEW_PHASE_REFINE, nacre_now_ms() - t0);
         }
-        if ((v->need_render || !v->have_frame) && engine_frame(v) && v->refined_at > 0 && ++v->refine_frames &&
-            !v->staged) {
-            view_log("refined: light maps in %.0f ms after the preview (%u frames)", nacre_now_ms() - v->refined_at,
-                     v->refine_frames);
-            v->refined_at = 0, v->refine_frames = 0;
-        }
+        if (v->need_render || !v->have_frame) engine_frame(v); /* the light maps' refine: take_built */
 
         /* Copy to the window, panel over it. */
         view_source src = {0};
@@ -488,7 +527,7 @@ static int frame_loop(view_state *v)
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
         /* Shots (the window's and the engine's) and --frames wait for the light maps to be complete; a playing animation rebuilds
          * them every frame (each pose), so there the frame as shown is the one. */
-        const bool settled = !v->refining && (!v->staged || v->play.playing) && !viewer_pace_reduced(v);
+        const bool settled = !v->refining && !view_builder_busy(&v->builder) && (!v->staged || v->play.playing) && !viewer_pace_reduced(v);
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};
@@ -512,6 +551,7 @@ static int frame_loop(view_state *v)
         view_trace_end_frame(&v->trace, t - now);
         v->frame_i = (v->frame_i + 1) % FRAME_HISTORY;
         v->last_present = t;
+        if (building) v->build_frames++;
         if (v->ui_frames > 0) v->ui_frames--;
         v->frames++;
         if (!announced && v->have_frame) {
@@ -528,6 +568,7 @@ static int frame_loop(view_state *v)
 
 static void teardown(view_state *v)
 {
+    view_builder_stop(&v->builder); /* before the device waits: its thread submits too */
     if (v->ctx) vkDeviceWaitIdle(nacre_vk_device(v->ctx));
     view_ui_stop(&v->ui, v->ctx);
     nacre_renderer_destroy(v->renderer);
@@ -611,6 +652,10 @@ int view_run(const view_opts *o)
         cli_error("view: %s", err.message);
         goto done;
     }
+    if (!view_builder_start(&v->builder, v->ctx, &err)) {
+        cli_error("view: %s", err.message);
+        goto done;
+    }
     if (view_swap_create(&v->swap, v->ctx, o->frames > 0, &err) != NACRE_OK) {
         cli_error("view: %s", err.message);
         goto done;
@@ -636,6 +681,9 @@ int view_run(const view_opts *o)
     v->trace.startup_ms = nacre_now_ms() - start_ms;
     rc = frame_loop(v);
     view_trace_report(&v->trace, stdout);
+    if (o->trace)
+        printf("view: trace: %u frames presented while renderers were built on the worker (%u swapped in, the longest "
+               "build %.0f ms)\n", v->build_frames, v->builds, v->build_ms_max);
     if (rc == CLI_OK && o->frames && o->screenshot) {
         if (!v->renderer || !v->have_frame) {
             cli_error("view: no frame was rendered, so no screenshot");

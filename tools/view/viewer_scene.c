@@ -91,6 +91,7 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
     bool full = v->scene.want_renderer || !st || st->width != width || st->height != height;
     v->scene.want_renderer = false;
     if (full && v->scene.scene) {
+        view_builder_cancel_wait(&v->builder); /* it reads the scene changed below */
         nacre_error err = {0};
         nacre_renderer *nr = NULL;
         nacre_scene_fit_lightmaps(v->scene.scene, width, height); /* the window's texel budget */
@@ -124,23 +125,31 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
     v->need_render = true;
 }
 
+/* The scene as it is, light maps and all, built on the worker while the preview stays on screen
+ * (the scene is not changed meanwhile: its reloads wait, a rebuild drops the build first). */
 void viewer_scene_refine(view_state *v)
 {
-    const nacre_scene *sc = v->scene.scene;
+    nacre_scene *sc = v->scene.scene;
     v->refining = false;
     if (!v->renderer || !sc) return;
-    for (uint32_t i = 0; i < sc->object_count; ++i) {
-        nacre_error err = {0};
-        if ((int)i != v->scene.selected && sc->objects[i].material->lighting == NACRE_LIGHTING_LIGHTMAP &&
-            nacre_renderer_set_material(v->renderer, i, sc->objects[i].material, &err) != NACRE_OK)
-            view_warn("%s: %s", sc->objects[i].name, err.message);
-    }
+    const nacre_stats *st = nacre_renderer_stats(v->renderer);
+    view_build_request req = {.desc = {.scene = sc, .width = st->width, .height = st->height,
+                                       .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
+                                       .lightmap_texels = VIEW_LIGHTMAP_TEXELS},
+                              .complete = true, .tag = BUILD_REFINE};
+    viewer_frame_of(v, &req.frame);
+    view_builder_request(&v->builder, &req);
+}
+
+void viewer_scene_refined(view_state *v)
+{
     swap_in_edit(v, false);
     v->need_render = true;
 }
 
 bool viewer_scene_poll(view_state *v)
 {
+    if (view_builder_busy(&v->builder)) return false; /* a build reads the scene: reloaded after it */
     if (!view_scene_poll(&v->scene)) return false;
     /* The picked object may be gone or changed its material file. */
     int i = v->scene.selected;

@@ -18,6 +18,9 @@ bool viewer_scene_start(view_state *v);
  * in place. */
 void viewer_scene_rebuild(view_state *v, int width, int height);
 void viewer_scene_refine(view_state *v);
+/* The refined renderer (the scene's own materials, built on the worker) is on screen: the
+ * document's edit of the picked object goes on it. */
+void viewer_scene_refined(view_state *v);
 /* Live reload of the scene's files; true when any changed. */
 bool viewer_scene_poll(view_state *v);
 /* A click at window coordinates picks the object under it. */
@@ -29,5 +32,7 @@ void viewer_scene_select(view_state *v, int i);
 bool viewer_scene_frame_panel(view_state *v);
 /* The frame: the viewer's camera; the scene's lights until the user moves the light. */
 void viewer_scene_frame(const view_state *v, nacre_frame_desc *fd);
+/* The frame as the loop draws it now (viewer.c): camera, lights, look, environment. */
+void viewer_frame_of(view_state *v, nacre_frame_desc *fd);
 
 #endif
