@@ -63,6 +63,32 @@ int main(int argc, char **argv)
         CHECK(wait_take(&b, &r, &err, &tag));
         CHECK_MSG(tag == 3 && !r && err.message[0], "a failed build hands over its message (\"%s\")", err.message);
     }
+    if (nt_case("scene_edit")) {
+        /* A scene edit (viewer_scene.c): a shallow copy of the scene with one object's material
+         * replaced, both owned by the request and freed with it. */
+        nacre_scene *sc = NULL;
+        CHECK(nacre_scene_load("tests/data/scenes/shadow_plane.json", &sc, &err) == NACRE_OK);
+        if (sc) {
+            view_build_request q = {.tag = 6, .complete = true};
+            q.scene = malloc(sizeof *q.scene);
+            nacre_scene_object *objects = malloc(sc->object_count * sizeof *objects);
+            CHECK(q.scene && objects && nacre_material_clone(sc->objects[0].material, &q.material, &err) == NACRE_OK);
+            *q.scene = *sc;
+            memcpy(objects, sc->objects, sc->object_count * sizeof *objects);
+            q.material->ambient[0] += 0.25f;
+            objects[0].material = q.material;
+            q.scene->objects = objects;
+            q.desc = (nacre_renderer_desc){.scene = q.scene, .width = 48, .height = 32, .lightmap_steps = 1};
+            view_builder_request(&b, &q);
+            nacre_renderer *r = NULL;
+            int tag = 0;
+            CHECK(wait_take(&b, &r, &err, &tag));
+            CHECK_MSG(tag == 6 && r && nacre_renderer_stats(r)->object_count == sc->object_count,
+                      "the edited scene's renderer: %s", err.message);
+            nacre_renderer_destroy(r);
+            nacre_scene_destroy(sc);
+        }
+    }
     if (nt_case("cancel")) {
         view_build_request a = request(m, mesh, 4);
         view_builder_request(&b, &a);

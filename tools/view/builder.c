@@ -16,6 +16,8 @@
 static void free_request(view_build_request *r)
 {
     nacre_material_destroy(r->material);
+    if (r->scene) free(r->scene->objects);
+    free(r->scene);
     memset(r, 0, sizeof *r);
 }
 

@@ -13,10 +13,14 @@
 #include <stdbool.h>
 
 #include "nacre/nacre.h"
+#include "nacre/scene.h"
 
 typedef struct view_build_request {
     nacre_renderer_desc desc;  /* its material and scene as below; its mesh kept alive by the caller */
-    nacre_material *material;  /* owned by the request (desc.material), or NULL */
+    nacre_material *material;  /* owned by the request (desc.material, or one object's), or NULL */
+    /* Owned, or NULL: a shallow copy of a scene (desc.scene) whose objects array is its own
+     * (one object's material replaced); what it points to is the caller's, kept alive. */
+    nacre_scene *scene;
     nacre_frame_desc frame;    /* the worker's frames (their lights: the light maps it builds) */
     bool complete;             /* run the staged light-map build to its end on the worker */
     int tag;                   /* the caller's: what the request was for */

@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "console.h"
@@ -63,7 +64,32 @@ bool viewer_scene_start(view_state *v)
     return true;
 }
 
-/* The document's material on the picked object (in normal-taps for a preview). */
+/* A renderer of the scene with m (taken) on object i, built on the worker; false when out of memory. */
+static bool request_edit(view_state *v, int i, nacre_material *m)
+{
+    const nacre_scene *sc = v->scene.scene;
+    view_build_request req = {.material = m, .complete = true, .tag = BUILD_FINAL};
+    req.scene = malloc(sizeof *req.scene);
+    nacre_scene_object *objects = malloc(sc->object_count * sizeof *objects);
+    if (!req.scene || !objects) {
+        free(req.scene), free(objects);
+        return false;
+    }
+    *req.scene = *sc;
+    memcpy(objects, sc->objects, sc->object_count * sizeof *objects);
+    objects[i].material = m;
+    req.scene->objects = objects;
+    const nacre_stats *st = nacre_renderer_stats(v->renderer);
+    req.desc = (nacre_renderer_desc){.scene = req.scene, .width = st->width, .height = st->height,
+                                     .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
+                                     .lightmap_texels = VIEW_LIGHTMAP_TEXELS};
+    viewer_frame_of(v, &req.frame);
+    view_builder_request(&v->builder, &req);
+    return true;
+}
+
+/* The document's material on the picked object (in normal-taps for a preview): in place, or a
+ * new renderer from the worker when the object needs new resources or a build is under way. */
 static void swap_in_edit(view_state *v, bool preview)
 {
     view_doc *d = &v->doc;
@@ -76,6 +102,9 @@ static void swap_in_edit(view_state *v, bool preview)
         /* The scene sets each object's light-map size from its area; the edit keeps it. */
         m->lightmap_size = v->scene.scene->objects[i].material->lightmap_size;
         if (preview && m->lighting == NACRE_LIGHTING_LIGHTMAP) m->lighting = NACRE_LIGHTING_NORMAL_TAPS;
+        bool idle = !view_builder_busy(&v->builder);
+        if (!preview && (!idle || !nacre_renderer_takes_in_place(v->renderer, (uint32_t)i, m)) && request_edit(v, i, m))
+            return; /* m is the request's */
         r = nacre_renderer_set_material(v->renderer, (uint32_t)i, m, &err);
     }
     nacre_material_destroy(m);
