@@ -18,6 +18,8 @@ static void free_request(view_build_request *r)
     nacre_material_destroy(r->material);
     if (r->scene) free(r->scene->objects);
     free(r->scene);
+    for (uint32_t i = 0; i < r->material_count; ++i) nacre_material_destroy(r->materials[i]);
+    free(r->materials);
     memset(r, 0, sizeof *r);
 }
 

@@ -21,6 +21,8 @@ typedef struct view_build_request {
     /* Owned, or NULL: a shallow copy of a scene (desc.scene) whose objects array is its own
      * (one object's material replaced); what it points to is the caller's, kept alive. */
     nacre_scene *scene;
+    nacre_material **materials; /* owned, with the array: the copy's own materials (a preview's) */
+    uint32_t material_count;
     nacre_frame_desc frame;    /* the worker's frames (their lights: the light maps it builds) */
     bool complete;             /* run the staged light-map build to its end on the worker */
     int tag;                   /* the caller's: what the request was for */

@@ -154,7 +154,8 @@ static void take_built(view_state *v)
     if (!view_builder_take(&v->builder, &nr, &err, &tag, &ms, &frames)) return;
     view_doc *d = &v->doc;
     if (!strncmp(d->message, "loading ", 8)) d->message[0] = '\0';
-    view_apply_built(d, nr != NULL, err.message, v->renderer != NULL);
+    if (v->scene_mode && !nr) viewer_scene_taken(v, tag, err.message);
+    else view_apply_built(d, nr != NULL, err.message, v->renderer != NULL);
     if (!nr) return;
     nacre_renderer_destroy(v->renderer);
     v->renderer = nr;
@@ -167,7 +168,7 @@ static void take_built(view_state *v)
     v->need_render = true;
     v->refining = tag == BUILD_PREVIEW;
     v->preview_frame = v->frames;
-    if (tag == BUILD_REFINE && v->scene_mode) viewer_scene_refined(v);
+    if (v->scene_mode) viewer_scene_taken(v, tag, NULL);
     if (tag == BUILD_REFINE && v->refined_at > 0) {
         view_log("refined: light maps in %.0f ms after the preview (%u frames, built on the worker)",
                  nacre_now_ms() - v->refined_at, frames);

@@ -64,26 +64,40 @@ bool viewer_scene_start(view_state *v)
     return true;
 }
 
+/* A request for the worker: the scene (a shallow copy with an objects array of its own, for the
+ * caller to change, when `copy`) at width x height, in this frame's light. False when out of memory. */
+static bool scene_request(view_state *v, bool copy, int width, int height, view_build_request *req)
+{
+    nacre_scene *sc = v->scene.scene;
+    nacre_scene *desc_scene = sc;
+    if (copy) {
+        req->scene = malloc(sizeof *req->scene);
+        nacre_scene_object *objects = malloc(sc->object_count * sizeof *objects);
+        if (!req->scene || !objects) {
+            free(req->scene), free(objects);
+            req->scene = NULL;
+            return false;
+        }
+        *req->scene = *sc;
+        memcpy(objects, sc->objects, sc->object_count * sizeof *objects);
+        req->scene->objects = objects;
+        desc_scene = req->scene;
+    }
+    req->desc = (nacre_renderer_desc){.scene = desc_scene, .width = width, .height = height,
+                                      .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
+                                      .lightmap_texels = VIEW_LIGHTMAP_TEXELS};
+    viewer_frame_of(v, &req->frame);
+    return true;
+}
+
 /* A renderer of the scene with m (taken) on object i, built on the worker; false when out of memory. */
 static bool request_edit(view_state *v, int i, nacre_material *m)
 {
-    const nacre_scene *sc = v->scene.scene;
-    view_build_request req = {.material = m, .complete = true, .tag = BUILD_FINAL};
-    req.scene = malloc(sizeof *req.scene);
-    nacre_scene_object *objects = malloc(sc->object_count * sizeof *objects);
-    if (!req.scene || !objects) {
-        free(req.scene), free(objects);
-        return false;
-    }
-    *req.scene = *sc;
-    memcpy(objects, sc->objects, sc->object_count * sizeof *objects);
-    objects[i].material = m;
-    req.scene->objects = objects;
     const nacre_stats *st = nacre_renderer_stats(v->renderer);
-    req.desc = (nacre_renderer_desc){.scene = req.scene, .width = st->width, .height = st->height,
-                                     .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
-                                     .lightmap_texels = VIEW_LIGHTMAP_TEXELS};
-    viewer_frame_of(v, &req.frame);
+    view_build_request req = {.complete = true, .tag = BUILD_FINAL};
+    if (!scene_request(v, true, (int)st->width, (int)st->height, &req)) return false;
+    req.material = m;
+    req.scene->objects[i].material = m;
     view_builder_request(&v->builder, &req);
     return true;
 }
@@ -121,33 +135,32 @@ void viewer_scene_rebuild(view_state *v, int width, int height)
     v->scene.want_renderer = false;
     if (full && v->scene.scene) {
         view_builder_cancel_wait(&v->builder); /* it reads the scene changed below */
-        nacre_error err = {0};
-        nacre_renderer *nr = NULL;
-        nacre_scene_fit_lightmaps(v->scene.scene, width, height); /* the window's texel budget */
-        nacre_renderer_desc desc = {.scene = v->scene.scene, .width = width, .height = height,
-                                    .samples = v->doc.samples, .lightmap_steps = VIEW_LIGHTMAP_STEPS,
-                                    .lightmap_texels = VIEW_LIGHTMAP_TEXELS};
-        /* The preview: light-map objects in normal-taps while the renderer is made (it copies
-         * the materials), their own lighting back in the scene for viewer_scene_refine. */
         nacre_scene *sc = v->scene.scene;
-        bool lm[NACRE_SCENE_MAX_PARTS] = {0}, previewed = false;
-        for (uint32_t i = 0; i < sc->object_count && i < NACRE_SCENE_MAX_PARTS; ++i)
-            if ((lm[i] = sc->objects[i].material->lighting == NACRE_LIGHTING_LIGHTMAP))
-                sc->objects[i].material->lighting = NACRE_LIGHTING_NORMAL_TAPS, previewed = true;
-        nacre_result res = nacre_renderer_create(v->ctx, &desc, &nr, &err);
-        for (uint32_t i = 0; i < sc->object_count && i < NACRE_SCENE_MAX_PARTS; ++i)
-            if (lm[i]) sc->objects[i].material->lighting = NACRE_LIGHTING_LIGHTMAP;
-        if (res != NACRE_OK) {
-            snprintf(v->scene.error, sizeof v->scene.error, "%s", err.message);
-            view_warn("%s", err.message);
+        nacre_scene_fit_lightmaps(sc, width, height); /* the window's texel budget */
+        /* The preview, on the worker: light-map objects in normal-taps, from copies of their
+         * materials (the scene keeps its own for viewer_scene_refine). */
+        view_build_request req = {.tag = BUILD_PREVIEW};
+        req.materials = calloc(sc->object_count, sizeof *req.materials);
+        bool ok = req.materials && scene_request(v, true, width, height, &req);
+        for (uint32_t i = 0; ok && i < sc->object_count; ++i) {
+            nacre_error err = {0};
+            nacre_material *m = NULL;
+            if (sc->objects[i].material->lighting != NACRE_LIGHTING_LIGHTMAP) continue;
+            ok = nacre_material_clone(sc->objects[i].material, &m, &err) == NACRE_OK;
+            if (ok) m->lighting = NACRE_LIGHTING_NORMAL_TAPS, req.materials[req.material_count++] = m;
+            if (ok) req.scene->objects[i].material = m;
+        }
+        if (!ok) {
+            view_warn("scene: out of memory");
+            free(req.materials);
+            if (req.scene) free(req.scene->objects);
+            free(req.scene);
             return;
         }
-        nacre_renderer_destroy(v->renderer); /* waits for the queue the copies use too, so none still reads it */
-        v->renderer = nr;
-        memset(v->pass_runs, 0, sizeof v->pass_runs);
-        v->have_frame = false;
-        v->refining = previewed;
-        v->preview_frame = v->frames;
+        if (!req.material_count) req.tag = BUILD_FINAL, req.complete = true; /* nothing to refine */
+        view_builder_request(&v->builder, &req);
+        if (!v->renderer) view_doc_message(&v->doc, "loading %s...", v->scene.path);
+        return;
     }
     swap_in_edit(v, v->refining);
     v->create_ms = nacre_now_ms() - t0;
@@ -170,9 +183,14 @@ void viewer_scene_refine(view_state *v)
     view_builder_request(&v->builder, &req);
 }
 
-void viewer_scene_refined(view_state *v)
+void viewer_scene_taken(view_state *v, int tag, const char *error)
 {
-    swap_in_edit(v, false);
+    if (error) {
+        snprintf(v->scene.error, sizeof v->scene.error, "%s", error);
+        view_warn("%s", error);
+        return;
+    }
+    if (tag != BUILD_FINAL) swap_in_edit(v, tag == BUILD_PREVIEW); /* the document's edit on it */
     v->need_render = true;
 }
 

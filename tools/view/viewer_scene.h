@@ -18,9 +18,10 @@ bool viewer_scene_start(view_state *v);
  * in place. */
 void viewer_scene_rebuild(view_state *v, int width, int height);
 void viewer_scene_refine(view_state *v);
-/* The refined renderer (the scene's own materials, built on the worker) is on screen: the
- * document's edit of the picked object goes on it. */
-void viewer_scene_refined(view_state *v);
+/* A renderer from the worker was handed over (error: it failed, said in the panel) and is on
+ * screen: the preview or the refined one (the scene's own materials) takes the document's edit
+ * of the picked object. */
+void viewer_scene_taken(view_state *v, int tag, const char *error);
 /* Live reload of the scene's files; true when any changed. */
 bool viewer_scene_poll(view_state *v);
 /* A click at window coordinates picks the object under it. */
