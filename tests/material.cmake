@@ -9,3 +9,5 @@ target_include_directories(test_material_keys PRIVATE ${PROJECT_SOURCE_DIR}/shad
 # the limits, the Gaussian fit, a scattering gap's derived GPU values, no change without sigma_s.
 nacre_add_test(NAME test_optics SOURCES test_optics.c CPU)
 target_include_directories(test_optics PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
+# The two-flux slab against a Monte Carlo random walk in the same medium (docs/physics.md 13.3).
+nacre_add_test(NAME test_optics_transport SOURCES test_optics_transport.c CPU)

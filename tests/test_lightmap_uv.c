@@ -241,6 +241,8 @@ static void check_parallax(nacre_context *ctx)
     CHECK(plain->lightmap_uv == NACRE_LIGHTMAP_UV_UV0 && atlas->lightmap_uv == NACRE_LIGHTMAP_UV_ATLAS);
     mat->lightmap_size = 2048;
     mat->layers[1].depth_m = 0.01f; /* deep, for a long parallax offset */
+    /* A clear gap: 10 mm of the myocardium's medium would glow the fibres away (docs/physics.md 9). */
+    for (int c = 0; c < 3; ++c) mat->layers[1].sigma_s[c] = mat->layers[1].sigma_a[c] = 0;
     nacre_frame_desc f = {.camera = {.yaw_deg = 20, .pitch_deg = 10}};
     nacre_image want, got;
     if (rt_render(ctx, mat, plain, 192, 192, NACRE_PATH_FRAGMENT, &f, &want, NULL)) {

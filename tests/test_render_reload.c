@@ -148,6 +148,9 @@ static void solid(double u, double v, const void *user, float rgba[4])
 static void test_textures(nacre_context *ctx, nacre_mesh *mesh)
 {
     nacre_material *m = heart();
+    /* A clear gap, so the muscle's map is on screen: 3 mm of the myocardium's medium return
+     * nearly all the light before the floor (docs/physics.md 9). */
+    for (int c = 0; c < 3; ++c) m->layers[1].sigma_s[c] = m->layers[1].sigma_a[c] = 0;
     rig g;
     if (!rig_start(&g, ctx, mesh, m)) return;
     char copy[2048];
