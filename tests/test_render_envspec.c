@@ -248,6 +248,8 @@ static void test_against_reference(nacre_context *ctx, const nacre_mesh *mesh)
         if (k == 0) m = glossy(), m->specular_roughness = 0.4f, m->specular_metallic = 0.3f;
         else if (!rt_load("materials/heart.json", "sphere", &m, &unused)) continue;
         nacre_mesh_destroy(unused);
+        /* The lobe at full strength: heart.json's interface would weight it by F (a few per cent). */
+        if (k == 1) m->fresnel = false;
         nacre_frame_desc plain = {.light_count = 1, .lights[0] = rt_dir_light(-60, 30, 0.5f, 1, 1, 1)};
         memcpy(plain.env_sh, sh, sizeof sh);
         nacre_frame_desc env = plain;
