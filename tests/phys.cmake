@@ -33,6 +33,12 @@ if(TARGET nacre_cli)
   nacre_add_test(NAME test_phys_truth SOURCES test_phys_truth.c)
   add_dependencies(test_phys_truth nacre_cli)
 endif()
+# The knife-edge widths of a derived medium against Cycles' (tests/test_knife_cycles.c); skips
+# (77) without Blender.
+if(TARGET nacre_cli)
+  nacre_add_test(NAME test_knife_cycles SOURCES test_knife_cycles.c)
+  add_dependencies(test_knife_cycles nacre_cli)
+endif()
 # nacre phys --ground and --scene-out (tests/test_phys_ground.c): the floor and the sphere's
 # shadow on it in nacre's scene (runs everywhere) and in Cycles (skips (77) without Blender).
 if(TARGET nacre_cli)
