@@ -28,6 +28,9 @@ endif()
 # nacre phys --truth: the continuous-medium ground truth (tests/test_phys_truth.c); the refusals
 # run everywhere, the renders skip (77) without Blender.
 nacre_cli_test(test_phys_truth)
+# The knife-edge widths of a derived medium against Cycles' (tests/test_knife_cycles.c); skips
+# (77) without Blender.
+nacre_cli_test(test_knife_cycles)
 # nacre phys --ground and --scene-out (tests/test_phys_ground.c): the floor and the sphere's
 # shadow on it in nacre's scene (runs everywhere) and in Cycles (skips (77) without Blender).
 nacre_cli_test(test_phys_ground)
