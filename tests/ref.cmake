@@ -11,7 +11,8 @@ if(TARGET nacre_ref)
     ${PROJECT_SOURCE_DIR}/engine/image/image_env.c ${PROJECT_SOURCE_DIR}/engine/image/image_env_spec.c
     ${PROJECT_SOURCE_DIR}/shaders/include/nacre/limits.h
     ${PROJECT_SOURCE_DIR}/engine/include/nacre/ref.h ${PROJECT_SOURCE_DIR}/shaders/shared.h
-    ${PROJECT_SOURCE_DIR}/shaders/poisson.h ${PROJECT_SOURCE_DIR}/shaders/include/nacre/material_keys.def)
+    ${PROJECT_SOURCE_DIR}/shaders/poisson.h ${PROJECT_SOURCE_DIR}/shaders/include/nacre/material_keys.def
+    ${PROJECT_SOURCE_DIR}/engine/material/optics.c)
   list(SORT NACRE_REF_CODE)
   set(NACRE_REF_HASH_H ${CMAKE_CURRENT_BINARY_DIR}/ref_code/ref_code_hash.h)
   add_custom_command(OUTPUT ${NACRE_REF_HASH_H}
