@@ -120,7 +120,7 @@ target_link_libraries(nacre_core INTERFACE nacre_scene nacre_params nacre_image 
 # Pipeline variants (gpu/variant.c): programs and pipeline keys as plain data, no Vulkan calls
 # (only its headers for VkFormat values), so CPU tests link it without a device. An object
 # library: its objects go into libnacre.a, so nothing new is installed.
-add_library(nacre_variant OBJECT gpu/variant.c)
+add_library(nacre_variant OBJECT gpu/variant.c gpu/conservative.c) # + the light maps' coverage decision
 target_include_directories(nacre_variant
   PUBLIC ${NACRE_GPU_DIR})
 target_link_libraries(nacre_variant PUBLIC nacre_params Vulkan::Headers)
@@ -132,6 +132,7 @@ add_library(nacre STATIC
   $<TARGET_OBJECTS:nacre_variant>
   gpu/vk_result.c  # VkResult names for messages
   gpu/context.c    # instance, device, validation messages
+  gpu/conservative_probe.c # what the device offers for conservative light-map coverage
   gpu/memory.c     # buffers, images, uploads, read-backs
   gpu/texture.c    # the material's maps as 2D arrays
   gpu/pipeline.c   # the pipeline cache

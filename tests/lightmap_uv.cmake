@@ -24,3 +24,10 @@ if(TARGET nacre_ref)
   target_link_libraries(test_lightmap_seam PRIVATE nacre_ref)
   target_compile_definitions(test_lightmap_seam PRIVATE NACRE_TEST_REF=1)
 endif()
+# Light-map coverage: conservative where the device offers it, else skirts; the conservative pass
+# drawn under the rest changes no texel (engine/gpu/conservative.h).
+nacre_add_test(NAME test_lightmap_coverage SOURCES test_lightmap_coverage.c)
+target_link_libraries(test_lightmap_coverage PRIVATE nacre_test_render Vulkan::Vulkan)
+if(TARGET nacre_cli)
+  add_dependencies(test_lightmap_coverage nacre_cli)
+endif()

@@ -43,6 +43,8 @@ static const struct {
      "the light map lights the outer layer only: has_normal_map(0) reads bit 0"},
     {NACRE_PROG_LIGHTMAP, NACRE_SC_NORMAL_HI, ANY, 0u,
      "has_normal_map(0) names the high word (layers 32..63) but never reads it"},
+    {NACRE_PROG_LIGHTMAP_CONS, NACRE_SC_NORMAL_LO, ANY, 1u, "the light map's shaders: bit 0 alone"},
+    {NACRE_PROG_LIGHTMAP_CONS, NACRE_SC_NORMAL_HI, ANY, 0u, "the light map's shaders: never read"},
     {NACRE_PROG_COMPOSITE_FRAG, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
      "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread (but by OPTICS 2)"},
     {NACRE_PROG_COMPOSITE_COMP, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
@@ -191,14 +193,15 @@ static void test_keys(void)
                     nacre_variant_key k = nacre_variant_key_make(s, prog, &t);
                     CHECK_MSG(k.program == run, "%s", nacre_program_name(prog));
                     const nacre_program_info *info = nacre_program_get(run);
+                    bool lightmap = run == NACRE_PROG_LIGHTMAP || run == NACRE_PROG_LIGHTMAP_CONS;
                     /* Graphics keys carry their attachment formats, compute keys none. */
                     uint32_t colors = info->second == NACRE_MOD_none || run == NACRE_PROG_SHADOW ? 0
                                       : run == NACRE_PROG_GBUFFER    ? (lm_uv ? 5 : 3)
-                                      : run == NACRE_PROG_LIGHTMAP   ? 1u + (uint32_t)stretch
+                                      : lightmap                     ? 1u + (uint32_t)stretch
                                                                      : 1;
                     CHECK_MSG(k.color_count == colors, "%s: %u colour attachments", info->name, k.color_count);
                     for (uint32_t c = 0; c < k.color_count; ++c)
-                        CHECK_MSG(k.color_formats[c] == (run == NACRE_PROG_LIGHTMAP ? t.lm_format
+                        CHECK_MSG(k.color_formats[c] == (lightmap ? t.lm_format
                                                          : run == NACRE_PROG_GBUFFER
                                                              ? (c == 3 ? t.gbuf_lm_uv_format
                                                                 : c == 4 ? t.gbuf_lm_frame_format
@@ -302,7 +305,7 @@ static void test_names(void)
         [NACRE_PROG_GAUSS_V] = "propagate-gauss-v", [NACRE_PROG_GAUSS_V_F32] = "propagate-gauss-v-f32",
         [NACRE_PROG_PYR_SHADOW] = "propagate-pyr-shadow", [NACRE_PROG_PYR_DOWN] = "propagate-pyr-down",
         [NACRE_PROG_PYR_READ] = "propagate-pyr-read", [NACRE_PROG_PYR_READ_F32] = "propagate-pyr-read-f32",
-        [NACRE_PROG_SHADOW] = "shadow"};
+        [NACRE_PROG_SHADOW] = "shadow", [NACRE_PROG_LIGHTMAP_CONS] = "lightmap-conservative"};
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         CHECK_MSG(NAMES[p] && strcmp(nacre_program_name((nacre_program)p), NAMES[p]) == 0, "%d: %s", p,
                   nacre_program_name((nacre_program)p));

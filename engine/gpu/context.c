@@ -207,10 +207,18 @@ static nacre_result create_device(nacre_context *ctx, nacre_error *err)
     VkPhysicalDeviceVulkan13Features want13 = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
                                                .dynamicRendering = VK_TRUE, .synchronization2 = VK_TRUE};
     VkPhysicalDeviceFeatures2 want = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &want13};
+    /* The interop's extensions, and conservative rasterization for the light maps (conservative.h). */
+    const char *exts[32];
+    uint32_t ext_count = 0;
+    bool listed = false;
+    for (uint32_t i = 0; i < ctx->interop.device_extension_count && ext_count < 31; ++i) {
+        exts[ext_count++] = ctx->interop.device_extensions[i];
+        listed |= strcmp(exts[i], VK_EXT_CONSERVATIVE_RASTERIZATION_EXTENSION_NAME) == 0;
+    }
+    if (ctx->conservative.enabled && !listed) exts[ext_count++] = VK_EXT_CONSERVATIVE_RASTERIZATION_EXTENSION_NAME;
     VkDeviceCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, .pNext = &want,
                              .queueCreateInfoCount = 1, .pQueueCreateInfos = &q,
-                             .enabledExtensionCount = ctx->interop.device_extension_count,
-                             .ppEnabledExtensionNames = ctx->interop.device_extensions};
+                             .enabledExtensionCount = ext_count, .ppEnabledExtensionNames = exts};
     VK_TRY(err, vkCreateDevice(ctx->physical, &ci, NULL, &ctx->device));
     vkGetDeviceQueue(ctx->device, ctx->queue_family, 0, &ctx->queue);
     return device_objects(ctx, err);
@@ -285,6 +293,7 @@ nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context 
             goto fail;
         }
         if ((r = adopt_external(ctx, d.external, err)) != NACRE_OK) goto fail;
+        nacre_conservative_init(&ctx->conservative, ctx->physical, true, d.no_conservative_raster);
     } else {
         const char *env_validate = getenv("NACRE_VALIDATE");
         ctx->validate = d.validate || (env_validate && strcmp(env_validate, "0") != 0 && *env_validate);
@@ -292,6 +301,7 @@ nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context 
         const char *want = d.device ? d.device : getenv("NACRE_DEVICE");
         if ((r = create_instance(ctx, err)) != NACRE_OK) goto fail;
         if ((r = pick_device(ctx, want, err)) != NACRE_OK) goto fail;
+        nacre_conservative_init(&ctx->conservative, ctx->physical, false, d.no_conservative_raster);
         if ((r = create_device(ctx, err)) != NACRE_OK) goto fail;
     }
     if ((r = nacre_pipeline_init(ctx, d.pipeline_cache_dir, err)) != NACRE_OK) goto fail;
@@ -335,6 +345,11 @@ void nacre_context_destroy(nacre_context *ctx)
 const char *nacre_context_device_name(const nacre_context *ctx) { return ctx->props.deviceName; }
 const char *nacre_context_device_type(const nacre_context *ctx) { return type_word(ctx->props.deviceType); }
 bool nacre_context_validation_enabled(const nacre_context *ctx) { return ctx->validate; }
+const char *nacre_context_lightmap_coverage(const nacre_context *ctx) { return nacre_conservative_name(&ctx->conservative); }
+const char *nacre_context_lightmap_coverage_reason(const nacre_context *ctx)
+{
+    return nacre_conservative_reason(ctx->conservative.why);
+}
 uint32_t nacre_context_validation_errors(const nacre_context *ctx) { return ctx->validation_errors; }
 
 int nacre_context_list_devices(nacre_context *ctx, char *buf, size_t len)

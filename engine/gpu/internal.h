@@ -5,6 +5,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "conservative.h"
 #include "error.h"
 #include "nacre/nacre.h"
 #include "nacre/vulkan.h"
@@ -88,6 +89,7 @@ struct nacre_context {
     VkShaderModule modules[NACRE_MOD_COUNT];
     nacre_pipeline_entry *pipelines;
     uint32_t pipeline_count, pipeline_cap;
+    nacre_conservative conservative; /* the light maps' coverage (conservative.h) */
     bool validate;
     uint32_t validation_errors;
     nacre_log_fn log;
@@ -110,6 +112,7 @@ typedef struct nacre_graphics_desc {
     VkPipelineLayout layout;
     VkPipelineCache cache; /* VK_NULL_HANDLE: none */
     float depth_bias_slope; /* 0: no depth bias (the shadow pass sets one) */
+    bool conservative;      /* overestimating raster where the context enabled it (conservative.h) */
 } nacre_graphics_desc;
 nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out,
                                      nacre_error *err);

@@ -443,6 +443,7 @@ static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mes
     if (o->use_lightmaps) {
         s->lightmap_size = m->lightmap_size;
         snprintf(s->lightmap_uv, sizeof s->lightmap_uv, "%s", nacre_lightmap_uv_name(mesh->lightmap_uv));
+        snprintf(s->lightmap_coverage, sizeof s->lightmap_coverage, "%s", nacre_context_lightmap_coverage(o->r->ctx));
     }
 }
 
@@ -480,6 +481,8 @@ nacre_result nacre_object_pipelines(nacre_renderer *r, nacre_object *o, nacre_er
     nacre_result res;
     if (o->use_lightmaps) {
         if ((res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &o->p_lightmap, err))) return res;
+        if (r->ctx->conservative.draws && (res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP_CONS, &o->p_lightmap_cons, err)))
+            return res;
         if ((res = get_pipeline(r, o, NACRE_PROG_DILATE, &o->p_dilate, err))) return res;
         if (o->gaussian) {
             if ((res = get_pipeline(r, o, NACRE_PROG_GAUSS_U, &o->p_gauss_u, err))) return res;
@@ -586,9 +589,10 @@ static nacre_result follow_specs(nacre_renderer *r, nacre_object *o, int n, cons
     for (int i = 0; i < n; ++i) before[i] = o->spec[ids[i]], same = same && values[i] == before[i];
     if (same) return NACRE_OK;
     for (int i = 0; i < n; ++i) o->spec[ids[i]] = values[i];
-    VkPipeline lm = o->p_lightmap, comp = o->p_composite;
+    VkPipeline lm = o->p_lightmap, lmc = o->p_lightmap_cons, comp = o->p_composite;
     nacre_result res = NACRE_OK;
     if (o->use_lightmaps) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &lm, err);
+    if (res == NACRE_OK && lmc) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP_CONS, &lmc, err);
     if (res == NACRE_OK && !r->embedded)
         res = get_pipeline(r, o, r->path == NACRE_PATH_COMPUTE ? NACRE_PROG_COMPOSITE_COMP : NACRE_PROG_COMPOSITE_FRAG,
                            &comp, err);
@@ -597,7 +601,7 @@ static nacre_result follow_specs(nacre_renderer *r, nacre_object *o, int n, cons
         for (int i = 0; i < n; ++i) o->spec[ids[i]] = before[i];
         return res;
     }
-    o->p_lightmap = lm, o->p_composite = comp;
+    o->p_lightmap = lm, o->p_lightmap_cons = lmc, o->p_composite = comp;
     o->p_target = VK_NULL_HANDLE; /* rebuilt for the new count on the next record */
     return NACRE_OK;
 }

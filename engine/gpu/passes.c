@@ -166,6 +166,10 @@ static void record_raster(nacre_renderer *r, nacre_object *o, const nacre_band *
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, lm, lm);
     vkCmdSetScissor(cmd, 0, 1, &band);
+    if (o->p_lightmap_cons) { /* every texel a triangle touches, first: all drawn below win (conservative.h) */
+        bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap_cons, o->set_main);
+        draw_mesh(r, o);
+    }
     bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap, o->set_main);
     draw_mesh_with(r, o, true);
     vkCmdEndRendering(cmd);

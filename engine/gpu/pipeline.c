@@ -97,6 +97,8 @@ nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_de
                                                  .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1.0f,
                                                  .depthBiasEnable = d->depth_bias_slope != 0.0f,
                                                  .depthBiasSlopeFactor = d->depth_bias_slope};
+    VkPipelineRasterizationConservativeStateCreateInfoEXT cons;
+    rs.pNext = nacre_conservative_chain(&ctx->conservative, d->conservative, &cons, NULL);
     VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
                                                .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
     bool depth = d->depth_format != VK_FORMAT_UNDEFINED;
@@ -154,6 +156,7 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
     nacre_graphics_desc d = {.vs = vs, .fs = fs, .spec = spec, .vertex_input = &vi,
                              .cull = depth && !shadow ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
                              .depth_bias_slope = shadow ? 1.5f : 0.0f,
+                             .conservative = key->program == NACRE_PROG_LIGHTMAP_CONS,
                              .color_count = key->color_count, .color_formats = formats,
                              .depth_format = depth ? (VkFormat)key->depth_format : VK_FORMAT_UNDEFINED,
                              .layout = ctx->pipeline_layout, .cache = ctx->vk_cache};

@@ -89,6 +89,7 @@ typedef struct nacre_object {
     VkDescriptorSet set_main;
     VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
     VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
+    VkPipeline p_lightmap_cons; /* the overestimating light-map raster, where enabled (conservative.h) */
     VkPipeline p_gauss_u, p_gauss_v; /* the Gaussian propagation's two passes */
     VkPipeline p_pyr_shadow, p_pyr_down, p_pyr_read; /* the pyramid's: level 0, a level, the read */
     /* The fragment composite for the application's target (nacre_renderer_record), by formats. */

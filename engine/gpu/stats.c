@@ -154,6 +154,8 @@ static void write_object(FILE *f, const nacre_object_stats *o, bool comma)
     json_str(f, o->lighting);
     fprintf(f, ", \"lightmap_size\": %d, \"lightmap_uv\": ", o->lightmap_size);
     json_str(f, o->lightmap_uv);
+    fprintf(f, ", \"lightmap_coverage\": ");
+    json_str(f, o->lightmap_coverage);
     fprintf(f, ", \"lightmap_updates\": %u, \"skin_bytes\": %llu,\n     \"passes\": [", o->lightmap_updates,
             (unsigned long long)o->skin_bytes);
     write_passes(f, o->passes, o->pass_count, "       ");

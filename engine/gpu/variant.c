@@ -43,6 +43,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     k.program = prog;
     switch (prog) {
     case NACRE_PROG_LIGHTMAP:
+    case NACRE_PROG_LIGHTMAP_CONS: /* the same shaders, but where its texels come from */
         k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u; /* the outer layer's normal map only */
         k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];

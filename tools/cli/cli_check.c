@@ -23,8 +23,9 @@ static void usage(FILE *f)
                "                also report its UV sets (islands, texels shared) and which one the\n"
                "                light maps use (lightmap_uv: uv0, uv1 or atlas); a mesh that cannot\n"
                "                have unique light maps fails the check with a material in\n"
-               "                light-map mode; with a material in light-map mode, the texels\n"
-               "                per pixel of render's default 512x512 view, and with a .gltf/.glb\n"
+               "                light-map mode; with a material in light-map mode, how the light\n"
+               "                maps cover their triangles on the device (conservative or skirts),\n"
+               "                the texels per pixel of render's default 512x512 view, and with a .gltf/.glb\n"
                "                file the light-map size render gives it (the smallest at which\n"
                "                the view's median pixel covers a texel)\n"
                "  --progress    progress lines on stderr for work past two seconds even when stderr\n"
@@ -46,6 +47,21 @@ static void print_footprint(nacre_result r, const nacre_texel_footprint *f)
     printf("lighting detail in render's default view (%dx%d, yaw 0, pitch 15): %.2f light-map texels per pixel "
            "(median of %u pixels; 10%%: %.2f, 90%%: %.2f; along each pixel's coarsest axis %.2f)\n",
            CHECK_SIZE, CHECK_SIZE, f->median, f->pixels, f->p10, f->p90, f->min_axis_median);
+}
+
+/* How the light maps cover their triangles on the device render would pick ($NACRE_DEVICE):
+ * docs/technique.md, "Light-map coverage". No device is no fault of the files checked. */
+static void print_coverage(void)
+{
+    nacre_context *ctx = NULL;
+    nacre_error err = {0};
+    if (nacre_context_create(&(nacre_context_desc){0}, &ctx, &err) != NACRE_OK) {
+        printf("light-map coverage: not known here (%s); render chooses on its device\n", err.message);
+        return;
+    }
+    printf("light-map coverage on %s: %s (%s)\n", nacre_context_device_name(ctx), nacre_context_lightmap_coverage(ctx),
+           nacre_context_lightmap_coverage_reason(ctx));
+    nacre_context_destroy(ctx);
 }
 
 /* The mesh report; a mesh without unique light maps fails beside a light-map material. */
@@ -95,6 +111,7 @@ static int check_mesh(const char *name, const nacre_material *m)
             printf("light maps %dx%d in a %dx%d picture (as fine as its pixels in the default view; render "
                    "--size and --lightmap-size change it)\n", side, side, CHECK_SIZE, CHECK_SIZE);
             cli_lightmap_fit_warn("check", lf);
+            print_coverage();
             nacre_texel_footprint f;
             nacre_camera cam = nacre_default_view();
             print_footprint(nacre_mesh_texel_footprint(mesh, side, &cam, CHECK_SIZE, CHECK_SIZE, &f), &f);
@@ -132,6 +149,9 @@ static int check_scene(const char *path)
             rc = CLI_FAIL;
         }
     }
+    bool lightmaps = false;
+    for (uint32_t i = 0; i < s->object_count; i++) lightmaps |= nacre_material_uses_lightmaps(s->objects[i].material);
+    if (rc == CLI_OK && lightmaps) print_coverage();
     if (rc == CLI_OK) {
         nacre_texel_footprint f;
         nacre_camera cam = s->has_camera ? s->frame.camera : nacre_default_view();

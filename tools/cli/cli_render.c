@@ -330,7 +330,8 @@ int cli_render(int argc, char **argv)
     for (uint32_t i = 0; scene && i < s->object_count; ++i) {
         const nacre_object_stats *os = &s->objects[i];
         printf("  %s: %s, %d layers, %s", os->name, os->material, os->layer_count, os->lighting);
-        if (os->lightmap_size) printf(", light maps %d^2 through %s", os->lightmap_size, os->lightmap_uv);
+        if (os->lightmap_size)
+            printf(", light maps %d^2 through %s (%s)", os->lightmap_size, os->lightmap_uv, os->lightmap_coverage);
         printf("\n");
     }
     rc = CLI_OK;

@@ -77,6 +77,12 @@ typedef struct nacre_context_desc {
      * another driver is ignored with a warning on the log) and written atomically at destroy
      * when pipelines were built. NULL: no file. */
     const char *pipeline_cache_dir;
+    /* Light-map coverage: false (the default) rasterizes the light maps conservatively
+     * (VK_EXT_conservative_rasterization) where the device offers it, so every triangle writes
+     * the texels it touches; true keeps the packer's texel floor and the skirts alone, which are
+     * all a device without it gets. $NACRE_CONSERVATIVE=0 turns it off as well. An embedded
+     * context (external) never uses it. docs/technique.md, "Light-map coverage". */
+    bool no_conservative_raster;
 } nacre_context_desc;
 
 nacre_result nacre_context_create(const nacre_context_desc *desc, nacre_context **out,
@@ -88,6 +94,10 @@ const char *nacre_context_device_type(const nacre_context *ctx);
 bool nacre_context_validation_enabled(const nacre_context *ctx);
 /* Validation errors seen so far (best-practice warnings and loader messages excluded). */
 uint32_t nacre_context_validation_errors(const nacre_context *ctx);
+/* How the light maps cover their triangles on this context: "conservative" or "skirts", and a
+ * sentence saying why (the device, the desc, the environment). */
+const char *nacre_context_lightmap_coverage(const nacre_context *ctx);
+const char *nacre_context_lightmap_coverage_reason(const nacre_context *ctx);
 /* Bytes of pipeline cache read from nacre_context_desc.pipeline_cache_dir at create (0: none, or
  * a file that was ignored). */
 size_t nacre_context_pipeline_cache_loaded(const nacre_context *ctx);
@@ -299,6 +309,7 @@ typedef struct nacre_object_stats {
     char lighting[24];
     int lightmap_size;             /* 0 without light maps */
     char lightmap_uv[8];           /* "uv0", "uv1", "atlas", or "" without light maps */
+    char lightmap_coverage[16];    /* "conservative" or "skirts" (nacre_context_lightmap_coverage), "" without */
     uint32_t lightmap_updates;
     uint64_t skin_bytes;           /* the skin pass's buffers (nacre_renderer_attach_anim), 0 without */
     uint32_t pass_count;
