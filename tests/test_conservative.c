@@ -88,8 +88,8 @@ static void test_program(void)
     const uint32_t formats[] = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
     for (int f = 0; f < 2; ++f)
         for (int stretch = 0; stretch < 2; ++stretch) {
-            nacre_variant_targets t = {.lm_format = formats[f], .color_format = VK_FORMAT_R16G16B16A16_SFLOAT,
-                                       .stretch = stretch};
+            nacre_variant_targets t = {
+                .lm_format = formats[f], .color_format = VK_FORMAT_R16G16B16A16_SFLOAT, .stretch = stretch};
             nacre_variant_key a = nacre_variant_key_make(spec, NACRE_PROG_LIGHTMAP, &t);
             nacre_variant_key b = nacre_variant_key_make(spec, NACRE_PROG_LIGHTMAP_CONS, &t);
             CHECK(a.program == NACRE_PROG_LIGHTMAP && b.program == NACRE_PROG_LIGHTMAP_CONS);

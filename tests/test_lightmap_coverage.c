@@ -35,7 +35,8 @@ static nacre_context *context(nacre_context *like, bool no_conservative)
 {
     nacre_context *ctx = NULL;
     nacre_error err = {0};
-    nacre_context_desc d = {.validate = nacre_context_validation_enabled(like), .no_conservative_raster = no_conservative};
+    nacre_context_desc d = {.validate = nacre_context_validation_enabled(like),
+                            .no_conservative_raster = no_conservative};
     CHECK_MSG(nacre_context_create(&d, &ctx, &err) == NACRE_OK, "%s", err.message);
     return ctx;
 }

@@ -17,11 +17,11 @@
 
 /* Why a context's light maps use the coverage they use. */
 typedef enum nacre_coverage_why {
-    NACRE_COVERAGE_ON = 0,       /* the extension is enabled: conservative */
-    NACRE_COVERAGE_NOT_OFFERED,  /* the device lacks it (lavapipe): skirts */
-    NACRE_COVERAGE_OFF_DESC,     /* nacre_context_desc.no_conservative_raster */
-    NACRE_COVERAGE_OFF_ENV,      /* $NACRE_CONSERVATIVE=0 */
-    NACRE_COVERAGE_EXTERNAL,     /* the application's device: its enabled extensions cannot be seen */
+    NACRE_COVERAGE_ON = 0,      /* the extension is enabled: conservative */
+    NACRE_COVERAGE_NOT_OFFERED, /* the device lacks it (lavapipe): skirts */
+    NACRE_COVERAGE_OFF_DESC,    /* nacre_context_desc.no_conservative_raster */
+    NACRE_COVERAGE_OFF_ENV,     /* $NACRE_CONSERVATIVE=0 */
+    NACRE_COVERAGE_EXTERNAL,    /* the application's device: its enabled extensions cannot be seen */
     /* $NACRE_CONSERVATIVE=test-draws, for tests on devices without it: the conservative pass drawn
      * with an exact raster (skirts' coverage; the same light maps, the draws and shaders run). */
     NACRE_COVERAGE_TEST_DRAWS
