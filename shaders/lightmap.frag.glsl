@@ -17,9 +17,9 @@ layout(location = 1) out vec4 out_stretch;
 /* The conservative raster (engine/gpu/conservative.h) makes a fragment for every texel its
  * triangle touches; with one sample the attributes are interpolated at the texel centre, which
  * may lie outside the triangle (up to about 0.7 texel, plus the device's
- * primitiveOverestimationSize): extrapolated along the triangle's plane. Only texels that
- * nothing else covers keep this draw's values (the skirts and the exact triangles are drawn over
- * it), so the texel is always one beside its triangle. Extrapolation is trusted as uv_skirt.c's
+ * primitiveOverestimationSize): extrapolated along the triangle's plane. This pass runs only
+ * where the skirts and the exact triangles left a texel empty (the depth test), so the texel is
+ * always one beside its triangle. Extrapolation is trusted as uv_skirt.c's
  * skirts trust it, while it cannot run far: the triangle's world position stretched at most
  * CONS_ANISO times more along one light-map axis than the other, and its normal turning less
  * than CONS_TURN (radians) a texel. Past that (a sliver, whose attribute differences

@@ -16,5 +16,10 @@ void main()
     v_lm_density_pv = in_lm_density;
 #endif
     /* UV (0,0) is the top-left texel; Vulkan NDC y points down, so no flip. */
+    /* z: the conservative pass lies behind the exact draws (engine/gpu/conservative.h). */
+#ifdef NACRE_LM_CONSERVATIVE
+    gl_Position = vec4(in_lm_uv * 2.0 - 1.0, 0.5, 1.0);
+#else
     gl_Position = vec4(in_lm_uv * 2.0 - 1.0, 0.0, 1.0);
+#endif
 }

@@ -77,7 +77,8 @@ static void test_words(void)
 }
 
 /* The conservative pass is the light map's own raster, overestimated: the same pipeline key but
- * the program, so it writes what the light-map pass writes. */
+ * the program, so it writes what the light-map pass writes; with its depth target, the light-map
+ * keys alone carry it. */
 static void test_program(void)
 {
     const nacre_program_info *lm = nacre_program_get(NACRE_PROG_LIGHTMAP);
@@ -93,8 +94,24 @@ static void test_program(void)
             nacre_variant_key a = nacre_variant_key_make(spec, NACRE_PROG_LIGHTMAP, &t);
             nacre_variant_key b = nacre_variant_key_make(spec, NACRE_PROG_LIGHTMAP_CONS, &t);
             CHECK(a.program == NACRE_PROG_LIGHTMAP && b.program == NACRE_PROG_LIGHTMAP_CONS);
+            CHECK(a.depth_format == 0 && b.depth_format == 0);
             b.program = a.program;
             CHECK_MSG(memcmp(&a, &b, sizeof a) == 0, "format %u, stretch %d", formats[f], stretch);
+            /* Where the pass is drawn both have its depth target, and nothing else changes. */
+            t.lm_depth = true;
+            nacre_variant_key ad = nacre_variant_key_make(spec, NACRE_PROG_LIGHTMAP, &t);
+            nacre_variant_key bd = nacre_variant_key_make(spec, NACRE_PROG_LIGHTMAP_CONS, &t);
+            CHECK(ad.depth_format == NACRE_LM_DEPTH_FORMAT && bd.depth_format == NACRE_LM_DEPTH_FORMAT);
+            ad.depth_format = 0;
+            CHECK(memcmp(&a, &ad, sizeof a) == 0);
+            for (int p = 0; p < NACRE_PROG_COUNT; ++p)
+                if (p != NACRE_PROG_LIGHTMAP && p != NACRE_PROG_LIGHTMAP_CONS) {
+                    nacre_variant_key x = nacre_variant_key_make(spec, (nacre_program)p, &t);
+                    t.lm_depth = false;
+                    nacre_variant_key y = nacre_variant_key_make(spec, (nacre_program)p, &t);
+                    t.lm_depth = true;
+                    CHECK_MSG(memcmp(&x, &y, sizeof x) == 0, "%s", nacre_program_name((nacre_program)p));
+                }
         }
 }
 

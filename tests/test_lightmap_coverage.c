@@ -3,8 +3,8 @@
  * VK_EXT_conservative_rasterization and nothing turned it off, the stats say what the context
  * says, and the conservative pipeline is built only then. On every device, the conservative
  * pass ($NACRE_CONSERVATIVE=test-draws: drawn with an exact raster) leaves the light maps of the
- * heart and of the sliver and sub-texel fixtures bit for bit as the skirts alone make them: all
- * drawn after it wins every texel they cover. nacre check and render's stats say what the
+ * heart and of the sliver and sub-texel fixtures bit for bit as the skirts alone make them: its
+ * fragments all fall on texels the exact draws wrote, and the depth test rejects them. nacre check and render's stats say what the
  * context says. Validation on, zero errors. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -89,7 +89,8 @@ static void test_decision(nacre_context *ctx)
     nacre_context_destroy(plain);
 }
 
-/* The heart, a sliver atlas and sub-texel islands, each drawn with and without the pass. */
+/* The heart, a sliver atlas and sub-texel islands, each drawn with and without the pass (under
+ * test-draws its fragments, where the provoking vertex stands in, differ from the exact ones). */
 static void test_pass_under_the_rest(nacre_context *ctx)
 {
     nacre_material *m = NULL;

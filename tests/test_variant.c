@@ -186,7 +186,7 @@ static void test_keys(void)
                     nacre_variant_targets t = {LM_FORMATS[f], VK_FORMAT_R16G16B16A16_SFLOAT,
                                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
                                                VK_FORMAT_R16G16B16A16_SFLOAT, stretch, VK_FORMAT_D24_UNORM_S8_UINT,
-                                               VK_FORMAT_R16G16_SFLOAT};
+                                               VK_FORMAT_R16G16_SFLOAT, false};
                     nacre_program run = nacre_variant_program(prog, t.lm_format);
                     uint32_t s[NACRE_SPEC_COUNT];
                     material_spec(s, lighting, stretch, lm_uv);
@@ -245,7 +245,7 @@ static void test_closure_keeps_shadowing(void)
 {
     nacre_variant_targets t = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
                                VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, 0, VK_FORMAT_D24_UNORM_S8_UINT,
-                               VK_FORMAT_R16G16_SFLOAT};
+                               VK_FORMAT_R16G16_SFLOAT, false};
     uint32_t s[NACRE_SPEC_COUNT];
     material_spec(s, NACRE_LIGHTING_LIGHTMAP, false, 0);
     const nacre_program progs[] = {NACRE_PROG_COMPOSITE_FRAG, NACRE_PROG_COMPOSITE_COMP};
@@ -263,7 +263,7 @@ static void test_gbuffer_color(void)
 {
     nacre_variant_targets t = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
-                               VK_FORMAT_R16G16B16A16_SFLOAT, false, 0, VK_FORMAT_R16G16_SFLOAT};
+                               VK_FORMAT_R16G16B16A16_SFLOAT, false, 0, VK_FORMAT_R16G16_SFLOAT, false};
     for (uint32_t lm_uv = 0; lm_uv <= 1; ++lm_uv) {
         uint32_t s[NACRE_SPEC_COUNT] = {[NACRE_SC_LM_UV] = lm_uv, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION};
         nacre_variant_key plain = nacre_variant_key_make(s, NACRE_PROG_GBUFFER, &t);

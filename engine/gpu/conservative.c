@@ -54,8 +54,8 @@ const char *nacre_conservative_reason(nacre_coverage_why why)
 {
     switch (why) {
     case NACRE_COVERAGE_ON:
-        return "VK_EXT_conservative_rasterization: every texel a triangle touches, then the skirts and the "
-               "triangles' own texels over them";
+        return "VK_EXT_conservative_rasterization: the skirts and the triangles, then every texel a triangle "
+               "touches that they left empty";
     case NACRE_COVERAGE_NOT_OFFERED:
         return "the device lacks VK_EXT_conservative_rasterization: the packer's texel floor per chart and the "
                "skirts";

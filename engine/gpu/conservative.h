@@ -2,9 +2,9 @@
  *
  * Every triangle of a light map must own at least one texel. Without the extension the mesh
  * library guarantees it (the atlas's texel floor per chart and the skirts, nacre/mesh.h); with
- * it, the light-map raster also draws the triangles once overestimated, before the skirts and
- * the exact triangles (passes.c), so a triangle that covers no texel centre still writes the
- * texels it touches, and no texel centre a triangle covers changes.
+ * it, the light-map raster also draws the triangles once overestimated, after the skirts and
+ * the exact triangles and behind them in depth (passes.c), so a triangle that covers no texel
+ * centre still writes the texels it touches, and no texel the exact draws cover changes.
  *
  * conservative.c is pure (no Vulkan calls: CPU tests link it through the nacre_variant object
  * library); conservative_probe.c asks the device. */
@@ -36,6 +36,12 @@ typedef struct nacre_conservative {
     float extra_max;            /* maxExtraPrimitiveOverestimationSize */
     bool degenerate_rasterized; /* degenerateTrianglesRasterized: zero-area-after-snap triangles kept */
 } nacre_conservative;
+
+/* The light-map raster's depth target where the conservative pass is drawn: the exact draws
+ * (skirts, triangles) write z = 0 first, the conservative pass z = 0.5 after them with the test
+ * LESS_OR_EQUAL, so the early depth test keeps it to the texels nothing else covers and its
+ * fragment shader runs for those alone. */
+#define NACRE_LM_DEPTH_FORMAT VK_FORMAT_D16_UNORM
 
 /* The decision: the extension where the device offers it, unless the desc or $NACRE_CONSERVATIVE
  * ("0", "off", "no", "false") turns it off; an embedded context never (external); "test-draws"

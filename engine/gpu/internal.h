@@ -113,6 +113,7 @@ typedef struct nacre_graphics_desc {
     VkPipelineCache cache; /* VK_NULL_HANDLE: none */
     float depth_bias_slope; /* 0: no depth bias (the shadow pass sets one) */
     bool conservative;      /* overestimating raster where the context enabled it (conservative.h) */
+    bool depth_less_equal;  /* the depth test LESS_OR_EQUAL instead of LESS */
 } nacre_graphics_desc;
 nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_desc *d, VkPipeline *out,
                                      nacre_error *err);

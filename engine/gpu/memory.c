@@ -55,7 +55,7 @@ void nacre_buffer_destroy(nacre_context *ctx, nacre_buffer *b)
 
 static VkImageAspectFlags aspect_of(VkFormat f)
 {
-    return f == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+    return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
 nacre_result nacre_image_view_create(nacre_context *ctx, const nacre_gpu_image *img, VkImageViewType type,

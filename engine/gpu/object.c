@@ -43,7 +43,7 @@ static nacre_result get_pipeline_for(nacre_renderer *r, nacre_object *o, nacre_p
                                      VkFormat depth, VkPipeline *out, nacre_error *err)
 {
     nacre_variant_targets t = {r->lm_format, color, GBUF_FORMAT, GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT, o->use_stretch,
-                               depth, GBUF_COLOR_FORMAT};
+                               depth, GBUF_COLOR_FORMAT, r->ctx->conservative.draws};
     nacre_variant_key key = nacre_variant_key_make(o->spec, prog, &t);
     bool built;
     nacre_result res = nacre_pipeline_get(r->ctx, &key, out, &built, err);
@@ -282,6 +282,10 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
     VkFormat lf = r->lm_format;
     const char *lfn = lf == COLOR_FORMAT ? "rgba16f" : "rgba32f";
     if ((res = make_target(r, o, "lightmap-raster", lm, lm, 1, lf, ATTACH | SAMPLED, false, &o->lm_raw, lfn, err))) return res;
+    if (r->ctx->conservative.draws && (res = make_target(r, o, "lightmap-depth", lm, lm, 1, NACRE_LM_DEPTH_FORMAT,
+                                                         VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, false,
+                                                         &o->lm_depth, "d16", err)))
+        return res;
     if ((res = make_target(r, o, "lightmaps", lm, lm, (uint32_t)o->layer_count, lf, SAMPLED | STORAGE | SRC, true, &o->lm,
                            lfn, err)))
         return res;
@@ -567,7 +571,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
         if (o->pyr_level[l]) vkDestroyImageView(dev, o->pyr_level[l], NULL);
         if (o->pyr_upto[l]) vkDestroyImageView(dev, o->pyr_upto[l], NULL);
     }
-    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp, &o->lm_shown, &o->charts};
+    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->lm_depth, &o->stretch_raw, &o->stretch, &o->prop_tmp, &o->lm_shown, &o->charts};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, &o->tex);
     free_sources(o->sources, o->source_count);

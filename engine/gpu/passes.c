@@ -163,15 +163,24 @@ static void record_raster(nacre_renderer *r, nacre_object *o, const nacre_band *
     VkRect2D band = {{0, (int32_t)b->y0}, {lm, b->rows}};
     VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = band, .layerCount = 1,
                           .colorAttachmentCount = o->use_stretch ? 2 : 1, .pColorAttachments = att};
+    VkRenderingAttachmentInfo depth = {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO, .imageView = o->lm_depth.view,
+                                       .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR, .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                       .clearValue = {.depthStencil = {1.0f, 0}}};
+    if (o->p_lightmap_cons) { /* each band's own: nothing is kept across bands */
+        nacre_barrier_image(cmd, o->lm_depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                            VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, ALL, RW, FRAG_TESTS, DEPTH_RW, 0, 1);
+        ri.pDepthAttachment = &depth;
+    }
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, lm, lm);
     vkCmdSetScissor(cmd, 0, 1, &band);
-    if (o->p_lightmap_cons) { /* every texel a triangle touches, first: all drawn below win (conservative.h) */
+    bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap, o->set_main);
+    draw_mesh_with(r, o, true);
+    if (o->p_lightmap_cons) { /* every texel a triangle touches that the draws above left empty (conservative.h) */
         bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap_cons, o->set_main);
         draw_mesh(r, o);
     }
-    bind(r, VK_PIPELINE_BIND_POINT_GRAPHICS, o->p_lightmap, o->set_main);
-    draw_mesh_with(r, o, true);
     vkCmdEndRendering(cmd);
     to_sampled(cmd, &o->lm_raw);
     if (o->use_stretch) to_sampled(cmd, &o->stretch_raw);

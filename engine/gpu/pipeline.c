@@ -104,7 +104,8 @@ nacre_result nacre_graphics_pipeline(nacre_context *ctx, const nacre_graphics_de
     bool depth = d->depth_format != VK_FORMAT_UNDEFINED;
     VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
                                                 .depthTestEnable = depth, .depthWriteEnable = depth,
-                                                .depthCompareOp = VK_COMPARE_OP_LESS};
+                                                .depthCompareOp = d->depth_less_equal ? VK_COMPARE_OP_LESS_OR_EQUAL
+                                                                                      : VK_COMPARE_OP_LESS};
     VkPipelineColorBlendAttachmentState cba[NACRE_MAX_COLOR_ATTACHMENTS];
     for (int i = 0; i < NACRE_MAX_COLOR_ATTACHMENTS; ++i)
         cba[i] = (VkPipelineColorBlendAttachmentState){.colorWriteMask = 0xf};
@@ -157,8 +158,9 @@ static nacre_result build_graphics(nacre_context *ctx, const nacre_variant_key *
                              .cull = depth && !shadow ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
                              .depth_bias_slope = shadow ? 1.5f : 0.0f,
                              .conservative = key->program == NACRE_PROG_LIGHTMAP_CONS,
+                             .depth_less_equal = !depth && key->depth_format, /* the light map's (conservative.h) */
                              .color_count = key->color_count, .color_formats = formats,
-                             .depth_format = depth ? (VkFormat)key->depth_format : VK_FORMAT_UNDEFINED,
+                             .depth_format = (VkFormat)key->depth_format,
                              .layout = ctx->pipeline_layout, .cache = ctx->vk_cache};
     return nacre_graphics_pipeline(ctx, &d, out, err);
 }

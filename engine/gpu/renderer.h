@@ -71,6 +71,7 @@ typedef struct nacre_object {
     uint32_t source_count;
     nacre_texture_set tex;
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
+    nacre_gpu_image lm_depth; /* the conservative pass's depth, where it is drawn (conservative.h) */
     nacre_gpu_image charts; /* r32ui: each light-map texel's chart (uv_seams.h), for the seam-aware reads */
     /* The Gaussian propagation's u-pass result (rgba32f; 2 layers with LIGHT_CHANNELS: one
      * coverage per channel); only with light maps, propagation "gaussian" and 2+ layers. */

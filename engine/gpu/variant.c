@@ -51,6 +51,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_SHADOWS] = s[NACRE_SC_SHADOWS];
         k.color_count = t->stretch ? 2 : 1;
         k.color_formats[0] = k.color_formats[1] = t->lm_format;
+        if (t->lm_depth) k.depth_format = NACRE_LM_DEPTH_FORMAT;
         break;
     case NACRE_PROG_DILATE:
     case NACRE_PROG_DILATE_F32:

@@ -27,6 +27,7 @@ typedef struct nacre_variant_targets {
     bool stretch;          /* the light-map pass also writes the stretch map */
     uint32_t depth_format; /* the camera passes' depth attachment; 0: D32_SFLOAT (nacre's own) */
     uint32_t gbuf_color_format; /* the one more with vertex colours (NACRE_SURFACE_VERTEX_COLOR) */
+    bool lm_depth; /* the light-map raster has a depth target: the conservative pass's (conservative.h) */
 } nacre_variant_targets;
 
 /* `prog`, or the program that replaces it for the light-map format (programs.def's f32). */
