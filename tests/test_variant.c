@@ -43,6 +43,8 @@ static const struct {
      "the light map lights the outer layer only: has_normal_map(0) reads bit 0"},
     {NACRE_PROG_LIGHTMAP, NACRE_SC_NORMAL_HI, ANY, 0u,
      "has_normal_map(0) names the high word (layers 32..63) but never reads it"},
+    {NACRE_PROG_LIGHTMAP_CONS, NACRE_SC_NORMAL_LO, ANY, 1u, "the light map's shaders: bit 0 alone"},
+    {NACRE_PROG_LIGHTMAP_CONS, NACRE_SC_NORMAL_HI, ANY, 0u, "the light map's shaders: never read"},
     {NACRE_PROG_COMPOSITE_FRAG, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
      "with light maps, shadowing is in the light maps: the composite's light_t it scales is unread (but by OPTICS 2)"},
     {NACRE_PROG_COMPOSITE_COMP, NACRE_SC_SHADOWING, NACRE_LIGHTING_LIGHTMAP, 0u,
@@ -184,21 +186,22 @@ static void test_keys(void)
                     nacre_variant_targets t = {LM_FORMATS[f], VK_FORMAT_R16G16B16A16_SFLOAT,
                                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
                                                VK_FORMAT_R16G16B16A16_SFLOAT, stretch, VK_FORMAT_D24_UNORM_S8_UINT,
-                                               VK_FORMAT_R16G16_SFLOAT};
+                                               VK_FORMAT_R16G16_SFLOAT, false};
                     nacre_program run = nacre_variant_program(prog, t.lm_format);
                     uint32_t s[NACRE_SPEC_COUNT];
                     material_spec(s, lighting, stretch, lm_uv);
                     nacre_variant_key k = nacre_variant_key_make(s, prog, &t);
                     CHECK_MSG(k.program == run, "%s", nacre_program_name(prog));
                     const nacre_program_info *info = nacre_program_get(run);
+                    bool lightmap = run == NACRE_PROG_LIGHTMAP || run == NACRE_PROG_LIGHTMAP_CONS;
                     /* Graphics keys carry their attachment formats, compute keys none. */
                     uint32_t colors = info->second == NACRE_MOD_none || run == NACRE_PROG_SHADOW ? 0
                                       : run == NACRE_PROG_GBUFFER    ? (lm_uv ? 5 : 3)
-                                      : run == NACRE_PROG_LIGHTMAP   ? 1u + (uint32_t)stretch
+                                      : lightmap                     ? 1u + (uint32_t)stretch
                                                                      : 1;
                     CHECK_MSG(k.color_count == colors, "%s: %u colour attachments", info->name, k.color_count);
                     for (uint32_t c = 0; c < k.color_count; ++c)
-                        CHECK_MSG(k.color_formats[c] == (run == NACRE_PROG_LIGHTMAP ? t.lm_format
+                        CHECK_MSG(k.color_formats[c] == (lightmap ? t.lm_format
                                                          : run == NACRE_PROG_GBUFFER
                                                              ? (c == 3 ? t.gbuf_lm_uv_format
                                                                 : c == 4 ? t.gbuf_lm_frame_format
@@ -242,7 +245,7 @@ static void test_closure_keeps_shadowing(void)
 {
     nacre_variant_targets t = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
                                VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, 0, VK_FORMAT_D24_UNORM_S8_UINT,
-                               VK_FORMAT_R16G16_SFLOAT};
+                               VK_FORMAT_R16G16_SFLOAT, false};
     uint32_t s[NACRE_SPEC_COUNT];
     material_spec(s, NACRE_LIGHTING_LIGHTMAP, false, 0);
     const nacre_program progs[] = {NACRE_PROG_COMPOSITE_FRAG, NACRE_PROG_COMPOSITE_COMP};
@@ -260,7 +263,7 @@ static void test_gbuffer_color(void)
 {
     nacre_variant_targets t = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
-                               VK_FORMAT_R16G16B16A16_SFLOAT, false, 0, VK_FORMAT_R16G16_SFLOAT};
+                               VK_FORMAT_R16G16B16A16_SFLOAT, false, 0, VK_FORMAT_R16G16_SFLOAT, false};
     for (uint32_t lm_uv = 0; lm_uv <= 1; ++lm_uv) {
         uint32_t s[NACRE_SPEC_COUNT] = {[NACRE_SC_LM_UV] = lm_uv, [NACRE_SC_SURFACE] = NACRE_SURFACE_EMISSION};
         nacre_variant_key plain = nacre_variant_key_make(s, NACRE_PROG_GBUFFER, &t);
@@ -302,7 +305,7 @@ static void test_names(void)
         [NACRE_PROG_GAUSS_V] = "propagate-gauss-v", [NACRE_PROG_GAUSS_V_F32] = "propagate-gauss-v-f32",
         [NACRE_PROG_PYR_SHADOW] = "propagate-pyr-shadow", [NACRE_PROG_PYR_DOWN] = "propagate-pyr-down",
         [NACRE_PROG_PYR_READ] = "propagate-pyr-read", [NACRE_PROG_PYR_READ_F32] = "propagate-pyr-read-f32",
-        [NACRE_PROG_SHADOW] = "shadow"};
+        [NACRE_PROG_SHADOW] = "shadow", [NACRE_PROG_LIGHTMAP_CONS] = "lightmap-conservative"};
     for (int p = 0; p < NACRE_PROG_COUNT; ++p)
         CHECK_MSG(NAMES[p] && strcmp(nacre_program_name((nacre_program)p), NAMES[p]) == 0, "%d: %s", p,
                   nacre_program_name((nacre_program)p));

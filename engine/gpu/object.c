@@ -43,7 +43,7 @@ static nacre_result get_pipeline_for(nacre_renderer *r, nacre_object *o, nacre_p
                                      VkFormat depth, VkPipeline *out, nacre_error *err)
 {
     nacre_variant_targets t = {r->lm_format, color, GBUF_FORMAT, GBUF_LM_UV_FORMAT, GBUF_LM_FRAME_FORMAT, o->use_stretch,
-                               depth, GBUF_COLOR_FORMAT};
+                               depth, GBUF_COLOR_FORMAT, r->ctx->conservative.draws};
     nacre_variant_key key = nacre_variant_key_make(o->spec, prog, &t);
     bool built;
     nacre_result res = nacre_pipeline_get(r->ctx, &key, out, &built, err);
@@ -282,6 +282,10 @@ static nacre_result create_lightmap_targets(nacre_renderer *r, nacre_object *o, 
     VkFormat lf = r->lm_format;
     const char *lfn = lf == COLOR_FORMAT ? "rgba16f" : "rgba32f";
     if ((res = make_target(r, o, "lightmap-raster", lm, lm, 1, lf, ATTACH | SAMPLED, false, &o->lm_raw, lfn, err))) return res;
+    if (r->ctx->conservative.draws && (res = make_target(r, o, "lightmap-depth", lm, lm, 1, NACRE_LM_DEPTH_FORMAT,
+                                                         VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, false,
+                                                         &o->lm_depth, "d16", err)))
+        return res;
     if ((res = make_target(r, o, "lightmaps", lm, lm, (uint32_t)o->layer_count, lf, SAMPLED | STORAGE | SRC, true, &o->lm,
                            lfn, err)))
         return res;
@@ -443,6 +447,7 @@ static void init_stats(nacre_object *o, const nacre_material *m, const nacre_mes
     if (o->use_lightmaps) {
         s->lightmap_size = m->lightmap_size;
         snprintf(s->lightmap_uv, sizeof s->lightmap_uv, "%s", nacre_lightmap_uv_name(mesh->lightmap_uv));
+        snprintf(s->lightmap_coverage, sizeof s->lightmap_coverage, "%s", nacre_context_lightmap_coverage(o->r->ctx));
     }
 }
 
@@ -480,6 +485,8 @@ nacre_result nacre_object_pipelines(nacre_renderer *r, nacre_object *o, nacre_er
     nacre_result res;
     if (o->use_lightmaps) {
         if ((res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &o->p_lightmap, err))) return res;
+        if (r->ctx->conservative.draws && (res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP_CONS, &o->p_lightmap_cons, err)))
+            return res;
         if ((res = get_pipeline(r, o, NACRE_PROG_DILATE, &o->p_dilate, err))) return res;
         if (o->gaussian) {
             if ((res = get_pipeline(r, o, NACRE_PROG_GAUSS_U, &o->p_gauss_u, err))) return res;
@@ -564,7 +571,7 @@ void nacre_object_destroy(nacre_renderer *r, nacre_object *o)
         if (o->pyr_level[l]) vkDestroyImageView(dev, o->pyr_level[l], NULL);
         if (o->pyr_upto[l]) vkDestroyImageView(dev, o->pyr_upto[l], NULL);
     }
-    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->stretch_raw, &o->stretch, &o->prop_tmp, &o->lm_shown, &o->charts};
+    nacre_gpu_image *imgs[] = {&o->lm, &o->lm_raw, &o->lm_depth, &o->stretch_raw, &o->stretch, &o->prop_tmp, &o->lm_shown, &o->charts};
     for (size_t i = 0; i < NACRE_ARRAY_LEN(imgs); ++i) nacre_gpu_image_destroy(ctx, imgs[i]);
     nacre_textures_destroy(r, &o->tex);
     free_sources(o->sources, o->source_count);
@@ -586,9 +593,10 @@ static nacre_result follow_specs(nacre_renderer *r, nacre_object *o, int n, cons
     for (int i = 0; i < n; ++i) before[i] = o->spec[ids[i]], same = same && values[i] == before[i];
     if (same) return NACRE_OK;
     for (int i = 0; i < n; ++i) o->spec[ids[i]] = values[i];
-    VkPipeline lm = o->p_lightmap, comp = o->p_composite;
+    VkPipeline lm = o->p_lightmap, lmc = o->p_lightmap_cons, comp = o->p_composite;
     nacre_result res = NACRE_OK;
     if (o->use_lightmaps) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP, &lm, err);
+    if (res == NACRE_OK && lmc) res = get_pipeline(r, o, NACRE_PROG_LIGHTMAP_CONS, &lmc, err);
     if (res == NACRE_OK && !r->embedded)
         res = get_pipeline(r, o, r->path == NACRE_PATH_COMPUTE ? NACRE_PROG_COMPOSITE_COMP : NACRE_PROG_COMPOSITE_FRAG,
                            &comp, err);
@@ -597,7 +605,7 @@ static nacre_result follow_specs(nacre_renderer *r, nacre_object *o, int n, cons
         for (int i = 0; i < n; ++i) o->spec[ids[i]] = before[i];
         return res;
     }
-    o->p_lightmap = lm, o->p_composite = comp;
+    o->p_lightmap = lm, o->p_lightmap_cons = lmc, o->p_composite = comp;
     o->p_target = VK_NULL_HANDLE; /* rebuilt for the new count on the next record */
     return NACRE_OK;
 }

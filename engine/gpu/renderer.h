@@ -71,6 +71,7 @@ typedef struct nacre_object {
     uint32_t source_count;
     nacre_texture_set tex;
     nacre_gpu_image lm, lm_raw, stretch_raw, stretch;
+    nacre_gpu_image lm_depth; /* the conservative pass's depth, where it is drawn (conservative.h) */
     nacre_gpu_image charts; /* r32ui: each light-map texel's chart (uv_seams.h), for the seam-aware reads */
     /* The Gaussian propagation's u-pass result (rgba32f; 2 layers with LIGHT_CHANNELS: one
      * coverage per channel); only with light maps, propagation "gaussian" and 2+ layers. */
@@ -89,6 +90,7 @@ typedef struct nacre_object {
     VkDescriptorSet set_main;
     VkDescriptorSet set_prop[NACRE_MAX_LAYERS];
     VkPipeline p_lightmap, p_dilate, p_propagate, p_composite, p_gbuffer;
+    VkPipeline p_lightmap_cons; /* the overestimating light-map raster, where enabled (conservative.h) */
     VkPipeline p_gauss_u, p_gauss_v; /* the Gaussian propagation's two passes */
     VkPipeline p_pyr_shadow, p_pyr_down, p_pyr_read; /* the pyramid's: level 0, a level, the read */
     /* The fragment composite for the application's target (nacre_renderer_record), by formats. */

@@ -43,6 +43,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
     k.program = prog;
     switch (prog) {
     case NACRE_PROG_LIGHTMAP:
+    case NACRE_PROG_LIGHTMAP_CONS: /* the same shaders, but where its texels come from */
         k.spec[NACRE_SC_NORMAL_LO] = s[NACRE_SC_NORMAL_LO] & 1u; /* the outer layer's normal map only */
         k.spec[NACRE_SC_LIGHTS] = s[NACRE_SC_LIGHTS];
         k.spec[NACRE_SC_STRETCH] = s[NACRE_SC_STRETCH];
@@ -50,6 +51,7 @@ nacre_variant_key nacre_variant_key_make(const uint32_t s[NACRE_SPEC_COUNT], nac
         k.spec[NACRE_SC_SHADOWS] = s[NACRE_SC_SHADOWS];
         k.color_count = t->stretch ? 2 : 1;
         k.color_formats[0] = k.color_formats[1] = t->lm_format;
+        if (t->lm_depth) k.depth_format = NACRE_LM_DEPTH_FORMAT;
         break;
     case NACRE_PROG_DILATE:
     case NACRE_PROG_DILATE_F32:
