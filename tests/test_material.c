@@ -656,11 +656,12 @@ static void test_schema_errors(void)
     EXPECT_ERR(" @\"nacre\"", "the top level must be an object, got a string");
     EXPECT_ERR("\n@{\"layers\": [{}]}", "missing required key \"nacre\"");
     EXPECT_ERR("  @{\"nacre\": 1}", "missing required key \"layers\"");
-    EXPECT_ERR("{\"layers\": [{}], \"nacre\": @2}", "unsupported format version 2 (this build reads version 1)");
+    EXPECT_ERR("{\"layers\": [{}], \"nacre\": @3}", "unsupported format version 3 (this build reads versions 1 to 2)");
+    EXPECT_ERR("{\"layers\": [{}], \"nacre\": @0}", "unsupported format version 0 (this build reads versions 1 to 2)");
     EXPECT_ERR("{\"nacre\": @\"1\", \"layers\": [{}]}", "expected a number, got a string");
     EXPECT_ERR("{\"nacre\": @1.5, \"layers\": [{}]}", "\"nacre\" must be an integer, got 1.5");
     /* The version is checked before anything else in the object. */
-    EXPECT_ERR("{\"colour\": 1, \"nacre\": @2}", "unsupported format version 2 (this build reads version 1)");
+    EXPECT_ERR("{\"colour\": 1, \"nacre\": @3}", "unsupported format version 3 (this build reads versions 1 to 2)");
     nacre_material *m = PARSE_OK("{\"nacre\": 1.0, \"layers\": [{}]}");
     nacre_material_destroy(m);
 
@@ -977,8 +978,10 @@ static void test_validate_rules(void)
     m->lighting = NACRE_LIGHTING_COUNT;
     EXPECT_INVALID(m, "lighting mode 3 is not one of 0..2 (lightmap, normal-taps, blurred-normal)");
     m->lighting = NACRE_LIGHTING_LIGHTMAP;
+    m->version = 3;
+    EXPECT_INVALID(m, "version is 3; this build reads versions 1 to 2");
     m->version = 2;
-    EXPECT_INVALID(m, "version is 2; this build reads version 1");
+    CHECK(valid(m));
     m->version = 1;
 
     /* Units: a known name whose metres unit_m holds; lengths limited in that unit. */
@@ -1166,6 +1169,53 @@ static void test_clone(void)
     CHECK(nacre_material_clone(NULL, &c, &err) == NACRE_ERROR_INVALID_ARGUMENT && c == NULL);
 }
 
+/* Format 2's defaults (material_schema.h): an interface of 1.4 with fresnel where the file says
+ * nothing; format 1 as always; every combination written and read back as itself, the text
+ * naming "ior" and "fresnel" only where they differ from their version's default. */
+static void test_format2_defaults(void)
+{
+    static const struct {
+        const char *keys;
+        int version;
+        float ior;
+        bool fresnel;
+        const char *written; /* the written text has it, or (with '!' first) has not */
+    } cases[] = {
+        {"", 1, 0, false, "!\"ior\""},
+        {"", 2, 1.4f, true, "!\"ior\""},
+        {"\"ior\": 0, ", 2, 0, false, "\"ior\": 0"},
+        {"\"fresnel\": false, ", 2, 1.4f, false, "\"fresnel\": false"},
+        {"\"ior\": 1.33, ", 2, 1.33f, true, "!\"fresnel\""},
+        {"\"ior\": 1.33, ", 1, 1.33f, false, "!\"fresnel\""},
+        {"\"fresnel\": true, ", 2, 1.4f, true, "!\"ior\""},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char text[256];
+        snprintf(text, sizeof text, "{\"nacre\": %d, %s\"layers\": [{}]}", cases[i].version, cases[i].keys);
+        nacre_material *m = PARSE_OK(text);
+        if (!m) continue;
+        CHECK_MSG(m->version == cases[i].version && m->ior == cases[i].ior && m->fresnel == cases[i].fresnel,
+                  "%s: version %d ior %g fresnel %d", text, m->version, m->ior, m->fresnel);
+        const char *path = "test_material_format2.json";
+        nacre_error err = {0};
+        CHECK_MSG(nacre_material_write(m, path, &err) == NACRE_OK, "%s: %s", text, err.message);
+        FILE *f = fopen(path, "rb");
+        char back[4096] = "";
+        size_t n = f ? fread(back, 1, sizeof back - 1, f) : 0;
+        back[n] = '\0';
+        if (f) fclose(f);
+        const char *want = cases[i].written;
+        bool negate = want[0] == '!';
+        CHECK_MSG((strstr(back, want + negate) != NULL) != negate, "%s written as:\n%s\n(%s)", text, back, want);
+        nacre_material *r = NULL;
+        CHECK_MSG(nacre_material_load(path, &r, &err) == NACRE_OK, "%s", err.message);
+        CHECK(r && r->ior == m->ior && r->fresnel == m->fresnel && r->version == m->version);
+        nacre_material_destroy(r);
+        remove(path);
+        nacre_material_destroy(m);
+    }
+}
+
 int main(int argc, char **argv)
 {
     nt_init(argc, argv, "test_material");
@@ -1190,5 +1240,6 @@ int main(int argc, char **argv)
     NT_RUN(test_length_limits);
     NT_RUN(test_optics_keys);
     NT_RUN(test_clone);
+    NT_RUN(test_format2_defaults);
     return nt_finish("test_material");
 }

@@ -148,7 +148,7 @@ static void allowed_text(const schema_key *k, char *buf, size_t n)
 {
     char list[256];
     switch (k->type) {
-    case SCHEMA_VERSION: snprintf(buf, n, "`%.10g`", k->lo); break;
+    case SCHEMA_VERSION: snprintf(buf, n, k->hi > k->lo ? "`%.10g` to `%.10g`" : "`%.10g`", k->lo, k->hi); break;
     case SCHEMA_STRING: snprintf(buf, n, "any"); break;
     case SCHEMA_ENUM:
     case SCHEMA_UNITS: names_text(k, buf, n); break;

@@ -359,8 +359,25 @@ static nacre_result read_object(reader *r, schema_group g, int obj, void *base, 
     return g == SCHEMA_LAYER ? layer_rules(d, base, x) : needs_rules(d, keys, count, base, &mem);
 }
 
+/* Whether the top level has a member called `key` (before it is read, for the defaults that
+ * depend on the version). */
+static nacre_result top_has(json_doc *d, const char *key, bool *has)
+{
+    json_members mem;
+    json_members_begin(&mem, d, 0);
+    int ki, vi;
+    *has = false;
+    while (json_members_next(&mem, d, &ki, &vi)) {
+        char *name = json_decode(d, ki);
+        if (!name) return json_oom(d);
+        *has |= !strcmp(name, key);
+        free(name);
+    }
+    return NACRE_OK;
+}
+
 /* The version comes first: a newer file's other keys may mean nothing to this reader. */
-static nacre_result check_version(json_doc *d)
+static nacre_result check_version(json_doc *d, int *version)
 {
     int count;
     const schema_key *k = schema_group_keys(SCHEMA_TOP, &count);
@@ -377,11 +394,13 @@ static nacre_result check_version(json_doc *d)
         int v;
         nacre_result res = json_int(d, vi, k->key, &v);
         if (res) return res;
-        if (v != k->lo) {
+        if (v < k->lo || v > k->hi) {
             char raw[64];
-            return json_error(d, json_off(d, vi), "unsupported format version %s (this build reads version %.10g)",
-                              json_raw(d, vi, raw, sizeof raw), k->lo);
+            return json_error(d, json_off(d, vi),
+                              "unsupported format version %s (this build reads versions %.10g to %.10g)",
+                              json_raw(d, vi, raw, sizeof raw), k->lo, k->hi);
         }
+        *version = v;
         return NACRE_OK;
     }
     return json_error(d, json_off(d, 0), "missing required key \"%s\"", k->key);
@@ -392,8 +411,14 @@ nacre_result material_read(json_doc *d, const char *base_dir, nacre_material *m)
     json_kind k0 = json_kind_of(d, 0);
     if (k0 != JSON_OBJECT)
         return json_error(d, json_off(d, 0), "the top level must be an object, got %s", json_kind_name(k0));
-    nacre_result res = check_version(d);
+    int version = 0;
+    bool has_ior = false, has_fresnel = false;
+    nacre_result res = check_version(d, &version);
+    if (!res) res = top_has(d, "ior", &has_ior);
+    if (!res) res = top_has(d, "fresnel", &has_fresnel);
     if (res) return res;
+    /* Format 2's interface by default (material_schema.h), before the keys that may name it. */
+    if (version >= 2 && !has_ior) m->ior = SCHEMA_V2_IOR;
 
     reader *r = calloc(1, sizeof *r);
     if (!r) return json_oom(d);
@@ -406,6 +431,8 @@ nacre_result material_read(json_doc *d, const char *base_dir, nacre_material *m)
             for (int c = 0; c < 3; c++) r->len[row][i][c] = k[i].def[c];
     }
     if (!(res = read_object(r, SCHEMA_TOP, 0, m, -1, NULL))) {
+        m->version = version;
+        if (version >= 2 && !has_fresnel) m->fresnel = m->ior > 0;
         char *units = strdup(schema_find(SCHEMA_TOP, "units")->names[r->unit]);
         if (!units) res = json_oom(d);
         free(m->units);

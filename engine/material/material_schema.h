@@ -21,7 +21,13 @@
 
 #include "nacre/material.h"
 
-#define SCHEMA_FORMAT_VERSION 1
+/* The format versions this build reads: 1 and 2. Version 2 differs in two defaults only, decided
+ * by docs/physics.md section 13.4: an interface of index SCHEMA_V2_IOR over the stack ("ior"),
+ * with "fresnel" on wherever there is an interface. A version-1 file reads as it always has
+ * (no interface), and a material made in code is version 1 with the struct's own defaults. */
+#define SCHEMA_FORMAT_VERSION_MIN 1
+#define SCHEMA_FORMAT_VERSION 2
+#define SCHEMA_V2_IOR 1.4f
 
 typedef enum schema_group {
     SCHEMA_TOP,      /* the top-level object; stored in nacre_material */

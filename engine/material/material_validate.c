@@ -78,9 +78,10 @@ static nacre_result check_key(const nacre_material *m, const schema_key *k, cons
     nacre_result r = NACRE_OK;
     switch (k->type) {
     case SCHEMA_VERSION:
-        if (*(const int *)f == k->lo) return NACRE_OK;
-        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "material: %s is %d; this build reads version %.10g",
-                         k->field, *(const int *)f, k->lo);
+        if (*(const int *)f >= k->lo && *(const int *)f <= k->hi) return NACRE_OK;
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT,
+                         "material: %s is %d; this build reads versions %.10g to %.10g", k->field, *(const int *)f,
+                         k->lo, k->hi);
     case SCHEMA_INT: return check_int(k, *(const int *)f, err);
     case SCHEMA_ENUM: {
         int v = *(const int *)f;

@@ -96,6 +96,10 @@ static void plain_decimal(char *buf, size_t n, double v)
 /* The stored float `want` of key k as its shortest file decimal within the key's range. */
 static void sb_number(sbuf *b, const schema_key *k, float want, double metres)
 {
+    if ((k->flags & SCHEMA_OR_ZERO) && want == 0) { /* "off", outside [lo, hi] by design */
+        sb_printf(b, "0");
+        return;
+    }
     double approx = schema_to_file(k, want, metres);
     approx = approx < k->lo ? k->lo : approx > k->hi ? k->hi : approx;
     char buf[64];
@@ -274,13 +278,26 @@ static void put_value(writer *w, const schema_key *k, const void *base)
     }
 }
 
+/* present() for the keys whose default depends on the format version (material_schema.h):
+ * in format 2 "ior" is written unless it is 1.4 (0 too: no interface), "fresnel" unless it is
+ * on exactly where there is an interface. */
+static bool present_in(const writer *w, const schema_key *k, const void *base)
+{
+    if (w->m->version >= 2 && k->group == SCHEMA_TOP) {
+        const nacre_material *m = base;
+        if (!strcmp(k->key, "ior")) return m->ior != SCHEMA_V2_IOR;
+        if (!strcmp(k->key, "fresnel")) return m->fresnel != (m->ior > 0);
+    }
+    return present(k, base, w->metres);
+}
+
 static void put_group(writer *w, schema_group g, const void *base, const char *sep)
 {
     int n;
     const schema_key *k = schema_group_keys(g, &n);
     bool first = true;
     for (int i = 0; i < n; ++i) {
-        if (!present(&k[i], base, w->metres)) continue;
+        if (!present_in(w, &k[i], base)) continue;
         sb_printf(&w->b, "%s\"%s\": ", first ? "" : sep, k[i].key);
         put_value(w, &k[i], base);
         first = false;
