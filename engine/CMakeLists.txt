@@ -144,6 +144,7 @@ add_library(nacre STATIC
   gpu/passes.c     # command recording per frame
   gpu/stage.c      # light maps built over several frames
   gpu/pass_band.c  # ... and their passes in bands of rows
+  gpu/pass_rows.c  # a frame's composite in a band of rows
   gpu/skin.c       # the skin pass: skinning and morphing before the light maps
   gpu/pass_shadow.c # shadow maps: resources, light-space fits, the depth pass
   gpu/stats.c      # the stats JSON

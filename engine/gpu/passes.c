@@ -104,10 +104,16 @@ static void push(nacre_renderer *r, const struct PassPush *pc)
     vkCmdPushConstants(r->rec, r->ctx->pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof *pc, pc);
 }
 
-/* A band's rows of a light-map dispatch (pass_band.c): the same workgroups as the whole. */
+/* Rows y0.. of a dispatch w wide: the same workgroups as the whole one's (y0 a multiple of 8). */
+static void dispatch_rows(nacre_renderer *r, uint32_t w, uint32_t y0, uint32_t rows)
+{
+    vkCmdDispatchBase(r->rec, 0, y0 / 8, 0, groups(w), groups(rows), 1);
+}
+
+/* A band's rows of a light-map dispatch (pass_band.c). */
 static void dispatch_band(nacre_renderer *r, const nacre_object *o, const nacre_band *b)
 {
-    vkCmdDispatchBase(r->rec, 0, b->y0 / 8, 0, groups((uint32_t)o->lm_size), groups(b->rows), 1);
+    dispatch_rows(r, (uint32_t)o->lm_size, b->y0, b->rows);
 }
 
 /* Propagation "pyramid", step k: sweep 0 level 0 (the shadowed map), sweep 1 levels 1..top
@@ -139,14 +145,15 @@ static void record_pyramid_sweep(nacre_renderer *r, nacre_object *o, int k, int 
     }
 }
 
-/* A later band of the raster: the bands before it kept (the first starts from UNDEFINED). */
-static void band_to_attachment(VkCommandBuffer cmd, nacre_gpu_image *img, bool first)
+/* A later band: the bands before it kept, the image in layout `from` (the first band, or a
+ * target never drawn, starts from UNDEFINED). */
+static void band_to_attachment(VkCommandBuffer cmd, nacre_gpu_image *img, bool first, VkImageLayout from)
 {
     if (first) to_attachment(cmd, img);
     else
-        nacre_barrier_image(cmd, img->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, ALL, RW,
-                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 0, 1);
+        nacre_barrier_image(cmd, img->image, VK_IMAGE_ASPECT_COLOR_BIT, from, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                            ALL, RW, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                            VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 0, 1);
 }
 
 /* Light-map step 0: the raster of the outer layer's light (and the stretch map), in rows
@@ -156,8 +163,9 @@ static void record_raster(nacre_renderer *r, nacre_object *o, const nacre_band *
     VkCommandBuffer cmd = r->rec;
     uint32_t lm = (uint32_t)o->lm_size;
     int pass = pass_begin(r, o, true, "lightmap");
-    band_to_attachment(cmd, &o->lm_raw, b->y0 == 0);
-    if (o->use_stretch) band_to_attachment(cmd, &o->stretch_raw, b->y0 == 0);
+    const VkImageLayout SR = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    band_to_attachment(cmd, &o->lm_raw, b->y0 == 0, SR);
+    if (o->use_stretch) band_to_attachment(cmd, &o->stretch_raw, b->y0 == 0, SR);
     VkRenderingAttachmentInfo att[2] = {color_attachment(o->lm_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
                                         color_attachment(o->stretch_raw.view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL)};
     VkRect2D band = {{0, (int32_t)b->y0}, {lm, b->rows}};
@@ -261,15 +269,19 @@ static void record_lightmaps(nacre_renderer *r, nacre_object *o)
     nacre_record_lightmaps_done(r);
 }
 
-/* Begins rendering into `colors` and the renderer's depth: cleared for the first camera pass of
- * a frame, kept (and stored) for the objects after it. */
+/* Begins rendering into `colors` and the renderer's depth, in the frame's band of rows
+ * (pass_rows.c): cleared for the first camera pass of a frame, kept (and stored) for the
+ * objects after it. A clear covers the render area alone: in a band, the renderer's colour
+ * (its layout kept, not discarded) keeps the rows outside it. */
 static void begin_camera_pass(nacre_renderer *r, nacre_gpu_image **colors, uint32_t count, bool first, bool keep)
 {
     VkCommandBuffer cmd = r->rec;
     uint32_t w = r->draw_w, h = r->draw_h; /* nacre_renderer_render: the frame's pixel_scale */
+    VkRect2D area = nacre_rows_area(r);
     VkRenderingAttachmentInfo att[NACRE_MAX_COLOR_ATTACHMENTS];
     for (uint32_t i = 0; i < count; ++i) {
-        to_attachment(cmd, colors[i]);
+        bool band = r->rows_band && colors[i] == &r->color;
+        band_to_attachment(cmd, colors[i], !band, r->has_frame ? r->color_layout : VK_IMAGE_LAYOUT_UNDEFINED);
         att[i] = color_attachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     }
     const VkImageLayout DL = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
@@ -284,10 +296,11 @@ static void begin_camera_pass(nacre_renderer *r, nacre_gpu_image **colors, uint3
                                        .loadOp = first ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD,
                                        .storeOp = keep ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE,
                                        .clearValue = {.depthStencil = {1.0f, 0}}};
-    VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = {{0, 0}, {w, h}}, .layerCount = 1,
+    VkRenderingInfo ri = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO, .renderArea = area, .layerCount = 1,
                           .colorAttachmentCount = count, .pColorAttachments = att, .pDepthAttachment = &depth};
     vkCmdBeginRendering(cmd, &ri);
     viewport(cmd, w, h);
+    vkCmdSetScissor(cmd, 0, 1, &area);
 }
 
 static void record_fragment(nacre_renderer *r)
@@ -311,16 +324,19 @@ static void record_compute(nacre_renderer *r)
 {
     VkCommandBuffer cmd = r->rec;
     /* Each object's composite writes only the pixels it covers; the rest stay clear. */
-    nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, ALL, RW, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT, 0, 1);
-    VkClearColorValue clear = {{0, 0, 0, 0}};
-    VkImageSubresourceRange range = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd, r->color.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &clear, 1, &range);
-    nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, 0, 1);
+    if (r->rows_band) nacre_rows_clear_color(r);
+    else {
+        nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, ALL, RW, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT, 0, 1);
+        VkClearColorValue clear = {{0, 0, 0, 0}};
+        VkImageSubresourceRange range = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdClearColorImage(cmd, r->color.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &clear, 1, &range);
+        nacre_barrier_image(cmd, r->color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                            VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, 0, 1);
+    }
     for (uint32_t i = 0; i < r->object_count; ++i) {
         nacre_object *o = &r->objects[i];
         int pass = pass_begin(r, o, true, "gbuffer");
@@ -336,7 +352,7 @@ static void record_compute(nacre_renderer *r)
         pass = pass_begin(r, o, true, "composite");
         if (i > 0) compute_to_compute(cmd); /* the objects before wrote their pixels */
         bind(r, VK_PIPELINE_BIND_POINT_COMPUTE, o->p_composite, o->set_draw);
-        vkCmdDispatch(cmd, groups(r->draw_w), groups(r->draw_h), 1);
+        dispatch_rows(r, r->draw_w, r->row_y0, r->row_n);
         pass_end(r, pass);
     }
 }

@@ -51,8 +51,10 @@ static nacre_result create_shared(nacre_renderer *r, nacre_error *err)
         (res = nacre_image_create(r->ctx, 1, 1, 1, 1, r->lm_format, SAMPLED | STORAGE, false, &r->dummy_2d_f32, err))) return res;
     if ((res = nacre_image_create(r->ctx, 1, 1, 1, 1, VK_FORMAT_R32_UINT, SAMPLED, false, &r->dummy_2d_u32, err))) return res;
     if (!r->embedded && r->path == NACRE_PATH_COMPUTE) {
-        /* DST: cleared each frame, as each object's composite writes only its own pixels. */
-        if ((res = make_target(r, "color", w, h, COLOR_FORMAT, STORAGE | SRC | DST, &r->color, "rgba16f", err))) return res;
+        /* DST: cleared each frame, as each object's composite writes only its own pixels; ATTACH:
+         * a band of rows alone is cleared by a render pass (pass_rows.c). */
+        if ((res = make_target(r, "color", w, h, COLOR_FORMAT, STORAGE | SRC | DST | ATTACH, &r->color, "rgba16f", err)))
+            return res;
         static const char *names[3] = {"gbuffer-uv-density", "gbuffer-position", "gbuffer-frame"};
         for (int i = 0; i < 3; ++i)
             if ((res = make_target(r, names[i], w, h, GBUF_FORMAT, ATTACH | SAMPLED, &r->gbuf[i], "rgba32f", err))) return res;
@@ -370,7 +372,8 @@ nacre_result nacre_renderer_render(nacre_renderer *r, const nacre_frame_desc *fr
     r->draw_w = (uint32_t)r->width, r->draw_h = (uint32_t)r->height;
     if (scale > 0 && scale < 1)
         r->draw_w = (uint32_t)ceil((double)scale * r->width), r->draw_h = (uint32_t)ceil((double)scale * r->height);
-    nacre_result res = prepare_frame(r, frame, r->width, r->height, err);
+    nacre_result res = nacre_rows_set(r, frame, err);
+    if (res == NACRE_OK) res = prepare_frame(r, frame, r->width, r->height, err);
     if (res != NACRE_OK) return res;
     double t0 = nacre_now_ms();
     VK_TRY(err, vkResetCommandBuffer(r->cmd, 0));
@@ -409,6 +412,8 @@ nacre_result nacre_renderer_record(nacre_renderer *r, VkCommandBuffer cmd, const
 {
     nacre_result res = check_target(r, cmd, target, err);
     if (res != NACRE_OK) return res;
+    if (frame && (frame->row_first || frame->row_count))
+        return NACRE_ERR(err, NACRE_ERROR_INVALID_ARGUMENT, "a band of rows is for nacre_renderer_render only");
     double t0 = nacre_now_ms();
     /* The application waited for this slot's last frame before reusing it: its times are there. */
     if (r->slot_pending[r->slot] && (res = nacre_stats_collect(r, r->slot, false, err))) return res;

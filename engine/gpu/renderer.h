@@ -144,6 +144,8 @@ struct nacre_renderer {
     nacre_context *ctx;
     int width, height;            /* of the targets: the image's size times ss */
     uint32_t draw_w, draw_h;      /* the pixels this frame draws (frame desc pixel_scale): width x height or fewer */
+    uint32_t row_y0, row_n;       /* of those, the rows drawn (frame desc rows; pass_rows.c) */
+    bool rows_band;               /* fewer than draw_h: the other rows keep the last frames' pixels */
     int ss;                       /* supersampling per axis (1: none), sqrt of desc.samples */
     nacre_shading_path path;      /* resolved: FRAGMENT or COMPUTE */
     bool embedded;                /* draws into the application's frame only (frames_in_flight > 0) */
@@ -283,6 +285,13 @@ int nacre_band_sweeps(const nacre_object *o);
  * after the steps of a frame. */
 void nacre_record_lightmap_step(nacre_renderer *r, nacre_object *o, int step);
 void nacre_record_lightmaps_done(nacre_renderer *r);
+
+/* pass_rows.c: the frame's band of composite rows (nacre_frame_desc rows), checked against the
+ * drawn size; its area (the render area and scissor of the camera passes); and, for a band on
+ * the compute path, the clear of the colour's band rows alone (the rest kept). */
+nacre_result nacre_rows_set(nacre_renderer *r, const nacre_frame_desc *frame, nacre_error *err);
+VkRect2D nacre_rows_area(const nacre_renderer *r);
+void nacre_rows_clear_color(nacre_renderer *r);
 
 /* stage.c: light maps built over several frames. A replacement object, built beside object i
  * (its own stats until it is committed). */

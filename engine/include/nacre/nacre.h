@@ -201,7 +201,14 @@ typedef struct nacre_frame_desc {
      * would make; the rest of the image is unspecified. 0 or 1: every pixel. Outside 0..1: an
      * error. nacre_renderer_render only (not nacre_renderer_record). */
     float pixel_scale;
+    /* A band of the drawn rows (a viewer spreading a heavy frame over several): with row_count > 0
+     * only rows row_first .. row_first + row_count - 1 of the drawn pixels are drawn and the others
+     * keep what the frames before left there, so the bands of one view, drawn in any order, make
+     * its whole picture bit for bit. row_first a multiple of NACRE_FRAME_ROW_ALIGN, row_count too
+     * unless the band ends at the last drawn row. 0: every row. nacre_renderer_render only. */
+    uint32_t row_first, row_count;
 } nacre_frame_desc;
+enum { NACRE_FRAME_ROW_ALIGN = 8 }; /* the composite's workgroup rows */
 
 /* The camera's column-major view-projection (Vulkan clip space, y down, depth 0..1) and eye
  * position for a mesh's bounds: what the renderer uses, for tools that need the same view. */
