@@ -74,12 +74,12 @@ static void gpu_finish(gpu *g)
     if (g->pool) vkDestroyCommandPool(g->dev, g->pool, NULL);
 }
 
-/* One pass over the renderer's image; with `out`, its result read back as float RGBA. The
- * pass's GPU time in *ms. */
-static bool run_pass(gpu *g, view_tone *t, nacre_renderer *r, nacre_image *out, double *ms)
+/* One pass over the renderer's image (`held`: marked as being redrawn); with `out`, its result
+ * read back as float RGBA. The pass's GPU time in *ms. */
+static bool run_pass(gpu *g, view_tone *t, nacre_renderer *r, nacre_image *out, double *ms, bool held)
 {
     nacre_vk_image_info c = nacre_renderer_vk_color(r);
-    view_source in = {c.image, c.layout, c.format, c.width, c.height, 0}, res;
+    view_source in = {c.image, c.layout, c.format, c.width, c.height, 0, held}, res;
     nacre_error err = {0};
     VkCommandBufferBeginInfo bi = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
                                    .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
@@ -160,7 +160,7 @@ static void test_tone_pass(nacre_context *ctx)
             t.op = (nacre_tonemap)op, t.exposure = evs[e];
             nacre_image gpu_img = {0}, cpu = {W, H, malloc((size_t)W * H * 4 * sizeof(float))};
             double ms;
-            CHECK(cpu.rgba && run_pass(&g, &t, r, &gpu_img, &ms));
+            CHECK(cpu.rgba && run_pass(&g, &t, r, &gpu_img, &ms, false));
             if (!cpu.rgba || !gpu_img.rgba) break;
             memcpy(cpu.rgba, lin.rgba, (size_t)W * H * 4 * sizeof(float));
             nacre_image_tonemap(&cpu, (nacre_tonemap)op, evs[e]);
@@ -177,6 +177,22 @@ static void test_tone_pass(nacre_context *ctx)
             nacre_image_free(&gpu_img), nacre_image_free(&cpu);
         }
     CHECK(peak > 4);
+    /* Held (the viewer's bands under way, bands.h): the last picture it made, not the
+     * renderer's image as it is now (another view). */
+    nacre_image before = {0}, held = {0}, now = {0};
+    nacre_frame_desc turned = f;
+    turned.camera.yaw_deg = 120;
+    double held_ms;
+    ok = ok && run_pass(&g, &t, r, &before, &held_ms, false) && nacre_renderer_render(r, &turned, &err) == NACRE_OK &&
+         run_pass(&g, &t, r, &held, &held_ms, true) && run_pass(&g, &t, r, &now, &held_ms, false);
+    CHECK_MSG(ok, "held: %s", err.message);
+    if (ok) {
+        double kept = rt_max_diff(&held, &before), moved = rt_max_diff(&now, &before);
+        CHECK_MSG(kept == 0 && moved > 0.01, "held: the last picture kept (diff %g; the new view's differs by %g)", kept,
+                  moved);
+        printf("held: the last picture shown (diff %g), the new view's once fed (diff %g)\n", kept, moved);
+    }
+    nacre_image_free(&before), nacre_image_free(&held), nacre_image_free(&now);
     nacre_renderer_destroy(r), r = NULL;
     /* The cost at a window's size: 1280 x 800 (1024000 pixels), the median of 9 passes. */
     ok = ok && nacre_renderer_create(ctx, &(nacre_renderer_desc){.material = m, .mesh = mesh, .width = 1280, .height = 800},
@@ -186,7 +202,7 @@ static void test_tone_pass(nacre_context *ctx)
     for (int op = 0; ok && op < 4; ++op) {
         double ms[9];
         t.op = (nacre_tonemap)op, t.exposure = 0;
-        for (int i = 0; ok && i < 9; ++i) ok = run_pass(&g, &t, r, NULL, &ms[i]);
+        for (int i = 0; ok && i < 9; ++i) ok = run_pass(&g, &t, r, NULL, &ms[i], false);
         if (!ok) break;
         qsort(ms, 9, sizeof ms[0], cmp_double);
         printf("tone pass at 1280x800, %-7s: median %.2f ms of GPU time (min %.2f, max %.2f; the copy in and the "

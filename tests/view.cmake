@@ -21,6 +21,9 @@ target_include_directories(test_view_look PRIVATE ${PROJECT_SOURCE_DIR}/tools/vi
 # The viewer's adaptive render scale and pipeline-cache folder (tools/view/responsive.c, no window).
 nacre_add_test(NAME test_view_scale SOURCES test_view_scale.c ${PROJECT_SOURCE_DIR}/tools/view/responsive.c CPU)
 target_include_directories(test_view_scale PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+# The viewer's bands of rows for heavy full-resolution pictures (tools/view/bands.c, no window).
+nacre_add_test(NAME test_view_bands SOURCES test_view_bands.c ${PROJECT_SOURCE_DIR}/tools/view/bands.c CPU)
+target_include_directories(test_view_bands PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 
 # nacre view (tools/view/view.cmake builds it when GLFW and ImGui are found).
 if(TARGET nacre_imgui_wrap)

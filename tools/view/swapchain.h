@@ -55,6 +55,7 @@ typedef struct view_source {
     VkImageLayout layout;
     VkFormat format;
     uint32_t width, height, layer;
+    bool held;                  /* being redrawn (in bands): the tone pass shows the last picture it made */
 } view_source;
 
 typedef void (*view_draw_fn)(VkCommandBuffer cmd, void *user);

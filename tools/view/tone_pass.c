@@ -101,6 +101,10 @@ static nacre_result ensure_image(view_tone *t, uint32_t w, uint32_t h, nacre_err
 nacre_result view_tone_record(view_tone *t, VkCommandBuffer cmd, const view_source *in, view_source *out,
                               nacre_error *err)
 {
+    if (in->held) { /* its image keeps the last complete picture, toned */
+        *out = (view_source){t->image, VK_IMAGE_LAYOUT_GENERAL, TONE_FORMAT, t->width, t->height, 0, false};
+        return NACRE_OK;
+    }
     nacre_result r = ensure_image(t, in->width, in->height, err);
     if (r) return r;
     const VkPipelineStageFlags T = VK_PIPELINE_STAGE_TRANSFER_BIT, C = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
@@ -126,7 +130,7 @@ nacre_result view_tone_record(view_tone *t, VkCommandBuffer cmd, const view_sour
     vkCmdPushConstants(cmd, t->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, (in->width + 7) / 8, (in->height + 7) / 8, 1);
     /* The swapchain's blit reads it next (its own barrier waits on all commands' writes). */
-    *out = (view_source){t->image, VK_IMAGE_LAYOUT_GENERAL, TONE_FORMAT, in->width, in->height, 0};
+    *out = (view_source){t->image, VK_IMAGE_LAYOUT_GENERAL, TONE_FORMAT, in->width, in->height, 0, false};
     return NACRE_OK;
 }
 

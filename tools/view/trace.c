@@ -53,6 +53,7 @@ static void frame_line(FILE *out, size_t i, const view_trace_frame *f)
         if (f->phase_ms[p] >= 0.5f) fprintf(out, " %s %.0f", PHASES[p], f->phase_ms[p]), rest -= f->phase_ms[p];
     fprintf(out, ", other %.0f", rest > 0 ? rest : 0);
     if (f->scale > 0 && f->scale < 1) fprintf(out, ", at scale %.3g", f->scale);
+    if (f->row_count) fprintf(out, ", rows %u+%u", f->row_first, f->row_count);
     if (f->passes[0]) fprintf(out, " (GPU %.0f ms: %s)", f->gpu_ms, f->passes);
     fputc('\n', out);
 }

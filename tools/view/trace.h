@@ -6,6 +6,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #define VIEW_TRACE_BUDGET_MS 500.0
@@ -25,6 +26,7 @@ typedef struct view_trace_frame {
     char passes[96];                /* the engine passes that ran */
     float scale;                    /* the engine frame's pixel_scale (0: no engine frame) */
     bool interacting;               /* the user (or --orbit) was dragging */
+    uint32_t row_first, row_count;  /* the engine frame's band of rows (bands.h; count 0: all) */
 } view_trace_frame;
 
 typedef struct view_trace {

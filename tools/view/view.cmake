@@ -19,6 +19,7 @@ target_sources(nacre_cli PRIVATE
   view/trace.c
   view/responsive.c
   view/viewer_pace.c
+  view/bands.c
   view/playback.c
   view/document.c
   view/apply.c

@@ -2,6 +2,7 @@
 #ifndef NACRE_VIEW_STATE_H
 #define NACRE_VIEW_STATE_H
 
+#include "bands.h"
 #include "builder.h"
 #include "camera.h"
 #include "document.h"
@@ -82,6 +83,10 @@ typedef struct view_state {
      * screen, and until when the user counts as interacting (drags, wheel, a widget held). */
     view_scale scale;
     float drawn_scale;
+    /* A heavy full-resolution picture drawn in bands (bands.h), the last complete one shown
+     * meanwhile; band_restart: a light-map build ended under the bands (they start again). */
+    view_bands bands;
+    bool band_restart;
     double interact_until;
     int orbited;                   /* --orbit frames done */
 

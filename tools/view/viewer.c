@@ -198,12 +198,14 @@ static bool engine_frame(view_state *v)
     nacre_error err = {0};
     bool interacting; /* fewer pixels meanwhile, so a heavy composite keeps answering */
     fd.pixel_scale = viewer_pace_scale(v, &interacting);
+    viewer_pace_band(v, &fd);
     double t0 = nacre_now_ms();
     if (nacre_renderer_render(v->renderer, &fd, &err) != NACRE_OK) {
         view_doc_render_failed(&v->doc, err.message);
         return false;
     }
     v->last_render_ms = nacre_now_ms() - t0;
+    bool complete = viewer_pace_banded(v, &fd);
     /* Which passes ran this frame: their run counts moved. */
     const nacre_stats *s = nacre_renderer_stats(v->renderer);
     double gpu = 0;
@@ -214,7 +216,7 @@ static bool engine_frame(view_state *v)
     }
     v->last_gpu_ms = gpu;
     viewer_pace_drawn(v, s, fd.pixel_scale, interacting, t0);
-    v->have_frame = true;
+    v->have_frame |= complete;
     /* A build under way: the next frames go on with it. */
     v->staged = nacre_renderer_refining(v->renderer, &v->lm_done, &v->lm_total);
     v->need_render = v->staged;
@@ -401,7 +403,7 @@ static int frame_loop(view_state *v)
     bool announced = false;
     for (;;) {
         bool building = view_builder_busy(&v->builder);
-        bool busy = v->beat || v->play.playing || v->need_render || v->refining || v->staged || building || v->doc.want_renderer || v->scene.want_renderer ||
+        bool busy = v->beat || v->play.playing || v->need_render || v->bands.active || v->refining || v->staged || building || v->doc.want_renderer || v->scene.want_renderer ||
                     v->ui_frames > 0 || v->shot || v->window_shot ||
                     v->size_changed_at > 0 || viewer_pace_reduced(v) || (v->doc.message[0] && nacre_now_ms() - v->doc.message_at > 6500);
         wait_events(v, busy);
@@ -506,11 +508,11 @@ static int frame_loop(view_state *v)
             refine(v);
             view_trace_add(&v->trace, VIEW_PHASE_REFINE, nacre_now_ms() - t0);
         }
-        if (v->need_render || !v->have_frame) engine_frame(v); /* the light maps' refine: take_built */
+        if (v->need_render || !v->have_frame || v->bands.active) engine_frame(v); /* the light maps' refine: take_built */
 
         /* Copy to the window, panel over it. */
         view_source src = {0};
-        if (v->renderer && v->have_frame) {
+        if (v->renderer && (v->have_frame || v->bands.active)) {
             nacre_vk_image_info info = nacre_renderer_vk_color(v->renderer);
             uint32_t layer = 0;
             /* The renderer may be older than the edit (a rebuild pending or failed). */
@@ -523,12 +525,14 @@ static int frame_loop(view_state *v)
                 if (lm.image) info = lm, layer = (uint32_t)show;
             }
             viewer_pace_source(v, &info);
-            src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer};
+            src = (view_source){info.image, info.layout, info.format, info.width, info.height, layer, false};
+            src.held = v->bands.active && show < 0; /* the bands' picture is shown once complete */
         }
         bool last = o->frames && v->frames + 1 >= (unsigned)o->frames;
         /* Shots (the window's and the engine's) and --frames wait for the light maps to be complete; a playing animation rebuilds
          * them every frame (each pose), so there the frame as shown is the one. */
-        const bool settled = !v->refining && !view_builder_busy(&v->builder) && (!v->staged || v->play.playing) && !viewer_pace_reduced(v);
+        const bool settled = !v->refining && !view_builder_busy(&v->builder) && (!v->staged || v->play.playing) && !viewer_pace_reduced(v) &&
+                             !v->bands.active;
         bool want_shot = v->window_shot || (last && o->window_shot && settled);
         nacre_image shot = {0};
         nacre_error err = {0};

@@ -32,14 +32,39 @@ float viewer_pace_scale(view_state *v, bool *interacting)
     return view_scale_next(&v->scale, *interacting && !v->opts->fixed_scale, VIEW_INTERACTIVE_MS);
 }
 
+/* The share of the rows the last engine frame drew (1: all). */
+static float band_share(const view_state *v)
+{
+    const view_trace_frame *f = &v->trace.now;
+    return f->row_count && v->bands.drawn_h ? (float)f->row_count / (float)v->bands.drawn_h : 1.0f;
+}
+
+void viewer_pace_band(view_state *v, nacre_frame_desc *fd)
+{
+    /* Something besides the view changed the picture: a new request (not a build's next step). */
+    bool changed = (v->need_render && !v->staged) || v->band_restart;
+    bool whole = v->beat || v->play.playing; /* each frame a new pose */
+    view_bands_plan(&v->bands, v->renderer, fd, nacre_renderer_vk_color(v->renderer).height, changed, whole);
+    v->band_restart = false;
+    v->trace.now.row_first = fd->row_first, v->trace.now.row_count = fd->row_count;
+}
+
+bool viewer_pace_banded(view_state *v, const nacre_frame_desc *fd)
+{
+    bool done = view_bands_drawn(&v->bands, fd, v->last_render_ms);
+    /* A build that published under the bands: the rows drawn before hold the older maps. */
+    if (v->staged && !nacre_renderer_refining(v->renderer, NULL, NULL)) v->band_restart = v->bands.active;
+    return done;
+}
+
 void viewer_pace_drawn(view_state *v, const nacre_stats *s, float scale, bool interacting, double t0)
 {
     char *ran = v->trace.now.passes;
     size_t len = 0, cap = sizeof v->trace.now.passes;
     for (uint32_t i = 0; i < s->pass_count && i < NACRE_STATS_MAX_PASSES; ++i) {
         if (!v->pass_ran[i]) continue;
-        if (!strcmp(s->passes[i].name, "composite")) /* a picture drawn: timed */
-            view_scale_note(&v->scale, (float)v->last_render_ms, scale);
+        if (!strcmp(s->passes[i].name, "composite")) /* a picture drawn: timed, a band as its share of rows */
+            view_scale_note(&v->scale, (float)v->last_render_ms, scale * sqrtf(band_share(v)));
         int n = len < cap ? snprintf(ran + len, cap - len, "%s%s", len ? " " : "", s->passes[i].name) : 0;
         if (n > 0) len += (size_t)n;
     }

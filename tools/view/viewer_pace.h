@@ -16,6 +16,10 @@ float viewer_pace_scale(view_state *v, bool *interacting);
 /* After the engine frame drawn at `scale`: its time noted (when it drew a picture), the passes
  * that ran and its phase into the trace. */
 void viewer_pace_drawn(view_state *v, const nacre_stats *s, float scale, bool interacting, double t0);
+/* Around an engine frame at full resolution: its band of rows (bands.h) before, and after it
+ * whether the picture is complete (the window shows the last complete one until then). */
+void viewer_pace_band(view_state *v, nacre_frame_desc *fd);
+bool viewer_pace_banded(view_state *v, const nacre_frame_desc *fd);
 /* The part of the engine's colour image that holds the picture (all of it at scale 1). */
 void viewer_pace_source(const view_state *v, nacre_vk_image_info *info);
 
