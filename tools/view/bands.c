@@ -10,7 +10,8 @@ void view_bands_plan(view_bands *b, const void *renderer, nacre_frame_desc *fd, 
 {
     fd->row_first = fd->row_count = 0;
     b->drawn_h = height;
-    if (renderer != b->renderer) b->renderer = renderer, b->row_ms = 0, b->active = false;
+    if (renderer != b->renderer)
+        b->renderer = renderer, b->row_ms = b->picture_ms = 0, b->last_rows = 0, b->active = false;
     if (reduced(fd) || whole || height <= NACRE_FRAME_ROW_ALIGN) {
         b->active = false;
         return;
@@ -18,9 +19,11 @@ void view_bands_plan(view_bands *b, const void *renderer, nacre_frame_desc *fd, 
     if (b->active && (changed || b->height != height || memcmp(fd, &b->view, sizeof *fd) != 0)) b->active = false;
     if (!b->active) {
         if (b->row_ms > 0 && b->row_ms * height <= VIEW_BAND_BUDGET_MS) return; /* light enough: whole */
-        b->active = true, b->next = 0, b->height = height, b->view = *fd;
+        b->active = true, b->next = 0, b->height = height, b->view = *fd; /* what was learned stays */
     }
-    double fit = b->row_ms > 0 ? VIEW_BAND_TARGET_MS / b->row_ms : VIEW_BAND_PROBE_ROWS;
+    double rate = b->row_ms > b->picture_ms ? b->row_ms : b->picture_ms;
+    double fit = rate > 0 ? VIEW_BAND_TARGET_MS / rate : VIEW_BAND_PROBE_ROWS;
+    if (!b->row_ms && b->last_rows && fit > 2.0 * b->last_rows) fit = 2.0 * b->last_rows; /* a slow start */
     uint32_t rows = fit >= height ? height : (uint32_t)fit / NACRE_FRAME_ROW_ALIGN * NACRE_FRAME_ROW_ALIGN;
     if (rows < NACRE_FRAME_ROW_ALIGN) rows = NACRE_FRAME_ROW_ALIGN;
     if (rows >= height - b->next) rows = height - b->next;
@@ -34,11 +37,15 @@ void view_bands_plan(view_bands *b, const void *renderer, nacre_frame_desc *fd, 
 bool view_bands_drawn(view_bands *b, const nacre_frame_desc *fd, double ms)
 {
     if (reduced(fd)) return true; /* a drag's frames: their cost is the adaptive scale's */
-    uint32_t rows = fd->row_count ? fd->row_count : b->drawn_h;
-    if (rows && ms > 0) b->row_ms = ms / rows;
-    if (!fd->row_count) return true;
+    if (!fd->row_count) { /* a whole frame */
+        if (b->drawn_h && ms > 0) b->row_ms = ms / b->drawn_h;
+        return true;
+    }
+    double rate = ms / fd->row_count;
+    if (rate > b->picture_ms) b->picture_ms = rate;
+    b->last_rows = fd->row_count;
     b->next = fd->row_first + fd->row_count;
     if (b->next < b->height) return false;
-    b->active = false;
+    b->active = false, b->row_ms = b->picture_ms, b->picture_ms = 0;
     return true;
 }

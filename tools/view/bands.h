@@ -12,11 +12,16 @@
 
 #define VIEW_BAND_BUDGET_MS 250.0  /* a full-resolution frame over this is drawn in bands */
 #define VIEW_BAND_TARGET_MS 150.0  /* what each band aims at */
-#define VIEW_BAND_PROBE_ROWS 64u   /* a new renderer's first band: its cost per row unknown */
+#define VIEW_BAND_PROBE_ROWS 64u   /* a new renderer's first band: its cost per row unknown; the next
+                                      at most twice the one before until a picture is complete */
 
 typedef struct view_bands {
     const void *renderer;       /* whose cost per row is known */
-    double row_ms;              /* a full-resolution row's cost (the last frame's ms over its rows); 0: unknown */
+    /* A full-resolution row's cost: of the last complete picture (a whole frame's mean, or its
+     * bands' heaviest: the mesh's rows cost more than the background's); 0: unknown. */
+    double row_ms;
+    double picture_ms;          /* the heaviest row cost of the bands since (a restart keeps it) */
+    uint32_t last_rows;         /* the last band's rows: without row_ms, each band at most twice it */
     bool active;                /* a picture under way in bands: the window shows the last complete one */
     uint32_t next, height;      /* the next band's first row, of the rows the bands draw */
     uint32_t drawn_h;           /* the rows of the frame planned last */
