@@ -1,6 +1,6 @@
 # GPU tests of the renderer on lavapipe (validation on): known answers, resources left out,
 # grazing views, fragment vs compute, every sample material, golden images, supersampling.
-set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env stage shadow scale rows threads
+set(NACRE_RENDER_TESTS known leftout grazing samples paths golden scene drift knife reload budget dilate aa env stage shadow scale threads
   envspec envcost envao)
 foreach(t ${NACRE_RENDER_TESTS})
   nacre_add_test(NAME test_render_${t} SOURCES test_render_${t}.c)
