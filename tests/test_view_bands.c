@@ -64,6 +64,7 @@ static void test_heavy(void)
     check_cover(first, count, n, 480, "uniform");
     for (int i = 0; i < n; ++i) CHECK_MSG(ms[i] <= VIEW_BAND_TARGET_MS, "band %d: %.0f ms", i, ms[i]);
     CHECK_MSG(count[0] == VIEW_BAND_PROBE_ROWS && count[1] == 104, "probe %u, then %u", count[0], count[1]);
+    CHECK_MSG(b.bands == 5 && b.bands_ms > 671 && b.bands_ms < 673, "counted: %u bands, %.1f ms", b.bands, b.bands_ms);
     CHECK(!b.active);
     /* The same renderer again: its cost is known, no probe. */
     n = picture(&b, &r1, 480, 1.4, false, first, count, ms, 64);

@@ -20,6 +20,7 @@ void view_bands_plan(view_bands *b, const void *renderer, nacre_frame_desc *fd, 
     if (!b->active) {
         if (b->row_ms > 0 && b->row_ms * height <= VIEW_BAND_BUDGET_MS) return; /* light enough: whole */
         b->active = true, b->next = 0, b->height = height, b->view = *fd; /* what was learned stays */
+        b->bands = 0, b->bands_ms = 0;
     }
     double rate = b->row_ms > b->picture_ms ? b->row_ms : b->picture_ms;
     double fit = rate > 0 ? VIEW_BAND_TARGET_MS / rate : VIEW_BAND_PROBE_ROWS;
@@ -44,6 +45,7 @@ bool view_bands_drawn(view_bands *b, const nacre_frame_desc *fd, double ms)
     double rate = ms / fd->row_count;
     if (rate > b->picture_ms) b->picture_ms = rate;
     b->last_rows = fd->row_count;
+    b->bands++, b->bands_ms += ms;
     b->next = fd->row_first + fd->row_count;
     if (b->next < b->height) return false;
     b->active = false, b->row_ms = b->picture_ms, b->picture_ms = 0;

@@ -25,6 +25,8 @@ typedef struct view_bands {
     bool active;                /* a picture under way in bands: the window shows the last complete one */
     uint32_t next, height;      /* the next band's first row, of the rows the bands draw */
     uint32_t drawn_h;           /* the rows of the frame planned last */
+    uint32_t bands;             /* of the picture under way (or the last complete one) */
+    double bands_ms;            /* their frames' ms together */
     nacre_frame_desc view;      /* the frame the bands draw (rows zero) */
 } view_bands;
 

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "imgui_wrap.h"
+#include "console.h"
 #include "nacre/util.h"
 #include "viewer_pace.h"
 
@@ -52,6 +53,9 @@ void viewer_pace_band(view_state *v, nacre_frame_desc *fd)
 bool viewer_pace_banded(view_state *v, const nacre_frame_desc *fd)
 {
     bool done = view_bands_drawn(&v->bands, fd, v->last_render_ms);
+    if (done && fd->row_count && v->trace.on)
+        view_log("trace: a full-resolution picture in %u bands, %.0f ms of engine frames", v->bands.bands,
+                 v->bands.bands_ms);
     /* A build that published under the bands: the rows drawn before hold the older maps. */
     if (v->staged && !nacre_renderer_refining(v->renderer, NULL, NULL)) v->band_restart = v->bands.active;
     return done;
