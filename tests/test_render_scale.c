@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "nacre/scene.h"
 #include "render_util.h"
 #include "testlib.h"
 
@@ -82,14 +83,23 @@ static bool draw(nacre_renderer *r, const nacre_frame_desc *f, nacre_image *out)
     return ok;
 }
 
-static void check_rows(nacre_context *ctx, const nacre_material *m, const nacre_mesh *mesh, nacre_shading_path path,
-                       const char *label)
+/* With `second`, a scene of two objects (the heart and that mesh through it: depth between
+ * objects, and on the compute path a G-buffer pass and a composite each). */
+static void check_rows(nacre_context *ctx, const nacre_material *m, const nacre_mesh *mesh, const nacre_mesh *second,
+                       nacre_shading_path path, const char *label)
 {
     nacre_frame_desc f = {.camera = {.yaw_deg = 30, .pitch_deg = 10}}, other = {.camera = {.yaw_deg = 200, .pitch_deg = -20}};
     nacre_image full = {0}, before = {0}, img = {0}, half = {0};
     nacre_renderer *r = NULL;
     nacre_error err = {0};
-    if (!rt_render(ctx, m, mesh, W, H, path, &f, &full, &r) || !draw(r, &other, &before)) goto done;
+    nacre_scene_object obj[2] = {{.name = "heart", .mesh = (nacre_mesh *)mesh, .material = (nacre_material *)m},
+                                 {.name = "second", .mesh = (nacre_mesh *)second, .material = (nacre_material *)m}};
+    nacre_scene scene = {.objects = obj, .object_count = 2};
+    nacre_renderer_desc rd = {.scene = &scene, .width = W, .height = H, .path = path};
+    bool made = second ? nacre_renderer_create(ctx, &rd, &r, &err) == NACRE_OK && draw(r, &f, &full)
+                       : rt_render(ctx, m, mesh, W, H, path, &f, &full, &r);
+    CHECK_MSG(made, "%s: %s", label, err.message);
+    if (!made || !draw(r, &other, &before)) goto done;
     CHECK_MSG(rows_diff(&full, &before, 0, H) > 0.01, "%s: the two views differ", label);
     /* Out of order; after the first band, the rows outside it are still the other view's. */
     const uint32_t bands[][2] = {{32, 16}, {0, 16}, {48, 4}, {16, 16}};
@@ -141,8 +151,16 @@ static void test_scale(nacre_context *ctx)
     if (rt_load("materials/heart.json", "heart", &m, &mesh)) {
         check_path(ctx, m, mesh, NACRE_PATH_FRAGMENT, "fragment");
         check_path(ctx, m, mesh, NACRE_PATH_COMPUTE, "compute");
-        check_rows(ctx, m, mesh, NACRE_PATH_FRAGMENT, "fragment");
-        check_rows(ctx, m, mesh, NACRE_PATH_COMPUTE, "compute");
+        check_rows(ctx, m, mesh, NULL, NACRE_PATH_FRAGMENT, "fragment");
+        check_rows(ctx, m, mesh, NULL, NACRE_PATH_COMPUTE, "compute");
+        nacre_material *m2 = NULL;
+        nacre_mesh *sphere = NULL;
+        if (rt_load("materials/heart.json", "sphere", &m2, &sphere)) {
+            check_rows(ctx, m, mesh, sphere, NACRE_PATH_FRAGMENT, "two objects, fragment");
+            check_rows(ctx, m, mesh, sphere, NACRE_PATH_COMPUTE, "two objects, compute");
+        }
+        nacre_material_destroy(m2);
+        nacre_mesh_destroy(sphere);
     }
     nacre_material_destroy(m);
     nacre_mesh_destroy(mesh);
