@@ -31,6 +31,9 @@ nacre_cli_test(test_phys_truth)
 # The knife-edge widths of a derived medium against Cycles' (tests/test_knife_cycles.c); skips
 # (77) without Blender.
 nacre_cli_test(test_knife_cycles)
+# The slab's reflectance against the light's angle, nacre against Cycles and the closed form
+# (tests/test_angle_cycles.c); skips (77) without Blender.
+nacre_cli_test(test_angle_cycles)
 # nacre phys --ground and --scene-out (tests/test_phys_ground.c): the floor and the sphere's
 # shadow on it in nacre's scene (runs everywhere) and in Cycles (skips (77) without Blender).
 nacre_cli_test(test_phys_ground)

@@ -23,7 +23,7 @@ nacre_label(unit install test_cases bench_shard test_ref_gpu_split check_layers 
 nacre_label(gpu cli cli_look cli_scene cli_cost cli_anim bench_quick bench_env test_embed test_stability_hostile
   cli_lost_fault cli_lost_tmpfs cli_lost_interrupt cli_lost_caps)
 nacre_label(x11 test_view_shot test_view_reload test_view_cli test_view_scene test_embed_window)
-nacre_label(phys test_phys test_phys_env test_phys_truth test_phys_ground test_knife_cycles test_fit bench_phys cli_unwrap)
+nacre_label(phys test_phys test_phys_env test_phys_truth test_phys_ground test_knife_cycles test_angle_cycles test_fit bench_phys cli_unwrap)
 nacre_label(slurm bench_slurm)
 
 # The slow tier: each costs a minute or more of a 2-core machine, or starts a service or Blender,
@@ -36,6 +36,7 @@ set(NACRE_SLOW_TESTS
   test_phys_truth  # the ground truth in Cycles; its refusals and test_optics's closed forms stay fast
   test_phys_ground # Cycles' floor and nacre's scene of it; test_render_shadow holds nacre's shadows
   test_knife_cycles # Cycles' knife edge through a medium; test_blur_law holds nacre's widths on GPU and reference
+  test_angle_cycles # Cycles' slab at five light angles; test_optics holds the closed forms on the CPU
   test_fit         # fits against Cycles; test_fit_search tests the search on the CPU
   bench_phys       # the bench's error against Cycles
   cli_unwrap       # Blender's unwrap; the engine's own charts face the same checks in test_lightmap_uv
