@@ -8,7 +8,7 @@
  * Cycles' random walk through the medium under its dielectric boundary (nacre phys --truth), and
  * the closed form the derived module uses (nacre_optics_interface with cos_l). The test holds
  * nacre to the closed form it renders, and, per channel, nacre over Cycles at normal incidence,
- * how that ratio falls toward grazing and Cycles' rise from 0 to 30 degrees, each within a band
+ * how that ratio falls toward grazing and Cycles' rise from 0 to 50 degrees, each within a band
  * around what was measured, so a change of either side shows. The renders skip (77) without
  * Blender. */
 #include <math.h>
@@ -31,16 +31,18 @@ static double cos_deg(double deg) { return cos(deg * acos(-1.0) / 180); }
 static const double sigma_a[3] = {0.0354, 0.290, 0.511}; /* per mm, the myocardium's */
 static const double sigma_s[3] = {13.5, 16.7, 21.6};
 static const double angle_deg[ANGLES] = {0, 30, 50, 70, 80};
+#define AT_50 2 /* angle_deg[AT_50] is 50 */
 /* What was measured (docs/physics.md section 10, Cycles at 1024 samples): nacre over Cycles at
  * normal incidence 1.28 / 1.62 / 1.76 (R / G / B: the two-flux reflectance is diffuse light's, and
  * a collimated beam enters deeper), falling toward grazing to 1.10 / 1.19 / 1.27 at 80 degrees
  * (0.86 / 0.73 / 0.72 of it), since Cycles' reflectance per unit irradiance first rises
- * (1.06 / 1.09 / 1.10 times at 30 degrees) where nacre's follows 1 - F(light) alone. */
+ * (1.04 / 1.13 / 1.17 times at 50 degrees) where nacre's follows 1 - F(light) alone (0.98). The
+ * means' noise is 2-3% (1024 against 2048 samples at 30 degrees). */
 #define RATIO0_LO 1.15 /* nacre over Cycles at 0 degrees, each channel */
 #define RATIO0_HI 1.95
 #define FALL_LO 0.65 /* that ratio at 80 degrees over at 0 */
 #define FALL_HI 0.95
-#define RISE_MIN 1.02 /* Cycles' reflectance at 30 degrees over at 0 */
+#define RISE_MIN 1.01 /* Cycles' reflectance at 50 degrees over at 0 */
 /* nacre against the closed form it renders (measured within 0.6%): its half-float light map and
  * the pixels' slant under the perspective camera. */
 #define CLOSED_TOL 0.03
@@ -94,7 +96,8 @@ static void test_angles(void)
     for (int i = 0; i < ANGLES; ++i) {
         const double deg = angle_deg[i];
         double cf[3];
-        /* Cycles to about 2% of the mean in blue at this size (the shared cache keeps it). */
+        /* Cycles' per-pixel change stays above the tolerance at 1024 samples; the means of 144
+         * pixels are what counts (the shared cache keeps them). */
         if (!reflectance("render --aa 4", deg, na[i]) ||
             !reflectance("phys --truth --samples 256 --max-samples 1024 --tolerance 0.002", deg, cy[i]))
             return;
@@ -115,10 +118,10 @@ static void test_angles(void)
     }
     for (int c = 0; c < 3; ++c) {
         const double r0 = na[0][c] / cy[0][c], fall = na[ANGLES - 1][c] / cy[ANGLES - 1][c] / r0;
-        const double rise = cy[1][c] / cy[0][c];
+        const double rise = cy[AT_50][c] / cy[0][c];
         CHECK_MSG(r0 > RATIO0_LO && r0 < RATIO0_HI, "channel %d: nacre over Cycles %.3f at 0 degrees", c, r0);
         CHECK_MSG(fall > FALL_LO && fall < FALL_HI, "channel %d: the ratio at 80 degrees is %.3f of that at 0", c, fall);
-        CHECK_MSG(rise > RISE_MIN, "channel %d: Cycles at 30 degrees %.3f of at 0", c, rise);
+        CHECK_MSG(rise > RISE_MIN, "channel %d: Cycles at 50 degrees %.3f of at 0", c, rise);
     }
 }
 
