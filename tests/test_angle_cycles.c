@@ -8,8 +8,9 @@
  * Cycles' random walk through the medium under its dielectric boundary (nacre phys --truth), and
  * the closed form the derived module uses (nacre_optics_interface with cos_l). The test holds
  * nacre to the closed form it renders, and, per channel, nacre over Cycles at normal incidence,
- * how that ratio falls toward grazing and Cycles' rise from 0 to 50 degrees, each within a band
- * around what was measured, so a change of either side shows. The renders skip (77) without
+ * how that ratio falls toward grazing and Cycles' rise from 0 to 50 degrees, and Cycles under a
+ * uniform sky against the diffuse closed form, each within a band around what was measured, so
+ * a change of either side shows. The renders skip (77) without
  * Blender. */
 #include <math.h>
 #include <stdio.h>
@@ -47,17 +48,17 @@ static const double angle_deg[ANGLES] = {0, 30, 50, 70, 80};
  * the pixels' slant under the perspective camera. */
 #define CLOSED_TOL 0.03
 
-static void write_slab(void)
+static void write_slab(const char *file, double ambient)
 {
     char text[2048];
     snprintf(text, sizeof text,
-             "{ \"nacre\": 1, \"name\": \"angle\", \"units\": \"mm\", \"ambient\": 0, \"ior\": %g, \"fresnel\": true,\n"
+             "{ \"nacre\": 1, \"name\": \"angle\", \"units\": \"mm\", \"ambient\": %g, \"ior\": %g, \"fresnel\": true,\n"
              "  \"specular\": { \"strength\": 0 },\n"
              "  \"layers\": [ { \"opacity\": 0, \"depth\": 0 },\n"
              "    { \"base\": [0, 0, 0], \"opacity\": 1, \"depth\": %g, \"sigma_a\": [%g, %g, %g], "
              "\"sigma_s\": [%g, %g, %g], \"g\": %g } ] }\n",
-             IOR, DEPTH_MM, sigma_a[0], sigma_a[1], sigma_a[2], sigma_s[0], sigma_s[1], sigma_s[2], G);
-    cr_write_file("angle.json", text);
+             ambient, IOR, DEPTH_MM, sigma_a[0], sigma_a[1], sigma_a[2], sigma_s[0], sigma_s[1], sigma_s[2], G);
+    cr_write_file(file, text);
 }
 
 /* Each channel's mean over the image's middle half, in both directions. */
@@ -72,39 +73,72 @@ static void mean_middle(const nacre_image *img, double out[3])
     }
 }
 
-/* Renders the slab lit from `deg` off the normal with `cmd` (render or phys --truth) and returns
- * each channel's reflectance: the mean radiance over cos(theta). */
-static bool reflectance(const char *cmd, double deg, double out[3])
+#define CYCLES "phys --truth --samples 256 --max-samples 1024 --tolerance 0.002"
+
+/* Renders `material` on the plane seen face on, lit from `light` (YAW,PITCH), with `cmd` (render
+ * or CYCLES) and returns each channel's mean radiance over the image's middle. */
+static bool mean_radiance(const char *cmd, const char *material, const char *light, double out[3])
 {
-    char args[4096], view[256];
-    snprintf(view, sizeof view, "--mesh plane --size %dx%d --view 0,0 --light %g,0", SIZE, SIZE, deg);
-    snprintf(args, sizeof args, "%s '%s' %s -o '%s'", cmd, cr_in_dir("angle.json"), view, cr_in_dir("out.exr"));
+    char args[4096];
+    snprintf(args, sizeof args, "%s '%s' --mesh plane --size %dx%d --view 0,0 --light %s -o '%s'", cmd,
+             cr_in_dir(material), SIZE, SIZE, light, cr_in_dir("out.exr"));
     int rc = cr_run("", args);
-    CHECK_MSG(rc == 0, "%s at %g degrees: %s", cmd, deg, cr_slurp("err"));
+    CHECK_MSG(rc == 0, "%s of %s lit from %s: %s", cmd, material, light, cr_slurp("err"));
     nacre_image img = {0};
     if (rc || !cr_read_image("out.exr", &img)) return false;
     mean_middle(&img, out);
     nacre_image_free(&img);
+    return true;
+}
+
+/* The slab lit from `deg` off the normal: each channel's reflectance, the mean radiance over
+ * cos(theta). */
+static bool reflectance(const char *cmd, double deg, double out[3])
+{
+    char light[64];
+    snprintf(light, sizeof light, "%g,0", deg);
+    if (!mean_radiance(cmd, "angle.json", light, out)) return false;
     for (int c = 0; c < 3; ++c) out[c] /= cos_deg(deg);
     return true;
 }
 
+/* The two-flux reflectance of the slab's medium in channel c, on its black floor. */
+static double slab_R(int c)
+{
+    return nacre_optics_km_slab(sigma_a[c] * 1e3, sigma_s[c] * 1e3, G, DEPTH_MM * 1e-3).R;
+}
+
+/* The same slab under a uniform sky of radiance 1 (the light in the plane lights nothing):
+ * diffuse light, for which the two-flux closed form is written, so the level's error without the
+ * beam's. Measured: Cycles 0.87 / 0.77 / 0.75 of the closed form (the mapping's own excess,
+ * docs/physics.md 13.3, grown by the interface). */
+#define SKY_LO 0.65
+#define SKY_HI 0.95
+static void test_sky(void)
+{
+    write_slab("sky.json", 1);
+    double cy[3];
+    if (!mean_radiance(CYCLES, "sky.json", "0,90", cy)) return;
+    const double n = IOR, re = nacre_optics_diffuse_fresnel(n), ri = 1 - (1 - re) / (n * n);
+    for (int c = 0; c < 3; ++c) {
+        const double R = slab_R(c), want = (1 - nacre_optics_fresnel(1, n)) * (1 - re) * R / (n * n * (1 - ri * R));
+        fprintf(stderr, "sky, channel %d: Cycles %.4f, closed form %.4f (%.3f)\n", c, cy[c], want, cy[c] / want);
+        CHECK_MSG(cy[c] > SKY_LO * want && cy[c] < SKY_HI * want, "sky, channel %d: Cycles %.4f, closed form %.4f",
+                  c, cy[c], want);
+    }
+}
+
 static void test_angles(void)
 {
-    write_slab();
+    write_slab("angle.json", 0);
     double na[ANGLES][3], cy[ANGLES][3];
     for (int i = 0; i < ANGLES; ++i) {
         const double deg = angle_deg[i];
         double cf[3];
         /* Cycles' per-pixel change stays above the tolerance at 1024 samples; the means of 144
          * pixels are what counts (the shared cache keeps them). */
-        if (!reflectance("render --aa 4", deg, na[i]) ||
-            !reflectance("phys --truth --samples 256 --max-samples 1024 --tolerance 0.002", deg, cy[i]))
-            return;
-        for (int c = 0; c < 3; ++c) {
-            nacre_slab s = nacre_optics_km_slab(sigma_a[c] * 1e3, sigma_s[c] * 1e3, G, DEPTH_MM * 1e-3);
-            cf[c] = nacre_optics_interface(s.R, IOR, 1, cos_deg(deg));
-        }
+        if (!reflectance("render --aa 4", deg, na[i]) || !reflectance(CYCLES, deg, cy[i])) return;
+        for (int c = 0; c < 3; ++c) cf[c] = nacre_optics_interface(slab_R(c), IOR, 1, cos_deg(deg));
         const double *n = na[i], *y = cy[i];
         fprintf(stderr,
                 "angle %2.0f: nacre [%.4f %.4f %.4f], Cycles [%.4f %.4f %.4f], closed form [%.4f %.4f %.4f], "
@@ -130,8 +164,12 @@ int main(int argc, char **argv)
     argc = nt_init(argc, argv, "test_angle_cycles");
     cr_init("angle_cycles");
     bool blender = cr_on_path("blender");
-    if (blender) NT_RUN(test_angles);
-    else fprintf(stderr, "test_angle_cycles: no blender on PATH: skipped (tools/setup.sh installs it)\n");
+    if (blender) {
+        NT_RUN(test_angles);
+        NT_RUN(test_sky);
+    } else {
+        fprintf(stderr, "test_angle_cycles: no blender on PATH: skipped (tools/setup.sh installs it)\n");
+    }
     int rc = cr_finish("test_angle_cycles", nt_finish("test_angle_cycles"));
     return rc == 0 && !blender ? 77 : rc;
 }
