@@ -51,13 +51,14 @@ static const double angle_deg[ANGLES] = {0, 30, 50, 70, 80};
 static void write_slab(const char *file, double ambient)
 {
     char text[2048];
-    snprintf(text, sizeof text,
-             "{ \"nacre\": 1, \"name\": \"angle\", \"units\": \"mm\", \"ambient\": %g, \"ior\": %g, \"fresnel\": true,\n"
-             "  \"specular\": { \"strength\": 0 },\n"
-             "  \"layers\": [ { \"opacity\": 0, \"depth\": 0 },\n"
-             "    { \"base\": [0, 0, 0], \"opacity\": 1, \"depth\": %g, \"sigma_a\": [%g, %g, %g], "
-             "\"sigma_s\": [%g, %g, %g], \"g\": %g } ] }\n",
-             ambient, IOR, DEPTH_MM, sigma_a[0], sigma_a[1], sigma_a[2], sigma_s[0], sigma_s[1], sigma_s[2], G);
+    snprintf(
+        text, sizeof text,
+        "{ \"nacre\": 1, \"name\": \"angle\", \"units\": \"mm\", \"ambient\": %g, \"ior\": %g, \"fresnel\": true,\n"
+        "  \"specular\": { \"strength\": 0 },\n"
+        "  \"layers\": [ { \"opacity\": 0, \"depth\": 0 },\n"
+        "    { \"base\": [0, 0, 0], \"opacity\": 1, \"depth\": %g, \"sigma_a\": [%g, %g, %g], "
+        "\"sigma_s\": [%g, %g, %g], \"g\": %g } ] }\n",
+        ambient, IOR, DEPTH_MM, sigma_a[0], sigma_a[1], sigma_a[2], sigma_s[0], sigma_s[1], sigma_s[2], G);
     cr_write_file(file, text);
 }
 
@@ -103,10 +104,7 @@ static bool reflectance(const char *cmd, double deg, double out[3])
 }
 
 /* The two-flux reflectance of the slab's medium in channel c, on its black floor. */
-static double slab_R(int c)
-{
-    return nacre_optics_km_slab(sigma_a[c] * 1e3, sigma_s[c] * 1e3, G, DEPTH_MM * 1e-3).R;
-}
+static double slab_R(int c) { return nacre_optics_km_slab(sigma_a[c] * 1e3, sigma_s[c] * 1e3, G, DEPTH_MM * 1e-3).R; }
 
 /* The same slab under a uniform sky of radiance 1 (the light in the plane lights nothing):
  * diffuse light, for which the two-flux closed form is written, so the level's error without the
@@ -123,8 +121,8 @@ static void test_sky(void)
     for (int c = 0; c < 3; ++c) {
         const double R = slab_R(c), want = (1 - nacre_optics_fresnel(1, n)) * (1 - re) * R / (n * n * (1 - ri * R));
         fprintf(stderr, "sky, channel %d: Cycles %.4f, closed form %.4f (%.3f)\n", c, cy[c], want, cy[c] / want);
-        CHECK_MSG(cy[c] > SKY_LO * want && cy[c] < SKY_HI * want, "sky, channel %d: Cycles %.4f, closed form %.4f",
-                  c, cy[c], want);
+        CHECK_MSG(cy[c] > SKY_LO * want && cy[c] < SKY_HI * want, "sky, channel %d: Cycles %.4f, closed form %.4f", c,
+                  cy[c], want);
     }
 }
 
@@ -154,7 +152,8 @@ static void test_angles(void)
         const double r0 = na[0][c] / cy[0][c], fall = na[ANGLES - 1][c] / cy[ANGLES - 1][c] / r0;
         const double rise = cy[AT_50][c] / cy[0][c];
         CHECK_MSG(r0 > RATIO0_LO && r0 < RATIO0_HI, "channel %d: nacre over Cycles %.3f at 0 degrees", c, r0);
-        CHECK_MSG(fall > FALL_LO && fall < FALL_HI, "channel %d: the ratio at 80 degrees is %.3f of that at 0", c, fall);
+        CHECK_MSG(fall > FALL_LO && fall < FALL_HI, "channel %d: the ratio at 80 degrees is %.3f of that at 0", c,
+                  fall);
         CHECK_MSG(rise > RISE_MIN, "channel %d: Cycles at 50 degrees %.3f of at 0", c, rise);
     }
 }
