@@ -54,7 +54,7 @@ nacre_check_labels(${CMAKE_CURRENT_SOURCE_DIR})
 # COST: the longest tests first, so -j packs the rest around them (seconds on an idle 2-core
 # machine, measured 2026-12-24; ctest refines them from its own runs in CTestCostData.txt).
 foreach(pair
-    bench_quick:96 bench_slurm:61 test_phys:53 test_lightmap_uv:37 test_lightmap_uv_corpus:27 bench_shard:26 test_gltf_suite:25
+    bench_quick:96 test_view_shot:85 bench_slurm:61 test_phys:53 test_lightmap_uv:37 test_lightmap_uv_corpus:27 bench_shard:26 test_gltf_suite:25
     test_ref_gpu_deep32_lightmap:24 test_blur_law:24 test_stability_hostile:23 cli:21 test_stability_extreme:20
     test_render_reload:18 test_render_grazing:17 test_render_samples:16 cli_lost_interrupt:15 test_embed:14
     test_view_scene:13 test_render_paths:12 test_view_reload:12 test_stability_view:11)

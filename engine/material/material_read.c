@@ -359,19 +359,23 @@ static nacre_result read_object(reader *r, schema_group g, int obj, void *base, 
     return g == SCHEMA_LAYER ? layer_rules(d, base, x) : needs_rules(d, keys, count, base, &mem);
 }
 
-/* Whether the top level has a member called `key` (before it is read, for the defaults that
- * depend on the version). */
-static nacre_result top_has(json_doc *d, const char *key, bool *has)
+/* The value of the top level's member called `key` (*vi), or *vi = -1 where there is none: read
+ * ahead of the rest, for the version and the defaults that depend on it. */
+static nacre_result top_member(json_doc *d, const char *key, int *vi)
 {
     json_members mem;
     json_members_begin(&mem, d, 0);
-    int ki, vi;
-    *has = false;
-    while (json_members_next(&mem, d, &ki, &vi)) {
+    int ki, v;
+    *vi = -1;
+    while (json_members_next(&mem, d, &ki, &v)) {
         char *name = json_decode(d, ki);
         if (!name) return json_oom(d);
-        *has |= !strcmp(name, key);
+        bool is = !strcmp(name, key);
         free(name);
+        if (is) {
+            *vi = v;
+            break;
+        }
     }
     return NACRE_OK;
 }
@@ -379,31 +383,21 @@ static nacre_result top_has(json_doc *d, const char *key, bool *has)
 /* The version comes first: a newer file's other keys may mean nothing to this reader. */
 static nacre_result check_version(json_doc *d, int *version)
 {
-    int count;
+    int count, vi;
     const schema_key *k = schema_group_keys(SCHEMA_TOP, &count);
     while (k->type != SCHEMA_VERSION) k++;
-    json_members mem;
-    json_members_begin(&mem, d, 0);
-    int ki, vi;
-    while (json_members_next(&mem, d, &ki, &vi)) {
-        char *name = json_decode(d, ki);
-        if (!name) return json_oom(d);
-        bool is_version = !strcmp(name, k->key);
-        free(name);
-        if (!is_version) continue;
-        int v;
-        nacre_result res = json_int(d, vi, k->key, &v);
-        if (res) return res;
-        if (v < k->lo || v > k->hi) {
-            char raw[64];
-            return json_error(d, json_off(d, vi),
-                              "unsupported format version %s (this build reads versions %.10g to %.10g)",
-                              json_raw(d, vi, raw, sizeof raw), k->lo, k->hi);
-        }
-        *version = v;
-        return NACRE_OK;
+    nacre_result res = top_member(d, k->key, &vi);
+    if (res) return res;
+    if (vi < 0) return json_error(d, json_off(d, 0), "missing required key \"%s\"", k->key);
+    int v;
+    if ((res = json_int(d, vi, k->key, &v))) return res;
+    if (v < k->lo || v > k->hi) {
+        char raw[64];
+        return json_error(d, json_off(d, vi), "unsupported format version %s (this build reads versions %.10g to %.10g)",
+                          json_raw(d, vi, raw, sizeof raw), k->lo, k->hi);
     }
-    return json_error(d, json_off(d, 0), "missing required key \"%s\"", k->key);
+    *version = v;
+    return NACRE_OK;
 }
 
 nacre_result material_read(json_doc *d, const char *base_dir, nacre_material *m)
@@ -411,12 +405,12 @@ nacre_result material_read(json_doc *d, const char *base_dir, nacre_material *m)
     json_kind k0 = json_kind_of(d, 0);
     if (k0 != JSON_OBJECT)
         return json_error(d, json_off(d, 0), "the top level must be an object, got %s", json_kind_name(k0));
-    int version = 0;
-    bool has_ior = false, has_fresnel = false;
+    int version = 0, ior_at = -1, fresnel_at = -1;
     nacre_result res = check_version(d, &version);
-    if (!res) res = top_has(d, "ior", &has_ior);
-    if (!res) res = top_has(d, "fresnel", &has_fresnel);
+    if (!res) res = top_member(d, "ior", &ior_at);
+    if (!res) res = top_member(d, "fresnel", &fresnel_at);
     if (res) return res;
+    bool has_ior = ior_at >= 0, has_fresnel = fresnel_at >= 0;
     /* Format 2's interface by default (material_schema.h), before the keys that may name it. */
     if (version >= 2 && !has_ior) m->ior = SCHEMA_V2_IOR;
 
