@@ -646,10 +646,14 @@ static void test_compare(void)
              cr_in_dir("grey.json"), cr_in_dir("grey.exr"), cr_in_dir("cache"), cr_in_dir("warm.exr"));
     CHECK_MSG(cr_run("", args) == 0, "%s", cr_slurp("err"));
     const char *out = cr_slurp("out"), *at = strstr(out, "against the reference: RMSE ");
-    double rmse = 0, psnr = 0, g[3] = {0}, left = 1, spsnr = 0, de = 0;
-    CHECK_MSG(at && sscanf(at, "against the reference: RMSE %lf (PSNR %lf dB), gains [%lf %lf %lf], RMSE after them %lf, "
-                               "sRGB PSNR %lf dB, CIEDE2000 %lf", &rmse, &psnr, &g[0], &g[1], &g[2], &left, &spsnr, &de) == 8,
+    double rmse = 0, psnr = 0, clean = 0, noise = 1, g[3] = {0}, left = 1, spsnr = 0, de = 0;
+    CHECK_MSG(at && sscanf(at, "against the reference: RMSE %lf (PSNR %lf dB), less the reference's noise %lf (noise %lf), "
+                               "gains [%lf %lf %lf], RMSE after them %lf, sRGB PSNR %lf dB, CIEDE2000 %lf",
+                           &rmse, &psnr, &clean, &noise, &g[0], &g[1], &g[2], &left, &spsnr, &de) == 10,
               "%s", out);
+    /* The reference's noise (a few 1e-4 here) comes out in quadrature: just under the RMSE. */
+    CHECK_MSG(noise < 0.01 && clean <= rmse && clean > sqrt(fmax(rmse * rmse - noise * noise, 0)) - 1e-4,
+              "RMSE %.5f, less the noise %.5f (noise %.5f)", rmse, clean, noise);
     const double warm[3] = {0.8, 0.6, 0.3};
     for (int c = 0; c < 3; ++c) {
         double want = nacre_srgb_decode(0.6) / nacre_srgb_decode(warm[c]);
